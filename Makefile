@@ -1,0 +1,39 @@
+# halfcar: every target that runs the tool bootstraps .venv from pyproject.toml first.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: test test-slow lint tables bode bench figures all clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[dev]'
+	touch $(STAMP)
+
+test: $(STAMP)
+	$(PY) -m pytest -q
+
+test-slow: $(STAMP)
+	$(PY) -m pytest -q -m slow
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+
+tables: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m lti.report_tables
+
+bode: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m lti.report_bode
+
+bench: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m lti.bench
+
+figures: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m nonlinear.figures
+
+all: tables bode figures bench
+
+clean:
+	rm -rf $(VENV) .pytest_cache

@@ -1,0 +1,493 @@
+"""One-port mechanical networks of springs, dampers and inerters.
+
+A strut is written as an expression: series is ``-``, parallel is ``|`` and parentheses
+group.  An element's name starts with ``k`` (spring, N/m), ``c`` (damper, N s/m) or ``b``
+(inerter, kg), e.g. ``k1 | (b - c)``.  Mixing ``-`` and ``|`` at one level needs
+parentheses: ``k | b - c`` is rejected as ambiguous.
+
+The port relation is the admittance ``Y(s) = F(s) / v(s)`` between the strut force ``F``
+(N, positive in compression, i.e. pushing the body up and the wheel down) and the relative
+velocity ``v`` of the top terminal minus the bottom one (m/s).  It is available
+
+* symbolically, with :meth:`Network.admittance` (sympy), so a user can print it, and
+* numerically and batched over many designs, with :meth:`Network.admittance_poly` and
+  :meth:`Network.realize`, which split it into
+  ``Y(s) = beta*s + d + k0/s + R(s)`` with ``R`` strictly proper and pole-free at 0.
+  ``beta`` (kg) is an inertance across the port (an inerter directly in parallel makes the
+  admittance improper; it then couples the masses), ``d`` (N s/m) a damping, ``k0`` (N/m)
+  a stiffness and ``R`` has a controllable-canonical realisation with ``F_R = C xi``,
+  ``xi' = A xi + B v``.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from ._validate import positive_finite
+
+__all__ = [
+    "Element",
+    "Series",
+    "Parallel",
+    "Network",
+    "Strut",
+    "StrutRealization",
+    "parse_network",
+    "ELEMENT_KINDS",
+]
+
+#: Element kinds by the first letter of their name, with their units.
+ELEMENT_KINDS = {"k": ("spring", "N/m"), "c": ("damper", "N s/m"), "b": ("inerter", "kg")}
+
+
+@dataclass(frozen=True)
+class Element:
+    """A single spring (``k``), damper (``c``) or inerter (``b``)."""
+
+    name: str
+    pos: int = 0
+
+    @property
+    def kind(self) -> str:
+        return self.name[0]
+
+    def __str__(self) -> str:
+        return self.name
+
+
+@dataclass(frozen=True)
+class Series:
+    """Series connection of two or more sub-networks (same force, velocities add)."""
+
+    parts: tuple
+
+    def __str__(self) -> str:
+        return " - ".join(_wrap(p) for p in self.parts)
+
+
+@dataclass(frozen=True)
+class Parallel:
+    """Parallel connection of two or more sub-networks (same velocity, forces add)."""
+
+    parts: tuple
+
+    def __str__(self) -> str:
+        return " | ".join(_wrap(p) for p in self.parts)
+
+
+def _wrap(node) -> str:
+    return str(node) if isinstance(node, Element) else f"({node})"
+
+
+_TOKEN = re.compile(r"\s*(?:(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<op>[-|()])|(?P<bad>\S))")
+
+
+def _tokenize(text: str):
+    tokens = []
+    pos = 0
+    while pos < len(text):
+        m = _TOKEN.match(text, pos)
+        if m is None:  # only trailing white space is left
+            break
+        start = m.start(m.lastgroup)
+        if m.lastgroup == "bad":
+            raise ValueError(
+                f"unexpected character {m.group('bad')!r} at position {start} in {text!r}: "
+                "use names, '-' (series), '|' (parallel) and parentheses"
+            )
+        if m.lastgroup == "name":
+            name = m.group("name")
+            if name[0] not in ELEMENT_KINDS:
+                raise ValueError(
+                    f"unknown element {name!r} at position {start} in {text!r}: an element "
+                    "name starts with k (spring), c (damper) or b (inerter)"
+                )
+            tokens.append(("name", name, start))
+        else:
+            tokens.append((m.group("op"), m.group("op"), start))
+        pos = m.end()
+    return tokens
+
+
+class _Parser:
+    def __init__(self, text: str):
+        self.text = text
+        self.tokens = _tokenize(text)
+        self.i = 0
+
+    def peek(self):
+        return self.tokens[self.i] if self.i < len(self.tokens) else ("end", "", len(self.text))
+
+    def parse(self):
+        if not self.tokens:
+            raise ValueError("network expression is empty: write e.g. 'k | c'")
+        node = self.expr()
+        kind, _, pos = self.peek()
+        if kind == ")":
+            raise ValueError(f"unbalanced parenthesis: ')' at position {pos} in {self.text!r} "
+                             "has no matching '('")
+        if kind != "end":  # pragma: no cover - expr() consumes everything else
+            raise ValueError(f"unexpected {kind!r} at position {pos} in {self.text!r}")
+        return node
+
+    def expr(self):
+        parts = [self.operand()]
+        op = None
+        while True:
+            kind, _, pos = self.peek()
+            if kind not in ("-", "|"):
+                break
+            if op is not None and kind != op:
+                raise ValueError(
+                    f"mixing series '-' and parallel '|' at position {pos} in {self.text!r} "
+                    "is ambiguous: add parentheses"
+                )
+            op = kind
+            self.i += 1
+            parts.append(self.operand())
+        if op is None:
+            return parts[0]
+        # flatten nested groups of the same kind: (a - b) - c == a - b - c
+        cls = Series if op == "-" else Parallel
+        flat = []
+        for p in parts:
+            flat.extend(p.parts if isinstance(p, cls) else [p])
+        return cls(tuple(flat))
+
+    def operand(self):
+        kind, value, pos = self.peek()
+        if kind == "name":
+            self.i += 1
+            return Element(value, pos)
+        if kind == "(":
+            self.i += 1
+            node = self.expr()
+            k2, _, p2 = self.peek()
+            if k2 != ")":
+                raise ValueError(f"unbalanced parenthesis: '(' at position {pos} in "
+                                 f"{self.text!r} is never closed")
+            self.i += 1
+            return node
+        what = "the end" if kind == "end" else repr(value)
+        raise ValueError(f"expected an element name or '(' at position {pos} in {self.text!r}, "
+                         f"found {what}")
+
+
+def _elements(node) -> list[Element]:
+    if isinstance(node, Element):
+        return [node]
+    out = []
+    for p in node.parts:
+        out.extend(_elements(p))
+    return out
+
+
+# ---------------------------------------------------------------------------------------
+# batched polynomial arithmetic: arrays of shape (N, L), ascending powers of s
+
+
+def _pmul(p, q):
+    out = np.zeros((p.shape[0], p.shape[1] + q.shape[1] - 1))
+    for j in range(q.shape[1]):
+        out[:, j : j + p.shape[1]] += p * q[:, j : j + 1]
+    return out
+
+
+def _padd(p, q):
+    n = max(p.shape[1], q.shape[1])
+    out = np.zeros((p.shape[0], n))
+    out[:, : p.shape[1]] += p
+    out[:, : q.shape[1]] += q
+    return out
+
+
+def _trim(num, den):
+    """Drop structurally zero top coefficients and common factors of s."""
+    while num.shape[1] > 1 and not np.any(num[:, -1]):
+        num = num[:, :-1]
+    while den.shape[1] > 1 and not np.any(den[:, -1]):
+        den = den[:, :-1]
+    while num.shape[1] > 1 and den.shape[1] > 1 and not np.any(num[:, 0]) and not np.any(den[:, 0]):
+        num, den = num[:, 1:], den[:, 1:]
+    return num, den
+
+
+@dataclass(frozen=True)
+class StrutRealization:
+    """Batched realisation of ``Y(s) = beta s + d + k0/s + C (sI - A)^-1 B``.
+
+    Attributes
+    ----------
+    beta : ndarray, shape (N,)
+        Port inertance, kg.
+    d : ndarray, shape (N,)
+        Port damping, N s/m.
+    k0 : ndarray, shape (N,)
+        Port stiffness, N/m.
+    A : ndarray, shape (N, m, m)
+        Companion matrix of the strictly proper remainder, 1/s.
+    B : ndarray, shape (m,)
+        Input vector (the input is the port velocity, m/s).
+    C : ndarray, shape (N, m)
+        Output row; ``C xi`` is a force, N.
+    """
+
+    beta: np.ndarray
+    d: np.ndarray
+    k0: np.ndarray
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+
+    @property
+    def order(self) -> int:
+        return self.A.shape[1]
+
+
+@dataclass(frozen=True, init=False)
+class Network:
+    """A parsed one-port network expression.
+
+    Parameters
+    ----------
+    expression : str
+        E.g. ``"k1 | (b - k2 - c)"``.
+
+    Raises
+    ------
+    ValueError
+        For a malformed expression; the message gives the position.
+    """
+
+    expression: str
+    tree: object
+    names: tuple
+
+    def __init__(self, expression: str):
+        if not isinstance(expression, str):
+            raise ValueError(f"network expression must be a string, got {expression!r}")
+        tree = _Parser(expression).parse()
+        seen: dict[str, int] = {}
+        for el in _elements(tree):
+            if el.name in seen:
+                raise ValueError(
+                    f"element name {el.name!r} is used twice in {expression!r} (positions "
+                    f"{seen[el.name]} and {el.pos}): give each element its own name"
+                )
+            seen[el.name] = el.pos
+        object.__setattr__(self, "expression", str(tree))
+        object.__setattr__(self, "tree", tree)
+        object.__setattr__(self, "names", tuple(seen))
+
+    def __str__(self) -> str:
+        return self.expression
+
+    @property
+    def kinds(self) -> tuple:
+        """The element kind of each name: ``'spring'``, ``'damper'`` or ``'inerter'``."""
+        return tuple(ELEMENT_KINDS[n[0]][0] for n in self.names)
+
+    @property
+    def inerters(self) -> tuple:
+        """Names of the inerters, in order of appearance."""
+        return tuple(n for n in self.names if n[0] == "b")
+
+    # -- values ---------------------------------------------------------------------------
+    def vector(self, values: Mapping[str, float], *, label: str = "") -> np.ndarray:
+        """Ordered parameter vector from a name -> value mapping, validated.
+
+        Raises
+        ------
+        ValueError
+            If a name has no value, a value names no element, or a value is not a positive
+            finite number.
+        """
+        where = f" ({label})" if label else ""
+        unknown = [n for n in values if n not in self.names]
+        if unknown:
+            raise ValueError(
+                f"value given for {unknown[0]!r}{where} but network {self.expression!r} has no "
+                f"element of that name (it has {', '.join(self.names)})"
+            )
+        missing = [n for n in self.names if n not in values]
+        if missing:
+            raise ValueError(
+                f"parameter {missing[0]!r} of network {self.expression!r}{where} has no value"
+            )
+        return np.array(
+            [positive_finite(f"{n}{where}", values[n]) for n in self.names], dtype=float
+        )
+
+    # -- symbolic ------------------------------------------------------------------------
+    def admittance(self, s=None):
+        """Symbolic admittance ``Y(s) = F/v`` as a sympy expression.
+
+        Symbols are positive reals named like the elements; units N s/m.
+        """
+        import sympy as sp
+
+        s = sp.Symbol("s") if s is None else s
+        syms = {n: sp.Symbol(n, positive=True) for n in self.names}
+
+        def y(node):
+            if isinstance(node, Element):
+                v = syms[node.name]
+                return {"k": v / s, "c": v, "b": v * s}[node.kind]
+            ys = [y(p) for p in node.parts]
+            if isinstance(node, Parallel):
+                return sp.Add(*ys)
+            return 1 / sp.Add(*[1 / yi for yi in ys])
+
+        return sp.factor(sp.cancel(sp.together(y(self.tree))))
+
+    # -- numeric, batched -----------------------------------------------------------------
+    def admittance_poly(self, params: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Numerator and denominator of ``Y(s)`` for a batch of designs.
+
+        Parameters
+        ----------
+        params : array_like, shape (N, len(names)) or (len(names),)
+            Element values in the order of :attr:`names` (N/m, N s/m, kg).
+
+        Returns
+        -------
+        num, den : ndarray, shape (N, L)
+            Coefficients in ascending powers of ``s``; ``Y = num/den`` in N s/m.
+        """
+        p = np.atleast_2d(np.asarray(params, dtype=float))
+        if p.shape[1] != len(self.names):
+            raise ValueError(f"params must have {len(self.names)} columns ({', '.join(self.names)})"
+                             f" for network {self.expression!r}, got shape {p.shape}")
+        index = {n: i for i, n in enumerate(self.names)}
+        one = np.ones((p.shape[0], 1))
+        zero = np.zeros((p.shape[0], 1))
+
+        def poly(node):
+            if isinstance(node, Element):
+                v = p[:, index[node.name]][:, None]
+                if node.kind == "k":
+                    return v, np.hstack([zero, one])
+                if node.kind == "c":
+                    return v, one.copy()
+                return np.hstack([zero, v]), one.copy()
+            num, den = poly(node.parts[0])
+            for part in node.parts[1:]:
+                n2, d2 = poly(part)
+                cross = _padd(_pmul(num, d2), _pmul(n2, den))
+                if isinstance(node, Parallel):
+                    num, den = cross, _pmul(den, d2)
+                else:
+                    num, den = _pmul(num, n2), cross
+                num, den = _trim(num, den)
+            return num, den
+
+        return poly(self.tree)
+
+    def realize(self, params: np.ndarray) -> StrutRealization:
+        """Split ``Y(s)`` into port inertance, damping, stiffness and a proper remainder.
+
+        Parameters
+        ----------
+        params : array_like, shape (N, len(names)) or (len(names),)
+            Element values in the order of :attr:`names`.
+
+        Returns
+        -------
+        StrutRealization
+        """
+        num, den = self.admittance_poly(params)
+        n = num.shape[0]
+        k0 = np.zeros(n)
+        if not np.any(den[:, 0]):  # pole at s = 0: a spring path across the port
+            den = den[:, 1:]
+            k0 = num[:, 0] / den[:, 0]
+            num = _padd(num, -k0[:, None] * den)[:, 1:]
+        m = den.shape[1] - 1
+        lead = den[:, -1]
+        beta = np.zeros(n)
+        d = np.zeros(n)
+        if num.shape[1] == m + 2:
+            beta = num[:, -1] / lead
+            num = _padd(num, -beta[:, None] * np.hstack([np.zeros((n, 1)), den]))[:, :-1]
+        if num.shape[1] == m + 1:
+            d = num[:, -1] / lead
+            num = _padd(num, -d[:, None] * den)[:, :-1]
+        if num.shape[1] > m + 1:  # pragma: no cover - impossible for a positive-real Y
+            raise ValueError(f"admittance of {self.expression!r} is not positive real")
+        a = den[:, :m] / lead[:, None]
+        r = np.zeros((n, m))
+        r[:, : num.shape[1]] = num[:, :m] / lead[:, None]
+        A = np.zeros((n, m, m))
+        if m:
+            A[:, np.arange(m - 1), np.arange(1, m)] = 1.0
+            A[:, m - 1, :] = -a
+        B = np.zeros(m)
+        if m:
+            B[-1] = 1.0
+        return StrutRealization(beta=beta, d=d, k0=k0, A=A, B=B, C=r)
+
+
+def parse_network(expression: str | Network) -> Network:
+    """Parse ``expression`` into a :class:`Network` (a Network is returned as is)."""
+    return expression if isinstance(expression, Network) else Network(expression)
+
+
+@dataclass(frozen=True, init=False)
+class Strut:
+    """A network with values for all of its elements.
+
+    Parameters
+    ----------
+    network : str or Network
+        The network expression.
+    values : mapping
+        Element name -> value (N/m, N s/m or kg), all positive and finite.
+    label : str, optional
+        Used in error messages, e.g. ``"front"``.
+    """
+
+    network: Network
+    values: tuple
+
+    def __init__(self, network: str | Network, values: Mapping[str, float], label: str = ""):
+        net = parse_network(network)
+        vec = net.vector(values, label=label)
+        object.__setattr__(self, "network", net)
+        object.__setattr__(self, "values", tuple(zip(net.names, vec.tolist())))
+
+    @property
+    def vector(self) -> np.ndarray:
+        """Values in the order of ``network.names``."""
+        return np.array([v for _, v in self.values])
+
+    def as_dict(self) -> dict:
+        return dict(self.values)
+
+    def replace(self, **changes: float) -> Strut:
+        """A copy with some values changed."""
+        d = self.as_dict()
+        d.update(changes)
+        return Strut(self.network, d)
+
+
+def parse_values(text: str, *, option: str = "values") -> dict:
+    """Parse ``"k=10000,c=1500"`` into a dict; a clear error names ``option`` otherwise."""
+    out: dict[str, float] = {}
+    for item in (t.strip() for t in text.split(",")):
+        if not item:
+            continue
+        if "=" not in item:
+            raise ValueError(f"{option}: expected name=value, got {item!r}")
+        name, _, value = item.partition("=")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise ValueError(f"{option}: value of {name.strip()!r} must be a number, "
+                             f"got {value!r}") from None
+    return out
+
+

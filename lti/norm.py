@@ -1,0 +1,244 @@
+"""Exact stationary RMS of the half-car on a random road (Lyapunov / H2 norms).
+
+The road filter of eq (23) is appended to the vehicle model, so that the augmented system is
+driven by unit-intensity white noise: ``x' = A x + B1 w(t) + B2 w(t - tau)``, where ``B1``
+feeds the front road filter and ``B2`` the rear one, which sees the same noise ``tau =
+(a + b)/u`` later.  Its stationary state covariance is exactly::
+
+    P = P0 + e^{A tau} X + X^T e^{A^T tau}
+    A P0 + P0 A^T + B1 B1^T + B2 B2^T = 0
+    A X  + X  A^T + B1 B2^T          = 0
+
+(no Padé approximation).  With ``independent=True`` the two wheels get independent noises
+and ``P = P0``.  Output variances are ``diag(C P C^T)``.
+
+The batched path diagonalises ``A = V diag(lambda) V^-1`` once per design and solves all
+three equations elementwise, ``P~_ij = -Q~_ij / (lambda_i + conj(lambda_j))``, with
+``e^{A tau}`` for free.  Designs whose eigenvector matrix is ill-conditioned
+(``cond > 1e8``) fall back to scipy's Bartels-Stewart solver and ``expm``.
+
+Stability: a design whose largest eigenvalue real part is not below
+``-1e-9 (1 + max|lambda|)`` is unstable or marginally stable and has no stationary RMS:
+the batched path returns ``inf`` for it (so an optimiser can discard it), the single-design
+:func:`rms` raises :class:`UnstableDesignError`.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+from typing import Mapping
+
+import numpy as np
+
+from .model import OUTPUTS, build_model
+from .network import Network, Strut, parse_network
+from .road import Road
+from .vehicle import HalfCar
+
+__all__ = [
+    "UnstableDesignError",
+    "augment",
+    "delayed_covariance",
+        "rms_batch",
+    "rms",
+]
+
+_COND_MAX = 1e8
+_STAB_TOL = 1e-9
+
+
+_EXECUTORS: dict = {}
+
+
+def _executor(threads: int) -> ThreadPoolExecutor:
+    """A persistent pool (creating one per call costs more than the work it saves)."""
+    if threads not in _EXECUTORS:
+        _EXECUTORS[threads] = ThreadPoolExecutor(threads)
+    return _EXECUTORS[threads]
+
+
+class UnstableDesignError(ValueError):
+    """The design is unstable or marginally stable, so no stationary RMS exists."""
+
+
+def augment(model, road: Road, speed: float, wheelbase: float):
+    """Append the two road filters to a :class:`~lti.model.HalfCarModel`.
+
+    Returns
+    -------
+    A : ndarray, shape (N, n+2, n+2)
+    B1, B2 : ndarray, shape (n+2,)
+        Noise input vectors of the front and the (delayed) rear road filter, m s^-1/2.
+    C : ndarray, shape (N, 6, n+2)
+    tau : float
+        Rear-wheel delay, s.
+    """
+    N, n = model.A.shape[0], model.n_states
+    alpha, sigma = road.pole(speed), road.gain(speed)
+    A = np.zeros((N, n + 2, n + 2))
+    A[:, :n, :n] = model.A
+    A[:, :n, n:] = model.E
+    A[:, n, n] = A[:, n + 1, n + 1] = -alpha
+    B1 = np.zeros(n + 2)
+    B2 = np.zeros(n + 2)
+    B1[n], B2[n + 1] = sigma, sigma
+    C = np.concatenate([model.C, model.D], axis=2)
+    return A, B1, B2, C, road.delay(wheelbase, speed)
+
+
+def delayed_covariance(A, B1, B2, tau: float, independent: bool = False) -> np.ndarray:
+    """State covariance of ``x' = A x + B1 w(t) + B2 w(t - tau)``, one system, by scipy.
+
+    This is the reference implementation (Bartels-Stewart and ``expm``).
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        Must be Hurwitz.
+    B1, B2 : ndarray, shape (n,) or (n, m)
+    tau : float
+        Delay, s (>= 0).
+    independent : bool
+        Treat ``w(t)`` and ``w(t - tau)`` as independent noises (``P = P0``).
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+    """
+    from scipy.linalg import expm, solve_continuous_lyapunov
+
+    B1 = np.asarray(B1, dtype=float).reshape(A.shape[0], -1)
+    B2 = np.asarray(B2, dtype=float).reshape(A.shape[0], -1)
+    P0 = solve_continuous_lyapunov(A, -(B1 @ B1.T + B2 @ B2.T))
+    if independent:
+        return P0
+    X = solve_continuous_lyapunov(A, -(B1 @ B2.T))
+    EX = expm(A * tau) @ X
+    return P0 + EX + EX.T
+
+
+def _quad(u, L, v):
+    """``sum_ij u_pi L_ij conj(v_pj)`` for stacks: u, v (k, p, n), L (k, n, n)."""
+    return np.sum((u @ L) * v.conj(), axis=-1)
+
+
+def _road_variances(Av, E, C, D, alpha, sigma, tau, independent):
+    """Output variances of the vehicle driven by the two road filters (batched, by eig).
+
+    The augmented matrix ``[[Av, E], [0, -alpha I]]`` is diagonalised from the eigenvectors
+    ``V_v`` of ``Av`` alone: the two road poles have eigenvectors ``[Y; I]`` with
+    ``(Av + alpha I) Y = -E``.
+    Returns (variances (N, p) with inf for unstable designs, fallback mask).
+    """
+    N, n = Av.shape[0], Av.shape[1]
+    out = np.full((N, C.shape[1]), np.inf)
+    lam, V = np.linalg.eig(Av)
+    scale = 1.0 + np.abs(lam).max(axis=1)
+    stable = lam.real.max(axis=1) < -_STAB_TOL * scale
+    fallback = np.zeros(N, dtype=bool)
+    if not np.any(stable):
+        return out, fallback
+    idx = np.flatnonzero(stable)
+    lam, V = lam[idx], V[idx]
+    W = np.linalg.inv(V)
+    WE = W @ E[idx]  # (k, n, 2)
+    CV = C[idx] @ V  # (k, p, n)
+    shift = 1.0 / (lam + alpha)  # (k, n)
+    # eigen-coordinates of the noise inputs and the outputs of the augmented system
+    b = np.empty((len(idx), n + 2, 2), dtype=complex)
+    b[:, :n, :] = sigma * WE * shift[:, :, None]
+    b[:, n:, :] = sigma * np.eye(2)
+    Ct = np.empty((len(idx), C.shape[1], n + 2), dtype=complex)
+    Ct[:, :, :n] = CV
+    Ct[:, :, n:] = D[idx] - (CV * shift[:, None, :]) @ WE
+    lam_a = np.concatenate([lam, np.full((len(idx), 2), -alpha)], axis=1)
+    L = -1.0 / (lam_a[:, :, None] + lam_a.conj()[:, None, :])
+    u1 = Ct * b[:, None, :, 0]
+    u2 = Ct * b[:, None, :, 1]
+    var = (_quad(u1, L, u1) + _quad(u2, L, u2)).real
+    if not independent:
+        var += 2.0 * _quad(u1 * np.exp(lam_a * tau)[:, None, :], L, u2).real
+    cond = np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(W, axis=(1, 2))
+    bad = (cond > _COND_MAX) | (np.abs(lam + alpha).min(axis=1) < 1e-6 * alpha)
+    out[idx] = var
+    fallback[idx[bad]] = True
+    return out, fallback
+
+
+def rms_batch(vehicle: HalfCar, front: Network | str, front_params, rear: Network | str,
+              rear_params, road: Road, speed: float, *, independent: bool = False,
+              threads: int = 2) -> np.ndarray:
+    """Exact RMS of the six outputs for many designs at once.
+
+    Parameters
+    ----------
+    vehicle : HalfCar
+    front, rear : Network or str
+    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
+        Element values in the order of each network's ``names`` (N/m, N s/m, kg).
+    road : Road
+    speed : float
+        m/s.
+    independent : bool
+        Independent front and rear road inputs instead of the wheelbase delay.
+    threads : int
+        Worker threads.
+
+    Returns
+    -------
+    ndarray, shape (N, 6)
+        RMS in the order of :data:`lti.model.OUTPUTS` (m/s^2, rad/s^2, m, m, N, N); a row of
+        ``inf`` marks an unstable or marginally stable design.
+    """
+    fnet, rnet = parse_network(front), parse_network(rear)
+    m = build_model(vehicle, fnet, front_params, rnet, rear_params)
+    alpha, sigma = road.pole(speed), road.gain(speed)
+    tau = road.delay(vehicle.wheelbase, speed)
+
+    def chunk(ix):
+        return _road_variances(m.A[ix], m.E[ix], m.C[ix], m.D[ix], alpha, sigma, tau,
+                               independent)
+
+    N = m.A.shape[0]
+    if threads > 1 and N >= 16 * threads:
+        parts = np.array_split(np.arange(N), threads)
+        res = list(_executor(threads).map(chunk, parts))
+        var = np.concatenate([r[0] for r in res])
+        fallback = np.concatenate([r[1] for r in res])
+    else:
+        var, fallback = chunk(slice(None))
+    if np.any(fallback):  # ill-conditioned eigenvectors: exact Bartels-Stewart fallback
+        A, B1, B2, C, _ = augment(m, road, speed, vehicle.wheelbase)
+        for k in np.flatnonzero(fallback):
+            P = delayed_covariance(A[k], B1, B2, tau, independent)
+            var[k] = np.einsum("pi,ij,pj->p", C[k], P, C[k])
+    return np.sqrt(var)
+
+
+def rms(vehicle: HalfCar, front: Strut, rear: Strut, road: Road, speed: float, *,
+        independent: bool = False) -> Mapping[str, float]:
+    """Exact RMS of the six outputs for one design.
+
+    Returns
+    -------
+    dict
+        ``{name: rms}`` for :data:`lti.model.OUTPUTS`, SI units.
+
+    Raises
+    ------
+    UnstableDesignError
+        If the design is unstable or marginally stable.
+    """
+    r = rms_batch(vehicle, front.network, front.vector, rear.network, rear.vector, road, speed,
+                  independent=independent)[0]
+    if not np.all(np.isfinite(r)):
+        model = build_model(vehicle, front.network, front.vector, rear.network, rear.vector)
+        lam = np.linalg.eigvals(model.A[0])
+        raise UnstableDesignError(
+            f"design front={front.network.expression!r} {front.as_dict()}, rear="
+            f"{rear.network.expression!r} {rear.as_dict()} is not asymptotically stable "
+            f"(largest eigenvalue real part {lam.real.max():.3g} 1/s): no stationary RMS exists"
+        )
+    return dict(zip(OUTPUTS, (float(x) for x in r)))
+
+

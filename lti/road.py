@@ -1,0 +1,191 @@
+"""ISO 8608 random roads: grades (Table 1), PSD (eq 22) and shaping filter (eq 23).
+
+Conventions (NOTES point 7)
+---------------------------
+* ``G_q(n)`` is the **one-sided spatial** displacement PSD, m^3 (m^2 per cycle/m), so that
+  the profile variance is ``int_0^inf G_q(n) dn``.  Eq (22) with ``W = 2``:
+  ``G_q(n) = G_q(n0) (n/n0)^-2``, ``n0 = 0.1`` cycle/m.
+* The shaping filter of eq (23) is ``z' = -2 pi n1 u z + sigma w(t)``, where ``w`` is
+  **unit-intensity** white noise, ``E[w(t) w(t')] = delta(t - t')`` (two-sided PSD 1 per Hz,
+  one-sided 2 per Hz).  For the generated road to have the one-sided PSD of eq (22), the
+  gain must be ``sigma = pi n0 sqrt(2 G_q(n0) u)``, i.e. eq (23)'s ``2 pi n0 sqrt(G_q(n0) u)``
+  divided by sqrt(2).  Equivalently, eq (23) as printed is right when ``w`` has a one-sided
+  PSD of 1 (intensity 1/2).  With this gain the spatial PSD of the filtered road is
+  ``G_q(n0) n0^2 / (n^2 + n1^2)``, which is eq (22) for ``n >> n1``.
+* ``n1`` (cycle/m) is the lower cut-off; its default ``0.011`` is the value used with this
+  filter in the GB 7031 / ISO 8608 literature.  The reports show its effect.
+* The rear wheel sees the front road delayed by ``tau = (a + b)/u``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validate import positive_finite
+
+__all__ = [
+    "ISO8608_GRADES",
+    "N0",
+    "DEFAULT_N1",
+    "Road",
+    "spatial_psd",
+    "generate_profile",
+]
+
+#: Reference spatial frequency n0, cycle/m.
+N0 = 0.1
+#: Default lower cut-off spatial frequency n1 of the shaping filter, cycle/m.
+DEFAULT_N1 = 0.011
+
+#: Table 1: G_q(n0) in m^3 (lower limit, geometric mean, upper limit) for grades A-H.
+ISO8608_GRADES = {
+    g: (lo * 1e-6, mid * 1e-6, hi * 1e-6)
+    for g, (lo, mid, hi) in {
+        "A": (8, 16, 32),
+        "B": (32, 64, 128),
+        "C": (128, 256, 512),
+        "D": (512, 1024, 2048),
+        "E": (2048, 4096, 8192),
+        "F": (8192, 16384, 32768),
+        "G": (32768, 65536, 131072),
+        "H": (131072, 262144, 524288),
+    }.items()
+}
+_LEVELS = {"lower": 0, "mean": 1, "upper": 2}
+
+
+def spatial_psd(n, gq0: float, n0: float = N0, w: float = 2.0):
+    """Eq (22): one-sided spatial PSD ``G_q(n) = G_q(n0) (n/n0)^-W``.
+
+    Parameters
+    ----------
+    n : array_like
+        Spatial frequency, cycle/m (> 0).
+    gq0 : float
+        ``G_q(n0)``, m^3.
+
+    Returns
+    -------
+    ndarray
+        PSD in m^3.
+    """
+    n = np.asarray(n, dtype=float)
+    return gq0 * (n / n0) ** (-w)
+
+
+@dataclass(frozen=True)
+class Road:
+    """A random road: roughness ``G_q(n0)`` and the shaping filter's cut-off ``n1``.
+
+    Parameters
+    ----------
+    gq0 : float
+        Roughness coefficient ``G_q(n0)``, m^3.
+    n1 : float
+        Lower cut-off spatial frequency, cycle/m.
+    n0 : float
+        Reference spatial frequency, cycle/m.
+    name : str
+        Label used in reports.
+    """
+
+    gq0: float
+    n1: float = DEFAULT_N1
+    n0: float = N0
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "gq0", positive_finite("gq0", self.gq0))
+        object.__setattr__(self, "n1", positive_finite("n1", self.n1))
+        object.__setattr__(self, "n0", positive_finite("n0", self.n0))
+
+    @classmethod
+    def iso(cls, grade: str, level: str = "mean", n1: float = DEFAULT_N1) -> Road:
+        """ISO 8608 grade ``'A'``..``'H'`` at its ``'lower'``, ``'mean'`` or ``'upper'`` value.
+
+        "Class A" in the paper's tables is the geometric mean (NOTES point 9).
+        """
+        key = str(grade).upper()
+        if key not in ISO8608_GRADES:
+            raise ValueError(f"road grade must be one of A-H, got {grade!r}")
+        if level not in _LEVELS:
+            raise ValueError(f"road level must be 'lower', 'mean' or 'upper', got {level!r}")
+        return cls(ISO8608_GRADES[key][_LEVELS[level]], n1=n1, name=key)
+
+    # -- shaping filter, eq (23) -----------------------------------------------------------
+    def pole(self, speed: float) -> float:
+        """``alpha = 2 pi n1 u``, 1/s."""
+        return 2.0 * math.pi * self.n1 * positive_finite("speed", speed)
+
+    def gain(self, speed: float) -> float:
+        """``sigma = pi n0 sqrt(2 G_q(n0) u)`` for unit-intensity white noise, m s^-1/2."""
+        return math.pi * self.n0 * math.sqrt(2.0 * self.gq0 * positive_finite("speed", speed))
+
+    def variance(self) -> float:
+        """Profile variance of the filtered road, ``pi G_q(n0) n0^2 / (2 n1)``, m^2."""
+        return math.pi * self.gq0 * self.n0**2 / (2.0 * self.n1)
+
+    def filtered_spatial_psd(self, n):
+        """One-sided spatial PSD of the filtered road, ``G_q(n0) n0^2/(n^2 + n1^2)``, m^3."""
+        n = np.asarray(n, dtype=float)
+        return self.gq0 * self.n0**2 / (n**2 + self.n1**2)
+
+    def temporal_psd(self, omega, speed: float):
+        """Two-sided temporal PSD of the filtered road in rad/s, ``S(w) = sigma^2/(2 pi (w^2 + alpha^2))``.
+
+        Units m^2 s/rad; ``int_-inf^inf S dw`` is the variance.
+        """
+        omega = np.asarray(omega, dtype=float)
+        a, s = self.pole(speed), self.gain(speed)
+        return s**2 / (2.0 * math.pi * (omega**2 + a**2))
+
+    def delay(self, wheelbase: float, speed: float) -> float:
+        """Rear-wheel delay ``tau = (a + b)/u``, s."""
+        return positive_finite("wheelbase", wheelbase) / positive_finite("speed", speed)
+
+
+def generate_profile(road: Road, speed: float, dt: float, n_steps: int, *, rng=None, seed=None,
+                     x0: float | None = None) -> np.ndarray:
+    """Sample the filtered road of eq (23) at times ``k dt``, exactly discretised.
+
+    ``z[k+1] = e^{-alpha dt} z[k] + sqrt(sigma^2 (1 - e^{-2 alpha dt}) / (2 alpha)) N(0, 1)``,
+    which is the exact transition of the continuous filter (no discretisation error).
+
+    Parameters
+    ----------
+    road : Road
+    speed : float
+        Vehicle speed u, m/s.
+    dt : float
+        Sample interval, s.
+    n_steps : int
+        Number of samples.
+    rng : numpy.random.Generator, optional
+    seed : int, optional
+        Used when ``rng`` is not given.
+    x0 : float, optional
+        Initial value, m; drawn from the stationary distribution when omitted.
+
+    Returns
+    -------
+    ndarray, shape (n_steps,)
+        Road elevation, m.
+    """
+    dt = positive_finite("dt", dt)
+    if not isinstance(n_steps, (int, np.integer)) or n_steps < 1:
+        raise ValueError(f"n_steps must be a positive integer, got {n_steps!r}")
+    rng = np.random.default_rng(seed) if rng is None else rng
+    a, s = road.pole(speed), road.gain(speed)
+    phi = math.exp(-a * dt)
+    q = math.sqrt(s**2 * (1.0 - phi**2) / (2.0 * a))
+    e = rng.standard_normal(n_steps)
+    z = np.empty(n_steps)
+    z[0] = math.sqrt(road.variance()) * e[0] if x0 is None else x0
+    # z[k] = phi z[k-1] + q e[k], a first-order recursion (scipy.signal.lfilter is exact)
+    from scipy.signal import lfilter
+
+    z[1:] = lfilter([q], [1.0, -phi], e[1:], zi=[phi * z[0]])[0]
+    return z
