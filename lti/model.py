@@ -150,7 +150,8 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params, rear: Netw
     C[:, 4, 2], D[:, 4, 0] = -kt[0], kt[0]
     C[:, 5, 3], D[:, 5, 1] = -kt[1], kt[1]
     states = (("z_v", "phi", "z_f", "z_r", "dz_v", "dphi", "dz_f", "dz_r")
-              + tuple(f"xi_front{i}" for i in range(mf_)) + tuple(f"xi_rear{i}" for i in range(mr_)))
+              + tuple(f"xi_front{i}" for i in range(mf_))
+              + tuple(f"xi_rear{i}" for i in range(mr_)))
     return HalfCarModel(A=A, E=E, C=C, D=D, states=states)
 
 

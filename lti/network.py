@@ -22,8 +22,8 @@ velocity ``v`` of the top terminal minus the bottom one (m/s).  It is available
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping, Sequence
 
 import numpy as np
 

@@ -25,8 +25,8 @@ the batched path returns ``inf`` for it (so an optimiser can discard it), the si
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
-from typing import Mapping
 
 import numpy as np
 

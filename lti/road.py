@@ -134,7 +134,7 @@ class Road:
         return self.gq0 * self.n0**2 / (n**2 + self.n1**2)
 
     def temporal_psd(self, omega, speed: float):
-        """Two-sided temporal PSD of the filtered road in rad/s, ``S(w) = sigma^2/(2 pi (w^2 + alpha^2))``.
+        """Two-sided temporal PSD of the filtered road, ``sigma^2 / (2 pi (w^2 + alpha^2))``.
 
         Units m^2 s/rad; ``int_-inf^inf S dw`` is the variance.
         """

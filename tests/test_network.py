@@ -1,0 +1,120 @@
+import numpy as np
+import pytest
+import sympy as sp
+
+from lti.network import Network, Strut, parse_values
+from lti.presets import LAYOUTS, layout
+
+
+@pytest.mark.parametrize("expr, names", [
+    ("k | c", ("k", "c")),
+    ("k | (b - c)", ("k", "b", "c")),
+    ("k1 | c | (b - k2)", ("k1", "c", "b", "k2")),
+    ("k1 | (b - k2 - c)", ("k1", "b", "k2", "c")),
+    ("k1 | (b - (k2 | c))", ("k1", "b", "k2", "c")),
+    ("((k))", ("k",)),
+])
+def test_parse(expr, names):
+    assert Network(expr).names == names
+
+
+def test_flattening_and_normal_form():
+    assert Network("(k1 - k2) - k3").expression == "k1 - k2 - k3"
+    assert Network("k|(b-c)").expression == "k | (b - c)"
+
+
+@pytest.mark.parametrize("expr, message", [
+    ("k | x1", r"unknown element 'x1' at position 4 .*k \(spring\), c \(damper\) or b"),
+    ("k | (b - c", r"'\(' at position 4 .* is never closed"),
+    ("k | c)", r"'\)' at position 5 .* has no matching '\('"),
+    ("k | b - c", r"mixing series '-' and parallel '\|' at position 6 .* add parentheses"),
+    ("k + c", r"unexpected character '\+' at position 2"),
+    ("k |", r"expected an element name or '\(' at position 3 .* found the end"),
+    ("| k", r"expected an element name or '\(' at position 0 .* found '\|'"),
+    ("", r"network expression is empty"),
+    ("k | k", r"element name 'k' is used twice .*positions 0 and 4"),
+])
+def test_parse_errors_point_at_position(expr, message):
+    with pytest.raises(ValueError, match=message):
+        Network(expr)
+
+
+def test_non_string_expression():
+    with pytest.raises(ValueError, match="must be a string"):
+        Network(3)
+
+
+def test_value_errors():
+    net = Network("k | (b - c)")
+    with pytest.raises(ValueError, match=r"parameter 'c' of network 'k \| \(b - c\)' has no value"):
+        Strut(net, dict(k=1e4, b=100))
+    with pytest.raises(ValueError, match=r"value given for 'k2' .* has no element of that name"):
+        Strut(net, dict(k=1e4, b=100, c=1e3, k2=5))
+    with pytest.raises(ValueError, match=r"b \(front\) must be a positive finite number, got -1"):
+        Strut(net, dict(k=1e4, b=-1, c=1e3), "front")
+    with pytest.raises(ValueError, match="params must have 3 columns"):
+        net.admittance_poly(np.ones((2, 2)))
+
+
+def test_parse_values():
+    assert parse_values("k=1e4, c=1500") == {"k": 1e4, "c": 1500.0}
+    with pytest.raises(ValueError, match="--front: expected name=value, got 'k'"):
+        parse_values("k", option="--front")
+    with pytest.raises(ValueError, match="--rear: value of 'c' must be a number, got 'abc'"):
+        parse_values("c=abc", option="--rear")
+
+
+def test_symbolic_admittance_known_forms():
+    s = sp.Symbol("s")
+    k, c, b = (sp.Symbol(n, positive=True) for n in "kcb")
+    assert sp.simplify(Network("k | c").admittance(s) - (k / s + c)) == 0
+    # S1: spring plus inerter-damper series, written out by hand
+    s1 = k / s + b * s * c / (b * s + c)
+    assert sp.simplify(Network("k | (b - c)").admittance(s) - s1) == 0
+
+
+@pytest.mark.parametrize("expr", ["k | c", "k | (b - c)", "k1 | c | (b - k2)", "k1 | (b - k2 - c)",
+                                  "k1 | (b - (k2 | c))", "b | k | c", "k1 - (k2 | c) - b",
+                                  "(b1 - c1) | (k1 - c2) | (b2 | k2)", "k1 - k2"])
+def test_numeric_admittance_matches_sympy_and_realisation(expr):
+    """Numeric polynomial Y and its split beta s + d + k0/s + C(sI-A)^-1 B equal sympy's Y."""
+    net = Network(expr)
+    rng = np.random.default_rng(7)
+    p = rng.uniform(0.5, 3.0, size=(3, len(net.names))) * 1e3
+    s = sp.Symbol("s")
+    f = sp.lambdify([s, *[sp.Symbol(n, positive=True) for n in net.names]], net.admittance(s))
+    num, den = net.admittance_poly(p)
+    r = net.realize(p)
+    for w in (0.3, 2.0, 17.0):
+        sv = 1j * w
+        for i in range(3):
+            ref = complex(f(sv, *p[i]))
+            poly = np.polyval(num[i][::-1], sv) / np.polyval(den[i][::-1], sv)
+            assert poly == pytest.approx(ref, rel=1e-10)
+            rem = 0.0
+            if r.order:
+                rem = r.C[i] @ np.linalg.solve(sv * np.eye(r.order) - r.A[i], r.B)
+            split = r.beta[i] * sv + r.d[i] + r.k0[i] / sv + rem
+            assert split == pytest.approx(ref, rel=1e-9)
+
+
+def test_improper_admittance_has_port_inertance():
+    r = Network("b | k | c").realize([100.0, 1e4, 1e3])
+    assert r.beta[0] == pytest.approx(100.0)
+    assert r.order == 0
+
+
+def test_presets_table_3():
+    # Table 3 of the paper, with b_2r = "800 g" read as 800 kg (NOTES point 5)
+    assert LAYOUTS["S2"].rear.as_dict()["b"] == 800.0
+    assert LAYOUTS["S0"].front.as_dict() == {"k": 17000.0, "c": 2500.0}
+    assert LAYOUTS["S3"].network.expression == "k1 | (b - k2 - c)"
+    assert LAYOUTS["S3b"].network.expression == "k1 | (b - (k2 | c))"
+    assert LAYOUTS["S3"].front.as_dict() == LAYOUTS["S3b"].front.as_dict()
+    with pytest.raises(ValueError, match="unknown layout 'S9'"):
+        layout("S9")
+
+
+def test_strut_replace():
+    s = LAYOUTS["S1"].front.replace(b=300.0)
+    assert s.as_dict()["b"] == 300.0

@@ -1,0 +1,257 @@
+"""Exact RMS (Lyapunov with exact delay) against independent computations."""
+
+import math
+
+import control
+import numpy as np
+import pytest
+from conftest import dynamic_stiffness_response
+from scipy.linalg import expm
+
+import lti.norm as norm
+from lti.model import OUTPUTS, build_model
+from lti.network import Strut
+from lti.norm import UnstableDesignError, augment, rms, rms_batch
+from lti.presets import LAYOUTS
+from lti.road import Road
+from lti.vehicle import HalfCar
+
+
+def road_psd_two_sided(road: Road, omega, speed):
+    """Two-sided temporal PSD (m^2 s/rad) written from eq (22)'s spatial PSD with the n1 cut-off.
+
+    One-sided spatial G(n) = G_q(n0) n0^2 / (n^2 + n1^2) (m^3) -> one-sided temporal G(n)/u
+    per Hz -> two-sided per rad/s divide by 4 pi.
+    """
+    n = omega / (2 * math.pi * speed)
+    G = road.gq0 * road.n0**2 / (n**2 + road.n1**2)
+    return G / speed / (4 * math.pi)
+
+
+def _gauss(edges, order=24):
+    x, wts = np.polynomial.legendre.leggauss(order)
+    mid, half = (edges[1:] + edges[:-1]) / 2, (edges[1:] - edges[:-1]) / 2
+    return (mid[:, None] + half[:, None] * x).ravel(), (half[:, None] * wts).ravel()
+
+
+def frequency_integral(vehicle, front, rear, road, speed, delayed, panels=256):
+    """var = 2 int_0^inf |H_f + H_r e^{-j w tau}|^2 S dw by composite Gauss-Legendre.
+
+    The smooth part |H_f|^2 + |H_r|^2 is integrated in theta with w = 10 tan(theta) over
+    [0, inf); the oscillating cross term 2 Re(H_f conj(H_r) e^{j w tau}), which decays fast,
+    on linear grids over [0, 50] and [50, 3000] rad/s, with panels much shorter than its
+    period 2 pi/tau and than the road PSD's corner 2 pi n1 u.
+    """
+    th, wt = _gauss(np.linspace(0.0, math.pi / 2, panels + 1))
+    w = 10.0 * np.tan(th)
+    H = dynamic_stiffness_response(vehicle, front, rear, w)
+    g = np.abs(H[:, :, 0]) ** 2 + np.abs(H[:, :, 1]) ** 2
+    S = road_psd_two_sided(road, w, speed) * 10.0 / np.cos(th) ** 2 * wt
+    var = 2.0 * (g * S[:, None]).sum(axis=0)
+    if delayed:
+        tau = vehicle.wheelbase / speed
+        w, wt = _gauss(np.concatenate([np.linspace(0.0, 50.0, panels + 1),
+                                       np.linspace(50.0, 3000.0, 2 * panels + 1)[1:]]))
+        H = dynamic_stiffness_response(vehicle, front, rear, w)
+        cross = 2.0 * (H[:, :, 0] * H[:, :, 1].conj() * np.exp(1j * w * tau)[:, None]).real
+        var += 2.0 * (cross * (road_psd_two_sided(road, w, speed) * wt)[:, None]).sum(axis=0)
+    return np.sqrt(var)
+
+
+@pytest.mark.parametrize("name", ["S0", "S1", "S3b"])
+@pytest.mark.parametrize("delayed", [True, False])
+def test_lyapunov_equals_frequency_integration(name, delayed):
+    v, lay, road, u = HalfCar(), LAYOUTS[name], Road.iso("A"), 10.0
+    exact = rms(v, lay.front, lay.rear, road, u, independent=not delayed)
+    ref = frequency_integral(v, lay.front, lay.rear, road, u, delayed)
+    # the quadrature itself has converged: half the panels changes nothing at this level
+    coarse = frequency_integral(v, lay.front, lay.rear, road, u, delayed, panels=128)
+    np.testing.assert_allclose(coarse, ref, rtol=1e-9)
+    np.testing.assert_allclose([exact[k] for k in OUTPUTS], ref, rtol=1e-6)
+
+
+def _h2(sys):
+    return float(control.system_norm(sys, p=2))
+
+
+@pytest.mark.parametrize("name", ["S0", "S2", "S3"])
+def test_system_norm_agrees_without_delay(name):
+    v, lay, road, u = HalfCar(), LAYOUTS[name], Road.iso("C"), 20.0
+    m = build_model(v, lay.network, lay.front.vector, lay.network, lay.rear.vector)
+    A, B1, B2, C, tau = augment(m, road, u, v.wheelbase)
+    # independent inputs: the H2 norm of the two-input system
+    ind = rms(v, lay.front, lay.rear, road, u, independent=True)
+    for i, k in enumerate(OUTPUTS):
+        sys = control.ss(A[0], np.column_stack([B1, B2]), C[0, i : i + 1], 0)
+        assert ind[k] == pytest.approx(_h2(sys), rel=1e-9)
+    # zero delay: both wheels see w(t).  Our delayed formula at tau = 0 against the H2 norm of
+    # the system with one road filter feeding both wheels (a second, identical filter state
+    # would be uncontrollable and trips system_norm's Gramian check)
+    var0, _ = norm._road_variances(m.A, m.E, m.C, m.D, road.pole(u), road.gain(u), 0.0, False)
+    n = m.n_states
+    A1 = np.zeros((n + 1, n + 1))
+    A1[:n, :n], A1[:n, n], A1[n, n] = m.A[0], m.E[0].sum(axis=1), -road.pole(u)
+    B = np.zeros((n + 1, 1))
+    B[n, 0] = road.gain(u)
+    C1 = np.column_stack([m.C[0], m.D[0].sum(axis=1)])
+    for i in range(6):
+        sys = control.ss(A1, B, C1[i : i + 1], 0)
+        assert math.sqrt(var0[0, i]) == pytest.approx(_h2(sys), rel=1e-9)
+
+
+def quarter_car_variances(ms, mu, k, c, kt, gq0, n0, u):
+    """Closed form for the quarter car S0 on a white-velocity road (W = 2, n1 -> 0).
+
+    The road velocity has the two-sided PSD pi G_q(n0) n0^2 u (rad/s), so each variance is
+    2 pi S I_n, with I_n the classical table integral (James, Nichols & Phillips 1947)
+    (1/2pi) int |B(jw)|^2/|A(jw)|^2 dw for A(s) = ms mu s^4 + c (ms+mu) s^3 +
+    (k ms + k mu + kt ms) s^2 + c kt s + k kt, coefficients ascending a0..a4.
+    """
+    a0, a1, a2, a3, a4 = k * kt, c * kt, k * (ms + mu) + kt * ms, c * (ms + mu), ms * mu
+
+    def I4(b0, b1, b2, b3):
+        num = (b3**2 * (-(a0**2) * a3 + a0 * a1 * a2) + (b2**2 - 2 * b1 * b3) * a0 * a1 * a4
+               + (b1**2 - 2 * b0 * b2) * a0 * a3 * a4 + b0**2 * (-a1 * a4**2 + a2 * a3 * a4))
+        return num / (2 * a0 * a4 * (-a0 * a3**2 - a1**2 * a4 + a1 * a2 * a3))
+
+    S = math.pi * gq0 * n0**2 * u
+    scale = 2 * math.pi * S
+    acc = scale * I4(0, kt * k, kt * c, 0)  # s kt (c s + k) / A
+    travel = scale * I4(0, -ms * kt, 0, 0)  # -ms kt s / A
+    tyre = scale * kt**2 * I4(0, k * (ms + mu), c * (ms + mu), ms * mu)  # kt * tyre deflection
+    return acc, travel, tyre
+
+
+def test_quarter_car_reduction_matches_closed_form():
+    """With I = m a b the half-car splits into two quarter cars (sprung m b/L and m a/L)."""
+    base = HalfCar()
+    L = base.wheelbase
+    v = HalfCar(pitch_inertia=base.body_mass * base.a * base.b)
+    road = Road(16e-6, n1=1e-7)  # n1 -> 0: the closed form's white-velocity road
+    u = 10.0
+    s0 = LAYOUTS["S0"]
+    r = rms(v, s0.front, s0.rear, road, u, independent=True)
+    kf, cf = s0.front.as_dict().values()
+    kr, cr = s0.rear.as_dict().values()
+    af, tf, lf = quarter_car_variances(v.body_mass * v.b / L, v.front_unsprung_mass, kf, cf,
+                                       v.front_tire_stiffness, road.gq0, road.n0, u)
+    ar, tr, lr = quarter_car_variances(v.body_mass * v.a / L, v.rear_unsprung_mass, kr, cr,
+                                       v.rear_tire_stiffness, road.gq0, road.n0, u)
+    rel = 1e-5  # the n1 = 1e-7 cut-off biases by O(n1 u / f_body) ~ 1e-6
+    assert r["travel_front"] ** 2 == pytest.approx(tf, rel=rel)
+    assert r["travel_rear"] ** 2 == pytest.approx(tr, rel=rel)
+    assert r["tire_load_front"] ** 2 == pytest.approx(lf, rel=rel)
+    assert r["tire_load_rear"] ** 2 == pytest.approx(lr, rel=rel)
+    # body points: z_v = (b z_vf + a z_vr)/L, phi = (z_vr - z_vf)/L, independent axles
+    assert r["body_acc"] ** 2 == pytest.approx((v.b**2 * af + v.a**2 * ar) / L**2, rel=rel)
+    assert r["pitch_acc"] ** 2 == pytest.approx((af + ar) / L**2, rel=rel)
+
+
+def monte_carlo_rms(vehicle, lay, road, u, *, replicas, steps, per_delay, seed):
+    """RMS from an exact discretisation of the delayed system, over independent replicas.
+
+    The step is h = tau / per_delay, so the rear road filter's noise over a step is exactly
+    the front's noise of per_delay steps earlier.  The pair of increments that one white-noise
+    segment gives the two filters is drawn jointly from its exact covariance (Van Loan).
+    """
+    m = build_model(vehicle, lay.network, lay.front.vector, lay.network, lay.rear.vector)
+    A, B1, B2, C, tau = augment(m, road, u, vehicle.wheelbase)
+    A, C = A[0], C[0]
+    n = A.shape[0]
+    h = tau / per_delay
+    Bb = np.column_stack([B1, B2])
+    # Van Loan: Q = int_0^h e^{As} [B1 B2]^T[B1 B2] e^{A^T s} ds, joint for (front, rear) paths
+    Z = np.zeros((2 * n, 2 * n))
+    Z[:n, :n], Z[:n, n:], Z[n:, n:] = -A, Bb @ Bb.T, A.T
+    F = expm(Z * h)
+    Phi = F[n:, n:].T
+    Qfull = Phi @ F[:n, n:]
+    # joint covariance of (d1, d2) from the same noise segment, through B1 and B2 separately
+    Zj = np.zeros((4 * n, 4 * n))
+    Aj = np.kron(np.eye(2), A)
+    Bj = np.concatenate([B1, B2])[:, None]
+    Zj[: 2 * n, : 2 * n], Zj[: 2 * n, 2 * n :], Zj[2 * n :, 2 * n :] = -Aj, Bj @ Bj.T, Aj.T
+    Fj = expm(Zj * h)
+    Qj = Fj[2 * n :, 2 * n :].T @ Fj[: 2 * n, 2 * n :]
+    Qj = 0.5 * (Qj + Qj.T)
+    lam, V = np.linalg.eigh(Qj)
+    G = V * np.sqrt(np.clip(lam, 0, None))
+    np.testing.assert_allclose(Qj[:n, :n] + Qj[n:, n:], Qfull, rtol=1e-9, atol=1e-14)
+    rng = np.random.default_rng(seed)
+    P = norm.delayed_covariance(A, B1, B2, tau)  # stationary start (only removes transients)
+    x = rng.multivariate_normal(np.zeros(n), P, size=replicas, method="eigh")
+    # the rear increments of the first per_delay steps belong to noise before t = 0; they are
+    # independent of the front increments drawn later, so draw them fresh.
+    buf = [(rng.standard_normal((replicas, 2 * n)) @ G.T)[:, n:] for _ in range(per_delay)]
+    acc = np.zeros((replicas, C.shape[0]))
+    for _ in range(steps):
+        d = rng.standard_normal((replicas, 2 * n)) @ G.T
+        x = x @ Phi.T + d[:, :n] + buf.pop(0)
+        buf.append(d[:, n:])
+        acc += (x @ C.T) ** 2
+    ms = acc / steps  # per-replica mean square
+    return np.sqrt(ms.mean(0)), ms.std(0, ddof=1) / math.sqrt(replicas) / (2 * np.sqrt(ms.mean(0)))
+
+
+def test_monte_carlo_agrees_within_statistical_error():
+    v, lay, road, u = HalfCar(), LAYOUTS["S1"], Road.iso("A"), 10.0
+    est, se = monte_carlo_rms(v, lay, road, u, replicas=200, steps=2000, per_delay=14, seed=3)
+    exact = rms_batch(v, lay.network, lay.front.vector, lay.network, lay.rear.vector, road, u)[0]
+    z = (est - exact) / se
+    assert np.all(se / exact < 0.02)  # the check has teeth: standard errors under 2 %
+    assert np.all(np.abs(z) < 4.5), z  # 6 outputs at 4.5 sigma: false alarm < 1e-4
+
+
+@pytest.mark.slow
+def test_monte_carlo_long_run():
+    v, lay, road, u = HalfCar(), LAYOUTS["S3"], Road.iso("C"), 20.0
+    est, se = monte_carlo_rms(v, lay, road, u, replicas=400, steps=20000, per_delay=20, seed=9)
+    exact = rms_batch(v, lay.network, lay.front.vector, lay.network, lay.rear.vector, road, u)[0]
+    assert np.all(se / exact < 0.004)
+    assert np.all(np.abs((est - exact) / se) < 4.5)
+
+
+def test_delay_matters_and_independent_option():
+    v, lay, road = HalfCar(), LAYOUTS["S0"], Road.iso("A")
+    d = rms(v, lay.front, lay.rear, road, 10.0)
+    i = rms(v, lay.front, lay.rear, road, 10.0, independent=True)
+    assert abs(d["pitch_acc"] / i["pitch_acc"] - 1) > 1e-3
+
+
+def test_batched_equals_single_and_threads(vehicle):
+    lay = LAYOUTS["S2"]
+    rng = np.random.default_rng(2)
+    lo = np.array([1e4, 500, 50, 1e3])
+    hi = np.array([1e5, 5000, 800, 1e5])
+    p = lo + (hi - lo) * rng.random((40, 4))
+    q = lo + (hi - lo) * rng.random((40, 4))
+    road = Road.iso("A")
+    b1 = rms_batch(vehicle, lay.network, p, lay.network, q, road, 10.0, threads=1)
+    b2 = rms_batch(vehicle, lay.network, p, lay.network, q, road, 10.0, threads=2)
+    np.testing.assert_array_equal(b1, b2)
+    for j in (0, 17, 39):
+        one = rms(vehicle, Strut(lay.network, dict(zip(lay.network.names, p[j]))),
+                  Strut(lay.network, dict(zip(lay.network.names, q[j]))), road, 10.0)
+        np.testing.assert_allclose([one[k] for k in OUTPUTS], b1[j], rtol=1e-12)
+
+
+def test_bartels_stewart_fallback_agrees(monkeypatch, vehicle):
+    """The eig path and scipy's Bartels-Stewart + expm path are independent algorithms."""
+    lay = LAYOUTS["S3"]
+    road = Road.iso("C")
+    args = (vehicle, lay.network, np.vstack([lay.front.vector] * 3) * [[1], [1.3], [0.7]],
+            lay.network, np.vstack([lay.rear.vector] * 3), road, 20.0)
+    fast = rms_batch(*args)
+    monkeypatch.setattr(norm, "_COND_MAX", 0.0)
+    slow = rms_batch(*args)
+    np.testing.assert_allclose(fast, slow, rtol=1e-9)
+
+
+def test_marginally_stable_design_errors_and_batch_gives_inf(vehicle):
+    lossless = Strut("k1 | (b - k2)", dict(k1=1e4, b=300.0, k2=5e3))
+    with pytest.raises(UnstableDesignError, match="is not asymptotically stable .*no stationary"):
+        rms(vehicle, lossless, lossless, Road.iso("A"), 10.0)
+    # the batched path takes raw arrays: negative damping makes a design unstable -> inf
+    p = np.array([[17000.0, 2500.0], [17000.0, -2500.0]])
+    r = rms_batch(vehicle, "k | c", p, "k | c", p, Road.iso("A"), 10.0)
+    assert np.all(np.isfinite(r[0])) and np.all(np.isinf(r[1]))
