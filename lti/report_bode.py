@@ -1,0 +1,89 @@
+"""``make bode``: Bode magnitudes and analytic output PSDs of S0-S3 -> reports/bode_*.png.
+
+Frequency responses come from python-control's ``frequency_response`` on the named
+``StateSpace`` of each layout; Hz and dB only at this plotting edge.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from .model import OUTPUT_UNITS
+from .presets import LAYOUTS
+from .road import Road
+from .spectrum import output_psd, to_one_sided_hz
+from .vehicle import HalfCar
+
+__all__ = ["main"]
+
+NAMES = ("S0", "S1", "S2", "S3", "S3b")
+
+
+def main(argv=None) -> None:
+    import control
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--out", default="reports")
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    v = HalfCar()
+    f_hz = np.logspace(-1, np.log10(50), 600)
+    w = 2 * np.pi * f_hz
+    systems = {n: control.ss(_ss(v, n)) for n in NAMES}
+    for key, label in (("body_acc", "body acceleration"), ("pitch_acc", "pitch acceleration")):
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+        for j, (inp, title) in enumerate((("road_front", "front wheel road input"),
+                                          ("road_rear", "rear wheel road input"))):
+            for n, sys in systems.items():
+                resp = control.frequency_response(sys[key, inp], w)
+                mag = np.abs(np.asarray(resp.complex).ravel())
+                axes[j].semilogx(f_hz, 20 * np.log10(mag), label=f"{n}: {LAYOUTS[n].network}",
+                                 ls="--" if n == "S3b" else "-")
+            axes[j].set_title(f"road -> {label} ({title})", fontsize=10)
+            axes[j].set_xlabel("frequency (Hz)")
+            axes[j].grid(True, which="both", alpha=0.3)
+        axes[0].set_ylabel(f"|H| (dB re 1 {OUTPUT_UNITS[key]}/m)")
+        axes[1].legend(fontsize=7)
+        fig.suptitle("Table 3 designs, Table 2 vehicle, kt = 200 kN/m")
+        fig.tight_layout()
+        fig.savefig(out / f"bode_{key}.png", dpi=110)
+        plt.close(fig)
+
+    road, speed = Road.iso("A"), 10.0
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for n in NAMES:
+        lay = LAYOUTS[n]
+        S = to_one_sided_hz(output_psd(v, lay.front, lay.rear, road, speed, w))
+        for ax, i in zip(axes, (0, 1)):
+            ax.loglog(f_hz, S[:, i], label=n, ls="--" if n == "S3b" else "-")
+    axes[0].set_ylabel("one-sided PSD ((m/s^2)^2/Hz)")
+    axes[1].set_ylabel("one-sided PSD ((rad/s^2)^2/Hz)")
+    for ax, t in zip(axes, ("body acceleration", "pitch acceleration")):
+        ax.set_title(f"{t}: |H|^2 S, grade A, 10 m/s", fontsize=10)
+        ax.set_xlabel("frequency (Hz)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.set_ylim(bottom=1e-6)
+    axes[1].legend()
+    fig.tight_layout()
+    fig.savefig(out / "bode_psd_A10.png", dpi=110)
+    plt.close(fig)
+    print(f"wrote {out}/bode_body_acc.png, bode_pitch_acc.png, bode_psd_A10.png")
+
+
+def _ss(v, name):
+    from .model import statespace
+
+    lay = LAYOUTS[name]
+    return statespace(v, lay.front, lay.rear, name=name)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,68 @@
+"""Frequency responses and analytic output PSDs ``|H(jw)|^2 S(w)`` of the half-car.
+
+Everything is in rad/s here; :func:`to_one_sided_hz` converts a two-sided PSD in rad/s to
+the one-sided PSD per Hz that Welch's method and the plots use.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .model import build_model
+from .network import Strut
+from .road import Road
+from .vehicle import HalfCar
+
+__all__ = ["frequency_response", "output_psd", "to_one_sided_hz"]
+
+
+def frequency_response(vehicle: HalfCar, front: Strut, rear: Strut, omega) -> np.ndarray:
+    """Road-elevation to output frequency response.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies, rad/s.
+
+    Returns
+    -------
+    ndarray, shape (len(omega), 6, 2), complex
+        ``H[:, i, j]`` from the road under wheel ``j`` (front, rear; m) to output ``i`` of
+        :data:`lti.model.OUTPUTS` (units of the output per m).
+    """
+    m = build_model(vehicle, front.network, front.vector, rear.network, rear.vector)
+    w = np.asarray(omega, dtype=float)
+    n = m.n_states
+    X = np.linalg.solve(1j * w[:, None, None] * np.eye(n) - m.A[0], np.broadcast_to(
+        m.E[0], (len(w), n, 2)))
+    return m.C[0] @ X + m.D[0]
+
+
+def output_psd(vehicle: HalfCar, front: Strut, rear: Strut, road: Road, speed: float, omega,
+               *, independent: bool = False) -> np.ndarray:
+    """Two-sided PSD of each output on a random road, ``S_y(w) = |H_f + H_r e^{-jw tau}|^2 S(w)``.
+
+    Parameters
+    ----------
+    omega : array_like
+        rad/s.
+    independent : bool
+        Independent wheel inputs: ``(|H_f|^2 + |H_r|^2) S(w)``.
+
+    Returns
+    -------
+    ndarray, shape (len(omega), 6)
+        Units (output unit)^2 s/rad; ``int_-inf^inf S_y dw`` is the variance.
+    """
+    w = np.asarray(omega, dtype=float)
+    H = frequency_response(vehicle, front, rear, w)
+    S = road.temporal_psd(w, speed)[:, None]
+    if independent:
+        return (np.abs(H[:, :, 0]) ** 2 + np.abs(H[:, :, 1]) ** 2) * S
+    tau = road.delay(vehicle.wheelbase, speed)
+    return np.abs(H[:, :, 0] + H[:, :, 1] * np.exp(-1j * w * tau)[:, None]) ** 2 * S
+
+
+def to_one_sided_hz(psd_rad):
+    """Two-sided PSD per rad/s -> one-sided PSD per Hz (multiply by 4 pi)."""
+    return 4.0 * np.pi * np.asarray(psd_rad)

@@ -1,0 +1,282 @@
+"""Particle swarm optimisation, vectorised over the swarm, and the suspension objective.
+
+PSO defaults (global-best topology, Clerc & Kennedy 2002 constriction values)
+----------------------------------------------------------------------------
+* inertia ``w = 0.7298``, cognitive ``c1 = 1.49618``, social ``c2 = 1.49618``;
+* positions are searched in the unit box (each parameter scaled by its bounds);
+* velocity clamped to ``vmax = 0.2`` of each range per iteration;
+* bounds handled by absorbing walls: a particle that leaves the box is put back on the
+  wall and that velocity component is zeroed;
+* the initial swarm is uniform in the box (the first particle can be seeded with a known
+  design via ``x0``); initial velocities are uniform in ``[-vmax, vmax]``.
+
+One call of the objective per iteration evaluates the whole swarm (an ``(N, d)`` array).
+Everything random comes from ``numpy.random.default_rng(seed)``: the same seed gives the
+same result bit for bit.  Non-finite objective values (unstable designs) are never chosen
+as personal or global bests.
+
+Default parameter bounds (the paper's)
+--------------------------------------
+main spring (``k`` or ``k1``) 10-100 kN/m, any other spring (auxiliary) 1-100 kN/m,
+damper 500-5000 N s/m, inerter 50-800 kg; front and rear independent.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from typing import Callable, Mapping
+
+import numpy as np
+
+from .fitness import Weights, fitness
+from .model import OUTPUTS
+from .network import Network, Strut, parse_network
+from .norm import rms, rms_batch
+from .presets import LAYOUTS
+from .road import Road
+from .vehicle import HalfCar
+
+__all__ = ["PSOOptions", "PSOResult", "pso", "default_bounds", "Objective", "optimize_layout"]
+
+MAIN_SPRING = (10e3, 100e3)
+AUX_SPRING = (1e3, 100e3)
+DAMPER = (500.0, 5000.0)
+INERTER = (50.0, 800.0)
+
+
+def default_bounds(network: Network | str, overrides: Mapping[str, tuple] | None = None):
+    """Paper bounds ``(lo, hi)`` arrays for a network's elements, in the order of its names.
+
+    ``overrides`` maps element names to ``(lo, hi)`` (SI units).
+    """
+    net = parse_network(network)
+    overrides = dict(overrides or {})
+    unknown = [n for n in overrides if n not in net.names]
+    if unknown:
+        raise ValueError(f"bounds given for {unknown[0]!r} but network {net.expression!r} has "
+                         f"no element of that name")
+    lo, hi = [], []
+    for n in net.names:
+        if n in overrides:
+            a, b = (float(x) for x in overrides[n])
+            if not (0 < a <= b < np.inf):
+                raise ValueError(f"bounds of {n!r} must satisfy 0 < lo <= hi < inf, got "
+                                 f"{overrides[n]!r}")
+        elif n[0] == "k":
+            a, b = MAIN_SPRING if n in ("k", "k1") else AUX_SPRING
+        elif n[0] == "c":
+            a, b = DAMPER
+        else:
+            a, b = INERTER
+        lo.append(a)
+        hi.append(b)
+    return np.array(lo), np.array(hi)
+
+
+@dataclass(frozen=True)
+class PSOOptions:
+    """PSO settings; see the module docstring for the meaning of each."""
+
+    particles: int = 40
+    iterations: int = 200
+    inertia: float = 0.7298
+    cognitive: float = 1.49618
+    social: float = 1.49618
+    vmax: float = 0.2
+
+    def __post_init__(self) -> None:
+        for name in ("particles", "iterations"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+                raise ValueError(f"{name} must be a positive integer, got {v!r}")
+        for name in ("inertia", "cognitive", "social", "vmax"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
+                raise ValueError(f"{name} must be a non-negative finite number, got {v!r}")
+
+
+@dataclass
+class PSOResult:
+    """Outcome of :func:`pso`.
+
+    Attributes
+    ----------
+    x : ndarray, shape (d,)
+        Best position found (in the caller's units).
+    f : float
+        Its objective value.
+    history : ndarray, shape (iterations + 1,)
+        Global-best value after initialisation and after each iteration.
+    evaluations : int
+    """
+
+    x: np.ndarray
+    f: float
+    history: np.ndarray
+    evaluations: int
+    extra: dict = field(default_factory=dict)
+
+
+def pso(func: Callable[[np.ndarray], np.ndarray], lo, hi, options: PSOOptions = PSOOptions(),
+        *, seed: int | None = 0, x0=None, progress: bool | None = None) -> PSOResult:
+    """Minimise ``func`` over the box ``[lo, hi]`` with a vectorised global-best PSO.
+
+    Parameters
+    ----------
+    func : callable
+        Maps an ``(N, d)`` array of positions to ``(N,)`` values; ``inf``/``nan`` mark
+        infeasible points.
+    lo, hi : array_like, shape (d,)
+        Bounds (``lo < hi``).
+    options : PSOOptions
+    seed : int, optional
+        Seed of ``numpy.random.default_rng``.
+    x0 : array_like, shape (d,), optional
+        A known design to place as the first particle.
+    progress : bool, optional
+        Show a tqdm progress bar; default: only when stderr is a terminal.
+
+    Returns
+    -------
+    PSOResult
+    """
+    lo = np.asarray(lo, dtype=float)
+    hi = np.asarray(hi, dtype=float)
+    if lo.shape != hi.shape or lo.ndim != 1 or not np.all(lo < hi):
+        raise ValueError("lo and hi must be 1-d arrays of equal length with lo < hi")
+    rng = np.random.default_rng(seed)
+    d, n = lo.size, options.particles
+    span = hi - lo
+
+    def evaluate(u):
+        f = np.asarray(func(lo + u * span), dtype=float)
+        return np.where(np.isfinite(f), f, np.inf)
+
+    u = rng.random((n, d))
+    if x0 is not None:
+        u[0] = np.clip((np.asarray(x0, dtype=float) - lo) / span, 0.0, 1.0)
+    vel = rng.uniform(-options.vmax, options.vmax, (n, d))
+    f = evaluate(u)
+    pbest, pval = u.copy(), f.copy()
+    g = int(np.argmin(pval))
+    history = [pval[g]]
+    if progress is None:
+        progress = sys.stderr.isatty()
+    steps = range(options.iterations)
+    if progress:
+        from tqdm import tqdm
+
+        steps = tqdm(steps, desc="PSO", unit="it", leave=False)
+    for _ in steps:
+        r1, r2 = rng.random((n, d)), rng.random((n, d))
+        vel = (options.inertia * vel + options.cognitive * r1 * (pbest - u)
+               + options.social * r2 * (pbest[g] - u))
+        np.clip(vel, -options.vmax, options.vmax, out=vel)
+        u = u + vel
+        out = (u < 0.0) | (u > 1.0)
+        vel[out] = 0.0
+        np.clip(u, 0.0, 1.0, out=u)
+        f = evaluate(u)
+        better = f < pval
+        pbest[better], pval[better] = u[better], f[better]
+        g = int(np.argmin(pval))
+        history.append(pval[g])
+    return PSOResult(x=lo + pbest[g] * span, f=float(pval[g]), history=np.array(history),
+                     evaluations=n * (options.iterations + 1))
+
+
+@dataclass(frozen=True)
+class Objective:
+    """Eq (24) over front and rear values of one network, for the optimisers.
+
+    Parameters
+    ----------
+    network : Network or str
+        Used for both struts.
+    vehicle : HalfCar
+    road : Road
+    speed : float
+        m/s.
+    weights : Weights
+    travel : {"off", "penalty"}
+        See :mod:`lti.fitness`.
+    independent : bool
+        Independent wheel inputs instead of the delay.
+
+    Calling it with an ``(N, 2p)`` array (front values then rear values, in the order of
+    ``network.names``) returns ``J`` of shape ``(N,)``.
+    """
+
+    network: Network
+    vehicle: HalfCar = HalfCar()
+    road: Road = Road.iso("A")
+    speed: float = 10.0
+    weights: Weights = Weights()
+    travel: str = "off"
+    independent: bool = False
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "network", parse_network(self.network))
+        fitness(np.ones(6), np.ones(6), self.weights, self.travel)  # validates travel
+        s0 = LAYOUTS["S0"]
+        base = rms(self.vehicle, s0.front, s0.rear, self.road, self.speed,
+                   independent=self.independent)
+        object.__setattr__(self, "baseline", np.array([base[k] for k in OUTPUTS]))
+
+    @property
+    def dim(self) -> int:
+        return 2 * len(self.network.names)
+
+    def rms(self, X) -> np.ndarray:
+        X = np.atleast_2d(X)
+        p = len(self.network.names)
+        return rms_batch(self.vehicle, self.network, X[:, :p], self.network, X[:, p:],
+                         self.road, self.speed, independent=self.independent)
+
+    def __call__(self, X) -> np.ndarray:
+        return fitness(self.rms(X), self.baseline, self.weights, self.travel)
+
+    def split(self, x) -> tuple[Strut, Strut]:
+        p = len(self.network.names)
+        names = self.network.names
+        return (Strut(self.network, dict(zip(names, x[:p]))),
+                Strut(self.network, dict(zip(names, x[p:]))))
+
+
+def optimize_layout(layout: str | Network, *, objective_kwargs: Mapping | None = None,
+                    options: PSOOptions = PSOOptions(), seed: int | None = 0,
+                    bounds: Mapping[str, tuple] | None = None, progress: bool | None = None):
+    """Tune a layout's front and rear values by PSO on eq (24).
+
+    Parameters
+    ----------
+    layout : str or Network
+        A preset name or a network expression.
+    objective_kwargs : mapping, optional
+        Passed to :class:`Objective` (vehicle, road, speed, weights, travel, independent).
+    bounds : mapping, optional
+        Per-element overrides ``{name: (lo, hi)}``; ``"front.name"`` or ``"rear.name"``
+        restricts an override to one axle.
+
+    Returns
+    -------
+    (Objective, PSOResult, Strut, Strut)
+    """
+    net = LAYOUTS[layout].network if isinstance(layout, str) and layout in LAYOUTS else \
+        parse_network(layout)
+    obj = Objective(net, **dict(objective_kwargs or {}))
+    both = {k: v for k, v in (bounds or {}).items() if "." not in k}
+    per = {"front": dict(both), "rear": dict(both)}
+    for k, v in (bounds or {}).items():
+        if "." in k:
+            axle, _, name = k.partition(".")
+            if axle not in per:
+                raise ValueError(f"bounds key {k!r}: prefix must be 'front.' or 'rear.'")
+            per[axle][name] = v
+    flo, fhi = default_bounds(net, per["front"])
+    rlo, rhi = default_bounds(net, per["rear"])
+    res = pso(obj, np.concatenate([flo, rlo]), np.concatenate([fhi, rhi]), options, seed=seed,
+              progress=progress)
+    front, rear = obj.split(res.x)
+    return obj, res, front, rear

@@ -1,0 +1,77 @@
+import json
+
+import pytest
+
+from lti.cli import main
+from lti.norm import rms
+from lti.presets import LAYOUTS
+from lti.road import Road
+from lti.vehicle import HalfCar
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_check_text(capsys):
+    code, out, _ = run(capsys, "check", "--layout", "S1", "--road", "A", "--speed", "10")
+    assert code == 0
+    for key in ("body_acc", "pitch_acc", "travel_front", "travel_rear", "tire_load_front",
+                "tire_load_rear", "J (eq 24, S0 = 1)"):
+        assert key in out
+
+
+def test_check_json_matches_api(capsys):
+    code, out, _ = run(capsys, "check", "--layout", "S2", "--road", "C", "--speed", "20",
+                       "--json")
+    assert code == 0
+    d = json.loads(out)
+    assert set(d) == {"body_acc", "pitch_acc", "travel_front", "travel_rear",
+                      "tire_load_front", "tire_load_rear", "J"}
+    lay = LAYOUTS["S2"]
+    ref = rms(HalfCar(), lay.front, lay.rear, Road.iso("C"), 20.0)
+    for k, v in ref.items():
+        assert d[k] == pytest.approx(v, rel=1e-12)
+
+
+def test_s0_scores_one(capsys):
+    _, out, _ = run(capsys, "check", "--layout", "S0", "--json")
+    assert json.loads(out)["J"] == pytest.approx(1.0, rel=1e-12)
+
+
+def test_overrides_expression_and_kt(capsys):
+    _, out, _ = run(capsys, "check", "--layout", "S1", "--front", "b=300", "--json")
+    _, base, _ = run(capsys, "check", "--layout", "S1", "--json")
+    assert json.loads(out)["body_acc"] != json.loads(base)["body_acc"]
+    code, out, _ = run(capsys, "check", "--layout", "k | (b - c)", "--front",
+                       "k=10000,b=800,c=1759", "--rear", "k=10000,b=455,c=1325", "--json")
+    assert code == 0 and json.loads(out) == pytest.approx(json.loads(base))
+    _, soft, _ = run(capsys, "check", "--layout", "S1", "--kt", "150000", "--json")
+    assert json.loads(soft)["tire_load_front"] < json.loads(base)["tire_load_front"]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["check", "--layout", "k | x"], "unknown element 'x' at position 4"),
+    (["check", "--layout", "S9x"], "unknown element 'S9x'"),
+    (["check", "--layout", "k | c"], "is not a preset, so --front and --rear must give values"),
+    (["check", "--front", "q=3"], "value given for 'q' (--front) but network"),
+    (["check", "--front", "b=-3"], "b (--front) must be a positive finite number, got -3.0"),
+    (["check", "--road", "Q"], "road grade must be one of A-H, got 'Q'"),
+    (["check", "--speed", "0"], "speed must be a positive finite number, got 0.0"),
+    (["check", "--kt", "-1"], "front_tire_stiffness must be a positive finite number"),
+    (["check", "--layout", "k1 | (b - k2)", "--front", "k1=1e4,b=300,k2=5e3", "--rear",
+      "k1=1e4,b=300,k2=5e3"], "is not asymptotically stable"),
+    (["check", "--speed", "fast"], "argument --speed: invalid float value: 'fast'"),
+    (["nonsense"], "argument command: invalid choice"),
+])
+def test_bad_input_exits_2_with_one_line(capsys, argv, message):
+    try:
+        code = main(argv)
+    except SystemExit as e:  # argparse errors
+        code = e.code
+    err = capsys.readouterr().err
+    assert code == 2
+    assert message in err
+    assert err.count("\n") == 1 and err.startswith("halfcar: error: ")
