@@ -60,8 +60,10 @@ def bench_rms(lines: list[str]) -> None:
               "|---|---|---|---|---|---|"]
     for name in ("S0", "S1", "S2", "S3"):
         net, p, q = swarm(name, 64)
-        t1, _ = timeit(lambda: rms_batch(v, net, p, net, q, road, u, threads=1), 9)
-        t2, _ = timeit(lambda: rms_batch(v, net, p, net, q, road, u, threads=2), 9)
+        t1, _ = timeit(lambda net=net, p=p, q=q: rms_batch(v, net, p, net, q, road, u,
+                                                          threads=1), 9)
+        t2, _ = timeit(lambda net=net, p=p, q=q: rms_batch(v, net, p, net, q, road, u,
+                                                          threads=2), 9)
 
         def obvious(net=net, p=p, q=q):
             m = build_model(v, net, p[:8], net, q[:8])

@@ -104,6 +104,68 @@ def cmd_check(args) -> int:
     return 0
 
 
+def _parse_bounds(text):
+    out = {}
+    for item in (t.strip() for t in text.split(",")):
+        if not item:
+            continue
+        name, sep, rng = item.partition("=")
+        lo, sep2, hi = rng.partition(":")
+        try:
+            if not sep or not sep2:
+                raise ValueError
+            out[name.strip()] = (float(lo), float(hi))
+        except ValueError:
+            raise ValueError(f"--bounds: expected name=lo:hi, got {item!r}") from None
+    return out
+
+
+def cmd_optimize(args) -> int:
+    import numpy as np
+
+    from .fitness import Weights
+    from .model import OUTPUT_UNITS, OUTPUTS
+    from .network import parse_values
+    from .swarm import PSOOptions, optimize_layout
+
+    vehicle, road = _vehicle(args), _road(args)
+    try:
+        weights = Weights(**parse_values(args.weights, option="--weights"))
+    except TypeError as e:
+        raise ValueError(f"--weights: names are w1, w2, w3, w4 ({e})") from None
+    opts = PSOOptions(particles=args.particles, iterations=args.iterations)
+    obj, res, front, rear = optimize_layout(
+        args.layout, objective_kwargs=dict(vehicle=vehicle, road=road, speed=args.speed,
+                                           weights=weights, travel=args.travel,
+                                           independent=args.independent),
+        options=opts, seed=args.seed, bounds=_parse_bounds(args.bounds))
+    r = obj.rms(res.x)[0]
+    if not np.all(np.isfinite(r)):
+        raise ValueError("no stable design was found inside the bounds")
+    rms_d = dict(zip(OUTPUTS, (float(x) for x in r)))
+    if args.json:
+        print(json.dumps({"layout": obj.network.expression, "front": front.as_dict(),
+                          "rear": rear.as_dict(), "J": res.f, "rms": rms_d}))
+        return 0
+    print(f"layout {args.layout}  network {obj.network.expression}")
+    print(f"PSO: {opts.particles} particles x {opts.iterations} iterations, seed {args.seed}, "
+          f"travel condition {args.travel}, road {road.name} at {args.speed:g} m/s")
+    print("front " + ", ".join(f"{k}={v:.6g}" for k, v in front.as_dict().items()))
+    print("rear  " + ", ".join(f"{k}={v:.6g}" for k, v in rear.as_dict().items()))
+    print(f"{'output':<16}{'unit':<9}{'RMS':>12}{'S0':>12}{'change':>9}")
+    for k, b in zip(OUTPUTS, obj.baseline):
+        print(f"{k:<16}{OUTPUT_UNITS[k]:<9}{rms_d[k]:>12.5g}{b:>12.5g}"
+              f"{100 * (rms_d[k] / b - 1):>8.1f}%")
+    print(f"J (eq 24, S0 = 1): {res.f:.4f}")
+    return 0
+
+
+def cmd_simulate(args) -> int:
+    from nonlinear.cli import simulate_command
+
+    return simulate_command(args, _vehicle(args), _road(args), _design(args))
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="halfcar", description="Half-car inerter suspensions: exact RMS on ISO 8608 "
                 "roads, PSO tuning and fluid-inerter simulation.")
@@ -113,12 +175,32 @@ def build_parser() -> argparse.ArgumentParser:
     _add_road_args(c)
     c.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     c.set_defaults(func=cmd_check)
-    try:
-        from .cli_more import add_commands
-    except ImportError:  # pragma: no cover
-        pass
-    else:
-        add_commands(sub, _add_design_args, _add_road_args)
+    o = sub.add_parser("optimize", help="tune a layout by PSO on eq (24)")
+    o.add_argument("--layout", default="S1", help="preset or network expression")
+    o.add_argument("--kt", type=float, default=None, help="tyre stiffness of both wheels, N/m")
+    _add_road_args(o)
+    o.add_argument("--particles", type=int, default=40)
+    o.add_argument("--iterations", type=int, default=200)
+    o.add_argument("--seed", type=int, default=0)
+    o.add_argument("--travel", default="off", help="travel condition: off or penalty")
+    o.add_argument("--weights", default="", help="e.g. w1=0.4,w2=0.2,w3=0.1,w4=0.1")
+    o.add_argument("--bounds", default="",
+                   help="per-element bounds, e.g. k=10000:50000,rear.b=50:400 (SI units)")
+    o.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    o.set_defaults(func=cmd_optimize)
+
+    sm = sub.add_parser("simulate", help="time simulation with the nonlinear fluid inerter")
+    _add_design_args(sm)
+    _add_road_args(sm)
+    sm.add_argument("--duration", type=float, default=600.0, help="simulated time, s")
+    sm.add_argument("--dt", type=float, default=None, help="step, s (default: converged step)")
+    sm.add_argument("--fluid", default=None,
+                    help="c1=...,c2=...,f0=... for the inerter of both struts (SI units); "
+                         "default: derived from each strut's b (eq 14, 21)")
+    sm.add_argument("--seed", type=int, default=0)
+    sm.add_argument("--out", default=None, help="write time histories to run.csv or run.npz")
+    sm.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    sm.set_defaults(func=cmd_simulate)
     return p
 
 

@@ -220,7 +220,7 @@ def build(out: Path, options=PSOOptions(), nonlinear_rows=None) -> dict:
            "for S1(N) means reduced, NOTES point 17). *Paper's arithmetic* recomputes the "
            "percentages from the paper's own Table 5-6 values.", ""]
     rows = []
-    for n, lin in (("S1", "S1"), ("S2", "S2"), ("S3", "S3"), ("S3b", "S3")):
+    for n in ("S1", "S2", "S3", "S3b"):
         pN = n[:2] + "(N)" if n != "S3b" else "S3(N)"
         pb = 100 * (1 - paper.TABLE5_BODY_ACC[pN][3] / paper.TABLE5_BODY_ACC["S0"][3])
         pp = 100 * (1 - paper.TABLE6_PITCH_ACC[pN][3] / paper.TABLE6_PITCH_ACC["S0"][3])
@@ -302,7 +302,8 @@ def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options) -> N
                                                                     400e3)]
     variants += [(f"n1 = {n1}", Config(n1=n1)) for n1 in (0.005, 0.01, 0.02, 0.05)]
     variants += [("independent wheel inputs (no delay)", Config(independent=True)),
-                 ("eq (23) literal with unit-intensity noise (RMS × √2)", Config(gain=math.sqrt(2)))]
+                 ("eq (23) literal with unit-intensity noise (RMS × √2)",
+                  Config(gain=math.sqrt(2)))]
     rows = []
     for label, c in variants:
         e = paper_error(c, ("S0", "S1", "S2", "S3", "S3b"))
@@ -373,7 +374,7 @@ def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options) -> N
                 worst.append((abs(pct(res_paper[n][case][i], pv)), n, case,
                               ("body", "pitch")[i], res_paper[n][case][i], pv))
     worst.sort(reverse=True)
-    md += [f"* Mean |difference| from Tables 5–6 with the paper's own designs: "
+    md += ["* Mean |difference| from Tables 5–6 with the paper's own designs: "
            + ", ".join(f"{n} {e:.1f} %" for n, e in errs.items()) + ".",
            "* Largest differences: " + "; ".join(
                f"{n} {case} {what} {ours:.4f} vs {pv} ({d:.1f} %)"
@@ -385,10 +386,9 @@ def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options) -> N
            f"(range {s0_rng[0]:.1f}–{s0_rng[1]:.1f} %), a consistent offset that no choice of "
            "tyre stiffness, n1 or delay removes without spoiling the inerter rows (sweep "
            "above): the paper's S0 simulation probably differed from its Table 3 values. "
-           f"S2's pitch acceleration is {s2_pitch:.1f} % below the paper's on A10/C10 — S2 "
-           "has the softest auxiliary spring (1 kN/m) in series with its inerter, and its "
-           "pitch response depends most on the low-frequency content, where the paper's "
-           "filter and simulation length matter most.",
+           f"S2's pitch acceleration on A10/C10 is the largest single difference (ours "
+           f"{s2_pitch:.1f} % lower); none of the sweeps above closes it, and we have no "
+           "explanation the data supports beyond the paper's unstated simulation settings.",
            "* Every optimum of ours has a lower J than the paper's Table 3 design under our "
            "model (see `tables.md`), so the paper's PSO did not find the optimum of eq (24) "
            "under this model (it may have used a different one).", ""]

@@ -24,8 +24,8 @@ damper 500-5000 N s/m, inerter 50-800 kg; front and rear independent.
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
 
 import numpy as np
 

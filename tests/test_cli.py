@@ -75,3 +75,38 @@ def test_bad_input_exits_2_with_one_line(capsys, argv, message):
     assert code == 2
     assert message in err
     assert err.count("\n") == 1 and err.startswith("halfcar: error: ")
+
+
+def test_optimize_json(capsys):
+    code, out, _ = run(capsys, "optimize", "--layout", "S1", "--particles", "10",
+                       "--iterations", "15", "--seed", "3", "--json")
+    assert code == 0
+    d = json.loads(out)
+    assert set(d) == {"layout", "front", "rear", "J", "rms"}
+    assert d["layout"] == "k | (b - c)"
+    assert set(d["front"]) == {"k", "b", "c"}
+    assert set(d["rms"]) == {"body_acc", "pitch_acc", "travel_front", "travel_rear",
+                             "tire_load_front", "tire_load_rear"}
+    # the reported RMS is the exact RMS of the reported design
+    from lti.network import Strut
+
+    r = rms(HalfCar(), Strut("k | (b - c)", d["front"]), Strut("k | (b - c)", d["rear"]),
+            Road.iso("A"), 10.0)
+    for k, v in r.items():
+        assert d["rms"][k] == pytest.approx(v, rel=1e-12)
+    code, text, _ = run(capsys, "optimize", "--layout", "S1", "--particles", "10",
+                        "--iterations", "15", "--seed", "3")
+    assert f"J (eq 24, S0 = 1): {d['J']:.4f}" in text
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["optimize", "--weights", "w5=1"], "--weights: names are w1, w2, w3, w4"),
+    (["optimize", "--bounds", "k=5"], "--bounds: expected name=lo:hi, got 'k=5'"),
+    (["optimize", "--bounds", "q=1:2"], "bounds given for 'q'"),
+    (["optimize", "--travel", "maybe"], "travel must be one of penalty, off, got 'maybe'"),
+    (["optimize", "--particles", "0"], "particles must be a positive integer, got 0"),
+])
+def test_optimize_bad_input(capsys, argv, message):
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1

@@ -1,0 +1,131 @@
+import numpy as np
+import pytest
+from scipy.optimize import differential_evolution
+
+from lti.fitness import Weights, fitness, travel_violation
+from lti.model import OUTPUTS
+from lti.norm import rms
+from lti.presets import LAYOUTS
+from lti.road import Road
+from lti.swarm import Objective, PSOOptions, default_bounds, optimize_layout, pso
+from lti.vehicle import HalfCar
+
+
+def sphere(X):
+    return np.sum((X - 0.3) ** 2, axis=1)
+
+
+def rastrigin(X):
+    return 10 * X.shape[1] + np.sum(X**2 - 10 * np.cos(2 * np.pi * X), axis=1)
+
+
+def test_pso_sphere():
+    r = pso(sphere, -5 * np.ones(5), 5 * np.ones(5), PSOOptions(30, 300), seed=1)
+    np.testing.assert_allclose(r.x, 0.3, atol=1e-6)  # known minimum at 0.3
+    assert r.f < 1e-10
+    assert np.all(np.diff(r.history) <= 0) and r.history.size == 301
+
+
+def test_pso_rastrigin_global_minimum():
+    # the global minimum of Rastrigin is 0 at the origin; many local minima at integers
+    r = pso(rastrigin, -5.12 * np.ones(2), 5.12 * np.ones(2), PSOOptions(40, 300), seed=4)
+    assert r.f < 1e-8
+    np.testing.assert_allclose(r.x, 0.0, atol=1e-5)
+
+
+def test_pso_bit_for_bit_reproducible_and_seed_matters():
+    a = optimize_layout("S1", options=PSOOptions(20, 30), seed=7, progress=False)[1]
+    b = optimize_layout("S1", options=PSOOptions(20, 30), seed=7, progress=False)[1]
+    c = optimize_layout("S1", options=PSOOptions(20, 30), seed=8, progress=False)[1]
+    np.testing.assert_array_equal(a.x, b.x)
+    np.testing.assert_array_equal(a.history, b.history)
+    assert not np.array_equal(a.x, c.x)
+
+
+def test_pso_ignores_infeasible_points():
+    def f(X):
+        out = sphere(X)
+        out[X[:, 0] < 0.5] = np.nan  # half the box is infeasible
+        return out
+
+    r = pso(f, np.zeros(2), np.ones(2), PSOOptions(20, 100), seed=0)
+    assert np.isfinite(r.f) and r.x[0] >= 0.5
+    np.testing.assert_allclose(r.x, [0.5, 0.3], atol=1e-4)
+
+
+def test_pso_option_and_bound_errors():
+    with pytest.raises(ValueError, match="particles must be a positive integer, got 0"):
+        PSOOptions(particles=0)
+    with pytest.raises(ValueError, match="inertia must be a non-negative finite number"):
+        PSOOptions(inertia=-1.0)
+    with pytest.raises(ValueError, match="lo and hi must be 1-d arrays"):
+        pso(sphere, [1.0], [0.0])
+    with pytest.raises(ValueError, match="bounds given for 'z'"):
+        default_bounds("k | c", {"z": (1, 2)})
+    with pytest.raises(ValueError, match=r"bounds of 'k' must satisfy 0 < lo <= hi < inf"):
+        default_bounds("k | c", {"k": (5, 1)})
+    with pytest.raises(ValueError, match="prefix must be 'front.' or 'rear.'"):
+        optimize_layout("S1", bounds={"middle.k": (1, 2)}, options=PSOOptions(2, 1))
+
+
+def test_default_bounds_are_the_papers():
+    lo, hi = default_bounds(LAYOUTS["S2"].network)  # k1, c, b, k2
+    np.testing.assert_array_equal(lo, [10e3, 500, 50, 1e3])
+    np.testing.assert_array_equal(hi, [100e3, 5000, 800, 100e3])
+    lo, hi = default_bounds("k | c", {"c": (100, 200)})
+    np.testing.assert_array_equal(lo, [10e3, 100])
+
+
+def test_bounds_override_per_axle_is_respected():
+    _, res, f, r = optimize_layout("S1", bounds={"rear.b": (50, 100), "c": (600, 700)},
+                                   options=PSOOptions(20, 40), progress=False)
+    assert 50 <= r.as_dict()["b"] <= 100 and f.as_dict()["b"] > 100
+    assert 600 <= f.as_dict()["c"] <= 700 and 600 <= r.as_dict()["c"] <= 700
+
+
+def test_fitness_s0_is_one_and_weights():
+    obj = Objective(LAYOUTS["S0"].network)
+    s0 = LAYOUTS["S0"]
+    x = np.concatenate([s0.front.vector, s0.rear.vector])
+    assert obj(x)[0] == pytest.approx(1.0, rel=1e-12)
+    # hand-computed eq (24) for S1's Table 3 design
+    r = rms(HalfCar(), LAYOUTS["S1"].front, LAYOUTS["S1"].rear, Road.iso("A"), 10.0)
+    ratio = np.array([r[k] for k in OUTPUTS]) / obj.baseline
+    J = 0.4 * ratio[0] + 0.2 * ratio[1] + 0.1 * (ratio[2] + ratio[3]) + 0.1 * (ratio[4] + ratio[5])
+    obj1 = Objective(LAYOUTS["S1"].network)
+    x1 = np.concatenate([LAYOUTS["S1"].front.vector, LAYOUTS["S1"].rear.vector])
+    assert obj1(x1)[0] == pytest.approx(J, rel=1e-12)
+    with pytest.raises(ValueError, match="w2 must be a non-negative finite number"):
+        Weights(w2=-1)
+    with pytest.raises(ValueError, match="must not all be zero"):
+        Weights(0, 0, 0, 0)
+    with pytest.raises(ValueError, match="travel must be one of penalty, off, got 'x'"):
+        fitness(np.ones(6), np.ones(6), travel="x")
+
+
+def test_travel_penalty_and_unstable():
+    base = np.ones(6)
+    r = np.array([[1, 1, 1.2, 0.9, 1, 1], [1, 1, 1, 1, 1, 1], [np.inf] * 6])
+    np.testing.assert_allclose(travel_violation(r, base), [0.2, 0.0, np.inf])
+    J = fitness(r, base, travel="penalty")
+    assert J[0] > fitness(r, base)[0] and J[1] == pytest.approx(1.0) and np.isinf(J[2])
+
+
+@pytest.mark.parametrize("name", ["S1", "S3b"])
+def test_differential_evolution_reaches_the_same_J(name):
+    obj, res, _, _ = optimize_layout(name, options=PSOOptions(40, 200), seed=2024,
+                                     progress=False)
+    lo, hi = default_bounds(obj.network)
+    bounds = list(zip(np.concatenate([lo, lo]), np.concatenate([hi, hi])))
+    de = differential_evolution(lambda X: obj(X.T), bounds, seed=1, vectorized=True,
+                                updating="deferred", tol=1e-10, maxiter=600, polish=False)
+    assert res.f == pytest.approx(de.fun, rel=5e-3)
+
+
+@pytest.mark.parametrize("name", ["S1", "S2", "S3", "S3b"])
+def test_optimum_beats_papers_table_3(name):
+    lay = LAYOUTS[name]
+    obj, res, _, _ = optimize_layout(name, options=PSOOptions(40, 200), seed=2024,
+                                     progress=False)
+    paper_x = np.concatenate([lay.front.vector, lay.rear.vector])  # Table 3 inputs
+    assert res.f <= obj(paper_x)[0]
