@@ -5,6 +5,6 @@ and linear damping and seal friction, a node-level model of any strut network, a
 exponential integrator batched over cases, and Welch PSDs.
 """
 
-from .fluid_inerter import FluidInerter, FluidParams, Oil, HelixGeometry
+from .fluid_inerter import FluidInerter, FluidParams, HelixGeometry, Oil
 
 __all__ = ["FluidInerter", "FluidParams", "Oil", "HelixGeometry"]

@@ -40,7 +40,6 @@ from lti.network import Strut
 from lti.road import Road
 from lti.vehicle import HalfCar
 
-from .fluid_inerter import FluidParams
 from .model import NodeModel, build
 
 NB = 4  # noise basis functions per step
@@ -209,9 +208,11 @@ class SimResult:
     ci95 : ndarray, shape (cases, 6)
         Half-width of the 95 % confidence interval of ``rms`` (batch means).
     t : ndarray
-        Times of the stored samples, s.
-    y : ndarray, shape (cases, seeds, len(t), 6)
-        Stored outputs (every ``store_every`` steps).
+        Times of the stored samples, s (from the start, burn-in included; runs with
+        different ``dt`` and the same ``store_every * dt`` share this grid).
+    y : ndarray, shape (cases, seeds, len(t), 8)
+        Stored samples (every ``store_every`` steps) of the six outputs, then the road
+        elevation under the front and the rear wheel (m).
     dt : float
         Integration step, s.
     noise_residual : float
@@ -332,17 +333,27 @@ def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seed
         fine = r.standard_normal((k, p_sub * NB))
         return fine @ Tagg.T
     X = np.zeros((nb, n)) if x0 is None else np.array(x0, dtype=float).reshape(nb, n)
-    if x0 is None:  # stationary road at t = 0 (rear: tau earlier, same stream)
+    # white-noise coefficients: history of maxlag steps for the delayed rear wheel
+    hist = np.stack([normals(r, maxlag) for r in rngs], axis=1)  # (lag, seeds, NB)
+    if x0 is None:
+        # the rear road at t = 0 is stationary; the front one is the rear's road tau later,
+        # driven by the same noise the rear wheel meets in its first lag steps
         z0 = [r.standard_normal() for r in rngs]
         for b, (i0, i1) in enumerate(road_idx):
-            c = cases[b // len(seeds)]
-            sd = math.sqrt(c.road.variance())
-            X[b, i0] = X[b, i1] = sd * z0[seed_of[b]]
-    # white-noise coefficients: history of maxlag steps for the delayed rear wheel
-    hist = np.stack([normals(r, maxlag) for r in rngs], axis=1)  # (lag, seeds, 3)
+            d = disc[b // len(seeds)]
+            lag = d.lag
+            phi, g = d.Phi[i0, i0], d.Gf[i0, 0]
+            xi = hist[maxlag - lag :, seed_of[b], 0]
+            zr = math.sqrt(cases[b // len(seeds)].road.variance()) * z0[seed_of[b]]
+            X[b, i1] = zr
+            X[b, i0] = phi**lag * zr + g * np.sum(phi ** np.arange(lag - 1, -1, -1) * xi)
     chunk = 20000
     n_store = n_run // store_every
-    y_store = np.zeros((nb, n_store, 6))
+    y_store = np.zeros((nb, n_store, 8))
+    road_rows = np.zeros((nb, 2, n))
+    for b, (i0, i1) in enumerate(road_idx):
+        road_rows[b, 0, i0] = road_rows[b, 1, i1] = 1.0
+    C8 = np.concatenate([C, road_rows], axis=1)
     ms_sum = np.zeros((nb, 6))
     per_batch = n_run // batches
     batch_ms = np.zeros((nb, batches, 6))
@@ -372,8 +383,8 @@ def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seed
                 q = j // per_batch
                 if q < batches:
                     batch_ms[bidx, q] += y2
-                if j % store_every == 0 and stored < n_store:
-                    y_store[:, stored] = y
+                if (j + 1) % store_every == 0 and stored < n_store:
+                    y_store[:, stored] = np.einsum("bpn,bn->bp", C8, X)
                     stored += 1
         step += k
     if not np.all(np.isfinite(X)):
@@ -387,9 +398,9 @@ def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seed
     se_ms = bm.std(axis=1, ddof=1) / math.sqrt(bm.shape[1])
     rms = np.sqrt(ms)
     ci = student.ppf(0.975, bm.shape[1] - 1) * se_ms / (2 * rms)
-    t = (np.arange(n_store) * store_every + 1) * dt
+    t = n_burn * dt + (np.arange(n_store) + 1) * store_every * dt
     return SimResult(labels=[c.label for c in cases], rms=rms, ci95=ci, t=t,
-                     y=y_store.reshape(ncase, ns, n_store, 6), dt=dt,
+                     y=y_store.reshape(ncase, ns, n_store, 8), dt=dt,
                      noise_residual=max(d.residual for d in disc), batch_ms=bm)
 
 

@@ -4,8 +4,15 @@ import numpy as np
 import pytest
 
 from lti.paper import TABLE4
-from nonlinear.fluid_inerter import (DEFAULT_F0, FluidInerter, FluidParams, HelixGeometry, Oil,
-                                     table4_params, viscosity_from_table4)
+from nonlinear.fluid_inerter import (
+    DEFAULT_F0,
+    FluidInerter,
+    FluidParams,
+    HelixGeometry,
+    Oil,
+    table4_params,
+    viscosity_from_table4,
+)
 
 
 def test_eq14_by_hand():
