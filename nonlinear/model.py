@@ -14,8 +14,9 @@ singular; the model is reduced exactly:
 
 The state is ``x = [a, a', s_c]``; every inerter's relative velocity is ``Cv x`` and a pair
 of forces ``F`` across it (positive when it resists the inerter's extension, like the
-inerter's own force) enters as ``Bf F``.  The fluid inerter's linear parasitic damping ``c2`` is stamped into ``C`` in
-parallel with its inerter; ``c1`` and ``f0`` are the nonlinear part (:mod:`.simulator`).
+inerter's own force) enters as ``Bf F``.  The fluid inerter's linear parasitic damping
+``c2`` is stamped into ``C`` in parallel with its inerter; ``c1`` and ``f0`` are the
+nonlinear part (:mod:`.simulator`).
 """
 
 from __future__ import annotations
