@@ -104,7 +104,8 @@ def _write_csv(path, header, rows):
         w.writerows(rows)
 
 
-def build(out: Path, options=PSOOptions(), nonlinear_rows=None) -> dict:
+def build(out: Path, options=PSOOptions(), nonlinear_rows=None, nonlinear_section=None,
+          nonlinear_conclusion=None) -> dict:
     t0 = time.perf_counter()
     cfg = Config()
     opt = optimise_all(cfg, options)
@@ -229,17 +230,24 @@ def build(out: Path, options=PSOOptions(), nonlinear_rows=None) -> dict:
         op = 100 * (1 - res_opt[n]["C20"][1] / base["C20"][1])
         tb = 100 * (1 - res_paper[n]["C20"][0] / base["C20"][0])
         tp = 100 * (1 - res_paper[n]["C20"][1] / base["C20"][1])
-        rows.append([n, f"{claimed[0]:.1f} / {claimed[1]:.1f} ({pN})",
-                     f"{pb:.1f} / {pp:.1f}", f"{ob:.1f} / {op:.1f}", f"{tb:.1f} / {tp:.1f}"])
+        row = [n, f"{claimed[0]:.1f} / {claimed[1]:.1f} ({pN})",
+               f"{pb:.1f} / {pp:.1f}", f"{ob:.1f} / {op:.1f}", f"{tb:.1f} / {tp:.1f}"]
+        if nonlinear_conclusion:
+            nb, npi = nonlinear_conclusion(n)
+            row.append(f"{100 * (1 - nb / base['C20'][0]):.1f} / "
+                       f"{100 * (1 - npi / base['C20'][1]):.1f}")
+        rows.append(row)
     md += _table(["layout", "paper claims (body / pitch)", "paper's arithmetic",
-                  "ours, linear (opt)", "ours, linear (T3)"], rows)
+                  "ours, linear (opt)", "ours, linear (T3)"]
+                 + (["ours, fluid S_i(N) (T3, Table 4)"] if nonlinear_conclusion else []), rows)
     if nonlinear_rows:
-        md += ["", "The fluid-inerter (N) rows with their confidence intervals are in the tables "
-               "above; `reports/reproduction.md` compares the (N) improvements."]
+        md += ["", "The (N) rows are time simulations (600 s, 95 % CI from batch means) of the "
+               "Table 3 designs with fluid inerters: *table4* takes c1, c2 from the nearest "
+               "Table 4 row, *geometry* from eqs (14) and (21); see `reproduction.md`."]
 
     (out / "tables.md").write_text("\n".join(md) + "\n")
     figure_convergence(out, opt)
-    reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options)
+    reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options, nonlinear_section)
     return {"opt": opt, "res_paper": res_paper, "res_opt": res_opt,
             "seconds": time.perf_counter() - t0}
 
@@ -264,7 +272,8 @@ def figure_convergence(out: Path, opt) -> None:
     plt.close(fig)
 
 
-def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options) -> None:
+def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options,
+                 nonlinear_section=None) -> None:
     from scipy.optimize import minimize_scalar
 
     md = ["# Reproduction report", "",
@@ -398,9 +407,8 @@ def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options) -> N
         rows.append([n, f"{opt[n][1].f:.4f}", f"{jp:.4f}"])
     md += _table(["layout", "J ours (opt, A10)", "J paper Table 3 (A10, our model)"], rows)
     md += ["", "![PSO convergence](pso_convergence.png)", ""]
-    extra = out / "reproduction_nonlinear.md"
-    if extra.exists():
-        md += [extra.read_text()]
+    if nonlinear_section is not None:
+        md += nonlinear_section()
     (out / "reproduction.md").write_text("\n".join(md) + "\n")
 
 
@@ -447,12 +455,15 @@ def main(argv=None) -> None:
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    rows = None
+    kw = {}
     try:
-        from nonlinear.tables import nonlinear_rows as rows
-    except ImportError:
+        from nonlinear import tables as nl
+    except ImportError:  # pragma: no cover - the nonlinear package ships with lti
         pass
-    r = build(out, nonlinear_rows=rows)
+    else:
+        kw = dict(nonlinear_rows=nl.nonlinear_rows, nonlinear_section=nl.section,
+                  nonlinear_conclusion=nl.conclusion_c20)
+    r = build(out, **kw)
     print(f"wrote {out}/tables.md, reproduction.md, CSV files and pso_convergence.png "
           f"in {r['seconds']:.1f} s")
 

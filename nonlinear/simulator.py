@@ -204,15 +204,16 @@ class SimResult:
     ----------
     labels : list of str
     rms : ndarray, shape (cases, 6)
-        RMS over all seeds after the burn-in, SI units (:data:`lti.model.OUTPUTS`).
+        RMS over all seeds after the burn-in (the last ``n_run mod batches`` steps are not
+        counted), SI units (:data:`lti.model.OUTPUTS`).
     ci95 : ndarray, shape (cases, 6)
         Half-width of the 95 % confidence interval of ``rms`` (batch means).
     t : ndarray
         Times of the stored samples, s (from the start, burn-in included; runs with
         different ``dt`` and the same ``store_every * dt`` share this grid).
-    y : ndarray, shape (cases, seeds, len(t), 8)
+    y : ndarray, shape (cases, seeds, len(t), len(store))
         Stored samples (every ``store_every`` steps) of the six outputs, then the road
-        elevation under the front and the rear wheel (m).
+        elevation under the front and the rear wheel (m), the columns picked by ``store``.
     dt : float
         Integration step, s.
     noise_residual : float
@@ -246,7 +247,8 @@ def _aggregation(alpha, h_fine, p, nodes=24):
 
 def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seeds=(0,),
              burn_in: float = 20.0, veps: float = DEFAULT_VEPS, store_every: int = 5,
-             batches: int = 20, x0=None, noise_dt: float | None = None) -> SimResult:
+             batches: int = 20, x0=None, noise_dt: float | None = None,
+             store=None) -> SimResult:
     """Simulate every case for every seed, batched, with common random numbers.
 
     Parameters
@@ -272,6 +274,9 @@ def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seed
     noise_dt : float, optional
         Generate the white noise on this finer grid (``dt`` must be a power-of-two multiple)
         and aggregate it exactly, so that runs with different ``dt`` see the same road.
+    store : sequence of int, optional
+        Which of the 8 columns to keep in ``y`` (six outputs, front and rear road);
+        default all.
 
     Returns
     -------
@@ -314,9 +319,10 @@ def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seed
 
     n_burn = int(round(burn_in / dt))
     n_run = int(round(duration / dt))
+    if n_run < batches:
+        raise ValueError(f"duration must hold at least {batches} steps of dt, got {duration!r}")
     total = n_burn + n_run
     maxlag = int(lags.max())
-    rngs = [np.random.default_rng(s) for s in seeds]
     p_sub = 1 if noise_dt is None else int(round(dt / noise_dt))
     if p_sub < 1 or abs(p_sub * (noise_dt or dt) - dt) > 1e-12 * dt:
         raise ValueError(f"dt must be an integer multiple of noise_dt, got dt={dt!r}, "
@@ -327,18 +333,21 @@ def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seed
             raise ValueError("noise_dt needs all cases on the same road filter pole (speed)")
         Tagg = _aggregation(alphas.pop(), noise_dt, p_sub)
 
-    def normals(r, k):
-        if p_sub == 1:
-            return r.standard_normal((k, NB))
-        fine = r.standard_normal((k, p_sub * NB))
-        return fine @ Tagg.T
+    def coarse(fine):  # (k, p_sub * NB) fine-step normals -> (k, NB) step coefficients
+        return fine if p_sub == 1 else fine @ Tagg.T
+
+    # Per seed, one stream runs forward from t = 0 and one backward from t = 0 (the noise
+    # before t = 0 that the rear wheel meets first), both in fine-step units, so the road
+    # is the same whatever the batch's cases, their lags or dt (common random numbers).
+    fwd = [np.random.default_rng(s) for s in seeds]
+    back = [np.random.default_rng([s, 1]) for s in seeds]
+    hist = np.stack([coarse(r.standard_normal((maxlag * p_sub, NB))[::-1].reshape(
+        maxlag, p_sub * NB)) for r in back], axis=1)  # (maxlag, seeds, NB)
     X = np.zeros((nb, n)) if x0 is None else np.array(x0, dtype=float).reshape(nb, n)
-    # white-noise coefficients: history of maxlag steps for the delayed rear wheel
-    hist = np.stack([normals(r, maxlag) for r in rngs], axis=1)  # (lag, seeds, NB)
     if x0 is None:
         # the rear road at t = 0 is stationary; the front one is the rear's road tau later,
         # driven by the same noise the rear wheel meets in its first lag steps
-        z0 = [r.standard_normal() for r in rngs]
+        z0 = [r.standard_normal() for r in back]
         for b, (i0, i1) in enumerate(road_idx):
             d = disc[b // len(seeds)]
             lag = d.lag
@@ -347,51 +356,58 @@ def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seed
             zr = math.sqrt(cases[b // len(seeds)].road.variance()) * z0[seed_of[b]]
             X[b, i1] = zr
             X[b, i0] = phi**lag * zr + g * np.sum(phi ** np.arange(lag - 1, -1, -1) * xi)
-    chunk = 20000
+    store = list(range(8)) if store is None else list(store)
+    chunk = 5000
     n_store = n_run // store_every
-    y_store = np.zeros((nb, n_store, 8))
+    y_store = np.zeros((nb, n_store, len(store)))
     road_rows = np.zeros((nb, 2, n))
     for b, (i0, i1) in enumerate(road_idx):
         road_rows[b, 0, i0] = road_rows[b, 1, i1] = 1.0
     C8 = np.concatenate([C, road_rows], axis=1)
-    ms_sum = np.zeros((nb, 6))
     per_batch = n_run // batches
     batch_ms = np.zeros((nb, batches, 6))
+    Xc = X[:, :, None]
     step = 0
-    stored = 0
-    bidx = np.arange(nb)
     while step < total:
         k = min(chunk, total - step)
-        new = np.stack([normals(r, k) for r in rngs], axis=1)  # (k, seeds, 3)
+        new = np.stack([coarse(r.standard_normal((k, p_sub * NB))) for r in fwd], axis=1)
         allxi = np.concatenate([hist, new], axis=0)
         # front uses the new coefficients; rear those of lag steps earlier
-        xf = new[:, seed_of, :]  # (k, nb, 3)
+        xf = new[:, seed_of, :]  # (k, nb, NB)
         idx = maxlag - lags[None, :] + np.arange(k)[:, None]  # (k, nb)
         xr = allxi[idx, seed_of[None, :], :]
-        noise = np.einsum("bnj,kbj->kbn", Gf, xf) + np.einsum("bnj,kbj->kbn", Gr, xr)
+        noise = (np.einsum("bnj,kbj->kbn", Gf, xf)
+                 + np.einsum("bnj,kbj->kbn", Gr, xr))[..., None]
         hist = allxi[-maxlag:]
+        Xs = np.empty((k, nb, n))
         for i in range(k):
             if nonlinear:
-                X = etd2_step(X, Phi, G0, G1h, Cv, force, noise[i])
+                F = force(Cv @ Xc)
+                P = Phi @ Xc + G0 @ F + noise[i]
+                Xc = P + G1h @ (force(Cv @ P) - F)
             else:
-                X = np.einsum("bij,bj->bi", Phi, X) + noise[i]
-            j = step + i - n_burn
-            if j >= 0:
-                y = np.einsum("bpn,bn->bp", C, X)
-                y2 = y * y
-                ms_sum += y2
-                q = j // per_batch
-                if q < batches:
-                    batch_ms[bidx, q] += y2
-                if (j + 1) % store_every == 0 and stored < n_store:
-                    y_store[:, stored] = np.einsum("bpn,bn->bp", C8, X)
-                    stored += 1
+                Xc = Phi @ Xc + noise[i]
+            Xs[i] = Xc[:, :, 0]
+        # outputs of the chunk's steps after the burn-in
+        j0 = step - n_burn
+        keep = np.arange(k) + j0 >= 0
+        if np.any(keep):
+            js = np.arange(k)[keep] + j0
+            Y = np.einsum("bpn,kbn->kbp", C8, Xs[keep])
+            q = js // per_batch
+            for qq in np.unique(q[q < batches]):
+                batch_ms[:, qq] += (Y[q == qq, :, :6] ** 2).sum(axis=0)
+            sidx = (js + 1) % store_every == 0
+            dest = (js[sidx] + 1) // store_every - 1
+            good = dest < n_store
+            y_store[:, dest[good]] = Y[sidx][good][:, :, store].transpose(1, 0, 2)
         step += k
+    X = Xc[:, :, 0]
     if not np.all(np.isfinite(X)):
         raise FloatingPointError("simulation diverged: reduce dt or check the parameters")
     batch_ms /= per_batch
     ncase, ns = len(cases), len(seeds)
-    ms = (ms_sum / n_run).reshape(ncase, ns, 6).mean(axis=1)
+    ms = batch_ms.reshape(ncase, ns * batches, 6).mean(axis=1)
     bm = batch_ms.reshape(ncase, ns * batches, 6)
     from scipy.stats import t as student
 
@@ -400,7 +416,7 @@ def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seed
     ci = student.ppf(0.975, bm.shape[1] - 1) * se_ms / (2 * rms)
     t = n_burn * dt + (np.arange(n_store) + 1) * store_every * dt
     return SimResult(labels=[c.label for c in cases], rms=rms, ci95=ci, t=t,
-                     y=y_store.reshape(ncase, ns, n_store, 8), dt=dt,
+                     y=y_store.reshape(ncase, ns, n_store, len(store)), dt=dt,
                      noise_residual=max(d.residual for d in disc), batch_ms=bm)
 
 

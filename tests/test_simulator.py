@@ -39,7 +39,9 @@ def test_linear_limit_agrees_with_exact_rms(linear_runs):
         if c.label == "S2c2":  # the linear parasitic damper as an explicit network element
             f, r = _with_parallel_damper(f, 2e4), _with_parallel_damper(r, 2e4)
         exact = rms_batch(v, f.network, f.vector, r.network, r.vector, c.road, c.speed)[0]
-        assert np.all(res.ci95[i] / exact < 0.1)  # a few % (travel, slowest, up to ~7 %)
+        # the check has teeth: 95 % intervals of a few % (travel, the slowest output, ~10 %)
+        assert np.all((res.ci95[i] / exact)[[0, 1, 4, 5]] < 0.03)
+        assert np.all((res.ci95[i] / exact)[[2, 3]] < 0.15)
         # 18 comparisons at the 95 % level with a 1.6x margin (~3.1 sigma each)
         assert np.all(np.abs(res.rms[i] - exact) < 1.6 * res.ci95[i]), (c.label, res.rms[i],
                                                                          exact)

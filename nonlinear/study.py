@@ -1,0 +1,106 @@
+"""The paper's nonlinear study: S1(N)-S3(N) (both S3 readings) on A10, A20, C10, C20.
+
+Every case of one study is simulated in one batch with the same white noise (common random
+numbers), so an S_i(N) and its ideal S_i, or S0, differ only by the suspension.  Fluid
+parameters come either from Table 4 (the row nearest each inerter's b, as the paper
+evidently did) or from the geometry and oil via eqs (14) and (21).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from lti.paper import ROAD_CASES
+from lti.presets import LAYOUTS
+from lti.road import Road
+
+from .fluid_inerter import DEFAULT_F0, FluidInerter, table4_params
+from .simulator import DEFAULT_DT, Case, SimResult, simulate
+
+__all__ = ["FLUID_SETS", "fluid_for", "Study", "run_study", "SEED", "paired_difference"]
+
+SEED = 8608
+FLUID_SETS = ("table4", "geometry")
+NONLINEAR_LAYOUTS = ("S1", "S2", "S3", "S3b")
+LINEAR_LAYOUTS = ("S0", "S1", "S2", "S3", "S3b")
+
+
+def fluid_for(name: str, mode: str, f0: float = DEFAULT_F0) -> dict:
+    """Fluid parameters ``{(axle, inerter): FluidParams}`` for a preset layout.
+
+    ``mode`` is ``"table4"`` (nearest Table 4 row) or ``"geometry"`` (eqs 14 and 21 with the
+    default oil and geometry, helix length chosen to give the network's own b).
+    """
+    if mode not in FLUID_SETS:
+        raise ValueError(f"fluid mode must be one of {', '.join(FLUID_SETS)}, got {mode!r}")
+    lay = LAYOUTS[name]
+    out = {}
+    for axle, strut in (("front", lay.front), ("rear", lay.rear)):
+        for n, b in strut.as_dict().items():
+            if n[0] == "b":
+                out[(axle, n)] = (table4_params(b, f0) if mode == "table4"
+                                  else FluidInerter.for_inertance(b).params(f0))
+    return out
+
+
+@dataclass
+class Study:
+    """Results of :func:`run_study`: ``index[(layout, case, fluid)]`` is a row of ``result``.
+
+    ``fluid`` is ``"linear"`` for the ideal-inerter runs.
+    """
+
+    result: SimResult
+    index: dict
+    duration: float
+    seeds: tuple
+
+    def rms(self, layout, case, fluid):
+        i = self.index[(layout, case, fluid)]
+        return self.result.rms[i], self.result.ci95[i]
+
+    def y(self, layout, case, fluid):
+        return self.result.y[self.index[(layout, case, fluid)]]
+
+
+def run_study(duration: float = 600.0, *, seeds=(SEED,), dt: float = DEFAULT_DT,
+              fluid_sets=FLUID_SETS, layouts=NONLINEAR_LAYOUTS, linear=LINEAR_LAYOUTS,
+              cases=tuple(ROAD_CASES), f0: float = DEFAULT_F0, store_every: int = 5) -> Study:
+    """Simulate the nonlinear layouts and their linear counterparts on the road cases."""
+    runs, index = [], {}
+    for case in cases:
+        grade, u = ROAD_CASES[case]
+        road = Road.iso(grade)
+        for name in linear:
+            lay = LAYOUTS[name]
+            index[(name, case, "linear")] = len(runs)
+            runs.append(Case(f"{name} {case}", lay.front, lay.rear, road, u))
+        for mode in fluid_sets:
+            for name in layouts:
+                lay = LAYOUTS[name]
+                index[(name, case, mode)] = len(runs)
+                runs.append(Case(f"{name}(N) {case} {mode}", lay.front, lay.rear, road, u,
+                                 fluid=fluid_for(name, mode, f0)))
+    res = simulate(runs, duration, dt=dt, seeds=seeds, store_every=store_every)
+    return Study(res, index, duration, tuple(seeds))
+
+
+def paired_difference(study: Study, a, b):
+    """Relative RMS difference ``a/b - 1`` of two runs on the same road, with a 95 % CI.
+
+    Uses the batch means of both runs (common random numbers make the pair precise).
+    Returns (diff (6,), ci95 (6,)).
+    """
+    from scipy.stats import t as student
+
+    ba = study.result.batch_ms[study.index[a]]
+    bb = study.result.batch_ms[study.index[b]]
+    ra, rb = np.sqrt(ba.mean(axis=0)), np.sqrt(bb.mean(axis=0))
+    diff = ra / rb - 1
+    # delta method on the per-batch log ratio of mean squares
+    d = 0.5 * (np.log(ba) - np.log(bb))
+    se = d.std(axis=0, ddof=1) / math.sqrt(d.shape[0])
+    return diff, student.ppf(0.975, d.shape[0] - 1) * se * (1 + diff)
