@@ -157,13 +157,25 @@ def discretise(case: Case, h: float) -> Discrete:
 
 
 def etd2_step(X, Phi, G0, G1h, Cv, force, noise=None):
-    """One ETD2RK step for a batch: ``X`` (B, n), matrices (B, ...), ``force(v) -> F``."""
-    F = force(np.einsum("bmn,bn->bm", Cv, X))
-    P = np.einsum("bij,bj->bi", Phi, X) + np.einsum("bim,bm->bi", G0, F)
+    """One ETD2RK step for a batch of column states.
+
+    Parameters
+    ----------
+    X : ndarray, shape (B, n, 1)
+    Phi, G0, G1h, Cv : ndarray, shapes (B, n, n), (B, n, m), (B, n, m), (B, m, n)
+    force : callable
+        ``F(v)`` with ``v`` and the result of shape (B, m, 1), N.
+    noise : ndarray, shape (B, n, 1), optional
+
+    Returns
+    -------
+    ndarray, shape (B, n, 1)
+    """
+    F = force(Cv @ X)
+    P = Phi @ X + G0 @ F
     if noise is not None:
         P += noise
-    Fp = force(np.einsum("bmn,bn->bm", Cv, P))
-    return P + np.einsum("bim,bm->bi", G1h, Fp - F)
+    return P + G1h @ (force(Cv @ P) - F)
 
 
 def free_response(case: Case, x0, t_end: float, dt: float, force=None) -> np.ndarray:
@@ -186,13 +198,14 @@ def free_response(case: Case, x0, t_end: float, dt: float, force=None) -> np.nda
     """
     d = discretise(case, dt)
     if force is None:
-        force = lambda v: nonlinear_force(v, d.c1, d.f0, DEFAULT_VEPS)  # noqa: E731
+        c1, f0 = d.c1[None, :, None], d.f0[None, :, None]
+        force = lambda v: nonlinear_force(v, c1, f0, DEFAULT_VEPS)  # noqa: E731
     steps = int(round(t_end / dt))
-    X = np.asarray(x0, dtype=float)[None]
-    out = [X[0]]
+    X = np.asarray(x0, dtype=float)[None, :, None]
+    out = [X[0, :, 0]]
     for _ in range(steps):
         X = etd2_step(X, d.Phi[None], d.G0[None], d.G1h[None], d.Cv[None], force)
-        out.append(X[0])
+        out.append(X[0, :, 0])
     return np.array(out)
 
 
@@ -307,8 +320,9 @@ def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seed
     G0, G1h = stack("G0", n, mi), stack("G1h", n, mi)
     Gf, Gr = stack("Gf", n, NB), stack("Gr", n, NB)
     C, Cv = stack("C", 6, n), stack("Cv", mi, n)
-    c1 = np.stack([np.pad(d.c1, (0, mi - d.c1.size)) for d in disc for _ in seeds])
-    f0 = np.stack([np.pad(d.f0, (0, mi - d.f0.size)) for d in disc for _ in seeds])
+    # (B, m, 1) like the port velocities
+    c1 = np.stack([np.pad(d.c1, (0, mi - d.c1.size)) for d in disc for _ in seeds])[..., None]
+    f0 = np.stack([np.pad(d.f0, (0, mi - d.f0.size)) for d in disc for _ in seeds])[..., None]
     lags = np.array([d.lag for d in disc for _ in seeds])
     road_idx = [(d.model.n_states, d.model.n_states + 1) for d in disc for _ in seeds]
     nonlinear = bool(np.any(c1) or np.any(f0)) and mi > 0
@@ -382,9 +396,7 @@ def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seed
         Xs = np.empty((k, nb, n))
         for i in range(k):
             if nonlinear:
-                F = force(Cv @ Xc)
-                P = Phi @ Xc + G0 @ F + noise[i]
-                Xc = P + G1h @ (force(Cv @ P) - F)
+                Xc = etd2_step(Xc, Phi, G0, G1h, Cv, force, noise[i])
             else:
                 Xc = Phi @ Xc + noise[i]
             Xs[i] = Xc[:, :, 0]

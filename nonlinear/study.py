@@ -68,24 +68,46 @@ class Study:
 
 def run_study(duration: float = 600.0, *, seeds=(SEED,), dt: float = DEFAULT_DT,
               fluid_sets=FLUID_SETS, layouts=NONLINEAR_LAYOUTS, linear=LINEAR_LAYOUTS,
-              cases=tuple(ROAD_CASES), f0: float = DEFAULT_F0, store_every: int = 5) -> Study:
-    """Simulate the nonlinear layouts and their linear counterparts on the road cases."""
-    runs, index = [], {}
+              cases=tuple(ROAD_CASES), f0: float = DEFAULT_F0, store_every: int = 5,
+              store=(0, 1, 6)) -> Study:
+    """Simulate the nonlinear layouts and their linear counterparts on the road cases.
+
+    ``store`` picks the stored columns (default body and pitch acceleration and the front
+    road); ``Study.y`` returns them in that order.
+    """
+    lin_runs, nl_runs, lin_idx, nl_idx = [], [], {}, {}
     for case in cases:
         grade, u = ROAD_CASES[case]
         road = Road.iso(grade)
         for name in linear:
             lay = LAYOUTS[name]
-            index[(name, case, "linear")] = len(runs)
-            runs.append(Case(f"{name} {case}", lay.front, lay.rear, road, u))
+            lin_idx[(name, case, "linear")] = len(lin_runs)
+            lin_runs.append(Case(f"{name} {case}", lay.front, lay.rear, road, u))
         for mode in fluid_sets:
             for name in layouts:
                 lay = LAYOUTS[name]
-                index[(name, case, mode)] = len(runs)
-                runs.append(Case(f"{name}(N) {case} {mode}", lay.front, lay.rear, road, u,
-                                 fluid=fluid_for(name, mode, f0)))
-    res = simulate(runs, duration, dt=dt, seeds=seeds, store_every=store_every)
+                nl_idx[(name, case, mode)] = len(nl_runs)
+                nl_runs.append(Case(f"{name}(N) {case} {mode}", lay.front, lay.rear, road, u,
+                                    fluid=fluid_for(name, mode, f0)))
+    # two batches (the linear one needs no force evaluations); the noise streams do not
+    # depend on the batch, so both see the same roads
+    kw = dict(dt=dt, seeds=seeds, store_every=store_every, store=store)
+    parts = [simulate(r, duration, **kw) for r in (lin_runs, nl_runs) if r]
+    res = parts[0] if len(parts) == 1 else _concat(parts)
+    index = dict(lin_idx)
+    off = len(lin_runs)
+    index.update({k: v + off for k, v in nl_idx.items()})
+    if not lin_runs:
+        index = nl_idx
     return Study(res, index, duration, tuple(seeds))
+
+
+def _concat(parts):
+    a, b = parts
+    return SimResult(labels=a.labels + b.labels, rms=np.vstack([a.rms, b.rms]),
+                     ci95=np.vstack([a.ci95, b.ci95]), t=a.t, y=np.concatenate([a.y, b.y]),
+                     dt=a.dt, noise_residual=max(a.noise_residual, b.noise_residual),
+                     batch_ms=np.concatenate([a.batch_ms, b.batch_ms]))
 
 
 def paired_difference(study: Study, a, b):

@@ -71,16 +71,32 @@ def inerter_velocity_ratio(name: str, fluid, road=None, speed=10.0) -> np.ndarra
     B1 = np.zeros(n0 + 2)
     B2 = np.zeros(n0 + 2)
     B1[n0] = B2[n0 + 1] = road.gain(speed)
-    P = delayed_covariance(A, B1, B2, road.delay(v.wheelbase, speed))
     Cv = np.zeros((m.Cv.shape[0], n0 + 2))
     Cv[:, :n0] = m.Cv
     # strut relative velocity = derivative of travel: rows of A applied to the travel output
     Ct = np.zeros((2, n0 + 2))
     Ct[:, :n0] = m.C[2:4] @ m.A
     Ct[:, n0:] = m.C[2:4] @ m.E
-    vb = np.sqrt(np.diag(Cv @ P @ Cv.T))
-    vs = np.sqrt(np.diag(Ct @ P @ Ct.T))
-    return vb / vs
+    Cy = np.vstack([Cv, Ct])
+    # an internal node with inertia but no spring has a free position (eigenvalue 0) that no
+    # output sees: keep the observable part only, which is Hurwitz
+    T = _observable_basis(A, Cy)
+    P = delayed_covariance(T @ A @ T.T, T @ B1, T @ B2, road.delay(v.wheelbase, speed))
+    var = np.diag(Cy @ T.T @ P @ T @ Cy.T)
+    k = Cv.shape[0]
+    return np.sqrt(var[:k] / var[k:])
+
+
+def _observable_basis(A, C, tol=1e-9):
+    """Orthonormal rows spanning the observable subspace of (A, C) (staircase iteration)."""
+    Q = np.linalg.qr(C.T)[0].T
+    while True:
+        M = np.vstack([Q, Q @ A / np.linalg.norm(A, 2)])
+        u, sv, vt = np.linalg.svd(M, full_matrices=False)
+        Qn = vt[sv > tol * sv[0]]
+        if Qn.shape[0] == Q.shape[0]:
+            return Qn
+        Q = Qn
 
 
 def _table(header, rows):
@@ -110,23 +126,31 @@ def section() -> list[str]:
     md += _table(["b (kg)", "helix l (m)", "c1 eq 21 (N s²/m²)", "c1 Table 4", "ratio",
                   "c2 eq 21 (N s/m)", "c2 Table 4", "ratio", "ν implied by Table 4 (cSt)"],
                  rows)
-    md += ["", "Table 4's c2/b is the same for all three rows (≈ 580 1/s), as eq (21) says "
-           "it must be for one geometry and oil; it implies a kinematic viscosity of ≈ 103 cSt "
-           "(an ISO VG 100 oil at 40 °C). Its c1 is about 1000 times smaller than eq (21) "
-           "gives for the same device, and its unit '(Ns/m)²' should be N s²/m². The first "
-           "row's c1 = 2500 breaks the rows' common c1/b (2.81 for the others) and equals "
-           "S0's front damper, probably a copy error.", ""]
+    c2b = [c2 / b for b, _, c2 in paper.TABLE4]
+    nu = np.mean([viscosity_from_table4(b, c2) for b, _, c2 in paper.TABLE4])
+    c1b = [c1 / b for b, c1, _ in paper.TABLE4]
+    md += ["", f"Table 4's c2/b is the same for all three rows ({min(c2b):.0f}–{max(c2b):.0f} "
+           "1/s), as eq (21) says it must be for one geometry and oil; it implies a kinematic "
+           f"viscosity of {nu * 1e6:.0f} cSt (about an ISO VG 100 oil at 40 °C, against our "
+           f"VG 46). Its c1 is about {FluidInerter.for_inertance(800.0).c1 / 2500.0:.0f} times "
+           "smaller than eq (21) gives for the same device, and its unit '(Ns/m)²' should be "
+           f"N s²/m². The first row's c1/b = {c1b[0]:.2f} differs from the others' "
+           f"({c1b[1]:.2f}, {c1b[2]:.2f}); its c1 = 2500 equals S0's front damper, probably "
+           "a copy error.", ""]
     # -- what c2 does to the inerter --
+    corner = np.mean(c2b) / (2 * np.pi)
     md += ["### What the parasitic damping does to each inerter (NOTES point 15)", "",
-           "c2/b ≈ 580 1/s: below ~92 Hz the fluid inerter is dominated by its parasitic "
-           "damping (≈ 2–4.7·10⁵ N s/m, a hundred times the suspension's own dampers), so "
-           "the inerter hardly moves relative to its ends. RMS relative velocity across each "
-           "inerter over the strut's own relative velocity (exact, linear, A10):", ""]
+           f"Below c2/(2 pi b) = {corner:.0f} Hz the fluid inerter's force is dominated by its "
+           f"parasitic damping ({min(r[2] for r in paper.TABLE4):.2g}–"
+           f"{max(r[2] for r in paper.TABLE4):.2g} N s/m in Table 4, against 1–2.5·10³ N s/m "
+           "for the suspension's own dampers), so the inerter hardly moves relative to its "
+           "ends. RMS relative velocity across each inerter over the strut's own relative "
+           "velocity (exact, linear, A10):", ""]
     rows = []
     for name in ("S1", "S2", "S3", "S3b"):
         ideal = inerter_velocity_ratio(name, FluidParams())
         t4 = inerter_velocity_ratio(name, fluid_for(name, "table4"))
-        rows.append([name, LAYOUTS[name].network.expression,
+        rows.append([name, "`" + LAYOUTS[name].network.expression.replace("|", "\\|") + "`",
                      f"{ideal[0]:.3f} / {ideal[1]:.3f}", f"{t4[0]:.4f} / {t4[1]:.4f}"])
     md += _table(["layout", "network", "ideal inerter (front / rear)", "Table 4 c2"], rows)
     md += ["", "With Table 4's c2 the inerter branch is practically locked: S1's branch becomes "

@@ -161,3 +161,22 @@ def test_errors():
 
 def test_outputs_order():
     assert OUTPUTS[0] == "body_acc"
+
+
+def test_batched_simulation_equals_single_free_response():
+    """simulate() on a road of negligible roughness from x0 follows free_response(x0)."""
+    lay = LAYOUTS["S3b"]
+    road = Road(1e-30)
+    fl = FluidParams(c1=3e4, c2=1e3, f0=40.0)
+    cases = [Case("a", lay.front, lay.rear, road, 10.0, fluid=fl),
+             Case("b", LAYOUTS["S1"].front, LAYOUTS["S1"].rear, road, 10.0, fluid=fl)]
+    d = [discretise(c, 2e-3) for c in cases]
+    rng = np.random.default_rng(5)
+    x0 = np.zeros((2, d[0].Phi.shape[0]))
+    x0[:, :-2] = rng.standard_normal((2, x0.shape[1] - 2)) * 0.02
+    res = simulate(cases, 1.0, dt=2e-3, burn_in=0.0, x0=x0, store_every=1, batches=5)
+    for b, c in enumerate(cases):
+        ref = free_response(c, x0[b], 1.0, 2e-3)[1:]
+        y = ref @ d[b].C.T
+        np.testing.assert_allclose(res.y[b, 0, :, :6], y[: res.y.shape[2]], rtol=1e-9,
+                                   atol=1e-12)

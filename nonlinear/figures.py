@@ -1,0 +1,136 @@
+"""``make figures``: Figs 4-9 of the paper recreated -> reports/fig4_*.png ... fig9_*.png.
+
+Time histories and Welch PSDs of the simulated S0 and S_i(N) (Table 4 fluid parameters),
+every case on the same road; the analytic linear PSDs ``|H|^2 S`` are drawn over every PSD
+plot.  S3(N) is shown in the reading that reproduces the paper, ``k1 | (b - (k2 | c))``.
+Hz only here, at the plotting edge.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from lti.paper import ROAD_CASES
+from lti.presets import LAYOUTS
+from lti.road import Road
+from lti.spectrum import output_psd, to_one_sided_hz
+from lti.vehicle import HalfCar
+
+from .study import run_study
+
+__all__ = ["main"]
+
+SHOW = (("S1", "S1(N)"), ("S2", "S2(N)"), ("S3b", "S3(N), b - (k2 | c)"))
+QUANT = ((0, "body acceleration", "m/s^2"), (1, "pitch acceleration", "rad/s^2"))
+
+
+def _welch(y, fs):
+    from scipy.signal import welch
+
+    f, P = welch(y, fs=fs, nperseg=2048, axis=-1)
+    return f, P.mean(axis=0) if P.ndim > 1 else P
+
+
+def main(argv=None) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--out", default="reports")
+    p.add_argument("--duration", type=float, default=600.0)
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    st = run_study(args.duration, fluid_sets=("table4",), layouts=("S1", "S2", "S3b"),
+                   linear=("S0", "S1", "S2", "S3b"))
+    t = st.result.t
+    fs = 1 / (t[1] - t[0])
+    v = HalfCar()
+    win = (t >= 100.0) & (t < 105.0)
+    names = {0: "fig4_body_time", 1: "fig5_pitch_time"}
+    for k, label, unit in QUANT:
+        fig, axes = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)
+        for ax, case in zip(axes.ravel(), ROAD_CASES):
+            ax.plot(t[win], st.y("S0", case, "linear")[0, win, k], "k", lw=1.2, label="S0")
+            for name, lab in SHOW:
+                ax.plot(t[win], st.y(name, case, "table4")[0, win, k], lw=0.9, label=lab)
+            ax.set_title(f"{case}: {label}", fontsize=10)
+            ax.set_ylabel(unit)
+            ax.grid(alpha=0.3)
+        for ax in axes[1]:
+            ax.set_xlabel("time (s)")
+        axes[0, 0].legend(fontsize=8, ncol=2)
+        fig.suptitle(f"Fig {4 + k} recreated: S0 against the fluid-inerter layouts "
+                     "(Table 4 parameters, same road)")
+        fig.tight_layout()
+        fig.savefig(out / f"{names[k]}.png", dpi=110)
+        plt.close(fig)
+
+    for k, label, unit in QUANT:
+        # Figs 6 / 8: S0 against S_i(N), four road cases
+        fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+        for ax, case in zip(axes.ravel(), ROAD_CASES):
+            grade, u = ROAD_CASES[case]
+            road = Road.iso(grade)
+            f, P = _welch(st.y("S0", case, "linear")[:, :, k], fs)
+            sel = (f > 0.1) & (f < 30)
+            line, = ax.loglog(f[sel], P[sel], "k", lw=1.0, label="S0 simulated (Welch)")
+            S = to_one_sided_hz(output_psd(v, LAYOUTS["S0"].front, LAYOUTS["S0"].rear, road,
+                                           u, 2 * np.pi * f[sel]))[:, k]
+            ax.loglog(f[sel], S, "k--", lw=0.8, label="S0 analytic |H|²S")
+            for name, lab in SHOW:
+                f, P = _welch(st.y(name, case, "table4")[:, :, k], fs)
+                line, = ax.loglog(f[sel], P[sel], lw=0.9, label=f"{lab} (Welch)")
+                lay = LAYOUTS[name]
+                S = to_one_sided_hz(output_psd(v, lay.front, lay.rear, road, u,
+                                               2 * np.pi * f[sel]))[:, k]
+                ax.loglog(f[sel], S, "--", color=line.get_color(), lw=0.7,
+                          label=f"{name} analytic (ideal)")
+            ax.set_title(f"{case}: {label}", fontsize=10)
+            ax.set_ylabel(f"PSD (({unit})²/Hz)")
+            ax.grid(True, which="both", alpha=0.3)
+        for ax in axes[1]:
+            ax.set_xlabel("frequency (Hz)")
+        axes[0, 0].legend(fontsize=6.5, ncol=2)
+        n = 6 if k == 0 else 8
+        fig.suptitle(f"Fig {n} recreated: {label} PSD, S0 against S_i(N)")
+        fig.tight_layout()
+        fig.savefig(out / f"fig{n}_{'body' if k == 0 else 'pitch'}_psd.png", dpi=110)
+        plt.close(fig)
+
+        # Figs 7 / 9: each S_i against S_i(N), C20
+        fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), sharey=True)
+        case = "C20"
+        grade, u = ROAD_CASES[case]
+        road = Road.iso(grade)
+        for ax, (name, lab) in zip(axes, SHOW):
+            lay = LAYOUTS[name]
+            f, PL = _welch(st.y(name, case, "linear")[:, :, k], fs)
+            _, PN = _welch(st.y(name, case, "table4")[:, :, k], fs)
+            sel = (f > 0.1) & (f < 30)
+            ax.loglog(f[sel], PL[sel], lw=1.0, label=f"{name} ideal (Welch)")
+            ax.loglog(f[sel], PN[sel], lw=1.0, label=f"{lab} (Welch)")
+            S = to_one_sided_hz(output_psd(v, lay.front, lay.rear, road, u,
+                                           2 * np.pi * f[sel]))[:, k]
+            ax.loglog(f[sel], S, "k--", lw=0.7, label=f"{name} analytic |H|²S")
+            ax.axvline(3.0, color="grey", lw=0.6, ls=":")
+            ax.set_title(f"{lab} vs {name}, {case}", fontsize=10)
+            ax.set_xlabel("frequency (Hz)")
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=7)
+        axes[0].set_ylabel(f"PSD (({unit})²/Hz)")
+        n = 7 if k == 0 else 9
+        fig.suptitle(f"Fig {n} recreated: {label}, ideal against fluid inerter (dotted: 3 Hz)")
+        fig.tight_layout()
+        fig.savefig(out / f"fig{n}_{'body' if k == 0 else 'pitch'}_psd_N.png", dpi=110)
+        plt.close(fig)
+    print(f"wrote {out}/fig4_*.png ... fig9_*.png")
+
+
+if __name__ == "__main__":
+    main()
