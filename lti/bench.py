@@ -58,6 +58,7 @@ def bench_rms(lines: list[str]) -> None:
               "", "| layout | states | batched, 1 thread (µs/design) | batched, 2 threads "
               "(µs/design) | `ss` + `system_norm` (µs/design) | speed-up (2 threads) |",
               "|---|---|---|---|---|---|"]
+    best = {}
     for name in ("S0", "S1", "S2", "S3"):
         net, p, q = swarm(name, 64)
         t1, _ = timeit(lambda net=net, p=p, q=q: rms_batch(v, net, p, net, q, road, u,
@@ -75,8 +76,15 @@ def bench_rms(lines: list[str]) -> None:
 
         to, _ = timeit(obvious, 3)
         n_states = build_model(v, net, p[:1], net, q[:1]).n_states + 2
+        best[name] = min(t1, t2) / 64 * 1e6
         lines.append(f"| {name} | {n_states} | {t1 / 64 * 1e6:.1f} | {t2 / 64 * 1e6:.1f} | "
                      f"{to / 8 * 1e6:.0f} | {to / 8 / (t2 / 64):.0f}x |")
+    net, p, q = swarm("S3", 640)
+    t1, _ = timeit(lambda: rms_batch(v, net, p, net, q, road, u, threads=1), 5)
+    t2, _ = timeit(lambda: rms_batch(v, net, p, net, q, road, u, threads=2), 5)
+    lines += ["", f"A larger batch amortises the Python overhead and lets both cores work: S3 with "
+              f"640 designs takes {t1 / 640 * 1e6:.1f} µs/design on 1 thread and "
+              f"{t2 / 640 * 1e6:.1f} µs/design on 2 threads."]
     # where the time goes, S3
     net, p, q = swarm("S3", 64)
     m = build_model(v, net, p, net, q)
@@ -85,7 +93,10 @@ def bench_rms(lines: list[str]) -> None:
     lines += ["", f"Where the time goes (S3, 64 designs, 1 thread): model assembly "
               f"{tb / 64 * 1e6:.1f} µs/design, LAPACK `geev` on the {m.n_states}-state vehicle "
               f"matrix alone {te / 64 * 1e6:.1f} µs/design; the rest is the elementwise "
-              "Lyapunov solve in eigen-coordinates.", ""]
+              "Lyapunov solve in eigen-coordinates. Target 30 µs/design for a 64-design swarm: "
+              + (", ".join(f"{k} {'met' if t <= 30 else 'missed'} ({t:.0f} µs)"
+                           for k, t in best.items()))
+              + "; where it is missed, `geev` alone takes most of the budget.", ""]
 
 
 SECTIONS = [bench_rms]

@@ -14,8 +14,8 @@ and ``P = P0``.  Output variances are ``diag(C P C^T)``.
 
 The batched path diagonalises ``A = V diag(lambda) V^-1`` once per design and solves all
 three equations elementwise, ``P~_ij = -Q~_ij / (lambda_i + conj(lambda_j))``, with
-``e^{A tau}`` for free.  Designs whose eigenvector matrix is ill-conditioned
-(``cond > 1e8``) fall back to scipy's Bartels-Stewart solver and ``expm``.
+``e^{A tau}`` for free.  Designs whose eigenvector matrix is ill-conditioned (a random-probe
+estimate of ``cond(V)`` above 1e7) fall back to scipy's Bartels-Stewart solver and ``expm``.
 
 Stability: a design whose largest eigenvalue real part is not below
 ``-1e-9 (1 + max|lambda|)`` is unstable or marginally stable and has no stationary RMS:
@@ -43,7 +43,9 @@ __all__ = [
     "rms",
 ]
 
-_COND_MAX = 1e8
+_COND_MAX = 1e7  # on the probe estimate of cond(V), which is a lower bound
+#: fixed random probe for the condition estimate (deterministic)
+_PROBE = np.random.default_rng(20240229).standard_normal(256)
 _STAB_TOL = 1e-9
 
 
@@ -117,11 +119,6 @@ def delayed_covariance(A, B1, B2, tau: float, independent: bool = False) -> np.n
     return P0 + EX + EX.T
 
 
-def _quad(u, L, v):
-    """``sum_ij u_pi L_ij conj(v_pj)`` for stacks: u, v (k, p, n), L (k, n, n)."""
-    return np.sum((u @ L) * v.conj(), axis=-1)
-
-
 def _road_variances(Av, E, C, D, alpha, sigma, tau, independent):
     """Output variances of the vehicle driven by the two road filters (batched, by eig).
 
@@ -140,25 +137,34 @@ def _road_variances(Av, E, C, D, alpha, sigma, tau, independent):
         return out, fallback
     idx = np.flatnonzero(stable)
     lam, V = lam[idx], V[idx]
-    W = np.linalg.inv(V)
-    WE = W @ E[idx]  # (k, n, 2)
+    k, p = len(idx), C.shape[1]
+    # V^-1 is needed only on E's two columns; a third, random column estimates ||V^-1||
+    probe = np.broadcast_to(_PROBE[:n, None], (k, n, 1))
+    WEr = np.linalg.solve(V, np.concatenate([E[idx], probe], axis=2))
+    WE = WEr[:, :, :2]
     CV = C[idx] @ V  # (k, p, n)
     shift = 1.0 / (lam + alpha)  # (k, n)
-    # eigen-coordinates of the noise inputs and the outputs of the augmented system
-    b = np.empty((len(idx), n + 2, 2), dtype=complex)
-    b[:, :n, :] = sigma * WE * shift[:, :, None]
-    b[:, n:, :] = sigma * np.eye(2)
-    Ct = np.empty((len(idx), C.shape[1], n + 2), dtype=complex)
+    # eigen-coordinates of the noise inputs (b) and the outputs (Ct) of the augmented system
+    Ct = np.empty((k, p, n + 2), dtype=complex)
     Ct[:, :, :n] = CV
     Ct[:, :, n:] = D[idx] - (CV * shift[:, None, :]) @ WE
-    lam_a = np.concatenate([lam, np.full((len(idx), 2), -alpha)], axis=1)
-    L = -1.0 / (lam_a[:, :, None] + lam_a.conj()[:, None, :])
-    u1 = Ct * b[:, None, :, 0]
-    u2 = Ct * b[:, None, :, 1]
-    var = (_quad(u1, L, u1) + _quad(u2, L, u2)).real
+    lam_a = np.concatenate([lam, np.full((k, 2), -alpha)], axis=1)
+    L = -1.0 / (lam_a[:, :, None] + lam_a.conj()[:, None, :])  # Hermitian
+    U = np.empty((k, 2 * p, n + 2), dtype=complex)  # [u1; u2] = Ct * b1, Ct * b2
+    U[:, :p, :n] = CV * (sigma * WE[:, :, 0] * shift)[:, None, :]
+    U[:, p:, :n] = CV * (sigma * WE[:, :, 1] * shift)[:, None, :]
+    U[:, :p, n:] = Ct[:, :, n:] * np.array([sigma, 0.0])
+    U[:, p:, n:] = Ct[:, :, n:] * np.array([0.0, sigma])
+    UL = U @ L
+    Uc = U.conj()
+    var = np.sum(UL * Uc, axis=-1).real
+    var = var[:, :p] + var[:, p:]
     if not independent:
-        var += 2.0 * _quad(u1 * np.exp(lam_a * tau)[:, None, :], L, u2).real
-    cond = np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(W, axis=(1, 2))
+        # sum_ij u1_i e^{lam_i tau} L_ij conj(u2_j) = sum_i u1_i e^{lam_i tau} conj((u2 L)_i)
+        var += 2.0 * np.sum(U[:, :p] * np.exp(lam_a * tau)[:, None, :] * UL[:, p:].conj(),
+                            axis=-1).real
+    cond = (np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(WEr[:, :, 2], axis=1)
+            / np.linalg.norm(_PROBE[:n]))
     bad = (cond > _COND_MAX) | (np.abs(lam + alpha).min(axis=1) < 1e-6 * alpha)
     out[idx] = var
     fallback[idx[bad]] = True

@@ -416,7 +416,7 @@ def simulate(cases: list[Case], duration: float, *, dt: float = DEFAULT_DT, seed
         step += k
     X = Xc[:, :, 0]
     if not np.all(np.isfinite(X)):
-        raise FloatingPointError("simulation diverged: reduce dt or check the parameters")
+        raise ValueError("simulation diverged: reduce dt or check the parameters")
     batch_ms /= per_batch
     ncase, ns = len(cases), len(seeds)
     ms = batch_ms.reshape(ncase, ns * batches, 6).mean(axis=1)

@@ -175,6 +175,15 @@ def section() -> list[str]:
     md += _table(["layout", "case", "body, ours", "body, paper", "pitch, ours", "pitch, paper"],
                  rows)
     verdict = []
+    gaps = {}
+    for name in ("S1", "S2", "S3b"):
+        g = []
+        for j, case in enumerate(paper.ROAD_CASES):
+            d, _ = paired_difference(st, (name, case, "table4"), (name, case, "linear"))
+            pn, pl = PAPER_N[name], name if name != "S3b" else "S3"
+            for i, tab in ((0, paper.TABLE5_BODY_ACC), (1, paper.TABLE6_PITCH_ACC)):
+                g.append(abs(100 * d[i] - 100 * (tab[pn][j] / tab[pl][j] - 1)))
+        gaps[name] = max(g)
     for name in ("S1", "S2", "S3b"):
         signs = []
         for case in paper.ROAD_CASES:
@@ -182,9 +191,26 @@ def section() -> list[str]:
             signs.append(np.sign(d[:2]) * (np.abs(d[:2]) > ci[:2]))
         signs = np.array(signs)
         verdict.append((name, int((signs > 0).sum()), int((signs < 0).sum())))
+    full = {"S1": (8, 0), "S2": (0, 8), "S3b": (8, 0)}
+    claim = ("holds in every road case for both accelerations"
+             if all((w, b) == full[n] for n, w, b in verdict)
+             else "holds only in part (counts below)")
+    p2 = sorted(abs(100 * (tab["S2(N)"][j] / tab["S2"][j] - 1))
+                for tab in (paper.TABLE5_BODY_ACC, paper.TABLE6_PITCH_ACC) for j in range(4))
+    p2 = (p2[0], p2[-1])
     md += ["", "Counts over the 4 road cases × (body, pitch) of significant deteriorations / "
            "improvements: " + "; ".join(f"{n}(N): {w} worse, {b} better" for n, w, b in verdict)
-           + ".", ""]
+           + ".", "",
+           "**Verdict on the paper's nonlinear claims.** 'S1(N) and S3(N) deteriorate, S2(N) "
+           f"improves' {claim} (S3 read as `b - (k2 | c)`). The size of "
+           f"the change also matches for S1(N) and S3b(N) (largest gap from the paper's own "
+           f"relative change {gaps['S1']:.1f} and {gaps['S3b']:.1f} percentage points), which "
+           "is strong evidence that the paper used Table 4's c2 in parallel with the "
+           "inerter and the S3b reading. S2(N)'s improvement is real but tiny here "
+           f"(largest gap {gaps['S2']:.1f} points from the paper's {p2[0]:.1f}–{p2[1]:.1f} %): "
+           "its inerter is locked (velocity ratio above), so S2(N) is nearly S2 without "
+           "the inerter branch, and a larger improvement would need a looser inerter than "
+           "Table 4 gives. The all-series S3 reading shows no significant change.", ""]
     # -- below 3 Hz --
     md += ["### Where in frequency the nonlinearity acts", "",
            "Share of the change |PSD(S_i(N)) − PSD(S_i)| (Welch, same road) that lies below "

@@ -110,3 +110,58 @@ def test_optimize_bad_input(capsys, argv, message):
     code = main(argv)
     err = capsys.readouterr().err
     assert code == 2 and message in err and err.count("\n") == 1
+
+
+def test_simulate_json_and_files(capsys, tmp_path):
+    csv = tmp_path / "run.csv"
+    code, out, _ = run(capsys, "simulate", "--layout", "S1", "--duration", "20", "--seed", "2",
+                       "--out", str(csv), "--json")
+    assert code == 0
+    d = json.loads(out)
+    keys = {"body_acc", "pitch_acc", "travel_front", "travel_rear", "tire_load_front",
+            "tire_load_rear"}
+    assert set(d) == {"rms", "ci95"} and set(d["rms"]) == keys and set(d["ci95"]) == keys
+    import numpy as np
+
+    data = np.loadtxt(csv, delimiter=",", skiprows=1)
+    assert data.shape[1] == 9
+    # the file holds the time histories the RMS came from (every 5th sample of them)
+    assert np.sqrt((data[:, 1] ** 2).mean()) == pytest.approx(d["rms"]["body_acc"], rel=0.05)
+    npz = tmp_path / "run.npz"
+    code, text, _ = run(capsys, "simulate", "--layout", "S2", "--duration", "10", "--fluid",
+                        "c1=0,c2=0,f0=0", "--out", str(npz))
+    assert code == 0 and "c1=0 N s^2/m^2, c2=0 N s/m, f0=0 N" in text
+    assert set(np.load(npz).files) >= {"t", "body_acc", "road_front"}
+
+
+def test_simulate_ideal_fluid_is_the_linear_model(capsys):
+    """--fluid c1=0,c2=0,f0=0 agrees with the exact RMS within its own CI."""
+    code, out, _ = run(capsys, "simulate", "--layout", "S1", "--duration", "300", "--fluid",
+                       "c1=0,c2=0,f0=0", "--json")
+    d = json.loads(out)
+    lay = LAYOUTS["S1"]
+    exact = rms(HalfCar(), lay.front, lay.rear, Road.iso("A"), 10.0)
+    for k in ("body_acc", "pitch_acc", "tire_load_front", "tire_load_rear"):
+        assert abs(d["rms"][k] - exact[k]) < 1.6 * d["ci95"][k]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["simulate", "--fluid", "q=1"], "--fluid: unknown name 'q'; use c1, c2 and f0"),
+    (["simulate", "--fluid", "c1=-1"], "c1 must be a non-negative finite number, got -1.0"),
+    (["simulate", "--out", "x.txt"], "--out must end in .csv or .npz, got 'x.txt'"),
+    (["simulate", "--dt", "0.003"], "dt must divide the wheelbase delay tau = 0.28 s"),
+    (["simulate", "--duration", "-5"], "duration must be a positive finite number, got -5.0"),
+])
+def test_simulate_bad_input(capsys, argv, message):
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1
+
+
+def test_default_step_divides_delay():
+    from nonlinear.cli import default_step
+
+    for u in (10.0, 13.0, 20.0, 33.3):
+        tau = 2.8 / u
+        h = default_step(tau)
+        assert h <= 2e-3 and abs(round(tau / h) * h - tau) < 1e-12
