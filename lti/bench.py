@@ -56,7 +56,7 @@ def bench_rms(lines: list[str]) -> None:
               "python-control `ss` plus `system_norm(p=2)` per output per design (which cannot "
               "even represent the delay, so it is timed on the easier independent-input problem).",
               "", "| layout | states | batched, 1 thread (µs/design) | batched, 2 threads "
-              "(µs/design) | `ss` + `system_norm` (µs/design) | speed-up (2 threads) |",
+              "(µs/design) | `ss` + `system_norm` (µs/design) | speed-up (best of ours) |",
               "|---|---|---|---|---|---|"]
     best = {}
     for name in ("S0", "S1", "S2", "S3"):
@@ -78,7 +78,7 @@ def bench_rms(lines: list[str]) -> None:
         n_states = build_model(v, net, p[:1], net, q[:1]).n_states + 2
         best[name] = min(t1, t2) / 64 * 1e6
         lines.append(f"| {name} | {n_states} | {t1 / 64 * 1e6:.1f} | {t2 / 64 * 1e6:.1f} | "
-                     f"{to / 8 * 1e6:.0f} | {to / 8 / (t2 / 64):.0f}x |")
+                     f"{to / 8 * 1e6:.0f} | {to / 8 / (min(t1, t2) / 64):.0f}x |")
     net, p, q = swarm("S3", 640)
     t1, _ = timeit(lambda: rms_batch(v, net, p, net, q, road, u, threads=1), 5)
     t2, _ = timeit(lambda: rms_batch(v, net, p, net, q, road, u, threads=2), 5)

@@ -173,7 +173,7 @@ def _road_variances(Av, E, C, D, alpha, sigma, tau, independent):
 
 def rms_batch(vehicle: HalfCar, front: Network | str, front_params, rear: Network | str,
               rear_params, road: Road, speed: float, *, independent: bool = False,
-              threads: int = 2) -> np.ndarray:
+              threads: int | None = None) -> np.ndarray:
     """Exact RMS of the six outputs for many designs at once.
 
     Parameters
@@ -187,8 +187,9 @@ def rms_batch(vehicle: HalfCar, front: Network | str, front_params, rear: Networ
         m/s.
     independent : bool
         Independent front and rear road inputs instead of the wheelbase delay.
-    threads : int
-        Worker threads.
+    threads : int, optional
+        Worker threads; by default 2 for batches of 256 designs or more (where the second
+        core pays off, see ``reports/bench.md``), else 1.
 
     Returns
     -------
@@ -206,6 +207,8 @@ def rms_batch(vehicle: HalfCar, front: Network | str, front_params, rear: Networ
                                independent)
 
     N = m.A.shape[0]
+    if threads is None:
+        threads = 2 if N >= 256 else 1
     if threads > 1 and N >= 16 * threads:
         parts = np.array_split(np.arange(N), threads)
         res = list(_executor(threads).map(chunk, parts))

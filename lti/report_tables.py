@@ -449,8 +449,8 @@ def bench_sections():
                   f"| the same 4 x 8,040 evaluations by that time simulation (extrapolated) | "
                   f"{t_sim * 4 * 8040 / 3600:.1f} h |",
                   f"| `make tables` as a whole, in-process (two PSO runs per layout, all tables, "
-                  f"sweeps, figure, and the 52 + 8 fluid-inerter simulations of the (N) rows) | "
-                  f"{t_tab:.1f} s |", ""]
+                  "sweeps, figure, and the 52 simulated cases of the (N) study plus 8 for "
+                  f"the friction sweep, 600 s each) | {t_tab:.1f} s |", ""]
 
     return [bench_optimisation]
 

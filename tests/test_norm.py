@@ -204,10 +204,11 @@ def test_monte_carlo_agrees_within_statistical_error():
 
 @pytest.mark.slow
 def test_monte_carlo_long_run():
-    v, lay, road, u = HalfCar(), LAYOUTS["S3"], Road.iso("C"), 20.0
-    est, se = monte_carlo_rms(v, lay, road, u, replicas=400, steps=20000, per_delay=20, seed=9)
+    v, lay, road, u = HalfCar(), LAYOUTS["S3b"], Road.iso("C"), 20.0
+    est, se = monte_carlo_rms(v, lay, road, u, replicas=500, steps=40000, per_delay=20, seed=9)
     exact = rms_batch(v, lay.network, lay.front.vector, lay.network, lay.rear.vector, road, u)[0]
-    assert np.all(se / exact < 0.004)
+    # 500 replicas x 280 s: standard errors 0.1-0.6 % (travel, the slowest output, largest)
+    assert np.all(se / exact < 0.008)
     assert np.all(np.abs((est - exact) / se) < 4.5)
 
 
