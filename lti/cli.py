@@ -140,7 +140,7 @@ def cmd_optimize(args) -> int:
                                            independent=args.independent),
         options=opts, seed=args.seed, bounds=_parse_bounds(args.bounds))
     r = obj.rms(res.x)[0]
-    if not np.all(np.isfinite(r)):
+    if not np.all(np.isfinite(r)):  # pragma: no cover - positive designs are stable
         raise ValueError("no stable design was found inside the bounds")
     rms_d = dict(zip(OUTPUTS, (float(x) for x in r)))
     if args.json:

@@ -357,7 +357,8 @@ def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options,
            "so the body modes are barely damped (J = "
            f"{float(fitness(res_paper['S3']['A10'], base['A10'])[0]):.1f}). "
            f"Read as `b - (k2 | c)` (S3b) it is within {e3['S3b']:.1f} % on average. "
-           "**S3b is the reading that reproduces the paper.**", ""]
+           f"**{'S3b' if e3['S3b'] < e3['S3'] else 'S3'} is the reading that reproduces the "
+           "paper.**", ""]
 
     # -- travel condition --
     md += ["## The travel condition (NOTES point 11)", ""]

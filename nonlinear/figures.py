@@ -51,7 +51,8 @@ def main(argv=None) -> None:
     t = st.result.t
     fs = 1 / (t[1] - t[0])
     v = HalfCar()
-    win = (t >= 100.0) & (t < 105.0)
+    t0 = t[0] + min(80.0, 0.5 * args.duration)
+    win = (t >= t0) & (t < t0 + 5.0)
     names = {0: "fig4_body_time", 1: "fig5_pitch_time"}
     for k, label, unit in QUANT:
         fig, axes = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)

@@ -180,3 +180,26 @@ def test_batched_simulation_equals_single_free_response():
         y = ref @ d[b].C.T
         np.testing.assert_allclose(res.y[b, 0, :, :6], y[: res.y.shape[2]], rtol=1e-9,
                                    atol=1e-12)
+
+
+def test_more_errors():
+    import warnings
+
+    from nonlinear.study import fluid_for
+
+    lay = LAYOUTS["S3b"]
+    c = Case("x", lay.front, lay.rear, Road.iso("A"), 10.0)
+    with pytest.raises(ValueError, match="duration must hold at least 20 steps of dt"):
+        simulate([c], 0.01)
+    c20 = Case("y", lay.front, lay.rear, Road.iso("A"), 20.0)
+    with pytest.raises(ValueError, match="noise_dt needs all cases on the same road filter"):
+        simulate([c, c20], 1.0, dt=2e-3, noise_dt=1e-3)
+    with pytest.raises(ValueError, match="fluid mode must be one of table4, geometry"):
+        fluid_for("S1", "other")
+    # an explicit step far too long for a huge quadratic damping diverges: a clear error
+    bad = Case("z", lay.front, lay.rear, Road.iso("H"), 10.0,
+               fluid=FluidParams(c1=1e9, f0=1e5))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        with pytest.raises(ValueError, match="simulation diverged: reduce dt"):
+            simulate([bad], 20.0, dt=0.028, burn_in=0.0)
