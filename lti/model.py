@@ -77,6 +77,7 @@ class HalfCarModel:
 
     @property
     def n_states(self) -> int:
+        """Number of states n."""
         return self.A.shape[1]
 
 

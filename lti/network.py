@@ -53,6 +53,7 @@ class Element:
 
     @property
     def kind(self) -> str:
+        """``"k"``, ``"c"`` or ``"b"``."""
         return self.name[0]
 
     def __str__(self) -> str:
@@ -245,6 +246,7 @@ class StrutRealization:
 
     @property
     def order(self) -> int:
+        """Number of states m of the proper remainder."""
         return self.A.shape[1]
 
 
@@ -465,6 +467,7 @@ class Strut:
         return np.array([v for _, v in self.values])
 
     def as_dict(self) -> dict:
+        """``{name: value}`` in SI units (N/m, N s/m, kg)."""
         return dict(self.values)
 
     def replace(self, **changes: float) -> Strut:

@@ -67,6 +67,7 @@ def _fmt(x, nd=4):
 
 
 def optimise_all(cfg: Config, options=PSOOptions(), travel="off", seed=SEED):
+    """PSO of every layout in :data:`OPT_LAYOUTS` on A10 under ``cfg``."""
     out = {}
     for name in OPT_LAYOUTS:
         obj, res, f, r = optimize_layout(

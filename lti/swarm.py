@@ -226,9 +226,11 @@ class Objective:
 
     @property
     def dim(self) -> int:
+        """Number of optimised values (front then rear)."""
         return 2 * len(self.network.names)
 
     def rms(self, X) -> np.ndarray:
+        """Exact RMS (N, 6) of designs ``X`` (N, dim), SI units."""
         X = np.atleast_2d(X)
         p = len(self.network.names)
         return rms_batch(self.vehicle, self.network, X[:, :p], self.network, X[:, p:],
@@ -238,6 +240,7 @@ class Objective:
         return fitness(self.rms(X), self.baseline, self.weights, self.travel)
 
     def split(self, x) -> tuple[Strut, Strut]:
+        """Front and rear :class:`~lti.network.Strut` of a position ``x``."""
         p = len(self.network.names)
         names = self.network.names
         return (Strut(self.network, dict(zip(names, x[:p]))),

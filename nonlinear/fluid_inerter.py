@@ -107,10 +107,12 @@ class FluidParams:
 
     @property
     def ideal(self) -> bool:
+        """No parasitic terms at all."""
         return self.c1 == 0.0 and self.c2 == 0.0 and self.f0 == 0.0
 
     @property
     def linear(self) -> bool:
+        """Only the linear parasitic damping ``c2``."""
         return self.c1 == 0.0 and self.f0 == 0.0
 
 

@@ -90,6 +90,7 @@ class NodeModel:
 
     @property
     def n_states(self) -> int:
+        """Number of states n."""
         return self.A.shape[0]
 
 

@@ -76,6 +76,8 @@ def nonlinear_force(v, c1, f0, veps):
 
 @dataclass
 class Discrete:
+    """Step matrices of one case for a fixed step (see :func:`discretise`)."""
+
     Phi: np.ndarray
     G0: np.ndarray
     G1h: np.ndarray

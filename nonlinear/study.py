@@ -59,10 +59,12 @@ class Study:
     seeds: tuple
 
     def rms(self, layout, case, fluid):
+        """(RMS (6,), 95 % CI half-width (6,)) of one run, SI units."""
         i = self.index[(layout, case, fluid)]
         return self.result.rms[i], self.result.ci95[i]
 
     def y(self, layout, case, fluid):
+        """Stored samples (seeds, samples, columns) of one run."""
         return self.result.y[self.index[(layout, case, fluid)]]
 
 
