@@ -55,7 +55,8 @@ def bench_rms(lines: list[str]) -> None:
               "of 64 random designs inside the paper's bounds, against the obvious approach: "
               "python-control `ss` plus `system_norm(p=2)` per output per design (which cannot "
               "even represent the delay, so it is timed on the easier independent-input problem).",
-              "", "| layout | states (with the 2 road filters) | batched, 1 thread (µs/design) | batched, 2 threads "
+              "", "| layout | states (with the 2 road filters) | batched, 1 thread (µs/design) "
+              "| batched, 2 threads "
               "(µs/design) | `ss` + `system_norm` (µs/design) | speed-up (best of ours) |",
               "|---|---|---|---|---|---|"]
     best = {}

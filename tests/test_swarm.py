@@ -129,3 +129,11 @@ def test_optimum_beats_papers_table_3(name):
                                      progress=False)
     paper_x = np.concatenate([lay.front.vector, lay.rear.vector])  # Table 3 inputs
     assert res.f <= obj(paper_x)[0]
+
+
+def test_progress_bar_when_asked(capsys):
+    r = pso(sphere, -np.ones(2), np.ones(2), PSOOptions(5, 7), seed=0, progress=True)
+    err = capsys.readouterr().err
+    assert "PSO" in err and r.history.size == 8
+    pso(sphere, -np.ones(2), np.ones(2), PSOOptions(5, 7), seed=0)  # not a TTY: silent
+    assert capsys.readouterr().err == ""
