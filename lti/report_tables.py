@@ -11,13 +11,12 @@ import argparse
 import csv
 import math
 import time
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from . import paper
-from .fitness import Weights, fitness, travel_violation
+from .fitness import fitness
 from .model import OUTPUTS
 from .network import Strut
 from .norm import rms
@@ -26,7 +25,7 @@ from .road import DEFAULT_N1, Road
 from .swarm import PSOOptions, optimize_layout
 from .vehicle import HalfCar
 
-__all__ = ["main", "Config", "evaluate", "bench_sections"]
+__all__ = ["main", "Config", "evaluate", "bench_sections", "md_table"]
 
 SEED = 2024
 OPT_LAYOUTS = ("S1", "S2", "S3", "S3b")
@@ -92,7 +91,8 @@ def paper_error(cfg: Config, names=("S0", "S1", "S2", "S3b")):
     return errs
 
 
-def _table(header, rows):
+def md_table(header, rows) -> list[str]:
+    """Markdown table lines from a header and rows of cells."""
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
     return lines
@@ -144,7 +144,7 @@ def build(out: Path, options=PSOOptions(), nonlinear_rows=None, nonlinear_sectio
             of, orr = f.as_dict()[name], r.as_dict()[name]
             rows3.append([n, name, f"{of:.0f} / {orr:.0f}", f"{pf[name]:.0f} / {pr[name]:.0f}"])
             csv3.append([n, name, of, orr, pf[name], pr[name]])
-    md += _table(["layout", "element", "ours (opt) front / rear", "paper Table 3 front / rear"],
+    md += md_table(["layout", "element", "ours (opt) front / rear", "paper Table 3 front / rear"],
                  rows3)
     md += ["", "Units: springs N/m, dampers N s/m, inerters kg. Ours with the travel penalty "
            "(RMS travel no larger than S0's, `travel=\"penalty\"`):", ""]
@@ -154,7 +154,7 @@ def build(out: Path, options=PSOOptions(), nonlinear_rows=None, nonlinear_sectio
         vals = ", ".join(f"{k}={f.as_dict()[k]:.0f}/{r.as_dict()[k]:.0f}"
                          for k in LAYOUTS[n].network.names)
         rowsp.append([n, vals, f"{res.f:.4f}"])
-    md += _table(["layout", "front/rear", "J (penalised)"], rowsp)
+    md += md_table(["layout", "front/rear", "J (penalised)"], rowsp)
     _write_csv(out / "table3.csv", ["layout", "element", "ours_front", "ours_rear",
                                     "paper_front", "paper_rear"], csv3)
 
@@ -180,7 +180,7 @@ def build(out: Path, options=PSOOptions(), nonlinear_rows=None, nonlinear_sectio
                 rows.append([n, case, "", "", f"{_fmt(mean)} ± {ci:.4f}",
                              f"{pct(mean, pv):+.1f}%", _fmt(pv)])
                 crow.append([n, case, mean, math.nan, pv])
-        md += _table(["layout", "case", "ours (opt)", "Δ", "ours (T3)", "Δ", "paper"], rows)
+        md += md_table(["layout", "case", "ours (opt)", "Δ", "ours (T3)", "Δ", "paper"], rows)
         _write_csv(out / f"{fname}.csv", ["layout", "case", "ours_opt", "ours_table3", "paper"],
                    crow)
 
@@ -200,7 +200,7 @@ def build(out: Path, options=PSOOptions(), nonlinear_rows=None, nonlinear_sectio
                     cells.insert(0, "")
                     crow.append([n, case, "", "", t3[idx[0]], t3[idx[1]]])
                 rows.append([n, case, *cells])
-        md += _table(["layout", "case", "ours (opt)", "ours (T3)"], rows)
+        md += md_table(["layout", "case", "ours (opt)", "ours (T3)"], rows)
         _write_csv(out / f"{fname}.csv", ["layout", "case", "opt_front", "opt_rear",
                                           "table3_front", "table3_rear"], crow)
 
@@ -213,7 +213,7 @@ def build(out: Path, options=PSOOptions(), nonlinear_rows=None, nonlinear_sectio
             jo = J(res_opt[n][case], case) if n in res_opt else math.nan
             rows.append([n, case, "" if math.isnan(jo) else f"{jo:.4f}", f"{jt:.4f}"])
             crow.append([n, case, jo, jt])
-    md += _table(["layout", "case", "ours (opt)", "ours (T3)"], rows)
+    md += md_table(["layout", "case", "ours (opt)", "ours (T3)"], rows)
     _write_csv(out / "J.csv", ["layout", "case", "J_opt", "J_table3"], crow)
 
     # ---- conclusion (1) ----
@@ -238,7 +238,7 @@ def build(out: Path, options=PSOOptions(), nonlinear_rows=None, nonlinear_sectio
             row.append(f"{100 * (1 - nb / base['C20'][0]):.1f} / "
                        f"{100 * (1 - npi / base['C20'][1]):.1f}")
         rows.append(row)
-    md += _table(["layout", "paper claims (body / pitch)", "paper's arithmetic",
+    md += md_table(["layout", "paper claims (body / pitch)", "paper's arithmetic",
                   "ours, linear (opt)", "ours, linear (T3)"]
                  + (["ours, fluid S_i(N) (T3, Table 4)"] if nonlinear_conclusion else []), rows)
     if nonlinear_rows:
@@ -284,7 +284,7 @@ def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options,
     tr = [pct(res_paper[n]["A10"][i], base["A10"][i]) for n in ("S1", "S2", "S3b")
           for i in (2, 3)]
     md += ["## Assumptions the paper leaves open, and our choices", ""]
-    md += _table(["NOTES", "question", "our choice", "why"], [
+    md += md_table(["NOTES", "question", "our choice", "why"], [
         ["1", "pitch sign of eq (2)", "eq (4) as printed, eq (2) derived: I φ'' = a F_f − b F_r",
          "virtual work / Lagrange (tested); the printed eq (2) is not consistent with eq (4)"],
         ["2, 3", "eq (7) c·displacement, eq (8) F_b2f", "dampers act on velocity; F_b3f",
@@ -322,7 +322,7 @@ def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options,
         e = paper_error(c, ("S0", "S1", "S2", "S3", "S3b"))
         rows.append([label] + [f"{e[n]:.1f}" for n in ("S0", "S1", "S2", "S3", "S3b")]
                     + [f"{np.mean([e[n] for n in ('S0', 'S1', 'S2', 'S3b')]):.1f}"])
-    md += _table(["variant", "S0", "S1", "S2", "S3", "S3b", "mean S0–S2, S3b"], rows)
+    md += md_table(["variant", "S0", "S1", "S2", "S3", "S3b", "mean S0–S2, S3b"], rows)
 
     # best-fit tyre stiffness for S0 body acc on A10 (a diagnostic, not used anywhere)
     def s0_err(logk):
@@ -345,7 +345,7 @@ def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options,
             d = res_paper[n][case]
             i = evaluate(ind, lay.front, lay.rear, case)
             rows.append([n, case, f"{pct(i[0], d[0]):+.1f}%", f"{pct(i[1], d[1]):+.1f}%"])
-    md += _table(["layout", "case", "body: independent vs delay", "pitch: independent vs delay"],
+    md += md_table(["layout", "case", "body: independent vs delay", "pitch: independent vs delay"],
                  rows)
 
     # -- S3 --
@@ -367,7 +367,7 @@ def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options,
     for n in ("S1", "S2", "S3b"):
         r = res_paper[n]["A10"]
         rows.append([n, f"{pct(r[2], base['A10'][2]):+.1f}%", f"{pct(r[3], base['A10'][3]):+.1f}%"])
-    md += _table(["Table 3 design", "front travel vs S0", "rear travel vs S0"], rows)
+    md += md_table(["Table 3 design", "front travel vs S0", "rear travel vs S0"], rows)
     md += ["", "The paper's designs all need more working space than S0, so its condition "
            "cannot have been 'no more travel than S0'. Eq (24) already weighs travel with "
            "w3; we optimise eq (24) as written and offer the stricter reading as a penalty. "
@@ -410,7 +410,7 @@ def reproduction(out, cfg, opt, opt_pen, res_paper, res_opt, base, options,
     for n in OPT_LAYOUTS:
         jp = float(fitness(res_paper[n]["A10"], base["A10"])[0])
         rows.append([n, f"{opt[n][1].f:.4f}", f"{jp:.4f}"])
-    md += _table(["layout", "J ours (opt, A10)", "J paper Table 3 (A10, our model)"], rows)
+    md += md_table(["layout", "J ours (opt, A10)", "J paper Table 3 (A10, our model)"], rows)
     md += ["", "![PSO convergence](pso_convergence.png)", ""]
     if nonlinear_section is not None:
         md += nonlinear_section()
@@ -475,8 +475,6 @@ def main(argv=None) -> None:
     print(f"wrote {out}/tables.md, reproduction.md, CSV files and pso_convergence.png "
           f"in {r['seconds']:.1f} s")
 
-
-_ = (replace, Weights, travel_violation)
 
 if __name__ == "__main__":
     main()

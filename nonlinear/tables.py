@@ -5,12 +5,11 @@ Called by ``make tables`` (:mod:`lti.report_tables`).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from lti import paper
 from lti.presets import LAYOUTS
+from lti.report_tables import md_table
 from lti.road import Road
 from lti.vehicle import HalfCar
 
@@ -99,12 +98,6 @@ def _observable_basis(A, C, tol=1e-9):
         Q = Qn
 
 
-def _table(header, rows):
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
-    return lines
-
-
 def section() -> list[str]:
     """Markdown of the fluid-inerter study for reproduction.md."""
     st = _study()
@@ -123,7 +116,7 @@ def section() -> list[str]:
         rows.append([f"{b:g}", f"{fi.length:.3f}", f"{fi.c1:.3e}", f"{c1:g}",
                      f"{fi.c1 / c1:.0f}x", f"{fi.c2:.3e}", f"{c2:.3e}", f"{fi.c2 / c2:.2f}",
                      f"{viscosity_from_table4(b, c2) * 1e6:.0f}"])
-    md += _table(["b (kg)", "helix l (m)", "c1 eq 21 (N s²/m²)", "c1 Table 4", "ratio",
+    md += md_table(["b (kg)", "helix l (m)", "c1 eq 21 (N s²/m²)", "c1 Table 4", "ratio",
                   "c2 eq 21 (N s/m)", "c2 Table 4", "ratio", "ν implied by Table 4 (cSt)"],
                  rows)
     c2b = [c2 / b for b, _, c2 in paper.TABLE4]
@@ -152,7 +145,7 @@ def section() -> list[str]:
         t4 = inerter_velocity_ratio(name, fluid_for(name, "table4"))
         rows.append([name, "`" + LAYOUTS[name].network.expression.replace("|", "\\|") + "`",
                      f"{ideal[0]:.3f} / {ideal[1]:.3f}", f"{t4[0]:.4f} / {t4[1]:.4f}"])
-    md += _table(["layout", "network", "ideal inerter (front / rear)", "Table 4 c2"], rows)
+    md += md_table(["layout", "network", "ideal inerter (front / rear)", "Table 4 c2"], rows)
     md += ["", "With Table 4's c2 the inerter branch is practically locked: S1's branch becomes "
            "its damper alone, S2's its 1 kN/m auxiliary spring alone, S3b's the pair k2 ∥ c. "
            "The (N) results below are therefore close to those layouts without the inerter.",
@@ -172,7 +165,7 @@ def section() -> list[str]:
             rows.append([name, case, f"{100 * d[0]:+.2f} ± {100 * ci[0]:.2f} %",
                          f"{pb:+.1f} %", f"{100 * d[1]:+.2f} ± {100 * ci[1]:.2f} %",
                          f"{pp:+.1f} %"])
-    md += _table(["layout", "case", "body, ours", "body, paper", "pitch, ours", "pitch, paper"],
+    md += md_table(["layout", "case", "body, ours", "body, paper", "pitch, ours", "pitch, paper"],
                  rows)
     verdict = []
     gaps = {}
@@ -229,7 +222,7 @@ def section() -> list[str]:
             dP = np.abs(PN - PL).mean(axis=0)
             cells.append(f"{100 * dP[f < 3].sum() / dP.sum():.0f} %")
         rows.append(cells)
-    md += _table(["layout", "body acceleration", "pitch acceleration"], rows)
+    md += md_table(["layout", "body acceleration", "pitch acceleration"], rows)
     md += ["", "The paper says the nonlinearity acts 'mainly below 3 Hz' (Figs 7, 9); the "
            "shares above test that directly.", ""]
     # -- f0 sensitivity --
@@ -244,7 +237,7 @@ def section() -> list[str]:
         r30 = st.rms(name, "C20", "table4")[0]
         rows.append([name, f"{r0[0]:.4f} / {r0[1]:.4f}", f"{r30[0]:.4f} / {r30[1]:.4f}",
                      f"{r1[0]:.4f} / {r1[1]:.4f}"])
-    md += _table(["layout", "f0 = 0 N (body / pitch)", f"f0 = {DEFAULT_F0:g} N (default)",
+    md += md_table(["layout", "f0 = 0 N (body / pitch)", f"f0 = {DEFAULT_F0:g} N (default)",
                   "f0 = 100 N"], rows)
     md += ["", "All three on the same road (same seed), so the differences are the friction's "
            "own effect.", ""]
@@ -258,5 +251,4 @@ def section() -> list[str]:
                f"{st.rms(n, 'C20', 'geometry')[0][1]:.4f} (geometry)"
                for n in ("S1", "S2", "S3b")) + ". The 1000× larger c1 of eq (21) changes "
            "little because the locked inerter barely moves.", ""]
-    _ = math
     return md
