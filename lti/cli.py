@@ -67,26 +67,19 @@ def _design(args):
     return net, Strut(net, fv, "--front"), Strut(net, rv, "--rear")
 
 
-def _baseline(vehicle, road, speed, independent):
-    from .norm import rms
-    from .presets import LAYOUTS
-
-    s0 = LAYOUTS["S0"]
-    return rms(vehicle, s0.front, s0.rear, road, speed, independent=independent)
-
-
 def cmd_check(args) -> int:
     import numpy as np
 
-    from .fitness import fitness
+    from .fitness import baseline_rms, fitness
     from .model import OUTPUT_UNITS, OUTPUTS
     from .norm import rms
 
     vehicle, road = _vehicle(args), _road(args)
     net, front, rear = _design(args)
     r = rms(vehicle, front, rear, road, args.speed, independent=args.independent)
-    base = _baseline(vehicle, road, args.speed, args.independent)
-    J = float(fitness(np.array([r[k] for k in OUTPUTS]), np.array([base[k] for k in OUTPUTS]))[0])
+    b = baseline_rms(vehicle, road, args.speed, independent=args.independent)
+    base = dict(zip(OUTPUTS, b))
+    J = float(fitness(np.array([r[k] for k in OUTPUTS]), b)[0])
     if args.json:
         print(json.dumps({**r, "J": J}))
         return 0

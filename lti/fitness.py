@@ -24,7 +24,8 @@ import numpy as np
 
 from ._validate import nonnegative_finite
 
-__all__ = ["Weights", "TRAVEL_MODES", "TRAVEL_PENALTY", "fitness", "travel_violation"]
+__all__ = ["Weights", "TRAVEL_MODES", "TRAVEL_PENALTY", "fitness", "travel_violation",
+           "baseline_rms"]
 
 TRAVEL_MODES = ("penalty", "off")
 #: Weight of the relative travel excess in the penalised fitness.
@@ -50,6 +51,18 @@ class Weights:
     def vector(self) -> np.ndarray:
         """Per-output weights in the order of :data:`lti.model.OUTPUTS`."""
         return np.array([self.w1, self.w2, self.w3, self.w3, self.w4, self.w4])
+
+
+def baseline_rms(vehicle, road, speed: float, *, independent: bool = False) -> np.ndarray:
+    """RMS (6,) of S0 with its Table 3 values on ``road`` at ``speed`` (m/s): eq (24)'s
+    denominators, in the order of :data:`lti.model.OUTPUTS` (SI units)."""
+    from .model import OUTPUTS
+    from .norm import rms
+    from .presets import LAYOUTS
+
+    s0 = LAYOUTS["S0"]
+    r = rms(vehicle, s0.front, s0.rear, road, speed, independent=independent)
+    return np.array([r[k] for k in OUTPUTS])
 
 
 def travel_violation(rms, baseline) -> np.ndarray:

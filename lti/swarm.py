@@ -29,10 +29,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .fitness import Weights, fitness
-from .model import OUTPUTS
+from ._validate import nonnegative_finite
+from .fitness import Weights, baseline_rms, fitness
 from .network import Network, Strut, parse_network
-from .norm import rms, rms_batch
+from .norm import rms_batch
 from .presets import LAYOUTS
 from .road import Road
 from .vehicle import HalfCar
@@ -91,9 +91,7 @@ class PSOOptions:
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
                 raise ValueError(f"{name} must be a positive integer, got {v!r}")
         for name in ("inertia", "cognitive", "social", "vmax"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
-                raise ValueError(f"{name} must be a non-negative finite number, got {v!r}")
+            object.__setattr__(self, name, nonnegative_finite(name, getattr(self, name)))
 
 
 @dataclass
@@ -219,10 +217,8 @@ class Objective:
     def __post_init__(self) -> None:
         object.__setattr__(self, "network", parse_network(self.network))
         fitness(np.ones(6), np.ones(6), self.weights, self.travel)  # validates travel
-        s0 = LAYOUTS["S0"]
-        base = rms(self.vehicle, s0.front, s0.rear, self.road, self.speed,
-                   independent=self.independent)
-        object.__setattr__(self, "baseline", np.array([base[k] for k in OUTPUTS]))
+        object.__setattr__(self, "baseline", baseline_rms(self.vehicle, self.road, self.speed,
+                                                          independent=self.independent))
 
     @property
     def dim(self) -> int:
