@@ -177,3 +177,38 @@ def test_bad_constraint_options(kw, message):
 
     with pytest.raises(ValueError, match=message):
         constraints_of(_args(**kw))
+
+
+@pytest.mark.parametrize("text, expected, unit", [
+    # 1 km/h = 1/3.6 m/s and 1 mph = 0.44704 m/s, by definition
+    ("30km/h:120km/h:10km/h", [k * 10 / 3.6 for k in range(3, 13)], "km/h"),
+    ("20 mph, 30mph", [20 * 0.44704, 30 * 0.44704], "mph"),
+    ("5:40:5", [5, 10, 15, 20, 25, 30, 35, 40], "m/s"),
+    ("10m/s,36km/h", [10, 10], "m/s"),  # mixed units: the table keeps m/s
+])
+def test_speeds_take_units(text, expected, unit):
+    """issue 23 item 13: ``--speeds`` takes the units ``--speed`` takes."""
+    from lti.app.cli.parsing import speeds_unit
+    from lti.app.cli.units import UNITS
+
+    assert parse_speeds(text) == pytest.approx(expected, rel=1e-14)
+    assert speeds_unit(text) == (unit, UNITS["speed"][unit])
+
+
+@pytest.mark.parametrize("text, message", [
+    ("30km/h:10kN/m:10km/h", "'kN/m' is a unit of stiffness; a speed is expected"),
+    ("30 furlong/h,20", "unknown unit"),
+])
+def test_speeds_with_wrong_units_are_refused(text, message):
+    with pytest.raises(ValueError, match=message) as e:
+        parse_speeds(text)
+    assert str(e.value).startswith("--speeds")
+
+
+def test_profile_conditions_are_named_in_the_unit_given():
+    from lti.app.cli.parsing import parse_profile
+
+    a, b, c = parse_profile("B@50km/h:2, A@ 90 KM/H, 4e-6@12.5")
+    assert (a.label, b.label, c.label) == ("B@50km/h", "A@90km/h", "4e-06@12.5")
+    assert a.speed == pytest.approx(50 / 3.6, rel=1e-15) and a.share == 2.0
+    assert c.name == ""  # a bare speed needs no name: the label is the default one

@@ -83,3 +83,15 @@ def test_a_wrong_unit_is_one_error_line(capsys):
     assert code == 2 and err.count("\n") == 1 and "'kN/m' is a unit of stiffness" in err
     code, _, err = run_cli(capsys, "check", "--layout", "S1", "--front", "k=17km/h")
     assert code == 2 and "--front k: 'km/h' is a unit of speed; a stiffness is expected" in err
+
+
+@pytest.mark.parametrize("text, si, echoed", [
+    ("50km/h", 50 / 3.6, "50km/h"), (" 90 KM/H ", 25.0, "90km/h"), ("13.9", 13.9, "13.9"),
+    ("1.5 kN s/m", 1500.0, "1.5kNs/m"),
+])
+def test_a_value_is_echoed_in_the_unit_it_was_given_in(text, si, echoed):
+    from lti.app.cli.units import as_given
+
+    quantity = "damping" if "N" in text else "speed"
+    v, shown = as_given(text, quantity, "--x")
+    assert v == pytest.approx(si, rel=1e-15) and shown == echoed

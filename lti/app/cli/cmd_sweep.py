@@ -21,7 +21,7 @@ from .common import (
     vehicle_of,
     write_atomic,
 )
-from .parsing import parse_speeds, split_list
+from .parsing import parse_speeds, speeds_unit, split_list
 
 __all__ = ["cmd_sweep"]
 
@@ -48,18 +48,19 @@ def cmd_sweep(args) -> int:
                        n1=args.n1, point=args.point)
     if csv_path is not None:
         _write_csv(csv_path, rows, names, inputs)
+    unit = speeds_unit(args.speeds)  # the speeds are echoed in the unit they were given in
     if plot_path is not None:
-        _plot(plot_path, roads, speeds, r, names, args, design)
+        _plot(plot_path, roads, speeds, r, names, args, design, unit)
     if args.json:
         emit_json({"inputs": inputs, "rows": rows})
         return 0
     print(f"layout {args.layout}  network {net.expression}; "
           f"{len(rows)} cases in one batched solve")
     print("\n".join(vehicle_lines(args)))
-    head = ["road", "speed"] + list(names)
+    head = ["road", f"speed ({unit[0]})"] + list(names)
     print("  ".join(f"{h:>13}" for h in head))
     for row in rows:
-        print("  ".join([f"{row['road']:>13}", f"{row['speed']:>13.4g}"]
+        print("  ".join([f"{row['road']:>13}", f"{row['speed'] / unit[1]:>13.4g}"]
                         + [f"{row[k]:>13.5g}" for k in names]))
     return 0
 
@@ -76,7 +77,7 @@ def _write_csv(path, rows, names, inputs) -> None:
     write_atomic(path, lambda fh: fh.write(buf.getvalue().encode()))
 
 
-def _plot(path, roads, speeds, r, names, args, design) -> None:
+def _plot(path, roads, speeds, r, names, args, design, unit=("m/s", 1.0)) -> None:
     # lazy: matplotlib only when a figure is asked for
     from ..reports.plotting import design_label, plt, unit_label
 
@@ -87,11 +88,12 @@ def _plot(path, roads, speeds, r, names, args, design) -> None:
     for k, name in enumerate(names):
         ax = axes.ravel()[k]
         for i, road in enumerate(roads):
-            ax.plot(speeds, r[i, :, k], marker="o", ms=3, label=f"grade {road.name}")
+            ax.plot(np.asarray(speeds) / unit[1], r[i, :, k], marker="o", ms=3,
+                    label=f"grade {road.name}")
         where = (f" at {args.point:g} m ahead of the CG" if name == outputs.POINT
                  and args.point is not None else "")
         ax.set_title(name + where, fontsize=9)
-        ax.set_xlabel("speed (m/s)")
+        ax.set_xlabel(f"speed ({unit[0]})")
         ax.set_ylabel(f"RMS ({unit_label(outputs.unit(name))})")
         ax.grid(alpha=0.3)
     for ax in axes.ravel()[n:]:

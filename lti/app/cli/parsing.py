@@ -18,7 +18,7 @@ from lti.fitness import OBJECTIVES, Weights, weights_mapping
 __all__ = ["split_list", "parse_number", "parse_values", "parse_speeds", "parse_objective",
            "parse_objectives", "parse_bounds", "parse_range", "parse_travel_limit",
            "parse_fluid", "parse_limit", "parse_axle_range", "constraints_of", "parse_profile",
-           "parse_shares", "MAX_ECHO"]
+           "parse_shares", "speeds_unit", "MAX_ECHO"]
 
 #: Longest piece of user text echoed in an error message.
 MAX_ECHO = 60
@@ -87,7 +87,11 @@ def parse_values(text: str, option: str = "--front", quantity=None) -> dict[str,
 
 
 def parse_speeds(text: str, max_count: int | None = None) -> list[float]:
-    """``"5:40:5"`` (start:stop:step, stop included) or ``"5,10,20"`` -> speeds, m/s."""
+    """``"5:40:5"`` (start:stop:step, stop included) or ``"5,10,20"`` -> speeds, m/s.
+
+    Each number may carry a unit of speed (``30km/h:120km/h:10km/h``, ``20mph,30mph``;
+    :mod:`.units`), as ``--speed`` does; a bare number is in m/s.
+    """
     from lti.sweep import MAX_SWEEP_ROWS  # lazy: only `sweep` parses speeds
 
     max_count = MAX_SWEEP_ROWS if max_count is None else max_count
@@ -96,8 +100,9 @@ def parse_speeds(text: str, max_count: int | None = None) -> list[float]:
         parts = text.split(":")
         if len(parts) != 3:
             raise ValueError(f"--speeds: expected start:stop:step or a list like 5,10,20 "
-                             f"(m/s), got {_echo(text)}")
-        lo, hi, step = (parse_number(p, "--speeds") for p in parts)
+                             f"(m/s, or with a unit: 30km/h:120km/h:10km/h), got "
+                             f"{_echo(text)}")
+        lo, hi, step = (parse_number(p, "--speeds", "speed") for p in parts)
         if not (step > 0 and hi >= lo > 0):
             raise ValueError(f"--speeds {_echo(text)}: need start > 0, stop >= start and "
                              "step > 0")
@@ -105,10 +110,24 @@ def parse_speeds(text: str, max_count: int | None = None) -> list[float]:
         if n > max_count:
             raise ValueError(f"--speeds {_echo(text)} gives {n} speeds; at most {max_count}")
         return [lo + i * step for i in range(n)]
-    out = [parse_number(x, "--speeds") for x in split_list(text, "--speeds")]
+    out = [parse_number(x, "--speeds", "speed") for x in split_list(text, "--speeds")]
     if min(out) <= 0:
         raise ValueError(f"--speeds: speeds must be positive (m/s), got {_echo(text)}")
     return out
+
+
+def speeds_unit(text: str) -> tuple[str, float]:
+    """The unit ``--speeds`` was typed in and its size in m/s: ``("km/h", 1/3.6)`` for
+    ``30km/h:120km/h:10km/h``; ``("m/s", 1.0)`` for bare numbers or mixed units.
+
+    What a table echoes the speeds back in (the rows and ``--json`` stay in m/s).
+    """
+    from .units import UNITS, canonical_unit, split_unit  # lazy: light
+
+    items = [t for t in text.replace(":", ",").split(",") if t.strip()]
+    units = {canonical_unit(split_unit(t)[1], "speed") or "m/s" for t in items}
+    unit = units.pop() if len(units) == 1 else "m/s"
+    return unit, UNITS["speed"][unit]
 
 
 def parse_objective(text: str, point: float | None = None, option: str = "--objective"
@@ -357,12 +376,15 @@ def parse_profile(text: str, n1: float | None = None) -> tuple:
     """``"B@13.9:0.4,B@22.2:0.3,A@33.3:0.3"`` -> :class:`lti.problem.Condition` tuple.
 
     Each item is ``ROAD@SPEED[:SHARE]``: an ISO 8608 grade ``A``-``H`` (or a roughness
-    ``G_q(n0)`` in m^3), a speed in m/s and a positive share (default 1; shares are
-    normalised).
+    ``G_q(n0)`` in m^3), a speed in m/s or with a unit (``50km/h``) and a positive share
+    (default 1; shares are normalised).  A condition whose speed has a unit is named in
+    that unit (``B@50km/h``), so that reports echo it as it was given.
     """
     # lazy: light; the road and problem modules load only for a profile
     from lti.problem import Condition
     from lti.road import DEFAULT_N1, Road  # lazy: as above
+
+    from .units import as_given, split_unit  # lazy: as above
 
     n1 = DEFAULT_N1 if n1 is None else n1
     out = []
@@ -377,10 +399,12 @@ def parse_profile(text: str, n1: float | None = None) -> tuple:
                  else Road(parse_number(road, "--profile road"), n1=n1))
         except ValueError as e:
             raise ValueError(f"--profile {_echo(item)}: {e}") from None
-        u = parse_number(speed, "--profile speed", "speed")
+        u, shown = as_given(speed, "speed", "--profile speed")
         w = parse_number(share, "--profile share") if colon else 1.0
+        # a speed given with a unit is echoed in it (B@50km/h); a bare one needs no name
+        name = f"{r.name or f'{r.gq0:g}'}@{shown}" if split_unit(speed)[1] else ""
         try:
-            out.append(Condition(r, u, w))
+            out.append(Condition(r, u, w, name))
         except ValueError as e:
             raise ValueError(f"--profile {_echo(item)}: {e}") from None
     return tuple(out)

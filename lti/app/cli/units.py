@@ -15,7 +15,7 @@ import math
 import re
 
 __all__ = ["UNITS", "parse_quantity", "split_unit", "quantity_of_unit", "SPEED_WARN",
-           "ELEMENT_QUANTITY", "element_quantity"]
+           "ELEMENT_QUANTITY", "element_quantity", "as_given", "canonical_unit"]
 
 #: quantity -> {unit as typed (canonical spelling): factor to SI}
 UNITS: dict[str, dict[str, float]] = {
@@ -94,6 +94,26 @@ def parse_quantity(text: str, quantity: str, option: str) -> tuple[float, bool]:
         raise ValueError(f"{prefix}{why}; a {quantity} is expected, in {known} (a bare "
                          f"number is in {next(iter(UNITS[quantity]))})")
     return v * factor, True
+
+
+def as_given(text: str, quantity: str, option: str) -> tuple[float, str]:
+    """``(value in SI, the value as typed in its unit's canonical spelling)``.
+
+    ``"50 KM/H"`` -> ``(13.88..., "50km/h")``; a bare number is echoed as a number
+    (``"13.9"`` -> ``(13.9, "13.9")``): what a report echoes back, in the unit the user
+    chose (SI inside).  Errors as :func:`parse_quantity`.
+    """
+    v, has_unit = parse_quantity(text, quantity, option)
+    number, unit = split_unit(str(text))
+    return v, f"{float(number):g}" + (canonical_unit(unit, quantity).replace(" ", "")
+                                      if has_unit else "")
+
+
+def canonical_unit(unit: str, quantity: str) -> str:
+    """A unit of ``quantity`` as typed (``"KM/H"``) -> its spelling in :data:`UNITS`
+    (``"km/h"``); ``""`` for an empty or unknown unit."""
+    k = _key(unit)
+    return next((u for u in UNITS.get(quantity, {}) if k and _key(u) == k), "")
 
 
 #: Element name's first letter -> quantity (k springs, c dampers, b inerters).
