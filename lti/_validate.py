@@ -1,6 +1,7 @@
 """Small validation helpers shared by the parameter dataclasses and the APIs.
 
-Every message names the parameter, states the rule and shows the value.
+Every message names the parameter, states the rule and shows the value, a number as a
+plain number (:func:`shown`: ``1e+300``, never ``np.float64(1e+300)``).
 """
 
 from __future__ import annotations
@@ -10,12 +11,48 @@ from collections.abc import Iterable
 from numbers import Integral, Real
 
 __all__ = ["positive_finite", "nonnegative_finite", "positive_int", "validate_fields",
-           "finite_number"]
+           "finite_number", "shown"]
+
+#: Longest repr of a non-number shown in a message.
+MAX_SHOWN = 200
+
+
+def shown(value: object) -> str:
+    """A value as a message shows it: a number plain, whatever its type (``1e+300``, ``-3.0``,
+    ``7``: numpy scalars as the Python number they hold, not ``np.float64(1e+300)``), any
+    other value by its repr, cut beyond :data:`MAX_SHOWN` characters.
+
+    Parameters
+    ----------
+    value : object
+        The value to show.
+
+    Returns
+    -------
+    str
+        The text to put in the message.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from lti._validate import shown
+    >>> shown(np.float64(1e300)), shown(np.int64(7)), shown(-3.0), shown("ab")
+    ('1e+300', '7', '-3.0', "'ab'")
+    """
+    if isinstance(value, Integral) and not isinstance(value, bool):
+        return str(int(value))
+    if isinstance(value, Real) and not isinstance(value, bool):
+        try:
+            return repr(float(value))
+        except (OverflowError, ValueError):  # a Fraction too large for a float
+            pass
+    text = repr(value)
+    return text if len(text) <= MAX_SHOWN else text[:MAX_SHOWN] + "..."
 
 
 def _as_float(name: str, value: object, rule: str) -> float:
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise TypeError(f"{name} must be {rule}, got {value!r}"[:300])
+        raise TypeError(f"{name} must be {rule}, got {shown(value)}")
     try:
         return float(value)
     except OverflowError:
@@ -27,7 +64,7 @@ def positive_finite(name: str, value: object) -> float:
     rule = "a positive finite number"
     v = _as_float(name, value, rule)
     if not (math.isfinite(v) and v > 0.0):
-        raise ValueError(f"{name} must be {rule}, got {value!r}")
+        raise ValueError(f"{name} must be {rule}, got {shown(value)}")
     return v
 
 
@@ -36,7 +73,7 @@ def nonnegative_finite(name: str, value: object) -> float:
     rule = "a non-negative finite number"
     v = _as_float(name, value, rule)
     if not (math.isfinite(v) and v >= 0.0):
-        raise ValueError(f"{name} must be {rule}, got {value!r}")
+        raise ValueError(f"{name} must be {rule}, got {shown(value)}")
     return v
 
 
@@ -44,12 +81,12 @@ def positive_int(name: str, value: object, maximum: int | None = None) -> int:
     """Return ``value`` as int: TypeError unless it is an integer, ValueError unless it is
     >= 1 (and <= ``maximum``)."""
     if isinstance(value, bool) or not isinstance(value, Integral):
-        raise TypeError(f"{name} must be a positive integer, got {value!r}"[:300])
+        raise TypeError(f"{name} must be a positive integer, got {shown(value)}")
     value = int(value)
     if value < 1:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+        raise ValueError(f"{name} must be a positive integer, got {value}")
     if maximum is not None and value > maximum:
-        raise ValueError(f"{name} must be at most {maximum}, got {value!r}")
+        raise ValueError(f"{name} must be at most {maximum}, got {value}")
     return int(value)
 
 
@@ -110,9 +147,9 @@ def finite_number(owner: str, name: str, value: object, unit: str) -> float:
     """
     label = f"{owner}.{name}" if owner else name
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise TypeError(f"{label} must be a number ({unit}), got {value!r} "
-                        f"({type(value).__name__})"[:300])
+        raise TypeError(f"{label} must be a number ({unit}), got {shown(value)} "
+                        f"({type(value).__name__})")
     v = float(value)
     if not math.isfinite(v):
-        raise ValueError(f"{label} must be finite ({unit}), got {value!r}")
+        raise ValueError(f"{label} must be finite ({unit}), got {shown(value)}")
     return v

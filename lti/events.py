@@ -55,7 +55,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ._validate import finite_number, positive_finite
+from ._validate import finite_number, positive_finite, shown
 
 __all__ = ["RoadEvent", "Bump", "HalfSine", "Pothole", "Step", "Ramp", "MeasuredProfile",
            "MAX_HEIGHT", "MIN_LENGTH", "MAX_LENGTH", "DEFAULT_SMOOTHING", "PROFILE_MAX_ROWS",
@@ -378,23 +378,23 @@ class MeasuredProfile(RoadEvent):
             bad = np.flatnonzero(~np.isfinite(a))
             if bad.size:
                 raise ValueError(f"{where}: row {bad[0] + 1}: {name} must be finite, got "
-                                 f"{a[bad[0]]!r}")
+                                 f"{shown(a[bad[0]])}")
         step = np.diff(d)
         bad = np.flatnonzero(step <= 0)
         if bad.size:
             i = bad[0] + 1
             what = "repeats" if step[bad[0]] == 0 else "is below"
             raise ValueError(f"{where}: row {i + 1}: distances must increase strictly, "
-                             f"{d[i]!r} {what} the previous {d[i - 1]!r}")
+                             f"{shown(d[i])} {what} the previous {shown(d[i - 1])}")
         rel = h - h[0]
         big = np.flatnonzero(np.abs(rel) > MAX_HEIGHT)
         if big.size:
             raise ValueError(f"{where}: row {big[0] + 1}: heights must stay within "
                              f"MAX_HEIGHT = {MAX_HEIGHT:g} m of the first row's, got "
-                             f"{rel[big[0]]!r} m")
+                             f"{shown(rel[big[0]])} m")
         if d[-1] - d[0] > MAX_LENGTH:
             raise ValueError(f"{where}: the profile may span at most MAX_LENGTH = "
-                             f"{MAX_LENGTH:g} m, got {d[-1] - d[0]!r}")
+                             f"{MAX_LENGTH:g} m, got {shown(d[-1] - d[0])} m")
         object.__setattr__(self, "distance", _readonly(d))
         object.__setattr__(self, "height", _readonly(rel))
 
@@ -423,6 +423,8 @@ class MeasuredProfile(RoadEvent):
             raise TypeError(f"path must be a file name, got {path!r}")
         where = f"profile file {os.fspath(path)}"
         try:
+            if not os.path.exists(path):
+                raise ValueError(f"{where}: it does not exist")
             if not os.path.isfile(path):
                 raise ValueError(f"{where}: not a regular file")
             size = os.path.getsize(path)
@@ -437,6 +439,13 @@ class MeasuredProfile(RoadEvent):
             raise ValueError(f"{where}: not UTF-8 text") from None
         d, h = _parse_rows(text, where)
         return cls(d, h, source=os.fspath(path))
+
+    def __str__(self) -> str:
+        """The profile as messages name it: its source, rows and span, not its arrays
+        (``measured profile 'road.csv' (10001 rows over 1000 m)``)."""
+        span = float(self.distance[-1] - self.distance[0])
+        return (f"measured profile {self.source!r}"[:160]
+                + f" ({self.distance.size} rows over {span:g} m)")
 
     def elevation(self, x: npt.ArrayLike) -> np.ndarray:
         """Road elevation ``z(x)``, linearly interpolated between the rows.

@@ -353,7 +353,7 @@ def event_grid(event: RoadEvent, speed: float, wheelbase: float, *, duration: fl
                 break
             h /= 2
         if err > INPUT_TOL:  # unreachable before MAX_STEPS in practice; never silent
-            raise ValueError(f"the input of {event!r}"[:120] + f" cannot be resolved to "
+            raise ValueError(f"the input of {event}"[:200] + f" cannot be resolved to "
                              f"INPUT_TOL = {INPUT_TOL:g} within {_MAX_HALVINGS} halvings")
     else:
         h = _positive("step", step, "s")
@@ -371,7 +371,7 @@ def event_grid(event: RoadEvent, speed: float, wheelbase: float, *, duration: fl
 
 def _check_size(T_e, tau, t_end, h, m, width, event, speed) -> None:
     steps = _count_steps(T_e, tau, t_end, h, m)
-    what = (f"{event!r}"[:80] + f" at {speed:g} m/s, {t_end:.3g} s with fine step "
+    what = (f"{event}"[:200] + f" at {speed:g} m/s, {t_end:.3g} s with fine step "
             f"{h:.3g} s")
     if steps > MAX_STEPS:
         raise ValueError(f"the run needs {steps} steps ({what}); at most MAX_STEPS = "

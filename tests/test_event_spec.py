@@ -44,7 +44,7 @@ def test_profile_form(tmp_path):
     ("bump", "must be KIND:key=value"),
     ("wave:a=1", "unknown event kind 'wave'"),
     ("profile:", "needs a file name"),
-    ("profile:/no/such/file.csv", "not a regular file"),
+    ("profile:/no/such/file.csv", "it does not exist"),
 ])
 def test_refusals_name_the_option_the_rule_and_the_value(text, words):
     with pytest.raises(ValueError) as info:

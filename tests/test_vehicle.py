@@ -102,3 +102,14 @@ def test_changed_vehicle_against_first_principles():
     ref = frequency_rms(lambda w: dynamic_stiffness_response(v, lay.front, lay.rear, w), road,
                         u, v.wheelbase / u)
     np.testing.assert_allclose(got, ref, rtol=1e-7)
+
+
+@pytest.mark.parametrize("value, shown", [(np.float64(-1.0), "-1.0"),
+                                          (np.float64(1e300), "1e+300"),
+                                          (np.int64(0), "0"), (np.float32(-2.5), "-2.5")])
+def test_refusals_show_numpy_numbers_as_plain_numbers(value, shown):
+    """issue 23 item 16: ``got -1.0``, never ``got np.float64(-1.0)`` (lti._validate)."""
+    field = "a" if abs(value) > 1 else "body_mass"
+    with pytest.raises(ValueError) as e:
+        HalfCar(**{field: value})
+    assert str(e.value).endswith(f"got {shown}") and "np." not in str(e.value)
