@@ -494,6 +494,239 @@ def test_figures_state_their_context(capsys, tmp_path, monkeypatch):
             assert "point_acc_wk at 0.5 m ahead of the CG" in t and "m/s²" in t
         if name == "psd":
             assert "road grade B at 15 m/s" in t
+            # one notation for a PSD per Hz: m²/Hz, (m/s²)²/Hz, never ((m)²/Hz)
+            assert "PSD (m²/Hz)" in t and "PSD ((m/s²)²/Hz)" in t and "PSD (N²/Hz)" in t
+            assert "((m)" not in t and "((N)" not in t
         if name == "pareto":
             assert "body_acc (m/s²)" in t and "tire_load_max (N)" in t  # absolute axes
             assert "body_acc / S0 (Table 3)" in t
+            # the axes are RMS values, and say so
+            assert "RMS body_acc / S0 (Table 3)" in t and "RMS tire_load_max / S0" in t
+            assert "RMS body_acc (m/s²)" in t and "RMS tire_load_max (N)" in t
+
+
+# -- issue 23, items 13-16: units, neighbours' options, what a new user tripped over, reprs --
+
+def test_sweep_speeds_take_units_and_are_echoed_in_them(capsys):
+    """``--speeds`` takes the units ``--speed`` takes (1 km/h = 1/3.6 m/s by definition):
+    the same rows as the speeds in m/s, the table in km/h."""
+    code, out, err = run_cli(capsys, "sweep", "--layout", "S1", "--roads", "A", "--speeds",
+                             "30km/h:120km/h:10km/h", "--json")
+    assert code == 0, err
+    rows = json.loads(out)["rows"]
+    assert [r["speed"] for r in rows] == pytest.approx([k * 10 / 3.6 for k in range(3, 13)],
+                                                       rel=1e-14)
+    lay = LAYOUTS["S1"]
+    ref = rms(HalfCar(), lay.front, lay.rear, "A", 90 / 3.6)
+    assert rows[6]["body_acc"] == pytest.approx(ref["body_acc"], rel=1e-12)
+    code, out, err = run_cli(capsys, "sweep", "--layout", "S1", "--roads", "A", "--speeds",
+                             "30km/h,50km/h")
+    assert code == 0, err
+    assert "speed (km/h)" in out
+    speeds = [float(m) for m in re.findall(r"^\s+A\s+(\S+)", out, re.M)]
+    assert speeds == [30.0, 50.0]
+    code, out, _ = run_cli(capsys, "sweep", "--layout", "S1", "--roads", "A", "--speeds",
+                           "10,20")
+    assert "speed (m/s)" in out and "km/h" not in out
+
+
+def test_profile_cases_are_echoed_in_the_unit_they_were_given_in(capsys):
+    code, out, err = run_cli(capsys, "check", "--layout", "S1", "--profile",
+                             "B@50km/h,A@90 KM/H:2,C@12.5")
+    assert code == 0, err
+    assert "B@50km/h" in out and "A@90km/h" in out and "C@12.5" in out
+    assert "13.8889" not in out and "B@13.9" not in out
+    code, out, err = run_cli(capsys, "check", "--layout", "S1", "--profile", "B@50km/h",
+                             "--json")
+    d = json.loads(out)
+    assert d["conditions"][0]["condition"] == "B@50km/h"
+    assert d["conditions"][0]["speed"] == pytest.approx(50 / 3.6, rel=1e-15)
+    assert d["inputs"]["profile"]["conditions"][0]["speed"] == pytest.approx(50 / 3.6)
+
+
+def _figure_catcher(monkeypatch):
+    """The figures ``bode`` and ``psd`` would save, kept unrendered (drawing is the slow
+    part, and what is drawn is in the figure's objects)."""
+    from lti.app.cli import cmd_plots
+
+    figs = []
+    monkeypatch.setattr(cmd_plots, "_save", lambda fig, path: figs.append(fig))
+    return figs
+
+
+def test_bode_overlays_several_layouts(capsys, tmp_path, monkeypatch):
+    """``bode --layout S0,S3b`` draws both on shared axes; each curve is the first-principles
+    response (conftest: the hand-written dynamic stiffness with sympy admittances)."""
+    figs = _figure_catcher(monkeypatch)
+    code, _, err = run_cli(capsys, "bode", "--layout", "S0,s3b", "--out",
+                           str(tmp_path / "b.png"))
+    assert code == 0, err
+    ax = figs[-1].axes[0]  # |H| to body_acc
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    assert set(lines) == {"S0: k | c, front road input", "S0: k | c, rear road input",
+                          "S3b: k1 | (b - (k2 | c)), front road input",
+                          "S3b: k1 | (b - (k2 | c)), rear road input"}
+    assert "S0, S3b" in figs[-1]._suptitle.get_text()
+    for name in ("S0", "S3b"):
+        lay = LAYOUTS[name]
+        for j, wheel in enumerate(("front", "rear")):
+            ln = lines[f"{name}: {lay.network.expression}, {wheel} road input"]
+            f = np.asarray(ln.get_xdata())
+            H = dynamic_stiffness_response(HalfCar(), lay.front, lay.rear, 2 * np.pi * f)
+            assert np.asarray(ln.get_ydata()) == pytest.approx(
+                20 * np.log10(np.abs(H[:, 0, j])), abs=1e-9)
+
+
+def test_psd_overlays_several_layouts(capsys, tmp_path, monkeypatch):
+    """``psd --layout S0,S3b``: one CSV block per layout, each the one-sided PSD per Hz
+    4 pi |H_f + H_r e^{-j w tau}|^2 S(w) of the first-principles response and eq (22)'s
+    road written out in conftest; the figure overlays both."""
+    from conftest import road_psd_two_sided
+
+    out = tmp_path / "p.csv"
+    code, _, err = run_cli(capsys, "psd", "--layout", "S0,S3b", "--road", "B", "--speed",
+                           "15", "--out", str(out))
+    assert code == 0, err
+    rows = [ln.split(",") for ln in out.read_text().splitlines() if not ln.startswith("#")]
+    assert rows[0][:3] == ["layout", "frequency", "body_acc"]
+    assert rows[1][:5] == ["-", "Hz", "(m/s^2)^2/Hz", "(rad/s^2)^2/Hz", "m^2/Hz"]
+    v = HalfCar()
+    for name in ("S0", "S3b"):
+        block = np.array([[float(x) for x in r[1:]] for r in rows[2:] if r[0] == name])
+        f, w = block[:, 0], 2 * np.pi * block[:, 0]
+        lay = LAYOUTS[name]
+        H = dynamic_stiffness_response(v, lay.front, lay.rear, w)
+        tau = v.wheelbase / 15.0
+        for k in (0, 2, 5):  # body_acc, travel_front, tire_load_rear
+            ref = 4 * np.pi * np.abs(H[:, k, 0] + H[:, k, 1] * np.exp(-1j * w * tau)) ** 2 \
+                * road_psd_two_sided(Road.iso("B"), w, 15.0)
+            # 8 printed digits; near the wheelbase notches |H_f + H_r e^{-jw tau}| cancels
+            assert block[:, 1 + k] == pytest.approx(ref, rel=1e-6, abs=1e-7 * ref.max()), \
+                (name, k)
+        assert f[0] == pytest.approx(0.1)
+    figs = _figure_catcher(monkeypatch)
+    code, _, err = run_cli(capsys, "psd", "--layout", "S0,S3b", "--out",
+                           str(tmp_path / "p.png"))
+    assert code == 0, err
+    labels = [ln.get_label() for ln in figs[-1].axes[0].get_lines()]
+    assert labels == ["S0: k | c", "S0 body_acc_wk", "S3b: k1 | (b - (k2 | c))",
+                      "S3b body_acc_wk"]
+    code, _, err = run_cli(capsys, "psd", "--layout", "S0,k | c", "--out",
+                           str(tmp_path / "q.png"))
+    assert code == 2 and "needs --front and --rear" in err
+
+
+def test_a_limit_error_lists_every_output(capsys):
+    from lti import outputs
+
+    code, _, err = run_cli(capsys, "check", "--limit", "speed>=1")
+    assert code == 2 and err.count("\n") == 1
+    assert "left out" not in err
+    assert all(n in err for n in outputs.names())
+
+
+def test_help_quotes_the_limit_option(capsys):
+    code, out, _ = run_cli(capsys, "optimize", "--help")
+    assert code == 0
+    assert "--limit 'body_acc>=0.2'" in " ".join(out.split())
+    assert "[--limit 'OUTPUT<=VALUE']" in " ".join(out.split())
+
+
+def test_every_command_has_a_description(capsys):
+    from lti.app.cli import build_parser
+
+    sub = build_parser()._subparsers._group_actions[0].choices
+    for name, p in sub.items():
+        assert p.description, name
+    code, out, _ = run_cli(capsys, "vehicle", "--help")
+    assert code == 0
+    text = " ".join(out.split())
+    assert "Print the default vehicle file" in text and "--vehicle car.toml" in text
+
+
+def test_the_vehicle_line_says_no_rest_when_every_value_is_given(capsys, tmp_path):
+    f = tmp_path / "other.toml"
+    f.write_text("[vehicle]\nbody_mass = 850.0\npitch_inertia = 1400.0\n"
+                 "front_unsprung_mass = 42.0\nrear_unsprung_mass = 47.0\na = 1.2\nb = 1.6\n"
+                 "front_tire_stiffness = 210000.0\nrear_tire_stiffness = 220000.0\n")
+    code, out, err = run_cli(capsys, "check", "--layout", "S1", "--vehicle", str(f))
+    assert code == 0, err
+    line = next(ln for ln in out.splitlines() if ln.startswith("vehicle "))
+    assert line.endswith("front_tire_stiffness 210000 N/m, rear_tire_stiffness 220000 N/m")
+    assert "the rest" not in line
+
+
+def test_catalogue_progress_lines_show_elapsed_time_and_eta(capsys):
+    from lti.app.cli.cmd_catalogue import Clock, duration_text
+
+    t = iter([0.0, 10.0, 20.0, 40.0])
+    c = Clock(now=lambda: next(t))
+    c.start()
+    assert c.lap(1, 4) == "elapsed 10 s, ETA 30 s"  # 10 s a row, 3 rows left
+    assert c.lap(2, 4) == "elapsed 20 s, ETA 20 s"
+    assert c.lap(4, 4) == "elapsed 40 s"
+    t = iter([0.0, 12.0])
+    c = Clock(now=lambda: next(t))  # 5 rows resumed: this run's rate is 12 s a row
+    c.start()
+    assert c.lap(6, 8) == "elapsed 12 s, ETA 24 s"
+    assert [duration_text(x) for x in (0.04, 42.4, 185, 3725)] == \
+        ["0.0 s", "42 s", "3 min 05 s", "1 h 02 min"]
+    code, _, err = run_cli(capsys, "catalogue", "--springs", "1", "--dampers", "1",
+                           "--inerters", "0", "--max-elements", "2", "--particles", "6",
+                           "--iterations", "3", "--restarts", "1", "--workers", "1")
+    assert code == 0, err
+    lines = [ln for ln in err.splitlines() if ln.startswith("  [")]
+    assert lines and all(re.search(r"\(elapsed [0-9.]+ s(, ETA [0-9.]+ s)?\)$", ln)
+                         for ln in lines), lines
+    assert "ETA" not in lines[-1]
+
+
+def _profile_csv(path, rows):
+    path.write_text("distance,height\n"
+                    + "".join(f"{float(d)!r},{float(h)!r}\n" for d, h in rows))
+    return str(path)
+
+
+def test_a_measured_profile_is_named_not_printed(capsys, tmp_path):
+    """Too many steps: the refusal names the file, its rows and span, not its arrays."""
+    f = _profile_csv(tmp_path / "long.csv", [(0.1 * i, 0.01 * np.sin(0.3 * i))
+                                             for i in range(10001)])
+    code, _, err = run_cli(capsys, "event", "--event", f"profile:{f}", "--speed", "0.1")
+    assert code == 2 and err.count("\n") == 1
+    assert f"measured profile {f!r} (10001 rows over 1000 m)" in err
+    assert "array(" not in err and "MAX_STEPS" in err
+
+
+@pytest.mark.parametrize("rows, message", [
+    ([(0.0, 0.0), (1e300, 0.0)], "may span at most MAX_LENGTH = 1000 m, got 1e+300 m"),
+    ([(0.0, 0.0), (1.0, 0.6)], "of the first row's, got 0.6 m"),
+])
+def test_numbers_in_messages_are_plain(capsys, tmp_path, rows, message):
+    f = _profile_csv(tmp_path / "p.csv", rows)
+    code, _, err = run_cli(capsys, "event", "--event", f"profile:{f}")
+    assert code == 2 and message in err and "np." not in err
+
+
+def test_a_missing_event_file_does_not_exist(capsys, tmp_path):
+    code, _, err = run_cli(capsys, "check", "--event", f"profile:{tmp_path / 'nope.csv'}")
+    assert code == 2 and err.endswith("nope.csv: it does not exist\n"), err
+    code, _, err = run_cli(capsys, "event", "--event", f"profile:{tmp_path}")
+    assert code == 2 and "not a regular file" in err
+
+
+def test_error_lines_are_plain_and_cut_only_in_echoed_values():
+    from lti.app.cli.parser import MAX_WORD, error_line
+
+    assert error_line("x must be positive, got np.float64(-1e+300) and np.int64(3)") == \
+        "x must be positive, got -1e+300 and 3"
+    words = ", ".join(f"output_{i}" for i in range(200))  # our own text: never cut
+    assert error_line(f"unknown 'q': outputs are {words}") == f"unknown 'q': outputs are {words}"
+    cut = error_line("value 'k" + "x" * 100_000 + "' is unknown")
+    assert "characters left out" in cut and len(cut) < MAX_WORD + 80
+    assert cut.endswith("' is unknown")
+
+
+def test_an_event_speed_beyond_the_supported_range_is_refused(capsys):
+    code, _, err = run_cli(capsys, "event", "--event", "bump:height=0.05,length=0.5",
+                           "--speed", "1e300")
+    assert code == 2 and "speed must lie between 0.01 and 1000 m/s, got '1e300'" in err

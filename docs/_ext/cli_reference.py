@@ -111,7 +111,7 @@ class CliReference(Directive):
             body: list[nodes.Node] = [_text(help_text or "")]
             usage = _usage(p)
             body.append(nodes.literal_block(usage, usage, language="text"))
-            if p.description:
+            if p.description and p.description.rstrip(".").lower() != (help_text or "").lower():
                 body.append(_text(p.description))
             body.append(_options(p))
             if p.epilog:

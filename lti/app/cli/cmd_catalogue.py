@@ -65,7 +65,8 @@ from .common import (
 )
 from .parsing import constraints_of, parse_objective
 
-__all__ = ["add_parser", "cmd_catalogue", "partial_name", "keep_rows"]
+__all__ = ["add_parser", "cmd_catalogue", "partial_name", "keep_rows", "Clock",
+           "duration_text"]
 
 #: Where a search without --resume that cannot finish leaves its finished rows (in the
 #: current folder, else the temporary one), e.g. halfcar-catalogue-20250101-120000-4242.
@@ -143,6 +144,49 @@ def _static_keys(row) -> dict:
         return {"static_stiffness": None, "sag": None, "ride_frequency": None}
     return {"static_stiffness": st["static_stiffness"], "sag": st["sag"],
             "ride_frequency": {ax: w / (2 * math.pi) for ax, w in st["ride_omega"].items()}}
+
+
+def duration_text(seconds: float) -> str:
+    """``"4.2 s"``, ``"42 s"``, ``"3 min 05 s"`` or ``"1 h 02 min"``: a wall time as a
+    person reads it."""
+    if seconds < 9.95:
+        return f"{max(seconds, 0.0):.1f} s"
+    s = round(seconds)
+    if s < 60:
+        return f"{s} s"
+    if s < 3600:
+        return f"{s // 60} min {s % 60:02d} s"
+    return f"{s // 3600} h {s % 3600 // 60:02d} min"
+
+
+class Clock:
+    """Elapsed time and the time left of a search, for its progress lines.
+
+    The rate is this run's own: rows resumed from a checkpoint (done before the first
+    row of this run) neither count as work done in the elapsed time nor shorten the rest.
+    """
+
+    def __init__(self, now=time.monotonic):
+        self.now, self.t0, self.first = now, None, None
+
+    def start(self) -> None:
+        """The search starts now (after the estimate)."""
+        self.t0 = self.now()
+
+    def lap(self, done: int, total: int) -> str:
+        """``"elapsed 12 s, ETA 40 s"`` (the time left at this run's rate) after row ``done``
+        of ``total``; the elapsed time alone after the last."""
+        if self.t0 is None:
+            self.start()
+        if self.first is None:
+            self.first = done - 1  # the rows finished before this run's first
+        elapsed = self.now() - self.t0
+        rows = done - self.first
+        text = f"elapsed {duration_text(elapsed)}"
+        if done >= total:
+            return text
+        left = elapsed / rows * (total - done)
+        return f"{text}, ETA {duration_text(left)}"
 
 
 def _networks(args):
@@ -239,13 +283,17 @@ def cmd_catalogue(args) -> int:
                 f"--dampers + --inerters = {kinds}, so networks stop at {kinds} elements")
     opts = PSOOptions(particles=args.particles, iterations=args.iterations)
 
+    clock = Clock()
+
     def announce(est):
         _stderr(f"catalogue: {structures} structures, {len(cat)} networks after pruning; "
                 f"{est.what} to tune: {est.describe()}; limit {est.limit:g} s")
+        clock.start()
 
     def progress(done, total, row):
         if not args.json:
-            _stderr(f"  [{done}/{total}] J = {row.J:.4f}  {row.network}")
+            _stderr(f"  [{done}/{total}] J = {row.J:.4f}  {row.network}  "
+                    f"({clock.lap(done, total)})")
 
     with Executors(args) as ex:
         workers = ex.workers

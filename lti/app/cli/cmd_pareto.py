@@ -179,23 +179,26 @@ def _write_front_csv(path: Path, front, inputs) -> None:
 
 def _plot_front(path: Path, front, marks: dict, label: str, vehicle_text: str = "") -> None:
     # lazy: matplotlib only when a figure is asked for
-    from ..reports.plotting import plt, unit_label
+    from matplotlib.ticker import MaxNLocator
+
+    from ..reports.plotting import axis_name, plt, unit_label
 
     prob = front.problem
     o = prob.objectives
-    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    # constrained layout: the secondary axes, their labels and the colour bar all get room
+    fig, ax = plt.subplots(figsize=(6.8, 4.8), layout="constrained")
     Fn = front.normalised
     if len(o) == 2:
         ax.plot(Fn[:, 0], Fn[:, 1], ".", ms=2, label=f"{label} front")
     else:
         sc = ax.scatter(Fn[:, 0], Fn[:, 1], c=Fn[:, 2], s=3, cmap="viridis",
                         label=f"{label} front")
-        fig.colorbar(sc, ax=ax, label=f"{o[2]} / S0")
+        fig.colorbar(sc, ax=ax, label=f"{axis_name(o[2])} / S0", pad=0.03)
     for k, v in marks.items():
         vn = v / front.baseline
         ax.plot(vn[0], vn[1], "k*" if k.startswith("S0") else "rs", ms=9, label=k)
-    ax.set_xlabel(f"{o[0]} / S0 (Table 3)")
-    ax.set_ylabel(f"{o[1]} / S0 (Table 3)")
+    ax.set_xlabel(f"{axis_name(o[0])} / S0 (Table 3)")
+    ax.set_ylabel(f"{axis_name(o[1])} / S0 (Table 3)")
     base = front.baseline  # S0's values (SI) on the first case: the absolute axes
     for k, (axis, name) in enumerate((("x", o[0]), ("y", o[1]))):
         unit = unit_label(outputs.unit(name))
@@ -204,8 +207,9 @@ def _plot_front(path: Path, front, marks: dict, label: str, vehicle_text: str = 
                if axis == "x" else
                ax.secondary_yaxis("right", functions=(lambda v, b=base[k]: v * b,
                                                       lambda v, b=base[k]: v / b)))
-        sec.set_xlabel(f"{name} ({unit})") if axis == "x" else sec.set_ylabel(
-            f"{name} ({unit})")
+        sec.set_xlabel(f"{axis_name(name)} ({unit})") if axis == "x" else sec.set_ylabel(
+            f"{axis_name(name)} ({unit})")
+        (sec.xaxis if axis == "x" else sec.yaxis).set_major_locator(MaxNLocator(5))
     cases = len(prob.cases)
     where = ("" if cases == 1 else f"; absolute axes: S0's values on the first of {cases} "
              "cases")
@@ -213,6 +217,5 @@ def _plot_front(path: Path, front, marks: dict, label: str, vehicle_text: str = 
                  f"{front.reference[0]:g}){where}\n{vehicle_text}", fontsize=8)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
     write_atomic(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
     plt.close(fig)

@@ -152,8 +152,9 @@ POSITIVE, SEED, COUNT = _positive, _nonneg_int, _pos_int
 
 def quantity(kind: str):
     """An argparse type: a positive number with an optional unit of ``kind``
-    (:mod:`.units`), in SI; a speed above :data:`.units.SPEED_WARN` without a unit gets a
-    warning line asking whether km/h was meant."""
+    (:mod:`.units`), in SI; a speed within :data:`lti.road.SPEED_RANGE`, and one above
+    :data:`.units.SPEED_WARN` without a unit gets a warning line asking whether km/h was
+    meant."""
     from lti.road import SPEED_RANGE  # lazy: light
 
     from .units import SPEED_WARN, parse_quantity  # lazy: light
@@ -170,7 +171,11 @@ def quantity(kind: str):
             raise argparse.ArgumentTypeError(msg) from None
         if not v > 0:
             raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text!r}")
-        if kind == "speed" and not unit and SPEED_WARN < v <= SPEED_RANGE[1]:
+        if kind == "speed" and not SPEED_RANGE[0] <= v <= SPEED_RANGE[1]:
+            raise argparse.ArgumentTypeError(
+                f"speed must lie between {SPEED_RANGE[0]:g} and {SPEED_RANGE[1]:g} m/s, got "
+                f"{text!r}")
+        if kind == "speed" and not unit and SPEED_WARN < v:
             import sys  # lazy: only for the warning
 
             print(f"halfcar: warning: a speed of {v:g} m/s is {v * 3.6:.0f} km/h; give "
@@ -185,10 +190,15 @@ SPEED, STIFFNESS, LENGTH, TIME = (quantity(k) for k in ("speed", "stiffness", "l
                                                          "time"))
 
 
-def add_design_args(p, layout_default: str = "S1", values: bool = True) -> None:
-    """``--layout``, ``--front``, ``--rear``."""
+def add_design_args(p, layout_default: str = "S1", values: bool = True,
+                    several: bool = False) -> None:
+    """``--layout``, ``--front``, ``--rear``; with ``several``, ``--layout`` takes a
+    comma-separated list (as ``event``: presets, or one expression with the values)."""
     p.add_argument("--layout", default=layout_default, action=Once,
-                   help="preset (S0, S1, S2, S3, S3b; any case) or a network expression, "
+                   help="layouts, comma-separated, drawn on shared axes: presets (S0, S1, S2, "
+                        "S3, S3b; any case) or one network expression with --front/--rear, "
+                        "e.g. S0,S3b" if several else
+                        "preset (S0, S1, S2, S3, S3b; any case) or a network expression, "
                         "e.g. 'k | (b - c)'")
     if values:
         p.add_argument("--front", default="", action=Once,
@@ -243,9 +253,11 @@ def add_constraint_args(p) -> None:
                    help="each axle's RMS travel at most this (m), or S0 for S0's own")
     p.add_argument("--tire-load-ratio-max", default=None, action=Once, metavar="X",
                    help="largest RMS dynamic tyre load over the static wheel load, each axle")
-    p.add_argument("--limit", default=None, action=Repeat, metavar="OUTPUT<=VALUE",
-                   help="a constraint on any output: OUTPUT<=VALUE or OUTPUT>=VALUE, VALUE in "
-                        "SI units or S0 (S0's value on the same case); may be repeated")
+    p.add_argument("--limit", default=None, action=Repeat, metavar="'OUTPUT<=VALUE'",
+                   help="a constraint on any output: 'OUTPUT<=VALUE' or 'OUTPUT>=VALUE', VALUE "
+                        "in SI units or S0 (S0's value on the same case), in quotes (a shell "
+                        "reads < and > as redirections), e.g. --limit 'body_acc>=0.2'; may be "
+                        "repeated")
 
 
 def add_event_args(p) -> None:
@@ -304,7 +316,8 @@ def vehicles_of(args) -> list[HalfCar]:
 
 def describe_vehicle(vehicle: HalfCar, name: str = "") -> str:
     """``"Table 2 car (tyres 200 kN/m)"`` or ``"laden.toml: body_mass 850 kg (the rest as
-    Table 2)"``: which car, and the values that differ from Table 2."""
+    Table 2)"``: which car, and the values that differ from Table 2 (all of them, and no
+    "rest", when every value differs)."""
     from lti.vehicle import VEHICLE_RANGE  # lazy: light
 
     changed = vehicle.changes()
@@ -313,7 +326,8 @@ def describe_vehicle(vehicle: HalfCar, name: str = "") -> str:
         kt = vehicle.front_tire_stiffness
         return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m, our choice: Table 2 gives none)"
     parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
-    return f"{where}" + ", ".join(parts) + " (the rest as Table 2)"
+    rest = "" if len(changed) == len(vehicle.as_dict()) else " (the rest as Table 2)"
+    return f"{where}" + ", ".join(parts) + rest
 
 
 def vehicle_lines(args, loads=None) -> list[str]:

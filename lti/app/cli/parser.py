@@ -61,8 +61,10 @@ COMMANDS = {
                  "objective"),
     "simulate": ("cmd_simulate", "cmd_simulate", "time simulation with nonlinear fluid "
                  "inerters"),
-    "bode": ("cmd_plots", "cmd_bode", "magnitude and phase from each wheel's road input"),
-    "psd": ("cmd_plots", "cmd_psd", "output PSDs on a road, with the weighted ones"),
+    "bode": ("cmd_plots", "cmd_bode", "magnitude and phase from each wheel's road input, "
+             "of one layout or several"),
+    "psd": ("cmd_plots", "cmd_psd", "output PSDs on a road, with the weighted ones, of one "
+            "layout or several"),
     "presets": ("cmd_info", "cmd_presets", "the paper's layouts with their Table 3 values"),
     "roads": ("cmd_info", "cmd_roads", "the ISO 8608 grades with their G_q(n0)"),
     "vehicle": ("cmd_info", "cmd_vehicle", "print the default vehicle file (TOML)"),
@@ -142,7 +144,7 @@ class Parser(argparse.ArgumentParser):
         m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
         if m:
             message += did_you_mean(m.group(1), re.findall(r"'([^']*)'", m.group(2)))
-        self.exit(2, f"halfcar: error: {message}\n")
+        self.exit(2, f"halfcar: error: {error_line(message)}\n")
 
     def _print_message(self, message, file=None):
         # argparse drops write errors (--help > /dev/full would exit 0): let them through
@@ -198,7 +200,8 @@ def _sweep(sub) -> None:
     add_profile_args(s)
     s.add_argument("--roads", default="A,B,C", action=Once, help="ISO 8608 grades, e.g. A,B,C")
     s.add_argument("--speeds", default="5:40:5", action=Once,
-                   help="start:stop:step (stop included) or a list, m/s")
+                   help="start:stop:step (stop included) or a list, m/s or with a unit, "
+                        "e.g. 30km/h:120km/h:10km/h")
     add_road_args(s, grade=False)
     s.add_argument("--point", type=float, default=None, action=Once,
                    help="body point for point_acc_wk, m ahead of the CG")
@@ -265,18 +268,19 @@ def _simulate(sub) -> None:
 
 def _plots(sub) -> None:
     b = sub.add_parser("bode", help=COMMANDS["bode"][2])
-    add_design_args(b)
+    add_design_args(b, several=True)
     add_vehicle_args(b)
     b.add_argument("--outputs", default="body_acc,pitch_acc", action=Once,
                    help="outputs to draw, from body_acc, pitch_acc, travel_front, "
                         "travel_rear, tire_load_front, tire_load_rear")
     b.add_argument("--out", required=True, action=Once, metavar="FILE.png", help="figure")
     p = sub.add_parser("psd", help=COMMANDS["psd"][2])
-    add_design_args(p)
+    add_design_args(p, several=True)
     add_vehicle_args(p)
     add_road_args(p)
     p.add_argument("--out", required=True, action=Once, metavar="FILE.png|FILE.csv",
-                   help="figure, or the PSDs as CSV")
+                   help="figure, or the PSDs as CSV (one row per frequency; with several "
+                        "layouts, per layout and frequency, the layout in a first column)")
 
 
 def _event(sub) -> None:
@@ -311,11 +315,35 @@ def _event(sub) -> None:
     _json(e)
 
 
+#: Descriptions of the commands whose one-line help is not enough.
+DESCRIPTIONS = {
+    "vehicle": "Print the default vehicle file: the paper's Table 2 car (tyres 200 kN/m, "
+               "our choice: Table 2 gives none) as a [vehicle] TOML table, SI units, with "
+               "the unit of each key in a comment. Save it (halfcar vehicle > car.toml), "
+               "change the values and give it to any command as --vehicle car.toml; keys "
+               "left out keep these values.",
+    "presets": "The paper's layouts S0, S1, S2, S3 and S3b: each one's network expression "
+               "and its Table 3 values (N/m, N s/m, kg), front and rear; give one to any "
+               "command as --layout.",
+    "roads": "The ISO 8608 road grades A-H with the lower, geometric-mean and upper "
+             "roughness G_q(n0) of Table 1 (m^3, n0 = 0.1 cycle/m); --road uses the mean.",
+}
+
+
 def _info(sub) -> None:
     for name in ("presets", "roads"):
         q = sub.add_parser(name, help=COMMANDS[name][2])
         _json(q)
     sub.add_parser("vehicle", help=COMMANDS["vehicle"][2])
+
+
+def _describe(sub) -> None:
+    """Give every command a description in its ``--help``: :data:`DESCRIPTIONS`, else its
+    one-line help as a sentence."""
+    for name, p in sub.choices.items():
+        if not p.description:
+            text = DESCRIPTIONS.get(name) or COMMANDS[name][2]
+            p.description = text[0].upper() + text[1:] + ("" if text.endswith(".") else ".")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -332,6 +360,7 @@ def build_parser() -> argparse.ArgumentParser:
                 add_catalogue_parser, add_pareto_parser,
                 add_design_inerter_parser):
         add(sub)
+    _describe(sub)
     return p
 
 
@@ -383,18 +412,39 @@ def _report_bug(e: BaseException, debug: bool) -> int:
     return 1
 
 
-#: Longest error line printed: an echoed value beyond it (a 100,000-character name) is cut.
-MAX_MESSAGE = 600
+#: Longest run of non-blank characters printed in an error line: an echoed value beyond
+#: it (a 100,000-character name) has its middle cut out; the project's own text (a list of
+#: the outputs, however long) is words and is never cut.
+MAX_WORD = 120
+#: Longest error line printed, a last guard (a long value with blanks in it).
+MAX_MESSAGE = 4000
+#: A numpy scalar's repr in a message (``np.float64(1e+300)``) -> the plain number.
+_NUMPY_REPR = r"\bnp\.(?:float|int|uint|bool|complex|str)\w*\(([^()]*)\)"
+
+
+def _cut(text: str, keep: int) -> str:
+    """``text`` with its middle cut out beyond ``keep`` characters (and the count said)."""
+    if len(text) <= keep:
+        return text
+    half = keep // 2
+    return f"{text[:half]} [... {len(text) - 2 * half} characters left out ...] {text[-half:]}"
+
+
+def error_line(message: str) -> str:
+    """The one line printed for ``message``: a single line, numpy reprs as plain numbers,
+    an echoed value beyond :data:`MAX_WORD` characters cut in its middle (and the whole
+    beyond :data:`MAX_MESSAGE`)."""
+    import re  # lazy: only for an error
+
+    message = " ".join(message.splitlines())
+    message = re.sub(_NUMPY_REPR, r"\1", message)
+    message = re.sub(rf"\S{{{MAX_WORD + 1},}}", lambda m: _cut(m.group(), MAX_WORD), message)
+    return _cut(message, MAX_MESSAGE)
 
 
 def _error(message: str) -> None:
-    """Print one ``halfcar: error:`` line, its middle cut out beyond :data:`MAX_MESSAGE`."""
-    message = " ".join(message.splitlines())
-    if len(message) > MAX_MESSAGE:
-        half = MAX_MESSAGE // 2
-        message = (f"{message[:half]} [... {len(message) - 2 * half} characters left out "
-                   f"...] {message[-half:]}")
-    print(f"halfcar: error: {message}", file=sys.stderr)
+    """Print one ``halfcar: error:`` line (:func:`error_line`)."""
+    print(f"halfcar: error: {error_line(message)}", file=sys.stderr)
 
 
 def _dispatch(args, debug: bool) -> int:
