@@ -26,6 +26,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from .files import load_toml
 from .problem import Condition, LoadCase
 from .road import DEFAULT_N1, Road
 from .vehicle import HalfCar
@@ -132,7 +133,7 @@ def read_profile(path: str | os.PathLike, base: HalfCar = HalfCar(),
         raise ValueError(f"{where}: must be a regular file of at most {PROFILE_FILE_MAX} "
                          "bytes")
     try:
-        data = tomllib.loads(p.read_bytes().decode("utf-8-sig"))
+        data = load_toml(p.read_bytes().decode("utf-8-sig"), where)
     except OSError as e:
         raise ValueError(f"{where}: cannot read it ({e.strerror})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:

@@ -19,6 +19,7 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 
 from ._validate import validate_fields
+from .files import load_toml
 
 __all__ = ["HalfCar", "DEFAULT_TIRE_STIFFNESS", "N_COORDS", "GRAVITY"]
 
@@ -180,7 +181,7 @@ class HalfCar:
                 raise ValueError(f"vehicle file {path}: it has {os.path.getsize(path)} bytes; "
                                  f"at most VEHICLE_FILE_MAX = {VEHICLE_FILE_MAX}")
             with open(path, "rb") as fh:
-                data = tomllib.loads(fh.read().decode("utf-8-sig"))
+                data = load_toml(fh.read().decode("utf-8-sig"), f"vehicle file {path}")
         except OSError as e:
             raise ValueError(f"vehicle file {path}: cannot read it ({e.strerror})") from None
         except (tomllib.TOMLDecodeError, UnicodeDecodeError, ValueError) as e:

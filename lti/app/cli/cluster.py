@@ -21,7 +21,8 @@ Cluster
   ``distributed.comm.require-encryption: true`` and ``distributed.comm.tls.*`` in their
   Dask configuration, so that only holders of a certificate signed by that CA get in.
   Then connect with a ``tls://`` address and ``--security FILE``, a TOML file naming the
-  client's credentials (paths relative to the file)::
+  client's credentials (paths relative to the file; a regular file of at most
+  :data:`SECURITY_FILE_MAX` bytes)::
 
       ca = "ca.pem"       # the CA that signed the scheduler's certificate
       cert = "client.pem" # this client's certificate ...
@@ -46,6 +47,7 @@ import re
 from pathlib import Path
 
 from lti.budget import MAX_WORKERS
+from lti.files import load_toml, read_regular
 
 from .common import COUNT, SEED, Once, OnceFlag
 
@@ -61,6 +63,8 @@ _LOGGERS = ("distributed", "tornado", "asyncio")
 _ADDRESS = re.compile(r"^(tcp|tls)://(\[[0-9a-fA-F:.]+\]|[A-Za-z0-9_.-]+):([0-9]+)$")
 #: An in-process scheduler of this very process (a test's LocalCluster(processes=False)).
 _INPROC = re.compile(r"^inproc://[^\s]+$")
+#: Largest --security file read, bytes (three short lines are expected).
+SECURITY_FILE_MAX = 64 * 1024
 #: The keys of a --security file and the Security fields they fill.
 _SECURITY_KEYS = {"ca": "tls_ca_file", "cert": "tls_client_cert", "key": "tls_client_key"}
 
@@ -118,15 +122,18 @@ def check_address(address: str) -> str:
 
 
 def _read_security(path: str) -> dict:
+    """The Security fields a ``--security`` file names: a regular file of at most
+    :data:`SECURITY_FILE_MAX` bytes of TOML (:func:`lti.files.load_toml`)."""
     import tomllib  # lazy: only --security needs it
 
     p = Path(path)
+    where = f"--security {path!r}"
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
+        data = load_toml(read_regular(p, SECURITY_FILE_MAX, where).decode("utf-8"), where)
     except OSError as e:
-        raise ValueError(f"--security {path!r}: cannot read it ({e.strerror})") from None
+        raise ValueError(f"{where}: cannot read it ({e.strerror})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
-        raise ValueError(f"--security {path!r} is not a TOML file ({e})") from None
+        raise ValueError(f"{where} is not a TOML file ({e})") from None
     unknown = sorted(set(data) - set(_SECURITY_KEYS))
     if unknown:
         raise ValueError(f"--security {path!r}: unknown key {unknown[0]!r}; the keys are "

@@ -499,7 +499,9 @@ def checked_output(path: str | None, suffixes: tuple[str, ...], option: str = "-
     """A writable output path with one of ``suffixes``, checked before any computation.
 
     A symlink is followed (:func:`lti.files.resolved`): the file it points to is the one
-    written, so its folder is the one that must be writable.
+    written, so its folder is the one that must be writable.  A stream written in place
+    (:func:`lti.files.in_place`: a FIFO, ``/dev/null``, ``/dev/stdout``) must be writable
+    itself; what is neither a file nor a stream is refused.
     """
     if path is None:
         return None
@@ -513,8 +515,13 @@ def checked_output(path: str | None, suffixes: tuple[str, ...], option: str = "-
         raise ValueError(f"{option} {path!r} is a directory; give a file name")
     try:
         target = resolved(p)
+        stream = files.in_place(p)
     except OSError as e:
         raise ValueError(f"{option} {path!r}: {e.strerror}") from None
+    if stream and not os.access(p, os.W_OK):
+        raise ValueError(f"{option} {path!r} is not writable")
+    if stream:
+        return p
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
         raise ValueError(f"{option} {path!r}: the folder {str(parent)!r} does not exist")
