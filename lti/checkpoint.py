@@ -16,9 +16,15 @@ lose a line that was complete before it:
   an empty checkpoint.  Anything else that is not a header of the expected kind and
   version is refused, and the file is left untouched.
 * **Blank lines** are ignored anywhere.
-* **A malformed line before the last one** means the file was edited or damaged: it is
-  refused with the line number, never silently dropped.  So is a file that is not UTF-8
-  text (the message names the file).
+* **Only a torn line is cut.**  A line is torn when it is a prefix of a JSON object (the
+  decoder runs out of text: inside a string, a number, a word, or after a comma); only the
+  last line may be torn.  Any other line that does not decode, also the last one, means
+  the file was edited or damaged: it is refused with the line number and the reason (e.g.
+  a row whose ``J`` is negative: the ``decode`` function judges), never silently dropped.
+  So is a file that is not UTF-8 text (the message names the file).
+* **A regular file, read with a bound.**  A checkpoint must be a regular file (a FIFO or
+  a device such as ``/dev/zero`` is refused at once, never opened in a way that could
+  wait) of at most :data:`MAX_BYTES` (:func:`lti.files.open_regular`).
 * **A failed append** (``ENOSPC``, ``EFBIG``, an I/O error) cuts the file back to where
   the line began, so the file stays a valid checkpoint of the lines before it, and raises
   an ``OSError`` that names the file.
@@ -27,6 +33,9 @@ lose a line that was complete before it:
   process on the same file is refused at once instead of interleaving its rows.  (POSIX
   drops the lock when the holding process closes any descriptor of the file, so a reader
   of the file in that same process, e.g. :func:`read` while appending, lifts it.)
+* **Settings judged under the lock.**  The appender reads the header again once it holds
+  the lock and refuses a file written for other settings: another run may have created
+  and filled the file between a caller's first (unlocked) :func:`read` and the lock.
 
 :func:`write` writes a whole checkpoint at once, atomically (:mod:`lti.files`).
 """
@@ -40,7 +49,7 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from .files import write_atomic
+from .files import open_regular, read_limited, write_atomic
 
 try:  # POSIX; elsewhere there is no lock
     import fcntl
@@ -53,22 +62,14 @@ __all__ = ["read", "Appender", "write", "MAX_BYTES"]
 MAX_BYTES = 2**30
 
 
-def _contents(path: Path, fd: int | None = None) -> bytes:
-    """The file's bytes, read through ``fd`` if given (closing another descriptor of the
-    file would drop this process's ``lockf`` lock on it)."""
-    size = path.stat().st_size if fd is None else os.fstat(fd).st_size
-    if size > MAX_BYTES:
-        raise ValueError(f"checkpoint {str(path)!r} has {size} bytes; at most {MAX_BYTES}")
-    if fd is None:
-        return path.read_bytes()
-    parts, pos = [], 0
-    while pos < size:
-        chunk = os.pread(fd, min(size - pos, 2**24), pos)
-        if not chunk:
-            break
-        parts.append(chunk)
-        pos += len(chunk)
-    return b"".join(parts)
+def _what(path: Path) -> str:
+    return f"checkpoint {str(path)!r}"
+
+
+def _contents(path: Path, fd: int) -> bytes:
+    """The file's bytes, at most :data:`MAX_BYTES`, read through ``fd`` (closing another
+    descriptor of the file would drop this process's ``lockf`` lock on it)."""
+    return read_limited(fd, MAX_BYTES, _what(path))
 
 
 def _lines(data: bytes) -> list[tuple[int, bytes, bool]]:
@@ -96,6 +97,41 @@ def _header(kind: str, version: int, settings) -> dict:
     return {"kind": kind, "version": version, "settings": settings}
 
 
+def _torn(text: str) -> bool:
+    """Whether ``text`` is a prefix of a JSON value: the decoder ran out of text (in a
+    string, or within the last few characters: a number, a word, an escape)."""
+    text = text.rstrip()
+    try:
+        json.loads(text)
+    except json.JSONDecodeError as e:
+        return e.msg.startswith("Unterminated string") or (
+            e.msg != "Extra data" and e.pos >= len(text) - 5)  # 5: "\\u123", "fals"
+    return False
+
+
+def _reason(e: Exception) -> str:
+    """Why a line did not decode, briefly."""
+    if isinstance(e, json.JSONDecodeError):
+        return f"not JSON: {e.msg}"
+    if isinstance(e, KeyError):
+        return f"no {e.args[0]!r}" if e.args else "a key is missing"
+    return str(e)[:120] or type(e).__name__
+
+
+def _difference(saved, settings) -> str:
+    """The first setting that differs, as ``key: X in the file, Y now``."""
+    def short(x) -> str:
+        text = repr(x)
+        return text if len(text) <= 80 else text[:77] + "..."
+
+    if not isinstance(saved, dict) or not isinstance(settings, dict):
+        return f"{short(saved)} in the file, {short(settings)} now"
+    for k in sorted(set(saved) | set(settings)):
+        if saved.get(k) != settings.get(k):
+            return f"{k}: {short(saved.get(k))} in the file, {short(settings.get(k))} now"
+    return "none"
+
+
 def _torn_header(text: str, kind: str, version: int) -> bool:
     """Whether an unfinished only line is the start of this kind's header."""
     lead = json.dumps(_header(kind, version, None)).split('"settings"')[0]
@@ -111,7 +147,7 @@ class _Parsed:
 
 
 def _parse(path: Path, kind: str, version: int, decode: Callable[[Mapping], object],
-           fd: int | None = None) -> _Parsed:
+           fd: int) -> _Parsed:
     lines = _lines(_contents(path, fd))
     content = [(i, off, raw, nl) for i, (off, raw, nl) in enumerate(lines, start=1)
                if raw.strip()]
@@ -136,10 +172,11 @@ def _parse(path: Path, kind: str, version: int, decode: Callable[[Mapping], obje
         text = _text(raw, path, number)
         try:
             rows.append(decode(json.loads(text)))
-        except (json.JSONDecodeError, KeyError, TypeError, ValueError):
-            if k == len(content):
+        except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
+            if k == len(content) and isinstance(e, json.JSONDecodeError) and _torn(text):
                 break  # a torn last line: cut off when appending
-            raise ValueError(f"checkpoint {str(path)!r}: line {number} is malformed") from None
+            raise ValueError(f"checkpoint {str(path)!r}: line {number} is malformed "
+                             f"({_reason(e)})") from None
         end, newline = off + len(raw) + int(nl), not nl
     return _Parsed(head.get("settings"), rows, end, newline)
 
@@ -172,14 +209,19 @@ def read(path: str | Path, kind: str, version: int,
     ------
     ValueError
         For a file that is not such a checkpoint (other kind or version, not UTF-8, a
-        directory) or a malformed line before the last one (the message gives its number).
+        directory, not a regular file, more than :data:`MAX_BYTES`) or a line that does
+        not decode and is not a torn last line (the message gives its number).
     """
     p = Path(path)
     if not p.exists():
         return None, []
     if p.is_dir():
         raise ValueError(f"checkpoint {str(p)!r} is a directory; give a file name")
-    parsed = _parse(p, kind, version, decode)
+    fd = open_regular(p, os.O_RDONLY, _what(p))
+    try:
+        parsed = _parse(p, kind, version, decode, fd)
+    finally:
+        os.close(fd)
     return parsed.settings, parsed.rows
 
 
@@ -191,9 +233,10 @@ def _named(e: OSError, path: Path) -> OSError:
 class Appender:
     """Appends rows to a checkpoint, one fsynced line each (see the module docstring).
 
-    A new (missing or empty) file gets the header first; an existing one is checked (kind
-    and version; the caller compares the settings) and cut back to its last complete line.
-    Use it as a context manager, or call :meth:`close`.
+    A new (missing or empty) file gets the header first; an existing one is checked, under
+    the lock (kind, version, and settings equal to ``settings`` once through JSON; every
+    row decodes), and cut back to its last complete line.  Use it as a context manager,
+    or call :meth:`close`.
 
     Parameters
     ----------
@@ -204,15 +247,22 @@ class Appender:
     version : int
         The format version written to, or required of, the header.
     settings : dict
-        The settings written to a new file's header (JSON-serialisable).
+        The settings written to a new file's header, and required of an existing one's
+        (JSON-serialisable).
     decode : callable
         Turns one row's JSON object into a row, as for :func:`read` (the existing rows
         are checked with it).
 
+    Attributes
+    ----------
+    rows : list
+        The rows the file held when it was opened (read under the lock).
+
     Raises
     ------
     ValueError
-        The file is not such a checkpoint, or another run is appending to it.
+        The file is not such a checkpoint (or not a regular file), was written for other
+        settings, or another run is appending to it.
     OSError
         The file cannot be opened or repaired (the error names it).
 
@@ -233,12 +283,19 @@ class Appender:
         if self.path.is_dir():
             raise ValueError(f"checkpoint {str(self.path)!r} is a directory; give a file name")
         try:
-            self.fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o666)
+            self.fd = open_regular(self.path, os.O_RDWR | os.O_CREAT | os.O_APPEND,
+                                   _what(self.path))
         except OSError as e:
             raise _named(e, self.path) from None
         try:
             self._lock()
             parsed = _parse(self.path, kind, version, decode, self.fd)
+            wanted = json.loads(json.dumps(settings))
+            if parsed.end and parsed.settings != wanted:
+                raise ValueError(f"checkpoint {str(self.path)!r} was written for other "
+                                 f"settings ({_difference(parsed.settings, wanted)}): use "
+                                 "another file or the same settings")
+            self.rows = parsed.rows
             self.size = os.fstat(self.fd).st_size
             if parsed.end < self.size:  # a torn tail: only ever shortened, never rewritten
                 self._cut(parsed.end)

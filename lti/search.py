@@ -277,10 +277,14 @@ class Row:
         KeyError
             If a required key is missing.
         TypeError, ValueError
-            If a value cannot be converted.
+            If a value cannot be converted, or ``J`` is negative, NaN, or infinite (None)
+            without the ``infeasible`` reason that explains it.
         """
         inf = math.inf
-        return cls(network=d["network"], J=inf if d["J"] is None else float(d["J"]),
+        J = inf if d["J"] is None else float(d["J"])
+        if not (0 <= J < inf or (J == inf and d.get("infeasible"))):  # inf: no feasible design
+            raise ValueError(f"J must be finite and non-negative, got {d['J']!r}")
+        return cls(network=d["network"], J=J,
                    front=dict(d["front"]), rear=dict(d["rear"]),
                    rms={k: inf if v is None else float(v) for k, v in d["rms"].items()},
                    restarts=tuple(inf if j is None else float(j) for j in d["restarts"]),

@@ -9,6 +9,7 @@ from __future__ import annotations
 import errno
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -69,13 +70,18 @@ def test_every_ending_of_a_killed_write_resumes(clean, tmp_path, ending, reused)
     resumed(path, res, reused)
 
 
+def settings_of_file(lines) -> dict:
+    return json.loads(lines[0])["settings"]
+
+
 def test_a_torn_tail_is_cut_not_rewritten(clean, tmp_path):
     """The repair only shortens the file (same inode, the lines before byte for byte)."""
     _, lines = clean
     path = tmp_path / "run.jsonl"
     path.write_bytes(b"".join(lines[:2]) + lines[2][:50])
     inode = path.stat().st_ino
-    ckpt.Appender(path, "halfcar-catalogue-checkpoint", 3, {}, dict).close()
+    ckpt.Appender(path, "halfcar-catalogue-checkpoint", 3, settings_of_file(lines),
+                  dict).close()
     assert path.stat().st_ino == inode
     assert path.read_bytes() == b"".join(lines[:2])
 
@@ -176,9 +182,10 @@ def test_a_second_run_on_the_same_file_is_refused(clean, tmp_path):
     path = tmp_path / "run.jsonl"
     path.write_bytes(clean[1][0])
     holder = subprocess.Popen(
-        [sys.executable, "-c", "import sys, time; from lti import checkpoint as c; "
-         "a = c.Appender(sys.argv[1], 'halfcar-catalogue-checkpoint', 3, {}, dict); "
-         "print('held', flush=True); time.sleep(60)", str(path)],
+        [sys.executable, "-c", "import json, sys, time; from lti import checkpoint as c; "
+         "a = c.Appender(sys.argv[1], 'halfcar-catalogue-checkpoint', 3, "
+         "json.loads(sys.argv[2]), dict); print('held', flush=True); time.sleep(60)",
+         str(path), json.dumps(settings_of_file(clean[1]))],
         env=dict(os.environ, PYTHONPATH=str(ROOT)), stdout=subprocess.PIPE, text=True)
     try:
         assert holder.stdout.readline().strip() == "held"
@@ -198,3 +205,115 @@ def test_whole_checkpoint_writes_never_replace_when_told(tmp_path):
         ckpt.write(path, "k", 1, {}, [{"a": 2}], replace=False)
     assert ckpt.read(path, "k", 1, dict) == ({}, [{"a": 1}])
     assert [p.name for p in tmp_path.iterdir()] == ["kept.jsonl"]  # no temporary left
+
+
+# -- issue 23, item 18: the settings judged under the lock; every complete row judged -----
+
+def test_a_file_made_between_the_read_and_the_lock_is_judged_again(clean, tmp_path,
+                                                                    monkeypatch):
+    """The race, made deterministic: the first (unlocked) read finds no file; before the
+    lock is taken another run, of other settings, creates and fills it.  The run must
+    refuse instead of appending its rows under the other run's header."""
+    res, lines = clean
+    path = tmp_path / "run.jsonl"
+    search_module = sys.modules[search.__module__]
+    real = search_module.read_checkpoint
+    other = dict(settings_of_file(lines), seed=99)
+
+    def read_then_race(p):
+        found = real(p)  # nothing there yet
+        assert found == (None, [])
+        ckpt.write(p, "halfcar-catalogue-checkpoint", 3, other, [json.loads(lines[1])])
+        return found
+
+    monkeypatch.setattr(search_module, "read_checkpoint", read_then_race)
+    before = None
+    with pytest.raises(ValueError, match=r"run.jsonl' was written for other settings "
+                                         r"\(seed: 99 in the file, 0 now\)"):
+        try:
+            search(SMALL, options=FAST, workers=1, checkpoint=path)
+        finally:
+            before = path.read_bytes()
+    assert before.count(b"\n") == 2  # the other run's header and row, nothing appended
+    assert ckpt.read(path, "halfcar-catalogue-checkpoint", 3, dict)[0] == other
+
+
+def test_an_appender_refuses_a_header_of_other_settings(tmp_path):
+    path = tmp_path / "run.jsonl"
+    ckpt.write(path, "k", 1, {"seed": 1}, [{"a": 1}])
+    data = path.read_bytes()
+    with pytest.raises(ValueError, match=r"other settings \(seed: 1 in the file, 2 now\)"):
+        ckpt.Appender(path, "k", 1, {"seed": 2}, dict)
+    assert path.read_bytes() == data
+    with ckpt.Appender(path, "k", 1, {"seed": 1}, dict) as out:  # the same: resumed
+        assert out.rows == [{"a": 1}]
+        out.write({"a": 2})
+    assert ckpt.read(path, "k", 1, dict) == ({"seed": 1}, [{"a": 1}, {"a": 2}])
+
+
+def _row(line: bytes, **change) -> bytes:
+    d = json.loads(line)
+    d.update(change)
+    return (json.dumps(d) + "\n").encode()
+
+
+@pytest.mark.parametrize("change, reason", [
+    (dict(J=-0.5), "J must be finite and non-negative, got -0.5"),
+    (dict(J=None), "J must be finite and non-negative, got None"),  # inf with no reason
+    (dict(J=float("nan")), "J must be finite and non-negative, got nan"),
+    (dict(network=None, J=None, front=None), "J must be finite"),
+])
+@pytest.mark.parametrize("where", ["middle", "last", "last-no-newline"])
+def test_a_row_that_does_not_decode_is_refused_with_its_line(clean, tmp_path, change,
+                                                             reason, where):
+    """Only a torn line may be cut: a complete row that does not decode (a J that cannot
+    be, a missing key) is refused wherever it is, and the file is left as it was."""
+    _, lines = clean
+    bad = _row(lines[1], **change)
+    if where == "middle":
+        data, number = lines[0] + bad + lines[2], 2
+    else:
+        data, number = lines[0] + lines[2] + bad, 3
+        if where == "last-no-newline":
+            data = data.rstrip(b"\n")
+    path = tmp_path / "run.jsonl"
+    path.write_bytes(data)
+    with pytest.raises(ValueError, match=rf"line {number} is malformed \({re.escape(reason)}"):
+        read_checkpoint(path)
+    with pytest.raises(ValueError, match=rf"line {number} is malformed"):
+        search(SMALL, options=FAST, workers=1, checkpoint=path)
+    assert path.read_bytes() == data
+
+
+def test_a_complete_row_without_a_key_is_refused_not_cut(clean, tmp_path):
+    _, lines = clean
+    d = json.loads(lines[1])
+    del d["rear"]
+    path = tmp_path / "run.jsonl"
+    path.write_bytes(lines[0] + lines[2] + json.dumps(d).encode() + b"\n")
+    with pytest.raises(ValueError, match=r"line 3 is malformed \(no 'rear'\)"):
+        read_checkpoint(path)
+
+
+def test_an_infeasible_row_keeps_its_infinite_j(clean, tmp_path):
+    _, lines = clean
+    path = tmp_path / "run.jsonl"
+    path.write_bytes(lines[0] + _row(lines[1], J=None, infeasible="no design met it"))
+    _, rows = read_checkpoint(path)
+    assert rows[0].J == float("inf") and rows[0].infeasible == "no design met it"
+
+
+def test_every_prefix_of_a_row_is_torn_and_damage_is_not(clean, tmp_path):
+    """A torn last line is a prefix of a row, cut wherever the write stopped; a line
+    damaged elsewhere (not a prefix) is refused with its number."""
+    _, lines = clean
+    path = tmp_path / "run.jsonl"
+    row = lines[2].rstrip(b"\n")
+    cuts = {*range(1, len(row), max(1, len(row) // 60)), *range(len(row) - 8, len(row))}
+    for cut in sorted(cuts):  # inside strings, numbers, words, after commas and colons
+        path.write_bytes(lines[0] + lines[1] + row[:cut])
+        assert len(read_checkpoint(path)[1]) == 1, row[:cut]
+    damaged = row.replace(b'"J": ', b'"J": oops ', 1)
+    path.write_bytes(lines[0] + lines[1] + damaged + b"\n")
+    with pytest.raises(ValueError, match=r"line 3 is malformed \(not JSON"):
+        read_checkpoint(path)

@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 import pytest
+from guards import capped
 
 from lti import files
 from lti.app.cli import cmd_catalogue
@@ -442,6 +443,106 @@ def test_a_new_output_file_follows_the_umask(capsys, tmp_path, monkeypatch):
         os.umask(old)
     assert code == 0, err
     assert stat.S_IMODE((tmp_path / "new.csv").stat().st_mode) == 0o640  # 0666 & ~027
+
+
+def _one_line(err: str) -> str:
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("halfcar: error: "), err
+    return lines[0]
+
+
+def _device(folder: Path, name: str, minor: int) -> Path:
+    """A memory device node of our own (1, 3: null; 1, 7: full), never /dev's."""
+    path = folder / name
+    try:
+        os.mknod(path, stat.S_IFCHR | 0o666, os.makedev(1, minor))
+    except OSError as e:
+        pytest.skip(f"cannot make a device node here ({e.strerror})")
+    return path
+
+
+def test_an_output_through_a_symlink_to_a_fifo_goes_into_the_fifo(capsys, tmp_path,
+                                                                   monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    os.mkfifo("pipe")
+    Path("link.csv").symlink_to("pipe")
+    reader = os.open("pipe", os.O_RDONLY | os.O_NONBLOCK)  # the sweep fits the pipe's buffer
+    try:
+        code, _, err = _cli(capsys, "sweep", "--roads", "A", "--speeds", "10", "--csv",
+                            "link.csv")
+        data = os.read(reader, 65536)
+    finally:
+        os.close(reader)
+    assert code == 0, err
+    assert b"body_acc" in data and data.endswith(b"\n")
+    assert stat.S_ISFIFO(os.lstat("pipe").st_mode) and Path("link.csv").is_symlink()
+    assert sorted(os.listdir()) == ["link.csv", "pipe"]
+
+
+def test_an_output_fifo_nobody_reads_is_one_line_at_once(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    os.mkfifo("pipe.csv")
+    t0 = time.perf_counter()
+    with capped(seconds=20):
+        code, _, err = _cli(capsys, "sweep", "--roads", "A", "--speeds", "10", "--csv",
+                            "pipe.csv")
+    assert code == 1 and "FIFO that nobody reads" in _one_line(err)
+    assert time.perf_counter() - t0 < 5
+    assert stat.S_ISFIFO(os.lstat("pipe.csv").st_mode)
+
+
+@pytest.mark.parametrize("minor, status, message", [(3, 0, None),
+                                                    (7, 1, "No space left on device")])
+def test_an_output_through_a_symlink_to_a_device_never_replaces_it(capsys, tmp_path,
+                                                                    monkeypatch, minor,
+                                                                    status, message):
+    """As root a rename over /dev/full destroyed the node: here a private node."""
+    monkeypatch.chdir(tmp_path)
+    node = _device(tmp_path, "dev", minor)
+    Path("link.csv").symlink_to(node)
+    code, _, err = _cli(capsys, "sweep", "--roads", "A", "--speeds", "10", "--csv",
+                        "link.csv")
+    assert code == status, err
+    if message is not None:
+        line = _one_line(err)
+        assert message in line and "link.csv" in line
+    st = os.lstat(node)
+    assert stat.S_ISCHR(st.st_mode) and st.st_rdev == os.makedev(1, minor)
+
+
+@pytest.mark.parametrize("what", ["fifo", "/dev/zero"])
+def test_resume_from_a_fifo_or_dev_zero_is_refused_at_once(capsys, tmp_path, monkeypatch,
+                                                           what):
+    """Before: a FIFO blocked for ever, /dev/zero was read until the machine ran out of
+    memory.  Here under a memory and time cap."""
+    monkeypatch.chdir(tmp_path)
+    if what == "fifo":
+        os.mkfifo("run.jsonl")
+    else:
+        Path("run.jsonl").symlink_to(what)
+    kind = "a FIFO" if what == "fifo" else "a character device"
+    t0 = time.perf_counter()
+    with capped(extra=256 * 2**20, seconds=20):
+        code, _, err = _cli(capsys, *SMALL, "--workers", "1", "--resume", "run.jsonl")
+    assert code == 2, err
+    assert f"'run.jsonl' is not a regular file (it is {kind})" in _one_line(err)
+    assert time.perf_counter() - t0 < 5
+
+
+@pytest.mark.parametrize("what", ["fifo", "/dev/zero"])
+def test_security_from_a_fifo_or_dev_zero_is_refused_at_once(capsys, tmp_path, what):
+    pytest.importorskip("distributed")
+    path = tmp_path / "tls.toml"
+    if what == "fifo":
+        os.mkfifo(path)
+    else:
+        path.symlink_to(what)
+    kind = "a FIFO" if what == "fifo" else "a character device"
+    with capped(extra=256 * 2**20, seconds=20):
+        code, _, err = _cli(capsys, *SMALL, "--scheduler", "tls://127.0.0.1:8786",
+                            "--security", str(path))
+    assert code == 2, err
+    assert f"tls.toml' is not a regular file (it is {kind})" in _one_line(err)
 
 
 def test_a_killed_writer_s_temporary_file_is_removed_next_time(tmp_path):
