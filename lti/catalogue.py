@@ -200,12 +200,14 @@ def _structure_counts(bound: tuple[int, int, int], max_elements: int) -> dict:
     multisets of them is ``prod_m (1 - x^m)^(-N(m))``.  Processing ``m`` by total size,
     ``S(m)`` is that product's coefficient over the smaller sizes.
     """
+    bound = tuple(min(n, max_elements) for n in bound)  # no kind has more than max_elements
     shape = tuple(n + 1 for n in bound)
     product = np.zeros(shape, dtype=object)
     product[0, 0, 0] = 1
     total = {}
+    multisets = _multisets(bound, max_elements)
     for size in range(1, max_elements + 1):
-        level = [m for m in _multisets(bound, max_elements) if sum(m) == size]
+        level = [m for m in multisets if sum(m) == size]
         nonseries = {}
         for m in level:
             s = int(product[m]) if size > 1 else 0
@@ -234,8 +236,11 @@ def estimate_count(springs: int = 2, dampers: int = 2, inerters: int = 2,
                    max_elements: int = 5) -> int:
     """Number of canonical structures :func:`enumerate_networks` would generate.
 
-    Exact (before pruning), from the multivariate Euler transform, in microseconds; for
-    one kind it is the sum of A000084.
+    Exact (before pruning), from the multivariate Euler transform; for one kind it is the
+    sum of A000084.  Milliseconds near :data:`ESTIMATE_LIMIT`, but the work grows with
+    about the seventh power of the element counts (minutes for 40 of each kind), so
+    :func:`enumerate_networks` refuses from a lower bound first (the count of fewer
+    elements).
 
     Parameters
     ----------
@@ -256,6 +261,26 @@ def estimate_count(springs: int = 2, dampers: int = 2, inerters: int = 2,
     """
     bound, max_elements = _request(springs, dampers, inerters, max_elements)
     return sum(_structure_counts(bound, max_elements).values())
+
+
+def _count_beyond(bound: tuple[int, int, int], max_elements: int,
+                  limit: float) -> tuple[int, int]:
+    """The structures of at most ``n`` elements, for the smallest ``n <= max_elements``
+    at which they exceed ``limit`` (else ``n = max_elements``): ``(count, n)``.
+
+    The count of a smaller request is a lower bound of the count of a larger one (every
+    structure of at most ``n`` elements is one of at most ``max_elements``), and it grows
+    four- to tenfold per element, so a request far beyond the limit is refused after
+    counting a few elements, in milliseconds, instead of all of them (minutes, and memory,
+    for 40 elements of each kind).
+    """
+    top = min(max_elements, sum(bound))
+    count = 0
+    for n in range(1, top + 1):
+        count = sum(_structure_counts(bound, n).values())
+        if count > limit:
+            return count, n
+    return count, max_elements
 
 
 # ---------------------------------------------------------------------------------------
@@ -858,7 +883,9 @@ def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
     max_elements : int
         Largest total number of elements (>= 1).
     force : bool
-        Enumerate even if :func:`estimate_count` exceeds :data:`ESTIMATE_LIMIT`.
+        Enumerate even if :func:`estimate_count` exceeds :data:`ESTIMATE_LIMIT` (which is
+        judged from the count of the structures of fewer elements, a lower bound, as soon
+        as that exceeds it).
     trials : int
         Random value sets of steps (b) and (d) (>= 1).
     seed : int
@@ -896,11 +923,14 @@ def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
     bound, max_elements = _request(springs, dampers, inerters, max_elements)
     trials = _count_arg("trials", trials, 1)
     seed = _count_arg("seed", seed)
-    refuse(Estimate(f"springs={bound[0]}, dampers={bound[1]}, inerters={bound[2]}, "
-                    f"max_elements={max_elements}", estimate_count(*bound, max_elements),
-                    ESTIMATE_LIMIT, unit="structures", basis="counted exactly",
-                    verb="generate"),
-           force, "lower a count")
+    if not force:  # a lower bound first: counting every size of a huge request takes minutes
+        count, n = _count_beyond(bound, max_elements, ESTIMATE_LIMIT)
+        basis = "counted exactly" if n == max_elements else \
+            f"at least: those of at most {n} elements, counted exactly"
+        refuse(Estimate(f"springs={bound[0]}, dampers={bound[1]}, inerters={bound[2]}, "
+                        f"max_elements={max_elements}", count, ESTIMATE_LIMIT,
+                        unit="structures", basis=basis, verb="generate"),
+               force, "lower a count")
     forms = [f for m in _multisets(bound, max_elements) for f in _all_forms(m)]
     steps: dict[str, int] = {"generated": len(forms)}
     dropped: dict[str, tuple] = {"generated": ()}

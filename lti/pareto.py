@@ -68,8 +68,8 @@ from .road import Road
 from .swarm import PSOOptions, derive_seed, pso, seconds_per_design, swarm_seconds_per_design
 from .vehicle import HalfCar
 
-__all__ = ["REFERENCE", "MAX_OBJECTIVES", "DISTINCT_TOL", "check_objectives", "problem_of",
-           "estimate", "travel_constraints",
+__all__ = ["REFERENCE", "MAX_OBJECTIVES", "MAX_RUNS", "DISTINCT_TOL", "check_objectives",
+           "problem_of", "estimate", "travel_constraints",
            "ParetoFront", "nondominated", "hypervolume", "pareto_front", "pareto_fronts",
            "evaluate_objectives", "EpsTask", "EpsRun", "run_eps"]
 
@@ -79,6 +79,10 @@ REFERENCE = 2.0
 REFERENCE_MAX = 1e6
 #: Most objectives of one front (the epsilon grid grows as points^(m-1)).
 MAX_OBJECTIVES = 3
+#: Most PSO runs of one layout's front (``m + points^(m-1)``), whatever ``force`` says:
+#: checked before anything is measured or allocated (at 0.3 s a run, 100 000 runs are
+#: hours even on 64 workers).
+MAX_RUNS = 100_000
 _TRAVEL = ("travel_front", "travel_rear")
 
 
@@ -717,7 +721,7 @@ def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: S
         Bound on each axle's RMS travel, m, or ``"S0"`` for S0's own (:func:`problem_of`).
     points : int, optional
         Epsilon levels per constrained objective (default 12 for two objectives, 5 for
-        three).
+        three); ``m + points^(m-1)`` runs per layout, at most :data:`MAX_RUNS`.
     options : PSOOptions, default ``PSOOptions()``
         Of every run.
     seed : int, default 0
@@ -748,8 +752,8 @@ def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: S
     Raises
     ------
     TypeError, ValueError
-        For bad objectives, layouts, options, ``points`` or ``reference`` (the message
-        names the parameter).
+        For bad objectives, layouts, options, ``points`` (also more than :data:`MAX_RUNS`
+        runs) or ``reference`` (the message names the parameter).
     lti.problem.Infeasible
         If no design of a layout met the constraints.
     lti.budget.BudgetExceeded
@@ -767,6 +771,11 @@ def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: S
         points = 12 if m == 2 else 5
     if isinstance(points, bool) or not isinstance(points, int) or points < 1:
         raise ValueError(f"points must be a positive integer, got {points!r}")
+    runs = m + points ** (m - 1)
+    if runs > MAX_RUNS:  # before the estimate: its per-run list alone would fill the memory
+        raise ValueError(f"points: {points} levels make {runs} PSO runs per layout ({m} "
+                         f"anchors and {points}^{m - 1} epsilon runs); at most MAX_RUNS = "
+                         f"{MAX_RUNS}, even with force")
     problems = {}
     for name, lay in layouts.items():
         net = resolve_layout(lay).network
@@ -777,7 +786,6 @@ def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: S
     if not (np.all(ref > 0) and np.all(ref <= REFERENCE_MAX)):
         raise ValueError(f"reference must lie in (0, {REFERENCE_MAX:g}] (in units of S0's "
                          f"value, in every objective), got {reference!r}")
-    runs = m + points ** (m - 1)
     pool = 1 if executor is None and workers is None else pool_size(executor, workers)
     est = estimate(list(problems.values()), runs, options, workers=pool,
                    local=executor is None or workers is None

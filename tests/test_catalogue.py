@@ -23,8 +23,11 @@ from fractions import Fraction
 import numpy as np
 import pytest
 import sympy as sp
+from guards import capped
 
 from lti import catalogue
+from lti.app.cli import parser as cli
+from lti.budget import BudgetExceeded
 from lti.catalogue import (
     ESTIMATE_LIMIT,
     STEPS,
@@ -449,6 +452,53 @@ def test_size_limit(monkeypatch):
     with pytest.raises(ValueError, match="more than the limit of 100 structures"):
         enumerate_networks(2, 2, 2, 5)
     assert len(enumerate_networks(2, 2, 2, 5, force=True)) == 84
+
+
+#: OEIS A000084 for n = 8..13 (https://oeis.org/A000084), beyond the seven above.
+A000084_8_TO_13 = [522, 1532, 4624, 14136, 43930, 137908]
+
+
+def test_a_huge_request_is_refused_from_a_lower_bound_at_once():
+    """40 of each kind: the exact count took minutes and grew in memory before the limit
+    could apply.  The count of fewer elements is a lower bound: refused in milliseconds,
+    under a memory and time cap so that a regression fails here, not the machine."""
+    t0 = time.perf_counter()
+    with capped(extra=256 * 2**20, seconds=20):
+        with pytest.raises(BudgetExceeded, match=r"springs=40, dampers=40, inerters=40, "
+                                                 r"max_elements=40 would generate \d+ "
+                                                 r"structures \(at least: those of at most "
+                                                 r"\d+ elements"):
+            enumerate_networks(40, 40, 40, 40)
+    assert time.perf_counter() - t0 < 1
+
+
+def test_the_lower_bound_is_the_count_of_fewer_elements():
+    """For one kind the count of at most n elements is the sum of A000084 (OEIS), and it
+    first exceeds the limit at n = 13: 202 939 structures."""
+    one_kind = A000084 + A000084_8_TO_13
+    n = next(i for i in range(1, 14) if sum(one_kind[:i]) > ESTIMATE_LIMIT)
+    with pytest.raises(BudgetExceeded) as e:
+        enumerate_networks(40, 0, 0, 40)
+    assert n == 13 and e.value.estimate.value == sum(one_kind[:13]) == 202_939
+    assert "those of at most 13 elements" in e.value.estimate.basis
+    # a bound never above the exact count, and the exact count where the request ends
+    with pytest.raises(BudgetExceeded) as e:
+        enumerate_networks(4, 4, 4, 9)
+    assert ESTIMATE_LIMIT < e.value.estimate.value <= estimate_count(4, 4, 4, 9)
+    with pytest.raises(BudgetExceeded) as e:
+        enumerate_networks(4, 4, 4, 8)
+    assert e.value.estimate.value == estimate_count(4, 4, 4, 8)
+    assert e.value.estimate.basis == "counted exactly"
+
+
+def test_the_command_line_refuses_a_huge_catalogue_in_one_line(capsys):
+    t0 = time.perf_counter()
+    with capped(extra=256 * 2**20, seconds=20):
+        code = cli.main(["catalogue", "--springs", "40", "--dampers", "40", "--inerters",
+                         "40", "--max-elements", "40"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "at least" in err[0] and "--force" in err[0]
+    assert time.perf_counter() - t0 < 1
 
 
 # ---------------------------------------------------------------------------------------

@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 import itertools
+import time
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
+from guards import capped
 
+from lti.app.cli import parser as cli
+from lti.budget import BudgetExceeded
 from lti.norm import rms_batch
 from lti.pareto import (
+    MAX_RUNS,
     REFERENCE,
     check_objectives,
     evaluate_objectives,
@@ -191,3 +196,29 @@ def test_near_copies_are_one_design():
     assert len(F) == 2 and X[:, 0].tolist() == [0.0, 2.0]
     ar.add(np.array([[1.0 + 10 * DISTINCT_TOL, 2.0 - 10 * DISTINCT_TOL]]), np.array([[3.0]]))
     assert len(ar.front()[0]) == 3  # beyond the tolerance: a design of its own
+
+
+@pytest.mark.parametrize("objectives, points", [(["body_acc", "pitch_acc"], 100_000_000),
+                                                (["body_acc", "pitch_acc", "travel_max"],
+                                                 1000)])
+def test_too_many_runs_are_refused_before_anything_is_allocated(objectives, points):
+    """``--points 100000000`` allocated 1.5 GB and took 8 s before its refusal: the run
+    count is bounded first, under a memory and time cap here."""
+    t0 = time.perf_counter()
+    with capped(extra=256 * 2**20, seconds=20):
+        with pytest.raises(ValueError, match=rf"points: {points} levels make \d+ PSO runs "
+                                             rf"per layout .*at most MAX_RUNS = {MAX_RUNS}"):
+            pareto_front("S1", objectives, points=points, force=True)
+    assert time.perf_counter() - t0 < 1
+
+
+def test_at_most_max_runs_go_on_to_the_time_estimate():
+    with pytest.raises(BudgetExceeded, match=f"{MAX_RUNS} PSO runs"):
+        pareto_front("S1", ["body_acc", "pitch_acc"], points=MAX_RUNS - 2)
+
+
+def test_the_command_line_refuses_a_huge_front_in_one_line(capsys):
+    with capped(extra=256 * 2**20, seconds=20):
+        code = cli.main(["pareto", "--points", "100000000"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "MAX_RUNS" in err[0]
