@@ -26,7 +26,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from .files import load_toml
+from .files import load_toml, read_regular
 from .problem import Condition, LoadCase
 from .road import DEFAULT_N1, Road
 from .vehicle import HalfCar
@@ -133,7 +133,9 @@ def read_profile(path: str | os.PathLike, base: HalfCar = HalfCar(),
         raise ValueError(f"{where}: must be a regular file of at most {PROFILE_FILE_MAX} "
                          "bytes")
     try:
-        data = load_toml(p.read_bytes().decode("utf-8-sig"), where)
+        # re-checked through the descriptor, non-blocking and capped (lti.files.read_regular)
+        raw = read_regular(p, PROFILE_FILE_MAX, where)
+        data = load_toml(raw.decode("utf-8-sig"), where)
     except OSError as e:
         raise ValueError(f"{where}: cannot read it ({e.strerror})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:

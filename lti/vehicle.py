@@ -19,7 +19,7 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 
 from ._validate import validate_fields
-from .files import load_toml
+from .files import load_toml, read_regular
 
 __all__ = ["HalfCar", "DEFAULT_TIRE_STIFFNESS", "N_COORDS", "GRAVITY"]
 
@@ -180,8 +180,11 @@ class HalfCar:
             if os.path.getsize(path) > VEHICLE_FILE_MAX:
                 raise ValueError(f"vehicle file {path}: it has {os.path.getsize(path)} bytes; "
                                  f"at most VEHICLE_FILE_MAX = {VEHICLE_FILE_MAX}")
-            with open(path, "rb") as fh:
-                data = load_toml(fh.read().decode("utf-8-sig"), f"vehicle file {path}")
+            # the checks above give the messages; read_regular re-checks through the
+            # descriptor, non-blocking and capped, so a FIFO or a larger file swapped in
+            # meanwhile neither blocks nor exhausts memory
+            raw = read_regular(path, VEHICLE_FILE_MAX, f"vehicle file {path}:")
+            data = load_toml(raw.decode("utf-8-sig"), f"vehicle file {path}")
         except OSError as e:
             raise ValueError(f"vehicle file {path}: cannot read it ({e.strerror})") from None
         except (tomllib.TOMLDecodeError, UnicodeDecodeError, ValueError) as e:
