@@ -1,73 +1,104 @@
-"""Vibration modes of a design: natural frequency, damping ratio and what moves.
+"""Vibration modes of a design: frequency or time constant, damping ratio, and what moves.
 
 The modes are the eigenvalues ``lambda`` of the design's linear model, the half-car with
-its two struts and without the road filter.  They are computed on the node-level model
-of :mod:`lti.nodal` (:func:`lti.nodal.node_coordinates`), whose coordinates are physical:
-the 4 vehicle coordinates ``[z_v, phi, z_f, z_r]`` and the struts' internal nodes.  Each
-mode is reported as
+its two struts and without the road filter: the state matrix of
+:func:`lti.norm.design_arrays` (the port-admittance model of :func:`lti.model.build_model`
+for small struts, the observable part of the node-level model of :mod:`lti.nodal` for
+large ones), one batched eigen-decomposition for a batch of designs.  Each mode is
+reported as
 
-* natural frequency ``omega = |lambda|`` (rad/s) and damping ratio
-  ``zeta = -Re(lambda) / |lambda|`` (``zeta <= 0``: undamped or unstable, reported as it
-  is; a zero eigenvalue, a rigid drift without static stiffness, has ``omega = 0`` and
-  ``zeta = 0``: below :data:`ZERO_TOL` times the largest ``|lambda|`` an eigenvalue is
-  rounding noise of 0 and is reported as 0);
-* each complex-conjugate pair once (the member with ``Im(lambda) > 0``), each real
-  eigenvalue (an overdamped or first-order mode) on its own;
+* an *oscillatory* mode (a complex-conjugate pair, listed once, by its member with
+  ``Im(lambda) > 0``): natural frequency ``omega = |lambda|`` (rad/s; Hz at the command
+  line) and damping ratio ``zeta = -Re(lambda) / |lambda|`` (``zeta <= 0``: undamped or
+  unstable, reported as it is);
+* a *real* mode (a real eigenvalue: an overdamped or first-order relaxation): no
+  frequency, but its time constant ``tau = 1 / |lambda|`` (s), the time in which it decays
+  by ``1/e`` (``zeta = 1``; ``zeta = -1`` for a growing one); a zero eigenvalue, a rigid
+  drift without static stiffness, has ``omega = 0``, ``zeta = 0`` and ``tau = inf``
+  (below :data:`ZERO_TOL` times the largest ``|lambda|`` an eigenvalue is rounding noise
+  of 0 and is reported as 0);
 * sorted by ``omega``;
-* only the modes the vehicle sees: the eigenvalues of the observable part of the model
-  (:func:`lti.nodal.observable_basis` of its outputs), as in the RMS solver's node-level
-  route.  A hidden mode moves no vehicle coordinate, so no strut force acts in it and the
-  road can neither excite it nor see it: e.g. the free velocity of the node between two
-  inerters in series, a zero eigenvalue that the port model of
-  :func:`lti.model.build_model` does not have either.
+* only the modes the vehicle sees: a mode that moves no vehicle coordinate (the free
+  velocity of a node between two inerters, say) exerts no strut force, so the road can
+  neither excite it nor see it; it is left out (:data:`HIDDEN_TOL`).
 
-Classification by modal energy
-------------------------------
-The eigenvector ``x`` is mapped to the node displacements ``r`` and velocities ``r'``
-(:class:`lti.nodal.NodeCoordinates`), and the energy amplitude per coordinate is::
+Classification by kinetic energy: where the motion is
+------------------------------------------------------
+A mode is classified by where its motion is, measured by its kinetic energy: each degree
+of freedom's share of the mode's kinetic energy ``T = 1/2 v^H M v`` (``v`` the velocity
+amplitudes of the mode, ``M`` the mass matrix of the mechanical degrees of freedom,
+inerters included).  The shares, in the order of :data:`MODE_KINDS`, are::
 
-    E_j = 1/2 Re(conj(r_j) (K r)_j) + 1/2 Re(conj(r'_j) (M r')_j)      (J)
+    bounce       1/2 m_v |z_v'|^2        pitch       1/2 I_v |phi'|^2
+    wheel_front  1/2 m_f |z_f'|^2        wheel_rear  1/2 m_r |z_r'|^2
+    internal     sum over the inerters of 1/2 b |v_b|^2  (v_b: the velocity across the
+                                                          inerter, its flywheel's motion)
 
-(strain plus kinetic; ``r' = lambda r``, so this is ``1/2 Re(conj(r_j) ((K + |lambda|^2
-M) r)_j)``, and the sum over ``j`` is the mode's stored energy ``1/2 (r^H K r + r'^H M
-r')``).  ``M`` and ``K`` are the stamped node matrices (tyres included).  The vehicle
-coordinates give the shares ``bounce``, ``pitch``, ``wheel_front`` and ``wheel_rear``;
-all internal nodes together give ``internal``.  A mode is labelled ``internal`` when the
-internal nodes hold more than half its energy (:data:`INTERNAL_SHARE`), else by its largest
-vehicle share: an inerter's energy sits on its internal node, and a body mode of a strut
-with a large inerter keeps nearly half its energy there while the body clearly bounces.
-For an undamped mode ``K r = omega^2 M r``, so the shares are the kinetic-energy
-distribution, the textbook measure.  A share can be slightly negative (the cross terms of
-coupled coordinates, e.g. an inerter between body and wheel); the shares sum to 1.  A mode
-that stores no energy (a zero eigenvalue) is shared by its mass-weighted displacement
-``1/2 Re(conj(r_j) (M r)_j)`` instead.
+each over their sum ``T``, so every share is non-negative and a mode's shares add up to
+1.  The inerters' kinetic energy counts as ``internal`` (the motion of the struts'
+flywheels), wherever the inerter sits; the strain energy of springs decides nothing.  A
+mode is labelled by the largest of four groups, the body (``bounce + pitch``), either
+wheel, and ``internal``; a body mode is ``bounce`` or ``pitch`` by the larger of its two
+shares.  A node between a spring and a damper in series has no mass and so no kinetic
+energy: a relaxation of such a node is labelled by the masses it moves.
+
+How the velocities are found: the vehicle coordinates ``q = [z_v, phi, z_f, z_r]`` of a
+mode follow from its travel and tyre-load outputs (``travel = z_v{f,r} - z_{f,r}``,
+``tire_load = -k_t z_{f,r}``, so for any realisation of the model), and the internal nodes
+of each strut from its node equations at ``s = lambda``: ``(lambda^2 B + lambda C + K)
+r = 0`` on the internal nodes, with the strut's terminals moving as ``q`` says (``B``,
+``C``, ``K`` stamped from the netlist of :meth:`lti.network.Network.netlist`).  The
+velocity of every node is ``lambda r``; ``|lambda|^2`` cancels from the shares, so a zero
+eigenvalue is shared by its mass-weighted displacement the same way.
+
+The body modes
+--------------
+The *bounce mode* is the oscillatory mode with the largest bounce share, provided that
+share is at least :data:`BODY_MODE_SHARE` of the largest bounce share of any mode, real
+ones included; the *pitch mode* likewise.  It is usually the mode labelled ``bounce``; in
+an inerter-heavy strut it may be one labelled ``internal`` (the inerters hold most of its
+kinetic energy, but the body moves in it more than in any other mode) and it may be the
+same mode as the pitch mode (a coupled bounce-pitch mode).  When no oscillatory mode
+qualifies, the body's bounce does not oscillate (an overdamped body, whose bounce share
+lies in real modes): the bounce mode is *absent*, its damping ratio is taken as 1 and its
+frequency as 0.  :func:`body_modes_batch` computes them for a batch of designs; they are
+the outputs ``bounce_frequency``, ``pitch_frequency`` (Hz), ``bounce_damping_ratio`` and
+``pitch_damping_ratio`` of :mod:`lti.outputs`.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
+from .model import OUTPUTS
 from .network import Network, Strut, check_struts, design_batch
-from .nodal import node_coordinates, observable_basis
+from .norm import design_arrays
 from .vehicle import N_COORDS, HalfCar
 
-__all__ = ["Modes", "modes", "modes_batch", "MODE_KINDS", "INTERNAL_SHARE"]
+__all__ = ["Modes", "BodyModes", "modes", "modes_batch", "body_modes_batch", "MODE_KINDS",
+           "BODY_DOFS", "BODY_MODE_SHARE"]
 
-#: Mode labels: the four vehicle coordinates, then the struts' internal nodes together.
+#: Mode labels: the four vehicle coordinates, then the struts' inerters and internal nodes.
 MODE_KINDS = ("bounce", "pitch", "wheel_front", "wheel_rear", "internal")
-#: Share of the energy on the internal nodes above which a mode is labelled ``internal``.
-INTERNAL_SHARE = 0.5
-#: Stored energy, relative to its scale, below which a mode counts as storing none.
-ENERGY_TOL = 1e-12
-#: Relative singular value below which a direction counts as unobservable (the default of
-#: lti.nodal.observable_basis).
-RANK_TOL = 1e-9
+#: The body's degrees of freedom, whose modes are outputs (in this order).
+BODY_DOFS = ("bounce", "pitch")
+#: An oscillatory mode is the body's bounce (pitch) mode only if its bounce (pitch) share is
+#: at least this fraction of the largest bounce (pitch) share of any mode.
+BODY_MODE_SHARE = 0.5
 #: |lambda| relative to the largest below which an eigenvalue is taken as exactly 0 (the
 #: rounding noise of a rigid drift, which would otherwise read as zeta = +-1).
 ZERO_TOL = 1e-12
+#: A mode whose unit eigenvector moves the (row-normalised) travel and tyre-load outputs by
+#: at most this moves no vehicle coordinate: hidden, left out.
+HIDDEN_TOL = 1e-9
+
+#: Rows of the model's outputs that give the vehicle coordinates of a mode.
+_ROWS = tuple(OUTPUTS.index(n) for n in ("travel_front", "travel_rear", "tire_load_front",
+                                         "tire_load_rear"))
 
 
 @dataclass(frozen=True)
@@ -79,14 +110,14 @@ class Modes:
     eigenvalue : ndarray, shape (m,), complex
         ``lambda`` (1/s), one per conjugate pair (``Im >= 0``).
     omega : ndarray, shape (m,)
-        Natural frequency ``|lambda|``, rad/s.
+        Natural frequency ``|lambda|``, rad/s (for a real mode: ``1 / time_constant``).
     zeta : ndarray, shape (m,)
-        Damping ratio ``-Re(lambda)/|lambda|`` (0 for ``lambda = 0``).
+        Damping ratio ``-Re(lambda)/|lambda|`` (0 for ``lambda = 0``; 1 for a decaying
+        real mode).
     kind : tuple of str, length m
-        One of :data:`MODE_KINDS`: ``internal`` when the struts' internal nodes hold most
-        of the energy, else the vehicle coordinate with the largest share.
+        One of :data:`MODE_KINDS`, by the kinetic-energy shares (module docstring).
     shares : ndarray, shape (m, 5)
-        Energy shares in the order of :data:`MODE_KINDS`; each row sums to 1.
+        Kinetic-energy shares in the order of :data:`MODE_KINDS`; each row sums to 1.
     """
 
     eigenvalue: np.ndarray
@@ -97,6 +128,22 @@ class Modes:
 
     def __len__(self) -> int:
         return len(self.kind)
+
+    @property
+    def oscillatory(self) -> np.ndarray:
+        """Whether each mode oscillates (a complex pair), bool array (m,)."""
+        return self.eigenvalue.imag > 0
+
+    @property
+    def time_constant(self) -> np.ndarray:
+        """``1/|lambda|`` of each real mode, s.
+
+        ``inf`` for ``lambda = 0`` (a drift, which never decays); NaN for an oscillatory
+        mode, which has a frequency instead.
+        """
+        with np.errstate(divide="ignore"):
+            tau = 1.0 / self.omega
+        return np.where(self.oscillatory, np.nan, tau)
 
     def of_kind(self, kind: str) -> np.ndarray:
         """Indices of the modes labelled ``kind``.
@@ -121,54 +168,191 @@ class Modes:
             raise ValueError(f"kind must be one of {', '.join(MODE_KINDS)}, got {kind!r}")
         return np.array([i for i, k in enumerate(self.kind) if k == kind], dtype=int)
 
+    def body_mode(self, dof: str) -> int | None:
+        """Index of the body's bounce or pitch mode (module docstring), or None.
 
-def _group(E: np.ndarray) -> np.ndarray:
-    """Energy per node (N, m) -> per mode kind (m, 5)."""
-    return np.vstack([E[:N_COORDS], E[N_COORDS:].sum(axis=0, keepdims=True)]).T
+        Parameters
+        ----------
+        dof : {"bounce", "pitch"}
+            The body's degree of freedom.
+
+        Returns
+        -------
+        int or None
+            Index into the mode arrays; None when the body's motion in ``dof`` does not
+            oscillate (no oscillatory mode holds at least :data:`BODY_MODE_SHARE` of the
+            largest share of it).
+
+        Raises
+        ------
+        ValueError
+            If ``dof`` is not one of :data:`BODY_DOFS`.
+        """
+        if dof not in BODY_DOFS:
+            raise ValueError(f"dof must be one of {', '.join(BODY_DOFS)}, got {dof!r}")
+        j, found = _body_mode(self.eigenvalue[None], self.shares[None],
+                              np.ones((1, len(self)), bool), MODE_KINDS.index(dof))
+        return int(j[0]) if found[0] else None
 
 
-def _shares(nc, R: np.ndarray, V: np.ndarray) -> np.ndarray:
-    """Energy shares (m, 5) of the modes with node displacements R and velocities V (N, m)."""
-    stored = 0.5 * ((R.conj() * (nc.K @ R)).real + (V.conj() * (nc.M @ V)).real)
-    scale = 0.5 * (np.linalg.norm(nc.K, 2) * np.sum(np.abs(R) ** 2, axis=0)
-                   + np.linalg.norm(nc.M, 2) * np.sum(np.abs(V) ** 2, axis=0))
-    still = stored.sum(axis=0) <= ENERGY_TOL * scale
-    E = _group(stored)
-    if np.any(still):
-        E[still] = _group(0.5 * (R[:, still].conj() * (nc.M @ R[:, still])).real)
-    return E / E.sum(axis=1, keepdims=True)
+@dataclass(frozen=True)
+class BodyModes:
+    """The body's bounce and pitch modes of a batch of designs (:func:`body_modes_batch`).
+
+    Columns in the order of :data:`BODY_DOFS` (bounce, pitch).
+
+    Attributes
+    ----------
+    omega : ndarray, shape (N, 2)
+        Natural frequency of the bounce and the pitch mode, rad/s (0 where absent).
+    zeta : ndarray, shape (N, 2)
+        Their damping ratios (1 where absent: the body's motion does not oscillate).
+    share : ndarray, shape (N, 2)
+        The mode's kinetic-energy share of bounce (of pitch); 0 where absent.
+    found : ndarray of bool, shape (N, 2)
+        Whether the mode exists (an oscillatory mode qualifies).
+    """
+
+    omega: np.ndarray
+    zeta: np.ndarray
+    share: np.ndarray
+    found: np.ndarray
+
+    @property
+    def frequency(self) -> np.ndarray:
+        """Natural frequencies in Hz, shape (N, 2) (0 where absent)."""
+        return self.omega / (2 * math.pi)
+
+
+# ---------------------------------------------------------------------------------------
+# the batched computation
+
+
+def _strut_layout(net: Network) -> tuple[int, list]:
+    """``(number of nodes, [(kind, column of the value, node_i, node_j)])`` of a strut, nodes
+    0 (top) and 1 (bottom) its terminals, 2... its internal nodes."""
+    count = [2]
+
+    def new_node():
+        count[0] += 1
+        return count[0] - 1
+
+    els = [(el.kind, net.names.index(el.name), i, j) for el, i, j in net.netlist(0, 1, new_node)]
+    return count[0], els
+
+
+def _solve(K: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """``K x = rhs`` for stacks of small systems; least squares where ``K`` is singular (a
+    node that no element loads at this ``lambda``, e.g. between an inerter and a damper at
+    ``lambda = 0``)."""
+    try:
+        return np.linalg.solve(K, rhs[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        flat_k, flat_r = K.reshape(-1, *K.shape[-2:]), rhs.reshape(-1, rhs.shape[-1])
+        out = np.array([np.linalg.lstsq(k, r, rcond=None)[0] for k, r in zip(flat_k, flat_r)])
+        return out.reshape(rhs.shape)
+
+
+def _inerter_energy(net: Network, params: np.ndarray, lam: np.ndarray, top: np.ndarray,
+                    bottom: np.ndarray) -> np.ndarray:
+    """``sum b |r_i - r_j|^2`` over a strut's inerters (k, n): its node displacements ``r``
+    from its terminals' (k, n) by the node equations at ``s = lambda`` (k, n)."""
+    n_nodes, els = _strut_layout(net)
+    inerters = [(c, i, j) for kind, c, i, j in els if kind == "b"]
+    if not inerters:
+        return np.zeros(lam.shape)
+    r = np.zeros((*lam.shape, n_nodes), complex)
+    r[..., 0], r[..., 1] = top, bottom
+    if n_nodes > 2:
+        factor = {"b": lam ** 2, "c": lam, "k": np.ones_like(lam)}
+        Kd = np.zeros((*lam.shape, n_nodes, n_nodes), complex)
+        for kind, c, i, j in els:
+            d = np.zeros(n_nodes)
+            d[i], d[j] = 1.0, -1.0
+            Kd += (params[:, c, None] * factor[kind])[..., None, None] * np.outer(d, d)
+        r[..., 2:] = _solve(Kd[..., 2:, 2:], -np.einsum("...ij,...j->...i", Kd[..., 2:, :2],
+                                                         r[..., :2]))
+    return sum(params[:, c, None] * np.abs(r[..., i] - r[..., j]) ** 2 for c, i, j in inerters)
+
+
+def _vehicle_coordinates(vehicle: HalfCar, C: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """``q = [z_v, phi, z_f, z_r]`` (k, 4, n) of the eigenvectors X (k, n_states, n) from
+    the travel and tyre-load rows of the output matrix C (k, 6, n_states)."""
+    y = C[:, _ROWS] @ X  # travel front, rear; tyre load front, rear
+    kt = vehicle.tire_stiffness
+    zf, zr = -y[:, 2] / kt[0], -y[:, 3] / kt[1]
+    zvf, zvr = y[:, 0] + zf, y[:, 1] + zr
+    L = vehicle.a + vehicle.b
+    return np.stack([(vehicle.b * zvf + vehicle.a * zvr) / L, (zvr - zvf) / L, zf, zr], axis=1)
+
+
+def _group_modes(vehicle: HalfCar, fnet: Network, fp: np.ndarray, rnet: Network,
+                 rp: np.ndarray, A: np.ndarray, C: np.ndarray):
+    """``(lambda, shares, seen)`` of every eigenvalue of a group of state matrices A
+    (k, n, n): (k, n) complex, (k, n, 5), (k, n) bool (False: hidden)."""
+    lam, X = np.linalg.eig(A)
+    scale = np.abs(lam).max(axis=1, keepdims=True)
+    lam = np.where(np.abs(lam) <= ZERO_TOL * scale, 0.0, lam)
+    rows = C[:, _ROWS]
+    rows = rows / np.linalg.norm(rows, axis=2, keepdims=True)
+    seen = np.abs(rows @ X).max(axis=1) > HIDDEN_TOL
+    q = _vehicle_coordinates(vehicle, C, X)
+    masses = np.diag(vehicle.mass_matrix())
+    E = np.zeros((*lam.shape, len(MODE_KINDS)))
+    E[..., :N_COORDS] = masses * np.abs(np.moveaxis(q, 1, 2)) ** 2
+    zvf = q[:, 0] - vehicle.a * q[:, 1]
+    zvr = q[:, 0] + vehicle.b * q[:, 1]
+    E[..., 4] = (_inerter_energy(fnet, fp, lam, zvf, q[:, 2])
+                 + _inerter_energy(rnet, rp, lam, zvr, q[:, 3]))
+    total = E.sum(axis=2, keepdims=True)
+    seen &= total[..., 0] > 0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        shares = np.where(seen[..., None], E / total, 0.0)
+    return lam, shares, seen
+
+
+def _groups(vehicle: HalfCar, front, front_params, rear, rear_params):
+    """``(index, lambda, shares, seen)`` per group of designs of equal state size."""
+    if not isinstance(vehicle, HalfCar):
+        raise TypeError(f"vehicle must be a HalfCar, got {type(vehicle).__name__}")
+    fnet, fp, rnet, rp = design_batch(front, front_params, rear, rear_params)
+    for idx, A, _, C, _ in design_arrays(vehicle, fnet, fp, rnet, rp):
+        yield (idx, *_group_modes(vehicle, fnet, fp[idx], rnet, rp[idx], A, C))
+
+
+def _zeta(lam: np.ndarray) -> np.ndarray:
+    omega = np.abs(lam)
+    return np.divide(-lam.real, omega, out=np.zeros_like(omega), where=omega > 0)
+
+
+def _body_mode(lam: np.ndarray, shares: np.ndarray, seen: np.ndarray,
+               col: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(index, found)`` (k,) of the body mode of share column ``col`` (module docstring)."""
+    s = np.where(seen, shares[..., col], -np.inf)
+    best = s.max(axis=-1)
+    cand = np.where(seen & (lam.imag > 0), s, -np.inf)
+    j = np.argmax(cand, axis=-1)
+    cj = np.take_along_axis(cand, j[..., None], axis=-1)[..., 0]
+    return j, (cj > 0) & (cj >= BODY_MODE_SHARE * best)
 
 
 def _kinds(shares: np.ndarray) -> tuple[str, ...]:
-    """``internal`` above :data:`INTERNAL_SHARE`, else the largest vehicle share's kind."""
-    return tuple("internal" if row[4] > INTERNAL_SHARE else MODE_KINDS[int(np.argmax(row[:4]))]
-                 for row in shares)
+    """The largest of body, front wheel, rear wheel and internal; body -> bounce or pitch."""
+    groups = np.column_stack([shares[:, 0] + shares[:, 1], shares[:, 2:]])
+    out = []
+    for row, g in zip(shares, np.argmax(groups, axis=1)):
+        out.append(MODE_KINDS[int(row[1] > row[0])] if g == 0 else MODE_KINDS[g + 1])
+    return tuple(out)
 
 
-def _seen_modes(A: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenvalues of the observable part of ``(A, C)`` and their eigenvectors of ``A``.
-
-    With ``T`` (orthonormal rows) spanning the observable part and ``N`` the unobservable
-    subspace (``A``-invariant, orthonormal columns), an eigenvector ``y`` of ``T A T^T`` is
-    the ``T``-part of an eigenvector ``x = T^T y + N z`` of ``A`` with
-    ``(lambda I - N^T A N) z = N^T A T^T y`` (least squares if ``lambda`` is also a hidden
-    eigenvalue; ``z`` moves internal nodes only).
-    """
-    # the rows of C orthonormalised with a rank decision (observable_basis starts from a
-    # QR of C, which adds arbitrary directions when C is rank deficient: e.g. struts of
-    # inerters only, whose accelerations follow from the positions)
-    C = C / np.linalg.norm(C, axis=1, keepdims=True)
-    _, sv, vt = np.linalg.svd(C, full_matrices=False)
-    T = observable_basis(A, vt[sv > RANK_TOL * sv[0]], RANK_TOL)
-    lam, Y = np.linalg.eig(T @ A @ T.T)
-    X = T.T @ Y
-    if T.shape[0] < A.shape[0]:
-        N = np.linalg.svd(T, full_matrices=True)[2][T.shape[0]:].T
-        An, rhs = N.T @ A @ N, N.T @ A @ X
-        for i, li in enumerate(lam):
-            X[:, i] += N @ np.linalg.lstsq(li * np.eye(N.shape[1]) - An, rhs[:, i],
-                                           rcond=None)[0]
-    return lam, X
+def _package(lam: np.ndarray, shares: np.ndarray, seen: np.ndarray) -> Modes:
+    """One design's Modes from its eigenvalues (n,), shares (n, 5) and seen mask (n,)."""
+    keep = seen & (lam.imag >= 0)  # LAPACK returns exact conjugate pairs and exact reals
+    lam, shares = lam[keep], shares[keep]
+    omega, zeta = np.abs(lam), _zeta(lam)
+    order = np.lexsort((zeta, omega))
+    return Modes(eigenvalue=lam[order], omega=omega[order], zeta=zeta[order],
+                 kind=_kinds(shares[order]), shares=shares[order])
 
 
 def modes(vehicle: HalfCar, front: Strut, rear: Strut) -> Modes:
@@ -203,22 +387,9 @@ def modes(vehicle: HalfCar, front: Strut, rear: Strut) -> Modes:
     >>> np.round(m.zeta, 2)
     array([0.23, 0.25, 0.25, 0.26])
     """
-    if not isinstance(vehicle, HalfCar):
-        raise TypeError(f"vehicle must be a HalfCar, got {type(vehicle).__name__}")
-    nc = node_coordinates(vehicle, *check_struts(front, rear))
-    lam, X = _seen_modes(nc.model.A, nc.model.C)
-    # a zero eigenvalue (a rigid drift) comes out as rounding noise of either sign, a
-    # defective one as a tiny pair: 0 exactly, each listed
-    lam = np.where(np.abs(lam) <= ZERO_TOL * np.abs(lam).max(initial=0.0), 0.0, lam)
-    keep = lam.imag >= 0  # LAPACK returns exact conjugate pairs and exactly real singles
-    lam, X = lam[keep], X[:, keep]
-    shares = _shares(nc, nc.position @ X, nc.velocity @ X)
-    omega = np.abs(lam)
-    zeta = np.divide(-lam.real, omega, out=np.zeros_like(omega), where=omega > 0)
-    order = np.lexsort((zeta, omega))
-    return Modes(eigenvalue=lam[order], omega=omega[order], zeta=zeta[order],
-                 kind=_kinds(shares[order]),
-                 shares=shares[order])
+    front, rear = check_struts(front, rear)
+    return modes_batch(vehicle, front.network, front.vector[None], rear.network,
+                       rear.vector[None])[0]
 
 
 def modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
@@ -244,6 +415,60 @@ def modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
     TypeError, ValueError
         For arguments of the wrong kind, shape or value (the message names the parameter).
     """
-    fnet, fp, rnet, rp = design_batch(front, front_params, rear, rear_params)
-    return [modes(vehicle, Strut(fnet, dict(zip(fnet.names, f)), "front"),
-                  Strut(rnet, dict(zip(rnet.names, r)), "rear")) for f, r in zip(fp, rp)]
+    out: dict[int, Modes] = {}
+    for idx, lam, shares, seen in _groups(vehicle, front, front_params, rear, rear_params):
+        for k, i in enumerate(idx):
+            out[int(i)] = _package(lam[k], shares[k], seen[k])
+    return [out[i] for i in range(len(out))]
+
+
+def body_modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
+                     rear: Network | str, rear_params: npt.ArrayLike) -> BodyModes:
+    """The body's bounce and pitch modes of a batch of designs, vectorised.
+
+    The same modes as :meth:`Modes.body_mode` of :func:`modes_batch`, without building a
+    :class:`Modes` per design: one batched eigen-decomposition of the state matrices.
+
+    Parameters
+    ----------
+    vehicle : HalfCar
+        The car (masses, geometry, tyres).
+    front, rear : Network or str
+        The front and the rear strut network.
+    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
+        Element values in the order of each network's ``names`` (N/m, N s/m, kg).
+
+    Returns
+    -------
+    BodyModes
+        Fields of shape (N, 2): bounce, pitch.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For arguments of the wrong kind, shape or value (the message names the parameter).
+
+    Examples
+    --------
+    >>> from lti.presets import LAYOUTS
+    >>> s1 = LAYOUTS["S1"]
+    >>> b = body_modes_batch(HalfCar(), s1.network, s1.front.vector, s1.network,
+    ...                      s1.rear.vector)
+    >>> np.round(b.frequency, 3), np.round(b.zeta, 2)  # bounce, pitch: Hz, damping ratio
+    (array([[0.63 , 0.718]]), array([[0.39, 0.28]]))
+    """
+    parts = list(_groups(vehicle, front, front_params, rear, rear_params))
+    n = sum(len(p[0]) for p in parts)
+    omega, zeta, share = np.zeros((n, 2)), np.ones((n, 2)), np.zeros((n, 2))
+    found = np.zeros((n, 2), bool)
+    for idx, lam, shares, seen in parts:
+        for c, dof in enumerate(BODY_DOFS):
+            col = MODE_KINDS.index(dof)
+            j, ok = _body_mode(lam, shares, seen, col)
+            lj = np.take_along_axis(lam, j[:, None], axis=1)[:, 0]
+            sj = np.take_along_axis(shares[..., col], j[:, None], axis=1)[:, 0]
+            omega[idx, c] = np.where(ok, np.abs(lj), 0.0)
+            zeta[idx, c] = np.where(ok, _zeta(lj), 1.0)
+            share[idx, c] = np.where(ok, sj, 0.0)
+            found[idx, c] = ok
+    return BodyModes(omega=omega, zeta=zeta, share=share, found=found)

@@ -8,11 +8,18 @@ References, none of them from lti.nodal:
   out by hand and solved by ``numpy.roots``;
 * the characteristic polynomial of the S0 half-car from its equations of motion, written
   out below in sympy (eqs (1)-(4), Laplace domain);
-* the eigenvalues of the port-admittance model :func:`lti.model.build_model` (a second
-  realisation, built from the admittance polynomials);
+* the eigenvalues of the port-admittance model :func:`lti.model.build_model` and of the
+  node-level model :mod:`lti.nodal` (two realisations; :func:`lti.modes.modes` uses one of
+  them, the test checks it against both);
 * for the energy shares: the undamped 4-DOF half-car's generalised symmetric eigenproblem
   ``K phi = omega^2 M phi`` (scipy ``eigh``), whose kinetic-energy distribution
-  ``M_jj phi_j^2`` the shares must equal.
+  ``M_jj phi_j^2`` the shares must equal;
+* for the kinetic-energy shares of inerter networks: the second-order equations
+  ``M r'' + C r' + K r = 0`` of the half-car with its struts' nodes, stamped here by hand
+  from Table 2 (levers, masses, the inertance ``b d d^T`` in ``M``), solved as the pencil
+  ``[[0, I], [-K, -C]] - lambda [[I, 0], [0, M]]`` by ``scipy.linalg.eig`` (massless nodes
+  give infinite eigenvalues), and the kinetic energy ``1/2 m_j |v_j|^2`` of each vehicle
+  coordinate and ``1/2 b |v_b|^2`` of each inerter computed from its eigenvectors.
 """
 
 from __future__ import annotations
@@ -22,14 +29,15 @@ import warnings
 
 import numpy as np
 import pytest
+import scipy.linalg
 import sympy as sp
 from scipy.linalg import eigh
 from scipy.optimize import linear_sum_assignment
 
 from lti.model import build_model
-from lti.modes import MODE_KINDS, Modes, modes, modes_batch
+from lti.modes import MODE_KINDS, Modes, body_modes_batch, modes, modes_batch
 from lti.network import Network, Strut
-from lti.nodal import nodal_model, node_coordinates
+from lti.nodal import nodal_model, node_coordinates, observable_basis
 from lti.presets import LAYOUTS
 from lti.vehicle import HalfCar
 
@@ -105,12 +113,22 @@ def test_s0_half_car_characteristic_polynomial():
     assert spectrum_error(spectrum(got), np.roots(coeffs)) < 1e-9
 
 
+def nodal_eigenvalues(v: HalfCar, front: Strut, rear: Strut) -> np.ndarray:
+    """Eigenvalues of the observable part of the node-level model (lti.nodal)."""
+    m = nodal_model(v, front, rear)
+    C = m.C / np.linalg.norm(m.C, axis=1, keepdims=True)
+    _, sv, vt = np.linalg.svd(C, full_matrices=False)
+    T = observable_basis(m.A, vt[sv > 1e-9 * sv[0]])
+    return np.linalg.eigvals(T @ m.A @ T.T)
+
+
 @pytest.mark.parametrize("name", list(LAYOUTS))
-def test_eigenvalues_match_the_port_admittance_model(name):
+def test_eigenvalues_match_the_port_admittance_and_the_node_models(name):
     lay, v = LAYOUTS[name], HalfCar()
     A = build_model(v, lay.network, lay.front.vector, lay.network, lay.rear.vector).A[0]
     got = modes(v, lay.front, lay.rear)
     assert spectrum_error(spectrum(got), np.linalg.eigvals(A)) < 1e-9
+    assert spectrum_error(spectrum(got), nodal_eigenvalues(v, lay.front, lay.rear)) < 1e-9
     assert np.all(np.diff(got.omega) >= 0)  # sorted by frequency
     np.testing.assert_allclose(got.omega, np.abs(got.eigenvalue), rtol=1e-15)
     np.testing.assert_allclose(got.zeta, -got.eigenvalue.real / got.omega, rtol=1e-15)
@@ -132,15 +150,16 @@ def test_random_networks_match_the_port_admittance_model():
         net = Network(expr)
         f = Strut(net, random_values(rng, net.names))
         r = Strut(net, random_values(rng, net.names))
-        want = np.linalg.eigvals(build_model(v, net, f.vector, net, r.vector).A[0])
         got = spectrum(modes(v, f, r))
-        if net.has_static_stiffness:
-            err = spectrum_error(got, want)
-        else:
-            big = np.abs(want) > 1e-3 * np.abs(want).max()
-            assert len(got) == len(want), net
-            err = spectrum_error(got[np.abs(got) > 1e-3 * np.abs(want).max()], want[big])
-        worst[net.has_static_stiffness] = max(worst[net.has_static_stiffness], err)
+        for want in (np.linalg.eigvals(build_model(v, net, f.vector, net, r.vector).A[0]),
+                     nodal_eigenvalues(v, f, r)):
+            if net.has_static_stiffness:
+                err = spectrum_error(got, want)
+            else:
+                big = np.abs(want) > 1e-3 * np.abs(want).max()
+                assert len(got) == len(want), net
+                err = spectrum_error(got[np.abs(got) > 1e-3 * np.abs(want).max()], want[big])
+            worst[net.has_static_stiffness] = max(worst[net.has_static_stiffness], err)
     assert worst[True] < 1e-9 and worst[False] < 1e-6, worst
 
 
@@ -198,28 +217,31 @@ def test_body_and_wheel_modes_are_labelled(name, body_hz):
     np.testing.assert_allclose(m.shares.sum(axis=1), 1.0, rtol=1e-12)
     if name == "S0":
         assert len(m) == 4
-    else:  # the inerter-damper branch of each strut: one real, internal mode each
+    else:  # the inerter-damper branch of each strut: one real, internal mode each, whose
+        # kinetic energy is mostly the inerter's (77.5 % and 81.2 %, hand model below)
         internal = m.of_kind("internal")
         assert len(m) == 6 and len(internal) == 2
         assert np.all(m.eigenvalue[internal].imag == 0) and np.all(m.zeta[internal] == 1)
-        assert np.all(m.shares[internal, 4] > 0.9)
+        assert np.all(m.shares[internal, 4] > 0.75)
+        assert np.all(~m.oscillatory[internal]) and np.all(m.time_constant[internal] > 0)
 
 
 def test_body_modes_of_a_large_inerter_are_labelled_by_the_body():
-    """S3b tuned in reports/usage.md (front b = 294 kg): the 0.85 Hz modes keep about half
-    their energy in the inerter and k2 (internal node) but the body bounces and pitches;
-    the 1.6 Hz pair, with most of its energy inside the struts, is internal."""
+    """S3b tuned in reports/usage.md (front b = 294 kg): the 0.85 Hz pair keeps about 80 % of
+    its kinetic energy in the inerters (internal); the 1.6 Hz pair, with 64-66 % of it in
+    body bounce and pitch, holds the body modes."""
     net = "k1 | (b - (k2 | c))"
     f = Strut(net, dict(k1=30208.0, b=294.5, k2=11415.4, c=1432.0))
     r = Strut(net, dict(k1=26180.3, b=262.3, k2=10117.7, c=1398.3))
     m = modes(HalfCar(), f, r)
     hz = m.omega / (2 * math.pi)
+    internal = m.of_kind("internal")
+    assert len(internal) == 2 and np.all((0.8 < hz[internal]) & (hz[internal] < 0.9))
+    assert np.all(m.shares[internal, 4] > 0.8)
     for kind in ("bounce", "pitch"):
         (i,) = m.of_kind(kind)
-        assert 0.8 < hz[i] < 0.9 and 0.4 < m.shares[i, 4] < 0.5
-    internal = m.of_kind("internal")
-    assert len(internal) == 2 and np.all((1.5 < hz[internal]) & (hz[internal] < 1.7))
-    assert np.all(m.shares[internal, 4] > 0.5)
+        assert 1.5 < hz[i] < 1.7 and m.shares[i, :2].sum() > 0.6
+        assert m.body_mode(kind) == i
 
 
 def test_internal_resonance_of_an_inerter_spring_branch():
@@ -292,3 +314,207 @@ def test_batch_equals_each_design():
 def test_refusals(call, error, message):
     with pytest.raises(error, match=message):
         call()
+
+
+# -- kinetic-energy classification against a hand-built second-order model (issue 23) -------
+
+#: Table 2 by hand: body mass, pitch inertia, unsprung masses (kg, kg m^2), CG to the front
+#: and the rear axle (m); the tyres are our documented 200 kN/m.
+M_V, I_V, M_F, M_R, A_F, B_R, K_T = 690.0, 1222.0, 40.0, 45.0, 1.3, 1.5, 200e3
+
+#: The catalogue's best network (issue 23) and two of the paper's, as elements between the
+#: strut's top ``T`` (the body mount), its bottom ``W`` (the wheel) and internal nodes.
+HAND = {
+    "k1 | (b - (c1 | (k2 - c2)))": lambda p: [("k", p["k1"], "T", "W"), ("b", p["b"], "T", "u"),
+                                              ("c", p["c1"], "u", "W"),
+                                              ("k", p["k2"], "u", "w"),
+                                              ("c", p["c2"], "w", "W")],
+    "k1 | (b - (k2 | c))": lambda p: [("k", p["k1"], "T", "W"), ("b", p["b"], "T", "u"),
+                                      ("k", p["k2"], "u", "W"), ("c", p["c"], "u", "W")],
+    "k | (b - c)": lambda p: [("k", p["k"], "T", "W"), ("b", p["b"], "T", "u"),
+                              ("c", p["c"], "u", "W")],
+    "k1 | (b - k2 - c)": lambda p: [("k", p["k1"], "T", "W"), ("b", p["b"], "T", "u"),
+                                    ("k", p["k2"], "u", "w"), ("c", p["c"], "w", "W")],
+}
+CATALOGUE_BEST = ("k1 | (b - (c1 | (k2 - c2)))",
+                  dict(k1=10000, b=800, c1=971.51, k2=13092.9, c2=2177.93),
+                  dict(k1=10000, b=785.24, c1=972.74, k2=10301.56, c2=1451.04))
+#: issue 23 item 6: a lightly damped body mode (zeta about 0.015) in an inerter-heavy design
+LIGHT = ("k1 | (b - (k2 | c))", dict(k1=10000, b=300, k2=20000, c=1500),
+         dict(k1=12000, b=250, k2=15000, c=1400))
+
+
+def hand_modes(expr: str, front: dict, rear: dict):
+    """``(lambda, shares)`` of the hand-built half-car: eigenvalues with Im >= 0 and their
+    kinetic-energy shares (bounce, pitch, front wheel, rear wheel, inerters)."""
+    coords = ["z", "phi", "zf", "zr"]
+    elements = []
+    for axle, values in (("f", front), ("r", rear)):
+        for kind, value, i, j in HAND[expr](values):
+            nodes = []
+            for node in (i, j):
+                if node not in ("T", "W") and f"{node}{axle}" not in coords:
+                    coords.append(f"{node}{axle}")
+                nodes.append(node if node in ("T", "W") else f"{node}{axle}")
+            elements.append((kind, float(value), axle, *nodes))
+    n = len(coords)
+
+    def incidence(node, axle):
+        d = np.zeros(n)
+        if node == "T":  # the body mount: z_v - a phi (front), z_v + b phi (rear), eq (4)
+            d[0], d[1] = 1.0, (-A_F if axle == "f" else B_R)
+        elif node == "W":
+            d[2 if axle == "f" else 3] = 1.0
+        else:
+            d[coords.index(node)] = 1.0
+        return d
+
+    M, C, K = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
+    M[:4, :4] = np.diag([M_V, I_V, M_F, M_R])
+    K[2, 2] = K[3, 3] = K_T
+    inerters = []
+    for kind, value, axle, i, j in elements:
+        d = incidence(i, axle) - incidence(j, axle)
+        {"k": K, "c": C, "b": M}[kind][...] += value * np.outer(d, d)
+        if kind == "b":
+            inerters.append((value, d))
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -C]])
+    B = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), M]])
+    lam, X = scipy.linalg.eig(A, B)
+    # finite and not the free drift of an inertial node that no spring holds (a zero
+    # eigenvalue that moves nothing the road sees; these designs have static stiffness)
+    keep = np.isfinite(lam) & (np.abs(lam) < 1e6) & (np.abs(lam) > 1e-6) & (lam.imag >= 0)
+    lam, V = lam[keep], X[n:, keep]  # velocities: the second block of [r; lambda r]
+    T = np.vstack([0.5 * np.array([M_V, I_V, M_F, M_R])[:, None] * np.abs(V[:4]) ** 2,
+                   sum(0.5 * b * np.abs(d @ V) ** 2 for b, d in inerters)[None]])
+    return lam, (T / T.sum(axis=0)).T
+
+
+def matched(m: Modes, lam: np.ndarray) -> np.ndarray:
+    """Index into ``m`` of each hand eigenvalue (one to one)."""
+    D = np.abs(m.eigenvalue[:, None] - lam[None, :])
+    i, j = linear_sum_assignment(D)
+    assert np.max(D[i, j] / np.abs(lam[j])) < 1e-8
+    return i[np.argsort(j)]
+
+
+HAND_CASES = [CATALOGUE_BEST, LIGHT,
+              *((LAYOUTS[n].network.expression, LAYOUTS[n].front.as_dict(),
+                 LAYOUTS[n].rear.as_dict()) for n in ("S1", "S3", "S3b"))]
+
+
+@pytest.mark.parametrize("expr, front, rear", HAND_CASES)
+def test_kinetic_energy_shares_match_a_hand_built_mass_matrix(expr, front, rear):
+    lam, shares = hand_modes(expr, front, rear)
+    m = modes(HalfCar(), Strut(expr, front), Strut(expr, rear))
+    assert len(m) == len(lam)
+    i = matched(m, lam)
+    np.testing.assert_allclose(m.shares[i], shares, atol=1e-9)
+    # the label: the largest of body (bounce + pitch), either wheel, the inerters
+    groups = np.column_stack([shares[:, :2].sum(axis=1), shares[:, 2:]])
+    for k, g in zip(i, np.argmax(groups, axis=1)):
+        want = ("pitch" if shares[list(i).index(k), 1] > shares[list(i).index(k), 0]
+                else "bounce") if g == 0 else MODE_KINDS[g + 1]
+        assert m.kind[k] == want
+
+
+def test_catalogue_best_network_the_audits_numbers():
+    """Issue 23: 0.450 and 0.476 Hz hold 77-78 % of their kinetic energy in the inerters
+    (internal); 1.362 and 1.398 Hz hold 76 % in body bounce and pitch (the body modes)."""
+    lam, shares = hand_modes(*CATALOGUE_BEST)
+    hz = np.abs(lam) / (2 * math.pi)
+    order = np.argsort(hz)
+    hz, shares = hz[order], shares[order]
+    np.testing.assert_allclose(hz[:4], [0.450, 0.476, 1.362, 1.398], atol=5e-4)
+    np.testing.assert_allclose(shares[:2, 4], [0.77, 0.78], atol=0.01)
+    np.testing.assert_allclose(shares[2:4, :2].sum(axis=1), [0.76, 0.76], atol=0.01)
+    expr, f, r = CATALOGUE_BEST
+    m = modes(HalfCar(), Strut(expr, f), Strut(expr, r))
+    assert m.kind[:4] == ("internal", "internal", "bounce", "pitch")
+    got = body_modes_batch(HalfCar(), expr, [list(f.values())], expr, [list(r.values())])
+    np.testing.assert_allclose(got.frequency[0], hz[2:4], rtol=1e-9)
+    np.testing.assert_allclose(got.zeta[0], -lam[order][2:4].real / np.abs(lam[order][2:4]),
+                               rtol=1e-9)
+
+
+def test_s3b_as_given():
+    """The paper's S3b: its 1.45 Hz mode (54 % of its kinetic energy in the body) is a body
+    mode, not internal; its 0.128 Hz real mode is an internal relaxation of 1.24 s."""
+    s3b = LAYOUTS["S3b"]
+    lam, shares = hand_modes(s3b.network.expression, s3b.front.as_dict(), s3b.rear.as_dict())
+    m = modes(HalfCar(), s3b.front, s3b.rear)
+    i = matched(m, lam)
+    real = np.flatnonzero(lam.imag == 0)
+    slow = real[np.argmin(np.abs(lam[real]))]
+    assert -1 / lam[slow].real == pytest.approx(1.2387, abs=1e-4)  # s
+    k = i[slow]
+    assert not m.oscillatory[k] and m.kind[k] == "internal"
+    assert m.time_constant[k] == pytest.approx(-1 / lam[slow].real, rel=1e-9)
+    fast = int(np.argmin(np.abs(np.abs(lam) / (2 * math.pi) - 1.45)))
+    assert shares[fast, :2].sum() == pytest.approx(0.537, abs=0.002)
+    assert m.kind[i[fast]] in ("bounce", "pitch")
+    assert m.body_mode("bounce") == m.body_mode("pitch") == i[fast]  # a coupled mode
+    assert np.isnan(m.time_constant[m.oscillatory]).all()
+
+
+def test_s1_bounce_mode_lies_below_the_springs_only_estimate():
+    """S1: the springs-only estimate sqrt(k_ride/m_corner)/2pi is 0.808 Hz at the front
+    (tests/test_static.py), but the inerter adds effective mass: the body's bounce mode is
+    at 0.630 Hz (the hand model's eigenvalue with the largest bounce share)."""
+    s1 = LAYOUTS["S1"]
+    lam, shares = hand_modes(s1.network.expression, s1.front.as_dict(), s1.rear.as_dict())
+    osc = lam.imag > 0
+    j = np.flatnonzero(osc)[np.argmax(shares[osc, 0])]
+    assert abs(lam[j]) / (2 * math.pi) == pytest.approx(0.630, abs=5e-4)
+    got = body_modes_batch(HalfCar(), s1.network, s1.front.vector, s1.network, s1.rear.vector)
+    assert got.frequency[0, 0] == pytest.approx(abs(lam[j]) / (2 * math.pi), rel=1e-9)
+    corner = M_V * B_R / (A_F + B_R)  # kg, the body mass over the front axle
+    ride = 1 / (1 / 10000 + 1 / K_T)  # N/m, spring and tyre in series
+    assert math.sqrt(ride / corner) / (2 * math.pi) == pytest.approx(0.808, abs=5e-4)
+
+
+def test_lightly_damped_body_mode_is_the_bounce_mode():
+    """Issue 23 item 6's design: its 0.587 Hz mode (zeta 0.015) keeps 55 % of its kinetic
+    energy in the inerters, so it is labelled internal, but the body bounces in it more than
+    in any other mode (28 %): it is the bounce mode, and bounce_damping_ratio is its 0.015."""
+    lam, shares = hand_modes(*LIGHT)
+    j = np.argmax(np.where(lam.imag > 0, shares[:, 0], -1))
+    zeta = -lam[j].real / abs(lam[j])
+    assert zeta == pytest.approx(0.0146, abs=2e-4) and shares[j, 4] > 0.5
+    expr, f, r = LIGHT
+    m = modes(HalfCar(), Strut(expr, f), Strut(expr, r))
+    b = m.body_mode("bounce")
+    assert m.kind[b] == "internal" and m.zeta[b] == pytest.approx(zeta, rel=1e-9)
+    got = body_modes_batch(HalfCar(), expr, [list(f.values())], expr, [list(r.values())])
+    assert got.zeta[0, 0] == pytest.approx(zeta, rel=1e-9)
+
+
+def test_an_overdamped_body_has_no_bounce_mode():
+    """k = 1 kN/m, c = 3 kN s/m: the body's bounce and pitch lie in real modes (zeta about 4
+    against sqrt(k m_corner)); only the wheel hops oscillate, with a bounce share of 7-8 %
+    against 80 % in the real modes: no bounce mode, damping ratio 1, frequency 0."""
+    s = Strut("k | c", dict(k=1000.0, c=3000.0))
+    m = modes(HalfCar(), s, s)
+    assert m.body_mode("bounce") is None and m.body_mode("pitch") is None
+    assert max(m.shares[~m.oscillatory, 0]) > 0.75 > 0.1 > max(m.shares[m.oscillatory, 0])
+    got = body_modes_batch(HalfCar(), "k | c", [[1000.0, 3000.0]], "k | c", [[1000.0, 3000.0]])
+    assert np.all(got.zeta == 1) and np.all(got.frequency == 0) and not got.found.any()
+
+
+def test_body_modes_batch_equals_each_design():
+    rng = np.random.default_rng(23)
+    net = Network("k1 | (b - (k2 | c))")
+    fp = np.column_stack([rng.uniform(1e4, 3e4, 12), rng.uniform(50, 800, 12),
+                          rng.uniform(1e3, 3e4, 12), rng.uniform(500, 5000, 12)])
+    rp = fp * rng.uniform(0.7, 1.3, fp.shape)
+    fp[0] = rp[0] = [1000.0, 50.0, 1000.0, 5000.0]  # a heavily damped one
+    got = body_modes_batch(HalfCar(), net, fp, net, rp)
+    for i, m in enumerate(modes_batch(HalfCar(), net, fp, net, rp)):
+        for c, dof in enumerate(("bounce", "pitch")):
+            j = m.body_mode(dof)
+            assert got.found[i, c] == (j is not None)
+            if j is None:
+                assert got.zeta[i, c] == 1 and got.omega[i, c] == 0
+            else:
+                assert got.omega[i, c] == m.omega[j] and got.zeta[i, c] == m.zeta[j]
+                assert got.share[i, c] == m.shares[j, c]
