@@ -1,7 +1,7 @@
 """The output registry: every quantity the tool reports, with its unit, kind and order.
 
 Every output name is defined here and nowhere else (``tests/test_outputs.py`` fails on a
-list of output names written elsewhere).  An output is one of six kinds:
+list of output names written elsewhere).  An output is one of seven kinds:
 
 ``raw``
     A column of the half-car model (:mod:`lti.model`), in the model's output order:
@@ -19,8 +19,13 @@ list of output names written elsewhere).  An output is one of six kinds:
     ``tire_load_max``, ``tire_load_sum``.
 ``static``
     Follows from the element values and the car alone, not from the random-road solve:
-    static stiffness, sag and ride rate per axle (:mod:`lti.static`).  These are computed
-    by :func:`static_values`, not by :func:`derive`.
+    static stiffness, sag and the springs-only ride-frequency estimate per axle
+    (:mod:`lti.static`).  These are computed by :func:`static_values`, not by
+    :func:`derive`.
+``modal``
+    The body's bounce and pitch mode (:mod:`lti.modes`): their natural frequencies (Hz)
+    and damping ratios, from the eigenvalues of the design's model, like the static kind
+    independent of the road (computed by :func:`modal_values`).
 ``event``
     A metric of the response to discrete road events (a bump, a pothole, a kerb:
     :mod:`lti.events`), by the exact transient of :mod:`lti.transient` and the metrics of
@@ -30,14 +35,15 @@ list of output names written elsewhere).  An output is one of six kinds:
 
 Adding an output is one entry of :data:`REGISTRY`; every command, objective, Pareto axis
 and constraint then accepts it.  Values are SI throughout (m/s^2, rad/s^2, m, N, N/m,
-rad/s; ``-`` for ratios and probabilities).
+rad/s; ``-`` for ratios and probabilities), except the frequencies an engineer states in Hz
+(``ride_frequency_*``, ``bounce_frequency``, ``pitch_frequency``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -48,9 +54,9 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers only
 
 __all__ = ["Output", "REGISTRY", "KINDS", "RAW", "WEIGHTED", "POINT", "names",
            "solved_columns", "check", "unit", "needs_weighting", "base_columns", "derive",
-           "Context", "weighted_of", "label", "static_values", "event_values"]
+           "Context", "weighted_of", "label", "static_values", "modal_values", "event_values"]
 
-KINDS = ("raw", "weighted", "derived", "aggregate", "static", "event")
+KINDS = ("raw", "weighted", "derived", "aggregate", "static", "modal", "event")
 
 
 @dataclass(frozen=True)
@@ -79,8 +85,8 @@ class Output:
         The output's name, the key of :data:`REGISTRY`.
     unit : str
         SI unit as printed (``m/s^2``, ``rad/s^2``, ``m``, ``N``, ``N/m``, ``rad/s``, ``s``,
-        ``m/s^1.75``, ``-``).
-    kind : {"raw", "weighted", "derived", "aggregate", "static", "event"}
+        ``m/s^1.75``, ``Hz``, ``-``).
+    kind : {"raw", "weighted", "derived", "aggregate", "static", "modal", "event"}
         How the output is obtained (see the module docstring).
     description : str
         One line for help texts and reports.
@@ -89,7 +95,8 @@ class Output:
     compute : callable, optional
         Derived and aggregate kinds: ``compute(columns, context) -> ndarray (N,)`` from
         ``{name: ndarray (N,)}`` of :attr:`needs`.  Static kind: ``compute(static) ->
-        ndarray (N,)`` from a :class:`lti.static.StaticResponse` of the batch.  Event kind:
+        ndarray (N,)`` from a :class:`lti.static.StaticResponse` of the batch.  Modal kind:
+        ``compute(body) -> ndarray (N,)`` from a :class:`lti.modes.BodyModes`.  Event kind:
         ``compute(metrics) -> ndarray (N,)`` from an
         :class:`lti.event_metrics.EventMetrics`.
     point_only : bool
@@ -163,6 +170,17 @@ def _lift_off(ratio: str) -> Callable:
 def _static(field: str, axle: int) -> Callable:
     """Static kind: one axle's column of a :class:`lti.static.StaticResponse` field."""
     return lambda static: getattr(static, field)[..., axle]
+
+
+def _static_hz(axle: int) -> Callable:
+    """Static kind: one axle's springs-only ride-frequency estimate, rad/s -> Hz."""
+    return lambda static: static.omega[..., axle] / (2 * np.pi)
+
+
+def _modal(field: str, column: int) -> Callable:
+    """Modal kind: the bounce (0) or pitch (1) column of a :class:`lti.modes.BodyModes`
+    field."""
+    return lambda body: getattr(body, field)[..., column]
 
 
 def _aggregate(name: str, how: str, quantity: str, unit: str) -> Output:
@@ -246,11 +264,31 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
     Output("sag_rear", "m", "static", "rear static sag, strut load over k0",
            compute=_static("sag", 1), short="sag r"),
     Output("ride_omega_front", "rad/s", "static",
-           "front ride rate sqrt(k_ride/m_corner), strut and tyre in series",
-           compute=_static("omega", 0), short="ride f"),
+           "front springs-only ride-frequency estimate sqrt(k_ride/m_corner) (k_ride: strut "
+           "and tyre in series; inerters left out)", compute=_static("omega", 0),
+           short="ride f"),
     Output("ride_omega_rear", "rad/s", "static",
-           "rear ride rate sqrt(k_ride/m_corner), strut and tyre in series",
-           compute=_static("omega", 1), short="ride r"),
+           "rear springs-only ride-frequency estimate sqrt(k_ride/m_corner) (k_ride: strut "
+           "and tyre in series; inerters left out)", compute=_static("omega", 1),
+           short="ride r"),
+    Output("ride_frequency_front", "Hz", "static",
+           "front springs-only ride-frequency estimate sqrt(k_ride/m_corner)/2pi, Hz (not a "
+           "mode: see bounce_frequency)", compute=_static_hz(0), short="ride Hz f"),
+    Output("ride_frequency_rear", "Hz", "static",
+           "rear springs-only ride-frequency estimate sqrt(k_ride/m_corner)/2pi, Hz (not a "
+           "mode: see bounce_frequency)", compute=_static_hz(1), short="ride Hz r"),
+    Output("bounce_frequency", "Hz", "modal",
+           "natural frequency of the body's bounce mode, Hz (0: the bounce does not "
+           "oscillate; lti.modes)", compute=_modal("frequency", 0), short="bounce Hz"),
+    Output("pitch_frequency", "Hz", "modal",
+           "natural frequency of the body's pitch mode, Hz (0: the pitch does not "
+           "oscillate; lti.modes)", compute=_modal("frequency", 1), short="pitch Hz"),
+    Output("bounce_damping_ratio", "-", "modal",
+           "damping ratio of the body's bounce mode (1: the bounce does not oscillate)",
+           compute=_modal("zeta", 0), short="bounce zeta"),
+    Output("pitch_damping_ratio", "-", "modal",
+           "damping ratio of the body's pitch mode (1: the pitch does not oscillate)",
+           compute=_modal("zeta", 1), short="pitch zeta"),
     _event("event_body_acc_peak", "m/s^2", "peak body acceleration over the road events",
            _ev_peak("body_acc")),
     _event("event_pitch_acc_peak", "rad/s^2", "peak pitch acceleration over the events",
@@ -581,7 +619,7 @@ def derive(values: np.ndarray, columns: Sequence[str], requested: Sequence[str],
     Raises
     ------
     ValueError
-        For an unknown name, a static or event output, a solved output missing from
+        For an unknown name, a static, modal or event output, a solved output missing from
         ``columns``, or a ratio to the wheel load without ``context.vehicle``.
 
     Examples
@@ -599,6 +637,9 @@ def derive(values: np.ndarray, columns: Sequence[str], requested: Sequence[str],
             if o.kind == "static":
                 raise ValueError(f"output {n!r} is static (it follows from the element values "
                                  "and the car, not from the solve): use static_values")
+            if o.kind == "modal":
+                raise ValueError(f"output {n!r} is modal (it follows from the eigenvalues of "
+                                 "the design's model, not from the solve): use modal_values")
             if o.kind == "event":
                 raise ValueError(f"output {n!r} is a road-event output (from the transient, "
                                  "not from the random-road solve): use event_values")
@@ -654,3 +695,37 @@ def static_values(requested: Sequence[str], vehicle: HalfCar, front: Network | s
     if not requested:
         return np.zeros((static.stiffness.shape[0], 0))
     return np.column_stack([_compute(REGISTRY[n])(static) for n in requested])
+
+
+def modal_values(requested: Sequence[str], body: Any) -> np.ndarray:
+    """The ``requested`` modal outputs of a batch of designs from their body modes.
+
+    The entry point of the ``modal`` kind, as :func:`event_values` is of the event kind:
+    ``body`` is the :class:`lti.modes.BodyModes` of the batch
+    (:func:`lti.modes.body_modes_batch`, one batched eigen-decomposition, computed by the
+    caller only when a modal output is requested).
+
+    Parameters
+    ----------
+    requested : sequence of str
+        Names of modal outputs.
+    body : lti.modes.BodyModes
+        The body's bounce and pitch modes of ``N`` designs.
+
+    Returns
+    -------
+    ndarray, shape (N, len(requested))
+        Frequencies in Hz, damping ratios dimensionless; shape ``(N, 0)`` when
+        ``requested`` is empty.
+
+    Raises
+    ------
+    TypeError
+        If ``requested`` is a string.
+    ValueError
+        For a name that is not a modal output.
+    """
+    requested = check(requested, kinds=("modal",), what="modal output")
+    if not requested:
+        return np.zeros((body.omega.shape[0], 0))
+    return np.column_stack([_compute(REGISTRY[n])(body) for n in requested])

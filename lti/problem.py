@@ -53,6 +53,7 @@ from . import outputs
 from ._validate import positive_finite
 from .comfort import append_weighted, check_point
 from .fitness import TRAVEL_MODES, Weights, WeightsSpec, fitness_terms, weights_mapping
+from .modes import body_modes_batch
 from .network import Network, Strut, parse_network
 from .norm import as_road, condition_variances, design_arrays, flag
 from .presets import LAYOUTS, resolve_layout
@@ -414,7 +415,7 @@ class Evaluation:
     values : ndarray (N, n_cases, n_outputs)
         SI values of ``problem.outputs`` on every case.
     static : ndarray (N, n_loads, n_static)
-        SI values of ``problem.static_outputs`` on every load case.
+        Values of ``problem.static_outputs`` (static and modal) on every load case.
     violation : ndarray (N,)
         Total relative constraint violation (0 feasible, ``inf`` for an unstable design).
     G : ndarray (N, n_constraints)
@@ -487,8 +488,9 @@ class DesignProblem:
     event_outputs : tuple of str
         The event outputs named by the weights, objectives or constraints.
     static_outputs : tuple of str
-        The static outputs (stiffness, sag, ride rate) named by the objectives or
-        constraints, the columns of :attr:`Evaluation.static`.
+        The static outputs (stiffness, sag, springs-only ride frequency) and the modal ones
+        (the body's bounce and pitch modes) named by the objectives or constraints, the
+        columns of :attr:`Evaluation.static` (they depend on the load case, not the road).
     baseline : ndarray, shape (n_cases, len(outputs))
         S0's values (Table 3) of :attr:`outputs` on every case, SI.
     static_baseline : ndarray, shape (n_loads, len(static_outputs))
@@ -594,7 +596,13 @@ class DesignProblem:
         outputs.check([c.output for c in cons], point, what="constraint output")
         objs = outputs.check(tuple(objectives), point, what="objective")
         named = (*w, *objs, *(c.output for c in cons))
-        dynamic = [n for n in named if outputs.REGISTRY[n].kind not in ("static", "event")]
+        per_load = ("static", "modal")  # follow from the design and the car, not the road
+        weighed = next((n for n in w if outputs.REGISTRY[n].kind in per_load), None)
+        if weighed is not None:
+            raise ValueError(f"{weighed} is a {outputs.REGISTRY[weighed].kind} output (it does "
+                             "not depend on the road): it can be a constraint or an objective "
+                             "of a Pareto front, not a weight of J")
+        dynamic = [n for n in named if outputs.REGISTRY[n].kind not in (*per_load, "event")]
         rms_cols = outputs.RAW + tuple(dict.fromkeys(n for n in dynamic
                                                      if n not in outputs.RAW))
         ev_cols = tuple(dict.fromkeys(n for n in named if outputs.REGISTRY[n].kind == "event"))
@@ -603,7 +611,7 @@ class DesignProblem:
                              "events: give events")
         cols = rms_cols + ev_cols
         static = tuple(dict.fromkeys(n for n in (*objs, *(c.output for c in cons))
-                                     if outputs.REGISTRY[n].kind == "static"))
+                                     if outputs.REGISTRY[n].kind in per_load))
         xl, xu = axle_bounds(net, bounds)
         xl, xu, cons, as_bounds = _bounds_from_constraints(net, xl, xu, cons)
         set_ = object.__setattr__
@@ -706,13 +714,20 @@ class DesignProblem:
         return out
 
     def _static(self, net: Network, fp, rp) -> np.ndarray:
-        """Static outputs (N, n_loads, n_static) of designs on every load case."""
+        """Static and modal outputs (N, n_loads, n_static) of designs on every load case (the
+        modal ones by one batched eigen-decomposition per load, only when asked for)."""
         fp = np.atleast_2d(fp)
         out = np.zeros((fp.shape[0], len(self.loads), len(self.static_outputs)))
-        if self.static_outputs:
-            for i, ld in enumerate(self.loads):
-                out[:, i] = outputs.static_values(self.static_outputs, ld.vehicle, net, fp,
-                                                  net, rp)
+        cols = {kind: [j for j, n in enumerate(self.static_outputs)
+                       if outputs.REGISTRY[n].kind == kind] for kind in ("static", "modal")}
+        names = {kind: [self.static_outputs[j] for j in c] for kind, c in cols.items()}
+        for i, ld in enumerate(self.loads):
+            if cols["static"]:
+                out[:, i, cols["static"]] = outputs.static_values(names["static"], ld.vehicle,
+                                                                  net, fp, net, rp)
+            if cols["modal"]:
+                out[:, i, cols["modal"]] = outputs.modal_values(
+                    names["modal"], body_modes_batch(ld.vehicle, net, fp, net, rp))
         return out
 
     def split_values(self, X: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
@@ -1295,7 +1310,7 @@ def _bounds_from_constraints(net: Network, xl, xu, cons):
 
 
 def static_summary(problem: DesignProblem, x: npt.ArrayLike, load: int = 0) -> dict:
-    """Return the static stiffness, sag and ride rate of a design per axle, JSON-able.
+    """Return the static stiffness, sag and springs-only ride frequency of a design per axle.
 
     A view of its :class:`lti.static.StaticResponse` on one of the problem's load cases.
 

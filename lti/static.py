@@ -1,4 +1,5 @@
-"""The car at rest on its struts: static stiffness, loads, sag and ride rate per axle.
+"""The car at rest on its struts: static stiffness, loads, sag, ride rate and the springs-only
+ride-frequency estimate per axle.
 
 These are the quantities a suspension engineer looks at first.  They follow from the
 element values and the car alone (no road):
@@ -10,10 +11,16 @@ element values and the car alone (no road):
   the strut load plus the unsprung weight);
 * the sag ``strut load / k0`` (m), the static compression under the body's weight from
   the unloaded strut (``inf`` when ``k0 = 0``: the strut cannot carry the car);
-* the ride rate ``omega = sqrt(k_ride / m_corner)`` (rad/s) with the strut and the tyre in
-  series, ``k_ride = k0 k_t / (k0 + k_t)``, and the corner mass ``m_corner`` of
-  :attr:`lti.vehicle.HalfCar.corner_masses` (the body mass the strut carries): the
-  uncoupled single-corner estimate of the body mode, ``0`` when ``k0 = 0``.
+* the ride rate ``k_ride = k0 k_t / (k0 + k_t)`` (N/m), the strut and the tyre in series:
+  the vertical stiffness of the corner under the body;
+* the springs-only ride-frequency estimate ``omega = sqrt(k_ride / m_corner)`` (rad/s; Hz
+  at the command line), with the corner mass ``m_corner`` of
+  :attr:`lti.vehicle.HalfCar.corner_masses` (the body mass the strut carries), ``0`` when
+  ``k0 = 0``.  It is the uncoupled single-corner estimate of the body mode with the springs
+  alone: an inerter adds effective mass (and a damper damping) that it leaves out, so the
+  body's real bounce and pitch modes can lie well below it (S1: bounce 0.630 Hz against a
+  front estimate of 0.808 Hz).  The body's modes are :func:`lti.modes.body_modes_batch`
+  (the outputs ``bounce_frequency``, ``pitch_frequency`` ... of :mod:`lti.outputs`).
 
 Every field is an array whose last axis is the axle, :data:`AXLES` = (front, rear).
 """
@@ -51,9 +58,10 @@ class StaticResponse:
     sag : ndarray
         ``strut_load / stiffness``, m (``inf`` for ``k0 = 0``).
     ride_stiffness : ndarray
-        ``k0 k_t / (k0 + k_t)``, strut and tyre in series, N/m.
+        The ride rate ``k0 k_t / (k0 + k_t)``, strut and tyre in series, N/m.
     omega : ndarray
-        Ride rate ``sqrt(ride_stiffness / corner mass)``, rad/s.
+        The springs-only ride-frequency estimate ``sqrt(ride_stiffness / corner mass)``,
+        rad/s (inerters and dampers left out: not the body's mode).
     """
 
     stiffness: np.ndarray
@@ -70,7 +78,7 @@ def _response(vehicle: HalfCar, k0: np.ndarray) -> StaticResponse:
         raise TypeError(f"vehicle must be a HalfCar, got {type(vehicle).__name__}")
     kt = vehicle.tire_stiffness
     load = np.broadcast_to(vehicle.strut_loads, k0.shape)
-    with np.errstate(divide="ignore"):  # k0 = 0: no static path, sag inf and ride rate 0
+    with np.errstate(divide="ignore"):  # k0 = 0: no static path, sag inf, ride rate 0
         sag = load / k0
         ride = 1.0 / (1.0 / k0 + 1.0 / kt)
     return StaticResponse(stiffness=k0, strut_load=load.copy(),
@@ -80,7 +88,7 @@ def _response(vehicle: HalfCar, k0: np.ndarray) -> StaticResponse:
 
 
 def static_response(vehicle: HalfCar, front: Strut, rear: Strut) -> StaticResponse:
-    """Static stiffness, loads, sag and ride rate of one design.
+    """Static stiffness, loads, sag, ride rate and springs-only ride frequency of one design.
 
     Parameters
     ----------
@@ -113,7 +121,7 @@ def static_response(vehicle: HalfCar, front: Strut, rear: Strut) -> StaticRespon
 
 def static_response_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
                           rear: Network | str, rear_params: npt.ArrayLike) -> StaticResponse:
-    """Static stiffness, loads, sag and ride rate of a batch of designs.
+    """Static stiffness, loads, sag, ride rate and springs-only ride frequency of a batch.
 
     Parameters
     ----------

@@ -139,8 +139,6 @@ def _args(**kw):
 
 
 def test_constraint_options_are_shorthands_for_constraints():
-    import math
-
     from lti.app.cli.parsing import constraints_of
 
     cons = constraints_of(_args(static_stiffness="front=15000:60000,rear=20000:80000",
@@ -152,8 +150,8 @@ def test_constraint_options_are_shorthands_for_constraints():
     assert "static_stiffness_rear <= 80000 N/m" in text
     assert "sag_rear <= 0.12 m" in text and "travel_front <= S0" in text
     assert "tire_load_ratio_front <= 0.3" in text and "tire_load_front <= S0" in text
-    omega = [c.value for c in cons if c.output == "ride_omega_front"]
-    assert omega == pytest.approx([2 * math.pi * 1.0, 2 * math.pi * 1.5])  # Hz -> rad/s
+    # entered in Hz, kept and reported in Hz (issue 23): the springs-only estimate's outputs
+    assert "ride_frequency_front >= 1 Hz" in text and "ride_frequency_rear <= 1.5 Hz" in text
     assert constraints_of(_args(static_stiffness="none")) == ()
 
 

@@ -1,4 +1,5 @@
-"""Static stiffness, loads, sag and ride rate (lti/static.py) against hand arithmetic.
+"""Static stiffness, loads, sag, ride rate (k_ride, N/m) and the springs-only ride-frequency
+estimate (lti/static.py) against hand arithmetic.
 
 The reference numbers are written out below from the formulas, for the paper's Table 2
 car (m = 690 kg, a = 1.3 m, b = 1.5 m, m_f = 40 kg, m_r = 45 kg; tyres 200 kN/m, our
@@ -40,7 +41,8 @@ def test_s0_by_hand(vehicle):
     # ride stiffness, strut and tyre in series: 17000*200000/217000 = 15668.2028 N/m,
     # 22000*200000/222000 = 19819.8198 N/m
     np.testing.assert_allclose(st.ride_stiffness, [15668.2028, 19819.8198], rtol=1e-8)
-    # ride rate: sqrt(15668.2028/369.642857) = sqrt(42.38743) = 6.5105613 rad/s (1.036 Hz),
+    # springs-only estimate: sqrt(15668.2028/369.642857) = sqrt(42.38743) = 6.5105613 rad/s
+    # (1.036 Hz),
     # sqrt(19819.8198/320.357143) = sqrt(61.86805) = 7.8656143 rad/s (1.252 Hz)
     np.testing.assert_allclose(st.omega, [6.5105613, 7.8656143], rtol=1e-7)
 
@@ -48,7 +50,8 @@ def test_s0_by_hand(vehicle):
 def test_s1_to_s3b_carry_the_car_on_k1(vehicle):
     # every preset but S0 has a 10 kN/m main spring as its only static path:
     # sag 3624.958125/10000 = 0.3624958 m front, 3141.630375/10000 = 0.3141630 m rear;
-    # front ride rate sqrt((1e4*2e5/2.1e5)/369.642857) = sqrt(25.76490) = 5.0759133 rad/s
+    # front springs-only estimate sqrt((1e4*2e5/2.1e5)/369.642857) = sqrt(25.76490)
+    # = 5.0759133 rad/s
     for name in ("S1", "S2", "S3", "S3b"):
         st = static_response(vehicle, LAYOUTS[name].front, LAYOUTS[name].rear)
         np.testing.assert_allclose(st.sag, [0.3624958125, 0.3141630375], rtol=1e-12)
@@ -122,3 +125,32 @@ def test_single_design_refusals(args, error, message):
 def test_batch_refusals(front, fp, rp, error, message):
     with pytest.raises(error, match=message):
         static_response_batch(HalfCar(), front, fp, "k | c", rp)
+
+
+def test_the_ride_frequency_is_named_the_springs_only_estimate_and_given_in_hz():
+    """Issue 23: the ride rate is k_ride (N/m); sqrt(k_ride/m_corner) is the springs-only
+    ride-frequency estimate, an output in Hz (S1 front: 5.0759133/2pi = 0.80786 Hz) that the
+    command line constrains and reports in Hz."""
+    import math
+
+    from lti import outputs
+    from lti.app.cli.parsing import constraints_of
+    from lti.problem import Constraint
+
+    s1 = LAYOUTS["S1"]
+    got = outputs.static_values(("ride_frequency_front", "ride_omega_front"), HalfCar(),
+                                s1.network, s1.front.vector, s1.network, s1.rear.vector)
+    assert got[0, 0] == pytest.approx(5.0759133 / (2 * math.pi), rel=1e-7)
+    assert got[0, 0] == pytest.approx(got[0, 1] / (2 * math.pi), rel=1e-15)
+    assert outputs.unit("ride_frequency_front") == "Hz"
+    for name in ("ride_frequency_front", "ride_omega_rear"):
+        assert "springs-only" in outputs.REGISTRY[name].description
+        assert "ride rate" not in outputs.REGISTRY[name].description
+    assert "The ride rate ``k0 k_t / (k0 + k_t)``" in StaticResponse.__doc__
+    from types import SimpleNamespace
+
+    cons = constraints_of(SimpleNamespace(static_stiffness=None, ride_frequency="0.9:1.5"))
+    assert [str(c) for c in cons] == [
+        "ride_frequency_front >= 0.9 Hz", "ride_frequency_front <= 1.5 Hz",
+        "ride_frequency_rear >= 0.9 Hz", "ride_frequency_rear <= 1.5 Hz"]
+    assert cons[0] == Constraint("ride_frequency_front", ">=", 0.9)

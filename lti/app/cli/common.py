@@ -237,8 +237,9 @@ def add_constraint_args(p) -> None:
     p.add_argument("--sag-max", default=None, action=Once, metavar="METRES",
                    help="largest static sag of each strut under the car's weight, m")
     p.add_argument("--ride-frequency", default=None, action=Once, metavar="LO:HI",
-                   help="ride frequency range of each axle, Hz (front=LO:HI,rear=LO:HI per "
-                        "axle)")
+                   help="range of each axle's springs-only ride-frequency estimate "
+                        "sqrt(k_ride/m_corner)/2pi, Hz (front=LO:HI,rear=LO:HI per axle); "
+                        "the body's modes are --limit 'bounce_frequency<=HZ' and the like")
     p.add_argument("--travel-limit", default=None, action=Once, metavar="METRES|S0",
                    help="each axle's RMS travel at most this (m), or S0 for S0's own")
     p.add_argument("--tire-load-ratio-max", default=None, action=Once, metavar="X",
@@ -443,11 +444,11 @@ def static_json(static: StaticResponse) -> dict:
 
 
 def print_static(static: dict) -> None:
-    """One line per axle: static stiffness, sag and ride frequency."""
+    """One line per axle: static stiffness, sag and the springs-only ride frequency."""
     for ax, v in static.items():
         print(f"static {ax:<5}: stiffness {v['stiffness']:.5g} N/m, strut load "
-              f"{v['strut_load']:.4g} N, sag {v['sag'] * 1e3:.4g} mm, ride frequency "
-              f"{v['ride_frequency']:.3g} Hz")
+              f"{v['strut_load']:.4g} N, sag {v['sag'] * 1e3:.4g} mm, springs-only ride "
+              f"frequency {v['ride_frequency']:.3g} Hz")
 
 
 def finite_or_none(x):

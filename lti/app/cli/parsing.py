@@ -269,8 +269,8 @@ def constraints_of(args, point: float | None = None) -> tuple:
     """The constraints of a search command's options, in one tuple.
 
     ``--static-stiffness`` (default 10000:100000 N/m, ``none`` for no such constraint),
-    ``--sag-max`` (m), ``--ride-frequency LO:HI`` (Hz, turned into the rad/s of the
-    ``ride_omega`` outputs), ``--travel-limit`` (m or S0), ``--tire-load-ratio-max``,
+    ``--sag-max`` (m), ``--ride-frequency LO:HI`` (Hz, on the ``ride_frequency`` outputs,
+    the springs-only estimate), ``--travel-limit`` (m or S0), ``--tire-load-ratio-max``,
     ``--no-lift-off`` and ``--event-travel-max`` (road events, with ``--event``) and
     every ``--limit`` are shorthands for constraints on registered outputs.
     """
@@ -291,8 +291,8 @@ def constraints_of(args, point: float | None = None) -> tuple:
     if getattr(args, "ride_frequency", None) is not None:
         for axle, (lo, hi) in parse_axle_range(args.ride_frequency,
                                                "--ride-frequency").items():
-            cons += [Constraint(f"ride_omega_{axle}", ">=", 2 * math.pi * lo),
-                     Constraint(f"ride_omega_{axle}", "<=", 2 * math.pi * hi)]
+            cons += [Constraint(f"ride_frequency_{axle}", ">=", lo),
+                     Constraint(f"ride_frequency_{axle}", "<=", hi)]
     limit = parse_travel_limit(getattr(args, "travel_limit", None))
     if limit is not None:
         cons += [Constraint(f"travel_{ax}", "<=", limit) for ax in ("front", "rear")]
