@@ -10,7 +10,10 @@ operating profile of conditions and load cases), and returns one :class:`Assessm
   beside them, the ISO 2631-1 comfort verdict and the case's J;
 * J aggregated over the cases, with its terms (weighted term, travel penalty);
 * per load case, the static quantities (:class:`~lti.static.StaticResponse`: static
-  stiffness, sag, ride rate in rad/s) and the modes (:class:`~lti.modes.Modes`);
+  stiffness, sag, ride rate in N/m, the springs-only ride-frequency estimate in rad/s) and
+  the modes (:class:`~lti.modes.Modes`, with the body's bounce and pitch modes);
+* warnings where the linear model is out of its range (:attr:`Assessment.range_warnings`:
+  a tyre that leaves the road, a strut that extends past its sag);
 * the status of every constraint (its worst value over the cases, its limit, met or not);
 * with road events, the event outputs of the design beside S0's (the worst over the
   events).
@@ -19,6 +22,22 @@ Everything is computed by one :class:`lti.problem.DesignProblem` (the object eve
 tunes), so ``evaluate`` scores a design exactly as the searches do; the assessment is a
 named view of its :class:`~lti.problem.Evaluation`.  All values are SI (rad/s for
 frequencies).
+
+Where the linear model stands
+-----------------------------
+The linear model keeps the tyre on the road (its spring pulls as well as pushes) and has no
+stops on the strut.  Its random-road figures stand for the car while neither happens more
+than rarely; :attr:`Assessment.range_warnings` flags a case where
+
+* the tyre-load ratio (RMS dynamic over static wheel load) exceeds
+  :data:`TIRE_LOAD_RATIO_MAX` = 1/3: the Gaussian dynamic load then cancels the static
+  load within three standard deviations, so the wheel would leave the road more than
+  ``Phi(-3)`` = 0.13 % of the time (``lift_off_*`` above 1.35e-3);
+* the RMS travel exceeds :data:`TRAVEL_SAG_FRACTION` = 1/3 of the strut's static sag:
+  past its sag the strut would extend beyond its spring's free length (top out) more than
+  0.13 % of the time, three standard deviations as above.  The sag is the only travel
+  range the model knows; a real car's bump-stop-free range is usually shorter, which a
+  travel constraint (``travel_front <= ...``) states.
 """
 
 from __future__ import annotations
@@ -52,7 +71,8 @@ from .static import AXLES, StaticResponse, static_response
 from .vehicle import HalfCar
 
 __all__ = ["evaluate", "Assessment", "CaseResult", "LoadResult", "ConstraintStatus",
-           "ROAD_HOLDING", "case_outputs", "MET_TOL"]
+           "RangeWarning", "ROAD_HOLDING", "case_outputs", "MET_TOL", "TIRE_LOAD_RATIO_MAX",
+           "TRAVEL_SAG_FRACTION"]
 
 #: Road holding beside the RMS: the RMS dynamic over the static wheel load, and the
 #: probability of lift-off under the Gaussian response (:mod:`lti.outputs`).
@@ -60,6 +80,12 @@ ROAD_HOLDING = tuple(f"{q}_{ax}" for q in ("tire_load_ratio", "lift_off") for ax
 #: Relative margin within which a constraint's value still counts as meeting its limit
 #: (rounding of the limit's own computation, e.g. S0's value).
 MET_TOL = 1e-12
+#: Largest tyre-load ratio (RMS dynamic over static wheel load) the linear model stands for:
+#: the wheel leaves the road at a three-sigma load, lift-off probability Phi(-3) = 1.35e-3.
+TIRE_LOAD_RATIO_MAX = 1 / 3
+#: Largest RMS travel the linear model stands for, as a fraction of the static sag: the
+#: strut extends past its sag (the spring's free length) at three sigma.
+TRAVEL_SAG_FRACTION = 1 / 3
 
 
 def case_outputs(point: float | None = None) -> tuple[str, ...]:
@@ -136,8 +162,9 @@ class LoadResult:
     load : LoadCase
         The load case (the car and its share of the use).
     static : StaticResponse
-        Static stiffness (N/m), strut and wheel loads (N), sag (m) and ride rate (rad/s)
-        of each axle (fields of shape (2,): front, rear).
+        Static stiffness (N/m), strut and wheel loads (N), sag (m), ride rate (N/m) and
+        springs-only ride-frequency estimate (rad/s) of each axle (fields of shape (2,):
+        front, rear).
     modes : Modes
         Every mode of the design on this car (rad/s, damping ratios, kinds).
     """
@@ -173,6 +200,58 @@ class ConstraintStatus:
     def unit(self) -> str:
         """The output's SI unit (``-`` for a ratio)."""
         return outputs.unit(self.constraint.output)
+
+
+@dataclass(frozen=True)
+class RangeWarning:
+    """A case where the linear model is out of its range (module docstring).
+
+    Attributes
+    ----------
+    case : str
+        The case's label (:attr:`CaseResult.label`).
+    axle : str
+        ``"front"`` or ``"rear"``.
+    output : str
+        The output beyond its range: ``tire_load_ratio_{axle}`` or ``travel_{axle}``.
+    value : float
+        Its value (SI).
+    limit : float
+        The largest value the linear model stands for (SI).
+    message : str
+        One line saying what and why.
+    """
+
+    case: str
+    axle: str
+    output: str
+    value: float
+    limit: float
+    message: str
+
+
+def _range_warnings(case: CaseResult, static: StaticResponse, many: bool) -> list:
+    """The range warnings of one case (module docstring)."""
+    out = []
+    where = f" on {case.label}" if many else ""
+    for i, ax in enumerate(AXLES):
+        ratio, lift = case.values[f"tire_load_ratio_{ax}"], case.values[f"lift_off_{ax}"]
+        if ratio > TIRE_LOAD_RATIO_MAX:
+            out.append(RangeWarning(
+                case.label, ax, f"tire_load_ratio_{ax}", ratio, TIRE_LOAD_RATIO_MAX,
+                f"{ax} tyre-load ratio {ratio:.3g} (lift-off probability {lift:.3g}){where} is "
+                f"beyond the linear model's range (ratio <= 1/3, lift-off probability <= "
+                f"0.00135): its tyre never leaves the road, so its figures here are not "
+                f"physical"))
+        travel, limit = case.values[f"travel_{ax}"], TRAVEL_SAG_FRACTION * static.sag[i]
+        if travel > limit:
+            out.append(RangeWarning(
+                case.label, ax, f"travel_{ax}", travel, float(limit),
+                f"{ax} RMS travel {travel:.3g} m{where} is beyond the linear model's range "
+                f"(RMS <= sag/3 = {limit:.3g} m; past its sag of {static.sag[i]:.3g} m the "
+                f"strut would extend beyond its spring's free length, and the model has no "
+                f"stops), so its figures here are not physical"))
+    return out
 
 
 @dataclass(frozen=True, repr=False)
@@ -260,6 +339,19 @@ class Assessment:
         """Whether every constraint is met."""
         return all(c.met for c in self.constraints)
 
+    @property
+    def range_warnings(self) -> tuple[RangeWarning, ...]:
+        """The cases and axles where the linear model is out of its range.
+
+        A tyre-load ratio above :data:`TIRE_LOAD_RATIO_MAX`, an RMS travel above
+        :data:`TRAVEL_SAG_FRACTION` of the static sag (module docstring); empty when the
+        model holds everywhere.
+        """
+        n_cond = len(self.problem.conditions)
+        many = len(self.cases) > 1
+        return tuple(w for k, c in enumerate(self.cases)
+                     for w in _range_warnings(c, self.loads[k // n_cond].static, many))
+
     # -- display ---------------------------------------------------------------------------
     def _shown(self) -> tuple[str, ...]:
         return (*outputs.solved_columns(self.problem.point), *ROAD_HOLDING)
@@ -288,13 +380,19 @@ class Assessment:
             lines.append(f"  comfort (ISO 2631-1): a_v = {c.comfort.a_v:.4g} m/s^2, "
                          + " / ".join(c.comfort.bands))
         for ld in self.loads:
-            s, name = ld.static, ld.load.name or "vehicle"
+            s, m, name = ld.static, ld.modes, ld.load.name or "vehicle"
             lines += [f"  static {ax:<5} ({name}): stiffness {s.stiffness[i]:.5g} N/m, sag "
-                      f"{s.sag[i]:.4g} m, ride rate {s.omega[i]:.4g} rad/s"
+                      f"{s.sag[i]:.4g} m, springs-only ride frequency {s.omega[i]:.4g} rad/s"
                       for i, ax in enumerate(AXLES)]
             lines.append(f"  modes ({name}): " + "; ".join(
-                f"{k} {w:.4g} rad/s zeta {z:.2f}"
-                for k, w, z in zip(ld.modes.kind, ld.modes.omega, ld.modes.zeta)))
+                f"{m.kind[i]} {m.omega[i]:.4g} rad/s zeta {m.zeta[i]:.2f}" if m.oscillatory[i]
+                else f"{m.kind[i]} relaxation, time constant {m.time_constant[i]:.4g} s"
+                for i in range(len(m))))
+            body = [(dof, m.body_mode(dof)) for dof in ("bounce", "pitch")]
+            lines.append(f"  body modes ({name}): " + "; ".join(
+                f"{dof} {m.omega[j]:.4g} rad/s zeta {m.zeta[j]:.2f}" if j is not None
+                else f"{dof} does not oscillate" for dof, j in body))
+        lines += [f"  warning: {w.message}" for w in self.range_warnings]
         bad = [str(c.constraint) for c in self.constraints if not c.met]
         lines.append(f"  constraints: {len(self.constraints) - len(bad)} of "
                      f"{len(self.constraints)} met" + (f"; not met: {', '.join(bad)}"

@@ -292,3 +292,173 @@ def test_fluid_refusals():
     with pytest.raises(UnstableDesignError, match="or its linearisation failed there"):
         evaluate_fluid(s, s, FluidFromB("geometry", f0=0.0, c1=0.0, c2=0.0),
                        conditions=PROFILE[:1])
+
+
+# -- issue 23: the linear model's range, the body modes, check's exit status ---------------
+
+#: Phi(-3): the lift-off probability of a Gaussian tyre load at a ratio of 1/3
+PHI_MINUS_3 = 0.5 * math.erfc(3 / math.sqrt(2))
+
+
+def test_range_warnings_where_the_linear_model_stops():
+    from lti.assessment import TIRE_LOAD_RATIO_MAX, TRAVEL_SAG_FRACTION
+    from lti.outputs import derive
+
+    # the threshold is the three-sigma lift-off: Phi(-3) = 0.00135
+    lift = derive([[TIRE_LOAD_RATIO_MAX * 4017.224125]], ["tire_load_front"], ["lift_off_front"],
+                  __import__("lti.outputs", fromlist=["Context"]).Context(HalfCar()))
+    assert lift[0, 0] == pytest.approx(PHI_MINUS_3, rel=1e-12) and PHI_MINUS_3 < 1.36e-3
+    assert evaluate("S1").range_warnings == ()  # A at 10 m/s: ratios 0.04, travel 2 mm
+    a = evaluate("S3")  # the rear's k2 = 1000 N/m in series: a tyre-load ratio of 3.8
+    (w,) = a.range_warnings
+    assert (w.axle, w.output, w.limit) == ("rear", "tire_load_ratio_rear", 1 / 3)
+    assert w.value == pytest.approx(a.values["tire_load_ratio_rear"]) and w.value > 3.8
+    assert "lift-off probability 0.397" in w.message and "not physical" in w.message
+    a = evaluate("S1", road="H", speed=40.0)
+    got = {(w.axle, w.output): w for w in a.range_warnings}
+    assert set(got) == {(ax, f"{q}_{ax}") for ax in ("front", "rear")
+                        for q in ("tire_load_ratio", "travel")}
+    sag = a.loads[0].static.sag
+    assert got["front", "travel_front"].limit == pytest.approx(TRAVEL_SAG_FRACTION * sag[0])
+    assert got["front", "travel_front"].value == pytest.approx(0.47, abs=0.005)  # m, issue 23
+
+
+def test_check_warns_in_text_and_json(capsys):
+    import json
+
+    from conftest import run_cli
+
+    code, out, _ = run_cli(capsys, "check", "--layout", "S1", "--road", "H", "--speed", "40")
+    assert code == 0 and out.count("warning: ") == 4
+    assert "front RMS travel 0.47 m is beyond the linear model's range" in out
+    assert "halfcar simulate" in out and "halfcar event --fluid" in out
+    code, out, _ = run_cli(capsys, "check", "--layout", "S3", "--json")
+    (w,) = json.loads(out)["warnings"]
+    assert w["output"] == "tire_load_ratio_rear" and w["limit"] == pytest.approx(1 / 3)
+    code, out, _ = run_cli(capsys, "check", "--layout", "S1", "--json")
+    assert json.loads(out)["warnings"] == []
+
+
+def test_check_exit_status_says_whether_the_constraints_are_met(capsys, tmp_path):
+    import json
+
+    from conftest import run_cli
+
+    code, out, _ = run_cli(capsys, "check", "--layout", "S1")
+    assert code == 0 and "NOT MET" not in out
+    code, out, _ = run_cli(capsys, "check", "--layout", "S1", "--sag-max", "0.3")
+    assert code == 1 and "constraint sag_front <= 0.3 m: NOT MET" in out
+    code, out, _ = run_cli(capsys, "check", "--layout", "S1", "--sag-max", "0.3", "--json")
+    assert code == 1 and not all(c["met"] for c in json.loads(out)["constraints"])
+    code, out, _ = run_cli(capsys, "check", "--layout", "S1", "--sag-max", "0.4")
+    assert code == 0
+    code, _, err = run_cli(capsys, "check", "--layout", "S1", "--sag-max", "-1")
+    assert code == 2 and err.startswith("halfcar: error: --sag-max")
+    f = tmp_path / "p.toml"
+    f.write_text('[[condition]]\nroad = "A"\nspeed = 10\n[[condition]]\nroad = "B"\nspeed = 20\n')
+    code, out, _ = run_cli(capsys, "check", "--layout", "S1", "--profile", str(f),
+                           "--sag-max", "0.3")
+    assert code == 1 and "NOT MET" in out
+
+
+def test_check_reports_real_modes_as_time_constants(capsys):
+    """S3b's real 0.128 Hz 'mode' of issue 23 is a relaxation of 1/(2 pi 0.128) = 1.24 s."""
+    import json
+
+    from conftest import run_cli
+
+    code, out, _ = run_cli(capsys, "check", "--layout", "S3b")
+    assert code == 0 and "internal relaxation, time constant 1.24 s" in out
+    assert "0.128 Hz" not in out
+    code, out, _ = run_cli(capsys, "check", "--layout", "S3b", "--json")
+    d = json.loads(out)
+    real = [m for m in d["modes"] if "time_constant" in m]
+    assert len(real) == 2 and all("frequency" not in m for m in real)
+    assert real[0]["time_constant"] == pytest.approx(1.2387, abs=1e-4)
+    assert real[0]["kind"] == "internal" and real[0]["damping_ratio"] == 1.0
+    assert all("frequency" in m and "time_constant" not in m
+               for m in d["modes"] if m not in real)
+    assert all(sum(m["shares"].values()) == pytest.approx(1.0) for m in d["modes"])
+    s3b = LAYOUTS["S3b"]
+    body = d["body_modes"]["bounce"]
+    from lti.modes import body_modes_batch
+
+    want = body_modes_batch(HalfCar(), s3b.network, s3b.front.vector, s3b.network,
+                            s3b.rear.vector)
+    assert body["frequency"] == pytest.approx(want.frequency[0, 0], rel=1e-12)
+    assert d["modes"][body["mode"]]["frequency"] == pytest.approx(body["frequency"])
+
+
+def test_check_labels_the_springs_only_estimate_and_reports_hz(capsys):
+    from conftest import run_cli
+
+    code, out, _ = run_cli(capsys, "check", "--layout", "S1", "--ride-frequency", "0.9:1.5")
+    assert code == 1  # S1's estimate, 0.808 Hz, is below 0.9
+    assert "springs-only ride frequency 0.808 Hz" in out
+    assert "constraint ride_frequency_front >= 0.9 Hz: NOT MET (the design has 0.80786 Hz)" in out
+    assert "ride_omega" not in out and "5.65487" not in out  # not 2 pi 0.9 rad/s
+    assert "body modes: bounce 0.63 Hz, zeta 0.39" in out  # below the estimate: the inerter
+
+
+CATALOGUE_BEST = ("k1 | (b - (c1 | (k2 - c2)))",
+                  [10000, 800, 971.51, 13092.9, 2177.93], [10000, 785.24, 972.74, 10301.56,
+                                                           1451.04])
+LIGHT = ("k1 | (b - (k2 | c))", [10000, 300, 20000, 1500], [12000, 250, 15000, 1400])
+
+
+def test_body_mode_outputs_are_constraints_and_objectives():
+    """The four modal outputs in a DesignProblem: computed per load case only when named,
+    equal to lti.modes.body_modes_batch, constraining as any output."""
+    from lti.modes import body_modes_batch
+
+    net = LIGHT[0]
+    names = ("bounce_frequency", "pitch_frequency", "bounce_damping_ratio",
+             "pitch_damping_ratio")
+    p = DesignProblem(net, constraints=[Constraint("bounce_damping_ratio", ">=", 0.2)],
+                      objectives=names)
+    assert set(names) <= set(p.static_outputs)
+    X = np.array([LIGHT[1] + LIGHT[2],
+                  [30208.0, 294.5, 11415.4, 1432.0, 26180.3, 262.3, 10117.7, 1398.3]])
+    ev = p.evaluate(X)
+    body = body_modes_batch(HalfCar(), net, X[:, :4], net, X[:, 4:])
+    want = {"bounce_frequency": body.frequency[:, 0], "pitch_frequency": body.frequency[:, 1],
+            "bounce_damping_ratio": body.zeta[:, 0], "pitch_damping_ratio": body.zeta[:, 1]}
+    for n in names:
+        np.testing.assert_array_equal(p.values_of(ev, n)[0][:, 0], want[n])
+    # the light design (zeta 0.015) violates bounce_damping_ratio >= 0.2 by 1 - 0.015/0.2
+    assert ev.G[0, 0] == pytest.approx(1 - body.zeta[0, 0] / 0.2, rel=1e-12)
+    assert ev.G[1, 0] == 0 and body.zeta[1, 0] > 0.2
+    # objectives are normalised by S0's own body modes (1.101 Hz, zeta 0.463 ...)
+    s0 = body_modes_batch(HalfCar(), "k | c", [[17000, 2500]], "k | c", [[22000, 2000]])
+    i = names.index("bounce_frequency")
+    assert p.objective_values(ev)[0, i] == pytest.approx(body.frequency[0, 0]
+                                                         / s0.frequency[0, 0], rel=1e-12)
+    # not computed when no modal output is named
+    assert not set(names) & set(DesignProblem(net).static_outputs)
+    with pytest.raises(ValueError, match="bounce_frequency is a modal output .* not a weight"):
+        DesignProblem(net, weights={"bounce_frequency": 1.0})
+
+
+def test_body_mode_constraint_on_the_command_line(capsys):
+    import json
+
+    from conftest import run_cli
+
+    net, f, r = LIGHT
+    front = ",".join(f"{n}={v}" for n, v in zip(("k1", "b", "k2", "c"), f))
+    rear = ",".join(f"{n}={v}" for n, v in zip(("k1", "b", "k2", "c"), r))
+    code, out, _ = run_cli(capsys, "check", "--layout", net, "--front", front, "--rear", rear,
+                           "--limit", "bounce_damping_ratio>=0.2")
+    assert code == 1 and "constraint bounce_damping_ratio >= 0.2: NOT MET (the design has " \
+        "0.014588)" in out
+    code, out, err = run_cli(capsys, "optimize", "--layout", "S3b", "--limit",
+                             "bounce_damping_ratio>=0.2", "--particles", "10", "--iterations",
+                             "15", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert "bounce_damping_ratio >= 0.2" in d["inputs"]["constraints"]
+    front = ",".join(f"{k}={v!r}" for k, v in d["front"].items())
+    rear = ",".join(f"{k}={v!r}" for k, v in d["rear"].items())
+    code, out, _ = run_cli(capsys, "check", "--layout", "S3b", "--front", front, "--rear", rear,
+                           "--limit", "bounce_damping_ratio>=0.2", "--json")
+    assert code == 0 and json.loads(out)["body_modes"]["bounce"]["damping_ratio"] >= 0.2

@@ -46,7 +46,7 @@ def test_check_json_keys_and_values(capsys):
     assert KEYS6 | {"body_acc_wk", "pitch_acc_we", "point_acc_wk", "J", "J_terms",
                     "comfort", "inputs", "static", "modes", "constraints",
                     "tire_load_ratio_front", "tire_load_ratio_rear", "lift_off_front",
-                    "lift_off_rear"} == set(d)
+                    "lift_off_rear", "body_modes", "warnings"} == set(d)
     # road holding: RMS dynamic tyre load over the static wheel load (g m b/(a+b) + g m_f)
     v = HalfCar()
     wheel = 9.80665 * (v.body_mass * v.b / v.wheelbase + v.front_unsprung_mass)

@@ -77,7 +77,7 @@ def test_unload_ratio_is_the_lost_wheel_load_over_the_static_load(capsys):
 def test_check_prints_the_events_and_the_constraints(capsys):
     code, out, _ = run_cli(capsys, "check", "--layout", "S3b", "--event", HUMP, "--event-speed",
                        "8", "--no-lift-off", "--event-travel-max", "0.04")
-    assert code == 0
+    assert code == 1  # a constraint is not met (issue 23)
     assert "road events (1; the worst over them" in out
     assert "constraint event_unload_ratio_front <= 1: met" in out
     assert "constraint event_compression_front <= 0.04 m: NOT MET" in out  # 46.6 mm

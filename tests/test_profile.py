@@ -41,9 +41,9 @@ body_mass = 990.0
 
 
 
-def check_json(capsys, *argv):
+def check_json(capsys, *argv, status=0):
     code, out, err = run_cli(capsys, "check", *argv, "--json")
-    assert code == 0, err
+    assert code == status, err
     return json.loads(out)
 
 
@@ -87,7 +87,8 @@ def test_toml_profile_with_loads(capsys, tmp_path):
 def test_check_shows_the_static_state_of_every_load(capsys, tmp_path):
     f = tmp_path / "use.toml"
     f.write_text(TOML)
-    d = check_json(capsys, "--layout", "S1", "--profile", str(f), "--sag-max", "0.3")
+    # S1 sags 362 mm at the front: the constraint is not met, so check exits 1
+    d = check_json(capsys, "--layout", "S1", "--profile", str(f), "--sag-max", "0.3", status=1)
     empty, laden = (ld["static"] for ld in d["loads"])
     for ax in ("front", "rear"):
         # The strut carries the body only, so the sag grows by the body-mass ratio.

@@ -1,7 +1,9 @@
 """``halfcar check``: exact RMS, ISO 2631-1 comfort and J of one design.
 
 The numbers are :func:`lti.assessment.evaluate`'s (one :class:`~lti.assessment.Assessment`);
-this module turns the options into its arguments and prints the result.
+this module turns the options into its arguments and prints the result.  The exit status
+is 0 when every constraint checked is met and 1 when one is not (2 for bad input, as
+every command).
 
 ``check --fluid``: the inerters are fluid inerters, replaced by their statistical
 (Gaussian-closure) linearisation (:func:`nonlinear.fluid_assessment.evaluate_fluid`, with
@@ -18,6 +20,7 @@ import math
 from lti import outputs
 from lti.assessment import ROAD_HOLDING, Assessment, evaluate
 from lti.model import OUTPUTS
+from lti.modes import BODY_DOFS, MODE_KINDS
 
 from .common import (
     cases_of,
@@ -32,8 +35,10 @@ from .common import (
 from .parsing import constraints_of, parse_fluid, parse_objective
 
 __all__ = ["cmd_check", "assess", "objective_of", "profile_rows", "CASE_COLUMNS",
-           "print_modes", "print_constraints", "print_events", "fluid_source",
-           "modes_json", "constraints_json", "events_json"]
+           "print_modes", "print_body_modes", "print_constraints", "print_events",
+           "print_range_warnings", "fluid_source", "modes_json", "body_modes_json",
+           "constraints_json", "events_json", "range_warnings_json", "exit_status",
+           "SIMULATE_NOTE"]
 
 #: Outputs shown per case of a profile (besides J); the JSON holds all of check's.
 CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort_av")
@@ -74,10 +79,62 @@ def assess(args, cases: dict, design) -> Assessment:
         raise ValueError(f"--fluid: {e}") from None
 
 
+#: Where to go when the linear model is out of its range (after the range warnings).
+SIMULATE_NOTE = ("halfcar simulate integrates the design's nonlinear (fluid) inerters on this "
+                 "road, with the same two-sided tyre and no stops; halfcar event --fluid "
+                 "simulates a wheel leaving the road and the bump stops over a discrete "
+                 "obstacle")
+
+
 def modes_json(modes) -> list[dict]:
-    """Each mode's frequency (Hz at this edge), damping ratio and kind."""
-    return [{"frequency": w / (2 * math.pi), "damping_ratio": z, "kind": kind}
-            for w, z, kind in zip(modes.omega.tolist(), modes.zeta.tolist(), modes.kind)]
+    """Each mode's kind, damping ratio and kinetic-energy shares, with its frequency (Hz at
+    this edge) when it oscillates or its time constant (s) when it is real (a relaxation;
+    ``null`` for a zero eigenvalue, which never decays)."""
+    out = []
+    for i, kind in enumerate(modes.kind):
+        when = ({"frequency": float(modes.omega[i]) / (2 * math.pi)} if modes.oscillatory[i]
+                else {"time_constant": float(modes.time_constant[i])})
+        out.append({**when, "damping_ratio": float(modes.zeta[i]), "kind": kind,
+                    "shares": dict(zip(MODE_KINDS, modes.shares[i].tolist()))})
+    return out
+
+
+def body_modes_json(modes) -> dict:
+    """``{"bounce": {...}, "pitch": {...}}``: the body mode's frequency (Hz), damping ratio,
+    kinetic-energy share and index into ``modes`` (``mode`` null, frequency 0 and damping
+    ratio 1 when the body's motion does not oscillate), as the outputs ``bounce_frequency``
+    ... define them (:mod:`lti.modes`)."""
+    out = {}
+    for dof in BODY_DOFS:
+        j = modes.body_mode(dof)
+        out[dof] = ({"frequency": 0.0, "damping_ratio": 1.0, "share": 0.0, "mode": None}
+                    if j is None else
+                    {"frequency": float(modes.omega[j]) / (2 * math.pi),
+                     "damping_ratio": float(modes.zeta[j]),
+                     "share": float(modes.shares[j, MODE_KINDS.index(dof)]), "mode": j})
+    return out
+
+
+def range_warnings_json(a: Assessment) -> list[dict]:
+    """Each case and axle where the linear model is out of its range
+    (:attr:`lti.assessment.Assessment.range_warnings`), SI."""
+    return [{"case": w.case, "axle": w.axle, "output": w.output, "value": w.value,
+             "limit": w.limit, "message": w.message} for w in a.range_warnings]
+
+
+def print_range_warnings(a: Assessment) -> None:
+    """One ``warning:`` line per case and axle out of the linear model's range, then where
+    to go (:data:`SIMULATE_NOTE`)."""
+    warnings = a.range_warnings
+    for w in warnings:
+        print(f"warning: {w.message}")
+    if warnings:
+        print(f"  {SIMULATE_NOTE}")
+
+
+def exit_status(a: Assessment) -> int:
+    """0 when every constraint is met, 1 when one is not (as linters and ``diff`` do)."""
+    return 0 if a.feasible else 1
 
 
 def constraints_json(a: Assessment) -> list[dict]:
@@ -118,10 +175,37 @@ def print_events(a: Assessment) -> None:
               "flight)")
 
 
+def _mode_text(m: dict) -> str:
+    if "frequency" in m:
+        return f"{m['kind']} {m['frequency']:.3g} Hz, zeta {m['damping_ratio']:.2f}"
+    tau = m["time_constant"]
+    if not math.isfinite(tau):
+        return f"{m['kind']} drift (a zero eigenvalue: no static stiffness holds it)"
+    grows = " growing" if m["damping_ratio"] < 0 else ""
+    return f"{m['kind']}{grows} relaxation, time constant {tau:.3g} s"
+
+
 def print_modes(modes, prefix: str = "modes") -> None:
-    """One line: each mode's kind, frequency (Hz) and damping ratio."""
-    print(f"{prefix}: " + "; ".join(f"{m['kind']} {m['frequency']:.3g} Hz, zeta "
-                                    f"{m['damping_ratio']:.2f}" for m in modes_json(modes)))
+    """One line: each mode's kind with its frequency (Hz) and damping ratio, or, for a real
+    mode, its time constant (s)."""
+    print(f"{prefix}: " + "; ".join(_mode_text(m) for m in modes_json(modes)))
+
+
+def print_body_modes(modes, prefix: str = "body modes") -> None:
+    """One line: the body's bounce and pitch modes (the outputs ``bounce_frequency`` ...),
+    each with the share of its kinetic energy in that motion."""
+    parts = []
+    for dof, m in body_modes_json(modes).items():
+        if m["mode"] is None:
+            parts.append(f"{dof} does not oscillate (overdamped: damping ratio taken as 1)")
+            continue
+        kind = modes.kind[m["mode"]]
+        which = "" if kind == dof else f"the {kind} mode above: "
+        parts.append(f"{dof} {m['frequency']:.3g} Hz, zeta {m['damping_ratio']:.2f} ({which}"
+                     f"{100 * m['share']:.0f} % of its kinetic energy in {dof}, the most of "
+                     "any mode)")
+    print(f"{prefix}: " + "; ".join(parts) + "; the springs-only ride frequencies leave the "
+          "inerters out")
 
 
 def print_constraints(a: Assessment, where: str = "") -> None:
@@ -154,13 +238,15 @@ def _check_profile(args, cases: dict) -> int:
         emit_json({"conditions": profile_rows(a),
                    "aggregate": {"J": a.J, "method": problem.aggregate},
                    "loads": [{"load": ld.load.name or "vehicle", "static": static_json(ld.static),
-                              "modes": modes_json(ld.modes)} for ld in a.loads],
-                   "constraints": constraints_json(a), **events_json(a),
+                              "modes": modes_json(ld.modes),
+                              "body_modes": body_modes_json(ld.modes)} for ld in a.loads],
+                   "constraints": constraints_json(a), "warnings": range_warnings_json(a),
+                   **events_json(a),
                    "inputs": inputs_of(args, "check", problem.loads[0].vehicle, design,
                                        weights=problem.weights, travel=args.travel,
                                        point=args.point, fluid=args.fluid,
                                        profile=problem.describe())})
-        return 0
+        return exit_status(a)
     print(f"layout {args.layout}  network {net.expression}")
     print(f"front {front.as_dict()}")
     print(f"rear  {rear.as_dict()}")
@@ -174,15 +260,18 @@ def _check_profile(args, cases: dict) -> int:
           + ("linearised fluid inerters; " if args.fluid is not None else "")
           + "J of each case normalised by S0 on that case")
     print_cases(a)
+    print_range_warnings(a)
     for ld in a.loads:
         print(f"load {ld.load.name or 'vehicle'}:")
         print_static(static_json(ld.static))
-        print_modes(ld.modes, "modes" if args.fluid is None else "modes (ideal inerters)")
+        ideal = "" if args.fluid is None else " (ideal inerters)"
+        print_modes(ld.modes, f"modes{ideal}")
+        print_body_modes(ld.modes, f"body modes{ideal}")
     print_events(a)
     print_constraints(a, ", worst case")
     label = "share-weighted mean" if problem.aggregate == "mean" else "worst case"
     print(f"J ({label} over the cases, S0 = 1 on each): {a.J:.4f}")
-    return 0
+    return exit_status(a)
 
 
 def print_cases(a: Assessment) -> None:
@@ -255,13 +344,15 @@ def cmd_check(args) -> int:
                "comfort": {"a_v": verdict.a_v, "bands": list(verdict.bands),
                            "factors": verdict.factors},
                "static": static_json(state.static), "modes": modes_json(state.modes),
-               "constraints": constraints_json(a), **events_json(a)}
+               "body_modes": body_modes_json(state.modes),
+               "constraints": constraints_json(a), "warnings": range_warnings_json(a),
+               **events_json(a)}
         if lin is not None:
             out["fluid"] = _fluid_json(lin, a.veps)
         out["inputs"] = inputs_of(args, "check", vehicle, design, road, weights=weights,
                                   travel=args.travel, point=args.point, fluid=args.fluid)
         emit_json(out)
-        return 0
+        return exit_status(a)
     _, net, front, rear = design
     print(f"layout {args.layout}  network {net.expression}")
     print(f"front {front.as_dict()}")
@@ -282,8 +373,10 @@ def cmd_check(args) -> int:
         print(f"road holding {ax:<5}: RMS dynamic / static wheel load {ratio:.4f} (S0 "
               f"{base[f'tire_load_ratio_{ax}']:.4f}), lift-off probability "
               + ("below 1e-12" if lift < 1e-12 else f"{lift:.3g}"))
+    print_range_warnings(a)
     print_static(static_json(state.static))
     print_modes(state.modes)
+    print_body_modes(state.modes)
     print_events(a)
     print_constraints(a)
     where = f"point {args.point:g} m ahead of the CG" if args.point is not None else "the CG"
@@ -293,4 +386,4 @@ def cmd_check(args) -> int:
     print(f"J ({label}, normalised so S0 = 1): {J:.4f}"
           + (f"  + travel penalty {pen:.4f} = {J + pen:.4f}" if args.travel == "penalty"
              else ""))
-    return 0
+    return exit_status(a)
