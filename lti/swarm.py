@@ -25,6 +25,16 @@ The tuner (:func:`tune`, :func:`optimize_layout`) runs this PSO on a
 equal front and rear values and a start design; it never returns an infeasible design
 (:class:`lti.problem.Infeasible`).  Its bounds are the problem's
 (:func:`lti.problem.default_bounds`: the paper's ranges).
+
+Runs that confirm themselves: :func:`run_plan` is the one rule of how many runs a tuning
+makes (the catalogue's and ``halfcar optimize``'s): the runs asked for, then more while no
+two agree within :data:`AGREE` (:func:`confirmed`), up to :data:`MORE_RUNS` times as many;
+without a number, :data:`CONFIRM_RUNS` to begin with.
+
+Interrupts: a ``KeyboardInterrupt`` (Ctrl-C) during :func:`pso` becomes
+:class:`PSOInterrupted`, which carries the best position so far, and during :func:`tune`
+:class:`TuningInterrupted`, which carries the best feasible design so far (re-evaluated,
+never confirmed); both are ``KeyboardInterrupt`` subclasses.
 """
 
 from __future__ import annotations
@@ -47,7 +57,8 @@ from .problem import DesignProblem, Infeasible
 __all__ = ["PSOOptions", "PSOResult", "pso", "optimize_layout", "OptimizedLayout", "tune",
            "estimate_tuning", "derive_seed", "confirmed", "AGREE", "ON_BOUND",
            "seconds_per_design", "swarm_seconds_per_design", "ESTIMATE_DESIGNS",
-           "SWARM_MEASURE_MAX", "deb_order"]
+           "SWARM_MEASURE_MAX", "deb_order", "CONFIRM_RUNS", "MORE_RUNS", "run_plan",
+           "PSOInterrupted", "TuningInterrupted"]
 
 
 @dataclass(frozen=True)
@@ -194,33 +205,75 @@ def pso(func: Callable[[np.ndarray], np.ndarray], lo: npt.ArrayLike, hi: npt.Arr
     if x0 is not None:
         u[0] = np.clip((np.asarray(x0, dtype=float) - lo) / span, 0.0, 1.0)
     vel = rng.uniform(-options.vmax, options.vmax, (n, d))
-    f, v = evaluate(u)
-    pbest, pval, pviol = u.copy(), f.copy(), v.copy()
-    g = _best(pval, pviol)
-    history = [pval[g]]
     if progress is None:
         progress = sys.stderr.isatty()
+    history: list[float] = []
+    pbest = pval = pviol = np.empty(0)
     steps = range(options.iterations)
-    if progress:
-        from tqdm import tqdm  # lazy: only on a terminal
-
-        steps = tqdm(steps, desc="PSO", unit="it", leave=False)
-    for _ in steps:
-        r1, r2 = rng.random((n, d)), rng.random((n, d))
-        vel = (options.inertia * vel + options.cognitive * r1 * (pbest - u)
-               + options.social * r2 * (pbest[g] - u))
-        np.clip(vel, -options.vmax, options.vmax, out=vel)
-        u = u + vel
-        out = (u < 0.0) | (u > 1.0)
-        vel[out] = 0.0
-        np.clip(u, 0.0, 1.0, out=u)
+    try:
         f, v = evaluate(u)
-        better = np.where((v == 0.0) & (pviol == 0.0), f < pval, v < pviol)
-        pbest[better], pval[better], pviol[better] = u[better], f[better], v[better]
+        pbest, pval, pviol = u.copy(), f.copy(), v.copy()
         g = _best(pval, pviol)
         history.append(pval[g])
+        if progress:
+            from tqdm import tqdm  # lazy: only on a terminal
+
+            steps = tqdm(steps, desc="PSO", unit="it", leave=False)
+        for _ in steps:
+            r1, r2 = rng.random((n, d)), rng.random((n, d))
+            vel = (options.inertia * vel + options.cognitive * r1 * (pbest - u)
+                   + options.social * r2 * (pbest[g] - u))
+            np.clip(vel, -options.vmax, options.vmax, out=vel)
+            u = u + vel
+            out = (u < 0.0) | (u > 1.0)
+            vel[out] = 0.0
+            np.clip(u, 0.0, 1.0, out=u)
+            f, v = evaluate(u)
+            better = np.where((v == 0.0) & (pviol == 0.0), f < pval, v < pviol)
+            pbest[better], pval[better], pviol[better] = u[better], f[better], v[better]
+            g = _best(pval, pviol)
+            history.append(pval[g])
+    except KeyboardInterrupt as e:
+        partial = None
+        if history:  # the swarm was evaluated: its bests are set
+            g = _best(pval, pviol)
+            partial = PSOResult(x=lo + pbest[g] * span, f=float(pval[g]),
+                                history=np.array(history), evaluations=n * len(history),
+                                violation=float(pviol[g]))
+        raise PSOInterrupted(partial, e) from None
+    finally:
+        if hasattr(steps, "close"):  # a tqdm bar: cleared also on an interrupt
+            steps.close()
     return PSOResult(x=lo + pbest[g] * span, f=float(pval[g]), history=np.array(history),
                      evaluations=n * (options.iterations + 1), violation=float(pviol[g]))
+
+
+class PSOInterrupted(KeyboardInterrupt):
+    """A :func:`pso` run was interrupted (Ctrl-C); its best position so far is kept.
+
+    Parameters
+    ----------
+    result : PSOResult or None
+        The best position after the last complete evaluation of the swarm (``history``
+        and ``evaluations`` so far; its ``f`` and ``violation`` as recorded, which an
+        interrupt in the middle of an update may leave stale: re-evaluate ``x`` to be
+        sure); None if the interrupt came before the first evaluation.
+    interrupt : KeyboardInterrupt, optional
+        The interrupt itself (the command line's SIGTERM is a subclass).
+
+    Attributes
+    ----------
+    result : PSOResult or None
+        As given.
+    interrupt : KeyboardInterrupt
+        As given (a plain ``KeyboardInterrupt`` if none was).
+    """
+
+    def __init__(self, result: PSOResult | None = None,
+                 interrupt: KeyboardInterrupt | None = None):
+        super().__init__("interrupted")
+        self.result = result
+        self.interrupt = KeyboardInterrupt() if interrupt is None else interrupt
 
 
 def deb_order(f: npt.ArrayLike, violation: npt.ArrayLike) -> np.ndarray:
@@ -304,11 +357,82 @@ class OptimizedLayout:
 ON_BOUND = 1e-3
 #: Two runs within this relative distance of the best J confirm it.
 AGREE = 1e-3
+#: Runs a tuning that must confirm itself starts with: the fewest that can agree.
+CONFIRM_RUNS = 2
+#: While no two runs agree, more are made, up to this many times the runs asked for.
+MORE_RUNS = 2
 #: Designs timed for the up-front estimate (the swarm's first ones).
 ESTIMATE_DESIGNS = 64
 #: A larger swarm is timed again at its own size when one such batch costs at most this, s
 #: (a batch's cost per design falls with its size: 64 designs overestimate 200 by ~1.5x).
 SWARM_MEASURE_MAX = 0.05
+
+
+def run_plan(restarts: int | None = None) -> tuple[int, int]:
+    """Return the runs of a tuning that confirms itself: the first ones and the most.
+
+    The rule of every search that repeats its PSO (the catalogue, ``halfcar optimize``
+    by default): ``restarts`` runs (:data:`CONFIRM_RUNS` if not given), then more while no
+    two agree within :data:`AGREE` (:func:`confirmed`), up to :data:`MORE_RUNS` times as
+    many.  Pass the pair to :func:`tune` as ``restarts, max_restarts``.
+
+    Parameters
+    ----------
+    restarts : int, optional
+        The runs made in any case (default :data:`CONFIRM_RUNS`).
+
+    Returns
+    -------
+    (int, int)
+        ``(restarts, max_restarts)``.
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``restarts`` is not a positive integer.
+
+    Examples
+    --------
+    >>> from lti.swarm import run_plan
+    >>> run_plan(), run_plan(3)
+    ((2, 4), (3, 6))
+    """
+    n = CONFIRM_RUNS if restarts is None else positive_int("restarts", restarts)
+    return n, MORE_RUNS * n
+
+
+class TuningInterrupted(KeyboardInterrupt):
+    """A :func:`tune` was interrupted (Ctrl-C); the best feasible design so far is kept.
+
+    Parameters
+    ----------
+    message : str
+        The one-line message (which run was interrupted).
+    best : OptimizedLayout or None
+        The best feasible design among the finished runs and the interrupted one's best
+        so far, re-evaluated (``confirmed`` False; ``restarts`` the finished runs' J);
+        None if there was none yet.
+    interrupt : KeyboardInterrupt, optional
+        The interrupt itself (the command line's SIGTERM is a subclass).
+    finished : int, default 0
+        Runs that finished before the interrupt.
+
+    Attributes
+    ----------
+    best : OptimizedLayout or None
+        As given.
+    interrupt : KeyboardInterrupt
+        As given (a plain ``KeyboardInterrupt`` if none was).
+    finished : int
+        As given.
+    """
+
+    def __init__(self, message: str = "interrupted", best: OptimizedLayout | None = None,
+                 interrupt: KeyboardInterrupt | None = None, finished: int = 0):
+        super().__init__(message)
+        self.best = best
+        self.interrupt = KeyboardInterrupt() if interrupt is None else interrupt
+        self.finished = finished
 
 
 def derive_seed(base: int, *parts: object) -> int:
@@ -340,7 +464,10 @@ def optimize_layout(layout: str | Network, *, objective_kwargs: Mapping | None =
                     bounds: Mapping[str, tuple] | None = None, progress: bool | None = None,
                     same_front_rear: bool = False, start: tuple | None = None,
                     restarts: int = 1, max_restarts: int | None = None,
-                    force: bool = False) -> OptimizedLayout:
+                    force: bool = False,
+                    on_estimate: Callable[[Estimate], object] | None = None,
+                    on_run: Callable[[int, PSOResult], object] | None = None
+                    ) -> OptimizedLayout:
     """Tune a layout's front and rear values by PSO.
 
     Parameters
@@ -372,6 +499,8 @@ def optimize_layout(layout: str | Network, *, objective_kwargs: Mapping | None =
     force : bool, default False
         Start even when the estimate (:func:`estimate_tuning`) exceeds
         :data:`lti.budget.MAX_SECONDS`.
+    on_estimate, on_run : callable, optional
+        Progress callbacks, as :func:`tune` takes them.
 
     Returns
     -------
@@ -387,6 +516,8 @@ def optimize_layout(layout: str | Network, *, objective_kwargs: Mapping | None =
         If the measured estimate exceeds the limit and not ``force``.
     lti.problem.Infeasible
         If no design of the search meets the constraints.
+    TuningInterrupted
+        On a ``KeyboardInterrupt`` during the runs, with the best design so far.
 
     See Also
     --------
@@ -407,7 +538,8 @@ def optimize_layout(layout: str | Network, *, objective_kwargs: Mapping | None =
     problem = DesignProblem(layout, bounds=bounds, **dict(objective_kwargs or {}))
     return tune(problem, options=options, seed=seed, progress=progress,
                 same_front_rear=same_front_rear, start=start, restarts=restarts,
-                max_restarts=max_restarts, force=force)
+                max_restarts=max_restarts, force=force, on_estimate=on_estimate,
+                on_run=on_run)
 
 
 @dataclass(frozen=True)
@@ -538,13 +670,18 @@ def estimate_tuning(problem: DesignProblem, options: PSOOptions = PSOOptions(), 
 def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: int | None = 0,
          progress: bool | None = None, same_front_rear: bool = False,
          start: tuple | None = None, restarts: int = 1, max_restarts: int | None = None,
-         force: bool = False, evaluate: Callable | None = None) -> OptimizedLayout:
+         force: bool = False, evaluate: Callable | None = None,
+         on_estimate: Callable[[Estimate], object] | None = None,
+         on_run: Callable[[int, PSOResult], object] | None = None) -> OptimizedLayout:
     """Tune a design problem's front and rear values by PSO.
 
     Runs ``restarts`` PSO runs (restart ``i`` from seed ``seed + i``), adds runs while no
-    two agree (up to ``max_restarts``) and returns the best by Deb's rules.  Without a
-    free value (every bound fixed) the one design is evaluated.  The run is refused up
-    front when its measured estimate (:func:`estimate_tuning`) exceeds the budget.
+    two agree (up to ``max_restarts``; :func:`run_plan` is the rule of the searches that
+    confirm themselves) and returns the best by Deb's rules.  Without a free value (every
+    bound fixed) the one design is evaluated.  The run is refused up front when its
+    measured estimate (:func:`estimate_tuning`) exceeds the budget.  A
+    ``KeyboardInterrupt`` during the runs raises :class:`TuningInterrupted` with the best
+    feasible design found so far.
 
     Parameters
     ----------
@@ -573,6 +710,13 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     evaluate : callable, optional
         ``evaluate(X) -> Evaluation`` instead of ``problem.evaluate`` (the same designs);
         the time estimate still times ``problem.evaluate``.
+    on_estimate : callable, optional
+        Called with the :class:`lti.budget.Estimate` of ``restarts`` runs once it is
+        accepted, before the first run (then measured also with ``force``); not called
+        without a free value.
+    on_run : callable, optional
+        ``on_run(done, result)`` after each finished run: the runs done so far and that
+        run's :class:`PSOResult` (its ``x`` the free values only).
 
     Returns
     -------
@@ -591,6 +735,8 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
         If the measured estimate exceeds the limit and not ``force``.
     lti.problem.Infeasible
         If the best design found violates a constraint or has no finite J.
+    TuningInterrupted
+        On a ``KeyboardInterrupt`` during the runs, with the best design so far.
 
     Examples
     --------
@@ -616,6 +762,7 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
         progress = flag("progress", progress)
     space = _space(problem, same_front_rear)
     p = len(net.names)
+    runs: list[PSOResult] = []
     x0 = None
     if start is not None:
         x0 = np.concatenate([start[0].vector, start[1].vector])
@@ -628,21 +775,29 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
                         violation=float(ev.violation[0]))
         runs = [res]
     else:
-        if force is not True:
-            refuse(estimate_tuning(problem, options, restarts, space=space), force,
-                   "lower the particles, iterations or restarts")
+        if force is not True or on_estimate is not None:
+            est = estimate_tuning(problem, options, restarts, space=space)
+            if force is not True:
+                refuse(est, force, "lower the particles, iterations or restarts")
+            if on_estimate is not None:
+                on_estimate(est)
 
         def func(u):
             ev = ev_of(space.full(u))
             return ev.J, ev.violation
 
-        def run(i):
-            return pso(func, space.lo[space.free], space.hi[space.free], options,
-                       seed=_seed(seed, i), x0=x0, progress=progress)
+        def run():
+            runs.append(pso(func, space.lo[space.free], space.hi[space.free], options,
+                            seed=_seed(seed, len(runs)), x0=x0, progress=progress))
+            if on_run is not None:
+                on_run(len(runs), runs[-1])
 
-        runs = [run(i) for i in range(restarts)]
-        while not confirmed(_feasible_js(runs)) and len(runs) < max_restarts:
-            runs.append(run(len(runs)))
+        try:
+            while len(runs) < restarts or (not confirmed(_feasible_js(runs))
+                                           and len(runs) < max_restarts):
+                run()
+        except KeyboardInterrupt as e:
+            raise _interrupted(problem, space, ev_of, runs, e, max_restarts) from None
         best = runs[int(deb_order([r.f for r in runs], [r.violation for r in runs])[0])]
         x = space.full(best.x[None])[0]
         res = PSOResult(x=x, f=best.f, history=best.history,
@@ -654,6 +809,33 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
                            at_bounds=_on_bounds(net, res.x, space),
                            confirmed=confirmed(_feasible_js(runs)),
                            active=problem.active(res.x))
+
+
+def _interrupted(problem: DesignProblem, space: _Space, ev_of: Callable,
+                 runs: list[PSOResult], e: KeyboardInterrupt, most: int) -> TuningInterrupted:
+    """The :class:`TuningInterrupted` of an interrupt during run ``len(runs) + 1``: the best
+    of the finished runs and the interrupted one's best so far, re-evaluated."""
+    partial: PSOResult | None = getattr(e, "result", None)
+    interrupt = getattr(e, "interrupt", e)
+    where = (f"interrupted in run {len(runs) + 1} of at most {most} "
+             f"({len(runs)} finished)")
+    candidates = [r.x for r in runs] + ([partial.x] if partial is not None else [])
+    if not candidates:
+        return TuningInterrupted(where, None, interrupt, len(runs))
+    X = space.full(np.array(candidates))
+    evs = [ev_of(x[None]) for x in X]  # one at a time: J as a re-check computes it
+    J, viol = (np.array([float(getattr(e, a)[0]) for e in evs]) for a in ("J", "violation"))
+    k = int(deb_order(J, viol)[0])
+    if viol[k] > 0 or not math.isfinite(J[k]):
+        return TuningInterrupted(where, None, interrupt, len(runs))
+    done = runs + ([partial] if partial is not None else [])
+    res = PSOResult(x=X[k], f=float(J[k]), history=done[k].history,
+                    evaluations=sum(r.evaluations for r in done), violation=0.0)
+    best = OptimizedLayout(problem, res, *problem.split(res.x),
+                           restarts=tuple(r.f for r in runs),
+                           at_bounds=_on_bounds(problem.network, res.x, space),
+                           confirmed=False, active=problem.active(res.x))
+    return TuningInterrupted(where, best, interrupt, len(runs))
 
 
 def _feasible_js(runs) -> list[float]:

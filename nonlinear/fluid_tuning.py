@@ -17,20 +17,21 @@ batched evaluation that the device design (:mod:`nonlinear.device_geometry`) sha
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from lti.budget import Estimate
 from lti.comfort import select_rms_batch
 from lti.model import OUTPUTS
 from lti.network import Network
 from lti.presets import resolve_layout
 from lti.problem import DesignProblem
 from lti.road import Road
-from lti.swarm import OptimizedLayout, PSOOptions, tune
+from lti.swarm import OptimizedLayout, PSOOptions, PSOResult, tune
 from lti.vehicle import HalfCar
 
 from .fluid_inerter import DEFAULT_VEPS
@@ -260,7 +261,9 @@ def tune_with_fluid(layout: str | Network, fluid: FluidSpec = FluidFromB(), *,
                     bounds: Mapping[str, tuple] | None = None, progress: bool | None = None,
                     same_front_rear: bool = False, start: tuple | None = None,
                     restarts: int = 1, max_restarts: int | None = None,
-                    force: bool = False) -> OptimizedLayout:
+                    force: bool = False, on_estimate: Callable[[Estimate], object] | None = None,
+                    on_run: Callable[[int, PSOResult], object] | None = None
+                    ) -> OptimizedLayout:
     """Tune a layout by PSO with its fluid inerters in the loop (the linearised objective).
 
     :func:`lti.swarm.optimize_layout` on a :class:`LinearisedProblem` (the same design
@@ -297,6 +300,8 @@ def tune_with_fluid(layout: str | Network, fluid: FluidSpec = FluidFromB(), *,
         Keep adding runs while no two agree, up to this many (default ``restarts``).
     force : bool, default False
         Start even when the estimated run time exceeds :data:`lti.budget.MAX_SECONDS`.
+    on_estimate, on_run : callable, optional
+        Progress callbacks, as :func:`lti.swarm.tune` takes them.
 
     Returns
     -------
@@ -311,6 +316,8 @@ def tune_with_fluid(layout: str | Network, fluid: FluidSpec = FluidFromB(), *,
         If the measured estimate exceeds the limit and not ``force``.
     lti.problem.Infeasible
         If no design of the search meets the constraints.
+    lti.swarm.TuningInterrupted
+        On a ``KeyboardInterrupt`` during the runs, with the best design so far.
     """
     net = resolve_layout(layout).network
     if not net.inerters:
@@ -320,4 +327,5 @@ def tune_with_fluid(layout: str | Network, fluid: FluidSpec = FluidFromB(), *,
                                 **dict(objective_kwargs or {}))
     return tune(problem, options=options, seed=seed, progress=progress,
                 same_front_rear=same_front_rear, start=start, restarts=restarts,
-                max_restarts=max_restarts, force=force)
+                max_restarts=max_restarts, force=force, on_estimate=on_estimate,
+                on_run=on_run)

@@ -220,3 +220,90 @@ def test_an_infeasible_request_is_refused_with_the_closest_value():
         optimize_layout("S1", options=PSOOptions(6, 3), progress=False,
                         objective_kwargs={"constraints": [Constraint("travel_front", "<=",
                                                                      1e-5)]})
+
+
+# -- runs that confirm themselves, progress callbacks, interrupts (issue 23, items 5, 11) ----
+
+
+def test_run_plan_is_the_catalogues_rule():
+    from lti.swarm import CONFIRM_RUNS, MORE_RUNS, run_plan
+
+    assert run_plan() == (CONFIRM_RUNS, MORE_RUNS * CONFIRM_RUNS) == (2, 4)
+    assert run_plan(3) == (3, 6)  # catalogue --restarts 3: up to twice as many
+    with pytest.raises(ValueError, match="restarts must be a positive integer"):
+        run_plan(0)
+
+
+def test_tune_reports_its_estimate_and_every_run():
+    """on_estimate gets the measured estimate of the runs asked for (also with force);
+    on_run every finished run, whose J is the one in ``restarts``."""
+    from lti.swarm import tune
+
+    seen, runs = [], []
+    problem = DesignProblem("S1")
+    r = tune(problem, options=PSOOptions(8, 10), seed=3, progress=False, restarts=2,
+             max_restarts=4, force=True, on_estimate=seen.append,
+             on_run=lambda done, res: runs.append((done, res.f)))
+    assert len(seen) == 1 and seen[0].value > 0 and "per design" in seen[0].basis
+    assert [d for d, _ in runs] == list(range(1, len(r.restarts) + 1))
+    assert tuple(j for _, j in runs) == r.restarts
+
+
+class _Interrupting:
+    """``problem.evaluate`` that raises KeyboardInterrupt at its ``at``-th call."""
+
+    def __init__(self, problem, at):
+        self.problem, self.at, self.calls = problem, at, 0
+
+    def __call__(self, X):
+        self.calls += 1
+        if self.calls == self.at:
+            raise KeyboardInterrupt
+        return self.problem.evaluate(X)
+
+
+def test_pso_keeps_its_best_on_an_interrupt():
+    from lti.swarm import PSOInterrupted
+
+    calls = [0]
+
+    def f(X):
+        calls[0] += 1
+        if calls[0] == 11:  # the 10th iteration
+            raise KeyboardInterrupt
+        return sphere(X)
+
+    with pytest.raises(PSOInterrupted) as e:
+        pso(f, -np.ones(2), np.ones(2), PSOOptions(6, 50), seed=0)
+    part = e.value.result
+    full = pso(sphere, -np.ones(2), np.ones(2), PSOOptions(6, 9), seed=0)  # 10 evaluations
+    assert part.evaluations == 60 and np.array_equal(part.history, full.history)
+    assert np.array_equal(part.x, full.x) and part.f == full.f
+    with pytest.raises(PSOInterrupted) as e:  # before the first evaluation: nothing kept
+        pso(lambda X: (_ for _ in ()).throw(KeyboardInterrupt), -np.ones(2), np.ones(2))
+    assert e.value.result is None and isinstance(e.value, KeyboardInterrupt)
+
+
+def test_tune_keeps_the_best_feasible_design_on_an_interrupt():
+    """Interrupted in its second run: the best of run 1 and of run 2 so far, re-evaluated
+    (its J is problem.evaluate's for that design), feasible, never confirmed."""
+    from lti.problem import Constraint
+    from lti.swarm import TuningInterrupted, tune
+
+    problem = DesignProblem("S1", constraints=[Constraint("sag_front", "<=", 0.2)])
+    ev = _Interrupting(problem, 11 + 5)  # run 1: 11 evaluations of the swarm
+    with pytest.raises(TuningInterrupted) as e:
+        tune(problem, options=PSOOptions(8, 10), seed=0, progress=False, restarts=2,
+             force=True, evaluate=ev)
+    best = e.value.best
+    assert e.value.finished == 1 and str(e.value) == ("interrupted in run 2 of at most 2 "
+                                                      "(1 finished)")
+    assert best.confirmed is False and len(best.restarts) == 1
+    assert best.J <= best.restarts[0] * (1 + 1e-12)  # re-evaluated: to the last bits
+    check = problem.evaluate(best.result.x[None])
+    assert check.J[0] == best.J and check.violation[0] == 0.0
+    assert HalfCar().strut_loads[0] / best.front.as_dict()["k"] <= 0.2 * (1 + 1e-12)
+    with pytest.raises(TuningInterrupted) as e:  # in the first swarm: no design yet
+        tune(problem, options=PSOOptions(8, 10), progress=False, force=True,
+             evaluate=_Interrupting(problem, 1))
+    assert e.value.best is None and e.value.finished == 0

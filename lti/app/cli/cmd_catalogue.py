@@ -200,10 +200,12 @@ def _search(args, cat, kw, opts, ex, progress, announce):
         search,
         write_checkpoint,
     )
+    from lti.swarm import run_plan  # lazy: as above
 
+    first, most = run_plan(args.restarts)  # more runs while no two agree: optimize's rule too
     try:
         return search(cat, objective_kwargs=kw, options=opts, seed=args.seed,
-                      restarts=args.restarts, max_restarts=2 * args.restarts,
+                      restarts=first, max_restarts=most,
                       executor=ex.executor, workers=ex.workers, checkpoint=args.resume,
                       force=args.force, progress=progress, on_estimate=announce,
                       stall=args.stall_timeout)
