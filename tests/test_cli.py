@@ -172,6 +172,121 @@ def test_optimize_same_front_rear_fixed_values_start_and_restarts(capsys):
     assert code == 0 and "on a bound" in text and "restarts: J from" in text
 
 
+# the constrained optimum of issue 23, item 5
+ITEM5 = ["optimize", "--layout", "S3b", "--road", "A", "--speed", "10", "--sag-max", "0.2",
+         "--limit", "travel_front<=S0", "--limit", "travel_rear<=S0"]
+
+
+def test_optimize_runs_until_two_agree_by_default(capsys):
+    """Without --restarts: two runs, and they agree (S1, a small swarm): no warning; the
+    runs are those of --restarts 2 from the same seed, bit for bit."""
+    small = ["--particles", "10", "--iterations", "30", "--seed", "0", "--json"]
+    code, out, err = run_cli(capsys, "optimize", "--layout", "S1", *small)
+    d = json.loads(out)
+    assert code == 0 and len(d["restarts"]) == 2 and d["confirmed"] is True
+    assert d["warnings"] == [] and (d["inputs"]["restarts"], d["inputs"]["max_restarts"]) == (2, 4)
+    two = json.loads(run_cli(capsys, "optimize", "--layout", "S1", *small, "--restarts", "2")[1])
+    assert two["restarts"] == d["restarts"] and two["front"] == d["front"]
+
+
+def test_optimize_warns_when_no_second_run_confirms(capsys):
+    """The constrained problem of item 5 with a small swarm: the runs disagree, so up to 4
+    are made and the result says it may not be the optimum; --restarts 1 says that no
+    second run confirms it."""
+    small = ["--particles", "20", "--iterations", "60"]
+    code, out, err = run_cli(capsys, *ITEM5, *small, "--json")
+    d = json.loads(out)
+    js = d["restarts"]
+    assert code == 0 and len(js) == 4 and d["confirmed"] is False and d["J"] == min(js)
+    assert sorted(js)[1] - sorted(js)[0] > 1e-3 * min(js)  # no two agree: by hand
+    assert d["warnings"] == [f"the 4 runs disagree (J from {min(js):.6g} to {max(js):.6g}; "
+                             "no two within 0.1 %): the best found may not be the optimum; "
+                             "add --restarts or --iterations"]
+    code, out, err = run_cli(capsys, *ITEM5, *small, "--restarts", "1")
+    assert code == 0
+    assert re.search(r"^warning: one run only \(--restarts 1\): no second run confirms that "
+                     r"J = \S+ is the optimum; without --restarts, runs are made until two "
+                     r"agree$", out, re.M)
+    assert "PSO: 20 particles x 60 iterations x 1 run(s) from seed 0" in out
+
+
+@pytest.mark.slow
+def test_the_constrained_optimum_of_item_5_is_found_by_default(capsys):
+    """Item 5: one run stops at J = 0.961212 with rear b on its bound; the default runs
+    find J within 0.1 % of the feasible 0.95770 the audit found independently, and the
+    design meets the limits, checked by hand: sag = strut load / k1 (S3b's k1 alone carries
+    the car) and the RMS travel by frequency integration (conftest.frequency_rms)."""
+    code, out, err = run_cli(capsys, *ITEM5, "--json")
+    d = json.loads(out)
+    assert code == 0 and d["confirmed"] and d["warnings"] == []
+    assert d["J"] <= 0.95770 * (1 + 1e-3) and d["restarts"][0] > 0.96  # the stuck run
+    v, net = HalfCar(), LAYOUTS["S3b"].network
+    f, r = Strut(net, d["front"]), Strut(net, d["rear"])
+    for i, ax in enumerate(("front", "rear")):
+        assert v.strut_loads[i] / d[ax]["k1"] <= 0.2 * (1 + 1e-9)
+    s0 = LAYOUTS["S0"]
+
+    def travel(front, rear):
+        return frequency_rms(lambda w: dynamic_stiffness_response(v, front, rear, w),
+                             Road.iso("A"), 10.0, v.wheelbase / 10.0)[2:4]
+
+    assert np.all(travel(f, r) <= travel(s0.front, s0.rear) * (1 + 1e-6))
+
+
+def test_optimize_shows_its_estimate_and_progress(capsys):
+    """Item 11: the measured estimate, then a line per run with the elapsed time, on stderr
+    (the catalogue's way); with --json only the estimate."""
+    code, out, err = run_cli(capsys, "optimize", "--layout", "S1", "--particles", "10",
+                             "--iterations", "30")
+    lines = err.splitlines()
+    assert code == 0 and len(lines) == 3, err
+    assert re.fullmatch(r"optimize: 2 to 4 runs \(until two agree within 0\.1 %\) of 10 "
+                        r"particles x 30 iterations: about \d+ s on 1 worker\(s\) \(measured "
+                        r"\d+ us per design on this machine now\), up to about \d+ s if the "
+                        r"runs disagree; limit 600 s", lines[0])
+    assert re.fullmatch(r"  \[1/2\] run 1 \(seed 0\): J = \S+  \([\d.]+ s elapsed, about "
+                        r"[\d.]+ s left\)", lines[1])
+    assert re.fullmatch(r"  \[2/2\] run 2 \(seed 1\): J = \S+: two runs agree  \([\d.]+ s "
+                        r"elapsed\)", lines[2])
+    assert "restarts: J from" in out and "warning" not in out
+    code, out, err = run_cli(capsys, "optimize", "--layout", "S1", "--particles", "10",
+                             "--iterations", "30", "--json")
+    assert code == 0 and len(err.splitlines()) == 1 and err.startswith("optimize: 2 to 4 ")
+
+
+HUMP = "bump:height=0.08,length=3.7"
+
+
+def test_optimize_reports_the_event_metrics_of_its_result(capsys):
+    """Item 10: --event without an event constraint is no longer dropped: the optimum's
+    event metrics are printed and in the JSON, the numbers of ``check --event`` for that
+    design, and within the sampling bound of lti.transient (0.12 %) of the ``event``
+    command's own pipeline."""
+    argv = ["--event", HUMP, "--event-speed", "8"]
+    code, out, err = run_cli(capsys, "optimize", "--layout", "S1", "--particles", "8",
+                             "--iterations", "5", "--restarts", "1", *argv, "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    vals = d["events"]["values"]
+    assert {"event_body_acc_peak", "event_compression_front", "event_unload_ratio_rear"} \
+        <= set(vals)
+    front = ",".join(f"{k}={v!r}" for k, v in d["front"].items())
+    rear = ",".join(f"{k}={v!r}" for k, v in d["rear"].items())
+    design = ["--layout", "S1", "--front", front, "--rear", rear]
+    c = json.loads(run_cli(capsys, "check", *design, *argv, "--json")[1])
+    assert c["events"] == d["events"]
+    e = json.loads(run_cli(capsys, "event", *design, "--event", HUMP, "--speed", "8",
+                           "--json")[1])
+    m = e["designs"][0]["metrics"]
+    for ax in ("front", "rear"):
+        assert vals[f"event_compression_{ax}"]["design"] == pytest.approx(
+            m[f"travel_{ax}"]["compression"], rel=1.2e-3)
+    code, text, _ = run_cli(capsys, "optimize", "--layout", "S1", "--particles", "8",
+                            "--iterations", "5", "--restarts", "1", *argv)
+    assert code == 0 and "road events (1; the worst over them; each over a window of" in text
+    assert re.search(r"^  event_compression_front\s+m\s", text, re.M)
+
+
 BAD = [
     (["check", "--layout", "k | x"], "unknown element 'x' at position 4"),
     (["check", "--layout", "S4"], "is neither a preset (S0, S1, S2, S3, S3b)"),
@@ -281,16 +396,94 @@ def test_full_disk_leaves_the_target_untouched(tmp_path):
     assert target.read_text() == "old" and len(list(tmp_path.iterdir())) == 1
 
 
-def test_ctrl_c_gives_one_line_and_status_130():
+def _values(text: str) -> dict:
+    return {k: float(v) for k, v in (kv.split("=") for kv in text.split(", "))}
+
+
+def test_ctrl_c_prints_the_best_design_so_far_and_exits_130():
+    """A real SIGINT to a running ``optimize`` (issue 23, item 11): the best design found so
+    far on stdout, marked as not an optimum, one line on stderr, status 130.  The printed
+    design re-checks: its J (``check``, to the 6 digits printed) is the J printed."""
+    import select
     import signal
 
     p = subprocess.Popen([sys.executable, "-m", "lti.app.cli", "optimize", "--layout", "S3b",
                           "--iterations", "100000", "--force"], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
-    time.sleep(2.5)
+    if not select.select([p.stderr], [], [], 60)[0]:  # never a hang: 60 s for the estimate
+        p.kill()
+        p.communicate()
+        pytest.fail("no estimate line on stderr within 60 s")
+    first = p.stderr.readline()  # the estimate: the runs have begun
+    assert first.startswith("optimize: 2 to 4 runs (until two agree within 0.1 %) of 40 "
+                            "particles x 100000 iterations: about "), first
+    time.sleep(0.5)
     p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=30)
-    assert p.returncode == 130 and err == "halfcar: interrupted\n"
+    out, err = p.communicate(timeout=30)
+    assert p.returncode == 130
+    assert err == ("halfcar: interrupted in run 1 of at most 4 (0 finished): the best design "
+                   "found so far is printed above (not an optimum)\n")
+    assert out.startswith("interrupted in run 1 of at most 4 (0 finished): the best design "
+                          "found so far (not an optimum)\n")
+    front = _values(re.search(r"^front (.*)$", out, re.M).group(1))
+    rear = _values(re.search(r"^rear  (.*)$", out, re.M).group(1))
+    J = float(re.search(r"^J \(normalised so S0 = 1\): (\S+)$", out, re.M).group(1))
+    r = json.loads(subprocess.run(
+        [sys.executable, "-m", "lti.app.cli", "check", "--layout", "S3b", "--front",
+         ",".join(f"{k}={v!r}" for k, v in front.items()), "--rear",
+         ",".join(f"{k}={v!r}" for k, v in rear.items()), "--json"],
+        capture_output=True, text=True, timeout=60).stdout)
+    assert r["J"] == pytest.approx(J, abs=6e-5) and J < 1.0
+    assert all(c["met"] for c in r["constraints"])
+
+
+def _interrupt_after(monkeypatch, calls: int):
+    """Make the design problem's batch evaluation raise KeyboardInterrupt at its
+    ``calls``-th call of the PSO, as a Ctrl-C would (the estimate is not measured)."""
+    import lti.swarm
+    from lti.budget import Estimate
+    from lti.problem import DesignProblem
+
+    monkeypatch.setattr(lti.swarm, "estimate_tuning",
+                        lambda *a, **kw: Estimate("this optimization", 1.0))
+    count, evaluate = [0], DesignProblem.evaluate
+
+    def interrupted(self, X, **kw):
+        count[0] += 1
+        if count[0] == calls:
+            raise KeyboardInterrupt
+        return evaluate(self, X, **kw)
+
+    monkeypatch.setattr(DesignProblem, "evaluate", interrupted)
+
+
+def test_an_interrupt_keeps_the_best_feasible_design_in_json(capsys, monkeypatch):
+    """The interrupt in the middle of the second run: the JSON of the best design so far,
+    with ``interrupted`` and the warning; the design meets the constraint it was tuned
+    under (checked by hand: S1's spring alone carries the car, sag = strut load / k)."""
+    _interrupt_after(monkeypatch, 60)  # run 1 makes 1 + 30 evaluations of the swarm
+    code, out, err = run_cli(capsys, "optimize", "--layout", "S1", "--particles", "10",
+                             "--iterations", "30", "--sag-max", "0.25", "--json")
+    assert code == 130 and err.endswith("halfcar: interrupted in run 2 of at most 4 (1 "
+                                        "finished): the best design found so far is printed "
+                                        "above (not an optimum)\n")
+    d = json.loads(out)
+    assert d["interrupted"] == "interrupted in run 2 of at most 4 (1 finished)"
+    assert d["confirmed"] is False and len(d["restarts"]) == 1
+    assert d["J"] <= d["restarts"][0] * (1 + 1e-12)  # re-evaluated: to the last bits
+    assert d["warnings"] == ["interrupted in run 2 of at most 4 (1 finished): the best "
+                             "design found so far, not an optimum"]
+    for i, ax in enumerate(("front", "rear")):
+        assert HalfCar().strut_loads[i] / d[ax]["k"] <= 0.25 * (1 + 1e-12)
+
+
+def test_an_interrupt_before_any_design_says_so(capsys, monkeypatch):
+    _interrupt_after(monkeypatch, 1)  # the first swarm
+    code, out, err = run_cli(capsys, "optimize", "--layout", "S1", "--particles", "10",
+                             "--iterations", "30")
+    assert code == 130 and out == ""
+    assert err.splitlines()[-1] == ("halfcar: interrupted in run 1 of at most 4 (0 "
+                                    "finished), before any design met the constraints")
 
 
 def test_simulate_json_and_files(capsys, tmp_path):

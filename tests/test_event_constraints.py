@@ -86,7 +86,8 @@ def test_check_prints_the_events_and_the_constraints(capsys):
 def test_optimize_meets_the_event_constraints(capsys):
     code, out, err = run_cli(capsys, "optimize", "--layout", "S1", "--event", HUMP,
                          "--event-speed", "8", "--no-lift-off", "--event-travel-max", "0.045",
-                         "--particles", "12", "--iterations", "15", "--json")
+                         "--particles", "12", "--iterations", "15", "--restarts", "1",
+                         "--json")
     assert code == 0, err
     d = json.loads(out)
     assert d["rms"]["event_compression_front"] <= 0.045 * (1 + 1e-9)

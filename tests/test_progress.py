@@ -4,7 +4,7 @@ fair-share model of a loaded machine."""
 import io
 
 from lti.app.bench.__main__ import merge_sections
-from lti.app.progress import stage, terminal_bar
+from lti.app.progress import progress_line, stage, terminal_bar
 
 
 class _Terminal(io.StringIO):
@@ -38,3 +38,11 @@ def test_bench_only_replaces_its_own_sections():
     assert merge_sections(old, new) == ["# Benchmarks", "", "new header", "", "## A", "a1", "",
                                         "## B", "b2", "", "## C", "c2", ""]
 
+
+
+def test_progress_line_has_the_elapsed_time_and_what_is_left():
+    """The time left is the mean time per unit so far times the units left (by hand:
+    9 s for 3 units, 2 left: 6 s); none once the run is complete."""
+    assert progress_line(3, 5, 9.0, "run 3: J = 0.95") == \
+        "  [3/5] run 3: J = 0.95  (9.0 s elapsed, about 6.0 s left)"
+    assert progress_line(2, 2, 42.2, "run 2") == "  [2/2] run 2  (42 s elapsed)"

@@ -218,9 +218,10 @@ def _optimize(sub) -> None:
     o.add_argument("--particles", type=COUNT, default=40, action=Once, help="swarm size")
     o.add_argument("--iterations", type=COUNT, default=200, action=Once,
                    help="PSO iterations")
-    o.add_argument("--restarts", type=COUNT, default=1, action=Once,
+    o.add_argument("--restarts", type=COUNT, default=None, action=Once,
                    help="independent runs from seeds seed, seed+1, ...; the spread of J shows "
-                        "a stuck run")
+                        "a stuck run (default: runs until two agree within 0.1 %%, 2 to 4, "
+                        "as catalogue; a result no second run confirms is flagged)")
     o.add_argument("--seed", type=SEED, default=0, action=Once,
                    help="seed of the first run (a non-negative integer)")
     _objective_args(o)
