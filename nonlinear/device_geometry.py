@@ -50,6 +50,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -525,7 +526,9 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
                    restarts: int = 1, shared: bool = True,
                    progress: bool | Callable[[int, int], object] | None = None,
                    constraints: Sequence[Constraint] | None = None, force: bool = False,
-                   on_estimate: Callable[[Estimate], object] | None = None) -> DeviceDesign:
+                   on_estimate: Callable[[Estimate], object] | None = None,
+                   conditions: Sequence | None = None, loads: Sequence | None = None,
+                   aggregate: str = "mean") -> DeviceDesign:
     """Design the network values and every inerter's device (geometry and oil) together.
 
     Parameters
@@ -584,6 +587,11 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
         :data:`lti.budget.MAX_SECONDS`.
     on_estimate : callable, optional
         Called with the :class:`lti.budget.Estimate` before the search starts.
+    conditions, loads : sequence of Condition, LoadCase, optional
+        An operating profile (:class:`lti.problem.DesignProblem`'s), instead of ``road``
+        and ``speed``, ``vehicle``; ``linearised`` is the first case's.
+    aggregate : {"mean", "max"}, default "mean"
+        How J combines the cases of a profile.
 
     Returns
     -------
@@ -618,9 +626,14 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
                         f"progress(done, total), got {progress!r}")
     if not isinstance(force, bool):
         raise TypeError(f"force must be True or False, got {force!r}")
-    base = DesignProblem(net, vehicle=vehicle, road=road, speed=speed, weights=weights,
-                         travel=travel, independent=independent, point=point,
-                         constraints=constraints, bounds=bounds)
+    where: dict[str, Any] = {
+        **(dict(vehicle=vehicle) if loads is None else dict(loads=loads)),
+        **(dict(road=road, speed=speed) if conditions is None else dict(conditions=conditions)),
+        "aggregate": aggregate}
+    base = DesignProblem(net, weights=weights, travel=travel, independent=independent,
+                         point=point, constraints=constraints, bounds=bounds, **where)
+    (vehicle, road, speed) = (base.cases[0][0].vehicle, base.cases[0][1].road,
+                              base.cases[0][1].speed)  # the first case: the linearisation
     space = _DesignSpace(net, (base.xl, base.xu), device_bounds, grades, bool(shared))
 
     def evaluate(X):
@@ -631,11 +644,13 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
             c1, c2 = table[(axle, name)].T
             return c1, c2, np.full_like(b, f0)
 
-        r, lb = linearised_rms(vehicle, net, fp, rp, spec, road, speed, base.outputs,
-                               point=point, independent=independent, veps=veps)
-        ev = base.evaluate(np.hstack([fp, rp]), rms=r[:, None])
-        # only designs the Gaussian closure can vouch for (module docstring)
-        trusted = feasible & ~np.any(lb.friction_dominated, axis=1)
+        per = [linearised_rms(ld.vehicle, net, fp, rp, spec, c.road, c.speed, base.outputs,
+                              point=point, independent=independent, veps=veps)
+               for ld, c in base.cases]
+        ev = base.evaluate(np.hstack([fp, rp]), rms=np.stack([r for r, _ in per], axis=1))
+        # only designs the Gaussian closure can vouch for (module docstring), on every case
+        trusted = feasible & ~np.any([lb.friction_dominated.any(axis=1) for _, lb in per],
+                                     axis=0)
         return np.where(trusted, ev.J, np.inf), np.where(trusted, ev.violation, np.inf)
 
     free = ~space.fixed
@@ -683,9 +698,9 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
     fluid = {k: d.params(f0) for k, d in devices.items()}
     lin = linearise(vehicle, front, rear, fluid, road, speed, independent=independent,
                     veps=veps)
-    obj = LinearisedProblem(net, vehicle=vehicle, road=road, speed=speed, weights=weights,
-                            travel=travel, independent=independent, point=point, fluid=fluid,
-                            veps=veps, constraints=constraints)
+    obj = LinearisedProblem(net, weights=weights, travel=travel, independent=independent,
+                            point=point, fluid=fluid, veps=veps, constraints=constraints,
+                            **where)
     J = float(obj(np.concatenate([front.vector, rear.vector])[None])[0])
     U = space.unit(x)[0]
     binding = {d: device_bounds.binding(U[k]) for k, d in enumerate(space.devices)}

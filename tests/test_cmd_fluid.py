@@ -15,7 +15,7 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import run_cli
+from conftest import dynamic_stiffness_response, frequency_rms, run_cli
 
 from lti.app.cli.cmd_design_inerter import add_parsers, cmd_design_inerter
 from lti.app.cli.parser import Parser as _Parser
@@ -239,7 +239,51 @@ def test_design_inerter_text(capsys):
     assert "J (eq 24, linearised, S0 = 1):" in out and "simulated check" not in out
 
 
+def _s0_body_acc(road: Road, speed: float) -> float:
+    """S0's RMS body acceleration by frequency integration (conftest), not lti.model."""
+    s0 = LAYOUTS["S0"]
+    return float(frequency_rms(lambda w: dynamic_stiffness_response(V, s0.front, s0.rear, w),
+                               road, speed, V.wheelbase / speed)[0])
+
+
+def test_design_inerter_takes_a_profile_and_an_objective(capsys):
+    """Issue 23, item 14: --profile and --objective as optimize takes them.  A one-case
+    profile is --road/--speed bit for bit; with --objective body_acc=1 on two cases, J is
+    the share-weighted mean of each case's body_acc over S0's, the design's RMS from its
+    devices' own linearisation and S0's by frequency integration."""
+    small = ["--layout", "S1", "--particles", "6", "--iterations", "4", "--restarts", "1",
+             "--duration", "0", "--json"]
+    assert cmd_design_inerter(_design(*small, "--road", "A", "--speed", "10")) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert cmd_design_inerter(_design(*small, "--profile", "A@10:1")) == 0
+    one = json.loads(capsys.readouterr().out)
+    assert (one["front"], one["rear"], one["J"]) == (plain["front"], plain["rear"], plain["J"])
+    assert cmd_design_inerter(_design(*small, "--profile", "A@10:0.4,B@20:0.6",
+                                      "--objective", "body_acc=1")) == 0
+    d = json.loads(capsys.readouterr().out)
+    front, rear = Strut("k | (b - c)", d["front"]), Strut("k | (b - c)", d["rear"])
+    fluid = {(x["axle"], x["name"]): FluidParams(x["c1"], x["c2"], x["f0"])
+             for x in d["devices"]}
+    js = []
+    for (grade, speed), row in zip((("A", 10.0), ("B", 20.0)), d["conditions"]):
+        road = Road.iso(grade)
+        lin = linearise(V, front, rear, fluid, road, speed, veps=DEFAULT_VEPS)
+        js.append(lin.rms[0] / _s0_body_acc(road, speed))
+        assert row["J"] == pytest.approx(js[-1], rel=1e-6)  # the search's tolerance 1e-6
+    assert d["J"] == pytest.approx(0.4 * js[0] + 0.6 * js[1], rel=1e-6)
+    assert d["inputs"]["objective"] == {"body_acc": 1.0} and d["inputs"]["weights"] is None
+    assert cmd_design_inerter(_design(*small[:-1], "--profile", "A@10:0.4,B@20:0.6",
+                                      "--objective", "body_acc=1")) == 0
+    out = capsys.readouterr().out
+    assert "2 condition(s) x 1 load(s) (mean of J over the cases)" in out
+    assert "per case (condition, load, share, J): A@10 vehicle 0.4 " in out
+    assert "J (linearised, S0 = 1):" in out
+
+
 @pytest.mark.parametrize("argv, message", [
+    (["--profile", "A@10:1", "--road", "B"], "give --profile, or --road and --speed, not both"),
+    (["--objective", "body_acc=-1"], "--objective"),
+    (["--weights", ""], "--weights must not be empty"),
     (["--layout", "S0"], "has no inerter"),
     (["--tube", "0.01:0.002"], "--tube: need 0 < lo <= hi"),
     (["--bore", "abc"], "--bore: expected lo:hi"),

@@ -4,7 +4,10 @@ The PSO of :func:`nonlinear.device_geometry.design_inerter` searches the network
 and dampers together with each inerter's device (bore, rod, helix tube diameter, helix
 radius, inertance and so tube length, and the oil grade) inside manufacturable bounds, on
 J of the statistical linearisation; the best design is then checked by time simulation,
-its RMS with 95 % confidence intervals beside the linearised prediction.  The search's
+its RMS with 95 % confidence intervals beside the linearised prediction.  The objective
+and the operating profile are taken as ``optimize`` takes them (``--objective`` or
+``--weights``; ``--profile`` or ``--road``/``--speed``, repeated ``--vehicle`` for load
+cases); the simulated check runs on the first case.  The search's
 time estimate is the library's own, measured on the spot before it starts (printed on
 stderr); beyond its limit the command refuses unless ``--force``.  On a terminal a
 progress bar on stderr follows the search over all restarts.
@@ -15,6 +18,7 @@ line is built at every start-up); the nonlinear core loads when the command runs
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 
@@ -26,19 +30,19 @@ from .common import (
     OnceFlag,
     add_constraint_args,
     add_design_args,
+    add_profile_args,
     add_road_args,
     add_vehicle_args,
+    cases_of,
     design_of,
     emit_json,
     inputs_of,
     layout_of,
     print_static,
-    road_of,
     static_json,
     vehicle_lines,
-    vehicle_of,
 )
-from .parsing import constraints_of, parse_bounds, parse_range, split_list
+from .parsing import constraints_of, parse_bounds, parse_objective, parse_range, split_list
 
 __all__ = ["add_parsers", "cmd_design_inerter", "HELP"]
 
@@ -61,10 +65,15 @@ def add_parsers(sub) -> None:
     """Add the ``design-inerter`` subparser (its options, each with help) to ``sub``."""
     p = sub.add_parser("design-inerter", help=HELP)
     add_design_args(p)
-    add_vehicle_args(p)
+    add_vehicle_args(p, loads=True)
     add_road_args(p)
-    p.add_argument("--weights", default="w1=0.4,w2=0.2,w3=0.1,w4=0.1", action=Once,
-                   help="eq (24)'s weights (J is normalised so S0 = 1)")
+    add_profile_args(p)
+    p.add_argument("--objective", default="eq24", action=Once,
+                   help="eq24 or comfort, or weights on any outputs, e.g. "
+                        "body_acc_wk=1,tire_load_front=0.2 (J is normalised so S0 = 1)")
+    p.add_argument("--weights", default=None, action=Once,
+                   help="eq (24)'s weights, e.g. w1=0.4,w2=0.2,w3=0.1,w4=0.1 (overrides "
+                        "--objective)")
     p.add_argument("--travel", default="off", choices=("off", "penalty"), action=Once,
                    help="travel condition: penalty adds 10 x the relative travel excess "
                         "over S0")
@@ -129,12 +138,27 @@ def _inputs(args):
         msg = str(e)
         raise ValueError(msg if msg.startswith("--") else f"device bounds: {msg}") from None
     w = {}
-    for item in (t.strip() for t in args.weights.split(",") if t.strip()):
+    for item in (t.strip() for t in (args.weights or "").split(",") if t.strip()):
         k, sep, v = item.partition("=")
         if not sep or k.strip() not in ("w1", "w2", "w3", "w4"):
             raise ValueError(f"--weights: expected w1..w4=value, got {item!r}")
         w[k.strip()] = _number(v, f"--weights {k.strip()}")
+    if args.weights is not None and not w:
+        raise ValueError("--weights must not be empty: give w1..w4=value")
     return f0, duration, grades, db, w, parse_bounds(args.bounds)
+
+
+def objective(args, w: dict):
+    """The objective: eq (24)'s :class:`lti.fitness.Weights` (``--weights``, or the default
+    ``--objective eq24``), else ``{output: weight}`` of ``--objective`` (as ``optimize``)."""
+    from lti.fitness import Weights  # lazy: only when the command runs
+
+    if args.weights is None and args.objective.strip() != "eq24":
+        return parse_objective(args.objective, None)
+    try:
+        return Weights(**w)
+    except ValueError as e:
+        raise ValueError(f"--weights: {e}") from None
 
 
 def cmd_design_inerter(args) -> int:
@@ -142,6 +166,7 @@ def cmd_design_inerter(args) -> int:
     import numpy as np
 
     from lti.fitness import Weights  # lazy: as above
+    from lti.problem import DesignProblem  # lazy: as above
     from lti.static import static_response  # lazy: as above
     from lti.swarm import PSOOptions  # lazy: as above
     from nonlinear.device_geometry import (  # lazy: as above
@@ -155,16 +180,16 @@ def cmd_design_inerter(args) -> int:
 
     from ..progress import terminal_bar  # lazy: tqdm loads only on a terminal, when it runs
 
-    vehicle, road = vehicle_of(args), road_of(args)
+    cases = cases_of(args)
     name, net = layout_of(args.layout)
     if not net.inerters:
         raise ValueError(f"--layout {args.layout!r}: the network {net.expression!r} has no "
                          "inerter, so there is no fluid inerter to design")
     f0, duration, grades, db, w, bounds = _inputs(args)
-    try:
-        weights = Weights(**w)
-    except ValueError as e:
-        raise ValueError(f"--weights: {e}") from None
+    weights = objective(args, w)
+    where = DesignProblem("k | c", **cases)  # the cases, checked; the first one is simulated
+    (ld, cond), profile = where.cases[0], len(where.cases) > 1
+    vehicle, road, speed = ld.vehicle, cond.road, cond.speed
     start = None
     if args.front or args.rear:
         _, _, sf, sr = design_of(args)
@@ -178,7 +203,8 @@ def cmd_design_inerter(args) -> int:
               f"{args.restarts} restart(s): {est.describe()}; limit {est.limit:g} s",
               file=sys.stderr)
 
-    d = design_inerter(name or net, vehicle=vehicle, road=road, speed=args.speed,
+    d = design_inerter(name or net, conditions=where.conditions, loads=where.loads,
+                       aggregate=where.aggregate,
                        weights=weights, travel=args.travel, independent=args.independent,
                        f0=f0, grades=grades, device_bounds=db, bounds=bounds,
                        options=PSOOptions(args.particles, args.iterations), seed=args.seed,
@@ -189,7 +215,7 @@ def cmd_design_inerter(args) -> int:
                        on_estimate=announce)
     check = None
     if duration > 0:
-        check = simulate_check(vehicle, d.front, d.rear, d.fluid(), road, args.speed,
+        check = simulate_check(vehicle, d.front, d.rear, d.fluid(), road, speed,
                                duration=duration, seeds=(args.seed,), weights=weights,
                                travel=args.travel, independent=args.independent)
     lin = d.linearised
@@ -228,7 +254,10 @@ def cmd_design_inerter(args) -> int:
                    "J": check.J, "J_ci95": check.J_ci95, "duration": check.duration,
                    "dt": check.dt, "seeds": list(check.seeds)},
                "inputs": inputs_of(args, "design-inerter", vehicle, None, road,
-                                   layout=args.layout, weights=w or None,
+                                   layout=args.layout,
+                                   weights=(dataclasses.asdict(weights)
+                                            if isinstance(weights, Weights) else None),
+                                   objective=d.problem.weights,
                                    travel=args.travel, f0=f0, grades=list(grades),
                                    bounds=bounds, tube=list(db.tube_diameter),
                                    bore=list(db.bore_diameter),
@@ -236,10 +265,16 @@ def cmd_design_inerter(args) -> int:
                                    separate_devices=bool(args.separate_devices),
                                    particles=args.particles, iterations=args.iterations,
                                    restarts=args.restarts, seed=args.seed,
-                                   duration=duration)}
+                                   duration=duration,
+                                   **({"problem": d.problem.describe()} if profile else {}))}
+        if profile:
+            from .cmd_optimize import case_rows  # lazy: as above
+
+            out["conditions"] = case_rows(d.problem, x)
+            out["aggregate"] = {"J": d.J, "method": d.problem.aggregate}
         emit_json(out)
         return 0
-    _print(args, net, road, d, devices, oil, n_coord, check, db)
+    _print(args, net, d, devices, oil, n_coord, check, db, isinstance(weights, Weights))
     return 0
 
 
@@ -272,16 +307,28 @@ def _outputs():
     return OUTPUTS
 
 
-def _print(args, net, road, d, devices, oil, n_coord, check, db) -> None:
+def _where(problem) -> str:
+    """``road A at 10 m/s``, or the profile's cases and how J combines them."""
+    c = problem.conditions
+    if len(problem.cases) == 1:
+        return f"road {c[0].road.name or c[0].road.gq0} at {c[0].speed:g} m/s"
+    return (f"{len(c)} condition(s) x {len(problem.loads)} load(s) ({problem.aggregate} of "
+            "J over the cases)")
+
+
+def _print(args, net, d, devices, oil, n_coord, check, db, eq24: bool) -> None:
     import numpy as np  # lazy: only when the command runs
 
     from lti import outputs  # lazy: as above
     from lti.model import OUTPUTS  # lazy: as above
     from lti.static import static_response  # lazy: as above
 
-    print(f"layout {args.layout}  network {net.expression}; road {road.name} at "
-          f"{args.speed:g} m/s; seal friction f0 = {d.f0:g} N")
-    print("\n".join(vehicle_lines(args)))
+    from .cmd_optimize import case_rows  # lazy: as above
+
+    profile = len(d.problem.cases) > 1
+    print(f"layout {args.layout}  network {net.expression}; {_where(d.problem)}; seal "
+          f"friction f0 = {d.f0:g} N")
+    print("\n".join(vehicle_lines(args, d.problem.loads)))
     family = ("a device geometry per axle" if args.separate_devices
               else "one device geometry for both axles, each with its own tube length")
     print(f"PSO: {args.particles} particles x {args.iterations} iterations x {args.restarts} "
@@ -329,13 +376,18 @@ def _print(args, net, road, d, devices, oil, n_coord, check, db) -> None:
     if d.network_at_bounds:
         print("network values on a bound (widen --bounds): " + ", ".join(d.network_at_bounds))
     spread = max(d.restarts) - min(d.restarts)
-    print(f"J (eq 24, linearised, S0 = 1): {d.J:.4f}"
+    if profile:
+        print("per case (condition, load, share, J): " + "; ".join(
+            f"{r['condition']} {r['load']} {r['share']:.3g} {r['J']:.4f}"
+            for r in case_rows(d.problem, x)))
+    print(f"J ({'eq 24, ' if eq24 else ''}linearised, S0 = 1): {d.J:.4f}"
           + (f"  (restarts: {', '.join(f'{j:.4f}' for j in d.restarts)}"
              + ("; some runs got stuck: keep the best, or add restarts)"
                 if spread > 1e-3 * d.J else ")") if len(d.restarts) > 1 else ""))
     if check is None:
         return
-    print(f"simulated check: {check.duration:g} s after the burn-in, step "
+    print(f"simulated check{' (the first case of the profile)' if profile else ''}: "
+          f"{check.duration:g} s after the burn-in, step "
           f"{check.dt * 1e3:.4g} ms, seed {check.seeds[0]}, fluid inerters as designed")
     print(f"{'output':<16}{'unit':<9}{'linearised':>12}{'simulated':>12}{'95% CI':>11}"
           f"{'lin/sim':>9}")
