@@ -200,7 +200,7 @@ def _structure_counts(bound: tuple[int, int, int], max_elements: int) -> dict:
     multisets of them is ``prod_m (1 - x^m)^(-N(m))``.  Processing ``m`` by total size,
     ``S(m)`` is that product's coefficient over the smaller sizes.
     """
-    bound = tuple(min(n, max_elements) for n in bound)  # no kind has more than max_elements
+    bound = tuple(min(n, max_elements) for n in bound)  # type: ignore[assignment]  # no kind has more than max_elements
     shape = tuple(n + 1 for n in bound)
     product = np.zeros(shape, dtype=object)
     product[0, 0, 0] = 1

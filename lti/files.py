@@ -243,6 +243,7 @@ def _open_stream(target: Path) -> int:
     """A descriptor to write the stream ``target`` in place (see :func:`in_place`)."""
     if _descriptor(target) is not None:
         number = _descriptor(target)
+        assert number is not None  # the test just above
         for stream in (sys.stdout, sys.stderr):  # what was printed comes first
             if stream is not None and getattr(stream, "fileno", None) is not None:
                 with contextlib.suppress(OSError, ValueError, AttributeError):
@@ -581,6 +582,7 @@ class _TomlScan:
         text, pos, tokens = self.text, 0, 0
         while pos < len(text):
             m = _TOML_TOKEN.match(text, pos)
+            assert m is not None  # the pattern's last branch matches any character
             kind, tok, pos = m.lastgroup, m.group(), m.end()
             if kind == "skip":
                 newlines = tok.count("\n")

@@ -272,7 +272,10 @@ def _inerter_energy(net: Network, params: np.ndarray, lam: np.ndarray, top: np.n
             Kd += (params[:, c, None] * factor[kind])[..., None, None] * np.outer(d, d)
         r[..., 2:] = _solve(Kd[..., 2:, 2:], -np.einsum("...ij,...j->...i", Kd[..., 2:, :2],
                                                          r[..., :2]))
-    return sum(params[:, c, None] * np.abs(r[..., i] - r[..., j]) ** 2 for c, i, j in inerters)
+    energy = np.zeros(lam.shape)
+    for c, i, j in inerters:
+        energy = energy + params[:, c, None] * np.abs(r[..., i] - r[..., j]) ** 2
+    return energy
 
 
 def _vehicle_coordinates(vehicle: HalfCar, C: np.ndarray, X: np.ndarray) -> np.ndarray:

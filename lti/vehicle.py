@@ -183,7 +183,7 @@ class HalfCar:
             # the checks above give the messages; read_regular re-checks through the
             # descriptor, non-blocking and capped, so a FIFO or a larger file swapped in
             # meanwhile neither blocks nor exhausts memory
-            raw = read_regular(path, VEHICLE_FILE_MAX, f"vehicle file {path}:")
+            raw = read_regular(os.fspath(path), VEHICLE_FILE_MAX, f"vehicle file {path}:")
             data = load_toml(raw.decode("utf-8-sig"), f"vehicle file {path}")
         except OSError as e:
             raise ValueError(f"vehicle file {path}: cannot read it ({e.strerror})") from None

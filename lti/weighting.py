@@ -460,7 +460,7 @@ def vibration_total_value(a_w: Mapping[str, npt.ArrayLike],
         if np.any(np.isnan(v) | (v < 0)):
             raise ValueError(f"a_w[{axis!r}] must be a non-negative finite number, got "
                              f"{value!r}"[:200])
-        total = total + (k * v) ** 2  # type: ignore[assignment]  # a float or an array
+        total = total + (k * v) ** 2  # a float or an array
     a_v = np.sqrt(total)
     return float(a_v) if scalar else a_v
 
