@@ -2,7 +2,7 @@
 
 :func:`enumerate_networks` lists every series-parallel one-port network made of at most
 ``springs`` springs, ``dampers`` dampers and ``inerters`` inerters (and at most
-``max_elements`` elements in all), each structure once, and prunes the list in five counted
+``max_elements`` elements in all), each structure once, and prunes the list in three counted
 steps.  The survivors are :class:`~lti.network.Network` objects ready for a value search.
 
 Canonical forms
@@ -41,57 +41,24 @@ Pruning steps (:data:`STEPS`, counted in :attr:`Catalogue.counts`)
 ``dissipation`` (c)
     Kept only if the network has a damper.  In a series-parallel network every element
     moves at almost every frequency, so ``Re Y(jw) > 0`` somewhere iff there is a damper.
-``stability`` (d)
-    Kept only if the strut makes a quarter car (:data:`QUARTER_CAR`: 345 kg body, 40 kg
-    wheel, 200 kN/m tyre) asymptotically stable, tested exactly: for ``trials`` random
-    value sets the characteristic polynomial
-    ``m_s m_u s^4 + m_s k_t s^2 + s Y(s) ((m_s + m_u) s^2 + k_t)`` (times the denominator
-    of ``s Y``, common factors kept, as in the state-space model) goes through the
-    Routh-Hurwitz test in rational arithmetic.  A network is dropped iff it fails for
-    *every* value set (it is kept if one passes).  Values are integers scaled to
-    ``k <= 50 kN/m``, ``c <= 5 kN s/m``, ``b <= 500 kg`` (log-uniform), with ``s`` scaled
-    by 10, so that the coefficients are exact integers.
 
-    Why "every": a positive-valued network is passive, so the quarter car is always at
-    least marginally stable, and asymptotic stability fails either for all values (an
-    undamped mode forced by the structure) or on a set of measure zero.  The exact test
-    needs no margin, but a chance coincidence of small integers (e.g. two branches tuned
-    to the same frequency) can hide an undamped mode in one trial.  No margin on the poles
-    is used on purpose: how well a mode is damped depends on the values (``k | (b - c)``
-    with a small ``b`` hardly damps the body; random values give damping ratios down to
-    1e-12 in ``b1 | (k1 - (k2 | (b2 - c)))``), and choosing them is the search's job.
+Two checks that were pruning steps, but removed nothing, are tests now
+(``tests/test_catalogue.py``), on every network of the default request and of
+``(3, 3, 3, 5)``:
 
-    In practice this step removes nothing after (b) and (c): an undamped mode needs every
-    damper at rest, i.e. its branch blocked by an anti-resonance or shorted by a resonance
-    at exactly a natural frequency of the rest of the system, which no series-parallel
-    structure forces for all values.  It is kept as a cheap safeguard.
-``equal_admittance`` (e)
-    Networks with the same ``Y(s)`` for all values up to a renaming of elements of one kind
-    form a class; one representative is kept (fewest elements, then the lexicographically
-    smallest expression).  Tested numerically: same element multiset and same pattern of
-    structurally non-zero coefficients, then ``Y_b(s; P v) = Y_a(s; v)`` to a relative
-    1e-9 at each of four complex ``s`` for fixed random values ``v`` and some same-kind
-    permutation ``P``.  A class never mixes element multisets, and no two canonical
-    structures that pass (a) have been found equal (the tests confirm it symbolically for
-    the default catalogue), so the step merges nothing in practice; it is a safeguard.
-
-    This is equality of the *function*, not of the *set of functions* two networks can
-    realise: ``k1 | (k2 - c)`` and ``k2 - (k1 | c)`` realise the same family of
-    admittances (``k0 (1 + s T1)/(s (1 + s T2))`` with ``T1 > T2``) with different values,
-    and both are kept.
-
-Families (counted, not merged)
-------------------------------
-:func:`family_classes` groups networks that realise the same *set* of admittances
-(:func:`same_family`: same generic pattern of non-zero coefficients of ``num/den`` and
-the same :func:`family_dimension`, then random admittances of each fitted by the other,
-to 1e-8 in every log-coefficient, by a batched Levenberg-Marquardt in log values).  The
-default catalogue's 84 networks form 49 families (24 with two to four members, e.g. S3
-``k1 | (b - k2 - c)`` and ``k1 - (k2 | (b - c))``); every network's family has as many
-parameters as it has elements.  They are not merged: the catalogue search bounds the
-element values, and two members of one family then reach different parts of it (the
-static stiffness of ``k1 | (k2 - c)`` is ``k1 >= 10 kN/m``, that of ``k1 - (k2 | c)``
-is ``k1 k2/(k1 + k2)``, which can be softer), so each is searched.
+* The quarter car (345 kg body, 40 kg wheel, 200 kN/m tyre) with any survivor is
+  asymptotically stable for random positive values (exact Routh-Hurwitz).  A
+  positive-valued network is passive, so the quarter car is at least marginally stable;
+  an undamped mode needs every damper at rest, i.e. its branch blocked by an
+  anti-resonance or shorted by a resonance at exactly a natural frequency of the rest of
+  the system, which no series-parallel structure forces for all values (only tuned values
+  do, e.g. two inerter-spring branches at one frequency: a set of measure zero).
+* No two survivors have the same ``Y(s)`` for all values up to a renaming of elements of
+  one kind: the count of distinct admittances of all labelled networks of each element
+  multiset (an independent counter, exact rational arithmetic) equals the number of
+  canonical structures.  Equal *functions*, not equal *sets of functions*: ``k1 | (k2 - c)``
+  and ``k1 - (k2 | c)`` realise the same set of admittances with different values, and
+  both are kept, since bounded element values reach different parts of it.
 
 Size limit
 ----------
@@ -103,34 +70,26 @@ from __future__ import annotations
 
 import itertools
 import math
-import re
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from fractions import Fraction
 from functools import cache
 from types import MappingProxyType
 
 import numpy as np
 
 from .budget import Estimate, refuse
-from .network import Network, parse_network
+from .network import Element, Network, fold, parse_network
 
 __all__ = [
     "Catalogue",
     "ESTIMATE_LIMIT",
-    "QUARTER_CAR",
     "STEPS",
     "canonical_forms",
     "canonical_key",
     "dissipates",
     "enumerate_networks",
     "estimate_count",
-    "family_classes",
-    "family_dimension",
-    "same_family",
     "has_static_stiffness",
-    "quarter_car_stable",
-    "same_admittance",
     "same_kind_pair",
 ]
 
@@ -140,18 +99,12 @@ STEPS = (
     "same_kind_merge",
     "static_stiffness",
     "dissipation",
-    "stability",
-    "equal_admittance",
 )
 
 #: Largest :func:`estimate_count` accepted without ``force=True``.  Enumeration costs about
 #: 0.4 ms per structure: (2, 2, 2, 6) has 1 923 (under 1 s), (3, 3, 3, 7) 42 573 (about
 #: 20 s); the limit is about a minute.  One more element multiplies the count by 4-5.
 ESTIMATE_LIMIT = 100_000
-
-#: Quarter car of the stability step (d): body (kg), wheel (kg), tyre stiffness (N/m).
-#: Half of the Table 2 body mass, the front wheel, the default tyre.
-QUARTER_CAR = MappingProxyType({"body_mass": 345, "wheel_mass": 40, "tire_stiffness": 200_000})
 
 _KINDS = ("k", "c", "b")
 _LEAF_ORDER = {"|": {"k": 0, "c": 1, "b": 2}, "-": {"b": 0, "k": 1, "c": 2}}
@@ -396,49 +349,11 @@ def canonical_forms(springs: int, dampers: int, inerters: int) -> tuple[str, ...
     return tuple(_render(f, _element_names(f.counts)) for f in _all_forms(m))
 
 
-_TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[-|()]")
-
-
-def _parse(expression: str):
-    """Nested form of a (validated) expression: a name, or ``(op, children)`` flattened."""
-    tokens = _TOKEN.findall(expression)
-    pos = 0
-
-    def group():
-        nonlocal pos
-        parts, op = [operand()], None
-        while pos < len(tokens) and tokens[pos] in "-|":
-            op = tokens[pos]
-            pos += 1
-            parts.append(operand())
-        if op is None:
-            return parts[0]
-        flat: list = []
-        for p in parts:
-            flat.extend(p[1] if isinstance(p, tuple) and p[0] == op else [p])
-        return op, tuple(flat)
-
-    def operand():
-        nonlocal pos
-        token = tokens[pos]
-        pos += 1
-        if token != "(":
-            return token
-        inner = group()
-        pos += 1  # the closing parenthesis
-        return inner
-
-    return group()
-
-
-def _from_nested(node) -> _Form:
-    if isinstance(node, str):
-        return _leaf(node[0])
-    return _group(node[0], (_from_nested(p) for p in node[1]))
-
-
 def _canonical_form(network: str | Network) -> _Form:
-    return _from_nested(_parse(parse_network(network).expression))
+    """The canonical form of a network, from :class:`~lti.network.Network`'s parse tree
+    (whose groups of one operator are already flattened)."""
+    return fold(parse_network(network).tree, lambda e: _leaf(e.kind),
+                lambda parts: _group("-", parts), lambda parts: _group("|", parts))
 
 
 def canonical_key(network: str | Network) -> str:
@@ -491,19 +406,19 @@ def same_kind_pair(network: str | Network) -> tuple[str, str] | None:
     >>> same_kind_pair("k1 | (b - k2) | k3")
     ('k1', 'k3')
     """
-    stack = [_parse(parse_network(network).expression)]
+    stack: list = [parse_network(network).tree]  # Element, Series or Parallel nodes
     while stack:
         node = stack.pop()
-        if isinstance(node, str):
+        if isinstance(node, Element):
             continue
         seen: dict[str, str] = {}
-        for part in node[1]:
-            if not isinstance(part, str):
+        for part in node.parts:
+            if not isinstance(part, Element):
                 stack.append(part)
-            elif part[0] in seen:
-                return seen[part[0]], part
+            elif part.kind in seen:
+                return seen[part.kind], part.name
             else:
-                seen[part[0]] = part
+                seen[part.kind] = part.name
     return None
 
 
@@ -524,11 +439,6 @@ def dissipates(network: str | Network) -> bool:
     return any(n[0] == "c" for n in parse_network(network).names)
 
 
-# Physical value of one integer unit (the largest value is this times the integer range).
-_FULL_SCALE = {"k": 50_000, "c": 5_000, "b": 500}
-_S_SCALE = 10  # s = 10 s_hat makes k/s, c and b s scale alike: k_max/c_max = c_max/b_max
-
-
 def _integer_range(n: int) -> int:
     """Integer range R for n elements: a coefficient of ``admittance_poly`` is a sum of at
     most 2^n products of n values, so R^n 2^n <= 2^50 keeps it exact in a float."""
@@ -540,14 +450,6 @@ def _integer_values(network: Network, rng: np.random.Generator, trials: int) -> 
     top = _integer_range(len(network.names))
     raw = np.exp(rng.uniform(0.0, math.log(top), size=(trials, len(network.names))))
     return np.clip(np.rint(raw), 1, top)
-
-
-def _exact_poly(network: Network, values: np.ndarray) -> tuple[list, list]:
-    """Exact integer num/den (ascending) of ``Y_hat`` for each row of integer values."""
-    num, den = network.admittance_poly(values)
-    if max(np.abs(num).max(), np.abs(den).max()) >= 2.0**53:  # pragma: no cover - guarded
-        raise RuntimeError(f"integer values too large for {network.expression!r}")
-    return ([[int(x) for x in row] for row in num], [[int(x) for x in row] for row in den])
 
 
 def has_static_stiffness(network: str | Network, *, trials: int = 3, seed: int = 0) -> bool:
@@ -582,218 +484,6 @@ def has_static_stiffness(network: str | Network, *, trials: int = 3, seed: int =
     return bool(np.all(den[:, 0] == 0) and np.all(den[:, 1] > 0) and np.all(num[:, 0] > 0))
 
 
-def _pmul(p: list, q: list) -> list:
-    out = [0] * (len(p) + len(q) - 1)
-    for i, a in enumerate(p):
-        for j, b in enumerate(q):
-            out[i + j] += a * b
-    return out
-
-
-def _padd(p: list, q: list) -> list:
-    n = max(len(p), len(q))
-    return [(p[i] if i < len(p) else 0) + (q[i] if i < len(q) else 0) for i in range(n)]
-
-
-def _characteristic(num: list, den: list, top: int) -> list:
-    """Quarter-car characteristic polynomial in ``s_hat`` (ascending, integers).
-
-    ``Y(s) = g num(s_hat)/den(s_hat)`` with ``s = 10 s_hat`` and ``g = c_max/top``, so the
-    strut's dynamic stiffness is ``s Y = 10 g s_hat num/den``.  Returns ``top`` times
-    ``den (m_s m_u s^4 + m_s k_t s^2) + 10 g s_hat num ((m_s + m_u) s^2 + k_t)``, divided
-    by ``s_hat`` when ``den(0) = 0`` (a static stiffness); otherwise the root at 0 stays
-    (the body sinks) and the test fails.
-    """
-    ms, mu, kt = (QUARTER_CAR[k] for k in ("body_mass", "wheel_mass", "tire_stiffness"))
-    w = _S_SCALE
-    body = [0, 0, ms * kt * w**2, 0, ms * mu * w**4]
-    load = [kt, 0, (ms + mu) * w**2]
-    if den[0] == 0:
-        den = den[1:]
-    else:
-        num = [0, *num]
-    return _padd(_pmul([top * x for x in den], body),
-                 _pmul([w * _FULL_SCALE["c"] * x for x in num], load))
-
-
-def _routh_hurwitz(ascending: list) -> bool:
-    """True iff every root of the real polynomial lies in the open left half-plane."""
-    a = list(ascending)
-    while a and a[-1] == 0:
-        a.pop()
-    a = a[::-1]
-    if len(a) <= 1:
-        return bool(a)
-    if a[0] < 0:
-        a = [-x for x in a]
-    if any(x <= 0 for x in a):
-        return False
-    width = (len(a) + 1) // 2
-    rows = [a[0::2] + [0] * (width - len(a[0::2])), a[1::2] + [0] * (width - len(a[1::2]))]
-    for _ in range(len(a) - 2):
-        p, q = rows[-2], rows[-1]
-        if q[0] <= 0:
-            return False
-        rows.append([Fraction(q[0] * p[i + 1] - p[0] * q[i + 1], 1) / q[0]
-                     for i in range(width - 1)] + [0])
-    return all(r[0] > 0 for r in rows)
-
-
-def quarter_car_stable(network: str | Network, *, trials: int = 3, seed: int = 0) -> bool:
-    """Step (d): the quarter car with this strut is asymptotically stable.
-
-    True if, for at least one of ``trials`` random value sets, all closed-loop poles lie in
-    the open left half-plane (exact Routh-Hurwitz; see the module notes).  Without a
-    static stiffness (step b) the body has a pole at 0 and the answer is False.
-
-    Parameters
-    ----------
-    network : str or Network
-        The network, as an expression (e.g. ``"k | (b - c)"``) or a parsed
-        :class:`~lti.network.Network`.
-    trials : int
-        Random positive value sets (integers scaled to the element ranges).
-    seed : int
-        Seed of the random values.
-
-    Returns
-    -------
-    bool
-        True iff one of the value sets makes the quarter car (:data:`QUARTER_CAR`)
-        asymptotically stable.
-
-    Examples
-    --------
-    >>> from lti.catalogue import quarter_car_stable
-    >>> quarter_car_stable("k | (b - c)")
-    True
-    """
-    net = parse_network(network)
-    top = _integer_range(len(net.names))
-    values = _integer_values(net, np.random.default_rng(seed), trials)
-    nums, dens = _exact_poly(net, values)
-    return any(_routh_hurwitz(_characteristic(n, d, top)) for n, d in zip(nums, dens))
-
-
-# ---------------------------------------------------------------------------------------
-# equal admittance (step e)
-
-#: Evaluation points of the equal-admittance test, rad/s (scaled to the element ranges).
-_TEST_POINTS = np.array([3.0j, 20.0j, 5.0 + 60.0j, 150.0 + 7.0j])
-_EQUAL_RTOL = 1e-9
-
-
-def _kind_permutations(names: tuple) -> np.ndarray:
-    """Index arrays of all permutations of ``names`` that keep each kind in place."""
-    groups = [[i for i, n in enumerate(names) if n[0] == kind] for kind in _KINDS]
-    perms = []
-    for pick in itertools.product(*(itertools.permutations(g) for g in groups)):
-        perm = list(range(len(names)))
-        for g, p in zip(groups, pick):
-            for src, dst in zip(g, p):
-                perm[src] = dst
-        perms.append(perm)
-    return np.array(perms, dtype=int)
-
-
-def _values_by_name(names: tuple, rng_seed: int) -> dict:
-    """A fixed random value per element name (the same for every network)."""
-    out = {}
-    for name in sorted(names):
-        digest = sum((i + 1) * ord(ch) for i, ch in enumerate(name)) + 7919 * rng_seed
-        u = np.random.default_rng(digest).uniform(0.0, 1.0)
-        out[name] = _FULL_SCALE[name[0]] * 10.0 ** (-2.0 * u)
-    return out
-
-
-def _evaluate(network: Network, values: np.ndarray) -> np.ndarray:
-    """``Y(s)`` at :data:`_TEST_POINTS` for each row of values, shape (rows, points)."""
-    num, den = network.admittance_poly(values)
-    powers = _TEST_POINTS[None, :] ** np.arange(max(num.shape[1], den.shape[1]))[:, None]
-    return (num @ powers[: num.shape[1]]) / (den @ powers[: den.shape[1]])
-
-
-def _signature(network: Network, seed: int) -> tuple:
-    """Exact invariants under renaming: element counts and non-zero coefficient pattern."""
-    values = np.array([[_values_by_name(network.names, seed)[n] for n in network.names]])
-    num, den = network.admittance_poly(values)
-    counts = tuple(sum(n[0] == k for n in network.names) for k in _KINDS)
-    return counts, tuple(num[0] != 0), tuple(den[0] != 0)
-
-
-def _fingerprints(network: Network, seed: int) -> np.ndarray:
-    """``Y`` at the test points under every same-kind permutation, (perms, points)."""
-    by_name = _values_by_name(network.names, seed)
-    base = np.array([by_name[n] for n in network.names])
-    return _evaluate(network, base[_kind_permutations(network.names)])
-
-
-def _matches(fa: np.ndarray, fb: np.ndarray) -> bool:
-    """Some permutation row of ``fb`` equals the identity row of ``fa``."""
-    ref = fa[0]
-    err = (np.abs(fb - ref[None, :]) / np.abs(ref)[None, :]).max(axis=1)
-    return bool(err.min() <= _EQUAL_RTOL)
-
-
-def same_admittance(a: str | Network, b: str | Network, *, seed: int = 0) -> bool:
-    """Step (e): whether ``a`` and ``b`` have the same ``Y(s)`` up to same-kind renaming.
-
-    Both networks are first renamed canonically (:func:`canonical_key` with the naming
-    rule of the module notes), so their element names can differ.
-
-    Parameters
-    ----------
-    a, b : str or Network
-        The two networks (expressions or parsed).
-    seed : int
-        Seed of the fixed random element values of the numerical test.
-
-    Returns
-    -------
-    bool
-        True iff ``Y(s)`` agrees to a relative 1e-9 at four complex ``s`` for some
-        same-kind renaming.
-
-    Examples
-    --------
-    >>> from lti.catalogue import same_admittance
-    >>> same_admittance("k1 | (b - k2 - c)", "(c - k - b) | k9")
-    True
-    """
-    na, nb = (_network(_canonical_form(x)) for x in (a, b))
-    if _signature(na, seed) != _signature(nb, seed):
-        return False
-    return _matches(_fingerprints(na, seed), _fingerprints(nb, seed))
-
-
-def _classes(networks: list[Network], seed: int) -> list[list[Network]]:
-    """Partition into equal-admittance classes (union-find within signature buckets)."""
-    buckets: dict[tuple, list[int]] = {}
-    for i, net in enumerate(networks):
-        buckets.setdefault(_signature(net, seed), []).append(i)
-    parent = list(range(len(networks)))
-
-    def root(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for members in buckets.values():
-        prints = [_fingerprints(networks[i], seed) for i in members]
-        for x, y in itertools.combinations(range(len(members)), 2):
-            if root(members[x]) != root(members[y]) and _matches(prints[x], prints[y]):
-                parent[root(members[y])] = root(members[x])
-    groups: dict[int, list[Network]] = {}
-    for i, net in enumerate(networks):
-        groups.setdefault(root(i), []).append(net)
-    return list(groups.values())
-
-
-def _representative(group: list[Network]) -> Network:
-    return min(group, key=lambda n: (len(n.names), n.expression))
-
-
 # ---------------------------------------------------------------------------------------
 # the catalogue
 
@@ -809,10 +499,7 @@ class Catalogue:
     counts : mapping
         Step name (:data:`STEPS`, in order) -> number of networks left after that step.
     dropped : mapping
-        Step name -> expressions removed by that step (``equal_admittance``: the merged
-        ones).
-    merged : mapping
-        Expression merged in step (e) -> expression of its representative.
+        Step name -> expressions removed by that step.
     request : tuple
         ``(springs, dampers, inerters, max_elements)``.
     """
@@ -820,7 +507,6 @@ class Catalogue:
     networks: tuple
     counts: Mapping[str, int] = field(hash=False)
     dropped: Mapping[str, tuple] = field(hash=False, repr=False)
-    merged: Mapping[str, str] = field(hash=False, repr=False)
     request: tuple = ()
 
     def __len__(self) -> int:
@@ -845,8 +531,7 @@ class Catalogue:
         Returns
         -------
         Network or None
-            The survivor, or the representative it was merged into in step (e); None if
-            it was pruned or is outside the request.
+            The survivor, or None if it was pruned or is outside the request.
 
         Examples
         --------
@@ -855,13 +540,7 @@ class Catalogue:
         'k | c'
         """
         key = canonical_key(network)
-        for net in self.networks:
-            if canonical_key(net) == key:
-                return net
-        for gone, kept in self.merged.items():
-            if canonical_key(gone) == key:
-                return self.find(kept)
-        return None
+        return next((net for net in self.networks if canonical_key(net) == key), None)
 
 
 def _prune(steps: dict, dropped: dict, name: str, networks: list, keep) -> list:
@@ -887,14 +566,14 @@ def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
         judged from the count of the structures of fewer elements, a lower bound, as soon
         as that exceeds it).
     trials : int
-        Random value sets of steps (b) and (d) (>= 1).
+        Random value sets of step (b) (>= 1).
     seed : int
         Seed of the random values (non-negative).
 
     Returns
     -------
     Catalogue
-        The survivors, and what each of the five steps (module notes) removed.
+        The survivors, and what each of the three steps (module notes) removed.
 
     Raises
     ------
@@ -912,8 +591,7 @@ def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
     >>> cat.expressions
     ('k | c', 'k | (b - c)', 'k | c | b')
     >>> dict(cat.counts)  # doctest: +NORMALIZE_WHITESPACE
-    {'generated': 17, 'same_kind_merge': 17, 'static_stiffness': 5, 'dissipation': 3,
-     'stability': 3, 'equal_admittance': 3}
+    {'generated': 17, 'same_kind_merge': 17, 'static_stiffness': 5, 'dissipation': 3}
 
     The default request (two of each kind, five in all) keeps 84 networks:
 
@@ -939,234 +617,9 @@ def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
     nets = _prune(steps, dropped, "static_stiffness", nets,
                   lambda n: has_static_stiffness(n, trials=trials, seed=seed))
     nets = _prune(steps, dropped, "dissipation", nets, dissipates)
-    nets = _prune(steps, dropped, "stability", nets,
-                  lambda n: quarter_car_stable(n, trials=trials, seed=seed))
-    merged = {}
-    survivors = []
-    for group in _classes(nets, seed):
-        rep = _representative(group)
-        survivors.append(rep)
-        merged.update({n.expression: rep.expression for n in group if n is not rep})
-    survivors.sort(key=lambda n: (len(n.names), n.expression))
-    steps["equal_admittance"] = len(survivors)
-    dropped["equal_admittance"] = tuple(sorted(merged))
     return Catalogue(
-        networks=tuple(survivors),
+        networks=tuple(sorted(nets, key=lambda n: (len(n.names), n.expression))),
         counts=MappingProxyType(steps),
         dropped=MappingProxyType(dropped),
-        merged=MappingProxyType(merged),
         request=(*bound, max_elements),
     )
-
-
-# ---------------------------------------------------------------------------------------
-# families: the same *set* of admittances with different values (reported, not merged)
-
-#: Largest |log| coefficient mismatch of a successful family fit.
-FAMILY_TOL = 1e-8
-#: Decades each side of an element's full scale that a family fit may use.
-_FAMILY_DECADES = 6.0
-
-
-def _family_pattern(net: Network) -> tuple[np.ndarray, np.ndarray]:
-    """Structurally non-zero coefficients of num and den (generic random values)."""
-    values = np.array([[_values_by_name(net.names, 1)[n] for n in net.names]])
-    num, den = net.admittance_poly(values)
-    return num[0] != 0, den[0] != 0
-
-
-def _log_coefficients(net: Network, x: np.ndarray, pattern) -> np.ndarray:
-    """log of the non-zero coefficients of Y = num/den, normalised by den's leading one,
-    for ``log(value/full scale) = x`` (rows)."""
-    scale = np.array([_FULL_SCALE[n[0]] for n in net.names], dtype=float)
-    num, den = net.admittance_poly(scale * np.exp(np.atleast_2d(x)))
-    mn, md = pattern
-    lead = den[:, -1:]
-    if num.shape[1] != mn.size or den.shape[1] != md.size:  # a value left the generic set
-        return np.full((num.shape[0], int(mn.sum() + md.sum()) - 1), np.inf)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        out = np.log(np.hstack([num[:, mn], den[:, md][:, :-1]]) / lead)
-    return out
-
-
-def family_dimension(network: str | Network, *, seed: int = 0) -> int:
-    """Number of independent parameters of the family ``{Y(s; v) : v > 0}``.
-
-    The rank of the Jacobian of the normalised coefficients of ``Y`` with respect to the
-    log values, at a random point (a value set of ``len(names)`` elements can realise a
-    family of lower dimension: then some element is redundant).
-
-    Parameters
-    ----------
-    network : str or Network
-        The network, as an expression (e.g. ``"k | (b - c)"``) or a parsed
-        :class:`~lti.network.Network`.
-    seed : int
-        Seed of the random point.
-
-    Returns
-    -------
-    int
-        The numerical rank of the Jacobian (relative tolerance 1e-6).
-
-    Examples
-    --------
-    >>> from lti.catalogue import family_dimension
-    >>> family_dimension("k1 | (k2 - c)"), family_dimension("k | c | b")
-    (3, 3)
-    """
-    net = parse_network(network)
-    pattern = _family_pattern(net)
-    x0 = np.random.default_rng(seed).uniform(-2.0, 0.0, len(net.names))
-    h = 1e-6
-    f0 = _log_coefficients(net, x0, pattern)[0]
-    jac = np.column_stack([(_log_coefficients(net, x0 + h * e, pattern)[0] - f0) / h
-                           for e in np.eye(len(net.names))])
-    sv = np.linalg.svd(jac, compute_uv=False)
-    return int(np.sum(sv > 1e-6 * sv[0])) if sv.size else 0
-
-
-def _family_key(net: Network, seed: int) -> tuple:
-    mn, md = _family_pattern(net)
-    return tuple(mn), tuple(md), family_dimension(net, seed=seed)
-
-
-def _realisable(target: np.ndarray, net: Network, pattern, rng, starts: int,
-                iterations: int = 60) -> bool:
-    """Whether some values of ``net`` give the normalised coefficients ``target``.
-
-    Levenberg-Marquardt in log values, batched over ``starts`` random starts (one
-    admittance evaluation per iteration for all starts and their finite differences),
-    at most ``iterations`` (a match converges in 10-40: measured on the default catalogue),
-    values kept within :data:`_FAMILY_DECADES` of full scale.
-    """
-    n = len(net.names)
-    h = 1e-7
-    x = rng.uniform(-2.0, 0.0, (starts, n))
-    lam = np.full(starts, 1e-3)
-
-    def evaluate(x):
-        rows = np.concatenate([x[:, None, :], x[:, None, :] + h * np.eye(n)[None]], axis=1)
-        f = _log_coefficients(net, rows.reshape(-1, n), pattern).reshape(starts, n + 1, -1)
-        r = f[:, 0] - target
-        return r, np.swapaxes((f[:, 1:] - f[:, :1]) / h, 1, 2)
-
-    r, jac = evaluate(x)
-    cost = np.where(np.all(np.isfinite(r), axis=1), np.sum(r**2, axis=1), np.inf)
-    for _ in range(iterations):
-        if np.any(np.max(np.abs(r), axis=1) < FAMILY_TOL):
-            return True
-        jac = np.where(np.isfinite(jac), jac, 0.0)
-        g = np.einsum("smn,sm->sn", jac, np.where(np.isfinite(r), r, 0.0))
-        H = np.einsum("smn,smk->snk", jac, jac)
-        diag = np.einsum("snn->sn", H) + 1e-12
-        step = -np.linalg.solve(H + (lam[:, None] * diag)[:, :, None] * np.eye(n), g[..., None])
-        trial = np.clip(x + step[..., 0], -_FAMILY_DECADES, _FAMILY_DECADES)
-        r_new, jac_new = evaluate(trial)
-        cost_new = np.where(np.all(np.isfinite(r_new), axis=1), np.sum(r_new**2, axis=1),
-                            np.inf)
-        better = cost_new < cost
-        x[better], r[better], jac[better], cost[better] = (trial[better], r_new[better],
-                                                           jac_new[better], cost_new[better])
-        lam = np.where(better, lam / 3.0, np.minimum(lam * 4.0, 1e12))
-    return bool(np.any(np.max(np.abs(r), axis=1) < FAMILY_TOL))
-
-
-def _inside(a: Network, b: Network, pa, pb, seed: int, samples: int, starts: int) -> bool:
-    """Every one of ``samples`` random admittances of ``a`` is realised by ``b``."""
-    rng = np.random.default_rng(seed)
-    for _ in range(samples):
-        target = _log_coefficients(a, rng.uniform(-2.0, 0.0, len(a.names)), pa)[0]
-        if not _realisable(target, b, pb, rng, starts):
-            return False
-    return True
-
-
-def same_family(a: str | Network, b: str | Network, *, samples: int = 3, starts: int = 8,
-                seed: int = 0) -> bool:
-    """Whether ``a`` and ``b`` realise the same *set* of admittances with positive values.
-
-    Numerical: both must have the same generic pattern of non-zero coefficients of
-    ``Y = num/den`` and the same :func:`family_dimension`; then each of ``samples``
-    random admittances of ``a`` (values log-uniform over two decades below each kind's
-    full scale) must be matched by ``b`` to :data:`FAMILY_TOL` in the log of every
-    normalised coefficient (least squares in log values from ``starts`` random starts,
-    values within six decades of full scale), and the other way round.  Equal admittances
-    (step e) are the special case of the same values.
-
-    Parameters
-    ----------
-    a, b : str or Network
-        The two networks (expressions or parsed).
-    samples : int
-        Random admittances of each network that the other must realise.
-    starts : int
-        Random starts of each fit.
-    seed : int
-        Seed of the samples and the starts.
-
-    Returns
-    -------
-    bool
-        True iff each network realises the other's samples.
-
-    Examples
-    --------
-    >>> from lti.catalogue import same_family
-    >>> same_family("k1 | (k2 - c)", "k1 - (k2 | c)")
-    True
-    """
-    na, nb = parse_network(a), parse_network(b)
-    if _family_key(na, seed) != _family_key(nb, seed):
-        return False
-    pa, pb = _family_pattern(na), _family_pattern(nb)
-    return (_inside(na, nb, pa, pb, seed, samples, starts)
-            and _inside(nb, na, pb, pa, seed + 1, samples, starts))
-
-
-def family_classes(networks: Iterable[str | Network], *, samples: int = 3, starts: int = 8,
-                   seed: int = 0) -> list[tuple[Network, ...]]:
-    """Partition networks into classes that realise the same family (:func:`same_family`).
-
-    Only networks with the same coefficient pattern and dimension are compared (buckets),
-    each against the first member of every class found so far in its bucket.  Classes
-    keep the input order; the list is sorted by its first members' input order.
-
-    Decision (module notes, :mod:`lti.search`): families are *counted and reported, not
-    merged*.  With bounded element values two members of one family reach different
-    parts of it (``k1 | (k2 - c)`` has a static stiffness ``k1 >= 10 kN/m``, ``k1 - (k2 |
-    c)`` one of ``k1 k2/(k1 + k2)``, which can be softer), so the search tunes both.
-
-    Parameters
-    ----------
-    networks : iterable of str or Network
-        The networks (expressions or parsed).
-    samples, starts, seed : int
-        As for :func:`same_family`.
-
-    Returns
-    -------
-    list of tuple of Network
-        The classes, each in input order, sorted by their first members' input order.
-
-    Examples
-    --------
-    >>> from lti.catalogue import family_classes
-    >>> [[n.expression for n in c] for c in family_classes(["k1 | (k2 - c)", "k | c",
-    ...                                                      "k1 - (k2 | c)"])]
-    [['k1 | (k2 - c)', 'k1 - (k2 | c)'], ['k | c']]
-    """
-    nets = [parse_network(n) for n in networks]
-    buckets: dict[tuple, list[list[Network]]] = {}
-    order = {}
-    for i, net in enumerate(nets):
-        order[net.expression] = i
-        classes = buckets.setdefault(_family_key(net, seed), [])
-        for cls in classes:
-            if same_family(cls[0], net, samples=samples, starts=starts, seed=seed):
-                cls.append(net)
-                break
-        else:
-            classes.append([net])
-    out = [tuple(c) for cs in buckets.values() for c in cs]
-    return sorted(out, key=lambda c: order[c[0].expression])

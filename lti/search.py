@@ -56,11 +56,11 @@ Size and time
 size, timed on this machine now; :func:`search` refuses more than
 :data:`lti.budget.MAX_SECONDS` (the limit of every long run) unless ``force=True``.
 
-Families (see :func:`lti.catalogue.family_classes`)
----------------------------------------------------
+One set of admittances, several networks
+----------------------------------------
 Networks that realise the same *set* of admittances with different values are searched
-separately, not merged: the element bounds map to different bounds on the family's
-parameters, so their optima differ (the report counts the families and shows it).
+separately, not merged: the element bounds map to different bounds on the values that
+set is realised with, so their optima differ.
 """
 
 from __future__ import annotations

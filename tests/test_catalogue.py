@@ -11,6 +11,12 @@ Reference values and where they come from:
 * Pruning examples: worked by hand in the comments.
 * Per-step counts of the default catalogue: this implementation (regression values); the
   first one is also the Euler-transform count of :func:`estimate_count`.
+* Canonical keys: ``tests/data/canonical_keys.txt``, computed by the catalogue's former
+  parser (its header says how).
+* The two former pruning steps (quarter-car stability, equal admittance), now properties of
+  every survivor: an exact Routh-Hurwitz test (checked against numpy's roots) of the
+  quarter-car polynomial (checked against sympy's determinant), and exact rational
+  fingerprints of ``Y`` under every same-kind renaming.
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ import itertools
 import random
 import time
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -37,11 +44,9 @@ from lti.catalogue import (
     enumerate_networks,
     estimate_count,
     has_static_stiffness,
-    quarter_car_stable,
-    same_admittance,
     same_kind_pair,
 )
-from lti.network import Network
+from lti.network import Element, Network, Series, fold
 
 A000084 = [1, 2, 4, 10, 24, 66, 180]  # OEIS A000084, n = 1..7
 A006351 = [1, 2, 8, 52, 472]  # OEIS A006351, n = 1..5
@@ -51,6 +56,12 @@ PAPER_LAYOUTS = ["k | (b - c)", "k1 | c | (b - k2)", "k1 | (b - k2 - c)", "k1 | 
 @pytest.fixture(scope="module")
 def default():
     return enumerate_networks()
+
+
+@pytest.fixture(scope="module")
+def three_each():
+    """At most three of each kind, five in all: 133 networks, a superset of the default."""
+    return enumerate_networks(3, 3, 3, 5)
 
 
 # ---------------------------------------------------------------------------------------
@@ -165,16 +176,16 @@ def scrambled(expression: str, rng: random.Random) -> str:
         new.update(zip(old, fresh))
 
     def write(node):
-        if isinstance(node, str):
-            return new[node]
-        op, kids = node
-        parts = [write(k) if isinstance(k, str) else f"({write(k)})" for k in kids]
+        if isinstance(node, Element):
+            return new[node.name]
+        op = "-" if isinstance(node, Series) else "|"
+        parts = [write(k) if isinstance(k, Element) else f"({write(k)})" for k in node.parts]
         rng.shuffle(parts)
         if len(parts) > 2 and rng.random() < 0.5:
             parts = [f"({f' {op} '.join(parts[:2])})", *parts[2:]]
         return f" {op} ".join(parts)
 
-    return write(catalogue._parse(expression))
+    return write(Network(expression).tree)
 
 
 def test_forms_are_canonical_and_unique():
@@ -193,6 +204,31 @@ def test_canonical_key_ignores_order_grouping_and_names():
         == "k | c | (b - k)"
     assert canonical_key("(k1 - c) - b") == canonical_key("b - (c - k1)") == "b - k - c"
     assert canonical_key("k1 | (b - k2 - c)") != canonical_key("k1 | (b - (k2 | c))")
+
+
+def test_canonical_keys_are_those_of_the_former_parser():
+    # 773 scrambled structures and 300 random expressions, keyed by the catalogue's own
+    # parser before it was replaced by lti.network's tree (the file's header)
+    lines = (Path(__file__).parent / "data" / "canonical_keys.txt").read_text().splitlines()
+    pairs = [line.split("\t") for line in lines if not line.startswith("#")]
+    assert len(pairs) == 1073
+    wrong = [(e, k, canonical_key(e)) for e, k in pairs if canonical_key(e) != k]
+    assert not wrong, wrong[:5]
+
+
+def test_canonical_key_invariants_on_random_expressions():
+    # equal keys for the same structure written differently, different keys for different
+    # structures: canonical_forms lists each structure once, so their keys must all differ
+    rng = random.Random(11)
+    forms = [f for m in [(3, 1, 1), (1, 2, 2), (2, 2, 2), (0, 3, 3)] for f in
+             canonical_forms(*m)]
+    keys = {canonical_key(f) for f in forms}
+    assert len(keys) == len(forms)
+    for f in rng.sample(forms, 200):
+        assert canonical_key(scrambled(scrambled(f, rng), rng)) == canonical_key(f)
+    # redundant parentheses and nested groups of one operator change nothing
+    assert canonical_key("((k1)) | ((c | (b)))") == canonical_key("k | c | b") == "k | c | b"
+    assert canonical_key("k1 - (k2 - (c - b))") == "b - k - k - c"
 
 
 def test_names():
@@ -244,6 +280,70 @@ def test_dissipation():
     assert all(dissipates(e) for e in PAPER_LAYOUTS)
 
 
+#: The quarter car of the former stability step: body (kg), wheel (kg), tyre (N/m).
+QUARTER_CAR = (345, 40, 200_000)
+#: Full scale per kind of one integer unit times ``top`` (N/m, N s/m, kg): with s = 10 s_hat
+#: the three kinds scale alike (k/s, c and b s), so Y(s) = (5000/top) Y_hat(s_hat).
+FULL_SCALE = {"k": 50_000, "c": 5_000, "b": 500}
+
+
+def routh_hurwitz(ascending: list) -> bool:
+    """True iff every root of the real polynomial lies in the open left half-plane (exact
+    in rational arithmetic)."""
+    a = list(ascending)
+    while a and a[-1] == 0:
+        a.pop()
+    a = a[::-1]
+    if len(a) <= 1:
+        return bool(a)
+    if a[0] < 0:
+        a = [-x for x in a]
+    if any(x <= 0 for x in a):
+        return False
+    width = (len(a) + 1) // 2
+    rows = [a[0::2] + [0] * (width - len(a[0::2])), a[1::2] + [0] * (width - len(a[1::2]))]
+    for _ in range(len(a) - 2):
+        p, q = rows[-2], rows[-1]
+        if q[0] <= 0:
+            return False
+        rows.append([Fraction(q[0] * p[i + 1] - p[0] * q[i + 1], 1) / q[0]
+                     for i in range(width - 1)] + [0])
+    return all(r[0] > 0 for r in rows)
+
+
+def quarter_car_polynomial(net: Network, units: dict, top: int) -> list:
+    """Ascending integer coefficients in s_hat (s = 10 s_hat) of ``top`` times
+    ``den (m_s m_u s^4 + m_s k_t s^2) + s num ((m_s + m_u) s^2 + k_t)`` for
+    ``Y = num/den``, divided by s_hat if den(0) = 0 (a static stiffness; otherwise the
+    root at 0 stays: the body sinks).  Element values ``FULL_SCALE * units / top``."""
+    s = sp.Symbol("s")
+    num, den = net.admittance_poly(np.array([[units[n] for n in net.names]], dtype=float))
+    assert max(abs(num).max(), abs(den).max()) < 2.0**53  # the integers are exact
+    n_hat, d_hat = (sp.Poly([int(x) for x in row[0][::-1]], s) for row in (num, den))
+    ms, mu, kt = QUARTER_CAR
+    w = 10
+    body = sp.Poly(ms * mu * w**4 * s**4 + ms * kt * w**2 * s**2, s)
+    load = sp.Poly((ms + mu) * w**2 * s**2 + kt, s)
+    p = top * d_hat * body + w * FULL_SCALE["c"] * sp.Poly(s, s) * n_hat * load
+    if d_hat.eval(0) == 0:
+        p = sp.Poly(sp.quo(p.as_expr(), s), s)
+    return [int(c) for c in p.all_coeffs()[::-1]]
+
+
+def quarter_car_stable(expr: str | Network, trials: int = 3, seed: int = 0) -> bool:
+    """The quarter car with this strut is asymptotically stable for one of ``trials``
+    random integer value sets (log-uniform in 1..top), as the former step (d)."""
+    net = Network(str(expr))
+    top = max(2, min(1000, int(2 ** (50 / len(net.names)) / 2)))  # exact coefficients
+    rng = np.random.default_rng(seed)
+    for _ in range(trials):
+        raw = np.exp(rng.uniform(0.0, np.log(top), len(net.names)))
+        units = dict(zip(net.names, np.clip(np.rint(raw), 1, top).astype(int).tolist()))
+        if routh_hurwitz(quarter_car_polynomial(net, units, top)):
+            return True
+    return False
+
+
 @pytest.mark.parametrize("expr, expected", [
     ("k | c", True),
     ("k | c | b", True),  # an inerter across the strut only couples the masses
@@ -253,7 +353,7 @@ def test_dissipation():
     ("k", False),
     ("k - c", False),  # no static stiffness: a pole at s = 0 (the body sinks)
 ])
-def test_quarter_car_stable(expr, expected):
+def test_quarter_car_stable_on_hand_checked_examples(expr, expected):
     assert quarter_car_stable(expr) is expected
 
 
@@ -267,63 +367,106 @@ def test_routh_hurwitz_against_numpy_roots():
         roots = np.roots(a[::-1])
         if np.any(np.abs(roots.real) < 1e-6):
             continue  # numpy cannot decide these
-        assert catalogue._routh_hurwitz(a) is bool(np.all(roots.real < 0)), a
+        assert routh_hurwitz(a) is bool(np.all(roots.real < 0)), a
         checked += 1
     assert checked > 1500
-    assert catalogue._routh_hurwitz([1, 0, 1]) is False  # s^2 + 1: marginal
-    assert catalogue._routh_hurwitz([2, 3, 1]) is True  # (s + 1)(s + 2)
+    assert routh_hurwitz([1, 0, 1]) is False  # s^2 + 1: marginal
+    assert routh_hurwitz([2, 3, 1]) is True  # (s + 1)(s + 2)
 
 
-def test_quarter_car_polynomial_by_sympy():
+@pytest.mark.parametrize("expr", ["k | c | b", "k1 | (b - (k2 | c))"])
+def test_quarter_car_polynomial_by_sympy(expr):
     # the textbook determinant of [[m_s s^2 + Z, -Z], [-Z, m_u s^2 + Z + k_t]], Z = s Y
     s = sp.Symbol("s")
-    ms, mu, kt = (catalogue.QUARTER_CAR[k] for k in ("body_mass", "wheel_mass",
-                                                      "tire_stiffness"))
-    top = 50  # integer units: k = 1000 K, c = 100 C, b = 10 B
-    K, C, B = 23, 7, 31
-    k, c, b = (sp.Rational(full * x, top) for full, x in ((50_000, K), (5_000, C), (500, B)))
-    Z = s * (k / s + c + b * s)
-    det = sp.expand((ms * s**2 + Z) * (mu * s**2 + Z + kt) - Z**2)
-    net = Network("k | c | b")
-    num, den = catalogue._exact_poly(net, np.array([[K, C, B]]))
-    p = catalogue._characteristic(num[0], den[0], top)
-    hat = sp.expand(sum(x * (s / 10) ** i for i, x in enumerate(p)))  # s = 10 s_hat
-    assert sp.expand(hat - top * det) == 0
+    ms, mu, kt = QUARTER_CAR
+    top = 50
+    net = Network(expr)
+    units = dict(zip(net.names, [23, 7, 31, 11]))
+    y = net.admittance(s).subs({sp.Symbol(n, positive=True): sp.Rational(FULL_SCALE[n[0]]
+                                * units[n], top) for n in net.names}, simultaneous=True)
+    Z = s * y
+    det, _ = sp.fraction(sp.cancel((ms * s**2 + Z) * (mu * s**2 + Z + kt) - Z**2))
+    p = quarter_car_polynomial(net, units, top)
+    hat = sum(x * (s / 10) ** i for i, x in enumerate(p))  # s = 10 s_hat
+    ratio = sp.cancel(hat / det)
+    assert ratio.is_number and ratio > 0  # the same roots (a positive factor apart)
 
 
 def test_hidden_mode_fails_only_when_tuned():
     # two series inerter-spring branches tuned to one frequency (k2/b1 = k3/b2) have a
-    # force circulating between them at zero port velocity: an undamped hidden mode
+    # force circulating between them at zero port velocity: an undamped hidden mode, which
+    # the exact test sees; random values are never tuned
     net = Network("k1 | c | (b1 - k2) | (b2 - k3)")
-    top = 20
     tuned = {"k1": 5, "c": 3, "b1": 2, "k2": 4, "b2": 3, "k3": 6}
-    detuned = dict(tuned, k3=7)
-    for values, expected in [(tuned, False), (detuned, True)]:
-        num, den = catalogue._exact_poly(net, np.array([[values[n] for n in net.names]]))
-        p = catalogue._characteristic(num[0], den[0], top)
-        assert catalogue._routh_hurwitz(p) is expected
-    assert quarter_car_stable(net)  # random values are not tuned
+    for units, expected in [(tuned, False), (dict(tuned, k3=7), True)]:
+        assert routh_hurwitz(quarter_car_polynomial(net, units, 20)) is expected
+    assert quarter_car_stable(net)
+
+
+def test_every_survivor_makes_a_stable_quarter_car(three_each, default):
+    # the former step (d) removed nothing: proved here on every network of the default
+    # request and of (3, 3, 3, 5), with the first random value set alone
+    assert {n.expression for n in default} <= {n.expression for n in three_each}
+    unstable = [n.expression for n in three_each if not quarter_car_stable(n, trials=1)]
+    assert not unstable
+
+
+@pytest.mark.slow  # 635 networks of up to six elements (about 10 s)
+def test_six_element_survivors_are_stable_and_distinct():
+    # the two former steps (d) and (e) on a larger request: nothing to remove either
+    cat = enumerate_networks(3, 3, 3, 6)
+    assert len(cat) == 635
+    assert not [n.expression for n in cat if not quarter_car_stable(n, trials=1)]
+    assert len({renaming_class(n) for n in cat}) == len(cat)
+
+
+def renaming_class(net: Network, seed: int = 1) -> tuple:
+    """A key of ``Y`` that is the same for two networks iff (but for a chance coincidence,
+    which can only merge keys) they have the same ``Y(s)`` up to renaming elements of one
+    kind: exact rational values of ``Y`` at two random points for every same-kind
+    permutation of random values, blocks sorted.  Independent of admittance_poly."""
+    rnd = random.Random(seed)
+    groups = [[n for n in net.names if n[0] == kind] for kind in "kcb"]
+    base = [(Fraction(rnd.randint(1, 10**9), rnd.randint(1, 10**6)),
+             [[Fraction(rnd.randint(1, 10**9), rnd.randint(1, 10**6)) for _ in g]
+              for g in groups]) for _ in range(2)]  # (s, values of each kind)
+    blocks = []
+    for pick in itertools.product(*(itertools.permutations(range(len(g))) for g in groups)):
+        blocks.append(tuple(
+            admittance_at(net, s, {n: vals[j][i] for j, (g, perm) in enumerate(zip(groups, pick))
+                                   for n, i in zip(g, perm)})
+            for s, vals in base))
+    return tuple(len(g) for g in groups), tuple(sorted(blocks))
+
+
+def admittance_at(net: Network, s: Fraction, value: dict) -> Fraction:
+    """``Y(s)`` exactly, from the tree: k/s, c, b s; parallel adds, series adds inverses."""
+    def leaf(e):
+        v = value[e.name]
+        return v / s if e.kind == "k" else v if e.kind == "c" else v * s
+
+    return fold(net.tree, leaf, lambda ys: 1 / sum(1 / y for y in ys), sum)
 
 
 @pytest.mark.parametrize("a, b, expected", [
     ("k1 | (b - k2 - c)", "(c - k1 - b) | k2", True),  # renaming and reordering
     ("k1 | (k2 - c)", "k2 | (k1 - c)", True),
     ("k1 | (b - k2 - c)", "k1 | (b - (k2 | c))", False),  # the two readings of S3
-    # same family of functions (standard linear solid), different functions: kept apart
+    # same set of functions (standard linear solid), different functions: kept apart
     ("k1 | (k2 - c)", "k1 - (k2 | c)", False),
     ("k | c", "k | c | b", False),
 ])
-def test_same_admittance(a, b, expected):
-    assert same_admittance(a, b) is expected
+def test_renaming_class(a, b, expected):
+    assert (renaming_class(Network(a)) == renaming_class(Network(b))) is expected
 
 
-def test_equal_admittance_merge_on_constructed_pair():
-    pair = [Network("k1 | (b - k2 - c)"), Network("(c - k1 - b) | k2"), Network("k | c")]
-    classes = catalogue._classes(pair, seed=0)
-    assert sorted(len(c) for c in classes) == [1, 2]
-    merged = next(c for c in classes if len(c) == 2)
-    # fewest elements, then the lexicographically smallest expression ('(' < 'k')
-    assert catalogue._representative(merged).expression == "(c - k1 - b) | k2"
+def test_no_two_survivors_have_equal_admittances(three_each):
+    # the former step (e) merged nothing: proved here on every network of (3, 3, 3, 5),
+    # which holds the default request's (distinct keys are distinct functions)
+    classes: dict = {}
+    for net in three_each:
+        classes.setdefault(renaming_class(net), []).append(net.expression)
+    assert [c for c in classes.values() if len(c) > 1] == []
 
 
 def symbolic_class(net: Network) -> str:
@@ -362,8 +505,7 @@ def test_default_catalogue_runs_fast_and_counts_each_step():
     assert tuple(cat.counts) == STEPS
     # regression values of this implementation; 773 is also estimate_count(2, 2, 2, 5)
     assert dict(cat.counts) == {"generated": 773, "same_kind_merge": 335,
-                                "static_stiffness": 92, "dissipation": 84,
-                                "stability": 84, "equal_admittance": 84}
+                                "static_stiffness": 92, "dissipation": 84}
     assert len(cat) == 84
     print("\ncounts after each step (2, 2, 2, 5):", dict(cat.counts), f"{elapsed:.2f} s")
 
@@ -372,7 +514,6 @@ def test_counts_and_dropped_agree(default):
     counts = list(default.counts.values())
     for step, before, after in zip(STEPS[1:], counts, counts[1:]):
         assert before - after == len(default.dropped[step])
-    assert len(default.merged) == counts[-2] - counts[-1]
 
 
 @pytest.mark.parametrize("expr, step", [
@@ -415,7 +556,7 @@ def test_survivors_are_well_formed(default):
 def test_small_requests():
     cat = enumerate_networks(1, 1, 1, 3)
     assert dict(cat.counts) == {"generated": 17, "same_kind_merge": 17, "static_stiffness": 5,
-                                "dissipation": 3, "stability": 3, "equal_admittance": 3}
+                                "dissipation": 3}
     assert cat.expressions == ("k | c", "k | (b - c)", "k | c | b")  # hand count: S0, S1
     assert len(enumerate_networks(0, 0, 0, 3)) == 0
     assert enumerate_networks(1, 0, 0, 1).counts["static_stiffness"] == 1  # 'k' alone
@@ -499,57 +640,3 @@ def test_the_command_line_refuses_a_huge_catalogue_in_one_line(capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "at least" in err[0] and "--force" in err[0]
     assert time.perf_counter() - t0 < 1
-
-
-# ---------------------------------------------------------------------------------------
-# families: the same set of admittances with different values (counted, not merged)
-
-
-def test_standard_linear_solid_pair_is_one_family_by_sympy():
-    # independent of the numerical fit: map k1 | (k2 - c) onto K1 - (K2 | C) explicitly
-    k1, k2, c, s = sp.symbols("k1 k2 c s", positive=True)
-    ya = Network("k1 | (k2 - c)").admittance(s)
-    k0, t1, t2 = k1, (k1 + k2) * c / (k1 * k2), c / k2  # k0 (1 + s T1)/(s (1 + s T2))
-    # K1 - (K2 | C): k0 = K1 K2/(K1 + K2), T1 = C/K2, T2 = C/(K1 + K2)
-    K1 = k0 * t1 / t2
-    K2 = K1 * k0 / (K1 - k0)
-    C = t1 * K2
-    yb = Network("k1 - (k2 | c)").admittance(s).subs(
-        {sp.Symbol("k1", positive=True): K1, sp.Symbol("k2", positive=True): K2,
-         sp.Symbol("c", positive=True): C}, simultaneous=True)
-    assert sp.simplify(ya - yb) == 0
-    assert sp.simplify(K1 - (k1 + k2)) == 0 and sp.simplify(K2 - k1 * (k1 + k2) / k2) == 0
-    assert catalogue.same_family("k1 | (k2 - c)", "k1 - (k2 | c)")
-
-
-@pytest.mark.parametrize("a, b, expected", [
-    ("k1 | (k2 - c)", "k1 - (k2 | c)", True),
-    ("k1 | (b - k2 - c)", "k1 - (k2 | (b - c))", True),  # S3 has a family twin
-    ("k1 | (b - k2 - c)", "k1 | (b - (k2 | c))", False),  # the two readings of S3 differ
-    ("k | c", "k | (b - c)", False),
-    ("k | c | b", "k | (b - c)", False),
-])
-def test_same_family(a, b, expected):
-    assert catalogue.same_family(a, b) is expected
-
-
-def test_family_dimension():
-    assert catalogue.family_dimension("k | c") == 2
-    assert catalogue.family_dimension("k1 | (b - (k2 | c))") == 4
-
-
-def test_family_classes_on_a_small_list():
-    nets = ["k1 | (k2 - c)", "k | c", "k1 - (k2 | c)", "k1 | (b - (k2 | c))",
-            "k1 | (b - k2 - c)", "k1 - (k2 | (b - c))"]
-    classes = [[n.expression for n in c] for c in catalogue.family_classes(nets)]
-    assert classes == [["k1 | (k2 - c)", "k1 - (k2 | c)"], ["k | c"],
-                       ["k1 | (b - (k2 | c))"], ["k1 | (b - k2 - c)", "k1 - (k2 | (b - c))"]]
-
-
-@pytest.mark.slow  # sympy over the whole default catalogue (about 5 s each)
-def test_default_catalogue_family_count(default):
-    classes = catalogue.family_classes(default)
-    assert sum(len(c) for c in classes) == len(default) == 84
-    # regression value of this implementation (the report quotes it)
-    assert len(classes) == 49
-    assert max(len(c) for c in classes) == 4

@@ -1,6 +1,6 @@
 """``make catalogue``: the catalogue search, its Pareto fronts and checks -> reports/.
 
-Writes ``catalogue.md`` (pruning and family counts, the top 20 feasible networks with
+Writes ``catalogue.md`` (pruning counts, the top 20 feasible networks with
 admittance, values, J, RMS, static stiffness, sag and ride frequency, where S0-S3b rank
 and how close they come to their own optima, the comparison at equal static stiffness,
 the Pareto fronts and hypervolumes, the best network checked by time simulation with the
@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import sympy as sp
 
-from lti.catalogue import enumerate_networks, family_classes, family_dimension
+from lti.catalogue import enumerate_networks
 from lti.fitness import Weights, baseline_rms, fitness
 from lti.model import OUTPUTS
 from lti.network import Network, Strut
@@ -79,7 +79,6 @@ class Results:
     """Everything catalogue.md is written from."""
 
     catalogue: object
-    families: list
     search: object
     own: dict  # paper layout -> OptimizedLayout (its own optimum)
     fronts: dict  # "free" / "travel" / "3d" -> {name: ParetoFront}
@@ -143,9 +142,6 @@ def compute(workers: int | None = None, options: PSOOptions = PSOOptions(),
     t = time.perf_counter()
     cat = enumerate_networks(*limits)
     seconds["enumeration"] = time.perf_counter() - t
-    t = time.perf_counter()
-    families = family_classes(cat)
-    seconds["families"] = time.perf_counter() - t
     n = workers or os.cpu_count() or 1
     with ProcessPoolExecutor(n) as ex:
         t = time.perf_counter()
@@ -176,7 +172,7 @@ def compute(workers: int | None = None, options: PSOOptions = PSOOptions(),
         name = min((k for k in own if k != "S0"), key=lambda k: own[k].result.f)
         sim_out = _simulate_best(res.rows[0], (own[name].front, own[name].rear), name)
         seconds["simulation"] = sim_out["_seconds"]
-    return Results(cat, families, res, own, fronts, layouts, sim_out, seconds, equal)
+    return Results(cat, res, own, fronts, layouts, sim_out, seconds, equal)
 
 
 def compared_networks(res) -> list[str]:
@@ -268,43 +264,12 @@ def _counts(R: Results) -> list[str]:
                            "element of another value)",
         "static_stiffness": "kept: `Y ~ k0/s`, `k0 > 0` (the strut carries the load)",
         "dissipation": "kept: has a damper",
-        "stability": "kept: quarter car asymptotically stable (exact Routh-Hurwitz)",
-        "equal_admittance": "equal `Y(s)` up to renaming merged",
     }
-    lines = ["## Pruning counts", "",
-             *md_table(["step", "networks left", "removed", "what"],
-                       [[k, v, "" if k == "generated" else list(c.counts.values())[i - 1] - v,
-                         meaning[k]] for i, (k, v) in enumerate(c.counts.items())]),
-             "", f"{len(c.merged)} networks were merged as equal admittances.", ""]
-    multi = [f for f in R.families if len(f) > 1]
-    lines += [
-        "### Families (counted, not merged)", "",
-        f"Networks that realise the same *set* of admittances with different values (e.g. "
-        "`k1 \\| (k2 - c)` and `k1 - (k2 \\| c)`, both `k0 (1 + s T1)/(s (1 + s T2))` with "
-        "`T1 > T2`) are found numerically (`lti.catalogue.family_classes`: same "
-        "coefficient pattern and dimension, and each side's random admittances fitted by "
-        "the other to 1e-8 in every log-coefficient). The "
-        f"{len(c)} networks form **{len(R.families)} families**; {len(multi)} families have "
-        f"more than one member ({sum(len(f) for f in multi)} networks). Every network "
-        f"has as many independent parameters as elements (family dimension = element "
-        "count for all "
-        f"{sum(family_dimension(n) == len(n.names) for n in c)} of {len(c)}).", "",
-        "They are **not merged** for the search: the bounds on the element values map to "
-        "different bounds on the family's parameters, so members of one family reach "
-        "different optima. The multi-member families with their J:", ""]
-    body, spreads = [], []
-    for fam in multi:
-        js = [(R.search.find(n).J, R.search.rank(n), n.expression) for n in fam]
-        spread = (max(j for j, *_ in js) / min(j for j, *_ in js) - 1) * 100
-        spreads.append(spread)
-        body.append([" / ".join(code(e) for *_, e in js),
-                     " / ".join(f"{j:.4f} (#{r})" for j, r, _ in js), f"{spread:.2f} %"])
-    lines += md_table(["members", "J (rank)", "J spread"], body)
-    same = sum(1 for x in spreads if x <= 100 * AGREE)
-    return lines + ["", f"In {same} of {len(multi)} families all members reach the same J "
-                    f"within {AGREE:.1%} (the PSO's own agreement); in the others the bounds "
-                    "decide (a member whose optimum lies on a bound of its element values "
-                    "cannot reach the family optimum that another member reaches).", ""]
+    return ["## Pruning counts", "",
+            *md_table(["step", "networks left", "removed", "what"],
+                      [[k, v, "" if k == "generated" else list(c.counts.values())[i - 1] - v,
+                        meaning[k]] for i, (k, v) in enumerate(c.counts.items())]),
+            ""]
 
 
 def _top(R: Results) -> list[str]:
