@@ -181,7 +181,7 @@ def _plot_front(path: Path, front, marks: dict, label: str, vehicle_text: str = 
     # lazy: matplotlib only when a figure is asked for
     from matplotlib.ticker import MaxNLocator
 
-    from ..reports.plotting import axis_name, plt, unit_label
+    from ..reports.plotting import axis_name, plt, unit_label  # lazy: imports matplotlib
 
     prob = front.problem
     o = prob.objectives
