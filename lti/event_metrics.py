@@ -1,21 +1,29 @@
 """Metrics of the response to a road event (issue 17), batched over designs.
 
-From an :class:`lti.transient.EventBatch` (times ``t``, outputs ``y``, SI units):
+From an :class:`lti.transient.EventBatch` (times ``t``, outputs ``y``, SI units), every
+number over the batch's measurement period ``[0, window]``
+(:attr:`lti.transient.EventBatch.window`, the whole run without one;
+:func:`lti.transient.measurement_period` gives the one window of a comparison, ISO
+2631-1's measurement period), whatever the run's length:
 
-* every output: the peak ``max |y|`` and the peak-to-peak ``max y - min y``;
+* every output: the peak ``max |y|`` and the peak-to-peak ``max y - min y``, of the
+  continuous response where the run gives its extrema
+  (:attr:`lti.transient.EventBatch.extrema`; the samples' for the nonlinear simulator);
 * every weighted acceleration ``a_w`` (``body_acc_wk``, ``pitch_acc_we``, ``point_acc_wk``):
   the vibration dose value ``VDV = (int a_w^4 dt)^(1/4)`` (m/s^1.75; rad/s^1.75 for
   pitch; ISO 2631-1 clause 6.3.2),
   the maximum transient vibration value ``MTVV = max_t0 a_w(t0)`` of the running RMS with
   integration time 1 s (ISO 2631-1 clause 6.3.1), and the crest factor ``max|a_w| / RMS``
-  with the RMS over the whole run;
+  with the RMS over the measurement period (clause 6.2.1: a crest factor depends on the
+  period it is taken over, so one period for every design compared);
 * each strut's largest compression and extension from the static position (positive
   metres; compression is ``-travel``), and whether the compression reaches a given travel
   limit (the bump stop);
 * each tyre's smallest and largest dynamic load, and lift-off: the dynamic load below minus
   the static wheel load (:attr:`lti.vehicle.HalfCar.wheel_loads`);
 * the settling time: the last sample time at which any chosen output is outside
-  :data:`SETTLE_FRACTION` (5 %) of its own peak (inf if the run ends outside).
+  :data:`SETTLE_FRACTION` (5 %) of its own peak (inf if the measurement period ends
+  outside); :func:`after_window` says how much is left after the period.
 
 After a lift-off or a bump-stop contact the linear model no longer describes the car (a
 tyre cannot pull on the road, a bump stop is a stiff nonlinear spring), so its numbers are
@@ -30,8 +38,9 @@ record it is exact for the trapezoidal model of ``a_w^2`` (the integral at ``t0 
 taken inside its interval, not rounded to a sample).  The signal is zero before the run
 (the car starts at rest), so the first second's windows count the quiet start.
 
-Integrals are trapezoidal over the (non-uniform) sample times.  A design whose
-:attr:`~lti.transient.EventBatch.status` is not ``"ok"`` (unstable, or too slow to decay)
+Integrals are trapezoidal over the (non-uniform) sample times, the window's end its last
+sample.  A design whose :attr:`~lti.transient.EventBatch.status` is not ``"ok"`` (unstable;
+in the nonlinear simulator also ``"slow"``)
 gets ``inf`` in every number and ``linear_valid = False``, as ``rms_batch`` gives ``inf``
 rows, so an optimiser discards it.
 """
@@ -40,7 +49,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -51,7 +61,8 @@ from .model import OUTPUTS
 from .transient import EventBatch, EventResponse
 from .vehicle import HalfCar
 
-__all__ = ["EventMetrics", "event_metrics", "peak", "peak_to_peak", "vdv", "running_rms",
+__all__ = ["EventMetrics", "event_metrics", "runs_metrics", "merge_metrics", "after_window",
+           "peak", "peak_to_peak", "vdv", "running_rms",
            "mtvv", "crest_factor", "settling_time", "weighted_signal", "shock_measures",
            "weighting_settle_time",
            "MTVV_WINDOW", "SETTLE_FRACTION", "CREST_LIMIT", "MTVV_RATIO_LIMIT",
@@ -317,10 +328,19 @@ def settling_time(t: npt.ArrayLike, y: npt.ArrayLike,
         For bad times or shapes (as :func:`vdv`), or ``fraction`` outside (0, 1).
     """
     t, y = _signal(t, y)
+    return _settle(t, y, peak(y), _fraction(fraction))
+
+
+def _fraction(fraction) -> float:
     f = finite_number("", "fraction", fraction, "")
     if not 0 < f < 1:
         raise ValueError(f"fraction must lie strictly between 0 and 1, got {fraction!r}")
-    outside = np.abs(y) > f * peak(y)[..., None]
+    return f
+
+
+def _settle(t: np.ndarray, y: np.ndarray, pk: np.ndarray, f: float) -> np.ndarray:
+    """:func:`settling_time` with the peaks ``pk`` given (those of the continuous response)."""
+    outside = np.abs(y) > f * pk[..., None]
     last = y.shape[-1] - 1 - np.argmax(outside[..., ::-1], axis=-1)
     out = np.where(outside.any(axis=-1), t[last], t[0])
     return np.where(outside[..., -1], np.inf, out)
@@ -365,6 +385,9 @@ class EventMetrics:
         Outputs the settling time looks at.
     valid : ndarray of bool, shape (N,)
         The design's status is ``"ok"`` (otherwise every number is inf).
+    window : float
+        End of the measurement period every number is taken over, s (from t = 0, the
+        front wheel meeting the event).
     """
 
     outputs: tuple
@@ -386,6 +409,7 @@ class EventMetrics:
     settling_time: np.ndarray
     settle_outputs: tuple
     valid: np.ndarray
+    window: float = math.nan
 
 
 def _options(batch, vehicle, travel_limit, settle_outputs):
@@ -464,23 +488,29 @@ def event_metrics(result: EventBatch | EventResponse, vehicle: HalfCar, *,
     array([ True])
     """
     batch, travel_limit, settle = _options(result, vehicle, travel_limit, settle_outputs)
-    t, ok = batch.times, batch.valid
+    fraction = _fraction(settle_fraction)
+    t, values, lo, hi = _measured(batch)
+    ok = batch.valid
     N = len(batch.status)
-    y = np.where(ok[:, None, None], batch.values, 0.0)  # rows of invalid designs: see below
+    on = ok[:, None, None]
+    y = np.where(on, values, 0.0)  # rows of invalid designs: see below
+    lo, hi = np.where(ok[:, None], lo, 0.0), np.where(ok[:, None], hi, 0.0)
+    col = {n: batch.outputs.index(n) for n in batch.outputs}
     weighted = tuple(n for n in batch.outputs if outputs.REGISTRY[n].kind == "weighted")
-    a_w = np.stack([batch.output(n) for n in weighted], axis=1) if weighted else \
-        np.zeros((N, 0, t.size))
-    a_w = np.where(ok[:, None, None], a_w, 0.0)
-    travel = np.stack([batch.output("travel_front"), batch.output("travel_rear")], axis=1)
-    load = np.stack([batch.output("tire_load_front"), batch.output("tire_load_rear")], axis=1)
-    travel, load = (np.where(ok[:, None, None], v, 0.0) for v in (travel, load))
-    compression = np.clip((-travel).max(axis=-1), 0.0, None)
+    wcols = [col[n] for n in weighted]
+    a_w = y[:, wcols] if weighted else np.zeros((N, 0, t.size))
+    axles = ([col["travel_front"], col["travel_rear"]],
+             [col["tire_load_front"], col["tire_load_rear"]])
+    pk = np.maximum(np.abs(lo), np.abs(hi))
+    compression = np.clip(-lo[:, axles[0]], 0.0, None)
     static = np.asarray(vehicle.wheel_loads, dtype=float)
-    lift = load.min(axis=-1) < -static
+    lift = lo[:, axles[1]] < -static
     stop = compression >= travel_limit if travel_limit is not None else \
         np.zeros((N, 2), dtype=bool)
-    cols = [batch.outputs.index(n) for n in settle]
-    settle_t = settling_time(t, y[:, cols], settle_fraction).max(axis=1)
+    cols = [col[n] for n in settle]
+    settle_t = _settle(t, y[:, cols], pk[:, cols], fraction).max(axis=1)
+    rms = np.sqrt(np.trapezoid(a_w**2, t, axis=-1) / (t[-1] - t[0]))
+    crest = np.divide(pk[:, wcols], rms, out=np.zeros_like(rms), where=rms > 0)
 
     def bad_inf(v):
         v = np.array(v, dtype=float)
@@ -488,14 +518,134 @@ def event_metrics(result: EventBatch | EventResponse, vehicle: HalfCar, *,
         return v
 
     return EventMetrics(
-        outputs=batch.outputs, peak=bad_inf(peak(y)), peak_to_peak=bad_inf(peak_to_peak(y)),
+        outputs=batch.outputs, peak=bad_inf(pk), peak_to_peak=bad_inf(hi - lo),
         weighted=weighted, vdv=bad_inf(vdv(t, a_w)), mtvv=bad_inf(mtvv(t, a_w, mtvv_window)),
-        crest=bad_inf(crest_factor(t, a_w)), compression=bad_inf(compression),
-        extension=bad_inf(np.clip(travel.max(axis=-1), 0.0, None)), travel_limit=travel_limit,
-        bump_stop=stop & ok[:, None], tire_load_min=bad_inf(load.min(axis=-1)),
-        tire_load_max=bad_inf(load.max(axis=-1)), static_wheel_load=static,
+        crest=bad_inf(crest), compression=bad_inf(compression),
+        extension=bad_inf(np.clip(hi[:, axles[0]], 0.0, None)), travel_limit=travel_limit,
+        bump_stop=stop & ok[:, None], tire_load_min=bad_inf(lo[:, axles[1]]),
+        tire_load_max=bad_inf(hi[:, axles[1]]), static_wheel_load=static,
         lift_off=lift & ok[:, None], linear_valid=ok & ~lift.any(axis=1) & ~stop.any(axis=1),
-        settling_time=bad_inf(settle_t), settle_outputs=settle, valid=ok)
+        settling_time=bad_inf(settle_t), settle_outputs=settle, valid=ok,
+        window=float(t[-1]))
+
+
+def _measured(batch: EventBatch):
+    """The samples of the measurement period ``[0, window]`` (:attr:`EventBatch.window`),
+    its end as the last sample, and each output's smallest and largest value over it (the
+    continuous response's, :attr:`EventBatch.extrema`, where the run gives them)."""
+    t, v = batch.times, batch.values
+    end = batch.measurement_end
+    if end > t[-1] * (1 + 1e-12):
+        raise ValueError(f"the window ({end:g} s) ends after the run ({t[-1]:g} s)")
+    k = int(np.searchsorted(t, end * (1 + 1e-12), side="right"))
+    ts, vs = t[:k], v[:, :, :k]
+    if ts[-1] < end:
+        last = batch.at_window
+        if last is None:  # the nonlinear runs: linear between samples
+            f = (end - t[k - 1]) / (t[k] - t[k - 1])
+            last = v[:, :, k - 1] + f * (v[:, :, k] - v[:, :, k - 1])
+        ts, vs = np.append(ts, end), np.concatenate([vs, last[:, :, None]], axis=2)
+    with np.errstate(invalid="ignore"):
+        lo, hi = vs.min(axis=2), vs.max(axis=2)
+    if batch.extrema is not None:
+        lo, hi = np.fmin(lo, batch.extrema[..., 0]), np.fmax(hi, batch.extrema[..., 1])
+    return ts, vs, lo, hi
+
+
+def after_window(batch: EventBatch, metrics: EventMetrics) -> np.ndarray:
+    """How much of each design's response is left after the measurement period.
+
+    The largest ``|y| / peak`` over the samples after the window's end, ``peak`` the
+    output's peak over the measurement period (``metrics.peak``), the largest over the
+    outputs of ``metrics.settle_outputs``.  A run of ``duration="auto"`` goes on until the
+    designs have decayed (:mod:`lti.transient`), so this is the ringing that the
+    measurement period leaves out.
+
+    Parameters
+    ----------
+    batch : EventBatch
+        The run (its samples after the measurement period).
+    metrics : EventMetrics
+        :func:`event_metrics` of ``batch``.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        Dimensionless; 0 when the run ends with the measurement period; inf for an
+        invalid design.
+    """
+    later = batch.times > metrics.window * (1 + 1e-12)
+    if not later.any():
+        return np.where(metrics.valid, 0.0, math.inf)
+    cols = [batch.outputs.index(n) for n in metrics.settle_outputs]
+    pk = metrics.peak[:, [metrics.outputs.index(n) for n in metrics.settle_outputs]]
+    y = np.abs(np.where(metrics.valid[:, None, None], batch.values[:, cols][:, :, later], 0.0))
+    pk = np.where(metrics.valid[:, None] & (pk > 0), pk, 1.0)
+    return np.where(metrics.valid, (y.max(axis=2) / pk).max(axis=1), math.inf)
+
+
+def merge_metrics(parts: Sequence[tuple[npt.ArrayLike, EventMetrics]], n: int) -> EventMetrics:
+    """One :class:`EventMetrics` of ``n`` designs from the metrics of groups of them.
+
+    Parameters
+    ----------
+    parts : sequence of (indices, EventMetrics)
+        Each group's designs (indices into the ``n``) and their metrics (the same outputs,
+        options and window), as :func:`lti.transient.event_runs` groups them.
+    n : int
+        Number of designs; every index in ``0 .. n - 1`` exactly once.
+
+    Returns
+    -------
+    EventMetrics
+        The rows in index order.
+
+    Raises
+    ------
+    ValueError
+        If the groups do not cover ``0 .. n - 1`` once, or disagree in their outputs or
+        window.
+    """
+    idx = np.concatenate([np.asarray(i, dtype=int) for i, _ in parts]) if parts else \
+        np.zeros(0, int)
+    if np.sort(idx).tolist() != list(range(n)):
+        raise ValueError(f"the groups must hold the designs 0 .. {n - 1} once each")
+    first = parts[0][1]
+    for _, m in parts[1:]:
+        if m.outputs != first.outputs or m.window != first.window:
+            raise ValueError("the groups' metrics differ in their outputs or window")
+    order = np.argsort(idx, kind="stable")
+    rows: dict[str, Any] = {}
+    for f in fields(EventMetrics):
+        v = getattr(first, f.name)
+        if isinstance(v, np.ndarray) and f.name != "static_wheel_load":
+            rows[f.name] = np.concatenate([getattr(m, f.name) for _, m in parts])[order]
+        else:
+            rows[f.name] = v
+    return EventMetrics(**rows)
+
+
+def runs_metrics(runs: Sequence[tuple[npt.ArrayLike, EventBatch]], vehicle: HalfCar,
+                 **options: Any) -> EventMetrics:
+    """:func:`event_metrics` of every run of :func:`lti.transient.event_runs`, merged.
+
+    Parameters
+    ----------
+    runs : sequence of (indices, EventBatch)
+        From :func:`lti.transient.event_runs`.
+    vehicle : HalfCar
+        The car of the runs.
+    **options : dict, optional
+        Keywords of :func:`event_metrics` (``travel_limit``, ``settle_outputs``,
+        ``settle_fraction``, ``mtvv_window``).
+
+    Returns
+    -------
+    EventMetrics
+        One row per design, in the order of the designs given to ``event_runs``.
+    """
+    parts = [(idx, event_metrics(b, vehicle, **options)) for idx, b in runs]
+    return merge_metrics(parts, sum(np.asarray(i).size for i, _ in parts))
 
 
 def weighted_signal(t: npt.ArrayLike, a: npt.ArrayLike, name: str = "Wk") -> np.ndarray:

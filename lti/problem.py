@@ -771,18 +771,17 @@ class DesignProblem:
         """``R`` (N, n_cases, n_rms_outputs) with the event outputs appended: the worst over
         the events of each load case, the same for every condition of that load.
 
-        Each design's grid depends on the design alone (:func:`_ring_groups`), so a design
-        scores the same in any batch."""
+        Each design's grid depends on the design alone (:func:`lti.transient.event_runs`),
+        so a design scores the same in any batch."""
         if not self.event_outputs:
             return R
         fp, rp = np.atleast_2d(fp), np.atleast_2d(rp)
         E = np.empty((fp.shape[0], len(self.loads), len(self.event_outputs)))
         weighted = any(_reads_weighted(n) for n in self.event_outputs)
         for i, ld in enumerate(self.loads):
-            for idx, ring in _ring_groups(ld.vehicle, net, fp, rp, weighted, self.point):
-                metrics = [_event_metrics(ld.vehicle, net, fp[idx], rp[idx], e, weighted,
-                                          self.point, ring) for e in self.events]
-                E[idx, i] = outputs.event_values(self.event_outputs, metrics)
+            metrics = [_event_metrics(ld.vehicle, net, fp, rp, e, weighted, self.point)
+                       for e in self.events]
+            E[:, i] = outputs.event_values(self.event_outputs, metrics)
         E = np.repeat(E, len(self.conditions), axis=1)  # loads outer, conditions inner
         return np.concatenate([R, E], axis=2)
 
@@ -1110,12 +1109,13 @@ class EventCase:
     name : str, default ""
         A label for reports and messages.
     duration : float, optional
-        The time window of every design's response, s.  By default the problem sets it to
-        S0's (Table 3 values) ``"auto"`` window on this event (:mod:`lti.transient`: until
-        its response has decayed), the largest over the load cases.  One window for every
-        design, so that a design's metrics never depend on the other designs of a batch;
-        a slower design is judged over the same window (its settling time is ``inf`` if
-        it has not settled by then).
+        The measurement period of every design's metrics, from the front wheel meeting
+        the event, s.  By default the problem sets it to
+        :func:`lti.transient.measurement_period` (until S0, Table 3 values, has decayed),
+        the largest over the load cases: what ``halfcar event`` uses.  One window for
+        every design, so that a design's metrics never depend on the other designs of a
+        batch; a slower design is judged over the same window (its settling time is
+        ``inf`` if it has not settled by then).
     """
 
     event: RoadEvent
@@ -1162,21 +1162,16 @@ class EventCase:
 
 
 def _event_windows(events: tuple, loads: tuple) -> tuple:
-    """``events`` with every missing duration set to S0's auto window (the largest over
-    the load cases)."""
+    """``events`` with every missing duration set to the measurement period
+    (:func:`lti.transient.measurement_period`: S0's decay on this car), the largest over
+    the load cases."""
     if all(e.duration is not None for e in events):
         return events
-    from .transient import event_response  # lazy: events only when a problem has them
+    from .transient import measurement_period  # lazy: events only when a problem has them
 
-    s0 = LAYOUTS["S0"]
-    out = []
-    for e in events:
-        if e.duration is None:
-            t = max(float(event_response(ld.vehicle, s0.front, s0.rear, e.event, e.speed
-                                         ).times[-1]) for ld in loads)
-            e = replace(e, duration=t)
-        out.append(e)
-    return tuple(out)
+    return tuple(e if e.duration is not None else
+                 replace(e, duration=max(measurement_period(ld.vehicle, e.event, e.speed)
+                                         for ld in loads)) for e in events)
 
 
 def _reads_weighted(name: str) -> bool:
@@ -1184,36 +1179,18 @@ def _reads_weighted(name: str) -> bool:
     return any(outputs.REGISTRY[m].kind == "weighted" for m in outputs.REGISTRY[name].needs)
 
 
-def _event_metrics(vehicle, net, fp, rp, case: EventCase, weighted: bool, point,
-                   ring: float | None = None):
+def _event_metrics(vehicle, net, fp, rp, case: EventCase, weighted: bool, point):
+    """The metrics of designs on one event over its window, each on its own grid: the one
+    computation of ``halfcar event`` (:func:`lti.transient.event_runs`)."""
     # lazy: the transient and its metrics load only for problems with road events
-    from .event_metrics import event_metrics
-    from .transient import event_response_batch  # lazy: as above
+    from .event_metrics import runs_metrics
+    from .transient import event_runs  # lazy: as above
 
-    batch = event_response_batch(vehicle, net, fp, net, rp, case.event, case.speed,
-                                 weighted=weighted, point=point,
-                                 duration=case.duration or "auto", ring=ring)
-    return event_metrics(batch, vehicle)
-
-
-def _ring_groups(vehicle, net, fp, rp, weighted: bool, point):
-    """``(indices, ring)`` groups of designs: each design's fastest ringing ``|lambda|``
-    rounded up to a power of two (1/s), the grid's ring of its group, so that a design's
-    time grid depends on the design alone (``ring=None`` for the unstable ones, whose
-    metrics are inf on any grid)."""
-    from .transient import ring_rates  # lazy: as above
-
-    rates = ring_rates(vehicle, net, fp, net, rp, weighted=weighted, point=point)
-    key = np.full(rates.shape, -np.inf)
-    live = np.isfinite(rates) & (rates > 0)
-    key[live] = np.ceil(np.log2(rates[live]))
-    key[rates == 0] = -1e9
-    for k in np.unique(key):
-        idx = np.flatnonzero(key == k)
-        if k == -np.inf:
-            yield idx, None
-        else:
-            yield idx, 0.0 if k == -1e9 else float(2.0 ** k)
+    assert case.duration is not None  # the problem sets every window (_event_windows)
+    runs = event_runs(vehicle, net, fp, net, rp, case.event, case.speed,
+                      window=case.duration, duration=case.duration, weighted=weighted,
+                      point=point)
+    return runs_metrics(runs, vehicle)
 
 
 def _events(events) -> tuple:

@@ -47,22 +47,55 @@ Duration, decay and refusals
 ``duration="auto"`` runs until the rear wheel has left the event and then for
 ``max(MIN_TAIL, ln(1 / DECAY_FRACTION) / s)`` more, where ``-s`` is the real part of the
 slowest eigenvalue of any design in the batch: its envelope has fallen to
-:data:`DECAY_FRACTION` (0.1 %).  A design is *unstable* when an eigenvalue has real part
-at or above ``-STAB_TOL (1 + max|lambda|)`` (no decay; the criterion of :mod:`lti.norm`),
-and *slow* when its decay needs more than :data:`MAX_DECAY_TIME` after the event.  The
-batched path marks both (:attr:`EventBatch.status`; unstable rows are NaN, and
-:mod:`lti.event_metrics` gives them ``inf`` metrics, as ``rms_batch`` gives ``inf`` rows),
-and leaves them out of the auto duration; :func:`event_response` refuses them with
-:func:`lti.norm.diagnose`'s reason.  Before anything is integrated, the number of steps and
-the memory of the stored states and outputs are estimated; a request beyond
-:data:`MAX_STEPS` or :data:`MAX_MEMORY` is refused, naming the limit.
+:data:`DECAY_FRACTION` (0.1 %); at least to the end of the measurement period, and at most
+:data:`MAX_DECAY_TIME` after the event.  The exact discretisation makes a long level tail
+cheap (:func:`_tail_outputs`), so a lightly damped design is run until it has decayed
+(:attr:`EventBatch.decayed` says whether the run got there, :attr:`EventBatch.decay_time`
+how long it takes, :func:`slowest_ringing` which oscillation rings longest).  A design is
+*unstable* when an eigenvalue has real part at or above ``-STAB_TOL (1 + max|lambda|)`` (no
+decay; the criterion of :mod:`lti.norm`): the batched path marks it
+(:attr:`EventBatch.status`; its rows are NaN, and :mod:`lti.event_metrics` gives it ``inf``
+metrics, as ``rms_batch`` gives ``inf`` rows) and leaves it out of the auto duration;
+:func:`event_response` refuses it with :func:`lti.norm.diagnose`'s reason.  Before anything
+is integrated, the number of steps and the memory of the stored states and outputs are
+estimated; a request beyond :data:`MAX_STEPS` or :data:`MAX_MEMORY` is refused, naming the
+limit.
+
+The measurement period
+----------------------
+Metrics are taken over one window ``[0, window]`` from the front wheel meeting the event
+(ISO 2631-1's measurement period): the same for every design compared, so that a crest
+factor, an RMS or a VDV never depends on how long another design rings or how far a run
+goes on.  :func:`measurement_period` gives it for an event, a speed and a car: until S0
+(Table 3 values) has decayed to :data:`DECAY_FRACTION`, at least :data:`MIN_TAIL` after the
+rear wheel has left the event; the ``event`` and ``check`` commands and
+:class:`lti.problem.EventCase` use it.  The outputs at the window's end are evaluated
+exactly (:attr:`EventBatch.at_window`: the first-order hold over the part step).
+:func:`event_runs` runs each design on the grid of its own ring (:func:`grid_rings`: its
+fastest ringing ``|lambda|`` rounded up to a power of two), so that a design's numbers
+depend on the design alone: the samples in the window do not depend on the other designs
+or on how far the run goes on.
+
+Peaks between samples
+---------------------
+The first-order-hold solution is exact between samples for the interpolated input:
+``x(t_k + s) = Phi(s) x_k + G0(s) w_k + G1(s) (w_{k+1} - w_k) / h`` with the block
+exponential of ``s``.  Every sampled local extremum of an output within 1 % of the output's
+range of its sampled extreme (at most 32 per output and sign) is refined on both of its
+steps: the exact response at :data:`SUBSTEPS` (16) points per step (one exponential of
+``h / 16`` per step length and its powers), then the parabola through the best of them and
+its neighbours.  :attr:`EventBatch.extrema` holds the result, the smallest and largest value
+of every output over the window; the sampled extremes miss a ringing peak by up to ``1 -
+cos(pi / 64) = 0.12 %``, the refined ones are within ``2e-5`` of each output's range of the
+continuous response to the true road (measured against DOP853 in
+``tests/test_transient.py``; the rest is the input's interpolation, :data:`INPUT_TOL`).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
@@ -79,9 +112,11 @@ from .norm import STAB_TOL, UnstableDesignError, design_arrays, diagnose, flag
 from .vehicle import HalfCar
 
 __all__ = ["EventGrid", "EventBatch", "EventResponse", "event_grid", "foh_matrices",
-           "simulate_event", "event_response_batch", "event_response", "mode_summary", "ring_rates",
-           "INPUT_TOL", "SAMPLES_PER_PERIOD", "ZETA_RING", "STEP_MAX", "DECAY_FRACTION",
-           "MIN_TAIL", "MAX_DECAY_TIME", "MAX_STEPS", "MAX_MEMORY"]
+           "simulate_event", "event_extrema", "event_response_batch", "event_response",
+           "event_runs", "measurement_period", "mode_summary", "ring_rates", "grid_rings",
+           "slowest_ringing",
+           "INPUT_TOL", "SAMPLES_PER_PERIOD", "SUBSTEPS", "ZETA_RING", "STEP_MAX",
+           "DECAY_FRACTION", "MIN_TAIL", "MAX_DECAY_TIME", "MAX_STEPS", "MAX_MEMORY"]
 
 #: Largest interpolation error of each wheel's input on the event, relative to its height.
 INPUT_TOL = 1e-4
@@ -95,8 +130,9 @@ STEP_MAX = 0.01
 DECAY_FRACTION = 1e-3
 #: Shortest automatic run after the rear wheel leaves the event, s (one MTVV window).
 MIN_TAIL = 1.0
-#: Longest decay after the event a design may need (beyond: status "slow"), s.
-MAX_DECAY_TIME = 120.0
+#: Longest automatic run after the rear wheel leaves the event, s: a design that rings on
+#: longer is run this far (its :attr:`EventBatch.decay_time` says how long it rings).
+MAX_DECAY_TIME = 300.0
 #: Most time steps of one run.
 MAX_STEPS = 2_000_000
 #: Most bytes of stored states and outputs of one run.
@@ -177,6 +213,53 @@ def ring_rates(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLi
         st, _, rg = mode_summary(A)
         out[idx] = np.where(st, rg, np.inf)
     return out
+
+
+def slowest_ringing(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
+                    rear: Network | str, rear_params: npt.ArrayLike
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each design's slowest-decaying oscillation: how long it rings after an event.
+
+    Among the car's modes (no weighting filters) with damping ratio at most
+    :data:`ZETA_RING`, the one of the smallest decay rate ``s = zeta omega``; it rings for
+    ``ln(1 / DECAY_FRACTION) / s``, until its envelope has fallen to
+    :data:`DECAY_FRACTION` (0.1 %).
+
+    Parameters
+    ----------
+    vehicle : HalfCar
+        The car.
+    front, rear : Network or str
+        The networks of the front and the rear struts.
+    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
+        Element values (N/m, N s/m, kg), as for :func:`lti.norm.rms_batch`.
+
+    Returns
+    -------
+    time : ndarray, shape (N,)
+        s after the excitation; 0 for a design without such a mode, inf if unstable.
+    omega : ndarray, shape (N,)
+        Its undamped natural frequency ``|lambda|``, rad/s (nan without one).
+    zeta : ndarray, shape (N,)
+        Its damping ratio (nan without one).
+    """
+    N = np.atleast_2d(np.asarray(front_params, dtype=float)).shape[0]
+    time, omega, zeta = np.zeros(N), np.full(N, np.nan), np.full(N, np.nan)
+    for idx, A, *_ in design_arrays(vehicle, front, front_params, rear, rear_params):
+        lam = np.linalg.eigvals(A)
+        mag = np.maximum(np.abs(lam), np.finfo(float).tiny)
+        z = -lam.real / mag
+        ring = (lam.imag > 0) & (z <= ZETA_RING)
+        rate = np.where(ring, -lam.real, np.inf)
+        j = rate.argmin(axis=1)
+        r = np.arange(len(idx))
+        has = ring[r, j]
+        with np.errstate(divide="ignore"):
+            t = np.where(rate[r, j] > 0, math.log(1.0 / DECAY_FRACTION) / rate[r, j], np.inf)
+        time[idx] = np.where(has, t, 0.0)
+        omega[idx] = np.where(has, mag[r, j], np.nan)
+        zeta[idx] = np.where(has, z[r, j], np.nan)
+    return time, omega, zeta
 
 
 def mode_summary(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -278,7 +361,8 @@ def _positive(name: str, value, unit: str) -> float:
 
 def event_grid(event: RoadEvent, speed: float, wheelbase: float, *, duration: float | str = "auto",
                decay: float = 0.0, ring: float = 0.0, step: float | None = None,
-               coarse: bool = True, width: int = 1) -> EventGrid:
+               coarse: bool = True, width: int = 1,
+               at_least: float | None = None) -> EventGrid:
     """The time grid of a run, by the rule of the module docstring.
 
     Parameters
@@ -302,6 +386,8 @@ def event_grid(event: RoadEvent, speed: float, wheelbase: float, *, duration: fl
         Allow coarse steps where the input is constant (False: one uniform step).
     width : int
         Floats stored per sample (designs x (2 states + outputs)) for the memory estimate.
+    at_least : float, optional
+        With ``duration="auto"``, run at least this long, s (a measurement period).
 
     Returns
     -------
@@ -333,7 +419,7 @@ def event_grid(event: RoadEvent, speed: float, wheelbase: float, *, duration: fl
     T_e, tau = event.duration(speed), wheelbase / speed
     t_act = tau + T_e
     if isinstance(duration, str) and duration == "auto":
-        t_end = t_act + max(MIN_TAIL, decay)
+        t_end = max(t_act + max(MIN_TAIL, decay), at_least or 0.0)
     elif isinstance(duration, str):
         raise ValueError(f"duration must be 'auto' or a positive number of seconds, got "
                          f"{duration!r}")
@@ -480,6 +566,83 @@ def simulate_event(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
         Outputs at ``grid.times``, starting from rest.
     """
     A, E, C, D = (np.asarray(M, dtype=float) for M in (A, E, C, D))
+    return _simulate(A, E, C, D, grid)[0]
+
+
+def event_extrema(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
+                  grid: EventGrid, window: float | None = None
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Extrema of the continuous first-order-hold response over ``[0, window]``.
+
+    :func:`simulate_event`, then each sampled extremum refined between the samples (module
+    docstring, "Peaks between samples").
+
+    Parameters
+    ----------
+    A, E, C, D : ndarray
+        As for :func:`simulate_event`.
+    grid : EventGrid
+        The sample times and the road inputs.
+    window : float, optional
+        End of the measurement period, s, within the grid; default its last sample.
+
+    Returns
+    -------
+    extrema : ndarray, shape (N, p, 2)
+        Smallest and largest value of every output, in its unit.
+    at_window : ndarray, shape (N, p)
+        The outputs exactly at ``window``.
+
+    Raises
+    ------
+    ValueError
+        For a window that is not positive or lies beyond the grid.
+    """
+    A, E, C, D = (np.asarray(M, dtype=float) for M in (A, E, C, D))
+    end = float(grid.times[-1]) if window is None else _positive("window", window, "s")
+    if end > grid.times[-1] * (1 + 1e-12):
+        raise ValueError(f"window must lie within the grid: at most {grid.times[-1]:g} s, "
+                         f"got {window!r}")
+    Y, run = _simulate(A, E, C, D, grid)
+    kw, part, slope, last = _window_end(A, E, C, D, grid, run, end)
+    return _extrema(A, E, C, D, grid, run, Y, kw, part, slope, last), last
+
+
+@dataclass(frozen=True, eq=False)
+class _Run:
+    """What :func:`_simulate` keeps to give the state at any sample: the states of the
+    stepped part (samples ``0..s``) and the level tail's ``x_{j+1} = phi x_j + d``."""
+
+    states: np.ndarray  # (s + 1, N, n)
+    phi: np.ndarray | None  # (N, n, n), the tail's step
+    d: np.ndarray | None  # (N, n, 1)
+
+    def at(self, b: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """States of designs ``b`` at samples ``k`` (arrays of equal length), (M, n)."""
+        s = self.states.shape[0] - 1
+        out = np.empty((b.size, self.states.shape[2]))
+        head = k <= s
+        out[head] = self.states[k[head], b[head]]
+        if (~head).any():  # x_{s+j} - x_ss = phi^j (x_s - x_ss), x_ss = phi x_ss + d
+            phi, d = self.phi, self.d
+            assert phi is not None and d is not None  # samples after s: a level tail
+            bt, j = b[~head], k[~head] - s
+            n = phi.shape[1]
+            xss = np.linalg.solve(np.eye(n) - phi[bt], d[bt])[..., 0]
+            x = self.states[s, bt] - xss
+            P = phi[bt]
+            while np.any(j):
+                odd = (j & 1).astype(bool)
+                x[odd] = np.einsum("mij,mj->mi", P[odd], x[odd])
+                j = j >> 1
+                if np.any(j):
+                    P = P @ P
+            out[~head] = x + xss
+        return out
+
+
+def _simulate(A, E, C, D, grid: EventGrid) -> tuple[np.ndarray, _Run]:
+    """:func:`simulate_event`, and the :class:`_Run` that gives the state at any sample."""
     N, n = A.shape[0], A.shape[1]
     K = grid.times.size
     fine, crs = foh_matrices(A, E, grid.fine_step, grid.squarings)
@@ -501,12 +664,151 @@ def simulate_event(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
         drive[k + 1] += tmp
     Y = np.empty((N, C.shape[1], K))
     Y[:, :, :s + 1] = C @ drive[:, :, :, 0].transpose(1, 2, 0) + D @ w[:s + 1].T[None]
+    phi = d = None
     if s < K - 1:
         mats = crs if grid.coarse[-1] else fine
-        Y[:, :, s + 1:] = _tail_outputs(mats[0], mats[1] @ w[-1][None, :, None], C,
-                                        D @ w[-1],
-                                        drive[s], K - 1 - s)
-    return Y
+        phi, d = mats[0], mats[1] @ w[-1][None, :, None]
+        Y[:, :, s + 1:] = _tail_outputs(phi, d, C, D @ w[-1], drive[s], K - 1 - s)
+    return Y, _Run(drive[:, :, :, 0], phi, d)
+
+
+def _substeps(A: np.ndarray, E: np.ndarray, h: float, m: int) -> tuple[np.ndarray, ...]:
+    """``(Phi, G0, G1)`` of the sub-steps ``j h / m``, ``j = 1 .. m - 1``, shapes
+    (N, m - 1, n, n), (N, m - 1, n, 2), (N, m - 1, n, 2): one exponential of ``h / m``
+    (the first-order-hold block matrix of :func:`foh_matrices`) and its powers, since
+    ``expm(Z j delta) = expm(Z delta)^j``."""
+    N, n, mi = E.shape
+    Z = np.zeros((N, n + 2 * mi, n + 2 * mi))
+    delta = h / m
+    Z[:, :n, :n], Z[:, :n, n:n + mi] = A * delta, E * delta
+    Z[:, n:n + mi, n + mi:] = np.eye(mi) * delta
+    F = expm(Z)
+    P = np.empty((N, m - 1) + F.shape[1:])
+    P[:, 0] = F
+    for j in range(1, m - 1):
+        P[:, j] = P[:, j - 1] @ F
+    return P[:, :, :n, :n], P[:, :, :n, n:n + mi], P[:, :, :n, n + mi:]
+
+
+#: Sub-steps per step at which the exact response between samples is evaluated around each
+#: sampled extremum (:func:`_extrema`).
+SUBSTEPS = 16
+#: Sampled local extrema within this fraction of the output's range of its sampled extreme
+#: are refined between samples (the continuous peak exceeds the sampled one by at most
+#: ``1 - cos(pi / SAMPLES_PER_PERIOD) = 0.12 %`` of a ringing amplitude).
+_CANDIDATE_BAND = 0.01
+#: Most sampled local extrema refined per output and sign (the highest).
+_MAX_CANDIDATES = 32
+
+
+def _window_end(A, E, C, D, grid: EventGrid, run: _Run, window: float):
+    """The last sample at or before ``window``, its part step to the window's end (s, 0 if
+    the window ends on a sample), the input's slope over it (m/s) and the outputs exactly
+    at the window's end (N, p): the first-order hold from that sample over the part step."""
+    t = grid.times
+    kw = int(np.searchsorted(t, window * (1 + 1e-12), side="right")) - 1
+    N = A.shape[0]
+    x = run.at(np.arange(N), np.full(N, kw))
+    part = window - t[kw] if kw < t.size - 1 else 0.0
+    w0 = grid.inputs[kw]
+    if part <= 0:
+        return kw, 0.0, np.zeros(2), (C @ x[:, :, None])[:, :, 0] + D @ w0
+    slope = (grid.inputs[kw + 1] - w0) / (t[kw + 1] - t[kw])
+    Phi, G0, G1 = (M[:, 0] for M in _substeps(A, E, 2 * part, 2))  # the sub-step `part`
+    xs = (Phi @ x[:, :, None] + G0 @ w0[None, :, None] + G1 @ slope[None, :, None])[:, :, 0]
+    return kw, part, slope, (C @ xs[:, :, None])[:, :, 0] + D @ (w0 + slope * part)
+
+
+def _extrema(A, E, C, D, grid: EventGrid, run: _Run, Y: np.ndarray, kw: int, part: float,
+             slope_end: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """Smallest and largest value of every output over ``[0, window]``, (N, p, 2), of the
+    continuous first-order-hold response (module docstring, "Peaks between samples")."""
+    # the window's samples, and its end as one more sample after a part step
+    t, w, y = grid.times[:kw + 1], grid.inputs[:kw + 1], Y[:, :, :kw + 1]
+    cls = np.where(grid.coarse[:kw], 1, 0)
+    lengths = [grid.fine_step, grid.coarse_step]
+    if part > 0:
+        t = np.append(t, t[-1] + part)
+        w = np.vstack([w, w[-1] + slope_end * part])
+        y = np.concatenate([y, end[:, :, None]], axis=2)
+        cls = np.append(cls, 2)
+        lengths.append(part)
+    out = np.stack([y.min(axis=2), y.max(axis=2)], axis=2)
+    if t.size < 2:
+        return out
+    N, p, K = y.shape
+    h = np.diff(t)
+    # the sub-step matrices seen through each output: C Phi_j, C G0_j, C G1_j, (N, m-1, p, .)
+    subs = [tuple(np.einsum("bpn,bjnk->bjpk", C, M) for M in _substeps(A, E, hs, SUBSTEPS))
+            if np.any(cls == c) else None for c, hs in enumerate(lengths)]
+    span = out[:, :, 1] - out[:, :, 0]
+    for side, sign in ((1, 1.0), (0, -1.0)):
+        z = sign * y
+        best = sign * out[:, :, side]
+        # sampled local extrema near the sampled extreme (an end counts with one neighbour)
+        edge = np.full((N, p, 1), True)
+        left = np.concatenate([edge, z[:, :, 1:] >= z[:, :, :-1]], axis=2)
+        right = np.concatenate([z[:, :, :-1] >= z[:, :, 1:], edge], axis=2)
+        cand = left & right & (z >= (best - _CANDIDATE_BAND * span)[:, :, None])
+        cand &= (span > 0)[:, :, None]
+        b, i, k = np.nonzero(cand)
+        if b.size == 0:
+            continue
+        b, i, k = _top(b, i, k, z[b, i, k])
+        # the steps on both sides of each candidate sample
+        ks = np.concatenate([k - 1, k])
+        bs, is_ = np.concatenate([b, b]), np.concatenate([i, i])
+        keep = (ks >= 0) & (ks < K - 1)
+        bs, is_, ks = bs[keep], is_[keep], ks[keep]
+        x = run.at(bs, ks)
+        w0 = w[ks]
+        slope = (w[ks + 1] - w0) / h[ks][:, None]
+        vals = np.empty((ks.size, SUBSTEPS + 1))
+        vals[:, 0], vals[:, -1] = z[bs, is_, ks], z[bs, is_, ks + 1]
+        for c, (hs, mats) in enumerate(zip(lengths, subs)):
+            sel = np.flatnonzero(cls[ks] == c)
+            if mats is None or sel.size == 0:
+                continue
+            CPhi, CG0, CG1 = (M[bs[sel], :, is_[sel]] for M in mats)  # (S, m - 1, .)
+            Di = D[bs[sel], is_[sel]]  # (S, 2)
+            xi = (np.einsum("sjk,sk->sj", CPhi, x[sel])
+                  + np.einsum("sjk,sk->sj", CG0, w0[sel])
+                  + np.einsum("sjk,sk->sj", CG1, slope[sel]))
+            frac = np.arange(1, SUBSTEPS) * (hs / SUBSTEPS)
+            feed = ((Di * w0[sel]).sum(axis=1)[:, None]
+                    + (Di * slope[sel]).sum(axis=1)[:, None] * frac[None])
+            vals[sel, 1:-1] = sign * (xi + feed)
+        np.maximum.at(best, (bs, is_), _vertex(vals))
+        out[:, :, side] = sign * best
+    return out
+
+
+def _top(b, i, k, v):
+    """At most :data:`_MAX_CANDIDATES` candidates per (design, output), the highest."""
+    order = np.lexsort((-v, i, b))
+    b, i, k = b[order], i[order], k[order]
+    first = np.r_[True, (b[1:] != b[:-1]) | (i[1:] != i[:-1])]
+    rank = np.arange(b.size) - np.maximum.accumulate(np.where(first, np.arange(b.size), 0))
+    keep = rank < _MAX_CANDIDATES
+    return b[keep], i[keep], k[keep]
+
+
+def _vertex(vals: np.ndarray) -> np.ndarray:
+    """Largest value of each row of equally spaced samples, refined by the parabola through
+    the best interior sample and its neighbours (a local optimisation of the smooth
+    response between kinks; an end sample is taken as it is)."""
+    j = vals.argmax(axis=1)
+    r = np.arange(vals.shape[0])
+    best = vals[r, j]
+    inner = (j > 0) & (j < vals.shape[1] - 1)
+    jm, jp = np.clip(j - 1, 0, None), np.clip(j + 1, None, vals.shape[1] - 1)
+    a, c = vals[r, jm], vals[r, jp]
+    curv = a - 2 * best + c
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lift = np.where(inner & (curv < 0), -(c - a) ** 2 / (8 * curv), 0.0)
+    # the vertex lies within half a sub-step of the best sample: never more than the
+    # parabola's rise over its neighbours
+    return best + np.clip(lift, 0.0, np.maximum(best - np.minimum(a, c), 0.0))
 
 
 @dataclass(frozen=True, eq=False)
@@ -522,13 +824,22 @@ class EventBatch:
     values : ndarray, shape (N, p, K)
         SI units (:attr:`units`); NaN rows for unstable designs.
     status : tuple of str
-        Per design ``"ok"``, ``"unstable"`` (no decay) or, with ``duration="auto"``,
-        ``"slow"`` (decays slower than :data:`MAX_DECAY_TIME`; values valid over the run
-        but not decayed).  With a given duration every stable design is ``"ok"``.
+        Per design ``"ok"`` or ``"unstable"`` (no decay); the nonlinear simulator
+        (:mod:`nonlinear.events`) adds ``"slow"``.
     decay_time : ndarray, shape (N,)
-        Decay time after the event (module docstring), s; inf if unstable.
+        Decay time after the event (module docstring): how long the design rings on after
+        the rear wheel has left the event, s; inf if unstable.
     grid : EventGrid
         The grid the run used (steps, road inputs).
+    window : float, optional
+        End of the measurement period (module docstring), s: the metrics of
+        :mod:`lti.event_metrics` are taken over ``[0, window]``; None: the whole run.
+    extrema : ndarray, shape (N, p, 2), optional
+        Smallest and largest value of every output over the measurement period, of the
+        continuous response (module docstring, "Peaks between samples"); None: the
+        samples' (the nonlinear simulator's runs).
+    at_window : ndarray, shape (N, p), optional
+        The outputs exactly at ``window``; None: interpolated linearly between samples.
     """
 
     times: np.ndarray
@@ -537,11 +848,24 @@ class EventBatch:
     status: tuple
     decay_time: np.ndarray
     grid: EventGrid
+    window: float | None = field(default=None, kw_only=True)
+    extrema: np.ndarray | None = field(default=None, kw_only=True)
+    at_window: np.ndarray | None = field(default=None, kw_only=True)
 
     @property
     def valid(self) -> np.ndarray:
-        """The designs whose responses decay within the run's rule, bool, shape (N,)."""
+        """The designs with valid responses (status ``"ok"``), bool, shape (N,)."""
         return np.array([s == "ok" for s in self.status], dtype=bool)
+
+    @property
+    def measurement_end(self) -> float:
+        """End of the measurement period, s: :attr:`window`, or the run's end."""
+        return float(self.times[-1]) if self.window is None else self.window
+
+    @property
+    def decayed(self) -> np.ndarray:
+        """Whether the run reaches each design's decay (module docstring), bool, (N,)."""
+        return self.times[-1] >= (self.grid.event_end + self.decay_time) * (1 - 1e-12)
 
     @property
     def units(self) -> Mapping[str, str]:
@@ -575,8 +899,9 @@ class EventBatch:
 def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
                          rear: Network | str, rear_params: npt.ArrayLike, event: RoadEvent,
                          speed: float, *, weighted: bool = False, point: float | None = None,
-                         duration: float | str = "auto", step: float | None = None,
-                         coarse: bool = True, ring: float | None = None) -> EventBatch:
+                         duration: float | str = "auto", window: float | None = None,
+                         step: float | None = None, coarse: bool = True,
+                         ring: float | None = None) -> EventBatch:
     """Exact time responses of many designs to one road event, on one common grid.
 
     Parameters
@@ -597,7 +922,10 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     point : float, optional
         Body point ``x`` m ahead of the CG for ``point_acc_wk`` (implies ``weighted``).
     duration : "auto" or float
-        Length of the run, s (module docstring).
+        Length of the run, s (module docstring); ``"auto"`` at least ``window``.
+    window : float, optional
+        End of the measurement period, s (module docstring; at most a given
+        ``duration``); default the run's end.
     step : float, optional
         Fine step, s; default by the rule.
     coarse : bool
@@ -611,15 +939,16 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     Returns
     -------
     EventBatch
-        Every design's outputs on the common grid, and its status (``"ok"``,
-        ``"unstable"``, ``"slow"``).
+        Every design's outputs on the common grid, its status (``"ok"``, ``"unstable"``),
+        decay time, and the extrema and end values over the measurement period.
 
     Raises
     ------
     TypeError
         For a vehicle, event, number or flag of the wrong kind.
     ValueError
-        For bad values, or a run beyond :data:`MAX_STEPS` or :data:`MAX_MEMORY`.
+        For bad values, a window beyond the given duration, or a run beyond
+        :data:`MAX_STEPS` or :data:`MAX_MEMORY`.
 
     Examples
     --------
@@ -640,6 +969,7 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     weighted = flag("weighted", weighted)
     point = check_point(vehicle, point)
     weighted = weighted or point is not None
+    window = None if window is None else _positive("window", window, "s")
     names = outputs.solved_columns(point) if weighted else OUTPUTS
     groups = []
     for idx, A, E, C, D in design_arrays(vehicle, front, front_params, rear, rear_params):
@@ -652,9 +982,6 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     rings = np.zeros(N)
     for idx, *_, st, dec, rg in groups:
         stable[idx], decay[idx], rings[idx] = st, dec, rg
-    # a decay beyond MAX_DECAY_TIME matters only when the run's length follows the decay
-    slow = stable & (decay > MAX_DECAY_TIME) & (isinstance(duration, str))
-    live = stable & ~slow
     width = sum(len(g[0]) * (2 * g[1].shape[1] + len(names)) for g in groups)
     fastest = float(rings[stable].max()) if stable.any() else 0.0
     if ring_at is not None:
@@ -665,17 +992,32 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
             raise ValueError(f"ring must be at least the batch's fastest ringing |lambda|, "
                              f"{fastest:.6g} 1/s, got {ring_at!r}")
         fastest = ring_at
-    grid = event_grid(event, speed, vehicle.wheelbase, duration=duration,
-                      decay=float(decay[live].max()) if live.any() else 0.0,
-                      ring=fastest, step=step, coarse=coarse, width=width)
+    if isinstance(duration, str) or window is None:
+        length = duration
+    else:
+        length = _positive("duration", duration, "s")
+        if window > length * (1 + 1e-12):
+            raise ValueError(f"window must lie within the run: at most duration = "
+                             f"{length:g} s, got {window!r}")
+    tail = min(float(decay[stable].max()), MAX_DECAY_TIME) if stable.any() else 0.0
+    grid = event_grid(event, speed, vehicle.wheelbase, duration=length, decay=tail,
+                      ring=fastest, step=step, coarse=coarse, width=width, at_least=window)
+    end = grid.times[-1] if window is None else window
     values = np.full((N, len(names), grid.times.size), np.nan)
+    extrema = np.full((N, len(names), 2), np.nan)
+    at_end = np.full((N, len(names)), np.nan)
     for idx, A, E, C, D, st, *_ in groups:
         if st.any():
-            values[idx[st]] = simulate_event(A[st], E[st], C[st], D[st], grid)
-    status = tuple("unstable" if not s else "slow" if w else "ok"
-                   for s, w in zip(stable, slow))
+            args = (A[st], E[st], C[st], D[st], grid)
+            Y, run = _simulate(*args)
+            kw, part, slope, last = _window_end(*args, run, end)
+            values[idx[st]] = Y
+            extrema[idx[st]] = _extrema(*args, run, Y, kw, part, slope, last)
+            at_end[idx[st]] = last
+    status = tuple("ok" if s else "unstable" for s in stable)
     return EventBatch(times=grid.times, outputs=names, values=values, status=status,
-                      decay_time=decay, grid=grid)
+                      decay_time=decay, grid=grid, window=window, extrema=extrema,
+                      at_window=at_end)
 
 
 @dataclass(frozen=True, eq=False)
@@ -712,8 +1054,8 @@ class EventResponse:
 
 def event_response(vehicle: HalfCar, front: Strut, rear: Strut, event: RoadEvent,
                    speed: float, *, weighted: bool = False, point: float | None = None,
-                   duration: float | str = "auto", step: float | None = None,
-                   ring: float | None = None) -> EventResponse:
+                   duration: float | str = "auto", window: float | None = None,
+                   step: float | None = None, ring: float | None = None) -> EventResponse:
     """Exact time response of one design to a road event.
 
     Parameters
@@ -732,6 +1074,8 @@ def event_response(vehicle: HalfCar, front: Strut, rear: Strut, event: RoadEvent
         Body point ahead of the CG, m, for ``point_acc_wk`` (implies ``weighted``).
     duration : "auto" or float
         Length of the run, s; ``"auto"`` until the response has decayed (module docstring).
+    window : float, optional
+        End of the measurement period, s (:func:`event_response_batch`).
     step : float, optional
         Fine step, s; default by the rule of :func:`event_grid`.
     ring : float, optional
@@ -749,8 +1093,7 @@ def event_response(vehicle: HalfCar, front: Strut, rear: Strut, event: RoadEvent
     ValueError
         For bad values, or a run beyond :data:`MAX_STEPS` or :data:`MAX_MEMORY`.
     UnstableDesignError
-        If the design's response does not decay (:func:`lti.norm.diagnose` says why) or
-        decays slower than :data:`MAX_DECAY_TIME`.
+        If the design's response does not decay (:func:`lti.norm.diagnose` says why).
 
     Examples
     --------
@@ -768,14 +1111,155 @@ def event_response(vehicle: HalfCar, front: Strut, rear: Strut, event: RoadEvent
             raise TypeError(f"{axle} must be a Strut, got {s!r}"[:300])
     b = event_response_batch(vehicle, front.network, front.vector, rear.network, rear.vector,
                              event, speed, weighted=weighted, point=point, duration=duration,
-                             step=step, ring=ring)
+                             window=window, step=step, ring=ring)
     if b.status[0] == "unstable":
         raise UnstableDesignError(f"the design's response to the event does not decay: "
                                   f"{diagnose(vehicle, front, rear)}")
-    if b.status[0] == "slow":
-        raise UnstableDesignError(
-            f"the design's response decays too slowly: it needs {b.decay_time[0]:.3g} s after "
-            f"the event to fall to DECAY_FRACTION = {DECAY_FRACTION:g}; at most "
-            f"MAX_DECAY_TIME = {MAX_DECAY_TIME:g} s")
     outputs = MappingProxyType({n: b.values[0, i] for i, n in enumerate(b.outputs)})
     return EventResponse(times=b.times, outputs=outputs, units=b.units, batch=b)
+
+
+def measurement_period(vehicle: HalfCar, event: RoadEvent, speed: float) -> float:
+    """The measurement period of an event's metrics, s: the same for every design.
+
+    From the front wheel meeting the event (t = 0) until ``MIN_TAIL`` after the rear wheel
+    has left it, or until S0 (Table 3 values, on this car) has decayed to
+    :data:`DECAY_FRACTION` if that is later: ``L/u + T_e + max(MIN_TAIL, ln(1 /
+    DECAY_FRACTION) / s_S0)``, ``-s_S0`` the real part of S0's slowest eigenvalue.  Only
+    the event, the speed and the car enter, never the designs compared, so a design's
+    metrics do not depend on what it is compared with (module docstring).
+
+    Parameters
+    ----------
+    vehicle : HalfCar
+        The car.
+    event : RoadEvent
+        The road event.
+    speed : float
+        m/s, positive.
+
+    Returns
+    -------
+    float
+        s.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For a vehicle or event of the wrong kind, or a speed that is not positive.
+
+    Examples
+    --------
+    >>> from lti import Bump, HalfCar
+    >>> round(measurement_period(HalfCar(), Bump(0.05, 0.5), 10.0), 3)
+    2.783
+    """
+    from .presets import LAYOUTS  # lazy: presets import the network parser
+
+    if not isinstance(vehicle, HalfCar):
+        raise TypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
+    if not isinstance(event, RoadEvent):
+        raise TypeError(f"event must be a RoadEvent (Bump, Step, ... of lti.events), got "
+                        f"{event!r}"[:300])
+    speed = _positive("speed", speed, "m/s")
+    s0 = LAYOUTS["S0"]
+    (_, A, *_), = design_arrays(vehicle, s0.network, s0.front.vector[None], s0.network,
+                                s0.rear.vector[None])
+    decay = float(mode_summary(A)[1][0])
+    return event.duration(speed) + vehicle.wheelbase / speed + max(MIN_TAIL, decay)
+
+
+def grid_rings(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
+               rear: Network | str, rear_params: npt.ArrayLike, *, weighted: bool = False,
+               point: float | None = None) -> np.ndarray:
+    """The ``ring`` of each design's own grid: its :func:`ring_rates` rounded up to 2^k.
+
+    1/s; 0 for a design that does not ring, nan for an unstable one.  Designs of equal
+    grid ring share one grid (:func:`event_runs`), and a design's grid depends on the
+    design alone.
+
+    Parameters
+    ----------
+    vehicle : HalfCar
+        The car.
+    front, rear : Network or str
+        The networks of the front and the rear struts.
+    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
+        Element values (N/m, N s/m, kg), as for :func:`lti.norm.rms_batch`.
+    weighted : bool
+        Include the ISO 2631-1 weighting filters' modes.
+    point : float, optional
+        Body point ahead of the CG, m (implies ``weighted``).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        1/s.
+    """
+    rates = ring_rates(vehicle, front, front_params, rear, rear_params, weighted=weighted,
+                       point=point)
+    out = np.full(rates.shape, np.nan)
+    live = np.isfinite(rates) & (rates > 0)
+    out[live] = 2.0 ** np.ceil(np.log2(rates[live]))
+    out[rates == 0] = 0.0
+    return out
+
+
+def event_runs(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
+               rear: Network | str, rear_params: npt.ArrayLike, event: RoadEvent,
+               speed: float, *, window: float, duration: float | str = "auto",
+               weighted: bool = False,
+               point: float | None = None) -> list[tuple[np.ndarray, EventBatch]]:
+    """Every design on its own grid (:func:`grid_rings`), measured over one window.
+
+    The one computation behind the ``event`` command and the event outputs of
+    :class:`lti.problem.DesignProblem` (``check``, ``optimize``): a design's metrics depend
+    on the design, the car, the event, the speed and the window alone, never on the other
+    designs run with it (the samples in ``[0, window]`` do not depend on how far the run
+    goes on).
+
+    Parameters
+    ----------
+    vehicle : HalfCar
+        The car.
+    front, rear : Network or str
+        The networks of the front and the rear struts.
+    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
+        Element values (N/m, N s/m, kg), as for :func:`lti.norm.rms_batch`.
+    event : RoadEvent
+        The road event (:mod:`lti.events`).
+    speed : float
+        Vehicle speed, m/s.
+    window : float
+        End of the measurement period, s (:func:`measurement_period` for a comparison).
+    duration : "auto" or float, default "auto"
+        Length of the runs, s, at least ``window``; ``"auto"``: until the designs of a
+        grid have decayed (at most :data:`MAX_DECAY_TIME` after the event).
+    weighted : bool
+        Append the ISO 2631-1 weighted accelerations.
+    point : float, optional
+        Body point ahead of the CG, m, for ``point_acc_wk`` (implies ``weighted``).
+
+    Returns
+    -------
+    list of (ndarray, EventBatch)
+        The designs (indices into the batch) of each grid, and their run.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As for :func:`event_response_batch`.
+    """
+    rings = grid_rings(vehicle, front, front_params, rear, rear_params, weighted=weighted,
+                       point=point)
+    fp = np.atleast_2d(np.asarray(front_params, dtype=float))
+    rp = np.atleast_2d(np.asarray(rear_params, dtype=float))
+    key = np.where(np.isnan(rings), -1.0, rings)
+    out = []
+    for k in np.unique(key):
+        idx = np.flatnonzero(key == k)
+        out.append((idx, event_response_batch(
+            vehicle, front, fp[idx], rear, rp[idx], event, speed, weighted=weighted,
+            point=point, duration=duration, window=window,
+            ring=None if k < 0 else float(k))))
+    return out

@@ -176,6 +176,12 @@ class FluidEventBatch(EventBatch):
         The force laws of the contact ports (tyre and bump stops) of the run.
     estimate : lti.budget.Estimate
         The wall time estimated before the run went on.
+    window : float, optional
+        End of the measurement period of the metrics, s (None: the run's end).
+    extrema : None
+        The samples' extrema are taken (the scheme is not exact between samples).
+    at_window : None
+        The outputs at ``window`` are interpolated linearly between samples.
     """
 
     flights: tuple
@@ -331,6 +337,7 @@ def _check_progress(progress) -> None:
 def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Strut, Strut, object]],
                            event: RoadEvent, speed: float, *, weighted: bool = False,
                            point: float | None = None, duration: float | str = "auto",
+                           window: float | None = None,
                            dt: float | None = None, unilateral: bool = True,
                            travel_limit: float | None = None,
                            bump_stop_stiffness: float = DEFAULT_BUMP_STOP_STIFFNESS,
@@ -356,6 +363,10 @@ def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Strut, Stru
         Body point ``x`` m ahead of the CG for ``point_acc_wk`` (implies ``weighted``).
     duration : "auto" or float, default "auto"
         Run length, s; ``"auto"`` until the slowest mode has decayed (module docstring).
+    window : float, optional
+        End of the measurement period of the metrics, s
+        (:attr:`lti.transient.EventBatch.window`; at most the run's length); default the
+        run's end.
     dt : float, optional
         Largest step, s; default :data:`EVENT_STEP_MAX` (the fine step on the event follows
         the input rule and may be shorter; :data:`lti.transient.STEP_MAX` bounds every
@@ -392,7 +403,8 @@ def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Strut, Stru
         :data:`lti.budget.MAX_SECONDS`.
     """
     return _batch(vehicle, designs, event, speed, weighted=weighted, point=point,
-                  duration=duration, dt=dt, unilateral=unilateral, travel_limit=travel_limit,
+                  duration=duration, window=window, dt=dt, unilateral=unilateral,
+                  travel_limit=travel_limit,
                   bump_stop_stiffness=bump_stop_stiffness, veps=veps, force=force,
                   progress=progress, single=False)
 
@@ -447,8 +459,8 @@ def _summaries(run: EventRun, names, law: ContactLaw) -> dict:
     return out
 
 
-def _batch(vehicle, designs, event, speed, *, weighted, point, duration, dt, unilateral,
-           travel_limit, bump_stop_stiffness, veps, force, progress,
+def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window, dt,
+           unilateral, travel_limit, bump_stop_stiffness, veps, force, progress,
            single: bool) -> FluidEventBatch:
     """:func:`event_simulation_batch`; ``single`` refuses a design that is not ``"ok"``
     before integrating (:func:`event_simulation`)."""
@@ -464,6 +476,7 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, dt, uni
     dt = None if dt is None else positive_finite("dt", dt)
     law = _law(vehicle, unilateral, travel_limit, bump_stop_stiffness)
     veps = positive_finite("veps", veps)
+    window = None if window is None else positive_finite("window", window)
     _check_progress(progress)
     cases = [Case(f"design {i}", f, r, EVENT_ROAD, speed, fluid, vehicle, True)
              for i, (f, r, fluid) in enumerate(designs)]
@@ -475,6 +488,9 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, dt, uni
     width = sum(2 * systems[i].system.A.shape[0] + len(names) + 4 for i in live)
     grid = _grid(event, speed, vehicle, duration, dt, float(decay[ok].max()) if ok else 0.0,
                  float(ring[live].max()) if live else 0.0, max(width, 1))
+    if window is not None and window > grid.times[-1] * (1 + 1e-12):
+        raise ValueError(f"window must lie within the run: at most {grid.times[-1]:g} s, got "
+                         f"{window!r}")
     N, K = len(cases), grid.times.size
     values = np.full((N, len(names), K), np.nan)
     per: dict[str, Any] = {"flights": [()] * N, **{k: np.full((N, 2), np.nan) for k in
@@ -497,17 +513,21 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, dt, uni
                            landing_load=per["landing_load"],
                            bump_stop_force=per["bump_stop_force"],
                            bump_stop_time=per["bump_stop_time"], contact_gain=gains,
-                           explicit_gain=qgain, law=law, estimate=est)
+                           explicit_gain=qgain, law=law, estimate=est, window=window)
 
 
 def event_simulation(vehicle: HalfCar, front: Strut, rear: Strut, fluid: object, event: RoadEvent,
                      speed: float, *, weighted: bool = False, point: float | None = None,
-                     duration: float | str = "auto", dt: float | None = None,
+                     duration: float | str = "auto", window: float | None = None,
+                     dt: float | None = None,
                      unilateral: bool = True, travel_limit: float | None = None,
                      bump_stop_stiffness: float = DEFAULT_BUMP_STOP_STIFFNESS,
                      veps: float = DEFAULT_VEPS, force: bool = False,
                      progress: Callable[[int, int], object] | None = None) -> FluidEventResponse:
-    """Nonlinear time response of one design with fluid inerters to a road event.
+    """Nonlinear time response of one design to a road event (fluid inerters, if any).
+
+    A network without an inerter has no fluid device: only the one-sided tyre contact (and
+    the bump stops) are nonlinear.
 
     :func:`event_simulation_batch` with one design; the parameters are its parameters.
 
@@ -529,6 +549,8 @@ def event_simulation(vehicle: HalfCar, front: Strut, rear: Strut, fluid: object,
         Body point, m ahead of the CG, for ``point_acc_wk`` (implies ``weighted``).
     duration : "auto" or float, default "auto"
         Run length, s.
+    window : float, optional
+        End of the measurement period of the metrics, s; default the run's end.
     dt : float, optional
         Largest step, s; default :data:`EVENT_STEP_MAX`.
     unilateral : bool, default True
@@ -575,7 +597,8 @@ def event_simulation(vehicle: HalfCar, front: Strut, rear: Strut, fluid: object,
     [('front', 0.04), ('rear', 0.052)]
     """
     b = _batch(vehicle, [(front, rear, fluid)], event, speed, weighted=weighted, point=point,
-               duration=duration, dt=dt, unilateral=unilateral, travel_limit=travel_limit,
+               duration=duration, window=window, dt=dt, unilateral=unilateral,
+               travel_limit=travel_limit,
                bump_stop_stiffness=bump_stop_stiffness, veps=veps, force=force,
                progress=progress, single=True)
     out = MappingProxyType({n: b.values[0, i] for i, n in enumerate(b.outputs)})

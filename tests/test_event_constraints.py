@@ -6,12 +6,14 @@ test_transient.py and test_event_metrics.py; here the plumbing and the invariant
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
 from conftest import run_cli
 
 from lti.events import Bump
+from lti.norm import design_arrays
 from lti.presets import LAYOUTS
 from lti.problem import Constraint, DesignProblem, EventCase
 from lti.transient import event_response
@@ -26,12 +28,20 @@ def _x(name):
     return np.concatenate([lay.front.vector, lay.rear.vector])
 
 
-def test_the_window_is_s0s_auto_window():
-    s0 = LAYOUTS["S0"]
-    auto = event_response(HalfCar(), s0.front, s0.rear, Bump(0.08, 3.7), 8.0).times[-1]
+def test_the_window_is_the_measurement_period_of_halfcar_event():
+    """S0's decay on the car: the rear wheel leaves the hump at (3.7 + L)/u, then S0's
+    slowest mode (numpy's eigenvalues) falls to 0.1 % in ln(1000)/s; S0's own automatic run
+    ends within a coarse step of it."""
+    s0, car = LAYOUTS["S0"], HalfCar()
+    (_, A, *_), = design_arrays(car, s0.network, s0.front.vector[None], s0.network,
+                                s0.rear.vector[None])
+    rate = -np.linalg.eigvals(A[0]).real.max()
+    window = (3.7 + car.wheelbase) / 8.0 + max(1.0, math.log(1e3) / rate)
     p = DesignProblem("S3b", events=(EventCase(Bump(0.08, 3.7), 8.0),),
                       objectives=("event_body_acc_wk_vdv",), constraints=())
-    assert p.events[0].duration == auto
+    assert p.events[0].duration == pytest.approx(window, rel=1e-12)
+    auto = event_response(car, s0.front, s0.rear, Bump(0.08, 3.7), 8.0)
+    assert 0 <= auto.times[-1] - window <= auto.coarse_step
     assert p.describe()["events"][0]["event"] == {"kind": "bump", "height": 0.08,
                                                  "length": 3.7}
     given = EventCase(Bump(0.08, 3.7), 8.0, duration=2.0)
@@ -61,15 +71,13 @@ def test_unload_ratio_is_the_lost_wheel_load_over_the_static_load(capsys):
     d = json.loads(out)
     vals = d["events"]["values"]
     car = HalfCar()
-    # `event` runs its designs on their common grid, the problem on the design's own grid
-    # (the ring rounded up to a power of two): peaks agree within the sampling bound of
-    # lti.transient, 1 - cos(pi / 64) = 0.12 %.
+    # one computation (issue 23, item 9): `event` and the problem agree to rounding
     for i, ax in enumerate(("front", "rear")):
         lost = max(-m[f"tire_load_{ax}"]["min"], 0.0)
         assert vals[f"event_unload_ratio_{ax}"]["design"] == pytest.approx(
-            lost / car.wheel_loads[i], rel=1.2e-3)
+            lost / car.wheel_loads[i], rel=1e-9)
         assert vals[f"event_compression_{ax}"]["design"] == pytest.approx(
-            m[f"travel_{ax}"]["compression"], rel=1.2e-3)
+            m[f"travel_{ax}"]["compression"], rel=1e-9)
     # S0 beside itself
     assert vals["event_body_acc_peak"]["design"] == vals["event_body_acc_peak"]["S0"]
 

@@ -171,9 +171,10 @@ def test_invalid_designs_get_inf_and_no_validity():
     lay = LAYOUTS["S1"]
     f = np.vstack([lay.front.vector] * 2)
     r = np.vstack([lay.rear.vector] * 2)
-    f[1, 2] = r[1, 2] = 1e-6
+    f[1, 2] = r[1, 2] = 1e-12  # no damping to speak of: no decay
     b = event_response_batch(V, lay.network, f, lay.network, r, Bump(0.01, 0.5), 10.0,
                              weighted=True)
+    assert b.status == ("ok", "unstable")
     m = event_metrics(b, V, travel_limit=0.2)
     assert m.valid.tolist() == [True, False] and m.linear_valid.tolist() == [True, False]
     for v in (m.peak, m.vdv, m.mtvv, m.compression, m.tire_load_min, m.settling_time):
@@ -250,3 +251,46 @@ def test_shock_measures_of_a_sine():
     spike = A * np.sin(2 * np.pi * f * t)
     spike[100_000] = 20 * A  # one shock: crest factor above 9
     assert shock_measures(t, spike)["additional_methods"]
+
+
+def test_crest_factor_is_taken_over_the_measurement_period():
+    """Issue 23, item 7: the crest factor, RMS and VDV are those of the window, whatever the
+    run's length: the record up to the window (plus its exact end value) run through the
+    plain functions of this module, which know nothing of windows."""
+    from lti.transient import measurement_period
+
+    lay, event, u = LAYOUTS["S3b"], Bump(0.05, 0.5), 10.0
+    T = measurement_period(V, event, u)
+    long = event_response_batch(V, lay.network, lay.front.vector, lay.network,
+                                lay.rear.vector, event, u, weighted=True, window=T)
+    assert long.times[-1] > 10 * T  # S3b's run goes on for ~47 s: it rings
+    m = event_metrics(long, V)
+    assert m.window == T
+    k = long.outputs.index("body_acc_wk")
+    on = long.times <= T
+    t = np.append(long.times[on], T)
+    a = np.append(long.values[0, k, on], long.at_window[0, k])
+    peak_w = max(-long.extrema[0, k, 0], long.extrema[0, k, 1])
+    rms = math.sqrt(np.trapezoid(a**2, t) / T)
+    assert m.crest[0, 0] == pytest.approx(peak_w / rms, rel=1e-12)
+    assert m.vdv[0, 0] == pytest.approx(float(vdv(t, a)), rel=1e-12)
+    assert m.crest[0, 0] < 9.0  # 6.3: over the whole 47 s run it was 25.6
+    whole = crest_factor(long.times, long.values[0, k])
+    assert whole > 20.0
+
+
+def test_after_window_is_the_ringing_left_out():
+    from lti.event_metrics import after_window
+
+    lay = LAYOUTS["S3b"]
+    b = event_response_batch(V, lay.network, lay.front.vector, lay.network, lay.rear.vector,
+                             Bump(0.05, 0.5), 10.0, window=2.0)
+    m = event_metrics(b, V)
+    later = b.times > 2.0
+    ratio = max(np.abs(b.output(n)[0, later]).max() / m.peak[0, m.outputs.index(n)]
+                for n in m.settle_outputs)
+    assert after_window(b, m)[0] == pytest.approx(ratio, rel=1e-12) and ratio > 0.01
+    short = event_response_batch(V, lay.network, lay.front.vector, lay.network,
+                                 lay.rear.vector, Bump(0.05, 0.5), 10.0, window=2.0,
+                                 duration=2.0)
+    assert after_window(short, event_metrics(short, V))[0] <= 1.0

@@ -271,6 +271,32 @@ def test_bump_stop_against_solve_ivp():
     assert m.bump_stop.all()
 
 
+def test_a_network_without_an_inerter_flies_like_the_reference():
+    """Issue 23, item 8: ``halfcar event --fluid`` simulates every design; a ``k | c`` strut
+    has no fluid device, only the one-sided tyre contact.  The reference with ``b = 0`` and
+    no fluid terms: outputs within 1e-3 of the peaks, the flights within 5e-5 s."""
+    car = LIGHT
+    front, rear = {"k": 17000.0, "c": 1500.0, "b": 0.0}, {"k": 22000.0, "c": 1500.0, "b": 0.0}
+    f = Strut("k | c", {"k": front["k"], "c": front["c"]})
+    r = Strut("k | c", {"k": rear["k"], "c": rear["c"]})
+    res = event_simulation(car, f, r, None, BUMP, SPEED, weighted=True, duration=0.7,
+                           window=0.65)
+    ref, crossings, W = _reference(car, front, rear, (0.0, 0.0, 0.0), SPEED, res.times)
+    for name in RAW:
+        assert _relative(res.outputs[name], ref[name]) < 1e-3, name
+    for wheel, name in enumerate(("front", "rear")):
+        mine = [fl for fl in res.flights if fl.wheel == name]
+        theirs = _reference_flights(crossings, W, res.times, ref, wheel)
+        assert len(mine) == len(theirs) >= 1
+        for fl, (t0, t1, _) in zip(mine, theirs):
+            assert abs(fl.lift_off - t0) < 5e-5
+            assert math.isinf(t1) or abs(fl.landing - t1) < 5e-5
+    m = fluid_event_metrics(res, car)
+    assert m.window == 0.65 and m.lift_off.all()
+    with pytest.raises(ValueError, match="window must lie within the run"):
+        event_simulation(car, f, r, None, BUMP, SPEED, duration=0.5, window=0.6)
+
+
 @pytest.mark.slow
 def test_contact_error_falls_as_the_step_squared():
     """Largest errors against the reference at steps of 2, 1 and 0.5 ms (measured 1.8e-3,

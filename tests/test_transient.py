@@ -19,9 +19,15 @@ References, each built without lti.transient's discretisation:
   numpy polynomials) to 1e-5 of its height.
 * ISO 2631-1 weightings: the steady-state amplitude of the weighted response to a sine
   against ``|W(j w)|`` of lti.weighting (Annex A factors), within the rule's 1e-4.
+* Peaks between samples (issue 23): the continuous response to the true road by DOP853
+  (rtol 1e-12) every 10 us, within 2e-5 of each output's range; the ramp's closed-form
+  overshoot, where the first-order hold is exact, to 1e-10.
+* The long tail of a lightly damped design: the free decay of its two slowest modes
+  (numpy's eigenvalues), fitted on 20-40 s, predicts its last 30 s to 1e-7 of the peak.
 
 Slow (``-m slow``): every layout S0-S3b and event kind against ``forced_response`` at h/8
-over the whole automatic run (worst of the 25 cases 2.7e-5 of the peak), and a 12-element
+over the whole automatic run (5 s for S2, S3 and S3b, which ring on for minutes; worst of
+the 25 cases 2.7e-5 of the peak), and a 12-element
 strut on the node-level route against the FFT convolution with ``tree_response``.
 """
 
@@ -42,11 +48,15 @@ from lti.norm import UnstableDesignError, design_arrays
 from lti.presets import LAYOUTS
 from lti.transient import (
     INPUT_TOL,
+    MAX_DECAY_TIME,
     MAX_STEPS,
     MIN_TAIL,
+    event_extrema,
     event_grid,
     event_response,
     event_response_batch,
+    event_runs,
+    measurement_period,
     mode_summary,
     simulate_event,
 )
@@ -279,15 +289,18 @@ def test_grid_covers_the_event_and_the_decay():
     assert set(r.outputs) == set(r.units) and r.units["tire_load_rear"] == "N"
 
 
-def test_batch_marks_unstable_and_slow_designs():
+def test_batch_marks_unstable_designs_and_runs_slow_ones_to_the_limit():
     lay = LAYOUTS["S1"]
     f = np.vstack([lay.front.vector] * 3)
     r = np.vstack([lay.rear.vector] * 3)
-    f[1, 2] = r[1, 2] = 1e-6  # dampers almost gone: decays far slower than allowed
-    b = event_response_batch(V, lay.network, f, lay.network, r, Bump(0.05, 0.5), 10.0)
-    assert b.status == ("ok", "slow", "ok")
+    f[1, 2] = r[1, 2] = 1e-6  # dampers almost gone: rings far longer than MAX_DECAY_TIME
+    b = event_response_batch(V, lay.network, f, lay.network, r, Bump(0.05, 0.5), 10.0,
+                             window=3.0)
+    assert b.status == ("ok", "ok", "ok")  # legal designs: their metrics are valid
     np.testing.assert_allclose(b.values[0], b.values[2])
     assert np.all(np.isfinite(b.values[1]))
+    assert b.times[-1] == pytest.approx(b.grid.event_end + MAX_DECAY_TIME, abs=0.011)
+    assert b.decayed.tolist() == [True, False, True]
     b = event_response_batch(V, "k", [[1e4], [2e4]], "k", [[1e4], [2e4]], Bump(0.05, 0.5), 10.0)
     assert b.status == ("unstable", "unstable") and np.isnan(b.values).all()
 
@@ -336,12 +349,44 @@ def test_step_limit_is_checked_before_integrating():
     assert "steps" in str(info.value)
 
 
-def test_single_design_refuses_a_too_slow_one_naming_the_limit():
-    lay = LAYOUTS["S1"]
-    f = Strut(lay.network, {**lay.front.as_dict(), "c": 1e-6})
-    r = Strut(lay.network, {**lay.rear.as_dict(), "c": 1e-6})
-    with pytest.raises(UnstableDesignError, match="MAX_DECAY_TIME = 120 s"):
-        event_response(V, f, r, Bump(0.05, 0.5), 10.0)
+#: The issue's lightly damped design (issue 23, item 6): its bounce mode has zeta 0.015.
+RINGER = ("k1 | (b - (k2 | c))", {"k1": 10000.0, "b": 300.0, "k2": 20000.0, "c": 1500.0},
+          {"k1": 12000.0, "b": 250.0, "k2": 15000.0, "c": 1400.0})
+
+
+def _ringer():
+    net, fv, rv = RINGER
+    return Strut(net, fv), Strut(net, rv)
+
+
+def test_a_lightly_damped_design_is_run_until_it_has_decayed():
+    """Refused before (decay beyond the old 120 s limit); now computed to the end of its
+    ringing.  The decay time and the slowest oscillation are the eigenvalues' (numpy here),
+    and the long tail is the free decay of the two slowest modes: fitted on 20-40 s, it
+    predicts the last 30 s of the run to 1e-7 of the run's peak."""
+    from lti.transient import slowest_ringing
+
+    f, r = _ringer()
+    res = event_response(V, f, r, Bump(0.05, 0.5), 10.0)
+    (_, A, *_), = design_arrays(V, f.network, f.vector[None], r.network, r.vector[None])
+    lam = np.linalg.eigvals(A[0])
+    slow = lam[np.argmax(lam.real)]
+    decay = math.log(1e3) / -slow.real
+    assert res.batch.decay_time[0] == pytest.approx(decay, rel=1e-9) and decay > 120.0
+    assert res.batch.decayed[0] and res.times[-1] >= res.batch.grid.event_end + decay
+    t_ring, omega, zeta = slowest_ringing(V, f.network, f.vector, r.network, r.vector)
+    assert t_ring[0] == pytest.approx(decay, rel=1e-9)
+    assert omega[0] == pytest.approx(abs(slow), rel=1e-9)
+    assert zeta[0] == pytest.approx(-slow.real / abs(slow), rel=1e-9) and zeta[0] < 0.02
+    pair = lam[np.argsort(-lam.real)[:4]]  # the two slowest pairs; the next decays at 3.8/s
+    t = res.times
+    fit, late = (t >= 20.0) & (t <= 40.0), t >= t[-1] - 30.0
+    modes = np.exp(np.outer(t, pair[pair.imag > 0]))
+    basis = np.column_stack([modes.real, modes.imag])
+    for name in ("travel_front", "body_acc"):
+        y = res.outputs[name]
+        coef = np.linalg.lstsq(basis[fit], y[fit], rcond=None)[0]
+        assert np.abs(basis[late] @ coef - y[late]).max() < 1e-7 * np.abs(y).max(), name
 
 
 def test_a_measured_profile_of_a_bump_responds_like_the_bump():
@@ -366,9 +411,12 @@ def test_a_measured_profile_of_a_bump_responds_like_the_bump():
                                       (Pothole(0.04, 0.3), 25.0), (HalfSine(0.05, 2.0), 5.0),
                                       (Ramp(0.1, 3.0), 8.0)])
 def test_every_layout_and_event_against_forced_response_over_the_whole_run(name, event, u):
+    """Over the automatic run; 5 s for S2 and S3, which ring on for minutes (their runs go
+    to MAX_DECAY_TIME, too long for the reference at h/8)."""
     lay = LAYOUTS[name]
+    a = mode_summary(_arrays(lay)[0])[1][0]
     b = event_response_batch(V, lay.network, lay.front.vector, lay.network, lay.rear.vector,
-                             event, u)
+                             event, u, duration="auto" if a < 15.0 else 5.0)
     A, E, C, D = _arrays(lay)
     h = b.grid.fine_step / 8
     t, y = _forced(A[0], E[0], C[0], D[0], event, u, h, b.times[-1])
@@ -423,3 +471,118 @@ def test_ring_rates_and_a_fixed_ring():
     with pytest.raises(ValueError, match="ring must be at least the batch's fastest"):
         event_response_batch(car, lay.network, lay.front.vector[None], lay.network,
                              lay.rear.vector[None], ev, 5.0, ring=rates[0] / 2)
+
+
+# -- peaks between samples, the measurement period, one computation (issue 23, items 7, 9) --
+
+def _continuous(A, E, C, D, event, u, t_end, dt=1e-5):
+    """The continuous response to the true road (not its first-order hold), by DOP853
+    (rtol 1e-12) restarted where a wheel's input changes form; outputs every ``dt``."""
+    from scipy.integrate import solve_ivp
+
+    x0 = event.extent[0]
+
+    def w(t):
+        return np.array([event.elevation(x0 + u * t), event.elevation(x0 + u * t - V.wheelbase)])
+
+    T_e, tau = event.duration(u), V.wheelbase / u
+    cuts = sorted({0.0, T_e, tau, tau + T_e, t_end})
+    cuts = [c for c in cuts if c <= t_end]
+    t = np.arange(0.0, t_end, dt)
+    ys, x = [], np.zeros(A.shape[0])
+    for a, b in zip(cuts, cuts[1:]):
+        sol = solve_ivp(lambda s, x: A @ x + E @ w(s), (a, b), x, method="DOP853",
+                        rtol=1e-12, atol=1e-14, dense_output=True)
+        sel = (t >= a) & (t < b)
+        ys.append(C @ sol.sol(t[sel]) + D @ w(t[sel]))
+        x = sol.y[:, -1]
+    return t, np.concatenate(ys, axis=1)
+
+
+def test_peaks_are_the_continuous_responses_to_1e_4():
+    """S3b on the issue's bump (issue 23, item 9): every output's smallest and largest value
+    over the measurement period against the continuous response to the true cosine bump
+    (DOP853, every 10 us): within 2e-5 of each output's range, where the sampled extremes
+    miss by up to 8e-4 (the coarse step samples a ringing peak within 0.12 %)."""
+    lay, event, u = LAYOUTS["S3b"], Bump(0.05, 0.5), 10.0
+    T = measurement_period(V, event, u)
+    b = event_response_batch(V, lay.network, lay.front.vector, lay.network, lay.rear.vector,
+                             event, u, window=T)
+    A, E, C, D = _arrays(lay)
+    t, y = _continuous(A[0], E[0], C[0], D[0], event, u, T)
+    span = y.max(axis=1) - y.min(axis=1)
+    ref = np.stack([y.min(axis=1), y.max(axis=1)], axis=1)
+    err = np.abs(b.extrema[0] - ref) / span[:, None]
+    assert err.max() < 2e-5, err
+    on = b.times <= T
+    sampled = np.stack([b.values[0][:, on].min(axis=1), b.values[0][:, on].max(axis=1)], 1)
+    assert (np.abs(sampled - ref) / span[:, None]).max() > 1e-4  # what the refinement adds
+    i = b.outputs.index("body_acc")
+    # the issue's sampled body peaks, 5.76719 (event) and 5.77154 (check), fall short of it
+    assert -b.extrema[0, i, 0] > 5.7716 and -ref[i, 0] == pytest.approx(5.771785, abs=1e-6)
+
+
+def test_peak_between_samples_is_exact_where_the_hold_is():
+    """A quarter car on a ramp whose kinks are samples: the first-order hold is the exact
+    response, so the refined overshoot equals the closed form's (1e-10), while the coarse
+    samples miss it by far more."""
+    from scipy.optimize import minimize_scalar
+
+    A, E, C, D = _quarter(1)
+    event, u = Ramp(0.1, 0.5), 5.0
+    grid = _grid_and_response(A, event, u, 2.8, 3.0)
+    ext, end = event_extrema(A, E, C, D, grid, window=2.9)
+    T = 0.5 / u
+    t = np.linspace(0.0, 2.9, 290001)
+    x = _ramp_closed_form(t, 0.1, T)
+    k = np.argmax(x)
+    opt = minimize_scalar(lambda s: -_ramp_closed_form(np.array([s]), 0.1, T)[0],
+                          bounds=(t[k - 1], t[k + 1]), method="bounded",
+                          options={"xatol": 1e-12})
+    assert ext[0, 0, 1] == pytest.approx(-opt.fun, rel=1e-10)
+    y = simulate_event(A, E, C, D, grid)[0]
+    assert -opt.fun - y[0, grid.times <= 2.9].max() > 1e-7
+    assert end[0, 0] == pytest.approx(_ramp_closed_form(np.array([2.9]), 0.1, T)[0],
+                                      abs=1e-13)
+    with pytest.raises(ValueError, match="window must lie within the grid"):
+        event_extrema(A, E, C, D, grid, window=10.0)
+
+
+def test_measurement_period_is_s0s_decay_from_its_eigenvalues():
+    event, u = Bump(0.05, 0.5), 10.0
+    s0 = LAYOUTS["S0"]
+    A = _arrays(s0)[0][0]
+    s = -np.linalg.eigvals(A).real.max()
+    expected = (0.5 + V.wheelbase) / u + max(MIN_TAIL, math.log(1e3) / s)
+    assert measurement_period(V, event, u) == pytest.approx(expected, rel=1e-12)
+    assert measurement_period(V, event, u) == pytest.approx(2.78323, abs=1e-5)
+    fast = Bump(0.05, 0.5)  # at 40 m/s S0 has decayed long before: the 1 s tail rules
+    assert measurement_period(V, fast, 40.0) > (0.5 + V.wheelbase) / 40.0 + MIN_TAIL - 1e-12
+
+
+def test_a_designs_numbers_depend_on_nothing_but_the_design():
+    """event_runs: S3b's metrics are the same alone, beside a lightly damped design (whose
+    ringing makes the run ~40 times longer), and over a run that stops with the window."""
+    from lti.event_metrics import runs_metrics
+
+    lay, event, u = LAYOUTS["S3b"], Bump(0.05, 0.5), 10.0
+    T = measurement_period(V, event, u)
+    x = np.concatenate([lay.front.vector, lay.rear.vector])
+    other = x.copy()
+    other[[3, 7]] = 30.0  # the series damper of both struts almost gone
+    fp, rp = np.vstack([x[:4], other[:4]]), np.vstack([x[4:], other[4:]])
+    runs = {"alone": event_runs(V, lay.network, x[None, :4], lay.network, x[None, 4:], event,
+                                u, window=T, weighted=True),
+            "pair": event_runs(V, lay.network, fp, lay.network, rp, event, u, window=T,
+                               weighted=True),
+            "short": event_runs(V, lay.network, x[None, :4], lay.network, x[None, 4:], event,
+                                u, window=T, duration=T, weighted=True)}
+    lengths = {k: max(b.times[-1] for _, b in v) for k, v in runs.items()}
+    assert lengths["pair"] > 10 * lengths["short"]
+    m = {k: runs_metrics(v, V) for k, v in runs.items()}
+    for f in ("peak", "peak_to_peak", "vdv", "mtvv", "crest", "compression", "extension",
+              "tire_load_min", "tire_load_max", "settling_time"):
+        ref = getattr(m["alone"], f)[0]
+        for k in ("pair", "short"):
+            np.testing.assert_allclose(getattr(m[k], f)[0], ref, rtol=1e-9, err_msg=(k, f))
+    assert m["alone"].window == m["pair"].window == T
