@@ -100,8 +100,9 @@ def print_events(a: Assessment) -> None:
     """The event outputs of the design beside S0's."""
     if not a.events:
         return
-    print(f"road events ({len(a.events)}; the worst over them; each over a window of "
-          + ", ".join(f"{e.duration:.3g} s" for e in a.events) + "):")
+    print(f"road events ({len(a.events)}; the worst over them; each over its measurement "
+          "period, as halfcar event: 0 to "
+          + ", ".join(f"{e.duration:.4g} s" for e in a.events) + "):")
     for name in outputs.names(("event",), 0.0):
         if name not in a.event_values:
             continue

@@ -287,7 +287,14 @@ def _event(sub) -> None:
     e.add_argument("--front", default="", action=Once, help="front values of an expression "
                    "(or overrides of a single preset's), e.g. k=10000,c=1500,b=300")
     e.add_argument("--rear", default="", action=Once, help="rear values, same form")
-    add_vehicle_args(e)
+    from .common import STIFFNESS, Repeat  # lazy: event's own repeatable --vehicle, local
+
+    e.add_argument("--vehicle", default=None, action=Repeat, metavar="FILE.toml",
+                   help="vehicle file with a [vehicle] table (see `halfcar vehicle`); repeat "
+                        "it to compare cars: one row per design and car; default: the "
+                        "paper's Table 2 car")
+    e.add_argument("--kt", type=STIFFNESS, default=None, action=Once,
+                   help="tyre stiffness of both wheels, N/m (overrides the vehicle's)")
     e.add_argument("--event", required=True, action=Once, metavar="SPEC", help=EVENT_HELP)
     e.add_argument("--speed", type=SPEED, default=10.0, action=Once,
                    help="speed, m/s, or with a unit: 30km/h")
@@ -300,8 +307,10 @@ def _event(sub) -> None:
                    help="strut compression at the bump stop, m (flags contact; with --fluid "
                         "a stiff stop is simulated)")
     e.add_argument("--duration", default="auto", action=Once,
-                   help="simulated time, s, or auto: until the slowest mode has decayed to "
-                        "0.1 %% after the rear wheel left the event")
+                   help="measurement period of the metrics, s from the front wheel meeting "
+                        "the event, the same for every design; auto: until S0 has decayed "
+                        "to 0.1 %% (at least 1 s after the rear wheel left the event), as "
+                        "check --event")
     e.add_argument("--plot", default=None, action=Once, metavar="FILE.png",
                    help="time histories of every design on shared axes")
     e.add_argument("--csv", default=None, action=Once, metavar="FILE.csv",
