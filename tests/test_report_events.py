@@ -6,6 +6,8 @@ import pytest
 
 from lti.app.reports import events as report
 from lti.events import Bump
+from lti.transient import measurement_period
+from lti.vehicle import HalfCar
 
 
 @pytest.fixture
@@ -16,9 +18,10 @@ def small(monkeypatch):
 
 def test_report_rows_and_files(small, tmp_path):
     rows = report.compute(tmp_path / "missing.csv")  # no ranking: the layouts only
-    assert [(r.design, r.model) for r in rows] == [("S0", "ideal"), ("S1", "ideal"),
-                                                    ("S1", "fluid")]
-    s1_ideal, s1_fluid = rows[1], rows[2]
+    # every design also simulated: S0 has no inerter, so the contact alone (issue 23, item 8)
+    assert [(r.design, r.model) for r in rows] == [("S0", "ideal"), ("S0", "contact"),
+                                                    ("S1", "ideal"), ("S1", "fluid")]
+    s1_ideal, s1_fluid = rows[2], rows[3]
     # A 20 mm joint keeps the wheels on the road, so the fluid run never flies ...
     assert s1_fluid.air_time == (0.0, 0.0) and not any(s1_fluid.lift_off)
     # ... and the smallest wheel load is positive and below the static load (Table 2 car:
@@ -27,6 +30,12 @@ def test_report_rows_and_files(small, tmp_path):
     report.build(tmp_path, rows)
     text = (tmp_path / "events.md").read_text()
     assert "joint 20 mm at 15 m/s" in text and (tmp_path / "events.png").stat().st_size > 0
+    # the event's size in the text, so its numbers can be reproduced (issue 23, item 15)
+    assert "a cosine bump 20 mm high, 0.3 m long" in text
+    assert "`--event bump:height=0.02,length=0.3 --speed 15`" in text
+    window = measurement_period(HalfCar(), Bump(0.02, 0.3), 15.0)
+    assert f"measurement period 0 to {window:.3g} s" in text
+    assert all(r.window == window for r in rows)
     assert "e-13" not in text  # round-off wheel loads print as whole newtons
 
 
@@ -49,3 +58,10 @@ def test_newtons_round_off():
     assert report._newtons(-4.547e-13) == "0"
     assert report._newtons(float("nan")) == "-"
     assert report._newtons(-7042.4) == "-7042"
+
+
+def test_the_report_states_every_events_length():
+    text = " ".join(report.describe_event(e) for _, e, _ in report.CASES)
+    assert "a cosine bump 80 mm high, 0.5 m long" in text
+    assert "a cosine pothole 50 mm deep, 0.6 m long" in text
+    assert "a cosine bump 20 mm high, 0.3 m long" in text

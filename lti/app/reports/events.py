@@ -1,13 +1,16 @@
 """``make events``: bumps and potholes, ideal and fluid inerters -> ``reports/events.md``.
 
 S0-S3b with their Table 3 values and the best feasible catalogue network (read from
-``reports/catalogue_ranking.csv`` when present, else the issue's known best) meet a cosine
-speed bump (80 mm high, 0.5 m long) at 5, 10 and 20 m/s, a pothole (50 mm deep, 0.6 m
-long) at 15 m/s and a road joint (20 mm, 0.3 m) at 15 m/s.  Ideal inerters by the exact
-transient of :mod:`lti.transient`; fluid
-inerters (eqs 14, 21 from each inerter's b, f0 = 30 N) by the nonlinear simulator of
-:mod:`nonlinear.events` with a unilateral tyre contact, over the same time window.
-Metrics by :mod:`lti.event_metrics`.  Every number is computed here.
+``reports/catalogue_ranking.csv`` when present) meet a cosine speed bump (80 mm high,
+0.5 m long) at 5, 10 and 20 m/s, a cosine pothole (50 mm deep, 0.6 m long) at 15 m/s and a
+road joint (a cosine bump 20 mm high, 0.3 m long) at 15 m/s.  The computation of
+``halfcar event ... --fluid geometry``: ideal inerters by the exact transient of
+:mod:`lti.transient` (:func:`lti.transient.event_runs`, peaks of the continuous response),
+every design also by the nonlinear simulator of :mod:`nonlinear.events` with a one-sided
+tyre contact (fluid inerters from each inerter's b, eqs 14, 21, f0 = 30 N; a design without
+an inerter by the contact alone), all over the event's measurement period
+(:func:`lti.transient.measurement_period`).  Metrics by :mod:`lti.event_metrics`.  Every
+number is computed here.
 """
 
 from __future__ import annotations
@@ -18,11 +21,11 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from lti.event_metrics import event_metrics
-from lti.events import Bump, Pothole
+from lti.event_metrics import runs_metrics
+from lti.events import Bump, Pothole, RoadEvent
 from lti.network import Strut
 from lti.presets import LAYOUTS
-from lti.transient import event_response
+from lti.transient import event_runs, measurement_period
 from lti.vehicle import HalfCar
 from nonlinear.events import event_simulation, fluid_event_metrics
 from nonlinear.fluid_inerter import fluid_for
@@ -30,7 +33,7 @@ from nonlinear.fluid_inerter import fluid_for
 from .markdown import code, md_table, pct
 from .output import save_figure, start, write_report
 
-__all__ = ["CASES", "compute", "build", "main"]
+__all__ = ["CASES", "compute", "build", "main", "describe_event", "event_spec"]
 
 #: (label, event, speed m/s).
 CASES = (("bump 80 mm at 5 m/s", Bump(0.08, 0.5), 5.0),
@@ -56,6 +59,7 @@ class Row:
     lift_off: tuple
     air_time: tuple
     settling: float
+    window: float
 
 
 def _best_network(ranking: Path) -> tuple[str, Strut, Strut] | None:
@@ -84,11 +88,28 @@ def _row(case, design, model, m, air=(0.0, 0.0)) -> Row:
     return Row(case, design, model, float(m.peak[0, m.outputs.index("body_acc")]),
                float(m.vdv[0, k]), float(m.mtvv[0, k]), tuple(m.compression[0]),
                tuple(m.static_wheel_load + m.tire_load_min[0]), tuple(m.lift_off[0]),
-               tuple(air), float(m.settling_time[0]))
+               tuple(air), float(m.settling_time[0]), float(m.window))
+
+
+def describe_event(event: RoadEvent) -> str:
+    """``"a cosine bump 80 mm high, 0.5 m long"``: the event's shape and size in words."""
+    if isinstance(event, Pothole):
+        return f"a cosine pothole {event.depth * 1e3:g} mm deep, {event.length:g} m long"
+    if isinstance(event, Bump):
+        return f"a cosine bump {event.height * 1e3:g} mm high, {event.length:g} m long"
+    return repr(event)
+
+
+def event_spec(event: RoadEvent) -> str:
+    """The ``--event`` text of a bump or a pothole (m)."""
+    if isinstance(event, Pothole):
+        return f"pothole:depth={event.depth:g},length={event.length:g}"
+    return f"bump:height={event.height:g},length={event.length:g}"
 
 
 def compute(ranking: Path = Path("reports/catalogue_ranking.csv")) -> list[Row]:
-    """Every design on every event, ideal and (with an inerter) fluid."""
+    """Every design on every event: linear (ideal), and simulated (fluid, or contact for a
+    design without an inerter), over the event's measurement period."""
     car = HalfCar()
     designs = [(n, LAYOUTS[n].front, LAYOUTS[n].rear) for n in LAYOUT_NAMES]
     best = _best_network(ranking)
@@ -96,14 +117,17 @@ def compute(ranking: Path = Path("reports/catalogue_ranking.csv")) -> list[Row]:
         designs.append(best)
     rows = []
     for label, event, speed in CASES:
+        window = measurement_period(car, event, speed)
         for name, f, r in designs:
-            ideal = event_response(car, f, r, event, speed, weighted=True, duration=8.0)
-            rows.append(_row(label, name, "ideal", event_metrics(ideal, car)))
-            if f.network.inerters:
-                res = event_simulation(car, f, r, fluid_for(f, r, "geometry"), event, speed,
-                                       weighted=True, duration=float(ideal.times[-1]))
-                rows.append(_row(label, name, "fluid", fluid_event_metrics(res, car),
-                                 res.air_time))
+            runs = event_runs(car, f.network, f.vector[None], r.network, r.vector[None],
+                              event, speed, window=window, duration=window, weighted=True)
+            rows.append(_row(label, name, "ideal", runs_metrics(runs, car)))
+            has = bool(f.network.inerters or r.network.inerters)
+            res = event_simulation(car, f, r, fluid_for(f, r, "geometry") if has else None,
+                                   event, speed, weighted=True, duration=window,
+                                   window=window)
+            rows.append(_row(label, name, "fluid" if has else "contact",
+                             fluid_event_metrics(res, car), res.air_time))
     return rows
 
 
@@ -122,21 +146,33 @@ def build(out: Path, rows: list[Row]) -> None:
     lines = ["# Bumps and potholes: exact transients, ideal and fluid inerters", "",
              "Generated by `make events` (`python -m lti.app.reports.events`). Table 2 car, "
              "tyre 200 kN/m; each design with its Table 3 values (the best feasible "
-             "catalogue network with its tuned values). `ideal`: the exact first-order-hold "
-             "response of the linear model (`lti.transient`); `fluid`: the nonlinear "
-             "simulator (`nonlinear.events`), fluid inerters from each inerter's b (eqs 14, "
-             "21), f0 = 30 N, unilateral tyre contact (a wheel that leaves the road flies "
-             "until it lands). Runs of 8 s. VDV and MTVV (1 s window) of the Wk-weighted "
+             "catalogue network with its tuned values). The events: " + _events_text()
+             + ". `ideal`: the exact first-order-hold "
+             "response of the linear model (`lti.transient`), peaks of the continuous "
+             "response; `fluid`: the nonlinear simulator (`nonlinear.events`), fluid inerters "
+             "from each inerter's b (eqs 14, 21), f0 = 30 N, one-sided tyre contact (a wheel "
+             "that leaves the road flies until it lands); `contact`: the same simulator for "
+             "a design without an inerter (S0): no fluid device, the one-sided contact alone. "
+             "Every number is taken over the event's measurement period, from the front wheel "
+             "meeting the event until S0 has decayed to 0.1 % (at least 1 s after the rear "
+             "wheel has left it; `lti.transient.measurement_period`), the same for every "
+             "design: the window of each heading. VDV and MTVV (1 s window) of the Wk-weighted "
              "body acceleration at the CG (ISO 2631-1 clause 6.3); compression of the "
              "front / rear strut from the static position; smallest wheel load "
              "(static + dynamic; below 0 the linear model has a wheel pulling on the road, "
-             "which the simulation replaces by a flight).", ""]
-    for label, *_ in CASES:
-        lines += [f"## {label}", ""]
+             "which the simulation replaces by a flight). Each table is "
+             "`halfcar event --layout S0,S1,S2,S3,S3b --event SPEC --speed U --fluid "
+             "geometry` (`--json` for every digit).", ""]
+    for label, event, speed in CASES:
+        window = next(r.window for r in rows if r.case == label)
+        lines += [f"## {label}", "",
+                  f"{describe_event(event)[0].upper()}{describe_event(event)[1:]}, at "
+                  f"{speed:g} m/s; measurement period 0 to {window:.3g} s "
+                  f"(`--event {event_spec(event)} --speed {speed:g}`).", ""]
         body = []
         for r in (x for x in rows if x.case == label):
             lift = "/".join("yes" if v else "no" for v in r.lift_off)
-            air = "/".join(f"{t * 1e3:.0f}" for t in r.air_time) if r.model == "fluid" else "-"
+            air = "/".join(f"{t * 1e3:.0f}" for t in r.air_time) if r.model != "ideal" else "-"
             body.append([code(r.design) if r.design.startswith("best") else r.design, r.model,
                          _fmt(r.body_peak), _fmt(r.vdv), _fmt(r.mtvv),
                          "/".join(_fmt(c, 1e3, ".3g") for c in r.compression),
@@ -149,6 +185,18 @@ def build(out: Path, rows: list[Row]) -> None:
     lines += _findings(rows) + ["![event metrics](events.png)", ""]
     write_report(out / "events.md", "\n".join(lines) + "\n")
     _figure(out, rows)
+
+
+def _events_text() -> str:
+    """``the bump: a cosine bump 80 mm high, 0.5 m long (at 5, 10 and 20 m/s); ...``."""
+    seen: dict = {}
+    for label, event, speed in CASES:
+        seen.setdefault(event, (label.split()[0], []))[1].append(f"{speed:g}")
+    parts = []
+    for event, (name, speeds) in seen.items():
+        at = ", ".join(speeds[:-1]) + " and " + speeds[-1] if len(speeds) > 1 else speeds[0]
+        parts.append(f"the {name}: {describe_event(event)} (at {at} m/s)")
+    return "; ".join(parts)
 
 
 def _findings(rows: list[Row]) -> list[str]:
@@ -187,24 +235,28 @@ def _figure(out: Path, rows: list[Row]) -> None:
     designs = list(dict.fromkeys(r.design for r in rows))
     width = 0.8 / (2 * len(designs))
     for k, design in enumerate(designs):
-        for j, model in enumerate(("ideal", "fluid")):
+        for j, sim in enumerate((False, True)):
             vals = [next((r for r in rows if r.case == c and r.design == design
-                          and r.model == model), None) for c in labels]
+                          and (r.model != "ideal") == sim), None) for c in labels]
             if all(v is None for v in vals):
                 continue
+            model = next(v.model for v in vals if v is not None)
             x = [i + (2 * k + j) * width for i in range(len(labels))]
             for ax, attr in zip(axes, ("vdv", "body_peak")):
                 ax.bar(x, [getattr(v, attr) if v else 0 for v in vals], width,
-                       label=f"{design[:24]} ({model})", hatch="//" if model == "fluid" else "")
+                       color=f"C{k % 10}", edgecolor="k" if sim else None, lw=0.3,
+                       label=f"{design[:24]} ({model})", hatch="//" if sim else "")
     for ax, title, unit in zip(axes, ("VDV of the Wk-weighted body acceleration",
                                       "peak body acceleration"), ("m/s^1.75", "m/s²")):
-        ax.set_xticks([i + 0.4 for i in range(len(labels))], labels, fontsize=7)
+        ax.set_xticks([i + 0.4 for i in range(len(labels))],
+                      [lab.replace(" at ", "\nat ") for lab in labels], fontsize=7)
         ax.set_title(title, fontsize=9)
         ax.set_ylabel(unit)
         ax.grid(alpha=0.3, axis="y")
     axes[0].legend(fontsize=6, ncol=2)
-    fig.suptitle("Road events: Table 2 car, Table 3 designs; hatched: fluid inerters "
-                 "(nonlinear simulation)", fontsize=10)
+    fig.suptitle("Road events: Table 2 car, Table 3 designs, over each event's measurement "
+                 "period; hatched: the nonlinear simulation (fluid inerters, or the contact "
+                 "alone)", fontsize=10)
     fig.tight_layout()
     save_figure(fig, out / "events.png", dpi=100)
     plt.close(fig)
