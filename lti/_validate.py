@@ -10,6 +10,8 @@ import math
 from collections.abc import Iterable
 from numbers import Integral, Real
 
+from .errors import InputError, InputTypeError
+
 __all__ = ["positive_finite", "nonnegative_finite", "positive_int", "validate_fields",
            "finite_number", "shown"]
 
@@ -52,11 +54,11 @@ def shown(value: object) -> str:
 
 def _as_float(name: str, value: object, rule: str) -> float:
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise TypeError(f"{name} must be {rule}, got {shown(value)}")
+        raise InputTypeError(f"{name} must be {rule}, got {shown(value)}")
     try:
         return float(value)
     except OverflowError:
-        raise ValueError(f"{name} must be {rule}, got a number too large for a float") from None
+        raise InputError(f"{name} must be {rule}, got a number too large for a float") from None
 
 
 def positive_finite(name: str, value: object) -> float:
@@ -64,7 +66,7 @@ def positive_finite(name: str, value: object) -> float:
     rule = "a positive finite number"
     v = _as_float(name, value, rule)
     if not (math.isfinite(v) and v > 0.0):
-        raise ValueError(f"{name} must be {rule}, got {shown(value)}")
+        raise InputError(f"{name} must be {rule}, got {shown(value)}")
     return v
 
 
@@ -73,7 +75,7 @@ def nonnegative_finite(name: str, value: object) -> float:
     rule = "a non-negative finite number"
     v = _as_float(name, value, rule)
     if not (math.isfinite(v) and v >= 0.0):
-        raise ValueError(f"{name} must be {rule}, got {shown(value)}")
+        raise InputError(f"{name} must be {rule}, got {shown(value)}")
     return v
 
 
@@ -81,12 +83,12 @@ def positive_int(name: str, value: object, maximum: int | None = None) -> int:
     """Return ``value`` as int: TypeError unless it is an integer, ValueError unless it is
     >= 1 (and <= ``maximum``)."""
     if isinstance(value, bool) or not isinstance(value, Integral):
-        raise TypeError(f"{name} must be a positive integer, got {shown(value)}")
+        raise InputTypeError(f"{name} must be a positive integer, got {shown(value)}")
     value = int(value)
     if value < 1:
-        raise ValueError(f"{name} must be a positive integer, got {value}")
+        raise InputError(f"{name} must be a positive integer, got {value}")
     if maximum is not None and value > maximum:
-        raise ValueError(f"{name} must be at most {maximum}, got {value}")
+        raise InputError(f"{name} must be at most {maximum}, got {value}")
     return int(value)
 
 
@@ -147,9 +149,9 @@ def finite_number(owner: str, name: str, value: object, unit: str) -> float:
     """
     label = f"{owner}.{name}" if owner else name
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise TypeError(f"{label} must be a number ({unit}), got {shown(value)} "
+        raise InputTypeError(f"{label} must be a number ({unit}), got {shown(value)} "
                         f"({type(value).__name__})")
     v = float(value)
     if not math.isfinite(v):
-        raise ValueError(f"{label} must be finite ({unit}), got {shown(value)}")
+        raise InputError(f"{label} must be finite ({unit}), got {shown(value)}")
     return v

@@ -52,6 +52,7 @@ import numpy as np
 
 from . import outputs
 from .comfort import ComfortVerdict, comfort_verdict
+from .errors import InputError, InputTypeError
 from .fitness import WeightsSpec
 from .modes import Modes, modes
 from .network import Network, Strut
@@ -315,7 +316,7 @@ class Assessment:
             For a profile of several cases (read :attr:`cases`).
         """
         if len(self.cases) != 1:
-            raise ValueError(f"the assessment has {len(self.cases)} cases (a profile): read "
+            raise InputError(f"the assessment has {len(self.cases)} cases (a profile): read "
                              "cases[k] instead of case")
         return self.cases[0]
 
@@ -432,11 +433,11 @@ def _constraints(constraints: Sequence[Constraint] | None) -> tuple[Constraint, 
     if constraints is None:
         return DEFAULT_CONSTRAINTS
     if isinstance(constraints, (str, bytes)) or not isinstance(constraints, Sequence):
-        raise TypeError(f"constraints must be a sequence of Constraint, got "
+        raise InputTypeError(f"constraints must be a sequence of Constraint, got "
                         f"{constraints!r}"[:200])
     for c in constraints:
         if not isinstance(c, Constraint):
-            raise TypeError(f"constraints must hold Constraint objects, got {c!r}"[:200])
+            raise InputTypeError(f"constraints must hold Constraint objects, got {c!r}"[:200])
     return tuple(constraints)
 
 
@@ -564,7 +565,7 @@ def evaluate(front: str | Layout | Strut, rear: Strut | None = None, *,
     """
     front_s, rear_s = resolve_design(front, rear)
     if not callable(problem_factory):
-        raise TypeError(f"problem_factory must be a callable returning a DesignProblem, got "
+        raise InputTypeError(f"problem_factory must be a callable returning a DesignProblem, got "
                         f"{problem_factory!r}"[:200])
     cons = _constraints(constraints)
     # constraints=() in the problem: a static-stiffness constraint would become a bound
@@ -578,7 +579,7 @@ def evaluate(front: str | Layout | Strut, rear: Strut | None = None, *,
         independent=independent, point=point, constraints=(), events=events,
         objectives=tuple(dict.fromkeys(shown)))
     if not isinstance(problem, DesignProblem):
-        raise TypeError(f"problem_factory must return a DesignProblem, got "
+        raise InputTypeError(f"problem_factory must return a DesignProblem, got "
                         f"{type(problem).__name__}")
     outputs.check([c.output for c in cons], problem.point, what="constraint output")
     ev = problem.evaluate(np.concatenate([front_s.vector, rear_s.vector])[None])

@@ -20,6 +20,8 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+from .errors import InputError, InputTypeError
+
 __all__ = ["MAX_SECONDS", "MAX_WORKERS", "MAX_PARTICLES", "Estimate", "BudgetExceeded",
            "measure", "refuse", "available_cores", "busy_cores", "fair_share", "makespan",
            "pool_seconds", "BUSY_INTERVAL", "MEASURE_MIN", "MEASURE_WARM"]
@@ -93,7 +95,7 @@ class Estimate:
         return amount + where + (f" ({self.basis})" if self.basis else "")
 
 
-class BudgetExceeded(ValueError):
+class BudgetExceeded(InputError):
     """A request whose estimate exceeds its limit; ``estimate`` holds the numbers.
 
     The message uses the library's words (``force=True``); the command line rephrases it
@@ -155,7 +157,7 @@ def refuse(estimate: Estimate, force: bool, advice: str = "") -> Estimate:
     this run would take about 5000 s on 1 worker(s), more than the limit of 600 s: ...
     """
     if not isinstance(force, bool):
-        raise TypeError(f"force must be True or False, got {force!r}")
+        raise InputTypeError(f"force must be True or False, got {force!r}")
     if estimate.exceeded and not force:
         raise BudgetExceeded(estimate, advice)
     return estimate

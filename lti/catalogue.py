@@ -78,6 +78,7 @@ from types import MappingProxyType
 import numpy as np
 
 from .budget import Estimate, refuse
+from .errors import InputError
 from .network import Element, Network, fold, parse_network
 
 __all__ = [
@@ -119,10 +120,10 @@ _OTHER = {"-": "|", "|": "-"}
 def _count_arg(name: str, value: object, minimum: int = 0) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         rule = "a non-negative integer" if minimum == 0 else f"an integer >= {minimum}"
-        raise ValueError(f"{name} must be {rule}, got {value!r}")
+        raise InputError(f"{name} must be {rule}, got {value!r}")
     if value < minimum:
         rule = "non-negative" if minimum == 0 else f">= {minimum}"
-        raise ValueError(f"{name} must be {rule}, got {value!r}")
+        raise InputError(f"{name} must be {rule}, got {value!r}")
     return int(value)
 
 

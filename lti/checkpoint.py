@@ -49,6 +49,7 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+from .errors import InputError
 from .files import open_regular, read_limited, write_atomic
 
 try:  # POSIX; elsewhere there is no lock
@@ -89,7 +90,7 @@ def _text(raw: bytes, path: Path, number: int) -> str:
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError:
-        raise ValueError(f"checkpoint {str(path)!r}: line {number} is not UTF-8 text (is it "
+        raise InputError(f"checkpoint {str(path)!r}: line {number} is not UTF-8 text (is it "
                          "a checkpoint?)") from None
 
 
@@ -162,9 +163,9 @@ def _parse(path: Path, kind: str, version: int, decode: Callable[[Mapping], obje
             return _Parsed(None, [], 0, False)  # the first write was cut: start again
         head = None
     if not isinstance(head, dict) or head.get("kind") != kind:
-        raise ValueError(f"{str(path)!r} is not a halfcar checkpoint of kind {kind!r}")
+        raise InputError(f"{str(path)!r} is not a halfcar checkpoint of kind {kind!r}")
     if head.get("version") != version:
-        raise ValueError(f"checkpoint {str(path)!r} has version {head.get('version')!r}, "
+        raise InputError(f"checkpoint {str(path)!r} has version {head.get('version')!r}, "
                          f"expected {version}")
     rows = []
     end, newline = off + len(raw) + int(nl), not nl
@@ -175,7 +176,7 @@ def _parse(path: Path, kind: str, version: int, decode: Callable[[Mapping], obje
         except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
             if k == len(content) and isinstance(e, json.JSONDecodeError) and _torn(text):
                 break  # a torn last line: cut off when appending
-            raise ValueError(f"checkpoint {str(path)!r}: line {number} is malformed "
+            raise InputError(f"checkpoint {str(path)!r}: line {number} is malformed "
                              f"({_reason(e)})") from None
         end, newline = off + len(raw) + int(nl), not nl
     return _Parsed(head.get("settings"), rows, end, newline)
@@ -216,7 +217,7 @@ def read(path: str | Path, kind: str, version: int,
     if not p.exists():
         return None, []
     if p.is_dir():
-        raise ValueError(f"checkpoint {str(p)!r} is a directory; give a file name")
+        raise InputError(f"checkpoint {str(p)!r} is a directory; give a file name")
     fd = open_regular(p, os.O_RDONLY, _what(p))
     try:
         parsed = _parse(p, kind, version, decode, fd)
@@ -281,7 +282,7 @@ class Appender:
                  decode: Callable[[Mapping], object]):
         self.path = Path(path)
         if self.path.is_dir():
-            raise ValueError(f"checkpoint {str(self.path)!r} is a directory; give a file name")
+            raise InputError(f"checkpoint {str(self.path)!r} is a directory; give a file name")
         try:
             self.fd = open_regular(self.path, os.O_RDWR | os.O_CREAT | os.O_APPEND,
                                    _what(self.path))
@@ -292,7 +293,7 @@ class Appender:
             parsed = _parse(self.path, kind, version, decode, self.fd)
             wanted = json.loads(json.dumps(settings))
             if parsed.end and parsed.settings != wanted:
-                raise ValueError(f"checkpoint {str(self.path)!r} was written for other "
+                raise InputError(f"checkpoint {str(self.path)!r} was written for other "
                                  f"settings ({_difference(parsed.settings, wanted)}): use "
                                  "another file or the same settings")
             self.rows = parsed.rows
@@ -314,7 +315,7 @@ class Appender:
             fcntl.lockf(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as e:
             if e.errno in (errno.EACCES, errno.EAGAIN):
-                raise ValueError(f"checkpoint {str(self.path)!r} is in use by another run "
+                raise InputError(f"checkpoint {str(self.path)!r} is in use by another run "
                                  "(wait for it to end, or give another file)") from None
             raise _named(e, self.path) from None
 

@@ -25,6 +25,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import outputs
+from .errors import InputError, InputTypeError
 from .network import Network
 from .norm import as_road, design_arrays, flag, output_variances, rms_batch
 from .road import Road
@@ -120,11 +121,11 @@ def check_point(vehicle: HalfCar, point: float | None) -> float | None:
     if point is None:
         return None
     if isinstance(point, bool) or not isinstance(point, (int, float, np.floating)):
-        raise TypeError(f"point must be a number of metres ahead of the CG, got {point!r}")
+        raise InputTypeError(f"point must be a number of metres ahead of the CG, got {point!r}")
     if not math.isfinite(point):
-        raise ValueError(f"point must be a finite number of metres, got {point!r}")
+        raise InputError(f"point must be a finite number of metres, got {point!r}")
     if not -vehicle.b <= point <= vehicle.a:
-        raise ValueError(f"point must lie on the body between the axles, -b <= point <= a "
+        raise InputError(f"point must lie on the body between the axles, -b <= point <= a "
                          f"(-{vehicle.b:g} to {vehicle.a:g} m), got {point!r}")
     return float(point)
 

@@ -57,6 +57,7 @@ import numpy.typing as npt
 
 from . import outputs
 from ._validate import finite_number
+from .errors import InputError, InputTypeError
 from .model import OUTPUTS
 from .transient import EventBatch, EventResponse
 from .vehicle import HalfCar
@@ -84,10 +85,10 @@ VDV_RATIO_LIMIT = 1.75
 def _signal(t: npt.ArrayLike, y: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
     if t.ndim != 1 or t.size < 2 or not np.all(np.diff(t) > 0):
-        raise ValueError(f"t must be at least 2 strictly increasing times (s), got shape "
+        raise InputError(f"t must be at least 2 strictly increasing times (s), got shape "
                          f"{t.shape}")
     if y.shape[-1:] != t.shape:
-        raise ValueError(f"the last axis of the signal must match t ({t.size} samples), got "
+        raise InputError(f"the last axis of the signal must match t ({t.size} samples), got "
                          f"shape {y.shape}")
     return t, y
 
@@ -216,7 +217,7 @@ def running_rms(t: npt.ArrayLike, a: npt.ArrayLike, window: float = MTVV_WINDOW)
     t, a = _signal(t, a)
     tau = finite_number("", "window", window, "s")
     if tau <= 0:
-        raise ValueError(f"window must be positive (s), got {window!r}")
+        raise InputError(f"window must be positive (s), got {window!r}")
     q = a**2
     F = np.concatenate([np.zeros(q.shape[:-1] + (1,)),
                         np.cumsum((q[..., 1:] + q[..., :-1]) / 2 * np.diff(t), axis=-1)],
@@ -334,7 +335,7 @@ def settling_time(t: npt.ArrayLike, y: npt.ArrayLike,
 def _fraction(fraction) -> float:
     f = finite_number("", "fraction", fraction, "")
     if not 0 < f < 1:
-        raise ValueError(f"fraction must lie strictly between 0 and 1, got {fraction!r}")
+        raise InputError(f"fraction must lie strictly between 0 and 1, got {fraction!r}")
     return f
 
 
@@ -416,19 +417,19 @@ def _options(batch, vehicle, travel_limit, settle_outputs):
     if isinstance(batch, EventResponse):
         batch = batch.batch
     if not isinstance(batch, EventBatch):
-        raise TypeError(f"result must be an EventBatch or EventResponse of lti.transient, "
+        raise InputTypeError(f"result must be an EventBatch or EventResponse of lti.transient, "
                         f"got {batch!r}"[:300])
     if not isinstance(vehicle, HalfCar):
-        raise TypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
+        raise InputTypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
     if travel_limit is not None:
         travel_limit = finite_number("", "travel_limit", travel_limit, "m")
         if travel_limit <= 0:
-            raise ValueError(f"travel_limit must be a positive compression (m), got "
+            raise InputError(f"travel_limit must be a positive compression (m), got "
                              f"{travel_limit!r}")
     names = OUTPUTS if settle_outputs is None else tuple(settle_outputs)
     unknown = [n for n in names if n not in batch.outputs]
     if unknown or not names:
-        raise ValueError(f"settle_outputs must name outputs of the run "
+        raise InputError(f"settle_outputs must name outputs of the run "
                          f"({', '.join(batch.outputs)}), got {list(names)!r}")
     return batch, travel_limit, names
 
@@ -536,7 +537,7 @@ def _measured(batch: EventBatch):
     t, v = batch.times, batch.values
     end = batch.measurement_end
     if end > t[-1] * (1 + 1e-12):
-        raise ValueError(f"the window ({end:g} s) ends after the run ({t[-1]:g} s)")
+        raise InputError(f"the window ({end:g} s) ends after the run ({t[-1]:g} s)")
     k = int(np.searchsorted(t, end * (1 + 1e-12), side="right"))
     ts, vs = t[:k], v[:, :, :k]
     if ts[-1] < end:
@@ -609,11 +610,11 @@ def merge_metrics(parts: Sequence[tuple[npt.ArrayLike, EventMetrics]], n: int) -
     idx = np.concatenate([np.asarray(i, dtype=int) for i, _ in parts]) if parts else \
         np.zeros(0, int)
     if np.sort(idx).tolist() != list(range(n)):
-        raise ValueError(f"the groups must hold the designs 0 .. {n - 1} once each")
+        raise InputError(f"the groups must hold the designs 0 .. {n - 1} once each")
     first = parts[0][1]
     for _, m in parts[1:]:
         if m.outputs != first.outputs or m.window != first.window:
-            raise ValueError("the groups' metrics differ in their outputs or window")
+            raise InputError("the groups' metrics differ in their outputs or window")
     order = np.argsort(idx, kind="stable")
     rows: dict[str, Any] = {}
     for f in fields(EventMetrics):
@@ -690,7 +691,7 @@ def weighted_signal(t: npt.ArrayLike, a: npt.ArrayLike, name: str = "Wk") -> np.
     t, a = _signal(t, a)
     h = float(t[1] - t[0])
     if not np.allclose(np.diff(t), h, rtol=1e-9, atol=0.0):
-        raise ValueError("t must be uniformly spaced to weight a record")
+        raise InputError("t must be uniformly spaced to weight a record")
     A, B, C, D = weighting_statespace(name)
     (Phi, G0, G1), _ = foh_matrices(A[None], B[None], h)
     Phi, G0, G1 = Phi[0], G0[0], G1[0]

@@ -56,6 +56,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._validate import finite_number, positive_finite, shown
+from .errors import InputError, InputTypeError
 
 __all__ = ["RoadEvent", "Bump", "HalfSine", "Pothole", "Step", "Ramp", "MeasuredProfile",
            "MAX_HEIGHT", "MIN_LENGTH", "MAX_LENGTH", "DEFAULT_SMOOTHING", "PROFILE_MAX_ROWS",
@@ -78,7 +79,7 @@ PROFILE_MAX_BYTES = 64 * 2**20
 def _length(owner: str, name: str, value: object) -> float:
     v = finite_number(owner, name, value, "m")
     if not MIN_LENGTH <= v <= MAX_LENGTH:
-        raise ValueError(f"{owner}.{name} must lie between MIN_LENGTH = {MIN_LENGTH:g} m and "
+        raise InputError(f"{owner}.{name} must lie between MIN_LENGTH = {MIN_LENGTH:g} m and "
                          f"MAX_LENGTH = {MAX_LENGTH:g} m, got {value!r}")
     return v
 
@@ -88,7 +89,7 @@ def _height(owner: str, name: str, value: object, signed: bool) -> float:
     ok = 0.0 < abs(v) <= MAX_HEIGHT if signed else 0.0 < v <= MAX_HEIGHT
     if not ok:
         rule = ("nonzero with |value| at most" if signed else "positive and at most")
-        raise ValueError(f"{owner}.{name} must be {rule} MAX_HEIGHT = {MAX_HEIGHT:g} m, "
+        raise InputError(f"{owner}.{name} must be {rule} MAX_HEIGHT = {MAX_HEIGHT:g} m, "
                          f"got {value!r}")
     return v
 
@@ -366,34 +367,34 @@ class MeasuredProfile(RoadEvent):
         d, h = np.asarray(self.distance), np.asarray(self.height)
         for name, a in (("distance", d), ("height", h)):
             if a.ndim != 1 or a.dtype.kind not in "iuf":
-                raise TypeError(f"{where}: {name} must be a 1-D array of numbers (m), got "
+                raise InputTypeError(f"{where}: {name} must be a 1-D array of numbers (m), got "
                                 f"shape {a.shape} of {a.dtype}")
         if d.shape != h.shape or d.size < 2:
-            raise ValueError(f"{where}: distance and height must hold the same number of rows, "
+            raise InputError(f"{where}: distance and height must hold the same number of rows, "
                              f"at least 2, got {d.size} and {h.size}")
         if d.size > PROFILE_MAX_ROWS:
-            raise ValueError(f"{where}: at most PROFILE_MAX_ROWS = {PROFILE_MAX_ROWS} rows, "
+            raise InputError(f"{where}: at most PROFILE_MAX_ROWS = {PROFILE_MAX_ROWS} rows, "
                              f"got {d.size}")
         for name, a in (("distance", d), ("height", h)):
             bad = np.flatnonzero(~np.isfinite(a))
             if bad.size:
-                raise ValueError(f"{where}: row {bad[0] + 1}: {name} must be finite, got "
+                raise InputError(f"{where}: row {bad[0] + 1}: {name} must be finite, got "
                                  f"{shown(a[bad[0]])}")
         step = np.diff(d)
         bad = np.flatnonzero(step <= 0)
         if bad.size:
             i = bad[0] + 1
             what = "repeats" if step[bad[0]] == 0 else "is below"
-            raise ValueError(f"{where}: row {i + 1}: distances must increase strictly, "
+            raise InputError(f"{where}: row {i + 1}: distances must increase strictly, "
                              f"{shown(d[i])} {what} the previous {shown(d[i - 1])}")
         rel = h - h[0]
         big = np.flatnonzero(np.abs(rel) > MAX_HEIGHT)
         if big.size:
-            raise ValueError(f"{where}: row {big[0] + 1}: heights must stay within "
+            raise InputError(f"{where}: row {big[0] + 1}: heights must stay within "
                              f"MAX_HEIGHT = {MAX_HEIGHT:g} m of the first row's, got "
                              f"{shown(rel[big[0]])} m")
         if d[-1] - d[0] > MAX_LENGTH:
-            raise ValueError(f"{where}: the profile may span at most MAX_LENGTH = "
+            raise InputError(f"{where}: the profile may span at most MAX_LENGTH = "
                              f"{MAX_LENGTH:g} m, got {shown(d[-1] - d[0])} m")
         object.__setattr__(self, "distance", _readonly(d))
         object.__setattr__(self, "height", _readonly(rel))
@@ -420,23 +421,23 @@ class MeasuredProfile(RoadEvent):
             One line naming the file, the row and the rule (module docstring).
         """
         if not isinstance(path, (str, os.PathLike)):
-            raise TypeError(f"path must be a file name, got {path!r}")
+            raise InputTypeError(f"path must be a file name, got {path!r}")
         where = f"profile file {os.fspath(path)}"
         try:
             if not os.path.exists(path):
-                raise ValueError(f"{where}: it does not exist")
+                raise InputError(f"{where}: it does not exist")
             if not os.path.isfile(path):
-                raise ValueError(f"{where}: not a regular file")
+                raise InputError(f"{where}: not a regular file")
             size = os.path.getsize(path)
             if size > PROFILE_MAX_BYTES:
-                raise ValueError(f"{where}: {size} bytes; at most PROFILE_MAX_BYTES = "
+                raise InputError(f"{where}: {size} bytes; at most PROFILE_MAX_BYTES = "
                                  f"{PROFILE_MAX_BYTES} are read")
             with open(path, "rb") as fh:
                 text = fh.read().decode("utf-8-sig")
         except OSError as e:
-            raise ValueError(f"{where}: cannot read it ({e.strerror})") from None
+            raise InputError(f"{where}: cannot read it ({e.strerror})") from None
         except UnicodeDecodeError:
-            raise ValueError(f"{where}: not UTF-8 text") from None
+            raise InputError(f"{where}: not UTF-8 text") from None
         d, h = _parse_rows(text, where)
         return cls(d, h, source=os.fspath(path))
 
@@ -495,22 +496,22 @@ def _parse_rows(text: str, where: str) -> tuple[np.ndarray, np.ndarray]:
         except ValueError:
             if i == 1:  # a header line
                 continue
-            raise ValueError(f"{where}: row {i}: expected two numbers 'distance,height' (m), "
+            raise InputError(f"{where}: row {i}: expected two numbers 'distance,height' (m), "
                              f"got {line.strip()[:60]!r}") from None
         if len(row) != 2:
-            raise ValueError(f"{where}: row {i}: expected two comma-separated columns "
+            raise InputError(f"{where}: row {i}: expected two comma-separated columns "
                              f"(distance, height), got {len(row)}")
         if not (math.isfinite(row[0]) and math.isfinite(row[1])):
-            raise ValueError(f"{where}: row {i}: distance and height must be finite numbers, "
+            raise InputError(f"{where}: row {i}: distance and height must be finite numbers, "
                              f"got {line.strip()[:60]!r}")
         if d and row[0] <= d[-1]:
             what = "repeats" if row[0] == d[-1] else "is below"
-            raise ValueError(f"{where}: row {i}: distances must increase strictly, "
+            raise InputError(f"{where}: row {i}: distances must increase strictly, "
                              f"{row[0]!r} {what} the previous {d[-1]!r}")
         if len(d) == PROFILE_MAX_ROWS:
-            raise ValueError(f"{where}: more than PROFILE_MAX_ROWS = {PROFILE_MAX_ROWS} rows")
+            raise InputError(f"{where}: more than PROFILE_MAX_ROWS = {PROFILE_MAX_ROWS} rows")
         d.append(row[0])
         h.append(row[1])
     if len(d) < 2:
-        raise ValueError(f"{where}: needs at least 2 rows of distance,height, got {len(d)}")
+        raise InputError(f"{where}: needs at least 2 rows of distance,height, got {len(d)}")
     return np.array(d), np.array(h)

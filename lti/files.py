@@ -61,6 +61,8 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import BinaryIO
 
+from .errors import InputError
+
 __all__ = ["resolved", "in_place", "atomic_writer", "write_atomic", "remove_stale",
            "open_regular", "read_regular", "read_limited", "load_toml", "TOML_MAX_DEPTH",
            "TOML_MAX_ITEMS", "TOML_MAX_TOKENS"]
@@ -421,20 +423,20 @@ def open_regular(path: str | Path, flags: int, what: str, mode: int = 0o666) -> 
         st = os.stat(path)
     except FileNotFoundError:
         if not flags & os.O_CREAT:
-            raise ValueError(f"{what} does not exist") from None
+            raise InputError(f"{what} does not exist") from None
     else:
         if not stat.S_ISREG(st.st_mode):
-            raise ValueError(f"{what} is not a regular file (it is {_kind(st.st_mode)})")
+            raise InputError(f"{what} is not a regular file (it is {_kind(st.st_mode)})")
     try:
         fd = os.open(path, flags | os.O_NONBLOCK | os.O_NOCTTY | os.O_CLOEXEC, mode)
     except FileNotFoundError:
         if flags & os.O_CREAT:  # its folder is missing: the OSError says so
             raise
-        raise ValueError(f"{what} does not exist") from None
+        raise InputError(f"{what} does not exist") from None
     kind = os.fstat(fd).st_mode
     if not stat.S_ISREG(kind):
         os.close(fd)
-        raise ValueError(f"{what} is not a regular file (it is {_kind(kind)})")
+        raise InputError(f"{what} is not a regular file (it is {_kind(kind)})")
     _blocking(fd)
     return fd
 
@@ -466,7 +468,7 @@ def read_limited(fd: int, limit: int, what: str) -> bytes:
     """
     size = os.fstat(fd).st_size
     if size > limit:
-        raise ValueError(f"{what} has {size} bytes; at most {limit} are read")
+        raise InputError(f"{what} has {size} bytes; at most {limit} are read")
     parts, pos = [], 0
     while pos <= limit:
         chunk = os.pread(fd, min(limit + 1 - pos, 2**24), pos)
@@ -475,7 +477,7 @@ def read_limited(fd: int, limit: int, what: str) -> bytes:
         parts.append(chunk)
         pos += len(chunk)
     if pos > limit:
-        raise ValueError(f"{what} has more than {limit} bytes (it grew while it was read); "
+        raise InputError(f"{what} has more than {limit} bytes (it grew while it was read); "
                          f"at most {limit} are read")
     return b"".join(parts)
 
@@ -513,7 +515,7 @@ def read_regular(path: str | Path, limit: int, what: str) -> bytes:
     >>> read_regular("/dev/zero", 100, "the file")
     Traceback (most recent call last):
     ...
-    ValueError: the file is not a regular file (it is a character device)
+    lti.errors.InputError: the file is not a regular file (it is a character device)
     """
     fd = open_regular(path, os.O_RDONLY, what)
     try:
@@ -575,7 +577,7 @@ class _TomlScan:
         self.new_line = True  # top level, at the start of a line: a "[" opens a header
 
     def refuse(self, rule: str) -> ValueError:
-        return ValueError(f"{self.where}: line {self.line}: {rule}; refused before parsing "
+        return InputError(f"{self.where}: line {self.line}: {rule}; refused before parsing "
                           "(is it a halfcar file?)")
 
     def run(self) -> None:
@@ -717,5 +719,5 @@ def load_toml(text: str, where: str) -> dict:
     try:
         return tomllib.loads(text)
     except RecursionError:
-        raise ValueError(f"{where}: nested too deeply to parse; refused (is it a halfcar "
+        raise InputError(f"{where}: nested too deeply to parse; refused (is it a halfcar "
                          "file?)") from None

@@ -30,6 +30,7 @@ import numpy.typing as npt
 from . import outputs
 from ._validate import nonnegative_finite, validate_fields
 from .comfort import select_rms_batch
+from .errors import InputError
 from .model import OUTPUTS
 from .presets import LAYOUTS
 from .road import Road
@@ -77,7 +78,7 @@ class Weights:
     def __post_init__(self) -> None:
         validate_fields(self, nonnegative=("w1", "w2", "w3", "w4"))
         if self.w1 + self.w2 + self.w3 + self.w4 == 0:
-            raise ValueError("weights w1..w4 must not all be zero")
+            raise InputError("weights w1..w4 must not all be zero")
 
     @property
     def vector(self) -> np.ndarray:
@@ -130,7 +131,7 @@ def weights_mapping(weights: WeightsSpec, point: float | None = None) -> dict:
     """
     if isinstance(weights, str):
         if weights not in OBJECTIVES:
-            raise ValueError(f"objective must be one of {', '.join(OBJECTIVES)} or weights on "
+            raise InputError(f"objective must be one of {', '.join(OBJECTIVES)} or weights on "
                              f"outputs, got {weights!r}")
         spec = OBJECTIVES[weights]
     else:
@@ -143,10 +144,10 @@ def weights_mapping(weights: WeightsSpec, point: float | None = None) -> dict:
     for name, w in given.items():
         out[name] = nonnegative_finite(f"weight of {name}", w)
         if out[name] > WEIGHT_MAX:
-            raise ValueError(f"weight of {name} must be at most {WEIGHT_MAX:g} (J divides by "
+            raise InputError(f"weight of {name} must be at most {WEIGHT_MAX:g} (J divides by "
                              f"the sum of the weights), got {out[name]:g}")
     if not out or sum(out.values()) == 0:
-        raise ValueError("weights must not all be zero")
+        raise InputError("weights must not all be zero")
     return out
 
 
@@ -186,7 +187,7 @@ def baseline_rms(vehicle: HalfCar, road: Road | str, speed: float, *, independen
     r = select_rms_batch(vehicle, s0.network, s0.front.vector, s0.network, s0.rear.vector,
                          road, speed, outputs, point=point, independent=independent)[0]
     if not np.all(np.isfinite(r)):
-        raise ValueError("the baseline S0 (Table 3 values, eq 24's denominators) has no "
+        raise InputError("the baseline S0 (Table 3 values, eq 24's denominators) has no "
                          "stationary RMS on this vehicle, so J cannot be normalised: check "
                          "the vehicle parameters")
     return r
@@ -255,12 +256,12 @@ def fitness_terms(rms: npt.ArrayLike, baseline: npt.ArrayLike, weights: WeightsS
         (or the travel, with ``"penalty"``) that has no column in ``rms``.
     """
     if travel not in TRAVEL_MODES:
-        raise ValueError(f"travel must be one of {', '.join(TRAVEL_MODES)}, got {travel!r}")
+        raise InputError(f"travel must be one of {', '.join(TRAVEL_MODES)}, got {travel!r}")
     w = weights_mapping(weights, point)
     outputs = list(outputs)
     missing = [n for n in w if n not in outputs]
     if missing or (travel == "penalty" and "travel_front" not in outputs):
-        raise ValueError(f"rms has no column for {(missing or ['travel_front'])[0]!r}")
+        raise InputError(f"rms has no column for {(missing or ['travel_front'])[0]!r}")
     r = np.atleast_2d(np.asarray(rms, dtype=float))
     b = np.asarray(baseline, dtype=float)
     cols = [outputs.index(n) for n in w]

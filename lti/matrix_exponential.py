@@ -17,6 +17,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from .errors import InputError
+
 __all__ = ["expm", "THETA_13"]
 
 #: Largest 1-norm for which the [13/13] Padé approximant is accurate to the unit roundoff
@@ -62,9 +64,9 @@ def expm(A: npt.ArrayLike) -> np.ndarray:
     """
     A = np.asarray(A, dtype=float)
     if A.ndim < 2 or A.shape[-1] != A.shape[-2]:
-        raise ValueError(f"A must be square (..., n, n), got shape {A.shape}")
+        raise InputError(f"A must be square (..., n, n), got shape {A.shape}")
     if not np.all(np.isfinite(A)):
-        raise ValueError("A has non-finite entries")
+        raise InputError("A has non-finite entries")
     shape = A.shape
     flat = A.reshape(-1, shape[-1], shape[-1])
     norm = np.abs(flat).sum(axis=-2).max(axis=-1)  # 1-norm per matrix

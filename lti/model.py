@@ -42,6 +42,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import outputs
+from .errors import InputError
 from .network import Network, Strut, parse_network
 from .vehicle import N_COORDS, HalfCar
 
@@ -119,7 +120,7 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
     fp = np.atleast_2d(np.asarray(front_params, dtype=float))
     rp = np.atleast_2d(np.asarray(rear_params, dtype=float))
     if fp.shape[0] != rp.shape[0]:
-        raise ValueError(f"front_params and rear_params must hold the same number of designs, "
+        raise InputError(f"front_params and rear_params must hold the same number of designs, "
                          f"got {fp.shape[0]} and {rp.shape[0]}")
     fr, rr = fnet.realize(fp), rnet.realize(rp)
     N, mf_, mr_ = fp.shape[0], fr.order, rr.order

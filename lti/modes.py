@@ -74,6 +74,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from .errors import InputError, InputTypeError
 from .model import OUTPUTS
 from .network import Network, Strut, check_struts, design_batch
 from .norm import design_arrays
@@ -165,7 +166,7 @@ class Modes:
             If ``kind`` is not one of :data:`MODE_KINDS`.
         """
         if kind not in MODE_KINDS:
-            raise ValueError(f"kind must be one of {', '.join(MODE_KINDS)}, got {kind!r}")
+            raise InputError(f"kind must be one of {', '.join(MODE_KINDS)}, got {kind!r}")
         return np.array([i for i, k in enumerate(self.kind) if k == kind], dtype=int)
 
     def body_mode(self, dof: str) -> int | None:
@@ -189,7 +190,7 @@ class Modes:
             If ``dof`` is not one of :data:`BODY_DOFS`.
         """
         if dof not in BODY_DOFS:
-            raise ValueError(f"dof must be one of {', '.join(BODY_DOFS)}, got {dof!r}")
+            raise InputError(f"dof must be one of {', '.join(BODY_DOFS)}, got {dof!r}")
         j, found = _body_mode(self.eigenvalue[None], self.shares[None],
                               np.ones((1, len(self)), bool), MODE_KINDS.index(dof))
         return int(j[0]) if found[0] else None
@@ -317,7 +318,7 @@ def _group_modes(vehicle: HalfCar, fnet: Network, fp: np.ndarray, rnet: Network,
 def _groups(vehicle: HalfCar, front, front_params, rear, rear_params):
     """``(index, lambda, shares, seen)`` per group of designs of equal state size."""
     if not isinstance(vehicle, HalfCar):
-        raise TypeError(f"vehicle must be a HalfCar, got {type(vehicle).__name__}")
+        raise InputTypeError(f"vehicle must be a HalfCar, got {type(vehicle).__name__}")
     fnet, fp, rnet, rp = design_batch(front, front_params, rear, rear_params)
     for idx, A, _, C, _ in design_arrays(vehicle, fnet, fp, rnet, rp):
         yield (idx, *_group_modes(vehicle, fnet, fp[idx], rnet, rp[idx], A, C))

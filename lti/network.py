@@ -41,6 +41,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._validate import positive_finite
+from .errors import InputError, InputTypeError
 
 __all__ = [
     "Element",
@@ -145,14 +146,14 @@ def _tokenize(text: str):
             break
         start = m.start(m.lastgroup or 0)  # every alternative of _TOKEN is named
         if m.lastgroup == "bad":
-            raise ValueError(
+            raise InputError(
                 f"unexpected character {m.group('bad')!r} at position {start} in {text!r}: "
                 "use names, '-' (series), '|' (parallel) and parentheses"
             )
         if m.lastgroup == "name":
             name = m.group("name")
             if name[0] not in ELEMENT_KINDS:
-                raise ValueError(
+                raise InputError(
                     f"unknown element {name!r} at position {start} in {text!r}: an element "
                     "name starts with k (spring), c (damper) or b (inerter)"
                 )
@@ -175,14 +176,14 @@ class _Parser:
 
     def parse(self):
         if not self.tokens:
-            raise ValueError("network expression is empty: write e.g. 'k | c'")
+            raise InputError("network expression is empty: write e.g. 'k | c'")
         node = self.expr()
         kind, _, pos = self.peek()
         if kind == ")":
-            raise ValueError(f"unbalanced parenthesis: ')' at position {pos} in {self.text!r} "
+            raise InputError(f"unbalanced parenthesis: ')' at position {pos} in {self.text!r} "
                              "has no matching '('")
         if kind != "end":  # two operands in a row, e.g. 'k c' or '(k | c) b'
-            raise ValueError(f"missing operator before position {pos} in {self.text!r}: join "
+            raise InputError(f"missing operator before position {pos} in {self.text!r}: join "
                              "the parts with '-' (series) or '|' (parallel)")
         return node
 
@@ -194,7 +195,7 @@ class _Parser:
             if kind not in ("-", "|"):
                 break
             if op is not None and kind != op:
-                raise ValueError(
+                raise InputError(
                     f"mixing series '-' and parallel '|' at position {pos} in {self.text!r} "
                     "is ambiguous: add parentheses"
                 )
@@ -219,18 +220,18 @@ class _Parser:
             self.i += 1
             self.depth += 1
             if self.depth > MAX_DEPTH:
-                raise ValueError(f"parentheses nested deeper than {MAX_DEPTH} levels at "
+                raise InputError(f"parentheses nested deeper than {MAX_DEPTH} levels at "
                                  f"position {pos}: MAX_DEPTH is {MAX_DEPTH}")
             node = self.expr()
             self.depth -= 1
             k2, _, p2 = self.peek()
             if k2 != ")":
-                raise ValueError(f"unbalanced parenthesis: '(' at position {pos} in "
+                raise InputError(f"unbalanced parenthesis: '(' at position {pos} in "
                                  f"{self.text!r} is never closed")
             self.i += 1
             return node
         what = "the end" if kind == "end" else repr(value)
-        raise ValueError(f"expected an element name or '(' at position {pos} in {self.text!r}, "
+        raise InputError(f"expected an element name or '(' at position {pos} in {self.text!r}, "
                          f"found {what}")
 
 
@@ -382,12 +383,12 @@ class Network:
 
     def __init__(self, expression: str):
         if not isinstance(expression, str):
-            raise TypeError(f"network expression must be a string, got {expression!r}")
+            raise InputTypeError(f"network expression must be a string, got {expression!r}")
         tree = _Parser(expression).parse()
         seen: dict[str, int] = {}
         for el in _elements(tree):
             if el.name in seen:
-                raise ValueError(
+                raise InputError(
                     f"element name {el.name!r} is used twice in {expression!r} (positions "
                     f"{seen[el.name]} and {el.pos}): give each element its own name"
                 )
@@ -534,13 +535,13 @@ class Network:
         where = f" ({label})" if label else ""
         unknown = [n for n in values if n not in self.names]
         if unknown:
-            raise ValueError(
+            raise InputError(
                 f"value given for {unknown[0]!r}{where} but network {self.expression!r} has no "
                 f"element of that name (it has {', '.join(self.names)})"
             )
         missing = [n for n in self.names if n not in values]
         if missing:
-            raise ValueError(
+            raise InputError(
                 f"parameter {missing[0]!r} of network {self.expression!r}{where} has no value"
             )
         out = np.array([positive_finite(f"{n}{where}", values[n]) for n in self.names])
@@ -548,7 +549,7 @@ class Network:
             lo, hi = VALUE_RANGE[n[0]]
             if not lo <= v <= hi:
                 kind, unit = ELEMENT_KINDS[n[0]]
-                raise ValueError(f"{n}{where} = {v:g} {unit} is outside the supported {kind} "
+                raise InputError(f"{n}{where} = {v:g} {unit} is outside the supported {kind} "
                                  f"range {lo:g} to {hi:g} {unit}")
         return out
 
@@ -576,23 +577,23 @@ class Network:
             elements); the message names ``name``, the element and the design.
         """
         if isinstance(params, (str, bytes, Mapping)):
-            raise TypeError(f"{name} must be an array of element values, got "
+            raise InputTypeError(f"{name} must be an array of element values, got "
                             f"{type(params).__name__}")
         try:
             p = np.asarray(params)
         except (TypeError, ValueError):  # ragged nesting
-            raise TypeError(f"{name} must be a rectangular array of element values") from None
+            raise InputTypeError(f"{name} must be a rectangular array of element values") from None
         if p.dtype.kind not in "iuf":
-            raise TypeError(f"{name} must be an array of real numbers, got dtype {p.dtype}")
+            raise InputTypeError(f"{name} must be an array of real numbers, got dtype {p.dtype}")
         p = p.astype(float).reshape(1, -1) if p.ndim == 1 else p.astype(float)
         if p.ndim != 2 or p.shape[1] != len(self.names):
-            raise ValueError(f"{name} must have shape (N, {len(self.names)}) for the elements "
+            raise InputError(f"{name} must have shape (N, {len(self.names)}) for the elements "
                              f"{', '.join(self.names)} of {self.expression!r}, got "
                              f"{np.shape(params)}")
         bad = ~(np.isfinite(p) & (p > 0))
         if np.any(bad):
             i, j = np.argwhere(bad)[0]
-            raise ValueError(f"{name} must hold positive finite values (passive elements), got "
+            raise InputError(f"{name} must hold positive finite values (passive elements), got "
                              f"{float(p[i, j])!r} for {self.names[j]!r} in design {i}")
         return p
 
@@ -679,7 +680,7 @@ class Network:
         """
         p = np.atleast_2d(np.asarray(params, dtype=float))
         if p.ndim != 2 or p.shape[1] != len(self.names):
-            raise ValueError(f"params must have {len(self.names)} columns ({', '.join(self.names)})"
+            raise InputError(f"params must have {len(self.names)} columns ({', '.join(self.names)})"
                              f" for network {self.expression!r}, got shape {p.shape}")
         index = {n: i for i, n in enumerate(self.names)}
         one = np.ones((p.shape[0], 1))
@@ -741,7 +742,7 @@ class Network:
             d = num[:, -1] / lead
             num = _padd(num, -d[:, None] * den)[:, :-1]
         if num.shape[1] > m + 1:  # pragma: no cover - impossible for a positive-real Y
-            raise ValueError(f"admittance of {self.expression!r} is not positive real")
+            raise InputError(f"admittance of {self.expression!r} is not positive real")
         a = den[:, :m] / lead[:, None]
         r = np.zeros((n, m))
         r[:, : num.shape[1]] = num[:, :m] / lead[:, None]
@@ -875,7 +876,7 @@ def check_struts(front: Strut, rear: Strut) -> tuple[Strut, Strut]:
     """
     for axle, s in (("front", front), ("rear", rear)):
         if not isinstance(s, Strut):
-            raise TypeError(f"{axle} must be a Strut (a network with values), got "
+            raise InputTypeError(f"{axle} must be a Strut (a network with values), got "
                             f"{type(s).__name__}")
     return front, rear
 
@@ -914,11 +915,11 @@ def design_batch(front: Network | str, front_params: npt.ArrayLike, rear: Networ
     nets, batches = [], []
     for axle, net, params in (("front", front, front_params), ("rear", rear, rear_params)):
         if not isinstance(net, (Network, str)):
-            raise TypeError(f"{axle} must be a Network or an expression, got "
+            raise InputTypeError(f"{axle} must be a Network or an expression, got "
                             f"{type(net).__name__}")
         nets.append(parse_network(net))
         batches.append(nets[-1].batch(params, f"{axle}_params"))
     if batches[0].shape[0] != batches[1].shape[0]:
-        raise ValueError(f"front_params and rear_params must hold the same number of designs, "
+        raise InputError(f"front_params and rear_params must hold the same number of designs, "
                          f"got {batches[0].shape[0]} and {batches[1].shape[0]}")
     return nets[0], batches[0], nets[1], batches[1]

@@ -60,6 +60,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import numpy.typing as npt
 
+from .errors import InputError, InputTypeError
 from .model import OUTPUTS, HalfCarModel, build_model
 from .network import Network, Strut, parse_network
 from .nodal import nodal_model, observable_basis
@@ -109,7 +110,7 @@ RESIDUAL_MAX = 1e-10
 THREAD_MIN_BATCH = 256
 
 
-class UnstableDesignError(ValueError):
+class UnstableDesignError(InputError):
     """The design has no (reliable) stationary RMS; the message says why and names the limit.
 
     A subclass of ValueError: the design's values are the bad input.  Raised by
@@ -274,7 +275,7 @@ def _road_variances(Av, E, C, D, alpha, sigma, tau, independent):
     N = Av.shape[0]
     out = np.full((N, alpha.shape[1], C.shape[1]), np.inf)
     if not np.all(np.isfinite(Av)):
-        raise ValueError("the model has non-finite entries: check the element values")
+        raise InputError("the model has non-finite entries: check the element values")
     with np.errstate(all="ignore"):  # rows that overflow are flagged for the fallback below
         return _eig_variances(Av, E, C, D, alpha, sigma, tau, independent, out)
 
@@ -352,7 +353,7 @@ def _per_design(road, speed, delay, N: int):
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), (N,))
     delays = np.broadcast_to(np.asarray(delay, dtype=float), (N,))
     if len(roads) != N:
-        raise ValueError(f"road must be one Road or one per design ({N}), got {len(roads)}")
+        raise InputError(f"road must be one Road or one per design ({N}), got {len(roads)}")
     alpha = np.array([r.pole(u) for r, u in zip(roads, speeds)])
     sigma = np.array([r.gain(u) for r, u in zip(roads, speeds)])
     return alpha, sigma, np.array(delays, dtype=float)
@@ -448,7 +449,7 @@ def condition_variances(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarr
     R, N = len(roads), A.shape[0]
     delays = np.asarray(delays, dtype=float)
     if not (len(speeds) == delays.shape[-1] == R) or delays.ndim > 2:
-        raise ValueError(f"roads, speeds and delays must have the same length, got {R}, "
+        raise InputError(f"roads, speeds and delays must have the same length, got {R}, "
                          f"{len(speeds)} and {delays.shape}")
     if N == 0 or R == 0:
         return np.zeros((N, R, C.shape[1]))
@@ -493,19 +494,19 @@ def _params(name: str, params, net: Network) -> np.ndarray:
     p = np.asarray(params, dtype=float)
     p = p.reshape(1, -1) if p.ndim == 1 else p
     if p.ndim != 2 or p.shape[1] != len(net.names):
-        raise ValueError(f"{name} must have shape (N, {len(net.names)}) for the elements "
+        raise InputError(f"{name} must have shape (N, {len(net.names)}) for the elements "
                          f"{', '.join(net.names)} of {net.expression!r}, got {np.shape(params)}")
     bad = ~(np.isfinite(p) & (p > 0))
     if np.any(bad):
         i, j = np.argwhere(bad)[0]
-        raise ValueError(f"{name} must hold positive finite values (passive elements), got "
+        raise InputError(f"{name} must hold positive finite values (passive elements), got "
                          f"{float(p[i, j])!r} for {net.names[j]!r} in design {i}")
     return p
 
 
 def _check_size(net: Network, label: str) -> None:
     if len(net.names) > MAX_ELEMENTS:
-        raise ValueError(f"{label} network has {len(net.names)} elements; at most "
+        raise InputError(f"{label} network has {len(net.names)} elements; at most "
                          f"MAX_ELEMENTS = {MAX_ELEMENTS} per strut are supported")
 
 
@@ -555,7 +556,7 @@ def design_arrays(vehicle: HalfCar, front: Network | str, front_params: npt.Arra
     fp, rp = _params("front_params", front_params, fnet), _params("rear_params", rear_params,
                                                                    rnet)
     if fp.shape[0] != rp.shape[0]:
-        raise ValueError(f"front_params and rear_params must hold the same number of designs, "
+        raise InputError(f"front_params and rear_params must hold the same number of designs, "
                          f"got {fp.shape[0]} and {rp.shape[0]}")
     if fp.shape[0] == 0:
         return []
@@ -659,7 +660,7 @@ def as_road(road: Road | str) -> Road:
         return road
     if isinstance(road, str):
         return Road.iso(road)
-    raise TypeError(f"road must be a Road or an ISO 8608 grade 'A'-'H', got {road!r}")
+    raise InputTypeError(f"road must be a Road or an ISO 8608 grade 'A'-'H', got {road!r}")
 
 
 def flag(name: str, value: object) -> bool:
@@ -683,7 +684,7 @@ def flag(name: str, value: object) -> bool:
         If ``value`` is not a bool.
     """
     if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} must be True or False, got {value!r}")
+        raise InputTypeError(f"{name} must be True or False, got {value!r}")
     return bool(value)
 
 
@@ -697,10 +698,10 @@ def _strut(value, axle: str) -> Strut:
         name = preset_name(value)
         if name is not None:
             return getattr(LAYOUTS[name], axle)
-        raise TypeError(f"{axle} must be a Strut (a network with values) or a preset name "
+        raise InputTypeError(f"{axle} must be a Strut (a network with values) or a preset name "
                         f"({', '.join(LAYOUTS)}); {value[:80]!r} is neither: use "
                         f"Strut(expression, {{name: value, ...}})")
-    raise TypeError(f"{axle} must be a Strut or a preset name, got {type(value).__name__}")
+    raise InputTypeError(f"{axle} must be a Strut or a preset name, got {type(value).__name__}")
 
 
 def diagnose(vehicle: HalfCar, front: Strut, rear: Strut) -> str:
@@ -800,7 +801,7 @@ def rms(vehicle: HalfCar, front: Strut | str, rear: Strut | str, road: Road | st
     (0.1446, 142.9)
     """
     if not isinstance(vehicle, HalfCar):
-        raise TypeError(f"vehicle must be a HalfCar, got {vehicle!r}")
+        raise InputTypeError(f"vehicle must be a HalfCar, got {vehicle!r}")
     front, rear = _strut(front, "front"), _strut(rear, "rear")
     r = rms_batch(vehicle, front.network, front.vector, rear.network, rear.vector, road, speed,
                   independent=independent)[0]

@@ -48,6 +48,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from .errors import InputError, InputTypeError
+
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only
     from .network import Network
     from .vehicle import HalfCar
@@ -143,7 +145,7 @@ def _axle(how: str, front: str, rear: str) -> Callable:
 
 def _wheel_load(ctx: Context, axle: int, name: str) -> float:
     if ctx.vehicle is None:
-        raise ValueError(f"output {name!r} needs the vehicle in Context (its static wheel "
+        raise InputError(f"output {name!r} needs the vehicle in Context (its static wheel "
                          "load)")
     return float(ctx.vehicle.wheel_loads[axle])
 
@@ -327,7 +329,7 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
 def _compute(o: Output) -> Callable:
     """The output's ``compute``; ValueError for one that is solved, not computed."""
     if o.compute is None:
-        raise ValueError(f"output {o.name!r} is solved, not computed from other values")
+        raise InputError(f"output {o.name!r} is solved, not computed from other values")
     return o.compute
 
 
@@ -358,7 +360,7 @@ def event_values(requested: Sequence[str], metrics: Sequence) -> np.ndarray:
     for n in requested:
         o = _get(n)
         if o.kind != "event":
-            raise ValueError(f"output {n!r} is not an event output")
+            raise InputError(f"output {n!r} is not an event output")
         v = np.stack([np.asarray(_compute(o)(m), dtype=float) for m in metrics], axis=1)
         cols.append(v.min(axis=1) if o.worst == "min" else v.max(axis=1))
     return np.column_stack(cols) if cols else np.zeros((0, 0))
@@ -393,7 +395,7 @@ def names(kinds: Iterable[str] = KINDS, point: float | None = None) -> tuple[str
     kinds = tuple(kinds)
     bad = [k for k in kinds if k not in KINDS]
     if bad:
-        raise ValueError(f"kinds must be among {', '.join(KINDS)}, got {bad[0]!r}")
+        raise InputError(f"kinds must be among {', '.join(KINDS)}, got {bad[0]!r}")
     return tuple(o.name for o in REGISTRY.values()
                  if o.kind in kinds and (point is not None or not o.point_only))
 
@@ -486,7 +488,7 @@ def _get(name: str) -> Output:
     try:
         return REGISTRY[name]
     except (KeyError, TypeError):
-        raise ValueError(f"unknown output {name!r}: outputs are {', '.join(REGISTRY)}") \
+        raise InputError(f"unknown output {name!r}: outputs are {', '.join(REGISTRY)}") \
             from None
 
 
@@ -519,16 +521,16 @@ def check(requested: Iterable[str], point: float | None = None,
         or for a kind not in :data:`KINDS`.
     """
     if isinstance(requested, str):
-        raise TypeError(f"{what}s must be a sequence of names, got the string {requested!r}")
+        raise InputTypeError(f"{what}s must be a sequence of names, got the string {requested!r}")
     requested = tuple(requested)
     known = names(kinds, point)
     for n in requested:
         if not isinstance(n, str):
-            raise TypeError(f"{what} names must be strings, got {n!r}")
+            raise InputTypeError(f"{what} names must be strings, got {n!r}")
         if n not in known:
             hint = (" (point_acc_wk needs a point)" if n in REGISTRY and
                     REGISTRY[n].point_only else "")
-            raise ValueError(f"unknown {what} {n[:80]!r}: {what}s are {', '.join(known)}{hint}")
+            raise InputError(f"unknown {what} {n[:80]!r}: {what}s are {', '.join(known)}{hint}")
     return requested
 
 
@@ -635,16 +637,16 @@ def derive(values: np.ndarray, columns: Sequence[str], requested: Sequence[str],
         if n not in cols:
             o = _get(n)
             if o.kind == "static":
-                raise ValueError(f"output {n!r} is static (it follows from the element values "
+                raise InputError(f"output {n!r} is static (it follows from the element values "
                                  "and the car, not from the solve): use static_values")
             if o.kind == "modal":
-                raise ValueError(f"output {n!r} is modal (it follows from the eigenvalues of "
+                raise InputError(f"output {n!r} is modal (it follows from the eigenvalues of "
                                  "the design's model, not from the solve): use modal_values")
             if o.kind == "event":
-                raise ValueError(f"output {n!r} is a road-event output (from the transient, "
+                raise InputError(f"output {n!r} is a road-event output (from the transient, "
                                  "not from the random-road solve): use event_values")
             if o.compute is None:
-                raise ValueError(f"output {n!r} was not solved (columns: {', '.join(columns)})")
+                raise InputError(f"output {n!r} was not solved (columns: {', '.join(columns)})")
             with np.errstate(invalid="ignore", over="ignore"):
                 cols[n] = np.asarray(o.compute({m: get(m) for m in o.needs
                                                 if m != POINT or context.point is not None},

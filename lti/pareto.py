@@ -60,6 +60,7 @@ import numpy.typing as npt
 
 from . import outputs
 from .budget import MAX_SECONDS, Estimate, pool_seconds, refuse
+from .errors import InputError
 from .executor import LocalPool, pool_size, run_units
 from .network import Network, Strut
 from .presets import resolve_layout
@@ -111,10 +112,10 @@ def check_objectives(names: Sequence[str], point: float | None = None) -> tuple[
     """
     names = outputs.check(names, point, what="objective")
     if not 2 <= len(names) <= MAX_OBJECTIVES:
-        raise ValueError(f"give 2 or {MAX_OBJECTIVES} objectives, got {len(names)}: "
+        raise InputError(f"give 2 or {MAX_OBJECTIVES} objectives, got {len(names)}: "
                          f"{', '.join(names) or 'none'}")
     if len(set(names)) != len(names):
-        raise ValueError(f"objectives must be distinct, got {', '.join(names)}")
+        raise InputError(f"objectives must be distinct, got {', '.join(names)}")
     return names
 
 
@@ -193,12 +194,12 @@ def travel_constraints(limit: float | str | None) -> tuple[Constraint, ...]:
         return ()
     if isinstance(limit, str):
         if limit.strip().upper() != "S0":
-            raise ValueError(f"travel_limit must be a positive number of metres or 'S0', got "
+            raise InputError(f"travel_limit must be a positive number of metres or 'S0', got "
                              f"{limit!r}")
         limit = "S0"
     elif isinstance(limit, bool) or not isinstance(limit, int | float) or not (
             math.isfinite(limit) and limit > 0):
-        raise ValueError(f"travel_limit must be a positive number of metres or 'S0', got "
+        raise InputError(f"travel_limit must be a positive number of metres or 'S0', got "
                          f"{limit!r}")
     return tuple(Constraint(t, "<=", limit) for t in _TRAVEL)
 
@@ -770,10 +771,10 @@ def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: S
     if points is None:
         points = 12 if m == 2 else 5
     if isinstance(points, bool) or not isinstance(points, int) or points < 1:
-        raise ValueError(f"points must be a positive integer, got {points!r}")
+        raise InputError(f"points must be a positive integer, got {points!r}")
     runs = m + points ** (m - 1)
     if runs > MAX_RUNS:  # before the estimate: its per-run list alone would fill the memory
-        raise ValueError(f"points: {points} levels make {runs} PSO runs per layout ({m} "
+        raise InputError(f"points: {points} levels make {runs} PSO runs per layout ({m} "
                          f"anchors and {points}^{m - 1} epsilon runs); at most MAX_RUNS = "
                          f"{MAX_RUNS}, even with force")
     problems = {}
@@ -784,7 +785,7 @@ def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: S
                                     independent=independent, **case_kwargs)
     ref = np.broadcast_to(np.asarray(reference, dtype=float), (m,)).copy()
     if not (np.all(ref > 0) and np.all(ref <= REFERENCE_MAX)):
-        raise ValueError(f"reference must lie in (0, {REFERENCE_MAX:g}] (in units of S0's "
+        raise InputError(f"reference must lie in (0, {REFERENCE_MAX:g}] (in units of S0's "
                          f"value, in every objective), got {reference!r}")
     pool = 1 if executor is None and workers is None else pool_size(executor, workers)
     est = estimate(list(problems.values()), runs, options, workers=pool,

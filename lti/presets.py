@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
+from .errors import InputError, InputTypeError
 from .network import Network, Strut
 
 __all__ = ["Layout", "LAYOUTS", "layout", "resolve_layout", "ResolvedLayout", "preset_name",
@@ -114,7 +115,7 @@ def layout(name: str) -> Layout:
     """
     found = preset_name(name)
     if found is None:
-        raise ValueError(f"unknown layout {name!r}: presets are {', '.join(LAYOUTS)}, or give a "
+        raise InputError(f"unknown layout {name!r}: presets are {', '.join(LAYOUTS)}, or give a "
                          "network expression such as 'k | (b - c)'")
     return LAYOUTS[found]
 
@@ -193,7 +194,7 @@ def resolve_layout(layout: str | Network | Layout | ResolvedLayout) -> ResolvedL
     if isinstance(layout, Network):
         return ResolvedLayout(None, layout)
     if not isinstance(layout, str):
-        raise TypeError(f"layout must be a preset name ({', '.join(LAYOUTS)}) or a network "
+        raise InputTypeError(f"layout must be a preset name ({', '.join(LAYOUTS)}) or a network "
                         f"expression, got {type(layout).__name__}")
     name = preset_name(layout)
     if name is not None:
@@ -202,7 +203,7 @@ def resolve_layout(layout: str | Network | Layout | ResolvedLayout) -> ResolvedL
         return ResolvedLayout(None, Network(layout))
     except ValueError as e:
         shown = layout if len(layout) <= _ECHO else layout[:_ECHO] + "..."
-        raise ValueError(f"layout {shown!r} is neither a preset ({', '.join(LAYOUTS)}) nor a "
+        raise InputError(f"layout {shown!r} is neither a preset ({', '.join(LAYOUTS)}) nor a "
                          f"network expression: {e}") from None
 
 
@@ -230,28 +231,28 @@ def resolve_design(front: str | Layout | Strut, rear: Strut | None = None) -> tu
     """
     if isinstance(front, Strut):
         if rear is None:
-            raise TypeError("rear must be a Strut when front is one (or give front as a "
+            raise InputTypeError("rear must be a Strut when front is one (or give front as a "
                             "preset name alone)")
         if not isinstance(rear, Strut):
-            raise TypeError(f"rear must be a Strut (a network with values), got "
+            raise InputTypeError(f"rear must be a Strut (a network with values), got "
                             f"{type(rear).__name__}")
         if front.network != rear.network:
-            raise ValueError(f"front and rear must share one network (a design problem tunes "
+            raise InputError(f"front and rear must share one network (a design problem tunes "
                              f"one network on both axles), got {front.network.expression!r} "
                              f"and {rear.network.expression!r}")
         return front, rear
     if not isinstance(front, (str, Layout)):
-        raise TypeError(f"front must be a preset name (e.g. 'S1') or a Strut, got "
+        raise InputTypeError(f"front must be a preset name (e.g. 'S1') or a Strut, got "
                         f"{type(front).__name__}")
     try:
         preset = resolve_layout(front).preset
     except ValueError as e:
-        raise ValueError(f"front: {e}") from None
+        raise InputError(f"front: {e}") from None
     if preset is None:
-        raise ValueError(f"front {front!r} is a network expression without values: give front "
+        raise InputError(f"front {front!r} is a network expression without values: give front "
                          "and rear as Struts, e.g. Strut('k | c', {'k': 2e4, 'c': 2e3})")
     if rear is not None:
-        raise ValueError(f"rear is given, but front names the preset {preset.name!r} (its "
+        raise InputError(f"rear is given, but front names the preset {preset.name!r} (its "
                          "Table 3 values on both axles): give front and rear as Struts, or the "
                          "preset name alone")
     return preset.front, preset.rear

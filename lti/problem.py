@@ -52,6 +52,7 @@ import numpy.typing as npt
 from . import outputs
 from ._validate import positive_finite
 from .comfort import append_weighted, check_point
+from .errors import InputError, InputTypeError
 from .fitness import TRAVEL_MODES, Weights, WeightsSpec, fitness_terms, weights_mapping
 from .modes import body_modes_batch
 from .network import Network, Strut, parse_network
@@ -109,7 +110,7 @@ def kind_of(name: str) -> str:
     return _KIND_OF[name[0]]
 
 
-class Infeasible(ValueError):
+class Infeasible(InputError):
     """No design of the search met the constraints.
 
     The message names the constraint and the closest value reached (or the bounds that do
@@ -159,7 +160,7 @@ class Condition:
         object.__setattr__(self, "speed", check_speed(self.speed))
         object.__setattr__(self, "share", _share(self.share))
         if not isinstance(self.name, str):
-            raise TypeError(f"name must be a string, got {self.name!r}")
+            raise InputTypeError(f"name must be a string, got {self.name!r}")
 
     @property
     def label(self) -> str:
@@ -194,10 +195,10 @@ class LoadCase:
 
     def __post_init__(self) -> None:
         if not isinstance(self.vehicle, HalfCar):
-            raise TypeError(f"vehicle must be a HalfCar, got {self.vehicle!r}")
+            raise InputTypeError(f"vehicle must be a HalfCar, got {self.vehicle!r}")
         object.__setattr__(self, "share", _share(self.share))
         if not isinstance(self.name, str):
-            raise TypeError(f"name must be a string, got {self.name!r}")
+            raise InputTypeError(f"name must be a string, got {self.name!r}")
 
 
 OPS = ("<=", ">=")
@@ -240,13 +241,13 @@ class Constraint:
 
     def __post_init__(self) -> None:
         if not isinstance(self.output, str):
-            raise TypeError(f"constraint output must be a name, got {self.output!r}")
+            raise InputTypeError(f"constraint output must be a name, got {self.output!r}")
         if self.op not in OPS:
-            raise ValueError(f"constraint op must be '<=' or '>=', got {self.op!r}")
+            raise InputError(f"constraint op must be '<=' or '>=', got {self.op!r}")
         v = self.value
         if isinstance(v, str):
             if v.strip().upper() != "S0":
-                raise ValueError(f"constraint value must be a number or 'S0', got {v!r}")
+                raise InputError(f"constraint value must be a number or 'S0', got {v!r}")
             object.__setattr__(self, "value", "S0")
         else:
             object.__setattr__(self, "value", positive_finite(f"limit of {self.output}", v))
@@ -289,7 +290,7 @@ def static_stiffness_constraints(lo: float = STATIC_STIFFNESS[0], hi: float = ST
     lo, hi = positive_finite("static stiffness lower limit", lo), positive_finite(
         "static stiffness upper limit", hi)
     if lo > hi:
-        raise ValueError(f"static stiffness limits must satisfy lo <= hi, got {lo:g} and "
+        raise InputError(f"static stiffness limits must satisfy lo <= hi, got {lo:g} and "
                          f"{hi:g} N/m")
     return tuple(c for ax in axles for c in (Constraint(f"static_stiffness_{ax}", ">=", lo),
                                              Constraint(f"static_stiffness_{ax}", "<=", hi)))
@@ -307,10 +308,10 @@ def _pair(name, value) -> tuple[float, float]:
     try:
         a, b = (float(x) for x in value)
     except (TypeError, ValueError):
-        raise ValueError(f"bounds of {name!r} must be a (lo, hi) pair of numbers, got "
+        raise InputError(f"bounds of {name!r} must be a (lo, hi) pair of numbers, got "
                          f"{value!r}") from None
     if not (0 < a <= b < np.inf):
-        raise ValueError(f"bounds of {name!r} must satisfy 0 < lo <= hi < inf (lo == hi "
+        raise InputError(f"bounds of {name!r} must satisfy 0 < lo <= hi < inf (lo == hi "
                          f"fixes the value), got {value!r}")
     return a, b
 
@@ -352,7 +353,7 @@ def default_bounds(network: Network | str,
     overrides = dict(overrides or {})
     unknown = [n for n in overrides if n not in net.names]
     if unknown:
-        raise ValueError(f"bounds given for {unknown[0]!r} but network {net.expression!r} has "
+        raise InputError(f"bounds given for {unknown[0]!r} but network {net.expression!r} has "
                          f"no element of that name")
     pairs = [_pair(n, overrides[n]) if n in overrides else KIND_BOUNDS[_KIND_OF[n[0]]]
              for n in net.names]
@@ -388,7 +389,7 @@ def axle_bounds(net: Network,
         if "." in k:
             axle, _, name = k.partition(".")
             if axle not in per:
-                raise ValueError(f"bounds key {k!r}: prefix must be 'front.' or 'rear.'")
+                raise InputError(f"bounds key {k!r}: prefix must be 'front.' or 'rear.'")
             per[axle][name] = v
     flo, fhi = default_bounds(net, per["front"])
     rlo, rhi = default_bounds(net, per["rear"])
@@ -579,12 +580,12 @@ class DesignProblem:
         lds = _loads(loads, vehicle)
         evs = _event_windows(evs, lds)
         if len(conds) * len(lds) > MAX_CASES:
-            raise ValueError(f"{len(conds)} conditions x {len(lds)} loads is "
+            raise InputError(f"{len(conds)} conditions x {len(lds)} loads is "
                              f"{len(conds) * len(lds)} cases; at most MAX_CASES = {MAX_CASES}")
         if travel not in TRAVEL_MODES:
-            raise ValueError(f"travel must be one of {', '.join(TRAVEL_MODES)}, got {travel!r}")
+            raise InputError(f"travel must be one of {', '.join(TRAVEL_MODES)}, got {travel!r}")
         if aggregate not in AGGREGATES:
-            raise ValueError(f"aggregate must be one of {', '.join(AGGREGATES)}, got "
+            raise InputError(f"aggregate must be one of {', '.join(AGGREGATES)}, got "
                              f"{aggregate!r}")
         for ld in lds:
             point = check_point(ld.vehicle, point)
@@ -592,14 +593,14 @@ class DesignProblem:
         cons = DEFAULT_CONSTRAINTS if constraints is None else tuple(constraints)
         for c in cons:
             if not isinstance(c, Constraint):
-                raise TypeError(f"constraints must be Constraint objects, got {c!r}")
+                raise InputTypeError(f"constraints must be Constraint objects, got {c!r}")
         outputs.check([c.output for c in cons], point, what="constraint output")
         objs = outputs.check(tuple(objectives), point, what="objective")
         named = (*w, *objs, *(c.output for c in cons))
         per_load = ("static", "modal")  # follow from the design and the car, not the road
         weighed = next((n for n in w if outputs.REGISTRY[n].kind in per_load), None)
         if weighed is not None:
-            raise ValueError(f"{weighed} is a {outputs.REGISTRY[weighed].kind} output (it does "
+            raise InputError(f"{weighed} is a {outputs.REGISTRY[weighed].kind} output (it does "
                              "not depend on the road): it can be a constraint or an objective "
                              "of a Pareto front, not a weight of J")
         dynamic = [n for n in named if outputs.REGISTRY[n].kind not in (*per_load, "event")]
@@ -607,7 +608,7 @@ class DesignProblem:
                                                      if n not in outputs.RAW))
         ev_cols = tuple(dict.fromkeys(n for n in named if outputs.REGISTRY[n].kind == "event"))
         if ev_cols and not evs:
-            raise ValueError(f"{ev_cols[0]} is an event output, but the problem has no road "
+            raise InputError(f"{ev_cols[0]} is an event output, but the problem has no road "
                              "events: give events")
         cols = rms_cols + ev_cols
         static = tuple(dict.fromkeys(n for n in (*objs, *(c.output for c in cons))
@@ -630,7 +631,7 @@ class DesignProblem:
         if not np.all(np.isfinite(r0_rms)):
             bad = [self.case_label(int(k))
                    for k in np.flatnonzero(~np.all(np.isfinite(r0_rms), axis=1))]
-            raise ValueError("the baseline S0 (Table 3 values, eq 24's denominators) has no "
+            raise InputError("the baseline S0 (Table 3 values, eq 24's denominators) has no "
                              "stationary RMS on this vehicle, so J cannot be normalised: "
                              f"check the vehicle parameters (case {', '.join(bad[:3])})")
         set_(self, "baseline", r0)
@@ -750,7 +751,7 @@ class DesignProblem:
         """
         X = np.atleast_2d(np.asarray(X, dtype=float))
         if X.ndim != 2 or X.shape[1] != self.n_var:
-            raise ValueError(f"designs must have shape (N, {self.n_var}) (front then rear "
+            raise InputError(f"designs must have shape (N, {self.n_var}) (front then rear "
                              f"values of {', '.join(self.network.names)}), got {X.shape}")
         p = len(self.network.names)
         return X[:, :p], X[:, p:]
@@ -1142,7 +1143,7 @@ class EventCase:
         from .events import RoadEvent  # lazy: events only when a problem has them
 
         if not isinstance(self.event, RoadEvent):
-            raise TypeError(f"event must be a road event of lti.events, got {self.event!r}"
+            raise InputTypeError(f"event must be a road event of lti.events, got {self.event!r}"
                             [:200])
         object.__setattr__(self, "speed", check_speed(self.speed))
         if self.duration is not None:
@@ -1210,10 +1211,10 @@ def _event_metrics(vehicle, net, fp, rp, case: EventCase, weighted: bool, point)
 
 def _events(events) -> tuple:
     if isinstance(events, (str, bytes)) or not isinstance(events, Sequence):
-        raise TypeError(f"events must be a sequence of EventCase, got {events!r}"[:200])
+        raise InputTypeError(f"events must be a sequence of EventCase, got {events!r}"[:200])
     for e in events:
         if not isinstance(e, EventCase):
-            raise TypeError(f"events must hold EventCase objects, got {e!r}"[:200])
+            raise InputTypeError(f"events must hold EventCase objects, got {e!r}"[:200])
     return tuple(events)
 
 
@@ -1222,15 +1223,15 @@ def _conditions(conditions, road, speed) -> tuple:
         return (Condition(Road.iso(DEFAULT_ROAD) if road is None else road,
                           DEFAULT_SPEED if speed is None else speed),)
     if road is not None or speed is not None:
-        raise ValueError("give conditions, or road and speed, not both")
+        raise InputError("give conditions, or road and speed, not both")
     if isinstance(conditions, (str, bytes)) or not isinstance(conditions, Sequence):
-        raise TypeError(f"conditions must be a sequence of Condition, got {conditions!r}")
+        raise InputTypeError(f"conditions must be a sequence of Condition, got {conditions!r}")
     conds = tuple(conditions)
     if not conds:
-        raise ValueError("conditions must not be empty")
+        raise InputError("conditions must not be empty")
     for c in conds:
         if not isinstance(c, Condition):
-            raise TypeError(f"conditions must hold Condition objects, got {c!r}")
+            raise InputTypeError(f"conditions must hold Condition objects, got {c!r}")
     return conds
 
 
@@ -1238,15 +1239,15 @@ def _loads(loads, vehicle) -> tuple:
     if loads is None:
         return (LoadCase(HalfCar() if vehicle is None else vehicle),)
     if vehicle is not None:
-        raise ValueError("give loads, or vehicle, not both")
+        raise InputError("give loads, or vehicle, not both")
     if isinstance(loads, (str, bytes)) or not isinstance(loads, Sequence):
-        raise TypeError(f"loads must be a sequence of LoadCase, got {loads!r}")
+        raise InputTypeError(f"loads must be a sequence of LoadCase, got {loads!r}")
     lds = tuple(loads)
     if not lds:
-        raise ValueError("loads must not be empty")
+        raise InputError("loads must not be empty")
     for ld in lds:
         if not isinstance(ld, LoadCase):
-            raise TypeError(f"loads must hold LoadCase objects, got {ld!r}")
+            raise InputTypeError(f"loads must hold LoadCase objects, got {ld!r}")
     return lds
 
 

@@ -26,6 +26,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from .errors import InputError
 from .files import load_toml, read_regular
 from .problem import Condition, LoadCase
 from .road import DEFAULT_N1, Road
@@ -44,7 +45,7 @@ _LOAD_KEYS = ("name", "share")
 
 def _number(where: str, key: str, value) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ValueError(f"{where}: {key} must be a number, got {value!r}"[:200])
+        raise InputError(f"{where}: {key} must be a number, got {value!r}"[:200])
     return float(value)
 
 
@@ -53,37 +54,37 @@ def _road(where: str, value, n1: float) -> Road:
         try:
             return Road.iso(value.strip(), n1=n1)
         except ValueError as e:
-            raise ValueError(f"{where}: road: {e}") from None
+            raise InputError(f"{where}: road: {e}") from None
     try:
         return Road(_number(where, "road", value), n1=n1)
     except ValueError as e:
-        raise ValueError(f"{where}: road: {e}") from None
+        raise InputError(f"{where}: road: {e}") from None
 
 
 def _condition(where: str, table: dict, n1: float) -> Condition:
     unknown = [k for k in table if k not in _CONDITION_KEYS]
     if unknown:
-        raise ValueError(f"{where}: unknown key {unknown[0]!r}; the keys are "
+        raise InputError(f"{where}: unknown key {unknown[0]!r}; the keys are "
                          f"{', '.join(_CONDITION_KEYS)}")
     for key in ("road", "speed"):
         if key not in table:
-            raise ValueError(f"{where}: {key} is missing")
+            raise InputError(f"{where}: {key} is missing")
     name = table.get("name", "")
     if not isinstance(name, str):
-        raise ValueError(f"{where}: name must be text, got {name!r}")
+        raise InputError(f"{where}: name must be text, got {name!r}")
     try:
         return Condition(_road(where, table["road"], n1),
                          _number(where, "speed", table["speed"]),
                          _number(where, "share", table.get("share", 1.0)), name)
     except (TypeError, ValueError) as e:
         msg = str(e)
-        raise ValueError(msg if msg.startswith(where) else f"{where}: {msg}") from None
+        raise InputError(msg if msg.startswith(where) else f"{where}: {msg}") from None
 
 
 def _load(where: str, table: dict, base: HalfCar) -> LoadCase:
     name = table.get("name", "")
     if not isinstance(name, str):
-        raise ValueError(f"{where}: name must be text, got {name!r}")
+        raise InputError(f"{where}: name must be text, got {name!r}")
     share = _number(where, "share", table.get("share", 1.0))
     changes = {k: v for k, v in table.items() if k not in _LOAD_KEYS}
     try:
@@ -91,7 +92,7 @@ def _load(where: str, table: dict, base: HalfCar) -> LoadCase:
         return LoadCase(vehicle, share, name)
     except (TypeError, ValueError) as e:
         msg = str(e)
-        raise ValueError(msg if msg.startswith(where) else f"{where}: {msg}") from None
+        raise InputError(msg if msg.startswith(where) else f"{where}: {msg}") from None
 
 
 def read_profile(path: str | os.PathLike, base: HalfCar = HalfCar(),
@@ -128,31 +129,31 @@ def read_profile(path: str | os.PathLike, base: HalfCar = HalfCar(),
     p = Path(path)
     where = f"profile file {str(p)!r}"
     if not p.exists():
-        raise ValueError(f"{where} does not exist")
+        raise InputError(f"{where} does not exist")
     if not p.is_file() or p.stat().st_size > PROFILE_FILE_MAX:
-        raise ValueError(f"{where}: must be a regular file of at most {PROFILE_FILE_MAX} "
+        raise InputError(f"{where}: must be a regular file of at most {PROFILE_FILE_MAX} "
                          "bytes")
     try:
         # re-checked through the descriptor, non-blocking and capped (lti.files.read_regular)
         raw = read_regular(p, PROFILE_FILE_MAX, where)
         data = load_toml(raw.decode("utf-8-sig"), where)
     except OSError as e:
-        raise ValueError(f"{where}: cannot read it ({e.strerror})") from None
+        raise InputError(f"{where}: cannot read it ({e.strerror})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
-        raise ValueError(f"{where}: not valid TOML ({str(e)[:120]})") from None
+        raise InputError(f"{where}: not valid TOML ({str(e)[:120]})") from None
     extra = [k for k in data if k not in ("condition", "load")]
     if extra:
-        raise ValueError(f"{where}: unknown table {extra[0]!r}; a profile holds "
+        raise InputError(f"{where}: unknown table {extra[0]!r}; a profile holds "
                          "[[condition]] and [[load]] tables")
     conds, loads = data.get("condition", []), data.get("load", [])
     for kind, rows in (("condition", conds), ("load", loads)):
         if not isinstance(rows, list) or not all(isinstance(r, dict) for r in rows):
-            raise ValueError(f"{where}: {kind} must be [[{kind}]] tables")
+            raise InputError(f"{where}: {kind} must be [[{kind}]] tables")
         if len(rows) > MAX_CONDITIONS:
-            raise ValueError(f"{where}: {len(rows)} [[{kind}]] tables; at most "
+            raise InputError(f"{where}: {len(rows)} [[{kind}]] tables; at most "
                              f"MAX_CONDITIONS = {MAX_CONDITIONS}")
     if not conds and not loads:
-        raise ValueError(f"{where}: no [[condition]] or [[load]] table")
+        raise InputError(f"{where}: no [[condition]] or [[load]] table")
     return (tuple(_condition(f"{where} [[condition]] {i + 1}", t, n1)
                   for i, t in enumerate(conds)),
             tuple(_load(f"{where} [[load]] {i + 1}", t, base) for i, t in enumerate(loads)))

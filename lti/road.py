@@ -26,6 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._validate import positive_finite, validate_fields
+from .errors import InputError
 
 __all__ = [
     "ISO8608_GRADES",
@@ -118,7 +119,7 @@ def check_speed(speed: float) -> float:
     """
     u = positive_finite("speed", speed)
     if not SPEED_RANGE[0] <= u <= SPEED_RANGE[1]:
-        raise ValueError(f"speed must lie between {SPEED_RANGE[0]:g} and {SPEED_RANGE[1]:g} "
+        raise InputError(f"speed must lie between {SPEED_RANGE[0]:g} and {SPEED_RANGE[1]:g} "
                          f"m/s, got {u:g}")
     return u
 
@@ -159,11 +160,11 @@ class Road:
     def __post_init__(self) -> None:
         validate_fields(self, positive=("gq0", "n1", "n0"))
         if not N1_RANGE[0] <= self.n1 <= N1_RANGE[1] * self.n0 / N0:
-            raise ValueError(f"n1 must lie between {N1_RANGE[0]:g} and {N1_RANGE[1]:g} cycle/m "
+            raise InputError(f"n1 must lie between {N1_RANGE[0]:g} and {N1_RANGE[1]:g} cycle/m "
                              f"(well below n0, or eq (22) no longer describes the road; below "
                              f"1e-4 the road variance swamps the response), got {self.n1:g}")
         if self.gq0 > GQ0_MAX:
-            raise ValueError(f"gq0 must be at most {GQ0_MAX:g} m^3 (far rougher than ISO 8608 "
+            raise InputError(f"gq0 must be at most {GQ0_MAX:g} m^3 (far rougher than ISO 8608 "
                              f"grade H), got {self.gq0:g}")
 
     @classmethod
@@ -206,9 +207,9 @@ class Road:
         """
         key = str(grade).upper()
         if key not in ISO8608_GRADES:
-            raise ValueError(f"road grade must be one of A-H, got {grade!r}")
+            raise InputError(f"road grade must be one of A-H, got {grade!r}")
         if level not in _LEVELS:
-            raise ValueError(f"road level must be 'lower', 'mean' or 'upper', got {level!r}")
+            raise InputError(f"road level must be 'lower', 'mean' or 'upper', got {level!r}")
         return cls(ISO8608_GRADES[key][_LEVELS[level]], n1=n1, name=key)
 
     def as_dict(self) -> dict:
@@ -388,7 +389,7 @@ def generate_profile(road: Road, speed: float, dt: float, n_steps: int, *,
     """
     dt = positive_finite("dt", dt)
     if not isinstance(n_steps, (int, np.integer)) or n_steps < 1:
-        raise ValueError(f"n_steps must be a positive integer, got {n_steps!r}")
+        raise InputError(f"n_steps must be a positive integer, got {n_steps!r}")
     rng = np.random.default_rng(seed) if rng is None else rng
     a, s = road.pole(speed), road.gain(speed)
     phi = math.exp(-a * dt)

@@ -82,6 +82,7 @@ from . import swarm
 from ._validate import positive_int
 from .budget import MAX_SECONDS, Estimate, pool_seconds, refuse
 from .catalogue import canonical_key
+from .errors import InputError, InputTypeError, RunIncomplete
 from .executor import LocalPool, local_executor, pool_size, run_units, stall_limit, stop
 from .network import Network, parse_network
 from .presets import resolve_layout
@@ -136,7 +137,7 @@ def _kind_overrides(net: Network, kind_bounds: Mapping | None) -> dict:
     out = {}
     for kind, pair in dict(kind_bounds or {}).items():
         if kind not in KIND_BOUNDS:
-            raise ValueError(f"kind_bounds keys must be {', '.join(KIND_BOUNDS)}, got {kind!r}")
+            raise InputError(f"kind_bounds keys must be {', '.join(KIND_BOUNDS)}, got {kind!r}")
         for n in net.names:
             if kind_of(n) == kind:
                 out[n] = tuple(pair)
@@ -283,7 +284,7 @@ class Row:
         inf = math.inf
         J = inf if d["J"] is None else float(d["J"])
         if not (0 <= J < inf or (J == inf and d.get("infeasible"))):  # inf: no feasible design
-            raise ValueError(f"J must be finite and non-negative, got {d['J']!r}")
+            raise InputError(f"J must be finite and non-negative, got {d['J']!r}")
         return cls(network=d["network"], J=J,
                    front=dict(d["front"]), rear=dict(d["rear"]),
                    rms={k: inf if v is None else float(v) for k, v in d["rms"].items()},
@@ -341,7 +342,7 @@ def tune(task: Task) -> Row:
                seconds=time.perf_counter() - t0)
 
 
-class SearchIncomplete(RuntimeError):
+class SearchIncomplete(RunIncomplete):
     """Some work units did not finish, or the checkpoint could not be written.
 
     Parameters
@@ -647,15 +648,15 @@ def search(networks: Iterable[str | Network], *, objective_kwargs: Mapping | Non
     keys = [canonical_key(n) for n in nets]
     if len(set(keys)) != len(keys):
         dup = next(e for e, k in zip(exprs, keys) if keys.count(k) > 1)
-        raise ValueError(f"network {dup!r} is listed twice (up to order and names)")
+        raise InputError(f"network {dup!r} is listed twice (up to order and names)")
     restarts = positive_int("restarts", restarts)
     max_restarts = positive_int("max_restarts", max_restarts)
     if max_restarts < restarts:
-        raise ValueError(f"max_restarts must be >= restarts ({restarts}), got {max_restarts}")
+        raise InputError(f"max_restarts must be >= restarts ({restarts}), got {max_restarts}")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer):
-        raise TypeError(f"seed must be a non-negative integer, got {seed!r}")
+        raise InputTypeError(f"seed must be a non-negative integer, got {seed!r}")
     if seed < 0:
-        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+        raise InputError(f"seed must be a non-negative integer, got {seed!r}")
     kw = dict(objective_kwargs or {})
     for n in nets:
         _kind_overrides(n, kind_bounds)  # validates the keys
@@ -666,7 +667,7 @@ def search(networks: Iterable[str | Network], *, objective_kwargs: Mapping | Non
     settings = settings_of(kw, options, seed, restarts, max_restarts, kind_bounds)
     saved, rows = (None, []) if checkpoint is None else read_checkpoint(checkpoint)
     if saved is not None and saved != json.loads(json.dumps(settings)):
-        raise ValueError(f"checkpoint {str(checkpoint)!r} was written for other settings "
+        raise InputError(f"checkpoint {str(checkpoint)!r} was written for other settings "
                          f"({_first_difference(saved, settings)}): use another file "
                          "or the same settings")
     done = {r.network: r for r in rows if r.network in set(exprs)}
@@ -753,9 +754,9 @@ def _result(done, exprs, settings, failed, resumed, t0, pool) -> SearchResult:
 
 def _positive_seconds(name: str, value) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float | np.number):
-        raise TypeError(f"{name} must be a positive number of seconds, got {value!r}")
+        raise InputTypeError(f"{name} must be a positive number of seconds, got {value!r}")
     if not value > 0:
-        raise ValueError(f"{name} must be a positive number of seconds, got {value!r}")
+        raise InputError(f"{name} must be a positive number of seconds, got {value!r}")
     return float(value)
 
 

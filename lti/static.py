@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from .errors import InputTypeError
 from .network import Network, Strut, check_struts, design_batch
 from .vehicle import HalfCar
 
@@ -75,7 +76,7 @@ class StaticResponse:
 def _response(vehicle: HalfCar, k0: np.ndarray) -> StaticResponse:
     """The static quantities from the struts' static stiffness ``k0`` (..., 2), N/m."""
     if not isinstance(vehicle, HalfCar):
-        raise TypeError(f"vehicle must be a HalfCar, got {type(vehicle).__name__}")
+        raise InputTypeError(f"vehicle must be a HalfCar, got {type(vehicle).__name__}")
     kt = vehicle.tire_stiffness
     load = np.broadcast_to(vehicle.strut_loads, k0.shape)
     with np.errstate(divide="ignore"):  # k0 = 0: no static path, sag inf, ride rate 0

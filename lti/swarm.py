@@ -50,6 +50,7 @@ import numpy.typing as npt
 
 from ._validate import positive_int, validate_fields
 from .budget import MAX_PARTICLES, MAX_SECONDS, Estimate, measure, refuse
+from .errors import InputError
 from .network import Network, Strut
 from .norm import flag
 from .problem import DesignProblem, Infeasible
@@ -188,7 +189,7 @@ def pso(func: Callable[[np.ndarray], np.ndarray], lo: npt.ArrayLike, hi: npt.Arr
     lo = np.asarray(lo, dtype=float)
     hi = np.asarray(hi, dtype=float)
     if lo.shape != hi.shape or lo.ndim != 1 or not np.all(lo < hi):
-        raise ValueError("lo and hi must be 1-d arrays of equal length with lo < hi")
+        raise InputError("lo and hi must be 1-d arrays of equal length with lo < hi")
     rng = np.random.default_rng(seed)
     d, n = lo.size, options.particles
     span = hi - lo
@@ -566,7 +567,7 @@ def _space(problem, same_front_rear: bool) -> _Space:
         lo, hi = np.maximum(lo[:p], lo[p:]), np.minimum(hi[:p], hi[p:])
         if np.any(lo > hi):
             n = net.names[int(np.argmax(lo > hi))]
-            raise ValueError(f"same_front_rear: the front and rear bounds of {n!r} do not "
+            raise InputError(f"same_front_rear: the front and rear bounds of {n!r} do not "
                              "overlap")
     return _Space(lo, hi, lo < hi, same_front_rear)
 
@@ -756,7 +757,7 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     max_restarts = restarts if max_restarts is None else positive_int("max_restarts",
                                                                      max_restarts)
     if max_restarts < restarts:
-        raise ValueError(f"max_restarts must be >= restarts ({restarts}), got {max_restarts}")
+        raise InputError(f"max_restarts must be >= restarts ({restarts}), got {max_restarts}")
     same_front_rear = flag("same_front_rear", same_front_rear)
     if progress is not None:
         progress = flag("progress", progress)

@@ -13,6 +13,7 @@ import numpy as np
 
 from . import outputs
 from .comfort import append_weighted, check_point
+from .errors import InputError, InputTypeError
 from .model import OUTPUTS
 from .network import Strut
 from .norm import as_road, design_arrays, flag, output_variances
@@ -87,17 +88,17 @@ def sweep(vehicle: HalfCar, front: Strut, rear: Strut, roads: Sequence[Road | st
            [0.2893, 0.4008]])
     """
     if isinstance(speeds, (str, bytes)) or isinstance(roads, bytes):
-        raise TypeError("speeds must be a sequence of numbers (m/s), not text")
+        raise InputTypeError("speeds must be a sequence of numbers (m/s), not text")
     grades = [as_road(r) for r in roads]
     speeds = [check_speed(u) for u in speeds]
     independent = flag("independent", independent)
     point = check_point(vehicle, point)
     names = outputs.check(names, point)
     if not roads or not speeds:
-        raise ValueError("roads and speeds must not be empty")
+        raise InputError("roads and speeds must not be empty")
     rows = len(roads) * len(speeds)
     if rows > MAX_SWEEP_ROWS:
-        raise ValueError(f"the sweep has {rows} rows; at most MAX_SWEEP_ROWS = "
+        raise InputError(f"the sweep has {rows} rows; at most MAX_SWEEP_ROWS = "
                          f"{MAX_SWEEP_ROWS}")
     delays = [grades[0].delay(vehicle.wheelbase, u) for u in speeds]  # validates speeds
     (idx, A, E, C, D), = design_arrays(vehicle, front.network, front.vector, rear.network,

@@ -104,6 +104,7 @@ import numpy.typing as npt
 from . import outputs
 from ._validate import finite_number
 from .comfort import append_weighted, check_point
+from .errors import InputError, InputTypeError
 from .events import RoadEvent
 from .matrix_exponential import expm
 from .model import OUTPUTS
@@ -287,7 +288,7 @@ def mode_summary(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
     A = np.asarray(A, dtype=float)
     if not np.all(np.isfinite(A)):
-        raise ValueError("A has non-finite entries: check the element values")
+        raise InputError("A has non-finite entries: check the element values")
     lam = np.linalg.eigvals(A)
     mag = np.abs(lam)
     slow = lam.real.max(axis=1)
@@ -355,7 +356,7 @@ def _input_error(event: RoadEvent, speed: float, wheelbase: float, h: float, T_e
 def _positive(name: str, value, unit: str) -> float:
     v = finite_number("", name, value, unit)
     if v <= 0:
-        raise ValueError(f"{name} must be positive ({unit}), got {value!r}")
+        raise InputError(f"{name} must be positive ({unit}), got {value!r}")
     return v
 
 
@@ -411,7 +412,7 @@ def event_grid(event: RoadEvent, speed: float, wheelbase: float, *, duration: fl
     fine step 0.000818 s, rear wheel off at 0.7 s
     """
     if not isinstance(event, RoadEvent):
-        raise TypeError(f"event must be a RoadEvent (Bump, Step, ... of lti.events), got "
+        raise InputTypeError(f"event must be a RoadEvent (Bump, Step, ... of lti.events), got "
                         f"{event!r}"[:300])
     speed = _positive("speed", speed, "m/s")
     wheelbase = _positive("wheelbase", wheelbase, "m")
@@ -421,7 +422,7 @@ def event_grid(event: RoadEvent, speed: float, wheelbase: float, *, duration: fl
     if isinstance(duration, str) and duration == "auto":
         t_end = max(t_act + max(MIN_TAIL, decay), at_least or 0.0)
     elif isinstance(duration, str):
-        raise ValueError(f"duration must be 'auto' or a positive number of seconds, got "
+        raise InputError(f"duration must be 'auto' or a positive number of seconds, got "
                          f"{duration!r}")
     else:
         t_end = _positive("duration", duration, "s")
@@ -439,7 +440,7 @@ def event_grid(event: RoadEvent, speed: float, wheelbase: float, *, duration: fl
                 break
             h /= 2
         if err > INPUT_TOL:  # unreachable before MAX_STEPS in practice; never silent
-            raise ValueError(f"the input of {event}"[:200] + f" cannot be resolved to "
+            raise InputError(f"the input of {event}"[:200] + f" cannot be resolved to "
                              f"INPUT_TOL = {INPUT_TOL:g} within {_MAX_HALVINGS} halvings")
     else:
         h = _positive("step", step, "s")
@@ -460,11 +461,11 @@ def _check_size(T_e, tau, t_end, h, m, width, event, speed) -> None:
     what = (f"{event}"[:200] + f" at {speed:g} m/s, {t_end:.3g} s with fine step "
             f"{h:.3g} s")
     if steps > MAX_STEPS:
-        raise ValueError(f"the run needs {steps} steps ({what}); at most MAX_STEPS = "
+        raise InputError(f"the run needs {steps} steps ({what}); at most MAX_STEPS = "
                          f"{MAX_STEPS}: raise the speed, shorten the duration or the event")
     mem = 8 * (steps + 1) * max(width, 1)
     if mem > MAX_MEMORY:
-        raise ValueError(f"the run needs about {mem / 2**20:.0f} MiB of states and outputs "
+        raise InputError(f"the run needs about {mem / 2**20:.0f} MiB of states and outputs "
                          f"({steps} steps, {what}); at most MAX_MEMORY = "
                          f"{MAX_MEMORY / 2**20:g} MiB: run fewer designs at a time")
 
@@ -601,7 +602,7 @@ def event_extrema(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
     A, E, C, D = (np.asarray(M, dtype=float) for M in (A, E, C, D))
     end = float(grid.times[-1]) if window is None else _positive("window", window, "s")
     if end > grid.times[-1] * (1 + 1e-12):
-        raise ValueError(f"window must lie within the grid: at most {grid.times[-1]:g} s, "
+        raise InputError(f"window must lie within the grid: at most {grid.times[-1]:g} s, "
                          f"got {window!r}")
     Y, run = _simulate(A, E, C, D, grid)
     kw, part, slope, last = _window_end(A, E, C, D, grid, run, end)
@@ -891,7 +892,7 @@ class EventBatch:
             For a name that is not an output of the run.
         """
         if name not in self.outputs:
-            raise ValueError(f"unknown output {name!r}; the outputs are "
+            raise InputError(f"unknown output {name!r}; the outputs are "
                              f"{', '.join(self.outputs)}")
         return self.values[:, self.outputs.index(name)]
 
@@ -964,7 +965,7 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     [4.176 6.5  ]
     """
     if not isinstance(vehicle, HalfCar):
-        raise TypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
+        raise InputTypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
     ring_at = ring
     weighted = flag("weighted", weighted)
     point = check_point(vehicle, point)
@@ -987,9 +988,9 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     if ring_at is not None:
         ring_at = finite_number("", "ring", ring_at, "1/s")
         if ring_at < 0:
-            raise ValueError(f"ring must be at least 0 (1/s), got {ring_at!r}")
+            raise InputError(f"ring must be at least 0 (1/s), got {ring_at!r}")
         if fastest > ring_at * (1 + 1e-12):
-            raise ValueError(f"ring must be at least the batch's fastest ringing |lambda|, "
+            raise InputError(f"ring must be at least the batch's fastest ringing |lambda|, "
                              f"{fastest:.6g} 1/s, got {ring_at!r}")
         fastest = ring_at
     if isinstance(duration, str) or window is None:
@@ -997,7 +998,7 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     else:
         length = _positive("duration", duration, "s")
         if window > length * (1 + 1e-12):
-            raise ValueError(f"window must lie within the run: at most duration = "
+            raise InputError(f"window must lie within the run: at most duration = "
                              f"{length:g} s, got {window!r}")
     tail = min(float(decay[stable].max()), MAX_DECAY_TIME) if stable.any() else 0.0
     grid = event_grid(event, speed, vehicle.wheelbase, duration=length, decay=tail,
@@ -1108,7 +1109,7 @@ def event_response(vehicle: HalfCar, front: Strut, rear: Strut, event: RoadEvent
     """
     for axle, s in (("front", front), ("rear", rear)):
         if not isinstance(s, Strut):
-            raise TypeError(f"{axle} must be a Strut, got {s!r}"[:300])
+            raise InputTypeError(f"{axle} must be a Strut, got {s!r}"[:300])
     b = event_response_batch(vehicle, front.network, front.vector, rear.network, rear.vector,
                              event, speed, weighted=weighted, point=point, duration=duration,
                              window=window, step=step, ring=ring)
@@ -1157,9 +1158,9 @@ def measurement_period(vehicle: HalfCar, event: RoadEvent, speed: float) -> floa
     from .presets import LAYOUTS  # lazy: presets import the network parser
 
     if not isinstance(vehicle, HalfCar):
-        raise TypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
+        raise InputTypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
     if not isinstance(event, RoadEvent):
-        raise TypeError(f"event must be a RoadEvent (Bump, Step, ... of lti.events), got "
+        raise InputTypeError(f"event must be a RoadEvent (Bump, Step, ... of lti.events), got "
                         f"{event!r}"[:300])
     speed = _positive("speed", speed, "m/s")
     s0 = LAYOUTS["S0"]

@@ -19,6 +19,7 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 
 from ._validate import validate_fields
+from .errors import InputError, InputTypeError
 from .files import load_toml, read_regular
 
 __all__ = ["HalfCar", "DEFAULT_TIRE_STIFFNESS", "N_COORDS", "GRAVITY"]
@@ -104,7 +105,7 @@ class HalfCar:
         for name, (lo, hi, unit) in VEHICLE_RANGE.items():
             v = getattr(self, name)
             if not lo <= v <= hi:
-                raise ValueError(f"{name} must lie between {lo:g} and {hi:g} {unit}, got {v:g}")
+                raise InputError(f"{name} must lie between {lo:g} and {hi:g} {unit}, got {v:g}")
 
     @property
     def wheelbase(self) -> float:
@@ -136,14 +137,14 @@ class HalfCar:
         names = [f.name for f in fields(cls)]
         for key, value in values.items():
             if key not in names:
-                raise ValueError(f"{source}: unknown key {key!r}; the keys are "
+                raise InputError(f"{source}: unknown key {key!r}; the keys are "
                                  f"{', '.join(names)}")
             if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(f"{source}: {key} must be a number, got {value!r}")
+                raise InputError(f"{source}: {key} must be a number, got {value!r}")
         try:
             return cls(**values)  # type: ignore[arg-type]  # each checked a number above
         except ValueError as e:
-            raise ValueError(f"{source}: {e}") from None
+            raise InputError(f"{source}: {e}") from None
 
     @classmethod
     def from_toml(cls, path: str | os.PathLike) -> HalfCar:
@@ -170,15 +171,15 @@ class HalfCar:
         import tomllib  # lazy: only vehicle files need it
 
         if not isinstance(path, (str, os.PathLike)):
-            raise TypeError(f"path must be a file name, got {path!r}")
+            raise InputTypeError(f"path must be a file name, got {path!r}")
         try:
             if not os.path.exists(path):
-                raise ValueError(f"vehicle file {path}: it does not exist (see `halfcar "
+                raise InputError(f"vehicle file {path}: it does not exist (see `halfcar "
                                  "vehicle` for the format)")
             if not os.path.isfile(path):
-                raise ValueError(f"vehicle file {path}: it is not a regular file")
+                raise InputError(f"vehicle file {path}: it is not a regular file")
             if os.path.getsize(path) > VEHICLE_FILE_MAX:
-                raise ValueError(f"vehicle file {path}: it has {os.path.getsize(path)} bytes; "
+                raise InputError(f"vehicle file {path}: it has {os.path.getsize(path)} bytes; "
                                  f"at most VEHICLE_FILE_MAX = {VEHICLE_FILE_MAX}")
             # the checks above give the messages; read_regular re-checks through the
             # descriptor, non-blocking and capped, so a FIFO or a larger file swapped in
@@ -186,14 +187,14 @@ class HalfCar:
             raw = read_regular(os.fspath(path), VEHICLE_FILE_MAX, f"vehicle file {path}:")
             data = load_toml(raw.decode("utf-8-sig"), f"vehicle file {path}")
         except OSError as e:
-            raise ValueError(f"vehicle file {path}: cannot read it ({e.strerror})") from None
+            raise InputError(f"vehicle file {path}: cannot read it ({e.strerror})") from None
         except (tomllib.TOMLDecodeError, UnicodeDecodeError, ValueError) as e:
             if str(e).startswith("vehicle file"):
                 raise
-            raise ValueError(f"vehicle file {path}: not valid TOML ({str(e)[:120]})") from None
+            raise InputError(f"vehicle file {path}: not valid TOML ({str(e)[:120]})") from None
         extra = [k for k in data if k != "vehicle"]
         if "vehicle" not in data or not isinstance(data["vehicle"], dict) or extra:
-            raise ValueError(f"vehicle file {path}: the file must hold exactly one [vehicle] "
+            raise InputError(f"vehicle file {path}: the file must hold exactly one [vehicle] "
                              f"table{'' if not extra else f', found {extra[0]!r}'}")
         return cls.from_mapping(data["vehicle"], f"vehicle file {path}")
 

@@ -85,6 +85,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._validate import nonnegative_finite, positive_finite
+from .errors import InputError
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only
     import control
@@ -110,10 +111,10 @@ _TWO_PI = 2.0 * math.pi
 def _corner(name: str, value: object) -> float:
     """A corner frequency, Hz: positive, finite or ``math.inf`` (factor absent)."""
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise ValueError(f"{name} must be a positive number or math.inf, got {value!r}")
+        raise InputError(f"{name} must be a positive number or math.inf, got {value!r}")
     v = float(value)
     if not v > 0.0:  # also rejects nan
-        raise ValueError(f"{name} must be a positive number or math.inf, got {value!r}")
+        raise InputError(f"{name} must be a positive number or math.inf, got {value!r}")
     return v
 
 
@@ -158,18 +159,18 @@ class WeightingParameters:
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
-            raise ValueError(f"name must be a non-empty string, got {self.name!r}")
+            raise InputError(f"name must be a non-empty string, got {self.name!r}")
         for field in ("f1", "f2", "q1", "q2", "q4", "q5", "q6", "k"):
             object.__setattr__(self, field, positive_finite(field, getattr(self, field)))
         for field in ("f3", "f4", "f5", "f6"):
             object.__setattr__(self, field, _corner(field, getattr(self, field)))
         if not self.f1 < self.f2:
-            raise ValueError(f"f1 must be below f2, got f1={self.f1!r}, f2={self.f2!r}")
+            raise InputError(f"f1 must be below f2, got f1={self.f1!r}, f2={self.f2!r}")
         if math.isinf(self.f4) and not math.isinf(self.f3):
-            raise ValueError(f"f3 must be math.inf when f4 is (improper transition), "
+            raise InputError(f"f3 must be math.inf when f4 is (improper transition), "
                              f"got f3={self.f3!r}")
         if math.isinf(self.f5) != math.isinf(self.f6):
-            raise ValueError(f"f5 and f6 must be both finite or both math.inf, "
+            raise InputError(f"f5 and f6 must be both finite or both math.inf, "
                              f"got f5={self.f5!r}, f6={self.f6!r}")
 
 
@@ -240,7 +241,7 @@ def weighting_parameters(name: str | WeightingParameters) -> WeightingParameters
     key = _BY_LOWER.get(name.lower()) if isinstance(name, str) else None
     if key is None:
         valid = ", ".join(repr(k) for k in ISO2631_WEIGHTINGS)
-        raise ValueError(f"name must be one of {valid} (case-insensitive), got {name!r}")
+        raise InputError(f"name must be one of {valid} (case-insensitive), got {name!r}")
     return ISO2631_WEIGHTINGS[key]
 
 
@@ -356,7 +357,7 @@ def weighting_statespace(
 def _frequencies(f_hz: npt.ArrayLike) -> np.ndarray:
     f = np.asarray(f_hz, dtype=float)
     if not np.all(np.isfinite(f) & (f >= 0.0)):
-        raise ValueError(f"f_hz must be non-negative finite frequencies (Hz), got {f_hz!r}")
+        raise InputError(f"f_hz must be non-negative finite frequencies (Hz), got {f_hz!r}")
     return f
 
 
@@ -447,18 +448,18 @@ def vibration_total_value(a_w: Mapping[str, npt.ArrayLike],
     if factors is None:
         factors = {axis: k for axis, (_, k) in SEAT_COMFORT_AXES.items()}
     if not isinstance(a_w, Mapping) or not a_w:
-        raise ValueError(f"a_w must be a non-empty mapping of axis to r.m.s. value, got {a_w!r}")
+        raise InputError(f"a_w must be a non-empty mapping of axis to r.m.s. value, got {a_w!r}")
     total = 0.0
     scalar = True
     for axis, value in a_w.items():
         if axis not in factors:
-            raise ValueError(f"a_w has axis {axis!r} with no multiplying factor; "
+            raise InputError(f"a_w has axis {axis!r} with no multiplying factor; "
                              f"known axes: {', '.join(map(repr, factors))}")
         k = nonnegative_finite(f"factors[{axis!r}]", factors[axis])
         v = np.asarray(value, dtype=float)
         scalar = scalar and v.ndim == 0
         if np.any(np.isnan(v) | (v < 0)):
-            raise ValueError(f"a_w[{axis!r}] must be a non-negative finite number, got "
+            raise InputError(f"a_w[{axis!r}] must be a non-negative finite number, got "
                              f"{value!r}"[:200])
         total = total + (k * v) ** 2  # a float or an array
     a_v = np.sqrt(total)

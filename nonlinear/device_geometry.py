@@ -57,6 +57,7 @@ import numpy.typing as npt
 
 from lti._validate import nonnegative_finite, positive_finite, positive_int, validate_fields
 from lti.budget import MAX_SECONDS, Estimate, measure, refuse
+from lti.errors import InputError, InputTypeError
 from lti.fitness import Weights, WeightsSpec
 from lti.network import Network, Strut
 from lti.presets import resolve_layout
@@ -140,24 +141,24 @@ class DeviceBounds:
         for name in ("tube_diameter", "bore_diameter"):
             lo, hi = (positive_finite(name, v) for v in getattr(self, name))
             if lo > hi:
-                raise ValueError(f"{name} must be (lo, hi) with lo <= hi, got "
+                raise InputError(f"{name} must be (lo, hi) with lo <= hi, got "
                                  f"{getattr(self, name)!r}")
             object.__setattr__(self, name, (lo, hi))
         if self.rod_ratio_max >= 1.0:
-            raise ValueError(f"rod_ratio_max must be below 1 (rod < bore), got "
+            raise InputError(f"rod_ratio_max must be below 1 (rod < bore), got "
                              f"{self.rod_ratio_max!r}")
         if self.rod_min > self.rod_ratio_max * self.bore_diameter[0]:
-            raise ValueError(f"rod_min = {self.rod_min:g} m does not fit the smallest bore "
+            raise InputError(f"rod_min = {self.rod_min:g} m does not fit the smallest bore "
                              f"{self.bore_diameter[0]:g} m at rod_ratio_max = "
                              f"{self.rod_ratio_max:g}")
         D, dt = self.bore_diameter[1], self.tube_diameter[1]
         if self.bend_radius_min(D, dt) > self.bend_radius_max:
-            raise ValueError(f"bend_radius_max = {self.bend_radius_max:g} m is below the "
+            raise InputError(f"bend_radius_max = {self.bend_radius_max:g} m is below the "
                              f"coil's smallest radius {self.bend_radius_min(D, dt):g} m for "
                              "the largest bore and tube")
         if self.tube_length_max(self.bend_radius_min(*[b[0] for b in (
                 self.bore_diameter, self.tube_diameter)]), dt) < self.tube_length_min:
-            raise ValueError("helix_length_max leaves no room for tube_length_min")
+            raise InputError("helix_length_max leaves no room for tube_length_min")
 
     def pitch(self, tube_diameter: npt.ArrayLike) -> np.ndarray:
         """Return the coil pitch ``d_t + 2 t_w`` of the close-wound helix.
@@ -612,20 +613,20 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
     """
     net = resolve_layout(layout).network
     if not net.inerters:
-        raise ValueError(f"network {net.expression!r} has no inerter: there is no fluid "
+        raise InputError(f"network {net.expression!r} has no inerter: there is no fluid "
                          "inerter to design")
     f0 = nonnegative_finite("f0", f0)
     grades = tuple(grades)
     unknown = [g for g in grades if g not in OIL_GRADES]
     if unknown or not grades:
-        raise ValueError(f"grades must be among {', '.join(OIL_GRADES)}, got "
+        raise InputError(f"grades must be among {', '.join(OIL_GRADES)}, got "
                          f"{unknown[0] if unknown else 'none'!r}")
     restarts = positive_int("restarts", restarts)
     if not (progress is None or isinstance(progress, bool) or callable(progress)):
-        raise TypeError(f"progress must be True, False, None or a callable "
+        raise InputTypeError(f"progress must be True, False, None or a callable "
                         f"progress(done, total), got {progress!r}")
     if not isinstance(force, bool):
-        raise TypeError(f"force must be True or False, got {force!r}")
+        raise InputTypeError(f"force must be True or False, got {force!r}")
     where: dict[str, Any] = {
         **(dict(vehicle=vehicle) if loads is None else dict(loads=loads)),
         **(dict(road=road, speed=speed) if conditions is None else dict(conditions=conditions)),
@@ -685,7 +686,7 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
     x = full(res.x[None])
     fp, rp, c12, dims, gi, feasible = space.decode(x)
     if not (np.isfinite(res.f) and feasible[0]):
-        raise ValueError("no buildable device with a trusted linearisation (converged, not "
+        raise InputError("no buildable device with a trusted linearisation (converged, not "
                          "friction-dominated) was found inside the bounds: widen them, or "
                          "lower f0")
     if res.violation > 0:

@@ -67,6 +67,7 @@ import numpy as np
 from lti import budget
 from lti._validate import positive_finite
 from lti.comfort import check_point
+from lti.errors import InputError, InputTypeError
 from lti.event_metrics import EventMetrics, event_metrics
 from lti.events import RoadEvent
 from lti.network import Strut
@@ -268,13 +269,13 @@ def _engaged_time(t, g) -> float:
 
 def _designs(designs) -> list:
     if isinstance(designs, (str, bytes)) or not isinstance(designs, Sequence):
-        raise TypeError(f"designs must be a sequence of (front, rear, fluid) triples, got "
+        raise InputTypeError(f"designs must be a sequence of (front, rear, fluid) triples, got "
                         f"{designs!r}"[:300])
     if not designs:
-        raise ValueError("designs must hold at least one (front, rear, fluid) triple")
+        raise InputError("designs must hold at least one (front, rear, fluid) triple")
     for i, d in enumerate(designs):
         if not (isinstance(d, tuple) and len(d) == 3):
-            raise TypeError(f"designs[{i}] must be a (front, rear, fluid) triple, got "
+            raise InputTypeError(f"designs[{i}] must be a (front, rear, fluid) triple, got "
                             f"{d!r}"[:300])
     return list(designs)
 
@@ -285,7 +286,7 @@ def _law(vehicle: HalfCar, unilateral, travel_limit, stiffness) -> ContactLaw:
         travel_limit = positive_finite("travel_limit", travel_limit)
     stiffness = positive_finite("bump_stop_stiffness", stiffness)
     if stiffness > MAX_BUMP_STOP_STIFFNESS:
-        raise ValueError(f"bump_stop_stiffness must be at most MAX_BUMP_STOP_STIFFNESS = "
+        raise InputError(f"bump_stop_stiffness must be at most MAX_BUMP_STOP_STIFFNESS = "
                          f"{MAX_BUMP_STOP_STIFFNESS:g} N/m (stiffer is a rigid limit), got "
                          f"{stiffness!r}")
     return ContactLaw(np.asarray(vehicle.wheel_loads, dtype=float), unilateral, travel_limit,
@@ -304,7 +305,7 @@ def _refuse_gains(run: EventRun, labels) -> np.ndarray:
     gains = run.contact_gains()
     if gains.max(initial=0.0) > CONTACT_GAIN_MAX:
         b, p = np.unravel_index(np.argmax(gains), gains.shape)
-        raise ValueError(f"the explicit {PORTS[p]} force is too stiff for the step "
+        raise InputError(f"the explicit {PORTS[p]} force is too stiff for the step "
                          f"{max(run.steps):.3g} s in design {labels[b]!r}: its loop gain "
                          f"|Cv G0| * slope is {gains[b, p]:.3g} > CONTACT_GAIN_MAX = "
                          f"{CONTACT_GAIN_MAX:g}; give a smaller dt or a softer bump stop")
@@ -330,7 +331,7 @@ def _measure(run: EventRun, started: float, progress, force: bool) -> budget.Est
 
 def _check_progress(progress) -> None:
     if progress is not None and not callable(progress):
-        raise TypeError(f"progress must be a callable progress(done_steps, total_steps) or "
+        raise InputTypeError(f"progress must be a callable progress(done_steps, total_steps) or "
                         f"None, got {progress!r}"[:300])
 
 
@@ -466,9 +467,9 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window,
     before integrating (:func:`event_simulation`)."""
     started = time.perf_counter()
     if not isinstance(vehicle, HalfCar):
-        raise TypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
+        raise InputTypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
     if not isinstance(event, RoadEvent):
-        raise TypeError(f"event must be a RoadEvent (Bump, Step, ... of lti.events), got "
+        raise InputTypeError(f"event must be a RoadEvent (Bump, Step, ... of lti.events), got "
                         f"{event!r}"[:300])
     designs = _designs(designs)
     weighted, force = flag("weighted", weighted), flag("force", force)
@@ -489,7 +490,7 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window,
     grid = _grid(event, speed, vehicle, duration, dt, float(decay[ok].max()) if ok else 0.0,
                  float(ring[live].max()) if live else 0.0, max(width, 1))
     if window is not None and window > grid.times[-1] * (1 + 1e-12):
-        raise ValueError(f"window must lie within the run: at most {grid.times[-1]:g} s, got "
+        raise InputError(f"window must lie within the run: at most {grid.times[-1]:g} s, got "
                          f"{window!r}")
     N, K = len(cases), grid.times.size
     values = np.full((N, len(names), K), np.nan)
@@ -640,7 +641,7 @@ def fluid_event_metrics(result: FluidEventBatch | FluidEventResponse, vehicle: H
     """
     batch = result.batch if isinstance(result, FluidEventResponse) else result
     if not isinstance(batch, FluidEventBatch):
-        raise TypeError(f"result must be a FluidEventBatch or FluidEventResponse, got "
+        raise InputTypeError(f"result must be a FluidEventBatch or FluidEventResponse, got "
                         f"{result!r}"[:300])
     m = event_metrics(batch, vehicle, **options)
     lift = np.nan_to_num(batch.air_time, nan=0.0) > 0

@@ -31,6 +31,7 @@ import math
 from dataclasses import dataclass
 
 from lti._validate import positive_finite, validate_fields
+from lti.errors import InputError
 from lti.network import Strut
 from lti.paper import TABLE4
 
@@ -106,7 +107,7 @@ class HelixGeometry:
         validate_fields(self, positive=("bore_diameter", "rod_diameter", "tube_diameter",
                                         "bend_radius"))
         if self.rod_diameter >= self.bore_diameter:
-            raise ValueError(f"rod_diameter must be less than bore_diameter, got "
+            raise InputError(f"rod_diameter must be less than bore_diameter, got "
                              f"{self.rod_diameter} >= {self.bore_diameter}")
 
     @property
@@ -370,7 +371,7 @@ def fluid_for(front: Strut, rear: Strut, mode: str = "geometry",
     ('2.623e+06', '2.064e+05')
     """
     if mode not in FLUID_SETS:
-        raise ValueError(f"fluid mode must be one of {', '.join(FLUID_SETS)}, got {mode!r}")
+        raise InputError(f"fluid mode must be one of {', '.join(FLUID_SETS)}, got {mode!r}")
     out = {}
     for axle, strut in (("front", front), ("rear", rear)):
         for n, b in strut.as_dict().items():

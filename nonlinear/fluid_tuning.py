@@ -26,6 +26,7 @@ import numpy.typing as npt
 
 from lti.budget import Estimate
 from lti.comfort import select_rms_batch
+from lti.errors import InputError
 from lti.model import OUTPUTS
 from lti.network import Network
 from lti.presets import resolve_layout
@@ -206,7 +207,7 @@ class LinearisedProblem(DesignProblem):
         object.__setattr__(self, "veps", veps)
         object.__setattr__(self, "tol", tol)
         if kwargs.get("events"):
-            raise ValueError("road events are not linearised: the fluid inerter's response "
+            raise InputError("road events are not linearised: the fluid inerter's response "
                              "to an event is simulated (halfcar event); tune for events with "
                              "ideal inerters")
         super().__init__(network, **kwargs)
@@ -321,7 +322,7 @@ def tune_with_fluid(layout: str | Network, fluid: FluidSpec = FluidFromB(), *,
     """
     net = resolve_layout(layout).network
     if not net.inerters:
-        raise ValueError(f"network {net.expression!r} has no inerter: there is no fluid "
+        raise InputError(f"network {net.expression!r} has no inerter: there is no fluid "
                          "inerter to tune with")
     problem = LinearisedProblem(net, fluid=fluid, veps=veps, bounds=bounds,
                                 **dict(objective_kwargs or {}))

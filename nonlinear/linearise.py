@@ -152,6 +152,7 @@ import numpy as np
 import numpy.typing as npt
 
 from lti._validate import nonnegative_finite, positive_finite, positive_int
+from lti.errors import InputError
 from lti.fitness import Weights, fitness
 from lti.model import OUTPUTS
 from lti.network import Network, Strut, fold, parse_network
@@ -227,7 +228,7 @@ CONVERGED, MAX_ITER, LOCKED, UNSTABLE = "converged", "max_iter", "locked", "unst
 FluidSpec = FluidParams | Mapping | Callable | None
 
 
-class LinearisationError(ValueError):
+class LinearisationError(InputError):
     """The statistical linearisation of a design did not converge.
 
     A :class:`ValueError`.  The message says why (no stationary response, no convergence
@@ -368,7 +369,7 @@ class FluidFromB:
 
     def __post_init__(self) -> None:
         if self.mode not in FLUID_SETS:
-            raise ValueError(f"fluid mode must be one of {', '.join(FLUID_SETS)}, "
+            raise InputError(f"fluid mode must be one of {', '.join(FLUID_SETS)}, "
                              f"got {self.mode!r}")
         object.__setattr__(self, "f0", nonnegative_finite("f0", self.f0))
         for name in ("c1", "c2"):
@@ -407,7 +408,7 @@ class FluidFromB:
 def _check_array(name: str, value, n: int) -> np.ndarray:
     a = np.broadcast_to(np.asarray(value, dtype=float), (n,))
     if not np.all(np.isfinite(a) & (a >= 0)):
-        raise ValueError(f"{name} must be non-negative finite numbers, got {value!r}")
+        raise InputError(f"{name} must be non-negative finite numbers, got {value!r}")
     return a
 
 
@@ -424,7 +425,7 @@ def _device_fluid(spec, axle: str, name: str, b: np.ndarray) -> np.ndarray:
     try:
         c1, c2, f0 = spec
     except (TypeError, ValueError):
-        raise ValueError(f"fluid for ({axle!r}, {name!r}) must be a FluidParams or "
+        raise InputError(f"fluid for ({axle!r}, {name!r}) must be a FluidParams or "
                          f"(c1, c2, f0), got {spec!r}") from None
     return np.stack([_check_array(f"fluid {p} of ({axle!r}, {name!r})", v, b.size)
                      for p, v in zip(("c1", "c2", "f0"), (c1, c2, f0))], axis=1)
@@ -435,13 +436,13 @@ def _resolve_fluid(spec: FluidSpec, devices: tuple, b: np.ndarray) -> np.ndarray
     if isinstance(spec, Mapping):
         unknown = [k for k in spec if k not in devices]
         if unknown:
-            raise ValueError(f"fluid names inerter {unknown[0]!r}, but the struts' inerters "
+            raise InputError(f"fluid names inerter {unknown[0]!r}, but the struts' inerters "
                              f"are {', '.join(map(str, devices))}")
         bad = [k for k, v in spec.items() if not isinstance(v, FluidParams)]
         if bad:
-            raise ValueError(f"fluid[{bad[0]!r}] must be a FluidParams, got {spec[bad[0]]!r}")
+            raise InputError(f"fluid[{bad[0]!r}] must be a FluidParams, got {spec[bad[0]]!r}")
     elif not (spec is None or isinstance(spec, FluidParams) or callable(spec)):
-        raise ValueError("fluid must be a FluidParams, a mapping {(axle, name): FluidParams}, "
+        raise InputError("fluid must be a FluidParams, a mapping {(axle, name): FluidParams}, "
                          f"a callable of (axle, name, b) or None, got {spec!r}")
     return np.stack([_device_fluid(spec, ax, nm, b[:, k]) for k, (ax, nm) in enumerate(devices)],
                     axis=1)
@@ -688,7 +689,7 @@ def equivalent_network(network: Network | str,
     chosen = net.inerters if inerters is None else tuple(inerters)
     unknown = [n for n in chosen if n not in net.inerters]
     if unknown:
-        raise ValueError(f"{unknown[0]!r} is not an inerter of {net.expression!r}")
+        raise InputError(f"{unknown[0]!r} is not an inerter of {net.expression!r}")
     taken = set(net.names)
     added = {}
     for n in (n for n in net.inerters if n in chosen):
@@ -942,13 +943,13 @@ def _check_options(speed, tol, max_iter, relax, veps) -> tuple:
     if relax is not None:
         relax = positive_finite("relax", relax)
         if relax > 1.0:
-            raise ValueError(f"relax must be in (0, 1] or None (adaptive), got {relax!r}")
+            raise InputError(f"relax must be in (0, 1] or None (adaptive), got {relax!r}")
     return speed, tol, max_iter, relax, veps
 
 
 def _check_devices(devices: tuple, where: str) -> None:
     if not devices:
-        raise ValueError(f"{where} has no inerter: there is no fluid inerter to linearise")
+        raise InputError(f"{where} has no inerter: there is no fluid inerter to linearise")
 
 
 def _solve(vehicle, reduced, devices, fluid, road, speed, independent, tol, max_iter, relax,
@@ -1031,10 +1032,10 @@ def linearise_batch(vehicle: HalfCar, network: Network | str | tuple, front_para
     rp = np.atleast_2d(np.asarray(rear_params, dtype=float))
     for label, p, net in (("front_params", fp, fnet), ("rear_params", rp, rnet)):
         if p.ndim != 2 or p.shape[0] == 0 or p.shape[1] != len(net.names):
-            raise ValueError(f"{label} must have shape (N >= 1, {len(net.names)}) with columns "
+            raise InputError(f"{label} must have shape (N >= 1, {len(net.names)}) with columns "
                              f"{', '.join(net.names)} of {net.expression!r}, got {p.shape}")
     if fp.shape[0] != rp.shape[0]:
-        raise ValueError(f"front_params and rear_params must have the same number of rows, "
+        raise InputError(f"front_params and rear_params must have the same number of rows, "
                          f"got {fp.shape[0]} and {rp.shape[0]}")
     _check_devices(fnet.inerters + rnet.inerters, f"network {fnet.expression!r}"
                    + ("" if fnet == rnet else f" / {rnet.expression!r}"))

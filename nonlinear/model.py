@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lti.errors import InputError
 from lti.network import Strut
 from lti.nodal import NodalModel, elements_of, nodal_model, observable_basis
 from lti.norm import augment_arrays, delayed_covariance
@@ -98,7 +99,7 @@ def build_fluid_model(vehicle: HalfCar, front: Strut, rear: Strut,
                  for n in s.network.inerters}
         unknown = sorted(set(fluid) - names)
         if unknown:
-            raise ValueError(f"fluid is given for {unknown[0]!r}, but the design has no such "
+            raise InputError(f"fluid is given for {unknown[0]!r}, but the design has no such "
                              f"inerter (it has {sorted(names) or 'none'})")
     inerters = [(ax, n) for ax, s in (("front", front), ("rear", rear))
                 for n in s.network.inerters]

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 from scipy.stats import t as student
 
+from lti.errors import InputError
 from lti.model import OUTPUTS
 from lti.norm import rms as exact_rms
 from lti.paper import ROAD_CASES
@@ -125,7 +126,7 @@ def _run(runs: Mapping, key: tuple):
         return runs[key]
     except KeyError:
         have = ", ".join("/".join(k) for k in runs)
-        raise ValueError(f"no run {'/'.join(key)} (layout/case/fluid) in this study; it has "
+        raise InputError(f"no run {'/'.join(key)} (layout/case/fluid) in this study; it has "
                          f"{have}") from None
 
 

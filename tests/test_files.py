@@ -270,7 +270,7 @@ def bomb_results(tmp_path_factory):
 @pytest.mark.parametrize("bomb", list(BOMBS))
 def test_toml_bombs_are_refused_in_under_a_second(bomb_results, bomb, reader):
     row = bomb_results[(f"bomb{list(BOMBS).index(bomb)}.toml", reader)]
-    assert row["error"] == "ValueError", row
+    assert row["error"] == "InputError", row
     assert "\n" not in row["message"] and f"bomb{list(BOMBS).index(bomb)}.toml" in \
         row["message"]
     assert "refused" in row["message"] or "at most" in row["message"]  # or too large

@@ -31,6 +31,8 @@ import ctypes
 import os
 from pathlib import Path
 
+from lti.errors import InputError
+
 __all__ = ["pin_threads", "blas_threads", "THREAD_VARIABLES"]
 
 #: Environment variables that fix the BLAS threads of processes started later.
@@ -82,7 +84,7 @@ def pin_threads(threads: int = 1) -> dict[str, int]:
     :func:`blas_threads` afterwards.  Imports numpy and scipy.linalg first, so that their
     libraries are loaded and pinned now."""
     if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
-        raise ValueError(f"threads must be a positive integer, got {threads!r}")
+        raise InputError(f"threads must be a positive integer, got {threads!r}")
     import numpy  # noqa: F401  # lazy: load the BLAS to be pinned
     import scipy.linalg  # noqa: F401  # lazy: scipy bundles its own BLAS
 

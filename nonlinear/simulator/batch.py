@@ -16,6 +16,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from lti.errors import InputError
+
 from .integrator import Engine, nonlinear_force
 from .road_input import combined_coefficients, road_inputs
 from .settings import Request
@@ -161,7 +163,7 @@ class BatchRun:
         else:
             X = np.asarray(x0, dtype=float)
             if X.size != nb * n or not np.all(np.isfinite(X)):
-                raise ValueError(f"x0 must hold {nb} x {n} finite values (cases x seeds, "
+                raise InputError(f"x0 must hold {nb} x {n} finite values (cases x seeds, "
                                  f"largest augmented state), got shape {np.shape(x0)}")
             X = X.reshape(nb, n)
         self.outputs = OutputSums(rq, self.eng, discs)

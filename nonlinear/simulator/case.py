@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lti._validate import positive_finite
+from lti.errors import InputError, InputTypeError
 from lti.network import Strut
 from lti.road import Road
 from lti.vehicle import HalfCar
@@ -30,20 +31,20 @@ def _fluid_form(fluid, front: Strut, rear: Strut):
     if isinstance(fluid, str):
         if fluid == "ideal":
             return FluidParams()
-        raise TypeError(f"fluid must be {forms}, got the string {fluid!r}")
+        raise InputTypeError(f"fluid must be {forms}, got the string {fluid!r}")
     if isinstance(fluid, Mapping):
         names = {(ax, n) for ax, s in (("front", front), ("rear", rear))
                  for n in s.network.inerters}
         for key, val in fluid.items():
             if not (isinstance(key, tuple) and len(key) == 2):
-                raise TypeError(f"fluid keys must be (axle, inerter name) tuples, got {key!r}")
+                raise InputTypeError(f"fluid keys must be (axle, inerter name) tuples, got {key!r}")
             if not isinstance(val, FluidParams):
-                raise TypeError(f"fluid[{key!r}] must be a FluidParams, got {val!r}")
+                raise InputTypeError(f"fluid[{key!r}] must be a FluidParams, got {val!r}")
             if key not in names:
-                raise ValueError(f"fluid is given for {key!r}, but the design has no such "
+                raise InputError(f"fluid is given for {key!r}, but the design has no such "
                                  f"inerter (it has {sorted(names) or 'none'})")
         return dict(fluid)
-    raise TypeError(f"fluid must be {forms}, got {fluid!r}")
+    raise InputTypeError(f"fluid must be {forms}, got {fluid!r}")
 
 
 @dataclass(frozen=True)
@@ -102,22 +103,22 @@ class Case:
 
     def __post_init__(self) -> None:
         if not isinstance(self.label, str):
-            raise TypeError(f"label must be a str, got {self.label!r}")
+            raise InputTypeError(f"label must be a str, got {self.label!r}")
         for axle in ("front", "rear"):
             if not isinstance(getattr(self, axle), Strut):
-                raise TypeError(f"{axle} must be a Strut (a network with values), got "
+                raise InputTypeError(f"{axle} must be a Strut (a network with values), got "
                                 f"{getattr(self, axle)!r}")
         road = self.road
         if isinstance(road, str):
             road = Road.iso(road)
         if not isinstance(road, Road):
-            raise TypeError(f"road must be a Road or an ISO 8608 grade 'A'-'H', got {road!r}")
+            raise InputTypeError(f"road must be a Road or an ISO 8608 grade 'A'-'H', got {road!r}")
         object.__setattr__(self, "road", road)
         object.__setattr__(self, "speed", positive_finite("speed", self.speed))
         if not isinstance(self.vehicle, HalfCar):
-            raise TypeError(f"vehicle must be a HalfCar, got {self.vehicle!r}")
+            raise InputTypeError(f"vehicle must be a HalfCar, got {self.vehicle!r}")
         if not isinstance(self.independent, (bool, np.bool_)):
-            raise TypeError(f"independent must be True or False, got {self.independent!r}")
+            raise InputTypeError(f"independent must be True or False, got {self.independent!r}")
         object.__setattr__(self, "independent", bool(self.independent))
         object.__setattr__(self, "fluid", _fluid_form(self.fluid, self.front, self.rear))
 

@@ -60,6 +60,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from lti.errors import InputTypeError
+
 from ..fluid_inerter import DEFAULT_VEPS
 from ..model import build_fluid_model
 from .batch import BatchRun
@@ -420,7 +422,7 @@ def measure_step_cost(cases: Case | Sequence[Case], settings: SimSettings | None
     if settings is None:
         settings = SimSettings(60.0)
     if not isinstance(settings, SimSettings):
-        raise TypeError(f"settings must be a SimSettings or None, got {settings!r}")
+        raise InputTypeError(f"settings must be a SimSettings or None, got {settings!r}")
     rq, pl, cache = planned(cases, settings)
     designs = checked_designs(rq.cases, rq.dt, settings.veps, cache)
     return _replica_cost(rq, designs, x0, pl.chunk_steps)

@@ -21,6 +21,7 @@ import numpy.typing as npt
 from scipy.stats import t as student
 
 from lti._validate import positive_finite
+from lti.errors import InputError, InputTypeError
 
 from ..fluid_inerter import DEFAULT_VEPS
 from .batch import BatchRun
@@ -190,7 +191,7 @@ def simulate(cases: list[Case], duration: float, *, dt: float | None = None,
     started = time.perf_counter()
     force, measure = flag("force", force), flag("measure", measure)
     if progress is not None and not callable(progress):
-        raise TypeError(f"progress must be a callable progress(done_steps, total_steps) or "
+        raise InputTypeError(f"progress must be a callable progress(done_steps, total_steps) or "
                         f"None, got {progress!r}")
     cases = as_cases(cases)
     settings = SimSettings(duration=duration, dt=dt, seeds=seeds, burn_in=burn_in, veps=veps,
@@ -210,7 +211,7 @@ def simulate(cases: list[Case], duration: float, *, dt: float | None = None,
 
 def _refuse(why: str, force: bool) -> None:
     if why and not force:
-        raise ValueError(f"simulate refused: {why} (plan() gives the estimate; force=True "
+        raise InputError(f"simulate refused: {why} (plan() gives the estimate; force=True "
                          "runs it anyway)")
 
 
@@ -262,7 +263,7 @@ def free_response(case: Case, x0: npt.ArrayLike, t_end: float, dt: float,
     t_end, dt = positive_finite("t_end", t_end), positive_finite("dt", dt)
     steps = int(round(t_end / dt))
     if steps > MAX_STEPS:
-        raise ValueError(f"t_end/dt = {steps} steps > MAX_STEPS = {MAX_STEPS}")
+        raise InputError(f"t_end/dt = {steps} steps > MAX_STEPS = {MAX_STEPS}")
     x = np.asarray(x0, dtype=float).ravel()
     out = np.empty((steps + 1, x.size))
     out[0] = x
@@ -271,17 +272,17 @@ def free_response(case: Case, x0: npt.ArrayLike, t_end: float, dt: float,
         if force is not None:
             d = discretise(case, dt, veps)
             if x.size != d.Phi.shape[0]:
-                raise ValueError(f"x0 must have {d.Phi.shape[0]} entries, got {x.size}")
+                raise InputError(f"x0 must have {d.Phi.shape[0]} entries, got {x.size}")
             for k in range(steps):
                 X = etd2_step(X, d.Phi[None], d.G0[None], d.G1h[None], d.Cv[None], force)
                 out[k + 1] = X[0, :, 0]
         else:
             eng = Engine([Design(case, dt, veps)], np.array([0]), veps, level_refusal)
             if x.size != eng.n:
-                raise ValueError(f"x0 must have {eng.n} entries, got {x.size}")
+                raise InputError(f"x0 must have {eng.n} entries, got {x.size}")
             for k in range(steps):
                 X = eng.step(X)
                 out[k + 1] = X[0, :, 0]
     if not np.all(np.isfinite(out[-1])):
-        raise ValueError(f"simulation diverged: reduce dt (dt = {dt:g} s, case {case.label!r})")
+        raise InputError(f"simulation diverged: reduce dt (dt = {dt:g} s, case {case.label!r})")
     return out

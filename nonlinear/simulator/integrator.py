@@ -65,6 +65,7 @@ import numpy.typing as npt
 from scipy.linalg import expm
 
 from lti._validate import positive_finite
+from lti.errors import InputError, InputTypeError
 from lti.norm import augment_arrays
 
 from ..fluid_inerter import DEFAULT_VEPS
@@ -325,7 +326,7 @@ def delay_steps(case: Case, h: float) -> int:
     tau = case.tau
     lag = int(round(tau / h))
     if lag < 1 or abs(lag * h - tau) > 1e-9 * tau:
-        raise ValueError(f"dt must divide the wheelbase delay tau = {tau:g} s, got {h!r} "
+        raise InputError(f"dt must divide the wheelbase delay tau = {tau:g} s, got {h!r} "
                          f"(case {case.label!r}; default_dt() picks one, or use "
                          "independent=True)")
     return lag
@@ -462,7 +463,7 @@ def discretise(case: Case, h: float, veps: float = DEFAULT_VEPS,
     ((12, 12), (2, 12), 140)
     """
     if not isinstance(case, Case):
-        raise TypeError(f"case must be a Case, got {case!r}")
+        raise InputTypeError(f"case must be a Case, got {case!r}")
     h = positive_finite("dt", h)
     positive_finite("veps", veps)
     m = build_fluid_model(case.vehicle, case.front, case.rear, case.fluid)
@@ -688,7 +689,7 @@ class Engine:
                 self.level_seconds += time.perf_counter() - t
                 self.level_cpu += time.thread_time() - c
                 if why:
-                    raise ValueError(why)
+                    raise InputError(why)
             else:
                 disc = d.level(key)
             self.residual = max(self.residual, disc.residual)

@@ -42,6 +42,8 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
+from lti.errors import InputError
+
 from .case import Case
 from .integrator import NB, Discrete, noise_basis
 
@@ -149,7 +151,7 @@ def _aggregation_for(cases, dt, p_sub):
         return None
     alphas = {c.road.pole(c.speed) for c in cases}
     if len(alphas) != 1:
-        raise ValueError("noise_dt needs all cases on the same road filter pole (speed)")
+        raise InputError("noise_dt needs all cases on the same road filter pole (speed)")
     return aggregation(alphas.pop(), dt / p_sub, p_sub)
 
 
@@ -270,7 +272,7 @@ class EventRoad(RoadInput):
                  alpha: float, sigma: float, runs: int) -> None:
         self.w = np.asarray(inputs, dtype=float)
         if np.any(self.w[0] != 0.0):
-            raise ValueError(f"a road event must start level at zero under both wheels (the car "
+            raise InputError(f"a road event must start level at zero under both wheels (the car "
                              f"at rest in its static equilibrium), got {self.w[0]!r} m")
         self.coarse = np.asarray(coarse, dtype=bool)
         self.alpha, self.sigma, self.runs, self.k = alpha, sigma, runs, 0

@@ -14,6 +14,7 @@ from numbers import Integral
 import numpy as np
 
 from lti._validate import nonnegative_finite, positive_finite, positive_int
+from lti.errors import InputError, InputTypeError
 
 from ..fluid_inerter import DEFAULT_VEPS
 from .case import Case
@@ -49,7 +50,7 @@ def flag(name: str, value: object) -> bool:
         If ``value`` is not a bool or a numpy bool.
     """
     if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} must be True or False, got {value!r}")
+        raise InputTypeError(f"{name} must be True or False, got {value!r}")
     return bool(value)
 
 
@@ -59,17 +60,17 @@ def _is_int(x) -> bool:
 
 def _seeds(seeds) -> tuple:
     if isinstance(seeds, (str, bytes)) or not hasattr(seeds, "__iter__"):
-        raise TypeError(f"seeds must be a sequence of non-negative integers, got {seeds!r}")
+        raise InputTypeError(f"seeds must be a sequence of non-negative integers, got {seeds!r}")
     seeds = list(seeds)
     if not seeds:
-        raise ValueError("seeds must hold at least one seed, got an empty sequence")
+        raise InputError("seeds must hold at least one seed, got an empty sequence")
     for s in seeds:
         if not _is_int(s):
-            raise TypeError(f"seeds must hold non-negative integers, got {s!r}")
+            raise InputTypeError(f"seeds must hold non-negative integers, got {s!r}")
         if s < 0:
-            raise ValueError(f"seeds must hold non-negative integers, got {s!r}")
+            raise InputError(f"seeds must hold non-negative integers, got {s!r}")
     if len(set(int(s) for s in seeds)) != len(seeds):
-        raise ValueError(f"seeds must be distinct (a repeated seed repeats its run and would "
+        raise InputError(f"seeds must be distinct (a repeated seed repeats its run and would "
                          f"shrink the confidence interval falsely), got {seeds!r}")
     return tuple(int(s) for s in seeds)
 
@@ -78,14 +79,14 @@ def _store(store) -> tuple:
     if store is None:
         return tuple(range(8))
     if isinstance(store, (str, bytes)) or not hasattr(store, "__iter__"):
-        raise TypeError(f"store must be a sequence of column indices 0-7, got {store!r}")
+        raise InputTypeError(f"store must be a sequence of column indices 0-7, got {store!r}")
     store = list(store)
     for j in store:
         if not _is_int(j) or not 0 <= j < 8:
-            raise ValueError(f"store must hold column indices 0-7 (six outputs, front and rear "
+            raise InputError(f"store must hold column indices 0-7 (six outputs, front and rear "
                              f"road), got {j!r}")
     if len(set(store)) != len(store):
-        raise ValueError(f"store must not repeat a column, got {store!r}")
+        raise InputError(f"store must not repeat a column, got {store!r}")
     return tuple(int(j) for j in store)
 
 
@@ -153,7 +154,7 @@ class SimSettings:
         put(self, "store_every", positive_int("store_every", self.store_every))
         put(self, "store", _store(self.store))
         if self.sink is not None and not callable(self.sink):
-            raise TypeError(f"sink must be a callable sink(t, y) or None, got {self.sink!r}")
+            raise InputTypeError(f"sink must be a callable sink(t, y) or None, got {self.sink!r}")
         if self.noise_dt is not None:
             put(self, "noise_dt", positive_finite("noise_dt", self.noise_dt))
         if self.dt is not None:
@@ -236,10 +237,10 @@ def request(cases: list[Case], settings: SimSettings, cache: dict | None = None)
         delay_steps(c, dt)
     p_sub = 1 if s.noise_dt is None else int(round(dt / s.noise_dt))
     if p_sub < 1 or abs(p_sub * (s.noise_dt or dt) - dt) > 1e-12 * dt:
-        raise ValueError(f"dt must be an integer multiple of noise_dt, got dt={dt!r}, "
+        raise InputError(f"dt must be an integer multiple of noise_dt, got dt={dt!r}, "
                          f"noise_dt={s.noise_dt!r}")
     n_burn, n_run = int(round(s.burn_in / dt)), int(round(s.duration / dt))
     if n_run < s.batches:
-        raise ValueError(f"duration must hold at least {s.batches} steps of dt (batches = "
+        raise InputError(f"duration must hold at least {s.batches} steps of dt (batches = "
                          f"{s.batches}, dt = {dt:g} s), got {s.duration!r}")
     return Request(cases, s, dt, n_burn, n_run, p_sub)

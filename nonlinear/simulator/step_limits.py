@@ -54,6 +54,7 @@ from fractions import Fraction
 import numpy as np
 
 from lti._validate import positive_finite
+from lti.errors import InputError, InputTypeError
 from lti.norm import STAB_TOL, UnstableDesignError, diagnose
 
 from ..fluid_inerter import DEFAULT_VEPS
@@ -449,13 +450,13 @@ def as_cases(cases: Case | Sequence[Case]) -> list:
     if isinstance(cases, Case):
         return [cases]
     if isinstance(cases, (str, bytes)) or not isinstance(cases, Sequence):
-        raise TypeError(f"cases must be a Case or a sequence of Case, got {cases!r}")
+        raise InputTypeError(f"cases must be a Case or a sequence of Case, got {cases!r}")
     cases = list(cases)
     if not cases:
-        raise ValueError("cases must not be empty")
+        raise InputError("cases must not be empty")
     for i, c in enumerate(cases):
         if not isinstance(c, Case):
-            raise TypeError(f"cases[{i}] must be a Case, got {c!r}")
+            raise InputTypeError(f"cases[{i}] must be a Case, got {c!r}")
     return cases
 
 
@@ -468,7 +469,7 @@ def _grid(cases) -> tuple[float, int]:
     for t in taus[1:]:
         fr = Fraction(t / tau0).limit_denominator(10_000)
         if abs(float(fr) - t / tau0) > 1e-9 * t / tau0:
-            raise ValueError(f"the cases' wheelbase delays tau = {tau0:g} s and {t:g} s have no "
+            raise InputError(f"the cases' wheelbase delays tau = {tau0:g} s and {t:g} s have no "
                              "common step (their ratio is not a ratio of integers up to "
                              "10000): simulate the speeds in separate batches")
         Q = Q * fr.denominator // math.gcd(Q, fr.denominator)
@@ -582,7 +583,7 @@ def checked_designs(cases: Sequence[Case], h: float, veps: float, cache: dict) -
     for d in designs:
         chk = check_design(d)
         if not chk.ok:
-            raise ValueError(chk.reason)
+            raise InputError(chk.reason)
     return designs
 
 
@@ -618,7 +619,7 @@ def converged_dt(cases: Sequence[Case], veps: float, cache: dict) -> float:
         for d in designs_at(cases, _nice(tau0 / (Q * k)), veps, cache):
             chk = check_design(d)
             if chk.fastest > FASTEST_MAX:  # no step helps
-                raise ValueError(chk.reason)
+                raise InputError(chk.reason)
             if not chk.ok:
                 return chk.reason
         return ""
@@ -633,7 +634,7 @@ def converged_dt(cases: Sequence[Case], veps: float, cache: dict) -> float:
         if not why:
             hi = k
         elif k >= kmax:
-            raise ValueError(f"no step down to MIN_DT_FRACTION * DEFAULT_DT = "
+            raise InputError(f"no step down to MIN_DT_FRACTION * DEFAULT_DT = "
                              f"{MIN_DT_FRACTION * DEFAULT_DT:g} s passes the limits: {why}")
         else:
             lo = k
@@ -668,7 +669,7 @@ def check_run(eng: Engine, Xc: np.ndarray, labels: Sequence[str], dt: float, ste
     bad = ~np.all(np.abs(Xc[:, :, 0]) < 1e150, axis=1)  # non-finite, or about to overflow
     if np.any(bad):
         label = labels[np.flatnonzero(bad)[0]]
-        raise ValueError(f"simulation diverged: reduce dt or check the parameters (case "
+        raise InputError(f"simulation diverged: reduce dt or check the parameters (case "
                          f"{label!r}, state non-finite or beyond 1e150 by t = "
                          f"{step * dt:.4g} s, dt = {dt:g} s)")
     if eng.quadratic:
@@ -677,7 +678,7 @@ def check_run(eng: Engine, Xc: np.ndarray, labels: Sequence[str], dt: float, ste
             b, p = np.unravel_index(np.argmax(g), g.shape)
             label = labels[int(b)]
             scale = EXPLICIT_GAIN_MAX / g.max()
-            raise ValueError(
+            raise InputError(
                 f"the explicit quadratic damping c1 is too stiff for dt = {dt:g} s in case "
                 f"{label!r}: its loop gain 2 c1 |v| |Cv G0| reached {g.max():.3g} > "
                 f"EXPLICIT_GAIN_MAX = {EXPLICIT_GAIN_MAX:g} (c1 = {eng.c1[b, p, 0]:g}, max|v| = "

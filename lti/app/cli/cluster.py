@@ -47,6 +47,7 @@ import re
 from pathlib import Path
 
 from lti.budget import MAX_WORKERS
+from lti.errors import InputError
 from lti.files import load_toml, read_regular
 
 from .common import COUNT, SEED, Once, OnceFlag
@@ -102,7 +103,7 @@ def workers_of(args) -> int:
     try:
         return pool_size(None, args.workers)
     except (TypeError, ValueError) as e:
-        raise ValueError(f"--workers: {e} (local processes; use --scheduler for a cluster)") \
+        raise InputError(f"--workers: {e} (local processes; use --scheduler for a cluster)") \
             from None
 
 
@@ -113,11 +114,11 @@ def check_address(address: str) -> str:
         return "inproc"
     m = _ADDRESS.match(address)
     if m is None:
-        raise ValueError(f"--scheduler must be tcp://HOST:PORT or tls://HOST:PORT, got "
+        raise InputError(f"--scheduler must be tcp://HOST:PORT or tls://HOST:PORT, got "
                          f"{address[:100]!r}")
     port = int(m.group(3))
     if not 1 <= port <= 65535:
-        raise ValueError(f"--scheduler {address!r}: the port must be 1-65535, got {port}")
+        raise InputError(f"--scheduler {address!r}: the port must be 1-65535, got {port}")
     return m.group(1)
 
 
@@ -131,27 +132,27 @@ def _read_security(path: str) -> dict:
     try:
         data = load_toml(read_regular(p, SECURITY_FILE_MAX, where).decode("utf-8"), where)
     except OSError as e:
-        raise ValueError(f"{where}: cannot read it ({e.strerror})") from None
+        raise InputError(f"{where}: cannot read it ({e.strerror})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
-        raise ValueError(f"{where} is not a TOML file ({e})") from None
+        raise InputError(f"{where} is not a TOML file ({e})") from None
     unknown = sorted(set(data) - set(_SECURITY_KEYS))
     if unknown:
-        raise ValueError(f"--security {path!r}: unknown key {unknown[0]!r}; the keys are "
+        raise InputError(f"--security {path!r}: unknown key {unknown[0]!r}; the keys are "
                          f"{', '.join(_SECURITY_KEYS)}")
     out = {}
     for key, field in _SECURITY_KEYS.items():
         if key not in data:
             continue
         if not isinstance(data[key], str) or not data[key]:
-            raise ValueError(f"--security {path!r}: {key} must be a file path, got "
+            raise InputError(f"--security {path!r}: {key} must be a file path, got "
                              f"{data[key]!r}")
         f = Path(data[key]) if Path(data[key]).is_absolute() else p.parent / data[key]
         if not f.is_file():
-            raise ValueError(f"--security {path!r}: {key} file {str(f)!r} does not exist")
+            raise InputError(f"--security {path!r}: {key} file {str(f)!r} does not exist")
         out[field] = str(f)
     for need in ("ca", "cert"):
         if _SECURITY_KEYS[need] not in out:
-            raise ValueError(f"--security {path!r} must name {need} (and key, unless the "
+            raise InputError(f"--security {path!r} must name {need} (and key, unless the "
                              "key is in the cert file)")
     return out
 
@@ -162,7 +163,7 @@ def security_of(args):
     scheme = check_address(args.scheduler)
     if scheme != "tls":
         if args.security is not None:
-            raise ValueError("--security needs a tls:// scheduler address, got "
+            raise InputError("--security needs a tls:// scheduler address, got "
                              f"{args.scheduler!r}")
         return None
     from distributed.security import Security  # lazy: dask is optional
@@ -171,7 +172,7 @@ def security_of(args):
         return Security(require_encryption=True, **_read_security(args.security))
     sec = Security(require_encryption=True)  # Dask's distributed.comm.tls.* configuration
     if not (sec.tls_ca_file and sec.tls_client_cert):
-        raise ValueError(f"--scheduler {args.scheduler!r} is a tls:// address: give "
+        raise InputError(f"--scheduler {args.scheduler!r} is a tls:// address: give "
                          "--security FILE (ca, cert, key) or set Dask's "
                          "distributed.comm.tls.ca-file and .client.cert/.key")
     return sec
@@ -203,7 +204,7 @@ class Executors:
         self.executor = None
         self.workers = workers_of(args)
         if getattr(args, "security", None) is not None and args.scheduler is None:
-            raise ValueError("--security needs --scheduler tls://HOST:PORT")
+            raise InputError("--security needs --scheduler tls://HOST:PORT")
         if args.scheduler is not None:
             self._connect(args)
         elif self.workers > 1:
@@ -213,20 +214,20 @@ class Executors:
 
     def _connect(self, args) -> None:
         if args.workers is not None:
-            raise ValueError("give --workers or --scheduler, not both (the cluster's "
+            raise InputError("give --workers or --scheduler, not both (the cluster's "
                              "workers are used)")
         check_address(args.scheduler)
         try:
             # lazy: dask is an optional extra, needed only for --scheduler
             from dask.distributed import Client
         except ImportError:
-            raise ValueError("--scheduler needs dask: pip install 'halfcar[dask]'") from None
+            raise InputError("--scheduler needs dask: pip install 'halfcar[dask]'") from None
         _quiet_dask(bool(getattr(args, "debug", False) or os.environ.get("HALFCAR_DEBUG")))
         security = security_of(args)
         try:
             self.client = Client(args.scheduler, timeout=CONNECT_TIMEOUT, security=security)
         except (OSError, TimeoutError) as e:
-            raise ValueError(f"--scheduler {args.scheduler!r}: cannot connect ({e})") \
+            raise InputError(f"--scheduler {args.scheduler!r}: cannot connect ({e})") \
                 from None
         self.executor = self.client.get_executor()
         self.workers = max(1, sum(self.client.nthreads().values()))

@@ -37,6 +37,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from lti.errors import InputError, RunIncomplete
 from lti.fitness import OBJECTIVES, TRAVEL_MODES
 from lti.presets import LAYOUTS
 from lti.problem import DesignProblem
@@ -256,7 +257,7 @@ def _search(args, cat, kw, opts, ex, progress, announce):
     except SearchIncomplete as e:
         if args.resume is not None and e.checkpoint_error is None:
             raise  # the rows are in the checkpoint, and the message says so
-        raise RuntimeError(f"{e}{_kept(e.result, write_checkpoint)}") from None
+        raise RunIncomplete(f"{e}{_kept(e.result, write_checkpoint)}") from None
     except SearchInterrupted as e:
         where = str(e) if args.resume is not None else \
             f"{e}{_kept(e.result, write_checkpoint)}"
@@ -277,7 +278,7 @@ def cmd_catalogue(args) -> int:
         checked_output(args.resume, (".jsonl",), "--resume")
     cat, structures = _networks(args)
     if not len(cat):
-        raise ValueError(f"{_limits_text(args)}: no network survives the pruning (it needs "
+        raise InputError(f"{_limits_text(args)}: no network survives the pruning (it needs "
                          "a spring and a damper)")
     kinds = args.springs + args.dampers + args.inerters
     if args.max_elements > kinds:

@@ -19,6 +19,7 @@ import math
 
 from lti import outputs
 from lti.assessment import ROAD_HOLDING, Assessment, evaluate
+from lti.errors import InputError
 from lti.model import OUTPUTS
 from lti.modes import BODY_DOFS, MODE_KINDS
 
@@ -71,12 +72,12 @@ def assess(args, cases: dict, design) -> Assessment:
     from nonlinear.linearise import LinearisationError  # lazy: as above
 
     if not net.inerters:
-        raise ValueError(f"--fluid is given, but the network {net.expression!r} has no "
+        raise InputError(f"--fluid is given, but the network {net.expression!r} has no "
                          "inerter")
     try:
         return evaluate_fluid(front, rear, parse_fluid(args.fluid), veps=DEFAULT_VEPS, **kw)
     except LinearisationError as e:
-        raise ValueError(f"--fluid: {e}") from None
+        raise InputError(f"--fluid: {e}") from None
 
 
 #: Where to go when the linear model is out of its range (after the range warnings).

@@ -22,6 +22,8 @@ import dataclasses
 import math
 import sys
 
+from lti.errors import InputError
+
 from .common import (
     COUNT,
     POSITIVE,
@@ -55,9 +57,9 @@ def _nonneg(text: str) -> float:
     try:
         v = float(text)
     except ValueError:
-        raise ValueError(f"must be a number, got {text!r}") from None
+        raise InputError(f"must be a number, got {text!r}") from None
     if not (math.isfinite(v) and v >= 0):
-        raise ValueError(f"must be a non-negative finite number, got {text!r}")
+        raise InputError(f"must be a non-negative finite number, got {text!r}")
     return v
 
 
@@ -115,7 +117,7 @@ def _number(text: str, option: str) -> float:
     try:
         return _nonneg(text)
     except ValueError as e:
-        raise ValueError(f"{option} {e}") from None
+        raise InputError(f"{option} {e}") from None
 
 
 def _inputs(args):
@@ -128,7 +130,7 @@ def _inputs(args):
     grades = tuple(split_list(args.grades, "--grades"))
     bad = [g for g in grades if g not in OIL_GRADES]
     if bad or not grades:
-        raise ValueError(f"--grades: unknown grade {bad[0] if bad else '(none)'!r}; choose "
+        raise InputError(f"--grades: unknown grade {bad[0] if bad else '(none)'!r}; choose "
                          f"from {', '.join(OIL_GRADES)}")
     try:
         db = DeviceBounds(tube_diameter=parse_range(args.tube, "--tube"),
@@ -136,15 +138,15 @@ def _inputs(args):
                           helix_length_max=args.coil_length)
     except ValueError as e:
         msg = str(e)
-        raise ValueError(msg if msg.startswith("--") else f"device bounds: {msg}") from None
+        raise InputError(msg if msg.startswith("--") else f"device bounds: {msg}") from None
     w = {}
     for item in (t.strip() for t in (args.weights or "").split(",") if t.strip()):
         k, sep, v = item.partition("=")
         if not sep or k.strip() not in ("w1", "w2", "w3", "w4"):
-            raise ValueError(f"--weights: expected w1..w4=value, got {item!r}")
+            raise InputError(f"--weights: expected w1..w4=value, got {item!r}")
         w[k.strip()] = _number(v, f"--weights {k.strip()}")
     if args.weights is not None and not w:
-        raise ValueError("--weights must not be empty: give w1..w4=value")
+        raise InputError("--weights must not be empty: give w1..w4=value")
     return f0, duration, grades, db, w, parse_bounds(args.bounds)
 
 
@@ -158,7 +160,7 @@ def objective(args, w: dict):
     try:
         return Weights(**w)
     except ValueError as e:
-        raise ValueError(f"--weights: {e}") from None
+        raise InputError(f"--weights: {e}") from None
 
 
 def cmd_design_inerter(args) -> int:
@@ -183,7 +185,7 @@ def cmd_design_inerter(args) -> int:
     cases = cases_of(args)
     name, net = layout_of(args.layout)
     if not net.inerters:
-        raise ValueError(f"--layout {args.layout!r}: the network {net.expression!r} has no "
+        raise InputError(f"--layout {args.layout!r}: the network {net.expression!r} has no "
                          "inerter, so there is no fluid inerter to design")
     f0, duration, grades, db, w, bounds = _inputs(args)
     weights = objective(args, w)

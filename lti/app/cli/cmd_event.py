@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from lti import outputs
+from lti.errors import InputError
 from lti.network import Strut
 from lti.presets import LAYOUTS
 
@@ -78,7 +79,7 @@ def designs_of(args) -> list[tuple[str, Strut, Strut]]:
     given = bool(args.front or args.rear)
     expressions = [r for r in resolved if r.name is None]
     if given and len(resolved) > 1:
-        raise ValueError("--front/--rear go with a single --layout (presets use their "
+        raise InputError("--front/--rear go with a single --layout (presets use their "
                          "Table 3 values)")
     out = []
     for r in resolved:
@@ -88,7 +89,7 @@ def designs_of(args) -> list[tuple[str, Strut, Strut]]:
             rv = {**lay.rear.as_dict(), **parse_values(args.rear, "--rear")}
         else:
             if not given or len(expressions) > 1:
-                raise ValueError(f"--layout {r.network.expression!r} is not a preset, so it "
+                raise InputError(f"--layout {r.network.expression!r} is not a preset, so it "
                                  "needs --front and --rear (one expression per run)")
             fv, rv = parse_values(args.front, "--front"), parse_values(args.rear, "--rear")
         out.append((r.label, Strut(r.network, fv, "--front"), Strut(r.network, rv, "--rear")))
@@ -115,7 +116,7 @@ def _window(text: str, cars, event, speed) -> float:
         return max(measurement_period(car, event, speed) for _, car in cars)
     v = parse_number(text, "--duration", "time")
     if not v > 0:
-        raise ValueError(f"--duration must be auto or a positive number of seconds, got "
+        raise InputError(f"--duration must be auto or a positive number of seconds, got "
                          f"{text!r}")
     return v
 
@@ -149,7 +150,7 @@ def _travel_limit(args):
         return None
     v = parse_number(args.travel_limit, "--travel-limit", "length")
     if not v > 0:
-        raise ValueError(f"--travel-limit must be a positive compression in metres, got "
+        raise InputError(f"--travel-limit must be a positive compression in metres, got "
                          f"{args.travel_limit!r}")
     return v
 
@@ -180,7 +181,7 @@ def _ideal(args, cars, designs, event, window, travel_limit) -> list[Row]:
                 for j, i in enumerate(idx):
                     label, f, r = designs[members[i]]
                     if b.status[j] != "ok":
-                        raise ValueError(f"--layout {label}: the design's response to the "
+                        raise InputError(f"--layout {label}: the design's response to the "
                                          f"event does not decay: {diagnose(car, f, r)}")
                     hist = {n: b.values[j, q] for q, n in enumerate(b.outputs)}
                     ringing = {"time": ring_t[i], "frequency": ring_w[i] / (2 * math.pi),

@@ -28,6 +28,7 @@ import numpy as np
 
 from lti import outputs
 from lti.assessment import evaluate
+from lti.errors import InputError
 from lti.road import DEFAULT_N1
 from lti.static import static_response
 from lti.swarm import (
@@ -138,7 +139,7 @@ def _linearised(args, res, spec):
         lin = linearise(ld.vehicle, res.front, res.rear, spec, c.road, c.speed,
                         independent=args.independent, veps=DEFAULT_VEPS)
     except ValueError as e:
-        raise ValueError(f"--fluid: the optimum's {e}") from None
+        raise InputError(f"--fluid: the optimum's {e}") from None
     return lin, DEFAULT_VEPS
 
 
@@ -169,14 +170,14 @@ def cmd_optimize(args) -> int:
     cases = cases_of(args)
     name, net = layout_of(args.layout)
     if args.fluid is not None and not net.inerters:
-        raise ValueError(f"--fluid is given, but the network {net.expression!r} has no "
+        raise InputError(f"--fluid is given, but the network {net.expression!r} has no "
                          "inerter")
     spec = parse_fluid(args.fluid, default=None)
     weights = objective_of(args)
     try:
         opts = PSOOptions(particles=args.particles, iterations=args.iterations)
     except ValueError as e:
-        raise ValueError(f"--{e}") from None
+        raise InputError(f"--{e}") from None
     kw = dict(**cases, weights=weights, travel=args.travel, independent=args.independent,
               point=args.point, constraints=constraints_of(args, args.point),
               events=events_of(args))
@@ -230,7 +231,7 @@ def _report(args, res, lin, veps, spec, kw, opts, watch, interrupted=None) -> No
     obj, pso_res = res.problem, res.result
     r = obj.rms(pso_res.x)[0]
     if not np.all(np.isfinite(r)):
-        raise ValueError("no design with a stationary RMS was found inside the bounds"
+        raise InputError("no design with a stationary RMS was found inside the bounds"
                          + (" (with --fluid: none whose linearisation converged)" if spec
                             else ""))
     J, pen = (float(x[0]) for x in obj.terms(pso_res.x))

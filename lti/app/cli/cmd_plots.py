@@ -12,6 +12,7 @@ import io
 import numpy as np
 
 from lti import outputs
+from lti.errors import InputError
 from lti.model import OUTPUTS
 from lti.norm import rms
 from lti.spectrum import frequency_response, output_psd, to_one_sided_hz
@@ -41,7 +42,7 @@ def _outputs(text: str):
     names = [n.strip() for n in text.split(",") if n.strip()]
     bad = [n for n in names if n not in OUTPUTS]
     if bad or not names:
-        raise ValueError(f"--outputs: unknown output {bad[0] if bad else text!r}; outputs are "
+        raise InputError(f"--outputs: unknown output {bad[0] if bad else text!r}; outputs are "
                          f"{', '.join(OUTPUTS)}")
     return names
 

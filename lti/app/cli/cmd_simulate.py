@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from lti import outputs
+from lti.errors import InputError
 from lti.event_metrics import CREST_LIMIT, MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT
 from lti.model import OUTPUTS
 from nonlinear.simulator import DEFAULT_DT, Case, default_dt, simulate
@@ -67,7 +68,7 @@ def cmd_simulate(args) -> int:
     _, _, front, rear = design
     out = checked_output(args.out, (".csv", ".npz"))
     if args.fluid is not None and not design[1].inerters:
-        raise ValueError(f"--fluid is given, but the network {design[1].expression!r} has no "
+        raise InputError(f"--fluid is given, but the network {design[1].expression!r} has no "
                          "inerter")
     fluid = parse_fluid(args.fluid).for_design(front, rear)
     case = Case(args.layout, front, rear, road, args.speed, fluid=fluid, vehicle=vehicle,
@@ -118,7 +119,7 @@ def _translated(call, *a, **kw):
         msg = str(e)
         for api, cli in _CLI_WORDS:
             msg = msg.replace(api, cli)
-        raise ValueError(msg) from None
+        raise InputError(msg) from None
 
 
 def _run(case, args, sink, dt):

@@ -7,6 +7,7 @@ import io
 import numpy as np
 
 from lti import outputs
+from lti.errors import InputError
 from lti.norm import UnstableDesignError, diagnose
 from lti.sweep import sweep
 
@@ -115,9 +116,9 @@ def _sweep_profile(args) -> int:
     from .cmd_check import assess, print_cases, profile_rows  # lazy: only with --profile
 
     if {"roads", "speeds"} & getattr(args, "_seen", set()):
-        raise ValueError("give --profile, or --roads and --speeds, not both")
+        raise InputError("give --profile, or --roads and --speeds, not both")
     if args.profile is None:
-        raise ValueError("several --vehicle files in a sweep need --profile (the roads and "
+        raise InputError("several --vehicle files in a sweep need --profile (the roads and "
                          "speeds of each load case)")
     args.objective, args.weights, args.travel, args.fluid = "eq24", None, "off", None
     design = design_of(args)

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from lti import files
+from lti.errors import InputError
 from lti.files import resolved
 from lti.network import Strut
 from lti.presets import LAYOUTS, ResolvedLayout, resolve_layout
@@ -284,7 +285,7 @@ def events_of(args) -> tuple:
     texts = getattr(args, "event", None) or ()
     if not texts:
         if getattr(args, "event_speed", None) is not None:
-            raise ValueError("--event-speed is given without --event")
+            raise InputError("--event-speed is given without --event")
         return ()
     from lti.problem import EventCase  # lazy: events only when given
 
@@ -367,10 +368,10 @@ def cases_of(args) -> dict:
     seen = getattr(args, "_seen", set())
     profile = getattr(args, "profile", None)
     if profile is not None and {"road", "speed"} & seen:
-        raise ValueError("give --profile, or --road and --speed, not both")
+        raise InputError("give --profile, or --road and --speed, not both")
     shares_text = getattr(args, "load_shares", None)
     if shares_text is not None and len(cars) < 2:
-        raise ValueError("--load-shares needs two or more --vehicle files")
+        raise InputError("--load-shares needs two or more --vehicle files")
     shares = parse_shares(shares_text, len(cars), "--load-shares") if shares_text \
         else [1.0] * len(cars)
     files = args.vehicle if isinstance(args.vehicle, list) else []
@@ -383,7 +384,7 @@ def cases_of(args) -> dict:
             conditions, file_loads = read_profile(profile, cars[0], n1=args.n1)
             if file_loads:
                 if len(cars) > 1:
-                    raise ValueError("give the load cases as [[load]] tables in the profile "
+                    raise InputError("give the load cases as [[load]] tables in the profile "
                                      "file or as repeated --vehicle, not both")
                 loads = file_loads
             conditions = conditions or None
@@ -400,7 +401,7 @@ def cases_of(args) -> dict:
 def check_n1(args) -> None:
     """``--n1`` below :data:`N1_MAX`."""
     if args.n1 >= N1_MAX:
-        raise ValueError(f"--n1 must be below {N1_MAX:g} cycle/m (well below n0 = {N0:g}, "
+        raise InputError(f"--n1 must be below {N1_MAX:g} cycle/m (well below n0 = {N0:g}, "
                          f"or eq (22) no longer describes the road), got {args.n1:g}")
 
 
@@ -409,12 +410,12 @@ def road_of(args, grade: str | None = None) -> Road:
     check_n1(args)
     g = args.road if grade is None else grade
     if str(g).strip().upper() not in ISO8608_GRADES:
-        raise ValueError(f"--road{'s' if grade is not None else ''} must be ISO 8608 grade(s) "
+        raise InputError(f"--road{'s' if grade is not None else ''} must be ISO 8608 grade(s) "
                          f"A-H, got {g!r}")
     try:
         return Road.iso(g, n1=args.n1)
     except ValueError as e:
-        raise ValueError(f"--n1: {e}") from None
+        raise InputError(f"--n1: {e}") from None
 
 
 def layout_of(text: str) -> ResolvedLayout:
@@ -425,7 +426,7 @@ def layout_of(text: str) -> ResolvedLayout:
     try:
         return resolve_layout(text)
     except ValueError as e:  # the resolver's one message, with the option's name
-        raise ValueError(f"--{e}") from None
+        raise InputError(f"--{e}") from None
 
 
 def design_of(args):
@@ -440,7 +441,7 @@ def design_of(args):
         rv.update(rear)
     else:
         if not args.front or not args.rear:
-            raise ValueError(f"--layout {args.layout!r} is not a preset, so --front and --rear "
+            raise InputError(f"--layout {args.layout!r} is not a preset, so --front and --rear "
                              f"must give values for {', '.join(net.names)}")
         fv, rv = front, rear
     return name, net, Strut(net, fv, "--front"), Strut(net, rv, "--rear")
@@ -522,26 +523,26 @@ def checked_output(path: str | None, suffixes: tuple[str, ...], option: str = "-
         return None
     p = Path(path)
     if len(p.name) > MAX_NAME:
-        raise ValueError(f"{option}: the file name has {len(p.name)} characters; at most "
+        raise InputError(f"{option}: the file name has {len(p.name)} characters; at most "
                          f"{MAX_NAME}")
     if p.suffix.lower() not in suffixes:
-        raise ValueError(f"{option} must end in {' or '.join(suffixes)}, got {path!r}")
+        raise InputError(f"{option} must end in {' or '.join(suffixes)}, got {path!r}")
     if p.is_dir():
-        raise ValueError(f"{option} {path!r} is a directory; give a file name")
+        raise InputError(f"{option} {path!r} is a directory; give a file name")
     try:
         target = resolved(p)
         stream = files.in_place(p)
     except OSError as e:
-        raise ValueError(f"{option} {path!r}: {e.strerror}") from None
+        raise InputError(f"{option} {path!r}: {e.strerror}") from None
     if stream and not os.access(p, os.W_OK):
-        raise ValueError(f"{option} {path!r} is not writable")
+        raise InputError(f"{option} {path!r} is not writable")
     if stream:
         return p
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
-        raise ValueError(f"{option} {path!r}: the folder {str(parent)!r} does not exist")
+        raise InputError(f"{option} {path!r}: the folder {str(parent)!r} does not exist")
     if not os.access(parent, os.W_OK) or (target.exists() and not os.access(target, os.W_OK)):
-        raise ValueError(f"{option} {path!r} is not writable")
+        raise InputError(f"{option} {path!r} is not writable")
     return p
 
 

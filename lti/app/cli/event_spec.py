@@ -14,6 +14,7 @@ parse strings: this module is the only place where an event is read from text.
 
 from __future__ import annotations
 
+from lti.errors import InputError, InputTypeError
 from lti.events import Bump, HalfSine, MeasuredProfile, Pothole, Ramp, RoadEvent, Step
 
 from .parsing import parse_values
@@ -57,39 +58,39 @@ def parse_event(text: str, option: str = "--event") -> RoadEvent:
         One line naming ``option``, the rule and the value.
     """
     if not isinstance(text, str):
-        raise TypeError(f"{option} must be a string such as 'bump:height=0.08,length=0.5', "
+        raise InputTypeError(f"{option} must be a string such as 'bump:height=0.08,length=0.5', "
                         f"got {text!r}"[:300])
     kind, sep, rest = text.strip().partition(":")
     kind = kind.strip().lower()
     kinds = ", ".join([*EVENT_KINDS, "profile"])
     if not sep:
-        raise ValueError(f"{option} must be KIND:key=value,... (kinds {kinds}), got {text!r}")
+        raise InputError(f"{option} must be KIND:key=value,... (kinds {kinds}), got {text!r}")
     if kind == "profile":
         path = rest.strip()
         if not path:
-            raise ValueError(f"{option} profile: needs a file name, e.g. profile:road.csv")
+            raise InputError(f"{option} profile: needs a file name, e.g. profile:road.csv")
         try:
             return MeasuredProfile.from_csv(path)
         except ValueError as e:
-            raise ValueError(f"{option}: {e}") from None
+            raise InputError(f"{option}: {e}") from None
     if kind not in EVENT_KINDS:
-        raise ValueError(f"{option}: unknown event kind {kind!r}; the kinds are {kinds}")
+        raise InputError(f"{option}: unknown event kind {kind!r}; the kinds are {kinds}")
     cls, required, optional = EVENT_KINDS[kind]
     items = rest.split(",")
     if any(not item.strip() for item in items):
-        raise ValueError(f"{option} {kind}: empty item in {rest!r}; give key=value pairs "
+        raise InputError(f"{option} {kind}: empty item in {rest!r}; give key=value pairs "
                          f"separated by single commas")
     values = parse_values(rest, f"{option} {kind}", "length")
     allowed = required + optional
     unknown = [k for k in values if k not in allowed]
     if unknown:
-        raise ValueError(f"{option} {kind}: unknown key {unknown[0]!r}; the keys are "
+        raise InputError(f"{option} {kind}: unknown key {unknown[0]!r}; the keys are "
                          f"{', '.join(allowed)}")
     missing = [k for k in required if k not in values]
     if missing:
-        raise ValueError(f"{option} {kind}: missing key {missing[0]!r}; {kind} needs "
+        raise InputError(f"{option} {kind}: missing key {missing[0]!r}; {kind} needs "
                          f"{', '.join(required)}")
     try:
         return cls(**values)
     except (TypeError, ValueError) as e:
-        raise ValueError(f"{option}: {e}") from None
+        raise InputError(f"{option}: {e}") from None

@@ -27,7 +27,6 @@ import signal
 import sys
 import traceback
 import warnings
-from pathlib import Path
 
 from lti.fitness import OBJECTIVES, TRAVEL_MODES
 
@@ -383,22 +382,6 @@ def _run(args) -> int:
         return getattr(mod, func)(args)
 
 
-#: The source folders of halfcar itself: an exception raised there is the project's own.
-_OWN = tuple(str(Path(__file__).resolve().parents[3] / pkg) + os.sep
-             for pkg in ("lti", "nonlinear"))
-
-
-def own_error(e: BaseException) -> bool:
-    """Whether ``e`` was raised by halfcar's own code (a refusal of bad input), rather than
-    inside a library it calls (which, reaching the command line, is a bug of ours)."""
-    tb, last = e.__traceback__, None
-    while tb is not None:
-        last, tb = tb, tb.tb_next
-    if last is None:
-        return False
-    return str(Path(last.tb_frame.f_code.co_filename).resolve()).startswith(_OWN)
-
-
 def _budget_message(e) -> str:
     est = e.estimate
     limit = f"{est.limit:g} s" if est.unit == "s" else f"{est.limit:g} {est.unit}"
@@ -459,6 +442,7 @@ def _error(message: str) -> None:
 
 def _dispatch(args, debug: bool) -> int:
     from lti.budget import BudgetExceeded  # lazy: light, needed only on a refusal path
+    from lti.errors import InputError, RunIncomplete  # lazy: as BudgetExceeded
 
     try:
         code = _run(args)
@@ -467,9 +451,7 @@ def _dispatch(args, debug: bool) -> int:
     except BudgetExceeded as e:
         _error(_budget_message(e))
         return 2
-    except (ValueError, TypeError) as e:  # bad input, no stationary RMS ...
-        if not own_error(e):
-            return _report_bug(e, debug)
+    except InputError as e:  # bad input, no stationary RMS ... (lti.errors)
         if debug:
             traceback.print_exception(e)
         _error(str(e))
@@ -494,9 +476,7 @@ def _dispatch(args, debug: bool) -> int:
         _error(_os_message(e))
         _quiet_stdout()
         return 1
-    except RuntimeError as e:  # a run that could not finish (e.g. lost workers)
-        if not own_error(e):
-            return _report_bug(e, debug)
+    except RunIncomplete as e:  # a run that could not finish (e.g. lost workers)
         _error(str(e))
         return 1
     except Exception as e:  # anything else is our bug: say so, never as "bad input"

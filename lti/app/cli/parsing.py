@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from lti.errors import InputError
 from lti.fitness import OBJECTIVES, Weights, weights_mapping
 
 __all__ = ["split_list", "parse_number", "parse_values", "parse_speeds", "parse_objective",
@@ -37,10 +38,10 @@ def split_list(text: str, option: str, *, allow_empty: bool = False) -> list[str
     if not text.strip():
         if allow_empty:
             return []
-        raise ValueError(f"{option} must not be empty")
+        raise InputError(f"{option} must not be empty")
     items = [t.strip() for t in text.split(",")]
     if any(not t for t in items):
-        raise ValueError(f"{option}: empty item in {_echo(text)} (remove the extra comma)")
+        raise InputError(f"{option}: empty item in {_echo(text)} (remove the extra comma)")
     return items
 
 
@@ -54,9 +55,9 @@ def parse_number(text: str, option: str, quantity: str | None = None) -> float:
     try:
         v = float(text)
     except ValueError:
-        raise ValueError(f"{option}: expected a number, got {_echo(text)}") from None
+        raise InputError(f"{option}: expected a number, got {_echo(text)}") from None
     if not math.isfinite(v):
-        raise ValueError(f"{option}: expected a finite number, got {_echo(text)}")
+        raise InputError(f"{option}: expected a finite number, got {_echo(text)}")
     return v
 
 
@@ -67,9 +68,9 @@ def _pairs(text: str, option: str, form: str = "name=value") -> dict[str, str]:
         name, sep, value = item.partition("=")
         name = name.strip()
         if not sep or not name:
-            raise ValueError(f"{option}: expected {form}, got {_echo(item)}")
+            raise InputError(f"{option}: expected {form}, got {_echo(item)}")
         if name in out:
-            raise ValueError(f"{option}: {_echo(name)} is given more than once")
+            raise InputError(f"{option}: {_echo(name)} is given more than once")
         out[name] = value.strip()
     return out
 
@@ -99,20 +100,20 @@ def parse_speeds(text: str, max_count: int | None = None) -> list[float]:
     if ":" in text:
         parts = text.split(":")
         if len(parts) != 3:
-            raise ValueError(f"--speeds: expected start:stop:step or a list like 5,10,20 "
+            raise InputError(f"--speeds: expected start:stop:step or a list like 5,10,20 "
                              f"(m/s, or with a unit: 30km/h:120km/h:10km/h), got "
                              f"{_echo(text)}")
         lo, hi, step = (parse_number(p, "--speeds", "speed") for p in parts)
         if not (step > 0 and hi >= lo > 0):
-            raise ValueError(f"--speeds {_echo(text)}: need start > 0, stop >= start and "
+            raise InputError(f"--speeds {_echo(text)}: need start > 0, stop >= start and "
                              "step > 0")
         n = int(np.floor((hi - lo) / step + 1e-9)) + 1
         if n > max_count:
-            raise ValueError(f"--speeds {_echo(text)} gives {n} speeds; at most {max_count}")
+            raise InputError(f"--speeds {_echo(text)} gives {n} speeds; at most {max_count}")
         return [lo + i * step for i in range(n)]
     out = [parse_number(x, "--speeds", "speed") for x in split_list(text, "--speeds")]
     if min(out) <= 0:
-        raise ValueError(f"--speeds: speeds must be positive (m/s), got {_echo(text)}")
+        raise InputError(f"--speeds: speeds must be positive (m/s), got {_echo(text)}")
     return out
 
 
@@ -141,9 +142,9 @@ def parse_objective(text: str, point: float | None = None, option: str = "--obje
         pairs = _pairs(text, option, f"a name ({', '.join(OBJECTIVES)}) or output=weight "
                                      "pairs")
     except ValueError as e:
-        raise ValueError(str(e)) from None
+        raise InputError(str(e)) from None
     if not pairs:
-        raise ValueError(f"{option} must not be empty: give {', '.join(OBJECTIVES)} or "
+        raise InputError(f"{option} must not be empty: give {', '.join(OBJECTIVES)} or "
                          "output=weight pairs")
     weights = {k: parse_number(v, f"{option} {k}") for k, v in pairs.items()}
     try:
@@ -151,7 +152,7 @@ def parse_objective(text: str, point: float | None = None, option: str = "--obje
             return Weights(**weights).as_mapping()
         return weights_mapping(weights, point)
     except ValueError as e:
-        raise ValueError(f"{option}: {e}") from None
+        raise InputError(f"{option}: {e}") from None
 
 
 def parse_objectives(text: str, point: float | None = None) -> tuple[str, ...]:
@@ -161,7 +162,7 @@ def parse_objectives(text: str, point: float | None = None) -> tuple[str, ...]:
     try:
         return check_objectives(split_list(text, "--objectives"), point)
     except ValueError as e:
-        raise ValueError(f"--objectives: {str(e).removeprefix('--objectives: ')}") from None
+        raise InputError(f"--objectives: {str(e).removeprefix('--objectives: ')}") from None
 
 
 def parse_bounds(text: str, option: str = "--bounds") -> dict[str, tuple[float, float]]:
@@ -171,7 +172,7 @@ def parse_bounds(text: str, option: str = "--bounds") -> dict[str, tuple[float, 
     for name, rng in _pairs(text, option, "name=lo:hi").items():
         lo, sep, hi = rng.partition(":")
         if not sep:
-            raise ValueError(f"{option}: expected name=lo:hi, got {_echo(name + '=' + rng)}")
+            raise InputError(f"{option}: expected name=lo:hi, got {_echo(name + '=' + rng)}")
         from .units import element_quantity  # lazy: light
 
         q = element_quantity(name)
@@ -185,10 +186,10 @@ def parse_range(text: str, option: str, quantity: str | None = None) -> tuple[fl
     optional unit of ``quantity``)."""
     lo, sep, hi = text.partition(":")
     if not sep:
-        raise ValueError(f"{option}: expected lo:hi, got {_echo(text)}")
+        raise InputError(f"{option}: expected lo:hi, got {_echo(text)}")
     a, b = parse_number(lo, option, quantity), parse_number(hi, option, quantity)
     if not 0 < a <= b:
-        raise ValueError(f"{option}: need 0 < lo <= hi, got {_echo(text)}")
+        raise InputError(f"{option}: need 0 < lo <= hi, got {_echo(text)}")
     return a, b
 
 
@@ -200,7 +201,7 @@ def parse_travel_limit(text: str | None, option: str = "--travel-limit"):
         return "S0"
     v = parse_number(text, option, "length")
     if not v > 0:
-        raise ValueError(f"{option} must be a positive number of metres or S0, got "
+        raise InputError(f"{option} must be a positive number of metres or S0, got "
                          f"{_echo(text)}")
     return v
 
@@ -223,15 +224,15 @@ def parse_fluid(text: str | None, default: str | None = "geometry"):
     if text.strip() in FLUID_SETS:
         return FluidFromB(text.strip(), DEFAULT_F0)
     if not text.strip():
-        raise ValueError(f"--fluid must not be empty: give {sets} or c1=..,c2=..,f0=.. (SI)")
+        raise InputError(f"--fluid must not be empty: give {sets} or c1=..,c2=..,f0=.. (SI)")
     vals = parse_values(text, "--fluid", {"c2": "damping", "f0": "force"}.get)
     bad = [k for k in vals if k not in ("c1", "c2", "f0")]
     if bad:
-        raise ValueError(f"--fluid: unknown name {_echo(bad[0])}; use c1, c2 and f0 (SI), or "
+        raise InputError(f"--fluid: unknown name {_echo(bad[0])}; use c1, c2 and f0 (SI), or "
                          f"{sets}")
     for k, v in vals.items():
         if v < 0:
-            raise ValueError(f"--fluid: {k} must be a non-negative finite number, got {v!r}")
+            raise InputError(f"--fluid: {k} must be a non-negative finite number, got {v!r}")
     return FluidFromB("geometry", vals.get("f0", DEFAULT_F0), vals.get("c1"), vals.get("c2"))
 
 
@@ -246,18 +247,18 @@ def parse_limit(text: str, point: float | None = None, option: str = "--limit"):
         if sep:
             break
     else:
-        raise ValueError(f"{option}: expected OUTPUT<=VALUE or OUTPUT>=VALUE (VALUE in SI "
+        raise InputError(f"{option}: expected OUTPUT<=VALUE or OUTPUT>=VALUE (VALUE in SI "
                          f"units or S0), got {_echo(text)}")
     name, value = name.strip(), value.strip()
     try:
         outputs.check([name], point)
     except ValueError as e:
-        raise ValueError(f"{option}: {e}") from None
+        raise InputError(f"{option}: {e}") from None
     if value.upper() == "S0":
         return Constraint(name, op, "S0")
     v = parse_number(value, f"{option} {name}", _unit_quantity(outputs.unit(name)))
     if not v > 0:
-        raise ValueError(f"{option} {name}: the limit must be positive (SI units) or S0, got "
+        raise InputError(f"{option} {name}: the limit must be positive (SI units) or S0, got "
                          f"{_echo(value)}")
     return Constraint(name, op, v)
 
@@ -279,7 +280,7 @@ def parse_axle_range(text: str, option: str,
     out = {}
     for axle, rng in _pairs(text, option, "front=lo:hi or rear=lo:hi").items():
         if axle not in ("front", "rear"):
-            raise ValueError(f"{option}: the axle must be front or rear, got {_echo(axle)}")
+            raise InputError(f"{option}: the axle must be front or rear, got {_echo(axle)}")
         out[axle] = parse_range(rng, f"{option} {axle}", quantity)
     return out
 
@@ -305,7 +306,7 @@ def constraints_of(args, point: float | None = None) -> tuple:
     if getattr(args, "sag_max", None) is not None:
         v = parse_number(args.sag_max, "--sag-max", "length")
         if not v > 0:
-            raise ValueError(f"--sag-max must be a positive number of metres, got {v!r}")
+            raise InputError(f"--sag-max must be a positive number of metres, got {v!r}")
         cons += [Constraint(f"sag_{ax}", "<=", v) for ax in ("front", "rear")]
     if getattr(args, "ride_frequency", None) is not None:
         for axle, (lo, hi) in parse_axle_range(args.ride_frequency,
@@ -318,14 +319,14 @@ def constraints_of(args, point: float | None = None) -> tuple:
     if getattr(args, "tire_load_ratio_max", None) is not None:
         v = parse_number(args.tire_load_ratio_max, "--tire-load-ratio-max")
         if not v > 0:
-            raise ValueError(f"--tire-load-ratio-max must be positive, got {v!r}")
+            raise InputError(f"--tire-load-ratio-max must be positive, got {v!r}")
         cons += [Constraint(f"tire_load_ratio_{ax}", "<=", v) for ax in ("front", "rear")]
     if getattr(args, "no_lift_off", False):
         cons += [Constraint(f"event_unload_ratio_{ax}", "<=", 1.0) for ax in ("front", "rear")]
     if getattr(args, "event_travel_max", None) is not None:
         v = parse_number(args.event_travel_max, "--event-travel-max", "length")
         if not v > 0:
-            raise ValueError(f"--event-travel-max must be a positive number of metres, got "
+            raise InputError(f"--event-travel-max must be a positive number of metres, got "
                              f"{v!r}")
         cons += [Constraint(f"event_compression_{ax}", "<=", v) for ax in ("front", "rear")]
     for text in getattr(args, "limit", None) or ():
@@ -339,13 +340,13 @@ def constraints_of(args, point: float | None = None) -> tuple:
                    and getattr(args, "no_lift_off", False) else
                    "--event-travel-max" if ev.output.startswith("event_compression")
                    and getattr(args, "event_travel_max", None) is not None else "--limit")
-            raise ValueError(f"{opt} constrains the road-event output {ev.output}: give the "
+            raise InputError(f"{opt} constrains the road-event output {ev.output}: give the "
                              "events with --event")
     seen = set()
     for c in cons:
         key = (c.output, c.op)
         if key in seen:
-            raise ValueError(f"the constraint {c.output} {c.op} is given twice (by --limit and "
+            raise InputError(f"the constraint {c.output} {c.op} is given twice (by --limit and "
                              "a named option, or twice): give it once")
         seen.add(key)
     _check_contradictions(cons)
@@ -357,7 +358,7 @@ def _check_contradictions(cons) -> None:
     lo = {c.output: c.value for c in cons if c.op == ">=" and c.value != "S0"}
     for c in cons:
         if c.op == "<=" and c.value != "S0" and c.output in lo and lo[c.output] > c.value:
-            raise ValueError(f"the constraints contradict each other: {c.output} >= "
+            raise InputError(f"the constraints contradict each other: {c.output} >= "
                              f"{lo[c.output]:g} and {c.output} <= {c.value:g}")
 
 
@@ -365,10 +366,10 @@ def parse_shares(text: str, count: int, option: str) -> list[float]:
     """``"0.5,0.3,0.2"`` -> ``count`` positive shares (normalised later)."""
     items = split_list(text, option)
     if len(items) != count:
-        raise ValueError(f"{option}: expected {count} shares, got {len(items)}")
+        raise InputError(f"{option}: expected {count} shares, got {len(items)}")
     out = [parse_number(x, option) for x in items]
     if min(out) <= 0:
-        raise ValueError(f"{option}: shares must be positive, got {_echo(text)}")
+        raise InputError(f"{option}: shares must be positive, got {_echo(text)}")
     return out
 
 
@@ -391,14 +392,14 @@ def parse_profile(text: str, n1: float | None = None) -> tuple:
     for item in split_list(text, "--profile"):
         road, at, rest = item.partition("@")
         if not at:
-            raise ValueError(f"--profile: expected ROAD@SPEED[:SHARE], got {_echo(item)}")
+            raise InputError(f"--profile: expected ROAD@SPEED[:SHARE], got {_echo(item)}")
         speed, colon, share = rest.partition(":")
         road = road.strip()
         try:
             r = (Road.iso(road, n1=n1) if road.isalpha()
                  else Road(parse_number(road, "--profile road"), n1=n1))
         except ValueError as e:
-            raise ValueError(f"--profile {_echo(item)}: {e}") from None
+            raise InputError(f"--profile {_echo(item)}: {e}") from None
         u, shown = as_given(speed, "speed", "--profile speed")
         w = parse_number(share, "--profile share") if colon else 1.0
         # a speed given with a unit is echoed in it (B@50km/h); a bare one needs no name
@@ -406,5 +407,5 @@ def parse_profile(text: str, n1: float | None = None) -> tuple:
         try:
             out.append(Condition(r, u, w, name))
         except ValueError as e:
-            raise ValueError(f"--profile {_echo(item)}: {e}") from None
+            raise InputError(f"--profile {_echo(item)}: {e}") from None
     return tuple(out)

@@ -14,6 +14,8 @@ from __future__ import annotations
 import math
 import re
 
+from lti.errors import InputError
+
 __all__ = ["UNITS", "parse_quantity", "split_unit", "quantity_of_unit", "SPEED_WARN",
            "ELEMENT_QUANTITY", "element_quantity", "as_given", "canonical_unit"]
 
@@ -73,17 +75,17 @@ def parse_quantity(text: str, quantity: str, option: str) -> tuple[float, bool]:
         ``quantity``'s.
     """
     if quantity not in UNITS:
-        raise ValueError(f"quantity must be one of {', '.join(UNITS)}, got {quantity!r}")
+        raise InputError(f"quantity must be one of {', '.join(UNITS)}, got {quantity!r}")
     prefix = f"{option}: " if option else ""
     number, unit = split_unit(str(text))
     if not number:
         special = str(text).strip().lower()
         if special in ("inf", "+inf", "-inf", "nan", "infinity", "-infinity"):
-            raise ValueError(f"{prefix}expected a finite number, got {str(text)[:40]!r}")
-        raise ValueError(f"{prefix}expected a number, got {str(text)[:40]!r}")
+            raise InputError(f"{prefix}expected a finite number, got {str(text)[:40]!r}")
+        raise InputError(f"{prefix}expected a number, got {str(text)[:40]!r}")
     v = float(number)
     if not math.isfinite(v):
-        raise ValueError(f"{prefix}expected a finite number, got {str(text)[:40]!r}")
+        raise InputError(f"{prefix}expected a finite number, got {str(text)[:40]!r}")
     if not unit:
         return v, False
     factor = _LOOKUP[quantity].get(_key(unit))
@@ -91,7 +93,7 @@ def parse_quantity(text: str, quantity: str, option: str) -> tuple[float, bool]:
         other = quantity_of_unit(unit)
         known = ", ".join(UNITS[quantity])
         why = f"{unit!r} is a unit of {other}" if other else f"unknown unit {unit[:20]!r}"
-        raise ValueError(f"{prefix}{why}; a {quantity} is expected, in {known} (a bare "
+        raise InputError(f"{prefix}{why}; a {quantity} is expected, in {known} (a bare "
                          f"number is in {next(iter(UNITS[quantity]))})")
     return v * factor, True
 
