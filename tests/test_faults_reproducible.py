@@ -1,7 +1,9 @@
 """Bit-reproducible reports (issue 18, item 11): one table maker run three times, with its
 BLAS pinned to one thread (:func:`lti.app.reproducible.pin_threads`, as the report makers
 call it), with two BLAS threads and ``lti.norm``'s thread split forced on for every batch,
-and under two extra busy processes: the CSV files and ``tables.md`` are the same bytes."""
+and under two extra busy processes: the CSV files and ``tables.md`` are the same bytes.
+And on another machine (issue 23, item 22): ``make tables`` with every J and RMS perturbed
+as another processor's rounding would, the same bytes."""
 
 from __future__ import annotations
 
@@ -53,3 +55,54 @@ def test_a_table_is_the_same_bytes_under_any_thread_setting_and_load(tmp_path):
             p.kill()
             p.wait()
     assert loaded == pinned
+
+
+@pytest.mark.slow  # make tables twice at its own settings (about 30 s)
+def test_make_tables_is_the_same_bytes_when_the_rounding_differs(tmp_path, monkeypatch):
+    """Issue 23, item 22, at ``make tables``' own settings (40 particles x 200 iterations,
+    the fluid study): another machine's rounding, a pseudo-random 1e-15 (relative) on every
+    J the swarms see and on every exact RMS, moves the PSO optima by up to ~1e-6; every file
+    is still the same bytes (each optimum written to 4 significant digits, every other
+    number to 9, lti.app.reproducible)."""
+    import dataclasses
+    import hashlib
+
+    import numpy as np
+
+    from lti import problem
+    from lti.app.reports import tables
+    from nonlinear.study import linearise_study
+
+    def noise(x) -> float:  # in [-1, 1), a function of the design's bits
+        h = hashlib.sha256(np.ascontiguousarray(x, dtype=float).tobytes()).digest()
+        return int.from_bytes(h[:4], "little") / 2**31 - 1
+
+    evaluate, rms = problem.DesignProblem.evaluate, tables.rms
+
+    def noisy_evaluate(self, X, **kw):
+        ev = evaluate(self, X, **kw)
+        z = np.array([noise(x) for x in np.atleast_2d(np.asarray(X, dtype=float))])
+        return dataclasses.replace(ev, J=ev.J * (1 + 1e-15 * z))
+
+    def noisy_rms(*args, **kwargs):
+        return {k: v * (1 + 1e-15 * noise([v])) for k, v in rms(*args, **kwargs).items()}
+
+    raw = {}
+    printed = tables.printed_optimum
+    study = linearise_study()
+    for where in ("here", "there"):
+        with monkeypatch.context() as m:
+            if where == "there":
+                m.setattr(problem.DesignProblem, "evaluate", noisy_evaluate)
+                m.setattr(tables, "rms", noisy_rms)
+            m.setattr(tables, "printed_optimum",
+                      lambda o, w=where: raw.setdefault(w, []).append(o.result.x) or printed(o))
+            (tmp_path / where).mkdir()
+            tables.build(tmp_path / where, study=study)
+    moved = max(np.max(np.abs(b / a - 1)) for a, b in zip(raw["here"], raw["there"]))
+    assert 1e-8 < moved < 1e-5  # the swarm amplified the rounding, as measured
+    files = sorted(p.name for p in (tmp_path / "here").iterdir())
+    assert len(files) == 9
+    for name in files:
+        assert (tmp_path / "here" / name).read_bytes() == (tmp_path / "there" / name
+                                                           ).read_bytes(), name

@@ -30,6 +30,7 @@ def report(tmp_path, monkeypatch):
                                active=())
 
     monkeypatch.setattr(usage, "tune", fake_tune)
+    monkeypatch.setattr(usage, "printed_optimum", lambda r: r)  # the values are round already
     path = tmp_path / "usage_profile.toml"
     path.write_text(usage.PROFILE_TOML)
     designs, every, loads = usage.compute(path, tmp_path / "no_ranking.csv")
@@ -84,3 +85,34 @@ def test_laden_sag_is_reported_and_judged(report):
     assert max(s0.static["sag_front"]) == pytest.approx(laden_sag, rel=1e-12)
     assert laden_sag > usage.SAG_MAX and "sag_front" in s0.feasible[0]
     assert "no: sag_front" in (out / "usage.md").read_text()
+
+
+def test_tuned_designs_are_written_to_four_digits_and_meet_their_constraints(
+        tmp_path, monkeypatch, capsys):
+    """Issue 23, item 22: each tuned design is written as another machine writes it too, to
+    4 significant digits (the best such design around the optimum that meets the sag limit
+    it was tuned under), and every number of the report is that design's: its re-check
+    command gives its profile J exactly.  A tiny swarm stands in for the real tuning."""
+    from lti.swarm import PSOOptions, tune
+
+    tuned = []
+
+    def small_tune(problem, **kw):
+        r = tune(problem, **{**kw, "options": PSOOptions(8, 4), "max_restarts": 2})
+        tuned.append(problem)
+        return r
+
+    monkeypatch.setattr(usage, "tune", small_tune)
+    path = tmp_path / "usage_profile.toml"
+    path.write_text(usage.PROFILE_TOML)
+    designs, every, loads = usage.compute(path, tmp_path / "no_ranking.csv")
+    assert len(tuned) == 4
+    for d, problem in zip(designs[1:], tuned):
+        x = np.array([*d.front.values(), *d.rear.values()])
+        for v in x:  # at most 4 significant digits
+            assert float(f"{v:.4g}") == v, (d.label, d.tuned_on, v)
+        assert problem.evaluate(x[None]).violation[0] == 0  # the constraints it was tuned under
+        assert all(f"={float(v)!r}" in d.recheck for v in x)
+        assert main(shlex.split(d.recheck)[1:] + ["--json"]) == 0
+        got = json.loads(capsys.readouterr().out)["aggregate"]["J"]
+        assert got == pytest.approx(d.J_profile, rel=1e-12), d.recheck

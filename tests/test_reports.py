@@ -25,6 +25,7 @@ from conftest import (  # noqa: E402
 from lti.app.reports import bode as report_bode  # noqa: E402
 from lti.app.reports import figures  # noqa: E402
 from lti.app.reports import tables as report_tables  # noqa: E402
+from lti.network import Strut  # noqa: E402
 from lti.presets import LAYOUTS  # noqa: E402
 from lti.road import Road  # noqa: E402
 from lti.swarm import PSOOptions  # noqa: E402
@@ -130,13 +131,108 @@ def test_tables_report_linear_part(tmp_path):
     assert float(t6[("S1", "A10")]["ours_table3"]) == pytest.approx(ref1[1], rel=1e-7)
     # the paper's column is Table 5's printed S1 A10 value (paper line 237)
     assert float(t5[("S1", "A10")]["paper"]) == 0.1456
-    # J of our S1 optimum on A10 by eq (24) by hand from the frequency-domain RMS
+    # J of our S1 optimum on A10 by eq (24) by hand from the frequency-domain RMS of the
+    # design as table3.csv prints it (4 significant digits: every number of an optimum is
+    # that of its printed design, so it can be recomputed from the report)
     ref0 = freq_rms(s0.front, s0.rear)
+    printed = _printed_designs(tmp_path / "table3.csv")
     o = r.opt["S1"]
-    ratio = freq_rms(o.front, o.rear) / ref0
+    assert (o.front.as_dict(), o.rear.as_dict()) == printed["S1"]
+    ratio = freq_rms(Strut(s1.network, printed["S1"][0]),
+                     Strut(s1.network, printed["S1"][1])) / ref0
     j_hand = (0.4 * ratio[0] + 0.2 * ratio[1] + 0.1 * (ratio[2] + ratio[3])
               + 0.1 * (ratio[4] + ratio[5]))
     assert float(J[("S1", "A10")]["J_opt"]) == pytest.approx(j_hand, rel=1e-7)
+    assert float(t5[("S1", "A10")]["ours_opt"]) == pytest.approx(
+        ratio[0] * ref0[0], rel=1e-7)
+
+
+def _printed_designs(path) -> dict:
+    """layout -> (front, rear) dicts of our optima in table3.csv, checking that every value
+    is written with at most 4 significant digits."""
+    out = {}
+    with open(path, newline="") as fh:
+        for row in csv.DictReader(fh):
+            for key in ("ours_front", "ours_rear"):
+                digits = row[key].replace(".", "").replace("-", "").strip("0")
+                assert len(digits) <= 4, (row["layout"], row["element"], row[key])
+            f, r = out.setdefault(row["layout"], ({}, {}))
+            f[row["element"]], r[row["element"]] = float(row["ours_front"]), float(
+                row["ours_rear"])
+    return out
+
+
+def _another_machine(monkeypatch, rel_design=1e-7, rel_rms=1e-14):
+    """What another processor or BLAS does to ``make tables``: every PSO result's value off
+    a bound moved by ``rel_design`` (relative, alternating signs; measured under 1e-15
+    perturbations of J: 1e-7 typical, 1.4e-6 at most, lti.app.reproducible; a value on a
+    bound did not move) and its J by 1e-13, and every exact RMS of a given design by
+    ``rel_rms`` (pseudo-random signs; measured ~1e-15).  A value within ``rel_design`` of
+    its grid point would flip (the boundary risk the module states): none is, at this
+    test's seed and swarm (the nearest, S3's rear k1 = 24349.9932, is 2.8e-7 from 24350).
+    The slow test in test_faults_reproducible.py perturbs J itself at make tables' own
+    settings."""
+    import dataclasses
+
+    from lti import swarm
+
+    pso = swarm.pso
+
+    def moved_pso(func, lo, hi, *args, **kwargs):
+        res = pso(func, lo, hi, *args, **kwargs)
+        sign = np.where(np.arange(res.x.size) % 2 == 0, 1.0, -1.0)
+        inside = (res.x > lo) & (res.x < hi)  # a value on a bound stays (as measured)
+        x = np.where(inside, np.clip(res.x * (1 + sign * rel_design), lo, hi), res.x)
+        return dataclasses.replace(res, x=x, f=res.f * (1 + 1e-13))
+
+    monkeypatch.setattr(swarm, "pso", moved_pso)
+    rms = report_tables.rms
+
+    def noisy_rms(*args, **kwargs):
+        out = rms(*args, **kwargs)
+        return {k: v * (1 + rel_rms * math.sin(1e4 * v)) for k, v in out.items()}
+
+    monkeypatch.setattr(report_tables, "rms", noisy_rms)
+
+
+def test_tables_are_the_same_bytes_on_another_machine(tmp_path, monkeypatch):
+    """Issue 23, item 22: the CSV files, the markdown and the figure of ``make tables`` do
+    not change when another machine's rounding moves the PSO optima and the exact RMS
+    (each optimum written to the digits its J determines, everything else to 9 significant
+    digits, the figure without the matplotlib version)."""
+    raw = {}
+
+    def spy(where):
+        printed = report_tables.printed_optimum
+
+        def record(opt):
+            raw.setdefault(where, []).append(opt.result.x)
+            return printed(opt)
+        return record
+
+    from lti import swarm
+
+    # not what this test is about, and most of its time: the tuning's time estimate and
+    # the sensitivity sweeps of reproduction.md (which the slow test in
+    # test_faults_reproducible.py covers)
+    monkeypatch.setattr(swarm, "estimate_tuning", lambda *a, **k: None)
+    monkeypatch.setattr(swarm, "refuse", lambda *a, **k: None)
+    monkeypatch.setattr(report_tables, "reproduction", lambda R: [f"J {R.opt['S1'].J!r}"])
+    opts = PSOOptions(8, 5)
+    for where in ("here", "there"):
+        with monkeypatch.context() as m:
+            if where == "there":
+                _another_machine(m)
+            m.setattr(report_tables, "printed_optimum", spy(where))
+            (tmp_path / where).mkdir()
+            report_tables.build(tmp_path / where, options=opts)
+    # the optima did move, and the files are the same bytes
+    moved = [np.max(np.abs(b / a - 1)) for a, b in zip(raw["here"], raw["there"])]
+    assert len(moved) == 8 and max(moved) > 0.9e-7
+    names = sorted(p.name for p in (tmp_path / "here").iterdir())
+    assert len(names) == 9 and names == sorted(p.name for p in (tmp_path / "there").iterdir())
+    for n in names:
+        assert (tmp_path / "here" / n).read_bytes() == (tmp_path / "there" / n).read_bytes(), n
 
 
 @pytest.mark.slow
@@ -201,6 +297,57 @@ def test_catalogue_report_small(tmp_path):
     for r in R.search.rows:  # every ranked design carries the car
         if r.J < float("inf"):
             assert 10e3 * (1 - 1e-9) <= r.static["static_stiffness"]["front"] <= 100e3
+
+
+def test_catalogue_rows_are_their_printed_designs():
+    """Issue 23, item 22: a catalogue row is written as its design to 4 significant digits
+    (meeting the static-stiffness constraint, springs in series), its J and RMS those of
+    that design: checked against eq (24) by hand from the frequency-domain RMS; the
+    ranking is redone on those J."""
+    from lti.app.reports import catalogue as rc
+    from lti.search import SearchResult, Task, tune
+
+    kw = rc._objective_kwargs()
+    rows = [tune(Task(e, kw, PSOOptions(8, 4), seed=1, restarts=1, max_restarts=1))
+            for e in ("k1 | (b - c)", "(k1 - k2) | c")]
+    res = rc.printed_search(SearchResult(rows=tuple(rows), settings={}), kw)
+    assert [r.J for r in res.rows] == sorted(r.J for r in res.rows)
+    v, road = HalfCar(), Road.iso("A")
+    s0 = LAYOUTS["S0"]
+    ref0 = _frequency_rms_all(v, s0.front, s0.rear, road, 10.0)
+    for r in res.rows:
+        for value in (*r.front.values(), *r.rear.values()):
+            assert float(f"{value:.4g}") == value, (r.network, value)
+        ratio = _frequency_rms_all(v, Strut(r.network, r.front), Strut(r.network, r.rear),
+                                   road, 10.0) / ref0
+        j_hand = (0.4 * ratio[0] + 0.2 * ratio[1] + 0.1 * (ratio[2] + ratio[3])
+                  + 0.1 * (ratio[4] + ratio[5]))
+        assert r.J == pytest.approx(j_hand, rel=1e-7)
+        assert r.rms["body_acc"] == pytest.approx(ratio[0] * ref0[0], rel=1e-7)
+    series = res.find("(k1 - k2) | c")  # k0 = k1 k2 / (k1 + k2) >= 10 kN/m, a constraint
+    k0 = [1 / (1 / d["k1"] + 1 / d["k2"]) for d in (series.front, series.rear)]
+    assert min(k0) >= 10e3 and series.static["static_stiffness"]["front"] == pytest.approx(
+        k0[0], rel=1e-12)
+
+
+def test_catalogue_spread_and_thinning_ignore_rounding():
+    """A spread of restarts below 1e-5 is rounding (written 0); the Pareto CSV takes the
+    points nearest fixed levels, so three points added to a front of 3000 (another
+    machine's swarm) change at most the rows where one of them is the nearest."""
+    from lti.app.reports.catalogue import CSV_POINTS, spread_value, thinned
+
+    assert spread_value(1.19e-13) == 0.0 and spread_value(1.864e-5) == pytest.approx(2e-5)
+    assert spread_value(0.12554884568353578) == pytest.approx(0.12555)
+    assert spread_value(math.inf) == math.inf
+    rng = np.random.default_rng(3)
+    x = np.sort(rng.uniform(0.5, 1.2, 3000))
+    x[0], x[-1] = 0.5, 1.2
+    y = np.sort(np.concatenate([x, [0.61234, 0.81234, 1.01234]]))
+    a, b = x[thinned(x, CSV_POINTS)], y[thinned(y, CSV_POINTS)]
+    assert len(a) == len(b) == CSV_POINTS and np.all(np.diff(a) > 0)
+    assert np.sum(a != b) <= 3
+    by_rank = lambda z: z[np.linspace(0, len(z) - 1, CSV_POINTS).astype(int)]  # noqa: E731
+    assert np.sum(by_rank(x) != by_rank(y)) > 50  # the old thinning by rank shifts
 
 
 def test_tables_report_nonlinear_rows_by_linearisation(tmp_path):

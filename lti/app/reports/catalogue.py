@@ -11,6 +11,17 @@ network), ``catalogue_stiffness.csv``, ``catalogue_pareto.csv`` (the fronts, thi
 stiffness within 10-100 kN/m (:data:`lti.problem.DEFAULT_CONSTRAINTS`).
 Every number is computed here; the paper's values (Table 3 designs) appear only beside
 ours.
+
+What another machine reproduces (:mod:`lti.app.reproducible`): every tuned design (the
+ranking, the paper layouts' own optima, the comparison at equal static stiffness) is
+written to 4 significant digits, and its J, RMS, static values and rank are those of the
+design as written; a spread of restarts is written to 1e-5 (below that it is rounding);
+the hypervolumes to 6 significant digits.  The Pareto fronts are the archives of every
+design the sweep's swarms evaluated, so another machine's rounding adds or drops a few of
+their thousands of points (measured: 3087 against 3090 for S1 with J perturbed by 1e-15):
+``catalogue_pareto.csv`` takes the point nearest each of fixed levels of body_acc, so it
+changes only where such a point is the nearest, and ``catalogue_pareto.png`` draws every
+point, so it may differ in a few pixels.
 """
 
 from __future__ import annotations
@@ -20,7 +31,7 @@ import math
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -33,7 +44,7 @@ from lti.network import Network, Strut
 from lti.norm import rms
 from lti.pareto import REFERENCE, evaluate_objectives, pareto_fronts
 from lti.presets import LAYOUTS
-from lti.problem import STATIC_STIFFNESS
+from lti.problem import STATIC_STIFFNESS, DesignProblem, static_summary
 from lti.road import Road
 from lti.search import KIND_BOUNDS, search
 from lti.swarm import AGREE, PSOOptions, optimize_layout
@@ -41,11 +52,13 @@ from lti.vehicle import HalfCar
 from nonlinear.fluid_inerter import fluid_for
 from nonlinear.simulator import Case, simulate
 
+from ..reproducible import grid_design, printed_optimum
 from .markdown import code, md_table, pct
 from .output import save_figure, start, write_csv, write_report
 from .ranking import PAPER_LAYOUTS, recheck_command
 
-__all__ = ["compute", "build", "main", "Results", "TOLERANCE"]
+__all__ = ["compute", "build", "main", "Results", "TOLERANCE", "printed_row", "printed_search",
+           "spread_value", "thinned"]
 
 GRADE, SPEED = "A", 10.0
 #: Seed of the search (each network's seed is a hash of it and the expression).
@@ -60,6 +73,14 @@ BEST_FEW = 3
 SIM_DURATION, SIM_SEEDS = 600.0, (0, 1)
 #: Points per front written to the CSV (the hypervolume uses all).
 CSV_POINTS = 200
+#: Significant digits of the Pareto CSV's objective values (an archive point is a swarm's
+#: particle: another machine moves it by up to ~1e-6) and of the hypervolumes (measured to
+#: move by ~1e-11).
+PARETO_DIGITS, HV_DIGITS = 4, 6
+#: Resolution of a spread of restarts' J (relative): below it the runs agree to rounding
+#: (1e-16 to 1e-12 measured), and a constrained optimum's J moves by ~1e-7 on another
+#: machine.
+SPREAD_RESOLUTION = 1e-5
 PARETO_2D = ("body_acc", "tire_load_max")
 PARETO_3D = ("body_acc", "tire_load_max", "travel_max")
 #: Static stiffnesses of the comparison at equal static stiffness (N/m, both struts).
@@ -149,12 +170,13 @@ def compute(workers: int | None = None, options: PSOOptions = PSOOptions(),
     n = workers or os.cpu_count() or 1
     with ProcessPoolExecutor(n) as ex:
         t = time.perf_counter()
-        res = search(cat, objective_kwargs=kw, options=options, seed=SEARCH_SEED,
-                     executor=ex, workers=n)
+        res = printed_search(search(cat, objective_kwargs=kw, options=options,
+                                    seed=SEARCH_SEED, executor=ex, workers=n), kw)
         seconds["search"] = time.perf_counter() - t
         t = time.perf_counter()
-        own = {name: optimize_layout(name, objective_kwargs=kw, options=options,
-                                     seed=OPT_SEED, progress=False)
+        own = {name: printed_optimum(optimize_layout(name, objective_kwargs=kw,
+                                                     options=options, seed=OPT_SEED,
+                                                     progress=False))
                for name in PAPER_LAYOUTS}
         seconds["own optima"] = time.perf_counter() - t
         paper = {name: LAYOUTS[name].network.expression for name in ("S0", "S1", "S2", "S3b")}
@@ -211,10 +233,50 @@ def _equal_stiffness(res, kw, options, ex, workers, stiffnesses=STIFFNESSES) -> 
     for k in stiffnesses:
         cons = tuple(Constraint(f"static_stiffness_{ax}", op, k * (1 + s * STIFFNESS_BAND))
                      for ax in ("front", "rear") for op, s in ((">=", -1), ("<=", 1)))
-        out[k] = search(nets, objective_kwargs={**kw, "constraints": cons}, options=options,
-                        seed=SEARCH_SEED, restarts=EQUAL_RESTARTS,
-                        max_restarts=2 * EQUAL_RESTARTS, executor=ex, workers=workers)
+        okw = {**kw, "constraints": cons}
+        out[k] = printed_search(search(nets, objective_kwargs=okw, options=options,
+                                       seed=SEARCH_SEED, restarts=EQUAL_RESTARTS,
+                                       max_restarts=2 * EQUAL_RESTARTS, executor=ex,
+                                       workers=workers), okw)
     return out
+
+
+def printed_row(row, objective_kwargs):
+    """A search row with its design as written (:func:`lti.app.reproducible.grid_design`: 4
+    significant digits, meeting the constraints the optimum met), and its J, RMS, static
+    values and active constraints those of that design (as :func:`lti.search.tune` computes
+    them)."""
+    if not math.isfinite(row.J):
+        return row
+    problem = DesignProblem(row.network, **objective_kwargs)
+    names = problem.network.names
+    x = grid_design(problem, [row.front[n] for n in names] + [row.rear[n] for n in names])
+    ev = problem.evaluate(x[None])
+    front, rear = problem.split(x)
+    return replace(row, J=float(ev.J[0]), front=front.as_dict(), rear=rear.as_dict(),
+                   rms=dict(zip(problem.outputs, (float(v) for v in ev.values[0, 0]))),
+                   static=static_summary(problem, x), active=problem.active(x))
+
+
+def printed_search(result, objective_kwargs):
+    """A search result with every row as written (:func:`printed_row`), ranked again as
+    :func:`lti.search.search` ranks (by J, non-finite last, ties by expression)."""
+    rows = [printed_row(r, objective_kwargs) for r in result.rows]
+    return replace(result, rows=tuple(sorted(
+        rows, key=lambda r: (not math.isfinite(r.J), r.J, r.network))))
+
+
+def spread_value(spread: float) -> float:
+    """A spread of restarts' J rounded to :data:`SPREAD_RESOLUTION` (0: they agree to
+    rounding); ``inf`` as it is."""
+    if not math.isfinite(spread):
+        return spread
+    return round(spread / SPREAD_RESOLUTION) * SPREAD_RESOLUTION
+
+
+def _spread_text(spread: float) -> str:
+    v = spread_value(spread)
+    return f"< {SPREAD_RESOLUTION:.0e}" if v == 0 else f"{v:.0e}"
 
 
 # ---------------------------------------------------------------------------------------
@@ -323,7 +385,8 @@ def _top(R: Results) -> list[str]:
         body.append([i, code(r.network), f"{r.J:.4f}", f"{pct(r.J, s3b):+.1f} %",
                      *[f"{rm[k]:.4g}" for k in OUTPUTS], _axles(st, "static_stiffness", 1e-3),
                      _axles(st, "sag", 1e3), _axles(st, "ride_omega", 1 / (2 * math.pi)),
-                     f"{len(r.restarts)}, {r.spread:.0e}" + ("" if r.confirmed else " ⚠")])
+                     f"{len(r.restarts)}, {_spread_text(r.spread)}"
+                     + ("" if r.confirmed else " ⚠")])
     lines += md_table(["#", "network", "J", "gain vs S3b", *OUTPUTS, "k0 kN/m", "sag mm",
                        "ride Hz", "runs, spread"], body)
     infeasible = [r for r in s.rows if not math.isfinite(r.J)]
@@ -338,11 +401,13 @@ def _top(R: Results) -> list[str]:
     lines += md_table(["#", "network", "Y(s)", "front", "rear"], body)
     unconf = [r for r in s.rows if not r.confirmed]
     extra = [r for r in s.rows if len(r.restarts) > s.settings["restarts"]]
-    big = max(s.rows, key=lambda r: r.spread if math.isfinite(r.spread) else -1)
+    big = max(s.rows, key=lambda r: (spread_value(r.spread)
+                                     if math.isfinite(r.spread) else -1, r.network))
     lines += ["", f"Stuck runs: {len(extra)} networks needed extra restarts; "
               f"{len(unconf)} ended without two runs agreeing within {AGREE:.1%} "
               + (f"({', '.join(code(r.network) for r in unconf)})" if unconf else "")
-              + f". The largest spread of one network's runs is {big.spread:.1%} "
+              + f". The largest spread of one network's runs is "
+              f"{spread_value(big.spread):.1%} "
               f"({code(big.network)}). Values on a bound are common: the paper's bounds "
               "(soft main spring 10 kN/m, inerter 800 kg) decide many optima.", "",
               "Every row re-checks with `halfcar check`; the best, for example:", "",
@@ -520,23 +585,35 @@ def _pareto(R: Results, out: Path) -> list[str]:
                        "points", "HV 3-D (+ travel_max)", "points"], body)
     write_csv(out / "catalogue_hypervolume.csv",
               ["layout", "network", "hv_body_tire", "hv_body_tire_travel_le_S0",
-               "hv_body_tire_travel"], csvrows)
+               "hv_body_tire_travel"], csvrows, digits=HV_DIGITS)
     rows = []
     for key, fronts in (("free", free), ("travel_le_S0", trav)):
         for name, f in fronts.items():
-            idx = np.unique(np.linspace(0, len(f.F) - 1, min(CSV_POINTS, len(f.F)))
-                            .astype(int))
-            for i in idx:
+            for i in thinned(f.normalised[:, 0], CSV_POINTS):
                 fr, rr = f.design(i)
                 rows.append([key, name, f.problem.network.expression, *f.F[i],
                              *f.normalised[i], _values(fr.as_dict()), _values(rr.as_dict())])
     write_csv(out / "catalogue_pareto.csv",
               ["case", "layout", "network", "body_acc", "tire_load_max", "body_acc_over_S0",
-               "tire_load_max_over_S0", "front", "rear"], rows)
+               "tire_load_max_over_S0", "front", "rear"], rows, digits=PARETO_DIGITS)
     lines += ["", "CSVs: `catalogue_pareto.csv` (each front thinned to at most "
-              f"{CSV_POINTS} points evenly spread in rank; the hypervolumes use every "
-              "point), `catalogue_hypervolume.csv`.", ""]
+              f"{CSV_POINTS} points, those nearest evenly spaced levels of body_acc; "
+              f"{PARETO_DIGITS} significant digits; the hypervolumes use every point), "
+              "`catalogue_hypervolume.csv`.", ""]
     return lines
+
+
+def thinned(x: np.ndarray, points: int) -> np.ndarray:
+    """Indices (ascending, distinct) of the values of sorted ``x`` nearest ``points``
+    evenly spaced levels between its ends: a point added or dropped elsewhere (another
+    machine's swarm) leaves the choice as it is."""
+    x = np.asarray(x, dtype=float)
+    if len(x) <= points:
+        return np.arange(len(x))
+    levels = np.linspace(x[0], x[-1], points)
+    j = np.clip(np.searchsorted(x, levels), 1, len(x) - 1)
+    nearest = np.where(levels - x[j - 1] <= x[j] - levels, j - 1, j)
+    return np.unique(nearest)
 
 
 def _s0_of(fronts: dict) -> np.ndarray:
@@ -618,7 +695,7 @@ def build(out: Path, R: Results) -> None:
     """Write catalogue.md, the figure and the CSVs from computed results."""
     out.mkdir(parents=True, exist_ok=True)
     s = R.search
-    rows = [[i, r.network, r.J, len(r.restarts), r.spread, r.confirmed, r.seed,
+    rows = [[i, r.network, r.J, len(r.restarts), spread_value(r.spread), r.confirmed, r.seed,
              _values(r.front), _values(r.rear), *[r.rms.get(k, math.inf) for k in OUTPUTS],
              *[r.static.get(q, {}).get(ax, math.inf) for q in ("static_stiffness", "sag")
                for ax in ("front", "rear")]]

@@ -5,17 +5,31 @@ file beside it, renamed over it), so a report maker that fails or is stopped lea
 committed file as it was, never half written; and every report maker calls
 :func:`start` first, which pins the BLAS threads (:func:`lti.app.reproducible.pin_threads`)
 so that two runs give the same bytes.
+
+On another machine too (:mod:`lti.app.reproducible`): :func:`write_csv` writes every float
+to :data:`~lti.app.reproducible.EXACT_DIGITS` significant digits (a caller rounds a tuned
+design first, :func:`~lti.app.reproducible.printed_optimum`), and :func:`save_figure`
+leaves out what a figure file would otherwise carry besides the drawing (the PNG's
+``Software`` text: the matplotlib version; a PDF's or SVG's dates and creator).
 """
 
 from __future__ import annotations
 
 import csv
 import io
+import numbers
 from pathlib import Path
 
 from lti.files import write_atomic
 
-__all__ = ["start", "write_report", "save_figure", "write_csv"]
+from ..reproducible import EXACT_DIGITS, significant
+
+__all__ = ["start", "write_report", "save_figure", "write_csv", "FIGURE_METADATA"]
+
+#: ``savefig(metadata=...)`` per format: no version, creator or date in a figure file.
+FIGURE_METADATA = {"png": {"Software": None},
+                   "pdf": {"Creator": None, "Producer": None, "CreationDate": None},
+                   "svg": {"Creator": None, "Date": None}}
 
 
 def start() -> None:
@@ -31,15 +45,27 @@ def write_report(path: str | Path, text: str) -> None:
 
 
 def save_figure(fig, path: str | Path, **kwargs) -> None:
-    """``fig.savefig`` into ``path`` atomically (the format from the suffix)."""
-    fmt = Path(path).suffix.lstrip(".") or "png"
+    """``fig.savefig`` into ``path`` atomically (the format from the suffix), without the
+    format's version, creator and date texts (:data:`FIGURE_METADATA`)."""
+    fmt = Path(path).suffix.lstrip(".").lower() or "png"
+    if fmt in FIGURE_METADATA:
+        kwargs = {**kwargs, "metadata": {**FIGURE_METADATA[fmt], **kwargs.get("metadata", {})}}
     write_atomic(path, lambda fh: fig.savefig(fh, format=fmt, **kwargs))
 
 
-def write_csv(path: str | Path, header, rows) -> None:
-    """Write ``rows`` under ``header`` as CSV to ``path`` atomically."""
+def _cell(c, digits: int):
+    """A float (Python or numpy) rounded to ``digits`` significant digits; the rest as is."""
+    if isinstance(c, numbers.Real) and not isinstance(c, numbers.Integral):
+        return significant(c, digits)
+    return c
+
+
+def write_csv(path: str | Path, header, rows, digits: int = EXACT_DIGITS) -> None:
+    """Write ``rows`` under ``header`` as CSV to ``path`` atomically, every float rounded to
+    ``digits`` significant digits (:func:`lti.app.reproducible.significant`; integers,
+    booleans and text as they are)."""
     buf = io.StringIO(newline="")
     w = csv.writer(buf)
     w.writerow(header)
-    w.writerows(rows)
+    w.writerows([_cell(c, digits) for c in row] for row in rows)
     write_report(path, buf.getvalue())

@@ -6,7 +6,9 @@ values come from :mod:`lti.paper` and are only ever shown beside ours.  The (N) 
 (fluid inerters) are the statistical linearisation of each design, solved exactly
 (:func:`nonlinear.study.linearise_study`); ``make validation`` checks them by time
 simulation.  Nothing that changes from run to run (such as wall times) goes into the
-files: the steps and their times go to stderr.
+files: the steps and their times go to stderr.  Nothing that changes from machine to
+machine either (:mod:`lti.app.reproducible`): each optimum is written to 4 significant
+digits, and its RMS and J are those of the design as written; every CSV number has 9.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ from lti.vehicle import DEFAULT_TIRE_STIFFNESS, HalfCar
 from nonlinear.study import LinearisedStudy, linearise_study
 
 from ..progress import stage
+from ..reproducible import printed_optimum
 from . import nonlinear_tables as report_nonlinear
 from .markdown import fmt as _fmt
 from .markdown import md_table, pct
@@ -89,16 +92,18 @@ def evaluate(cfg: Config, front: Strut, rear: Strut, case: str) -> np.ndarray:
 
 def optimise_all(cfg: Config, options=PSOOptions(), travel="off", seed=SEED,
                  progress: bool | None = False):
-    """PSO of every layout in :data:`OPT_LAYOUTS` on A10 under ``cfg``.
+    """PSO of every layout in :data:`OPT_LAYOUTS` on A10 under ``cfg``, each optimum as the
+    report prints it (:func:`lti.app.reproducible.printed_optimum`: 4 significant digits,
+    its J that of the printed design).
 
     ``progress`` as for :func:`lti.swarm.pso` (None: a bar per layout on a terminal).
     """
     out = {}
     for name in OPT_LAYOUTS:
-        out[name] = optimize_layout(
+        out[name] = printed_optimum(optimize_layout(
             name, objective_kwargs=dict(vehicle=cfg.vehicle, road=cfg.road("A"), speed=10.0,
                                         travel=travel, independent=cfg.independent),
-            options=options, seed=seed, progress=progress)
+            options=options, seed=seed, progress=progress))
     return out
 
 
@@ -162,7 +167,10 @@ def _intro(R: Results) -> list[str]:
             f"{R.cfg.kt / 1e3:g} kN/m, n1 = {R.cfg.n1} cycle/m, exact wheelbase delay, the "
             "road intensity of eq (22) (see README, Conventions). *Ours (opt)* are our PSO "
             "optima; *ours (T3)* is our exact RMS of the paper's own Table 3 design; *paper* "
-            "is the paper's printed value. Differences are ours relative to the paper. S3 is "
+            "is the paper's printed value. Differences are ours relative to the paper. Each "
+            "optimum is written to 4 significant digits (the digits its J determines; "
+            "`lti.app.reproducible`), and every number of it is computed from the design as "
+            "written. S3 is "
             "`k1 | (b - k2 - c)` (all in series) and S3b `k1 | (b - (k2 | c))`; both are "
             "compared with the paper's S3 row.", ""]
 

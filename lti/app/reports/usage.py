@@ -6,7 +6,9 @@ motorway roads; empty and laden car).  Every tuned design is then evaluated on e
 condition and load, each normalised by S0 on that same condition and load.  The profile is
 written to ``reports/usage_profile.toml`` and read back with :func:`lti.profile.read_profile`,
 so the report's profile and the file that re-checks it are one; every design row prints the
-``halfcar check`` command that reproduces its profile J.  Every number is computed here.
+``halfcar check`` command that reproduces its profile J.  Every number is computed here,
+from each tuned design as written (4 significant digits, :mod:`lti.app.reproducible`), so
+that another machine writes the same report.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from lti.problem import DEFAULT_CONSTRAINTS, Condition, Constraint, DesignProble
 from lti.profile import read_profile
 from lti.swarm import tune
 
+from ..reproducible import printed_optimum
 from .markdown import code, md_table, pct
 from .output import start, write_report
 
@@ -138,8 +141,8 @@ def compute(profile_file: Path, ranking: Path) -> tuple[list[Design], tuple, tup
         else:
             tuned = []
             for on, kw in (("A10 empty", a10), ("profile", mixed)):
-                r = tune(DesignProblem(network, constraints=cons, **kw), seed=SEED,
-                         restarts=2, max_restarts=4, force=True)
+                r = printed_optimum(tune(DesignProblem(network, constraints=cons, **kw),
+                                         seed=SEED, restarts=2, max_restarts=4, force=True))
                 tuned.append((on, dict(r.front.values), dict(r.rear.values), r.active))
         for on, front, rear, active in tuned:
             x = np.array([*front.values(), *rear.values()])[None]
@@ -197,7 +200,10 @@ def build(out: Path, designs: list[Design], every, loads, profile_file: Path) ->
              "24's weighted sum, each condition and load normalised by S0 (Table 3 values) "
              "on that same condition and load, so S0 scores 1 everywhere. The profile J is "
              "the share-weighted mean over conditions x loads; the worst case is the maximum. "
-             f"PSO from seed {SEED}, two restarts (up to four until they agree).", "",
+             f"PSO from seed {SEED}, two restarts (up to four until they agree); each "
+             "optimum written to 4 significant digits (the best such design around it that "
+             "meets its constraints), and every number computed from the design as written.",
+             "",
              f"## The profile (`{profile_file.name}`)", "",
              "Shares are normalised to sum to 1 (conditions and loads separately; a case's "
              "share is the product).", ""]
