@@ -92,18 +92,16 @@ def evaluate(cfg: Config, front: Strut, rear: Strut, case: str) -> np.ndarray:
 
 def optimise_all(cfg: Config, options=PSOOptions(), travel="off", seed=SEED,
                  progress: bool | None = False):
-    """PSO of every layout in :data:`OPT_LAYOUTS` on A10 under ``cfg``, each optimum as the
-    report prints it (:func:`lti.app.reproducible.printed_optimum`: 4 significant digits,
-    its J that of the printed design).
+    """PSO of every layout in :data:`OPT_LAYOUTS` on A10 under ``cfg``.
 
     ``progress`` as for :func:`lti.swarm.pso` (None: a bar per layout on a terminal).
     """
     out = {}
     for name in OPT_LAYOUTS:
-        out[name] = printed_optimum(optimize_layout(
+        out[name] = optimize_layout(
             name, objective_kwargs=dict(vehicle=cfg.vehicle, road=cfg.road("A"), speed=10.0,
                                         travel=travel, independent=cfg.independent),
-            options=options, seed=seed, progress=progress))
+            options=options, seed=seed, progress=progress)
     return out
 
 
@@ -149,8 +147,11 @@ def compute(options: PSOOptions = PSOOptions(),
     cfg = Config()
     with stage(f"tables: PSO of {', '.join(OPT_LAYOUTS)}, without and with the travel "
                "penalty"):
-        opt = optimise_all(cfg, options, progress=None)
-        opt_pen = optimise_all(cfg, options, travel="penalty", progress=None)
+        # each optimum as the report writes it (lti.app.reproducible: 4 significant
+        # digits, and its J that of the design as written)
+        opt, opt_pen = ({n: printed_optimum(o) for n, o in
+                         optimise_all(cfg, options, travel=t, progress=None).items()}
+                        for t in ("off", "penalty"))
     designs = {n: (LAYOUTS[n].front, LAYOUTS[n].rear) for n in ("S0",) + OPT_LAYOUTS}
     res_paper = {n: {c: evaluate(cfg, f, r, c) for c in paper.ROAD_CASES}
                  for n, (f, r) in designs.items()}
