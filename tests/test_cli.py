@@ -283,7 +283,8 @@ def test_optimize_reports_the_event_metrics_of_its_result(capsys):
             m[f"travel_{ax}"]["compression"], rel=1.2e-3)
     code, text, _ = run_cli(capsys, "optimize", "--layout", "S1", "--particles", "8",
                             "--iterations", "5", "--restarts", "1", *argv)
-    assert code == 0 and "road events (1; the worst over them; each over its measurement period" in text
+    assert code == 0 and \
+        "road events (1; the worst over them; each over its measurement period" in text
     assert re.search(r"^  event_compression_front\s+m\s", text, re.M)
 
 
