@@ -25,7 +25,8 @@ Design problems and searches
 Road events
     :class:`Bump`, :class:`Pothole`, :class:`HalfSine`, :class:`Step`, :class:`Ramp`,
     :class:`MeasuredProfile`, :func:`event_response` (:class:`EventResponse`),
-    :func:`event_metrics` (:class:`EventMetrics`).
+    :func:`event_metrics` (:class:`EventMetrics`), :func:`measurement_period` (the one
+    window over which designs are compared).
 
 The modules hold the rest: :mod:`~lti.outputs` (the output registry), :mod:`~lti.fitness`
 (eq 24), :mod:`~lti.comfort` (ISO 2631-1), :mod:`~lti.static`, :mod:`~lti.transient` ...
@@ -61,6 +62,7 @@ _EXPORTS = {
     "Ramp": "events", "MeasuredProfile": "events",
     "event_response": "transient", "EventResponse": "transient",
     "event_metrics": "event_metrics", "EventMetrics": "event_metrics",
+    "measurement_period": "transient",
 }
 
 __all__ = ["HalfCar", "Road", "Network", "Strut", "parse_network", "LAYOUTS", "layout",
@@ -69,7 +71,8 @@ __all__ = ["HalfCar", "Road", "Network", "Strut", "parse_network", "LAYOUTS", "l
            "Condition", "LoadCase", "Constraint", "EventCase", "Weights", "optimize_layout",
            "tune", "PSOOptions", "OptimizedLayout", "enumerate_networks", "search", "SearchResult",
            "pareto_front", "ParetoFront", "Bump", "Pothole", "HalfSine", "Step", "Ramp",
-           "MeasuredProfile", "event_response", "EventResponse", "event_metrics", "EventMetrics"]
+           "MeasuredProfile", "event_response", "EventResponse", "event_metrics", "EventMetrics",
+           "measurement_period"]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and editors only
     from .assessment import Assessment, evaluate
@@ -89,7 +92,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and editors only
     from .search import SearchResult, search
     from .swarm import OptimizedLayout, PSOOptions, optimize_layout, tune
     from .sweep import sweep
-    from .transient import EventResponse, event_response
+    from .transient import EventResponse, event_response, measurement_period
     from .vehicle import HalfCar
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -7,7 +7,9 @@ computes the exact response of the linear model to a road event (here a smooth 6
 1 m bump at 5 m/s, the rear wheel meeting it a wheelbase later), and
 :func:`lti.event_metrics` turns it into peaks, the ISO 2631-1 vibration dose value (VDV)
 and the maximum transient vibration value (MTVV), the strut travel and whether a wheel
-leaves the road.
+leaves the road. Designs are compared over one measurement period
+(:func:`lti.measurement_period`: until S0 on this car has decayed), the same for all three,
+so that a slowly decaying design's VDV is not taken over a longer run than the others'.
 """
 
 import matplotlib.pyplot as plt
@@ -16,10 +18,13 @@ import lti
 
 car = lti.HalfCar()
 bump = lti.Bump(height=0.06, length=1.0)
+period = lti.measurement_period(car, bump, 5.0)
+print(f"measurement period {period:.2f} s")
 fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True, layout="constrained")
 for name in ("S0", "S1", "S3b"):
     design = lti.LAYOUTS[name]
-    response = lti.event_response(car, design.front, design.rear, bump, 5.0, weighted=True)
+    response = lti.event_response(car, design.front, design.rear, bump, 5.0, weighted=True,
+                                  window=period)
     metrics = lti.event_metrics(response, car)
     print(f"{name}: peak body_acc {metrics.peak[0, 0]:.3f} m/s^2, "
           f"VDV {metrics.vdv[0, 0]:.3f} m/s^1.75, MTVV {metrics.mtvv[0, 0]:.3f} m/s^2, "
