@@ -62,8 +62,12 @@ Two checks that were pruning steps, but removed nothing, are tests now
 
 Size limit
 ----------
-Requests whose :func:`estimate_count` exceeds :data:`ESTIMATE_LIMIT` raise ValueError
-unless ``force=True``.
+Requests whose :func:`estimate_count` exceeds :data:`ESTIMATE_LIMIT` raise
+:class:`lti.budget.BudgetExceeded` unless ``force=True``.  Beyond :data:`MAX_STRUCTURES`
+a request is refused even with ``force=True`` (:class:`TooManyStructures`): its
+structures alone would take minutes and gigabytes.  Both are judged from a lower bound
+computed first (the count of fewer elements), in milliseconds, before anything is
+enumerated.
 """
 
 from __future__ import annotations
@@ -84,6 +88,8 @@ from .network import Element, Network, fold, parse_network
 __all__ = [
     "Catalogue",
     "ESTIMATE_LIMIT",
+    "MAX_STRUCTURES",
+    "TooManyStructures",
     "STEPS",
     "canonical_forms",
     "canonical_key",
@@ -106,6 +112,9 @@ STEPS = (
 #: 0.4 ms per structure: (2, 2, 2, 6) has 1 923 (under 1 s), (3, 3, 3, 7) 42 573 (about
 #: 20 s); the limit is about a minute.  One more element multiplies the count by 4-5.
 ESTIMATE_LIMIT = 100_000
+#: Largest structure count accepted even with ``force=True``: about 2.5 KB and 0.3 ms per
+#: structure, so 500 000 take some 1.2 GB and 2-3 minutes ((4, 4, 4, 8), 471 213, fits).
+MAX_STRUCTURES = 500_000
 
 _KINDS = ("k", "c", "b")
 _LEAF_ORDER = {"|": {"k": 0, "c": 1, "b": 2}, "-": {"b": 0, "k": 1, "c": 2}}
@@ -235,6 +244,39 @@ def _count_beyond(bound: tuple[int, int, int], max_elements: int,
         if count > limit:
             return count, n
     return count, max_elements
+
+
+class TooManyStructures(InputError):
+    """A request of more than :data:`MAX_STRUCTURES` structures: refused even with force.
+
+    Parameters
+    ----------
+    request : str
+        The request, e.g. ``"springs=40, dampers=40, inerters=40, max_elements=40"``.
+    count : int
+        Its structure count, or a lower bound of it (see ``basis``).
+    basis : str
+        How ``count`` was found, e.g. ``"counted exactly"``.
+    """
+
+    def __init__(self, request: str, count: int, basis: str):
+        self.request, self.count, self.basis = request, count, basis
+        super().__init__(f"{request} would generate {count} structures ({basis}); at most "
+                         f"MAX_STRUCTURES = {MAX_STRUCTURES}, even with force=True: lower a "
+                         "count")
+
+
+def _refuse_beyond_ceiling(bound: tuple[int, int, int], max_elements: int) -> None:
+    """Raise :class:`TooManyStructures` if the request has more than
+    :data:`MAX_STRUCTURES` structures (judged from the lower bound of
+    :func:`_count_beyond`), ``force`` or not."""
+    count, n = _count_beyond(bound, max_elements, MAX_STRUCTURES)
+    if count <= MAX_STRUCTURES:
+        return
+    basis = "counted exactly" if n == max_elements else \
+        f"at least: those of at most {n} elements, counted exactly"
+    raise TooManyStructures(f"springs={bound[0]}, dampers={bound[1]}, inerters={bound[2]}, "
+                            f"max_elements={max_elements}", count, basis)
 
 
 # ---------------------------------------------------------------------------------------
@@ -582,6 +624,8 @@ def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
         For a bad argument (the message names it, the rule and the value).
     lti.budget.BudgetExceeded
         If the count exceeds :data:`ESTIMATE_LIMIT` and ``force`` is false.
+    TooManyStructures
+        If the count exceeds :data:`MAX_STRUCTURES`, whatever ``force``.
 
     Examples
     --------
@@ -602,6 +646,7 @@ def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
     bound, max_elements = _request(springs, dampers, inerters, max_elements)
     trials = _count_arg("trials", trials, 1)
     seed = _count_arg("seed", seed)
+    _refuse_beyond_ceiling(bound, max_elements)
     if not force:  # a lower bound first: counting every size of a huge request takes minutes
         count, n = _count_beyond(bound, max_elements, ESTIMATE_LIMIT)
         basis = "counted exactly" if n == max_elements else \

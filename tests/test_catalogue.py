@@ -37,6 +37,7 @@ from lti.app.cli import parser as cli
 from lti.budget import BudgetExceeded
 from lti.catalogue import (
     ESTIMATE_LIMIT,
+    MAX_STRUCTURES,
     STEPS,
     canonical_forms,
     canonical_key,
@@ -46,6 +47,7 @@ from lti.catalogue import (
     has_static_stiffness,
     same_kind_pair,
 )
+from lti.errors import InputError
 from lti.network import Element, Network, Series, fold
 
 A000084 = [1, 2, 4, 10, 24, 66, 180]  # OEIS A000084, n = 1..7
@@ -602,34 +604,62 @@ A000084_8_TO_13 = [522, 1532, 4624, 14136, 43930, 137908]
 def test_a_huge_request_is_refused_from_a_lower_bound_at_once():
     """40 of each kind: the exact count took minutes and grew in memory before the limit
     could apply.  The count of fewer elements is a lower bound: refused in milliseconds,
-    under a memory and time cap so that a regression fails here, not the machine."""
-    t0 = time.perf_counter()
-    with capped(extra=256 * 2**20, seconds=20):
-        with pytest.raises(BudgetExceeded, match=r"springs=40, dampers=40, inerters=40, "
+    under a memory and time cap so that a regression fails here, not the machine; and
+    refused whatever ``force`` (beyond MAX_STRUCTURES)."""
+    for force in (False, True):
+        t0 = time.perf_counter()
+        with capped(extra=256 * 2**20, seconds=20):
+            with pytest.raises(InputError, match=r"springs=40, dampers=40, inerters=40, "
                                                  r"max_elements=40 would generate \d+ "
                                                  r"structures \(at least: those of at most "
-                                                 r"\d+ elements"):
-            enumerate_networks(40, 40, 40, 40)
-    assert time.perf_counter() - t0 < 1
+                                                 r"\d+ elements.*at most MAX_STRUCTURES = "
+                                                 r"\d+, even with force=True"):
+                enumerate_networks(40, 40, 40, 40, force=force)
+        assert time.perf_counter() - t0 < 1
 
 
 def test_the_lower_bound_is_the_count_of_fewer_elements():
-    """For one kind the count of at most n elements is the sum of A000084 (OEIS), and it
-    first exceeds the limit at n = 13: 202 939 structures."""
-    one_kind = A000084 + A000084_8_TO_13
-    n = next(i for i in range(1, 14) if sum(one_kind[:i]) > ESTIMATE_LIMIT)
+    """For one kind the count of at most n elements is the sum of A000084 (OEIS): it
+    first exceeds ESTIMATE_LIMIT at n = 13 (202 939 structures) and MAX_STRUCTURES at
+    n = 14 (640 441)."""
+    one_kind = A000084 + A000084_8_TO_13 + [437502]  # A000084(14), same OEIS entry
+    n = next(i for i in range(1, 15) if sum(one_kind[:i]) > ESTIMATE_LIMIT)
     with pytest.raises(BudgetExceeded) as e:
-        enumerate_networks(40, 0, 0, 40)
+        enumerate_networks(40, 0, 0, 13)
     assert n == 13 and e.value.estimate.value == sum(one_kind[:13]) == 202_939
-    assert "those of at most 13 elements" in e.value.estimate.basis
+    assert e.value.estimate.basis == "counted exactly"
+    n = next(i for i in range(1, 15) if sum(one_kind[:i]) > MAX_STRUCTURES)
+    with pytest.raises(InputError, match=r"would generate 640441 structures \(at least: "
+                                         r"those of at most 14 elements") as e:
+        enumerate_networks(40, 0, 0, 40, force=True)
+    assert n == 14 and sum(one_kind[:14]) == 640_441
+    assert not isinstance(e.value, BudgetExceeded)
     # a bound never above the exact count, and the exact count where the request ends
     with pytest.raises(BudgetExceeded) as e:
-        enumerate_networks(4, 4, 4, 9)
-    assert ESTIMATE_LIMIT < e.value.estimate.value <= estimate_count(4, 4, 4, 9)
+        enumerate_networks(3, 3, 3, 9)
+    assert "those of at most 8 elements" in e.value.estimate.basis
+    assert ESTIMATE_LIMIT < e.value.estimate.value <= estimate_count(3, 3, 3, 9)
     with pytest.raises(BudgetExceeded) as e:
         enumerate_networks(4, 4, 4, 8)
     assert e.value.estimate.value == estimate_count(4, 4, 4, 8)
     assert e.value.estimate.basis == "counted exactly"
+
+
+def test_max_structures_holds_even_with_force(monkeypatch):
+    """The hard ceiling: a request of more than MAX_STRUCTURES structures is refused with
+    ``force=True`` too, from the count, before anything is enumerated; at or below it
+    ``force`` still starts the run."""
+    assert ESTIMATE_LIMIT < MAX_STRUCTURES < estimate_count(4, 4, 4, 9)
+    with pytest.raises(InputError, match=r"max_elements=9 would generate 2567553 structures "
+                                         r"\(counted exactly\); at most MAX_STRUCTURES"):
+        enumerate_networks(4, 4, 4, 9, force=True)
+    monkeypatch.setattr(catalogue, "MAX_STRUCTURES", 1000)
+    monkeypatch.setattr(catalogue, "_all_forms", None)  # never reached
+    with pytest.raises(InputError, match="MAX_STRUCTURES = 1000, even with force=True"):
+        enumerate_networks(2, 2, 2, 6, force=True)  # 1 923 structures
+    monkeypatch.undo()
+    monkeypatch.setattr(catalogue, "MAX_STRUCTURES", 1923)
+    assert enumerate_networks(2, 2, 2, 6, force=True).counts["generated"] == 1923
 
 
 def test_the_command_line_refuses_a_huge_catalogue_in_one_line(capsys):
@@ -640,3 +670,42 @@ def test_the_command_line_refuses_a_huge_catalogue_in_one_line(capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "at least" in err[0] and "--force" in err[0]
     assert time.perf_counter() - t0 < 1
+
+
+#: Runs the command line on argv in a fresh interpreter and prints the status, the error
+#: lines and the seconds main() took (imports left out).
+_TIMED_MAIN = """
+import contextlib, io, json, sys, time
+from lti.app.cli import parser as cli
+err = io.StringIO()
+t0 = time.perf_counter()
+with contextlib.redirect_stderr(err):
+    code = cli.main(sys.argv[1:])
+print(json.dumps({"code": code, "err": err.getvalue(), "seconds": time.perf_counter() - t0}))
+"""
+
+
+def test_the_command_line_refuses_a_huge_catalogue_even_with_force():
+    """``--force`` lifted every limit: 40/40/40 reached 505 MB after 15 s and still grew.
+    In a fresh interpreter capped at 1 GB of address space, refused at once from the
+    bound, naming MAX_STRUCTURES."""
+    import json
+    import os
+    import resource
+    import subprocess
+    import sys
+
+    def cap():
+        resource.setrlimit(resource.RLIMIT_AS, (2**30, 2**30))
+
+    out = subprocess.run([sys.executable, "-c", _TIMED_MAIN, "catalogue", "--springs", "40",
+                          "--dampers", "40", "--inerters", "40", "--max-elements", "40",
+                          "--force"],
+                         env=dict(os.environ, PYTHONPATH=str(Path(__file__).parents[1])),
+                         preexec_fn=cap, capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    row = json.loads(out.stdout.splitlines()[-1])
+    err = row["err"].strip().splitlines()
+    assert row["code"] == 2 and len(err) == 1, row
+    assert "MAX_STRUCTURES" in err[0] and "even with --force" in err[0], err
+    assert row["seconds"] < 0.5, row

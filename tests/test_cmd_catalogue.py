@@ -79,9 +79,13 @@ def test_catalogue_text_out_and_resume(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--springs", "4", "--dampers", "4", "--inerters", "4", "--max-elements", "12"],
-     r"springs=4, dampers=4, inerters=4, max_elements=12 would generate \d+ structures .*"
+    (["--springs", "3", "--dampers", "3", "--inerters", "3", "--max-elements", "9"],
+     r"springs=3, dampers=3, inerters=3, max_elements=9 would generate \d+ structures .*"
      r"more than the limit of 100000 structures.*--force"),
+    (["--springs", "4", "--dampers", "4", "--inerters", "4", "--max-elements", "12",
+      "--force"],
+     r"--springs 4 --dampers 4 --inerters 4 --max-elements 12 would generate \d+ "
+     r"structures .*at most MAX_STRUCTURES = 500000, even with --force: lower a count"),
     (["--workers", "0"], "--workers: workers must be a positive integer, got 0"),
     (["--workers", "-3"], "--workers: workers must be a positive integer, got -3"),
     (["--workers", "65"], "--workers: workers must be at most 64, got 65"),
