@@ -25,6 +25,11 @@ lose a line that was complete before it:
 * **A regular file, read with a bound.**  A checkpoint must be a regular file (a FIFO or
   a device such as ``/dev/zero`` is refused at once, never opened in a way that could
   wait) of at most :data:`MAX_BYTES` (:func:`lti.files.open_regular`).
+* **The header first.**  The file is read a chunk at a time, a line at a time, and its
+  first line is judged before anything else is read: a file that is not a checkpoint
+  (a gigabyte of junk) is refused in milliseconds, with little memory.  No line may be
+  longer than :data:`MAX_LINE` (refused as soon as it is reached); :func:`header` reads
+  the header alone.
 * **A failed append** (``ENOSPC``, ``EFBIG``, an I/O error) cuts the file back to where
   the line began, so the file stays a valid checkpoint of the lines before it, and raises
   an ``OSError`` that names the file.
@@ -50,40 +55,70 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import InputError
-from .files import open_regular, read_limited, write_atomic
+from .files import open_regular, write_atomic
 
 try:  # POSIX; elsewhere there is no lock
     import fcntl
 except ImportError:  # pragma: no cover - Windows
     fcntl = None  # type: ignore[assignment]  # no module: no lock off POSIX
 
-__all__ = ["read", "Appender", "write", "MAX_BYTES"]
+__all__ = ["read", "header", "Appender", "write", "MAX_BYTES", "MAX_LINE"]
 
 #: Largest checkpoint read, bytes (a million rows of a few hundred bytes).
 MAX_BYTES = 2**30
+#: Longest line of a checkpoint, bytes: a row has a few hundred, the header (the settings)
+#: a few thousand.  A longer line is refused when it is reached, the header's at once.
+MAX_LINE = 2**20
+#: Bytes read at a time.
+CHUNK = 2**20
 
 
 def _what(path: Path) -> str:
     return f"checkpoint {str(path)!r}"
 
 
-def _contents(path: Path, fd: int) -> bytes:
-    """The file's bytes, at most :data:`MAX_BYTES`, read through ``fd`` (closing another
-    descriptor of the file would drop this process's ``lockf`` lock on it)."""
-    return read_limited(fd, MAX_BYTES, _what(path))
+def _chunks(path: Path, fd: int):
+    """The file's bytes in chunks of :data:`CHUNK`, read through ``fd`` with ``os.pread``
+    (closing another descriptor of the file would drop this process's ``lockf`` lock on
+    it), at most :data:`MAX_BYTES` in all (also for a file that grows while it is read)."""
+    size = os.fstat(fd).st_size
+    if size > MAX_BYTES:
+        raise InputError(f"{_what(path)} has {size} bytes; at most {MAX_BYTES} are read")
+    pos = 0
+    while True:
+        chunk = os.pread(fd, CHUNK, pos)
+        if not chunk:
+            return
+        pos += len(chunk)
+        if pos > MAX_BYTES:
+            raise InputError(f"{_what(path)} has more than {MAX_BYTES} bytes (it grew while "
+                             f"it was read); at most {MAX_BYTES} are read")
+        yield chunk
 
 
-def _lines(data: bytes) -> list[tuple[int, bytes, bool]]:
-    """(start offset, line bytes without newline, newline-terminated) of every line."""
-    out, pos = [], 0
-    while pos < len(data):
-        end = data.find(b"\n", pos)
-        if end < 0:
-            out.append((pos, data[pos:], False))
-            break
-        out.append((pos, data[pos:end], True))
-        pos = end + 1
-    return out
+def _lines(path: Path, fd: int):
+    """(line number, start offset, line bytes without newline, newline-terminated) of
+    every line, read a chunk at a time: a line of more than :data:`MAX_LINE` bytes is
+    refused as soon as it is seen (the whole file is never held at once)."""
+    rest, start, number = b"", 0, 0
+    for chunk in _chunks(path, fd):
+        parts = (rest + chunk).split(b"\n")
+        rest = parts.pop()
+        for raw in parts:
+            number += 1
+            yield number, start, raw, True
+            start += len(raw) + 1
+        if len(rest) > MAX_LINE:
+            raise _too_long(path, number + 1)
+    if rest:
+        yield number + 1, start, rest, False
+
+
+def _too_long(path: Path, number: int) -> InputError:
+    what = f"{str(path)!r} is not a halfcar checkpoint: its first line" if number == 1 \
+        else f"checkpoint {str(path)!r}: line {number}"
+    return InputError(f"{what} is longer than MAX_LINE = {MAX_LINE} bytes (is it a "
+                      "checkpoint?)")
 
 
 def _text(raw: bytes, path: Path, number: int) -> str:
@@ -147,39 +182,109 @@ class _Parsed:
     newline: bool  # the last complete line lacks its newline
 
 
-def _parse(path: Path, kind: str, version: int, decode: Callable[[Mapping], object],
-           fd: int) -> _Parsed:
-    lines = _lines(_contents(path, fd))
-    content = [(i, off, raw, nl) for i, (off, raw, nl) in enumerate(lines, start=1)
-               if raw.strip()]
-    if not content:
-        return _Parsed(None, [], 0, False)
-    number, off, raw, nl = content[0]
+def _content(lines, path: Path, kind: str):
+    """The lines that are not blank; blank lines before the header only up to
+    :data:`MAX_LINE` bytes (a file of nothing but newlines is not a checkpoint)."""
+    seen = False
+    for number, off, raw, nl in lines:
+        if raw.strip():
+            seen = True
+            yield number, off, raw, nl
+        elif not seen and off > MAX_LINE:
+            raise _no_header(path, kind)
+
+
+def _no_header(path: Path, kind: str) -> InputError:
+    return InputError(f"{str(path)!r} is not a halfcar checkpoint of kind {kind!r} (more "
+                      f"than MAX_LINE = {MAX_LINE} blank bytes before its first line)")
+
+
+def _head(path: Path, kind: str, version: int, content) -> tuple[dict | None, int, bool]:
+    """The header's settings, the offset past it and whether it lacks its newline, from
+    the first content line; ``(None, 0, False)`` for an empty file or a torn header."""
+    first = next(content, None)
+    if first is None:
+        return None, 0, False
+    number, off, raw, nl = first
+    if off > MAX_LINE:
+        raise _no_header(path, kind)
     text = _text(raw, path, number)
     try:
         head = json.loads(text)
     except json.JSONDecodeError:
-        if len(content) == 1 and not nl and _torn_header(text.strip(), kind, version):
-            return _Parsed(None, [], 0, False)  # the first write was cut: start again
+        if not nl and _torn_header(text.strip(), kind, version):
+            return None, 0, False  # the first write was cut (the only line): start again
         head = None
     if not isinstance(head, dict) or head.get("kind") != kind:
         raise InputError(f"{str(path)!r} is not a halfcar checkpoint of kind {kind!r}")
     if head.get("version") != version:
         raise InputError(f"checkpoint {str(path)!r} has version {head.get('version')!r}, "
                          f"expected {version}")
-    rows = []
-    end, newline = off + len(raw) + int(nl), not nl
-    for k, (number, off, raw, nl) in enumerate(content[1:], start=2):
+    return head.get("settings"), off + len(raw) + int(nl), not nl
+
+
+def _parse(path: Path, kind: str, version: int, decode: Callable[[Mapping], object],
+           fd: int, rows: bool = True) -> _Parsed:
+    """The checkpoint read through ``fd``, a line at a time: the header first (junk is
+    refused after its first line), then every row (``rows``; else the header alone)."""
+    content = _content(_lines(path, fd), path, kind)
+    settings, end, newline = _head(path, kind, version, content)
+    if not end or not rows:
+        return _Parsed(settings, [], end, newline)
+    out: list = []
+    failed = None  # a line that did not decode: refused unless it is the last
+    for number, off, raw, nl in content:
+        if failed is not None:
+            raise failed
         text = _text(raw, path, number)
         try:
-            rows.append(decode(json.loads(text)))
+            out.append(decode(json.loads(text)))
         except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
-            if k == len(content) and isinstance(e, json.JSONDecodeError) and _torn(text):
-                break  # a torn last line: cut off when appending
-            raise InputError(f"checkpoint {str(path)!r}: line {number} is malformed "
-                             f"({_reason(e)})") from None
+            failed = InputError(f"checkpoint {str(path)!r}: line {number} is malformed "
+                                f"({_reason(e)})")
+            if not (isinstance(e, json.JSONDecodeError) and _torn(text)):
+                raise failed from None
+            continue  # torn: cut off when appending, if it is the last line
         end, newline = off + len(raw) + int(nl), not nl
-    return _Parsed(head.get("settings"), rows, end, newline)
+    return _Parsed(settings, out, end, newline)
+
+
+def header(path: str | Path, kind: str, version: int) -> dict | None:
+    """The settings of a checkpoint's header, read from its first line alone.
+
+    Milliseconds for any file: a file that is not such a checkpoint is refused without
+    reading on.
+
+    Parameters
+    ----------
+    path : str or Path
+        The checkpoint file.
+    kind : str
+        The kind the header must name.
+    version : int
+        The format version the header must name.
+
+    Returns
+    -------
+    dict or None
+        The header's settings; None if the file does not exist, is empty or holds only a
+        torn header.
+
+    Raises
+    ------
+    ValueError
+        As :func:`read`, for the header (the rows are not read).
+    """
+    p = Path(path)
+    if not p.exists():
+        return None
+    if p.is_dir():
+        raise InputError(f"checkpoint {str(p)!r} is a directory; give a file name")
+    fd = open_regular(p, os.O_RDONLY, _what(p))
+    try:
+        return _parse(p, kind, version, dict, fd, rows=False).settings
+    finally:
+        os.close(fd)
 
 
 def read(path: str | Path, kind: str, version: int,

@@ -18,6 +18,11 @@ written at once) goes through :func:`atomic_writer`:
   written through that descriptor where it stands.  A FIFO with no reader is refused at
   once (never waited for); a block device, a socket or another process's descriptor is
   refused.  :func:`in_place` says which way a path is written.
+* **Checked before the work.**  :func:`check_target` finds what :func:`atomic_writer`
+  would refuse (it opens a stream the way the writer will: a FIFO that nobody reads is
+  found then, not after an hour of work), so that a caller refuses a bad target before it
+  starts.  The FIFO it opened is kept open for the writer, so its reader never sees an
+  early end of file.
 * **Symlinks are followed.**  Writing through ``link.csv`` replaces the file the link
   points to (written atomically beside *it*), so the link keeps working and its target is
   up to date; a dangling link creates its target.  The end of the chain is what the rules
@@ -63,9 +68,9 @@ from typing import BinaryIO
 
 from .errors import InputError
 
-__all__ = ["resolved", "in_place", "atomic_writer", "write_atomic", "remove_stale",
-           "open_regular", "read_regular", "read_limited", "load_toml", "TOML_MAX_DEPTH",
-           "TOML_MAX_ITEMS", "TOML_MAX_TOKENS"]
+__all__ = ["resolved", "kind_of", "in_place", "check_target", "atomic_writer",
+           "write_atomic", "remove_stale", "open_regular", "read_regular", "read_limited",
+           "load_toml", "TOML_MAX_DEPTH", "TOML_MAX_ITEMS", "TOML_MAX_TOKENS"]
 
 #: Symlinks followed at most (a loop is refused like the operating system does).
 MAX_LINKS = 40
@@ -133,9 +138,104 @@ def _kind(mode: int) -> str:
     return "not a regular file"
 
 
+def kind_of(path: str | Path) -> str | None:
+    """What ``path`` is at the end of its symlinks, as a noun phrase (None if missing).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file (symlinks followed).
+
+    Returns
+    -------
+    str or None
+        ``"a regular file"``, ``"a FIFO"``, ``"a socket"``, ``"a directory"``, ...; None if
+        it does not exist (nor its folder).
+
+    Examples
+    --------
+    >>> from lti.files import kind_of
+    >>> kind_of("/dev/null"), kind_of("/no/such/file")
+    ('a character device', None)
+    """
+    try:
+        return _kind(os.stat(path).st_mode)
+    except (FileNotFoundError, NotADirectoryError):
+        return None
+
+
 def _refused(kind: str) -> OSError:
     return OSError(errno.EINVAL, f"it is {kind}: halfcar writes regular files, FIFOs and "
                                  "character devices")
+
+
+#: FIFOs :func:`check_target` opened, by (device, inode): the writer takes them over.
+_HELD: dict[tuple[int, int], int] = {}
+
+
+def _no_reader() -> OSError:
+    return OSError(errno.ENXIO, "it is a FIFO that nobody reads (start the reader first)")
+
+
+def check_target(path: str | Path) -> bool:
+    """Whether ``path`` is written in place, checked now as :func:`atomic_writer` will find it.
+
+    As :func:`in_place`, and what the writer would raise later is raised now.
+    A FIFO or a character device is opened for writing without blocking: a FIFO that
+    nobody reads (``ENXIO``) or a device that cannot be opened is an error now.  An open
+    FIFO is kept open and handed to the next :func:`atomic_writer` of it (closing it would
+    give its reader an end of file).  For a file written atomically nothing is opened.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write.
+
+    Returns
+    -------
+    bool
+        True for a stream written in place, False for a file replaced atomically.
+
+    Raises
+    ------
+    OSError
+        As :func:`in_place`, and ``ENXIO`` for a FIFO that nobody reads, or why the stream
+        cannot be opened (``EACCES``, ...).
+    """
+    if not in_place(path):
+        return False
+    target = resolved(path)
+    if _descriptor(target) is not None:
+        number = _descriptor(target)
+        assert number is not None  # the test just above
+        os.fstat(number)  # EBADF for a closed descriptor
+        return True
+    try:
+        fd = os.open(target, os.O_WRONLY | os.O_NONBLOCK | os.O_NOCTTY | os.O_CLOEXEC)
+    except OSError as e:
+        if e.errno == errno.ENXIO:
+            raise _no_reader() from None
+        raise
+    st = os.fstat(fd)
+    if stat.S_ISFIFO(st.st_mode):
+        old = _HELD.pop((st.st_dev, st.st_ino), None)
+        _HELD[(st.st_dev, st.st_ino)] = fd
+        if old is not None:
+            os.close(old)
+    else:
+        os.close(fd)
+    return True
+
+
+def _held(target: Path) -> int | None:
+    """The descriptor :func:`check_target` kept open for the FIFO ``target``, if any."""
+    if not _HELD:
+        return None
+    try:
+        st = os.stat(target)
+    except OSError:
+        return None
+    return _HELD.pop((st.st_dev, st.st_ino), None)
 
 
 def in_place(path: str | Path) -> bool:
@@ -252,12 +352,13 @@ def _open_stream(target: Path) -> int:
                     if stream.fileno() == number:
                         stream.flush()
         return os.dup(number)
+    fd = _held(target)
     try:
-        fd = os.open(target, os.O_WRONLY | os.O_NONBLOCK | os.O_NOCTTY | os.O_CLOEXEC)
+        if fd is None:
+            fd = os.open(target, os.O_WRONLY | os.O_NONBLOCK | os.O_NOCTTY | os.O_CLOEXEC)
     except OSError as e:
         if e.errno == errno.ENXIO:  # a FIFO that nobody reads
-            raise OSError(e.errno, "it is a FIFO that nobody reads (start the reader "
-                                   "first)") from None
+            raise _no_reader() from None
         raise
     mode = os.fstat(fd).st_mode
     if not (stat.S_ISFIFO(mode) or stat.S_ISCHR(mode)):  # replaced between stat and open

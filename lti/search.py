@@ -91,7 +91,8 @@ from .swarm import PSOOptions, derive_seed, seconds_per_design, swarm_seconds_pe
 
 __all__ = ["Task", "Row", "SearchResult", "SearchIncomplete", "SearchInterrupted",
            "KIND_BOUNDS", "network_seed",
-           "tune", "search", "estimate", "settings_of", "read_checkpoint", "write_checkpoint"]
+           "tune", "search", "estimate", "settings_of", "read_checkpoint", "check_checkpoint",
+           "write_checkpoint"]
 
 _CHECKPOINT_KIND = "halfcar-catalogue-checkpoint"
 #: Version 3: rows carry static quantities and the settings their constraints (2: the
@@ -808,6 +809,30 @@ def read_checkpoint(path: str | Path) -> tuple[dict | None, list[Row]]:
         For a file that is not such a checkpoint or has a malformed line before the last.
     """
     return ckpt.read(path, _CHECKPOINT_KIND, _CHECKPOINT_VERSION, Row.from_json)
+
+
+def check_checkpoint(path: str | Path) -> dict | None:
+    """The settings of a catalogue checkpoint, from its first line alone.
+
+    A file that is not such a checkpoint is refused in milliseconds, whatever its size
+    (:func:`lti.checkpoint.header`), e.g. before a command starts any work.
+
+    Parameters
+    ----------
+    path : str or Path
+        The checkpoint file.
+
+    Returns
+    -------
+    dict or None
+        The settings it was written for; None if the file does not exist or is empty.
+
+    Raises
+    ------
+    ValueError
+        For a file that is not a catalogue checkpoint (as :func:`read_checkpoint`).
+    """
+    return ckpt.header(path, _CHECKPOINT_KIND, _CHECKPOINT_VERSION)
 
 
 def write_checkpoint(path: str | Path, result: SearchResult, replace: bool = True) -> None:

@@ -317,3 +317,67 @@ def test_every_prefix_of_a_row_is_torn_and_damage_is_not(clean, tmp_path):
     path.write_bytes(lines[0] + lines[1] + damaged + b"\n")
     with pytest.raises(ValueError, match=r"line 3 is malformed \(not JSON"):
         read_checkpoint(path)
+
+
+def _timed_refusal(path, read) -> tuple[str, float]:
+    """The message of ``read(path)``'s refusal and the seconds it took, under a cap of
+    64 MB more address space than now (a regression fails here, not the machine)."""
+    import time
+
+    from guards import capped
+
+    t0 = time.perf_counter()
+    with capped(extra=64 * 2**20, seconds=10), pytest.raises(ValueError) as e:
+        read(path)
+    return str(e.value), time.perf_counter() - t0
+
+
+@pytest.mark.parametrize("junk", ["sparse", "newlines", "text"])
+def test_a_huge_junk_file_is_refused_from_its_first_line(tmp_path, junk):
+    """A 1 GB junk --resume file cost 2.1 GB and 6.8 s before 'not a halfcar checkpoint':
+    the whole file was read first.  Here 200 MB (a sparse file of zeros, a file of blank
+    lines, one line of text) are refused from the header in well under 0.5 s, in 64 MB."""
+    path = tmp_path / "junk.jsonl"
+    with open(path, "wb") as fh:
+        if junk == "sparse":
+            fh.truncate(200 * 2**20)
+        else:
+            block = (b"\n" if junk == "newlines" else b"x") * 2**20
+            for _ in range(200):
+                fh.write(block)
+    for read in (read_checkpoint, lambda p: ckpt.header(p, "halfcar-catalogue-checkpoint",
+                                                        3)):
+        message, seconds = _timed_refusal(path, read)
+        assert "is not a halfcar checkpoint" in message and "junk.jsonl" in message
+        assert "\n" not in message and seconds < 0.5, (message, seconds)
+
+
+def test_junk_after_a_good_header_is_refused_when_reached(clean, tmp_path):
+    """A valid header, a row, then 200 MB of one junk line: refused at line 3 (longer than
+    MAX_LINE), without reading the rest."""
+    path = tmp_path / "run.jsonl"
+    with open(path, "wb") as fh:
+        fh.writelines(clean[1][:2])
+        fh.truncate(200 * 2**20)
+    message, seconds = _timed_refusal(path, read_checkpoint)
+    assert f"line 3 is longer than MAX_LINE = {ckpt.MAX_LINE} bytes" in message
+    assert seconds < 0.5
+    with pytest.raises(ValueError, match="line 3 is longer"):  # the appender reads alike
+        ckpt.Appender(path, "halfcar-catalogue-checkpoint", 3, {}, dict)
+
+
+def test_the_header_alone_is_read_by_header(clean, tmp_path):
+    """``header`` reads the settings from the first line: the rows after it are not
+    decoded (a damaged row is found by ``read``, not by ``header``)."""
+    path = tmp_path / "run.jsonl"
+    path.write_bytes(b"".join(clean[1][:2]) + b'{"not": "a row"}\n' + b"".join(clean[1][2:]))
+    settings, _ = read_checkpoint(tmp_path / "missing.jsonl")
+    assert settings is None
+    assert ckpt.header(path, "halfcar-catalogue-checkpoint", 3) == \
+        json.loads(clean[1][0])["settings"]
+    with pytest.raises(ValueError, match="line 3 is malformed"):
+        read_checkpoint(path)
+    assert ckpt.header(tmp_path / "missing.jsonl", "x", 1) is None
+    torn = tmp_path / "torn.jsonl"
+    torn.write_bytes(clean[1][0][:20])
+    assert ckpt.header(torn, "halfcar-catalogue-checkpoint", 3) is None

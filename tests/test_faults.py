@@ -480,15 +480,120 @@ def test_an_output_through_a_symlink_to_a_fifo_goes_into_the_fifo(capsys, tmp_pa
 
 
 def test_an_output_fifo_nobody_reads_is_one_line_at_once(capsys, tmp_path, monkeypatch):
+    """Bad input, found before the work: status 2 (it was 1, found when writing)."""
     monkeypatch.chdir(tmp_path)
     os.mkfifo("pipe.csv")
     t0 = time.perf_counter()
     with capped(seconds=20):
         code, _, err = _cli(capsys, "sweep", "--roads", "A", "--speeds", "10", "--csv",
                             "pipe.csv")
-    assert code == 1 and "FIFO that nobody reads" in _one_line(err)
+    assert code == 2 and "FIFO that nobody reads" in _one_line(err)
     assert time.perf_counter() - t0 < 5
     assert stat.S_ISFIFO(os.lstat("pipe.csv").st_mode)
+
+
+#: A command for each option that writes a file: (argv before the option, option, suffix).
+WRITERS = [
+    (["sweep", "--roads", "A", "--speeds", "10"], "--csv", ".csv"),
+    (["sweep", "--roads", "A", "--speeds", "10"], "--plot", ".png"),
+    (SMALL + ["--workers", "1"], "--out", ".md"),
+    (SMALL + ["--workers", "1"], "--resume", ".jsonl"),
+    (["pareto", "--points", "3"], "--csv", ".csv"),
+    (["simulate"], "--out", ".csv"),
+    (["event", "--event", "bump:height=0.05,length=0.5"], "--csv", ".csv"),
+    (["bode"], "--out", ".png"),
+    (["psd"], "--out", ".csv"),
+]
+
+
+def _bad_target(kind: str, suffix: str) -> str:
+    """Make, in the current folder, an output target of this kind; its name."""
+    import socket
+
+    if kind == "fifo":  # through a symlink, as the audit found it
+        os.mkfifo("pipe")
+        Path("link" + suffix).symlink_to("pipe")
+        return "link" + suffix
+    if kind == "socket":
+        sock = socket.socket(socket.AF_UNIX)
+        sock.bind("sock" + suffix)
+        sock.close()
+        return "sock" + suffix
+    if kind == "directory":
+        os.mkdir("dir" + suffix)
+        return "dir" + suffix
+    if kind == "missing-folder":
+        return "no/such/out" + suffix
+    Path("file").write_text("")  # a folder that is a file
+    return "file/out" + suffix
+
+
+@pytest.mark.parametrize("kind, message", [
+    ("fifo", "FIFO that nobody reads"), ("socket", "it is a socket"),
+    ("directory", "is a directory"), ("missing-folder", "does not exist"),
+    ("folder-is-file", "is not a folder")])
+@pytest.mark.parametrize("argv, option, suffix", WRITERS,
+                         ids=[f"{w[0][0]}{w[1]}" for w in WRITERS])
+def test_an_unusable_output_is_refused_before_the_work(capsys, tmp_path, monkeypatch, argv,
+                                                       option, suffix, kind, message):
+    """``catalogue --out link.md`` (a symlink to a FIFO nobody reads) computed everything,
+    exited 1 and left a partial file behind.  Every output of every command is checked
+    before the work: status 2, one line naming the option, nothing computed (the
+    catalogue's search is replaced by a failure), no file left behind."""
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(search_module, "search", _never)
+    target = _bad_target(kind, suffix)
+    before = sorted(os.listdir())
+    t0 = time.perf_counter()
+    with capped(seconds=20):
+        code, _, err = _cli(capsys, *argv, option, target)
+    line = _one_line(err)
+    assert code == 2, err
+    if option == "--resume" and kind in ("fifo", "socket"):  # read back: only a file
+        message = "(it is a FIFO)" if kind == "fifo" else "(it is a socket)"
+        assert "--resume must be a regular file" in line and "halfcar writes" not in line
+    assert option in line and message in line, line
+    assert sorted(os.listdir()) == before
+    assert time.perf_counter() - t0 < 5
+
+
+def _never(*args, **kwargs):
+    raise AssertionError("the search ran before its output was checked")
+
+
+def test_a_fifo_with_a_reader_gets_the_catalogue(capsys, tmp_path, monkeypatch):
+    """The up-front check opens the FIFO and keeps it open for the writer: the reader sees
+    the ranking, not an early end of file."""
+    monkeypatch.chdir(tmp_path)
+    os.mkfifo("pipe")
+    Path("link.md").symlink_to("pipe")
+    reader = os.open("pipe", os.O_RDONLY | os.O_NONBLOCK)
+    try:
+        code, _, err = _cli(capsys, *SMALL, "--workers", "1", "--out", "link.md")
+        data = os.read(reader, 65536)
+        eof = os.read(reader, 1)
+    finally:
+        os.close(reader)
+    assert code == 0, err
+    assert b"halfcar catalogue" in data and eof == b""
+    assert sorted(os.listdir()) == ["link.md", "pipe"]
+
+
+def test_a_junk_resume_file_is_refused_before_the_enumeration(capsys, tmp_path,
+                                                              monkeypatch):
+    """A 1 GB junk --resume file cost 2.1 GB and 6.8 s: here 200 MB are refused from the
+    first line, before the networks are enumerated, under a memory cap."""
+    from lti import catalogue
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(catalogue, "enumerate_networks", _never)
+    with open("junk.jsonl", "wb") as fh:
+        fh.truncate(200 * 2**20)
+    t0 = time.perf_counter()
+    with capped(extra=128 * 2**20, seconds=20):
+        code, _, err = _cli(capsys, *SMALL, "--workers", "1", "--resume", "junk.jsonl")
+    assert code == 2 and "is not a halfcar checkpoint" in _one_line(err)
+    assert time.perf_counter() - t0 < 0.5
 
 
 @pytest.mark.parametrize("minor, status, message", [(3, 0, None),

@@ -72,6 +72,37 @@ def test_a_fifo_behind_a_symlink_is_written_into_not_replaced(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out.csv", "pipe"]  # no temporary
 
 
+def test_check_target_finds_what_the_writer_would_and_keeps_the_fifo_open(tmp_path):
+    """``check_target`` opens a stream as the writer will, before the work: a FIFO that
+    nobody reads is ENXIO now.  A FIFO that opens is kept open for the writer, so its
+    reader sees no end of file between the check and the write (a probe that closed it
+    would end a reader such as ``cat`` before the data came)."""
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    with pytest.raises(OSError, match="FIFO that nobody reads") as e:
+        files.check_target(fifo)
+    assert e.value.errno == errno.ENXIO
+    assert files.check_target(tmp_path / "new.csv") is False
+    assert files.check_target("/dev/null") is True
+    reader = os.open(fifo, os.O_RDONLY | os.O_NONBLOCK)
+    try:
+        assert files.check_target(fifo) is True
+        with pytest.raises(BlockingIOError):  # a writer is there: no data yet, no EOF
+            os.read(reader, 10)
+        files.write_atomic(fifo, lambda fh: fh.write(b"a,b\n"))
+        assert os.read(reader, 10) == b"a,b\n"
+        assert os.read(reader, 10) == b""  # the writer closed it: the end
+    finally:
+        os.close(reader)
+    sock = socket.socket(socket.AF_UNIX)
+    sock.bind(str(tmp_path / "sock.csv"))
+    sock.close()
+    assert files.kind_of(tmp_path / "sock.csv") == "a socket"
+    assert files.kind_of(tmp_path / "none" / "x") is None
+    with pytest.raises(OSError, match="it is a socket"):
+        files.check_target(tmp_path / "sock.csv")
+
+
 def test_a_fifo_nobody_reads_is_refused_at_once(tmp_path):
     fifo = tmp_path / "pipe.csv"
     os.mkfifo(fifo)

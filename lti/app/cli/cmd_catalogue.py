@@ -23,7 +23,10 @@ No finished row is lost
 Limits (each refused with one ``halfcar: error:`` line and status 2, unless ``--force``
 where it says so): a structure count (before pruning) beyond
 :data:`lti.catalogue.ESTIMATE_LIMIT`, or a PSO time estimate (measured on the spot) beyond
-:data:`lti.budget.MAX_SECONDS`, unless ``--force``; ``--workers`` outside
+:data:`lti.budget.MAX_SECONDS`, unless ``--force``; a structure count beyond
+:data:`lti.catalogue.MAX_STRUCTURES`, even with ``--force``; an ``--out`` or ``--resume``
+that cannot be used, or a ``--resume`` file that is not a checkpoint (its first line),
+before any work; ``--workers`` outside
 1..:data:`lti.budget.MAX_WORKERS` (local processes; a cluster is reached with
 ``--scheduler``); unknown ``--objective`` names.
 """
@@ -192,10 +195,15 @@ class Clock:
 
 def _networks(args):
     # lazy: the enumeration loads only when the command runs
-    from lti.catalogue import enumerate_networks
+    from lti.catalogue import MAX_STRUCTURES, TooManyStructures, enumerate_networks
 
-    cat = enumerate_networks(args.springs, args.dampers, args.inerters, args.max_elements,
-                             force=args.force)
+    try:
+        cat = enumerate_networks(args.springs, args.dampers, args.inerters,
+                                 args.max_elements, force=args.force)
+    except TooManyStructures as e:  # in the command line's words
+        raise InputError(f"{_limits_text(args)} would generate {e.count} structures "
+                         f"({e.basis}); at most MAX_STRUCTURES = {MAX_STRUCTURES}, even with "
+                         "--force: lower a count") from None
     return cat, cat.counts["generated"]
 
 
@@ -266,7 +274,7 @@ def _search(args, cat, kw, opts, ex, progress, announce):
 
 def cmd_catalogue(args) -> int:
     # lazy: the search and PSO load only when this command runs
-    from lti.search import write_checkpoint
+    from lti.search import check_checkpoint, write_checkpoint
     from lti.swarm import PSOOptions  # lazy: as lti.search
 
     cases = cases_of(args)
@@ -275,7 +283,8 @@ def cmd_catalogue(args) -> int:
     vehicle, road = problem.loads[0].vehicle, problem.conditions[0].road
     out = checked_output(args.out, (".md",), "--out")
     if args.resume is not None:
-        checked_output(args.resume, (".jsonl",), "--resume")
+        checked_output(args.resume, (".jsonl",), "--resume", regular=True)
+        check_checkpoint(args.resume)  # its first line: junk is refused before any work
     cat, structures = _networks(args)
     if not len(cat):
         raise InputError(f"{_limits_text(args)}: no network survives the pruning (it needs "

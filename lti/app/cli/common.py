@@ -511,13 +511,23 @@ def inputs_of(args, command: str, vehicle: HalfCar | None = None, design=None,
     return out
 
 
-def checked_output(path: str | None, suffixes: tuple[str, ...], option: str = "--out"):
+def checked_output(path: str | None, suffixes: tuple[str, ...], option: str = "--out",
+                   regular: bool = False):
     """A writable output path with one of ``suffixes``, checked before any computation.
+
+    Everything the writer would find is found here, so that a bad target is refused
+    (:class:`lti.errors.InputError`, status 2, one line) before the work starts, never
+    after it: a directory, a missing folder or a folder that is a file, a socket or a
+    block device, a FIFO that nobody reads (opened as the writer will,
+    :func:`lti.files.check_target`), what is not writable.  A failure while writing (a
+    full disk) remains an ``OSError`` (status 1).
 
     A symlink is followed (:func:`lti.files.resolved`): the file it points to is the one
     written, so its folder is the one that must be writable.  A stream written in place
     (:func:`lti.files.in_place`: a FIFO, ``/dev/null``, ``/dev/stdout``) must be writable
-    itself; what is neither a file nor a stream is refused.
+    itself; what is neither a file nor a stream is refused.  With ``regular`` (a
+    checkpoint, which is read back and appended to) only a regular file or a new one is
+    accepted.
     """
     if path is None:
         return None
@@ -531,19 +541,37 @@ def checked_output(path: str | None, suffixes: tuple[str, ...], option: str = "-
         raise InputError(f"{option} {path!r} is a directory; give a file name")
     try:
         target = resolved(p)
-        stream = files.in_place(p)
+        kind = files.kind_of(target)
+        if kind is None:  # a new file: its folder must be there
+            _check_folder(path, target, option)
+        if regular and kind not in (None, "a regular file"):
+            raise InputError(f"{option} {path!r} is not a regular file (it is {kind}): "
+                             f"{option} must be a regular file")
+        stream = files.check_target(p)
+    except PermissionError:
+        raise InputError(f"{option} {path!r} is not writable") from None
     except OSError as e:
-        raise InputError(f"{option} {path!r}: {e.strerror}") from None
-    if stream and not os.access(p, os.W_OK):
-        raise InputError(f"{option} {path!r} is not writable")
+        raise InputError(f"{option} {path!r}: {e.strerror or e}") from None
     if stream:
+        if not os.access(p, os.W_OK):
+            raise InputError(f"{option} {path!r} is not writable")
         return p
     parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError(f"{option} {path!r}: the folder {str(parent)!r} does not exist")
     if not os.access(parent, os.W_OK) or (target.exists() and not os.access(target, os.W_OK)):
         raise InputError(f"{option} {path!r} is not writable")
     return p
+
+
+def _check_folder(path: str, target: Path, option: str) -> None:
+    """The folder of a new file ``target`` exists and is a folder."""
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        what = "is not a folder" if parent.exists() or parent.is_symlink() else \
+            "does not exist"
+        for above in parent.parents:  # the first of its folders that is a file
+            if above.exists() and not above.is_dir():
+                parent, what = above, "is not a folder"
+        raise InputError(f"{option} {path!r}: the folder {str(parent)!r} {what}")
 
 
 def write_atomic(path: Path, write) -> None:
