@@ -24,7 +24,10 @@ True
 
 from __future__ import annotations
 
-__all__ = ["InputError", "InputTypeError", "RunIncomplete"]
+__all__ = ["InputError", "InputTypeError", "RunIncomplete", "count_text"]
+
+#: Digits up to which :func:`count_text` writes a count in full.
+COUNT_DIGITS = 12
 
 
 class InputError(ValueError):
@@ -43,3 +46,37 @@ class RunIncomplete(RuntimeError):
 
     Lost workers or a stalled pool; the message says what was kept.
     """
+
+
+def count_text(n: int | float) -> str:
+    """Write a count (steps, samples) for a message, readably however large.
+
+    In full up to :data:`COUNT_DIGITS` digits, else with two significant digits
+    (``5.0e+302``), so that no message holds a 300-digit number that an error line would
+    have to cut.
+
+    Parameters
+    ----------
+    n : int or float
+        The count; a float is rounded to a whole number (a non-finite one is written as
+        Python writes it).
+
+    Returns
+    -------
+    str
+        The count as text.
+
+    Examples
+    --------
+    >>> from lti.errors import count_text
+    >>> count_text(1303797294), count_text(5 * 10**302), count_text(2.5e15)
+    ('1303797294', '5.0e+302', '2.5e+15')
+    """
+    from decimal import Decimal  # lazy: only for a message
+
+    if isinstance(n, float) and n != n or n in (float("inf"), float("-inf")):
+        return str(n)
+    n = int(round(n))
+    if len(str(abs(n))) <= COUNT_DIGITS:
+        return str(n)
+    return f"{Decimal(n):.1e}"

@@ -104,7 +104,7 @@ import numpy.typing as npt
 from . import outputs
 from ._validate import finite_number
 from .comfort import append_weighted, check_point
-from .errors import InputError, InputTypeError
+from .errors import InputError, InputTypeError, count_text
 from .events import RoadEvent
 from .matrix_exponential import expm
 from .model import OUTPUTS
@@ -117,7 +117,8 @@ __all__ = ["EventGrid", "EventBatch", "EventResponse", "event_grid", "foh_matric
            "event_runs", "measurement_period", "mode_summary", "ring_rates", "grid_rings",
            "slowest_ringing",
            "INPUT_TOL", "SAMPLES_PER_PERIOD", "SUBSTEPS", "ZETA_RING", "STEP_MAX",
-           "DECAY_FRACTION", "MIN_TAIL", "MAX_DECAY_TIME", "MAX_STEPS", "MAX_MEMORY"]
+           "DECAY_FRACTION", "MIN_TAIL", "MAX_DECAY_TIME", "MAX_STEPS", "MAX_MEMORY",
+           "SHORTEN"]
 
 #: Largest interpolation error of each wheel's input on the event, relative to its height.
 INPUT_TOL = 1e-4
@@ -136,6 +137,9 @@ MIN_TAIL = 1.0
 MAX_DECAY_TIME = 300.0
 #: Most time steps of one run.
 MAX_STEPS = 2_000_000
+#: What a run beyond :data:`MAX_STEPS` is told to change (``speed``, ``duration``,
+#: ``event``: the arguments of :func:`event_runs`; the command line puts its options).
+SHORTEN = "raise the speed, shorten the duration or the event"
 #: Most bytes of stored states and outputs of one run.
 MAX_MEMORY = 2**30
 #: Most halvings of the fine step.
@@ -461,12 +465,12 @@ def _check_size(T_e, tau, t_end, h, m, width, event, speed) -> None:
     what = (f"{event}"[:200] + f" at {speed:g} m/s, {t_end:.3g} s with fine step "
             f"{h:.3g} s")
     if steps > MAX_STEPS:
-        raise InputError(f"the run needs {steps} steps ({what}); at most MAX_STEPS = "
-                         f"{MAX_STEPS}: raise the speed, shorten the duration or the event")
+        raise InputError(f"the run needs {count_text(steps)} steps ({what}); at most "
+                         f"MAX_STEPS = {MAX_STEPS}: {SHORTEN}")
     mem = 8 * (steps + 1) * max(width, 1)
     if mem > MAX_MEMORY:
         raise InputError(f"the run needs about {mem / 2**20:.0f} MiB of states and outputs "
-                         f"({steps} steps, {what}); at most MAX_MEMORY = "
+                         f"({count_text(steps)} steps, {what}); at most MAX_MEMORY = "
                          f"{MAX_MEMORY / 2**20:g} MiB: run fewer designs at a time")
 
 

@@ -142,9 +142,32 @@ class HalfCar:
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise InputError(f"{source}: {key} must be a number, got {value!r}")
         try:
-            return cls(**values)  # type: ignore[arg-type]  # each checked a number above
+            car = cls(**values)  # type: ignore[arg-type]  # each checked a number above
         except ValueError as e:
             raise InputError(f"{source}: {e}") from None
+        return car._given_as(frozenset(values))
+
+    def _given_as(self, keys: frozenset | None) -> HalfCar:
+        # not a field: it takes no part in equality, hashing, as_dict or the JSON
+        object.__setattr__(self, "_given", keys)
+        return self
+
+    @property
+    def given_keys(self) -> frozenset | None:
+        """The fields a file or mapping gave, or None for a car built otherwise.
+
+        :meth:`from_mapping` and :meth:`from_toml` record them (the others are Table 2's
+        defaults); :meth:`with_tire_stiffness` adds the tyres.  What a report needs to say whether a value equal to Table 2's was given or left
+        out; it takes no part in equality (two cars with the same values are equal).
+
+        Examples
+        --------
+        >>> sorted(HalfCar.from_mapping({"body_mass": 800.0}).given_keys)
+        ['body_mass']
+        >>> HalfCar().given_keys is None
+        True
+        """
+        return self.__dict__.get("_given")
 
     @classmethod
     def from_toml(cls, path: str | os.PathLike) -> HalfCar:
@@ -277,7 +300,9 @@ class HalfCar:
         HalfCar
             The copy (validated like any car).
         """
-        return replace(self, front_tire_stiffness=kt, rear_tire_stiffness=kt)
+        given = self.given_keys
+        return replace(self, front_tire_stiffness=kt, rear_tire_stiffness=kt)._given_as(
+            None if given is None else given | {"front_tire_stiffness", "rear_tire_stiffness"})
 
     # -- the pieces of every model ---------------------------------------------------------
     def levers(self) -> tuple[np.ndarray, np.ndarray]:

@@ -63,7 +63,14 @@ from lti.network import Network, Strut
 from lti.presets import resolve_layout
 from lti.problem import Constraint, DesignProblem, Infeasible
 from lti.road import Road
-from lti.swarm import PSOOptions, PSOResult, deb_order, pso, swarm_seconds_per_design
+from lti.swarm import (
+    PSOOptions,
+    PSOResult,
+    confirmed,
+    deb_order,
+    pso,
+    swarm_seconds_per_design,
+)
 from lti.vehicle import HalfCar
 
 from .fluid_inerter import DEFAULT_F0, DEFAULT_VEPS, FluidInerter, HelixGeometry, Oil
@@ -388,6 +395,9 @@ class DeviceDesign:
         The best PSO run.
     restarts : tuple of float
         Best J of every run, in seed order.
+    confirmed : bool
+        Whether two runs agree within :data:`lti.swarm.AGREE` (:func:`lti.swarm.confirmed`;
+        False for a single run).
     binding : dict
         ``{(axle, name): bounds the device sits on}`` (text).
     network_at_bounds : tuple of str
@@ -408,6 +418,7 @@ class DeviceDesign:
     network_at_bounds: tuple
     problem: LinearisedProblem = field(repr=False)
     restarts: tuple = ()
+    confirmed: bool = False
 
     def fluid(self) -> dict:
         """Return the fluid parameters of the devices, for the simulator.
@@ -524,7 +535,7 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
                    bounds: Mapping[str, tuple] | None = None,
                    options: PSOOptions = PSOOptions(), seed: int | None = 0,
                    veps: float | None = DEFAULT_VEPS, start: tuple | None = None,
-                   restarts: int = 1, shared: bool = True,
+                   restarts: int = 1, max_restarts: int | None = None, shared: bool = True,
                    progress: bool | Callable[[int, int], object] | None = None,
                    constraints: Sequence[Constraint] | None = None, force: bool = False,
                    on_estimate: Callable[[Estimate], object] | None = None,
@@ -574,7 +585,13 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
         worse than this start.  None by default: a good start can also trap the swarm (the
         paper's S3b values with the paper's device hold it at the stuck-inerter corner).
     restarts : int, default 1
-        Independent PSO runs from seeds ``seed, seed + 1, ...``; the best is kept.
+        Independent PSO runs from seeds ``seed, seed + 1, ...``, made in any case; the
+        best is kept.
+    max_restarts : int, optional
+        Runs made at most: after ``restarts``, more runs while no two agree
+        (:func:`lti.swarm.confirmed`), up to this many; :func:`lti.swarm.run_plan` gives
+        the pair of ``halfcar optimize`` and the catalogue.  Default ``restarts`` (exactly
+        ``restarts`` runs).
     shared : bool, default True
         One device geometry (bore, rod, tube, helix radius) per inerter for both axles,
         each axle with its own tube length (so its own ``b``): one device family to build,
@@ -622,6 +639,9 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
         raise InputError(f"grades must be among {', '.join(OIL_GRADES)}, got "
                          f"{unknown[0] if unknown else 'none'!r}")
     restarts = positive_int("restarts", restarts)
+    most = restarts if max_restarts is None else positive_int("max_restarts", max_restarts)
+    if most < restarts:
+        raise InputError(f"max_restarts must be >= restarts ({restarts}), got {most}")
     if not (progress is None or isinstance(progress, bool) or callable(progress)):
         raise InputTypeError(f"progress must be True, False, None or a callable "
                         f"progress(done, total), got {progress!r}")
@@ -667,19 +687,24 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
                  force, "lower the particles, iterations or restarts")
     if on_estimate is not None:
         on_estimate(est)
-    total, done = restarts * (options.iterations + 1), [0]
+    per_run, done = options.iterations + 1, [0]
+    runs: list[PSOResult] = []
 
     def objective(u):
         out = evaluate(full(u))
         if callable(progress) and not isinstance(progress, bool):
-            done[0] += 1
-            progress(done[0], total)
+            done[0] += 1  # the total grows by a run when one more is needed
+            progress(done[0], max(restarts, len(runs) + 1) * per_run)
         return out
 
+    def agree() -> bool:
+        return confirmed([r.f if r.violation == 0 else np.inf for r in runs])
+
     shown = progress if progress is None or isinstance(progress, bool) else False
-    runs = [pso(objective, lo, hi, options, seed=None if seed is None else seed + i, x0=x0,
-                progress=shown)
-            for i in range(restarts)]
+    while len(runs) < restarts or (not agree() and len(runs) < most):
+        runs.append(pso(objective, lo, hi, options,
+                        seed=None if seed is None else seed + len(runs), x0=x0,
+                        progress=shown))
     res = runs[int(deb_order([r.f for r in runs], [r.violation for r in runs])[0])]
     res = PSOResult(x=res.x, f=res.f, history=res.history,
                     evaluations=sum(r.evaluations for r in runs), violation=res.violation)
@@ -713,7 +738,7 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
     return DeviceDesign(front=front, rear=rear, devices=devices, grade=grade, f0=f0, J=J,
                         linearised=lin, result=res, binding=binding,
                         network_at_bounds=tuple(n for n, o in zip(vnames, on) if o),
-                        problem=obj, restarts=tuple(r.f for r in runs))
+                        problem=obj, restarts=tuple(r.f for r in runs), confirmed=agree())
 
 
 def estimate_design(objective: Callable, lo: npt.ArrayLike, hi: npt.ArrayLike,

@@ -924,3 +924,63 @@ def test_an_event_speed_beyond_the_supported_range_is_refused(capsys):
     code, _, err = run_cli(capsys, "event", "--event", "bump:height=0.05,length=0.5",
                            "--speed", "1e300")
     assert code == 2 and "speed must lie between 0.01 and 1000 m/s, got '1e300'" in err
+
+
+# -- audit of issue 23: findings 8 and 9 -----------------------------------------------------
+def test_error_line_never_cuts_a_number_in_half():
+    """audit 9: long runs of letters are cut in their middle, numbers never; the last guard
+    (MAX_MESSAGE) drops a number whole rather than halve it."""
+    from lti.app.cli.parser import MAX_MESSAGE, error_line
+
+    digits = "5" + "0" * 299 + "784"
+    assert error_line(f"needs {digits} steps") == f"needs {digits} steps"
+    line = error_line("x" * 300 + digits)
+    assert line.endswith(digits) and "characters left out" in line
+    long = " ".join(["ab 12345678"] * 1000)  # beyond MAX_MESSAGE, blanks in it
+    cut = error_line(long)
+    assert len(cut) < MAX_MESSAGE + 80
+    head, _, tail = cut.partition(" [... ")
+    tail = tail.partition(" ...] ")[2]
+    assert head.split()[-1] in ("ab", "12345678") and tail.split()[0] in ("ab", "12345678")
+
+
+@pytest.mark.parametrize("argv, shown", [
+    # 1e300 s / dt 0.002 s = 5e302 steps (+ 20 s / 0.002 s of burn-in)
+    (["simulate", "--duration", "1e300"], "needs 5.0e+302 steps of dt = 0.002 s"),
+    # 1e308 s / 1e-6 s overflows a float: counted exactly
+    (["simulate", "--duration", "1e308", "--dt", "1e-6"], "needs 1.0e+314 steps of dt = 1e-06"),
+    (["simulate", "--duration", "1e308"], "needs 5.0e+310 steps of dt = 0.002 s"),
+    (["simulate", "--duration", "1e12"], "needs 5.0e+14 steps"),
+])
+def test_step_limit_refusals_show_huge_counts_readably(capsys, argv, shown):
+    code, _, err = run_cli(capsys, *argv)
+    assert code == 2 and err.count("\n") == 1 and shown in err, err
+    assert "left out" not in err and "MAX_STEPS" in err and len(err) < 300
+
+
+@pytest.mark.parametrize("argv, options", [
+    (["event", "--event", "bump:height=0.05,length=0.5", "--duration", "1e300"],
+     "raise --speed, shorten --duration or the event (--event)"),
+    (["check", "--event", "bump:height=0.05,length=900", "--event-speed", "0.01"],
+     "raise --event-speed (default: --speed) or shorten the event (--event)"),
+])
+def test_the_event_step_limit_names_the_options(capsys, argv, options):
+    """audit 8: the MAX_STEPS refusal of an event run names the command's options."""
+    code, _, err = run_cli(capsys, *argv)
+    assert code == 2 and err.count("\n") == 1, err
+    assert "at most MAX_STEPS = 2000000" in err and err.rstrip().endswith(options), err
+    assert "left out" not in err
+
+
+@pytest.mark.parametrize("argv, start", [
+    (["optimize", "--objective", "bounce_frequency=1"],
+     "--objective: bounce_frequency is a modal output"),
+    (["sweep", "--speeds", "5000"], "--speeds: a speed must lie between 0.01 and 1000 m/s, "
+                                    "got '5000'"),
+    (["sweep", "--speeds", "30km/h:120:10"], "--speeds '30km/h:120:10': give start, stop and "
+                                             "step in one unit"),
+])
+def test_refusals_name_the_option(capsys, argv, start):
+    """audit 8 and 10: one line that starts with the option."""
+    code, out, err = run_cli(capsys, *argv)
+    assert code == 2 and out == "" and err.startswith(f"halfcar: error: {start}"), err

@@ -356,3 +356,45 @@ def test_design_inerter_constraints(capsys):
     assert cmd_design_inerter(args) == 0
     out = capsys.readouterr().out
     assert "static front: stiffness" in out and "helix R: the radius the tube" in out
+
+
+def test_design_inerter_confirms_by_the_rule_of_optimize(capsys):
+    """audit 11: without --restarts, design-inerter runs until two runs agree
+    (lti.swarm.run_plan: 2, more while no two agree within AGREE, at most 4), as optimize;
+    --restarts 1 is warned about, in text and JSON (``confirmed``, ``warnings``)."""
+    from lti.swarm import AGREE, run_plan
+
+    small = ["--layout", "S1", "--particles", "4", "--iterations", "2", "--duration", "0",
+             "--grades", "VG46"]
+    assert cmd_design_inerter(_design(*small, "--json")) == 0
+    d = json.loads(capsys.readouterr().out)
+    first, most = run_plan()
+    js = d["J_restarts"]
+    # the rule, checked from the J of the runs: stop at the first run that makes two agree
+    agree = [sorted(js[:n])[1] - sorted(js[:n])[0] <= AGREE * sorted(js[:n])[0]
+             for n in range(2, len(js) + 1)]
+    assert first <= len(js) <= most and d["confirmed"] == agree[-1]
+    assert not any(agree[:-1]) and (agree[-1] or len(js) == most)
+    assert (d["warnings"] == []) == d["confirmed"]
+    assert (d["inputs"]["restarts"], d["inputs"]["max_restarts"]) == (first, most)
+
+    assert cmd_design_inerter(_design(*small, "--restarts", "1", "--json")) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert len(d["J_restarts"]) == 1 and d["confirmed"] is False
+    assert len(d["warnings"]) == 1 and d["warnings"][0].startswith(
+        "one run only (--restarts 1): no second run confirms")
+    assert cmd_design_inerter(_design(*small, "--restarts", "1")) == 0
+    assert "warning: one run only (--restarts 1)" in capsys.readouterr().out
+
+
+def test_design_inerter_library_default_is_exactly_restarts():
+    """The library keeps its rule (exactly ``restarts`` runs) unless ``max_restarts`` asks
+    for more; ``max_restarts < restarts`` is refused."""
+    from lti.swarm import PSOOptions
+    from nonlinear.device_geometry import design_inerter
+
+    d = design_inerter("S1", options=PSOOptions(4, 2), progress=False, restarts=1,
+                       grades=("VG46",))
+    assert len(d.restarts) == 1 and d.confirmed is False
+    with pytest.raises(ValueError, match="max_restarts must be >= restarts"):
+        design_inerter("S1", restarts=3, max_restarts=2)

@@ -210,3 +210,60 @@ def test_profile_conditions_are_named_in_the_unit_given():
     assert (a.label, b.label, c.label) == ("B@50km/h", "A@90km/h", "4e-06@12.5")
     assert a.speed == pytest.approx(50 / 3.6, rel=1e-15) and a.share == 2.0
     assert c.name == ""  # a bare speed needs no name: the label is the default one
+
+
+# -- audit of issue 23: findings 8 and 10 ----------------------------------------------------
+@pytest.mark.parametrize("text, kind", [("bounce_frequency=1", "modal"),
+                                        ("body_acc=1,pitch_damping_ratio=0.5", "modal"),
+                                        ("static_stiffness_front=1", "static")])
+def test_a_weight_on_a_road_free_output_names_objective(text, kind):
+    """audit 8: the refusal names --objective again (a regression of the modal outputs)."""
+    with pytest.raises(ValueError, match=rf"^--objective: \w+ is a {kind} output") as e:
+        parse_objective(text)
+    assert "not a weight of J" in str(e.value)
+
+
+@pytest.mark.parametrize("text, shown", [("5000", "'5000'"), ("10,5000", "'5000'"),
+                                         ("30km/h:5000km/h:10km/h", "'5000km/h' (1388.89 m/s)"),
+                                         ("0.001", "'0.001'")])
+def test_speeds_beyond_the_supported_range_name_the_option(text, shown):
+    """audit 8: ``--speeds 5000`` names --speeds, the rule (lti.road.SPEED_RANGE) and the
+    value."""
+    with pytest.raises(ValueError) as e:
+        parse_speeds(text)
+    assert str(e.value) == (f"--speeds: a speed must lie between 0.01 and 1000 m/s, got "
+                            f"{shown}")
+
+
+@pytest.mark.parametrize("text", ["30km/h:120:10", "30:120km/h:10", "30km/h:120km/h:3",
+                                  "30km/h:120mph:10km/h", "8.33:120km/h:10km/h"])
+def test_a_speed_range_in_mixed_units_is_refused(text):
+    """audit 10: ``30km/h:120:10`` would run 8.33 to 120 m/s in 10 m/s steps (a bare number
+    is SI): refused, in one line naming the option and the rule."""
+    with pytest.raises(ValueError) as e:
+        parse_speeds(text)
+    msg = str(e.value)
+    assert msg.startswith(f"--speeds '{text}': give start, stop and step in one unit, or "
+                          "all as bare numbers in m/s") and "\n" not in msg
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("30km/h:120km/h:10km/h", [k * 10 / 3.6 for k in range(3, 13)]),  # 1 km/h = 1/3.6 m/s
+    ("30:120:10", [30.0 + 10 * k for k in range(10)]),
+    ("36km/h,20", [10.0, 20.0]),  # a list: each item has its own unit
+])
+def test_speeds_in_one_unit_or_listed_are_accepted(text, expected):
+    assert parse_speeds(text) == pytest.approx(expected, rel=1e-14)
+
+
+def test_lo_hi_ranges_with_units_take_one_unit():
+    """audit 10, the same rule for the lo:hi options that take units."""
+    from lti.app.cli.parsing import parse_axle_range
+
+    with pytest.raises(ValueError, match=r"^--bounds k '10kN/m:50000': give lo and hi in one "
+                                         "unit, or both as bare numbers in N/m"):
+        parse_bounds("k=10kN/m:50000")
+    with pytest.raises(ValueError, match=r"^--static-stiffness: '10kN/m:100000': give lo"):
+        parse_axle_range("10kN/m:100000", "--static-stiffness:", "stiffness")
+    assert parse_bounds("k=10kN/m:50kN/m,c=0:3kNs/m") == {"k": (1e4, 5e4), "c": (0.0, 3e3)}
+    assert parse_bounds("k=10000:50000") == {"k": (1e4, 5e4)}

@@ -522,3 +522,19 @@ def test_case_errors():
     with pytest.raises(TypeError, match="road must be a Road or an ISO 8608 grade"):
         Case("x", S1.front, S1.rear, 3, 10.0)
     assert Case("x", S1.front, S1.rear, "c", 10.0).road == Road.iso("C")
+
+
+def test_a_duration_beyond_any_step_count_is_refused_not_an_overflow():
+    """audit 9: duration / dt beyond the floats (1e308 s / 1e-6 s) is a one-line refusal
+    naming MAX_STEPS, not an OverflowError."""
+    from lti.errors import InputError
+    from lti.presets import LAYOUTS
+    from lti.road import Road
+    from lti.vehicle import HalfCar
+    from nonlinear.simulator import Case, simulate
+
+    s1 = LAYOUTS["S1"]
+    case = Case("S1", s1.front, s1.rear, Road.iso("A"), 10.0, vehicle=HalfCar())
+    with pytest.raises(InputError, match=r"needs 1\.0e\+314 steps .*beyond the float range "
+                                         "and MAX_STEPS"):
+        simulate([case], 1e308, dt=1e-6)

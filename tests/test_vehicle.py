@@ -113,3 +113,33 @@ def test_refusals_show_numpy_numbers_as_plain_numbers(value, shown):
     with pytest.raises(ValueError) as e:
         HalfCar(**{field: value})
     assert str(e.value).endswith(f"got {shown}") and "np." not in str(e.value)
+
+
+def _file(tmp_path, name, values):
+    path = tmp_path / name
+    path.write_text("[vehicle]\n" + "".join(f"{k} = {v!r}\n" for k, v in values.items()))
+    return str(path)
+
+
+def test_the_vehicle_line_says_the_rest_as_table_2_only_when_keys_were_left_out(tmp_path):
+    """audit 12 (issue 23, item 15): a file that gives every key, changing only body_mass,
+    does not get "(the rest as Table 2)"."""
+    from lti.app.cli.common import describe_vehicle
+
+    every = {**HalfCar().as_dict(), "body_mass": 850.0}
+    full = HalfCar.from_toml(_file(tmp_path, "full.toml", every))
+    part = HalfCar.from_toml(_file(tmp_path, "part.toml", {"body_mass": 850.0}))
+    assert full == part  # the same car; only what the files gave differs
+    assert full.given_keys == frozenset(every) and part.given_keys == {"body_mass"}
+    assert describe_vehicle(full, "full.toml") == \
+        "full.toml: body_mass 850 kg (every other key given, each equal to Table 2's)"
+    assert describe_vehicle(part, "part.toml") == "part.toml: body_mass 850 kg (the rest as " \
+                                                  "Table 2)"
+    table2 = HalfCar.from_toml(_file(tmp_path, "t2.toml", HalfCar().as_dict()))
+    assert "the rest" not in describe_vehicle(table2) and "our choice" not in \
+        describe_vehicle(table2)
+    assert "our choice" in describe_vehicle(HalfCar())  # the tyres: Table 2 gives none
+    # --kt gives the tyres: the keys left out stay left out
+    assert part.with_tire_stiffness(250e3).given_keys == {
+        "body_mass", "front_tire_stiffness", "rear_tire_stiffness"}
+    assert HalfCar().with_tire_stiffness(250e3).given_keys is None

@@ -60,7 +60,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from lti.errors import InputTypeError
+from lti.errors import InputTypeError, count_text
 
 from ..fluid_inerter import DEFAULT_VEPS
 from ..model import build_fluid_model
@@ -185,8 +185,9 @@ class SimPlan:
             The sentence, or "".
         """
         if self.steps > MAX_STEPS:
-            return (f"the request needs {self.steps} steps of dt = {self.dt:.4g} s per run "
-                    f"({self.burn_steps} of burn-in) > MAX_STEPS = {MAX_STEPS}")
+            return (f"the request needs {count_text(self.steps)} steps of dt = "
+                    f"{self.dt:.4g} s per run ({count_text(self.burn_steps)} of burn-in) > "
+                    f"MAX_STEPS = {MAX_STEPS}")
         if timed and self.seconds > MAX_SECONDS:
             return (f"the request is estimated at {self.seconds:.3g} s ({self.steps:.3g} steps x "
                     f"{self.runs} runs) > MAX_SECONDS = {MAX_SECONDS:g} s")

@@ -21,7 +21,7 @@ import numpy.typing as npt
 from scipy.stats import t as student
 
 from lti._validate import positive_finite
-from lti.errors import InputError, InputTypeError
+from lti.errors import InputError, InputTypeError, count_text
 
 from ..fluid_inerter import DEFAULT_VEPS
 from .batch import BatchRun
@@ -263,7 +263,7 @@ def free_response(case: Case, x0: npt.ArrayLike, t_end: float, dt: float,
     t_end, dt = positive_finite("t_end", t_end), positive_finite("dt", dt)
     steps = int(round(t_end / dt))
     if steps > MAX_STEPS:
-        raise InputError(f"t_end/dt = {steps} steps > MAX_STEPS = {MAX_STEPS}")
+        raise InputError(f"t_end/dt = {count_text(steps)} steps > MAX_STEPS = {MAX_STEPS}")
     x = np.asarray(x0, dtype=float).ravel()
     out = np.empty((steps + 1, x.size))
     out[0] = x

@@ -7,6 +7,7 @@ settings as keywords and validate them here, the same way for both.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from numbers import Integral
@@ -14,7 +15,7 @@ from numbers import Integral
 import numpy as np
 
 from lti._validate import nonnegative_finite, positive_finite, positive_int
-from lti.errors import InputError, InputTypeError
+from lti.errors import InputError, InputTypeError, count_text
 
 from ..fluid_inerter import DEFAULT_VEPS
 from .case import Case
@@ -239,6 +240,13 @@ def request(cases: list[Case], settings: SimSettings, cache: dict | None = None)
     if p_sub < 1 or abs(p_sub * (s.noise_dt or dt) - dt) > 1e-12 * dt:
         raise InputError(f"dt must be an integer multiple of noise_dt, got dt={dt!r}, "
                          f"noise_dt={s.noise_dt!r}")
+    if not all(math.isfinite(float(t) / float(dt)) for t in (s.duration, s.burn_in)):
+        from fractions import Fraction  # lazy: only for a request beyond the floats
+
+        n = round(Fraction(s.duration + s.burn_in) / Fraction(dt))  # exact, an int
+        raise InputError(f"the request needs {count_text(n)} steps of dt = {dt:.4g} s per "
+                         f"run (duration {s.duration:g} s, burn-in {s.burn_in:g} s), beyond "
+                         "the float range and MAX_STEPS")
     n_burn, n_run = int(round(s.burn_in / dt)), int(round(s.duration / dt))
     if n_run < s.batches:
         raise InputError(f"duration must hold at least {s.batches} steps of dt (batches = "

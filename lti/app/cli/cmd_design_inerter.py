@@ -46,7 +46,7 @@ from .common import (
 )
 from .parsing import constraints_of, parse_bounds, parse_objective, parse_range, split_list
 
-__all__ = ["add_parsers", "cmd_design_inerter", "HELP"]
+__all__ = ["add_parsers", "cmd_design_inerter", "HELP", "restart_plan", "restart_warnings"]
 
 HELP = "design the network and its fluid inerters (geometry, oil) together"
 #: Default simulated time of the check, s.
@@ -100,8 +100,10 @@ def add_parsers(sub) -> None:
     p.add_argument("--particles", type=COUNT, default=40, action=Once, help="swarm size")
     p.add_argument("--iterations", type=COUNT, default=200, action=Once,
                    help="PSO iterations")
-    p.add_argument("--restarts", type=COUNT, default=2, action=Once,
-                   help="independent runs from seeds seed, seed+1, ...; the best is kept")
+    p.add_argument("--restarts", type=COUNT, default=None, action=Once,
+                   help="exactly this many independent runs from seeds seed, seed+1, ...; "
+                        "the best is kept (default: runs until two agree within 0.1 %%, "
+                        "2 to 4, as optimize)")
     p.add_argument("--seed", type=SEED, default=0, action=Once,
                    help="seed of the first PSO run and of the simulated check's road")
     p.add_argument("--duration", default=str(CHECK_DURATION), action=Once,
@@ -196,13 +198,14 @@ def cmd_design_inerter(args) -> int:
     if args.front or args.rear:
         _, _, sf, sr = design_of(args)
         start = (sf, sr)
+    first, most = restart_plan(args)
     ni = len(net.inerters)
     n_coord = (2 * (len(net.names) - ni) + 2 * ni + 1
                + 4 * (2 * ni if args.separate_devices else ni))
 
     def announce(est):
         print(f"design-inerter: {args.particles} particles x {args.iterations} iterations x "
-              f"{args.restarts} restart(s): {est.describe()}; limit {est.limit:g} s",
+              f"{_runs_text(first, most)}: {est.describe()}; limit {est.limit:g} s",
               file=sys.stderr)
 
     d = design_inerter(name or net, conditions=where.conditions, loads=where.loads,
@@ -210,7 +213,7 @@ def cmd_design_inerter(args) -> int:
                        weights=weights, travel=args.travel, independent=args.independent,
                        f0=f0, grades=grades, device_bounds=db, bounds=bounds,
                        options=PSOOptions(args.particles, args.iterations), seed=args.seed,
-                       veps=DEFAULT_VEPS, start=start, restarts=args.restarts,
+                       veps=DEFAULT_VEPS, start=start, restarts=first, max_restarts=most,
                        shared=not args.separate_devices, force=args.force,
                        constraints=constraints_of(args, None),
                        progress=terminal_bar("design-inerter") or False,
@@ -222,6 +225,7 @@ def cmd_design_inerter(args) -> int:
                                travel=args.travel, independent=args.independent)
     lin = d.linearised
     oil = OIL_GRADES[d.grade]
+    warnings = restart_warnings(args, d)
     devices = []
     for k, key in enumerate(lin.devices):
         dev = d.devices[key]
@@ -244,6 +248,7 @@ def cmd_design_inerter(args) -> int:
                "oil": {"grade": d.grade, "rho": oil.rho, "mu": oil.mu,
                        "nu": oil.mu / oil.rho},
                "devices": devices, "J": d.J, "J_restarts": list(d.restarts),
+               "confirmed": bool(d.confirmed), "warnings": warnings,
                "network_at_bounds": list(d.network_at_bounds),
                "static": static_json(static_response(d.problem.loads[0].vehicle,
                                                      *d.problem.split(x))),
@@ -266,7 +271,7 @@ def cmd_design_inerter(args) -> int:
                                    coil_length=db.helix_length_max,
                                    separate_devices=bool(args.separate_devices),
                                    particles=args.particles, iterations=args.iterations,
-                                   restarts=args.restarts, seed=args.seed,
+                                   restarts=first, max_restarts=most, seed=args.seed,
                                    duration=duration,
                                    **({"problem": d.problem.describe()} if profile else {}))}
         if profile:
@@ -278,6 +283,35 @@ def cmd_design_inerter(args) -> int:
         return 0
     _print(args, net, d, devices, oil, n_coord, check, db, isinstance(weights, Weights))
     return 0
+
+
+def restart_plan(args) -> tuple[int, int]:
+    """``(restarts, max_restarts)``: exactly ``--restarts N`` runs, or without it the rule
+    of ``optimize`` and the catalogue (:func:`lti.swarm.run_plan`: until two runs agree)."""
+    from lti.swarm import run_plan  # lazy: as the rest of the search
+
+    return run_plan() if args.restarts is None else (args.restarts, args.restarts)
+
+
+def _runs_text(first: int, most: int) -> str:
+    return (f"{first} restart(s)" if first == most
+            else f"{first} to {most} restarts (until two agree)")
+
+
+def restart_warnings(args, d) -> list[str]:
+    """What keeps the design from being a confirmed optimum (as ``optimize`` says it)."""
+    from lti.swarm import AGREE  # lazy: as above
+
+    js = d.restarts
+    if d.confirmed or d.result.evaluations <= 1:
+        return []
+    if len(js) == 1:
+        return [f"one run only (--restarts {args.restarts}): no second run confirms that "
+                f"J = {d.J:.6g} is the optimum; without --restarts, runs are made until "
+                "two agree"]
+    return [f"the {len(js)} runs disagree (J from {min(js):.6g} to {max(js):.6g}; no two "
+            f"within {100 * AGREE:g} %): the best found may not be the optimum; add "
+            "--restarts or --iterations"]
 
 
 #: What the device table's columns mean (printed under it).
@@ -333,9 +367,9 @@ def _print(args, net, d, devices, oil, n_coord, check, db, eq24: bool) -> None:
     print("\n".join(vehicle_lines(args, d.problem.loads)))
     family = ("a device geometry per axle" if args.separate_devices
               else "one device geometry for both axles, each with its own tube length")
-    print(f"PSO: {args.particles} particles x {args.iterations} iterations x {args.restarts} "
-          f"restart(s) from seed {args.seed} over {n_coord} coordinates (network values, "
-          f"{family}, oil); J of the statistical linearisation")
+    print(f"PSO: {args.particles} particles x {args.iterations} iterations x "
+          f"{len(d.restarts)} run(s) from seed {args.seed} over {n_coord} coordinates "
+          f"(network values, {family}, oil); J of the statistical linearisation")
     print(f"oil {d.grade}: rho = {oil.rho:g} kg/m^3, nu = {oil.mu / oil.rho * 1e6:g} mm^2/s, "
           f"mu = {oil.mu:.4g} Pa s at 40 degC")
     print(f"{'device':<9}{'bore':>7}{'rod':>7}{'tube':>7}{'helix R':>9}{'tube l':>9}"
@@ -386,6 +420,8 @@ def _print(args, net, d, devices, oil, n_coord, check, db, eq24: bool) -> None:
           + (f"  (restarts: {', '.join(f'{j:.4f}' for j in d.restarts)}"
              + ("; some runs got stuck: keep the best, or add restarts)"
                 if spread > 1e-3 * d.J else ")") if len(d.restarts) > 1 else ""))
+    for text in restart_warnings(args, d):
+        print(f"warning: {text}")
     if check is None:
         return
     print(f"simulated check{' (the first case of the profile)' if profile else ''}: "

@@ -318,17 +318,26 @@ def vehicles_of(args) -> list[HalfCar]:
 
 def describe_vehicle(vehicle: HalfCar, name: str = "") -> str:
     """``"Table 2 car (tyres 200 kN/m)"`` or ``"laden.toml: body_mass 850 kg (the rest as
-    Table 2)"``: which car, and the values that differ from Table 2 (all of them, and no
-    "rest", when every value differs)."""
+    Table 2)"``: which car, and the values that differ from Table 2; "the rest as Table 2"
+    only when keys were left out (:attr:`lti.vehicle.HalfCar.given_keys`), else the file's
+    other values are said to equal Table 2's."""
     from lti.vehicle import VEHICLE_RANGE  # lazy: light
 
     changed = vehicle.changes()
     where = f"{name}: " if name else ""
+    given = vehicle.given_keys or frozenset()
+    every = given >= set(vehicle.as_dict())
     if not changed:
         kt = vehicle.front_tire_stiffness
-        return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m, our choice: Table 2 gives none)"
+        if every:
+            return f"{where}every key given, each equal to Table 2's (tyres {kt / 1e3:g} kN/m)"
+        tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
+                 else ", our choice: Table 2 gives none")
+        return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
     parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
-    rest = "" if len(changed) == len(vehicle.as_dict()) else " (the rest as Table 2)"
+    rest = ("" if len(changed) == len(vehicle.as_dict()) else
+            " (every other key given, each equal to Table 2's)" if every else
+            " (the rest as Table 2)")
     return f"{where}" + ", ".join(parts) + rest
 
 

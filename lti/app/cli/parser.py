@@ -50,7 +50,8 @@ from .common import (
 )
 from .event_spec import EVENT_HELP
 
-__all__ = ["main", "build_parser", "COMMANDS", "Terminated"]
+__all__ = ["main", "build_parser", "COMMANDS", "Terminated", "error_line", "with_options",
+           "OPTION_WORDS"]
 
 #: command -> (module in lti.app, function, one-line help)
 COMMANDS = {
@@ -200,7 +201,7 @@ def _sweep(sub) -> None:
     s.add_argument("--roads", default="A,B,C", action=Once, help="ISO 8608 grades, e.g. A,B,C")
     s.add_argument("--speeds", default="5:40:5", action=Once,
                    help="start:stop:step (stop included) or a list, m/s or with a unit, "
-                        "e.g. 30km/h:120km/h:10km/h")
+                        "e.g. 30km/h:120km/h:10km/h (a range in one unit)")
     add_road_args(s, grade=False)
     s.add_argument("--point", type=float, default=None, action=Once,
                    help="body point for point_acc_wk, m ahead of the CG")
@@ -405,7 +406,8 @@ def _report_bug(e: BaseException, debug: bool) -> int:
     return 1
 
 
-#: Longest run of non-blank characters printed in an error line: an echoed value beyond
+#: Longest run of non-blank characters other than digits printed in an error line (a
+#: number is never cut; :func:`lti.errors.count_text`): an echoed value beyond
 #: it (a 100,000-character name) has its middle cut out; the project's own text (a list of
 #: the outputs, however long) is words and is never cut.
 MAX_WORD = 120
@@ -415,23 +417,49 @@ MAX_MESSAGE = 4000
 _NUMPY_REPR = r"\bnp\.(?:float|int|uint|bool|complex|str)\w*\(([^()]*)\)"
 
 
+#: Per command, what the cores tell a too long event run to change
+#: (:data:`lti.transient.SHORTEN`), in the command's options.
+_EVENT_OPTIONS = "raise --event-speed (default: --speed) or shorten the event (--event)"
+OPTION_WORDS = {"event": "raise --speed, shorten --duration or the event (--event)",
+                "check": _EVENT_OPTIONS, "optimize": _EVENT_OPTIONS,
+                "catalogue": _EVENT_OPTIONS}
+
+
+def with_options(message: str, command: str | None) -> str:
+    """``message`` with the cores' words for what to change put as ``command``'s options
+    (:data:`OPTION_WORDS`)."""
+    if command not in OPTION_WORDS:
+        return message
+    from lti.transient import SHORTEN  # lazy: only for an error
+
+    return message.replace(SHORTEN, OPTION_WORDS[command])
+
+
 def _cut(text: str, keep: int) -> str:
-    """``text`` with its middle cut out beyond ``keep`` characters (and the count said)."""
+    """``text`` with its middle cut out beyond ``keep`` characters (and the count said),
+    never inside a run of digits: a number is left out whole or kept whole."""
     if len(text) <= keep:
         return text
     half = keep // 2
-    return f"{text[:half]} [... {len(text) - 2 * half} characters left out ...] {text[-half:]}"
+    head, tail = half, len(text) - half
+    while 0 < head < len(text) and text[head - 1].isdigit() and text[head].isdigit():
+        head -= 1
+    while 0 < tail < len(text) and text[tail - 1].isdigit() and text[tail].isdigit():
+        tail += 1
+    return f"{text[:head]} [... {tail - head} characters left out ...] {text[tail:]}"
 
 
 def error_line(message: str) -> str:
     """The one line printed for ``message``: a single line, numpy reprs as plain numbers,
-    an echoed value beyond :data:`MAX_WORD` characters cut in its middle (and the whole
-    beyond :data:`MAX_MESSAGE`)."""
+    an echoed run of more than :data:`MAX_WORD` non-blank characters other than digits cut
+    in its middle (and the whole beyond :data:`MAX_MESSAGE`); a number is never cut in
+    half (the cores write long counts as ``5.0e+302``, :func:`lti.errors.count_text`)."""
     import re  # lazy: only for an error
 
     message = " ".join(message.splitlines())
     message = re.sub(_NUMPY_REPR, r"\1", message)
-    message = re.sub(rf"\S{{{MAX_WORD + 1},}}", lambda m: _cut(m.group(), MAX_WORD), message)
+    message = re.sub(rf"[^\s\d]{{{MAX_WORD + 1},}}", lambda m: _cut(m.group(), MAX_WORD),
+                     message)
     return _cut(message, MAX_MESSAGE)
 
 
@@ -454,7 +482,7 @@ def _dispatch(args, debug: bool) -> int:
     except InputError as e:  # bad input, no stationary RMS ... (lti.errors)
         if debug:
             traceback.print_exception(e)
-        _error(str(e))
+        _error(with_options(str(e), getattr(args, "command", None)))
         return 2
     except RuntimeWarning as e:
         print(f"halfcar: error: numerical failure ({e}): check the magnitudes of the "

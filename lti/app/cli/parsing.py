@@ -19,7 +19,7 @@ from lti.fitness import OBJECTIVES, Weights, weights_mapping
 __all__ = ["split_list", "parse_number", "parse_values", "parse_speeds", "parse_objective",
            "parse_objectives", "parse_bounds", "parse_range", "parse_travel_limit",
            "parse_fluid", "parse_limit", "parse_axle_range", "constraints_of", "parse_profile",
-           "parse_shares", "speeds_unit", "MAX_ECHO"]
+           "parse_shares", "speeds_unit", "one_unit", "MAX_ECHO"]
 
 #: Longest piece of user text echoed in an error message.
 MAX_ECHO = 60
@@ -91,7 +91,9 @@ def parse_speeds(text: str, max_count: int | None = None) -> list[float]:
     """``"5:40:5"`` (start:stop:step, stop included) or ``"5,10,20"`` -> speeds, m/s.
 
     Each number may carry a unit of speed (``30km/h:120km/h:10km/h``, ``20mph,30mph``;
-    :mod:`.units`), as ``--speed`` does; a bare number is in m/s.
+    :mod:`.units`), as ``--speed`` does; a bare number is in m/s.  A range gives its start,
+    stop and step in one unit, or all three as bare numbers (``30km/h:120:10`` is refused:
+    :func:`one_unit`); every speed lies in :data:`lti.road.SPEED_RANGE`.
     """
     from lti.sweep import MAX_SWEEP_ROWS  # lazy: only `sweep` parses speeds
 
@@ -104,17 +106,68 @@ def parse_speeds(text: str, max_count: int | None = None) -> list[float]:
                              f"(m/s, or with a unit: 30km/h:120km/h:10km/h), got "
                              f"{_echo(text)}")
         lo, hi, step = (parse_number(p, "--speeds", "speed") for p in parts)
+        one_unit(parts, "--speeds", "speed", ("start", "stop", "step"))
         if not (step > 0 and hi >= lo > 0):
             raise InputError(f"--speeds {_echo(text)}: need start > 0, stop >= start and "
                              "step > 0")
+        _speeds_in_range([(parts[0], lo), (parts[1], hi)])
         n = int(np.floor((hi - lo) / step + 1e-9)) + 1
         if n > max_count:
             raise InputError(f"--speeds {_echo(text)} gives {n} speeds; at most {max_count}")
         return [lo + i * step for i in range(n)]
-    out = [parse_number(x, "--speeds", "speed") for x in split_list(text, "--speeds")]
+    items = split_list(text, "--speeds")
+    out = [parse_number(x, "--speeds", "speed") for x in items]
     if min(out) <= 0:
         raise InputError(f"--speeds: speeds must be positive (m/s), got {_echo(text)}")
+    _speeds_in_range(list(zip(items, out)))
     return out
+
+
+def _speeds_in_range(speeds) -> None:
+    """Refuse a ``(text, m/s)`` speed outside :data:`lti.road.SPEED_RANGE`, naming
+    ``--speeds``."""
+    from lti.road import SPEED_RANGE  # lazy: light
+
+    for given, u in speeds:
+        if not SPEED_RANGE[0] <= u <= SPEED_RANGE[1]:
+            raise InputError(f"--speeds: a speed must lie between {SPEED_RANGE[0]:g} and "
+                             f"{SPEED_RANGE[1]:g} m/s, got {_echo(given.strip())}"
+                             + ("" if f"{u:g}" == given.strip() else f" ({u:g} m/s)"))
+
+
+def one_unit(parts, option: str, quantity: str, names=("lo", "hi")) -> None:
+    """Refuse a range whose numbers mix units: ``30km/h:120:10`` would read 120 and 10 as
+    m/s, a trap; give them all in one unit or all as bare SI numbers.
+
+    Parameters
+    ----------
+    parts : sequence of str
+        The range's numbers as typed (each already parsed, so valid).
+    option : str
+        The option, for the message.
+    quantity : str
+        The :mod:`.units` quantity of the numbers.
+    names : sequence of str
+        What the numbers are (``start, stop, step``), for the message.
+
+    Raises
+    ------
+    lti.errors.InputError
+        One line naming ``option``, the rule and the value.
+    """
+    from .units import UNITS, canonical_unit, split_unit  # lazy: light
+
+    typed = [(p, split_unit(p)) for p in parts]
+    # a bare 0 is 0 in every unit: it mixes nothing
+    units = {canonical_unit(unit, quantity) for _, (num, unit) in typed
+             if unit or float(num) != 0}
+    if len(units) <= 1:
+        return
+    si = next(iter(UNITS[quantity]))
+    raise InputError(f"{option} {_echo(':'.join(p.strip() for p in parts))}: give "
+                     f"{', '.join(names[:-1])} and {names[-1]} in one unit, or "
+                     f"{'both' if len(names) == 2 else 'all'} as bare numbers in {si} (a bare "
+                     f"number is in {si}, whatever unit the others have)")
 
 
 def speeds_unit(text: str) -> tuple[str, float]:
@@ -150,9 +203,24 @@ def parse_objective(text: str, point: float | None = None, option: str = "--obje
     try:
         if set(weights) <= {"w1", "w2", "w3", "w4"}:
             return Weights(**weights).as_mapping()
-        return weights_mapping(weights, point)
+        out = weights_mapping(weights, point)
     except ValueError as e:
         raise InputError(f"{option}: {e}") from None
+    _no_road_free_weight(out, option)
+    return out
+
+
+def _no_road_free_weight(weights: dict, option: str) -> None:
+    """Refuse a weight on a static or modal output (it does not depend on the road, so it
+    cannot enter J), naming ``option``, as :class:`lti.problem.DesignProblem` would
+    without it."""
+    from lti import outputs  # lazy: light
+
+    name = next((n for n in weights if outputs.REGISTRY[n].kind in ("static", "modal")), None)
+    if name is not None:
+        raise InputError(f"{option}: {name} is a {outputs.REGISTRY[name].kind} output (it "
+                         "does not depend on the road): it can be a constraint (--limit) or "
+                         "an objective of a Pareto front, not a weight of J")
 
 
 def parse_objectives(text: str, point: float | None = None) -> tuple[str, ...]:
@@ -178,6 +246,8 @@ def parse_bounds(text: str, option: str = "--bounds") -> dict[str, tuple[float, 
         q = element_quantity(name)
         out[name] = (parse_number(lo, f"{option} {name}", q),
                      parse_number(hi, f"{option} {name}", q))
+        if q is not None:
+            one_unit((lo, hi), f"{option} {name}", q)
     return out
 
 
@@ -188,6 +258,8 @@ def parse_range(text: str, option: str, quantity: str | None = None) -> tuple[fl
     if not sep:
         raise InputError(f"{option}: expected lo:hi, got {_echo(text)}")
     a, b = parse_number(lo, option, quantity), parse_number(hi, option, quantity)
+    if quantity is not None:
+        one_unit((lo, hi), option, quantity)
     if not 0 < a <= b:
         raise InputError(f"{option}: need 0 < lo <= hi, got {_echo(text)}")
     return a, b
