@@ -157,8 +157,9 @@ class HalfCar:
         """The fields a file or mapping gave, or None for a car built otherwise.
 
         :meth:`from_mapping` and :meth:`from_toml` record them (the others are Table 2's
-        defaults); :meth:`with_tire_stiffness` adds the tyres.  What a report needs to say whether a value equal to Table 2's was given or left
-        out; it takes no part in equality (two cars with the same values are equal).
+        defaults); :meth:`with_tire_stiffness` adds the tyres.  What a report needs to say
+        whether a value equal to Table 2's was given or left out; it takes no part in
+        equality (two cars with the same values are equal).
 
         Examples
         --------
