@@ -53,17 +53,33 @@ eigenvalue is shared by its mass-weighted displacement the same way.
 
 The body modes
 --------------
-The *bounce mode* is the oscillatory mode with the largest bounce share, provided that
-share is at least :data:`BODY_MODE_SHARE` of the largest bounce share of any mode, real
-ones included; the *pitch mode* likewise.  It is usually the mode labelled ``bounce``; in
-an inerter-heavy strut it may be one labelled ``internal`` (the inerters hold most of its
-kinetic energy, but the body moves in it more than in any other mode) and it may be the
-same mode as the pitch mode (a coupled bounce-pitch mode).  When no oscillatory mode
-qualifies, the body's bounce does not oscillate (an overdamped body, whose bounce share
-lies in real modes): the bounce mode is *absent*, its damping ratio is taken as 1 and its
-frequency as 0.  :func:`body_modes_batch` computes them for a batch of designs; they are
-the outputs ``bounce_frequency``, ``pitch_frequency`` (Hz), ``bounce_damping_ratio`` and
-``pitch_damping_ratio`` of :mod:`lti.outputs`.
+The body can ring in more than one mode: in an inerter-heavy strut a lightly damped mode
+may hold most of its kinetic energy in the inerters and still move the body, while a
+better-damped one holds the body's largest share.  So the body's modes are found by a rule
+that cannot miss such a mode.  A mode *involves* the body's bounce when it oscillates and
+bounce holds at least :data:`BODY_MODE_SHARE` (20 %) of its kinetic energy, or when it is
+the oscillatory mode in which the body bounces most (its bounce share at least
+:data:`BODY_DOMINANT_SHARE` of the largest bounce share of any mode, real ones included).
+The *bounce mode* is the least damped of the modes that involve bounce (the lower
+frequency on a tie); its damping ratio and frequency are ``bounce_damping_ratio`` and
+``bounce_frequency``.  The *pitch mode* likewise.
+
+Why 20 %: a mode's kinetic energy is shared by five groups (:data:`MODE_KINDS`); a degree
+of freedom that holds at least 1/5 holds at least its share of an even split, so it moves
+visibly in that mode.  The wheel hops hold 1-3 % of their kinetic energy in bounce or
+pitch and the inerters' own modes (S2's 0.17 Hz) under 1 %, so they never count; the
+audit's ringing modes hold 22-24 % (S3b's 0.552 Hz, zeta 0.043: bounce 22 %; issue 23
+item 6's 0.683 Hz, zeta 0.032: pitch 24 %) and do.
+
+The bounce mode can be labelled ``internal`` (the inerters hold most of its kinetic
+energy, yet the body bounces in it) or ``pitch`` (a coupled mode in which pitch holds a
+larger share than bounce), and it can be the same mode as the pitch mode.  When no mode
+involves bounce, the body's bounce does not oscillate (an overdamped body, whose bounce
+share lies in real modes): the bounce mode is *absent*, its damping ratio is taken as 1
+and its frequency as 0.  :meth:`Modes.body_candidates` lists the modes that involve a
+degree of freedom; :func:`body_modes_batch` computes the body modes for a batch of
+designs; they are the outputs ``bounce_frequency``, ``pitch_frequency`` (Hz),
+``bounce_damping_ratio`` and ``pitch_damping_ratio`` of :mod:`lti.outputs`.
 """
 
 from __future__ import annotations
@@ -81,15 +97,18 @@ from .norm import design_arrays
 from .vehicle import N_COORDS, HalfCar
 
 __all__ = ["Modes", "BodyModes", "modes", "modes_batch", "body_modes_batch", "MODE_KINDS",
-           "BODY_DOFS", "BODY_MODE_SHARE"]
+           "BODY_DOFS", "BODY_MODE_SHARE", "BODY_DOMINANT_SHARE"]
 
 #: Mode labels: the four vehicle coordinates, then the struts' inerters and internal nodes.
 MODE_KINDS = ("bounce", "pitch", "wheel_front", "wheel_rear", "internal")
 #: The body's degrees of freedom, whose modes are outputs (in this order).
 BODY_DOFS = ("bounce", "pitch")
-#: An oscillatory mode is the body's bounce (pitch) mode only if its bounce (pitch) share is
-#: at least this fraction of the largest bounce (pitch) share of any mode.
-BODY_MODE_SHARE = 0.5
+#: An oscillatory mode involves the body's bounce (pitch) when bounce (pitch) holds at least
+#: this share of its kinetic energy: 1/5, an even split over the five groups of MODE_KINDS.
+BODY_MODE_SHARE = 0.2
+#: The oscillatory mode with the largest bounce (pitch) share also involves it when that
+#: share is at least this fraction of the largest bounce (pitch) share of any mode.
+BODY_DOMINANT_SHARE = 0.5
 #: |lambda| relative to the largest below which an eigenvalue is taken as exactly 0 (the
 #: rounding noise of a rigid drift, which would otherwise read as zeta = +-1).
 ZERO_TOL = 1e-12
@@ -172,6 +191,8 @@ class Modes:
     def body_mode(self, dof: str) -> int | None:
         """Index of the body's bounce or pitch mode (module docstring), or None.
 
+        The least damped of :meth:`body_candidates`.
+
         Parameters
         ----------
         dof : {"bounce", "pitch"}
@@ -181,19 +202,43 @@ class Modes:
         -------
         int or None
             Index into the mode arrays; None when the body's motion in ``dof`` does not
-            oscillate (no oscillatory mode holds at least :data:`BODY_MODE_SHARE` of the
-            largest share of it).
+            oscillate (no mode involves it).
 
         Raises
         ------
         ValueError
             If ``dof`` is not one of :data:`BODY_DOFS`.
         """
+        j, found, _ = self._body(dof)
+        return int(j[0]) if found[0] else None
+
+    def body_candidates(self, dof: str) -> np.ndarray:
+        """Indices of the modes that involve the body's ``dof`` (module docstring).
+
+        Parameters
+        ----------
+        dof : {"bounce", "pitch"}
+            The body's degree of freedom.
+
+        Returns
+        -------
+        ndarray of int
+            Indices into the mode arrays, in order of natural frequency: the oscillatory
+            modes in which ``dof`` holds at least :data:`BODY_MODE_SHARE` of the kinetic
+            energy, and the one in which it holds the most (:data:`BODY_DOMINANT_SHARE`).
+
+        Raises
+        ------
+        ValueError
+            If ``dof`` is not one of :data:`BODY_DOFS`.
+        """
+        return np.flatnonzero(self._body(dof)[2][0])
+
+    def _body(self, dof: str):
         if dof not in BODY_DOFS:
             raise InputError(f"dof must be one of {', '.join(BODY_DOFS)}, got {dof!r}")
-        j, found = _body_mode(self.eigenvalue[None], self.shares[None],
-                              np.ones((1, len(self)), bool), MODE_KINDS.index(dof))
-        return int(j[0]) if found[0] else None
+        return _body_mode(self.eigenvalue[None], self.shares[None],
+                          np.ones((1, len(self)), bool), MODE_KINDS.index(dof))
 
 
 @dataclass(frozen=True)
@@ -330,14 +375,21 @@ def _zeta(lam: np.ndarray) -> np.ndarray:
 
 
 def _body_mode(lam: np.ndarray, shares: np.ndarray, seen: np.ndarray,
-               col: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(index, found)`` (k,) of the body mode of share column ``col`` (module docstring)."""
+               col: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(index, found, involved)`` (k,), (k,), (k, n) of the body mode of share column
+    ``col``: the least damped of the modes that involve it (module docstring)."""
     s = np.where(seen, shares[..., col], -np.inf)
     best = s.max(axis=-1)
-    cand = np.where(seen & (lam.imag > 0), s, -np.inf)
-    j = np.argmax(cand, axis=-1)
-    cj = np.take_along_axis(cand, j[..., None], axis=-1)[..., 0]
-    return j, (cj > 0) & (cj >= BODY_MODE_SHARE * best)
+    osc = seen & (lam.imag > 0)
+    cand = np.where(osc, s, -np.inf)
+    dom = np.argmax(cand, axis=-1)
+    cd = np.take_along_axis(cand, dom[..., None], axis=-1)[..., 0]
+    involved = osc & (s >= BODY_MODE_SHARE)
+    rows = np.arange(involved.shape[0])
+    involved[rows, dom] |= (cd > 0) & (cd >= BODY_DOMINANT_SHARE * best)
+    zeta = np.where(involved, _zeta(lam), np.inf)
+    j = np.lexsort((np.abs(lam), zeta), axis=-1)[..., 0]  # least damped, then lowest omega
+    return j, involved.any(axis=-1), involved
 
 
 def _kinds(shares: np.ndarray) -> tuple[str, ...]:
@@ -459,7 +511,9 @@ def body_modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.A
     >>> b = body_modes_batch(HalfCar(), s1.network, s1.front.vector, s1.network,
     ...                      s1.rear.vector)
     >>> np.round(b.frequency, 3), np.round(b.zeta, 2)  # bounce, pitch: Hz, damping ratio
-    (array([[0.63 , 0.718]]), array([[0.39, 0.28]]))
+    (array([[0.718, 0.718]]), array([[0.28, 0.28]]))
+    >>> b.share.round(2)  # S1's 0.718 Hz mode: 29 % bounce, 35 % pitch (one mode, both)
+    array([[0.29, 0.35]])
     """
     parts = list(_groups(vehicle, front, front_params, rear, rear_params))
     n = sum(len(p[0]) for p in parts)
@@ -468,7 +522,7 @@ def body_modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.A
     for idx, lam, shares, seen in parts:
         for c, dof in enumerate(BODY_DOFS):
             col = MODE_KINDS.index(dof)
-            j, ok = _body_mode(lam, shares, seen, col)
+            j, ok, _ = _body_mode(lam, shares, seen, col)
             lj = np.take_along_axis(lam, j[:, None], axis=1)[:, 0]
             sj = np.take_along_axis(shares[..., col], j[:, None], axis=1)[:, 0]
             omega[idx, c] = np.where(ok, np.abs(lj), 0.0)

@@ -23,9 +23,10 @@ list of output names written elsewhere).  An output is one of seven kinds:
     (:mod:`lti.static`).  These are computed by :func:`static_values`, not by
     :func:`derive`.
 ``modal``
-    The body's bounce and pitch mode (:mod:`lti.modes`): their natural frequencies (Hz)
-    and damping ratios, from the eigenvalues of the design's model, like the static kind
-    independent of the road (computed by :func:`modal_values`).
+    The body's bounce and pitch mode (:mod:`lti.modes`: for each, the least damped mode
+    in which that motion holds at least 20 % of the kinetic energy): their natural
+    frequencies (Hz) and damping ratios, from the eigenvalues of the design's model, like
+    the static kind independent of the road (computed by :func:`modal_values`).
 ``event``
     A metric of the response to discrete road events (a bump, a pothole, a kerb:
     :mod:`lti.events`), by the exact transient of :mod:`lti.transient` and the metrics of
@@ -280,16 +281,20 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "rear springs-only ride-frequency estimate sqrt(k_ride/m_corner)/2pi, Hz (not a "
            "mode: see bounce_frequency)", compute=_static_hz(1), short="ride Hz r"),
     Output("bounce_frequency", "Hz", "modal",
-           "natural frequency of the body's bounce mode, Hz (0: the bounce does not "
+           "natural frequency of the body's bounce mode, the least damped mode with at "
+           "least 20 % of its kinetic energy in bounce, Hz (0: the bounce does not "
            "oscillate; lti.modes)", compute=_modal("frequency", 0), short="bounce Hz"),
     Output("pitch_frequency", "Hz", "modal",
-           "natural frequency of the body's pitch mode, Hz (0: the pitch does not "
+           "natural frequency of the body's pitch mode, the least damped mode with at "
+           "least 20 % of its kinetic energy in pitch, Hz (0: the pitch does not "
            "oscillate; lti.modes)", compute=_modal("frequency", 1), short="pitch Hz"),
     Output("bounce_damping_ratio", "-", "modal",
-           "damping ratio of the body's bounce mode (1: the bounce does not oscillate)",
+           "the smallest damping ratio of the modes with at least 20 % of their kinetic "
+           "energy in bounce (1: the bounce does not oscillate; lti.modes)",
            compute=_modal("zeta", 0), short="bounce zeta"),
     Output("pitch_damping_ratio", "-", "modal",
-           "damping ratio of the body's pitch mode (1: the pitch does not oscillate)",
+           "the smallest damping ratio of the modes with at least 20 % of their kinetic "
+           "energy in pitch (1: the pitch does not oscillate; lti.modes)",
            compute=_modal("zeta", 1), short="pitch zeta"),
     _event("event_body_acc_peak", "m/s^2", "peak body acceleration over the road events",
            _ev_peak("body_acc")),

@@ -397,7 +397,9 @@ def test_check_labels_the_springs_only_estimate_and_reports_hz(capsys):
     assert "springs-only ride frequency 0.808 Hz" in out
     assert "constraint ride_frequency_front >= 0.9 Hz: NOT MET (the design has 0.80786 Hz)" in out
     assert "ride_omega" not in out and "5.65487" not in out  # not 2 pi 0.9 rad/s
-    assert "body modes: bounce 0.63 Hz, zeta 0.39" in out  # below the estimate: the inerter
+    # below the estimate: the inerter; bounce and pitch share the less damped body mode
+    assert "body modes: bounce and pitch are one mode, 0.718 Hz, zeta 0.28" in out
+    assert "bounce 0.63 Hz, zeta 0.39 (body: bounce 32 %, pitch 25 %)" in out
 
 
 CATALOGUE_BEST = ("k1 | (b - (c1 | (k2 - c2)))",
@@ -462,3 +464,98 @@ def test_body_mode_constraint_on_the_command_line(capsys):
     code, out, _ = run_cli(capsys, "check", "--layout", "S3b", "--front", front, "--rear", rear,
                            "--limit", "bounce_damping_ratio>=0.2", "--json")
     assert code == 0 and json.loads(out)["body_modes"]["bounce"]["damping_ratio"] >= 0.2
+
+
+def _light_args():
+    net, f, r = LIGHT
+    front = ",".join(f"{n}={v}" for n, v in zip(("k1", "b", "k2", "c"), f))
+    rear = ",".join(f"{n}={v}" for n, v in zip(("k1", "b", "k2", "c"), r))
+    return ("--layout", net, "--front", front, "--rear", rear)
+
+
+def test_pitch_damping_limit_catches_the_ringing_pitch(capsys):
+    """Audit finding 1: item 6's design met pitch_damping_ratio >= 0.2 with 0.34017 (the
+    1.79 Hz mode, the largest pitch share), though its 0.683 Hz mode holds 24 % in pitch at
+    zeta 0.032 (tests/test_modes.py, on the hand-built model)."""
+    from conftest import run_cli
+
+    code, out, _ = run_cli(capsys, "check", *_light_args(), "--limit",
+                           "pitch_damping_ratio>=0.2")
+    assert code == 1 and "constraint pitch_damping_ratio >= 0.2: NOT MET (the design has " \
+        "0.032028)" in out
+
+
+def test_the_modes_line_and_the_body_modes_agree(capsys):
+    """Audit finding 3: a body mode labelled otherwise on the modes: line says why, and one
+    mode that is both body modes is said to be one; the JSON names the same modes."""
+    import json
+
+    from conftest import run_cli
+
+    code, out, _ = run_cli(capsys, "check", *_light_args())
+    modes_line = next(x for x in out.splitlines() if x.startswith("modes: "))
+    body_line = next(x for x in out.splitlines() if x.startswith("body modes: "))
+    assert "internal 0.587 Hz, zeta 0.015 (body: bounce 28 %, pitch 17 %)" in modes_line
+    assert "internal 0.683 Hz, zeta 0.032 (body: bounce 17 %, pitch 24 %)" in modes_line
+    assert "wheel_rear 11 Hz, zeta 0.23;" in modes_line  # no body shares on a wheel hop
+    assert ("bounce 0.587 Hz, zeta 0.015 (bounce 28 %; labelled internal above: the "
+            "inerters hold 55 %)") in body_line
+    assert ("pitch 0.683 Hz, zeta 0.032 (pitch 24 %; labelled internal above: the inerters "
+            "hold 59 %)") in body_line
+    assert "at least 20 % of the kinetic energy" in body_line
+    code, out, _ = run_cli(capsys, "check", "--layout", "S0")
+    body_line = next(x for x in out.splitlines() if x.startswith("body modes: "))
+    assert body_line.startswith("body modes: bounce and pitch are one mode, 1.32 Hz, zeta "
+                                "0.34 (bounce 40 %, pitch 59 %; labelled pitch above")
+    for args in (_light_args(), ("--layout", "S3b"), ("--layout", "S0")):
+        code, out, _ = run_cli(capsys, "check", *args, "--json")
+        d = json.loads(out)
+        for dof, b in d["body_modes"].items():
+            mode = d["modes"][b["mode"]]
+            assert b["kind"] == mode["kind"] and b["frequency"] == mode["frequency"]
+            assert b["damping_ratio"] == min(d["modes"][i]["damping_ratio"]
+                                             for i in b["candidates"])
+            assert all(d["modes"][i]["shares"][dof] >= 0.2 for i in b["candidates"])
+    s3b = json.loads(run_cli(capsys, "check", "--layout", "S3b", "--json")[1])["body_modes"]
+    assert s3b["bounce"]["frequency"] == pytest.approx(0.552, abs=5e-4)
+    assert s3b["bounce"]["kind"] == "internal" and s3b["bounce"]["mode"] != s3b["pitch"]["mode"]
+
+
+def test_optimize_warns_beyond_the_linear_range(capsys):
+    """Audit finding 4: optimize on road H at 40 m/s reported 0.5 m of RMS travel without a
+    word; its warnings (text and JSON) now carry check's range rule."""
+    import json
+
+    from conftest import run_cli
+
+    quick = ("--layout", "S1", "--particles", "6", "--iterations", "3", "--restarts", "1")
+    code, out, _ = run_cli(capsys, "optimize", *quick, "--road", "H", "--speed", "40",
+                           "--json")
+    d = json.loads(out)
+    beyond = [w for w in d["warnings"] if "beyond the linear model's range" in w]
+    assert code == 0 and len(beyond) == 4  # tyre-load ratio and travel, each axle
+    assert any(w.startswith("front RMS travel ") for w in beyond)
+    assert d["rms"]["travel_front"] > d["static"]["front"]["sag"] / 3
+    code, out, _ = run_cli(capsys, "optimize", *quick, "--road", "H", "--speed", "40")
+    assert out.count("beyond the linear model's range") == 4 and "halfcar simulate" in out
+    code, out, _ = run_cli(capsys, "optimize", *quick, "--json")
+    assert not any("beyond" in w for w in json.loads(out)["warnings"])  # A at 10 m/s
+
+
+def test_range_warnings_of_derives_the_tyre_load_ratio():
+    """The one rule, from raw RMS values: the ratio is the RMS tyre load over the static
+    wheel load (Table 2 front: 4017.224125 N, tests above), the lift-off Phi(-1/ratio)."""
+    from lti.assessment import TIRE_LOAD_RATIO_MAX, range_warnings_of
+
+    v = HalfCar()
+    ok = {"travel_front": 0.01, "travel_rear": 0.01, "tire_load_front": 1000.0,
+          "tire_load_rear": 1000.0}
+    assert range_warnings_of(v, ok, [0.3, 0.3]) == []
+    bad = {**ok, "tire_load_front": 0.5 * 4017.224125, "travel_rear": 0.11}
+    w1, w2 = range_warnings_of(v, bad, [0.3, 0.3], "H@40", " on H at 40 m/s")
+    assert (w1.output, w1.limit, w1.case) == ("tire_load_ratio_front", TIRE_LOAD_RATIO_MAX,
+                                              "H@40")
+    assert w1.value == pytest.approx(0.5, rel=1e-12)
+    assert "lift-off probability 0.0228" in w1.message  # Phi(-2) = 0.02275
+    assert (w2.output, w2.limit) == ("travel_rear", pytest.approx(0.1))
+    assert "rear RMS travel 0.11 m on H at 40 m/s is beyond" in w2.message

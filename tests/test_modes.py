@@ -238,10 +238,14 @@ def test_body_modes_of_a_large_inerter_are_labelled_by_the_body():
     internal = m.of_kind("internal")
     assert len(internal) == 2 and np.all((0.8 < hz[internal]) & (hz[internal] < 0.9))
     assert np.all(m.shares[internal, 4] > 0.8)
+    pair = []
     for kind in ("bounce", "pitch"):
         (i,) = m.of_kind(kind)
         assert 1.5 < hz[i] < 1.7 and m.shares[i, :2].sum() > 0.6
-        assert m.body_mode(kind) == i
+        pair.append(i)
+    # both hold over 20 % of each motion: the body modes are the less damped of the pair
+    least = pair[int(np.argmin(m.zeta[pair]))]
+    assert m.body_mode("bounce") == m.body_mode("pitch") == least
 
 
 def test_internal_resonance_of_an_inerter_spring_branch():
@@ -390,6 +394,22 @@ def hand_modes(expr: str, front: dict, rear: dict):
     return lam, (T / T.sum(axis=0)).T
 
 
+def hand_body_mode(lam: np.ndarray, shares: np.ndarray, col: int) -> int | None:
+    """The documented rule on the hand model's modes: the least damped oscillating mode
+    with at least 20 % of its kinetic energy in column ``col`` (0 bounce, 1 pitch), or the
+    one with the most if that is at least half the most of any mode; None if none."""
+    osc = lam.imag > 0
+    s = shares[:, col]
+    cand = osc & (s >= 0.2)
+    if osc.any():
+        dom = np.flatnonzero(osc)[np.argmax(s[osc])]
+        cand[dom] |= s[dom] > 0 and s[dom] >= 0.5 * s.max()
+    if not cand.any():
+        return None
+    idx = np.flatnonzero(cand)
+    return int(idx[np.argmin(-lam[idx].real / np.abs(lam[idx]))])
+
+
 def matched(m: Modes, lam: np.ndarray) -> np.ndarray:
     """Index into ``m`` of each hand eigenvalue (one to one)."""
     D = np.abs(m.eigenvalue[:, None] - lam[None, :])
@@ -432,9 +452,13 @@ def test_catalogue_best_network_the_audits_numbers():
     m = modes(HalfCar(), Strut(expr, f), Strut(expr, r))
     assert m.kind[:4] == ("internal", "internal", "bounce", "pitch")
     got = body_modes_batch(HalfCar(), expr, [list(f.values())], expr, [list(r.values())])
-    np.testing.assert_allclose(got.frequency[0], hz[2:4], rtol=1e-9)
-    np.testing.assert_allclose(got.zeta[0], -lam[order][2:4].real / np.abs(lam[order][2:4]),
-                               rtol=1e-9)
+    # bounce and pitch each hold 25-51 % in both body modes (and 9-14 % in the internal
+    # ones): the least damped of the two, 1.398 Hz (zeta 0.424), is both body modes
+    zeta = -lam[order].real / np.abs(lam[order])
+    np.testing.assert_array_less(shares[:2, :2], 0.2)
+    assert np.all(shares[2:4, :2] > 0.2) and zeta[3] < zeta[2]
+    np.testing.assert_allclose(got.frequency[0], [hz[3], hz[3]], rtol=1e-9)
+    np.testing.assert_allclose(got.zeta[0], [zeta[3], zeta[3]], rtol=1e-9)
 
 
 def test_s3b_as_given():
@@ -453,21 +477,28 @@ def test_s3b_as_given():
     fast = int(np.argmin(np.abs(np.abs(lam) / (2 * math.pi) - 1.45)))
     assert shares[fast, :2].sum() == pytest.approx(0.537, abs=0.002)
     assert m.kind[i[fast]] in ("bounce", "pitch")
-    assert m.body_mode("bounce") == m.body_mode("pitch") == i[fast]  # a coupled mode
+    # the 1.45 Hz mode is the body's largest share, but the body rings longer elsewhere
+    # (test_s3b_ringing_bounce_mode_is_found)
+    assert m.body_mode("bounce") != i[fast]
     assert np.isnan(m.time_constant[m.oscillatory]).all()
 
 
 def test_s1_bounce_mode_lies_below_the_springs_only_estimate():
     """S1: the springs-only estimate sqrt(k_ride/m_corner)/2pi is 0.808 Hz at the front
-    (tests/test_static.py), but the inerter adds effective mass: the body's bounce mode is
-    at 0.630 Hz (the hand model's eigenvalue with the largest bounce share)."""
+    (tests/test_static.py), but the inerter adds effective mass: the body's modes are at
+    0.630 Hz (the largest bounce share, 32 %) and 0.718 Hz (29 % bounce, 35 % pitch, zeta
+    0.28, the less damped: the bounce and the pitch mode)."""
     s1 = LAYOUTS["S1"]
     lam, shares = hand_modes(s1.network.expression, s1.front.as_dict(), s1.rear.as_dict())
     osc = lam.imag > 0
     j = np.flatnonzero(osc)[np.argmax(shares[osc, 0])]
     assert abs(lam[j]) / (2 * math.pi) == pytest.approx(0.630, abs=5e-4)
+    k = hand_body_mode(lam, shares, 0)
+    assert abs(lam[k]) / (2 * math.pi) == pytest.approx(0.718, abs=5e-4)
+    assert hand_body_mode(lam, shares, 1) == k and shares[k, 0] == pytest.approx(0.29, abs=.01)
     got = body_modes_batch(HalfCar(), s1.network, s1.front.vector, s1.network, s1.rear.vector)
-    assert got.frequency[0, 0] == pytest.approx(abs(lam[j]) / (2 * math.pi), rel=1e-9)
+    assert got.frequency[0, 0] == pytest.approx(abs(lam[k]) / (2 * math.pi), rel=1e-9)
+    assert got.frequency[0, 0] < 0.808
     corner = M_V * B_R / (A_F + B_R)  # kg, the body mass over the front axle
     ride = 1 / (1 / 10000 + 1 / K_T)  # N/m, spring and tyre in series
     assert math.sqrt(ride / corner) / (2 * math.pi) == pytest.approx(0.808, abs=5e-4)
@@ -487,6 +518,73 @@ def test_lightly_damped_body_mode_is_the_bounce_mode():
     assert m.kind[b] == "internal" and m.zeta[b] == pytest.approx(zeta, rel=1e-9)
     got = body_modes_batch(HalfCar(), expr, [list(f.values())], expr, [list(r.values())])
     assert got.zeta[0, 0] == pytest.approx(zeta, rel=1e-9)
+
+
+@pytest.mark.parametrize("expr, front, rear", HAND_CASES)
+def test_body_modes_follow_the_rule_on_the_hand_built_model(expr, front, rear):
+    """Each body mode is the least damped of the modes with 20 % or more of their kinetic
+    energy in that motion, applied to the hand model's eigenvalues and shares."""
+    lam, shares = hand_modes(expr, front, rear)
+    m = modes(HalfCar(), Strut(expr, front), Strut(expr, rear))
+    i = matched(m, lam)
+    got = body_modes_batch(HalfCar(), expr, [list(front.values())], expr,
+                           [list(rear.values())])
+    for c, dof in enumerate(("bounce", "pitch")):
+        k = hand_body_mode(lam, shares, c)
+        assert k is not None and m.body_mode(dof) == i[k]
+        assert got.zeta[0, c] == pytest.approx(-lam[k].real / abs(lam[k]), rel=1e-9)
+        assert got.frequency[0, c] == pytest.approx(abs(lam[k]) / (2 * math.pi), rel=1e-9)
+        want = sorted(i[np.flatnonzero((lam.imag > 0) & (shares[:, c] >= 0.2))])
+        assert set(want) <= set(m.body_candidates(dof)) <= set(want) | {i[k]}
+
+
+def test_lightly_damped_pitch_mode_is_not_missed():
+    """Audit finding 1: item 6's 0.683 Hz mode holds 24 % of its kinetic energy in pitch at
+    zeta 0.032; the 1.79 Hz mode holds the largest pitch share (28 %) at zeta 0.34, which a
+    largest-share rule reported. pitch_damping_ratio is the 0.032."""
+    lam, shares = hand_modes(*LIGHT)
+    hz = np.abs(lam) / (2 * math.pi)
+    k = int(np.argmin(np.abs(hz - 0.683)))
+    assert hz[k] == pytest.approx(0.683, abs=5e-4) and lam[k].imag > 0
+    assert shares[k, 1] == pytest.approx(0.24, abs=0.005)
+    zeta = -lam[k].real / abs(lam[k])
+    assert zeta == pytest.approx(0.032, abs=5e-4)
+    dom = np.argmax(np.where(lam.imag > 0, shares[:, 1], -1))
+    assert hz[dom] == pytest.approx(1.79, abs=0.005) and shares[dom, 1] > shares[k, 1]
+    expr, f, r = LIGHT
+    got = body_modes_batch(HalfCar(), expr, [list(f.values())], expr, [list(r.values())])
+    assert got.zeta[0, 1] == pytest.approx(zeta, rel=1e-9)
+    assert got.frequency[0, 1] == pytest.approx(hz[k], rel=1e-9)
+    assert got.share[0, 1] == pytest.approx(shares[k, 1], abs=1e-9)
+
+
+def test_s3b_ringing_bounce_mode_is_found():
+    """Audit finding 1: S3b's 0.552 Hz mode (zeta 0.043) holds 22 % of its kinetic energy in
+    bounce (36 % in the body); the largest bounce share, 27 %, is the 1.45 Hz mode's at zeta
+    0.48. bounce_damping_ratio is the 0.043, bounce_frequency 0.552 Hz."""
+    s3b = LAYOUTS["S3b"]
+    lam, shares = hand_modes(s3b.network.expression, s3b.front.as_dict(), s3b.rear.as_dict())
+    hz = np.abs(lam) / (2 * math.pi)
+    k = int(np.argmin(np.where(lam.imag > 0, np.abs(hz - 0.552), np.inf)))
+    assert hz[k] == pytest.approx(0.552, abs=5e-4)
+    assert shares[k, 0] == pytest.approx(0.216, abs=0.002)
+    assert shares[k, :2].sum() == pytest.approx(0.36, abs=0.005)
+    zeta = -lam[k].real / abs(lam[k])
+    assert zeta == pytest.approx(0.043, abs=5e-4)
+    got = body_modes_batch(HalfCar(), s3b.network, s3b.front.vector, s3b.network,
+                           s3b.rear.vector)
+    assert got.zeta[0, 0] == pytest.approx(zeta, rel=1e-9)
+    assert got.frequency[0, 0] == pytest.approx(hz[k], rel=1e-9)
+    assert got.zeta[0, 1] == pytest.approx(0.32, abs=0.005)  # pitch: the 0.666 Hz mode
+
+
+def test_output_descriptions_state_the_threshold():
+    from lti.modes import BODY_MODE_SHARE
+    from lti.outputs import REGISTRY
+
+    for n in ("bounce_frequency", "pitch_frequency", "bounce_damping_ratio",
+              "pitch_damping_ratio"):
+        assert f"{100 * BODY_MODE_SHARE:.0f} %" in REGISTRY[n].description
 
 
 def test_an_overdamped_body_has_no_bounce_mode():

@@ -21,7 +21,7 @@ from lti import outputs
 from lti.assessment import ROAD_HOLDING, Assessment, evaluate
 from lti.errors import InputError
 from lti.model import OUTPUTS
-from lti.modes import BODY_DOFS, MODE_KINDS
+from lti.modes import BODY_DOFS, BODY_MODE_SHARE, MODE_KINDS
 
 from .common import (
     cases_of,
@@ -102,17 +102,22 @@ def modes_json(modes) -> list[dict]:
 
 def body_modes_json(modes) -> dict:
     """``{"bounce": {...}, "pitch": {...}}``: the body mode's frequency (Hz), damping ratio,
-    kinetic-energy share and index into ``modes`` (``mode`` null, frequency 0 and damping
-    ratio 1 when the body's motion does not oscillate), as the outputs ``bounce_frequency``
-    ... define them (:mod:`lti.modes`)."""
+    kinetic-energy share, index into ``modes`` and its label there (``kind``), and the
+    indices of every mode that involves that motion (``candidates``; the body mode is the
+    least damped of them), as the outputs ``bounce_frequency`` ... define them
+    (:mod:`lti.modes`); ``mode`` and ``kind`` null, frequency 0 and damping ratio 1 when the
+    body's motion does not oscillate."""
     out = {}
     for dof in BODY_DOFS:
         j = modes.body_mode(dof)
-        out[dof] = ({"frequency": 0.0, "damping_ratio": 1.0, "share": 0.0, "mode": None}
+        cands = [int(i) for i in modes.body_candidates(dof)]
+        out[dof] = ({"frequency": 0.0, "damping_ratio": 1.0, "share": 0.0, "mode": None,
+                     "kind": None, "candidates": cands}
                     if j is None else
                     {"frequency": float(modes.omega[j]) / (2 * math.pi),
                      "damping_ratio": float(modes.zeta[j]),
-                     "share": float(modes.shares[j, MODE_KINDS.index(dof)]), "mode": j})
+                     "share": float(modes.shares[j, MODE_KINDS.index(dof)]), "mode": j,
+                     "kind": modes.kind[j], "candidates": cands})
     return out
 
 
@@ -177,9 +182,16 @@ def print_events(a: Assessment) -> None:
               "flight)")
 
 
-def _mode_text(m: dict) -> str:
+def _zeta_text(zeta: float) -> str:
+    """A damping ratio to two significant digits (0.015, not 0.01)."""
+    return f"{zeta:.2g}" if abs(zeta) < 0.1 else f"{zeta:.2f}"
+
+
+def _mode_text(m: dict, body: tuple = ()) -> str:
     if "frequency" in m:
-        return f"{m['kind']} {m['frequency']:.3g} Hz, zeta {m['damping_ratio']:.2f}"
+        shares = ", ".join(f"{d} {100 * m['shares'][d]:.0f} %" for d in BODY_DOFS)
+        mark = f" (body: {shares})" if body else ""
+        return f"{m['kind']} {m['frequency']:.3g} Hz, zeta {_zeta_text(m['damping_ratio'])}{mark}"
     tau = m["time_constant"]
     if not math.isfinite(tau):
         return f"{m['kind']} drift (a zero eigenvalue: no static stiffness holds it)"
@@ -189,25 +201,49 @@ def _mode_text(m: dict) -> str:
 
 def print_modes(modes, prefix: str = "modes") -> None:
     """One line: each mode's kind with its frequency (Hz) and damping ratio, or, for a real
-    mode, its time constant (s)."""
-    print(f"{prefix}: " + "; ".join(_mode_text(m) for m in modes_json(modes)))
+    mode, its time constant (s); a mode that involves the body's bounce or pitch (a
+    candidate of the body modes, :mod:`lti.modes`) with the body's shares of its kinetic
+    energy."""
+    body = {int(i) for d in BODY_DOFS for i in modes.body_candidates(d)}
+    print(f"{prefix}: " + "; ".join(_mode_text(m, (i,) if i in body else ())
+                                    for i, m in enumerate(modes_json(modes))))
+
+
+#: Who holds a mode's kinetic energy, by its label (to say why a body mode is labelled so).
+_HOLDER = {"bounce": "bounce holds", "pitch": "pitch holds", "internal": "the inerters hold",
+           "wheel_front": "the front wheel holds", "wheel_rear": "the rear wheel holds"}
+
+
+def _body_mode_text(modes, m: dict, dofs: tuple) -> str:
+    """``bounce 0.587 Hz, zeta 0.015 (bounce 28 %; labelled internal above: ...)``; for a
+    mode that is both body modes, ``bounce and pitch are one mode, ...``."""
+    shares = ", ".join(f"{d} {100 * modes.shares[m['mode'], MODE_KINDS.index(d)]:.0f} %"
+                       for d in dofs)
+    kind = m["kind"]
+    why = ("" if kind in dofs and len(dofs) == 1 else
+           f"; labelled {kind} above: {_HOLDER[kind]} "
+           f"{100 * modes.shares[m['mode'], MODE_KINDS.index(kind)]:.0f} %")
+    head = dofs[0] if len(dofs) == 1 else " and ".join(dofs) + " are one mode,"
+    return (f"{head} {m['frequency']:.3g} Hz, zeta {_zeta_text(m['damping_ratio'])} "
+            f"({shares}{why})")
 
 
 def print_body_modes(modes, prefix: str = "body modes") -> None:
     """One line: the body's bounce and pitch modes (the outputs ``bounce_frequency`` ...),
-    each with the share of its kinetic energy in that motion."""
-    parts = []
-    for dof, m in body_modes_json(modes).items():
+    each with its share of the kinetic energy in that motion and, when the ``modes:`` line
+    labels it otherwise, why; a mode that is both is said to be one."""
+    body = body_modes_json(modes)
+    parts, done = [], set()
+    for dof, m in body.items():
         if m["mode"] is None:
             parts.append(f"{dof} does not oscillate (overdamped: damping ratio taken as 1)")
-            continue
-        kind = modes.kind[m["mode"]]
-        which = "" if kind == dof else f"the {kind} mode above: "
-        parts.append(f"{dof} {m['frequency']:.3g} Hz, zeta {m['damping_ratio']:.2f} ({which}"
-                     f"{100 * m['share']:.0f} % of its kinetic energy in {dof}, the most of "
-                     "any mode)")
-    print(f"{prefix}: " + "; ".join(parts) + "; the springs-only ride frequencies leave the "
-          "inerters out")
+        elif m["mode"] not in done:
+            done.add(m["mode"])
+            dofs = tuple(d for d in BODY_DOFS if body[d]["mode"] == m["mode"])
+            parts.append(_body_mode_text(modes, m, dofs))
+    print(f"{prefix}: " + "; ".join(parts) + f"; each the least damped mode in which that "
+          f"motion holds at least {100 * BODY_MODE_SHARE:.0f} % of the kinetic energy "
+          "(or the most of any mode); the springs-only ride frequencies leave the inerters out")
 
 
 def print_constraints(a: Assessment, where: str = "") -> None:
