@@ -1,13 +1,16 @@
-"""Pareto fronts of a layout over any RMS outputs, by an epsilon-constraint sweep of our PSO.
+"""Pareto fronts of a layout over outputs to minimise, by an epsilon-constraint sweep of our PSO.
 
 Objectives
 ----------
-Any registered output of :mod:`lti.outputs` (the six plain RMS values, the ISO 2631-1
-weighted ones, ``comfort_av`` and the axle aggregates such as
-``travel_max = max(travel_front, travel_rear)``).  Two or three objectives, all
-minimised.  Values are SI; internally (and for the hypervolume) each is divided by S0's
-value (Table 3 design, same road and speed), so S0 sits at 1 in every objective, as in
-eq (24).
+A registered output of :mod:`lti.outputs` (the six plain RMS values, the ISO 2631-1
+weighted ones, ``comfort_av``, the axle aggregates such as
+``travel_max = max(travel_front, travel_rear)``, the static ones such as the sag).  Two or
+three objectives, all minimised; so an output that is better when larger or that a
+minimum misreads is refused, with the constraint to use instead
+(:func:`objective_refusal`): the modal outputs (minimising ``bounce_damping_ratio`` builds
+a front towards a ringing body) and the smallest wheel load of the events.  Values are
+SI; internally (and for the hypervolume) each is divided by S0's value (Table 3 design,
+same road and speed), so S0 sits at 1 in every objective, as in eq (24).
 
 Constraints: the front's :class:`lti.problem.DesignProblem` carries them (by default each
 strut's static stiffness within 10-100 kN/m); ``travel_limit`` in metres bounds each
@@ -70,6 +73,7 @@ from .swarm import PSOOptions, derive_seed, pso, seconds_per_design, swarm_secon
 from .vehicle import HalfCar
 
 __all__ = ["REFERENCE", "MAX_OBJECTIVES", "MAX_RUNS", "DISTINCT_TOL", "check_objectives",
+           "objective_refusal",
            "problem_of", "estimate", "travel_constraints",
            "ParetoFront", "nondominated", "hypervolume", "pareto_front", "pareto_fronts",
            "evaluate_objectives", "EpsTask", "EpsRun", "run_eps"]
@@ -107,16 +111,57 @@ def check_objectives(names: Sequence[str], point: float | None = None) -> tuple[
     TypeError
         If ``names`` is a string (split it in the caller) or holds non-strings.
     ValueError
-        Naming the first unknown objective and listing the known ones, or for the wrong
-        count or a repeat.
+        Naming the first unknown objective and listing the known ones, for the wrong
+        count or a repeat, or for an output that a minimised objective cannot stand for (a
+        modal output, a larger-is-better event output), naming the constraint to use.
     """
     names = outputs.check(names, point, what="objective")
+    for n in names:
+        refused = objective_refusal(n)
+        if refused is not None:
+            raise InputError(f"{refused[0]}; make it a constraint instead ({refused[1]})")
     if not 2 <= len(names) <= MAX_OBJECTIVES:
         raise InputError(f"give 2 or {MAX_OBJECTIVES} objectives, got {len(names)}: "
                          f"{', '.join(names) or 'none'}")
     if len(set(names)) != len(names):
         raise InputError(f"objectives must be distinct, got {', '.join(names)}")
     return names
+
+
+#: An example bound of each modal output, for the refusal's hint (a damping ratio is bounded
+#: from below, a frequency either way).
+_MODAL_HINT = {"bounce_damping_ratio": ">=0.2", "pitch_damping_ratio": ">=0.2",
+               "bounce_frequency": "<=1.5", "pitch_frequency": "<=1.5"}
+
+
+def objective_refusal(name: str) -> tuple[str, str] | None:
+    """Why an output cannot be a Pareto objective, and the constraint to use instead.
+
+    Every objective is minimised, so a modal output (a small damping ratio is a ringing
+    body, and the mode a body frequency belongs to jumps between modes, :mod:`lti.modes`)
+    and an event output whose worst is its smallest (a wheel load: larger is better) are
+    refused.
+
+    Parameters
+    ----------
+    name : str
+        An output name (an unknown one is not refused here).
+
+    Returns
+    -------
+    tuple of str or None
+        ``(reason, constraint)``, e.g. ``("bounce_damping_ratio is a modal output: a Pareto
+        objective is minimised", "bounce_damping_ratio>=0.2")``; None when ``name`` can be
+        an objective.
+    """
+    o = outputs.REGISTRY.get(name)
+    if o is not None and o.kind == "modal":
+        return (f"{name} is a modal output: a Pareto objective is minimised",
+                f"{name}{_MODAL_HINT.get(name, '>=0')}")
+    if o is not None and o.kind == "event" and o.worst == "min":
+        return (f"{name} is better when larger: a Pareto objective is minimised",
+                f"{name}>=0")
+    return None
 
 
 def problem_of(network: str | Network, objectives: Sequence[str], *,

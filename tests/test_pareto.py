@@ -222,3 +222,32 @@ def test_the_command_line_refuses_a_huge_front_in_one_line(capsys):
         code = cli.main(["pareto", "--points", "100000000"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "MAX_RUNS" in err[0]
+
+
+@pytest.mark.parametrize("name, hint", [
+    ("bounce_damping_ratio", "make it a constraint instead (bounce_damping_ratio>=0.2)"),
+    ("pitch_frequency", "make it a constraint instead (pitch_frequency<=1.5)"),
+])
+def test_modal_objectives_are_refused(name, hint):
+    """Audit finding 2: a Pareto objective is minimised, so bounce_damping_ratio built a
+    front towards zeta = 0.004 (a ringing body). Refused, naming the constraint to use."""
+    with pytest.raises(ValueError, match=f"{name} is a modal output: a Pareto objective is "
+                                         "minimised"):
+        check_objectives(["body_acc", name])
+    with pytest.raises(ValueError, match="better when larger"):
+        check_objectives(["body_acc", "event_wheel_load_min_front"])
+    try:
+        check_objectives(["body_acc", name])
+    except ValueError as e:
+        assert hint in str(e)
+
+
+def test_the_command_line_refuses_a_modal_objective_in_one_line(capsys):
+    code = cli.main(["pareto", "--layout", "S1", "--objectives", "body_acc,bounce_damping_ratio"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and err == ["halfcar: error: --objectives: bounce_damping_ratio is a modal "
+                                 "output: a Pareto objective is minimised; use --limit "
+                                 "'bounce_damping_ratio>=0.2'"]
+    assert cli.main(["pareto", "--help"]) == 0
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert "outputs to minimise" in help_text and "bound those with --limit" in help_text

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from lti import outputs
+from lti.errors import InputError
 from lti.network import ELEMENT_KINDS
 from lti.presets import LAYOUTS
 
@@ -35,12 +36,12 @@ from .common import (
     vehicle_lines,
     write_atomic,
 )
-from .parsing import constraints_of, parse_objectives, parse_travel_limit
+from .parsing import constraints_of, parse_objectives, parse_travel_limit, split_list
 
 __all__ = ["add_parser", "cmd_pareto"]
 
-HELP = ("Pareto front of a layout over two or three RMS outputs (epsilon-constraint sweep "
-        "of the PSO), with its hypervolume")
+HELP = ("Pareto front of a layout over two or three outputs to minimise (epsilon-constraint "
+        "sweep of the PSO), with its hypervolume")
 
 
 def add_parser(sub) -> None:
@@ -51,9 +52,11 @@ def add_parser(sub) -> None:
     add_road_args(p)
     add_profile_args(p)
     p.add_argument("--objectives", default="body_acc,tire_load_max", action=Once,
-                   help="two or three of the RMS outputs (body_acc, pitch_acc, travel_front, "
-                        "..., body_acc_wk, comfort_av) or axle aggregates travel_max, "
-                        "travel_sum, tire_load_max, tire_load_sum")
+                   help="two or three outputs to minimise, comma-separated: RMS outputs "
+                        "(body_acc, pitch_acc, travel_front, ..., body_acc_wk, comfort_av), "
+                        "axle aggregates (travel_max, travel_sum, tire_load_max, "
+                        "tire_load_sum) or static ones (sag_front, ...); not the modal "
+                        "outputs (bounce_damping_ratio, ...): bound those with --limit")
     p.add_argument("--point", type=float, default=None, action=Once,
                    help="body point for point_acc_wk, m ahead of the CG")
     p.add_argument("--points", type=COUNT, default=None, action=Once,
@@ -72,11 +75,15 @@ def add_parser(sub) -> None:
 
 def cmd_pareto(args) -> int:
     # lazy: the fronts and PSO load only when this command runs
-    from lti.pareto import REFERENCE, evaluate_objectives, pareto_fronts
+    from lti.pareto import REFERENCE, evaluate_objectives, objective_refusal, pareto_fronts
     from lti.swarm import PSOOptions  # lazy: as lti.pareto
 
     cases = cases_of(args)
     name, net = layout_of(args.layout)
+    for n in split_list(args.objectives, "--objectives"):
+        refused = objective_refusal(n)
+        if refused is not None:
+            raise InputError(f"--objectives: {refused[0]}; use --limit '{refused[1]}'")
     objectives = parse_objectives(args.objectives, args.point)
     limit = parse_travel_limit(args.travel_limit)
     constraints = constraints_of(args, args.point)
