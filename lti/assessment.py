@@ -73,7 +73,7 @@ from .vehicle import HalfCar
 
 __all__ = ["evaluate", "Assessment", "CaseResult", "LoadResult", "ConstraintStatus",
            "RangeWarning", "ROAD_HOLDING", "case_outputs", "MET_TOL", "TIRE_LOAD_RATIO_MAX",
-           "TRAVEL_SAG_FRACTION"]
+           "TRAVEL_SAG_FRACTION", "range_warnings_of"]
 
 #: Road holding beside the RMS: the RMS dynamic over the static wheel load, and the
 #: probability of lift-off under the Gaussian response (:mod:`lti.outputs`).
@@ -231,28 +231,67 @@ class RangeWarning:
     message: str
 
 
-def _range_warnings(case: CaseResult, static: StaticResponse, many: bool) -> list:
-    """The range warnings of one case (module docstring)."""
+def range_warnings_of(vehicle: HalfCar, values: Mapping[str, float], sag: Sequence[float],
+                      case: str = "", where: str = "") -> list[RangeWarning]:
+    """Where one case's random-road figures are beyond the linear model's range.
+
+    The one rule of the module docstring (a tyre-load ratio above
+    :data:`TIRE_LOAD_RATIO_MAX`, an RMS travel above :data:`TRAVEL_SAG_FRACTION` of the
+    static sag), for any command that reports such figures (``check``, ``sweep``,
+    ``optimize``).
+
+    Parameters
+    ----------
+    vehicle : HalfCar
+        The car of the case (its static wheel loads give the tyre-load ratio).
+    values : mapping of str to float
+        RMS outputs of the case (SI): ``travel_front``, ``travel_rear`` (m) and either
+        ``tire_load_ratio_*`` and ``lift_off_*`` or the RMS tyre loads ``tire_load_front``,
+        ``tire_load_rear`` (N), from which they are derived (:mod:`lti.outputs`).
+    sag : sequence of 2 floats
+        The static sag of the front and the rear strut, m (:mod:`lti.static`).
+    case : str, default ""
+        The case's label, kept in :attr:`RangeWarning.case`.
+    where : str, default ""
+        Said in each message after the figure, e.g. ``" on B@20"`` (empty: nothing).
+
+    Returns
+    -------
+    list of RangeWarning
+        Front, then rear; tyre-load ratio, then travel; empty when the model holds.
+    """
+    values = dict(values)
+    missing = [n for n in ROAD_HOLDING if n not in values]
+    if missing:
+        tl = ("tire_load_front", "tire_load_rear")
+        got = outputs.derive(np.array([[values[n] for n in tl]]), tl, missing,
+                             outputs.Context(vehicle))[0]
+        values.update(zip(missing, got.tolist()))
     out = []
-    where = f" on {case.label}" if many else ""
     for i, ax in enumerate(AXLES):
-        ratio, lift = case.values[f"tire_load_ratio_{ax}"], case.values[f"lift_off_{ax}"]
+        ratio, lift = values[f"tire_load_ratio_{ax}"], values[f"lift_off_{ax}"]
         if ratio > TIRE_LOAD_RATIO_MAX:
             out.append(RangeWarning(
-                case.label, ax, f"tire_load_ratio_{ax}", ratio, TIRE_LOAD_RATIO_MAX,
+                case, ax, f"tire_load_ratio_{ax}", float(ratio), TIRE_LOAD_RATIO_MAX,
                 f"{ax} tyre-load ratio {ratio:.3g} (lift-off probability {lift:.3g}){where} is "
                 f"beyond the linear model's range (ratio <= 1/3, lift-off probability <= "
                 f"0.00135): its tyre never leaves the road, so its figures here are not "
                 f"physical"))
-        travel, limit = case.values[f"travel_{ax}"], TRAVEL_SAG_FRACTION * static.sag[i]
+        travel, limit = values[f"travel_{ax}"], TRAVEL_SAG_FRACTION * float(sag[i])
         if travel > limit:
             out.append(RangeWarning(
-                case.label, ax, f"travel_{ax}", travel, float(limit),
+                case, ax, f"travel_{ax}", float(travel), limit,
                 f"{ax} RMS travel {travel:.3g} m{where} is beyond the linear model's range "
-                f"(RMS <= sag/3 = {limit:.3g} m; past its sag of {static.sag[i]:.3g} m the "
+                f"(RMS <= sag/3 = {limit:.3g} m; past its sag of {float(sag[i]):.3g} m the "
                 f"strut would extend beyond its spring's free length, and the model has no "
                 f"stops), so its figures here are not physical"))
     return out
+
+
+def _range_warnings(case: CaseResult, static: StaticResponse, many: bool) -> list:
+    """The range warnings of one case (module docstring)."""
+    return range_warnings_of(case.load.vehicle, case.values, static.sag, case.label,
+                             f" on {case.label}" if many else "")
 
 
 @dataclass(frozen=True, repr=False)

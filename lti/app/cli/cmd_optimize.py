@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from lti import outputs
-from lti.assessment import evaluate
+from lti.assessment import evaluate, range_warnings_of
 from lti.errors import InputError
 from lti.road import DEFAULT_N1
 from lti.static import static_response
@@ -41,7 +41,7 @@ from lti.swarm import (
 )
 
 from ..progress import progress_line
-from .cmd_check import events_json, objective_of, print_events
+from .cmd_check import SIMULATE_NOTE, events_json, objective_of, print_events
 from .common import (
     cases_of,
     design_of,
@@ -215,6 +215,22 @@ def _warnings(args, res, interrupted: str | None) -> list[str]:
             "--restarts or --iterations"]
 
 
+def _range_warnings(res) -> list[str]:
+    """Each case and axle where the result's figures are beyond the linear model's range
+    (:func:`lti.assessment.range_warnings_of`, the rule of ``check``)."""
+    p = res.problem
+    ev = p.evaluate(np.asarray(res.result.x, dtype=float)[None])
+    many = len(p.cases) > 1
+    out = []
+    for k, (ld, c) in enumerate(p.cases):
+        values = {n: float(ev.values[0, k, i]) for i, n in enumerate(p.outputs)}
+        label = f"{c.label} / {ld.name or 'vehicle'}"
+        sag = static_response(ld.vehicle, res.front, res.rear).sag
+        out += [w.message for w in range_warnings_of(ld.vehicle, values, sag, label,
+                                                     f" on {label}" if many else "")]
+    return out
+
+
 def _events_of(res, kw, spec):
     """The :class:`lti.assessment.Assessment` of the result on the road events (the same
     computation as ``check --event``), or None without events."""
@@ -241,6 +257,7 @@ def _report(args, res, lin, veps, spec, kw, opts, watch, interrupted=None) -> No
                for ld in obj.loads]
     static = statics[0]
     warnings = _warnings(args, res, interrupted)
+    ranges = _range_warnings(res)
     events = _events_of(res, kw, spec)
     if args.json:
         out = {"layout": obj.network.expression, "front": res.front.as_dict(),
@@ -249,7 +266,7 @@ def _report(args, res, lin, veps, spec, kw, opts, watch, interrupted=None) -> No
                "restarts": list(res.restarts), "confirmed": bool(res.confirmed),
                "at_bounds": list(res.at_bounds),
                "static": static, "active_constraints": list(res.active),
-               "warnings": warnings}
+               "warnings": warnings + ranges}
         if interrupted is not None:
             out["interrupted"] = interrupted
         if len(obj.loads) > 1:
@@ -316,6 +333,10 @@ def _report(args, res, lin, veps, spec, kw, opts, watch, interrupted=None) -> No
                  + ("; the two best agree)" if res.confirmed else ")")))
     for text in warnings if interrupted is None else ():  # an interrupt: said on top
         print(f"warning: {text}")
+    for text in ranges:
+        print(f"warning: {text}")
+    if ranges:
+        print(f"  {SIMULATE_NOTE}")
     if events is not None:
         print_events(events)
     for ld, st in zip(obj.loads, statics):

@@ -7,8 +7,10 @@ import io
 import numpy as np
 
 from lti import outputs
+from lti.assessment import ROAD_HOLDING, TIRE_LOAD_RATIO_MAX, TRAVEL_SAG_FRACTION, range_warnings_of
 from lti.errors import InputError
 from lti.norm import UnstableDesignError, diagnose
+from lti.static import static_response
 from lti.sweep import sweep
 
 from .common import (
@@ -24,7 +26,10 @@ from .common import (
 )
 from .parsing import parse_speeds, speeds_unit, split_list
 
-__all__ = ["cmd_sweep"]
+__all__ = ["cmd_sweep", "MARK"]
+
+#: Marks a row of the text table whose figures are beyond the linear model's range.
+MARK = "*"
 
 
 def cmd_sweep(args) -> int:
@@ -39,21 +44,34 @@ def cmd_sweep(args) -> int:
     roads = [road_of(args, g) for g in grades]
     speeds = parse_speeds(args.speeds)
     names = outputs.solved_columns(args.point)
-    r = sweep(vehicle, front, rear, roads, speeds, names, point=args.point,
+    held = tuple(n for n in ROAD_HOLDING if n not in names)
+    r = sweep(vehicle, front, rear, roads, speeds, names + held, point=args.point,
               independent=args.independent)
     if not np.all(np.isfinite(r)):
         raise UnstableDesignError(f"design {net.expression!r}: {diagnose(vehicle, front, rear)}")
-    rows = [{"speed": u, "road": road.name, **dict(zip(names, r[i, j].tolist()))}
-            for i, road in enumerate(roads) for j, u in enumerate(speeds)]
+    sag = static_response(vehicle, front, rear).sag
+    rows, warnings = [], []
+    for i, road in enumerate(roads):
+        for j, u in enumerate(speeds):
+            values = dict(zip(names + held, r[i, j].tolist()))
+            found = range_warnings_of(vehicle, values, sag, f"{road.name}@{u:g}",
+                                      f" on {road.name} at {u:g} m/s")
+            warnings += found
+            rows.append({"speed": u, "road": road.name, **{n: values[n] for n in names},
+                         "beyond_range": [w.output for w in found]})
     inputs = inputs_of(args, "sweep", vehicle, design, None, roads=grades, speeds=speeds,
                        n1=args.n1, point=args.point)
+    note = _range_note(rows, sag)
     if csv_path is not None:
-        _write_csv(csv_path, rows, names, inputs)
+        _write_csv(csv_path, rows, names, inputs, note)
     unit = speeds_unit(args.speeds)  # the speeds are echoed in the unit they were given in
     if plot_path is not None:
         _plot(plot_path, roads, speeds, r, names, args, design, unit)
     if args.json:
-        emit_json({"inputs": inputs, "rows": rows})
+        emit_json({"inputs": inputs, "rows": rows,
+                   "warnings": [{"case": w.case, "axle": w.axle, "output": w.output,
+                                 "value": w.value, "limit": w.limit, "message": w.message}
+                                for w in warnings]})
         return 0
     print(f"layout {args.layout}  network {net.expression}; "
           f"{len(rows)} cases in one batched solve")
@@ -62,14 +80,35 @@ def cmd_sweep(args) -> int:
     print("  ".join(f"{h:>13}" for h in head))
     for row in rows:
         print("  ".join([f"{row['road']:>13}", f"{row['speed'] / unit[1]:>13.4g}"]
-                        + [f"{row[k]:>13.5g}" for k in names]))
+                        + [f"{row[k]:>13.5g}" for k in names])
+              + (f" {MARK}" if row["beyond_range"] else ""))
+    if note:
+        from .cmd_check import SIMULATE_NOTE  # lazy: only when a row is beyond the range
+
+        print(f"warning: {note}")
+        print(f"  {SIMULATE_NOTE}")
     return 0
 
 
-def _write_csv(path, rows, names, inputs) -> None:
+def _range_note(rows: list, sag) -> str:
+    """One line on the rows beyond the linear model's range (:func:`lti.assessment
+    .range_warnings_of`, the rule of ``check``), or ``""`` when there are none."""
+    bad = [row for row in rows if row["beyond_range"]]
+    if not bad:
+        return ""
+    limits = " / ".join(f"{TRAVEL_SAG_FRACTION * x:.3g}" for x in sag)
+    return (f"{len(bad)} of {len(rows)} rows (marked {MARK} in the table) are beyond the "
+            f"linear model's range (an RMS travel above sag/3 = {limits} m front / rear, or "
+            f"a tyre-load ratio above {TIRE_LOAD_RATIO_MAX:.3g}): their figures are not "
+            "physical")
+
+
+def _write_csv(path, rows, names, inputs, note: str = "") -> None:
     buf = io.StringIO()
     for k, v in inputs.items():
         buf.write(f"# {k}: {v}\n")
+    if note:
+        buf.write(f"# warning: {note.replace(f'(marked {MARK} in the table) ', '')}\n")
     buf.write("road,speed," + ",".join(names) + "\n")
     buf.write("-,m/s," + ",".join(outputs.unit(n) for n in names) + "\n")
     for row in rows:
@@ -113,7 +152,14 @@ def _plot(path, roads, speeds, r, names, args, design, unit=("m/s", 1.0)) -> Non
 def _sweep_profile(args) -> int:
     """The per-condition view of one design on an operating profile: one row per condition
     and load (as ``check --profile``, with every output)."""
-    from .cmd_check import assess, print_cases, profile_rows  # lazy: only with --profile
+    # lazy: only with --profile
+    from .cmd_check import (
+        assess,
+        print_cases,
+        print_range_warnings,
+        profile_rows,
+        range_warnings_json,
+    )
 
     if {"roads", "speeds"} & getattr(args, "_seen", set()):
         raise InputError("give --profile, or --roads and --speeds, not both")
@@ -128,10 +174,12 @@ def _sweep_profile(args) -> int:
                        profile=problem.describe(), point=args.point)
     if args.json:
         emit_json({"inputs": inputs, "rows": rows,
-                   "aggregate": {"J": a.J, "method": problem.aggregate}})
+                   "aggregate": {"J": a.J, "method": problem.aggregate},
+                   "warnings": range_warnings_json(a)})
         return 0
     print(f"layout {args.layout}  network {design[1].expression}; {len(rows)} cases of the "
           "profile in one batched solve per load")
     print("\n".join(vehicle_lines(args, problem.loads)))
     print_cases(a)
+    print_range_warnings(a)
     return 0
