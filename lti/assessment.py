@@ -429,6 +429,7 @@ class Assessment:
                 else f"{m.kind[i]} relaxation, time constant {m.time_constant[i]:.4g} s"
                 for i in range(len(m))))
             body = [(dof, m.body_mode(dof)) for dof in ("bounce", "pitch")]
+            body.append(("least damped", m.least_damped_body_mode()))
             lines.append(f"  body modes ({name}): " + "; ".join(
                 f"{dof} {m.omega[j]:.4g} rad/s zeta {m.zeta[j]:.2f}" if j is not None
                 else f"{dof} does not oscillate" for dof, j in body))

@@ -53,33 +53,41 @@ eigenvalue is shared by its mass-weighted displacement the same way.
 
 The body modes
 --------------
-The body can ring in more than one mode: in an inerter-heavy strut a lightly damped mode
-may hold most of its kinetic energy in the inerters and still move the body, while a
-better-damped one holds the body's largest share.  So the body's modes are found by a rule
-that cannot miss such a mode.  A mode *involves* the body's bounce when it oscillates and
-bounce holds at least :data:`BODY_MODE_SHARE` (20 %) of its kinetic energy, or when it is
-the oscillatory mode in which the body bounces most (its bounce share at least
-:data:`BODY_DOMINANT_SHARE` of the largest bounce share of any mode, real ones included).
-The *bounce mode* is the least damped of the modes that involve bounce (the lower
-frequency on a tie); its damping ratio and frequency are ``bounce_damping_ratio`` and
-``bounce_frequency``.  The *pitch mode* likewise.
+The *bounce mode* is the oscillatory mode with the largest bounce share (the mode in which
+the body bounces most), provided that share is at least :data:`BODY_DOMINANT_SHARE` of the
+largest bounce share of any mode, real ones included; the *pitch mode* likewise.  It is
+usually the mode labelled ``bounce``; in an inerter-heavy strut it may be one labelled
+``internal`` (the inerters hold most of its kinetic energy, but the body bounces in it more
+than in any other mode) and it may be the same mode as the pitch mode (a coupled
+bounce-pitch mode).  When no oscillatory mode qualifies, the body's bounce does not
+oscillate (an overdamped body, whose bounce share lies in real modes): the bounce mode is
+*absent*, its damping ratio is taken as 1 and its frequency as 0.  Their frequencies and
+damping ratios are the outputs ``bounce_frequency``, ``pitch_frequency`` (Hz),
+``bounce_damping_ratio`` and ``pitch_damping_ratio`` of :mod:`lti.outputs`.
+
+The least damped body mode
+--------------------------
+The body can ring in a mode that is neither of these: in an inerter-heavy strut a lightly
+damped mode may hold most of its kinetic energy in the inerters and still move the body,
+while a better-damped one holds the body's largest share (issue 23 item 6's design: its
+0.683 Hz mode holds 24 % of its kinetic energy in pitch at zeta 0.032, the pitch mode is
+the 1.79 Hz one, 28 %, at zeta 0.34).  A mode *involves the body* when it oscillates and
+bounce or pitch holds at least :data:`BODY_MODE_SHARE` (20 %) of its kinetic energy; the
+bounce and the pitch mode involve it too.  The *least damped body mode* is the least damped
+of the modes that involve the body (the lower frequency on a tie); its damping ratio is the
+output ``body_damping_ratio``, the guard against a ringing body whatever the mode's label
+(1 when no mode involves the body: an overdamped body).
 
 Why 20 %: a mode's kinetic energy is shared by five groups (:data:`MODE_KINDS`); a degree
 of freedom that holds at least 1/5 holds at least its share of an even split, so it moves
-visibly in that mode.  The wheel hops hold 1-3 % of their kinetic energy in bounce or
+visibly in that mode.  The wheel hops hold 1-4 % of their kinetic energy in bounce or
 pitch and the inerters' own modes (S2's 0.17 Hz) under 1 %, so they never count; the
-audit's ringing modes hold 22-24 % (S3b's 0.552 Hz, zeta 0.043: bounce 22 %; issue 23
-item 6's 0.683 Hz, zeta 0.032: pitch 24 %) and do.
+audit's ringing modes hold 22-28 % (S3b's 0.552 Hz, zeta 0.043: bounce 22 %; item 6's
+0.587 Hz, zeta 0.015: bounce 28 %, and 0.683 Hz, zeta 0.032: pitch 24 %) and do.
 
-The bounce mode can be labelled ``internal`` (the inerters hold most of its kinetic
-energy, yet the body bounces in it) or ``pitch`` (a coupled mode in which pitch holds a
-larger share than bounce), and it can be the same mode as the pitch mode.  When no mode
-involves bounce, the body's bounce does not oscillate (an overdamped body, whose bounce
-share lies in real modes): the bounce mode is *absent*, its damping ratio is taken as 1
-and its frequency as 0.  :meth:`Modes.body_candidates` lists the modes that involve a
-degree of freedom; :func:`body_modes_batch` computes the body modes for a batch of
-designs; they are the outputs ``bounce_frequency``, ``pitch_frequency`` (Hz),
-``bounce_damping_ratio`` and ``pitch_damping_ratio`` of :mod:`lti.outputs`.
+:meth:`Modes.body_mode`, :meth:`Modes.least_damped_body_mode` and
+:meth:`Modes.body_involved` give these for one design; :func:`body_modes_batch` for a batch
+of designs, vectorised.
 """
 
 from __future__ import annotations
@@ -103,11 +111,12 @@ __all__ = ["Modes", "BodyModes", "modes", "modes_batch", "body_modes_batch", "MO
 MODE_KINDS = ("bounce", "pitch", "wheel_front", "wheel_rear", "internal")
 #: The body's degrees of freedom, whose modes are outputs (in this order).
 BODY_DOFS = ("bounce", "pitch")
-#: An oscillatory mode involves the body's bounce (pitch) when bounce (pitch) holds at least
-#: this share of its kinetic energy: 1/5, an even split over the five groups of MODE_KINDS.
+#: An oscillatory mode involves the body (a candidate of the least damped body mode, the
+#: output body_damping_ratio) when bounce or pitch holds at least this share of its kinetic
+#: energy: 1/5, an even split over the five groups of MODE_KINDS.
 BODY_MODE_SHARE = 0.2
-#: The oscillatory mode with the largest bounce (pitch) share also involves it when that
-#: share is at least this fraction of the largest bounce (pitch) share of any mode.
+#: An oscillatory mode is the body's bounce (pitch) mode only if its bounce (pitch) share is
+#: at least this fraction of the largest bounce (pitch) share of any mode.
 BODY_DOMINANT_SHARE = 0.5
 #: |lambda| relative to the largest below which an eigenvalue is taken as exactly 0 (the
 #: rounding noise of a rigid drift, which would otherwise read as zeta = +-1).
@@ -191,8 +200,6 @@ class Modes:
     def body_mode(self, dof: str) -> int | None:
         """Index of the body's bounce or pitch mode (module docstring), or None.
 
-        The least damped of :meth:`body_candidates`.
-
         Parameters
         ----------
         dof : {"bounce", "pitch"}
@@ -201,49 +208,55 @@ class Modes:
         Returns
         -------
         int or None
-            Index into the mode arrays; None when the body's motion in ``dof`` does not
-            oscillate (no mode involves it).
+            Index into the mode arrays of the oscillatory mode with the largest ``dof``
+            share; None when the body's motion in ``dof`` does not oscillate (no
+            oscillatory mode holds at least :data:`BODY_DOMINANT_SHARE` of the largest
+            share of it).
 
         Raises
         ------
         ValueError
             If ``dof`` is not one of :data:`BODY_DOFS`.
         """
-        j, found, _ = self._body(dof)
+        if dof not in BODY_DOFS:
+            raise InputError(f"dof must be one of {', '.join(BODY_DOFS)}, got {dof!r}")
+        j, found = _body_mode(self.eigenvalue[None], self.shares[None],
+                              np.ones((1, len(self)), bool), MODE_KINDS.index(dof))
         return int(j[0]) if found[0] else None
 
-    def body_candidates(self, dof: str) -> np.ndarray:
-        """Indices of the modes that involve the body's ``dof`` (module docstring).
-
-        Parameters
-        ----------
-        dof : {"bounce", "pitch"}
-            The body's degree of freedom.
+    def body_involved(self) -> np.ndarray:
+        """Indices of the modes that involve the body (module docstring).
 
         Returns
         -------
         ndarray of int
             Indices into the mode arrays, in order of natural frequency: the oscillatory
-            modes in which ``dof`` holds at least :data:`BODY_MODE_SHARE` of the kinetic
-            energy, and the one in which it holds the most (:data:`BODY_DOMINANT_SHARE`).
-
-        Raises
-        ------
-        ValueError
-            If ``dof`` is not one of :data:`BODY_DOFS`.
+            modes in which bounce or pitch holds at least :data:`BODY_MODE_SHARE` of the
+            kinetic energy, and the bounce and the pitch mode.
         """
-        return np.flatnonzero(self._body(dof)[2][0])
+        return np.flatnonzero(self._least()[2][0])
 
-    def _body(self, dof: str):
-        if dof not in BODY_DOFS:
-            raise InputError(f"dof must be one of {', '.join(BODY_DOFS)}, got {dof!r}")
-        return _body_mode(self.eigenvalue[None], self.shares[None],
-                          np.ones((1, len(self)), bool), MODE_KINDS.index(dof))
+    def least_damped_body_mode(self) -> int | None:
+        """Index of the least damped body mode (module docstring; the output
+        ``body_damping_ratio`` is its damping ratio), or None.
+
+        Returns
+        -------
+        int or None
+            The least damped of :meth:`body_involved` (the lower frequency on a tie); None
+            when no mode involves the body (an overdamped body).
+        """
+        j, found, _ = self._least()
+        return int(j[0]) if found[0] else None
+
+    def _least(self):
+        return _least_damped(self.eigenvalue[None], self.shares[None],
+                             np.ones((1, len(self)), bool))
 
 
 @dataclass(frozen=True)
 class BodyModes:
-    """The body's bounce and pitch modes of a batch of designs (:func:`body_modes_batch`).
+    """The body's bounce, pitch and least damped modes of designs (:func:`body_modes_batch`).
 
     Columns in the order of :data:`BODY_DOFS` (bounce, pitch).
 
@@ -257,17 +270,37 @@ class BodyModes:
         The mode's kinetic-energy share of bounce (of pitch); 0 where absent.
     found : ndarray of bool, shape (N, 2)
         Whether the mode exists (an oscillatory mode qualifies).
+    least_omega : ndarray, shape (N,)
+        Natural frequency of the least damped body mode (module docstring), rad/s (0 where
+        absent).
+    least_zeta : ndarray, shape (N,)
+        Its damping ratio, the output ``body_damping_ratio`` (1 where absent: no mode
+        involves the body).
+    least_share : ndarray, shape (N, 2)
+        Its kinetic-energy shares of bounce and of pitch (0 where absent).
+    least_found : ndarray of bool, shape (N,)
+        Whether some mode involves the body.
     """
 
     omega: np.ndarray
     zeta: np.ndarray
     share: np.ndarray
     found: np.ndarray
+    least_omega: np.ndarray
+    least_zeta: np.ndarray
+    least_share: np.ndarray
+    least_found: np.ndarray
 
     @property
     def frequency(self) -> np.ndarray:
         """Natural frequencies in Hz, shape (N, 2) (0 where absent)."""
         return self.omega / (2 * math.pi)
+
+    @property
+    def least_frequency(self) -> np.ndarray:
+        """Natural frequency of the least damped body mode in Hz, shape (N,) (0 where
+        absent)."""
+        return self.least_omega / (2 * math.pi)
 
 
 # ---------------------------------------------------------------------------------------
@@ -375,18 +408,26 @@ def _zeta(lam: np.ndarray) -> np.ndarray:
 
 
 def _body_mode(lam: np.ndarray, shares: np.ndarray, seen: np.ndarray,
-               col: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(index, found, involved)`` (k,), (k,), (k, n) of the body mode of share column
-    ``col``: the least damped of the modes that involve it (module docstring)."""
+               col: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(index, found)`` (k,) of the body mode of share column ``col`` (module docstring)."""
     s = np.where(seen, shares[..., col], -np.inf)
     best = s.max(axis=-1)
-    osc = seen & (lam.imag > 0)
-    cand = np.where(osc, s, -np.inf)
-    dom = np.argmax(cand, axis=-1)
-    cd = np.take_along_axis(cand, dom[..., None], axis=-1)[..., 0]
-    involved = osc & (s >= BODY_MODE_SHARE)
+    cand = np.where(seen & (lam.imag > 0), s, -np.inf)
+    j = np.argmax(cand, axis=-1)
+    cj = np.take_along_axis(cand, j[..., None], axis=-1)[..., 0]
+    return j, (cj > 0) & (cj >= BODY_DOMINANT_SHARE * best)
+
+
+def _least_damped(lam: np.ndarray, shares: np.ndarray,
+                  seen: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(index, found, involved)`` (k,), (k,), (k, n) of the least damped body mode: the
+    least damped of the modes that involve the body (module docstring)."""
+    body = [MODE_KINDS.index(d) for d in BODY_DOFS]
+    involved = seen & (lam.imag > 0) & (shares[..., body].max(axis=-1) >= BODY_MODE_SHARE)
     rows = np.arange(involved.shape[0])
-    involved[rows, dom] |= (cd > 0) & (cd >= BODY_DOMINANT_SHARE * best)
+    for col in body:
+        j, ok = _body_mode(lam, shares, seen, col)
+        involved[rows, j] |= ok
     zeta = np.where(involved, _zeta(lam), np.inf)
     j = np.lexsort((np.abs(lam), zeta), axis=-1)[..., 0]  # least damped, then lowest omega
     return j, involved.any(axis=-1), involved
@@ -480,10 +521,11 @@ def modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
 
 def body_modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
                      rear: Network | str, rear_params: npt.ArrayLike) -> BodyModes:
-    """The body's bounce and pitch modes of a batch of designs, vectorised.
+    """The body's bounce and pitch modes and its least damped mode of a batch of designs.
 
-    The same modes as :meth:`Modes.body_mode` of :func:`modes_batch`, without building a
-    :class:`Modes` per design: one batched eigen-decomposition of the state matrices.
+    The same modes as :meth:`Modes.body_mode` and :meth:`Modes.least_damped_body_mode` of
+    :func:`modes_batch`, vectorised, without building a :class:`Modes` per design: one
+    batched eigen-decomposition of the state matrices.
 
     Parameters
     ----------
@@ -497,7 +539,7 @@ def body_modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.A
     Returns
     -------
     BodyModes
-        Fields of shape (N, 2): bounce, pitch.
+        Fields of shape (N, 2), bounce and pitch, and the least damped body mode's, (N,).
 
     Raises
     ------
@@ -511,22 +553,32 @@ def body_modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.A
     >>> b = body_modes_batch(HalfCar(), s1.network, s1.front.vector, s1.network,
     ...                      s1.rear.vector)
     >>> np.round(b.frequency, 3), np.round(b.zeta, 2)  # bounce, pitch: Hz, damping ratio
-    (array([[0.718, 0.718]]), array([[0.28, 0.28]]))
-    >>> b.share.round(2)  # S1's 0.718 Hz mode: 29 % bounce, 35 % pitch (one mode, both)
-    array([[0.29, 0.35]])
+    (array([[0.63 , 0.718]]), array([[0.39, 0.28]]))
+    >>> np.round(b.least_frequency, 3), np.round(b.least_zeta, 2)  # body_damping_ratio
+    (array([0.718]), array([0.28]))
     """
     parts = list(_groups(vehicle, front, front_params, rear, rear_params))
     n = sum(len(p[0]) for p in parts)
     omega, zeta, share = np.zeros((n, 2)), np.ones((n, 2)), np.zeros((n, 2))
     found = np.zeros((n, 2), bool)
+    l_omega, l_zeta, l_share = np.zeros(n), np.ones(n), np.zeros((n, 2))
+    l_found = np.zeros(n, bool)
+    cols = [MODE_KINDS.index(d) for d in BODY_DOFS]
     for idx, lam, shares, seen in parts:
-        for c, dof in enumerate(BODY_DOFS):
-            col = MODE_KINDS.index(dof)
-            j, ok, _ = _body_mode(lam, shares, seen, col)
+        for c, col in enumerate(cols):
+            j, ok = _body_mode(lam, shares, seen, col)
             lj = np.take_along_axis(lam, j[:, None], axis=1)[:, 0]
             sj = np.take_along_axis(shares[..., col], j[:, None], axis=1)[:, 0]
             omega[idx, c] = np.where(ok, np.abs(lj), 0.0)
             zeta[idx, c] = np.where(ok, _zeta(lj), 1.0)
             share[idx, c] = np.where(ok, sj, 0.0)
             found[idx, c] = ok
-    return BodyModes(omega=omega, zeta=zeta, share=share, found=found)
+        j, ok, _ = _least_damped(lam, shares, seen)
+        lj = np.take_along_axis(lam, j[:, None], axis=1)[:, 0]
+        sj = np.take_along_axis(shares[..., cols], j[:, None, None], axis=1)[:, 0]
+        l_omega[idx] = np.where(ok, np.abs(lj), 0.0)
+        l_zeta[idx] = np.where(ok, _zeta(lj), 1.0)
+        l_share[idx] = np.where(ok[:, None], sj, 0.0)
+        l_found[idx] = ok
+    return BodyModes(omega=omega, zeta=zeta, share=share, found=found, least_omega=l_omega,
+                     least_zeta=l_zeta, least_share=l_share, least_found=l_found)

@@ -23,10 +23,12 @@ list of output names written elsewhere).  An output is one of seven kinds:
     (:mod:`lti.static`).  These are computed by :func:`static_values`, not by
     :func:`derive`.
 ``modal``
-    The body's bounce and pitch mode (:mod:`lti.modes`: for each, the least damped mode
-    in which that motion holds at least 20 % of the kinetic energy): their natural
-    frequencies (Hz) and damping ratios, from the eigenvalues of the design's model, like
-    the static kind independent of the road (computed by :func:`modal_values`).
+    The body's bounce and pitch mode (:mod:`lti.modes`: for each, the mode with the
+    largest share of that motion's kinetic energy): their natural frequencies (Hz) and
+    damping ratios; and ``body_damping_ratio``, the smallest damping ratio of the modes in
+    which bounce or pitch holds at least 20 % of the kinetic energy (the guard against a
+    ringing body, whatever the mode's label).  From the eigenvalues of the design's model,
+    like the static kind independent of the road (computed by :func:`modal_values`).
 ``event``
     A metric of the response to discrete road events (a bump, a pothole, a kerb:
     :mod:`lti.events`), by the exact transient of :mod:`lti.transient` and the metrics of
@@ -281,21 +283,26 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "rear springs-only ride-frequency estimate sqrt(k_ride/m_corner)/2pi, Hz (not a "
            "mode: see bounce_frequency)", compute=_static_hz(1), short="ride Hz r"),
     Output("bounce_frequency", "Hz", "modal",
-           "natural frequency of the body's bounce mode, the least damped mode with at "
-           "least 20 % of its kinetic energy in bounce, Hz (0: the bounce does not "
-           "oscillate; lti.modes)", compute=_modal("frequency", 0), short="bounce Hz"),
+           "natural frequency of the body's bounce mode, the oscillating mode with the "
+           "largest bounce share of kinetic energy, Hz (0: the bounce does not oscillate; "
+           "lti.modes)", compute=_modal("frequency", 0), short="bounce Hz"),
     Output("pitch_frequency", "Hz", "modal",
-           "natural frequency of the body's pitch mode, the least damped mode with at "
-           "least 20 % of its kinetic energy in pitch, Hz (0: the pitch does not "
-           "oscillate; lti.modes)", compute=_modal("frequency", 1), short="pitch Hz"),
+           "natural frequency of the body's pitch mode, the oscillating mode with the "
+           "largest pitch share of kinetic energy, Hz (0: the pitch does not oscillate; "
+           "lti.modes)", compute=_modal("frequency", 1), short="pitch Hz"),
     Output("bounce_damping_ratio", "-", "modal",
-           "the smallest damping ratio of the modes with at least 20 % of their kinetic "
-           "energy in bounce (1: the bounce does not oscillate; lti.modes)",
+           "damping ratio of the body's bounce mode, that mode's own (1: the bounce does not "
+           "oscillate; a ringing body: body_damping_ratio)",
            compute=_modal("zeta", 0), short="bounce zeta"),
     Output("pitch_damping_ratio", "-", "modal",
-           "the smallest damping ratio of the modes with at least 20 % of their kinetic "
-           "energy in pitch (1: the pitch does not oscillate; lti.modes)",
+           "damping ratio of the body's pitch mode, that mode's own (1: the pitch does not "
+           "oscillate; a ringing body: body_damping_ratio)",
            compute=_modal("zeta", 1), short="pitch zeta"),
+    Output("body_damping_ratio", "-", "modal",
+           "the smallest damping ratio of the oscillating modes with at least 20 % of their "
+           "kinetic energy in bounce or pitch, the bounce and pitch modes included: bound it "
+           "to keep out a ringing body (1: none oscillates; lti.modes)",
+           compute=lambda body: body.least_zeta, short="body zeta"),
     _event("event_body_acc_peak", "m/s^2", "peak body acceleration over the road events",
            _ev_peak("body_acc")),
     _event("event_pitch_acc_peak", "rad/s^2", "peak pitch acceleration over the events",

@@ -128,10 +128,9 @@ def check_objectives(names: Sequence[str], point: float | None = None) -> tuple[
     return names
 
 
-#: An example bound of each modal output, for the refusal's hint (a damping ratio is bounded
-#: from below, a frequency either way).
-_MODAL_HINT = {"bounce_damping_ratio": ">=0.2", "pitch_damping_ratio": ">=0.2",
-               "bounce_frequency": "<=1.5", "pitch_frequency": "<=1.5"}
+#: An example bound of a modal output by its unit, for the refusal's hint (a damping ratio
+#: is bounded from below, a frequency either way).
+_MODAL_HINT = {"-": ">=0.2", "Hz": "<=1.5"}
 
 
 def objective_refusal(name: str) -> tuple[str, str] | None:
@@ -157,7 +156,7 @@ def objective_refusal(name: str) -> tuple[str, str] | None:
     o = outputs.REGISTRY.get(name)
     if o is not None and o.kind == "modal":
         return (f"{name} is a modal output: a Pareto objective is minimised",
-                f"{name}{_MODAL_HINT.get(name, '>=0')}")
+                f"{name}{_MODAL_HINT.get(o.unit, '>=0')}")
     if o is not None and o.kind == "event" and o.worst == "min":
         return (f"{name} is better when larger: a Pareto objective is minimised",
                 f"{name}>=0")

@@ -600,9 +600,10 @@ class DesignProblem:
         per_load = ("static", "modal")  # follow from the design and the car, not the road
         weighed = next((n for n in w if outputs.REGISTRY[n].kind in per_load), None)
         if weighed is not None:
-            raise InputError(f"{weighed} is a {outputs.REGISTRY[weighed].kind} output (it does "
-                             "not depend on the road): it can be a constraint or an objective "
-                             "of a Pareto front, not a weight of J")
+            kind = outputs.REGISTRY[weighed].kind
+            also = " or an objective of a Pareto front" if kind == "static" else ""
+            raise InputError(f"{weighed} is a {kind} output (it does not depend on the road): "
+                             f"it can be a constraint{also}, not a weight of J")
         dynamic = [n for n in named if outputs.REGISTRY[n].kind not in (*per_load, "event")]
         rms_cols = outputs.RAW + tuple(dict.fromkeys(n for n in dynamic
                                                      if n not in outputs.RAW))

@@ -397,8 +397,9 @@ def test_check_labels_the_springs_only_estimate_and_reports_hz(capsys):
     assert "springs-only ride frequency 0.808 Hz" in out
     assert "constraint ride_frequency_front >= 0.9 Hz: NOT MET (the design has 0.80786 Hz)" in out
     assert "ride_omega" not in out and "5.65487" not in out  # not 2 pi 0.9 rad/s
-    # below the estimate: the inerter; bounce and pitch share the less damped body mode
-    assert "body modes: bounce and pitch are one mode, 0.718 Hz, zeta 0.28" in out
+    # below the estimate: the inerter (bounce mode 0.630 Hz, tests/test_modes.py)
+    assert ("body modes: bounce 0.63 Hz, zeta 0.39 (bounce 32 %); pitch 0.718 Hz, zeta 0.28 "
+            "(pitch 35 %); least damped body mode: 0.718 Hz, zeta 0.28, the pitch mode;") in out
     assert "bounce 0.63 Hz, zeta 0.39 (body: bounce 32 %, pitch 25 %)" in out
 
 
@@ -409,24 +410,38 @@ LIGHT = ("k1 | (b - (k2 | c))", [10000, 300, 20000, 1500], [12000, 250, 15000, 1
 
 
 def test_body_mode_outputs_are_constraints_and_objectives():
-    """The four modal outputs in a DesignProblem: computed per load case only when named,
-    equal to lti.modes.body_modes_batch, constraining as any output."""
-    from lti.modes import body_modes_batch
+    """The five modal outputs in a DesignProblem: computed per load case only when named,
+    equal to each design's own modes (lti.modes.modes, the single-design path),
+    constraining as any output."""
+    from lti.modes import body_modes_batch, modes
 
     net = LIGHT[0]
     names = ("bounce_frequency", "pitch_frequency", "bounce_damping_ratio",
-             "pitch_damping_ratio")
-    p = DesignProblem(net, constraints=[Constraint("bounce_damping_ratio", ">=", 0.2)],
+             "pitch_damping_ratio", "body_damping_ratio")
+    p = DesignProblem(net, constraints=[Constraint("bounce_damping_ratio", ">=", 0.2),
+                                        Constraint("body_damping_ratio", ">=", 0.2)],
                       objectives=names)
     assert set(names) <= set(p.static_outputs)
     X = np.array([LIGHT[1] + LIGHT[2],
-                  [30208.0, 294.5, 11415.4, 1432.0, 26180.3, 262.3, 10117.7, 1398.3]])
+                  [30208.0, 294.5, 11415.4, 1432.0, 26180.3, 262.3, 10117.7, 1398.3],
+                  [*LAYOUTS["S3b"].front.vector, *LAYOUTS["S3b"].rear.vector],
+                  [10000.0, 300.0, 20000.0, 1500.0, 12000.0, 250.0, 15000.0, 1400.0],
+                  [20000.0, 100.0, 8000.0, 3000.0, 18000.0, 120.0, 7000.0, 2500.0]])
     ev = p.evaluate(X)
+    for k, x in enumerate(X):
+        names4 = ("k1", "b", "k2", "c")
+        m = modes(HalfCar(), Strut(net, dict(zip(names4, x[:4]))),
+                  Strut(net, dict(zip(names4, x[4:]))))
+        b, q, least = m.body_mode("bounce"), m.body_mode("pitch"), m.least_damped_body_mode()
+        want = {"bounce_frequency": m.omega[b] / (2 * np.pi),
+                "pitch_frequency": m.omega[q] / (2 * np.pi),
+                "bounce_damping_ratio": m.zeta[b], "pitch_damping_ratio": m.zeta[q],
+                "body_damping_ratio": m.zeta[least]}
+        for n in names:
+            assert p.values_of(ev, n)[0][k, 0] == pytest.approx(want[n], rel=1e-12), (k, n)
     body = body_modes_batch(HalfCar(), net, X[:, :4], net, X[:, 4:])
-    want = {"bounce_frequency": body.frequency[:, 0], "pitch_frequency": body.frequency[:, 1],
-            "bounce_damping_ratio": body.zeta[:, 0], "pitch_damping_ratio": body.zeta[:, 1]}
-    for n in names:
-        np.testing.assert_array_equal(p.values_of(ev, n)[0][:, 0], want[n])
+    # S3b's bounce mode (1.45 Hz, zeta 0.48) meets 0.2, its 0.552 Hz mode (zeta 0.043) not
+    assert ev.G[2, 0] == 0 and ev.G[2, 1] == pytest.approx(1 - 0.0429 / 0.2, abs=1e-3)
     # the light design (zeta 0.015) violates bounce_damping_ratio >= 0.2 by 1 - 0.015/0.2
     assert ev.G[0, 0] == pytest.approx(1 - body.zeta[0, 0] / 0.2, rel=1e-12)
     assert ev.G[1, 0] == 0 and body.zeta[1, 0] > 0.2
@@ -453,17 +468,22 @@ def test_body_mode_constraint_on_the_command_line(capsys):
                            "--limit", "bounce_damping_ratio>=0.2")
     assert code == 1 and "constraint bounce_damping_ratio >= 0.2: NOT MET (the design has " \
         "0.014588)" in out
+    # S3b as given fails body_damping_ratio >= 0.2 (its 0.552 Hz mode, zeta 0.043); the
+    # optimum under that limit meets it, all its body modes' damping ratios at least 0.2
     code, out, err = run_cli(capsys, "optimize", "--layout", "S3b", "--limit",
-                             "bounce_damping_ratio>=0.2", "--particles", "10", "--iterations",
+                             "body_damping_ratio>=0.2", "--particles", "10", "--iterations",
                              "15", "--json")
     assert code == 0, err
     d = json.loads(out)
-    assert "bounce_damping_ratio >= 0.2" in d["inputs"]["constraints"]
+    assert "body_damping_ratio >= 0.2" in d["inputs"]["constraints"]
     front = ",".join(f"{k}={v!r}" for k, v in d["front"].items())
     rear = ",".join(f"{k}={v!r}" for k, v in d["rear"].items())
     code, out, _ = run_cli(capsys, "check", "--layout", "S3b", "--front", front, "--rear", rear,
-                           "--limit", "bounce_damping_ratio>=0.2", "--json")
-    assert code == 0 and json.loads(out)["body_modes"]["bounce"]["damping_ratio"] >= 0.2
+                           "--limit", "body_damping_ratio>=0.2", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["body_modes"]["least_damped"]["damping_ratio"] >= 0.2 - 1e-9
+    assert all(d["modes"][i]["damping_ratio"] >= 0.2 - 1e-9
+               for i in d["body_modes"]["least_damped"]["candidates"])
 
 
 def _light_args():
@@ -473,16 +493,34 @@ def _light_args():
     return ("--layout", net, "--front", front, "--rear", rear)
 
 
-def test_pitch_damping_limit_catches_the_ringing_pitch(capsys):
-    """Audit finding 1: item 6's design met pitch_damping_ratio >= 0.2 with 0.34017 (the
-    1.79 Hz mode, the largest pitch share), though its 0.683 Hz mode holds 24 % in pitch at
-    zeta 0.032 (tests/test_modes.py, on the hand-built model)."""
+def test_body_damping_limit_catches_the_ringing_body(capsys):
+    """Audit finding 1: item 6's design met pitch_damping_ratio >= 0.2 with 0.34017 (its
+    pitch mode's own, 1.79 Hz, the largest pitch share), though its 0.683 Hz mode holds 24 %
+    in pitch at zeta 0.032 and its 0.587 Hz bounce mode rings at 0.015 (tests/test_modes.py,
+    on the hand-built model). body_damping_ratio >= 0.2 keeps it out; S3b's 0.552 Hz mode
+    too, while S1 (least damped body mode zeta 0.28) meets it."""
+    import json
+
     from conftest import run_cli
 
     code, out, _ = run_cli(capsys, "check", *_light_args(), "--limit",
-                           "pitch_damping_ratio>=0.2")
-    assert code == 1 and "constraint pitch_damping_ratio >= 0.2: NOT MET (the design has " \
-        "0.032028)" in out
+                           "pitch_damping_ratio>=0.2", "--limit", "body_damping_ratio>=0.2")
+    assert code == 1
+    assert "constraint pitch_damping_ratio >= 0.2: met (the design has 0.34017)" in out
+    assert "constraint body_damping_ratio >= 0.2: NOT MET (the design has 0.014588)" in out
+    code, out, _ = run_cli(capsys, "check", "--layout", "S3b", "--limit",
+                           "body_damping_ratio>=0.2", "--json")
+    d = json.loads(out)
+    (c,) = [c for c in d["constraints"] if c["constraint"].startswith("body_damping_ratio")]
+    assert code == 1 and not c["met"] and c["value"] == pytest.approx(0.0429, abs=1e-4)
+    least = d["body_modes"]["least_damped"]
+    assert least["frequency"] == pytest.approx(0.552, abs=5e-4)
+    assert least["damping_ratio"] == c["value"] and least["kind"] == "internal"
+    assert d["body_modes"]["bounce"]["damping_ratio"] == pytest.approx(0.483, abs=5e-4)
+    code, out, _ = run_cli(capsys, "check", "--layout", "S1", "--limit",
+                           "body_damping_ratio>=0.2")
+    assert code == 0
+    assert "constraint body_damping_ratio >= 0.2: met (the design has 0.2801)" in out
 
 
 def test_the_modes_line_and_the_body_modes_agree(capsys):
@@ -498,27 +536,38 @@ def test_the_modes_line_and_the_body_modes_agree(capsys):
     assert "internal 0.587 Hz, zeta 0.015 (body: bounce 28 %, pitch 17 %)" in modes_line
     assert "internal 0.683 Hz, zeta 0.032 (body: bounce 17 %, pitch 24 %)" in modes_line
     assert "wheel_rear 11 Hz, zeta 0.23;" in modes_line  # no body shares on a wheel hop
-    assert ("bounce 0.587 Hz, zeta 0.015 (bounce 28 %; labelled internal above: the "
-            "inerters hold 55 %)") in body_line
-    assert ("pitch 0.683 Hz, zeta 0.032 (pitch 24 %; labelled internal above: the inerters "
-            "hold 59 %)") in body_line
-    assert "at least 20 % of the kinetic energy" in body_line
+    assert body_line.startswith(
+        "body modes: bounce 0.587 Hz, zeta 0.015 (bounce 28 %; labelled internal above: the "
+        "inerters hold 55 %); pitch 1.79 Hz, zeta 0.34 (pitch 28 %); least damped body mode: "
+        "0.587 Hz, zeta 0.015, the bounce mode;")
+    assert "at least 20 % in bounce or pitch" in body_line
+    code, out, _ = run_cli(capsys, "check", "--layout", "S3b")
+    body_line = next(x for x in out.splitlines() if x.startswith("body modes: "))
+    assert body_line.startswith(
+        "body modes: bounce and pitch are one mode, 1.45 Hz, zeta 0.48 (bounce 27 %, pitch "
+        "27 %; labelled pitch above: pitch holds 27 %); least damped body mode: 0.552 Hz, "
+        "zeta 0.043 (bounce 22 %, pitch 15 %; labelled internal above: the inerters hold "
+        "64 %);")
     code, out, _ = run_cli(capsys, "check", "--layout", "S0")
     body_line = next(x for x in out.splitlines() if x.startswith("body modes: "))
-    assert body_line.startswith("body modes: bounce and pitch are one mode, 1.32 Hz, zeta "
-                                "0.34 (bounce 40 %, pitch 59 %; labelled pitch above")
-    for args in (_light_args(), ("--layout", "S3b"), ("--layout", "S0")):
+    assert body_line.startswith("body modes: bounce 1.1 Hz, zeta 0.46 (bounce 60 %); pitch "
+                                "1.32 Hz, zeta 0.34 (pitch 59 %); least damped body mode: "
+                                "1.32 Hz, zeta 0.34, the pitch mode;")
+    for args in (_light_args(), ("--layout", "S3b"), ("--layout", "S0"), ("--layout", "S1")):
         code, out, _ = run_cli(capsys, "check", *args, "--json")
         d = json.loads(out)
-        for dof, b in d["body_modes"].items():
-            mode = d["modes"][b["mode"]]
+        body = d["body_modes"]
+        for dof in ("bounce", "pitch"):
+            b, mode = body[dof], d["modes"][body[dof]["mode"]]
             assert b["kind"] == mode["kind"] and b["frequency"] == mode["frequency"]
-            assert b["damping_ratio"] == min(d["modes"][i]["damping_ratio"]
-                                             for i in b["candidates"])
-            assert all(d["modes"][i]["shares"][dof] >= 0.2 for i in b["candidates"])
-    s3b = json.loads(run_cli(capsys, "check", "--layout", "S3b", "--json")[1])["body_modes"]
-    assert s3b["bounce"]["frequency"] == pytest.approx(0.552, abs=5e-4)
-    assert s3b["bounce"]["kind"] == "internal" and s3b["bounce"]["mode"] != s3b["pitch"]["mode"]
+            assert b["share"] == max(m["shares"][dof] for m in d["modes"] if "frequency" in m)
+        least = body["least_damped"]
+        cands = [d["modes"][i] for i in least["candidates"]]
+        assert least["damping_ratio"] == min(m["damping_ratio"] for m in cands)
+        assert least["frequency"] == d["modes"][least["mode"]]["frequency"]
+        assert all(max(m["shares"]["bounce"], m["shares"]["pitch"]) >= 0.2
+                   or i in (body["bounce"]["mode"], body["pitch"]["mode"])
+                   for i, m in zip(least["candidates"], cands))
 
 
 def test_optimize_warns_beyond_the_linear_range(capsys):

@@ -242,10 +242,12 @@ def test_body_modes_of_a_large_inerter_are_labelled_by_the_body():
     for kind in ("bounce", "pitch"):
         (i,) = m.of_kind(kind)
         assert 1.5 < hz[i] < 1.7 and m.shares[i, :2].sum() > 0.6
+        assert m.body_mode(kind) == i
         pair.append(i)
-    # both hold over 20 % of each motion: the body modes are the less damped of the pair
-    least = pair[int(np.argmin(m.zeta[pair]))]
-    assert m.body_mode("bounce") == m.body_mode("pitch") == least
+    # the least damped body mode: the less damped of the pair (the internal pair holds
+    # under 20 % in bounce and in pitch)
+    assert m.least_damped_body_mode() == pair[int(np.argmin(m.zeta[pair]))]
+    assert set(m.body_involved()) == set(pair)
 
 
 def test_internal_resonance_of_an_inerter_spring_branch():
@@ -395,19 +397,30 @@ def hand_modes(expr: str, front: dict, rear: dict):
 
 
 def hand_body_mode(lam: np.ndarray, shares: np.ndarray, col: int) -> int | None:
-    """The documented rule on the hand model's modes: the least damped oscillating mode
-    with at least 20 % of its kinetic energy in column ``col`` (0 bounce, 1 pitch), or the
-    one with the most if that is at least half the most of any mode; None if none."""
-    osc = lam.imag > 0
-    s = shares[:, col]
-    cand = osc & (s >= 0.2)
-    if osc.any():
-        dom = np.flatnonzero(osc)[np.argmax(s[osc])]
-        cand[dom] |= s[dom] > 0 and s[dom] >= 0.5 * s.max()
-    if not cand.any():
+    """The documented rule (lti.modes, "The body modes") on the hand model's modes: the
+    oscillating mode with the largest share in column ``col`` (0 bounce, 1 pitch), if that
+    share is at least half the largest of any mode, real ones included; None if not."""
+    osc = np.flatnonzero(lam.imag > 0)
+    if not len(osc):
         return None
-    idx = np.flatnonzero(cand)
-    return int(idx[np.argmin(-lam[idx].real / np.abs(lam[idx]))])
+    j = int(osc[np.argmax(shares[osc, col])])
+    return j if 0 < shares[j, col] >= 0.5 * shares[:, col].max() else None
+
+
+def hand_involved(lam: np.ndarray, shares: np.ndarray) -> set:
+    """The documented rule ("The least damped body mode"): the oscillating modes with at
+    least 20 % of their kinetic energy in bounce or in pitch, and the bounce and pitch
+    modes."""
+    out = set(np.flatnonzero((lam.imag > 0) & (shares[:, :2].max(axis=1) >= 0.2)).tolist())
+    return out | {j for c in (0, 1) if (j := hand_body_mode(lam, shares, c)) is not None}
+
+
+def hand_least_damped(lam: np.ndarray, shares: np.ndarray) -> int | None:
+    """The least damped of :func:`hand_involved` (zeta = -Re/|lambda|); None if none."""
+    idx = sorted(hand_involved(lam, shares))
+    if not idx:
+        return None
+    return int(idx[np.argmin([-lam[k].real / abs(lam[k]) for k in idx])])
 
 
 def matched(m: Modes, lam: np.ndarray) -> np.ndarray:
@@ -452,13 +465,15 @@ def test_catalogue_best_network_the_audits_numbers():
     m = modes(HalfCar(), Strut(expr, f), Strut(expr, r))
     assert m.kind[:4] == ("internal", "internal", "bounce", "pitch")
     got = body_modes_batch(HalfCar(), expr, [list(f.values())], expr, [list(r.values())])
-    # bounce and pitch each hold 25-51 % in both body modes (and 9-14 % in the internal
-    # ones): the least damped of the two, 1.398 Hz (zeta 0.424), is both body modes
     zeta = -lam[order].real / np.abs(lam[order])
+    np.testing.assert_allclose(got.frequency[0], hz[2:4], rtol=1e-9)
+    np.testing.assert_allclose(got.zeta[0], zeta[2:4], rtol=1e-9)
+    # the internal pair holds 9-14 % in bounce or pitch, under 20 %: the least damped body
+    # mode is the less damped body mode, 1.398 Hz (zeta 0.424 against 0.470)
     np.testing.assert_array_less(shares[:2, :2], 0.2)
-    assert np.all(shares[2:4, :2] > 0.2) and zeta[3] < zeta[2]
-    np.testing.assert_allclose(got.frequency[0], [hz[3], hz[3]], rtol=1e-9)
-    np.testing.assert_allclose(got.zeta[0], [zeta[3], zeta[3]], rtol=1e-9)
+    assert zeta[3] < zeta[2]
+    assert got.least_frequency[0] == pytest.approx(hz[3], rel=1e-9)
+    assert got.least_zeta[0] == pytest.approx(zeta[3], rel=1e-9)
 
 
 def test_s3b_as_given():
@@ -477,28 +492,34 @@ def test_s3b_as_given():
     fast = int(np.argmin(np.abs(np.abs(lam) / (2 * math.pi) - 1.45)))
     assert shares[fast, :2].sum() == pytest.approx(0.537, abs=0.002)
     assert m.kind[i[fast]] in ("bounce", "pitch")
-    # the 1.45 Hz mode is the body's largest share, but the body rings longer elsewhere
-    # (test_s3b_ringing_bounce_mode_is_found)
-    assert m.body_mode("bounce") != i[fast]
+    assert m.body_mode("bounce") == m.body_mode("pitch") == i[fast]  # a coupled mode
+    # ... but the body rings longer elsewhere (test_s3b_ringing_body_mode_is_found)
+    assert m.least_damped_body_mode() != i[fast]
     assert np.isnan(m.time_constant[m.oscillatory]).all()
 
 
 def test_s1_bounce_mode_lies_below_the_springs_only_estimate():
     """S1: the springs-only estimate sqrt(k_ride/m_corner)/2pi is 0.808 Hz at the front
-    (tests/test_static.py), but the inerter adds effective mass: the body's modes are at
-    0.630 Hz (the largest bounce share, 32 %) and 0.718 Hz (29 % bounce, 35 % pitch, zeta
-    0.28, the less damped: the bounce and the pitch mode)."""
+    (tests/test_static.py), but the inerter adds effective mass: the body's bounce mode is
+    at 0.630 Hz (the hand model's oscillating mode with the largest bounce share, 32 %), its
+    pitch mode at 0.718 Hz (35 % pitch), and the least damped body mode is the pitch mode
+    (zeta 0.28 against 0.39): S1 meets body_damping_ratio >= 0.2."""
     s1 = LAYOUTS["S1"]
     lam, shares = hand_modes(s1.network.expression, s1.front.as_dict(), s1.rear.as_dict())
     osc = lam.imag > 0
     j = np.flatnonzero(osc)[np.argmax(shares[osc, 0])]
     assert abs(lam[j]) / (2 * math.pi) == pytest.approx(0.630, abs=5e-4)
-    k = hand_body_mode(lam, shares, 0)
-    assert abs(lam[k]) / (2 * math.pi) == pytest.approx(0.718, abs=5e-4)
-    assert hand_body_mode(lam, shares, 1) == k and shares[k, 0] == pytest.approx(0.29, abs=.01)
+    assert shares[j, 0] == pytest.approx(0.32, abs=0.005)
+    p = hand_body_mode(lam, shares, 1)
+    assert abs(lam[p]) / (2 * math.pi) == pytest.approx(0.718, abs=5e-4)
+    zeta = -lam.real / np.abs(lam)
+    assert hand_least_damped(lam, shares) == p and zeta[p] == pytest.approx(0.28, abs=0.005)
+    assert hand_involved(lam, shares) == {j, p}  # the real modes never count
     got = body_modes_batch(HalfCar(), s1.network, s1.front.vector, s1.network, s1.rear.vector)
-    assert got.frequency[0, 0] == pytest.approx(abs(lam[k]) / (2 * math.pi), rel=1e-9)
+    assert got.frequency[0, 0] == pytest.approx(abs(lam[j]) / (2 * math.pi), rel=1e-9)
     assert got.frequency[0, 0] < 0.808
+    assert got.frequency[0, 1] == pytest.approx(abs(lam[p]) / (2 * math.pi), rel=1e-9)
+    assert got.least_zeta[0] == pytest.approx(zeta[p], rel=1e-9) and got.least_zeta[0] > 0.2
     corner = M_V * B_R / (A_F + B_R)  # kg, the body mass over the front axle
     ride = 1 / (1 / 10000 + 1 / K_T)  # N/m, spring and tyre in series
     assert math.sqrt(ride / corner) / (2 * math.pi) == pytest.approx(0.808, abs=5e-4)
@@ -522,8 +543,9 @@ def test_lightly_damped_body_mode_is_the_bounce_mode():
 
 @pytest.mark.parametrize("expr, front, rear", HAND_CASES)
 def test_body_modes_follow_the_rule_on_the_hand_built_model(expr, front, rear):
-    """Each body mode is the least damped of the modes with 20 % or more of their kinetic
-    energy in that motion, applied to the hand model's eigenvalues and shares."""
+    """The bounce and pitch modes (the largest share) and the least damped body mode (the
+    least damped with 20 % or more in bounce or pitch), by the documented rules applied to
+    the hand model's eigenvalues and shares."""
     lam, shares = hand_modes(expr, front, rear)
     m = modes(HalfCar(), Strut(expr, front), Strut(expr, rear))
     i = matched(m, lam)
@@ -534,34 +556,47 @@ def test_body_modes_follow_the_rule_on_the_hand_built_model(expr, front, rear):
         assert k is not None and m.body_mode(dof) == i[k]
         assert got.zeta[0, c] == pytest.approx(-lam[k].real / abs(lam[k]), rel=1e-9)
         assert got.frequency[0, c] == pytest.approx(abs(lam[k]) / (2 * math.pi), rel=1e-9)
-        want = sorted(i[np.flatnonzero((lam.imag > 0) & (shares[:, c] >= 0.2))])
-        assert set(want) <= set(m.body_candidates(dof)) <= set(want) | {i[k]}
+        assert got.share[0, c] == pytest.approx(shares[k, c], abs=1e-9)
+    assert set(m.body_involved()) == {int(i[k]) for k in hand_involved(lam, shares)}
+    k = hand_least_damped(lam, shares)
+    assert m.least_damped_body_mode() == i[k]
+    assert got.least_zeta[0] == pytest.approx(-lam[k].real / abs(lam[k]), rel=1e-9)
+    assert got.least_frequency[0] == pytest.approx(abs(lam[k]) / (2 * math.pi), rel=1e-9)
+    np.testing.assert_allclose(got.least_share[0], shares[k, :2], atol=1e-9)
+    assert got.least_zeta[0] <= got.zeta[0].min()
 
 
-def test_lightly_damped_pitch_mode_is_not_missed():
-    """Audit finding 1: item 6's 0.683 Hz mode holds 24 % of its kinetic energy in pitch at
-    zeta 0.032; the 1.79 Hz mode holds the largest pitch share (28 %) at zeta 0.34, which a
-    largest-share rule reported. pitch_damping_ratio is the 0.032."""
+def test_light_design_rings_in_its_bounce_mode():
+    """Audit finding 1 on issue 23 item 6's design: its pitch mode (the largest pitch share,
+    28 %) is the 1.79 Hz one at zeta 0.34, and pitch_damping_ratio is that mode's own; but
+    the 0.683 Hz mode holds 24 % in pitch at zeta 0.032 and the 0.587 Hz bounce mode 28 % in
+    bounce at zeta 0.015. body_damping_ratio is the least of these, 0.015."""
     lam, shares = hand_modes(*LIGHT)
-    hz = np.abs(lam) / (2 * math.pi)
+    hz, zeta = np.abs(lam) / (2 * math.pi), -lam.real / np.abs(lam)
     k = int(np.argmin(np.abs(hz - 0.683)))
     assert hz[k] == pytest.approx(0.683, abs=5e-4) and lam[k].imag > 0
-    assert shares[k, 1] == pytest.approx(0.24, abs=0.005)
-    zeta = -lam[k].real / abs(lam[k])
-    assert zeta == pytest.approx(0.032, abs=5e-4)
-    dom = np.argmax(np.where(lam.imag > 0, shares[:, 1], -1))
-    assert hz[dom] == pytest.approx(1.79, abs=0.005) and shares[dom, 1] > shares[k, 1]
+    assert shares[k, 1] == pytest.approx(0.24, abs=0.005) and shares[k, 0] < 0.2
+    assert zeta[k] == pytest.approx(0.032, abs=5e-4)
+    b = int(np.argmin(np.abs(hz - 0.587)))
+    assert shares[b, 0] == pytest.approx(0.278, abs=0.005)
+    assert zeta[b] == pytest.approx(0.0146, abs=2e-4)
+    p = np.argmax(np.where(lam.imag > 0, shares[:, 1], -1))
+    assert hz[p] == pytest.approx(1.79, abs=0.005) and shares[p, 1] > shares[k, 1]
+    assert {b, k, p} <= hand_involved(lam, shares)
     expr, f, r = LIGHT
     got = body_modes_batch(HalfCar(), expr, [list(f.values())], expr, [list(r.values())])
-    assert got.zeta[0, 1] == pytest.approx(zeta, rel=1e-9)
-    assert got.frequency[0, 1] == pytest.approx(hz[k], rel=1e-9)
-    assert got.share[0, 1] == pytest.approx(shares[k, 1], abs=1e-9)
+    assert got.zeta[0, 1] == pytest.approx(zeta[p], rel=1e-9)  # the pitch mode's own
+    assert got.frequency[0, 1] == pytest.approx(hz[p], rel=1e-9)
+    assert got.least_zeta[0] == pytest.approx(min(zeta[b], zeta[k]), rel=1e-9)
+    assert got.least_zeta[0] == pytest.approx(zeta[b], rel=1e-9) and zeta[b] < 0.2
+    assert got.least_frequency[0] == pytest.approx(hz[b], rel=1e-9)
 
 
-def test_s3b_ringing_bounce_mode_is_found():
+def test_s3b_ringing_body_mode_is_found():
     """Audit finding 1: S3b's 0.552 Hz mode (zeta 0.043) holds 22 % of its kinetic energy in
     bounce (36 % in the body); the largest bounce share, 27 %, is the 1.45 Hz mode's at zeta
-    0.48. bounce_damping_ratio is the 0.043, bounce_frequency 0.552 Hz."""
+    0.48, S3b's bounce and pitch mode. bounce_damping_ratio is that mode's 0.48;
+    body_damping_ratio is the 0.043 at 0.552 Hz."""
     s3b = LAYOUTS["S3b"]
     lam, shares = hand_modes(s3b.network.expression, s3b.front.as_dict(), s3b.rear.as_dict())
     hz = np.abs(lam) / (2 * math.pi)
@@ -573,18 +608,20 @@ def test_s3b_ringing_bounce_mode_is_found():
     assert zeta == pytest.approx(0.043, abs=5e-4)
     got = body_modes_batch(HalfCar(), s3b.network, s3b.front.vector, s3b.network,
                            s3b.rear.vector)
-    assert got.zeta[0, 0] == pytest.approx(zeta, rel=1e-9)
-    assert got.frequency[0, 0] == pytest.approx(hz[k], rel=1e-9)
-    assert got.zeta[0, 1] == pytest.approx(0.32, abs=0.005)  # pitch: the 0.666 Hz mode
+    np.testing.assert_allclose(got.frequency[0], 1.449, atol=5e-4)
+    np.testing.assert_allclose(got.zeta[0], 0.483, atol=5e-4)
+    assert got.least_zeta[0] == pytest.approx(zeta, rel=1e-9)
+    assert got.least_frequency[0] == pytest.approx(hz[k], rel=1e-9)
 
 
 def test_output_descriptions_state_the_threshold():
     from lti.modes import BODY_MODE_SHARE
     from lti.outputs import REGISTRY
 
-    for n in ("bounce_frequency", "pitch_frequency", "bounce_damping_ratio",
-              "pitch_damping_ratio"):
-        assert f"{100 * BODY_MODE_SHARE:.0f} %" in REGISTRY[n].description
+    assert f"{100 * BODY_MODE_SHARE:.0f} %" in REGISTRY["body_damping_ratio"].description
+    for n in ("bounce_damping_ratio", "pitch_damping_ratio"):
+        assert "own" in REGISTRY[n].description
+        assert "body_damping_ratio" in REGISTRY[n].description
 
 
 def test_an_overdamped_body_has_no_bounce_mode():
@@ -595,8 +632,10 @@ def test_an_overdamped_body_has_no_bounce_mode():
     m = modes(HalfCar(), s, s)
     assert m.body_mode("bounce") is None and m.body_mode("pitch") is None
     assert max(m.shares[~m.oscillatory, 0]) > 0.75 > 0.1 > max(m.shares[m.oscillatory, 0])
+    assert m.least_damped_body_mode() is None and len(m.body_involved()) == 0
     got = body_modes_batch(HalfCar(), "k | c", [[1000.0, 3000.0]], "k | c", [[1000.0, 3000.0]])
     assert np.all(got.zeta == 1) and np.all(got.frequency == 0) and not got.found.any()
+    assert got.least_zeta[0] == 1 and got.least_omega[0] == 0 and not got.least_found[0]
 
 
 def test_body_modes_batch_equals_each_design():
@@ -616,3 +655,10 @@ def test_body_modes_batch_equals_each_design():
             else:
                 assert got.omega[i, c] == m.omega[j] and got.zeta[i, c] == m.zeta[j]
                 assert got.share[i, c] == m.shares[j, c]
+        j = m.least_damped_body_mode()
+        assert got.least_found[i] == (j is not None)
+        if j is None:
+            assert got.least_zeta[i] == 1 and got.least_omega[i] == 0
+        else:
+            assert got.least_omega[i] == m.omega[j] and got.least_zeta[i] == m.zeta[j]
+            np.testing.assert_array_equal(got.least_share[i], m.shares[j, :2])

@@ -178,3 +178,26 @@ def test_static_kind():
     with pytest.raises(ValueError, match="'sag_front' is static .* use static_values"):
         derive(np.ones((1, 6)), outputs.RAW, ("sag_front",))
     assert base_columns(("sag_front", "travel_max")) == ("travel_front", "travel_rear")
+
+
+def test_modal_kind():
+    """The five modal outputs come from lti.modes.BodyModes: the bounce and pitch modes'
+    own frequency and damping ratio, and body_damping_ratio, the least damped body mode's
+    (S3b: bounce and pitch are its 1.45 Hz mode, zeta 0.483; its least damped body mode is
+    the 0.552 Hz one, zeta 0.0429, tests/test_modes.py on the hand-built model)."""
+    from lti.modes import body_modes_batch
+    from lti.presets import LAYOUTS
+
+    modal = names(("modal",))
+    assert modal == ("bounce_frequency", "pitch_frequency", "bounce_damping_ratio",
+                     "pitch_damping_ratio", "body_damping_ratio")
+    assert set(modal) == set(check(modal, what="constraint output"))
+    assert [unit(n) for n in modal] == ["Hz", "Hz", "-", "-", "-"]
+    s3b = LAYOUTS["S3b"]
+    body = body_modes_batch(HalfCar(), s3b.network, s3b.front.vector, s3b.network,
+                            s3b.rear.vector)
+    got = outputs.modal_values(modal, body)[0]
+    np.testing.assert_allclose(got[:4], [1.449, 1.449, 0.483, 0.483], atol=5e-4)
+    assert got[4] == pytest.approx(0.0429, abs=1e-4) and got[4] == body.least_zeta[0]
+    with pytest.raises(ValueError, match="modal"):
+        derive(np.zeros((1, 6)), outputs.RAW, ["body_damping_ratio"], Context(HalfCar()))

@@ -227,6 +227,7 @@ def test_the_command_line_refuses_a_huge_front_in_one_line(capsys):
 @pytest.mark.parametrize("name, hint", [
     ("bounce_damping_ratio", "make it a constraint instead (bounce_damping_ratio>=0.2)"),
     ("pitch_frequency", "make it a constraint instead (pitch_frequency<=1.5)"),
+    ("body_damping_ratio", "make it a constraint instead (body_damping_ratio>=0.2)"),
 ])
 def test_modal_objectives_are_refused(name, hint):
     """Audit finding 2: a Pareto objective is minimised, so bounce_damping_ratio built a
@@ -251,3 +252,18 @@ def test_the_command_line_refuses_a_modal_objective_in_one_line(capsys):
     assert cli.main(["pareto", "--help"]) == 0
     help_text = " ".join(capsys.readouterr().out.split())
     assert "outputs to minimise" in help_text and "bound those with --limit" in help_text
+
+
+def test_body_damping_ratio_bounds_a_front():
+    """body_damping_ratio, refused as an objective, is a constraint of a front like any
+    output (pareto --limit 'body_damping_ratio>=0.2'): S3b as given (its 0.552 Hz body mode
+    at zeta 0.043, tests/test_modes.py) violates it."""
+    from lti.problem import Constraint
+
+    s3b = LAYOUTS["S3b"]
+    p = problem_of(s3b.network, ("body_acc", "tire_load_max"),
+                   constraints=[Constraint("body_damping_ratio", ">=", 0.2)])
+    ev = p.evaluate(np.atleast_2d(np.concatenate([s3b.front.vector, s3b.rear.vector])))
+    (zeta,) = p.values_of(ev, "body_damping_ratio")[0][0]
+    assert zeta == pytest.approx(0.0429, abs=1e-4)
+    assert ev.G[0, 0] == pytest.approx(1 - zeta / 0.2, rel=1e-12)

@@ -101,23 +101,37 @@ def modes_json(modes) -> list[dict]:
 
 
 def body_modes_json(modes) -> dict:
-    """``{"bounce": {...}, "pitch": {...}}``: the body mode's frequency (Hz), damping ratio,
-    kinetic-energy share, index into ``modes`` and its label there (``kind``), and the
-    indices of every mode that involves that motion (``candidates``; the body mode is the
-    least damped of them), as the outputs ``bounce_frequency`` ... define them
-    (:mod:`lti.modes`); ``mode`` and ``kind`` null, frequency 0 and damping ratio 1 when the
-    body's motion does not oscillate."""
+    """``{"bounce": {...}, "pitch": {...}, "least_damped": {...}}`` (:mod:`lti.modes`).
+
+    ``bounce`` and ``pitch``: the body mode's frequency (Hz), damping ratio, share of its
+    kinetic energy in that motion, index into ``modes`` and its label there (``kind``), as
+    the outputs ``bounce_frequency`` ... define them; ``mode`` and ``kind`` null, frequency
+    0 and damping ratio 1 when the body's motion does not oscillate.  ``least_damped``: the
+    least damped body mode, whose damping ratio is the output ``body_damping_ratio``, with
+    its ``shares`` of bounce and pitch, ``mode``, ``kind`` and the indices of the modes it
+    was chosen from (``candidates``); ``mode`` null, frequency 0 and damping ratio 1 when no
+    mode involves the body.
+    """
     out = {}
     for dof in BODY_DOFS:
         j = modes.body_mode(dof)
-        cands = [int(i) for i in modes.body_candidates(dof)]
         out[dof] = ({"frequency": 0.0, "damping_ratio": 1.0, "share": 0.0, "mode": None,
-                     "kind": None, "candidates": cands}
+                     "kind": None}
                     if j is None else
                     {"frequency": float(modes.omega[j]) / (2 * math.pi),
                      "damping_ratio": float(modes.zeta[j]),
                      "share": float(modes.shares[j, MODE_KINDS.index(dof)]), "mode": j,
-                     "kind": modes.kind[j], "candidates": cands})
+                     "kind": modes.kind[j]})
+    j = modes.least_damped_body_mode()
+    cands = [int(i) for i in modes.body_involved()]
+    out["least_damped"] = (
+        {"frequency": 0.0, "damping_ratio": 1.0, "shares": dict.fromkeys(BODY_DOFS, 0.0),
+         "mode": None, "kind": None, "candidates": cands}
+        if j is None else
+        {"frequency": float(modes.omega[j]) / (2 * math.pi),
+         "damping_ratio": float(modes.zeta[j]),
+         "shares": {d: float(modes.shares[j, MODE_KINDS.index(d)]) for d in BODY_DOFS},
+         "mode": j, "kind": modes.kind[j], "candidates": cands})
     return out
 
 
@@ -201,10 +215,9 @@ def _mode_text(m: dict, body: tuple = ()) -> str:
 
 def print_modes(modes, prefix: str = "modes") -> None:
     """One line: each mode's kind with its frequency (Hz) and damping ratio, or, for a real
-    mode, its time constant (s); a mode that involves the body's bounce or pitch (a
-    candidate of the body modes, :mod:`lti.modes`) with the body's shares of its kinetic
-    energy."""
-    body = {int(i) for d in BODY_DOFS for i in modes.body_candidates(d)}
+    mode, its time constant (s); a mode that involves the body (a candidate of the least
+    damped body mode, :mod:`lti.modes`) with the body's shares of its kinetic energy."""
+    body = {int(i) for i in modes.body_involved()}
     print(f"{prefix}: " + "; ".join(_mode_text(m, (i,) if i in body else ())
                                     for i, m in enumerate(modes_json(modes))))
 
@@ -214,36 +227,61 @@ _HOLDER = {"bounce": "bounce holds", "pitch": "pitch holds", "internal": "the in
            "wheel_front": "the front wheel holds", "wheel_rear": "the rear wheel holds"}
 
 
+def _why(modes, j: int, kind: str) -> str:
+    """``; labelled internal above: the inerters hold 55 %``."""
+    return (f"; labelled {kind} above: {_HOLDER[kind]} "
+            f"{100 * modes.shares[j, MODE_KINDS.index(kind)]:.0f} %")
+
+
 def _body_mode_text(modes, m: dict, dofs: tuple) -> str:
     """``bounce 0.587 Hz, zeta 0.015 (bounce 28 %; labelled internal above: ...)``; for a
     mode that is both body modes, ``bounce and pitch are one mode, ...``."""
     shares = ", ".join(f"{d} {100 * modes.shares[m['mode'], MODE_KINDS.index(d)]:.0f} %"
                        for d in dofs)
     kind = m["kind"]
-    why = ("" if kind in dofs and len(dofs) == 1 else
-           f"; labelled {kind} above: {_HOLDER[kind]} "
-           f"{100 * modes.shares[m['mode'], MODE_KINDS.index(kind)]:.0f} %")
+    why = "" if kind in dofs and len(dofs) == 1 else _why(modes, m["mode"], kind)
     head = dofs[0] if len(dofs) == 1 else " and ".join(dofs) + " are one mode,"
     return (f"{head} {m['frequency']:.3g} Hz, zeta {_zeta_text(m['damping_ratio'])} "
             f"({shares}{why})")
 
 
+def _least_damped_text(modes, body: dict) -> str:
+    """``least damped body mode: 0.552 Hz, zeta 0.043 (bounce 22 %, pitch 15 %; labelled
+    internal above: ...)``, or ``..., the bounce mode`` when it is one of those."""
+    m = body["least_damped"]
+    if m["mode"] is None:
+        return "no mode involves the body (overdamped: body_damping_ratio taken as 1)"
+    same = [d for d in BODY_DOFS if body[d]["mode"] == m["mode"]]
+    head = (f"least damped body mode: {m['frequency']:.3g} Hz, zeta "
+            f"{_zeta_text(m['damping_ratio'])}")
+    if same:
+        return f"{head}, the {' and the '.join(same)} mode"
+    shares = ", ".join(f"{d} {100 * m['shares'][d]:.0f} %" for d in BODY_DOFS)
+    why = "" if m["kind"] in BODY_DOFS else _why(modes, m["mode"], m["kind"])
+    return f"{head} ({shares}{why})"
+
+
 def print_body_modes(modes, prefix: str = "body modes") -> None:
     """One line: the body's bounce and pitch modes (the outputs ``bounce_frequency`` ...),
     each with its share of the kinetic energy in that motion and, when the ``modes:`` line
-    labels it otherwise, why; a mode that is both is said to be one."""
+    labels it otherwise, why (a mode that is both is said to be one); then the least damped
+    body mode (the output ``body_damping_ratio``)."""
     body = body_modes_json(modes)
     parts, done = [], set()
-    for dof, m in body.items():
+    for dof in BODY_DOFS:
+        m = body[dof]
         if m["mode"] is None:
             parts.append(f"{dof} does not oscillate (overdamped: damping ratio taken as 1)")
         elif m["mode"] not in done:
             done.add(m["mode"])
             dofs = tuple(d for d in BODY_DOFS if body[d]["mode"] == m["mode"])
             parts.append(_body_mode_text(modes, m, dofs))
-    print(f"{prefix}: " + "; ".join(parts) + f"; each the least damped mode in which that "
-          f"motion holds at least {100 * BODY_MODE_SHARE:.0f} % of the kinetic energy "
-          "(or the most of any mode); the springs-only ride frequencies leave the inerters out")
+    parts.append(_least_damped_text(modes, body))
+    print(f"{prefix}: " + "; ".join(parts) + "; the bounce (pitch) mode is the one with the "
+          "largest bounce (pitch) share of the kinetic energy, the least damped body mode "
+          f"(body_damping_ratio) the least damped of those with at least "
+          f"{100 * BODY_MODE_SHARE:.0f} % in bounce or pitch; the springs-only ride "
+          "frequencies leave the inerters out")
 
 
 def print_constraints(a: Assessment, where: str = "") -> None:
