@@ -250,7 +250,8 @@ def add_constraint_args(p) -> None:
     p.add_argument("--ride-frequency", default=None, action=Once, metavar="LO:HI",
                    help="range of each axle's springs-only ride-frequency estimate "
                         "sqrt(k_ride/m_corner)/2pi, Hz (front=LO:HI,rear=LO:HI per axle); "
-                        "the body's modes are --limit 'bounce_frequency<=HZ' and the like")
+                        "the body's modes are --limit 'bounce_frequency<=HZ' and the like; "
+                        "--limit 'body_damping_ratio>=0.2' keeps out a ringing body")
     p.add_argument("--travel-limit", default=None, action=Once, metavar="METRES|S0",
                    help="each axle's RMS travel at most this (m), or S0 for S0's own")
     p.add_argument("--tire-load-ratio-max", default=None, action=Once, metavar="X",

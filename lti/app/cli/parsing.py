@@ -218,9 +218,10 @@ def _no_road_free_weight(weights: dict, option: str) -> None:
 
     name = next((n for n in weights if outputs.REGISTRY[n].kind in ("static", "modal")), None)
     if name is not None:
-        raise InputError(f"{option}: {name} is a {outputs.REGISTRY[name].kind} output (it "
-                         "does not depend on the road): it can be a constraint (--limit) or "
-                         "an objective of a Pareto front, not a weight of J")
+        kind = outputs.REGISTRY[name].kind  # a modal output is refused as a Pareto objective
+        also = " or an objective of a Pareto front" if kind == "static" else ""
+        raise InputError(f"{option}: {name} is a {kind} output (it does not depend on the "
+                         f"road): it can be a constraint (--limit){also}, not a weight of J")
 
 
 def parse_objectives(text: str, point: float | None = None) -> tuple[str, ...]:
