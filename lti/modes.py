@@ -237,8 +237,10 @@ class Modes:
         return np.flatnonzero(self._least()[2][0])
 
     def least_damped_body_mode(self) -> int | None:
-        """Index of the least damped body mode (module docstring; the output
-        ``body_damping_ratio`` is its damping ratio), or None.
+        """Index of the least damped body mode, or None.
+
+        The module docstring defines it; the output ``body_damping_ratio`` is its damping
+        ratio.
 
         Returns
         -------
@@ -298,8 +300,10 @@ class BodyModes:
 
     @property
     def least_frequency(self) -> np.ndarray:
-        """Natural frequency of the least damped body mode in Hz, shape (N,) (0 where
-        absent)."""
+        """Natural frequency of the least damped body mode, Hz, shape (N,).
+
+        0 where there is none.
+        """
         return self.least_omega / (2 * math.pi)
 
 
