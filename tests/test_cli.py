@@ -807,7 +807,7 @@ def test_psd_overlays_several_layouts(capsys, tmp_path, monkeypatch):
                       "S3b body_acc_wk"]
     code, _, err = run_cli(capsys, "psd", "--layout", "S0,k | c", "--out",
                            str(tmp_path / "q.png"))
-    assert code == 2 and "needs --front and --rear" in err
+    assert code == 2 and "is not a preset, so --front and --rear must give values" in err
 
 
 def test_a_limit_error_lists_every_output(capsys):

@@ -81,7 +81,7 @@ def test_lift_off_is_said(capsys):
     (["--event", "bump:height=0.05,length=0.5", "--layout", "S0,S1", "--front", "k=1"],
      "--front/--rear go with a single --layout"),
     (["--event", "bump:height=0.05,length=0.5", "--layout", "k | c"],
-     "needs --front and --rear"),
+     "is not a preset, so --front and --rear must give values"),
     (["--event", "bump:height=0.05,length=0.5", "--travel-limit", "-0.1"], "--travel-limit"),
     (["--event", "bump:height=0.05,length=0.5", "--plot", "x.jpg"], "--plot must end in .png"),
 ])

@@ -31,7 +31,6 @@ import numpy as np
 from lti import outputs
 from lti.errors import InputError
 from lti.network import Strut
-from lti.presets import LAYOUTS
 
 from .common import (
     checked_output,
@@ -39,6 +38,7 @@ from .common import (
     emit_json,
     inputs_of,
     layout_of,
+    struts_of,
     vehicle_lines,
     vehicles_of,
     write_atomic,
@@ -74,26 +74,12 @@ class Row:
 
 def designs_of(args) -> list[tuple[str, Strut, Strut]]:
     """``(label, front, rear)`` of every ``--layout`` item (comma-separated)."""
-    items = split_list(args.layout, "--layout")
-    resolved = [layout_of(t) for t in items]
-    given = bool(args.front or args.rear)
-    expressions = [r for r in resolved if r.name is None]
-    if given and len(resolved) > 1:
+    resolved = [layout_of(t) for t in split_list(args.layout, "--layout")]
+    if (args.front or args.rear) and len(resolved) > 1:
         raise InputError("--front/--rear go with a single --layout (presets use their "
                          "Table 3 values)")
-    out = []
-    for r in resolved:
-        if r.name is not None:
-            lay = LAYOUTS[r.name]
-            fv = {**lay.front.as_dict(), **parse_values(args.front, "--front")}
-            rv = {**lay.rear.as_dict(), **parse_values(args.rear, "--rear")}
-        else:
-            if not given or len(expressions) > 1:
-                raise InputError(f"--layout {r.network.expression!r} is not a preset, so it "
-                                 "needs --front and --rear (one expression per run)")
-            fv, rv = parse_values(args.front, "--front"), parse_values(args.rear, "--rear")
-        out.append((r.label, Strut(r.network, fv, "--front"), Strut(r.network, rv, "--rear")))
-    return out
+    front, rear = parse_values(args.front, "--front"), parse_values(args.rear, "--rear")
+    return [(r.label, *struts_of(r.name, r.network, front, rear)) for r in resolved]
 
 
 def _cars(args) -> list[tuple[str, object]]:

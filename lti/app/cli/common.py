@@ -439,22 +439,25 @@ def layout_of(text: str) -> ResolvedLayout:
         raise InputError(f"--{e}") from None
 
 
+def struts_of(name: str | None, net, front: dict, rear: dict) -> tuple[Strut, Strut]:
+    """The front and rear :class:`~lti.network.Strut` of one ``--layout`` item: a preset's
+    Table 3 values with ``front``/``rear`` (parsed ``--front``/``--rear``) over them, or an
+    expression's values, which both must give."""
+    if name is not None:
+        lay = LAYOUTS[name]
+        front, rear = {**lay.front.as_dict(), **front}, {**lay.rear.as_dict(), **rear}
+    elif not front or not rear:
+        raise InputError(f"--layout {net.expression!r} is not a preset, so --front and --rear "
+                         f"must give values for {', '.join(net.names)}")
+    return Strut(net, front, "--front"), Strut(net, rear, "--rear")
+
+
 def design_of(args):
     """(preset name or None, network, front Strut, rear Strut) from the design options."""
     name, net = layout_of(args.layout)
-    front = parse_values(args.front, "--front")
-    rear = parse_values(args.rear, "--rear")
-    if name is not None:
-        lay = LAYOUTS[name]
-        fv, rv = lay.front.as_dict(), lay.rear.as_dict()
-        fv.update(front)
-        rv.update(rear)
-    else:
-        if not args.front or not args.rear:
-            raise InputError(f"--layout {args.layout!r} is not a preset, so --front and --rear "
-                             f"must give values for {', '.join(net.names)}")
-        fv, rv = front, rear
-    return name, net, Strut(net, fv, "--front"), Strut(net, rv, "--rear")
+    front, rear = struts_of(name, net, parse_values(args.front, "--front"),
+                            parse_values(args.rear, "--rear"))
+    return name, net, front, rear
 
 
 def static_json(static: StaticResponse) -> dict:
