@@ -275,8 +275,8 @@ def range_warnings_of(vehicle: HalfCar, values: Mapping[str, float], sag: Sequen
                 case, ax, f"tire_load_ratio_{ax}", float(ratio), TIRE_LOAD_RATIO_MAX,
                 f"{ax} tyre-load ratio {ratio:.3g} (lift-off probability {lift:.3g}){where} is "
                 f"beyond the linear model's range (ratio <= 1/3, lift-off probability <= "
-                f"0.00135): its tyre never leaves the road, so its figures here are not "
-                f"physical"))
+                f"0.00135): the model's tyre pulls the wheel down where a real one would "
+                f"leave the road, so its figures here are not physical"))
         travel, limit = values[f"travel_{ax}"], TRAVEL_SAG_FRACTION * float(sag[i])
         if travel > limit:
             out.append(RangeWarning(
