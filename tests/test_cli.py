@@ -647,6 +647,7 @@ def test_fluid_columns_and_devices_are_explained(capsys):
     assert "fluid inerters: geometry: eqs 14 and 21" in out and "(the default" in out
 
 
+@pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_figures_state_their_context(capsys, tmp_path, monkeypatch):
     """Every figure names the design, the vehicle and (where it matters) the road, speed and
     point, with one unit notation (m/s², not m/s^2)."""

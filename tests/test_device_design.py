@@ -273,6 +273,7 @@ def test_paired_ratio():
     np.testing.assert_allclose(ci, 0.0, atol=1e-12)
 
 
+@pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_simulate_check_agrees_with_the_linearisation():
     fluid = {("front", "b"): FluidParams(c1=2000.0, f0=10.0),
              ("rear", "b"): FluidParams(c1=2000.0, f0=10.0)}

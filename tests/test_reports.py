@@ -77,6 +77,7 @@ def _frequency_rms_all(v, front, rear, road, speed):
                          v.wheelbase / speed)
 
 
+@pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_bode_report(tmp_path, drawn):
     report_bode.main(["--out", str(tmp_path)])
     for name in ("bode_body_acc.png", "bode_pitch_acc.png", "bode_psd_A10.png"):
@@ -102,6 +103,7 @@ def test_bode_report(tmp_path, drawn):
             np.testing.assert_allclose(S, ref, rtol=1e-8)
 
 
+@pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_tables_report_linear_part(tmp_path):
     r = report_tables.build(tmp_path, options=PSOOptions(8, 5))
     text = (tmp_path / "tables.md").read_text()
@@ -350,6 +352,7 @@ def test_catalogue_spread_and_thinning_ignore_rounding():
     assert np.sum(by_rank(x) != by_rank(y)) > 50  # the old thinning by rank shifts
 
 
+@pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_tables_report_nonlinear_rows_by_linearisation(tmp_path):
     """The (N) rows: the statistical linearisation in the T3 column of table5/6.csv, checked
     against a time simulation of the same designs (independent method, 200 s, within 4 x

@@ -245,6 +245,7 @@ def test_free_response_converges_to_an_implicit_ode_solver_at_order_2():
     assert 3.0 < errs[0] / errs[1] < 5.0  # order 2: 2^2 = 4
 
 
+@pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_converged_in_step_and_friction_regularisation():
     """Same white noise (noise_dt), same sample grid: trajectories and RMS converge.
 
@@ -295,6 +296,7 @@ def test_outputs_order():
     assert OUTPUTS == keys
 
 
+@pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_batched_simulation_equals_single_free_response():
     """simulate() on a road of negligible roughness from x0 follows free_response(x0)."""
     lay = LAYOUTS["S3b"]

@@ -234,6 +234,7 @@ def test_default_dt():
 # -- 4. stiff seal friction --------------------------------------------------------------
 
 
+@pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_friction_locked_inerter_is_the_rigid_link():
     """f0 = 300 kN and 1e9 N lock S1's inerters: the design becomes 'k | c' (exactly)."""
     cases = [Case("3e5", S1.front, S1.rear, A, 10.0, fluid=FluidParams(f0=3e5)),
@@ -273,6 +274,7 @@ def _runs(case, dts, noise_dt, duration=10.0):
     return out
 
 
+@pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_mid_range_friction_converges_at_order_2():
     """f0 = 300 N on C10: stick-slip; the slope levels at 4-1 ms against the plain explicit
     friction at 0.25 ms (loop gain 0.09 < FRICTION_GAIN_FREE), the same white noise."""
@@ -290,6 +292,7 @@ def test_mid_range_friction_converges_at_order_2():
     assert rms_err < 1e-4
 
 
+@pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_stiff_friction_converges():
     """f0 = 3 kN (slope levels at every step here) on A10, against dt = 0.25 ms."""
     case = Case("S1 f0=3e3", S1.front, S1.rear, A, 10.0, fluid=FluidParams(f0=3e3))
