@@ -231,8 +231,9 @@ class RangeWarning:
     message: str
 
 
-def range_warnings_of(vehicle: HalfCar, values: Mapping[str, float], sag: Sequence[float],
-                      case: str = "", where: str = "") -> list[RangeWarning]:
+def range_warnings_of(vehicle: HalfCar, values: Mapping[str, float],
+                      sag: Sequence[float] | np.ndarray, case: str = "",
+                      where: str = "") -> list[RangeWarning]:
     """Where one case's random-road figures are beyond the linear model's range.
 
     The one rule of the module docstring (a tyre-load ratio above
