@@ -268,3 +268,14 @@ def test_every_report_is_on_the_reports_page():
     for report in sorted((ROOT / "reports").glob("*.md")):
         assert f".. literalinclude:: ../reports/{report.name}" in text, (
             f"reports/{report.name} is not on docs/reports.rst")
+
+
+def test_the_code_layout_page_names_every_module():
+    # issue 24: the page named neither _lazy.py, matrix_exponential.py, assessment.py,
+    # _validate.py, fluid_assessment.py, fluid_tuning.py, sim_check.py nor device_geometry.py
+    text = (DOCS / "guide" / "code_layout.rst").read_text()
+    modules = [p.relative_to(ROOT).as_posix() for pkg in ("lti", "nonlinear")
+               for p in sorted((ROOT / pkg).rglob("*.py")) if p.name != "__main__.py"]
+    assert len(modules) > 90
+    missing = [m for m in modules if f"``{m}``" not in text]
+    assert not missing, f"docs/guide/code_layout.rst does not name {missing}"
