@@ -68,6 +68,10 @@ def lazy_exports(
         return value
 
     def __dir__() -> list[str]:
-        return sorted(set(namespace) | set(exports))
+        # the public names, the dunders and the submodules imported so far; not the
+        # helpers of the package's own ``__init__`` (annotations, TYPE_CHECKING, ...)
+        own = {n for n, v in namespace.items()
+               if n.startswith("__") or isinstance(v, types.ModuleType)}
+        return sorted(own | set(exports))
 
     return __getattr__, __dir__

@@ -114,6 +114,16 @@ def test_the_package_exports_resolve_and_agree(pkg):
         module.nope  # noqa: B018
 
 
+@pytest.mark.parametrize("pkg", PACKAGES)
+def test_dir_shows_the_public_names_and_no_helpers(pkg):
+    # issue 24: dir(lti) showed TYPE_CHECKING, annotations and lazy_exports
+    module = importlib.import_module(pkg)
+    shown = [n for n in dir(module) if not n.startswith("__")]
+    extra = [n for n in shown if n not in module.__all__
+             and not inspect.ismodule(getattr(module, n))]
+    assert not extra and set(module.__all__) <= set(shown)
+
+
 def test_statespace_is_a_control_statespace():
     import control
 
