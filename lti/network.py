@@ -400,6 +400,9 @@ class Network:
     def __str__(self) -> str:
         return self.expression
 
+    def __repr__(self) -> str:
+        return f"Network({self.expression!r})"
+
     @property
     def inerters(self) -> tuple:
         """Names of the inerters, in order of appearance."""
@@ -827,6 +830,10 @@ class Strut:
     def vector(self) -> np.ndarray:
         """Values in the order of ``network.names``."""
         return np.array([v for _, v in self.values])
+
+    def __repr__(self) -> str:
+        values = ", ".join(f"{n!r}: {float(v)!r}" for n, v in self.values)
+        return f"Strut({self.network.expression!r}, {{{values}}})"
 
     def as_dict(self) -> dict:
         """The element values as a mapping.

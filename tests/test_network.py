@@ -306,3 +306,16 @@ def test_static_stiffness_batched():
 def test_static_stiffness_refusals(values, error, message):
     with pytest.raises(error, match=message):
         Network("k | c").static_stiffness(values)
+
+
+def test_short_reprs_that_rebuild_the_object():
+    # issue 24: repr(Strut) was ~230-320 characters of parse tree
+    from lti import LAYOUTS, Network, Strut
+    s = LAYOUTS["S3b"].front
+    assert repr(s) == ("Strut('k1 | (b - (k2 | c))', "
+                       "{'k1': 10000.0, 'b': 343.0, 'k2': 12469.0, 'c': 1737.0})")
+    assert eval(repr(s), {"Strut": Strut}) == s
+    assert repr(s.network) == "Network('k1 | (b - (k2 | c))')"
+    assert eval(repr(s.network), {"Network": Network}) == s.network
+    odd = Strut("k | c", {"k": 1 / 3, "c": 1234.5678901234567})
+    assert eval(repr(odd), {"Strut": Strut}) == odd
