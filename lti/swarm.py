@@ -353,6 +353,20 @@ class OptimizedLayout:
         """The best objective value."""
         return self.result.f
 
+    def __repr__(self) -> str:
+        # a few short lines (issue 24: it printed the problem, the PSO history and parse
+        # trees); the fields themselves hold the rest
+        runs = ", ".join(f"{j:.6g}" for j in self.restarts)
+        lines = [f"OptimizedLayout({self.front.network.expression!r}, J = {self.J:.6g}, "
+                 f"{'confirmed' if self.confirmed else 'not confirmed'} "
+                 f"(runs: {runs or '1'})",
+                 f"  front {self.front!r}", f"  rear  {self.rear!r}"]
+        if self.at_bounds:
+            lines.append(f"  on a bound: {', '.join(self.at_bounds)}")
+        if self.active:
+            lines.append(f"  active constraints: {', '.join(self.active)}")
+        return "\n".join(lines) + ")"
+
 
 #: Relative distance from a bound below which a value counts as on it.
 ON_BOUND = 1e-3

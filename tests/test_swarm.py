@@ -307,3 +307,14 @@ def test_tune_keeps_the_best_feasible_design_on_an_interrupt():
         tune(problem, options=PSOOptions(8, 10), progress=False, force=True,
              evaluate=_Interrupting(problem, 1))
     assert e.value.best is None and e.value.finished == 0
+
+
+def test_the_result_prints_in_a_few_lines():
+    # issue 24: print(result) dumped the problem, a 200-value history and parse trees
+    from lti import PSOOptions, optimize_layout
+    r = optimize_layout("S1", options=PSOOptions(particles=8, iterations=5), progress=False)
+    text = repr(r)
+    assert text.count("\n") < 20 and len(text) <= 1500
+    assert text.startswith("OptimizedLayout('k | (b - c)', J = ") and f"{r.J:.6g}" in text
+    assert repr(r.front) in text and repr(r.rear) in text and "history" not in text
+    assert str(r) == text
