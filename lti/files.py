@@ -205,17 +205,11 @@ def check_target(path: str | Path) -> bool:
     if not in_place(path):
         return False
     target = resolved(path)
-    if _descriptor(target) is not None:
-        number = _descriptor(target)
-        assert number is not None  # the test just above
+    number = _descriptor(target)
+    if number is not None:
         os.fstat(number)  # EBADF for a closed descriptor
         return True
-    try:
-        fd = os.open(target, os.O_WRONLY | os.O_NONBLOCK | os.O_NOCTTY | os.O_CLOEXEC)
-    except OSError as e:
-        if e.errno == errno.ENXIO:
-            raise _no_reader() from None
-        raise
+    fd = _open_writer(target)
     st = os.fstat(fd)
     if stat.S_ISFIFO(st.st_mode):
         old = _HELD.pop((st.st_dev, st.st_ino), None)
@@ -341,11 +335,21 @@ def _blocking(fd: int) -> None:
         raise
 
 
+def _open_writer(target: Path) -> int:
+    """``target`` (a FIFO or a character device) opened for writing without blocking;
+    ``ENXIO``, a FIFO that nobody reads, becomes :func:`_no_reader`'s error."""
+    try:
+        return os.open(target, os.O_WRONLY | os.O_NONBLOCK | os.O_NOCTTY | os.O_CLOEXEC)
+    except OSError as e:
+        if e.errno == errno.ENXIO:
+            raise _no_reader() from None
+        raise
+
+
 def _open_stream(target: Path) -> int:
     """A descriptor to write the stream ``target`` in place (see :func:`in_place`)."""
-    if _descriptor(target) is not None:
-        number = _descriptor(target)
-        assert number is not None  # the test just above
+    number = _descriptor(target)
+    if number is not None:
         for stream in (sys.stdout, sys.stderr):  # what was printed comes first
             if stream is not None and getattr(stream, "fileno", None) is not None:
                 with contextlib.suppress(OSError, ValueError, AttributeError):
@@ -353,13 +357,8 @@ def _open_stream(target: Path) -> int:
                         stream.flush()
         return os.dup(number)
     fd = _held(target)
-    try:
-        if fd is None:
-            fd = os.open(target, os.O_WRONLY | os.O_NONBLOCK | os.O_NOCTTY | os.O_CLOEXEC)
-    except OSError as e:
-        if e.errno == errno.ENXIO:  # a FIFO that nobody reads
-            raise _no_reader() from None
-        raise
+    if fd is None:
+        fd = _open_writer(target)
     mode = os.fstat(fd).st_mode
     if not (stat.S_ISFIFO(mode) or stat.S_ISCHR(mode)):  # replaced between stat and open
         os.close(fd)
