@@ -523,6 +523,16 @@ def modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
     return [out[i] for i in range(len(out))]
 
 
+def _picked(lam: np.ndarray, shares: np.ndarray, j: np.ndarray,
+            ok: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Natural frequency (rad/s), damping ratio and ``shares`` (last axis) of mode ``j[n]``
+    of each design ``n``; 0, 1 and 0 where ``ok`` is false (no such mode)."""
+    lj = np.take_along_axis(lam, j[:, None], axis=1)[:, 0]
+    sj = np.take_along_axis(shares, j[:, None, None], axis=1)[:, 0]
+    return (np.where(ok, np.abs(lj), 0.0), np.where(ok, _zeta(lj), 1.0),
+            np.where(ok[:, None], sj, 0.0))
+
+
 def body_modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
                      rear: Network | str, rear_params: npt.ArrayLike) -> BodyModes:
     """The body's bounce and pitch modes and its least damped mode of a batch of designs.
@@ -571,18 +581,10 @@ def body_modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.A
     for idx, lam, shares, seen in parts:
         for c, col in enumerate(cols):
             j, ok = _body_mode(lam, shares, seen, col)
-            lj = np.take_along_axis(lam, j[:, None], axis=1)[:, 0]
-            sj = np.take_along_axis(shares[..., col], j[:, None], axis=1)[:, 0]
-            omega[idx, c] = np.where(ok, np.abs(lj), 0.0)
-            zeta[idx, c] = np.where(ok, _zeta(lj), 1.0)
-            share[idx, c] = np.where(ok, sj, 0.0)
-            found[idx, c] = ok
+            omega[idx, c], zeta[idx, c], picked = _picked(lam, shares[..., [col]], j, ok)
+            share[idx, c], found[idx, c] = picked[:, 0], ok
         j, ok, _ = _least_damped(lam, shares, seen)
-        lj = np.take_along_axis(lam, j[:, None], axis=1)[:, 0]
-        sj = np.take_along_axis(shares[..., cols], j[:, None, None], axis=1)[:, 0]
-        l_omega[idx] = np.where(ok, np.abs(lj), 0.0)
-        l_zeta[idx] = np.where(ok, _zeta(lj), 1.0)
-        l_share[idx] = np.where(ok[:, None], sj, 0.0)
+        l_omega[idx], l_zeta[idx], l_share[idx] = _picked(lam, shares[..., cols], j, ok)
         l_found[idx] = ok
     return BodyModes(omega=omega, zeta=zeta, share=share, found=found, least_omega=l_omega,
                      least_zeta=l_zeta, least_share=l_share, least_found=l_found)
