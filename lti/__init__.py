@@ -45,15 +45,16 @@ from ._lazy import lazy_exports
 
 #: Public name -> the module that defines it.
 _EXPORTS = {
-    "HalfCar": "vehicle", "Road": "road",
+    "HalfCar": "vehicle", "Road": "road", "Suspension": "suspension", "Scenario": "scenario",
+    "Objective": "fitness",
     "Network": "network", "Strut": "network", "parse_network": "network",
     "LAYOUTS": "presets", "layout": "presets", "resolve_layout": "presets",
     "rms": "norm", "rms_batch": "norm", "UnstableDesignError": "norm",
     "weighted_rms_batch": "comfort", "sweep": "sweep", "statespace": "model",
     "modes": "modes", "Modes": "modes",
     "evaluate": "assessment", "Assessment": "assessment",
-    "DesignProblem": "problem", "Condition": "problem", "LoadCase": "problem",
-    "Constraint": "problem", "EventCase": "problem", "Weights": "fitness",
+    "DesignProblem": "problem", "Condition": "scenario", "LoadCase": "scenario",
+    "Constraint": "problem", "EventCase": "scenario", "Weights": "fitness",
     "optimize_layout": "swarm", "tune": "swarm", "PSOOptions": "swarm",
     "OptimizedLayout": "swarm",
     "enumerate_networks": "catalogue", "search": "search", "SearchResult": "search",
@@ -65,7 +66,7 @@ _EXPORTS = {
     "measurement_period": "transient",
 }
 
-__all__ = ["HalfCar", "Road", "Network", "Strut", "parse_network", "LAYOUTS", "layout",
+__all__ = ["HalfCar", "Road", "Suspension", "Scenario", "Objective", "Network", "Strut", "parse_network", "LAYOUTS", "layout",
            "resolve_layout", "rms", "rms_batch", "UnstableDesignError", "weighted_rms_batch",
            "sweep", "statespace", "modes", "Modes", "evaluate", "Assessment", "DesignProblem",
            "Condition", "LoadCase", "Constraint", "EventCase", "Weights", "optimize_layout",
@@ -80,16 +81,18 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and editors only
     from .comfort import weighted_rms_batch
     from .event_metrics import EventMetrics, event_metrics
     from .events import Bump, HalfSine, MeasuredProfile, Pothole, Ramp, Step
-    from .fitness import Weights
+    from .fitness import Objective, Weights
     from .model import statespace
     from .modes import Modes, modes
     from .network import Network, Strut, parse_network
     from .norm import UnstableDesignError, rms, rms_batch
     from .pareto import ParetoFront, pareto_front
     from .presets import LAYOUTS, layout, resolve_layout
-    from .problem import Condition, Constraint, DesignProblem, EventCase, LoadCase
+    from .problem import Constraint, DesignProblem
     from .road import Road
+    from .scenario import Condition, EventCase, LoadCase, Scenario
     from .search import SearchResult, search
+    from .suspension import Suspension
     from .swarm import OptimizedLayout, PSOOptions, optimize_layout, tune
     from .sweep import sweep
     from .transient import EventResponse, event_response, measurement_period

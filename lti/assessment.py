@@ -58,16 +58,9 @@ from .modes import Modes, modes
 from .network import Network, Strut
 from .norm import UnstableDesignError, diagnose
 from .presets import Layout, resolve_design
-from .problem import (
-    DEFAULT_CONSTRAINTS,
-    Condition,
-    Constraint,
-    DesignProblem,
-    Evaluation,
-    EventCase,
-    LoadCase,
-)
+from .problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem, Evaluation
 from .road import Road
+from .scenario import Condition, EventCase, LoadCase
 from .static import AXLES, StaticResponse, static_response
 from .vehicle import HalfCar
 

@@ -22,13 +22,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 
 from . import outputs
 from .errors import InputError, InputTypeError
-from .network import Network
 from .norm import as_road, design_arrays, flag, output_variances, rms_batch
 from .road import Road
+from .suspension import Suspension
 from .vehicle import HalfCar
 from .weighting import SEAT_COMFORT_AXES, comfort_band, vibration_total_value, weighting_statespace
 
@@ -130,8 +129,7 @@ def check_point(vehicle: HalfCar, point: float | None) -> float | None:
     return float(point)
 
 
-def weighted_rms_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
-                       rear: Network | str, rear_params: npt.ArrayLike, road: Road | str,
+def weighted_rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str,
                        speed: float, *, point: float | None = None, independent: bool = False,
                        threads: int | None = None) -> np.ndarray:
     """Exact RMS of the six outputs and the ISO 2631-1 weighted ones, one solve per design.
@@ -140,11 +138,8 @@ def weighted_rms_batch(vehicle: HalfCar, front: Network | str, front_params: npt
     ----------
     vehicle : HalfCar
         The car.
-    front, rear : Network or str
-        The networks of the front and the rear struts.
-    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
-        Element values in the order of each network's ``names`` (N/m, N s/m, kg); all
-        positive and finite.
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
     road : Road or str
         A Road, or an ISO 8608 grade ``"A"``-``"H"`` (geometric mean).
     speed : float
@@ -184,6 +179,7 @@ def weighted_rms_batch(vehicle: HalfCar, front: Network | str, front_params: npt
     >>> print(np.round(r[0, 6:], 4))  # body_acc_wk, pitch_acc_we
     [0.1611 0.0847]
     """
+    front, front_params, rear, rear_params = designs.arrays()
     road = as_road(road)
     point = check_point(vehicle, point)
     independent = flag("independent", independent)
@@ -258,8 +254,7 @@ def comfort_verdict(weighted: dict) -> ComfortVerdict:
     return ComfortVerdict(a_v, a_wz, a_wry, factors, comfort_band(a_v))
 
 
-def select_rms_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
-                     rear: Network | str, rear_params: npt.ArrayLike, road: Road | str,
+def select_rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str,
                      speed: float, names: Sequence[str], *, point: float | None = None,
                      independent: bool = False) -> np.ndarray:
     """RMS of any registered outputs (:mod:`lti.outputs`), one solve per design.
@@ -272,10 +267,8 @@ def select_rms_batch(vehicle: HalfCar, front: Network | str, front_params: npt.A
     ----------
     vehicle : HalfCar
         The car.
-    front, rear : Network or str
-        The networks of the front and the rear struts.
-    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
-        Element values in the order of each network's ``names`` (N/m, N s/m, kg).
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
     road : Road or str
         A Road, or an ISO 8608 grade ``"A"``-``"H"``.
     speed : float
@@ -308,14 +301,15 @@ def select_rms_batch(vehicle: HalfCar, front: Network | str, front_params: npt.A
     >>> print(np.round(r, 4))
     [[0.1849 0.1611]]
     """
+    front, front_params, rear, rear_params = designs.arrays()
     point = check_point(vehicle, point)
     names = outputs.check(names, point)
     if outputs.needs_weighting(names, point):
-        r = weighted_rms_batch(vehicle, front, front_params, rear, rear_params, road, speed,
+        r = weighted_rms_batch(vehicle, designs, road, speed,
                                point=point, independent=independent)
         columns = outputs.solved_columns(point)
     else:
-        r = rms_batch(vehicle, front, front_params, rear, rear_params, road, speed,
+        r = rms_batch(vehicle, designs, road, speed,
                       independent=independent)
         columns = outputs.RAW
     return outputs.derive(r, columns, names, outputs.Context(vehicle, point))

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import numpy as np
 import numpy.typing as npt
@@ -30,14 +31,15 @@ import numpy.typing as npt
 from . import outputs
 from ._validate import nonnegative_finite, validate_fields
 from .comfort import select_rms_batch
-from .errors import InputError
+from .errors import InputError, InputTypeError
 from .model import OUTPUTS
-from .presets import LAYOUTS
 from .road import Road
+from .suspension import Suspension
 from .vehicle import HalfCar
 
-__all__ = ["Weights", "WeightsSpec", "TRAVEL_MODES", "TRAVEL_PENALTY", "OBJECTIVES", "fitness",
-           "fitness_terms", "travel_violation", "baseline_rms", "weights_mapping"]
+__all__ = ["Objective", "as_objective", "Weights", "WeightsSpec", "TRAVEL_MODES",
+           "TRAVEL_PENALTY", "OBJECTIVES", "fitness", "fitness_terms",
+           "travel_violation", "baseline_rms", "weights_mapping"]
 
 TRAVEL_MODES = ("penalty", "off")
 #: Weight of the relative travel excess in the penalised fitness.
@@ -151,6 +153,76 @@ def weights_mapping(weights: WeightsSpec, point: float | None = None) -> dict:
     return out
 
 
+@dataclass(frozen=True)
+class Objective:
+    """The objective J of every verb: weights on outputs and the travel condition.
+
+    On each case J is the weighted sum of the outputs normalised by S0's on that case
+    (eq 24, :func:`fitness_terms`); a scenario's aggregate rule combines the cases.
+
+    Parameters
+    ----------
+    weights : Weights, mapping of str to float, or str, default "eq24"
+        Eq (24)'s weights, weights on registered outputs (:mod:`lti.outputs`), or a name of
+        :data:`OBJECTIVES` (``"eq24"``, ``"comfort"``).
+    travel : {"off", "penalty"}, default "off"
+        The travel condition: ``"penalty"`` adds :data:`TRAVEL_PENALTY` times the relative
+        excess of either axle's RMS travel over S0's.
+
+    Raises
+    ------
+    ValueError
+        For an unknown travel mode, objective name or output, or bad weights.
+
+    Examples
+    --------
+    >>> from lti.fitness import Objective
+    >>> Objective("comfort").mapping()
+    {'comfort_av': 1.0}
+    """
+
+    weights: WeightsSpec = "eq24"
+    travel: str = "off"
+
+    def __post_init__(self) -> None:
+        if self.travel not in TRAVEL_MODES:
+            raise InputError(f"travel must be one of {', '.join(TRAVEL_MODES)}, got "
+                             f"{self.travel!r}")
+        if isinstance(self.weights, Mapping):  # frozen and hashable: a copy of its items
+            object.__setattr__(self, "weights", MappingProxyType(dict(self.weights)))
+
+    def mapping(self, point: float | None = None) -> dict:
+        """``{output: weight}`` (:func:`weights_mapping`), with ``point`` (m ahead of the CG)
+        for the outputs that need one."""
+        return weights_mapping(self.weights, point)
+
+    def to_dict(self, point: float | None = None) -> dict:
+        """``{"weights": {output: weight}, "travel": mode}``."""
+        return {"weights": self.mapping(point), "travel": self.travel}
+
+
+def as_objective(objective: Objective | WeightsSpec | None) -> Objective:
+    """An :class:`Objective` from an objective, its weights alone, or None (eq 24).
+
+    Parameters
+    ----------
+    objective : Objective, Weights, mapping, str or None
+        The objective, or the weights of one with ``travel="off"``.
+
+    Returns
+    -------
+    Objective
+    """
+    if objective is None:
+        return Objective()
+    if isinstance(objective, Objective):
+        return objective
+    if isinstance(objective, (Weights, Mapping, str)):
+        return Objective(objective)
+    raise InputTypeError(f"objective must be an Objective, weights or a name of OBJECTIVES, got "
+                         f"{type(objective).__name__}")
+
+
 def baseline_rms(vehicle: HalfCar, road: Road | str, speed: float, *, independent: bool = False,
                  outputs: Sequence[str] = OUTPUTS, point: float | None = None) -> np.ndarray:
     """Return the RMS of S0 with its Table 3 values: the denominators of eq (24).
@@ -183,9 +255,8 @@ def baseline_rms(vehicle: HalfCar, road: Road | str, speed: float, *, independen
         If S0 itself has no stationary RMS on this car (the message says it is the
         baseline, not the user's design, that failed).
     """
-    s0 = LAYOUTS["S0"]
-    r = select_rms_batch(vehicle, s0.network, s0.front.vector, s0.network, s0.rear.vector,
-                         road, speed, outputs, point=point, independent=independent)[0]
+    r = select_rms_batch(vehicle, Suspension("S0"), road, speed, outputs, point=point,
+                         independent=independent)[0]
     if not np.all(np.isfinite(r)):
         raise InputError("the baseline S0 (Table 3 values, eq 24's denominators) has no "
                          "stationary RMS on this vehicle, so J cannot be normalised: check "

@@ -43,7 +43,8 @@ import numpy.typing as npt
 
 from . import outputs
 from .errors import InputError
-from .network import Network, Strut, parse_network
+from .network import Network, parse_network
+from .suspension import Suspension
 from .vehicle import N_COORDS, HalfCar
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only
@@ -160,7 +161,7 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
     return HalfCarModel(A=A, E=E, C=C, D=D, states=states)
 
 
-def statespace(vehicle: HalfCar, front: Strut, rear: Strut,
+def statespace(vehicle: HalfCar, suspension: Suspension,
                name: str = "halfcar") -> control.StateSpace:
     """The half-car as a python-control ``StateSpace`` with named signals.
 
@@ -168,8 +169,8 @@ def statespace(vehicle: HalfCar, front: Strut, rear: Strut,
     ----------
     vehicle : HalfCar
         The vehicle (masses, geometry, tyres).
-    front, rear : Strut
-        The front and the rear strut, with values.
+    suspension : Suspension
+        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``.
     name : str, default 'halfcar'
         The system's name.
 
@@ -189,6 +190,7 @@ def statespace(vehicle: HalfCar, front: Strut, rear: Strut,
     >>> np.round(np.sort(np.abs(sys.poles()))[::2] / (2 * np.pi), 1)  # natural frequencies, Hz
     array([ 1.2,  1.3, 11. , 11.7])
     """
+    front, rear = suspension.front, suspension.rear
     import control  # lazy: python-control costs ~0.5 s to import; `check` never needs it
 
     m = build_model(vehicle, front.network, front.vector, rear.network, rear.vector)

@@ -96,12 +96,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 
 from .errors import InputError, InputTypeError
 from .model import OUTPUTS
-from .network import Network, Strut, check_struts, design_batch
+from .network import Network, design_batch
 from .norm import design_arrays
+from .suspension import Suspension, as_suspension
 from .vehicle import N_COORDS, HalfCar
 
 __all__ = ["Modes", "BodyModes", "modes", "modes_batch", "body_modes_batch", "MODE_KINDS",
@@ -456,15 +456,15 @@ def _package(lam: np.ndarray, shares: np.ndarray, seen: np.ndarray) -> Modes:
                  kind=_kinds(shares[order]), shares=shares[order])
 
 
-def modes(vehicle: HalfCar, front: Strut, rear: Strut) -> Modes:
+def modes(vehicle: HalfCar, suspension: Suspension) -> Modes:
     """Every mode of one design (the half-car with its struts, no road filter).
 
     Parameters
     ----------
     vehicle : HalfCar
         The car (masses, geometry, tyres).
-    front, rear : Strut
-        The struts with their element values.
+    suspension : Suspension
+        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``.
 
     Returns
     -------
@@ -488,23 +488,18 @@ def modes(vehicle: HalfCar, front: Strut, rear: Strut) -> Modes:
     >>> np.round(m.zeta, 2)
     array([0.23, 0.25, 0.25, 0.26])
     """
-    front, rear = check_struts(front, rear)
-    return modes_batch(vehicle, front.network, front.vector[None], rear.network,
-                       rear.vector[None])[0]
+    return modes_batch(vehicle, as_suspension(suspension))[0]
 
 
-def modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
-                rear: Network | str, rear_params: npt.ArrayLike) -> list[Modes]:
+def modes_batch(vehicle: HalfCar, designs: Suspension) -> list[Modes]:
     """:func:`modes` of each design of a batch (arguments as :func:`lti.norm.rms_batch`).
 
     Parameters
     ----------
     vehicle : HalfCar
         The car (masses, geometry, tyres).
-    front, rear : Network or str
-        The front and the rear strut network.
-    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
-        Element values in the order of each network's ``names`` (N/m, N s/m, kg).
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
 
     Returns
     -------
@@ -516,6 +511,7 @@ def modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
     TypeError, ValueError
         For arguments of the wrong kind, shape or value (the message names the parameter).
     """
+    front, front_params, rear, rear_params = designs.arrays()
     out: dict[int, Modes] = {}
     for idx, lam, shares, seen in _groups(vehicle, front, front_params, rear, rear_params):
         for k, i in enumerate(idx):
@@ -533,8 +529,7 @@ def _picked(lam: np.ndarray, shares: np.ndarray, j: np.ndarray,
             np.where(ok[:, None], sj, 0.0))
 
 
-def body_modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
-                     rear: Network | str, rear_params: npt.ArrayLike) -> BodyModes:
+def body_modes_batch(vehicle: HalfCar, designs: Suspension) -> BodyModes:
     """The body's bounce and pitch modes and its least damped mode of a batch of designs.
 
     The same modes as :meth:`Modes.body_mode` and :meth:`Modes.least_damped_body_mode` of
@@ -545,10 +540,8 @@ def body_modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.A
     ----------
     vehicle : HalfCar
         The car (masses, geometry, tyres).
-    front, rear : Network or str
-        The front and the rear strut network.
-    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
-        Element values in the order of each network's ``names`` (N/m, N s/m, kg).
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
 
     Returns
     -------
@@ -571,6 +564,7 @@ def body_modes_batch(vehicle: HalfCar, front: Network | str, front_params: npt.A
     >>> np.round(b.least_frequency, 3), np.round(b.least_zeta, 2)  # body_damping_ratio
     (array([0.718]), array([0.28]))
     """
+    front, front_params, rear, rear_params = designs.arrays()
     parts = list(_groups(vehicle, front, front_params, rear, rear_params))
     n = sum(len(p[0]) for p in parts)
     omega, zeta, share = np.zeros((n, 2)), np.ones((n, 2)), np.zeros((n, 2))

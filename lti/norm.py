@@ -65,6 +65,7 @@ from .model import OUTPUTS, HalfCarModel, build_model
 from .network import Network, Strut, parse_network
 from .nodal import nodal_model, observable_basis
 from .road import Road
+from .suspension import Suspension, as_suspension
 from .vehicle import HalfCar
 
 __all__ = [
@@ -567,8 +568,7 @@ def design_arrays(vehicle: HalfCar, front: Network | str, front_params: npt.Arra
     return _nodal_arrays(vehicle, fnet, fp, rnet, rp)
 
 
-def rms_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
-              rear: Network | str, rear_params: npt.ArrayLike, road: Road | str, speed: float, *,
+def rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str, speed: float, *,
               independent: bool = False, threads: int | None = None) -> np.ndarray:
     """Exact RMS of the six outputs for many designs at once.
 
@@ -576,11 +576,8 @@ def rms_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLik
     ----------
     vehicle : HalfCar
         The car (Table 2's by default: ``HalfCar()``).
-    front, rear : Network or str
-        The networks of the front and the rear struts (parsed or expressions).
-    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
-        Element values in the order of each network's ``names`` (N/m, N s/m, kg); all
-        positive and finite (passive elements).
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
     road : Road or str
         A Road, or an ISO 8608 grade ``"A"``-``"H"`` (geometric mean).
     speed : float
@@ -625,6 +622,7 @@ def rms_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLik
     [[0.1849 0.1881]
      [0.2254 0.2285]]
     """
+    front, front_params, rear, rear_params = designs.arrays()
     road, independent = as_road(road), flag("independent", independent)
     delay = road.delay(vehicle.wheelbase, speed)
     groups = design_arrays(vehicle, front, front_params, rear, rear_params)
@@ -754,7 +752,7 @@ def diagnose(vehicle: HalfCar, front: Strut, rear: Strut) -> str:
             f"RESIDUAL_MAX = {RESIDUAL_MAX:g}): no reliable RMS can be given")
 
 
-def rms(vehicle: HalfCar, front: Strut | str, rear: Strut | str, road: Road | str,
+def rms(vehicle: HalfCar, suspension: Suspension, road: Road | str,
         speed: float, *, independent: bool = False) -> Mapping[str, float]:
     """Exact RMS of the six outputs for one design.
 
@@ -762,8 +760,8 @@ def rms(vehicle: HalfCar, front: Strut | str, rear: Strut | str, road: Road | st
     ----------
     vehicle : HalfCar
         The car.
-    front, rear : Strut or str
-        The struts, or a preset name (``"S1"``) for that layout's Table 3 strut.
+    suspension : Suspension
+        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``.
     road : Road or str
         A Road, or an ISO 8608 grade ``"A"``-``"H"`` (geometric mean).
     speed : float
@@ -802,9 +800,8 @@ def rms(vehicle: HalfCar, front: Strut | str, rear: Strut | str, road: Road | st
     """
     if not isinstance(vehicle, HalfCar):
         raise InputTypeError(f"vehicle must be a HalfCar, got {vehicle!r}")
-    front, rear = _strut(front, "front"), _strut(rear, "rear")
-    r = rms_batch(vehicle, front.network, front.vector, rear.network, rear.vector, road, speed,
-                  independent=independent)[0]
+    front, rear = as_suspension(suspension).front, as_suspension(suspension).rear
+    r = rms_batch(vehicle, Suspension.of(front, rear), road, speed, independent=independent)[0]
     if not np.all(np.isfinite(r)):
         raise UnstableDesignError(
             f"design front={front.network.expression!r} {front.as_dict()}, rear="

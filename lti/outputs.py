@@ -49,12 +49,11 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import numpy.typing as npt
 
 from .errors import InputError, InputTypeError
+from .suspension import Suspension
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only
-    from .network import Network
     from .vehicle import HalfCar
 
 __all__ = ["Output", "REGISTRY", "KINDS", "RAW", "WEIGHTED", "POINT", "names",
@@ -670,9 +669,7 @@ def derive(values: np.ndarray, columns: Sequence[str], requested: Sequence[str],
     return np.column_stack([get(n) for n in requested])
 
 
-def static_values(requested: Sequence[str], vehicle: HalfCar, front: Network | str,
-                  front_params: npt.ArrayLike, rear: Network | str,
-                  rear_params: npt.ArrayLike) -> np.ndarray:
+def static_values(requested: Sequence[str], vehicle: HalfCar, designs: Suspension) -> np.ndarray:
     """The ``requested`` static outputs of a batch of designs.
 
     The entry point of the ``static`` kind (:func:`derive` works on solved RMS columns):
@@ -684,11 +681,8 @@ def static_values(requested: Sequence[str], vehicle: HalfCar, front: Network | s
         Names of static outputs.
     vehicle : HalfCar
         The car (masses, geometry, tyres).
-    front, rear : Network or str
-        The front and the rear strut network.
-    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
-        Element values in the order of each network's ``names`` (N/m, N s/m, kg), as for
-        :func:`lti.static.static_response_batch`.
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
 
     Returns
     -------
@@ -702,10 +696,11 @@ def static_values(requested: Sequence[str], vehicle: HalfCar, front: Network | s
     ValueError
         For a name that is not a static output, or invalid designs (:mod:`lti.static`).
     """
+    front, front_params, rear, rear_params = designs.arrays()
     from .static import static_response_batch  # lazy: keeps the registry free of imports
 
     requested = check(requested, kinds=("static",), what="static output")
-    static = static_response_batch(vehicle, front, front_params, rear, rear_params)
+    static = static_response_batch(vehicle, designs)
     if not requested:
         return np.zeros((static.stiffness.shape[0], 0))
     return np.column_stack([_compute(REGISTRY[n])(static) for n in requested])

@@ -67,8 +67,9 @@ from .errors import InputError
 from .executor import LocalPool, pool_size, run_units
 from .network import Network, Strut
 from .presets import resolve_layout
-from .problem import DEFAULT_CONSTRAINTS, Condition, Constraint, DesignProblem, Infeasible, LoadCase
+from .problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem, Infeasible
 from .road import Road
+from .scenario import Condition, LoadCase
 from .swarm import PSOOptions, derive_seed, pso, seconds_per_design, swarm_seconds_per_design
 from .vehicle import HalfCar
 

@@ -43,49 +43,37 @@ carries, not to an element's name.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, fields, replace
-from typing import TYPE_CHECKING
+from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
 
 from . import outputs
 from ._validate import positive_finite
-from .comfort import append_weighted, check_point
+from .comfort import append_weighted
 from .errors import InputError, InputTypeError
-from .fitness import TRAVEL_MODES, Weights, WeightsSpec, fitness_terms, weights_mapping
+from .fitness import Objective, WeightsSpec, as_objective, fitness_terms
 from .modes import body_modes_batch
-from .network import Network, Strut, parse_network
-from .norm import as_road, condition_variances, design_arrays, flag
-from .presets import LAYOUTS, resolve_layout
-from .road import Road, check_speed
+from .network import Network, parse_network
+from .norm import condition_variances, design_arrays
+from .presets import resolve_layout
+from .scenario import EventCase, Scenario
 from .static import AXLES, static_response
-from .vehicle import HalfCar
+from .suspension import Suspension
 
-if TYPE_CHECKING:  # pragma: no cover - for type checkers only (events load lazily)
-    from .events import RoadEvent
-
-__all__ = ["Condition", "LoadCase", "Constraint", "DesignProblem", "Evaluation", "EventCase",
-           "Infeasible", "KIND_BOUNDS", "STATIC_STIFFNESS", "DEFAULT_CONSTRAINTS",
-           "AGGREGATES", "default_bounds", "axle_bounds", "static_stiffness_constraints",
-           "ACTIVE_TOL", "MAX_CASES", "kind_of", "static_summary", "DEFAULT_ROAD",
-           "DEFAULT_SPEED"]
+__all__ = ["Constraint", "DesignProblem", "Evaluation", "Infeasible", "KIND_BOUNDS",
+           "STATIC_STIFFNESS", "DEFAULT_CONSTRAINTS", "default_bounds", "axle_bounds",
+           "static_stiffness_constraints", "ACTIVE_TOL", "kind_of", "static_summary",
+           "StationaryModel", "Exact", "EXACT", "exact_rms", "evaluate_designs"]
 
 #: General bounds of every element by kind (SI), the paper's ranges.
 KIND_BOUNDS = {"spring": (1e3, 100e3), "damper": (500.0, 5000.0), "inerter": (50.0, 800.0)}
 _KIND_OF = {"k": "spring", "c": "damper", "b": "inerter"}
 #: The paper's main-spring range, applied to each strut's static stiffness, N/m.
 STATIC_STIFFNESS = (10e3, 100e3)
-#: How the cases are combined.
-AGGREGATES = ("mean", "max")
 #: Relative margin within which a constraint counts as active at an optimum.
 ACTIVE_TOL = 1e-3
-#: Most cases (conditions x loads) of one problem.
-MAX_CASES = 1000
-#: The single case when neither a road nor conditions are given: ISO 8608 grade A at
-#: 10 m/s.
-DEFAULT_ROAD, DEFAULT_SPEED = "A", 10.0
-
 
 def kind_of(name: str) -> str:
     """Return the kind of an element from its name: ``"spring"``, ``"damper"`` or ``"inerter"``.
@@ -116,89 +104,6 @@ class Infeasible(InputError):
     The message names the constraint and the closest value reached (or the bounds that do
     not overlap).
     """
-
-
-# ---------------------------------------------------------------------------------------
-# where and how the car is used
-
-
-def _share(share) -> float:
-    return positive_finite("share", share)
-
-
-@dataclass(frozen=True)
-class Condition:
-    """An operating condition: a road at a speed, with its share of the use.
-
-    Parameters
-    ----------
-    road : Road or str
-        A road, or an ISO 8608 grade ``"A"``-``"H"``.
-    speed : float
-        m/s.
-    share : float, default 1.0
-        Positive weight of this condition (normalised over the conditions).
-    name : str, default ""
-        A label for reports and messages (default: ``grade@speed``, see :attr:`label`).
-
-    Raises
-    ------
-    TypeError
-        If ``name`` is not a string or ``road`` is not a road.
-    ValueError
-        For an unknown grade, a speed that is not positive and finite, or a share that is
-        not positive and finite.
-    """
-
-    road: Road
-    speed: float
-    share: float = 1.0
-    name: str = ""
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "road", as_road(self.road))
-        object.__setattr__(self, "speed", check_speed(self.speed))
-        object.__setattr__(self, "share", _share(self.share))
-        if not isinstance(self.name, str):
-            raise InputTypeError(f"name must be a string, got {self.name!r}")
-
-    @property
-    def label(self) -> str:
-        """The name, or ``grade@speed`` (``B@13.9``)."""
-        return self.name or f"{self.road.name or f'{self.road.gq0:g}'}@{self.speed:g}"
-
-
-@dataclass(frozen=True)
-class LoadCase:
-    """A vehicle state (empty, laden ...) with its share of the use.
-
-    Parameters
-    ----------
-    vehicle : HalfCar, default ``HalfCar()``
-        The vehicle in this state (masses kg, inertia kg m^2, geometry m, stiffness N/m).
-    share : float, default 1.0
-        Positive weight of this load case (normalised over the load cases).
-    name : str, default ""
-        A label for reports and messages.
-
-    Raises
-    ------
-    TypeError
-        If ``vehicle`` is not a :class:`lti.vehicle.HalfCar` or ``name`` is not a string.
-    ValueError
-        If ``share`` is not positive and finite.
-    """
-
-    vehicle: HalfCar = HalfCar()
-    share: float = 1.0
-    name: str = ""
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.vehicle, HalfCar):
-            raise InputTypeError(f"vehicle must be a HalfCar, got {self.vehicle!r}")
-        object.__setattr__(self, "share", _share(self.share))
-        if not isinstance(self.name, str):
-            raise InputTypeError(f"name must be a string, got {self.name!r}")
 
 
 OPS = ("<=", ">=")
@@ -402,7 +307,7 @@ def axle_bounds(net: Network,
 
 @dataclass(frozen=True)
 class Evaluation:
-    """The batched evaluation of designs.
+    """The batched evaluation of designs, and the readers of its values.
 
     Attributes
     ----------
@@ -423,6 +328,8 @@ class Evaluation:
         Each constraint's worst relative violation over the cases.
     worst : ndarray (N, n_constraints)
         Each constraint's worst value over the cases (SI).
+    problem : DesignProblem
+        The problem evaluated (its outputs name the columns).
     """
 
     J: np.ndarray
@@ -433,39 +340,181 @@ class Evaluation:
     violation: np.ndarray
     G: np.ndarray
     worst: np.ndarray
+    problem: DesignProblem = field(repr=False, compare=False)
+
+    def values_of(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """Return the values of one output, and S0's, on every case.
+
+        Parameters
+        ----------
+        name : str
+            A column of the problem's ``outputs`` or ``static_outputs``.
+
+        Returns
+        -------
+        values : ndarray, shape (N, n_cases), or (N, n_loads) for a static output
+            The designs' values, SI.
+        baseline : ndarray, shape (n_cases,) or (n_loads,)
+            S0's values, SI.
+
+        Raises
+        ------
+        ValueError
+            If ``name`` is not one of the problem's outputs.
+        """
+        p = self.problem
+        if name in p.static_outputs:
+            i = p.static_outputs.index(name)
+            return self.static[:, :, i], p.static_baseline[:, i]
+        if name not in p.outputs:
+            raise InputError(f"{name!r} is not an output of this problem; outputs: "
+                             f"{', '.join((*p.outputs, *p.static_outputs))}")
+        i = p.outputs.index(name)
+        return self.values[:, :, i], p.baseline[:, i]
+
+    def objective_values(self) -> np.ndarray:
+        """Return the problem's ``objectives`` of the designs, normalised by S0 (S0 scores 1).
+
+        Each objective is divided by S0's value on its case and aggregated as J is (by the
+        shares, or the worst case).
+
+        Returns
+        -------
+        ndarray, shape (N, len(objectives))
+            Dimensionless; ``inf`` for a design whose J is not finite.
+        """
+        p = self.problem
+        cols = []
+        for name in p.objectives:
+            v, base = self.values_of(name)
+            v = v / base
+            if name in p.static_outputs:
+                v = np.repeat(v, len(p.conditions), axis=1)
+            cols.append(v @ p.shares if p.aggregate == "mean" else v.max(axis=1))
+        out = np.column_stack(cols) if cols else np.zeros((self.J.size, 0))
+        out[~np.isfinite(self.J)] = np.inf
+        return out
+
+    def infeasibility(self, i: int = 0) -> str:
+        """Return one line naming the most violated constraint of design ``i`` and its value.
+
+        Parameters
+        ----------
+        i : int, default 0
+            Index of the design.
+
+        Returns
+        -------
+        str
+            The message (for :class:`Infeasible`).
+        """
+        if not np.isfinite(self.violation[i]):
+            return "no design with a stationary response was found inside the bounds"
+        j = int(np.argmax(self.G[i]))
+        c = self.problem.constraints[j]
+        return (f"no design meets {c}: the closest reached "
+                f"{_quantity(self.worst[i, j], c.output, '.4g')}")
+
+
+class StationaryModel(Protocol):
+    """How a problem computes the stationary RMS of designs (a model strategy).
+
+    :data:`EXACT` (Lyapunov, ideal elements) by default; the fluid inerter's statistical
+    linearisation is :class:`nonlinear.fluid_tuning.Linearised`.
+    """
+
+    name: str
+
+    def rms(self, problem: DesignProblem, designs: Suspension) -> np.ndarray:
+        """RMS ``(N, n_cases, len(problem.rms_outputs))`` of the designs, SI; ``inf`` rows
+        for designs without a stationary response."""
+        ...
+
+
+@dataclass(frozen=True)
+class Exact:
+    """The exact model of ideal springs, dampers and inerters: RMS by Lyapunov equations
+    (:func:`lti.norm.condition_variances`), one batched solve per state size."""
+
+    name: str = "exact"
+
+    def rms(self, problem: DesignProblem, designs: Suspension) -> np.ndarray:
+        """Exact RMS (N, n_cases, n_outputs) of designs on every case: one batched solve
+        over loads x designs x conditions."""
+        return exact_rms(problem, designs)
+
+
+#: The default model strategy: exact RMS of ideal elements.
+EXACT = Exact()
+
+
+def exact_rms(problem: DesignProblem, designs: Suspension) -> np.ndarray:
+    """Exact RMS ``(N, n_cases, len(problem.rms_outputs))`` of designs on every case.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The scenario and the outputs.
+    designs : Suspension
+        The designs (a batch or one).
+
+    Returns
+    -------
+    ndarray
+        SI; ``inf`` for a design without a stationary response.
+    """
+    fnet, fp, rnet, rp = (designs.front_network, designs.front_values, designs.rear_network,
+                          designs.rear_values)
+    N, R = fp.shape[0], len(problem.conditions)
+    cols, point = problem.rms_outputs, problem.point
+    weighted = outputs.needs_weighting(cols, point)
+    solved = outputs.solved_columns(point, weighted)
+    roads = [c.road for c in problem.conditions]
+    speeds = [c.speed for c in problem.conditions]
+    # every load's models stacked: one batched solve over loads x designs x conditions
+    models, delays, ctx = [], [], []
+    for ld in problem.loads:
+        v = ld.vehicle
+        groups = design_arrays(v, fnet, fp, rnet, rp)
+        if weighted:
+            groups = [(idx, *append_weighted(A, E, C, D, v, point))
+                      for idx, A, E, C, D in groups]
+        models.append(groups)
+        delays.append([c.road.delay(v.wheelbase, c.speed) for c in problem.conditions])
+        ctx.append(outputs.Context(v, point))
+    var = np.zeros((len(problem.loads), N, R, len(solved)))
+    sizes = {g[1].shape[1] for groups in models for g in groups}
+    for n_states in sizes:  # designs of equal state size go into one solve
+        parts = [(i, g) for i, groups in enumerate(models) for g in groups
+                 if g[1].shape[1] == n_states]
+        A, E, C, D = (np.concatenate([g[k] for _, g in parts]) for k in range(1, 5))
+        tau = np.concatenate([np.broadcast_to(delays[i], (len(g[0]), R)) for i, g in parts])
+        v = condition_variances(A, E, C, D, roads, speeds, tau,
+                                independent=problem.independent)
+        start = 0
+        for i, g in parts:
+            var[i, g[0]] = v[start:start + len(g[0])]
+            start += len(g[0])
+    out = np.zeros((N, len(problem.loads) * R, len(cols)))
+    for i in range(len(problem.loads)):
+        r = outputs.derive(np.sqrt(var[i]).reshape(N * R, -1), solved, cols, ctx[i])
+        out[:, i * R:(i + 1) * R] = r.reshape(N, R, -1)
+    return out
 
 
 @dataclass(frozen=True, init=False)
 class DesignProblem:
-    """A network to tune, where and how the car is used, the objective and the constraints.
+    """A network to tune in a scenario, with an objective, constraints and bounds.
 
     Parameters
     ----------
     network : str or Network, default "S1"
         A preset name (any case) or an expression; used for both struts.
-    vehicle : HalfCar, optional
-        The vehicle of a single load case, ``loads=[LoadCase(vehicle)]`` (default the
-        paper's Table 2 car, ``HalfCar()``).
-    road : Road or str, optional
-        The road of a single condition, ``conditions=[Condition(road, speed)]``: a road or
-        an ISO 8608 grade letter (default :data:`DEFAULT_ROAD`, grade A).
-    speed : float, optional
-        The speed of that condition, m/s (default :data:`DEFAULT_SPEED`, 10 m/s).
-    conditions : sequence of Condition, optional
-        The operating profile (instead of ``road`` and ``speed``).
-    loads : sequence of LoadCase, optional
-        The load cases (instead of ``vehicle``).
-    weights : Weights, mapping of str to float, or str, default ``Weights()``
-        The objective: eq (24)'s weights, weights on registered outputs, or ``"eq24"`` /
-        ``"comfort"`` (:func:`lti.fitness.weights_mapping`).
-    travel : {"off", "penalty"}, default "off"
-        The travel condition of :mod:`lti.fitness`.
-    aggregate : {"mean", "max"}, default "mean"
-        How J combines over the cases: the share-weighted mean or the worst case.
-    independent : bool, default False
-        Independent wheel inputs instead of the wheelbase delay.
-    point : float, optional
-        Body point for ``point_acc_wk``, m ahead of the CG.
+    scenario : Scenario, optional
+        Where and how the car is used (default ``Scenario()``: grade A at 10 m/s on the
+        paper's car).
+    objective : Objective, Weights, mapping or str, optional
+        The objective (default eq 24, :class:`lti.fitness.Objective`).
     constraints : sequence of Constraint, optional
         Default :data:`DEFAULT_CONSTRAINTS` (static stiffness 10-100 kN/m per strut);
         ``()`` for none.
@@ -473,10 +522,10 @@ class DesignProblem:
         Per-element overrides as :func:`axle_bounds` takes them.
     objectives : sequence of str, optional
         Outputs to report per design as (normalised, aggregated) objective values, e.g. a
-        Pareto front's axes (:meth:`objective_values`).
-    events : sequence of EventCase, default ()
-        Discrete road events; needed by the event outputs (``event_...``) in the weights,
-        objectives or constraints.  A missing duration is set to S0's auto window.
+        Pareto front's axes (:meth:`Evaluation.objective_values`).
+    model : StationaryModel, default EXACT
+        How the stationary RMS is computed: :data:`EXACT` (Lyapunov) for ideal elements,
+        :class:`nonlinear.fluid_tuning.Linearised` for fluid inerters.
 
     Attributes
     ----------
@@ -492,27 +541,26 @@ class DesignProblem:
         The static outputs (stiffness, sag, springs-only ride frequency) and the modal ones
         (the body's bounce and pitch modes) named by the objectives or constraints, the
         columns of :attr:`Evaluation.static` (they depend on the load case, not the road).
+    weights : dict
+        The objective's ``{output: weight}``.
     baseline : ndarray, shape (n_cases, len(outputs))
-        S0's values (Table 3) of :attr:`outputs` on every case, SI.
+        S0's values (Table 3) of :attr:`outputs` on every case, SI: computed on first use
+        and cached for the scenario.
     static_baseline : ndarray, shape (n_loads, len(static_outputs))
-        S0's static values on every load case, SI.
+        S0's static values on every load case, SI (as :attr:`baseline`).
     xl, xu : ndarray, shape (n_var,)
         The search box, front then rear values (N/m, N s/m, kg), after the constraints
         that are exact bounds have been applied.
     as_bounds : tuple of Constraint
         The static-stiffness constraints applied as bounds on a spring (not in
         :attr:`constraints`).
-    shares : ndarray, shape (n_cases,)
-        The share of every case (loads outer, conditions inner), summing to 1.
 
     Raises
     ------
     TypeError
-        For a wrong type of argument (conditions, loads, constraints, events ...).
+        For a wrong type of argument (scenario, constraints ...).
     ValueError
-        For a bad value (unknown output, travel mode or aggregate, both ``conditions`` and
-        ``road``/``speed``, more than :data:`MAX_CASES` cases, bad bounds ...), or when
-        S0 itself has no stationary RMS on the vehicle.
+        For a bad value (unknown output, bad bounds, an event output without events ...).
     Infeasible
         If the static-stiffness limits leave no value of the spring they bound.
 
@@ -522,74 +570,57 @@ class DesignProblem:
 
     Examples
     --------
-    >>> import numpy as np
-    >>> from lti.presets import layout
-    >>> from lti.problem import Condition, Constraint, DesignProblem
-    >>> problem = DesignProblem("S1", road="B", speed=20.0)
+    >>> from lti.problem import Constraint, DesignProblem
+    >>> from lti.scenario import Condition, Scenario
+    >>> from lti.suspension import Suspension
+    >>> problem = DesignProblem("S1", Scenario(road="B", speed=20.0))
     >>> problem.n_var, problem.network.names
     (6, ('k', 'b', 'c'))
-    >>> s1 = layout("S1")
-    >>> x = np.concatenate([s1.front.vector, s1.rear.vector])  # Table 3 values
-    >>> ev = problem.evaluate(x[None])
+    >>> ev = problem.evaluate(Suspension("S1"))  # Table 3 values
     >>> np.round(ev.J, 4), ev.violation
     (array([0.946]), array([0.]))
 
     Two conditions and a travel constraint, with S1's Table 3 design infeasible:
 
-    >>> problem = DesignProblem("S1", conditions=[Condition("A", 10.0, 0.7, "town"),
-    ...                                           Condition("C", 25.0, 0.3)],
+    >>> profile = Scenario(conditions=[Condition("A", 10.0, 0.7, "town"),
+    ...                                Condition("C", 25.0, 0.3)])
+    >>> problem = DesignProblem("S1", profile,
     ...                         constraints=[Constraint("travel_max", "<=", 0.01)])
-    >>> problem.infeasibility(problem.evaluate(x[None]))
+    >>> problem.evaluate(Suspension("S1")).infeasibility()
     'no design meets travel_max <= 0.01 m: the closest reached 0.0143 m'
     """
 
     network: Network
-    conditions: tuple
-    loads: tuple
+    scenario: Scenario
+    objective: Objective
     weights: dict
-    travel: str
-    aggregate: str
-    independent: bool
-    point: float | None
     constraints: tuple
     bounds: dict
     objectives: tuple
+    model: StationaryModel
     outputs: tuple
+    rms_outputs: tuple
+    event_outputs: tuple
     static_outputs: tuple
-    baseline: np.ndarray
-    static_baseline: np.ndarray
     xl: np.ndarray
     xu: np.ndarray
     as_bounds: tuple
-    shares: np.ndarray
-    events: tuple
-    rms_outputs: tuple
-    event_outputs: tuple
 
-    def __init__(self, network: str | Network = "S1", *, vehicle: HalfCar | None = None,
-                 road: Road | str | None = None, speed: float | None = None,
-                 conditions: Sequence[Condition] | None = None,
-                 loads: Sequence[LoadCase] | None = None, weights: WeightsSpec = Weights(),
-                 travel: str = "off", aggregate: str = "mean", independent: bool = False,
-                 point: float | None = None, constraints: Sequence[Constraint] | None = None,
+    def __init__(self, network: str | Network = "S1", scenario: Scenario | None = None, *,
+                 objective: Objective | WeightsSpec | None = None,
+                 constraints: Sequence[Constraint] | None = None,
                  bounds: Mapping | None = None, objectives: Sequence[str] = (),
-                 events: Sequence[EventCase] = ()) -> None:
+                 model: StationaryModel = EXACT) -> None:
         net = resolve_layout(network).network
-        evs = _events(events)
-        conds = _conditions(conditions, road, speed)
-        lds = _loads(loads, vehicle)
-        evs = _event_windows(evs, lds)
-        if len(conds) * len(lds) > MAX_CASES:
-            raise InputError(f"{len(conds)} conditions x {len(lds)} loads is "
-                             f"{len(conds) * len(lds)} cases; at most MAX_CASES = {MAX_CASES}")
-        if travel not in TRAVEL_MODES:
-            raise InputError(f"travel must be one of {', '.join(TRAVEL_MODES)}, got {travel!r}")
-        if aggregate not in AGGREGATES:
-            raise InputError(f"aggregate must be one of {', '.join(AGGREGATES)}, got "
-                             f"{aggregate!r}")
-        for ld in lds:
-            point = check_point(ld.vehicle, point)
-        w = weights_mapping(weights, point)
+        scen = Scenario() if scenario is None else scenario
+        if not isinstance(scen, Scenario):
+            raise InputTypeError(f"scenario must be a Scenario, got {type(scen).__name__}")
+        obj = as_objective(objective)
+        if not callable(getattr(model, "rms", None)):
+            raise InputTypeError(f"model must be a stationary model (with an rms method, e.g. "
+                                 f"EXACT), got {type(model).__name__}")
+        point = scen.point
+        w = obj.mapping(point)
         cons = DEFAULT_CONSTRAINTS if constraints is None else tuple(constraints)
         for c in cons:
             if not isinstance(c, Constraint):
@@ -608,36 +639,40 @@ class DesignProblem:
         rms_cols = outputs.RAW + tuple(dict.fromkeys(n for n in dynamic
                                                      if n not in outputs.RAW))
         ev_cols = tuple(dict.fromkeys(n for n in named if outputs.REGISTRY[n].kind == "event"))
-        if ev_cols and not evs:
-            raise InputError(f"{ev_cols[0]} is an event output, but the problem has no road "
+        if ev_cols and not scen.events:
+            raise InputError(f"{ev_cols[0]} is an event output, but the scenario has no road "
                              "events: give events")
-        cols = rms_cols + ev_cols
         static = tuple(dict.fromkeys(n for n in (*objs, *(c.output for c in cons))
                                      if outputs.REGISTRY[n].kind in per_load))
         xl, xu = axle_bounds(net, bounds)
         xl, xu, cons, as_bounds = _bounds_from_constraints(net, xl, xu, cons)
-        set_ = object.__setattr__
-        for k, v in dict(network=net, conditions=conds, loads=lds, weights=w, travel=travel,
-                         aggregate=aggregate, independent=flag("independent", independent),
-                         point=point, constraints=cons, bounds=dict(bounds or {}),
-                         objectives=objs, outputs=cols, static_outputs=static, xl=xl, xu=xu,
-                         as_bounds=as_bounds, events=evs, rms_outputs=rms_cols,
-                         event_outputs=ev_cols, shares=_case_shares(conds, lds)).items():
-            set_(self, k, v)
-        s0 = LAYOUTS["S0"]
-        r0 = self._with_events(self._exact_rms(s0.network, s0.front.vector[None],
-                                               s0.rear.vector[None]), s0.network,
-                               s0.front.vector[None], s0.rear.vector[None])[0]
-        r0_rms = r0[:, :len(rms_cols)]
-        if not np.all(np.isfinite(r0_rms)):
-            bad = [self.case_label(int(k))
-                   for k in np.flatnonzero(~np.all(np.isfinite(r0_rms), axis=1))]
-            raise InputError("the baseline S0 (Table 3 values, eq 24's denominators) has no "
-                             "stationary RMS on this vehicle, so J cannot be normalised: "
-                             f"check the vehicle parameters (case {', '.join(bad[:3])})")
-        set_(self, "baseline", r0)
-        set_(self, "static_baseline", self._static(s0.network, s0.front.vector[None],
-                                                   s0.rear.vector[None])[0])
+        for k, v in dict(network=net, scenario=scen, objective=obj, weights=w,
+                         constraints=cons, bounds=dict(bounds or {}), objectives=objs,
+                         model=model, outputs=rms_cols + ev_cols, rms_outputs=rms_cols,
+                         event_outputs=ev_cols, static_outputs=static, xl=xl, xu=xu,
+                         as_bounds=as_bounds).items():
+            object.__setattr__(self, k, v)
+
+    # -- the scenario's parts ----------------------------------------------------------
+    conditions = property(lambda self: self.scenario.conditions,
+                          doc="The scenario's operating conditions.")
+    loads = property(lambda self: self.scenario.loads, doc="The scenario's load cases.")
+    events = property(lambda self: self.scenario.events, doc="The scenario's road events.")
+    aggregate = property(lambda self: self.scenario.aggregate,
+                         doc="How J combines over the cases (``mean`` or ``max``).")
+    independent = property(lambda self: self.scenario.independent,
+                           doc="Independent wheel inputs instead of the wheelbase delay.")
+    point = property(lambda self: self.scenario.point,
+                     doc="The body point of ``point_acc_wk``, m ahead of the CG.")
+    shares = property(lambda self: self.scenario.shares,
+                      doc="The share of every case (loads outer), summing to 1.")
+    cases = property(lambda self: self.scenario.cases,
+                     doc="Every (load, condition), loads outer: the order of the case axis.")
+    travel = property(lambda self: self.objective.travel, doc="The travel condition.")
+
+    def case_label(self, k: int) -> str:
+        """The label ``"condition / load"`` of case ``k`` (:meth:`Scenario.case_label`)."""
+        return self.scenario.case_label(k)
 
     # -- shape, pymoo style ----------------------------------------------------------------
     @property
@@ -652,139 +687,80 @@ class DesignProblem:
         """Number of inequality constraints (those not applied as bounds)."""
         return len(self.constraints)
 
-    def case_label(self, k: int) -> str:
-        """Return the label ``"condition / load"`` of case ``k`` (for messages).
-
-        Parameters
-        ----------
-        k : int
-            Index of the case (loads outer, conditions inner).
-
-        Returns
-        -------
-        str
-            E.g. ``"B@20 / load 1"``.
-        """
-        ld, c = self.cases[k]
-        return f"{c.label} / {ld.name or 'load ' + str(self.loads.index(ld) + 1)}"
+    # -- S0's baseline, once per scenario ------------------------------------------------
+    def _s0(self) -> tuple[np.ndarray, np.ndarray]:
+        s0 = Suspension("S0")
+        key = ("S0", self.rms_outputs, self.event_outputs, self.static_outputs)
+        r0, st0 = self.scenario.cached(key, lambda: (
+            self._with_events(exact_rms(self, s0), s0)[0], self._static(s0)[0]))
+        if not np.all(np.isfinite(r0[:, :len(self.rms_outputs)])):
+            bad = [self.case_label(int(k)) for k in
+                   np.flatnonzero(~np.all(np.isfinite(r0[:, :len(self.rms_outputs)]), axis=1))]
+            raise InputError("the baseline S0 (Table 3 values, eq 24's denominators) has no "
+                             "stationary RMS on this vehicle, so J cannot be normalised: "
+                             f"check the vehicle parameters (case {', '.join(bad[:3])})")
+        return r0, st0
 
     @property
-    def cases(self) -> tuple[tuple[LoadCase, Condition], ...]:
-        """Every (load, condition), loads outer: the order of the case axis."""
-        return tuple((ld, c) for ld in self.loads for c in self.conditions)
+    def baseline(self) -> np.ndarray:
+        """S0's values of :attr:`outputs` on every case, shape (n_cases, n_outputs), SI."""
+        return self._s0()[0]
+
+    @property
+    def static_baseline(self) -> np.ndarray:
+        """S0's static values on every load case, shape (n_loads, n_static), SI."""
+        return self._s0()[1]
 
     # -- evaluation --------------------------------------------------------------------------
-    def _exact_rms(self, net: Network, fp, rp) -> np.ndarray:
-        """Exact RMS (N, n_cases, n_outputs) of designs on every case: per load, one
-        batched solve over designs x conditions (:func:`lti.norm.condition_variances`)."""
-        fp, rp = np.atleast_2d(fp), np.atleast_2d(rp)
-        N, R = fp.shape[0], len(self.conditions)
-        cols = self.rms_outputs
-        weighted = outputs.needs_weighting(cols, self.point)
-        solved = outputs.solved_columns(self.point, weighted)
-        roads = [c.road for c in self.conditions]
-        speeds = [c.speed for c in self.conditions]
-        # every load's models stacked: one batched solve over loads x designs x conditions
-        models, delays, ctx = [], [], []
-        for ld in self.loads:
-            v = ld.vehicle
-            groups = design_arrays(v, net, fp, net, rp)
-            if weighted:
-                groups = [(idx, *append_weighted(A, E, C, D, v, self.point))
-                          for idx, A, E, C, D in groups]
-            models.append(groups)
-            delays.append([c.road.delay(v.wheelbase, c.speed) for c in self.conditions])
-            ctx.append(outputs.Context(v, self.point))
-        var = np.zeros((len(self.loads), N, R, len(solved)))
-        sizes = {g[1].shape[1] for groups in models for g in groups}
-        for n_states in sizes:  # designs of equal state size go into one solve
-            parts = [(i, g) for i, groups in enumerate(models) for g in groups
-                     if g[1].shape[1] == n_states]
-            A, E, C, D = (np.concatenate([g[k] for _, g in parts]) for k in range(1, 5))
-            tau = np.concatenate([np.broadcast_to(delays[i], (len(g[0]), R))
-                                  for i, g in parts])
-            v = condition_variances(A, E, C, D, roads, speeds, tau,
-                                    independent=self.independent)
-            start = 0
-            for i, g in parts:
-                var[i, g[0]] = v[start:start + len(g[0])]
-                start += len(g[0])
-        out = np.zeros((N, len(self.loads) * R, len(cols)))
-        for i in range(len(self.loads)):
-            r = outputs.derive(np.sqrt(var[i]).reshape(N * R, -1), solved, cols, ctx[i])
-            out[:, i * R:(i + 1) * R] = r.reshape(N, R, -1)
-        return out
-
-    def _static(self, net: Network, fp, rp) -> np.ndarray:
-        """Static and modal outputs (N, n_loads, n_static) of designs on every load case (the
-        modal ones by one batched eigen-decomposition per load, only when asked for)."""
-        fp = np.atleast_2d(fp)
-        out = np.zeros((fp.shape[0], len(self.loads), len(self.static_outputs)))
-        cols = {kind: [j for j, n in enumerate(self.static_outputs)
-                       if outputs.REGISTRY[n].kind == kind] for kind in ("static", "modal")}
-        names = {kind: [self.static_outputs[j] for j in c] for kind, c in cols.items()}
-        for i, ld in enumerate(self.loads):
-            if cols["static"]:
-                out[:, i, cols["static"]] = outputs.static_values(names["static"], ld.vehicle,
-                                                                  net, fp, net, rp)
-            if cols["modal"]:
-                out[:, i, cols["modal"]] = outputs.modal_values(
-                    names["modal"], body_modes_batch(ld.vehicle, net, fp, net, rp))
-        return out
-
-    def split_values(self, X: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-        """Split designs into their front and rear values.
+    def designs(self, X: npt.ArrayLike | Suspension) -> Suspension:
+        """The designs ``X`` as a batch of this problem's network.
 
         Parameters
         ----------
-        X : array_like, shape (N, 2p) or (2p,)
-            Designs, front then rear values (N/m, N s/m, kg).
+        X : array_like of shape (N, 2p) or (2p,), or Suspension
+            Front then rear values (N/m, N s/m, kg), or the designs themselves.
 
         Returns
         -------
-        front, rear : ndarray, shape (N, p)
-            The front and the rear values, in the order of ``network.names``.
+        Suspension
+            A batch (``single`` for one design given as a suspension or a 1-D vector).
 
         Raises
         ------
         ValueError
-            If ``X`` does not have ``n_var`` columns.
+            If ``X`` does not have ``n_var`` columns, or a suspension has another network.
         """
-        X = np.atleast_2d(np.asarray(X, dtype=float))
-        if X.ndim != 2 or X.shape[1] != self.n_var:
-            raise InputError(f"designs must have shape (N, {self.n_var}) (front then rear "
-                             f"values of {', '.join(self.network.names)}), got {X.shape}")
-        p = len(self.network.names)
-        return X[:, :p], X[:, p:]
+        if isinstance(X, Suspension):
+            if X.front_network != self.network or X.rear_network != self.network:
+                raise InputError(f"the designs' networks ({X.front_network.expression!r}, "
+                                 f"{X.rear_network.expression!r}) are not the problem's "
+                                 f"({self.network.expression!r})")
+            return X
+        return Suspension.from_vector(self.network, X)
 
-    def evaluate(self, X: npt.ArrayLike, *, rms: np.ndarray | None = None) -> Evaluation:
+    def evaluate(self, X: npt.ArrayLike | Suspension) -> Evaluation:
         """Evaluate designs in one batch: J, the values on every case and the violations.
 
         Parameters
         ----------
-        X : array_like, shape (N, 2p) or (2p,)
-            Designs, front then rear values (N/m, N s/m, kg).
-        rms : ndarray, shape (N, n_cases, len(rms_outputs)), optional
-            Replaces the exact RMS (e.g. a fluid inerter's statistical linearisation,
-            :mod:`nonlinear`); its ``inf`` rows mark failed designs.
+        X : array_like of shape (N, 2p) or (2p,), or Suspension
+            Designs: front then rear values (N/m, N s/m, kg), or a suspension of this
+            problem's network.
 
         Returns
         -------
         Evaluation
             J, per-case J, terms, values, static values and constraint violations of
-            every design.
+            every design, by this problem's model.
 
         Raises
         ------
         ValueError
             If ``X`` does not have ``n_var`` columns.
         """
-        fp, rp = self.split_values(X)
-        R = self.case_rms(fp, rp) if rms is None else np.asarray(rms, float)
-        R = self._with_events(R, self.network, fp, rp)
-        return self._assess(R, self._static(self.network, fp, rp))
+        return evaluate_designs(self, self.designs(X), self.model)
 
-    def _with_events(self, R: np.ndarray, net: Network, fp, rp) -> np.ndarray:
+    def _with_events(self, R: np.ndarray, designs: Suspension) -> np.ndarray:
         """``R`` (N, n_cases, n_rms_outputs) with the event outputs appended: the worst over
         the events of each load case, the same for every condition of that load.
 
@@ -792,34 +768,30 @@ class DesignProblem:
         so a design scores the same in any batch."""
         if not self.event_outputs:
             return R
-        fp, rp = np.atleast_2d(fp), np.atleast_2d(rp)
-        E = np.empty((fp.shape[0], len(self.loads), len(self.event_outputs)))
+        E = np.empty((len(designs), len(self.loads), len(self.event_outputs)))
         weighted = any(_reads_weighted(n) for n in self.event_outputs)
         for i, ld in enumerate(self.loads):
-            metrics = [_event_metrics(ld.vehicle, net, fp, rp, e, weighted, self.point)
+            metrics = [_event_metrics(ld.vehicle, designs, e, weighted, self.point)
                        for e in self.events]
             E[:, i] = outputs.event_values(self.event_outputs, metrics)
         E = np.repeat(E, len(self.conditions), axis=1)  # loads outer, conditions inner
         return np.concatenate([R, E], axis=2)
 
-    def case_rms(self, fp: np.ndarray, rp: np.ndarray) -> np.ndarray:
-        """Return the stationary RMS of designs on every case.
-
-        Exact (Lyapunov) for ideal elements; a subclass gives another model (the fluid
-        inerter's statistical linearisation, :mod:`nonlinear.fluid_tuning`).
-
-        Parameters
-        ----------
-        fp, rp : ndarray, shape (N, p)
-            Front and rear values (N/m, N s/m, kg), in the order of ``network.names``.
-
-        Returns
-        -------
-        ndarray, shape (N, n_cases, len(rms_outputs))
-            RMS of :attr:`rms_outputs`, SI; ``inf`` for a design without a stationary
-            response.
-        """
-        return self._exact_rms(self.network, fp, rp)
+    def _static(self, designs: Suspension) -> np.ndarray:
+        """Static and modal outputs (N, n_loads, n_static) of designs on every load case (the
+        modal ones by one batched eigen-decomposition per load, only when asked for)."""
+        out = np.zeros((len(designs), len(self.loads), len(self.static_outputs)))
+        cols = {kind: [j for j, n in enumerate(self.static_outputs)
+                       if outputs.REGISTRY[n].kind == kind] for kind in ("static", "modal")}
+        names = {kind: [self.static_outputs[j] for j in c] for kind, c in cols.items()}
+        for i, ld in enumerate(self.loads):
+            if cols["static"]:
+                out[:, i, cols["static"]] = outputs.static_values(names["static"], ld.vehicle,
+                                                                  designs)
+            if cols["modal"]:
+                out[:, i, cols["modal"]] = outputs.modal_values(
+                    names["modal"], body_modes_batch(ld.vehicle, designs))
+        return out
 
     def _assess(self, R: np.ndarray, S: np.ndarray) -> Evaluation:
         N, n_case, p = R.shape
@@ -844,7 +816,7 @@ class DesignProblem:
         viol = G.sum(axis=1) if G.shape[1] else np.zeros(N)
         viol[bad] = np.inf
         return Evaluation(J=Jt, cases=total, terms=terms, values=R, static=S, violation=viol,
-                          G=G, worst=worst_v)
+                          G=G, worst=worst_v, problem=self)
 
     def _violations(self, R: np.ndarray, S: np.ndarray):
         N = R.shape[0]
@@ -871,72 +843,8 @@ class DesignProblem:
         """J (N,) of designs ``X`` (N, 2p); the constraints are not applied here."""
         return self.evaluate(X).J
 
-    def rms(self, X: npt.ArrayLike) -> np.ndarray:
-        """Return the values of :attr:`outputs` on the first case.
-
-        The first case is the only one of a single-condition, single-load problem.
-
-        Parameters
-        ----------
-        X : array_like, shape (N, 2p) or (2p,)
-            Designs, front then rear values (N/m, N s/m, kg).
-
-        Returns
-        -------
-        ndarray, shape (N, len(outputs))
-            SI values.
-        """
-        return self.evaluate(X).values[:, 0]
-
-    def terms(self, X: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-        """Return the aggregated weighted term and travel penalty of designs; J is their sum.
-
-        Parameters
-        ----------
-        X : array_like, shape (N, 2p) or (2p,)
-            Designs, front then rear values (N/m, N s/m, kg).
-
-        Returns
-        -------
-        weighted, penalty : ndarray, shape (N,)
-            The two terms of J (:func:`lti.fitness.fitness_terms`), aggregated over the
-            cases.
-        """
-        t = self.evaluate(X).terms
-        return t[:, 0], t[:, 1]
-
-    def objective_values(self, ev: Evaluation) -> np.ndarray:
-        """Return the ``objectives`` of evaluated designs, normalised by S0 (S0 scores 1).
-
-        Each objective is divided by S0's value on its case and aggregated as J is (by the
-        shares, or the worst case).
-
-        Parameters
-        ----------
-        ev : Evaluation
-            The evaluation of the designs (:meth:`evaluate`).
-
-        Returns
-        -------
-        ndarray, shape (N, len(objectives))
-            Dimensionless; ``inf`` for a design whose J is not finite.
-        """
-        cols = []
-        for name in self.objectives:
-            if name in self.static_outputs:
-                i = self.static_outputs.index(name)
-                v = ev.static[:, :, i] / self.static_baseline[:, i]
-                v = np.repeat(v, len(self.conditions), axis=1)
-            else:
-                i = self.outputs.index(name)
-                v = ev.values[:, :, i] / self.baseline[:, i]
-            cols.append(v @ self.shares if self.aggregate == "mean" else v.max(axis=1))
-        out = np.column_stack(cols) if cols else np.zeros((ev.J.size, 0))
-        out[~np.isfinite(ev.J)] = np.inf
-        return out
-
-    def split(self, x: npt.ArrayLike) -> tuple[Strut, Strut]:
-        """Return the front and rear struts of one design.
+    def split(self, x: npt.ArrayLike) -> Suspension:
+        """Return one design as a suspension.
 
         Parameters
         ----------
@@ -945,16 +853,13 @@ class DesignProblem:
 
         Returns
         -------
-        (Strut, Strut)
-            The front and rear :class:`~lti.network.Strut`.
+        Suspension
+            One design (``single``) of this problem's network.
         """
-        fp, rp = self.split_values(np.asarray(x, dtype=float)[None])
-        names = self.network.names
-        return (Strut(self.network, dict(zip(names, fp[0]))),
-                Strut(self.network, dict(zip(names, rp[0]))))
+        return Suspension.from_vector(self.network, np.asarray(x, dtype=float).ravel())
 
     def with_network(self, network: str | Network) -> DesignProblem:
-        """Return the same problem (cases, objective, constraints) for another network.
+        """Return the same problem (scenario, objective, constraints) for another network.
 
         Its element bounds are the defaults: per-element bounds name this network's
         elements.  The constraints applied as bounds become constraints again.
@@ -967,70 +872,28 @@ class DesignProblem:
         Returns
         -------
         DesignProblem
-            The new problem.
+            The new problem (S0's baseline is shared through the scenario).
         """
-        return DesignProblem(network, conditions=self.conditions, loads=self.loads,
-                             weights=self.weights, travel=self.travel,
-                             aggregate=self.aggregate, independent=self.independent,
-                             point=self.point,
+        return DesignProblem(network, self.scenario, objective=self.objective,
                              constraints=(*self.as_bounds, *self.constraints),
-                             objectives=self.objectives, events=self.events)
+                             objectives=self.objectives, model=self.model)
 
     def describe(self) -> dict:
         """Return a JSON-able description of the problem.
 
-        Cars and roads are serialised once, by :meth:`lti.vehicle.HalfCar.as_dict` and
-        :meth:`lti.road.Road.as_dict`.
-
         Returns
         -------
         dict
-            Keys ``conditions``, ``loads``, ``weights``, ``travel``, ``aggregate``,
-            ``independent``, ``point``, ``constraints`` (as text, those applied as bounds
-            first) and, with road events, ``events``.
+            The scenario's :meth:`~lti.scenario.Scenario.to_dict` keys, ``weights``,
+            ``travel`` and ``constraints`` (as text, those applied as bounds first).
         """
-        return {
-            "conditions": [{"road": c.road.as_dict(), "speed": c.speed, "share": c.share,
-                            "name": c.name} for c in self.conditions],
-            "loads": [{"vehicle": ld.vehicle.as_dict(), "share": ld.share, "name": ld.name}
-                      for ld in self.loads],
-            "weights": dict(self.weights),
-            "travel": self.travel,
-            "aggregate": self.aggregate,
-            "independent": self.independent,
-            "point": self.point,
-            "constraints": [str(c) for c in (*self.as_bounds, *self.constraints)],
-            **({"events": [e.as_dict() for e in self.events]} if self.events else {}),
-        }
-
-    # -- reading a result --------------------------------------------------------------------
-    def values_of(self, ev: Evaluation, name: str) -> tuple[np.ndarray, np.ndarray]:
-        """Return the values of one output of the problem, and S0's, on every case.
-
-        Parameters
-        ----------
-        ev : Evaluation
-            The evaluation of the designs (:meth:`evaluate`).
-        name : str
-            A column of :attr:`outputs` or of :attr:`static_outputs`.
-
-        Returns
-        -------
-        values : ndarray, shape (N, n_cases), or (N, n_loads) for a static output
-            The designs' values, SI.
-        baseline : ndarray, shape (n_cases,) or (n_loads,)
-            S0's values, SI.
-
-        Raises
-        ------
-        ValueError
-            If ``name`` is not one of the problem's outputs.
-        """
-        if name in self.static_outputs:
-            i = self.static_outputs.index(name)
-            return ev.static[:, :, i], self.static_baseline[:, i]
-        i = self.outputs.index(name)
-        return ev.values[:, :, i], self.baseline[:, i]
+        s = self.scenario.to_dict()
+        events = s.pop("events", None)
+        return {**{k: s[k] for k in ("conditions", "loads")}, "weights": dict(self.weights),
+                "travel": self.travel, "aggregate": s["aggregate"],
+                "independent": s["independent"], "point": s["point"],
+                "constraints": [str(c) for c in (*self.as_bounds, *self.constraints)],
+                **({"events": events} if events else {})}
 
     def active(self, x: npt.ArrayLike, tol: float = ACTIVE_TOL) -> tuple[str, ...]:
         """Return the constraints active at design ``x``, as text.
@@ -1076,11 +939,6 @@ class DesignProblem:
         -------
         float or ndarray of shape ()
             The limit, SI.
-
-        Raises
-        ------
-        ValueError
-            If ``c`` is an ``"S0"`` constraint on an output the problem does not compute.
         """
         if c.value != "S0":
             return np.asarray(c.value)
@@ -1090,105 +948,29 @@ class DesignProblem:
             base = self.baseline[:, self.outputs.index(c.output)]
         return base.max() if c.op == "<=" else base.min()
 
-    def infeasibility(self, ev: Evaluation, i: int = 0) -> str:
-        """Return one line naming the most violated constraint of design ``i`` and its value.
 
-        Parameters
-        ----------
-        ev : Evaluation
-            The evaluation of the designs (:meth:`evaluate`).
-        i : int, default 0
-            Index of the design.
-
-        Returns
-        -------
-        str
-            The message (for :class:`Infeasible`).
-        """
-        if not np.isfinite(ev.violation[i]):
-            return "no design with a stationary response was found inside the bounds"
-        j = int(np.argmax(ev.G[i]))
-        c = self.constraints[j]
-        return (f"no design meets {c}: the closest reached "
-                f"{_quantity(ev.worst[i, j], c.output, '.4g')}")
-
-
-@dataclass(frozen=True)
-class EventCase:
-    """A discrete road event (:mod:`lti.events`) passed at a speed.
+def evaluate_designs(problem: DesignProblem, designs: Suspension,
+                     model: StationaryModel | None = None) -> Evaluation:
+    """Evaluate a batch of designs of a problem by a model: the one evaluation of every verb.
 
     Parameters
     ----------
-    event : lti.events.RoadEvent
-        The event (a bump, a pothole, a measured profile ...).
-    speed : float
-        m/s.
-    name : str, default ""
-        A label for reports and messages.
-    duration : float, optional
-        The measurement period of every design's metrics, from the front wheel meeting
-        the event, s.  By default the problem sets it to
-        :func:`lti.transient.measurement_period` (until S0, Table 3 values, has decayed),
-        the largest over the load cases: what ``halfcar event`` uses.  One window for
-        every design, so that a design's metrics never depend on the other designs of a
-        batch; a slower design is judged over the same window (its settling time is
-        ``inf`` if it has not settled by then).
+    problem : DesignProblem
+        The scenario, objective and constraints.
+    designs : Suspension
+        Designs of the problem's network.
+    model : StationaryModel, optional
+        How the stationary RMS is computed (default the problem's).
+
+    Returns
+    -------
+    Evaluation
+        J, per-case J, terms, values, static values and constraint violations.
     """
-
-    event: RoadEvent
-    speed: float
-    name: str = ""
-    duration: float | None = None
-
-    def __post_init__(self) -> None:
-        from .events import RoadEvent  # lazy: events only when a problem has them
-
-        if not isinstance(self.event, RoadEvent):
-            raise InputTypeError(f"event must be a road event of lti.events, got {self.event!r}"
-                            [:200])
-        object.__setattr__(self, "speed", check_speed(self.speed))
-        if self.duration is not None:
-            object.__setattr__(self, "duration", positive_finite("duration", self.duration))
-
-    def as_dict(self) -> dict:
-        """Return a JSON-able description (event kind and fields, speed m/s, window s).
-
-        Returns
-        -------
-        dict
-            Keys ``event`` (``kind`` and the event's fields; a measured profile by its
-            source, row count and SHA-256), ``speed``, ``name`` and ``duration``.
-        """
-        from .events import MeasuredProfile  # lazy: as above
-
-        e = self.event
-        if isinstance(e, MeasuredProfile):
-            import hashlib  # lazy: only for measured profiles
-
-            digest = hashlib.sha256(np.ascontiguousarray(e.distance, float).tobytes()
-                                    + np.ascontiguousarray(e.height, float).tobytes())
-            event = {"kind": "profile", "source": e.source, "rows": int(e.distance.size),
-                     "sha256": digest.hexdigest()}
-        else:
-            event = {"kind": type(e).__name__.lower(),
-                     # every event but a measured profile is a dataclass
-                     **{f.name: getattr(e, f.name)
-                        for f in fields(e)}}  # type: ignore[arg-type]
-        return {"event": event, "speed": self.speed, "name": self.name,
-                "duration": self.duration}
-
-
-def _event_windows(events: tuple, loads: tuple) -> tuple:
-    """``events`` with every missing duration set to the measurement period
-    (:func:`lti.transient.measurement_period`: S0's decay on this car), the largest over
-    the load cases."""
-    if all(e.duration is not None for e in events):
-        return events
-    from .transient import measurement_period  # lazy: events only when a problem has them
-
-    return tuple(e if e.duration is not None else
-                 replace(e, duration=max(measurement_period(ld.vehicle, e.event, e.speed)
-                                         for ld in loads)) for e in events)
+    model = problem.model if model is None else model
+    R = np.asarray(model.rms(problem, designs), dtype=float)
+    R = problem._with_events(R, designs)
+    return problem._assess(R, problem._static(designs))
 
 
 def _reads_weighted(name: str) -> bool:
@@ -1196,7 +978,7 @@ def _reads_weighted(name: str) -> bool:
     return any(outputs.REGISTRY[m].kind == "weighted" for m in outputs.REGISTRY[name].needs)
 
 
-def _event_metrics(vehicle, net, fp, rp, case: EventCase, weighted: bool, point):
+def _event_metrics(vehicle, designs: Suspension, case: EventCase, weighted: bool, point):
     """The metrics of designs on one event over its window, each on its own grid: the one
     computation of ``halfcar event`` (:func:`lti.transient.event_runs`)."""
     # lazy: the transient and its metrics load only for problems with road events
@@ -1204,60 +986,10 @@ def _event_metrics(vehicle, net, fp, rp, case: EventCase, weighted: bool, point)
     from .transient import event_runs  # lazy: as above
 
     assert case.duration is not None  # the problem sets every window (_event_windows)
-    runs = event_runs(vehicle, net, fp, net, rp, case.event, case.speed,
+    runs = event_runs(vehicle, designs, case.event, case.speed,
                       window=case.duration, duration=case.duration, weighted=weighted,
                       point=point)
     return runs_metrics(runs, vehicle)
-
-
-def _events(events) -> tuple:
-    if isinstance(events, (str, bytes)) or not isinstance(events, Sequence):
-        raise InputTypeError(f"events must be a sequence of EventCase, got {events!r}"[:200])
-    for e in events:
-        if not isinstance(e, EventCase):
-            raise InputTypeError(f"events must hold EventCase objects, got {e!r}"[:200])
-    return tuple(events)
-
-
-def _conditions(conditions, road, speed) -> tuple:
-    if conditions is None:
-        return (Condition(Road.iso(DEFAULT_ROAD) if road is None else road,
-                          DEFAULT_SPEED if speed is None else speed),)
-    if road is not None or speed is not None:
-        raise InputError("give conditions, or road and speed, not both")
-    if isinstance(conditions, (str, bytes)) or not isinstance(conditions, Sequence):
-        raise InputTypeError(f"conditions must be a sequence of Condition, got {conditions!r}")
-    conds = tuple(conditions)
-    if not conds:
-        raise InputError("conditions must not be empty")
-    for c in conds:
-        if not isinstance(c, Condition):
-            raise InputTypeError(f"conditions must hold Condition objects, got {c!r}")
-    return conds
-
-
-def _loads(loads, vehicle) -> tuple:
-    if loads is None:
-        return (LoadCase(HalfCar() if vehicle is None else vehicle),)
-    if vehicle is not None:
-        raise InputError("give loads, or vehicle, not both")
-    if isinstance(loads, (str, bytes)) or not isinstance(loads, Sequence):
-        raise InputTypeError(f"loads must be a sequence of LoadCase, got {loads!r}")
-    lds = tuple(loads)
-    if not lds:
-        raise InputError("loads must not be empty")
-    for ld in lds:
-        if not isinstance(ld, LoadCase):
-            raise InputTypeError(f"loads must hold LoadCase objects, got {ld!r}")
-    return lds
-
-
-def _case_shares(conds, lds) -> np.ndarray:
-    """Shares of every (load, condition), loads outer, normalised to sum 1."""
-    c = np.array([x.share for x in conds])
-    ld = np.array([x.share for x in lds])
-    w = np.outer(ld / ld.sum(), c / c.sum()).ravel()
-    return w if len(w) > 1 else np.ones(1)
 
 
 def _bounds_from_constraints(net: Network, xl, xu, cons):
@@ -1308,7 +1040,7 @@ def static_summary(problem: DesignProblem, x: npt.ArrayLike, load: int = 0) -> d
         ``{"static_stiffness": {"front": N/m, "rear": N/m}, "sag": {... m},
         "ride_omega": {... rad/s}}``.
     """
-    s = static_response(problem.loads[load].vehicle, *problem.split(x))
+    s = static_response(problem.loads[load].vehicle, problem.split(x))
     return {name: dict(zip(AXLES, (float(v) for v in getattr(s, field))))
             for name, field in (("static_stiffness", "stiffness"), ("sag", "sag"),
                                 ("ride_omega", "omega"))}

@@ -17,7 +17,7 @@ itself)::
     share = 1
     body_mass = 990.0
 
-Shares need not sum to 1: they are normalised (:class:`lti.problem.DesignProblem`).
+Shares need not sum to 1: they are normalised (:class:`lti.scenario.Scenario`).
 Every table and key is checked; an error names the file, the table and the key.
 """
 
@@ -28,11 +28,11 @@ from pathlib import Path
 
 from .errors import InputError
 from .files import load_toml, read_regular
-from .problem import Condition, LoadCase
 from .road import DEFAULT_N1, Road
+from .scenario import Condition, LoadCase
 from .vehicle import HalfCar
 
-__all__ = ["read_profile", "PROFILE_FILE_MAX", "MAX_CONDITIONS"]
+__all__ = ["read_profile", "parse_profile", "PROFILE_FILE_MAX", "MAX_CONDITIONS"]
 
 #: Largest profile file read, bytes.
 PROFILE_FILE_MAX = 1_000_000
@@ -157,3 +157,88 @@ def read_profile(path: str | os.PathLike, base: HalfCar = HalfCar(),
     return (tuple(_condition(f"{where} [[condition]] {i + 1}", t, n1)
                   for i, t in enumerate(conds)),
             tuple(_load(f"{where} [[load]] {i + 1}", t, base) for i, t in enumerate(loads)))
+
+
+#: Longest profile item echoed in an error message.
+_ECHO = 80
+
+
+def _echo(text: str) -> str:
+    return repr(text if len(text) <= _ECHO else text[:_ECHO] + "...")
+
+
+def _share_of(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise InputError(f"--profile share: expected a number, got {_echo(text)}") from None
+    return v
+
+
+def parse_profile(text: str, n1: float | None = None) -> tuple[Condition, ...]:
+    """``"B@13.9:0.4,B@22.2:0.3,A@33.3:0.3"`` -> the :class:`~lti.scenario.Condition` tuple.
+
+    Each item is ``ROAD@SPEED[:SHARE]``: an ISO 8608 grade ``A``-``H`` (or a roughness
+    ``G_q(n0)`` in m^3), a speed in m/s or with a unit (``50km/h``, :mod:`lti.units`) and a
+    positive share (default 1; shares are normalised).  A condition whose speed has a unit
+    is named in that unit (``B@50km/h``), so that reports echo it as it was given.
+
+    Parameters
+    ----------
+    text : str
+        The profile, comma-separated items.
+    n1 : float, optional
+        The road filter's cut-off spatial frequency, cycle/m (default ``DEFAULT_N1``).
+
+    Returns
+    -------
+    tuple of Condition
+        One per item, in order.
+
+    Raises
+    ------
+    ValueError
+        Naming ``--profile`` and the item: a malformed item, an unknown grade, a speed or a
+        share that is not positive and finite.
+
+    Examples
+    --------
+    >>> from lti.profile import parse_profile
+    >>> [c.label for c in parse_profile("B@13.9:0.4, A@50km/h")]
+    ['B@13.9', 'A@50km/h']
+    """
+    from .units import as_given, split_unit  # lazy: only for a profile text
+
+    n1 = DEFAULT_N1 if n1 is None else n1
+    if not str(text).strip():
+        raise InputError("--profile must not be empty")
+    items = [t.strip() for t in str(text).split(",")]
+    if any(not t for t in items):
+        raise InputError(f"--profile: empty item in {_echo(text)} (remove the extra comma)")
+    out = []
+    for item in items:
+        road, at, rest = item.partition("@")
+        if not at:
+            raise InputError(f"--profile: expected ROAD@SPEED[:SHARE], got {_echo(item)}")
+        speed, colon, share = rest.partition(":")
+        road = road.strip()
+        try:
+            r = Road.iso(road, n1=n1) if road.isalpha() else Road(_road_number(road), n1=n1)
+        except ValueError as e:
+            raise InputError(f"--profile {_echo(item)}: {e}") from None
+        u, shown = as_given(speed, "speed", "--profile speed")
+        w = _share_of(share) if colon else 1.0
+        # a speed given with a unit is echoed in it (B@50km/h); a bare one needs no name
+        name = f"{r.name or f'{r.gq0:g}'}@{shown}" if split_unit(speed)[1] else ""
+        try:
+            out.append(Condition(r, u, w, name))
+        except ValueError as e:
+            raise InputError(f"--profile {_echo(item)}: {e}") from None
+    return tuple(out)
+
+
+def _road_number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise InputError(f"--profile road: expected a number, got {_echo(text)}") from None

@@ -30,10 +30,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 
 from .errors import InputTypeError
-from .network import Network, Strut, check_struts, design_batch
+from .network import check_struts, design_batch
+from .suspension import Suspension
 from .vehicle import HalfCar
 
 __all__ = ["StaticResponse", "static_response", "static_response_batch", "AXLES"]
@@ -88,15 +88,15 @@ def _response(vehicle: HalfCar, k0: np.ndarray) -> StaticResponse:
                           omega=np.sqrt(ride / vehicle.corner_masses))
 
 
-def static_response(vehicle: HalfCar, front: Strut, rear: Strut) -> StaticResponse:
+def static_response(vehicle: HalfCar, suspension: Suspension) -> StaticResponse:
     """Static stiffness, loads, sag, ride rate and springs-only ride frequency of one design.
 
     Parameters
     ----------
     vehicle : HalfCar
         The car (masses, geometry, tyres).
-    front, rear : Strut
-        The struts with their element values.
+    suspension : Suspension
+        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``.
 
     Returns
     -------
@@ -116,23 +116,20 @@ def static_response(vehicle: HalfCar, front: Strut, rear: Strut) -> StaticRespon
     >>> np.round(r.sag * 1e3, 1)  # front, rear sag, mm
     array([164.8, 142.8])
     """
+    front, rear = suspension.front, suspension.rear
     k0 = np.array([s.network.static_stiffness(s.as_dict()) for s in check_struts(front, rear)])
     return _response(vehicle, k0)
 
 
-def static_response_batch(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
-                          rear: Network | str, rear_params: npt.ArrayLike) -> StaticResponse:
+def static_response_batch(vehicle: HalfCar, designs: Suspension) -> StaticResponse:
     """Static stiffness, loads, sag, ride rate and springs-only ride frequency of a batch.
 
     Parameters
     ----------
     vehicle : HalfCar
         The car (masses, geometry, tyres).
-    front, rear : Network or str
-        The front and the rear strut network.
-    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
-        Element values in the order of each network's ``names`` (N/m, N s/m, kg), as for
-        :func:`lti.norm.rms_batch`.
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
 
     Returns
     -------
@@ -148,6 +145,7 @@ def static_response_batch(vehicle: HalfCar, front: Network | str, front_params: 
         For a malformed network, a wrong shape, a value that is not positive and finite, or
         different numbers of front and rear designs.
     """
+    front, front_params, rear, rear_params = designs.arrays()
     fnet, fp, rnet, rp = design_batch(front, front_params, rear, rear_params)
     return _response(vehicle, np.stack([fnet.static_stiffness(fp), rnet.static_stiffness(rp)],
                                        axis=-1))

@@ -15,9 +15,9 @@ from . import outputs
 from .comfort import append_weighted, check_point
 from .errors import InputError, InputTypeError
 from .model import OUTPUTS
-from .network import Strut
 from .norm import as_road, design_arrays, flag, output_variances
 from .road import Road, check_speed
+from .suspension import Suspension
 from .vehicle import HalfCar
 
 __all__ = ["sweep", "MAX_SWEEP_ROWS"]
@@ -26,7 +26,7 @@ __all__ = ["sweep", "MAX_SWEEP_ROWS"]
 MAX_SWEEP_ROWS = 20_000
 
 
-def sweep(vehicle: HalfCar, front: Strut, rear: Strut, roads: Sequence[Road | str],
+def sweep(vehicle: HalfCar, suspension: Suspension, roads: Sequence[Road | str],
           speeds: Sequence[float], names: Sequence[str] = OUTPUTS, *, point: float | None = None,
           independent: bool = False) -> np.ndarray:
     """RMS of ``names`` for every road and speed (one batched Lyapunov solve).
@@ -39,8 +39,8 @@ def sweep(vehicle: HalfCar, front: Strut, rear: Strut, roads: Sequence[Road | st
     ----------
     vehicle : HalfCar
         The vehicle (masses kg, pitch inertia kg m^2, geometry m, tire stiffness N/m).
-    front, rear : Strut
-        The front and rear suspension struts (values in N/m, N s/m and kg).
+    suspension : Suspension
+        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``.
     roads : sequence of Road or str
         The roads: :class:`lti.road.Road` objects or ISO 8608 grade letters (``"A"`` to
         ``"H"``); not empty.
@@ -87,6 +87,7 @@ def sweep(vehicle: HalfCar, front: Strut, rear: Strut, roads: Sequence[Road | st
     array([[0.1446, 0.2004],
            [0.2893, 0.4008]])
     """
+    front, rear = suspension.front, suspension.rear
     if isinstance(speeds, (str, bytes)) or isinstance(roads, bytes):
         raise InputTypeError("speeds must be a sequence of numbers (m/s), not text")
     grades = [as_road(r) for r in roads]

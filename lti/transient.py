@@ -110,6 +110,7 @@ from .matrix_exponential import expm
 from .model import OUTPUTS
 from .network import Network, Strut
 from .norm import STAB_TOL, UnstableDesignError, design_arrays, diagnose, flag
+from .suspension import Suspension
 from .vehicle import HalfCar
 
 __all__ = ["EventGrid", "EventBatch", "EventResponse", "event_grid", "foh_matrices",
@@ -185,8 +186,7 @@ class EventGrid:
         return int(round(math.log2(self.coarse_step / self.fine_step)))
 
 
-def ring_rates(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
-               rear: Network | str, rear_params: npt.ArrayLike, *, weighted: bool = False,
+def ring_rates(vehicle: HalfCar, designs: Suspension, *, weighted: bool = False,
                point: float | None = None) -> np.ndarray:
     """Each design's fastest ringing ``|lambda|``, the rate :func:`event_response_batch` samples.
 
@@ -194,10 +194,8 @@ def ring_rates(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLi
     ----------
     vehicle : HalfCar
         The car.
-    front, rear : Network or str
-        The networks of the front and the rear struts.
-    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
-        Element values (N/m, N s/m, kg), as for :func:`lti.norm.rms_batch`.
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
     weighted : bool
         Include the ISO 2631-1 weighting filters' modes.
     point : float, optional
@@ -209,6 +207,7 @@ def ring_rates(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLi
         1/s; 0 for a design without a mode of damping ratio at most :data:`ZETA_RING`,
         inf for an unstable one.
     """
+    front, front_params, rear, rear_params = designs.arrays()
     point = check_point(vehicle, point)
     weighted = flag("weighted", weighted) or point is not None
     out = np.full(np.atleast_2d(np.asarray(front_params, dtype=float)).shape[0], np.nan)
@@ -220,8 +219,7 @@ def ring_rates(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLi
     return out
 
 
-def slowest_ringing(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
-                    rear: Network | str, rear_params: npt.ArrayLike
+def slowest_ringing(vehicle: HalfCar, designs: Suspension
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each design's slowest-decaying oscillation: how long it rings after an event.
 
@@ -234,10 +232,8 @@ def slowest_ringing(vehicle: HalfCar, front: Network | str, front_params: npt.Ar
     ----------
     vehicle : HalfCar
         The car.
-    front, rear : Network or str
-        The networks of the front and the rear struts.
-    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
-        Element values (N/m, N s/m, kg), as for :func:`lti.norm.rms_batch`.
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
 
     Returns
     -------
@@ -248,6 +244,7 @@ def slowest_ringing(vehicle: HalfCar, front: Network | str, front_params: npt.Ar
     zeta : ndarray, shape (N,)
         Its damping ratio (nan without one).
     """
+    front, front_params, rear, rear_params = designs.arrays()
     N = np.atleast_2d(np.asarray(front_params, dtype=float)).shape[0]
     time, omega, zeta = np.zeros(N), np.full(N, np.nan), np.full(N, np.nan)
     for idx, A, *_ in design_arrays(vehicle, front, front_params, rear, rear_params):
@@ -1057,7 +1054,7 @@ class EventResponse:
         return self.batch.grid.coarse_step
 
 
-def event_response(vehicle: HalfCar, front: Strut, rear: Strut, event: RoadEvent,
+def event_response(vehicle: HalfCar, suspension: Suspension, event: RoadEvent,
                    speed: float, *, weighted: bool = False, point: float | None = None,
                    duration: float | str = "auto", window: float | None = None,
                    step: float | None = None, ring: float | None = None) -> EventResponse:
@@ -1067,8 +1064,8 @@ def event_response(vehicle: HalfCar, front: Strut, rear: Strut, event: RoadEvent
     ----------
     vehicle : HalfCar
         The car.
-    front, rear : Strut
-        The design.
+    suspension : Suspension
+        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``.
     event : RoadEvent
         The road event (:mod:`lti.events`).
     speed : float
@@ -1111,6 +1108,7 @@ def event_response(vehicle: HalfCar, front: Strut, rear: Strut, event: RoadEvent
     >>> round(float(np.abs(r.outputs["body_acc"]).max()), 3), r.units["body_acc"]
     (2.513, 'm/s^2')
     """
+    front, rear = suspension.front, suspension.rear
     for axle, s in (("front", front), ("rear", rear)):
         if not isinstance(s, Strut):
             raise InputTypeError(f"{axle} must be a Strut, got {s!r}"[:300])
@@ -1174,8 +1172,7 @@ def measurement_period(vehicle: HalfCar, event: RoadEvent, speed: float) -> floa
     return event.duration(speed) + vehicle.wheelbase / speed + max(MIN_TAIL, decay)
 
 
-def grid_rings(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
-               rear: Network | str, rear_params: npt.ArrayLike, *, weighted: bool = False,
+def grid_rings(vehicle: HalfCar, designs: Suspension, *, weighted: bool = False,
                point: float | None = None) -> np.ndarray:
     """The ``ring`` of each design's own grid: its :func:`ring_rates` rounded up to 2^k.
 
@@ -1187,10 +1184,8 @@ def grid_rings(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLi
     ----------
     vehicle : HalfCar
         The car.
-    front, rear : Network or str
-        The networks of the front and the rear struts.
-    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
-        Element values (N/m, N s/m, kg), as for :func:`lti.norm.rms_batch`.
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
     weighted : bool
         Include the ISO 2631-1 weighting filters' modes.
     point : float, optional
@@ -1201,7 +1196,8 @@ def grid_rings(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLi
     ndarray, shape (N,)
         1/s.
     """
-    rates = ring_rates(vehicle, front, front_params, rear, rear_params, weighted=weighted,
+    front, front_params, rear, rear_params = designs.arrays()
+    rates = ring_rates(vehicle, designs, weighted=weighted,
                        point=point)
     out = np.full(rates.shape, np.nan)
     live = np.isfinite(rates) & (rates > 0)
@@ -1210,8 +1206,7 @@ def grid_rings(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLi
     return out
 
 
-def event_runs(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
-               rear: Network | str, rear_params: npt.ArrayLike, event: RoadEvent,
+def event_runs(vehicle: HalfCar, designs: Suspension, event: RoadEvent,
                speed: float, *, window: float, duration: float | str = "auto",
                weighted: bool = False,
                point: float | None = None) -> list[tuple[np.ndarray, EventBatch]]:
@@ -1227,10 +1222,8 @@ def event_runs(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLi
     ----------
     vehicle : HalfCar
         The car.
-    front, rear : Network or str
-        The networks of the front and the rear struts.
-    front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
-        Element values (N/m, N s/m, kg), as for :func:`lti.norm.rms_batch`.
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
     event : RoadEvent
         The road event (:mod:`lti.events`).
     speed : float
@@ -1255,7 +1248,8 @@ def event_runs(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLi
     TypeError, ValueError
         As for :func:`event_response_batch`.
     """
-    rings = grid_rings(vehicle, front, front_params, rear, rear_params, weighted=weighted,
+    front, front_params, rear, rear_params = designs.arrays()
+    rings = grid_rings(vehicle, designs, weighted=weighted,
                        point=point)
     fp = np.atleast_2d(np.asarray(front_params, dtype=float))
     rp = np.atleast_2d(np.asarray(rear_params, dtype=float))

@@ -26,8 +26,9 @@ from lti.fitness import WeightsSpec
 from lti.network import Strut
 from lti.norm import UnstableDesignError, as_road, flag
 from lti.presets import Layout, resolve_design
-from lti.problem import DEFAULT_ROAD, DEFAULT_SPEED, Condition, Constraint, EventCase, LoadCase
+from lti.problem import Constraint
 from lti.road import Road, check_speed
+from lti.scenario import DEFAULT_ROAD, DEFAULT_SPEED, Condition, EventCase, LoadCase
 from lti.vehicle import HalfCar
 
 from .fluid_inerter import DEFAULT_VEPS

@@ -32,6 +32,7 @@ from lti.network import Network
 from lti.presets import resolve_layout
 from lti.problem import DesignProblem
 from lti.road import Road
+from lti.suspension import Suspension
 from lti.swarm import OptimizedLayout, PSOOptions, PSOResult, tune
 from lti.vehicle import HalfCar
 
@@ -115,7 +116,7 @@ def linearised_rms(vehicle: HalfCar, network: Network, front_params: npt.ArrayLi
         vals = dict(zip(network.names, p.T))
         vals.update({cn: ceq[:, cols[(axle, b)]] for b, cn in zip(network.inerters, added)})
         params.append(np.column_stack([vals[n] for n in net.names]))
-    r = select_rms_batch(vehicle, net, params[0], net, params[1], road, speed, outputs,
+    r = select_rms_batch(vehicle, Suspension.batch(net, params[0], params[1]), road, speed, outputs,
                          point=point, independent=independent)
     r[~lb.converged] = np.inf
     return r, lb

@@ -20,8 +20,9 @@ from lti.model import OUTPUTS
 from lti.network import Strut
 from lti.norm import UnstableDesignError
 from lti.presets import LAYOUTS
-from lti.problem import Condition, Constraint, DesignProblem, EventCase, LoadCase
+from lti.problem import Constraint, DesignProblem
 from lti.road import Road
+from lti.scenario import Condition, EventCase, LoadCase
 from lti.vehicle import GRAVITY, HalfCar
 
 #: Frequency integration agrees with the exact solver to about 5e-9 (measured on S0, S1

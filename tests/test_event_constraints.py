@@ -15,7 +15,8 @@ from conftest import run_cli
 from lti.events import Bump
 from lti.norm import design_arrays
 from lti.presets import LAYOUTS
-from lti.problem import Constraint, DesignProblem, EventCase
+from lti.problem import Constraint, DesignProblem
+from lti.scenario import EventCase
 from lti.transient import event_response
 from lti.vehicle import HalfCar
 

@@ -187,7 +187,7 @@ def test_bad_constraint_options(kw, message):
 def test_speeds_take_units(text, expected, unit):
     """issue 23 item 13: ``--speeds`` takes the units ``--speed`` takes."""
     from lti.app.cli.parsing import speeds_unit
-    from lti.app.cli.units import UNITS
+    from lti.units import UNITS
 
     assert parse_speeds(text) == pytest.approx(expected, rel=1e-14)
     assert speeds_unit(text) == (unit, UNITS["speed"][unit])
@@ -204,7 +204,7 @@ def test_speeds_with_wrong_units_are_refused(text, message):
 
 
 def test_profile_conditions_are_named_in_the_unit_given():
-    from lti.app.cli.parsing import parse_profile
+    from lti.profile import parse_profile
 
     a, b, c = parse_profile("B@50km/h:2, A@ 90 KM/H, 4e-6@12.5")
     assert (a.label, b.label, c.label) == ("B@50km/h", "A@90km/h", "4e-06@12.5")

@@ -16,15 +16,9 @@ import pytest
 from lti.model import OUTPUTS
 from lti.norm import rms
 from lti.presets import LAYOUTS
-from lti.problem import (
-    DEFAULT_CONSTRAINTS,
-    Condition,
-    Constraint,
-    DesignProblem,
-    Infeasible,
-    LoadCase,
-)
+from lti.problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem, Infeasible
 from lti.road import Road
+from lti.scenario import Condition, LoadCase
 from lti.swarm import PSOOptions, optimize_layout
 from lti.vehicle import GRAVITY, HalfCar
 
@@ -201,7 +195,7 @@ def test_event_outputs_are_columns_like_the_others():
     lti.transient + lti.event_metrics for the same design (a second path)."""
     from lti.event_metrics import event_metrics
     from lti.events import Bump
-    from lti.problem import EventCase
+    from lti.scenario import EventCase
     from lti.transient import event_response, ring_rates
 
     ev = EventCase(Bump(0.05, 0.5), 5.0)

@@ -1,4 +1,4 @@
-"""Numbers with units on the command line (lti/app/cli/units.py).  Reference factors: SI
+"""Numbers with units on the command line (lti/units.py).  Reference factors: SI
 definitions (1 km/h = 1/3.6 m/s; 1 mph = 0.44704 m/s exactly, by the international yard
 and pound agreement of 1959; standard gravity 9.80665 m/s^2, CGPM 1901)."""
 
@@ -9,7 +9,7 @@ import json
 import pytest
 from conftest import run_cli
 
-from lti.app.cli.units import UNITS, element_quantity, parse_quantity
+from lti.units import UNITS, element_quantity, parse_quantity
 
 
 @pytest.mark.parametrize("text, quantity, si", [
@@ -90,7 +90,7 @@ def test_a_wrong_unit_is_one_error_line(capsys):
     ("1.5 kN s/m", 1500.0, "1.5kNs/m"),
 ])
 def test_a_value_is_echoed_in_the_unit_it_was_given_in(text, si, echoed):
-    from lti.app.cli.units import as_given
+    from lti.units import as_given
 
     quantity = "damping" if "N" in text else "speed"
     v, shown = as_given(text, quantity, "--x")

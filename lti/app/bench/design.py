@@ -21,14 +21,8 @@ import numpy as np
 
 from lti.events import Bump
 from lti.presets import LAYOUTS
-from lti.problem import (
-    DEFAULT_CONSTRAINTS,
-    Condition,
-    Constraint,
-    DesignProblem,
-    EventCase,
-    LoadCase,
-)
+from lti.problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem
+from lti.scenario import Condition, EventCase, LoadCase
 from lti.vehicle import HalfCar
 
 from .events import bench_events

@@ -21,8 +21,8 @@ from lti.errors import InputError
 from lti.files import resolved
 from lti.network import Strut
 from lti.presets import LAYOUTS, ResolvedLayout, resolve_layout
-from lti.problem import Condition
 from lti.road import DEFAULT_N1, ISO8608_GRADES, N0, Road
+from lti.scenario import Condition
 from lti.static import AXLES, StaticResponse
 from lti.vehicle import HalfCar
 
@@ -157,8 +157,7 @@ def quantity(kind: str):
     :data:`.units.SPEED_WARN` without a unit gets a warning line asking whether km/h was
     meant."""
     from lti.road import SPEED_RANGE  # lazy: light
-
-    from .units import SPEED_WARN, parse_quantity  # lazy: light
+    from lti.units import SPEED_WARN, parse_quantity  # lazy: light
 
     def convert(text: str) -> float:
         try:
@@ -288,7 +287,7 @@ def events_of(args) -> tuple:
         if getattr(args, "event_speed", None) is not None:
             raise InputError("--event-speed is given without --event")
         return ()
-    from lti.problem import EventCase  # lazy: events only when given
+    from lti.scenario import EventCase  # lazy: events only when given
 
     from .event_spec import parse_event  # lazy: as above
 
@@ -369,10 +368,10 @@ def cases_of(args) -> dict:
     ``vehicle, road, speed`` for one case, else ``conditions, loads, aggregate`` from
     ``--profile`` (text or TOML file), repeated ``--vehicle`` and ``--load-shares``."""
     # lazy: profiles are read only when given
-    from lti.problem import LoadCase
-    from lti.profile import read_profile  # lazy: as above
+    from lti.profile import parse_profile, read_profile  # lazy: as above
+    from lti.scenario import LoadCase  # lazy: as above
 
-    from .parsing import parse_profile, parse_shares  # lazy: as above
+    from .parsing import parse_shares  # lazy: as above
 
     cars = vehicles_of(args)
     seen = getattr(args, "_seen", set())

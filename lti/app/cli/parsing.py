@@ -18,7 +18,7 @@ from lti.fitness import OBJECTIVES, Weights, weights_mapping
 
 __all__ = ["split_list", "parse_number", "parse_values", "parse_speeds", "parse_objective",
            "parse_objectives", "parse_bounds", "parse_range", "parse_travel_limit",
-           "parse_fluid", "parse_limit", "parse_axle_range", "constraints_of", "parse_profile",
+           "parse_fluid", "parse_limit", "parse_axle_range", "constraints_of",
            "parse_shares", "speeds_unit", "one_unit", "MAX_ECHO"]
 
 #: Longest piece of user text echoed in an error message.
@@ -49,7 +49,7 @@ def parse_number(text: str, option: str, quantity: str | None = None) -> float:
     """A finite number (with an optional unit of ``quantity``, :mod:`.units`, converted to
     SI), or an error naming ``option``."""
     if quantity is not None:
-        from .units import parse_quantity  # lazy: light
+        from lti.units import parse_quantity  # lazy: light
 
         return parse_quantity(text, quantity, option)[0]
     try:
@@ -79,7 +79,7 @@ def parse_values(text: str, option: str = "--front", quantity=None) -> dict[str,
     """``"k=10000,c=1500"`` or ``"k=10kN/m,c=1.5kNs/m"`` -> ``{"k": 10000.0, "c": 1500.0}``
     (SI).  ``quantity``: the unit quantity of every value, a callable name -> quantity,
     or None for each element's own (k stiffness, c damping, b mass; :mod:`.units`)."""
-    from .units import element_quantity  # lazy: light
+    from lti.units import element_quantity  # lazy: light
 
     kind = element_quantity if quantity is None else (
         quantity if callable(quantity) else (lambda _: quantity))
@@ -155,7 +155,7 @@ def one_unit(parts, option: str, quantity: str, names=("lo", "hi")) -> None:
     lti.errors.InputError
         One line naming ``option``, the rule and the value.
     """
-    from .units import UNITS, canonical_unit, split_unit  # lazy: light
+    from lti.units import UNITS, canonical_unit, split_unit  # lazy: light
 
     typed = [(p, split_unit(p)) for p in parts]
     # a bare 0 is 0 in every unit: it mixes nothing
@@ -176,7 +176,7 @@ def speeds_unit(text: str) -> tuple[str, float]:
 
     What a table echoes the speeds back in (the rows and ``--json`` stay in m/s).
     """
-    from .units import UNITS, canonical_unit, split_unit  # lazy: light
+    from lti.units import UNITS, canonical_unit, split_unit  # lazy: light
 
     items = [t for t in text.replace(":", ",").split(",") if t.strip()]
     units = {canonical_unit(split_unit(t)[1], "speed") or "m/s" for t in items}
@@ -242,7 +242,7 @@ def parse_bounds(text: str, option: str = "--bounds") -> dict[str, tuple[float, 
         lo, sep, hi = rng.partition(":")
         if not sep:
             raise InputError(f"{option}: expected name=lo:hi, got {_echo(name + '=' + rng)}")
-        from .units import element_quantity  # lazy: light
+        from lti.units import element_quantity  # lazy: light
 
         q = element_quantity(name)
         out[name] = (parse_number(lo, f"{option} {name}", q),
@@ -338,7 +338,7 @@ def parse_limit(text: str, point: float | None = None, option: str = "--limit"):
 
 def _unit_quantity(unit: str) -> str | None:
     """The :mod:`.units` quantity of an SI unit (of :mod:`lti.outputs`), or None."""
-    from .units import UNITS  # lazy: light
+    from lti.units import UNITS  # lazy: light
 
     return next((q for q, table in UNITS.items() if next(iter(table)) == unit
                  or (q == "damping" and unit == "N s/m")), None)
@@ -444,41 +444,3 @@ def parse_shares(text: str, count: int, option: str) -> list[float]:
     if min(out) <= 0:
         raise InputError(f"{option}: shares must be positive, got {_echo(text)}")
     return out
-
-
-def parse_profile(text: str, n1: float | None = None) -> tuple:
-    """``"B@13.9:0.4,B@22.2:0.3,A@33.3:0.3"`` -> :class:`lti.problem.Condition` tuple.
-
-    Each item is ``ROAD@SPEED[:SHARE]``: an ISO 8608 grade ``A``-``H`` (or a roughness
-    ``G_q(n0)`` in m^3), a speed in m/s or with a unit (``50km/h``) and a positive share
-    (default 1; shares are normalised).  A condition whose speed has a unit is named in
-    that unit (``B@50km/h``), so that reports echo it as it was given.
-    """
-    # lazy: light; the road and problem modules load only for a profile
-    from lti.problem import Condition
-    from lti.road import DEFAULT_N1, Road  # lazy: as above
-
-    from .units import as_given, split_unit  # lazy: as above
-
-    n1 = DEFAULT_N1 if n1 is None else n1
-    out = []
-    for item in split_list(text, "--profile"):
-        road, at, rest = item.partition("@")
-        if not at:
-            raise InputError(f"--profile: expected ROAD@SPEED[:SHARE], got {_echo(item)}")
-        speed, colon, share = rest.partition(":")
-        road = road.strip()
-        try:
-            r = (Road.iso(road, n1=n1) if road.isalpha()
-                 else Road(parse_number(road, "--profile road"), n1=n1))
-        except ValueError as e:
-            raise InputError(f"--profile {_echo(item)}: {e}") from None
-        u, shown = as_given(speed, "speed", "--profile speed")
-        w = parse_number(share, "--profile share") if colon else 1.0
-        # a speed given with a unit is echoed in it (B@50km/h); a bare one needs no name
-        name = f"{r.name or f'{r.gq0:g}'}@{shown}" if split_unit(speed)[1] else ""
-        try:
-            out.append(Condition(r, u, w, name))
-        except ValueError as e:
-            raise InputError(f"--profile {_echo(item)}: {e}") from None
-    return tuple(out)

@@ -22,8 +22,9 @@ from pathlib import Path
 import numpy as np
 
 from lti.presets import LAYOUTS, resolve_layout
-from lti.problem import DEFAULT_CONSTRAINTS, Condition, Constraint, DesignProblem
+from lti.problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem
 from lti.profile import read_profile
+from lti.scenario import Condition
 from lti.swarm import tune
 
 from ..reproducible import printed_optimum
