@@ -66,7 +66,8 @@ _EXPORTS = {
     "measurement_period": "transient",
 }
 
-__all__ = ["HalfCar", "Road", "Suspension", "Scenario", "Objective", "Network", "Strut", "parse_network", "LAYOUTS", "layout",
+__all__ = ["HalfCar", "Road", "Suspension", "Scenario", "Objective", "Network", "Strut",
+           "parse_network", "LAYOUTS", "layout",
            "resolve_layout", "rms", "rms_batch", "UnstableDesignError", "weighted_rms_batch",
            "sweep", "statespace", "modes", "Modes", "evaluate", "Assessment", "DesignProblem",
            "Condition", "LoadCase", "Constraint", "EventCase", "Weights", "optimize_layout",
