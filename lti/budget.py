@@ -20,10 +20,8 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from .errors import InputError, InputTypeError
-
-__all__ = ["MAX_SECONDS", "MAX_WORKERS", "MAX_PARTICLES", "Estimate", "BudgetExceeded",
-           "measure", "refuse", "available_cores", "busy_cores", "fair_share", "makespan",
+__all__ = ["MAX_SECONDS", "MAX_WORKERS", "MAX_PARTICLES", "Estimate",
+           "measure", "available_cores", "busy_cores", "fair_share", "makespan",
            "pool_seconds", "BUSY_INTERVAL", "MEASURE_MIN", "MEASURE_WARM"]
 
 #: Longest estimated run started without ``force`` (wall time), s.
@@ -93,74 +91,6 @@ class Estimate:
                   else f"{self.value:.0f} {self.unit}")
         where = f" on {self.workers} worker(s)" if self.unit == "s" else ""
         return amount + where + (f" ({self.basis})" if self.basis else "")
-
-
-class BudgetExceeded(InputError):
-    """A request whose estimate exceeds its limit; ``estimate`` holds the numbers.
-
-    The message uses the library's words (``force=True``); the command line rephrases it
-    from :attr:`estimate`.
-
-    Parameters
-    ----------
-    estimate : Estimate
-        The refused estimate (kept as :attr:`estimate`).
-    advice : str
-        What the caller could do instead, e.g. ``"use fewer particles"`` (kept as
-        :attr:`advice`); empty for none.
-    """
-
-    def __init__(self, estimate: Estimate, advice: str = ""):
-        self.estimate = estimate
-        self.advice = advice
-        limit = (f"{estimate.limit:g} s" if estimate.unit == "s"
-                 else f"{estimate.limit:g} {estimate.unit}")
-        super().__init__(f"{estimate.what} would {estimate.verb} {estimate.describe()}, "
-                         "more than the "
-                         f"limit of {limit}: {advice + ', or ' if advice else ''}pass "
-                         "force=True to start anyway")
-
-
-def refuse(estimate: Estimate, force: bool, advice: str = "") -> Estimate:
-    """Raise :class:`BudgetExceeded` if ``estimate`` is beyond its limit and not ``force``.
-
-    Parameters
-    ----------
-    estimate : Estimate
-        The predicted cost and its limit.
-    force : bool
-        Start anyway, whatever the estimate.
-    advice : str
-        Added to the refusal's message: what the caller could do instead.
-
-    Returns
-    -------
-    Estimate
-        ``estimate`` itself, so that a caller can report it.
-
-    Raises
-    ------
-    TypeError
-        If ``force`` is not a bool.
-    BudgetExceeded
-        If the estimate is beyond its limit and ``force`` is false.
-
-    Examples
-    --------
-    >>> from lti.budget import BudgetExceeded, Estimate, refuse
-    >>> refuse(Estimate("this run", 5.0), force=False).value
-    5.0
-    >>> try:
-    ...     refuse(Estimate("this run", 5000.0), force=False)
-    ... except BudgetExceeded as exc:
-    ...     print(exc)  # doctest: +ELLIPSIS
-    this run would take about 5000 s on 1 worker(s), more than the limit of 600 s: ...
-    """
-    if not isinstance(force, bool):
-        raise InputTypeError(f"force must be True or False, got {force!r}")
-    if estimate.exceeded and not force:
-        raise BudgetExceeded(estimate, advice)
-    return estimate
 
 
 def measure(call: Callable[[], object], min_seconds: float = MEASURE_MIN,

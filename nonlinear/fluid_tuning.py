@@ -45,15 +45,15 @@ from .linearise import (
     linearise_batch,
 )
 
-__all__ = ["TUNE_TOL", "linearised_rms", "LinearisedProblem", "tune_with_fluid"]
+__all__ = ["TUNE_TOL", "linearised_rms", "Linearised", "tune_with_fluid"]
 
 #: Convergence tolerance of the linearisation inside the PSO (relative change of sigma_v):
 #: J moves by less than 1e-8 between this and 1e-8, and it saves an iteration per design.
 TUNE_TOL = 1e-6
 
 
-def linearised_rms(vehicle: HalfCar, network: Network, front_params: npt.ArrayLike,
-                   rear_params: npt.ArrayLike, fluid: FluidSpec, road: Road, speed: float,
+def linearised_rms(vehicle: HalfCar, designs: Suspension, fluid: FluidSpec, road: Road,
+                   speed: float,
                    outputs: Sequence[str] = OUTPUTS, *, point: float | None = None,
                    independent: bool = False, veps: float | None = DEFAULT_VEPS,
                    tol: float = TUNE_TOL) -> tuple[np.ndarray, LinearisedBatch]:
@@ -68,10 +68,8 @@ def linearised_rms(vehicle: HalfCar, network: Network, front_params: npt.ArrayLi
     ----------
     vehicle : HalfCar
         The vehicle.
-    network : Network
-        The network of both struts.
-    front_params, rear_params : array_like, shape (N, p)
-        Element values in the order of ``network.names`` (N/m, N s/m, kg).
+    designs : Suspension
+        The designs (:class:`lti.suspension.Suspension`), one network on both struts.
     fluid : FluidSpec
         Each device's parameters (:data:`nonlinear.linearise.FluidSpec`).
     road : Road
@@ -101,7 +99,8 @@ def linearised_rms(vehicle: HalfCar, network: Network, front_params: npt.ArrayLi
     ValueError
         For bad input, as :func:`~nonlinear.linearise.linearise_batch`.
     """
-    lb = linearise_batch(vehicle, network, front_params, rear_params, fluid, road, speed,
+    network, front_params, _, rear_params = designs.arrays()
+    lb = linearise_batch(vehicle, designs.network, front_params, rear_params, fluid, road, speed,
                          independent=independent, tol=tol, veps=veps)
     outputs = tuple(outputs)
     if outputs == OUTPUTS:
@@ -122,139 +121,78 @@ def linearised_rms(vehicle: HalfCar, network: Network, front_params: npt.ArrayLi
     return r, lb
 
 
-@dataclass(frozen=True, init=False)
-class LinearisedProblem(DesignProblem):
-    """:class:`lti.problem.DesignProblem` with fluid inerters, by statistical linearisation.
+@dataclass(frozen=True)
+class Linearised:
+    """The model strategy of fluid inerters: every case's RMS by statistical linearisation.
 
-    Every case's RMS comes from :func:`linearised_rms`; S0's exact RMS is the baseline, as
-    always.  Designs whose linearisation fails score ``inf``.
+    Passed to :class:`lti.problem.DesignProblem` (``model=Linearised(fluid)``) and so to
+    every verb: each device's ``c1, c2, f0`` follow its own ``b`` (``fluid``), every
+    case's RMS comes from :func:`linearised_rms`; S0's exact RMS stays the baseline.
+    Designs whose linearisation fails score ``inf``.  Road events are not linearised (a
+    fluid inerter's event response is simulated: ``halfcar event --fluid``).
 
     Parameters
     ----------
-    network : str or Network
-        A preset name or a network expression, as for :class:`~lti.problem.DesignProblem`.
     fluid : FluidSpec, default FluidFromB()
-        Each device's parameters, e.g. ``FluidFromB("geometry", f0=30.0)`` (from each
-        design's own ``b``); see :data:`nonlinear.linearise.FluidSpec`.
+        Each device's parameters (:data:`nonlinear.linearise.FluidSpec`).
     veps : float or None, default DEFAULT_VEPS
-        Friction regularisation of the closure, m/s (default: the simulator's).
+        Friction regularisation of the closure, m/s; None for the ideal ``f0 sgn v``.
     tol : float, default TUNE_TOL
-        Convergence tolerance of the linearisation.
-
-    Other Parameters
-    ----------------
-    **kwargs
-        The keywords of :class:`~lti.problem.DesignProblem` (vehicle, road, speed,
-        conditions, loads, weights, travel, aggregate, independent, point, constraints,
-        bounds, objectives); not ``events``.
-
-    Attributes
-    ----------
-    conditions : tuple of Condition
-        The operating profile's roads and speeds.
-    loads : tuple of LoadCase
-        The load cases.
-    weights : dict
-        Output name -> weight of the objective.
-    travel : str
-        The travel condition, ``"off"`` or ``"penalty"``.
-    aggregate : str
-        J over the cases, ``"mean"`` or ``"max"``.
-    independent : bool
-        Independent wheel inputs instead of the wheelbase delay.
-    point : float or None
-        Body point for ``point_acc_wk``, m ahead of the CG.
-    constraints : tuple of Constraint
-        The constraints not applied as bounds.
-    bounds : dict
-        The per-element bound overrides as given.
-    objectives : tuple of str
-        Outputs reported per design as objective values.
-    outputs : tuple of str
-        Every output column the problem computes (RMS, then event outputs).
-    static_outputs : tuple of str
-        The static outputs of the objectives and constraints.
-    baseline : ndarray, shape (n_cases, n_outputs)
-        S0's exact values on every case (eq 24's denominators).
-    static_baseline : ndarray, shape (n_cases, n_static)
-        S0's static outputs on every case.
-    xl, xu : ndarray, shape (2p,)
-        Lower and upper bounds of the element values, front then rear.
-    as_bounds : tuple of Constraint
-        Static-stiffness constraints applied exactly as bounds.
-    shares : ndarray, shape (n_cases,)
-        Shares of the cases, loads outer, summing to 1.
-    events : tuple of EventCase
-        Always empty: road events are not linearised.
-    rms_outputs : tuple of str
-        The RMS output columns.
-    event_outputs : tuple of str
-        The event output columns (empty).
-
-    Raises
-    ------
-    ValueError
-        If ``events`` are given (the fluid inerter's event response is simulated, not
-        linearised), or for what :class:`~lti.problem.DesignProblem` refuses.
+        Convergence tolerance of the linearisation (relative change of ``sigma_v``).
     """
 
-    fluid: FluidSpec
-    veps: float | None
-    tol: float
+    fluid: FluidSpec = FluidFromB()
+    veps: float | None = DEFAULT_VEPS
+    tol: float = TUNE_TOL
+    name: str = "linearised"
 
-    def __init__(self, network: str | Network, *, fluid: FluidSpec = FluidFromB(),
-                 veps: float | None = DEFAULT_VEPS, tol: float = TUNE_TOL, **kwargs: Any) -> None:
-        object.__setattr__(self, "fluid", fluid)
-        object.__setattr__(self, "veps", veps)
-        object.__setattr__(self, "tol", tol)
-        if kwargs.get("events"):
-            raise InputError("road events are not linearised: the fluid inerter's response "
-                             "to an event is simulated (halfcar event); tune for events with "
-                             "ideal inerters")
-        super().__init__(network, **kwargs)
+    def rms(self, problem: DesignProblem, designs: Suspension) -> np.ndarray:
+        """Linearised RMS ``(N, n_cases, len(problem.rms_outputs))`` of designs, SI; ``inf``
+        rows for designs whose linearisation failed.
 
-    def case_rms(self, fp: np.ndarray, rp: np.ndarray) -> np.ndarray:
-        """Return the linearised RMS of designs on every case.
-
-        Parameters
-        ----------
-        fp, rp : ndarray, shape (N, p)
-            Front and rear element values in the order of ``network.names``.
-
-        Returns
-        -------
-        ndarray, shape (N, n_cases, len(rms_outputs))
-            RMS (SI units); ``inf`` rows for designs whose linearisation failed.
+        Raises
+        ------
+        ValueError
+            If the problem's scenario has road events (they are simulated, not
+            linearised).
         """
-        fp, rp = np.atleast_2d(fp), np.atleast_2d(rp)
-        out = np.empty((fp.shape[0], len(self.cases), len(self.rms_outputs)))
-        for k, (ld, c) in enumerate(self.cases):
-            out[:, k] = linearised_rms(ld.vehicle, self.network, fp, rp, self.fluid, c.road,
-                                       c.speed, self.rms_outputs, point=self.point,
-                                       independent=self.independent, veps=self.veps,
-                                       tol=self.tol)[0]
+        if problem.events:
+            raise InputError("road events are not linearised: the fluid inerter's response "
+                             "to an event is simulated (halfcar event --fluid); tune for "
+                             "events with ideal inerters")
+        net, fp, _, rp = designs.arrays()
+        out = np.empty((fp.shape[0], len(problem.cases), len(problem.rms_outputs)))
+        for k, (ld, c) in enumerate(problem.cases):
+            out[:, k] = linearised_rms(ld.vehicle, Suspension.batch(net, fp, rp), self.fluid,
+                                       c.road, c.speed, problem.rms_outputs,
+                                       point=problem.point, independent=problem.independent,
+                                       veps=self.veps, tol=self.tol)[0]
         return out
 
-    def linearised(self, X: npt.ArrayLike) -> tuple[np.ndarray, LinearisedBatch]:
-        """Return the linearised RMS and batch linearisation of designs on the first case.
+    def batch(self, problem: DesignProblem, designs: Suspension,
+              case: int = 0) -> tuple[np.ndarray, LinearisedBatch]:
+        """The linearised RMS and the batch linearisation of designs on one case.
 
         Parameters
         ----------
-        X : array_like, shape (N, 2p)
-            Element values, front then rear (as :meth:`split_values` takes them).
+        problem : DesignProblem
+            The scenario and the outputs.
+        designs : Suspension
+            Designs of the problem's network.
+        case : int, default 0
+            Index of the case (loads outer, conditions inner).
 
         Returns
         -------
-        rms : ndarray, shape (N, len(rms_outputs))
+        rms : ndarray, shape (N, len(problem.rms_outputs))
             RMS (SI units); ``inf`` rows where the linearisation failed.
         batch : LinearisedBatch
-            The batch linearisation on the first case.
+            The batch linearisation (per-device ``c_eq``, ``sigma_v``, status).
         """
-        fp, rp = self.split_values(X)
-        ld, c = self.cases[0]
-        return linearised_rms(ld.vehicle, self.network, fp, rp, self.fluid, c.road, c.speed,
-                              self.rms_outputs, point=self.point, independent=self.independent,
-                              veps=self.veps, tol=self.tol)
+        ld, c = problem.cases[case]
+        return linearised_rms(ld.vehicle, designs, self.fluid, c.road, c.speed,
+                              problem.rms_outputs, point=problem.point,
+                              independent=problem.independent, veps=self.veps, tol=self.tol)
 
 
 def tune_with_fluid(layout: str | Network, fluid: FluidSpec = FluidFromB(), *,

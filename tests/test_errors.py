@@ -50,7 +50,7 @@ def test_the_scan_finds_a_planted_bare_raise(tmp_path):
 def test_hierarchy():
     assert issubclass(InputError, ValueError) and issubclass(InputTypeError, TypeError)
     assert issubclass(InputTypeError, InputError) and issubclass(RunIncomplete, RuntimeError)
-    from lti.budget import BudgetExceeded
+    from lti.app.policy import BudgetExceeded
     from lti.norm import UnstableDesignError
     from lti.problem import Infeasible
     from lti.search import SearchIncomplete

@@ -9,18 +9,16 @@ atomically (a temporary file in the same folder, then renamed).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 from pathlib import Path
-
-import numpy as np
 
 from lti import files
 from lti.errors import InputError
 from lti.files import resolved
 from lti.network import Strut
 from lti.presets import LAYOUTS, ResolvedLayout, resolve_layout
+from lti.rendering import dumps, finite_or_none, package_version
 from lti.road import DEFAULT_N1, ISO8608_GRADES, N0, Road
 from lti.scenario import Condition
 from lti.static import AXLES, StaticResponse
@@ -40,17 +38,6 @@ __all__ = ["Once", "OnceFlag", "Repeat", "add_constraint_args", "add_design_args
 MAX_NAME = 200
 #: n1 must stay well below n0 for eq (22) to describe the road (cycle/m).
 N1_MAX = 0.5 * N0
-
-
-def package_version() -> str:
-    """The installed halfcar's version (``0+unknown`` if it is not installed)."""
-    # lazy: importlib.metadata costs ~20 ms, a third of a short command's own time
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        return version("halfcar")
-    except PackageNotFoundError:  # pragma: no cover - always installed by the Makefile
-        return "0+unknown"
 
 
 class Once(argparse.Action):
@@ -478,29 +465,9 @@ def print_static(static: dict) -> None:
               f"frequency {v['ride_frequency']:.3g} Hz")
 
 
-def finite_or_none(x):
-    """A float for JSON: finite values as is, anything else None (never NaN/Infinity)."""
-    x = float(x)
-    return x if math.isfinite(x) else None
-
-
-def _clean(obj):
-    if isinstance(obj, dict):
-        return {str(k): _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, (float, np.floating)):
-        return finite_or_none(obj)
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.ndarray):
-        return _clean(obj.tolist())
-    return obj
-
-
 def emit_json(obj) -> None:
-    """Print one JSON object; non-finite numbers become null (``allow_nan=False`` guards)."""
-    print(json.dumps(_clean(obj), allow_nan=False))
+    """Print one JSON object; non-finite numbers become null (:func:`lti.rendering.dumps`)."""
+    print(dumps(obj))
 
 
 def inputs_of(args, command: str, vehicle: HalfCar | None = None, design=None,

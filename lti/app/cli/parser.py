@@ -469,7 +469,7 @@ def _error(message: str) -> None:
 
 
 def _dispatch(args, debug: bool) -> int:
-    from lti.budget import BudgetExceeded  # lazy: light, needed only on a refusal path
+    from lti.app.policy import BudgetExceeded  # lazy: light, needed only on a refusal path
     from lti.errors import InputError, RunIncomplete  # lazy: as BudgetExceeded
 
     try:

@@ -1,0 +1,133 @@
+"""How results render themselves: one dictionary, and the text, repr and HTML made from it.
+
+Every verb's result (:class:`lti.assessment.Assessment`, :class:`lti.swarm.OptimizedLayout`,
+the catalogue's, the Pareto front's, the sweep's and the event's) derives from
+:class:`Result` and defines
+
+* ``to_dict()``: a JSON-able dictionary, exactly what the command line's ``--json``
+  prints (through :func:`json_ready`: non-finite numbers become ``null``);
+* ``__str__``: the text the command line prints.
+
+:class:`Result` gives them a short ``__repr__`` (at most :data:`REPR_LINES` lines and
+:data:`REPR_CHARS` characters, for a prompt) and ``_repr_html_`` (for a notebook).
+:func:`inputs` is the ``inputs`` echo of a result's dictionary: what was computed, with
+which design, scenario and package version.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = ["Result", "json_ready", "dumps", "finite_or_none", "inputs", "package_version",
+           "REPR_LINES", "REPR_CHARS"]
+
+#: Most lines of a result's ``repr``.
+REPR_LINES = 20
+#: Most characters of a result's ``repr``.
+REPR_CHARS = 1500
+
+
+def finite_or_none(x: float) -> float | None:
+    """A float for JSON: finite values as they are, anything else None (never NaN/Infinity)."""
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def json_ready(obj: Any) -> Any:
+    """``obj`` with every key a string, every tuple a list, numpy scalars and arrays plain
+    Python, and non-finite floats None: what ``json.dumps(..., allow_nan=False)`` takes."""
+    if isinstance(obj, dict):
+        return {str(k): json_ready(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_ready(v) for v in obj]
+    if isinstance(obj, (float, np.floating)):
+        return finite_or_none(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.ndarray):
+        return json_ready(obj.tolist())
+    return obj
+
+
+def dumps(obj: Any) -> str:
+    """One line of JSON of ``obj`` (:func:`json_ready`; ``allow_nan=False`` guards)."""
+    return json.dumps(json_ready(obj), allow_nan=False)
+
+
+def package_version() -> str:
+    """The installed halfcar's version (``0+unknown`` if it is not installed)."""
+    # lazy: importlib.metadata costs ~20 ms, a third of a short command's own time
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("halfcar")
+    except PackageNotFoundError:  # pragma: no cover - always installed by the Makefile
+        return "0+unknown"
+
+
+def inputs(command: str, *, suspension: Any = None, scenario: Any = None,
+           **extra: Any) -> dict:
+    """The ``inputs`` echo of a result: the command, the version, the design, the scenario.
+
+    Parameters
+    ----------
+    command : str
+        The command line's name of the verb (``"check"``, ``"optimize"`` ...).
+    suspension : Suspension, optional
+        The design: its ``layout``, ``network``, ``front`` and ``rear``.
+    scenario : Scenario, optional
+        A single-case scenario adds ``vehicle``, ``road`` and ``speed``; every scenario
+        adds ``independent``.
+    **extra
+        Further keys, in order.
+
+    Returns
+    -------
+    dict
+    """
+    out: dict = {"command": command, "version": package_version()}
+    if suspension is not None:
+        out.update(suspension.to_dict())
+    if scenario is not None:
+        if len(scenario.loads) == 1:
+            out["vehicle"] = scenario.vehicle.as_dict()
+        if scenario.single:
+            c = scenario.conditions[0]
+            out.update(road=c.road.as_dict(), speed=c.speed)
+        out["independent"] = scenario.independent
+    out.update(extra)
+    return out
+
+
+class Result:
+    """A verb's result: ``to_dict()`` and ``__str__`` defined by the subclass; a short
+    ``__repr__`` and ``_repr_html_`` made from ``__str__``."""
+
+    def to_dict(self) -> dict:  # pragma: no cover - every subclass defines it
+        """The JSON-able dictionary (what ``--json`` prints)."""
+        raise NotImplementedError
+
+    def __str__(self) -> str:  # pragma: no cover - every subclass defines it
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        lines = str(self).splitlines() or [""]
+        head = f"<{type(self).__name__}>"
+        body = lines[:REPR_LINES - 1]
+        text = "\n".join([head, *body])
+        more = len(lines) > len(body)
+        if len(text) > REPR_CHARS - 40 or more:
+            text = text[:REPR_CHARS - 40].rsplit("\n", 1)[0] if len(text) > REPR_CHARS - 40 \
+                else text
+            text += "\n... (print() shows all, .to_dict() every value)"
+        return text
+
+    def _repr_html_(self) -> str:
+        return f"<pre>{html.escape(str(self))}</pre>"
