@@ -17,11 +17,12 @@ from lti import files
 from lti.errors import InputError
 from lti.files import resolved
 from lti.network import Strut
-from lti.presets import LAYOUTS, ResolvedLayout, resolve_layout
+from lti.presets import ResolvedLayout, resolve_layout
 from lti.rendering import dumps, finite_or_none, package_version
 from lti.road import DEFAULT_N1, ISO8608_GRADES, N0, Road
-from lti.scenario import Condition
+from lti.scenario import Condition, Scenario
 from lti.static import AXLES, StaticResponse
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 from .parsing import parse_values
@@ -29,9 +30,9 @@ from .parsing import parse_values
 __all__ = ["Once", "OnceFlag", "Repeat", "add_constraint_args", "add_design_args",
            "add_event_args", "events_of", "replay", "CHECK_OPTIONS", "describe_vehicle",
            "vehicle_lines",
-           "add_profile_args", "cases_of", "vehicles_of", "check_n1",
-           "add_vehicle_args", "add_road_args", "vehicle_of", "road_of", "design_of",
-           "layout_of", "emit_json", "inputs_of", "checked_output", "write_atomic",
+           "add_profile_args", "scenario_of", "vehicles_of", "check_n1",
+           "add_vehicle_args", "add_road_args", "vehicle_of", "road_of", "suspension_of",
+           "layout_of", "emit", "emit_json", "inputs_of", "checked_output", "write_atomic",
            "package_version", "finite_or_none", "static_json", "print_static"]
 
 #: Longest output file name accepted (the temporary file beside it needs room too).
@@ -350,10 +351,10 @@ def vehicle_of(args) -> HalfCar:
     return vehicles_of(args)[0]
 
 
-def cases_of(args) -> dict:
-    """The :class:`lti.problem.DesignProblem` keywords of where and how the car is used:
-    ``vehicle, road, speed`` for one case, else ``conditions, loads, aggregate`` from
-    ``--profile`` (text or TOML file), repeated ``--vehicle`` and ``--load-shares``."""
+def scenario_of(args, events: bool = True) -> Scenario:
+    """The :class:`lti.scenario.Scenario` of the options: ``--road``/``--speed`` or
+    ``--profile`` (text or TOML file), repeated ``--vehicle`` with ``--load-shares``,
+    ``--aggregate``, ``--independent``, ``--point`` and (with ``events``) ``--event``."""
     # lazy: profiles are read only when given
     from lti.profile import parse_profile, read_profile  # lazy: as above
     from lti.scenario import LoadCase  # lazy: as above
@@ -386,12 +387,13 @@ def cases_of(args) -> dict:
             conditions = conditions or None
         else:
             conditions = parse_profile(profile, args.n1)
-    if conditions is None and len(loads) == 1:
-        return {"vehicle": cars[0], "road": road_of(args), "speed": args.speed}
     if conditions is None:
         conditions = (Condition(road_of(args), args.speed),)
-    return {"conditions": tuple(conditions), "loads": loads,
-            "aggregate": getattr(args, "aggregate", "mean")}
+    return Scenario(conditions=tuple(conditions), loads=loads,
+                    events=events_of(args) if events else (),
+                    aggregate=getattr(args, "aggregate", "mean"),
+                    independent=bool(getattr(args, "independent", False)),
+                    point=getattr(args, "point", None))
 
 
 def check_n1(args) -> None:
@@ -425,25 +427,20 @@ def layout_of(text: str) -> ResolvedLayout:
         raise InputError(f"--{e}") from None
 
 
-def struts_of(name: str | None, net, front: dict, rear: dict) -> tuple[Strut, Strut]:
-    """The front and rear :class:`~lti.network.Strut` of one ``--layout`` item: a preset's
-    Table 3 values with ``front``/``rear`` (parsed ``--front``/``--rear``) over them, or an
-    expression's values, which both must give."""
-    if name is not None:
-        lay = LAYOUTS[name]
-        front, rear = {**lay.front.as_dict(), **front}, {**lay.rear.as_dict(), **rear}
-    elif not front or not rear:
-        raise InputError(f"--layout {net.expression!r} is not a preset, so --front and --rear "
-                         f"must give values for {', '.join(net.names)}")
-    return Strut(net, front, "--front"), Strut(net, rear, "--rear")
-
-
-def design_of(args):
-    """(preset name or None, network, front Strut, rear Strut) from the design options."""
-    name, net = layout_of(args.layout)
-    front, rear = struts_of(name, net, parse_values(args.front, "--front"),
-                            parse_values(args.rear, "--rear"))
-    return name, net, front, rear
+def suspension_of(args) -> Suspension:
+    """The :class:`lti.suspension.Suspension` of ``--layout``, ``--front`` and ``--rear``: a
+    preset's Table 3 values with the given ones over them, or an expression's values, which
+    both options must give."""
+    layout = layout_of(args.layout)
+    front, rear = parse_values(args.front, "--front"), parse_values(args.rear, "--rear")
+    if layout.name is None and (not front or not rear):
+        raise InputError(f"--layout {layout.network.expression!r} is not a preset, so --front "
+                         f"and --rear must give values for {', '.join(layout.network.names)}")
+    fs = Strut(layout.network, {**(layout.preset.front.as_dict() if layout.preset else {}),
+                                **front}, "--front")
+    rs = Strut(layout.network, {**(layout.preset.rear.as_dict() if layout.preset else {}),
+                                **rear}, "--rear")
+    return Suspension.of(fs, rs)
 
 
 def static_json(static: StaticResponse) -> dict:
@@ -463,6 +460,15 @@ def print_static(static: dict) -> None:
         print(f"static {ax:<5}: stiffness {v['stiffness']:.5g} N/m, strut load "
               f"{v['strut_load']:.4g} N, sag {v['sag'] * 1e3:.4g} mm, springs-only ride "
               f"frequency {v['ride_frequency']:.3g} Hz")
+
+
+def emit(result, args) -> None:
+    """Print a verb's result: its ``to_dict()`` as one JSON line with ``--json``, else its
+    text (``str``)."""
+    if getattr(args, "json", False):
+        print(dumps(result.to_dict()))
+    else:
+        print(result)
 
 
 def emit_json(obj) -> None:
