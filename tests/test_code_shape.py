@@ -1,0 +1,92 @@
+"""The shape issue 24 set for the code, enforced: one way to pass a design, a scenario as a
+value, run policy in the command line, a thin application layer.
+
+The measures (issue 24, "Measures"): at most 8 functions keep the per-axle five-argument
+convention ``(front, front_params, rear, rear_params)`` (the numerical kernels); no
+``objective_kwargs``; no library verb takes ``force`` or raises ``BudgetExceeded`` (the
+command line's :mod:`lti.app.policy` decides); ``lti/app`` holds at most 5,000 code lines
+(not docstrings, comments or blank lines).
+"""
+
+from __future__ import annotations
+
+import ast
+import io
+import tokenize
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+#: The kernels that may keep per-axle arrays (issue 24 allows at most 8).
+KERNELS = {"design_batch", "design_arrays", "build_model", "_groups", "event_response_batch",
+           "linearise_batch"}
+APP_CODE_LINES_MAX = 5000
+
+
+def _functions(*packages):
+    for pkg in packages:
+        for path in sorted((ROOT / pkg).rglob("*.py")):
+            for node in ast.walk(ast.parse(path.read_text())):
+                if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                    yield path, node
+
+
+def _params(node) -> list[str]:
+    a = node.args
+    return [x.arg for x in (*a.posonlyargs, *a.args, *a.kwonlyargs)]
+
+
+def test_at_most_eight_functions_take_per_axle_arrays():
+    five = sorted(f"{p.relative_to(ROOT)}:{n.name}" for p, n in _functions("lti", "nonlinear")
+                  if {"front_params", "rear_params"} <= set(_params(n)))
+    assert len(five) <= 8, five
+    assert {s.rsplit(":", 1)[1] for s in five} <= KERNELS, five
+
+
+def test_no_objective_kwargs():
+    hits = [str(p.relative_to(ROOT)) for pkg in ("lti", "nonlinear", "tests", "docs")
+            for p in sorted((ROOT / pkg).rglob("*.py"))
+            if "objective_kwargs" in p.read_text() and p.name != "test_code_shape.py"]
+    assert not hits, hits
+
+
+def test_library_verbs_take_no_force_and_never_refuse():
+    lib = [(p, n) for p, n in _functions("lti", "nonlinear") if "app" not in p.parts]
+    forced = [f"{p.relative_to(ROOT)}:{n.name}" for p, n in lib if "force" in _params(n)]
+    assert not forced, forced
+    refusing = [str(p.relative_to(ROOT)) for pkg in ("lti", "nonlinear")
+                for p in sorted((ROOT / pkg).rglob("*.py"))
+                if "app" not in p.relative_to(ROOT).parts
+                and ("BudgetExceeded" in p.read_text() or "refuse(" in p.read_text())]
+    assert not refusing, refusing
+
+
+def _code_lines(path: Path) -> int:
+    src = path.read_text()
+    docs = set()
+    for node in ast.walk(ast.parse(src)):
+        if isinstance(node, (ast.Module, ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(
+                    getattr(body[0], "value", None), ast.Constant) \
+                    and isinstance(body[0].value.value, str):
+                docs.update(range(body[0].lineno, body[0].end_lineno + 1))
+    skip = (tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT, tokenize.DEDENT,
+            tokenize.ENDMARKER)
+    lines = set()
+    for tok in tokenize.generate_tokens(io.StringIO(src).readline):
+        if tok.type not in skip:
+            lines.update(range(tok.start[0], tok.end[0] + 1))
+    return len(lines - docs)
+
+
+def test_code_lines_counts_code_only(tmp_path):
+    # a known snippet: 2 code lines (the def and the return), not its docstring or comment
+    probe = tmp_path / "probe.py"
+    probe.write_text('def f():\n    """Doc.\n\n    More.\n    """\n    # note\n\n'
+                     '    return (1 +\n            2)\n')
+    assert _code_lines(probe) == 3
+
+
+def test_application_layer_is_thin():
+    total = sum(_code_lines(p) for p in sorted((ROOT / "lti" / "app").rglob("*.py")))
+    assert total <= APP_CODE_LINES_MAX, total
