@@ -4,8 +4,7 @@ Every verb's result (:class:`lti.assessment.Assessment`, :class:`lti.swarm.Optim
 the catalogue's, the Pareto front's, the sweep's and the event's) derives from
 :class:`Result` and defines
 
-* ``to_dict()``: a JSON-able dictionary, exactly what the command line's ``--json``
-  prints (through :func:`json_ready`: non-finite numbers become ``null``);
+* ``to_dict()``: a JSON-able dictionary, exactly what the command line prints as JSON (through :func:`json_ready`: non-finite numbers become ``null``);
 * ``__str__``: the text the command line prints.
 
 :class:`Result` gives them a short ``__repr__`` (at most :data:`REPR_LINES` lines and
@@ -111,7 +110,7 @@ class Result:
     ``__repr__`` and ``_repr_html_`` made from ``__str__``."""
 
     def to_dict(self) -> dict:  # pragma: no cover - every subclass defines it
-        """The JSON-able dictionary (what ``--json`` prints)."""
+        """The JSON-able dictionary (what the command line prints as JSON)."""
         raise NotImplementedError
 
     def __str__(self) -> str:  # pragma: no cover - every subclass defines it

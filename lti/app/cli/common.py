@@ -386,7 +386,10 @@ def scenario_of(args, events: bool = True) -> Scenario:
                 loads = file_loads
             conditions = conditions or None
         else:
-            conditions = parse_profile(profile, args.n1)
+            try:
+                conditions = parse_profile(profile, args.n1)
+            except InputError as e:  # the library's "profile ..." is this option's
+                raise InputError(f"--{e}") from None
     if conditions is None:
         conditions = (Condition(road_of(args), args.speed),)
     return Scenario(conditions=tuple(conditions), loads=loads,
