@@ -198,8 +198,8 @@ def parse_profile(text: str, n1: float | None = None) -> tuple[Condition, ...]:
     Raises
     ------
     ValueError
-        Naming the profile item (``profile ...``; the command line says ``--profile``): a malformed item, an unknown grade, a speed or a
-        share that is not positive and finite.
+        Naming the profile item (``profile ...``): a malformed item, an unknown grade, a
+        speed or a share that is not positive and finite.
 
     Examples
     --------

@@ -4,7 +4,8 @@ Every verb's result (:class:`lti.assessment.Assessment`, :class:`lti.swarm.Optim
 the catalogue's, the Pareto front's, the sweep's and the event's) derives from
 :class:`Result` and defines
 
-* ``to_dict()``: a JSON-able dictionary, exactly what the command line prints as JSON (through :func:`json_ready`: non-finite numbers become ``null``);
+* ``to_dict()``: a JSON-able dictionary, exactly what the command line prints as JSON
+  (through :func:`json_ready`: non-finite numbers become ``null``);
 * ``__str__``: the text the command line prints.
 
 :class:`Result` gives them a short ``__repr__`` (at most :data:`REPR_LINES` lines and
