@@ -1,5 +1,10 @@
 """Pareto fronts of a layout over outputs to minimise, by an epsilon-constraint sweep of our PSO.
 
+:func:`pareto` is the verb: a layout (or several), the objectives and a
+:class:`lti.scenario.Scenario` give a :class:`ParetoFront` (or :class:`ParetoFronts`),
+which renders itself (``to_dict()`` is what ``halfcar pareto --json`` prints, ``str`` its
+text).
+
 Objectives
 ----------
 A registered output of :mod:`lti.outputs` (the six plain RMS values, the ISO 2631-1
@@ -40,6 +45,11 @@ a weighted-sum sweep it also finds non-convex parts of a front.  Every run is an
 independent, seeded work unit, so the sweep runs on any executor (as the catalogue
 search) with results independent of it.
 
+Run policy: :func:`pareto` measures one swarm of each layout and reports the estimated
+wall time to ``on_estimate`` before the runs start; it never refuses a long sweep (the
+command line does, :mod:`lti.app.policy`).  :data:`MAX_RUNS` is a hard limit, checked
+before anything is measured or allocated.
+
 Hypervolume
 -----------
 :func:`hypervolume` is exact in any dimension by slicing (HSO, While et al. 2006): in 2-D
@@ -51,32 +61,32 @@ point :data:`REFERENCE` in every objective (twice S0's RMS): points beyond it do
 from __future__ import annotations
 
 import bisect
+import io
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from functools import partial
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from . import outputs
-from .budget import MAX_SECONDS, Estimate, pool_seconds, refuse
-from .errors import InputError
+from .budget import MAX_SECONDS, Estimate, pool_seconds
+from .errors import InputError, InputTypeError
 from .executor import LocalPool, pool_size, run_units
-from .network import Network, Strut
-from .presets import resolve_layout
+from .network import ELEMENT_KINDS, Network
+from .presets import Layout, ResolvedLayout, resolve_layout
 from .problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem, Infeasible
-from .road import Road
-from .scenario import Condition, LoadCase
+from .rendering import Result, inputs
+from .scenario import LoadCase, Scenario
+from .suspension import Suspension, as_suspension
 from .swarm import PSOOptions, derive_seed, pso, seconds_per_design, swarm_seconds_per_design
-from .vehicle import HalfCar
+from .vehicle import VEHICLE_RANGE
 
 __all__ = ["REFERENCE", "MAX_OBJECTIVES", "MAX_RUNS", "DISTINCT_TOL", "check_objectives",
-           "objective_refusal",
-           "problem_of", "estimate", "travel_constraints",
-           "ParetoFront", "nondominated", "hypervolume", "pareto_front", "pareto_fronts",
+           "objective_refusal", "problem_of", "estimate", "travel_constraints",
+           "ParetoFront", "ParetoFronts", "nondominated", "hypervolume", "pareto",
            "evaluate_objectives", "EpsTask", "EpsRun", "run_eps"]
 
 #: Hypervolume reference point in every objective, in units of S0's value.
@@ -85,13 +95,13 @@ REFERENCE = 2.0
 REFERENCE_MAX = 1e6
 #: Most objectives of one front (the epsilon grid grows as points^(m-1)).
 MAX_OBJECTIVES = 3
-#: Most PSO runs of one layout's front (``m + points^(m-1)``), whatever ``force`` says:
-#: checked before anything is measured or allocated (at 0.3 s a run, 100 000 runs are
-#: hours even on 64 workers).
+#: Most PSO runs of one layout's front (``m + points^(m-1)``), a hard limit: checked
+#: before anything is measured or allocated (at 0.3 s a run, 100 000 runs are hours even
+#: on 64 workers).
 MAX_RUNS = 100_000
 _TRAVEL = ("travel_front", "travel_rear")
-
-
+#: Most rows of a front's text (evenly spaced over the front, distinct to the digits shown).
+TEXT_ROWS = 12
 def check_objectives(names: Sequence[str], point: float | None = None) -> tuple[str, ...]:
     """Check that ``names`` are 2 or 3 distinct registered outputs and return them as a tuple.
 
@@ -164,15 +174,16 @@ def objective_refusal(name: str) -> tuple[str, str] | None:
     return None
 
 
-def problem_of(network: str | Network, objectives: Sequence[str], *,
+def problem_of(network: str | Network, objectives: Sequence[str],
+               scenario: Scenario | None = None, *,
                constraints: Sequence[Constraint] | None = None,
-               travel_limit: float | str | None = None, point: float | None = None,
-               bounds: Mapping | None = None, **kwargs: Any) -> DesignProblem:
+               travel_limit: float | str | None = None,
+               bounds: Mapping | None = None) -> DesignProblem:
     """Build the :class:`lti.problem.DesignProblem` of one front.
 
     The problem carries the objectives, the default (or given) constraints and the travel
     limit, which is a constraint like any other (``travel_front <= limit`` and
-    ``travel_rear <= limit``).
+    ``travel_rear <= limit``; not added again if ``constraints`` hold it already).
 
     Parameters
     ----------
@@ -180,19 +191,17 @@ def problem_of(network: str | Network, objectives: Sequence[str], *,
         A preset name or a network expression (:func:`lti.presets.resolve_layout`).
     objectives : sequence of str
         2 or 3 distinct registered outputs (:func:`check_objectives`).
+    scenario : Scenario, optional
+        Where and how the car is used (default ``Scenario()``: grade A at 10 m/s on the
+        paper's car); its ``point`` (m ahead of the CG) serves ``point_acc_wk``.
     constraints : sequence of Constraint, optional
         Default :data:`lti.problem.DEFAULT_CONSTRAINTS` (each strut's static stiffness
         within 10-100 kN/m).
     travel_limit : float, "S0" or None, optional
         Bound on each axle's RMS travel, m, or ``"S0"`` for S0's own (the travel condition
         of :mod:`lti.fitness`); None for no bound.
-    point : float, optional
-        Body point, m ahead of the CG, for the objectives that need one (``point_acc_wk``).
     bounds : mapping, optional
         Per-element overrides of the paper's bounds (:class:`lti.problem.DesignProblem`).
-    **kwargs : Any
-        The other keywords of :class:`lti.problem.DesignProblem` (``vehicle``, ``road``,
-        ``speed``, ``conditions``, ``loads``, ``aggregate``, ``independent`` ...).
 
     Returns
     -------
@@ -201,13 +210,14 @@ def problem_of(network: str | Network, objectives: Sequence[str], *,
 
     Raises
     ------
-    TypeError, ValueError
-        For bad objectives, a bad travel limit or a bad keyword of the problem.
+    lti.errors.InputError
+        For bad objectives, a bad travel limit or a bad scenario, constraint or bound.
     """
+    point = None if scenario is None else getattr(scenario, "point", None)
     cons = tuple(DEFAULT_CONSTRAINTS if constraints is None else constraints)
-    cons += travel_constraints(travel_limit)
-    return DesignProblem(network, objectives=check_objectives(objectives, point),
-                         constraints=cons, point=point, bounds=bounds, **kwargs)
+    cons += tuple(c for c in travel_constraints(travel_limit) if c not in cons)
+    return DesignProblem(network, scenario, objectives=check_objectives(objectives, point),
+                         constraints=cons, bounds=bounds)
 
 
 def travel_constraints(limit: float | str | None) -> tuple[Constraint, ...]:
@@ -249,7 +259,7 @@ def travel_constraints(limit: float | str | None) -> tuple[Constraint, ...]:
     return tuple(Constraint(t, "<=", limit) for t in _TRAVEL)
 
 
-def evaluate_objectives(problem: DesignProblem, front: Strut, rear: Strut) -> np.ndarray:
+def evaluate_objectives(problem: DesignProblem, design: Suspension | str) -> np.ndarray:
     """Return the objective values of one design (any network) on the problem's cases.
 
     The values are normalised by S0 and aggregated over the cases as a front's points are,
@@ -260,18 +270,18 @@ def evaluate_objectives(problem: DesignProblem, front: Strut, rear: Strut) -> np
     ----------
     problem : DesignProblem
         The front's problem (:func:`problem_of`).
-    front, rear : Strut
-        The design, with a common network (which may differ from the problem's).
+    design : Suspension or str
+        One design, with a common front and rear network (which may differ from the
+        problem's), or a preset name (its Table 3 values).
 
     Returns
     -------
     ndarray, shape (len(problem.objectives),)
         The objective values, in the objectives' units.
     """
-    other = problem.with_network(front.network) if front.network != problem.network \
-        else problem
-    ev = other.evaluate(np.concatenate([front.vector, rear.vector])[None])
-    return other.objective_values(ev)[0] * _scale(problem)
+    s = as_suspension(design)
+    other = problem.with_network(s.network) if s.network != problem.network else problem
+    return other.evaluate(s.vector[None]).objective_values()[0] * _scale(problem)
 
 
 def _scale(problem: DesignProblem) -> np.ndarray:
@@ -575,7 +585,7 @@ def run_eps(task: EpsTask) -> EpsRun:
 
     def func(X):
         ev = prob.evaluate(X)
-        Fn = prob.objective_values(ev)
+        Fn = ev.objective_values()
         ok = ev.violation == 0.0
         archive.add(Fn[ok], X[ok])
         with np.errstate(invalid="ignore"):
@@ -584,33 +594,80 @@ def run_eps(task: EpsTask) -> EpsRun:
 
     res = pso(func, prob.xl, prob.xu, task.options, seed=task.seed, progress=False)
     ev = prob.evaluate(res.x[None])
-    Fn = prob.objective_values(ev)[0]
+    Fn = ev.objective_values()[0]
     with np.errstate(invalid="ignore"):
         feasible = bool(ev.violation[0] == 0.0 and np.all(Fn <= eps * (1 + 1e-9)))
     AF, AX = archive.front()
     return EpsRun(task.eps, task.primary, Fn, feasible, AF, AX)
 
 
-@dataclass(frozen=True)
-class ParetoFront:
-    """A layout's front.
+
+
+def _describe_vehicle(vehicle, name: str = "") -> str:
+    """Which car, and its values that differ from Table 2 (as ``halfcar``'s vehicle lines)."""
+    changed = vehicle.changes()
+    where = f"{name}: " if name else ""
+    given = vehicle.given_keys or frozenset()
+    every = given >= set(vehicle.as_dict())
+    if not changed:
+        kt = vehicle.front_tire_stiffness
+        if every:
+            return f"{where}every key given, each equal to Table 2's (tyres {kt / 1e3:g} kN/m)"
+        tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
+                 else ", our choice: Table 2 gives none")
+        return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
+    parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
+    rest = ("" if len(changed) == len(vehicle.as_dict()) else
+            " (every other key given, each equal to Table 2's)" if every else
+            " (the rest as Table 2)")
+    return where + ", ".join(parts) + rest
+
+
+def _vehicle_lines(loads: Sequence[LoadCase]) -> list[str]:
+    """``vehicle ...`` (one load case) or ``load i: ...`` lines."""
+    if len(loads) == 1:
+        return [f"vehicle {_describe_vehicle(loads[0].vehicle, loads[0].name)}"]
+    return [f"load {i + 1}: {_describe_vehicle(ld.vehicle, ld.name)}"
+            for i, ld in enumerate(loads)]
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class ParetoFront(Result):
+    """A layout's front, with what :func:`pareto` was asked for.
+
+    ``to_dict()`` is what ``halfcar pareto --json`` prints and ``str()`` its text.
 
     Attributes
     ----------
     problem : DesignProblem
-        The front's problem (:func:`problem_of`): objectives, cases and constraints.
+        The front's problem (:func:`problem_of`): objectives, scenario and constraints.
     F : ndarray, shape (n, m)
         Objective values of the non-dominated designs, sorted by the first: normalised by
         S0 and aggregated over the cases, times S0's value on the first case (so SI for a
         single case).
     X : ndarray, shape (n, 2p)
-        Their values, front then rear.
+        Their values, front then rear (N/m, N s/m, kg).
     reference : ndarray, shape (m,)
         Hypervolume reference point, normalised (S0 = 1).
     hypervolume : float
         Of :attr:`normalised` (S0 = 1) up to ``reference``.
     runs : tuple of EpsRun
         Anchors first, then the grid.
+    name : str
+        The layout's name: the preset's, the mapping's key, or the expression.
+    layout : str
+        The layout as given (a preset name or an expression).
+    travel_limit : float, "S0" or None
+        The bound on each axle's RMS travel, m (:func:`problem_of`).
+    points : int
+        Epsilon levels per constrained objective.
+    options : PSOOptions
+        The swarm settings of every run.
+    seed : int
+        The base seed.
+    marks : dict of str to ndarray
+        The objective values (as :attr:`F`) of S0's Table 3 design and, for a preset
+        layout, of the preset's: ``{"S0 (Table 3)": ..., "S1 (Table 3)": ...}``.
     """
 
     problem: DesignProblem
@@ -618,7 +675,24 @@ class ParetoFront:
     X: np.ndarray
     reference: np.ndarray
     hypervolume: float
-    runs: tuple = field(repr=False, default=())
+    runs: tuple = ()
+    name: str = ""
+    layout: str = ""
+    travel_limit: float | str | None = None
+    points: int = 0
+    options: PSOOptions = PSOOptions()
+    seed: int = 0
+    marks: dict = field(default_factory=dict)
+
+    @property
+    def objectives(self) -> tuple[str, ...]:
+        """The objectives, in order."""
+        return self.problem.objectives
+
+    @property
+    def units(self) -> list[str]:
+        """The SI unit of each objective (``"m/s^2"``, ``"N"`` ...)."""
+        return [outputs.unit(o) for o in self.objectives]
 
     @property
     def baseline(self) -> np.ndarray:
@@ -635,8 +709,8 @@ class ParetoFront:
         """Normalised best point of each single-objective run (rows)."""
         return np.array([r.best_F for r in self.runs[: len(self.problem.objectives)]])
 
-    def design(self, i: int) -> tuple[Strut, Strut]:
-        """Return the front and rear struts of the ``i``-th point.
+    def design(self, i: int) -> Suspension:
+        """Return the ``i``-th point's design.
 
         Parameters
         ----------
@@ -645,10 +719,128 @@ class ParetoFront:
 
         Returns
         -------
-        (Strut, Strut)
-            The front and rear struts (N/m, N s/m, kg).
+        Suspension
+            One design (``.front``, ``.rear``: N/m, N s/m, kg).
         """
         return self.problem.split(self.X[i])
+
+    def _inputs(self) -> dict:
+        p = self.problem
+        ld, cond = p.cases[0]
+        ref = self.reference
+        return inputs("pareto", vehicle=ld.vehicle.as_dict(), road=cond.road.as_dict(),
+                      speed=cond.speed, independent=p.independent, layout=self.layout,
+                      profile=p.describe(), network=p.network.expression,
+                      objectives=list(self.objectives), travel_limit=self.travel_limit,
+                      points=self.points, particles=self.options.particles,
+                      iterations=self.options.iterations, seed=self.seed,
+                      reference=float(ref[0]) if np.all(ref == ref[0]) else ref.tolist(),
+                      point=p.point)
+
+    def to_dict(self) -> dict:
+        """What ``halfcar pareto --json`` prints.
+
+        Returns
+        -------
+        dict
+            ``inputs`` (the echo), ``objectives``, ``units``, ``baseline`` (S0's values,
+            SI), ``reference``, ``hypervolume``, ``marks`` and ``points`` (each with its
+            ``values``, SI, and its ``front`` and ``rear`` element values).
+        """
+        o = self.objectives
+        designs = [self.design(i) for i in range(len(self.F))]
+        return {"inputs": self._inputs(), "objectives": list(o), "units": self.units,
+                "baseline": dict(zip(o, self.baseline.tolist())),
+                "reference": self.reference.tolist(), "hypervolume": self.hypervolume,
+                "marks": {k: dict(zip(o, v.tolist())) for k, v in self.marks.items()},
+                "points": [{"values": dict(zip(o, f.tolist())), "front": s.front.as_dict(),
+                            "rear": s.rear.as_dict()} for f, s in zip(self.F, designs)]}
+
+    def to_csv(self) -> str:
+        """The front as CSV text: ``#`` lines of the inputs and the hypervolume, a header,
+        a units row, then per point its values (SI), normalised values and element values.
+
+        Returns
+        -------
+        str
+        """
+        p, o = self.problem, self.objectives
+        names = p.network.names
+        buf = io.StringIO()
+        for k, v in self._inputs().items():
+            buf.write(f"# {k}: {v}\n")
+        buf.write(f"# hypervolume: {self.hypervolume!r} (normalised, reference "
+                  f"{self.reference.tolist()})\n")
+        head = ([*o, *(f"{n}_over_S0" for n in o)] + [f"front.{n}" for n in names]
+                + [f"rear.{n}" for n in names])
+        buf.write(",".join(head) + "\n")
+        buf.write(",".join(self.units + ["-"] * len(o)
+                           + [ELEMENT_KINDS[n[0]][1] for n in names] * 2) + "\n")
+        for f, fn, x in zip(self.F, self.normalised, self.X):
+            buf.write(",".join(f"{v:.10g}" for v in (*f, *fn, *x)) + "\n")
+        return buf.getvalue()
+
+    def __str__(self) -> str:
+        p, o = self.problem, self.objectives
+        if len(p.cases) == 1:
+            c = p.conditions[0]
+            where = f"road {c.road.name} at {c.speed:g} m/s"
+        else:
+            where = f"{len(p.cases)} cases, {p.aggregate} of the normalised values"
+        lim = self.travel_limit
+        where += ("" if lim is None else ", travel limit "
+                  + ("S0 (each axle)" if lim == "S0" else f"{lim:g} m"))
+        ref = self.reference
+        ref_text = f"{ref[0]:g}" if np.all(ref == ref[0]) else ", ".join(f"{r:g}" for r in ref)
+        lines = [f"pareto front of {self.name} ({p.network.expression}): {', '.join(o)}; "
+                 f"{where}", *_vehicle_lines(p.loads),
+                 f"{len(self.F)} distinct non-dominated designs from {len(self.runs)} PSO "
+                 f"runs; hypervolume {self.hypervolume:.5g} (normalised by S0's values, "
+                 f"reference {ref_text})",
+                 "  ".join(f"{n + ' (' + u + ')':>22}" for n, u in zip(o, self.units))]
+        idx = np.unique(np.linspace(0, len(self.F) - 1, min(TEXT_ROWS, len(self.F)))
+                        .astype(int))
+        rows = [("  ".join(f"{v:>22.5g}" for v in self.F[i])) for i in idx]
+        lines += dict.fromkeys(rows)  # distinct only: neighbours can agree to the digits shown
+        lines += [f"{k}: " + ", ".join(f"{n} = {x:.5g}" for n, x in zip(o, v))
+                  for k, v in self.marks.items()]
+        return "\n".join(lines)
+
+
+class ParetoFronts(Result, Mapping):
+    """The fronts of several layouts (:func:`pareto`), a mapping of name to
+    :class:`ParetoFront` in the order given.
+
+    Parameters
+    ----------
+    fronts : mapping of str to ParetoFront
+        The fronts, by layout name.
+    """
+
+    def __init__(self, fronts: Mapping[str, ParetoFront]) -> None:
+        self._fronts = dict(fronts)
+
+    def __getitem__(self, name: str) -> ParetoFront:
+        return self._fronts[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._fronts)
+
+    def __len__(self) -> int:
+        return len(self._fronts)
+
+    def to_dict(self) -> dict:
+        """Every front's :meth:`ParetoFront.to_dict`, by name.
+
+        Returns
+        -------
+        dict
+            ``{"fronts": {name: front.to_dict(), ...}}``.
+        """
+        return {"fronts": {k: f.to_dict() for k, f in self._fronts.items()}}
+
+    def __str__(self) -> str:
+        return "\n\n".join(str(f) for f in self._fronts.values())
 
 
 def _map(fn, tasks, executor, progress, done: list) -> list:
@@ -667,7 +859,6 @@ def _map(fn, tasks, executor, progress, done: list) -> list:
     if first is not None:
         raise first
     return out
-
 
 def estimate(problems: Sequence[DesignProblem], runs: int, options: PSOOptions = PSOOptions(), *,
              workers: int = 1, local: bool = True) -> Estimate:
@@ -725,44 +916,57 @@ def _grid(anchors: np.ndarray, points: int) -> list[tuple]:
     return [(None, *g) for g in grid]
 
 
-def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: Sequence[str], *,
-                  vehicle: HalfCar | None = None, road: Road | None = None,
-                  speed: float | None = None, conditions: Sequence[Condition] | None = None,
-                  loads: Sequence[LoadCase] | None = None, aggregate: str = "mean",
-                  constraints: Sequence[Constraint] | None = None, independent: bool = False,
-                  point: float | None = None, travel_limit: float | str | None = None,
-                  points: int | None = None, options: PSOOptions = PSOOptions(), seed: int = 0,
-                  reference: float | Sequence = REFERENCE, bounds: Mapping | None = None,
-                  executor: Executor | None = None, workers: int | None = None, force: bool = False,
-                  progress: Callable[[int, int], None] | None = None,
-                  on_estimate: Callable[[Estimate], None] | None = None) -> dict[str, ParetoFront]:
-    """Fronts of several layouts, all runs of one stage submitted together.
+
+
+_ONE = (str, Network, Layout, ResolvedLayout)
+
+
+def _named(layouts) -> dict[str, tuple[str, ResolvedLayout]]:
+    """``{name: (layout as given, resolved)}`` of one layout or several."""
+    if isinstance(layouts, _ONE):
+        r = resolve_layout(layouts)
+        return {r.label: (layouts if isinstance(layouts, str) else r.label, r)}
+    if isinstance(layouts, Mapping):
+        items = list(layouts.items())
+    elif isinstance(layouts, Sequence):
+        items = [(str(x), x) for x in layouts]
+    else:
+        raise InputTypeError(f"layouts must be a preset name, an expression, a Network, or a "
+                             f"sequence or mapping of them, got {type(layouts).__name__}")
+    if not items:
+        raise InputError("layouts must not be empty")
+    out = {}
+    for name, lay in items:
+        r = resolve_layout(lay)
+        out[str(name)] = (lay if isinstance(lay, str) else r.label, r)
+    return out
+
+
+def pareto(layouts: str | Network | Sequence | Mapping, objectives: Sequence[str],
+           scenario: Scenario | None = None, *,
+           constraints: Sequence[Constraint] | None = None,
+           travel_limit: float | str | None = None, points: int | None = None,
+           options: PSOOptions = PSOOptions(), seed: int = 0,
+           reference: float | Sequence[float] = REFERENCE, bounds: Mapping | None = None,
+           executor: Executor | None = None, workers: int | None = None,
+           progress: Callable[[int, int], None] | None = None,
+           on_estimate: Callable[[Estimate], None] | None = None
+           ) -> ParetoFront | ParetoFronts:
+    """Pareto front of a layout (or fronts of several) by an epsilon-constraint PSO sweep.
 
     Parameters
     ----------
-    layouts : mapping of str to str or Network, or sequence of str or Network
-        The layouts, by name; a sequence of preset names or expressions is keyed by their
-        ``str``.
+    layouts : str, Network, or sequence or mapping of them
+        One layout (a preset name or a network expression) gives a :class:`ParetoFront`;
+        several (a sequence, keyed by their ``str``, or a mapping of name to layout) give
+        :class:`ParetoFronts`, every run of one stage submitted together.
     objectives : sequence of str
-        2 or 3 registered outputs (:mod:`lti.outputs`).
-    vehicle : HalfCar, optional
-        The vehicle (default :class:`lti.problem.DesignProblem`'s).
-    road : Road or str, optional
-        The road (an ISO 8608 grade letter or a :class:`lti.road.Road`).
-    speed : float, optional
-        Forward speed, m/s.
-    conditions : sequence of Condition, optional
-        The operating conditions, instead of ``road`` and ``speed``.
-    loads : sequence of LoadCase, optional
-        The load cases, instead of ``vehicle``.
-    aggregate : str, default "mean"
-        How the objectives combine over the cases (:class:`lti.problem.DesignProblem`).
+        2 or 3 registered outputs (:mod:`lti.outputs`), all minimised.
+    scenario : Scenario, optional
+        Where and how the car is used (default ``Scenario()``: grade A at 10 m/s on the
+        paper's car); the objectives combine over its cases by its ``aggregate`` rule.
     constraints : sequence of Constraint, optional
         Default :data:`lti.problem.DEFAULT_CONSTRAINTS`.
-    independent : bool, default False
-        Independent front and rear wheel inputs instead of the wheelbase delay.
-    point : float, optional
-        Body point, m ahead of the CG, for the objectives that need one (``point_acc_wk``).
     travel_limit : float, "S0" or None, optional
         Bound on each axle's RMS travel, m, or ``"S0"`` for S0's own (:func:`problem_of`).
     points : int, optional
@@ -771,7 +975,7 @@ def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: S
     options : PSOOptions, default ``PSOOptions()``
         Of every run.
     seed : int, default 0
-        Base seed; each run's seed is a hash of it, the layout, the objectives and the
+        Base seed; each run's seed is a hash of it, the network, the objectives and the
         run's index (:func:`lti.swarm.derive_seed`).
     reference : float or sequence of float, default ``REFERENCE``
         Hypervolume reference point, normalised (S0 = 1), in ``(0, REFERENCE_MAX]``.
@@ -782,36 +986,47 @@ def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: S
     workers : int, optional
         Workers the time estimate counts on (default: every local core with an executor,
         1 without).
-    force : bool, default False
-        Start even when the estimate (:func:`estimate`) exceeds
-        :data:`lti.budget.MAX_SECONDS`.
     progress : callable, optional
         ``progress(done, total)`` after each finished run.
     on_estimate : callable, optional
-        Called with the estimate before any run starts (also when it is refused).
+        Called with the measured time estimate (:func:`estimate`, s) before any run
+        starts; it may raise to stop the sweep (the command line's refusal,
+        :func:`lti.app.policy.refuser`).
 
     Returns
     -------
-    dict of str to ParetoFront
-        The front of each layout, by name.
+    ParetoFront or ParetoFronts
+        The layout's front, or the fronts by name.
 
     Raises
     ------
-    TypeError, ValueError
-        For bad objectives, layouts, options, ``points`` (also more than :data:`MAX_RUNS`
-        runs) or ``reference`` (the message names the parameter).
+    lti.errors.InputError
+        For bad objectives, layouts, scenario, options, ``points`` (also more than
+        :data:`MAX_RUNS` runs) or ``reference`` (the message names the parameter).
     lti.problem.Infeasible
         If no design of a layout met the constraints.
-    lti.budget.BudgetExceeded
-        If the measured estimate exceeds the limit and not ``force``.
+
+    Examples
+    --------
+    A tiny sweep, to show the call (2 anchors and 2 epsilon levels of a 6-particle swarm;
+    a real front uses the default options):
+
+    >>> import numpy as np
+    >>> from lti.pareto import pareto
+    >>> from lti.scenario import Scenario
+    >>> from lti.swarm import PSOOptions
+    >>> f = pareto("S1", ["body_acc", "travel_max"], Scenario(road="A", speed=10.0),
+    ...            points=2, options=PSOOptions(particles=6, iterations=3), seed=0)
+    >>> f.F.shape, len(f.runs)
+    ((12, 2), 4)
+    >>> np.round(f.baseline, 4)  # S0: body acceleration m/s^2, travel m
+    array([0.1794, 0.0017])
+    >>> np.round(f.normalised[0], 4), round(f.hypervolume, 4)
+    (array([0.8185, 1.3308]), 1.202)
     """
-    if not isinstance(layouts, Mapping):
-        layouts = {str(x): x for x in layouts}
+    named = _named(layouts)
+    point = None if scenario is None else getattr(scenario, "point", None)
     objs = check_objectives(objectives, point)
-    case_kwargs: dict[str, object] = {k: v for k, v in dict(vehicle=vehicle, road=road, speed=speed,
-                                         conditions=conditions, loads=loads).items()
-                   if v is not None}
-    case_kwargs["aggregate"] = aggregate
     m = len(objs)
     if points is None:
         points = 12 if m == 2 else 5
@@ -821,13 +1036,10 @@ def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: S
     if runs > MAX_RUNS:  # before the estimate: its per-run list alone would fill the memory
         raise InputError(f"points: {points} levels make {runs} PSO runs per layout ({m} "
                          f"anchors and {points}^{m - 1} epsilon runs); at most MAX_RUNS = "
-                         f"{MAX_RUNS}, even with force")
-    problems = {}
-    for name, lay in layouts.items():
-        net = resolve_layout(lay).network
-        problems[name] = problem_of(net, objs, constraints=constraints,
-                                    travel_limit=travel_limit, point=point, bounds=bounds,
-                                    independent=independent, **case_kwargs)
+                         f"{MAX_RUNS}")
+    problems = {name: problem_of(r.network, objs, scenario, constraints=constraints,
+                                 travel_limit=travel_limit, bounds=bounds)
+                for name, (_, r) in named.items()}
     ref = np.broadcast_to(np.asarray(reference, dtype=float), (m,)).copy()
     if not (np.all(ref > 0) and np.all(ref <= REFERENCE_MAX)):
         raise InputError(f"reference must lie in (0, {REFERENCE_MAX:g}] (in units of S0's "
@@ -838,7 +1050,32 @@ def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: S
                    or isinstance(executor, LocalPool))
     if on_estimate is not None:
         on_estimate(est)
-    refuse(est, force, "lower the points, particles or iterations")
+    all_runs = _sweep(problems, objs, points, options, seed, executor, progress, runs)
+    limit = travel_constraints(travel_limit)[0].value if travel_limit is not None else None
+    out = {}
+    for name, prob in problems.items():
+        arch = _Archive(m, prob.xl.size)
+        for r in all_runs[name]:
+            arch.add(r.F, r.X)
+        Fn, X = arch.front()
+        if not len(Fn):
+            cons = "; ".join(str(c) for c in (*prob.as_bounds, *prob.constraints))
+            raise Infeasible(f"no design of {name} met the constraints ({cons}) in "
+                             f"{len(all_runs[name])} PSO runs: relax them")
+        given, r = named[name]
+        marks = {f"{k} (Table 3)": evaluate_objectives(prob, k)
+                 for k in dict.fromkeys(("S0", r.name)) if k is not None}
+        out[name] = ParetoFront(prob, Fn * _scale(prob), X, ref, hypervolume(Fn, ref),
+                                tuple(all_runs[name]), name=name, layout=given,
+                                travel_limit=limit, points=points, options=options,
+                                seed=seed, marks=marks)
+    return out[next(iter(out))] if isinstance(layouts, _ONE) else ParetoFronts(out)
+
+
+def _sweep(problems: dict, objs: tuple, points: int, options: PSOOptions, seed: int,
+           executor, progress, runs: int) -> dict[str, list[EpsRun]]:
+    """Every layout's runs, anchors first: the anchors of all layouts, then their grids."""
+    m = len(objs)
     done = [0, runs * len(problems)]
     anchor_tasks = [EpsTask(p, j, (None,) * m, options, derive_seed(
         seed, p.network.expression, objs, "anchor", j)) for p in problems.values()
@@ -854,65 +1091,5 @@ def pareto_fronts(layouts: Mapping[str, str | Network] | Sequence, objectives: S
             owner.append(name)
     done[1] = done[0] + len(grid_tasks)
     grid_runs = _map(run_eps, grid_tasks, executor, progress, done)
-    out = {}
-    for name, prob in problems.items():
-        runs = by_layout[name] + [r for r, o in zip(grid_runs, owner) if o == name]
-        arch = _Archive(m, prob.xl.size)
-        for r in runs:
-            arch.add(r.F, r.X)
-        Fn, X = arch.front()
-        if not len(Fn):
-            cons = "; ".join(str(c) for c in (*prob.as_bounds, *prob.constraints))
-            raise Infeasible(f"no design of {name} met the constraints ({cons}) in "
-                             f"{len(runs)} PSO runs: relax them")
-        out[name] = ParetoFront(prob, Fn * _scale(prob), X, ref, hypervolume(Fn, ref),
-                                tuple(runs))
-    return out
-
-
-def pareto_front(layout: str | Network, objectives: Sequence[str], **kwargs: Any) -> ParetoFront:
-    """Compute the Pareto front of one layout (a preset name or an expression).
-
-    Parameters
-    ----------
-    layout : str or Network
-        A preset name or a network expression (:func:`lti.presets.resolve_layout`).
-    objectives : sequence of str
-        2 or 3 registered outputs (:mod:`lti.outputs`), all minimised.
-    **kwargs : Any
-        The keywords of :func:`pareto_fronts` (``road``, ``speed``, ``points``,
-        ``options``, ``seed``, ``travel_limit``, ``executor`` ...).
-
-    Returns
-    -------
-    ParetoFront
-        The layout's front.
-
-    Raises
-    ------
-    TypeError, ValueError, lti.problem.Infeasible, lti.budget.BudgetExceeded
-        As :func:`pareto_fronts`.
-
-    See Also
-    --------
-    pareto_fronts : several layouts at once.
-
-    Examples
-    --------
-    A tiny sweep, to show the call (2 anchors and 2 epsilon levels of a 6-particle swarm;
-    a real front uses the default options):
-
-    >>> import numpy as np
-    >>> from lti.pareto import pareto_front
-    >>> from lti.swarm import PSOOptions
-    >>> f = pareto_front("S1", ["body_acc", "travel_max"], road="A", speed=10.0,
-    ...                  points=2, options=PSOOptions(particles=6, iterations=3), seed=0)
-    >>> f.F.shape, len(f.runs)
-    ((12, 2), 4)
-    >>> np.round(f.baseline, 4)  # S0: body acceleration m/s^2, travel m
-    array([0.1794, 0.0017])
-    >>> np.round(f.normalised[0], 4), round(f.hypervolume, 4)
-    (array([0.8185, 1.3308]), 1.202)
-    """
-    name = layout if isinstance(layout, str) else layout.expression
-    return pareto_fronts({name: layout}, objectives, **kwargs)[name]
+    return {name: by_layout[name] + [r for r, o in zip(grid_runs, owner) if o == name]
+            for name in problems}
