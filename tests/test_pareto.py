@@ -10,25 +10,35 @@ import numpy as np
 import pytest
 from guards import capped
 
-from lti.app.cli import parser as cli
-from lti.budget import BudgetExceeded
+from lti.app.policy import BudgetExceeded, refuser
 from lti.norm import rms_batch
 from lti.pareto import (
     MAX_RUNS,
     REFERENCE,
+    ParetoFront,
+    ParetoFronts,
     check_objectives,
     evaluate_objectives,
     hypervolume,
     nondominated,
-    pareto_front,
+    pareto,
     problem_of,
 )
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.scenario import Scenario
+from lti.suspension import Suspension
 from lti.swarm import PSOOptions
 from lti.vehicle import HalfCar
 
 FAST = PSOOptions(particles=10, iterations=15)
+
+
+def rms_of(net, X, road="A", speed=10.0):
+    """The six RMS values of designs ``X`` (front then rear values) by the kernel itself."""
+    p = len(net.names)
+    return rms_batch(HalfCar(), Suspension.batch(net, X[:, :p], X[:, p:]), Road.iso(road),
+                     speed)
 
 
 def brute_nondominated(F):
@@ -108,7 +118,7 @@ def test_hypervolume_simple_cases():
 
 @pytest.fixture(scope="module")
 def s1_front():
-    return pareto_front("S1", ["body_acc", "tire_load_max"], points=4, options=FAST)
+    return pareto("S1", ["body_acc", "tire_load_max"], points=4, options=FAST)
 
 
 def test_front_is_nondominated_sorted_and_evaluated(s1_front):
@@ -119,14 +129,11 @@ def test_front_is_nondominated_sorted_and_evaluated(s1_front):
     assert len(f.runs) == 2 + 4
     # values re-evaluated independently: rms_batch and the max over the axles by hand
     net = LAYOUTS["S1"].network
-    p = len(net.names)
     idx = [0, len(f.F) // 2, len(f.F) - 1]
-    r = rms_batch(HalfCar(), net, f.X[idx, :p], net, f.X[idx, p:], Road.iso("A"), 10.0)
+    r = rms_of(net, f.X[idx])
     assert np.allclose(f.F[idx, 0], r[:, 0], rtol=1e-12)
     assert np.allclose(f.F[idx, 1], np.maximum(r[:, 4], r[:, 5]), rtol=1e-12)
-    s0 = LAYOUTS["S0"]
-    r0 = rms_batch(HalfCar(), s0.network, s0.front.vector, s0.network, s0.rear.vector,
-                   Road.iso("A"), 10.0)[0]
+    r0 = rms_of(LAYOUTS["S0"].network, Suspension("S0").vector[None])[0]
     assert np.allclose(f.F[0] / f.normalised[0], [r0[0], max(r0[4], r0[5])], rtol=1e-12)
 
 
@@ -143,37 +150,37 @@ def test_sweep_points_lie_on_the_front(s1_front):
 
 
 def test_travel_limit_holds_on_every_point():
-    f = pareto_front("S0", ["pitch_acc", "tire_load_sum"], points=3, options=FAST,
-                     travel_limit=1.6e-3)
+    f = pareto("S0", ["pitch_acc", "tire_load_sum"], points=3, options=FAST,
+               travel_limit=1.6e-3)
     net = LAYOUTS["S0"].network
-    r = rms_batch(HalfCar(), net, f.X[:, :2], net, f.X[:, 2:], Road.iso("A"), 10.0)
+    r = rms_of(net, f.X)
     assert np.all(r[:, 2:4] <= 1.6e-3 * (1 + 1e-12))
     assert np.allclose(f.F[:, 1], r[:, 4] + r[:, 5], rtol=1e-12)
-    g = pareto_front("S0", ["pitch_acc", "tire_load_sum"], points=3, options=FAST,
-                     travel_limit="s0")
+    g = pareto("S0", ["pitch_acc", "tire_load_sum"], points=3, options=FAST,
+               travel_limit="s0")
+    assert g.travel_limit == "S0" and "travel limit S0 (each axle)" in str(g)
     s0 = g.problem.baseline[0, [g.problem.outputs.index(t)
                                 for t in ("travel_front", "travel_rear")]]
-    r = rms_batch(HalfCar(), net, g.X[:, :2], net, g.X[:, 2:], Road.iso("A"), 10.0)
+    r = rms_of(net, g.X)
     assert np.all(r[:, 2:4] <= s0 * (1 + 1e-12))
     with pytest.raises(ValueError, match="travel_limit must be a positive number"):
-        pareto_front("S0", ["body_acc", "pitch_acc"], travel_limit=-1.0)
+        pareto("S0", ["body_acc", "pitch_acc"], travel_limit=-1.0)
 
 
 def test_three_objectives_and_weighted_outputs():
-    f = pareto_front("S1", ["body_acc_wk", "tire_load_max", "travel_max"], points=2,
-                     options=FAST)
+    f = pareto("S1", ["body_acc_wk", "tire_load_max", "travel_max"], points=2, options=FAST)
     assert f.F.shape[1] == 3 and np.all(nondominated(f.F))
     assert len(f.runs) == 3 + 4
     assert 0 < f.hypervolume <= (REFERENCE - 0.0) ** 3
-    lay = LAYOUTS["S1"]
-    v = evaluate_objectives(f.problem, lay.front, lay.rear)
+    v = evaluate_objectives(f.problem, Suspension("S1"))
     assert v.shape == (3,) and np.all(v > 0)
+    assert np.array_equal(v, f.marks["S1 (Table 3)"])
+    assert np.array_equal(evaluate_objectives(f.problem, "S1"), v)
 
 
 def test_same_front_on_any_executor(s1_front):
     with ThreadPoolExecutor(2) as ex:
-        g = pareto_front("S1", ["body_acc", "tire_load_max"], points=4, options=FAST,
-                         executor=ex)
+        g = pareto("S1", ["body_acc", "tire_load_max"], points=4, options=FAST, executor=ex)
     assert np.array_equal(g.F, s1_front.F) and np.array_equal(g.X, s1_front.X)
     assert g.hypervolume == s1_front.hypervolume
 
@@ -182,7 +189,7 @@ def test_problem_errors():
     with pytest.raises(ValueError, match="unknown objective"):
         problem_of("k | c", ("body_acc", "nope"))
     with pytest.raises(ValueError, match="points must be a positive integer"):
-        pareto_front("S0", ["body_acc", "pitch_acc"], points=0)
+        pareto("S0", ["body_acc", "pitch_acc"], points=0)
 
 
 def test_near_copies_are_one_design():
@@ -208,20 +215,36 @@ def test_too_many_runs_are_refused_before_anything_is_allocated(objectives, poin
     with capped(extra=256 * 2**20, seconds=20):
         with pytest.raises(ValueError, match=rf"points: {points} levels make \d+ PSO runs "
                                              rf"per layout .*at most MAX_RUNS = {MAX_RUNS}"):
-            pareto_front("S1", objectives, points=points, force=True)
+            pareto("S1", objectives, points=points)
     assert time.perf_counter() - t0 < 1
 
 
 def test_at_most_max_runs_go_on_to_the_time_estimate():
+    """MAX_RUNS runs are measured and reported to on_estimate (before any run starts); the
+    command line's policy refuses them."""
     with pytest.raises(BudgetExceeded, match=f"{MAX_RUNS} PSO runs"):
-        pareto_front("S1", ["body_acc", "pitch_acc"], points=MAX_RUNS - 2)
+        pareto("S1", ["body_acc", "pitch_acc"], points=MAX_RUNS - 2,
+               on_estimate=refuser(False))
 
 
-def test_the_command_line_refuses_a_huge_front_in_one_line(capsys):
-    with capped(extra=256 * 2**20, seconds=20):
-        code = cli.main(["pareto", "--points", "100000000"])
-    err = capsys.readouterr().err.strip().splitlines()
-    assert code == 2 and len(err) == 1 and "MAX_RUNS" in err[0]
+def test_the_library_reports_the_estimate_and_never_refuses():
+    """No refusal in the library: the estimate goes to on_estimate, then the runs start."""
+    seen, steps = [], []
+    f = pareto("S0", ["body_acc", "pitch_acc"], points=1, options=PSOOptions(4, 2),
+               on_estimate=lambda est: seen.append((est, len(steps))),
+               progress=lambda done, total: steps.append((done, total)))
+    (est, before), = seen
+    assert before == 0 and est.what == "3 PSO runs" and est.value > 0 and est.workers == 1
+    assert steps == [(1, 3), (2, 3), (3, 3)] and len(f.runs) == 3
+
+    class Stop(Exception):
+        pass
+
+    def stop(est):
+        raise Stop(est.what)
+
+    with pytest.raises(Stop, match=f"{MAX_RUNS} PSO runs"):  # a huge sweep is not refused
+        pareto("S1", ["body_acc", "pitch_acc"], points=MAX_RUNS - 2, on_estimate=stop)
 
 
 @pytest.mark.parametrize("name, hint", [
@@ -243,17 +266,6 @@ def test_modal_objectives_are_refused(name, hint):
         assert hint in str(e)
 
 
-def test_the_command_line_refuses_a_modal_objective_in_one_line(capsys):
-    code = cli.main(["pareto", "--layout", "S1", "--objectives", "body_acc,bounce_damping_ratio"])
-    err = capsys.readouterr().err.strip().splitlines()
-    assert code == 2 and err == ["halfcar: error: --objectives: bounce_damping_ratio is a modal "
-                                 "output: a Pareto objective is minimised; use --limit "
-                                 "'bounce_damping_ratio>=0.2'"]
-    assert cli.main(["pareto", "--help"]) == 0
-    help_text = " ".join(capsys.readouterr().out.split())
-    assert "outputs to minimise" in help_text and "bound those with --limit" in help_text
-
-
 def test_body_damping_ratio_bounds_a_front():
     """body_damping_ratio, refused as an objective, is a constraint of a front like any
     output (pareto --limit 'body_damping_ratio>=0.2'): S3b as given (its 0.552 Hz body mode
@@ -263,7 +275,45 @@ def test_body_damping_ratio_bounds_a_front():
     s3b = LAYOUTS["S3b"]
     p = problem_of(s3b.network, ("body_acc", "tire_load_max"),
                    constraints=[Constraint("body_damping_ratio", ">=", 0.2)])
-    ev = p.evaluate(np.atleast_2d(np.concatenate([s3b.front.vector, s3b.rear.vector])))
-    (zeta,) = p.values_of(ev, "body_damping_ratio")[0][0]
+    ev = p.evaluate(Suspension("S3b"))
+    (zeta,) = ev.values_of("body_damping_ratio")[0][0]
     assert zeta == pytest.approx(0.0429, abs=1e-4)
     assert ev.G[0, 0] == pytest.approx(1 - zeta / 0.2, rel=1e-12)
+
+
+def test_several_layouts_give_the_fronts_each_alone_gives(s1_front):
+    """A sequence (keyed by str) or a mapping of layouts gives a ParetoFronts mapping whose
+    fronts are those of each layout alone (every run's seed follows from its network)."""
+    fronts = pareto(["S1", "k | c"], ["body_acc", "tire_load_max"], points=4, options=FAST)
+    assert isinstance(fronts, ParetoFronts) and list(fronts) == ["S1", "k | c"]
+    assert isinstance(fronts["S1"], ParetoFront) and len(fronts) == 2
+    assert np.array_equal(fronts["S1"].F, s1_front.F)
+    assert np.array_equal(fronts["S1"].X, s1_front.X)
+    assert fronts["S1"].to_dict() == s1_front.to_dict()
+    assert list(fronts["k | c"].marks) == ["S0 (Table 3)"]  # an expression: no preset's mark
+    named = pareto({"mine": "k | c"}, ["body_acc", "tire_load_max"], points=4, options=FAST)
+    assert np.array_equal(named["mine"].F, fronts["k | c"].F)
+    assert named["mine"].name == "mine" and named["mine"].layout == "k | c"
+    assert fronts.to_dict()["fronts"]["S1"] == s1_front.to_dict()
+    assert str(fronts) == str(fronts["S1"]) + "\n\n" + str(fronts["k | c"])
+    with pytest.raises(TypeError, match="layouts must be"):
+        pareto(3, ["body_acc", "tire_load_max"])
+    with pytest.raises(ValueError, match="layouts must not be empty"):
+        pareto([], ["body_acc", "tire_load_max"])
+
+
+def test_a_front_in_a_scenario():
+    """The scenario carries the road, the speed and the body point of point_acc_wk: S0's
+    values (the baseline) are those of the kernel on that road, the point is echoed."""
+    small = PSOOptions(particles=6, iterations=3)
+    f = pareto("S0", ["body_acc", "point_acc_wk"], Scenario(road="B", speed=20.0, point=0.5),
+               points=1, options=small)
+    r0 = rms_of(LAYOUTS["S0"].network, Suspension("S0").vector[None], "B", 20.0)[0]
+    assert f.baseline[0] == pytest.approx(r0[0], rel=1e-12)
+    d = f.to_dict()["inputs"]
+    assert (d["road"]["grade"], d["speed"], d["point"]) == ("B", 20.0, 0.5)
+    assert str(f).splitlines()[0].endswith("road B at 20 m/s")
+    with pytest.raises(ValueError, match="point_acc_wk needs a point"):
+        pareto("S0", ["body_acc", "point_acc_wk"], Scenario(road="B", speed=20.0))
+    with pytest.raises(TypeError, match="scenario must be a Scenario"):
+        pareto("S0", ["body_acc", "pitch_acc"], "B", points=1, options=small)
