@@ -2,7 +2,7 @@
 
 :func:`pareto` is the verb: a layout (or several), the objectives and a
 :class:`lti.scenario.Scenario` give a :class:`ParetoFront` (or :class:`ParetoFronts`),
-which renders itself (``to_dict()`` is what ``halfcar pareto --json`` prints, ``str`` its
+which renders itself (``to_dict()`` is the JSON ``halfcar pareto`` prints, ``str`` its
 text).
 
 Objectives
@@ -635,7 +635,7 @@ def _vehicle_lines(loads: Sequence[LoadCase]) -> list[str]:
 class ParetoFront(Result):
     """A layout's front, with what :func:`pareto` was asked for.
 
-    ``to_dict()`` is what ``halfcar pareto --json`` prints and ``str()`` its text.
+    ``to_dict()`` is the JSON ``halfcar pareto`` prints and ``str()`` its text.
 
     Attributes
     ----------
@@ -738,7 +738,7 @@ class ParetoFront(Result):
                       point=p.point)
 
     def to_dict(self) -> dict:
-        """What ``halfcar pareto --json`` prints.
+        """The JSON ``halfcar pareto`` prints.
 
         Returns
         -------
