@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import sys
 
-from lti import outputs
 from lti.errors import InputError
 
 from ..policy import refuser
@@ -24,13 +23,11 @@ __all__ = ["add_parser", "cmd_pareto"]
 
 ADVICE = "lower the points, particles or iterations"
 
-HELP = ("Pareto front of a layout over two or three outputs to minimise (epsilon-constraint "
-        "sweep of the PSO), with its hypervolume")
-
 
 def add_parser(sub) -> None:
     """Add the ``pareto`` subparser to ``sub`` (the parser's subparsers)."""
-    p = sub.add_parser("pareto", help=HELP)
+    p = sub.add_parser("pareto", help="Pareto front of a layout over two or three outputs to "
+                       "minimise (epsilon-constraint sweep of the PSO), with its hypervolume")
     common.add_design_args(p, layout_default="S3b", values=False)
     common.add_vehicle_args(p, loads=True)
     common.add_road_args(p)
@@ -70,11 +67,11 @@ def cmd_pareto(args) -> int:
     limit, constraints = parse_travel_limit(args.travel_limit), constraints_of(args, args.point)
     csv_path = common.checked_output(args.csv, (".csv",), "--csv")
     plot_path = common.checked_output(args.plot, (".png",), "--plot")
-    options = PSOOptions(particles=args.particles, iterations=args.iterations)
     refusal = refuser(args.force, ADVICE, lambda est: _announce(est, args.force))
     with Executors(args) as ex:
         front = pareto(args.layout, objectives, scenario, constraints=constraints,
-                       travel_limit=limit, points=args.points, options=options, seed=args.seed,
+                       travel_limit=limit, points=args.points, seed=args.seed,
+                       options=PSOOptions(particles=args.particles, iterations=args.iterations),
                        reference=REFERENCE if args.reference is None else args.reference,
                        executor=ex.executor, workers=ex.workers,
                        progress=terminal_bar("pareto"), on_estimate=refusal)
@@ -115,7 +112,7 @@ def _plot_front(path, front, vehicle_text: str = "") -> None:
         name, scale = o[k], (lambda v, b=base[k]: v * b, lambda v, b=base[k]: v / b)
         getattr(ax, f"set_{axis}label")(f"{axis_name(name)} / S0 (Table 3)")
         sec = getattr(ax, f"secondary_{axis}axis")(side, functions=scale)  # the absolute axes
-        getattr(sec, f"set_{axis}label")(f"{axis_name(name)} ({unit_label(outputs.unit(name))})")
+        getattr(sec, f"set_{axis}label")(f"{axis_name(name)} ({unit_label(front.units[k])})")
         getattr(sec, f"{axis}axis").set_major_locator(MaxNLocator(5))
     cases = len(front.problem.cases)
     where = "" if cases == 1 else f"; absolute axes: S0's values on the first of {cases} cases"
