@@ -86,7 +86,7 @@ from .vehicle import VEHICLE_RANGE
 
 __all__ = ["REFERENCE", "MAX_OBJECTIVES", "MAX_RUNS", "DISTINCT_TOL", "check_objectives",
            "objective_refusal", "problem_of", "estimate", "travel_constraints",
-           "ParetoFront", "ParetoFronts", "nondominated", "hypervolume", "pareto",
+           "ParetoFront", "ParetoFronts", "nondominated", "hypervolume", "pareto", "TEXT_ROWS",
            "evaluate_objectives", "EpsTask", "EpsRun", "run_eps"]
 
 #: Hypervolume reference point in every objective, in units of S0's value.
