@@ -62,26 +62,27 @@ Two checks that were pruning steps, but removed nothing, are tests now
 
 Size limit
 ----------
-Requests whose :func:`estimate_count` exceeds :data:`ESTIMATE_LIMIT` raise
-:class:`lti.budget.BudgetExceeded` unless ``force=True``.  Beyond :data:`MAX_STRUCTURES`
-a request is refused even with ``force=True`` (:class:`TooManyStructures`): its
-structures alone would take minutes and gigabytes.  Both are judged from a lower bound
-computed first (the count of fewer elements), in milliseconds, before anything is
-enumerated.
+With ``on_estimate``, :func:`enumerate_networks` reports the structure count
+(:func:`estimate_count`, against :data:`ESTIMATE_LIMIT`) before it enumerates; the caller
+may refuse there (the command line does beyond the limit, unless ``--force``).  Beyond
+:data:`MAX_STRUCTURES` a request is always refused (:class:`TooManyStructures`, a memory
+guard): its structures alone would take minutes and gigabytes.  Both are judged from a
+lower bound computed first (the count of fewer elements), in milliseconds, before
+anything is enumerated.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from functools import cache
 from types import MappingProxyType
 
 import numpy as np
 
-from .budget import Estimate, refuse
+from .budget import Estimate
 from .errors import InputError
 from .network import Element, Network, fold, parse_network
 
@@ -108,11 +109,12 @@ STEPS = (
     "dissipation",
 )
 
-#: Largest :func:`estimate_count` accepted without ``force=True``.  Enumeration costs about
+#: The limit of the estimate :func:`enumerate_networks` reports (the command line refuses
+#: beyond it without ``--force``).  Enumeration costs about
 #: 0.4 ms per structure: (2, 2, 2, 6) has 1 923 (under 1 s), (3, 3, 3, 7) 42 573 (about
 #: 20 s); the limit is about a minute.  One more element multiplies the count by 4-5.
 ESTIMATE_LIMIT = 100_000
-#: Largest structure count accepted even with ``force=True``: about 2.5 KB and 0.3 ms per
+#: Largest structure count ever enumerated (a memory guard): about 2.5 KB and 0.3 ms per
 #: structure, so 500 000 take some 1.2 GB and 2-3 minutes ((4, 4, 4, 8), 471 213, fits).
 MAX_STRUCTURES = 500_000
 
@@ -247,7 +249,7 @@ def _count_beyond(bound: tuple[int, int, int], max_elements: int,
 
 
 class TooManyStructures(InputError):
-    """A request of more than :data:`MAX_STRUCTURES` structures: refused even with force.
+    """A request of more than :data:`MAX_STRUCTURES` structures: always refused.
 
     Parameters
     ----------
@@ -262,14 +264,14 @@ class TooManyStructures(InputError):
     def __init__(self, request: str, count: int, basis: str):
         self.request, self.count, self.basis = request, count, basis
         super().__init__(f"{request} would generate {count} structures ({basis}); at most "
-                         f"MAX_STRUCTURES = {MAX_STRUCTURES}, even with force=True: lower a "
-                         "count")
+                         f"MAX_STRUCTURES = {MAX_STRUCTURES}, whatever the estimate's limit: "
+                         "lower a count")
 
 
 def _refuse_beyond_ceiling(bound: tuple[int, int, int], max_elements: int) -> None:
     """Raise :class:`TooManyStructures` if the request has more than
     :data:`MAX_STRUCTURES` structures (judged from the lower bound of
-    :func:`_count_beyond`), ``force`` or not."""
+    :func:`_count_beyond`), always."""
     count, n = _count_beyond(bound, max_elements, MAX_STRUCTURES)
     if count <= MAX_STRUCTURES:
         return
@@ -594,8 +596,9 @@ def _prune(steps: dict, dropped: dict, name: str, networks: list, keep) -> list:
 
 
 def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
-                       max_elements: int = 5, *, force: bool = False, trials: int = 3,
-                       seed: int = 0) -> Catalogue:
+                       max_elements: int = 5, *,
+                       on_estimate: Callable[[Estimate], object] | None = None,
+                       trials: int = 3, seed: int = 0) -> Catalogue:
     """Series-parallel strut networks with at most these element counts, pruned.
 
     Parameters
@@ -604,10 +607,12 @@ def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
         Largest number of elements of each kind (non-negative).
     max_elements : int
         Largest total number of elements (>= 1).
-    force : bool
-        Enumerate even if :func:`estimate_count` exceeds :data:`ESTIMATE_LIMIT` (which is
-        judged from the count of the structures of fewer elements, a lower bound, as soon
-        as that exceeds it).
+    on_estimate : callable, optional
+        Called with the structure count (an :class:`lti.budget.Estimate` against
+        :data:`ESTIMATE_LIMIT`, in ``"structures"``) before anything is enumerated; it may
+        raise to refuse (:func:`lti.app.policy.refuser`).  Beyond the limit the count is a
+        lower bound (that of fewer elements: counting every size of a huge request takes
+        minutes), as its ``basis`` says.
     trials : int
         Random value sets of step (b) (>= 1).
     seed : int
@@ -622,10 +627,8 @@ def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
     ------
     ValueError
         For a bad argument (the message names it, the rule and the value).
-    lti.budget.BudgetExceeded
-        If the count exceeds :data:`ESTIMATE_LIMIT` and ``force`` is false.
     TooManyStructures
-        If the count exceeds :data:`MAX_STRUCTURES`, whatever ``force``.
+        If the count exceeds :data:`MAX_STRUCTURES`.
 
     Examples
     --------
@@ -647,14 +650,13 @@ def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
     trials = _count_arg("trials", trials, 1)
     seed = _count_arg("seed", seed)
     _refuse_beyond_ceiling(bound, max_elements)
-    if not force:  # a lower bound first: counting every size of a huge request takes minutes
+    if on_estimate is not None:  # a lower bound first: counting a huge request takes minutes
         count, n = _count_beyond(bound, max_elements, ESTIMATE_LIMIT)
         basis = "counted exactly" if n == max_elements else \
             f"at least: those of at most {n} elements, counted exactly"
-        refuse(Estimate(f"springs={bound[0]}, dampers={bound[1]}, inerters={bound[2]}, "
-                        f"max_elements={max_elements}", count, ESTIMATE_LIMIT,
-                        unit="structures", basis=basis, verb="generate"),
-               force, "lower a count")
+        on_estimate(Estimate(f"springs={bound[0]}, dampers={bound[1]}, inerters={bound[2]}, "
+                             f"max_elements={max_elements}", count, ESTIMATE_LIMIT,
+                             unit="structures", basis=basis, verb="generate"))
     forms = [f for m in _multisets(bound, max_elements) for f in _all_forms(m)]
     steps: dict[str, int] = {"generated": len(forms)}
     dropped: dict[str, tuple] = {"generated": ()}

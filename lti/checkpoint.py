@@ -62,7 +62,7 @@ try:  # POSIX; elsewhere there is no lock
 except ImportError:  # pragma: no cover - Windows
     fcntl = None  # type: ignore[assignment]  # no module: no lock off POSIX
 
-__all__ = ["read", "header", "Appender", "write", "MAX_BYTES", "MAX_LINE"]
+__all__ = ["read", "header", "Appender", "write", "difference", "MAX_BYTES", "MAX_LINE"]
 
 #: Largest checkpoint read, bytes (a million rows of a few hundred bytes).
 MAX_BYTES = 2**30
@@ -154,18 +154,53 @@ def _reason(e: Exception) -> str:
     return str(e)[:120] or type(e).__name__
 
 
-def _difference(saved, settings) -> str:
-    """The first setting that differs, as ``key: X in the file, Y now``."""
+def difference(saved, settings) -> str:
+    """The first value that differs between two settings, down to the leaf, as ``path: X
+    in the file, Y now``.
+
+    Dictionaries are compared key by key (sorted), lists of one length item by item;
+    ``settings`` is taken through JSON first (as the file holds it).
+
+    Parameters
+    ----------
+    saved : object
+        The settings of a checkpoint's header.
+    settings : object
+        The settings of this run.
+
+    Returns
+    -------
+    str
+        E.g. ``"scenario.conditions[0].speed: 10.0 in the file, 20.0 now"``; ``"none"``
+        if they are equal.
+
+    Examples
+    --------
+    >>> from lti.checkpoint import difference
+    >>> difference({"pso": {"particles": 40}, "seed": 0}, {"pso": {"particles": 8}, "seed": 0})
+    'pso.particles: 40 in the file, 8 now'
+    """
     def short(x) -> str:
         text = repr(x)
         return text if len(text) <= 80 else text[:77] + "..."
 
-    if not isinstance(saved, dict) or not isinstance(settings, dict):
-        return f"{short(saved)} in the file, {short(settings)} now"
-    for k in sorted(set(saved) | set(settings)):
-        if saved.get(k) != settings.get(k):
-            return f"{k}: {short(saved.get(k))} in the file, {short(settings.get(k))} now"
-    return "none"
+    def first(a, b, path: str) -> str | None:
+        if isinstance(a, dict) and isinstance(b, dict):
+            for k in sorted(set(a) | set(b), key=str):
+                if a.get(k) != b.get(k):
+                    sub = f"{path}.{k}" if path else str(k)
+                    if k in a and k in b:
+                        return first(a[k], b[k], sub)
+                    return f"{sub}: {short(a.get(k))} in the file, {short(b.get(k))} now"
+        elif isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+            for i, (x, y) in enumerate(zip(a, b)):
+                if x != y:
+                    return first(x, y, f"{path}[{i}]")
+        elif a != b:
+            return f"{path + ': ' if path else ''}{short(a)} in the file, {short(b)} now"
+        return None
+
+    return first(saved, json.loads(json.dumps(settings)), "") or "none"
 
 
 def _torn_header(text: str, kind: str, version: int) -> bool:
@@ -219,7 +254,8 @@ def _head(path: Path, kind: str, version: int, content) -> tuple[dict | None, in
         raise InputError(f"{str(path)!r} is not a halfcar checkpoint of kind {kind!r}")
     if head.get("version") != version:
         raise InputError(f"checkpoint {str(path)!r} has version {head.get('version')!r}, "
-                         f"expected {version}")
+                         f"expected {version} (written by another halfcar version: resume "
+                         "it with that version, or give a new file)")
     return head.get("settings"), off + len(raw) + int(nl), not nl
 
 
@@ -399,7 +435,7 @@ class Appender:
             wanted = json.loads(json.dumps(settings))
             if parsed.end and parsed.settings != wanted:
                 raise InputError(f"checkpoint {str(self.path)!r} was written for other "
-                                 f"settings ({_difference(parsed.settings, wanted)}): use "
+                                 f"settings ({difference(parsed.settings, wanted)}): use "
                                  "another file or the same settings")
             self.rows = parsed.rows
             self.size = os.fstat(self.fd).st_size

@@ -1,20 +1,25 @@
-"""Catalogue search: tune every network of :mod:`lti.catalogue` by PSO, rank by J.
+"""The catalogue: tune every network of :mod:`lti.catalogue` by PSO, rank them by J.
+
+:func:`catalogue` is the verb (``halfcar catalogue``); it returns a
+:class:`CatalogueResult`, which renders itself (``to_dict()``: the command line's
+``--json``; ``str``: its text).
 
 Each network is one independent, deterministic work unit (:class:`Task` ->
 :func:`tune` -> :class:`Row`), so the search runs on any
 :class:`concurrent.futures.Executor`: by default a process pool on the local cores (one
 worker runs in-process), on a cluster e.g. ``dask.distributed.Client(address)
-.get_executor()``.  Results never depend on the executor, the worker count or the order
-in which units finish.
+.get_executor()``.  A task carries its scenario, objective and constraints as values
+(picklable).  Results never depend on the executor, the worker count or the order in
+which units finish.
 
 What one unit does
 ------------------
 * **Design problem**: the same :class:`lti.problem.DesignProblem` as ``halfcar
-  optimize`` (eq (24) normalised so that S0 scores 1, or any weighted objective; any
-  operating conditions and load cases; the constraints), so every row re-checks with
-  ``halfcar check``.  By default each strut's static stiffness must lie within 10-100 kN/m
-  (:data:`lti.problem.DEFAULT_CONSTRAINTS`): a design that cannot carry the car is never
-  ranked.
+  optimize`` (the :class:`lti.scenario.Scenario`, the :class:`lti.fitness.Objective`:
+  eq (24) normalised so that S0 scores 1 by default, and the constraints), so every row
+  re-checks with ``halfcar check``.  By default each strut's static stiffness must lie
+  within 10-100 kN/m (:data:`lti.problem.DEFAULT_CONSTRAINTS`): a design that cannot carry
+  the car is never ranked.
 * **Bounds**, generic per element kind (:data:`lti.problem.KIND_BOUNDS`, the paper's
   ranges): every spring 1-100 kN/m, every damper 500-5000 N s/m, every inerter 50-800 kg,
   front and rear independent.  ``kind_bounds`` overrides a kind for every network.
@@ -22,8 +27,8 @@ What one unit does
   <canonical expression>"``: stable across processes, machines and Python versions
   (unlike ``hash()``), and independent of which other networks are searched.
 * **Restarts that detect stuck runs**: ``restarts`` PSO runs (seeds ``seed, seed + 1,
-  ...``, as :func:`lti.swarm.optimize_layout`); the result is *confirmed* when a second
-  run lands within :data:`AGREE` (relative) of the best.  Otherwise more runs are made, up
+  ...``, as :func:`lti.swarm.tune`); the result is *confirmed* when a second run lands
+  within :data:`lti.swarm.AGREE` (relative) of the best.  Otherwise more runs are made, up
   to ``max_restarts``; the row keeps every run's J (``restarts``), their relative
   ``spread`` and ``confirmed``.
 
@@ -32,29 +37,33 @@ Checkpoints and failures
 No finished row is lost, whatever stops the run:
 
 * **Checkpoint.**  With ``checkpoint=path`` every finished row is appended to a JSON-lines
-  file as it arrives (first line: the settings; :mod:`lti.checkpoint`: fsynced, never
-  rewritten, a torn last line cut off, one run per file at a time); a later call with the
-  same path and the same settings reuses those rows and runs only the rest; different
-  settings are refused.
+  file as it arrives (first line: the settings, :func:`settings_of`; :mod:`lti.checkpoint`:
+  fsynced, never rewritten, a torn last line cut off, one run per file at a time); a later
+  call with the same path and the same settings reuses those rows and runs only the rest;
+  different settings are refused, naming the first value that differs.  A checkpoint of
+  an older format (version 3, whose header held the problem's keywords) is refused with
+  its version: rerun it with that halfcar, or start a new file.
 * **Failed units** (a worker lost, the executor shut down, a unit's own error): the others
   go on, the rows that finished are kept (in the checkpoint and on the exception) and
-  :class:`SearchIncomplete` is raised: rerun with the same checkpoint to resume.
+  :class:`CatalogueIncomplete` is raised: rerun with the same checkpoint to resume.
 * **A stalled run** (a stopped or unreachable worker): when no unit finishes for
   ``stall`` seconds (default :func:`lti.executor.stall_limit` of the estimated time of a
-  unit) the watchdog gives up on the units still out; :class:`SearchIncomplete` names
+  unit) the watchdog gives up on the units still out; :class:`CatalogueIncomplete` names
   them, with the finished rows kept as above.
 * **A checkpoint that cannot be written** (a full disk, a file-size limit): the run stops
-  at once (the file keeps every row written before), and :class:`SearchIncomplete` holds
-  every finished row, also the ones the file could not take (``unsaved``), and the error.
+  at once (the file keeps every row written before), and :class:`CatalogueIncomplete`
+  holds every finished row, also the ones the file could not take (``unsaved``), and the
+  error.
 * **An interrupt** (Ctrl-C; the command line turns SIGTERM into one too): the units in
   flight are dropped (a local pool's workers are killed at once) and
-  :class:`SearchInterrupted`, a ``KeyboardInterrupt``, carries the finished rows.
+  :class:`CatalogueInterrupted`, a ``KeyboardInterrupt``, carries the finished rows.
 
 Size and time
 -------------
 :func:`estimate` predicts the wall time from one swarm evaluation of a network of every
-size, timed on this machine now; :func:`search` refuses more than
-:data:`lti.budget.MAX_SECONDS` (the limit of every long run) unless ``force=True``.
+size, timed on this machine now; :func:`catalogue` reports it to ``on_estimate`` before
+any unit starts and never refuses for time (the command line does:
+:func:`lti.app.policy.refuser`).
 
 One set of admittances, several networks
 ----------------------------------------
@@ -68,8 +77,9 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import shlex
 import time
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import CancelledError, Executor
 from dataclasses import dataclass, field
 from functools import partial
@@ -80,24 +90,39 @@ import numpy as np
 from . import checkpoint as ckpt
 from . import swarm
 from ._validate import positive_int
-from .budget import MAX_SECONDS, Estimate, pool_seconds, refuse
-from .catalogue import canonical_key
+from .budget import MAX_SECONDS, Estimate, pool_seconds
+from .catalogue import Catalogue, canonical_key
 from .errors import InputError, InputTypeError, RunIncomplete
 from .executor import LocalPool, local_executor, pool_size, run_units, stall_limit, stop
+from .fitness import Objective, WeightsSpec, as_objective
 from .network import Network, parse_network
-from .presets import resolve_layout
-from .problem import KIND_BOUNDS, DesignProblem, Infeasible, kind_of, static_summary
+from .presets import LAYOUTS, resolve_layout
+from .problem import (
+    DEFAULT_CONSTRAINTS,
+    KIND_BOUNDS,
+    Constraint,
+    DesignProblem,
+    Infeasible,
+    kind_of,
+    static_summary,
+)
+from .rendering import Result, package_version
+from .road import DEFAULT_N1
+from .scenario import Scenario
 from .swarm import PSOOptions, derive_seed, seconds_per_design, swarm_seconds_per_design
+from .vehicle import VEHICLE_RANGE, HalfCar
 
-__all__ = ["Task", "Row", "SearchResult", "SearchIncomplete", "SearchInterrupted",
-           "KIND_BOUNDS", "network_seed",
-           "tune", "search", "estimate", "settings_of", "read_checkpoint", "check_checkpoint",
-           "write_checkpoint"]
+__all__ = ["Task", "Row", "CatalogueResult", "CatalogueIncomplete", "CatalogueInterrupted",
+           "KIND_BOUNDS", "PAPER_LAYOUTS", "network_seed", "check_command",
+           "tune", "catalogue", "estimate", "settings_of", "read_checkpoint",
+           "check_checkpoint", "write_checkpoint"]
 
 _CHECKPOINT_KIND = "halfcar-catalogue-checkpoint"
-#: Version 3: rows carry static quantities and the settings their constraints (2: the
-#: road's key ``grade``).
-_CHECKPOINT_VERSION = 3
+#: Version 4: the settings hold the scenario's and the objective's ``to_dict`` (3: the
+#: design problem's description; 2: the road's key ``grade``).
+_CHECKPOINT_VERSION = 4
+#: The paper's layouts, located in every ranking.
+PAPER_LAYOUTS = ("S0", "S1", "S2", "S3", "S3b")
 
 
 def network_seed(network: str | Network, base: int = 0) -> int:
@@ -121,7 +146,7 @@ def network_seed(network: str | Network, base: int = 0) -> int:
 
     Raises
     ------
-    ValueError
+    lti.errors.InputError
         If ``network`` is not a well-formed expression.
 
     Examples
@@ -153,10 +178,12 @@ class Task:
     ----------
     network : str
         The network's expression.
-    objective_kwargs : mapping
-        :class:`lti.problem.DesignProblem`'s keywords (``vehicle, road, speed`` or
-        ``conditions, loads``, ``weights, travel, aggregate, independent, point,
-        constraints``).
+    scenario : Scenario
+        Where and how the car is used.
+    objective : Objective
+        The objective J.
+    constraints : tuple of Constraint
+        The constraints (:data:`lti.problem.DEFAULT_CONSTRAINTS` by default).
     options : PSOOptions
         The swarm settings of every run.
     seed : int
@@ -171,12 +198,34 @@ class Task:
     """
 
     network: str
-    objective_kwargs: Mapping
+    scenario: Scenario
+    objective: Objective
+    constraints: tuple
     options: PSOOptions
     seed: int
     restarts: int = 3
     max_restarts: int = 6
     kind_bounds: Mapping | None = None
+
+    def __reduce__(self):
+        # an Objective's weights are a read-only mapping, which pickle cannot take: send
+        # them as a dict (a process pool or a cluster pickles every task)
+        obj = self.objective
+        weights = dict(obj.weights) if isinstance(obj.weights, Mapping) else obj.weights
+        return (_task, (self.network, self.scenario, weights, obj.travel, self.constraints,
+                        self.options, self.seed, self.restarts, self.max_restarts,
+                        self.kind_bounds))
+
+    def problem(self) -> DesignProblem:
+        """The design problem of this unit (bounds from :attr:`kind_bounds`)."""
+        net = parse_network(self.network)
+        return DesignProblem(net, self.scenario, objective=self.objective,
+                             constraints=self.constraints,
+                             bounds=_kind_overrides(net, self.kind_bounds))
+
+
+def _task(network, scenario, weights, travel, *rest) -> Task:
+    return Task(network, scenario, Objective(weights, travel), *rest)
 
 
 @dataclass(frozen=True)
@@ -279,7 +328,8 @@ class Row:
         KeyError
             If a required key is missing.
         TypeError, ValueError
-            If a value cannot be converted, or ``J`` is negative, NaN, or infinite (None)
+            If a value cannot be converted (:class:`lti.errors.InputError` for a bad
+            ``J``), or ``J`` is negative, NaN, or infinite (None)
             without the ``infeasible`` reason that explains it.
         """
         inf = math.inf
@@ -323,34 +373,35 @@ def tune(task: Task) -> Row:
         cannot meet the constraints).
     """
     t0 = time.perf_counter()
-    net = parse_network(task.network)
-    problem = DesignProblem(net, bounds=_kind_overrides(net, task.kind_bounds),
-                            **dict(task.objective_kwargs))
+    problem = task.problem()
+    net = problem.network
     try:
         best = swarm.tune(problem, options=task.options, seed=task.seed, progress=False,
-                    restarts=task.restarts, max_restarts=task.max_restarts, force=True)
+                          restarts=task.restarts, max_restarts=task.max_restarts)
     except Infeasible as e:  # no design of this network meets the constraints: ranked last
         return Row(network=net.expression, J=math.inf, front={}, rear={}, rms={},
                    restarts=(), seed=task.seed, confirmed=False, infeasible=str(e),
                    seconds=time.perf_counter() - t0)
-    ev = problem.evaluate(best.result.x[None])
-    return Row(network=net.expression, J=float(best.result.f), front=best.front.as_dict(),
-               rear=best.rear.as_dict(),
-               rms=dict(zip(problem.outputs, (float(x) for x in ev.values[0, 0]))),
+    x = best.result.x
+    ev = problem.evaluate(x[None])
+    design = problem.split(x)
+    return Row(network=net.expression, J=float(best.result.f), front=design.front.as_dict(),
+               rear=design.rear.as_dict(),
+               rms=dict(zip(problem.outputs, (float(v) for v in ev.values[0, 0]))),
                restarts=tuple(float(j) for j in best.restarts), seed=task.seed,
                confirmed=best.confirmed, at_bounds=tuple(best.at_bounds),
-               static=static_summary(problem, best.result.x), active=tuple(best.active),
+               static=static_summary(problem, x), active=tuple(best.active),
                seconds=time.perf_counter() - t0)
 
 
-class SearchIncomplete(RunIncomplete):
+class CatalogueIncomplete(RunIncomplete):
     """Some work units did not finish, or the checkpoint could not be written.
 
     Parameters
     ----------
     message : str
         The one-line message.
-    result : SearchResult
+    result : CatalogueResult
         Every row that finished.
     unsaved : int, default 0
         Finished rows that are not in the checkpoint.
@@ -359,7 +410,7 @@ class SearchIncomplete(RunIncomplete):
 
     Attributes
     ----------
-    result : SearchResult
+    result : CatalogueResult
         Every row that finished (also in the checkpoint, if one was given, but for the
         ``unsaved`` ones); ``result.failed`` says what did not finish and why.
     unsaved : int
@@ -368,7 +419,7 @@ class SearchIncomplete(RunIncomplete):
         Why the checkpoint could not be written.
     """
 
-    def __init__(self, message: str, result: SearchResult, unsaved: int = 0,
+    def __init__(self, message: str, result: CatalogueResult, unsaved: int = 0,
                  checkpoint_error: OSError | None = None):
         super().__init__(message)
         self.result = result
@@ -376,14 +427,14 @@ class SearchIncomplete(RunIncomplete):
         self.checkpoint_error = checkpoint_error
 
 
-class SearchInterrupted(KeyboardInterrupt):
-    """The search was interrupted; the rows that finished before are kept on it.
+class CatalogueInterrupted(KeyboardInterrupt):
+    """The catalogue was interrupted; the rows that finished before are kept on it.
 
     Parameters
     ----------
     message : str
         The one-line message.
-    result : SearchResult
+    result : CatalogueResult
         The rows that finished before the interrupt (also in the checkpoint, if one was
         given).
     interrupt : KeyboardInterrupt
@@ -391,21 +442,25 @@ class SearchInterrupted(KeyboardInterrupt):
 
     Attributes
     ----------
-    result : SearchResult
+    result : CatalogueResult
         As given.
     interrupt : KeyboardInterrupt
         As given.
     """
 
-    def __init__(self, message: str, result: SearchResult, interrupt: KeyboardInterrupt):
+    def __init__(self, message: str, result: CatalogueResult, interrupt: KeyboardInterrupt):
         super().__init__(message)
         self.result = result
         self.interrupt = interrupt
 
 
 @dataclass(frozen=True)
-class SearchResult:
-    """Outcome of :func:`search`.
+class CatalogueResult(Result):
+    """Outcome of :func:`catalogue`: the ranked rows, and how they render.
+
+    ``to_dict()`` is what ``halfcar catalogue --json`` prints, ``str()`` its text (the
+    ranking's first :attr:`top` rows, where the paper's layouts rank and the ``halfcar
+    check`` line that re-checks the best).
 
     Attributes
     ----------
@@ -418,9 +473,30 @@ class SearchResult:
     resumed : int
         Rows taken from the checkpoint.
     seconds : float
-        Wall time of this call.
+        Wall time of this call, s.
     workers : int
         Workers used for the estimate (the pool's size).
+    scenario : Scenario
+        Where the networks were tuned.
+    objective : Objective
+        Their objective.
+    constraints : tuple of Constraint
+        Their constraints.
+    total : int
+        Networks asked for.
+    counts : mapping, optional
+        The pruning counts of the :class:`lti.catalogue.Catalogue` searched (step ->
+        networks left), None for a plain list of networks.
+    request : tuple, optional
+        That catalogue's ``(springs, dampers, inerters, max_elements)``.
+    top : int, default 20
+        Rows of the text (None: every row).
+    check_options : tuple of str, optional
+        The ``halfcar check`` options of the re-check line of the text (default: those of
+        the scenario and the objective that a command line states: road grade and speed,
+        ``--n1``, ``--independent``, ``--objective``, ``--travel``, ``--point``).
+    vehicle_lines : tuple of str, optional
+        The text's lines about the car (default: each load case's car against Table 2's).
     """
 
     rows: tuple
@@ -429,6 +505,15 @@ class SearchResult:
     resumed: int = 0
     seconds: float = 0.0
     workers: int = 1
+    scenario: Scenario = field(default_factory=Scenario)
+    objective: Objective = field(default_factory=Objective)
+    constraints: tuple = DEFAULT_CONSTRAINTS
+    total: int = 0
+    counts: Mapping | None = None
+    request: tuple | None = None
+    top: int | None = field(default=20, compare=False)
+    check_options: tuple | None = field(default=None, compare=False)
+    vehicle_lines: tuple | None = field(default=None, compare=False)
 
     @property
     def ranking(self) -> tuple[str, ...]:
@@ -475,24 +560,201 @@ class SearchResult:
         same = [r for r in self.rows if canonical_key(r.network) == key]
         return same[0] if same else None
 
+    # -- rendering -----------------------------------------------------------------------
+    def inputs(self) -> dict:
+        """The ``inputs`` echo of :meth:`to_dict`: the car, the road (one case without
+        events) or the whole ``problem`` (a profile, several loads or events), the
+        objective, the catalogue's request and counts and the swarm's settings."""
+        s, obj = self.scenario, self.objective
+        out: dict = {"command": "catalogue", "version": package_version(),
+                     "vehicle": s.vehicle.as_dict()}
+        profile = not s.single or bool(s.events)
+        if not profile:
+            out.update(road=s.conditions[0].road.as_dict(), speed=s.conditions[0].speed)
+        out["independent"] = s.independent
+        if profile:
+            out["problem"] = DesignProblem("k | c", s, objective=obj,
+                                           constraints=self.constraints).describe()
+        out.update(weights=obj.mapping(s.point), travel=obj.travel, point=s.point)
+        if self.request is not None:
+            out.update(zip(("springs", "dampers", "inerters", "max_elements"), self.request))
+        pso = self.settings["pso"]
+        out.update(particles=pso["particles"], iterations=pso["iterations"],
+                   restarts=self.settings["restarts"], seed=self.settings["seed"])
+        if self.counts is not None:
+            out["counts"] = dict(self.counts)
+        return out
+
+    def to_dict(self) -> dict:
+        """``{"inputs", "networks", "rows"}``: what ``halfcar catalogue --json`` prints.
+
+        Returns
+        -------
+        dict
+            ``rows`` best first, each with ``network, J, front, rear, rms, restarts,
+            confirmed, at_bounds, seed, static_stiffness`` (N/m), ``sag`` (m),
+            ``ride_frequency`` (Hz) per axle (None for an infeasible network),
+            ``active_constraints`` and ``infeasible`` (None, or why no design met the
+            constraints).
+        """
+        return {"inputs": self.inputs(), "networks": self.total or len(self.rows),
+                "rows": [_row_dict(r) for r in self.rows]}
+
+    def check_command(self, row: Row | None = None) -> str:
+        """The ``halfcar check`` line that re-checks a row (default: the best), with
+        :attr:`check_options` (:func:`check_command`)."""
+        row = self.rows[0] if row is None else row
+        opts = _check_options(self.scenario, self.objective) if self.check_options is None \
+            else self.check_options
+        return check_command(row, opts)
+
+    def __str__(self) -> str:
+        limits = "" if self.request is None else " ({})".format(" ".join(
+            f"--{k} {v}" for k, v in zip(("springs", "dampers", "inerters", "max-elements"),
+                                         self.request)))
+        lines = [f"catalogue: {self.total or len(self.rows)} networks{limits}, "
+                 f"{_where(self.scenario)}, {self.seconds:.1f} s on {self.workers} worker(s)"
+                 + (f", {self.resumed} resumed" if self.resumed else "")]
+        lines += self.vehicle_lines if self.vehicle_lines is not None else \
+            _vehicle_lines(self.scenario)
+        if self.counts is not None:
+            lines.append("pruning: " + ", ".join(f"{k} {v}" for k, v in self.counts.items()))
+        lines.append(f"{'rank':>4}  {'J':>8}  {'spread':>8}  network")
+        shown = self.rows if self.top is None else self.rows[:self.top]
+        lines += [f"{i:>4}  {r.J:>8.4f}  {r.spread:>8.1e}  {r.network}"
+                  + ("" if r.confirmed else "  (restarts disagree)")
+                  for i, r in enumerate(shown, start=1)]
+        where = [f"{name} #{rank} (J = {self.rows[rank - 1].J:.4f})" for name in PAPER_LAYOUTS
+                 if (rank := self.rank(LAYOUTS[name].network)) is not None]
+        if where:
+            lines.append("paper's layouts: " + ", ".join(where))
+        if self.rows:
+            lines.append(f"re-check the best (J = {self.rows[0].J:.4f}): "
+                         + self.check_command())
+        return "\n".join(lines)
+
+
+def _row_dict(r: Row) -> dict:
+    """One row of :meth:`CatalogueResult.to_dict` (the ride frequency in Hz)."""
+    st = r.static
+    static = {"static_stiffness": st["static_stiffness"], "sag": st["sag"],
+              "ride_frequency": {ax: w / (2 * math.pi) for ax, w in st["ride_omega"].items()}
+              } if st else dict.fromkeys(("static_stiffness", "sag", "ride_frequency"))
+    return {"network": r.network, "J": r.J, "front": r.front, "rear": r.rear, "rms": r.rms,
+            "restarts": list(r.restarts), "confirmed": r.confirmed,
+            "at_bounds": list(r.at_bounds), "seed": r.seed, **static,
+            "active_constraints": list(r.active), "infeasible": r.infeasible or None}
+
+
+def _where(s: Scenario) -> str:
+    """Where the designs are judged, in a few words."""
+    c = s.conditions
+    text = (f"road {c[0].road.name or c[0].road.gq0} at {c[0].speed:g} m/s" if len(c) == 1
+            else f"{len(c)} conditions")
+    if len(s.loads) > 1:
+        text += f" x {len(s.loads)} loads ({s.aggregate} of J)"
+    if s.events:
+        text += f", {len(s.events)} road event(s)"
+    return text
+
+
+def _describe_vehicle(vehicle: HalfCar, name: str = "") -> str:
+    """Which car, and the values that differ from Table 2 (as the command line says it)."""
+    changed = vehicle.changes()
+    where = f"{name}: " if name else ""
+    given = vehicle.given_keys or frozenset()
+    every = given >= set(vehicle.as_dict())
+    if not changed:
+        kt = vehicle.front_tire_stiffness
+        if every:
+            return f"{where}every key given, each equal to Table 2's (tyres {kt / 1e3:g} kN/m)"
+        tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
+                 else ", our choice: Table 2 gives none")
+        return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
+    parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
+    rest = ("" if len(changed) == len(vehicle.as_dict()) else
+            " (every other key given, each equal to Table 2's)" if every else
+            " (the rest as Table 2)")
+    return f"{where}" + ", ".join(parts) + rest
+
+
+def _vehicle_lines(s: Scenario) -> list[str]:
+    if len(s.loads) == 1:
+        return [f"vehicle {_describe_vehicle(s.vehicle, s.loads[0].name)}"]
+    return [f"load {i + 1}: {_describe_vehicle(ld.vehicle, ld.name)}"
+            for i, ld in enumerate(s.loads)]
+
+
+def _check_options(s: Scenario, obj: Objective) -> tuple[str, ...]:
+    """The ``halfcar check`` options of a single-condition scenario and an objective."""
+    out: list[str] = []
+    if s.single and s.conditions[0].road.name:
+        c = s.conditions[0]
+        out += ["--road", c.road.name, "--speed", repr(c.speed)]
+        if c.road.n1 != DEFAULT_N1:
+            out += ["--n1", repr(c.road.n1)]
+    if s.independent:
+        out.append("--independent")
+    if obj.mapping(s.point) != Objective().mapping():
+        out += ["--objective", obj.weights if isinstance(obj.weights, str) else
+                ",".join(f"{k}={v!r}" for k, v in obj.mapping(s.point).items())]
+    if obj.travel != "off":
+        out += ["--travel", obj.travel]
+    if s.point is not None:
+        out += ["--point", repr(s.point)]
+    return tuple(out)
+
+
+def check_command(row: Row, options: Sequence[str] = ()) -> str:
+    """The ``halfcar check`` command line of a row's network and values (full precision)
+    with the given option tokens, shell-quoted.
+
+    Parameters
+    ----------
+    row : Row
+        A catalogue row.
+    options : sequence of str
+        Further tokens, e.g. ``("--road", "B", "--speed", "20.0")``.
+
+    Returns
+    -------
+    str
+    """
+    def values(v):
+        return ",".join(f"{k}={x!r}" for k, x in v.items())
+
+    argv = ["halfcar", "check", "--layout", row.network, "--front", values(row.front),
+            "--rear", values(row.rear), *options]
+    return " ".join(shlex.quote(a) for a in argv)
+
 
 def _rank(rows: Iterable[Row]) -> tuple:
     return tuple(sorted(rows, key=lambda r: (not math.isfinite(r.J), r.J, r.network)))
 
 
-def settings_of(objective_kwargs: Mapping, options: PSOOptions, seed: int, restarts: int,
-                max_restarts: int, kind_bounds: Mapping | None = None) -> dict:
-    """Return a JSON-able description of everything that decides a row (checkpoint header).
+def _constraints(constraints: Sequence[Constraint] | None) -> tuple:
+    if constraints is None:
+        return DEFAULT_CONSTRAINTS
+    if isinstance(constraints, Constraint | str) or not isinstance(constraints, Iterable):
+        raise InputTypeError(f"constraints must be a sequence of Constraint, got "
+                             f"{type(constraints).__name__}")
+    return tuple(constraints)
 
-    That is the design problem's (:meth:`lti.problem.DesignProblem.describe`: conditions,
-    loads, objective, constraints) and the search's settings.
+
+def settings_of(scenario: Scenario | None = None, objective: Objective | WeightsSpec | None = None,
+                constraints: Sequence[Constraint] | None = None, *,
+                options: PSOOptions = PSOOptions(), seed: int = 0, restarts: int = 3,
+                max_restarts: int = 6, kind_bounds: Mapping | None = None) -> dict:
+    """Return a JSON-able description of everything that decides a row (checkpoint header).
 
     Parameters
     ----------
-    objective_kwargs : mapping
-        :class:`lti.problem.DesignProblem`'s keywords (``vehicle, road, speed`` or
-        ``conditions, loads``, ``weights, travel, aggregate, independent, point,
-        constraints``).
+    scenario : Scenario, optional
+        Default ``Scenario()``.
+    objective : Objective, weights or str, optional
+        Default eq (24).
+    constraints : sequence of Constraint, optional
+        Default :data:`lti.problem.DEFAULT_CONSTRAINTS`.
     options : PSOOptions
         The swarm settings of every run.
     seed : int
@@ -505,17 +767,18 @@ def settings_of(objective_kwargs: Mapping, options: PSOOptions, seed: int, resta
     Returns
     -------
     dict
-        The problem's description plus ``pso``, ``seed``, ``restarts``,
-        ``max_restarts`` and ``kind_bounds``.
-
-    Raises
-    ------
-    TypeError, ValueError
-        For a bad keyword of the design problem.
+        ``scenario`` (:meth:`lti.scenario.Scenario.to_dict`), ``objective``
+        (:meth:`lti.fitness.Objective.to_dict`), ``constraints`` (as text, those applied
+        as bounds first), ``pso``, ``seed``, ``restarts``, ``max_restarts`` and
+        ``kind_bounds``.
     """
-    problem = DesignProblem("k | c", **dict(objective_kwargs or {}))
+    scen = Scenario() if scenario is None else scenario
+    obj = as_objective(objective)
+    problem = DesignProblem("k | c", scen, objective=obj, constraints=_constraints(constraints))
     return {
-        **problem.describe(),
+        "scenario": scen.to_dict(),
+        "objective": obj.to_dict(scen.point),
+        "constraints": [str(c) for c in (*problem.as_bounds, *problem.constraints)],
         "pso": dataclasses.asdict(options),
         "seed": int(seed),
         "restarts": int(restarts),
@@ -525,11 +788,13 @@ def settings_of(objective_kwargs: Mapping, options: PSOOptions, seed: int, resta
     }
 
 
-def estimate(networks: Iterable[str | Network], *, objective_kwargs: Mapping | None = None,
+def estimate(networks: Iterable[str | Network], scenario: Scenario | None = None, *,
+             objective: Objective | WeightsSpec | None = None,
+             constraints: Sequence[Constraint] | None = None,
              options: PSOOptions = PSOOptions(), restarts: int = 3,
              kind_bounds: Mapping | None = None, workers: int = 1,
              local: bool = True) -> Estimate:
-    """Estimate the wall time of :func:`search`, measured on the spot.
+    """Estimate the wall time of :func:`catalogue`, measured on the spot.
 
     One swarm evaluation is timed for one network of every size (elements per strut and
     number of states, which decide the cost) on this machine now; each network's runs
@@ -542,9 +807,9 @@ def estimate(networks: Iterable[str | Network], *, objective_kwargs: Mapping | N
     Parameters
     ----------
     networks : iterable of str or Network
-        The networks to search (preset names or expressions).
-    objective_kwargs : mapping, optional
-        :class:`lti.problem.DesignProblem`'s keywords (as :func:`search` takes them).
+        The networks (preset names or expressions).
+    scenario, objective, constraints
+        As :func:`catalogue` takes them.
     options : PSOOptions, default ``PSOOptions()``
         The swarm settings of every run.
     restarts : int, default 3
@@ -563,7 +828,6 @@ def estimate(networks: Iterable[str | Network], *, objective_kwargs: Mapping | N
         The estimated wall time, s, against :data:`lti.budget.MAX_SECONDS`.
     """
     nets = [resolve_layout(n).network for n in networks]
-    kw = dict(objective_kwargs or {})
     groups: dict[tuple, list[Network]] = {}
     for n in nets:
         groups.setdefault((len(n.names), n.realize(np.ones((1, len(n.names)))).order),
@@ -572,7 +836,9 @@ def estimate(networks: Iterable[str | Network], *, objective_kwargs: Mapping | N
     units = []
     for members in groups.values():
         net = members[0]
-        problem = DesignProblem(net, bounds=_kind_overrides(net, kind_bounds), **kw)
+        problem = DesignProblem(net, scenario, objective=objective,
+                                constraints=_constraints(constraints),
+                                bounds=_kind_overrides(net, kind_bounds))
         per = swarm_seconds_per_design(partial(seconds_per_design, problem), options.particles)
         units += [per * calls] * len(members)
     return Estimate(f"{len(nets)} networks", pool_seconds(units, workers, local), MAX_SECONDS,
@@ -580,24 +846,32 @@ def estimate(networks: Iterable[str | Network], *, objective_kwargs: Mapping | N
                           "this machine now", workers=workers)
 
 
-def search(networks: Iterable[str | Network], *, objective_kwargs: Mapping | None = None,
-           options: PSOOptions = PSOOptions(), seed: int = 0, restarts: int = 3,
-           max_restarts: int = 6, kind_bounds: Mapping | None = None,
-           executor: Executor | None = None, workers: int | None = None,
-           checkpoint: str | Path | None = None, force: bool = False,
-           progress: Callable[[int, int, Row], None] | None = None,
-           on_estimate: Callable[[Estimate], None] | None = None,
-           stall: float | None = None) -> SearchResult:
+def catalogue(networks: Iterable[str | Network], scenario: Scenario | None = None, *,
+              objective: Objective | WeightsSpec | None = None,
+              constraints: Sequence[Constraint] | None = None,
+              options: PSOOptions = PSOOptions(), seed: int = 0, restarts: int = 3,
+              max_restarts: int = 6, kind_bounds: Mapping | None = None,
+              executor: Executor | None = None, workers: int | None = None,
+              checkpoint: str | Path | None = None,
+              progress: Callable[[int, int, Row], None] | None = None,
+              on_estimate: Callable[[Estimate], object] | None = None,
+              stall: float | None = None) -> CatalogueResult:
     """Tune every network by PSO and rank them by J.
 
     Parameters
     ----------
     networks : iterable of str or Network
-        E.g. ``lti.catalogue.enumerate_networks()``; each structure once (a repeat, up to
-        order and names, is an error).
-    objective_kwargs : mapping, optional
-        :class:`lti.problem.DesignProblem`'s ``vehicle, road, speed`` (or ``conditions``,
-        ``loads``), ``weights, travel, aggregate, independent, point, constraints``.
+        E.g. ``lti.catalogue.enumerate_networks()`` (a :class:`lti.catalogue.Catalogue`:
+        its request and pruning counts are echoed by the result); each structure once (a
+        repeat, up to order and names, is an error).
+    scenario : Scenario, optional
+        Where and how the car is used (default ``Scenario()``: road A at 10 m/s, Table 2
+        car).
+    objective : Objective, weights or str, optional
+        Default eq (24) (:class:`lti.fitness.Objective`).
+    constraints : sequence of Constraint, optional
+        Default :data:`lti.problem.DEFAULT_CONSTRAINTS` (static stiffness 10-100 kN/m per
+        strut); ``()`` for none.
     options : PSOOptions
         Of every PSO run.
     seed : int
@@ -615,13 +889,12 @@ def search(networks: Iterable[str | Network], *, objective_kwargs: Mapping | Non
         Pool size; with an ``executor``, only used for the time estimate.
     checkpoint : path, optional
         JSON-lines file of finished rows (created, or resumed if it matches).
-    force : bool
-        Start even if the :func:`estimate` exceeds :data:`lti.budget.MAX_SECONDS`.
     progress : callable, optional
         ``progress(done, total, row)`` after each finished row (in the caller's process).
     on_estimate : callable, optional
-        Called with the estimate of the networks still to do, before any work starts
-        (also when it is refused).
+        Called with the :func:`estimate` of the networks still to do, before any work
+        starts (it may raise to refuse the run, as the command line's
+        :func:`lti.app.policy.refuser` does).
     stall : float, optional
         Watchdog: give up on the units still out once none has finished for this long, s
         (default :func:`lti.executor.stall_limit` of the estimated mean time of one unit;
@@ -629,21 +902,29 @@ def search(networks: Iterable[str | Network], *, objective_kwargs: Mapping | Non
 
     Returns
     -------
-    SearchResult
+    CatalogueResult
 
     Raises
     ------
-    ValueError
+    lti.errors.InputError, lti.errors.InputTypeError
         Bad arguments or a checkpoint of other settings.
-    lti.budget.BudgetExceeded
-        The estimate is beyond the limit and not ``force``.
-    SearchIncomplete
+    CatalogueIncomplete
         Some units failed or stalled, or the checkpoint could not be written; the finished
         rows are kept on it (and in the checkpoint, but for its ``unsaved`` ones).
-    SearchInterrupted
+    CatalogueInterrupted
         A ``KeyboardInterrupt`` during the run; the finished rows are kept on it.
+
+    Examples
+    --------
+    >>> from lti.search import catalogue
+    >>> from lti.swarm import PSOOptions
+    >>> res = catalogue(["k | c", "k | (b - c)"], options=PSOOptions(particles=6, iterations=3),
+    ...                 workers=1)
+    >>> res.ranking
+    ('k | (b - c)', 'k | c')
     """
     t0 = time.perf_counter()
+    networks = list(networks) if not isinstance(networks, Catalogue) else networks
     nets = [resolve_layout(n).network for n in networks]
     exprs = [n.expression for n in nets]
     keys = [canonical_key(n) for n in nets]
@@ -658,31 +939,31 @@ def search(networks: Iterable[str | Network], *, objective_kwargs: Mapping | Non
         raise InputTypeError(f"seed must be a non-negative integer, got {seed!r}")
     if seed < 0:
         raise InputError(f"seed must be a non-negative integer, got {seed!r}")
-    kw = dict(objective_kwargs or {})
+    scenario = Scenario() if scenario is None else scenario
+    objective = as_objective(objective)
+    constraints = _constraints(constraints)
     for n in nets:
         _kind_overrides(n, kind_bounds)  # validates the keys
-    if nets:
-        DesignProblem(nets[0], **kw)  # validates the problem here, not on every worker
+    # validates the problem here, not on every worker
+    settings = settings_of(scenario, objective, constraints, options=options, seed=seed,
+                           restarts=restarts, max_restarts=max_restarts,
+                           kind_bounds=kind_bounds)
     stall = None if stall is None else _positive_seconds("stall", stall)
     pool = pool_size(executor, workers)
-    settings = settings_of(kw, options, seed, restarts, max_restarts, kind_bounds)
     saved, rows = (None, []) if checkpoint is None else read_checkpoint(checkpoint)
     if saved is not None and saved != json.loads(json.dumps(settings)):
         raise InputError(f"checkpoint {str(checkpoint)!r} was written for other settings "
-                         f"({_first_difference(saved, settings)}): use another file "
+                         f"({ckpt.difference(saved, settings)}): use another file "
                          "or the same settings")
     done = {r.network: r for r in rows if r.network in set(exprs)}
-    resumed = len(done)
     todo = [e for e in exprs if e not in done]
-    est = estimate(todo, objective_kwargs=kw, options=options, restarts=restarts,
-                   kind_bounds=kind_bounds, workers=pool,
+    est = estimate(todo, scenario, objective=objective, constraints=constraints,
+                   options=options, restarts=restarts, kind_bounds=kind_bounds, workers=pool,
                    local=executor is None or isinstance(executor, LocalPool))
     if on_estimate is not None:
         on_estimate(est)
-    refuse(est, force, "search fewer networks, add workers, or lower the particles, "
-           "iterations or restarts")
-    tasks = [Task(e, kw, options, network_seed(e, seed), restarts, max_restarts,
-                  kind_bounds) for e in todo]
+    tasks = [Task(e, scenario, objective, constraints, options, network_seed(e, seed),
+                  restarts, max_restarts, kind_bounds) for e in todo]
     if stall is None:
         stall = stall_limit(est.value * est.workers / max(1, len(todo)))
     run = _Run(done, len(exprs), progress)
@@ -690,6 +971,17 @@ def search(networks: Iterable[str | Network], *, objective_kwargs: Mapping | Non
     ck = None if checkpoint is None else ckpt.Appender(checkpoint, _CHECKPOINT_KIND,
                                                        _CHECKPOINT_VERSION, settings,
                                                        Row.from_json)
+    is_cat = isinstance(networks, Catalogue)
+
+    def result(failed: dict) -> CatalogueResult:
+        return CatalogueResult(
+            rows=_rank(done[e] for e in exprs if e in done), settings=settings,
+            failed=dict(failed), resumed=len(exprs) - len(todo),
+            seconds=time.perf_counter() - t0, workers=pool, scenario=scenario,
+            objective=objective, constraints=constraints, total=len(exprs),
+            counts=dict(networks.counts) if is_cat else None,
+            request=tuple(networks.request) if is_cat else None)
+
     ex = local_executor(pool) if own else executor
     finished = False
     try:
@@ -697,25 +989,26 @@ def search(networks: Iterable[str | Network], *, objective_kwargs: Mapping | Non
                     ck)
         finished = run.error is None
     except KeyboardInterrupt as e:
-        result = _result(done, exprs, settings, {}, resumed, t0, pool)
-        raise SearchInterrupted(_interrupted_message(result, len(exprs), checkpoint),
-                                result, e) from None
+        partial_result = result({})
+        raise CatalogueInterrupted(_interrupted_message(partial_result, len(exprs),
+                                                        checkpoint), partial_result, e) \
+            from None
     finally:
         if ck is not None:
             ck.close()
         if own and ex is not None:
             stop(ex, now=not finished)
-    result = _result(done, exprs, settings, run.failed, resumed, t0, pool)
+    res = result(run.failed)
     if run.error is not None:
-        raise SearchIncomplete(_unsaved_message(run, result, len(exprs)), result,
-                               run.unsaved, run.error)
+        raise CatalogueIncomplete(_unsaved_message(run, res, len(exprs)), res, run.unsaved,
+                                  run.error)
     if run.failed:
-        raise SearchIncomplete(_failed_message(result, len(exprs), checkpoint), result)
-    return result
+        raise CatalogueIncomplete(_failed_message(res, len(exprs), checkpoint), res)
+    return res
 
 
 class _Run:
-    """Collects the finished rows of a search, appending each to the checkpoint."""
+    """Collects the finished rows of a catalogue, appending each to the checkpoint."""
 
     def __init__(self, done: dict, total: int, progress):
         self.done, self.total, self.progress = done, total, progress
@@ -747,12 +1040,6 @@ def _why(error: BaseException) -> str:
     return f"{type(error).__name__}: {text}" if text else type(error).__name__
 
 
-def _result(done, exprs, settings, failed, resumed, t0, pool) -> SearchResult:
-    return SearchResult(rows=_rank(done[e] for e in exprs if e in done), settings=settings,
-                        failed=dict(failed), resumed=resumed,
-                        seconds=time.perf_counter() - t0, workers=pool)
-
-
 def _positive_seconds(name: str, value) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float | np.number):
         raise InputTypeError(f"{name} must be a positive number of seconds, got {value!r}")
@@ -761,7 +1048,7 @@ def _positive_seconds(name: str, value) -> float:
     return float(value)
 
 
-def _failed_message(result: SearchResult, total: int, checkpoint) -> str:
+def _failed_message(result: CatalogueResult, total: int, checkpoint) -> str:
     names = list(result.failed)
     shown = ", ".join(repr(n) for n in names[:3]) + (", ..." if len(names) > 3 else "")
     why = next(iter(result.failed.values()))
@@ -771,7 +1058,7 @@ def _failed_message(result: SearchResult, total: int, checkpoint) -> str:
             f"{len(result.rows)} finished{where}")
 
 
-def _unsaved_message(run: _Run, result: SearchResult, total: int) -> str:
+def _unsaved_message(run: _Run, result: CatalogueResult, total: int) -> str:
     e = run.error
     assert e is not None  # called only after a failed checkpoint write
     return (f"checkpoint {str(e.filename)!r} could not be written ({e.strerror}): stopped "
@@ -779,7 +1066,7 @@ def _unsaved_message(run: _Run, result: SearchResult, total: int) -> str:
             f"{len(result.rows) - run.unsaved} of them in the file")
 
 
-def _interrupted_message(result: SearchResult, total: int, checkpoint) -> str:
+def _interrupted_message(result: CatalogueResult, total: int, checkpoint) -> str:
     where = f"; they are in {str(checkpoint)!r}: run again with it to resume" \
         if checkpoint is not None and result.rows else ""
     return f"interrupted with {len(result.rows)} of {total} networks finished{where}"
@@ -805,8 +1092,9 @@ def read_checkpoint(path: str | Path) -> tuple[dict | None, list[Row]]:
 
     Raises
     ------
-    ValueError
-        For a file that is not such a checkpoint or has a malformed line before the last.
+    lti.errors.InputError
+        For a file that is not such a checkpoint (also one of an older version) or has a
+        malformed line before the last.
     """
     return ckpt.read(path, _CHECKPOINT_KIND, _CHECKPOINT_VERSION, Row.from_json)
 
@@ -829,22 +1117,23 @@ def check_checkpoint(path: str | Path) -> dict | None:
 
     Raises
     ------
-    ValueError
+    lti.errors.InputError
         For a file that is not a catalogue checkpoint (as :func:`read_checkpoint`).
     """
     return ckpt.header(path, _CHECKPOINT_KIND, _CHECKPOINT_VERSION)
 
 
-def write_checkpoint(path: str | Path, result: SearchResult, replace: bool = True) -> None:
-    """Write a result's rows as a checkpoint file, atomically, for :func:`search` to resume.
+def write_checkpoint(path: str | Path, result: CatalogueResult, replace: bool = True) -> None:
+    """Write a result's rows as a checkpoint file, atomically, for :func:`catalogue` to
+    resume.
 
-    E.g. the rows kept by :class:`SearchIncomplete`.
+    E.g. the rows kept by :class:`CatalogueIncomplete`.
 
     Parameters
     ----------
     path : str or Path
         The checkpoint file.
-    result : SearchResult
+    result : CatalogueResult
         The rows and their settings.
     replace : bool, default True
         Whether an existing file may be replaced.
@@ -858,11 +1147,3 @@ def write_checkpoint(path: str | Path, result: SearchResult, replace: bool = Tru
     """
     ckpt.write(path, _CHECKPOINT_KIND, _CHECKPOINT_VERSION, result.settings,
                [r.to_json() for r in result.rows], replace)
-
-
-def _first_difference(a: dict, b: dict) -> str:
-    b = json.loads(json.dumps(b))
-    for k in sorted(set(a) | set(b)):
-        if a.get(k) != b.get(k):
-            return f"{k}: {a.get(k)!r} in the file, {b.get(k)!r} now"
-    return "none"

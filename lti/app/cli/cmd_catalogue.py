@@ -16,7 +16,7 @@ No finished row is lost
   ``--resume`` that file.  A checkpoint that cannot be written (a full disk) stops the run
   and keeps all of its rows the same way.  No run ever replaces another run's file.
 * ``--stall-timeout`` is the watchdog of a stopped or unreachable worker
-  (:func:`lti.search.search`'s ``stall``): the error line names the networks still out.
+  (:func:`lti.search.catalogue`'s ``stall``): the error line names the networks still out.
 * The ranking is printed before ``--out`` is written, so a failing ``--out`` (a full
   disk) loses neither.
 
@@ -33,19 +33,18 @@ before any work; ``--workers`` outside
 
 from __future__ import annotations
 
-import math
 import os
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
+from lti.app.policy import refuser
 from lti.errors import InputError, RunIncomplete
-from lti.fitness import OBJECTIVES, TRAVEL_MODES
-from lti.presets import LAYOUTS
-from lti.problem import DesignProblem
+from lti.fitness import OBJECTIVES, TRAVEL_MODES, Objective
 
-from ..reports.ranking import PAPER_LAYOUTS, check_command, ranking_lines
+from ..reports.ranking import ranking_lines
 from .cluster import Executors, add_search_args
 from .common import (
     CHECK_OPTIONS,
@@ -58,12 +57,10 @@ from .common import (
     add_profile_args,
     add_road_args,
     add_vehicle_args,
-    cases_of,
     checked_output,
-    emit_json,
-    events_of,
-    inputs_of,
+    emit,
     replay,
+    scenario_of,
     vehicle_lines,
     write_atomic,
 )
@@ -125,13 +122,6 @@ def add_parser(sub) -> None:
                 "resume.")
 
 
-def _objective_kwargs(args, cases: dict):
-    weights = parse_objective(args.objective, args.point)
-    return dict(**cases, weights=weights, travel=args.travel, independent=args.independent,
-                point=args.point, constraints=constraints_of(args, args.point),
-                events=events_of(args))
-
-
 def _limits_text(args) -> str:
     return (f"--springs {args.springs} --dampers {args.dampers} --inerters {args.inerters} "
             f"--max-elements {args.max_elements}")
@@ -139,15 +129,6 @@ def _limits_text(args) -> str:
 
 def _stderr(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
-
-
-def _static_keys(row) -> dict:
-    """``static_stiffness`` (N/m), ``sag`` (m) and ``ride_frequency`` (Hz) per axle."""
-    st = row.static
-    if not st:
-        return {"static_stiffness": None, "sag": None, "ride_frequency": None}
-    return {"static_stiffness": st["static_stiffness"], "sag": st["sag"],
-            "ride_frequency": {ax: w / (2 * math.pi) for ax, w in st["ride_omega"].items()}}
 
 
 def duration_text(seconds: float) -> str:
@@ -198,13 +179,20 @@ def _networks(args):
     from lti.catalogue import MAX_STRUCTURES, TooManyStructures, enumerate_networks
 
     try:
-        cat = enumerate_networks(args.springs, args.dampers, args.inerters,
-                                 args.max_elements, force=args.force)
+        cat = enumerate_networks(args.springs, args.dampers, args.inerters, args.max_elements,
+                                 on_estimate=refuser(args.force, "lower a count"))
     except TooManyStructures as e:  # in the command line's words
         raise InputError(f"{_limits_text(args)} would generate {e.count} structures "
                          f"({e.basis}); at most MAX_STRUCTURES = {MAX_STRUCTURES}, even with "
                          "--force: lower a count") from None
-    return cat, cat.counts["generated"]
+    if not len(cat):
+        raise InputError(f"{_limits_text(args)}: no network survives the pruning (it needs "
+                         "a spring and a damper)")
+    kinds = args.springs + args.dampers + args.inerters
+    if args.max_elements > kinds:
+        _stderr(f"catalogue: note: --max-elements {args.max_elements} is more than --springs + "
+                f"--dampers + --inerters = {kinds}, so networks stop at {kinds} elements")
+    return cat
 
 
 def partial_name(n: int = 0) -> str:
@@ -234,8 +222,10 @@ def keep_rows(result, write_checkpoint) -> tuple[str | None, str]:
     return None, why
 
 
-def _kept(result, write_checkpoint) -> str:
+def _kept(result) -> str:
     """``; they are in 'X': run again with --resume X`` (or why they could not be kept)."""
+    from lti.search import write_checkpoint  # lazy: as cmd_catalogue
+
     if not result.rows:
         return ""
     path, why = keep_rows(result, write_checkpoint)
@@ -245,61 +235,30 @@ def _kept(result, write_checkpoint) -> str:
            f"--resume {path}"
 
 
-def _search(args, cat, kw, opts, ex, progress, announce):
-    """The search, its failures turned into one line that says where the rows are."""
-    from lti.search import (  # lazy: as cmd_catalogue
-        SearchIncomplete,
-        SearchInterrupted,
-        search,
-        write_checkpoint,
-    )
-    from lti.swarm import run_plan  # lazy: as above
-
-    first, most = run_plan(args.restarts)  # more runs while no two agree: optimize's rule too
-    try:
-        return search(cat, objective_kwargs=kw, options=opts, seed=args.seed,
-                      restarts=first, max_restarts=most,
-                      executor=ex.executor, workers=ex.workers, checkpoint=args.resume,
-                      force=args.force, progress=progress, on_estimate=announce,
-                      stall=args.stall_timeout)
-    except SearchIncomplete as e:
-        if args.resume is not None and e.checkpoint_error is None:
-            raise  # the rows are in the checkpoint, and the message says so
-        raise RunIncomplete(f"{e}{_kept(e.result, write_checkpoint)}") from None
-    except SearchInterrupted as e:
-        where = str(e) if args.resume is not None else \
-            f"{e}{_kept(e.result, write_checkpoint)}"
-        raise type(e.interrupt)(where) from None
-
-
 def cmd_catalogue(args) -> int:
     # lazy: the search and PSO load only when this command runs
-    from lti.search import check_checkpoint, write_checkpoint
-    from lti.swarm import PSOOptions  # lazy: as lti.search
+    from lti.search import (
+        CatalogueIncomplete,
+        CatalogueInterrupted,
+        catalogue,
+        check_checkpoint,
+    )
+    from lti.swarm import PSOOptions, run_plan  # lazy: as lti.search
 
-    cases = cases_of(args)
-    kw = _objective_kwargs(args, cases)
-    problem = DesignProblem("k | c", **kw)  # the inputs, checked once and described
-    vehicle, road = problem.loads[0].vehicle, problem.conditions[0].road
+    scenario = scenario_of(args)
+    objective = Objective(parse_objective(args.objective, args.point), travel=args.travel)
+    constraints = constraints_of(args, args.point)
     out = checked_output(args.out, (".md",), "--out")
     if args.resume is not None:
         checked_output(args.resume, (".jsonl",), "--resume", regular=True)
         check_checkpoint(args.resume)  # its first line: junk is refused before any work
-    cat, structures = _networks(args)
-    if not len(cat):
-        raise InputError(f"{_limits_text(args)}: no network survives the pruning (it needs "
-                         "a spring and a damper)")
-    kinds = args.springs + args.dampers + args.inerters
-    if args.max_elements > kinds:
-        _stderr(f"catalogue: note: --max-elements {args.max_elements} is more than --springs + "
-                f"--dampers + --inerters = {kinds}, so networks stop at {kinds} elements")
-    opts = PSOOptions(particles=args.particles, iterations=args.iterations)
-
+    cat = _networks(args)
+    first, most = run_plan(args.restarts)  # more runs while no two agree: optimize's rule too
     clock = Clock()
 
     def announce(est):
-        _stderr(f"catalogue: {structures} structures, {len(cat)} networks after pruning; "
-                f"{est.what} to tune: {est.describe()}; limit {est.limit:g} s")
+        _stderr(f"catalogue: {cat.counts['generated']} structures, {len(cat)} networks after "
+                f"pruning; {est.what} to tune: {est.describe()}; limit {est.limit:g} s")
         clock.start()
 
     def progress(done, total, row):
@@ -307,74 +266,34 @@ def cmd_catalogue(args) -> int:
             _stderr(f"  [{done}/{total}] J = {row.J:.4f}  {row.network}  "
                     f"({clock.lap(done, total)})")
 
-    with Executors(args) as ex:
-        workers = ex.workers
-        res = _search(args, cat, kw, opts, ex, progress, announce)
-    if args.json:
-        _print_json(args, cat, kw, vehicle, road, res, problem)
-    else:
-        _print_text(args, cat, problem, res, workers)
+    advice = "search fewer networks, add workers, or lower the particles, iterations or restarts"
+    try:
+        with Executors(args) as ex:
+            res = catalogue(cat, scenario, objective=objective, constraints=constraints,
+                            options=PSOOptions(particles=args.particles,
+                                               iterations=args.iterations),
+                            seed=args.seed, restarts=first, max_restarts=most,
+                            executor=ex.executor, workers=ex.workers, checkpoint=args.resume,
+                            progress=progress, on_estimate=refuser(args.force, advice, announce),
+                            stall=args.stall_timeout)
+    except CatalogueIncomplete as e:
+        if args.resume is not None and e.checkpoint_error is None:
+            raise  # the rows are in the checkpoint, and the message says so
+        raise RunIncomplete(f"{e}{_kept(e.result)}") from None
+    except CatalogueInterrupted as e:
+        where = str(e) if args.resume is not None else f"{e}{_kept(e.result)}"
+        raise type(e.interrupt)(where) from None
+    res = replace(res, top=args.top, check_options=tuple(replay(args, CHECK_OPTIONS)),
+                  vehicle_lines=tuple(vehicle_lines(args, scenario.loads)))
+    emit(res, args)
+    sys.stdout.flush()  # the ranking is out before --out is written
     if out is not None:
-        text = "\n".join(ranking_lines(res, cat, title="halfcar catalogue")) + "\n"
+        text = "\n".join(ranking_lines(res, title="halfcar catalogue")) + "\n"
         try:
             write_atomic(out, lambda fh: fh.write(text.encode()))
         except OSError as e:
             kept = f"; the rows are in {args.resume!r}" if args.resume is not None else \
-                _kept(res, write_checkpoint)
+                _kept(res)
             raise OSError(e.errno, f"{e.strerror}; the ranking is printed above{kept}",
                           e.filename) from None
     return 0
-
-
-def _print_json(args, cat, kw, vehicle, road, res, problem) -> None:
-    profile = len(problem.cases) > 1 or bool(problem.events)
-    inputs = inputs_of(args, "catalogue", vehicle, None, None if profile else road,
-                       **({"problem": problem.describe()} if profile else {}),
-                       weights=kw["weights"],
-                       travel=args.travel, point=args.point, springs=args.springs,
-                       dampers=args.dampers, inerters=args.inerters,
-                       max_elements=args.max_elements, particles=args.particles,
-                       iterations=args.iterations, restarts=args.restarts, seed=args.seed,
-                       counts=dict(cat.counts))
-    emit_json({"inputs": inputs, "networks": len(cat),
-               "rows": [{"network": r.network, "J": r.J, "front": r.front,
-                         "rear": r.rear, "rms": r.rms, "restarts": list(r.restarts),
-                         "confirmed": r.confirmed, "at_bounds": list(r.at_bounds),
-                         "seed": r.seed, **_static_keys(r),
-                         "active_constraints": list(r.active),
-                         "infeasible": r.infeasible or None} for r in res.rows]})
-
-
-def _where(problem) -> str:
-    """Where the designs are judged, in a few words."""
-    c = problem.conditions
-    text = (f"road {c[0].road.name or c[0].road.gq0} at {c[0].speed:g} m/s" if len(c) == 1
-            else f"{len(c)} conditions")
-    if len(problem.loads) > 1:
-        text += f" x {len(problem.loads)} loads ({problem.aggregate} of J)"
-    if problem.events:
-        text += f", {len(problem.events)} road event(s)"
-    return text
-
-
-def _print_text(args, cat, problem, res, workers) -> None:
-    print(f"catalogue: {len(cat)} networks ({_limits_text(args)}), {_where(problem)}, "
-          f"{res.seconds:.1f} s on {workers} worker(s)"
-          + (f", {res.resumed} resumed" if res.resumed else ""))
-    print("\n".join(vehicle_lines(args, problem.loads)))
-    print("pruning: " + ", ".join(f"{k} {v}" for k, v in cat.counts.items()))
-    print(f"{'rank':>4}  {'J':>8}  {'spread':>8}  network")
-    for i, r in enumerate(res.rows[: args.top], start=1):
-        print(f"{i:>4}  {r.J:>8.4f}  {r.spread:>8.1e}  {r.network}"
-              + ("" if r.confirmed else "  (restarts disagree)"))
-    where = []
-    for name in PAPER_LAYOUTS:
-        rank = res.rank(LAYOUTS[name].network)
-        if rank is not None:
-            where.append(f"{name} #{rank} (J = {res.rows[rank - 1].J:.4f})")
-    if where:
-        print("paper's layouts: " + ", ".join(where))
-    best = res.rows[0]
-    print(f"re-check the best (J = {best.J:.4f}): "
-          + check_command(best, replay(args, CHECK_OPTIONS)))
-    sys.stdout.flush()  # the ranking is out before --out is written
