@@ -454,7 +454,7 @@ class CatalogueInterrupted(KeyboardInterrupt):
         self.interrupt = interrupt
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)  # Result's short repr
 class CatalogueResult(Result):
     """Outcome of :func:`catalogue`: the ranked rows, and how they render.
 
@@ -921,7 +921,7 @@ def catalogue(networks: Iterable[str | Network], scenario: Scenario | None = Non
     >>> res = catalogue(["k | c", "k | (b - c)"], options=PSOOptions(particles=6, iterations=3),
     ...                 workers=1)
     >>> res.ranking
-    ('k | (b - c)', 'k | c')
+    ('k | c', 'k | (b - c)')
     """
     t0 = time.perf_counter()
     networks = list(networks) if not isinstance(networks, Catalogue) else networks

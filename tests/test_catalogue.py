@@ -21,6 +21,7 @@ Reference values and where they come from:
 
 from __future__ import annotations
 
+import importlib
 import itertools
 import random
 import time
@@ -32,9 +33,8 @@ import pytest
 import sympy as sp
 from guards import capped
 
-from lti import catalogue
 from lti.app.cli import parser as cli
-from lti.budget import BudgetExceeded
+from lti.app.policy import BudgetExceeded, refuser
 from lti.catalogue import (
     ESTIMATE_LIMIT,
     MAX_STRUCTURES,
@@ -49,6 +49,9 @@ from lti.catalogue import (
 )
 from lti.errors import InputError
 from lti.network import Element, Network, Series, fold
+
+#: The enumeration module (``lti.catalogue`` in lti's namespace may be the verb).
+catalogue = importlib.import_module("lti.catalogue")
 
 A000084 = [1, 2, 4, 10, 24, 66, 180]  # OEIS A000084, n = 1..7
 A006351 = [1, 2, 8, 52, 472]  # OEIS A006351, n = 1..5
@@ -586,15 +589,26 @@ def test_argument_errors(kwargs, message):
 
 
 def test_size_limit(monkeypatch):
+    """The count is reported to on_estimate before anything is enumerated; the library
+    never refuses for it (the command line's refuser does, unless --force)."""
     assert estimate_count(4, 4, 4, 8) > ESTIMATE_LIMIT
     with pytest.raises(ValueError, match=r"springs=4, dampers=4, inerters=4, max_elements=8 "
                                          r"would generate \d+ structures .*, more than the limit "
                                          rf"of {ESTIMATE_LIMIT} structures.*force=True"):
-        enumerate_networks(4, 4, 4, 8)
+        enumerate_networks(4, 4, 4, 8, on_estimate=refuser(False))
+    seen = []
+    enumerate_networks(2, 2, 2, 5, on_estimate=seen.append)
+    assert [(e.value, e.unit, e.limit, e.basis) for e in seen] == [
+        (estimate_count(2, 2, 2, 5), "structures", ESTIMATE_LIMIT, "counted exactly")]
     monkeypatch.setattr(catalogue, "ESTIMATE_LIMIT", 100)
     with pytest.raises(ValueError, match="more than the limit of 100 structures"):
-        enumerate_networks(2, 2, 2, 5)
-    assert len(enumerate_networks(2, 2, 2, 5, force=True)) == 84
+        enumerate_networks(2, 2, 2, 5, on_estimate=refuser(False))
+    assert len(enumerate_networks(2, 2, 2, 5, on_estimate=refuser(True))) == 84
+    seen = []
+    assert len(enumerate_networks(2, 2, 2, 5, on_estimate=seen.append)) == 84
+    assert [(e.value, e.unit, e.limit, e.basis) for e in seen] == [
+        (233, "structures", 100, "at least: those of at most 4 elements, counted exactly")]
+    assert len(enumerate_networks(2, 2, 2, 5)) == 84  # no callback: not even counted
 
 
 #: OEIS A000084 for n = 8..13 (https://oeis.org/A000084), beyond the seven above.
@@ -605,16 +619,16 @@ def test_a_huge_request_is_refused_from_a_lower_bound_at_once():
     """40 of each kind: the exact count took minutes and grew in memory before the limit
     could apply.  The count of fewer elements is a lower bound: refused in milliseconds,
     under a memory and time cap so that a regression fails here, not the machine; and
-    refused whatever ``force`` (beyond MAX_STRUCTURES)."""
-    for force in (False, True):
+    refused whatever the callback (beyond MAX_STRUCTURES)."""
+    for on_estimate in (None, refuser(False), refuser(True)):
         t0 = time.perf_counter()
         with capped(extra=256 * 2**20, seconds=20):
             with pytest.raises(InputError, match=r"springs=40, dampers=40, inerters=40, "
                                                  r"max_elements=40 would generate \d+ "
                                                  r"structures \(at least: those of at most "
                                                  r"\d+ elements.*at most MAX_STRUCTURES = "
-                                                 r"\d+, even with force=True"):
-                enumerate_networks(40, 40, 40, 40, force=force)
+                                                 r"\d+, whatever the estimate's limit"):
+                enumerate_networks(40, 40, 40, 40, on_estimate=on_estimate)
         assert time.perf_counter() - t0 < 1
 
 
@@ -625,41 +639,44 @@ def test_the_lower_bound_is_the_count_of_fewer_elements():
     one_kind = A000084 + A000084_8_TO_13 + [437502]  # A000084(14), same OEIS entry
     n = next(i for i in range(1, 15) if sum(one_kind[:i]) > ESTIMATE_LIMIT)
     with pytest.raises(BudgetExceeded) as e:
-        enumerate_networks(40, 0, 0, 13)
+        enumerate_networks(40, 0, 0, 13, on_estimate=refuser(False))
     assert n == 13 and e.value.estimate.value == sum(one_kind[:13]) == 202_939
     assert e.value.estimate.basis == "counted exactly"
     n = next(i for i in range(1, 15) if sum(one_kind[:i]) > MAX_STRUCTURES)
     with pytest.raises(InputError, match=r"would generate 640441 structures \(at least: "
                                          r"those of at most 14 elements") as e:
-        enumerate_networks(40, 0, 0, 40, force=True)
+        enumerate_networks(40, 0, 0, 40, on_estimate=refuser(True))
     assert n == 14 and sum(one_kind[:14]) == 640_441
     assert not isinstance(e.value, BudgetExceeded)
     # a bound never above the exact count, and the exact count where the request ends
     with pytest.raises(BudgetExceeded) as e:
-        enumerate_networks(3, 3, 3, 9)
+        enumerate_networks(3, 3, 3, 9, on_estimate=refuser(False))
     assert "those of at most 8 elements" in e.value.estimate.basis
     assert ESTIMATE_LIMIT < e.value.estimate.value <= estimate_count(3, 3, 3, 9)
     with pytest.raises(BudgetExceeded) as e:
-        enumerate_networks(4, 4, 4, 8)
+        enumerate_networks(4, 4, 4, 8, on_estimate=refuser(False))
     assert e.value.estimate.value == estimate_count(4, 4, 4, 8)
     assert e.value.estimate.basis == "counted exactly"
 
 
 def test_max_structures_holds_even_with_force(monkeypatch):
-    """The hard ceiling: a request of more than MAX_STRUCTURES structures is refused with
-    ``force=True`` too, from the count, before anything is enumerated; at or below it
-    ``force`` still starts the run."""
+    """The hard ceiling (a memory guard): a request of more than MAX_STRUCTURES structures
+    is refused whatever the estimate callback (the command line's --force too), from the
+    count, before anything is enumerated; at or below it the run starts."""
     assert ESTIMATE_LIMIT < MAX_STRUCTURES < estimate_count(4, 4, 4, 9)
     with pytest.raises(InputError, match=r"max_elements=9 would generate 2567553 structures "
                                          r"\(counted exactly\); at most MAX_STRUCTURES"):
-        enumerate_networks(4, 4, 4, 9, force=True)
+        enumerate_networks(4, 4, 4, 9, on_estimate=refuser(True))
     monkeypatch.setattr(catalogue, "MAX_STRUCTURES", 1000)
     monkeypatch.setattr(catalogue, "_all_forms", None)  # never reached
-    with pytest.raises(InputError, match="MAX_STRUCTURES = 1000, even with force=True"):
-        enumerate_networks(2, 2, 2, 6, force=True)  # 1 923 structures
+    with pytest.raises(InputError, match="MAX_STRUCTURES = 1000, whatever the estimate's"):
+        enumerate_networks(2, 2, 2, 6, on_estimate=refuser(True))  # 1 923 structures
+    with pytest.raises(InputError, match="MAX_STRUCTURES = 1000, whatever the estimate's"):
+        enumerate_networks(2, 2, 2, 6)  # no callback: the guard holds all the same
     monkeypatch.undo()
     monkeypatch.setattr(catalogue, "MAX_STRUCTURES", 1923)
-    assert enumerate_networks(2, 2, 2, 6, force=True).counts["generated"] == 1923
+    assert enumerate_networks(2, 2, 2, 6, on_estimate=refuser(True)).counts["generated"] \
+        == 1923
 
 
 def test_the_command_line_refuses_a_huge_catalogue_in_one_line(capsys):

@@ -18,7 +18,7 @@ import pytest
 
 from lti import checkpoint as ckpt
 from lti.catalogue import enumerate_networks
-from lti.search import SearchIncomplete, read_checkpoint, search
+from lti.search import CatalogueIncomplete, catalogue, read_checkpoint
 from lti.swarm import PSOOptions
 
 FAST = PSOOptions(particles=8, iterations=10)
@@ -30,19 +30,19 @@ ROOT = Path(__file__).resolve().parents[1]
 def clean(tmp_path_factory):
     """A clean run and its checkpoint's lines (header, then one row per network)."""
     path = tmp_path_factory.mktemp("clean") / "clean.jsonl"
-    res = search(SMALL, options=FAST, workers=1, checkpoint=path)
+    res = catalogue(SMALL, options=FAST, workers=1, checkpoint=path)
     return res, path.read_bytes().splitlines(keepends=True)
 
 
 def resumed(path, clean_result, resumed_rows):
     """Resume ``path``: the ranking equals the clean one, with the expected rows reused,
     and the file then holds every network exactly once and reads again."""
-    res = search(SMALL, options=FAST, workers=1, checkpoint=path)
+    res = catalogue(SMALL, options=FAST, workers=1, checkpoint=path)
     assert res.resumed == resumed_rows
     assert res.rows == clean_result.rows
     _, rows = read_checkpoint(path)
     assert sorted(r.network for r in rows) == sorted(SMALL.expressions)  # none twice
-    again = search(SMALL, options=FAST, workers=1, checkpoint=path)  # the next resume too
+    again = catalogue(SMALL, options=FAST, workers=1, checkpoint=path)  # the next resume too
     assert again.resumed == 3 and again.rows == clean_result.rows
 
 
@@ -80,7 +80,7 @@ def test_a_torn_tail_is_cut_not_rewritten(clean, tmp_path):
     path = tmp_path / "run.jsonl"
     path.write_bytes(b"".join(lines[:2]) + lines[2][:50])
     inode = path.stat().st_ino
-    ckpt.Appender(path, "halfcar-catalogue-checkpoint", 3, settings_of_file(lines),
+    ckpt.Appender(path, "halfcar-catalogue-checkpoint", 4, settings_of_file(lines),
                   dict).close()
     assert path.stat().st_ino == inode
     assert path.read_bytes() == b"".join(lines[:2])
@@ -92,7 +92,7 @@ def test_damage_before_the_last_line_is_refused_and_left_alone(clean, tmp_path):
     data = lines[0] + b'{"network": "k | c", "J": 0.9\n' + lines[1]
     path.write_bytes(data)
     with pytest.raises(ValueError, match="line 2 is malformed"):
-        search(SMALL, options=FAST, workers=1, checkpoint=path)
+        catalogue(SMALL, options=FAST, workers=1, checkpoint=path)
     assert path.read_bytes() == data
 
 
@@ -100,8 +100,8 @@ def test_a_binary_file_is_refused_by_name(tmp_path):
     path = tmp_path / "photo.jsonl"
     path.write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(range(128, 256)) * 8)
     with pytest.raises(ValueError, match=r"checkpoint '.*photo.jsonl': line 1 is not UTF-8"):
-        search(SMALL, options=FAST, workers=1, checkpoint=path)
-    header = json.dumps({"kind": "halfcar-catalogue-checkpoint", "version": 3}).encode()
+        catalogue(SMALL, options=FAST, workers=1, checkpoint=path)
+    header = json.dumps({"kind": "halfcar-catalogue-checkpoint", "version": 4}).encode()
     path.write_bytes(header + b"\n\xff\xfe\n")
     with pytest.raises(ValueError, match=r"photo.jsonl': line 2 is not UTF-8"):
         read_checkpoint(path)
@@ -122,12 +122,12 @@ def _limited(script: str, limit: int, cwd: Path) -> subprocess.CompletedProcess:
 RESUME = """
 import sys
 from lti.catalogue import enumerate_networks
-from lti.search import SearchIncomplete, search
+from lti.search import CatalogueIncomplete, catalogue
 from lti.swarm import PSOOptions
 try:
-    search(enumerate_networks(1, 1, 1, 3), options=PSOOptions(particles=8, iterations=10),
-           workers=1, checkpoint="run.jsonl")
-except SearchIncomplete as e:
+    catalogue(enumerate_networks(1, 1, 1, 3), options=PSOOptions(particles=8, iterations=10),
+              workers=1, checkpoint="run.jsonl")
+except CatalogueIncomplete as e:
     print(f"{e.unsaved} {len(e.result.rows)} {e.checkpoint_error.filename}")
     print(e)
 """
@@ -166,9 +166,9 @@ def test_a_full_disk_cuts_the_failed_line_back(clean, tmp_path, monkeypatch):
         return real(fd, data)
 
     monkeypatch.setattr(os, "write", full)
-    with pytest.raises(SearchIncomplete, match=r"run.jsonl' could not be written \(No space "
+    with pytest.raises(CatalogueIncomplete, match=r"run.jsonl' could not be written \(No space "
                                                r"left on device\).*2 of 3.*1 of them") as e:
-        search(SMALL, options=FAST, workers=1, checkpoint=path)
+        catalogue(SMALL, options=FAST, workers=1, checkpoint=path)
     monkeypatch.setattr(os, "write", real)
     assert e.value.unsaved == 1 and len(e.value.result.rows) == 2
     assert e.value.checkpoint_error.errno == errno.ENOSPC
@@ -183,14 +183,14 @@ def test_a_second_run_on_the_same_file_is_refused(clean, tmp_path):
     path.write_bytes(clean[1][0])
     holder = subprocess.Popen(
         [sys.executable, "-c", "import json, sys, time; from lti import checkpoint as c; "
-         "a = c.Appender(sys.argv[1], 'halfcar-catalogue-checkpoint', 3, "
+         "a = c.Appender(sys.argv[1], 'halfcar-catalogue-checkpoint', 4, "
          "json.loads(sys.argv[2]), dict); print('held', flush=True); time.sleep(60)",
          str(path), json.dumps(settings_of_file(clean[1]))],
         env=dict(os.environ, PYTHONPATH=str(ROOT)), stdout=subprocess.PIPE, text=True)
     try:
         assert holder.stdout.readline().strip() == "held"
         with pytest.raises(ValueError, match="is in use by another run"):
-            search(SMALL, options=FAST, workers=1, checkpoint=path)
+            catalogue(SMALL, options=FAST, workers=1, checkpoint=path)
     finally:
         holder.kill()
         holder.wait()
@@ -216,26 +216,26 @@ def test_a_file_made_between_the_read_and_the_lock_is_judged_again(clean, tmp_pa
     refuse instead of appending its rows under the other run's header."""
     res, lines = clean
     path = tmp_path / "run.jsonl"
-    search_module = sys.modules[search.__module__]
-    real = search_module.read_checkpoint
+    module = sys.modules[catalogue.__module__]
+    real = module.read_checkpoint
     other = dict(settings_of_file(lines), seed=99)
 
     def read_then_race(p):
         found = real(p)  # nothing there yet
         assert found == (None, [])
-        ckpt.write(p, "halfcar-catalogue-checkpoint", 3, other, [json.loads(lines[1])])
+        ckpt.write(p, "halfcar-catalogue-checkpoint", 4, other, [json.loads(lines[1])])
         return found
 
-    monkeypatch.setattr(search_module, "read_checkpoint", read_then_race)
+    monkeypatch.setattr(module, "read_checkpoint", read_then_race)
     before = None
     with pytest.raises(ValueError, match=r"run.jsonl' was written for other settings "
                                          r"\(seed: 99 in the file, 0 now\)"):
         try:
-            search(SMALL, options=FAST, workers=1, checkpoint=path)
+            catalogue(SMALL, options=FAST, workers=1, checkpoint=path)
         finally:
             before = path.read_bytes()
     assert before.count(b"\n") == 2  # the other run's header and row, nothing appended
-    assert ckpt.read(path, "halfcar-catalogue-checkpoint", 3, dict)[0] == other
+    assert ckpt.read(path, "halfcar-catalogue-checkpoint", 4, dict)[0] == other
 
 
 def test_an_appender_refuses_a_header_of_other_settings(tmp_path):
@@ -281,7 +281,7 @@ def test_a_row_that_does_not_decode_is_refused_with_its_line(clean, tmp_path, ch
     with pytest.raises(ValueError, match=rf"line {number} is malformed \({re.escape(reason)}"):
         read_checkpoint(path)
     with pytest.raises(ValueError, match=rf"line {number} is malformed"):
-        search(SMALL, options=FAST, workers=1, checkpoint=path)
+        catalogue(SMALL, options=FAST, workers=1, checkpoint=path)
     assert path.read_bytes() == data
 
 
@@ -346,7 +346,7 @@ def test_a_huge_junk_file_is_refused_from_its_first_line(tmp_path, junk):
             for _ in range(200):
                 fh.write(block)
     for read in (read_checkpoint, lambda p: ckpt.header(p, "halfcar-catalogue-checkpoint",
-                                                        3)):
+                                                        4)):
         message, seconds = _timed_refusal(path, read)
         assert "is not a halfcar checkpoint" in message and "junk.jsonl" in message
         assert "\n" not in message and seconds < 0.5, (message, seconds)
@@ -363,7 +363,7 @@ def test_junk_after_a_good_header_is_refused_when_reached(clean, tmp_path):
     assert f"line 3 is longer than MAX_LINE = {ckpt.MAX_LINE} bytes" in message
     assert seconds < 0.5
     with pytest.raises(ValueError, match="line 3 is longer"):  # the appender reads alike
-        ckpt.Appender(path, "halfcar-catalogue-checkpoint", 3, {}, dict)
+        ckpt.Appender(path, "halfcar-catalogue-checkpoint", 4, {}, dict)
 
 
 def test_the_header_alone_is_read_by_header(clean, tmp_path):
@@ -373,11 +373,11 @@ def test_the_header_alone_is_read_by_header(clean, tmp_path):
     path.write_bytes(b"".join(clean[1][:2]) + b'{"not": "a row"}\n' + b"".join(clean[1][2:]))
     settings, _ = read_checkpoint(tmp_path / "missing.jsonl")
     assert settings is None
-    assert ckpt.header(path, "halfcar-catalogue-checkpoint", 3) == \
+    assert ckpt.header(path, "halfcar-catalogue-checkpoint", 4) == \
         json.loads(clean[1][0])["settings"]
     with pytest.raises(ValueError, match="line 3 is malformed"):
         read_checkpoint(path)
     assert ckpt.header(tmp_path / "missing.jsonl", "x", 1) is None
     torn = tmp_path / "torn.jsonl"
     torn.write_bytes(clean[1][0][:20])
-    assert ckpt.header(torn, "halfcar-catalogue-checkpoint", 3) is None
+    assert ckpt.header(torn, "halfcar-catalogue-checkpoint", 4) is None

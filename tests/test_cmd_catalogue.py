@@ -78,6 +78,32 @@ def test_catalogue_text_out_and_resume(capsys, tmp_path):
     assert code == 2 and "other settings" in err
 
 
+def test_catalogue_json_and_text_are_the_results_own(capsys):
+    """``halfcar catalogue --json`` is exactly ``to_dict()`` of the same library call (no
+    field left out: the JSON holds no per-run field), and its text is ``str()`` of it but
+    for the wall time of the first line (``... 1.2 s on 1 worker(s)``), the one per-run
+    value."""
+    from lti.catalogue import enumerate_networks
+    from lti.rendering import dumps
+    from lti.scenario import Scenario
+    from lti.search import catalogue
+    from lti.swarm import PSOOptions
+
+    argv = [*SMALL, *FAST, "--workers", "1", "--road", "B", "--speed", "20"]
+    code, out, err = run_cli(capsys, "catalogue", *argv, "--json")
+    assert code == 0, err
+    res = catalogue(enumerate_networks(1, 1, 1, 3), Scenario(road="B", speed=20.0),
+                    options=PSOOptions(particles=8, iterations=10), workers=1)
+    assert json.loads(out) == json.loads(dumps(res.to_dict()))
+    code, out, err = run_cli(capsys, "catalogue", *argv)
+    assert code == 0, err
+
+    def timeless(text):
+        return re.sub(r", \d+\.\d s on ", ", * s on ", text, count=1)
+
+    assert timeless(out.rstrip("\n")) == timeless(str(res))
+
+
 @pytest.mark.parametrize("argv, message", [
     (["--springs", "3", "--dampers", "3", "--inerters", "3", "--max-elements", "9"],
      r"springs=3, dampers=3, inerters=3, max_elements=9 would generate \d+ structures .*"

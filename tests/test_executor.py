@@ -1,7 +1,7 @@
 """The local pool and the watchdog (issue 18, items 4 and 5), on real processes: workers
 that die with their parent (Linux's parent-death signal, and the portable polling thread),
 that ignore Ctrl-C and can be killed at once; the watchdog of a unit that never ends;
-an interrupt of a search keeping its rows."""
+an interrupt of a catalogue keeping its rows."""
 
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ from lti.executor import (
     stall_limit,
     stop,
 )
-from lti.search import SearchInterrupted, read_checkpoint, search
+from lti.search import CatalogueInterrupted, catalogue, read_checkpoint
 from lti.swarm import PSOOptions
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -121,7 +121,7 @@ def test_the_watchdog_names_the_unit_that_never_finishes():
 
 def test_an_interrupted_search_keeps_its_rows(tmp_path):
     """A KeyboardInterrupt after two rows (raised in the caller's progress callback, where
-    Ctrl-C lands): SearchInterrupted holds them, and so does the checkpoint."""
+    Ctrl-C lands): CatalogueInterrupted holds them, and so does the checkpoint."""
     nets = enumerate_networks(1, 1, 1, 3)
     opts = PSOOptions(particles=8, iterations=10)
 
@@ -130,14 +130,14 @@ def test_an_interrupted_search_keeps_its_rows(tmp_path):
             raise KeyboardInterrupt
 
     ck = tmp_path / "run.jsonl"
-    with pytest.raises(SearchInterrupted, match=r"interrupted with 2 of 3 networks finished; "
+    with pytest.raises(CatalogueInterrupted, match=r"interrupted with 2 of 3 networks finished; "
                                                 r"they are in .*run.jsonl") as e:
-        search(nets, options=opts, workers=2, checkpoint=ck, progress=progress)
+        catalogue(nets, options=opts, workers=2, checkpoint=ck, progress=progress)
     assert isinstance(e.value, KeyboardInterrupt) and len(e.value.result.rows) == 2
     assert sorted(r.network for r in read_checkpoint(ck)[1]) == \
         sorted(r.network for r in e.value.result.rows)
-    clean = search(nets, options=opts, workers=1)
-    assert search(nets, options=opts, workers=1, checkpoint=ck).rows == clean.rows
+    clean = catalogue(nets, options=opts, workers=1)
+    assert catalogue(nets, options=opts, workers=1, checkpoint=ck).rows == clean.rows
 
 
 def test_a_local_pool_is_the_default_executor():

@@ -541,7 +541,7 @@ def test_an_unusable_output_is_refused_before_the_work(capsys, tmp_path, monkeyp
     before the work: status 2, one line naming the option, nothing computed (the
     catalogue's search is replaced by a failure), no file left behind."""
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(search_module, "search", _never)
+    monkeypatch.setattr(search_module, "catalogue", _never)
     target = _bad_target(kind, suffix)
     before = sorted(os.listdir())
     t0 = time.perf_counter()

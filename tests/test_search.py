@@ -1,4 +1,5 @@
-"""The catalogue search: determinism, executors, re-checks, restarts, checkpoints, limits."""
+"""The catalogue: determinism, executors, re-checks, restarts, checkpoints, estimates, and
+its rendering (``halfcar catalogue --json`` and text are the result's own)."""
 
 from __future__ import annotations
 
@@ -10,21 +11,24 @@ from concurrent.futures import BrokenExecutor, Executor, Future, ThreadPoolExecu
 import pytest
 
 from lti.app.cli import parser as cli
-from lti.budget import BudgetExceeded
+from lti.app.policy import BudgetExceeded, refuser
 from lti.catalogue import enumerate_networks
+from lti.fitness import Objective
 from lti.network import Network
 from lti.presets import LAYOUTS
+from lti.rendering import dumps
 from lti.road import Road
+from lti.scenario import Scenario
 from lti.search import (
+    CatalogueIncomplete,
     Row,
-    SearchIncomplete,
+    catalogue,
     estimate,
     network_seed,
     read_checkpoint,
-    search,
     write_checkpoint,
 )
-from lti.swarm import AGREE, PSOOptions, confirmed, optimize_layout
+from lti.swarm import AGREE, PSOOptions, confirmed
 
 FAST = PSOOptions(particles=10, iterations=15)
 
@@ -39,7 +43,7 @@ SMALL = enumerate_networks(1, 1, 1, 3)  # k | c, k | (b - c), k | c | b
 
 @pytest.fixture(scope="module")
 def small():
-    return search(SMALL, options=FAST, workers=1)
+    return catalogue(SMALL, options=FAST, workers=1)
 
 
 def test_network_seed_is_a_stable_hash():
@@ -59,8 +63,8 @@ def test_ranking_is_sorted_and_complete(small):
 
 def test_same_results_for_any_executor_and_worker_count(small):
     with ThreadPoolExecutor(3) as ex:
-        threaded = search(SMALL, options=FAST, executor=ex)
-    pooled = search(SMALL, options=FAST, workers=2)  # a local process pool
+        threaded = catalogue(SMALL, options=FAST, executor=ex)
+    pooled = catalogue(SMALL, options=FAST, workers=2)  # a local process pool
     for other in (threaded, pooled):
         assert other.ranking == small.ranking
         assert [r.J for r in other.rows] == [r.J for r in small.rows]  # bit for bit
@@ -87,8 +91,8 @@ def test_every_row_rechecks_with_halfcar_check(small, capsys):
 
 
 def test_other_objective_and_road_recheck(capsys):
-    kw = dict(road=Road.iso("B"), speed=15.0, weights="comfort", travel="penalty")
-    res = search(["k | (b - c)"], objective_kwargs=kw, options=FAST, workers=1)
+    res = catalogue(["k | (b - c)"], Scenario(road=Road.iso("B"), speed=15.0),
+                    objective=Objective("comfort", travel="penalty"), options=FAST, workers=1)
     r = res.rows[0]
     assert "comfort_av" in r.rms
     code = cli.main(["check", *check_args(r), "--road", "B", "--speed", "15",
@@ -99,11 +103,13 @@ def test_other_objective_and_road_recheck(capsys):
 
 @pytest.mark.slow
 def test_paper_layouts_reach_their_own_optima():
-    """S1, S2, S3, S3b in the search (default PSO) within 0.5 % of optimize_layout's J."""
+    """S1, S2, S3, S3b in the catalogue (default PSO) within 0.5 % of optimize's J."""
+    from lti.swarm import optimize  # the verb of another change: imported when this runs
+
     names = ("S1", "S2", "S3", "S3b")
-    res = search([LAYOUTS[n].network for n in names], restarts=2, max_restarts=4, workers=2)
+    res = catalogue([LAYOUTS[n].network for n in names], restarts=2, max_restarts=4, workers=2)
     for n in names:
-        own = optimize_layout(n, seed=2024, progress=False).result.f
+        own = optimize(n, seed=2024, progress=False).J
         found = res.find(LAYOUTS[n].network)
         assert found.network == LAYOUTS[n].network.expression
         assert found.J == pytest.approx(own, rel=5e-3), n
@@ -115,33 +121,34 @@ def test_restarts_detect_stuck_runs():
     assert not confirmed([1.0, 1.01])
     assert not confirmed([1.0, math.inf])
     tiny = PSOOptions(particles=3, iterations=2)
-    res = search(["k1 | c1 | (b - (k2 | c2))"], options=tiny, restarts=2, max_restarts=5,
-                 workers=1)
+    res = catalogue(["k1 | c1 | (b - (k2 | c2))"], options=tiny, restarts=2, max_restarts=5,
+                    workers=1)
     r = res.rows[0]
     assert 2 <= len(r.restarts) <= 5
     assert r.confirmed == confirmed(r.restarts)
     if not r.confirmed:  # runs were added until the limit
         assert len(r.restarts) == 5 and r.spread > AGREE
-    one = search(["k | c"], options=tiny, restarts=1, max_restarts=1, workers=1).rows[0]
+    one = catalogue(["k | c"], options=tiny, restarts=1, max_restarts=1, workers=1).rows[0]
     assert len(one.restarts) == 1 and not one.confirmed and one.spread == 0.0
 
 
 def test_kind_bounds_apply_to_every_element_of_a_kind():
-    res = search(["k1 | c | (b - k2)"], options=FAST, workers=1,
-                 kind_bounds={"inerter": (300.0, 300.0), "spring": (20e3, 20e3)})
+    res = catalogue(["k1 | c | (b - k2)"], options=FAST, workers=1,
+                    kind_bounds={"inerter": (300.0, 300.0), "spring": (20e3, 20e3)})
     r = res.rows[0]
     assert r.front["b"] == r.rear["b"] == 300.0
     assert r.front["k2"] == r.front["k1"] == 20e3  # every spring is a spring (no name rule)
     assert r.static["static_stiffness"]["front"] == 20e3  # k1 carries the car
     with pytest.raises(ValueError, match="kind_bounds keys must be"):
-        search(["k | c"], kind_bounds={"mass": (1, 2)}, workers=1)
+        catalogue(["k | c"], kind_bounds={"mass": (1, 2)}, workers=1)
 
 
-def test_estimate_is_measured_and_refuses(monkeypatch):
-    """The estimate scales with the swarm and the workers, and refuses beyond the limit."""
+def test_estimate_is_measured_and_reported(monkeypatch):
+    """The estimate scales with the swarm and the workers; the library reports it to
+    on_estimate (before any work) and never refuses; the command line's refuser does."""
     import sys
 
-    module = sys.modules["lti.search"]  # `lti.search` itself is the curated function
+    module = sys.modules["lti.search"]  # the module (lti's namespace may hold a function)
     nets = SMALL.expressions
     one = estimate(nets, options=PSOOptions(), restarts=3, workers=1)
     assert one.value > 0 and "measured" in one.basis
@@ -156,12 +163,16 @@ def test_estimate_is_measured_and_refuses(monkeypatch):
     remote = estimate(nets, options=PSOOptions(), restarts=3, workers=4, local=False)
     assert remote.value < one.value
     big = PSOOptions(particles=4000, iterations=20000)
+    started = []
     with pytest.raises(BudgetExceeded, match="more than the limit of 600 s"):
-        search(nets, options=big, workers=1)
+        catalogue(nets, options=big, workers=1, progress=lambda *a: started.append(a),
+                  on_estimate=refuser(False))
+    assert not started  # refused before any unit ran
     seen = []
-    assert len(search(nets, options=FAST, workers=1, force=True, on_estimate=seen.append)
-               .rows) == 3
+    assert len(catalogue(nets, options=FAST, workers=1, on_estimate=seen.append).rows) == 3
     assert seen and seen[0].what == "3 networks"
+    assert len(catalogue(nets[:1], options=FAST, workers=1,
+                         on_estimate=refuser(True)).rows) == 1  # --force
 
 
 @pytest.mark.parametrize("kwargs, message", [
@@ -170,13 +181,15 @@ def test_estimate_is_measured_and_refuses(monkeypatch):
     (dict(restarts=3, max_restarts=2), "max_restarts must be >= restarts"),
     (dict(seed=-1), "seed must be a non-negative integer"),
     (dict(seed=1.5), "seed must be a non-negative integer"),
-    (dict(objective_kwargs=dict(weights="nope")), "objective must be one of"),
+    (dict(objective="nope"), "objective must be one of"),
+    (dict(scenario="A"), "scenario must be a Scenario"),
+    (dict(constraints="static_stiffness_front>=1"), "constraints must be a sequence"),
     (dict(workers=0), "workers must be a positive integer"),
 ])
 def test_argument_errors(kwargs, message):
     nets = kwargs.pop("networks", ["k | c"])
     with pytest.raises((ValueError, TypeError), match=message):
-        search(nets, options=FAST, **kwargs)
+        catalogue(nets, options=FAST, **kwargs)
 
 
 class Flaky(Executor):
@@ -198,49 +211,50 @@ class Flaky(Executor):
 
 def test_failing_executor_keeps_rows_and_resumes(small, tmp_path):
     ck = tmp_path / "run.jsonl"
-    with pytest.raises(SearchIncomplete, match=r"2 of 3 networks did not finish.*resume") as e:
-        search(SMALL, options=FAST, executor=Flaky(1), checkpoint=ck)
+    with pytest.raises(CatalogueIncomplete, match=r"2 of 3 networks did not finish.*resume") \
+            as e:
+        catalogue(SMALL, options=FAST, executor=Flaky(1), checkpoint=ck)
     partial = e.value.result
     assert len(partial.rows) == 1 and len(partial.failed) == 2
     assert "BrokenExecutor" in next(iter(partial.failed.values()))
     settings, rows = read_checkpoint(ck)
     assert rows == list(partial.rows) and settings == json.loads(json.dumps(small.settings))
-    done = search(SMALL, options=FAST, workers=1, checkpoint=ck)
+    done = catalogue(SMALL, options=FAST, workers=1, checkpoint=ck)
     assert done.resumed == 1
     assert done.ranking == small.ranking and [r.J for r in done.rows] == [r.J for r in small.rows]
     assert len(read_checkpoint(ck)[1]) == 3
-    again = search(SMALL, options=FAST, workers=1, checkpoint=ck)  # nothing left to do
+    again = catalogue(SMALL, options=FAST, workers=1, checkpoint=ck)  # nothing left to do
     assert again.resumed == 3 and again.rows == small.rows
 
 
 def test_failed_rows_written_without_a_checkpoint_resume(small, tmp_path):
-    with pytest.raises(SearchIncomplete) as e:
-        search(SMALL, options=FAST, executor=Flaky(2))
+    with pytest.raises(CatalogueIncomplete) as e:
+        catalogue(SMALL, options=FAST, executor=Flaky(2))
     path = tmp_path / "partial.jsonl"
     write_checkpoint(path, e.value.result)
-    done = search(SMALL, options=FAST, workers=1, checkpoint=path)
+    done = catalogue(SMALL, options=FAST, workers=1, checkpoint=path)
     assert done.resumed == 2 and done.rows == small.rows
 
 
 def test_checkpoint_torn_line_and_other_settings(small, tmp_path):
     ck = tmp_path / "run.jsonl"
-    search(SMALL, options=FAST, workers=1, checkpoint=ck)
+    catalogue(SMALL, options=FAST, workers=1, checkpoint=ck)
     text = ck.read_text()
     ck.write_text(text + '{"network": "k | c", "J": 0.9')  # killed while writing
     _, rows = read_checkpoint(ck)
     assert len(rows) == 3
-    assert search(SMALL, options=FAST, workers=1, checkpoint=ck).resumed == 3
+    assert catalogue(SMALL, options=FAST, workers=1, checkpoint=ck).resumed == 3
     assert ck.read_text() == text  # the torn tail is dropped before appending
-    with pytest.raises(ValueError, match=r"other settings \(pso:"):
-        search(SMALL, options=PSOOptions(11, 15), workers=1, checkpoint=ck)
-    with pytest.raises(ValueError, match=r"other settings \(conditions: .*'speed': 10.0.* "
-                                         r"in the file, .*'speed': 20.0.* now\)"):
-        search(SMALL, options=FAST, objective_kwargs=dict(speed=20.0), workers=1,
-               checkpoint=ck)
+    with pytest.raises(ValueError, match=r"other settings \(pso.particles: 10 in the file, 11 "
+                                         r"now\)"):
+        catalogue(SMALL, options=PSOOptions(11, 15), workers=1, checkpoint=ck)
+    with pytest.raises(ValueError, match=r"other settings \(scenario.conditions\[0\].speed: "
+                                         r"10.0 in the file, 20.0 now\)"):
+        catalogue(SMALL, Scenario(speed=20.0), options=FAST, workers=1, checkpoint=ck)
     bad = tmp_path / "bad.jsonl"
     bad.write_text("hello\n")
     with pytest.raises(ValueError, match="is not a halfcar checkpoint of kind"):
-        search(SMALL, options=FAST, workers=1, checkpoint=bad)
+        catalogue(SMALL, options=FAST, workers=1, checkpoint=bad)
     lines = text.splitlines()
     mid = tmp_path / "mid.jsonl"
     mid.write_text("\n".join([lines[0], "{oops", *lines[1:]]) + "\n")
@@ -255,7 +269,68 @@ def test_dask_local_cluster_gives_the_same_ranking(small):
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        res = search(SMALL, options=FAST, executor=client.get_executor(), workers=2)
+        res = catalogue(SMALL, options=FAST, executor=client.get_executor(), workers=2)
     assert res.ranking == small.ranking
     assert [r.J for r in res.rows] == [r.J for r in small.rows]
     assert [r.rear for r in res.rows] == [r.rear for r in small.rows]
+
+
+def test_a_checkpoint_of_the_former_format_is_refused_clearly(small, tmp_path):
+    """Version 3 headers held the design problem's keywords; they are refused with their
+    version and what to do, never read as other settings."""
+    ck = tmp_path / "old.jsonl"
+    write_checkpoint(ck, small)
+    lines = ck.read_text().splitlines()
+    head = json.loads(lines[0])
+    ck.write_text("\n".join([json.dumps(dict(head, version=3)), *lines[1:]]) + "\n")
+    with pytest.raises(ValueError, match=r"has version 3, expected 4 \(written by another "
+                                         r"halfcar version.*new file\)"):
+        catalogue(SMALL, options=FAST, workers=1, checkpoint=ck)
+
+
+def test_tasks_carry_their_problem_as_values_and_pickle():
+    """A unit carries the scenario, the objective and the constraints themselves (a process
+    pool or a cluster pickles it), and tunes the same wherever it runs."""
+    import pickle
+
+    from lti.problem import Constraint
+    from lti.search import Task, tune
+
+    task = Task("k | c", Scenario(road="B", speed=20.0), Objective({"body_acc": 1.0}),
+                (Constraint("travel_max", "<=", 0.02),), FAST, 7, 1, 2)
+    again = pickle.loads(pickle.dumps(task))
+    assert again == task and again.objective.mapping() == {"body_acc": 1.0}
+    assert tune(again) == tune(task)
+
+
+def test_the_result_renders_itself(small):
+    """to_dict() is what --json prints (floats, JSON-able), str() the text, repr short."""
+    d = json.loads(dumps(small.to_dict()))
+    assert d["networks"] == 3 and d["inputs"]["counts"] == dict(SMALL.counts)
+    assert d["inputs"]["springs"] == 1 and d["inputs"]["restarts"] == 3
+    row = d["rows"][0]
+    assert isinstance(row["J"], float) and row["J"] == small.rows[0].J
+    assert row["ride_frequency"]["front"] == pytest.approx(
+        small.rows[0].static["ride_omega"]["front"] / (2 * math.pi), rel=1e-15)
+    text = str(small)
+    assert text.startswith("catalogue: 3 networks (--springs 1 --dampers 1 --inerters 1 "
+                           "--max-elements 3), road A at 10 m/s, ")
+    assert "paper's layouts: S0 #" in text
+    assert text.splitlines()[-1].startswith(
+        f"re-check the best (J = {small.rows[0].J:.4f}): halfcar check --layout ")
+    assert "--road A --speed 10.0" in text.splitlines()[-1]
+    r = repr(small)
+    assert r.startswith("<CatalogueResult>") and len(r.splitlines()) <= 20 and len(r) <= 1500
+    plain = catalogue(["k | c"], options=FAST, workers=1, restarts=1, max_restarts=1)
+    assert "counts" not in plain.to_dict()["inputs"] and "pruning" not in str(plain)
+
+
+def test_the_difference_names_the_first_leaf():
+    from lti.checkpoint import difference
+
+    a = {"scenario": {"conditions": [{"road": {"grade": "A"}, "speed": 10.0}]}, "seed": 0}
+    b = {"scenario": {"conditions": [{"road": {"grade": "A"}, "speed": 20.0}]}, "seed": 0}
+    assert difference(a, b) == "scenario.conditions[0].speed: 10.0 in the file, 20.0 now"
+    assert difference(a, a) == "none"
+    assert difference({"x": [1]}, {"x": [1, 2]}) == "x: [1] in the file, [1, 2] now"
+    assert difference({"x": 1}, {}) == "x: 1 in the file, None now"
