@@ -307,12 +307,14 @@ def test_catalogue_rows_are_their_printed_designs():
     that design: checked against eq (24) by hand from the frequency-domain RMS; the
     ranking is redone on those J."""
     from lti.app.reports import catalogue as rc
-    from lti.search import SearchResult, Task, tune
+    from lti.fitness import Objective
+    from lti.problem import DEFAULT_CONSTRAINTS
+    from lti.search import CatalogueResult, Task, tune
 
-    kw = rc._objective_kwargs()
-    rows = [tune(Task(e, kw, PSOOptions(8, 4), seed=1, restarts=1, max_restarts=1))
-            for e in ("k1 | (b - c)", "(k1 - k2) | c")]
-    res = rc.printed_search(SearchResult(rows=tuple(rows), settings={}), kw)
+    scen = rc._scenario()
+    rows = [tune(Task(e, scen, Objective(), DEFAULT_CONSTRAINTS, PSOOptions(8, 4), seed=1,
+                      restarts=1, max_restarts=1)) for e in ("k1 | (b - c)", "(k1 - k2) | c")]
+    res = rc.printed_search(CatalogueResult(rows=tuple(rows), settings={}, scenario=scen))
     assert [r.J for r in res.rows] == sorted(r.J for r in res.rows)
     v, road = HalfCar(), Road.iso("A")
     s0 = LAYOUTS["S0"]

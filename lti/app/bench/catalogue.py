@@ -21,7 +21,8 @@ from lti.model import build_model
 from lti.norm import augment, rms_batch
 from lti.problem import default_bounds
 from lti.road import Road
-from lti.search import estimate, search
+from lti.search import catalogue, estimate
+from lti.suspension import Suspension
 from lti.swarm import PSOOptions
 from lti.vehicle import HalfCar
 
@@ -39,7 +40,7 @@ def bench_search(lines: list[str], workers=(1, 2)) -> None:
     for w in workers:
         load[w] = os.getloadavg()[0]
         t = time.perf_counter()
-        results[w] = search(cat, options=opts, workers=w, force=True)
+        results[w] = catalogue(cat, options=opts, workers=w)
         times[w] = time.perf_counter() - t
     same = len({tuple((r.network, r.J) for r in res.rows) for res in results.values()}) == 1
     n = len(cat)
@@ -104,7 +105,8 @@ def bench_large_rms(lines: list[str], count: int = 3) -> None:
               "`system_norm` (µs/design) | speed-up |", "|---|---|---|---|---|"]
     for n_states, net in largest:
         p, q = _designs(net, 64, 1)
-        tb = timeit(lambda net=net, p=p, q=q: rms_batch(v, net, p, net, q, road, u), 7)[0]
+        designs = Suspension.batch(net, p, q)
+        tb = timeit(lambda d=designs: rms_batch(v, d, road, u), 7)[0]
 
         def obvious(net=net, p=p, q=q):
             m = build_model(v, net, p[:8], net, q[:8])

@@ -28,7 +28,7 @@ from lti.catalogue import enumerate_networks
 from lti.executor import local_executor
 from lti.pareto import pareto_fronts
 from lti.problem import DesignProblem
-from lti.search import search
+from lti.search import catalogue
 from lti.swarm import PSOOptions, estimate_tuning, optimize_layout
 from nonlinear.device_geometry import design_inerter
 from nonlinear.simulator import plan, simulate
@@ -53,8 +53,8 @@ def _catalogue(limits: tuple) -> Callable:
         cat = enumerate_networks(*limits)
         n = _pool_workers()
         with local_executor(n) as ex:
-            search(cat, options=PSOOptions(), executor=ex, workers=n, force=True,
-                   on_estimate=on_estimate)
+            catalogue(cat, options=PSOOptions(), executor=ex, workers=n,
+                      on_estimate=on_estimate)
     return job
 
 

@@ -42,12 +42,14 @@ from lti.fitness import Weights, baseline_rms, fitness
 from lti.model import OUTPUTS
 from lti.network import Network, Strut
 from lti.norm import rms
-from lti.pareto import REFERENCE, evaluate_objectives, pareto_fronts
+from lti.pareto import REFERENCE, evaluate_objectives, pareto, travel_constraints
 from lti.presets import LAYOUTS
-from lti.problem import STATIC_STIFFNESS, DesignProblem, static_summary
+from lti.problem import DEFAULT_CONSTRAINTS, STATIC_STIFFNESS, DesignProblem, static_summary
 from lti.road import Road
-from lti.search import KIND_BOUNDS, search
-from lti.swarm import AGREE, PSOOptions, optimize_layout
+from lti.scenario import Scenario
+from lti.search import KIND_BOUNDS, PAPER_LAYOUTS, catalogue
+from lti.suspension import Suspension
+from lti.swarm import AGREE, PSOOptions, optimize
 from lti.vehicle import HalfCar
 from nonlinear.fluid_inerter import fluid_for
 from nonlinear.simulator import Case, simulate
@@ -55,7 +57,6 @@ from nonlinear.simulator import Case, simulate
 from ..reproducible import grid_design, printed_optimum
 from .markdown import code, md_table, pct
 from .output import save_figure, start, write_csv, write_report
-from .ranking import PAPER_LAYOUTS, recheck_command
 
 __all__ = ["compute", "build", "main", "Results", "TOLERANCE", "printed_row", "printed_search",
            "spread_value", "thinned"]
@@ -63,7 +64,7 @@ __all__ = ["compute", "build", "main", "Results", "TOLERANCE", "printed_row", "p
 GRADE, SPEED = "A", 10.0
 #: Seed of the search (each network's seed is a hash of it and the expression).
 SEARCH_SEED = 0
-#: Seed of the paper layouts' own optimize_layout runs (that of make tables).
+#: Seed of the paper layouts' own optimize runs (that of make tables).
 OPT_SEED = 2024
 #: A paper layout's J in the ranking must be within this (relative) of its own optimum.
 TOLERANCE = 5e-3
@@ -106,11 +107,11 @@ class Results:
     pareto_layouts: dict  # name -> network expression
     sim: dict
     seconds: dict
-    equal: dict  # static stiffness (N/m) -> SearchResult of the compared networks
+    equal: dict  # static stiffness (N/m) -> CatalogueResult of the compared networks
 
 
-def _objective_kwargs():
-    return dict(vehicle=HalfCar(), road=Road.iso(GRADE), speed=SPEED)
+def _scenario() -> Scenario:
+    return Scenario(road=GRADE, speed=SPEED)
 
 
 def _simulate_best(best, paper_best, paper_name):
@@ -133,7 +134,7 @@ def _simulate_best(best, paper_best, paper_name):
     w = Weights().vector
     out = {}
     for label, (f, r) in designs.items():
-        exact = np.array([rms(HalfCar(), f, r, road, SPEED)[k] for k in OUTPUTS])
+        exact = np.array([rms(HalfCar(), Suspension.of(f, r), road, SPEED)[k] for k in OUTPUTS])
         entry = {"exact_rms": exact, "exact_J": float(fitness(exact, base)[0])}
         for mode in ("ideal", "fluid"):
             key = f"{label}|{mode}"
@@ -159,20 +160,19 @@ def compute(workers: int | None = None, options: PSOOptions = PSOOptions(),
     ``stiffnesses`` those of the comparison (N/m); smaller ones make a quick check.
     """
     seconds = {}
-    kw = _objective_kwargs()
+    scen = _scenario()
     t = time.perf_counter()
     cat = enumerate_networks(*limits)
     seconds["enumeration"] = time.perf_counter() - t
     n = workers or os.cpu_count() or 1
     with ProcessPoolExecutor(n) as ex:
         t = time.perf_counter()
-        res = printed_search(search(cat, objective_kwargs=kw, options=options,
-                                    seed=SEARCH_SEED, executor=ex, workers=n), kw)
+        res = printed_search(catalogue(cat, scen, options=options, seed=SEARCH_SEED,
+                                       executor=ex, workers=n))
         seconds["search"] = time.perf_counter() - t
         t = time.perf_counter()
-        own = {name: printed_optimum(optimize_layout(name, objective_kwargs=kw,
-                                                     options=options, seed=OPT_SEED,
-                                                     progress=False))
+        own = {name: printed_optimum(optimize(name, scen, options=options, seed=OPT_SEED,
+                                              progress=False))
                for name in PAPER_LAYOUTS}
         seconds["own optima"] = time.perf_counter() - t
         paper = {name: LAYOUTS[name].network.expression for name in ("S0", "S1", "S2", "S3b")}
@@ -180,14 +180,15 @@ def compute(workers: int | None = None, options: PSOOptions = PSOOptions(),
                 {LAYOUTS[p].network.expression for p in PAPER_LAYOUTS}][:BEST_FEW]
         layouts = {**paper, **{f"#{res.rank(b)}": b for b in best}}
         t = time.perf_counter()
-        equal = _equal_stiffness(res, kw, options, ex, n, stiffnesses)
+        equal = _equal_stiffness(res, scen, options, ex, n, stiffnesses)
         seconds["equal stiffness"] = time.perf_counter() - t
         fronts = {}
         for key, objs, limit in (("free", PARETO_2D, None), ("travel", PARETO_2D, "S0"),
                                  ("3d", PARETO_3D, None)):
             t = time.perf_counter()
-            fronts[key] = pareto_fronts(layouts, objs, travel_limit=limit, options=options,
-                                        seed=SEARCH_SEED, executor=ex, **kw)
+            fronts[key] = pareto(layouts, objs, scen,
+                                 constraints=(*DEFAULT_CONSTRAINTS, *travel_constraints(limit)),
+                                 options=options, seed=SEARCH_SEED, executor=ex)
             seconds[f"pareto {key}"] = time.perf_counter() - t
     sim_out = {}
     if sim:
@@ -220,7 +221,7 @@ def compared_networks(res) -> list[str]:
     return out
 
 
-def _equal_stiffness(res, kw, options, ex, workers, stiffnesses=STIFFNESSES) -> dict:
+def _equal_stiffness(res, scen, options, ex, workers, stiffnesses=STIFFNESSES) -> dict:
     """Every compared network tuned at each static stiffness (N/m)."""
     from lti.problem import Constraint  # lazy: only for the comparison
 
@@ -229,35 +230,36 @@ def _equal_stiffness(res, kw, options, ex, workers, stiffnesses=STIFFNESSES) -> 
     for k in stiffnesses:
         cons = tuple(Constraint(f"static_stiffness_{ax}", op, k * (1 + s * STIFFNESS_BAND))
                      for ax in ("front", "rear") for op, s in ((">=", -1), ("<=", 1)))
-        okw = {**kw, "constraints": cons}
-        out[k] = printed_search(search(nets, objective_kwargs=okw, options=options,
-                                       seed=SEARCH_SEED, restarts=EQUAL_RESTARTS,
-                                       max_restarts=2 * EQUAL_RESTARTS, executor=ex,
-                                       workers=workers), okw)
+        out[k] = printed_search(catalogue(nets, scen, constraints=cons, options=options,
+                                          seed=SEARCH_SEED, restarts=EQUAL_RESTARTS,
+                                          max_restarts=2 * EQUAL_RESTARTS, executor=ex,
+                                          workers=workers))
     return out
 
 
-def printed_row(row, objective_kwargs):
-    """A search row with its design as written (:func:`lti.app.reproducible.grid_design`: 4
-    significant digits, meeting the constraints the optimum met), and its J, RMS, static
-    values and active constraints those of that design (as :func:`lti.search.tune` computes
-    them)."""
+def printed_row(row, result):
+    """A catalogue row with its design as written (:func:`lti.app.reproducible.grid_design`:
+    4 significant digits, meeting the constraints the optimum met), and its J, RMS, static
+    values and active constraints those of that design in the result's problem (as
+    :func:`lti.search.tune` computes them)."""
     if not math.isfinite(row.J):
         return row
-    problem = DesignProblem(row.network, **objective_kwargs)
+    problem = DesignProblem(row.network, result.scenario, objective=result.objective,
+                            constraints=result.constraints)
     names = problem.network.names
     x = grid_design(problem, [row.front[n] for n in names] + [row.rear[n] for n in names])
     ev = problem.evaluate(x[None])
-    front, rear = problem.split(x)
-    return replace(row, J=float(ev.J[0]), front=front.as_dict(), rear=rear.as_dict(),
+    design = problem.split(x)
+    return replace(row, J=float(ev.J[0]), front=design.front.as_dict(),
+                   rear=design.rear.as_dict(),
                    rms=dict(zip(problem.outputs, (float(v) for v in ev.values[0, 0]))),
                    static=static_summary(problem, x), active=problem.active(x))
 
 
-def printed_search(result, objective_kwargs):
-    """A search result with every row as written (:func:`printed_row`), ranked again as
-    :func:`lti.search.search` ranks (by J, non-finite last, ties by expression)."""
-    rows = [printed_row(r, objective_kwargs) for r in result.rows]
+def printed_search(result):
+    """A catalogue result with every row as written (:func:`printed_row`), ranked again as
+    :func:`lti.search.catalogue` ranks (by J, non-finite last, ties by expression)."""
+    rows = [printed_row(r, result) for r in result.rows]
     return replace(result, rows=tuple(sorted(
         rows, key=lambda r: (not math.isfinite(r.J), r.J, r.network))))
 
@@ -376,7 +378,7 @@ def _top(R: Results) -> list[str]:
               f"({code(big.network)}). Values on a bound are common: the paper's bounds "
               "(soft main spring 10 kN/m, inerter 800 kg) decide many optima.", "",
               "Every row re-checks with `halfcar check`; the best, for example:", "",
-              "```sh", recheck_command(s.rows[0], road=GRADE, speed=SPEED), "```", ""]
+              "```sh", s.check_command(), "```", ""]
     return lines
 
 
@@ -488,7 +490,7 @@ def _paper(R: Results) -> list[str]:
     s = R.search
     base = baseline_rms(HalfCar(), Road.iso(GRADE), SPEED)
     lines = ["## Where the paper's layouts rank", "",
-             f"`own optimum`: `optimize_layout` of that layout alone (seed {OPT_SEED}, one "
+             f"`own optimum`: `optimize` of that layout alone (seed {OPT_SEED}, one "
              "run, as `halfcar optimize`); the catalogue's J must lie within "
              f"{TOLERANCE:.1%} of it. `Table 3`: the paper's design, our J.", ""]
     body = []
@@ -497,7 +499,7 @@ def _paper(R: Results) -> list[str]:
         row = s.find(lay.network)
         if row is None:  # a catalogue smaller than the default may not hold it
             continue
-        r3 = np.array([rms(HalfCar(), lay.front, lay.rear, Road.iso(GRADE), SPEED)[k]
+        r3 = np.array([rms(HalfCar(), Suspension(name), Road.iso(GRADE), SPEED)[k]
                        for k in OUTPUTS])
         j3 = float(fitness(r3, base)[0])
         own = R.own.get(name)
