@@ -14,7 +14,8 @@ import matplotlib.pyplot as plt
 import lti
 
 presets = ["S0", "S1", "S2", "S3", "S3b"]
-J = [lti.evaluate(name, road="A", speed=10.0).J for name in presets]
+scenario = lti.Scenario(road="A", speed=10.0)
+J = [lti.evaluate(lti.Suspension(name), scenario).J for name in presets]
 for name, j in zip(presets, J):
     print(f"{name:4s} {lti.LAYOUTS[name].network.expression:22s} J = {j:.4f}")
 
@@ -23,12 +24,13 @@ for name, j in zip(presets, J):
 # ----------------
 # :func:`lti.enumerate_networks` lists the networks and prunes the ones that cannot work
 # (no static stiffness, no damper, unstable, or equal to another up to renaming);
-# :func:`lti.search` tunes each one with the paper's bounds per element kind.
-catalogue = lti.enumerate_networks(1, 1, 1, max_elements=3)
-print(catalogue.expressions)
-result = lti.search(
-    catalogue,
-    objective_kwargs={"road": "A", "speed": 10.0},
+# :func:`lti.catalogue` tunes each one with the paper's bounds per element kind and ranks
+# them; ``print(result)`` shows the ranking as ``halfcar catalogue`` does.
+networks = lti.enumerate_networks(1, 1, 1, max_elements=3)
+print(networks.expressions)
+result = lti.catalogue(
+    networks,
+    scenario,
     options=lti.PSOOptions(particles=20, iterations=80),
     restarts=2,
     max_restarts=2,
