@@ -57,8 +57,8 @@ _EXPORTS = {
     "Constraint": "problem", "EventCase": "scenario", "Weights": "fitness",
     "optimize_layout": "swarm", "tune": "swarm", "PSOOptions": "swarm",
     "OptimizedLayout": "swarm",
-    "enumerate_networks": "catalogue", "search": "search", "SearchResult": "search",
-    "pareto_front": "pareto", "ParetoFront": "pareto",
+    "enumerate_networks": "catalogue", "catalogue": "search", "CatalogueResult": "search",
+    "pareto": "pareto", "ParetoFront": "pareto", "ParetoFronts": "pareto",
     "Bump": "events", "Pothole": "events", "HalfSine": "events", "Step": "events",
     "Ramp": "events", "MeasuredProfile": "events",
     "event_response": "transient", "EventResponse": "transient",
@@ -71,8 +71,8 @@ __all__ = ["HalfCar", "Road", "Suspension", "Scenario", "Objective", "Network", 
            "resolve_layout", "rms", "rms_batch", "UnstableDesignError", "weighted_rms_batch",
            "sweep", "statespace", "modes", "Modes", "evaluate", "Assessment", "DesignProblem",
            "Condition", "LoadCase", "Constraint", "EventCase", "Weights", "optimize_layout",
-           "tune", "PSOOptions", "OptimizedLayout", "enumerate_networks", "search", "SearchResult",
-           "pareto_front", "ParetoFront", "Bump", "Pothole", "HalfSine", "Step", "Ramp",
+           "tune", "PSOOptions", "OptimizedLayout", "enumerate_networks", "catalogue", "CatalogueResult",
+           "pareto", "ParetoFront", "ParetoFronts", "Bump", "Pothole", "HalfSine", "Step", "Ramp",
            "MeasuredProfile", "event_response", "EventResponse", "event_metrics", "EventMetrics",
            "measurement_period"]
 
@@ -87,12 +87,12 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and editors only
     from .modes import Modes, modes
     from .network import Network, Strut, parse_network
     from .norm import UnstableDesignError, rms, rms_batch
-    from .pareto import ParetoFront, pareto_front
+    from .pareto import ParetoFront, ParetoFronts, pareto
     from .presets import LAYOUTS, layout, resolve_layout
     from .problem import Constraint, DesignProblem
     from .road import Road
     from .scenario import Condition, EventCase, LoadCase, Scenario
-    from .search import SearchResult, search
+    from .search import CatalogueResult, catalogue
     from .suspension import Suspension
     from .swarm import OptimizedLayout, PSOOptions, optimize_layout, tune
     from .sweep import sweep

@@ -191,6 +191,10 @@ class Objective:
         if isinstance(self.weights, Mapping):  # frozen and hashable: a copy of its items
             object.__setattr__(self, "weights", MappingProxyType(dict(self.weights)))
 
+    def __reduce__(self):  # a mapping proxy does not pickle: send the plain mapping
+        w = dict(self.weights) if isinstance(self.weights, Mapping) else self.weights
+        return (Objective, (w, self.travel))
+
     def mapping(self, point: float | None = None) -> dict:
         """``{output: weight}`` (:func:`weights_mapping`), with ``point`` (m ahead of the CG)
         for the outputs that need one."""
