@@ -48,7 +48,7 @@ rows, so an optimiser discards it.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -59,10 +59,12 @@ from . import outputs
 from ._validate import finite_number
 from .errors import InputError, InputTypeError
 from .model import OUTPUTS
+from .rendering import Result
 from .transient import EventBatch, EventResponse
 from .vehicle import HalfCar
 
-__all__ = ["EventMetrics", "event_metrics", "runs_metrics", "merge_metrics", "after_window",
+__all__ = ["event", "EventResult", "EventRow", "car_names", "MODELS", "RING_NOTE",
+           "EventMetrics", "event_metrics", "runs_metrics", "merge_metrics", "after_window",
            "peak", "peak_to_peak", "vdv", "running_rms",
            "mtvv", "crest_factor", "settling_time", "weighted_signal", "shock_measures",
            "weighting_settle_time",
@@ -412,15 +414,84 @@ class EventMetrics:
     valid: np.ndarray
     window: float = math.nan
 
+    @property
+    def single(self) -> bool:
+        """Whether these are one design's metrics (:meth:`design`: no leading axis)."""
+        return np.ndim(self.settling_time) == 0
 
-def _options(batch, vehicle, travel_limit, settle_outputs):
+    def design(self, i: int) -> EventMetrics:
+        """Design ``i``'s metrics: arrays without the leading axis, floats and bools.
+
+        Parameters
+        ----------
+        i : int
+            Index into the batch.
+
+        Returns
+        -------
+        EventMetrics
+            ``peak`` (p,), ``compression`` (2,) ..., ``settling_time`` a float,
+            ``linear_valid`` and ``valid`` bools.
+        """
+        if self.single:
+            raise InputError("these metrics are already one design's")
+        out: dict[str, Any] = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, np.ndarray) and f.name != "static_wheel_load":
+                v = v[i]
+                v = v.item() if v.ndim == 0 else v
+            out[f.name] = v
+        return EventMetrics(**out)
+
+    def to_dict(self) -> dict:
+        """One design's metrics as ``halfcar event --json`` gives them (SI units).
+
+        Returns
+        -------
+        dict
+            ``body_acc`` and ``pitch_acc`` (``peak``, ``peak_to_peak``), each weighted
+            acceleration (``peak``, ``vdv``, ``mtvv``, ``crest_factor``), per axle
+            ``travel_*`` (``compression``, ``extension``), ``tire_load_*`` (``min``,
+            ``max``), ``lift_off_*`` (and ``bump_stop_*`` with a travel limit), then
+            ``settling_time`` and ``linear_valid``: floats and bools.
+        """
+        if not self.single:
+            raise InputError(f"to_dict is one design's; these metrics hold "
+                             f"{len(self.valid)} (take one with .design(i))")
+        col = {n: k for k, n in enumerate(self.outputs)}
+        wcol = {n: k for k, n in enumerate(self.weighted)}
+        out: dict = {}
+        for n in ("body_acc", "pitch_acc"):
+            out[n] = {"peak": float(self.peak[col[n]]),
+                      "peak_to_peak": float(self.peak_to_peak[col[n]])}
+        for n in (*outputs.WEIGHTED, outputs.POINT):
+            if n in wcol:
+                k = wcol[n]
+                out[n] = {"peak": float(self.peak[col[n]]), "vdv": float(self.vdv[k]),
+                          "mtvv": float(self.mtvv[k]), "crest_factor": float(self.crest[k])}
+        for a, ax in enumerate(("front", "rear")):
+            out[f"travel_{ax}"] = {"compression": float(self.compression[a]),
+                                   "extension": float(self.extension[a])}
+            out[f"tire_load_{ax}"] = {"min": float(self.tire_load_min[a]),
+                                      "max": float(self.tire_load_max[a])}
+            out[f"lift_off_{ax}"] = bool(self.lift_off[a])
+            if self.travel_limit is not None:
+                out[f"bump_stop_{ax}"] = bool(self.bump_stop[a])
+        out["settling_time"] = float(self.settling_time)
+        out["linear_valid"] = bool(self.linear_valid)
+        return out
+
+
+def _options(batch, travel_limit, settle_outputs):
     if isinstance(batch, EventResponse):
         batch = batch.batch
     if not isinstance(batch, EventBatch):
         raise InputTypeError(f"result must be an EventBatch or EventResponse of lti.transient, "
-                        f"got {batch!r}"[:300])
-    if not isinstance(vehicle, HalfCar):
-        raise InputTypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
+                             f"got {batch!r}"[:300])
+    if not isinstance(batch.vehicle, HalfCar):
+        raise InputTypeError(f"the run must carry its vehicle (EventBatch.vehicle), got "
+                             f"{batch.vehicle!r}"[:300])
     if travel_limit is not None:
         travel_limit = finite_number("", "travel_limit", travel_limit, "m")
         if travel_limit <= 0:
@@ -434,7 +505,7 @@ def _options(batch, vehicle, travel_limit, settle_outputs):
     return batch, travel_limit, names
 
 
-def event_metrics(result: EventBatch | EventResponse, vehicle: HalfCar, *,
+def event_metrics(result: EventBatch | EventResponse, *,
                   travel_limit: float | None = None, settle_outputs: Sequence[str] | None = None,
                   settle_fraction: float = SETTLE_FRACTION,
                   mtvv_window: float = MTVV_WINDOW) -> EventMetrics:
@@ -444,8 +515,6 @@ def event_metrics(result: EventBatch | EventResponse, vehicle: HalfCar, *,
     ----------
     result : EventBatch or EventResponse
         From :func:`lti.transient.event_response_batch` or :func:`~lti.transient.event_response`.
-    vehicle : HalfCar
-        The car of the run (for the static wheel loads).
     travel_limit : float, optional
         Compression from the static position at which the bump stop is met, m.
     settle_outputs : sequence of str, optional
@@ -458,12 +527,13 @@ def event_metrics(result: EventBatch | EventResponse, vehicle: HalfCar, *,
     Returns
     -------
     EventMetrics
-        Leading axis N, the designs of ``result`` (1 for an EventResponse).
+        Leading axis N, the designs of an EventBatch; for an EventResponse (one design)
+        without it (:meth:`EventMetrics.design`): floats and bools per design.
 
     Raises
     ------
     TypeError
-        If ``result`` is not an EventBatch or EventResponse, or ``vehicle`` not a HalfCar.
+        If ``result`` is not an EventBatch or EventResponse (carrying its vehicle).
     ValueError
         For a ``travel_limit`` that is not positive and finite, ``settle_outputs`` naming
         no output of the run, or bad ``settle_fraction`` or ``mtvv_window``.
@@ -475,21 +545,26 @@ def event_metrics(result: EventBatch | EventResponse, vehicle: HalfCar, *,
     Examples
     --------
     >>> from lti.events import Bump
-    >>> from lti.network import Strut
+    >>> from lti.suspension import Suspension
     >>> from lti.transient import event_response
-    >>> strut = Strut("k | c", {"k": 22000.0, "c": 1500.0})
-    >>> car = HalfCar()
-    >>> r = event_response(car, strut, strut, Bump(0.05, 2.0), 10.0, weighted=True)
-    >>> m = event_metrics(r, car, travel_limit=0.08)
+    >>> values = {"k": 22000.0, "c": 1500.0}
+    >>> design = Suspension("k | c", front=values, rear=values)
+    >>> r = event_response(HalfCar(), design, Bump(0.05, 2.0), 10.0, weighted=True)
+    >>> m = event_metrics(r, travel_limit=0.08)
     >>> m.weighted
     ('body_acc_wk', 'pitch_acc_we')
     >>> np.round(m.compression * 1e3, 1)  # front, rear, mm
-    array([[41.6, 40.5]])
+    array([41.6, 40.5])
     >>> m.linear_valid  # no lift-off, no bump-stop contact
-    array([ True])
+    True
     """
-    batch, travel_limit, settle = _options(result, vehicle, travel_limit, settle_outputs)
-    fraction = _fraction(settle_fraction)
+    batch, travel_limit, settle = _options(result, travel_limit, settle_outputs)
+    m = _metrics(batch, travel_limit, settle, _fraction(settle_fraction), mtvv_window)
+    return m.design(0) if isinstance(result, EventResponse) else m
+
+
+def _metrics(batch: EventBatch, travel_limit, settle, fraction, mtvv_window) -> EventMetrics:
+    vehicle = batch.vehicle
     t, values, lo, hi = _measured(batch)
     ok = batch.valid
     N = len(batch.status)
@@ -626,7 +701,7 @@ def merge_metrics(parts: Sequence[tuple[npt.ArrayLike, EventMetrics]], n: int) -
     return EventMetrics(**rows)
 
 
-def runs_metrics(runs: Sequence[tuple[npt.ArrayLike, EventBatch]], vehicle: HalfCar,
+def runs_metrics(runs: Sequence[tuple[npt.ArrayLike, EventBatch]],
                  **options: Any) -> EventMetrics:
     """:func:`event_metrics` of every run of :func:`lti.transient.event_runs`, merged.
 
@@ -634,8 +709,6 @@ def runs_metrics(runs: Sequence[tuple[npt.ArrayLike, EventBatch]], vehicle: Half
     ----------
     runs : sequence of (indices, EventBatch)
         From :func:`lti.transient.event_runs`.
-    vehicle : HalfCar
-        The car of the runs.
     **options : dict, optional
         Keywords of :func:`event_metrics` (``travel_limit``, ``settle_outputs``,
         ``settle_fraction``, ``mtvv_window``).
@@ -645,7 +718,7 @@ def runs_metrics(runs: Sequence[tuple[npt.ArrayLike, EventBatch]], vehicle: Half
     EventMetrics
         One row per design, in the order of the designs given to ``event_runs``.
     """
-    parts = [(idx, event_metrics(b, vehicle, **options)) for idx, b in runs]
+    parts = [(idx, event_metrics(b, **options)) for idx, b in runs]
     return merge_metrics(parts, sum(np.asarray(i).size for i, _ in parts))
 
 
@@ -786,3 +859,379 @@ def shock_measures(t: npt.ArrayLike, a_w: npt.ArrayLike) -> dict:
             "vdv_ratio": vr, "duration": T,
             "additional_methods": bool(cf > CREST_LIMIT or mr > MTVV_RATIO_LIMIT
                                        or vr > VDV_RATIO_LIMIT)}
+
+
+# -- the event verb: designs x cars x events -> EventResult ---------------------------------
+
+#: A design whose response after the measurement period still reaches this fraction of its
+#: peaks gets a note saying how long it rings (the JSON ``ringing`` object has it always).
+RING_NOTE = 0.01
+
+#: The ``model`` of a row: what computed it.
+MODELS = {"ideal": "the linear model, ideal inerters (exact first-order hold)",
+          "fluid": "the nonlinear simulator: fluid inerters, one-sided tyre contact",
+          "contact": "the nonlinear simulator: one-sided tyre contact (no inerter, so no "
+                     "fluid device)"}
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class EventRow:
+    """One design on one car over one event, by one model.
+
+    Attributes
+    ----------
+    label : str
+        The design's name.
+    suspension : Suspension
+        The design.
+    car, event : int
+        Indices of the load case and of the event in the scenario.
+    model : str
+        A key of :data:`MODELS`.
+    metrics : dict
+        :meth:`EventMetrics.to_dict`: floats and bools, SI units.
+    times : ndarray, shape (K,)
+        s, the whole run (beyond the measurement period for an ideal row).
+    history : Mapping[str, ndarray]
+        Output name -> its values at ``times`` (SI units).
+    extra : dict
+        ``ringing`` (ideal rows: ``time`` s, ``frequency`` Hz, ``damping_ratio``,
+        ``after_window``, ``run_end`` s) or ``air_time`` and ``landing_load`` (simulated).
+    """
+
+    label: str
+    suspension: Any
+    car: int
+    event: int
+    model: str
+    metrics: dict
+    times: np.ndarray
+    history: Any
+    extra: dict
+
+    def __repr__(self) -> str:
+        return (f"<EventRow {self.label!r} car {self.car} event {self.event} {self.model}: "
+                f"{self.times.size} samples>")
+
+
+def _labelled(designs) -> dict:
+    """``label -> one-design Suspension`` of a Suspension, a sequence or a mapping."""
+    from .suspension import Suspension  # lazy: the verb only
+
+    if isinstance(designs, Suspension):
+        designs = [designs] if designs.single else list(designs)
+    if isinstance(designs, Mapping):
+        items = list(designs.items())
+    elif isinstance(designs, Sequence) and not isinstance(designs, (str, bytes)):
+        items, seen = [], {}
+        for s in designs:
+            name = getattr(s, "layout", "")
+            seen[name] = seen.get(name, 0) + 1
+            items.append((name if seen[name] == 1 else f"{name} #{seen[name]}", s))
+    else:
+        raise InputTypeError(f"designs must be a Suspension, a sequence of them or a mapping "
+                             f"label -> Suspension, got {designs!r}"[:300])
+    if not items:
+        raise InputError("designs must hold at least one design")
+    for label, s in items:
+        if not isinstance(s, Suspension):
+            raise InputTypeError(f"design {label!r} must be a Suspension, got {s!r}"[:300])
+        if not s.single:
+            raise InputError(f"design {label!r} is a batch of {len(s)}: give one design per "
+                             "label")
+    return {str(k): v for k, v in items}
+
+
+def car_names(scenario) -> tuple[str, ...]:
+    """Each load case's name in an event result: its own, else ``Table 2`` for the paper's
+    car and ``car i`` for another."""
+    return tuple(ld.name or ("Table 2" if not ld.vehicle.changes() else f"car {i + 1}")
+                 for i, ld in enumerate(scenario.loads))
+
+
+def event(designs, scenario, *, travel_limit: float | None = None) -> EventResult:
+    """Every design on every car of a scenario over each of its road events (ideal inerters).
+
+    The one computation of ``halfcar event`` and of ``check --event``: per car and event,
+    :func:`lti.transient.event_runs` (each design on its own grid, the run going on until
+    the designs have decayed) and :func:`runs_metrics` over the event's measurement period
+    (:attr:`lti.scenario.EventCase.duration`, by default
+    :func:`lti.transient.measurement_period`: until S0 has decayed, the largest over the
+    cars), with the ISO 2631-1 weighted accelerations (and the scenario's ``point``).
+    :func:`nonlinear.events.event_fluid` adds the nonlinear simulator's rows.
+
+    Parameters
+    ----------
+    designs : Suspension, sequence of Suspension or mapping str -> Suspension
+        The designs (one each), labelled by their layout or by the mapping's keys.
+    scenario : Scenario
+        Its ``events`` (at least one), ``loads`` (the cars) and ``point``.
+    travel_limit : float, optional
+        Strut compression at the bump stop, m: flags the contact (``bump_stop_*``).
+
+    Returns
+    -------
+    EventResult
+        One row per event, car and design; :attr:`EventResult.metrics` for one design.
+
+    Raises
+    ------
+    InputError
+        Without events, for a bad travel limit, or a design that does not decay
+        (:func:`lti.norm.diagnose` says why).
+
+    Examples
+    --------
+    >>> from lti.events import Bump
+    >>> from lti.scenario import EventCase, Scenario
+    >>> from lti.suspension import Suspension
+    >>> r = event(Suspension("S1"), Scenario(events=[EventCase(Bump(0.05, 0.5), 10.0)]))
+    >>> round(r.metrics["body_acc"]["peak"], 3)
+    5.774
+    """
+    from .norm import diagnose  # lazy: the verb only
+    from .scenario import Scenario  # lazy: as above
+    from .suspension import Suspension  # lazy: as above
+    from .transient import event_runs, measurement_period, slowest_ringing  # lazy: as above
+
+    labelled = _labelled(designs)
+    if not isinstance(scenario, Scenario):
+        raise InputTypeError(f"scenario must be a Scenario, got {scenario!r}"[:300])
+    if not scenario.events:
+        raise InputError("scenario has no road events: give Scenario(events=[EventCase(...)])")
+    if travel_limit is not None:
+        travel_limit = finite_number("", "travel_limit", travel_limit, "m")
+        if not travel_limit > 0:
+            raise InputError(f"travel_limit must be a positive compression in metres, got "
+                             f"{travel_limit!r}")
+    groups: dict = {}
+    for k, s in enumerate(labelled.values()):
+        groups.setdefault((s.front_network.expression, s.rear_network.expression),
+                          []).append(k)
+    labels, suspensions = list(labelled), list(labelled.values())
+    rows, batched, auto = [], [], []
+    for e, case in enumerate(scenario.events):
+        auto.append(case.duration == max(measurement_period(ld.vehicle, case.event, case.speed)
+                                         for ld in scenario.loads))
+        per_car = []
+        for c, ld in enumerate(scenario.loads):
+            found, parts = {}, []
+            for members in groups.values():
+                first = suspensions[members[0]]
+                batch = Suspension.batch(
+                    first.front_network, [suspensions[k].front_values[0] for k in members],
+                    [suspensions[k].rear_values[0] for k in members], first.rear_network)
+                ring_t, ring_w, ring_z = slowest_ringing(ld.vehicle, batch)
+                for idx, b in event_runs(ld.vehicle, batch, case.event, case.speed,
+                                         window=case.duration, weighted=True,
+                                         point=scenario.point):
+                    m = event_metrics(b, travel_limit=travel_limit)
+                    parts.append((np.asarray(members)[idx], m))
+                    left = after_window(b, m)
+                    for j, i in enumerate(idx):
+                        k = members[i]
+                        if b.status[j] != "ok":
+                            s = suspensions[k]
+                            raise InputError(f"design {labels[k]}: the design's response to "
+                                             f"the event does not decay: "
+                                             f"{diagnose(ld.vehicle, s.front, s.rear)}")
+                        ringing = {"time": float(ring_t[i]),
+                                   "frequency": float(ring_w[i]) / (2 * math.pi),
+                                   "damping_ratio": float(ring_z[i]),
+                                   "after_window": float(left[j]),
+                                   "run_end": float(b.times[-1])}
+                        found[k] = EventRow(
+                            labels[k], suspensions[k], c, e, "ideal",
+                            m.design(j).to_dict(), b.times,
+                            {n: b.values[j, q] for q, n in enumerate(b.outputs)},
+                            {"ringing": ringing})
+            rows += [found[k] for k in range(len(labels))]
+            per_car.append(merge_metrics(parts, len(labels)))
+        batched.append(tuple(per_car))
+    return EventResult(rows=tuple(rows), scenario=scenario, cars=car_names(scenario),
+                       auto=tuple(auto), travel_limit=travel_limit,
+                       layout=",".join(labels), batched=tuple(batched))
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class EventResult(Result):
+    """What :func:`event` (and :func:`nonlinear.events.event_fluid`) give: the rows.
+
+    Attributes
+    ----------
+    rows : tuple of EventRow
+        Per event, per car, per design: the ideal row, then the simulated one (if any).
+    scenario : Scenario
+        The scenario run (its events carry their measurement periods).
+    cars : tuple of str
+        The name of each car (:func:`car_names`).
+    auto : tuple of bool
+        Per event: its measurement period is the automatic one (S0's decay).
+    travel_limit : float or None
+        The bump stop's compression, m.
+    fluid : str or None
+        The fluid inerters of the simulated rows (``--fluid``), None without them.
+    layout : str
+        The designs' labels, comma-separated.
+    batched : tuple
+        Per event, per car: the ideal rows' :class:`EventMetrics`, batched over the designs
+        in order (what :func:`lti.outputs.event_values` reads).
+    car_lines : tuple of str, optional
+        The text's lines about the cars (the command line's own); default from
+        :attr:`cars`.
+    """
+
+    rows: tuple
+    scenario: Any
+    cars: tuple
+    auto: tuple
+    travel_limit: float | None = None
+    fluid: str | None = None
+    layout: str = ""
+    batched: tuple = ()
+    car_lines: tuple | None = None
+
+    @property
+    def measurement_period(self) -> float | tuple:
+        """The measurement period, s (a tuple, one per event, for several events)."""
+        periods = tuple(e.duration for e in self.scenario.events)
+        return periods[0] if len(periods) == 1 else periods
+
+    @property
+    def metrics(self) -> dict:
+        """The ideal row's metrics of the one design on one car and one event."""
+        ideal = [r for r in self.rows if r.model == "ideal"]
+        if len(ideal) != 1:
+            raise InputError(f"metrics is one design's on one car and event; this result has "
+                             f"{len(ideal)} ideal rows: use row(label, car=, event=)")
+        return ideal[0].metrics
+
+    def row(self, label: str | None = None, *, model: str = "ideal", car: int = 0,
+            event: int = 0) -> EventRow:
+        """The row of a design (default the first), model, car and event."""
+        for r in self.rows:
+            if ((label is None or r.label == label) and r.model == model and r.car == car
+                    and r.event == event):
+                return r
+        raise InputError(f"no {model} row for design {label!r}, car {car}, event {event}")
+
+    def name_of(self, row: EventRow) -> str:
+        """A row's design, with its car's name when there are several cars."""
+        return f"{row.label} on {self.cars[row.car]}" if len(self.cars) > 1 else row.label
+
+    def to_dict(self) -> dict:
+        """What ``halfcar event --json`` prints: ``inputs``, ``measurement_period`` and
+        ``designs`` (one object per row)."""
+        from .rendering import inputs  # lazy: the rendering only
+
+        sc, several = self.scenario, len(self.scenario.events) > 1
+        names = [e.name or repr(e.event) for e in sc.events]
+        durations = ["auto" if a else e.duration for a, e in zip(self.auto, sc.events)]
+        extra = ({"vehicles": [ld.vehicle.as_dict() for ld in sc.loads]}
+                 if len(sc.loads) > 1 else {})
+        echo = inputs("event", vehicle=sc.loads[0].vehicle.as_dict(), layout=self.layout,
+                      event=names if several else names[0],
+                      speed=[e.speed for e in sc.events] if several else sc.events[0].speed,
+                      fluid=self.fluid, duration=durations if several else durations[0],
+                      travel_limit=self.travel_limit, point=sc.point,
+                      measurement_period=self.measurement_period, **extra)
+        return {"inputs": echo, "measurement_period": self.measurement_period, "designs": [
+            {"layout": r.label, "front": r.suspension.front.as_dict(),
+             "rear": r.suspension.rear.as_dict(), "model": r.model,
+             "simulator": r.model != "ideal", "vehicle": self.cars[r.car],
+             **({"event": names[r.event]} if several else {}), "metrics": r.metrics,
+             **r.extra} for r in self.rows]}
+
+    def __str__(self) -> str:
+        return "\n".join(line for e in range(len(self.scenario.events))
+                         for line in self._lines(e))
+
+    def _lines(self, e: int) -> list[str]:
+        case, sc = self.scenario.events[e], self.scenario
+        window, rows = case.duration, [r for r in self.rows if r.event == e]
+        cars = [ld.vehicle for ld in sc.loads]
+        delay = ", ".join(f"{L / case.speed:.3g}" for L in sorted({v.wheelbase for v in cars}))
+        out = [f"road event {case.name or repr(case.event)} at {case.speed:g} m/s; the rear "
+               f"wheel meets it {delay} s after the front"]
+        out += list(self.car_lines) if self.car_lines is not None else (
+            [f"vehicle {self.cars[0]}"] if len(cars) == 1 else
+            [f"car {c + 1}: {name}" for c, name in enumerate(self.cars)])
+        how = ("auto: until S0 has decayed to 0.1 %, at least 1 s after the rear wheel left "
+               "the event" if self.auto[e] else "--duration")
+        out.append(f"measurement period 0 to {window:.4g} s from the front wheel meeting the "
+                   f"event, the same for every row ({how}); every number below is over it")
+        head = ["design", "model", "body peak", "Wk VDV", "Wk MTVV", "crest", "compr f",
+                "compr r", "tyre min f", "tyre min r", "settle"]
+        units = ["", "", "m/s^2", "m/s^1.75", "m/s^2", "-", "mm", "mm", "N", "N", "s"]
+        if len(cars) > 1:
+            head.insert(1, "car")
+            units.insert(1, "")
+        out += ["  ".join(f"{h:>11}" for h in head), "  ".join(f"{u:>11}" for u in units)]
+        notes: list[str] = []
+        simulated = {(r.car, r.label): r.model for r in rows if r.model != "ideal"}
+        for row in rows:
+            m, wk = row.metrics, row.metrics["body_acc_wk"]
+            settle = m["settling_time"]
+            line = [row.label[:11], row.model, f"{m['body_acc']['peak']:.4g}",
+                    f"{wk['vdv']:.4g}", f"{wk['mtvv']:.4g}", f"{wk['crest_factor']:.3g}",
+                    f"{m['travel_front']['compression'] * 1e3:.4g}",
+                    f"{m['travel_rear']['compression'] * 1e3:.4g}",
+                    f"{m['tire_load_front']['min']:.4g}", f"{m['tire_load_rear']['min']:.4g}",
+                    f"{settle:.3g}" if math.isfinite(settle) else f">{window:.3g}"]
+            if len(cars) > 1:
+                line.insert(1, str(row.car + 1))
+            out.append("  ".join(f"{x:>11}" for x in line))
+            notes += self._notes(row, simulated, window, case.event.duration(case.speed)
+                                 + cars[row.car].wheelbase / case.speed)
+        crest = [(r, c) for r in rows if (c := r.metrics["body_acc_wk"]["crest_factor"]) > 9
+                 and math.isfinite(c)]
+        if crest:
+            who = ", ".join(f"{self.name_of(r)} ({r.model}) {c:.3g}" for r, c in crest)
+            notes.append(f"crest factor above 9 over the measurement period: {who}; ISO "
+                         "2631-1 (clause 6.2.1) then says the RMS may underestimate the shock: "
+                         "judge by the VDV and MTVV (clause 6.3)")
+        out += [f"note: {n}" for n in notes]
+        out.append(f"Crest factor: peak over RMS of the Wk-weighted body acceleration over the "
+                   f"measurement period (0 to {window:.4g} s); VDV = (int a_w^4 dt)^1/4; MTVV: "
+                   "largest 1 s running RMS (ISO 2631-1 6.3); peaks of the continuous "
+                   "response.")
+        out += [f"{model}: {MODELS[model]}" for model in dict.fromkeys(r.model for r in rows)]
+        return out
+
+    def _notes(self, row: EventRow, simulated, window: float, event_end: float) -> list[str]:
+        """The notes of one row: lift-off, bump stop, ringing beyond the period."""
+        m, name, out = row.metrics, self.name_of(row), []
+        lifts = [ax for ax in ("front", "rear") if m[f"lift_off_{ax}"]]
+        if lifts:
+            if row.model == "ideal":
+                sim = simulated.get((row.car, row.label))
+                what = ("the linear model cannot leave the road: its numbers after the "
+                        "lift-off are not physical; " + (
+                            f"its {sim} row simulates the flight" if sim else
+                            "--fluid geometry simulates the flight (one-sided tyre contact)"))
+            else:
+                what = "the simulation lets it fly until it lands"
+            out.append(f"{name} ({row.model}): the {' and '.join(lifts)} wheel(s) leave the "
+                       f"road; {what}")
+        stops = [ax for ax in ("front", "rear") if m.get(f"bump_stop_{ax}")]
+        if stops:
+            out.append(f"{name} ({row.model}): the {' and '.join(stops)} strut(s) reach the "
+                       f"bump stop ({self.travel_limit * 1e3:g} mm compression)")
+        ring = row.extra.get("ringing")
+        if ring is not None and window < event_end:
+            out.append(f"{name}: the measurement period ({window:.3g} s) ends before the rear "
+                       f"wheel has left the event ({event_end:.3g} s): its numbers leave part "
+                       "of the event out")
+        elif ring is not None and ring["time"] > 0 and ring["after_window"] >= RING_NOTE and (
+                event_end + ring["time"] > window * (1 + 1e-9)):
+            more = ("the run stops at MAX_DECAY_TIME after the event, before it has decayed"
+                    if ring["run_end"] < event_end + ring["time"] * (1 - 1e-9) else
+                    "the run is computed to the end")
+            out.append(f"{name} rings for {ring['time']:.3g} s after the rear wheel leaves "
+                       f"the event: its slowest oscillation ({ring['frequency']:.3g} Hz, "
+                       f"damping ratio {ring['damping_ratio']:.2g}) falls to 0.1 % only then, "
+                       f"after the measurement period ({window:.3g} s) has ended; {more} "
+                       f"(--csv, --plot to {ring['run_end']:.3g} s): after the measurement "
+                       f"period it still swings to {100 * ring['after_window']:.2g} % of its "
+                       "peaks")
+        return out

@@ -207,15 +207,25 @@ def ring_rates(vehicle: HalfCar, designs: Suspension, *, weighted: bool = False,
         1/s; 0 for a design without a mode of damping ratio at most :data:`ZETA_RING`,
         inf for an unstable one.
     """
-    front, front_params, rear, rear_params = designs.arrays()
     point = check_point(vehicle, point)
     weighted = flag("weighted", weighted) or point is not None
-    out = np.full(np.atleast_2d(np.asarray(front_params, dtype=float)).shape[0], np.nan)
+    out = np.full(len(designs), np.nan)
+    for idx, *_, lam in _groups(vehicle, *designs.arrays(), weighted, point):
+        st, _, rg = _summary(lam)
+        out[idx] = np.where(st, rg, np.inf)
+    return out
+
+
+def _groups(vehicle: HalfCar, front, front_params, rear, rear_params, weighted: bool,
+            point: float | None) -> list[tuple]:
+    """``(index, A, E, C, D, eigenvalues)`` of every group of :func:`lti.norm.design_arrays`,
+    the weighting filters appended if ``weighted``: each design's eigenvalues computed once
+    for its grid ring, its stability and its decay (:func:`_summary`)."""
+    out = []
     for idx, A, E, C, D in design_arrays(vehicle, front, front_params, rear, rear_params):
         if weighted:
             A, E, C, D = append_weighted(A, E, C, D, vehicle, point)
-        st, _, rg = mode_summary(A)
-        out[idx] = np.where(st, rg, np.inf)
+        out.append((idx, A, E, C, D, np.linalg.eigvals(_finite(A))))
     return out
 
 
@@ -244,24 +254,26 @@ def slowest_ringing(vehicle: HalfCar, designs: Suspension
     zeta : ndarray, shape (N,)
         Its damping ratio (nan without one).
     """
-    front, front_params, rear, rear_params = designs.arrays()
-    N = np.atleast_2d(np.asarray(front_params, dtype=float)).shape[0]
-    time, omega, zeta = np.zeros(N), np.full(N, np.nan), np.full(N, np.nan)
-    for idx, A, *_ in design_arrays(vehicle, front, front_params, rear, rear_params):
-        lam = np.linalg.eigvals(A)
-        mag = np.maximum(np.abs(lam), np.finfo(float).tiny)
-        z = -lam.real / mag
-        ring = (lam.imag > 0) & (z <= ZETA_RING)
-        rate = np.where(ring, -lam.real, np.inf)
-        j = rate.argmin(axis=1)
-        r = np.arange(len(idx))
-        has = ring[r, j]
-        with np.errstate(divide="ignore"):
-            t = np.where(rate[r, j] > 0, math.log(1.0 / DECAY_FRACTION) / rate[r, j], np.inf)
-        time[idx] = np.where(has, t, 0.0)
-        omega[idx] = np.where(has, mag[r, j], np.nan)
-        zeta[idx] = np.where(has, z[r, j], np.nan)
+    time, omega, zeta = np.zeros(len(designs)), np.full(len(designs), np.nan), \
+        np.full(len(designs), np.nan)
+    for idx, *_, lam in _groups(vehicle, *designs.arrays(), False, None):
+        time[idx], omega[idx], zeta[idx] = _slowest(lam)
     return time, omega, zeta
+
+
+def _slowest(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`slowest_ringing` of eigenvalues ``lam`` (k, n): time (s), omega (rad/s), zeta."""
+    mag = np.maximum(np.abs(lam), np.finfo(float).tiny)
+    z = -lam.real / mag
+    ring = (lam.imag > 0) & (z <= ZETA_RING)
+    rate = np.where(ring, -lam.real, np.inf)
+    j = rate.argmin(axis=1)
+    r = np.arange(lam.shape[0])
+    has = ring[r, j]
+    with np.errstate(divide="ignore"):
+        t = np.where(rate[r, j] > 0, math.log(1.0 / DECAY_FRACTION) / rate[r, j], np.inf)
+    return (np.where(has, t, 0.0), np.where(has, mag[r, j], np.nan),
+            np.where(has, z[r, j], np.nan))
 
 
 def mode_summary(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -287,10 +299,18 @@ def mode_summary(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ValueError
         If ``A`` has non-finite entries.
     """
+    return _summary(np.linalg.eigvals(_finite(A)))
+
+
+def _finite(A) -> np.ndarray:
     A = np.asarray(A, dtype=float)
     if not np.all(np.isfinite(A)):
         raise InputError("A has non-finite entries: check the element values")
-    lam = np.linalg.eigvals(A)
+    return A
+
+
+def _summary(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`mode_summary` of eigenvalues ``lam`` (N, n)."""
     mag = np.abs(lam)
     slow = lam.real.max(axis=1)
     stable = slow < -STAB_TOL * (1.0 + mag.max(axis=1))
@@ -842,6 +862,8 @@ class EventBatch:
         samples' (the nonlinear simulator's runs).
     at_window : ndarray, shape (N, p), optional
         The outputs exactly at ``window``; None: interpolated linearly between samples.
+    vehicle : HalfCar, optional
+        The car of the run (its static wheel loads for :mod:`lti.event_metrics`).
     """
 
     times: np.ndarray
@@ -853,6 +875,7 @@ class EventBatch:
     window: float | None = field(default=None, kw_only=True)
     extrema: np.ndarray | None = field(default=None, kw_only=True)
     at_window: np.ndarray | None = field(default=None, kw_only=True)
+    vehicle: HalfCar | None = field(default=None, kw_only=True)
 
     @property
     def valid(self) -> np.ndarray:
@@ -967,33 +990,36 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     """
     if not isinstance(vehicle, HalfCar):
         raise InputTypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
-    ring_at = ring
     weighted = flag("weighted", weighted)
     point = check_point(vehicle, point)
     weighted = weighted or point is not None
     window = None if window is None else _positive("window", window, "s")
-    names = outputs.solved_columns(point) if weighted else OUTPUTS
-    groups = []
-    for idx, A, E, C, D in design_arrays(vehicle, front, front_params, rear, rear_params):
-        if weighted:
-            A, E, C, D = append_weighted(A, E, C, D, vehicle, point)
-        groups.append((idx, A, E, C, D, *mode_summary(A)))
+    groups = _groups(vehicle, front, front_params, rear, rear_params, weighted, point)
+    return _run_groups(vehicle, groups, point if weighted else False, event, speed,
+                       duration=duration, window=window, step=step, coarse=coarse, ring=ring)
+
+
+def _run_groups(vehicle: HalfCar, groups: list, point, event: RoadEvent, speed: float, *,
+                duration, window, step, coarse, ring) -> EventBatch:
+    """:func:`event_response_batch` of the groups of :func:`_groups` (``point`` False for
+    the unweighted outputs)."""
+    names = OUTPUTS if point is False else outputs.solved_columns(point)
     N = sum(len(g[0]) for g in groups)
     stable = np.zeros(N, dtype=bool)
     decay = np.full(N, np.inf)
     rings = np.zeros(N)
-    for idx, *_, st, dec, rg in groups:
-        stable[idx], decay[idx], rings[idx] = st, dec, rg
+    for idx, *_, lam in groups:
+        stable[idx], decay[idx], rings[idx] = _summary(lam)
     width = sum(len(g[0]) * (2 * g[1].shape[1] + len(names)) for g in groups)
     fastest = float(rings[stable].max()) if stable.any() else 0.0
-    if ring_at is not None:
-        ring_at = finite_number("", "ring", ring_at, "1/s")
-        if ring_at < 0:
-            raise InputError(f"ring must be at least 0 (1/s), got {ring_at!r}")
-        if fastest > ring_at * (1 + 1e-12):
+    if ring is not None:
+        ring = finite_number("", "ring", ring, "1/s")
+        if ring < 0:
+            raise InputError(f"ring must be at least 0 (1/s), got {ring!r}")
+        if fastest > ring * (1 + 1e-12):
             raise InputError(f"ring must be at least the batch's fastest ringing |lambda|, "
-                             f"{fastest:.6g} 1/s, got {ring_at!r}")
-        fastest = ring_at
+                             f"{fastest:.6g} 1/s, got {ring!r}")
+        fastest = ring
     if isinstance(duration, str) or window is None:
         length = duration
     else:
@@ -1008,7 +1034,8 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     values = np.full((N, len(names), grid.times.size), np.nan)
     extrema = np.full((N, len(names), 2), np.nan)
     at_end = np.full((N, len(names)), np.nan)
-    for idx, A, E, C, D, st, *_ in groups:
+    for idx, A, E, C, D, lam in groups:
+        st = _summary(lam)[0]
         if st.any():
             args = (A[st], E[st], C[st], D[st], grid)
             Y, run = _simulate(*args)
@@ -1019,7 +1046,7 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     status = tuple("ok" if s else "unstable" for s in stable)
     return EventBatch(times=grid.times, outputs=names, values=values, status=status,
                       decay_time=decay, grid=grid, window=window, extrema=extrema,
-                      at_window=at_end)
+                      at_window=at_end, vehicle=vehicle)
 
 
 @dataclass(frozen=True, eq=False)
@@ -1196,13 +1223,10 @@ def grid_rings(vehicle: HalfCar, designs: Suspension, *, weighted: bool = False,
     ndarray, shape (N,)
         1/s.
     """
-    front, front_params, rear, rear_params = designs.arrays()
-    rates = ring_rates(vehicle, designs, weighted=weighted,
-                       point=point)
+    rates = ring_rates(vehicle, designs, weighted=weighted, point=point)
     out = np.full(rates.shape, np.nan)
-    live = np.isfinite(rates) & (rates > 0)
-    out[live] = 2.0 ** np.ceil(np.log2(rates[live]))
-    out[rates == 0] = 0.0
+    live = np.isfinite(rates)
+    out[live] = _grid_ring(rates[live])
     return out
 
 
@@ -1248,17 +1272,34 @@ def event_runs(vehicle: HalfCar, designs: Suspension, event: RoadEvent,
     TypeError, ValueError
         As for :func:`event_response_batch`.
     """
-    front, front_params, rear, rear_params = designs.arrays()
-    rings = grid_rings(vehicle, designs, weighted=weighted,
-                       point=point)
-    fp = np.atleast_2d(np.asarray(front_params, dtype=float))
-    rp = np.atleast_2d(np.asarray(rear_params, dtype=float))
+    if not isinstance(vehicle, HalfCar):
+        raise InputTypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
+    point = check_point(vehicle, point)
+    weighted = flag("weighted", weighted) or point is not None
+    window = _positive("window", window, "s")
+    groups = _groups(vehicle, *designs.arrays(), weighted, point)
+    rings = np.full(len(designs), np.nan)
+    for idx, *_, lam in groups:
+        st, _, rg = _summary(lam)
+        rings[idx] = np.where(st, _grid_ring(rg), np.nan)
     key = np.where(np.isnan(rings), -1.0, rings)
     out = []
     for k in np.unique(key):
         idx = np.flatnonzero(key == k)
-        out.append((idx, event_response_batch(
-            vehicle, front, fp[idx], rear, rp[idx], event, speed, weighted=weighted,
-            point=point, duration=duration, window=window,
-            ring=None if k < 0 else float(k))))
+        part = []
+        for g_idx, A, E, C, D, lam in groups:
+            m = key[g_idx] == k
+            if m.any():
+                part.append((np.searchsorted(idx, g_idx[m]), A[m], E[m], C[m], D[m], lam[m]))
+        out.append((idx, _run_groups(vehicle, part, point if weighted else False, event, speed,
+                                     duration=duration, window=window, step=None, coarse=True,
+                                     ring=None if k < 0 else float(k))))
+    return out
+
+
+def _grid_ring(rates: np.ndarray) -> np.ndarray:
+    """Ringing rates (1/s, finite) rounded up to a power of two; 0 stays 0."""
+    out = np.zeros(rates.shape)
+    live = rates > 0
+    out[live] = 2.0 ** np.ceil(np.log2(rates[live]))
     return out

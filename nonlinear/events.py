@@ -48,8 +48,9 @@ Cost
 Before the run is started the grid's steps and memory are judged
 (:data:`lti.transient.MAX_STEPS`, :data:`lti.transient.MAX_MEMORY`); then the run's own first
 chunks are timed (:func:`nonlinear.simulator.cost.timed_chunks`, about 0.1 s) and a run
-estimated beyond :data:`lti.budget.MAX_SECONDS` is refused
-(:class:`lti.budget.BudgetExceeded`) unless ``force=True``.
+reported to ``on_estimate(estimate)`` (an :class:`lti.budget.Estimate`) before the run goes
+on: the caller decides (the command line refuses beyond :data:`lti.budget.MAX_SECONDS`
+unless ``--force``, :func:`lti.app.policy.refuser`).
 ``progress(done_steps, total_steps)`` is called after every chunk and changes no number.
 """
 
@@ -68,11 +69,11 @@ from lti import budget
 from lti._validate import positive_finite
 from lti.comfort import check_point
 from lti.errors import InputError, InputTypeError
-from lti.event_metrics import EventMetrics, event_metrics
+from lti.event_metrics import EventMetrics, EventResult, EventRow, event, event_metrics
 from lti.events import RoadEvent
-from lti.network import Strut
 from lti.norm import UnstableDesignError, flag
 from lti.road import Road
+from lti.suspension import Suspension
 from lti.transient import (
     DECAY_FRACTION,
     MAX_DECAY_TIME,
@@ -84,7 +85,7 @@ from lti.transient import (
 )
 from lti.vehicle import HalfCar
 
-from .fluid_inerter import DEFAULT_VEPS
+from .fluid_inerter import DEFAULT_F0, DEFAULT_VEPS, FLUID_SETS
 from .simulator.case import Case
 from .simulator.contact import (
     CONTACT_GAIN_MAX,
@@ -98,9 +99,9 @@ from .simulator.cost import CHUNK_SECONDS, CHUNK_STEPS, WARM_STEPS, timed_chunks
 from .simulator.event_run import EventRun
 from .simulator.step_limits import check_stationary
 
-__all__ = ["Flight", "FluidEventBatch", "FluidEventResponse", "event_simulation_batch",
-           "event_simulation", "fluid_event_metrics", "EVENT_STEP_MAX", "EVENT_ROAD",
-           "DEFAULT_BUMP_STOP_STIFFNESS"]
+__all__ = ["event_fluid", "fluid_text", "Flight", "FluidEventBatch", "FluidEventResponse",
+           "event_simulation_batch", "event_simulation", "fluid_event_metrics",
+           "EVENT_STEP_MAX", "EVENT_ROAD", "DEFAULT_BUMP_STOP_STIFFNESS"]
 
 #: Largest step of an event run, s (module docstring; the tests measure its accuracy).
 EVENT_STEP_MAX = 1e-3
@@ -268,16 +269,20 @@ def _engaged_time(t, g) -> float:
 
 
 def _designs(designs) -> list:
+    """``(front, rear, fluid)`` of every ``(Suspension, fluid)`` pair."""
     if isinstance(designs, (str, bytes)) or not isinstance(designs, Sequence):
-        raise InputTypeError(f"designs must be a sequence of (front, rear, fluid) triples, got "
-                        f"{designs!r}"[:300])
+        raise InputTypeError(f"designs must be a sequence of (Suspension, fluid) pairs, got "
+                             f"{designs!r}"[:300])
     if not designs:
-        raise InputError("designs must hold at least one (front, rear, fluid) triple")
+        raise InputError("designs must hold at least one (Suspension, fluid) pair")
+    out = []
     for i, d in enumerate(designs):
-        if not (isinstance(d, tuple) and len(d) == 3):
-            raise InputTypeError(f"designs[{i}] must be a (front, rear, fluid) triple, got "
-                            f"{d!r}"[:300])
-    return list(designs)
+        if not (isinstance(d, tuple) and len(d) == 2 and isinstance(d[0], Suspension)
+                and d[0].single):
+            raise InputTypeError(f"designs[{i}] must be a (Suspension, fluid) pair of one "
+                                 f"design, got {d!r}"[:300])
+        out.append((d[0].front, d[0].rear, d[1]))
+    return out
 
 
 def _law(vehicle: HalfCar, unilateral, travel_limit, stiffness) -> ContactLaw:
@@ -312,8 +317,8 @@ def _refuse_gains(run: EventRun, labels) -> np.ndarray:
     return gains
 
 
-def _measure(run: EventRun, started: float, progress, force: bool) -> budget.Estimate:
-    """Time the run's first chunks (they are part of the run) and judge MAX_SECONDS."""
+def _measure(run: EventRun, started: float, progress, on_estimate) -> budget.Estimate:
+    """Time the run's first chunks (they are part of the run) and report the estimate."""
     t = time.perf_counter()
     run.advance(min(WARM_STEPS, run.total_steps), progress)
     warm = max(time.perf_counter() - t - run.level_seconds, 0.0) / max(run.step, 1)
@@ -325,8 +330,9 @@ def _measure(run: EventRun, started: float, progress, force: bool) -> budget.Est
         what=f"this event simulation ({len(run.labels)} design(s), {run.total_steps} steps)",
         value=seconds, limit=budget.MAX_SECONDS,
         basis=f"measured {per_step * 1e6:.3g} us per step on its first chunks")
-    return budget.refuse(est, force, advice="shorten the duration, raise the speed or run "
-                                            "fewer designs at a time")
+    if on_estimate is not None:
+        on_estimate(est)
+    return est
 
 
 def _check_progress(progress) -> None:
@@ -335,14 +341,15 @@ def _check_progress(progress) -> None:
                         f"None, got {progress!r}"[:300])
 
 
-def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Strut, Strut, object]],
+def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Suspension, object]],
                            event: RoadEvent, speed: float, *, weighted: bool = False,
                            point: float | None = None, duration: float | str = "auto",
                            window: float | None = None,
                            dt: float | None = None, unilateral: bool = True,
                            travel_limit: float | None = None,
                            bump_stop_stiffness: float = DEFAULT_BUMP_STOP_STIFFNESS,
-                           veps: float = DEFAULT_VEPS, force: bool = False,
+                           veps: float = DEFAULT_VEPS,
+                           on_estimate: Callable[[budget.Estimate], object] | None = None,
                            progress: Callable[[int, int], object] | None = None) -> FluidEventBatch:
     """Nonlinear time responses of many designs to one road event, on one common grid.
 
@@ -350,8 +357,8 @@ def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Strut, Stru
     ----------
     vehicle : HalfCar
         The vehicle (its static loads set the tyre contact).
-    designs : sequence of (Strut, Strut, fluid)
-        Front strut, rear strut and fluid inerters of each design (``fluid`` as for
+    designs : sequence of (Suspension, fluid)
+        Each design (one :class:`lti.suspension.Suspension`) and its fluid inerters (as for
         :class:`nonlinear.simulator.Case`: None or ``"ideal"``, a FluidParams for every
         inerter, or a dict ``{(axle, inerter name): FluidParams}``).
     event : lti.events.RoadEvent
@@ -381,8 +388,9 @@ def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Strut, Stru
         Bump-stop stiffness, N/m (:mod:`nonlinear.simulator.contact` states the default).
     veps : float, default DEFAULT_VEPS
         Friction regularisation velocity of ``f0 tanh(v/veps)``, m/s.
-    force : bool, default False
-        Run even when estimated beyond :data:`lti.budget.MAX_SECONDS`.
+    on_estimate : callable, optional
+        ``on_estimate(estimate)`` with the wall time estimated from the first chunks
+        (:class:`lti.budget.Estimate`), before the run goes on; it may raise to stop it.
     progress : callable, optional
         ``progress(done_steps, total_steps)`` after every chunk.
 
@@ -399,15 +407,13 @@ def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Strut, Stru
     ------
     TypeError, ValueError
         A wrong argument, a grid beyond :data:`lti.transient.MAX_STEPS` or
-        :data:`~lti.transient.MAX_MEMORY`, a step beyond a step limit, or (a
-        :class:`lti.budget.BudgetExceeded`) a run estimated beyond
-        :data:`lti.budget.MAX_SECONDS`.
+        :data:`~lti.transient.MAX_MEMORY`, or a step beyond a step limit.
     """
     return _batch(vehicle, designs, event, speed, weighted=weighted, point=point,
                   duration=duration, window=window, dt=dt, unilateral=unilateral,
                   travel_limit=travel_limit,
-                  bump_stop_stiffness=bump_stop_stiffness, veps=veps, force=force,
-                  progress=progress, single=False)
+                  bump_stop_stiffness=bump_stop_stiffness, veps=veps,
+                  on_estimate=on_estimate, progress=progress, single=False)
 
 
 def _systems(cases: list, weighted: bool, point, single: bool, auto: bool):
@@ -461,7 +467,7 @@ def _summaries(run: EventRun, names, law: ContactLaw) -> dict:
 
 
 def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window, dt,
-           unilateral, travel_limit, bump_stop_stiffness, veps, force, progress,
+           unilateral, travel_limit, bump_stop_stiffness, veps, on_estimate, progress,
            single: bool) -> FluidEventBatch:
     """:func:`event_simulation_batch`; ``single`` refuses a design that is not ``"ok"``
     before integrating (:func:`event_simulation`)."""
@@ -472,7 +478,10 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window,
         raise InputTypeError(f"event must be a RoadEvent (Bump, Step, ... of lti.events), got "
                         f"{event!r}"[:300])
     designs = _designs(designs)
-    weighted, force = flag("weighted", weighted), flag("force", force)
+    weighted = flag("weighted", weighted)
+    if on_estimate is not None and not callable(on_estimate):
+        raise InputTypeError(f"on_estimate must be a callable or None, got {on_estimate!r}"
+                             [:300])
     point = check_point(vehicle, point)
     dt = None if dt is None else positive_finite("dt", dt)
     law = _law(vehicle, unilateral, travel_limit, bump_stop_stiffness)
@@ -502,7 +511,7 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window,
     if live:
         run = EventRun([cases[i] for i in live], [systems[i] for i in live], grid, law, veps)
         gains[live] = _refuse_gains(run, [cases[i].label for i in live])
-        est = _measure(run, started, progress, force)
+        est = _measure(run, started, progress, on_estimate)
         run.advance(run.total_steps, progress)
         values[live], qgain[live] = run.values, run.quadratic_gain()
         for key, rows in _summaries(run, names, law).items():
@@ -514,16 +523,18 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window,
                            landing_load=per["landing_load"],
                            bump_stop_force=per["bump_stop_force"],
                            bump_stop_time=per["bump_stop_time"], contact_gain=gains,
-                           explicit_gain=qgain, law=law, estimate=est, window=window)
+                           explicit_gain=qgain, law=law, estimate=est, window=window,
+                           vehicle=vehicle)
 
 
-def event_simulation(vehicle: HalfCar, front: Strut, rear: Strut, fluid: object, event: RoadEvent,
+def event_simulation(vehicle: HalfCar, suspension: Suspension, fluid: object, event: RoadEvent,
                      speed: float, *, weighted: bool = False, point: float | None = None,
                      duration: float | str = "auto", window: float | None = None,
                      dt: float | None = None,
                      unilateral: bool = True, travel_limit: float | None = None,
                      bump_stop_stiffness: float = DEFAULT_BUMP_STOP_STIFFNESS,
-                     veps: float = DEFAULT_VEPS, force: bool = False,
+                     veps: float = DEFAULT_VEPS,
+                     on_estimate: Callable[[budget.Estimate], object] | None = None,
                      progress: Callable[[int, int], object] | None = None) -> FluidEventResponse:
     """Nonlinear time response of one design to a road event (fluid inerters, if any).
 
@@ -536,8 +547,8 @@ def event_simulation(vehicle: HalfCar, front: Strut, rear: Strut, fluid: object,
     ----------
     vehicle : HalfCar
         The vehicle.
-    front, rear : Strut
-        The design's front and rear struts.
+    suspension : Suspension
+        One design (:class:`lti.suspension.Suspension`).
     fluid : None, "ideal", FluidParams or dict
         The fluid inerters, as for :class:`nonlinear.simulator.Case`.
     event : lti.events.RoadEvent
@@ -563,8 +574,8 @@ def event_simulation(vehicle: HalfCar, front: Strut, rear: Strut, fluid: object,
         Bump-stop stiffness, N/m.
     veps : float, default DEFAULT_VEPS
         Friction regularisation velocity, m/s.
-    force : bool, default False
-        Run even when estimated beyond :data:`lti.budget.MAX_SECONDS`.
+    on_estimate : callable, optional
+        ``on_estimate(estimate)`` before the run goes on (:func:`event_simulation_batch`).
     progress : callable, optional
         ``progress(done_steps, total_steps)`` after every chunk.
 
@@ -587,28 +598,28 @@ def event_simulation(vehicle: HalfCar, front: Strut, rear: Strut, fluid: object,
     off.
 
     >>> from lti.events import Bump
-    >>> from lti.presets import LAYOUTS
+    >>> from lti.suspension import Suspension
     >>> from lti.vehicle import HalfCar
     >>> from nonlinear.events import event_simulation
     >>> from nonlinear.fluid_inerter import fluid_for
-    >>> s1 = LAYOUTS["S1"]
+    >>> s1 = Suspension("S1")
     >>> fluid = fluid_for(s1.front, s1.rear, "table4")
-    >>> r = event_simulation(HalfCar(), s1.front, s1.rear, fluid, Bump(0.05, 0.5), 10.0)
+    >>> r = event_simulation(HalfCar(), s1, fluid, Bump(0.05, 0.5), 10.0)
     >>> [(f.wheel, round(f.duration, 3)) for f in r.flights]  # s in the air
     [('front', 0.04), ('rear', 0.052)]
     """
-    b = _batch(vehicle, [(front, rear, fluid)], event, speed, weighted=weighted, point=point,
+    b = _batch(vehicle, [(suspension, fluid)], event, speed, weighted=weighted, point=point,
                duration=duration, window=window, dt=dt, unilateral=unilateral,
                travel_limit=travel_limit,
-               bump_stop_stiffness=bump_stop_stiffness, veps=veps, force=force,
-               progress=progress, single=True)
+               bump_stop_stiffness=bump_stop_stiffness, veps=veps,
+               on_estimate=on_estimate, progress=progress, single=True)
     out = MappingProxyType({n: b.values[0, i] for i, n in enumerate(b.outputs)})
     return FluidEventResponse(times=b.times, outputs=out, units=b.units, batch=b,
                               flights=b.flights[0], air_time=b.air_time[0],
                               landing_load=b.landing_load[0])
 
 
-def fluid_event_metrics(result: FluidEventBatch | FluidEventResponse, vehicle: HalfCar,
+def fluid_event_metrics(result: FluidEventBatch | FluidEventResponse,
                         **options: Any) -> EventMetrics:
     """Compute the event metrics of a nonlinear run, with the lift-off from its flights.
 
@@ -622,9 +633,7 @@ def fluid_event_metrics(result: FluidEventBatch | FluidEventResponse, vehicle: H
     Parameters
     ----------
     result : FluidEventBatch or FluidEventResponse
-        The nonlinear run.
-    vehicle : HalfCar
-        The vehicle of the run.
+        The nonlinear run (it carries its vehicle).
     **options : dict, optional
         Keywords of :func:`~lti.event_metrics.event_metrics` (``travel_limit``,
         ``settle_outputs``, ``settle_fraction``, ``mtvv_window``).
@@ -632,7 +641,8 @@ def fluid_event_metrics(result: FluidEventBatch | FluidEventResponse, vehicle: H
     Returns
     -------
     lti.event_metrics.EventMetrics
-        The metrics, with ``lift_off`` (N, 2) from the flights and ``linear_valid``.
+        The metrics, with ``lift_off`` (N, 2) from the flights and ``linear_valid``; for a
+        FluidEventResponse one design's (:meth:`~lti.event_metrics.EventMetrics.design`).
 
     Raises
     ------
@@ -643,8 +653,76 @@ def fluid_event_metrics(result: FluidEventBatch | FluidEventResponse, vehicle: H
     if not isinstance(batch, FluidEventBatch):
         raise InputTypeError(f"result must be a FluidEventBatch or FluidEventResponse, got "
                         f"{result!r}"[:300])
-    m = event_metrics(batch, vehicle, **options)
+    m = event_metrics(batch, **options)
     lift = np.nan_to_num(batch.air_time, nan=0.0) > 0
     lift &= m.valid[:, None]
-    return replace(m, lift_off=lift,
-                   linear_valid=m.valid & ~lift.any(axis=1) & ~m.bump_stop.any(axis=1))
+    m = replace(m, lift_off=lift,
+                linear_valid=m.valid & ~lift.any(axis=1) & ~m.bump_stop.any(axis=1))
+    return m.design(0) if isinstance(result, FluidEventResponse) else m
+
+
+def fluid_text(fluid) -> str:
+    """The ``--fluid`` text of a :class:`nonlinear.linearise.FluidFromB`: its device set,
+    or the values it fixes (``c1=..,c2=..,f0=..``, SI)."""
+    given = [f"{k}={getattr(fluid, k):g}" for k in ("c1", "c2") if getattr(fluid, k) is not None]
+    if fluid.f0 != DEFAULT_F0:
+        given.append(f"f0={fluid.f0:g}")
+    if not given:
+        return fluid.mode
+    return ",".join(given) if fluid.mode == "geometry" else f"{fluid.mode}:{','.join(given)}"
+
+
+def event_fluid(designs, scenario, fluid="geometry", *, travel_limit: float | None = None,
+                on_estimate: Callable[[budget.Estimate], object] | None = None,
+                progress: Callable[[int, int], object] | None = None) -> EventResult:
+    """:func:`lti.event_metrics.event`, and every design also by the nonlinear simulator.
+
+    Each design on each car over each event, after its ideal row: the simulator
+    (:func:`event_simulation`, one-sided tyre contact, a bump stop at ``travel_limit``) over
+    the event's measurement period, model ``"fluid"`` with its fluid inerters, ``"contact"``
+    for a network without an inerter (no fluid device, the contact alone).
+
+    Parameters
+    ----------
+    designs : Suspension, sequence of Suspension or mapping str -> Suspension
+        As for :func:`lti.event_metrics.event`.
+    scenario : Scenario
+        Its events, cars and point.
+    fluid : FluidFromB or str, default "geometry"
+        The fluid inerters (:class:`nonlinear.linearise.FluidFromB`, or a device set of
+        :data:`nonlinear.fluid_inerter.FLUID_SETS`).
+    travel_limit : float, optional
+        Strut compression at the bump stop, m (a stiff stop in the simulation).
+    on_estimate : callable, optional
+        ``on_estimate(estimate)`` before each simulation goes on (:func:`event_simulation`).
+    progress : callable, optional
+        ``progress(done_steps, total_steps)`` after every chunk.
+
+    Returns
+    -------
+    EventResult
+        The ideal rows, each followed by its simulated row.
+    """
+    from .linearise import FluidFromB  # lazy: the fluid spec only here
+
+    spec = FluidFromB(fluid) if isinstance(fluid, str) else fluid
+    if not isinstance(spec, FluidFromB):
+        raise InputTypeError(f"fluid must be a FluidFromB or one of "
+                             f"{', '.join(FLUID_SETS)}, got {fluid!r}"[:300])
+    ideal = event(designs, scenario, travel_limit=travel_limit)
+    rows = []
+    for row in ideal.rows:
+        s = row.suspension
+        case, car = scenario.events[row.event], scenario.loads[row.car].vehicle
+        has = bool(s.front.network.inerters or s.rear.network.inerters)
+        res = event_simulation(car, s, spec.for_design(s.front, s.rear) if has else None,
+                               case.event, case.speed, weighted=True, point=scenario.point,
+                               duration=case.duration, window=case.duration,
+                               travel_limit=ideal.travel_limit, on_estimate=on_estimate,
+                               progress=progress)
+        m = fluid_event_metrics(res, travel_limit=ideal.travel_limit)
+        extra = {"air_time": {ax: float(t) for ax, t in zip(_WHEELS, res.air_time)},
+                 "landing_load": {ax: float(x) for ax, x in zip(_WHEELS, res.landing_load)}}
+        rows += [row, EventRow(row.label, s, row.car, row.event, "fluid" if has else "contact",
+                               m.to_dict(), res.times, dict(res.outputs), extra)]
+    return replace(ideal, rows=tuple(rows), fluid=fluid_text(spec))
