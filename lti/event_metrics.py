@@ -942,6 +942,11 @@ def _labelled(designs) -> dict:
     return {str(k): v for k, v in items}
 
 
+def _event_name(case) -> str:
+    """An event case's name, else its ``--event`` text (``spec``), else its own text."""
+    return case.name or getattr(case.event, "spec", str(case.event))
+
+
 def car_names(scenario) -> tuple[str, ...]:
     """Each load case's name in an event result: its own, else ``Table 2`` for the paper's
     car and ``car i`` for another."""
@@ -1125,7 +1130,7 @@ class EventResult(Result):
         from .rendering import inputs  # lazy: the rendering only
 
         sc, several = self.scenario, len(self.scenario.events) > 1
-        names = [e.name or repr(e.event) for e in sc.events]
+        names = [_event_name(e) for e in sc.events]
         durations = ["auto" if a else e.duration for a, e in zip(self.auto, sc.events)]
         extra = ({"vehicles": [ld.vehicle.as_dict() for ld in sc.loads]}
                  if len(sc.loads) > 1 else {})
@@ -1142,6 +1147,20 @@ class EventResult(Result):
              **({"event": names[r.event]} if several else {}), "metrics": r.metrics,
              **r.extra} for r in self.rows]}
 
+    def to_csv(self) -> str:
+        """The time histories as CSV (``halfcar event --csv``): the ``inputs`` as ``#``
+        lines, a header and a unit row, then one row per row, model and sample (SI)."""
+        lines = [f"# {k}: {v}" for k, v in self.to_dict()["inputs"].items()]
+        names = list(self.rows[0].history)
+        lines += ["design,model,t," + ",".join(names),
+                  "-,-,s," + ",".join(outputs.unit(n) for n in names)]
+        for row in self.rows:
+            label = self.name_of(row).replace(",", ";")
+            cols = [row.history[n] for n in names]
+            lines += [f"{label},{row.model},{t:.9g}," + ",".join(f"{c[k]:.9g}" for c in cols)
+                      for k, t in enumerate(row.times)]
+        return "\n".join(lines) + "\n"
+
     def __str__(self) -> str:
         return "\n".join(line for e in range(len(self.scenario.events))
                          for line in self._lines(e))
@@ -1151,8 +1170,8 @@ class EventResult(Result):
         window, rows = case.duration, [r for r in self.rows if r.event == e]
         cars = [ld.vehicle for ld in sc.loads]
         delay = ", ".join(f"{L / case.speed:.3g}" for L in sorted({v.wheelbase for v in cars}))
-        out = [f"road event {case.name or repr(case.event)} at {case.speed:g} m/s; the rear "
-               f"wheel meets it {delay} s after the front"]
+        out = [f"road event {_event_name(case)} at {case.speed:g} m/s; the rear wheel meets "
+               f"it {delay} s after the front"]
         out += list(self.car_lines) if self.car_lines is not None else (
             [f"vehicle {self.cars[0]}"] if len(cars) == 1 else
             [f"car {c + 1}: {name}" for c, name in enumerate(self.cars)])
