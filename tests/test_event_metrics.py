@@ -20,6 +20,7 @@ against the statics written out by hand.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import control
 import numpy as np
@@ -38,6 +39,7 @@ from lti.event_metrics import (
 from lti.events import Bump
 from lti.norm import design_arrays
 from lti.presets import LAYOUTS
+from lti.suspension import Suspension
 from lti.transient import event_response, event_response_batch
 from lti.vehicle import HalfCar
 
@@ -134,37 +136,37 @@ def test_strut_and_tyre_metrics_against_another_solver():
     static = G * np.array([V.body_mass * V.b / V.wheelbase + V.front_unsprung_mass,
                            V.body_mass * V.a / V.wheelbase + V.rear_unsprung_mass])
     for event, lifts in ((Bump(0.01, 1.0), False), (Bump(0.08, 0.5), True)):
-        r = event_response(V, lay.front, lay.rear, event, u, duration=3.0)
+        r = event_response(V, Suspension.of(lay.front, lay.rear), event, u, duration=3.0)
         travel, load = _reference_extremes(lay, event, u, 3.0)
         limit = 0.5 * float(np.max(-travel))
-        m = event_metrics(r, V, travel_limit=limit)
+        m = event_metrics(r, travel_limit=limit)
         # extremes within 1.5e-3: a ringing peak after the event is sampled by the coarse
         # step within 1 - cos(pi/64) = 1.2e-3 (measured: 1e-3 at most, 3e-5 on the event)
         np.testing.assert_allclose(m.static_wheel_load, static, rtol=1e-12)
-        np.testing.assert_allclose(m.compression[0], (-travel).max(axis=1), rtol=1.5e-3)
-        np.testing.assert_allclose(m.extension[0], travel.max(axis=1), rtol=1.5e-3)
-        np.testing.assert_allclose(m.tire_load_min[0], load.min(axis=1), rtol=1.5e-3)
-        np.testing.assert_allclose(m.tire_load_max[0], load.max(axis=1), rtol=1.5e-3)
-        assert m.lift_off[0].tolist() == (load.min(axis=1) < -static).tolist()
-        assert m.lift_off[0].any() == lifts
-        assert m.bump_stop[0].all() and not m.linear_valid[0]  # the limit is half the travel
-        m2 = event_metrics(r, V)
-        assert not m2.bump_stop.any() and m2.linear_valid[0] == (not lifts)
+        np.testing.assert_allclose(m.compression, (-travel).max(axis=1), rtol=1.5e-3)
+        np.testing.assert_allclose(m.extension, travel.max(axis=1), rtol=1.5e-3)
+        np.testing.assert_allclose(m.tire_load_min, load.min(axis=1), rtol=1.5e-3)
+        np.testing.assert_allclose(m.tire_load_max, load.max(axis=1), rtol=1.5e-3)
+        assert m.lift_off.tolist() == (load.min(axis=1) < -static).tolist()
+        assert m.lift_off.any() == lifts
+        assert m.bump_stop.all() and not m.linear_valid  # the limit is half the travel
+        m2 = event_metrics(r)
+        assert not m2.bump_stop.any() and m2.linear_valid == (not lifts)
 
 
 def test_weighted_metrics_present_and_consistent():
     lay = LAYOUTS["S1"]
-    r = event_response(V, lay.front, lay.rear, Bump(0.02, 0.5), 10.0, weighted=True,
-                       point=0.5)
-    m = event_metrics(r, V)
+    r = event_response(V, Suspension("S1"), Bump(0.02, 0.5), 10.0, weighted=True, point=0.5)
+    m = event_metrics(r)
     assert m.weighted == ("body_acc_wk", "pitch_acc_we", "point_acc_wk")
     a = r.outputs["body_acc_wk"]
-    assert m.vdv[0, 0] == pytest.approx(vdv(r.times, a))
-    assert m.mtvv[0, 0] <= m.peak[0, m.outputs.index("body_acc_wk")]
-    assert np.all(m.crest[0] > 1.0)
-    assert 0.0 < m.settling_time[0] < r.times[-1]
-    plain = event_metrics(event_response(V, lay.front, lay.rear, Bump(0.02, 0.5), 10.0), V)
-    assert plain.weighted == () and plain.vdv.shape == (1, 0)
+    assert m.vdv[0] == pytest.approx(vdv(r.times, a))
+    assert m.mtvv[0] <= m.peak[m.outputs.index("body_acc_wk")]
+    assert np.all(m.crest > 1.0)
+    assert isinstance(m.settling_time, float) and 0.0 < m.settling_time < r.times[-1]
+    plain = event_metrics(event_response(V, Suspension.of(lay.front, lay.rear), Bump(0.02, 0.5),
+                                         10.0))
+    assert plain.weighted == () and plain.vdv.shape == (0,)
 
 
 def test_invalid_designs_get_inf_and_no_validity():
@@ -175,7 +177,7 @@ def test_invalid_designs_get_inf_and_no_validity():
     b = event_response_batch(V, lay.network, f, lay.network, r, Bump(0.01, 0.5), 10.0,
                              weighted=True)
     assert b.status == ("ok", "unstable")
-    m = event_metrics(b, V, travel_limit=0.2)
+    m = event_metrics(b, travel_limit=0.2)
     assert m.valid.tolist() == [True, False] and m.linear_valid.tolist() == [True, False]
     for v in (m.peak, m.vdv, m.mtvv, m.compression, m.tire_load_min, m.settling_time):
         assert np.all(np.isfinite(v[0])) and np.all(np.isinf(v[1]))
@@ -190,13 +192,14 @@ def test_invalid_designs_get_inf_and_no_validity():
 ])
 def test_metric_options_are_checked(kwargs, exc, words):
     lay = LAYOUTS["S1"]
-    r = event_response(V, lay.front, lay.rear, Bump(0.02, 0.5), 10.0, duration=1.0)
+    r = event_response(V, Suspension.of(lay.front, lay.rear), Bump(0.02, 0.5), 10.0,
+                       duration=1.0)
     with pytest.raises(exc, match=words):
-        event_metrics(r, V, **kwargs)
-    with pytest.raises(TypeError, match="vehicle must be a HalfCar"):
-        event_metrics(r, "car")
+        event_metrics(r, **kwargs)
+    with pytest.raises(TypeError, match="the run must carry its vehicle"):
+        event_metrics(replace(r.batch, vehicle=None))  # the run carries its car
     with pytest.raises(TypeError, match="EventBatch or EventResponse"):
-        event_metrics(r.outputs, V)
+        event_metrics(r.outputs)
 
 
 def test_weighted_signal_is_the_first_order_hold_filter():
@@ -264,7 +267,7 @@ def test_crest_factor_is_taken_over_the_measurement_period():
     long = event_response_batch(V, lay.network, lay.front.vector, lay.network,
                                 lay.rear.vector, event, u, weighted=True, window=T)
     assert long.times[-1] > 10 * T  # S3b's run goes on for ~47 s: it rings
-    m = event_metrics(long, V)
+    m = event_metrics(long)
     assert m.window == T
     k = long.outputs.index("body_acc_wk")
     on = long.times <= T
@@ -285,7 +288,7 @@ def test_after_window_is_the_ringing_left_out():
     lay = LAYOUTS["S3b"]
     b = event_response_batch(V, lay.network, lay.front.vector, lay.network, lay.rear.vector,
                              Bump(0.05, 0.5), 10.0, window=2.0)
-    m = event_metrics(b, V)
+    m = event_metrics(b)
     later = b.times > 2.0
     ratio = max(np.abs(b.output(n)[0, later]).max() / m.peak[0, m.outputs.index(n)]
                 for n in m.settle_outputs)
@@ -293,4 +296,4 @@ def test_after_window_is_the_ringing_left_out():
     short = event_response_batch(V, lay.network, lay.front.vector, lay.network,
                                  lay.rear.vector, Bump(0.05, 0.5), 10.0, window=2.0,
                                  duration=2.0)
-    assert after_window(short, event_metrics(short, V))[0] <= 1.0
+    assert after_window(short, event_metrics(short))[0] <= 1.0

@@ -46,6 +46,7 @@ from lti.events import Bump, HalfSine, Pothole, Ramp, RoadEvent, Step
 from lti.network import Strut
 from lti.norm import UnstableDesignError, design_arrays
 from lti.presets import LAYOUTS
+from lti.suspension import Suspension
 from lti.transient import (
     INPUT_TOL,
     MAX_DECAY_TIME,
@@ -114,7 +115,7 @@ def test_same_grid_as_forced_response_to_rounding():
 def test_against_frequency_domain_convolution():
     """All nine outputs (weighted ones too) against FFT(z) H(jw) (conftest, first principles)."""
     lay, event, u, point = LAYOUTS["S1"], Bump(0.05, 0.5), 10.0, 0.5
-    r = event_response(V, lay.front, lay.rear, event, u, weighted=True, point=point)
+    r = event_response(V, Suspension.of(lay.front, lay.rear), event, u, weighted=True, point=point)
     dt, n = r.fine_step, 2**18  # our samples are multiples of the fine step
     Z = np.fft.rfft(event.elevation(u * dt * np.arange(n)))
     w = 2 * np.pi * np.fft.rfftfreq(n, dt)
@@ -276,7 +277,7 @@ def test_halving_the_step_moves_the_outputs_little_and_at_second_order():
 
 def test_grid_covers_the_event_and_the_decay():
     lay, event, u = LAYOUTS["S1"], Pothole(0.05, 0.4), 20.0
-    r = event_response(V, lay.front, lay.rear, event, u)
+    r = event_response(V, Suspension.of(lay.front, lay.rear), event, u)
     g = r.batch.grid
     assert r.times[0] == 0.0 and np.all(np.diff(r.times) > 0)
     assert g.event_end == pytest.approx((0.4 + V.wheelbase) / u)
@@ -308,7 +309,7 @@ def test_batch_marks_unstable_designs_and_runs_slow_ones_to_the_limit():
 def test_single_design_refuses_an_unstable_one_with_the_reason():
     s = Strut("k", {"k": 1e4})
     with pytest.raises(UnstableDesignError, match="no damper"):
-        event_response(V, s, s, Bump(0.05, 0.5), 10.0)
+        event_response(V, Suspension.of(s, s), Bump(0.05, 0.5), 10.0)
 
 
 @pytest.mark.parametrize("kwargs, exc, words", [
@@ -329,7 +330,7 @@ def test_refusals_are_one_line_and_name_the_parameter(kwargs, exc, words):
     args = dict(event=Bump(0.05, 0.5), speed=10.0)
     args.update(kwargs)
     with pytest.raises(exc) as info:
-        event_response(V, lay.front, lay.rear, args.pop("event"), args.pop("speed"), **args)
+        event_response(V, Suspension.of(lay.front, lay.rear), args.pop("event"), args.pop("speed"), **args)
     assert words in str(info.value) and "\n" not in str(info.value)
 
 
@@ -339,7 +340,7 @@ def test_memory_refused_by_the_estimate(monkeypatch):
     monkeypatch.setattr(tr, "MAX_MEMORY", 2**18)
     lay = LAYOUTS["S1"]
     with pytest.raises(ValueError, match="MAX_MEMORY = 0.25 MiB"):
-        event_response(V, lay.front, lay.rear, Bump(0.05, 0.5), 10.0)
+        event_response(V, Suspension.of(lay.front, lay.rear), Bump(0.05, 0.5), 10.0)
 
 
 def test_step_limit_is_checked_before_integrating():
@@ -367,14 +368,14 @@ def test_a_lightly_damped_design_is_run_until_it_has_decayed():
     from lti.transient import slowest_ringing
 
     f, r = _ringer()
-    res = event_response(V, f, r, Bump(0.05, 0.5), 10.0)
+    res = event_response(V, Suspension.of(f, r), Bump(0.05, 0.5), 10.0)
     (_, A, *_), = design_arrays(V, f.network, f.vector[None], r.network, r.vector[None])
     lam = np.linalg.eigvals(A[0])
     slow = lam[np.argmax(lam.real)]
     decay = math.log(1e3) / -slow.real
     assert res.batch.decay_time[0] == pytest.approx(decay, rel=1e-9) and decay > 120.0
     assert res.batch.decayed[0] and res.times[-1] >= res.batch.grid.event_end + decay
-    t_ring, omega, zeta = slowest_ringing(V, f.network, f.vector, r.network, r.vector)
+    t_ring, omega, zeta = slowest_ringing(V, Suspension.of(f, r))
     assert t_ring[0] == pytest.approx(decay, rel=1e-9)
     assert omega[0] == pytest.approx(abs(slow), rel=1e-9)
     assert zeta[0] == pytest.approx(-slow.real / abs(slow), rel=1e-9) and zeta[0] < 0.02
@@ -397,8 +398,8 @@ def test_a_measured_profile_of_a_bump_responds_like_the_bump():
     lay, bump, u = LAYOUTS["S1"], Bump(0.05, 0.5), 10.0
     x = np.linspace(0.0, 0.5, 501)
     prof = MeasuredProfile(100.0 + x, 0.3 + bump.elevation(x))
-    a = event_response(V, lay.front, lay.rear, bump, u, duration=2.0)
-    b = event_response(V, lay.front, lay.rear, prof, u, duration=2.0)
+    a = event_response(V, Suspension.of(lay.front, lay.rear), bump, u, duration=2.0)
+    b = event_response(V, Suspension.of(lay.front, lay.rear), prof, u, duration=2.0)
     for name in a.outputs:
         ref = np.interp(b.times, a.times, a.outputs[name])
         err = np.abs(b.outputs[name] - ref).max() / np.abs(a.outputs[name]).max()
@@ -434,7 +435,7 @@ def test_large_network_node_level_route_against_fft_convolution():
     vals.update({f"c{i}": 300.0 + 50 * i for i in range(1, 6)})
     s = Strut(expr, vals)
     event, u = Bump(0.05, 0.5), 10.0
-    r = event_response(V, s, s, event, u)
+    r = event_response(V, Suspension.of(s, s), event, u)
     dt, n = r.fine_step, 2**18
     Z = np.fft.rfft(event.elevation(u * dt * np.arange(n)))
     w = 2 * np.pi * np.fft.rfftfreq(n, dt)
@@ -454,7 +455,7 @@ def test_ring_rates_and_a_fixed_ring():
     from lti.transient import event_response_batch, ring_rates
 
     car, lay = HalfCar(), LAYOUTS["S1"]
-    rates = ring_rates(car, lay.network, lay.front.vector, lay.network, lay.rear.vector)
+    rates = ring_rates(car, Suspension.of(lay.front, lay.rear))
     from lti.norm import design_arrays
     (_, A, *_), = design_arrays(car, lay.network, lay.front.vector[None], lay.network,
                                 lay.rear.vector[None])
@@ -571,15 +572,14 @@ def test_a_designs_numbers_depend_on_nothing_but_the_design():
     other = x.copy()
     other[[3, 7]] = 30.0  # the series damper of both struts almost gone
     fp, rp = np.vstack([x[:4], other[:4]]), np.vstack([x[4:], other[4:]])
-    runs = {"alone": event_runs(V, lay.network, x[None, :4], lay.network, x[None, 4:], event,
-                                u, window=T, weighted=True),
-            "pair": event_runs(V, lay.network, fp, lay.network, rp, event, u, window=T,
+    alone = Suspension.batch(lay.network, x[None, :4], x[None, 4:])
+    runs = {"alone": event_runs(V, alone, event, u, window=T, weighted=True),
+            "pair": event_runs(V, Suspension.batch(lay.network, fp, rp), event, u, window=T,
                                weighted=True),
-            "short": event_runs(V, lay.network, x[None, :4], lay.network, x[None, 4:], event,
-                                u, window=T, duration=T, weighted=True)}
+            "short": event_runs(V, alone, event, u, window=T, duration=T, weighted=True)}
     lengths = {k: max(b.times[-1] for _, b in v) for k, v in runs.items()}
     assert lengths["pair"] > 10 * lengths["short"]
-    m = {k: runs_metrics(v, V) for k, v in runs.items()}
+    m = {k: runs_metrics(v) for k, v in runs.items()}
     for f in ("peak", "peak_to_peak", "vdv", "mtvv", "crest", "compression", "extension",
               "tire_load_min", "tire_load_max", "settling_time"):
         ref = getattr(m["alone"], f)[0]
