@@ -30,6 +30,7 @@ from lti.events import Bump, Pothole, Ramp
 from lti.network import Strut
 from lti.norm import UnstableDesignError
 from lti.presets import LAYOUTS
+from lti.suspension import Suspension
 from lti.transient import event_response
 from lti.vehicle import HalfCar
 from lti.weighting import weighting_statespace
@@ -189,9 +190,10 @@ def _reference_flights(crossings, W, times, ref, wheel):
 ])
 def test_ideal_inerters_reproduce_the_linear_transient(layout, event, unilateral):
     car, L = HalfCar(), LAYOUTS[layout]
-    r = event_simulation(car, L.front, L.rear, "ideal", event, SPEED, weighted=True,
+    r = event_simulation(car, Suspension.of(L.front, L.rear), "ideal", event, SPEED, weighted=True,
                          point=0.6, duration=1.2, unilateral=unilateral)
-    lin = event_response(car, L.front, L.rear, event, SPEED, weighted=True, point=0.6,
+    lin = event_response(car, Suspension.of(L.front, L.rear), event, SPEED, weighted=True,
+                         point=0.6,
                          duration=1.2, step=r.fine_step)
     assert not r.flights or not unilateral
     _, i, j = np.intersect1d(r.times, lin.times, return_indices=True)
@@ -203,8 +205,9 @@ def test_ideal_inerters_reproduce_the_linear_transient(layout, event, unilateral
 
 def test_automatic_duration_is_the_linear_rule():
     car, L = HalfCar(), LAYOUTS["S0"]
-    r = event_simulation(car, L.front, L.rear, None, Bump(0.02, 0.5), 10.0)
-    lin = event_response(car, L.front, L.rear, Bump(0.02, 0.5), 10.0, step=r.fine_step)
+    r = event_simulation(car, Suspension.of(L.front, L.rear), None, Bump(0.02, 0.5), 10.0)
+    lin = event_response(car, Suspension.of(L.front, L.rear), Bump(0.02, 0.5), 10.0,
+                         step=r.fine_step)
     assert r.batch.decay_time[0] == pytest.approx(lin.batch.decay_time[0], rel=1e-9)
     assert abs(r.times[-1] - lin.times[-1]) <= lin.coarse_step
     assert r.coarse_step <= nle.EVENT_STEP_MAX * (1 + 1e-12)
@@ -215,7 +218,8 @@ def test_automatic_duration_is_the_linear_rule():
 @pytest.fixture(scope="module")
 def lift_off():
     f, r = _struts()
-    res = event_simulation(LIGHT, f, r, FluidParams(*FLUID), BUMP, SPEED, weighted=True,
+    res = event_simulation(LIGHT, Suspension.of(f, r), FluidParams(*FLUID), BUMP, SPEED,
+                           weighted=True,
                            point=0.6, duration=0.7)
     ref = _reference(LIGHT, FRONT, REAR, FLUID, SPEED, res.times, point=0.6)
     return res, ref
@@ -249,13 +253,14 @@ def test_lift_off_flight_times_and_landing_loads_against_solve_ivp(lift_off):
         assert res.air_time[wheel] == pytest.approx(air, abs=1e-4)
         # a wheel in the air carries nothing: the dynamic load is -W, never below
         assert res.outputs[f"tire_load_{name}"].min() == pytest.approx(-W[wheel], abs=1e-9)
-    m = fluid_event_metrics(res, LIGHT)
-    assert m.lift_off.all() and not m.linear_valid.any()
+    m = fluid_event_metrics(res)
+    assert m.lift_off.all() and not m.linear_valid
 
 
 def test_bump_stop_against_solve_ivp():
     f, r = _struts()
-    res = event_simulation(LIGHT, f, r, FluidParams(*FLUID), BUMP, SPEED, duration=0.6,
+    res = event_simulation(LIGHT, Suspension.of(f, r), FluidParams(*FLUID), BUMP, SPEED,
+                           duration=0.6,
                            travel_limit=0.03)
     ref, crossings, _ = _reference(LIGHT, FRONT, REAR, FLUID, SPEED, res.times, limit=0.03,
                                    kbs=DEFAULT_BUMP_STOP_STIFFNESS)
@@ -267,7 +272,7 @@ def test_bump_stop_against_solve_ivp():
         assert on > 0.03 and res.batch.bump_stop_time[0, wheel] == pytest.approx(on, abs=5e-5)
         assert res.batch.bump_stop_force[0, wheel] == pytest.approx(
             ref[f"stop_{name}"].max(), rel=5e-4)
-    m = fluid_event_metrics(res, LIGHT, travel_limit=0.03)
+    m = fluid_event_metrics(res, travel_limit=0.03)
     assert m.bump_stop.all()
 
 
@@ -279,7 +284,7 @@ def test_a_network_without_an_inerter_flies_like_the_reference():
     front, rear = {"k": 17000.0, "c": 1500.0, "b": 0.0}, {"k": 22000.0, "c": 1500.0, "b": 0.0}
     f = Strut("k | c", {"k": front["k"], "c": front["c"]})
     r = Strut("k | c", {"k": rear["k"], "c": rear["c"]})
-    res = event_simulation(car, f, r, None, BUMP, SPEED, weighted=True, duration=0.7,
+    res = event_simulation(car, Suspension.of(f, r), None, BUMP, SPEED, weighted=True, duration=0.7,
                            window=0.65)
     ref, crossings, W = _reference(car, front, rear, (0.0, 0.0, 0.0), SPEED, res.times)
     for name in RAW:
@@ -291,10 +296,10 @@ def test_a_network_without_an_inerter_flies_like_the_reference():
         for fl, (t0, t1, _) in zip(mine, theirs):
             assert abs(fl.lift_off - t0) < 5e-5
             assert math.isinf(t1) or abs(fl.landing - t1) < 5e-5
-    m = fluid_event_metrics(res, car)
+    m = fluid_event_metrics(res)
     assert m.window == 0.65 and m.lift_off.all()
     with pytest.raises(ValueError, match="window must lie within the run"):
-        event_simulation(car, f, r, None, BUMP, SPEED, duration=0.5, window=0.6)
+        event_simulation(car, Suspension.of(f, r), None, BUMP, SPEED, duration=0.5, window=0.6)
 
 
 @pytest.mark.slow
@@ -305,7 +310,8 @@ def test_contact_error_falls_as_the_step_squared():
     f, r = _struts()
     errs = []
     for dt in (2e-3, 1e-3, 5e-4):
-        res = event_simulation(LIGHT, f, r, FluidParams(*FLUID), BUMP, SPEED, duration=1.0,
+        res = event_simulation(LIGHT, Suspension.of(f, r), FluidParams(*FLUID), BUMP, SPEED,
+                               duration=1.0,
                                dt=dt)
         ref = _reference(LIGHT, FRONT, REAR, FLUID, SPEED, res.times)[0]
         errs.append(max(_relative(res.outputs[n], ref[n]) for n in RAW))
@@ -320,8 +326,8 @@ def test_batch_rows_equal_single_runs_and_statuses():
     undamped = Strut("k | b", {"k": 20000.0, "b": 100.0})
     # almost no damping: decays far slower than MAX_DECAY_TIME allows (test_transient.py)
     slow = Strut(LAYOUTS["S1"].network, {**LAYOUTS["S1"].front.as_dict(), "c": 1e-6})
-    designs = [(f, r, FluidParams(*FLUID)), (slow, slow, None),
-               (undamped, undamped, None), (LAYOUTS["S1"].front, LAYOUTS["S1"].rear, None)]
+    designs = [(Suspension.of(f, r), FluidParams(*FLUID)), (Suspension.of(slow, slow), None),
+               (Suspension.of(undamped, undamped), None), (Suspension("S1"), None)]
     b = event_simulation_batch(car, designs, Bump(0.03, 0.5), SPEED, duration=0.4)
     assert isinstance(b, FluidEventBatch)
     # a given duration is the window: a slow design is simulated and valid over it
@@ -332,7 +338,7 @@ def test_batch_rows_equal_single_runs_and_statuses():
         assert np.array_equal(one.times, b.times)
         for k, name in enumerate(b.outputs):
             assert _relative(b.values[i, k], one.outputs[name]) < 1e-12
-    m = event_metrics(b, car)
+    m = event_metrics(b)
     assert np.all(np.isinf(m.peak[2])) and np.all(np.isfinite(m.peak[[0, 1, 3]]))
     auto = event_simulation_batch(car, designs, Bump(0.03, 0.5), SPEED)
     assert auto.status[1] == "slow"  # auto: it does not decay within MAX_DECAY_TIME
@@ -345,8 +351,10 @@ def test_batch_rows_equal_single_runs_and_statuses():
 def test_progress_is_called_and_changes_nothing():
     f, r = _struts()
     calls = []
-    a = event_simulation(HalfCar(), f, r, FluidParams(*FLUID), BUMP, SPEED, duration=0.3)
-    b = event_simulation(HalfCar(), f, r, FluidParams(*FLUID), BUMP, SPEED, duration=0.3,
+    a = event_simulation(HalfCar(), Suspension.of(f, r), FluidParams(*FLUID), BUMP, SPEED,
+                         duration=0.3)
+    b = event_simulation(HalfCar(), Suspension.of(f, r), FluidParams(*FLUID), BUMP, SPEED,
+                         duration=0.3,
                          progress=lambda done, total: calls.append((done, total)))
     total = a.times.size - 1
     assert calls and calls[-1] == (total, total)
@@ -357,22 +365,33 @@ def test_progress_is_called_and_changes_nothing():
 
 # -- limits and hostile input ---------------------------------------------------------------
 
-def test_time_estimate_refuses_beyond_the_budget(monkeypatch):
-    f, r = _struts()
+def test_time_estimate_is_reported_and_the_caller_refuses(monkeypatch):
+    """Run policy is the caller's: the library reports its estimate through on_estimate
+    and never refuses; the command line's refuser raises BudgetExceeded unless forced."""
+    from lti.app.policy import BudgetExceeded, refuser
+
+    design = Suspension.of(*_struts())
     monkeypatch.setattr(budget, "MAX_SECONDS", 1e-4)
-    with pytest.raises(budget.BudgetExceeded, match="force=True"):
-        event_simulation(HalfCar(), f, r, None, BUMP, SPEED, duration=0.3)
-    res = event_simulation(HalfCar(), f, r, None, BUMP, SPEED, duration=0.3, force=True)
+    seen = []
+    res = event_simulation(HalfCar(), design, None, BUMP, SPEED, duration=0.3,
+                           on_estimate=seen.append)
+    assert seen == [res.batch.estimate]
     assert res.batch.estimate.exceeded and res.batch.estimate.value > 0
+    with pytest.raises(BudgetExceeded, match="force=True"):
+        event_simulation(HalfCar(), design, None, BUMP, SPEED, duration=0.3,
+                         on_estimate=refuser(False))
+    event_simulation(HalfCar(), design, None, BUMP, SPEED, duration=0.3,
+                     on_estimate=refuser(True))
 
 
 def test_refusals_before_integrating():
     f, r = _struts()
     car = HalfCar()
     with pytest.raises(ValueError, match="MAX_STEPS"):
-        event_simulation(car, f, r, None, BUMP, SPEED, duration=1e5)
+        event_simulation(car, Suspension.of(f, r), None, BUMP, SPEED, duration=1e5)
     with pytest.raises(ValueError, match="CONTACT_GAIN_MAX"):
-        event_simulation(car, f, r, None, BUMP, SPEED, duration=0.3, travel_limit=0.03,
+        event_simulation(car, Suspension.of(f, r), None, BUMP, SPEED, duration=0.3,
+                         travel_limit=0.03,
                          bump_stop_stiffness=1e9, dt=2e-3)
     assert CONTACT_GAIN_MAX < 1
 
@@ -390,7 +409,7 @@ def test_refusals_before_integrating():
     ({"dt": "1e-3"}, TypeError, "dt"),
     ({"event": "bump"}, TypeError, "event"),
     ({"vehicle": "car"}, TypeError, "vehicle"),
-    ({"front": "k | c"}, TypeError, "front"),
+    ({"suspension": "k | c"}, TypeError, "Suspension"),
     ({"fluid": 3.0}, TypeError, "fluid"),
     ({"weighted": "yes"}, TypeError, "weighted"),
     ({"point": 5.0}, ValueError, "point"),
@@ -399,16 +418,16 @@ def test_refusals_before_integrating():
     ({"bump_stop_stiffness": 0.0}, ValueError, "bump_stop_stiffness"),
     ({"bump_stop_stiffness": 1e12}, ValueError, "MAX_BUMP_STOP_STIFFNESS"),
     ({"veps": 0.0}, ValueError, "veps"),
-    ({"force": "no"}, TypeError, "force"),
+    ({"on_estimate": 3}, TypeError, "on_estimate"),
     ({"progress": 3}, TypeError, "progress"),
 ])
 def test_hostile_input(kwargs, error, match):
     f, r = _struts()
-    args = {"vehicle": HalfCar(), "front": f, "rear": r, "fluid": None, "event": BUMP,
+    args = {"vehicle": HalfCar(), "suspension": Suspension.of(f, r), "fluid": None, "event": BUMP,
             "speed": SPEED, "duration": 0.3, **kwargs}
     with pytest.raises(error, match=match):
-        event_simulation(args.pop("vehicle"), args.pop("front"), args.pop("rear"),
-                         args.pop("fluid"), args.pop("event"), args.pop("speed"), **args)
+        event_simulation(args.pop("vehicle"), args.pop("suspension"), args.pop("fluid"),
+                         args.pop("event"), args.pop("speed"), **args)
 
 
 @pytest.mark.parametrize("designs,error", [([], ValueError), ("S1", TypeError),
@@ -417,4 +436,4 @@ def test_hostile_designs(designs, error):
     with pytest.raises(error, match="designs"):
         event_simulation_batch(HalfCar(), designs, BUMP, SPEED)
     with pytest.raises(TypeError, match="FluidEventBatch"):
-        fluid_event_metrics("result", HalfCar())
+        fluid_event_metrics("result")

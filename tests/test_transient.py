@@ -330,7 +330,8 @@ def test_refusals_are_one_line_and_name_the_parameter(kwargs, exc, words):
     args = dict(event=Bump(0.05, 0.5), speed=10.0)
     args.update(kwargs)
     with pytest.raises(exc) as info:
-        event_response(V, Suspension.of(lay.front, lay.rear), args.pop("event"), args.pop("speed"), **args)
+        event_response(V, Suspension.of(lay.front, lay.rear), args.pop("event"),
+                       args.pop("speed"), **args)
     assert words in str(info.value) and "\n" not in str(info.value)
 
 
