@@ -9,9 +9,11 @@ import json
 import pytest
 from conftest import run_cli
 
-from lti.event_metrics import event_metrics
+from lti.event_metrics import event, event_metrics
 from lti.events import Bump
-from lti.presets import LAYOUTS
+from lti.rendering import dumps
+from lti.scenario import EventCase, LoadCase, Scenario
+from lti.suspension import Suspension
 from lti.transient import event_response, measurement_period
 from lti.vehicle import HalfCar
 
@@ -28,13 +30,13 @@ def test_json_shape_and_numbers(capsys):
                       "tire_load_front", "tire_load_rear", "lift_off_front", "lift_off_rear",
                       "bump_stop_front", "bump_stop_rear", "settling_time"}
     assert set(m["body_acc_wk"]) == {"peak", "vdv", "mtvv", "crest_factor"}
-    lay, car = LAYOUTS["S1"], HalfCar()
+    car = HalfCar()
     T = measurement_period(car, Bump(0.03, 0.5), 5.0)
     assert d["measurement_period"] == d["inputs"]["measurement_period"] == T
-    ref = event_metrics(event_response(car, lay.front, lay.rear, Bump(0.03, 0.5), 5.0,
-                                       weighted=True, window=T), car, travel_limit=0.05)
-    assert m["travel_front"]["compression"] == pytest.approx(ref.compression[0, 0], rel=1e-3)
-    assert m["body_acc_wk"]["vdv"] == pytest.approx(ref.vdv[0, 0], rel=1e-3)
+    ref = event_metrics(event_response(car, Suspension("S1"), Bump(0.03, 0.5), 5.0,
+                                       weighted=True, window=T), travel_limit=0.05)
+    assert m["travel_front"]["compression"] == pytest.approx(ref.compression[0], rel=1e-3)
+    assert m["body_acc_wk"]["vdv"] == pytest.approx(ref.vdv[0], rel=1e-3)
     assert d["designs"][1]["model"] == "ideal" and d["designs"][1]["vehicle"] == "Table 2"
     assert set(d["designs"][1]["ringing"]) == {"time", "frequency", "damping_ratio",
                                                "after_window", "run_end"}
@@ -241,12 +243,7 @@ def test_the_plot_labels_its_limits_and_sign_and_keeps_its_title(capsys):
     args = argparse.Namespace(layout="S0,S3b", front="", rear="", vehicle=None, kt=None,
                               event=BUMP, speed=10.0, point=None, fluid=None,
                               travel_limit="0.04", duration="auto", force=False)
-    cars = cmd_event._cars(args)
-    designs = cmd_event.designs_of(args)
-    event = cmd_event.parse_event(BUMP)
-    T = cmd_event._window("auto", cars, event, 10.0)
-    rows = cmd_event._run(args, cars, designs, event, T, 0.04)
-    fig = cmd_event._figure(plt, rows, cars, 0.04, T, args)
+    fig = cmd_event._figure(plt, cmd_event.result_of(args), args)
     fig.canvas.draw()
     box = fig.bbox
     title = fig._suptitle.get_window_extent()
@@ -257,3 +254,101 @@ def test_the_plot_labels_its_limits_and_sign_and_keeps_its_title(capsys):
     titles = [ax.get_title() for ax in fig.axes]
     assert sum("+ extension, − compression" in t for t in titles) == 2
     plt.close(fig)
+
+
+# -- issue 24: the command is the library's event verb ---------------------------------------
+
+def test_json_and_text_are_the_library_result(capsys):
+    """``halfcar event --json`` is ``dumps(event(...).to_dict())`` of the same call, and its
+    text ``str`` of that result (with the command line's own car lines); nothing differs
+    per run."""
+    from dataclasses import replace
+
+    argv = ["event", "--layout", "S0,S3b", "--event", BUMP, "--speed", "10", "--point", "0.4",
+            "--travel-limit", "0.04"]
+    code, out, err = run_cli(capsys, *argv, "--json")
+    assert code == 0, err
+    scenario = Scenario(events=[EventCase(Bump(0.05, 0.5), 10.0, name=BUMP)], point=0.4)
+    result = event({"S0": Suspension("S0"), "S3b": Suspension("S3b")}, scenario,
+                   travel_limit=0.04)
+    assert json.loads(out) == json.loads(dumps(result.to_dict()))
+    code, text, err = run_cli(capsys, *argv)
+    lines = text.splitlines()
+    assert lines[1].startswith("vehicle Table 2 car")
+    assert text == str(replace(result, car_lines=(lines[1],))) + "\n"
+
+
+def test_fluid_json_is_the_library_result(capsys):
+    """``--fluid``: :func:`nonlinear.events.event_fluid` of the same call."""
+    from nonlinear.events import event_fluid
+
+    code, out, err = run_cli(capsys, "event", "--layout", "S0,S1", "--event",
+                             "bump:height=0.03,length=0.5", "--speed", "5", "--fluid",
+                             "geometry", "--duration", "2", "--json")
+    assert code == 0, err
+    scenario = Scenario(events=[EventCase(Bump(0.03, 0.5), 5.0, name="bump:height=0.03,"
+                                          "length=0.5", duration=2.0)])
+    result = event_fluid([Suspension("S0"), Suspension("S1")], scenario, "geometry")
+    assert json.loads(out) == json.loads(dumps(result.to_dict()))
+    assert json.loads(out)["inputs"]["duration"] == 2.0
+
+
+def test_one_design_gives_scalars_and_a_short_repr():
+    result = event(Suspension("S1"), Scenario(events=[EventCase(Bump(0.05, 0.5), 10.0)]))
+    m = result.metrics
+    assert isinstance(m["body_acc"]["peak"], float) and isinstance(m["linear_valid"], bool)
+    assert m["body_acc"]["peak"] == pytest.approx(5.773781469788316, rel=1e-12)
+    assert result.to_dict()["inputs"]["event"] == "bump:height=0.05,length=0.5"
+    text = repr(result)
+    assert len(text) <= 1500 and len(text.splitlines()) <= 20
+    from lti.transient import grid_rings  # the grid of event_runs: the design's own ring
+
+    ring = float(grid_rings(HalfCar(), Suspension("S1"), weighted=True)[0])
+    one = event_metrics(event_response(HalfCar(), Suspension("S1"), Bump(0.05, 0.5), 10.0,
+                                       weighted=True, window=result.measurement_period,
+                                       ring=ring))
+    assert isinstance(one.settling_time, float)
+    assert one.to_dict() == m
+
+
+def test_several_cars_and_events_in_one_scenario():
+    """The library verb takes any scenario: rows per event, car and design; the JSON adds
+    each row's ``event`` only when there are several."""
+    laden = HalfCar(body_mass=850.0)
+    scenario = Scenario(loads=[LoadCase(HalfCar()), LoadCase(laden, name="laden")],
+                        events=[EventCase(Bump(0.05, 0.5), 10.0),
+                                EventCase(Bump(0.03, 0.5), 5.0)])
+    result = event(Suspension("S1"), scenario)
+    assert [(r.event, r.car) for r in result.rows] == [(0, 0), (0, 1), (1, 0), (1, 1)]
+    d = result.to_dict()
+    assert [x["vehicle"] for x in d["designs"]] == ["Table 2", "laden"] * 2
+    assert [x["event"] for x in d["designs"]][::2] == ["bump:height=0.05,length=0.5",
+                                                       "bump:height=0.03,length=0.5"]
+    alone = event(Suspension("S1"), Scenario(vehicle=laden, events=[EventCase(
+        Bump(0.03, 0.5), 5.0, duration=scenario.events[1].duration)]))
+    assert result.row(car=1, event=1).metrics == alone.metrics
+    assert result.batched[1][1].peak[0, 0] == alone.metrics["body_acc"]["peak"]
+
+
+def test_check_event_values_are_the_event_verbs():
+    """The problem's event outputs (``check --event``) and the event verb give the same
+    numbers: both :func:`lti.transient.event_runs` + :func:`lti.event_metrics.runs_metrics`
+    over the one measurement period."""
+    from lti import outputs
+    from lti.event_metrics import runs_metrics
+    from lti.transient import event_runs
+
+    scenario = Scenario(events=[EventCase(Bump(0.05, 0.5), 10.0)])
+    result = event(Suspension("S3b"), scenario)
+    case = scenario.events[0]
+    runs = event_runs(HalfCar(), Suspension("S3b"), case.event, case.speed,
+                      window=case.duration, duration=case.duration, weighted=True)
+    names = ["event_body_acc_peak", "event_body_acc_wk_vdv", "event_compression_front",
+             "event_settling_time"]
+    v = outputs.event_values(names, [runs_metrics(runs)])[0]
+    m = result.metrics
+    ours = [m["body_acc"]["peak"], m["body_acc_wk"]["vdv"], m["travel_front"]["compression"],
+            m["settling_time"]]
+    assert v.tolist() == pytest.approx(ours, rel=1e-12)
+    assert outputs.event_values(names, result.batched[0])[0].tolist() == pytest.approx(
+        ours, rel=1e-15)

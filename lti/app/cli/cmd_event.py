@@ -20,13 +20,11 @@ output says so.
 
 from __future__ import annotations
 
-import io
 import textwrap
 from argparse import Namespace
 from dataclasses import replace
 from pathlib import Path
 
-from lti import outputs
 from lti.errors import InputError
 from lti.network import Strut
 from lti.suspension import Suspension
@@ -43,7 +41,7 @@ from .common import (
 from .event_spec import parse_event
 from .parsing import parse_fluid, parse_number, split_list
 
-__all__ = ["cmd_event", "designs_of", "scenario_of_event"]
+__all__ = ["cmd_event", "result_of", "designs_of", "scenario_of_event"]
 
 
 def designs_of(args) -> list[tuple[str, Strut, Strut]]:
@@ -76,18 +74,41 @@ def scenario_of_event(args, cars):
     ``--point``."""
     from lti.scenario import EventCase, LoadCase, Scenario  # lazy: light
 
-    window = None
-    if args.duration.strip().lower() != "auto":
-        window = parse_number(args.duration, "--duration", "time")
-        if not window > 0:
-            raise InputError(f"--duration must be auto or a positive number of seconds, got "
-                             f"{args.duration!r}")
+    auto = args.duration.strip().lower() == "auto"
+    window = None if auto else _positive(args.duration, "--duration", "time",
+                                         "auto or a positive number of seconds")
     case = EventCase(parse_event(args.event), args.speed, name=args.event, duration=window)
     return Scenario(loads=[LoadCase(car, name=name) for name, car in cars], events=[case],
                     point=args.point)
 
 
+def _positive(text: str, option: str, kind: str, rule: str) -> float:
+    v = parse_number(text, option, kind)
+    if not v > 0:
+        raise InputError(f"{option} must be {rule}, got {text!r}")
+    return v
+
+
 def cmd_event(args) -> int:
+    plot_path = checked_output(args.plot, (".png",), "--plot")
+    csv_path = checked_output(args.csv, (".csv",), "--csv")
+    result = result_of(args)
+    if csv_path is not None:
+        write_atomic(csv_path, lambda fh: fh.write(result.to_csv().encode()))
+    if plot_path is not None:
+        from ..reports.plotting import plt  # lazy: matplotlib only when a figure is asked for
+
+        fig = _figure(plt, result, args)
+        write_atomic(plot_path, lambda fh: fig.savefig(fh, format="png", dpi=100))
+        plt.close(fig)
+    emit(result, args)
+    return 0
+
+
+def result_of(args):
+    """The :class:`lti.event_metrics.EventResult` of the options: one library call
+    (:func:`lti.event_metrics.event`, or :func:`nonlinear.events.event_fluid` with
+    ``--fluid``), the text's car lines the command line's own."""
     # lazy: the transient and its metrics are needed by this command alone
     from lti.app.policy import refuser
     from lti.event_metrics import event
@@ -95,14 +116,8 @@ def cmd_event(args) -> int:
     cars = _cars(args)
     designs = {label: Suspension.of(f, r) for label, f, r in designs_of(args)}
     scenario = scenario_of_event(args, cars)
-    plot_path = checked_output(args.plot, (".png",), "--plot")
-    csv_path = checked_output(args.csv, (".csv",), "--csv")
-    limit = None
-    if args.travel_limit is not None:
-        limit = parse_number(args.travel_limit, "--travel-limit", "length")
-        if not limit > 0:
-            raise InputError(f"--travel-limit must be a positive compression in metres, got "
-                             f"{args.travel_limit!r}")
+    limit = None if args.travel_limit is None else _positive(
+        args.travel_limit, "--travel-limit", "length", "a positive compression in metres")
     if args.fluid is None:
         result = event(designs, scenario, travel_limit=limit)
     else:
@@ -111,13 +126,7 @@ def cmd_event(args) -> int:
         result = event_fluid(designs, scenario, parse_fluid(args.fluid), travel_limit=limit,
                              on_estimate=refuser(args.force, "shorten the duration, raise "
                                                  "the speed or run fewer designs at a time"))
-    result = replace(result, car_lines=tuple(_car_lines(args, cars)))
-    if csv_path is not None:
-        _write_csv(csv_path, result)
-    if plot_path is not None:
-        _plot(plot_path, result, args)
-    emit(result, args)
-    return 0
+    return replace(result, car_lines=tuple(_car_lines(args, cars)))
 
 
 def _car_lines(args, cars) -> list[str]:
@@ -129,70 +138,43 @@ def _car_lines(args, cars) -> list[str]:
             for c, ((name, car), file) in enumerate(zip(cars, args.vehicle))]
 
 
-def _write_csv(path, result) -> None:
-    buf = io.StringIO()
-    for k, v in result.to_dict()["inputs"].items():
-        buf.write(f"# {k}: {v}\n")
-    names = list(result.rows[0].history)
-    buf.write("design,model,t," + ",".join(names) + "\n")
-    buf.write("-,-,s," + ",".join(outputs.unit(n) for n in names) + "\n")
-    for row in result.rows:
-        label = result.name_of(row).replace(",", ";")
-        t = row.times
-        for k in range(len(t)):
-            buf.write(f"{label},{row.model},{t[k]:.9g},"
-                      + ",".join(f"{row.history[n][k]:.9g}" for n in names) + "\n")
-    write_atomic(path, lambda fh: fh.write(buf.getvalue().encode()))
-
-
-def _plot(path, result, args) -> None:
-    from ..reports.plotting import plt  # lazy: matplotlib only when a figure is asked for
-
-    fig = _figure(plt, result, args)
-    write_atomic(path, lambda fh: fig.savefig(fh, format="png", dpi=100))
-    plt.close(fig)
-
-
 def _figure(plt, result, args):
     """The six panels over the measurement period; the limit lines labelled on the line."""
-    rows, travel_limit, window = result.rows, result.travel_limit, result.measurement_period
-    cars = [(name, ld.vehicle) for name, ld in zip(result.cars, result.scenario.loads)]
-    seat = args.point is not None
+    limit, window, loads = result.travel_limit, result.measurement_period, result.scenario.loads
+    wk = "seat" if args.point is not None else "body"
     panels = [("body_acc", "body acceleration (m/s²)"),
-              ("point_acc_wk" if seat else "body_acc_wk",
-               "Wk-weighted seat acceleration (m/s²)" if seat
-               else "Wk-weighted body acceleration (m/s²)"),
+              (f"{'point' if wk == 'seat' else 'body'}_acc_wk",
+               f"Wk-weighted {wk} acceleration (m/s²)"),
               ("travel_front", "front strut travel (m): + extension, − compression"),
               ("travel_rear", "rear strut travel (m): + extension, − compression"),
               ("tire_load_front", "front dynamic tyre load (N): + more load on the road"),
               ("tire_load_rear", "rear dynamic tyre load (N): + more load on the road")]
     fig, axes = plt.subplots(3, 2, figsize=(12, 9.5), sharex=True)
     for ax, (name, title) in zip(axes.ravel(), panels):
-        for row in rows:
+        for row in result.rows:
             if name in row.history:
                 ax.plot(row.times, row.history[name], "-" if row.model == "ideal" else "--",
                         lw=1.1, label=f"{result.name_of(row)} ({row.model})")
-        if name.startswith("travel") and travel_limit is not None:
-            ax.axhline(-travel_limit, color="k", ls=":", lw=1)
-            ax.annotate(f"bump stop: {travel_limit * 1e3:g} mm compression",
-                        (0.99, -travel_limit), xycoords=("axes fraction", "data"),
-                        ha="right", va="bottom", fontsize=7)
-        if name.startswith("tire_load"):
-            for c, (cname, car) in enumerate(cars):
-                w = car.wheel_loads[0 if name.endswith("front") else 1]
+        if name.startswith("travel") and limit is not None:
+            ax.axhline(-limit, color="k", ls=":", lw=1)
+            ax.annotate(f"bump stop: {limit * 1e3:g} mm compression", (0.99, -limit),
+                        xycoords=("axes fraction", "data"), ha="right", va="bottom",
+                        fontsize=7)
+        for c, (cname, ld) in enumerate(zip(result.cars, loads)):
+            if name.startswith("tire_load"):
+                w = ld.vehicle.wheel_loads[0 if name.endswith("front") else 1]
                 ax.axhline(-w, color="r", ls=":", lw=1)
-                who = f" of {cname}" if len(cars) > 1 else ""
+                who = f" of {cname}" if len(loads) > 1 else ""
                 ax.annotate(f"lift-off: minus the static wheel load{who} ({w:.0f} N)",
                             (0.99, -w), xycoords=("axes fraction", "data"), ha="right",
                             va="bottom" if c % 2 == 0 else "top", fontsize=7, color="r")
         ax.axhline(0.0, color="0.6", lw=0.6)
         ax.set_title(title, fontsize=9)
         ax.grid(alpha=0.3)
-    for ax in axes.ravel():
         ax.set_xlim(0.0, window)
-    t_end = max(row.times[-1] for row in rows)
     for ax in axes[-1]:
         ax.set_xlabel("time (s)", fontsize=8)
+    t_end = max(row.times[-1] for row in result.rows)
     more = f"; the run goes on to {t_end:.3g} s (--csv)" if t_end > window * (1 + 1e-9) else ""
     fig.supxlabel(f"time from the front wheel meeting the event: the measurement period, 0 to "
                   f"{window:.3g} s{more}", fontsize=8)
