@@ -989,7 +989,7 @@ def _event_metrics(vehicle, designs: Suspension, case: EventCase, weighted: bool
     runs = event_runs(vehicle, designs, case.event, case.speed,
                       window=case.duration, duration=case.duration, weighted=weighted,
                       point=point)
-    return runs_metrics(runs, vehicle)
+    return runs_metrics(runs)
 
 
 def _bounds_from_constraints(net: Network, xl, xu, cons):

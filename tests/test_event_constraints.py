@@ -16,7 +16,8 @@ from lti.events import Bump
 from lti.norm import design_arrays
 from lti.presets import LAYOUTS
 from lti.problem import Constraint, DesignProblem
-from lti.scenario import EventCase
+from lti.scenario import EventCase, Scenario
+from lti.suspension import Suspension
 from lti.transient import event_response
 from lti.vehicle import HalfCar
 
@@ -38,19 +39,20 @@ def test_the_window_is_the_measurement_period_of_halfcar_event():
                                 s0.rear.vector[None])
     rate = -np.linalg.eigvals(A[0]).real.max()
     window = (3.7 + car.wheelbase) / 8.0 + max(1.0, math.log(1e3) / rate)
-    p = DesignProblem("S3b", events=(EventCase(Bump(0.08, 3.7), 8.0),),
+    p = DesignProblem("S3b", Scenario(events=(EventCase(Bump(0.08, 3.7), 8.0),)),
                       objectives=("event_body_acc_wk_vdv",), constraints=())
     assert p.events[0].duration == pytest.approx(window, rel=1e-12)
-    auto = event_response(car, s0.front, s0.rear, Bump(0.08, 3.7), 8.0)
+    auto = event_response(car, Suspension("S0"), Bump(0.08, 3.7), 8.0)
     assert 0 <= auto.times[-1] - window <= auto.coarse_step
     assert p.describe()["events"][0]["event"] == {"kind": "bump", "height": 0.08,
                                                  "length": 3.7}
     given = EventCase(Bump(0.08, 3.7), 8.0, duration=2.0)
-    assert DesignProblem("S3b", events=(given,), constraints=()).events[0].duration == 2.0
+    assert DesignProblem("S3b", Scenario(events=(given,)),
+                         constraints=()).events[0].duration == 2.0
 
 
 def test_event_values_do_not_depend_on_the_batch():
-    p = DesignProblem("S3b", events=(EventCase(Bump(0.08, 3.7), 8.0),), constraints=(),
+    p = DesignProblem("S3b", Scenario(events=(EventCase(Bump(0.08, 3.7), 8.0),)), constraints=(),
                       objectives=("event_compression_front", "event_body_acc_wk_vdv",
                                   "event_settling_time"))
     x = _x("S3b")

@@ -48,7 +48,8 @@ def test_best_network_from_ranking(tmp_path):
                     "rear": "k1=1, c1=2"})
         w.writerow({"rank": "2", "network": "k1 | c1", "J": "0.95",
                     "front": "k1=20000, c1=1500", "rear": "k1=22000, c1=1600"})
-    name, front, rear = report._best_network(path)
+    name, design = report._best_network(path)
+    front, rear = design.front, design.rear
     assert name == "best: k1 | c1"
     assert dict(front.values) == {"k1": 20000.0, "c1": 1500.0}
     assert dict(rear.values)["k1"] == 22000.0
