@@ -1129,9 +1129,11 @@ def event_response(vehicle: HalfCar, suspension: Suspension, event: RoadEvent,
     Layout S1 over a 5 cm, 1 m smooth bump at 5 m/s:
 
     >>> import numpy as np
-    >>> from lti import LAYOUTS, Bump, HalfCar, event_response
-    >>> s1 = LAYOUTS["S1"]
-    >>> r = event_response(HalfCar(), s1.front, s1.rear, Bump(0.05, 1.0), 5.0)
+    >>> from lti.events import Bump
+    >>> from lti.suspension import Suspension
+    >>> from lti.transient import event_response
+    >>> from lti.vehicle import HalfCar
+    >>> r = event_response(HalfCar(), Suspension("S1"), Bump(0.05, 1.0), 5.0)
     >>> round(float(np.abs(r.outputs["body_acc"]).max()), 3), r.units["body_acc"]
     (2.513, 'm/s^2')
     """

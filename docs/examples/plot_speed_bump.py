@@ -2,35 +2,36 @@
 A speed bump
 ============
 
-A random road gives RMS values; a single bump gives a transient. :func:`lti.event_response`
-computes the exact response of the linear model to a road event (here a smooth 6 cm,
-1 m bump at 5 m/s, the rear wheel meeting it a wheelbase later), and
-:func:`lti.event_metrics` turns it into peaks, the ISO 2631-1 vibration dose value (VDV)
+A random road gives RMS values; a single bump gives a transient. :func:`lti.event_metrics.event`
+runs designs over the road events of a scenario (here a smooth 6 cm, 1 m bump at 5 m/s, the
+rear wheel meeting it a wheelbase later): the exact response of the linear model
+(:mod:`lti.transient`) and its metrics, the peaks, the ISO 2631-1 vibration dose value (VDV)
 and the maximum transient vibration value (MTVV), the strut travel and whether a wheel
 leaves the road. Designs are compared over one measurement period
-(:func:`lti.measurement_period`: until S0 on this car has decayed), the same for all three,
-so that a slowly decaying design's VDV is not taken over a longer run than the others'.
+(:func:`lti.transient.measurement_period`: until S0 on this car has decayed), the same for
+all three, so that a slowly decaying design's VDV is not taken over a longer run than the
+others'.
 """
 
 import matplotlib.pyplot as plt
 
-import lti
+from lti.event_metrics import event
+from lti.events import Bump
+from lti.scenario import EventCase, Scenario
+from lti.suspension import Suspension
 
-car = lti.HalfCar()
-bump = lti.Bump(height=0.06, length=1.0)
-period = lti.measurement_period(car, bump, 5.0)
-print(f"measurement period {period:.2f} s")
+scenario = Scenario(events=[EventCase(Bump(height=0.06, length=1.0), 5.0)])
+result = event({name: Suspension(name) for name in ("S0", "S1", "S3b")}, scenario)
+print(result)
 fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True, layout="constrained")
-for name in ("S0", "S1", "S3b"):
-    design = lti.LAYOUTS[name]
-    response = lti.event_response(car, design.front, design.rear, bump, 5.0, weighted=True,
-                                  window=period)
-    metrics = lti.event_metrics(response, car)
-    print(f"{name}: peak body_acc {metrics.peak[0, 0]:.3f} m/s^2, "
-          f"VDV {metrics.vdv[0, 0]:.3f} m/s^1.75, MTVV {metrics.mtvv[0, 0]:.3f} m/s^2, "
-          f"lift-off {bool(metrics.lift_off[0].any())}, run {response.times[-1]:.1f} s")
-    axes[0].plot(response.times, response.outputs["body_acc"], label=name)
-    axes[1].plot(response.times, response.outputs["tire_load_front"], label=name)
+for row in result.rows:
+    m = row.metrics
+    print(f"{row.label}: peak body_acc {m['body_acc']['peak']:.3f} m/s^2, "
+          f"VDV {m['body_acc_wk']['vdv']:.3f} m/s^1.75, MTVV {m['body_acc_wk']['mtvv']:.3f} "
+          f"m/s^2, lift-off {m['lift_off_front'] or m['lift_off_rear']}, "
+          f"run {row.times[-1]:.1f} s")
+    axes[0].plot(row.times, row.history["body_acc"], label=row.label)
+    axes[1].plot(row.times, row.history["tire_load_front"], label=row.label)
 axes[0].set_ylabel("body_acc, m/s^2")
 axes[1].set_ylabel("tire_load_front, N")
 axes[1].set_xlabel("time, s")
