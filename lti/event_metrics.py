@@ -49,7 +49,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -63,7 +64,7 @@ from .rendering import Result
 from .transient import EventBatch, EventResponse
 from .vehicle import HalfCar
 
-__all__ = ["event", "EventResult", "EventRow", "car_names", "MODELS", "RING_NOTE",
+__all__ = ["event", "EventResult", "EventRow", "car_names", "MODELS", "RING_NOTE", "WORDS",
            "EventMetrics", "event_metrics", "runs_metrics", "merge_metrics", "after_window",
            "peak", "peak_to_peak", "vdv", "running_rms",
            "mtvv", "crest_factor", "settling_time", "weighted_signal", "shock_measures",
@@ -445,7 +446,7 @@ class EventMetrics:
         return EventMetrics(**out)
 
     def to_dict(self) -> dict:
-        """One design's metrics as ``halfcar event --json`` gives them (SI units).
+        """One design's metrics as the ``event`` command's JSON gives them (SI units).
 
         Returns
         -------
@@ -867,6 +868,12 @@ def shock_measures(t: npt.ArrayLike, a_w: npt.ArrayLike) -> dict:
 #: peaks gets a note saying how long it rings (the JSON ``ringing`` object has it always).
 RING_NOTE = 0.01
 
+#: How the text names what gives more: a measurement period given (``duration``), the
+#: simulation of a flight (``fluid``), the whole run (``files``); the command line puts its
+#: options in (:attr:`EventResult.words`).
+WORDS = MappingProxyType({"duration": "given", "fluid": "nonlinear.events.event_fluid",
+                          "files": "EventResult.rows: times and history"})
+
 #: The ``model`` of a row: what computed it.
 MODELS = {"ideal": "the linear model, ideal inerters (exact first-order hold)",
           "fluid": "the nonlinear simulator: fluid inerters, one-sided tyre contact",
@@ -943,7 +950,7 @@ def _labelled(designs) -> dict:
 
 
 def _event_name(case) -> str:
-    """An event case's name, else its ``--event`` text (``spec``), else its own text."""
+    """An event case's name, else its event's ``spec`` text, else its own text."""
     return case.name or getattr(case.event, "spec", str(case.event))
 
 
@@ -957,7 +964,8 @@ def car_names(scenario) -> tuple[str, ...]:
 def event(designs, scenario, *, travel_limit: float | None = None) -> EventResult:
     """Every design on every car of a scenario over each of its road events (ideal inerters).
 
-    The one computation of ``halfcar event`` and of ``check --event``: per car and event,
+    The one computation of the ``event`` command and of ``check``'s road events: per car and
+    event,
     :func:`lti.transient.event_runs` (each design on its own grid, the run going on until
     the designs have decayed) and :func:`runs_metrics` over the event's measurement period
     (:attr:`lti.scenario.EventCase.duration`, by default
@@ -1075,7 +1083,8 @@ class EventResult(Result):
     travel_limit : float or None
         The bump stop's compression, m.
     fluid : str or None
-        The fluid inerters of the simulated rows (``--fluid``), None without them.
+        The fluid inerters of the simulated rows (:func:`nonlinear.events.fluid_text`), None
+        without them.
     layout : str
         The designs' labels, comma-separated.
     batched : tuple
@@ -1084,6 +1093,9 @@ class EventResult(Result):
     car_lines : tuple of str, optional
         The text's lines about the cars (the command line's own); default from
         :attr:`cars`.
+    words : Mapping[str, str]
+        How the text names the ways to more (:data:`WORDS`: ``duration``, ``fluid``,
+        ``files``); the command line puts its options.
     """
 
     rows: tuple
@@ -1095,6 +1107,7 @@ class EventResult(Result):
     layout: str = ""
     batched: tuple = ()
     car_lines: tuple | None = None
+    words: Mapping = field(default_factory=lambda: WORDS)
 
     @property
     def measurement_period(self) -> float | tuple:
@@ -1125,7 +1138,7 @@ class EventResult(Result):
         return f"{row.label} on {self.cars[row.car]}" if len(self.cars) > 1 else row.label
 
     def to_dict(self) -> dict:
-        """What ``halfcar event --json`` prints: ``inputs``, ``measurement_period`` and
+        """What the ``event`` command's JSON prints: ``inputs``, ``measurement_period`` and
         ``designs`` (one object per row)."""
         from .rendering import inputs  # lazy: the rendering only
 
@@ -1148,7 +1161,7 @@ class EventResult(Result):
              **r.extra} for r in self.rows]}
 
     def to_csv(self) -> str:
-        """The time histories as CSV (``halfcar event --csv``): the ``inputs`` as ``#``
+        """The time histories as CSV (the ``event`` command's CSV): the ``inputs`` as ``#``
         lines, a header and a unit row, then one row per row, model and sample (SI)."""
         lines = [f"# {k}: {v}" for k, v in self.to_dict()["inputs"].items()]
         names = list(self.rows[0].history)
@@ -1176,7 +1189,7 @@ class EventResult(Result):
             [f"vehicle {self.cars[0]}"] if len(cars) == 1 else
             [f"car {c + 1}: {name}" for c, name in enumerate(self.cars)])
         how = ("auto: until S0 has decayed to 0.1 %, at least 1 s after the rear wheel left "
-               "the event" if self.auto[e] else "--duration")
+               "the event" if self.auto[e] else self.words["duration"])
         out.append(f"measurement period 0 to {window:.4g} s from the front wheel meeting the "
                    f"event, the same for every row ({how}); every number below is over it")
         head = ["design", "model", "body peak", "Wk VDV", "Wk MTVV", "crest", "compr f",
@@ -1227,7 +1240,8 @@ class EventResult(Result):
                 what = ("the linear model cannot leave the road: its numbers after the "
                         "lift-off are not physical; " + (
                             f"its {sim} row simulates the flight" if sim else
-                            "--fluid geometry simulates the flight (one-sided tyre contact)"))
+                            f"{self.words['fluid']} simulates the flight (one-sided tyre "
+                            "contact)"))
             else:
                 what = "the simulation lets it fly until it lands"
             out.append(f"{name} ({row.model}): the {' and '.join(lifts)} wheel(s) leave the "
@@ -1250,7 +1264,7 @@ class EventResult(Result):
                        f"the event: its slowest oscillation ({ring['frequency']:.3g} Hz, "
                        f"damping ratio {ring['damping_ratio']:.2g}) falls to 0.1 % only then, "
                        f"after the measurement period ({window:.3g} s) has ended; {more} "
-                       f"(--csv, --plot to {ring['run_end']:.3g} s): after the measurement "
+                       f"({self.words['files']} to {ring['run_end']:.3g} s): after the measurement "
                        f"period it still swings to {100 * ring['after_window']:.2g} % of its "
                        "peaks")
         return out

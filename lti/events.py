@@ -50,7 +50,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 import numpy.typing as npt
@@ -198,6 +198,13 @@ class _Shape(RoadEvent):
     @property
     def height_scale(self) -> float:
         return abs(getattr(self, self._amplitude))
+
+    @property
+    def spec(self) -> str:
+        """The event as the command line's event option reads it (metres), e.g.
+        ``bump:height=0.08,length=0.5``."""
+        return f"{type(self).__name__.lower()}:" + ",".join(
+            f"{f.name}={getattr(self, f.name):g}" for f in fields(self))  # type: ignore
 
 
 @dataclass(frozen=True)

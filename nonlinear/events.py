@@ -50,7 +50,7 @@ Before the run is started the grid's steps and memory are judged
 chunks are timed (:func:`nonlinear.simulator.cost.timed_chunks`, about 0.1 s) and a run
 reported to ``on_estimate(estimate)`` (an :class:`lti.budget.Estimate`) before the run goes
 on: the caller decides (the command line refuses beyond :data:`lti.budget.MAX_SECONDS`
-unless ``--force``, :func:`lti.app.policy.refuser`).
+unless forced, :func:`lti.app.policy.refuser`).
 ``progress(done_steps, total_steps)`` is called after every chunk and changes no number.
 """
 
@@ -662,7 +662,7 @@ def fluid_event_metrics(result: FluidEventBatch | FluidEventResponse,
 
 
 def fluid_text(fluid) -> str:
-    """The ``--fluid`` text of a :class:`nonlinear.linearise.FluidFromB`: its device set,
+    """The command line's fluid text of a :class:`nonlinear.linearise.FluidFromB`: its device set,
     or the values it fixes (``c1=..,c2=..,f0=..``, SI)."""
     given = [f"{k}={getattr(fluid, k):g}" for k in ("c1", "c2") if getattr(fluid, k) is not None]
     if fluid.f0 != DEFAULT_F0:

@@ -275,7 +275,9 @@ def test_json_and_text_are_the_library_result(capsys):
     code, text, err = run_cli(capsys, *argv)
     lines = text.splitlines()
     assert lines[1].startswith("vehicle Table 2 car")
-    assert text == str(replace(result, car_lines=(lines[1],))) + "\n"
+    from lti.app.cli.cmd_event import WORDS
+
+    assert text == str(replace(result, car_lines=(lines[1],), words=WORDS)) + "\n"
 
 
 def test_fluid_json_is_the_library_result(capsys):

@@ -41,7 +41,10 @@ from .common import (
 from .event_spec import parse_event
 from .parsing import parse_fluid, parse_number, split_list
 
-__all__ = ["cmd_event", "result_of", "designs_of", "scenario_of_event"]
+__all__ = ["cmd_event", "result_of", "designs_of", "scenario_of_event", "WORDS"]
+
+#: The text's ways to more, in this command's options (:data:`lti.event_metrics.WORDS`).
+WORDS = {"duration": "--duration", "fluid": "--fluid geometry", "files": "--csv, --plot"}
 
 
 def designs_of(args) -> list[tuple[str, Strut, Strut]]:
@@ -110,8 +113,8 @@ def result_of(args):
     (:func:`lti.event_metrics.event`, or :func:`nonlinear.events.event_fluid` with
     ``--fluid``), the text's car lines the command line's own."""
     # lazy: the transient and its metrics are needed by this command alone
-    from lti.app.policy import refuser
-    from lti.event_metrics import event
+    from lti.app.policy import refuser  # lazy: as below
+    from lti.event_metrics import event  # lazy: the transient loads for this command only
 
     cars = _cars(args)
     designs = {label: Suspension.of(f, r) for label, f, r in designs_of(args)}
@@ -126,7 +129,7 @@ def result_of(args):
         result = event_fluid(designs, scenario, parse_fluid(args.fluid), travel_limit=limit,
                              on_estimate=refuser(args.force, "shorten the duration, raise "
                                                  "the speed or run fewer designs at a time"))
-    return replace(result, car_lines=tuple(_car_lines(args, cars)))
+    return replace(result, car_lines=tuple(_car_lines(args, cars)), words=WORDS)
 
 
 def _car_lines(args, cars) -> list[str]:
