@@ -16,8 +16,8 @@ import numpy as np
 from lti.event_metrics import event_metrics
 from lti.events import Bump
 from lti.norm import design_arrays
-from lti.presets import LAYOUTS
 from lti.problem import default_bounds
+from lti.suspension import Suspension
 from lti.transient import event_response, event_response_batch
 from lti.vehicle import HalfCar
 
@@ -57,20 +57,19 @@ def bench_events(n_designs: int = 40, seed: int = 0) -> list[dict]:
         One row per case: ``case``, ``designs``, ``samples``, ``seconds`` (wall time of the
         whole call, median of repeats), ``per_design`` (s) and ``note``.
     """
-    v, lay, event, u = HalfCar(), LAYOUTS["S1"], Bump(0.08, 0.5), 10.0
+    v, s1, event, u = HalfCar(), Suspension("S1"), Bump(0.08, 0.5), 10.0
     rows = []
-    one, _ = timeit(lambda: event_response(v, lay.front, lay.rear, event, u, weighted=True,
-                                           point=0.5))
-    r = event_response(v, lay.front, lay.rear, event, u, weighted=True, point=0.5)
-    with_m, _ = timeit(lambda: event_metrics(event_response(
-        v, lay.front, lay.rear, event, u, weighted=True, point=0.5), v))
+    one, _ = timeit(lambda: event_response(v, s1, event, u, weighted=True, point=0.5))
+    r = event_response(v, s1, event, u, weighted=True, point=0.5)
+    with_m, _ = timeit(lambda: event_metrics(event_response(v, s1, event, u, weighted=True,
+                                                            point=0.5)))
     rows += [dict(case="one design, bump, 9 outputs (6 + 3 weighted)", designs=1,
                   samples=r.times.size, seconds=one, per_design=one,
                   note=f"fine step {r.fine_step * 1e3:.3f} ms, coarse "
                        f"{r.coarse_step * 1e3:.3f} ms, {r.times[-1]:.2f} s"),
              dict(case="one design, bump, response + all metrics", designs=1,
                   samples=r.times.size, seconds=with_m, per_design=with_m, note="")]
-    net = lay.network
+    net = s1.network
     lo, hi = default_bounds(net)
     rng = np.random.default_rng(seed)
     P = lo + (hi - lo) * rng.random((n_designs, len(lo)))

@@ -18,22 +18,19 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-from dataclasses import dataclass
+from collections import namedtuple
 from pathlib import Path
 
-from lti.event_metrics import runs_metrics
 from lti.events import Bump, Pothole, RoadEvent
 from lti.network import Strut
-from lti.presets import LAYOUTS
-from lti.transient import event_runs, measurement_period
-from lti.vehicle import HalfCar
-from nonlinear.events import event_simulation, fluid_event_metrics
-from nonlinear.fluid_inerter import fluid_for
+from lti.scenario import EventCase, Scenario
+from lti.suspension import Suspension
+from nonlinear.events import event_fluid
 
 from .markdown import code, md_table, pct
 from .output import save_figure, start, write_report
 
-__all__ = ["CASES", "compute", "build", "main", "describe_event", "event_spec"]
+__all__ = ["CASES", "compute", "build", "main", "describe_event"]
 
 #: (label, event, speed m/s).
 CASES = (("bump 80 mm at 5 m/s", Bump(0.08, 0.5), 5.0),
@@ -43,52 +40,40 @@ CASES = (("bump 80 mm at 5 m/s", Bump(0.08, 0.5), 5.0),
          ("joint 20 mm at 15 m/s", Bump(0.02, 0.3), 15.0))
 LAYOUT_NAMES = ("S0", "S1", "S2", "S3", "S3b")
 
-
-@dataclass
-class Row:
-    """The metrics of one design on one event with one model."""
-
-    case: str
-    design: str
-    model: str
-    body_peak: float
-    vdv: float
-    mtvv: float
-    compression: tuple
-    wheel_min: tuple
-    lift_off: tuple
-    air_time: tuple
-    settling: float
-    window: float
+#: The metrics of one design on one event with one model (front, rear pairs as tuples).
+Row = namedtuple("Row", "case design model body_peak vdv mtvv compression wheel_min lift_off "
+                        "air_time settling window")
 
 
-def _best_network(ranking: Path) -> tuple[str, Strut, Strut] | None:
+def _best_network(ranking: Path) -> tuple[str, Suspension] | None:
     """The best feasible catalogue network with its values (from the ranking CSV)."""
     if not ranking.exists():
         return None
     with open(ranking) as fh:
         rows = [r for r in csv.DictReader(fh) if not r["rank"].startswith("#")]
+    def values(text):
+        return {k.strip(): float(v) for k, v in (p.split("=") for p in text.split(", "))}
+
     for r in rows:
         try:
-            if not math.isfinite(float(r["J"])):
-                continue
+            ok = math.isfinite(float(r["J"]))
         except ValueError:
-            continue
-
-        def values(text):
-            return {k.strip(): float(v) for k, v in (p.split("=") for p in text.split(", "))}
-
-        net = r["network"]
-        return f"best: {net}", Strut(net, values(r["front"])), Strut(net, values(r["rear"]))
+            ok = False
+        if ok:
+            net = r["network"]
+            return f"best: {net}", Suspension.of(Strut(net, values(r["front"])),
+                                                 Strut(net, values(r["rear"])))
     return None
 
 
-def _row(case, design, model, m, air=(0.0, 0.0)) -> Row:
-    k = m.weighted.index("body_acc_wk")
-    return Row(case, design, model, float(m.peak[0, m.outputs.index("body_acc")]),
-               float(m.vdv[0, k]), float(m.mtvv[0, k]), tuple(m.compression[0]),
-               tuple(m.static_wheel_load + m.tire_load_min[0]), tuple(m.lift_off[0]),
-               tuple(air), float(m.settling_time[0]), float(m.window))
+def _row(case: str, row, window: float, static) -> Row:
+    m, ax = row.metrics, ("front", "rear")
+    air = row.extra.get("air_time", dict.fromkeys(ax, 0.0))
+    return Row(case, row.label, row.model, m["body_acc"]["peak"], m["body_acc_wk"]["vdv"],
+               m["body_acc_wk"]["mtvv"], tuple(m[f"travel_{a}"]["compression"] for a in ax),
+               tuple(w + m[f"tire_load_{a}"]["min"] for w, a in zip(static, ax)),
+               tuple(m[f"lift_off_{a}"] for a in ax), tuple(air[a] for a in ax),
+               m["settling_time"], window)
 
 
 def describe_event(event: RoadEvent) -> str:
@@ -100,34 +85,19 @@ def describe_event(event: RoadEvent) -> str:
     return repr(event)
 
 
-def event_spec(event: RoadEvent) -> str:
-    """The ``--event`` text of a bump or a pothole (m)."""
-    if isinstance(event, Pothole):
-        return f"pothole:depth={event.depth:g},length={event.length:g}"
-    return f"bump:height={event.height:g},length={event.length:g}"
-
-
 def compute(ranking: Path = Path("reports/catalogue_ranking.csv")) -> list[Row]:
     """Every design on every event: linear (ideal), and simulated (fluid, or contact for a
-    design without an inerter), over the event's measurement period."""
-    car = HalfCar()
-    designs = [(n, LAYOUTS[n].front, LAYOUTS[n].rear) for n in LAYOUT_NAMES]
+    design without an inerter), over the event's measurement period: ``halfcar event
+    --fluid geometry`` (:func:`nonlinear.events.event_fluid`)."""
+    designs = {n: Suspension(n) for n in LAYOUT_NAMES}
     best = _best_network(ranking)
     if best is not None:
-        designs.append(best)
+        designs[best[0]] = best[1]
     rows = []
     for label, event, speed in CASES:
-        window = measurement_period(car, event, speed)
-        for name, f, r in designs:
-            runs = event_runs(car, f.network, f.vector[None], r.network, r.vector[None],
-                              event, speed, window=window, duration=window, weighted=True)
-            rows.append(_row(label, name, "ideal", runs_metrics(runs, car)))
-            has = bool(f.network.inerters or r.network.inerters)
-            res = event_simulation(car, f, r, fluid_for(f, r, "geometry") if has else None,
-                                   event, speed, weighted=True, duration=window,
-                                   window=window)
-            rows.append(_row(label, name, "fluid" if has else "contact",
-                             fluid_event_metrics(res, car), res.air_time))
+        res = event_fluid(designs, Scenario(events=[EventCase(event, speed)]), "geometry")
+        static = res.scenario.vehicle.wheel_loads
+        rows += [_row(label, r, res.measurement_period, static) for r in res.rows]
     return rows
 
 
@@ -168,7 +138,7 @@ def build(out: Path, rows: list[Row]) -> None:
         lines += [f"## {label}", "",
                   f"{describe_event(event)[0].upper()}{describe_event(event)[1:]}, at "
                   f"{speed:g} m/s; measurement period 0 to {window:.3g} s "
-                  f"(`--event {event_spec(event)} --speed {speed:g}`).", ""]
+                  f"(`--event {event.spec} --speed {speed:g}`).", ""]
         body = []
         for r in (x for x in rows if x.case == label):
             lift = "/".join("yes" if v else "no" for v in r.lift_off)
