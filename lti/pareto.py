@@ -78,11 +78,10 @@ from .executor import LocalPool, pool_size, run_units
 from .network import ELEMENT_KINDS, Network
 from .presets import Layout, ResolvedLayout, resolve_layout
 from .problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem, Infeasible
-from .rendering import Result, inputs
-from .scenario import LoadCase, Scenario
+from .rendering import Result, inputs, vehicle_lines
+from .scenario import Scenario
 from .suspension import Suspension, as_suspension
 from .swarm import PSOOptions, derive_seed, pso, seconds_per_design, swarm_seconds_per_design
-from .vehicle import VEHICLE_RANGE
 
 __all__ = ["REFERENCE", "MAX_OBJECTIVES", "MAX_RUNS", "DISTINCT_TOL", "check_objectives",
            "objective_refusal", "problem_of", "estimate", "travel_constraints",
@@ -603,34 +602,6 @@ def run_eps(task: EpsTask) -> EpsRun:
 
 
 
-def _describe_vehicle(vehicle, name: str = "") -> str:
-    """Which car, and its values that differ from Table 2 (as ``halfcar``'s vehicle lines)."""
-    changed = vehicle.changes()
-    where = f"{name}: " if name else ""
-    given = vehicle.given_keys or frozenset()
-    every = given >= set(vehicle.as_dict())
-    if not changed:
-        kt = vehicle.front_tire_stiffness
-        if every:
-            return f"{where}every key given, each equal to Table 2's (tyres {kt / 1e3:g} kN/m)"
-        tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
-                 else ", our choice: Table 2 gives none")
-        return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
-    parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
-    rest = ("" if len(changed) == len(vehicle.as_dict()) else
-            " (every other key given, each equal to Table 2's)" if every else
-            " (the rest as Table 2)")
-    return where + ", ".join(parts) + rest
-
-
-def _vehicle_lines(loads: Sequence[LoadCase]) -> list[str]:
-    """``vehicle ...`` (one load case) or ``load i: ...`` lines."""
-    if len(loads) == 1:
-        return [f"vehicle {_describe_vehicle(loads[0].vehicle, loads[0].name)}"]
-    return [f"load {i + 1}: {_describe_vehicle(ld.vehicle, ld.name)}"
-            for i, ld in enumerate(loads)]
-
-
 @dataclass(frozen=True, repr=False, eq=False)
 class ParetoFront(Result):
     """A layout's front, with what :func:`pareto` was asked for.
@@ -793,7 +764,7 @@ class ParetoFront(Result):
         ref = self.reference
         ref_text = f"{ref[0]:g}" if np.all(ref == ref[0]) else ", ".join(f"{r:g}" for r in ref)
         lines = [f"pareto front of {self.name} ({p.network.expression}): {', '.join(o)}; "
-                 f"{where}", *_vehicle_lines(p.loads),
+                 f"{where}", *vehicle_lines(p.loads),
                  f"{len(self.F)} distinct non-dominated designs from {len(self.runs)} PSO "
                  f"runs; hypervolume {self.hypervolume:.5g} (normalised by S0's values, "
                  f"reference {ref_text})",

@@ -106,11 +106,10 @@ from .problem import (
     kind_of,
     static_summary,
 )
-from .rendering import Result, package_version
+from .rendering import Result, package_version, vehicle_lines
 from .road import DEFAULT_N1
 from .scenario import Scenario
 from .swarm import PSOOptions, derive_seed, seconds_per_design, swarm_seconds_per_design
-from .vehicle import VEHICLE_RANGE, HalfCar
 
 __all__ = ["Task", "Row", "CatalogueResult", "CatalogueIncomplete", "CatalogueInterrupted",
            "KIND_BOUNDS", "PAPER_LAYOUTS", "network_seed", "check_command",
@@ -616,7 +615,7 @@ class CatalogueResult(Result):
                  f"{_where(self.scenario)}, {self.seconds:.1f} s on {self.workers} worker(s)"
                  + (f", {self.resumed} resumed" if self.resumed else "")]
         lines += self.vehicle_lines if self.vehicle_lines is not None else \
-            _vehicle_lines(self.scenario)
+            vehicle_lines(self.scenario.loads)
         if self.counts is not None:
             lines.append("pruning: " + ", ".join(f"{k} {v}" for k, v in self.counts.items()))
         lines.append(f"{'rank':>4}  {'J':>8}  {'spread':>8}  network")
@@ -656,33 +655,6 @@ def _where(s: Scenario) -> str:
     if s.events:
         text += f", {len(s.events)} road event(s)"
     return text
-
-
-def _describe_vehicle(vehicle: HalfCar, name: str = "") -> str:
-    """Which car, and the values that differ from Table 2 (as the command line says it)."""
-    changed = vehicle.changes()
-    where = f"{name}: " if name else ""
-    given = vehicle.given_keys or frozenset()
-    every = given >= set(vehicle.as_dict())
-    if not changed:
-        kt = vehicle.front_tire_stiffness
-        if every:
-            return f"{where}every key given, each equal to Table 2's (tyres {kt / 1e3:g} kN/m)"
-        tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
-                 else ", our choice: Table 2 gives none")
-        return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
-    parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
-    rest = ("" if len(changed) == len(vehicle.as_dict()) else
-            " (every other key given, each equal to Table 2's)" if every else
-            " (the rest as Table 2)")
-    return f"{where}" + ", ".join(parts) + rest
-
-
-def _vehicle_lines(s: Scenario) -> list[str]:
-    if len(s.loads) == 1:
-        return [f"vehicle {_describe_vehicle(s.vehicle, s.loads[0].name)}"]
-    return [f"load {i + 1}: {_describe_vehicle(ld.vehicle, ld.name)}"
-            for i, ld in enumerate(s.loads)]
 
 
 def _check_options(s: Scenario, obj: Objective) -> tuple[str, ...]:

@@ -18,9 +18,10 @@ from lti.errors import InputError
 from lti.files import resolved
 from lti.network import Strut
 from lti.presets import ResolvedLayout, resolve_layout
-from lti.rendering import dumps, finite_or_none, package_version
+from lti.rendering import describe_vehicle, dumps, finite_or_none, package_version
+from lti.rendering import vehicle_lines as rendering_vehicle_lines
 from lti.road import DEFAULT_N1, ISO8608_GRADES, N0, Road
-from lti.scenario import Condition, Scenario
+from lti.scenario import Condition, LoadCase, Scenario
 from lti.static import AXLES, StaticResponse
 from lti.suspension import Suspension
 from lti.vehicle import HalfCar
@@ -304,46 +305,15 @@ def vehicles_of(args) -> list[HalfCar]:
     return [v if args.kt is None else v.with_tire_stiffness(args.kt) for v in cars]
 
 
-def describe_vehicle(vehicle: HalfCar, name: str = "") -> str:
-    """``"Table 2 car (tyres 200 kN/m)"`` or ``"laden.toml: body_mass 850 kg (the rest as
-    Table 2)"``: which car, and the values that differ from Table 2; "the rest as Table 2"
-    only when keys were left out (:attr:`lti.vehicle.HalfCar.given_keys`), else the file's
-    other values are said to equal Table 2's."""
-    from lti.vehicle import VEHICLE_RANGE  # lazy: light
-
-    changed = vehicle.changes()
-    where = f"{name}: " if name else ""
-    given = vehicle.given_keys or frozenset()
-    every = given >= set(vehicle.as_dict())
-    if not changed:
-        kt = vehicle.front_tire_stiffness
-        if every:
-            return f"{where}every key given, each equal to Table 2's (tyres {kt / 1e3:g} kN/m)"
-        tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
-                 else ", our choice: Table 2 gives none")
-        return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
-    parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
-    rest = ("" if len(changed) == len(vehicle.as_dict()) else
-            " (every other key given, each equal to Table 2's)" if every else
-            " (the rest as Table 2)")
-    return f"{where}" + ", ".join(parts) + rest
-
-
 def vehicle_lines(args, loads=None) -> list[str]:
-    """``vehicle ...`` line(s) for a command's text output: the file (or Table 2) and the
-    values that differ from Table 2; one per load case of a profile."""
-    files = args.vehicle if isinstance(args.vehicle, list) else (
-        [] if getattr(args, "vehicle", None) is None else [args.vehicle])
+    """``vehicle ...`` line(s) for a command's text output (:func:`lti.rendering.vehicle_lines`):
+    the file (or Table 2) and the values that differ from Table 2; one per load case."""
     if loads is None:
-        cars = vehicles_of(args)
-        named = list(zip(files or [""], cars))
-    else:
-        named = [(ld.name, ld.vehicle) for ld in loads]
-    kt = f" (--kt {args.kt:g} N/m)" if getattr(args, "kt", None) is not None else ""
-    if len(named) == 1:
-        return [f"vehicle {describe_vehicle(named[0][1], named[0][0])}{kt}"]
-    return [f"load {i + 1}: {describe_vehicle(car, name)}{kt}"
-            for i, (name, car) in enumerate(named)]
+        files = args.vehicle if isinstance(args.vehicle, list) else (
+            [] if getattr(args, "vehicle", None) is None else [args.vehicle])
+        loads = [LoadCase(car, 1.0, f or "")
+                 for f, car in zip(files or [""], vehicles_of(args))]
+    return rendering_vehicle_lines(loads)
 
 
 def vehicle_of(args) -> HalfCar:
