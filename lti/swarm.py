@@ -20,7 +20,7 @@ then chosen by Deb's feasibility rules (Deb 2000): feasible (violation 0) beats
 infeasible, two feasible compare by ``f``, two infeasible by their violation.  Without
 violations the comparisons are exactly the plain ones.
 
-The tuner (:func:`tune`, :func:`optimize_layout`) runs this PSO on a
+The tuner (:func:`tune`, :func:`optimize`) runs this PSO on a
 :class:`lti.problem.DesignProblem`, with restarts that detect stuck runs, fixed values,
 equal front and rear values and a start design; it never returns an infeasible design
 (:class:`lti.problem.Infeasible`).  Its bounds are the problem's
@@ -41,25 +41,36 @@ from __future__ import annotations
 
 import hashlib
 import math
+import shlex
 import sys
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from . import outputs
 from ._validate import positive_int, validate_fields
-from .budget import MAX_PARTICLES, MAX_SECONDS, Estimate, measure, refuse
+from .budget import MAX_PARTICLES, MAX_SECONDS, Estimate, measure
 from .errors import InputError
+from .fitness import Objective, WeightsSpec
 from .network import Network, Strut
 from .norm import flag
-from .problem import DesignProblem, Infeasible
+from .problem import EXACT, Constraint, DesignProblem, Infeasible, StationaryModel
+from .rendering import Result, inputs
+from .road import DEFAULT_N1
+from .scenario import Scenario
+from .static import AXLES, static_response
+from .suspension import Suspension
 
-__all__ = ["PSOOptions", "PSOResult", "pso", "optimize_layout", "OptimizedLayout", "tune",
+__all__ = ["PSOOptions", "PSOResult", "pso", "optimize", "OptimizedLayout", "tune",
            "estimate_tuning", "derive_seed", "confirmed", "AGREE", "ON_BOUND",
            "seconds_per_design", "swarm_seconds_per_design", "ESTIMATE_DESIGNS",
            "SWARM_MEASURE_MAX", "deb_order", "CONFIRM_RUNS", "MORE_RUNS", "run_plan",
-           "PSOInterrupted", "TuningInterrupted"]
+           "PSOInterrupted", "TuningInterrupted", "case_rows", "events_of", "event_lines",
+           "static_dict", "static_lines", "runs_text", "SIMULATE_NOTE"]
 
 
 @dataclass(frozen=True)
@@ -315,18 +326,20 @@ def _best(f: np.ndarray, violation: np.ndarray) -> int:
     return int(deb_order(f, violation)[0])
 
 
-@dataclass(frozen=True)
-class OptimizedLayout:
-    """Outcome of :func:`optimize_layout` and :func:`tune`.
+@dataclass(frozen=True, repr=False)
+class OptimizedLayout(Result):
+    """Outcome of :func:`optimize` and :func:`tune`: the best design and how it was found.
+
+    ``to_dict()`` is what ``halfcar optimize --json`` prints and ``str()`` its text.
 
     Attributes
     ----------
     problem : DesignProblem
-        What was minimised.
+        What was minimised (scenario, objective, constraints, bounds, model).
     result : PSOResult
         The best run, with ``x`` holding every value (front then rear).
-    front, rear : Strut
-        The best design.
+    suspension : Suspension
+        The best design (one design: :attr:`front`, :attr:`rear`).
     restarts : tuple of float
         Best J of every run, in seed order (``seed, seed + 1, ...``): their spread shows a
         stuck run.
@@ -337,35 +350,327 @@ class OptimizedLayout:
         A second run reached the best J within :data:`AGREE` (relative).
     active : tuple of str
         Constraints active at the optimum (:meth:`lti.problem.DesignProblem.active`).
+    plan : (int, int)
+        The runs asked for and the most that could be made (:func:`run_plan`).
+    options : PSOOptions
+        The swarm of every run.
+    seed : int or None
+        Seed of the first run.
+    same_front_rear : bool
+        Whether the values were held equal on both axles.
+    interrupted : str or None
+        For the best design of an interrupted tuning: which run was interrupted.
+    details : object or None
+        The model's report on the design (a fluid inerter's linearisation,
+        :meth:`nonlinear.fluid_tuning.Linearised.details`): ``to_dict()`` and ``lines()``.
+    events : dict or None
+        With road events: ``{"events": [...], "values": {output: {"design", "S0"}}}``, the
+        worst over the events of the design and of S0 (SI).
+    names : mapping
+        How the caller named its inputs, for the text and the ``inputs`` echo:
+        ``layout`` (as typed), ``fluid`` (``--fluid`` as typed), ``vehicle`` (the vehicle
+        lines), ``vehicle_file`` and ``kt`` (for the re-check command); see :meth:`named`.
     """
 
     problem: DesignProblem
     result: PSOResult
-    front: Strut
-    rear: Strut
+    suspension: Suspension
     restarts: tuple = ()
     at_bounds: tuple = ()
     confirmed: bool = False
     active: tuple = ()
+    plan: tuple = (1, 1)
+    options: PSOOptions = PSOOptions()
+    seed: int | None = 0
+    same_front_rear: bool = False
+    interrupted: str | None = None
+    details: Any = None
+    events: dict | None = None
+    names: Mapping = field(default_factory=dict)
 
     @property
     def J(self) -> float:
         """The best objective value."""
         return self.result.f
 
-    def __repr__(self) -> str:
-        # a few short lines (issue 24: it printed the problem, the PSO history and parse
-        # trees); the fields themselves hold the rest
-        runs = ", ".join(f"{j:.6g}" for j in self.restarts)
-        lines = [f"OptimizedLayout({self.front.network.expression!r}, J = {self.J:.6g}, "
-                 f"{'confirmed' if self.confirmed else 'not confirmed'} "
-                 f"(runs: {runs or '1'})",
-                 f"  front {self.front!r}", f"  rear  {self.rear!r}"]
+    @property
+    def front(self) -> Strut:
+        """The best design's front strut."""
+        return self.suspension.front
+
+    @property
+    def rear(self) -> Strut:
+        """The best design's rear strut."""
+        return self.suspension.rear
+
+    def named(self, **names: Any) -> OptimizedLayout:
+        """The same result, with the caller's names of its inputs (:attr:`names`)."""
+        return replace(self, names={**self.names, **names})
+
+    @cached_property
+    def _ev(self):
+        return self.problem.evaluate(np.asarray(self.result.x, dtype=float)[None])
+
+    @property
+    def _fluid(self) -> bool:
+        return getattr(self.problem.model, "name", "exact") != "exact"
+
+    def warnings(self) -> list[str]:
+        """What keeps the result from being a confirmed optimum, then each case and axle
+        where its figures are beyond the linear model's range
+        (:func:`lti.assessment.range_warnings_of`, the rule of ``check``)."""
+        return self._confirmation() + self._ranges()
+
+    def _confirmation(self) -> list[str]:
+        if self.interrupted is not None:
+            return [f"{self.interrupted}: the best design found so far, not an optimum"]
+        if self.result.evaluations == 1 or self.confirmed:  # all values fixed, or two agree
+            return []
+        js = self.restarts
+        if len(js) == 1:
+            return [f"one run only (--restarts {len(js)}): no second run confirms that "
+                    f"J = {self.J:.6g} is the optimum; without --restarts, runs are made "
+                    "until two agree"]
+        return [f"the {len(js)} runs disagree (J from {min(js):.6g} to {max(js):.6g}; no "
+                f"two within {100 * AGREE:g} %): the best found may not be the optimum; add "
+                "--restarts or --iterations"]
+
+    def _ranges(self) -> list[str]:
+        from .assessment import range_warnings_of  # lazy: the assessment's rule
+
+        p, many, out = self.problem, len(self.problem.cases) > 1, []
+        for k, (ld, c) in enumerate(p.cases):
+            values = {n: float(self._ev.values[0, k, i]) for i, n in enumerate(p.outputs)}
+            label = f"{c.label} / {ld.name or 'vehicle'}"
+            sag = static_response(ld.vehicle, self.suspension).sag
+            out += [w.message for w in range_warnings_of(ld.vehicle, values, sag, label,
+                                                         f" on {label}" if many else "")]
+        return out
+
+    def _statics(self) -> list[dict]:
+        return [static_dict(static_response(ld.vehicle, self.suspension))
+                for ld in self.problem.loads]
+
+    def _inputs(self) -> dict:
+        p = self.problem
+        ld, c = p.cases[0]
+        return inputs("optimize", vehicle=ld.vehicle.as_dict(), road=c.road.as_dict(),
+                      speed=c.speed, independent=p.independent,
+                      layout=self.names.get("layout", self.suspension.layout),
+                      weights=dict(p.weights), travel=p.travel,
+                      particles=self.options.particles, iterations=self.options.iterations,
+                      seed=self.seed, restarts=self.plan[0], max_restarts=self.plan[1],
+                      same_front_rear=self.same_front_rear, bounds=dict(p.bounds),
+                      fluid=self.names.get("fluid", getattr(p.model, "label", None)),
+                      constraints=p.describe()["constraints"])
+
+    def to_dict(self) -> dict:
+        """Every value of ``halfcar optimize --json`` (SI units)."""
+        p, ev = self.problem, self._ev
+        statics = self._statics()
+        out = {"layout": p.network.expression, "front": self.front.as_dict(),
+               "rear": self.rear.as_dict(), "J": self.result.f,
+               "rms": {n: float(v) for n, v in zip(p.outputs, ev.values[0, 0])},
+               "J_terms": {"weighted": float(ev.terms[0, 0]),
+                           "travel_penalty": float(ev.terms[0, 1])},
+               "restarts": list(self.restarts), "confirmed": bool(self.confirmed),
+               "at_bounds": list(self.at_bounds), "static": statics[0],
+               "active_constraints": list(self.active), "warnings": self.warnings()}
+        if self.interrupted is not None:
+            out["interrupted"] = self.interrupted
+        if len(p.loads) > 1:
+            out["static_by_load"] = {ld.name or f"load {i + 1}": st
+                                     for i, (ld, st) in enumerate(zip(p.loads, statics))}
+        if self.details is not None:
+            out["fluid"] = self.details.to_dict()
+        if len(p.cases) > 1:
+            out["conditions"] = case_rows(p, self.result.x)
+            out["aggregate"] = {"J": self.result.f, "method": p.aggregate}
+        if self.events is not None:
+            out["events"] = self.events
+        out["inputs"] = self._inputs()
+        return out
+
+    def __str__(self) -> str:
+        p, ev, opts = self.problem, self._ev, self.options
+        cond, one = p.conditions[0], len(p.cases) == 1
+        rms = {n: float(v) for n, v in zip(p.outputs, ev.values[0, 0])}
+        J, pen = (float(v) for v in ev.terms[0])
+        lines = []
+        if self.interrupted is not None:
+            lines.append(f"{self.interrupted}: the best design found so far (not an optimum)")
+        lines.append(f"layout {self.names.get('layout', self.suspension.layout)}  network "
+                     f"{p.network.expression}")
+        lines += list(self.names.get("vehicle", ()))
+        fluid = self.names.get("fluid", getattr(p.model, "label", None))
+        lines.append(f"PSO: {opts.particles} particles x {opts.iterations} iterations x "
+                     f"{runs_text(self.plan)} from seed {self.seed}, travel condition "
+                     f"{p.travel}, "
+                     + (f"road {cond.road.name} at {cond.speed:g} m/s" if one else
+                        f"{len(p.conditions)} condition(s) x {len(p.loads)} load(s) "
+                        f"({p.aggregate} of J over the cases)")
+                     + (f", fluid inerters ({fluid}) by statistical linearisation"
+                        if self._fluid else ""))
+        lines += [f"front {_values_text(self.front)}", f"rear  {_values_text(self.rear)}"]
+        if self.details is not None:
+            lines += self.details.lines()
+        if not one:
+            lines.append("per case (condition, load, share, J): " + "; ".join(
+                f"{r['condition']} {r['load']} {r['share']:.3g} {r['J']:.4f}"
+                for r in case_rows(p, self.result.x)))
+            lines.append("RMS on the first case:")
+        w = max(16, *(len(k) + 2 for k in p.outputs))
+        lines.append(f"{'output':<{w}}{'unit':<9}{'value':>12}{'S0':>12}{'change':>9}")
+        for k, b in zip(p.outputs, p.baseline[0]):
+            change = (f"{100 * (rms[k] / b - 1):>8.1f}%" if b and np.isfinite(b * rms[k])
+                      else "")
+            lines.append(f"{k:<{w}}{outputs.unit(k):<9}{rms[k]:>12.5g}{b:>12.5g}{change}")
+        if p.event_outputs:
+            lines.append("(RMS on the random road; the event_* rows: the worst over the road "
+                         "events, each over a window of "
+                         + ", ".join(f"{e.duration:.3g} s" for e in p.events) + ")")
+        lines.append(f"J (normalised so S0 = 1{', linearised' if self._fluid else ''}): "
+                     f"{J:.4f}" + (f"  + travel penalty {pen:.4f} = {J + pen:.4f}"
+                                   if p.travel == "penalty" else ""))
+        js = self.restarts
+        if len(js) > 1:
+            spread = max(js) - min(js)
+            lines.append(f"restarts: J from {min(js):.4f} to {max(js):.4f}"
+                         + (" (consistent)" if spread <= AGREE * min(js) else
+                            f" (spread {spread:.4f}: some runs got stuck"
+                            + ("; the two best agree)" if self.confirmed else ")")))
+        if self.interrupted is None:  # an interrupt: said on top
+            lines += [f"warning: {t}" for t in self._confirmation()]
+        ranges = self._ranges()
+        lines += [f"warning: {t}" for t in ranges]
+        if ranges:
+            lines.append(f"  {SIMULATE_NOTE}")
+        if self.events is not None:
+            lines += event_lines(self.events)
+        for ld_, st in zip(p.loads, self._statics()):
+            if len(p.loads) > 1:
+                lines.append(f"load case {ld_.name or '?'}:")
+            lines += static_lines(st)
         if self.at_bounds:
-            lines.append(f"  on a bound: {', '.join(self.at_bounds)}")
+            lines.append("on a bound (the bound, not the physics, decided these; widen "
+                         "--bounds): " + ", ".join(self.at_bounds))
         if self.active:
-            lines.append(f"  active constraints: {', '.join(self.active)}")
-        return "\n".join(lines) + ")"
+            lines.append("constraints active at the optimum (they, not the physics, decided "
+                         "it): " + "; ".join(self.active))
+        if self._fluid:
+            where = " (the first case of the profile)" if not one else ""
+            lines.append(f"verify by simulation{where}: " + self.simulate_command())
+        return "\n".join(lines)
+
+    def simulate_command(self) -> str:
+        """The ``halfcar simulate`` line that checks the optimum on the first case (values
+        in full precision, the same car, road, speed and fluid devices; the car's file and
+        ``--kt`` from :attr:`names`)."""
+        p = self.problem
+        ld, cond = p.cases[0]
+
+        def values(s: Strut) -> str:
+            return ",".join(f"{k}={x!r}" for k, x in s.as_dict().items())
+
+        argv = ["halfcar", "simulate", "--layout", p.network.expression, "--front",
+                values(self.front), "--rear", values(self.rear), "--road", cond.road.name,
+                "--speed", repr(cond.speed), "--fluid",
+                str(self.names.get("fluid", getattr(p.model, "label", None)))]
+        if self.names.get("vehicle_file"):
+            argv += ["--vehicle", self.names["vehicle_file"]]
+        if self.names.get("kt") is not None:
+            argv += ["--kt", repr(self.names["kt"])]
+        if cond.road.n1 != DEFAULT_N1:
+            argv += ["--n1", repr(cond.road.n1)]
+        if p.independent:
+            argv.append("--independent")
+        return " ".join(shlex.quote(a) for a in argv)
+
+
+#: Where to go when the linear model is out of its range (after the range warnings).
+SIMULATE_NOTE = ("halfcar simulate integrates the design's nonlinear (fluid) inerters on this "
+                 "road, with the same two-sided tyre and no stops; halfcar event --fluid "
+                 "simulates a wheel leaving the road and the bump stops over a discrete "
+                 "obstacle")
+
+
+def _values_text(strut: Strut) -> str:
+    return ", ".join(f"{k}={v:.6g}" for k, v in strut.as_dict().items())
+
+
+def runs_text(plan: tuple[int, int]) -> str:
+    """``"2 run(s)"``, or ``"2 to 4 runs (until two agree within 0.1 %)"``."""
+    n, most = plan
+    return (f"{n} run(s)" if n == most else
+            f"{n} to {most} runs (until two agree within {100 * AGREE:g} %)")
+
+
+def static_dict(static) -> dict:
+    """``{"front": {"stiffness", "strut_load", "wheel_load", "sag", "ride_frequency"},
+    "rear": ...}`` (N/m, N, N, m, Hz) of one design's :class:`lti.static.StaticResponse`."""
+    return {ax: {"stiffness": float(static.stiffness[i]),
+                 "strut_load": float(static.strut_load[i]),
+                 "wheel_load": float(static.wheel_load[i]), "sag": float(static.sag[i]),
+                 "ride_frequency": float(static.omega[i]) / (2 * math.pi)}
+            for i, ax in enumerate(AXLES)}
+
+
+def static_lines(static: dict) -> list[str]:
+    """One line per axle of :func:`static_dict`: stiffness, sag, springs-only ride frequency."""
+    return [f"static {ax:<5}: stiffness {v['stiffness']:.5g} N/m, strut load "
+            f"{v['strut_load']:.4g} N, sag {v['sag'] * 1e3:.4g} mm, springs-only ride "
+            f"frequency {v['ride_frequency']:.3g} Hz" for ax, v in static.items()]
+
+
+def case_rows(problem: DesignProblem, x: npt.ArrayLike) -> list[dict]:
+    """J and the values of the design ``x`` (front then rear values) on every case of the
+    problem's scenario (SI)."""
+    p = problem
+    ev = p.evaluate(np.asarray(x, dtype=float)[None])
+    return [{"road": c.road.name or c.road.gq0, "speed": c.speed, "share": float(share),
+             "condition": c.label, "load": ld.name or "vehicle", "J": float(ev.cases[0, k]),
+             **{n: float(ev.values[0, k, i]) for i, n in enumerate(p.outputs)}}
+            for k, ((ld, c), share) in enumerate(zip(p.cases, p.shares))]
+
+
+def events_of(problem: DesignProblem, suspension: Suspension) -> dict | None:
+    """The event metrics of a design beside S0's, the worst over the problem's road events
+    and loads (``check --event``'s computation); None without events."""
+    if not problem.events:
+        return None
+    every = outputs.names(("event",), problem.point)
+    p = DesignProblem(problem.network, problem.scenario, objective=problem.objective,
+                      constraints=(), objectives=every)
+    ev = p.evaluate(suspension)
+    values = {}
+    for name in p.event_outputs:
+        v, b = ev.values_of(name)
+        worst = np.min if outputs.REGISTRY[name].worst == "min" else np.max
+        values[name] = {"design": float(worst(v[0])), "S0": float(worst(b))}
+    return {"events": [e.as_dict() for e in p.events], "values": values}
+
+
+def event_lines(events: dict) -> list[str]:
+    """The text of :func:`events_of`: every event output of the design beside S0's."""
+    vals = events["values"]
+    lines = [f"road events ({len(events['events'])}; the worst over them; each over its "
+             "measurement period, as halfcar event: 0 to "
+             + ", ".join(f"{e['duration']:.4g} s" for e in events["events"]) + "):"]
+    for name in outputs.names(("event",), 0.0):
+        if name not in vals:
+            continue
+        v, b = vals[name]["design"], vals[name]["S0"]
+        if name == "event_settling_time" and not math.isfinite(v):
+            lines.append(f"  {name:<28}{'s':<9}{'not settled in the window':>24} (S0 {b:.5g} s)")
+            continue
+        change = f" {100 * (v / b - 1):>8.1f}%" if b and math.isfinite(b * v) else ""
+        lines.append(f"  {name:<28}{outputs.unit(name):<9}{v:>12.5g}{b:>12.5g}{change}")
+    if max(vals.get(f"event_unload_ratio_{ax}", {"design": 0})["design"]
+           for ax in AXLES) > 1:
+        lines.append("  a wheel leaves the road (unload ratio above 1): past that instant the "
+                     "linear model's numbers are not physical (halfcar event --fluid "
+                     "simulates the flight)")
+    return lines
 
 
 #: Relative distance from a bound below which a value counts as on it.
@@ -474,61 +779,73 @@ def derive_seed(base: int, *parts: object) -> int:
     return int(hashlib.sha256(text.encode()).hexdigest()[:8], 16)
 
 
-def optimize_layout(layout: str | Network, *, objective_kwargs: Mapping | None = None,
-                    options: PSOOptions = PSOOptions(), seed: int | None = 0,
-                    bounds: Mapping[str, tuple] | None = None, progress: bool | None = None,
-                    same_front_rear: bool = False, start: tuple | None = None,
-                    restarts: int = 1, max_restarts: int | None = None,
-                    force: bool = False,
-                    on_estimate: Callable[[Estimate], object] | None = None,
-                    on_run: Callable[[int, PSOResult], object] | None = None
-                    ) -> OptimizedLayout:
-    """Tune a layout's front and rear values by PSO.
+def optimize(layout: str | Network, scenario: Scenario | None = None, *,
+             objective: Objective | WeightsSpec | None = None,
+             constraints: Sequence[Constraint] | None = None,
+             bounds: Mapping[str, tuple] | None = None, model: StationaryModel = EXACT,
+             options: PSOOptions = PSOOptions(), seed: int | None = 0,
+             restarts: int = CONFIRM_RUNS, max_restarts: int | None = None,
+             same_front_rear: bool = False, start: Suspension | None = None,
+             progress: bool | None = None,
+             on_estimate: Callable[[Estimate], object] | None = None,
+             on_run: Callable[[int, PSOResult], object] | None = None) -> OptimizedLayout:
+    """Tune a layout's front and rear values by PSO in a scenario.
+
+    Runs until two runs agree by default (:func:`run_plan`: ``restarts`` runs, then more
+    while no two agree within :data:`AGREE`, up to ``max_restarts``).  With road events
+    in the scenario the result also holds the optimum's event metrics beside S0's.
 
     Parameters
     ----------
     layout : str or Network
         A preset name (any case) or a network expression (:func:`lti.presets.resolve_layout`).
-    objective_kwargs : mapping, optional
-        Passed to :class:`lti.problem.DesignProblem` (vehicle, road, speed or conditions
-        and loads, weights, travel, aggregate, independent, point, constraints).
-    options : PSOOptions, default ``PSOOptions()``
-        Swarm size, iterations and coefficients of every restart.
-    seed : int, optional
-        Seed of the first restart (default 0); restart ``i`` uses ``seed + i``; None
-        draws fresh entropy for every restart.
+    scenario : Scenario, optional
+        Where and how the car is used (default ``Scenario()``: grade A at 10 m/s).
+    objective : Objective, Weights, mapping or str, optional
+        The objective (default eq 24, :class:`lti.fitness.Objective`).
+    constraints : sequence of Constraint, optional
+        Default :data:`lti.problem.DEFAULT_CONSTRAINTS` (static stiffness 10-100 kN/m).
     bounds : mapping, optional
         Per-element overrides ``{name: (lo, hi)}``; ``"front.name"`` or ``"rear.name"``
         restricts an override to one axle; ``lo == hi`` fixes the value (N/m, N s/m, kg).
-    progress : bool, optional
-        Show a tqdm progress bar; default: only when stderr is a terminal.
+    model : StationaryModel, default EXACT
+        How the RMS is computed: :data:`lti.problem.EXACT` for ideal elements,
+        :class:`nonlinear.fluid_tuning.Linearised` for fluid inerters (the network must
+        have an inerter).
+    options : PSOOptions, default ``PSOOptions()``
+        Swarm size, iterations and coefficients of every run.
+    seed : int, optional
+        Seed of the first run (default 0); run ``i`` uses ``seed + i``; None draws fresh
+        entropy for every run.
+    restarts : int, default CONFIRM_RUNS
+        Runs made in any case; the best is returned, all their J in ``restarts``.
+    max_restarts : int, optional
+        Keep adding runs while no two agree, up to this many (default ``MORE_RUNS *
+        restarts``, :func:`run_plan`); ``max_restarts=restarts`` makes exactly
+        ``restarts`` runs.
     same_front_rear : bool, default False
         Hold every value equal on both axles (half the search dimensions).
-    start : (Strut, Strut), optional
-        A known design placed as the first particle of every restart.
-    restarts : int, default 1
-        Independent PSO runs; the best is returned, all their J in ``restarts``.
-    max_restarts : int, optional
-        Keep adding runs while no two agree within :data:`AGREE`, up to this many
-        (default ``restarts``: no extra runs).
-    force : bool, default False
-        Start even when the estimate (:func:`estimate_tuning`) exceeds
-        :data:`lti.budget.MAX_SECONDS`.
-    on_estimate, on_run : callable, optional
-        Progress callbacks, as :func:`tune` takes them.
+    start : Suspension, optional
+        A known design (clipped to the bounds) placed as the first particle of every run.
+    progress : bool, optional
+        Show a tqdm progress bar; default: only when stderr is a terminal.
+    on_estimate : callable, optional
+        Called with the measured :class:`lti.budget.Estimate` of the runs asked for, before
+        the first run (the caller may refuse it by raising).
+    on_run : callable, optional
+        ``on_run(done, result)`` after each finished run.
 
     Returns
     -------
     OptimizedLayout
-        The best design, its J, every restart's J, the values on a bound and the active
-        constraints.
+        The best design, its J, every run's J, the values on a bound and the active
+        constraints; ``to_dict()`` and ``str()`` are ``halfcar optimize``'s.
 
     Raises
     ------
-    TypeError, ValueError
-        For a bad layout, option or objective keyword (the message names it).
-    lti.budget.BudgetExceeded
-        If the measured estimate exceeds the limit and not ``force``.
+    lti.errors.InputError
+        For a bad layout, option or objective (the message names it); a fluid model on a
+        network without an inerter; no design with a stationary RMS inside the bounds.
     lti.problem.Infeasible
         If no design of the search meets the constraints.
     TuningInterrupted
@@ -543,18 +860,47 @@ def optimize_layout(layout: str | Network, *, objective_kwargs: Mapping | None =
     A tiny swarm, to show the call (a real tuning uses the default options, and then beats
     S0's J = 1):
 
-    >>> from lti.swarm import PSOOptions, optimize_layout
-    >>> r = optimize_layout("S1", objective_kwargs={"road": "A", "speed": 10.0},
-    ...                     options=PSOOptions(particles=6, iterations=3), seed=1,
-    ...                     progress=False)
-    >>> r.front.network.expression, r.result.evaluations, round(r.J, 4)
-    ('k | (b - c)', 24, 1.0531)
+    >>> from lti.scenario import Scenario
+    >>> from lti.swarm import PSOOptions, optimize
+    >>> r = optimize("S1", Scenario(road="A", speed=10.0),
+    ...              options=PSOOptions(particles=6, iterations=3), seed=1, progress=False)
+    >>> r.front.network.expression, len(r.restarts), round(r.J, 4)
+    ('k | (b - c)', 2, 1.0531)
     """
-    problem = DesignProblem(layout, bounds=bounds, **dict(objective_kwargs or {}))
-    return tune(problem, options=options, seed=seed, progress=progress,
-                same_front_rear=same_front_rear, start=start, restarts=restarts,
-                max_restarts=max_restarts, force=force, on_estimate=on_estimate,
-                on_run=on_run)
+    problem = DesignProblem(layout, scenario, objective=objective, constraints=constraints,
+                            bounds=bounds, model=model)
+    if getattr(model, "name", "exact") != "exact" and not problem.network.inerters:
+        raise InputError(f"network {problem.network.expression!r} has no inerter: there is "
+                         f"no fluid inerter to tune with")
+    restarts = positive_int("restarts", restarts)
+    if max_restarts is None:
+        max_restarts = run_plan(restarts)[1]
+    names = {"layout": layout if isinstance(layout, str) else problem.network.expression}
+    try:
+        res = tune(problem, options=options, seed=seed, progress=progress,
+                   same_front_rear=same_front_rear, start=start, restarts=restarts,
+                   max_restarts=max_restarts, on_estimate=on_estimate, on_run=on_run)
+    except TuningInterrupted as e:
+        if e.best is not None:
+            try:
+                e.best = _dressed(e.best, names, str(e))
+            except InputError:  # the interrupted run's best: report it bare
+                e.best = replace(e.best, names=names, interrupted=str(e))
+        raise
+    if not np.all(np.isfinite(res._ev.values[0, 0])):
+        raise InputError("no design with a stationary RMS was found inside the bounds"
+                         + (" (with the fluid model: none whose linearisation converged)"
+                            if res._fluid else ""))
+    return _dressed(res, names)
+
+
+def _dressed(res: OptimizedLayout, names: dict, interrupted: str | None = None
+             ) -> OptimizedLayout:
+    """The tuning's result with the model's report and the road events of its design."""
+    details = getattr(res.problem.model, "details", None)
+    return replace(res, names=names, interrupted=interrupted,
+                   details=None if details is None else details(res.problem, res.suspension),
+                   events=None if res._fluid else events_of(res.problem, res.suspension))
 
 
 @dataclass(frozen=True)
@@ -684,8 +1030,8 @@ def estimate_tuning(problem: DesignProblem, options: PSOOptions = PSOOptions(), 
 
 def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: int | None = 0,
          progress: bool | None = None, same_front_rear: bool = False,
-         start: tuple | None = None, restarts: int = 1, max_restarts: int | None = None,
-         force: bool = False, evaluate: Callable | None = None,
+         start: Suspension | None = None, restarts: int = 1, max_restarts: int | None = None,
+         evaluate: Callable | None = None,
          on_estimate: Callable[[Estimate], object] | None = None,
          on_run: Callable[[int, PSOResult], object] | None = None) -> OptimizedLayout:
     """Tune a design problem's front and rear values by PSO.
@@ -693,8 +1039,8 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     Runs ``restarts`` PSO runs (restart ``i`` from seed ``seed + i``), adds runs while no
     two agree (up to ``max_restarts``; :func:`run_plan` is the rule of the searches that
     confirm themselves) and returns the best by Deb's rules.  Without a free value (every
-    bound fixed) the one design is evaluated.  The run is refused up front when its
-    measured estimate (:func:`estimate_tuning`) exceeds the budget.  A
+    bound fixed) the one design is evaluated.  With ``on_estimate``, the measured estimate
+    (:func:`estimate_tuning`) is handed over before the first run.  A
     ``KeyboardInterrupt`` during the runs raises :class:`TuningInterrupted` with the best
     feasible design found so far.
 
@@ -712,7 +1058,7 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
         Show a tqdm progress bar; default: only when stderr is a terminal.
     same_front_rear : bool, default False
         Hold every value equal on both axles (half the search dimensions).
-    start : (Strut, Strut), optional
+    start : Suspension, optional
         A known design (clipped to the bounds) placed as the first particle of every
         restart.
     restarts : int, default 1
@@ -720,15 +1066,13 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     max_restarts : int, optional
         Keep adding runs while no two agree within :data:`AGREE`, up to this many
         (default ``restarts``: no extra runs); at least ``restarts``.
-    force : bool, default False
-        Start even when the estimate exceeds :data:`lti.budget.MAX_SECONDS`.
     evaluate : callable, optional
         ``evaluate(X) -> Evaluation`` instead of ``problem.evaluate`` (the same designs);
         the time estimate still times ``problem.evaluate``.
     on_estimate : callable, optional
-        Called with the :class:`lti.budget.Estimate` of ``restarts`` runs once it is
-        accepted, before the first run (then measured also with ``force``); not called
-        without a free value.
+        Called with the measured :class:`lti.budget.Estimate` of ``restarts`` runs before
+        the first run (the caller may refuse it by raising, e.g.
+        :func:`lti.app.policy.refuser`); not called without a free value.
     on_run : callable, optional
         ``on_run(done, result)`` after each finished run: the runs done so far and that
         run's :class:`PSOResult` (its ``x`` the free values only).
@@ -746,8 +1090,6 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     ValueError
         If ``restarts`` or ``max_restarts`` is below 1, ``max_restarts < restarts``, or
         with ``same_front_rear`` the front and rear bounds of a value do not overlap.
-    lti.budget.BudgetExceeded
-        If the measured estimate exceeds the limit and not ``force``.
     lti.problem.Infeasible
         If the best design found violates a constraint or has no finite J.
     TuningInterrupted
@@ -759,7 +1101,8 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
 
     >>> from lti.problem import DesignProblem
     >>> from lti.swarm import PSOOptions, tune
-    >>> problem = DesignProblem("k | c", road="B", speed=20.0)
+    >>> from lti.scenario import Scenario
+    >>> problem = DesignProblem("k | c", Scenario(road="B", speed=20.0))
     >>> r = tune(problem, options=PSOOptions(particles=6, iterations=3), seed=1,
     ...          progress=False, same_front_rear=True)
     >>> r.front.as_dict() == r.rear.as_dict(), round(r.J, 4)
@@ -773,6 +1116,8 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     if max_restarts < restarts:
         raise InputError(f"max_restarts must be >= restarts ({restarts}), got {max_restarts}")
     same_front_rear = flag("same_front_rear", same_front_rear)
+    plan = dict(plan=(restarts, max_restarts), options=options, seed=seed,
+                same_front_rear=same_front_rear)
     if progress is not None:
         progress = flag("progress", progress)
     space = _space(problem, same_front_rear)
@@ -780,7 +1125,7 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     runs: list[PSOResult] = []
     x0 = None
     if start is not None:
-        x0 = np.concatenate([start[0].vector, start[1].vector])
+        x0 = np.asarray(start.vector, dtype=float)
         x0 = x0[:p] if same_front_rear else x0
         x0 = np.clip(x0, space.lo, space.hi)[space.free]
     if not np.any(space.free):
@@ -790,12 +1135,8 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
                         violation=float(ev.violation[0]))
         runs = [res]
     else:
-        if force is not True or on_estimate is not None:
-            est = estimate_tuning(problem, options, restarts, space=space)
-            if force is not True:
-                refuse(est, force, "lower the particles, iterations or restarts")
-            if on_estimate is not None:
-                on_estimate(est)
+        if on_estimate is not None:
+            on_estimate(estimate_tuning(problem, options, restarts, space=space))
 
         def func(u):
             ev = ev_of(space.full(u))
@@ -812,27 +1153,27 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
                                            and len(runs) < max_restarts):
                 run()
         except KeyboardInterrupt as e:
-            raise _interrupted(problem, space, ev_of, runs, e, max_restarts) from None
+            raise _interrupted(problem, space, ev_of, runs, e, plan) from None
         best = runs[int(deb_order([r.f for r in runs], [r.violation for r in runs])[0])]
         x = space.full(best.x[None])[0]
         res = PSOResult(x=x, f=best.f, history=best.history,
                         evaluations=sum(r.evaluations for r in runs), violation=best.violation)
     if res.violation > 0 or not math.isfinite(res.f):
         raise Infeasible(problem.infeasibility(ev_of(res.x[None])))
-    return OptimizedLayout(problem, res, *problem.split(res.x),
+    return OptimizedLayout(problem, res, problem.split(res.x),
                            restarts=tuple(r.f for r in runs),
                            at_bounds=_on_bounds(net, res.x, space),
                            confirmed=confirmed(_feasible_js(runs)),
-                           active=problem.active(res.x))
+                           active=problem.active(res.x), **plan)
 
 
 def _interrupted(problem: DesignProblem, space: _Space, ev_of: Callable,
-                 runs: list[PSOResult], e: KeyboardInterrupt, most: int) -> TuningInterrupted:
+                 runs: list[PSOResult], e: KeyboardInterrupt, plan: dict) -> TuningInterrupted:
     """The :class:`TuningInterrupted` of an interrupt during run ``len(runs) + 1``: the best
     of the finished runs and the interrupted one's best so far, re-evaluated."""
     partial: PSOResult | None = getattr(e, "result", None)
     interrupt = getattr(e, "interrupt", e)
-    where = (f"interrupted in run {len(runs) + 1} of at most {most} "
+    where = (f"interrupted in run {len(runs) + 1} of at most {plan['plan'][1]} "
              f"({len(runs)} finished)")
     candidates = [r.x for r in runs] + ([partial.x] if partial is not None else [])
     if not candidates:
@@ -846,10 +1187,10 @@ def _interrupted(problem: DesignProblem, space: _Space, ev_of: Callable,
     done = runs + ([partial] if partial is not None else [])
     res = PSOResult(x=X[k], f=float(J[k]), history=done[k].history,
                     evaluations=sum(r.evaluations for r in done), violation=0.0)
-    best = OptimizedLayout(problem, res, *problem.split(res.x),
+    best = OptimizedLayout(problem, res, problem.split(res.x),
                            restarts=tuple(r.f for r in runs),
                            at_bounds=_on_bounds(problem.network, res.x, space),
-                           confirmed=False, active=problem.active(res.x))
+                           confirmed=False, active=problem.active(res.x), **plan)
     return TuningInterrupted(where, best, interrupt, len(runs))
 
 

@@ -4,36 +4,36 @@ Designs are evaluated by the statistical linearisation of :mod:`nonlinear.linear
 (batched over a PSO swarm); the chosen ones are verified with the time simulator
 (:mod:`nonlinear.sim_check`), the reference.
 
-Fluid-aware tuning (:func:`tune_with_fluid`)
---------------------------------------------
-The PSO of :func:`lti.swarm.optimize_layout` (the same bounds, fixed values, start and
-restarts, through :func:`lti.swarm.tune`) on :class:`LinearisedProblem`: eq
-(24) (or any weighted objective) of the *linearised* RMS, each device's ``c1, c2, f0``
-following its own ``b`` (a :data:`~nonlinear.linearise.FluidSpec`, e.g.
-``FluidFromB("geometry")``).  Designs whose linearisation fails (no stationary response,
-no convergence) score ``inf`` and are never chosen.  :func:`linearised_rms` is the
-batched evaluation that the device design (:mod:`nonlinear.device_geometry`) shares.
+Fluid-aware tuning: :func:`lti.swarm.optimize` with ``model=Linearised(fluid)``
+---------------------------------------------------------------------------------
+The PSO of :func:`lti.swarm.optimize` (the same bounds, fixed values, start and restarts)
+with the :class:`Linearised` model strategy: eq (24) (or any weighted objective) of the
+*linearised* RMS, each device's ``c1, c2, f0`` following its own ``b`` (a
+:data:`~nonlinear.linearise.FluidSpec`, e.g. ``FluidFromB("geometry")``).  Designs whose
+linearisation fails (no stationary response, no convergence) score ``inf`` and are never
+chosen.  :func:`linearised_rms` is the batched evaluation that the device design
+(:mod:`nonlinear.device_geometry`) shares.
+
+>>> from lti.swarm import PSOOptions, optimize
+>>> from nonlinear.fluid_tuning import Linearised
+>>> r = optimize("S1", model=Linearised(), options=PSOOptions(6, 3), progress=False)
+>>> sorted(r.to_dict()["fluid"])
+['devices', 'iterations', 'method', 'veps', 'warnings']
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
-from lti.budget import Estimate
 from lti.comfort import select_rms_batch
 from lti.errors import InputError
 from lti.model import OUTPUTS
-from lti.network import Network
-from lti.presets import resolve_layout
 from lti.problem import DesignProblem
 from lti.road import Road
 from lti.suspension import Suspension
-from lti.swarm import OptimizedLayout, PSOOptions, PSOResult, tune
 from lti.vehicle import HalfCar
 
 from .fluid_inerter import DEFAULT_VEPS
@@ -42,10 +42,11 @@ from .linearise import (
     FluidSpec,
     LinearisedBatch,
     equivalent_network,
+    linearise,
     linearise_batch,
 )
 
-__all__ = ["TUNE_TOL", "linearised_rms", "Linearised", "tune_with_fluid"]
+__all__ = ["TUNE_TOL", "linearised_rms", "Linearised", "FluidDetails"]
 
 #: Convergence tolerance of the linearisation inside the PSO (relative change of sigma_v):
 #: J moves by less than 1e-8 between this and 1e-8, and it saves an iteration per design.
@@ -146,6 +147,35 @@ class Linearised:
     tol: float = TUNE_TOL
     name: str = "linearised"
 
+    @property
+    def label(self) -> str:
+        """The fluid devices as ``halfcar optimize --fluid`` names them: ``geometry``,
+        ``table4`` or ``c1=..,c2=..,f0=..`` (SI)."""
+        f = self.fluid
+        if not isinstance(f, FluidFromB):
+            return "given"
+        fixed = {k: v for k, v in (("c1", f.c1), ("c2", f.c2)) if v is not None}
+        if not fixed:
+            return f.mode if f.f0 == FluidFromB().f0 else f"{f.mode},f0={f.f0:g}"
+        return ",".join(f"{k}={v:g}" for k, v in {**fixed, "f0": f.f0}.items())
+
+    def details(self, problem: DesignProblem, design: Suspension) -> FluidDetails:
+        """The linearisation of one design on the problem's first case (as
+        :func:`~nonlinear.linearise.linearise` computes it, its default tolerance).
+
+        Raises
+        ------
+        lti.errors.InputError
+            If the design has no converged linearisation.
+        """
+        ld, c = problem.cases[0]
+        try:
+            lin = linearise(ld.vehicle, design.front, design.rear, self.fluid, c.road, c.speed,
+                            independent=problem.independent, veps=self.veps)
+        except ValueError as e:
+            raise InputError(f"--fluid: the optimum's {e}") from None
+        return FluidDetails(lin, self.veps)
+
     def rms(self, problem: DesignProblem, designs: Suspension) -> np.ndarray:
         """Linearised RMS ``(N, n_cases, len(problem.rms_outputs))`` of designs, SI; ``inf``
         rows for designs whose linearisation failed.
@@ -195,77 +225,37 @@ class Linearised:
                               independent=problem.independent, veps=self.veps, tol=self.tol)
 
 
-def tune_with_fluid(layout: str | Network, fluid: FluidSpec = FluidFromB(), *,
-                    veps: float | None = DEFAULT_VEPS, objective_kwargs: Mapping | None = None,
-                    options: PSOOptions = PSOOptions(), seed: int | None = 0,
-                    bounds: Mapping[str, tuple] | None = None, progress: bool | None = None,
-                    same_front_rear: bool = False, start: tuple | None = None,
-                    restarts: int = 1, max_restarts: int | None = None,
-                    force: bool = False, on_estimate: Callable[[Estimate], object] | None = None,
-                    on_run: Callable[[int, PSOResult], object] | None = None
-                    ) -> OptimizedLayout:
-    """Tune a layout by PSO with its fluid inerters in the loop (the linearised objective).
+@dataclass(frozen=True)
+class FluidDetails:
+    """A design's fluid devices, linearised: what ``optimize --fluid`` reports of them.
 
-    :func:`lti.swarm.optimize_layout` on a :class:`LinearisedProblem` (the same design
-    problem, constraints included).
-
-    Parameters
+    Attributes
     ----------
-    layout : str or Network
-        A preset name (any case) or a network expression with at least one inerter.
-    fluid : FluidSpec, default FluidFromB()
-        Each device's parameters (:data:`~nonlinear.linearise.FluidSpec`); default: eqs 14
-        and 21 from each design's own ``b`` with the default oil and geometry, f0 = 30 N.
-    veps : float or None, default DEFAULT_VEPS
-        Friction regularisation of the closure, m/s (default the simulator's).
-    objective_kwargs : mapping, optional
-        Passed to :class:`LinearisedProblem` (vehicle, road, speed or conditions and
-        loads, weights, travel, aggregate, independent, point, constraints).
-    options : PSOOptions, optional
-        Swarm size, iterations and coefficients of the PSO.
-    seed : int, optional
-        Seed of the first restart (default 0); restart ``i`` uses ``seed + i``.
-    bounds : mapping, optional
-        Per-element overrides ``{name: (lo, hi)}``; ``"front.name"`` or ``"rear.name"``
-        restricts an override to one axle; ``lo == hi`` fixes the value.
-    progress : bool, optional
-        Show a progress bar; default only when stderr is a terminal.
-    same_front_rear : bool, default False
-        Hold every value equal on both axles (half the search dimensions).
-    start : (Strut, Strut), optional
-        A known design placed as the first particle of every restart.
-    restarts : int, default 1
-        Independent PSO runs; the best is returned.
-    max_restarts : int, optional
-        Keep adding runs while no two agree, up to this many (default ``restarts``).
-    force : bool, default False
-        Start even when the estimated run time exceeds :data:`lti.budget.MAX_SECONDS`.
-    on_estimate, on_run : callable, optional
-        Progress callbacks, as :func:`lti.swarm.tune` takes them.
-
-    Returns
-    -------
-    lti.swarm.OptimizedLayout
-        The best design; ``problem`` is the :class:`LinearisedProblem`.
-
-    Raises
-    ------
-    ValueError
-        If the network has no inerter, or for bad options.
-    lti.budget.BudgetExceeded
-        If the measured estimate exceeds the limit and not ``force``.
-    lti.problem.Infeasible
-        If no design of the search meets the constraints.
-    lti.swarm.TuningInterrupted
-        On a ``KeyboardInterrupt`` during the runs, with the best design so far.
+    linearisation : nonlinear.linearise.Linearised
+        Per device ``c_eq``, ``sigma_v``, ``friction_dominated``; the iterations, warnings.
+    veps : float or None
+        Friction regularisation of the closure, m/s.
     """
-    net = resolve_layout(layout).network
-    if not net.inerters:
-        raise InputError(f"network {net.expression!r} has no inerter: there is no fluid "
-                         "inerter to tune with")
-    problem = LinearisedProblem(net, fluid=fluid, veps=veps, bounds=bounds,
-                                **dict(objective_kwargs or {}))
-    return tune(problem, options=options, seed=seed, progress=progress,
-                same_front_rear=same_front_rear, start=start, restarts=restarts,
-                max_restarts=max_restarts, force=force, on_estimate=on_estimate,
-                on_run=on_run)
+
+    linearisation: object
+    veps: float | None
+
+    def to_dict(self) -> dict:
+        """``{"method", "veps", "iterations", "devices": [...], "warnings"}`` (SI)."""
+        lin = self.linearisation
+        return {"method": "statistical linearisation (Gaussian closure)", "veps": self.veps,
+                "iterations": lin.iterations,
+                "devices": [{"axle": ax, "name": nm, "c1": p.c1, "c2": p.c2, "f0": p.f0,
+                             "c_eq": float(lin.c_eq[k]), "sigma_v": float(lin.sigma_v[k]),
+                             "friction_dominated": bool(lin.friction_dominated[k])}
+                            for k, ((ax, nm), p) in enumerate(zip(lin.devices, lin.fluid))],
+                "warnings": list(lin.warnings)}
+
+    def lines(self) -> list[str]:
+        """One text line per device, then the linearisation's warnings."""
+        lin = self.linearisation
+        return ([f"fluid inerter {ax} {nm}: c1={p.c1:.4g} N s^2/m^2, c2={p.c2:.4g} N s/m, "
+                 f"f0={p.f0:g} N -> c_eq={lin.c_eq[k]:.4g} N s/m at sigma_v="
+                 f"{lin.sigma_v[k]:.3g} m/s"
+                 for k, ((ax, nm), p) in enumerate(zip(lin.devices, lin.fluid))]
+                + [f"warning: {w}" for w in lin.warnings])
