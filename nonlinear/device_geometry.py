@@ -35,7 +35,8 @@ otherwise exploit as a friction damper).
 
 Before it starts, the search estimates its wall time from one batch of its own design
 evaluations timed on the spot (:func:`estimate_design`, as :mod:`lti.budget` asks) and
-refuses beyond :data:`lti.budget.MAX_SECONDS` unless ``force=True``.
+hands it to ``on_estimate`` (the command line refuses beyond :data:`lti.budget.MAX_SECONDS`
+unless ``--force``).
 
 Oils (:data:`OIL_GRADES`): mineral hydraulic oils of ISO VG 10-100.  Kinematic viscosity
 at 40 degC = the grade's mid-point (ISO 3448:1992, ``VG n`` = n mm^2/s +- 10 %); density
@@ -49,36 +50,46 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from lti import outputs
 from lti._validate import nonnegative_finite, positive_finite, positive_int, validate_fields
-from lti.budget import MAX_SECONDS, Estimate, measure, refuse
+from lti.budget import MAX_SECONDS, Estimate, measure
 from lti.errors import InputError, InputTypeError
-from lti.fitness import Weights, WeightsSpec
-from lti.network import Network, Strut
+from lti.fitness import Objective, Weights, WeightsSpec
+from lti.model import OUTPUTS
+from lti.network import Network
 from lti.presets import resolve_layout
-from lti.problem import Constraint, DesignProblem, Infeasible
-from lti.road import Road
+from lti.problem import Constraint, DesignProblem, Infeasible, evaluate_designs
+from lti.rendering import Result, inputs
+from lti.scenario import Scenario
+from lti.static import static_response
+from lti.suspension import Suspension
 from lti.swarm import (
+    AGREE,
     PSOOptions,
     PSOResult,
+    case_rows,
     confirmed,
     deb_order,
     pso,
+    static_dict,
+    static_lines,
     swarm_seconds_per_design,
 )
-from lti.vehicle import HalfCar
 
 from .fluid_inerter import DEFAULT_F0, DEFAULT_VEPS, FluidInerter, HelixGeometry, Oil
-from .fluid_tuning import LinearisedProblem, linearised_rms
-from .linearise import Linearised, linearise
+from .fluid_tuning import Linearised as FluidModel
+from .fluid_tuning import linearised_rms
+from .linearise import FORCE_RATIO_MAX, FRICTION_SHARE_MAX, STUCK_RANGE, Linearised, linearise
+from .sim_check import simulate_check
 
 __all__ = ["OIL_GRADES", "DeviceBounds", "DeviceDesign", "design_inerter",
-           "helix_axial_length", "estimate_design"]
+           "helix_axial_length", "estimate_design", "trust_limited", "LEGEND"]
 
 
 def _oil(nu_cst: float, rho: float) -> Oil:
@@ -373,13 +384,14 @@ def _devices(dims: dict, oil: Oil) -> list:
             for i in range(flat["length"].size)]
 
 
-@dataclass(frozen=True)
-class DeviceDesign:
-    """Outcome of :func:`design_inerter`.
+@dataclass(frozen=True, repr=False)
+class DeviceDesign(Result):
+    """Outcome of :func:`design_inerter`: ``to_dict()`` is ``halfcar design-inerter
+    --json``, ``str()`` its text.
 
     Attributes
     ----------
-    front, rear : Strut
+    suspension : Suspension
         The network values, each inerter's ``b`` from its device (eq 14).
     devices : dict
         ``{(axle, inerter name): FluidInerter}``.
@@ -390,24 +402,32 @@ class DeviceDesign:
     J : float
         Linearised objective (weighted term plus travel penalty; S0 = 1).
     linearised : Linearised
-        The linearisation of the design (RMS, c_eq, sigma_v, flags).
+        The linearisation of the design on the first case (RMS, c_eq, sigma_v, flags).
     result : PSOResult
         The best PSO run.
-    restarts : tuple of float
-        Best J of every run, in seed order.
-    confirmed : bool
-        Whether two runs agree within :data:`lti.swarm.AGREE` (:func:`lti.swarm.confirmed`;
-        False for a single run).
     binding : dict
         ``{(axle, name): bounds the device sits on}`` (text).
     network_at_bounds : tuple of str
         Network values on a bound (``"front.k"``, ...).
-    problem : LinearisedProblem
-        What was minimised, with the design's devices fixed (for re-evaluation).
+    problem : DesignProblem
+        What was minimised, with the design's devices fixed (``model`` a
+        :class:`~nonlinear.fluid_tuning.Linearised` of them, for re-evaluation).
+    restarts : tuple of float
+        Best J of every run, in seed order.
+    confirmed : bool
+        Whether two runs agree within :data:`lti.swarm.AGREE` (False for a single run).
+    check : SimCheck or None
+        The simulated check on the first case (:func:`nonlinear.sim_check.simulate_check`),
+        None without one.
+    options, seed, plan, shared, device_bounds, grades
+        How the search was made (:func:`design_inerter`'s arguments; ``plan`` the runs
+        asked for and the most).
+    names : mapping
+        How the caller named its inputs: ``layout`` (as typed), ``vehicle`` (the vehicle
+        lines of the text).
     """
 
-    front: Strut
-    rear: Strut
+    suspension: Suspension
     devices: dict
     grade: str
     f0: float
@@ -416,9 +436,20 @@ class DeviceDesign:
     result: PSOResult
     binding: dict
     network_at_bounds: tuple
-    problem: LinearisedProblem = field(repr=False)
+    problem: DesignProblem
     restarts: tuple = ()
     confirmed: bool = False
+    check: Any = None
+    options: PSOOptions = PSOOptions()
+    seed: int | None = 0
+    plan: tuple = (1, 1)
+    shared: bool = True
+    device_bounds: DeviceBounds = DeviceBounds()
+    grades: tuple = ()
+    names: Mapping = field(default_factory=dict)
+
+    front = property(lambda self: self.suspension.front, doc="The front strut.")
+    rear = property(lambda self: self.suspension.rear, doc="The rear strut.")
 
     def fluid(self) -> dict:
         """Return the fluid parameters of the devices, for the simulator.
@@ -429,6 +460,197 @@ class DeviceDesign:
             ``{(axle, inerter name): FluidParams}``: eq (21)'s ``c1``, ``c2`` and ``f0``.
         """
         return {k: d.params(self.f0) for k, d in self.devices.items()}
+
+    def named(self, **names: Any) -> DeviceDesign:
+        """The same design, with the caller's names of its inputs (:attr:`names`)."""
+        return replace(self, names={**self.names, **names})
+
+    @property
+    def _eq24(self) -> bool:
+        w = self.problem.objective.weights
+        return isinstance(w, Weights) or w == "eq24"
+
+    def warnings(self) -> list[str]:
+        """What keeps the design from being a confirmed optimum (as ``optimize`` says it)."""
+        js = self.restarts
+        if self.confirmed or self.result.evaluations <= 1:
+            return []
+        if len(js) == 1:
+            return [f"one run only (--restarts 1): no second run confirms that J = "
+                    f"{self.J:.6g} is the optimum; without --restarts, runs are made until "
+                    "two agree"]
+        return [f"the {len(js)} runs disagree (J from {min(js):.6g} to {max(js):.6g}; no two "
+                f"within {100 * AGREE:g} %): the best found may not be the optimum; add "
+                "--restarts or --iterations"]
+
+    def device_rows(self) -> list[dict]:
+        """Every device's dimensions, parameters and linearisation (SI)."""
+        lin, db, out = self.linearised, self.device_bounds, []
+        for k, key in enumerate(lin.devices):
+            dev = self.devices[key]
+            g = dev.geometry
+            coil = helix_axial_length(dev, db)
+            out.append(dict(
+                axle=key[0], name=key[1], bore_diameter=g.bore_diameter,
+                rod_diameter=g.rod_diameter, tube_diameter=g.tube_diameter,
+                bend_radius=g.bend_radius, length=dev.length, coil_length=coil,
+                turns=coil / float(db.pitch(g.tube_diameter)), b=dev.b, c1=dev.c1, c2=dev.c2,
+                f0=self.f0, c_eq=float(lin.c_eq[k]), sigma_v=float(lin.sigma_v[k]),
+                friction_share=float(lin.friction_share[k]),
+                force_ratio=float(lin.force_ratio[k]),
+                corner_hz=float(lin.c_eq[k]) / (2 * math.pi * dev.b),
+                stuck=bool(lin.sigma_v[k] < STUCK_RANGE * self.problem.model.veps),
+                binding=list(self.binding[key])))
+        return out
+
+    def to_dict(self) -> dict:
+        """Every value of ``halfcar design-inerter --json`` (SI units)."""
+        p, oil, chk, db = self.problem, OIL_GRADES[self.grade], self.check, self.device_bounds
+        x, devices = self.suspension.vector, self.device_rows()
+        ld, c = p.cases[0]
+        w = p.objective.weights
+        profile = len(p.cases) > 1
+        out = {"layout": p.network.expression, "front": self.front.as_dict(),
+               "rear": self.rear.as_dict(),
+               "oil": {"grade": self.grade, "rho": oil.rho, "mu": oil.mu,
+                       "nu": oil.mu / oil.rho},
+               "devices": devices, "J": self.J, "J_restarts": list(self.restarts),
+               "confirmed": bool(self.confirmed), "warnings": self.warnings(),
+               "network_at_bounds": list(self.network_at_bounds),
+               "static": static_dict(static_response(p.loads[0].vehicle, self.suspension)),
+               "active_constraints": list(p.active(x)),
+               "trust_limited": trust_limited(devices),
+               "rms_linearised": dict(zip(OUTPUTS, (float(v) for v in self.linearised.rms))),
+               "simulated": None if chk is None else {
+                   "rms": dict(zip(OUTPUTS, (float(v) for v in chk.rms))),
+                   "ci95": dict(zip(OUTPUTS, (float(v) for v in chk.ci95))),
+                   "J": chk.J, "J_ci95": chk.J_ci95, "duration": chk.duration,
+                   "dt": chk.dt, "seeds": list(chk.seeds)},
+               "inputs": inputs(
+                   "design-inerter", vehicle=ld.vehicle.as_dict(), road=c.road.as_dict(),
+                   speed=c.speed, independent=p.independent,
+                   layout=self.names.get("layout", self.suspension.layout),
+                   weights=(asdict(w) if isinstance(w, Weights) else
+                            asdict(Weights()) if w == "eq24" else None),
+                   objective=p.weights, travel=p.travel, f0=self.f0,
+                   grades=list(self.grades), bounds=dict(p.bounds),
+                   tube=list(db.tube_diameter), bore=list(db.bore_diameter),
+                   coil_length=db.helix_length_max, separate_devices=not self.shared,
+                   particles=self.options.particles, iterations=self.options.iterations,
+                   restarts=self.plan[0], max_restarts=self.plan[1], seed=self.seed,
+                   duration=0.0 if chk is None else chk.duration,
+                   **({"problem": p.describe()} if profile else {}))}
+        if profile:
+            out["conditions"] = case_rows(p, x)
+            out["aggregate"] = {"J": self.J, "method": p.aggregate}
+        return out
+
+    def __str__(self) -> str:
+        p, chk, oil = self.problem, self.check, OIL_GRADES[self.grade]
+        net, devices, profile = p.network, self.device_rows(), len(p.cases) > 1
+        ni = len(net.inerters)
+        n_coord = (2 * (len(net.names) - ni) + 2 * ni + 1 + 4 * (ni if self.shared else 2 * ni))
+        c = p.conditions
+        where = (f"road {c[0].road.name or c[0].road.gq0} at {c[0].speed:g} m/s" if not profile
+                 else f"{len(c)} condition(s) x {len(p.loads)} load(s) ({p.aggregate} of J "
+                 "over the cases)")
+        family = ("one device geometry for both axles, each with its own tube length"
+                  if self.shared else "a device geometry per axle")
+        lines = [f"layout {self.names.get('layout', self.suspension.layout)}  network "
+                 f"{net.expression}; {where}; seal friction f0 = {self.f0:g} N",
+                 *self.names.get("vehicle", ()),
+                 f"PSO: {self.options.particles} particles x {self.options.iterations} "
+                 f"iterations x {len(self.restarts)} run(s) from seed {self.seed} over "
+                 f"{n_coord} coordinates (network values, {family}, oil); J of the "
+                 "statistical linearisation",
+                 f"oil {self.grade}: rho = {oil.rho:g} kg/m^3, nu = "
+                 f"{oil.mu / oil.rho * 1e6:g} mm^2/s, mu = {oil.mu:.4g} Pa s at 40 degC",
+                 f"{'device':<9}{'bore':>7}{'rod':>7}{'tube':>7}{'helix R':>9}{'tube l':>9}"
+                 f"{'coil':>7}{'turns':>7}{'b':>9}{'c1':>11}{'c2':>10}{'c_eq':>10}"
+                 f"{'sigma_v':>10}{'inerter above':>15}",
+                 f"{'':<9}{'mm':>7}{'mm':>7}{'mm':>7}{'mm':>9}{'m':>9}{'mm':>7}{'':>7}"
+                 f"{'kg':>9}{'N s2/m2':>11}{'N s/m':>10}{'N s/m':>10}{'m/s':>10}{'Hz':>15}"]
+        lines += [f"{dv['axle'] + ' ' + dv['name']:<9}{dv['bore_diameter'] * 1e3:>7.1f}"
+                  f"{dv['rod_diameter'] * 1e3:>7.1f}{dv['tube_diameter'] * 1e3:>7.2f}"
+                  f"{dv['bend_radius'] * 1e3:>9.1f}{dv['length']:>9.3f}"
+                  f"{dv['coil_length'] * 1e3:>7.1f}{dv['turns']:>7.1f}{dv['b']:>9.1f}"
+                  f"{dv['c1']:>11.4g}{dv['c2']:>10.4g}{dv['c_eq']:>10.4g}"
+                  f"{dv['sigma_v']:>10.3g}{dv['corner_hz']:>15.3g}" for dv in devices]
+        lines += [f"  ({LEGEND})",
+                  "front " + ", ".join(f"{k}={v:.6g}" for k, v in self.front.as_dict().items()),
+                  "rear  " + ", ".join(f"{k}={v:.6g}" for k, v in self.rear.as_dict().items())]
+        lines += static_lines(static_dict(static_response(p.loads[0].vehicle,
+                                                          self.suspension)))
+        active = p.active(self.suspension.vector)
+        if active:
+            lines.append("constraints active at the optimum (they, not the physics, decided "
+                         "it): " + "; ".join(active))
+        limited = trust_limited(devices)
+        if limited:
+            lines.append("at the linearisation's trust limit: " + ", ".join(limited) + "; "
+                         "designs with more friction score inf there, so the limit, not the "
+                         "physics, may have decided the optimum: the simulated check below "
+                         "(--duration) says how far to trust it")
+        for dv in devices:
+            if dv["binding"]:
+                lines.append(f"device {dv['axle']} {dv['name']} on a bound: "
+                             f"{'; '.join(dv['binding'])}")
+            if dv["stuck"]:
+                holder = ("its seal friction (the damper f0/v_eps)"
+                          if dv["friction_share"] > 0.5 else "its parasitic damping")
+                lines.append(f"device {dv['axle']} {dv['name']} is stuck (sigma_v = "
+                             f"{dv['sigma_v']:.2g} m/s): {holder} holds it still, so it acts "
+                             "as a stiff damper, not as an inerter")
+        if self.network_at_bounds:
+            lines.append("network values on a bound (widen --bounds): "
+                         + ", ".join(self.network_at_bounds))
+        js = self.restarts
+        if profile:
+            lines.append("per case (condition, load, share, J): " + "; ".join(
+                f"{r['condition']} {r['load']} {r['share']:.3g} {r['J']:.4f}"
+                for r in case_rows(p, self.suspension.vector)))
+        lines.append(f"J ({'eq 24, ' if self._eq24 else ''}linearised, S0 = 1): {self.J:.4f}"
+                     + (f"  (restarts: {', '.join(f'{j:.4f}' for j in js)}"
+                        + ("; some runs got stuck: keep the best, or add restarts)"
+                           if max(js) - min(js) > 1e-3 * self.J else ")")
+                        if len(js) > 1 else ""))
+        lines += [f"warning: {t}" for t in self.warnings()]
+        if chk is None:
+            return "\n".join(lines)
+        lines += [f"simulated check{' (the first case of the profile)' if profile else ''}: "
+                  f"{chk.duration:g} s after the burn-in, step {chk.dt * 1e3:.4g} ms, seed "
+                  f"{chk.seeds[0]}, fluid inerters as designed",
+                  f"{'output':<16}{'unit':<9}{'linearised':>12}{'simulated':>12}"
+                  f"{'95% CI':>11}{'lin/sim':>9}"]
+        lines += [f"{k:<16}{outputs.unit(k):<9}{chk.linearised[j]:>12.5g}{chk.rms[j]:>12.5g}"
+                  f"{chk.ci95[j]:>11.2g}{100 * (chk.linearised[j] / chk.rms[j] - 1):>8.1f}%"
+                  for j, k in enumerate(OUTPUTS)]
+        if chk.J is not None:
+            lines.append(f"J simulated: {chk.J:.4f} +- {chk.J_ci95:.4f} (95 %), linearised "
+                         f"{self.J:.4f}")
+        return "\n".join(lines)
+
+
+#: What the device table's columns mean (printed under it).
+LEGEND = ("bore, rod: the cylinder's bore and piston-rod diameters; tube: the helical tube's "
+          "inner diameter; helix R: the radius the tube is coiled at; tube l: the tube's "
+          "length; coil: the close-wound coil's axial length and turns; b: the inertance "
+          "(eq 14); c1, c2: the quadratic and linear parasitic damping (eqs 18-21); c_eq: "
+          "the linear damping equivalent to c1, c2 and the seal friction at the device's "
+          "RMS velocity sigma_v (statistical linearisation); inerter above: c_eq / (2 pi b), "
+          "the frequency above which the device's inertial force exceeds its damping "
+          "force (below it, it acts mostly as a damper)")
+
+
+def trust_limited(devices: list[dict]) -> list[str]:
+    """The devices (:meth:`DeviceDesign.device_rows`) whose friction share sits at the
+    linearisation's trust cut-off (within 10 % below FRICTION_SHARE_MAX, where
+    friction-dominated designs score inf): there the cut-off, not the physics, may have
+    decided the optimum."""
+    return [f"{dv['axle']} {dv['name']} (friction share {dv['friction_share']:.2f} of the "
+            f"{FRICTION_SHARE_MAX:g} cut-off)" for dv in devices
+            if dv["friction_share"] >= 0.9 * FRICTION_SHARE_MAX
+            and dv["force_ratio"] > FORCE_RATIO_MAX]
 
 
 class _DesignSpace:
@@ -526,113 +748,106 @@ class _DesignSpace:
         return params["front"], params["rear"], c12, dims, gi, feasible
 
 
-def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar(),
-                   road: Road = Road.iso("A"), speed: float = 10.0,
-                   weights: WeightsSpec = Weights(), travel: str = "off", independent: bool = False,
-                   point: float | None = None, f0: float = DEFAULT_F0,
+def design_inerter(layout: str | Network | Suspension = "S1", scenario: Scenario | None = None,
+                   *, objective: Objective | WeightsSpec | None = None,
+                   constraints: Sequence[Constraint] | None = None,
+                   bounds: Mapping[str, tuple] | None = None, f0: float = DEFAULT_F0,
                    grades: Sequence[str] = tuple(OIL_GRADES),
                    device_bounds: DeviceBounds = DeviceBounds(),
-                   bounds: Mapping[str, tuple] | None = None,
                    options: PSOOptions = PSOOptions(), seed: int | None = 0,
-                   veps: float | None = DEFAULT_VEPS, start: tuple | None = None,
-                   restarts: int = 1, max_restarts: int | None = None, shared: bool = True,
+                   veps: float | None = DEFAULT_VEPS, restarts: int = 1,
+                   max_restarts: int | None = None, shared: bool = True,
                    progress: bool | Callable[[int, int], object] | None = None,
-                   constraints: Sequence[Constraint] | None = None, force: bool = False,
-                   on_estimate: Callable[[Estimate], object] | None = None,
-                   conditions: Sequence | None = None, loads: Sequence | None = None,
-                   aggregate: str = "mean") -> DeviceDesign:
+                   duration: float = 0.0,
+                   on_estimate: Callable[[Estimate], object] | None = None) -> DeviceDesign:
     """Design the network values and every inerter's device (geometry and oil) together.
 
     Parameters
     ----------
-    layout : str or Network, default "S1"
-        A preset or a network expression with at least one inerter.
-    vehicle : HalfCar, optional
-        The car (Table 2's by default).
-    road : Road, optional
-        The random road (ISO 8608 grade A by default).
-    speed : float, default 10.0
-        Vehicle speed, m/s.
-    weights : Weights, mapping of output -> weight, or "eq24" / "comfort"
-        The objective (:func:`lti.fitness.weights_mapping`; eq 24 by default).
-    travel : {"off", "penalty"}
-        The travel condition of :mod:`lti.fitness`.
-    independent : bool, default False
-        Independent front and rear road inputs instead of the wheelbase delay.
-    point : float, optional
-        Body point for ``point_acc_wk``, m ahead of the CG.
+    layout : str, Network or Suspension, default "S1"
+        A preset or a network expression with at least one inerter; a suspension is also
+        the start: its values are placed as the first particle, each inerter with the
+        paper's device (:class:`HelixGeometry` defaults, VG 46, its own ``b``), so the
+        design is never worse than it (a good start can also trap the swarm: the paper's
+        S3b values with the paper's device hold it at the stuck-inerter corner).
+    scenario : Scenario, optional
+        Where and how the car is used (default grade A at 10 m/s on Table 2's car); the
+        linearisation reported and the simulated check are on its first case.
+    objective : Objective, Weights, mapping or str, optional
+        The objective (default eq 24, :class:`lti.fitness.Objective`).
     constraints : sequence of Constraint, optional
         Default :data:`lti.problem.DEFAULT_CONSTRAINTS` (static stiffness 10-100 kN/m);
         they hold at the design (:class:`lti.problem.Infeasible` otherwise).
+    bounds : mapping, optional
+        Overrides of the network values' bounds (``{name: (lo, hi)}``, ``front.`` /
+        ``rear.`` prefixes as for :func:`lti.swarm.optimize`; ``b`` bounds each device's
+        inertance).
     f0 : float, default DEFAULT_F0
         Seal friction of every device, N (30 N by default).
     grades : sequence of str
         Oil grades to choose from (keys of :data:`OIL_GRADES`; all by default).
     device_bounds : DeviceBounds, optional
         Manufacturable bounds of the devices (the defaults by default).
-    bounds : mapping, optional
-        Overrides of the springs' and dampers' bounds (``{name: (lo, hi)}``, ``front.`` /
-        ``rear.`` prefixes as for :func:`lti.swarm.optimize_layout`).
     options : PSOOptions, optional
         Swarm size, iterations and coefficients of the PSO.
     seed : int, optional
-        Seed of the first restart (default 0); restart ``i`` uses ``seed + i``.
+        Seed of the first restart (default 0); restart ``i`` uses ``seed + i``; also the
+        simulated check's road.
     veps : float or None
         Friction regularisation of the closure, m/s (default: the simulator's).
-    start : (Strut, Strut), optional
-        Network values placed as the first particle, each inerter with the paper's device
-        (:class:`HelixGeometry` defaults, VG 46, its own ``b``); the design is then never
-        worse than this start.  None by default: a good start can also trap the swarm (the
-        paper's S3b values with the paper's device hold it at the stuck-inerter corner).
     restarts : int, default 1
-        Independent PSO runs from seeds ``seed, seed + 1, ...``, made in any case; the
-        best is kept.
+        Independent PSO runs from seeds ``seed, seed + 1, ...``, made in any case.
     max_restarts : int, optional
-        Runs made at most: after ``restarts``, more runs while no two agree
-        (:func:`lti.swarm.confirmed`), up to this many; :func:`lti.swarm.run_plan` gives
-        the pair of ``halfcar optimize`` and the catalogue.  Default ``restarts`` (exactly
-        ``restarts`` runs).
+        After ``restarts``, more runs while no two agree (:func:`lti.swarm.confirmed`), up
+        to this many (:func:`lti.swarm.run_plan` gives ``optimize``'s pair); default
+        ``restarts`` (exactly ``restarts`` runs).
     shared : bool, default True
         One device geometry (bore, rod, tube, helix radius) per inerter for both axles,
-        each axle with its own tube length (so its own ``b``): one device family to build,
-        and a smaller search; False designs every device on its own.
+        each axle with its own tube length (so its own ``b``); False designs every device
+        on its own.
     progress : bool, callable or None
         A callable gets ``progress(done, total)`` after every swarm evaluation, counted
         over all restarts (e.g. to draw one bar); True/False shows/hides the PSO's own
         tqdm bar per restart; None (default) shows it when stderr is a terminal.
-    force : bool, default False
-        Start even when the estimate (:func:`estimate_design`) exceeds
-        :data:`lti.budget.MAX_SECONDS`.
+    duration : float, default 0.0
+        Simulated time of the check of the design after the burn-in, s
+        (:func:`nonlinear.sim_check.simulate_check`); 0 skips it.
     on_estimate : callable, optional
-        Called with the :class:`lti.budget.Estimate` before the search starts.
-    conditions, loads : sequence of Condition, LoadCase, optional
-        An operating profile (:class:`lti.problem.DesignProblem`'s), instead of ``road``
-        and ``speed``, ``vehicle``; ``linearised`` is the first case's.
-    aggregate : {"mean", "max"}, default "mean"
-        How J combines the cases of a profile.
+        Called with the measured :class:`lti.budget.Estimate` (:func:`estimate_design`)
+        before the search starts (the caller may refuse it by raising).
 
     Returns
     -------
     DeviceDesign
-        The network values, the devices, the oil grade, J and the linearisation.
+        The network values, the devices, the oil grade, J, the linearisation and the
+        simulated check.
 
     Raises
     ------
-    ValueError
-        If the network has no inerter, ``f0``, ``grades`` or ``restarts`` is bad, or no
-        buildable device with a trusted linearisation was found inside the bounds.
-    TypeError
-        If ``progress`` or ``force`` is of the wrong kind.
-    lti.budget.BudgetExceeded
-        The estimate exceeds the limit and ``force`` is False.
+    lti.errors.InputError
+        If the network has no inerter, ``f0``, ``grades``, ``restarts`` or ``duration`` is
+        bad, ``progress`` is of the wrong kind, or no buildable device with a trusted
+        linearisation was found inside the bounds.
     lti.problem.Infeasible
         If the best design found violates the constraints.
+
+    Examples
+    --------
+    >>> from lti.scenario import Scenario
+    >>> from lti.swarm import PSOOptions
+    >>> from nonlinear.device_geometry import design_inerter
+    >>> d = design_inerter("S1", Scenario(road="A", speed=10.0), options=PSOOptions(4, 2),
+    ...                    grades=("VG46",), progress=False)
+    >>> d.grade, sorted(d.devices)
+    ('VG46', [('front', 'b'), ('rear', 'b')])
     """
-    net = resolve_layout(layout).network
+    start = layout if isinstance(layout, Suspension) else None
+    net = (start.network if start is not None else resolve_layout(layout).network)
     if not net.inerters:
         raise InputError(f"network {net.expression!r} has no inerter: there is no fluid "
                          "inerter to design")
     f0 = nonnegative_finite("f0", f0)
+    duration = nonnegative_finite("duration", duration)
     grades = tuple(grades)
     unknown = [g for g in grades if g not in OIL_GRADES]
     if unknown or not grades:
@@ -644,17 +859,9 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
         raise InputError(f"max_restarts must be >= restarts ({restarts}), got {most}")
     if not (progress is None or isinstance(progress, bool) or callable(progress)):
         raise InputTypeError(f"progress must be True, False, None or a callable "
-                        f"progress(done, total), got {progress!r}")
-    if not isinstance(force, bool):
-        raise InputTypeError(f"force must be True or False, got {force!r}")
-    where: dict[str, Any] = {
-        **(dict(vehicle=vehicle) if loads is None else dict(loads=loads)),
-        **(dict(road=road, speed=speed) if conditions is None else dict(conditions=conditions)),
-        "aggregate": aggregate}
-    base = DesignProblem(net, weights=weights, travel=travel, independent=independent,
-                         point=point, constraints=constraints, bounds=bounds, **where)
-    (vehicle, road, speed) = (base.cases[0][0].vehicle, base.cases[0][1].road,
-                              base.cases[0][1].speed)  # the first case: the linearisation
+                             f"progress(done, total), got {progress!r}")
+    base = DesignProblem(net, scenario, objective=objective, constraints=constraints,
+                         bounds=bounds)
     space = _DesignSpace(net, (base.xl, base.xu), device_bounds, grades, bool(shared))
 
     def evaluate(X):
@@ -665,10 +872,11 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
             c1, c2 = table[(axle, name)].T
             return c1, c2, np.full_like(b, f0)
 
-        per = [linearised_rms(ld.vehicle, net, fp, rp, spec, c.road, c.speed, base.outputs,
-                              point=point, independent=independent, veps=veps)
+        designs = Suspension.batch(net, fp, rp)
+        per = [linearised_rms(ld.vehicle, designs, spec, c.road, c.speed, base.rms_outputs,
+                              point=base.point, independent=base.independent, veps=veps)
                for ld, c in base.cases]
-        ev = base.evaluate(np.hstack([fp, rp]), rms=np.stack([r for r, _ in per], axis=1))
+        ev = evaluate_designs(base, designs, _Given(np.stack([r for r, _ in per], axis=1)))
         # only designs the Gaussian closure can vouch for (module docstring), on every case
         trusted = feasible & ~np.any([lb.friction_dominated.any(axis=1) for _, lb in per],
                                      axis=0)
@@ -682,15 +890,13 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
         x[:, free] = u
         return x
 
-    x0 = None if start is None else space.encode(start)[free]
-    est = refuse(estimate_design(lambda u: evaluate(full(u)), lo, hi, options, restarts),
-                 force, "lower the particles, iterations or restarts")
+    x0 = None if start is None else space.encode((start.front, start.rear))[free]
     if on_estimate is not None:
-        on_estimate(est)
+        on_estimate(estimate_design(lambda u: evaluate(full(u)), lo, hi, options, restarts))
     per_run, done = options.iterations + 1, [0]
     runs: list[PSOResult] = []
 
-    def objective(u):
+    def objective_of(u):
         out = evaluate(full(u))
         if callable(progress) and not isinstance(progress, bool):
             done[0] += 1  # the total grows by a run when one more is needed
@@ -702,7 +908,7 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
 
     shown = progress if progress is None or isinstance(progress, bool) else False
     while len(runs) < restarts or (not agree() and len(runs) < most):
-        runs.append(pso(objective, lo, hi, options,
+        runs.append(pso(objective_of, lo, hi, options,
                         seed=None if seed is None else seed + len(runs), x0=x0,
                         progress=shown))
     res = runs[int(deb_order([r.f for r in runs], [r.violation for r in runs])[0])]
@@ -714,20 +920,19 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
         raise InputError("no buildable device with a trusted linearisation (converged, not "
                          "friction-dominated) was found inside the bounds: widen them, or "
                          "lower f0")
+    design = Suspension.batch(net, fp, rp)[0]
     if res.violation > 0:
-        raise Infeasible(base.infeasibility(base.evaluate(np.hstack([fp, rp]))))
+        raise Infeasible(base.evaluate(design).infeasibility())
     grade = grades[int(gi[0])]
     devs = _devices({k: v[0] for k, v in dims.items()}, OIL_GRADES[grade])
     devices = dict(zip(space.devices, devs))
-    front = Strut(net, dict(zip(net.names, fp[0])), "front")
-    rear = Strut(net, dict(zip(net.names, rp[0])), "rear")
     fluid = {k: d.params(f0) for k, d in devices.items()}
-    lin = linearise(vehicle, front, rear, fluid, road, speed, independent=independent,
-                    veps=veps)
-    obj = LinearisedProblem(net, weights=weights, travel=travel, independent=independent,
-                            point=point, fluid=fluid, veps=veps, constraints=constraints,
-                            **where)
-    J = float(obj(np.concatenate([front.vector, rear.vector])[None])[0])
+    (ld, c) = base.cases[0]  # the first case: the linearisation and the check
+    lin = linearise(ld.vehicle, design.front, design.rear, fluid, c.road, c.speed,
+                    independent=base.independent, veps=veps)
+    obj = DesignProblem(net, base.scenario, objective=base.objective, constraints=constraints,
+                        bounds=bounds, model=FluidModel(fluid, veps=veps))
+    J = float(obj.evaluate(design).J[0])
     U = space.unit(x)[0]
     binding = {d: device_bounds.binding(U[k]) for k, d in enumerate(space.devices)}
     vnames = [f"front.{n}" for n in space.values] + [f"rear.{n}" for n in space.values]
@@ -735,10 +940,30 @@ def design_inerter(layout: str | Network = "S1", *, vehicle: HalfCar = HalfCar()
     span = np.where(space.vhi > space.vlo, space.vhi - space.vlo, 1.0)
     on = (space.vhi > space.vlo) & ((vx - space.vlo <= 1e-3 * span)
                                     | (space.vhi - vx <= 1e-3 * span))
-    return DeviceDesign(front=front, rear=rear, devices=devices, grade=grade, f0=f0, J=J,
-                        linearised=lin, result=res, binding=binding,
-                        network_at_bounds=tuple(n for n, o in zip(vnames, on) if o),
-                        problem=obj, restarts=tuple(r.f for r in runs), confirmed=agree())
+    check = None
+    if duration > 0:
+        check = simulate_check(ld.vehicle, design.front, design.rear, fluid, c.road, c.speed,
+                               duration=duration, seeds=(0 if seed is None else seed,),
+                               weights=base.objective.weights, travel=base.travel,
+                               independent=base.independent)
+    return DeviceDesign(
+        suspension=design, devices=devices, grade=grade, f0=f0, J=J, linearised=lin,
+        result=res, binding=binding, network_at_bounds=tuple(n for n, o in zip(vnames, on) if o),
+        problem=obj, restarts=tuple(r.f for r in runs), confirmed=agree(), check=check,
+        options=options, seed=seed, plan=(restarts, most), shared=bool(shared),
+        device_bounds=device_bounds, grades=grades,
+        names={"layout": layout if isinstance(layout, str) else net.expression})
+
+
+@dataclass(frozen=True)
+class _Given:
+    """A model strategy returning RMS computed beforehand (the search's own linearisation)."""
+
+    R: np.ndarray
+    name: str = "linearised"
+
+    def rms(self, problem, designs) -> np.ndarray:
+        return self.R
 
 
 def estimate_design(objective: Callable, lo: npt.ArrayLike, hi: npt.ArrayLike,

@@ -9,7 +9,8 @@ and the operating profile are taken as ``optimize`` takes them (``--objective`` 
 ``--weights``; ``--profile`` or ``--road``/``--speed``, repeated ``--vehicle`` for load
 cases); the simulated check runs on the first case.  The search's
 time estimate is the library's own, measured on the spot before it starts (printed on
-stderr); beyond its limit the command refuses unless ``--force``.  On a terminal a
+stderr); beyond its limit the command refuses unless ``--force``.  The numbers, the text
+and the JSON are the library's :class:`~nonlinear.device_geometry.DeviceDesign`.  On a terminal a
 progress bar on stderr follows the search over all restarts.
 
 Only argparse and :mod:`lti.app.cli.common` are imported at module level (the command
@@ -18,7 +19,6 @@ line is built at every start-up); the nonlinear core loads when the command runs
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import sys
 
@@ -35,18 +35,14 @@ from .common import (
     add_profile_args,
     add_road_args,
     add_vehicle_args,
-    cases_of,
-    design_of,
-    emit_json,
-    inputs_of,
+    emit,
     layout_of,
-    print_static,
-    static_json,
-    vehicle_lines,
+    scenario_of,
+    suspension_of,
 )
 from .parsing import constraints_of, parse_bounds, parse_objective, parse_range, split_list
 
-__all__ = ["add_parsers", "cmd_design_inerter", "HELP", "restart_plan", "restart_warnings"]
+__all__ = ["add_parsers", "cmd_design_inerter", "HELP"]
 
 HELP = "design the network and its fluid inerters (geometry, oil) together"
 #: Default simulated time of the check, s.
@@ -167,271 +163,38 @@ def objective(args, w: dict):
 
 def cmd_design_inerter(args) -> int:
     # lazy: the design search and the simulator load only when the command runs
-    import numpy as np
-
-    from lti.fitness import Weights  # lazy: as above
-    from lti.problem import DesignProblem  # lazy: as above
-    from lti.static import static_response  # lazy: as above
+    from lti.app.policy import refuse
+    from lti.fitness import Objective  # lazy: as above
     from lti.swarm import PSOOptions  # lazy: as above
-    from nonlinear.device_geometry import (  # lazy: as above
-        OIL_GRADES,
-        design_inerter,
-        helix_axial_length,
-    )
+    from nonlinear.device_geometry import design_inerter  # lazy: as above
     from nonlinear.fluid_inerter import DEFAULT_VEPS  # lazy: as above
-    from nonlinear.linearise import STUCK_RANGE  # lazy: as above
-    from nonlinear.sim_check import simulate_check  # lazy: as above
 
     from ..progress import terminal_bar  # lazy: tqdm loads only on a terminal, when it runs
+    from .cmd_optimize import names_of, plan_of  # lazy: as above
 
-    cases = cases_of(args)
-    name, net = layout_of(args.layout)
+    scenario = scenario_of(args, events=False)
+    net = layout_of(args.layout).network
     if not net.inerters:
         raise InputError(f"--layout {args.layout!r}: the network {net.expression!r} has no "
                          "inerter, so there is no fluid inerter to design")
     f0, duration, grades, db, w, bounds = _inputs(args)
-    weights = objective(args, w)
-    where = DesignProblem("k | c", **cases)  # the cases, checked; the first one is simulated
-    (ld, cond), profile = where.cases[0], len(where.cases) > 1
-    vehicle, road, speed = ld.vehicle, cond.road, cond.speed
-    start = None
-    if args.front or args.rear:
-        _, _, sf, sr = design_of(args)
-        start = (sf, sr)
-    first, most = restart_plan(args)
-    ni = len(net.inerters)
-    n_coord = (2 * (len(net.names) - ni) + 2 * ni + 1
-               + 4 * (2 * ni if args.separate_devices else ni))
+    plan = plan_of(args)
 
     def announce(est):
+        refuse(est, args.force, "lower the particles, iterations or restarts")
+        first, most = plan
         print(f"design-inerter: {args.particles} particles x {args.iterations} iterations x "
-              f"{_runs_text(first, most)}: {est.describe()}; limit {est.limit:g} s",
-              file=sys.stderr)
+              + (f"{first} restart(s)" if first == most else
+                 f"{first} to {most} restarts (until two agree)")
+              + f": {est.describe()}; limit {est.limit:g} s", file=sys.stderr)
 
-    d = design_inerter(name or net, conditions=where.conditions, loads=where.loads,
-                       aggregate=where.aggregate,
-                       weights=weights, travel=args.travel, independent=args.independent,
-                       f0=f0, grades=grades, device_bounds=db, bounds=bounds,
+    d = design_inerter(suspension_of(args) if (args.front or args.rear) else args.layout,
+                       scenario, objective=Objective(objective(args, w), travel=args.travel),
+                       constraints=constraints_of(args, None), bounds=bounds, f0=f0,
+                       grades=grades, device_bounds=db,
                        options=PSOOptions(args.particles, args.iterations), seed=args.seed,
-                       veps=DEFAULT_VEPS, start=start, restarts=first, max_restarts=most,
-                       shared=not args.separate_devices, force=args.force,
-                       constraints=constraints_of(args, None),
-                       progress=terminal_bar("design-inerter") or False,
-                       on_estimate=announce)
-    check = None
-    if duration > 0:
-        check = simulate_check(vehicle, d.front, d.rear, d.fluid(), road, speed,
-                               duration=duration, seeds=(args.seed,), weights=weights,
-                               travel=args.travel, independent=args.independent)
-    lin = d.linearised
-    oil = OIL_GRADES[d.grade]
-    warnings = restart_warnings(args, d)
-    devices = []
-    for k, key in enumerate(lin.devices):
-        dev = d.devices[key]
-        g = dev.geometry
-        coil = helix_axial_length(dev, db)
-        devices.append(dict(
-            axle=key[0], name=key[1], bore_diameter=g.bore_diameter,
-            rod_diameter=g.rod_diameter, tube_diameter=g.tube_diameter,
-            bend_radius=g.bend_radius, length=dev.length, coil_length=coil,
-            turns=coil / float(db.pitch(g.tube_diameter)), b=dev.b, c1=dev.c1, c2=dev.c2,
-            f0=d.f0, c_eq=float(lin.c_eq[k]), sigma_v=float(lin.sigma_v[k]),
-            friction_share=float(lin.friction_share[k]),
-            force_ratio=float(lin.force_ratio[k]),
-            corner_hz=float(lin.c_eq[k]) / (2 * math.pi * dev.b),
-            stuck=bool(lin.sigma_v[k] < STUCK_RANGE * DEFAULT_VEPS),
-            binding=list(d.binding[key])))
-    x = np.concatenate([d.front.vector, d.rear.vector])
-    if args.json:
-        out = {"layout": net.expression, "front": d.front.as_dict(), "rear": d.rear.as_dict(),
-               "oil": {"grade": d.grade, "rho": oil.rho, "mu": oil.mu,
-                       "nu": oil.mu / oil.rho},
-               "devices": devices, "J": d.J, "J_restarts": list(d.restarts),
-               "confirmed": bool(d.confirmed), "warnings": warnings,
-               "network_at_bounds": list(d.network_at_bounds),
-               "static": static_json(static_response(d.problem.loads[0].vehicle,
-                                                     *d.problem.split(x))),
-               "active_constraints": list(d.problem.active(x)),
-               "trust_limited": trust_limited(devices),
-               "rms_linearised": dict(zip(_outputs(), (float(x) for x in lin.rms))),
-               "simulated": None if check is None else {
-                   "rms": dict(zip(_outputs(), (float(x) for x in check.rms))),
-                   "ci95": dict(zip(_outputs(), (float(x) for x in check.ci95))),
-                   "J": check.J, "J_ci95": check.J_ci95, "duration": check.duration,
-                   "dt": check.dt, "seeds": list(check.seeds)},
-               "inputs": inputs_of(args, "design-inerter", vehicle, None, road,
-                                   layout=args.layout,
-                                   weights=(dataclasses.asdict(weights)
-                                            if isinstance(weights, Weights) else None),
-                                   objective=d.problem.weights,
-                                   travel=args.travel, f0=f0, grades=list(grades),
-                                   bounds=bounds, tube=list(db.tube_diameter),
-                                   bore=list(db.bore_diameter),
-                                   coil_length=db.helix_length_max,
-                                   separate_devices=bool(args.separate_devices),
-                                   particles=args.particles, iterations=args.iterations,
-                                   restarts=first, max_restarts=most, seed=args.seed,
-                                   duration=duration,
-                                   **({"problem": d.problem.describe()} if profile else {}))}
-        if profile:
-            from .cmd_optimize import case_rows  # lazy: as above
-
-            out["conditions"] = case_rows(d.problem, x)
-            out["aggregate"] = {"J": d.J, "method": d.problem.aggregate}
-        emit_json(out)
-        return 0
-    _print(args, net, d, devices, oil, n_coord, check, db, isinstance(weights, Weights))
+                       veps=DEFAULT_VEPS, restarts=plan[0], max_restarts=plan[1],
+                       shared=not args.separate_devices, duration=duration,
+                       progress=terminal_bar("design-inerter") or False, on_estimate=announce)
+    emit(d.named(layout=args.layout, vehicle=names_of(args, scenario)["vehicle"]), args)
     return 0
-
-
-def restart_plan(args) -> tuple[int, int]:
-    """``(restarts, max_restarts)``: exactly ``--restarts N`` runs, or without it the rule
-    of ``optimize`` and the catalogue (:func:`lti.swarm.run_plan`: until two runs agree)."""
-    from lti.swarm import run_plan  # lazy: as the rest of the search
-
-    return run_plan() if args.restarts is None else (args.restarts, args.restarts)
-
-
-def _runs_text(first: int, most: int) -> str:
-    return (f"{first} restart(s)" if first == most
-            else f"{first} to {most} restarts (until two agree)")
-
-
-def restart_warnings(args, d) -> list[str]:
-    """What keeps the design from being a confirmed optimum (as ``optimize`` says it)."""
-    from lti.swarm import AGREE  # lazy: as above
-
-    js = d.restarts
-    if d.confirmed or d.result.evaluations <= 1:
-        return []
-    if len(js) == 1:
-        return [f"one run only (--restarts {args.restarts}): no second run confirms that "
-                f"J = {d.J:.6g} is the optimum; without --restarts, runs are made until "
-                "two agree"]
-    return [f"the {len(js)} runs disagree (J from {min(js):.6g} to {max(js):.6g}; no two "
-            f"within {100 * AGREE:g} %): the best found may not be the optimum; add "
-            "--restarts or --iterations"]
-
-
-#: What the device table's columns mean (printed under it).
-LEGEND = ("bore, rod: the cylinder's bore and piston-rod diameters; tube: the helical tube's "
-          "inner diameter; helix R: the radius the tube is coiled at; tube l: the tube's "
-          "length; coil: the close-wound coil's axial length and turns; b: the inertance "
-          "(eq 14); c1, c2: the quadratic and linear parasitic damping (eqs 18-21); c_eq: "
-          "the linear damping equivalent to c1, c2 and the seal friction at the device's "
-          "RMS velocity sigma_v (statistical linearisation); inerter above: c_eq / (2 pi b), "
-          "the frequency above which the device's inertial force exceeds its damping "
-          "force (below it, it acts mostly as a damper)")
-
-
-def trust_limited(devices: list[dict]) -> list[str]:
-    """The devices whose friction share sits at the linearisation's trust cut-off
-    (within 10 % below FRICTION_SHARE_MAX, where friction-dominated designs score inf):
-    there the cut-off, not the physics, may have decided the optimum."""
-    from nonlinear.linearise import FORCE_RATIO_MAX, FRICTION_SHARE_MAX  # lazy: as above
-
-    return [f"{dv['axle']} {dv['name']} (friction share {dv['friction_share']:.2f} of the "
-            f"{FRICTION_SHARE_MAX:g} cut-off)" for dv in devices
-            if dv["friction_share"] >= 0.9 * FRICTION_SHARE_MAX
-            and dv["force_ratio"] > FORCE_RATIO_MAX]
-
-
-def _outputs():
-    from lti.model import OUTPUTS  # lazy: light, but only needed when the command runs
-
-    return OUTPUTS
-
-
-def _where(problem) -> str:
-    """``road A at 10 m/s``, or the profile's cases and how J combines them."""
-    c = problem.conditions
-    if len(problem.cases) == 1:
-        return f"road {c[0].road.name or c[0].road.gq0} at {c[0].speed:g} m/s"
-    return (f"{len(c)} condition(s) x {len(problem.loads)} load(s) ({problem.aggregate} of "
-            "J over the cases)")
-
-
-def _print(args, net, d, devices, oil, n_coord, check, db, eq24: bool) -> None:
-    import numpy as np  # lazy: only when the command runs
-
-    from lti import outputs  # lazy: as above
-    from lti.model import OUTPUTS  # lazy: as above
-    from lti.static import static_response  # lazy: as above
-
-    from .cmd_optimize import case_rows  # lazy: as above
-
-    profile = len(d.problem.cases) > 1
-    print(f"layout {args.layout}  network {net.expression}; {_where(d.problem)}; seal "
-          f"friction f0 = {d.f0:g} N")
-    print("\n".join(vehicle_lines(args, d.problem.loads)))
-    family = ("a device geometry per axle" if args.separate_devices
-              else "one device geometry for both axles, each with its own tube length")
-    print(f"PSO: {args.particles} particles x {args.iterations} iterations x "
-          f"{len(d.restarts)} run(s) from seed {args.seed} over {n_coord} coordinates "
-          f"(network values, {family}, oil); J of the statistical linearisation")
-    print(f"oil {d.grade}: rho = {oil.rho:g} kg/m^3, nu = {oil.mu / oil.rho * 1e6:g} mm^2/s, "
-          f"mu = {oil.mu:.4g} Pa s at 40 degC")
-    print(f"{'device':<9}{'bore':>7}{'rod':>7}{'tube':>7}{'helix R':>9}{'tube l':>9}"
-          f"{'coil':>7}{'turns':>7}{'b':>9}{'c1':>11}{'c2':>10}{'c_eq':>10}{'sigma_v':>10}"
-          f"{'inerter above':>15}")
-    print(f"{'':<9}{'mm':>7}{'mm':>7}{'mm':>7}{'mm':>9}{'m':>9}{'mm':>7}{'':>7}{'kg':>9}"
-          f"{'N s2/m2':>11}{'N s/m':>10}{'N s/m':>10}{'m/s':>10}{'Hz':>15}")
-    for dv in devices:
-        print(f"{dv['axle'] + ' ' + dv['name']:<9}{dv['bore_diameter'] * 1e3:>7.1f}"
-              f"{dv['rod_diameter'] * 1e3:>7.1f}{dv['tube_diameter'] * 1e3:>7.2f}"
-              f"{dv['bend_radius'] * 1e3:>9.1f}{dv['length']:>9.3f}"
-              f"{dv['coil_length'] * 1e3:>7.1f}{dv['turns']:>7.1f}{dv['b']:>9.1f}"
-              f"{dv['c1']:>11.4g}{dv['c2']:>10.4g}{dv['c_eq']:>10.4g}{dv['sigma_v']:>10.3g}"
-              f"{dv['corner_hz']:>15.3g}")
-    print(f"  ({LEGEND})")
-    print("front " + ", ".join(f"{k}={v:.6g}" for k, v in d.front.as_dict().items()))
-    print("rear  " + ", ".join(f"{k}={v:.6g}" for k, v in d.rear.as_dict().items()))
-    x = np.concatenate([d.front.vector, d.rear.vector])
-    print_static(static_json(static_response(d.problem.loads[0].vehicle,
-                                             *d.problem.split(x))))
-    active = d.problem.active(x)
-    if active:
-        print("constraints active at the optimum (they, not the physics, decided it): "
-              + "; ".join(active))
-    limited = trust_limited(devices)
-    if limited:
-        print("at the linearisation's trust limit: " + ", ".join(limited) + "; designs with "
-              "more friction score inf there, so the limit, not the physics, may have "
-              "decided the optimum: the simulated check below (--duration) says how far "
-              "to trust it")
-    for dv in devices:
-        if dv["binding"]:
-            print(f"device {dv['axle']} {dv['name']} on a bound: {'; '.join(dv['binding'])}")
-        if dv["stuck"]:
-            holder = ("its seal friction (the damper f0/v_eps)" if dv["friction_share"] > 0.5
-                      else "its parasitic damping")
-            print(f"device {dv['axle']} {dv['name']} is stuck (sigma_v = {dv['sigma_v']:.2g} "
-                  f"m/s): {holder} holds it still, so it acts as a stiff damper, not as an "
-                  "inerter")
-    if d.network_at_bounds:
-        print("network values on a bound (widen --bounds): " + ", ".join(d.network_at_bounds))
-    spread = max(d.restarts) - min(d.restarts)
-    if profile:
-        print("per case (condition, load, share, J): " + "; ".join(
-            f"{r['condition']} {r['load']} {r['share']:.3g} {r['J']:.4f}"
-            for r in case_rows(d.problem, x)))
-    print(f"J ({'eq 24, ' if eq24 else ''}linearised, S0 = 1): {d.J:.4f}"
-          + (f"  (restarts: {', '.join(f'{j:.4f}' for j in d.restarts)}"
-             + ("; some runs got stuck: keep the best, or add restarts)"
-                if spread > 1e-3 * d.J else ")") if len(d.restarts) > 1 else ""))
-    for text in restart_warnings(args, d):
-        print(f"warning: {text}")
-    if check is None:
-        return
-    print(f"simulated check{' (the first case of the profile)' if profile else ''}: "
-          f"{check.duration:g} s after the burn-in, step "
-          f"{check.dt * 1e3:.4g} ms, seed {check.seeds[0]}, fluid inerters as designed")
-    print(f"{'output':<16}{'unit':<9}{'linearised':>12}{'simulated':>12}{'95% CI':>11}"
-          f"{'lin/sim':>9}")
-    for j, k in enumerate(OUTPUTS):
-        print(f"{k:<16}{outputs.unit(k):<9}{check.linearised[j]:>12.5g}{check.rms[j]:>12.5g}"
-              f"{check.ci95[j]:>11.2g}{100 * (check.linearised[j] / check.rms[j] - 1):>8.1f}%")
-    if check.J is not None:
-        print(f"J simulated: {check.J:.4f} +- {check.J_ci95:.4f} (95 %), linearised "
-              f"{d.J:.4f}")

@@ -95,7 +95,7 @@ def names_of(args, scenario) -> dict:
     files = args.vehicle if isinstance(args.vehicle, list) else [args.vehicle]
     file = next((f for f in files if f and Path(f).stem == scenario.loads[0].name), files[0])
     return {"vehicle": vehicle_lines(args, loads), "vehicle_file": file, "kt": args.kt,
-            "fluid": args.fluid}
+            "fluid": getattr(args, "fluid", None)}
 
 
 def cmd_optimize(args) -> int:
