@@ -22,7 +22,7 @@ import numpy as np
 from lti.events import Bump
 from lti.presets import LAYOUTS
 from lti.problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem
-from lti.scenario import Condition, EventCase, LoadCase
+from lti.scenario import Condition, EventCase, LoadCase, Scenario
 from lti.vehicle import HalfCar
 
 from .events import bench_events
@@ -104,12 +104,12 @@ def bench_profiles(lines: list[str]) -> None:
     conds, loads = _profile()
     rows = []
     for name in ("S1", "S3b"):
-        one = DesignProblem(name, road="A", speed=10.0)
+        one = DesignProblem(name, Scenario(road="A", speed=10.0))
         X = _swarm(one)
-        prof = DesignProblem(name, conditions=conds, loads=loads)
+        prof = DesignProblem(name, Scenario(conditions=conds, loads=loads))
         t1, tp = (t / len(X) for t in interleaved(partial(one.evaluate, X),
                                                   partial(prof.evaluate, X)))
-        singles = [DesignProblem(name, conditions=(c,), loads=(ld,)) for ld in loads
+        singles = [DesignProblem(name, Scenario(conditions=(c,), loads=(ld,))) for ld in loads
                    for c in conds]
         ts = timeit(lambda s=singles, X=X: [p.evaluate(X) for p in s], 5)[0] / len(X)
         rows.append(f"| {name} | {t1 * 1e6:.0f} | {tp * 1e6:.0f} | "
@@ -136,7 +136,7 @@ def bench_road_events(lines: list[str]) -> None:
     rows = [f"| {r['case']} | {r['designs']} | {r['samples']} | {r['seconds'] * 1e3:.1f} | "
             f"{r['per_design'] * 1e3:.2f} | {r['note']} |" for r in bench_events(SWARM)]
     base = DesignProblem("S3b")
-    ev = DesignProblem("S3b", events=(EventCase(Bump(0.08, 3.7), 8.0),),
+    ev = DesignProblem("S3b", Scenario(events=(EventCase(Bump(0.08, 3.7), 8.0),)),
                        constraints=DEFAULT_CONSTRAINTS + (
                            Constraint("event_compression_front", "<=", 0.07),
                            Constraint("event_unload_ratio_front", "<=", 1.0)))

@@ -17,10 +17,11 @@ from lti.norm import rms_batch
 from lti.presets import LAYOUTS
 from lti.problem import default_bounds
 from lti.road import Road
-from lti.swarm import PSOOptions
+from lti.suspension import Suspension
+from lti.swarm import PSOOptions, optimize
 from lti.vehicle import HalfCar
 from nonlinear.fluid_inerter import fluid_for
-from nonlinear.fluid_tuning import tune_with_fluid
+from nonlinear.fluid_tuning import Linearised
 from nonlinear.linearise import FluidFromB, linearise_batch
 from nonlinear.simulator import DEFAULT_VEPS, Case, default_dt, simulate
 
@@ -87,7 +88,8 @@ def _batch_section(lines: list[str]) -> None:
         tl = _best(lambda net=net, P=P, R=R: linearise_batch(v, net, P, R, spec, road, u,
                                                             veps=DEFAULT_VEPS, tol=1e-6), 3)
         lb = linearise_batch(v, net, P, R, spec, road, u, veps=DEFAULT_VEPS, tol=1e-6)
-        te = _best(lambda net=net, P=P, R=R: rms_batch(v, net, P, net, R, road, u), 3)
+        designs = Suspension.batch(net, P, R)
+        te = _best(lambda d=designs: rms_batch(v, d, road, u), 3)
         cases = []
         for i in range(4):
             f = Strut(net, dict(zip(net.names, P[i])))
@@ -114,8 +116,8 @@ def _pso_section(lines: list[str]) -> None:
     road, u = Road.iso("A"), 10.0
     for name in LAYOUTS_BENCHED:
         t = time.perf_counter()
-        res = tune_with_fluid(name, FluidFromB("geometry", 30.0), options=opts, seed=0,
-                              progress=False)
+        res = optimize(name, model=Linearised(FluidFromB("geometry", 30.0)), options=opts,
+                       seed=0, restarts=1, max_restarts=1, progress=False)
         tp = time.perf_counter() - t
         worst = max(worst, tp)
         lay = LAYOUTS[name]
@@ -127,7 +129,8 @@ def _pso_section(lines: list[str]) -> None:
         rows.append(f"| {name} | {tp:.1f} s | {res.result.f:.4f} | {res.result.evaluations:,} "
                     f"| {t100:.2f} s | {t100 * res.result.evaluations / 3600:.0f} h |")
     lines += ["### Fluid-aware PSO", "",
-              "`tune_with_fluid` (what `halfcar optimize --fluid geometry` runs), 40 particles "
+              "`optimize(layout, model=Linearised(...))` (what `halfcar optimize --fluid "
+              "geometry` runs, one run), 40 particles "
               "× 200 iterations on A10, beside one fitness evaluation by simulation (100 s of "
               "road, one design, the converged step) and the same number of evaluations by "
               "simulation (extrapolated):", "",
