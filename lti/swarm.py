@@ -41,7 +41,6 @@ from __future__ import annotations
 
 import hashlib
 import math
-import shlex
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -60,7 +59,6 @@ from .network import Network, Strut
 from .norm import flag
 from .problem import EXACT, Constraint, DesignProblem, Infeasible, StationaryModel
 from .rendering import Result, inputs
-from .road import DEFAULT_N1
 from .scenario import Scenario
 from .static import AXLES, static_response
 from .suspension import Suspension
@@ -70,7 +68,7 @@ __all__ = ["PSOOptions", "PSOResult", "pso", "optimize", "OptimizedLayout", "tun
            "seconds_per_design", "swarm_seconds_per_design", "ESTIMATE_DESIGNS",
            "SWARM_MEASURE_MAX", "deb_order", "CONFIRM_RUNS", "MORE_RUNS", "run_plan",
            "PSOInterrupted", "TuningInterrupted", "case_rows", "events_of", "event_lines",
-           "static_dict", "static_lines", "runs_text", "SIMULATE_NOTE"]
+           "static_dict", "static_lines", "runs_text", "option", "SIMULATE_NOTE", "FLIGHT"]
 
 
 @dataclass(frozen=True)
@@ -330,7 +328,7 @@ def _best(f: np.ndarray, violation: np.ndarray) -> int:
 class OptimizedLayout(Result):
     """Outcome of :func:`optimize` and :func:`tune`: the best design and how it was found.
 
-    ``to_dict()`` is what ``halfcar optimize --json`` prints and ``str()`` its text.
+    ``to_dict()`` is the JSON ``halfcar optimize`` prints and ``str()`` its text.
 
     Attributes
     ----------
@@ -367,9 +365,11 @@ class OptimizedLayout(Result):
         With road events: ``{"events": [...], "values": {output: {"design", "S0"}}}``, the
         worst over the events of the design and of S0 (SI).
     names : mapping
-        How the caller named its inputs, for the text and the ``inputs`` echo:
-        ``layout`` (as typed), ``fluid`` (``--fluid`` as typed), ``vehicle`` (the vehicle
-        lines), ``vehicle_file`` and ``kt`` (for the re-check command); see :meth:`named`.
+        How the caller names its inputs, for the text and the ``inputs`` echo
+        (:meth:`named`): ``layout`` and ``fluid`` (as typed), ``vehicle`` (the vehicle
+        lines), ``options`` (``{parameter: the caller's name}``, e.g. ``restarts``, used in
+        the warnings), ``recheck`` (a command that re-checks the design by simulation),
+        ``simulate_note`` and ``flight`` (where to go beyond the linear model's range).
     """
 
     problem: DesignProblem
@@ -428,12 +428,12 @@ class OptimizedLayout(Result):
             return []
         js = self.restarts
         if len(js) == 1:
-            return [f"one run only (--restarts {len(js)}): no second run confirms that "
-                    f"J = {self.J:.6g} is the optimum; without --restarts, runs are made "
-                    "until two agree"]
+            return [f"one run only ({option(self.names, 'restarts')} {len(js)}): no second "
+                    f"run confirms that J = {self.J:.6g} is the optimum; without "
+                    f"{option(self.names, 'restarts')}, runs are made until two agree"]
         return [f"the {len(js)} runs disagree (J from {min(js):.6g} to {max(js):.6g}; no "
                 f"two within {100 * AGREE:g} %): the best found may not be the optimum; add "
-                "--restarts or --iterations"]
+                f"{option(self.names, 'restarts')} or {option(self.names, 'iterations')}"]
 
     def _ranges(self) -> list[str]:
         from .assessment import range_warnings_of  # lazy: the assessment's rule
@@ -465,7 +465,7 @@ class OptimizedLayout(Result):
                       constraints=p.describe()["constraints"])
 
     def to_dict(self) -> dict:
-        """Every value of ``halfcar optimize --json`` (SI units)."""
+        """Every value of the JSON ``halfcar optimize`` prints (SI units)."""
         p, ev = self.problem, self._ev
         statics = self._statics()
         out = {"layout": p.network.expression, "front": self.front.as_dict(),
@@ -544,54 +544,38 @@ class OptimizedLayout(Result):
         ranges = self._ranges()
         lines += [f"warning: {t}" for t in ranges]
         if ranges:
-            lines.append(f"  {SIMULATE_NOTE}")
+            lines.append(f"  {self.names.get('simulate_note', SIMULATE_NOTE)}")
         if self.events is not None:
-            lines += event_lines(self.events)
+            lines += event_lines(self.events, self.names.get("flight", FLIGHT))
         for ld_, st in zip(p.loads, self._statics()):
             if len(p.loads) > 1:
                 lines.append(f"load case {ld_.name or '?'}:")
             lines += static_lines(st)
         if self.at_bounds:
             lines.append("on a bound (the bound, not the physics, decided these; widen "
-                         "--bounds): " + ", ".join(self.at_bounds))
+                         f"{option(self.names, 'bounds')}): " + ", ".join(self.at_bounds))
         if self.active:
             lines.append("constraints active at the optimum (they, not the physics, decided "
                          "it): " + "; ".join(self.active))
-        if self._fluid:
+        if self._fluid and "recheck" in self.names:
             where = " (the first case of the profile)" if not one else ""
-            lines.append(f"verify by simulation{where}: " + self.simulate_command())
+            lines.append(f"verify by simulation{where}: {self.names['recheck']}")
         return "\n".join(lines)
 
-    def simulate_command(self) -> str:
-        """The ``halfcar simulate`` line that checks the optimum on the first case (values
-        in full precision, the same car, road, speed and fluid devices; the car's file and
-        ``--kt`` from :attr:`names`)."""
-        p = self.problem
-        ld, cond = p.cases[0]
 
-        def values(s: Strut) -> str:
-            return ",".join(f"{k}={x!r}" for k, x in s.as_dict().items())
-
-        argv = ["halfcar", "simulate", "--layout", p.network.expression, "--front",
-                values(self.front), "--rear", values(self.rear), "--road", cond.road.name,
-                "--speed", repr(cond.speed), "--fluid",
-                str(self.names.get("fluid", getattr(p.model, "label", None)))]
-        if self.names.get("vehicle_file"):
-            argv += ["--vehicle", self.names["vehicle_file"]]
-        if self.names.get("kt") is not None:
-            argv += ["--kt", repr(self.names["kt"])]
-        if cond.road.n1 != DEFAULT_N1:
-            argv += ["--n1", repr(cond.road.n1)]
-        if p.independent:
-            argv.append("--independent")
-        return " ".join(shlex.quote(a) for a in argv)
+#: Where to go when the linear model is out of its range (after the range warnings); the
+#: command line says it in its own words (:attr:`OptimizedLayout.names`).
+SIMULATE_NOTE = ("the simulator (nonlinear.simulator) integrates the design's nonlinear (fluid) "
+                 "inerters on this road, with the same two-sided tyre and no stops; "
+                 "nonlinear.event_simulation simulates a wheel leaving the road and the bump "
+                 "stops over a discrete obstacle")
+#: What simulates a wheel's flight over a road event.
+FLIGHT = "nonlinear.event_simulation simulates the flight"
 
 
-#: Where to go when the linear model is out of its range (after the range warnings).
-SIMULATE_NOTE = ("halfcar simulate integrates the design's nonlinear (fluid) inerters on this "
-                 "road, with the same two-sided tyre and no stops; halfcar event --fluid "
-                 "simulates a wheel leaving the road and the bump stops over a discrete "
-                 "obstacle")
+def option(names: Mapping, name: str) -> str:
+    """How the caller names parameter ``name`` (``names["options"]``), else ``name``."""
+    return names.get("options", {}).get(name, name)
 
 
 def _values_text(strut: Strut) -> str:
@@ -635,7 +619,7 @@ def case_rows(problem: DesignProblem, x: npt.ArrayLike) -> list[dict]:
 
 def events_of(problem: DesignProblem, suspension: Suspension) -> dict | None:
     """The event metrics of a design beside S0's, the worst over the problem's road events
-    and loads (``check --event``'s computation); None without events."""
+    and loads (the event check's computation); None without events."""
     if not problem.events:
         return None
     every = outputs.names(("event",), problem.point)
@@ -650,8 +634,9 @@ def events_of(problem: DesignProblem, suspension: Suspension) -> dict | None:
     return {"events": [e.as_dict() for e in p.events], "values": values}
 
 
-def event_lines(events: dict) -> list[str]:
-    """The text of :func:`events_of`: every event output of the design beside S0's."""
+def event_lines(events: dict, flight: str = FLIGHT) -> list[str]:
+    """The text of :func:`events_of`: every event output of the design beside S0's
+    (``flight``: what simulates a wheel leaving the road)."""
     vals = events["values"]
     lines = [f"road events ({len(events['events'])}; the worst over them; each over its "
              "measurement period, as halfcar event: 0 to "
@@ -668,8 +653,7 @@ def event_lines(events: dict) -> list[str]:
     if max(vals.get(f"event_unload_ratio_{ax}", {"design": 0})["design"]
            for ax in AXLES) > 1:
         lines.append("  a wheel leaves the road (unload ratio above 1): past that instant the "
-                     "linear model's numbers are not physical (halfcar event --fluid "
-                     "simulates the flight)")
+                     f"linear model's numbers are not physical ({flight})")
     return lines
 
 
@@ -1047,8 +1031,8 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     Parameters
     ----------
     problem : DesignProblem
-        Or any object with its ``network``, ``xl``, ``xu``, ``evaluate`` (returning J and a
-        violation per design), ``split``, ``active`` and ``infeasibility``.
+        Or any object with its ``network``, ``xl``, ``xu``, ``evaluate`` (returning an
+        :class:`lti.problem.Evaluation`), ``split`` and ``active``.
     options : PSOOptions, default ``PSOOptions()``
         Swarm size, iterations and coefficients of every restart.
     seed : int, optional
@@ -1159,7 +1143,7 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
         res = PSOResult(x=x, f=best.f, history=best.history,
                         evaluations=sum(r.evaluations for r in runs), violation=best.violation)
     if res.violation > 0 or not math.isfinite(res.f):
-        raise Infeasible(problem.infeasibility(ev_of(res.x[None])))
+        raise Infeasible(ev_of(res.x[None]).infeasibility())
     return OptimizedLayout(problem, res, problem.split(res.x),
                            restarts=tuple(r.f for r in runs),
                            at_bounds=_on_bounds(net, res.x, space),

@@ -36,7 +36,7 @@ otherwise exploit as a friction damper).
 Before it starts, the search estimates its wall time from one batch of its own design
 evaluations timed on the spot (:func:`estimate_design`, as :mod:`lti.budget` asks) and
 hands it to ``on_estimate`` (the command line refuses beyond :data:`lti.budget.MAX_SECONDS`
-unless ``--force``).
+unless forced).
 
 Oils (:data:`OIL_GRADES`): mineral hydraulic oils of ISO VG 10-100.  Kinematic viscosity
 at 40 degC = the grade's mid-point (ISO 3448:1992, ``VG n`` = n mm^2/s +- 10 %); density
@@ -76,6 +76,7 @@ from lti.swarm import (
     case_rows,
     confirmed,
     deb_order,
+    option,
     pso,
     static_dict,
     static_lines,
@@ -386,8 +387,8 @@ def _devices(dims: dict, oil: Oil) -> list:
 
 @dataclass(frozen=True, repr=False)
 class DeviceDesign(Result):
-    """Outcome of :func:`design_inerter`: ``to_dict()`` is ``halfcar design-inerter
-    --json``, ``str()`` its text.
+    """Outcome of :func:`design_inerter`: ``to_dict()`` is the JSON ``halfcar
+    design-inerter`` prints, ``str()`` its text.
 
     Attributes
     ----------
@@ -423,8 +424,8 @@ class DeviceDesign(Result):
         How the search was made (:func:`design_inerter`'s arguments; ``plan`` the runs
         asked for and the most).
     names : mapping
-        How the caller named its inputs: ``layout`` (as typed), ``vehicle`` (the vehicle
-        lines of the text).
+        How the caller names its inputs: ``layout`` (as typed), ``vehicle`` (the vehicle
+        lines of the text), ``options`` (``{parameter: the caller's name}``).
     """
 
     suspension: Suspension
@@ -476,12 +477,12 @@ class DeviceDesign(Result):
         if self.confirmed or self.result.evaluations <= 1:
             return []
         if len(js) == 1:
-            return [f"one run only (--restarts 1): no second run confirms that J = "
-                    f"{self.J:.6g} is the optimum; without --restarts, runs are made until "
-                    "two agree"]
+            return [f"one run only ({option(self.names, 'restarts')} 1): no second run "
+                    f"confirms that J = {self.J:.6g} is the optimum; without "
+                    f"{option(self.names, 'restarts')}, runs are made until two agree"]
         return [f"the {len(js)} runs disagree (J from {min(js):.6g} to {max(js):.6g}; no two "
                 f"within {100 * AGREE:g} %): the best found may not be the optimum; add "
-                "--restarts or --iterations"]
+                f"{option(self.names, 'restarts')} or {option(self.names, 'iterations')}"]
 
     def device_rows(self) -> list[dict]:
         """Every device's dimensions, parameters and linearisation (SI)."""
@@ -504,7 +505,7 @@ class DeviceDesign(Result):
         return out
 
     def to_dict(self) -> dict:
-        """Every value of ``halfcar design-inerter --json`` (SI units)."""
+        """Every value of the JSON ``halfcar design-inerter`` prints (SI units)."""
         p, oil, chk, db = self.problem, OIL_GRADES[self.grade], self.check, self.device_bounds
         x, devices = self.suspension.vector, self.device_rows()
         ld, c = p.cases[0]
@@ -590,7 +591,7 @@ class DeviceDesign(Result):
             lines.append("at the linearisation's trust limit: " + ", ".join(limited) + "; "
                          "designs with more friction score inf there, so the limit, not the "
                          "physics, may have decided the optimum: the simulated check below "
-                         "(--duration) says how far to trust it")
+                         f"({option(self.names, 'duration')}) says how far to trust it")
         for dv in devices:
             if dv["binding"]:
                 lines.append(f"device {dv['axle']} {dv['name']} on a bound: "
@@ -602,7 +603,7 @@ class DeviceDesign(Result):
                              f"{dv['sigma_v']:.2g} m/s): {holder} holds it still, so it acts "
                              "as a stiff damper, not as an inerter")
         if self.network_at_bounds:
-            lines.append("network values on a bound (widen --bounds): "
+            lines.append(f"network values on a bound (widen {option(self.names, 'bounds')}): "
                          + ", ".join(self.network_at_bounds))
         js = self.restarts
         if profile:

@@ -130,7 +130,7 @@ class Linearised:
     every verb: each device's ``c1, c2, f0`` follow its own ``b`` (``fluid``), every
     case's RMS comes from :func:`linearised_rms`; S0's exact RMS stays the baseline.
     Designs whose linearisation fails score ``inf``.  Road events are not linearised (a
-    fluid inerter's event response is simulated: ``halfcar event --fluid``).
+    fluid inerter's event response is simulated: :mod:`nonlinear.event_simulation`).
 
     Parameters
     ----------
@@ -149,7 +149,7 @@ class Linearised:
 
     @property
     def label(self) -> str:
-        """The fluid devices as ``halfcar optimize --fluid`` names them: ``geometry``,
+        """The fluid devices as the command line names them: ``geometry``,
         ``table4`` or ``c1=..,c2=..,f0=..`` (SI)."""
         f = self.fluid
         if not isinstance(f, FluidFromB):
@@ -173,7 +173,7 @@ class Linearised:
             lin = linearise(ld.vehicle, design.front, design.rear, self.fluid, c.road, c.speed,
                             independent=problem.independent, veps=self.veps)
         except ValueError as e:
-            raise InputError(f"--fluid: the optimum's {e}") from None
+            raise InputError(f"fluid inerters: the optimum's {e}") from None
         return FluidDetails(lin, self.veps)
 
     def rms(self, problem: DesignProblem, designs: Suspension) -> np.ndarray:
@@ -188,7 +188,7 @@ class Linearised:
         """
         if problem.events:
             raise InputError("road events are not linearised: the fluid inerter's response "
-                             "to an event is simulated (halfcar event --fluid); tune for "
+                             "to an event is simulated (nonlinear.event_simulation); tune for "
                              "events with ideal inerters")
         net, fp, _, rp = designs.arrays()
         out = np.empty((fp.shape[0], len(problem.cases), len(problem.rms_outputs)))
@@ -227,7 +227,7 @@ class Linearised:
 
 @dataclass(frozen=True)
 class FluidDetails:
-    """A design's fluid devices, linearised: what ``optimize --fluid`` reports of them.
+    """A design's fluid devices, linearised: what the fluid-aware optimum reports of them.
 
     Attributes
     ----------

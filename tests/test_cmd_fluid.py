@@ -1,4 +1,5 @@
-"""The fluid-inerter commands: ``check --fluid``, ``optimize --fluid`` and ``design-inerter``.
+"""The fluid-inerter commands: ``check --fluid``, ``optimize --fluid`` and ``design-inerter``
+(their JSON against the library results: tests/test_cmd_optimize.py).
 
 References: the library calls they stand for (:func:`nonlinear.linearise.linearise`, the
 linearised objective, :func:`nonlinear.device_geometry.design_inerter`), the exact RMS of the
@@ -25,6 +26,7 @@ from lti.network import Network, Strut
 from lti.norm import rms
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 from nonlinear.fluid_inerter import FluidInerter, FluidParams, fluid_for
 from nonlinear.linearise import FluidFromB, linearise
@@ -77,8 +79,8 @@ def test_check_fluid_weighted_outputs_are_those_of_the_linearised_network(capsys
     lin = linearise(V, s, s, FluidParams(c1=1000, f0=20), *A10, veps=DEFAULT_VEPS)
     cf, cr = (float(c) for c in lin.c_eq)
     net = Network("k | c | b | cx")
-    ref = rms(V, Strut(net, dict(k=20000, c=600, b=300, cx=cf)),
-              Strut(net, dict(k=20000, c=600, b=300, cx=cr)), *A10)
+    ref = rms(V, Suspension.of(Strut(net, dict(k=20000, c=600, b=300, cx=cf)),
+                               Strut(net, dict(k=20000, c=600, b=300, cx=cr))), *A10)
     for k, v in ref.items():
         assert d[k] == pytest.approx(v, rel=1e-9)
     assert {"body_acc_wk", "pitch_acc_we", "point_acc_wk"} <= set(d)

@@ -17,12 +17,16 @@ from lti.fitness import Weights, baseline_rms, fitness
 from lti.model import OUTPUTS
 from lti.network import Strut
 from lti.presets import LAYOUTS
+from lti.problem import DesignProblem
 from lti.road import Road
-from lti.swarm import PSOOptions, optimize_layout
+from lti.scenario import Scenario
+from lti.suspension import Suspension
+from lti.swarm import PSOOptions, optimize
 from lti.vehicle import HalfCar
 from nonlinear.device_geometry import OIL_GRADES, DeviceBounds, design_inerter, helix_axial_length
 from nonlinear.fluid_inerter import FluidInerter, FluidParams, HelixGeometry, Oil
-from nonlinear.fluid_tuning import LinearisedProblem, linearised_rms, tune_with_fluid
+from nonlinear.fluid_tuning import Linearised as FluidModel
+from nonlinear.fluid_tuning import linearised_rms
 from nonlinear.linearise import (
     FluidFromB,
     equivalent_struts,
@@ -51,8 +55,8 @@ def _swarm(net, n, seed):
 def test_objective_is_the_linearisation_of_each_design():
     P, R = _swarm(S3B.network, 4, 3)
     spec = FluidFromB("geometry", f0=30.0)
-    obj = LinearisedProblem(S3B.network, vehicle=V, road=A10[0], speed=A10[1], fluid=spec,
-                            tol=1e-10)
+    obj = DesignProblem(S3B.network, Scenario(*A10, vehicle=V),
+                        model=FluidModel(spec, tol=1e-10))
     J = obj(np.hstack([P, R]))
     base = baseline_rms(V, *A10)
     for i in range(4):
@@ -66,22 +70,22 @@ def test_weighted_outputs_come_from_the_equivalent_network():
     P, R = _swarm(S1.network, 3, 4)
     spec = FluidFromB("table4", f0=30.0)
     names = OUTPUTS + ("body_acc_wk", "comfort_av")
-    r, lb = linearised_rms(V, S1.network, P, R, spec, *A10, names, tol=1e-10)
+    r, lb = linearised_rms(V, Suspension.batch(S1.network, P, R), spec, *A10, names, tol=1e-10)
     np.testing.assert_allclose(r[:, :6], lb.rms, rtol=1e-8)
     for i in range(3):
         f = Strut(S1.network, dict(zip(S1.network.names, P[i])))
         q = Strut(S1.network, dict(zip(S1.network.names, R[i])))
         ef, er = equivalent_struts(f, q, lb.devices, lb.c_eq[i])
-        ref = select_rms_batch(V, ef.network, ef.vector, er.network, er.vector, *A10, names)[0]
+        ref = select_rms_batch(V, Suspension.of(ef, er), *A10, names)[0]
         np.testing.assert_allclose(r[i], ref, rtol=1e-9)
 
 
 def test_ideal_fluid_tuning_is_the_plain_pso():
     """With no fluid the linearised objective is the exact one: the same swarm, the same
-    optimum as lti.swarm.optimize_layout."""
+    optimum as lti.swarm.optimize with the exact model."""
     opts = PSOOptions(10, 12)
-    a = optimize_layout("S1", options=opts, seed=5, progress=False)
-    b = tune_with_fluid("S1", None, options=opts, seed=5, progress=False)
+    a = optimize("S1", options=opts, seed=5, progress=False)
+    b = optimize("S1", model=FluidModel(None), options=opts, seed=5, progress=False)
     np.testing.assert_allclose(b.result.x, a.result.x, rtol=1e-9)
     assert b.result.f == pytest.approx(a.result.f, rel=1e-9)
     assert b.at_bounds == a.at_bounds
@@ -90,23 +94,24 @@ def test_ideal_fluid_tuning_is_the_plain_pso():
 def test_fluid_tuning_options():
     opts = PSOOptions(8, 8)
     spec = FluidFromB("geometry")
-    res = tune_with_fluid("S3b", spec, options=opts, seed=1, progress=False,
-                          bounds={"k1": (12000.0, 12000.0), "rear.b": (100.0, 300.0)},
-                          same_front_rear=False, start=(S3B.front, S3B.rear), restarts=2)
+    res = optimize("S3b", model=FluidModel(spec), options=opts, seed=1, progress=False,
+                   bounds={"k1": (12000.0, 12000.0), "rear.b": (100.0, 300.0)},
+                   same_front_rear=False, start=Suspension("S3b"), restarts=2, max_restarts=2)
     assert res.front.as_dict()["k1"] == 12000.0 and 100 <= res.rear.as_dict()["b"] <= 300
     assert len(res.restarts) == 2 and res.result.f == min(res.restarts)
     start = res.problem(np.concatenate([S3B.front.replace(k1=12000.0).vector,
                                           S3B.rear.replace(k1=12000.0, b=300.0).vector])[None])
     assert res.result.f <= start[0] + 1e-12  # the start (clipped into the bounds) is a particle
-    same = tune_with_fluid("S1", spec, options=opts, progress=False, same_front_rear=True)
+    same = optimize("S1", model=FluidModel(spec), options=opts, progress=False,
+                    same_front_rear=True)
     assert same.front.as_dict() == same.rear.as_dict()
-    fixed = tune_with_fluid("S1", spec, progress=False,
-                            bounds={n: (v, v) for n, v in S1.front.as_dict().items()})
+    fixed = optimize("S1", model=FluidModel(spec), progress=False,
+                     bounds={n: (v, v) for n, v in S1.front.as_dict().items()})
     assert fixed.result.evaluations == 1
     with pytest.raises(ValueError, match="no inerter"):
-        tune_with_fluid("S0", spec)
+        optimize("S0", model=FluidModel(spec))
     with pytest.raises(ValueError, match="restarts"):
-        tune_with_fluid("S1", spec, restarts=0)
+        optimize("S1", model=FluidModel(spec), restarts=0)
 
 
 # -- oils and the device design space -----------------------------------------------------------
@@ -192,8 +197,7 @@ def test_design_is_consistent_and_inside_the_bounds():
 
 
 def test_design_start_and_separate_devices():
-    start = (S3B.front, S3B.rear)
-    d = design_inerter("S3b", options=PSOOptions(8, 5), progress=False, start=start,
+    d = design_inerter(Suspension("S3b"), options=PSOOptions(8, 5), progress=False,
                        shared=False, restarts=2)
     fluid = {k: FluidInerter.for_inertance(b).params(30.0) for k, b in
              (((ax, "b"), s.as_dict()["b"]) for ax, s in (("front", S3B.front),
@@ -218,22 +222,24 @@ def test_design_bad_input():
 
 
 
-def test_design_estimates_before_it_starts_and_refuses_beyond_the_limit(monkeypatch):
+def test_design_estimates_before_it_starts_and_never_refuses():
     """The estimate is measured on the spot (one batch of the search's own evaluations)
-    and handed over before the search; beyond the limit BudgetExceeded, unless force."""
-    import nonlinear.device_geometry as dg
-    from lti.budget import BudgetExceeded, Estimate
+    and handed over before the search; the library never refuses it (run policy is the
+    command line's: lti.app.policy.refuser)."""
+    import inspect
 
+    from lti.app.policy import BudgetExceeded, refuser
+    from lti.budget import Estimate
+
+    assert "force" not in inspect.signature(design_inerter).parameters
     with pytest.raises(BudgetExceeded, match="force=True") as e:
-        design_inerter("S1", options=PSOOptions(1000, 100_000), progress=False)
+        design_inerter("S1", options=PSOOptions(1000, 100_000), progress=False,
+                       on_estimate=refuser(False))
     # 1000 x 100001 designs at a measured cost of at least 10 us each (the linearisation's
     # fixed-point iteration is an eigendecomposition per design and iteration)
     assert e.value.estimate.value > 1000 * 100_001 * 1e-5
     seen = []
-    monkeypatch.setattr(dg, "MAX_SECONDS", 1e-9)  # every run is "too long" now
-    with pytest.raises(BudgetExceeded):
-        design_inerter("S1", options=PSOOptions(4, 2), progress=False)
-    d = design_inerter("S1", options=PSOOptions(8, 5), progress=False, force=True,
+    d = design_inerter("S1", options=PSOOptions(8, 5), progress=False,
                        on_estimate=seen.append)
     assert len(seen) == 1 and isinstance(seen[0], Estimate) and seen[0].value > 0
     assert np.isfinite(d.J)
@@ -246,8 +252,6 @@ def test_design_progress_counts_every_swarm_evaluation_of_every_restart():
     assert calls == [(k, 8) for k in range(1, 9)]  # 2 restarts x (1 + 3 iterations)
     with pytest.raises(TypeError, match="progress"):
         design_inerter("S1", progress="yes")
-    with pytest.raises(TypeError, match="force"):
-        design_inerter("S1", force=1)
 
 
 # -- simulated checks and validation ------------------------------------------------------------
@@ -322,3 +326,18 @@ def test_validate_subset():
         assert np.all(np.abs(r.closure[j]) <= 2 * r.closure_ci[j] + 0.02), r.case.label
         assert 0.08 < r.ideal_gap < 0.45, r.case.label  # the nonlinearity matters
         assert not any(r.linearised.friction_dominated)
+
+
+def test_design_result_renders_itself_and_checks_by_simulation():
+    """design_inerter(suspension or layout, scenario): one design's floats, the text and JSON
+    of design-inerter, the simulated check on the first case with ``duration``."""
+    d = design_inerter("S1", Scenario(road="B", speed=15.0), options=PSOOptions(4, 2),
+                       grades=("VG46",), progress=False, duration=5.0, seed=3)
+    out = d.to_dict()
+    assert isinstance(d.J, float) and out["J"] == d.J and out["front"] == d.front.as_dict()
+    assert out["simulated"]["duration"] == 5.0 and out["simulated"]["seeds"] == [3]
+    assert out["inputs"]["road"]["grade"] == "B" and out["inputs"]["speed"] == 15.0
+    text = str(d)
+    assert text.startswith("layout S1  network k | (b - c); road B at 15 m/s")
+    assert "simulated check: 5 s after the burn-in" in text
+    assert repr(d).startswith("<DeviceDesign>") and repr(d).count("\n") < 20

@@ -9,7 +9,9 @@ from lti.norm import rms
 from lti.presets import LAYOUTS
 from lti.problem import DesignProblem, default_bounds
 from lti.road import Road
-from lti.swarm import PSOOptions, optimize_layout, pso
+from lti.scenario import Scenario
+from lti.suspension import Suspension
+from lti.swarm import PSOOptions, optimize, pso
 from lti.vehicle import HalfCar
 
 
@@ -36,9 +38,9 @@ def test_pso_rastrigin_global_minimum():
 
 
 def test_pso_bit_for_bit_reproducible_and_seed_matters():
-    a = optimize_layout("S1", options=PSOOptions(20, 30), seed=7, progress=False).result
-    b = optimize_layout("S1", options=PSOOptions(20, 30), seed=7, progress=False).result
-    c = optimize_layout("S1", options=PSOOptions(20, 30), seed=8, progress=False).result
+    a = optimize("S1", options=PSOOptions(20, 30), seed=7, progress=False).result
+    b = optimize("S1", options=PSOOptions(20, 30), seed=7, progress=False).result
+    c = optimize("S1", options=PSOOptions(20, 30), seed=8, progress=False).result
     np.testing.assert_array_equal(a.x, b.x)
     np.testing.assert_array_equal(a.history, b.history)
     assert not np.array_equal(a.x, c.x)
@@ -67,7 +69,7 @@ def test_pso_option_and_bound_errors():
     with pytest.raises(ValueError, match=r"bounds of 'k' must satisfy 0 < lo <= hi < inf"):
         default_bounds("k | c", {"k": (5, 1)})
     with pytest.raises(ValueError, match="prefix must be 'front.' or 'rear.'"):
-        optimize_layout("S1", bounds={"middle.k": (1, 2)}, options=PSOOptions(2, 1))
+        optimize("S1", bounds={"middle.k": (1, 2)}, options=PSOOptions(2, 1))
 
 
 def test_default_bounds_are_the_papers():
@@ -85,8 +87,8 @@ def test_default_bounds_are_the_papers():
 
 
 def test_bounds_override_per_axle_is_respected():
-    out = optimize_layout("S1", bounds={"rear.b": (50, 100), "c": (600, 700)},
-                          options=PSOOptions(20, 40), progress=False)
+    out = optimize("S1", bounds={"rear.b": (50, 100), "c": (600, 700)},
+                   options=PSOOptions(20, 40), progress=False)
     f, r = out.front, out.rear
     assert 50 <= r.as_dict()["b"] <= 100 and f.as_dict()["b"] > 100
     assert 600 <= f.as_dict()["c"] <= 700 and 600 <= r.as_dict()["c"] <= 700
@@ -100,10 +102,10 @@ def test_fitness_s0_is_one_and_weights():
     # hand-computed eq (24) for S1's Table 3 design; the denominators are S0's Table 3
     # design (k = 17000/22000 N/m, c = 2500/2000 N s/m) on the same road (NOTES 10)
     car, road = HalfCar(), Road.iso("A")
-    r0 = rms(car, Strut("k | c", dict(k=17000, c=2500)), Strut("k | c", dict(k=22000, c=2000)),
-             road, 10.0)
+    r0 = rms(car, Suspension.of(Strut("k | c", dict(k=17000, c=2500)),
+                                Strut("k | c", dict(k=22000, c=2000))), road, 10.0)
     base = np.array([r0[k] for k in OUTPUTS])
-    r = rms(car, LAYOUTS["S1"].front, LAYOUTS["S1"].rear, road, 10.0)
+    r = rms(car, Suspension("S1"), road, 10.0)
     ratio = np.array([r[k] for k in OUTPUTS]) / base
     J = 0.4 * ratio[0] + 0.2 * ratio[1] + 0.1 * (ratio[2] + ratio[3]) + 0.1 * (ratio[4] + ratio[5])
     obj1 = DesignProblem(LAYOUTS["S1"].network)
@@ -138,7 +140,8 @@ def test_travel_penalty_and_unstable():
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["S1", "S3b"])
 def test_differential_evolution_reaches_the_same_J(name):
-    out = optimize_layout(name, options=PSOOptions(40, 200), seed=2024, progress=False)
+    out = optimize(name, options=PSOOptions(40, 200), seed=2024, restarts=1, max_restarts=1,
+                   progress=False)
     obj, res = out.problem, out.result
     bounds = list(zip(obj.xl, obj.xu))
     de = differential_evolution(lambda X: obj(X.T), bounds, seed=1, vectorized=True,
@@ -149,7 +152,8 @@ def test_differential_evolution_reaches_the_same_J(name):
 @pytest.mark.parametrize("name", ["S1", "S2", "S3", "S3b"])
 def test_optimum_beats_papers_table_3(name):
     lay = LAYOUTS[name]
-    out = optimize_layout(name, options=PSOOptions(40, 200), seed=2024, progress=False)
+    out = optimize(name, options=PSOOptions(40, 200), seed=2024, restarts=1, max_restarts=1,
+                   progress=False)
     obj, res = out.problem, out.result
     paper_x = np.concatenate([lay.front.vector, lay.rear.vector])  # Table 3 inputs
     assert res.f <= obj(paper_x)[0]
@@ -217,9 +221,8 @@ def test_an_infeasible_request_is_refused_with_the_closest_value():
 
     with pytest.raises(Infeasible, match=r"no design meets travel_front <= 1e-05 m: the "
                                          r"closest reached [0-9.e-]+ m"):
-        optimize_layout("S1", options=PSOOptions(6, 3), progress=False,
-                        objective_kwargs={"constraints": [Constraint("travel_front", "<=",
-                                                                     1e-5)]})
+        optimize("S1", options=PSOOptions(6, 3), progress=False,
+                 constraints=[Constraint("travel_front", "<=", 1e-5)])
 
 
 # -- runs that confirm themselves, progress callbacks, interrupts (issue 23, items 5, 11) ----
@@ -235,18 +238,25 @@ def test_run_plan_is_the_catalogues_rule():
 
 
 def test_tune_reports_its_estimate_and_every_run():
-    """on_estimate gets the measured estimate of the runs asked for (also with force);
-    on_run every finished run, whose J is the one in ``restarts``."""
+    """on_estimate gets the measured estimate of the runs asked for; on_run every finished
+    run, whose J is the one in ``restarts``; the library never refuses (no force)."""
     from lti.swarm import tune
 
     seen, runs = [], []
     problem = DesignProblem("S1")
     r = tune(problem, options=PSOOptions(8, 10), seed=3, progress=False, restarts=2,
-             max_restarts=4, force=True, on_estimate=seen.append,
+             max_restarts=4, on_estimate=seen.append,
              on_run=lambda done, res: runs.append((done, res.f)))
     assert len(seen) == 1 and seen[0].value > 0 and "per design" in seen[0].basis
     assert [d for d, _ in runs] == list(range(1, len(r.restarts) + 1))
     assert tuple(j for _, j in runs) == r.restarts
+    import inspect
+
+    from lti.swarm import optimize as verb
+    assert "force" not in inspect.signature(tune).parameters
+    assert "force" not in inspect.signature(verb).parameters
+    huge = tune(problem, options=PSOOptions(4, 2), progress=False, on_estimate=seen.append)
+    assert np.isfinite(huge.J)  # without on_estimate nothing is measured, nothing refused
 
 
 class _Interrupting:
@@ -294,7 +304,7 @@ def test_tune_keeps_the_best_feasible_design_on_an_interrupt():
     ev = _Interrupting(problem, 11 + 5)  # run 1: 11 evaluations of the swarm
     with pytest.raises(TuningInterrupted) as e:
         tune(problem, options=PSOOptions(8, 10), seed=0, progress=False, restarts=2,
-             force=True, evaluate=ev)
+             evaluate=ev)
     best = e.value.best
     assert e.value.finished == 1 and str(e.value) == ("interrupted in run 2 of at most 2 "
                                                       "(1 finished)")
@@ -304,17 +314,37 @@ def test_tune_keeps_the_best_feasible_design_on_an_interrupt():
     assert check.J[0] == best.J and check.violation[0] == 0.0
     assert HalfCar().strut_loads[0] / best.front.as_dict()["k"] <= 0.2 * (1 + 1e-12)
     with pytest.raises(TuningInterrupted) as e:  # in the first swarm: no design yet
-        tune(problem, options=PSOOptions(8, 10), progress=False, force=True,
+        tune(problem, options=PSOOptions(8, 10), progress=False,
              evaluate=_Interrupting(problem, 1))
     assert e.value.best is None and e.value.finished == 0
 
 
 def test_the_result_prints_in_a_few_lines():
-    # issue 24: print(result) dumped the problem, a 200-value history and parse trees
-    from lti import PSOOptions, optimize_layout
-    r = optimize_layout("S1", options=PSOOptions(particles=8, iterations=5), progress=False)
+    # issue 24: print(result) dumped the problem, a 200-value history and parse trees; now
+    # str is optimize's text, repr its first lines, to_dict the JSON
+    r = optimize("S1", options=PSOOptions(particles=8, iterations=5), progress=False)
     text = repr(r)
     assert text.count("\n") < 20 and len(text) <= 1500
-    assert text.startswith("OptimizedLayout('k | (b - c)', J = ") and f"{r.J:.6g}" in text
-    assert repr(r.front) in text and repr(r.rear) in text and "history" not in text
-    assert str(r) == text
+    assert text.startswith("<OptimizedLayout>\nlayout S1  network k | (b - c)")
+    assert f"J (normalised so S0 = 1): {r.J:.4f}" in str(r) and "history" not in text
+    assert isinstance(r.J, float) and r.suspension.single
+    assert r.to_dict()["front"] == r.front.as_dict() == r.suspension.front.as_dict()
+
+
+def test_optimize_takes_a_scenario_an_objective_and_a_start():
+    """The verb's nouns: the scenario, the objective (with the travel penalty) and a start
+    suspension give the problem tune sees, the same J."""
+    from lti.fitness import Objective
+    from lti.swarm import tune
+
+    scen = Scenario(road="B", speed=20.0)
+    obj = Objective("eq24", travel="penalty")
+    r = optimize("S1", scen, objective=obj, options=PSOOptions(6, 4), seed=3,
+                 start=Suspension("S1"), progress=False)
+    t = tune(DesignProblem("S1", scen, objective=obj), options=PSOOptions(6, 4), seed=3,
+             start=Suspension("S1"), restarts=2, max_restarts=4, progress=False)
+    assert r.J == t.J and r.restarts == t.restarts and r.plan == (2, 4)
+    assert r.problem.scenario is scen and r.problem.travel == "penalty"
+    assert r.J <= r.problem.evaluate(Suspension("S1")).J[0]  # the start is a particle
+    with pytest.raises(ValueError, match="restarts must be a positive integer"):
+        optimize("S1", restarts=0, options=PSOOptions(2, 1))

@@ -196,5 +196,6 @@ def cmd_design_inerter(args) -> int:
                        veps=DEFAULT_VEPS, restarts=plan[0], max_restarts=plan[1],
                        shared=not args.separate_devices, duration=duration,
                        progress=terminal_bar("design-inerter") or False, on_estimate=announce)
-    emit(d.named(layout=args.layout, vehicle=names_of(args, scenario)["vehicle"]), args)
+    names = names_of(args, scenario)
+    emit(d.named(layout=args.layout, vehicle=names["vehicle"], options=names["options"]), args)
     return 0

@@ -20,6 +20,7 @@ metrics are reported beside S0's, whether or not a constraint names them.
 
 from __future__ import annotations
 
+import shlex
 import sys
 import time
 from dataclasses import replace
@@ -28,14 +29,15 @@ from pathlib import Path
 from lti.app.policy import refuse
 from lti.errors import InputError
 from lti.fitness import Objective
+from lti.road import DEFAULT_N1
 from lti.swarm import PSOOptions, TuningInterrupted, confirmed, optimize, run_plan, runs_text
 
 from ..progress import progress_line
-from .cmd_check import objective_of
+from .cmd_check import SIMULATE_NOTE, objective_of
 from .common import emit, layout_of, scenario_of, suspension_of, vehicle_lines
 from .parsing import constraints_of, parse_bounds, parse_fluid
 
-__all__ = ["cmd_optimize", "plan_of", "names_of"]
+__all__ = ["cmd_optimize", "plan_of", "names_of", "simulate_command", "OPTIONS"]
 
 
 def plan_of(args) -> tuple[int, int]:
@@ -85,17 +87,49 @@ class _Watch:
                                   f"J = {result.f:.6g}{feasible}{state}"))
 
 
+#: The options the results' warnings name.
+OPTIONS = {n: f"--{n}" for n in ("restarts", "iterations", "bounds", "duration")}
+
+
 def names_of(args, scenario) -> dict:
     """How the command line names its inputs, for the result's text and echo
-    (:attr:`lti.swarm.OptimizedLayout.names`): the vehicle lines, the car's file and
-    ``--kt`` (for the re-check line), ``--fluid`` as typed."""
+    (:attr:`lti.swarm.OptimizedLayout.names`): the vehicle lines, the options, ``--fluid``
+    as typed, where to go beyond the linear model's range."""
     loads = scenario.loads
     if scenario.single:  # one car: described without its file's name
         loads = (replace(loads[0], name=""),)
+    return {"vehicle": vehicle_lines(args, loads), "options": OPTIONS,
+            "fluid": getattr(args, "fluid", None), "simulate_note": SIMULATE_NOTE,
+            "flight": "halfcar event --fluid simulates the flight"}
+
+
+def simulate_command(args, res) -> str:
+    """The ``halfcar simulate`` line that checks the optimum on the first case (values in
+    full precision, the same car, road, speed and fluid devices)."""
+    def values(strut) -> str:
+        return ",".join(f"{k}={x!r}" for k, x in strut.as_dict().items())
+
+    ld, cond = res.problem.cases[0]
+    argv = ["halfcar", "simulate", "--layout", res.problem.network.expression, "--front",
+            values(res.front), "--rear", values(res.rear), "--road", cond.road.name,
+            "--speed", repr(cond.speed), "--fluid", args.fluid]
     files = args.vehicle if isinstance(args.vehicle, list) else [args.vehicle]
-    file = next((f for f in files if f and Path(f).stem == scenario.loads[0].name), files[0])
-    return {"vehicle": vehicle_lines(args, loads), "vehicle_file": file, "kt": args.kt,
-            "fluid": getattr(args, "fluid", None)}
+    vehicle_file = next((f for f in files if f and Path(f).stem == ld.name), files[0])
+    if vehicle_file:
+        argv += ["--vehicle", vehicle_file]
+    if args.kt is not None:
+        argv += ["--kt", repr(args.kt)]
+    if args.n1 != DEFAULT_N1:
+        argv += ["--n1", repr(args.n1)]
+    if args.independent:
+        argv.append("--independent")
+    return " ".join(shlex.quote(a) for a in argv)
+
+
+def _named(args, res, names: dict):
+    """The result with the command line's names (and its re-check line with ``--fluid``)."""
+    res = res.named(**names)
+    return res.named(recheck=simulate_command(args, res)) if args.fluid is not None else res
 
 
 def cmd_optimize(args) -> int:
@@ -124,10 +158,10 @@ def cmd_optimize(args) -> int:
     except TuningInterrupted as e:
         if e.best is None:
             raise type(e.interrupt)(f"{e}, before any design met the constraints") from None
-        emit(e.best.named(**names), args)
+        emit(_named(args, e.best, names), args)
         raise type(e.interrupt)(f"{e}: the best design found so far is printed above "
                                 "(not an optimum)") from None
-    emit(res.named(**names), args)
+    emit(_named(args, res, names), args)
     return 0
 
 
