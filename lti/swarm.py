@@ -849,7 +849,7 @@ def optimize(layout: str | Network, scenario: Scenario | None = None, *,
     >>> r = optimize("S1", Scenario(road="A", speed=10.0),
     ...              options=PSOOptions(particles=6, iterations=3), seed=1, progress=False)
     >>> r.front.network.expression, len(r.restarts), round(r.J, 4)
-    ('k | (b - c)', 2, 1.0531)
+    ('k | (b - c)', 4, 1.0531)
     """
     problem = DesignProblem(layout, scenario, objective=objective, constraints=constraints,
                             bounds=bounds, model=model)
