@@ -55,7 +55,7 @@ _EXPORTS = {
     "evaluate": "assessment", "Assessment": "assessment",
     "DesignProblem": "problem", "Condition": "scenario", "LoadCase": "scenario",
     "Constraint": "problem", "EventCase": "scenario", "Weights": "fitness",
-    "optimize_layout": "swarm", "tune": "swarm", "PSOOptions": "swarm",
+    "optimize": "swarm", "tune": "swarm", "PSOOptions": "swarm",
     "OptimizedLayout": "swarm",
     "enumerate_networks": "catalogue", "catalogue": "search", "CatalogueResult": "search",
     "pareto": "pareto", "ParetoFront": "pareto", "ParetoFronts": "pareto",
@@ -70,7 +70,7 @@ __all__ = ["HalfCar", "Road", "Suspension", "Scenario", "Objective", "Network", 
            "parse_network", "LAYOUTS", "layout",
            "resolve_layout", "rms", "rms_batch", "UnstableDesignError", "weighted_rms_batch",
            "sweep", "statespace", "modes", "Modes", "evaluate", "Assessment", "DesignProblem",
-           "Condition", "LoadCase", "Constraint", "EventCase", "Weights", "optimize_layout",
+           "Condition", "LoadCase", "Constraint", "EventCase", "Weights", "optimize",
            "tune", "PSOOptions", "OptimizedLayout", "enumerate_networks", "catalogue", "CatalogueResult",
            "pareto", "ParetoFront", "ParetoFronts", "Bump", "Pothole", "HalfSine", "Step", "Ramp",
            "MeasuredProfile", "event_response", "EventResponse", "event_metrics", "EventMetrics",
@@ -94,7 +94,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and editors only
     from .scenario import Condition, EventCase, LoadCase, Scenario
     from .search import CatalogueResult, catalogue
     from .suspension import Suspension
-    from .swarm import OptimizedLayout, PSOOptions, optimize_layout, tune
+    from .swarm import OptimizedLayout, PSOOptions, optimize, tune
     from .sweep import sweep
     from .transient import EventResponse, event_response, measurement_period
     from .vehicle import HalfCar
