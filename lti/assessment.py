@@ -1,8 +1,9 @@
 """The assessment of one design: what ``halfcar check`` reports, as one library call.
 
-:func:`evaluate` takes a design (a preset name, or a front and a rear
-:class:`~lti.network.Strut`) and where and how the car is used (one road and speed, or an
-operating profile of conditions and load cases), and returns one :class:`Assessment`:
+:func:`evaluate` takes a design (a :class:`~lti.suspension.Suspension`, or a preset name)
+and where and how the car is used (a :class:`~lti.scenario.Scenario`: one road and speed,
+or an operating profile of conditions and load cases), and returns one
+:class:`Assessment`:
 
 * on every case (condition x load), the exact RMS of every output (the six of eq 24,
   the ISO 2631-1 weighted ones, the comfort value), road holding (the RMS dynamic over
@@ -16,12 +17,23 @@ operating profile of conditions and load cases), and returns one :class:`Assessm
   a tyre that leaves the road, a strut that extends past its sag);
 * the status of every constraint (its worst value over the cases, its limit, met or not);
 * with road events, the event outputs of the design beside S0's (the worst over the
-  events).
+  events, by the one event computation, :func:`lti.transient.event_runs`).
+
+The assessment renders itself (:class:`lti.rendering.Result`): ``str(a)`` is the text
+``halfcar check`` prints, ``a.to_dict()`` its ``--json`` object (frequencies in Hz there).
 
 Everything is computed by one :class:`lti.problem.DesignProblem` (the object every search
 tunes), so ``evaluate`` scores a design exactly as the searches do; the assessment is a
 named view of its :class:`~lti.problem.Evaluation`.  All values are SI (rad/s for
-frequencies).
+frequencies in Python).
+
+Examples
+--------
+>>> from lti.assessment import evaluate
+>>> from lti.scenario import Scenario
+>>> a = evaluate("S1", Scenario(road="A", speed=10.0))
+>>> round(a.J, 4), a.comfort.bands
+(0.9602, ('not uncomfortable',))
 
 Where the linear model stands
 -----------------------------
@@ -42,9 +54,8 @@ than rarely; :attr:`Assessment.range_warnings` flags a case where
 
 from __future__ import annotations
 
-import html
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
 
@@ -53,20 +64,25 @@ import numpy as np
 from . import outputs
 from .comfort import ComfortVerdict, comfort_verdict
 from .errors import InputError, InputTypeError
-from .fitness import WeightsSpec
-from .modes import Modes, modes
+from .fitness import Objective, WeightsSpec
+from .model import OUTPUTS
+from .modes import BODY_DOFS, BODY_MODE_SHARE, MODE_KINDS, Modes, modes
 from .network import Network, Strut
 from .norm import UnstableDesignError, diagnose
-from .presets import Layout, resolve_design
-from .problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem, Evaluation
-from .road import Road
-from .scenario import Condition, EventCase, LoadCase
+from .problem import DEFAULT_CONSTRAINTS, EXACT, Constraint, DesignProblem, Evaluation
+from .rendering import Result, inputs
+from .scenario import Condition, EventCase, LoadCase, Scenario
 from .static import AXLES, StaticResponse, static_response
-from .vehicle import HalfCar
+from .suspension import Suspension, as_suspension
+from .vehicle import VEHICLE_RANGE, HalfCar
 
 __all__ = ["evaluate", "Assessment", "CaseResult", "LoadResult", "ConstraintStatus",
            "RangeWarning", "ROAD_HOLDING", "case_outputs", "MET_TOL", "TIRE_LOAD_RATIO_MAX",
-           "TRAVEL_SAG_FRACTION", "range_warnings_of"]
+           "TRAVEL_SAG_FRACTION", "range_warnings_of", "SIMULATE_NOTE", "CASE_COLUMNS",
+           "describe_vehicle", "static_json", "static_lines", "modes_json", "body_modes_json",
+           "modes_line", "body_modes_line", "constraints_json", "constraint_lines",
+           "events_json", "event_lines", "range_warnings_json", "range_warning_lines",
+           "profile_rows", "case_lines"]
 
 #: Road holding beside the RMS: the RMS dynamic over the static wheel load, and the
 #: probability of lift-off under the Gaussian response (:mod:`lti.outputs`).
@@ -288,14 +304,317 @@ def _range_warnings(case: CaseResult, static: StaticResponse, many: bool) -> lis
                              f" on {case.label}" if many else "")
 
 
-@dataclass(frozen=True, repr=False)
-class Assessment:
+
+
+# ---------------------------------------------------------------------------------------
+# rendering: the pieces of ``halfcar check``'s text and JSON (also used by other commands)
+
+#: Where to go when the linear model is out of its range (after the range warnings).
+SIMULATE_NOTE = ("halfcar simulate integrates the design's nonlinear (fluid) inerters on this "
+                 "road, with the same two-sided tyre and no stops; halfcar event --fluid "
+                 "simulates a wheel leaving the road and the bump stops over a discrete "
+                 "obstacle")
+#: Outputs shown per case of a profile (besides J); the JSON holds all of check's.
+CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort_av")
+
+
+def describe_vehicle(vehicle: HalfCar, name: str = "") -> str:
+    """Which car, in a few words: ``"Table 2 car (tyres 200 kN/m)"`` or ``"laden: body_mass
+    850 kg (the rest as Table 2)"``.
+
+    The values that differ from Table 2; "the rest as Table 2" only when keys were left out
+    (:attr:`lti.vehicle.HalfCar.given_keys`), else the other values are said to equal
+    Table 2's.
+
+    Parameters
+    ----------
+    vehicle : HalfCar
+        The car.
+    name : str, default ""
+        Its name (a load case's, a file's), said first.
+
+    Returns
+    -------
+    str
+    """
+    changed = vehicle.changes()
+    where = f"{name}: " if name else ""
+    given = vehicle.given_keys or frozenset()
+    every = given >= set(vehicle.as_dict())
+    if not changed:
+        kt = vehicle.front_tire_stiffness
+        if every:
+            return f"{where}every key given, each equal to Table 2's (tyres {kt / 1e3:g} kN/m)"
+        tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
+                 else ", our choice: Table 2 gives none")
+        return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
+    parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
+    rest = ("" if len(changed) == len(vehicle.as_dict()) else
+            " (every other key given, each equal to Table 2's)" if every else
+            " (the rest as Table 2)")
+    return f"{where}" + ", ".join(parts) + rest
+
+
+def _vehicle_lines(loads: Sequence[LoadCase]) -> list[str]:
+    if len(loads) == 1:
+        return [f"vehicle {describe_vehicle(loads[0].vehicle, loads[0].name)}"]
+    return [f"load {i + 1}: {describe_vehicle(ld.vehicle, ld.name)}"
+            for i, ld in enumerate(loads)]
+
+
+def static_json(static: StaticResponse) -> dict:
+    """``{"front": {"stiffness", "strut_load", "wheel_load", "sag", "ride_frequency"},
+    "rear": ...}`` (N/m, N, N, m, Hz) of one design's :class:`lti.static.StaticResponse`
+    (rad/s inside, Hz in the JSON)."""
+    return {ax: {"stiffness": float(static.stiffness[i]),
+                 "strut_load": float(static.strut_load[i]),
+                 "wheel_load": float(static.wheel_load[i]), "sag": float(static.sag[i]),
+                 "ride_frequency": float(static.omega[i]) / (2 * math.pi)}
+            for i, ax in enumerate(AXLES)}
+
+
+def static_lines(static: Mapping) -> list[str]:
+    """One line per axle of :func:`static_json`: static stiffness, sag and the springs-only
+    ride frequency."""
+    return [f"static {ax:<5}: stiffness {v['stiffness']:.5g} N/m, strut load "
+            f"{v['strut_load']:.4g} N, sag {v['sag'] * 1e3:.4g} mm, springs-only ride "
+            f"frequency {v['ride_frequency']:.3g} Hz" for ax, v in static.items()]
+
+
+def modes_json(modes: Modes) -> list[dict]:
+    """Each mode's kind, damping ratio and kinetic-energy shares, with its frequency (Hz in
+    the JSON) when it oscillates or its time constant (s) when it is real (a relaxation;
+    ``null`` for a zero eigenvalue, which never decays)."""
+    out = []
+    for i, kind in enumerate(modes.kind):
+        when = ({"frequency": float(modes.omega[i]) / (2 * math.pi)} if modes.oscillatory[i]
+                else {"time_constant": float(modes.time_constant[i])})
+        out.append({**when, "damping_ratio": float(modes.zeta[i]), "kind": kind,
+                    "shares": dict(zip(MODE_KINDS, modes.shares[i].tolist()))})
+    return out
+
+
+def body_modes_json(modes: Modes) -> dict:
+    """``{"bounce": {...}, "pitch": {...}, "least_damped": {...}}`` (:mod:`lti.modes`).
+
+    ``bounce`` and ``pitch``: the body mode's frequency (Hz), damping ratio, share of its
+    kinetic energy in that motion, index into ``modes`` and its label there (``kind``), as
+    the outputs ``bounce_frequency`` ... define them; ``mode`` and ``kind`` null, frequency
+    0 and damping ratio 1 when the body's motion does not oscillate.  ``least_damped``: the
+    least damped body mode, whose damping ratio is the output ``body_damping_ratio``, with
+    its ``shares`` of bounce and pitch, ``mode``, ``kind`` and the indices of the modes it
+    was chosen from (``candidates``); ``mode`` null, frequency 0 and damping ratio 1 when no
+    mode involves the body.
+    """
+    out = {}
+    for dof in BODY_DOFS:
+        j = modes.body_mode(dof)
+        out[dof] = ({"frequency": 0.0, "damping_ratio": 1.0, "share": 0.0, "mode": None,
+                     "kind": None}
+                    if j is None else
+                    {"frequency": float(modes.omega[j]) / (2 * math.pi),
+                     "damping_ratio": float(modes.zeta[j]),
+                     "share": float(modes.shares[j, MODE_KINDS.index(dof)]), "mode": j,
+                     "kind": modes.kind[j]})
+    j = modes.least_damped_body_mode()
+    cands = [int(i) for i in modes.body_involved()]
+    out["least_damped"] = (
+        {"frequency": 0.0, "damping_ratio": 1.0, "shares": dict.fromkeys(BODY_DOFS, 0.0),
+         "mode": None, "kind": None, "candidates": cands}
+        if j is None else
+        {"frequency": float(modes.omega[j]) / (2 * math.pi),
+         "damping_ratio": float(modes.zeta[j]),
+         "shares": {d: float(modes.shares[j, MODE_KINDS.index(d)]) for d in BODY_DOFS},
+         "mode": j, "kind": modes.kind[j], "candidates": cands})
+    return out
+
+
+def _zeta_text(zeta: float) -> str:
+    """A damping ratio to two significant digits (0.015, not 0.01)."""
+    return f"{zeta:.2g}" if abs(zeta) < 0.1 else f"{zeta:.2f}"
+
+
+def _mode_text(m: dict, body: bool) -> str:
+    if "frequency" in m:
+        shares = ", ".join(f"{d} {100 * m['shares'][d]:.0f} %" for d in BODY_DOFS)
+        mark = f" (body: {shares})" if body else ""
+        return f"{m['kind']} {m['frequency']:.3g} Hz, zeta {_zeta_text(m['damping_ratio'])}{mark}"
+    tau = m["time_constant"]
+    if not math.isfinite(tau):
+        return f"{m['kind']} drift (a zero eigenvalue: no static stiffness holds it)"
+    grows = " growing" if m["damping_ratio"] < 0 else ""
+    return f"{m['kind']}{grows} relaxation, time constant {tau:.3g} s"
+
+
+def modes_line(modes: Modes, prefix: str = "modes") -> str:
+    """One line: each mode's kind with its frequency (Hz) and damping ratio, or, for a real
+    mode, its time constant (s); a mode that involves the body (a candidate of the least
+    damped body mode, :mod:`lti.modes`) with the body's shares of its kinetic energy."""
+    body = {int(i) for i in modes.body_involved()}
+    return f"{prefix}: " + "; ".join(_mode_text(m, i in body)
+                                     for i, m in enumerate(modes_json(modes)))
+
+
+#: Who holds a mode's kinetic energy, by its label (to say why a body mode is labelled so).
+_HOLDER = {"bounce": "bounce holds", "pitch": "pitch holds", "internal": "the inerters hold",
+           "wheel_front": "the front wheel holds", "wheel_rear": "the rear wheel holds"}
+
+
+def _why(modes: Modes, j: int, kind: str) -> str:
+    """``; labelled internal above: the inerters hold 55 %``."""
+    return (f"; labelled {kind} above: {_HOLDER[kind]} "
+            f"{100 * modes.shares[j, MODE_KINDS.index(kind)]:.0f} %")
+
+
+def _body_mode_text(modes: Modes, m: dict, dofs: tuple) -> str:
+    """``bounce 0.587 Hz, zeta 0.015 (bounce 28 %; labelled internal above: ...)``; for a
+    mode that is both body modes, ``bounce and pitch are one mode, ...``."""
+    shares = ", ".join(f"{d} {100 * modes.shares[m['mode'], MODE_KINDS.index(d)]:.0f} %"
+                       for d in dofs)
+    kind = m["kind"]
+    why = "" if kind in dofs and len(dofs) == 1 else _why(modes, m["mode"], kind)
+    head = dofs[0] if len(dofs) == 1 else " and ".join(dofs) + " are one mode,"
+    return (f"{head} {m['frequency']:.3g} Hz, zeta {_zeta_text(m['damping_ratio'])} "
+            f"({shares}{why})")
+
+
+def _least_damped_text(modes: Modes, body: dict) -> str:
+    """``least damped body mode: 0.552 Hz, zeta 0.043 (bounce 22 %, pitch 15 %; labelled
+    internal above: ...)``, or ``..., the bounce mode`` when it is one of those."""
+    m = body["least_damped"]
+    if m["mode"] is None:
+        return "no mode involves the body (overdamped: body_damping_ratio taken as 1)"
+    same = [d for d in BODY_DOFS if body[d]["mode"] == m["mode"]]
+    head = (f"least damped body mode: {m['frequency']:.3g} Hz, zeta "
+            f"{_zeta_text(m['damping_ratio'])}")
+    if same:
+        return f"{head}, the {' and the '.join(same)} mode"
+    shares = ", ".join(f"{d} {100 * m['shares'][d]:.0f} %" for d in BODY_DOFS)
+    why = "" if m["kind"] in BODY_DOFS else _why(modes, m["mode"], m["kind"])
+    return f"{head} ({shares}{why})"
+
+
+def body_modes_line(modes: Modes, prefix: str = "body modes") -> str:
+    """One line: the body's bounce and pitch modes (the outputs ``bounce_frequency`` ...),
+    each with its share of the kinetic energy in that motion and, when the ``modes:`` line
+    labels it otherwise, why (a mode that is both is said to be one); then the least damped
+    body mode (the output ``body_damping_ratio``)."""
+    body = body_modes_json(modes)
+    parts, done = [], set()
+    for dof in BODY_DOFS:
+        m = body[dof]
+        if m["mode"] is None:
+            parts.append(f"{dof} does not oscillate (overdamped: damping ratio taken as 1)")
+        elif m["mode"] not in done:
+            done.add(m["mode"])
+            dofs = tuple(d for d in BODY_DOFS if body[d]["mode"] == m["mode"])
+            parts.append(_body_mode_text(modes, m, dofs))
+    parts.append(_least_damped_text(modes, body))
+    return (f"{prefix}: " + "; ".join(parts) + "; the bounce (pitch) mode is the one with the "
+            "largest bounce (pitch) share of the kinetic energy, the least damped body mode "
+            f"(body_damping_ratio) the least damped of those with at least "
+            f"{100 * BODY_MODE_SHARE:.0f} % in bounce or pitch; the springs-only ride "
+            "frequencies leave the inerters out")
+
+
+def constraints_json(a: Assessment) -> list[dict]:
+    """Each constraint's status: its text, the design's worst value, the limit (SI)."""
+    return [{"constraint": str(c.constraint), "value": c.value, "limit": c.limit,
+             "unit": c.unit, "met": c.met} for c in a.constraints]
+
+
+def constraint_lines(a: Assessment, where: str = "") -> list[str]:
+    """One line per constraint: met or NOT MET, with the design's (worst) value."""
+    out = []
+    for c in a.constraints:
+        unit = "" if c.unit == "-" else f" {c.unit}"
+        out.append(f"constraint {c.constraint}: {'met' if c.met else 'NOT MET'} (the design "
+                   f"has {c.value:.5g}{unit}{where})")
+    return out
+
+
+def events_json(a: Assessment) -> dict:
+    """``{"events": {"events": [...], "values": {output: {"design", "S0"}}}}``, or ``{}``
+    without road events."""
+    if not a.events:
+        return {}
+    return {"events": {"events": [e.as_dict() for e in a.events],
+                       "values": {k: {"design": v, "S0": a.event_baseline[k]}
+                                  for k, v in a.event_values.items()}}}
+
+
+def event_lines(a: Assessment) -> list[str]:
+    """The event outputs of the design beside S0's (none without road events)."""
+    if not a.events:
+        return []
+    out = [f"road events ({len(a.events)}; the worst over them; each over its measurement "
+           "period, as halfcar event: 0 to "
+           + ", ".join(f"{e.duration:.4g} s" for e in a.events) + "):"]
+    for name in outputs.names(("event",), 0.0):
+        if name not in a.event_values:
+            continue
+        v, b = a.event_values[name], a.event_baseline[name]
+        if name == "event_settling_time" and not math.isfinite(v):
+            out.append(f"  {name:<28}{'s':<9}{'not settled in the window':>24} (S0 {b:.5g} s)")
+            continue
+        change = f" {100 * (v / b - 1):>8.1f}%" if b and math.isfinite(b * v) else ""
+        out.append(f"  {name:<28}{outputs.unit(name):<9}{v:>12.5g}{b:>12.5g}{change}")
+    if max(a.event_values.get(f"event_unload_ratio_{ax}", 0) for ax in AXLES) > 1:
+        out.append("  a wheel leaves the road (unload ratio above 1): past that instant the "
+                   "linear model's numbers are not physical (halfcar event --fluid simulates "
+                   "the flight)")
+    return out
+
+
+def range_warnings_json(a: Assessment) -> list[dict]:
+    """Each case and axle where the linear model is out of its range
+    (:attr:`Assessment.range_warnings`), SI."""
+    return [{"case": w.case, "axle": w.axle, "output": w.output, "value": w.value,
+             "limit": w.limit, "message": w.message} for w in a.range_warnings]
+
+
+def range_warning_lines(a: Assessment) -> list[str]:
+    """One ``warning:`` line per case and axle out of the linear model's range, then where
+    to go (:data:`SIMULATE_NOTE`); none when the model holds."""
+    out = [f"warning: {w.message}" for w in a.range_warnings]
+    return out + [f"  {SIMULATE_NOTE}"] if out else []
+
+
+def profile_rows(a: Assessment) -> list[dict]:
+    """One row per condition and load of an assessment on a profile: the road, speed,
+    normalised share, load, every output of the case (SI) and the case's J (normalised by
+    S0 on that case)."""
+    return [{"road": c.condition.road.name or c.condition.road.gq0, "speed": c.condition.speed,
+             "share": c.share, "condition": c.condition.label,
+             "load": c.load.name or "vehicle", **c.values, "J": c.J} for c in a.cases]
+
+
+def case_lines(a: Assessment) -> list[str]:
+    """The table of a profile's cases: condition, load, share, J and :data:`CASE_COLUMNS`."""
+    head = ["condition", "load", "share", "J", *CASE_COLUMNS]
+    out = ["  ".join(f"{h:>13}" for h in head)]
+    for r in profile_rows(a):
+        out.append("  ".join([f"{r['condition']:>13}", f"{r['load']:>13}",
+                              f"{r['share']:>13.4g}", f"{r['J']:>13.4f}"]
+                             + [f"{r[n]:>13.5g}" for n in CASE_COLUMNS]))
+    return out
+
+
+# ---------------------------------------------------------------------------------------
+# the assessment
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class Assessment(Result):
     """The assessment of one design (:func:`evaluate`).
+
+    ``str(a)`` is what ``halfcar check`` prints, ``a.to_dict()`` its ``--json`` object
+    (the same for one case and for a profile of several); ``repr(a)`` is short.
 
     Attributes
     ----------
-    front, rear : Strut
-        The design as evaluated.
+    suspension : Suspension
+        The design as evaluated (one design).
     J : float
         The objective aggregated over the cases (share-weighted mean or worst case), each
         case normalised by S0 on that case (S0 = 1).
@@ -313,14 +632,13 @@ class Assessment:
         Every event output of the design and of S0: the worst over the events and the
         load cases (SI); empty without events.
     problem : DesignProblem
-        The problem the design was evaluated on (cases, objective, S0 baseline).
+        The problem the design was evaluated on (scenario, objective, S0 baseline).
     evaluation : Evaluation
         The problem's evaluation of the design (a batch of one), which the fields above
         name.
     """
 
-    front: Strut
-    rear: Strut
+    suspension: Suspension
     J: float
     weighted_term: float
     travel_penalty: float
@@ -333,11 +651,31 @@ class Assessment:
     problem: DesignProblem
     evaluation: Evaluation
 
-    # -- the single case -------------------------------------------------------------------
+    # -- reading ---------------------------------------------------------------------------
+    @property
+    def front(self) -> Strut:
+        """The front strut of the design."""
+        return self.suspension.front
+
+    @property
+    def rear(self) -> Strut:
+        """The rear strut of the design."""
+        return self.suspension.rear
+
     @property
     def network(self) -> Network:
         """The network of both struts."""
-        return self.front.network
+        return self.suspension.network
+
+    @property
+    def scenario(self) -> Scenario:
+        """Where and how the car was used."""
+        return self.problem.scenario
+
+    @property
+    def objective(self) -> Objective:
+        """The objective J stands for."""
+        return self.problem.objective
 
     @property
     def case(self) -> CaseResult:
@@ -386,77 +724,122 @@ class Assessment:
         return tuple(w for k, c in enumerate(self.cases)
                      for w in _range_warnings(c, self.loads[k // n_cond].static, many))
 
-    # -- display ---------------------------------------------------------------------------
-    def _shown(self) -> tuple[str, ...]:
-        return (*outputs.solved_columns(self.problem.point), *ROAD_HOLDING)
+    # -- the fluid inerters' parts (FluidAssessment) -----------------------------------------
+    def _fluid_text(self) -> str | None:
+        """The fluid spec as ``--fluid`` gives it (None: ideal inerters)."""
+        return None
 
-    def __repr__(self) -> str:
-        many = len(self.cases) > 1
-        where = (f"{self.problem.aggregate} over {len(self.cases)} cases" if many
-                 else f"case {self.cases[0].label}")
-        lines = [f"Assessment of {self.network.expression}: front {self.front.as_dict()}, "
-                 f"rear {self.rear.as_dict()}",
-                 f"  {where}: J = {self.J:.4f} (weighted {self.weighted_term:.4f} + travel "
-                 f"penalty {self.travel_penalty:.4f}; S0 = 1)"]
-        if many:
-            lines.append(f"  {'case':<24}{'share':>8}{'J':>9}{'body_acc m/s^2':>16}"
-                         f"{'comfort_av m/s^2':>18}")
-            for c in self.cases:
-                lines.append(f"  {c.label:<24}{c.share:>8.3g}{c.J:>9.4f}"
-                             f"{c.values['body_acc']:>16.5g}{c.values['comfort_av']:>18.5g}")
-        else:
-            c = self.cases[0]
-            lines.append(f"  {'output':<23}{'unit':<9}{'value':>12}{'S0':>12}")
-            for n in self._shown():
-                lines.append(f"  {n:<23}{outputs.unit(n):<9}{c.values[n]:>12.5g}"
-                             f"{c.baseline[n]:>12.5g}")
-        for c in self.cases[:1] if len(self.cases) == 1 else ():
-            lines.append(f"  comfort (ISO 2631-1): a_v = {c.comfort.a_v:.4g} m/s^2, "
-                         + " / ".join(c.comfort.bands))
+    def _fluid_json(self) -> dict:
+        return {}
+
+    def _fluid_lines(self) -> list[str]:
+        return []
+
+    # -- rendering -------------------------------------------------------------------------
+    def _head(self) -> list[str]:
+        return [f"layout {self.suspension.layout}  network {self.network.expression}",
+                f"front {self.front.as_dict()}", f"rear  {self.rear.as_dict()}",
+                *_vehicle_lines(self.scenario.loads)]
+
+    def _inputs(self, **before) -> dict:
+        p = self.problem
+        return inputs("check", suspension=self.suspension, **before, weights=p.weights,
+                      travel=p.travel, point=p.point, fluid=self._fluid_text())
+
+    def to_dict(self) -> dict:
+        """The ``halfcar check --json`` object: every value SI (frequencies in Hz).
+
+        Returns
+        -------
+        dict
+            One case: every RMS output and road holding, ``J``, ``J_terms``, ``comfort``,
+            ``static``, ``modes``, ``body_modes``, ``constraints``, ``warnings``, ``events``
+            (with road events), ``fluid`` (with fluid inerters) and ``inputs``.  A profile:
+            ``conditions`` (one row per case), ``aggregate``, ``loads`` (static, modes and
+            body modes of each), ``constraints``, ``warnings``, ``events`` and ``inputs``.
+        """
+        scen = self.scenario
+        tail = {"constraints": constraints_json(self), "warnings": range_warnings_json(self),
+                **events_json(self)}
+        if not scen.single:
+            cons = [str(c.constraint) for c in self.constraints]
+            return {"conditions": profile_rows(self),
+                    "aggregate": {"J": self.J, "method": scen.aggregate},
+                    "loads": [{"load": ld.load.name or "vehicle",
+                               "static": static_json(ld.static), "modes": modes_json(ld.modes),
+                               "body_modes": body_modes_json(ld.modes)} for ld in self.loads],
+                    **tail, "inputs": {
+                        **self._inputs(vehicle=scen.vehicle.as_dict(),
+                                       independent=scen.independent),
+                        "profile": {**self.problem.describe(), "constraints": cons}}}
+        c, (ld,) = self.case, self.loads
+        return {**{k: c.values[k] for k in (*outputs.solved_columns(scen.point), *ROAD_HOLDING)},
+                "J": self.J, "J_terms": {"weighted": self.weighted_term,
+                                         "travel_penalty": self.travel_penalty},
+                "comfort": {"a_v": c.comfort.a_v, "bands": list(c.comfort.bands),
+                            "factors": dict(c.comfort.factors)},
+                "static": static_json(ld.static), "modes": modes_json(ld.modes),
+                "body_modes": body_modes_json(ld.modes), **tail, **self._fluid_json(),
+                "inputs": self._inputs(scenario=scen)}
+
+    def __str__(self) -> str:
+        return "\n".join(self._single_lines() if self.scenario.single else
+                         self._profile_lines())
+
+    def _single_lines(self) -> list[str]:
+        scen, c, (ld,) = self.scenario, self.case, self.loads
+        r, base, v, road = c.values, c.baseline, ld.load.vehicle, c.condition.road
+        lines = [*self._head(),
+                 f"road {road.name} (G_q(n0) = {road.gq0:.3g} m^3, n1 = {road.n1} 1/m), speed "
+                 f"{c.condition.speed:g} m/s, kt = {v.front_tire_stiffness:g} / "
+                 f"{v.rear_tire_stiffness:g} N/m, "
+                 f"{'independent inputs' if scen.independent else 'wheelbase delay'}",
+                 *self._fluid_lines(),
+                 f"{'output':<16}{'unit':<9}{'RMS':>12}{'S0':>12}{'change':>9}"]
+        lines += [f"{k:<16}{outputs.unit(k):<9}{r[k]:>12.5g}{base[k]:>12.5g}"
+                  f" {100 * (r[k] / base[k] - 1):>8.1f}%"
+                  for k in outputs.solved_columns(scen.point)]
+        for ax in AXLES:
+            lift = r[f"lift_off_{ax}"]
+            lines.append(f"road holding {ax:<5}: RMS dynamic / static wheel load "
+                         f"{r[f'tire_load_ratio_{ax}']:.4f} (S0 "
+                         f"{base[f'tire_load_ratio_{ax}']:.4f}), lift-off probability "
+                         + ("below 1e-12" if lift < 1e-12 else f"{lift:.3g}"))
+        lines += [*range_warning_lines(self), *static_lines(static_json(ld.static)),
+                  modes_line(ld.modes), body_modes_line(ld.modes), *event_lines(self),
+                  *constraint_lines(self)]
+        where = (f"point {scen.point:g} m ahead of the CG" if scen.point is not None
+                 else "the CG")
+        verdict, J, pen = c.comfort, self.weighted_term, self.travel_penalty
+        label = "eq 24" if set(self.problem.weights) <= set(OUTPUTS) else "weighted"
+        return lines + [
+            f"ISO 2631-1 comfort at {where}: a_v = {verdict.a_v:.3g} m/s^2 (k_z = 1, k_ry = "
+            f"{verdict.factors['ry']:g} m/rad): {' / '.join(verdict.bands)}",
+            f"J ({label}, normalised so S0 = 1): {J:.4f}"
+            + (f"  + travel penalty {pen:.4f} = {J + pen:.4f}"
+               if self.problem.travel == "penalty" else "")]
+
+    def _profile_lines(self) -> list[str]:
+        scen = self.scenario
+        fluid = self._fluid_text() is not None
+        raw = ", ".join(f"{c.share:g}" for c in scen.conditions)
+        lraw = ", ".join(f"{ld.share:g}" for ld in scen.loads)
+        lines = [*self._head(),
+                 f"profile: {len(scen.conditions)} condition(s) x {len(scen.loads)} load(s); "
+                 f"shares normalised to sum 1 (conditions given {raw}"
+                 + (f"; loads given {lraw}" if len(scen.loads) > 1 else "")
+                 + "; a case's share is the product); "
+                 + ("linearised fluid inerters; " if fluid else "")
+                 + "J of each case normalised by S0 on that case",
+                 *case_lines(self), *range_warning_lines(self)]
+        ideal = " (ideal inerters)" if fluid else ""
         for ld in self.loads:
-            s, m, name = ld.static, ld.modes, ld.load.name or "vehicle"
-            lines += [f"  static {ax:<5} ({name}): stiffness {s.stiffness[i]:.5g} N/m, sag "
-                      f"{s.sag[i]:.4g} m, springs-only ride frequency {s.omega[i]:.4g} rad/s"
-                      for i, ax in enumerate(AXLES)]
-            lines.append(f"  modes ({name}): " + "; ".join(
-                f"{m.kind[i]} {m.omega[i]:.4g} rad/s zeta {m.zeta[i]:.2f}" if m.oscillatory[i]
-                else f"{m.kind[i]} relaxation, time constant {m.time_constant[i]:.4g} s"
-                for i in range(len(m))))
-            body = [(dof, m.body_mode(dof)) for dof in ("bounce", "pitch")]
-            body.append(("least damped", m.least_damped_body_mode()))
-            lines.append(f"  body modes ({name}): " + "; ".join(
-                f"{dof} {m.omega[j]:.4g} rad/s zeta {m.zeta[j]:.2f}" if j is not None
-                else f"{dof} does not oscillate" for dof, j in body))
-        lines += [f"  warning: {w.message}" for w in self.range_warnings]
-        bad = [str(c.constraint) for c in self.constraints if not c.met]
-        lines.append(f"  constraints: {len(self.constraints) - len(bad)} of "
-                     f"{len(self.constraints)} met" + (f"; not met: {', '.join(bad)}"
-                                                      if bad else ""))
-        if self.events:
-            lines.append(f"  road events ({len(self.events)}): " + ", ".join(
-                f"{n} {self.event_values[n]:.4g} {outputs.unit(n)}"
-                for n in ("event_body_acc_peak", "event_compression_front",
-                          "event_compression_rear", "event_unload_ratio_front",
-                          "event_unload_ratio_rear")))
-        return "\n".join(lines)
-
-    def _repr_html_(self) -> str:
-        esc = html.escape
-        head = (f"<p><b>Assessment of <code>{esc(self.network.expression)}</code></b>: "
-                f"J = {self.J:.4f} (weighted {self.weighted_term:.4f} + travel penalty "
-                f"{self.travel_penalty:.4f}; S0 = 1)</p>")
-        cells = "".join(f"<th>{esc(c.label)}</th><th>S0</th>" for c in self.cases)
-        rows = [f"<tr><th>output</th><th>unit</th>{cells}</tr>"]
-        for n in (*self._shown(), "comfort_av"):
-            vals = "".join(f"<td>{c.values[n]:.5g}</td><td>{c.baseline[n]:.5g}</td>"
-                           for c in self.cases)
-            rows.append(f"<tr><td>{esc(n)}</td><td>{esc(outputs.unit(n))}</td>{vals}</tr>")
-        js = "".join(f"<td colspan='2'>{c.J:.4f}</td>" for c in self.cases)
-        rows.append(f"<tr><td>J</td><td>-</td>{js}</tr>")
-        table = "<table>" + "".join(rows) + "</table>"
-        cons = "".join(f"<li>{esc(str(c.constraint))}: {'met' if c.met else 'NOT MET'} "
-                       f"({c.value:.5g} {esc(c.unit)})</li>" for c in self.constraints)
-        return head + table + (f"<ul>{cons}</ul>" if cons else "")
+            lines += [f"load {ld.load.name or 'vehicle'}:", *static_lines(static_json(ld.static)),
+                      modes_line(ld.modes, f"modes{ideal}"),
+                      body_modes_line(ld.modes, f"body modes{ideal}")]
+        label = "share-weighted mean" if scen.aggregate == "mean" else "worst case"
+        return [*lines, *event_lines(self), *constraint_lines(self, ", worst case"),
+                f"J ({label} over the cases, S0 = 1 on each): {self.J:.4f}"]
 
 
 # ---------------------------------------------------------------------------------------
@@ -468,42 +851,41 @@ def _constraints(constraints: Sequence[Constraint] | None) -> tuple[Constraint, 
         return DEFAULT_CONSTRAINTS
     if isinstance(constraints, (str, bytes)) or not isinstance(constraints, Sequence):
         raise InputTypeError(f"constraints must be a sequence of Constraint, got "
-                        f"{constraints!r}"[:200])
+                             f"{constraints!r}"[:200])
     for c in constraints:
         if not isinstance(c, Constraint):
             raise InputTypeError(f"constraints must hold Constraint objects, got {c!r}"[:200])
     return tuple(constraints)
 
 
-def _status(problem: DesignProblem, ev: Evaluation,
-            cons: Sequence[Constraint]) -> tuple[ConstraintStatus, ...]:
+def _status(ev: Evaluation, cons: Sequence[Constraint]) -> tuple[ConstraintStatus, ...]:
     """Each constraint's worst value over the problem's cases, its limit, met or not."""
     out = []
     for c in cons:
-        value = problem.values_of(ev, c.output)[0][0]
+        value = ev.values_of(c.output)[0][0]
         v = float(value.max() if c.op == "<=" else value.min())
-        lim = float(problem.limit(c))
+        lim = float(ev.problem.limit(c))
         met = v <= lim * (1 + MET_TOL) if c.op == "<=" else v >= lim * (1 - MET_TOL)
         out.append(ConstraintStatus(c, v, lim, bool(met)))
     return tuple(out)
 
 
-def _events(problem: DesignProblem, ev: Evaluation) -> tuple[dict, dict]:
+def _events(ev: Evaluation) -> tuple[dict, dict]:
     """(design, S0) worst value of every event output over the events and the loads."""
     vals, base = {}, {}
-    for name in problem.event_outputs:
-        value, b = problem.values_of(ev, name)
+    for name in ev.problem.event_outputs:
+        value, b = ev.values_of(name)
         worst = np.min if outputs.REGISTRY[name].worst == "min" else np.max
         vals[name], base[name] = float(worst(value[0])), float(worst(b))
     return vals, base
 
 
-def _cases(problem: DesignProblem, ev: Evaluation, names: tuple[str, ...]) -> tuple:
-    out = []
+def _cases(ev: Evaluation, names: tuple[str, ...]) -> tuple[CaseResult, ...]:
+    problem, out = ev.problem, []
     for k, ((ld, c), share) in enumerate(zip(problem.cases, problem.shares)):
         vals, base = {}, {}
         for n in names:
-            v, b = problem.values_of(ev, n)
+            v, b = ev.values_of(n)
             vals[n], base[n] = float(v[0, k]), float(b[k])
         out.append(CaseResult(c, ld, float(share), MappingProxyType(vals),
                               MappingProxyType(base), float(ev.cases[0, k]),
@@ -511,79 +893,56 @@ def _cases(problem: DesignProblem, ev: Evaluation, names: tuple[str, ...]) -> tu
     return tuple(out)
 
 
-def _refuse_unstable(problem: DesignProblem, ev: Evaluation, front: Strut, rear: Strut,
-                     profile: bool) -> None:
+def _refuse_unstable(ev: Evaluation, design: Suspension) -> None:
     """UnstableDesignError naming the (first) case without a stationary response."""
     if math.isfinite(float(ev.J[0])):
         return
+    problem = ev.problem
     k = int(np.flatnonzero(~np.all(np.isfinite(ev.values[0]), axis=1))[0])
     ld = problem.cases[k][0]
-    where = f" on case {problem.case_label(k)}" if profile else ""
+    where = f" on case {problem.case_label(k)}" if not problem.scenario.single else ""
     raise UnstableDesignError(f"design {problem.network.expression!r}{where}: "
-                              f"{diagnose(ld.vehicle, front, rear)}")
+                              f"{diagnose(ld.vehicle, design.front, design.rear)}")
 
 
-def evaluate(front: str | Layout | Strut, rear: Strut | None = None, *,
-             vehicle: HalfCar | None = None, road: Road | str | None = None,
-             speed: float | None = None, conditions: Sequence[Condition] | None = None,
-             loads: Sequence[LoadCase] | None = None,
-             weights: WeightsSpec = "eq24", travel: str = "off", point: float | None = None,
-             independent: bool = False, constraints: Sequence[Constraint] | None = None,
-             events: Sequence[EventCase] = (), aggregate: str = "mean",
-             problem_factory: Callable[..., DesignProblem] = DesignProblem) -> Assessment:
+def evaluate(suspension: Suspension | str, scenario: Scenario | None = None, *,
+             objective: Objective | WeightsSpec | None = None,
+             constraints: Sequence[Constraint] | None = None,
+             model=EXACT) -> Assessment:
     """Assess one design: exact RMS, road holding, comfort, J, statics, modes, constraints.
 
     Parameters
     ----------
-    front : str, Layout or Strut
-        A preset name (``"S1"``, any case; its Table 3 values on both axles) or the front
-        strut.
-    rear : Strut, optional
-        The rear strut, with the same network as ``front`` (required with a Strut front,
-        not allowed with a preset name).
-    vehicle : HalfCar, optional
-        The car of a single case (default Table 2's).
-    road : Road or str, optional
-        The road of a single case: a :class:`~lti.road.Road` or an ISO 8608 grade
-        ``"A"``-``"H"`` (default ``"A"``).
-    speed : float, optional
-        The speed of a single case, m/s (default 10).
-    conditions : sequence of Condition, optional
-        An operating profile's roads and speeds, instead of ``road`` and ``speed``.
-    loads : sequence of LoadCase, optional
-        An operating profile's load cases, instead of ``vehicle``.
-    weights : Weights, mapping of output -> weight, or "eq24" / "comfort"
-        The objective (:func:`lti.fitness.weights_mapping`).
-    travel : {"off", "penalty"}
-        The travel condition of :mod:`lti.fitness`.
-    point : float, optional
-        Body point ``point`` m ahead of the CG whose Wk-weighted acceleration is added
-        (and used for the comfort value).
-    independent : bool
-        Independent front and rear road inputs instead of the wheelbase delay.
+    suspension : Suspension or str
+        One design (:class:`~lti.suspension.Suspension`), or a preset name (``"S1"``, any
+        case; its Table 3 values).
+    scenario : Scenario, optional
+        Where and how the car is used: conditions (roads, speeds), load cases, road
+        events, the aggregate rule, the road input model and the body point (default
+        ``Scenario()``: ISO 8608 grade A at 10 m/s on Table 2's car).
+    objective : Objective, Weights, mapping or str, optional
+        J's weights and travel condition (default eq 24, :class:`lti.fitness.Objective`).
     constraints : sequence of Constraint, optional
         Reported, not enforced; default :data:`lti.problem.DEFAULT_CONSTRAINTS` (static
         stiffness 10-100 kN/m per strut), ``()`` for none.
-    events : sequence of EventCase
-        Road events whose outputs are added (the worst over them).
-    aggregate : {"mean", "max"}
-        J over the cases: the share-weighted mean or the worst case.
-    problem_factory : callable
-        Builds the design problem from :class:`~lti.problem.DesignProblem`'s arguments:
-        the class itself, or a subclass with another model of the struts (e.g. the fluid
-        inerter's linearisation, :func:`nonlinear.fluid_assessment.evaluate_fluid`).
+    model : StationaryModel, default EXACT
+        How the stationary RMS is computed (:data:`lti.problem.EXACT`, or the fluid
+        inerters' :class:`nonlinear.fluid_tuning.Linearised`; for their linearisation's
+        details use :func:`nonlinear.fluid_assessment.evaluate_fluid`).
 
     Returns
     -------
     Assessment
-        The RMS values, J and its terms, comfort, statics, modes and constraint status.
+        The RMS values, J and its terms, comfort, statics, modes, constraint status and
+        event outputs; ``str()`` is ``halfcar check``'s text, ``to_dict()`` its JSON.
 
     Raises
     ------
     TypeError
         For an argument of the wrong kind (the message names it).
     ValueError
-        For a bad value (the message names the parameter and the rule).
+        For a bad value (the message names the parameter and the rule), or a batch of
+        designs.
     UnstableDesignError
         If the design has no stationary response on some case; the message names the case
         (for a profile) and says why (:func:`lti.norm.diagnose`).
@@ -591,41 +950,37 @@ def evaluate(front: str | Layout | Strut, rear: Strut | None = None, *,
     Examples
     --------
     >>> from lti.assessment import evaluate
-    >>> a = evaluate("S1", road="A", speed=10.0)
-    >>> round(a.J, 4)
-    0.9602
+    >>> from lti.scenario import Scenario
+    >>> a = evaluate("S1", Scenario(road="A", speed=10.0))
+    >>> round(a.J, 4), round(a.values["body_acc"], 5)
+    (0.9602, 0.14463)
     >>> a.comfort.bands
     ('not uncomfortable',)
     """
-    front_s, rear_s = resolve_design(front, rear)
-    if not callable(problem_factory):
-        raise InputTypeError(f"problem_factory must be a callable returning a DesignProblem, got "
-                        f"{problem_factory!r}"[:200])
+    design = as_suspension(suspension)
+    if not design.single:
+        raise InputError(f"suspension must be one design, got a batch of {len(design)} (take "
+                         "one with suspension[i])")
+    scen = Scenario() if scenario is None else scenario
+    if not isinstance(scen, Scenario):
+        raise InputTypeError(f"scenario must be a Scenario, got {type(scen).__name__}")
     cons = _constraints(constraints)
+    outputs.check([c.output for c in cons], scen.point, what="constraint output")
     # constraints=() in the problem: a static-stiffness constraint would become a bound
     # there and leave the constraints; here every one is reported, so each is an objective
     # (and so is every event output, with events)
-    shown = (*case_outputs(point), *(c.output for c in cons),
-             *(outputs.names(("event",), point) if events else ()))
-    problem = problem_factory(
-        front_s.network, vehicle=vehicle, road=road, speed=speed, conditions=conditions,
-        loads=loads, weights=weights, travel=travel, aggregate=aggregate,
-        independent=independent, point=point, constraints=(), events=events,
-        objectives=tuple(dict.fromkeys(shown)))
-    if not isinstance(problem, DesignProblem):
-        raise InputTypeError(f"problem_factory must return a DesignProblem, got "
-                        f"{type(problem).__name__}")
-    outputs.check([c.output for c in cons], problem.point, what="constraint output")
-    ev = problem.evaluate(np.concatenate([front_s.vector, rear_s.vector])[None])
-    _refuse_unstable(problem, ev, front_s, rear_s,
-                     profile=conditions is not None or loads is not None)
-    event_values, event_baseline = _events(problem, ev)
+    shown = (*case_outputs(scen.point), *(c.output for c in cons),
+             *(outputs.names(("event",), scen.point) if scen.events else ()))
+    problem = DesignProblem(design.network, scen, objective=objective, constraints=(),
+                            objectives=tuple(dict.fromkeys(shown)), model=model)
+    ev = problem.evaluate(design)
+    _refuse_unstable(ev, design)
+    event_values, event_baseline = _events(ev)
     return Assessment(
-        front=front_s, rear=rear_s, J=float(ev.J[0]), weighted_term=float(ev.terms[0, 0]),
-        travel_penalty=float(ev.terms[0, 1]),
-        cases=_cases(problem, ev, case_outputs(problem.point)),
-        loads=tuple(LoadResult(ld, static_response(ld.vehicle, front_s, rear_s),
-                               modes(ld.vehicle, front_s, rear_s)) for ld in problem.loads),
-        constraints=_status(problem, ev, cons), events=problem.events,
+        suspension=design, J=float(ev.J[0]), weighted_term=float(ev.terms[0, 0]),
+        travel_penalty=float(ev.terms[0, 1]), cases=_cases(ev, case_outputs(scen.point)),
+        loads=tuple(LoadResult(ld, static_response(ld.vehicle, design),
+                               modes(ld.vehicle, design)) for ld in scen.loads),
+        constraints=_status(ev, cons), events=scen.events,
         event_values=MappingProxyType(event_values),
         event_baseline=MappingProxyType(event_baseline), problem=problem, evaluation=ev)

@@ -1,4 +1,4 @@
-"""The assessment of one design whose inerters are fluid inerters (`halfcar check` with them).
+"""The assessment of one design whose inerters are fluid inerters (`halfcar check --fluid`).
 
 :func:`evaluate_fluid` is :func:`lti.assessment.evaluate` with the fluid inerters replaced
 by their statistical (Gaussian-closure) linearisation (:mod:`nonlinear.linearise`, with the
@@ -7,149 +7,166 @@ simulator's friction regularisation, so that the figures predict ``halfcar simul
 * on one road and speed, the design is linearised once
   (:func:`~nonlinear.linearise.linearise`) and the linearised design, each inerter with
   its equivalent damper in parallel (:func:`~nonlinear.linearise.equivalent_struts`), is
-  an ordinary linear strut:
-  every output, J, the statics and the modes come from the same exact solver as without
-  fluid inerters, and :attr:`FluidAssessment.linearisation` holds the devices' results;
-* on an operating profile, every case is linearised on its own road and speed inside
-  :class:`~nonlinear.fluid_tuning.LinearisedProblem` (the problem the fluid-aware tuning
-  minimises); the statics and modes are those of the design with ideal inerters.
+  an ordinary linear strut: every output, J, the statics, the modes and the road events
+  come from the same exact solver as without fluid inerters, and
+  :attr:`FluidAssessment.linearisation` holds the devices' results;
+* on an operating profile, every case is linearised on its own road and speed by the
+  model strategy :class:`~nonlinear.fluid_tuning.Linearised` (the one the fluid-aware
+  tuning minimises): ``evaluate(..., model=Linearised(fluid, veps))``; the statics and
+  modes are those of the design with ideal inerters.
+
+Ideal and fluid inerters side by side:
+
+>>> from lti.scenario import Scenario
+>>> from lti.assessment import evaluate
+>>> from nonlinear.fluid_assessment import evaluate_fluid
+>>> road = Scenario(road="A", speed=10.0)
+>>> round(evaluate("S1", road).J, 4), round(evaluate_fluid("S1", road).J, 4)
+(0.9602, 0.9418)
 """
 
 from __future__ import annotations
 
-import functools
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 
 from lti.assessment import Assessment, evaluate
-from lti.fitness import WeightsSpec
-from lti.network import Strut
-from lti.norm import UnstableDesignError, as_road, flag
-from lti.presets import Layout, resolve_design
+from lti.errors import InputTypeError
+from lti.fitness import Objective, WeightsSpec
+from lti.norm import UnstableDesignError
 from lti.problem import Constraint
-from lti.road import Road, check_speed
-from lti.scenario import DEFAULT_ROAD, DEFAULT_SPEED, Condition, EventCase, LoadCase
-from lti.vehicle import HalfCar
+from lti.scenario import Scenario
+from lti.suspension import Suspension, as_suspension
 
-from .fluid_inerter import DEFAULT_VEPS
-from .fluid_tuning import LinearisedProblem
+from .fluid_inerter import DEFAULT_F0, DEFAULT_VEPS
 from .linearise import FluidFromB, FluidSpec, Linearised, equivalent_struts, linearise
 
-__all__ = ["FluidAssessment", "evaluate_fluid"]
+__all__ = ["FluidAssessment", "evaluate_fluid", "fluid_text", "fluid_source"]
 
 
-@dataclass(frozen=True, repr=False)
+def fluid_text(fluid: FluidSpec) -> str:
+    """A fluid spec as ``--fluid`` takes it: ``"geometry"``, ``"table4"`` or
+    ``"c1=1000,f0=20"`` (the values given; ``"given"`` for a spec that is not a
+    :class:`~nonlinear.linearise.FluidFromB`)."""
+    if not isinstance(fluid, FluidFromB):
+        return "given"
+    vals = [f"{k}={v:.12g}" for k, v in (("c1", fluid.c1), ("c2", fluid.c2),
+                                          ("f0", None if fluid.f0 == DEFAULT_F0 else fluid.f0))
+            if v is not None]
+    if not vals:
+        return fluid.mode
+    return ",".join(vals if fluid.mode == "geometry" else [fluid.mode, *vals])
+
+
+def fluid_source(text: str) -> str:
+    """Where the devices' parameters come from, in a few words (``text`` as ``--fluid``
+    gives it)."""
+    t = text.strip()
+    if t == "geometry":
+        return "geometry: eqs 14 and 21 from each inerter's b, f0 = 30 N"
+    if t == "table4":
+        return "table4: the nearest row of the paper's Table 4"
+    if t == "given":
+        return "given: each device's parameters as given"
+    return f"{t}; the names not given from the geometry"
+
+
+@dataclass(frozen=True, repr=False, eq=False)
 class FluidAssessment(Assessment):
     """:class:`lti.assessment.Assessment` of a design with fluid inerters.
 
-    ``front`` and ``rear`` are the design as given (its inerters' ``b``); the values are
-    those of the linearised design.  Built by :func:`evaluate_fluid`.
+    ``suspension`` is the design as given (its inerters' ``b``); the values are those of
+    the linearised design.  Built by :func:`evaluate_fluid`; ``str()`` and ``to_dict()``
+    are ``halfcar check --fluid``'s text and JSON.
 
     Attributes
     ----------
-    front, rear : Strut
-        The design as given (ideal-inerter struts, not the linearised ones).
-    J : float
-        The objective aggregated over the cases (share-weighted mean or worst case), each
-        case normalised by S0 on that case (S0 = 1).
-    weighted_term, travel_penalty : float
-        J's terms, aggregated as J is; ``J = weighted_term + travel_penalty``.
-    cases : tuple of CaseResult
-        Every case, loads outer, conditions inner (one for a single road and speed).
-    loads : tuple of LoadResult
-        Static quantities and modes on each load case.
-    constraints : tuple of ConstraintStatus
-        The status of every constraint asked for (reported, not enforced).
-    events : tuple of EventCase
-        The road events (each with its time window set), empty without.
-    event_values, event_baseline : Mapping[str, float]
-        Every event output of the design and of S0: the worst over the events and the
-        load cases (SI); empty without events.
-    problem : DesignProblem
-        The problem the design was evaluated on (cases, objective, S0 baseline).
-    evaluation : Evaluation
-        The problem's evaluation of the design (a batch of one), which the fields above
-        name.
     linearisation : Linearised or None
         The linearisation on the single road and speed (per device: ``c_eq``, ``sigma_v``,
         the friction indicators; iterations and residual); None for a profile, whose cases
-        are linearised one by one inside the problem.
+        are linearised one by one by the model strategy.
     veps : float or None
         Friction regularisation of the closure, m/s (None: the ideal ``f0 sgn v``).
+    fluid : FluidSpec
+        The devices' parameters as given.
+
+    The other attributes are :class:`~lti.assessment.Assessment`'s.
     """
 
     linearisation: Linearised | None = None
     veps: float | None = DEFAULT_VEPS
+    fluid: FluidSpec = FluidFromB()
 
-    def __repr__(self) -> str:
-        lines = [super().__repr__()]
+    def _fluid_text(self) -> str:
+        return fluid_text(self.fluid)
+
+    def _fluid_json(self) -> dict:
         lin = self.linearisation
         if lin is None:
-            lines.append("  fluid inerters: linearised on each case of the profile")
-        else:
-            lines.append(f"  fluid inerters (statistical linearisation, {lin.iterations} "
-                         "iterations): " + "; ".join(
-                             f"{ax} {nm} c_eq {lin.c_eq[k]:.4g} N s/m, sigma_v "
-                             f"{lin.sigma_v[k]:.4g} m/s" for k, (ax, nm) in
-                             enumerate(lin.devices)))
-            lines += [f"  warning: {w}" for w in lin.warnings]
-        return "\n".join(lines)
+            return {}
+        return {"fluid": {
+            "method": "statistical linearisation (Gaussian closure)", "veps": self.veps,
+            "iterations": lin.iterations, "residual": lin.residual,
+            "devices": [{"axle": ax, "name": nm, "c1": p.c1, "c2": p.c2, "f0": p.f0,
+                         "c_eq": float(lin.c_eq[k]), "sigma_v": float(lin.sigma_v[k]),
+                         "sigma_force": float(lin.sigma_force[k]),
+                         "friction_share": float(lin.friction_share[k]),
+                         "force_ratio": float(lin.force_ratio[k]),
+                         "friction_dominated": bool(lin.friction_dominated[k])}
+                        for k, ((ax, nm), p) in enumerate(zip(lin.devices, lin.fluid))],
+            "warnings": list(lin.warnings)}}
+
+    def _fluid_lines(self) -> list[str]:
+        lin = self.linearisation
+        if lin is None:
+            return []
+        friction = ("f0 sgn(v)" if self.veps is None else
+                    f"f0 tanh(v / {self.veps * 1e3:g} mm/s)")
+        lines = [f"fluid inerters ({fluid_source(self._fluid_text())}) by statistical "
+                 f"linearisation (Gaussian closure; friction {friction} as in `simulate`): "
+                 f"converged in {lin.iterations} iterations; the RMS below are linearised",
+                 f"{'device':<10}{'c1 N s2/m2':>12}{'c2 N s/m':>11}{'f0 N':>8}"
+                 f"{'sigma_v m/s':>13}{'c_eq N s/m':>12}{'friction':>10}{'f0/sigma_F':>12}"]
+        lines += [f"{ax + ' ' + nm:<10}{p.c1:>12.4g}{p.c2:>11.4g}{p.f0:>8.3g}"
+                  f"{lin.sigma_v[k]:>13.4g}{lin.c_eq[k]:>12.4g}{lin.friction_share[k]:>10.2f}"
+                  f"{lin.force_ratio[k]:>12.3g}"
+                  for k, ((ax, nm), p) in enumerate(zip(lin.devices, lin.fluid))]
+        return [*lines, "  friction: the seal friction's share of c_eq; f0/sigma_F: f0 over "
+                "the RMS of the device's other (inertial and viscous) force; a device with a "
+                "friction share above 0.5 and f0/sigma_F above 0.1 is friction-dominated, "
+                "where the Gaussian linearisation is least reliable (reports/linearisation.md)",
+                *(f"warning: {w}" for w in lin.warnings)]
 
 
-def evaluate_fluid(front: str | Layout | Strut, rear: Strut | None = None,
-                   fluid: FluidSpec = FluidFromB(), *, vehicle: HalfCar | None = None,
-                   road: Road | str | None = None, speed: float | None = None,
-                   conditions: Sequence[Condition] | None = None,
-                   loads: Sequence[LoadCase] | None = None, weights: WeightsSpec = "eq24",
-                   travel: str = "off", point: float | None = None, independent: bool = False,
-                   constraints: Sequence[Constraint] | None = None,
-                   events: Sequence[EventCase] = (), aggregate: str = "mean",
-                   veps: float | None = DEFAULT_VEPS) -> FluidAssessment:
+def evaluate_fluid(suspension: Suspension | str, scenario: Scenario | None = None, *,
+                   fluid: FluidSpec = FluidFromB(), veps: float | None = DEFAULT_VEPS,
+                   objective: Objective | WeightsSpec | None = None,
+                   constraints: Sequence[Constraint] | None = None) -> FluidAssessment:
     """Assess one design with its inerters as fluid inerters (statistical linearisation).
 
     On a single road and speed the design is linearised once and the linearised design
     (:func:`~nonlinear.linearise.equivalent_struts`) is assessed exactly; on an operating
     profile every case is linearised on its own road and speed
-    (:class:`~nonlinear.fluid_tuning.LinearisedProblem`).
+    (``evaluate(..., model=Linearised(fluid, veps))``,
+    :class:`~nonlinear.fluid_tuning.Linearised`).
 
     Parameters
     ----------
-    front : str, Layout or Strut
-        A preset name (``"S1"``) or the front strut, as for :func:`lti.assessment.evaluate`.
-    rear : Strut, optional
-        The rear strut (required with a Strut front, not allowed with a preset name).
+    suspension : Suspension or str
+        One design, or a preset name, as for :func:`lti.assessment.evaluate`.
+    scenario : Scenario, optional
+        Where and how the car is used (default grade A at 10 m/s on Table 2's car).  Road
+        events only on a single case (they are run on the linearised design).
     fluid : FluidSpec, default FluidFromB()
         Each device's parameters (:data:`nonlinear.linearise.FluidSpec`); default
-        eqs 14 and 21 from each inerter's own ``b``, f0 = 30 N.  A :class:`FluidFromB` is
-        resolved per design (:func:`~nonlinear.fluid_inerter.fluid_for`) on a single case.
-    vehicle : HalfCar, optional
-        The car of a single case (default Table 2's).
-    road : Road or str, optional
-        The road of a single case: a Road or an ISO 8608 grade (default ``"A"``).
-    speed : float, optional
-        The speed of a single case, m/s (default 10).
-    conditions : sequence of Condition, optional
-        An operating profile's roads and speeds, instead of ``road`` and ``speed``.
-    loads : sequence of LoadCase, optional
-        An operating profile's load cases, instead of ``vehicle``.
-    weights : Weights, mapping of output -> weight, or "eq24" / "comfort"
-        The objective (:func:`lti.fitness.weights_mapping`).
-    travel : {"off", "penalty"}
-        The travel condition of :mod:`lti.fitness`.
-    point : float, optional
-        Body point ``point`` m ahead of the CG whose Wk-weighted acceleration is added.
-    independent : bool, default False
-        Independent front and rear road inputs instead of the wheelbase delay.
-    constraints : sequence of Constraint, optional
-        Reported, not enforced; default :data:`lti.problem.DEFAULT_CONSTRAINTS`.
-    events : sequence of EventCase, default ()
-        Road events whose outputs are added (the worst over them); only on a single case
-        (the events are run on the linearised design).
-    aggregate : {"mean", "max"}
-        J over the cases: the share-weighted mean or the worst case.
+        eqs 14 and 21 from each inerter's own ``b``, f0 = 30 N.
     veps : float or None
         Friction regularisation of the closure, m/s (default the simulator's,
         :data:`~nonlinear.fluid_inerter.DEFAULT_VEPS`); None for the ideal ``f0 sgn v``.
+    objective : Objective, Weights, mapping or str, optional
+        As for :func:`lti.assessment.evaluate` (default eq 24).
+    constraints : sequence of Constraint, optional
+        Reported, not enforced; default :data:`lti.problem.DEFAULT_CONSTRAINTS`.
 
     Returns
     -------
@@ -169,33 +186,33 @@ def evaluate_fluid(front: str | Layout | Strut, rear: Strut | None = None,
     Examples
     --------
     >>> from nonlinear.fluid_assessment import evaluate_fluid
-    >>> a = evaluate_fluid("S1", road="A", speed=10.0)
+    >>> a = evaluate_fluid("S1")
     >>> round(a.J, 4)  # 0.9602 with ideal inerters
     0.9418
     >>> a.linearisation.devices
     (('front', 'b'), ('rear', 'b'))
     """
-    front_s, rear_s = resolve_design(front, rear)
-    kw: dict = dict(weights=weights, travel=travel, point=point, independent=independent,
-                    constraints=constraints, events=events)
-    if conditions is None and loads is None:
-        car = LoadCase(HalfCar() if vehicle is None else vehicle).vehicle
-        spec = fluid.for_design(front_s, rear_s) if isinstance(fluid, FluidFromB) else fluid
-        lin = linearise(car, front_s, rear_s, spec,
-                        as_road(DEFAULT_ROAD if road is None else road),
-                        check_speed(DEFAULT_SPEED if speed is None else speed),
-                        independent=flag("independent", independent), veps=veps)
-        eqf, eqr = equivalent_struts(front_s, rear_s, lin.devices, lin.c_eq)
-        a = evaluate(eqf, eqr, vehicle=vehicle, road=road, speed=speed, **kw)
+    design = as_suspension(suspension)
+    scen = Scenario() if scenario is None else scenario
+    if not isinstance(scen, Scenario):
+        raise InputTypeError(f"scenario must be a Scenario, got {type(scen).__name__}")
+    kw: dict = dict(objective=objective, constraints=constraints)
+    if scen.single and design.single:
+        (ld, c), = scen.cases
+        spec = fluid.for_design(design.front, design.rear) if isinstance(fluid, FluidFromB) \
+            else fluid
+        lin = linearise(ld.vehicle, design.front, design.rear, spec, c.road, c.speed,
+                        independent=scen.independent, veps=veps)
+        eq = equivalent_struts(design.front, design.rear, lin.devices, lin.c_eq)
+        a = evaluate(Suspension.of(*eq), scen, **kw)
     else:
-        factory = functools.partial(LinearisedProblem, fluid=fluid, veps=veps)
+        from .fluid_tuning import Linearised as LinearisedModel  # lazy: only for a profile
+
         try:
-            a = evaluate(front_s, rear_s, conditions=conditions, loads=loads,
-                         aggregate=aggregate, vehicle=vehicle, road=road, speed=speed,
-                         problem_factory=factory, **kw)
+            a = evaluate(design, scen, model=LinearisedModel(fluid, veps), **kw)
         except UnstableDesignError as e:
             raise UnstableDesignError(f"{e} (or its linearisation failed there)") from None
         lin = None
-    given: Mapping = {f.name: getattr(a, f.name) for f in fields(Assessment)}
-    return FluidAssessment(**{**given, "front": front_s, "rear": rear_s}, linearisation=lin,
-                           veps=veps)
+    given = {f.name: getattr(a, f.name) for f in fields(Assessment)}
+    return FluidAssessment(**{**given, "suspension": design}, linearisation=lin, veps=veps,
+                           fluid=fluid)
