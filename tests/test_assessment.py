@@ -15,14 +15,16 @@ from conftest import dynamic_stiffness_response, frequency_rms
 
 from lti.assessment import Assessment, case_outputs, evaluate
 from lti.events import Bump
-from lti.fitness import fitness
+from lti.fitness import Objective, fitness
 from lti.model import OUTPUTS
 from lti.network import Strut
 from lti.norm import UnstableDesignError
 from lti.presets import LAYOUTS
 from lti.problem import Constraint, DesignProblem
+from lti.rendering import REPR_CHARS, REPR_LINES
 from lti.road import Road
-from lti.scenario import Condition, EventCase, LoadCase
+from lti.scenario import Condition, EventCase, LoadCase, Scenario
+from lti.suspension import Suspension
 from lti.vehicle import GRAVITY, HalfCar
 
 #: Frequency integration agrees with the exact solver to about 5e-9 (measured on S0, S1
@@ -49,7 +51,7 @@ def test_J_is_eq24_of_the_frequency_integrated_rms(name, grade, speed):
     lay, s0 = LAYOUTS[name], LAYOUTS["S0"]
     r = freq_rms(v, lay.front, lay.rear, road, speed)
     r0 = freq_rms(v, s0.front, s0.rear, road, speed)
-    a = evaluate(name, road=grade, speed=speed)
+    a = evaluate(name, Scenario(road=grade, speed=speed))
     assert a.J == pytest.approx(eq24(r, r0), rel=FREQ_TOL)
     assert a.J == pytest.approx(float(fitness(r, r0)[0]), rel=FREQ_TOL)
     assert a.weighted_term == a.J and a.travel_penalty == 0.0
@@ -58,12 +60,21 @@ def test_J_is_eq24_of_the_frequency_integrated_rms(name, grade, speed):
         assert a.baseline[k] == pytest.approx(ref0, rel=FREQ_TOL)
 
 
+def test_one_design_gives_python_floats():
+    a = evaluate(Suspension("S1"))
+    assert all(type(x) is float for x in (a.J, a.weighted_term, a.travel_penalty,
+                                          *a.values.values(), *a.baseline.values(),
+                                          *(c.value for c in a.constraints)))
+    assert a.suspension == Suspension("S1") and a.front == LAYOUTS["S1"].front
+    assert a.scenario == Scenario() and a.objective == Objective()
+
+
 def test_travel_penalty_by_hand():
     v, road = HalfCar(), Road.iso("A")
     lay, s0 = LAYOUTS["S1"], LAYOUTS["S0"]
     r = freq_rms(v, lay.front, lay.rear, road, 10.0)
     r0 = freq_rms(v, s0.front, s0.rear, road, 10.0)
-    a = evaluate("S1", travel="penalty")
+    a = evaluate("S1", objective=Objective(travel="penalty"))
     # lti.fitness: 10 x the relative excess of each axle's RMS travel over S0's
     pen = 10.0 * sum(max(0.0, r[i] / r0[i] - 1.0) for i in (2, 3))
     assert pen > 0 and a.travel_penalty == pytest.approx(pen, rel=1e-6)
@@ -71,7 +82,7 @@ def test_travel_penalty_by_hand():
 
 
 def test_road_holding_and_comfort_follow_their_definitions():
-    a = evaluate("S2", road="C", speed=20.0, point=0.4)
+    a = evaluate("S2", Scenario(road="C", speed=20.0, point=0.4))
     v = HalfCar()
     # static wheel load: the body weight share of the axle plus the unsprung weight
     wheel = GRAVITY * (v.body_mass * v.b / v.wheelbase + v.front_unsprung_mass)
@@ -92,7 +103,7 @@ def test_road_holding_and_comfort_follow_their_definitions():
 @pytest.mark.parametrize("name, spring", [("S1", "k"), ("S3b", "k1")])
 def test_sag_and_ride_rate_by_hand(name, spring):
     v = HalfCar(body_mass=800.0)
-    a = evaluate(name, vehicle=v)
+    a = evaluate(name, Scenario(vehicle=v))
     (ld,) = a.loads
     lay = LAYOUTS[name]
     share = {"front": v.b / v.wheelbase, "rear": v.a / v.wheelbase}  # body weight per axle
@@ -126,7 +137,7 @@ PROFILE = (Condition("B", 13.9, 0.4), Condition("B", 22.2, 0.3), Condition("A", 
 def test_profile_aggregate_is_the_share_weighted_mean_of_single_cases():
     heavy = HalfCar(body_mass=850.0)
     loads = (LoadCase(HalfCar(), 1.0, "empty"), LoadCase(heavy, 3.0, "laden"))
-    a = evaluate("S3b", conditions=PROFILE, loads=loads)
+    a = evaluate("S3b", Scenario(conditions=PROFILE, loads=loads))
     assert len(a.cases) == 6
     with pytest.raises(ValueError, match="6 cases"):
         a.case  # noqa: B018
@@ -134,7 +145,7 @@ def test_profile_aggregate_is_the_share_weighted_mean_of_single_cases():
     cond_total = sum(c.share for c in PROFILE)
     for ld in loads:
         for c in PROFILE:
-            single = evaluate("S3b", vehicle=ld.vehicle, road=c.road, speed=c.speed)
+            single = evaluate("S3b", Scenario(c.road, c.speed, vehicle=ld.vehicle))
             share = (ld.share / 4.0) * (c.share / cond_total)
             ref += share * single.J
             shares.append(share)
@@ -146,7 +157,7 @@ def test_profile_aggregate_is_the_share_weighted_mean_of_single_cases():
                 assert case.values[n] == pytest.approx(single.values[n], rel=1e-12)
     assert a.J == pytest.approx(ref, rel=1e-12)
     assert [ld.load.name for ld in a.loads] == ["empty", "laden"]
-    worst = evaluate("S3b", conditions=PROFILE, loads=loads, aggregate="max")
+    worst = evaluate("S3b", Scenario(conditions=PROFILE, loads=loads, aggregate="max"))
     assert worst.J == pytest.approx(max(js), rel=1e-12)
 
 
@@ -171,80 +182,103 @@ def test_constraints_report_value_limit_and_met():
 
 def test_events_give_the_worst_over_the_events():
     hump, small = EventCase(Bump(0.08, 3.7), 5.0), EventCase(Bump(0.02, 0.5), 5.0)
-    both = evaluate("S1", events=(hump, small))
-    one = evaluate("S1", events=(hump,))
+    both = evaluate("S1", Scenario(events=(hump, small)))
+    one = evaluate("S1", Scenario(events=(hump,)))
     assert len(both.events) == 2 and all(e.duration for e in both.events)
     assert both.event_values["event_body_acc_peak"] >= one.event_values["event_body_acc_peak"]
     assert both.event_values["event_compression_front"] == pytest.approx(
         max(one.event_values["event_compression_front"],
-            evaluate("S1", events=(small,)).event_values["event_compression_front"]),
+            evaluate("S1", Scenario(events=(small,))).event_values["event_compression_front"]),
         rel=1e-9)
     assert evaluate("S1").event_values == {}
 
 
 def test_the_assessment_is_the_problems_evaluation():
     """The same numbers as the design problem every search tunes."""
-    lay = LAYOUTS["S2"]
-    a = evaluate(lay.front, lay.rear, road="B", speed=15.0, weights="comfort")
-    p = DesignProblem("S2", road="B", speed=15.0, weights="comfort")
-    assert a.J == float(p(np.concatenate([lay.front.vector, lay.rear.vector])[None])[0])
+    s2, scenario = Suspension("S2"), Scenario(road="B", speed=15.0)
+    a = evaluate(Suspension.of(LAYOUTS["S2"].front, LAYOUTS["S2"].rear), scenario,
+                 objective="comfort")
+    p = DesignProblem("S2", scenario, objective="comfort")
+    assert a.J == float(p(s2.vector[None])[0]) == float(p.evaluate(s2).J[0])
     assert isinstance(a.problem, DesignProblem) and a.evaluation.J[0] == a.J
 
 
-def test_repr_and_html():
+def test_repr_is_short_and_html_escapes():
     a = evaluate("S1")
     text = repr(a)
-    assert text.count("\n") >= 10 and "J = 0.9602" in text and "rad/s" in text
-    assert "body_acc" in text and "m/s^2" in text
-    h = a._repr_html_()
-    assert h.count("<tr>") == len(a._shown()) + 3 and "<table>" in h
-    p = evaluate("S1", conditions=PROFILE[:2], loads=(LoadCase(HalfCar(), 1.0, "a<b"),))
+    assert text.startswith("<Assessment>") and "body_acc" in text and "m/s^2" in text
+    assert len(text.splitlines()) <= REPR_LINES and len(text) <= REPR_CHARS
+    assert text.splitlines()[1:-1] == str(a).splitlines()[:len(text.splitlines()) - 2]
+    assert "J (eq 24, normalised so S0 = 1): 0.9602" in str(a)
+    p = evaluate("S1", Scenario(conditions=PROFILE[:2], loads=(LoadCase(HalfCar(), 1.0, "a<b"),)))
     assert "a&lt;b" in p._repr_html_() and "a<b" not in p._repr_html_()
-    assert "mean over 2 cases" in repr(p)
+    assert "J (share-weighted mean over the cases, S0 = 1 on each)" in str(p)
+    assert len(repr(p).splitlines()) <= REPR_LINES and len(repr(p)) <= REPR_CHARS
+
+
+def test_to_dict_is_the_json_of_check():
+    """The keys of ``halfcar check --json`` (one case, a profile); tests/test_cmd_check.py
+    checks the CLI prints exactly this."""
+    a = evaluate("S1").to_dict()
+    assert list(a)[:6] == list(OUTPUTS)
+    assert {"J", "J_terms", "comfort", "static", "modes", "body_modes", "constraints",
+            "warnings", "inputs"} <= set(a) and "events" not in a and "fluid" not in a
+    assert a["inputs"]["command"] == "check" and a["inputs"]["road"]["grade"] == "A"
+    assert a["static"]["front"]["ride_frequency"] == pytest.approx(0.808, abs=5e-4)  # Hz
+    p = evaluate("S1", Scenario(conditions=PROFILE[:2])).to_dict()
+    assert list(p) == ["conditions", "aggregate", "loads", "constraints", "warnings",
+                       "inputs"]
+    assert p["aggregate"]["method"] == "mean" and len(p["conditions"]) == 2
+    assert len(p["inputs"]["profile"]["constraints"]) == 4
 
 
 def test_unstable_designs_are_refused_with_the_reason():
     s = Strut("k - c", {"k": 1e4, "c": 1e3})
     with pytest.raises(UnstableDesignError, match="no static stiffness path"):
-        evaluate(s, s)
+        evaluate(Suspension.of(s, s))
     s = Strut("k1 | (b - k2)", {"k1": 1e4, "b": 300.0, "k2": 5e3})
     with pytest.raises(UnstableDesignError, match=r"on case B@13.9 / load 1: no damper"):
-        evaluate(s, s, conditions=PROFILE)
+        evaluate(Suspension.of(s, s), Scenario(conditions=PROFILE))
 
 
 S1F = LAYOUTS["S1"].front
 
 
-@pytest.mark.parametrize("kwargs, error, words", [
-    (dict(front=3), TypeError, "front must be a preset name"),
-    (dict(front=S1F), TypeError, "rear must be a Strut"),
-    (dict(front=S1F, rear="S1"), TypeError, "rear must be a Strut"),
-    (dict(front="S1", vehicle="car"), TypeError, "vehicle must be a HalfCar"),
-    (dict(front="S1", road=3), TypeError, "road must be a Road"),
-    (dict(front="S1", independent="yes"), TypeError, "independent must be True or False"),
-    (dict(front="S1", point="front"), TypeError, "point must be a number"),
-    (dict(front="S1", constraints=["travel_front<=0.1"]), TypeError, "constraints must hold"),
-    (dict(front="S1", constraints="x"), TypeError, "constraints must be a sequence"),
-    (dict(front="S1", events=[Bump(0.02, 0.5)]), TypeError, "events must hold EventCase"),
-    (dict(front="S1", problem_factory=3), TypeError, "problem_factory must be a callable"),
-    (dict(front="S9"), ValueError, "front: layout 'S9' is neither a preset"),
-    (dict(front="k | c"), ValueError, "front 'k | c' is a network expression"),
-    (dict(front="S1", rear=LAYOUTS["S1"].rear), ValueError, "rear is given"),
-    (dict(front=S1F, rear=LAYOUTS["S0"].rear), ValueError, "must share one network"),
-    (dict(front="S1", speed=-1.0), ValueError, "speed"),
-    (dict(front="S1", point=9.0), ValueError, "point must lie on the body"),
-    (dict(front="S1", travel="sometimes"), ValueError, "travel must be one of"),
-    (dict(front="S1", aggregate="median"), ValueError, "aggregate must be one of"),
-    (dict(front="S1", weights={"speed": 1.0}), ValueError, "unknown output 'speed'"),
-    (dict(front="S1", constraints=[Constraint("nope", "<=", 1.0)]), ValueError, "nope"),
-    (dict(front="S1", road="A", conditions=PROFILE), ValueError, "not both"),
+@pytest.mark.parametrize("call, error, words", [
+    (lambda: evaluate(3), TypeError, "a design must be a Suspension or a preset name"),
+    (lambda: evaluate(S1F), TypeError, "a design must be a Suspension or a preset name"),
+    (lambda: evaluate("S1", "A"), TypeError, "scenario must be a Scenario"),
+    (lambda: evaluate("S1", Scenario(vehicle="car")), TypeError, "vehicle must be a HalfCar"),
+    (lambda: evaluate("S1", Scenario(road=3)), TypeError, "road must be a Road"),
+    (lambda: evaluate("S1", Scenario(independent="yes")), TypeError,
+     "independent must be True or False"),
+    (lambda: evaluate("S1", Scenario(point="front")), TypeError, "point must be a number"),
+    (lambda: evaluate("S1", constraints=["travel_front<=0.1"]), TypeError,
+     "constraints must hold"),
+    (lambda: evaluate("S1", constraints="x"), TypeError, "constraints must be a sequence"),
+    (lambda: evaluate("S1", Scenario(events=[Bump(0.02, 0.5)])), TypeError,
+     "events must hold EventCase"),
+    (lambda: evaluate("S1", objective=3), TypeError, "objective must be an Objective"),
+    (lambda: evaluate("S1", model=3), TypeError, "model must be a stationary model"),
+    (lambda: evaluate("S9"), ValueError, "layout 'S9' is neither a preset"),
+    (lambda: evaluate("k | c"), ValueError, "is not a preset, so front and rear must give"),
+    (lambda: evaluate(Suspension.of(S1F, LAYOUTS["S0"].rear)), ValueError, "networks differ"),
+    (lambda: evaluate(Suspension.batch("S1", [S1F.vector] * 2, [S1F.vector] * 2)), ValueError,
+     "suspension must be one design, got a batch of 2"),
+    (lambda: evaluate("S1", Scenario(speed=-1.0)), ValueError, "speed"),
+    (lambda: evaluate("S1", Scenario(point=9.0)), ValueError, "point must lie on the body"),
+    (lambda: evaluate("S1", objective=Objective(travel="sometimes")), ValueError,
+     "travel must be one of"),
+    (lambda: evaluate("S1", Scenario(aggregate="median")), ValueError,
+     "aggregate must be one of"),
+    (lambda: evaluate("S1", objective={"speed": 1.0}), ValueError, "unknown output 'speed'"),
+    (lambda: evaluate("S1", constraints=[Constraint("nope", "<=", 1.0)]), ValueError, "nope"),
+    (lambda: evaluate("S1", Scenario(road="A", conditions=PROFILE)), ValueError, "not both"),
 ])
-def test_bad_arguments_are_refused_naming_the_parameter(kwargs, error, words):
-    kwargs = dict(kwargs)
-    with pytest.raises(error, match=None) as info:
-        evaluate(kwargs.pop("front"), **kwargs)
+def test_bad_arguments_are_refused_naming_the_parameter(call, error, words):
+    with pytest.raises(error) as info:
+        call()
     assert words in str(info.value)
-    assert type(info.value) is error or issubclass(type(info.value), error)
 
 
 # -- fluid inerters --------------------------------------------------------------------------
@@ -256,43 +290,58 @@ def test_lossless_fluid_inerters_are_ideal_inerters():
     from nonlinear.linearise import FluidFromB
 
     lossless = FluidFromB("geometry", f0=0.0, c1=0.0, c2=0.0)
-    a = evaluate_fluid("S2", fluid=lossless, road="C", speed=20.0)
-    b = evaluate("S2", road="C", speed=20.0)
+    scenario = Scenario(road="C", speed=20.0)
+    a = evaluate_fluid("S2", scenario, fluid=lossless)
+    b = evaluate("S2", scenario)
     assert isinstance(a, FluidAssessment) and isinstance(a, Assessment)
-    assert a.front == LAYOUTS["S2"].front  # the design as given
+    assert a.front == LAYOUTS["S2"].front and a.suspension == Suspension("S2")  # as given
     assert a.J == pytest.approx(b.J, rel=1e-12)
     for n in case_outputs():
         assert a.values[n] == pytest.approx(b.values[n], rel=1e-12)
     assert a.linearisation is not None and np.all(a.linearisation.c_eq == 0.0)
-    assert "fluid inerters" in repr(a)
+    assert "fluid inerters (c1=0,c2=0,f0=0; the names not given" in str(a)
+    assert a.to_dict()["fluid"]["iterations"] == 0
+    assert a.to_dict()["inputs"]["fluid"] == "c1=0,c2=0,f0=0"
+
+
+def test_compare_ideal_and_fluid_in_three_lines():
+    from nonlinear.fluid_assessment import evaluate_fluid
+
+    road = Scenario(road="A", speed=10.0)
+    ideal, fluid = evaluate("S1", road), evaluate_fluid("S1", road)
+    assert round(ideal.J, 4) == 0.9602 and round(fluid.J, 4) == 0.9418
 
 
 def test_fluid_profile_is_the_share_weighted_mean_of_single_cases():
     from nonlinear.fluid_assessment import evaluate_fluid
 
     conds = PROFILE[:2]
-    a = evaluate_fluid("S1", conditions=conds)
-    singles = [evaluate_fluid("S1", road=c.road, speed=c.speed).J for c in conds]
-    # the profile linearises inside the tuning's problem (tolerance 1e-6 on sigma_v), a
-    # single case to 1e-8: J agrees to about 1e-8
+    a = evaluate_fluid("S1", Scenario(conditions=conds))
+    singles = [evaluate_fluid("S1", Scenario(c.road, c.speed)).J for c in conds]
+    # the profile linearises by the model strategy Linearised (tolerance 1e-6 on sigma_v),
+    # a single case to 1e-8: J agrees to about 1e-8
     assert a.J == pytest.approx((0.4 * singles[0] + 0.3 * singles[1]) / 0.7, rel=1e-6)
     assert a.linearisation is None
+    assert "linearised fluid inerters; " in str(a) and "modes (ideal inerters): " in str(a)
     with pytest.raises(ValueError, match="road events are not linearised"):
-        evaluate_fluid("S1", conditions=conds, events=(EventCase(Bump(0.02, 0.5), 5.0),))
+        evaluate_fluid("S1", Scenario(conditions=conds, events=(EventCase(Bump(0.02, 0.5),
+                                                                           5.0),)))
 
 
 def test_fluid_refusals():
     from nonlinear.fluid_assessment import evaluate_fluid
     from nonlinear.linearise import FluidFromB, LinearisationError
 
-    s = Strut("k | b", {"k": 2e4, "b": 300.0})
+    s = Suspension.of(*(Strut("k | b", {"k": 2e4, "b": 300.0}),) * 2)
+    lossless = FluidFromB("geometry", f0=0.0, c1=0.0, c2=0.0)
     with pytest.raises(LinearisationError, match="no stationary response"):
-        evaluate_fluid(s, s, FluidFromB("geometry", f0=0.0, c1=0.0, c2=0.0))
+        evaluate_fluid(s, fluid=lossless)
     with pytest.raises(TypeError, match="vehicle must be a HalfCar"):
-        evaluate_fluid("S1", vehicle=1)
+        evaluate_fluid("S1", Scenario(vehicle=1))
+    with pytest.raises(TypeError, match="scenario must be a Scenario"):
+        evaluate_fluid("S1", "A")
     with pytest.raises(UnstableDesignError, match="or its linearisation failed there"):
-        evaluate_fluid(s, s, FluidFromB("geometry", f0=0.0, c1=0.0, c2=0.0),
-                       conditions=PROFILE[:1])
+        evaluate_fluid(s, Scenario(conditions=PROFILE[:2]), fluid=lossless)
 
 
 # -- issue 23: the linear model's range, the body modes, check's exit status ---------------
@@ -315,7 +364,7 @@ def test_range_warnings_where_the_linear_model_stops():
     assert (w.axle, w.output, w.limit) == ("rear", "tire_load_ratio_rear", 1 / 3)
     assert w.value == pytest.approx(a.values["tire_load_ratio_rear"]) and w.value > 3.8
     assert "lift-off probability 0.397" in w.message and "not physical" in w.message
-    a = evaluate("S1", road="H", speed=40.0)
+    a = evaluate("S1", Scenario(road="H", speed=40.0))
     got = {(w.axle, w.output): w for w in a.range_warnings}
     assert set(got) == {(ax, f"{q}_{ax}") for ax in ("front", "rear")
                         for q in ("tire_load_ratio", "travel")}
@@ -380,12 +429,10 @@ def test_check_reports_real_modes_as_time_constants(capsys):
     assert all("frequency" in m and "time_constant" not in m
                for m in d["modes"] if m not in real)
     assert all(sum(m["shares"].values()) == pytest.approx(1.0) for m in d["modes"])
-    s3b = LAYOUTS["S3b"]
     body = d["body_modes"]["bounce"]
     from lti.modes import body_modes_batch
 
-    want = body_modes_batch(HalfCar(), s3b.network, s3b.front.vector, s3b.network,
-                            s3b.rear.vector)
+    want = body_modes_batch(HalfCar(), Suspension("S3b"))
     assert body["frequency"] == pytest.approx(want.frequency[0, 0], rel=1e-12)
     assert d["modes"][body["mode"]]["frequency"] == pytest.approx(body["frequency"])
 
@@ -431,30 +478,31 @@ def test_body_mode_outputs_are_constraints_and_objectives():
     ev = p.evaluate(X)
     for k, x in enumerate(X):
         names4 = ("k1", "b", "k2", "c")
-        m = modes(HalfCar(), Strut(net, dict(zip(names4, x[:4]))),
-                  Strut(net, dict(zip(names4, x[4:]))))
+        m = modes(HalfCar(), Suspension.of(Strut(net, dict(zip(names4, x[:4]))),
+                                           Strut(net, dict(zip(names4, x[4:])))))
         b, q, least = m.body_mode("bounce"), m.body_mode("pitch"), m.least_damped_body_mode()
         want = {"bounce_frequency": m.omega[b] / (2 * np.pi),
                 "pitch_frequency": m.omega[q] / (2 * np.pi),
                 "bounce_damping_ratio": m.zeta[b], "pitch_damping_ratio": m.zeta[q],
                 "body_damping_ratio": m.zeta[least]}
         for n in names:
-            assert p.values_of(ev, n)[0][k, 0] == pytest.approx(want[n], rel=1e-12), (k, n)
-    body = body_modes_batch(HalfCar(), net, X[:, :4], net, X[:, 4:])
+            assert ev.values_of(n)[0][k, 0] == pytest.approx(want[n], rel=1e-12), (k, n)
+    body = body_modes_batch(HalfCar(), Suspension.from_vector(net, X))
     # S3b's bounce mode (1.45 Hz, zeta 0.48) meets 0.2, its 0.552 Hz mode (zeta 0.043) not
     assert ev.G[2, 0] == 0 and ev.G[2, 1] == pytest.approx(1 - 0.0429 / 0.2, abs=1e-3)
     # the light design (zeta 0.015) violates bounce_damping_ratio >= 0.2 by 1 - 0.015/0.2
     assert ev.G[0, 0] == pytest.approx(1 - body.zeta[0, 0] / 0.2, rel=1e-12)
     assert ev.G[1, 0] == 0 and body.zeta[1, 0] > 0.2
     # objectives are normalised by S0's own body modes (1.101 Hz, zeta 0.463 ...)
-    s0 = body_modes_batch(HalfCar(), "k | c", [[17000, 2500]], "k | c", [[22000, 2000]])
+    s0 = body_modes_batch(HalfCar(), Suspension.batch("k | c", [[17000, 2500]],
+                                                      [[22000, 2000]]))
     i = names.index("bounce_frequency")
-    assert p.objective_values(ev)[0, i] == pytest.approx(body.frequency[0, 0]
+    assert ev.objective_values()[0, i] == pytest.approx(body.frequency[0, 0]
                                                          / s0.frequency[0, 0], rel=1e-12)
     # not computed when no modal output is named
     assert not set(names) & set(DesignProblem(net).static_outputs)
     with pytest.raises(ValueError, match="bounce_frequency is a modal output .* not a weight"):
-        DesignProblem(net, weights={"bounce_frequency": 1.0})
+        DesignProblem(net, objective={"bounce_frequency": 1.0})
 
 
 def test_body_mode_constraint_on_the_command_line(capsys):
