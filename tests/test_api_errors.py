@@ -44,3 +44,25 @@ def test_obvious_forms_are_accepted():
 def test_hostile_api_input(call, exc, msg):
     with pytest.raises(exc, match=msg):
         call()
+
+
+@pytest.mark.parametrize("call, exc, msg", [
+    (lambda: _evaluate()(("S1", "S1")), TypeError,
+     "a design must be a Suspension or a preset name, got tuple"),
+    (lambda: _evaluate()("S1", {"road": "A"}), TypeError, "scenario must be a Scenario"),
+    (lambda: _evaluate()("S1", constraints=[("sag_front", "<=", 0.3)]), TypeError,
+     "constraints must hold Constraint objects"),
+    (lambda: _evaluate()("S1", objective="smooth"), ValueError,
+     "objective must be one of eq24, comfort or weights on outputs, got 'smooth'"),
+    (lambda: _evaluate()("S1", model="exact"), TypeError, "model must be a stationary model"),
+])
+def test_hostile_evaluate_input(call, exc, msg):
+    """lti.evaluate names the parameter, the rule and the value."""
+    with pytest.raises(exc, match=msg):
+        call()
+
+
+def _evaluate():
+    from lti.assessment import evaluate  # lazy: this file's other tests need no assessment
+
+    return evaluate

@@ -65,8 +65,7 @@ def test_profile_J_is_the_share_weighted_mean_of_single_checks(capsys):
 def test_a_one_condition_profile_is_todays_check(capsys):
     a = check_json(capsys, "--layout", "S2", "--profile", "C@20")
     b = check_json(capsys, "--layout", "S2", "--road", "C", "--speed", "20")
-    assert a["aggregate"]["J"] == b["J"]  # exactly
-    assert a["conditions"][0]["body_acc"] == b["body_acc"]
+    assert a == b  # one condition, one load: the same scenario, the same result (exactly)
 
 
 def test_toml_profile_with_loads(capsys, tmp_path):

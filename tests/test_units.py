@@ -67,7 +67,7 @@ def test_the_command_line_takes_units(capsys):
     d, _ = _check(capsys, "--layout", "S1", "--sag-max", "0.4", "--static-stiffness",
                   "9000:120000", "--profile", "B@13.88888888888889:1")
     assert c["constraints"] == d["constraints"]
-    assert c["aggregate"]["J"] == pytest.approx(d["aggregate"]["J"], rel=1e-12)
+    assert c["J"] == pytest.approx(d["J"], rel=1e-12)  # one condition: check's own form
 
 
 def test_a_motorway_speed_without_a_unit_is_questioned(capsys):

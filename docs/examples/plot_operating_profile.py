@@ -6,8 +6,9 @@ A car is not driven on one road at one speed. An operating profile is a list of
 :class:`lti.Condition` (a road, a speed and a share of the driving) and optionally of
 :class:`lti.LoadCase` (a loaded car and its share). J is then the share-weighted mean
 (or, with ``aggregate="max"``, the worst case) of J on every case, each normalised by S0
-on that case. ``halfcar check --profile B@13.9:0.4,B@22.2:0.3,A@33.3:0.3`` is the same
-profile on the command line.
+on that case. A :class:`lti.Scenario` holds them; ``halfcar check --profile
+B@13.9:0.4,B@22.2:0.3,A@33.3:0.3`` is the same profile on the command line
+(``lti.Scenario.from_profile("B@13.9:0.4,B@22.2:0.3,A@33.3:0.3")`` in Python).
 """
 
 import matplotlib.pyplot as plt
@@ -22,7 +23,8 @@ profile = [
 loads = [lti.LoadCase(lti.HalfCar(), share=0.7, name="driver"),
          lti.LoadCase(lti.HalfCar(body_mass=850.0, pitch_inertia=1400.0), share=0.3,
                       name="loaded")]
-table3 = lti.evaluate("S1", conditions=profile, loads=loads)
+scenario = lti.Scenario(conditions=profile, loads=loads)
+table3 = lti.evaluate("S1", scenario)
 print(table3)
 
 # %%
@@ -30,12 +32,12 @@ print(table3)
 # ----------------------
 # :class:`lti.DesignProblem` holds the cases, the objective and the constraints;
 # :func:`lti.tune` runs the PSO on it (a small swarm here).
-problem = lti.DesignProblem("S1", conditions=profile, loads=loads)
+problem = lti.DesignProblem("S1", scenario)
 tuned = lti.tune(problem, options=lti.PSOOptions(particles=16, iterations=40), seed=0)
 for axle, strut in (("front", tuned.front), ("rear", tuned.rear)):
     print(axle, ", ".join(f"{k}={v:.0f}" for k, v in strut.values))
 print("on a bound:", tuned.at_bounds)
-best = lti.evaluate(tuned.front, tuned.rear, conditions=profile, loads=loads)
+best = lti.evaluate(lti.Suspension.of(tuned.front, tuned.rear), scenario)
 
 # %%
 fig, ax = plt.subplots(figsize=(7, 3.2), layout="constrained")

@@ -25,8 +25,9 @@ print(my_car)
 # ----------------------------------
 # :func:`lti.evaluate` is what ``halfcar check`` prints: the exact RMS of every output,
 # J of eq (24) against S0 on the same car and road, the ISO 2631-1 comfort verdict, the
-# static quantities, the modes and the constraints.
-assessment = lti.evaluate("S3b", vehicle=my_car, road="B", speed=20.0)
+# static quantities, the modes and the constraints (``print`` gives check's text,
+# ``assessment.to_dict()`` its ``--json``).
+assessment = lti.evaluate("S3b", lti.Scenario(road="B", speed=20.0, vehicle=my_car))
 print(assessment)
 
 # %%
