@@ -20,7 +20,7 @@ or an operating profile of conditions and load cases), and returns one
   events, by the one event computation, :func:`lti.transient.event_runs`).
 
 The assessment renders itself (:class:`lti.rendering.Result`): ``str(a)`` is the text
-``halfcar check`` prints, ``a.to_dict()`` its ``--json`` object (frequencies in Hz there).
+``halfcar check`` prints, ``a.to_dict()`` its JSON object (frequencies in Hz there).
 
 Everything is computed by one :class:`lti.problem.DesignProblem` (the object every search
 tunes), so ``evaluate`` scores a design exactly as the searches do; the assessment is a
@@ -311,8 +311,8 @@ def _range_warnings(case: CaseResult, static: StaticResponse, many: bool) -> lis
 
 #: Where to go when the linear model is out of its range (after the range warnings).
 SIMULATE_NOTE = ("halfcar simulate integrates the design's nonlinear (fluid) inerters on this "
-                 "road, with the same two-sided tyre and no stops; halfcar event --fluid "
-                 "simulates a wheel leaving the road and the bump stops over a discrete "
+                 "road, with the same two-sided tyre and no stops; halfcar event, with fluid "
+                 "inerters, simulates a wheel leaving the road and the bump stops over a discrete "
                  "obstacle")
 #: Outputs shown per case of a profile (besides J); the JSON holds all of check's.
 CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort_av")
@@ -561,8 +561,8 @@ def event_lines(a: Assessment) -> list[str]:
         out.append(f"  {name:<28}{outputs.unit(name):<9}{v:>12.5g}{b:>12.5g}{change}")
     if max(a.event_values.get(f"event_unload_ratio_{ax}", 0) for ax in AXLES) > 1:
         out.append("  a wheel leaves the road (unload ratio above 1): past that instant the "
-                   "linear model's numbers are not physical (halfcar event --fluid simulates "
-                   "the flight)")
+                   "linear model's numbers are not physical (halfcar event with fluid "
+                   "inerters simulates the flight)")
     return out
 
 
@@ -608,7 +608,7 @@ def case_lines(a: Assessment) -> list[str]:
 class Assessment(Result):
     """The assessment of one design (:func:`evaluate`).
 
-    ``str(a)`` is what ``halfcar check`` prints, ``a.to_dict()`` its ``--json`` object
+    ``str(a)`` is what ``halfcar check`` prints, ``a.to_dict()`` its JSON object
     (the same for one case and for a profile of several); ``repr(a)`` is short.
 
     Attributes
@@ -726,7 +726,7 @@ class Assessment(Result):
 
     # -- the fluid inerters' parts (FluidAssessment) -----------------------------------------
     def _fluid_text(self) -> str | None:
-        """The fluid spec as ``--fluid`` gives it (None: ideal inerters)."""
+        """The fluid spec as the command line gives it (None: ideal inerters)."""
         return None
 
     def _fluid_json(self) -> dict:
@@ -747,7 +747,7 @@ class Assessment(Result):
                       travel=p.travel, point=p.point, fluid=self._fluid_text())
 
     def to_dict(self) -> dict:
-        """The ``halfcar check --json`` object: every value SI (frequencies in Hz).
+        """The JSON object of ``halfcar check``: every value SI (frequencies in Hz).
 
         Returns
         -------

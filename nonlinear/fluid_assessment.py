@@ -1,4 +1,4 @@
-"""The assessment of one design whose inerters are fluid inerters (`halfcar check --fluid`).
+"""The assessment of one design whose inerters are fluid inerters (``halfcar check`` with them).
 
 :func:`evaluate_fluid` is :func:`lti.assessment.evaluate` with the fluid inerters replaced
 by their statistical (Gaussian-closure) linearisation (:mod:`nonlinear.linearise`, with the
@@ -45,7 +45,7 @@ __all__ = ["FluidAssessment", "evaluate_fluid", "fluid_text", "fluid_source"]
 
 
 def fluid_text(fluid: FluidSpec) -> str:
-    """A fluid spec as ``--fluid`` takes it: ``"geometry"``, ``"table4"`` or
+    """A fluid spec as the command line takes it: ``"geometry"``, ``"table4"`` or
     ``"c1=1000,f0=20"`` (the values given; ``"given"`` for a spec that is not a
     :class:`~nonlinear.linearise.FluidFromB`)."""
     if not isinstance(fluid, FluidFromB):
@@ -59,7 +59,7 @@ def fluid_text(fluid: FluidSpec) -> str:
 
 
 def fluid_source(text: str) -> str:
-    """Where the devices' parameters come from, in a few words (``text`` as ``--fluid``
+    """Where the devices' parameters come from, in a few words (``text`` as the command line
     gives it)."""
     t = text.strip()
     if t == "geometry":
@@ -77,7 +77,7 @@ class FluidAssessment(Assessment):
 
     ``suspension`` is the design as given (its inerters' ``b``); the values are those of
     the linearised design.  Built by :func:`evaluate_fluid`; ``str()`` and ``to_dict()``
-    are ``halfcar check --fluid``'s text and JSON.
+    are the text and JSON of ``halfcar check`` with fluid inerters.
 
     Attributes
     ----------

@@ -381,7 +381,7 @@ def test_check_warns_in_text_and_json(capsys):
     code, out, _ = run_cli(capsys, "check", "--layout", "S1", "--road", "H", "--speed", "40")
     assert code == 0 and out.count("warning: ") == 4
     assert "front RMS travel 0.47 m is beyond the linear model's range" in out
-    assert "halfcar simulate" in out and "halfcar event --fluid" in out
+    assert "halfcar simulate" in out and "halfcar event, with fluid inerters" in out
     code, out, _ = run_cli(capsys, "check", "--layout", "S3", "--json")
     (w,) = json.loads(out)["warnings"]
     assert w["output"] == "tire_load_ratio_rear" and w["limit"] == pytest.approx(1 / 3)

@@ -17,8 +17,8 @@ front = lti.pareto_front(
     points=6, options=lti.PSOOptions(particles=16, iterations=40), seed=0,
 )
 print(f"{len(front.F)} non-dominated designs, hypervolume {front.hypervolume:.4f}")
-s0 = lti.evaluate("S0", road="A", speed=10.0).values
-s1 = lti.evaluate("S1", road="A", speed=10.0).values
+s0 = lti.evaluate("S0", lti.Scenario(road="A", speed=10.0)).values
+s1 = lti.evaluate("S1", lti.Scenario(road="A", speed=10.0)).values
 
 # %%
 fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")

@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt
 import lti
 
 presets = ["S0", "S1", "S2", "S3", "S3b"]
-J = [lti.evaluate(name, road="A", speed=10.0).J for name in presets]
+J = [lti.evaluate(name, lti.Scenario(road="A", speed=10.0)).J for name in presets]
 for name, j in zip(presets, J):
     print(f"{name:4s} {lti.LAYOUTS[name].network.expression:22s} J = {j:.4f}")
 
