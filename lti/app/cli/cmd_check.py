@@ -34,7 +34,7 @@ from .parsing import constraints_of, parse_fluid, parse_objective
 
 __all__ = ["cmd_check", "assess", "objective_of", "exit_status", "SIMULATE_NOTE",
            "events_json", "profile_rows", "range_warnings_json", "print_events",
-           "print_cases", "print_range_warnings"]
+           "print_cases", "print_range_warnings", "fluid_source"]
 
 
 def objective_of(args) -> Objective:
@@ -96,6 +96,14 @@ def print_cases(a: Assessment) -> None:
 def print_range_warnings(a: Assessment) -> None:
     """The range warnings, then where to go (:func:`lti.assessment.range_warning_lines`)."""
     _print(range_warning_lines(a))
+
+
+def fluid_source(text: str) -> str:
+    """Where ``--fluid``'s device parameters come from, in a few words
+    (:func:`nonlinear.fluid_assessment.fluid_source`)."""
+    from nonlinear.fluid_assessment import fluid_source  # lazy: the nonlinear core
+
+    return fluid_source(text)
 
 
 def cmd_check(args) -> int:
