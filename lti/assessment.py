@@ -79,10 +79,8 @@ from .vehicle import VEHICLE_RANGE, HalfCar
 __all__ = ["evaluate", "Assessment", "CaseResult", "LoadResult", "ConstraintStatus",
            "RangeWarning", "ROAD_HOLDING", "case_outputs", "MET_TOL", "TIRE_LOAD_RATIO_MAX",
            "TRAVEL_SAG_FRACTION", "range_warnings_of", "SIMULATE_NOTE", "CASE_COLUMNS",
-           "describe_vehicle", "static_json", "static_lines", "modes_json", "body_modes_json",
-           "modes_line", "body_modes_line", "constraints_json", "constraint_lines",
-           "events_json", "event_lines", "range_warnings_json", "range_warning_lines",
-           "profile_rows", "case_lines"]
+           "describe_vehicle", "static_json", "static_lines", "events_json", "event_lines",
+           "range_warnings_json", "range_warning_lines", "profile_rows", "case_lines"]
 
 #: Road holding beside the RMS: the RMS dynamic over the static wheel load, and the
 #: probability of lift-off under the Gaussian response (:mod:`lti.outputs`).
@@ -319,10 +317,10 @@ CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort
 
 
 def describe_vehicle(vehicle: HalfCar, name: str = "") -> str:
-    """Which car, in a few words: ``"Table 2 car (tyres 200 kN/m)"`` or ``"laden: body_mass
-    850 kg (the rest as Table 2)"``.
+    """Which car, in a few words: ``"Table 2 car (tyres 200 kN/m)"`` or ``"laden: ..."``.
 
-    The values that differ from Table 2; "the rest as Table 2" only when keys were left out
+    The values that differ from Table 2 (e.g. ``"laden: body_mass 850 kg (the rest as
+    Table 2)"``); "the rest as Table 2" only when keys were left out
     (:attr:`lti.vehicle.HalfCar.given_keys`), else the other values are said to equal
     Table 2's.
 
@@ -363,9 +361,19 @@ def _vehicle_lines(loads: Sequence[LoadCase]) -> list[str]:
 
 
 def static_json(static: StaticResponse) -> dict:
-    """``{"front": {"stiffness", "strut_load", "wheel_load", "sag", "ride_frequency"},
-    "rear": ...}`` (N/m, N, N, m, Hz) of one design's :class:`lti.static.StaticResponse`
-    (rad/s inside, Hz in the JSON)."""
+    """The static quantities of one design on one car, per axle, as check's JSON holds them.
+
+    Parameters
+    ----------
+    static : StaticResponse
+        Of one design (:func:`lti.static.static_response`; rad/s inside).
+
+    Returns
+    -------
+    dict
+        ``{"front": {"stiffness", "strut_load", "wheel_load", "sag", "ride_frequency"},
+        "rear": ...}``: N/m, N, N, m and Hz.
+    """
     return {ax: {"stiffness": float(static.stiffness[i]),
                  "strut_load": float(static.strut_load[i]),
                  "wheel_load": float(static.wheel_load[i]), "sag": float(static.sag[i]),
@@ -374,14 +382,23 @@ def static_json(static: StaticResponse) -> dict:
 
 
 def static_lines(static: Mapping) -> list[str]:
-    """One line per axle of :func:`static_json`: static stiffness, sag and the springs-only
-    ride frequency."""
+    """One line per axle: static stiffness, strut load, sag and springs-only ride frequency.
+
+    Parameters
+    ----------
+    static : mapping
+        :func:`static_json`'s dictionary.
+
+    Returns
+    -------
+    list of str
+    """
     return [f"static {ax:<5}: stiffness {v['stiffness']:.5g} N/m, strut load "
             f"{v['strut_load']:.4g} N, sag {v['sag'] * 1e3:.4g} mm, springs-only ride "
             f"frequency {v['ride_frequency']:.3g} Hz" for ax, v in static.items()]
 
 
-def modes_json(modes: Modes) -> list[dict]:
+def _modes_json(modes: Modes) -> list[dict]:
     """Each mode's kind, damping ratio and kinetic-energy shares, with its frequency (Hz in
     the JSON) when it oscillates or its time constant (s) when it is real (a relaxation;
     ``null`` for a zero eigenvalue, which never decays)."""
@@ -394,7 +411,7 @@ def modes_json(modes: Modes) -> list[dict]:
     return out
 
 
-def body_modes_json(modes: Modes) -> dict:
+def _body_modes_json(modes: Modes) -> dict:
     """``{"bounce": {...}, "pitch": {...}, "least_damped": {...}}`` (:mod:`lti.modes`).
 
     ``bounce`` and ``pitch``: the body mode's frequency (Hz), damping ratio, share of its
@@ -446,13 +463,13 @@ def _mode_text(m: dict, body: bool) -> str:
     return f"{m['kind']}{grows} relaxation, time constant {tau:.3g} s"
 
 
-def modes_line(modes: Modes, prefix: str = "modes") -> str:
+def _modes_line(modes: Modes, prefix: str = "modes") -> str:
     """One line: each mode's kind with its frequency (Hz) and damping ratio, or, for a real
     mode, its time constant (s); a mode that involves the body (a candidate of the least
     damped body mode, :mod:`lti.modes`) with the body's shares of its kinetic energy."""
     body = {int(i) for i in modes.body_involved()}
     return f"{prefix}: " + "; ".join(_mode_text(m, i in body)
-                                     for i, m in enumerate(modes_json(modes)))
+                                     for i, m in enumerate(_modes_json(modes)))
 
 
 #: Who holds a mode's kinetic energy, by its label (to say why a body mode is labelled so).
@@ -494,12 +511,12 @@ def _least_damped_text(modes: Modes, body: dict) -> str:
     return f"{head} ({shares}{why})"
 
 
-def body_modes_line(modes: Modes, prefix: str = "body modes") -> str:
+def _body_modes_line(modes: Modes, prefix: str = "body modes") -> str:
     """One line: the body's bounce and pitch modes (the outputs ``bounce_frequency`` ...),
     each with its share of the kinetic energy in that motion and, when the ``modes:`` line
     labels it otherwise, why (a mode that is both is said to be one); then the least damped
     body mode (the output ``body_damping_ratio``)."""
-    body = body_modes_json(modes)
+    body = _body_modes_json(modes)
     parts, done = [], set()
     for dof in BODY_DOFS:
         m = body[dof]
@@ -517,13 +534,13 @@ def body_modes_line(modes: Modes, prefix: str = "body modes") -> str:
             "frequencies leave the inerters out")
 
 
-def constraints_json(a: Assessment) -> list[dict]:
+def _constraints_json(a: Assessment) -> list[dict]:
     """Each constraint's status: its text, the design's worst value, the limit (SI)."""
     return [{"constraint": str(c.constraint), "value": c.value, "limit": c.limit,
              "unit": c.unit, "met": c.met} for c in a.constraints]
 
 
-def constraint_lines(a: Assessment, where: str = "") -> list[str]:
+def _constraint_lines(a: Assessment, where: str = "") -> list[str]:
     """One line per constraint: met or NOT MET, with the design's (worst) value."""
     out = []
     for c in a.constraints:
@@ -534,8 +551,19 @@ def constraint_lines(a: Assessment, where: str = "") -> list[str]:
 
 
 def events_json(a: Assessment) -> dict:
-    """``{"events": {"events": [...], "values": {output: {"design", "S0"}}}}``, or ``{}``
-    without road events."""
+    """The road events and their outputs, design beside S0, as check's JSON holds them.
+
+    Parameters
+    ----------
+    a : Assessment
+        The assessment.
+
+    Returns
+    -------
+    dict
+        ``{"events": {"events": [...], "values": {output: {"design", "S0"}}}}`` (SI), or
+        ``{}`` without road events.
+    """
     if not a.events:
         return {}
     return {"events": {"events": [e.as_dict() for e in a.events],
@@ -544,7 +572,18 @@ def events_json(a: Assessment) -> dict:
 
 
 def event_lines(a: Assessment) -> list[str]:
-    """The event outputs of the design beside S0's (none without road events)."""
+    """The event outputs of the design beside S0's, as check prints them.
+
+    Parameters
+    ----------
+    a : Assessment
+        The assessment.
+
+    Returns
+    -------
+    list of str
+        Empty without road events.
+    """
     if not a.events:
         return []
     out = [f"road events ({len(a.events)}; the worst over them; each over its measurement "
@@ -567,30 +606,73 @@ def event_lines(a: Assessment) -> list[str]:
 
 
 def range_warnings_json(a: Assessment) -> list[dict]:
-    """Each case and axle where the linear model is out of its range
-    (:attr:`Assessment.range_warnings`), SI."""
+    """Each case and axle where the linear model is out of its range, as check's JSON holds them.
+
+    Parameters
+    ----------
+    a : Assessment
+        The assessment (:attr:`Assessment.range_warnings`).
+
+    Returns
+    -------
+    list of dict
+        ``case``, ``axle``, ``output``, ``value``, ``limit`` (SI) and ``message``.
+    """
     return [{"case": w.case, "axle": w.axle, "output": w.output, "value": w.value,
              "limit": w.limit, "message": w.message} for w in a.range_warnings]
 
 
 def range_warning_lines(a: Assessment) -> list[str]:
-    """One ``warning:`` line per case and axle out of the linear model's range, then where
-    to go (:data:`SIMULATE_NOTE`); none when the model holds."""
+    """One ``warning:`` line per case and axle out of the linear model's range, then a note.
+
+    The note is :data:`SIMULATE_NOTE` (where to go instead).
+
+    Parameters
+    ----------
+    a : Assessment
+        The assessment.
+
+    Returns
+    -------
+    list of str
+        Empty when the model holds everywhere.
+    """
     out = [f"warning: {w.message}" for w in a.range_warnings]
     return out + [f"  {SIMULATE_NOTE}"] if out else []
 
 
 def profile_rows(a: Assessment) -> list[dict]:
-    """One row per condition and load of an assessment on a profile: the road, speed,
-    normalised share, load, every output of the case (SI) and the case's J (normalised by
-    S0 on that case)."""
+    """One row per case (condition x load) of an assessment, as check's JSON holds them.
+
+    Parameters
+    ----------
+    a : Assessment
+        The assessment.
+
+    Returns
+    -------
+    list of dict
+        The road (grade, or G_q(n0) in m^3), speed (m/s), normalised share, condition and
+        load labels, every output of the case (SI) and the case's J (S0 = 1 on the case).
+    """
     return [{"road": c.condition.road.name or c.condition.road.gq0, "speed": c.condition.speed,
              "share": c.share, "condition": c.condition.label,
              "load": c.load.name or "vehicle", **c.values, "J": c.J} for c in a.cases]
 
 
 def case_lines(a: Assessment) -> list[str]:
-    """The table of a profile's cases: condition, load, share, J and :data:`CASE_COLUMNS`."""
+    """The table of a profile's cases: condition, load, share, J and :data:`CASE_COLUMNS`.
+
+    Parameters
+    ----------
+    a : Assessment
+        The assessment.
+
+    Returns
+    -------
+    list of str
+        The heading, then one line per case.
+    """
     head = ["condition", "load", "share", "J", *CASE_COLUMNS]
     out = ["  ".join(f"{h:>13}" for h in head)]
     for r in profile_rows(a):
@@ -759,15 +841,15 @@ class Assessment(Result):
             body modes of each), ``constraints``, ``warnings``, ``events`` and ``inputs``.
         """
         scen = self.scenario
-        tail = {"constraints": constraints_json(self), "warnings": range_warnings_json(self),
+        tail = {"constraints": _constraints_json(self), "warnings": range_warnings_json(self),
                 **events_json(self)}
         if not scen.single:
             cons = [str(c.constraint) for c in self.constraints]
             return {"conditions": profile_rows(self),
                     "aggregate": {"J": self.J, "method": scen.aggregate},
                     "loads": [{"load": ld.load.name or "vehicle",
-                               "static": static_json(ld.static), "modes": modes_json(ld.modes),
-                               "body_modes": body_modes_json(ld.modes)} for ld in self.loads],
+                               "static": static_json(ld.static), "modes": _modes_json(ld.modes),
+                               "body_modes": _body_modes_json(ld.modes)} for ld in self.loads],
                     **tail, "inputs": {
                         **self._inputs(vehicle=scen.vehicle.as_dict(),
                                        independent=scen.independent),
@@ -778,8 +860,8 @@ class Assessment(Result):
                                          "travel_penalty": self.travel_penalty},
                 "comfort": {"a_v": c.comfort.a_v, "bands": list(c.comfort.bands),
                             "factors": dict(c.comfort.factors)},
-                "static": static_json(ld.static), "modes": modes_json(ld.modes),
-                "body_modes": body_modes_json(ld.modes), **tail, **self._fluid_json(),
+                "static": static_json(ld.static), "modes": _modes_json(ld.modes),
+                "body_modes": _body_modes_json(ld.modes), **tail, **self._fluid_json(),
                 "inputs": self._inputs(scenario=scen)}
 
     def __str__(self) -> str:
@@ -806,8 +888,8 @@ class Assessment(Result):
                          f"{base[f'tire_load_ratio_{ax}']:.4f}), lift-off probability "
                          + ("below 1e-12" if lift < 1e-12 else f"{lift:.3g}"))
         lines += [*range_warning_lines(self), *static_lines(static_json(ld.static)),
-                  modes_line(ld.modes), body_modes_line(ld.modes), *event_lines(self),
-                  *constraint_lines(self)]
+                  _modes_line(ld.modes), _body_modes_line(ld.modes), *event_lines(self),
+                  *_constraint_lines(self)]
         where = (f"point {scen.point:g} m ahead of the CG" if scen.point is not None
                  else "the CG")
         verdict, J, pen = c.comfort, self.weighted_term, self.travel_penalty
@@ -835,10 +917,10 @@ class Assessment(Result):
         ideal = " (ideal inerters)" if fluid else ""
         for ld in self.loads:
             lines += [f"load {ld.load.name or 'vehicle'}:", *static_lines(static_json(ld.static)),
-                      modes_line(ld.modes, f"modes{ideal}"),
-                      body_modes_line(ld.modes, f"body modes{ideal}")]
+                      _modes_line(ld.modes, f"modes{ideal}"),
+                      _body_modes_line(ld.modes, f"body modes{ideal}")]
         label = "share-weighted mean" if scen.aggregate == "mean" else "worst case"
-        return [*lines, *event_lines(self), *constraint_lines(self, ", worst case"),
+        return [*lines, *event_lines(self), *_constraint_lines(self, ", worst case"),
                 f"J ({label} over the cases, S0 = 1 on each): {self.J:.4f}"]
 
 

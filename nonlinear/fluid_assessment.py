@@ -45,9 +45,19 @@ __all__ = ["FluidAssessment", "evaluate_fluid", "fluid_text", "fluid_source"]
 
 
 def fluid_text(fluid: FluidSpec) -> str:
-    """A fluid spec as the command line takes it: ``"geometry"``, ``"table4"`` or
-    ``"c1=1000,f0=20"`` (the values given; ``"given"`` for a spec that is not a
-    :class:`~nonlinear.linearise.FluidFromB`)."""
+    """A fluid spec as the command line takes it: ``"geometry"``, ``"c1=1000,f0=20"`` ...
+
+    Parameters
+    ----------
+    fluid : FluidSpec
+        The devices' parameters.
+
+    Returns
+    -------
+    str
+        ``"geometry"`` or ``"table4"``, or the values given (``"c1=1000,f0=20"``);
+        ``"given"`` for a spec that is not a :class:`~nonlinear.linearise.FluidFromB`.
+    """
     if not isinstance(fluid, FluidFromB):
         return "given"
     vals = [f"{k}={v:.12g}" for k, v in (("c1", fluid.c1), ("c2", fluid.c2),
@@ -59,8 +69,17 @@ def fluid_text(fluid: FluidSpec) -> str:
 
 
 def fluid_source(text: str) -> str:
-    """Where the devices' parameters come from, in a few words (``text`` as the command line
-    gives it)."""
+    """Where the devices' parameters come from, in a few words.
+
+    Parameters
+    ----------
+    text : str
+        The spec as the command line gives it (:func:`fluid_text`).
+
+    Returns
+    -------
+    str
+    """
     t = text.strip()
     if t == "geometry":
         return "geometry: eqs 14 and 21 from each inerter's b, f0 = 30 N"
@@ -89,8 +108,11 @@ class FluidAssessment(Assessment):
         Friction regularisation of the closure, m/s (None: the ideal ``f0 sgn v``).
     fluid : FluidSpec
         The devices' parameters as given.
-
-    The other attributes are :class:`~lti.assessment.Assessment`'s.
+    suspension, J, weighted_term, travel_penalty, cases, loads, constraints : object
+        As :class:`~lti.assessment.Assessment`'s (``suspension``: the design as given).
+    events, event_values, event_baseline, problem, evaluation : object
+        As :class:`~lti.assessment.Assessment`'s (the linearised design's problem and
+        evaluation).
     """
 
     linearisation: Linearised | None = None
