@@ -10,12 +10,10 @@ small swarm and few points keep this page fast; ``halfcar pareto`` uses more.
 
 import matplotlib.pyplot as plt
 
-from lti.pareto import pareto
-from lti.scenario import Scenario
-from lti.swarm import PSOOptions
+import lti
 
-front = pareto("S1", ["body_acc", "tire_load_max"], Scenario(road="A", speed=10.0),
-               points=6, options=PSOOptions(particles=16, iterations=40), seed=0)
+front = lti.pareto("S1", ["body_acc", "tire_load_max"], lti.Scenario(road="A", speed=10.0),
+                   points=6, options=lti.PSOOptions(particles=16, iterations=40), seed=0)
 print(front)  # the text of `halfcar pareto`; front.to_dict() is its --json
 
 # %%
