@@ -28,7 +28,6 @@ from pathlib import Path
 
 from lti.app.policy import refuse
 from lti.errors import InputError
-from lti.fitness import Objective
 from lti.road import DEFAULT_N1
 from lti.swarm import PSOOptions, TuningInterrupted, confirmed, optimize, run_plan, runs_text
 
@@ -148,8 +147,7 @@ def cmd_optimize(args) -> int:
     start = suspension_of(args) if (args.front or args.rear) else None
     names = names_of(args, scenario)
     try:
-        res = optimize(args.layout, scenario, objective=Objective(objective_of(args),
-                                                                  travel=args.travel),
+        res = optimize(args.layout, scenario, objective=objective_of(args),
                        constraints=constraints_of(args, args.point),
                        bounds=parse_bounds(args.bounds), model=model, options=opts,
                        seed=args.seed, restarts=plan[0], max_restarts=plan[1],
