@@ -74,7 +74,7 @@ def test_road_events(capsys):
     (e,) = a.events
     runs = event_runs(HalfCar(), Suspension("S1"), e.event, e.speed, window=e.duration,
                       duration=e.duration, weighted=True)
-    want = event_values(tuple(a.event_values), [runs_metrics(runs, HalfCar())])[0]
+    want = event_values(tuple(a.event_values), [runs_metrics(runs)])[0]
     assert list(a.event_values.values()) == pytest.approx(want.tolist(), rel=1e-12)
     assert "road events (1; the worst over them" in str(a)
 

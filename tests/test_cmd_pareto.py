@@ -156,15 +156,16 @@ def test_pareto_bad_input(capsys, argv, message):
 def test_force_starts_a_sweep_beyond_the_limit(capsys, monkeypatch):
     """The refusal is the command line's (lti.app.policy): --force starts the sweep, and the
     estimate is still shown."""
-    import lti.pareto
+    import importlib
 
-    real = lti.pareto.estimate
+    module = importlib.import_module("lti.pareto")  # lti.pareto is the verb
+    real = module.estimate
 
     def long(*args, **kwargs):
         est = real(*args, **kwargs)
         return type(est)(est.what, 10 * est.limit, est.limit, workers=est.workers)
 
-    monkeypatch.setattr(lti.pareto, "estimate", long)
+    monkeypatch.setattr(module, "estimate", long)
     code, _, err = run_cli(capsys, "pareto", "--layout", "S0", *TINY)
     assert code == 2 and "would take about 6000 s" in err and "--force" in err
     code, out, err = run_cli(capsys, "pareto", "--layout", "S0", *TINY, "--force")
