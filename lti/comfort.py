@@ -27,7 +27,7 @@ from . import outputs
 from .errors import InputError, InputTypeError
 from .norm import as_road, design_arrays, flag, output_variances, rms_batch
 from .road import Road
-from .suspension import Suspension
+from .suspension import Suspension, as_suspension
 from .vehicle import HalfCar
 from .weighting import SEAT_COMFORT_AXES, comfort_band, vibration_total_value, weighting_statespace
 
@@ -173,18 +173,17 @@ def weighted_rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str,
     Examples
     --------
     >>> import numpy as np
-    >>> from lti import HalfCar, weighted_rms_batch
+    >>> from lti import HalfCar, Suspension, weighted_rms_batch
     >>> values = np.array([[40e3, 2000.0]])
-    >>> r = weighted_rms_batch(HalfCar(), "k | c", values, "k | c", values, "A", 10.0)
+    >>> r = weighted_rms_batch(HalfCar(), Suspension.batch("k | c", values, values), "A", 10.0)
     >>> print(np.round(r[0, 6:], 4))  # body_acc_wk, pitch_acc_we
     [0.1611 0.0847]
     """
-    front, front_params, rear, rear_params = designs.arrays()
     road = as_road(road)
     point = check_point(vehicle, point)
     independent = flag("independent", independent)
     delay = road.delay(vehicle.wheelbase, speed)
-    groups = design_arrays(vehicle, front, front_params, rear, rear_params)
+    groups = design_arrays(vehicle, *as_suspension(designs).arrays())
     n = sum(len(g[0]) for g in groups)
     var = np.zeros((n, len(outputs.solved_columns(point))))
     for idx, A, E, C, D in groups:
@@ -293,23 +292,21 @@ def select_rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str,
     Examples
     --------
     >>> import numpy as np
-    >>> from lti import HalfCar
+    >>> from lti import HalfCar, Suspension
     >>> from lti.comfort import select_rms_batch
     >>> values = np.array([[40e3, 2000.0]])
-    >>> r = select_rms_batch(HalfCar(), "k | c", values, "k | c", values, "A", 10.0,
+    >>> r = select_rms_batch(HalfCar(), Suspension.batch("k | c", values, values), "A", 10.0,
     ...                      ["body_acc", "body_acc_wk"])
     >>> print(np.round(r, 4))
     [[0.1849 0.1611]]
     """
-    front, front_params, rear, rear_params = designs.arrays()
     point = check_point(vehicle, point)
     names = outputs.check(names, point)
     if outputs.needs_weighting(names, point):
-        r = weighted_rms_batch(vehicle, designs, road, speed,
-                               point=point, independent=independent)
+        r = weighted_rms_batch(vehicle, designs, road, speed, point=point,
+                               independent=independent)
         columns = outputs.solved_columns(point)
     else:
-        r = rms_batch(vehicle, designs, road, speed,
-                      independent=independent)
+        r = rms_batch(vehicle, designs, road, speed, independent=independent)
         columns = outputs.RAW
     return outputs.derive(r, columns, names, outputs.Context(vehicle, point))

@@ -44,7 +44,7 @@ import numpy.typing as npt
 from . import outputs
 from .errors import InputError
 from .network import Network, parse_network
-from .suspension import Suspension
+from .suspension import Suspension, as_suspension
 from .vehicle import N_COORDS, HalfCar
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only
@@ -161,7 +161,7 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
     return HalfCarModel(A=A, E=E, C=C, D=D, states=states)
 
 
-def statespace(vehicle: HalfCar, suspension: Suspension,
+def statespace(vehicle: HalfCar, suspension: Suspension | str,
                name: str = "halfcar") -> control.StateSpace:
     """The half-car as a python-control ``StateSpace`` with named signals.
 
@@ -169,8 +169,9 @@ def statespace(vehicle: HalfCar, suspension: Suspension,
     ----------
     vehicle : HalfCar
         The vehicle (masses, geometry, tyres).
-    suspension : Suspension
-        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``.
+    suspension : Suspension or str
+        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``, or a
+        preset's name for its Table 3 values.
     name : str, default 'halfcar'
         The system's name.
 
@@ -182,16 +183,18 @@ def statespace(vehicle: HalfCar, suspension: Suspension,
 
     Examples
     --------
-    >>> from lti.network import Strut
-    >>> strut = Strut("k | c", {"k": 22000.0, "c": 1500.0})
-    >>> sys = statespace(HalfCar(), strut, strut)
+    >>> from lti.suspension import Suspension
+    >>> values = {"k": 22000.0, "c": 1500.0}
+    >>> sys = statespace(HalfCar(), Suspension("k | c", front=values, rear=values))
     >>> sys.nstates, sys.input_labels
     (8, ['road_front', 'road_rear'])
     >>> np.round(np.sort(np.abs(sys.poles()))[::2] / (2 * np.pi), 1)  # natural frequencies, Hz
     array([ 1.2,  1.3, 11. , 11.7])
     """
-    front, rear = suspension.front, suspension.rear
     import control  # lazy: python-control costs ~0.5 s to import; `check` never needs it
+
+    s = as_suspension(suspension)
+    front, rear = s.front, s.rear  # one design (an error for a batch)
 
     m = build_model(vehicle, front.network, front.vector, rear.network, rear.vector)
     return control.ss(m.A[0], m.E[0], m.C[0], m.D[0], inputs=["road_front", "road_rear"],

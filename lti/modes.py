@@ -159,6 +159,11 @@ class Modes:
         return len(self.kind)
 
     @property
+    def frequency_hz(self) -> np.ndarray:
+        """Natural frequency ``omega / 2 pi`` of each mode, Hz, shape (m,)."""
+        return self.omega / (2 * math.pi)
+
+    @property
     def oscillatory(self) -> np.ndarray:
         """Whether each mode oscillates (a complex pair), bool array (m,)."""
         return self.eigenvalue.imag > 0
@@ -294,12 +299,13 @@ class BodyModes:
     least_found: np.ndarray
 
     @property
-    def frequency(self) -> np.ndarray:
-        """Natural frequencies in Hz, shape (N, 2) (0 where absent)."""
+    def frequency_hz(self) -> np.ndarray:
+        """Natural frequencies of the bounce and the pitch mode, Hz, shape (N, 2) (0 where
+        absent)."""
         return self.omega / (2 * math.pi)
 
     @property
-    def least_frequency(self) -> np.ndarray:
+    def least_frequency_hz(self) -> np.ndarray:
         """Natural frequency of the least damped body mode, Hz, shape (N,).
 
         0 where there is none.
@@ -456,39 +462,47 @@ def _package(lam: np.ndarray, shares: np.ndarray, seen: np.ndarray) -> Modes:
                  kind=_kinds(shares[order]), shares=shares[order])
 
 
-def modes(vehicle: HalfCar, suspension: Suspension) -> Modes:
+def modes(vehicle: HalfCar, suspension: Suspension | str) -> Modes:
     """Every mode of one design (the half-car with its struts, no road filter).
 
     Parameters
     ----------
     vehicle : HalfCar
         The car (masses, geometry, tyres).
-    suspension : Suspension
-        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``.
+    suspension : Suspension or str
+        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``, or a
+        preset's name for its Table 3 values.
 
     Returns
     -------
     Modes
-        Sorted by natural frequency (rad/s); see the module docstring for the method.
+        Sorted by natural frequency (``omega`` rad/s, ``frequency_hz`` Hz); see the module
+        docstring for the method.
 
     Raises
     ------
     TypeError
-        If ``vehicle`` is not a HalfCar or a strut is not a Strut.
+        If ``vehicle`` is not a HalfCar or ``suspension`` is not a Suspension.
+    ValueError
+        If ``suspension`` is a batch (:func:`modes_batch` takes one).
 
     Examples
     --------
-    >>> from lti.network import Strut
-    >>> strut = Strut("k | c", {"k": 22000.0, "c": 1500.0})
-    >>> m = modes(HalfCar(), strut, strut)
+    >>> from lti.suspension import Suspension
+    >>> values = {"k": 22000.0, "c": 1500.0}
+    >>> m = modes(HalfCar(), Suspension("k | c", front=values, rear=values))
     >>> m.kind
     ('bounce', 'pitch', 'wheel_rear', 'wheel_front')
-    >>> np.round(m.omega / (2 * np.pi), 1)  # natural frequencies, Hz
+    >>> np.round(m.frequency_hz, 1)  # natural frequencies, Hz
     array([ 1.2,  1.3, 11. , 11.7])
     >>> np.round(m.zeta, 2)
     array([0.23, 0.25, 0.25, 0.26])
     """
-    return modes_batch(vehicle, as_suspension(suspension))[0]
+    suspension = as_suspension(suspension)
+    if not suspension.single:
+        raise InputError(f"suspension must be one design, got a batch of {len(suspension)} "
+                         "(modes_batch takes a batch)")
+    return modes_batch(vehicle, suspension)[0]
 
 
 def modes_batch(vehicle: HalfCar, designs: Suspension) -> list[Modes]:
@@ -511,9 +525,8 @@ def modes_batch(vehicle: HalfCar, designs: Suspension) -> list[Modes]:
     TypeError, ValueError
         For arguments of the wrong kind, shape or value (the message names the parameter).
     """
-    front, front_params, rear, rear_params = designs.arrays()
     out: dict[int, Modes] = {}
-    for idx, lam, shares, seen in _groups(vehicle, front, front_params, rear, rear_params):
+    for idx, lam, shares, seen in _groups(vehicle, *as_suspension(designs).arrays()):
         for k, i in enumerate(idx):
             out[int(i)] = _package(lam[k], shares[k], seen[k])
     return [out[i] for i in range(len(out))]
@@ -555,17 +568,14 @@ def body_modes_batch(vehicle: HalfCar, designs: Suspension) -> BodyModes:
 
     Examples
     --------
-    >>> from lti.presets import LAYOUTS
-    >>> s1 = LAYOUTS["S1"]
-    >>> b = body_modes_batch(HalfCar(), s1.network, s1.front.vector, s1.network,
-    ...                      s1.rear.vector)
-    >>> np.round(b.frequency, 3), np.round(b.zeta, 2)  # bounce, pitch: Hz, damping ratio
+    >>> from lti.suspension import Suspension
+    >>> b = body_modes_batch(HalfCar(), Suspension("S1"))
+    >>> np.round(b.frequency_hz, 3), np.round(b.zeta, 2)  # bounce, pitch: Hz, damping ratio
     (array([[0.63 , 0.718]]), array([[0.39, 0.28]]))
-    >>> np.round(b.least_frequency, 3), np.round(b.least_zeta, 2)  # body_damping_ratio
+    >>> np.round(b.least_frequency_hz, 3), np.round(b.least_zeta, 2)  # body_damping_ratio
     (array([0.718]), array([0.28]))
     """
-    front, front_params, rear, rear_params = designs.arrays()
-    parts = list(_groups(vehicle, front, front_params, rear, rear_params))
+    parts = list(_groups(vehicle, *as_suspension(designs).arrays()))
     n = sum(len(p[0]) for p in parts)
     omega, zeta, share = np.zeros((n, 2)), np.ones((n, 2)), np.zeros((n, 2))
     found = np.zeros((n, 2), bool)

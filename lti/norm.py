@@ -577,7 +577,8 @@ def rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str, speed: fl
     vehicle : HalfCar
         The car (Table 2's by default: ``HalfCar()``).
     designs : Suspension
-        The designs (:class:`lti.suspension.Suspension`): a batch, or one design.
+        The designs (:class:`lti.suspension.Suspension`): a batch
+        (:meth:`~lti.suspension.Suspension.batch`), or one design.
     road : Road or str
         A Road, or an ISO 8608 grade ``"A"``-``"H"`` (geometric mean).
     speed : float
@@ -614,15 +615,16 @@ def rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str, speed: fl
 
     >>> import numpy as np
     >>> from lti import HalfCar, rms_batch
+    >>> from lti.suspension import Suspension
     >>> values = np.array([[40e3, 2000.0], [60e3, 3000.0]])
-    >>> r = rms_batch(HalfCar(), "k | c", values, "k | c", values, "A", 10.0)
+    >>> r = rms_batch(HalfCar(), Suspension.batch("k | c", values, values), "A", 10.0)
     >>> r.shape
     (2, 6)
     >>> print(np.round(r[:, :2], 4))
     [[0.1849 0.1881]
      [0.2254 0.2285]]
     """
-    front, front_params, rear, rear_params = designs.arrays()
+    front, front_params, rear, rear_params = as_suspension(designs).arrays()
     road, independent = as_road(road), flag("independent", independent)
     delay = road.delay(vehicle.wheelbase, speed)
     groups = design_arrays(vehicle, front, front_params, rear, rear_params)
@@ -686,22 +688,6 @@ def flag(name: str, value: object) -> bool:
     return bool(value)
 
 
-def _strut(value, axle: str) -> Strut:
-    """A Strut, or the ``axle`` strut of a preset layout named by a string (any case)."""
-    if isinstance(value, Strut):
-        return value
-    if isinstance(value, str):
-        from .presets import LAYOUTS, preset_name  # lazy: presets import this module's users
-
-        name = preset_name(value)
-        if name is not None:
-            return getattr(LAYOUTS[name], axle)
-        raise InputTypeError(f"{axle} must be a Strut (a network with values) or a preset name "
-                        f"({', '.join(LAYOUTS)}); {value[:80]!r} is neither: use "
-                        f"Strut(expression, {{name: value, ...}})")
-    raise InputTypeError(f"{axle} must be a Strut or a preset name, got {type(value).__name__}")
-
-
 def diagnose(vehicle: HalfCar, front: Strut, rear: Strut) -> str:
     """Why a design has no reliable stationary RMS, in the user's terms, naming the limit.
 
@@ -752,7 +738,7 @@ def diagnose(vehicle: HalfCar, front: Strut, rear: Strut) -> str:
             f"RESIDUAL_MAX = {RESIDUAL_MAX:g}): no reliable RMS can be given")
 
 
-def rms(vehicle: HalfCar, suspension: Suspension, road: Road | str,
+def rms(vehicle: HalfCar, suspension: Suspension | str, road: Road | str,
         speed: float, *, independent: bool = False) -> Mapping[str, float]:
     """Exact RMS of the six outputs for one design.
 
@@ -760,8 +746,9 @@ def rms(vehicle: HalfCar, suspension: Suspension, road: Road | str,
     ----------
     vehicle : HalfCar
         The car.
-    suspension : Suspension
-        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``.
+    suspension : Suspension or str
+        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``, or a
+        preset's name for its Table 3 values.
     road : Road or str
         A Road, or an ISO 8608 grade ``"A"``-``"H"`` (geometric mean).
     speed : float
@@ -794,14 +781,16 @@ def rms(vehicle: HalfCar, suspension: Suspension, road: Road | str,
     Layout S1 with Table 3's values on a class A road at 10 m/s:
 
     >>> from lti import HalfCar, rms
-    >>> r = rms(HalfCar(), "S1", "S1", "A", 10.0)
+    >>> from lti.suspension import Suspension
+    >>> r = rms(HalfCar(), Suspension("S1"), "A", 10.0)
     >>> round(r["body_acc"], 4), round(r["tire_load_front"], 1)
     (0.1446, 142.9)
     """
     if not isinstance(vehicle, HalfCar):
         raise InputTypeError(f"vehicle must be a HalfCar, got {vehicle!r}")
-    front, rear = as_suspension(suspension).front, as_suspension(suspension).rear
-    r = rms_batch(vehicle, Suspension.of(front, rear), road, speed, independent=independent)[0]
+    suspension = as_suspension(suspension)
+    front, rear = suspension.front, suspension.rear  # one design (an error for a batch)
+    r = rms_batch(vehicle, suspension, road, speed, independent=independent)[0]
     if not np.all(np.isfinite(r)):
         raise UnstableDesignError(
             f"design front={front.network.expression!r} {front.as_dict()}, rear="

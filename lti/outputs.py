@@ -51,9 +51,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .errors import InputError, InputTypeError
-from .suspension import Suspension
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only
+    from .suspension import Suspension
     from .vehicle import HalfCar
 
 __all__ = ["Output", "REGISTRY", "KINDS", "RAW", "WEIGHTED", "POINT", "names",
@@ -178,7 +178,7 @@ def _static(field: str, axle: int) -> Callable:
 
 def _static_hz(axle: int) -> Callable:
     """Static kind: one axle's springs-only ride-frequency estimate, rad/s -> Hz."""
-    return lambda static: static.omega[..., axle] / (2 * np.pi)
+    return lambda static: static.ride_frequency_hz[..., axle]
 
 
 def _modal(field: str, column: int) -> Callable:
@@ -284,11 +284,11 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
     Output("bounce_frequency", "Hz", "modal",
            "natural frequency of the body's bounce mode, the oscillating mode with the "
            "largest bounce share of kinetic energy, Hz (0: the bounce does not oscillate; "
-           "lti.modes)", compute=_modal("frequency", 0), short="bounce Hz"),
+           "lti.modes)", compute=_modal("frequency_hz", 0), short="bounce Hz"),
     Output("pitch_frequency", "Hz", "modal",
            "natural frequency of the body's pitch mode, the oscillating mode with the "
            "largest pitch share of kinetic energy, Hz (0: the pitch does not oscillate; "
-           "lti.modes)", compute=_modal("frequency", 1), short="pitch Hz"),
+           "lti.modes)", compute=_modal("frequency_hz", 1), short="pitch Hz"),
     Output("bounce_damping_ratio", "-", "modal",
            "damping ratio of the body's bounce mode, that mode's own (1: the bounce does not "
            "oscillate; a ringing body: body_damping_ratio)",
@@ -696,7 +696,6 @@ def static_values(requested: Sequence[str], vehicle: HalfCar, designs: Suspensio
     ValueError
         For a name that is not a static output, or invalid designs (:mod:`lti.static`).
     """
-    front, front_params, rear, rear_params = designs.arrays()
     from .static import static_response_batch  # lazy: keeps the registry free of imports
 
     requested = check(requested, kinds=("static",), what="static output")

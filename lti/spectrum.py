@@ -1,7 +1,9 @@
 """Frequency responses and analytic output PSDs ``|H(jw)|^2 S(w)`` of the half-car.
 
-Everything is in rad/s here; :func:`to_one_sided_hz` converts a two-sided PSD in rad/s to
-the one-sided PSD per Hz that Welch's method and the plots use.
+:func:`frequency_response` and :func:`output_psd` work in rad/s; :func:`to_one_sided_hz`
+converts a two-sided PSD in rad/s to the one-sided PSD per Hz that Welch's method and the
+plots use, and :func:`output_psd_hz` gives that PSD at frequencies in Hz for the raw
+outputs and their ISO 2631-1 weighted ones (``halfcar psd``).
 """
 
 from __future__ import annotations
@@ -9,15 +11,18 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from .model import build_model
-from .network import Strut
+from . import outputs
+from .model import OUTPUTS, build_model
+from .norm import as_road, rms
 from .road import Road
+from .suspension import Suspension, as_suspension
 from .vehicle import HalfCar
+from .weighting import weighting_response
 
-__all__ = ["frequency_response", "output_psd", "to_one_sided_hz"]
+__all__ = ["frequency_response", "output_psd", "output_psd_hz", "to_one_sided_hz"]
 
 
-def frequency_response(vehicle: HalfCar, front: Strut, rear: Strut,
+def frequency_response(vehicle: HalfCar, suspension: Suspension | str,
                        omega: npt.ArrayLike) -> np.ndarray:
     """Road-elevation to output frequency response.
 
@@ -25,8 +30,8 @@ def frequency_response(vehicle: HalfCar, front: Strut, rear: Strut,
     ----------
     vehicle : HalfCar
         The vehicle.
-    front, rear : Strut
-        The front and the rear strut, with values.
+    suspension : Suspension or str
+        One design (:class:`lti.suspension.Suspension`), or a preset's name.
     omega : array_like
         Angular frequencies, rad/s.
 
@@ -38,12 +43,13 @@ def frequency_response(vehicle: HalfCar, front: Strut, rear: Strut,
 
     Examples
     --------
-    >>> from lti.network import Strut
-    >>> strut = Strut("k | c", {"k": 22000.0, "c": 1500.0})
-    >>> H = frequency_response(HalfCar(), strut, strut, [1.0, 10.0])
+    >>> from lti.suspension import Suspension
+    >>> H = frequency_response(HalfCar(), Suspension("S1"), [1.0, 10.0])
     >>> H.shape
     (2, 6, 2)
     """
+    s = as_suspension(suspension)
+    front, rear = s.front, s.rear  # one design (an error for a batch)
     m = build_model(vehicle, front.network, front.vector, rear.network, rear.vector)
     w = np.asarray(omega, dtype=float)
     n = m.n_states
@@ -52,7 +58,7 @@ def frequency_response(vehicle: HalfCar, front: Strut, rear: Strut,
     return m.C[0] @ X + m.D[0]
 
 
-def output_psd(vehicle: HalfCar, front: Strut, rear: Strut, road: Road, speed: float,
+def output_psd(vehicle: HalfCar, suspension: Suspension | str, road: Road | str, speed: float,
                omega: npt.ArrayLike, *, independent: bool = False) -> np.ndarray:
     """Two-sided PSD of each output on a random road, ``S_y(w) = |H_f + H_r e^{-jw tau}|^2 S(w)``.
 
@@ -63,10 +69,10 @@ def output_psd(vehicle: HalfCar, front: Strut, rear: Strut, road: Road, speed: f
     ----------
     vehicle : HalfCar
         The vehicle.
-    front, rear : Strut
-        The front and the rear strut, with values.
-    road : Road
-        The random road.
+    suspension : Suspension or str
+        One design (:class:`lti.suspension.Suspension`), or a preset's name.
+    road : Road or str
+        The random road, or an ISO 8608 grade ``"A"``-``"H"``.
     speed : float
         Vehicle speed, m/s.
     omega : array_like
@@ -85,12 +91,65 @@ def output_psd(vehicle: HalfCar, front: Strut, rear: Strut, road: Road, speed: f
         If ``speed`` lies outside :data:`lti.road.SPEED_RANGE`.
     """
     w = np.asarray(omega, dtype=float)
-    H = frequency_response(vehicle, front, rear, w)
+    road = as_road(road)
+    H = frequency_response(vehicle, suspension, w)
     S = road.temporal_psd(w, speed)[:, None]
     if independent:
         return (np.abs(H[:, :, 0]) ** 2 + np.abs(H[:, :, 1]) ** 2) * S
     tau = road.delay(vehicle.wheelbase, speed)
     return np.abs(H[:, :, 0] + H[:, :, 1] * np.exp(-1j * w * tau)[:, None]) ** 2 * S
+
+
+def output_psd_hz(vehicle: HalfCar, suspension: Suspension | str, road: Road | str,
+                  speed: float, frequency_hz: npt.ArrayLike, *,
+                  independent: bool = False) -> dict[str, np.ndarray]:
+    """One-sided PSD per Hz of the six outputs and of their ISO 2631-1 weighted ones.
+
+    The weighted PSD of an acceleration is ``|W(j 2 pi f)|^2`` times its PSD
+    (:func:`lti.weighting.weighting_response`).
+
+    Parameters
+    ----------
+    vehicle : HalfCar
+        The vehicle.
+    suspension : Suspension or str
+        One design (:class:`lti.suspension.Suspension`), or a preset's name.
+    road : Road or str
+        The random road, or an ISO 8608 grade ``"A"``-``"H"``.
+    speed : float
+        Vehicle speed, m/s.
+    frequency_hz : array_like
+        Frequencies, Hz.
+    independent : bool, default False
+        Independent wheel inputs instead of the wheelbase delay.
+
+    Returns
+    -------
+    dict of str to ndarray
+        ``{output: PSD}``, each of the shape of ``frequency_hz``, (output unit)^2/Hz: the
+        outputs of :data:`lti.model.OUTPUTS`, then :data:`lti.outputs.WEIGHTED`.
+
+    Raises
+    ------
+    UnstableDesignError
+        If the design has no stationary response (:func:`lti.norm.rms`).
+
+    Examples
+    --------
+    >>> from lti.suspension import Suspension
+    >>> S = output_psd_hz(HalfCar(), Suspension("S1"), "A", 10.0, [1.0, 2.0])
+    >>> list(S)[:2], S["body_acc_wk"].shape
+    (['body_acc', 'pitch_acc'], (2,))
+    """
+    rms(vehicle, suspension, road, speed)  # refuses a design with no stationary PSD
+    f = np.asarray(frequency_hz, dtype=float)
+    S = to_one_sided_hz(output_psd(vehicle, suspension, road, speed, 2 * np.pi * f,
+                                   independent=independent))
+    cols = {n: S[:, i] for i, n in enumerate(OUTPUTS)}
+    for w in outputs.WEIGHTED:
+        o = outputs.REGISTRY[w]
+        cols[w] = cols[o.source] * np.abs(weighting_response(o.weighting, f)) ** 2
+    return cols
 
 
 def to_one_sided_hz(psd_rad: npt.ArrayLike) -> np.ndarray:

@@ -32,8 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InputTypeError
-from .network import check_struts, design_batch
-from .suspension import Suspension
+from .suspension import Suspension, as_suspension
 from .vehicle import HalfCar
 
 __all__ = ["StaticResponse", "static_response", "static_response_batch", "AXLES"]
@@ -62,7 +61,8 @@ class StaticResponse:
         The ride rate ``k0 k_t / (k0 + k_t)``, strut and tyre in series, N/m.
     omega : ndarray
         The springs-only ride-frequency estimate ``sqrt(ride_stiffness / corner mass)``,
-        rad/s (inerters and dampers left out: not the body's mode).
+        rad/s (inerters and dampers left out: not the body's mode); in Hz
+        :attr:`ride_frequency_hz`.
     """
 
     stiffness: np.ndarray
@@ -71,6 +71,12 @@ class StaticResponse:
     sag: np.ndarray
     ride_stiffness: np.ndarray
     omega: np.ndarray
+
+    @property
+    def ride_frequency_hz(self) -> np.ndarray:
+        """The springs-only ride-frequency estimate ``omega / 2 pi``, Hz (the output
+        ``ride_frequency_front``/``_rear`` and the JSON's ``ride_frequency``)."""
+        return self.omega / (2 * np.pi)
 
 
 def _response(vehicle: HalfCar, k0: np.ndarray) -> StaticResponse:
@@ -88,15 +94,16 @@ def _response(vehicle: HalfCar, k0: np.ndarray) -> StaticResponse:
                           omega=np.sqrt(ride / vehicle.corner_masses))
 
 
-def static_response(vehicle: HalfCar, suspension: Suspension) -> StaticResponse:
+def static_response(vehicle: HalfCar, suspension: Suspension | str) -> StaticResponse:
     """Static stiffness, loads, sag, ride rate and springs-only ride frequency of one design.
 
     Parameters
     ----------
     vehicle : HalfCar
         The car (masses, geometry, tyres).
-    suspension : Suspension
-        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``.
+    suspension : Suspension or str
+        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``, or a
+        preset's name for its Table 3 values.
 
     Returns
     -------
@@ -106,18 +113,23 @@ def static_response(vehicle: HalfCar, suspension: Suspension) -> StaticResponse:
     Raises
     ------
     TypeError
-        If ``vehicle`` is not a HalfCar or a strut is not a Strut.
+        If ``vehicle`` is not a HalfCar or ``suspension`` is not a Suspension.
+    ValueError
+        If ``suspension`` is a batch (:func:`static_response_batch` takes one).
 
     Examples
     --------
-    >>> from lti.network import Strut
-    >>> strut = Strut("k | c", {"k": 22000.0, "c": 1500.0})
-    >>> r = static_response(HalfCar(), strut, strut)
+    >>> from lti.suspension import Suspension
+    >>> values = {"k": 22000.0, "c": 1500.0}
+    >>> r = static_response(HalfCar(), Suspension("k | c", front=values, rear=values))
     >>> np.round(r.sag * 1e3, 1)  # front, rear sag, mm
     array([164.8, 142.8])
+    >>> np.round(r.ride_frequency_hz, 3)  # springs-only estimate, Hz
+    array([1.165, 1.252])
     """
-    front, rear = suspension.front, suspension.rear
-    k0 = np.array([s.network.static_stiffness(s.as_dict()) for s in check_struts(front, rear)])
+    suspension = as_suspension(suspension)
+    k0 = np.array([s.network.static_stiffness(s.as_dict())
+                   for s in (suspension.front, suspension.rear)])
     return _response(vehicle, k0)
 
 
@@ -145,7 +157,6 @@ def static_response_batch(vehicle: HalfCar, designs: Suspension) -> StaticRespon
         For a malformed network, a wrong shape, a value that is not positive and finite, or
         different numbers of front and rear designs.
     """
-    front, front_params, rear, rear_params = designs.arrays()
-    fnet, fp, rnet, rp = design_batch(front, front_params, rear, rear_params)
+    fnet, fp, rnet, rp = as_suspension(designs).arrays()
     return _response(vehicle, np.stack([fnet.static_stiffness(fp), rnet.static_stiffness(rp)],
                                        axis=-1))
