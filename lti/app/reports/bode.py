@@ -17,6 +17,7 @@ from lti.model import statespace
 from lti.presets import LAYOUTS
 from lti.road import Road
 from lti.spectrum import output_psd, to_one_sided_hz
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 from .output import save_figure, start
@@ -34,7 +35,7 @@ F_GRID_HZ = (0.1, 50.0, 600)
 def bode_figures(out: Path, v: HalfCar, f_hz: np.ndarray) -> None:
     """|H| from each wheel's road input to body and pitch acceleration, S0-S3b."""
     w = 2 * np.pi * f_hz
-    systems = {n: statespace(v, LAYOUTS[n].front, LAYOUTS[n].rear, name=n) for n in NAMES}
+    systems = {n: statespace(v, Suspension(n), name=n) for n in NAMES}
     for key, label in (("body_acc", "body acceleration"), ("pitch_acc", "pitch acceleration")):
         fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
         for j, (inp, title) in enumerate((("road_front", "front wheel road input"),
@@ -61,8 +62,7 @@ def psd_figure(out: Path, v: HalfCar, f_hz: np.ndarray, road: Road, speed: float
     w = 2 * np.pi * f_hz
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for n in NAMES:
-        lay = LAYOUTS[n]
-        S = to_one_sided_hz(output_psd(v, lay.front, lay.rear, road, speed, w))
+        S = to_one_sided_hz(output_psd(v, Suspension(n), road, speed, w))
         for ax, i in zip(axes, (0, 1)):
             ax.loglog(f_hz, S[:, i], label=n, ls="--" if n == "S3b" else "-")
     axes[0].set_ylabel("one-sided PSD ((m/s^2)^2/Hz)")

@@ -15,9 +15,9 @@ import numpy as np
 from scipy.signal import welch
 
 from lti.paper import ROAD_CASES
-from lti.presets import LAYOUTS
 from lti.road import Road
 from lti.spectrum import output_psd, to_one_sided_hz
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 from nonlinear.study import run_study
 
@@ -42,8 +42,7 @@ WINDOW_S = 5.0
 
 
 def _analytic(v, name, road, u, f_hz, k):
-    lay = LAYOUTS[name]
-    return to_one_sided_hz(output_psd(v, lay.front, lay.rear, road, u, 2 * np.pi * f_hz))[:, k]
+    return to_one_sided_hz(output_psd(v, Suspension(name), road, u, 2 * np.pi * f_hz))[:, k]
 
 
 def time_histories(st, out: Path) -> None:
