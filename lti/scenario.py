@@ -476,3 +476,66 @@ class Scenario:
             return f"Scenario(road={road!r}, speed={c.speed!r}{car}{extra})"
         return (f"<Scenario: {len(self.conditions)} conditions x {len(self.loads)} loads, "
                 f"aggregate={self.aggregate!r}{extra}>")
+
+    @classmethod
+    def grid(cls, roads: Sequence[Road | str], speeds: Sequence[float], *,
+             vehicle: HalfCar | None = None, independent: bool = False,
+             point: float | None = None) -> Scenario:
+        """A sweep's scenario: every road at every speed (roads outer), one load case.
+
+        Its roads and speeds are :func:`lti.sweep.grid_axes`; :func:`lti.sweep.sweep` solves
+        it in one batched solve.  A grid may hold more than :data:`MAX_CASES` conditions (up
+        to :data:`lti.sweep.MAX_SWEEP_ROWS`: one design, one batched solve).
+
+        Parameters
+        ----------
+        roads : sequence of Road or str
+            Roads, or ISO 8608 grades ``"A"``-``"H"``; not empty.
+        speeds : sequence of float
+            Speeds, m/s, each positive and finite; not empty.
+        vehicle : HalfCar, optional
+            The car (default Table 2's).
+        independent : bool, default False
+            Independent front and rear road inputs instead of the wheelbase delay.
+        point : float, optional
+            A body point, m ahead of the CG, for ``point_acc_wk``.
+
+        Returns
+        -------
+        Scenario
+            ``len(roads) * len(speeds)`` conditions of share 1.
+
+        Raises
+        ------
+        TypeError
+            If ``roads`` or ``speeds`` is text or not a sequence.
+        ValueError
+            If either is empty, a speed is not positive and finite, or the grid has more
+            than ``MAX_SWEEP_ROWS`` rows.
+
+        Examples
+        --------
+        >>> g = Scenario.grid(["A", "C"], [10.0, 20.0, 30.0])
+        >>> g.n_cases, g.case_label(4)
+        (6, 'C@20 / load 1')
+        """
+        from .sweep import GRID_KEY, MAX_SWEEP_ROWS  # lazy: sweep imports this module
+
+        axes = []
+        for name, seq, what in (("roads", roads, "roads or ISO 8608 grades"),
+                                ("speeds", speeds, "numbers (m/s)")):
+            if isinstance(seq, (str, bytes)) or not hasattr(seq, "__iter__"):
+                raise InputTypeError(f"{name} must be a sequence of {what}, got {seq!r}"[:200])
+            axes.append(list(seq))
+            if not axes[-1]:
+                raise InputError(f"{name} must not be empty")
+        if len(axes[0]) * len(axes[1]) > MAX_SWEEP_ROWS:
+            raise InputError(f"the sweep has {len(axes[0]) * len(axes[1])} rows; at most "
+                             f"MAX_SWEEP_ROWS = {MAX_SWEEP_ROWS}")
+        grades = tuple(as_road(r) for r in axes[0])
+        speeds = tuple(check_speed(u) for u in axes[1])
+        s = cls(grades[0], speeds[0], vehicle=vehicle, independent=independent, point=point)
+        object.__setattr__(s, "conditions", tuple(Condition(r, u) for r in grades
+                                                  for u in speeds))  # past MAX_CASES: above
+        s.cached(GRID_KEY, lambda: (grades, speeds))
+        return s

@@ -1,71 +1,337 @@
-"""One design over many roads and speeds, in one batched solve.
+"""One design over many roads and speeds, in one batched solve; or over an operating profile.
 
-The vehicle model does not depend on the road or the speed, so it is built once; only the
-road filter's pole ``2 pi n1 u``, its gain and the wheelbase delay ``(a + b)/u`` change
-from row to row, and :func:`lti.norm.output_variances` takes them per row.
+:func:`sweep` takes a :class:`~lti.suspension.Suspension` (one design) and a
+:class:`~lti.scenario.Scenario`:
+
+* a grid, :meth:`Scenario.grid(roads, speeds) <lti.scenario.Scenario.grid>`: every road at
+  every speed.  The vehicle model does not depend on the road or the speed, so it is built
+  once; only the road filter's pole ``2 pi n1 u``, its gain and the wheelbase delay
+  ``(a + b)/u`` change from row to row, and :func:`lti.norm.output_variances` takes them
+  per row: one batched Lyapunov solve for the whole grid;
+* any other scenario (an operating profile, several load cases): one row per condition and
+  load, with every output of :func:`lti.assessment.case_outputs` and the case's J
+  (normalised by S0 on that case, eq (24)), one batched solve per load.
+
+Rows beyond the linear model's range (an RMS travel above a third of the static sag, or a
+tyre-load ratio above 1/3: :func:`lti.assessment.range_warnings_of`) are flagged.  The
+result, :class:`SweepResult`, renders itself: ``to_dict()`` is what ``halfcar sweep --json``
+prints, ``str()`` its table, :meth:`SweepResult.to_csv` its ``--csv`` file.
 """
 
 from __future__ import annotations
 
+import io
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
-from . import outputs
-from .comfort import append_weighted, check_point
+from . import outputs as registry
+from .assessment import (
+    ROAD_HOLDING,
+    TIRE_LOAD_RATIO_MAX,
+    TRAVEL_SAG_FRACTION,
+    case_outputs,
+    range_warnings_of,
+)
+from .comfort import append_weighted
 from .errors import InputError, InputTypeError
-from .model import OUTPUTS
-from .norm import as_road, design_arrays, flag, output_variances
-from .road import Road, check_speed
-from .suspension import Suspension
-from .vehicle import HalfCar
+from .norm import UnstableDesignError, design_arrays, diagnose, output_variances
+from .rendering import Result, inputs
+from .road import Road
+from .scenario import Scenario
+from .static import static_response
+from .suspension import Suspension, as_suspension
 
-__all__ = ["sweep", "MAX_SWEEP_ROWS"]
+__all__ = ["sweep", "SweepResult", "grid_axes", "MAX_SWEEP_ROWS", "MARK", "CASE_COLUMNS"]
 
 #: Largest number of (road, speed) rows of one sweep.
 MAX_SWEEP_ROWS = 20_000
+#: Marks a row of the text table whose figures are beyond the linear model's range.
+MARK = "*"
+#: The outputs of a profile's table (the JSON rows hold every output of the case).
+CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort_av")
+#: Where to go when the linear model is out of its range (after the range warnings).
+SIMULATE_NOTE = ("halfcar simulate integrates the design's nonlinear (fluid) inerters on this "
+                 "road, with the same two-sided tyre and no stops; halfcar event --fluid "
+                 "simulates a wheel leaving the road and the bump stops over a discrete "
+                 "obstacle")
+#: The key under which :meth:`lti.scenario.Scenario.grid` keeps its roads and speeds.
+GRID_KEY = ("grid",)
 
 
-def sweep(vehicle: HalfCar, suspension: Suspension, roads: Sequence[Road | str],
-          speeds: Sequence[float], names: Sequence[str] = OUTPUTS, *, point: float | None = None,
-          independent: bool = False) -> np.ndarray:
-    """RMS of ``names`` for every road and speed (one batched Lyapunov solve).
-
-    The vehicle model is built once; each (road, speed) row changes only the road filter
-    and the wheelbase delay ``(a + b)/u``, and all rows share one batched Lyapunov solve
-    (:func:`lti.norm.output_variances`).
+def grid_axes(scenario: Scenario) -> tuple[tuple[Road, ...], tuple[float, ...]] | None:
+    """The roads and speeds of a grid scenario (:meth:`lti.scenario.Scenario.grid`).
 
     Parameters
     ----------
-    vehicle : HalfCar
-        The vehicle (masses kg, pitch inertia kg m^2, geometry m, tire stiffness N/m).
-    suspension : Suspension
-        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``.
-    roads : sequence of Road or str
-        The roads: :class:`lti.road.Road` objects or ISO 8608 grade letters (``"A"`` to
-        ``"H"``); not empty.
-    speeds : sequence of float
-        Forward speeds, m/s, each positive and finite; not empty.
-    names : sequence of str, default ``lti.model.OUTPUTS``
-        Registered outputs (:mod:`lti.outputs`), in SI units (m/s^2, rad/s^2, m, N ...).
-    point : float, optional
-        Body point for ``point_acc_wk``, m ahead of the CG.
-    independent : bool, default False
-        Independent (uncorrelated) front and rear wheel inputs instead of the rear wheel
-        following the front one with the delay ``(a + b)/u``.
+    scenario : Scenario
+        Any scenario.
 
     Returns
     -------
-    ndarray, shape (len(roads), len(speeds), len(names))
-        The RMS values; ``inf`` where the design has no stationary RMS.
+    (roads, speeds) or None
+        The grid's axes (its conditions are every road at every speed, roads outer); None
+        for a scenario that is not a grid.
+    """
+    return scenario.cached(GRID_KEY, lambda: None)
+
+
+def _road_label(road: Road):
+    return road.name or road.gq0
+
+
+@dataclass(frozen=True, repr=False)
+class SweepResult(Result):
+    """One design's outputs on every case of a scenario (:func:`sweep`).
+
+    Attributes
+    ----------
+    suspension : Suspension
+        The design.
+    scenario : Scenario
+        The cases: a grid (:meth:`lti.scenario.Scenario.grid`) or a profile.
+    outputs : tuple of str
+        The columns of :attr:`values` (:mod:`lti.outputs`).
+    values : ndarray, shape (n_cases, len(outputs))
+        SI values on every case, in the scenario's order (a grid: roads outer, speeds
+        inner).
+    beyond : tuple of tuple of str
+        Per case, the outputs beyond the linear model's range (empty where it holds).
+    warnings : tuple of RangeWarning
+        Every case and axle out of the linear model's range.
+    sag : ndarray, shape (n_loads, 2)
+        The static sag of the front and rear strut under each load, m.
+    J : ndarray or None, shape (n_cases,)
+        A profile's J of each case, normalised by S0 on that case (None for a grid).
+    aggregate_J : float or None
+        A profile's J over the cases (the scenario's aggregate rule); None for a grid.
+    profile : dict or None
+        A profile's description (:meth:`lti.problem.DesignProblem.describe`).
+    speed_unit : (str, float), default ("m/s", 1.0)
+        The unit the text table gives the speeds in, and its size in m/s (the JSON stays
+        in m/s).
+    vehicle_lines : tuple of str, optional
+        The text's lines naming the car(s); by default
+        :meth:`lti.vehicle.HalfCar.describe` of each load case.
+    """
+
+    suspension: Suspension
+    scenario: Scenario
+    outputs: tuple
+    values: np.ndarray
+    beyond: tuple
+    warnings: tuple
+    sag: np.ndarray
+    J: np.ndarray | None = None
+    aggregate_J: float | None = None
+    profile: dict | None = None
+    speed_unit: tuple = ("m/s", 1.0)
+    vehicle_lines: tuple | None = None
+
+    # -- reading ---------------------------------------------------------------------------
+    @property
+    def is_grid(self) -> bool:
+        """Whether the cases are a grid of roads x speeds."""
+        return grid_axes(self.scenario) is not None
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        """One output's values on every case, shape (n_cases,)."""
+        if name not in self.outputs:
+            raise InputError(f"{name!r} is not an output of this sweep; outputs: "
+                             f"{', '.join(self.outputs)}")
+        return self.values[:, self.outputs.index(name)]
+
+    def grid(self, name: str | None = None) -> np.ndarray:
+        """The values on the grid of roads x speeds.
+
+        Parameters
+        ----------
+        name : str, optional
+            One output; every output when omitted.
+
+        Returns
+        -------
+        ndarray, shape (n_roads, n_speeds) or (n_roads, n_speeds, len(outputs))
+            SI values.
+
+        Raises
+        ------
+        ValueError
+            If the scenario is not a grid, or ``name`` is not an output of the sweep.
+        """
+        axes = grid_axes(self.scenario)
+        if axes is None:
+            raise InputError("this sweep's scenario is not a grid of roads and speeds "
+                             "(Scenario.grid): read its cases with values or [name]")
+        shape = (len(axes[0]), len(axes[1]))
+        if name is None:
+            return self.values.reshape(*shape, len(self.outputs))
+        return self[name].reshape(shape)
+
+    # -- rendering ---------------------------------------------------------------------------
+    def _rows(self) -> list[dict]:
+        if self.is_grid:
+            return [{"speed": c.speed, "road": _road_label(c.road),
+                     **dict(zip(self.outputs, v.tolist())), "beyond_range": list(b)}
+                    for c, v, b in zip(self.scenario.conditions, self.values, self.beyond)]
+        shares = self.scenario.shares
+        return [{"road": _road_label(c.road), "speed": c.speed, "share": float(shares[k]),
+                 "condition": c.label, "load": ld.name or "vehicle",
+                 **dict(zip(self.outputs, self.values[k].tolist())), "J": float(self.J[k])}
+                for k, (ld, c) in enumerate(self.scenario.cases)]
+
+    def _inputs(self) -> dict:
+        scen = self.scenario
+        out = {**inputs("sweep", suspension=self.suspension), "vehicle": scen.vehicle.as_dict(),
+               "independent": scen.independent}
+        axes = grid_axes(scen)
+        if axes is None:
+            return {**out, "profile": self.profile, "point": scen.point}
+        n1 = sorted({r.n1 for r in axes[0]})
+        return {**out, "roads": [_road_label(r) for r in axes[0]], "speeds": list(axes[1]),
+                "n1": n1[0] if len(n1) == 1 else n1, "point": scen.point}
+
+    def to_dict(self) -> dict:
+        """What ``halfcar sweep --json`` prints.
+
+        Returns
+        -------
+        dict
+            ``inputs`` (the design, the car, the grid's roads, speeds and n1, or the
+            profile), ``rows`` (one per case: road, speed, every output, SI; a grid's rows
+            list the outputs ``beyond_range``, a profile's give share, condition, load and
+            J), a profile's ``aggregate`` (``J``, ``method``) and ``warnings`` (case, axle,
+            output, value, limit, message).
+        """
+        out = {"inputs": self._inputs(), "rows": self._rows()}
+        if not self.is_grid:
+            out["aggregate"] = {"J": self.aggregate_J, "method": self.scenario.aggregate}
+        out["warnings"] = [{"case": w.case, "axle": w.axle, "output": w.output,
+                            "value": w.value, "limit": w.limit, "message": w.message}
+                           for w in self.warnings]
+        return out
+
+    def _vehicle_lines(self) -> list[str]:
+        if self.vehicle_lines is not None:
+            return list(self.vehicle_lines)
+        loads = self.scenario.loads
+        if len(loads) == 1:
+            return [f"vehicle {loads[0].vehicle.describe(loads[0].name)}"]
+        return [f"load {i + 1}: {ld.vehicle.describe(ld.name)}" for i, ld in enumerate(loads)]
+
+    def range_note(self) -> str:
+        """One line on the grid's rows beyond the linear model's range, or ``""``.
+
+        Returns
+        -------
+        str
+            How many rows, and the rule (an RMS travel above sag/3, or a tyre-load ratio
+            above :data:`lti.assessment.TIRE_LOAD_RATIO_MAX`).
+        """
+        bad = sum(1 for b in self.beyond if b)
+        if not bad:
+            return ""
+        limits = " / ".join(f"{TRAVEL_SAG_FRACTION * x:.3g}" for x in self.sag[0])
+        return (f"{bad} of {len(self.beyond)} rows (marked {MARK} in the table) are beyond "
+                f"the linear model's range (an RMS travel above sag/3 = {limits} m front / "
+                f"rear, or a tyre-load ratio above {TIRE_LOAD_RATIO_MAX:.3g}): their figures "
+                "are not physical")
+
+    def __str__(self) -> str:
+        s = self.suspension
+        head = f"layout {s.layout}  network {s.front_network.expression}; "
+        if not self.is_grid:
+            lines = [head + f"{self.scenario.n_cases} cases of the profile in one batched "
+                     "solve per load", *self._vehicle_lines()]
+            lines.append("  ".join(f"{h:>13}" for h in ["condition", "load", "share", "J",
+                                                          *CASE_COLUMNS]))
+            for r in self._rows():
+                lines.append("  ".join([f"{r['condition']:>13}", f"{r['load']:>13}",
+                                        f"{r['share']:>13.4g}", f"{r['J']:>13.4f}"]
+                                       + [f"{r[n]:>13.5g}" for n in CASE_COLUMNS]))
+            lines += [f"warning: {w.message}" for w in self.warnings]
+            return "\n".join(lines + ([f"  {SIMULATE_NOTE}"] if self.warnings else []))
+        unit, size = self.speed_unit
+        lines = [head + f"{len(self.beyond)} cases in one batched solve", *self._vehicle_lines(),
+                 "  ".join(f"{h:>13}" for h in ["road", f"speed ({unit})", *self.outputs])]
+        for r in self._rows():
+            lines.append("  ".join([f"{r['road']:>13}", f"{r['speed'] / size:>13.4g}"]
+                                   + [f"{r[k]:>13.5g}" for k in self.outputs])
+                         + (f" {MARK}" if r["beyond_range"] else ""))
+        note = self.range_note()
+        return "\n".join(lines + ([f"warning: {note}", f"  {SIMULATE_NOTE}"] if note else []))
+
+    def to_csv(self) -> str:
+        """The grid as CSV: ``# key: value`` lines of the inputs, then a header, a units
+        row and one row per case (SI).
+
+        Returns
+        -------
+        str
+            The file's text (what ``halfcar sweep --csv`` writes).
+
+        Raises
+        ------
+        ValueError
+            If the scenario is not a grid.
+        """
+        self.grid()  # a grid's table only
+        buf = io.StringIO()
+        for k, v in self._inputs().items():
+            buf.write(f"# {k}: {v}\n")
+        note = self.range_note()
+        if note:
+            buf.write(f"# warning: {note.replace(f'(marked {MARK} in the table) ', '')}\n")
+        buf.write("road,speed," + ",".join(self.outputs) + "\n")
+        buf.write("-,m/s," + ",".join(registry.unit(n) for n in self.outputs) + "\n")
+        for r in self._rows():
+            buf.write(f"{r['road']},{r['speed']:.10g},"
+                      + ",".join(f"{r[n]:.10g}" for n in self.outputs) + "\n")
+        return buf.getvalue()
+
+
+def sweep(suspension: Suspension | str, scenario: Scenario, *,
+          outputs: Sequence[str] | None = None) -> SweepResult:
+    """One design's outputs on every case of a scenario: a grid of roads x speeds, or a
+    profile.
+
+    A grid (:meth:`lti.scenario.Scenario.grid`) is one batched Lyapunov solve: the vehicle
+    model is built once and each (road, speed) row changes only the road filter and the
+    wheelbase delay ``(a + b)/u`` (:func:`lti.norm.output_variances`).  Any other scenario
+    gives one row per condition and load with its J (normalised by S0 on that case), one
+    batched solve per load (:class:`lti.problem.DesignProblem`).
+
+    Parameters
+    ----------
+    suspension : Suspension or str
+        One design (:class:`lti.suspension.Suspension`), e.g. ``Suspension("S1")``, or a
+        preset's name for its Table 3 values.
+    scenario : Scenario
+        The cases: ``Scenario.grid(["A", "B"], [10.0, 20.0])``, or a profile
+        (:meth:`lti.scenario.Scenario.from_profile`).
+    outputs : sequence of str, optional
+        Registered outputs (:mod:`lti.outputs`) of a grid's rows, SI units (m/s^2,
+        rad/s^2, m, N ...); by default the solved columns (the six of eq (24) and the
+        ISO 2631-1 weighted ones, :func:`lti.outputs.solved_columns`).  A profile's rows
+        hold :func:`lti.assessment.case_outputs` and these.
+
+    Returns
+    -------
+    SweepResult
+        ``values`` (n_cases, n_outputs), ``grid(name)`` (n_roads, n_speeds) for a grid,
+        the range warnings; ``to_dict()``, ``str()`` and ``to_csv()`` as the command line
+        prints them.
 
     Raises
     ------
     TypeError
-        If ``speeds`` is text, or an argument has the wrong type.
+        If ``scenario`` is not a Scenario or ``suspension`` not a design.
     ValueError
-        If ``roads`` or ``speeds`` is empty, a speed is not positive and finite, an output
-        name is unknown, or the sweep has more than ``MAX_SWEEP_ROWS`` rows.
+        For a batch of designs, or an unknown output name.
+    UnstableDesignError
+        If the design has no stationary RMS (on some case); the message says why
+        (:func:`lti.norm.diagnose`).
 
     References
     ----------
@@ -75,43 +341,86 @@ def sweep(vehicle: HalfCar, suspension: Suspension, roads: Sequence[Road | str],
     Examples
     --------
     >>> import numpy as np
-    >>> from lti.presets import layout
+    >>> from lti.scenario import Scenario
+    >>> from lti.suspension import Suspension
     >>> from lti.sweep import sweep
-    >>> from lti.vehicle import HalfCar
-    >>> s1 = layout("S1")
-    >>> r = sweep(HalfCar(), s1.front, s1.rear, ["A", "B"], [10.0, 20.0],
-    ...           ["body_acc", "travel_front"])
-    >>> r.shape
-    (2, 2, 2)
-    >>> np.round(r[:, :, 0], 4)  # body acceleration RMS, m/s^2: grade B doubles grade A
+    >>> r = sweep(Suspension("S1"), Scenario.grid(["A", "B"], [10.0, 20.0]),
+    ...           outputs=["body_acc", "travel_front"])
+    >>> r.values.shape
+    (4, 2)
+    >>> np.round(r.grid("body_acc"), 4)  # body acceleration RMS, m/s^2: grade B doubles A
     array([[0.1446, 0.2004],
            [0.2893, 0.4008]])
     """
-    front, rear = suspension.front, suspension.rear
-    if isinstance(speeds, (str, bytes)) or isinstance(roads, bytes):
-        raise InputTypeError("speeds must be a sequence of numbers (m/s), not text")
-    grades = [as_road(r) for r in roads]
-    speeds = [check_speed(u) for u in speeds]
-    independent = flag("independent", independent)
-    point = check_point(vehicle, point)
-    names = outputs.check(names, point)
-    if not roads or not speeds:
-        raise InputError("roads and speeds must not be empty")
-    rows = len(roads) * len(speeds)
-    if rows > MAX_SWEEP_ROWS:
-        raise InputError(f"the sweep has {rows} rows; at most MAX_SWEEP_ROWS = "
-                         f"{MAX_SWEEP_ROWS}")
-    delays = [grades[0].delay(vehicle.wheelbase, u) for u in speeds]  # validates speeds
-    (idx, A, E, C, D), = design_arrays(vehicle, front.network, front.vector, rear.network,
-                                       rear.vector)
-    weighted = outputs.needs_weighting(names, point)
+    s = as_suspension(suspension)
+    if not s.single:
+        raise InputError(f"suspension must be one design, got a batch of {len(s)}")
+    if not isinstance(scenario, Scenario):
+        raise InputTypeError(f"scenario must be a Scenario (e.g. Scenario.grid(roads, "
+                             f"speeds)), got {type(scenario).__name__}")
+    if isinstance(outputs, (str, bytes)):
+        raise InputTypeError(f"outputs must be a sequence of output names, got {outputs!r}")
+    if grid_axes(scenario) is None:
+        return _profile(s, scenario, tuple(outputs or ()))
+    return _grid(s, scenario, outputs)
+
+
+def _grid(s: Suspension, scenario: Scenario, names) -> SweepResult:
+    """A grid's rows in one batched solve (module docstring)."""
+    vehicle, point, conds = scenario.vehicle, scenario.point, scenario.conditions
+    names = tuple(registry.check(registry.solved_columns(point) if names is None else names,
+                                 point))
+    held = tuple(n for n in ("travel_front", "travel_rear", *ROAD_HOLDING)
+                 if n not in names)  # what the range warnings read
+    cols = names + held
+    (_, A, E, C, D), = design_arrays(vehicle, *s.arrays())
+    weighted = registry.needs_weighting(cols, point)
     if weighted:
         A, E, C, D = append_weighted(A, E, C, D, vehicle, point)
-    At, Et, Ct, Dt = (np.repeat(x, rows, axis=0) for x in (A, E, C, D))
-    row_roads = [r for r in grades for _ in speeds]
-    row_speeds = np.tile(speeds, len(roads))
-    var = output_variances(At, Et, Ct, Dt, row_roads, row_speeds, np.tile(delays, len(roads)),
-                           independent=independent)
-    columns = outputs.solved_columns(point, weighted)
-    r = outputs.derive(np.sqrt(var), columns, names, outputs.Context(vehicle, point))
-    return r.reshape(len(roads), len(speeds), len(names))
+    rows = len(conds)
+    var = output_variances(*(np.repeat(x, rows, axis=0) for x in (A, E, C, D)),
+                           [c.road for c in conds], np.array([c.speed for c in conds]),
+                           np.array([c.road.delay(vehicle.wheelbase, c.speed) for c in conds]),
+                           independent=scenario.independent)
+    r = registry.derive(np.sqrt(var), registry.solved_columns(point, weighted), cols,
+                        registry.Context(vehicle, point))
+    if not np.all(np.isfinite(r)):
+        raise UnstableDesignError(f"design {s.front_network.expression!r}: "
+                                  f"{diagnose(vehicle, s.front, s.rear)}")
+    sag = static_response(vehicle, s).sag
+    found = [range_warnings_of(vehicle, dict(zip(cols, r[k].tolist())), sag,
+                               f"{_road_label(c.road)}@{c.speed:g}",
+                               f" on {_road_label(c.road)} at {c.speed:g} m/s")
+             for k, c in enumerate(conds)]
+    return SweepResult(s, scenario, names, r[:, :len(names)],
+                       tuple(tuple(w.output for w in f) for f in found),
+                       tuple(w for f in found for w in f), sag[None])
+
+
+def _profile(s: Suspension, scenario: Scenario, extra: tuple) -> SweepResult:
+    """A profile's rows with their J: the design problem of eq (24) on the scenario."""
+    from .fitness import Objective  # lazy: a profile only
+    from .problem import DesignProblem  # lazy: as above
+
+    names = tuple(dict.fromkeys((*case_outputs(scenario.point), *extra)))
+    problem = DesignProblem(s.network, scenario, objective=Objective(), constraints=(),
+                            objectives=names)
+    ev = problem.evaluate(s)
+    if not np.isfinite(ev.J[0]):
+        k = int(np.flatnonzero(~np.all(np.isfinite(ev.values[0]), axis=1))[0])
+        raise UnstableDesignError(
+            f"design {s.network.expression!r} on case {scenario.case_label(k)}: "
+            f"{diagnose(scenario.cases[k][0].vehicle, s.front, s.rear)}")
+    values = np.column_stack([ev.values_of(n)[0][0] for n in names])
+    sags = np.array([static_response(ld.vehicle, s).sag for ld in scenario.loads])
+    many, n_cond = scenario.n_cases > 1, len(scenario.conditions)
+    warnings, beyond = [], []
+    for k, (ld, c) in enumerate(scenario.cases):
+        label = f"{c.label} / {ld.name or 'vehicle'}"
+        found = range_warnings_of(ld.vehicle, dict(zip(names, values[k].tolist())),
+                                  sags[k // n_cond], label, f" on {label}" if many else "")
+        warnings += found
+        beyond.append(tuple(w.output for w in found))
+    return SweepResult(s, scenario, names, values, tuple(beyond), tuple(warnings), sags,
+                       J=ev.cases[0].copy(), aggregate_J=float(ev.J[0]),
+                       profile=problem.describe())

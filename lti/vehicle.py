@@ -248,6 +248,45 @@ class HalfCar:
         base = HalfCar() if base is None else base
         return {k: v for k, v in self.as_dict().items() if v != getattr(base, k)}
 
+    def describe(self, name: str = "") -> str:
+        """Which car this is, in words: the values that differ from Table 2.
+
+        Parameters
+        ----------
+        name : str, default ""
+            Where the car comes from (a file or a load case's name), said first.
+
+        Returns
+        -------
+        str
+            ``"Table 2 car (tyres 200 kN/m, ...)"``, or ``"laden.toml: body_mass 850 kg
+            (the rest as Table 2)"``; "the rest as Table 2" only when keys were left out
+            (:attr:`given_keys`), else the other values are said to equal Table 2's.
+
+        Examples
+        --------
+        >>> HalfCar().describe()
+        'Table 2 car (tyres 200 kN/m, our choice: Table 2 gives none)'
+        >>> HalfCar.from_mapping({"body_mass": 850.0}).describe("laden")
+        'laden: body_mass 850 kg (the rest as Table 2)'
+        """
+        changed = self.changes()
+        where = f"{name}: " if name else ""
+        given = self.given_keys or frozenset()
+        every = given >= set(self.as_dict())
+        if not changed:
+            kt = self.front_tire_stiffness
+            if every:
+                return f"{where}every key given, each equal to Table 2's (tyres {kt / 1e3:g} kN/m)"
+            tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
+                     else ", our choice: Table 2 gives none")
+            return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
+        parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
+        rest = ("" if len(changed) == len(self.as_dict()) else
+                " (every other key given, each equal to Table 2's)" if every else
+                " (the rest as Table 2)")
+        return f"{where}" + ", ".join(parts) + rest
+
     def to_toml(self) -> str:
         """This car as a ``[vehicle]`` TOML table, with units in comments.
 

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
-__all__ = ["plt", "unit_label", "design_label", "psd_unit", "statistic", "axis_name"]
+__all__ = ["plt", "unit_label", "design_label", "psd_unit", "statistic", "axis_name",
+           "sweep_figure"]
 
 _POWERS = (("^1.75", "^1.75"), ("^2", "²"), ("^3", "³"), ("^-1", "⁻¹"))
 
@@ -56,9 +58,42 @@ def axis_name(name: str) -> str:
     return f"{stat} {name}" if stat else name
 
 
-def design_label(front, rear) -> str:
-    """``front k=17000, c=2500; rear k=22000, c=2000`` (SI, 4 digits) for a figure."""
+def design_label(suspension) -> str:
+    """``front k=17000, c=2500; rear k=22000, c=2000`` (SI, 4 digits) of one design
+    (:class:`lti.suspension.Suspension`) for a figure."""
     def vals(s):
         return ", ".join(f"{k}={v:.4g}" for k, v in s.as_dict().items())
 
-    return f"front {vals(front)}; rear {vals(rear)}"
+    return f"front {vals(suspension.front)}; rear {vals(suspension.rear)}"
+
+
+def sweep_figure(result, *, n1: float, vehicle_line: str):
+    """``halfcar sweep --plot``: RMS against speed, one panel per output, one line per road,
+    of a grid's :class:`lti.sweep.SweepResult` (speeds in its ``speed_unit``)."""
+    from lti import outputs  # lazy: light
+    from lti.sweep import grid_axes  # lazy: a sweep's figure only
+
+    roads, speeds = grid_axes(result.scenario)
+    unit, size = result.speed_unit
+    names, point, n = result.outputs, result.scenario.point, len(result.outputs)
+    fig, axes = plt.subplots((n + 2) // 3, 3, figsize=(12, 3.2 * ((n + 2) // 3)), squeeze=False)
+    for k, name in enumerate(names):
+        ax = axes.ravel()[k]
+        for i, road in enumerate(roads):
+            ax.plot(np.asarray(speeds) / size, result.grid(name)[i], marker="o", ms=3,
+                    label=f"grade {road.name}")
+        where = f" at {point:g} m ahead of the CG" if name == outputs.POINT else ""
+        ax.set_title(name + where, fontsize=9)
+        ax.set_xlabel(f"speed ({unit})")
+        ax.set_ylabel(f"RMS ({unit_label(outputs.unit(name))})")
+        ax.grid(alpha=0.3)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    axes[0, 0].legend(fontsize=8)
+    s = result.suspension
+    fig.suptitle(f"halfcar sweep: {s.network.expression}; {design_label(s)}\nvehicle "
+                 f"{vehicle_line.removeprefix('vehicle ')}; n1 = {n1:g} 1/m, "
+                 f"{'independent inputs' if result.scenario.independent else 'wheelbase delay'}",
+                 fontsize=9)
+    fig.tight_layout()
+    return fig
