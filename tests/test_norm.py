@@ -20,6 +20,7 @@ from lti.network import Network, Strut
 from lti.norm import UnstableDesignError, augment, rms, rms_batch
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 
@@ -34,7 +35,7 @@ def frequency_integral(vehicle, front, rear, road, speed, delayed, panels=256):
 @pytest.mark.parametrize("delayed", [True, False])
 def test_lyapunov_equals_frequency_integration(name, delayed):
     v, lay, road, u = HalfCar(), LAYOUTS[name], Road.iso("A"), 10.0
-    exact = rms(v, lay.front, lay.rear, road, u, independent=not delayed)
+    exact = rms(v, Suspension.of(lay.front, lay.rear), road, u, independent=not delayed)
     ref = frequency_integral(v, lay.front, lay.rear, road, u, delayed)
     # the quadrature itself has converged: half the panels changes nothing at this level
     coarse = frequency_integral(v, lay.front, lay.rear, road, u, delayed, panels=128)
@@ -52,7 +53,7 @@ def test_system_norm_agrees_without_delay(name):
     m = build_model(v, lay.network, lay.front.vector, lay.network, lay.rear.vector)
     A, B1, B2, C, tau = augment(m, road, u, v.wheelbase)
     # independent inputs: the H2 norm of the two-input system
-    ind = rms(v, lay.front, lay.rear, road, u, independent=True)
+    ind = rms(v, Suspension.of(lay.front, lay.rear), road, u, independent=True)
     for i, k in enumerate(OUTPUTS):
         sys = control.ss(A[0], np.column_stack([B1, B2]), C[0, i : i + 1], 0)
         assert ind[k] == pytest.approx(_h2(sys), rel=1e-9)
@@ -102,7 +103,7 @@ def test_quarter_car_reduction_matches_closed_form():
     road = Road(16e-6, n1=1e-4)  # n1 -> 0 (the smallest n1 accepted): white-velocity road
     u = 10.0
     s0 = LAYOUTS["S0"]
-    r = rms(v, s0.front, s0.rear, road, u, independent=True)
+    r = rms(v, Suspension.of(s0.front, s0.rear), road, u, independent=True)
     kf, cf = s0.front.as_dict().values()
     kr, cr = s0.rear.as_dict().values()
     af, tf, lf = quarter_car_variances(v.body_mass * v.b / L, v.front_unsprung_mass, kf, cf,
@@ -168,7 +169,7 @@ def monte_carlo_rms(vehicle, lay, road, u, *, replicas, steps, per_delay, seed):
 def test_monte_carlo_agrees_within_statistical_error():
     v, lay, road, u = HalfCar(), LAYOUTS["S1"], Road.iso("A"), 10.0
     est, se = monte_carlo_rms(v, lay, road, u, replicas=200, steps=2000, per_delay=14, seed=3)
-    exact = rms_batch(v, lay.network, lay.front.vector, lay.network, lay.rear.vector, road, u)[0]
+    exact = rms_batch(v, Suspension.of(lay.front, lay.rear), road, u)[0]
     z = (est - exact) / se
     assert np.all(se / exact < 0.02)  # the check has teeth: standard errors under 2 %
     assert np.all(np.abs(z) < 4.5), z  # 6 outputs at 4.5 sigma: false alarm < 1e-4
@@ -178,7 +179,7 @@ def test_monte_carlo_agrees_within_statistical_error():
 def test_monte_carlo_long_run():
     v, lay, road, u = HalfCar(), LAYOUTS["S3b"], Road.iso("C"), 20.0
     est, se = monte_carlo_rms(v, lay, road, u, replicas=500, steps=40000, per_delay=20, seed=9)
-    exact = rms_batch(v, lay.network, lay.front.vector, lay.network, lay.rear.vector, road, u)[0]
+    exact = rms_batch(v, Suspension.of(lay.front, lay.rear), road, u)[0]
     # 500 replicas x 280 s: standard errors 0.1-0.6 % (travel, the slowest output, largest)
     assert np.all(se / exact < 0.008)
     assert np.all(np.abs((est - exact) / se) < 4.5)
@@ -186,8 +187,8 @@ def test_monte_carlo_long_run():
 
 def test_delay_matters_and_independent_option():
     v, lay, road = HalfCar(), LAYOUTS["S0"], Road.iso("A")
-    d = rms(v, lay.front, lay.rear, road, 10.0)
-    i = rms(v, lay.front, lay.rear, road, 10.0, independent=True)
+    d = rms(v, Suspension.of(lay.front, lay.rear), road, 10.0)
+    i = rms(v, Suspension.of(lay.front, lay.rear), road, 10.0, independent=True)
     assert abs(d["pitch_acc"] / i["pitch_acc"] - 1) > 1e-3
 
 
@@ -199,12 +200,11 @@ def test_batched_equals_single_and_threads(vehicle):
     p = lo + (hi - lo) * rng.random((40, 4))
     q = lo + (hi - lo) * rng.random((40, 4))
     road = Road.iso("A")
-    b1 = rms_batch(vehicle, lay.network, p, lay.network, q, road, 10.0, threads=1)
-    b2 = rms_batch(vehicle, lay.network, p, lay.network, q, road, 10.0, threads=2)
+    b1 = rms_batch(vehicle, Suspension.batch(lay.network, p, q), road, 10.0, threads=1)
+    b2 = rms_batch(vehicle, Suspension.batch(lay.network, p, q), road, 10.0, threads=2)
     np.testing.assert_array_equal(b1, b2)
     for j in (0, 17, 39):
-        one = rms(vehicle, Strut(lay.network, dict(zip(lay.network.names, p[j]))),
-                  Strut(lay.network, dict(zip(lay.network.names, q[j]))), road, 10.0)
+        one = rms(vehicle, Suspension.batch(lay.network, p, q)[j], road, 10.0)
         np.testing.assert_allclose([one[k] for k in OUTPUTS], b1[j], rtol=1e-12)
 
 
@@ -212,8 +212,9 @@ def test_bartels_stewart_fallback_agrees(monkeypatch, vehicle):
     """The eig path and scipy's Bartels-Stewart + expm path are independent algorithms."""
     lay = LAYOUTS["S3"]
     road = Road.iso("C")
-    args = (vehicle, lay.network, np.vstack([lay.front.vector] * 3) * [[1], [1.3], [0.7]],
-            lay.network, np.vstack([lay.rear.vector] * 3), road, 20.0)
+    args = (vehicle, Suspension.batch(lay.network, np.vstack([lay.front.vector] * 3)
+                                      * [[1], [1.3], [0.7]], np.vstack([lay.rear.vector] * 3)),
+            road, 20.0)
     fast = rms_batch(*args)
     monkeypatch.setattr(norm, "COND_MAX", 0.0)
     slow = rms_batch(*args)
@@ -223,28 +224,29 @@ def test_bartels_stewart_fallback_agrees(monkeypatch, vehicle):
 def test_undamped_and_driftable_designs_are_refused_with_the_reason(vehicle):
     lossless = Strut("k1 | (b - k2)", dict(k1=1e4, b=300.0, k2=5e3))
     with pytest.raises(UnstableDesignError, match="no damper in either strut"):
-        rms(vehicle, lossless, lossless, Road.iso("A"), 10.0)
+        rms(vehicle, Suspension.of(lossless, lossless), Road.iso("A"), 10.0)
     drift = Strut("k - c", dict(k=1e4, c=1e3))
     with pytest.raises(UnstableDesignError, match="'k - c' has no static stiffness path"):
-        rms(vehicle, drift, LAYOUTS["S0"].rear, Road.iso("A"), 10.0)
+        rms(vehicle, Suspension.of(drift, LAYOUTS["S0"].rear), Road.iso("A"), 10.0)
     # damped somewhere, but an exactly hidden mode: two equal tanks (b | k2) - (b2 | k3)
     hidden = Strut("k | c | ((b | k2) - (b2 | k3))",
                    dict(k=2e4, c=1500, b=100, k2=2000, b2=100, k3=2000))
     with pytest.raises(UnstableDesignError, match="undamped mode at 0.7... Hz"):
-        rms(vehicle, hidden, hidden, Road.iso("A"), 10.0)
+        rms(vehicle, Suspension.of(hidden, hidden), Road.iso("A"), 10.0)
     # the batch gives inf rows for them (documented) and finite rows for the rest
     p = np.array([[1e4, 300.0, 5e3], [1e4, 300.0, 5e3]])
-    r = rms_batch(vehicle, "k1 | (b - k2)", p, "k1 | (b - k2)", p, Road.iso("A"), 10.0)
+    r = rms_batch(vehicle, Suspension.batch("k1 | (b - k2)", p, p), Road.iso("A"), 10.0)
     assert np.all(np.isinf(r))
 
 
 def test_non_passive_values_are_refused_in_the_batch(vehicle):
     p = np.array([[17000.0, 2500.0], [17000.0, -2500.0]])
     with pytest.raises(ValueError, match="positive finite values .*-2500.0 for 'c' in design 1"):
-        rms_batch(vehicle, "k | c", p, "k | c", p, Road.iso("A"), 10.0)
+        rms_batch(vehicle, Suspension.batch("k | c", p, p), Road.iso("A"), 10.0)
     with pytest.raises(ValueError, match="positive finite values .*nan"):
-        rms_batch(vehicle, "k | c", [[np.nan, 1.0]], "k | c", [[1.0, 1.0]], Road.iso("A"), 10.0)
-    assert rms_batch(vehicle, "k | c", np.zeros((0, 2)), "k | c", np.zeros((0, 2)),
+        rms_batch(vehicle, Suspension.batch("k | c", [[np.nan, 1.0]], [[1.0, 1.0]]),
+                  Road.iso("A"), 10.0)
+    assert rms_batch(vehicle, Suspension.batch("k | c", np.zeros((0, 2)), np.zeros((0, 2))),
                      Road.iso("A"), 10.0).shape == (0, 6)
 
 
@@ -280,7 +282,7 @@ def test_random_networks_up_to_30_elements_against_frequency_integration(n, vehi
     road, u = Road.iso("B"), 15.0
     for _ in range(3):
         net, f, r = _well_damped_random_design(rng, n, vehicle)
-        got = rms_batch(vehicle, net, f.vector, net, r.vector, road, u)[0]
+        got = rms_batch(vehicle, Suspension.batch(net, f.vector, r.vector), road, u)[0]
         ref = _reference(vehicle, f, r, road, u)
         np.testing.assert_allclose(got, ref, rtol=1e-6, err_msg=net.expression)
 
@@ -294,15 +296,15 @@ def test_the_26_element_network_of_issue_8(vehicle):
     vals.update({f"c{i}": 10 * (1 + 0.21 * i) for i in range(1, 13)})
     s = Strut(net, vals)
     road, u = Road.iso("A"), 10.0
-    got = np.array(list(rms(vehicle, s, s, road, u).values()))
+    got = np.array(list(rms(vehicle, Suspension.of(s, s), road, u).values()))
     np.testing.assert_allclose(got, _reference(vehicle, s, s, road, u), rtol=1e-6)
 
 
 def test_too_many_elements_are_refused(vehicle):
     big = " | ".join(f"(b{i} - c{i})" for i in range(1, 21))
     with pytest.raises(ValueError, match="41 elements; at most MAX_ELEMENTS = 40"):
-        rms_batch(vehicle, f"k | {big}", np.ones((1, 41)), "k | c", [[1e4, 1e3]],
-                  Road.iso("A"), 10.0)
+        rms_batch(vehicle, Suspension.batch(f"k | {big}", np.ones((1, 41)), [[1e4, 1e3]],
+                                            rear_network="k | c"), Road.iso("A"), 10.0)
 
 
 def _critical_damper(k, m_eff=None):
@@ -335,13 +337,13 @@ def test_near_critical_damping_hunted_on_purpose(vehicle):
     road, u = Road.iso("A"), 10.0
     for rel in (-1e-13, 0.0, 1e-13, 1e-9):
         f = Strut("k | c", dict(k=17000.0, c=c_star * (1 + rel)))
-        got = np.array(list(rms(vehicle, f, LAYOUTS["S0"].rear, road, u).values()))
+        got = np.array(list(rms(vehicle, Suspension.of(f, LAYOUTS["S0"].rear), road, u).values()))
         ref = _reference(vehicle, f, LAYOUTS["S0"].rear, road, u)
         np.testing.assert_allclose(got, ref, rtol=1e-7)
     # the design quoted in issue 8 (travel_front was off in the third digit)
     f = Strut("k | c", dict(k=17000, c=4660.480071763097))
     r = Strut("k | c", dict(k=22000, c=3728.384057410478))
-    got = np.array(list(rms(vehicle, f, r, road, u).values()))
+    got = np.array(list(rms(vehicle, Suspension.of(f, r), road, u).values()))
     np.testing.assert_allclose(got, _reference(vehicle, f, r, road, u), rtol=1e-7)
 
 
@@ -349,7 +351,7 @@ def test_stiff_design_has_an_rms_and_nearly_hidden_modes_are_refused(vehicle):
     """c = 1e8 (modes from 1.7e-4 to 2.8e6 1/s) is given; damping ratio 6e-10 is refused."""
     road, u = Road.iso("A"), 10.0
     stiff = Strut("k | c", dict(k=17000, c=1e8))
-    got = rms(vehicle, stiff, LAYOUTS["S0"].rear, road, u)
+    got = rms(vehicle, Suspension.of(stiff, LAYOUTS["S0"].rear), road, u)
     ref = _reference(vehicle, stiff, LAYOUTS["S0"].rear, road, u, panels=2048)
     assert got["body_acc"] == pytest.approx(ref[0], rel=1e-6)
     # two tanks whose resonances differ by 1e-4: a mode with damping ratio ~6e-10, below
@@ -357,16 +359,21 @@ def test_stiff_design_has_an_rms_and_nearly_hidden_modes_are_refused(vehicle):
     hidden = Strut("k | c | ((b | k2) - (b2 | k3))",
                    dict(k=2e4, c=1500, b=100, k2=2000, b2=100, k3=2001))
     with pytest.raises(UnstableDesignError, match="nearly undamped mode at .*ZETA_MIN = 1e-07"):
-        rms(vehicle, hidden, hidden, road, u)
+        rms(vehicle, Suspension.of(hidden, hidden), road, u)
 
 
 def test_api_accepts_obvious_forms_and_names_the_rest(vehicle):
-    a = rms(vehicle, "S1", "S1", "A", 10.0)
-    b = rms(vehicle, LAYOUTS["S1"].front, LAYOUTS["S1"].rear, Road.iso("A"), 10.0)
-    assert a == b
-    with pytest.raises(TypeError, match="front must be a Strut .*'k\\|c' is neither"):
-        rms(vehicle, "k|c", "k|c", Road.iso("A"), 10.0)
+    a = rms(vehicle, "S1", "A", 10.0)  # a preset's name: its Table 3 values
+    b = rms(vehicle, Suspension.of(LAYOUTS["S1"].front, LAYOUTS["S1"].rear), Road.iso("A"), 10.0)
+    assert a == b == rms(vehicle, Suspension("s1"), "A", 10.0)
+    with pytest.raises(ValueError, match="'k \\| c' is not a preset, so front and rear must"):
+        rms(vehicle, "k|c", Road.iso("A"), 10.0)
+    with pytest.raises(TypeError, match="a design must be a Suspension or a preset name, got "
+                                        "Strut"):
+        rms(vehicle, LAYOUTS["S1"].front, Road.iso("A"), 10.0)
+    with pytest.raises(ValueError, match="front is one design's; this suspension is a batch"):
+        rms(vehicle, Suspension.batch("S1", np.ones((2, 3)), np.ones((2, 3))), "A", 10.0)
     with pytest.raises(TypeError, match="independent must be True or False, got 'no'"):
-        rms(vehicle, "S1", "S1", "A", 10.0, independent="no")
+        rms(vehicle, Suspension("S1"), "A", 10.0, independent="no")
     with pytest.raises(TypeError, match="road must be a Road or an ISO 8608 grade"):
-        rms(vehicle, "S1", "S1", 3, 10.0)
+        rms(vehicle, Suspension("S1"), 3, 10.0)
