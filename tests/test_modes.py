@@ -39,6 +39,7 @@ from lti.modes import MODE_KINDS, Modes, body_modes_batch, modes, modes_batch
 from lti.network import Network, Strut
 from lti.nodal import nodal_model, node_coordinates, observable_basis
 from lti.presets import LAYOUTS
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 
@@ -90,7 +91,7 @@ def test_quarter_car_closed_form(name):
         poly = (quarter_car_s0(ms, mu, e["k"], e["c"], kt) if name == "S0"
                 else quarter_car_s1(ms, mu, e["k"], e["b"], e["c"], kt))
         want.extend(np.roots(poly))
-    got = modes(v, lay.front, lay.rear)
+    got = modes(v, Suspension.of(lay.front, lay.rear))
     assert spectrum_error(spectrum(got), want) < 1e-9
 
 
@@ -109,7 +110,7 @@ def test_s0_half_car_characteristic_polynomial():
            mr * s**2 * zr - Fr + ktr * zr]
     D, _ = sp.linear_eq_to_matrix(eqs, [zv, phi, zf, zr])
     coeffs = [float(c) for c in sp.Poly(D.det(), s).all_coeffs()]
-    got = modes(HalfCar(), LAYOUTS["S0"].front, LAYOUTS["S0"].rear)
+    got = modes(HalfCar(), Suspension.of(LAYOUTS["S0"].front, LAYOUTS["S0"].rear))
     assert spectrum_error(spectrum(got), np.roots(coeffs)) < 1e-9
 
 
@@ -126,7 +127,7 @@ def nodal_eigenvalues(v: HalfCar, front: Strut, rear: Strut) -> np.ndarray:
 def test_eigenvalues_match_the_port_admittance_and_the_node_models(name):
     lay, v = LAYOUTS[name], HalfCar()
     A = build_model(v, lay.network, lay.front.vector, lay.network, lay.rear.vector).A[0]
-    got = modes(v, lay.front, lay.rear)
+    got = modes(v, Suspension.of(lay.front, lay.rear))
     assert spectrum_error(spectrum(got), np.linalg.eigvals(A)) < 1e-9
     assert spectrum_error(spectrum(got), nodal_eigenvalues(v, lay.front, lay.rear)) < 1e-9
     assert np.all(np.diff(got.omega) >= 0)  # sorted by frequency
@@ -150,7 +151,7 @@ def test_random_networks_match_the_port_admittance_model():
         net = Network(expr)
         f = Strut(net, random_values(rng, net.names))
         r = Strut(net, random_values(rng, net.names))
-        got = spectrum(modes(v, f, r))
+        got = spectrum(modes(v, Suspension.of(f, r)))
         for want in (np.linalg.eigvals(build_model(v, net, f.vector, net, r.vector).A[0]),
                      nodal_eigenvalues(v, f, r)):
             if net.has_static_stiffness:
@@ -169,7 +170,7 @@ def test_hidden_node_velocity_is_left_out():
     # sees; the port model (Y = b1 b2/(b1 + b2) s) has 8 states, so 8 eigenvalues
     strut = Strut("k | c | (b1 - b2)", dict(k=1e4, c=1e3, b1=100.0, b2=300.0))
     v = HalfCar()
-    got = spectrum(modes(v, strut, strut))
+    got = spectrum(modes(v, Suspension.of(strut, strut)))
     want = np.linalg.eigvals(build_model(v, strut.network, strut.vector, strut.network,
                                          strut.vector).A[0])
     assert node_coordinates(v, strut, strut).model.A.shape == (10, 10)
@@ -190,7 +191,7 @@ def test_undamped_shares_are_the_kinetic_energy_distribution():
     kinetic /= kinetic.sum(axis=1, keepdims=True)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        got = modes(v, Strut("k", dict(k=kf)), Strut("k", dict(k=kr)))
+        got = modes(v, Suspension.of(Strut("k", dict(k=kf)), Strut("k", dict(k=kr))))
     np.testing.assert_allclose(got.omega, np.sqrt(w2), rtol=1e-12)
     assert np.all(np.abs(got.zeta) < 1e-12)  # undamped, reported as it is
     np.testing.assert_allclose(got.shares[:, :4], kinetic, atol=1e-10)
@@ -207,7 +208,7 @@ def test_body_and_wheel_modes_are_labelled(name, body_hz):
     tests/test_static.py) put its body modes below 1 Hz.
     """
     lay = LAYOUTS[name]
-    m = modes(HalfCar(), lay.front, lay.rear)
+    m = modes(HalfCar(), Suspension.of(lay.front, lay.rear))
     hz = m.omega / (2 * math.pi)
     for kind, (lo, hi) in [("bounce", body_hz), ("pitch", body_hz), ("wheel_front", (10, 12)),
                            ("wheel_rear", (10, 12))]:
@@ -233,7 +234,7 @@ def test_body_modes_of_a_large_inerter_are_labelled_by_the_body():
     net = "k1 | (b - (k2 | c))"
     f = Strut(net, dict(k1=30208.0, b=294.5, k2=11415.4, c=1432.0))
     r = Strut(net, dict(k1=26180.3, b=262.3, k2=10117.7, c=1398.3))
-    m = modes(HalfCar(), f, r)
+    m = modes(HalfCar(), Suspension.of(f, r))
     hz = m.omega / (2 * math.pi)
     internal = m.of_kind("internal")
     assert len(internal) == 2 and np.all((0.8 < hz[internal]) & (hz[internal] < 0.9))
@@ -253,7 +254,7 @@ def test_body_modes_of_a_large_inerter_are_labelled_by_the_body():
 def test_internal_resonance_of_an_inerter_spring_branch():
     # S2's b - k2 branch (b = 800 kg, k2 = 1 kN/m): a light internal resonance
     # near sqrt(k2/b) = sqrt(1000/800) = 1.118 rad/s (0.178 Hz) on both axles
-    m = modes(HalfCar(), LAYOUTS["S2"].front, LAYOUTS["S2"].rear)
+    m = modes(HalfCar(), Suspension.of(LAYOUTS["S2"].front, LAYOUTS["S2"].rear))
     internal = m.of_kind("internal")
     assert len(internal) == 2
     np.testing.assert_allclose(m.omega[internal], 1.118, rtol=0.1)
@@ -263,7 +264,8 @@ def test_internal_resonance_of_an_inerter_spring_branch():
 def test_drift_without_static_stiffness_is_reported():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        m = modes(HalfCar(), Strut("k | c", dict(k=1e4, c=1e3)), Strut("c", dict(c=1e3)))
+        m = modes(HalfCar(), Suspension.of(Strut("k | c", dict(k=1e4, c=1e3)),
+                                           Strut("c", dict(c=1e3))))
     assert m.omega[0] == 0.0 and m.zeta[0] == 0.0 and m.kind[0] in ("bounce", "pitch")
     np.testing.assert_allclose(m.shares.sum(axis=1), 1.0, rtol=1e-12)
 
@@ -291,30 +293,37 @@ def test_batch_equals_each_design():
     net = Network("k | (b - c)")
     fp = np.array([[1e4, 800.0, 1759.0], [2e4, 100.0, 900.0]])
     rp = np.array([[1e4, 455.0, 1325.0], [1.5e4, 50.0, 3000.0]])
-    got = modes_batch(HalfCar(), net, fp, net, rp)
+    got = modes_batch(HalfCar(), Suspension.batch(net, fp, rp))
     for i in range(2):
-        one = modes(HalfCar(), Strut(net, dict(zip(net.names, fp[i]))),
-                    Strut(net, dict(zip(net.names, rp[i]))))
+        one = modes(HalfCar(), Suspension.batch(net, fp, rp)[i])
         np.testing.assert_array_equal(got[i].eigenvalue, one.eigenvalue)
         assert got[i].kind == one.kind
 
 
 @pytest.mark.parametrize("call, error, message", [
-    (lambda: modes("car", LAYOUTS["S0"].front, LAYOUTS["S0"].rear), TypeError,
-     "vehicle must be a HalfCar, got str"),
-    (lambda: modes(HalfCar(), "S0", LAYOUTS["S0"].rear), TypeError, "front must be a Strut"),
-    (lambda: modes(HalfCar(), LAYOUTS["S0"].front, None), TypeError, "rear must be a Strut"),
-    (lambda: modes_batch(HalfCar(), "k | c", [[1e4, np.nan]], "k | c", [[1e4, 1e3]]),
+    (lambda: modes("car", Suspension("S0")), TypeError, "vehicle must be a HalfCar, got str"),
+    (lambda: modes(HalfCar(), Suspension.of("S0", LAYOUTS["S0"].rear)), TypeError,
+     "front must be a Strut"),
+    (lambda: modes(HalfCar(), Suspension.of(LAYOUTS["S0"].front, None)), TypeError,
+     "rear must be a Strut"),
+    (lambda: modes(HalfCar(), LAYOUTS["S0"].front), TypeError,
+     "a design must be a Suspension or a preset name, got Strut"),
+    (lambda: modes(HalfCar(), Suspension.batch("k | c", [[1e4, 1e3]] * 2, [[1e4, 1e3]] * 2)),
+     ValueError, "suspension must be one design, got a batch of 2"),
+    (lambda: modes_batch(HalfCar(), Suspension.batch("k | c", [[1e4, np.nan]], [[1e4, 1e3]])),
      ValueError, "front_params must hold positive finite values .* nan for 'c'"),
-    (lambda: modes_batch(HalfCar(), "k | c", [[1e4, 1e3]], "k | c", [[1e4, -1.0]]),
+    (lambda: modes_batch(HalfCar(), Suspension.batch("k | c", [[1e4, 1e3]], [[1e4, -1.0]])),
      ValueError, "rear_params must hold positive finite values .* -1.0 for 'c'"),
-    (lambda: modes_batch(HalfCar(), "k | c", [[1e4]], "k | c", [[1e4, 1e3]]),
+    (lambda: modes_batch(HalfCar(), Suspension.batch("k | c", [[1e4]], [[1e4, 1e3]])),
      ValueError, r"front_params must have shape \(N, 2\)"),
-    (lambda: modes_batch(HalfCar(), "k | c", [[1e4, 1e3]] * 2, "k | c", [[1e4, 1e3]]),
+    (lambda: modes_batch(HalfCar(), Suspension.batch("k | c", [[1e4, 1e3]] * 2, [[1e4, 1e3]])),
      ValueError, "same number of designs, got 2 and 1"),
-    (lambda: modes_batch(HalfCar(), 5, [[1e4, 1e3]], "k | c", [[1e4, 1e3]]),
-     TypeError, "front must be a Network or an expression, got int"),
-    (lambda: modes(HalfCar(), LAYOUTS["S0"].front, LAYOUTS["S0"].rear).of_kind("heave"),
+    (lambda: modes_batch(HalfCar(), Suspension.batch(5, [[1e4, 1e3]], [[1e4, 1e3]],
+                                                     rear_network="k | c")),
+     TypeError, "layout must be a preset name .* or a network expression, got int"),
+    (lambda: modes_batch(HalfCar(), "k | c"), ValueError,
+     "'k \\| c' is not a preset, so front and rear must give values"),
+    (lambda: modes(HalfCar(), Suspension("S0")).of_kind("heave"),
      ValueError, "kind must be one of bounce, pitch, .* got 'heave'"),
 ])
 def test_refusals(call, error, message):
@@ -439,7 +448,7 @@ HAND_CASES = [CATALOGUE_BEST, LIGHT,
 @pytest.mark.parametrize("expr, front, rear", HAND_CASES)
 def test_kinetic_energy_shares_match_a_hand_built_mass_matrix(expr, front, rear):
     lam, shares = hand_modes(expr, front, rear)
-    m = modes(HalfCar(), Strut(expr, front), Strut(expr, rear))
+    m = modes(HalfCar(), Suspension.of(Strut(expr, front), Strut(expr, rear)))
     assert len(m) == len(lam)
     i = matched(m, lam)
     np.testing.assert_allclose(m.shares[i], shares, atol=1e-9)
@@ -462,17 +471,17 @@ def test_catalogue_best_network_the_audits_numbers():
     np.testing.assert_allclose(shares[:2, 4], [0.77, 0.78], atol=0.01)
     np.testing.assert_allclose(shares[2:4, :2].sum(axis=1), [0.76, 0.76], atol=0.01)
     expr, f, r = CATALOGUE_BEST
-    m = modes(HalfCar(), Strut(expr, f), Strut(expr, r))
+    m = modes(HalfCar(), Suspension.of(Strut(expr, f), Strut(expr, r)))
     assert m.kind[:4] == ("internal", "internal", "bounce", "pitch")
-    got = body_modes_batch(HalfCar(), expr, [list(f.values())], expr, [list(r.values())])
+    got = body_modes_batch(HalfCar(), Suspension(expr, front=f, rear=r))
     zeta = -lam[order].real / np.abs(lam[order])
-    np.testing.assert_allclose(got.frequency[0], hz[2:4], rtol=1e-9)
+    np.testing.assert_allclose(got.frequency_hz[0], hz[2:4], rtol=1e-9)
     np.testing.assert_allclose(got.zeta[0], zeta[2:4], rtol=1e-9)
     # the internal pair holds 9-14 % in bounce or pitch, under 20 %: the least damped body
     # mode is the less damped body mode, 1.398 Hz (zeta 0.424 against 0.470)
     np.testing.assert_array_less(shares[:2, :2], 0.2)
     assert zeta[3] < zeta[2]
-    assert got.least_frequency[0] == pytest.approx(hz[3], rel=1e-9)
+    assert got.least_frequency_hz[0] == pytest.approx(hz[3], rel=1e-9)
     assert got.least_zeta[0] == pytest.approx(zeta[3], rel=1e-9)
 
 
@@ -481,7 +490,7 @@ def test_s3b_as_given():
     mode, not internal; its 0.128 Hz real mode is an internal relaxation of 1.24 s."""
     s3b = LAYOUTS["S3b"]
     lam, shares = hand_modes(s3b.network.expression, s3b.front.as_dict(), s3b.rear.as_dict())
-    m = modes(HalfCar(), s3b.front, s3b.rear)
+    m = modes(HalfCar(), Suspension.of(s3b.front, s3b.rear))
     i = matched(m, lam)
     real = np.flatnonzero(lam.imag == 0)
     slow = real[np.argmin(np.abs(lam[real]))]
@@ -515,10 +524,10 @@ def test_s1_bounce_mode_lies_below_the_springs_only_estimate():
     zeta = -lam.real / np.abs(lam)
     assert hand_least_damped(lam, shares) == p and zeta[p] == pytest.approx(0.28, abs=0.005)
     assert hand_involved(lam, shares) == {j, p}  # the real modes never count
-    got = body_modes_batch(HalfCar(), s1.network, s1.front.vector, s1.network, s1.rear.vector)
-    assert got.frequency[0, 0] == pytest.approx(abs(lam[j]) / (2 * math.pi), rel=1e-9)
-    assert got.frequency[0, 0] < 0.808
-    assert got.frequency[0, 1] == pytest.approx(abs(lam[p]) / (2 * math.pi), rel=1e-9)
+    got = body_modes_batch(HalfCar(), Suspension.batch(s1.network, s1.front.vector, s1.rear.vector))
+    assert got.frequency_hz[0, 0] == pytest.approx(abs(lam[j]) / (2 * math.pi), rel=1e-9)
+    assert got.frequency_hz[0, 0] < 0.808
+    assert got.frequency_hz[0, 1] == pytest.approx(abs(lam[p]) / (2 * math.pi), rel=1e-9)
     assert got.least_zeta[0] == pytest.approx(zeta[p], rel=1e-9) and got.least_zeta[0] > 0.2
     corner = M_V * B_R / (A_F + B_R)  # kg, the body mass over the front axle
     ride = 1 / (1 / 10000 + 1 / K_T)  # N/m, spring and tyre in series
@@ -534,10 +543,10 @@ def test_lightly_damped_body_mode_is_the_bounce_mode():
     zeta = -lam[j].real / abs(lam[j])
     assert zeta == pytest.approx(0.0146, abs=2e-4) and shares[j, 4] > 0.5
     expr, f, r = LIGHT
-    m = modes(HalfCar(), Strut(expr, f), Strut(expr, r))
+    m = modes(HalfCar(), Suspension.of(Strut(expr, f), Strut(expr, r)))
     b = m.body_mode("bounce")
     assert m.kind[b] == "internal" and m.zeta[b] == pytest.approx(zeta, rel=1e-9)
-    got = body_modes_batch(HalfCar(), expr, [list(f.values())], expr, [list(r.values())])
+    got = body_modes_batch(HalfCar(), Suspension(expr, front=f, rear=r))
     assert got.zeta[0, 0] == pytest.approx(zeta, rel=1e-9)
 
 
@@ -547,21 +556,20 @@ def test_body_modes_follow_the_rule_on_the_hand_built_model(expr, front, rear):
     least damped with 20 % or more in bounce or pitch), by the documented rules applied to
     the hand model's eigenvalues and shares."""
     lam, shares = hand_modes(expr, front, rear)
-    m = modes(HalfCar(), Strut(expr, front), Strut(expr, rear))
+    m = modes(HalfCar(), Suspension.of(Strut(expr, front), Strut(expr, rear)))
     i = matched(m, lam)
-    got = body_modes_batch(HalfCar(), expr, [list(front.values())], expr,
-                           [list(rear.values())])
+    got = body_modes_batch(HalfCar(), Suspension(expr, front=front, rear=rear))
     for c, dof in enumerate(("bounce", "pitch")):
         k = hand_body_mode(lam, shares, c)
         assert k is not None and m.body_mode(dof) == i[k]
         assert got.zeta[0, c] == pytest.approx(-lam[k].real / abs(lam[k]), rel=1e-9)
-        assert got.frequency[0, c] == pytest.approx(abs(lam[k]) / (2 * math.pi), rel=1e-9)
+        assert got.frequency_hz[0, c] == pytest.approx(abs(lam[k]) / (2 * math.pi), rel=1e-9)
         assert got.share[0, c] == pytest.approx(shares[k, c], abs=1e-9)
     assert set(m.body_involved()) == {int(i[k]) for k in hand_involved(lam, shares)}
     k = hand_least_damped(lam, shares)
     assert m.least_damped_body_mode() == i[k]
     assert got.least_zeta[0] == pytest.approx(-lam[k].real / abs(lam[k]), rel=1e-9)
-    assert got.least_frequency[0] == pytest.approx(abs(lam[k]) / (2 * math.pi), rel=1e-9)
+    assert got.least_frequency_hz[0] == pytest.approx(abs(lam[k]) / (2 * math.pi), rel=1e-9)
     np.testing.assert_allclose(got.least_share[0], shares[k, :2], atol=1e-9)
     assert got.least_zeta[0] <= got.zeta[0].min()
 
@@ -584,12 +592,12 @@ def test_light_design_rings_in_its_bounce_mode():
     assert hz[p] == pytest.approx(1.79, abs=0.005) and shares[p, 1] > shares[k, 1]
     assert {b, k, p} <= hand_involved(lam, shares)
     expr, f, r = LIGHT
-    got = body_modes_batch(HalfCar(), expr, [list(f.values())], expr, [list(r.values())])
+    got = body_modes_batch(HalfCar(), Suspension(expr, front=f, rear=r))
     assert got.zeta[0, 1] == pytest.approx(zeta[p], rel=1e-9)  # the pitch mode's own
-    assert got.frequency[0, 1] == pytest.approx(hz[p], rel=1e-9)
+    assert got.frequency_hz[0, 1] == pytest.approx(hz[p], rel=1e-9)
     assert got.least_zeta[0] == pytest.approx(min(zeta[b], zeta[k]), rel=1e-9)
     assert got.least_zeta[0] == pytest.approx(zeta[b], rel=1e-9) and zeta[b] < 0.2
-    assert got.least_frequency[0] == pytest.approx(hz[b], rel=1e-9)
+    assert got.least_frequency_hz[0] == pytest.approx(hz[b], rel=1e-9)
 
 
 def test_s3b_ringing_body_mode_is_found():
@@ -606,12 +614,11 @@ def test_s3b_ringing_body_mode_is_found():
     assert shares[k, :2].sum() == pytest.approx(0.36, abs=0.005)
     zeta = -lam[k].real / abs(lam[k])
     assert zeta == pytest.approx(0.043, abs=5e-4)
-    got = body_modes_batch(HalfCar(), s3b.network, s3b.front.vector, s3b.network,
-                           s3b.rear.vector)
-    np.testing.assert_allclose(got.frequency[0], 1.449, atol=5e-4)
+    got = body_modes_batch(HalfCar(), Suspension.of(s3b.front, s3b.rear))
+    np.testing.assert_allclose(got.frequency_hz[0], 1.449, atol=5e-4)
     np.testing.assert_allclose(got.zeta[0], 0.483, atol=5e-4)
     assert got.least_zeta[0] == pytest.approx(zeta, rel=1e-9)
-    assert got.least_frequency[0] == pytest.approx(hz[k], rel=1e-9)
+    assert got.least_frequency_hz[0] == pytest.approx(hz[k], rel=1e-9)
 
 
 def test_output_descriptions_state_the_threshold():
@@ -629,12 +636,13 @@ def test_an_overdamped_body_has_no_bounce_mode():
     against sqrt(k m_corner)); only the wheel hops oscillate, with a bounce share of 7-8 %
     against 80 % in the real modes: no bounce mode, damping ratio 1, frequency 0."""
     s = Strut("k | c", dict(k=1000.0, c=3000.0))
-    m = modes(HalfCar(), s, s)
+    m = modes(HalfCar(), Suspension.of(s, s))
     assert m.body_mode("bounce") is None and m.body_mode("pitch") is None
     assert max(m.shares[~m.oscillatory, 0]) > 0.75 > 0.1 > max(m.shares[m.oscillatory, 0])
     assert m.least_damped_body_mode() is None and len(m.body_involved()) == 0
-    got = body_modes_batch(HalfCar(), "k | c", [[1000.0, 3000.0]], "k | c", [[1000.0, 3000.0]])
-    assert np.all(got.zeta == 1) and np.all(got.frequency == 0) and not got.found.any()
+    got = body_modes_batch(HalfCar(), Suspension.batch("k | c", [[1000.0, 3000.0]],
+                                                       [[1000.0, 3000.0]]))
+    assert np.all(got.zeta == 1) and np.all(got.frequency_hz == 0) and not got.found.any()
     assert got.least_zeta[0] == 1 and got.least_omega[0] == 0 and not got.least_found[0]
 
 
@@ -645,8 +653,8 @@ def test_body_modes_batch_equals_each_design():
                           rng.uniform(1e3, 3e4, 12), rng.uniform(500, 5000, 12)])
     rp = fp * rng.uniform(0.7, 1.3, fp.shape)
     fp[0] = rp[0] = [1000.0, 50.0, 1000.0, 5000.0]  # a heavily damped one
-    got = body_modes_batch(HalfCar(), net, fp, net, rp)
-    for i, m in enumerate(modes_batch(HalfCar(), net, fp, net, rp)):
+    got = body_modes_batch(HalfCar(), Suspension.batch(net, fp, rp))
+    for i, m in enumerate(modes_batch(HalfCar(), Suspension.batch(net, fp, rp))):
         for c, dof in enumerate(("bounce", "pitch")):
             j = m.body_mode(dof)
             assert got.found[i, c] == (j is not None)
@@ -662,3 +670,14 @@ def test_body_modes_batch_equals_each_design():
         else:
             assert got.least_omega[i] == m.omega[j] and got.least_zeta[i] == m.zeta[j]
             np.testing.assert_array_equal(got.least_share[i], m.shares[j, :2])
+
+
+def test_frequencies_carry_their_unit():
+    """``omega`` is rad/s, the ``*_hz`` names Hz (issue 24: a name says its unit)."""
+    m = modes(HalfCar(), "S1")
+    np.testing.assert_allclose(m.frequency_hz, m.omega / (2 * math.pi), rtol=1e-15)
+    b = body_modes_batch(HalfCar(), Suspension("S1"))
+    np.testing.assert_allclose(b.frequency_hz, b.omega / (2 * math.pi), rtol=1e-15)
+    np.testing.assert_allclose(b.least_frequency_hz, b.least_omega / (2 * math.pi), rtol=1e-15)
+    j = m.body_mode("bounce")
+    assert b.frequency_hz[0, 0] == pytest.approx(m.frequency_hz[j], rel=1e-12)
