@@ -11,6 +11,7 @@ from lti.norm import rms_batch
 from lti.outputs import solved_columns
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 from lti.weighting import weighting_response
 
@@ -34,18 +35,18 @@ def _weighted_reference(v, lay, road, u, point):
 def test_weighted_rms_against_frequency_integration(name, grade, u):
     v, lay, road = HalfCar(), LAYOUTS[name], Road.iso(grade)
     point = 0.6
-    got = weighted_rms_batch(v, lay.network, lay.front.vector, lay.network, lay.rear.vector,
+    got = weighted_rms_batch(v, Suspension.batch(lay.network, lay.front.vector, lay.rear.vector),
                              road, u, point=point)[0]
     ref = _weighted_reference(v, lay, road, u, point)
     np.testing.assert_allclose(got[6:], ref, rtol=1e-7)
     # the plain outputs are those of rms_batch (the same solve, filters appended after)
-    plain = rms_batch(v, lay.network, lay.front.vector, lay.network, lay.rear.vector, road, u)
+    plain = rms_batch(v, Suspension.batch(lay.network, lay.front.vector, lay.rear.vector), road, u)
     np.testing.assert_allclose(got[:6], plain[0], rtol=1e-9)
 
 
 def test_point_at_the_cg_is_the_body_and_columns():
     v, lay, road = HalfCar(), LAYOUTS["S1"], Road.iso("A")
-    got = weighted_rms_batch(v, lay.network, lay.front.vector, lay.network, lay.rear.vector,
+    got = weighted_rms_batch(v, Suspension.batch(lay.network, lay.front.vector, lay.rear.vector),
                              road, 10.0, point=0.0)[0]
     assert got[8] == pytest.approx(got[6], rel=1e-10)
     assert solved_columns(0.0)[-1] == "point_acc_wk" and len(solved_columns()) == 8
@@ -54,7 +55,7 @@ def test_point_at_the_cg_is_the_body_and_columns():
 def test_weighting_lowers_the_rms_of_a_broadband_response():
     """|Wk| <= 1.05 everywhere, and well below 1 outside 4-12 Hz, so a_wk < a."""
     v, lay = HalfCar(), LAYOUTS["S0"]
-    got = weighted_rms_batch(v, lay.network, lay.front.vector, lay.network, lay.rear.vector,
+    got = weighted_rms_batch(v, Suspension.batch(lay.network, lay.front.vector, lay.rear.vector),
                              Road.iso("A"), 10.0)[0]
     assert got[6] < got[0] and got[7] < got[1]
 
@@ -73,5 +74,5 @@ def test_comfort_verdict_by_hand():
 def test_bad_points(point, error):
     v, lay = HalfCar(), LAYOUTS["S0"]
     with pytest.raises(error, match="point must"):
-        weighted_rms_batch(v, lay.network, lay.front.vector, lay.network, lay.rear.vector,
+        weighted_rms_batch(v, Suspension.batch(lay.network, lay.front.vector, lay.rear.vector),
                            Road.iso("A"), 10.0, point=point)

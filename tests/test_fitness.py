@@ -6,6 +6,7 @@ import pytest
 from lti.fitness import TRAVEL_PENALTY, Weights, baseline_rms, fitness, travel_violation
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 BASE = np.array([0.2, 0.1, 0.002, 0.003, 100.0, 200.0])
@@ -38,7 +39,7 @@ def test_baseline_is_s0_on_the_same_road():
     lay = LAYOUTS["S0"]
     from lti.norm import rms
 
-    r = rms(v, lay.front, lay.rear, road, 20.0)
+    r = rms(v, Suspension.of(lay.front, lay.rear), road, 20.0)
     assert b.tolist() == pytest.approx(list(r.values()), rel=1e-14)
     # a rougher road scales every RMS by the square root of the roughness ratio
     b_a = baseline_rms(v, Road.iso("A"), 20.0)

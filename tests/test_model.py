@@ -7,6 +7,7 @@ from scipy.linalg import expm
 from lti.model import OUTPUTS, build_model, statespace
 from lti.network import Network, Strut
 from lti.presets import LAYOUTS
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 
@@ -118,7 +119,7 @@ def test_state_space_matches_first_principles(expr, pf, pr):
 
 def test_statespace_named_signals():
     lay = LAYOUTS["S2"]
-    sys = statespace(HalfCar(), lay.front, lay.rear)
+    sys = statespace(HalfCar(), Suspension.of(lay.front, lay.rear))
     assert sys.input_labels == ["road_front", "road_rear"]
     assert sys.output_labels == list(OUTPUTS)
     # 12 states: 8 mechanical (z_v, phi, z_f, z_r and their velocities) plus, per axle, 2

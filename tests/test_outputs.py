@@ -18,6 +18,7 @@ import pytest
 
 from lti import outputs
 from lti.outputs import REGISTRY, Context, base_columns, check, derive, names, unit
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -159,8 +160,8 @@ def test_static_kind():
     assert [unit(n) for n in static[::2]] == ["N/m", "m", "rad/s", "Hz"]
     s0 = LAYOUTS["S0"]
     p = np.array([s0.front.vector, [34000.0, 2500.0]])
-    got = outputs.static_values(static, HalfCar(), s0.network, p, "k | c",
-                                np.array([s0.rear.vector] * 2))
+    got = outputs.static_values(static, HalfCar(),
+                                Suspension.batch(s0.network, p, np.array([s0.rear.vector] * 2)))
     # S0 front: k0 = 17000 N/m, sag 3624.958125/17000 = 0.213232831 m, ride rate
     # sqrt((17000*200000/217000)/369.642857) = 6.5105613 rad/s (tests/test_static.py);
     # the stiffer second design sags half as much
@@ -169,12 +170,13 @@ def test_static_kind():
                                rtol=1e-7)
     assert got[1, 2] == pytest.approx(got[0, 2] / 2, rel=1e-14)
     np.testing.assert_allclose(got[:, 1], 22000.0, rtol=1e-15)
-    assert outputs.static_values((), HalfCar(), "k | c", p, "k | c", p).shape == (2, 0)
-    inf = outputs.static_values(("sag_front",), HalfCar(), Network("k - c"), [[1e4, 1e3]],
-                                "k | c", [[1e4, 1e3]])
+    assert outputs.static_values((), HalfCar(), Suspension.batch("k | c", p, p)).shape == (2, 0)
+    inf = outputs.static_values(("sag_front",), HalfCar(),
+                                Suspension.batch(Network("k - c"), [[1e4, 1e3]], [[1e4, 1e3]],
+                                                 rear_network="k | c"))
     assert inf[0, 0] == np.inf
     with pytest.raises(ValueError, match="unknown static output 'body_acc'"):
-        outputs.static_values(("body_acc",), HalfCar(), "k | c", p, "k | c", p)
+        outputs.static_values(("body_acc",), HalfCar(), Suspension.batch("k | c", p, p))
     with pytest.raises(ValueError, match="'sag_front' is static .* use static_values"):
         derive(np.ones((1, 6)), outputs.RAW, ("sag_front",))
     assert base_columns(("sag_front", "travel_max")) == ("travel_front", "travel_rear")
@@ -186,16 +188,13 @@ def test_modal_kind():
     (S3b: bounce and pitch are its 1.45 Hz mode, zeta 0.483; its least damped body mode is
     the 0.552 Hz one, zeta 0.0429, tests/test_modes.py on the hand-built model)."""
     from lti.modes import body_modes_batch
-    from lti.presets import LAYOUTS
 
     modal = names(("modal",))
     assert modal == ("bounce_frequency", "pitch_frequency", "bounce_damping_ratio",
                      "pitch_damping_ratio", "body_damping_ratio")
     assert set(modal) == set(check(modal, what="constraint output"))
     assert [unit(n) for n in modal] == ["Hz", "Hz", "-", "-", "-"]
-    s3b = LAYOUTS["S3b"]
-    body = body_modes_batch(HalfCar(), s3b.network, s3b.front.vector, s3b.network,
-                            s3b.rear.vector)
+    body = body_modes_batch(HalfCar(), Suspension("S3b"))
     got = outputs.modal_values(modal, body)[0]
     np.testing.assert_allclose(got[:4], [1.449, 1.449, 0.483, 0.483], atol=5e-4)
     assert got[4] == pytest.approx(0.0429, abs=1e-4) and got[4] == body.least_zeta[0]

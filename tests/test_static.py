@@ -23,6 +23,7 @@ import pytest
 from lti.network import Network, Strut
 from lti.presets import LAYOUTS
 from lti.static import AXLES, StaticResponse, static_response, static_response_batch
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 STRUT_LOADS = [3624.958125, 3141.630375]  # N, module docstring
@@ -30,7 +31,7 @@ WHEEL_LOADS = [4017.224125, 3582.929625]  # N, module docstring
 
 
 def test_s0_by_hand(vehicle):
-    st = static_response(vehicle, LAYOUTS["S0"].front, LAYOUTS["S0"].rear)
+    st = static_response(vehicle, Suspension.of(LAYOUTS["S0"].front, LAYOUTS["S0"].rear))
     assert AXLES == ("front", "rear") and isinstance(st, StaticResponse)
     # S0 springs (Table 3): k_f = 17000 N/m, k_r = 22000 N/m, all of k0 (k | c)
     np.testing.assert_allclose(st.stiffness, [17000.0, 22000.0], rtol=1e-15)
@@ -53,7 +54,7 @@ def test_s1_to_s3b_carry_the_car_on_k1(vehicle):
     # front springs-only estimate sqrt((1e4*2e5/2.1e5)/369.642857) = sqrt(25.76490)
     # = 5.0759133 rad/s
     for name in ("S1", "S2", "S3", "S3b"):
-        st = static_response(vehicle, LAYOUTS[name].front, LAYOUTS[name].rear)
+        st = static_response(vehicle, Suspension.of(LAYOUTS[name].front, LAYOUTS[name].rear))
         np.testing.assert_allclose(st.sag, [0.3624958125, 0.3141630375], rtol=1e-12)
         assert st.omega[0] == pytest.approx(5.0759133, rel=1e-7)
 
@@ -61,8 +62,9 @@ def test_s1_to_s3b_carry_the_car_on_k1(vehicle):
 def test_no_spring_path_sags_without_end_and_without_warning(vehicle):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        st = static_response(vehicle, Strut("k - c", dict(k=2e4, c=1e3)),
-                             Strut("(k1 - k2) | c", dict(k1=2e4, k2=2e4, c=1e3)))
+        st = static_response(vehicle, Suspension.of(
+            Strut("k - c", dict(k=2e4, c=1e3)), Strut("(k1 - k2) | c", dict(k1=2e4, k2=2e4,
+                                                                            c=1e3))))
     # front: the damper in series carries no static load; rear: 2e4 and 2e4 in series is
     # 1/(1/2e4 + 1/2e4) = 1e4 N/m, sag 3141.630375/1e4 = 0.3141630375 m
     assert st.stiffness.tolist() == [0.0, 1e4]
@@ -75,41 +77,49 @@ def test_batch_equals_each_design(vehicle):
     front, rear = Network("k1 | (b - (k2 | c))"), Network("c1 | (k1 - (k2 | c2 | b))")
     fp = rng.uniform(1e3, 3e4, size=(6, 4))
     rp = rng.uniform(1e2, 3e4, size=(6, 5))
-    st = static_response_batch(vehicle, front, fp, rear, rp)
+    st = static_response_batch(vehicle, Suspension.batch(front, fp, rp, rear_network=rear))
     assert st.sag.shape == (6, 2) and st.omega.shape == (6, 2)
     for i in range(6):
-        one = static_response(vehicle, Strut(front, dict(zip(front.names, fp[i]))),
-                              Strut(rear, dict(zip(rear.names, rp[i]))))
+        one = static_response(vehicle, Suspension.batch(front, fp, rp, rear_network=rear)[i])
         for field in ("stiffness", "sag", "omega", "wheel_load"):
             np.testing.assert_allclose(getattr(st, field)[i], getattr(one, field), rtol=1e-14)
     # rear k0 = k1 k2/(k1 + k2) (the rest carries no static load)
     k1, k2 = rp[:, 1], rp[:, 2]
     np.testing.assert_allclose(st.stiffness[:, 1], k1 * k2 / (k1 + k2), rtol=1e-14)
-    assert static_response_batch(vehicle, "k | c", np.zeros((0, 2)), "k | c",
-                                 np.zeros((0, 2))).sag.shape == (0, 2)
+    empty = Suspension.batch("k | c", np.zeros((0, 2)), np.zeros((0, 2)))
+    assert static_response_batch(vehicle, empty).sag.shape == (0, 2)
 
 
 def test_another_car():
     car = HalfCar(body_mass=1000.0, a=1.0, b=1.0, front_tire_stiffness=1e5)
-    st = static_response(car, Strut("k", dict(k=1e5)), Strut("k", dict(k=1e5)))
+    st = static_response(car, Suspension.of(Strut("k", dict(k=1e5)), Strut("k", dict(k=1e5))))
     # corner mass 500 kg, strut load 4903.325 N, sag 4903.325/1e5 = 0.04903325 m;
     # front ride stiffness 1e5 in series with 1e5 = 5e4 N/m, omega = sqrt(5e4/500) = 10 rad/s
     np.testing.assert_allclose(st.sag, [0.04903325, 0.04903325], rtol=1e-12)
     assert st.omega[0] == pytest.approx(10.0, rel=1e-14)
+    # rad/s as omega, Hz as ride_frequency_hz
+    assert st.ride_frequency_hz[0] == pytest.approx(10.0 / (2 * np.pi), rel=1e-14)
 
 
 @pytest.mark.parametrize("args, error, message", [
-    (("car", LAYOUTS["S0"].front, LAYOUTS["S0"].rear), TypeError, "vehicle must be a HalfCar"),
-    ((HalfCar(), "S0", LAYOUTS["S0"].rear), TypeError, "front must be a Strut"),
-    ((HalfCar(), LAYOUTS["S0"].front, {"k": 1.0}), TypeError, "rear must be a Strut"),
+    (lambda: ("car", Suspension("S0")), TypeError, "vehicle must be a HalfCar"),
+    (lambda: (HalfCar(), Suspension.of("S0", LAYOUTS["S0"].rear)), TypeError,
+     "front must be a Strut"),
+    (lambda: (HalfCar(), Suspension.of(LAYOUTS["S0"].front, {"k": 1.0})), TypeError,
+     "rear must be a Strut"),
+    (lambda: (HalfCar(), LAYOUTS["S0"].front), TypeError,
+     "a design must be a Suspension or a preset name, got Strut"),
+    (lambda: (HalfCar(), Suspension.batch("S0", [[1e4, 1e3]] * 2, [[1e4, 1e3]] * 2)),
+     ValueError, "front is one design's; this suspension is a batch of 2"),
 ])
 def test_single_design_refusals(args, error, message):
     with pytest.raises(error, match=message):
-        static_response(*args)
+        static_response(*args())
 
 
 @pytest.mark.parametrize("front, fp, rp, error, message", [
-    (3, [[1e4, 1e3]], [[1e4, 1e3]], TypeError, "front must be a Network or an expression"),
+    (3, [[1e4, 1e3]], [[1e4, 1e3]], TypeError,
+     "layout must be a preset name .* or a network expression, got int"),
     ("k | c", [[np.nan, 1e3]], [[1e4, 1e3]], ValueError,
      r"front_params must hold positive finite values .* nan for 'k' in design 0"),
     ("k | c", [[1e4, 1e3]], [[1e4, -5.0]], ValueError,
@@ -124,7 +134,7 @@ def test_single_design_refusals(args, error, message):
 ])
 def test_batch_refusals(front, fp, rp, error, message):
     with pytest.raises(error, match=message):
-        static_response_batch(HalfCar(), front, fp, "k | c", rp)
+        static_response_batch(HalfCar(), Suspension.batch(front, fp, rp, rear_network="k | c"))
 
 
 def test_the_ride_frequency_is_named_the_springs_only_estimate_and_given_in_hz():
@@ -139,7 +149,7 @@ def test_the_ride_frequency_is_named_the_springs_only_estimate_and_given_in_hz()
 
     s1 = LAYOUTS["S1"]
     got = outputs.static_values(("ride_frequency_front", "ride_omega_front"), HalfCar(),
-                                s1.network, s1.front.vector, s1.network, s1.rear.vector)
+                                Suspension.batch(s1.network, s1.front.vector, s1.rear.vector))
     assert got[0, 0] == pytest.approx(5.0759133 / (2 * math.pi), rel=1e-7)
     assert got[0, 0] == pytest.approx(got[0, 1] / (2 * math.pi), rel=1e-15)
     assert outputs.unit("ride_frequency_front") == "Hz"

@@ -3,6 +3,7 @@ import math
 import numpy as np
 import pytest
 
+from lti.suspension import Suspension
 from lti.vehicle import DEFAULT_TIRE_STIFFNESS, HalfCar
 
 
@@ -98,7 +99,7 @@ def test_changed_vehicle_against_first_principles():
     v = HalfCar(body_mass=1100, pitch_inertia=1800, a=1.1, b=1.7, front_unsprung_mass=50,
                 rear_tire_stiffness=250e3)
     lay, road, u = LAYOUTS["S1"], Road.iso("B"), 20.0
-    got = np.array(list(rms(v, lay.front, lay.rear, road, u).values()))
+    got = np.array(list(rms(v, Suspension.of(lay.front, lay.rear), road, u).values()))
     ref = frequency_rms(lambda w: dynamic_stiffness_response(v, lay.front, lay.rear, w), road,
                         u, v.wheelbase / u)
     np.testing.assert_allclose(got, ref, rtol=1e-7)
