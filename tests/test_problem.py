@@ -18,8 +18,9 @@ from lti.norm import rms
 from lti.presets import LAYOUTS
 from lti.problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem, Infeasible
 from lti.road import Road
-from lti.scenario import Condition, LoadCase
-from lti.swarm import PSOOptions, optimize_layout
+from lti.scenario import Condition, LoadCase, Scenario
+from lti.suspension import Suspension
+from lti.swarm import PSOOptions, tune
 from lti.vehicle import GRAVITY, HalfCar
 
 PROFILE = (Condition("B", 13.9, 0.4), Condition("B", 22.2, 0.3), Condition("A", 33.3, 0.3))
@@ -34,8 +35,8 @@ def x_of(name):
 
 def eq24_by_hand(vehicle, name, road, speed):
     """eq (24) with the default weights, S0 (Table 3) on the same road as denominators."""
-    r0 = rms(vehicle, "S0", "S0", road, speed)
-    r = rms(vehicle, name, name, road, speed)
+    r0 = rms(vehicle, Suspension("S0"), road, speed)
+    r = rms(vehicle, Suspension(name), road, speed)
     q = {k: r[k] / r0[k] for k in OUTPUTS}
     return (0.4 * q["body_acc"] + 0.2 * q["pitch_acc"]
             + 0.1 * (q["travel_front"] + q["travel_rear"])
@@ -51,8 +52,8 @@ def test_one_case_is_eq24():
 
 
 def test_profile_is_the_share_weighted_mean_and_the_max():
-    mean = DesignProblem("S3b", conditions=PROFILE, loads=LOADS)
-    worst = DesignProblem("S3b", conditions=PROFILE, loads=LOADS, aggregate="max")
+    mean = DesignProblem("S3b", Scenario(conditions=PROFILE, loads=LOADS))
+    worst = DesignProblem("S3b", Scenario(conditions=PROFILE, loads=LOADS, aggregate="max"))
     x = x_of("S3b")[None]
     singles, shares = [], []
     for ld in LOADS:
@@ -69,14 +70,14 @@ def test_profile_is_the_share_weighted_mean_and_the_max():
 
 
 def test_a_one_condition_profile_is_exactly_the_single_case():
-    a = DesignProblem("S2", road="C", speed=20.0)
-    b = DesignProblem("S2", conditions=[Condition("C", 20.0, 3.0)], loads=[LoadCase()])
+    a = DesignProblem("S2", Scenario(road="C", speed=20.0))
+    b = DesignProblem("S2", Scenario(conditions=[Condition("C", 20.0, 3.0)], loads=[LoadCase()]))
     X = np.tile(x_of("S2"), (5, 1)) * np.linspace(0.8, 1.2, 5)[:, None]
     assert np.array_equal(a.evaluate(X).J, b.evaluate(X).J)
 
 
 def test_laden_sag_scales_with_the_strut_load():
-    p = DesignProblem("S1", loads=LOADS, objectives=("sag_front", "sag_rear"),
+    p = DesignProblem("S1", Scenario(loads=LOADS), objectives=("sag_front", "sag_rear"),
                       constraints=())
     ev = p.evaluate(x_of("S1")[None])
     k = 10_000.0  # S1's Table 3 main spring, both axles
@@ -96,9 +97,9 @@ def test_static_stiffness_becomes_the_papers_box_for_s0_to_s3b():
         net = LAYOUTS[name].network
         main = net.static_path()
         old = {main: (10e3, 100e3)}
-        a = optimize_layout(name, options=opts, seed=4, progress=False)
-        b = optimize_layout(name, options=opts, seed=4, progress=False, bounds=old,
-                            objective_kwargs={"constraints": ()})
+        a = tune(DesignProblem(name), options=opts, seed=4, progress=False)
+        b = tune(DesignProblem(name, bounds=old, constraints=()), options=opts, seed=4,
+                 progress=False)
         assert a.result.f == b.result.f and np.array_equal(a.result.x, b.result.x), name
         assert DesignProblem(name).constraints == ()  # all applied as bounds
 
@@ -107,7 +108,7 @@ def test_series_springs_meet_the_static_stiffness_constraint():
     net = "c1 | (k1 - (k2 | c2 | b))"  # k0 = k1 k2 / (k1 + k2): no single spring
     p = DesignProblem(net)
     assert len(p.constraints) == 4 and not p.as_bounds
-    res = optimize_layout(net, options=PSOOptions(20, 40), progress=False)
+    res = tune(p, options=PSOOptions(20, 40), progress=False)
     k0 = res.problem.evaluate(res.result.x[None]).worst[0]
     assert np.all(res.result.violation == 0.0)
     for c, v in zip(p.constraints, k0):
@@ -118,8 +119,8 @@ def test_constraints_on_outputs_and_s0():
     cons = (Constraint("tire_load_front", "<=", "S0"), Constraint("tire_load_rear", "<=", "S0"),
             Constraint("travel_max", "<=", 0.02))
     # S0's own Table 3 design meets them, so the constrained optimum must exist
-    res = optimize_layout("S0", options=PSOOptions(20, 40), progress=False,
-                          objective_kwargs={"constraints": DEFAULT_CONSTRAINTS + cons})
+    res = tune(DesignProblem("S0", constraints=DEFAULT_CONSTRAINTS + cons),
+               options=PSOOptions(20, 40), progress=False)
     ev = res.problem.evaluate(res.result.x[None])
     base = res.problem.baseline[0]
     cols = res.problem.outputs
@@ -132,9 +133,8 @@ def test_constraints_on_outputs_and_s0():
 def test_no_design_meets_an_impossible_sag():
     with pytest.raises(Infeasible, match=r"no design meets sag_front <= 0.001 m: the closest "
                                          r"reached 0.0\d+ m"):
-        optimize_layout("S1", options=PSOOptions(8, 5), progress=False,
-                        objective_kwargs={"constraints": [Constraint("sag_front", "<=",
-                                                                     0.001)]})
+        tune(DesignProblem("S1", constraints=[Constraint("sag_front", "<=", 0.001)]),
+             options=PSOOptions(8, 5), progress=False)
 
 
 @pytest.mark.parametrize("make, error, message", [
@@ -151,12 +151,15 @@ def test_no_design_meets_an_impossible_sag():
     (lambda: Condition("A", 10.0, share=math.nan), ValueError, "share must be a positive"),
     (lambda: Condition("A", 10.0, share=-1), ValueError, "share must be a positive"),
     (lambda: LoadCase("car"), TypeError, "vehicle must be a HalfCar"),
-    (lambda: DesignProblem("S1", conditions=[]), ValueError, "conditions must not be empty"),
-    (lambda: DesignProblem("S1", conditions=[Condition("A", 10.0)], road="A"), ValueError,
-     "not both"),
-    (lambda: DesignProblem("S1", aggregate="median"), ValueError, "aggregate must be one of"),
-    (lambda: DesignProblem("S1", conditions=[Condition("A", 10.0)] * 1001), ValueError,
-     "MAX_CASES"),
+    (lambda: Scenario(conditions=[]), ValueError, "conditions must not be empty"),
+    (lambda: Scenario(conditions=[Condition("A", 10.0)], road="A"), ValueError, "not both"),
+    (lambda: Scenario(aggregate="median"), ValueError, "aggregate must be one of"),
+    (lambda: Scenario(conditions=[Condition("A", 10.0)] * 1001), ValueError, "MAX_CASES"),
+    (lambda: DesignProblem("S1", "A"), TypeError, "scenario must be a Scenario, got str"),
+    (lambda: DesignProblem("S1", model=object()), TypeError,
+     "model must be a stationary model .* got object"),
+    (lambda: DesignProblem("S1", objective={"travel_max": 1.0, "sag_front": 1.0}), ValueError,
+     "sag_front is a static output"),
 ])
 def test_hostile_inputs(make, error, message):
     with pytest.raises(error, match=message):
@@ -173,8 +176,9 @@ def test_contradictory_static_limits_are_refused_before_any_search():
 def test_a_load_case_that_makes_s0_unstable_is_refused():
     soft = HalfCar(front_tire_stiffness=1e3, rear_tire_stiffness=1e3, body_mass=1e6,
                    pitch_inertia=1e8)
-    try:
-        DesignProblem("S1", loads=[LoadCase(HalfCar()), LoadCase(soft, name="odd")])
+    p = DesignProblem("S1", Scenario(loads=[LoadCase(HalfCar()), LoadCase(soft, name="odd")]))
+    try:  # lazy: the baseline is computed when first read
+        p.baseline  # noqa: B018
     except ValueError as e:
         assert "baseline S0" in str(e)
 
@@ -182,7 +186,7 @@ def test_a_load_case_that_makes_s0_unstable_is_refused():
 def test_describe_is_json_and_names_everything():
     import json
 
-    d = DesignProblem("S1", conditions=PROFILE, loads=LOADS).describe()
+    d = DesignProblem("S1", Scenario(conditions=PROFILE, loads=LOADS)).describe()
     assert json.loads(json.dumps(d)) == d
     assert [c["speed"] for c in d["conditions"]] == [13.9, 22.2, 33.3]
     assert d["loads"][1]["name"] == "laden"
@@ -199,13 +203,12 @@ def test_event_outputs_are_columns_like_the_others():
     from lti.transient import event_response, ring_rates
 
     ev = EventCase(Bump(0.05, 0.5), 5.0)
-    p = DesignProblem("S1", events=(ev,), constraints=(),
+    p = DesignProblem("S1", Scenario(events=(ev,)), constraints=(),
                       objectives=("event_compression_front", "event_wheel_load_min_rear"))
     e = p.evaluate(x_of("S1")[None])
-    lay = LAYOUTS["S1"]
     # the problem's grid: S0's window, the design's ring rounded up to a power of two
-    ring = ring_rates(HalfCar(), lay.network, lay.front.vector, lay.network, lay.rear.vector)
-    m = event_metrics(event_response(HalfCar(), lay.front, lay.rear, ev.event, ev.speed,
+    ring = ring_rates(HalfCar(), Suspension("S1"))
+    m = event_metrics(event_response(HalfCar(), Suspension("S1"), ev.event, ev.speed,
                                      duration=p.events[0].duration,
                                      ring=2.0 ** np.ceil(np.log2(ring[0]))), HalfCar())
     cols = p.outputs
@@ -213,6 +216,99 @@ def test_event_outputs_are_columns_like_the_others():
     assert e.values[0, 0, cols.index("event_wheel_load_min_rear")] == pytest.approx(
         HalfCar().wheel_loads[1] + m.tire_load_min[0, 1], rel=1e-12)
     s0 = p.with_network("S0")
-    assert np.all(s0.objective_values(s0.evaluate(x_of("S0")[None])) == pytest.approx(1.0))
-    with pytest.raises(ValueError, match="is an event output, but the problem has no road"):
+    assert np.all(s0.evaluate(x_of("S0")[None]).objective_values() == pytest.approx(1.0))
+    with pytest.raises(ValueError, match="is an event output, but the scenario has no road"):
         DesignProblem("S1", constraints=[Constraint("event_compression_front", "<=", 0.1)])
+
+
+def test_s0_baseline_is_computed_once_per_scenario(monkeypatch):
+    """S0's baseline is lazy (no solve in __init__) and cached on the scenario: a second
+    problem on the same scenario (another network, the same outputs) reuses it; one that
+    needs other outputs (the comfort objective's weighted ones), or another scenario,
+    computes its own."""
+    import lti.problem as problem
+
+    calls = []
+    real = problem.exact_rms
+
+    def counting(p, designs):
+        calls.append(designs.name if designs.is_preset() else "design")
+        return real(p, designs)
+
+    monkeypatch.setattr(problem, "exact_rms", counting)
+    scen = Scenario(conditions=PROFILE, loads=LOADS)
+    a = DesignProblem("S1", scen)
+    assert calls == []  # lazy
+    J = a.evaluate(x_of("S1")[None]).J[0]
+    assert sorted(calls) == ["S0", "design"]
+    b = DesignProblem("S3b", scen, constraints=())  # another network, the same outputs
+    b.evaluate(x_of("S3b")[None])
+    b.baseline, a.baseline  # noqa: B018 - read again: no solve
+    assert sorted(calls) == ["S0", "design", "design"]
+    np.testing.assert_array_equal(a.baseline, b.baseline)
+    DesignProblem("S1", scen, objective="comfort").baseline  # noqa: B018 - other outputs
+    assert calls.count("S0") == 2
+    DesignProblem("S1", Scenario(conditions=PROFILE, loads=LOADS)).baseline  # noqa: B018
+    assert calls.count("S0") == 3  # an equal but new scenario: its own cache
+    assert DesignProblem("S1", scen).evaluate(x_of("S1")[None]).J[0] == J
+
+
+def test_the_model_strategy_is_passed_in():
+    """Any object with ``rms(problem, designs)`` computes the designs' RMS (S0's baseline
+    stays exact): RMS twice the exact one doubles every ratio, so J doubles."""
+    seen = []
+
+    class Twice:
+        name = "twice"
+
+        def rms(self, problem, designs):
+            seen.append((problem, designs))
+            return 2.0 * problem_exact(problem, designs)
+
+    from lti.problem import EXACT
+    from lti.problem import exact_rms as problem_exact
+
+    X = np.tile(x_of("S2"), (3, 1)) * np.array([[1.0], [1.1], [0.9]])
+    exact = DesignProblem("S2").evaluate(X)
+    p = DesignProblem("S2", model=Twice())
+    twice = p.evaluate(X)
+    np.testing.assert_allclose(twice.J, 2.0 * exact.J, rtol=1e-14)
+    np.testing.assert_array_equal(twice.values, 2.0 * exact.values)
+    (got_p, got_d), = seen
+    assert got_p is p and isinstance(got_d, Suspension) and len(got_d) == 3
+    assert DesignProblem("S2").model is EXACT and EXACT.name == "exact"
+
+
+def test_evaluation_readers():
+    """values_of, objective_values and infeasibility are the evaluation's: S0's values are
+    the baseline, S0 scores 1 on every objective, and a violated constraint is named."""
+    p = DesignProblem("S1", Scenario(conditions=PROFILE),
+                      constraints=[Constraint("travel_max", "<=", 0.004)],
+                      objectives=("body_acc", "sag_front"))
+    ev = p.evaluate(np.vstack([x_of("S1"), x_of("S1") * 1.5]))
+    v, base = ev.values_of("body_acc")
+    assert v.shape == (2, 3) and base.shape == (3,)
+    np.testing.assert_array_equal(v, ev.values[:, :, p.outputs.index("body_acc")])
+    sag, sag0 = ev.values_of("sag_front")
+    assert sag.shape == (2, 1) and sag0.shape == (1,)
+    assert sag[0, 0] == pytest.approx(GRAVITY * 690.0 * 1.5 / 2.8 / 1e4, rel=1e-12)
+    obj = ev.objective_values()
+    assert obj.shape == (2, 2)
+    assert obj[0, 0] == pytest.approx(float(np.dot(p.shares, v[0] / base)), rel=1e-12)
+    s0 = p.with_network("S0").evaluate(x_of("S0")[None])
+    np.testing.assert_allclose(s0.objective_values(), 1.0, rtol=1e-12)
+    assert ev.violation[0] > 0
+    assert ev.infeasibility(0).startswith("no design meets travel_max <= 0.004 m: the "
+                                          "closest reached 0.00")
+    with pytest.raises(ValueError, match="'grip' is not an output of this problem"):
+        ev.values_of("grip")
+
+
+def test_designs_and_split_are_suspensions():
+    p = DesignProblem("S3b")
+    one = p.split(x_of("S3b"))
+    assert isinstance(one, Suspension) and one.single and one == Suspension("S3b")
+    batch = p.designs(np.vstack([x_of("S3b")] * 4))
+    assert len(batch) == 4 and not batch.single and batch[2] == one
+    assert p.designs(one) is one or p.designs(one) == one
+    np.testing.assert_array_equal(p.evaluate(one).J, p.evaluate(x_of("S3b")[None]).J)
