@@ -241,7 +241,7 @@ def test_s0_baseline_is_computed_once_per_scenario(monkeypatch):
     assert calls == []  # lazy
     J = a.evaluate(x_of("S1")[None]).J[0]
     assert sorted(calls) == ["S0", "design"]
-    b = DesignProblem("S3b", scen, constraints=())  # another network, the same outputs
+    b = DesignProblem("S3b", scen)  # another network, the same outputs
     b.evaluate(x_of("S3b")[None])
     b.baseline, a.baseline  # noqa: B018 - read again: no solve
     assert sorted(calls) == ["S0", "design", "design"]
