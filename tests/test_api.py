@@ -84,14 +84,15 @@ def exports_of(pkg: str) -> tuple[dict, dict]:
     return exports, checked
 
 
-#: What the issue (19) asks each package to export, at the least.
+#: What the issues (19, 24) ask each package to export, at the least: the nouns, the verbs
+#: and their results.
 REQUIRED = {
-    "lti": {"HalfCar", "Road", "Network", "Strut", "LAYOUTS", "resolve_layout", "rms",
-            "rms_batch", "weighted_rms_batch", "sweep", "evaluate", "statespace",
-            "optimize_layout", "tune", "DesignProblem", "Condition", "LoadCase", "Constraint",
-            "EventCase", "enumerate_networks", "search", "pareto_front",
-            "UnstableDesignError", "modes", "Bump", "Pothole", "HalfSine", "Step", "Ramp",
-            "MeasuredProfile", "event_response", "event_metrics"},
+    "lti": {"HalfCar", "Road", "Suspension", "Scenario", "Objective", "Network", "Strut",
+            "LAYOUTS", "resolve_layout", "rms", "rms_batch", "weighted_rms_batch", "sweep",
+            "SweepResult", "evaluate", "statespace", "optimize", "tune", "DesignProblem",
+            "Condition", "LoadCase", "Constraint", "EventCase", "enumerate_networks",
+            "catalogue", "pareto", "UnstableDesignError", "modes", "Bump", "Pothole",
+            "HalfSine", "Step", "Ramp", "MeasuredProfile", "event_response", "event_metrics"},
     "nonlinear": {"simulate", "Case", "FluidInerter", "FluidParams", "fluid_for", "linearise",
                   "tune_with_fluid", "event_simulation"},
 }
@@ -129,25 +130,26 @@ def test_statespace_is_a_control_statespace():
 
     import lti
 
-    sys_ = lti.statespace(lti.HalfCar(), lti.LAYOUTS["S1"].front, lti.LAYOUTS["S1"].rear)
+    sys_ = lti.statespace(lti.HalfCar(), lti.Suspension("S1"))
     assert isinstance(sys_, control.StateSpace)
+    assert sys_.input_labels == ["road_front", "road_rear"]
 
 
 SHADOW = ("import sys, importlib, types, {first}; import lti, nonlinear; "
-          "names = ('search', 'sweep', 'modes', 'event_metrics'); "
+          "names = ('catalogue', 'sweep', 'modes', 'pareto', 'event_metrics'); "
           "print(all(isinstance(getattr(lti, n), types.FunctionType) for n in names), "
           "isinstance(nonlinear.linearise, types.FunctionType), "
-          "isinstance(importlib.import_module('lti.search'), types.ModuleType))")
+          "isinstance(importlib.import_module('lti.sweep'), types.ModuleType))")
 
 
-@pytest.mark.parametrize("first", ["lti.search, lti.sweep, lti.modes, lti.event_metrics, "
-                                   "nonlinear.linearise", "lti"])
+@pytest.mark.parametrize("first", ["lti.catalogue, lti.sweep, lti.modes, lti.pareto, "
+                                   "lti.event_metrics, nonlinear.linearise", "lti"])
 def test_a_function_named_like_its_module_keeps_the_name_in_any_import_order(first):
     code = SHADOW.format(first=first)
     if first == "lti":  # the functions first, then their modules
-        code = ("import lti, nonlinear; lti.search, lti.sweep, lti.modes, lti.event_metrics, "
-                "nonlinear.linearise; import lti.search, lti.sweep, lti.modes, "
-                "lti.event_metrics, nonlinear.linearise; ") + code
+        code = ("import lti, nonlinear; lti.catalogue, lti.sweep, lti.modes, lti.pareto, "
+                "lti.event_metrics, nonlinear.linearise; import lti.catalogue, lti.sweep, "
+                "lti.modes, lti.pareto, lti.event_metrics, nonlinear.linearise; ") + code
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, cwd=ROOT).stdout.split()
     assert out == ["True", "True", "True"]

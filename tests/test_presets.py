@@ -27,6 +27,8 @@ import sympy as sp
 
 from lti.network import Network
 from lti.presets import LAYOUTS, layout
+from lti.scenario import Scenario
+from lti.suspension import Suspension
 
 PAPER = Path(__file__).resolve().parents[1] / ".." / "shared" / "paper" / \
     "half-car-fluid-inerter.txt"
@@ -144,25 +146,30 @@ TINY = dict(particles=4, iterations=2)
 
 @pytest.mark.parametrize("text", SPELLINGS)
 def test_every_library_entry_point_takes_any_spelling(text):
+    from lti.catalogue import catalogue
     from lti.norm import rms
-    from lti.pareto import pareto_front
+    from lti.pareto import pareto
     from lti.road import Road
-    from lti.search import search
-    from lti.swarm import PSOOptions, optimize_layout
+    from lti.swarm import PSOOptions, optimize
+    from lti.sweep import sweep
     from lti.vehicle import HalfCar
     from nonlinear.device_geometry import design_inerter
-    from nonlinear.fluid_tuning import tune_with_fluid
+    from nonlinear.fluid_tuning import Linearised
 
     opts = PSOOptions(**TINY)
-    assert rms(HalfCar(), text, text, "A", 10.0) == rms(HalfCar(), "S1", "S1", "A", 10.0)
-    assert optimize_layout(text, options=opts, progress=False).problem.network == \
+    s1 = Suspension("S1")
+    assert Suspension(text) == s1 and Suspension(text).layout == "S1"
+    assert rms(HalfCar(), text, "A", 10.0) == rms(HalfCar(), s1, "A", 10.0)
+    grid = Scenario.grid(["A"], [10.0])
+    assert sweep(text, grid).to_dict() == sweep(s1, grid).to_dict()
+    assert optimize(text, options=opts, progress=False).problem.network == \
         LAYOUTS["S1"].network
-    assert pareto_front(text, ["body_acc", "pitch_acc"], points=1, options=opts) \
+    assert pareto(text, ["body_acc", "pitch_acc"], points=1, options=opts) \
         .problem.network == LAYOUTS["S1"].network
-    assert search([text], options=opts, restarts=1, max_restarts=1, workers=1).rows[0] \
+    assert catalogue([text], options=opts, restarts=1, max_restarts=1, workers=1).rows[0] \
         .network == LAYOUTS["S1"].network.expression
-    assert tune_with_fluid(text, options=opts, progress=False).problem.network == \
-        LAYOUTS["S1"].network
+    assert optimize(text, options=opts, progress=False, model=Linearised()).problem.network \
+        == LAYOUTS["S1"].network
     try:
         design_inerter(text, road=Road.iso("A"), options=opts)
     except ValueError as e:  # a tiny search may find no buildable device; never the layout

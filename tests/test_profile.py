@@ -169,3 +169,28 @@ def test_optimize_and_sweep_take_the_profile(capsys):
     code, out, err = run_cli(capsys, "sweep", "--layout", "S1", "--profile", PROFILE, "--json")
     assert code == 0, err
     assert len(json.loads(out)["rows"]) == 3
+
+
+def test_a_profile_scenario_from_text_and_from_a_file(tmp_path):
+    """Scenario.from_profile: the text and the TOML file give the same conditions; a file's
+    [[load]] tables are the load cases; the sweep's J is the share-weighted mean of each
+    condition's J alone (the library's path of check --profile)."""
+    from lti.problem import DesignProblem
+    from lti.scenario import Scenario
+    from lti.suspension import Suspension
+    from lti.sweep import sweep
+
+    text = Scenario.from_profile(PROFILE)
+    assert [(c.road.name, c.speed, c.share) for c in text.conditions] == [
+        ("B", 13.9, 0.4), ("B", 22.2, 0.3), ("A", 33.3, 0.3)]
+    f = tmp_path / "p.toml"
+    f.write_text(TOML)
+    fil = Scenario.from_profile(str(f))
+    assert [ld.name for ld in fil.loads] == ["empty", "laden"]
+    assert fil.loads[1].vehicle.body_mass == 990.0 and fil.n_cases == 6
+    np.testing.assert_allclose(fil.shares, np.outer([1 / 3, 2 / 3], [0.4, 0.3, 0.3]).ravel())
+    r = sweep("S3b", text)
+    singles = [float(DesignProblem("S3b", Scenario(road=c.road, speed=c.speed)).evaluate(
+        Suspension("S3b")).J[0]) for c in text.conditions]
+    np.testing.assert_allclose(r.J, singles, rtol=1e-12)
+    assert r.aggregate_J == pytest.approx(float(np.dot([0.4, 0.3, 0.3], singles)), rel=1e-12)
