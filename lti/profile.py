@@ -171,7 +171,7 @@ def _share_of(text: str) -> float:
     try:
         v = float(text)
     except ValueError:
-        raise InputError(f"--profile share: expected a number, got {_echo(text)}") from None
+        raise InputError(f"profile share: expected a number, got {_echo(text)}") from None
     return v
 
 
@@ -198,7 +198,7 @@ def parse_profile(text: str, n1: float | None = None) -> tuple[Condition, ...]:
     Raises
     ------
     ValueError
-        Naming ``--profile`` and the item: a malformed item, an unknown grade, a speed or a
+        Naming the profile and the item: a malformed item, an unknown grade, a speed or a
         share that is not positive and finite.
 
     Examples
@@ -211,29 +211,29 @@ def parse_profile(text: str, n1: float | None = None) -> tuple[Condition, ...]:
 
     n1 = DEFAULT_N1 if n1 is None else n1
     if not str(text).strip():
-        raise InputError("--profile must not be empty")
+        raise InputError("profile must not be empty")
     items = [t.strip() for t in str(text).split(",")]
     if any(not t for t in items):
-        raise InputError(f"--profile: empty item in {_echo(text)} (remove the extra comma)")
+        raise InputError(f"profile: empty item in {_echo(text)} (remove the extra comma)")
     out = []
     for item in items:
         road, at, rest = item.partition("@")
         if not at:
-            raise InputError(f"--profile: expected ROAD@SPEED[:SHARE], got {_echo(item)}")
+            raise InputError(f"profile: expected ROAD@SPEED[:SHARE], got {_echo(item)}")
         speed, colon, share = rest.partition(":")
         road = road.strip()
         try:
             r = Road.iso(road, n1=n1) if road.isalpha() else Road(_road_number(road), n1=n1)
         except ValueError as e:
-            raise InputError(f"--profile {_echo(item)}: {e}") from None
-        u, shown = as_given(speed, "speed", "--profile speed")
+            raise InputError(f"profile {_echo(item)}: {e}") from None
+        u, shown = as_given(speed, "speed", "profile speed")
         w = _share_of(share) if colon else 1.0
         # a speed given with a unit is echoed in it (B@50km/h); a bare one needs no name
         name = f"{r.name or f'{r.gq0:g}'}@{shown}" if split_unit(speed)[1] else ""
         try:
             out.append(Condition(r, u, w, name))
         except ValueError as e:
-            raise InputError(f"--profile {_echo(item)}: {e}") from None
+            raise InputError(f"profile {_echo(item)}: {e}") from None
     return tuple(out)
 
 
@@ -241,4 +241,4 @@ def _road_number(text: str) -> float:
     try:
         return float(text)
     except ValueError:
-        raise InputError(f"--profile road: expected a number, got {_echo(text)}") from None
+        raise InputError(f"profile road: expected a number, got {_echo(text)}") from None

@@ -14,8 +14,8 @@
 
 Rows beyond the linear model's range (an RMS travel above a third of the static sag, or a
 tyre-load ratio above 1/3: :func:`lti.assessment.range_warnings_of`) are flagged.  The
-result, :class:`SweepResult`, renders itself: ``to_dict()`` is what ``halfcar sweep --json``
-prints, ``str()`` its table, :meth:`SweepResult.to_csv` its ``--csv`` file.
+result, :class:`SweepResult`, renders itself: ``to_dict()`` is the JSON of ``halfcar sweep``,
+``str()`` its table, :meth:`SweepResult.to_csv` its CSV file.
 """
 
 from __future__ import annotations
@@ -51,11 +51,6 @@ MAX_SWEEP_ROWS = 20_000
 MARK = "*"
 #: The outputs of a profile's table (the JSON rows hold every output of the case).
 CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort_av")
-#: Where to go when the linear model is out of its range (after the range warnings).
-SIMULATE_NOTE = ("halfcar simulate integrates the design's nonlinear (fluid) inerters on this "
-                 "road, with the same two-sided tyre and no stops; halfcar event --fluid "
-                 "simulates a wheel leaving the road and the bump stops over a discrete "
-                 "obstacle")
 #: The key under which :meth:`lti.scenario.Scenario.grid` keeps its roads and speeds.
 GRID_KEY = ("grid",)
 
@@ -114,6 +109,9 @@ class SweepResult(Result):
     vehicle_lines : tuple of str, optional
         The text's lines naming the car(s); by default
         :meth:`lti.vehicle.HalfCar.describe` of each load case.
+    advice : str, default ""
+        A line the text adds after the range warnings (where to go beyond the linear
+        model: the command line names its commands).
     """
 
     suspension: Suspension
@@ -128,6 +126,7 @@ class SweepResult(Result):
     profile: dict | None = None
     speed_unit: tuple = ("m/s", 1.0)
     vehicle_lines: tuple | None = None
+    advice: str = ""
 
     # -- reading ---------------------------------------------------------------------------
     @property
@@ -193,7 +192,7 @@ class SweepResult(Result):
                 "n1": n1[0] if len(n1) == 1 else n1, "point": scen.point}
 
     def to_dict(self) -> dict:
-        """What ``halfcar sweep --json`` prints.
+        """The JSON of ``halfcar sweep``.
 
         Returns
         -------
@@ -251,7 +250,8 @@ class SweepResult(Result):
                                         f"{r['share']:>13.4g}", f"{r['J']:>13.4f}"]
                                        + [f"{r[n]:>13.5g}" for n in CASE_COLUMNS]))
             lines += [f"warning: {w.message}" for w in self.warnings]
-            return "\n".join(lines + ([f"  {SIMULATE_NOTE}"] if self.warnings else []))
+            return "\n".join(lines + ([f"  {self.advice}"] if self.warnings and self.advice
+                                       else []))
         unit, size = self.speed_unit
         lines = [head + f"{len(self.beyond)} cases in one batched solve", *self._vehicle_lines(),
                  "  ".join(f"{h:>13}" for h in ["road", f"speed ({unit})", *self.outputs])]
@@ -260,7 +260,8 @@ class SweepResult(Result):
                                    + [f"{r[k]:>13.5g}" for k in self.outputs])
                          + (f" {MARK}" if r["beyond_range"] else ""))
         note = self.range_note()
-        return "\n".join(lines + ([f"warning: {note}", f"  {SIMULATE_NOTE}"] if note else []))
+        advice = [f"  {self.advice}"] if self.advice else []
+        return "\n".join(lines + ([f"warning: {note}", *advice] if note else []))
 
     def to_csv(self) -> str:
         """The grid as CSV: ``# key: value`` lines of the inputs, then a header, a units
@@ -269,7 +270,7 @@ class SweepResult(Result):
         Returns
         -------
         str
-            The file's text (what ``halfcar sweep --csv`` writes).
+            The file's text (what ``halfcar sweep`` writes as CSV).
 
         Raises
         ------

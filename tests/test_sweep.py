@@ -132,11 +132,18 @@ def test_text_json_and_repr_of_a_result():
 
 def test_cli_json_and_text_are_the_result_rendered(capsys):
     """halfcar sweep --json is to_dict() of the same library call, and its text is str()
-    (nothing differs per run)."""
+    (nothing differs per run; the text adds the command line's advice after range
+    warnings)."""
     argv = ["sweep", "--layout", "S3b", "--roads", "A,H", "--speeds", "10,40", "--point",
             "0.5", "--independent"]
+    from dataclasses import replace
+
+    from lti.app.cli.cmd_check import SIMULATE_NOTE
+
     result = sweep(Suspension("S3b"), Scenario.grid(["A", "H"], [10.0, 40.0], point=0.5,
                                                     independent=True))
+    assert result.warnings and SIMULATE_NOTE not in str(result)  # the CLI names its commands
+    result = replace(result, advice=SIMULATE_NOTE)
     code, out, _ = run_cli(capsys, *argv, "--json")
     assert code == 0 and json.loads(out) == json.loads(dumps(result.to_dict()))
     code, out, _ = run_cli(capsys, *argv)

@@ -9,6 +9,7 @@ from lti.errors import InputError
 from lti.scenario import Scenario
 from lti.sweep import sweep
 
+from .cmd_check import SIMULATE_NOTE
 from .common import (
     checked_output,
     emit,
@@ -46,7 +47,7 @@ def cmd_sweep(args) -> int:
                                  independent=args.independent, point=args.point)
     result = replace(sweep(suspension, scenario), speed_unit=speeds_unit(args.speeds),
                      vehicle_lines=tuple(vehicle_lines(args, scenario.loads if profile
-                                                       else None)))
+                                                       else None)), advice=SIMULATE_NOTE)
     if csv_path is not None:
         write_atomic(csv_path, lambda fh: fh.write(result.to_csv().encode()))
     if plot_path is not None:
