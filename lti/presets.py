@@ -16,9 +16,10 @@ from typing import NamedTuple
 
 from .errors import InputError, InputTypeError
 from .network import Network, Strut
+from .rendering import Result, inputs
 
 __all__ = ["Layout", "LAYOUTS", "layout", "resolve_layout", "ResolvedLayout", "preset_name",
-           "resolve_design"]
+           "resolve_design", "PresetTable"]
 
 
 @dataclass(frozen=True)
@@ -256,3 +257,35 @@ def resolve_design(front: str | Layout | Strut, rear: Strut | None = None) -> tu
                          "Table 3 values on both axles): give front and rear as Struts, or the "
                          "preset name alone")
     return preset.front, preset.rear
+
+
+class PresetTable(Result):
+    """The paper's layouts with their Table 3 values (``halfcar presets``), as a result:
+    ``to_dict()`` its JSON, ``str()`` its text.
+
+    Examples
+    --------
+    >>> print(str(PresetTable()).splitlines()[3])
+    S1   k | (b - c)            spring parallel (inerter series damper)
+    """
+
+    def to_dict(self) -> dict:
+        """The JSON: ``inputs`` and, per preset, ``network``, ``description``, ``front`` and
+        ``rear`` (N/m, N s/m, kg).
+
+        Returns
+        -------
+        dict
+        """
+        return {"inputs": inputs("presets"),
+                "presets": {n: {"network": lay.network.expression,
+                                "description": lay.description, "front": lay.front.as_dict(),
+                                "rear": lay.rear.as_dict()} for n, lay in LAYOUTS.items()}}
+
+    def __str__(self) -> str:
+        lines = []
+        for n, lay in LAYOUTS.items():
+            lines += [f"{n:<4} {lay.network.expression:<22} {lay.description}",
+                      f"     front {lay.front.as_dict()}", f"     rear  {lay.rear.as_dict()}"]
+        return "\n".join(lines + ["Values are the paper's Table 3 (N/m, N s/m, kg); S3b reads "
+                                  "S3 as b - (k2 | c)."])

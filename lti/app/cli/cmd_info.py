@@ -2,28 +2,17 @@
 
 from __future__ import annotations
 
-from lti.presets import LAYOUTS
+from lti.presets import PresetTable
 from lti.road import ISO8608_GRADES, N0
 from lti.vehicle import HalfCar
 
-from .common import emit_json, package_version
+from .common import emit, emit_json, package_version
 
 __all__ = ["cmd_presets", "cmd_roads", "cmd_vehicle"]
 
 
 def cmd_presets(args) -> int:
-    if args.json:
-        emit_json({"inputs": {"command": "presets", "version": package_version()},
-                   "presets": {n: {"network": lay.network.expression,
-                                   "description": lay.description,
-                                   "front": lay.front.as_dict(), "rear": lay.rear.as_dict()}
-                               for n, lay in LAYOUTS.items()}})
-        return 0
-    for n, lay in LAYOUTS.items():
-        print(f"{n:<4} {lay.network.expression:<22} {lay.description}")
-        print(f"     front {lay.front.as_dict()}")
-        print(f"     rear  {lay.rear.as_dict()}")
-    print("Values are the paper's Table 3 (N/m, N s/m, kg); S3b reads S3 as b - (k2 | c).")
+    emit(PresetTable(), args)
     return 0
 
 
