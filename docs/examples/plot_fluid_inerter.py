@@ -16,6 +16,7 @@ import numpy as np
 
 import lti
 import nonlinear
+from lti.model import OUTPUTS
 
 car = lti.HalfCar()
 s1 = lti.LAYOUTS["S1"]
@@ -33,7 +34,8 @@ for label, devices in (("geometry", fluid), ("Table 4", table4)):
 # The change of each RMS against the ideal inerter's exact value, with the devices derived
 # from the geometry and with the paper's Table 4 devices (nearest ``b``).
 speeds = np.array([5.0, 10.0, 15.0, 20.0, 30.0])
-ideal = lti.sweep(car, s1.front, s1.rear, [road], speeds)[0]
+ideal = lti.sweep(lti.Suspension("S1"), lti.Scenario.grid([road], speeds, vehicle=car),
+                  outputs=OUTPUTS).grid()[0]
 fig, axes = plt.subplots(1, 2, figsize=(9, 3.2), layout="constrained")
 for label, devices, style in (("geometry", fluid, "o-"), ("Table 4", table4, "s--")):
     lin = np.array([nonlinear.linearise(car, s1.front, s1.rear, devices, road, u).rms

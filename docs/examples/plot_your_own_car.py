@@ -33,12 +33,12 @@ print(assessment)
 # Over speed, beside the paper's car
 # ----------------------------------
 # :func:`lti.sweep` solves every road and speed in one batched Lyapunov solve.
-s3b = lti.LAYOUTS["S3b"]
+s3b = lti.Suspension("S3b")
 speeds = np.arange(5.0, 40.1, 2.5)
 names = ("body_acc_wk", "travel_front", "tire_load_rear")
 fig, axes = plt.subplots(1, 3, figsize=(10, 3.2), layout="constrained")
 for car, label in ((paper_car, "Table 2 car"), (my_car, "my car")):
-    values = lti.sweep(car, s3b.front, s3b.rear, ["B"], speeds, names)[0]
+    values = lti.sweep(s3b, lti.Scenario.grid(["B"], speeds, vehicle=car), outputs=names).grid()[0]
     for ax, column, name in zip(axes, values.T, names):
         ax.plot(speeds, column, marker=".", label=label)
         ax.set_title(name)
