@@ -1,40 +1,43 @@
 """halfcar.lti: exact linear analysis of half-car inerter suspensions.
 
-The names a user scripts, in one namespace::
+The names a user scripts, in one namespace: a few nouns, and verbs that take them::
 
     >>> import lti
-    >>> a = lti.evaluate("S1", road="A", speed=10.0)
+    >>> a = lti.evaluate(lti.Suspension("S1"), lti.Scenario(road="A", speed=10.0))
     >>> round(a.J, 4)
     0.9602
 
-The car, the struts, the road
-    :class:`HalfCar` (Table 2), :class:`Network`, :class:`Strut`, :func:`parse_network`,
-    :data:`LAYOUTS` (S0-S3b with Table 3's values), :func:`layout`,
-    :func:`resolve_layout`, :class:`Road` (ISO 8608).
-Exact analysis
+The nouns
+    :class:`HalfCar` (the car, Table 2), :class:`Suspension` (the front and rear struts of
+    a design, or of a batch: a preset by name or a network with values), :class:`Scenario`
+    (where and how the car is used: :class:`Condition` x :class:`LoadCase`, road events
+    :class:`EventCase`, the aggregate rule), :class:`Objective` (:class:`Weights` of eq 24
+    or any outputs) and :class:`Constraint`; :class:`Network`, :class:`Strut`,
+    :func:`parse_network`, :data:`LAYOUTS` (S0-S3b, Table 3), :func:`layout`,
+    :func:`resolve_layout`, :class:`Road` (ISO 8608); :class:`DesignProblem` (a network to
+    tune in a scenario, the model strategy :data:`EXACT` by default), :class:`PSOOptions`.
+The verbs, each returning a result that renders itself (``to_dict()``, ``print``)
+    :func:`evaluate` (:class:`Assessment`), :func:`optimize` (:class:`OptimizedLayout`;
+    :func:`tune` for a problem), :func:`catalogue` (:class:`CatalogueResult`; the networks
+    of :func:`enumerate_networks`), :func:`pareto` (:class:`ParetoFront`,
+    :class:`ParetoFronts`), :func:`sweep` (:class:`SweepResult`), :func:`event`
+    (:class:`EventResult`).
+Exact analysis of one design or a batch
     :func:`rms`, :func:`rms_batch`, :func:`weighted_rms_batch` (ISO 2631-1 weighted),
-    :func:`sweep`, :func:`statespace` (a python-control ``StateSpace``), :func:`modes`,
-    :func:`evaluate` (everything ``halfcar check`` reports, :class:`Assessment`),
-    :class:`UnstableDesignError`.
-Design problems and searches
-    :class:`DesignProblem`, :class:`Condition`, :class:`LoadCase`, :class:`Constraint`,
-    :class:`EventCase`, :class:`Weights`, :func:`optimize_layout`, :func:`tune`,
-    :class:`PSOOptions`, :class:`OptimizedLayout`, :func:`enumerate_networks`,
-    :func:`search` (the catalogue search, :class:`SearchResult`), :func:`pareto_front`
-    (:class:`ParetoFront`).
+    :func:`statespace` (a python-control ``StateSpace``), :func:`modes` (:class:`Modes`),
+    :class:`UnstableDesignError`, :func:`event_response` (:class:`EventResponse`),
+    :func:`event_metrics` (:class:`EventMetrics`), :func:`measurement_period`.
 Road events
     :class:`Bump`, :class:`Pothole`, :class:`HalfSine`, :class:`Step`, :class:`Ramp`,
-    :class:`MeasuredProfile`, :func:`event_response` (:class:`EventResponse`),
-    :func:`event_metrics` (:class:`EventMetrics`), :func:`measurement_period` (the one
-    window over which designs are compared).
+    :class:`MeasuredProfile`.
 
 The modules hold the rest: :mod:`~lti.outputs` (the output registry), :mod:`~lti.fitness`
 (eq 24), :mod:`~lti.comfort` (ISO 2631-1), :mod:`~lti.static`, :mod:`~lti.transient` ...
 
 The names are imported on first use (PEP 562, :mod:`lti._lazy`), so ``import lti`` itself
 is instant and the command line can install its interrupt handler before numpy loads.
-``lti.search``, ``lti.sweep``, ``lti.modes`` and ``lti.event_metrics`` are the functions;
-their modules import as ``from lti.search import SearchResult``.
+``lti.catalogue``, ``lti.pareto``, ``lti.sweep``, ``lti.modes`` and ``lti.event_metrics``
+are the functions; their modules import as ``from lti.pareto import ParetoFront``.
 """
 
 from __future__ import annotations
@@ -45,42 +48,45 @@ from ._lazy import lazy_exports
 
 #: Public name -> the module that defines it.
 _EXPORTS = {
-    "HalfCar": "vehicle", "Road": "road", "Suspension": "suspension", "Scenario": "scenario",
-    "Objective": "fitness",
-    "Network": "network", "Strut": "network", "parse_network": "network",
-    "LAYOUTS": "presets", "layout": "presets", "resolve_layout": "presets",
+    # the nouns
+    "HalfCar": "vehicle", "Road": "road", "Network": "network", "Strut": "network",
+    "parse_network": "network", "LAYOUTS": "presets", "layout": "presets",
+    "resolve_layout": "presets", "Suspension": "suspension", "Scenario": "scenario",
+    "Condition": "cases", "LoadCase": "cases", "EventCase": "cases", "Objective": "fitness",
+    "Weights": "fitness", "Constraint": "problem", "DesignProblem": "problem", "EXACT": "problem",
+    "PSOOptions": "swarm",
+    # the verbs and their results
+    "evaluate": "assessment", "Assessment": "assessment", "optimize": "swarm", "tune": "swarm",
+    "OptimizedLayout": "swarm", "catalogue": "search", "CatalogueResult": "search",
+    "enumerate_networks": "catalogue", "pareto": "pareto", "ParetoFront": "pareto",
+    "ParetoFronts": "pareto", "sweep": "sweep", "SweepResult": "sweep", "event": "event_metrics",
+    "EventResult": "event_metrics",
+    # exact analysis of one design or a batch
     "rms": "norm", "rms_batch": "norm", "UnstableDesignError": "norm",
-    "weighted_rms_batch": "comfort", "sweep": "sweep", "statespace": "model",
-    "modes": "modes", "Modes": "modes",
-    "evaluate": "assessment", "Assessment": "assessment",
-    "DesignProblem": "problem", "Condition": "scenario", "LoadCase": "scenario",
-    "Constraint": "problem", "EventCase": "scenario", "Weights": "fitness",
-    "optimize": "swarm", "tune": "swarm", "PSOOptions": "swarm",
-    "OptimizedLayout": "swarm",
-    "enumerate_networks": "catalogue", "catalogue": "search", "CatalogueResult": "search",
-    "pareto": "pareto", "ParetoFront": "pareto", "ParetoFronts": "pareto",
+    "weighted_rms_batch": "comfort", "statespace": "model", "modes": "modes", "Modes": "modes",
+    "event_response": "transient", "EventResponse": "transient", "event_metrics": "event_metrics",
+    "EventMetrics": "event_metrics", "measurement_period": "transient",
+    # road events
     "Bump": "events", "Pothole": "events", "HalfSine": "events", "Step": "events",
     "Ramp": "events", "MeasuredProfile": "events",
-    "event_response": "transient", "EventResponse": "transient",
-    "event_metrics": "event_metrics", "EventMetrics": "event_metrics",
-    "measurement_period": "transient",
 }
 
-__all__ = ["HalfCar", "Road", "Suspension", "Scenario", "Objective", "Network", "Strut",
-           "parse_network", "LAYOUTS", "layout",
-           "resolve_layout", "rms", "rms_batch", "UnstableDesignError", "weighted_rms_batch",
-           "sweep", "statespace", "modes", "Modes", "evaluate", "Assessment", "DesignProblem",
-           "Condition", "LoadCase", "Constraint", "EventCase", "Weights", "optimize",
-           "tune", "PSOOptions", "OptimizedLayout", "enumerate_networks", "catalogue", "CatalogueResult",
-           "pareto", "ParetoFront", "ParetoFronts", "Bump", "Pothole", "HalfSine", "Step", "Ramp",
-           "MeasuredProfile", "event_response", "EventResponse", "event_metrics", "EventMetrics",
-           "measurement_period"]
+__all__ = ["HalfCar", "Road", "Network", "Strut", "parse_network", "LAYOUTS", "layout",
+           "resolve_layout", "Suspension", "Scenario", "Condition", "LoadCase", "EventCase",
+           "Objective", "Weights", "Constraint", "DesignProblem", "EXACT", "PSOOptions",
+           "evaluate", "Assessment", "optimize", "tune", "OptimizedLayout", "catalogue",
+           "CatalogueResult", "enumerate_networks", "pareto", "ParetoFront", "ParetoFronts",
+           "sweep", "SweepResult", "event", "EventResult", "rms", "rms_batch",
+           "UnstableDesignError", "weighted_rms_batch", "statespace", "modes", "Modes",
+           "event_response", "EventResponse", "event_metrics", "EventMetrics",
+           "measurement_period", "Bump", "Pothole", "HalfSine", "Step", "Ramp", "MeasuredProfile"]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and editors only
     from .assessment import Assessment, evaluate
+    from .cases import Condition, EventCase, LoadCase
     from .catalogue import enumerate_networks
     from .comfort import weighted_rms_batch
-    from .event_metrics import EventMetrics, event_metrics
+    from .event_metrics import EventMetrics, EventResult, event, event_metrics
     from .events import Bump, HalfSine, MeasuredProfile, Pothole, Ramp, Step
     from .fitness import Objective, Weights
     from .model import statespace
@@ -89,13 +95,13 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and editors only
     from .norm import UnstableDesignError, rms, rms_batch
     from .pareto import ParetoFront, ParetoFronts, pareto
     from .presets import LAYOUTS, layout, resolve_layout
-    from .problem import Constraint, DesignProblem
+    from .problem import EXACT, Constraint, DesignProblem
     from .road import Road
-    from .scenario import Condition, EventCase, LoadCase, Scenario
+    from .scenario import Scenario
     from .search import CatalogueResult, catalogue
     from .suspension import Suspension
     from .swarm import OptimizedLayout, PSOOptions, optimize, tune
-    from .sweep import sweep
+    from .sweep import SweepResult, sweep
     from .transient import EventResponse, event_response, measurement_period
     from .vehicle import HalfCar
 

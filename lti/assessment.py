@@ -70,16 +70,16 @@ from .modes import BODY_DOFS, BODY_MODE_SHARE, MODE_KINDS, Modes, modes
 from .network import Network, Strut
 from .norm import UnstableDesignError, diagnose
 from .problem import DEFAULT_CONSTRAINTS, EXACT, Constraint, DesignProblem, Evaluation
-from .rendering import Result, inputs
+from .rendering import Result, inputs, vehicle_lines
 from .scenario import Condition, EventCase, LoadCase, Scenario
-from .static import AXLES, StaticResponse, static_response
+from .static import AXLES, StaticResponse, static_json, static_lines, static_response
 from .suspension import Suspension, as_suspension
-from .vehicle import VEHICLE_RANGE, HalfCar
+from .vehicle import HalfCar
 
 __all__ = ["evaluate", "Assessment", "CaseResult", "LoadResult", "ConstraintStatus",
            "RangeWarning", "ROAD_HOLDING", "case_outputs", "MET_TOL", "TIRE_LOAD_RATIO_MAX",
            "TRAVEL_SAG_FRACTION", "range_warnings_of", "SIMULATE_NOTE", "CASE_COLUMNS",
-           "describe_vehicle", "static_json", "static_lines", "events_json", "event_lines",
+           "events_json", "event_lines", "FLIGHT",
            "range_warnings_json", "range_warning_lines", "profile_rows", "case_lines"]
 
 #: Road holding beside the RMS: the RMS dynamic over the static wheel load, and the
@@ -316,88 +316,6 @@ SIMULATE_NOTE = ("halfcar simulate integrates the design's nonlinear (fluid) ine
 CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort_av")
 
 
-def describe_vehicle(vehicle: HalfCar, name: str = "") -> str:
-    """Which car, in a few words: ``"Table 2 car (tyres 200 kN/m)"`` or ``"laden: ..."``.
-
-    The values that differ from Table 2 (e.g. ``"laden: body_mass 850 kg (the rest as
-    Table 2)"``); "the rest as Table 2" only when keys were left out
-    (:attr:`lti.vehicle.HalfCar.given_keys`), else the other values are said to equal
-    Table 2's.
-
-    Parameters
-    ----------
-    vehicle : HalfCar
-        The car.
-    name : str, default ""
-        Its name (a load case's, a file's), said first.
-
-    Returns
-    -------
-    str
-    """
-    changed = vehicle.changes()
-    where = f"{name}: " if name else ""
-    given = vehicle.given_keys or frozenset()
-    every = given >= set(vehicle.as_dict())
-    if not changed:
-        kt = vehicle.front_tire_stiffness
-        if every:
-            return f"{where}every key given, each equal to Table 2's (tyres {kt / 1e3:g} kN/m)"
-        tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
-                 else ", our choice: Table 2 gives none")
-        return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
-    parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
-    rest = ("" if len(changed) == len(vehicle.as_dict()) else
-            " (every other key given, each equal to Table 2's)" if every else
-            " (the rest as Table 2)")
-    return f"{where}" + ", ".join(parts) + rest
-
-
-def _vehicle_lines(loads: Sequence[LoadCase]) -> list[str]:
-    if len(loads) == 1:
-        return [f"vehicle {describe_vehicle(loads[0].vehicle, loads[0].name)}"]
-    return [f"load {i + 1}: {describe_vehicle(ld.vehicle, ld.name)}"
-            for i, ld in enumerate(loads)]
-
-
-def static_json(static: StaticResponse) -> dict:
-    """The static quantities of one design on one car, per axle, as check's JSON holds them.
-
-    Parameters
-    ----------
-    static : StaticResponse
-        Of one design (:func:`lti.static.static_response`; rad/s inside).
-
-    Returns
-    -------
-    dict
-        ``{"front": {"stiffness", "strut_load", "wheel_load", "sag", "ride_frequency"},
-        "rear": ...}``: N/m, N, N, m and Hz.
-    """
-    return {ax: {"stiffness": float(static.stiffness[i]),
-                 "strut_load": float(static.strut_load[i]),
-                 "wheel_load": float(static.wheel_load[i]), "sag": float(static.sag[i]),
-                 "ride_frequency": float(static.omega[i]) / (2 * math.pi)}
-            for i, ax in enumerate(AXLES)}
-
-
-def static_lines(static: Mapping) -> list[str]:
-    """One line per axle: static stiffness, strut load, sag and springs-only ride frequency.
-
-    Parameters
-    ----------
-    static : mapping
-        :func:`static_json`'s dictionary.
-
-    Returns
-    -------
-    list of str
-    """
-    return [f"static {ax:<5}: stiffness {v['stiffness']:.5g} N/m, strut load "
-            f"{v['strut_load']:.4g} N, sag {v['sag'] * 1e3:.4g} mm, springs-only ride "
-            f"frequency {v['ride_frequency']:.3g} Hz" for ax, v in static.items()]
-
-
 def _modes_json(modes: Modes) -> list[dict]:
     """Each mode's kind, damping ratio and kinetic-energy shares, with its frequency (Hz in
     the JSON) when it oscillates or its time constant (s) when it is real (a relaxation;
@@ -571,37 +489,44 @@ def events_json(a: Assessment) -> dict:
                                   for k, v in a.event_values.items()}}}
 
 
-def event_lines(a: Assessment) -> list[str]:
-    """The event outputs of the design beside S0's, as check prints them.
+#: What simulates a wheel that leaves the road, in the event table's note.
+FLIGHT = "halfcar event with fluid inerters simulates the flight"
+
+
+def event_lines(events: Mapping | None, flight: str = FLIGHT) -> list[str]:
+    """The event outputs of a design beside S0's, as check and optimize print them.
 
     Parameters
     ----------
-    a : Assessment
-        The assessment.
+    events : mapping or None
+        ``{"events": [...], "values": {output: {"design", "S0"}}}`` (:func:`events_json`'s
+        ``"events"``); None or empty for no road events.
+    flight : str, default FLIGHT
+        What simulates a wheel leaving the road (the note's last words).
 
     Returns
     -------
     list of str
         Empty without road events.
     """
-    if not a.events:
+    if not events:
         return []
-    out = [f"road events ({len(a.events)}; the worst over them; each over its measurement "
-           "period, as halfcar event: 0 to "
-           + ", ".join(f"{e.duration:.4g} s" for e in a.events) + "):"]
+    vals = events["values"]
+    out = [f"road events ({len(events['events'])}; the worst over them; each over its "
+           "measurement period, as halfcar event: 0 to "
+           + ", ".join(f"{e['duration']:.4g} s" for e in events["events"]) + "):"]
     for name in outputs.names(("event",), 0.0):
-        if name not in a.event_values:
+        if name not in vals:
             continue
-        v, b = a.event_values[name], a.event_baseline[name]
+        v, b = vals[name]["design"], vals[name]["S0"]
         if name == "event_settling_time" and not math.isfinite(v):
             out.append(f"  {name:<28}{'s':<9}{'not settled in the window':>24} (S0 {b:.5g} s)")
             continue
         change = f" {100 * (v / b - 1):>8.1f}%" if b and math.isfinite(b * v) else ""
         out.append(f"  {name:<28}{outputs.unit(name):<9}{v:>12.5g}{b:>12.5g}{change}")
-    if max(a.event_values.get(f"event_unload_ratio_{ax}", 0) for ax in AXLES) > 1:
+    if max(vals.get(f"event_unload_ratio_{ax}", {"design": 0})["design"] for ax in AXLES) > 1:
         out.append("  a wheel leaves the road (unload ratio above 1): past that instant the "
-                   "linear model's numbers are not physical (halfcar event with fluid "
-                   "inerters simulates the flight)")
+                   f"linear model's numbers are not physical ({flight})")
     return out
 
 
@@ -821,7 +746,7 @@ class Assessment(Result):
     def _head(self) -> list[str]:
         return [f"layout {self.suspension.layout}  network {self.network.expression}",
                 f"front {self.front.as_dict()}", f"rear  {self.rear.as_dict()}",
-                *_vehicle_lines(self.scenario.loads)]
+                *vehicle_lines(self.scenario.loads)]
 
     def _inputs(self, **before) -> dict:
         p = self.problem
@@ -888,7 +813,8 @@ class Assessment(Result):
                          f"{base[f'tire_load_ratio_{ax}']:.4f}), lift-off probability "
                          + ("below 1e-12" if lift < 1e-12 else f"{lift:.3g}"))
         lines += [*range_warning_lines(self), *static_lines(static_json(ld.static)),
-                  _modes_line(ld.modes), _body_modes_line(ld.modes), *event_lines(self),
+                  _modes_line(ld.modes), _body_modes_line(ld.modes),
+                  *event_lines(events_json(self).get("events")),
                   *_constraint_lines(self)]
         where = (f"point {scen.point:g} m ahead of the CG" if scen.point is not None
                  else "the CG")
@@ -920,7 +846,8 @@ class Assessment(Result):
                       _modes_line(ld.modes, f"modes{ideal}"),
                       _body_modes_line(ld.modes, f"body modes{ideal}")]
         label = "share-weighted mean" if scen.aggregate == "mean" else "worst case"
-        return [*lines, *event_lines(self), *_constraint_lines(self, ", worst case"),
+        return [*lines, *event_lines(events_json(self).get("events")),
+                *_constraint_lines(self, ", worst case"),
                 f"J ({label} over the cases, S0 = 1 on each): {self.J:.4f}"]
 
 

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 __all__ = ["Result", "json_ready", "dumps", "finite_or_none", "inputs", "package_version",
-           "describe_vehicle", "vehicle_lines", "REPR_LINES", "REPR_CHARS"]
+           "vehicle_lines", "REPR_LINES", "REPR_CHARS"]
 
 #: Most lines of a result's ``repr``.
 REPR_LINES = 20
@@ -106,45 +106,6 @@ def inputs(command: str, *, suspension: Any = None, scenario: Any = None,
     return out
 
 
-def describe_vehicle(vehicle: Any, name: str = "") -> str:
-    """Which car, and the values that differ from Table 2, in words.
-
-    ``"Table 2 car (tyres 200 kN/m, our choice: Table 2 gives none)"`` or ``"laden:
-    body_mass 850 kg (the rest as Table 2)"``; "the rest as Table 2" only when keys were left
-    out (:attr:`lti.vehicle.HalfCar.given_keys`), else the other values are said to equal
-    Table 2's.
-
-    Parameters
-    ----------
-    vehicle : HalfCar
-        The car.
-    name : str, default ""
-        Its name (a file's stem, a load case's name), put first.
-
-    Returns
-    -------
-    str
-    """
-    from .vehicle import VEHICLE_RANGE  # lazy: only results with text load the car's table
-
-    changed = vehicle.changes()
-    where = f"{name}: " if name else ""
-    given = vehicle.given_keys or frozenset()
-    every = given >= set(vehicle.as_dict())
-    if not changed:
-        kt = vehicle.front_tire_stiffness
-        if every:
-            return f"{where}every key given, each equal to Table 2's (tyres {kt / 1e3:g} kN/m)"
-        tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
-                 else ", our choice: Table 2 gives none")
-        return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
-    parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
-    rest = ("" if len(changed) == len(vehicle.as_dict()) else
-            " (every other key given, each equal to Table 2's)" if every else
-            " (the rest as Table 2)")
-    return where + ", ".join(parts) + rest
-
-
 def vehicle_lines(loads: Any) -> list[str]:
     """The ``vehicle ...`` line of one load case, or a ``load i: ...`` line per load case.
 
@@ -158,8 +119,8 @@ def vehicle_lines(loads: Any) -> list[str]:
     list of str
     """
     if len(loads) == 1:
-        return [f"vehicle {describe_vehicle(loads[0].vehicle, loads[0].name)}"]
-    return [f"load {i + 1}: {describe_vehicle(ld.vehicle, ld.name)}"
+        return [f"vehicle {loads[0].vehicle.describe(loads[0].name)}"]
+    return [f"load {i + 1}: {ld.vehicle.describe(ld.name)}"
             for i, ld in enumerate(loads)]
 
 

@@ -39,19 +39,25 @@ import numpy as np
 from .cases import Condition, EventCase, LoadCase
 from .comfort import check_point
 from .errors import InputError, InputTypeError
-from .norm import flag
-from .road import Road
+from .norm import as_road, flag
+from .road import Road, check_speed
 from .vehicle import HalfCar
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only (events load lazily)
     pass
 
-__all__ = ["Scenario", "AGGREGATES", "MAX_CASES", "DEFAULT_ROAD", "DEFAULT_SPEED"]
+__all__ = ["Scenario", "AGGREGATES", "MAX_CASES", "MAX_SWEEP_ROWS", "DEFAULT_ROAD",
+           "DEFAULT_SPEED"]
 
 #: How the cases are combined.
 AGGREGATES = ("mean", "max")
 #: Most cases (conditions x loads) of one scenario.
 MAX_CASES = 1000
+#: Most (road, speed) rows of one grid scenario (:meth:`Scenario.grid`, a sweep: one design,
+#: one batched solve).
+MAX_SWEEP_ROWS = 20_000
+#: The cache key under which a grid scenario keeps its roads and speeds.
+_GRID = ("grid",)
 #: The single case when neither a road nor conditions are given: ISO 8608 grade A at
 #: 10 m/s.
 DEFAULT_ROAD, DEFAULT_SPEED = "A", 10.0
@@ -340,7 +346,7 @@ class Scenario:
 
         Its roads and speeds are :func:`lti.sweep.grid_axes`; :func:`lti.sweep.sweep` solves
         it in one batched solve.  A grid may hold more than :data:`MAX_CASES` conditions (up
-        to :data:`lti.sweep.MAX_SWEEP_ROWS`: one design, one batched solve).
+        to :data:`MAX_SWEEP_ROWS`: one design, one batched solve).
 
         Parameters
         ----------
@@ -374,8 +380,6 @@ class Scenario:
         >>> g.n_cases, g.case_label(4)
         (6, 'C@20 / load 1')
         """
-        from .sweep import GRID_KEY, MAX_SWEEP_ROWS  # lazy: sweep imports this module
-
         axes = []
         for name, seq, what in (("roads", roads, "roads or ISO 8608 grades"),
                                 ("speeds", speeds, "numbers (m/s)")):
@@ -392,5 +396,10 @@ class Scenario:
         s = cls(grades[0], speeds[0], vehicle=vehicle, independent=independent, point=point)
         object.__setattr__(s, "conditions", tuple(Condition(r, u) for r in grades
                                                   for u in speeds))  # past MAX_CASES: above
-        s.cached(GRID_KEY, lambda: (grades, speeds))
+        s.cached(_GRID, lambda: (grades, speeds))
         return s
+
+    def grid_axes(self) -> tuple[tuple[Road, ...], tuple[float, ...]] | None:
+        """The roads and speeds (m/s) of a grid scenario (:meth:`grid`), roads outer; None
+        for a scenario that is not a grid."""
+        return self.cached(_GRID, lambda: None)

@@ -27,6 +27,8 @@ Every field is an array whose last axis is the axle, :data:`AXLES` = (front, rea
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,7 +37,8 @@ from .errors import InputTypeError
 from .suspension import Suspension, as_suspension
 from .vehicle import HalfCar
 
-__all__ = ["StaticResponse", "static_response", "static_response_batch", "AXLES"]
+__all__ = ["StaticResponse", "static_response", "static_response_batch", "static_json",
+           "static_lines", "AXLES"]
 
 #: The axles, in the order of the last axis of every :class:`StaticResponse` field.
 AXLES = ("front", "rear")
@@ -160,3 +163,43 @@ def static_response_batch(vehicle: HalfCar, designs: Suspension) -> StaticRespon
     fnet, fp, rnet, rp = as_suspension(designs).arrays()
     return _response(vehicle, np.stack([fnet.static_stiffness(fp), rnet.static_stiffness(rp)],
                                        axis=-1))
+
+
+def static_json(static: StaticResponse) -> dict:
+    """The static quantities of one design on one car, per axle, as the JSON of every command
+    holds them.
+
+    Parameters
+    ----------
+    static : StaticResponse
+        Of one design (:func:`static_response`; rad/s inside).
+
+    Returns
+    -------
+    dict
+        ``{"front": {"stiffness", "strut_load", "wheel_load", "sag", "ride_frequency"},
+        "rear": ...}``: N/m, N, N, m and Hz (Hz at this edge).
+    """
+    return {ax: {"stiffness": float(static.stiffness[i]),
+                 "strut_load": float(static.strut_load[i]),
+                 "wheel_load": float(static.wheel_load[i]), "sag": float(static.sag[i]),
+                 "ride_frequency": float(static.omega[i]) / (2 * math.pi)}
+            for i, ax in enumerate(AXLES)}
+
+
+def static_lines(static: Mapping) -> list[str]:
+    """One line of text per axle: static stiffness, strut load, sag, springs-only ride
+    frequency.
+
+    Parameters
+    ----------
+    static : mapping
+        :func:`static_json`'s dictionary.
+
+    Returns
+    -------
+    list of str
+    """
+    return [f"static {ax:<5}: stiffness {v['stiffness']:.5g} N/m, strut load "
+            f"{v['strut_load']:.4g} N, sag {v['sag'] * 1e3:.4g} mm, springs-only ride "
+            f"frequency {v['ride_frequency']:.3g} Hz" for ax, v in static.items()]

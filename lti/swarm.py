@@ -52,6 +52,7 @@ import numpy.typing as npt
 
 from . import outputs
 from ._validate import positive_int, validate_fields
+from .assessment import event_lines
 from .budget import MAX_PARTICLES, MAX_SECONDS, Estimate, measure
 from .errors import InputError
 from .fitness import Objective, WeightsSpec
@@ -60,15 +61,15 @@ from .norm import flag
 from .problem import EXACT, Constraint, DesignProblem, Infeasible, StationaryModel
 from .rendering import Result, inputs
 from .scenario import Scenario
-from .static import AXLES, static_response
+from .static import static_json, static_lines, static_response
 from .suspension import Suspension
 
 __all__ = ["PSOOptions", "PSOResult", "pso", "optimize", "OptimizedLayout", "tune",
            "estimate_tuning", "derive_seed", "confirmed", "AGREE", "ON_BOUND",
            "seconds_per_design", "swarm_seconds_per_design", "ESTIMATE_DESIGNS",
            "SWARM_MEASURE_MAX", "deb_order", "CONFIRM_RUNS", "MORE_RUNS", "run_plan",
-           "PSOInterrupted", "TuningInterrupted", "case_rows", "events_of", "event_lines",
-           "static_dict", "static_lines", "runs_text", "option", "SIMULATE_NOTE", "FLIGHT"]
+           "PSOInterrupted", "TuningInterrupted", "case_rows", "events_of",
+           "runs_text", "option", "SIMULATE_NOTE", "FLIGHT"]
 
 
 @dataclass(frozen=True)
@@ -448,7 +449,7 @@ class OptimizedLayout(Result):
         return out
 
     def _statics(self) -> list[dict]:
-        return [static_dict(static_response(ld.vehicle, self.suspension))
+        return [static_json(static_response(ld.vehicle, self.suspension))
                 for ld in self.problem.loads]
 
     def _inputs(self) -> dict:
@@ -589,23 +590,6 @@ def runs_text(plan: tuple[int, int]) -> str:
             f"{n} to {most} runs (until two agree within {100 * AGREE:g} %)")
 
 
-def static_dict(static) -> dict:
-    """``{"front": {"stiffness", "strut_load", "wheel_load", "sag", "ride_frequency"},
-    "rear": ...}`` (N/m, N, N, m, Hz) of one design's :class:`lti.static.StaticResponse`."""
-    return {ax: {"stiffness": float(static.stiffness[i]),
-                 "strut_load": float(static.strut_load[i]),
-                 "wheel_load": float(static.wheel_load[i]), "sag": float(static.sag[i]),
-                 "ride_frequency": float(static.omega[i]) / (2 * math.pi)}
-            for i, ax in enumerate(AXLES)}
-
-
-def static_lines(static: dict) -> list[str]:
-    """One line per axle of :func:`static_dict`: stiffness, sag, springs-only ride frequency."""
-    return [f"static {ax:<5}: stiffness {v['stiffness']:.5g} N/m, strut load "
-            f"{v['strut_load']:.4g} N, sag {v['sag'] * 1e3:.4g} mm, springs-only ride "
-            f"frequency {v['ride_frequency']:.3g} Hz" for ax, v in static.items()]
-
-
 def case_rows(problem: DesignProblem, x: npt.ArrayLike) -> list[dict]:
     """J and the values of the design ``x`` (front then rear values) on every case of the
     problem's scenario (SI)."""
@@ -619,42 +603,13 @@ def case_rows(problem: DesignProblem, x: npt.ArrayLike) -> list[dict]:
 
 def events_of(problem: DesignProblem, suspension: Suspension) -> dict | None:
     """The event metrics of a design beside S0's, the worst over the problem's road events
-    and loads (the event check's computation); None without events."""
+    and loads: ``check --event``'s (:func:`lti.assessment.evaluate`); None without events."""
     if not problem.events:
         return None
-    every = outputs.names(("event",), problem.point)
-    p = DesignProblem(problem.network, problem.scenario, objective=problem.objective,
-                      constraints=(), objectives=every)
-    ev = p.evaluate(suspension)
-    values = {}
-    for name in p.event_outputs:
-        v, b = ev.values_of(name)
-        worst = np.min if outputs.REGISTRY[name].worst == "min" else np.max
-        values[name] = {"design": float(worst(v[0])), "S0": float(worst(b))}
-    return {"events": [e.as_dict() for e in p.events], "values": values}
+    from .assessment import evaluate, events_json  # lazy: only results with road events
 
-
-def event_lines(events: dict, flight: str = FLIGHT) -> list[str]:
-    """The text of :func:`events_of`: every event output of the design beside S0's
-    (``flight``: what simulates a wheel leaving the road)."""
-    vals = events["values"]
-    lines = [f"road events ({len(events['events'])}; the worst over them; each over its "
-             "measurement period, as halfcar event: 0 to "
-             + ", ".join(f"{e['duration']:.4g} s" for e in events["events"]) + "):"]
-    for name in outputs.names(("event",), 0.0):
-        if name not in vals:
-            continue
-        v, b = vals[name]["design"], vals[name]["S0"]
-        if name == "event_settling_time" and not math.isfinite(v):
-            lines.append(f"  {name:<28}{'s':<9}{'not settled in the window':>24} (S0 {b:.5g} s)")
-            continue
-        change = f" {100 * (v / b - 1):>8.1f}%" if b and math.isfinite(b * v) else ""
-        lines.append(f"  {name:<28}{outputs.unit(name):<9}{v:>12.5g}{b:>12.5g}{change}")
-    if max(vals.get(f"event_unload_ratio_{ax}", {"design": 0})["design"]
-           for ax in AXLES) > 1:
-        lines.append("  a wheel leaves the road (unload ratio above 1): past that instant the "
-                     f"linear model's numbers are not physical ({flight})")
-    return lines
+    a = evaluate(suspension, problem.scenario, objective=problem.objective, constraints=())
+    return events_json(a)["events"]
 
 
 #: Relative distance from a bound below which a value counts as on it.

@@ -37,22 +37,18 @@ from .assessment import (
 from .comfort import append_weighted
 from .errors import InputError, InputTypeError
 from .norm import UnstableDesignError, design_arrays, diagnose, output_variances
-from .rendering import Result, inputs
+from .rendering import Result, inputs, vehicle_lines
 from .road import Road
 from .scenario import Scenario
 from .static import static_response
 from .suspension import Suspension, as_suspension
 
-__all__ = ["sweep", "SweepResult", "grid_axes", "MAX_SWEEP_ROWS", "MARK", "CASE_COLUMNS"]
+__all__ = ["sweep", "SweepResult", "grid_axes", "MARK", "CASE_COLUMNS"]
 
-#: Largest number of (road, speed) rows of one sweep.
-MAX_SWEEP_ROWS = 20_000
 #: Marks a row of the text table whose figures are beyond the linear model's range.
 MARK = "*"
 #: The outputs of a profile's table (the JSON rows hold every output of the case).
 CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort_av")
-#: The key under which :meth:`lti.scenario.Scenario.grid` keeps its roads and speeds.
-GRID_KEY = ("grid",)
 
 
 def grid_axes(scenario: Scenario) -> tuple[tuple[Road, ...], tuple[float, ...]] | None:
@@ -69,7 +65,7 @@ def grid_axes(scenario: Scenario) -> tuple[tuple[Road, ...], tuple[float, ...]] 
         The grid's axes (its conditions are every road at every speed, roads outer); None
         for a scenario that is not a grid.
     """
-    return scenario.cached(GRID_KEY, lambda: None)
+    return scenario.grid_axes()
 
 
 def _road_label(road: Road):
@@ -214,10 +210,7 @@ class SweepResult(Result):
     def _vehicle_lines(self) -> list[str]:
         if self.vehicle_lines is not None:
             return list(self.vehicle_lines)
-        loads = self.scenario.loads
-        if len(loads) == 1:
-            return [f"vehicle {loads[0].vehicle.describe(loads[0].name)}"]
-        return [f"load {i + 1}: {ld.vehicle.describe(ld.name)}" for i, ld in enumerate(loads)]
+        return vehicle_lines(self.scenario.loads)
 
     def range_note(self) -> str:
         """One line on the grid's rows beyond the linear model's range, or ``""``.

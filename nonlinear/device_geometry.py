@@ -67,7 +67,7 @@ from lti.presets import resolve_layout
 from lti.problem import Constraint, DesignProblem, Infeasible, evaluate_designs
 from lti.rendering import Result, inputs
 from lti.scenario import Scenario
-from lti.static import static_response
+from lti.static import static_json, static_lines, static_response
 from lti.suspension import Suspension
 from lti.swarm import (
     AGREE,
@@ -78,8 +78,6 @@ from lti.swarm import (
     deb_order,
     option,
     pso,
-    static_dict,
-    static_lines,
     swarm_seconds_per_design,
 )
 
@@ -518,7 +516,7 @@ class DeviceDesign(Result):
                "devices": devices, "J": self.J, "J_restarts": list(self.restarts),
                "confirmed": bool(self.confirmed), "warnings": self.warnings(),
                "network_at_bounds": list(self.network_at_bounds),
-               "static": static_dict(static_response(p.loads[0].vehicle, self.suspension)),
+               "static": static_json(static_response(p.loads[0].vehicle, self.suspension)),
                "active_constraints": list(p.active(x)),
                "trust_limited": trust_limited(devices),
                "rms_linearised": dict(zip(OUTPUTS, (float(v) for v in self.linearised.rms))),
@@ -580,7 +578,7 @@ class DeviceDesign(Result):
         lines += [f"  ({LEGEND})",
                   "front " + ", ".join(f"{k}={v:.6g}" for k, v in self.front.as_dict().items()),
                   "rear  " + ", ".join(f"{k}={v:.6g}" for k, v in self.rear.as_dict().items())]
-        lines += static_lines(static_dict(static_response(p.loads[0].vehicle,
+        lines += static_lines(static_json(static_response(p.loads[0].vehicle,
                                                           self.suspension)))
         active = p.active(self.suspension.vector)
         if active:

@@ -433,7 +433,7 @@ def test_check_reports_real_modes_as_time_constants(capsys):
     from lti.modes import body_modes_batch
 
     want = body_modes_batch(HalfCar(), Suspension("S3b"))
-    assert body["frequency"] == pytest.approx(want.frequency[0, 0], rel=1e-12)
+    assert body["frequency"] == pytest.approx(want.frequency_hz[0, 0], rel=1e-12)
     assert d["modes"][body["mode"]]["frequency"] == pytest.approx(body["frequency"])
 
 
@@ -497,8 +497,8 @@ def test_body_mode_outputs_are_constraints_and_objectives():
     s0 = body_modes_batch(HalfCar(), Suspension.batch("k | c", [[17000, 2500]],
                                                       [[22000, 2000]]))
     i = names.index("bounce_frequency")
-    assert ev.objective_values()[0, i] == pytest.approx(body.frequency[0, 0]
-                                                         / s0.frequency[0, 0], rel=1e-12)
+    assert ev.objective_values()[0, i] == pytest.approx(body.frequency_hz[0, 0]
+                                                         / s0.frequency_hz[0, 0], rel=1e-12)
     # not computed when no modal output is named
     assert not set(names) & set(DesignProblem(net).static_outputs)
     with pytest.raises(ValueError, match="bounce_frequency is a modal output .* not a weight"):

@@ -12,9 +12,9 @@ from lti.norm import UnstableDesignError, rms
 from lti.presets import LAYOUTS
 from lti.rendering import REPR_CHARS, REPR_LINES, dumps
 from lti.road import Road
-from lti.scenario import MAX_CASES, Scenario
+from lti.scenario import MAX_CASES, MAX_SWEEP_ROWS, Scenario
 from lti.suspension import Suspension
-from lti.sweep import MAX_SWEEP_ROWS, SweepResult, grid_axes, sweep
+from lti.sweep import SweepResult, grid_axes, sweep
 from lti.vehicle import HalfCar
 
 

@@ -125,21 +125,20 @@ def _file(tmp_path, name, values):
 def test_the_vehicle_line_says_the_rest_as_table_2_only_when_keys_were_left_out(tmp_path):
     """audit 12 (issue 23, item 15): a file that gives every key, changing only body_mass,
     does not get "(the rest as Table 2)"."""
-    from lti.app.cli.common import describe_vehicle
 
     every = {**HalfCar().as_dict(), "body_mass": 850.0}
     full = HalfCar.from_toml(_file(tmp_path, "full.toml", every))
     part = HalfCar.from_toml(_file(tmp_path, "part.toml", {"body_mass": 850.0}))
     assert full == part  # the same car; only what the files gave differs
     assert full.given_keys == frozenset(every) and part.given_keys == {"body_mass"}
-    assert describe_vehicle(full, "full.toml") == \
+    assert full.describe("full.toml") == \
         "full.toml: body_mass 850 kg (every other key given, each equal to Table 2's)"
-    assert describe_vehicle(part, "part.toml") == "part.toml: body_mass 850 kg (the rest as " \
+    assert part.describe("part.toml") == "part.toml: body_mass 850 kg (the rest as " \
                                                   "Table 2)"
     table2 = HalfCar.from_toml(_file(tmp_path, "t2.toml", HalfCar().as_dict()))
-    assert "the rest" not in describe_vehicle(table2) and "our choice" not in \
-        describe_vehicle(table2)
-    assert "our choice" in describe_vehicle(HalfCar())  # the tyres: Table 2 gives none
+    assert "the rest" not in table2.describe() and "our choice" not in \
+        table2.describe()
+    assert "our choice" in HalfCar().describe()  # the tyres: Table 2 gives none
     # --kt gives the tyres: the keys left out stay left out
     assert part.with_tire_stiffness(250e3).given_keys == {
         "body_mass", "front_tire_stiffness", "rear_tire_stiffness"}

@@ -31,7 +31,6 @@ from lti.suspension import Suspension
 
 from .common import (
     checked_output,
-    describe_vehicle,
     emit,
     layout_of,
     vehicle_lines,
@@ -137,7 +136,7 @@ def _car_lines(args, cars) -> list[str]:
     if len(cars) == 1:
         return vehicle_lines(args)
     kt = f" (--kt {args.kt:g} N/m)" if args.kt is not None else ""
-    return [f"car {c + 1} ({name}): {describe_vehicle(car, file)}{kt}"
+    return [f"car {c + 1} ({name}): {car.describe(file)}{kt}"
             for c, ((name, car), file) in enumerate(zip(cars, args.vehicle))]
 
 

@@ -18,23 +18,22 @@ from lti.errors import InputError
 from lti.files import resolved
 from lti.network import Strut
 from lti.presets import ResolvedLayout, resolve_layout
-from lti.rendering import describe_vehicle, dumps, finite_or_none, package_version
+from lti.rendering import dumps, finite_or_none, package_version
 from lti.rendering import vehicle_lines as rendering_vehicle_lines
 from lti.road import DEFAULT_N1, ISO8608_GRADES, N0, Road
 from lti.scenario import Condition, LoadCase, Scenario
-from lti.static import AXLES, StaticResponse
 from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 from .parsing import parse_values
 
 __all__ = ["Once", "OnceFlag", "Repeat", "add_constraint_args", "add_design_args",
-           "add_event_args", "events_of", "replay", "CHECK_OPTIONS", "describe_vehicle",
+           "add_event_args", "events_of", "replay", "CHECK_OPTIONS",
            "vehicle_lines",
            "add_profile_args", "scenario_of", "vehicles_of", "check_n1",
            "add_vehicle_args", "add_road_args", "vehicle_of", "road_of", "suspension_of",
            "layout_of", "emit", "emit_json", "inputs_of", "checked_output", "write_atomic",
-           "package_version", "finite_or_none", "static_json", "print_static"]
+           "package_version", "finite_or_none"]
 
 #: Longest output file name accepted (the temporary file beside it needs room too).
 MAX_NAME = 200
@@ -414,25 +413,6 @@ def suspension_of(args) -> Suspension:
     rs = Strut(layout.network, {**(layout.preset.rear.as_dict() if layout.preset else {}),
                                 **rear}, "--rear")
     return Suspension.of(fs, rs)
-
-
-def static_json(static: StaticResponse) -> dict:
-    """``{"front": {"stiffness", "strut_load", "wheel_load", "sag", "ride_frequency"},
-    "rear": ...}`` (N/m, N, N, m, Hz) of one design's :class:`lti.static.StaticResponse`
-    (rad/s inside, Hz at this edge)."""
-    return {ax: {"stiffness": float(static.stiffness[i]),
-                 "strut_load": float(static.strut_load[i]),
-                 "wheel_load": float(static.wheel_load[i]), "sag": float(static.sag[i]),
-                 "ride_frequency": float(static.omega[i]) / (2 * math.pi)}
-            for i, ax in enumerate(AXLES)}
-
-
-def print_static(static: dict) -> None:
-    """One line per axle: static stiffness, sag and the springs-only ride frequency."""
-    for ax, v in static.items():
-        print(f"static {ax:<5}: stiffness {v['stiffness']:.5g} N/m, strut load "
-              f"{v['strut_load']:.4g} N, sag {v['sag'] * 1e3:.4g} mm, springs-only ride "
-              f"frequency {v['ride_frequency']:.3g} Hz")
 
 
 def emit(result, args) -> None:

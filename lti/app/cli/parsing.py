@@ -95,7 +95,7 @@ def parse_speeds(text: str, max_count: int | None = None) -> list[float]:
     stop and step in one unit, or all three as bare numbers (``30km/h:120:10`` is refused:
     :func:`one_unit`); every speed lies in :data:`lti.road.SPEED_RANGE`.
     """
-    from lti.sweep import MAX_SWEEP_ROWS  # lazy: only `sweep` parses speeds
+    from lti.scenario import MAX_SWEEP_ROWS  # lazy: only `sweep` parses speeds
 
     max_count = MAX_SWEEP_ROWS if max_count is None else max_count
     text = text.strip()
