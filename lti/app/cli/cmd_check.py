@@ -15,26 +15,14 @@ exact solver as without ``--fluid``.
 
 from __future__ import annotations
 
-from lti.assessment import (
-    SIMULATE_NOTE,
-    Assessment,
-    case_lines,
-    evaluate,
-    event_lines,
-    events_json,
-    profile_rows,
-    range_warning_lines,
-    range_warnings_json,
-)
+from lti.assessment import SIMULATE_NOTE, Assessment, evaluate
 from lti.errors import InputError
 from lti.fitness import Objective
 
 from .common import emit, scenario_of, suspension_of
 from .parsing import constraints_of, parse_fluid, parse_objective
 
-__all__ = ["cmd_check", "assess", "objective_of", "exit_status", "SIMULATE_NOTE",
-           "events_json", "profile_rows", "range_warnings_json", "print_events",
-           "print_cases", "print_range_warnings", "fluid_source"]
+__all__ = ["cmd_check", "assess", "objective_of", "exit_status", "SIMULATE_NOTE"]
 
 
 def objective_of(args) -> Objective:
@@ -76,34 +64,6 @@ def assess(args) -> Assessment:
 def exit_status(a: Assessment) -> int:
     """0 when every constraint is met, 1 when one is not (as linters and ``diff`` do)."""
     return 0 if a.feasible else 1
-
-
-def _print(lines: list[str]) -> None:
-    for line in lines:
-        print(line)
-
-
-def print_events(a: Assessment) -> None:
-    """The event outputs of the design beside S0's (:func:`lti.assessment.event_lines`)."""
-    _print(event_lines(a))
-
-
-def print_cases(a: Assessment) -> None:
-    """The table of a profile's cases (:func:`lti.assessment.case_lines`)."""
-    _print(case_lines(a))
-
-
-def print_range_warnings(a: Assessment) -> None:
-    """The range warnings, then where to go (:func:`lti.assessment.range_warning_lines`)."""
-    _print(range_warning_lines(a))
-
-
-def fluid_source(text: str) -> str:
-    """Where ``--fluid``'s device parameters come from, in a few words
-    (:func:`nonlinear.fluid_assessment.fluid_source`)."""
-    from nonlinear.fluid_assessment import fluid_source  # lazy: the nonlinear core
-
-    return fluid_source(text)
 
 
 def cmd_check(args) -> int:
