@@ -64,7 +64,7 @@ Size limit
 ----------
 With ``on_estimate``, :func:`enumerate_networks` reports the structure count
 (:func:`estimate_count`, against :data:`ESTIMATE_LIMIT`) before it enumerates; the caller
-may refuse there (the command line does beyond the limit, unless ``--force``).  Beyond
+may refuse there (the command line does beyond the limit, unless forced).  Beyond
 :data:`MAX_STRUCTURES` a request is always refused (:class:`TooManyStructures`, a memory
 guard): its structures alone would take minutes and gigabytes.  Both are judged from a
 lower bound computed first (the count of fewer elements), in milliseconds, before

@@ -2,7 +2,7 @@
 
 :func:`catalogue` is the verb (``halfcar catalogue``); it returns a
 :class:`CatalogueResult`, which renders itself (``to_dict()``: the command line's
-``--json``; ``str``: its text).
+JSON; ``str``: its text).
 
 Each network is one independent, deterministic work unit (:class:`Task` ->
 :func:`tune` -> :class:`Row`), so the search runs on any
@@ -457,7 +457,7 @@ class CatalogueInterrupted(KeyboardInterrupt):
 class CatalogueResult(Result):
     """Outcome of :func:`catalogue`: the ranked rows, and how they render.
 
-    ``to_dict()`` is what ``halfcar catalogue --json`` prints, ``str()`` its text (the
+    ``to_dict()`` is what ``halfcar catalogue`` prints as JSON, ``str()`` its text (the
     ranking's first :attr:`top` rows, where the paper's layouts rank and the ``halfcar
     check`` line that re-checks the best).
 

@@ -52,7 +52,7 @@ import numpy.typing as npt
 
 from . import outputs
 from ._validate import positive_int, validate_fields
-from .assessment import event_lines
+from .assessment import evaluate, event_lines, events_json
 from .budget import MAX_PARTICLES, MAX_SECONDS, Estimate, measure
 from .errors import InputError
 from .fitness import Objective, WeightsSpec
@@ -603,11 +603,10 @@ def case_rows(problem: DesignProblem, x: npt.ArrayLike) -> list[dict]:
 
 def events_of(problem: DesignProblem, suspension: Suspension) -> dict | None:
     """The event metrics of a design beside S0's, the worst over the problem's road events
-    and loads: ``check --event``'s (:func:`lti.assessment.evaluate`); None without events."""
+    and loads, as the assessment of the design gives them (:func:`lti.assessment.evaluate`);
+    None without events."""
     if not problem.events:
         return None
-    from .assessment import evaluate, events_json  # lazy: only results with road events
-
     a = evaluate(suspension, problem.scenario, objective=problem.objective, constraints=())
     return events_json(a)["events"]
 

@@ -53,11 +53,11 @@ def test_hierarchy():
     from lti.app.policy import BudgetExceeded
     from lti.norm import UnstableDesignError
     from lti.problem import Infeasible
-    from lti.search import SearchIncomplete
+    from lti.search import CatalogueIncomplete
     from nonlinear.linearise import LinearisationError
     for cls in (UnstableDesignError, Infeasible, BudgetExceeded, LinearisationError):
         assert issubclass(cls, InputError), cls
-    assert issubclass(SearchIncomplete, RunIncomplete)
+    assert issubclass(CatalogueIncomplete, RunIncomplete)
 
 
 def _raising(exc):

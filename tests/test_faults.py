@@ -583,8 +583,9 @@ def test_a_junk_resume_file_is_refused_before_the_enumeration(capsys, tmp_path,
                                                               monkeypatch):
     """A 1 GB junk --resume file cost 2.1 GB and 6.8 s: here 200 MB are refused from the
     first line, before the networks are enumerated, under a memory cap."""
-    from lti import catalogue
+    import importlib
 
+    catalogue = importlib.import_module("lti.catalogue")  # lti.catalogue is the verb
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(catalogue, "enumerate_networks", _never)
     with open("junk.jsonl", "wb") as fh:
