@@ -32,8 +32,8 @@ from dataclasses import dataclass
 
 from lti._validate import positive_finite, validate_fields
 from lti.errors import InputError
-from lti.network import Strut
 from lti.paper import TABLE4
+from lti.suspension import Suspension, as_suspension
 
 __all__ = ["Oil", "HelixGeometry", "FluidInerter", "FluidParams", "DEFAULT_F0",
            "viscosity_from_table4", "table4_params", "FLUID_SETS", "fluid_for", "DEFAULT_VEPS"]
@@ -322,16 +322,16 @@ def table4_params(b: float, f0: float = DEFAULT_F0) -> FluidParams:
     return FluidParams(row[1], row[2], f0)
 
 
-def fluid_for(front: Strut, rear: Strut, mode: str = "geometry",
+def fluid_for(suspension: Suspension | str, mode: str = "geometry",
               f0: float = DEFAULT_F0, *, c1: float | None = None,
               c2: float | None = None) -> dict:
     """Fluid parameters ``{(axle, inerter name): FluidParams}`` for every inerter of a design.
 
     Parameters
     ----------
-    front, rear : Strut
-        The front and rear struts; every element whose name starts with ``b`` is an
-        inerter and gets a fluid device.
+    suspension : Suspension or str
+        One design (a preset name: its Table 3 values); every element whose name starts
+        with ``b`` is an inerter and gets a fluid device.
     mode : {"table4", "geometry"}
         ``"table4"``: the Table 4 row nearest each inerter's b (as the paper evidently
         did); ``"geometry"``: eqs (14) and (21) with the default oil and geometry, helix
@@ -360,20 +360,23 @@ def fluid_for(front: Strut, rear: Strut, mode: str = "geometry",
     Examples
     --------
     >>> from lti.network import Strut
+    >>> from lti.suspension import Suspension
     >>> from nonlinear.fluid_inerter import fluid_for
     >>> front = Strut("k1 | (b - c)", {"k1": 2e4, "b": 800.0, "c": 1500.0})
     >>> rear = Strut("k1 | c", {"k1": 2e4, "c": 1500.0})
-    >>> for key, p in fluid_for(front, rear, "table4").items():
+    >>> design = Suspension.of(front, rear)
+    >>> for key, p in fluid_for(design, "table4").items():
     ...     print(key, p.c1, p.c2, p.f0)
     ('front', 'b') 2500.0 465300.0 30.0
-    >>> p = fluid_for(front, rear)["front", "b"]  # eqs (14) and (21)
+    >>> p = fluid_for(design)["front", "b"]  # eqs (14) and (21)
     >>> f"{p.c1:.4g}", f"{p.c2:.4g}"
     ('2.623e+06', '2.064e+05')
     """
     if mode not in FLUID_SETS:
         raise InputError(f"fluid mode must be one of {', '.join(FLUID_SETS)}, got {mode!r}")
+    s = as_suspension(suspension)
     out = {}
-    for axle, strut in (("front", front), ("rear", rear)):
+    for axle, strut in (("front", s.front), ("rear", s.rear)):
         for n, b in strut.as_dict().items():
             if n[0] == "b":
                 p = (table4_params(b, f0) if mode == "table4"

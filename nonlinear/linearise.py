@@ -158,6 +158,7 @@ from lti.model import OUTPUTS
 from lti.network import Network, Strut, fold, parse_network
 from lti.norm import output_variances
 from lti.road import Road
+from lti.suspension import Suspension, as_suspension
 from lti.vehicle import HalfCar
 
 from .fluid_inerter import (
@@ -192,7 +193,7 @@ __all__ = [
     "LinearisedBatch",
     "equivalent_damping",
     "equivalent_network",
-    "equivalent_struts",
+    "equivalent_suspension",
     "friction_damping",
     "linearise",
     "linearise_batch",
@@ -376,20 +377,20 @@ class FluidFromB:
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, nonnegative_finite(name, getattr(self, name)))
 
-    def for_design(self, front: Strut, rear: Strut) -> dict:
+    def for_design(self, suspension: Suspension) -> dict:
         """Return the fluid parameters of one design, as :func:`fluid_for` gives them.
 
         Parameters
         ----------
-        front, rear : Strut
-            The design's front and rear struts.
+        suspension : Suspension
+            One design.
 
         Returns
         -------
         dict
             ``(axle, inerter name) -> FluidParams`` for every inerter of the design.
         """
-        return fluid_for(front, rear, self.mode, self.f0, c1=self.c1, c2=self.c2)
+        return fluid_for(suspension, self.mode, self.f0, c1=self.c1, c2=self.c2)
 
     def __call__(self, axle: str, name: str,
                  b: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -468,7 +469,7 @@ class _Reduced:
     b: np.ndarray  # (m,)
 
 
-def _reduce(vehicle: HalfCar, front: Strut, rear: Strut,
+def _reduce(vehicle: HalfCar, suspension: Suspension,
             full: bool | None = None) -> tuple[_Reduced, tuple, bool]:
     """One design's reduced model, its devices, and whether ``(A, [C; Cv])`` was observable.
 
@@ -477,7 +478,7 @@ def _reduce(vehicle: HalfCar, front: Strut, rear: Strut,
     model already drops the free positions of mass-only nodes), so one design decides it
     for its whole batch.
     """
-    m = build_fluid_model(vehicle, front, rear, None)
+    m = build_fluid_model(vehicle, suspension, None)
     if full is None:
         T = observable_basis(m.A, np.vstack([m.C, m.Cv]))
         full = T.shape[0] == m.A.shape[0]
@@ -705,17 +706,17 @@ def equivalent_network(network: Network | str,
     return Network(expr), tuple(added.values())
 
 
-def equivalent_struts(front: Strut, rear: Strut, devices: tuple,
-                      c_eq: npt.ArrayLike) -> tuple[Strut, Strut]:
-    """Return the front and rear struts of the linearised design.
+def equivalent_suspension(suspension: Suspension, devices: tuple,
+                          c_eq: npt.ArrayLike) -> Suspension:
+    """Return the linearised design as a linear suspension.
 
     Each inerter with a positive ``c_eq`` gets a damper of that value in parallel
     (:func:`equivalent_network`); a device with ``c_eq = 0`` (an ideal inerter) gets none.
 
     Parameters
     ----------
-    front, rear : Strut
-        The design's front and rear struts.
+    suspension : Suspension
+        One design.
     devices : tuple of (axle, name)
         The fluid inerters, as in :attr:`Linearised.devices`.
     c_eq : array_like, shape (m,)
@@ -723,18 +724,18 @@ def equivalent_struts(front: Strut, rear: Strut, devices: tuple,
 
     Returns
     -------
-    front, rear : Strut
-        Linear struts with the added dampers (labelled ``"front"`` and ``"rear"``).
+    Suspension
+        Linear struts with the added dampers (their networks may then differ).
     """
     ceq = dict(zip(devices, (float(c) for c in np.asarray(c_eq, dtype=float))))
     out = []
-    for axle, strut in (("front", front), ("rear", rear)):
+    for axle, strut in (("front", suspension.front), ("rear", suspension.rear)):
         names = [b for b in strut.network.inerters if ceq.get((axle, b), 0.0) > 0.0]
         net, added = equivalent_network(strut.network, names)
         vals = strut.as_dict()
         vals.update({cn: ceq[(axle, b)] for b, cn in zip(names, added)})
         out.append(Strut(net, vals, axle))
-    return out[0], out[1]
+    return Suspension.of(out[0], out[1])
 
 
 # -- results ---------------------------------------------------------------------------------
@@ -1040,10 +1041,8 @@ def linearise_batch(vehicle: HalfCar, network: Network | str | tuple, front_para
     _check_devices(fnet.inerters + rnet.inerters, f"network {fnet.expression!r}"
                    + ("" if fnet == rnet else f" / {rnet.expression!r}"))
     reduced, devices, full = [], (), None
-    for i, (f, r) in enumerate(zip(fp, rp)):
-        red, devices, full = _reduce(vehicle,
-                                     Strut(fnet, dict(zip(fnet.names, f)), f"front[{i}]"),
-                                     Strut(rnet, dict(zip(rnet.names, r)), f"rear[{i}]"), full)
+    for one in Suspension.batch(fnet, fp, rp, rear_network=rnet):
+        red, devices, full = _reduce(vehicle, one, full)
         reduced.append(red)
     pb, st = _solve(vehicle, reduced, devices, fluid_spec, road, speed, independent, tol,
                     max_iter, relax, veps)
@@ -1074,7 +1073,7 @@ def _warnings(res: LinearisedBatch, i: int) -> tuple:
         for k, (ax, nm) in enumerate(res.devices) if res.friction_dominated[i, k])
 
 
-def linearise(vehicle: HalfCar, front: Strut, rear: Strut, fluid: FluidSpec, road: Road,
+def linearise(vehicle: HalfCar, suspension: Suspension | str, fluid: FluidSpec, road: Road,
               speed: float, *, independent: bool = False, tol: float = 1e-8,
               max_iter: int = 100, relax: float | None = None,
               veps: float | None = None) -> Linearised:
@@ -1089,8 +1088,8 @@ def linearise(vehicle: HalfCar, front: Strut, rear: Strut, fluid: FluidSpec, roa
     ----------
     vehicle : HalfCar
         The vehicle.
-    front, rear : Strut
-        The design's front and rear struts; at least one has an inerter.
+    suspension : Suspension or str
+        One design (a preset name: its Table 3 values); at least one strut has an inerter.
     fluid : FluidParams, mapping ``{(axle, name): FluidParams}``, callable or None
         As for :func:`linearise_batch` (a callable gets ``b`` of shape (1,)).
     road : Road
@@ -1127,7 +1126,7 @@ def linearise(vehicle: HalfCar, front: Strut, rear: Strut, fluid: FluidSpec, roa
     See Also
     --------
     linearise_batch : many designs at once, without raising on failure.
-    equivalent_struts : the linearised design as linear struts.
+    equivalent_suspension : the linearised design as linear struts.
 
     References
     ----------
@@ -1141,14 +1140,13 @@ def linearise(vehicle: HalfCar, front: Strut, rear: Strut, fluid: FluidSpec, roa
     The paper's S1 with the Table 4 devices on an ISO class A road at 10 m/s:
 
     >>> import numpy as np
-    >>> from lti.presets import LAYOUTS
     >>> from lti.road import Road
+    >>> from lti.suspension import Suspension
     >>> from lti.vehicle import HalfCar
     >>> from nonlinear.fluid_inerter import fluid_for
     >>> from nonlinear.linearise import linearise
-    >>> s1 = LAYOUTS["S1"]
-    >>> fluid = fluid_for(s1.front, s1.rear, "table4")
-    >>> lin = linearise(HalfCar(), s1.front, s1.rear, fluid, Road.iso("A"), 10.0)
+    >>> s1 = Suspension("S1")
+    >>> lin = linearise(HalfCar(), s1, fluid_for(s1, "table4"), Road.iso("A"), 10.0)
     >>> lin.devices
     (('front', 'b'), ('rear', 'b'))
     >>> round(lin.as_dict()["body_acc"], 4)  # m/s^2
@@ -1157,14 +1155,15 @@ def linearise(vehicle: HalfCar, front: Strut, rear: Strut, fluid: FluidSpec, roa
     array([687000., 435000.])
     """
     speed, tol, max_iter, relax, veps = _check_options(speed, tol, max_iter, relax, veps)
-    red, devices, _ = _reduce(vehicle, front, rear)
-    _check_devices(devices, f"front {front.network.expression!r} / rear "
-                   f"{rear.network.expression!r}")
+    s = as_suspension(suspension)
+    red, devices, _ = _reduce(vehicle, s)
+    _check_devices(devices, f"front {s.front_network.expression!r} / rear "
+                   f"{s.rear_network.expression!r}")
     pb, st = _solve(vehicle, [red], devices, fluid, road, speed, independent, tol, max_iter,
                     relax, veps)
     res = _batch_result(pb, st, devices)
     if not res.converged[0]:
-        raise LinearisationError(f"linearisation of front {front.as_dict()}, rear "
-                                 f"{rear.as_dict()} "
+        raise LinearisationError(f"linearisation of front {s.front.as_dict()}, rear "
+                                 f"{s.rear.as_dict()} "
                                  + _failure(res.status[0], st, devices, tol, max_iter))
     return res.design(0)

@@ -15,10 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from lti.errors import InputError
-from lti.network import Strut
 from lti.nodal import NodalModel, elements_of, nodal_model, observable_basis
 from lti.norm import augment_arrays, delayed_covariance
 from lti.road import Road
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 from .fluid_inerter import FluidParams
@@ -69,7 +69,7 @@ def _fluid_of(fluid, axle, name) -> FluidParams:
     return fluid or FluidParams()
 
 
-def build_fluid_model(vehicle: HalfCar, front: Strut, rear: Strut,
+def build_fluid_model(vehicle: HalfCar, suspension: Suspension,
                       fluid: FluidParams | dict | None = None) -> FluidNodeModel:
     """Assemble and reduce the node-level model with fluid inerters.
 
@@ -77,8 +77,8 @@ def build_fluid_model(vehicle: HalfCar, front: Strut, rear: Strut,
     ----------
     vehicle : HalfCar
         The vehicle.
-    front, rear : Strut
-        The front and rear struts.
+    suspension : Suspension
+        One design.
     fluid : FluidParams, or dict mapping ``(axle, inerter name)`` to FluidParams, optional
         Parasitic terms of the inerters (the same for all when a single FluidParams;
         inerters missing from a dict, and all with None, are ideal).  ``c2`` is stamped as
@@ -94,6 +94,7 @@ def build_fluid_model(vehicle: HalfCar, front: Strut, rear: Strut,
     ValueError
         If ``fluid`` is a dict with a key that is not an inerter of the design.
     """
+    front, rear = suspension.front, suspension.rear
     if isinstance(fluid, dict):
         names = {(ax, n) for ax, s in (("front", front), ("rear", rear))
                  for n in s.network.inerters}
@@ -110,7 +111,7 @@ def build_fluid_model(vehicle: HalfCar, front: Strut, rear: Strut,
                           fluid=tuple(params[(ax, n)] for ax, n, _ in m.inerters))
 
 
-def inerter_velocity_ratio(vehicle: HalfCar, front: Strut, rear: Strut,
+def inerter_velocity_ratio(vehicle: HalfCar, suspension: Suspension,
                            fluid: FluidParams | dict | None, road: Road,
                            speed: float) -> np.ndarray:
     """RMS relative velocity across each inerter over its strut's, linear model (exact).
@@ -122,8 +123,8 @@ def inerter_velocity_ratio(vehicle: HalfCar, front: Strut, rear: Strut,
     ----------
     vehicle : HalfCar
         The vehicle.
-    front, rear : Strut
-        The front and rear struts.
+    suspension : Suspension
+        One design.
     fluid : FluidParams, dict or None
         As for :func:`build_fluid_model`; only ``c2`` is used.
     road : Road
@@ -141,7 +142,7 @@ def inerter_velocity_ratio(vehicle: HalfCar, front: Strut, rear: Strut,
         fluid = {k: FluidParams(c2=p.c2) for k, p in fluid.items()}
     elif fluid is not None:
         fluid = FluidParams(c2=fluid.c2)
-    m = build_fluid_model(vehicle, front, rear, fluid)
+    m = build_fluid_model(vehicle, suspension, fluid)
     # strut relative velocity = derivative of the travel outputs
     rows = np.vstack([m.Cv, m.C[2:4] @ m.A])
     feed = np.vstack([np.zeros((m.Cv.shape[0], 2)), m.C[2:4] @ m.E])

@@ -1,5 +1,6 @@
-r"""Checking a design by simulation: its fluid inerters simulated beside its linearised
-prediction (:func:`simulate_check`), and the fitness of simulated batch means.
+r"""Checking a design by simulation: one design simulated with its fluid inerters
+(:func:`simulate_design`, ``halfcar simulate``), beside its linearised prediction
+(:func:`simulate_check`), and the fitness of simulated batch means.
 
 The time simulator (:mod:`nonlinear.simulator`) is the reference for the linearised
 designs of :mod:`nonlinear.fluid_tuning` and :mod:`nonlinear.device_geometry`.
@@ -12,23 +13,25 @@ road (common random numbers), far tighter than either alone.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.stats import t as student
 
-from lti.fitness import Weights, WeightsSpec, baseline_rms, fitness_terms, weights_mapping
+from lti import outputs
+from lti.fitness import Objective, WeightsSpec, as_objective, baseline_rms, fitness_terms
 from lti.model import OUTPUTS
-from lti.network import Strut
-from lti.road import Road
-from lti.vehicle import HalfCar
+from lti.rendering import Result, inputs
+from lti.scenario import Scenario
+from lti.suspension import Suspension, as_suspension
 
-from .fluid_inerter import DEFAULT_VEPS
-from .linearise import linearise
-from .simulator import Case, default_dt, simulate
+from .fluid_inerter import DEFAULT_VEPS, FluidParams
+from .linearise import FluidFromB, linearise
+from .simulator import Case, SimResult, default_dt, simulate
 
-__all__ = ["SimCheck", "simulate_check", "fitness_from_batches", "paired_fitness_difference"]
+__all__ = ["SimCheck", "simulate_check", "fitness_from_batches", "paired_fitness_difference",
+           "Simulation", "simulate_design", "shock_of", "STORE_EVERY"]
 
 
 @dataclass(frozen=True)
@@ -63,8 +66,8 @@ class SimCheck:
     dt: float
 
 
-def _weight_vector(weights, point) -> np.ndarray | None:
-    w = weights_mapping(weights, point)
+def _weight_vector(objective: Objective) -> np.ndarray | None:
+    w = objective.mapping(None)
     if not set(w) <= set(OUTPUTS):
         return None
     return np.array([w.get(n, 0.0) for n in OUTPUTS]) / sum(w.values())
@@ -135,9 +138,9 @@ def paired_fitness_difference(bm_a: np.ndarray, bm_b: np.ndarray, baseline: np.n
     return Ja - Jb, float(student.ppf(0.975, B - 1) * (za - zb).std(ddof=1) / math.sqrt(B))
 
 
-def simulate_check(vehicle: HalfCar, front: Strut, rear: Strut, fluid: Mapping, road: Road,
-                   speed: float, *, duration: float = 600.0, seeds: Sequence[int] = (0,),
-                   weights: WeightsSpec = Weights(), travel: str = "off", independent: bool = False,
+def simulate_check(scenario: Scenario, suspension: Suspension | str, fluid: Mapping, *,
+                   duration: float = 600.0, seeds: Sequence[int] = (0,),
+                   objective: Objective | WeightsSpec | None = None,
                    veps: float | None = DEFAULT_VEPS) -> SimCheck:
     """Simulate a design with its fluid inerters beside its linearised prediction.
 
@@ -147,27 +150,19 @@ def simulate_check(vehicle: HalfCar, front: Strut, rear: Strut, fluid: Mapping, 
 
     Parameters
     ----------
-    vehicle : HalfCar
-        The vehicle.
-    front, rear : Strut
-        The design's front and rear struts.
+    scenario : Scenario
+        One road at one speed on one vehicle (its ``independent`` road input model).
+    suspension : Suspension or str
+        One design.
     fluid : mapping
         ``{(axle, inerter name): FluidParams}`` of the fluid inerters.
-    road : Road
-        The random road profile (ISO 8608 class).
-    speed : float
-        Vehicle speed, m/s.
     duration : float, default 600.0
         Simulated time per seed, s.
     seeds : sequence of int, default (0,)
         Road seeds, one independent road realisation each.
-    weights : Weights, mapping of output -> weight, or "eq24" / "comfort"
-        The objective (:func:`lti.fitness.weights_mapping`; eq 24 by default).
-    travel : {"off", "penalty"}
-        ``"penalty"`` adds the travel penalty of :func:`lti.fitness.fitness_terms` to J
-        (not to its half-width).
-    independent : bool, default False
-        Independent front and rear road inputs instead of the wheelbase delay.
+    objective : Objective, weights or None
+        The objective (:func:`lti.fitness.as_objective`; eq 24 by default); a travel
+        ``"penalty"`` is added to J (not to its half-width).
     veps : float or None, default DEFAULT_VEPS
         Friction regularisation of the linearisation, m/s (the simulator's own law).
 
@@ -185,18 +180,247 @@ def simulate_check(vehicle: HalfCar, front: Strut, rear: Strut, fluid: Mapping, 
         For bad input (:func:`~nonlinear.linearise.linearise`,
         :func:`~nonlinear.simulator.simulate`).
     """
-    lin = linearise(vehicle, front, rear, fluid, road, speed, independent=independent,
+    obj = as_objective(objective)
+    case = Case(scenario, suspension, fluid=dict(fluid), label="check")
+    vehicle, road, speed, independent = case.vehicle, case.road, case.speed, case.independent
+    lin = linearise(vehicle, case.suspension, fluid, road, speed, independent=independent,
                     veps=veps)
-    case = Case("check", front, rear, road, speed, fluid=dict(fluid), vehicle=vehicle,
-                independent=independent)
     dt = default_dt([case])
     res = simulate([case], duration, dt=dt, seeds=tuple(seeds), store=())
     J = Jci = None
-    wv = _weight_vector(weights, None)
+    wv = _weight_vector(obj)
     if wv is not None:
         base = baseline_rms(vehicle, road, speed, independent=independent)
         J, Jci = fitness_from_batches(res.batch_ms[0], base, wv)
-        if travel == "penalty":
-            J += float(fitness_terms(res.rms[0], base, weights, travel)[1][0])
+        if obj.travel == "penalty":
+            J += float(fitness_terms(res.rms[0], base, obj.weights, obj.travel)[1][0])
     return SimCheck(rms=res.rms[0], ci95=res.ci95[0], linearised=lin.rms, J=J, J_ci95=Jci,
                     duration=float(duration), seeds=tuple(seeds), dt=res.dt)
+
+
+# -- one design simulated: halfcar simulate ---------------------------------------------------
+
+#: Every n-th step is stored and written by ``halfcar simulate --out``.
+STORE_EVERY = 5
+#: The columns of a simulation's samples: time, the six outputs, the road under each wheel.
+COLUMNS = ("t", *OUTPUTS, "road_front", "road_rear")
+
+
+def shock_of(t: np.ndarray, a: np.ndarray) -> dict | None:
+    """ISO 2631-1's shock measures of the Wk-weighted body acceleration at the CG.
+
+    Parameters
+    ----------
+    t : ndarray
+        Every step's time after the burn-in, s.
+    a : ndarray
+        The body acceleration at those times, m/s^2.
+
+    Returns
+    -------
+    dict or None
+        :func:`lti.event_metrics.shock_measures` of the weighted signal, the filter's own
+        start-up (:func:`lti.event_metrics.weighting_settle_time`) left out, with
+        ``sample_step`` and ``filter_settle`` (s); None for a run too short to leave as
+        much again.
+    """
+    # lazy: scipy.signal only for the weighting
+    from lti.event_metrics import shock_measures, weighted_signal, weighting_settle_time
+
+    settle = weighting_settle_time("Wk")
+    if t.size < 3 or t[-1] - t[0] < 2 * settle:
+        return None
+    a_w = weighted_signal(t, a, "Wk")
+    keep = t >= t[0] + settle
+    return {**shock_measures(t[keep], a_w[keep]), "sample_step": float(t[1] - t[0]),
+            "filter_settle": settle}
+
+
+def _fluid_json(fluid: Mapping) -> dict:
+    return {f"{axle}.{n}": {"c1": p.c1, "c2": p.c2, "f0": p.f0}
+            for (axle, n), p in fluid.items()}
+
+
+@dataclass(frozen=True, repr=False)
+class Simulation(Result):
+    """One design simulated with its fluid inerters on a random road (``halfcar simulate``).
+
+    Attributes
+    ----------
+    suspension : Suspension
+        The design.
+    scenario : Scenario
+        Its road, speed and vehicle.
+    fluid : dict
+        ``{(axle, inerter name): FluidParams}`` of the simulated devices.
+    duration : float
+        Simulated time after the burn-in, s.
+    seed : int
+        The white noise's seed.
+    run : SimResult
+        The simulator's result (``t``/``y``: every step of every column, or of the body
+        acceleration alone, empty when streamed to a sink).
+    iso2631 : dict or None
+        :func:`shock_of` the body acceleration of every step after the burn-in.
+    notes : tuple of str
+        Lines the caller adds under the heading (where the car and the devices come from).
+    """
+
+    suspension: Suspension
+    scenario: Scenario
+    fluid: dict
+    duration: float
+    seed: int
+    run: SimResult
+    iso2631: dict | None
+    notes: tuple = ()
+
+    @property
+    def rms(self) -> dict:
+        """``{output: RMS}`` over the run after the burn-in, SI (:data:`lti.model.OUTPUTS`)."""
+        return dict(zip(OUTPUTS, (float(x) for x in self.run.rms[0])))
+
+    @property
+    def ci95(self) -> dict:
+        """``{output: half-width}`` of the 95 % confidence interval of :attr:`rms`."""
+        return dict(zip(OUTPUTS, (float(x) for x in self.run.ci95[0])))
+
+    @property
+    def dt(self) -> float:
+        """The integration step, s."""
+        return self.run.dt
+
+    def inputs(self) -> dict:
+        """The ``inputs`` echo: the design, the road, the car and the run's settings."""
+        return _inputs(self.suspension, self.scenario, self.fluid, self.duration, self.dt,
+                       self.seed)
+
+    def to_dict(self) -> dict:
+        """``{"rms", "ci95", "dt", "iso2631", "inputs"}``: what ``simulate --json`` prints."""
+        return {"rms": self.rms, "ci95": self.ci95, "dt": self.dt, "iso2631": self.iso2631,
+                "inputs": self.inputs()}
+
+    def __str__(self) -> str:
+        c = self.scenario.conditions[0]
+        lines = [f"layout {self.suspension.layout}  network "
+                 f"{self.suspension.front_network.expression}, road {c.road.name} at "
+                 f"{c.speed:g} m/s, {self.duration:g} s, step {self.dt * 1e3:.4g} ms, seed "
+                 f"{self.seed}, "
+                 f"{'independent inputs' if self.scenario.independent else 'wheelbase delay'}",
+                 *self.notes]
+        lines += [f"fluid inerter {key}: c1={p['c1']:.4g} N s^2/m^2, c2={p['c2']:.4g} N s/m, "
+                  f"f0={p['f0']:g} N" for key, p in _fluid_json(self.fluid).items()]
+        lines.append(f"{'output':<16}{'unit':<9}{'RMS':>12}{'95% CI':>14}")
+        rms, ci = self.rms, self.ci95
+        lines += [f"{k:<16}{outputs.unit(k):<9}{rms[k]:>12.5g}   ± {ci[k]:<10.3g}"
+                  for k in OUTPUTS]
+        return "\n".join(lines + _shock_lines(self.iso2631))
+
+
+def _inputs(suspension, scenario, fluid, duration, dt, seed) -> dict:
+    return inputs("simulate", suspension=suspension, scenario=scenario, duration=duration,
+                  dt=dt, seed=seed, fluid=_fluid_json(fluid))
+
+
+def _shock_lines(m: dict | None) -> list[str]:
+    from lti.event_metrics import CREST_LIMIT, MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT  # lazy: light
+
+    if m is None:
+        return ["ISO 2631-1 crest factor and VDV: the run is too short for the weighting "
+                "filter to settle (give a longer --duration)"]
+    limits = f"{MTVV_RATIO_LIMIT:g} / {VDV_RATIO_LIMIT:g}"
+    return [f"ISO 2631-1, Wk-weighted body acceleration at the CG (every step, after the "
+            f"burn-in and the filter's {m['filter_settle']:.2g} s start): a_w = "
+            f"{m['rms']:.4g} m/s^2, crest factor {m['crest_factor']:.3g}, VDV "
+            f"{m['vdv']:.4g} m/s^1.75 over {m['duration']:g} s, MTVV {m['mtvv']:.4g} m/s^2 "
+            f"(MTVV/a_w {m['mtvv_ratio']:.3g}, VDV/(a_w T^1/4) {m['vdv_ratio']:.3g})",
+            f"  the crest factor exceeds {CREST_LIMIT:g} or a ratio exceeds {limits}: ISO "
+            "2631-1 (6.2.1, 6.3.3) calls for the VDV or the MTVV beside a_w; the RMS alone "
+            "understates the shocks" if m["additional_methods"] else
+            f"  crest factor at most {CREST_LIMIT:g} and ratios at most {limits}: ISO "
+            "2631-1's basic RMS method applies (6.2.1, 6.3.3)"]
+
+
+def simulate_design(suspension: Suspension | str, scenario: Scenario | None = None, *,
+                    fluid: FluidFromB | Mapping | FluidParams | None = None,
+                    duration: float = 60.0, dt: float | None = None, seed: int = 0,
+                    samples: bool = False, on_start: Callable | None = None,
+                    progress: Callable[[int, int], object] | None = None,
+                    on_estimate: Callable | None = None) -> Simulation:
+    """Simulate one design with its fluid inerters on a random road (``halfcar simulate``).
+
+    Parameters
+    ----------
+    suspension : Suspension or str
+        One design (a preset name: its Table 3 values).
+    scenario : Scenario, optional
+        One road at one speed on one vehicle (default ``Scenario()``: grade A at 10 m/s,
+        Table 2's car).
+    fluid : FluidFromB, mapping, FluidParams or None
+        The devices: a :class:`~nonlinear.linearise.FluidFromB` resolved for the design
+        (default ``FluidFromB()``: eqs 14 and 21 from each inerter's ``b``, f0 = 30 N), a
+        mapping ``{(axle, inerter name): FluidParams}``, or one FluidParams for every
+        inerter.
+    duration : float, default 60.0
+        Simulated time after the burn-in, s.
+    dt : float, optional
+        The step, s (default :func:`~nonlinear.simulator.default_dt`, the converged one).
+    seed : int, default 0
+        The white noise's seed.
+    samples : bool, default False
+        Keep every column of every step in ``run.y`` (else the body acceleration alone).
+    on_start : callable, optional
+        ``on_start(inputs)`` with the result's ``inputs`` (the step chosen) before the run;
+        it may return a ``sink(t, y)`` that receives every chunk of samples (every column)
+        instead of the result (:func:`~nonlinear.simulator.simulate`).
+    progress : callable, optional
+        ``progress(done_steps, total_steps)`` after each chunk.
+    on_estimate : callable, optional
+        Called with each :class:`lti.budget.Estimate` (the step count, then the wall time)
+        before the long work (:func:`~nonlinear.simulator.simulate`).
+
+    Returns
+    -------
+    Simulation
+        RMS and their 95 % intervals, the step, ISO 2631-1's shock measures.
+
+    Raises
+    ------
+    ValueError, TypeError
+        For bad input (:func:`~nonlinear.simulator.simulate`).
+
+    Examples
+    --------
+    >>> from lti.scenario import Scenario
+    >>> from nonlinear.sim_check import simulate_design
+    >>> r = simulate_design("S1", Scenario(road="C", speed=20.0), duration=4.0)
+    >>> f"{r.rms['body_acc']:.3g}", r.dt
+    ('0.809', 0.002)
+    """
+    s = as_suspension(suspension)
+    scenario = Scenario() if scenario is None else scenario
+    fluid = FluidFromB() if fluid is None else fluid
+    if isinstance(fluid, FluidFromB):
+        fluid = fluid.for_design(s)
+    elif isinstance(fluid, FluidParams):
+        fluid = {(ax, n): fluid for ax, net in (("front", s.front_network),
+                                                ("rear", s.rear_network))
+                 for n in net.inerters}
+    case = Case(scenario, s, fluid=dict(fluid))
+    sink, times, body = None, [], []
+    if on_start is not None:
+        step = default_dt([case]) if dt is None else dt
+        user = on_start(_inputs(s, scenario, case.fluid or {}, duration, step, seed))
+        dt = step
+        if user is not None:
+            def sink(t, y):
+                user(t, y)
+                times.append(np.array(t))
+                body.append(np.array(y[0, 0, :, 0]))
+    res = simulate([case], duration, dt=dt, seeds=(seed,), store_every=1,
+                   store=None if samples or sink is not None else (0,), sink=sink,
+                   progress=progress, on_estimate=on_estimate)
+    t, a = ((np.concatenate(times), np.concatenate(body)) if sink is not None
+            else (res.t, res.y[0, 0, :, 0]))
+    return Simulation(s, scenario, dict(case.fluid or {}), float(duration), int(seed), res,
+                      shock_of(t, a))

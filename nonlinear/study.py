@@ -28,8 +28,9 @@ from lti.errors import InputError
 from lti.model import OUTPUTS
 from lti.norm import rms as exact_rms
 from lti.paper import ROAD_CASES
-from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.scenario import Scenario
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 from .fluid_inerter import DEFAULT_F0, DEFAULT_VEPS, FLUID_SETS, fluid_for
@@ -179,17 +180,16 @@ def run_study(duration: float = 600.0, *, seeds: Sequence[int] = (SEED,), dt: fl
     lin_idx, nl_idx = {}, {}
     for case in cases:
         grade, u = ROAD_CASES[case]
-        road = Road.iso(grade)
+        where = Scenario(road=Road.iso(grade), speed=u)
         for name in linear:
-            lay = LAYOUTS[name]
             lin_idx[(name, case, "linear")] = len(lin_runs)
-            lin_runs.append(Case(f"{name} {case}", lay.front, lay.rear, road, u))
+            lin_runs.append(Case(where, Suspension(name), label=f"{name} {case}"))
         for mode in fluid_sets:
             for name in layouts:
-                lay = LAYOUTS[name]
+                s = Suspension(name)
                 nl_idx[(name, case, mode)] = len(nl_runs)
-                nl_runs.append(Case(f"{name}(N) {case} {mode}", lay.front, lay.rear, road, u,
-                                    fluid=fluid_for(lay.front, lay.rear, mode, f0)))
+                nl_runs.append(Case(where, s, fluid_for(s, mode, f0),
+                                    label=f"{name}(N) {case} {mode}"))
     # two batches (the linear one needs no force evaluations); the noise streams do not
     # depend on the batch, so both see the same roads
     kw: dict[str, Any] = dict(dt=dt, seeds=seeds, store_every=store_every, store=store)
@@ -411,13 +411,11 @@ def linearise_study(*, fluid_sets: Sequence[str] = FLUID_SETS,
         grade, u = ROAD_CASES[case]
         road = Road.iso(grade)
         for name in dict.fromkeys(tuple(linear) + tuple(layouts)):
-            lay = LAYOUTS[name]
-            r = exact_rms(vehicle, lay.front, lay.rear, road, u)
+            r = exact_rms(vehicle, Suspension(name), road, u)
             ideal[(name, case)] = np.array([r[k] for k in OUTPUTS])
         for mode in fluid_sets:
             for name in layouts:
-                lay = LAYOUTS[name]
-                lin[(name, case, mode)] = linearise(
-                    vehicle, lay.front, lay.rear, fluid_for(lay.front, lay.rear, mode, f0),
-                    road, u, veps=veps)
+                s = Suspension(name)
+                lin[(name, case, mode)] = linearise(vehicle, s, fluid_for(s, mode, f0), road, u,
+                                                    veps=veps)
     return LinearisedStudy(lin, ideal, float(f0), veps)

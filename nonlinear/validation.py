@@ -31,6 +31,8 @@ from lti.network import Strut
 from lti.norm import rms as exact_rms
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.scenario import Scenario
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 from .fluid_inerter import DEFAULT_VEPS, FluidParams
@@ -60,7 +62,7 @@ class ValidationCase:
         Family and device, e.g. ``"parallel, c1 c1=1000"``.
     family : str
         The network and what is nonlinear, e.g. ``"parallel, c1"``.
-    front, rear : Strut
+    suspension : Suspension
         The design.
     fluid : FluidParams
         The fluid parameters of every inerter (``c1`` N s^2/m^2, ``f0`` N; ``c2 = 0``).
@@ -75,8 +77,7 @@ class ValidationCase:
 
     label: str
     family: str
-    front: Strut
-    rear: Strut
+    suspension: Suspension
     fluid: FluidParams
     grade: str
     speed: float
@@ -92,14 +93,18 @@ class ValidationCase:
         """Road and speed, e.g. ``A10``."""
         return f"{self.grade}{self.speed:g}"
 
+    def scenario(self, vehicle: HalfCar = HalfCar()) -> Scenario:
+        """The case's road and speed on ``vehicle`` (Table 2's car by default)."""
+        return Scenario(road=self.road, speed=self.speed, vehicle=vehicle)
+
 
 def _cases(family, front, rear, outputs, table):
     out = []
     for (grade, speed), (c1, f0) in table.items():
         fp = FluidParams(c1=float(c1), f0=float(f0))
         what = " ".join(p for p in (f"c1={c1:g}" if c1 else "", f"f0={f0:g}" if f0 else "") if p)
-        out.append(ValidationCase(f"{family} {what}", family, front, rear, fp, grade,
-                                  float(speed), outputs))
+        out.append(ValidationCase(f"{family} {what}", family, Suspension.of(front, rear), fp,
+                                  grade, float(speed), outputs))
     return out
 
 
@@ -236,20 +241,19 @@ def validate(cases: Sequence[ValidationCase] = VALIDATION_CASES, *, duration: fl
     weight = [sum(c.speed == s for c in cases) for s in speeds]
     for g, speed in enumerate(speeds):
         group = [c for c in cases if c.speed == speed]
-        lins = [linearise(vehicle, c.front, c.rear, c.fluid, c.road, c.speed, veps=veps)
+        lins = [linearise(vehicle, c.suspension, c.fluid, c.road, c.speed, veps=veps)
                 for c in group]
         sim = []
         for c, lin in zip(group, lins):
             twin = {d: FluidParams(c2=float(ce)) for d, ce in zip(lin.devices, lin.c_eq)}
-            sim += [Case(c.label, c.front, c.rear, c.road, c.speed, fluid=c.fluid,
-                         vehicle=vehicle),
-                    Case(c.label + " (linearised)", c.front, c.rear, c.road, c.speed,
-                         fluid=twin, vehicle=vehicle)]
+            where = c.scenario(vehicle)
+            sim += [Case(where, c.suspension, c.fluid, label=c.label),
+                    Case(where, c.suspension, twin, label=c.label + " (linearised)")]
         res = simulate(sim, duration, dt=default_dt(sim), seeds=tuple(seeds), store=(),
                        progress=share_progress(progress, weight, g))
         for k, (c, lin) in enumerate(zip(group, lins)):
             rho, ci = paired_ratio(res.batch_ms[2 * k], res.batch_ms[2 * k + 1])
-            ideal = np.array([exact_rms(vehicle, c.front, c.rear, c.road, c.speed)[n]
+            ideal = np.array([exact_rms(vehicle, c.suspension, c.road, c.speed)[n]
                               for n in OUTPUTS])
             rows[id(c)] = ValidationRow(
                 case=c, linearised=lin, ideal=ideal, sim=res.rms[2 * k],

@@ -15,7 +15,8 @@ would have to stay behind as a re-export module anyway.  The modules, each impor
 the ones above it:
 
 ``case``
-    :class:`Case`, one simulation case.
+    :class:`Case`, one simulation case: a single-case scenario, a design, its fluid
+    inerters.
 
 ``integrator``
     the ETD2 scheme: step matrices (one block exponential), noise basis and gains,

@@ -1,4 +1,5 @@
-"""What one simulation case is: a design, its fluid inerters, a road and a speed (:class:`Case`).
+"""What one simulation case is: a scenario's single case, a design and its fluid inerters
+(:class:`Case`).
 
 ``Case.fluid`` is validated here once, in the three forms the simulator accepts, so that
 every later stage (discretisation, step limits, cost) can rely on it.
@@ -9,12 +10,11 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-import numpy as np
-
-from lti._validate import positive_finite
 from lti.errors import InputError, InputTypeError
 from lti.network import Strut
 from lti.road import Road
+from lti.scenario import Scenario
+from lti.suspension import Suspension, as_suspension
 from lti.vehicle import HalfCar
 
 from ..fluid_inerter import FluidParams
@@ -22,7 +22,7 @@ from ..fluid_inerter import FluidParams
 __all__ = ["Case"]
 
 
-def _fluid_form(fluid, front: Strut, rear: Strut):
+def _fluid_form(fluid, suspension: Suspension):
     """Validated fluid spec: None, a FluidParams, or a dict {(axle, inerter): FluidParams}."""
     forms = ("None, 'ideal', a FluidParams for every inerter, or a dict {(axle, inerter "
              "name): FluidParams}")
@@ -33,8 +33,9 @@ def _fluid_form(fluid, front: Strut, rear: Strut):
             return FluidParams()
         raise InputTypeError(f"fluid must be {forms}, got the string {fluid!r}")
     if isinstance(fluid, Mapping):
-        names = {(ax, n) for ax, s in (("front", front), ("rear", rear))
-                 for n in s.network.inerters}
+        names = {(ax, n) for ax, net in (("front", suspension.front_network),
+                                         ("rear", suspension.rear_network))
+                 for n in net.inerters}
         for key, val in fluid.items():
             if not (isinstance(key, tuple) and len(key) == 2):
                 raise InputTypeError(f"fluid keys must be (axle, inerter name) tuples, got {key!r}")
@@ -49,78 +50,106 @@ def _fluid_form(fluid, front: Strut, rear: Strut):
 
 @dataclass(frozen=True)
 class Case:
-    """One simulation case: a design, its fluid inerters and a road.
+    """One simulation case: a single-case scenario, a design and its fluid inerters.
 
-    Attributes
+    Parameters
     ----------
-    label : str
-        Name of the case in results and messages.
-    front, rear : Strut
-        The front and rear suspension struts (networks with values).
-    road : Road
-        The road; an ISO 8608 grade ``'A'``-``'H'`` is accepted and made a Road
-        (:meth:`lti.road.Road.iso`).
-    speed : float
-        Vehicle speed, m/s.
+    scenario : Scenario
+        One road at one speed on one vehicle (:attr:`lti.scenario.Scenario.single`), with
+        its road input model (``independent``: the rear wheel gets its own road, and the
+        step need not divide ``tau``).
+    suspension : Suspension or str
+        One design (a preset name gives its Table 3 values).
     fluid : FluidParams, dict or None, default None
         None or ``"ideal"`` (ideal inerters; ``"ideal"`` is stored as ``FluidParams()``), a
         FluidParams for every inerter, or a dict ``{(axle, name): FluidParams}`` (unlisted
         inerters ideal).
-    vehicle : HalfCar, default HalfCar()
-        The vehicle body and wheels.
-    independent : bool, default False
-        The rear wheel gets its own road (independent white noise) instead of the front one
-        ``tau`` later; the step then need not divide ``tau``.
+    label : str, optional
+        Name of the case in results and messages (default: the suspension's layout).
+
+    Attributes
+    ----------
+    front, rear : Strut
+        The design's struts.
+    road : Road
+    speed : float
+        m/s.
+    vehicle : HalfCar
+    independent : bool
+        The scenario's.
 
     Raises
     ------
     TypeError
-        If a field has the wrong type (``road`` neither a Road nor a grade string, ``fluid``
-        in none of its forms).
+        If a field has the wrong type (``fluid`` in none of its forms).
     ValueError
-        If ``speed`` is not positive and finite, a grade is unknown, or ``fluid`` names an
-        inerter the design does not have.
+        If the scenario has more than one case, the suspension is a batch, or ``fluid``
+        names an inerter the design does not have.
 
     Examples
     --------
-    >>> from lti.presets import LAYOUTS
+    >>> from lti.scenario import Scenario
+    >>> from lti.suspension import Suspension
     >>> from nonlinear.fluid_inerter import FluidParams
     >>> from nonlinear.simulator import Case
-    >>> lay = LAYOUTS["S1"]
-    >>> case = Case("S1", lay.front, lay.rear, "C", 20.0, fluid=FluidParams(f0=30.0))
-    >>> round(case.tau, 4)
-    0.14
+    >>> case = Case(Scenario(road="C", speed=20.0), Suspension("S1"), FluidParams(f0=30.0))
+    >>> case.label, round(case.tau, 4)
+    ('S1', 0.14)
     """
 
-    label: str
-    front: Strut
-    rear: Strut
-    road: Road
-    speed: float
+    scenario: Scenario
+    suspension: Suspension
     fluid: FluidParams | dict | None = None
-    vehicle: HalfCar = HalfCar()
-    independent: bool = False
+    label: str | None = None
 
     def __post_init__(self) -> None:
+        if not isinstance(self.scenario, Scenario):
+            raise InputTypeError(f"scenario must be a Scenario, got {self.scenario!r}"[:200])
+        if not (self.scenario.single and len(self.scenario.loads) == 1):
+            raise InputError(f"a simulation case has one road, speed and vehicle; the scenario "
+                             f"has {self.scenario.n_cases} cases")
+        s = as_suspension(self.suspension)
+        if not s.single:
+            raise InputError(f"a simulation case has one design; the suspension is a batch of "
+                             f"{len(s)} (take one with suspension[i])")
+        object.__setattr__(self, "suspension", s)
+        if self.label is None:
+            object.__setattr__(self, "label", s.layout)
         if not isinstance(self.label, str):
             raise InputTypeError(f"label must be a str, got {self.label!r}")
-        for axle in ("front", "rear"):
-            if not isinstance(getattr(self, axle), Strut):
-                raise InputTypeError(f"{axle} must be a Strut (a network with values), got "
-                                f"{getattr(self, axle)!r}")
-        road = self.road
-        if isinstance(road, str):
-            road = Road.iso(road)
-        if not isinstance(road, Road):
-            raise InputTypeError(f"road must be a Road or an ISO 8608 grade 'A'-'H', got {road!r}")
-        object.__setattr__(self, "road", road)
-        object.__setattr__(self, "speed", positive_finite("speed", self.speed))
-        if not isinstance(self.vehicle, HalfCar):
-            raise InputTypeError(f"vehicle must be a HalfCar, got {self.vehicle!r}")
-        if not isinstance(self.independent, (bool, np.bool_)):
-            raise InputTypeError(f"independent must be True or False, got {self.independent!r}")
-        object.__setattr__(self, "independent", bool(self.independent))
-        object.__setattr__(self, "fluid", _fluid_form(self.fluid, self.front, self.rear))
+        object.__setattr__(self, "fluid", _fluid_form(self.fluid, s))
+        for k, v in (("front", s.front), ("rear", s.rear)):  # Struts built once
+            object.__setattr__(self, "_" + k, v)
+
+    @property
+    def front(self) -> Strut:
+        """The front strut."""
+        return self._front  # type: ignore[attr-defined]
+
+    @property
+    def rear(self) -> Strut:
+        """The rear strut."""
+        return self._rear  # type: ignore[attr-defined]
+
+    @property
+    def road(self) -> Road:
+        """The road."""
+        return self.scenario.conditions[0].road
+
+    @property
+    def speed(self) -> float:
+        """Vehicle speed, m/s."""
+        return self.scenario.conditions[0].speed
+
+    @property
+    def vehicle(self) -> HalfCar:
+        """The vehicle body and wheels."""
+        return self.scenario.vehicle
+
+    @property
+    def independent(self) -> bool:
+        """Independent front and rear road inputs instead of the wheelbase delay."""
+        return self.scenario.independent
 
     @property
     def tau(self) -> float:

@@ -206,7 +206,7 @@ def event_system(case: Case, weighted: bool = False, point: float | None = None)
     -------
     EventSystem
     """
-    m = build_fluid_model(case.vehicle, case.front, case.rear, case.fluid)
+    m = build_fluid_model(case.vehicle, case.suspension, case.fluid)
     Bc, Vb = _force_inputs(case, m)
     Bp = np.hstack([Bc, m.Bf])
     mi = Bp.shape[1]

@@ -4,10 +4,12 @@
 Cost and memory (:func:`plan`)
 ------------------------------
 :func:`~nonlinear.simulator.simulate` estimates steps, wall time and peak memory first and
-refuses requests beyond :data:`MAX_STEPS`, :data:`MAX_SECONDS` or :data:`MAX_MEMORY`
-(``force=True`` overrides).  Stored histories can be dropped (``store=()``) or streamed to
-a ``sink``.  The step count and the memory are judged first, from the request alone; the
-wall time after the step checks, from a measurement.
+refuses requests beyond :data:`MAX_MEMORY` (a hard limit); the step count against
+:data:`MAX_STEPS` and the wall time against :data:`MAX_SECONDS` go to the caller's
+``on_estimate`` (the command line refuses them, unless ``--force``).  Stored histories
+can be dropped (``store=()``) or streamed to a ``sink``.  The step count and the memory
+are judged first, from the request alone; the wall time after the step checks, from a
+measurement.
 
 Wall time, measured on the spot (:func:`timed_chunks`, :func:`measure_step_cost`)
 ---------------------------------------------------------------------------------
@@ -60,7 +62,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from lti.errors import InputTypeError, count_text
+from lti.budget import Estimate
+from lti.errors import InputError, InputTypeError, count_text
 
 from ..fluid_inerter import DEFAULT_VEPS
 from ..model import build_fluid_model
@@ -82,11 +85,11 @@ __all__ = ["MAX_STEPS", "MAX_SECONDS", "MAX_MEMORY", "STEP_COST", "CHUNK_STEPS",
 CHUNK_STEPS = 5000
 #: Working memory aimed at per chunk, bytes (the chunk shrinks for big batches).
 CHUNK_BYTES = 64 * 2**20
-#: Most steps per run (burn-in included) simulate accepts without force=True.
+#: Most steps per run (burn-in included) before the command line asks for --force.
 MAX_STEPS = 10_000_000
-#: Longest estimated wall time simulate accepts without force=True, s.
+#: Longest estimated wall time before the command line asks for --force, s.
 MAX_SECONDS = 1800.0
-#: Largest estimated peak memory simulate accepts without force=True, bytes.
+#: Largest estimated peak memory simulate accepts (a hard limit), bytes.
 MAX_MEMORY = 2 * 2**30
 #: Fallback cost model (``measure=False``), s, measured with ``simulate`` on the development
 #: machine (2 cores, busy; +-50 %): per step ``fixed + per_run_n2 * runs * n^2`` for the
@@ -167,36 +170,44 @@ class SimPlan:
     setup_seconds: float = float("nan")
     measured: bool = False
 
-    def refusal(self, *, timed: bool = True) -> str:
-        """Name the limit this plan exceeds, as a sentence ("" if none).
-
-        The limits are checked in the order :data:`MAX_STEPS`, :data:`MAX_SECONDS`,
-        :data:`MAX_MEMORY`; the first exceeded is named.
+    def estimates(self, *, timed: bool = True) -> tuple[Estimate, ...]:
+        """The estimates a caller judges before the run: the step count per run against
+        :data:`MAX_STEPS`, then (``timed``) the wall time against :data:`MAX_SECONDS`.
 
         Parameters
         ----------
         timed : bool, default True
-            Whether to judge the wall time; False leaves it out (judged once it is
-            measured).
+            Whether to give the wall time too (False: it is given once measured).
 
         Returns
         -------
-        str
-            The sentence, or "".
+        tuple of lti.budget.Estimate
         """
-        if self.steps > MAX_STEPS:
-            return (f"the request needs {count_text(self.steps)} steps of dt = "
-                    f"{self.dt:.4g} s per run ({count_text(self.burn_steps)} of burn-in) > "
-                    f"MAX_STEPS = {MAX_STEPS}")
-        if timed and self.seconds > MAX_SECONDS:
-            return (f"the request is estimated at {self.seconds:.3g} s ({self.steps:.3g} steps x "
-                    f"{self.runs} runs) > MAX_SECONDS = {MAX_SECONDS:g} s")
+        steps = Estimate("this simulation", float(self.steps), limit=MAX_STEPS,
+                         unit="steps per run", verb="need",
+                         basis=f"dt = {self.dt:.4g} s, {count_text(self.burn_steps)} of "
+                               "them burn-in")
+        if not timed:
+            return (steps,)
+        basis = ("measured on this machine" if self.measured else
+                 "the STEP_COST model") + f", {self.runs} runs"
+        return steps, Estimate("this simulation", self.seconds, limit=MAX_SECONDS,
+                               basis=basis)
+
+    def check_memory(self) -> None:
+        """Refuse a plan beyond :data:`MAX_MEMORY` (a hard limit: it protects the memory).
+
+        Raises
+        ------
+        lti.errors.InputError
+            Naming the estimate and what to change.
+        """
         if self.memory_bytes > MAX_MEMORY:
-            return (f"the request needs an estimated {self.memory_bytes / 2**20:.4g} MiB "
-                    f"({self.stored_bytes / 2**20:.4g} MiB of stored samples) > MAX_MEMORY = "
-                    f"{MAX_MEMORY / 2**20:g} MiB; store fewer columns (store=()), a larger "
-                    "store_every, or stream them to a sink")
-        return ""
+            raise InputError(
+                f"simulate refused: the request needs an estimated "
+                f"{self.memory_bytes / 2**20:.4g} MiB ({self.stored_bytes / 2**20:.4g} MiB of "
+                f"stored samples) > MAX_MEMORY = {MAX_MEMORY / 2**20:g} MiB; store fewer "
+                "columns (store=()), a larger store_every, or stream them to a sink")
 
 
 def _chunk_bytes_per_step(runs: int, n: int, n_seeds: int, p_sub: int) -> int:
@@ -226,7 +237,7 @@ def estimate(rq: Request) -> SimPlan:
         (``measured`` False).
     """
     s = rq.settings
-    sizes = [build_fluid_model(c.vehicle, c.front, c.rear, c.fluid) for c in rq.cases]
+    sizes = [build_fluid_model(c.vehicle, c.suspension, c.fluid) for c in rq.cases]
     n = max(m.n_states for m in sizes) + 2
     mi = max(m.Bf.shape[1] for m in sizes)
     nonlinear = any(p.c1 > 0 or p.f0 > 0 for m in sizes for p in m.fluid)
@@ -441,8 +452,8 @@ def plan(cases: Case | Sequence[Case], duration: float, *, dt: float | None = No
     nothing, and the wall time from :data:`STEP_COST`).  Neither is done for a request
     already beyond :data:`MAX_STEPS` or :data:`MAX_MEMORY`, nor for one whose step fails
     the step limits (``simulate`` refuses it); the plan then keeps the :data:`STEP_COST`
-    wall time (``measured`` False).  ``SimPlan.refusal()`` names the limit a request
-    exceeds.
+    wall time (``measured`` False).  ``SimPlan.estimates()`` gives the step count and the
+    wall time to judge against :data:`MAX_STEPS` and :data:`MAX_SECONDS`.
 
     Parameters
     ----------
@@ -486,13 +497,14 @@ def plan(cases: Case | Sequence[Case], duration: float, *, dt: float | None = No
 
     Examples
     --------
-    >>> from lti.presets import LAYOUTS
+    >>> from lti.scenario import Scenario
     >>> from nonlinear.simulator import Case, plan
-    >>> lay = LAYOUTS["S1"]
-    >>> p = plan(Case("S1", lay.front, lay.rear, "C", 20.0), 60.0, seeds=(0, 1, 2, 3),
+    >>> p = plan(Case(Scenario(road="C", speed=20.0), "S1"), 60.0, seeds=(0, 1, 2, 3),
     ...          measure=False)
-    >>> p.dt, p.steps, p.runs, p.states, p.stored_samples, p.refusal()
-    (0.002, 40000, 4, 12, 6000, '')
+    >>> p.dt, p.steps, p.runs, p.states, p.stored_samples
+    (0.002, 40000, 4, 12, 6000)
+    >>> [e.exceeded for e in p.estimates()]
+    [False, False]
     """
     started = time.perf_counter()
     measure = flag("measure", measure)
@@ -501,7 +513,7 @@ def plan(cases: Case | Sequence[Case], duration: float, *, dt: float | None = No
                            store_every=store_every, batches=batches, noise_dt=noise_dt,
                            store=store, sink=sink)
     rq, pl, cache = planned(cases, settings)
-    if not measure or pl.refusal(timed=False):
+    if not measure or pl.steps > MAX_STEPS or pl.memory_bytes > MAX_MEMORY:
         return pl
     designs = designs_at(rq.cases, rq.dt, settings.veps, cache)
     if not all(check_design(d).ok for d in designs):

@@ -4,7 +4,8 @@
 :func:`simulate` validates the request (:class:`~.settings.SimSettings`), judges its step
 count and memory (:func:`~.cost.estimate`), builds and checks every case's step matrices
 (:mod:`.step_limits`), integrates all cases x seeds together (:class:`~.batch.BatchRun`),
-judging the wall time once its first chunks are timed (:func:`~.cost.timed_chunks`), and
+reporting the wall time to ``on_estimate`` once its first chunks are timed
+(:func:`~.cost.timed_chunks`), and
 reduces the batch means to RMS values with 95 % confidence intervals.  ``progress(done_steps,
 total_steps)`` is called after each chunk and changes no number.
 """
@@ -93,9 +94,9 @@ def simulate(cases: list[Case], duration: float, *, dt: float | None = None,
              seeds: Sequence[int] = (0,), burn_in: float = DEFAULT_BURN_IN,
              veps: float = DEFAULT_VEPS, store_every: int = 5, batches: int = DEFAULT_BATCHES,
              x0: np.ndarray | None = None, noise_dt: float | None = None,
-             store: Sequence[int] | None = None, sink: Callable | None = None, force: bool = False,
+             store: Sequence[int] | None = None, sink: Callable | None = None,
              progress: Callable[[int, int], object] | None = None,
-             measure: bool = True) -> SimResult:
+             measure: bool = True, on_estimate: Callable | None = None) -> SimResult:
     """Simulate every case for every seed, batched, with common random numbers.
 
     Parameters
@@ -131,19 +132,23 @@ def simulate(cases: list[Case], duration: float, *, dt: float | None = None,
         ``sink(t, y)`` receives each chunk of stored samples (``t`` (k,), ``y`` (cases,
         seeds, k, len(store))) instead of the result holding them (``SimResult.t`` and
         ``y`` are then empty): for streaming long runs to a file.
-    force : bool
-        Run even beyond :data:`~.cost.MAX_STEPS`, :data:`~.cost.MAX_SECONDS` or
-        :data:`~.cost.MAX_MEMORY`.
     progress : callable, optional
         ``progress(done_steps, total_steps)``, steps per run with the burn-in, called after
         each chunk (at most 5000 steps; the last call has ``done_steps == total_steps``),
         e.g. to draw a progress bar.  It changes no number.
     measure : bool
         Measure the wall time per step on this machine on the run's own first chunks
-        (:func:`~.cost.timed_chunks`, at most about 0.3 s of them) and judge
-        :data:`~.cost.MAX_SECONDS` then (a refused run may have streamed its first
-        samples to the ``sink``); False: estimate it from :data:`~.cost.STEP_COST` before
-        starting.  Either way no number changes.
+        (:func:`~.cost.timed_chunks`, at most about 0.3 s of them) and report it then (a
+        run refused then may have streamed its first samples to the ``sink``); False:
+        estimate it from :data:`~.cost.STEP_COST` before starting.  Either way no number
+        changes.
+    on_estimate : callable, optional
+        ``on_estimate(estimate)`` with each :class:`lti.budget.Estimate`
+        (:meth:`~.cost.SimPlan.estimates`): the step count per run (against
+        :data:`~.cost.MAX_STEPS`) before the step checks, then the wall time (against
+        :data:`~.cost.MAX_SECONDS`) once measured; it may raise to stop the run (the
+        command line refuses an estimate beyond its limit unless ``--force``).  The
+        library itself refuses only a request beyond :data:`~.cost.MAX_MEMORY`.
 
     Returns
     -------
@@ -155,8 +160,9 @@ def simulate(cases: list[Case], duration: float, *, dt: float | None = None,
     lti.norm.UnstableDesignError
         A design without a stationary response (:mod:`.step_limits`).
     ValueError, TypeError
-        Invalid arguments, a step beyond the limits, a request beyond the plan limits, or
-        a run whose explicit force was too stiff for the step (detected while running).
+        Invalid arguments, a step beyond the limits, a request beyond
+        :data:`~.cost.MAX_MEMORY`, or a run whose explicit force was too stiff for the step
+        (detected while running).
 
     See Also
     --------
@@ -175,11 +181,10 @@ def simulate(cases: list[Case], duration: float, *, dt: float | None = None,
     with a fluid inerter that has quadratic damping and seal friction:
 
     >>> import numpy as np
-    >>> from lti.presets import LAYOUTS
+    >>> from lti.scenario import Scenario
     >>> from nonlinear.fluid_inerter import FluidParams
     >>> from nonlinear.simulator import Case, simulate
-    >>> lay = LAYOUTS["S1"]
-    >>> case = Case("S1", lay.front, lay.rear, "C", 20.0, fluid=FluidParams(c1=100.0, f0=30.0))
+    >>> case = Case(Scenario(road="C", speed=20.0), "S1", FluidParams(c1=100.0, f0=30.0))
     >>> res = simulate([case], 4.0, burn_in=2.0, seeds=(0, 1), batches=4)
     >>> res.labels, res.dt, res.y.shape
     (['S1'], 0.002, (1, 2, 400, 8))
@@ -189,30 +194,27 @@ def simulate(cases: list[Case], duration: float, *, dt: float | None = None,
     True
     """
     started = time.perf_counter()
-    force, measure = flag("force", force), flag("measure", measure)
-    if progress is not None and not callable(progress):
-        raise InputTypeError(f"progress must be a callable progress(done_steps, total_steps) or "
-                        f"None, got {progress!r}")
+    measure = flag("measure", measure)
+    for name, fn in (("progress", progress), ("on_estimate", on_estimate)):
+        if fn is not None and not callable(fn):
+            raise InputTypeError(f"{name} must be a callable or None, got {fn!r}")
+    report = on_estimate or (lambda estimate: None)
     cases = as_cases(cases)
     settings = SimSettings(duration=duration, dt=dt, seeds=seeds, burn_in=burn_in, veps=veps,
                            store_every=store_every, batches=batches, noise_dt=noise_dt,
                            store=store, sink=sink)
     rq, pl, cache = planned(cases, settings)
-    _refuse(pl.refusal(timed=not measure), force)
+    for est in pl.estimates(timed=not measure):
+        report(est)
+    pl.check_memory()
     designs = checked_designs(rq.cases, rq.dt, settings.veps, cache)
     run = BatchRun(rq, designs, x0, pl.chunk_steps)
     if measure:  # the run's own first chunks, as it would run them: no number changes
         per_step = timed_chunks(run, pl.chunk_steps, progress)
         pl = with_cost(pl, per_step, started, rq.total_steps - run.step)
-        _refuse(pl.refusal(), force)
+        report(pl.estimates()[1])
     run.advance(rq.total_steps, progress)
     return _result(run, pl)
-
-
-def _refuse(why: str, force: bool) -> None:
-    if why and not force:
-        raise InputError(f"simulate refused: {why} (plan() gives the estimate; force=True "
-                         "runs it anyway)")
 
 
 def _result(run: BatchRun, pl: SimPlan) -> SimResult:

@@ -455,10 +455,9 @@ def discretise(case: Case, h: float, veps: float = DEFAULT_VEPS,
 
     Examples
     --------
-    >>> from lti.presets import LAYOUTS
+    >>> from lti.scenario import Scenario
     >>> from nonlinear.simulator import Case, discretise
-    >>> lay = LAYOUTS["S1"]
-    >>> d = discretise(Case("S1", lay.front, lay.rear, "C", 20.0), 1e-3)
+    >>> d = discretise(Case(Scenario(road="C", speed=20.0), "S1"), 1e-3)
     >>> d.Phi.shape, d.Cv.shape, d.lag
     ((12, 12), (2, 12), 140)
     """
@@ -466,7 +465,7 @@ def discretise(case: Case, h: float, veps: float = DEFAULT_VEPS,
         raise InputTypeError(f"case must be a Case, got {case!r}")
     h = positive_finite("dt", h)
     positive_finite("veps", veps)
-    m = build_fluid_model(case.vehicle, case.front, case.rear, case.fluid)
+    m = build_fluid_model(case.vehicle, case.suspension, case.fluid)
     lag = delay_steps(case, h)
     n0, mi = m.n_states, m.Bf.shape[1]
     n = n0 + 2

@@ -137,7 +137,7 @@ def check_stationary(case: Case) -> None:
     UnstableDesignError
         If the case has no stationary response; the message names the design and why.
     """
-    m = build_fluid_model(case.vehicle, case.front, case.rear, case.fluid)
+    m = build_fluid_model(case.vehicle, case.suspension, case.fluid)
     why = _nonstationary(case, m)
     if why is not None:
         raise UnstableDesignError(
@@ -185,10 +185,9 @@ def linear_bias(d: Discrete) -> np.ndarray:
 
     Examples
     --------
-    >>> from lti.presets import LAYOUTS
+    >>> from lti.scenario import Scenario
     >>> from nonlinear.simulator import Case, discretise, linear_bias
-    >>> lay = LAYOUTS["S1"]
-    >>> d = discretise(Case("S1", lay.front, lay.rear, "C", 20.0), 2e-3)
+    >>> d = discretise(Case(Scenario(road="C", speed=20.0), "S1"), 2e-3)
     >>> bool(abs(linear_bias(d)).max() < 1e-4)
     True
     """
@@ -415,10 +414,9 @@ def check_step(case: Case, dt: float, veps: float = DEFAULT_VEPS) -> StepCheck:
 
     Examples
     --------
-    >>> from lti.presets import LAYOUTS
+    >>> from lti.scenario import Scenario
     >>> from nonlinear.simulator import Case, check_step
-    >>> lay = LAYOUTS["S1"]
-    >>> chk = check_step(Case("S1", lay.front, lay.rear, "C", 20.0), 2e-3)
+    >>> chk = check_step(Case(Scenario(road="C", speed=20.0), "S1"), 2e-3)
     >>> chk.ok, chk.friction_levels
     (True, (0, 0))
     """
@@ -515,10 +513,9 @@ def default_dt(cases: Case | Sequence[Case], veps: float = DEFAULT_VEPS) -> floa
 
     Examples
     --------
-    >>> from lti.presets import LAYOUTS
+    >>> from lti.scenario import Scenario
     >>> from nonlinear.simulator import Case, default_dt
-    >>> lay = LAYOUTS["S1"]
-    >>> round(default_dt(Case("S1", lay.front, lay.rear, "C", 20.0)), 6)
+    >>> round(default_dt(Case(Scenario(road="C", speed=20.0), "S1")), 6)
     0.002
     """
     cases = as_cases(cases)
