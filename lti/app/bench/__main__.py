@@ -23,6 +23,7 @@ from lti.norm import augment, rms_batch
 from lti.presets import LAYOUTS
 from lti.problem import default_bounds
 from lti.road import Road, generate_profile
+from lti.suspension import Suspension
 from lti.swarm import PSOOptions
 from lti.vehicle import HalfCar
 
@@ -61,10 +62,9 @@ def bench_rms(lines: list[str]) -> None:
     best = {}
     for name in ("S0", "S1", "S2", "S3"):
         net, p, q = swarm(name, 64)
-        t1, _ = timeit(lambda net=net, p=p, q=q: rms_batch(v, net, p, net, q, road, u,
-                                                          threads=1), 9)
-        t2, _ = timeit(lambda net=net, p=p, q=q: rms_batch(v, net, p, net, q, road, u,
-                                                          threads=2), 9)
+        d = Suspension.batch(net, p, q)
+        t1, _ = timeit(lambda d=d: rms_batch(v, d, road, u, threads=1), 9)
+        t2, _ = timeit(lambda d=d: rms_batch(v, d, road, u, threads=2), 9)
 
         def obvious(net=net, p=p, q=q):
             m = build_model(v, net, p[:8], net, q[:8])
@@ -79,9 +79,9 @@ def bench_rms(lines: list[str]) -> None:
         best[name] = min(t1, t2) / 64 * 1e6
         lines.append(f"| {name} | {n_states} | {t1 / 64 * 1e6:.1f} | {t2 / 64 * 1e6:.1f} | "
                      f"{to / 8 * 1e6:.0f} | {to / 8 / (min(t1, t2) / 64):.0f}x |")
-    net, p, q = swarm("S3", 640)
-    t1, _ = timeit(lambda: rms_batch(v, net, p, net, q, road, u, threads=1), 5)
-    t2, _ = timeit(lambda: rms_batch(v, net, p, net, q, road, u, threads=2), 5)
+    d = Suspension.batch(*swarm("S3", 640))
+    t1, _ = timeit(lambda: rms_batch(v, d, road, u, threads=1), 5)
+    t2, _ = timeit(lambda: rms_batch(v, d, road, u, threads=2), 5)
     lines += ["", f"A larger batch amortises the Python overhead and lets both cores work: S3 with "
               f"640 designs takes {t1 / 640 * 1e6:.1f} µs/design on 1 thread and "
               f"{t2 / 640 * 1e6:.1f} µs/design on 2 threads."]

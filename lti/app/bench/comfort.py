@@ -16,7 +16,9 @@ from lti.network import Network, Strut
 from lti.norm import rms, rms_batch
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.scenario import Scenario
 from lti.spectrum import frequency_response
+from lti.suspension import Suspension
 from lti.sweep import sweep
 from lti.vehicle import HalfCar
 from lti.weighting import weighting_response
@@ -72,11 +74,11 @@ def bench_comfort(lines: list[str]) -> None:
     v, road, u = HalfCar(), Road.iso("A"), 10.0
     rows = []
     for name in ("S0", "S1", "S3b"):
-        lay = LAYOUTS[name]
-        args = (v, lay.network, lay.front.vector, lay.network, lay.rear.vector, road, u)
+        lay, design = LAYOUTS[name], Suspension.batch(name, LAYOUTS[name].front.vector,
+                                                     LAYOUTS[name].rear.vector)
         t = time.perf_counter()
         for _ in range(20):
-            h2 = weighted_rms_batch(*args)[0, 6:8]
+            h2 = weighted_rms_batch(v, design, road, u)[0, 6:8]
         t_h2 = (time.perf_counter() - t) / 20
         t = time.perf_counter()
         ref = _integrated(v, lay, road, u)
@@ -90,17 +92,17 @@ def bench_comfort(lines: list[str]) -> None:
               "|W(jw) (H_f + H_r e^{-jw tau})|^2 S(w) (rel. tolerance 1e-10) over frequency.",
               "", "| layout | H2 (all 8 outputs) | quad (2 outputs) | speed-up | "
               "max relative difference |", "|---|---|---|---|---|", *rows, ""]
-    lay = LAYOUTS["S1"]
+    s1 = Suspension("S1")
     roads, speeds = [Road.iso(g) for g in "ABC"], [5.0 * i for i in range(1, 9)]
     t = time.perf_counter()
     for _ in range(10):
-        sweep(v, lay.front, lay.rear, roads, speeds)
+        sweep(s1, Scenario.grid(roads, speeds, vehicle=v))
     t_sw = (time.perf_counter() - t) / 10
     t = time.perf_counter()
     for _ in range(3):
         for r in roads:
-            for s in speeds:
-                rms(v, lay.front, lay.rear, r, s)
+            for u in speeds:
+                rms(v, s1, r, u)
     t_loop = (time.perf_counter() - t) / 3
     lines += [f"A sweep of 8 speeds x 3 roads in-process: {t_sw * 1e3:.1f} ms as one batched "
               f"solve, against {t_loop * 1e3:.1f} ms for 24 calls of `rms`.", ""]
@@ -121,7 +123,7 @@ def bench_large_networks(lines: list[str]) -> None:
         s = Strut(net, vals)
         P = np.vstack([s.vector] * 16)
         t = time.perf_counter()
-        rms_batch(v, net, P, net, P, road, u)
+        rms_batch(v, Suspension.batch(net, P, P), road, u)
         t_ours = (time.perf_counter() - t) / 16
         from lti.nodal import nodal_model  # lazy: only this section needs it
 

@@ -26,12 +26,11 @@ from contextlib import contextmanager
 from lti.budget import BUSY_INTERVAL, Estimate, busy_cores
 from lti.catalogue import enumerate_networks
 from lti.executor import local_executor
-from lti.pareto import pareto_fronts
-from lti.problem import DesignProblem
-from lti.search import search
-from lti.swarm import PSOOptions, estimate_tuning, optimize_layout
+from lti.pareto import pareto
+from lti.search import catalogue
+from lti.swarm import PSOOptions, optimize
 from nonlinear.device_geometry import design_inerter
-from nonlinear.simulator import plan, simulate
+from nonlinear.simulator import simulate
 
 from ..progress import stage
 from .nonlinear import paper_cases
@@ -53,20 +52,20 @@ def _catalogue(limits: tuple) -> Callable:
         cat = enumerate_networks(*limits)
         n = _pool_workers()
         with local_executor(n) as ex:
-            search(cat, options=PSOOptions(), executor=ex, workers=n, force=True,
-                   on_estimate=on_estimate)
+            catalogue(cat, options=PSOOptions(), executor=ex, workers=n,
+                      on_estimate=on_estimate)
     return job
 
 
 def _pareto(on_estimate) -> None:
     n = _pool_workers()
     with local_executor(n) as ex:
-        pareto_fronts({"S3b": "S3b"}, ("body_acc", "tire_load_max"), options=PSOOptions(),
-                      executor=ex, workers=n, force=True, on_estimate=on_estimate)
+        pareto({"S3b": "S3b"}, ("body_acc", "tire_load_max"), options=PSOOptions(),
+               executor=ex, workers=n, on_estimate=on_estimate)
 
 
 def _design_inerter(on_estimate) -> None:
-    design_inerter("S1", options=PSOOptions(40, 200), restarts=2, progress=False, force=True,
+    design_inerter("S1", options=PSOOptions(40, 200), restarts=2, progress=False,
                    on_estimate=on_estimate)
 
 
@@ -75,16 +74,12 @@ OPTIMIZE_OPTIONS, OPTIMIZE_RESTARTS = PSOOptions(200, 400), 2
 
 
 def _optimize(on_estimate) -> None:
-    on_estimate(estimate_tuning(DesignProblem("S3b"), OPTIMIZE_OPTIONS, OPTIMIZE_RESTARTS))
-    optimize_layout("S3b", options=OPTIMIZE_OPTIONS, restarts=OPTIMIZE_RESTARTS,
-                    max_restarts=OPTIMIZE_RESTARTS, progress=False, force=True)
+    optimize("S3b", options=OPTIMIZE_OPTIONS, restarts=OPTIMIZE_RESTARTS,
+             max_restarts=OPTIMIZE_RESTARTS, progress=False, on_estimate=on_estimate)
 
 
 def _simulate(on_estimate) -> None:
-    cases = paper_cases()
-    pl = plan(cases, 600.0)
-    on_estimate(Estimate("this simulation", pl.seconds, basis="plan()"))
-    simulate(cases, 600.0, store=())
+    simulate(paper_cases(), 600.0, store=(), on_estimate=on_estimate)
 
 
 #: (command, what is run, job(on_estimate)) of every row of the table.
@@ -100,24 +95,19 @@ JOBS = (
     ("simulate", "12 cases S1/S2/S3b(N) x 4 roads, Table 4 devices, 600 s", _simulate),
 )
 
-
-
-
-
-
 #: Pause before each quiet run, s.
 SETTLE = 2.0
 
 
 def estimate_and_actual(job: Callable) -> tuple[float, float, float, float]:
     """(estimated s, actual s, 1-minute load average before, busy cores before) of one
-    run of ``job``."""
+    run of ``job`` (its last wall-time estimate: a simulation also reports its step count)."""
     got: list[Estimate] = []
     load, busy = os.getloadavg()[0], busy_cores()
     t = time.perf_counter()
     job(got.append)
     actual = time.perf_counter() - t
-    return got[0].value, actual, load, busy
+    return [e for e in got if e.unit == "s"][-1].value, actual, load, busy
 
 
 @contextmanager
@@ -138,8 +128,6 @@ def _ratio(r: float) -> str:
 
 def _cell(est: float, actual: float, load: float, busy: float) -> list[str]:
     return [f"{est:.1f}", f"{actual:.1f}", _ratio(actual / est), f"{load:.2f} / {busy:.2f}"]
-
-
 
 
 def bench_estimates(lines: list[str], jobs=JOBS) -> None:

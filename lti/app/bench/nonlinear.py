@@ -8,8 +8,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from lti.paper import ROAD_CASES
-from lti.presets import LAYOUTS
 from lti.road import Road, generate_profile
+from lti.scenario import Scenario
 from nonlinear.fluid_inerter import fluid_for
 from nonlinear.simulator import (
     DEFAULT_DT,
@@ -25,13 +25,9 @@ __all__ = ["bench_nonlinear", "paper_cases"]
 
 def paper_cases() -> list:
     """The 12 (N) cases: S1, S2, S3b with Table 4 devices on A10, A20, C10, C20."""
-    out = []
-    for case, (grade, u) in ROAD_CASES.items():
-        for name in ("S1", "S2", "S3b"):
-            lay = LAYOUTS[name]
-            out.append(Case(f"{name}(N) {case}", lay.front, lay.rear, Road.iso(grade), u,
-                            fluid=fluid_for(lay.front, lay.rear, "table4")))
-    return out
+    return [Case(Scenario(Road.iso(grade), u), name, fluid_for(name, "table4"),
+                 label=f"{name}(N) {case}")
+            for case, (grade, u) in ROAD_CASES.items() for name in ("S1", "S2", "S3b")]
 
 
 def bench_nonlinear(lines):

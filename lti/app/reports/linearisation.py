@@ -31,7 +31,9 @@ from lti import outputs, paper
 from lti.fitness import Weights, baseline_rms, fitness
 from lti.model import OUTPUTS
 from lti.road import Road
-from lti.swarm import PSOOptions, optimize_layout
+from lti.scenario import Scenario
+from lti.suspension import Suspension
+from lti.swarm import PSOOptions, optimize
 from lti.vehicle import HalfCar
 from nonlinear.device_geometry import OIL_GRADES, DeviceBounds, design_inerter, helix_axial_length
 from nonlinear.fluid_inerter import DEFAULT_F0, FLUID_SETS, fluid_for
@@ -260,8 +262,9 @@ def figure_1to1(rows, stress_rows, path: Path) -> None:
 
 
 def _sim_pair(designs, road, speed, cfg):
-    """Simulate designs [(front, rear, fluid)] in one batch (common random numbers)."""
-    cases = [Case(f"d{i}", f, r, road, speed, fluid=fl) for i, (f, r, fl) in enumerate(designs)]
+    """Simulate designs [(suspension, fluid)] in one batch (common random numbers)."""
+    where = Scenario(road, speed)
+    cases = [Case(where, s, fl, label=f"d{i}") for i, (s, fl) in enumerate(designs)]
     return simulate(cases, cfg.duration, dt=default_dt(cases), seeds=cfg.seeds, store=(),
                     progress=terminal_bar("simulated check"))
 
@@ -274,20 +277,21 @@ def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
     wv = Weights().vector / Weights().vector.sum()
     rows, res = [], {}
     for name in cfg.layouts:
-        ideal = optimize_layout(name, options=cfg.options, seed=1, progress=False)
+        ideal = optimize(name, options=cfg.options, seed=1, progress=False)
         aware = tune_with_fluid(name, spec, options=cfg.options, seed=1)
         J_ideal = ideal.result.f
         designs = []
         for opt in (ideal, aware):
-            fluid = fluid_for(opt.front, opt.rear, "geometry", DEFAULT_F0)
-            lin = linearise(vehicle, opt.front, opt.rear, fluid, road, speed, veps=DEFAULT_VEPS)
-            designs.append((opt, fluid, lin, float(fitness(lin.rms, base)[0])))
-        sim = _sim_pair([(o.front, o.rear, fl) for o, fl, _, _ in designs], road, speed, cfg)
+            s = Suspension.of(opt.front, opt.rear)
+            fluid = fluid_for(s, "geometry", DEFAULT_F0)
+            lin = linearise(vehicle, s, fluid, road, speed, veps=DEFAULT_VEPS)
+            designs.append((opt, fluid, lin, float(fitness(lin.rms, base)[0]), s))
+        sim = _sim_pair([(s, fl) for _, fl, _, _, s in designs], road, speed, cfg)
         Js = [fitness_from_batches(sim.batch_ms[i], base, wv) for i in range(2)]
         dJ, dci = paired_fitness_difference(sim.batch_ms[0], sim.batch_ms[1], base, wv)
         res[name] = dict(J_ideal=J_ideal, itf=designs[0], aware=designs[1], sim=Js,
                          gain=(dJ, dci))
-        for label, (opt, _, lin, J), (Jsim, ci) in zip(
+        for label, (opt, _, lin, J, _), (Jsim, ci) in zip(
                 ("ideal, then fluid", "fluid-aware"), designs, Js):
             vals = ", ".join(f"{k}={v:.4g}" for k, v in opt.front.as_dict().items())
             rvals = ", ".join(f"{k}={v:.4g}" for k, v in opt.rear.as_dict().items())
@@ -307,7 +311,7 @@ def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
                     "J linearised", "J simulated (95 %)"], rows)
     md += [""]
     for name, r in res.items():
-        (_, _, _, J_itf), (_, _, lin_a, J_aw) = r["itf"], r["aware"]
+        (_, _, _, J_itf, _), (_, _, lin_a, J_aw, _) = r["itf"], r["aware"]
         dJ, dci = r["gain"]
         sig = abs(dJ) > dci
         md.append(
@@ -338,7 +342,7 @@ def design_section(cfg: Config, tuned: dict, vehicle: HalfCar = HalfCar()):
     for name in cfg.layouts:
         d = design_inerter(name, options=cfg.options, seed=1, restarts=cfg.restarts,
                            progress=terminal_bar(f"design {name}"))
-        sim = _sim_pair([(d.front, d.rear, d.fluid())], road, speed, cfg)
+        sim = _sim_pair([(Suspension.of(d.front, d.rear), d.fluid())], road, speed, cfg)
         Jsim, ci = fitness_from_batches(sim.batch_ms[0], base, wv)
         out[name] = (d, Jsim, ci)
         lin = d.linearised

@@ -15,6 +15,7 @@ import numpy as np
 from lti import paper
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 from nonlinear.fluid_inerter import (
     FLUID_SETS,
@@ -62,9 +63,8 @@ def conclusion_c20(ls: LinearisedStudy, name: str):
 
 def velocity_ratios(name: str, fluid, road: Road | None = None, speed: float = 10.0):
     """:func:`nonlinear.model.inerter_velocity_ratio` of a preset on the Table 2 car."""
-    lay = LAYOUTS[name]
-    return inerter_velocity_ratio(HalfCar(), lay.front, lay.rear, fluid,
-                                  road or Road.iso("A"), speed)
+    return inerter_velocity_ratio(HalfCar(), Suspension(name), fluid, road or Road.iso("A"),
+                                  speed)
 
 
 def paper_change(name, j):
@@ -117,7 +117,7 @@ def _locking_section() -> list[str]:
     for name in ("S1", "S2", "S3", "S3b"):
         lay = LAYOUTS[name]
         ideal = velocity_ratios(name, FluidParams())
-        t4 = velocity_ratios(name, fluid_for(lay.front, lay.rear, "table4"))
+        t4 = velocity_ratios(name, fluid_for(name, "table4"))
         worst = max(worst, float(t4.max()))
         rows.append([name, code(lay.network.expression), f"{ideal[0]:.3f} / {ideal[1]:.3f}",
                      f"{t4[0]:.4f} / {t4[1]:.4f}"])

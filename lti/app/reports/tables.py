@@ -22,13 +22,14 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from lti import paper
-from lti.fitness import fitness
+from lti.fitness import Objective, fitness
 from lti.model import OUTPUTS
-from lti.network import Strut
 from lti.norm import rms
 from lti.presets import LAYOUTS
 from lti.road import DEFAULT_N1, Road
-from lti.swarm import PSOOptions, optimize_layout
+from lti.scenario import Scenario
+from lti.suspension import Suspension, as_suspension
+from lti.swarm import PSOOptions, optimize
 from lti.vehicle import DEFAULT_TIRE_STIFFNESS, HalfCar
 from nonlinear.study import LinearisedStudy, linearise_study
 
@@ -83,10 +84,11 @@ class Config:
         return Road.iso(grade, n1=self.n1)
 
 
-def evaluate(cfg: Config, front: Strut, rear: Strut, case: str) -> np.ndarray:
+def evaluate(cfg: Config, suspension: Suspension | str, case: str) -> np.ndarray:
     """RMS vector (6,) of a design on one of the paper's road cases under ``cfg``."""
     grade, u = paper.ROAD_CASES[case]
-    r = rms(cfg.vehicle, front, rear, cfg.road(grade), u, independent=cfg.independent)
+    r = rms(cfg.vehicle, as_suspension(suspension), cfg.road(grade), u,
+            independent=cfg.independent)
     return cfg.gain * np.array([r[k] for k in OUTPUTS])
 
 
@@ -96,23 +98,18 @@ def optimise_all(cfg: Config, options=PSOOptions(), travel="off", seed=SEED,
 
     ``progress`` as for :func:`lti.swarm.pso` (None: a bar per layout on a terminal).
     """
-    out = {}
-    for name in OPT_LAYOUTS:
-        out[name] = optimize_layout(
-            name, objective_kwargs=dict(vehicle=cfg.vehicle, road=cfg.road("A"), speed=10.0,
-                                        travel=travel, independent=cfg.independent),
-            options=options, seed=seed, progress=progress)
-    return out
+    a10 = Scenario(cfg.road("A"), 10.0, vehicle=cfg.vehicle, independent=cfg.independent)
+    return {name: optimize(name, a10, objective=Objective(travel=travel), options=options,
+                           seed=seed, progress=progress) for name in OPT_LAYOUTS}
 
 
 def paper_error(cfg: Config, names=("S0", "S1", "S2", "S3b")):
     """Mean |difference| (%) from Tables 5-6 of body and pitch RMS, Table 3 designs."""
     errs = {}
     for name in names:
-        lay = LAYOUTS[name]
         e = []
         for j, case in enumerate(paper.ROAD_CASES):
-            r = evaluate(cfg, lay.front, lay.rear, case)
+            r = evaluate(cfg, name, case)
             e.append(abs(pct(r[0], paper.TABLE5_BODY_ACC[PAPER_ROW[name]][j])))
             e.append(abs(pct(r[1], paper.TABLE6_PITCH_ACC[PAPER_ROW[name]][j])))
         errs[name] = float(np.mean(e))
@@ -152,10 +149,9 @@ def compute(options: PSOOptions = PSOOptions(),
         opt, opt_pen = ({n: printed_optimum(o) for n, o in
                          optimise_all(cfg, options, travel=t, progress=None).items()}
                         for t in ("off", "penalty"))
-    designs = {n: (LAYOUTS[n].front, LAYOUTS[n].rear) for n in ("S0",) + OPT_LAYOUTS}
-    res_paper = {n: {c: evaluate(cfg, f, r, c) for c in paper.ROAD_CASES}
-                 for n, (f, r) in designs.items()}
-    res_opt = {n: {c: evaluate(cfg, o.front, o.rear, c) for c in paper.ROAD_CASES}
+    res_paper = {n: {c: evaluate(cfg, n, c) for c in paper.ROAD_CASES}
+                 for n in ("S0",) + OPT_LAYOUTS}
+    res_opt = {n: {c: evaluate(cfg, o.suspension, c) for c in paper.ROAD_CASES}
                for n, o in opt.items()}
     return Results(cfg, options, opt, opt_pen, res_paper, res_opt, study)
 
@@ -391,10 +387,9 @@ def _delay_effect(R: Results) -> list[str]:
     rows = []
     ind = Config(independent=True)
     for n in ("S0", "S1", "S2", "S3b"):
-        lay = LAYOUTS[n]
         for case in ("A10", "C20"):
             d = R.res_paper[n][case]
-            i = evaluate(ind, lay.front, lay.rear, case)
+            i = evaluate(ind, n, case)
             rows.append([n, case, f"{pct(i[0], d[0]):+.1f}%", f"{pct(i[1], d[1]):+.1f}%"])
     return md + md_table(["layout", "case", "body: independent vs delay",
                           "pitch: independent vs delay"], rows)

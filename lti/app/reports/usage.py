@@ -24,7 +24,7 @@ import numpy as np
 from lti.presets import LAYOUTS, resolve_layout
 from lti.problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem
 from lti.profile import read_profile
-from lti.scenario import Condition
+from lti.scenario import Condition, Scenario
 from lti.swarm import tune
 
 from ..reproducible import printed_optimum
@@ -129,10 +129,11 @@ def compute(profile_file: Path, ranking: Path) -> tuple[list[Design], tuple, tup
     """(designs, conditions, loads): S0, then each network tuned on A10 and on the profile."""
     conds, loads = read_profile(profile_file)
     cons = constraints()
-    a10 = dict(road="A", speed=10.0)
-    mixed = dict(conditions=conds, loads=loads)
+    a10 = Scenario(road="A", speed=10.0)
+    mixed = Scenario(conditions=conds, loads=loads)
     # The evaluation problem: A10 empty first, then every condition x load.
     every = (Condition("A", 10.0, 1.0, "A10"),) + conds
+    on_every = Scenario(conditions=every, loads=loads)
     designs = []
     for net in ("S0", "S3b", best_network(ranking)):
         network = resolve_layout(net).network
@@ -141,18 +142,17 @@ def compute(profile_file: Path, ranking: Path) -> tuple[list[Design], tuple, tup
             tuned = [("Table 3", dict(s0.front.values), dict(s0.rear.values), ())]
         else:
             tuned = []
-            for on, kw in (("A10 empty", a10), ("profile", mixed)):
-                r = printed_optimum(tune(DesignProblem(network, constraints=cons, **kw),
-                                         seed=SEED, restarts=2, max_restarts=4, force=True))
+            for on, where in (("A10 empty", a10), ("profile", mixed)):
+                r = printed_optimum(tune(DesignProblem(network, where, constraints=cons),
+                                         seed=SEED, restarts=2, max_restarts=4))
                 tuned.append((on, dict(r.front.values), dict(r.rear.values), r.active))
         for on, front, rear, active in tuned:
             x = np.array([*front.values(), *rear.values()])[None]
-            ev = DesignProblem(network, conditions=every, loads=loads, constraints=cons
-                               ).evaluate(x)
-            prof = DesignProblem(network, constraints=cons, objectives=STATIC, **mixed)
+            ev = DesignProblem(network, on_every, constraints=cons).evaluate(x)
+            prof = DesignProblem(network, mixed, constraints=cons, objectives=STATIC)
             pev = prof.evaluate(x)
-            worst = DesignProblem(network, constraints=cons, aggregate="max", **mixed)
-            static = {name: tuple(float(v) for v in prof.values_of(pev, name)[0][0])
+            worst = DesignProblem(network, mixed.replace(aggregate="max"), constraints=cons)
+            static = {name: tuple(float(v) for v in pev.values_of(name)[0][0])
                       for name in STATIC}
             label = net if net in LAYOUTS else "best"
             broken = tuple(str(c) for c, g in zip(prof.constraints, pev.G[0]) if g > 0)
