@@ -54,3 +54,40 @@ def test_measure_warms_up_then_times(monkeypatch):
     one = lti.budget.measure(work, min_seconds=0.03)
     assert time.perf_counter() - start >= 0.05 + 0.03  # warm-up and timing, both whole
     assert one >= 0.005 and len(calls) >= 3
+
+
+def test_refusal_is_the_command_lines_policy():
+    """Run policy lives in lti.app.policy: a library verb reports its estimate to an
+    ``on_estimate`` callback; :func:`refuser` refuses one beyond its limit unless forced."""
+    from lti.app.policy import BudgetExceeded, refuse, refuser
+    from lti.budget import Estimate
+
+    big, small = Estimate("this run", 5000.0), Estimate("this run", 5.0)
+    assert refuse(small, force=False) is small and refuse(big, force=True) is big
+    with pytest.raises(BudgetExceeded, match="this run would take about 5000 s .* limit of "
+                                             "600 s: use fewer, or pass force=True"):
+        refuse(big, force=False, advice="use fewer")
+    seen = []
+    on_estimate = refuser(False, report=seen.append)
+    on_estimate(small)
+    with pytest.raises(BudgetExceeded) as err:
+        on_estimate(big)
+    assert seen == [small, big] and err.value.estimate is big
+    with pytest.raises(TypeError, match="force must be True or False"):
+        refuser("yes")
+
+
+def test_the_simulator_reports_and_never_refuses_by_itself():
+    """nonlinear.simulator.simulate takes no force: it reports the step count and the
+    wall time to on_estimate; only the memory limit is its own."""
+    from lti.app.policy import BudgetExceeded, refuser
+    from lti.scenario import Scenario
+    from nonlinear.simulator import Case, simulate
+
+    case = Case(Scenario(road="A", speed=10.0), "S1")
+    seen = []
+    simulate([case], 2.0, burn_in=0.0, on_estimate=seen.append)
+    assert [e.unit for e in seen] == ["steps per run", "s"]
+    assert seen[0].value == 1000 and seen[1].value > 0
+    with pytest.raises(BudgetExceeded, match="steps per run"):
+        simulate([case], 1e7, store=(), on_estimate=refuser(False))

@@ -44,13 +44,14 @@ from lti.norm import rms
 from lti.presets import LAYOUTS
 from lti.road import Road
 from lti.spectrum import output_psd
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 from nonlinear.fluid_inerter import FluidParams, fluid_for
 from nonlinear.linearise import (
     FluidFromB,
     equivalent_damping,
     equivalent_network,
-    equivalent_struts,
+    equivalent_suspension,
     friction_damping,
     linearise,
     linearise_batch,
@@ -80,7 +81,8 @@ def _with_dampers(strut: Strut, c: dict) -> Strut:
 def _explicit_rms(front, rear, devices, c_eq, road, speed, independent=False) -> np.ndarray:
     cf = {n: float(c) for (ax, n), c in zip(devices, c_eq) if ax == "front"}
     cr = {n: float(c) for (ax, n), c in zip(devices, c_eq) if ax == "rear"}
-    return _vec(rms(V, _with_dampers(front, cf), _with_dampers(rear, cr), road, speed,
+    return _vec(rms(V, Suspension.of(_with_dampers(front, cf), _with_dampers(rear, cr)), road,
+                    speed,
                     independent=independent))
 
 
@@ -92,9 +94,10 @@ def test_linear_limit_is_the_exact_rms_with_an_explicit_damper(lay):
     front, rear = (PAR, PAR) if lay == "PAR" else (LAYOUTS[lay].front, LAYOUTS[lay].rear)
     road, speed = A10
     fluid = {("front", "b"): FluidParams(c2=750.0), ("rear", "b"): FluidParams(c2=320.0)}
-    lin = linearise(V, front, rear, fluid, road, speed)
+    lin = linearise(V, Suspension.of(front, rear), fluid, road, speed)
     # e.g. S1: 'k | ((b | cpb) - c)' by the port admittance
-    exact = _vec(rms(V, _with_dampers(front, {"b": 750.0}), _with_dampers(rear, {"b": 320.0}),
+    exact = _vec(rms(V, Suspension.of(_with_dampers(front, {"b": 750.0}),
+                                      _with_dampers(rear, {"b": 320.0})),
                      road, speed))
     np.testing.assert_allclose(lin.rms, exact, rtol=1e-9)
     np.testing.assert_allclose(lin.c_eq, [750.0, 320.0])
@@ -103,8 +106,8 @@ def test_linear_limit_is_the_exact_rms_with_an_explicit_damper(lay):
 
 def test_ideal_inerter_limit_is_the_exact_rms():
     road, speed = C20
-    lin = linearise(V, S1.front, S1.rear, None, road, speed)
-    np.testing.assert_allclose(lin.rms, _vec(rms(V, S1.front, S1.rear, road, speed)), rtol=1e-9)
+    lin = linearise(V, "S1", None, road, speed)
+    np.testing.assert_allclose(lin.rms, _vec(rms(V, Suspension("S1"), road, speed)), rtol=1e-9)
 
 
 # -- closure gains ---------------------------------------------------------------------------
@@ -146,7 +149,7 @@ def test_fixed_point_matches_the_frequency_domain():
     road, speed = C20
     fp = FluidParams(c1=800.0, c2=50.0, f0=40.0)
     # independent wheel inputs: a smooth spectrum that a plain quadrature integrates well
-    lin = linearise(V, PAR, PAR, fp, road, speed, independent=True)
+    lin = linearise(V, Suspension.of(PAR, PAR), fp, road, speed, independent=True)
     front = _with_dampers(PAR, {"b": float(lin.c_eq[0])})
     rear = _with_dampers(PAR, {"b": float(lin.c_eq[1])})
     w = np.geomspace(1e-4, 1e5, 20_001)
@@ -181,8 +184,8 @@ def test_regularised_friction_has_no_lock_up():
     the device carries, 0.26 mm/s is not yet the stuck range)."""
     road, speed = A10
     with pytest.raises(ValueError, match="locks device"):
-        linearise(V, S1.front, S1.rear, FluidParams(f0=300.0), road, speed)
-    lin = linearise(V, S1.front, S1.rear, FluidParams(f0=300.0), road, speed,
+        linearise(V, "S1", FluidParams(f0=300.0), road, speed)
+    lin = linearise(V, "S1", FluidParams(f0=300.0), road, speed,
                     veps=DEFAULT_VEPS)
     assert np.all(lin.c_eq <= 300.0 / DEFAULT_VEPS * (1 + 1e-12))
     assert all(lin.friction_dominated) and np.all(lin.force_ratio > 10)
@@ -193,12 +196,11 @@ def test_regularised_friction_has_no_lock_up():
 def test_stuck_devices_are_not_flagged():
     """The paper's S2 with Table 4 devices: c2 alone holds the inerters to um/s."""
     s2 = LAYOUTS["S2"]
-    lin = linearise(V, s2.front, s2.rear, fluid_for(s2.front, s2.rear, "table4"), *A10,
-                    veps=DEFAULT_VEPS)
+    lin = linearise(V, "S2", fluid_for("S2", "table4"), *A10, veps=DEFAULT_VEPS)
     assert np.all(lin.sigma_v < 1e-5) and np.all(lin.force_ratio > 1)
     assert not any(lin.friction_dominated)
     sgn = linearise_batch(V, s2.network, s2.front.vector, s2.rear.vector,
-                          fluid_for(s2.front, s2.rear, "table4"), *A10)
+                          fluid_for(Suspension.of(s2.front, s2.rear), "table4"), *A10)
     assert sgn.status == ("locked",)  # the ideal sgn has no fixed point here
 
 
@@ -212,11 +214,12 @@ def test_equivalent_network_and_struts():
     with pytest.raises(ValueError, match="not an inerter"):
         equivalent_network("k | b", ["k"])
     road, speed = C20
-    lin = linearise(V, S3B.front, S3B.rear, {("front", "b"): FluidParams(c1=2000.0)}, road,
+    lin = linearise(V, Suspension("S3b"), {("front", "b"): FluidParams(c1=2000.0)}, road,
                     speed)
-    f, r = equivalent_struts(S3B.front, S3B.rear, lin.devices, lin.c_eq)
-    assert "c_eq_b" in f.network.names and r.network == S3B.rear.network  # rear is ideal
-    np.testing.assert_allclose(_vec(rms(V, f, r, road, speed)), lin.rms, rtol=1e-9)
+    eq = equivalent_suspension(Suspension("S3b"), lin.devices, lin.c_eq)
+    assert "c_eq_b" in eq.front_network.names and eq.rear_network == S3B.rear.network  # rear
+    assert eq.single  # is ideal
+    np.testing.assert_allclose(_vec(rms(V, eq, road, speed)), lin.rms, rtol=1e-9)
 
 
 def test_fluid_from_b_overrides():
@@ -238,11 +241,11 @@ def test_batch_with_regularised_friction_equals_single_design():
     for i in range(4):
         f = Strut(S1.network, dict(zip(S1.network.names, P[i])))
         r = Strut(S1.network, dict(zip(S1.network.names, R[i])))
-        one = linearise(V, f, r, spec, *A10, veps=DEFAULT_VEPS, tol=1e-11)
+        one = linearise(V, Suspension.of(f, r), spec, *A10, veps=DEFAULT_VEPS, tol=1e-11)
         np.testing.assert_allclose(batch.rms[i], one.rms, rtol=1e-9)
         np.testing.assert_allclose(batch.c_eq[i], one.c_eq, rtol=1e-9)
     with pytest.raises(ValueError, match="veps"):
-        linearise(V, S1.front, S1.rear, None, *A10, veps=0.0)
+        linearise(V, "S1", None, *A10, veps=0.0)
 
 
 # -- against the simulator -------------------------------------------------------------------
@@ -273,14 +276,14 @@ def _against_simulator(cases, duration, seeds):
     rows = {}
     for speed in sorted({c.speed for c in cases}):
         group = [c for c in cases if c.speed == speed]
-        lins = [linearise(V, c.front, c.rear, c.fluid, c.road, speed, veps=DEFAULT_VEPS)
+        lins = [linearise(V, c.suspension, c.fluid, c.road, speed, veps=DEFAULT_VEPS)
                 for c in group]
         sim_cases = []
         for c, lin in zip(group, lins):
             twin = {d: FluidParams(c2=float(ce)) for d, ce in zip(lin.devices, lin.c_eq)}
-            sim_cases += [Case(c.label, c.front, c.rear, c.road, speed, fluid=c.fluid),
-                          Case(c.label + " (linearised)", c.front, c.rear, c.road, speed,
-                               fluid=twin)]
+            where = c.scenario(V)
+            sim_cases += [Case(where, c.suspension, c.fluid, label=c.label),
+                          Case(where, c.suspension, twin, label=c.label + " (linearised)")]
         res = simulate(sim_cases, duration, dt=_dt(speed), seeds=seeds)
         for k, (c, lin) in enumerate(zip(group, lins)):
             rho, ci_rho = _paired(res.batch_ms[2 * k], res.batch_ms[2 * k + 1])
@@ -319,7 +322,7 @@ def _check(rows, z_direct=2.0, z_paired=2.0):
 
 def _gap(c, sim) -> float:
     """Largest |ideal / simulated - 1| over the compared body, pitch and travel."""
-    ideal = _vec(rms(V, c.front, c.rear, c.road, c.speed))
+    ideal = _vec(rms(V, Suspension.of(c.front, c.rear), c.road, c.speed))
     j = [k for k in c.outputs if k < 4]
     return float(np.max(np.abs(ideal / sim - 1)[j]))
 
@@ -384,14 +387,14 @@ def test_batch_equals_single_design():
         rear = Strut(S1.network, dict(zip(S1.network.names, R[i])))
         fluid = {k: FluidParams(p.c1 * 1e-3, p.c2 * 1e-3, 3000.0 if i == 2 and k[0] == "front"
                                 else p.f0)
-                 for k, p in fluid_for(front, rear, "table4", 30.0).items()}
+                 for k, p in fluid_for(Suspension.of(front, rear), "table4", 30.0).items()}
         if i == 2:
             assert batch.status[i] == "locked" and not batch.converged[i]
             assert np.all(np.isinf(batch.rms[i])) and np.all(np.isnan(batch.c_eq[i]))
             with pytest.raises(ValueError, match="locks device front b"):
-                linearise(V, front, rear, fluid, road, speed, tol=1e-11)
+                linearise(V, Suspension.of(front, rear), fluid, road, speed, tol=1e-11)
             continue
-        one = linearise(V, front, rear, fluid, road, speed, tol=1e-11)
+        one = linearise(V, Suspension.of(front, rear), fluid, road, speed, tol=1e-11)
         assert batch.status[i] == "converged"
         np.testing.assert_allclose(batch.rms[i], one.rms, rtol=1e-9)
         np.testing.assert_allclose(batch.c_eq[i], one.c_eq, rtol=1e-9)
@@ -409,7 +412,7 @@ def test_fluid_from_b_matches_fluid_for():
         spec = FluidFromB(mode, f0=25.0)
         for i in range(3):
             front = Strut(S1.network, dict(zip(S1.network.names, P[i])))
-            ref = fluid_for(front, front, mode, 25.0)[("front", "b")]
+            ref = fluid_for(Suspension.of(front, front), mode, 25.0)[("front", "b")]
             got = spec("front", "b", P[:, 1])
             assert [g[i] for g in got] == pytest.approx([ref.c1, ref.c2, ref.f0], rel=1e-12)
 
@@ -418,7 +421,7 @@ def test_non_convergence_is_reported():
     road, speed = C20
     fp = FluidParams(c1=3000.0, f0=30.0)
     with pytest.raises(ValueError, match="max_iter=2"):
-        linearise(V, PAR, PAR, fp, road, speed, max_iter=2)
+        linearise(V, Suspension.of(PAR, PAR), fp, road, speed, max_iter=2)
     P = np.tile(PAR.vector, (3, 1))
     batch = linearise_batch(V, PAR.network, P, P, fp, road, speed, max_iter=2)
     assert batch.status == ("max_iter",) * 3 and not np.any(batch.converged)
@@ -426,28 +429,29 @@ def test_non_convergence_is_reported():
     assert np.all(np.isinf(batch.fitness(baseline_rms(V, road, speed))))
     # a strongly under-relaxed fixed iteration does not get there in 5 steps either
     with pytest.raises(ValueError, match="did not converge"):
-        linearise(V, PAR, PAR, fp, road, speed, max_iter=5, relax=0.05)
+        linearise(V, Suspension.of(PAR, PAR), fp, road, speed, max_iter=5, relax=0.05)
     # friction beyond what the struts can drive through S1's series inerter: lock-up
     with pytest.raises(ValueError, match="locks device"):
-        linearise(V, S1.front, S1.rear, FluidParams(f0=300.0), *A10)
+        linearise(V, "S1", FluidParams(f0=300.0), *A10)
 
 
 def test_fixed_relaxation_reaches_the_same_fixed_point():
     road, speed = C20
     fp = FluidParams(c1=3000.0, f0=10.0)
-    a = linearise(V, LOOSE, LOOSE, fp, road, speed, tol=1e-11)
-    b = linearise(V, LOOSE, LOOSE, fp, road, speed, tol=1e-11, relax=0.5, max_iter=200)
+    a = linearise(V, Suspension.of(LOOSE, LOOSE), fp, road, speed, tol=1e-11)
+    b = linearise(V, Suspension.of(LOOSE, LOOSE), fp, road, speed, tol=1e-11, relax=0.5,
+                  max_iter=200)
     np.testing.assert_allclose(a.rms, b.rms, rtol=1e-9)
     assert a.iterations < b.iterations
 
 
 def test_friction_dominated_is_flagged():
     road, speed = A10
-    big = linearise(V, PAR, PAR, FluidParams(f0=300.0), road, speed)
+    big = linearise(V, Suspension.of(PAR, PAR), FluidParams(f0=300.0), road, speed)
     assert big.friction_dominated == (True, True)
     assert len(big.warnings) == 2 and "friction-dominated" in big.warnings[0]
     assert np.all(big.force_ratio > 1) and np.all(big.friction_share > 0.99)
-    small = linearise(V, PAR, PAR, FluidParams(c1=1000.0, f0=3.0), road, speed)
+    small = linearise(V, Suspension.of(PAR, PAR), FluidParams(c1=1000.0, f0=3.0), road, speed)
     assert small.friction_dominated == (False, False) and small.warnings == ()
 
 
@@ -461,9 +465,9 @@ def test_bad_input():
     with pytest.raises(ValueError, match="f0"):
         FluidParams(f0=float("nan"))
     with pytest.raises(ValueError, match="'b2'"):
-        linearise(V, S1.front, S1.rear, {("front", "b2"): FluidParams()}, road, speed)
+        linearise(V, "S1", {("front", "b2"): FluidParams()}, road, speed)
     with pytest.raises(ValueError, match="no inerter"):
-        linearise(V, LAYOUTS["S0"].front, LAYOUTS["S0"].rear, FluidParams(), road, speed)
+        linearise(V, "S0", FluidParams(), road, speed)
     P = np.tile(LAYOUTS["S0"].front.vector, (2, 1))
     with pytest.raises(ValueError, match="no inerter"):
         linearise_batch(V, "k | c", P, P, None, road, speed)
@@ -474,16 +478,16 @@ def test_bad_input():
         linearise_batch(V, S1.network, P, P, lambda a, n, b: (0 * b, b, np.inf * b), road,
                         speed)
     with pytest.raises(ValueError, match="fluid"):
-        linearise(V, S1.front, S1.rear, "oil", road, speed)
+        linearise(V, "S1", "oil", road, speed)
     with pytest.raises(ValueError, match="same number of rows"):
         linearise_batch(V, S1.network, P, P[:1], None, road, speed)
     with pytest.raises(ValueError, match="relax"):
-        linearise(V, S1.front, S1.rear, None, road, speed, relax=1.5)
+        linearise(V, "S1", None, road, speed, relax=1.5)
     with pytest.raises(ValueError, match="max_iter"):
-        linearise(V, S1.front, S1.rear, None, road, speed, max_iter=0)
+        linearise(V, "S1", None, road, speed, max_iter=0)
     with pytest.raises(ValueError, match="tol"):
-        linearise(V, S1.front, S1.rear, None, road, speed, tol=-1.0)
+        linearise(V, "S1", None, road, speed, tol=-1.0)
     with pytest.raises(ValueError, match="speed"):
-        linearise(V, S1.front, S1.rear, None, road, 0.0)
+        linearise(V, "S1", None, road, 0.0)
     with pytest.raises(ValueError, match="mode"):
         FluidFromB("oil")

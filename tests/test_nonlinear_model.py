@@ -6,6 +6,7 @@ import pytest
 from lti.model import build_model
 from lti.network import Network, Strut
 from lti.presets import LAYOUTS
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 from nonlinear.fluid_inerter import FluidParams
 from nonlinear.model import build_fluid_model
@@ -29,7 +30,7 @@ def _par(expr, extra):
 def test_node_model_matches_port_model(name, c2):
     v = HalfCar()
     lay = LAYOUTS[name]
-    nm = build_fluid_model(v, lay.front, lay.rear, FluidParams(c2=c2))
+    nm = build_fluid_model(v, Suspension.of(lay.front, lay.rear), FluidParams(c2=c2))
     if c2 and lay.network.inerters:
         net, _ = _par(lay.network.expression, c2)
         f = Strut(net, {**lay.front.as_dict(), **{f"cp{n}": c2 for n in lay.network.inerters}})
@@ -48,7 +49,7 @@ def test_massless_nodes_are_reduced():
     # and a damper (first order) and one between two springs (static condensation)
     v = HalfCar()
     s = Strut("k | (b - k1 - c) | (k2 - k3)", dict(k=1e4, b=300, k1=8e3, c=1500, k2=5e3, k3=7e3))
-    nm = build_fluid_model(v, s, s)
+    nm = build_fluid_model(v, Suspension.of(s, s))
     m = build_model(v, s.network, s.vector, s.network, s.vector)
     for w in (1.0, 20.0):
         np.testing.assert_allclose(_frf(nm.A, nm.E, nm.C, nm.D, w),
@@ -58,19 +59,20 @@ def test_massless_nodes_are_reduced():
 def test_inerter_ports():
     v = HalfCar()
     lay = LAYOUTS["S1"]
-    nm = build_fluid_model(v, lay.front, lay.rear)
+    nm = build_fluid_model(v, Suspension.of(lay.front, lay.rear))
     assert [i[:2] for i in nm.inerters] == [("front", "b"), ("rear", "b")]
     # a force pair F across an inerter is equivalent to adding that inerter's damping:
     # A + c Bf Cv for a port damper c equals the model with c2 = c stamped in parallel
     c = 2500.0
-    lin = build_fluid_model(v, lay.front, lay.rear, FluidParams(c2=c))
+    lin = build_fluid_model(v, Suspension.of(lay.front, lay.rear), FluidParams(c2=c))
     np.testing.assert_allclose(nm.A + c * nm.Bf @ nm.Cv, lin.A, rtol=1e-9, atol=1e-9)
 
 
 def test_fluid_mapping_per_inerter():
     v = HalfCar()
     lay = LAYOUTS["S2"]
-    nm = build_fluid_model(v, lay.front, lay.rear, {("rear", "b"): FluidParams(c1=5.0)})
+    nm = build_fluid_model(v, Suspension.of(lay.front, lay.rear), {("rear",
+                                                                    "b"): FluidParams(c1=5.0)})
     assert nm.fluid[0] == FluidParams() and nm.fluid[1].c1 == 5.0
 
 
@@ -84,7 +86,7 @@ def test_inerter_velocity_ratio_against_the_branch_transfer_function():
     from nonlinear.model import inerter_velocity_ratio
 
     v, lay, road, u = HalfCar(), LAYOUTS["S1"], Road.iso("A"), 10.0
-    ratio = inerter_velocity_ratio(v, lay.front, lay.rear, FluidParams(), road, u)
+    ratio = inerter_velocity_ratio(v, Suspension.of(lay.front, lay.rear), FluidParams(), road, u)
     tau = v.wheelbase / u
     for k, strut in enumerate((lay.front, lay.rear)):
         b, c = strut.as_dict()["b"], strut.as_dict()["c"]
@@ -109,8 +111,9 @@ def test_locked_inerter_has_a_tiny_velocity_ratio():
     from nonlinear.model import inerter_velocity_ratio
 
     lay = LAYOUTS["S1"]
-    r = inerter_velocity_ratio(HalfCar(), lay.front, lay.rear,
-                               fluid_for(lay.front, lay.rear, "table4"), Road.iso("A"), 10.0)
+    r = inerter_velocity_ratio(HalfCar(), Suspension.of(lay.front, lay.rear),
+                               fluid_for(Suspension.of(lay.front, lay.rear), "table4"),
+                                   Road.iso("A"), 10.0)
     # S1's damper in series, Table 3: c_1f = 1759, c_1r = 1325 N s/m.  Table 4's c2 in
     # parallel with the inerter, nearest row: front b = 800 -> c2 = 4.653e5, rear b = 455
     # -> the b = 471 row, c2 = 2.734e5 N s/m.  The branch (b | c2) - c divides the strut

@@ -214,11 +214,10 @@ def test_tables_are_the_same_bytes_on_another_machine(tmp_path, monkeypatch):
 
     from lti import swarm
 
-    # not what this test is about, and most of its time: the tuning's time estimate and
-    # the sensitivity sweeps of reproduction.md (which the slow test in
-    # test_faults_reproducible.py covers)
-    monkeypatch.setattr(swarm, "estimate_tuning", lambda *a, **k: None)
-    monkeypatch.setattr(swarm, "refuse", lambda *a, **k: None)
+    # not what this test is about, and most of its time: the tuning's time estimate (if
+    # the verb still measures one without an on_estimate) and the sensitivity sweeps of
+    # reproduction.md (which the slow test in test_faults_reproducible.py covers)
+    monkeypatch.setattr(swarm, "estimate_tuning", lambda *a, **k: None, raising=False)
     monkeypatch.setattr(report_tables, "reproduction", lambda R: [f"J {R.opt['S1'].J!r}"])
     opts = PSOOptions(8, 5)
     for where in ("here", "there"):

@@ -11,7 +11,9 @@ from lti.network import Network, Strut
 from lti.norm import rms_batch
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.scenario import Scenario
 from lti.spectrum import output_psd, to_one_sided_hz
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 from nonlinear.fluid_inerter import FluidParams, table4_params
 from nonlinear.model import build_fluid_model
@@ -41,7 +43,7 @@ def _ivp_reference(vehicle, front, rear, fluid, x0, times, veps=DEFAULT_VEPS):
     analytic Jacobian, rtol 1e-10, restarted at every time in ``times`` so each is hit
     exactly (no dense-output interpolation).  Returns the states at ``times`` (len(times), n).
     """
-    m = build_fluid_model(vehicle, front, rear, fluid)
+    m = build_fluid_model(vehicle, Suspension.of(front, rear), fluid)
     c1 = np.array([p.c1 for p in m.fluid])
     f0 = np.array([p.f0 for p in m.fluid])
 
@@ -66,9 +68,9 @@ def _ivp_reference(vehicle, front, rear, fluid, x0, times, veps=DEFAULT_VEPS):
 @pytest.fixture(scope="module")
 def linear_runs():
     road = Road.iso("A")
-    cases = [Case(n, LAYOUTS[n].front, LAYOUTS[n].rear, road, 10.0) for n in ("S1", "S3b")]
-    cases.append(Case("S2c2", LAYOUTS["S2"].front, LAYOUTS["S2"].rear, road, 10.0,
-                      fluid=FluidParams(c2=2e4)))
+    cases = [Case(Scenario(road, 10.0), Suspension.of(LAYOUTS[n].front, LAYOUTS[n].rear),
+                  label=n) for n in ("S1", "S3b")]
+    cases.append(Case(Scenario(road, 10.0), "S2", FluidParams(c2=2e4), label="S2c2"))
     return cases, simulate(cases, 400.0, seeds=(11, 12))
 
 
@@ -79,7 +81,8 @@ def test_linear_limit_agrees_with_exact_rms(linear_runs):
         f, r = c.front, c.rear
         if c.label == "S2c2":  # the linear parasitic damper as an explicit network element
             f, r = _with_parallel_damper(f, 2e4), _with_parallel_damper(r, 2e4)
-        exact = rms_batch(v, f.network, f.vector, r.network, r.vector, c.road, c.speed)[0]
+        exact = rms_batch(v, Suspension.batch(f.network, f.vector, r.vector, r.network), c.road,
+                          c.speed)[0]
         # the check has teeth: 95 % intervals of a few % (travel, the slowest output, ~10 %)
         assert np.all((res.ci95[i] / exact)[[0, 1, 4, 5]] < 0.03)
         assert np.all((res.ci95[i] / exact)[[2, 3]] < 0.15)
@@ -131,8 +134,9 @@ def test_integrator_order_against_expm():
     lay = LAYOUTS["S3b"]
     road = Road.iso("A")
     c2 = 3000.0
-    case = Case("x", lay.front, lay.rear, road, 10.0)
-    exact_case = Case("x", lay.front, lay.rear, road, 10.0, fluid=FluidParams(c2=c2))
+    case = Case(Scenario(road, 10.0), Suspension.of(lay.front, lay.rear), label="x")
+    exact_case = Case(Scenario(road, 10.0), Suspension.of(lay.front, lay.rear),
+                      FluidParams(c2=c2), label="x")
     dL = discretise(exact_case, 1e-3)
     n = dL.Phi.shape[0]
     n0 = n - 2
@@ -162,7 +166,8 @@ def test_energy_is_only_dissipated():
     k1, b, k2, c1, f0 = 1e4, 300.0, 5e3, 2000.0, 30.0
     v = HalfCar()
     s = Strut("k1 | (b - k2)", dict(k1=k1, b=b, k2=k2))
-    case = Case("e", s, s, Road.iso("A"), 10.0, fluid=FluidParams(c1=c1, c2=0.0, f0=f0))
+    case = Case(Scenario(Road.iso("A"), 10.0), Suspension.of(s, s), FluidParams(c1=c1, c2=0.0,
+                                                                                f0=f0), label="e")
     d = discretise(case, 1e-3)
     m = d.model
     # hand-built M and K over r = [z_v, phi, z_f, z_r, z_mf, z_mr]
@@ -228,8 +233,8 @@ def test_free_response_converges_to_an_implicit_ode_solver_at_order_2():
     """
     lay = LAYOUTS["S1"]
     fl = {("front", "b"): table4_params(800.0), ("rear", "b"): table4_params(455.0)}
-    case = Case("S1N", lay.front, lay.rear, Road.iso("C"), 20.0, fluid=fl)
-    n0 = build_fluid_model(case.vehicle, lay.front, lay.rear, fl).n_states
+    case = Case(Scenario(Road.iso("C"), 20.0), Suspension.of(lay.front, lay.rear), fl, label="S1N")
+    n0 = build_fluid_model(case.vehicle, Suspension.of(lay.front, lay.rear), fl).n_states
     x0 = np.zeros(n0 + 2)  # the two road-filter states stay zero: no road
     x0[:n0] = np.random.default_rng(5).standard_normal(n0) * 0.02
     times = np.linspace(0.0, 1.0, 11)
@@ -255,7 +260,7 @@ def test_converged_in_step_and_friction_regularisation():
     lay = LAYOUTS["S1"]
     road = Road.iso("C")
     fl = {("front", "b"): table4_params(800.0), ("rear", "b"): table4_params(455.0)}
-    cases = [Case("S1N", lay.front, lay.rear, road, 20.0, fluid=fl)]
+    cases = [Case(Scenario(road, 20.0), Suspension.of(lay.front, lay.rear), fl, label="S1N")]
     kw = dict(seeds=(3,), noise_dt=2.5e-4, burn_in=2.0)
 
     def run(dt, veps=1e-3):
@@ -277,7 +282,7 @@ def test_converged_in_step_and_friction_regularisation():
 
 def test_errors():
     lay = LAYOUTS["S1"]
-    c = Case("x", lay.front, lay.rear, Road.iso("A"), 10.0)
+    c = Case(Scenario(Road.iso("A"), 10.0), Suspension.of(lay.front, lay.rear), label="x")
     with pytest.raises(ValueError, match="dt must divide the wheelbase delay tau = 0.28 s"):
         simulate([c], 1.0, dt=3e-3)
     with pytest.raises(ValueError, match="cases must not be empty"):
@@ -302,8 +307,8 @@ def test_batched_simulation_equals_single_free_response():
     lay = LAYOUTS["S3b"]
     road = Road(1e-30)
     fl = FluidParams(c1=3e4, c2=1e3, f0=40.0)
-    cases = [Case("a", lay.front, lay.rear, road, 10.0, fluid=fl),
-             Case("b", LAYOUTS["S1"].front, LAYOUTS["S1"].rear, road, 10.0, fluid=fl)]
+    cases = [Case(Scenario(road, 10.0), Suspension.of(lay.front, lay.rear), fl, label="a"),
+             Case(Scenario(road, 10.0), "S1", fl, label="b")]
     d = [discretise(c, 2e-3) for c in cases]
     rng = np.random.default_rng(5)
     # x0 rows are zero-padded to the largest augmented state; each case's own state is its
@@ -336,18 +341,41 @@ def test_more_errors():
     from nonlinear.fluid_inerter import fluid_for
 
     lay = LAYOUTS["S3b"]
-    c = Case("x", lay.front, lay.rear, Road.iso("A"), 10.0)
+    c = Case(Scenario(Road.iso("A"), 10.0), Suspension.of(lay.front, lay.rear), label="x")
     with pytest.raises(ValueError, match="duration must hold at least 20 steps of dt"):
         simulate([c], 0.01)
-    c20 = Case("y", lay.front, lay.rear, Road.iso("A"), 20.0)
+    c20 = Case(Scenario(Road.iso("A"), 20.0), Suspension.of(lay.front, lay.rear), label="y")
     with pytest.raises(ValueError, match="noise_dt needs all cases on the same road filter"):
         simulate([c, c20], 1.0, dt=2e-3, noise_dt=1e-3)
     with pytest.raises(ValueError, match="fluid mode must be one of table4, geometry"):
-        fluid_for(lay.front, lay.rear, "other")
+        fluid_for(Suspension.of(lay.front, lay.rear), "other")
     # an explicit step far too long for a huge quadratic damping diverges: a clear error
-    bad = Case("z", lay.front, lay.rear, Road.iso("H"), 10.0,
-               fluid=FluidParams(c1=1e9))
+    bad = Case(Scenario(Road.iso("H"), 10.0), Suspension.of(lay.front, lay.rear),
+               FluidParams(c1=1e9), label="z")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         with pytest.raises(ValueError, match="simulation diverged: reduce dt"):
             simulate([bad], 20.0, dt=0.028, burn_in=0.0)
+
+
+def test_cli_simulate_json_is_the_results_to_dict(capsys):
+    """``halfcar simulate --json`` prints exactly ``to_dict()`` of the library's call
+    (:func:`nonlinear.sim_check.simulate_design`); nothing differs per run (the version
+    is the installed one on both sides)."""
+    import json
+
+    from lti.app.cli.parser import main
+    from lti.rendering import dumps
+    from nonlinear.linearise import FluidFromB
+    from nonlinear.sim_check import simulate_design
+
+    argv = ["simulate", "--layout", "S1", "--road", "C", "--speed", "20", "--duration", "3",
+            "--seed", "2", "--fluid", "c1=100,f0=20"]
+    assert main([*argv, "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    res = simulate_design("S1", Scenario(road="C", speed=20.0), duration=3.0, seed=2,
+                          fluid=FluidFromB("geometry", 20.0, c1=100.0))
+    assert printed == json.loads(dumps(res.to_dict()))
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert text.startswith(str(res).splitlines()[0]) and str(res).splitlines()[-1] in text

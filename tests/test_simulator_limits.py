@@ -39,11 +39,14 @@ import time
 import numpy as np
 import pytest
 
+from lti.app.policy import BudgetExceeded, refuser
 from lti.model import OUTPUTS
 from lti.network import Network, Strut
 from lti.norm import UnstableDesignError, rms
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.scenario import Scenario
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 from nonlinear.fluid_inerter import FluidParams
 from nonlinear.simulator import (
@@ -86,17 +89,17 @@ def _vec(d):
 @pytest.fixture(scope="module")
 def linear_runs():
     # 30 m/s: tau = 0.0933 s = 47 steps of 1.986 ms (default_dt), a sample every tau
-    cases = [Case("S1 indep", S1.front, S1.rear, A, 30.0, independent=True),
-             Case("S1 delay", S1.front, S1.rear, A, 30.0),
-             Case("k|b c2", KB, KB, A, 10.0, fluid=FluidParams(c2=1500.0))]
+    cases = [Case(Scenario(A, 30.0, independent=True), "S1", label="S1 indep"),
+             Case(Scenario(A, 30.0), "S1", label="S1 delay"),
+             Case(Scenario(A, 10.0), Suspension.of(KB, KB), FluidParams(c2=1500.0), label="k|b c2")]
     return cases, simulate(cases, 400.0, seeds=(11, 12), store_every=47)
 
 
 def test_independent_roads_agree_with_exact_rms(linear_runs):
     cases, res = linear_runs
     assert res.dt == pytest.approx(2.8 / 30 / 47, rel=1e-12)
-    exact_ind = _vec(rms(V, S1.front, S1.rear, A, 30.0, independent=True))
-    exact_del = _vec(rms(V, S1.front, S1.rear, A, 30.0))
+    exact_ind = _vec(rms(V, "S1", A, 30.0, independent=True))
+    exact_del = _vec(rms(V, "S1", A, 30.0))
     for i, exact in ((0, exact_ind), (1, exact_del)):
         assert np.all(res.ci95[i][[0, 1, 4, 5]] / exact[[0, 1, 4, 5]] < 0.03)
         assert np.all(np.abs(res.rms[i] - exact) < 1.6 * res.ci95[i]), (i, res.rms[i], exact)
@@ -117,24 +120,24 @@ def test_independent_roads_agree_with_exact_rms(linear_runs):
 
 def test_independent_stream_does_not_depend_on_the_batch(linear_runs):
     cases, res = linear_runs
-    ind = Case("S1 indep", S1.front, S1.rear, A, 10.0, independent=True)
+    ind = Case(Scenario(A, 10.0, independent=True), "S1", label="S1 indep")
     alone = simulate([ind], 40.0, seeds=(12,))
-    other = simulate([Case("x", LAYOUTS["S2"].front, LAYOUTS["S2"].rear, A, 10.0,
-                           independent=True), ind], 40.0, seeds=(5, 12))
+    other = simulate([Case(Scenario(A, 10.0, independent=True), "S2", label="x"), ind], 40.0,
+                     seeds=(5, 12))
     np.testing.assert_allclose(other.y[1, 1], alone.y[0, 0], rtol=1e-12, atol=1e-15)
     # and no delay constraint on the step: 3 ms does not divide tau = 0.28 s
     r = simulate([ind], 6.0, dt=3e-3, burn_in=1.0, seeds=(1,))
     assert r.dt == 3e-3 and np.all(np.isfinite(r.rms))
     with pytest.raises(ValueError, match="dt must divide the wheelbase delay tau = 0.28 s"):
-        simulate([Case("S1", S1.front, S1.rear, A, 10.0)], 6.0, dt=3e-3)
+        simulate([Case(Scenario(A, 10.0), "S1", label="S1")], 6.0, dt=3e-3)
 
 
 def test_linear_part_includes_c2(linear_runs):
     # 'k | b' has no damper: only the fluid inerter's c2 damps it; with c2 = 1500 N s/m it
     # is the linear network 'k | c | b'
     _, res = linear_runs
-    exact = _vec(rms(V, Strut("k | c | b", dict(k=15000.0, c=1500.0, b=300.0)),
-                     Strut("k | c | b", dict(k=15000.0, c=1500.0, b=300.0)), A, 10.0))
+    kcb = Strut("k | c | b", dict(k=15000.0, c=1500.0, b=300.0))
+    exact = _vec(rms(V, Suspension.of(kcb, kcb), A, 10.0))
     assert np.all(np.abs(res.rms[2] - exact) < 1.6 * res.ci95[2]), (res.rms[2], exact)
 
 
@@ -149,10 +152,10 @@ def test_designs_without_stationary_rms_are_refused(expr, fluid, message):
     net = Network(expr)
     vals = {n: {"k": 1e4, "c": 1500.0, "b": 300.0}[n[0]] for n in net.names}
     s = Strut(net, vals)
-    case = Case("d", s, s, A, 10.0, fluid=fluid)
+    case = Case(Scenario(A, 10.0), Suspension.of(s, s), fluid, label="d")
     if fluid is None and "c" not in expr:  # the same refusal as lti.norm.rms
         with pytest.raises(UnstableDesignError, match=message):
-            rms(V, s, s, A, 10.0)
+            rms(V, Suspension.of(s, s), A, 10.0)
     t = time.perf_counter()
     for call in (lambda: simulate([case], 10.0), lambda: plan([case], 10.0),
                  lambda: default_dt(case), lambda: check_step(case, 2e-3)):
@@ -165,7 +168,7 @@ def test_nonlinear_damping_alone_is_a_legitimate_case():
     # 'k | b' with friction or quadratic damping only: every undamped mode of the linear
     # part moves the inerters, whose nonlinear force dissipates it (module docstring)
     for fl in (FluidParams(f0=30.0), FluidParams(c1=3000.0)):
-        case = Case("kb", KB, KB, A, 10.0, fluid=fl)
+        case = Case(Scenario(A, 10.0), Suspension.of(KB, KB), fl, label="kb")
         chk = check_step(case, 2e-3)
         assert chk.ok, chk.reason
         r = simulate([case], 10.0, burn_in=2.0)
@@ -177,7 +180,7 @@ def test_nonlinear_damping_alone_is_a_legitimate_case():
 
 def test_linear_bias_study_and_refusal():
     """The exact bias of the noise representation (S1, A10) shrinks fast with the step."""
-    case = Case("S1", S1.front, S1.rear, A, 10.0)
+    case = Case(Scenario(A, 10.0), "S1", label="S1")
     measured = {}
     for h in (0.28, 0.14, 0.07, 0.035, 0.01, 2e-3):
         d = discretise(case, h)
@@ -198,10 +201,10 @@ def test_linear_bias_study_and_refusal():
 
 def test_the_bias_formula_predicts_what_a_coarse_step_gives(monkeypatch):
     """dt = tau = 0.28 s, let through: the simulated RMS is the biased one predicted."""
-    case = Case("S1", S1.front, S1.rear, A, 10.0)
+    case = Case(Scenario(A, 10.0), "S1", label="S1")
     monkeypatch.setattr(step_limits, "LINEAR_BIAS_MAX", 1.0)
     res = simulate([case], 20000.0, dt=0.28, seeds=(1, 2), store=())
-    exact = _vec(rms(V, S1.front, S1.rear, A, 10.0))
+    exact = _vec(rms(V, "S1", A, 10.0))
     predicted = exact * (1 + linear_bias(discretise(case, 0.28)))
     assert predicted[0] == pytest.approx(0.1046, abs=2e-4)  # exact 0.1446
     for j in (0, 1, 4, 5):
@@ -210,20 +213,20 @@ def test_the_bias_formula_predicts_what_a_coarse_step_gives(monkeypatch):
 
 
 def test_default_dt():
-    c10 = Case("a", S1.front, S1.rear, A, 10.0)
+    c10 = Case(Scenario(A, 10.0), "S1", label="a")
     assert default_dt(c10) == DEFAULT_DT  # exactly 2 ms: 140 steps per tau
-    c13 = Case("b", S1.front, S1.rear, A, 13.0)
+    c13 = Case(Scenario(A, 13.0), "S1", label="b")
     h = default_dt(c13)
     assert h <= DEFAULT_DT and c13.tau / h == pytest.approx(round(c13.tau / h), abs=1e-9)
     assert DEFAULT_DT / h < 1.01  # the largest such step
-    assert default_dt([c10, Case("c", S1.front, S1.rear, A, 20.0)]) == DEFAULT_DT
-    assert default_dt(Case("d", S1.front, S1.rear, A, 13.0, independent=True)) == DEFAULT_DT
+    assert default_dt([c10, Case(Scenario(A, 20.0), "S1", label="c")]) == DEFAULT_DT
+    assert default_dt(Case(Scenario(A, 13.0, independent=True), "S1", label="d")) == DEFAULT_DT
     with pytest.raises(ValueError, match="have no common step"):
-        default_dt([c10, Case("e", S1.front, S1.rear, A, 10.0 * math.pi)])
+        default_dt([c10, Case(Scenario(A, 10.0 * math.pi), "S1", label="e")])
     # a stiff, lightly damped internal node (b = 1 kg on k2 = 1e8 N/m, 1.6 kHz) needs a
     # shorter step: the largest one dividing tau whose exact bias is within the limit
     s = Strut("k1 | c | (b - k2)", dict(k1=1e4, c=1500.0, b=1.0, k2=1e8))
-    stiff = Case("stiff", s, s, A, 10.0)
+    stiff = Case(Scenario(A, 10.0), Suspension.of(s, s), label="stiff")
     assert not check_step(stiff, DEFAULT_DT).ok
     h = default_dt(stiff)
     assert h < DEFAULT_DT / 2 and round(0.28 / h) == pytest.approx(0.28 / h, abs=1e-6)
@@ -237,13 +240,13 @@ def test_default_dt():
 @pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_friction_locked_inerter_is_the_rigid_link():
     """f0 = 300 kN and 1e9 N lock S1's inerters: the design becomes 'k | c' (exactly)."""
-    cases = [Case("3e5", S1.front, S1.rear, A, 10.0, fluid=FluidParams(f0=3e5)),
-             Case("1e9", S1.front, S1.rear, A, 10.0, fluid=FluidParams(f0=1e9)),
-             Case("rigid", LOCKED_F, LOCKED_R, A, 10.0),
-             Case("ideal", S1.front, S1.rear, A, 10.0)]
+    cases = [Case(Scenario(A, 10.0), "S1", FluidParams(f0=3e5), label="3e5"),
+             Case(Scenario(A, 10.0), "S1", FluidParams(f0=1e9), label="1e9"),
+             Case(Scenario(A, 10.0), Suspension.of(LOCKED_F, LOCKED_R), label="rigid"),
+             Case(Scenario(A, 10.0), "S1", label="ideal")]
     res = simulate(cases, 100.0, seeds=(4,))
     assert res.dt == DEFAULT_DT
-    locked = _vec(rms(V, LOCKED_F, LOCKED_R, A, 10.0))
+    locked = _vec(rms(V, Suspension.of(LOCKED_F, LOCKED_R), A, 10.0))
     # regularisation bias: the seal's slope f0/veps is a damper across the inerter, so the
     # locked run is 'k | ((b | cl) - c)' with cl = f0/veps; its exact RMS differs from the
     # rigid link's by 3e-6 (f0 = 300 kN) and less for 1e9 N
@@ -278,8 +281,7 @@ def _runs(case, dts, noise_dt, duration=10.0):
 def test_mid_range_friction_converges_at_order_2():
     """f0 = 300 N on C10: stick-slip; the slope levels at 4-1 ms against the plain explicit
     friction at 0.25 ms (loop gain 0.09 < FRICTION_GAIN_FREE), the same white noise."""
-    case = Case("S1 f0=300", S1.front, S1.rear, Road.iso("C"), 10.0,
-                fluid=FluidParams(f0=300.0))
+    case = Case(Scenario(Road.iso("C"), 10.0), "S1", FluidParams(f0=300.0), label="S1 f0=300")
     assert check_step(case, 2e-3).friction_levels != (0, 0)
     assert check_step(case, 2.5e-4).friction_levels == (0, 0)
     y = _runs(case, (4e-3, 2e-3, 1e-3, 2.5e-4), 2.5e-4)
@@ -295,7 +297,7 @@ def test_mid_range_friction_converges_at_order_2():
 @pytest.mark.slow  # multi-second: make test-slow (make test under 3 minutes)
 def test_stiff_friction_converges():
     """f0 = 3 kN (slope levels at every step here) on A10, against dt = 0.25 ms."""
-    case = Case("S1 f0=3e3", S1.front, S1.rear, A, 10.0, fluid=FluidParams(f0=3e3))
+    case = Case(Scenario(A, 10.0), "S1", FluidParams(f0=3e3), label="S1 f0=3e3")
     y = _runs(case, (2e-3, 2.5e-4), 2.5e-4, duration=6.0)
     scale = np.sqrt((y[2.5e-4] ** 2).mean(axis=0))
     assert np.all(np.abs(y[2e-3] - y[2.5e-4]).max(axis=0) / scale < 1e-5)
@@ -306,13 +308,15 @@ def test_stiff_friction_converges():
 
 def test_explicit_quadratic_damping_gain_is_checked():
     lay = LAYOUTS["S3b"]
-    case = Case("c1", lay.front, lay.rear, Road.iso("C"), 20.0, fluid=FluidParams(c1=1e7))
+    case = Case(Scenario(Road.iso("C"), 20.0), Suspension.of(lay.front, lay.rear),
+                FluidParams(c1=1e7), label="c1")
     with pytest.raises(ValueError, match=r"too stiff for dt = 0.004 s .* > EXPLICIT_GAIN_MAX"):
         simulate([case], 16.0, dt=4e-3, burn_in=4.0)
     r = simulate([case], 8.0, dt=5e-4, burn_in=2.0, store=())
     assert 0.1 < r.explicit_gain[0] <= EXPLICIT_GAIN_MAX
     # far beyond the stability bound it diverges, and says so
-    bad = Case("z", lay.front, lay.rear, Road.iso("H"), 10.0, fluid=FluidParams(c1=1e9))
+    bad = Case(Scenario(Road.iso("H"), 10.0), Suspension.of(lay.front, lay.rear),
+               FluidParams(c1=1e9), label="z")
     with pytest.raises(ValueError, match="simulation diverged: reduce dt"):
         simulate([bad], 20.0, dt=0.028, burn_in=0.0)
 
@@ -322,7 +326,7 @@ def test_parallel_inerter_force_feeds_the_body_acceleration():
     against second differences of the body position (from travel and tyre load)."""
     s = Strut("k | c | b", dict(k=20000.0, c=600.0, b=300.0))
     fl = FluidParams(c1=500.0, f0=300.0)
-    case = Case("par", s, s, Road(1e-30), 10.0, fluid=fl)
+    case = Case(Scenario(Road(1e-30), 10.0), Suspension.of(s, s), fl, label="par")
     dt = 2.5e-4
     d = discretise(case, dt)
     x0 = np.zeros((1, d.Phi.shape[0]))
@@ -349,7 +353,7 @@ def test_parallel_inerter_force_feeds_the_body_acceleration():
 
 
 def test_plan_estimates_and_refusals():
-    case = Case("S1", S1.front, S1.rear, A, 10.0)
+    case = Case(Scenario(A, 10.0), "S1", label="S1")
     p = plan([case], 600.0, seeds=(0, 1), store=(0, 1))
     assert isinstance(p, SimPlan)
     assert (p.dt, p.burn_steps, p.run_steps, p.steps, p.runs) == (2e-3, 10000, 300000, 310000,
@@ -359,33 +363,36 @@ def test_plan_estimates_and_refusals():
     assert p.memory_bytes == p.stored_bytes + p.working_bytes and p.seconds > 0
     assert plan([case], 600.0, sink=lambda t, y: None).stored_bytes == 0
     with pytest.raises(ValueError, match="speed must lie between 0.01 and 1000 m/s"):
-        _ = Case("x", S1.front, S1.rear, A, 1e9).tau  # speed 1e9: refused by the road range
-    for kw, message in ((dict(duration=1e7), "5000010000 steps of dt = 0.002 s"),
-                        (dict(duration=10.0, dt=1e-6), "30000000 steps .*\\(20000000 of burn-in")):
-        c = Case("x", S1.front, S1.rear, A, kw.pop("speed", 10.0))
+        _ = Case(Scenario(A, 1e9), "S1", label="x").tau  # speed 1e9: refused by the road range
+    for kw, message in ((dict(duration=1e7, store=()), "5000010000 steps per run \\(dt = 0.002 s"),
+                        (dict(duration=10.0, dt=1e-6, store=()),
+                         "30000000 steps per run .*20000000 of them burn-in")):
+        c = Case(Scenario(A, kw.pop("speed", 10.0)), "S1", label="x")
         t = time.perf_counter()
-        with pytest.raises(ValueError, match=f"simulate refused: the request needs {message}.* > "
-                                             "MAX_STEPS = 10000000"):
-            simulate([c], **kw)
+        with pytest.raises(BudgetExceeded, match=f"this simulation would need {message}.*, more "
+                                                 "than the limit of 1e.07 steps per run"):
+            simulate([c], on_estimate=refuser(False), **kw)
         assert time.perf_counter() - t < 2.0
+    seen = []  # without a callback the library never refuses a long request: it reports it
+    simulate([case], 4.0, on_estimate=seen.append)
+    assert [e.unit for e in seen] == ["steps per run", "s"] and not seen[0].exceeded
     with pytest.raises(ValueError, match=r"MiB of stored samples\) > MAX_MEMORY"):
         simulate([case] * 50, 4000.0, seeds=range(10), store_every=1)
 
 
 def test_force_overrides_the_plan_limits(monkeypatch):
-    case = Case("S1", S1.front, S1.rear, A, 10.0)
+    case = Case(Scenario(A, 10.0), "S1", label="S1")
     monkeypatch.setattr(cost, "MAX_STEPS", 1000)
-    with pytest.raises(ValueError, match="MAX_STEPS = 1000"):
-        simulate([case], 4.0, burn_in=0.0)
-    r = simulate([case], 4.0, burn_in=0.0, force=True)
+    with pytest.raises(BudgetExceeded, match="limit of 1000 steps per run"):
+        simulate([case], 4.0, burn_in=0.0, on_estimate=refuser(False))
+    r = simulate([case], 4.0, burn_in=0.0, on_estimate=refuser(True))
     assert r.plan.steps == 2000 and np.all(np.isfinite(r.rms))
     assert MAX_STEPS == 10_000_000
 
 
 def test_sink_streams_the_stored_samples():
-    cases = [Case("a", S1.front, S1.rear, A, 10.0),
-             Case("b", LAYOUTS["S3b"].front, LAYOUTS["S3b"].rear, A, 10.0,
-                  fluid=FluidParams(c1=1000.0, f0=30.0))]
+    cases = [Case(Scenario(A, 10.0), "S1", label="a"),
+             Case(Scenario(A, 10.0), "S3b", FluidParams(c1=1000.0, f0=30.0), label="b")]
     kw = dict(seeds=(1, 2), burn_in=1.0, store=(0, 6), store_every=3)
     full = simulate(cases, 24.0, **kw)
     chunks = []
@@ -402,8 +409,8 @@ def test_sink_streams_the_stored_samples():
 
 
 def test_progress_is_reported_per_chunk_and_changes_nothing():
-    cases = [Case("a", S1.front, S1.rear, A, 10.0),
-             Case("lock", S1.front, S1.rear, A, 10.0, fluid=FluidParams(f0=3e5))]
+    cases = [Case(Scenario(A, 10.0), "S1", label="a"),
+             Case(Scenario(A, 10.0), "S1", FluidParams(f0=3e5), label="lock")]
     kw = dict(seeds=(1, 2), burn_in=1.0, store=(0, 6), store_every=3)
     calls = []
     got = simulate(cases, 24.0, progress=lambda done, total: calls.append((done, total)), **kw)
@@ -420,8 +427,8 @@ def test_progress_is_reported_per_chunk_and_changes_nothing():
 
 def test_the_cost_measurement_changes_no_number():
     """The measurement replicates the run's first steps (and caches its friction levels)."""
-    cases = [Case("a", S1.front, S1.rear, A, 10.0, fluid=FluidParams(c1=500.0, f0=30.0)),
-             Case("lock", S1.front, S1.rear, A, 10.0, fluid=FluidParams(f0=3e5))]
+    cases = [Case(Scenario(A, 10.0), "S1", FluidParams(c1=500.0, f0=30.0), label="a"),
+             Case(Scenario(A, 10.0), "S1", FluidParams(f0=3e5), label="lock")]
     kw = dict(seeds=(3,), burn_in=0.5, store=(0, 1, 7))
     measured = simulate(cases, 6.0, **kw)
     fallback = simulate(cases, 6.0, measure=False, **kw)
@@ -435,23 +442,24 @@ def test_the_cost_measurement_changes_no_number():
 
 
 def test_the_time_limit_is_judged_on_the_first_timed_chunks(monkeypatch):
-    case = Case("S1", S1.front, S1.rear, A, 10.0, fluid=FluidParams(c1=500.0, f0=30.0))
+    case = Case(Scenario(A, 10.0), "S1", FluidParams(c1=500.0, f0=30.0), label="S1")
     monkeypatch.setattr(cost, "MAX_SECONDS", 0.05)
     calls = []
     t = time.perf_counter()
-    with pytest.raises(ValueError, match=r"simulate refused: the request is estimated at .* "
-                                         r"> MAX_SECONDS = 0.05 s"):
-        simulate([case], 600.0, store=(), progress=lambda d, n: calls.append(d))
+    with pytest.raises(BudgetExceeded, match=r"this simulation would take about .* \(measured "
+                                             r"on this machine, 1 runs\), more than the limit "
+                                             r"of 0.05 s"):
+        simulate([case], 600.0, store=(), progress=lambda d, n: calls.append(d),
+                 on_estimate=refuser(False))
     assert time.perf_counter() - t < 2.0 and 1 <= len(calls) <= 40  # a few chunks, not 62
-    assert plan([case], 600.0, store=()).refusal().startswith("the request is estimated at")
-    r = simulate([case], 20.0, store=(), force=True)
+    assert plan([case], 600.0, store=()).estimates()[1].exceeded
+    r = simulate([case], 20.0, store=(), on_estimate=refuser(True))
     assert r.plan.measured and r.plan.seconds > 0.05 and np.all(np.isfinite(r.rms))
 
 
 def test_the_measured_estimate_matches_the_wall_time():
     """Reference: the wall time of the run itself, measured here around the call."""
-    case = Case("S3b", LAYOUTS["S3b"].front, LAYOUTS["S3b"].rear, A, 10.0,
-                fluid=FluidParams(c1=1000.0, f0=30.0))
+    case = Case(Scenario(A, 10.0), "S3b", FluidParams(c1=1000.0, f0=30.0), label="S3b")
     t = time.perf_counter()
     per_step = measure_step_cost([case])
     probe = time.perf_counter() - t
@@ -466,8 +474,8 @@ def test_the_measured_estimate_matches_the_wall_time():
 # -- 6. validation -------------------------------------------------------------------------
 
 
-def _case(**kw):
-    return Case("x", S1.front, S1.rear, A, 10.0, **kw)
+def _case(fluid=None, **kw):
+    return Case(Scenario(A, 10.0, **kw), "S1", fluid, label="x")
 
 
 @pytest.mark.parametrize("kw, exc, message", [
@@ -486,7 +494,7 @@ def _case(**kw):
     (dict(store=(8,)), ValueError, "store must hold column indices 0-7"),
     (dict(store=(0, 0)), ValueError, "store must not repeat a column"),
     (dict(sink=3), TypeError, "sink must be a callable"),
-    (dict(force="yes"), TypeError, "force must be True or False"),
+    (dict(on_estimate="yes"), TypeError, "on_estimate must be a callable or None"),
     (dict(x0=np.zeros(3)), ValueError, "x0 must hold 1 x 12 finite values"),
 ])
 def test_simulate_argument_errors(kw, exc, message):
@@ -519,12 +527,19 @@ def test_case_errors():
     with pytest.raises(TypeError, match="independent must be True or False, got 'yes'"):
         _case(independent="yes")
     with pytest.raises(ValueError, match="speed must be a positive finite number, got -1"):
-        Case("x", S1.front, S1.rear, A, -1)
-    with pytest.raises(TypeError, match="front must be a Strut"):
-        Case("x", "S1", S1.rear, A, 10.0)
-    with pytest.raises(TypeError, match="road must be a Road or an ISO 8608 grade"):
-        Case("x", S1.front, S1.rear, 3, 10.0)
-    assert Case("x", S1.front, S1.rear, "c", 10.0).road == Road.iso("C")
+        Case(Scenario(A, -1), "S1", label="x")
+    with pytest.raises(TypeError, match="a design must be a Suspension or a preset name"):
+        Case(Scenario(A, 10.0), S1.front, label="x")
+    with pytest.raises(TypeError, match="scenario must be a Scenario"):
+        Case("A", "S1")
+    with pytest.raises(ValueError, match="a simulation case has one road, speed and vehicle; "
+                                         "the scenario has 2 cases"):
+        Case(Scenario.from_profile("A@10,B@20"), "S1")
+    with pytest.raises(ValueError, match="a simulation case has one design"):
+        Case(Scenario(A, 10.0), Suspension.batch("S1", [S1.front.vector] * 2,
+                                                 [S1.rear.vector] * 2))
+    assert Case(Scenario("c", 10.0), "S1", label="x").road == Road.iso("C")
+    assert Case(Scenario(A, 10.0), "S3b").label == "S3b"
 
 
 def test_a_duration_beyond_any_step_count_is_refused_not_an_overflow():
@@ -537,7 +552,8 @@ def test_a_duration_beyond_any_step_count_is_refused_not_an_overflow():
     from nonlinear.simulator import Case, simulate
 
     s1 = LAYOUTS["S1"]
-    case = Case("S1", s1.front, s1.rear, Road.iso("A"), 10.0, vehicle=HalfCar())
+    case = Case(Scenario(Road.iso("A"), 10.0, vehicle=HalfCar()),
+                Suspension.of(s1.front, s1.rear), label="S1")
     with pytest.raises(InputError, match=r"needs 1\.0e\+314 steps .*beyond the float range "
                                          "and MAX_STEPS"):
         simulate([case], 1e308, dt=1e-6)

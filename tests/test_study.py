@@ -7,6 +7,7 @@ import pytest
 from lti.norm import rms
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 from nonlinear.study import linearise_study, paired_difference, run_study, share_progress
 
@@ -23,8 +24,7 @@ def test_linear_runs_agree_with_the_exact_rms(study):
     for name in ("S0", "S1"):
         for case, (grade, u) in (("A10", ("A", 10.0)), ("C20", ("C", 20.0))):
             r, ci = study.rms(name, case, "linear")
-            lay = LAYOUTS[name]
-            exact = np.array(list(rms(HalfCar(), lay.front, lay.rear, Road.iso(grade),
+            exact = np.array(list(rms(HalfCar(), Suspension(name), Road.iso(grade),
                                       u).values()))
             z = np.abs(r - exact) / ci  # ci95 is the absolute half-width
             assert np.all(z[:2] < 4.0), (name, case, r[:2], exact[:2], ci[:2])
