@@ -18,10 +18,10 @@ import lti
 import nonlinear
 
 car = lti.HalfCar()
-s1 = lti.LAYOUTS["S1"]
+s1 = lti.Suspension("S1")
 road = lti.Road.iso("A")
-fluid = nonlinear.fluid_for(s1.front, s1.rear)
-table4 = nonlinear.fluid_for(s1.front, s1.rear, mode="table4")
+fluid = nonlinear.fluid_for(s1)
+table4 = nonlinear.fluid_for(s1, mode="table4")
 for label, devices in (("geometry", fluid), ("Table 4", table4)):
     for (axle, name), p in devices.items():
         print(f"{label:8s} {axle}.{name}: c1 = {p.c1:.3g} N s^2/m^2, c2 = {p.c2:.3g} N s/m, "
@@ -36,7 +36,7 @@ speeds = np.array([5.0, 10.0, 15.0, 20.0, 30.0])
 ideal = lti.sweep(car, s1.front, s1.rear, [road], speeds)[0]
 fig, axes = plt.subplots(1, 2, figsize=(9, 3.2), layout="constrained")
 for label, devices, style in (("geometry", fluid, "o-"), ("Table 4", table4, "s--")):
-    lin = np.array([nonlinear.linearise(car, s1.front, s1.rear, devices, road, u).rms
+    lin = np.array([nonlinear.linearise(car, s1, devices, road, u).rms
                     for u in speeds])
     for ax, col, name in ((axes[0], 0, "body_acc"), (axes[1], 4, "tire_load_front")):
         ax.plot(speeds, 100 * (lin[:, col] / ideal[:, col] - 1), style,
@@ -54,8 +54,8 @@ plt.show()
 # -----------------------------------------------
 # A 60 s run (after a 20 s burn-in) has a sampling error of a few per cent, which the 95 %
 # confidence interval shows; ``reports/linearisation.md`` has the long runs.
-lin = nonlinear.linearise(car, s1.front, s1.rear, fluid, road, 10.0)
-case = nonlinear.Case("S1 fluid", s1.front, s1.rear, road, 10.0, fluid=fluid)
+lin = nonlinear.linearise(car, s1, fluid, road, 10.0)
+case = nonlinear.Case(lti.Scenario(road, 10.0, vehicle=car), s1, fluid, label="S1 fluid")
 sim = nonlinear.simulate([case], duration=60.0, seeds=(1,))
 for i, name in enumerate(("body_acc", "pitch_acc", "travel_front", "travel_rear",
                           "tire_load_front", "tire_load_rear")):
