@@ -322,7 +322,7 @@ def _check(rows, z_direct=2.0, z_paired=2.0):
 
 def _gap(c, sim) -> float:
     """Largest |ideal / simulated - 1| over the compared body, pitch and travel."""
-    ideal = _vec(rms(V, Suspension.of(c.front, c.rear), c.road, c.speed))
+    ideal = _vec(rms(V, c.suspension, c.road, c.speed))
     j = [k for k in c.outputs if k < 4]
     return float(np.max(np.abs(ideal / sim - 1)[j]))
 

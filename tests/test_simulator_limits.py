@@ -253,7 +253,7 @@ def test_friction_locked_inerter_is_the_rigid_link():
     cl = 3e5 / DEFAULT_VEPS
     reg = [Strut("k | ((b | cl) - c)", dict(k=1e4, b=b, cl=cl, c=c))
            for b, c in ((800.0, 1759.0), (455.0, 1325.0))]
-    bias = np.abs(_vec(rms(V, reg[0], reg[1], A, 10.0)) / locked - 1).max()
+    bias = np.abs(_vec(rms(V, Suspension.of(*reg), A, 10.0)) / locked - 1).max()
     assert bias < 1e-5
     for i in (0, 1):
         assert np.all(np.abs(res.rms[i] - locked) < 1.6 * res.ci95[i] + 1e-5 * locked), (
