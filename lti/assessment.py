@@ -936,7 +936,7 @@ def evaluate(suspension: Suspension | str, scenario: Scenario | None = None, *,
         stiffness 10-100 kN/m per strut), ``()`` for none.
     model : StationaryModel, default EXACT
         How the stationary RMS is computed (:data:`lti.problem.EXACT`, or the fluid
-        inerters' :class:`nonlinear.fluid_tuning.Linearised`; for their linearisation's
+        inerters' :class:`nonlinear.fluid_tuning.LinearisedFluid`; for their linearisation's
         details use :func:`nonlinear.fluid_assessment.evaluate_fluid`).
 
     Returns

@@ -420,7 +420,7 @@ class StationaryModel(Protocol):
     """How a problem computes the stationary RMS of designs (a model strategy).
 
     :data:`EXACT` (Lyapunov, ideal elements) by default; the fluid inerter's statistical
-    linearisation is :class:`nonlinear.fluid_tuning.Linearised`.
+    linearisation is :class:`nonlinear.fluid_tuning.LinearisedFluid`.
     """
 
     name: str
@@ -525,7 +525,7 @@ class DesignProblem:
         Pareto front's axes (:meth:`Evaluation.objective_values`).
     model : StationaryModel, default EXACT
         How the stationary RMS is computed: :data:`EXACT` (Lyapunov) for ideal elements,
-        :class:`nonlinear.fluid_tuning.Linearised` for fluid inerters.
+        :class:`nonlinear.fluid_tuning.LinearisedFluid` for fluid inerters.
 
     Attributes
     ----------

@@ -361,7 +361,7 @@ class OptimizedLayout(Result):
         For the best design of an interrupted tuning: which run was interrupted.
     details : object or None
         The model's report on the design (a fluid inerter's linearisation,
-        :meth:`nonlinear.fluid_tuning.Linearised.details`): ``to_dict()`` and ``lines()``.
+        :meth:`nonlinear.fluid_tuning.LinearisedFluid.details`): ``to_dict()`` and ``lines()``.
     events : dict or None
         With road events: ``{"events": [...], "values": {output: {"design", "S0"}}}``, the
         worst over the events of the design and of S0 (SI).
@@ -748,7 +748,7 @@ def optimize(layout: str | Network, scenario: Scenario | None = None, *,
         restricts an override to one axle; ``lo == hi`` fixes the value (N/m, N s/m, kg).
     model : StationaryModel, default EXACT
         How the RMS is computed: :data:`lti.problem.EXACT` for ideal elements,
-        :class:`nonlinear.fluid_tuning.Linearised` for fluid inerters (the network must
+        :class:`nonlinear.fluid_tuning.LinearisedFluid` for fluid inerters (the network must
         have an inerter).
     options : PSOOptions, default ``PSOOptions()``
         Swarm size, iterations and coefficients of every run.

@@ -15,10 +15,14 @@ The fluid inerter
     :class:`Oil`, :class:`HelixGeometry`, :func:`fluid_for`, :class:`FluidFromB`,
     :func:`design_inerter`.
 Simulation
-    :func:`simulate`, :class:`Case`, :class:`SimResult`, :func:`event_simulation`.
+    :func:`simulate`, :class:`Case`, :class:`SimResult`, :func:`event_simulation`,
+    :func:`event_fluid` (``halfcar event --fluid``: :class:`lti.EventResult` with simulator
+    rows), :func:`simulate_design` (``halfcar simulate``: :class:`Simulation`).
 Linearisation
-    :func:`linearise`, :class:`Linearised`, :class:`LinearisationError`,
-    :func:`evaluate_fluid` (:class:`FluidAssessment`), :func:`tune_with_fluid`.
+    :func:`linearise` (:class:`Linearised`), :class:`LinearisationError`,
+    :class:`LinearisedFluid` (the model strategy of fluid inerters for every verb:
+    ``lti.optimize(layout, model=LinearisedFluid(fluid))``), :func:`evaluate_fluid`
+    (:class:`FluidAssessment`).
 
 ``nonlinear.linearise`` is the function; its module imports as
 ``from nonlinear.linearise import LinearisedBatch``.
@@ -37,23 +41,25 @@ _EXPORTS = {
     "FluidFromB": "linearise", "linearise": "linearise", "Linearised": "linearise",
     "LinearisationError": "linearise",
     "simulate": "simulator", "Case": "simulator", "SimResult": "simulator",
-    "event_simulation": "events",
+    "event_simulation": "events", "event_fluid": "events",
+    "simulate_design": "sim_check", "Simulation": "sim_check",
     "evaluate_fluid": "fluid_assessment", "FluidAssessment": "fluid_assessment",
-    "tune_with_fluid": "fluid_tuning", "design_inerter": "device_geometry",
+    "LinearisedFluid": "fluid_tuning", "design_inerter": "device_geometry",
 }
 
 __all__ = ["FluidInerter", "FluidParams", "Oil", "HelixGeometry", "fluid_for", "FluidFromB",
            "linearise", "Linearised", "LinearisationError", "simulate", "Case", "SimResult",
-           "event_simulation", "evaluate_fluid", "FluidAssessment", "tune_with_fluid",
-           "design_inerter"]
+           "event_simulation", "event_fluid", "simulate_design", "Simulation",
+           "evaluate_fluid", "FluidAssessment", "LinearisedFluid", "design_inerter"]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and editors only
     from .device_geometry import design_inerter
-    from .events import event_simulation
+    from .events import event_fluid, event_simulation
     from .fluid_assessment import FluidAssessment, evaluate_fluid
     from .fluid_inerter import FluidInerter, FluidParams, HelixGeometry, Oil, fluid_for
-    from .fluid_tuning import tune_with_fluid
+    from .fluid_tuning import LinearisedFluid
     from .linearise import FluidFromB, LinearisationError, Linearised, linearise
+    from .sim_check import Simulation, simulate_design
     from .simulator import Case, SimResult, simulate
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -82,8 +82,7 @@ from lti.swarm import (
 )
 
 from .fluid_inerter import DEFAULT_F0, DEFAULT_VEPS, FluidInerter, HelixGeometry, Oil
-from .fluid_tuning import Linearised as FluidModel
-from .fluid_tuning import linearised_rms
+from .fluid_tuning import LinearisedFluid, linearised_rms
 from .linearise import FORCE_RATIO_MAX, FRICTION_SHARE_MAX, STUCK_RANGE, Linearised, linearise
 from .sim_check import simulate_check
 
@@ -410,7 +409,7 @@ class DeviceDesign(Result):
         Network values on a bound (``"front.k"``, ...).
     problem : DesignProblem
         What was minimised, with the design's devices fixed (``model`` a
-        :class:`~nonlinear.fluid_tuning.Linearised` of them, for re-evaluation).
+        :class:`~nonlinear.fluid_tuning.LinearisedFluid` of them, for re-evaluation).
     restarts : tuple of float
         Best J of every run, in seed order.
     confirmed : bool
@@ -927,10 +926,10 @@ def design_inerter(layout: str | Network | Suspension = "S1", scenario: Scenario
     devices = dict(zip(space.devices, devs))
     fluid = {k: d.params(f0) for k, d in devices.items()}
     (ld, c) = base.cases[0]  # the first case: the linearisation and the check
-    lin = linearise(ld.vehicle, design.front, design.rear, fluid, c.road, c.speed,
-                    independent=base.independent, veps=veps)
+    lin = linearise(ld.vehicle, design, fluid, c.road, c.speed, independent=base.independent,
+                    veps=veps)
     obj = DesignProblem(net, base.scenario, objective=base.objective, constraints=constraints,
-                        bounds=bounds, model=FluidModel(fluid, veps=veps))
+                        bounds=bounds, model=LinearisedFluid(fluid, veps=veps))
     J = float(obj.evaluate(design).J[0])
     U = space.unit(x)[0]
     binding = {d: device_bounds.binding(U[k]) for k, d in enumerate(space.devices)}
@@ -941,10 +940,10 @@ def design_inerter(layout: str | Network | Suspension = "S1", scenario: Scenario
                                     | (space.vhi - vx <= 1e-3 * span))
     check = None
     if duration > 0:
-        check = simulate_check(ld.vehicle, design.front, design.rear, fluid, c.road, c.speed,
+        check = simulate_check(Scenario(c.road, c.speed, vehicle=ld.vehicle,
+                                        independent=base.independent), design, fluid,
                                duration=duration, seeds=(0 if seed is None else seed,),
-                               weights=base.objective.weights, travel=base.travel,
-                               independent=base.independent)
+                               objective=base.objective)
     return DeviceDesign(
         suspension=design, devices=devices, grade=grade, f0=f0, J=J, linearised=lin,
         result=res, binding=binding, network_at_bounds=tuple(n for n, o in zip(vnames, on) if o),

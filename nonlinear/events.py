@@ -73,6 +73,7 @@ from lti.event_metrics import EventMetrics, EventResult, EventRow, event, event_
 from lti.events import RoadEvent
 from lti.norm import UnstableDesignError, flag
 from lti.road import Road
+from lti.scenario import Scenario
 from lti.suspension import Suspension
 from lti.transient import (
     DECAY_FRACTION,
@@ -269,7 +270,7 @@ def _engaged_time(t, g) -> float:
 
 
 def _designs(designs) -> list:
-    """``(front, rear, fluid)`` of every ``(Suspension, fluid)`` pair."""
+    """The ``(Suspension, fluid)`` pairs, checked."""
     if isinstance(designs, (str, bytes)) or not isinstance(designs, Sequence):
         raise InputTypeError(f"designs must be a sequence of (Suspension, fluid) pairs, got "
                              f"{designs!r}"[:300])
@@ -281,7 +282,7 @@ def _designs(designs) -> list:
                 and d[0].single):
             raise InputTypeError(f"designs[{i}] must be a (Suspension, fluid) pair of one "
                                  f"design, got {d!r}"[:300])
-        out.append((d[0].front, d[0].rear, d[1]))
+        out.append(d)
     return out
 
 
@@ -488,8 +489,8 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window,
     veps = positive_finite("veps", veps)
     window = None if window is None else positive_finite("window", window)
     _check_progress(progress)
-    cases = [Case(f"design {i}", f, r, EVENT_ROAD, speed, fluid, vehicle, True)
-             for i, (f, r, fluid) in enumerate(designs)]
+    road = Scenario(EVENT_ROAD, speed, vehicle=vehicle, independent=True)
+    cases = [Case(road, s, fluid, label=f"design {i}") for i, (s, fluid) in enumerate(designs)]
     status, systems, decay, ring = _systems(cases, weighted, point, single,
                                             isinstance(duration, str))
     live = [i for i, s in enumerate(status) if s != "unstable"]
@@ -603,7 +604,7 @@ def event_simulation(vehicle: HalfCar, suspension: Suspension, fluid: object, ev
     >>> from nonlinear.events import event_simulation
     >>> from nonlinear.fluid_inerter import fluid_for
     >>> s1 = Suspension("S1")
-    >>> fluid = fluid_for(s1.front, s1.rear, "table4")
+    >>> fluid = fluid_for(s1, "table4")
     >>> r = event_simulation(HalfCar(), s1, fluid, Bump(0.05, 0.5), 10.0)
     >>> [(f.wheel, round(f.duration, 3)) for f in r.flights]  # s in the air
     [('front', 0.04), ('rear', 0.052)]
@@ -715,7 +716,7 @@ def event_fluid(designs, scenario, fluid="geometry", *, travel_limit: float | No
         s = row.suspension
         case, car = scenario.events[row.event], scenario.loads[row.car].vehicle
         has = bool(s.front.network.inerters or s.rear.network.inerters)
-        res = event_simulation(car, s, spec.for_design(s.front, s.rear) if has else None,
+        res = event_simulation(car, s, spec.for_design(s) if has else None,
                                case.event, case.speed, weighted=True, point=scenario.point,
                                duration=case.duration, window=case.duration,
                                travel_limit=ideal.travel_limit, on_estimate=on_estimate,

@@ -6,13 +6,13 @@ simulator's friction regularisation, so that the figures predict ``halfcar simul
 
 * on one road and speed, the design is linearised once
   (:func:`~nonlinear.linearise.linearise`) and the linearised design, each inerter with
-  its equivalent damper in parallel (:func:`~nonlinear.linearise.equivalent_struts`), is
+  its equivalent damper in parallel (:func:`~nonlinear.linearise.equivalent_suspension`), is
   an ordinary linear strut: every output, J, the statics, the modes and the road events
   come from the same exact solver as without fluid inerters, and
   :attr:`FluidAssessment.linearisation` holds the devices' results;
 * on an operating profile, every case is linearised on its own road and speed by the
-  model strategy :class:`~nonlinear.fluid_tuning.Linearised` (the one the fluid-aware
-  tuning minimises): ``evaluate(..., model=Linearised(fluid, veps))``; the statics and
+  model strategy :class:`~nonlinear.fluid_tuning.LinearisedFluid` (the one the fluid-aware
+  tuning minimises): ``evaluate(..., model=LinearisedFluid(fluid, veps))``; the statics and
   modes are those of the design with ideal inerters.
 
 Ideal and fluid inerters side by side:
@@ -39,7 +39,7 @@ from lti.scenario import Scenario
 from lti.suspension import Suspension, as_suspension
 
 from .fluid_inerter import DEFAULT_F0, DEFAULT_VEPS
-from .linearise import FluidFromB, FluidSpec, Linearised, equivalent_struts, linearise
+from .linearise import FluidFromB, FluidSpec, Linearised, equivalent_suspension, linearise
 
 __all__ = ["FluidAssessment", "evaluate_fluid", "fluid_text", "fluid_source"]
 
@@ -167,10 +167,10 @@ def evaluate_fluid(suspension: Suspension | str, scenario: Scenario | None = Non
     """Assess one design with its inerters as fluid inerters (statistical linearisation).
 
     On a single road and speed the design is linearised once and the linearised design
-    (:func:`~nonlinear.linearise.equivalent_struts`) is assessed exactly; on an operating
+    (:func:`~nonlinear.linearise.equivalent_suspension`) is assessed exactly; on an operating
     profile every case is linearised on its own road and speed
-    (``evaluate(..., model=Linearised(fluid, veps))``,
-    :class:`~nonlinear.fluid_tuning.Linearised`).
+    (``evaluate(..., model=LinearisedFluid(fluid, veps))``,
+    :class:`~nonlinear.fluid_tuning.LinearisedFluid`).
 
     Parameters
     ----------
@@ -221,17 +221,15 @@ def evaluate_fluid(suspension: Suspension | str, scenario: Scenario | None = Non
     kw: dict = dict(objective=objective, constraints=constraints)
     if scen.single and design.single:
         (ld, c), = scen.cases
-        spec = fluid.for_design(design.front, design.rear) if isinstance(fluid, FluidFromB) \
-            else fluid
-        lin = linearise(ld.vehicle, design.front, design.rear, spec, c.road, c.speed,
+        spec = fluid.for_design(design) if isinstance(fluid, FluidFromB) else fluid
+        lin = linearise(ld.vehicle, design, spec, c.road, c.speed,
                         independent=scen.independent, veps=veps)
-        eq = equivalent_struts(design.front, design.rear, lin.devices, lin.c_eq)
-        a = evaluate(Suspension.of(*eq), scen, **kw)
+        a = evaluate(equivalent_suspension(design, lin.devices, lin.c_eq), scen, **kw)
     else:
-        from .fluid_tuning import Linearised as LinearisedModel  # lazy: only for a profile
+        from .fluid_tuning import LinearisedFluid  # lazy: only for a profile
 
         try:
-            a = evaluate(design, scen, model=LinearisedModel(fluid, veps), **kw)
+            a = evaluate(design, scen, model=LinearisedFluid(fluid, veps), **kw)
         except UnstableDesignError as e:
             raise UnstableDesignError(f"{e} (or its linearisation failed there)") from None
         lin = None

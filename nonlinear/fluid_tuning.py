@@ -4,10 +4,10 @@ Designs are evaluated by the statistical linearisation of :mod:`nonlinear.linear
 (batched over a PSO swarm); the chosen ones are verified with the time simulator
 (:mod:`nonlinear.sim_check`), the reference.
 
-Fluid-aware tuning: :func:`lti.swarm.optimize` with ``model=Linearised(fluid)``
+Fluid-aware tuning: :func:`lti.swarm.optimize` with ``model=LinearisedFluid(fluid)``
 ---------------------------------------------------------------------------------
 The PSO of :func:`lti.swarm.optimize` (the same bounds, fixed values, start and restarts)
-with the :class:`Linearised` model strategy: eq (24) (or any weighted objective) of the
+with the :class:`LinearisedFluid` model strategy: eq (24) (or any weighted objective) of the
 *linearised* RMS, each device's ``c1, c2, f0`` following its own ``b`` (a
 :data:`~nonlinear.linearise.FluidSpec`, e.g. ``FluidFromB("geometry")``).  Designs whose
 linearisation fails (no stationary response, no convergence) score ``inf`` and are never
@@ -15,8 +15,8 @@ chosen.  :func:`linearised_rms` is the batched evaluation that the device design
 (:mod:`nonlinear.device_geometry`) shares.
 
 >>> from lti.swarm import PSOOptions, optimize
->>> from nonlinear.fluid_tuning import Linearised
->>> r = optimize("S1", model=Linearised(), options=PSOOptions(6, 3), progress=False)
+>>> from nonlinear.fluid_tuning import LinearisedFluid
+>>> r = optimize("S1", model=LinearisedFluid(), options=PSOOptions(6, 3), progress=False)
 >>> sorted(r.to_dict()["fluid"])
 ['devices', 'iterations', 'method', 'veps', 'warnings']
 """
@@ -46,7 +46,7 @@ from .linearise import (
     linearise_batch,
 )
 
-__all__ = ["TUNE_TOL", "linearised_rms", "Linearised", "FluidDetails"]
+__all__ = ["TUNE_TOL", "linearised_rms", "LinearisedFluid", "FluidDetails"]
 
 #: Convergence tolerance of the linearisation inside the PSO (relative change of sigma_v):
 #: J moves by less than 1e-8 between this and 1e-8, and it saves an iteration per design.
@@ -123,10 +123,10 @@ def linearised_rms(vehicle: HalfCar, designs: Suspension, fluid: FluidSpec, road
 
 
 @dataclass(frozen=True)
-class Linearised:
+class LinearisedFluid:
     """The model strategy of fluid inerters: every case's RMS by statistical linearisation.
 
-    Passed to :class:`lti.problem.DesignProblem` (``model=Linearised(fluid)``) and so to
+    Passed to :class:`lti.problem.DesignProblem` (``model=LinearisedFluid(fluid)``) and so to
     every verb: each device's ``c1, c2, f0`` follow its own ``b`` (``fluid``), every
     case's RMS comes from :func:`linearised_rms`; S0's exact RMS stays the baseline.
     Designs whose linearisation fails score ``inf``.  Road events are not linearised (a
@@ -170,7 +170,7 @@ class Linearised:
         """
         ld, c = problem.cases[0]
         try:
-            lin = linearise(ld.vehicle, design.front, design.rear, self.fluid, c.road, c.speed,
+            lin = linearise(ld.vehicle, design, self.fluid, c.road, c.speed,
                             independent=problem.independent, veps=self.veps)
         except ValueError as e:
             raise InputError(f"fluid inerters: the optimum's {e}") from None

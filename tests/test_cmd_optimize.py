@@ -70,14 +70,14 @@ def test_optimize_exactly_n_runs_and_a_profile(capsys):
 
 def test_optimize_fluid_is_the_linearised_model(capsys):
     from nonlinear.fluid_inerter import DEFAULT_VEPS
-    from nonlinear.fluid_tuning import Linearised
+    from nonlinear.fluid_tuning import LinearisedFluid
     from nonlinear.linearise import FluidFromB
 
     argv = ["optimize", "--layout", "S1", "--particles", "6", "--iterations", "3", "--fluid",
             "geometry"]
     code, out, err = run_cli(capsys, *argv, "--json")
     assert code == 0, err
-    res = optimize("S1", model=Linearised(FluidFromB("geometry"), veps=DEFAULT_VEPS),
+    res = optimize("S1", model=LinearisedFluid(FluidFromB("geometry"), veps=DEFAULT_VEPS),
                    options=PSOOptions(6, 3), progress=False)
     _same(out, res)
     assert res.to_dict()["inputs"]["fluid"] == "geometry"  # the model's own label

@@ -25,8 +25,7 @@ from lti.swarm import PSOOptions, optimize
 from lti.vehicle import HalfCar
 from nonlinear.device_geometry import OIL_GRADES, DeviceBounds, design_inerter, helix_axial_length
 from nonlinear.fluid_inerter import FluidInerter, FluidParams, HelixGeometry, Oil
-from nonlinear.fluid_tuning import Linearised as FluidModel
-from nonlinear.fluid_tuning import linearised_rms
+from nonlinear.fluid_tuning import LinearisedFluid, linearised_rms
 from nonlinear.linearise import (
     FluidFromB,
     equivalent_struts,
@@ -56,7 +55,7 @@ def test_objective_is_the_linearisation_of_each_design():
     P, R = _swarm(S3B.network, 4, 3)
     spec = FluidFromB("geometry", f0=30.0)
     obj = DesignProblem(S3B.network, Scenario(*A10, vehicle=V),
-                        model=FluidModel(spec, tol=1e-10))
+                        model=LinearisedFluid(spec, tol=1e-10))
     J = obj(np.hstack([P, R]))
     base = baseline_rms(V, *A10)
     for i in range(4):
@@ -85,7 +84,7 @@ def test_ideal_fluid_tuning_is_the_plain_pso():
     optimum as lti.swarm.optimize with the exact model."""
     opts = PSOOptions(10, 12)
     a = optimize("S1", options=opts, seed=5, progress=False)
-    b = optimize("S1", model=FluidModel(None), options=opts, seed=5, progress=False)
+    b = optimize("S1", model=LinearisedFluid(None), options=opts, seed=5, progress=False)
     np.testing.assert_allclose(b.result.x, a.result.x, rtol=1e-9)
     assert b.result.f == pytest.approx(a.result.f, rel=1e-9)
     assert b.at_bounds == a.at_bounds
@@ -94,7 +93,7 @@ def test_ideal_fluid_tuning_is_the_plain_pso():
 def test_fluid_tuning_options():
     opts = PSOOptions(8, 8)
     spec = FluidFromB("geometry")
-    res = optimize("S3b", model=FluidModel(spec), options=opts, seed=1, progress=False,
+    res = optimize("S3b", model=LinearisedFluid(spec), options=opts, seed=1, progress=False,
                    bounds={"k1": (12000.0, 12000.0), "rear.b": (100.0, 300.0)},
                    same_front_rear=False, start=Suspension("S3b"), restarts=2, max_restarts=2)
     assert res.front.as_dict()["k1"] == 12000.0 and 100 <= res.rear.as_dict()["b"] <= 300
@@ -102,16 +101,16 @@ def test_fluid_tuning_options():
     start = res.problem(np.concatenate([S3B.front.replace(k1=12000.0).vector,
                                           S3B.rear.replace(k1=12000.0, b=300.0).vector])[None])
     assert res.result.f <= start[0] + 1e-12  # the start (clipped into the bounds) is a particle
-    same = optimize("S1", model=FluidModel(spec), options=opts, progress=False,
+    same = optimize("S1", model=LinearisedFluid(spec), options=opts, progress=False,
                     same_front_rear=True)
     assert same.front.as_dict() == same.rear.as_dict()
-    fixed = optimize("S1", model=FluidModel(spec), progress=False,
+    fixed = optimize("S1", model=LinearisedFluid(spec), progress=False,
                      bounds={n: (v, v) for n, v in S1.front.as_dict().items()})
     assert fixed.result.evaluations == 1
     with pytest.raises(ValueError, match="no inerter"):
-        optimize("S0", model=FluidModel(spec))
+        optimize("S0", model=LinearisedFluid(spec))
     with pytest.raises(ValueError, match="restarts"):
-        optimize("S1", model=FluidModel(spec), restarts=0)
+        optimize("S1", model=LinearisedFluid(spec), restarts=0)
 
 
 # -- oils and the device design space -----------------------------------------------------------

@@ -154,7 +154,7 @@ def test_every_library_entry_point_takes_any_spelling(text):
     from lti.sweep import sweep
     from lti.vehicle import HalfCar
     from nonlinear.device_geometry import design_inerter
-    from nonlinear.fluid_tuning import Linearised
+    from nonlinear.fluid_tuning import LinearisedFluid
 
     opts = PSOOptions(**TINY)
     s1 = Suspension("S1")
@@ -168,7 +168,7 @@ def test_every_library_entry_point_takes_any_spelling(text):
         .problem.network == LAYOUTS["S1"].network
     assert catalogue([text], options=opts, restarts=1, max_restarts=1, workers=1).rows[0] \
         .network == LAYOUTS["S1"].network.expression
-    assert optimize(text, options=opts, progress=False, model=Linearised()).problem.network \
+    assert optimize(text, options=opts, progress=False, model=LinearisedFluid()).problem.network \
         == LAYOUTS["S1"].network
     try:
         design_inerter(text, road=Road.iso("A"), options=opts)

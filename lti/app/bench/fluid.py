@@ -12,16 +12,16 @@ import time
 
 import numpy as np
 
-from lti.network import Strut
 from lti.norm import rms_batch
 from lti.presets import LAYOUTS
 from lti.problem import default_bounds
 from lti.road import Road
+from lti.scenario import Scenario
 from lti.suspension import Suspension
 from lti.swarm import PSOOptions, optimize
 from lti.vehicle import HalfCar
 from nonlinear.fluid_inerter import fluid_for
-from nonlinear.fluid_tuning import Linearised
+from nonlinear.fluid_tuning import LinearisedFluid
 from nonlinear.linearise import FluidFromB, linearise_batch
 from nonlinear.simulator import DEFAULT_VEPS, Case, default_dt, simulate
 
@@ -92,10 +92,9 @@ def _batch_section(lines: list[str]) -> None:
         te = _best(lambda d=designs: rms_batch(v, d, road, u), 3)
         cases = []
         for i in range(4):
-            f = Strut(net, dict(zip(net.names, P[i])))
-            r = Strut(net, dict(zip(net.names, R[i])))
-            cases.append(Case(f"{name}[{i}]", f, r, road, u,
-                              fluid=fluid_for(f, r, "geometry", 30.0)))
+            s = designs[i]
+            cases.append(Case(Scenario(road, u), s, fluid_for(s, "geometry", 30.0),
+                              label=f"{name}[{i}]"))
         t = time.perf_counter()
         simulate(cases, 600.0, dt=default_dt(cases), store=())
         ts = (time.perf_counter() - t) / len(cases)
@@ -116,20 +115,18 @@ def _pso_section(lines: list[str]) -> None:
     road, u = Road.iso("A"), 10.0
     for name in LAYOUTS_BENCHED:
         t = time.perf_counter()
-        res = optimize(name, model=Linearised(FluidFromB("geometry", 30.0)), options=opts,
+        res = optimize(name, model=LinearisedFluid(FluidFromB("geometry", 30.0)), options=opts,
                        seed=0, restarts=1, max_restarts=1, progress=False)
         tp = time.perf_counter() - t
         worst = max(worst, tp)
-        lay = LAYOUTS[name]
-        case = Case(name, lay.front, lay.rear, road, u,
-                    fluid=fluid_for(lay.front, lay.rear, "geometry", 30.0))
+        case = Case(Scenario(road, u), name, fluid_for(name, "geometry", 30.0))
         t = time.perf_counter()
         simulate([case], 100.0, dt=default_dt([case]), store=())
         t100 = time.perf_counter() - t
         rows.append(f"| {name} | {tp:.1f} s | {res.result.f:.4f} | {res.result.evaluations:,} "
                     f"| {t100:.2f} s | {t100 * res.result.evaluations / 3600:.0f} h |")
     lines += ["### Fluid-aware PSO", "",
-              "`optimize(layout, model=Linearised(...))` (what `halfcar optimize --fluid "
+              "`optimize(layout, model=LinearisedFluid(...))` (what `halfcar optimize --fluid "
               "geometry` runs, one run), 40 particles "
               "× 200 iterations on A10, beside one fitness evaluation by simulation (100 s of "
               "road, one design, the converged step) and the same number of evaluations by "

@@ -9,7 +9,7 @@ is met and 1 when one is not (2 for bad input, as every command).
 (Gaussian-closure) linearisation (with the simulator's friction regularisation, so the
 figures predict ``halfcar simulate``); the linearised design is an ordinary linear strut
 (each inerter with its equivalent damper in parallel,
-:func:`nonlinear.linearise.equivalent_struts`), so every output and J come from the same
+:func:`nonlinear.linearise.equivalent_suspension`), so every output and J come from the same
 exact solver as without ``--fluid``.
 """
 

@@ -3,7 +3,7 @@
 The numbers, the text and the JSON are :func:`lti.swarm.optimize`'s
 (:class:`~lti.swarm.OptimizedLayout`); this module turns the options into its arguments.
 ``--fluid`` tunes with the fluid inerters in the loop: the model strategy
-:class:`nonlinear.fluid_tuning.Linearised` (J of the statistical linearisation, batched
+:class:`nonlinear.fluid_tuning.LinearisedFluid` (J of the statistical linearisation, batched
 over the swarm); each particle's devices follow its own ``b`` (``geometry``: eqs 14 and 21
 with the default oil and geometry; ``table4``: the nearest Table 4 row; ``c1=..,c2=..,f0=..``:
 those values, the names not given derived from the geometry as ``simulate`` does; f0 = 30 N
@@ -172,6 +172,6 @@ def _model(fluid: str | None):
         return EXACT
     # lazy: the fluid-aware tuning (nonlinear core and simulator constants) only with --fluid
     from nonlinear.fluid_inerter import DEFAULT_VEPS
-    from nonlinear.fluid_tuning import Linearised  # lazy: as above
+    from nonlinear.fluid_tuning import LinearisedFluid  # lazy: as above
 
-    return Linearised(spec, veps=DEFAULT_VEPS)
+    return LinearisedFluid(spec, veps=DEFAULT_VEPS)

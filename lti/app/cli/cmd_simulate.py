@@ -96,7 +96,7 @@ def cmd_simulate(args) -> int:
                                                      for i, c in enumerate(COLUMNS)}))
     notes = vehicle_lines(args)
     if res.fluid:
-        from .cmd_check import fluid_source  # lazy: light
+        from nonlinear.fluid_assessment import fluid_source  # lazy: the nonlinear core
 
         notes.append("fluid inerters: " + fluid_source(args.fluid or "geometry")
                      + ("" if args.fluid else " (the default: --fluid picks another device)"))
