@@ -60,6 +60,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import numpy.typing as npt
 
+from ._validate import positive_int
 from .errors import InputError, InputTypeError
 from .model import OUTPUTS, HalfCarModel, build_model
 from .network import Network, Strut, parse_network
@@ -107,6 +108,8 @@ STIFF_MAX = 1e12
 ROAD_POLE_SEP = 1e-6
 #: Largest accepted relative residual ||A P + P A^T + Q|| / (2 ||A|| ||P|| + ||Q||).
 RESIDUAL_MAX = 1e-10
+#: Most worker threads of one solve.
+MAX_THREADS = 64
 #: batches at least this large are split over two threads (see reports/bench.md)
 THREAD_MIN_BATCH = 256
 
@@ -473,6 +476,7 @@ def _variances(A, E, C, D, alpha, sigma, tau, independent: bool,
 
     if threads is None:
         threads = 2 if N >= THREAD_MIN_BATCH else 1  # by designs: conditions do not amortise
+    threads = positive_int("threads", threads, MAX_THREADS)
     if threads > 1 and N >= 16 * threads:
         with ThreadPoolExecutor(threads) as pool:  # shut down on exit: no pool outlives a call
             res = list(pool.map(chunk, np.array_split(np.arange(N), threads)))

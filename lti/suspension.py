@@ -33,7 +33,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import InputError, InputTypeError
-from .network import Network, Strut, design_batch
+from .network import Network, Strut
 from .presets import LAYOUTS, Layout, resolve_layout
 
 __all__ = ["Suspension", "as_suspension"]
@@ -177,7 +177,10 @@ class Suspension:
         """
         fnet = resolve_layout(network).network
         rnet = fnet if rear_network is None else resolve_layout(rear_network).network
-        fnet, fv, rnet, rv = design_batch(fnet, front_values, rnet, rear_values)
+        fv, rv = fnet.batch(front_values, "front_values"), rnet.batch(rear_values, "rear_values")
+        if fv.shape[0] != rv.shape[0]:
+            raise InputError(f"front_values and rear_values must hold the same number of "
+                             f"designs, got {fv.shape[0]} and {rv.shape[0]}")
         return cls._make(fnet, fv, rnet, rv, _preset_of(fnet) if fnet == rnet else None)
 
     @classmethod
