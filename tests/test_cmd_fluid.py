@@ -53,7 +53,7 @@ def test_check_fluid_json_is_the_linearisation(capsys):
     assert set(plain) | {"fluid"} == set(d)  # check's keys, plus the fluid object
     lay = LAYOUTS["S3b"]
     road, speed = Road.iso("C"), 20.0
-    lin = linearise(V, lay.front, lay.rear, fluid_for(lay.front, lay.rear, "table4"), road,
+    lin = linearise(V, Suspension(lay.name), fluid_for(Suspension(lay.name), "table4"), road,
                     speed, veps=DEFAULT_VEPS)
     np.testing.assert_allclose([d[k] for k in OUTPUTS], lin.rms, rtol=1e-9)
     assert d["J"] == pytest.approx(fitness(lin.rms, baseline_rms(V, road, speed))[0],
@@ -76,7 +76,7 @@ def test_check_fluid_weighted_outputs_are_those_of_the_linearised_network(capsys
     assert code == 0
     d = json.loads(out)
     s = Strut("k | c | b", dict(k=20000, c=600, b=300))
-    lin = linearise(V, s, s, FluidParams(c1=1000, f0=20), *A10, veps=DEFAULT_VEPS)
+    lin = linearise(V, Suspension.of(s, s), FluidParams(c1=1000, f0=20), *A10, veps=DEFAULT_VEPS)
     cf, cr = (float(c) for c in lin.c_eq)
     net = Network("k | c | b | cx")
     ref = rms(V, Suspension.of(Strut(net, dict(k=20000, c=600, b=300, cx=cf)),
@@ -91,9 +91,9 @@ def test_check_fluid_text(capsys):
     assert code == 0
     lay = LAYOUTS["S1"]
     geo = FluidInerter.for_inertance(800.0)
-    fluid = {k: FluidParams(1000.0, p.c2, 30.0) for k, p in fluid_for(lay.front, lay.rear,
-                                                                       "geometry").items()}
-    lin = linearise(V, lay.front, lay.rear, fluid, *A10, veps=DEFAULT_VEPS)
+    fluid = {k: FluidParams(1000.0, p.c2, 30.0)
+             for k, p in fluid_for(Suspension(lay.name), "geometry").items()}
+    lin = linearise(V, Suspension(lay.name), fluid, *A10, veps=DEFAULT_VEPS)
     assert "by statistical linearisation" in out
     assert "fluid inerters (c1=1000; the names not given from the geometry)" in out
     row = re.search(r"^front b\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)", out, re.M).groups()
@@ -173,7 +173,7 @@ def test_optimize_fluid_json(capsys):
                            "--iterations", "6", "--json")[1])
     assert set(plain) | {"fluid"} == set(d)
     front, rear = Strut("k | (b - c)", d["front"]), Strut("k | (b - c)", d["rear"])
-    lin = linearise(V, front, rear, FluidFromB("geometry"), *A10, veps=DEFAULT_VEPS)
+    lin = linearise(V, Suspension.of(front, rear), FluidFromB("geometry"), *A10, veps=DEFAULT_VEPS)
     np.testing.assert_allclose(_vec(d["rms"]), lin.rms, rtol=1e-6)  # PSO tol 1e-6
     assert d["J"] == pytest.approx(fitness(lin.rms, baseline_rms(V, *A10))[0], rel=1e-6)
     np.testing.assert_allclose([x["c_eq"] for x in d["fluid"]["devices"]], lin.c_eq,
@@ -220,7 +220,7 @@ def test_design_inerter_json(capsys):
     front, rear = Strut("k | (b - c)", d["front"]), Strut("k | (b - c)", d["rear"])
     fluid = {(x["axle"], x["name"]): FluidParams(x["c1"], x["c2"], x["f0"])
              for x in d["devices"]}
-    lin = linearise(V, front, rear, fluid, *A10, veps=DEFAULT_VEPS)
+    lin = linearise(V, Suspension.of(front, rear), fluid, *A10, veps=DEFAULT_VEPS)
     np.testing.assert_allclose(_vec(d["rms_linearised"]), lin.rms, rtol=1e-9)
     assert d["J"] == pytest.approx(fitness(lin.rms, baseline_rms(V, *A10))[0], rel=1e-9)
     sim = d["simulated"]
@@ -269,7 +269,7 @@ def test_design_inerter_takes_a_profile_and_an_objective(capsys):
     js = []
     for (grade, speed), row in zip((("A", 10.0), ("B", 20.0)), d["conditions"]):
         road = Road.iso(grade)
-        lin = linearise(V, front, rear, fluid, road, speed, veps=DEFAULT_VEPS)
+        lin = linearise(V, Suspension.of(front, rear), fluid, road, speed, veps=DEFAULT_VEPS)
         js.append(lin.rms[0] / _s0_body_acc(road, speed))
         assert row["J"] == pytest.approx(js[-1], rel=1e-6)  # the search's tolerance 1e-6
     assert d["J"] == pytest.approx(0.4 * js[0] + 0.6 * js[1], rel=1e-6)

@@ -28,7 +28,7 @@ from nonlinear.fluid_inerter import FluidInerter, FluidParams, HelixGeometry, Oi
 from nonlinear.fluid_tuning import LinearisedFluid, linearised_rms
 from nonlinear.linearise import (
     FluidFromB,
-    equivalent_struts,
+    equivalent_suspension,
     linearise,
 )
 from nonlinear.sim_check import fitness_from_batches, simulate_check
@@ -61,7 +61,7 @@ def test_objective_is_the_linearisation_of_each_design():
     for i in range(4):
         f = Strut(S3B.network, dict(zip(S3B.network.names, P[i])))
         r = Strut(S3B.network, dict(zip(S3B.network.names, R[i])))
-        lin = linearise(V, f, r, spec, *A10, veps=DEFAULT_VEPS, tol=1e-10)
+        lin = linearise(V, Suspension.of(f, r), spec, *A10, veps=DEFAULT_VEPS, tol=1e-10)
         assert J[i] == pytest.approx(fitness(lin.rms, base)[0], rel=1e-9)
 
 
@@ -74,7 +74,8 @@ def test_weighted_outputs_come_from_the_equivalent_network():
     for i in range(3):
         f = Strut(S1.network, dict(zip(S1.network.names, P[i])))
         q = Strut(S1.network, dict(zip(S1.network.names, R[i])))
-        ef, er = equivalent_struts(f, q, lb.devices, lb.c_eq[i])
+        eq = equivalent_suspension(Suspension.of(f, q), lb.devices, lb.c_eq[i])
+        ef, er = eq.front, eq.rear
         ref = select_rms_batch(V, Suspension.of(ef, er), *A10, names)[0]
         np.testing.assert_allclose(r[i], ref, rtol=1e-9)
 
@@ -188,7 +189,7 @@ def test_design_is_consistent_and_inside_the_bounds():
         assert dev.oil == OIL_GRADES[d.grade]
     g = [dev.geometry for dev in d.devices.values()]
     assert g[0] == g[1]  # one device family (shared geometry) by default
-    lin = linearise(V, d.front, d.rear, d.fluid(), *A10, veps=DEFAULT_VEPS)
+    lin = linearise(V, Suspension.of(d.front, d.rear), d.fluid(), *A10, veps=DEFAULT_VEPS)
     np.testing.assert_allclose(d.linearised.rms, lin.rms, rtol=1e-12)
     assert d.J == pytest.approx(fitness(lin.rms, baseline_rms(V, *A10))[0], rel=1e-9)
     assert d.J == pytest.approx(d.result.f, rel=1e-5)  # the PSO's own (tol 1e-6) value
@@ -201,7 +202,7 @@ def test_design_start_and_separate_devices():
     fluid = {k: FluidInerter.for_inertance(b).params(30.0) for k, b in
              (((ax, "b"), s.as_dict()["b"]) for ax, s in (("front", S3B.front),
                                                            ("rear", S3B.rear)))}
-    lin = linearise(V, S3B.front, S3B.rear, fluid, *A10, veps=DEFAULT_VEPS)
+    lin = linearise(V, Suspension(S3B.name), fluid, *A10, veps=DEFAULT_VEPS)
     J_start = fitness(lin.rms, baseline_rms(V, *A10))[0]
     assert d.J <= J_start * (1 + 1e-5)  # never worse than the paper's device on its values
     assert len(d.restarts) == 2
@@ -280,9 +281,10 @@ def test_paired_ratio():
 def test_simulate_check_agrees_with_the_linearisation():
     fluid = {("front", "b"): FluidParams(c1=2000.0, f0=10.0),
              ("rear", "b"): FluidParams(c1=2000.0, f0=10.0)}
-    chk = simulate_check(V, S3B.front, S3B.rear, fluid, Road.iso("C"), 20.0, duration=120.0)
+    chk = simulate_check(Scenario(Road.iso("C"), 20.0, vehicle=V), Suspension(S3B.name), fluid,
+                         duration=120.0)
     assert chk.J is not None and chk.J_ci95 > 0 and chk.seeds == (0,)
-    lin = linearise(V, S3B.front, S3B.rear, fluid, Road.iso("C"), 20.0, veps=DEFAULT_VEPS)
+    lin = linearise(V, Suspension(S3B.name), fluid, Road.iso("C"), 20.0, veps=DEFAULT_VEPS)
     np.testing.assert_allclose(chk.linearised, lin.rms, rtol=1e-12)
     # 4 x the 95 % half-width (about 8 sigma) plus the closure error measured in the slow
     # validation (below 1 %)
