@@ -20,6 +20,8 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+from .errors import count_text
+
 __all__ = ["MAX_SECONDS", "MAX_WORKERS", "MAX_PARTICLES", "Estimate",
            "measure", "available_cores", "busy_cores", "fair_share", "makespan",
            "pool_seconds", "BUSY_INTERVAL", "MEASURE_MIN", "MEASURE_WARM"]
@@ -87,8 +89,8 @@ class Estimate:
         >>> Estimate("this run", 123.4, workers=2).describe()
         'about 123 s on 2 worker(s)'
         """
-        amount = (f"about {self.value:.0f} s" if self.unit == "s"
-                  else f"{self.value:.0f} {self.unit}")
+        amount = (f"about {count_text(self.value)} s" if self.unit == "s"
+                  else f"{count_text(self.value)} {self.unit}")
         where = f" on {self.workers} worker(s)" if self.unit == "s" else ""
         return amount + where + (f" ({self.basis})" if self.basis else "")
 

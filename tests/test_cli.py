@@ -16,6 +16,7 @@ from lti.network import Strut
 from lti.norm import rms
 from lti.presets import LAYOUTS
 from lti.road import Road
+from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 KEYS6 = {"body_acc", "pitch_acc", "travel_front", "travel_rear", "tire_load_front",
@@ -56,7 +57,7 @@ def test_check_json_keys_and_values(capsys):
     assert {m["kind"] for m in d["modes"]} >= {"bounce", "pitch", "wheel_front", "wheel_rear"}
     assert all(c["met"] for c in d["constraints"])
     lay = LAYOUTS["S2"]
-    ref = rms(HalfCar(), lay.front, lay.rear, Road.iso("C"), 20.0)
+    ref = rms(HalfCar(), Suspension.of(lay.front, lay.rear), Road.iso("C"), 20.0)
     for k, v in ref.items():
         assert d[k] == pytest.approx(v, rel=1e-12)
     assert d["inputs"]["road"]["grade"] == "C" and d["inputs"]["speed"] == 20.0
@@ -75,8 +76,8 @@ def test_travel_penalty_is_its_own_term(capsys):
     _, out, _ = run_cli(capsys, "check", "--layout", "S1", "--travel", "penalty", "--json")
     d = json.loads(out)
     lay, base = LAYOUTS["S1"], LAYOUTS["S0"]
-    r = rms(HalfCar(), lay.front, lay.rear, "A", 10.0)
-    b = rms(HalfCar(), base.front, base.rear, "A", 10.0)
+    r = rms(HalfCar(), Suspension.of(lay.front, lay.rear), "A", 10.0)
+    b = rms(HalfCar(), Suspension.of(base.front, base.rear), "A", 10.0)
     pen = 10 * sum(max(0.0, r[k] / b[k] - 1) for k in ("travel_front", "travel_rear"))
     assert d["J_terms"]["travel_penalty"] == pytest.approx(pen, rel=1e-12)
     assert d["J"] == pytest.approx(d["J_terms"]["weighted"] + pen, rel=1e-12)
@@ -85,7 +86,7 @@ def test_travel_penalty_is_its_own_term(capsys):
 def test_overrides_expression_kt_and_vehicle_file(capsys, tmp_path):
     _, out, _ = run_cli(capsys, "check", "--layout", "S1", "--front", "b=300", "--json")
     lay = LAYOUTS["S1"]
-    ref = rms(HalfCar(), lay.front.replace(b=300.0), lay.rear, "A", 10.0)
+    ref = rms(HalfCar(), Suspension.of(lay.front.replace(b=300.0), lay.rear), "A", 10.0)
     assert json.loads(out)["body_acc"] == pytest.approx(ref["body_acc"], rel=1e-12)
     code, out2, _ = run_cli(capsys, "check", "--layout", "k | (b - c)", "--front",
                         "k=10000,b=800,c=1759", "--rear", "k=10000,b=455,c=1325", "--json")
@@ -96,7 +97,7 @@ def test_overrides_expression_kt_and_vehicle_file(capsys, tmp_path):
     _, out3, _ = run_cli(capsys, "check", "--layout", "S1", "--vehicle", str(car), "--kt",
                      "150000", "--json")
     v = HalfCar(body_mass=800.0).with_tire_stiffness(150e3)  # --kt overrides both tyres
-    ref = rms(v, lay.front, lay.rear, "A", 10.0)
+    ref = rms(v, Suspension.of(lay.front, lay.rear), "A", 10.0)
     assert json.loads(out3)["tire_load_front"] == pytest.approx(ref["tire_load_front"],
                                                                 rel=1e-12)
 
@@ -110,7 +111,7 @@ def test_sweep_json_csv_and_plot(capsys, tmp_path):
     assert [(r["road"], r["speed"]) for r in d["rows"]] == [("A", 10), ("A", 20), ("C", 10),
                                                           ("C", 20)]
     lay = LAYOUTS["S1"]
-    ref = rms(HalfCar(), lay.front, lay.rear, "C", 20.0)
+    ref = rms(HalfCar(), Suspension.of(lay.front, lay.rear), "C", 20.0)
     assert d["rows"][3]["body_acc"] == pytest.approx(ref["body_acc"], rel=1e-12)
     lines = csv.read_text().splitlines()
     header = [ln for ln in lines if not ln.startswith("#")]
@@ -149,7 +150,7 @@ def test_optimize_json_and_text(capsys):
     d = json.loads(out)
     assert {"layout", "front", "rear", "J", "rms", "inputs", "restarts",
             "at_bounds"} <= set(d)
-    r = rms(HalfCar(), Strut("k | (b - c)", d["front"]), Strut("k | (b - c)", d["rear"]),
+    r = rms(HalfCar(), Suspension("k | (b - c)", front=d["front"], rear=d["rear"]),
             Road.iso("A"), 10.0)
     for k, v in r.items():
         assert d["rms"][k] == pytest.approx(v, rel=1e-12)
@@ -516,7 +517,7 @@ def test_simulate_ideal_fluid_is_the_linear_model(capsys):
                            "--fluid", "c1=0,c2=0,f0=0", "--json", *extra)
         d = json.loads(out)
         lay = LAYOUTS["S1"]
-        exact = rms(HalfCar(), lay.front, lay.rear, Road.iso("A"), 30.0 if ind else 10.0,
+        exact = rms(HalfCar(), Suspension("S1"), Road.iso("A"), 30.0 if ind else 10.0,
                     independent=ind)
         for k in ("body_acc", "pitch_acc", "tire_load_front", "tire_load_rear"):
             assert abs(d["rms"][k] - exact[k]) < 2.0 * d["ci95"][k], (k, ind)
@@ -712,7 +713,7 @@ def test_sweep_speeds_take_units_and_are_echoed_in_them(capsys):
     assert [r["speed"] for r in rows] == pytest.approx([k * 10 / 3.6 for k in range(3, 13)],
                                                        rel=1e-14)
     lay = LAYOUTS["S1"]
-    ref = rms(HalfCar(), lay.front, lay.rear, "A", 90 / 3.6)
+    ref = rms(HalfCar(), Suspension.of(lay.front, lay.rear), "A", 90 / 3.6)
     assert rows[6]["body_acc"] == pytest.approx(ref["body_acc"], rel=1e-12)
     code, out, err = run_cli(capsys, "sweep", "--layout", "S1", "--roads", "A", "--speeds",
                              "30km/h,50km/h")
@@ -731,8 +732,8 @@ def test_profile_cases_are_echoed_in_the_unit_they_were_given_in(capsys):
     assert code == 0, err
     assert "B@50km/h" in out and "A@90km/h" in out and "C@12.5" in out
     assert "13.8889" not in out and "B@13.9" not in out
-    code, out, err = run_cli(capsys, "check", "--layout", "S1", "--profile", "B@50km/h",
-                             "--json")
+    code, out, err = run_cli(capsys, "check", "--layout", "S1", "--profile",
+                             "B@50km/h,C@12.5", "--json")
     d = json.loads(out)
     assert d["conditions"][0]["condition"] == "B@50km/h"
     assert d["conditions"][0]["speed"] == pytest.approx(50 / 3.6, rel=1e-15)
@@ -947,16 +948,17 @@ def test_error_line_never_cuts_a_number_in_half():
 
 @pytest.mark.parametrize("argv, shown", [
     # 1e300 s / dt 0.002 s = 5e302 steps (+ 20 s / 0.002 s of burn-in)
-    (["simulate", "--duration", "1e300"], "needs 5.0e+302 steps of dt = 0.002 s"),
+    (["simulate", "--duration", "1e300"], "would need 5.0e+302 steps per run (dt = 0.002 s"),
     # 1e308 s / 1e-6 s overflows a float: counted exactly
     (["simulate", "--duration", "1e308", "--dt", "1e-6"], "needs 1.0e+314 steps of dt = 1e-06"),
     (["simulate", "--duration", "1e308"], "needs 5.0e+310 steps of dt = 0.002 s"),
-    (["simulate", "--duration", "1e12"], "needs 5.0e+14 steps"),
+    (["simulate", "--duration", "1e12"], "would need 5.0e+14 steps per run"),
 ])
 def test_step_limit_refusals_show_huge_counts_readably(capsys, argv, shown):
     code, _, err = run_cli(capsys, *argv)
     assert code == 2 and err.count("\n") == 1 and shown in err, err
-    assert "left out" not in err and "MAX_STEPS" in err and len(err) < 300
+    assert "left out" not in err and len(err) < 300
+    assert "MAX_STEPS" in err or "more than the limit of 1e+07 steps per run" in err
 
 
 @pytest.mark.parametrize("argv, options", [

@@ -341,7 +341,8 @@ def scenario_of(args, events: bool = True) -> Scenario:
     shares = parse_shares(shares_text, len(cars), "--load-shares") if shares_text \
         else [1.0] * len(cars)
     files = args.vehicle if isinstance(args.vehicle, list) else []
-    loads = tuple(LoadCase(v, s, Path(f).stem if f else "")
+    # one car is named by its file as typed (the vehicle line), several by their stems
+    loads = tuple(LoadCase(v, s, (f if len(cars) == 1 else Path(f).stem) if f else "")
                   for v, s, f in zip(cars, shares, files or [None]))
     conditions = None
     if profile is not None:
