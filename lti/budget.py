@@ -5,9 +5,9 @@ a fluid-inerter design) estimates its wall time *before* it starts, from a short
 measurement of its own real work on this machine under its current load (a few batched
 design evaluations), never from a constant: :func:`measure` times a call, and the caller
 multiplies by the number of such calls the run will make.  The estimate is an
-:class:`Estimate`; beyond its limit the library refuses with :class:`BudgetExceeded`
-unless ``force=True``.  The command line only formats these answers (with its own option
-names).
+:class:`Estimate`, reported to the caller's ``on_estimate`` callback before the long work
+starts; the library never refuses a request for being long (or the machine for being
+busy): the command line decides (:mod:`lti.app.policy`, against :data:`MAX_SECONDS`).
 
 The limits live here and nowhere else.
 """

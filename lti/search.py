@@ -493,7 +493,7 @@ class CatalogueResult(Result):
     check_options : tuple of str, optional
         The ``halfcar check`` options of the re-check line of the text (default: those of
         the scenario and the objective that a command line states: road grade and speed,
-        ``--n1``, ``--independent``, ``--objective``, ``--travel``, ``--point``).
+        the road filter's cut-off, independent inputs, the objective, travel and point).
     vehicle_lines : tuple of str, optional
         The text's lines about the car (default: each load case's car against Table 2's).
     """
@@ -585,7 +585,7 @@ class CatalogueResult(Result):
         return out
 
     def to_dict(self) -> dict:
-        """``{"inputs", "networks", "rows"}``: what ``halfcar catalogue --json`` prints.
+        """``{"inputs", "networks", "rows"}``: what ``halfcar catalogue`` prints as JSON.
 
         Returns
         -------
@@ -686,7 +686,7 @@ def check_command(row: Row, options: Sequence[str] = ()) -> str:
     row : Row
         A catalogue row.
     options : sequence of str
-        Further tokens, e.g. ``("--road", "B", "--speed", "20.0")``.
+        Further tokens of the command line (the road, the speed ...).
 
     Returns
     -------

@@ -296,7 +296,7 @@ class Simulation(Result):
                        self.seed)
 
     def to_dict(self) -> dict:
-        """``{"rms", "ci95", "dt", "iso2631", "inputs"}``: what ``simulate --json`` prints."""
+        """``{"rms", "ci95", "dt", "iso2631", "inputs"}``: what ``halfcar simulate`` prints as JSON."""
         return {"rms": self.rms, "ci95": self.ci95, "dt": self.dt, "iso2631": self.iso2631,
                 "inputs": self.inputs()}
 
@@ -327,7 +327,7 @@ def _shock_lines(m: dict | None) -> list[str]:
 
     if m is None:
         return ["ISO 2631-1 crest factor and VDV: the run is too short for the weighting "
-                "filter to settle (give a longer --duration)"]
+                "filter to settle (simulate for longer)"]
     limits = f"{MTVV_RATIO_LIMIT:g} / {VDV_RATIO_LIMIT:g}"
     return [f"ISO 2631-1, Wk-weighted body acceleration at the CG (every step, after the "
             f"burn-in and the filter's {m['filter_settle']:.2g} s start): a_w = "

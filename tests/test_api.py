@@ -94,7 +94,7 @@ REQUIRED = {
             "catalogue", "pareto", "UnstableDesignError", "modes", "Bump", "Pothole",
             "HalfSine", "Step", "Ramp", "MeasuredProfile", "event_response", "event_metrics"},
     "nonlinear": {"simulate", "Case", "FluidInerter", "FluidParams", "fluid_for", "linearise",
-                  "tune_with_fluid", "event_simulation"},
+                  "LinearisedFluid", "event_simulation"},
 }
 
 

@@ -49,14 +49,30 @@ def test_no_objective_kwargs():
     assert not hits, hits
 
 
+def _flag(node, name: str) -> bool:
+    """Whether ``node`` takes a keyword ``name`` with a True/False default (a run-policy
+    switch; a ``force`` array of the physics is no such thing)."""
+    a = node.args
+    pairs = [*zip(a.args[len(a.args) - len(a.defaults):], a.defaults),
+             *zip(a.kwonlyargs, a.kw_defaults)]
+    return any(p.arg == name and isinstance(d, ast.Constant) and isinstance(d.value, bool)
+               for p, d in pairs)
+
+
 def test_library_verbs_take_no_force_and_never_refuse():
     lib = [(p, n) for p, n in _functions("lti", "nonlinear") if "app" not in p.parts]
-    forced = [f"{p.relative_to(ROOT)}:{n.name}" for p, n in lib if "force" in _params(n)]
+    forced = [f"{p.relative_to(ROOT)}:{n.name}" for p, n in lib if _flag(n, "force")]
     assert not forced, forced
-    refusing = [str(p.relative_to(ROOT)) for pkg in ("lti", "nonlinear")
-                for p in sorted((ROOT / pkg).rglob("*.py"))
-                if "app" not in p.relative_to(ROOT).parts
-                and ("BudgetExceeded" in p.read_text() or "refuse(" in p.read_text())]
+    refusing: list[str] = []
+    for pkg in ("lti", "nonlinear"):
+        for path in sorted((ROOT / pkg).rglob("*.py")):
+            if "app" in path.relative_to(ROOT).parts:
+                continue
+            for node in ast.walk(ast.parse(path.read_text())):
+                names = ({a.name for a in node.names} if isinstance(node, ast.ImportFrom)
+                         else {node.id} if isinstance(node, ast.Name) else set())
+                if names & {"BudgetExceeded", "refuse", "refuser"}:
+                    refusing.append(str(path.relative_to(ROOT)))
     assert not refusing, refusing
 
 

@@ -168,6 +168,9 @@ def test_the_checker_sees_backward_and_lazy_imports(tmp_path):
 
 #: An option of the command line inside a string (``--speeds``), not a numpydoc rule.
 CLI_OPTION = re.compile(r"(?<![-\w])--[a-z]")
+#: A string that is one option token and nothing else: an argument of a command line that a
+#: result prints for the user to re-run (``halfcar check --layout ...``), not prose.
+ARGV_TOKEN = re.compile(r"--[a-z][a-z0-9-]*")
 
 
 def core_strings(path: Path):
@@ -185,6 +188,8 @@ def test_cores_do_not_speak_command_line(mod):
     for name, line, _, _ in imports(path, mod):
         assert name.split(".")[0] != "argparse", f"{mod}:{line} imports argparse"
     for line, text in core_strings(path):
+        if ARGV_TOKEN.fullmatch(text):
+            continue  # one token of a command line a result prints (the re-check line)
         m = CLI_OPTION.search(text)
         assert not m, f"{mod}:{line}: command-line option in a core string: {text[:80]!r}"
 

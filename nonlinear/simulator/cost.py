@@ -6,7 +6,7 @@ Cost and memory (:func:`plan`)
 :func:`~nonlinear.simulator.simulate` estimates steps, wall time and peak memory first and
 refuses requests beyond :data:`MAX_MEMORY` (a hard limit); the step count against
 :data:`MAX_STEPS` and the wall time against :data:`MAX_SECONDS` go to the caller's
-``on_estimate`` (the command line refuses them, unless ``--force``).  Stored histories
+``on_estimate`` (the command line refuses them, unless forced).  Stored histories
 can be dropped (``store=()``) or streamed to a ``sink``.  The step count and the memory
 are judged first, from the request alone; the wall time after the step checks, from a
 measurement.
@@ -85,9 +85,9 @@ __all__ = ["MAX_STEPS", "MAX_SECONDS", "MAX_MEMORY", "STEP_COST", "CHUNK_STEPS",
 CHUNK_STEPS = 5000
 #: Working memory aimed at per chunk, bytes (the chunk shrinks for big batches).
 CHUNK_BYTES = 64 * 2**20
-#: Most steps per run (burn-in included) before the command line asks for --force.
+#: Most steps per run (burn-in included) before the command line refuses it (unless forced).
 MAX_STEPS = 10_000_000
-#: Longest estimated wall time before the command line asks for --force, s.
+#: Longest estimated wall time before the command line refuses it (unless forced), s.
 MAX_SECONDS = 1800.0
 #: Largest estimated peak memory simulate accepts (a hard limit), bytes.
 MAX_MEMORY = 2 * 2**30

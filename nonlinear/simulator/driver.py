@@ -147,7 +147,7 @@ def simulate(cases: list[Case], duration: float, *, dt: float | None = None,
         (:meth:`~.cost.SimPlan.estimates`): the step count per run (against
         :data:`~.cost.MAX_STEPS`) before the step checks, then the wall time (against
         :data:`~.cost.MAX_SECONDS`) once measured; it may raise to stop the run (the
-        command line refuses an estimate beyond its limit unless ``--force``).  The
+        command line refuses an estimate beyond its limit unless forced).  The
         library itself refuses only a request beyond :data:`~.cost.MAX_MEMORY`.
 
     Returns
