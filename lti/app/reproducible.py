@@ -55,7 +55,7 @@ Usage, first thing in a report maker's ``main()``, and for every tuned design it
 
     from lti.app.reproducible import pin_threads, printed_optimum
     pin_threads()
-    opt = printed_optimum(optimize_layout(...))  # report opt.front, opt.rear, opt.J
+    opt = printed_optimum(optimize(...))  # report opt.front, opt.rear, opt.J
 """
 
 from __future__ import annotations
@@ -262,7 +262,7 @@ def printed_optimum(opt, digits: int = DESIGN_DIGITS):
     Returns
     -------
     lti.swarm.OptimizedLayout
-        The same, with ``front``, ``rear``, ``result.x``, ``result.f``,
+        The same, with ``suspension``, ``result.x``, ``result.f``,
         ``result.violation`` and ``active`` those of the printed design (``result.history``
         and ``restarts`` are the search's).
     """
@@ -270,5 +270,4 @@ def printed_optimum(opt, digits: int = DESIGN_DIGITS):
     x = grid_design(problem, opt.result.x, digits)
     ev = problem.evaluate(x[None])
     result = replace(opt.result, x=x, f=float(ev.J[0]), violation=float(ev.violation[0]))
-    front, rear = problem.split(x)
-    return replace(opt, result=result, front=front, rear=rear, active=problem.active(x))
+    return replace(opt, result=result, suspension=problem.split(x), active=problem.active(x))
