@@ -516,7 +516,6 @@ def test_simulate_ideal_fluid_is_the_linear_model(capsys):
         code, out, _ = run_cli(capsys, "simulate", "--layout", "S1", "--duration", "300",
                            "--fluid", "c1=0,c2=0,f0=0", "--json", *extra)
         d = json.loads(out)
-        lay = LAYOUTS["S1"]
         exact = rms(HalfCar(), Suspension("S1"), Road.iso("A"), 30.0 if ind else 10.0,
                     independent=ind)
         for k in ("body_acc", "pitch_acc", "tire_load_front", "tire_load_rear"):

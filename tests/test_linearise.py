@@ -153,7 +153,8 @@ def test_fixed_point_matches_the_frequency_domain():
     front = _with_dampers(PAR, {"b": float(lin.c_eq[0])})
     rear = _with_dampers(PAR, {"b": float(lin.c_eq[1])})
     w = np.geomspace(1e-4, 1e5, 20_001)
-    S = output_psd(V, front, rear, road, speed, w, independent=True)[:, 2:4]  # travel
+    # travel
+    S = output_psd(V, Suspension.of(front, rear), road, speed, w, independent=True)[:, 2:4]
     sigma = np.sqrt(2 * integrate.simpson(w[:, None] ** 2 * S, x=w, axis=0))
     np.testing.assert_allclose(lin.sigma_v, sigma, rtol=1e-6)
     # ... and c_eq is the Gaussian-closure damper of that sigma_v

@@ -146,10 +146,10 @@ TINY = dict(particles=4, iterations=2)
 
 @pytest.mark.parametrize("text", SPELLINGS)
 def test_every_library_entry_point_takes_any_spelling(text):
-    from lti.catalogue import catalogue
     from lti.norm import rms
     from lti.pareto import pareto
     from lti.road import Road
+    from lti.search import catalogue
     from lti.swarm import PSOOptions, optimize
     from lti.sweep import sweep
     from lti.vehicle import HalfCar
@@ -171,7 +171,7 @@ def test_every_library_entry_point_takes_any_spelling(text):
     assert optimize(text, options=opts, progress=False, model=LinearisedFluid()).problem.network \
         == LAYOUTS["S1"].network
     try:
-        design_inerter(text, road=Road.iso("A"), options=opts)
+        design_inerter(text, Scenario(road=Road.iso("A")), options=opts)
     except ValueError as e:  # a tiny search may find no buildable device; never the layout
         assert "layout" not in str(e) and "unknown element" not in str(e), e
 

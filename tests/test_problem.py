@@ -210,11 +210,11 @@ def test_event_outputs_are_columns_like_the_others():
     ring = ring_rates(HalfCar(), Suspension("S1"))
     m = event_metrics(event_response(HalfCar(), Suspension("S1"), ev.event, ev.speed,
                                      duration=p.events[0].duration,
-                                     ring=2.0 ** np.ceil(np.log2(ring[0]))), HalfCar())
+                                     ring=2.0 ** np.ceil(np.log2(ring[0]))))
     cols = p.outputs
-    assert e.values[0, 0, cols.index("event_compression_front")] == m.compression[0, 0]
+    assert e.values[0, 0, cols.index("event_compression_front")] == m.compression[0]
     assert e.values[0, 0, cols.index("event_wheel_load_min_rear")] == pytest.approx(
-        HalfCar().wheel_loads[1] + m.tire_load_min[0, 1], rel=1e-12)
+        HalfCar().wheel_loads[1] + m.tire_load_min[1], rel=1e-12)
     s0 = p.with_network("S0")
     assert np.all(s0.evaluate(x_of("S0")[None]).objective_values() == pytest.approx(1.0))
     with pytest.raises(ValueError, match="is an event output, but the scenario has no road"):

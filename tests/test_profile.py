@@ -115,7 +115,8 @@ def test_repeated_vehicles_are_load_cases(capsys, tmp_path):
 @pytest.mark.parametrize("argv, message", [
     (["--profile", "B@13.9:0"], "share must be a positive finite number"),
     (["--profile", "B@13.9:-1"], "share must be a positive finite number"),
-    (["--profile", "B@13.9:nan"], "--profile 'B@13.9:nan': share must be a positive finite number, got nan"),
+    (["--profile", "B@13.9:nan"],
+     "--profile 'B@13.9:nan': share must be a positive finite number, got nan"),
     (["--profile", ""], "--profile must not be empty"),
     (["--profile", "B@13.9,,A@10"], "empty item"),
     (["--profile", "Z@13.9"], "road grade must be one of A-H"),

@@ -101,7 +101,7 @@ def test_linear_limit_welch_matches_analytic_psd(linear_runs):
     # the samples (100 Hz) fold the spectrum: compare with sum_k S(|f + k fs|)
     k = np.arange(-60, 61)[:, None]
     fa = np.abs(f[band][None, :] + k * fs).ravel()
-    S = to_one_sided_hz(output_psd(c.vehicle, c.front, c.rear, c.road, c.speed,
+    S = to_one_sided_hz(output_psd(c.vehicle, c.suspension, c.road, c.speed,
                                    2 * np.pi * fa))[:, 0].reshape(k.size, -1).sum(axis=0)
     ratio = P[band] / S
     # 100 Hz samples, 2 x 77 Welch segments: per-bin scatter ~8 %.  The band power is

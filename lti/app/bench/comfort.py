@@ -53,7 +53,7 @@ def _integrated(v, lay, road, u):
     alpha, sigma = road.pole(u), road.gain(u)
 
     def integrand(w, row):
-        H = frequency_response(v, lay.front, lay.rear, np.array([w]))[0]
+        H = frequency_response(v, Suspension.of(lay.front, lay.rear), np.array([w]))[0]
         f = w / (2 * math.pi)
         W = weighting_response("Wk" if row == 0 else "We", np.array([f]))[0]
         h = H[row, 0] + H[row, 1] * np.exp(-1j * w * tau)
