@@ -16,8 +16,9 @@ The fluid inerter
     :func:`design_inerter`.
 Simulation
     :func:`simulate`, :class:`Case`, :class:`SimResult`, :func:`event_simulation`,
-    :func:`event_fluid` (``halfcar event`` with fluid inerters: :class:`lti.EventResult` with simulator
-    rows), :func:`simulate_design` (``halfcar simulate``: :class:`Simulation`).
+    :func:`event_fluid` (``halfcar event`` with fluid inerters: :class:`lti.EventResult`
+    with simulator rows), :func:`simulate_design` (``halfcar simulate``:
+    :class:`Simulation`).
 Linearisation
     :func:`linearise` (:class:`Linearised`), :class:`LinearisationError`,
     :class:`LinearisedFluid` (the model strategy of fluid inerters for every verb:

@@ -296,7 +296,8 @@ class Simulation(Result):
                        self.seed)
 
     def to_dict(self) -> dict:
-        """``{"rms", "ci95", "dt", "iso2631", "inputs"}``: what ``halfcar simulate`` prints as JSON."""
+        """``{"rms", "ci95", "dt", "iso2631", "inputs"}``: what ``halfcar simulate`` prints as
+        JSON."""
         return {"rms": self.rms, "ci95": self.ci95, "dt": self.dt, "iso2631": self.iso2631,
                 "inputs": self.inputs()}
 
