@@ -16,7 +16,6 @@ import numpy as np
 
 import lti
 import nonlinear
-from lti.model import OUTPUTS
 
 car = lti.HalfCar()
 s1 = lti.Suspension("S1")
@@ -34,8 +33,8 @@ for label, devices in (("geometry", fluid), ("Table 4", table4)):
 # The change of each RMS against the ideal inerter's exact value, with the devices derived
 # from the geometry and with the paper's Table 4 devices (nearest ``b``).
 speeds = np.array([5.0, 10.0, 15.0, 20.0, 30.0])
-ideal = lti.sweep(lti.Suspension("S1"), lti.Scenario.grid([road], speeds, vehicle=car),
-                  outputs=OUTPUTS).grid()[0]
+# the six outputs of eq (24) come first, in lti.model.OUTPUTS' order (linearise's too)
+ideal = lti.sweep(lti.Suspension("S1"), lti.Scenario.grid([road], speeds, vehicle=car)).grid()[0]
 fig, axes = plt.subplots(1, 2, figsize=(9, 3.2), layout="constrained")
 for label, devices, style in (("geometry", fluid, "o-"), ("Table 4", table4, "s--")):
     lin = np.array([nonlinear.linearise(car, s1, devices, road, u).rms

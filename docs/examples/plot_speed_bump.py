@@ -15,13 +15,10 @@ others'.
 
 import matplotlib.pyplot as plt
 
-from lti.event_metrics import event
-from lti.events import Bump
-from lti.scenario import EventCase, Scenario
-from lti.suspension import Suspension
+import lti
 
-scenario = Scenario(events=[EventCase(Bump(height=0.06, length=1.0), 5.0)])
-result = event({name: Suspension(name) for name in ("S0", "S1", "S3b")}, scenario)
+scenario = lti.Scenario(events=[lti.EventCase(lti.Bump(height=0.06, length=1.0), 5.0)])
+result = lti.event({name: lti.Suspension(name) for name in ("S0", "S1", "S3b")}, scenario)
 print(result)
 fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True, layout="constrained")
 for row in result.rows:
