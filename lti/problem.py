@@ -423,7 +423,10 @@ class StationaryModel(Protocol):
     linearisation is :class:`nonlinear.fluid_tuning.LinearisedFluid`.
     """
 
-    name: str
+    @property
+    def name(self) -> str:
+        """The model's name in reports (``"exact"``, ``"linearised"``)."""
+        ...
 
     def rms(self, problem: DesignProblem, designs: Suspension) -> np.ndarray:
         """RMS ``(N, n_cases, len(problem.rms_outputs))`` of the designs, SI; ``inf`` rows
