@@ -69,7 +69,14 @@ from .model import OUTPUTS
 from .modes import BODY_DOFS, BODY_MODE_SHARE, MODE_KINDS, Modes, modes
 from .network import Network, Strut
 from .norm import UnstableDesignError, diagnose
-from .problem import DEFAULT_CONSTRAINTS, EXACT, Constraint, DesignProblem, Evaluation
+from .problem import (
+    DEFAULT_CONSTRAINTS,
+    EXACT,
+    Constraint,
+    DesignProblem,
+    Evaluation,
+    StationaryModel,
+)
 from .rendering import Result, inputs, vehicle_lines
 from .scenario import Condition, EventCase, LoadCase, Scenario
 from .static import AXLES, StaticResponse, static_json, static_lines, static_response
@@ -917,7 +924,7 @@ def _refuse_unstable(ev: Evaluation, design: Suspension) -> None:
 def evaluate(suspension: Suspension | str, scenario: Scenario | None = None, *,
              objective: Objective | WeightsSpec | None = None,
              constraints: Sequence[Constraint] | None = None,
-             model=EXACT) -> Assessment:
+             model: StationaryModel = EXACT) -> Assessment:
     """Assess one design: exact RMS, road holding, comfort, J, statics, modes, constraints.
 
     Parameters

@@ -154,12 +154,12 @@ def _reason(e: Exception) -> str:
     return str(e)[:120] or type(e).__name__
 
 
-def difference(saved, settings) -> str:
-    """The first value that differs between two settings, down to the leaf, as ``path: X
-    in the file, Y now``.
+def difference(saved: object, settings: object) -> str:
+    """The first value that differs between two settings, down to the leaf.
 
-    Dictionaries are compared key by key (sorted), lists of one length item by item;
-    ``settings`` is taken through JSON first (as the file holds it).
+    It is given as ``path: X in the file, Y now``.  Dictionaries are compared key by key
+    (sorted), lists of one length item by item; ``settings`` is taken through JSON first (as
+    the file holds it).
 
     Parameters
     ----------

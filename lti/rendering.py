@@ -33,14 +33,49 @@ REPR_CHARS = 1500
 
 
 def finite_or_none(x: float) -> float | None:
-    """A float for JSON: finite values as they are, anything else None (never NaN/Infinity)."""
+    """A float for JSON: finite values as they are, anything else None (never NaN/Infinity).
+
+    Parameters
+    ----------
+    x : float
+        A number (any unit: it is kept as it is).
+
+    Returns
+    -------
+    float or None
+        ``float(x)`` if it is finite, else None.
+
+    Examples
+    --------
+    >>> finite_or_none(2.5), finite_or_none(float("inf"))
+    (2.5, None)
+    """
     x = float(x)
     return x if math.isfinite(x) else None
 
 
 def json_ready(obj: Any) -> Any:
-    """``obj`` with every key a string, every tuple a list, numpy scalars and arrays plain
-    Python, and non-finite floats None: what ``json.dumps(..., allow_nan=False)`` takes."""
+    """``obj`` made JSON-able: what ``json.dumps(..., allow_nan=False)`` takes.
+
+    Every key becomes a string, every tuple a list, numpy scalars and arrays plain Python,
+    and non-finite floats None (:func:`finite_or_none`); values keep their (SI) units.
+
+    Parameters
+    ----------
+    obj : object
+        A value, or dictionaries, lists and tuples of them, nested.
+
+    Returns
+    -------
+    object
+        The same structure in plain Python types.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> json_ready({1: (np.float64(0.5), np.nan), "ok": np.bool_(True)})
+    {'1': [0.5, None], 'ok': True}
+    """
     if isinstance(obj, dict):
         return {str(k): json_ready(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -57,12 +92,29 @@ def json_ready(obj: Any) -> Any:
 
 
 def dumps(obj: Any) -> str:
-    """One line of JSON of ``obj`` (:func:`json_ready`; ``allow_nan=False`` guards)."""
+    """One line of JSON of ``obj`` (:func:`json_ready`; ``allow_nan=False`` guards).
+
+    Parameters
+    ----------
+    obj : object
+        What :func:`json_ready` takes.
+
+    Returns
+    -------
+    str
+        The JSON text, one line, with ``null`` for every non-finite number.
+    """
     return json.dumps(json_ready(obj), allow_nan=False)
 
 
 def package_version() -> str:
-    """The installed halfcar's version (``0+unknown`` if it is not installed)."""
+    """The installed halfcar's version (``0+unknown`` if it is not installed).
+
+    Returns
+    -------
+    str
+        The version of the ``halfcar`` distribution.
+    """
     # lazy: importlib.metadata costs ~20 ms, a third of a short command's own time
     from importlib.metadata import PackageNotFoundError, version
 
@@ -85,7 +137,7 @@ def inputs(command: str, *, suspension: Any = None, scenario: Any = None,
     scenario : Scenario, optional
         A single-case scenario adds ``vehicle``, ``road`` and ``speed``; every scenario
         adds ``independent``.
-    **extra
+    **extra : dict, optional
         Further keys, in order.
 
     Returns
@@ -125,11 +177,20 @@ def vehicle_lines(loads: Any) -> list[str]:
 
 
 class Result:
-    """A verb's result: ``to_dict()`` and ``__str__`` defined by the subclass; a short
-    ``__repr__`` and ``_repr_html_`` made from ``__str__``."""
+    """A verb's result: ``to_dict()`` and ``__str__`` are the subclass's.
+
+    The short ``__repr__`` (at most :data:`REPR_LINES` lines, :data:`REPR_CHARS`
+    characters) and ``_repr_html_`` are made from ``__str__``.
+    """
 
     def to_dict(self) -> dict:  # pragma: no cover - every subclass defines it
-        """The JSON-able dictionary (what the command line prints as JSON)."""
+        """The JSON-able dictionary (what the command line prints as JSON).
+
+        Returns
+        -------
+        dict
+            Every value SI, non-finite numbers as None (:func:`json_ready`).
+        """
         raise NotImplementedError
 
     def __str__(self) -> str:  # pragma: no cover - every subclass defines it
