@@ -58,7 +58,7 @@ from .modes import body_modes_batch
 from .network import Network, parse_network
 from .norm import condition_variances, design_arrays
 from .presets import resolve_layout
-from .scenario import EventCase, Scenario
+from .scenario import Condition, EventCase, LoadCase, Scenario
 from .static import AXLES, static_response
 from .suspension import Suspension
 
@@ -420,7 +420,19 @@ class StationaryModel(Protocol):
     """How a problem computes the stationary RMS of designs (a model strategy).
 
     :data:`EXACT` (Lyapunov, ideal elements) by default; the fluid inerter's statistical
-    linearisation is :class:`nonlinear.fluid_tuning.LinearisedFluid`.
+    linearisation is :class:`nonlinear.fluid_tuning.LinearisedFluid`.  A model is any
+    object with a ``name`` and an ``rms`` method of this signature.
+
+    Parameters
+    ----------
+    *args, **kwargs : object
+        None taken: a protocol is not instantiated (``typing.Protocol``'s constructor
+        refuses); :class:`Exact` and ``LinearisedFluid`` implement it.
+
+    Attributes
+    ----------
+    name : str
+        The model's name in results and messages (``"exact"`` ...).
     """
 
     @property
@@ -429,21 +441,57 @@ class StationaryModel(Protocol):
         ...
 
     def rms(self, problem: DesignProblem, designs: Suspension) -> np.ndarray:
-        """RMS ``(N, n_cases, len(problem.rms_outputs))`` of the designs, SI; ``inf`` rows
-        for designs without a stationary response."""
+        """RMS of the designs on every case of the problem, SI units.
+
+        Parameters
+        ----------
+        problem : DesignProblem
+            The scenario (its cases) and the outputs (:attr:`DesignProblem.rms_outputs`).
+        designs : Suspension
+            The designs (a batch or one).
+
+        Returns
+        -------
+        ndarray, shape (N, n_cases, len(problem.rms_outputs))
+            SI units (m/s^2, rad/s^2, m, N ...); ``inf`` rows for designs without a
+            stationary response.
+        """
         ...
 
 
 @dataclass(frozen=True)
 class Exact:
-    """The exact model of ideal springs, dampers and inerters: RMS by Lyapunov equations
-    (:func:`lti.norm.condition_variances`), one batched solve per state size."""
+    """The exact model of ideal springs, dampers and inerters: RMS by Lyapunov equations.
+
+    The equations are :func:`lti.norm.condition_variances`'s, one batched solve per state
+    size.
+
+    Parameters
+    ----------
+    name : str, default "exact"
+        The model's name in results and messages.
+    """
 
     name: str = "exact"
 
     def rms(self, problem: DesignProblem, designs: Suspension) -> np.ndarray:
-        """Exact RMS (N, n_cases, n_outputs) of designs on every case: one batched solve
-        over loads x designs x conditions."""
+        """Exact RMS of designs on every case (:func:`exact_rms`).
+
+        One batched solve over loads x designs x conditions.
+
+        Parameters
+        ----------
+        problem : DesignProblem
+            The scenario (its cases) and the outputs (:attr:`DesignProblem.rms_outputs`).
+        designs : Suspension
+            The designs (a batch or one).
+
+        Returns
+        -------
+        ndarray, shape (N, n_cases, len(problem.rms_outputs))
+            SI units (m/s^2, rad/s^2, m, N ...); ``inf`` for a design without a stationary
+            response.
+        """
         return exact_rms(problem, designs)
 
 
@@ -657,24 +705,64 @@ class DesignProblem:
             object.__setattr__(self, k, v)
 
     # -- the scenario's parts ----------------------------------------------------------
-    conditions = property(lambda self: self.scenario.conditions,
-                          doc="The scenario's operating conditions.")
-    loads = property(lambda self: self.scenario.loads, doc="The scenario's load cases.")
-    events = property(lambda self: self.scenario.events, doc="The scenario's road events.")
-    aggregate = property(lambda self: self.scenario.aggregate,
-                         doc="How J combines over the cases (``mean`` or ``max``).")
-    independent = property(lambda self: self.scenario.independent,
-                           doc="Independent wheel inputs instead of the wheelbase delay.")
-    point = property(lambda self: self.scenario.point,
-                     doc="The body point of ``point_acc_wk``, m ahead of the CG.")
-    shares = property(lambda self: self.scenario.shares,
-                      doc="The share of every case (loads outer), summing to 1.")
-    cases = property(lambda self: self.scenario.cases,
-                     doc="Every (load, condition), loads outer: the order of the case axis.")
-    travel = property(lambda self: self.objective.travel, doc="The travel condition.")
+    @property
+    def conditions(self) -> tuple[Condition, ...]:
+        """The scenario's operating conditions."""
+        return self.scenario.conditions
+
+    @property
+    def loads(self) -> tuple[LoadCase, ...]:
+        """The scenario's load cases."""
+        return self.scenario.loads
+
+    @property
+    def events(self) -> tuple[EventCase, ...]:
+        """The scenario's road events."""
+        return self.scenario.events
+
+    @property
+    def aggregate(self) -> str:
+        """How J combines over the cases (``mean`` or ``max``)."""
+        return self.scenario.aggregate
+
+    @property
+    def independent(self) -> bool:
+        """Independent wheel inputs instead of the wheelbase delay."""
+        return self.scenario.independent
+
+    @property
+    def point(self) -> float | None:
+        """The body point of ``point_acc_wk``, m ahead of the CG."""
+        return self.scenario.point
+
+    @property
+    def shares(self) -> np.ndarray:
+        """The share of every case (loads outer), summing to 1."""
+        return self.scenario.shares
+
+    @property
+    def cases(self) -> tuple[tuple[LoadCase, Condition], ...]:
+        """Every (load, condition), loads outer: the order of the case axis."""
+        return self.scenario.cases
+
+    @property
+    def travel(self) -> str:
+        """The travel condition."""
+        return self.objective.travel
 
     def case_label(self, k: int) -> str:
-        """The label ``"condition / load"`` of case ``k`` (:meth:`Scenario.case_label`)."""
+        """The label ``"condition / load"`` of case ``k`` (:meth:`Scenario.case_label`).
+
+        Parameters
+        ----------
+        k : int
+            Index of the case (loads outer, conditions inner).
+
+        Returns
+        -------
+        str
+            E.g. ``"B@20 / load 1"``.
+        """
         return self.scenario.case_label(k)
 
     # -- shape, pymoo style ----------------------------------------------------------------
