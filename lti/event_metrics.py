@@ -51,7 +51,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -63,6 +63,10 @@ from .model import OUTPUTS
 from .rendering import Result
 from .transient import EventBatch, EventResponse
 from .vehicle import HalfCar
+
+if TYPE_CHECKING:  # pragma: no cover - for type checkers only (the verb imports them lazily)
+    from .scenario import Scenario
+    from .suspension import Suspension
 
 __all__ = ["event", "EventResult", "EventRow", "car_names", "MODELS", "RING_NOTE", "WORDS",
            "EventMetrics", "event_metrics", "runs_metrics", "merge_metrics", "after_window",
@@ -954,14 +958,26 @@ def _event_name(case) -> str:
     return case.name or getattr(case.event, "spec", str(case.event))
 
 
-def car_names(scenario) -> tuple[str, ...]:
-    """Each load case's name in an event result: its own, else ``Table 2`` for the paper's
-    car and ``car i`` for another."""
+def car_names(scenario: Scenario) -> tuple[str, ...]:
+    """Each load case's name in an event result.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Its load cases (the cars).
+
+    Returns
+    -------
+    tuple of str
+        Per load case: its own name, else ``Table 2`` for the paper's car and ``car i`` for
+        another.
+    """
     return tuple(ld.name or ("Table 2" if not ld.vehicle.changes() else f"car {i + 1}")
                  for i, ld in enumerate(scenario.loads))
 
 
-def event(designs, scenario, *, travel_limit: float | None = None) -> EventResult:
+def event(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspension],
+          scenario: Scenario, *, travel_limit: float | None = None) -> EventResult:
     """Every design on every car of a scenario over each of its road events (ideal inerters).
 
     The one computation of the ``event`` command and of ``check``'s road events: per car and
@@ -1126,7 +1142,30 @@ class EventResult(Result):
 
     def row(self, label: str | None = None, *, model: str = "ideal", car: int = 0,
             event: int = 0) -> EventRow:
-        """The row of a design (default the first), model, car and event."""
+        """The row of a design (default the first), model, car and event.
+
+        Parameters
+        ----------
+        label : str, optional
+            The design's label (its layout, or its key in the mapping given to
+            :func:`event`); default the first design.
+        model : str, default "ideal"
+            A key of :data:`MODELS`.
+        car : int, default 0
+            Index of the car (the scenario's load case).
+        event : int, default 0
+            Index of the scenario's road event.
+
+        Returns
+        -------
+        EventRow
+            The first row that matches.
+
+        Raises
+        ------
+        InputError
+            If no row matches.
+        """
         for r in self.rows:
             if ((label is None or r.label == label) and r.model == model and r.car == car
                     and r.event == event):
@@ -1134,12 +1173,29 @@ class EventResult(Result):
         raise InputError(f"no {model} row for design {label!r}, car {car}, event {event}")
 
     def name_of(self, row: EventRow) -> str:
-        """A row's design, with its car's name when there are several cars."""
+        """A row's design, with its car's name when there are several cars.
+
+        Parameters
+        ----------
+        row : EventRow
+            One of :attr:`rows`.
+
+        Returns
+        -------
+        str
+            E.g. ``"S1"``, or ``"S1 on car 2"`` with several cars.
+        """
         return f"{row.label} on {self.cars[row.car]}" if len(self.cars) > 1 else row.label
 
     def to_dict(self) -> dict:
-        """What the ``event`` command's JSON prints: ``inputs``, ``measurement_period`` and
-        ``designs`` (one object per row)."""
+        """What the ``event`` command's JSON prints.
+
+        Returns
+        -------
+        dict
+            ``inputs``, ``measurement_period`` (s) and ``designs`` (one object per row:
+            the design, the model, the car and its metrics, SI).
+        """
         from .rendering import inputs  # lazy: the rendering only
 
         sc, several = self.scenario, len(self.scenario.events) > 1
@@ -1161,8 +1217,14 @@ class EventResult(Result):
              **r.extra} for r in self.rows]}
 
     def to_csv(self) -> str:
-        """The time histories as CSV (the ``event`` command's CSV): the ``inputs`` as ``#``
-        lines, a header and a unit row, then one row per row, model and sample (SI)."""
+        """The time histories as CSV (the ``event`` command's CSV).
+
+        Returns
+        -------
+        str
+            The ``inputs`` as ``#`` lines, a header and a unit row, then one line per row,
+            model and sample (time in s, every output SI).
+        """
         lines = [f"# {k}: {v}" for k, v in self.to_dict()["inputs"].items()]
         names = list(self.rows[0].history)
         lines += ["design,model,t," + ",".join(names),
