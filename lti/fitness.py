@@ -196,12 +196,35 @@ class Objective:
         return (Objective, (w, self.travel))
 
     def mapping(self, point: float | None = None) -> dict:
-        """``{output: weight}`` (:func:`weights_mapping`), with ``point`` (m ahead of the CG)
-        for the outputs that need one."""
+        """The objective's ``{output: weight}`` (:func:`weights_mapping`).
+
+        Parameters
+        ----------
+        point : float, optional
+            Body point, m ahead of the CG, for the outputs that need one
+            (``point_acc_wk``).
+
+        Returns
+        -------
+        dict of str to float
+            Output name -> weight (not normalised).
+        """
         return weights_mapping(self.weights, point)
 
     def to_dict(self, point: float | None = None) -> dict:
-        """``{"weights": {output: weight}, "travel": mode}``."""
+        """The objective as JSON: its weights and travel condition.
+
+        Parameters
+        ----------
+        point : float, optional
+            Body point, m ahead of the CG, for the outputs that need one
+            (``point_acc_wk``).
+
+        Returns
+        -------
+        dict
+            ``{"weights": {output: weight}, "travel": mode}``.
+        """
         return {"weights": self.mapping(point), "travel": self.travel}
 
 

@@ -300,8 +300,10 @@ class BodyModes:
 
     @property
     def frequency_hz(self) -> np.ndarray:
-        """Natural frequencies of the bounce and the pitch mode, Hz, shape (N, 2) (0 where
-        absent)."""
+        """Natural frequencies of the bounce and the pitch mode, Hz, shape (N, 2).
+
+        0 where a mode is absent.
+        """
         return self.omega / (2 * math.pi)
 
     @property

@@ -728,12 +728,13 @@ class ParetoFront(Result):
                             "rear": s.rear.as_dict()} for f, s in zip(self.F, designs)]}
 
     def to_csv(self) -> str:
-        """The front as CSV text: ``#`` lines of the inputs and the hypervolume, a header,
-        a units row, then per point its values (SI), normalised values and element values.
+        """The front as CSV text.
 
         Returns
         -------
         str
+            ``#`` lines of the inputs and the hypervolume, a header, a units row, then per
+            point its values (SI), normalised values and element values (N/m, N s/m, kg).
         """
         p, o = self.problem, self.objectives
         names = p.network.names
@@ -779,8 +780,9 @@ class ParetoFront(Result):
 
 
 class ParetoFronts(Result, Mapping):
-    """The fronts of several layouts (:func:`pareto`), a mapping of name to
-    :class:`ParetoFront` in the order given.
+    """The fronts of several layouts (:func:`pareto`), by name.
+
+    A mapping of name to :class:`ParetoFront`, in the order given.
 
     Parameters
     ----------

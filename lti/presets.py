@@ -260,8 +260,9 @@ def resolve_design(front: str | Layout | Strut, rear: Strut | None = None) -> tu
 
 
 class PresetTable(Result):
-    """The paper's layouts with their Table 3 values (``halfcar presets``), as a result:
-    ``to_dict()`` its JSON, ``str()`` its text.
+    """The paper's layouts with their Table 3 values (``halfcar presets``), as a result.
+
+    ``to_dict()`` is its JSON, ``str()`` its text.
 
     Examples
     --------
@@ -270,12 +271,13 @@ class PresetTable(Result):
     """
 
     def to_dict(self) -> dict:
-        """The JSON: ``inputs`` and, per preset, ``network``, ``description``, ``front`` and
-        ``rear`` (N/m, N s/m, kg).
+        """The JSON of ``halfcar presets``.
 
         Returns
         -------
         dict
+            ``inputs`` and, per preset, ``network``, ``description``, ``front`` and
+            ``rear`` (N/m, N s/m, kg).
         """
         return {"inputs": inputs("presets"),
                 "presets": {n: {"network": lay.network.expression,

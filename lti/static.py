@@ -77,8 +77,11 @@ class StaticResponse:
 
     @property
     def ride_frequency_hz(self) -> np.ndarray:
-        """The springs-only ride-frequency estimate ``omega / 2 pi``, Hz (the output
-        ``ride_frequency_front``/``_rear`` and the JSON's ``ride_frequency``)."""
+        """The springs-only ride-frequency estimate ``omega / 2 pi``, Hz.
+
+        It is the output ``ride_frequency_front``/``_rear`` and the JSON's
+        ``ride_frequency``.
+        """
         return self.omega / (2 * np.pi)
 
 
@@ -166,8 +169,7 @@ def static_response_batch(vehicle: HalfCar, designs: Suspension) -> StaticRespon
 
 
 def static_json(static: StaticResponse) -> dict:
-    """The static quantities of one design on one car, per axle, as the JSON of every command
-    holds them.
+    """The static quantities of one design on one car, per axle, as every command's JSON.
 
     Parameters
     ----------
@@ -188,8 +190,9 @@ def static_json(static: StaticResponse) -> dict:
 
 
 def static_lines(static: Mapping) -> list[str]:
-    """One line of text per axle: static stiffness, strut load, sag, springs-only ride
-    frequency.
+    """One line of text per axle: static stiffness, strut load, sag, ride frequency.
+
+    The ride frequency is the springs-only estimate; the text's units are N/m, N, mm and Hz.
 
     Parameters
     ----------

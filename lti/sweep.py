@@ -257,8 +257,10 @@ class SweepResult(Result):
         return "\n".join(lines + ([f"warning: {note}", *advice] if note else []))
 
     def to_csv(self) -> str:
-        """The grid as CSV: ``# key: value`` lines of the inputs, then a header, a units
-        row and one row per case (SI).
+        """The grid as CSV.
+
+        ``# key: value`` lines of the inputs, then a header, a units row and one row per
+        case (SI).
 
         Returns
         -------
@@ -287,8 +289,7 @@ class SweepResult(Result):
 
 def sweep(suspension: Suspension | str, scenario: Scenario, *,
           outputs: Sequence[str] | None = None) -> SweepResult:
-    """One design's outputs on every case of a scenario: a grid of roads x speeds, or a
-    profile.
+    """One design's outputs on every case of a scenario: a grid of roads x speeds or a profile.
 
     A grid (:meth:`lti.scenario.Scenario.grid`) is one batched Lyapunov solve: the vehicle
     model is built once and each (road, speed) row changes only the road filter and the
