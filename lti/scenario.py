@@ -217,7 +217,7 @@ class Scenario:
         n1 : float, optional
             The road filter's cut-off spatial frequency, cycle/m (default
             :data:`lti.road.DEFAULT_N1`).
-        **options
+        **options : dict, optional
             ``events``, ``aggregate``, ``independent``, ``point`` as for
             :class:`Scenario`; ``loads`` (instead of ``vehicle``) for a profile text.
 
@@ -251,8 +251,13 @@ class Scenario:
         return cls(conditions=conds, loads=loads, **options)
 
     def replace(self, **changes: Any) -> Scenario:
-        """A copy with some fields changed (``conditions``, ``loads``, ``events``,
-        ``aggregate``, ``independent``, ``point``).
+        """A copy with some fields changed.
+
+        Parameters
+        ----------
+        **changes : dict, optional
+            New values of fields: ``conditions``, ``loads``, ``events``, ``aggregate``,
+            ``independent``, ``point`` (as :class:`Scenario` takes them).
 
         Returns
         -------
@@ -293,13 +298,37 @@ class Scenario:
         return self.loads[0].vehicle
 
     def case_label(self, k: int) -> str:
-        """The label ``"condition / load"`` of case ``k`` (for messages), e.g.
-        ``"B@20 / load 1"``."""
+        """The label ``"condition / load"`` of case ``k`` (for messages).
+
+        Parameters
+        ----------
+        k : int
+            Index of the case (loads outer, conditions inner; :attr:`cases`).
+
+        Returns
+        -------
+        str
+            E.g. ``"B@20 / load 1"``: the condition's label and the load case's name (or
+            ``load i``).
+        """
         ld, c = self.cases[k]
         return f"{c.label} / {ld.name or 'load ' + str(self.loads.index(ld) + 1)}"
 
     def cached(self, key: tuple, compute: Callable[[], Any]) -> Any:
-        """``compute()``, computed once per ``key`` for this scenario (S0's baseline)."""
+        """``compute()``, computed once per ``key`` for this scenario (S0's baseline).
+
+        Parameters
+        ----------
+        key : tuple
+            What is computed (hashable); the same key gives the first value again.
+        compute : callable
+            Called without arguments, the first time only.
+
+        Returns
+        -------
+        object
+            What ``compute()`` returned for this key.
+        """
         if key not in self._cache:
             self._cache[key] = compute()
         return self._cache[key]
@@ -400,6 +429,11 @@ class Scenario:
         return s
 
     def grid_axes(self) -> tuple[tuple[Road, ...], tuple[float, ...]] | None:
-        """The roads and speeds (m/s) of a grid scenario (:meth:`grid`), roads outer; None
-        for a scenario that is not a grid."""
+        """The roads and speeds of a grid scenario (:meth:`grid`), roads outer.
+
+        Returns
+        -------
+        tuple of (tuple of Road, tuple of float) or None
+            The roads and the speeds, m/s; None for a scenario that is not a grid.
+        """
         return self.cached(_GRID, lambda: None)
