@@ -216,7 +216,13 @@ class Task:
                         self.kind_bounds))
 
     def problem(self) -> DesignProblem:
-        """The design problem of this unit (bounds from :attr:`kind_bounds`)."""
+        """The design problem of this unit (bounds from :attr:`kind_bounds`).
+
+        Returns
+        -------
+        DesignProblem
+            The network in the scenario, with the objective and constraints.
+        """
         net = parse_network(self.network)
         return DesignProblem(net, self.scenario, objective=self.objective,
                              constraints=self.constraints,
@@ -561,9 +567,15 @@ class CatalogueResult(Result):
 
     # -- rendering -----------------------------------------------------------------------
     def inputs(self) -> dict:
-        """The ``inputs`` echo of :meth:`to_dict`: the car, the road (one case without
-        events) or the whole ``problem`` (a profile, several loads or events), the
-        objective, the catalogue's request and counts and the swarm's settings."""
+        """The ``inputs`` echo of :meth:`to_dict`.
+
+        Returns
+        -------
+        dict
+            The car, the road (one case without events) or the whole ``problem`` (a
+            profile, several loads or events), the objective, the catalogue's request and
+            counts and the swarm's settings (SI).
+        """
         s, obj = self.scenario, self.objective
         out: dict = {"command": "catalogue", "version": package_version(),
                      "vehicle": s.vehicle.as_dict()}
@@ -600,8 +612,18 @@ class CatalogueResult(Result):
                 "rows": [_row_dict(r) for r in self.rows]}
 
     def check_command(self, row: Row | None = None) -> str:
-        """The ``halfcar check`` line that re-checks a row (default: the best), with
-        :attr:`check_options` (:func:`check_command`)."""
+        """The ``halfcar check`` line that re-checks a row, with :attr:`check_options`.
+
+        Parameters
+        ----------
+        row : Row, optional
+            One of :attr:`rows` (default: the best).
+
+        Returns
+        -------
+        str
+            The command line, shell-quoted (:func:`check_command`).
+        """
         row = self.rows[0] if row is None else row
         opts = _check_options(self.scenario, self.objective) if self.check_options is None \
             else self.check_options
@@ -678,8 +700,10 @@ def _check_options(s: Scenario, obj: Objective) -> tuple[str, ...]:
 
 
 def check_command(row: Row, options: Sequence[str] = ()) -> str:
-    """The ``halfcar check`` command line of a row's network and values (full precision)
-    with the given option tokens, shell-quoted.
+    """The ``halfcar check`` command line of a row's network and values, shell-quoted.
+
+    The values are written at full precision (N/m, N s/m, kg), followed by the given option
+    tokens.
 
     Parameters
     ----------
@@ -780,8 +804,12 @@ def estimate(networks: Iterable[str | Network], scenario: Scenario | None = None
     ----------
     networks : iterable of str or Network
         The networks (preset names or expressions).
-    scenario, objective, constraints
-        As :func:`catalogue` takes them.
+    scenario : Scenario, optional
+        As :func:`catalogue` takes it (default ``Scenario()``).
+    objective : Objective, weights or str, optional
+        As :func:`catalogue` takes it (default eq 24).
+    constraints : sequence of Constraint, optional
+        As :func:`catalogue` takes them (default :data:`lti.problem.DEFAULT_CONSTRAINTS`).
     options : PSOOptions, default ``PSOOptions()``
         The swarm settings of every run.
     restarts : int, default 3
@@ -1096,8 +1124,7 @@ def check_checkpoint(path: str | Path) -> dict | None:
 
 
 def write_checkpoint(path: str | Path, result: CatalogueResult, replace: bool = True) -> None:
-    """Write a result's rows as a checkpoint file, atomically, for :func:`catalogue` to
-    resume.
+    """Write a result's rows as a checkpoint file, atomically, for :func:`catalogue` to resume.
 
     E.g. the rows kept by :class:`CatalogueIncomplete`.
 
