@@ -233,8 +233,14 @@ class Suspension:
         return (self[i] for i in range(len(self)))
 
     def arrays(self) -> tuple[Network, np.ndarray, Network, np.ndarray]:
-        """``(front_network, front_values, rear_network, rear_values)``: what the numerical
-        kernels take (values of shape ``(N, p)``)."""
+        """The struts as the numerical kernels take them.
+
+        Returns
+        -------
+        tuple of (Network, ndarray, Network, ndarray)
+            ``(front_network, front_values, rear_network, rear_values)``, values of shape
+            ``(N, p)`` (N/m, N s/m, kg).
+        """
         return self.front_network, self.front_values, self.rear_network, self.rear_values
 
     @property
@@ -281,7 +287,13 @@ class Suspension:
         return np.concatenate([self.front_values, self.rear_values], axis=1)
 
     def is_preset(self) -> bool:
-        """Whether this is one design with exactly its preset's Table 3 values."""
+        """Whether this is one design with exactly its preset's Table 3 values.
+
+        Returns
+        -------
+        bool
+            False for a batch, a design of no preset, or other values.
+        """
         if not self.single or self.name is None:
             return False
         lay = LAYOUTS[self.name]

@@ -405,7 +405,19 @@ class OptimizedLayout(Result):
         return self.suspension.rear
 
     def named(self, **names: Any) -> OptimizedLayout:
-        """The same result, with the caller's names of its inputs (:attr:`names`)."""
+        """The same result, with the caller's names of its inputs (:attr:`names`).
+
+        Parameters
+        ----------
+        **names : dict, optional
+            Keys of :attr:`names` (``layout``, ``fluid``, ``vehicle``, ``options``,
+            ``recheck``, ``simulate_note``, ``flight``), replacing those given before.
+
+        Returns
+        -------
+        OptimizedLayout
+            A copy; the design and its figures are the same.
+        """
         return replace(self, names={**self.names, **names})
 
     @cached_property
@@ -417,9 +429,15 @@ class OptimizedLayout(Result):
         return getattr(self.problem.model, "name", "exact") != "exact"
 
     def warnings(self) -> list[str]:
-        """What keeps the result from being a confirmed optimum, then each case and axle
-        where its figures are beyond the linear model's range
-        (:func:`lti.assessment.range_warnings_of`, the rule of ``check``)."""
+        """What keeps the result from being a confirmed optimum, then the range warnings.
+
+        Returns
+        -------
+        list of str
+            The confirmation's warnings (an interrupted tuning, runs that disagree), then
+            each case and axle where the design's figures are beyond the linear model's
+            range (:func:`lti.assessment.range_warnings_of`, the rule of ``check``).
+        """
         return self._confirmation() + self._ranges()
 
     def _confirmation(self) -> list[str]:
@@ -466,7 +484,17 @@ class OptimizedLayout(Result):
                       constraints=p.describe()["constraints"])
 
     def to_dict(self) -> dict:
-        """Every value of the JSON ``halfcar optimize`` prints (SI units)."""
+        """Every value of the JSON ``halfcar optimize`` prints (SI units).
+
+        Returns
+        -------
+        dict
+            ``layout``, ``front``, ``rear``, ``J``, ``rms``, ``J_terms``, ``restarts``,
+            ``confirmed``, ``at_bounds``, ``static``, ``active_constraints``, ``warnings``;
+            as they apply ``interrupted``, ``static_by_load``, ``fluid`` (the model's
+            details), ``conditions`` and ``aggregate`` (several cases), ``events``; then
+            ``inputs``.
+        """
         p, ev = self.problem, self._ev
         statics = self._statics()
         out = {"layout": p.network.expression, "front": self.front.as_dict(),
@@ -575,7 +603,25 @@ FLIGHT = "nonlinear.event_simulation simulates the flight"
 
 
 def option(names: Mapping, name: str) -> str:
-    """How the caller names parameter ``name`` (``names["options"]``), else ``name``."""
+    """How the caller names parameter ``name`` (``names["options"]``), else ``name``.
+
+    Parameters
+    ----------
+    names : mapping
+        An :attr:`OptimizedLayout.names`.
+    name : str
+        A parameter's name, e.g. ``"restarts"``.
+
+    Returns
+    -------
+    str
+        The caller's name of it (e.g. a command-line option), else ``name``.
+
+    Examples
+    --------
+    >>> option({"options": {"restarts": "--restarts"}}, "restarts"), option({}, "bounds")
+    ('--restarts', 'bounds')
+    """
     return names.get("options", {}).get(name, name)
 
 
@@ -584,15 +630,39 @@ def _values_text(strut: Strut) -> str:
 
 
 def runs_text(plan: tuple[int, int]) -> str:
-    """``"2 run(s)"``, or ``"2 to 4 runs (until two agree within 0.1 %)"``."""
+    """The runs of a plan, in words.
+
+    Parameters
+    ----------
+    plan : (int, int)
+        The runs asked for and the most that can be made (:func:`run_plan`).
+
+    Returns
+    -------
+    str
+        ``"2 run(s)"``, or ``"2 to 4 runs (until two agree within 0.1 %)"``.
+    """
     n, most = plan
     return (f"{n} run(s)" if n == most else
             f"{n} to {most} runs (until two agree within {100 * AGREE:g} %)")
 
 
 def case_rows(problem: DesignProblem, x: npt.ArrayLike) -> list[dict]:
-    """J and the values of the design ``x`` (front then rear values) on every case of the
-    problem's scenario (SI)."""
+    """J and the values of one design on every case of the problem's scenario (SI).
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The scenario (its cases) and the outputs.
+    x : array_like, shape (n_var,)
+        The design's values, front then rear (N/m, N s/m, kg).
+
+    Returns
+    -------
+    list of dict
+        Per case: ``road``, ``speed`` (m/s), ``share``, ``condition``, ``load``, ``J`` and
+        every output of the problem (SI).
+    """
     p = problem
     ev = p.evaluate(np.asarray(x, dtype=float)[None])
     return [{"road": c.road.name or c.road.gq0, "speed": c.speed, "share": float(share),
@@ -602,9 +672,23 @@ def case_rows(problem: DesignProblem, x: npt.ArrayLike) -> list[dict]:
 
 
 def events_of(problem: DesignProblem, suspension: Suspension) -> dict | None:
-    """The event metrics of a design beside S0's, the worst over the problem's road events
-    and loads, as the assessment of the design gives them (:func:`lti.assessment.evaluate`);
-    None without events."""
+    """The event metrics of a design beside S0's, the worst over the road events and loads.
+
+    They are the assessment's (:func:`lti.assessment.evaluate`).
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The scenario (its road events and loads) and the objective.
+    suspension : Suspension
+        One design.
+
+    Returns
+    -------
+    dict or None
+        ``{"events": [...], "values": {output: {"design", "S0"}}}`` (SI, the assessment's
+        JSON); None without road events.
+    """
     if not problem.events:
         return None
     a = evaluate(suspension, problem.scenario, objective=problem.objective, constraints=())
