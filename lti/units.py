@@ -44,14 +44,46 @@ _LOOKUP = {q: {_key(u): f for u, f in table.items()} for q, table in UNITS.items
 
 
 def split_unit(text: str) -> tuple[str, str]:
-    """``"90km/h"`` -> ``("90", "km/h")``; ``("", "")`` if ``text`` does not start with a
-    number."""
+    """Split a value as typed into its number and its unit.
+
+    Parameters
+    ----------
+    text : str
+        A number with an optional unit, e.g. ``"90km/h"``.
+
+    Returns
+    -------
+    tuple of (str, str)
+        The number and the unit as typed (``""`` without one); ``("", "")`` if ``text``
+        does not start with a number.
+
+    Examples
+    --------
+    >>> split_unit("90km/h"), split_unit("fast")
+    (('90', 'km/h'), ('', ''))
+    """
     m = _NUMBER.match(text)
     return (m.group(1), m.group(2)) if m else ("", "")
 
 
 def quantity_of_unit(unit: str) -> str | None:
-    """The quantity a unit belongs to (the first in :data:`UNITS`), or None."""
+    """The quantity a unit belongs to (the first in :data:`UNITS`), or None.
+
+    Parameters
+    ----------
+    unit : str
+        A unit as typed (any case; spaces, ``.``, ``*`` or ``·`` between its symbols).
+
+    Returns
+    -------
+    str or None
+        A key of :data:`UNITS`, or None for an unknown unit.
+
+    Examples
+    --------
+    >>> quantity_of_unit("kN/m"), quantity_of_unit("furlong")
+    ('stiffness', None)
+    """
     k = _key(unit)
     return next((q for q, t in _LOOKUP.items() if k in t), None)
 
@@ -68,11 +100,22 @@ def parse_quantity(text: str, quantity: str, option: str) -> tuple[float, bool]:
     option : str
         The option's name in messages ("" for none: argparse adds it).
 
+    Returns
+    -------
+    tuple of (float, bool)
+        The value in SI (m/s, m, N/m, N s/m, kg, s, N, m/s^2), and whether a unit was
+        given.
+
     Raises
     ------
     ValueError
         One line naming ``option``: not a number, not finite, or a unit that is not one of
         ``quantity``'s.
+
+    Examples
+    --------
+    >>> parse_quantity("90km/h", "speed", "--speed"), parse_quantity("25", "speed", "--speed")
+    ((25.0, True), (25.0, False))
     """
     if quantity not in UNITS:
         raise InputError(f"quantity must be one of {', '.join(UNITS)}, got {quantity!r}")
@@ -99,11 +142,36 @@ def parse_quantity(text: str, quantity: str, option: str) -> tuple[float, bool]:
 
 
 def as_given(text: str, quantity: str, option: str) -> tuple[float, str]:
-    """``(value in SI, the value as typed in its unit's canonical spelling)``.
+    """The value in SI, and the value as typed in its unit's canonical spelling.
 
     ``"50 KM/H"`` -> ``(13.88..., "50km/h")``; a bare number is echoed as a number
     (``"13.9"`` -> ``(13.9, "13.9")``): what a report echoes back, in the unit the user
-    chose (SI inside).  Errors as :func:`parse_quantity`.
+    chose (SI inside).
+
+    Parameters
+    ----------
+    text : str
+        A number with an optional unit of ``quantity``.
+    quantity : str
+        A key of :data:`UNITS`.
+    option : str
+        The option's name in messages ("" for none).
+
+    Returns
+    -------
+    tuple of (float, str)
+        The value in SI, and the echo (the number and the unit's spelling in
+        :data:`UNITS`, without spaces).
+
+    Raises
+    ------
+    ValueError
+        As :func:`parse_quantity`.
+
+    Examples
+    --------
+    >>> as_given("50 KM/H", "speed", "--speed")[1], as_given("13.9", "speed", "--speed")
+    ('50km/h', (13.9, '13.9'))
     """
     v, has_unit = parse_quantity(text, quantity, option)
     number, unit = split_unit(str(text))
@@ -112,8 +180,25 @@ def as_given(text: str, quantity: str, option: str) -> tuple[float, str]:
 
 
 def canonical_unit(unit: str, quantity: str) -> str:
-    """A unit of ``quantity`` as typed (``"KM/H"``) -> its spelling in :data:`UNITS`
-    (``"km/h"``); ``""`` for an empty or unknown unit."""
+    """The spelling in :data:`UNITS` of a unit of ``quantity`` as typed.
+
+    Parameters
+    ----------
+    unit : str
+        A unit as typed, e.g. ``"KM/H"``.
+    quantity : str
+        A key of :data:`UNITS`.
+
+    Returns
+    -------
+    str
+        E.g. ``"km/h"``; ``""`` for an empty unit or one that is not ``quantity``'s.
+
+    Examples
+    --------
+    >>> canonical_unit("KM/H", "speed"), canonical_unit("kg", "speed")
+    ('km/h', '')
+    """
     k = _key(unit)
     return next((u for u in UNITS.get(quantity, {}) if k and _key(u) == k), "")
 
@@ -123,7 +208,23 @@ ELEMENT_QUANTITY = {"k": "stiffness", "c": "damping", "b": "mass"}
 
 
 def element_quantity(name: str) -> str | None:
-    """The quantity of a network element's value from its name (``front.k1`` -> stiffness),
-    or None for a name of no known kind."""
+    """The quantity of a network element's value from its name.
+
+    Parameters
+    ----------
+    name : str
+        An element's name, optionally qualified by its strut (``front.k1``).
+
+    Returns
+    -------
+    str or None
+        ``"stiffness"`` (``k``, N/m), ``"damping"`` (``c``, N s/m) or ``"mass"`` (``b``,
+        kg): a key of :data:`UNITS`; None for a name of no known kind.
+
+    Examples
+    --------
+    >>> element_quantity("front.k1"), element_quantity("b"), element_quantity("x")
+    ('stiffness', 'mass', None)
+    """
     base = name.rpartition(".")[2].strip()
     return ELEMENT_QUANTITY.get(base[:1].lower()) if base else None
