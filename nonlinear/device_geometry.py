@@ -62,7 +62,7 @@ from lti.budget import MAX_SECONDS, Estimate, measure
 from lti.errors import InputError, InputTypeError
 from lti.fitness import Objective, Weights, WeightsSpec
 from lti.model import OUTPUTS
-from lti.network import Network
+from lti.network import Network, Strut
 from lti.presets import resolve_layout
 from lti.problem import Constraint, DesignProblem, Infeasible, evaluate_designs
 from lti.rendering import Result, inputs
@@ -384,8 +384,9 @@ def _devices(dims: dict, oil: Oil) -> list:
 
 @dataclass(frozen=True, repr=False)
 class DeviceDesign(Result):
-    """Outcome of :func:`design_inerter`: ``to_dict()`` is the JSON ``halfcar
-    design-inerter`` prints, ``str()`` its text.
+    """Outcome of :func:`design_inerter`: the network values and every inerter's device.
+
+    ``to_dict()`` is the JSON ``halfcar design-inerter`` prints, ``str()`` its text.
 
     Attributes
     ----------
@@ -417,9 +418,18 @@ class DeviceDesign(Result):
     check : SimCheck or None
         The simulated check on the first case (:func:`nonlinear.sim_check.simulate_check`),
         None without one.
-    options, seed, plan, shared, device_bounds, grades
-        How the search was made (:func:`design_inerter`'s arguments; ``plan`` the runs
-        asked for and the most).
+    options : PSOOptions
+        The swarm of every run (:func:`design_inerter`'s argument).
+    seed : int or None
+        Seed of the first run.
+    plan : (int, int)
+        The runs asked for and the most that could be made.
+    shared : bool
+        Whether each inerter has one device geometry for both axles.
+    device_bounds : DeviceBounds
+        The manufacturable bounds of the devices searched.
+    grades : tuple of str
+        The oil grades chosen from (keys of :data:`OIL_GRADES`).
     names : mapping
         How the caller names its inputs: ``layout`` (as typed), ``vehicle`` (the vehicle
         lines of the text), ``options`` (``{parameter: the caller's name}``).
@@ -446,8 +456,15 @@ class DeviceDesign(Result):
     grades: tuple = ()
     names: Mapping = field(default_factory=dict)
 
-    front = property(lambda self: self.suspension.front, doc="The front strut.")
-    rear = property(lambda self: self.suspension.rear, doc="The rear strut.")
+    @property
+    def front(self) -> Strut:
+        """The front strut."""
+        return self.suspension.front
+
+    @property
+    def rear(self) -> Strut:
+        """The rear strut."""
+        return self.suspension.rear
 
     def fluid(self) -> dict:
         """Return the fluid parameters of the devices, for the simulator.
@@ -460,7 +477,19 @@ class DeviceDesign(Result):
         return {k: d.params(self.f0) for k, d in self.devices.items()}
 
     def named(self, **names: Any) -> DeviceDesign:
-        """The same design, with the caller's names of its inputs (:attr:`names`)."""
+        """The same design, with the caller's names of its inputs (:attr:`names`).
+
+        Parameters
+        ----------
+        **names : dict, optional
+            Keys of :attr:`names` (``layout``, ``vehicle``, ``options``), replacing those
+            given before.
+
+        Returns
+        -------
+        DeviceDesign
+            A copy; the design and its figures are the same.
+        """
         return replace(self, names={**self.names, **names})
 
     @property
@@ -469,7 +498,14 @@ class DeviceDesign(Result):
         return isinstance(w, Weights) or w == "eq24"
 
     def warnings(self) -> list[str]:
-        """What keeps the design from being a confirmed optimum (as ``optimize`` says it)."""
+        """What keeps the design from being a confirmed optimum (as ``optimize`` says it).
+
+        Returns
+        -------
+        list of str
+            Empty for a confirmed optimum (or a design of fixed values); else the one run
+            or the runs that disagree.
+        """
         js = self.restarts
         if self.confirmed or self.result.evaluations <= 1:
             return []
@@ -482,7 +518,16 @@ class DeviceDesign(Result):
                 f"{option(self.names, 'restarts')} or {option(self.names, 'iterations')}"]
 
     def device_rows(self) -> list[dict]:
-        """Every device's dimensions, parameters and linearisation (SI)."""
+        """Every device's dimensions, parameters and linearisation (SI).
+
+        Returns
+        -------
+        list of dict
+            Per device: ``axle``, ``name``, the geometry (m), ``length`` and
+            ``coil_length`` (m), ``turns``, ``b`` (kg), ``c1`` (N s^2/m^2), ``c2`` (N s/m),
+            ``f0`` (N), ``c_eq`` (N s/m), ``sigma_v`` (m/s), ``friction_share``,
+            ``force_ratio``, ``corner_hz`` (Hz), ``stuck`` and ``binding``.
+        """
         lin, db, out = self.linearised, self.device_bounds, []
         for k, key in enumerate(lin.devices):
             dev = self.devices[key]
@@ -502,7 +547,14 @@ class DeviceDesign(Result):
         return out
 
     def to_dict(self) -> dict:
-        """Every value of the JSON ``halfcar design-inerter`` prints (SI units)."""
+        """Every value of the JSON ``halfcar design-inerter`` prints (SI units).
+
+        Returns
+        -------
+        dict
+            The network values, the oil, :meth:`device_rows`, J and its runs, the
+            warnings, statics, constraints, the linearised and simulated RMS and ``inputs``.
+        """
         p, oil, chk, db = self.problem, OIL_GRADES[self.grade], self.check, self.device_bounds
         x, devices = self.suspension.vector, self.device_rows()
         ld, c = p.cases[0]
@@ -641,10 +693,22 @@ LEGEND = ("bore, rod: the cylinder's bore and piston-rod diameters; tube: the he
 
 
 def trust_limited(devices: list[dict]) -> list[str]:
-    """The devices (:meth:`DeviceDesign.device_rows`) whose friction share sits at the
-    linearisation's trust cut-off (within 10 % below FRICTION_SHARE_MAX, where
-    friction-dominated designs score inf): there the cut-off, not the physics, may have
-    decided the optimum."""
+    """The devices whose friction share sits at the linearisation's trust cut-off.
+
+    That is within 10 % below :data:`~nonlinear.linearise.FRICTION_SHARE_MAX` with a force
+    ratio above :data:`~nonlinear.linearise.FORCE_RATIO_MAX`, where friction-dominated
+    designs score inf: there the cut-off, not the physics, may have decided the optimum.
+
+    Parameters
+    ----------
+    devices : list of dict
+        :meth:`DeviceDesign.device_rows`.
+
+    Returns
+    -------
+    list of str
+        One line per such device (axle, name, friction share).
+    """
     return [f"{dv['axle']} {dv['name']} (friction share {dv['friction_share']:.2f} of the "
             f"{FRICTION_SHARE_MAX:g} cut-off)" for dv in devices
             if dv["friction_share"] >= 0.9 * FRICTION_SHARE_MAX
