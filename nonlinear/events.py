@@ -58,10 +58,10 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -99,6 +99,9 @@ from .simulator.contact import (
 from .simulator.cost import CHUNK_SECONDS, CHUNK_STEPS, WARM_STEPS, timed_chunks
 from .simulator.event_run import EventRun
 from .simulator.step_limits import check_stationary
+
+if TYPE_CHECKING:  # pragma: no cover - for type checkers only (event_fluid imports it lazily)
+    from .linearise import FluidFromB
 
 __all__ = ["event_fluid", "fluid_text", "Flight", "FluidEventBatch", "FluidEventResponse",
            "event_simulation_batch", "event_simulation", "fluid_event_metrics",
@@ -160,6 +163,8 @@ class FluidEventBatch(EventBatch):
         Decay time of the linear part after the event, s; inf if it does not decay.
     grid : lti.transient.EventGrid
         The grid the run used (steps, road inputs).
+    vehicle : HalfCar, optional
+        The car of the run (its static wheel loads for :mod:`lti.event_metrics`).
     flights : tuple
         Per design, the tuple of its :class:`Flight` in time order.
     air_time : ndarray, shape (N, 2)
@@ -662,9 +667,21 @@ def fluid_event_metrics(result: FluidEventBatch | FluidEventResponse,
     return m.design(0) if isinstance(result, FluidEventResponse) else m
 
 
-def fluid_text(fluid) -> str:
-    """The command line's fluid text of a :class:`nonlinear.linearise.FluidFromB`: its device set,
-    or the values it fixes (``c1=..,c2=..,f0=..``, SI)."""
+def fluid_text(fluid: FluidFromB) -> str:
+    """The command line's fluid text of a :class:`nonlinear.linearise.FluidFromB`.
+
+    Parameters
+    ----------
+    fluid : FluidFromB
+        The fluid inerters' specification.
+
+    Returns
+    -------
+    str
+        Its device set (``fluid.mode``, e.g. ``"geometry"``), or the values it fixes,
+        ``c1=..,c2=..,f0=..`` (N s^2/m^2, N s/m, N), prefixed by ``mode:`` for a set other
+        than ``geometry``.
+    """
     given = [f"{k}={getattr(fluid, k):g}" for k in ("c1", "c2") if getattr(fluid, k) is not None]
     if fluid.f0 != DEFAULT_F0:
         given.append(f"f0={fluid.f0:g}")
@@ -673,7 +690,9 @@ def fluid_text(fluid) -> str:
     return ",".join(given) if fluid.mode == "geometry" else f"{fluid.mode}:{','.join(given)}"
 
 
-def event_fluid(designs, scenario, fluid="geometry", *, travel_limit: float | None = None,
+def event_fluid(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspension],
+                scenario: Scenario, fluid: FluidFromB | str = "geometry", *,
+                travel_limit: float | None = None,
                 on_estimate: Callable[[budget.Estimate], object] | None = None,
                 progress: Callable[[int, int], object] | None = None) -> EventResult:
     """:func:`lti.event_metrics.event`, and every design also by the nonlinear simulator.
