@@ -140,6 +140,8 @@ class LinearisedFluid:
         Friction regularisation of the closure, m/s; None for the ideal ``f0 sgn v``.
     tol : float, default TUNE_TOL
         Convergence tolerance of the linearisation (relative change of ``sigma_v``).
+    name : str, default "linearised"
+        The model's name in results and messages (:class:`lti.problem.StationaryModel`).
     """
 
     fluid: FluidSpec = FluidFromB()
@@ -149,8 +151,12 @@ class LinearisedFluid:
 
     @property
     def label(self) -> str:
-        """The fluid devices as the command line names them: ``geometry``,
-        ``table4`` or ``c1=..,c2=..,f0=..`` (SI)."""
+        """The fluid devices as the command line names them.
+
+        The device set (``geometry``, ``table4``; with ``,f0=..`` for another seal
+        friction, N) or ``c1=..,c2=..,f0=..`` (N s^2/m^2, N s/m, N); ``given`` for devices
+        given otherwise.
+        """
         f = self.fluid
         if not isinstance(f, FluidFromB):
             return "given"
@@ -160,8 +166,23 @@ class LinearisedFluid:
         return ",".join(f"{k}={v:g}" for k, v in {**fixed, "f0": f.f0}.items())
 
     def details(self, problem: DesignProblem, design: Suspension) -> FluidDetails:
-        """The linearisation of one design on the problem's first case (as
-        :func:`~nonlinear.linearise.linearise` computes it, its default tolerance).
+        """The linearisation of one design on the problem's first case.
+
+        It is computed as :func:`~nonlinear.linearise.linearise` computes it (its default
+        tolerance).
+
+        Parameters
+        ----------
+        problem : DesignProblem
+            The scenario (its first case: car, road, speed) and the road input model.
+        design : Suspension
+            One design of the problem's network.
+
+        Returns
+        -------
+        FluidDetails
+            The linearisation (per device ``c_eq``, N s/m, and ``sigma_v``, m/s) and
+            :attr:`veps`.
 
         Raises
         ------
@@ -177,8 +198,20 @@ class LinearisedFluid:
         return FluidDetails(lin, self.veps)
 
     def rms(self, problem: DesignProblem, designs: Suspension) -> np.ndarray:
-        """Linearised RMS ``(N, n_cases, len(problem.rms_outputs))`` of designs, SI; ``inf``
-        rows for designs whose linearisation failed.
+        """Linearised RMS of designs on every case of the problem, SI units.
+
+        Parameters
+        ----------
+        problem : DesignProblem
+            The scenario (its cases) and the outputs (:attr:`DesignProblem.rms_outputs`).
+        designs : Suspension
+            The designs (a batch or one).
+
+        Returns
+        -------
+        ndarray, shape (N, n_cases, len(problem.rms_outputs))
+            SI units (m/s^2, rad/s^2, m, N ...); ``inf`` rows for designs whose
+            linearisation failed.
 
         Raises
         ------
@@ -241,7 +274,15 @@ class FluidDetails:
     veps: float | None
 
     def to_dict(self) -> dict:
-        """``{"method", "veps", "iterations", "devices": [...], "warnings"}`` (SI)."""
+        """The linearisation as JSON (what ``optimize --json`` holds under ``fluid``).
+
+        Returns
+        -------
+        dict
+            ``{"method", "veps", "iterations", "devices": [...], "warnings"}``; per device
+            ``c1`` (N s^2/m^2), ``c2`` (N s/m), ``f0`` (N), ``c_eq`` (N s/m), ``sigma_v``
+            (m/s) and ``friction_dominated``.
+        """
         lin = self.linearisation
         return {"method": "statistical linearisation (Gaussian closure)", "veps": self.veps,
                 "iterations": lin.iterations,
@@ -252,7 +293,14 @@ class FluidDetails:
                 "warnings": list(lin.warnings)}
 
     def lines(self) -> list[str]:
-        """One text line per device, then the linearisation's warnings."""
+        """One text line per device, then the linearisation's warnings.
+
+        Returns
+        -------
+        list of str
+            Per device its ``c1``, ``c2``, ``f0`` and ``c_eq`` at ``sigma_v``, with units;
+            then ``warning: ...`` lines.
+        """
         lin = self.linearisation
         return ([f"fluid inerter {ax} {nm}: c1={p.c1:.4g} N s^2/m^2, c2={p.c2:.4g} N s/m, "
                  f"f0={p.f0:g} N -> c_eq={lin.c_eq[k]:.4g} N s/m at sigma_v="
