@@ -291,13 +291,26 @@ class Simulation(Result):
         return self.run.dt
 
     def inputs(self) -> dict:
-        """The ``inputs`` echo: the design, the road, the car and the run's settings."""
+        """The ``inputs`` echo: the design, the road, the car and the run's settings.
+
+        Returns
+        -------
+        dict
+            As :func:`lti.rendering.inputs` gives it for ``simulate``, with ``duration``
+            and ``dt`` (s), ``seed`` and ``fluid`` (the devices' parameters, SI).
+        """
         return _inputs(self.suspension, self.scenario, self.fluid, self.duration, self.dt,
                        self.seed)
 
     def to_dict(self) -> dict:
-        """``{"rms", "ci95", "dt", "iso2631", "inputs"}``: what ``halfcar simulate`` prints as
-        JSON."""
+        """What ``halfcar simulate`` prints as JSON.
+
+        Returns
+        -------
+        dict
+            ``{"rms", "ci95", "dt", "iso2631", "inputs"}``: :attr:`rms` and :attr:`ci95`
+            (SI), the step (s), :attr:`iso2631` and :meth:`inputs`.
+        """
         return {"rms": self.rms, "ci95": self.ci95, "dt": self.dt, "iso2631": self.iso2631,
                 "inputs": self.inputs()}
 

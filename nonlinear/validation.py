@@ -94,7 +94,18 @@ class ValidationCase:
         return f"{self.grade}{self.speed:g}"
 
     def scenario(self, vehicle: HalfCar = HalfCar()) -> Scenario:
-        """The case's road and speed on ``vehicle`` (Table 2's car by default)."""
+        """The case's road and speed on ``vehicle`` (Table 2's car by default).
+
+        Parameters
+        ----------
+        vehicle : HalfCar, default HalfCar()
+            The car.
+
+        Returns
+        -------
+        Scenario
+            One condition (the ISO 8608 grade at the speed, m/s) and one load case.
+        """
         return Scenario(road=self.road, speed=self.speed, vehicle=vehicle)
 
 

@@ -72,9 +72,11 @@ class Case:
     front, rear : Strut
         The design's struts.
     road : Road
+        The scenario's road.
     speed : float
-        m/s.
+        The scenario's speed, m/s.
     vehicle : HalfCar
+        The scenario's vehicle.
     independent : bool
         The scenario's.
 

@@ -171,8 +171,10 @@ class SimPlan:
     measured: bool = False
 
     def estimates(self, *, timed: bool = True) -> tuple[Estimate, ...]:
-        """The estimates a caller judges before the run: the step count per run against
-        :data:`MAX_STEPS`, then (``timed``) the wall time against :data:`MAX_SECONDS`.
+        """The estimates a caller judges before the run: the step count, then the wall time.
+
+        The step count per run is judged against :data:`MAX_STEPS`, the wall time (s,
+        with ``timed``) against :data:`MAX_SECONDS`.
 
         Parameters
         ----------
