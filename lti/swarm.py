@@ -619,8 +619,8 @@ def option(names: Mapping, name: str) -> str:
 
     Examples
     --------
-    >>> option({"options": {"restarts": "--restarts"}}, "restarts"), option({}, "bounds")
-    ('--restarts', 'bounds')
+    >>> option({"options": {"restarts": "runs"}}, "restarts"), option({}, "bounds")
+    ('runs', 'bounds')
     """
     return names.get("options", {}).get(name, name)
 

@@ -114,7 +114,7 @@ def parse_quantity(text: str, quantity: str, option: str) -> tuple[float, bool]:
 
     Examples
     --------
-    >>> parse_quantity("90km/h", "speed", "--speed"), parse_quantity("25", "speed", "--speed")
+    >>> parse_quantity("90km/h", "speed", "speed"), parse_quantity("25", "speed", "speed")
     ((25.0, True), (25.0, False))
     """
     if quantity not in UNITS:
@@ -170,7 +170,7 @@ def as_given(text: str, quantity: str, option: str) -> tuple[float, str]:
 
     Examples
     --------
-    >>> as_given("50 KM/H", "speed", "--speed")[1], as_given("13.9", "speed", "--speed")
+    >>> as_given("50 KM/H", "speed", "speed")[1], as_given("13.9", "speed", "speed")
     ('50km/h', (13.9, '13.9'))
     """
     v, has_unit = parse_quantity(text, quantity, option)

@@ -274,7 +274,7 @@ class FluidDetails:
     veps: float | None
 
     def to_dict(self) -> dict:
-        """The linearisation as JSON (what ``optimize --json`` holds under ``fluid``).
+        """The linearisation as JSON (``fluid`` in what ``halfcar optimize`` prints as JSON).
 
         Returns
         -------
