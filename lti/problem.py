@@ -428,11 +428,6 @@ class StationaryModel(Protocol):
     *args, **kwargs : object
         None taken: a protocol is not instantiated (``typing.Protocol``'s constructor
         refuses); :class:`Exact` and ``LinearisedFluid`` implement it.
-
-    Attributes
-    ----------
-    name : str
-        The model's name in results and messages (``"exact"`` ...).
     """
 
     @property
@@ -706,17 +701,17 @@ class DesignProblem:
 
     # -- the scenario's parts ----------------------------------------------------------
     @property
-    def conditions(self) -> tuple[Condition, ...]:
+    def conditions(self) -> tuple:
         """The scenario's operating conditions."""
         return self.scenario.conditions
 
     @property
-    def loads(self) -> tuple[LoadCase, ...]:
+    def loads(self) -> tuple:
         """The scenario's load cases."""
         return self.scenario.loads
 
     @property
-    def events(self) -> tuple[EventCase, ...]:
+    def events(self) -> tuple:
         """The scenario's road events."""
         return self.scenario.events
 
