@@ -183,9 +183,9 @@ def public_callables(mod: str):
                     fn = fn.__func__
                 if isinstance(fn, property):
                     fn = fn.fget
-                if inspect.isfunction(fn) and (not attr.startswith("_")
-                                               or attr in ("__init__", "__call__")):
-                    yield f"{name}.{attr}", fn
+                if inspect.isfunction(fn) and fn.__module__ == mod and (
+                        not attr.startswith("_") or attr in ("__init__", "__call__")):
+                    yield f"{name}.{attr}", fn  # not typing's own (a Protocol's __init__)
 
 
 def missing_hints(fn) -> list[str]:

@@ -100,11 +100,11 @@ OBJECTS = api_objects()
 #: The main entry points: each has an ``Examples`` section that runs.
 EXAMPLES = [
     "lti.assessment.evaluate", "lti.norm.rms", "lti.norm.rms_batch", "lti.model.statespace",
-    "lti.sweep.sweep", "lti.swarm.optimize_layout", "lti.swarm.tune",
+    "lti.sweep.sweep", "lti.swarm.optimize", "lti.swarm.tune",
     "lti.problem.DesignProblem", "lti.presets.resolve_layout", "lti.road.Road.iso",
     "lti.vehicle.HalfCar", "lti.network.Network", "lti.network.Strut", "lti.modes.modes",
     "lti.transient.event_response", "lti.event_metrics.event_metrics",
-    "lti.pareto.pareto_front", "lti.catalogue.enumerate_networks",
+    "lti.pareto.pareto", "lti.catalogue.enumerate_networks",
     "nonlinear.simulator.driver.simulate", "nonlinear.linearise.linearise",
     "nonlinear.fluid_inerter.fluid_for",
 ]
