@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import argparse
 import csv
-import shlex
-from dataclasses import dataclass
+import json
+from collections import namedtuple
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -25,6 +26,7 @@ from lti.presets import LAYOUTS, resolve_layout
 from lti.problem import DEFAULT_CONSTRAINTS, Constraint, DesignProblem
 from lti.profile import read_profile
 from lti.scenario import Condition, Scenario
+from lti.search import check_command
 from lti.swarm import tune
 
 from ..reproducible import printed_optimum
@@ -37,36 +39,16 @@ __all__ = ["PROFILE_TOML", "SAG_MAX", "SEED", "Design", "compute", "build", "mai
 #: 30 %, motorway A at 120 km/h 30 %) with an empty and a laden car, half the time each.
 #: The laden half-car carries 160 kg more sprung mass (two of four passengers and
 #: luggage on this half of the car), pitch inertia scaled with the mass, a and b unchanged.
-PROFILE_TOML = """\
-# The operating profile of reports/usage.md (written by make usage).
-[[condition]]
-name = "city"
-road = "B"
-speed = 13.9
-share = 0.4
-
-[[condition]]
-name = "country"
-road = "B"
-speed = 22.2
-share = 0.3
-
-[[condition]]
-name = "motorway"
-road = "A"
-speed = 33.3
-share = 0.3
-
-[[load]]
-name = "empty"
-share = 0.5
-
-[[load]]
-name = "laden"
-share = 0.5
-body_mass = 850.0
-pitch_inertia = 1505.4
-"""
+#: Each entry: (TOML table, its keys).
+PROFILE = (("condition", dict(name="city", road="B", speed=13.9, share=0.4)),
+           ("condition", dict(name="country", road="B", speed=22.2, share=0.3)),
+           ("condition", dict(name="motorway", road="A", speed=33.3, share=0.3)),
+           ("load", dict(name="empty", share=0.5)),
+           ("load", dict(name="laden", share=0.5, body_mass=850.0, pitch_inertia=1505.4)))
+#: The text of ``usage_profile.toml``: :data:`PROFILE` as TOML.
+PROFILE_TOML = "# The operating profile of reports/usage.md (written by make usage).\n" + "\n".join(
+    f"[[{table}]]\n" + "".join(f"{k} = {json.dumps(v)}\n" for k, v in keys.items())
+    for table, keys in PROFILE)
 #: Largest static sag of either strut in every load case, m (a bump-stop clearance).
 SAG_MAX = 0.20
 #: Seed of every tuning (restarts from SEED, SEED + 1, ...).
@@ -78,23 +60,13 @@ STATIC = ("sag_front", "sag_rear", "ride_omega_front", "static_stiffness_front",
           "static_stiffness_rear")
 
 
-@dataclass(frozen=True)
-class Design:
-    """One tuned design and its evaluation on every case."""
-
-    label: str
-    network: str
-    tuned_on: str
-    front: dict
-    rear: dict
-    J_a10: float
-    J_profile: float
-    J_worst: float
-    feasible: tuple
-    cases: tuple
-    static: dict
-    active: tuple
-    recheck: str
+#: One tuned design and its evaluation on every case: its network's values per strut
+#: (``front``, ``rear``), J on A10, on the profile and in its worst case, the constraints it
+#: breaks on the profile (``feasible``, empty if none), J per case (``cases``, loads outer,
+#: A10 first), the :data:`STATIC` outputs per load (``static``), the constraints active
+#: where it was tuned and the ``halfcar check`` command that re-checks its profile J.
+Design = namedtuple("Design", "label network tuned_on front rear J_a10 J_profile J_worst "
+                              "feasible cases static active recheck")
 
 
 def constraints() -> tuple:
@@ -116,56 +88,39 @@ def best_network(ranking: Path) -> str:
     return KNOWN_BEST
 
 
-def _recheck(network: str, front: dict, rear: dict, profile: Path) -> str:
-    def values(v):
-        return ",".join(f"{k}={x!r}" for k, x in v.items())
-
-    argv = ["halfcar", "check", "--layout", network, "--front", values(front),
-            "--rear", values(rear), "--profile", str(profile)]
-    return " ".join(shlex.quote(a) for a in argv)
-
-
 def compute(profile_file: Path, ranking: Path) -> tuple[list[Design], tuple, tuple]:
     """(designs, conditions, loads): S0, then each network tuned on A10 and on the profile."""
     conds, loads = read_profile(profile_file)
     cons = constraints()
-    a10 = Scenario(road="A", speed=10.0)
     mixed = Scenario(conditions=conds, loads=loads)
     # The evaluation problem: A10 empty first, then every condition x load.
     every = (Condition("A", 10.0, 1.0, "A10"),) + conds
-    on_every = Scenario(conditions=every, loads=loads)
     designs = []
     for net in ("S0", "S3b", best_network(ranking)):
         network = resolve_layout(net).network
-        if net == "S0":
-            s0 = LAYOUTS["S0"]
-            tuned = [("Table 3", dict(s0.front.values), dict(s0.rear.values), ())]
-        else:
-            tuned = []
-            for on, where in (("A10 empty", a10), ("profile", mixed)):
-                r = printed_optimum(tune(DesignProblem(network, where, constraints=cons),
-                                         seed=SEED, restarts=2, max_restarts=4))
-                tuned.append((on, dict(r.front.values), dict(r.rear.values), r.active))
-        for on, front, rear, active in tuned:
+        tuned = [("Table 3", LAYOUTS["S0"])] if net == "S0" else [
+            (on, printed_optimum(tune(DesignProblem(network, where, constraints=cons),
+                                      seed=SEED, restarts=2, max_restarts=4)))
+            for on, where in (("A10 empty", Scenario(road="A", speed=10.0)), ("profile", mixed))]
+        on_every = DesignProblem(network, Scenario(conditions=every, loads=loads),
+                                 constraints=cons)
+        # the profile with the static outputs; its worst case is that of aggregate="max"
+        prof = DesignProblem(network, mixed, constraints=cons, objectives=STATIC)
+        for on, design in tuned:
+            front, rear = dict(design.front.values), dict(design.rear.values)
             x = np.array([*front.values(), *rear.values()])[None]
-            ev = DesignProblem(network, on_every, constraints=cons).evaluate(x)
-            prof = DesignProblem(network, mixed, constraints=cons, objectives=STATIC)
-            pev = prof.evaluate(x)
-            worst = DesignProblem(network, mixed.replace(aggregate="max"), constraints=cons)
+            ev, pev = on_every.evaluate(x), prof.evaluate(x)
             static = {name: tuple(float(v) for v in pev.values_of(name)[0][0])
                       for name in STATIC}
-            label = net if net in LAYOUTS else "best"
             broken = tuple(str(c) for c, g in zip(prof.constraints, pev.G[0]) if g > 0)
-            designs.append(Design(label, network.expression, on, front, rear,
-                                  float(ev.cases[0, 0]), float(pev.J[0]),
-                                  float(worst.evaluate(x).J[0]), broken, tuple(ev.cases[0]),
-                                  static, tuple(active),
-                                  _recheck(network.expression, front, rear, profile_file)))
+            recheck = check_command(SimpleNamespace(network=network.expression, front=front,
+                                                    rear=rear), ("--profile", str(profile_file)))
+            designs.append(Design(net if net in LAYOUTS else "best", network.expression, on,
+                                  front, rear, float(ev.cases[0, 0]), float(pev.J[0]),
+                                  float(pev.cases[0].max()), broken, tuple(ev.cases[0]),
+                                  static, () if net == "S0" else tuple(design.active),
+                                  recheck))
     return designs, every, loads
-
-
-def _case_labels(every, loads) -> list[str]:
-    return [f"{c.name} {ld.name}" for ld in loads for c in every]
 
 
 def _findings(designs: list[Design]) -> list[str]:
@@ -190,8 +145,8 @@ def _findings(designs: list[Design]) -> list[str]:
 def build(out: Path, designs: list[Design], every, loads, profile_file: Path) -> None:
     """Write ``usage.md``."""
     conds = every[1:]
-    shares = np.array([c.share for c in conds]) / sum(c.share for c in conds)
-    lshares = np.array([ld.share for ld in loads]) / sum(ld.share for ld in loads)
+    shares, lshares = (np.array([c.share for c in g]) / sum(c.share for c in g)
+                       for g in (conds, loads))
     lines = ["# Tuning for how the car is used", "",
              "Generated by `make usage` (`python -m lti.app.reports.usage`). The paper tunes "
              "on class A at 10 m/s with the empty Table 2 car; here S3b and the best feasible "
@@ -219,11 +174,10 @@ def build(out: Path, designs: list[Design], every, loads, profile_file: Path) ->
     lines += ["", "## The designs", ""]
     body = []
     for d in designs:
-        sag = "/".join(f"{1e3 * max(v):.0f}" for v in (d.static["sag_front"],
-                                                        d.static["sag_rear"]))
-        k = "/".join(f"{v[0] / 1e3:.1f}" for v in (d.static["static_stiffness_front"],
-                                                   d.static["static_stiffness_rear"]))
-        fr = "/".join(f"{w / (2 * np.pi):.2f}" for w in d.static["ride_omega_front"])
+        st = d.static
+        sag = "/".join(f"{1e3 * max(st[f'sag_{ax}']):.0f}" for ax in ("front", "rear"))
+        k = "/".join(f"{st[f'static_stiffness_{ax}'][0] / 1e3:.1f}" for ax in ("front", "rear"))
+        fr = "/".join(f"{w / (2 * np.pi):.2f}" for w in st["ride_omega_front"])
         body.append([d.label, code(d.network), d.tuned_on, f"{d.J_a10:.4f}",
                      f"{d.J_profile:.4f}", f"{d.J_worst:.4f}", k, sag, fr,
                      "yes" if not d.feasible else "no: " + ", ".join(d.feasible),
@@ -234,15 +188,14 @@ def build(out: Path, designs: list[Design], every, loads, profile_file: Path) ->
                        "active constraints (where tuned)"], body)
     lines += ["", "## Every condition and load", "",
               "J of each design on each case, normalised by S0 on that case.", ""]
-    labels = _case_labels(every, loads)
-    lines += md_table(["design", "tuned on", *labels],
+    lines += md_table(["design", "tuned on", *(f"{c.name} {ld.name}" for ld in loads
+                                               for c in every)],
                       [[d.label, d.tuned_on, *(f"{v:.4f}" for v in d.cases)] for d in designs])
     lines += [""] + _findings(designs)
     lines += ["## Values and re-check commands", "",
               "Each command prints the design's profile J (the aggregate line).", ""]
     for d in designs:
-        vals = ", ".join(f"{k}={v:.6g}" for k, v in d.front.items())
-        rvals = ", ".join(f"{k}={v:.6g}" for k, v in d.rear.items())
+        vals, rvals = (", ".join(f"{k}={v:.6g}" for k, v in s.items()) for s in (d.front, d.rear))
         lines += [f"* {d.label} tuned on {d.tuned_on}: front {vals}; rear {rvals}", "",
                   f"  ```\n  {d.recheck}\n  ```", ""]
     write_report(out / "usage.md", "\n".join(lines) + "\n")
