@@ -50,6 +50,10 @@ PAPER_ROW = {"S0": "S0", "S1": "S1", "S2": "S2", "S3": "S3", "S3b": "S3"}
 #: tyre stiffnesses (N/m) and cut-offs n1 (cycle/m) of the sensitivity sweep
 KT_SWEEP = (100e3, 150e3, 250e3, 300e3, 400e3)
 N1_SWEEP = (0.005, 0.01, 0.02, 0.05)
+#: the paper's designs whose Tables 5-6 rows we compare (S3 read as S3b)
+COMPARED = ("S0", "S1", "S2", "S3b")
+#: (column of OUTPUTS, name, the paper's table) of body and pitch acceleration
+ACCEL = ((0, "body", paper.TABLE5_BODY_ACC), (1, "pitch", paper.TABLE6_PITCH_ACC))
 
 
 @dataclass(frozen=True)
@@ -103,17 +107,22 @@ def optimise_all(cfg: Config, options=PSOOptions(), travel="off", seed=SEED,
                            seed=seed, progress=progress) for name in OPT_LAYOUTS}
 
 
-def paper_error(cfg: Config, names=("S0", "S1", "S2", "S3b")):
-    """Mean |difference| (%) from Tables 5-6 of body and pitch RMS, Table 3 designs."""
-    errs = {}
-    for name in names:
-        e = []
+def paper_differences(cfg: Config, names=COMPARED) -> list[tuple]:
+    """(|difference| %, layout, case, "body" or "pitch", ours, paper) of every Table 5-6
+    value of the paper's Table 3 designs ``names`` under ``cfg``."""
+    out = []
+    for n in names:
         for j, case in enumerate(paper.ROAD_CASES):
-            r = evaluate(cfg, name, case)
-            e.append(abs(pct(r[0], paper.TABLE5_BODY_ACC[PAPER_ROW[name]][j])))
-            e.append(abs(pct(r[1], paper.TABLE6_PITCH_ACC[PAPER_ROW[name]][j])))
-        errs[name] = float(np.mean(e))
-    return errs
+            r = evaluate(cfg, n, case)
+            out += [(abs(pct(r[i], tab[PAPER_ROW[n]][j])), n, case, what, r[i],
+                     tab[PAPER_ROW[n]][j]) for i, what, tab in ACCEL]
+    return out
+
+
+def paper_error(cfg: Config, names=COMPARED) -> dict:
+    """Mean |difference| (%) from Tables 5-6 of body and pitch RMS, Table 3 designs."""
+    d = paper_differences(cfg, names)
+    return {n: float(np.mean([e[0] for e in d if e[1] == n])) for n in names}
 
 
 @dataclass(frozen=True)
@@ -169,87 +178,84 @@ def _intro(R: Results) -> list[str]:
             "`lti.app.reproducible`), and every number of it is computed from the design as "
             "written. S3 is "
             "`k1 | (b - k2 - c)` (all in series) and S3b `k1 | (b - (k2 | c))`; both are "
-            "compared with the paper's S3 row.", ""]
+            "compared with the paper's S3 row."]
 
 
-def _table3(R: Results, out: Path) -> list[str]:
-    md = ["## Table 3: parameters (front / rear)", ""]
-    rows, csv_rows = [], []
-    for n in OPT_LAYOUTS:
-        o = R.opt[n]
-        pf, pr = LAYOUTS[n].front.as_dict(), LAYOUTS[n].rear.as_dict()
-        for name in LAYOUTS[n].network.names:
-            of, orr = o.front.as_dict()[name], o.rear.as_dict()[name]
-            rows.append([n, name, f"{of:.0f} / {orr:.0f}", f"{pf[name]:.0f} / {pr[name]:.0f}"])
-            csv_rows.append([n, name, of, orr, pf[name], pr[name]])
-    md += md_table(["layout", "element", "ours (opt) front / rear",
-                    "paper Table 3 front / rear"], rows)
-    md += ["", "Units: springs N/m, dampers N s/m, inerters kg. Ours with the travel penalty "
-           "(RMS travel no larger than S0's, `travel=\"penalty\"`):", ""]
-    rows = []
-    for n in OPT_LAYOUTS:
-        o = R.opt_pen[n]
-        vals = ", ".join(f"{k}={o.front.as_dict()[k]:.0f}/{o.rear.as_dict()[k]:.0f}"
-                         for k in LAYOUTS[n].network.names)
-        rows.append([n, vals, f"{o.result.f:.4f}"])
-    md += md_table(["layout", "front/rear", "J (penalised)"], rows)
-    write_csv(out / "table3.csv", ["layout", "element", "ours_front", "ours_rear",
-                                   "paper_front", "paper_rear"], csv_rows)
-    return md
+def _table(out: Path, name: str, title: str, header, csv_header, rows) -> list[str]:
+    """A section of tables.md and its CSV file ``name``.csv: ``rows`` are pairs (the
+    table's cells, the CSV's values)."""
+    rows = list(rows)
+    write_csv(out / f"{name}.csv", csv_header, [r[1] for r in rows])
+    return ["", f"## {title}", "", *md_table(header, [r[0] for r in rows])]
 
 
-def _accel_table(R: Results, out: Path, title, i, ptab, fname) -> list[str]:
-    md = ["", f"## {title}", ""]
-    rows, csv_rows = [], []
+def _cases(R: Results):
+    """(layout, index, case, our optimum's RMS (None for S0), the Table 3 design's RMS) of
+    every layout on every road case."""
     for n in R.res_paper:
         for j, case in enumerate(paper.ROAD_CASES):
-            pv = ptab[PAPER_ROW[n]][j]
-            t3 = R.res_paper[n][case][i]
-            o, ocells = math.nan, ["", ""]
-            if n in R.res_opt:
-                o = R.res_opt[n][case][i]
-                ocells = [_fmt(o), f"{pct(o, pv):+.1f}%"]
-            rows.append([n, case, *ocells, _fmt(t3), f"{pct(t3, pv):+.1f}%", _fmt(pv)])
-            csv_rows.append([n, case, o, t3, pv])
+            yield n, j, case, R.res_opt.get(n, {}).get(case), R.res_paper[n][case]
+
+
+def _accel_row(n, case, o, t3, pv):
+    ocells = ["", ""] if math.isnan(o) else [_fmt(o), f"{pct(o, pv):+.1f}%"]
+    return [n, case, *ocells, _fmt(t3), f"{pct(t3, pv):+.1f}%", _fmt(pv)], [n, case, o, t3, pv]
+
+
+def _accel_rows(R: Results, i: int, tab) -> list:
+    rows = [_accel_row(n, case, math.nan if o is None else o[i], t3[i], tab[PAPER_ROW[n]][j])
+            for n, j, case, o, t3 in _cases(R)]
     if R.study is not None:
-        for n, case, lin, pv in report_nonlinear.nonlinear_rows(R.study, i):
-            rows.append([n, case, "", "", _fmt(lin), f"{pct(lin, pv):+.1f}%", _fmt(pv)])
-            csv_rows.append([n, case, math.nan, lin, pv])
-    md += md_table(["layout", "case", "ours (opt)", "Δ", "ours (T3)", "Δ", "paper"], rows)
-    write_csv(out / f"{fname}.csv", ["layout", "case", "ours_opt", "ours_table3", "paper"],
-              csv_rows)
-    return md
+        rows += [_accel_row(n, case, math.nan, lin, pv)
+                 for n, case, lin, pv in report_nonlinear.nonlinear_rows(R.study, i)]
+    return rows
 
 
-def _pair_table(R: Results, out: Path, title, idx, fname) -> list[str]:
-    md = ["", f"## {title} (not tabulated in the paper)", ""]
-    rows, csv_rows = [], []
-    for n in R.res_paper:
-        for case in paper.ROAD_CASES:
-            t3 = R.res_paper[n][case]
-            o = R.res_opt.get(n, {}).get(case)
-            opt_cell = "" if o is None else f"{_fmt(o[idx[0]])} / {_fmt(o[idx[1]])}"
-            rows.append([n, case, opt_cell, f"{_fmt(t3[idx[0]])} / {_fmt(t3[idx[1]])}"])
-            ov = ["", ""] if o is None else [o[idx[0]], o[idx[1]]]
-            csv_rows.append([n, case, *ov, t3[idx[0]], t3[idx[1]]])
-    md += md_table(["layout", "case", "ours (opt)", "ours (T3)"], rows)
-    write_csv(out / f"{fname}.csv", ["layout", "case", "opt_front", "opt_rear",
-                                     "table3_front", "table3_rear"], csv_rows)
-    return md
+def _pair_row(n, case, o, t3, idx):
+    def text(r):
+        return "" if r is None else " / ".join(_fmt(r[i]) for i in idx)
+
+    return ([n, case, text(o), text(t3)],
+            [n, case, *(["", ""] if o is None else [o[i] for i in idx]), *(t3[i] for i in idx)])
 
 
-def _j_table(R: Results, out: Path) -> list[str]:
-    md = ["", "## J of eq (24) for every design (S0 on the same road = 1)", ""]
-    rows, csv_rows = [], []
-    for n in R.res_paper:
-        for case in paper.ROAD_CASES:
-            jt = R.J(R.res_paper[n][case], case)
-            jo = R.J(R.res_opt[n][case], case) if n in R.res_opt else math.nan
-            rows.append([n, case, "" if math.isnan(jo) else f"{jo:.4f}", f"{jt:.4f}"])
-            csv_rows.append([n, case, jo, jt])
-    md += md_table(["layout", "case", "ours (opt)", "ours (T3)"], rows)
-    write_csv(out / "J.csv", ["layout", "case", "J_opt", "J_table3"], csv_rows)
-    return md
+def _j_row(R: Results, n, case, o, t3):
+    jo, jt = math.nan if o is None else R.J(o, case), R.J(t3, case)
+    return [n, case, "" if o is None else f"{jo:.4f}", f"{jt:.4f}"], [n, case, jo, jt]
+
+
+def _tables(R: Results, out: Path) -> list[str]:
+    """Tables 3, 5 and 6, travel, tyre load and J: tables.md's sections and the CSV files."""
+    def t3_row(n, k):
+        v = [s.as_dict()[k] for s in (R.opt[n].front, R.opt[n].rear, LAYOUTS[n].front,
+                                      LAYOUTS[n].rear)]
+        return [n, k, f"{v[0]:.0f} / {v[1]:.0f}", f"{v[2]:.0f} / {v[3]:.0f}"], [n, k, *v]
+
+    md = _table(out, "table3", "Table 3: parameters (front / rear)",
+                ["layout", "element", "ours (opt) front / rear", "paper Table 3 front / rear"],
+                ["layout", "element", "ours_front", "ours_rear", "paper_front", "paper_rear"],
+                (t3_row(n, k) for n in OPT_LAYOUTS for k in LAYOUTS[n].network.names))
+    md += ["", "Units: springs N/m, dampers N s/m, inerters kg. Ours with the travel penalty "
+           "(RMS travel no larger than S0's, `travel=\"penalty\"`):", ""]
+    md += md_table(["layout", "front/rear", "J (penalised)"], [
+        [n, ", ".join(f"{k}={o.front.as_dict()[k]:.0f}/{o.rear.as_dict()[k]:.0f}"
+                      for k in LAYOUTS[n].network.names), f"{o.result.f:.4f}"]
+        for n, o in R.opt_pen.items()])
+    for (i, _, tab), name, title in zip(ACCEL, ("table5", "table6"), (
+            "Table 5: RMS body acceleration (m/s^2)", "Table 6: RMS pitch acceleration (rad/s^2)")):
+        md += _table(out, name, title, ["layout", "case", "ours (opt)", "Δ", "ours (T3)", "Δ",
+                                        "paper"], ["layout", "case", "ours_opt", "ours_table3",
+                                                   "paper"], _accel_rows(R, i, tab))
+    for name, title, idx in (("travel", "Suspension travel RMS (m), front / rear", (2, 3)),
+                             ("tire_load", "Dynamic tyre load RMS (N), front / rear", (4, 5))):
+        md += _table(out, name, f"{title} (not tabulated in the paper)",
+                     ["layout", "case", "ours (opt)", "ours (T3)"],
+                     ["layout", "case", "opt_front", "opt_rear", "table3_front", "table3_rear"],
+                     (_pair_row(n, case, o, t3, idx) for n, _, case, o, t3 in _cases(R)))
+    return md + _table(out, "J", "J of eq (24) for every design (S0 on the same road = 1)",
+                       ["layout", "case", "ours (opt)", "ours (T3)"],
+                       ["layout", "case", "J_opt", "J_table3"],
+                       (_j_row(R, n, case, o, t3) for n, _, case, o, t3 in _cases(R)))
 
 
 def _conclusion(R: Results) -> list[str]:
@@ -257,19 +263,17 @@ def _conclusion(R: Results) -> list[str]:
           "Improvement = reduction of RMS relative to S0 (the paper's \"increased by 13.5%\" "
           "for S1(N) means reduced, NOTES point 17). *Paper's arithmetic* recomputes the "
           "percentages from the paper's own Table 5-6 values.", ""]
-    base = R.base["C20"]
+    base, j = R.base["C20"], list(paper.ROAD_CASES).index("C20")
 
     def gain(r):
-        return f"{100 * (1 - r[0] / base[0]):.1f} / {100 * (1 - r[1] / base[1]):.1f}"
+        return " / ".join(f"{100 * (1 - r[i] / base[i]):.1f}" for i in (0, 1))
 
     rows = []
     for n in OPT_LAYOUTS:
-        pN = n[:2] + "(N)" if n != "S3b" else "S3(N)"
-        j = list(paper.ROAD_CASES).index("C20")
-        pb = 100 * (1 - paper.TABLE5_BODY_ACC[pN][j] / paper.TABLE5_BODY_ACC["S0"][j])
-        pp = 100 * (1 - paper.TABLE6_PITCH_ACC[pN][j] / paper.TABLE6_PITCH_ACC["S0"][j])
+        pN = PAPER_ROW[n] + "(N)"
         claimed = paper.CONCLUSION_1[pN]
-        row = [n, f"{claimed[0]:.1f} / {claimed[1]:.1f} ({pN})", f"{pb:.1f} / {pp:.1f}",
+        row = [n, f"{claimed[0]:.1f} / {claimed[1]:.1f} ({pN})",
+               " / ".join(f"{100 * (1 - tab[pN][j] / tab['S0'][j]):.1f}" for _, _, tab in ACCEL),
                gain(R.res_opt[n]["C20"]), gain(R.res_paper[n]["C20"])]
         if R.study is not None:
             row.append(gain(report_nonlinear.conclusion_c20(R.study, n)))
@@ -293,14 +297,7 @@ def build(out: Path, options: PSOOptions = PSOOptions(),
           study: LinearisedStudy | None = None) -> Results:
     """Write tables.md, the CSV files, the convergence figure and reproduction.md."""
     R = compute(options, study)
-    md = _intro(R) + _table3(R, out)
-    for title, i, ptab, fname in (
-            ("Table 5: RMS body acceleration (m/s^2)", 0, paper.TABLE5_BODY_ACC, "table5"),
-            ("Table 6: RMS pitch acceleration (rad/s^2)", 1, paper.TABLE6_PITCH_ACC, "table6")):
-        md += _accel_table(R, out, title, i, ptab, fname)
-    md += _pair_table(R, out, "Suspension travel RMS (m), front / rear", (2, 3), "travel")
-    md += _pair_table(R, out, "Dynamic tyre load RMS (N), front / rear", (4, 5), "tire_load")
-    md += _j_table(R, out) + _conclusion(R)
+    md = _intro(R) + _tables(R, out) + _conclusion(R)
     write_report(out / "tables.md", "\n".join(md) + "\n")
     figure_convergence(out, R.opt)
     with stage("tables: reproduction.md (assumptions, their sensitivity, the fluid inerter)"):
@@ -325,9 +322,14 @@ def figure_convergence(out: Path, opt) -> None:
     plt.close(fig)
 
 
-def _assumptions(R: Results) -> list[str]:
+def _travel_vs_s0(R: Results) -> list[float]:
+    """Front and rear RMS travel (% more than S0's) of the Table 3 designs S1, S2, S3b, A10."""
     base = R.base["A10"]
-    tr = [pct(R.res_paper[n]["A10"][i], base[i]) for n in ("S1", "S2", "S3b") for i in (2, 3)]
+    return [pct(R.res_paper[n]["A10"][i], base[i]) for n in ("S1", "S2", "S3b") for i in (2, 3)]
+
+
+def _assumptions(R: Results) -> list[str]:
+    tr = _travel_vs_s0(R)
     md = ["## Assumptions the paper leaves open, and our choices", ""]
     return md + md_table(["NOTES", "question", "our choice", "why"], [
         ["1", "pitch sign of eq (2)", "eq (4) as printed, eq (2) derived: I φ'' = a F_f − b F_r",
@@ -364,12 +366,10 @@ def _sensitivity(R: Results) -> list[str]:
                  ("eq (23) literal with unit-intensity noise (RMS × √2)",
                   Config(gain=math.sqrt(2)))]
     names = ("S0", "S1", "S2", "S3", "S3b")
-    rows = []
-    for label, c in variants:
-        e = paper_error(c, names)
-        rows.append([label] + [f"{e[n]:.1f}" for n in names]
-                    + [f"{np.mean([e[n] for n in ('S0', 'S1', 'S2', 'S3b')]):.1f}"])
-    md += md_table(["variant", *names, "mean S0–S2, S3b"], rows)
+    errors = [(label, paper_error(c, names)) for label, c in variants]
+    md += md_table(["variant", *names, "mean S0–S2, S3b"],
+                   [[label, *(f"{e[n]:.1f}" for n in names),
+                     f"{np.mean([e[n] for n in COMPARED]):.1f}"] for label, e in errors])
 
     # best-fit tyre stiffness for S0's row (body and pitch, all four road cases); a
     # diagnostic, not used anywhere
@@ -383,16 +383,14 @@ def _sensitivity(R: Results) -> list[str]:
 
 
 def _delay_effect(R: Results) -> list[str]:
-    md = ["## Wheelbase delay versus independent inputs (Table 3 designs)", ""]
     rows = []
-    ind = Config(independent=True)
-    for n in ("S0", "S1", "S2", "S3b"):
+    for n in COMPARED:
         for case in ("A10", "C20"):
-            d = R.res_paper[n][case]
-            i = evaluate(ind, n, case)
-            rows.append([n, case, f"{pct(i[0], d[0]):+.1f}%", f"{pct(i[1], d[1]):+.1f}%"])
-    return md + md_table(["layout", "case", "body: independent vs delay",
-                          "pitch: independent vs delay"], rows)
+            d, i = R.res_paper[n][case], evaluate(Config(independent=True), n, case)
+            rows.append([n, case, *(f"{pct(i[k], d[k]):+.1f}%" for k in (0, 1))])
+    return ["## Wheelbase delay versus independent inputs (Table 3 designs)", "",
+            *md_table(["layout", "case", "body: independent vs delay",
+                       "pitch: independent vs delay"], rows)]
 
 
 def _s3_reading(R: Results) -> list[str]:
@@ -410,15 +408,12 @@ def _s3_reading(R: Results) -> list[str]:
 
 
 def _travel(R: Results) -> list[str]:
-    base = R.base["A10"]
+    tr = _travel_vs_s0(R)
     md = ["## The travel condition (NOTES point 11)", ""]
-    rows = []
-    for n in ("S1", "S2", "S3b"):
-        r = R.res_paper[n]["A10"]
-        rows.append([n, f"{pct(r[2], base[2]):+.1f}%", f"{pct(r[3], base[3]):+.1f}%"])
-    md += md_table(["Table 3 design", "front travel vs S0", "rear travel vs S0"], rows)
-    all_more = all(R.res_paper[n]["A10"][i] > base[i] for n in ("S1", "S2", "S3b")
-                   for i in (2, 3))
+    md += md_table(["Table 3 design", "front travel vs S0", "rear travel vs S0"],
+                   [[n, f"{tr[2 * k]:+.1f}%", f"{tr[2 * k + 1]:+.1f}%"]
+                    for k, n in enumerate(("S1", "S2", "S3b"))])
+    all_more = all(t > 0 for t in tr)
     md += ["", ("The paper's designs all need more working space than S0, so its condition "
                 "cannot have been 'no more travel than S0'. " if all_more else "")
            + "Eq (24) already weighs travel with w3; we optimise eq (24) as written and offer "
@@ -431,15 +426,8 @@ def _verdict(R: Results) -> list[str]:
            for j, c in enumerate(paper.ROAD_CASES)]
     s0_low, s0_rng = -float(np.mean(s0b)), (-max(s0b), -min(s0b))
     s2_pitch = -pct(R.res_paper["S2"]["A10"][1], paper.TABLE6_PITCH_ACC["S2"][0])
-    errs = paper_error(R.cfg, ("S0", "S1", "S2", "S3b"))
-    worst = []
-    for n in ("S0", "S1", "S2", "S3b"):
-        for j, case in enumerate(paper.ROAD_CASES):
-            for i, tab in ((0, paper.TABLE5_BODY_ACC), (1, paper.TABLE6_PITCH_ACC)):
-                pv = tab[PAPER_ROW[n]][j]
-                ours = R.res_paper[n][case][i]
-                worst.append((abs(pct(ours, pv)), n, case, ("body", "pitch")[i], ours, pv))
-    worst.sort(reverse=True)
+    errs = paper_error(R.cfg)
+    worst = sorted(paper_differences(R.cfg), reverse=True)
     beaten = all(R.opt[n].result.f < R.J(R.res_paper[n]["A10"], "A10") for n in OPT_LAYOUTS)
     md = ["## Verdict", "",
           "* Mean |difference| from Tables 5–6 with the paper's own designs: "
