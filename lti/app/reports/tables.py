@@ -241,11 +241,13 @@ def _tables(R: Results, out: Path) -> list[str]:
         [n, ", ".join(f"{k}={o.front.as_dict()[k]:.0f}/{o.rear.as_dict()[k]:.0f}"
                       for k in LAYOUTS[n].network.names), f"{o.result.f:.4f}"]
         for n, o in R.opt_pen.items()])
-    for (i, _, tab), name, title in zip(ACCEL, ("table5", "table6"), (
-            "Table 5: RMS body acceleration (m/s^2)", "Table 6: RMS pitch acceleration (rad/s^2)")):
-        md += _table(out, name, title, ["layout", "case", "ours (opt)", "Δ", "ours (T3)", "Δ",
-                                        "paper"], ["layout", "case", "ours_opt", "ours_table3",
-                                                   "paper"], _accel_rows(R, i, tab))
+    for name, title, (i, _, tab) in (
+            ("table5", "Table 5: RMS body acceleration (m/s^2)", ACCEL[0]),
+            ("table6", "Table 6: RMS pitch acceleration (rad/s^2)", ACCEL[1])):
+        md += _table(out, name, title,
+                     ["layout", "case", "ours (opt)", "Δ", "ours (T3)", "Δ", "paper"],
+                     ["layout", "case", "ours_opt", "ours_table3", "paper"],
+                     _accel_rows(R, i, tab))
     for name, title, idx in (("travel", "Suspension travel RMS (m), front / rear", (2, 3)),
                              ("tire_load", "Dynamic tyre load RMS (N), front / rear", (4, 5))):
         md += _table(out, name, f"{title} (not tabulated in the paper)",

@@ -17,6 +17,7 @@ import argparse
 import csv
 import json
 from collections import namedtuple
+from contextlib import suppress
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -80,11 +81,9 @@ def best_network(ranking: Path) -> str:
     if ranking.exists():
         with open(ranking) as fh:
             for row in csv.DictReader(fh):
-                try:
+                with suppress(KeyError, ValueError):
                     if np.isfinite(float(row["J"])):
                         return row["network"]
-                except (KeyError, ValueError):
-                    continue
     return KNOWN_BEST
 
 
