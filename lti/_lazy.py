@@ -5,13 +5,13 @@ interrupt handler before numpy loads.  So a package's ``__init__`` lists its pub
 and the module that defines each, and :func:`lazy_exports` imports a name's module only
 when the name is first used.
 
-A public function may carry the name of its own submodule (``lti.search`` the function,
-in ``lti/search.py``; ``lti.sweep``, ``lti.modes``, ``lti.event_metrics``,
+A public function may carry the name of its own submodule (``lti.pareto`` the function,
+in ``lti/pareto.py``; ``lti.sweep``, ``lti.modes``, ``lti.event_metrics``,
 ``nonlinear.linearise``).  Python binds a submodule to its package's namespace when it is
 first imported, which would make ``lti.search`` the module or the function depending on
 what was imported first.  Here the function keeps the name in any order: the package's
 module class refuses that binding for the names it exports.  The module itself stays
-importable as always (``from lti.search import SearchResult``; ``sys.modules``).
+importable as always (``from lti.pareto import ParetoFront``; ``sys.modules``).
 """
 
 from __future__ import annotations

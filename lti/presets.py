@@ -19,7 +19,7 @@ from .network import Network, Strut
 from .rendering import Result, inputs
 
 __all__ = ["Layout", "LAYOUTS", "layout", "resolve_layout", "ResolvedLayout", "preset_name",
-           "resolve_design", "PresetTable"]
+           "PresetTable"]
 
 
 @dataclass(frozen=True)
@@ -154,8 +154,8 @@ def resolve_layout(layout: str | Network | Layout | ResolvedLayout) -> ResolvedL
     """Resolve a preset name (any case, surrounding blanks ignored) or a network expression.
 
     This is the one resolver every entry point uses (the command line's layout option,
-    :func:`lti.swarm.optimize_layout`, :func:`lti.pareto.pareto_fronts`, the fluid-inerter
-    tuners ...): ``"s1"``, ``"S1"`` and ``" S1 "`` all give the preset S1.
+    :func:`lti.swarm.optimize`, :func:`lti.pareto.pareto`, :class:`lti.suspension.Suspension`
+    ...): ``"s1"``, ``"S1"`` and ``" S1 "`` all give the preset S1.
 
     Parameters
     ----------
@@ -206,57 +206,6 @@ def resolve_layout(layout: str | Network | Layout | ResolvedLayout) -> ResolvedL
         shown = layout if len(layout) <= _ECHO else layout[:_ECHO] + "..."
         raise InputError(f"layout {shown!r} is neither a preset ({', '.join(LAYOUTS)}) nor a "
                          f"network expression: {e}") from None
-
-
-def resolve_design(front: str | Layout | Strut, rear: Strut | None = None) -> tuple[Strut, Strut]:
-    """The front and rear struts of a design given as a preset or as two struts.
-
-    Parameters
-    ----------
-    front : str, Layout or Strut
-        A preset name (any case; its Table 3 values on both axles) or the front strut.
-    rear : Strut, optional
-        The rear strut (required with a Strut front, not allowed with a preset), with the
-        network of the front one.
-
-    Returns
-    -------
-    (Strut, Strut)
-
-    Raises
-    ------
-    TypeError
-        For a front that is neither, or a rear that is missing or not a Strut.
-    ValueError
-        For a string that is no preset (an expression has no values) or two networks.
-    """
-    if isinstance(front, Strut):
-        if rear is None:
-            raise InputTypeError("rear must be a Strut when front is one (or give front as a "
-                            "preset name alone)")
-        if not isinstance(rear, Strut):
-            raise InputTypeError(f"rear must be a Strut (a network with values), got "
-                            f"{type(rear).__name__}")
-        if front.network != rear.network:
-            raise InputError(f"front and rear must share one network (a design problem tunes "
-                             f"one network on both axles), got {front.network.expression!r} "
-                             f"and {rear.network.expression!r}")
-        return front, rear
-    if not isinstance(front, (str, Layout)):
-        raise InputTypeError(f"front must be a preset name (e.g. 'S1') or a Strut, got "
-                        f"{type(front).__name__}")
-    try:
-        preset = resolve_layout(front).preset
-    except ValueError as e:
-        raise InputError(f"front: {e}") from None
-    if preset is None:
-        raise InputError(f"front {front!r} is a network expression without values: give front "
-                         "and rear as Struts, e.g. Strut('k | c', {'k': 2e4, 'c': 2e3})")
-    if rear is not None:
-        raise InputError(f"rear is given, but front names the preset {preset.name!r} (its "
-                         "Table 3 values on both axles): give front and rear as Struts, or the "
-                         "preset name alone")
-    return preset.front, preset.rear
 
 
 class PresetTable(Result):
