@@ -8,7 +8,7 @@ when the name is first used.
 A public function may carry the name of its own submodule (``lti.pareto`` the function,
 in ``lti/pareto.py``; ``lti.sweep``, ``lti.modes``, ``lti.event_metrics``,
 ``nonlinear.linearise``).  Python binds a submodule to its package's namespace when it is
-first imported, which would make ``lti.search`` the module or the function depending on
+first imported, which would make ``lti.pareto`` the module or the function depending on
 what was imported first.  Here the function keeps the name in any order: the package's
 module class refuses that binding for the names it exports.  The module itself stays
 importable as always (``from lti.pareto import ParetoFront``; ``sys.modules``).
