@@ -529,6 +529,8 @@ class DeviceDesign(Result):
             ``force_ratio``, ``corner_hz`` (Hz), ``stuck`` and ``binding``.
         """
         lin, db, out = self.linearised, self.device_bounds, []
+        model = self.problem.model
+        assert isinstance(model, LinearisedFluid)  # design_inerter's problem (Attributes)
         for k, key in enumerate(lin.devices):
             dev = self.devices[key]
             g = dev.geometry
@@ -542,7 +544,8 @@ class DeviceDesign(Result):
                 friction_share=float(lin.friction_share[k]),
                 force_ratio=float(lin.force_ratio[k]),
                 corner_hz=float(lin.c_eq[k]) / (2 * math.pi * dev.b),
-                stuck=bool(lin.sigma_v[k] < STUCK_RANGE * self.problem.model.veps),
+                stuck=bool(model.veps is not None  # None: unregularised, never stuck
+                           and lin.sigma_v[k] < STUCK_RANGE * model.veps),
                 binding=list(self.binding[key])))
         return out
 

@@ -342,3 +342,14 @@ def test_design_result_renders_itself_and_checks_by_simulation():
     assert text.startswith("layout S1  network k | (b - c); road B at 15 m/s")
     assert "simulated check: 5 s after the burn-in" in text
     assert repr(d).startswith("<DeviceDesign>") and repr(d).count("\n") < 20
+
+
+def test_design_without_friction_regularisation_renders():
+    """``veps=None`` (the exact friction law) is accepted: no device is flagged stuck
+    (:func:`nonlinear.linearise.linearise` flags within ``STUCK_RANGE * veps`` only), and the
+    rows, text and JSON render (``STUCK_RANGE * None`` raised a TypeError)."""
+    d = design_inerter("S1", Scenario(road="A", speed=10.0), options=PSOOptions(4, 2),
+                       grades=("VG46",), progress=False, veps=None)
+    assert d.problem.model.veps is None
+    assert [r["stuck"] for r in d.device_rows()] == [False, False]
+    assert d.to_dict()["devices"] and str(d).startswith("layout S1")
