@@ -907,7 +907,7 @@ def design_inerter(layout: str | Network | Suspension = "S1", scenario: Scenario
     ('VG46', [('front', 'b'), ('rear', 'b')])
     """
     start = layout if isinstance(layout, Suspension) else None
-    net = (start.network if start is not None else resolve_layout(layout).network)
+    net = (layout.network if isinstance(layout, Suspension) else resolve_layout(layout).network)
     if not net.inerters:
         raise InputError(f"network {net.expression!r} has no inerter: there is no fluid "
                          "inerter to design")
