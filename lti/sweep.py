@@ -171,6 +171,7 @@ class SweepResult(Result):
                      **dict(zip(self.outputs, v.tolist())), "beyond_range": list(b)}
                     for c, v, b in zip(self.scenario.conditions, self.values, self.beyond)]
         shares = self.scenario.shares
+        assert self.J is not None  # not a grid: a profile's, with its J (_profile)
         return [{"road": _road_label(c.road), "speed": c.speed, "share": float(shares[k]),
                  "condition": c.label, "load": ld.name or "vehicle",
                  **dict(zip(self.outputs, self.values[k].tolist())), "J": float(self.J[k])}
@@ -373,8 +374,8 @@ def _grid(s: Suspension, scenario: Scenario, names) -> SweepResult:
     if weighted:
         A, E, C, D = append_weighted(A, E, C, D, vehicle, point)
     rows = len(conds)
-    var = output_variances(*(np.repeat(x, rows, axis=0) for x in (A, E, C, D)),
-                           [c.road for c in conds], np.array([c.speed for c in conds]),
+    A, E, C, D = (np.repeat(x, rows, axis=0) for x in (A, E, C, D))
+    var = output_variances(A, E, C, D, [c.road for c in conds], np.array([c.speed for c in conds]),
                            np.array([c.road.delay(vehicle.wheelbase, c.speed) for c in conds]),
                            independent=scenario.independent)
     r = registry.derive(np.sqrt(var), registry.solved_columns(point, weighted), cols,

@@ -54,6 +54,15 @@ def test_a_row_is_the_single_design_rms():
         r["speed"]
 
 
+def test_a_grid_row_with_a_point_is_the_single_case_sweep():
+    """The grid's one solve over the repeated design (weighting filters and the point's
+    appended) gives each row as the one-case sweep of the problem path does."""
+    g = sweep("S3b", Scenario.grid(["B", "D"], [8.0, 30.0], point=0.5))
+    assert "point_acc_wk" in g.outputs
+    one = sweep("S3b", Scenario(road="D", speed=8.0, point=0.5), outputs=g.outputs)
+    np.testing.assert_allclose(g.values[2], one.values[0, :len(g.outputs)], rtol=1e-12)
+
+
 def test_grid_scenario():
     g = Scenario.grid(["A", "C"], [10.0, 20.0, 30.0], point=0.5)
     assert [c.label for c in g.conditions] == ["A@10", "A@20", "A@30", "C@10", "C@20", "C@30"]
