@@ -40,6 +40,7 @@ from .fluid_inerter import DEFAULT_VEPS
 from .linearise import (
     FluidFromB,
     FluidSpec,
+    Linearised,
     LinearisedBatch,
     equivalent_network,
     linearise,
@@ -270,7 +271,7 @@ class FluidDetails:
         Friction regularisation of the closure, m/s.
     """
 
-    linearisation: object
+    linearisation: Linearised
     veps: float | None
 
     def to_dict(self) -> dict:
