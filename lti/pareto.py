@@ -1028,8 +1028,8 @@ def pareto(layouts: str | Network | Sequence | Mapping, objectives: Sequence[str
     out = {}
     for name, prob in problems.items():
         arch = _Archive(m, prob.xl.size)
-        for r in all_runs[name]:
-            arch.add(r.F, r.X)
+        for run in all_runs[name]:
+            arch.add(run.F, run.X)
         Fn, X = arch.front()
         if not len(Fn):
             cons = "; ".join(str(c) for c in (*prob.as_bounds, *prob.constraints))
