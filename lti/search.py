@@ -971,7 +971,7 @@ def catalogue(networks: Iterable[str | Network], scenario: Scenario | None = Non
     ck = None if checkpoint is None else ckpt.Appender(checkpoint, _CHECKPOINT_KIND,
                                                        _CHECKPOINT_VERSION, settings,
                                                        Row.from_json)
-    is_cat = isinstance(networks, Catalogue)
+    cat = networks if isinstance(networks, Catalogue) else None
 
     def result(failed: dict) -> CatalogueResult:
         return CatalogueResult(
@@ -979,8 +979,8 @@ def catalogue(networks: Iterable[str | Network], scenario: Scenario | None = Non
             failed=dict(failed), resumed=len(exprs) - len(todo),
             seconds=time.perf_counter() - t0, workers=pool, scenario=scenario,
             objective=objective, constraints=constraints, total=len(exprs),
-            counts=dict(networks.counts) if is_cat else None,
-            request=tuple(networks.request) if is_cat else None)
+            counts=dict(cat.counts) if cat is not None else None,
+            request=tuple(cat.request) if cat is not None else None)
 
     ex = local_executor(pool) if own else executor
     finished = False

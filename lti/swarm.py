@@ -1138,8 +1138,8 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     if max_restarts < restarts:
         raise InputError(f"max_restarts must be >= restarts ({restarts}), got {max_restarts}")
     same_front_rear = flag("same_front_rear", same_front_rear)
-    plan = dict(plan=(restarts, max_restarts), options=options, seed=seed,
-                same_front_rear=same_front_rear)
+    plan: dict[str, Any] = dict(plan=(restarts, max_restarts), options=options, seed=seed,
+                                same_front_rear=same_front_rear)  # OptimizedLayout's fields
     if progress is not None:
         progress = flag("progress", progress)
     space = _space(problem, same_front_rear)
