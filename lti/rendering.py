@@ -81,7 +81,7 @@ def json_ready(obj: Any) -> Any:
     if isinstance(obj, (list, tuple)):
         return [json_ready(v) for v in obj]
     if isinstance(obj, (float, np.floating)):
-        return finite_or_none(obj)
+        return finite_or_none(float(obj))
     if isinstance(obj, np.bool_):
         return bool(obj)
     if isinstance(obj, np.integer):

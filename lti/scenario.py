@@ -409,7 +409,7 @@ class Scenario:
         >>> g.n_cases, g.case_label(4)
         (6, 'C@20 / load 1')
         """
-        axes = []
+        axes: list[list] = []  # the roads, then the speeds
         for name, seq, what in (("roads", roads, "roads or ISO 8608 grades"),
                                 ("speeds", speeds, "numbers (m/s)")):
             if isinstance(seq, (str, bytes)) or not hasattr(seq, "__iter__"):

@@ -102,8 +102,8 @@ class Suspension:
         resolved = resolve_layout(layout)
         preset = resolved.preset if not isinstance(layout, Layout) else layout
         net = resolved.network
-        fs = Strut(net, _values("front", front, preset and preset.front, net), "front")
-        rs = Strut(net, _values("rear", rear, preset and preset.rear, net), "rear")
+        fs = Strut(net, _values("front", front, preset.front if preset else None, net), "front")
+        rs = Strut(net, _values("rear", rear, preset.rear if preset else None, net), "rear")
         self._set(net, fs.vector[None], net, rs.vector[None], resolved.name, True)
 
     def _set(self, fnet, fvals, rnet, rvals, name, single) -> None:
@@ -311,7 +311,8 @@ class Suspension:
             hold lists of values per element; with two networks ``network`` is the front's
             and ``rear_network`` is added.
         """
-        out = {"layout": self.layout, "network": self.front_network.expression}
+        out: dict[str, object] = {"layout": self.layout,
+                                  "network": self.front_network.expression}
         if self.rear_network != self.front_network:
             out["rear_network"] = self.rear_network.expression
         for axle, net, vals in (("front", self.front_network, self.front_values),
