@@ -570,6 +570,7 @@ def event_metrics(result: EventBatch | EventResponse, *,
 
 def _metrics(batch: EventBatch, travel_limit, settle, fraction, mtvv_window) -> EventMetrics:
     vehicle = batch.vehicle
+    assert vehicle is not None  # event_metrics' _options checked it
     t, values, lo, hi = _measured(batch)
     ok = batch.valid
     N = len(batch.status)
@@ -934,7 +935,8 @@ def _labelled(designs) -> dict:
     if isinstance(designs, Mapping):
         items = list(designs.items())
     elif isinstance(designs, Sequence) and not isinstance(designs, (str, bytes)):
-        items, seen = [], {}
+        seen: dict[str, int] = {}  # designs per layout name
+        items = []
         for s in designs:
             name = getattr(s, "layout", "")
             seen[name] = seen.get(name, 0) + 1
@@ -1310,6 +1312,7 @@ class EventResult(Result):
                        f"road; {what}")
         stops = [ax for ax in ("front", "rear") if m.get(f"bump_stop_{ax}")]
         if stops:
+            assert self.travel_limit is not None  # bump_stop_* only with one (EventMetrics)
             out.append(f"{name} ({row.model}): the {' and '.join(stops)} strut(s) reach the "
                        f"bump stop ({self.travel_limit * 1e3:g} mm compression)")
         ring = row.extra.get("ringing")
