@@ -181,7 +181,7 @@ def simulate_check(scenario: Scenario, suspension: Suspension | str, fluid: Mapp
         :func:`~nonlinear.simulator.simulate`).
     """
     obj = as_objective(objective)
-    case = Case(scenario, suspension, fluid=dict(fluid), label="check")
+    case = Case(scenario, as_suspension(suspension), fluid=dict(fluid), label="check")
     vehicle, road, speed, independent = case.vehicle, case.road, case.speed, case.independent
     lin = linearise(vehicle, case.suspension, fluid, road, speed, independent=independent,
                     veps=veps)
@@ -436,5 +436,6 @@ def simulate_design(suspension: Suspension | str, scenario: Scenario | None = No
                    progress=progress, on_estimate=on_estimate)
     t, a = ((np.concatenate(times), np.concatenate(body)) if sink is not None
             else (res.t, res.y[0, 0, :, 0]))
+    assert isinstance(case.fluid, dict)  # Case keeps the dict it was given
     return Simulation(s, scenario, dict(case.fluid or {}), float(duration), int(seed), res,
                       shock_of(t, a))

@@ -149,7 +149,10 @@ class EventRun:
     def __init__(self, cases: Sequence[Case], systems: Sequence[EventSystem], grid: EventGrid, law:
                  ContactLaw, veps: float, chunk_steps: int = 1000) -> None:
         self.grid, self.law, self.veps, self.chunk_steps = grid, law, veps, chunk_steps
-        self.labels = [c.label for c in cases]
+        self.labels: list[str] = []
+        for c in cases:
+            assert c.label is not None  # Case.__post_init__ sets every label
+            self.labels.append(c.label)
         steps = [grid.fine_step] + ([grid.coarse_step] if np.any(grid.coarse) else [])
         self.engines = [EventEngine([Design(c, h, veps, es.system) for c, es in
                                      zip(cases, systems)], veps, law) for h in steps]

@@ -378,12 +378,14 @@ def check_design(d: Design) -> StepCheck:
     if np.any(d.L):
         discs.append((d.level(d.top), " with the seal locked (top friction slope level)"))
     bias, fastest, reason = np.full(6, np.nan), 0.0, ""
+    label = d.case.label
+    assert label is not None  # Case.__post_init__ sets it
     for disc, what in discs:
-        b, f, why = limits_of(disc, d.case.label, what)
+        b, f, why = limits_of(disc, label, what)
         bias = np.where(np.isnan(bias) | (np.abs(b) > np.abs(bias)), b, bias)
         fastest, reason = max(fastest, f), reason or why
     res = max(disc.residual for disc, _ in discs)
-    return StepCheck(d.case.label, d.h, bias, res, fastest, tuple(int(x) for x in d.L),
+    return StepCheck(label, d.h, bias, res, fastest, tuple(int(x) for x in d.L),
                      not reason, reason)
 
 
