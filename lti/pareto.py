@@ -86,7 +86,7 @@ from .swarm import PSOOptions, derive_seed, pso, seconds_per_design, swarm_secon
 __all__ = ["REFERENCE", "MAX_OBJECTIVES", "MAX_RUNS", "DISTINCT_TOL", "check_objectives",
            "objective_refusal", "problem_of", "estimate", "travel_constraints",
            "ParetoFront", "ParetoFronts", "nondominated", "hypervolume", "pareto", "TEXT_ROWS",
-           "evaluate_objectives", "EpsTask", "EpsRun", "run_eps"]
+           "evaluate_objectives", "EpsTask", "EpsRun", "run_eps", "thinned"]
 
 #: Hypervolume reference point in every objective, in units of S0's value.
 REFERENCE = 2.0
@@ -420,6 +420,39 @@ def _hv3(P: np.ndarray, ref: np.ndarray) -> float:
         stair.insert(P[i, 0], P[i, 1])
         total += stair.area * (z[i + 1] - z[i])
     return float(total)
+
+
+def thinned(x: npt.ArrayLike, points: int) -> np.ndarray:
+    """Return the points of a sorted front nearest evenly spaced levels of one objective.
+
+    A point added or dropped elsewhere (another machine's swarm) leaves the choice as it
+    is, unlike a choice by rank.
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        One objective's values, sorted (e.g. ``front.normalised[:, 0]``).
+    points : int
+        Levels, evenly spaced between the ends of ``x``.
+
+    Returns
+    -------
+    ndarray of int
+        Indices (ascending, distinct) of the values nearest the levels: every index when
+        ``n <= points``.
+
+    Examples
+    --------
+    >>> from lti.pareto import thinned
+    >>> thinned([0.0, 0.1, 0.5, 0.9, 1.0], 3).tolist()
+    [0, 2, 4]
+    """
+    x = np.asarray(x, dtype=float)
+    if len(x) <= points:
+        return np.arange(len(x))
+    levels = np.linspace(x[0], x[-1], points)
+    j = np.clip(np.searchsorted(x, levels), 1, len(x) - 1)
+    return np.unique(np.where(levels - x[j - 1] <= x[j] - levels, j - 1, j))
 
 
 def hypervolume(F: npt.ArrayLike, reference: npt.ArrayLike) -> float:

@@ -387,16 +387,19 @@ def tune(task: Task) -> Row:
         return Row(network=net.expression, J=math.inf, front={}, rear={}, rms={},
                    restarts=(), seed=task.seed, confirmed=False, infeasible=str(e),
                    seconds=time.perf_counter() - t0)
-    x = best.result.x
-    ev = problem.evaluate(x[None])
-    design = problem.split(x)
-    return Row(network=net.expression, J=float(best.result.f), front=design.front.as_dict(),
-               rear=design.rear.as_dict(),
-               rms=dict(zip(problem.outputs, (float(v) for v in ev.values[0, 0]))),
+    return Row(network=net.expression, **_fields_at(problem, best.result.x, best.result.f),
                restarts=tuple(float(j) for j in best.restarts), seed=task.seed,
                confirmed=best.confirmed, at_bounds=tuple(best.at_bounds),
-               static=static_summary(problem, x), active=tuple(best.active),
-               seconds=time.perf_counter() - t0)
+               active=tuple(best.active), seconds=time.perf_counter() - t0)
+
+
+def _fields_at(problem: DesignProblem, x: np.ndarray, J: float | None = None) -> dict:
+    """A row's ``J`` (that of ``x`` unless given), values, RMS and static values at ``x``."""
+    ev, design = problem.evaluate(x[None]), problem.split(x)
+    return {"J": float(ev.J[0] if J is None else J), "front": design.front.as_dict(),
+            "rear": design.rear.as_dict(),
+            "rms": dict(zip(problem.outputs, (float(v) for v in ev.values[0, 0]))),
+            "static": static_summary(problem, x)}
 
 
 class CatalogueIncomplete(RunIncomplete):
@@ -565,6 +568,54 @@ class CatalogueResult(Result):
         same = [r for r in self.rows if canonical_key(r.network) == key]
         return same[0] if same else None
 
+    def problem(self, network: str | Network) -> DesignProblem:
+        """Return the design problem a network is tuned in here.
+
+        Parameters
+        ----------
+        network : str or Network
+            A network expression or a network.
+
+        Returns
+        -------
+        DesignProblem
+            Of :attr:`scenario`, :attr:`objective`, :attr:`constraints` and the settings'
+            ``kind_bounds``.
+        """
+        net = parse_network(network)
+        return DesignProblem(net, self.scenario, objective=self.objective,
+                             constraints=self.constraints,
+                             bounds=_kind_overrides(net, self.settings.get("kind_bounds")))
+
+    def with_designs(self, choose: Callable[[DesignProblem, np.ndarray], np.ndarray]
+                     ) -> CatalogueResult:
+        """Return the result with every design moved to ``choose(problem, x)``, ranked again.
+
+        E.g. each design rounded to the digits a report prints: a row's J, values, RMS,
+        static values and active constraints become those of its new design in its
+        problem (:meth:`problem`); a row without a feasible design stays as it is.
+
+        Parameters
+        ----------
+        choose : callable
+            ``choose(problem, x) -> x_new``, ``x`` the values front then rear (SI).
+
+        Returns
+        -------
+        CatalogueResult
+            Its rows ranked by J (non-finite last), ties by expression.
+        """
+        rows = []
+        for r in self.rows:
+            if math.isfinite(r.J):
+                p = self.problem(r.network)
+                names = p.network.names
+                x = np.asarray(choose(p, [r.front[n] for n in names]
+                                      + [r.rear[n] for n in names]), dtype=float)
+                r = dataclasses.replace(r, **_fields_at(p, x), active=p.active(x))
+            rows.append(r)
+        return dataclasses.replace(self, rows=_rank(rows))
+
     # -- rendering -----------------------------------------------------------------------
     def inputs(self) -> dict:
         """The ``inputs`` echo of :meth:`to_dict`.
@@ -653,6 +704,59 @@ class CatalogueResult(Result):
             lines.append(f"re-check the best (J = {self.rows[0].J:.4f}): "
                          + self.check_command())
         return "\n".join(lines)
+
+    def to_markdown(self, title: str = "Catalogue search") -> str:
+        """Return the pruning counts, every row and where the paper's layouts rank, as
+        markdown (what ``halfcar catalogue --out`` writes).
+
+        Parameters
+        ----------
+        title : str, default "Catalogue search"
+            The heading.
+
+        Returns
+        -------
+        str
+            The text, values to 5 significant digits.
+        """
+        def values(v):
+            return ", ".join(f"{k}={x:.5g}" for k, x in v.items())
+
+        lines = [f"# {title}", ""]
+        if self.counts is not None:
+            lines += ["## Pruning counts", "",
+                      *_md_table(["step", "networks left"], self.counts.items()), ""]
+        lines += [f"## Ranking ({len(self.rows)} of {len(self.rows)})", "",
+                  *_md_table(["rank", "network", "J", "restarts", "spread", "front", "rear"],
+                             [[i, _code(r.network), _fixed(r.J), len(r.restarts),
+                               f"{r.spread:.1e}" + ("" if r.confirmed else " (unconfirmed)"),
+                               values(r.front), values(r.rear)]
+                              for i, r in enumerate(self.rows, start=1)]),
+                  "", "## The paper's layouts", ""]
+        body = []
+        for name in PAPER_LAYOUTS:
+            net = LAYOUTS[name].network
+            row, rank = self.find(net), self.rank(net)
+            body.append([name, _code(net.expression), "-" if rank is None else rank,
+                         "-" if row is None else _fixed(row.J)])
+        return "\n".join([*lines, *_md_table(["layout", "network", "rank", "J"], body), ""]) \
+            + "\n"
+
+
+def _md_table(header, rows) -> list[str]:
+    """Markdown table lines from a header and rows of cells."""
+    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header),
+            *("| " + " | ".join(str(c) for c in row) + " |" for row in rows)]
+
+
+def _code(expression: str) -> str:
+    """A network expression as inline code that survives a markdown table."""
+    return "`" + expression.replace("|", "\\|") + "`"
+
+
+def _fixed(x: float) -> str:
+    """A J for a table: 1 decimal from 100 up, 4 down to 1e-3, else scientific."""
+    return f"{x:.1f}" if abs(x) >= 100 else f"{x:.4f}" if abs(x) >= 1e-3 else f"{x:.3e}"
 
 
 def _row_dict(r: Row) -> dict:

@@ -306,6 +306,7 @@ def test_catalogue_rows_are_their_printed_designs():
     that design: checked against eq (24) by hand from the frequency-domain RMS; the
     ranking is redone on those J."""
     from lti.app.reports import catalogue as rc
+    from lti.app.reproducible import grid_design
     from lti.fitness import Objective
     from lti.problem import DEFAULT_CONSTRAINTS
     from lti.search import CatalogueResult, Task, tune
@@ -313,7 +314,7 @@ def test_catalogue_rows_are_their_printed_designs():
     scen = rc._scenario()
     rows = [tune(Task(e, scen, Objective(), DEFAULT_CONSTRAINTS, PSOOptions(8, 4), seed=1,
                       restarts=1, max_restarts=1)) for e in ("k1 | (b - c)", "(k1 - k2) | c")]
-    res = rc.printed_search(CatalogueResult(rows=tuple(rows), settings={}, scenario=scen))
+    res = CatalogueResult(rows=tuple(rows), settings={}, scenario=scen).with_designs(grid_design)
     assert [r.J for r in res.rows] == sorted(r.J for r in res.rows)
     v, road = HalfCar(), Road.iso("A")
     s0 = LAYOUTS["S0"]
@@ -337,7 +338,8 @@ def test_catalogue_spread_and_thinning_ignore_rounding():
     """A spread of restarts below 1e-5 is rounding (written 0); the Pareto CSV takes the
     points nearest fixed levels, so three points added to a front of 3000 (another
     machine's swarm) change at most the rows where one of them is the nearest."""
-    from lti.app.reports.catalogue import CSV_POINTS, spread_value, thinned
+    from lti.app.reports.catalogue import CSV_POINTS, spread_value
+    from lti.pareto import thinned
 
     assert spread_value(1.19e-13) == 0.0 and spread_value(1.864e-5) == pytest.approx(2e-5)
     assert spread_value(0.12554884568353578) == pytest.approx(0.12555)

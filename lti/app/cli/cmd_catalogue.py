@@ -42,29 +42,12 @@ from pathlib import Path
 
 from lti.app.policy import refuser
 from lti.errors import InputError, RunIncomplete
-from lti.fitness import OBJECTIVES, TRAVEL_MODES, Objective
+from lti.fitness import OBJECTIVES, TRAVEL_MODES
 
-from ..reports.ranking import ranking_lines
+from . import common
 from .cluster import Executors, add_search_args
-from .common import (
-    CHECK_OPTIONS,
-    COUNT,
-    POSITIVE,
-    SEED,
-    Once,
-    add_constraint_args,
-    add_event_args,
-    add_profile_args,
-    add_road_args,
-    add_vehicle_args,
-    checked_output,
-    emit,
-    replay,
-    scenario_of,
-    vehicle_lines,
-    write_atomic,
-)
-from .parsing import constraints_of, parse_objective
+from .common import COUNT, POSITIVE, SEED, Once
+from .parsing import constraints_of
 
 __all__ = ["add_parser", "cmd_catalogue", "partial_name", "keep_rows", "Clock",
            "duration_text"]
@@ -74,14 +57,18 @@ __all__ = ["add_parser", "cmd_catalogue", "partial_name", "keep_rows", "Clock",
 PARTIAL = "halfcar-catalogue-{stamp}-{pid}{n}.partial.jsonl"
 
 HELP = "tune every small spring-damper-inerter network by PSO and rank them by J"
+ADVICE = "search fewer networks, add workers, or lower the particles, iterations or restarts"
 
 
 def add_parser(sub) -> None:
     """Add the ``catalogue`` subparser to ``sub`` (the parser's subparsers)."""
-    c = sub.add_parser("catalogue", help=HELP)
-    add_vehicle_args(c, loads=True)
-    add_road_args(c)
-    add_profile_args(c)
+    c = sub.add_parser("catalogue", help=HELP, epilog=(
+        "A run that cannot finish keeps its finished rows: in the --resume file, or without "
+        "one in a new halfcar-catalogue-*.partial.jsonl (in the current folder, else the "
+        "temporary one); the error line says where and how to resume."))
+    common.add_vehicle_args(c, loads=True)
+    common.add_road_args(c)
+    common.add_profile_args(c)
     c.add_argument("--objective", default="eq24", action=Once,
                    help=f"{' or '.join(OBJECTIVES)}, or weights on any outputs, e.g. "
                         "body_acc_wk=1,tire_load_front=0.2 (J is normalised so S0 = 1)")
@@ -90,19 +77,16 @@ def add_parser(sub) -> None:
                         "over S0")
     c.add_argument("--point", type=float, default=None, action=Once,
                    help="body point for point_acc_wk, m ahead of the CG")
-    c.add_argument("--springs", type=SEED, default=2, action=Once,
-                   help="most springs per network")
-    c.add_argument("--dampers", type=SEED, default=2, action=Once,
-                   help="most dampers per network")
-    c.add_argument("--inerters", type=SEED, default=2, action=Once,
-                   help="most inerters per network")
+    for kind in ("springs", "dampers", "inerters"):
+        c.add_argument(f"--{kind}", type=SEED, default=2, action=Once,
+                       help=f"most {kind} per network")
     c.add_argument("--max-elements", type=COUNT, default=5, action=Once,
                    help="most elements per network in all")
     c.add_argument("--restarts", type=COUNT, default=3, action=Once,
                    help="PSO runs per network; more (up to twice as many) while no two agree "
                         "within 0.1 %%")
-    add_constraint_args(c)
-    add_event_args(c)
+    common.add_constraint_args(c)
+    common.add_event_args(c)
     add_search_args(c)
     c.add_argument("--out", default=None, action=Once, metavar="FILE.md",
                    help="write the counts and the whole ranking as markdown")
@@ -116,15 +100,6 @@ def add_parser(sub) -> None:
                    help="give up on the networks still out when none has finished for this "
                         "long, e.g. a stopped cluster worker; the finished rows are kept "
                         "(default: 20 x the estimated time of one network, at least 120 s)")
-    c.epilog = ("A run that cannot finish keeps its finished rows: in the --resume file, or "
-                "without one in a new halfcar-catalogue-*.partial.jsonl (in the current "
-                "folder, else the temporary one); the error line says where and how to "
-                "resume.")
-
-
-def _limits_text(args) -> str:
-    return (f"--springs {args.springs} --dampers {args.dampers} --inerters {args.inerters} "
-            f"--max-elements {args.max_elements}")
 
 
 def _stderr(text: str) -> None:
@@ -166,28 +141,28 @@ class Clock:
         if self.first is None:
             self.first = done - 1  # the rows finished before this run's first
         elapsed = self.now() - self.t0
-        rows = done - self.first
         text = f"elapsed {duration_text(elapsed)}"
         if done >= total:
             return text
-        left = elapsed / rows * (total - done)
-        return f"{text}, ETA {duration_text(left)}"
+        return f"{text}, ETA {duration_text(elapsed / (done - self.first) * (total - done))}"
 
 
 def _networks(args):
     # lazy: the enumeration loads only when the command runs
     from lti.catalogue import MAX_STRUCTURES, TooManyStructures, enumerate_networks
 
+    limits = (f"--springs {args.springs} --dampers {args.dampers} --inerters {args.inerters} "
+              f"--max-elements {args.max_elements}")
     try:
         cat = enumerate_networks(args.springs, args.dampers, args.inerters, args.max_elements,
                                  on_estimate=refuser(args.force, "lower a count"))
     except TooManyStructures as e:  # in the command line's words
-        raise InputError(f"{_limits_text(args)} would generate {e.count} structures "
-                         f"({e.basis}); at most MAX_STRUCTURES = {MAX_STRUCTURES}, even with "
-                         "--force: lower a count") from None
+        raise InputError(f"{limits} would generate {e.count} structures ({e.basis}); at most "
+                         f"MAX_STRUCTURES = {MAX_STRUCTURES}, even with --force: lower a "
+                         "count") from None
     if not len(cat):
-        raise InputError(f"{_limits_text(args)}: no network survives the pruning (it needs "
-                         "a spring and a damper)")
+        raise InputError(f"{limits}: no network survives the pruning (it needs a spring and "
+                         "a damper)")
     kinds = args.springs + args.dampers + args.inerters
     if args.max_elements > kinds:
         _stderr(f"catalogue: note: --max-elements {args.max_elements} is more than --springs + "
@@ -222,10 +197,13 @@ def keep_rows(result, write_checkpoint) -> tuple[str | None, str]:
     return None, why
 
 
-def _kept(result) -> str:
-    """``; they are in 'X': run again with --resume X`` (or why they could not be kept)."""
+def _kept(result, resume: str | None = None) -> str:
+    """``; they are in 'X': run again with --resume X`` (or why they could not be kept);
+    with a ``resume`` file, that they are in it."""
     from lti.search import write_checkpoint  # lazy: as cmd_catalogue
 
+    if resume is not None:
+        return f"; the rows are in {resume!r}"
     if not result.rows:
         return ""
     path, why = keep_rows(result, write_checkpoint)
@@ -237,20 +215,16 @@ def _kept(result) -> str:
 
 def cmd_catalogue(args) -> int:
     # lazy: the search and PSO load only when this command runs
-    from lti.search import (
-        CatalogueIncomplete,
-        CatalogueInterrupted,
-        catalogue,
-        check_checkpoint,
-    )
+    from lti.search import CatalogueIncomplete, CatalogueInterrupted, catalogue, check_checkpoint
     from lti.swarm import PSOOptions, run_plan  # lazy: as lti.search
 
-    scenario = scenario_of(args)
-    objective = Objective(parse_objective(args.objective, args.point), travel=args.travel)
+    from .cmd_check import objective_of  # lazy: it loads the assessment
+
+    scenario, objective = common.scenario_of(args), objective_of(args)
     constraints = constraints_of(args, args.point)
-    out = checked_output(args.out, (".md",), "--out")
+    out = common.checked_output(args.out, (".md",), "--out")
     if args.resume is not None:
-        checked_output(args.resume, (".jsonl",), "--resume", regular=True)
+        common.checked_output(args.resume, (".jsonl",), "--resume", regular=True)
         check_checkpoint(args.resume)  # its first line: junk is refused before any work
     cat = _networks(args)
     first, most = run_plan(args.restarts)  # more runs while no two agree: optimize's rule too
@@ -266,7 +240,6 @@ def cmd_catalogue(args) -> int:
             _stderr(f"  [{done}/{total}] J = {row.J:.4f}  {row.network}  "
                     f"({clock.lap(done, total)})")
 
-    advice = "search fewer networks, add workers, or lower the particles, iterations or restarts"
     try:
         with Executors(args) as ex:
             res = catalogue(cat, scenario, objective=objective, constraints=constraints,
@@ -274,7 +247,7 @@ def cmd_catalogue(args) -> int:
                                                iterations=args.iterations),
                             seed=args.seed, restarts=first, max_restarts=most,
                             executor=ex.executor, workers=ex.workers, checkpoint=args.resume,
-                            progress=progress, on_estimate=refuser(args.force, advice, announce),
+                            progress=progress, on_estimate=refuser(args.force, ADVICE, announce),
                             stall=args.stall_timeout)
     except CatalogueIncomplete as e:
         if args.resume is not None and e.checkpoint_error is None:
@@ -283,17 +256,16 @@ def cmd_catalogue(args) -> int:
     except CatalogueInterrupted as e:
         where = str(e) if args.resume is not None else f"{e}{_kept(e.result)}"
         raise type(e.interrupt)(where) from None
-    res = replace(res, top=args.top, check_options=tuple(replay(args, CHECK_OPTIONS)),
-                  vehicle_lines=tuple(vehicle_lines(args, scenario.loads)))
-    emit(res, args)
+    res = replace(res, top=args.top, check_options=tuple(common.replay(args,
+                                                                       common.CHECK_OPTIONS)),
+                  vehicle_lines=tuple(common.vehicle_lines(args, scenario.loads)))
+    common.emit(res, args)
     sys.stdout.flush()  # the ranking is out before --out is written
     if out is not None:
-        text = "\n".join(ranking_lines(res, title="halfcar catalogue")) + "\n"
         try:
-            write_atomic(out, lambda fh: fh.write(text.encode()))
+            common.write_atomic(out, lambda fh: fh.write(
+                res.to_markdown("halfcar catalogue").encode()))
         except OSError as e:
-            kept = f"; the rows are in {args.resume!r}" if args.resume is not None else \
-                _kept(res)
-            raise OSError(e.errno, f"{e.strerror}; the ranking is printed above{kept}",
-                          e.filename) from None
+            raise OSError(e.errno, f"{e.strerror}; the ranking is printed above"
+                          f"{_kept(res, args.resume)}", e.filename) from None
     return 0

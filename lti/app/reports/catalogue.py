@@ -31,20 +31,19 @@ import math
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import sympy as sp
 
-from lti.catalogue import enumerate_networks
+from lti.assessment import evaluate
+from lti.catalogue import canonical_key, enumerate_networks
 from lti.fitness import Weights, baseline_rms, fitness
 from lti.model import OUTPUTS
-from lti.network import Network, Strut
-from lti.norm import rms
-from lti.pareto import REFERENCE, evaluate_objectives, pareto, travel_constraints
+from lti.network import Network
+from lti.pareto import REFERENCE, evaluate_objectives, pareto, thinned, travel_constraints
 from lti.presets import LAYOUTS
-from lti.problem import DEFAULT_CONSTRAINTS, STATIC_STIFFNESS, DesignProblem, static_summary
+from lti.problem import DEFAULT_CONSTRAINTS, STATIC_STIFFNESS, Constraint
 from lti.road import Road
 from lti.scenario import Scenario
 from lti.search import KIND_BOUNDS, PAPER_LAYOUTS, catalogue
@@ -58,8 +57,7 @@ from ..reproducible import grid_design, printed_optimum
 from .markdown import code, md_table, pct
 from .output import save_figure, start, write_csv, write_report
 
-__all__ = ["compute", "build", "main", "Results", "TOLERANCE", "printed_row", "printed_search",
-           "spread_value", "thinned"]
+__all__ = ["compute", "build", "main", "Results", "TOLERANCE", "spread_value"]
 
 GRADE, SPEED = "A", 10.0
 #: Seed of the search (each network's seed is a hash of it and the expression).
@@ -94,6 +92,8 @@ STIFFNESS_BAND = 5e-3
 EQUAL_BEST = 10
 #: Runs per network and stiffness in that comparison.
 EQUAL_RESTARTS = 2
+#: The paper layouts' names by network expression.
+PAPER = {LAYOUTS[p].network.expression: p for p in PAPER_LAYOUTS}
 
 
 @dataclass
@@ -105,49 +105,56 @@ class Results:
     own: dict  # paper layout -> OptimizedLayout (its own optimum)
     fronts: dict  # "free" / "travel" / "3d" -> {name: ParetoFront}
     pareto_layouts: dict  # name -> network expression
-    sim: dict
+    sim: dict  # "rows": {design: {"exact_J", "ideal", "fluid"}}, "dt", "seconds"
     seconds: dict
     equal: dict  # static stiffness (N/m) -> CatalogueResult of the compared networks
+
+    @property
+    def feasible(self) -> list:
+        """The ranked rows that meet the constraints."""
+        return [r for r in self.search.rows if math.isfinite(r.J)]
+
+    @property
+    def s3b(self) -> float:
+        """S3b's J in the ranking, or at its own optimum when the catalogue does not hold
+        it."""
+        row = self.search.find(LAYOUTS["S3b"].network)
+        return row.J if row is not None else self.own["S3b"].result.f
+
+    @property
+    def best_paper(self) -> str:
+        """The paper layout (besides S0) whose own optimum is best."""
+        return _best_paper(self.own)
 
 
 def _scenario() -> Scenario:
     return Scenario(road=GRADE, speed=SPEED)
 
 
-def _simulate_best(best, paper_best, paper_name):
-    """Exact and simulated J of S0, the best paper layout and the best network."""
+def _best_paper(own: dict) -> str:
+    return min((k for k in own if k != "S0"), key=lambda k: own[k].result.f)
+
+
+def _simulate_best(best, paper: str, optimum) -> dict:
+    """Exact and simulated J of S0, the best paper layout at its optimum and the best
+    network."""
     road = Road.iso(GRADE)
-    s0 = LAYOUTS["S0"]
-    designs = {"S0 (Table 3)": (s0.front, s0.rear),
-               f"{paper_name} (its optimum)": paper_best,
-               f"best: {best.network}": (Strut(best.network, best.front),
-                                         Strut(best.network, best.rear))}
-    cases = []
-    for label, (f, r) in designs.items():
-        cases.append(Case(f"{label}|ideal", f, r, road, SPEED))
-        if f.network.inerters:
-            cases.append(Case(f"{label}|fluid", f, r, road, SPEED,
-                              fluid=fluid_for(f, r, "geometry")))
+    designs = {"S0 (Table 3)": Suspension("S0"), f"{paper} (its optimum)": optimum.suspension,
+               f"best: {best.network}": Suspension(best.network, front=best.front,
+                                                    rear=best.rear)}
+    cases = [Case(f"{label}|{mode}", s.front, s.rear, road, SPEED,
+                  fluid=fluid_for(s.front, s.rear, "geometry") if mode == "fluid" else None)
+             for label, s in designs.items()
+             for mode in (("ideal", "fluid") if s.network.inerters else ("ideal",))]
     t0 = time.perf_counter()
     res = simulate(cases, SIM_DURATION, seeds=SIM_SEEDS)
-    base = baseline_rms(HalfCar(), road, SPEED)
-    w = Weights().vector
-    out = {}
-    for label, (f, r) in designs.items():
-        exact = np.array([rms(HalfCar(), Suspension.of(f, r), road, SPEED)[k] for k in OUTPUTS])
-        entry = {"exact_rms": exact, "exact_J": float(fitness(exact, base)[0])}
-        for mode in ("ideal", "fluid"):
-            key = f"{label}|{mode}"
-            if key in res.labels:
-                i = res.labels.index(key)
-                r_sim, ci = res.rms[i], res.ci95[i]
-                entry[mode] = {"rms": r_sim, "ci": ci,
-                               "J": float(fitness(r_sim, base)[0]),
-                               "J_ci": float(np.sum(w * ci / base) / w.sum())}
-        out[label] = entry
-    out["_seconds"] = time.perf_counter() - t0
-    out["_dt"] = res.dt
-    return out
+    base, w = baseline_rms(HalfCar(), road, SPEED), Weights().vector
+    rows = {label: {"exact_J": evaluate(s, _scenario()).J} for label, s in designs.items()}
+    for key, r, ci in zip(res.labels, res.rms, res.ci95):
+        label, mode = key.rsplit("|", 1)
+        rows[label][mode] = {"rms": r, "J": float(fitness(r, base)[0]),
+                             "J_ci": float(np.sum(w * ci / base) / w.sum())}
+    return {"rows": rows, "dt": res.dt, "seconds": time.perf_counter() - t0}
 
 
 def compute(workers: int | None = None, options: PSOOptions = PSOOptions(),
@@ -159,109 +166,60 @@ def compute(workers: int | None = None, options: PSOOptions = PSOOptions(),
     ``limits`` are the catalogue's (springs, dampers, inerters, max elements) and
     ``stiffnesses`` those of the comparison (N/m); smaller ones make a quick check.
     """
-    seconds = {}
-    scen = _scenario()
-    t = time.perf_counter()
-    cat = enumerate_networks(*limits)
-    seconds["enumeration"] = time.perf_counter() - t
-    n = workers or os.cpu_count() or 1
+    seconds, scen, n = {}, _scenario(), workers or os.cpu_count() or 1
+
+    def timed(key, fn, *args, **kwargs):
+        t = time.perf_counter()
+        out = fn(*args, **kwargs)
+        seconds[key] = time.perf_counter() - t
+        return out
+
+    cat = timed("enumeration", enumerate_networks, *limits)
     with ProcessPoolExecutor(n) as ex:
-        t = time.perf_counter()
-        res = printed_search(catalogue(cat, scen, options=options, seed=SEARCH_SEED,
-                                       executor=ex, workers=n))
-        seconds["search"] = time.perf_counter() - t
-        t = time.perf_counter()
-        own = {name: printed_optimum(optimize(name, scen, options=options, seed=OPT_SEED,
-                                              progress=False))
-               for name in PAPER_LAYOUTS}
-        seconds["own optima"] = time.perf_counter() - t
-        paper = {name: LAYOUTS[name].network.expression for name in ("S0", "S1", "S2", "S3b")}
-        best = [r.network for r in res.rows if r.network not in
-                {LAYOUTS[p].network.expression for p in PAPER_LAYOUTS}][:BEST_FEW]
-        layouts = {**paper, **{f"#{res.rank(b)}": b for b in best}}
-        t = time.perf_counter()
-        equal = _equal_stiffness(res, scen, options, ex, n, stiffnesses)
-        seconds["equal stiffness"] = time.perf_counter() - t
-        fronts = {}
-        for key, objs, limit in (("free", PARETO_2D, None), ("travel", PARETO_2D, "S0"),
-                                 ("3d", PARETO_3D, None)):
-            t = time.perf_counter()
-            fronts[key] = pareto(layouts, objs, scen,
-                                 constraints=(*DEFAULT_CONSTRAINTS, *travel_constraints(limit)),
-                                 options=options, seed=SEARCH_SEED, executor=ex)
-            seconds[f"pareto {key}"] = time.perf_counter() - t
+        res = timed("search", lambda: catalogue(
+            cat, scen, options=options, seed=SEARCH_SEED, executor=ex, workers=n
+        ).with_designs(grid_design))
+        own = timed("own optima", lambda: {name: printed_optimum(optimize(
+            name, scen, options=options, seed=OPT_SEED, restarts=1, max_restarts=1,
+            progress=False)) for name in PAPER_LAYOUTS})
+        best = [r.network for r in res.rows if r.network not in PAPER][:BEST_FEW]
+        layouts = {**{p: LAYOUTS[p].network.expression for p in ("S0", "S1", "S2", "S3b")},
+                   **{f"#{res.rank(b)}": b for b in best}}
+        equal = timed("equal stiffness", _equal_stiffness, res, scen, options, ex, n,
+                      stiffnesses)
+        fronts = {key: timed(f"pareto {key}", pareto, layouts, objs, scen,
+                             constraints=(*DEFAULT_CONSTRAINTS, *travel_constraints(limit)),
+                             options=options, seed=SEARCH_SEED, executor=ex)
+                  for key, objs, limit in (("free", PARETO_2D, None),
+                                           ("travel", PARETO_2D, "S0"), ("3d", PARETO_3D, None))}
     sim_out = {}
     if sim:
-        name = min((k for k in own if k != "S0"), key=lambda k: own[k].result.f)
-        sim_out = _simulate_best(res.rows[0], (own[name].front, own[name].rear), name)
-        seconds["simulation"] = sim_out["_seconds"]
+        name = _best_paper(own)
+        sim_out = _simulate_best(res.rows[0], name, own[name])
+        seconds["simulation"] = sim_out["seconds"]
     return Results(cat, res, own, fronts, layouts, sim_out, seconds, equal)
 
 
 def compared_networks(res) -> list[str]:
     """S0-S3b, the best feasible catalogue networks and the best ones without an inerter,
     each once (up to renaming and order)."""
-    from lti.catalogue import canonical_key  # lazy: only for the comparison
-
-    out, keys = [], set()
-
-    def add(expr):
-        k = canonical_key(expr)
-        if k not in keys:
-            keys.add(k)
-            out.append(expr)
-
-    for name in PAPER_LAYOUTS:
-        add(LAYOUTS[name].network.expression)
-    feasible = [r for r in res.rows if math.isfinite(r.J)]
-    for r in feasible[:EQUAL_BEST]:
-        add(r.network)
-    for r in [r for r in feasible if not Network(r.network).inerters][:2]:
-        add(r.network)
-    return out
+    feasible = [r.network for r in res.rows if math.isfinite(r.J)]
+    out: dict = {}
+    for expr in (*PAPER, *feasible[:EQUAL_BEST],
+                 *[n for n in feasible if not Network(n).inerters][:2]):
+        out.setdefault(canonical_key(expr), expr)
+    return list(out.values())
 
 
 def _equal_stiffness(res, scen, options, ex, workers, stiffnesses=STIFFNESSES) -> dict:
-    """Every compared network tuned at each static stiffness (N/m)."""
-    from lti.problem import Constraint  # lazy: only for the comparison
-
+    """Every compared network tuned at each static stiffness (N/m), designs as written."""
     nets = compared_networks(res)
-    out = {}
-    for k in stiffnesses:
-        cons = tuple(Constraint(f"static_stiffness_{ax}", op, k * (1 + s * STIFFNESS_BAND))
-                     for ax in ("front", "rear") for op, s in ((">=", -1), ("<=", 1)))
-        out[k] = printed_search(catalogue(nets, scen, constraints=cons, options=options,
-                                          seed=SEARCH_SEED, restarts=EQUAL_RESTARTS,
-                                          max_restarts=2 * EQUAL_RESTARTS, executor=ex,
-                                          workers=workers))
-    return out
-
-
-def printed_row(row, result):
-    """A catalogue row with its design as written (:func:`lti.app.reproducible.grid_design`:
-    4 significant digits, meeting the constraints the optimum met), and its J, RMS, static
-    values and active constraints those of that design in the result's problem (as
-    :func:`lti.search.tune` computes them)."""
-    if not math.isfinite(row.J):
-        return row
-    problem = DesignProblem(row.network, result.scenario, objective=result.objective,
-                            constraints=result.constraints)
-    names = problem.network.names
-    x = grid_design(problem, [row.front[n] for n in names] + [row.rear[n] for n in names])
-    ev = problem.evaluate(x[None])
-    design = problem.split(x)
-    return replace(row, J=float(ev.J[0]), front=design.front.as_dict(),
-                   rear=design.rear.as_dict(),
-                   rms=dict(zip(problem.outputs, (float(v) for v in ev.values[0, 0]))),
-                   static=static_summary(problem, x), active=problem.active(x))
-
-
-def printed_search(result):
-    """A catalogue result with every row as written (:func:`printed_row`), ranked again as
-    :func:`lti.search.catalogue` ranks (by J, non-finite last, ties by expression)."""
-    rows = [printed_row(r, result) for r in result.rows]
-    return replace(result, rows=tuple(sorted(
-        rows, key=lambda r: (not math.isfinite(r.J), r.J, r.network))))
+    return {k: catalogue(
+        nets, scen, options=options, seed=SEARCH_SEED, restarts=EQUAL_RESTARTS,
+        max_restarts=2 * EQUAL_RESTARTS, executor=ex, workers=workers,
+        constraints=tuple(Constraint(f"static_stiffness_{ax}", op, k * (1 + s * STIFFNESS_BAND))
+                          for ax in ("front", "rear") for op, s in ((">=", -1), ("<=", 1)))
+    ).with_designs(grid_design) for k in stiffnesses}
 
 
 def spread_value(spread: float) -> float:
@@ -272,11 +230,6 @@ def spread_value(spread: float) -> float:
     return round(spread / SPREAD_RESOLUTION) * SPREAD_RESOLUTION
 
 
-def _spread_text(spread: float) -> str:
-    v = spread_value(spread)
-    return f"< {SPREAD_RESOLUTION:.0e}" if v == 0 else f"{v:.0e}"
-
-
 # ---------------------------------------------------------------------------------------
 # writing
 
@@ -285,15 +238,13 @@ def _values(v: dict) -> str:
     return ", ".join(f"{k}={x:.4g}" for k, x in v.items())
 
 
-def _admittance(expr: str) -> str:
-    y = Network(expr).admittance()
-    return "`" + str(sp.factor(y)).replace("**", "^").replace("*", "·") + "`"
+def _axles(static: dict, key: str, scale: float) -> str:
+    v = static.get(key, {})
+    return " / ".join(f"{v[ax] * scale:.3g}" for ax in ("front", "rear")) if v else "-"
 
 
 def _intro(R: Results) -> list[str]:
-    s = R.search
-    kb = KIND_BOUNDS
-    opts = s.settings["pso"]
+    s, kb = R.search.settings, KIND_BOUNDS
     return [
         "# Which layout is best for this car? The catalogue search", "",
         "Generated by `make catalogue` (`python -m lti.app.reports.catalogue`): every "
@@ -302,10 +253,9 @@ def _intro(R: Results) -> list[str]:
         f"Table 3 values scores 1; travel condition off) on road {GRADE} at {SPEED:g} m/s, "
         "Table 2 car, tyre 200 kN/m, exact wheelbase delay. Front and rear values are "
         "tuned independently; the same network is used on both axles.", "",
-        f"* PSO: {opts['particles']} particles x {opts['iterations']} iterations per run, "
-        f"{s.settings['restarts']} runs per network from the seed "
-        "`sha256('0:<expression>')`, more (up to "
-        f"{s.settings['max_restarts']}) while no two runs agree within {AGREE:.1%}.",
+        f"* PSO: {s['pso']['particles']} particles x {s['pso']['iterations']} iterations per "
+        f"run, {s['restarts']} runs per network from the seed `sha256('0:<expression>')`, "
+        f"more (up to {s['max_restarts']}) while no two runs agree within {AGREE:.1%}.",
         f"* Bounds per element kind (the paper's ranges): every spring "
         f"{kb['spring'][0] / 1e3:g}-{kb['spring'][1] / 1e3:g} kN/m, every damper "
         f"{kb['damper'][0]:g}-{kb['damper'][1]:g} N s/m, every inerter "
@@ -320,7 +270,6 @@ def _intro(R: Results) -> list[str]:
 
 
 def _counts(R: Results) -> list[str]:
-    c = R.catalogue
     meaning = {
         "generated": "canonical structures (commutativity and associativity of `-` and "
                      "`\\|`); equals the Euler-transform estimate",
@@ -329,140 +278,114 @@ def _counts(R: Results) -> list[str]:
         "static_stiffness": "kept: `Y ~ k0/s`, `k0 > 0` (the strut carries the load)",
         "dissipation": "kept: has a damper",
     }
+    left = list(R.catalogue.counts.items())
     return ["## Pruning counts", "",
             *md_table(["step", "networks left", "removed", "what"],
-                      [[k, v, "" if k == "generated" else list(c.counts.values())[i - 1] - v,
-                        meaning[k]] for i, (k, v) in enumerate(c.counts.items())]),
-            ""]
+                      [[k, v, "" if i == 0 else left[i - 1][1] - v, meaning[k]]
+                       for i, (k, v) in enumerate(left)]), ""]
 
 
 def _top(R: Results) -> list[str]:
-    s = R.search
-    s3b = _s3b_J(R)
-    feasible = [r for r in s.rows if math.isfinite(r.J)]
+    s, s3b, top = R.search, R.s3b, list(enumerate(R.feasible[:20], start=1))
+    spread = [spread_value(r.spread) for _, r in top]
     lines = ["## The top 20", "",
              f"Every row meets the constraints; RMS in SI units (m/s², rad/s², m, N); gain = "
              f"J / J(S3b at its optimum, {s3b:.4f}) - 1. `k0`: static stiffness "
              "of the front / rear strut (kN/m); sag under the car's weight (mm); ride "
              "frequency `sqrt(k_ride / m_corner) / 2 pi` with `k_ride = k0 kt / (k0 + kt)` "
-             "(Hz).", ""]
-    body = []
-    for i, r in enumerate(feasible[:20], start=1):
-        rm, st = r.rms, r.static
-        body.append([i, code(r.network), f"{r.J:.4f}", f"{pct(r.J, s3b):+.1f} %",
-                     *[f"{rm[k]:.4g}" for k in OUTPUTS], _axles(st, "static_stiffness", 1e-3),
-                     _axles(st, "sag", 1e3), _axles(st, "ride_omega", 1 / (2 * math.pi)),
-                     f"{len(r.restarts)}, {_spread_text(r.spread)}"
-                     + ("" if r.confirmed else " ⚠")])
-    lines += md_table(["#", "network", "J", "gain vs S3b", *OUTPUTS, "k0 kN/m", "sag mm",
-                       "ride Hz", "runs, spread"], body)
-    infeasible = [r for r in s.rows if not math.isfinite(r.J)]
-    lines += ["", "⚠: no two runs agreed within 0.1 % (the best is kept).", ""]
+             "(Hz).", "",
+             *md_table(["#", "network", "J", "gain vs S3b", *OUTPUTS, "k0 kN/m", "sag mm",
+                        "ride Hz", "runs, spread"],
+                       [[i, code(r.network), f"{r.J:.4f}", f"{pct(r.J, s3b):+.1f} %",
+                         *[f"{r.rms[k]:.4g}" for k in OUTPUTS],
+                         _axles(r.static, "static_stiffness", 1e-3), _axles(r.static, "sag", 1e3),
+                         _axles(r.static, "ride_omega", 1 / (2 * math.pi)),
+                         f"{len(r.restarts)}, " + (f"< {SPREAD_RESOLUTION:.0e}" if v == 0 else
+                                                   f"{v:.0e}") + ("" if r.confirmed else " ⚠")]
+                        for (i, r), v in zip(top, spread)]),
+             "", "⚠: no two runs agreed within 0.1 % (the best is kept).", ""]
+    infeasible = [code(r.network) for r in s.rows if not math.isfinite(r.J)]
     if infeasible:
         lines += [f"{len(infeasible)} networks found no design that carries the car: "
-                  + ", ".join(code(r.network) for r in infeasible) + ".", ""]
-    lines += [
-              "Admittances (`Y = F/v`, N s/m) and values of the top 20:", ""]
-    body = [[i, code(r.network), _admittance(r.network), _values(r.front), _values(r.rear)]
-            for i, r in enumerate(feasible[:20], start=1)]
-    lines += md_table(["#", "network", "Y(s)", "front", "rear"], body)
-    unconf = [r for r in s.rows if not r.confirmed]
+                  + ", ".join(infeasible) + ".", ""]
+    unconf = [code(r.network) for r in s.rows if not r.confirmed]
     extra = [r for r in s.rows if len(r.restarts) > s.settings["restarts"]]
     big = max(s.rows, key=lambda r: (spread_value(r.spread)
                                      if math.isfinite(r.spread) else -1, r.network))
-    lines += ["", f"Stuck runs: {len(extra)} networks needed extra restarts; "
-              f"{len(unconf)} ended without two runs agreeing within {AGREE:.1%} "
-              + (f"({', '.join(code(r.network) for r in unconf)})" if unconf else "")
-              + f". The largest spread of one network's runs is "
-              f"{spread_value(big.spread):.1%} "
-              f"({code(big.network)}). Values on a bound are common: the paper's bounds "
-              "(soft main spring 10 kN/m, inerter 800 kg) decide many optima.", "",
-              "Every row re-checks with `halfcar check`; the best, for example:", "",
-              "```sh", s.check_command(), "```", ""]
-    return lines
+    return lines + [
+        "Admittances (`Y = F/v`, N s/m) and values of the top 20:", "",
+        *md_table(["#", "network", "Y(s)", "front", "rear"],
+                  [[i, code(r.network), "`" + str(Network(r.network).admittance()).replace(
+                      "**", "^").replace("*", "·") + "`", _values(r.front), _values(r.rear)]
+                   for i, r in top]),
+        "", f"Stuck runs: {len(extra)} networks needed extra restarts; "
+        f"{len(unconf)} ended without two runs agreeing within {AGREE:.1%} "
+        + (f"({', '.join(unconf)})" if unconf else "")
+        + f". The largest spread of one network's runs is {spread_value(big.spread):.1%} "
+        f"({code(big.network)}). Values on a bound are common: the paper's bounds "
+        "(soft main spring 10 kN/m, inerter 800 kg) decide many optima.", "",
+        "Every row re-checks with `halfcar check`; the best, for example:", "",
+        "```sh", s.check_command(), "```", ""]
 
 
-def _s3b_J(R: Results) -> float:
-    """S3b's J in the ranking, or at its own optimum when the catalogue does not hold it."""
-    row = R.search.find(LAYOUTS["S3b"].network)
-    return row.J if row is not None else R.own["S3b"].result.f
-
-
-def _axles(static: dict, key: str, scale: float) -> str:
-    v = static.get(key, {})
-    return " / ".join(f"{v[ax] * scale:.3g}" for ax in ("front", "rear")) if v else "-"
+def _equal_rows(R: Results) -> tuple[list, dict]:
+    """The stiffnesses of the comparison (N/m), and each compared network's J at each
+    (the networks in the order of the first stiffness's ranking)."""
+    ks = sorted(R.equal)
+    return ks, {r.network: [R.equal[k].find(r.network).J for k in ks]
+                for r in R.equal[ks[0]].rows}
 
 
 def _equal(R: Results, out: Path) -> list[str]:
     """The comparison at equal static stiffness (Smith & Wang 2004 compared struts so)."""
-    ks = sorted(R.equal)
-    nets = [r.network for r in R.equal[ks[0]].rows]
-    order = sorted(nets, key=lambda n: R.equal[ks[0]].find(n).J)
-    paper = {LAYOUTS[p].network.expression: p for p in PAPER_LAYOUTS}
-    lines = ["## At equal static stiffness", "",
-             "A fair comparison of struts holds their static stiffness equal (as Smith & "
-             "Wang 2004 compared inerter struts): each network below is tuned again with "
-             f"both struts' `k0` held at each value (within ±{STIFFNESS_BAND:.1%}), "
-             f"{EQUAL_RESTARTS} runs each (more while they disagree), the same PSO and "
-             "bounds. The networks: S0-S3b, the ten best feasible catalogue networks and "
-             "the best without an inerter. J (eq 24, S0 with its Table 3 values = 1):", ""]
-    body, rows = [], []
-    for n in order:
-        name = paper.get(n, "")
-        js = [R.equal[k].find(n).J for k in ks]
-        body.append([name or ("no inerter" if not Network(n).inerters else ""), code(n),
-                     *[f"{j:.4f}" if math.isfinite(j) else "-" for j in js]])
-        rows.append([name, n, *js])
-    lines += md_table(["", "network", *[f"{k / 1e3:g} kN/m" for k in ks]], body)
+    ks, table = _equal_rows(R)
     write_csv(out / "catalogue_stiffness.csv",
-              ["layout", "network", *[f"J_k0_{k:g}" for k in ks]], rows)
-    lines += ["", "![J at equal static stiffness](catalogue_stiffness.png)", ""]
-    return lines
-
-
-def equal_summary(R: Results) -> list[dict]:
-    """Per static stiffness: the best network with an inerter, the best without, and S0's
-    layout (``k | c``) tuned, with their J."""
-    out = []
-    for k in sorted(R.equal):
-        rows = [r for r in R.equal[k].rows if math.isfinite(r.J)]
-        with_b = [r for r in rows if Network(r.network).inerters]
-        without = [r for r in rows if not Network(r.network).inerters]
-        s0 = R.equal[k].find(LAYOUTS["S0"].network)
-        out.append({"k0": k, "with": with_b[0] if with_b else None,
-                    "without": without[0] if without else None, "s0": s0})
-    return out
+              ["layout", "network", *[f"J_k0_{k:g}" for k in ks]],
+              [[PAPER.get(n, ""), n, *js] for n, js in table.items()])
+    return ["## At equal static stiffness", "",
+            "A fair comparison of struts holds their static stiffness equal (as Smith & "
+            "Wang 2004 compared inerter struts): each network below is tuned again with "
+            f"both struts' `k0` held at each value (within ±{STIFFNESS_BAND:.1%}), "
+            f"{EQUAL_RESTARTS} runs each (more while they disagree), the same PSO and "
+            "bounds. The networks: S0-S3b, the ten best feasible catalogue networks and "
+            "the best without an inerter. J (eq 24, S0 with its Table 3 values = 1):", "",
+            *md_table(["", "network", *[f"{k / 1e3:g} kN/m" for k in ks]],
+                      [[PAPER.get(n) or ("no inerter" if not Network(n).inerters else ""),
+                        code(n), *[f"{j:.4f}" if math.isfinite(j) else "-" for j in js]]
+                       for n, js in table.items()]),
+            "", "![J at equal static stiffness](catalogue_stiffness.png)", ""]
 
 
 def _equal_figure(R: Results, out: Path) -> None:
     from .plotting import plt  # lazy: matplotlib only for the figure
 
-    ks = sorted(R.equal)
-    nets = [r.network for r in R.equal[ks[0]].rows]
-    paper = {LAYOUTS[p].network.expression: p for p in PAPER_LAYOUTS}
+    ks, table = _equal_rows(R)
     fig, ax = plt.subplots(figsize=(8, 5))
-    for n in nets:
-        js = [R.equal[k].find(n).J for k in ks]
-        style = "-o" if n in paper else ("--s" if not Network(n).inerters else ":.")
-        ax.plot(np.array(ks) / 1e3, js, style, ms=4, lw=1.2,
-                label=paper.get(n, n) + ("" if Network(n).inerters else " (no inerter)"))
+    for n, js in table.items():
+        b = bool(Network(n).inerters)
+        ax.plot(np.array(ks) / 1e3, js, "-o" if n in PAPER else (":." if b else "--s"), ms=4,
+                lw=1.2, label=PAPER.get(n, n) + ("" if b else " (no inerter)"))
     ax.set_xlabel("static stiffness k0 of each strut (kN/m)")
     ax.set_ylabel("J (eq 24, S0 Table 3 = 1)")
     ax.set_title(f"Each network tuned at equal static stiffness; road {GRADE} at {SPEED:g} "
                  "m/s, Table 2 car")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=6, ncol=2)
+    _save(fig, out / "catalogue_stiffness.png")
+
+
+def _save(fig, path: Path) -> None:
+    from .plotting import plt  # lazy: matplotlib only for the figures
+
     fig.tight_layout()
-    save_figure(fig, out / "catalogue_stiffness.png", dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 
 def _conclusions(R: Results) -> list[str]:
     """The report's conclusions, computed from its numbers."""
-    s = R.search
-    feasible = [r for r in s.rows if math.isfinite(r.J)]
+    feasible, s3b = R.feasible, R.s3b
     best = feasible[0]
-    s3b = _s3b_J(R)
     no_b = next((r for r in feasible if not Network(r.network).inerters), None)
     lines = ["## Conclusions (computed from the numbers above)", "",
              f"* Among designs that carry the car (static stiffness 10-100 kN/m), the best "
@@ -475,116 +398,86 @@ def _conclusions(R: Results) -> list[str]:
         lines.append(f"* The best network without an inerter, {code(no_b.network)}, has "
                      f"J = {no_b.J:.4f}, {pct(no_b.J, with_b.J):+.1f} % against the best "
                      f"with one ({code(with_b.network)}, {with_b.J:.4f}).")
-    for e in equal_summary(R):
-        w, wo, s0 = e["with"], e["without"], e["s0"]
-        if w is None or wo is None:
-            continue
-        lines.append(f"* At k0 = {e['k0'] / 1e3:g} kN/m: best with an inerter "
-                     f"{code(w.network)} J = {w.J:.4f}; best without {code(wo.network)} "
-                     f"J = {wo.J:.4f} (the inerter gains {-pct(w.J, wo.J):.1f} %); "
-                     rf"`k \| c` tuned J = {s0.J:.4f}.")
+    for k in sorted(R.equal):  # the best with an inerter and without, and k | c tuned
+        rows = [r for r in R.equal[k].rows if math.isfinite(r.J)]
+        w = next((r for r in rows if Network(r.network).inerters), None)
+        wo = next((r for r in rows if not Network(r.network).inerters), None)
+        if w is not None and wo is not None:
+            lines.append(f"* At k0 = {k / 1e3:g} kN/m: best with an inerter "
+                         f"{code(w.network)} J = {w.J:.4f}; best without {code(wo.network)} "
+                         f"J = {wo.J:.4f} (the inerter gains {-pct(w.J, wo.J):.1f} %); "
+                         rf"`k \| c` tuned J = {R.equal[k].find(LAYOUTS['S0'].network).J:.4f}.")
     return lines + [""]
 
 
 def _paper(R: Results) -> list[str]:
-    s = R.search
-    base = baseline_rms(HalfCar(), Road.iso(GRADE), SPEED)
-    lines = ["## Where the paper's layouts rank", "",
-             f"`own optimum`: `optimize` of that layout alone (seed {OPT_SEED}, one "
-             "run, as `halfcar optimize`); the catalogue's J must lie within "
-             f"{TOLERANCE:.1%} of it. `Table 3`: the paper's design, our J.", ""]
-    body = []
+    s, body = R.search, []
     for name in PAPER_LAYOUTS:
-        lay = LAYOUTS[name]
+        lay, own = LAYOUTS[name], R.own.get(name)
         row = s.find(lay.network)
         if row is None:  # a catalogue smaller than the default may not hold it
             continue
-        r3 = np.array([rms(HalfCar(), Suspension(name), Road.iso(GRADE), SPEED)[k]
-                       for k in OUTPUTS])
-        j3 = float(fitness(r3, base)[0])
-        own = R.own.get(name)
-        if own is not None:
-            d = pct(row.J, own.result.f)
-            ok = "yes" if abs(d) <= 100 * TOLERANCE else "**no**"
-            own_txt, d_txt = f"{own.result.f:.4f}", f"{d:+.3f} % ({ok})"
-        else:
-            own_txt, d_txt = "-", "-"
-        body.append([name, code(lay.network.expression), s.rank(lay.network),
-                     f"{row.J:.4f}", own_txt, d_txt, f"{j3:.4f}", _values(row.front),
+        d = None if own is None else pct(row.J, own.result.f)
+        body.append([name, code(lay.network.expression), s.rank(lay.network), f"{row.J:.4f}",
+                     "-" if own is None else f"{own.result.f:.4f}", "-" if d is None else
+                     f"{d:+.3f} % ({'yes' if abs(d) <= 100 * TOLERANCE else '**no**'})",
+                     f"{evaluate(Suspension(name), _scenario()).J:.4f}", _values(row.front),
                      _values(lay.front.as_dict())])
-    lines += md_table(["layout", "network", "rank", "J (catalogue)", "J (own optimum)",
+    best, pb = s.rows[0], R.own[R.best_paper]
+    return ["## Where the paper's layouts rank", "",
+            f"`own optimum`: `optimize` of that layout alone (seed {OPT_SEED}, one "
+            "run, as `halfcar optimize`); the catalogue's J must lie within "
+            f"{TOLERANCE:.1%} of it. `Table 3`: the paper's design, our J.", "",
+            *md_table(["layout", "network", "rank", "J (catalogue)", "J (own optimum)",
                        "difference", "J (Table 3)", "front (catalogue)",
-                       "front (paper, Table 3)"], body)
-    best = s.rows[0]
-    pb = min((k for k in R.own if k != "S0"), key=lambda k: R.own[k].result.f)
-    lines += ["", f"The best network {code(best.network)} has J = {best.J:.4f}, "
-              f"{pct(best.J, R.own[pb].result.f):+.1f} % against the best paper layout "
-              f"{pb} at its own optimum ({R.own[pb].result.f:.4f}).", ""]
-    return lines
+                       "front (paper, Table 3)"], body),
+            "", f"The best network {code(best.network)} has J = {best.J:.4f}, "
+            f"{pct(best.J, pb.result.f):+.1f} % against the best paper layout "
+            f"{R.best_paper} at its own optimum ({pb.result.f:.4f}).", ""]
 
 
 def _pareto(R: Results, out: Path) -> list[str]:
     free, trav, d3 = R.fronts["free"], R.fronts["travel"], R.fronts["3d"]
-    any_front = next(iter(free.values()))
-    base = any_front.baseline
-    lines = ["## Pareto fronts", "",
-             "Body acceleration against the larger axle's dynamic tyre load "
-             "(`tire_load_max`), by an epsilon-constraint sweep of the same PSO "
-             "(`lti.pareto`: each objective alone, then body acceleration minimised under "
-             "12 tyre-load levels between the two anchors; every feasible design that any "
-             "run evaluates enters a non-dominated archive). Why this and not NSGA-II: no "
-             "new dependency, every sweep point is an ordinary PSO optimum (Pareto-optimal "
-             "by construction) and non-convex parts are found; the archive fills the front "
-             "between the sweep points.", "",
-             f"Hypervolume in units normalised by S0's Table 3 values (S0 = 1 in every "
-             f"objective: body_acc {base[0]:.4g} m/s², tire_load_max {base[1]:.4g} N), "
-             f"reference point {REFERENCE:g} in every objective, exact (2-D: sort and sum; "
-             "3-D: sweep with an exact 2-D staircase). Larger is better. `travel <= S0`: "
-             "each axle's RMS travel at most S0's; 3-D adds `travel_max`.", "",
-             "![Pareto fronts](catalogue_pareto.png)", ""]
-    body, csvrows = [], []
-    for name, expr in R.pareto_layouts.items():
-        f, t, z = free[name], trav[name], d3[name]
-        body.append([name, code(expr), f"{f.hypervolume:.4f}", len(f.F),
-                     f"{t.hypervolume:.4f}", len(t.F), f"{z.hypervolume:.4f}", len(z.F)])
-        csvrows.append([name, expr, f.hypervolume, t.hypervolume, z.hypervolume])
-    lines += md_table(["layout", "network", "HV 2-D", "points", "HV 2-D, travel <= S0",
-                       "points", "HV 3-D (+ travel_max)", "points"], body)
+    base = next(iter(free.values())).baseline
+    fronts = [(name, expr, (free[name], trav[name], d3[name]))
+              for name, expr in R.pareto_layouts.items()]
     write_csv(out / "catalogue_hypervolume.csv",
               ["layout", "network", "hv_body_tire", "hv_body_tire_travel_le_S0",
-               "hv_body_tire_travel"], csvrows, digits=HV_DIGITS)
-    rows = []
-    for key, fronts in (("free", free), ("travel_le_S0", trav)):
-        for name, f in fronts.items():
-            for i in thinned(f.normalised[:, 0], CSV_POINTS):
-                fr, rr = f.design(i)
-                rows.append([key, name, f.problem.network.expression, *f.F[i],
-                             *f.normalised[i], _values(fr.as_dict()), _values(rr.as_dict())])
+               "hv_body_tire_travel"],
+              [[name, expr, *(f.hypervolume for f in fs)] for name, expr, fs in fronts],
+              digits=HV_DIGITS)
     write_csv(out / "catalogue_pareto.csv",
               ["case", "layout", "network", "body_acc", "tire_load_max", "body_acc_over_S0",
-               "tire_load_max_over_S0", "front", "rear"], rows, digits=PARETO_DIGITS)
-    lines += ["", "CSVs: `catalogue_pareto.csv` (each front thinned to at most "
-              f"{CSV_POINTS} points, those nearest evenly spaced levels of body_acc; "
-              f"{PARETO_DIGITS} significant digits; the hypervolumes use every point), "
-              "`catalogue_hypervolume.csv`.", ""]
-    return lines
-
-
-def thinned(x: np.ndarray, points: int) -> np.ndarray:
-    """Indices (ascending, distinct) of the values of sorted ``x`` nearest ``points``
-    evenly spaced levels between its ends: a point added or dropped elsewhere (another
-    machine's swarm) leaves the choice as it is."""
-    x = np.asarray(x, dtype=float)
-    if len(x) <= points:
-        return np.arange(len(x))
-    levels = np.linspace(x[0], x[-1], points)
-    j = np.clip(np.searchsorted(x, levels), 1, len(x) - 1)
-    nearest = np.where(levels - x[j - 1] <= x[j] - levels, j - 1, j)
-    return np.unique(nearest)
-
-
-def _s0_of(fronts: dict) -> np.ndarray:
-    return next(iter(fronts.values())).baseline
+               "tire_load_max_over_S0", "front", "rear"],
+              [[key, name, f.problem.network.expression, *f.F[i], *f.normalised[i],
+                _values(d.front.as_dict()), _values(d.rear.as_dict())]
+               for key, by_name in (("free", free), ("travel_le_S0", trav))
+               for name, f in by_name.items() for i in thinned(f.normalised[:, 0], CSV_POINTS)
+               for d in (f.design(i),)], digits=PARETO_DIGITS)
+    return ["## Pareto fronts", "",
+            "Body acceleration against the larger axle's dynamic tyre load "
+            "(`tire_load_max`), by an epsilon-constraint sweep of the same PSO "
+            "(`lti.pareto`: each objective alone, then body acceleration minimised under "
+            "12 tyre-load levels between the two anchors; every feasible design that any "
+            "run evaluates enters a non-dominated archive). Why this and not NSGA-II: no "
+            "new dependency, every sweep point is an ordinary PSO optimum (Pareto-optimal "
+            "by construction) and non-convex parts are found; the archive fills the front "
+            "between the sweep points.", "",
+            f"Hypervolume in units normalised by S0's Table 3 values (S0 = 1 in every "
+            f"objective: body_acc {base[0]:.4g} m/s², tire_load_max {base[1]:.4g} N), "
+            f"reference point {REFERENCE:g} in every objective, exact (2-D: sort and sum; "
+            "3-D: sweep with an exact 2-D staircase). Larger is better. `travel <= S0`: "
+            "each axle's RMS travel at most S0's; 3-D adds `travel_max`.", "",
+            "![Pareto fronts](catalogue_pareto.png)", "",
+            *md_table(["layout", "network", "HV 2-D", "points", "HV 2-D, travel <= S0",
+                       "points", "HV 3-D (+ travel_max)", "points"],
+                      [[name, code(expr), *(x for f in fs for x in (f"{f.hypervolume:.4f}",
+                                                                     len(f.F)))]
+                       for name, expr, fs in fronts]),
+            "", "CSVs: `catalogue_pareto.csv` (each front thinned to at most "
+            f"{CSV_POINTS} points, those nearest evenly spaced levels of body_acc; "
+            f"{PARETO_DIGITS} significant digits; the hypervolumes use every point), "
+            "`catalogue_hypervolume.csv`.", ""]
 
 
 def _figure(R: Results, out: Path) -> None:
@@ -592,19 +485,16 @@ def _figure(R: Results, out: Path) -> None:
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    marks = {"S0": "o", "S1": "s", "S2": "^", "S3": "v", "S3b": "D"}
     for ax, key, title in ((axes[0], "free", "no travel limit"),
                            (axes[1], "travel", "each axle's travel <= S0's")):
         fronts = R.fronts[key]
         for i, (name, f) in enumerate(fronts.items()):
-            Fn = f.normalised
             label = name if name in LAYOUTS else f"{name} {f.problem.network.expression}"
-            ax.plot(Fn[:, 0], Fn[:, 1], "-", lw=1.6, color=colours[i % len(colours)],
-                    label=f"{label} (HV {f.hypervolume:.3f})")
-        prob = next(iter(fronts.values())).problem
-        for name, m in marks.items():
-            lay = LAYOUTS[name]
-            v = evaluate_objectives(prob, lay.front, lay.rear) / _s0_of(fronts)
+            ax.plot(f.normalised[:, 0], f.normalised[:, 1], "-", lw=1.6,
+                    color=colours[i % len(colours)], label=f"{label} (HV {f.hypervolume:.3f})")
+        first = next(iter(fronts.values()))
+        for name, m in {"S0": "o", "S1": "s", "S2": "^", "S3": "v", "S3b": "D"}.items():
+            v = evaluate_objectives(first.problem, name) / first.baseline
             ax.plot(v[0], v[1], m, ms=8, mfc="none", mec="k", mew=1.4,
                     label=f"{name} Table 3" if key == "free" else None)
             ax.annotate(name, v[:2], textcoords="offset points", xytext=(5, 4), fontsize=8)
@@ -613,63 +503,50 @@ def _figure(R: Results, out: Path) -> None:
         ax.grid(alpha=0.3)
         ax.set_xlim(0.45, 1.25)
         ax.set_ylim(0.9, 1.7)
+        ax.legend(fontsize=7, loc="upper right")
     axes[0].set_ylabel("tire_load_max / S0 (Table 3)")
-    axes[0].legend(fontsize=7, loc="upper right")
-    axes[1].legend(fontsize=7, loc="upper right")
     fig.suptitle("Pareto fronts (epsilon-constraint PSO sweep); open markers: the paper's "
                  "Table 3 designs (S3, all in series, lies far outside)")
-    fig.tight_layout()
-    save_figure(fig, out / "catalogue_pareto.png", dpi=110)
-    plt.close(fig)
+    _save(fig, out / "catalogue_pareto.png")
 
 
 def _simulation(R: Results) -> list[str]:
     if not R.sim:
         return []
-    sim = R.sim
-    lines = ["## The best network, checked by time simulation", "",
-             f"`nonlinear.simulator.simulate`: {SIM_DURATION:g} s after the burn-in for each "
-             f"of {len(SIM_SEEDS)} seeds (common random numbers for all designs), step "
-             f"{sim['_dt'] * 1e3:g} ms, road {GRADE} at {SPEED:g} m/s. `ideal`: ideal "
-             "inerters; `fluid`: the fluid inerter with c1, c2 from each inerter's b by eqs "
-             "(14), (21) (`fluid_for(front, rear, \"geometry\")`) and f0 = 30 N. J uses the "
-             "exact S0 RMS as denominators; its ± is the 95 % half-width summed over the "
-             "weighted outputs (conservative).", ""]
-    body = []
-    for label, e in sim.items():
-        if label.startswith("_"):
-            continue
-        row = [code(label) if label.startswith("best") else label, f"{e['exact_J']:.4f}"]
-        for mode in ("ideal", "fluid"):
-            m = e.get(mode)
-            row.append("-" if m is None else f"{m['J']:.4f} ± {m['J_ci']:.4f}")
-        m = e.get("fluid") or e["ideal"]
-        row += [f"{m['rms'][0]:.4g}", f"{m['rms'][1]:.4g}"]
-        body.append(row)
-    lines += md_table(["design", "J exact", "J simulated, ideal", "J simulated, fluid",
-                       "body_acc (sim.)", "pitch_acc (sim.)"], body)
-    keys = [k for k in sim if not k.startswith("_")]
-    pb, best = sim[keys[1]], sim[keys[2]]
-    lines += ["", f"Against the best paper layout: exact {pct(best['exact_J'], pb['exact_J']):+.1f}"
-              f" %, simulated with ideal inerters "
-              f"{pct(best['ideal']['J'], pb['ideal']['J']):+.1f} %"
-              + (f", with fluid inerters {pct(best['fluid']['J'], pb['fluid']['J']):+.1f} %"
-                 if "fluid" in best and "fluid" in pb else "") + ".", ""]
-    return lines
+    rows = R.sim["rows"]
+    body = [[code(label) if label.startswith("best") else label, f"{e['exact_J']:.4f}",
+             *["-" if mode not in e else f"{e[mode]['J']:.4f} ± {e[mode]['J_ci']:.4f}"
+               for mode in ("ideal", "fluid")],
+             *[f"{(e.get('fluid') or e['ideal'])['rms'][i]:.4g}" for i in (0, 1)]]
+            for label, e in rows.items()]
+    pb, best = list(rows.values())[1:3]
+    fluid = (f", with fluid inerters {pct(best['fluid']['J'], pb['fluid']['J']):+.1f} %"
+             if "fluid" in best and "fluid" in pb else "")
+    return ["## The best network, checked by time simulation", "",
+            f"`nonlinear.simulator.simulate`: {SIM_DURATION:g} s after the burn-in for each "
+            f"of {len(SIM_SEEDS)} seeds (common random numbers for all designs), step "
+            f"{R.sim['dt'] * 1e3:g} ms, road {GRADE} at {SPEED:g} m/s. `ideal`: ideal "
+            "inerters; `fluid`: the fluid inerter with c1, c2 from each inerter's b by eqs "
+            "(14), (21) (`fluid_for(front, rear, \"geometry\")`) and f0 = 30 N. J uses the "
+            "exact S0 RMS as denominators; its ± is the 95 % half-width summed over the "
+            "weighted outputs (conservative).", "",
+            *md_table(["design", "J exact", "J simulated, ideal", "J simulated, fluid",
+                       "body_acc (sim.)", "pitch_acc (sim.)"], body),
+            "", f"Against the best paper layout: exact {pct(best['exact_J'], pb['exact_J']):+.1f}"
+            f" %, simulated with ideal inerters {pct(best['ideal']['J'], pb['ideal']['J']):+.1f}"
+            f" %{fluid}.", ""]
 
 
 def build(out: Path, R: Results) -> None:
     """Write catalogue.md, the figure and the CSVs from computed results."""
     out.mkdir(parents=True, exist_ok=True)
-    s = R.search
-    rows = [[i, r.network, r.J, len(r.restarts), spread_value(r.spread), r.confirmed, r.seed,
-             _values(r.front), _values(r.rear), *[r.rms.get(k, math.inf) for k in OUTPUTS],
-             *[r.static.get(q, {}).get(ax, math.inf) for q in ("static_stiffness", "sag")
-               for ax in ("front", "rear")]]
-            for i, r in enumerate(s.rows, start=1)]
     write_csv(out / "catalogue_ranking.csv",
               ["rank", "network", "J", "runs", "spread", "confirmed", "seed", "front", "rear",
-               *OUTPUTS, "k0_front", "k0_rear", "sag_front", "sag_rear"], rows)
+               *OUTPUTS, "k0_front", "k0_rear", "sag_front", "sag_rear"],
+              [[i, r.network, r.J, len(r.restarts), spread_value(r.spread), r.confirmed, r.seed,
+                _values(r.front), _values(r.rear), *[r.rms.get(k, math.inf) for k in OUTPUTS],
+                *[r.static.get(q, {}).get(ax, math.inf) for q in ("static_stiffness", "sag")
+                  for ax in ("front", "rear")]] for i, r in enumerate(R.search.rows, start=1)])
     _figure(R, out)
     _equal_figure(R, out)
     md = (_intro(R) + _conclusions(R) + _counts(R) + _top(R) + _paper(R) + _equal(R, out)
