@@ -707,7 +707,7 @@ class CatalogueResult(Result):
 
     def to_markdown(self, title: str = "Catalogue search") -> str:
         """Return the pruning counts, every row and where the paper's layouts rank, as
-        markdown (what ``halfcar catalogue --out`` writes).
+        markdown (the file ``halfcar catalogue`` writes on request).
 
         Parameters
         ----------

@@ -78,11 +78,11 @@ def test_catalogue_text_out_and_resume(capsys, tmp_path):
     assert code == 2 and "other settings" in err
 
 
-def test_catalogue_json_and_text_are_the_results_own(capsys):
+def test_catalogue_json_and_text_are_the_results_own(capsys, tmp_path):
     """``halfcar catalogue --json`` is exactly ``to_dict()`` of the same library call (no
-    field left out: the JSON holds no per-run field), and its text is ``str()`` of it but
-    for the wall time of the first line (``... 1.2 s on 1 worker(s)``), the one per-run
-    value."""
+    field left out: the JSON holds no per-run field), its text is ``str()`` of it but for
+    the wall time of the first line (``... 1.2 s on 1 worker(s)``), the one per-run value,
+    and its ``--out`` file is ``to_markdown("halfcar catalogue")``."""
     from lti.catalogue import enumerate_networks
     from lti.rendering import dumps
     from lti.scenario import Scenario
@@ -95,13 +95,15 @@ def test_catalogue_json_and_text_are_the_results_own(capsys):
     res = catalogue(enumerate_networks(1, 1, 1, 3), Scenario(road="B", speed=20.0),
                     options=PSOOptions(particles=8, iterations=10), workers=1)
     assert json.loads(out) == json.loads(dumps(res.to_dict()))
-    code, out, err = run_cli(capsys, "catalogue", *argv)
+    md = tmp_path / "ranking.md"
+    code, out, err = run_cli(capsys, "catalogue", *argv, "--out", str(md))
     assert code == 0, err
 
     def timeless(text):
         return re.sub(r", \d+\.\d s on ", ", * s on ", text, count=1)
 
     assert timeless(out.rstrip("\n")) == timeless(str(res))
+    assert md.read_text() == res.to_markdown("halfcar catalogue")
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -325,6 +325,40 @@ def test_the_result_renders_itself(small):
     assert "counts" not in plain.to_dict()["inputs"] and "pruning" not in str(plain)
 
 
+def test_the_markdown_has_the_counts_every_row_and_the_paper_layouts(small):
+    """to_markdown() is what halfcar catalogue --out writes: counts, every row (values to
+    5 digits), the paper's layouts' ranks (``-`` for those the catalogue lacks)."""
+    md = small.to_markdown("halfcar catalogue")
+    assert md.startswith("# halfcar catalogue\n\n## Pruning counts\n") and md.endswith("|\n\n")
+    assert "| static_stiffness | 5 |" in md and "## Ranking (3 of 3)" in md
+    best = small.rows[0]
+    assert f"| 1 | `{best.network.replace('|', chr(92) + '|')}` | {best.J:.4f} | " in md
+    assert "| S0 | `k \\| c` | " in md and "| S3b | `k1 \\| (b - (k2 \\| c))` | - | - |" in md
+    plain = catalogue(["k | c"], options=FAST, workers=1, restarts=1, max_restarts=1)
+    assert "Pruning" not in plain.to_markdown() and plain.to_markdown().startswith(
+        "# Catalogue search\n\n## Ranking (1 of 1)")
+
+
+def test_with_designs_moves_every_row_and_ranks_again(small):
+    """with_designs(choose): each row at choose(problem, x), its J, values, RMS and static
+    values those of the new design in the row's problem; the ranking redone on them."""
+    same = small.with_designs(lambda p, x: x)
+    assert same.ranking == small.ranking
+    for a, b in zip(same.rows, small.rows):
+        assert a.front == b.front and a.J == pytest.approx(b.J, rel=1e-12)
+        assert a.rms == pytest.approx(b.rms, rel=1e-12) and a.static == b.static
+    moved = small.with_designs(  # every spring at 20 kN/m
+        lambda p, x: [20e3 if n.startswith("k") else v
+                      for n, v in zip([*p.network.names] * 2, x)])
+    for r in moved.rows:
+        assert r.front["k"] == r.rear["k"] == 20e3
+        assert r.static["static_stiffness"]["front"] == pytest.approx(20e3)
+        x = [*r.front.values(), *r.rear.values()]
+        assert r.J == pytest.approx(moved.problem(r.network).evaluate([x]).J[0], rel=1e-12)
+    assert [r.J for r in moved.rows] == sorted(r.J for r in moved.rows)
+    assert small.problem("k | c").scenario is small.scenario
+
+
 def test_the_difference_names_the_first_leaf():
     from lti.checkpoint import difference
 

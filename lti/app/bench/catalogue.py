@@ -11,7 +11,6 @@
 from __future__ import annotations
 
 import os
-import time
 
 import control
 import numpy as np
@@ -34,16 +33,16 @@ __all__ = ["bench_catalogue", "bench_search", "bench_large_rms"]
 
 def bench_search(lines: list[str], workers=(1, 2)) -> None:
     """The default catalogue on each worker count (one full search each)."""
-    cat = enumerate_networks()
-    opts = PSOOptions()
-    times, results, load = {}, {}, {}
+    cat, opts, load, results = enumerate_networks(), PSOOptions(), {}, {}
     for w in workers:
         load[w] = os.getloadavg()[0]
-        t = time.perf_counter()
         results[w] = catalogue(cat, options=opts, workers=w)
-        times[w] = time.perf_counter() - t
+    times = {w: res.seconds for w, res in results.items()}  # each call's wall time
+    busy = {w: sum(r.seconds for r in res.rows) for w, res in results.items()}
     same = len({tuple((r.network, r.J) for r in res.rows) for res in results.values()}) == 1
-    n = len(cat)
+    n, first, last = len(cat), workers[0], workers[-1]
+    unit = {w: busy[w] / n for w in workers}
+    runs = sum(len(r.restarts) for r in results[last].rows)
     lines += ["## Catalogue search (issue 11)", "",
               f"The default catalogue ({n} networks: <= 2 springs, 2 dampers, 2 inerters, <= 5 "
               f"elements), each tuned by {opts.particles} x {opts.iterations} PSO with 3 runs "
@@ -52,33 +51,23 @@ def bench_search(lines: list[str], workers=(1, 2)) -> None:
               "pool. Target: <= 10 minutes.", "",
               "| workers | wall time (s) | networks per minute | s per network | speed-up | "
               "estimate before starting (s) | mean time of one network on its worker (s) | "
-              "pool efficiency | load average before |", "|---|---|---|---|---|---|---|---|---|"]
-    base_w = workers[0]
-    base = times[base_w]
-    unit = {}
-    for w in workers:
-        t = times[w]
-        busy = sum(r.seconds for r in results[w].rows)
-        unit[w] = busy / n
-        lines.append(f"| {w} | {t:.1f} | {n / t * 60:.1f} | {t / n:.2f} | {base / t:.2f}x | "
-                     f"{estimate(cat, options=opts, restarts=3, workers=w).value:.0f} | "
-                     f"{unit[w]:.2f} | "
-                     f"{busy / (w * t):.0%} | {load[w]:.2f} |")
-    runs = sum(len(r.restarts) for r in results[workers[-1]].rows)
-    cpu = sum(r.seconds for r in results[workers[-1]].rows)
-    lines += ["", f"{runs} PSO runs in all ({cpu / runs:.2f} s of one core each on average); "
-              f"the rankings of all worker counts are {'identical' if same else 'DIFFERENT'} "
-              "(seeds per network). Target of 10 minutes: "
-              + ("met" if min(times.values()) <= 600 else "missed") + ".",
+              "pool efficiency | load average before |", "|---|---|---|---|---|---|---|---|---|",
+              *[f"| {w} | {t:.1f} | {n / t * 60:.1f} | {t / n:.2f} | {times[first] / t:.2f}x | "
+                f"{estimate(cat, options=opts, restarts=3, workers=w).value:.0f} | "
+                f"{unit[w]:.2f} | {busy[w] / (w * t):.0%} | {load[w]:.2f} |"
+                for w, t in times.items()],
+              "", f"{runs} PSO runs in all ({busy[last] / runs:.2f} s of one core each on "
+              f"average); the rankings of all worker counts are "
+              f"{'identical' if same else 'DIFFERENT'} (seeds per network). Target of 10 "
+              "minutes: " + ("met" if min(times.values()) <= 600 else "missed") + ".",
               "", "Reading the scaling: *pool efficiency* is the workers' busy time over "
               "workers x wall time (how well the pool keeps them fed: the units are "
               "independent, so it is near 100 %). The *mean time of one network* should not "
               "change with the worker count; when it grows, the cores were shared with "
               "other work on the machine (see the load average), and the speed-up "
-              f"measures that, not the pool: here it grew {unit[workers[-1]] / unit[base_w]:.2f}x"
-              f" from {base_w} to {workers[-1]} workers, so the speed-up on free cores would "
-              f"be about {base / times[workers[-1]] * unit[workers[-1]] / unit[base_w]:.2f}x.",
-              ""]
+              f"measures that, not the pool: here it grew {unit[last] / unit[first]:.2f}x"
+              f" from {first} to {last} workers, so the speed-up on free cores would "
+              f"be about {times[first] / times[last] * unit[last] / unit[first]:.2f}x.", ""]
 
 
 def _designs(net, n: int, seed: int = 0):
@@ -90,12 +79,9 @@ def _designs(net, n: int, seed: int = 0):
 def bench_large_rms(lines: list[str], count: int = 3) -> None:
     """Batched exact RMS of the largest catalogue networks against ss + system_norm."""
     v, road, u = HalfCar(), Road.iso("A"), 10.0
-    cat = enumerate_networks()
-    sizes = {}
-    for net in cat:
-        p, q = _designs(net, 1)
-        sizes[net.expression] = (build_model(v, net, p, net, q).n_states, net)
-    largest = sorted(sizes.values(), key=lambda x: (-x[0], x[1].expression))[:count]
+    largest = sorted(((build_model(v, net, p, net, q).n_states, net)
+                      for net in enumerate_networks() for p, q in [_designs(net, 1)]),
+                     key=lambda x: (-x[0], x[1].expression))[:count]
     lines += ["### Exact RMS of the catalogue's largest networks", "",
               "Per-design time of the six RMS values (64 random designs inside the bounds, "
               "exact wheelbase delay) against python-control `ss` + `system_norm(p=2)` per "

@@ -127,8 +127,7 @@ def _read_security(path: str) -> dict:
     :data:`SECURITY_FILE_MAX` bytes of TOML (:func:`lti.files.load_toml`)."""
     import tomllib  # lazy: only --security needs it
 
-    p = Path(path)
-    where = f"--security {path!r}"
+    p, where = Path(path), f"--security {path!r}"
     try:
         data = load_toml(read_regular(p, SECURITY_FILE_MAX, where).decode("utf-8"), where)
     except OSError as e:
@@ -137,31 +136,27 @@ def _read_security(path: str) -> dict:
         raise InputError(f"{where} is not a TOML file ({e})") from None
     unknown = sorted(set(data) - set(_SECURITY_KEYS))
     if unknown:
-        raise InputError(f"--security {path!r}: unknown key {unknown[0]!r}; the keys are "
+        raise InputError(f"{where}: unknown key {unknown[0]!r}; the keys are "
                          f"{', '.join(_SECURITY_KEYS)}")
     out = {}
-    for key, field in _SECURITY_KEYS.items():
-        if key not in data:
-            continue
-        if not isinstance(data[key], str) or not data[key]:
-            raise InputError(f"--security {path!r}: {key} must be a file path, got "
-                             f"{data[key]!r}")
-        f = Path(data[key]) if Path(data[key]).is_absolute() else p.parent / data[key]
+    for key, value in ((k, data[k]) for k in _SECURITY_KEYS if k in data):
+        if not isinstance(value, str) or not value:
+            raise InputError(f"{where}: {key} must be a file path, got {value!r}")
+        f = p.parent / value  # an absolute path stays as it is
         if not f.is_file():
-            raise InputError(f"--security {path!r}: {key} file {str(f)!r} does not exist")
-        out[field] = str(f)
-    for need in ("ca", "cert"):
-        if _SECURITY_KEYS[need] not in out:
-            raise InputError(f"--security {path!r} must name {need} (and key, unless the "
-                             "key is in the cert file)")
+            raise InputError(f"{where}: {key} file {str(f)!r} does not exist")
+        out[_SECURITY_KEYS[key]] = str(f)
+    need = next((k for k in ("ca", "cert") if _SECURITY_KEYS[k] not in out), None)
+    if need is not None:
+        raise InputError(f"{where} must name {need} (and key, unless the key is in the cert "
+                         "file)")
     return out
 
 
 def security_of(args):
     """The ``distributed.security.Security`` of ``--scheduler``/``--security``, or None
     for a ``tcp://`` address (the module docstring)."""
-    scheme = check_address(args.scheduler)
-    if scheme != "tls":
+    if check_address(args.scheduler) != "tls":
         if args.security is not None:
             raise InputError("--security needs a tls:// scheduler address, got "
                              f"{args.scheduler!r}")
@@ -182,9 +177,8 @@ def _quiet_dask(debug: bool) -> None:
     """Silence dask's loggers (their handlers and every child logger with its own level),
     or let them speak with ``--debug``."""
     level = logging.DEBUG if debug else logging.CRITICAL + 1
-    names = [n for n in logging.root.manager.loggerDict
-             if n.split(".")[0] in _LOGGERS]
-    for name in {*_LOGGERS, *names}:
+    for name in {*_LOGGERS, *(n for n in logging.root.manager.loggerDict
+                              if n.split(".")[0] in _LOGGERS)}:
         logger = logging.getLogger(name)
         logger.setLevel(level)
         for handler in logger.handlers:
@@ -200,9 +194,7 @@ class Executors:
     """
 
     def __init__(self, args):
-        self.client = None
-        self.executor = None
-        self.workers = workers_of(args)
+        self.client, self.executor, self.workers = None, None, workers_of(args)
         if getattr(args, "security", None) is not None and args.scheduler is None:
             raise InputError("--security needs --scheduler tls://HOST:PORT")
         if args.scheduler is not None:
@@ -223,7 +215,7 @@ class Executors:
         except ImportError:
             raise InputError("--scheduler needs dask: pip install 'halfcar[dask]'") from None
         _quiet_dask(bool(getattr(args, "debug", False) or os.environ.get("HALFCAR_DEBUG")))
-        security = security_of(args)
+        security = security_of(args)  # before connecting: a bad file is refused at once
         try:
             self.client = Client(args.scheduler, timeout=CONNECT_TIMEOUT, security=security)
         except (OSError, TimeoutError) as e:
@@ -231,11 +223,6 @@ class Executors:
                 from None
         self.executor = self.client.get_executor()
         self.workers = max(1, sum(self.client.nthreads().values()))
-
-    @property
-    def local(self) -> bool:
-        """Whether the units run on this machine."""
-        return self.client is None
 
     def close(self, now: bool = False) -> None:
         """Shut the pool down (``now``: kill its workers) or disconnect from the cluster."""

@@ -38,7 +38,6 @@ import sys
 import tempfile
 import time
 from dataclasses import replace
-from pathlib import Path
 
 from lti.app.policy import refuser
 from lti.errors import InputError, RunIncomplete
@@ -49,20 +48,19 @@ from .cluster import Executors, add_search_args
 from .common import COUNT, POSITIVE, SEED, Once
 from .parsing import constraints_of
 
-__all__ = ["add_parser", "cmd_catalogue", "partial_name", "keep_rows", "Clock",
-           "duration_text"]
+__all__ = ["add_parser", "cmd_catalogue", "partial_name", "Clock", "duration_text"]
 
 #: Where a search without --resume that cannot finish leaves its finished rows (in the
 #: current folder, else the temporary one), e.g. halfcar-catalogue-20250101-120000-4242.
 PARTIAL = "halfcar-catalogue-{stamp}-{pid}{n}.partial.jsonl"
 
-HELP = "tune every small spring-damper-inerter network by PSO and rank them by J"
 ADVICE = "search fewer networks, add workers, or lower the particles, iterations or restarts"
 
 
 def add_parser(sub) -> None:
     """Add the ``catalogue`` subparser to ``sub`` (the parser's subparsers)."""
-    c = sub.add_parser("catalogue", help=HELP, epilog=(
+    c = sub.add_parser("catalogue", help="tune every small spring-damper-inerter network by "
+                       "PSO and rank them by J", epilog=(
         "A run that cannot finish keeps its finished rows: in the --resume file, or without "
         "one in a new halfcar-catalogue-*.partial.jsonl (in the current folder, else the "
         "temporary one); the error line says where and how to resume."))
@@ -112,11 +110,8 @@ def duration_text(seconds: float) -> str:
     if seconds < 9.95:
         return f"{max(seconds, 0.0):.1f} s"
     s = round(seconds)
-    if s < 60:
-        return f"{s} s"
-    if s < 3600:
-        return f"{s // 60} min {s % 60:02d} s"
-    return f"{s // 3600} h {s % 3600 // 60:02d} min"
+    return f"{s} s" if s < 60 else f"{s // 60} min {s % 60:02d} s" if s < 3600 else \
+        f"{s // 3600} h {s % 3600 // 60:02d} min"
 
 
 class Clock:
@@ -141,10 +136,9 @@ class Clock:
         if self.first is None:
             self.first = done - 1  # the rows finished before this run's first
         elapsed = self.now() - self.t0
-        text = f"elapsed {duration_text(elapsed)}"
-        if done >= total:
-            return text
-        return f"{text}, ETA {duration_text(elapsed / (done - self.first) * (total - done))}"
+        left = "" if done >= total else \
+            f", ETA {duration_text(elapsed / (done - self.first) * (total - done))}"
+        return f"elapsed {duration_text(elapsed)}{left}"
 
 
 def _networks(args):
@@ -176,41 +170,33 @@ def partial_name(n: int = 0) -> str:
                           n=f"-{n}" if n else "")
 
 
-def keep_rows(result, write_checkpoint) -> tuple[str | None, str]:
-    """Write ``result``'s rows to a new partial file; (its path, or None with the reason).
+def _kept(result, resume: str | None = None) -> str:
+    """``; they are in 'X': run again with --resume X``: ``result``'s rows written to a new
+    partial file (:func:`partial_name`), or why they could not be; with a ``resume`` file,
+    that they are in it.
 
     The current folder is tried first, then the temporary folder; an existing file is
     never replaced (another run's rows), a new name is taken instead.
     """
-    why = ""
-    for folder in ("", tempfile.gettempdir()):
-        for n in range(100):
-            path = str(Path(folder) / partial_name(n)) if folder else partial_name(n)
-            try:
-                write_checkpoint(path, result, replace=False)
-                return path, ""
-            except FileExistsError:
-                continue
-            except OSError as e:
-                why = f"{e.strerror or e}"
-                break
-    return None, why
-
-
-def _kept(result, resume: str | None = None) -> str:
-    """``; they are in 'X': run again with --resume X`` (or why they could not be kept);
-    with a ``resume`` file, that they are in it."""
     from lti.search import write_checkpoint  # lazy: as cmd_catalogue
 
     if resume is not None:
         return f"; the rows are in {resume!r}"
     if not result.rows:
         return ""
-    path, why = keep_rows(result, write_checkpoint)
-    if path is None:
-        return f"; the {len(result.rows)} finished rows could not be kept ({why})"
-    return f"; the {len(result.rows)} finished rows are in {path!r}: run again with " \
-           f"--resume {path}"
+    why, n_rows = "", len(result.rows)
+    for folder in ("", tempfile.gettempdir()):
+        for n in range(100):
+            path = os.path.join(folder, partial_name(n))
+            try:
+                write_checkpoint(path, result, replace=False)
+            except FileExistsError:
+                continue
+            except OSError as e:
+                why = f"{e.strerror or e}"
+                break
+            return f"; the {n_rows} finished rows are in {path!r}: run again with --resume {path}"
+    return f"; the {n_rows} finished rows could not be kept ({why})"
 
 
 def cmd_catalogue(args) -> int:
@@ -249,15 +235,13 @@ def cmd_catalogue(args) -> int:
                             executor=ex.executor, workers=ex.workers, checkpoint=args.resume,
                             progress=progress, on_estimate=refuser(args.force, ADVICE, announce),
                             stall=args.stall_timeout)
-    except CatalogueIncomplete as e:
-        if args.resume is not None and e.checkpoint_error is None:
-            raise  # the rows are in the checkpoint, and the message says so
-        raise RunIncomplete(f"{e}{_kept(e.result)}") from None
-    except CatalogueInterrupted as e:
-        where = str(e) if args.resume is not None else f"{e}{_kept(e.result)}"
-        raise type(e.interrupt)(where) from None
-    res = replace(res, top=args.top, check_options=tuple(common.replay(args,
-                                                                       common.CHECK_OPTIONS)),
+    except (CatalogueIncomplete, CatalogueInterrupted) as e:
+        # with a checkpoint that took every row, the message says where they are
+        saved = args.resume is not None and getattr(e, "checkpoint_error", None) is None
+        kind = RunIncomplete if isinstance(e, CatalogueIncomplete) else type(e.interrupt)
+        raise kind(f"{e}{'' if saved else _kept(e.result)}") from None
+    check = tuple(common.replay(args, common.CHECK_OPTIONS))
+    res = replace(res, top=args.top, check_options=check,
                   vehicle_lines=tuple(common.vehicle_lines(args, scenario.loads)))
     common.emit(res, args)
     sys.stdout.flush()  # the ranking is out before --out is written
