@@ -610,8 +610,8 @@ class CatalogueResult(Result):
             if math.isfinite(r.J):
                 p = self.problem(r.network)
                 names = p.network.names
-                x = np.asarray(choose(p, [r.front[n] for n in names]
-                                      + [r.rear[n] for n in names]), dtype=float)
+                x0 = np.array([r.front[n] for n in names] + [r.rear[n] for n in names])
+                x = np.asarray(choose(p, x0), dtype=np.float64)
                 r = dataclasses.replace(r, **_fields_at(p, x), active=p.active(x))
             rows.append(r)
         return dataclasses.replace(self, rows=_rank(rows))
@@ -706,8 +706,9 @@ class CatalogueResult(Result):
         return "\n".join(lines)
 
     def to_markdown(self, title: str = "Catalogue search") -> str:
-        """Return the pruning counts, every row and where the paper's layouts rank, as
-        markdown (the file ``halfcar catalogue`` writes on request).
+        """Return the ranking as markdown: the counts, every row, the paper's layouts' ranks.
+
+        What ``halfcar catalogue`` writes to a markdown file on request.
 
         Parameters
         ----------

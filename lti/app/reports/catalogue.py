@@ -104,7 +104,7 @@ class Results:
     own: dict  # paper layout -> OptimizedLayout (its own optimum)
     fronts: dict  # "free" / "travel" / "3d" -> {name: ParetoFront}
     pareto_layouts: dict  # name -> network expression
-    sim: dict  # "rows": {design: {"exact_J", "ideal", "fluid"}}, "dt", "seconds"
+    sim: dict  # "rows": {design: {"exact_J", "ideal", "fluid"}}, "dt"
     seconds: dict
     equal: dict  # static stiffness (N/m) -> CatalogueResult of the compared networks
 
@@ -130,26 +130,25 @@ def _best_paper(own: dict) -> str:
     return min((k for k in own if k != "S0"), key=lambda k: own[k].result.f)
 
 
-def _simulate_best(best, paper: str, optimum) -> dict:
-    """Exact and simulated J of S0, the best paper layout at its optimum and the best
+def _simulate_best(best, own: dict) -> dict:
+    """Exact and simulated J of S0, the best paper layout at its own optimum and the best
     network."""
-    road = Road.iso(GRADE)
-    designs = {"S0 (Table 3)": Suspension("S0"), f"{paper} (its optimum)": optimum.suspension,
+    scen, paper = _scenario(), _best_paper(own)
+    designs = {"S0 (Table 3)": Suspension("S0"), f"{paper} (its optimum)": own[paper].suspension,
                f"best: {best.network}": Suspension(best.network, front=best.front,
                                                     rear=best.rear)}
-    cases = [Case(f"{label}|{mode}", s.front, s.rear, road, SPEED,
-                  fluid=fluid_for(s.front, s.rear, "geometry") if mode == "fluid" else None)
+    cases = [Case(scen, s, fluid_for(s, "geometry") if mode == "fluid" else None,
+                  label=f"{label}|{mode}")
              for label, s in designs.items()
              for mode in (("ideal", "fluid") if s.network.inerters else ("ideal",))]
-    t0 = time.perf_counter()
     res = simulate(cases, SIM_DURATION, seeds=SIM_SEEDS)
-    base, w = baseline_rms(HalfCar(), road, SPEED), Weights().vector
-    rows = {label: {"exact_J": evaluate(s, _scenario()).J} for label, s in designs.items()}
+    base, w = baseline_rms(HalfCar(), Road.iso(GRADE), SPEED), Weights().vector
+    rows = {label: {"exact_J": evaluate(s, scen).J} for label, s in designs.items()}
     for key, r, ci in zip(res.labels, res.rms, res.ci95):
         label, mode = key.rsplit("|", 1)
         rows[label][mode] = {"rms": r, "J": float(fitness(r, base)[0]),
                              "J_ci": float(np.sum(w * ci / base) / w.sum())}
-    return {"rows": rows, "dt": res.dt, "seconds": time.perf_counter() - t0}
+    return {"rows": rows, "dt": res.dt}
 
 
 def compute(workers: int | None = None, options: PSOOptions = PSOOptions(),
@@ -187,11 +186,7 @@ def compute(workers: int | None = None, options: PSOOptions = PSOOptions(),
                              options=options, seed=SEARCH_SEED, executor=ex)
                   for key, objs, limit in (("free", PARETO_2D, None),
                                            ("travel", PARETO_2D, "S0"), ("3d", PARETO_3D, None))}
-    sim_out = {}
-    if sim:
-        name = _best_paper(own)
-        sim_out = _simulate_best(res.rows[0], name, own[name])
-        seconds["simulation"] = sim_out["seconds"]
+    sim_out = timed("simulation", _simulate_best, res.rows[0], own) if sim else {}
     return Results(res, own, fronts, layouts, sim_out, seconds, equal)
 
 
