@@ -508,7 +508,7 @@ def _simulation(R: Results) -> list[str]:
             f"{len(SIM_SEEDS)} seeds (common random numbers for all designs), step "
             f"{R.sim['dt'] * 1e3:g} ms, road {GRADE} at {SPEED:g} m/s. `ideal`: ideal inerters; "
             "`fluid`: the fluid inerter with c1, c2 from each inerter's b by eqs (14), (21) "
-            "(`fluid_for(front, rear, \"geometry\")`) and f0 = 30 N. J uses the exact S0 RMS as "
+            "(`fluid_for(suspension, \"geometry\")`) and f0 = 30 N. J uses the exact S0 RMS as "
             "denominators; its ± is the 95 % half-width summed over the weighted outputs "
             "(conservative).", "",
             *md_table(["design", "J exact", "J simulated, ideal", "J simulated, fluid",
