@@ -37,7 +37,7 @@ from lti.swarm import PSOOptions, optimize
 from lti.vehicle import HalfCar
 from nonlinear.device_geometry import OIL_GRADES, DeviceBounds, design_inerter, helix_axial_length
 from nonlinear.fluid_inerter import DEFAULT_F0, FLUID_SETS, fluid_for
-from nonlinear.fluid_tuning import tune_with_fluid
+from nonlinear.fluid_tuning import LinearisedFluid
 from nonlinear.linearise import (
     FORCE_RATIO_MAX,
     FRICTION_SHARE_MAX,
@@ -278,7 +278,8 @@ def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
     rows, res = [], {}
     for name in cfg.layouts:
         ideal = optimize(name, options=cfg.options, seed=1, progress=False)
-        aware = tune_with_fluid(name, spec, options=cfg.options, seed=1)
+        aware = optimize(name, options=cfg.options, seed=1, model=LinearisedFluid(spec),
+                         progress=False)
         J_ideal = ideal.result.f
         designs = []
         for opt in (ideal, aware):
