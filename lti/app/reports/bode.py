@@ -21,13 +21,11 @@ from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
 from .output import save_figure, start
-from .plotting import plt
+from .plotting import finish, plt
 
 __all__ = ["main"]
 
 NAMES = ("S0", "S1", "S2", "S3", "S3b")
-
-
 #: Frequency grid of the plots, Hz: (lowest, highest, points).
 F_GRID_HZ = (0.1, 50.0, 600)
 
@@ -38,44 +36,38 @@ def bode_figures(out: Path, v: HalfCar, f_hz: np.ndarray) -> None:
     systems = {n: statespace(v, Suspension(n), name=n) for n in NAMES}
     for key, label in (("body_acc", "body acceleration"), ("pitch_acc", "pitch acceleration")):
         fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
-        for j, (inp, title) in enumerate((("road_front", "front wheel road input"),
-                                          ("road_rear", "rear wheel road input"))):
+        for ax, axle in zip(axes, ("front", "rear")):
             for n, sys in systems.items():
-                resp = control.frequency_response(sys[key, inp], w)
+                resp = control.frequency_response(sys[key, f"road_{axle}"], w)
                 mag = np.abs(np.asarray(resp.complex).ravel())
-                axes[j].semilogx(f_hz, 20 * np.log10(mag), label=f"{n}: {LAYOUTS[n].network}",
-                                 ls="--" if n == "S3b" else "-")
-            axes[j].set_title(f"road -> {label} ({title})", fontsize=10)
-            axes[j].set_xlabel("frequency (Hz)")
-            axes[j].grid(True, which="both", alpha=0.3)
+                ax.semilogx(f_hz, 20 * np.log10(mag), label=f"{n}: {LAYOUTS[n].network}",
+                            ls="--" if n == "S3b" else "-")
+            ax.set_title(f"road -> {label} ({axle} wheel road input)", fontsize=10)
+            ax.set_xlabel("frequency (Hz)")
+            ax.grid(True, which="both", alpha=0.3)
         axes[0].set_ylabel(f"|H| (dB re 1 {outputs.unit(key)}/m)")
         axes[1].legend(fontsize=7)
         fig.suptitle(f"Table 3 designs, Table 2 vehicle, kt = {v.front_tire_stiffness / 1e3:g} "
                      "kN/m")
-        fig.tight_layout()
-        save_figure(fig, out / f"bode_{key}.png", dpi=110)
-        plt.close(fig)
+        finish(fig, save_figure, out / f"bode_{key}.png", dpi=110)
 
 
 def psd_figure(out: Path, v: HalfCar, f_hz: np.ndarray, road: Road, speed: float) -> None:
     """Analytic one-sided output PSDs of S0-S3b on one road -> bode_psd_A10.png."""
-    w = 2 * np.pi * f_hz
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for n in NAMES:
-        S = to_one_sided_hz(output_psd(v, Suspension(n), road, speed, w))
+        S = to_one_sided_hz(output_psd(v, Suspension(n), road, speed, 2 * np.pi * f_hz))
         for ax, i in zip(axes, (0, 1)):
             ax.loglog(f_hz, S[:, i], label=n, ls="--" if n == "S3b" else "-")
-    axes[0].set_ylabel("one-sided PSD ((m/s^2)^2/Hz)")
-    axes[1].set_ylabel("one-sided PSD ((rad/s^2)^2/Hz)")
-    for ax, t in zip(axes, ("body acceleration", "pitch acceleration")):
+    for ax, t, unit in zip(axes, ("body acceleration", "pitch acceleration"),
+                           ("m/s^2", "rad/s^2")):
+        ax.set_ylabel(f"one-sided PSD (({unit})^2/Hz)")
         ax.set_title(f"{t}: |H|^2 S, grade {road.name}, {speed:g} m/s", fontsize=10)
         ax.set_xlabel("frequency (Hz)")
         ax.grid(True, which="both", alpha=0.3)
         ax.set_ylim(bottom=1e-6)
     axes[1].legend()
-    fig.tight_layout()
-    save_figure(fig, out / f"bode_psd_{road.name}{speed:g}.png", dpi=110)
-    plt.close(fig)
+    finish(fig, save_figure, out / f"bode_psd_{road.name}{speed:g}.png", dpi=110)
 
 
 def main(argv=None) -> None:
@@ -85,11 +77,10 @@ def main(argv=None) -> None:
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    v = HalfCar()
     lo, hi, npts = F_GRID_HZ
     f_hz = np.logspace(np.log10(lo), np.log10(hi), npts)
-    bode_figures(out, v, f_hz)
-    psd_figure(out, v, f_hz, Road.iso("A"), 10.0)
+    bode_figures(out, HalfCar(), f_hz)
+    psd_figure(out, HalfCar(), f_hz, Road.iso("A"), 10.0)
     print(f"wrote {out}/bode_body_acc.png, bode_pitch_acc.png, bode_psd_A10.png")
 
 

@@ -8,10 +8,18 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
-__all__ = ["plt", "unit_label", "design_label", "psd_unit", "statistic", "axis_name",
+__all__ = ["plt", "finish", "unit_label", "design_label", "psd_unit", "statistic", "axis_name",
            "sweep_figure"]
 
 _POWERS = (("^1.75", "^1.75"), ("^2", "²"), ("^3", "³"), ("^-1", "⁻¹"))
+
+
+def finish(fig, save, path, **kwargs) -> None:
+    """Lay out ``fig``, write it with ``save(fig, path, **kwargs)`` (the report module's
+    :func:`~lti.app.reports.output.save_figure`) and close it."""
+    fig.tight_layout()
+    save(fig, path, **kwargs)
+    plt.close(fig)
 
 
 def unit_label(unit: str) -> str:
@@ -26,8 +34,7 @@ def psd_unit(unit: str) -> str:
     """The unit of a one-sided PSD per Hz of a quantity in ``unit`` (ASCII, as in a CSV
     header): ``m`` -> ``m^2/Hz``, ``m/s^2`` -> ``(m/s^2)^2/Hz``; a unit of one symbol needs
     no brackets.  :func:`unit_label` turns it into a figure's ``m²/Hz``."""
-    single = unit.isalpha()
-    return f"{unit}^2/Hz" if single else f"({unit})^2/Hz"
+    return f"{unit}^2/Hz" if unit.isalpha() else f"({unit})^2/Hz"
 
 
 #: Kinds of :mod:`lti.outputs` whose values are RMS values of the random-road response.
