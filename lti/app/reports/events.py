@@ -45,24 +45,28 @@ Row = namedtuple("Row", "case design model body_peak vdv mtvv compression wheel_
                         "air_time settling window")
 
 
+def _finite(text: str) -> bool:
+    try:
+        return math.isfinite(float(text))
+    except ValueError:
+        return False
+
+
+def _values(text: str) -> dict:
+    """``{"k1": 1e4, "c1": 971.6}`` of a ranking cell ``k1=1e+04, c1=971.6``."""
+    return {k.strip(): float(v) for k, v in (p.split("=") for p in text.split(", "))}
+
+
 def _best_network(ranking: Path) -> tuple[str, Suspension] | None:
     """The best feasible catalogue network with its values (from the ranking CSV)."""
     if not ranking.exists():
         return None
     with open(ranking) as fh:
-        rows = [r for r in csv.DictReader(fh) if not r["rank"].startswith("#")]
-    def values(text):
-        return {k.strip(): float(v) for k, v in (p.split("=") for p in text.split(", "))}
-
-    for r in rows:
-        try:
-            ok = math.isfinite(float(r["J"]))
-        except ValueError:
-            ok = False
-        if ok:
-            net = r["network"]
-            return f"best: {net}", Suspension.of(Strut(net, values(r["front"])),
-                                                 Strut(net, values(r["rear"])))
+        for r in csv.DictReader(fh):
+            if not r["rank"].startswith("#") and _finite(r["J"]):
+                net = r["network"]
+                return f"best: {net}", Suspension.of(Strut(net, _values(r["front"])),
+                                                     Strut(net, _values(r["rear"])))
     return None
 
 
@@ -134,24 +138,21 @@ def build(out: Path, rows: list[Row]) -> None:
              "`halfcar event --layout S0,S1,S2,S3,S3b --event SPEC --speed U --fluid "
              "geometry` (`--json` for every digit).", ""]
     for label, event, speed in CASES:
-        window = next(r.window for r in rows if r.case == label)
-        lines += [f"## {label}", "",
-                  f"{describe_event(event)[0].upper()}{describe_event(event)[1:]}, at "
-                  f"{speed:g} m/s; measurement period 0 to {window:.3g} s "
+        here = [r for r in rows if r.case == label]
+        text = describe_event(event)
+        lines += [f"## {label}", "", f"{text[0].upper()}{text[1:]}, at {speed:g} m/s; "
+                  f"measurement period 0 to {here[0].window:.3g} s "
                   f"(`--event {event.spec} --speed {speed:g}`).", ""]
-        body = []
-        for r in (x for x in rows if x.case == label):
-            lift = "/".join("yes" if v else "no" for v in r.lift_off)
-            air = "/".join(f"{t * 1e3:.0f}" for t in r.air_time) if r.model != "ideal" else "-"
-            body.append([code(r.design) if r.design.startswith("best") else r.design, r.model,
-                         _fmt(r.body_peak), _fmt(r.vdv), _fmt(r.mtvv),
-                         "/".join(_fmt(c, 1e3, ".3g") for c in r.compression),
-                         "/".join(_newtons(w) for w in r.wheel_min), lift, air,
-                         _fmt(r.settling)])
+        body = [[code(r.design) if r.design.startswith("best") else r.design, r.model,
+                 _fmt(r.body_peak), _fmt(r.vdv), _fmt(r.mtvv),
+                 "/".join(_fmt(c, 1e3, ".3g") for c in r.compression),
+                 "/".join(_newtons(w) for w in r.wheel_min),
+                 "/".join("yes" if v else "no" for v in r.lift_off),
+                 "/".join(f"{t * 1e3:.0f}" for t in r.air_time) if r.model != "ideal" else "-",
+                 _fmt(r.settling)] for r in here]
         lines += md_table(["design", "model", "body peak m/s²", "VDV m/s^1.75", "MTVV m/s²",
                            "compression mm", "min wheel load N", "lift-off", "air ms",
-                           "settle s"], body)
-        lines += [""]
+                           "settle s"], body) + [""]
     lines += _findings(rows) + ["![event metrics](events.png)", ""]
     write_report(out / "events.md", "\n".join(lines) + "\n")
     _figure(out, rows)
@@ -162,11 +163,9 @@ def _events_text() -> str:
     seen: dict = {}
     for label, event, speed in CASES:
         seen.setdefault(event, (label.split()[0], []))[1].append(f"{speed:g}")
-    parts = []
-    for event, (name, speeds) in seen.items():
-        at = ", ".join(speeds[:-1]) + " and " + speeds[-1] if len(speeds) > 1 else speeds[0]
-        parts.append(f"the {name}: {describe_event(event)} (at {at} m/s)")
-    return "; ".join(parts)
+    return "; ".join(f"the {name}: {describe_event(event)} (at "
+                     + (", ".join(v[:-1]) + " and " + v[-1] if len(v) > 1 else v[0]) + " m/s)"
+                     for event, (name, v) in seen.items())
 
 
 def _findings(rows: list[Row]) -> list[str]:
@@ -185,11 +184,10 @@ def _findings(rows: list[Row]) -> list[str]:
             change = pct(f.vdv, i.vdv)
             verdict = ("changes little" if abs(change) < 0.5
                        else "helps" if change < 0 else "hurts")
+            cause = "the fluid device"
             if any(f.lift_off) or any(i.lift_off):
-                cause = "the fluid device and the wheels' flight together"
+                cause += " and the wheels' flight together"
                 verdict = {"helps": "help", "hurts": "hurt"}.get(verdict, "change little")
-            else:
-                cause = "the fluid device"
             parts.append(f"{name}: fluid VDV {f.vdv:.3g} against ideal {i.vdv:.3g} "
                          f"({change:+.1f} %: {cause} {verdict}), "
                          f"peak {f.body_peak:.3g} against {i.body_peak:.3g} m/s²")
@@ -198,7 +196,7 @@ def _findings(rows: list[Row]) -> list[str]:
 
 
 def _figure(out: Path, rows: list[Row]) -> None:
-    from .plotting import plt  # lazy: matplotlib only for the figure
+    from .plotting import finish, plt  # lazy: matplotlib only for the figure
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
     labels = [c[0] for c in CASES]
@@ -227,9 +225,7 @@ def _figure(out: Path, rows: list[Row]) -> None:
     fig.suptitle("Road events: Table 2 car, Table 3 designs, over each event's measurement "
                  "period; hatched: the nonlinear simulation (fluid inerters, or the contact "
                  "alone)", fontsize=10)
-    fig.tight_layout()
-    save_figure(fig, out / "events.png", dpi=100)
-    plt.close(fig)
+    finish(fig, save_figure, out / "events.png", dpi=100)
 
 
 def main(argv=None) -> None:
@@ -237,8 +233,7 @@ def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--out", default="reports", help="folder of the report")
     args = p.parse_args(argv)
-    rows = compute(Path(args.out) / "catalogue_ranking.csv")
-    build(Path(args.out), rows)
+    build(Path(args.out), compute(Path(args.out) / "catalogue_ranking.csv"))
     print(f"wrote {args.out}/events.md and events.png")
 
 
