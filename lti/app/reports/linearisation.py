@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import dataclass
+from itertools import product
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +36,7 @@ from lti.scenario import Scenario
 from lti.suspension import Suspension
 from lti.swarm import PSOOptions, optimize
 from lti.vehicle import HalfCar
-from nonlinear.device_geometry import OIL_GRADES, DeviceBounds, design_inerter, helix_axial_length
+from nonlinear.device_geometry import OIL_GRADES, design_inerter
 from nonlinear.fluid_inerter import DEFAULT_F0, FLUID_SETS, fluid_for
 from nonlinear.fluid_tuning import LinearisedFluid
 from nonlinear.linearise import (
@@ -52,15 +53,13 @@ from nonlinear.validation import STRESS_CASES, VALIDATION_CASES, validate
 
 from ..progress import stage, terminal_bar
 from .markdown import md_table
+from .nonlinear_tables import PAPER_N
 from .output import save_figure, start, write_report
-from .plotting import plt
+from .plotting import finish, plt, strut_values
 
 __all__ = ["main", "build", "Config", "validation_section", "tuning_section",
            "design_section", "tables_section", "report_args"]
 
-SHORT = {n: outputs.label(n) for n in outputs.RAW}
-TUNE_LAYOUTS = ("S1", "S2", "S3b")
-PAPER_N = {"S1": "S1(N)", "S2": "S2(N)", "S3": "S3(N)", "S3b": "S3(N)"}
 
 
 @dataclass(frozen=True)
@@ -91,7 +90,7 @@ class Config:
     restarts: int = 2
     cases: tuple = tuple(VALIDATION_CASES)
     stress: tuple = tuple(STRESS_CASES)
-    layouts: tuple = TUNE_LAYOUTS
+    layouts: tuple = ("S1", "S2", "S3b")
     study_duration: float = 600.0
 
     @classmethod
@@ -110,49 +109,45 @@ def _pm(x: float, ci: float, scale: float = 100.0, nd: int = 1) -> str:
 
 
 def _flat(rows, attr_err="error", attr_ci=None):
-    """(|error|, case, output) over every compared output of ``rows``."""
-    out = []
-    for r in rows:
-        for j in r.case.outputs:
-            e = getattr(r, attr_err)[j]
-            ci = (r.sim_ci[j] / r.sim[j]) if attr_ci is None else getattr(r, attr_ci)[j]
-            out.append((abs(float(e)), float(e), float(ci), r, OUTPUTS[j]))
-    return out
+    """(|error|, error, 95 % interval, row, output) over every compared output of ``rows``."""
+    return [(abs(float(getattr(r, attr_err)[j])), float(getattr(r, attr_err)[j]),
+             float(r.sim_ci[j] / r.sim[j] if attr_ci is None else getattr(r, attr_ci)[j]), r,
+             OUTPUTS[j]) for r in rows for j in r.case.outputs]
+
+
+def _worst(flat) -> tuple:
+    """The entry of :func:`_flat` with the largest |error|."""
+    return max(flat, key=lambda t: t[0])
+
+
+def _where(t) -> str:
+    """``body_acc of *case* on A10`` of an entry of :func:`_flat`."""
+    return f"{t[4]} of *{t[3].case.label}* on {t[3].case.where}"
+
+
+def _force_ratio(r) -> float:
+    """The largest friction force ratio of a validation row's devices."""
+    return float(np.max(r.linearised.force_ratio))
 
 
 def _case_table(rows) -> list[str]:
     head = (["case", "road", "ideal vs sim.", "force ratio", "flag"]
-            + [f"{SHORT[o]} (%)" for o in OUTPUTS])
-    body = []
-    for r in rows:
-        lin = r.linearised
-        cells = []
-        for j in range(6):
-            if j in r.case.outputs:
-                cells.append(f"{_pm(r.error[j], r.sim_ci[j] / r.sim[j])} "
-                             f"[{_pm(r.closure[j], r.closure_ci[j], nd=2)}]")
-            else:
-                cells.append("–")
-        body.append([r.case.label, r.case.where, f"{100 * r.ideal_gap:.0f} %",
-                     f"{float(np.max(lin.force_ratio)):.2f}",
-                     "friction-dominated" if any(lin.friction_dominated) else ""] + cells)
+            + [f"{outputs.label(o)} (%)" for o in OUTPUTS])
+    body = [[r.case.label, r.case.where, f"{100 * r.ideal_gap:.0f} %", f"{_force_ratio(r):.2f}",
+             "friction-dominated" if any(r.linearised.friction_dominated) else ""]
+            + [f"{_pm(r.error[j], r.sim_ci[j] / r.sim[j])} "
+               f"[{_pm(r.closure[j], r.closure_ci[j], nd=2)}]" if j in r.case.outputs else "–"
+               for j in range(6)] for r in rows]
     return md_table(head, body)
 
 
 def validation_section(rows, stress_rows, cfg: Config, figure: str) -> list[str]:
     """Lines of the validation section (tables, summary, figure link)."""
-    allv = _flat(rows)
-    clos = _flat(rows, "closure", "closure_ci")
-    stress = _flat(stress_rows)
-    sclos = _flat(stress_rows, "closure", "closure_ci")
-    med = float(np.median([a for a, *_ in allv]))
-    worst = max(allv, key=lambda t: t[0])
-    cmed = float(np.median([a for a, *_ in clos]))
-    cworst = max(clos, key=lambda t: t[0])
+    allv, clos = _flat(rows), _flat(rows, "closure", "closure_ci")
+    med, cmed = (float(np.median([a for a, *_ in f])) for f in (allv, clos))
+    worst, cworst = _worst(allv), _worst(clos)
     within = sum(a <= 2 * ci for a, _, ci, *_ in allv)
-    gaps = [r.ideal_gap for r in rows]
-    n_out = len(allv)
-    under = sum(e < 0 for _, e, *_ in clos)
+    gaps, n_out = [r.ideal_gap for r in rows], len(allv)
     md = ["## 1. The linearisation against the simulator", "",
           f"{len(rows)} validation cases ({'; '.join(sorted({r.case.family for r in rows}))}; "
           f"roads {', '.join(sorted({r.case.where for r in rows}))}), each simulated for "
@@ -173,30 +168,28 @@ def validation_section(rows, stress_rows, cfg: Config, figure: str) -> list[str]
     md += ["", "### Summary", "",
            f"* Over the {n_out} compared outputs of the {len(rows)} validation cases the "
            f"linearised RMS is within {100 * med:.2f} % of the simulated one in the median; "
-           f"the worst is {100 * worst[1]:+.2f} % ± {100 * worst[2]:.2f} % ({worst[4]} of "
-           f"*{worst[3].case.label}* on {worst[3].case.where}). {within} of the {n_out} "
-           "differences are inside twice the simulated RMS's 95 % interval.",
+           f"the worst is {100 * worst[1]:+.2f} % ± {100 * worst[2]:.2f} % ({_where(worst)}). "
+           f"{within} of the {n_out} differences are inside twice the simulated RMS's 95 % "
+           "interval.",
            f"* The paired closure error, the linearisation's own error with the road's "
            f"sampling error removed, is {100 * cmed:.2f} % in the median and at most "
-           f"{100 * cworst[1]:+.2f} % ± {100 * cworst[2]:.2f} % ({cworst[4]} of "
-           f"*{cworst[3].case.label}* on {cworst[3].case.where}); it is negative (the "
-           f"linearisation too low) in {under} of {n_out} outputs."]
+           f"{100 * cworst[1]:+.2f} % ± {100 * cworst[2]:.2f} % ({_where(cworst)}); it is "
+           f"negative (the linearisation too low) in {sum(e < 0 for _, e, *_ in clos)} of "
+           f"{n_out} outputs."]
     if stress_rows:
-        sw = max(sclos, key=lambda t: t[0])
+        sw = _worst(_flat(stress_rows, "closure", "closure_ci"))
         flagged = [r for r in stress_rows if any(r.linearised.friction_dominated)]
+        f0s, frs = [r.case.fluid.f0 for r in stress_rows], [_force_ratio(r) for r in stress_rows]
         md += [f"* Where it fails: the {len(stress_rows)} friction-dominated stress cases "
-               f"(`f0` of {min(r.case.fluid.f0 for r in stress_rows):g}–"
-               f"{max(r.case.fluid.f0 for r in stress_rows):g} N, force ratio "
-               f"{min(float(np.max(r.linearised.force_ratio)) for r in stress_rows):.2f}–"
-               f"{max(float(np.max(r.linearised.force_ratio)) for r in stress_rows):.2f}), "
-               f"where stick-slip puts a point mass at `v = 0` that no Gaussian closure "
-               f"represents: closure errors up to {100 * sw[1]:+.1f} % ± {100 * sw[2]:.1f} % "
-               f"({sw[4]} of *{sw[3].case.label}* on {sw[3].case.where}); "
+               f"(`f0` of {min(f0s):g}–{max(f0s):g} N, force ratio {min(frs):.2f}–"
+               f"{max(frs):.2f}), where stick-slip puts a point mass at `v = 0` that no "
+               f"Gaussian closure represents: closure errors up to {100 * sw[1]:+.1f} % ± "
+               f"{100 * sw[2]:.1f} % ({_where(sw)}); "
                f"{len(flagged)} of {len(stress_rows)} are flagged friction-dominated "
                f"(`check --fluid` warns; the flag needs a friction share of `c_eq` above "
                f"{FRICTION_SHARE_MAX:g} and a force ratio above {FORCE_RATIO_MAX:g}, or a "
                "force ratio above 1), and the largest plain error there is "
-               f"{100 * max(stress, key=lambda t: t[0])[1]:+.1f} %.", ""]
+               f"{100 * _worst(_flat(stress_rows))[1]:+.1f} %.", ""]
         md += _case_table(stress_rows)
     md += ["", f"![linearised against simulated RMS]({figure})", "",
            "Left: both axes are normalised by the ideal inerter's exact RMS, so a point's "
@@ -213,49 +206,37 @@ def figure_1to1(rows, stress_rows, path: Path) -> None:
     Right: the paired closure error against the friction's force ratio."""
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(11.5, 5.6),
                                  gridspec_kw=dict(width_ratios=(1.1, 1.0)))
-    fams = sorted({r.case.family for r in rows})
-    markers = "osD^v<>ph"
+    groups = [(fam, [r for r in rows if r.case.family == fam])
+              for fam in sorted({r.case.family for r in rows})]
+    groups += [("stress", stress_rows)] if stress_rows else []
     lo, hi = 1.0, 1.0
-    for k, fam in enumerate(fams + (["stress"] if stress_rows else [])):
-        sel = [r for r in (stress_rows if fam == "stress" else rows)
-               if fam == "stress" or r.case.family == fam]
-        x, y, e, fr, ce, cci = [], [], [], [], [], []
-        for r in sel:
-            for j in r.case.outputs:
-                x.append(r.sim[j] / r.ideal[j])
-                y.append(r.linearised.rms[j] / r.ideal[j])
-                e.append(r.sim_ci[j] / r.ideal[j])
-                fr.append(float(np.max(r.linearised.force_ratio)))
-                ce.append(100 * r.closure[j])
-                cci.append(100 * r.closure_ci[j])
-        x, y = np.array(x), np.array(y)
+    for k, (fam, sel) in enumerate(groups):
+        x, y, e, fr, ce, cci = (np.array(v) for v in zip(*[
+            (r.sim[j] / r.ideal[j], r.linearised.rms[j] / r.ideal[j], r.sim_ci[j] / r.ideal[j],
+             _force_ratio(r), 100 * r.closure[j], 100 * r.closure_ci[j])
+            for r in sel for j in r.case.outputs]))
         lo, hi = min(lo, x.min(), y.min()), max(hi, x.max(), y.max())
-        style = dict(fmt=markers[k % len(markers)], ms=4, lw=0.6, capsize=1.5,
-                     label=fam if fam != "stress" else "friction-dominated (stress)",
-                     color="k" if fam == "stress" else f"C{k}",
-                     mfc="none" if fam == "stress" else None)
+        stress = fam == "stress"
+        style = dict(fmt="osD^v<>ph"[k % 9], ms=4, lw=0.6, capsize=1.5,
+                     label="friction-dominated (stress)" if stress else fam,
+                     color="k" if stress else f"C{k}", mfc="none" if stress else None)
         ax.errorbar(x, y, xerr=e, **style)
         bx.errorbar(fr, ce, yerr=cci, **style)
     pad = 0.05 * (hi - lo)
-    ax.plot([lo - pad, hi + pad], [lo - pad, hi + pad], "k-", lw=0.8, label="1:1")
-    ax.set_xlim(lo - pad, hi + pad)
-    ax.set_ylim(lo - pad, hi + pad)
-    ax.set_aspect("equal")
-    ax.set_xlabel("simulated RMS / ideal-inerter RMS")
-    ax.set_ylabel("linearised RMS / ideal-inerter RMS")
-    ax.set_title("linearised against simulated RMS (bars: 95 % of the simulation)",
-                 fontsize=9)
+    lim = [lo - pad, hi + pad]
+    ax.plot(lim, lim, "k-", lw=0.8, label="1:1")
+    ax.set(xlim=lim, ylim=lim, aspect="equal", xlabel="simulated RMS / ideal-inerter RMS",
+           ylabel="linearised RMS / ideal-inerter RMS")
+    ax.set_title("linearised against simulated RMS (bars: 95 % of the simulation)", fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="upper left")
     bx.axhline(0.0, color="k", lw=0.8)
-    bx.set_xlabel("force ratio f0 / RMS non-friction force of the device (largest)")
-    bx.set_ylabel("closure error, linearised / simulated − 1 (%), paired")
+    bx.set(xlabel="force ratio f0 / RMS non-friction force of the device (largest)",
+           ylabel="closure error, linearised / simulated − 1 (%), paired")
     bx.set_title("the closure's own error (same road; bars: 95 %)", fontsize=9)
     bx.grid(alpha=0.3)
     fig.suptitle("Fluid inerter: statistical linearisation against simulation", fontsize=10)
-    fig.tight_layout()
-    save_figure(fig, path, dpi=110)
-    plt.close(fig)
+    finish(fig, save_figure, path, dpi=110)
 
 
 # -- 3. fluid-aware tuning -------------------------------------------------------------------
@@ -275,30 +256,38 @@ def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
     spec = FluidFromB("geometry", DEFAULT_F0)
     base = baseline_rms(vehicle, road, speed)
     wv = Weights().vector / Weights().vector.sum()
-    rows, res = [], {}
+    rows, res, summary = [], {}, []
     for name in cfg.layouts:
-        ideal = optimize(name, options=cfg.options, seed=1, progress=False)
-        aware = optimize(name, options=cfg.options, seed=1, model=LinearisedFluid(spec),
-                         progress=False)
-        J_ideal = ideal.result.f
-        designs = []
-        for opt in (ideal, aware):
-            s = Suspension.of(opt.front, opt.rear)
-            fluid = fluid_for(s, "geometry", DEFAULT_F0)
-            lin = linearise(vehicle, s, fluid, road, speed, veps=DEFAULT_VEPS)
-            designs.append((opt, fluid, lin, float(fitness(lin.rms, base)[0]), s))
-        sim = _sim_pair([(s, fl) for _, fl, _, _, s in designs], road, speed, cfg)
-        Js = [fitness_from_batches(sim.batch_ms[i], base, wv) for i in range(2)]
-        dJ, dci = paired_fitness_difference(sim.batch_ms[0], sim.batch_ms[1], base, wv)
-        res[name] = dict(J_ideal=J_ideal, itf=designs[0], aware=designs[1], sim=Js,
-                         gain=(dJ, dci))
-        for label, (opt, _, lin, J, _), (Jsim, ci) in zip(
-                ("ideal, then fluid", "fluid-aware"), designs, Js):
-            vals = ", ".join(f"{k}={v:.4g}" for k, v in opt.front.as_dict().items())
-            rvals = ", ".join(f"{k}={v:.4g}" for k, v in opt.rear.as_dict().items())
-            rows.append([name, label, f"{vals} / {rvals}",
+        opts = (optimize(name, options=cfg.options, seed=1, progress=False),
+                optimize(name, options=cfg.options, seed=1, model=LinearisedFluid(spec),
+                         progress=False))
+        designs = [Suspension.of(o.front, o.rear) for o in opts]
+        fluids = [fluid_for(s, "geometry", DEFAULT_F0) for s in designs]
+        lins = [linearise(vehicle, s, fl, road, speed, veps=DEFAULT_VEPS)
+                for s, fl in zip(designs, fluids)]
+        J_itf, J_aw = (float(fitness(lin.rms, base)[0]) for lin in lins)
+        bm = _sim_pair(list(zip(designs, fluids)), road, speed, cfg).batch_ms
+        res[name] = dict(J_ideal=opts[0].result.f, J_aware=J_aw)
+        for label, o, lin, J, b in zip(("ideal, then fluid", "fluid-aware"), opts, lins,
+                                       (J_itf, J_aw), bm):
+            Jsim, ci = fitness_from_batches(b, base, wv)
+            rows.append([name, label, f"{strut_values(o.front)} / {strut_values(o.rear)}",
                          " / ".join(f"{c:.3g}" for c in lin.c_eq), f"{J:.4f}",
                          f"{Jsim:.4f} ± {ci:.4f}"])
+        dJ, dci = paired_fitness_difference(bm[0], bm[1], base, wv)
+        sig = abs(dJ) > dci
+        summary.append(
+            f"* {name}: the ideal optimum promises J = {opts[0].result.f:.4f}; with the real "
+            f"devices fitted afterwards it is {J_itf:.4f} (linearised), and fluid-aware "
+            f"tuning reaches {J_aw:.4f}, a gain of {J_itf - J_aw:.4f} "
+            f"({100 * (J_itf - J_aw) / J_itf:.1f} %). Simulated, the gain is "
+            f"{dJ:+.4f} ± {dci:.4f} (paired), "
+            + ("a real difference." if sig and dJ > 0 else
+               "within the sampling error." if not sig else
+               "against the linearised prediction.")
+            + (" The fluid-aware optimum's devices are stuck (σ_v below "
+               f"{STUCK_RANGE * DEFAULT_VEPS * 1e3:g} mm/s): the inerters act as stiff dampers."
+               if np.all(lins[1].sigma_v < STUCK_RANGE * DEFAULT_VEPS) else ""))
     md = ["## 2. Fluid-aware tuning against tuning the ideal inerter first", "",
           f"Eq (24) on A10. *ideal, then fluid*: the PSO ({cfg.options.particles} × "
           f"{cfg.options.iterations}) of the ideal inerter, then each inerter replaced by the "
@@ -310,24 +299,7 @@ def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
           "RMS as the baseline and its interval is the delta method on the batch means.", ""]
     md += md_table(["layout", "design", "front / rear values", "c_eq front / rear (N s/m)",
                     "J linearised", "J simulated (95 %)"], rows)
-    md += [""]
-    for name, r in res.items():
-        (_, _, _, J_itf, _), (_, _, lin_a, J_aw, _) = r["itf"], r["aware"]
-        dJ, dci = r["gain"]
-        sig = abs(dJ) > dci
-        md.append(
-            f"* {name}: the ideal optimum promises J = {r['J_ideal']:.4f}; with the real "
-            f"devices fitted afterwards it is {J_itf:.4f} (linearised), and fluid-aware "
-            f"tuning reaches {J_aw:.4f}, a gain of {J_itf - J_aw:.4f} "
-            f"({100 * (J_itf - J_aw) / J_itf:.1f} %). Simulated, the gain is "
-            f"{dJ:+.4f} ± {dci:.4f} (paired), "
-            + ("a real difference." if sig and dJ > 0 else
-               "within the sampling error." if not sig else
-               "against the linearised prediction.")
-            + (" The fluid-aware optimum's devices are stuck (σ_v below "
-               f"{STUCK_RANGE * DEFAULT_VEPS * 1e3:g} mm/s): the inerters act as stiff dampers."
-               if np.all(lin_a.sigma_v < STUCK_RANGE * DEFAULT_VEPS) else ""))
-    return md + [""], res
+    return md + [""] + summary + [""], res
 
 
 # -- 4. designing the device -------------------------------------------------------------------
@@ -338,7 +310,6 @@ def design_section(cfg: Config, tuned: dict, vehicle: HalfCar = HalfCar()):
     road, speed = Road.iso("A"), 10.0
     base = baseline_rms(vehicle, road, speed)
     wv = Weights().vector / Weights().vector.sum()
-    db = DeviceBounds()
     rows, summary, out = [], [], {}
     for name in cfg.layouts:
         d = design_inerter(name, options=cfg.options, seed=1, restarts=cfg.restarts,
@@ -346,36 +317,29 @@ def design_section(cfg: Config, tuned: dict, vehicle: HalfCar = HalfCar()):
         sim = _sim_pair([(Suspension.of(d.front, d.rear), d.fluid())], road, speed, cfg)
         Jsim, ci = fitness_from_batches(sim.batch_ms[0], base, wv)
         out[name] = (d, Jsim, ci)
-        lin = d.linearised
-        for k, key in enumerate(lin.devices):
-            dev = d.devices[key]
-            g = dev.geometry
-            rows.append([name, " ".join(key), f"{g.bore_diameter * 1e3:.1f}",
-                         f"{g.rod_diameter * 1e3:.1f}", f"{g.tube_diameter * 1e3:.2f}",
-                         f"{g.bend_radius * 1e3:.1f}", f"{dev.length:.2f}",
-                         f"{helix_axial_length(dev, db) * 1e3:.0f}", d.grade, f"{dev.b:.0f}",
-                         f"{dev.c1:.3g}", f"{dev.c2:.3g}", f"{lin.c_eq[k]:.3g}",
-                         f"{lin.sigma_v[k] * 1e3:.3g}",
-                         "; ".join(d.binding[key]) or "–"])
+        devs = d.device_rows()
+        rows += [[name, f"{r['axle']} {r['name']}", f"{r['bore_diameter'] * 1e3:.1f}",
+                  f"{r['rod_diameter'] * 1e3:.1f}", f"{r['tube_diameter'] * 1e3:.2f}",
+                  f"{r['bend_radius'] * 1e3:.1f}", f"{r['length']:.2f}",
+                  f"{r['coil_length'] * 1e3:.0f}", d.grade, f"{r['b']:.0f}", f"{r['c1']:.3g}",
+                  f"{r['c2']:.3g}", f"{r['c_eq']:.3g}", f"{r['sigma_v'] * 1e3:.3g}",
+                  "; ".join(r["binding"]) or "–"] for r in devs]
         t = tuned.get(name)
-        ref = (f", against {t['aware'][3]:.4f} for fluid-aware tuning with the paper's "
+        ref = (f", against {t['J_aware']:.4f} for fluid-aware tuning with the paper's "
                f"device and {t['J_ideal']:.4f} for the ideal inerter") if t else ""
-        stuck = np.all(lin.sigma_v < STUCK_RANGE * DEFAULT_VEPS)
-        corner = [float(lin.c_eq[k] / (2 * np.pi * d.devices[key].b))
-                  for k, key in enumerate(lin.devices)]
+        lo, hi = (f"{f(r['corner_hz'] for r in devs):.2g}" for f in (min, max))
         summary.append(
             f"* {name}: J = {d.J:.4f} linearised, {Jsim:.4f} ± {ci:.4f} simulated{ref}. "
-            + (f"Its best device is stuck (σ_v = {1e3 * float(np.max(lin.sigma_v)):.2g} mm/s "
-               "at most): "
+            + (f"Its best device is stuck (σ_v = {1e3 * max(r['sigma_v'] for r in devs):.2g} "
+               "mm/s at most): "
                + ("its seal friction, modelled as the damper f0/v_eps, holds it"
-                  if np.all(lin.friction_share > 0.5) else "its parasitic damping holds it")
+                  if all(r["friction_share"] > 0.5 for r in devs)
+                  else "its parasitic damping holds it")
                + ", so the inerter works as a stiff damper, and this layout gains nothing "
                "from a fluid inerter it could build."
-               if stuck else
+               if all(r["stuck"] for r in devs) else
                "The device acts as an inerter only above c_eq/(2π b) = "
-               + (f"{min(corner):.2g}" if f"{min(corner):.2g}" == f"{max(corner):.2g}" else
-                  f"{min(corner):.2g}–{max(corner):.2g}")
-               + " Hz; below, it is a damper."))
+               + (lo if lo == hi else f"{lo}–{hi}") + " Hz; below, it is a damper."))
     md = ["## 3. Designing the device from its geometry and oil", "",
           "`halfcar design-inerter`: the PSO searches the network's springs and dampers with "
           "the device (bore, rod, tube inner diameter, helix radius, inertance — so the tube "
@@ -417,32 +381,27 @@ def tables_section(study: Study, vehicle: HalfCar = HalfCar()) -> list[str]:
           "paired).", ""]
     diffs, changes, selfcheck = [], [], {}
     ls = linearise_study(vehicle=vehicle)
-    for i, (what, tab) in enumerate((("body acceleration (m/s²), Table 5",
-                                      paper.TABLE5_BODY_ACC),
-                                     ("pitch acceleration (rad/s²), Table 6",
-                                      paper.TABLE6_PITCH_ACC))):
+    for i, (part, what, tab) in enumerate(
+            (("body", "body acceleration (m/s²), Table 5", paper.TABLE5_BODY_ACC),
+             ("pitch", "pitch acceleration (rad/s²), Table 6", paper.TABLE6_PITCH_ACC))):
         rows = []
-        for mode in FLUID_SETS:
-            for name in ("S1", "S2", "S3", "S3b"):
-                cells, cc = [f"{name}(N)", mode], []
-                for j, case in enumerate(paper.ROAD_CASES):
-                    lin = ls.linearised[(name, case, mode)]
-                    exact = ls.ideal[(name, case)]
-                    r, ci = study.rms(name, case, mode)
-                    rl, cil = study.rms(name, case, "linear")
-                    # the simulator's own error on the ideal inerter, whose RMS is known
-                    selfcheck[(name, case)] = (rl[i] / exact[i] - 1, cil[i] / exact[i])
-                    dch, dci = paired_difference(study, (name, case, mode),
-                                                 (name, case, "linear"))
-                    lch = lin.rms[i] / exact[i] - 1
-                    diffs.append((abs(lin.rms[i] / r[i] - 1), lin.rms[i] / r[i] - 1,
-                                  ci[i] / r[i], name, mode, case, ("body", "pitch")[i]))
-                    changes.append((abs(lch - dch[i]), lch - dch[i], dci[i], name, mode, case,
-                                    ("body", "pitch")[i]))
-                    cells.append(f"{lin.rms[i]:.4f} / {r[i]:.4f} ± {ci[i]:.4f} / "
-                                 f"{tab[PAPER_N[name]][j]}")
-                    cc.append(f"{100 * lch:+.2f} / {_pm(dch[i], dci[i], nd=2)}")
-                rows.append(cells + ["; ".join(cc)])
+        for mode, name in product(FLUID_SETS, ("S1", "S2", "S3", "S3b")):
+            cells, cc = [f"{name}(N)", mode], []
+            for j, case in enumerate(paper.ROAD_CASES):
+                lin = ls.linearised[(name, case, mode)].rms[i]
+                exact = ls.ideal[(name, case)][i]
+                r, ci = (x[i] for x in study.rms(name, case, mode))
+                rl, cil = (x[i] for x in study.rms(name, case, "linear"))
+                # the simulator's own error on the ideal inerter, whose RMS is known
+                selfcheck[(name, case)] = (rl / exact - 1, cil / exact)
+                dch, dci = (x[i] for x in paired_difference(study, (name, case, mode),
+                                                            (name, case, "linear")))
+                lch = lin / exact - 1
+                diffs.append((abs(lin / r - 1), lin / r - 1, ci / r, name, mode, case, part))
+                changes.append((abs(lch - dch), lch - dch, dci, name, mode, case, part))
+                cells.append(f"{lin:.4f} / {r:.4f} ± {ci:.4f} / {tab[PAPER_N[name]][j]}")
+                cc.append(f"{100 * lch:+.2f} / {_pm(dch, dci, nd=2)}")
+            rows.append(cells + ["; ".join(cc)])
         md += [f"### {what}", "", "Each case: linearised / simulated ± 95 % / paper; last "
                "column, per case A10; A20; C10; C20: the change from the ideal inerter (%), "
                "linearised / simulated ± 95 % (paired).", ""]

@@ -8,8 +8,8 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
-__all__ = ["plt", "finish", "unit_label", "design_label", "psd_unit", "statistic", "axis_name",
-           "sweep_figure"]
+__all__ = ["plt", "finish", "unit_label", "strut_values", "design_label", "psd_unit",
+           "statistic", "axis_name", "sweep_figure"]
 
 _POWERS = (("^1.75", "^1.75"), ("^2", "²"), ("^3", "³"), ("^-1", "⁻¹"))
 
@@ -65,13 +65,15 @@ def axis_name(name: str) -> str:
     return f"{stat} {name}" if stat else name
 
 
+def strut_values(strut) -> str:
+    """``k=17000, c=2500`` (SI, 4 digits): one strut's values."""
+    return ", ".join(f"{k}={v:.4g}" for k, v in strut.as_dict().items())
+
+
 def design_label(suspension) -> str:
     """``front k=17000, c=2500; rear k=22000, c=2000`` (SI, 4 digits) of one design
     (:class:`lti.suspension.Suspension`) for a figure."""
-    def vals(s):
-        return ", ".join(f"{k}={v:.4g}" for k, v in s.as_dict().items())
-
-    return f"front {vals(suspension.front)}; rear {vals(suspension.rear)}"
+    return f"front {strut_values(suspension.front)}; rear {strut_values(suspension.rear)}"
 
 
 def sweep_figure(result, *, n1: float, vehicle_line: str):
