@@ -39,13 +39,7 @@ from lti.vehicle import HalfCar
 from nonlinear.device_geometry import OIL_GRADES, design_inerter
 from nonlinear.fluid_inerter import DEFAULT_F0, FLUID_SETS, fluid_for
 from nonlinear.fluid_tuning import LinearisedFluid
-from nonlinear.linearise import (
-    FORCE_RATIO_MAX,
-    FRICTION_SHARE_MAX,
-    STUCK_RANGE,
-    FluidFromB,
-    linearise,
-)
+from nonlinear.linearise import FORCE_RATIO_MAX, FRICTION_SHARE_MAX, STUCK_RANGE, linearise
 from nonlinear.sim_check import fitness_from_batches, paired_fitness_difference
 from nonlinear.simulator import DEFAULT_VEPS, Case, default_dt, simulate
 from nonlinear.study import Study, linearise_study, paired_difference, run_study
@@ -253,13 +247,12 @@ def _sim_pair(designs, road, speed, cfg):
 def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
     """(lines, results) of the fluid-aware tuning against ideal-then-fluid on A10."""
     road, speed = Road.iso("A"), 10.0
-    spec = FluidFromB("geometry", DEFAULT_F0)
     base = baseline_rms(vehicle, road, speed)
     wv = Weights().vector / Weights().vector.sum()
     rows, res, summary = [], {}, []
     for name in cfg.layouts:
         opts = (optimize(name, options=cfg.options, seed=1, progress=False),
-                optimize(name, options=cfg.options, seed=1, model=LinearisedFluid(spec),
+                optimize(name, options=cfg.options, seed=1, model=LinearisedFluid(),
                          progress=False))
         designs = [Suspension.of(o.front, o.rear) for o in opts]
         fluids = [fluid_for(s, "geometry", DEFAULT_F0) for s in designs]

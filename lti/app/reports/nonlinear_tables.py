@@ -29,7 +29,7 @@ from nonlinear.study import LinearisedStudy, linearise_study
 
 from .markdown import code, md_table
 
-__all__ = ["nonlinear_rows", "section", "conclusion_c20", "velocity_ratios", "paper_change",
+__all__ = ["nonlinear_rows", "section", "conclusion_c20", "paper_change",
            "claims_lines", "friction_lines", "geometry_lines", "PAPER_N", "CLAIM_LAYOUTS",
            "FRICTION_F0", "MAGNITUDE_AGREEMENT_PP"]
 
@@ -46,25 +46,14 @@ FRICTION_F0 = (0.0, 100.0)
 def nonlinear_rows(ls: LinearisedStudy, i: int):
     """Rows (label, case, rms, paper) of output ``i`` (0 body, 1 pitch) for the tables."""
     ptab = paper.TABLE5_BODY_ACC if i == 0 else paper.TABLE6_PITCH_ACC
-    rows = []
-    for mode in FLUID_SETS:
-        for name in ("S1", "S2", "S3", "S3b"):
-            for j, case in enumerate(paper.ROAD_CASES):
-                rows.append((f"{name}(N) {mode}", case, float(ls.rms(name, case, mode)[i]),
-                             ptab[PAPER_N[name]][j]))
-    return rows
+    return [(f"{name}(N) {mode}", case, float(ls.rms(name, case, mode)[i]),
+             ptab[PAPER_N[name]][j]) for mode in FLUID_SETS for name in ("S1", "S2", "S3", "S3b")
+            for j, case in enumerate(paper.ROAD_CASES)]
 
 
 def conclusion_c20(ls: LinearisedStudy, name: str):
     """(body, pitch) RMS of S_i(N) on C20 with Table 4 parameters, for conclusion (1)."""
-    r = ls.rms(name, "C20", "table4")
-    return float(r[0]), float(r[1])
-
-
-def velocity_ratios(name: str, fluid, road: Road | None = None, speed: float = 10.0):
-    """:func:`nonlinear.model.inerter_velocity_ratio` of a preset on the Table 2 car."""
-    return inerter_velocity_ratio(HalfCar(), Suspension(name), fluid, road or Road.iso("A"),
-                                  speed)
+    return tuple(float(x) for x in ls.rms(name, "C20", "table4")[:2])
 
 
 def paper_change(name, j):
@@ -116,8 +105,9 @@ def _locking_section() -> list[str]:
     rows, worst = [], 0.0
     for name in ("S1", "S2", "S3", "S3b"):
         lay = LAYOUTS[name]
-        ideal = velocity_ratios(name, FluidParams())
-        t4 = velocity_ratios(name, fluid_for(name, "table4"))
+        # on the Table 2 car, A10
+        ideal, t4 = (inerter_velocity_ratio(HalfCar(), Suspension(name), fluid, Road.iso("A"), 10.0)
+                     for fluid in (FluidParams(), fluid_for(name, "table4")))
         worst = max(worst, float(t4.max()))
         rows.append([name, code(lay.network.expression), f"{ideal[0]:.3f} / {ideal[1]:.3f}",
                      f"{t4[0]:.4f} / {t4[1]:.4f}"])
