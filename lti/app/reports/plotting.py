@@ -8,10 +8,18 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
-__all__ = ["plt", "unit_label", "design_label", "psd_unit", "statistic", "axis_name",
-           "sweep_figure"]
+__all__ = ["plt", "finish", "unit_label", "strut_values", "design_label", "psd_unit",
+           "statistic", "axis_name", "sweep_figure"]
 
 _POWERS = (("^1.75", "^1.75"), ("^2", "²"), ("^3", "³"), ("^-1", "⁻¹"))
+
+
+def finish(fig, save, path, **kwargs) -> None:
+    """Lay out ``fig``, write it with ``save(fig, path, **kwargs)`` (the report module's
+    :func:`~lti.app.reports.output.save_figure`) and close it."""
+    fig.tight_layout()
+    save(fig, path, **kwargs)
+    plt.close(fig)
 
 
 def unit_label(unit: str) -> str:
@@ -26,8 +34,7 @@ def psd_unit(unit: str) -> str:
     """The unit of a one-sided PSD per Hz of a quantity in ``unit`` (ASCII, as in a CSV
     header): ``m`` -> ``m^2/Hz``, ``m/s^2`` -> ``(m/s^2)^2/Hz``; a unit of one symbol needs
     no brackets.  :func:`unit_label` turns it into a figure's ``m²/Hz``."""
-    single = unit.isalpha()
-    return f"{unit}^2/Hz" if single else f"({unit})^2/Hz"
+    return f"{unit}^2/Hz" if unit.isalpha() else f"({unit})^2/Hz"
 
 
 #: Kinds of :mod:`lti.outputs` whose values are RMS values of the random-road response.
@@ -58,13 +65,15 @@ def axis_name(name: str) -> str:
     return f"{stat} {name}" if stat else name
 
 
+def strut_values(strut) -> str:
+    """``k=17000, c=2500`` (SI, 4 digits): one strut's values."""
+    return ", ".join(f"{k}={v:.4g}" for k, v in strut.as_dict().items())
+
+
 def design_label(suspension) -> str:
     """``front k=17000, c=2500; rear k=22000, c=2000`` (SI, 4 digits) of one design
     (:class:`lti.suspension.Suspension`) for a figure."""
-    def vals(s):
-        return ", ".join(f"{k}={v:.4g}" for k, v in s.as_dict().items())
-
-    return f"front {vals(suspension.front)}; rear {vals(suspension.rear)}"
+    return f"front {strut_values(suspension.front)}; rear {strut_values(suspension.rear)}"
 
 
 def sweep_figure(result, *, n1: float, vehicle_line: str):
