@@ -251,9 +251,8 @@ def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
     wv = Weights().vector / Weights().vector.sum()
     rows, res, summary = [], {}, []
     for name in cfg.layouts:
-        opts = (optimize(name, options=cfg.options, seed=1, progress=False),
-                optimize(name, options=cfg.options, seed=1, model=LinearisedFluid(),
-                         progress=False))
+        one = dict(options=cfg.options, seed=1, restarts=1, max_restarts=1, progress=False)
+        opts = (optimize(name, **one), optimize(name, model=LinearisedFluid(), **one))
         designs = [Suspension.of(o.front, o.rear) for o in opts]
         fluids = [fluid_for(s, "geometry", DEFAULT_F0) for s in designs]
         lins = [linearise(vehicle, s, fl, road, speed, veps=DEFAULT_VEPS)
