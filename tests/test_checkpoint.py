@@ -133,6 +133,7 @@ except CatalogueIncomplete as e:
 """
 
 
+@pytest.mark.faults  # a real fault: make test-faults (CI)
 def test_a_file_size_limit_loses_no_row(clean, tmp_path):
     """Under ``ulimit -f`` at the torn file's size the repair works (it only shortens) and
     the first row that does not fit stops the run with the file intact."""

@@ -402,6 +402,7 @@ def _values(text: str) -> dict:
     return {k: float(v) for k, v in (kv.split("=") for kv in text.split(", "))}
 
 
+@pytest.mark.faults  # a real fault: make test-faults (CI)
 def test_ctrl_c_prints_the_best_design_so_far_and_exits_130():
     """A real SIGINT to a running ``optimize`` (issue 23, item 11): the best design found so
     far on stdout, marked as not an optimum, one line on stderr, status 130.  The printed

@@ -185,6 +185,7 @@ def test_pareto_bad_input(capsys, argv, message):
     assert code == 2 and err.count("\n") == 1 and message in err, err
 
 
+@pytest.mark.slow  # seconds: make test-slow (CI)
 def test_catalogue_on_a_dask_scheduler(capsys):
     distributed = pytest.importorskip(
         "distributed", reason="dask[distributed] is not installed (make installs the "

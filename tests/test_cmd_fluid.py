@@ -203,6 +203,7 @@ def _design(*argv):
     return p.parse_args(["design-inerter", *argv])
 
 
+@pytest.mark.slow  # seconds: make test-slow (CI)
 def test_design_inerter_json(capsys):
     args = _design("--layout", "S1", "--particles", "8", "--iterations", "6", "--restarts",
                    "1", "--duration", "30", "--bounds", "b=100:400", "--json")

@@ -11,6 +11,7 @@ command line's :mod:`lti.app.policy` decides); ``lti/app`` holds at most 5,000 c
 from __future__ import annotations
 
 import ast
+import functools
 import io
 import tokenize
 from pathlib import Path
@@ -22,10 +23,15 @@ KERNELS = {"design_batch", "design_arrays", "build_model", "_groups", "event_res
 APP_CODE_LINES_MAX = 5000
 
 
+@functools.cache
+def _tree(path: Path) -> ast.Module:
+    return ast.parse(path.read_text())
+
+
 def _functions(*packages):
     for pkg in packages:
         for path in sorted((ROOT / pkg).rglob("*.py")):
-            for node in ast.walk(ast.parse(path.read_text())):
+            for node in ast.walk(_tree(path)):
                 if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
                     yield path, node
 
@@ -68,7 +74,7 @@ def test_library_verbs_take_no_force_and_never_refuse():
         for path in sorted((ROOT / pkg).rglob("*.py")):
             if "app" in path.relative_to(ROOT).parts:
                 continue
-            for node in ast.walk(ast.parse(path.read_text())):
+            for node in ast.walk(_tree(path)):
                 names = ({a.name for a in node.names} if isinstance(node, ast.ImportFrom)
                          else {node.id} if isinstance(node, ast.Name) else set())
                 if names & {"BudgetExceeded", "refuse", "refuser"}:

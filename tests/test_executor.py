@@ -107,6 +107,7 @@ def _sleepy(seconds):
     return seconds
 
 
+@pytest.mark.faults  # a real fault: make test-faults (CI)
 def test_the_watchdog_names_the_unit_that_never_finishes():
     with ThreadPoolExecutor(2) as ex:
         t0 = time.monotonic()
@@ -119,6 +120,7 @@ def test_the_watchdog_names_the_unit_that_never_finishes():
     assert stall_limit(0.01) == STALL_MIN and stall_limit(100.0) == 2000.0
 
 
+@pytest.mark.faults  # a real fault: make test-faults (CI)
 def test_an_interrupted_search_keeps_its_rows(tmp_path):
     """A KeyboardInterrupt after two rows (raised in the caller's progress callback, where
     Ctrl-C lands): CatalogueInterrupted holds them, and so does the checkpoint."""

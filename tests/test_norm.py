@@ -275,7 +275,8 @@ def _well_damped_random_design(rng, n, vehicle):
             return net, f, r
 
 
-@pytest.mark.parametrize("n", [2, 3, 5, 8, 12, 16, 20, 26, 30])
+@pytest.mark.parametrize("n", [2, 3, 5, 8, 12, 16, 20, 26,
+                               pytest.param(30, marks=pytest.mark.slow)])  # 30: 3.6 s
 def test_random_networks_up_to_30_elements_against_frequency_integration(n, vehicle):
     """Property test: 3 random passive networks per size, to 1e-6 (issue 8)."""
     rng = np.random.default_rng(1000 + n)

@@ -197,6 +197,7 @@ def _another_machine(monkeypatch, rel_design=1e-7, rel_rms=1e-14):
     monkeypatch.setattr(report_tables, "rms", noisy_rms)
 
 
+@pytest.mark.slow  # seconds: make test-slow (CI)
 def test_tables_are_the_same_bytes_on_another_machine(tmp_path, monkeypatch):
     """Issue 23, item 22: the CSV files, the markdown and the figure of ``make tables`` do
     not change when another machine's rounding moves the PSO optima and the exact RMS

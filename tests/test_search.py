@@ -61,6 +61,7 @@ def test_ranking_is_sorted_and_complete(small):
     assert small.rank("(c - b) | k") == small.rank("k | (b - c)")  # up to reordering
 
 
+@pytest.mark.slow  # seconds: make test-slow (CI)
 def test_same_results_for_any_executor_and_worker_count(small):
     with ThreadPoolExecutor(3) as ex:
         threaded = catalogue(SMALL, options=FAST, executor=ex)
@@ -143,6 +144,7 @@ def test_kind_bounds_apply_to_every_element_of_a_kind():
         catalogue(["k | c"], kind_bounds={"mass": (1, 2)}, workers=1)
 
 
+@pytest.mark.slow  # seconds: make test-slow (CI)
 def test_estimate_is_measured_and_reported(monkeypatch):
     """The estimate scales with the swarm and the workers; the library reports it to
     on_estimate (before any work) and never refuses; the command line's refuser does."""

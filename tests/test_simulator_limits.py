@@ -212,6 +212,7 @@ def test_the_bias_formula_predicts_what_a_coarse_step_gives(monkeypatch):
         assert abs(res.rms[0, j] - exact[j]) > 5 * res.ci95[0, j]
 
 
+@pytest.mark.slow  # seconds: make test-slow (CI)
 def test_default_dt():
     c10 = Case(Scenario(A, 10.0), "S1", label="a")
     assert default_dt(c10) == DEFAULT_DT  # exactly 2 ms: 140 steps per tau
@@ -408,6 +409,7 @@ def test_sink_streams_the_stored_samples():
     np.testing.assert_array_equal(none.rms, full.rms)
 
 
+@pytest.mark.slow  # seconds: make test-slow (CI)
 def test_progress_is_reported_per_chunk_and_changes_nothing():
     cases = [Case(Scenario(A, 10.0), "S1", label="a"),
              Case(Scenario(A, 10.0), "S1", FluidParams(f0=3e5), label="lock")]
