@@ -13,6 +13,7 @@ import os
 import platform
 import sys
 import warnings
+from functools import partial
 from pathlib import Path
 
 import control
@@ -21,7 +22,6 @@ import numpy as np
 from lti.model import build_model
 from lti.norm import augment, rms_batch
 from lti.presets import LAYOUTS
-from lti.problem import default_bounds
 from lti.road import Road, generate_profile
 from lti.suspension import Suspension
 from lti.swarm import PSOOptions
@@ -29,42 +29,24 @@ from lti.vehicle import HalfCar
 
 from ..reports.output import start, write_report
 from ..reports.tables import Config, optimise_all
-from . import catalogue as bench_catalogue
-from . import comfort as bench_comfort
-from . import design as bench_design
-from . import estimates as bench_estimates
-from . import fluid as bench_fluid
-from . import nonlinear as bench_nonlinear
-from .tools import timeit
+from .catalogue import bench_catalogue
+from .comfort import bench_cli, bench_comfort, bench_large_networks
+from .design import bench_constraints, bench_profiles, bench_road_events
+from .estimates import bench_estimates
+from .fluid import bench_fluid
+from .nonlinear import bench_nonlinear
+from .tools import designs, md_table, timeit, us
 
 __all__ = ["main", "timeit", "merge_sections"]
 
 
-def swarm(name: str, n: int, seed: int = 0):
-    """Random designs inside the paper's bounds for layout ``name``."""
-    net = LAYOUTS[name].network
-    lo, hi = default_bounds(net)
-    rng = np.random.default_rng(seed)
-    return net, lo + (hi - lo) * rng.random((n, len(lo))), lo + (hi - lo) * rng.random((n, len(lo)))
-
-
 def bench_rms(lines: list[str]) -> None:
     v, road, u = HalfCar(), Road.iso("A"), 10.0
-    lines += ["## Batched exact RMS (issue 2)", "",
-              "Per-design time of all six RMS values with the exact wheelbase delay, for a swarm "
-              "of 64 random designs inside the paper's bounds, against the obvious approach: "
-              "python-control `ss` plus `system_norm(p=2)` per output per design (which cannot "
-              "even represent the delay, so it is timed on the easier independent-input problem).",
-              "", "| layout | states (with the 2 road filters) | batched, 1 thread (µs/design) "
-              "| batched, 2 threads "
-              "(µs/design) | `ss` + `system_norm` (µs/design) | speed-up (best of ours) |",
-              "|---|---|---|---|---|---|"]
-    best = {}
+    rows, best = [], {}
     for name in ("S0", "S1", "S2", "S3"):
-        net, p, q = swarm(name, 64)
+        net, p, q = designs(name, 64)
         d = Suspension.batch(net, p, q)
-        t1, _ = timeit(lambda d=d: rms_batch(v, d, road, u, threads=1), 9)
-        t2, _ = timeit(lambda d=d: rms_batch(v, d, road, u, threads=2), 9)
+        t1, t2 = (timeit(partial(rms_batch, v, d, road, u, threads=k), 9)[0] for k in (1, 2))
 
         def obvious(net=net, p=p, q=q):
             m = build_model(v, net, p[:8], net, q[:8])
@@ -74,25 +56,32 @@ def bench_rms(lines: list[str]) -> None:
                 for i in range(6):
                     control.system_norm(control.ss(A[k], B, C[k, i : i + 1], 0), p=2)
 
-        to, _ = timeit(obvious, 3)
-        n_states = build_model(v, net, p[:1], net, q[:1]).n_states + 2
-        best[name] = min(t1, t2) / 64 * 1e6
-        lines.append(f"| {name} | {n_states} | {t1 / 64 * 1e6:.1f} | {t2 / 64 * 1e6:.1f} | "
-                     f"{to / 8 * 1e6:.0f} | {to / 8 / (min(t1, t2) / 64):.0f}x |")
-    d = Suspension.batch(*swarm("S3", 640))
-    t1, _ = timeit(lambda: rms_batch(v, d, road, u, threads=1), 5)
-    t2, _ = timeit(lambda: rms_batch(v, d, road, u, threads=2), 5)
+        to = timeit(obvious, 3)[0]
+        best[name] = us(min(t1, t2), 64)
+        rows.append([name, build_model(v, net, p[:1], net, q[:1]).n_states + 2,
+                     f"{us(t1, 64):.1f}", f"{us(t2, 64):.1f}", f"{us(to, 8):.0f}",
+                     f"{to / 8 / (min(t1, t2) / 64):.0f}x"])
+    lines += ["## Batched exact RMS (issue 2)", "",
+              "Per-design time of all six RMS values with the exact wheelbase delay, for a swarm "
+              "of 64 random designs inside the paper's bounds, against the obvious approach: "
+              "python-control `ss` plus `system_norm(p=2)` per output per design (which cannot "
+              "even represent the delay, so it is timed on the easier independent-input problem).",
+              "", *md_table(["layout", "states (with the 2 road filters)",
+                             "batched, 1 thread (µs/design)", "batched, 2 threads (µs/design)",
+                             "`ss` + `system_norm` (µs/design)", "speed-up (best of ours)"], rows)]
+    d = Suspension.batch(*designs("S3", 640))
+    t1, t2 = (timeit(partial(rms_batch, v, d, road, u, threads=k), 5)[0] for k in (1, 2))
     lines += ["", f"A larger batch amortises the Python overhead and lets both cores work: S3 with "
-              f"640 designs takes {t1 / 640 * 1e6:.1f} µs/design on 1 thread and "
-              f"{t2 / 640 * 1e6:.1f} µs/design on 2 threads."]
+              f"640 designs takes {us(t1, 640):.1f} µs/design on 1 thread and "
+              f"{us(t2, 640):.1f} µs/design on 2 threads."]
     # where the time goes, S3
-    net, p, q = swarm("S3", 64)
+    net, p, q = designs("S3", 64)
     m = build_model(v, net, p, net, q)
-    tb, _ = timeit(lambda: build_model(v, net, p, net, q), 9)
-    te, _ = timeit(lambda: np.linalg.eig(m.A), 9)
+    tb = timeit(partial(build_model, v, net, p, net, q), 9)[0]
+    te = timeit(partial(np.linalg.eig, m.A), 9)[0]
     lines += ["", f"Where the time goes (S3, 64 designs, 1 thread): model assembly "
-              f"{tb / 64 * 1e6:.1f} µs/design, LAPACK `geev` on the {m.n_states}-state vehicle "
-              f"matrix alone {te / 64 * 1e6:.1f} µs/design; the rest is the elementwise "
+              f"{us(tb, 64):.1f} µs/design, LAPACK `geev` on the {m.n_states}-state vehicle "
+              f"matrix alone {us(te, 64):.1f} µs/design; the rest is the elementwise "
               "Lyapunov solve in eigen-coordinates. Target 30 µs/design for a 64-design swarm: "
               + (", ".join(f"{k} {'met' if t <= 30 else 'missed'} ({t:.0f} µs)"
                            for k, t in best.items()))
@@ -101,36 +90,29 @@ def bench_rms(lines: list[str]) -> None:
 
 def bench_optimisation(lines: list[str]) -> None:
     cfg = Config()
-    t_opt, _ = timeit(lambda: optimise_all(cfg, PSOOptions(40, 200)), 3)
+    t_opt = timeit(lambda: optimise_all(cfg, PSOOptions(40, 200)), 3)[0]
     # the paper's way: one fitness evaluation by time simulation, 100 s at 1 kHz
-    lay = LAYOUTS["S1"]
-    v = cfg.vehicle
+    lay, v = LAYOUTS["S1"], cfg.vehicle
     m = build_model(v, lay.network, lay.front.vector, lay.network, lay.rear.vector)
-    sys = control.ss(m.A[0], m.E[0], m.C[0], m.D[0])
     dt, n_steps = 1e-3, 100_000
     lag = int(round(v.wheelbase / 10.0 / dt))
     t = np.arange(n_steps) * dt
     zf = generate_profile(Road.iso("A"), 10.0, dt, t.size + lag, seed=1)
-    U = np.vstack([zf[lag:], zf[:-lag]])
-    t_sim, _ = timeit(lambda: control.forced_response(sys, t, U), 3)
+    t_sim = timeit(partial(control.forced_response, control.ss(m.A[0], m.E[0], m.C[0], m.D[0]),
+                           t, np.vstack([zf[lag:], zf[:-lag]])), 3)[0]
     evals = 40 * 201
-    lines += ["## Optimisation (issue 3)", "",
-              "| task | time |", "|---|---|",
-              f"| full PSO of S1, S2, S3 and S3b, 40 particles x 200 iterations each "
-              f"({evals:,} designs per layout, exact RMS) | {t_opt:.2f} s in total |",
-              f"| one fitness evaluation by time simulation as in the paper "
-              f"(`control.forced_response`, {n_steps * dt:g} s at {1 / dt:g} Hz, one design) | "
-              f"{t_sim:.2f} s |",
-              f"| the same 4 x {evals:,} evaluations by that time simulation (extrapolated) | "
-              f"{t_sim * 4 * evals / 3600:.1f} h |", ""]
+    lines += ["## Optimisation (issue 3)", "", *md_table(["task", "time"], [
+        [f"full PSO of S1, S2, S3 and S3b, 40 particles x 200 iterations each ({evals:,} "
+         "designs per layout, exact RMS)", f"{t_opt:.2f} s in total"],
+        ["one fitness evaluation by time simulation as in the paper (`control.forced_response`, "
+         f"{n_steps * dt:g} s at {1 / dt:g} Hz, one design)", f"{t_sim:.2f} s"],
+        [f"the same 4 x {evals:,} evaluations by that time simulation (extrapolated)",
+         f"{t_sim * 4 * evals / 3600:.1f} h"]]), ""]
 
 
-SECTIONS = [bench_rms, bench_optimisation, bench_comfort.bench_cli,
-            bench_comfort.bench_comfort, bench_comfort.bench_large_networks,
-            bench_nonlinear.bench_nonlinear, bench_fluid.bench_fluid,
-            bench_catalogue.bench_catalogue, bench_design.bench_constraints,
-            bench_design.bench_profiles, bench_design.bench_road_events,
-            bench_estimates.bench_estimates]
+SECTIONS = [bench_rms, bench_optimisation, bench_cli, bench_comfort, bench_large_networks,
+            bench_nonlinear, bench_fluid, bench_catalogue, bench_constraints, bench_profiles,
+            bench_road_events, bench_estimates]
 
 
 def _parts(lines: list[str]) -> tuple[list[str], list[tuple[str, list[str]]]]:
@@ -138,26 +120,19 @@ def _parts(lines: list[str]) -> tuple[list[str], list[tuple[str, list[str]]]]:
     head, parts = [], []
     for ln in lines:
         if ln.startswith("## "):
-            parts.append((ln, [ln]))
-        elif parts:
-            parts[-1][1].append(ln)
-        else:
-            head.append(ln)
+            parts.append((ln, []))
+        (parts[-1][1] if parts else head).append(ln)
     return head, parts
 
 
 def merge_sections(old: list[str], new: list[str]) -> list[str]:
     """``old`` with every ``## `` part that ``new`` has replaced by ``new``'s (in place;
     parts ``old`` lacks are appended), and ``new``'s header."""
-    head, new_parts = _parts(new)
-    _, old_parts = _parts(old)
+    out, new_parts = _parts(new)
     fresh = dict(new_parts)
-    out = list(head)
-    for heading, body in old_parts:
+    for heading, body in _parts(old)[1]:
         out += fresh.pop(heading, body)
-    for body in fresh.values():
-        out += body
-    return out
+    return out + sum(fresh.values(), [])
 
 
 def main(argv=None) -> None:
@@ -166,10 +141,8 @@ def main(argv=None) -> None:
     p.add_argument("--out", default="reports/bench.md")
     p.add_argument("--only", default="", help="comma-separated section names")
     args = p.parse_args(argv)
-    sections = list(SECTIONS)
-    if args.only:
-        keep = set(args.only.split(","))
-        sections = [s for s in sections if s.__name__ in keep]
+    keep = set(args.only.split(","))
+    sections = [s for s in SECTIONS if not args.only or s.__name__ in keep]
     lines = ["# Benchmarks", "",
              f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python "
              f"{platform.python_version()}, numpy {np.__version__}. Generated by `make bench`; "

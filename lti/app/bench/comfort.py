@@ -6,7 +6,7 @@ Each figure is measured beside the obvious alternative in the same run.
 from __future__ import annotations
 
 import math
-import time
+from functools import partial
 
 import numpy as np
 from scipy.integrate import quad
@@ -14,7 +14,6 @@ from scipy.integrate import quad
 from lti.comfort import weighted_rms_batch
 from lti.network import Network, Strut
 from lti.norm import rms, rms_batch
-from lti.presets import LAYOUTS
 from lti.road import Road
 from lti.scenario import Scenario
 from lti.spectrum import frequency_response
@@ -23,7 +22,7 @@ from lti.sweep import sweep
 from lti.vehicle import HalfCar
 from lti.weighting import weighting_response
 
-from .tools import HALFCAR, wall
+from .tools import HALFCAR, clock, md_table, wall
 
 __all__ = ["bench_cli", "bench_comfort", "bench_large_networks"]
 
@@ -47,26 +46,22 @@ def bench_cli(lines: list[str]) -> None:
               f"{24 * t_one:.2f} s (24 x {t_one:.3f} s) | |", ""]
 
 
-def _integrated(v, lay, road, u):
+def _integrated(v, design, road, u):
     """The weighted variance by adaptive quadrature of |W H|^2 S (scipy.integrate.quad)."""
     tau = v.wheelbase / u
     alpha, sigma = road.pole(u), road.gain(u)
 
     def integrand(w, row):
-        H = frequency_response(v, lay.front, lay.rear, np.array([w]))[0]
+        H = frequency_response(v, design, np.array([w]))[0]
         f = w / (2 * math.pi)
         W = weighting_response("Wk" if row == 0 else "We", np.array([f]))[0]
         h = H[row, 0] + H[row, 1] * np.exp(-1j * w * tau)
         return abs(W * h) ** 2 * sigma**2 / (2 * math.pi * (w**2 + alpha**2))
 
-    out = []
-    for row in (0, 1):
-        val = 0.0
-        for lo, hi in ((0, 1), (1, 10), (10, 100), (100, 1000), (1000, np.inf)):
-            val += quad(integrand, lo, hi, args=(row,), limit=400, epsabs=0,
-                        epsrel=1e-10)[0]
-        out.append(math.sqrt(2 * val))
-    return np.array(out)
+    bands = ((0, 1), (1, 10), (10, 100), (100, 1000), (1000, np.inf))
+    return np.array([math.sqrt(2 * sum(quad(integrand, lo, hi, args=(row,), limit=400, epsabs=0,
+                                            epsrel=1e-10)[0] for lo, hi in bands))
+                     for row in (0, 1)])
 
 
 def bench_comfort(lines: list[str]) -> None:
@@ -74,70 +69,53 @@ def bench_comfort(lines: list[str]) -> None:
     v, road, u = HalfCar(), Road.iso("A"), 10.0
     rows = []
     for name in ("S0", "S1", "S3b"):
-        lay, design = LAYOUTS[name], Suspension.batch(name, LAYOUTS[name].front.vector,
-                                                     LAYOUTS[name].rear.vector)
-        t = time.perf_counter()
-        for _ in range(20):
-            h2 = weighted_rms_batch(v, design, road, u)[0, 6:8]
-        t_h2 = (time.perf_counter() - t) / 20
-        t = time.perf_counter()
-        ref = _integrated(v, lay, road, u)
-        t_q = time.perf_counter() - t
+        design = Suspension(name)
+        t_h2, h2 = clock(lambda d=design: [weighted_rms_batch(v, d, road, u) for _ in range(20)])
+        t_h2, h2 = t_h2 / 20, h2[-1][0, 6:8]
+        t_q, ref = clock(partial(_integrated, v, design, road, u))
         err = float(np.max(np.abs(h2 / ref - 1)))
-        rows.append(f"| {name} | {t_h2 * 1e3:.2f} ms | {t_q:.2f} s | {t_q / t_h2:.0f}x | "
-                    f"{err:.1e} |")
+        rows.append([name, f"{t_h2 * 1e3:.2f} ms", f"{t_q:.2f} s", f"{t_q / t_h2:.0f}x",
+                     f"{err:.1e}"])
     lines += ["## ISO 2631-1 weighted RMS: exact H2 against integration (issue 9)", "",
               "body_acc_wk and pitch_acc_we of one design on A10: the filters appended to the "
               "model and one Lyapunov solve, against `scipy.integrate.quad` of "
               "|W(jw) (H_f + H_r e^{-jw tau})|^2 S(w) (rel. tolerance 1e-10) over frequency.",
-              "", "| layout | H2 (all 8 outputs) | quad (2 outputs) | speed-up | "
-              "max relative difference |", "|---|---|---|---|---|", *rows, ""]
-    s1 = Suspension("S1")
-    roads, speeds = [Road.iso(g) for g in "ABC"], [5.0 * i for i in range(1, 9)]
-    t = time.perf_counter()
-    for _ in range(10):
-        sweep(s1, Scenario.grid(roads, speeds, vehicle=v))
-    t_sw = (time.perf_counter() - t) / 10
-    t = time.perf_counter()
-    for _ in range(3):
-        for r in roads:
-            for u in speeds:
-                rms(v, s1, r, u)
-    t_loop = (time.perf_counter() - t) / 3
-    lines += [f"A sweep of 8 speeds x 3 roads in-process: {t_sw * 1e3:.1f} ms as one batched "
-              f"solve, against {t_loop * 1e3:.1f} ms for 24 calls of `rms`.", ""]
+              "", *md_table(["layout", "H2 (all 8 outputs)", "quad (2 outputs)", "speed-up",
+                             "max relative difference"], rows), ""]
+    s1, grid = Suspension("S1"), ([Road.iso(g) for g in "ABC"], [5.0 * i for i in range(1, 9)])
+    t_sw = clock(lambda: [sweep(s1, Scenario.grid(*grid, vehicle=v)) for _ in range(10)])[0]
+    t_loop = clock(lambda: [rms(v, s1, r, u) for _ in range(3) for r in grid[0]
+                            for u in grid[1]])[0]
+    lines += [f"A sweep of 8 speeds x 3 roads in-process: {t_sw / 10 * 1e3:.1f} ms as one "
+              f"batched solve, against {t_loop / 3 * 1e3:.1f} ms for 24 calls of `rms`.", ""]
 
 
 def bench_large_networks(lines: list[str]) -> None:
     """The node-level route for networks of many elements (issue 8)."""
     import control  # lazy: only this section needs python-control
 
+    from lti.nodal import nodal_model  # lazy: only this section needs it
+
     v, road, u = HalfCar(), Road.iso("A"), 10.0
     rows = []
     for n_br in (4, 8, 12):
-        expr = "k | c | " + " | ".join(f"(b{i} - c{i})" for i in range(1, n_br + 1))
-        net = Network(expr)
+        net = Network("k | c | " + " | ".join(f"(b{i} - c{i})" for i in range(1, n_br + 1)))
         vals = {"k": 2e4, "c": 1500.0}
         vals.update({f"b{i}": 1 + 0.37 * i for i in range(1, n_br + 1)})
         vals.update({f"c{i}": 10 * (1 + 0.21 * i) for i in range(1, n_br + 1)})
         s = Strut(net, vals)
         P = np.vstack([s.vector] * 16)
-        t = time.perf_counter()
-        rms_batch(v, Suspension.batch(net, P, P), road, u)
-        t_ours = (time.perf_counter() - t) / 16
-        from lti.nodal import nodal_model  # lazy: only this section needs it
-
+        t_ours, _ = clock(lambda n=net, P=P: rms_batch(v, Suspension.batch(n, P, P), road, u))
         m = nodal_model(v, s, s)
         sysd = control.ss(m.A, m.E, m.C, m.D)
-        t = time.perf_counter()
-        control.system_norm(sysd[0, 0], p=2)  # one output, independent inputs, no road
-        t_ctrl = time.perf_counter() - t
-        rows.append(f"| {len(net.names)} | {m.n_states} | {t_ours * 1e3:.2f} ms | "
-                    f"{6 * t_ctrl * 1e3:.1f} ms |")
+        # one output, independent inputs, no road
+        t_ctrl, _ = clock(lambda s=sysd: control.system_norm(s[0, 0], p=2))
+        rows.append([len(net.names), m.n_states, f"{t_ours / 16 * 1e3:.2f} ms",
+                     f"{6 * t_ctrl * 1e3:.1f} ms"])
     lines += ["## Large networks (issue 8)", "",
               "Networks `k | c | (b1 - c1) | ... | (bN - cN)` (remainder order > 4) take the "
               "node-level route: one exact RMS per design (16 designs in a batch), against "
               "python-control `system_norm` on the same node-level model, 6 outputs (no road "
               "filter, no delay: an easier problem).", "",
-              "| elements per strut | states | ours per design | `system_norm` x 6 |",
-              "|---|---|---|---|", *rows, ""]
+              *md_table(["elements per strut", "states", "ours per design",
+                         "`system_norm` x 6"], rows), ""]

@@ -26,7 +26,7 @@ from lti.scenario import Condition, EventCase, LoadCase, Scenario
 from lti.vehicle import HalfCar
 
 from .events import bench_events
-from .tools import HALFCAR, interleaved, timeit, wall
+from .tools import HALFCAR, interleaved, md_table, missed, timeit, wall
 
 __all__ = ["bench_constraints", "bench_profiles", "bench_road_events", "SWARM",
            "CONSTRAINED_TARGET", "PROFILE_TARGET", "EVENT_TARGET", "CATALOGUE_TARGET"]
@@ -60,10 +60,6 @@ def _per_design(problem: DesignProblem, X: np.ndarray, repeats: int = 9) -> floa
     return timeit(lambda: problem.evaluate(X), repeats)[0] / len(X)
 
 
-def _mark(ok: bool) -> str:
-    return "" if ok else " (missed)"
-
-
 def bench_constraints(lines: list[str]) -> None:
     """Issue 15: the cost of the constraints, per design, and the default catalogue."""
     rows = []
@@ -71,11 +67,10 @@ def bench_constraints(lines: list[str]) -> None:
         base = DesignProblem(name, constraints=())
         X = _swarm(base)
         t0 = _per_design(base, X)
-        cells = [name, f"{t0 * 1e6:.0f}"]
+        rows.append([name, f"{t0 * 1e6:.0f}"])
         for cons in (DEFAULT_CONSTRAINTS, FULL):
             t = _per_design(DesignProblem(name, constraints=cons), X)
-            cells += [f"{t * 1e6:.0f}", f"{t / t0:.2f}{_mark(t / t0 <= CONSTRAINED_TARGET)}"]
-        rows.append("| " + " | ".join(cells) + " |")
+            rows[-1] += [f"{t * 1e6:.0f}", f"{t / t0:.2f}{missed(t / t0 <= CONSTRAINED_TARGET)}"]
     cat = wall([*HALFCAR, "catalogue", "--json"], repeats=1)
     lines += ["## Constraints in the design problem (issue 15)", "",
               f"One evaluation of a swarm of {SWARM} random designs (inside the kind bounds), "
@@ -84,24 +79,19 @@ def bench_constraints(lines: list[str]) -> None:
               "(that range, sag <= 250 mm, ride frequency >= 0.8 Hz, tyre-load ratio and RMS "
               "travel no worse than S0). Target: at most "
               f"{CONSTRAINED_TARGET:g}x the unconstrained time.", "",
-              "| layout | no constraints (µs/design) | default (µs/design) | ratio | full "
-              "set (µs/design) | ratio |", "|---|---|---|---|---|---|", *rows, "",
+              *md_table(["layout", "no constraints (µs/design)", "default (µs/design)", "ratio",
+                         "full set (µs/design)", "ratio"], rows), "",
               f"The default catalogue with the default constraints, `halfcar catalogue` in a "
-              f"fresh process on every core: {cat:.0f} s{_mark(cat <= CATALOGUE_TARGET)} "
+              f"fresh process on every core: {cat:.0f} s{missed(cat <= CATALOGUE_TARGET)} "
               f"(target at most {CATALOGUE_TARGET / 60:g} minutes).", ""]
-
-
-def _profile():
-    conds = tuple(Condition(g, u, 1.0) for g, u in (("A", 10.0), ("A", 33.3), ("B", 13.9),
-                                                    ("B", 22.2), ("C", 8.3), ("C", 13.9)))
-    car = HalfCar()
-    laden = HalfCar(body_mass=850.0, pitch_inertia=1222.0 * 850 / 690)
-    return conds, (LoadCase(car, 1.0, "empty"), LoadCase(laden, 1.0, "laden"))
 
 
 def bench_profiles(lines: list[str]) -> None:
     """Issue 16: a 6 x 2 profile in one batched solve against one condition and 12 solves."""
-    conds, loads = _profile()
+    conds = tuple(Condition(g, u, 1.0) for g, u in (("A", 10.0), ("A", 33.3), ("B", 13.9),
+                                                    ("B", 22.2), ("C", 8.3), ("C", 13.9)))
+    laden = HalfCar(body_mass=850.0, pitch_inertia=1222.0 * 850 / 690)
+    loads = (LoadCase(HalfCar(), 1.0, "empty"), LoadCase(laden, 1.0, "laden"))
     rows = []
     for name in ("S1", "S3b"):
         one = DesignProblem(name, Scenario(road="A", speed=10.0))
@@ -112,9 +102,9 @@ def bench_profiles(lines: list[str]) -> None:
         singles = [DesignProblem(name, Scenario(conditions=(c,), loads=(ld,))) for ld in loads
                    for c in conds]
         ts = timeit(lambda s=singles, X=X: [p.evaluate(X) for p in s], 5)[0] / len(X)
-        rows.append(f"| {name} | {t1 * 1e6:.0f} | {tp * 1e6:.0f} | "
-                    f"{tp / t1:.2f}{_mark(tp / t1 <= PROFILE_TARGET)} | {ts * 1e6:.0f} | "
-                    f"{ts / tp:.1f}x |")
+        rows.append([name, f"{t1 * 1e6:.0f}", f"{tp * 1e6:.0f}",
+                     f"{tp / t1:.2f}{missed(tp / t1 <= PROFILE_TARGET)}", f"{ts * 1e6:.0f}",
+                     f"{ts / tp:.1f}x"])
     lines += ["## Operating profiles (issue 16)", "",
               f"One evaluation of a swarm of {SWARM} designs, per design: one condition (A at "
               "10 m/s, empty car) against a profile of 6 conditions (A, B, C at two speeds "
@@ -123,9 +113,8 @@ def bench_profiles(lines: list[str]) -> None:
               "obvious alternative, the 12 cases evaluated one after another (one condition and "
               "the profile timed in alternation, medians of 31). Target: the "
               f"profile at most {PROFILE_TARGET:g}x one condition.", "",
-              "| layout | one condition (µs/design) | 6 x 2 batched (µs/design) | ratio | "
-              "12 separate (µs/design) | batched speed-up |", "|---|---|---|---|---|---|",
-              *rows, ""]
+              *md_table(["layout", "one condition (µs/design)", "6 x 2 batched (µs/design)",
+                         "ratio", "12 separate (µs/design)", "batched speed-up"], rows), ""]
 
 
 def bench_road_events(lines: list[str]) -> None:
@@ -133,8 +122,7 @@ def bench_road_events(lines: list[str]) -> None:
     and an event constraint in the design problem."""
     cli = wall([*HALFCAR, "event", "--layout", "S1", "--event",
                 "bump:height=0.08,length=0.5", "--speed", "8"], repeats=5)
-    rows = [f"| {r['case']} | {r['designs']} | {r['samples']} | {r['seconds'] * 1e3:.1f} | "
-            f"{r['per_design'] * 1e3:.2f} | {r['note']} |" for r in bench_events(SWARM)]
+    rows = bench_events(SWARM)
     base = DesignProblem("S3b")
     ev = DesignProblem("S3b", Scenario(events=(EventCase(Bump(0.08, 3.7), 8.0),)),
                        constraints=DEFAULT_CONSTRAINTS + (
@@ -142,15 +130,14 @@ def bench_road_events(lines: list[str]) -> None:
                            Constraint("event_unload_ratio_front", "<=", 1.0)))
     X = _swarm(base)
     tb, te = _per_design(base, X), _per_design(ev, X, 5)
-    lay = LAYOUTS["S1"]
     lines += ["## Road events (issue 17)", "",
               f"`halfcar event --layout S1 --event bump:height=0.08,length=0.5 --speed 8` "
-              f"({lay.network.expression}, Table 3 values) in a fresh process, start-up, "
-              f"metrics and text included: {cli:.2f} s{_mark(cli <= EVENT_TARGET)} (target "
+              f"({LAYOUTS['S1'].network.expression}, Table 3 values) in a fresh process, start-up, "
+              f"metrics and text included: {cli:.2f} s{missed(cli <= EVENT_TARGET)} (target "
               f"under {EVENT_TARGET:g} s).", "",
               "In process (medians):", "",
-              "| case | designs | samples | wall (ms) | per design (ms) | note |",
-              "|---|---|---|---|---|---|", *rows, "",
+              *md_table(["case", "designs", "samples", "wall (ms)", "per design (ms)", "note"],
+                        rows), "",
               f"The design problem with an event constraint (a 80 mm, 3.7 m road hump at "
               f"8 m/s: compression <= 70 mm, no front lift-off) costs {te * 1e3:.2f} ms per "
               f"design against {tb * 1e6:.0f} µs without it ({te / tb:.0f}x): the exact "

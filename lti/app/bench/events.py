@@ -9,19 +9,18 @@ largest difference between the two on the common samples, relative to each outpu
 
 from __future__ import annotations
 
-import time
+from functools import partial
 
 import numpy as np
 
 from lti.event_metrics import event_metrics
 from lti.events import Bump
 from lti.norm import design_arrays
-from lti.problem import default_bounds
 from lti.suspension import Suspension
 from lti.transient import event_response, event_response_batch
 from lti.vehicle import HalfCar
 
-from .tools import timeit
+from .tools import clock, designs, timeit
 
 __all__ = ["bench_events", "DURATION"]
 
@@ -41,7 +40,11 @@ def _forced_all(vehicle, net, P, Q, event, u, h, t_end):
                                                 U).outputs for i in range(len(P))])
 
 
-def bench_events(n_designs: int = 40, seed: int = 0) -> list[dict]:
+def _row(case: str, n: int, samples: int, seconds: float, note: str = "") -> list:
+    return [case, n, samples, f"{seconds * 1e3:.1f}", f"{seconds / n * 1e3:.2f}", note]
+
+
+def bench_events(n_designs: int = 40, seed: int = 0) -> list[list]:
     """Timings of the event responses (module docstring).
 
     Parameters
@@ -53,53 +56,33 @@ def bench_events(n_designs: int = 40, seed: int = 0) -> list[dict]:
 
     Returns
     -------
-    list of dict
-        One row per case: ``case``, ``designs``, ``samples``, ``seconds`` (wall time of the
-        whole call, median of repeats), ``per_design`` (s) and ``note``.
+    list of list
+        One row of markdown cells per case: case, designs, samples, wall time of the whole
+        call (median of repeats, ms), per design (ms) and a note.
     """
     v, s1, event, u = HalfCar(), Suspension("S1"), Bump(0.08, 0.5), 10.0
-    rows = []
-    one, _ = timeit(lambda: event_response(v, s1, event, u, weighted=True, point=0.5))
-    r = event_response(v, s1, event, u, weighted=True, point=0.5)
-    with_m, _ = timeit(lambda: event_metrics(event_response(v, s1, event, u, weighted=True,
-                                                            point=0.5)))
-    rows += [dict(case="one design, bump, 9 outputs (6 + 3 weighted)", designs=1,
-                  samples=r.times.size, seconds=one, per_design=one,
-                  note=f"fine step {r.fine_step * 1e3:.3f} ms, coarse "
-                       f"{r.coarse_step * 1e3:.3f} ms, {r.times[-1]:.2f} s"),
-             dict(case="one design, bump, response + all metrics", designs=1,
-                  samples=r.times.size, seconds=with_m, per_design=with_m, note="")]
-    net = s1.network
-    lo, hi = default_bounds(net)
-    rng = np.random.default_rng(seed)
-    P = lo + (hi - lo) * rng.random((n_designs, len(lo)))
-    Q = lo + (hi - lo) * rng.random((n_designs, len(lo)))
+    one = partial(event_response, v, s1, event, u, weighted=True, point=0.5)
+    r = one()
+    rows = [_row("one design, bump, 9 outputs (6 + 3 weighted)", 1, r.times.size, timeit(one)[0],
+                 f"fine step {r.fine_step * 1e3:.3f} ms, coarse {r.coarse_step * 1e3:.3f} ms, "
+                 f"{r.times[-1]:.2f} s"),
+            _row("one design, bump, response + all metrics", 1, r.times.size,
+                 timeit(lambda: event_metrics(one()))[0])]
     n = n_designs
-    t_b, _ = timeit(lambda: event_response_batch(v, net, P, net, Q, event, u,
-                                                 duration=DURATION), 5)
-    b = event_response_batch(v, net, P, net, Q, event, u, duration=DURATION)
+    net, P, Q = designs(s1.network, n, seed)
+    swarm = partial(event_response_batch, v, net, P, net, Q, event, u)
+    t_b, b = timeit(partial(swarm, duration=DURATION), 5)[0], swarm(duration=DURATION)
     h, t_end = b.grid.fine_step, b.times[-1]
-    t_u, _ = timeit(lambda: event_response_batch(v, net, P, net, Q, event, u, step=h,
-                                                 coarse=False, duration=t_end), 3)
-    start = time.perf_counter()
-    t_ref, y_ref = _forced_all(v, net, P, Q, event, u, h, t_end)
-    t_fr = time.perf_counter() - start
+    t_u = timeit(partial(swarm, step=h, coarse=False, duration=t_end), 3)[0]
+    t_fr, (t_ref, y_ref) = clock(partial(_forced_all, v, net, P, Q, event, u, h, t_end))
     k = np.round(b.times / h).astype(int)
     diff = float((np.abs(b.values - y_ref[:, :, k]).max(axis=2)
                   / np.abs(y_ref).max(axis=2)).max())
-    rows += [dict(case=f"swarm of {n} S1 designs, bump, batched", designs=n,
-                  samples=b.times.size, seconds=t_b, per_design=t_b / n,
-                  note=f"{t_end:.1f} s, fine/coarse grid"),
-             dict(case=f"swarm of {n}, batched, uniform grid at the fine step", designs=n,
-                  samples=int(round(t_end / h)) + 1, seconds=t_u, per_design=t_u / n,
-                  note="the same grid as the reference below"),
-             dict(case=f"{n} calls of control.forced_response, uniform fine step",
-                  designs=n, samples=t_ref.size, seconds=t_fr, per_design=t_fr / n,
-                  note=f"largest difference from the batched run {diff:.1e} of the peak; "
-                       f"speed-up of the batched run {t_fr / t_b:.0f}x")]
-    return rows
-
-
-if __name__ == "__main__":  # pragma: no cover - a manual run prints the rows
-    for row in bench_events():
-        print(row)
+    return rows + [
+        _row(f"swarm of {n} S1 designs, bump, batched", n, b.times.size, t_b,
+             f"{t_end:.1f} s, fine/coarse grid"),
+        _row(f"swarm of {n}, batched, uniform grid at the fine step", n,
+             int(round(t_end / h)) + 1, t_u, "the same grid as the reference below"),
+        _row(f"{n} calls of control.forced_response, uniform fine step", n, t_ref.size, t_fr,
+             f"largest difference from the batched run {diff:.1e} of the peak; "
+             f"speed-up of the batched run {t_fr / t_b:.0f}x")]

@@ -8,13 +8,9 @@ the same cases.  Run alone: ``python -m lti.app.bench.fluid`` prints the section
 
 from __future__ import annotations
 
-import time
-
-import numpy as np
+from functools import partial
 
 from lti.norm import rms_batch
-from lti.presets import LAYOUTS
-from lti.problem import default_bounds
 from lti.road import Road
 from lti.scenario import Scenario
 from lti.suspension import Suspension
@@ -25,31 +21,13 @@ from nonlinear.fluid_tuning import LinearisedFluid
 from nonlinear.linearise import FluidFromB, linearise_batch
 from nonlinear.simulator import DEFAULT_VEPS, Case, default_dt, simulate
 
-from .tools import HALFCAR, wall
+from .tools import HALFCAR, clock, designs, md_table, timeit, us, wall
 
 __all__ = ["bench_fluid"]
 
 #: Targets of issue 10.
 CHECK_TARGET_S, BATCH_TARGET_X, PSO_TARGET_S = 0.3, 20.0, 15.0
 LAYOUTS_BENCHED = ("S1", "S2", "S3b")
-
-
-def _best(fn, repeats: int) -> float:
-    fn()
-    ts = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t)
-    return min(ts)
-
-
-def _swarm(name: str, n: int, seed: int = 0):
-    net = LAYOUTS[name].network
-    lo, hi = default_bounds(net)
-    rng = np.random.default_rng(seed)
-    return (net, lo + (hi - lo) * rng.random((n, lo.size)),
-            lo + (hi - lo) * rng.random((n, lo.size)))
 
 
 def _check_section(lines: list[str]) -> None:
@@ -79,30 +57,25 @@ def _batch_section(lines: list[str]) -> None:
               "(devices from each design's b by eqs 14 and 21, f0 = 30 N, A10, the "
               "simulator's friction law), best of 3; beside one exact linear RMS per design "
               "(`rms_batch`, the same swarm) and the simulator (600 s per design, measured on "
-              "4 of the designs in one batch):", "",
-              "| layout | linearised (µs/design) | mean iterations | exact linear RMS "
-              "(µs/design) | ratio | simulator, 600 s (s/design) |", "|---|---|---|---|---|---|"]
-    ratios = {}
+              "4 of the designs in one batch):", ""]
+    ratios, rows = {}, []
     for name in LAYOUTS_BENCHED:
-        net, P, R = _swarm(name, n)
-        tl = _best(lambda net=net, P=P, R=R: linearise_batch(v, net, P, R, spec, road, u,
-                                                            veps=DEFAULT_VEPS, tol=1e-6), 3)
-        lb = linearise_batch(v, net, P, R, spec, road, u, veps=DEFAULT_VEPS, tol=1e-6)
-        designs = Suspension.batch(net, P, R)
-        te = _best(lambda d=designs: rms_batch(v, d, road, u), 3)
-        cases = []
-        for i in range(4):
-            s = designs[i]
-            cases.append(Case(Scenario(road, u), s, fluid_for(s, "geometry", 30.0),
-                              label=f"{name}[{i}]"))
-        t = time.perf_counter()
-        simulate(cases, 600.0, dt=default_dt(cases), store=())
-        ts = (time.perf_counter() - t) / len(cases)
+        net, P, R = designs(name, n)
+        lin = partial(linearise_batch, v, net, P, R, spec, road, u, veps=DEFAULT_VEPS, tol=1e-6)
+        tl, lb = timeit(lin, 3)[1], lin()
+        ds = Suspension.batch(net, P, R)
+        te = timeit(partial(rms_batch, v, ds, road, u), 3)[1]
+        cases = [Case(Scenario(road, u), ds[i], fluid_for(ds[i], "geometry", 30.0),
+                      label=f"{name}[{i}]") for i in range(4)]
+        ts = clock(partial(simulate, cases, 600.0, dt=default_dt(cases), store=()))[0] / 4
         ratios[name] = tl / te
-        lines.append(f"| {name} | {tl / n * 1e6:.0f} | {lb.iterations.mean():.1f} | "
-                     f"{te / n * 1e6:.0f} | {tl / te:.1f}x | {ts:.2f} |")
+        rows.append([name, f"{us(tl, n):.0f}", f"{lb.iterations.mean():.1f}", f"{us(te, n):.0f}",
+                     f"{tl / te:.1f}x", f"{ts:.2f}"])
     worst = max(ratios, key=ratios.get)
-    lines += ["", f"Target ≤ {BATCH_TARGET_X:g}x the exact linear RMS: "
+    lines += [*md_table(["layout", "linearised (µs/design)", "mean iterations",
+                         "exact linear RMS (µs/design)", "ratio", "simulator, 600 s (s/design)"],
+                        rows),
+              "", f"Target ≤ {BATCH_TARGET_X:g}x the exact linear RMS: "
               + ("met for every layout" if max(ratios.values()) <= BATCH_TARGET_X else
                  f"missed for {', '.join(k for k, r in ratios.items() if r > BATCH_TARGET_X)}")
               + f" (largest {ratios[worst]:.1f}x, {worst}): each design costs its node model "
@@ -111,30 +84,25 @@ def _batch_section(lines: list[str]) -> None:
 
 def _pso_section(lines: list[str]) -> None:
     rows, worst = [], 0.0
-    opts = PSOOptions(40, 200)
-    road, u = Road.iso("A"), 10.0
     for name in LAYOUTS_BENCHED:
-        t = time.perf_counter()
-        res = optimize(name, model=LinearisedFluid(FluidFromB("geometry", 30.0)), options=opts,
-                       seed=0, restarts=1, max_restarts=1, progress=False)
-        tp = time.perf_counter() - t
+        tp, res = clock(partial(optimize, name, model=LinearisedFluid(FluidFromB("geometry", 30.0)),
+                                options=PSOOptions(40, 200), seed=0, restarts=1, max_restarts=1,
+                                progress=False))
         worst = max(worst, tp)
-        case = Case(Scenario(road, u), name, fluid_for(name, "geometry", 30.0))
-        t = time.perf_counter()
-        simulate([case], 100.0, dt=default_dt([case]), store=())
-        t100 = time.perf_counter() - t
-        rows.append(f"| {name} | {tp:.1f} s | {res.result.f:.4f} | {res.result.evaluations:,} "
-                    f"| {t100:.2f} s | {t100 * res.result.evaluations / 3600:.0f} h |")
+        case = Case(Scenario(Road.iso("A"), 10.0), name, fluid_for(name, "geometry", 30.0))
+        t100 = clock(partial(simulate, [case], 100.0, dt=default_dt([case]), store=()))[0]
+        rows.append([name, f"{tp:.1f} s", f"{res.result.f:.4f}", f"{res.result.evaluations:,}",
+                     f"{t100:.2f} s", f"{t100 * res.result.evaluations / 3600:.0f} h"])
     lines += ["### Fluid-aware PSO", "",
               "`optimize(layout, model=LinearisedFluid(...))` (what `halfcar optimize --fluid "
               "geometry` runs, one run), 40 particles "
               "× 200 iterations on A10, beside one fitness evaluation by simulation (100 s of "
               "road, one design, the converged step) and the same number of evaluations by "
               "simulation (extrapolated):", "",
-              "| layout | fluid-aware PSO | J (linearised) | evaluations | one simulated "
-              "evaluation (100 s) | all evaluations by simulation |", "|---|---|---|---|---|---|"]
-    lines += rows
-    lines += ["", f"Target ≤ {PSO_TARGET_S:g} s per layout: "
+              *md_table(["layout", "fluid-aware PSO", "J (linearised)", "evaluations",
+                         "one simulated evaluation (100 s)", "all evaluations by simulation"],
+                        rows),
+              "", f"Target ≤ {PSO_TARGET_S:g} s per layout: "
               + ("met" if worst <= PSO_TARGET_S else "missed") + f" (slowest {worst:.1f} s).",
               ""]
 

@@ -1,4 +1,4 @@
-"""Timing helpers shared by every ``make bench`` section."""
+"""Timing helpers shared by every ``make bench`` section, and its random swarms."""
 
 from __future__ import annotations
 
@@ -6,11 +6,27 @@ import statistics
 import subprocess
 import sys
 import time
+from functools import partial
 
-__all__ = ["timeit", "interleaved", "wall", "HALFCAR"]
+import numpy as np
+
+from lti.presets import LAYOUTS
+from lti.problem import default_bounds
+
+from ..reports.markdown import md_table
+
+__all__ = ["timeit", "interleaved", "wall", "clock", "designs", "missed", "us", "md_table",
+           "HALFCAR"]
 
 #: The command line of ``halfcar`` in a fresh interpreter (start-up included).
 HALFCAR = [sys.executable, "-m", "lti.app.cli"]
+
+
+def clock(fn) -> tuple[float, object]:
+    """(wall time in s, result) of one call of ``fn``, without a warm-up call."""
+    t = time.perf_counter()
+    out = fn()
+    return time.perf_counter() - t, out
 
 
 def timeit(fn, repeats: int = 7, number: int = 1) -> tuple[float, float]:
@@ -19,12 +35,7 @@ def timeit(fn, repeats: int = 7, number: int = 1) -> tuple[float, float]:
     One untimed call first warms caches and lazy imports.
     """
     fn()
-    ts = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        for _ in range(number):
-            fn()
-        ts.append((time.perf_counter() - t) / number)
+    ts = [clock(lambda: [fn() for _ in range(number)])[0] / number for _ in range(repeats)]
     return statistics.median(ts), min(ts)
 
 
@@ -35,22 +46,30 @@ def interleaved(fa, fb, rounds: int = 31) -> tuple[float, float]:
     One untimed call of each first warms caches and lazy imports.
     """
     fa(), fb()
-    ta, tb = [], []
-    for _ in range(rounds):
-        t0 = time.perf_counter()
-        fa()
-        t1 = time.perf_counter()
-        fb()
-        ta.append(t1 - t0)
-        tb.append(time.perf_counter() - t1)
+    ta, tb = zip(*((clock(fa)[0], clock(fb)[0]) for _ in range(rounds)))
     return statistics.median(ta), statistics.median(tb)
 
 
 def wall(argv, repeats: int = 7) -> float:
     """Median wall time of running ``argv`` as a fresh process, s."""
-    ts = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        subprocess.run(argv, check=True, capture_output=True)
-        ts.append(time.perf_counter() - t)
-    return statistics.median(ts)
+    run = partial(subprocess.run, argv, check=True, capture_output=True)
+    return statistics.median(clock(run)[0] for _ in range(repeats))
+
+
+def designs(net, n: int, seed: int = 0) -> tuple:
+    """(network, front values (n, p), rear values (n, p)): ``n`` random designs inside the
+    paper's bounds of ``net`` (a layout name or a network), front then rear from one seed."""
+    net = LAYOUTS[net].network if isinstance(net, str) else net
+    lo, hi = default_bounds(net)
+    rng = np.random.default_rng(seed)
+    return net, *(lo + (hi - lo) * rng.random((n, lo.size)) for _ in range(2))
+
+
+def us(seconds: float, n: int = 1) -> float:
+    """``seconds`` for ``n`` designs in microseconds per design."""
+    return seconds / n * 1e6
+
+
+def missed(ok: bool) -> str:
+    """`` (missed)`` after a figure that misses its target, else nothing."""
+    return "" if ok else " (missed)"
