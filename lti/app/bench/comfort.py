@@ -99,11 +99,10 @@ def bench_large_networks(lines: list[str]) -> None:
     v, road, u = HalfCar(), Road.iso("A"), 10.0
     rows = []
     for n_br in (4, 8, 12):
-        net = Network("k | c | " + " | ".join(f"(b{i} - c{i})" for i in range(1, n_br + 1)))
-        vals = {"k": 2e4, "c": 1500.0}
-        vals.update({f"b{i}": 1 + 0.37 * i for i in range(1, n_br + 1)})
-        vals.update({f"c{i}": 10 * (1 + 0.21 * i) for i in range(1, n_br + 1)})
-        s = Strut(net, vals)
+        br = range(1, n_br + 1)
+        net = Network("k | c | " + " | ".join(f"(b{i} - c{i})" for i in br))
+        s = Strut(net, {"k": 2e4, "c": 1500.0, **{f"b{i}": 1 + 0.37 * i for i in br},
+                        **{f"c{i}": 10 * (1 + 0.21 * i) for i in br}})
         P = np.vstack([s.vector] * 16)
         t_ours, _ = clock(lambda n=net, P=P: rms_batch(v, Suspension.batch(n, P, P), road, u))
         m = nodal_model(v, s, s)

@@ -137,9 +137,3 @@ def bench_estimates(lines: list[str], jobs=JOBS) -> None:
                          "actual (s)", "actual / estimate", "load / busy"], rows), "",
               f"{sum(map(_held, ratios))} of {len(ratios)} runs are within the target with the "
               "library's estimates.", ""]
-
-
-if __name__ == "__main__":  # pragma: no cover
-    out: list[str] = []
-    bench_estimates(out)
-    print("\n".join(out))
