@@ -4,8 +4,9 @@ Designs are evaluated by the statistical linearisation of :mod:`nonlinear.linear
 (batched over a PSO swarm); the chosen ones are verified with the time simulator
 (:mod:`nonlinear.sim_check`), the reference.
 
-Fluid-aware tuning: :func:`lti.swarm.optimize` with ``model=LinearisedFluid(fluid)``
----------------------------------------------------------------------------------
+Fluid-aware tuning
+------------------
+:func:`lti.swarm.optimize` with ``model=LinearisedFluid(fluid)``.
 The PSO of :func:`lti.swarm.optimize` (the same bounds, fixed values, start and restarts)
 with the :class:`LinearisedFluid` model strategy: eq (24) (or any weighted objective) of the
 *linearised* RMS, each device's ``c1, c2, f0`` following its own ``b`` (a

@@ -142,7 +142,8 @@ def bench_constraints(lines: list[str]) -> None:
         for cons in (DEFAULT_CONSTRAINTS, FULL):
             t = _per_design(DesignProblem(name, constraints=cons), X)
             rows[-1] += [f"{t * 1e6:.0f}", f"{t / t0:.2f}{missed(t / t0 <= CONSTRAINED_TARGET)}"]
-    cat = wall([*HALFCAR, "catalogue", "--json"], repeats=1)
+    # --force: the run is timed however busy the machine is (the estimate may refuse it)
+    cat = wall([*HALFCAR, "catalogue", "--json", "--force"], repeats=1)
     lines += ["## Constraints in the design problem (issue 15)", "",
               f"One evaluation of a swarm of {SWARM} random designs (inside the kind bounds), "
               "per design: without constraints, with the default static stiffness range "
