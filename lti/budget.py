@@ -7,7 +7,7 @@ design evaluations), never from a constant: :func:`measure` times a call, and th
 multiplies by the number of such calls the run will make.  The estimate is an
 :class:`Estimate`, reported to the caller's ``on_estimate`` callback before the long work
 starts; the library never refuses a request for being long (or the machine for being
-busy): the command line decides (:mod:`lti.app.policy`, against :data:`MAX_SECONDS`).
+busy): the command line decides (``lti.app.policy``, against :data:`MAX_SECONDS`).
 
 The limits live here and nowhere else.
 """

@@ -610,7 +610,7 @@ def enumerate_networks(springs: int = 2, dampers: int = 2, inerters: int = 2,
     on_estimate : callable, optional
         Called with the structure count (an :class:`lti.budget.Estimate` against
         :data:`ESTIMATE_LIMIT`, in ``"structures"``) before anything is enumerated; it may
-        raise to refuse (:func:`lti.app.policy.refuser`).  Beyond the limit the count is a
+        raise to refuse (``lti.app.policy.refuser``).  Beyond the limit the count is a
         lower bound (that of fewer elements: counting every size of a huge request takes
         minutes), as its ``basis`` says.
     trials : int

@@ -986,7 +986,7 @@ def event(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspension],
     event,
     :func:`lti.transient.event_runs` (each design on its own grid, the run going on until
     the designs have decayed) and :func:`runs_metrics` over the event's measurement period
-    (:attr:`lti.scenario.EventCase.duration`, by default
+    (:attr:`lti.cases.EventCase.duration`, by default
     :func:`lti.transient.measurement_period`: until S0 has decayed, the largest over the
     cars), with the ISO 2631-1 weighted accelerations (and the scenario's ``point``).
     :func:`nonlinear.events.event_fluid` adds the nonlinear simulator's rows.

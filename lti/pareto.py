@@ -47,7 +47,7 @@ search) with results independent of it.
 
 Run policy: :func:`pareto` measures one swarm of each layout and reports the estimated
 wall time to ``on_estimate`` before the runs start; it never refuses a long sweep (the
-command line does, :mod:`lti.app.policy`).  :data:`MAX_RUNS` is a hard limit, checked
+command line does, ``lti.app.policy``).  :data:`MAX_RUNS` is a hard limit, checked
 before anything is measured or allocated.
 
 Hypervolume
@@ -997,7 +997,7 @@ def pareto(layouts: str | Network | Sequence | Mapping, objectives: Sequence[str
     on_estimate : callable, optional
         Called with the measured time estimate (:func:`estimate`, s) before any run
         starts; it may raise to stop the sweep (the command line's refusal,
-        :func:`lti.app.policy.refuser`).
+        ``lti.app.policy.refuser``).
 
     Returns
     -------

@@ -176,7 +176,7 @@ def _share_of(text: str) -> float:
 
 
 def parse_profile(text: str, n1: float | None = None) -> tuple[Condition, ...]:
-    """``"B@13.9:0.4,B@22.2:0.3,A@33.3:0.3"`` -> the :class:`~lti.scenario.Condition` tuple.
+    """``"B@13.9:0.4,B@22.2:0.3,A@33.3:0.3"`` -> the :class:`~lti.cases.Condition` tuple.
 
     Each item is ``ROAD@SPEED[:SHARE]``: an ISO 8608 grade ``A``-``H`` (or a roughness
     ``G_q(n0)`` in m^3), a speed in m/s or with a unit (``50km/h``, :mod:`lti.units`) and a

@@ -63,7 +63,7 @@ Size and time
 :func:`estimate` predicts the wall time from one swarm evaluation of a network of every
 size, timed on this machine now; :func:`catalogue` reports it to ``on_estimate`` before
 any unit starts and never refuses for time (the command line does:
-:func:`lti.app.policy.refuser`).
+``lti.app.policy.refuser``).
 
 One set of admittances, several networks
 ----------------------------------------
@@ -999,7 +999,7 @@ def catalogue(networks: Iterable[str | Network], scenario: Scenario | None = Non
     on_estimate : callable, optional
         Called with the :func:`estimate` of the networks still to do, before any work
         starts (it may raise to refuse the run, as the command line's
-        :func:`lti.app.policy.refuser` does).
+        ``lti.app.policy.refuser`` does).
     stall : float, optional
         Watchdog: give up on the units still out once none has finished for this long, s
         (default :func:`lti.executor.stall_limit` of the estimated mean time of one unit;

@@ -1094,7 +1094,7 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     on_estimate : callable, optional
         Called with the measured :class:`lti.budget.Estimate` of ``restarts`` runs before
         the first run (the caller may refuse it by raising, e.g.
-        :func:`lti.app.policy.refuser`); not called without a free value.
+        ``lti.app.policy.refuser``); not called without a free value.
     on_run : callable, optional
         ``on_run(done, result)`` after each finished run: the runs done so far and that
         run's :class:`PSOResult` (its ``x`` the free values only).

@@ -69,7 +69,7 @@ factor, an RMS or a VDV never depends on how long another design rings or how fa
 goes on.  :func:`measurement_period` gives it for an event, a speed and a car: until S0
 (Table 3 values) has decayed to :data:`DECAY_FRACTION`, at least :data:`MIN_TAIL` after the
 rear wheel has left the event; the ``event`` and ``check`` commands and
-:class:`lti.problem.EventCase` use it.  The outputs at the window's end are evaluated
+:class:`lti.cases.EventCase` use it.  The outputs at the window's end are evaluated
 exactly (:attr:`EventBatch.at_window`: the first-order hold over the part step).
 :func:`event_runs` runs each design on the grid of its own ring (:func:`grid_rings`: its
 fastest ringing ``|lambda|`` rounded up to a power of two), so that a design's numbers

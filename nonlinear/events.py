@@ -50,7 +50,7 @@ Before the run is started the grid's steps and memory are judged
 chunks are timed (:func:`nonlinear.simulator.cost.timed_chunks`, about 0.1 s) and a run
 reported to ``on_estimate(estimate)`` (an :class:`lti.budget.Estimate`) before the run goes
 on: the caller decides (the command line refuses beyond :data:`lti.budget.MAX_SECONDS`
-unless forced, :func:`lti.app.policy.refuser`).
+unless forced, ``lti.app.policy.refuser``).
 ``progress(done_steps, total_steps)`` is called after every chunk and changes no number.
 """
 

@@ -4,7 +4,7 @@ The front is :func:`lti.pareto.pareto`'s (an epsilon-constraint sweep of the PSO
 run an independent unit on the chosen executor), which renders itself
 (:class:`lti.pareto.ParetoFront`: ``--json`` is its ``to_dict()``, the text its ``str``,
 ``--csv`` its ``to_csv()``); this module defines the options, refuses a sweep beyond the
-time limit (:func:`lti.app.policy.refuser`) and draws the figure.
+time limit (``lti.app.policy.refuser``) and draws the figure.
 """
 
 from __future__ import annotations

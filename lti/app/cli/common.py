@@ -268,7 +268,7 @@ def add_event_args(p) -> None:
 
 
 def events_of(args) -> tuple:
-    """The :class:`lti.problem.EventCase` tuple of ``--event`` and ``--event-speed``
+    """The :class:`lti.cases.EventCase` tuple of ``--event`` and ``--event-speed``
     (``()`` without ``--event``)."""
     texts = getattr(args, "event", None) or ()
     if not texts:
