@@ -291,8 +291,8 @@ def test_simulate_check_agrees_with_the_linearisation():
     assert np.all(np.abs(chk.rms - lin.rms) <= 4 * chk.ci95 + 0.01 * lin.rms)
     J_lin = fitness(lin.rms, baseline_rms(V, Road.iso("C"), 20.0))[0]
     assert abs(chk.J - J_lin) <= 4 * chk.J_ci95 + 0.01
-    comfort = simulate_check(V, S3B.front, S3B.rear, fluid, Road.iso("C"), 20.0,
-                             duration=20.0, weights={"comfort_av": 1.0})
+    comfort = simulate_check(Scenario(Road.iso("C"), 20.0, vehicle=V), Suspension(S3B.name),
+                             fluid, duration=20.0, objective={"comfort_av": 1.0})
     assert comfort.J is None  # the simulator has no weighted outputs
 
 

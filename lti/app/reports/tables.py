@@ -103,8 +103,11 @@ def optimise_all(cfg: Config, options=PSOOptions(), travel="off", seed=SEED,
     ``progress`` as for :func:`lti.swarm.pso` (None: a bar per layout on a terminal).
     """
     a10 = Scenario(cfg.road("A"), 10.0, vehicle=cfg.vehicle, independent=cfg.independent)
+    # one run per layout, as the paper's single PSO (its convergence figure, and the same
+    # bytes on another machine: lti.app.reproducible)
     return {name: optimize(name, a10, objective=Objective(travel=travel), options=options,
-                           seed=seed, progress=progress) for name in OPT_LAYOUTS}
+                           seed=seed, restarts=1, max_restarts=1, progress=progress)
+            for name in OPT_LAYOUTS}
 
 
 def paper_differences(cfg: Config, names=COMPARED) -> list[tuple]:
