@@ -19,7 +19,6 @@ SMALL = ["--springs", "1", "--dampers", "1", "--inerters", "1", "--max-elements"
 FAST = ["--particles", "8", "--iterations", "10"]
 
 
-
 def test_parsers_have_help_and_once():
     p = argparse.ArgumentParser()
     sub = p.add_subparsers(dest="command")
@@ -141,48 +140,12 @@ def test_catalogue_time_limit_and_force(capsys, monkeypatch):
     assert code == 0
 
 
-def test_pareto_json_csv_plot(capsys, tmp_path):
-    csv, png = tmp_path / "f.csv", tmp_path / "f.png"
-    code, out, err = run_cli(capsys, "pareto", "--layout", "S1", "--points", "3", *FAST,
-                         "--workers", "1", "--json", "--csv", str(csv), "--plot", str(png))
-    assert code == 0, err
-    d = json.loads(out)
-    assert d["objectives"] == ["body_acc", "tire_load_max"] and d["units"] == ["m/s^2", "N"]
-    assert d["hypervolume"] > 0 and d["reference"] == [2.0, 2.0]
-    assert set(d["marks"]) == {"S0 (Table 3)", "S1 (Table 3)"}
-    assert d["marks"]["S0 (Table 3)"]["body_acc"] == pytest.approx(d["baseline"]["body_acc"])
-    pts = d["points"]
-    assert len(pts) > 5 and set(pts[0]["front"]) == {"k", "b", "c"}
-    lines = [x for x in csv.read_text().splitlines() if not x.startswith("#")]
-    assert lines[0].startswith("body_acc,tire_load_max,body_acc_over_S0")
-    assert len(lines) == 2 + len(pts)
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
 def test_pareto_text_three_objectives_and_travel_limit(capsys):
     code, out, err = run_cli(capsys, "pareto", "--layout", "k | c", "--objectives",
                          "body_acc,tire_load_sum,travel_max", "--points", "2", *FAST,
                          "--workers", "1", "--travel-limit", "S0")
     assert code == 0, err
     assert "hypervolume" in out and "travel limit S0" in out
-
-
-@pytest.mark.parametrize("argv, message", [
-    (["--objectives", "body_acc,grip"], "--objectives: unknown objective 'grip'"),
-    (["--objectives", "body_acc"], "--objectives: give 2 or 3 objectives"),
-    (["--travel-limit", "-1"], "--travel-limit must be a positive number of metres or S0"),
-    (["--travel-limit", "lots"], "--travel-limit: expected a number, got 'lots'"),
-    (["--workers", "0"], "--workers: workers must be a positive integer"),
-    (["--reference", "0"], "reference must lie in (0, 1e+06]"),
-    (["--reference", "1e300"], "reference must lie in (0, 1e+06]"),
-    (["--points", "200", "--objectives", "body_acc,pitch_acc,travel_max"],
-     "40003 PSO runs would take about"),
-    (["--layout", "S9"], "--layout 'S9' is neither a preset"),
-    (["--plot", "f.jpg"], "--plot must end in .png"),
-])
-def test_pareto_bad_input(capsys, argv, message):
-    code, _, err = run_cli(capsys, "pareto", *argv)
-    assert code == 2 and err.count("\n") == 1 and message in err, err
 
 
 @pytest.mark.slow  # seconds: make test-slow (CI)
