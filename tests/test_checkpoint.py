@@ -150,6 +150,7 @@ def test_a_file_size_limit_loses_no_row(clean, tmp_path):
     resumed(path, res, 1)
 
 
+@pytest.mark.faults  # a real fault: make test-faults (CI)
 def test_a_full_disk_cuts_the_failed_line_back(clean, tmp_path, monkeypatch):
     """``os.write`` writes part of a row and then fails with ENOSPC: the file is cut back
     to the row's start and the exception holds every finished row."""
@@ -179,6 +180,7 @@ def test_a_full_disk_cuts_the_failed_line_back(clean, tmp_path, monkeypatch):
     resumed(path, res, 1)
 
 
+@pytest.mark.faults  # a real fault: make test-faults (CI)
 def test_a_second_run_on_the_same_file_is_refused(clean, tmp_path):
     path = tmp_path / "run.jsonl"
     path.write_bytes(clean[1][0])

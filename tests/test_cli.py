@@ -773,6 +773,7 @@ def test_bode_overlays_several_layouts(capsys, tmp_path, monkeypatch):
                 20 * np.log10(np.abs(H[:, 0, j])), abs=1e-9)
 
 
+@pytest.mark.slow  # seconds: make test-slow (CI)
 def test_psd_overlays_several_layouts(capsys, tmp_path, monkeypatch):
     """``psd --layout S0,S3b``: one CSV block per layout, each the one-sided PSD per Hz
     4 pi |H_f + H_r e^{-j w tau}|^2 S(w) of the first-principles response and eq (22)'s

@@ -353,6 +353,7 @@ def test_parallel_inerter_force_feeds_the_body_acceleration():
 # -- 5. cost, memory, streaming ----------------------------------------------------------
 
 
+@pytest.mark.slow  # seconds: make test-slow (CI)
 def test_plan_estimates_and_refusals():
     case = Case(Scenario(A, 10.0), "S1", label="S1")
     p = plan([case], 600.0, seeds=(0, 1), store=(0, 1))
