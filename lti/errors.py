@@ -24,10 +24,12 @@ True
 
 from __future__ import annotations
 
-__all__ = ["InputError", "InputTypeError", "RunIncomplete", "count_text"]
+__all__ = ["InputError", "InputTypeError", "RunIncomplete", "count_text", "echo", "MAX_ECHO"]
 
 #: Digits up to which :func:`count_text` writes a count in full.
 COUNT_DIGITS = 12
+#: Longest piece of user text (an option's value, a profile item) echoed in a message.
+MAX_ECHO = 60
 
 
 class InputError(ValueError):
@@ -80,3 +82,26 @@ def count_text(n: int | float) -> str:
     if len(str(abs(n))) <= COUNT_DIGITS:
         return str(n)
     return f"{Decimal(n):.1e}"
+
+
+def echo(text: object) -> str:
+    """Quote a piece of user text for a message, cut beyond :data:`MAX_ECHO` characters.
+
+    Parameters
+    ----------
+    text : object
+        What the user typed (shown as a string).
+
+    Returns
+    -------
+    str
+        Its ``repr``, of at most :data:`MAX_ECHO` characters of the text and ``...``.
+
+    Examples
+    --------
+    >>> from lti.errors import echo
+    >>> echo("B@13.9"), echo("x" * 70)[-6:]
+    ("'B@13.9'", "x...'")
+    """
+    text = str(text)
+    return repr(text if len(text) <= MAX_ECHO else text[:MAX_ECHO] + "...")

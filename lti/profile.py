@@ -27,7 +27,7 @@ import os
 from pathlib import Path
 
 from .cases import Condition, LoadCase
-from .errors import InputError
+from .errors import InputError, echo
 from .files import load_toml, read_regular
 from .road import DEFAULT_N1, Road
 from .vehicle import HalfCar
@@ -159,19 +159,11 @@ def read_profile(path: str | os.PathLike, base: HalfCar = HalfCar(),
             tuple(_load(f"{where} [[load]] {i + 1}", t, base) for i, t in enumerate(loads)))
 
 
-#: Longest profile item echoed in an error message.
-_ECHO = 80
-
-
-def _echo(text: str) -> str:
-    return repr(text if len(text) <= _ECHO else text[:_ECHO] + "...")
-
-
 def _share_of(text: str) -> float:
     try:
         v = float(text)
     except ValueError:
-        raise InputError(f"profile share: expected a number, got {_echo(text)}") from None
+        raise InputError(f"profile share: expected a number, got {echo(text)}") from None
     return v
 
 
@@ -214,18 +206,18 @@ def parse_profile(text: str, n1: float | None = None) -> tuple[Condition, ...]:
         raise InputError("profile must not be empty")
     items = [t.strip() for t in str(text).split(",")]
     if any(not t for t in items):
-        raise InputError(f"profile: empty item in {_echo(text)} (remove the extra comma)")
+        raise InputError(f"profile: empty item in {echo(text)} (remove the extra comma)")
     out = []
     for item in items:
         road, at, rest = item.partition("@")
         if not at:
-            raise InputError(f"profile: expected ROAD@SPEED[:SHARE], got {_echo(item)}")
+            raise InputError(f"profile: expected ROAD@SPEED[:SHARE], got {echo(item)}")
         speed, colon, share = rest.partition(":")
         road = road.strip()
         try:
             r = Road.iso(road, n1=n1) if road.isalpha() else Road(_road_number(road), n1=n1)
         except ValueError as e:
-            raise InputError(f"profile {_echo(item)}: {e}") from None
+            raise InputError(f"profile {echo(item)}: {e}") from None
         u, shown = as_given(speed, "speed", "profile speed")
         w = _share_of(share) if colon else 1.0
         # a speed given with a unit is echoed in it (B@50km/h); a bare one needs no name
@@ -233,7 +225,7 @@ def parse_profile(text: str, n1: float | None = None) -> tuple[Condition, ...]:
         try:
             out.append(Condition(r, u, w, name))
         except ValueError as e:
-            raise InputError(f"profile {_echo(item)}: {e}") from None
+            raise InputError(f"profile {echo(item)}: {e}") from None
     return tuple(out)
 
 
@@ -241,4 +233,4 @@ def _road_number(text: str) -> float:
     try:
         return float(text)
     except ValueError:
-        raise InputError(f"profile road: expected a number, got {_echo(text)}") from None
+        raise InputError(f"profile road: expected a number, got {echo(text)}") from None

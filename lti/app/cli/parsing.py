@@ -13,22 +13,13 @@ import math
 
 import numpy as np
 
-from lti.errors import InputError
+from lti.errors import InputError, echo
 from lti.fitness import OBJECTIVES, Weights, weights_mapping
 
 __all__ = ["split_list", "parse_number", "parse_values", "parse_speeds", "parse_objective",
            "parse_objectives", "parse_bounds", "parse_range", "parse_travel_limit",
            "parse_fluid", "parse_limit", "parse_axle_range", "constraints_of",
-           "parse_shares", "speeds_unit", "one_unit", "MAX_ECHO"]
-
-#: Longest piece of user text echoed in an error message.
-MAX_ECHO = 60
-
-
-def _echo(text: str) -> str:
-    text = str(text)
-    return repr(text if len(text) <= MAX_ECHO else text[:MAX_ECHO] + "...")
-
+           "parse_shares", "speeds_unit", "one_unit"]
 
 def split_list(text: str, option: str, *, allow_empty: bool = False) -> list[str]:
     """``"a, b,c"`` -> ``["a", "b", "c"]``; an empty item (``a,,b``) is an error.
@@ -41,7 +32,7 @@ def split_list(text: str, option: str, *, allow_empty: bool = False) -> list[str
         raise InputError(f"{option} must not be empty")
     items = [t.strip() for t in text.split(",")]
     if any(not t for t in items):
-        raise InputError(f"{option}: empty item in {_echo(text)} (remove the extra comma)")
+        raise InputError(f"{option}: empty item in {echo(text)} (remove the extra comma)")
     return items
 
 
@@ -55,9 +46,9 @@ def parse_number(text: str, option: str, quantity: str | None = None) -> float:
     try:
         v = float(text)
     except ValueError:
-        raise InputError(f"{option}: expected a number, got {_echo(text)}") from None
+        raise InputError(f"{option}: expected a number, got {echo(text)}") from None
     if not math.isfinite(v):
-        raise InputError(f"{option}: expected a finite number, got {_echo(text)}")
+        raise InputError(f"{option}: expected a finite number, got {echo(text)}")
     return v
 
 
@@ -68,9 +59,9 @@ def _pairs(text: str, option: str, form: str = "name=value") -> dict[str, str]:
         name, sep, value = item.partition("=")
         name = name.strip()
         if not sep or not name:
-            raise InputError(f"{option}: expected {form}, got {_echo(item)}")
+            raise InputError(f"{option}: expected {form}, got {echo(item)}")
         if name in out:
-            raise InputError(f"{option}: {_echo(name)} is given more than once")
+            raise InputError(f"{option}: {echo(name)} is given more than once")
         out[name] = value.strip()
     return out
 
@@ -104,21 +95,21 @@ def parse_speeds(text: str, max_count: int | None = None) -> list[float]:
         if len(parts) != 3:
             raise InputError(f"--speeds: expected start:stop:step or a list like 5,10,20 "
                              f"(m/s, or with a unit: 30km/h:120km/h:10km/h), got "
-                             f"{_echo(text)}")
+                             f"{echo(text)}")
         lo, hi, step = (parse_number(p, "--speeds", "speed") for p in parts)
         one_unit(parts, "--speeds", "speed", ("start", "stop", "step"))
         if not (step > 0 and hi >= lo > 0):
-            raise InputError(f"--speeds {_echo(text)}: need start > 0, stop >= start and "
+            raise InputError(f"--speeds {echo(text)}: need start > 0, stop >= start and "
                              "step > 0")
         _speeds_in_range([(parts[0], lo), (parts[1], hi)])
         n = int(np.floor((hi - lo) / step + 1e-9)) + 1
         if n > max_count:
-            raise InputError(f"--speeds {_echo(text)} gives {n} speeds; at most {max_count}")
+            raise InputError(f"--speeds {echo(text)} gives {n} speeds; at most {max_count}")
         return [lo + i * step for i in range(n)]
     items = split_list(text, "--speeds")
     out = [parse_number(x, "--speeds", "speed") for x in items]
     if min(out) <= 0:
-        raise InputError(f"--speeds: speeds must be positive (m/s), got {_echo(text)}")
+        raise InputError(f"--speeds: speeds must be positive (m/s), got {echo(text)}")
     _speeds_in_range(list(zip(items, out)))
     return out
 
@@ -131,7 +122,7 @@ def _speeds_in_range(speeds) -> None:
     for given, u in speeds:
         if not SPEED_RANGE[0] <= u <= SPEED_RANGE[1]:
             raise InputError(f"--speeds: a speed must lie between {SPEED_RANGE[0]:g} and "
-                             f"{SPEED_RANGE[1]:g} m/s, got {_echo(given.strip())}"
+                             f"{SPEED_RANGE[1]:g} m/s, got {echo(given.strip())}"
                              + ("" if f"{u:g}" == given.strip() else f" ({u:g} m/s)"))
 
 
@@ -164,7 +155,7 @@ def one_unit(parts, option: str, quantity: str, names=("lo", "hi")) -> None:
     if len(units) <= 1:
         return
     si = next(iter(UNITS[quantity]))
-    raise InputError(f"{option} {_echo(':'.join(p.strip() for p in parts))}: give "
+    raise InputError(f"{option} {echo(':'.join(p.strip() for p in parts))}: give "
                      f"{', '.join(names[:-1])} and {names[-1]} in one unit, or "
                      f"{'both' if len(names) == 2 else 'all'} as bare numbers in {si} (a bare "
                      f"number is in {si}, whatever unit the others have)")
@@ -241,7 +232,7 @@ def parse_bounds(text: str, option: str = "--bounds") -> dict[str, tuple[float, 
     for name, rng in _pairs(text, option, "name=lo:hi").items():
         lo, sep, hi = rng.partition(":")
         if not sep:
-            raise InputError(f"{option}: expected name=lo:hi, got {_echo(name + '=' + rng)}")
+            raise InputError(f"{option}: expected name=lo:hi, got {echo(name + '=' + rng)}")
         from lti.units import element_quantity  # lazy: light
 
         q = element_quantity(name)
@@ -257,12 +248,12 @@ def parse_range(text: str, option: str, quantity: str | None = None) -> tuple[fl
     optional unit of ``quantity``)."""
     lo, sep, hi = text.partition(":")
     if not sep:
-        raise InputError(f"{option}: expected lo:hi, got {_echo(text)}")
+        raise InputError(f"{option}: expected lo:hi, got {echo(text)}")
     a, b = parse_number(lo, option, quantity), parse_number(hi, option, quantity)
     if quantity is not None:
         one_unit((lo, hi), option, quantity)
     if not 0 < a <= b:
-        raise InputError(f"{option}: need 0 < lo <= hi, got {_echo(text)}")
+        raise InputError(f"{option}: need 0 < lo <= hi, got {echo(text)}")
     return a, b
 
 
@@ -275,7 +266,7 @@ def parse_travel_limit(text: str | None, option: str = "--travel-limit"):
     v = parse_number(text, option, "length")
     if not v > 0:
         raise InputError(f"{option} must be a positive number of metres or S0, got "
-                         f"{_echo(text)}")
+                         f"{echo(text)}")
     return v
 
 
@@ -301,7 +292,7 @@ def parse_fluid(text: str | None, default: str | None = "geometry"):
     vals = parse_values(text, "--fluid", {"c2": "damping", "f0": "force"}.get)
     bad = [k for k in vals if k not in ("c1", "c2", "f0")]
     if bad:
-        raise InputError(f"--fluid: unknown name {_echo(bad[0])}; use c1, c2 and f0 (SI), or "
+        raise InputError(f"--fluid: unknown name {echo(bad[0])}; use c1, c2 and f0 (SI), or "
                          f"{sets}")
     for k, v in vals.items():
         if v < 0:
@@ -321,7 +312,7 @@ def parse_limit(text: str, point: float | None = None, option: str = "--limit"):
             break
     else:
         raise InputError(f"{option}: expected OUTPUT<=VALUE or OUTPUT>=VALUE (VALUE in SI "
-                         f"units or S0), got {_echo(text)}")
+                         f"units or S0), got {echo(text)}")
     name, value = name.strip(), value.strip()
     try:
         outputs.check([name], point)
@@ -332,7 +323,7 @@ def parse_limit(text: str, point: float | None = None, option: str = "--limit"):
     v = parse_number(value, f"{option} {name}", _unit_quantity(outputs.unit(name)))
     if not v > 0:
         raise InputError(f"{option} {name}: the limit must be positive (SI units) or S0, got "
-                         f"{_echo(value)}")
+                         f"{echo(value)}")
     return Constraint(name, op, v)
 
 
@@ -353,7 +344,7 @@ def parse_axle_range(text: str, option: str,
     out = {}
     for axle, rng in _pairs(text, option, "front=lo:hi or rear=lo:hi").items():
         if axle not in ("front", "rear"):
-            raise InputError(f"{option}: the axle must be front or rear, got {_echo(axle)}")
+            raise InputError(f"{option}: the axle must be front or rear, got {echo(axle)}")
         out[axle] = parse_range(rng, f"{option} {axle}", quantity)
     return out
 
@@ -442,5 +433,5 @@ def parse_shares(text: str, count: int, option: str) -> list[float]:
         raise InputError(f"{option}: expected {count} shares, got {len(items)}")
     out = [parse_number(x, option) for x in items]
     if min(out) <= 0:
-        raise InputError(f"{option}: shares must be positive, got {_echo(text)}")
+        raise InputError(f"{option}: shares must be positive, got {echo(text)}")
     return out
