@@ -87,7 +87,7 @@ __all__ = ["evaluate", "Assessment", "CaseResult", "LoadResult", "ConstraintStat
            "RangeWarning", "ROAD_HOLDING", "case_outputs", "MET_TOL", "TIRE_LOAD_RATIO_MAX",
            "TRAVEL_SAG_FRACTION", "range_warnings_of", "SIMULATE_NOTE", "CASE_COLUMNS",
            "events_json", "event_lines", "FLIGHT",
-           "range_warnings_json", "range_warning_lines", "profile_rows", "case_lines"]
+           "range_warnings_json", "range_warning_lines", "profile_rows", "case_lines", "case_table"]
 
 #: Road holding beside the RMS: the RMS dynamic over the static wheel load, and the
 #: probability of lift-off under the Gaussian response (:mod:`lti.outputs`).
@@ -603,11 +603,28 @@ def case_lines(a: Assessment) -> list[str]:
     Returns
     -------
     list of str
+        The heading, then one line per case (:func:`case_table`).
+    """
+    return case_table(profile_rows(a))
+
+
+def case_table(rows: Sequence[Mapping]) -> list[str]:
+    """The table of cases that ``check`` and ``sweep`` print for a profile.
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        One per case, with ``condition``, ``load``, ``share``, ``J`` and the outputs of
+        :data:`CASE_COLUMNS` (SI), as :func:`profile_rows` gives them.
+
+    Returns
+    -------
+    list of str
         The heading, then one line per case.
     """
     head = ["condition", "load", "share", "J", *CASE_COLUMNS]
     out = ["  ".join(f"{h:>13}" for h in head)]
-    for r in profile_rows(a):
+    for r in rows:
         out.append("  ".join([f"{r['condition']:>13}", f"{r['load']:>13}",
                               f"{r['share']:>13.4g}", f"{r['J']:>13.4f}"]
                              + [f"{r[n]:>13.5g}" for n in CASE_COLUMNS]))

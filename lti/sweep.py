@@ -32,6 +32,7 @@ from .assessment import (
     TIRE_LOAD_RATIO_MAX,
     TRAVEL_SAG_FRACTION,
     case_outputs,
+    case_table,
     range_warnings_of,
 )
 from .comfort import append_weighted
@@ -43,12 +44,10 @@ from .scenario import Scenario
 from .static import static_response
 from .suspension import Suspension, as_suspension
 
-__all__ = ["sweep", "SweepResult", "grid_axes", "MARK", "CASE_COLUMNS"]
+__all__ = ["sweep", "SweepResult", "grid_axes", "MARK"]
 
 #: Marks a row of the text table whose figures are beyond the linear model's range.
 MARK = "*"
-#: The outputs of a profile's table (the JSON rows hold every output of the case).
-CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort_av")
 
 
 def grid_axes(scenario: Scenario) -> tuple[tuple[Road, ...], tuple[float, ...]] | None:
@@ -237,12 +236,7 @@ class SweepResult(Result):
         if not self.is_grid:
             lines = [head + f"{self.scenario.n_cases} cases of the profile in one batched "
                      "solve per load", *self._vehicle_lines()]
-            lines.append("  ".join(f"{h:>13}" for h in ["condition", "load", "share", "J",
-                                                          *CASE_COLUMNS]))
-            for r in self._rows():
-                lines.append("  ".join([f"{r['condition']:>13}", f"{r['load']:>13}",
-                                        f"{r['share']:>13.4g}", f"{r['J']:>13.4f}"]
-                                       + [f"{r[n]:>13.5g}" for n in CASE_COLUMNS]))
+            lines += case_table(self._rows())
             lines += [f"warning: {w.message}" for w in self.warnings]
             return "\n".join(lines + ([f"  {self.advice}"] if self.warnings and self.advice
                                        else []))
