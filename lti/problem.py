@@ -775,17 +775,21 @@ class DesignProblem:
 
     # -- S0's baseline, once per scenario ------------------------------------------------
     def _s0(self) -> tuple[np.ndarray, np.ndarray]:
-        s0 = Suspension("S0")
+        """S0's (values, static values), computed and checked once per scenario and outputs:
+        every evaluation reads them (the hot path of a search)."""
         key = ("S0", self.rms_outputs, self.event_outputs, self.static_outputs)
-        r0, st0 = self.scenario.cached(key, lambda: (
-            self._with_events(exact_rms(self, s0), s0)[0], self._static(s0)[0]))
-        if not np.all(np.isfinite(r0[:, :len(self.rms_outputs)])):
-            bad = [self.case_label(int(k)) for k in
-                   np.flatnonzero(~np.all(np.isfinite(r0[:, :len(self.rms_outputs)]), axis=1))]
+        return self.scenario.cached(key, self._compute_s0)
+
+    def _compute_s0(self) -> tuple[np.ndarray, np.ndarray]:
+        s0 = Suspension("S0")
+        r0 = self._with_events(exact_rms(self, s0), s0)[0]
+        stationary = np.all(np.isfinite(r0[:, :len(self.rms_outputs)]), axis=1)
+        if not np.all(stationary):
+            bad = [self.case_label(int(k)) for k in np.flatnonzero(~stationary)]
             raise InputError("the baseline S0 (Table 3 values, eq 24's denominators) has no "
                              "stationary RMS on this vehicle, so J cannot be normalised: "
                              f"check the vehicle parameters (case {', '.join(bad[:3])})")
-        return r0, st0
+        return r0, self._static(s0)[0]
 
     @property
     def baseline(self) -> np.ndarray:

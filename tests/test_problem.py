@@ -312,3 +312,32 @@ def test_designs_and_split_are_suspensions():
     assert len(batch) == 4 and not batch.single and batch[2] == one
     assert p.designs(one) is one or p.designs(one) == one
     np.testing.assert_array_equal(p.evaluate(one).J, p.evaluate(x_of("S3b")[None]).J)
+
+
+def test_s0_without_a_stationary_response_is_refused_once_and_named(monkeypatch):
+    """S0 is eq (24)'s denominator: on a case where it has no stationary RMS (planted here:
+    the exact solver returns inf for S0 on the second condition) J cannot be normalised, and
+    the refusal names that case; the check runs with S0's solve, not on every evaluation."""
+    import lti.problem as problem
+
+    real, calls = problem.exact_rms, []
+
+    def planted(p, designs):
+        out = real(p, designs)
+        if designs.name == "S0" and designs.single:
+            calls.append(1)
+            if out.shape[1] > 1:  # the profile's second case
+                out[:, 1] = np.inf
+        return out
+
+    monkeypatch.setattr(problem, "exact_rms", planted)
+    scen = Scenario(conditions=[Condition("A", 10.0), Condition("C", 25.0)])
+    p = DesignProblem("S1", scen)
+    for _ in range(2):
+        with pytest.raises(ValueError, match=r"the baseline S0 .* no stationary RMS on this "
+                                             r"vehicle, .* \(case C@25 / load 1\)"):
+            p.evaluate(Suspension("S1"))
+    good = DesignProblem("S1", Scenario(road="A", speed=10.0))
+    good.evaluate(Suspension("S1"))
+    good.evaluate(Suspension("S1"))
+    assert len(calls) == 3  # twice refused (nothing cached), once computed for the good one
