@@ -86,7 +86,8 @@ from .vehicle import HalfCar
 __all__ = ["evaluate", "Assessment", "CaseResult", "LoadResult", "ConstraintStatus",
            "RangeWarning", "ROAD_HOLDING", "case_outputs", "MET_TOL", "TIRE_LOAD_RATIO_MAX",
            "TRAVEL_SAG_FRACTION", "range_warnings_of", "SIMULATE_NOTE", "CASE_COLUMNS",
-           "events_json", "event_lines", "FLIGHT",
+           "events_json", "event_lines", "FLIGHT", "baseline_key", "baseline_json",
+           "baseline_lines",
            "range_warnings_json", "range_warning_lines", "profile_rows", "case_lines", "case_table"]
 
 #: Road holding beside the RMS: the RMS dynamic over the static wheel load, and the
@@ -146,10 +147,10 @@ class CaseResult:
         Every output of :func:`case_outputs` of the design, SI (RMS for the random-road
         outputs, a probability for ``lift_off_*``).
     baseline : Mapping[str, float]
-        S0's values (Table 3) on the same case.
+        The baseline's values on the same case (S0's Table 3 design by default).
     J : float
-        The case's objective (weighted term plus travel penalty), normalised by S0 on this
-        case (S0 = 1).
+        The case's objective (weighted term plus travel penalty), normalised by the
+        baseline on this case (baseline = 1).
     comfort : ComfortVerdict
         ISO 2631-1's vibration total value and comfort band(s) of the design on this case.
     """
@@ -201,7 +202,7 @@ class ConstraintStatus:
         The design's worst value over the cases (the largest for ``<=``, the smallest for
         ``>=``), in the output's SI unit.
     limit : float
-        The limit, SI (S0's own worst value for a limit of ``"S0"``).
+        The limit, SI (the baseline's own worst value for a limit of ``"S0"``).
     met : bool
         Within :data:`MET_TOL` (relative) of the limit counts as met.
     """
@@ -475,8 +476,75 @@ def _constraint_lines(a: Assessment, where: str = "") -> list[str]:
     return out
 
 
+def baseline_key(problem: DesignProblem) -> str:
+    """The key of the baseline's values beside a design's in JSON: ``"S0"`` for the paper's
+    S0 (as before), ``"baseline"`` for another baseline.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The problem, for its baseline.
+
+    Returns
+    -------
+    str
+    """
+    return "S0" if problem.baseline_name == "S0" else "baseline"
+
+
+def baseline_json(problem: DesignProblem, breaks: Sequence[str] = ()) -> dict:
+    """``{"baseline": {"name", "design", "breaks"}}``, or ``{}`` for S0 that breaks nothing.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The problem, for its baseline (:attr:`~lti.problem.DesignProblem.baseline_design`).
+    breaks : sequence of str
+        The constraints the baseline breaks (:meth:`~lti.problem.DesignProblem.baseline_breaks`).
+
+    Returns
+    -------
+    dict
+        ``name`` (:attr:`~lti.problem.DesignProblem.baseline_name`), ``design``
+        (:meth:`lti.suspension.Suspension.to_dict`, SI) and ``breaks`` (text); empty for
+        the default S0 when it meets every constraint (the output as before).
+    """
+    if problem.baseline_name == "S0" and not breaks:
+        return {}
+    return {"baseline": {"name": problem.baseline_name,
+                         "design": problem.baseline_design.to_dict(), "breaks": list(breaks)}}
+
+
+def baseline_lines(problem: DesignProblem, breaks: Sequence[str] = ()) -> list[str]:
+    """The text lines of the baseline: what it is (unless S0), the constraints it breaks.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The problem, for its baseline.
+    breaks : sequence of str
+        The constraints the baseline breaks (:meth:`~lti.problem.DesignProblem.baseline_breaks`).
+
+    Returns
+    -------
+    list of str
+        Empty for the default S0 when it meets every constraint.
+    """
+    name, base = problem.baseline_name, problem.baseline_design
+    out = []
+    if name != "S0":
+        out.append(f"baseline {name}: network {base.front_network.expression}, front "
+                   f"{base.front.as_dict()}, rear {base.rear.as_dict()}"
+                   if not base.is_preset() else f"baseline {name} (Table 3 values)")
+    if breaks:
+        out.append(f"warning: the baseline {name} breaks the constraints the designs are "
+                   f"held to: {'; '.join(breaks)}; J and the changes are relative to it "
+                   "all the same")
+    return out
+
+
 def events_json(a: Assessment) -> dict:
-    """The road events and their outputs, design beside S0, as check's JSON holds them.
+    """The road events and their outputs, design beside the baseline, as check's JSON holds them.
 
     Parameters
     ----------
@@ -487,12 +555,14 @@ def events_json(a: Assessment) -> dict:
     -------
     dict
         ``{"events": {"events": [...], "values": {output: {"design", "S0"}}}}`` (SI), or
-        ``{}`` without road events.
+        ``{}`` without road events; the baseline's key is ``"baseline"`` for a baseline
+        other than S0 (:func:`baseline_key`).
     """
     if not a.events:
         return {}
+    key = baseline_key(a.problem)
     return {"events": {"events": [e.as_dict() for e in a.events],
-                       "values": {k: {"design": v, "S0": a.event_baseline[k]}
+                       "values": {k: {"design": v, key: a.event_baseline[k]}
                                   for k, v in a.event_values.items()}}}
 
 
@@ -501,13 +571,14 @@ FLIGHT = "halfcar event with fluid inerters simulates the flight"
 
 
 def event_lines(events: Mapping | None, flight: str = FLIGHT) -> list[str]:
-    """The event outputs of a design beside S0's, as check and optimize print them.
+    """The event outputs of a design beside the baseline's, as check and optimize print them.
 
     Parameters
     ----------
     events : mapping or None
         ``{"events": [...], "values": {output: {"design", "S0"}}}`` (:func:`events_json`'s
-        ``"events"``); None or empty for no road events.
+        ``"events"``; ``"baseline"`` in place of ``"S0"`` for another baseline); None or
+        empty for no road events.
     flight : str, default FLIGHT
         What simulates a wheel leaving the road (the note's last words).
 
@@ -525,9 +596,11 @@ def event_lines(events: Mapping | None, flight: str = FLIGHT) -> list[str]:
     for name in outputs.names(("event",), 0.0):
         if name not in vals:
             continue
-        v, b = vals[name]["design"], vals[name]["S0"]
+        key = "S0" if "S0" in vals[name] else "baseline"
+        v, b = vals[name]["design"], vals[name][key]
         if name == "event_settling_time" and not math.isfinite(v):
-            out.append(f"  {name:<28}{'s':<9}{'not settled in the window':>24} (S0 {b:.5g} s)")
+            out.append(f"  {name:<28}{'s':<9}{'not settled in the window':>24} ({key} "
+                       f"{b:.5g} s)")
             continue
         change = f" {100 * (v / b - 1):>8.1f}%" if b and math.isfinite(b * v) else ""
         out.append(f"  {name:<28}{outputs.unit(name):<9}{v:>12.5g}{b:>12.5g}{change}")
@@ -648,7 +721,7 @@ class Assessment(Result):
         The design as evaluated (one design).
     J : float
         The objective aggregated over the cases (share-weighted mean or worst case), each
-        case normalised by S0 on that case (S0 = 1).
+        case normalised by the baseline on that case (baseline = 1; S0 by default).
     weighted_term, travel_penalty : float
         J's terms, aggregated as J is; ``J = weighted_term + travel_penalty``.
     cases : tuple of CaseResult
@@ -660,10 +733,10 @@ class Assessment(Result):
     events : tuple of EventCase
         The road events (each with its time window set), empty without.
     event_values, event_baseline : Mapping[str, float]
-        Every event output of the design and of S0: the worst over the events and the
-        load cases (SI); empty without events.
+        Every event output of the design and of the baseline: the worst over the events
+        and the load cases (SI); empty without events.
     problem : DesignProblem
-        The problem the design was evaluated on (scenario, objective, S0 baseline).
+        The problem the design was evaluated on (scenario, objective, baseline).
     evaluation : Evaluation
         The problem's evaluation of the design (a batch of one), which the fields above
         name.
@@ -729,8 +802,18 @@ class Assessment(Result):
 
     @property
     def baseline(self) -> Mapping[str, float]:
-        """S0's outputs on the only case (:attr:`case`), SI."""
+        """The baseline's outputs on the only case (:attr:`case`), SI."""
         return self.case.baseline
+
+    @property
+    def baseline_breaks(self) -> tuple[str, ...]:
+        """The constraints asked for that the baseline breaks, as text (``()``: none).
+
+        The baseline is held to the same constraints as the design
+        (:meth:`lti.problem.DesignProblem.baseline_breaks`).
+        """
+        return self.problem.baseline_breaks(tuple(c.constraint for c in self.constraints),
+                                            tol=MET_TOL)
 
     @property
     def comfort(self) -> ComfortVerdict:
@@ -791,7 +874,7 @@ class Assessment(Result):
         """
         scen = self.scenario
         tail = {"constraints": _constraints_json(self), "warnings": range_warnings_json(self),
-                **events_json(self)}
+                **events_json(self), **baseline_json(self.problem, self.baseline_breaks)}
         if not scen.single:
             cons = [str(c.constraint) for c in self.constraints]
             return {"conditions": profile_rows(self),
@@ -820,26 +903,27 @@ class Assessment(Result):
     def _single_lines(self) -> list[str]:
         scen, c, (ld,) = self.scenario, self.case, self.loads
         r, base, v, road = c.values, c.baseline, ld.load.vehicle, c.condition.road
+        name = self.problem.baseline_name
         lines = [*self._head(),
                  f"road {road.name} (G_q(n0) = {road.gq0:.3g} m^3, n1 = {road.n1} 1/m), speed "
                  f"{c.condition.speed:g} m/s, kt = {v.front_tire_stiffness:g} / "
                  f"{v.rear_tire_stiffness:g} N/m, "
                  f"{'independent inputs' if scen.independent else 'wheelbase delay'}",
                  *self._fluid_lines(),
-                 f"{'output':<16}{'unit':<9}{'RMS':>12}{'S0':>12}{'change':>9}"]
+                 f"{'output':<16}{'unit':<9}{'RMS':>12}{name:>12}{'change':>9}"]
         lines += [f"{k:<16}{outputs.unit(k):<9}{r[k]:>12.5g}{base[k]:>12.5g}"
                   f" {100 * (r[k] / base[k] - 1):>8.1f}%"
                   for k in outputs.solved_columns(scen.point)]
         for ax in AXLES:
             lift = r[f"lift_off_{ax}"]
             lines.append(f"road holding {ax:<5}: RMS dynamic / static wheel load "
-                         f"{r[f'tire_load_ratio_{ax}']:.4f} (S0 "
+                         f"{r[f'tire_load_ratio_{ax}']:.4f} ({name} "
                          f"{base[f'tire_load_ratio_{ax}']:.4f}), lift-off probability "
                          + ("below 1e-12" if lift < 1e-12 else f"{lift:.3g}"))
         lines += [*range_warning_lines(self), *static_lines(static_json(ld.static)),
                   _modes_line(ld.modes), _body_modes_line(ld.modes),
                   *event_lines(events_json(self).get("events")),
-                  *_constraint_lines(self)]
+                  *_constraint_lines(self), *baseline_lines(self.problem, self.baseline_breaks)]
         where = (f"point {scen.point:g} m ahead of the CG" if scen.point is not None
                  else "the CG")
         verdict, J, pen = c.comfort, self.weighted_term, self.travel_penalty
@@ -847,7 +931,7 @@ class Assessment(Result):
         return lines + [
             f"ISO 2631-1 comfort at {where}: a_v = {verdict.a_v:.3g} m/s^2 (k_z = 1, k_ry = "
             f"{verdict.factors['ry']:g} m/rad): {' / '.join(verdict.bands)}",
-            f"J ({label}, normalised so S0 = 1): {J:.4f}"
+            f"J ({label}, normalised so {name} = 1): {J:.4f}"
             + (f"  + travel penalty {pen:.4f} = {J + pen:.4f}"
                if self.problem.travel == "penalty" else "")]
 
@@ -862,7 +946,7 @@ class Assessment(Result):
                  + (f"; loads given {lraw}" if len(scen.loads) > 1 else "")
                  + "; a case's share is the product); "
                  + ("linearised fluid inerters; " if fluid else "")
-                 + "J of each case normalised by S0 on that case",
+                 + f"J of each case normalised by {self.problem.baseline_name} on that case",
                  *case_lines(self), *range_warning_lines(self)]
         ideal = " (ideal inerters)" if fluid else ""
         for ld in self.loads:
@@ -872,7 +956,9 @@ class Assessment(Result):
         label = "share-weighted mean" if scen.aggregate == "mean" else "worst case"
         return [*lines, *event_lines(events_json(self).get("events")),
                 *_constraint_lines(self, ", worst case"),
-                f"J ({label} over the cases, S0 = 1 on each): {self.J:.4f}"]
+                *baseline_lines(self.problem, self.baseline_breaks),
+                f"J ({label} over the cases, {self.problem.baseline_name} = 1 on each): "
+                f"{self.J:.4f}"]
 
 
 # ---------------------------------------------------------------------------------------
@@ -941,7 +1027,8 @@ def _refuse_unstable(ev: Evaluation, design: Suspension) -> None:
 def evaluate(suspension: Suspension | str, scenario: Scenario | None = None, *,
              objective: Objective | WeightsSpec | None = None,
              constraints: Sequence[Constraint] | None = None,
-             model: StationaryModel = EXACT) -> Assessment:
+             model: StationaryModel = EXACT,
+             baseline: Suspension | str = "S0") -> Assessment:
     """Assess one design: exact RMS, road holding, comfort, J, statics, modes, constraints.
 
     Parameters
@@ -962,6 +1049,10 @@ def evaluate(suspension: Suspension | str, scenario: Scenario | None = None, *,
         How the stationary RMS is computed (:data:`lti.problem.EXACT`, or the fluid
         inerters' :class:`nonlinear.fluid_tuning.LinearisedFluid`; for their linearisation's
         details use :func:`nonlinear.fluid_assessment.evaluate_fluid`).
+    baseline : Suspension or str, default "S0"
+        The design J and the changes are relative to (one design of any network, or a
+        preset name; :class:`lti.problem.DesignProblem`), held to the same constraints
+        (:attr:`Assessment.baseline_breaks`).
 
     Returns
     -------
@@ -1005,7 +1096,8 @@ def evaluate(suspension: Suspension | str, scenario: Scenario | None = None, *,
     shown = (*case_outputs(scen.point), *(c.output for c in cons),
              *(outputs.names(("event",), scen.point) if scen.events else ()))
     problem = DesignProblem(design.network, scen, objective=objective, constraints=(),
-                            objectives=tuple(dict.fromkeys(shown)), model=model)
+                            objectives=tuple(dict.fromkeys(shown)), model=model,
+                            baseline=baseline)
     ev = problem.evaluate(design)
     _refuse_unstable(ev, design)
     event_values, event_baseline = _events(ev)

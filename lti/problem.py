@@ -2,7 +2,7 @@
 
 A :class:`DesignProblem` holds the network, where and how the car is used (operating
 conditions: road and speed; load cases: the vehicle), the objective, the bounds, the
-constraints, the S0 baseline of every case and the batched evaluation, in the manner of
+constraints, the baseline of every case and the batched evaluation, in the manner of
 pymoo's ``Problem`` (``n_var``, ``xl``, ``xu``, a batched ``evaluate``).  The variables
 are the element values, front then rear, in the order of ``network.names`` (SI: N/m,
 N s/m, kg).
@@ -10,22 +10,24 @@ N s/m, kg).
 Objective
 ---------
 On each case (condition x load) J is eq (24) or any weighted objective, normalised by
-S0's RMS on that same case (:mod:`lti.fitness`), so S0 scores 1 everywhere.  The cases
-are aggregated by their shares (``aggregate="mean"``, shares normalised to sum 1) or by
-the worst case (``"max"``).  With one condition and one load this is exactly today's
-eq (24).
+the baseline's RMS on that same case (:mod:`lti.fitness`), so the baseline scores 1
+everywhere.  The baseline is the paper's S0 (Table 3) unless another design is given
+(``baseline=``: e.g. the car's production design, of any network).  The cases are
+aggregated by their shares (``aggregate="mean"``, shares normalised to sum 1) or by the
+worst case (``"max"``).  With one condition and one load this is exactly today's eq (24).
 
 Constraints and how they are handled
 ------------------------------------
 A :class:`Constraint` bounds any registered output (:mod:`lti.outputs`) from above or
-below, by a value in SI units or by ``"S0"`` (S0's own value on the same case), and holds
-in every case.  Its violation is relative: ``max(0, v/limit - 1)`` for ``<=``,
+below, by a value in SI units or by ``"S0"`` (the baseline's own value on the same case:
+S0's by default; ``"baseline"`` is accepted for the same), and holds in every case.  Its violation is relative: ``max(0, v/limit - 1)`` for ``<=``,
 ``max(0, 1 - v/limit)`` for ``>=``, the worst over the cases; the total violation is the
 sum over the constraints.  The search compares designs by Deb's feasibility rules (Deb
 2000, "An efficient constraint handling method for genetic algorithms"): a feasible
 design beats an infeasible one, two feasible ones compare by J, two infeasible ones by
 their total violation; an infeasible design is never returned as an optimum
-(:class:`Infeasible`).
+(:class:`Infeasible`).  The baseline is held to the same constraints: it is not refused
+for breaking them, and :meth:`DesignProblem.baseline_breaks` names those it breaks.
 
 A static-stiffness constraint on a strut whose static stiffness *is* one spring
 (:meth:`lti.network.Network.static_path`, e.g. ``k1`` of ``k1 | (b - (k2 | c))``) is
@@ -120,17 +122,19 @@ class Constraint:
         ``"tire_load_front"``.
     op : {"<=", ">="}
         Upper (``"<="``) or lower (``">="``) bound.
-    value : float or "S0"
-        The limit in the output's SI unit (positive and finite), or ``"S0"`` (any case):
-        S0's own value on the same case.
+    value : float, "S0" or "baseline"
+        The limit in the output's SI unit (positive and finite), or ``"S0"`` (any case;
+        ``"baseline"`` is the same): the problem's baseline's own value on the same case.
+        The baseline is S0 (Table 3) unless the problem is given another
+        (:class:`DesignProblem`'s ``baseline``); the value is kept as ``"S0"`` either way.
 
     Raises
     ------
     TypeError
         If ``output`` is not a string or ``value`` is neither a number nor a string.
     ValueError
-        For another ``op``, a string other than ``"S0"``, or a limit that is not positive
-        and finite.  Whether ``output`` is registered is checked by
+        For another ``op``, a string other than ``"S0"`` or ``"baseline"``, or a limit that
+        is not positive and finite.  Whether ``output`` is registered is checked by
         :class:`DesignProblem`.
 
     Examples
@@ -151,8 +155,9 @@ class Constraint:
             raise InputError(f"constraint op must be '<=' or '>=', got {self.op!r}")
         v = self.value
         if isinstance(v, str):
-            if v.strip().upper() != "S0":
-                raise InputError(f"constraint value must be a number or 'S0', got {v!r}")
+            if v.strip().upper() not in ("S0", "BASELINE"):
+                raise InputError(f"constraint value must be a number, 'S0' or 'baseline' (the "
+                                 f"baseline's own value), got {v!r}")
             object.__setattr__(self, "value", "S0")
         else:
             object.__setattr__(self, "value", positive_finite(f"limit of {self.output}", v))
@@ -315,7 +320,7 @@ class Evaluation:
         The aggregated objective (weighted term plus travel penalty); ``inf`` for a
         design without a stationary response in any case.
     cases : ndarray (N, n_cases)
-        J of each case, normalised by S0 on that case.
+        J of each case, normalised by the baseline (S0 by default) on that case.
     terms : ndarray (N, 2)
         Aggregated (weighted term, travel penalty).
     values : ndarray (N, n_cases, n_outputs)
@@ -343,7 +348,7 @@ class Evaluation:
     problem: DesignProblem = field(repr=False, compare=False)
 
     def values_of(self, name: str) -> tuple[np.ndarray, np.ndarray]:
-        """Return the values of one output, and S0's, on every case.
+        """Return the values of one output, and the baseline's, on every case.
 
         Parameters
         ----------
@@ -355,7 +360,7 @@ class Evaluation:
         values : ndarray, shape (N, n_cases), or (N, n_loads) for a static output
             The designs' values, SI.
         baseline : ndarray, shape (n_cases,) or (n_loads,)
-            S0's values, SI.
+            The baseline's values (S0's by default), SI.
 
         Raises
         ------
@@ -373,9 +378,10 @@ class Evaluation:
         return self.values[:, :, i], p.baseline[:, i]
 
     def objective_values(self) -> np.ndarray:
-        """Return the problem's ``objectives`` of the designs, normalised by S0 (S0 scores 1).
+        """Return the problem's ``objectives`` of the designs, normalised by the baseline.
 
-        Each objective is divided by S0's value on its case and aggregated as J is (by the
+        The baseline (S0 by default) scores 1.  Each objective is divided by the baseline's
+        value on its case and aggregated as J is (by the
         shares, or the worst case).
 
         Returns
@@ -572,6 +578,12 @@ class DesignProblem:
     model : StationaryModel, default EXACT
         How the stationary RMS is computed: :data:`EXACT` (Lyapunov) for ideal elements,
         :class:`nonlinear.fluid_tuning.LinearisedFluid` for fluid inerters.
+    baseline : Suspension or str, default "S0"
+        The design J and every change are relative to, and whose own values a constraint
+        of value ``"S0"`` reads: one design of any network (a preset name gives its Table
+        3 values).  Default the paper's S0, as before.  It is evaluated by the exact model
+        (ideal elements), on every case, once per scenario; it is held to the same
+        constraints (:meth:`baseline_breaks`) but not refused for breaking them.
 
     Attributes
     ----------
@@ -589,11 +601,16 @@ class DesignProblem:
         columns of :attr:`Evaluation.static` (they depend on the load case, not the road).
     weights : dict
         The objective's ``{output: weight}``.
+    baseline_design : Suspension
+        The baseline design (S0's Table 3 values by default).
+    baseline_name : str
+        How outputs name the baseline: its preset's name for a preset with its Table 3
+        values (``"S0"`` by default), else ``"baseline"``.
     baseline : ndarray, shape (n_cases, len(outputs))
-        S0's values (Table 3) of :attr:`outputs` on every case, SI: computed on first use
-        and cached for the scenario.
+        The baseline design's values of :attr:`outputs` on every case, SI: computed on
+        first use and cached for the scenario (keyed by the baseline design).
     static_baseline : ndarray, shape (n_loads, len(static_outputs))
-        S0's static values on every load case, SI (as :attr:`baseline`).
+        The baseline design's static values on every load case, SI (as :attr:`baseline`).
     xl, xu : ndarray, shape (n_var,)
         The search box, front then rear values (N/m, N s/m, kg), after the constraints
         that are exact bounds have been applied.
@@ -651,13 +668,16 @@ class DesignProblem:
     xl: np.ndarray
     xu: np.ndarray
     as_bounds: tuple
+    baseline_design: Suspension
 
     def __init__(self, network: str | Network = "S1", scenario: Scenario | None = None, *,
                  objective: Objective | WeightsSpec | None = None,
                  constraints: Sequence[Constraint] | None = None,
                  bounds: Mapping | None = None, objectives: Sequence[str] = (),
-                 model: StationaryModel = EXACT) -> None:
+                 model: StationaryModel = EXACT,
+                 baseline: Suspension | str = "S0") -> None:
         net = resolve_layout(network).network
+        base = _baseline_design(baseline)
         scen = Scenario() if scenario is None else scenario
         if not isinstance(scen, Scenario):
             raise InputTypeError(f"scenario must be a Scenario, got {type(scen).__name__}")
@@ -696,7 +716,7 @@ class DesignProblem:
                          constraints=cons, bounds=dict(bounds or {}), objectives=objs,
                          model=model, outputs=rms_cols + ev_cols, rms_outputs=rms_cols,
                          event_outputs=ev_cols, static_outputs=static, xl=xl, xu=xu,
-                         as_bounds=as_bounds).items():
+                         as_bounds=as_bounds, baseline_design=base).items():
             object.__setattr__(self, k, v)
 
     # -- the scenario's parts ----------------------------------------------------------
@@ -773,33 +793,92 @@ class DesignProblem:
         """Number of inequality constraints (those not applied as bounds)."""
         return len(self.constraints)
 
-    # -- S0's baseline, once per scenario ------------------------------------------------
-    def _s0(self) -> tuple[np.ndarray, np.ndarray]:
-        """S0's (values, static values), computed and checked once per scenario and outputs:
-        every evaluation reads them (the hot path of a search)."""
-        key = ("S0", self.rms_outputs, self.event_outputs, self.static_outputs)
-        return self.scenario.cached(key, self._compute_s0)
+    # -- the baseline, once per scenario ---------------------------------------------------
+    @property
+    def baseline_name(self) -> str:
+        """How outputs name the baseline: a preset's name (``"S0"``), else ``"baseline"``."""
+        return _baseline_name(self.baseline_design)
 
-    def _compute_s0(self) -> tuple[np.ndarray, np.ndarray]:
-        s0 = Suspension("S0")
+    def _base(self) -> tuple[np.ndarray, np.ndarray]:
+        """The baseline's (values, static values), computed and checked once per scenario,
+        baseline design and outputs: every evaluation reads them (the hot path of a
+        search)."""
+        key = ("baseline", _design_key(self.baseline_design), self.rms_outputs,
+               self.event_outputs, self.static_outputs)
+        return self.scenario.cached(key, self._compute_base)
+
+    def _compute_base(self) -> tuple[np.ndarray, np.ndarray]:
+        s0 = self.baseline_design
         r0 = self._with_events(exact_rms(self, s0), s0)[0]
         stationary = np.all(np.isfinite(r0[:, :len(self.rms_outputs)]), axis=1)
         if not np.all(stationary):
             bad = [self.case_label(int(k)) for k in np.flatnonzero(~stationary)]
-            raise InputError("the baseline S0 (Table 3 values, eq 24's denominators) has no "
-                             "stationary RMS on this vehicle, so J cannot be normalised: "
-                             f"check the vehicle parameters (case {', '.join(bad[:3])})")
+            what = ("the baseline S0 (Table 3 values, eq 24's denominators)"
+                    if _is_s0(s0) else f"the baseline {_design_text(s0)}")
+            raise InputError(f"{what} has no stationary RMS on this vehicle, so J cannot be "
+                             "normalised: check the vehicle parameters"
+                             + ("" if _is_s0(s0) else " or choose another baseline")
+                             + f" (case {', '.join(bad[:3])})")
         return r0, self._static(s0)[0]
 
     @property
     def baseline(self) -> np.ndarray:
-        """S0's values of :attr:`outputs` on every case, shape (n_cases, n_outputs), SI."""
-        return self._s0()[0]
+        """The baseline's values of :attr:`outputs` on every case, (n_cases, n_outputs), SI."""
+        return self._base()[0]
 
     @property
     def static_baseline(self) -> np.ndarray:
-        """S0's static values on every load case, shape (n_loads, n_static), SI."""
-        return self._s0()[1]
+        """The baseline's static values on every load case, (n_loads, n_static), SI."""
+        return self._base()[1]
+
+    def baseline_breaks(self, constraints: Sequence[Constraint] | None = None,
+                        tol: float = 1e-12) -> tuple[str, ...]:
+        """Return the constraints the baseline design breaks, as text.
+
+        The baseline is held to the same constraints as the designs (each in every case:
+        its worst value against the limit); a baseline that breaks them is still the
+        baseline, and the outputs say so.
+
+        Parameters
+        ----------
+        constraints : sequence of Constraint, optional
+            Default the problem's own: those applied as bounds, then :attr:`constraints`.
+            Each output must be one of :attr:`outputs` or :attr:`static_outputs`.
+        tol : float, default 1e-12
+            Relative margin counted as met (:data:`lti.assessment.MET_TOL`'s).
+
+        Returns
+        -------
+        tuple of str
+            E.g. ``("sag_front <= 0.15 m (S0 has 0.1731 m)",)``; ``()`` if it meets them.
+
+        Raises
+        ------
+        ValueError
+            For a constraint whose output the problem does not evaluate.
+        """
+        cons = (*self.as_bounds, *self.constraints) if constraints is None else tuple(constraints)
+        out = []
+        for c in cons:
+            base, _ = self._baseline_of(c.output)
+            v = float(base.max() if c.op == "<=" else base.min())
+            lim = float(self.limit(c))
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                rel = v / lim - 1.0 if c.op == "<=" else 1.0 - v / lim
+            if not rel <= tol:  # NaN breaks too
+                out.append(f"{c} ({self.baseline_name} has "
+                           f"{_quantity(v, c.output, '.4g')})")
+        return tuple(out)
+
+    def _baseline_of(self, name: str) -> tuple[np.ndarray, bool]:
+        """The baseline's values of one output on every case (or load), and whether it is
+        a static output."""
+        if name in self.static_outputs:
+            return self.static_baseline[:, self.static_outputs.index(name)], True
+        if name not in self.outputs:
+            raise InputError(f"{name!r} is not an output of this problem; outputs: "
+                             f"{', '.join((*self.outputs, *self.static_outputs))}")
+        return self.baseline[:, self.outputs.index(name)], False
 
     # -- evaluation --------------------------------------------------------------------------
     def designs(self, X: npt.ArrayLike | Suspension) -> Suspension:
@@ -962,11 +1041,12 @@ class DesignProblem:
         Returns
         -------
         DesignProblem
-            The new problem (S0's baseline is shared through the scenario).
+            The new problem (the baseline's values are shared through the scenario).
         """
         return DesignProblem(network, self.scenario, objective=self.objective,
                              constraints=(*self.as_bounds, *self.constraints),
-                             objectives=self.objectives, model=self.model)
+                             objectives=self.objectives, model=self.model,
+                             baseline=self.baseline_design)
 
     def describe(self) -> dict:
         """Return a JSON-able description of the problem.
@@ -1016,8 +1096,8 @@ class DesignProblem:
     def limit(self, c: Constraint) -> np.ndarray:
         """Return the limit of constraint ``c`` in its output's SI unit.
 
-        That is its value, or for ``"S0"`` S0's worst value over the cases (the largest for
-        ``<=``, the smallest for ``>=``).
+        That is its value, or for ``"S0"`` the baseline's worst value over the cases (the
+        largest for ``<=``, the smallest for ``>=``).
 
         Parameters
         ----------
@@ -1032,11 +1112,48 @@ class DesignProblem:
         """
         if c.value != "S0":
             return np.asarray(c.value)
-        if c.output in self.static_outputs:
-            base = self.static_baseline[:, self.static_outputs.index(c.output)]
-        else:
-            base = self.baseline[:, self.outputs.index(c.output)]
+        base, _ = self._baseline_of(c.output)
         return base.max() if c.op == "<=" else base.min()
+
+
+_S0 = Suspension("S0")
+
+
+def _baseline_design(baseline: Suspension | str) -> Suspension:
+    """The baseline as one design (a preset name: its Table 3 values)."""
+    if isinstance(baseline, str):
+        return _S0 if baseline.strip().upper() == "S0" else Suspension(baseline)
+    if not isinstance(baseline, Suspension):
+        raise InputTypeError(f"baseline must be a Suspension or a preset name, got "
+                             f"{type(baseline).__name__}")
+    if not baseline.single:
+        raise InputError(f"baseline must be one design, got a batch of {len(baseline)} (take "
+                         "one with suspension[i])")
+    return baseline
+
+
+def _is_s0(design: Suspension) -> bool:
+    """Whether a design is the paper's S0 with its Table 3 values."""
+    return design.is_preset() and design.name == "S0"
+
+
+def _baseline_name(design: Suspension) -> str:
+    """A preset's name for a preset with its Table 3 values, else ``"baseline"``."""
+    return design.name if design.is_preset() and design.name else "baseline"
+
+
+def _design_text(design: Suspension) -> str:
+    """``S3b`` for a preset with its values, else the network with its values."""
+    if design.is_preset():
+        return str(design.name)
+    return (f"{design.front_network.expression!r} (front {design.front.as_dict()}, rear "
+            f"{design.rear.as_dict()})")
+
+
+def _design_key(design: Suspension) -> tuple:
+    """What identifies one design's values exactly (a cache key)."""
+    return (design.front_network.expression, design.front_values.tobytes(),
+            design.rear_network.expression, design.rear_values.tobytes())
 
 
 def evaluate_designs(problem: DesignProblem, designs: Suspension,
