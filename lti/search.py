@@ -90,6 +90,7 @@ import numpy as np
 from . import checkpoint as ckpt
 from . import swarm
 from ._validate import positive_int
+from .assessment import baseline_json, baseline_lines
 from .budget import MAX_SECONDS, Estimate, pool_seconds
 from .catalogue import Catalogue, canonical_key
 from .errors import InputError, InputTypeError, RunIncomplete
@@ -109,7 +110,10 @@ from .problem import (
 from .rendering import Result, package_version, vehicle_lines
 from .road import DEFAULT_N1
 from .scenario import Scenario
+from .suspension import Suspension, as_suspension
 from .swarm import PSOOptions, derive_seed, seconds_per_design, swarm_seconds_per_design
+
+_S0 = Suspension("S0")
 
 __all__ = ["Task", "Row", "CatalogueResult", "CatalogueIncomplete", "CatalogueInterrupted",
            "KIND_BOUNDS", "PAPER_LAYOUTS", "network_seed", "check_command",
@@ -194,6 +198,8 @@ class Task:
     kind_bounds : mapping, optional
         ``{"spring" | "damper" | "inerter": (lo, hi)}`` (SI) overriding
         :data:`lti.problem.KIND_BOUNDS` for every element of that kind.
+    baseline : Suspension, optional
+        The design J is relative to (default S0, :class:`lti.problem.DesignProblem`).
     """
 
     network: str
@@ -205,6 +211,7 @@ class Task:
     restarts: int = 3
     max_restarts: int = 6
     kind_bounds: Mapping | None = None
+    baseline: Suspension | None = None
 
     def __reduce__(self):
         # an Objective's weights are a read-only mapping, which pickle cannot take: send
@@ -213,7 +220,7 @@ class Task:
         weights = dict(obj.weights) if isinstance(obj.weights, Mapping) else obj.weights
         return (_task, (self.network, self.scenario, weights, obj.travel, self.constraints,
                         self.options, self.seed, self.restarts, self.max_restarts,
-                        self.kind_bounds))
+                        self.kind_bounds, self.baseline))
 
     def problem(self) -> DesignProblem:
         """The design problem of this unit (bounds from :attr:`kind_bounds`).
@@ -226,7 +233,8 @@ class Task:
         net = parse_network(self.network)
         return DesignProblem(net, self.scenario, objective=self.objective,
                              constraints=self.constraints,
-                             bounds=_kind_overrides(net, self.kind_bounds))
+                             bounds=_kind_overrides(net, self.kind_bounds),
+                             baseline=_S0 if self.baseline is None else self.baseline)
 
 
 def _task(network, scenario, weights, travel, *rest) -> Task:
@@ -505,6 +513,8 @@ class CatalogueResult(Result):
         the road filter's cut-off, independent inputs, the objective, travel and point).
     vehicle_lines : tuple of str, optional
         The text's lines about the car (default: each load case's car against Table 2's).
+    baseline : Suspension, optional
+        The design J is relative to (None: S0, Table 3).
     """
 
     rows: tuple
@@ -522,6 +532,7 @@ class CatalogueResult(Result):
     top: int | None = field(default=20, compare=False)
     check_options: tuple | None = field(default=None, compare=False)
     vehicle_lines: tuple | None = field(default=None, compare=False)
+    baseline: Suspension | None = None
 
     @property
     def ranking(self) -> tuple[str, ...]:
@@ -585,7 +596,17 @@ class CatalogueResult(Result):
         net = parse_network(network)
         return DesignProblem(net, self.scenario, objective=self.objective,
                              constraints=self.constraints,
-                             bounds=_kind_overrides(net, self.settings.get("kind_bounds")))
+                             bounds=_kind_overrides(net, self.settings.get("kind_bounds")),
+                             baseline=_S0 if self.baseline is None else self.baseline)
+
+    @property
+    def baseline_breaks(self) -> tuple[str, ...]:
+        """The constraints the baseline (S0 by default) breaks, as text (``()``: none).
+
+        Every network is held to the same constraints, and so is the baseline
+        (:meth:`lti.problem.DesignProblem.baseline_breaks`).
+        """
+        return self.problem("k | c").baseline_breaks()
 
     def with_designs(self, choose: Callable[[DesignProblem, np.ndarray], np.ndarray]
                      ) -> CatalogueResult:
@@ -635,8 +656,7 @@ class CatalogueResult(Result):
             out.update(road=s.conditions[0].road.as_dict(), speed=s.conditions[0].speed)
         out["independent"] = s.independent
         if profile:
-            out["problem"] = DesignProblem("k | c", s, objective=obj,
-                                           constraints=self.constraints).describe()
+            out["problem"] = self.problem("k | c").describe()
         out.update(weights=obj.mapping(s.point), travel=obj.travel, point=s.point)
         if self.request is not None:
             out.update(zip(("springs", "dampers", "inerters", "max_elements"), self.request))
@@ -657,10 +677,12 @@ class CatalogueResult(Result):
             confirmed, at_bounds, seed, static_stiffness`` (N/m), ``sag`` (m),
             ``ride_frequency`` (Hz) per axle (None for an infeasible network),
             ``active_constraints`` and ``infeasible`` (None, or why no design met the
-            constraints).
+            constraints); ``baseline`` (:func:`lti.assessment.baseline_json`) for a
+            baseline other than S0 or one that breaks the constraints.
         """
         return {"inputs": self.inputs(), "networks": self.total or len(self.rows),
-                "rows": [_row_dict(r) for r in self.rows]}
+                "rows": [_row_dict(r) for r in self.rows],
+                **baseline_json(self.problem("k | c"), self.baseline_breaks)}
 
     def check_command(self, row: Row | None = None) -> str:
         """The ``halfcar check`` line that re-checks a row, with :attr:`check_options`.
@@ -691,6 +713,7 @@ class CatalogueResult(Result):
             vehicle_lines(self.scenario.loads)
         if self.counts is not None:
             lines.append("pruning: " + ", ".join(f"{k} {v}" for k, v in self.counts.items()))
+        lines += baseline_lines(self.problem("k | c"), self.baseline_breaks)
         lines.append(f"{'rank':>4}  {'J':>8}  {'spread':>8}  network")
         shown = self.rows if self.top is None else self.rows[:self.top]
         lines += [f"{i:>4}  {r.J:>8.4f}  {r.spread:>8.1e}  {r.network}"
@@ -845,7 +868,8 @@ def _constraints(constraints: Sequence[Constraint] | None) -> tuple:
 def settings_of(scenario: Scenario | None = None, objective: Objective | WeightsSpec | None = None,
                 constraints: Sequence[Constraint] | None = None, *,
                 options: PSOOptions = PSOOptions(), seed: int = 0, restarts: int = 3,
-                max_restarts: int = 6, kind_bounds: Mapping | None = None) -> dict:
+                max_restarts: int = 6, kind_bounds: Mapping | None = None,
+                baseline: Suspension | str = "S0") -> dict:
     """Return a JSON-able description of everything that decides a row (checkpoint header).
 
     Parameters
@@ -864,6 +888,8 @@ def settings_of(scenario: Scenario | None = None, objective: Objective | Weights
         Runs per network, and the most when they disagree.
     kind_bounds : mapping, optional
         Per-kind bound overrides (SI).
+    baseline : Suspension or str, default "S0"
+        The design J is relative to.
 
     Returns
     -------
@@ -871,11 +897,15 @@ def settings_of(scenario: Scenario | None = None, objective: Objective | Weights
         ``scenario`` (:meth:`lti.scenario.Scenario.to_dict`), ``objective``
         (:meth:`lti.fitness.Objective.to_dict`), ``constraints`` (as text, those applied
         as bounds first), ``pso``, ``seed``, ``restarts``, ``max_restarts`` and
-        ``kind_bounds``.
+        ``kind_bounds``; ``baseline`` (:meth:`lti.suspension.Suspension.to_dict`) for a
+        baseline other than S0 (a checkpoint of the default S0 is as before).
     """
     scen = Scenario() if scenario is None else scenario
     obj = as_objective(objective)
-    problem = DesignProblem("k | c", scen, objective=obj, constraints=_constraints(constraints))
+    problem = DesignProblem("k | c", scen, objective=obj, constraints=_constraints(constraints),
+                            baseline=baseline)
+    extra = ({} if problem.baseline_name == "S0" else
+             {"baseline": problem.baseline_design.to_dict()})
     return {
         "scenario": scen.to_dict(),
         "objective": obj.to_dict(scen.point),
@@ -886,6 +916,7 @@ def settings_of(scenario: Scenario | None = None, objective: Objective | Weights
         "max_restarts": int(max_restarts),
         "kind_bounds": {k: list(map(float, v)) for k, v in
                         sorted(dict(kind_bounds or {}).items())},
+        **extra,
     }
 
 
@@ -960,7 +991,8 @@ def catalogue(networks: Iterable[str | Network], scenario: Scenario | None = Non
               checkpoint: str | Path | None = None,
               progress: Callable[[int, int, Row], None] | None = None,
               on_estimate: Callable[[Estimate], object] | None = None,
-              stall: float | None = None) -> CatalogueResult:
+              stall: float | None = None,
+              baseline: Suspension | str = "S0") -> CatalogueResult:
     """Tune every network by PSO and rank them by J.
 
     Parameters
@@ -1004,6 +1036,10 @@ def catalogue(networks: Iterable[str | Network], scenario: Scenario | None = Non
         Watchdog: give up on the units still out once none has finished for this long, s
         (default :func:`lti.executor.stall_limit` of the estimated mean time of one unit;
         ``math.inf``: wait for ever).  Not used with ``workers == 1`` in-process.
+    baseline : Suspension or str, default "S0"
+        The design every network's J is relative to (any network; a preset name gives
+        its Table 3 values), held to the same constraints
+        (:attr:`CatalogueResult.baseline_breaks`; :class:`lti.problem.DesignProblem`).
 
     Returns
     -------
@@ -1050,9 +1086,11 @@ def catalogue(networks: Iterable[str | Network], scenario: Scenario | None = Non
     for n in nets:
         _kind_overrides(n, kind_bounds)  # validates the keys
     # validates the problem here, not on every worker
+    base = as_suspension(baseline)
     settings = settings_of(scenario, objective, constraints, options=options, seed=seed,
                            restarts=restarts, max_restarts=max_restarts,
-                           kind_bounds=kind_bounds)
+                           kind_bounds=kind_bounds, baseline=base)
+    base = None if base == _S0 else base  # the default travels as None
     stall = None if stall is None else _positive_seconds("stall", stall)
     pool = pool_size(executor, workers)
     saved, rows = (None, []) if checkpoint is None else read_checkpoint(checkpoint)
@@ -1068,7 +1106,7 @@ def catalogue(networks: Iterable[str | Network], scenario: Scenario | None = Non
     if on_estimate is not None:
         on_estimate(est)
     tasks = [Task(e, scenario, objective, constraints, options, network_seed(e, seed),
-                  restarts, max_restarts, kind_bounds) for e in todo]
+                  restarts, max_restarts, kind_bounds, base) for e in todo]
     if stall is None:
         stall = stall_limit(est.value * est.workers / max(1, len(todo)))
     run = _Run(done, len(exprs), progress)
@@ -1085,7 +1123,7 @@ def catalogue(networks: Iterable[str | Network], scenario: Scenario | None = Non
             seconds=time.perf_counter() - t0, workers=pool, scenario=scenario,
             objective=objective, constraints=constraints, total=len(exprs),
             counts=dict(cat.counts) if cat is not None else None,
-            request=tuple(cat.request) if cat is not None else None)
+            request=tuple(cat.request) if cat is not None else None, baseline=base)
 
     ex = local_executor(pool) if own else executor
     finished = False

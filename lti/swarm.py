@@ -52,7 +52,7 @@ import numpy.typing as npt
 
 from . import outputs
 from ._validate import positive_int, validate_fields
-from .assessment import evaluate, event_lines, events_json
+from .assessment import baseline_json, baseline_lines, evaluate, event_lines, events_json
 from .budget import MAX_PARTICLES, MAX_SECONDS, Estimate, measure
 from .errors import InputError
 from .fitness import Objective, WeightsSpec
@@ -364,7 +364,8 @@ class OptimizedLayout(Result):
         :meth:`nonlinear.fluid_tuning.LinearisedFluid.details`): ``to_dict()`` and ``lines()``.
     events : dict or None
         With road events: ``{"events": [...], "values": {output: {"design", "S0"}}}``, the
-        worst over the events of the design and of S0 (SI).
+        worst over the events of the design and of the baseline (SI; the key
+        ``"baseline"`` for a baseline other than S0).
     names : mapping
         How the caller names its inputs, for the text and the ``inputs`` echo
         (:meth:`named`): ``layout`` and ``fluid`` (as typed), ``vehicle`` (the vehicle
@@ -423,6 +424,15 @@ class OptimizedLayout(Result):
     @cached_property
     def _ev(self):
         return self.problem.evaluate(np.asarray(self.result.x, dtype=float)[None])
+
+    @property
+    def baseline_breaks(self) -> tuple[str, ...]:
+        """The constraints the problem's baseline breaks, as text (``()``: none).
+
+        :meth:`lti.problem.DesignProblem.baseline_breaks`: the baseline (S0 by default) is
+        held to the constraints the design is; J is relative to it all the same.
+        """
+        return self.problem.baseline_breaks()
 
     @property
     def _fluid(self) -> bool:
@@ -517,6 +527,7 @@ class OptimizedLayout(Result):
             out["aggregate"] = {"J": self.result.f, "method": p.aggregate}
         if self.events is not None:
             out["events"] = self.events
+        out.update(baseline_json(p, self.baseline_breaks))
         out["inputs"] = self._inputs()
         return out
 
@@ -549,7 +560,8 @@ class OptimizedLayout(Result):
                 for r in case_rows(p, self.result.x)))
             lines.append("RMS on the first case:")
         w = max(16, *(len(k) + 2 for k in p.outputs))
-        lines.append(f"{'output':<{w}}{'unit':<9}{'value':>12}{'S0':>12}{'change':>9}")
+        name = p.baseline_name
+        lines.append(f"{'output':<{w}}{'unit':<9}{'value':>12}{name:>12}{'change':>9}")
         for k, b in zip(p.outputs, p.baseline[0]):
             change = (f"{100 * (rms[k] / b - 1):>8.1f}%" if b and np.isfinite(b * rms[k])
                       else "")
@@ -558,7 +570,7 @@ class OptimizedLayout(Result):
             lines.append("(RMS on the random road; the event_* rows: the worst over the road "
                          "events, each over a window of "
                          + ", ".join(f"{e.duration:.3g} s" for e in p.events) + ")")
-        lines.append(f"J (normalised so S0 = 1{', linearised' if self._fluid else ''}): "
+        lines.append(f"J (normalised so {name} = 1{', linearised' if self._fluid else ''}): "
                      f"{J:.4f}" + (f"  + travel penalty {pen:.4f} = {J + pen:.4f}"
                                    if p.travel == "penalty" else ""))
         js = self.restarts
@@ -586,6 +598,7 @@ class OptimizedLayout(Result):
         if self.active:
             lines.append("constraints active at the optimum (they, not the physics, decided "
                          "it): " + "; ".join(self.active))
+        lines += baseline_lines(p, self.baseline_breaks)
         if self._fluid and "recheck" in self.names:
             where = " (the first case of the profile)" if not one else ""
             lines.append(f"verify by simulation{where}: {self.names['recheck']}")
@@ -672,7 +685,7 @@ def case_rows(problem: DesignProblem, x: npt.ArrayLike) -> list[dict]:
 
 
 def events_of(problem: DesignProblem, suspension: Suspension) -> dict | None:
-    """The event metrics of a design beside S0's, the worst over the road events and loads.
+    """The event metrics of a design beside the baseline's, the worst over events and loads.
 
     They are the assessment's (:func:`lti.assessment.evaluate`).
 
@@ -691,7 +704,8 @@ def events_of(problem: DesignProblem, suspension: Suspension) -> dict | None:
     """
     if not problem.events:
         return None
-    a = evaluate(suspension, problem.scenario, objective=problem.objective, constraints=())
+    a = evaluate(suspension, problem.scenario, objective=problem.objective, constraints=(),
+                 baseline=problem.baseline_design)
     return events_json(a)["events"]
 
 
@@ -808,14 +822,14 @@ def optimize(layout: str | Network, scenario: Scenario | None = None, *,
              options: PSOOptions = PSOOptions(), seed: int | None = 0,
              restarts: int = CONFIRM_RUNS, max_restarts: int | None = None,
              same_front_rear: bool = False, start: Suspension | None = None,
-             progress: bool | None = None,
+             baseline: Suspension | str = "S0", progress: bool | None = None,
              on_estimate: Callable[[Estimate], object] | None = None,
              on_run: Callable[[int, PSOResult], object] | None = None) -> OptimizedLayout:
     """Tune a layout's front and rear values by PSO in a scenario.
 
     Runs until two runs agree by default (:func:`run_plan`: ``restarts`` runs, then more
     while no two agree within :data:`AGREE`, up to ``max_restarts``).  With road events
-    in the scenario the result also holds the optimum's event metrics beside S0's.
+    in the scenario the result also holds the optimum's event metrics beside the baseline's.
 
     Parameters
     ----------
@@ -849,6 +863,10 @@ def optimize(layout: str | Network, scenario: Scenario | None = None, *,
         Hold every value equal on both axles (half the search dimensions).
     start : Suspension, optional
         A known design (clipped to the bounds) placed as the first particle of every run.
+    baseline : Suspension or str, default "S0"
+        The design J and the changes are relative to (any network; a preset name gives its
+        Table 3 values), held to the same constraints
+        (:attr:`OptimizedLayout.baseline_breaks`); :class:`lti.problem.DesignProblem`.
     progress : bool, optional
         Show a tqdm progress bar; default: only when stderr is a terminal.
     on_estimate : callable, optional
@@ -890,7 +908,7 @@ def optimize(layout: str | Network, scenario: Scenario | None = None, *,
     ('k | (b - c)', 4, 1.0531)
     """
     problem = DesignProblem(layout, scenario, objective=objective, constraints=constraints,
-                            bounds=bounds, model=model)
+                            bounds=bounds, model=model, baseline=baseline)
     if getattr(model, "name", "exact") != "exact" and not problem.network.inerters:
         raise InputError(f"network {problem.network.expression!r} has no inerter: there is "
                          f"no fluid inerter to tune with")
