@@ -72,6 +72,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import outputs
+from .assessment import baseline_json, baseline_lines
 from .budget import MAX_SECONDS, Estimate, pool_seconds
 from .errors import InputError, InputTypeError
 from .executor import LocalPool, pool_size, run_units
@@ -177,7 +178,8 @@ def problem_of(network: str | Network, objectives: Sequence[str],
                scenario: Scenario | None = None, *,
                constraints: Sequence[Constraint] | None = None,
                travel_limit: float | str | None = None,
-               bounds: Mapping | None = None) -> DesignProblem:
+               bounds: Mapping | None = None,
+               baseline: Suspension | str = "S0") -> DesignProblem:
     """Build the :class:`lti.problem.DesignProblem` of one front.
 
     The problem carries the objectives, the default (or given) constraints and the travel
@@ -201,6 +203,8 @@ def problem_of(network: str | Network, objectives: Sequence[str],
         of :mod:`lti.fitness`); None for no bound.
     bounds : mapping, optional
         Per-element overrides of the paper's bounds (:class:`lti.problem.DesignProblem`).
+    baseline : Suspension or str, default "S0"
+        The design the objectives are normalised by (and whose travel ``"S0"`` reads).
 
     Returns
     -------
@@ -216,7 +220,7 @@ def problem_of(network: str | Network, objectives: Sequence[str],
     cons = tuple(DEFAULT_CONSTRAINTS if constraints is None else constraints)
     cons += tuple(c for c in travel_constraints(travel_limit) if c not in cons)
     return DesignProblem(network, scenario, objectives=check_objectives(objectives, point),
-                         constraints=cons, bounds=bounds)
+                         constraints=cons, bounds=bounds, baseline=baseline)
 
 
 def travel_constraints(limit: float | str | None) -> tuple[Constraint, ...]:
@@ -283,8 +287,15 @@ def evaluate_objectives(problem: DesignProblem, design: Suspension | str) -> np.
     return other.evaluate(s.vector[None]).objective_values()[0] * _scale(problem)
 
 
+def _baseline_design_json(problem: DesignProblem) -> dict:
+    """``{"baseline_design": ...}`` (:func:`lti.assessment.baseline_json`'s value), or
+    ``{}`` for S0 that breaks no constraint (a front's ``baseline`` holds its values)."""
+    found = baseline_json(problem, problem.baseline_breaks())
+    return {"baseline_design": found["baseline"]} if found else {}
+
+
 def _scale(problem: DesignProblem) -> np.ndarray:
-    """S0's value of each objective on the first case (SI)."""
+    """The baseline's value of each objective on the first case (SI)."""
     out = []
     for name in problem.objectives:
         if name in problem.static_outputs:
@@ -671,7 +682,8 @@ class ParetoFront(Result):
         The base seed.
     marks : dict of str to ndarray
         The objective values (as :attr:`F`) of S0's Table 3 design and, for a preset
-        layout, of the preset's: ``{"S0 (Table 3)": ..., "S1 (Table 3)": ...}``.
+        layout, of the preset's: ``{"S0 (Table 3)": ..., "S1 (Table 3)": ...}``; and of
+        the baseline when it is another design (``"baseline"``, or its preset's name).
     """
 
     problem: DesignProblem
@@ -700,12 +712,13 @@ class ParetoFront(Result):
 
     @property
     def baseline(self) -> np.ndarray:
-        """S0's value of each objective on the first case (SI): ``F / normalised``."""
+        """The baseline's (S0's by default) value of each objective on the first case (SI):
+        ``F / normalised``."""
         return _scale(self.problem)
 
     @property
     def normalised(self) -> np.ndarray:
-        """``F`` divided by S0's values (S0 = 1 in every objective)."""
+        """``F`` divided by the baseline's values (baseline = 1 in every objective)."""
         return self.F / _scale(self.problem)
 
     @property
@@ -747,9 +760,12 @@ class ParetoFront(Result):
         Returns
         -------
         dict
-            ``inputs`` (the echo), ``objectives``, ``units``, ``baseline`` (S0's values,
-            SI), ``reference``, ``hypervolume``, ``marks`` and ``points`` (each with its
-            ``values``, SI, and its ``front`` and ``rear`` element values).
+            ``inputs`` (the echo), ``objectives``, ``units``, ``baseline`` (the baseline's
+            values, SI: S0's by default), ``reference``, ``hypervolume``, ``marks`` and
+            ``points`` (each with its ``values``, SI, and its ``front`` and ``rear``
+            element values); ``baseline_design`` (``name``, ``design``, ``breaks``:
+            :func:`lti.assessment.baseline_json`) for a baseline other than S0 or one that
+            breaks the constraints.
         """
         o = self.objectives
         designs = [self.design(i) for i in range(len(self.F))]
@@ -758,7 +774,8 @@ class ParetoFront(Result):
                 "reference": self.reference.tolist(), "hypervolume": self.hypervolume,
                 "marks": {k: dict(zip(o, v.tolist())) for k, v in self.marks.items()},
                 "points": [{"values": dict(zip(o, f.tolist())), "front": s.front.as_dict(),
-                            "rear": s.rear.as_dict()} for f, s in zip(self.F, designs)]}
+                            "rear": s.rear.as_dict()} for f, s in zip(self.F, designs)],
+                **_baseline_design_json(self.problem)}
 
     def to_csv(self) -> str:
         """The front as CSV text.
@@ -776,7 +793,7 @@ class ParetoFront(Result):
             buf.write(f"# {k}: {v}\n")
         buf.write(f"# hypervolume: {self.hypervolume!r} (normalised, reference "
                   f"{self.reference.tolist()})\n")
-        head = ([*o, *(f"{n}_over_S0" for n in o)] + [f"front.{n}" for n in names]
+        head = ([*o, *(f"{n}_over_{p.baseline_name}" for n in o)] + [f"front.{n}" for n in names]
                 + [f"rear.{n}" for n in names])
         buf.write(",".join(head) + "\n")
         buf.write(",".join(self.units + ["-"] * len(o)
@@ -794,14 +811,15 @@ class ParetoFront(Result):
             where = f"{len(p.cases)} cases, {p.aggregate} of the normalised values"
         lim = self.travel_limit
         where += ("" if lim is None else ", travel limit "
-                  + ("S0 (each axle)" if lim == "S0" else f"{lim:g} m"))
+                  + (f"{p.baseline_name} (each axle)" if lim == "S0" else f"{lim:g} m"))
         ref = self.reference
         ref_text = f"{ref[0]:g}" if np.all(ref == ref[0]) else ", ".join(f"{r:g}" for r in ref)
         lines = [f"pareto front of {self.name} ({p.network.expression}): {', '.join(o)}; "
                  f"{where}", *vehicle_lines(p.loads),
                  f"{len(self.F)} distinct non-dominated designs from {len(self.runs)} PSO "
-                 f"runs; hypervolume {self.hypervolume:.5g} (normalised by S0's values, "
-                 f"reference {ref_text})",
+                 f"runs; hypervolume {self.hypervolume:.5g} (normalised by "
+                 f"{p.baseline_name}'s values, reference {ref_text})",
+                 *baseline_lines(p, p.baseline_breaks()),
                  "  ".join(f"{n + ' (' + u + ')':>22}" for n, u in zip(o, self.units))]
         idx = np.unique(np.linspace(0, len(self.F) - 1, min(TEXT_ROWS, len(self.F)))
                         .astype(int))
@@ -956,8 +974,8 @@ def pareto(layouts: str | Network | Sequence | Mapping, objectives: Sequence[str
            reference: float | Sequence[float] = REFERENCE, bounds: Mapping | None = None,
            executor: Executor | None = None, workers: int | None = None,
            progress: Callable[[int, int], None] | None = None,
-           on_estimate: Callable[[Estimate], None] | None = None
-           ) -> ParetoFront | ParetoFronts:
+           on_estimate: Callable[[Estimate], None] | None = None,
+           baseline: Suspension | str = "S0") -> ParetoFront | ParetoFronts:
     """Pareto front of a layout (or fronts of several) by an epsilon-constraint PSO sweep.
 
     Parameters
@@ -998,6 +1016,9 @@ def pareto(layouts: str | Network | Sequence | Mapping, objectives: Sequence[str
         Called with the measured time estimate (:func:`estimate`, s) before any run
         starts; it may raise to stop the sweep (the command line's refusal,
         ``lti.app.policy.refuser``).
+    baseline : Suspension or str, default "S0"
+        The design the objectives are normalised by (any network; a preset name gives its
+        Table 3 values), held to the same constraints: :func:`problem_of`.
 
     Returns
     -------
@@ -1044,7 +1065,7 @@ def pareto(layouts: str | Network | Sequence | Mapping, objectives: Sequence[str
                          f"anchors and {points}^{m - 1} epsilon runs); at most MAX_RUNS = "
                          f"{MAX_RUNS}")
     problems = {name: problem_of(r.network, objs, scenario, constraints=constraints,
-                                 travel_limit=travel_limit, bounds=bounds)
+                                 travel_limit=travel_limit, bounds=bounds, baseline=baseline)
                 for name, (_, r) in named.items()}
     ref = np.broadcast_to(np.asarray(reference, dtype=float), (m,)).copy()
     if not (np.all(ref > 0) and np.all(ref <= REFERENCE_MAX)):
@@ -1069,8 +1090,12 @@ def pareto(layouts: str | Network | Sequence | Mapping, objectives: Sequence[str
             raise Infeasible(f"no design of {name} met the constraints ({cons}) in "
                              f"{len(all_runs[name])} PSO runs: relax them")
         given, r = named[name]
+        base = prob.baseline_design
+        preset = base.name if base.is_preset() else None
         marks = {f"{k} (Table 3)": evaluate_objectives(prob, k)
-                 for k in dict.fromkeys(("S0", r.name)) if k is not None}
+                 for k in dict.fromkeys(("S0", r.name, preset)) if k is not None}
+        if preset is None:
+            marks["baseline"] = evaluate_objectives(prob, base)
         out[name] = ParetoFront(prob, Fn * _scale(prob), X, ref, hypervolume(Fn, ref),
                                 tuple(all_runs[name]), name=name, layout=given,
                                 travel_limit=limit, points=points, options=options,

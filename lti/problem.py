@@ -20,10 +20,11 @@ Constraints and how they are handled
 ------------------------------------
 A :class:`Constraint` bounds any registered output (:mod:`lti.outputs`) from above or
 below, by a value in SI units or by ``"S0"`` (the baseline's own value on the same case:
-S0's by default; ``"baseline"`` is accepted for the same), and holds in every case.  Its violation is relative: ``max(0, v/limit - 1)`` for ``<=``,
-``max(0, 1 - v/limit)`` for ``>=``, the worst over the cases; the total violation is the
-sum over the constraints.  The search compares designs by Deb's feasibility rules (Deb
-2000, "An efficient constraint handling method for genetic algorithms"): a feasible
+S0's by default; ``"baseline"`` is accepted for the same), and holds in every case.  Its
+violation is relative: ``max(0, v/limit - 1)`` for ``<=``, ``max(0, 1 - v/limit)`` for
+``>=``, the worst over the cases; the total violation is the sum over the constraints.
+The search compares designs by Deb's feasibility rules (Deb 2000, "An efficient
+constraint handling method for genetic algorithms"): a feasible
 design beats an infeasible one, two feasible ones compare by J, two infeasible ones by
 their total violation; an infeasible design is never returned as an optimum
 (:class:`Infeasible`).  The baseline is held to the same constraints: it is not refused

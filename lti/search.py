@@ -1086,11 +1086,11 @@ def catalogue(networks: Iterable[str | Network], scenario: Scenario | None = Non
     for n in nets:
         _kind_overrides(n, kind_bounds)  # validates the keys
     # validates the problem here, not on every worker
-    base = as_suspension(baseline)
+    given = as_suspension(baseline)
     settings = settings_of(scenario, objective, constraints, options=options, seed=seed,
                            restarts=restarts, max_restarts=max_restarts,
-                           kind_bounds=kind_bounds, baseline=base)
-    base = None if base == _S0 else base  # the default travels as None
+                           kind_bounds=kind_bounds, baseline=given)
+    base = None if given == _S0 else given  # the default travels as None
     stall = None if stall is None else _positive_seconds("stall", stall)
     pool = pool_size(executor, workers)
     saved, rows = (None, []) if checkpoint is None else read_checkpoint(checkpoint)

@@ -10,7 +10,8 @@
   per row: one batched Lyapunov solve for the whole grid;
 * any other scenario (an operating profile, several load cases): one row per condition and
   load, with every output of :func:`lti.assessment.case_outputs` and the case's J
-  (normalised by S0 on that case, eq (24)), one batched solve per load.
+  (normalised by the baseline, S0 by default, on that case, eq (24)), one batched solve
+  per load.
 
 Rows beyond the linear model's range (an RMS travel above a third of the static sag, or a
 tyre-load ratio above 1/3: :func:`lti.assessment.range_warnings_of`) are flagged.  The
@@ -31,6 +32,7 @@ from .assessment import (
     ROAD_HOLDING,
     TIRE_LOAD_RATIO_MAX,
     TRAVEL_SAG_FRACTION,
+    baseline_json,
     case_outputs,
     case_table,
     range_warnings_of,
@@ -93,7 +95,8 @@ class SweepResult(Result):
     sag : ndarray, shape (n_loads, 2)
         The static sag of the front and rear strut under each load, m.
     J : ndarray or None, shape (n_cases,)
-        A profile's J of each case, normalised by S0 on that case (None for a grid).
+        A profile's J of each case, normalised by the baseline (S0 by default) on that
+        case (None for a grid).
     aggregate_J : float or None
         A profile's J over the cases (the scenario's aggregate rule); None for a grid.
     profile : dict or None
@@ -107,6 +110,9 @@ class SweepResult(Result):
     advice : str, default ""
         A line the text adds after the range warnings (where to go beyond the linear
         model: the command line names its commands).
+    baseline : dict, optional
+        A profile's baseline other than S0 (:func:`lti.assessment.baseline_json`'s
+        ``"baseline"``: ``name``, ``design``, ``breaks``); None for S0.
     """
 
     suspension: Suspension
@@ -122,6 +128,7 @@ class SweepResult(Result):
     speed_unit: tuple = ("m/s", 1.0)
     vehicle_lines: tuple | None = None
     advice: str = ""
+    baseline: dict | None = None
 
     # -- reading ---------------------------------------------------------------------------
     @property
@@ -197,11 +204,13 @@ class SweepResult(Result):
             profile), ``rows`` (one per case: road, speed, every output, SI; a grid's rows
             list the outputs ``beyond_range``, a profile's give share, condition, load and
             J), a profile's ``aggregate`` (``J``, ``method``) and ``warnings`` (case, axle,
-            output, value, limit, message).
+            output, value, limit, message); a profile's ``baseline`` when it is not S0.
         """
         out = {"inputs": self._inputs(), "rows": self._rows()}
         if not self.is_grid:
             out["aggregate"] = {"J": self.aggregate_J, "method": self.scenario.aggregate}
+            if self.baseline is not None:
+                out["baseline"] = self.baseline
         out["warnings"] = [{"case": w.case, "axle": w.axle, "output": w.output,
                             "value": w.value, "limit": w.limit, "message": w.message}
                            for w in self.warnings]
@@ -236,6 +245,11 @@ class SweepResult(Result):
         if not self.is_grid:
             lines = [head + f"{self.scenario.n_cases} cases of the profile in one batched "
                      "solve per load", *self._vehicle_lines()]
+            if self.baseline is not None:
+                lines.append(f"J of each case normalised by the baseline {self.baseline['name']}"
+                             f" ({self.baseline['design']['network']}: front "
+                             f"{self.baseline['design']['front']}, rear "
+                             f"{self.baseline['design']['rear']})")
             lines += case_table(self._rows())
             lines += [f"warning: {w.message}" for w in self.warnings]
             return "\n".join(lines + ([f"  {self.advice}"] if self.warnings and self.advice
@@ -283,7 +297,8 @@ class SweepResult(Result):
 
 
 def sweep(suspension: Suspension | str, scenario: Scenario, *,
-          outputs: Sequence[str] | None = None) -> SweepResult:
+          outputs: Sequence[str] | None = None,
+          baseline: Suspension | str = "S0") -> SweepResult:
     """One design's outputs on every case of a scenario: a grid of roads x speeds or a profile.
 
     A grid (:meth:`lti.scenario.Scenario.grid`) is one batched Lyapunov solve: the vehicle
@@ -305,6 +320,9 @@ def sweep(suspension: Suspension | str, scenario: Scenario, *,
         rad/s^2, m, N ...); by default the solved columns (the six of eq (24) and the
         ISO 2631-1 weighted ones, :func:`lti.outputs.solved_columns`).  A profile's rows
         hold :func:`lti.assessment.case_outputs` and these.
+    baseline : Suspension or str, default "S0"
+        The design a profile's J is normalised by (:class:`lti.problem.DesignProblem`);
+        a grid has no J and does not read it.
 
     Returns
     -------
@@ -351,7 +369,7 @@ def sweep(suspension: Suspension | str, scenario: Scenario, *,
     if isinstance(outputs, (str, bytes)):
         raise InputTypeError(f"outputs must be a sequence of output names, got {outputs!r}")
     if grid_axes(scenario) is None:
-        return _profile(s, scenario, tuple(outputs or ()))
+        return _profile(s, scenario, tuple(outputs or ()), baseline)
     return _grid(s, scenario, outputs)
 
 
@@ -387,14 +405,15 @@ def _grid(s: Suspension, scenario: Scenario, names) -> SweepResult:
                        tuple(w for f in found for w in f), sag[None])
 
 
-def _profile(s: Suspension, scenario: Scenario, extra: tuple) -> SweepResult:
+def _profile(s: Suspension, scenario: Scenario, extra: tuple,
+             baseline: Suspension | str = "S0") -> SweepResult:
     """A profile's rows with their J: the design problem of eq (24) on the scenario."""
     from .fitness import Objective  # lazy: a profile only
     from .problem import DesignProblem  # lazy: as above
 
     names = tuple(dict.fromkeys((*case_outputs(scenario.point), *extra)))
     problem = DesignProblem(s.network, scenario, objective=Objective(), constraints=(),
-                            objectives=names)
+                            objectives=names, baseline=baseline)
     ev = problem.evaluate(s)
     if not np.isfinite(ev.J[0]):
         k = int(np.flatnonzero(~np.all(np.isfinite(ev.values[0]), axis=1))[0])
@@ -413,4 +432,5 @@ def _profile(s: Suspension, scenario: Scenario, extra: tuple) -> SweepResult:
         beyond.append(tuple(w.output for w in found))
     return SweepResult(s, scenario, names, values, tuple(beyond), tuple(warnings), sags,
                        J=ev.cases[0].copy(), aggregate_J=float(ev.J[0]),
-                       profile=problem.describe())
+                       profile=problem.describe(),
+                       baseline=baseline_json(problem).get("baseline"))
