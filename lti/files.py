@@ -66,11 +66,11 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import BinaryIO
 
-from .errors import InputError
+from .errors import InputError, InputTypeError
 
 __all__ = ["resolved", "kind_of", "in_place", "check_target", "atomic_writer",
            "write_atomic", "remove_stale", "open_regular", "read_regular", "read_limited",
-           "load_toml", "TOML_MAX_DEPTH", "TOML_MAX_ITEMS", "TOML_MAX_TOKENS"]
+           "load_toml", "read_toml", "TOML_MAX_DEPTH", "TOML_MAX_ITEMS", "TOML_MAX_TOKENS"]
 
 #: Symlinks followed at most (a loop is refused like the operating system does).
 MAX_LINKS = 40
@@ -821,3 +821,58 @@ def load_toml(text: str, where: str) -> dict:
     except RecursionError:
         raise InputError(f"{where}: nested too deeply to parse; refused (is it a halfcar "
                          "file?)") from None
+
+
+def read_toml(path: str | os.PathLike, limit: int, what: str, hint: str = "") -> dict:
+    """Read a TOML input file as a whole: a regular file of at most ``limit`` bytes.
+
+    The checks of every TOML input (a vehicle, a profile, a design file): the path must
+    exist and be a regular file of at most ``limit`` bytes (looked at first, for the
+    messages, and again through the descriptor by :func:`read_regular`, so a FIFO or a
+    larger file swapped in meanwhile neither blocks nor exhausts memory), UTF-8 with or
+    without a BOM, and TOML that :func:`load_toml` accepts.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    limit : int
+        Most bytes accepted.
+    what : str
+        How messages name the file, e.g. ``"design file car.toml"``.
+    hint : str, default ""
+        Added to the message of a missing file, e.g. ``" (see `halfcar vehicle` for the
+        format)"``.
+
+    Returns
+    -------
+    dict
+        The parsed document.
+
+    Raises
+    ------
+    TypeError
+        If ``path`` is not a str or path-like.
+    ValueError
+        One line starting with ``what``: a missing file, not a regular file, more than
+        ``limit`` bytes, unreadable, not UTF-8 or not valid TOML.
+    """
+    import tomllib  # lazy: only the files that need it
+
+    if not isinstance(path, (str, os.PathLike)):
+        raise InputTypeError(f"path must be a file name, got {path!r}")
+    try:
+        if not os.path.exists(path):
+            raise InputError(f"{what}: it does not exist{hint}")
+        if not os.path.isfile(path):
+            raise InputError(f"{what}: it is not a regular file")
+        if os.path.getsize(path) > limit:
+            raise InputError(f"{what}: it has {os.path.getsize(path)} bytes; at most {limit}")
+        raw = read_regular(os.fspath(path), limit, f"{what}:")
+        return load_toml(raw.decode("utf-8-sig"), what)
+    except OSError as e:
+        raise InputError(f"{what}: cannot read it ({e.strerror})") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError, ValueError) as e:
+        if str(e).startswith(what):
+            raise
+        raise InputError(f"{what}: not valid TOML ({str(e)[:120]})") from None
