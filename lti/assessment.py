@@ -477,8 +477,9 @@ def _constraint_lines(a: Assessment, where: str = "") -> list[str]:
 
 
 def baseline_key(problem: DesignProblem) -> str:
-    """The key of the baseline's values beside a design's in JSON: ``"S0"`` for the paper's
-    S0 (as before), ``"baseline"`` for another baseline.
+    """The key of the baseline's values beside a design's in JSON (``"S0"`` or ``"baseline"``).
+
+    ``"S0"`` for the paper's S0 (as before), ``"baseline"`` for another baseline.
 
     Parameters
     ----------

@@ -712,8 +712,9 @@ class ParetoFront(Result):
 
     @property
     def baseline(self) -> np.ndarray:
-        """The baseline's (S0's by default) value of each objective on the first case (SI):
-        ``F / normalised``."""
+        """The baseline's value of each objective on the first case (SI): ``F / normalised``.
+
+        The baseline is S0 (Table 3) by default."""
         return _scale(self.problem)
 
     @property

@@ -157,8 +157,8 @@ class Constraint:
         v = self.value
         if isinstance(v, str):
             if v.strip().upper() not in ("S0", "BASELINE"):
-                raise InputError(f"constraint value must be a number, 'S0' or 'baseline' (the "
-                                 f"baseline's own value), got {v!r}")
+                raise InputError(f"constraint value must be a number or 'S0' (the baseline's "
+                                 f"own value; 'baseline' is the same), got {v!r}")
             object.__setattr__(self, "value", "S0")
         else:
             object.__setattr__(self, "value", positive_finite(f"limit of {self.output}", v))

@@ -26,7 +26,6 @@ Suspension('S1')
 
 from __future__ import annotations
 
-import os
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
@@ -321,47 +320,6 @@ class Suspension:
             out[axle] = (dict(zip(net.names, vals[0].tolist())) if self.single else
                          {n: vals[:, j].tolist() for j, n in enumerate(net.names)})
         return out
-
-    def to_toml(self) -> str:
-        """The text of a design file of this design (:func:`lti.design_file.design_toml`).
-
-        Returns
-        -------
-        str
-            ``[design]`` with ``layout``, ``[design.front]`` and ``[design.rear]`` with
-            every value (SI) written so that :meth:`from_toml` reads it back exactly.
-
-        Raises
-        ------
-        ValueError
-            For a batch, or struts of two networks.
-        """
-        from .design_file import design_toml  # lazy: files and TOML only when asked
-
-        return design_toml(self)
-
-    @classmethod
-    def from_toml(cls, path: str | os.PathLike) -> Suspension:
-        """Read a design file (:func:`lti.design_file.read_design`).
-
-        Parameters
-        ----------
-        path : str or os.PathLike
-            The file.
-
-        Returns
-        -------
-        Suspension
-            One design.
-
-        Raises
-        ------
-        ValueError
-            If the file cannot be read, or is refused (the message names it and the key).
-        """
-        from .design_file import read_design  # lazy: as above
-
-        return read_design(path)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Suspension):

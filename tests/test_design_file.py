@@ -49,7 +49,7 @@ def test_round_trip_is_exact(design, tmp_path):
     back = read_design(path)
     assert back == design  # networks, and values bit for bit
     assert np.array_equal(back.X.view(np.uint64), design.X.view(np.uint64))
-    assert Suspension.from_toml(path) == design and design.to_toml() == path.read_text()
+    assert parse_design(path.read_text()) == design and design_toml(design) == path.read_text()
     # an independent parser reads the same layout and values
     doc = tomllib.loads(path.read_text())["design"]
     assert doc["layout"] == design.layout
