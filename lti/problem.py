@@ -719,6 +719,9 @@ class DesignProblem:
                          event_outputs=ev_cols, static_outputs=static, xl=xl, xu=xu,
                          as_bounds=as_bounds, baseline_design=base).items():
             object.__setattr__(self, k, v)
+        # not a field: what keys the baseline's values in the scenario's cache, built once
+        # (every evaluation reads the baseline)
+        object.__setattr__(self, "_baseline_key", _design_key(base))
 
     # -- the scenario's parts ----------------------------------------------------------
     @property
@@ -804,7 +807,7 @@ class DesignProblem:
         """The baseline's (values, static values), computed and checked once per scenario,
         baseline design and outputs: every evaluation reads them (the hot path of a
         search)."""
-        key = ("baseline", _design_key(self.baseline_design), self.rms_outputs,
+        key = ("baseline", self.__dict__["_baseline_key"], self.rms_outputs,
                self.event_outputs, self.static_outputs)
         return self.scenario.cached(key, self._compute_base)
 
