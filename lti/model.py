@@ -123,6 +123,8 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
     if fp.shape[0] != rp.shape[0]:
         raise InputError(f"front_params and rear_params must hold the same number of designs, "
                          f"got {fp.shape[0]} and {rp.shape[0]}")
+    fnet, fp = vehicle.installed("front", fnet, fp)  # motion ratio and top mount
+    rnet, rp = vehicle.installed("rear", rnet, rp)
     fr, rr = fnet.realize(fp), rnet.realize(rp)
     N, mf_, mr_ = fp.shape[0], fr.order, rr.order
     n = 2 * N_COORDS + mf_ + mr_
@@ -135,7 +137,7 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
 
     M = vehicle.mass_matrix()[None] + stamp(fr.beta, rr.beta)
     K = Kt[None] + stamp(fr.k0, rr.k0)
-    Cd = stamp(fr.d, rr.d)
+    Cd = stamp(fr.d, rr.d) + vehicle.tire_damping_matrix()[None]
     # generalised force of the remainder states: -g C xi
     Fx = np.concatenate([-gf[None, :, None] * fr.C[:, None, :],
                          -gr[None, :, None] * rr.C[:, None, :]], axis=2)
@@ -152,6 +154,9 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
     A[:, xi_r, xi_r] = rr.A
     E = np.zeros((N, n, 2))
     E[:, dq, :] = Minv @ Tw
+    if vehicle.tire_damping.any():
+        _refuse_road_velocity(vehicle, (fr.beta, rr.beta), (fnet, rnet))
+        E += A[:, :, dq] @ (Minv @ vehicle.tire_road_velocity())  # x = x~ + F u: see below
     pos = np.zeros((N, N_COORDS, n))
     pos[:, :, q] = np.eye(N_COORDS)
     C, D = vehicle.output_rows(pos, A[:, dq, :], E[:, dq, :])
@@ -159,6 +164,22 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
               + tuple(f"xi_front{i}" for i in range(mf_))
               + tuple(f"xi_rear{i}" for i in range(mr_)))
     return HalfCarModel(A=A, E=E, C=C, D=D, states=states)
+
+
+def _refuse_road_velocity(vehicle: HalfCar, betas, nets) -> None:
+    """Refuse a tyre damper under a strut whose inerter acts directly across the port.
+
+    Tyre damping feeds the road's velocity into the wheel; with a strut inertance ``beta``
+    across the port the mass matrix couples wheel and body, so the body's acceleration
+    takes the road velocity directly: white under an ISO 8608 road, its RMS unbounded.
+    """
+    for axle, beta, net, ct in zip(("front", "rear"), betas, nets, vehicle.tire_damping):
+        if ct > 0 and np.any(beta != 0):
+            raise InputError(f"{axle}_tire_damping > 0 with the {axle} network "
+                             f"{net.expression!r}, whose inerter acts directly across the "
+                             "strut: the body's acceleration would take the road's velocity "
+                             "directly (unbounded RMS under a random road); put the inerter "
+                             f"in series with an element, or set {axle}_tire_damping = 0")
 
 
 def statespace(vehicle: HalfCar, suspension: Suspension | str,

@@ -410,8 +410,12 @@ def _groups(vehicle: HalfCar, front, front_params, rear, rear_params):
     if not isinstance(vehicle, HalfCar):
         raise InputTypeError(f"vehicle must be a HalfCar, got {type(vehicle).__name__}")
     fnet, fp, rnet, rp = design_batch(front, front_params, rear, rear_params)
+    # the inerters' energy as the wheel sees them (motion ratio, top mount): the same
+    # energy as at the strut, b |r x|^2 = (r^2 b) |x|^2
+    wnet, wp = vehicle.installed("front", fnet, fp)
+    wrnet, wrp = vehicle.installed("rear", rnet, rp)
     for idx, A, _, C, _ in design_arrays(vehicle, fnet, fp, rnet, rp):
-        yield (idx, *_group_modes(vehicle, fnet, fp[idx], rnet, rp[idx], A, C))
+        yield (idx, *_group_modes(vehicle, wnet, wp[idx], wrnet, wrp[idx], A, C))
 
 
 def _zeta(lam: np.ndarray) -> np.ndarray:

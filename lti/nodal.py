@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import InputError
 from .network import Strut
 from .vehicle import N_COORDS, HalfCar
 
@@ -42,6 +43,9 @@ __all__ = ["NodalModel", "nodal_model", "elements_of", "observable_basis", "Node
 NULL_TOL = 1e-10
 #: Relative singular value below which a position direction counts as free (unloaded).
 POSITION_TOL = 1e-10
+#: Relative size of the road velocity's direct feed into the body's acceleration, against the
+#: wheel's, above which a tyre damper is refused (an inerter directly across the strut).
+TIRE_FEED_TOL = 1e-9
 #: Virtual node labels of the body's strut mounts (z_v - a phi and z_v + b phi).
 TOP_FRONT, TOP_REAR = -1, -2
 
@@ -147,6 +151,7 @@ class _Stamped:
     C: np.ndarray
     K: np.ndarray
     Fw: np.ndarray
+    Fv: np.ndarray  # road velocities through the tyre dampers
     ports: list  # incidence vector of each inerter
     inerters: tuple
     owners: tuple  # "vehicle" for the 4 vehicle coordinates, else the strut's axle
@@ -160,16 +165,28 @@ def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
         counter[0] += 1
         return counter[0] - 1
 
-    els = [("front",) + e for e in elements_of(front, TOP_FRONT, 2, new_node)]
-    n_front = counter[0]
-    els += [("rear",) + e for e in elements_of(rear, TOP_REAR, 3, new_node)]
+    els: list = []
+    for axle, strut, top, wheel in (("front", front, TOP_FRONT, 2), ("rear", rear, TOP_REAR, 3)):
+        mount = vehicle.top_mount(axle)
+        if mount is not None:  # the mount between the body and the strut's own top node
+            inner = new_node()
+            els += [(axle, "k", "k_mount", mount[0], top, inner)]
+            els += [(axle, "c", "c_mount", mount[1], top, inner)] if mount[1] else []
+            top = inner
+        els += [(axle,) + e for e in elements_of(strut, top, wheel, new_node)]
+        if axle == "front":
+            n_front = counter[0]
     N = counter[0]
     owners = (("vehicle",) * N_COORDS + ("front",) * (n_front - N_COORDS)
               + ("rear",) * (N - n_front))
     gf, gr = vehicle.levers()
-    mounts = {TOP_FRONT: gf + np.eye(N_COORDS)[2], TOP_REAR: gr + np.eye(N_COORDS)[3]}
+    rf, rr = vehicle.motion_ratios
+    # strut terminals move r times the body point and the wheel (the strut's own axis);
+    # internal nodes are strut coordinates, so every element value is the strut's own
+    mounts = {TOP_FRONT: rf * (gf + np.eye(N_COORDS)[2]), TOP_REAR: rr * (gr + np.eye(N_COORDS)[3]),
+              2: rf * np.eye(N_COORDS)[2], 3: rr * np.eye(N_COORDS)[3]}
 
-    def inc(node):  # incidence of a node: a body mount or a plain coordinate
+    def inc(node):  # incidence of a node: a body mount, a wheel, or an internal node
         v = np.zeros(N)
         if node in mounts:
             v[:N_COORDS] = mounts[node]
@@ -181,8 +198,10 @@ def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
     M, C, K = np.zeros((N, N)), np.zeros((N, N)), np.zeros((N, N))
     M[:N_COORDS, :N_COORDS] = vehicle.mass_matrix()
     K[:N_COORDS, :N_COORDS] = Kt
-    Fw = np.zeros((N, 2))
+    C[:N_COORDS, :N_COORDS] = vehicle.tire_damping_matrix()
+    Fw, Fv = np.zeros((N, 2)), np.zeros((N, 2))
     Fw[:N_COORDS] = Tw
+    Fv[:N_COORDS] = vehicle.tire_road_velocity()
     ports = []
     for axle, kind, name, value, i, j in els:
         d = inc(i) - inc(j)
@@ -191,7 +210,7 @@ def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
             C += parallel.get((axle, name), 0.0) * np.outer(d, d)
             ports.append(d)
     inerters = tuple((axle, name, value) for axle, kind, name, value, _, _ in els if kind == "b")
-    return _Stamped(M, C, K, Fw, ports, inerters, owners)
+    return _Stamped(M, C, K, Fw, Fv, ports, inerters, owners)
 
 
 def _split_null(st: _Stamped):
@@ -320,6 +339,17 @@ def node_coordinates(vehicle: HalfCar, front: Strut, rear: Strut,
     A[p_, p_], A[p_, da] = Wp.T @ x_dot @ Wp, Wp.T @ pos_dot
     A[da, p_], A[da, da] = acc_x @ Wp, acc_v
     E[da] = Mi @ U1.T @ st.Fw
+    if vehicle.tire_damping.any():  # the road velocity through the tyre dampers
+        Fv = Mi @ U1.T @ st.Fv  # enters a'' only: null(M) has no vehicle component
+        body, wheel = np.abs(U1[0:2] @ Fv).max(), np.abs(U1[2:4] @ Fv).max()
+        if body > TIRE_FEED_TOL * wheel:
+            axle = "front" if vehicle.front_tire_damping > 0 else "rear"
+            raise InputError(f"{axle}_tire_damping > 0 with an inerter acting directly across "
+                             "the strut: the body's acceleration would take the road's "
+                             "velocity directly (unbounded RMS under a random road); put the "
+                             f"inerter in series with an element, or set {axle}_tire_damping "
+                             "= 0")
+        E += A[:, da] @ Fv  # the state x~ = x - F z_w of HalfCar.tire_road_velocity
     m = len(st.ports)
     Bf, Cv = np.zeros((n, m)), np.zeros((m, n))
     for k, d in enumerate(st.ports):

@@ -565,7 +565,9 @@ def design_arrays(vehicle: HalfCar, front: Network | str, front_params: npt.Arra
                          f"got {fp.shape[0]} and {rp.shape[0]}")
     if fp.shape[0] == 0:
         return []
-    order = max(fnet.realize(fp[:1]).order, rnet.realize(rp[:1]).order)
+    # the order of the struts as installed (a top mount adds one)
+    order = max(vehicle.installed(ax, n, p[:1])[0].realize(vehicle.installed(ax, n, p[:1])[1])
+                .order for ax, n, p in (("front", fnet, fp), ("rear", rnet, rp)))
     if order <= POLY_MAX_ORDER:
         m = build_model(vehicle, fnet, fp, rnet, rp)
         return [(np.arange(fp.shape[0]), m.A, m.E, m.C, m.D)]

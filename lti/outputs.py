@@ -171,6 +171,18 @@ def _lift_off(ratio: str) -> Callable:
     return compute
 
 
+def _strut_travel(axle: int, name: str) -> Callable:
+    """The strut's travel, the motion ratio times the wheel's (``r x``: RMS and peaks scale
+    alike)."""
+    ax = ("front", "rear")[axle]
+
+    def compute(cols, ctx):
+        if ctx.vehicle is None:
+            raise InputError(f"output {name!r} needs the vehicle in Context (its motion ratio)")
+        return ctx.vehicle.motion_ratios[axle] * cols[f"travel_{ax}"]
+    return compute
+
+
 def _static(field: str, axle: int) -> Callable:
     """Static kind: one axle's column of a :class:`lti.static.StaticResponse` field."""
     return lambda static: getattr(static, field)[..., axle]
@@ -231,8 +243,10 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            short="travel f"),
     Output("travel_rear", "m", "raw", "rear suspension travel (working space)",
            short="travel r"),
-    Output("tire_load_front", "N", "raw", "front dynamic tyre load", short="tyre f"),
-    Output("tire_load_rear", "N", "raw", "rear dynamic tyre load", short="tyre r"),
+    Output("tire_load_front", "N", "raw",
+           "front dynamic tyre load, the tyre spring's part k_t (z_w - z_f)", short="tyre f"),
+    Output("tire_load_rear", "N", "raw",
+           "rear dynamic tyre load, the tyre spring's part k_t (z_w - z_r)", short="tyre r"),
     Output("body_acc_wk", "m/s^2", "weighted", "Wk-weighted vertical acceleration at the CG",
            source="body_acc", weighting="Wk"),
     Output("pitch_acc_we", "rad/s^2", "weighted", "We-weighted pitch acceleration",
@@ -259,14 +273,33 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
     Output("lift_off_rear", "-", "derived",
            "probability of rear wheel lift-off, Phi(-1/ratio) for a Gaussian tyre load",
            ("tire_load_ratio_rear",), _lift_off("tire_load_ratio_rear"), short="lift r"),
+    Output("strut_travel_front", "m", "derived",
+           "front strut travel: front_motion_ratio x travel_front (the strut with its top "
+           "mount)", ("travel_front",), _strut_travel(0, "strut_travel_front"),
+           short="strut f"),
+    Output("strut_travel_rear", "m", "derived",
+           "rear strut travel: rear_motion_ratio x travel_rear (the strut with its top mount)",
+           ("travel_rear",), _strut_travel(1, "strut_travel_rear"), short="strut r"),
     Output("static_stiffness_front", "N/m", "static", "front strut static stiffness k0",
            compute=_static("stiffness", 0), short="k0 f"),
     Output("static_stiffness_rear", "N/m", "static", "rear strut static stiffness k0",
            compute=_static("stiffness", 1), short="k0 r"),
-    Output("sag_front", "m", "static", "front static sag, strut load over k0",
+    Output("sag_front", "m", "static", "front static sag at the wheel, corner load over the "
+           "wheel rate (strut load over k0 at motion ratio 1)",
            compute=_static("sag", 0), short="sag f"),
-    Output("sag_rear", "m", "static", "rear static sag, strut load over k0",
+    Output("sag_rear", "m", "static", "rear static sag at the wheel, corner load over the "
+           "wheel rate (strut load over k0 at motion ratio 1)",
            compute=_static("sag", 1), short="sag r"),
+    Output("wheel_rate_front", "N/m", "static",
+           "front static stiffness at the wheel, motion_ratio^2 x k0 (top mount in series)",
+           compute=_static("wheel_rate", 0), short="k_w f"),
+    Output("wheel_rate_rear", "N/m", "static",
+           "rear static stiffness at the wheel, motion_ratio^2 x k0 (top mount in series)",
+           compute=_static("wheel_rate", 1), short="k_w r"),
+    Output("strut_sag_front", "m", "static", "front strut's own static compression, strut "
+           "load over k0", compute=_static("strut_sag", 0), short="strut sag f"),
+    Output("strut_sag_rear", "m", "static", "rear strut's own static compression, strut "
+           "load over k0", compute=_static("strut_sag", 1), short="strut sag r"),
     Output("ride_omega_front", "rad/s", "static",
            "front springs-only ride-frequency estimate sqrt(k_ride/m_corner) (k_ride: strut "
            "and tyre in series; inerters left out)", compute=_static("omega", 0),

@@ -9,10 +9,16 @@ element values and the car alone (no road):
 * the static strut load (N, :attr:`lti.vehicle.HalfCar.strut_loads`, the share of the body
   weight the strut carries) and wheel load (N, :attr:`lti.vehicle.HalfCar.wheel_loads`,
   the strut load plus the unsprung weight);
-* the sag ``strut load / k0`` (m), the static compression under the body's weight from
-  the unloaded strut (``inf`` when ``k0 = 0``: the strut cannot carry the car);
-* the ride rate ``k_ride = k0 k_t / (k0 + k_t)`` (N/m), the strut and the tyre in series:
-  the vertical stiffness of the corner under the body;
+* the wheel rate ``k_w = r^2 k0`` (N/m) with the motion ratio ``r`` of
+  :class:`lti.vehicle.HalfCar` (``r^2 k0 k_m/(k0 + k_m)`` with a top mount ``k_m`` in
+  series): the static stiffness the wheel feels;
+* the sag at the wheel, the body's corner load over ``k_w`` (m; ``strut load / k0`` for a
+  strut at the wheel), the static drop of the body under its weight from the unloaded
+  strut (``inf`` when ``k0 = 0``: the strut cannot carry the car), and the strut's own
+  compression ``strut load / k0`` (``r`` times the sag at the wheel without a mount; the
+  strut load is the corner load over ``r``);
+* the ride rate ``k_ride = k_w k_t / (k_w + k_t)`` (N/m), the wheel rate and the tyre in
+  series: the vertical stiffness of the corner under the body;
 * the springs-only ride-frequency estimate ``omega = sqrt(k_ride / m_corner)`` (rad/s; Hz
   at the command line), with the corner mass ``m_corner`` of
   :attr:`lti.vehicle.HalfCar.corner_masses` (the body mass the strut carries), ``0`` when
@@ -59,13 +65,21 @@ class StaticResponse:
     wheel_load : ndarray
         Static wheel (tyre) load, N.
     sag : ndarray
-        ``strut_load / stiffness``, m (``inf`` for ``k0 = 0``).
+        The sag at the wheel, the body's corner load over the wheel rate, m (``inf`` for
+        ``k0 = 0``); ``strut_load / stiffness`` for a strut at the wheel (motion ratio 1,
+        rigid mount).
     ride_stiffness : ndarray
-        The ride rate ``k0 k_t / (k0 + k_t)``, strut and tyre in series, N/m.
+        The ride rate ``k_w k_t / (k_w + k_t)``, the wheel rate and the tyre in series, N/m.
     omega : ndarray
         The springs-only ride-frequency estimate ``sqrt(ride_stiffness / corner mass)``,
         rad/s (inerters and dampers left out: not the body's mode); in Hz
         :attr:`ride_frequency_hz`.
+    wheel_rate : ndarray
+        The static stiffness at the wheel, ``k_w = r^2 k0`` (``r`` the motion ratio; with a
+        top mount of stiffness ``k_m``, ``r^2 k0 k_m / (k0 + k_m)``), N/m.
+    strut_sag : ndarray
+        The strut's own static compression ``strut_load / k0``, m: ``r`` times the sag at
+        the wheel without a mount (the mount's compression is left out of it).
     """
 
     stiffness: np.ndarray
@@ -74,6 +88,8 @@ class StaticResponse:
     sag: np.ndarray
     ride_stiffness: np.ndarray
     omega: np.ndarray
+    wheel_rate: np.ndarray
+    strut_sag: np.ndarray
 
     @property
     def ride_frequency_hz(self) -> np.ndarray:
@@ -91,13 +107,19 @@ def _response(vehicle: HalfCar, k0: np.ndarray) -> StaticResponse:
         raise InputTypeError(f"vehicle must be a HalfCar, got {type(vehicle).__name__}")
     kt = vehicle.tire_stiffness
     load = np.broadcast_to(vehicle.strut_loads, k0.shape)
+    mounts = [vehicle.top_mount(ax) for ax in AXLES]
     with np.errstate(divide="ignore"):  # k0 = 0: no static path, sag inf, ride rate 0
-        sag = load / k0
-        ride = 1.0 / (1.0 / k0 + 1.0 / kt)
+        strut = k0 if not any(mounts) else 1.0 / (1.0 / k0 + np.array(
+            [1.0 / m[0] if m else 0.0 for m in mounts]))  # the mount in series
+        rate = strut * vehicle.motion_ratios ** 2
+        sag = vehicle.corner_loads / rate
+        ride = 1.0 / (1.0 / rate + 1.0 / kt)
+        strut_sag = load / k0
     return StaticResponse(stiffness=k0, strut_load=load.copy(),
                           wheel_load=np.broadcast_to(vehicle.wheel_loads, k0.shape).copy(),
                           sag=sag, ride_stiffness=ride,
-                          omega=np.sqrt(ride / vehicle.corner_masses))
+                          omega=np.sqrt(ride / vehicle.corner_masses),
+                          wheel_rate=rate, strut_sag=strut_sag)
 
 
 def static_response(vehicle: HalfCar, suspension: Suspension | str) -> StaticResponse:
@@ -179,13 +201,16 @@ def static_json(static: StaticResponse) -> dict:
     Returns
     -------
     dict
-        ``{"front": {"stiffness", "strut_load", "wheel_load", "sag", "ride_frequency"},
-        "rear": ...}``: N/m, N, N, m and Hz (Hz at this edge).
+        ``{"front": {"stiffness", "strut_load", "wheel_load", "sag", "ride_frequency",
+        "wheel_rate", "strut_sag"}, "rear": ...}``: N/m, N, N, m, Hz (Hz at this edge), N/m
+        and m.
     """
     return {ax: {"stiffness": float(static.stiffness[i]),
                  "strut_load": float(static.strut_load[i]),
                  "wheel_load": float(static.wheel_load[i]), "sag": float(static.sag[i]),
-                 "ride_frequency": float(static.omega[i]) / (2 * math.pi)}
+                 "ride_frequency": float(static.omega[i]) / (2 * math.pi),
+                 "wheel_rate": float(static.wheel_rate[i]),
+                 "strut_sag": float(static.strut_sag[i])}
             for i, ax in enumerate(AXLES)}
 
 
@@ -205,4 +230,13 @@ def static_lines(static: Mapping) -> list[str]:
     """
     return [f"static {ax:<5}: stiffness {v['stiffness']:.5g} N/m, strut load "
             f"{v['strut_load']:.4g} N, sag {v['sag'] * 1e3:.4g} mm, springs-only ride "
-            f"frequency {v['ride_frequency']:.3g} Hz" for ax, v in static.items()]
+            f"frequency {v['ride_frequency']:.3g} Hz" + _installed(v) for ax, v in static.items()]
+
+
+def _installed(v: Mapping) -> str:
+    """The wheel rate and the strut's own sag, when they differ from the strut's (a motion
+    ratio or a top mount)."""
+    rate, sag = v.get("wheel_rate", v["stiffness"]), v.get("strut_sag", v["sag"])
+    if rate == v["stiffness"] and sag == v["sag"]:
+        return ""
+    return f"; at the wheel {rate:.5g} N/m, strut sag {sag * 1e3:.4g} mm"

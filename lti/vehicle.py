@@ -21,8 +21,10 @@ import numpy as np
 from ._validate import validate_fields
 from .errors import InputError, InputTypeError
 from .files import load_toml, read_regular
+from .network import Network, parse_network
 
-__all__ = ["HalfCar", "DEFAULT_TIRE_STIFFNESS", "N_COORDS", "GRAVITY"]
+__all__ = ["HalfCar", "DEFAULT_TIRE_STIFFNESS", "N_COORDS", "GRAVITY", "AXLES",
+           "MOUNT_NAMES", "INSTALLATION"]
 
 #: Standard gravity, m/s^2 (ISO 80000-3).
 GRAVITY = 9.80665
@@ -31,6 +33,8 @@ GRAVITY = 9.80665
 #: value most often used for a passenger-car half-car with these masses (unsprung 40-45 kg,
 #: wheel-hop near 11 Hz).  ``reports/reproduction.md`` shows how the tables move with it.
 DEFAULT_TIRE_STIFFNESS = 200_000.0
+#: The axles, front then rear: the order of every per-axle pair.
+AXLES = ("front", "rear")
 #: Number of vehicle coordinates q = [z_v, phi, z_f, z_r].
 N_COORDS = 4
 #: Supported vehicle parameters (far beyond any road vehicle, well inside the solver's range).
@@ -41,7 +45,26 @@ VEHICLE_RANGE = {
     "front_unsprung_mass": (0.1, 1e5, "kg"), "rear_unsprung_mass": (0.1, 1e5, "kg"),
     "a": (0.01, 100.0, "m"), "b": (0.01, 100.0, "m"),
     "front_tire_stiffness": (1e3, 1e9, "N/m"), "rear_tire_stiffness": (1e3, 1e9, "N/m"),
+    # the installation (issue 25): 1 and 0 are a strut at the wheel on a rigid mount
+    "front_motion_ratio": (0.1, 10.0, "-"), "rear_motion_ratio": (0.1, 10.0, "-"),
+    "front_tire_damping": (0.0, 1e6, "N s/m"), "rear_tire_damping": (0.0, 1e6, "N s/m"),
+    "front_top_mount_stiffness": (1e3, 1e10, "N/m"),
+    "rear_top_mount_stiffness": (1e3, 1e10, "N/m"),
+    "front_top_mount_damping": (0.0, 1e6, "N s/m"),
+    "rear_top_mount_damping": (0.0, 1e6, "N s/m"),
 }
+#: Fields that may be zero (the tyre and mount dampers) and that may be absent, None (a
+#: rigid top mount).
+NONNEGATIVE = ("front_tire_damping", "rear_tire_damping", "front_top_mount_damping",
+               "rear_top_mount_damping")
+OPTIONAL = ("front_top_mount_stiffness", "rear_top_mount_stiffness")
+#: The element names a top mount adds to the strut's network at the wheel
+#: (:meth:`HalfCar.installed`): reserved, a strut network may not use them.
+MOUNT_NAMES = ("k_mount", "c_mount")
+#: The installation fields (issue 25: motion ratios, tyre damping, top mounts).
+INSTALLATION = ("front_motion_ratio", "rear_motion_ratio", "front_tire_damping",
+                "rear_tire_damping", "front_top_mount_stiffness", "rear_top_mount_stiffness",
+                "front_top_mount_damping", "rear_top_mount_damping")
 
 
 @dataclass(frozen=True)
@@ -62,6 +85,20 @@ class HalfCar:
         Distance from the centre of gravity to the front and the rear axle, m.
     front_tire_stiffness, rear_tire_stiffness : float
         ``k_tf``, ``k_tr``, N/m.
+    front_motion_ratio, rear_motion_ratio : float, default 1
+        Installation (motion) ratio ``r`` of the strut: strut travel per unit wheel travel
+        (``-``, 0.1 to 10).  The strut's elements act at the wheel as ``r^2`` times their
+        values (wheel rate = ``r^2`` spring rate, likewise damping and inertance), the
+        strut carries ``1/r`` of the corner's load and moves ``r`` times the wheel.
+    front_tire_damping, rear_tire_damping : float, default 0
+        ``c_tf``, ``c_tr``, N s/m: a damper in parallel with the tyre spring.  The outputs
+        ``tire_load_*`` stay the spring part ``k_t (z_w - z)`` (a tyre damper's force under
+        an ISO 8608 road is white: its RMS is unbounded).
+    front_top_mount_stiffness, rear_top_mount_stiffness : float or None, default None
+        ``k_m``, N/m: a top-mount bushing in series with the strut (between the strut's top
+        and the body), or None for a rigid mount.
+    front_top_mount_damping, rear_top_mount_damping : float, default 0
+        ``c_m``, N s/m, in parallel with the mount's stiffness (needs one).
 
     Raises
     ------
@@ -99,13 +136,32 @@ class HalfCar:
     b: float = 1.5
     front_tire_stiffness: float = DEFAULT_TIRE_STIFFNESS
     rear_tire_stiffness: float = DEFAULT_TIRE_STIFFNESS
+    front_motion_ratio: float = 1.0
+    rear_motion_ratio: float = 1.0
+    front_tire_damping: float = 0.0
+    rear_tire_damping: float = 0.0
+    front_top_mount_stiffness: float | None = None
+    rear_top_mount_stiffness: float | None = None
+    front_top_mount_damping: float = 0.0
+    rear_top_mount_damping: float = 0.0
 
     def __post_init__(self) -> None:
-        validate_fields(self, positive=[f.name for f in fields(self)])
+        names = [f.name for f in fields(self)]
+        validate_fields(self, positive=[n for n in names if n not in NONNEGATIVE + OPTIONAL
+                                        or getattr(self, n) is not None and n in OPTIONAL],
+                        nonnegative=NONNEGATIVE)
         for name, (lo, hi, unit) in VEHICLE_RANGE.items():
             v = getattr(self, name)
-            if not lo <= v <= hi:
+            if v is not None and not lo <= v <= hi:
                 raise InputError(f"{name} must lie between {lo:g} and {hi:g} {unit}, got {v:g}")
+        for axle in AXLES:
+            if (getattr(self, f"{axle}_top_mount_damping") > 0
+                    and getattr(self, f"{axle}_top_mount_stiffness") is None):
+                raise InputError(f"{axle}_top_mount_damping needs {axle}_top_mount_stiffness: "
+                                 "a mount of a damper alone cannot carry the car, got "
+                                 f"{axle}_top_mount_damping = "
+                                 f"{getattr(self, f'{axle}_top_mount_damping'):g} N s/m "
+                                 "and no stiffness")
 
     @property
     def wheelbase(self) -> float:
@@ -139,6 +195,8 @@ class HalfCar:
             if key not in names:
                 raise InputError(f"{source}: unknown key {key!r}; the keys are "
                                  f"{', '.join(names)}")
+            if value is None and key in OPTIONAL:
+                continue  # as_dict's form of an absent (rigid) top mount
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise InputError(f"{source}: {key} must be a number, got {value!r}")
         try:
@@ -273,7 +331,10 @@ class HalfCar:
         changed = self.changes()
         where = f"{name}: " if name else ""
         given = self.given_keys or frozenset()
-        every = given >= set(self.as_dict())
+        # the installation's defaults (a strut at the wheel on a rigid mount, an undamped
+        # tyre) are not Table 2's values: they are not "the rest"
+        keys = {k for k in self.as_dict() if k not in INSTALLATION or k in changed}
+        every = given >= keys
         if not changed:
             kt = self.front_tire_stiffness
             if every:
@@ -282,7 +343,7 @@ class HalfCar:
                      else ", our choice: Table 2 gives none")
             return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
         parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
-        rest = ("" if len(changed) == len(self.as_dict()) else
+        rest = ("" if len(changed) == len(keys) else
                 " (every other key given, each equal to Table 2's)" if every else
                 " (the rest as Table 2)")
         return f"{where}" + ", ".join(parts) + rest
@@ -295,14 +356,15 @@ class HalfCar:
         str
             The text of a vehicle file that :meth:`from_toml` reads back.
         """
-        units = {"body_mass": "kg", "pitch_inertia": "kg m^2", "front_unsprung_mass": "kg",
-                 "rear_unsprung_mass": "kg", "a": "m, CG to front axle",
-                 "b": "m, CG to rear axle", "front_tire_stiffness": "N/m",
-                 "rear_tire_stiffness": "N/m"}
+        notes = {"a": "m, CG to front axle", "b": "m, CG to rear axle",
+                 "front_motion_ratio": "strut travel per wheel travel",
+                 "rear_motion_ratio": "strut travel per wheel travel"}
         lines = ["# halfcar vehicle file: SI units; missing keys keep the defaults "
                  "(the paper's Table 2, tyres 200 kN/m)", "[vehicle]"]
-        lines += [f"{f.name} = {getattr(self, f.name)!r}  # {units[f.name]}"
-                  for f in fields(self)]
+        for f in fields(self):
+            value, note = getattr(self, f.name), notes.get(f.name, VEHICLE_RANGE[f.name][2])
+            lines.append(f"# {f.name} = 1e6  # N/m; absent: a rigid mount" if value is None
+                         else f"{f.name} = {value!r}  # {note}")
         return "\n".join(lines) + "\n"
 
     @property
@@ -311,21 +373,69 @@ class HalfCar:
         return self.body_mass * np.array([self.b, self.a]) / self.wheelbase
 
     @property
-    def strut_loads(self) -> np.ndarray:
-        """Static load of the front and the rear strut, ``g m [b, a]/(a + b)``, N.
+    def corner_loads(self) -> np.ndarray:
+        """Static load the body puts on the front and the rear wheel, N.
 
-        From the balance of forces and of moments about the CG at rest.
+        ``g m [b, a]/(a + b)``, from the balance of forces and of moments about the CG at
+        rest; the strut's own load is this over the motion ratio (:attr:`strut_loads`).
         """
         return GRAVITY * self.corner_masses
+
+    @property
+    def strut_loads(self) -> np.ndarray:
+        """Static load of the front and the rear strut, N.
+
+        :attr:`corner_loads` over the motion ratio (the strut's lever: a strut moving ``r``
+        times the wheel carries ``1/r`` of its load); equal to :attr:`corner_loads` at
+        ``r = 1``.
+        """
+        return self.corner_loads / self.motion_ratios
 
     @property
     def wheel_loads(self) -> np.ndarray:
         """Static load of the front and the rear tyre on the road, N.
 
-        The strut load plus the unsprung weight, shape (2,).
+        The body's corner load plus the unsprung weight, shape (2,).
         """
-        return self.strut_loads + GRAVITY * np.array([self.front_unsprung_mass,
-                                                      self.rear_unsprung_mass])
+        return self.corner_loads + GRAVITY * np.array([self.front_unsprung_mass,
+                                                       self.rear_unsprung_mass])
+
+    @property
+    def motion_ratios(self) -> np.ndarray:
+        """``[r_f, r_r]``: strut travel per unit wheel travel, ``-``."""
+        return np.array([self.front_motion_ratio, self.rear_motion_ratio])
+
+    @property
+    def tire_damping(self) -> np.ndarray:
+        """``[c_tf, c_tr]``, N s/m."""
+        return np.array([self.front_tire_damping, self.rear_tire_damping])
+
+    def top_mount(self, axle: str) -> tuple[float, float] | None:
+        """The top mount of one axle: ``(k_m, c_m)`` (N/m, N s/m), or None when rigid.
+
+        Parameters
+        ----------
+        axle : {"front", "rear"}
+            Which strut's mount.
+
+        Returns
+        -------
+        tuple of float, or None
+            ``(k_m, c_m)``, or None for a rigid mount.
+        """
+        k = getattr(self, f"{axle}_top_mount_stiffness")
+        return None if k is None else (k, getattr(self, f"{axle}_top_mount_damping"))
+
+    @property
+    def installation_keys(self) -> dict:
+        """The installation fields that differ from the plain installation, ``{field: value}``.
+
+        The plain installation is a strut at the wheel (motion ratio 1) on a rigid mount,
+        with an undamped tyre.
+        """
+        plain = HalfCar()
+        return {k: v for k, v in self.as_dict().items()
+                if k in INSTALLATION and v != getattr(plain, k)}
 
     def with_tire_stiffness(self, kt: float) -> HalfCar:
         """Return a copy with both tyre stiffnesses set to ``kt``.
@@ -345,6 +455,53 @@ class HalfCar:
             None if given is None else given | {"front_tire_stiffness", "rear_tire_stiffness"})
 
     # -- the pieces of every model ---------------------------------------------------------
+    def installed(self, axle: str, network: Network | str,
+                  params: np.ndarray) -> tuple[Network, np.ndarray]:
+        """The strut of one axle as the wheel sees it (the port model's installation).
+
+        The strut network in series with the top mount (``(network) - k_mount``, or
+        ``(network) - (k_mount | c_mount)`` with mount damping), every element value
+        times ``r^2`` (``r`` the motion ratio): a strut moving ``r`` times the wheel with
+        force ``F`` pushes the wheel with ``r F``, so its admittance at the wheel is
+        ``r^2 Y(s)``, and scaling every spring, damper and inerter of a network by ``r^2``
+        scales its admittance by ``r^2``.
+
+        Parameters
+        ----------
+        axle : {"front", "rear"}
+            Which strut.
+        network : Network or str
+            The strut's network.
+        params : ndarray, shape (N, p)
+            Its element values at the strut (N/m, N s/m, kg), in ``network.names`` order.
+
+        Returns
+        -------
+        network : Network
+            The network at the wheel (``network`` itself without a mount).
+        params : ndarray, shape (N, p) or (N, p + 1 or 2)
+            Its values at the wheel (``params`` itself at ``r = 1`` without a mount).
+
+        Raises
+        ------
+        ValueError
+            If the network uses a name the mount reserves (:data:`MOUNT_NAMES`).
+        """
+        net = parse_network(network)
+        mount, r2 = self.top_mount(axle), getattr(self, f"{axle}_motion_ratio") ** 2
+        if mount is not None:
+            clash = sorted(set(MOUNT_NAMES) & set(net.names))
+            if clash:
+                raise InputError(f"{axle} network {net.expression!r}: the element name "
+                                 f"{clash[0]!r} is reserved for the top mount "
+                                 f"({axle}_top_mount_stiffness); rename it")
+            k, c = mount
+            tail = "k_mount" if c == 0 else "(k_mount | c_mount)"
+            extra = [k] if c == 0 else [k, c]
+            params = np.hstack([params, np.broadcast_to(extra, (params.shape[0], len(extra)))])
+            net = parse_network(f"({net.expression}) - {tail}")
+        return net, params if r2 == 1.0 else params * r2
+
     def levers(self) -> tuple[np.ndarray, np.ndarray]:
         """Lever vectors of the front and the rear strut.
 
@@ -404,6 +561,34 @@ class HalfCar:
         Tw = np.zeros((N_COORDS, 2))
         Tw[2, 0], Tw[3, 1] = kt
         return Kt, Tw
+
+    def tire_damping_matrix(self) -> np.ndarray:
+        """Tyre damping on the coordinates.
+
+        Returns
+        -------
+        ndarray, shape (4, 4)
+            ``diag(0, 0, c_tf, c_tr)``, N s/m.
+        """
+        return np.diag([0.0, 0.0, *self.tire_damping])
+
+    def tire_road_velocity(self) -> np.ndarray:
+        """Road velocities to generalised forces through the tyre dampers.
+
+        The tyre force is ``k_t (z_w - z) + c_t (z_w' - z')``.  The models take road
+        elevations only: with ``x' = A x + E z_w + F z_w'`` (``F`` this matrix through the
+        inverse mass matrix, on the velocity rows) they use the state ``x~ = x - F z_w``,
+        for which ``x~' = A x~ + (E + A F) z_w`` exactly (``F z_w'`` cancels); the
+        velocity states are then ``q' - M^-1 F_c z_w``, the positions unchanged.
+
+        Returns
+        -------
+        ndarray, shape (4, 2)
+            ``F_c``, N s/m: ``c_tf`` and ``c_tr`` on the wheel rows.
+        """
+        Tc = np.zeros((N_COORDS, 2))
+        Tc[2, 0], Tc[3, 1] = self.tire_damping
+        return Tc
 
     def output_rows(self, pos: np.ndarray, acc: np.ndarray,
                     acc_road: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -92,9 +92,15 @@ def build_fluid_model(vehicle: HalfCar, suspension: Suspension,
     Raises
     ------
     ValueError
-        If ``fluid`` is a dict with a key that is not an inerter of the design.
+        If ``fluid`` is a dict with a key that is not an inerter of the design, or the car
+        has tyre damping (not in this model).
     """
     front, rear = suspension.front, suspension.rear
+    for axle, ct in zip(("front", "rear"), vehicle.tire_damping):
+        if ct > 0:  # its state is x - F z_w (HalfCar.tire_road_velocity): Cv x is not v
+            raise InputError(f"{axle}_tire_damping must be 0 for the nonlinear model (the "
+                             "fluid inerter's simulation and linearisation leave tyre "
+                             f"damping out), got {ct:g} N s/m")
     if isinstance(fluid, dict):
         names = {(ax, n) for ax, s in (("front", front), ("rear", rear))
                  for n in s.network.inerters}

@@ -47,7 +47,8 @@ def dynamic_stiffness_response(vehicle: HalfCar, front, rear, omega):
 
 
 def _dynamic_stiffness(vehicle, yf, yr, w):
-    """Solve the hand-written 4x4 dynamic stiffness for strut admittances Y(jw) (arrays)."""
+    """Solve the hand-written 4x4 dynamic stiffness for strut admittances Y(jw) (arrays),
+    with the car's installation: motion ratios, top mounts, tyre dampers."""
     a, b = vehicle.a, vehicle.b
     gf = np.array([1.0, -a, -1.0, 0.0])
     gr = np.array([1.0, b, 0.0, -1.0])
@@ -56,18 +57,34 @@ def _dynamic_stiffness(vehicle, yf, yr, w):
                  vehicle.rear_unsprung_mass])
     Kt = np.diag([0, 0, ktf, ktr])
     jw = 1j * w
-    Zf = (jw * yf.value)[:, None, None]
-    Zr = (jw * yr.value)[:, None, None]
-    Z = -(w**2)[:, None, None] * M + Kt + Zf * np.outer(gf, gf) + Zr * np.outer(gr, gr)
-    F = np.zeros((4, 2), dtype=complex)
-    F[2, 0], F[3, 1] = ktf, ktr
-    q = np.linalg.solve(Z, np.broadcast_to(F, Z.shape[:1] + F.shape))  # (nw, 4, 2)
+    ctf, ctr = vehicle.front_tire_damping, vehicle.rear_tire_damping
+
+    def at_wheel(axle, y):
+        # the strut's dynamic stiffness j w Y, in series with a top mount k_m + j w c_m
+        # (1/Z = 1/Z_strut + 1/Z_mount), times the motion ratio squared (force r F at the
+        # wheel for travel r x at the strut)
+        z = jw * y
+        km = getattr(vehicle, f"{axle}_top_mount_stiffness")
+        if km is not None:
+            zm = km + jw * getattr(vehicle, f"{axle}_top_mount_damping")
+            z = z * zm / (z + zm)
+        return getattr(vehicle, f"{axle}_motion_ratio") ** 2 * z
+
+    jw = 1j * w
+    Zf = at_wheel("front", yf.value)[:, None, None]
+    Zr = at_wheel("rear", yr.value)[:, None, None]
+    Ct = np.diag([0, 0, ctf, ctr])
+    Z = (-(w**2)[:, None, None] * M + Kt + jw[:, None, None] * Ct + Zf * np.outer(gf, gf)
+         + Zr * np.outer(gr, gr))
+    F = np.zeros((len(w), 4, 2), dtype=complex)
+    F[:, 2, 0], F[:, 3, 1] = ktf + jw * ctf, ktr + jw * ctr  # the tyre spring and damper
+    q = np.linalg.solve(Z, F)  # (nw, 4, 2)
     H = np.zeros((len(w), 6, 2), dtype=complex)
     H[:, 0] = -(w**2)[:, None] * q[:, 0]
     H[:, 1] = -(w**2)[:, None] * q[:, 1]
     H[:, 2] = np.einsum("i,wij->wj", gf, q)
     H[:, 3] = np.einsum("i,wij->wj", gr, q)
-    H[:, 4] = ktf * (np.array([1, 0]) - q[:, 2])
+    H[:, 4] = ktf * (np.array([1, 0]) - q[:, 2])  # the tyre spring's part of the load
     H[:, 5] = ktr * (np.array([0, 1]) - q[:, 3])
     return H
 

@@ -154,10 +154,11 @@ def test_static_kind():
 
     static = names(("static",))
     assert static == ("static_stiffness_front", "static_stiffness_rear", "sag_front",
-                      "sag_rear", "ride_omega_front", "ride_omega_rear", "ride_frequency_front",
-                      "ride_frequency_rear")
+                      "sag_rear", "wheel_rate_front", "wheel_rate_rear", "strut_sag_front",
+                      "strut_sag_rear", "ride_omega_front", "ride_omega_rear",
+                      "ride_frequency_front", "ride_frequency_rear")
     assert set(static) <= set(names()) and set(static) <= set(check(static))
-    assert [unit(n) for n in static[::2]] == ["N/m", "m", "rad/s", "Hz"]
+    assert [unit(n) for n in static[::2]] == ["N/m", "m", "N/m", "m", "rad/s", "Hz"]
     s0 = LAYOUTS["S0"]
     p = np.array([s0.front.vector, [34000.0, 2500.0]])
     got = outputs.static_values(static, HalfCar(),
@@ -165,7 +166,7 @@ def test_static_kind():
     # S0 front: k0 = 17000 N/m, sag 3624.958125/17000 = 0.213232831 m, ride rate
     # sqrt((17000*200000/217000)/369.642857) = 6.5105613 rad/s (tests/test_static.py);
     # the stiffer second design sags half as much
-    np.testing.assert_allclose(got[0, [0, 2, 4, 6]],
+    np.testing.assert_allclose(got[0, [0, 2, 8, 10]],
                                [17000.0, 0.213232831, 6.5105613, 6.5105613 / (2 * math.pi)],
                                rtol=1e-7)
     assert got[1, 2] == pytest.approx(got[0, 2] / 2, rel=1e-14)

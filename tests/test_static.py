@@ -156,7 +156,7 @@ def test_the_ride_frequency_is_named_the_springs_only_estimate_and_given_in_hz()
     for name in ("ride_frequency_front", "ride_omega_rear"):
         assert "springs-only" in outputs.REGISTRY[name].description
         assert "ride rate" not in outputs.REGISTRY[name].description
-    assert "The ride rate ``k0 k_t / (k0 + k_t)``" in StaticResponse.__doc__
+    assert "The ride rate ``k_w k_t / (k_w + k_t)``" in StaticResponse.__doc__
     from types import SimpleNamespace
 
     cons = constraints_of(SimpleNamespace(static_stiffness=None, ride_frequency="0.9:1.5"))

@@ -126,7 +126,8 @@ def test_the_vehicle_line_says_the_rest_as_table_2_only_when_keys_were_left_out(
     """audit 12 (issue 23, item 15): a file that gives every key, changing only body_mass,
     does not get "(the rest as Table 2)"."""
 
-    every = {**HalfCar().as_dict(), "body_mass": 850.0}
+    given = {k: v for k, v in HalfCar().as_dict().items() if v is not None}  # TOML: no None
+    every = {**given, "body_mass": 850.0}
     full = HalfCar.from_toml(_file(tmp_path, "full.toml", every))
     part = HalfCar.from_toml(_file(tmp_path, "part.toml", {"body_mass": 850.0}))
     assert full == part  # the same car; only what the files gave differs
@@ -135,7 +136,7 @@ def test_the_vehicle_line_says_the_rest_as_table_2_only_when_keys_were_left_out(
         "full.toml: body_mass 850 kg (every other key given, each equal to Table 2's)"
     assert part.describe("part.toml") == "part.toml: body_mass 850 kg (the rest as " \
                                                   "Table 2)"
-    table2 = HalfCar.from_toml(_file(tmp_path, "t2.toml", HalfCar().as_dict()))
+    table2 = HalfCar.from_toml(_file(tmp_path, "t2.toml", given))
     assert "the rest" not in table2.describe() and "our choice" not in \
         table2.describe()
     assert "our choice" in HalfCar().describe()  # the tyres: Table 2 gives none
