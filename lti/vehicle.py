@@ -342,7 +342,8 @@ class HalfCar:
             tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
                      else ", our choice: Table 2 gives none")
             return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
-        parts = [f"{k} {v:g} {VEHICLE_RANGE[k][2]}" for k, v in changed.items()]
+        parts = [f"{k} {v:g}" + ("" if VEHICLE_RANGE[k][2] == "-" else f" {VEHICLE_RANGE[k][2]}")
+                 for k, v in changed.items()]
         rest = ("" if len(changed) == len(keys) else
                 " (every other key given, each equal to Table 2's)" if every else
                 " (the rest as Table 2)")
