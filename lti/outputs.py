@@ -345,13 +345,21 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            _ev_weighted("mtvv", "body_acc_wk"), needs=("body_acc_wk",)),
     _event("event_point_acc_wk_vdv", "m/s^1.75", "VDV of the Wk-weighted point acceleration",
            _ev_weighted("vdv", "point_acc_wk"), needs=("point_acc_wk",), point_only=True),
-    _event("event_compression_front", "m", "largest front strut compression in the events",
+    _event("event_compression_front", "m",
+           "largest front compression in the events, at the wheel (the strut's: times "
+           "its motion ratio)",
            _ev_axle("compression", 0)),
-    _event("event_compression_rear", "m", "largest rear strut compression in the events",
+    _event("event_compression_rear", "m",
+           "largest rear compression in the events, at the wheel (the strut's: times "
+           "its motion ratio)",
            _ev_axle("compression", 1)),
-    _event("event_extension_front", "m", "largest front strut extension in the events",
+    _event("event_extension_front", "m",
+           "largest front extension in the events, at the wheel (the strut's: times "
+           "its motion ratio)",
            _ev_axle("extension", 0)),
-    _event("event_extension_rear", "m", "largest rear strut extension in the events",
+    _event("event_extension_rear", "m",
+           "largest rear extension in the events, at the wheel (the strut's: times "
+           "its motion ratio)",
            _ev_axle("extension", 1)),
     _event("event_wheel_load_min_front", "N",
            "smallest front wheel load in the events (static + dynamic; below 0: lift-off)",
