@@ -35,8 +35,26 @@ scipy's Schur-based Bartels-Stewart solver and ``expm`` when any of these holds:
 * eigenvalue magnitudes spanning more than :data:`STIFF_FALLBACK` (a stiff design);
 * a vehicle eigenvalue within :data:`ROAD_POLE_SEP` of a road pole.
 
-The fallback's result is accepted only if the relative residual of its Lyapunov equation
-is below :data:`RESIDUAL_MAX`.
+The fallback first balances the augmented system (a diagonal similarity by powers of two,
+LAPACK's ``gebal``, exact in floating point).  The realisations are badly scaled when an
+element is stiff: ``(k | (b - c)) - km`` with ``km = 1e10`` N/m has ``||A|| ~ 1e10`` from a
+strut state of size ``1/km`` beside modes of 7 1/s, and its ``cond(V)`` estimate passes
+:data:`COND_MAX` (from ``km = 1e8`` once the ISO 2631 weighting filters of
+:mod:`lti.comfort` are appended, as :func:`lti.evaluate` does), so it takes the
+fallback.  Bartels-Stewart is backward stable, so its error is about ``eps ||A||``
+against the slow modes that carry the RMS: unbalanced, that weighted model gave a body
+RMS 0.6 % off with a relative residual of 6e-17 (a small residual bounds nothing there).
+Balanced, ``||A||`` drops to the fastest mode and the error to 1e-10.
+
+The fallback's result is accepted only if its *estimated error* is small: one step of
+iterative refinement (the Lyapunov equations solved again for their computed residuals)
+gives the correction of each output variance, which must stay below :data:`ERROR_MAX`
+times the variance, so an accepted RMS is right to about 5e-7.  On the unbalanced solves of
+that strut for ``km`` from 1e8 to 1e10, with and without the weighting filters, the
+estimate was 1.0 to 1.2 times the true error of every output variance (true errors from
+6e-10 to 6e-2); ``tests/test_norm.py`` checks that such a solve is refused.  A design
+whose estimate is larger (e.g. ``k | c`` with ``c = 1e8`` N s/m, whose nearly rigid strut
+travel loses digits to cancellation) is refused, not answered.
 
 Stability and limits
 --------------------
@@ -44,11 +62,12 @@ A design is asymptotically stable when every eigenvalue has real part below
 ``-STAB_TOL (1 + max|lambda|)``, far below the damping of any physical design and above
 the rounding noise of an undamped mode.  Designs that fail this, designs stiffer than
 :data:`STIFF_MAX` (ratio of the fastest to the slowest mode) and designs whose fallback
-residual is too large have no reliable stationary RMS: the batched path returns ``inf``
-(so an optimiser discards them, documented), the single-design :func:`rms` raises
+error estimate is too large have no reliable stationary RMS: the batched path returns
+``inf`` (so an optimiser discards them, documented), the single-design :func:`rms` raises
 :class:`UnstableDesignError` with :func:`diagnose`'s explanation (no static stiffness, no
 damping, an undamped or nearly undamped mode with its frequency and damping ratio, or a
-stiffness beyond the solver's range, each naming the limit).
+stiffness beyond the solver's range, or an estimated error beyond :data:`ERROR_MAX`, each
+naming the limit).
 """
 
 from __future__ import annotations
@@ -106,8 +125,8 @@ STIFF_FALLBACK = 1e7
 STIFF_MAX = 1e12
 #: Relative separation of a vehicle eigenvalue from a road pole below which Y is unsafe.
 ROAD_POLE_SEP = 1e-6
-#: Largest accepted relative residual ||A P + P A^T + Q|| / (2 ||A|| ||P|| + ||Q||).
-RESIDUAL_MAX = 1e-10
+#: Largest accepted estimated relative error of an output variance of the Schur fallback.
+ERROR_MAX = 1e-6
 #: Most worker threads of one solve.
 MAX_THREADS = 64
 #: batches at least this large are split over two threads (see reports/bench.md)
@@ -223,22 +242,34 @@ def delayed_covariance(A: np.ndarray, B1: np.ndarray, B2: np.ndarray, tau: float
     return P0 + EX + EX.T
 
 
-def lyapunov_residual(A, P, Q) -> float:
-    """Relative residual ``||A P + P A^T + Q|| / (2 ||A|| ||P|| + ||Q||)`` (Frobenius)."""
-    R = A @ P + P @ A.T + Q
-    return float(np.linalg.norm(R) / (2 * np.linalg.norm(A) * np.linalg.norm(P)
-                                      + np.linalg.norm(Q)))
+def _balanced(A: np.ndarray) -> np.ndarray:
+    """Scales ``s`` (powers of two) with ``diag(s)^-1 A diag(s)`` balanced (LAPACK gebal)."""
+    from scipy.linalg import matrix_balance  # lazy: only the rare fallback needs scipy.linalg
+
+    _, (s, _) = matrix_balance(A, permute=False, separate=True)
+    return s
 
 
 def _schur_variances(Aa, B1, B2, Ca, delay, independent) -> np.ndarray:
-    """Variances by Bartels-Stewart for one augmented system; inf unless its residual is small."""
-    P = delayed_covariance(Aa, B1, B2, delay, independent)
-    Bm = np.column_stack([B1, B2])
-    P0 = delayed_covariance(Aa, B1, B2, delay, True) if not independent else P
-    if not (np.all(np.isfinite(P)) and lyapunov_residual(Aa, P0, Bm @ Bm.T) < RESIDUAL_MAX):
-        return np.full(Ca.shape[0], np.inf)
-    var = np.einsum("pi,ij,pj->p", Ca, P, Ca)
-    return np.where(var >= 0, var, np.inf)
+    """Variances by Bartels-Stewart for one augmented system, balanced first; inf unless the
+    estimated error of every variance is below ERROR_MAX (module docstring)."""
+    from scipy.linalg import expm, solve_continuous_lyapunov  # lazy: as in _balanced
+
+    s = _balanced(Aa)
+    A, b1, b2, C = Aa / s[:, None] * s, B1 / s, B2 / s, Ca * s  # x = diag(s) x_b, exact
+    Qs = [np.outer(b1, b1) + np.outer(b2, b2)] + ([] if independent else [np.outer(b1, b2)])
+    sols = [solve_continuous_lyapunov(A, -Q) for Q in Qs]
+    # one refinement step: the solutions' corrections for their residuals estimate the error
+    fixes = [solve_continuous_lyapunov(A, -(A @ X + X @ A.T + Q)) for X, Q in zip(sols, Qs)]
+    F = None if independent else expm(A * delay)
+
+    def variances(P0, X=None):
+        P = P0 if F is None else P0 + F @ X + (F @ X).T
+        return np.einsum("pi,ij,pj->p", C, P, C)
+
+    var, err = variances(*sols), np.abs(variances(*fixes))
+    ok = np.all(np.isfinite(var) & np.isfinite(err)) and np.all(err <= ERROR_MAX * var)
+    return var if ok else np.full(Ca.shape[0], np.inf)
 
 
 def _probe(n: int) -> np.ndarray:
@@ -488,7 +519,7 @@ def _variances(A, E, C, D, alpha, sigma, tau, independent: bool,
         for j in range(R):
             Aa, B1, B2, Ca = _augment(A[k], E[k], C[k], D[k], alpha[k, j], sigma[k, j])
             with warnings.catch_warnings(), np.errstate(all="ignore"):
-                warnings.simplefilter("ignore")  # judged by the residual check instead
+                warnings.simplefilter("ignore")  # judged by the error estimate instead
                 var[k, j] = _schur_variances(Aa, B1, B2, Ca, tau[k, j], independent)
     var[~np.all(np.isfinite(var) & (var >= 0), axis=(1, 2))] = np.inf  # a whole design
     return var
@@ -738,8 +769,11 @@ def diagnose(vehicle: HalfCar, front: Strut, rear: Strut) -> str:
                 f"(eigenvalue {worst.real:.3g} {worst.imag:+.4g}j 1/s, damping ratio "
                 f"{zeta:.2g}; the limit is ZETA_MIN = {ZETA_MIN:g}): too little of its energy "
                 "is dissipated for a reliable stationary RMS")
-    return ("the Lyapunov solution is ill-conditioned for this design (its residual exceeds "
-            f"RESIDUAL_MAX = {RESIDUAL_MAX:g}): no reliable RMS can be given")
+    rigid = ("; an element this stiff or this strongly damped acts as a rigid link, so model "
+             "it as one") if ratio > STIFF_FALLBACK else ""
+    return (f"the Lyapunov solution is ill-conditioned for this design (modes from "
+            f"{mag.min():.3g} to {mag.max():.3g} 1/s): its estimated error exceeds ERROR_MAX = "
+            f"{ERROR_MAX:g} of a variance, so no reliable RMS can be given{rigid}")
 
 
 def rms(vehicle: HalfCar, suspension: Suspension | str, road: Road | str,

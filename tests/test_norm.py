@@ -8,8 +8,10 @@ import pytest
 from conftest import (
     dynamic_stiffness_response,
     frequency_rms,
+    gauss_nodes,
     random_network,
     random_values,
+    road_psd_two_sided,
     tree_response,
 )
 from scipy.linalg import expm
@@ -349,18 +351,116 @@ def test_near_critical_damping_hunted_on_purpose(vehicle):
 
 
 def test_stiff_design_has_an_rms_and_nearly_hidden_modes_are_refused(vehicle):
-    """c = 1e8 (modes from 1.7e-4 to 2.8e6 1/s) is given; damping ratio 6e-10 is refused."""
+    """c = 1e7 (modes from 1.7e-3 to 2.8e5 1/s) is given; c = 1e8 and damping ratio 6e-10
+    are refused."""
     road, u = Road.iso("A"), 10.0
-    stiff = Strut("k | c", dict(k=17000, c=1e8))
+    stiff = Strut("k | c", dict(k=17000, c=1e7))
     got = rms(vehicle, Suspension.of(stiff, LAYOUTS["S0"].rear), road, u)
     ref = _reference(vehicle, stiff, LAYOUTS["S0"].rear, road, u, panels=2048)
-    assert got["body_acc"] == pytest.approx(ref[0], rel=1e-6)
+    np.testing.assert_allclose([got[k] for k in OUTPUTS], ref, rtol=1e-6)
+    # c = 1e8 (modes from 1.7e-4 to 2.8e6 1/s): the nearly rigid strut's travel is a
+    # difference of nearly equal motions; its estimated error (1.4e-5 of the variance) is
+    # beyond ERROR_MAX.  Before the error estimate it was answered with travel_front 9e-4
+    # off frequency integration (2048 panels), behind a relative residual below 1e-10.
+    rigid = Strut("k | c", dict(k=17000, c=1e8))
+    with pytest.raises(UnstableDesignError, match="estimated error exceeds ERROR_MAX = 1e-06 "
+                                                  ".*acts as a rigid link"):
+        rms(vehicle, Suspension.of(rigid, LAYOUTS["S0"].rear), road, u)
     # two tanks whose resonances differ by 1e-4: a mode with damping ratio ~6e-10, below
     # ZETA_MIN = 1e-7 (such modes made the two exact solvers disagree by up to 20 %)
     hidden = Strut("k | c | ((b | k2) - (b2 | k3))",
                    dict(k=2e4, c=1500, b=100, k2=2000, b2=100, k3=2001))
     with pytest.raises(UnstableDesignError, match="nearly undamped mode at .*ZETA_MIN = 1e-07"):
         rms(vehicle, Suspension.of(hidden, hidden), road, u)
+
+
+def _stiff_mount(km):
+    """The strut of the stiff-series report: ``(k | (b - c)) - km`` (a spring-inerter-damper
+    strut on a stiff spring; km -> inf is ``k | (b - c)``)."""
+    return Strut("(k | (b - c)) - km", dict(k=22000.0, b=200.0, c=1500.0, km=km))
+
+
+@pytest.mark.parametrize("km", [1e8, 1e9, 1e10])
+def test_stiff_series_spring_against_frequency_integration(km, vehicle):
+    """Both routes, :func:`rms` and :func:`lti.evaluate` (which appends the ISO 2631 filters),
+    against frequency integration of the tree admittance (conftest, 512 panels; 1024 give the
+    same to 1e-9).  Modes from 6.5 to 6.7e4..6.7e6 1/s; before the fallback was balanced the
+    weighted route gave body_acc 0.1627518 (km = 1e9) and 0.1638225 (km = 1e10) against
+    0.1627761 and 0.1627755, with Lyapunov residuals near 1e-16."""
+    import lti
+
+    s = _stiff_mount(km)
+    road, u = Road.iso("A"), 10.0
+    ref = _reference(vehicle, s, s, road, u)
+    got = rms(vehicle, Suspension.of(s, s), road, u)
+    np.testing.assert_allclose([got[k] for k in OUTPUTS], ref, rtol=1e-6)
+    evaluated = lti.evaluate(Suspension.of(s, s)).values  # default Scenario: A at 10 m/s
+    assert evaluated["body_acc"] == pytest.approx(ref[0], rel=1e-6)
+    assert evaluated["pitch_acc"] == pytest.approx(ref[1], rel=1e-6)
+
+
+def test_stiff_series_spring_tends_to_the_rigid_mount(vehicle):
+    """km -> inf: the body RMS tends to that of ``k | (b - c)`` (frequency integration of
+    each), the gap shrinking like 1/km."""
+    road, u = Road.iso("A"), 10.0
+    rigid = Strut("k | (b - c)", dict(k=22000.0, b=200.0, c=1500.0))
+    limit = _reference(vehicle, rigid, rigid, road, u)[0]
+    gaps = [rms(vehicle, Suspension.of(_stiff_mount(km), _stiff_mount(km)), road, u)
+            ["body_acc"] - limit for km in (1e8, 1e9, 1e10)]
+    assert gaps[0] == pytest.approx(10 * gaps[1], rel=0.02)
+    assert gaps[1] == pytest.approx(10 * gaps[2], rel=0.02)
+
+
+def test_unbalanced_fallback_is_refused_not_answered(monkeypatch, vehicle):
+    """The error estimate, not the residual, guards the fallback: solved unbalanced, the
+    weighted km = 1e10 model is 0.6 % off (above) and must come back as inf."""
+    from lti.comfort import append_weighted
+
+    s = _stiff_mount(1e10)
+    (_, A, E, C, D), = norm.design_arrays(vehicle, s.network, s.vector, s.network, s.vector)
+    model = append_weighted(A, E, C, D, vehicle)
+    road, u = Road.iso("A"), 10.0
+    balanced = norm.output_variances(*model, road, u, vehicle.wheelbase / u)
+    ref = _reference(vehicle, s, s, road, u)
+    assert math.sqrt(balanced[0, 0]) == pytest.approx(ref[0], rel=1e-6)
+    monkeypatch.setattr(norm, "_balanced", lambda A: np.ones(A.shape[0]))
+    assert np.all(np.isinf(norm.output_variances(*model, road, u, vehicle.wheelbase / u)))
+
+
+def resolved_frequency_rms(vehicle, front, rear, road, speed, w_max=4e4, step=1.0):
+    """RMS by frequency integration that resolves a sharp resonance below ``w_max`` (rad/s).
+
+    The whole integrand 2 |H_f + H_r e^{-j w tau}|^2 S (conftest's response and road PSD)
+    on 8-point Gauss panels ``step`` wide over [0, w_max]; above, only the smooth part
+    |H_f|^2 + |H_r|^2 on geometric panels to 1e12 (the cross term oscillates with period
+    2 pi/tau and decays).  Halving the step or doubling w_max changes the result by < 5e-8.
+    """
+    tau = vehicle.wheelbase / speed
+    w, wt = gauss_nodes(np.linspace(0.0, w_max, int(round(w_max / step)) + 1), 8)
+    H = tree_response(vehicle, front, rear, w)
+    g = np.abs(H[:, :, 0] + H[:, :, 1] * np.exp(-1j * w * tau)[:, None]) ** 2
+    var = 2.0 * (g * (road_psd_two_sided(road, w, speed) * wt)[:, None]).sum(axis=0)
+    w, wt = gauss_nodes(np.geomspace(w_max, 1e12, 400))
+    H = tree_response(vehicle, front, rear, w)
+    g = np.abs(H[:, :, 0]) ** 2 + np.abs(H[:, :, 1]) ** 2
+    return np.sqrt(var + 2.0 * (g * (road_psd_two_sided(road, w, speed) * wt)[:, None])
+                   .sum(axis=0))
+
+
+def test_top_mount_on_an_inerter_strut_against_resolved_integration(vehicle):
+    """``(k | c | b) - km`` with km = 1e10: a resonance of km with the inerter at 7.1e3 rad/s
+    with damping ratio 3e-5 (too sharp for conftest's panels), fast modes to 6.7e6 1/s.
+    Before the balancing and the error estimate, lti.evaluate gave body_acc 1.2586 (5.5 %
+    off) and rms refused it; the reference is :func:`resolved_frequency_rms`."""
+    import lti
+
+    s = Strut("(k | c | b) - km", dict(k=22000.0, c=1500.0, b=200.0, km=1e10))
+    road, u = Road.iso("A"), 10.0
+    ref = resolved_frequency_rms(vehicle, s, s, road, u)
+    got = rms(vehicle, Suspension.of(s, s), road, u)
+    np.testing.assert_allclose([got[k] for k in OUTPUTS], ref, rtol=1e-6)
+    assert lti.evaluate(Suspension.of(s, s)).values["body_acc"] == pytest.approx(ref[0],
+                                                                                  rel=1e-6)
 
 
 def test_api_accepts_obvious_forms_and_names_the_rest(vehicle):
