@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: test test-slow test-faults lint tables validation bode bench figures catalogue events usage all clean \
+.PHONY: test test-slow test-faults lint tables validation bode bench figures catalogue events usage realcar all clean \
         docs docs-linkcheck docs-screenshots
 
 $(STAMP): pyproject.toml
@@ -55,7 +55,11 @@ events: $(STAMP)
 usage: $(STAMP)
 	MPLBACKEND=Agg $(PY) -m lti.app.reports.usage
 
-all: tables validation bode figures catalogue events usage bench
+# S0-S3b and the catalogue's best five on the real car's installation (about 3 minutes)
+realcar: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m lti.app.reports.realcar
+
+all: tables validation bode figures catalogue events usage realcar bench
 
 # the documentation site (issue 19): Sphinx from the docs extra, installed once into .venv
 DOCS_STAMP := $(VENV)/.installed-docs
