@@ -28,12 +28,14 @@ __all__ = ["OutputSums", "BatchRun"]
 
 def _output_matrix(disc, n_seeds: int, n: int, mi: int):
     """Per run: C8 (B, 8, n), the six outputs, then the front and rear road elevation, and
-    Df (B, 6, mi), the direct feed of the inerter forces into the outputs (nonzero for the
-    body and pitch acceleration when an inerter acts on the body itself, ``k | c | b``)."""
+    Df (B, 6, mi), the direct feed of the port forces into the outputs (nonzero for the
+    body and pitch acceleration when an inerter acts on the body itself, ``k | c | b``, or
+    an asymmetric damper does)."""
     runs = [d for d in disc for _ in range(n_seeds)]
     C8 = np.zeros((len(runs), 8, n))
     Df = np.zeros((len(runs), 6, mi))
-    feeds = [d.model.Df if d.model.Bf.size else None for d in disc]
+    feeds = [(d.model.Df if d.feed is None else d.feed) if d.Cv.shape[0] else None
+             for d in disc]
     for b, d in enumerate(runs):
         C8[b, :6, : d.C.shape[1]] = d.C
         C8[b, 6, d.model.n_states] = C8[b, 7, d.model.n_states + 1] = 1.0
@@ -59,6 +61,9 @@ class OutputSums:
     ----------
     batch_ms : ndarray, shape (runs, batches, 6)
         Sums of the squared six outputs over each batch of ``per_batch`` steps.
+    batch_sum : ndarray, shape (runs, batches, 6)
+        Sums of the six outputs over each batch (their means: a mean strut deflection, the
+        jacking of asymmetric dampers).
     y : ndarray, shape (runs, stored samples, len(store))
         Samples of the 8 columns picked by ``store``, every ``store_every`` steps (none
         when a sink receives them).
@@ -75,6 +80,7 @@ class OutputSums:
         self.y = np.zeros((runs, 0 if s.sink else self.n_store, len(s.columns)))
         self.per_batch = rq.n_run // s.batches
         self.batch_ms = np.zeros((runs, s.batches, 6))
+        self.batch_sum = np.zeros((runs, s.batches, 6))
 
     def add(self, Xs: np.ndarray, j0: int) -> None:
         """Add a chunk's outputs after the burn-in to the batch sums and the stored samples.
@@ -99,11 +105,13 @@ class OutputSums:
         if self.feed is not None:
             eng, Df = self.feed
             V = np.einsum("bmn,kbn->kbm", eng.Cv, Xs[keep])
-            F = nonlinear_force(V, eng.c1[..., 0], eng.f0[..., 0], eng.veps)
+            F = nonlinear_force(V, eng.c1[..., 0], eng.f0[..., 0], eng.veps,
+                                eng.ca[..., 0] if eng.asymmetric else None)
             Y[:, :, :6] += np.einsum("bpm,kbm->kbp", Df, F)
         q = js // self.per_batch
         for qq in np.unique(q[q < s.batches]):
             self.batch_ms[:, qq] += (Y[q == qq, :, :6] ** 2).sum(axis=0)
+            self.batch_sum[:, qq] += Y[q == qq, :, :6].sum(axis=0)
         sidx = (js + 1) % s.store_every == 0
         dest = (js[sidx] + 1) // s.store_every - 1
         good = dest < self.n_store

@@ -17,6 +17,7 @@ from lti.scenario import Scenario
 from lti.suspension import Suspension, as_suspension
 from lti.vehicle import HalfCar
 
+from ..asymmetric_damper import check_ratio, damper_ports
 from ..fluid_inerter import FluidParams
 
 __all__ = ["Case"]
@@ -48,6 +49,20 @@ def _fluid_form(fluid, suspension: Suspension):
     raise InputTypeError(f"fluid must be {forms}, got {fluid!r}")
 
 
+def _check_asymmetry(case) -> None:
+    """Validate ``case.damper_asymmetry`` (stored as a float) against the design."""
+    r = check_ratio(case.damper_asymmetry)
+    object.__setattr__(case, "damper_asymmetry", r)
+    if r == 1.0:
+        return
+    s = case.suspension
+    if not (s.front_network.dampers or s.rear_network.dampers):
+        raise InputError(f"damper_asymmetry = {r:g} needs a damper, but the design "
+                         f"(front {s.front_network.expression!r}, rear "
+                         f"{s.rear_network.expression!r}) has none: give damper_asymmetry=1")
+    damper_ports(case.vehicle, s, case.parallel, r)  # refuses a damper at a massless node
+
+
 @dataclass(frozen=True)
 class Case:
     """One simulation case: a single-case scenario, a design and its fluid inerters.
@@ -66,6 +81,10 @@ class Case:
         inerters ideal).
     label : str, optional
         Name of the case in results and messages (default: the suspension's layout).
+    damper_asymmetry : float, default 1.0
+        Rebound/bump ratio ``R = c_reb / c_bump`` of every damper of both struts at the
+        same mean coefficient (:mod:`nonlinear.asymmetric_damper`); 1 is the linear damper
+        (the run is then bit-identical to one without it).
 
     Attributes
     ----------
@@ -85,8 +104,10 @@ class Case:
     TypeError
         If a field has the wrong type (``fluid`` in none of its forms).
     ValueError
-        If the scenario has more than one case, the suspension is a batch, or ``fluid``
-        names an inerter the design does not have.
+        If the scenario has more than one case, the suspension is a batch, ``fluid``
+        names an inerter the design does not have, ``damper_asymmetry`` is not positive and
+        finite, or it is not 1 for a design without a damper (or with a damper at a
+        massless internal node, :func:`~nonlinear.asymmetric_damper.damper_ports`).
 
     Examples
     --------
@@ -103,6 +124,7 @@ class Case:
     suspension: Suspension
     fluid: FluidParams | dict | None = None
     label: str | None = None
+    damper_asymmetry: float = 1.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.scenario, Scenario):
@@ -120,6 +142,7 @@ class Case:
         if not isinstance(self.label, str):
             raise InputTypeError(f"label must be a str, got {self.label!r}")
         object.__setattr__(self, "fluid", _fluid_form(self.fluid, s))
+        _check_asymmetry(self)
         for k, v in (("front", s.front), ("rear", s.rear)):  # Struts built once
             object.__setattr__(self, "_" + k, v)
 
@@ -152,6 +175,18 @@ class Case:
     def independent(self) -> bool:
         """Independent front and rear road inputs instead of the wheelbase delay."""
         return self.scenario.independent
+
+    @property
+    def parallel(self) -> dict:
+        """``{(axle, inerter name): c2}`` of the fluid inerters (N s/m), as
+        :func:`nonlinear.model.build_fluid_model` stamps them."""
+        f = self.fluid
+        names = [(ax, n) for ax, net in (("front", self.suspension.front_network),
+                                         ("rear", self.suspension.rear_network))
+                 for n in net.inerters]
+        if isinstance(f, dict):
+            return {k: f.get(k, FluidParams()).c2 for k in names}
+        return {k: (f or FluidParams()).c2 for k in names}
 
     @property
     def tau(self) -> float:

@@ -242,7 +242,8 @@ def estimate(rq: Request) -> SimPlan:
     sizes = [build_fluid_model(c.vehicle, c.suspension, c.fluid) for c in rq.cases]
     n = max(m.n_states for m in sizes) + 2
     mi = max(m.Bf.shape[1] for m in sizes)
-    nonlinear = any(p.c1 > 0 or p.f0 > 0 for m in sizes for p in m.fluid)
+    nonlinear = (any(p.c1 > 0 or p.f0 > 0 for m in sizes for p in m.fluid)
+                 or any(c.damper_asymmetry != 1.0 for c in rq.cases))
     runs = len(rq.cases) * len(s.seeds)
     ns = len(s.seeds)
     lags = [delay_steps(c, rq.dt) for c in rq.cases]

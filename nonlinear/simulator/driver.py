@@ -68,6 +68,14 @@ class SimResult:
         (at most :data:`~.step_limits.EXPLICIT_GAIN_MAX`).
     plan : SimPlan
         The estimate made before the run.
+    mean : ndarray, shape (cases, 6) or None
+        Mean of each output over all seeds after the burn-in, SI units (the travels' mean
+        is the strut's mean deflection from its static position: the jacking of asymmetric
+        dampers, :mod:`nonlinear.asymmetric_damper`).
+    mean_ci95 : ndarray, shape (cases, 6) or None
+        Half-width of the 95 % confidence interval of ``mean`` (batch means, Student t).
+    batch_mean : ndarray, shape (cases, seeds * batches, 6) or None
+        Mean of each output over each batch of every seed.
     """
 
     labels: list
@@ -80,6 +88,9 @@ class SimResult:
     batch_ms: np.ndarray = field(repr=False)
     explicit_gain: np.ndarray | None = None
     plan: SimPlan | None = None
+    mean: np.ndarray | None = None
+    mean_ci95: np.ndarray | None = None
+    batch_mean: np.ndarray | None = field(default=None, repr=False)
 
 
 def _statistics(batch_ms: np.ndarray, n_cases: int, n_seeds: int):
@@ -222,13 +233,19 @@ def _result(run: BatchRun, pl: SimPlan) -> SimResult:
     rq, out, s = run.rq, run.outputs, run.rq.settings
     nc, ns = len(rq.cases), len(s.seeds)
     rms, ci, bm = _statistics(out.batch_ms / out.per_batch, nc, ns)
+    bmean = (out.batch_sum / out.per_batch).reshape(nc, ns * s.batches, 6)
+    mean = bmean.mean(axis=1)
+    nb = bmean.shape[1]
+    mean_ci = (student.ppf(0.975, nb - 1) * bmean.std(axis=1, ddof=1) / math.sqrt(nb)
+               if nb > 1 else np.full(mean.shape, np.nan))
     t = (rq.n_burn * rq.dt + (np.arange(out.n_store) + 1) * s.store_every * rq.dt
          if s.sink is None else np.zeros(0))
     gain = run.eng.quadratic_gain().max(axis=1, initial=0.0).reshape(nc, ns).max(axis=1)
     return SimResult(labels=[c.label for c in rq.cases], rms=rms, ci95=ci, t=t,
                      y=out.y.reshape(nc, ns, out.y.shape[1], len(s.columns)),
                      dt=rq.dt, noise_residual=run.eng.residual, batch_ms=bm,
-                     explicit_gain=gain, plan=pl)
+                     explicit_gain=gain, plan=pl, mean=mean, mean_ci95=mean_ci,
+                     batch_mean=bmean)
 
 
 def free_response(case: Case, x0: npt.ArrayLike, t_end: float, dt: float,

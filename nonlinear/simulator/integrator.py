@@ -68,6 +68,7 @@ from lti._validate import positive_finite
 from lti.errors import InputError, InputTypeError
 from lti.norm import augment_arrays
 
+from ..asymmetric_damper import damper_ports
 from ..fluid_inerter import DEFAULT_VEPS
 from ..model import FluidNodeModel, build_fluid_model
 from .case import Case
@@ -84,8 +85,11 @@ LEVEL_RATIO = 2.0
 
 
 def nonlinear_force(v: np.ndarray, c1: np.ndarray | float, f0: np.ndarray | float,
-                    veps: float) -> np.ndarray:
+                    veps: float, ca: np.ndarray | None = None) -> np.ndarray:
     """Evaluate the fluid inerter's nonlinear parasitic force ``c1 v|v| + f0 tanh(v/v_eps)``.
+
+    With ``ca``, the asymmetric dampers' nonlinear part ``ca |v|`` is added
+    (:mod:`nonlinear.asymmetric_damper`).
 
     Parameters
     ----------
@@ -97,6 +101,9 @@ def nonlinear_force(v: np.ndarray, c1: np.ndarray | float, f0: np.ndarray | floa
         Seal friction force, N; broadcast against ``v``.
     veps : float
         Friction regularisation velocity, m/s.
+    ca : ndarray, optional
+        Coefficient of the asymmetric dampers' ``|v|`` term, N s/m; broadcast against
+        ``v`` (default: none).
 
     Returns
     -------
@@ -110,7 +117,8 @@ def nonlinear_force(v: np.ndarray, c1: np.ndarray | float, f0: np.ndarray | floa
     >>> np.round(nonlinear_force(np.array([-0.1, 0.0, 0.1]), 500.0, 30.0, 1e-3), 4)
     array([-35.,   0.,  35.])
     """
-    return c1 * v * np.abs(v) + f0 * np.tanh(v / veps)
+    F = c1 * v * np.abs(v) + f0 * np.tanh(v / veps)
+    return F if ca is None else F + ca * np.abs(v)
 
 
 @dataclass
@@ -120,7 +128,8 @@ class Discrete:
     ``slope`` (m,) is the friction slope ``S`` moved into the exact linear part ``A``
     (augmented, ``A + Bf S Cv``); the step integrates ``F(v) - S v`` explicitly.  ``n`` is
     the number of states (vehicle, appended states, then the two road filters), ``m`` the
-    number of nonlinear ports (inerters), ``p`` the number of outputs.
+    number of nonlinear ports (inerters, then any asymmetric dampers), ``p`` the number of
+    outputs.
 
     Attributes
     ----------
@@ -165,6 +174,12 @@ class Discrete:
     Q : tuple of three ndarray, shape (n, n)
         Exact per-step covariances of the noise's effect on the state: front, rear,
         front-rear.
+    ca : ndarray, shape (m,) or None
+        Coefficient of each port's asymmetric-damper term ``ca |v|``, N s/m (None: no
+        port has one).
+    feed : ndarray, shape (6, m) or None
+        Direct feed of the port forces into the six outputs (None: the model's ``Df``,
+        the inerters alone).
     """
 
     Phi: np.ndarray
@@ -187,6 +202,8 @@ class Discrete:
     tau: float
     independent: bool
     Q: tuple = field(repr=False)  # exact per-step noise covariances
+    ca: np.ndarray | None = None
+    feed: np.ndarray | None = field(default=None, repr=False)
 
 
 def noise_basis(alpha: float, h: float, panels: int = 1,
@@ -368,6 +385,12 @@ class System:
         Whether the rear road is independent of the front one.
     model : FluidNodeModel
         The node-level model the system was built from.
+    ca : ndarray, shape (m,) or None, default None
+        Coefficient of each port's asymmetric-damper term ``ca |v|``, N s/m
+        (:mod:`nonlinear.asymmetric_damper`; None: no port has one).
+    feed : ndarray, shape (6, m) or None, default None
+        Direct feed of the port forces into the six outputs, when it is not the model's
+        ``Df`` (asymmetric damper ports appended).
     """
 
     A: np.ndarray
@@ -384,6 +407,8 @@ class System:
     tau: float
     independent: bool
     model: FluidNodeModel = field(repr=False)
+    ca: np.ndarray | None = None
+    feed: np.ndarray | None = field(default=None, repr=False)
 
 
 def step_matrices(system: System, h: float, slope: np.ndarray | None = None) -> Discrete:
@@ -416,7 +441,7 @@ def step_matrices(system: System, h: float, slope: np.ndarray | None = None) -> 
     Phi, G0, G1h, Gf, Gr, residual, Q = _flow(AS, Bf, system.B1[n0], n0, system.alpha, h)
     return Discrete(Phi, G0, G1h, Gf, Gr, system.C, Cv, system.c1, system.f0, system.lag, h,
                     residual, system.model, slope, AS, system.B1, system.B2, system.tau,
-                    system.independent, Q)
+                    system.independent, Q, system.ca, system.feed)
 
 
 def discretise(case: Case, h: float, veps: float = DEFAULT_VEPS,
@@ -426,6 +451,8 @@ def discretise(case: Case, h: float, veps: float = DEFAULT_VEPS,
     Builds the case's node-level model with its fluid inerters
     (:func:`nonlinear.model.build_fluid_model`), appends the two road filters of eq (23)
     (:func:`lti.norm.augment_arrays`) and makes the step matrices (:func:`step_matrices`).
+    With ``case.damper_asymmetry != 1`` every damper is a port too, after the inerters
+    (:func:`nonlinear.asymmetric_damper.damper_ports`).
 
     Parameters
     ----------
@@ -437,8 +464,8 @@ def discretise(case: Case, h: float, veps: float = DEFAULT_VEPS,
         Friction regularisation velocity, m/s (validated here; the matrices do not depend
         on it).
     slope : ndarray, shape (m,), optional
-        Friction slope of each inerter moved into the exact linear part, N s/m (default:
-        zero).
+        Friction slope of each port moved into the exact linear part, N s/m (default:
+        zero; zero for the damper ports).
 
     Returns
     -------
@@ -476,8 +503,18 @@ def discretise(case: Case, h: float, veps: float = DEFAULT_VEPS,
     Cv[:, :n0] = m.Cv
     c1 = np.array([p.c1 for p in m.fluid])
     f0 = np.array([p.f0 for p in m.fluid])
+    ca = feed = None
+    if case.damper_asymmetry != 1.0:  # R = 1 adds nothing: bit-identical to the linear damper
+        ports = damper_ports(case.vehicle, case.suspension, case.parallel,
+                             case.damper_asymmetry)
+        k = ports.ca.size
+        Bf = np.hstack([Bf, np.vstack([ports.Bf, np.zeros((2, k))])])
+        Cv = np.vstack([Cv, np.hstack([ports.Cv, np.zeros((k, 2))])])
+        c1, f0 = np.concatenate([c1, np.zeros(k)]), np.concatenate([f0, np.zeros(k)])
+        ca = np.concatenate([np.zeros(mi), ports.ca])
+        feed = np.hstack([m.Df, ports.Df])
     system = System(A, B1, B2, Cy, Bf, Cv, c1, f0, n0, case.road.pole(case.speed), lag,
-                    case.tau, case.independent, m)
+                    case.tau, case.independent, m, ca, feed)
     return step_matrices(system, h, slope)
 
 
@@ -636,6 +673,7 @@ class Engine:
         self.Gf, self.Gr = np.zeros((B, n, NB)), np.zeros((B, n, NB))
         self.Cv = np.zeros((B, mi, n))
         self.c1, self.f0 = np.zeros((B, mi, 1)), np.zeros((B, mi, 1))
+        self.ca = np.zeros((B, mi, 1))  # asymmetric dampers' |v| coefficients, N s/m
         self.S = np.zeros((B, mi, 1))
         self.gcur = np.zeros((B, mi))  # |diag(Cv G0)| of each run's current step matrices
         self.L = np.zeros((B, mi), dtype=int)
@@ -647,12 +685,15 @@ class Engine:
             nj, mj = d.base.Phi.shape[0], d.m
             self.Cv[b, :mj, :nj] = d.base.Cv
             self.c1[b, :mj, 0], self.f0[b, :mj, 0] = d.base.c1, d.base.f0
+            if d.base.ca is not None:
+                self.ca[b, :mj, 0] = d.base.ca
             self.L[b, :mj], self.g0[b, :mj] = d.L, d.g0
             with np.errstate(divide="ignore"):
                 self.lgs[b, :mj] = np.log(d.g0 * d.smax)
         self.lev = np.zeros((B, mi), dtype=int)
         self.adaptive = bool(np.any(self.L > 0))
-        self.nonlinear = bool(np.any(self.c1) or np.any(self.f0)) and mi > 0
+        self.asymmetric = bool(np.any(self.ca))
+        self.nonlinear = bool(np.any(self.c1) or np.any(self.f0) or self.asymmetric) and mi > 0
         self.quadratic = bool(np.any(self.c1))
         self.vmax = np.zeros((B, mi))
         self.gmax = np.zeros((B, mi))
@@ -698,6 +739,8 @@ class Engine:
     def force(self, V: np.ndarray) -> np.ndarray:
         """Evaluate the explicit remainder ``c1 v|v| + f0 tanh(v/v_eps) - S v``.
 
+        With asymmetric dampers, ``+ ca |v|`` (:mod:`nonlinear.asymmetric_damper`).
+
         Parameters
         ----------
         V : ndarray, shape (B, m, 1)
@@ -708,7 +751,8 @@ class Engine:
         ndarray, shape (B, m, 1)
             The force, N.
         """
-        return self.c1 * V * np.abs(V) + self.f0 * np.tanh(V / self.veps) - self.S * V
+        F = self.c1 * V * np.abs(V) + self.f0 * np.tanh(V / self.veps) - self.S * V
+        return F + self.ca * np.abs(V) if self.asymmetric else F
 
     def step(self, X: np.ndarray, noise: np.ndarray | None = None, xf: np.ndarray | None = None,
              xr: np.ndarray | None = None) -> np.ndarray:

@@ -32,7 +32,11 @@ first visited (:func:`level_refusal`, given to the engine).  The explicit quadra
 damping's loop gain ``2 c1 |v| |diag(Cv G0)|`` is measured during the run and a run
 beyond :data:`EXPLICIT_GAIN_MAX` is refused (:func:`check_run`; measured: trajectory
 errors 8.5e-4 at a gain of 0.78, 3.8e-2 at 1.78; near 2 the scheme diverges, which is
-reported as such).
+reported as such).  An asymmetric damper's explicit part ``ca |v|``
+(:mod:`nonlinear.asymmetric_damper`) has the fixed slope ``ca``; its loop gain ``ca
+|diag(Cv G0)|`` is known before the run and a step beyond :data:`ASYMMETRY_GAIN_MAX` is
+refused by :func:`limits_of` (so :func:`default_dt` picks a shorter one); the presets at
+R = 3 and the default step have gains of 0.01-0.03.
 
 Stationarity
 ------------
@@ -64,7 +68,8 @@ from .integrator import Design, Discrete, Engine
 
 __all__ = ["DEFAULT_DT", "LINEAR_BIAS_MAX", "NOISE_RESIDUAL_MAX", "EXPLICIT_GAIN_MAX",
            "FASTEST_MAX", "MIN_DT_FRACTION", "StepCheck", "linear_bias", "check_step",
-           "default_dt", "check_stationary", "fastest_refusal", "limits_of", "level_refusal",
+           "ASYMMETRY_GAIN_MAX", "default_dt", "check_stationary", "fastest_refusal",
+           "asymmetry_refusal", "limits_of", "level_refusal",
            "check_design", "as_cases", "designs_at", "checked_designs", "converged_dt",
            "check_run"]
 
@@ -76,6 +81,9 @@ LINEAR_BIAS_MAX = 1e-4
 NOISE_RESIDUAL_MAX = 1e-3
 #: Largest loop gain ``2 c1 |v| |diag(Cv G0)|`` of the explicit quadratic damping accepted.
 EXPLICIT_GAIN_MAX = 1.0
+#: Largest loop gain ``ca |diag(Cv G0)|`` of an asymmetric damper's explicit part accepted
+#: (a kink at v = 0, as the contact ports' laws: the same limit as theirs).
+ASYMMETRY_GAIN_MAX = 0.5
 #: Fastest mode of a linear part (a locked seal's, a huge c2's) accepted, 1/s.
 FASTEST_MAX = 1e10
 #: Smallest step default_dt tries, as a fraction of DEFAULT_DT.
@@ -288,6 +296,32 @@ def fastest_refusal(disc: Discrete, label: str, what: str = "") -> tuple[float, 
     return fastest, ""
 
 
+def asymmetry_refusal(disc: Discrete, label: str) -> str:
+    """Say why the asymmetric dampers' explicit part is too stiff for the step ("" if not).
+
+    Parameters
+    ----------
+    disc : Discrete
+        Step matrices (their ports' ``ca``, ``Cv`` and ``G0``).
+    label : str
+        The case's label, for the message.
+
+    Returns
+    -------
+    str
+        Why the largest loop gain ``ca |diag(Cv G0)|`` exceeds
+        :data:`ASYMMETRY_GAIN_MAX`, or "".
+    """
+    if disc.ca is None or not np.any(disc.ca):
+        return ""
+    gain = disc.ca * np.abs(np.einsum("ij,ji->i", disc.Cv, disc.G0))
+    if gain.max() <= ASYMMETRY_GAIN_MAX:
+        return ""
+    return (f"the asymmetric dampers' explicit part is too stiff for dt = {disc.h:g} s in case "
+            f"{label!r}: its loop gain ca |Cv G0| is {gain.max():.3g} > ASYMMETRY_GAIN_MAX = "
+            f"{ASYMMETRY_GAIN_MAX:g}; reduce dt (default_dt() picks one)")
+
+
 def limits_of(disc: Discrete, label: str, what: str = "") -> tuple[np.ndarray, float, str]:
     """Check one step matrix set against the step limits.
 
@@ -332,7 +366,7 @@ def limits_of(disc: Discrete, label: str, what: str = "") -> tuple[np.ndarray, f
         why = (f"dt = {disc.h:g} s is too coarse for case {label!r}: {why} (fastest mode "
                f"{fastest:.4g} 1/s, dt*max|lambda| = {disc.h * fastest:.3g}); reduce dt or use "
                "default_dt()")
-    return bias, fastest, why
+    return bias, fastest, why or asymmetry_refusal(disc, label)
 
 
 def level_refusal(disc: Discrete, label: str, what: str = "") -> str:
