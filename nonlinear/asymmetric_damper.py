@@ -346,6 +346,10 @@ class Jacking(Result):
         Mean rate of extension of each damper in the mean state, m/s: zero for a damper
         whose branch carries a static force; not zero for one in series with an inerter
         and no spring (its mean force is taken by a drift, module docstring).
+    parallel : dict
+        ``{(axle, inerter name): c}``, N s/m: the damper stamped in parallel with each
+        inerter for this prediction (a fluid inerter's ``c2``, or its equivalent damper
+        ``c_eq`` of :func:`nonlinear.linearise.linearise`).
     """
 
     suspension: Suspension
@@ -359,6 +363,7 @@ class Jacking(Result):
     strut: dict
     wheel: dict
     damper_velocity: np.ndarray
+    parallel: dict
 
     def to_dict(self) -> dict:
         """The JSON-able prediction.
@@ -367,8 +372,9 @@ class Jacking(Result):
         -------
         dict
             ``damper_asymmetry``, ``body`` (m), ``pitch`` (rad), ``strut`` and ``wheel``
-            (m per axle) and ``dampers``: per damper ``axle``, ``name``, ``c``, ``c_rebound``,
-            ``c_bump`` (N s/m), ``sigma_v`` (m/s) and ``mean_force`` (N).
+            (m per axle), ``dampers``: per damper ``axle``, ``name``, ``c``, ``c_rebound``,
+            ``c_bump`` (N s/m), ``sigma_v`` (m/s) and ``mean_force`` (N), and
+            ``inerter_damping`` (``{"axle.name": c}``, N s/m, :attr:`parallel`).
         """
         dampers = []
         for (ax, name, c), sv, f in zip(self.dampers, self.sigma_v, self.mean_force):
@@ -377,7 +383,8 @@ class Jacking(Result):
                             "c_bump": bump, "sigma_v": float(sv), "mean_force": float(f)})
         return {"damper_asymmetry": self.damper_asymmetry, "body": self.body,
                 "pitch": self.pitch, "strut": dict(self.strut), "wheel": dict(self.wheel),
-                "dampers": dampers}
+                "dampers": dampers,
+                "inerter_damping": {f"{ax}.{n}": float(c) for (ax, n), c in self.parallel.items()}}
 
     def __str__(self) -> str:
         c = self.scenario.conditions[0]
@@ -423,9 +430,12 @@ def jacking(suspension: Suspension | str, scenario: Scenario | None = None,
     damper_asymmetry : float, default 3.0
         ``R = c_reb / c_bump`` of every damper, positive and finite.
     parallel : dict, optional
-        ``{(axle, inerter name): c2}`` (N s/m), the fluid inerters' linear damping
-        (:attr:`nonlinear.simulator.Case.parallel`); their nonlinear ``c1``, ``f0`` are
-        not part of this prediction (ideal inerters by default).
+        ``{(axle, inerter name): c}`` (N s/m) stamped in parallel with those inerters: a
+        fluid inerter's ``c2`` (:attr:`nonlinear.simulator.Case.parallel`), or the
+        equivalent damper ``c_eq`` of its own Gaussian linearisation
+        (:func:`nonlinear.linearise.linearise`: the asymmetric dampers' equivalent
+        coefficient is their mean ``c`` whatever the inerters do, so the two closures do
+        not couple); ideal inerters by default.
 
     Returns
     -------
@@ -482,4 +492,4 @@ def jacking(suspension: Suspension | str, scenario: Scenario | None = None,
                    sigma_v=sigma, mean_force=force, body=float(q[0]), pitch=float(q[1]),
                    strut={"front": float(travel[0]), "rear": float(travel[1])},
                    wheel={"front": float(q[2]), "rear": float(q[3])},
-                   damper_velocity=ports.Cv @ x)
+                   damper_velocity=ports.Cv @ x, parallel=dict(parallel or {}))

@@ -86,6 +86,7 @@ from lti.transient import (
 )
 from lti.vehicle import HalfCar
 
+from .asymmetric_damper import check_ratio
 from .fluid_inerter import DEFAULT_F0, DEFAULT_VEPS, FLUID_SETS
 from .simulator.case import Case
 from .simulator.contact import (
@@ -354,7 +355,7 @@ def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Suspension,
                            dt: float | None = None, unilateral: bool = True,
                            travel_limit: float | None = None,
                            bump_stop_stiffness: float = DEFAULT_BUMP_STOP_STIFFNESS,
-                           veps: float = DEFAULT_VEPS,
+                           veps: float = DEFAULT_VEPS, damper_asymmetry: float = 1.0,
                            on_estimate: Callable[[budget.Estimate], object] | None = None,
                            progress: Callable[[int, int], object] | None = None) -> FluidEventBatch:
     """Nonlinear time responses of many designs to one road event, on one common grid.
@@ -394,6 +395,10 @@ def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Suspension,
         Bump-stop stiffness, N/m (:mod:`nonlinear.simulator.contact` states the default).
     veps : float, default DEFAULT_VEPS
         Friction regularisation velocity of ``f0 tanh(v/veps)``, m/s.
+    damper_asymmetry : float, default 1.0
+        Rebound/bump ratio of every damper at the same mean coefficient
+        (:mod:`nonlinear.asymmetric_damper`, :class:`nonlinear.simulator.Case`); 1: the
+        linear damper, bit-identical to a run without it.
     on_estimate : callable, optional
         ``on_estimate(estimate)`` with the wall time estimated from the first chunks
         (:class:`lti.budget.Estimate`), before the run goes on; it may raise to stop it.
@@ -419,7 +424,8 @@ def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Suspension,
                   duration=duration, window=window, dt=dt, unilateral=unilateral,
                   travel_limit=travel_limit,
                   bump_stop_stiffness=bump_stop_stiffness, veps=veps,
-                  on_estimate=on_estimate, progress=progress, single=False)
+                  damper_asymmetry=damper_asymmetry, on_estimate=on_estimate,
+                  progress=progress, single=False)
 
 
 def _systems(cases: list, weighted: bool, point, single: bool, auto: bool):
@@ -473,8 +479,8 @@ def _summaries(run: EventRun, names, law: ContactLaw) -> dict:
 
 
 def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window, dt,
-           unilateral, travel_limit, bump_stop_stiffness, veps, on_estimate, progress,
-           single: bool) -> FluidEventBatch:
+           unilateral, travel_limit, bump_stop_stiffness, veps, damper_asymmetry, on_estimate,
+           progress, single: bool) -> FluidEventBatch:
     """:func:`event_simulation_batch`; ``single`` refuses a design that is not ``"ok"``
     before integrating (:func:`event_simulation`)."""
     started = time.perf_counter()
@@ -495,7 +501,8 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window,
     window = None if window is None else positive_finite("window", window)
     _check_progress(progress)
     road = Scenario(EVENT_ROAD, speed, vehicle=vehicle, independent=True)
-    cases = [Case(road, s, fluid, label=f"design {i}") for i, (s, fluid) in enumerate(designs)]
+    cases = [Case(road, s, fluid, label=f"design {i}", damper_asymmetry=damper_asymmetry)
+             for i, (s, fluid) in enumerate(designs)]
     status, systems, decay, ring = _systems(cases, weighted, point, single,
                                             isinstance(duration, str))
     live = [i for i, s in enumerate(status) if s != "unstable"]
@@ -517,6 +524,9 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window,
     if live:
         run = EventRun([cases[i] for i in live], [systems[i] for i in live], grid, law, veps)
         gains[live] = _refuse_gains(run, [cases[i].label for i in live])
+        why = run.asymmetry_refusal()
+        if why:
+            raise InputError(why)
         est = _measure(run, started, progress, on_estimate)
         run.advance(run.total_steps, progress)
         values[live], qgain[live] = run.values, run.quadratic_gain()
@@ -539,7 +549,7 @@ def event_simulation(vehicle: HalfCar, suspension: Suspension, fluid: object, ev
                      dt: float | None = None,
                      unilateral: bool = True, travel_limit: float | None = None,
                      bump_stop_stiffness: float = DEFAULT_BUMP_STOP_STIFFNESS,
-                     veps: float = DEFAULT_VEPS,
+                     veps: float = DEFAULT_VEPS, damper_asymmetry: float = 1.0,
                      on_estimate: Callable[[budget.Estimate], object] | None = None,
                      progress: Callable[[int, int], object] | None = None) -> FluidEventResponse:
     """Nonlinear time response of one design to a road event (fluid inerters, if any).
@@ -580,6 +590,10 @@ def event_simulation(vehicle: HalfCar, suspension: Suspension, fluid: object, ev
         Bump-stop stiffness, N/m.
     veps : float, default DEFAULT_VEPS
         Friction regularisation velocity, m/s.
+    damper_asymmetry : float, default 1.0
+        Rebound/bump ratio of every damper at the same mean coefficient
+        (:mod:`nonlinear.asymmetric_damper`, :class:`nonlinear.simulator.Case`); 1: the
+        linear damper, bit-identical to a run without it.
     on_estimate : callable, optional
         ``on_estimate(estimate)`` before the run goes on (:func:`event_simulation_batch`).
     progress : callable, optional
@@ -618,7 +632,8 @@ def event_simulation(vehicle: HalfCar, suspension: Suspension, fluid: object, ev
                duration=duration, window=window, dt=dt, unilateral=unilateral,
                travel_limit=travel_limit,
                bump_stop_stiffness=bump_stop_stiffness, veps=veps,
-               on_estimate=on_estimate, progress=progress, single=True)
+               damper_asymmetry=damper_asymmetry, on_estimate=on_estimate,
+               progress=progress, single=True)
     out = MappingProxyType({n: b.values[0, i] for i, n in enumerate(b.outputs)})
     return FluidEventResponse(times=b.times, outputs=out, units=b.units, batch=b,
                               flights=b.flights[0], air_time=b.air_time[0],
@@ -692,7 +707,7 @@ def fluid_text(fluid: FluidFromB) -> str:
 
 def event_fluid(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspension],
                 scenario: Scenario, fluid: FluidFromB | str = "geometry", *,
-                travel_limit: float | None = None,
+                travel_limit: float | None = None, damper_asymmetry: float = 1.0,
                 on_estimate: Callable[[budget.Estimate], object] | None = None,
                 progress: Callable[[int, int], object] | None = None) -> EventResult:
     """:func:`lti.event_metrics.event`, and every design also by the nonlinear simulator.
@@ -713,6 +728,10 @@ def event_fluid(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspen
         :data:`nonlinear.fluid_inerter.FLUID_SETS`).
     travel_limit : float, optional
         Strut compression at the bump stop, m (a stiff stop in the simulation).
+    damper_asymmetry : float, default 1.0
+        Rebound/bump ratio of every damper in the simulated rows
+        (:mod:`nonlinear.asymmetric_damper`; the ideal rows keep the linear damper); each
+        simulated row's ``extra`` then holds it.  A design without a damper is refused.
     on_estimate : callable, optional
         ``on_estimate(estimate)`` before each simulation goes on (:func:`event_simulation`).
     progress : callable, optional
@@ -725,6 +744,7 @@ def event_fluid(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspen
     """
     from .linearise import FluidFromB  # lazy: the fluid spec only here
 
+    damper_asymmetry = check_ratio(damper_asymmetry)
     spec = FluidFromB(fluid) if isinstance(fluid, str) else fluid
     if not isinstance(spec, FluidFromB):
         raise InputTypeError(f"fluid must be a FluidFromB or one of "
@@ -738,11 +758,14 @@ def event_fluid(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspen
         res = event_simulation(car, s, spec.for_design(s) if has else None,
                                case.event, case.speed, weighted=True, point=scenario.point,
                                duration=case.duration, window=case.duration,
-                               travel_limit=ideal.travel_limit, on_estimate=on_estimate,
+                               travel_limit=ideal.travel_limit,
+                               damper_asymmetry=damper_asymmetry, on_estimate=on_estimate,
                                progress=progress)
         m = fluid_event_metrics(res, travel_limit=ideal.travel_limit)
         extra = {"air_time": {ax: float(t) for ax, t in zip(_WHEELS, res.air_time)},
                  "landing_load": {ax: float(x) for ax, x in zip(_WHEELS, res.landing_load)}}
+        if damper_asymmetry != 1:
+            extra["damper_asymmetry"] = float(damper_asymmetry)
         rows += [row, EventRow(row.label, s, row.car, row.event, "fluid" if has else "contact",
                                m.to_dict(), res.times, dict(res.outputs), extra)]
     return replace(ideal, rows=tuple(rows), fluid=fluid_text(spec))

@@ -26,8 +26,9 @@ from lti.rendering import Result, inputs
 from lti.scenario import Scenario
 from lti.suspension import Suspension, as_suspension
 
+from .asymmetric_damper import Jacking, jacking
 from .fluid_inerter import DEFAULT_VEPS, FluidParams
-from .linearise import FluidFromB, linearise
+from .linearise import FluidFromB, LinearisationError, linearise
 from .simulator import Case, SimResult, default_dt, simulate
 
 __all__ = ["SimCheck", "simulate_check", "fitness_from_batches", "paired_fitness_difference",
@@ -264,6 +265,11 @@ class Simulation(Result):
         :func:`shock_of` the body acceleration of every step after the burn-in.
     notes : tuple of str
         Lines the caller adds under the heading (where the car and the devices come from).
+    damper_asymmetry : float
+        Rebound/bump ratio of every damper (1: linear dampers).
+    jacking : Jacking or None
+        With ``damper_asymmetry != 1``, the statistical linearisation's mean offset
+        (:func:`nonlinear.asymmetric_damper.jacking`), beside the simulated means.
     """
 
     suspension: Suspension
@@ -274,6 +280,8 @@ class Simulation(Result):
     run: SimResult
     iso2631: dict | None
     notes: tuple = ()
+    damper_asymmetry: float = 1.0
+    jacking: Jacking | None = None
 
     @property
     def rms(self) -> dict:
@@ -289,6 +297,19 @@ class Simulation(Result):
     def dt(self) -> float:
         """The integration step, s."""
         return self.run.dt
+
+    @property
+    def mean(self) -> dict:
+        """``{output: mean}`` over the run after the burn-in, SI (the travels' mean is the
+        strut's mean deflection: the jacking of asymmetric dampers)."""
+        assert self.run.mean is not None  # simulate() fills it
+        return dict(zip(OUTPUTS, (float(x) for x in self.run.mean[0])))
+
+    @property
+    def mean_ci95(self) -> dict:
+        """``{output: half-width}`` of the 95 % confidence interval of :attr:`mean`."""
+        assert self.run.mean_ci95 is not None
+        return dict(zip(OUTPUTS, (float(x) for x in self.run.mean_ci95[0])))
 
     def inputs(self) -> dict:
         """The ``inputs`` echo: the design, the road, the car and the run's settings.
@@ -309,10 +330,17 @@ class Simulation(Result):
         -------
         dict
             ``{"rms", "ci95", "dt", "iso2631", "inputs"}``: :attr:`rms` and :attr:`ci95`
-            (SI), the step (s), :attr:`iso2631` and :meth:`inputs`.
+            (SI), the step (s), :attr:`iso2631` and :meth:`inputs`; with asymmetric
+            dampers also ``damper_asymmetry``, ``mean`` and ``mean_ci95`` (SI) and
+            ``jacking`` (:meth:`~nonlinear.asymmetric_damper.Jacking.to_dict`).
         """
-        return {"rms": self.rms, "ci95": self.ci95, "dt": self.dt, "iso2631": self.iso2631,
-                "inputs": self.inputs()}
+        out = {"rms": self.rms, "ci95": self.ci95, "dt": self.dt, "iso2631": self.iso2631,
+               "inputs": self.inputs()}
+        if self.damper_asymmetry != 1.0:
+            out.update(damper_asymmetry=self.damper_asymmetry, mean=self.mean,
+                       mean_ci95=self.mean_ci95,
+                       jacking=None if self.jacking is None else self.jacking.to_dict())
+        return out
 
     def __str__(self) -> str:
         c = self.scenario.conditions[0]
@@ -328,7 +356,27 @@ class Simulation(Result):
         rms, ci = self.rms, self.ci95
         lines += [f"{k:<16}{outputs.unit(k):<9}{rms[k]:>12.5g}   ± {ci[k]:<10.3g}"
                   for k in OUTPUTS]
-        return "\n".join(lines + _shock_lines(self.iso2631))
+        return "\n".join(lines + self._asymmetry_lines() + _shock_lines(self.iso2631))
+
+    def _asymmetry_lines(self) -> list[str]:
+        if self.damper_asymmetry == 1.0:
+            return []
+        mean, ci = self.mean, self.mean_ci95
+        lines = [f"asymmetric dampers, rebound/bump = {self.damper_asymmetry:g}: mean strut "
+                 f"deflection (simulated, 95% CI) front {mean['travel_front'] * 1e3:.4g} ± "
+                 f"{ci['travel_front'] * 1e3:.2g} mm, rear {mean['travel_rear'] * 1e3:.4g} ± "
+                 f"{ci['travel_rear'] * 1e3:.2g} mm"]
+        if self.jacking is not None:
+            j = self.jacking
+            lines.append(f"  statistical linearisation (inerters by their equivalent dampers "
+                         f"{_damping_text(j.parallel)}): front {j.strut['front'] * 1e3:.4g} mm, rear "
+                         f"{j.strut['rear'] * 1e3:.4g} mm; body {j.body * 1e3:.4g} mm, pitch "
+                         f"{j.pitch * 1e3:.4g} mrad")
+        return lines
+
+
+def _damping_text(parallel: dict) -> str:
+    return ", ".join(f"{ax}.{n} {c:.4g} N s/m" for (ax, n), c in parallel.items()) or "none"
 
 
 def _inputs(suspension, scenario, fluid, duration, dt, seed) -> dict:
@@ -358,7 +406,8 @@ def _shock_lines(m: dict | None) -> list[str]:
 def simulate_design(suspension: Suspension | str, scenario: Scenario | None = None, *,
                     fluid: FluidFromB | Mapping | FluidParams | None = None,
                     duration: float = 60.0, dt: float | None = None, seed: int = 0,
-                    samples: bool = False, on_start: Callable | None = None,
+                    samples: bool = False, damper_asymmetry: float = 1.0,
+                    on_start: Callable | None = None,
                     progress: Callable[[int, int], object] | None = None,
                     on_estimate: Callable | None = None) -> Simulation:
     """Simulate one design with its fluid inerters on a random road (``halfcar simulate``).
@@ -383,6 +432,11 @@ def simulate_design(suspension: Suspension | str, scenario: Scenario | None = No
         The white noise's seed.
     samples : bool, default False
         Keep every column of every step in ``run.y`` (else the body acceleration alone).
+    damper_asymmetry : float, default 1.0
+        Rebound/bump ratio ``c_reb / c_bump`` of every damper at the same mean
+        coefficient (:mod:`nonlinear.asymmetric_damper`); 1: linear dampers (bit-identical
+        to a run without it).  Otherwise the result holds the simulated means and the
+        predicted jacking.
     on_start : callable, optional
         ``on_start(inputs)`` with the result's ``inputs`` (the step chosen) before the run;
         it may return a ``sink(t, y)`` that receives every chunk of samples (every column)
@@ -420,7 +474,7 @@ def simulate_design(suspension: Suspension | str, scenario: Scenario | None = No
         fluid = {(ax, n): fluid for ax, net in (("front", s.front_network),
                                                 ("rear", s.rear_network))
                  for n in net.inerters}
-    case = Case(scenario, s, fluid=dict(fluid))
+    case = Case(scenario, s, fluid=dict(fluid), damper_asymmetry=damper_asymmetry)
     sink, times, body = None, [], []
     if on_start is not None:
         step = default_dt([case]) if dt is None else dt
@@ -437,5 +491,21 @@ def simulate_design(suspension: Suspension | str, scenario: Scenario | None = No
     t, a = ((np.concatenate(times), np.concatenate(body)) if sink is not None
             else (res.t, res.y[0, 0, :, 0]))
     assert isinstance(case.fluid, dict)  # Case keeps the dict it was given
+    r = case.damper_asymmetry
     return Simulation(s, scenario, dict(case.fluid or {}), float(duration), int(seed), res,
-                      shock_of(t, a))
+                      shock_of(t, a), damper_asymmetry=r,
+                      jacking=_jacking(case) if r != 1.0 else None)
+
+
+def _jacking(case: Case) -> Jacking:
+    """The predicted jacking of a case, its fluid inerters by their equivalent dampers."""
+    par = case.parallel
+    fluid = case.fluid if isinstance(case.fluid, dict) else {}
+    if any(p.c1 > 0 or p.f0 > 0 for p in fluid.values()):
+        try:
+            lin = linearise(case.vehicle, case.suspension, fluid, case.road, case.speed,
+                            independent=case.independent, veps=DEFAULT_VEPS)
+            par = {key: float(c) for key, c in zip(lin.devices, lin.c_eq)}
+        except LinearisationError:  # the prediction keeps c2 (its inerter_damping says so)
+            pass
+    return jacking(case.suspension, case.scenario, case.damper_asymmetry, parallel=par)

@@ -71,6 +71,7 @@ from lti.model import OUTPUTS
 from lti.nodal import node_coordinates
 from lti.norm import augment_arrays
 
+from ..asymmetric_damper import damper_ports
 from ..model import build_fluid_model
 from .case import Case
 from .integrator import Discrete, System
@@ -161,7 +162,8 @@ class EventSystem:
     Attributes
     ----------
     system : System
-        Ports: the four :data:`PORTS`, then the inerters of the fluid model.
+        Ports: the four :data:`PORTS`, then the inerters of the fluid model, then (with
+        ``damper_asymmetry != 1``) every damper (:mod:`nonlinear.asymmetric_damper`).
     feed : ndarray, shape (p, N_PORTS + m)
         Direct feed of the port forces into the outputs: the body and pitch accelerations
         (and the contacts' share of the dynamic tyre loads, 1).
@@ -208,7 +210,12 @@ def event_system(case: Case, weighted: bool = False, point: float | None = None)
     """
     m = build_fluid_model(case.vehicle, case.suspension, case.fluid)
     Bc, Vb = _force_inputs(case, m)
-    Bp = np.hstack([Bc, m.Bf])
+    Bd, Cd, ca = np.zeros((m.n_states, 0)), np.zeros((0, m.n_states)), np.zeros(0)
+    if case.damper_asymmetry != 1.0:
+        ports = damper_ports(case.vehicle, case.suspension, case.parallel,
+                             case.damper_asymmetry)
+        Bd, Cd, ca = ports.Bf, ports.Cv, ports.ca
+    Bp = np.hstack([Bc, m.Bf, Bd])
     mi = Bp.shape[1]
     travel = [OUTPUTS.index(f"travel_{w}") for w in ("front", "rear")]
     load = [OUTPUTS.index(f"tire_load_{w}") for w in ("front", "rear")]
@@ -234,12 +241,13 @@ def event_system(case: Case, weighted: bool = False, point: float | None = None)
     Bf[:n0] = Bp
     Cv = np.zeros((mi, n0 + 2))
     Cv[0:2], Cv[2:4] = Cy[load], Cy[travel]  # linear dynamic tyre loads, strut travels
-    Cv[N_PORTS:, :m.n_states] = m.Cv
-    zero = np.zeros(N_PORTS)
-    c1 = np.concatenate([zero, [p.c1 for p in m.fluid]])
-    f0 = np.concatenate([zero, [p.f0 for p in m.fluid]])
+    Cv[N_PORTS:, :m.n_states] = np.vstack([m.Cv, Cd])
+    zero = np.zeros(N_PORTS + ca.size)
+    c1 = np.concatenate([zero[:N_PORTS], [p.c1 for p in m.fluid], zero[N_PORTS:]])
+    f0 = np.concatenate([zero[:N_PORTS], [p.f0 for p in m.fluid], zero[N_PORTS:]])
+    cas = np.concatenate([np.zeros(N_PORTS + len(m.fluid)), ca]) if ca.size else None
     system = System(Aa, np.ravel(B1), np.ravel(B2), Cy, Bf, Cv, c1, f0, n0,
-                    case.road.pole(case.speed), 0, case.tau, True, m)
+                    case.road.pole(case.speed), 0, case.tau, True, m, cas)
     return EventSystem(system=system, feed=feed, linear_A=A[0], names=tuple(names))
 
 

@@ -28,7 +28,7 @@ from .case import Case
 from .contact import N_PORTS, ContactLaw, EventSystem, contact_gains
 from .integrator import Design, Discrete, Engine, nonlinear_force
 from .road_input import EventRoad
-from .step_limits import check_run, fastest_refusal
+from .step_limits import asymmetry_refusal, check_run, fastest_refusal
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only
     from lti.transient import EventGrid
@@ -63,7 +63,8 @@ class EventEngine(Engine):
     """Batched ETD2RK stepper whose first ports are the contact and bump-stop forces.
 
     One engine per step length; every design is one run.  The first
-    :data:`~.contact.N_PORTS` ports follow ``law``, the rest are the inerters.
+    :data:`~.contact.N_PORTS` ports follow ``law``, the rest are the inerters (and any
+    asymmetric dampers).
 
     Parameters
     ----------
@@ -78,7 +79,7 @@ class EventEngine(Engine):
     def __init__(self, designs: list, veps: float, law: ContactLaw):
         super().__init__(designs, np.arange(len(designs)), veps, event_level_check)
         self.law = law
-        self.fluid = self.nonlinear  # some inerter has c1 or f0
+        self.fluid = self.nonlinear  # some inerter has c1 or f0, or a damper is asymmetric
         self.nonlinear = True  # the contact ports are nonlinear whatever the inerters
 
     def force(self, V: np.ndarray) -> np.ndarray:
@@ -190,6 +191,22 @@ class EventRun:
         """And this thread's CPU time for them, s."""
         return sum(e.level_cpu for e in self.engines)
 
+    def asymmetry_refusal(self) -> str:
+        """Say why an asymmetric damper's explicit part is too stiff for a step ("" if not).
+
+        Returns
+        -------
+        str
+            :func:`~.step_limits.asymmetry_refusal` of the first design and step length
+            that fails, or "".
+        """
+        for e in self.engines:
+            for d, label in zip(e.designs, self.labels):
+                why = asymmetry_refusal(d.base, label)
+                if why:
+                    return why
+        return ""
+
     def contact_gains(self) -> np.ndarray:
         """Return the largest explicit loop gain of each contact port over the step lengths.
 
@@ -216,7 +233,8 @@ class EventRun:
         """Outputs and contact readings of the states ``Xs`` (k, N, n) at samples k0..."""
         eng = self.engines[0]
         V = np.einsum("bmn,kbn->kbm", eng.Cv, Xs)
-        F = nonlinear_force(V, eng.c1[..., 0], eng.f0[..., 0], self.veps)
+        F = nonlinear_force(V, eng.c1[..., 0], eng.f0[..., 0], self.veps,
+                            eng.ca[..., 0] if eng.asymmetric else None)
         F[:, :, :N_PORTS] = self.law.forces(V[:, :, :N_PORTS])
         j = slice(k0, k0 + Xs.shape[0])
         self.values[:, :, j] = (np.einsum("bpn,kbn->bpk", self.C, Xs)
