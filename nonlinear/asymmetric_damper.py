@@ -294,9 +294,10 @@ def damper_ports(vehicle: HalfCar, suspension: Suspension,
             continue
         off = d - nc.M @ (Mpinv @ d)  # the part of d outside range(M)
         if np.linalg.norm(off) > _RANGE_TOL * np.linalg.norm(d):
+            expression = getattr(suspension, ax).network.expression
             raise InputError(
                 f"damper_asymmetry != 1 needs every damper between terminals that carry "
-                f"inertia; the {ax} damper {name!r} of {getattr(suspension, ax).network.expression!r} "
+                f"inertia; the {ax} damper {name!r} of {expression!r} "
                 "meets a massless internal node (a damper in series with a spring alone), "
                 "where its velocity depends on its own force: not supported (give "
                 "damper_asymmetry=1 for this layout)")

@@ -762,8 +762,9 @@ def event_fluid(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspen
                                damper_asymmetry=damper_asymmetry, on_estimate=on_estimate,
                                progress=progress)
         m = fluid_event_metrics(res, travel_limit=ideal.travel_limit)
-        extra = {"air_time": {ax: float(t) for ax, t in zip(_WHEELS, res.air_time)},
-                 "landing_load": {ax: float(x) for ax, x in zip(_WHEELS, res.landing_load)}}
+        extra: dict[str, Any] = {
+            "air_time": {ax: float(t) for ax, t in zip(_WHEELS, res.air_time)},
+            "landing_load": {ax: float(x) for ax, x in zip(_WHEELS, res.landing_load)}}
         if damper_asymmetry != 1:
             extra["damper_asymmetry"] = float(damper_asymmetry)
         rows += [row, EventRow(row.label, s, row.car, row.event, "fluid" if has else "contact",

@@ -369,8 +369,8 @@ class Simulation(Result):
         if self.jacking is not None:
             j = self.jacking
             lines.append(f"  statistical linearisation (inerters by their equivalent dampers "
-                         f"{_damping_text(j.parallel)}): front {j.strut['front'] * 1e3:.4g} mm, rear "
-                         f"{j.strut['rear'] * 1e3:.4g} mm; body {j.body * 1e3:.4g} mm, pitch "
+                         f"{_damping_text(j.parallel)}): front {j.strut['front'] * 1e3:.4g} mm, "
+                         f"rear {j.strut['rear'] * 1e3:.4g} mm; body {j.body * 1e3:.4g} mm, pitch "
                          f"{j.pitch * 1e3:.4g} mrad")
         return lines
 
