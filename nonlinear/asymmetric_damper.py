@@ -76,7 +76,7 @@ import numpy as np
 from lti._validate import shown
 from lti.errors import InputError, InputTypeError
 from lti.nodal import TOP_FRONT, TOP_REAR, elements_of, node_coordinates
-from lti.norm import output_variances
+from lti.norm import UnstableDesignError, output_variances
 from lti.rendering import Result
 from lti.scenario import Scenario
 from lti.suspension import Suspension, as_suspension
@@ -462,8 +462,6 @@ def jacking(suspension: Suspension | str, scenario: Scenario | None = None,
     >>> round(j.body * 1e3, 2), round(j.strut["front"] * 1e3, 2)
     (-9.77, -11.26)
     """
-    from lti.norm import UnstableDesignError
-
     s = as_suspension(suspension)
     if not s.single:
         raise InputError(f"jacking takes one design; the suspension is a batch of {len(s)}")

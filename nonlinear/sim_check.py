@@ -300,8 +300,10 @@ class Simulation(Result):
 
     @property
     def mean(self) -> dict:
-        """``{output: mean}`` over the run after the burn-in, SI (the travels' mean is the
-        strut's mean deflection: the jacking of asymmetric dampers)."""
+        """``{output: mean}`` over the run after the burn-in, SI.
+
+        The travels' mean is the strut's mean deflection: the jacking of asymmetric dampers.
+        """
         assert self.run.mean is not None  # simulate() fills it
         return dict(zip(OUTPUTS, (float(x) for x in self.run.mean[0])))
 

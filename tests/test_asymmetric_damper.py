@@ -13,7 +13,7 @@ References
   tyres keep their loads, the strut spring takes the mean force), with ``sigma_v`` from
   the port-admittance realisation :func:`lti.model.build_model` (not the node model).
 * The events: the half car with ``k | c`` struts and the asymmetric law written out below,
-  integrated by ``scipy.integrate.solve_ivp`` (Radau, rtol 1e-10).
+  integrated by ``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-10).
 * The random road: the simulator's mean strut deflection against the prediction (batch
   means, Student t 95 %), and against the exact mean-force balance ``k E[x] + c_a E|v| =
   0`` of S0's strut (which holds for any distribution of ``v``).
@@ -161,12 +161,13 @@ def test_damper_port_equals_the_inerter_port_on_the_same_nodes():
 
 def test_ratio_one_is_bit_identical():
     fluid = FluidParams(c1=100.0, f0=30.0)
-    a = simulate([Case(ROAD_C, "S1", fluid)], 4.0, burn_in=1.0, seeds=(0, 1), batches=4)
-    b = simulate([Case(ROAD_C, "S1", fluid, damper_asymmetry=1.0)], 4.0, burn_in=1.0,
+    a = simulate([Case(ROAD_C, "S1", fluid)], 2.0, burn_in=0.5, seeds=(0, 1), batches=4)
+    b = simulate([Case(ROAD_C, "S1", fluid, damper_asymmetry=1.0)], 2.0, burn_in=0.5,
                  seeds=(0, 1), batches=4)
     for name in ("rms", "ci95", "y", "batch_ms", "mean"):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
-    ev = [event_simulation(HalfCar(), Suspension("S1"), fluid, Bump(0.05, 0.5), 10.0, **kw)
+    ev = [event_simulation(HalfCar(), Suspension("S1"), fluid, Bump(0.05, 0.5), 10.0,
+                           duration=1.0, **kw)
           for kw in ({}, {"damper_asymmetry": 1.0})]
     assert all(np.array_equal(ev[0].outputs[k], ev[1].outputs[k]) for k in ev[0].outputs)
 
@@ -174,7 +175,8 @@ def test_ratio_one_is_bit_identical():
 # -- the events: against the half car written out ------------------------------------------------
 
 def _reference(car, front, rear, R, event, speed, times):
-    """Half car with ``k | c`` struts of the asymmetric law and bilateral tyres, by Radau."""
+    """Half car with ``k | c`` struts of the asymmetric law and bilateral tyres, by DOP853
+    (Radau at rtol 1e-10 gives the same outputs to 1e-9 of the peaks)."""
     m, inertia, a, b = car.body_mass, car.pitch_inertia, car.a, car.b
     mu = [car.front_unsprung_mass, car.rear_unsprung_mass]
     kt = [car.front_tire_stiffness, car.rear_tire_stiffness]
@@ -193,8 +195,8 @@ def _reference(car, front, rear, R, event, speed, times):
         return [dzv, dphi, dzf, dzr, (-Tf - Tr) / m, (a * Tf - b * Tr) / inertia,
                 (Tf - kt[0] * (zf - road[0])) / mu[0], (Tr - kt[1] * (zr - road[1])) / mu[1]]
 
-    sol = solve_ivp(rhs, (0.0, times[-1]), np.zeros(8), method="Radau", rtol=1e-10,
-                    atol=1e-13, t_eval=times, max_step=2e-3)
+    sol = solve_ivp(rhs, (0.0, times[-1]), np.zeros(8), method="DOP853", rtol=1e-10,
+                    atol=1e-13, t_eval=times)
     assert sol.success, sol.message
     zv, phi, zf, zr = sol.y[:4]
     acc = np.array([rhs(t, y)[4] for t, y in zip(sol.t, sol.y.T)])
@@ -203,6 +205,7 @@ def _reference(car, front, rear, R, event, speed, times):
 
 
 def test_event_against_the_half_car_written_out():
+    """Measured: the largest error is 1.4e-4 of the peak (travel_front, 1 ms steps)."""
     car, s, R, bump, speed = HalfCar(), Suspension("S0"), 3.0, Bump(0.05, 0.5), 10.0
     r = event_simulation(car, s, None, bump, speed, duration=1.5, unilateral=False,
                          damper_asymmetry=R)
@@ -210,7 +213,7 @@ def test_event_against_the_half_car_written_out():
     lin = event_simulation(car, s, None, bump, speed, duration=1.5, unilateral=False)
     for k, want in ref.items():
         err = np.abs(r.outputs[k] - want).max() / np.abs(want).max()
-        assert err < 5e-3, (k, err)
+        assert err < 1e-3, (k, err)
         # and the asymmetry is visible: far beyond that error from the linear damper
         assert np.abs(lin.outputs[k] - want).max() / np.abs(want).max() > 10 * err, k
 

@@ -178,8 +178,11 @@ class Case:
 
     @property
     def parallel(self) -> dict:
-        """``{(axle, inerter name): c2}`` of the fluid inerters (N s/m), as
-        :func:`nonlinear.model.build_fluid_model` stamps them."""
+        """``{(axle, inerter name): c2}`` of the fluid inerters, N s/m.
+
+        As :func:`nonlinear.model.build_fluid_model` stamps them in parallel with the
+        inerters.
+        """
         f = self.fluid
         names = [(ax, n) for ax, net in (("front", self.suspension.front_network),
                                          ("rear", self.suspension.rear_network))
