@@ -18,7 +18,9 @@ Simulation
     :func:`simulate`, :class:`Case`, :class:`SimResult`, :func:`event_simulation`,
     :func:`event_fluid` (``halfcar event`` with fluid inerters: :class:`lti.EventResult`
     with simulator rows), :func:`simulate_design` (``halfcar simulate``:
-    :class:`Simulation`).
+    :class:`Simulation`); each takes ``damper_asymmetry`` (asymmetric dampers,
+    :mod:`nonlinear.asymmetric_damper`), whose mean offset :func:`jacking` predicts
+    (:class:`Jacking`).
 Linearisation
     :func:`linearise` (:class:`Linearised`), :class:`LinearisationError`,
     :class:`LinearisedFluid` (the model strategy of fluid inerters for every verb:
@@ -46,14 +48,17 @@ _EXPORTS = {
     "simulate_design": "sim_check", "Simulation": "sim_check",
     "evaluate_fluid": "fluid_assessment", "FluidAssessment": "fluid_assessment",
     "LinearisedFluid": "fluid_tuning", "design_inerter": "device_geometry",
+    "jacking": "asymmetric_damper", "Jacking": "asymmetric_damper",
 }
 
 __all__ = ["FluidInerter", "FluidParams", "Oil", "HelixGeometry", "fluid_for", "FluidFromB",
            "linearise", "Linearised", "LinearisationError", "simulate", "Case", "SimResult",
            "event_simulation", "event_fluid", "simulate_design", "Simulation",
-           "evaluate_fluid", "FluidAssessment", "LinearisedFluid", "design_inerter"]
+           "evaluate_fluid", "FluidAssessment", "LinearisedFluid", "design_inerter",
+           "jacking", "Jacking"]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and editors only
+    from .asymmetric_damper import Jacking, jacking
     from .device_geometry import design_inerter
     from .events import event_fluid, event_simulation
     from .fluid_assessment import FluidAssessment, evaluate_fluid

@@ -61,9 +61,11 @@ with an inerter and no spring, S1's ``b - c``, or inside a branch in series with
 inerter, S3b's ``b - (k2 | c)``) does not jack the body: its mean force is taken by a
 mean velocity (the inerter's drift) or by the branch's own spring.
 
-Measured (``tests/test_asymmetric_damper.py``, 3000 s of class C road at 20 m/s, R = 3): S0
+Measured (``tests/test_asymmetric_damper.py``, 4 x 500 s of class C road at 20 m/s): S0
 and S2 predicted and simulated mean strut deflections agree within the simulation's 95 %
-interval (batch means).
+interval at R = 1.25; at R = 3 the simulated offset is larger by about ``0.1 eps^2``
+(``eps = (R - 1)/(R + 1)``: 2-3 %), the closure's second-order error (the simulator's mean
+changes by 1e-4 between steps of 2 and 1 ms on the same road).
 """
 
 from __future__ import annotations
@@ -269,7 +271,7 @@ def damper_ports(vehicle: HalfCar, suspension: Suspension,
     >>> from nonlinear.asymmetric_damper import damper_ports
     >>> p = damper_ports(HalfCar(), Suspension("S2"), ratio=3.0)
     >>> p.dampers, p.ca.tolist()
-    ((('front', 'c', 1572.0), ('rear', 'c', 1572.0)), [786.0, 786.0])
+    ((('front', 'c', 1572.0), ('rear', 'c', 1656.0)), [786.0, 828.0])
     """
     ratio = check_ratio(ratio)
     parallel = dict(parallel or {})
@@ -460,7 +462,7 @@ def jacking(suspension: Suspension | str, scenario: Scenario | None = None,
     >>> from nonlinear.asymmetric_damper import jacking
     >>> j = jacking("S0", Scenario(road="C", speed=20.0), 3.0)
     >>> round(j.body * 1e3, 2), round(j.strut["front"] * 1e3, 2)
-    (-9.77, -11.26)
+    (-10.09, -11.74)
     """
     s = as_suspension(suspension)
     if not s.single:

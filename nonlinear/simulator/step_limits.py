@@ -36,7 +36,7 @@ reported as such).  An asymmetric damper's explicit part ``ca |v|``
 (:mod:`nonlinear.asymmetric_damper`) has the fixed slope ``ca``; its loop gain ``ca
 |diag(Cv G0)|`` is known before the run and a step beyond :data:`ASYMMETRY_GAIN_MAX` is
 refused by :func:`limits_of` (so :func:`default_dt` picks a shorter one); the presets at
-R = 3 and the default step have gains of 0.01-0.03.
+R = 3 and the default step have gains of 0.035-0.065.
 
 Stationarity
 ------------
