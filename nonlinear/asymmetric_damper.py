@@ -211,18 +211,31 @@ class DamperPorts:
 
 
 def _incidences(vehicle: HalfCar, suspension: Suspension, N: int):
-    """``(axle, kind, name, value, d)`` of every element, numbered as :func:`lti.nodal`'s
-    stamping numbers the nodes (front netlist, then rear; internal nodes from 4)."""
+    """``(axle, kind, name, value, d, in_network)`` of every element, numbered and placed as
+    :func:`lti.nodal`'s stamping does it (front, then rear: the top mount's spring and
+    damper, ``in_network`` False, then the strut's netlist; internal nodes from 4; the
+    strut's terminals move by the motion ratio times the body point and the wheel)."""
     counter = [N_COORDS]
 
     def new_node():
         counter[0] += 1
         return counter[0] - 1
 
-    els = [("front",) + e for e in elements_of(suspension.front, TOP_FRONT, 2, new_node)]
-    els += [("rear",) + e for e in elements_of(suspension.rear, TOP_REAR, 3, new_node)]
+    els: list = []
+    for axle, top, wheel in (("front", TOP_FRONT, 2), ("rear", TOP_REAR, 3)):
+        mount = vehicle.top_mount(axle)
+        if mount is not None:
+            inner = new_node()
+            els += [(axle, "k", "k_mount", mount[0], top, inner, False)]
+            els += [(axle, "c", "c_mount", mount[1], top, inner, False)] if mount[1] else []
+            top = inner
+        els += [(axle,) + e + (True,)
+                for e in elements_of(getattr(suspension, axle), top, wheel, new_node)]
     gf, gr = vehicle.levers()
-    mounts = {TOP_FRONT: gf + np.eye(N_COORDS)[2], TOP_REAR: gr + np.eye(N_COORDS)[3]}
+    rf, rr = vehicle.motion_ratios
+    e = np.eye(N_COORDS)
+    mounts = {TOP_FRONT: rf * (gf + e[2]), TOP_REAR: rr * (gr + e[3]), 2: rf * e[2],
+              3: rr * e[3]}
 
     def inc(node):
         v = np.zeros(N)
@@ -232,7 +245,8 @@ def _incidences(vehicle: HalfCar, suspension: Suspension, N: int):
             v[node] = 1.0
         return v
 
-    return [(ax, kind, name, value, inc(i) - inc(j)) for ax, kind, name, value, i, j in els]
+    return [(ax, kind, name, value, inc(i) - inc(j), net)
+            for ax, kind, name, value, i, j, net in els]
 
 
 def damper_ports(vehicle: HalfCar, suspension: Suspension,
@@ -280,19 +294,21 @@ def damper_ports(vehicle: HalfCar, suspension: Suspension,
     els = _incidences(vehicle, suspension, N)
     # the stamping re-done here must be nodal's: the damping matrices agree
     Cs = np.zeros((N, N))
-    for ax, kind, name, value, d in els:
+    Cs[:N_COORDS, :N_COORDS] = vehicle.tire_damping_matrix()
+    for ax, kind, name, value, d, _ in els:
         if kind == "c":
             Cs += value * np.outer(d, d)
         elif kind == "b":
             Cs += parallel.get((ax, name), 0.0) * np.outer(d, d)
     if np.abs(Cs - nc.C).max(initial=0.0) > _STAMP_TOL * max(np.abs(nc.C).max(initial=0.0), 1.0):
-        raise AssertionError("damper incidences do not reproduce lti.nodal's damping matrix")
+        raise AssertionError("damper incidences do not reproduce lti.nodal's damping matrix "
+                             "(its stamping changed: update _incidences)")
     V = nc.velocity
     Mpinv = np.linalg.pinv(nc.M, rcond=_PINV_RCOND, hermitian=True)
     Kin = np.linalg.pinv(V.T @ nc.M @ V, rcond=_PINV_RCOND, hermitian=True)
     dampers, cols, rows = [], [], []
-    for ax, kind, name, value, d in els:
-        if kind != "c":
+    for ax, kind, name, value, d, in_network in els:
+        if kind != "c" or not in_network:  # a top mount's damper stays linear
             continue
         off = d - nc.M @ (Mpinv @ d)  # the part of d outside range(M)
         if np.linalg.norm(off) > _RANGE_TOL * np.linalg.norm(d):
@@ -300,7 +316,8 @@ def damper_ports(vehicle: HalfCar, suspension: Suspension,
             raise InputError(
                 f"damper_asymmetry != 1 needs every damper between terminals that carry "
                 f"inertia; the {ax} damper {name!r} of {expression!r} "
-                "meets a massless internal node (a damper in series with a spring alone), "
+                "meets a massless internal node (a damper in series with a spring alone, or "
+                "a strut on a top mount without an inerter across its damper), "
                 "where its velocity depends on its own force: not supported (give "
                 "damper_asymmetry=1 for this layout)")
         dampers.append((ax, name, float(value)))
@@ -339,9 +356,12 @@ class Jacking(Result):
         (relative to the mean road), m, up positive.
     pitch : float
         Mean pitch, rad (positive lowers the front, :mod:`lti.model`).
+    travel : dict
+        ``{"front": m, "rear": m}``: mean suspension travel (the ``travel_*`` outputs'
+        mean: body point minus wheel), extension positive.
     strut : dict
-        ``{"front": m, "rear": m}``: mean strut deflection (the travel outputs' mean),
-        extension positive.
+        ``{"front": m, "rear": m}``: mean strut deflection (with its top mount), the motion
+        ratio times :attr:`travel` (``strut_travel_*``).
     wheel : dict
         ``{"front": m, "rear": m}``: mean wheel displacement (zero to rounding: the force
         pairs are internal, the tyre loads keep their static values).
@@ -363,6 +383,7 @@ class Jacking(Result):
     mean_force: np.ndarray
     body: float
     pitch: float
+    travel: dict
     strut: dict
     wheel: dict
     damper_velocity: np.ndarray
@@ -374,10 +395,10 @@ class Jacking(Result):
         Returns
         -------
         dict
-            ``damper_asymmetry``, ``body`` (m), ``pitch`` (rad), ``strut`` and ``wheel``
-            (m per axle), ``dampers``: per damper ``axle``, ``name``, ``c``, ``c_rebound``,
-            ``c_bump`` (N s/m), ``sigma_v`` (m/s) and ``mean_force`` (N), and
-            ``inerter_damping`` (``{"axle.name": c}``, N s/m, :attr:`parallel`).
+            ``damper_asymmetry``, ``body`` (m), ``pitch`` (rad), ``travel``, ``strut`` and
+            ``wheel`` (m per axle), ``dampers``: per damper ``axle``, ``name``, ``c``,
+            ``c_rebound``, ``c_bump`` (N s/m), ``sigma_v`` (m/s) and ``mean_force`` (N),
+            and ``inerter_damping`` (``{"axle.name": c}``, N s/m, :attr:`parallel`).
         """
         dampers = []
         for (ax, name, c), sv, f in zip(self.dampers, self.sigma_v, self.mean_force):
@@ -385,7 +406,8 @@ class Jacking(Result):
             dampers.append({"axle": ax, "name": name, "c": c, "c_rebound": reb,
                             "c_bump": bump, "sigma_v": float(sv), "mean_force": float(f)})
         return {"damper_asymmetry": self.damper_asymmetry, "body": self.body,
-                "pitch": self.pitch, "strut": dict(self.strut), "wheel": dict(self.wheel),
+                "pitch": self.pitch, "travel": dict(self.travel), "strut": dict(self.strut),
+                "wheel": dict(self.wheel),
                 "dampers": dampers,
                 "inerter_damping": {f"{ax}.{n}": float(c) for (ax, n), c in self.parallel.items()}}
 
@@ -399,8 +421,10 @@ class Jacking(Result):
                          f"{d['c_rebound']:.5g}, bump {d['c_bump']:.5g}), sigma_v = "
                          f"{d['sigma_v']:.4g} m/s, mean force {d['mean_force']:.4g} N")
         lines.append(f"mean body displacement {self.body * 1e3:.4g} mm, pitch "
-                     f"{self.pitch * 1e3:.4g} mrad; mean strut deflection front "
-                     f"{self.strut['front'] * 1e3:.4g} mm, rear {self.strut['rear'] * 1e3:.4g} mm")
+                     f"{self.pitch * 1e3:.4g} mrad; mean travel front "
+                     f"{self.travel['front'] * 1e3:.4g} mm, rear {self.travel['rear'] * 1e3:.4g} "
+                     f"mm (strut {self.strut['front'] * 1e3:.4g} / "
+                     f"{self.strut['rear'] * 1e3:.4g} mm)")
         return "\n".join(lines)
 
 
@@ -444,7 +468,7 @@ def jacking(suspension: Suspension | str, scenario: Scenario | None = None,
     -------
     Jacking
         Per damper ``sigma_v`` and mean force; the mean body displacement (m), pitch
-        (rad) and per axle strut deflection and wheel displacement (m).
+        (rad) and per axle travel, strut deflection and wheel displacement (m).
 
     Raises
     ------
@@ -489,8 +513,10 @@ def jacking(suspension: Suspension | str, scenario: Scenario | None = None,
     x = np.linalg.solve(m.A, -ports.Bf @ force)
     q = nc.position[:N_COORDS] @ x
     travel = m.C[2:4] @ x
+    strut = vehicle.motion_ratios * travel
     return Jacking(suspension=s, scenario=sc, damper_asymmetry=r, dampers=ports.dampers,
                    sigma_v=sigma, mean_force=force, body=float(q[0]), pitch=float(q[1]),
-                   strut={"front": float(travel[0]), "rear": float(travel[1])},
+                   travel={"front": float(travel[0]), "rear": float(travel[1])},
+                   strut={"front": float(strut[0]), "rear": float(strut[1])},
                    wheel={"front": float(q[2]), "rear": float(q[3])},
                    damper_velocity=ports.Cv @ x, parallel=dict(parallel or {}))

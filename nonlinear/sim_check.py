@@ -364,15 +364,15 @@ class Simulation(Result):
         if self.damper_asymmetry == 1.0:
             return []
         mean, ci = self.mean, self.mean_ci95
-        lines = [f"asymmetric dampers, rebound/bump = {self.damper_asymmetry:g}: mean strut "
-                 f"deflection (simulated, 95% CI) front {mean['travel_front'] * 1e3:.4g} ± "
+        lines = [f"asymmetric dampers, rebound/bump = {self.damper_asymmetry:g}: mean "
+                 f"travel (simulated, 95% CI) front {mean['travel_front'] * 1e3:.4g} ± "
                  f"{ci['travel_front'] * 1e3:.2g} mm, rear {mean['travel_rear'] * 1e3:.4g} ± "
                  f"{ci['travel_rear'] * 1e3:.2g} mm"]
         if self.jacking is not None:
             j = self.jacking
             lines.append(f"  statistical linearisation (inerters by their equivalent dampers "
-                         f"{_damping_text(j.parallel)}): front {j.strut['front'] * 1e3:.4g} mm, "
-                         f"rear {j.strut['rear'] * 1e3:.4g} mm; body {j.body * 1e3:.4g} mm, pitch "
+                         f"{_damping_text(j.parallel)}): front {j.travel['front'] * 1e3:.4g} mm, "
+                         f"rear {j.travel['rear'] * 1e3:.4g} mm; body {j.body * 1e3:.4g} mm, pitch "
                          f"{j.pitch * 1e3:.4g} mrad")
         return lines
 

@@ -249,7 +249,8 @@ def test_jacking_is_the_static_equilibrium_by_hand(layout, spring):
     assert j.mean_force == pytest.approx(force, rel=1e-8)
     k = np.array([s.front.as_dict()[spring], s.rear.as_dict()[spring]])
     strut = -force / k  # the strut spring takes the mean tension; the tyres keep their loads
-    assert [j.strut["front"], j.strut["rear"]] == pytest.approx(strut, rel=1e-8)
+    assert [j.travel["front"], j.travel["rear"]] == pytest.approx(strut, rel=1e-8)
+    assert j.strut == j.travel  # motion ratio 1
     assert abs(j.wheel["front"]) < 1e-12 and abs(j.wheel["rear"]) < 1e-12
     a, b = car.a, car.b
     assert j.body == pytest.approx((b * strut[0] + a * strut[1]) / (a + b), rel=1e-8)
@@ -257,11 +258,24 @@ def test_jacking_is_the_static_equilibrium_by_hand(layout, spring):
     assert j.to_dict()["dampers"][0]["c_rebound"] == pytest.approx(reb[0])
 
 
+def test_motion_ratio_strut_deflection():
+    """With motion ratio r the strut's spring k carries the mean force at the strut:
+    strut deflection ``-F/k`` and wheel travel ``-F/(r k)`` (the damper reads the strut's
+    own velocity)."""
+    car = HalfCar(front_motion_ratio=0.7, rear_motion_ratio=0.8)
+    j = jacking("S0", Scenario(road="C", speed=20.0, vehicle=car), 3.0)
+    s = Suspension("S0")
+    k = np.array([s.front.as_dict()["k"], s.rear.as_dict()["k"]])
+    strut = -j.mean_force / k
+    assert [j.strut["front"], j.strut["rear"]] == pytest.approx(strut, rel=1e-8)
+    assert [j.travel["front"], j.travel["rear"]] == pytest.approx(strut / [0.7, 0.8], rel=1e-8)
+
+
 def test_no_jacking_through_an_inerter_in_series():
     """S1's b - c carries no static force: the damper's mean force is balanced by a mean
     velocity ``-F/c`` (the inerter's drift), and the body does not move."""
     j = jacking("S1", ROAD_C, 3.0)
-    assert abs(j.body) < 1e-12 and abs(j.strut["front"]) < 1e-12
+    assert abs(j.body) < 1e-12 and abs(j.travel["front"]) < 1e-12
     c = np.array([c for _, _, c in j.dampers])
     assert j.damper_velocity == pytest.approx(-j.mean_force / c, rel=1e-9)
 
@@ -290,7 +304,7 @@ def test_simulated_jacking_against_the_linearisation():
     res = simulate(cases, 500.0, seeds=(0, 1, 2, 3), batches=20, store=())
     for i, case in enumerate(cases):
         j = jacking(case.suspension, ROAD_C, case.damper_asymmetry)
-        pred = np.array([j.strut["front"], j.strut["rear"]])
+        pred = np.array([j.travel["front"], j.travel["rear"]])
         sim, ci = _mean_ci(res.batch_mean[i][:, 2:4])
         assert np.allclose(sim, res.mean[i, 2:4]) and np.allclose(ci, res.mean_ci95[i, 2:4])
         R = case.damper_asymmetry
