@@ -17,7 +17,8 @@ The nouns
     :func:`resolve_layout`, :class:`Road` (ISO 8608); :class:`DesignProblem` (a network to
     tune in a scenario, the model strategy :data:`EXACT` by default, the baseline S0 by
     default), :class:`PSOOptions`; :func:`read_design` and :func:`write_design` (a design
-    saved as a TOML file, :mod:`lti.design_file`).
+    saved as a TOML file, :mod:`lti.design_file`), :func:`design_toml` and
+    :func:`parse_design` (its text).
 The verbs, each returning a result that renders itself (``to_dict()``, ``print``)
     :func:`evaluate` (:class:`Assessment`), :func:`optimize` (:class:`OptimizedLayout`;
     :func:`tune` for a problem), :func:`catalogue` (:class:`CatalogueResult`; the networks
@@ -57,6 +58,7 @@ _EXPORTS = {
     "Condition": "cases", "LoadCase": "cases", "EventCase": "cases", "Objective": "fitness",
     "Weights": "fitness", "Constraint": "problem", "DesignProblem": "problem", "EXACT": "problem",
     "PSOOptions": "swarm", "read_design": "design_file", "write_design": "design_file",
+    "design_toml": "design_file", "parse_design": "design_file",
     # the verbs and their results
     "evaluate": "assessment", "Assessment": "assessment", "optimize": "swarm", "tune": "swarm",
     "OptimizedLayout": "swarm", "catalogue": "search", "CatalogueResult": "search",
@@ -76,7 +78,7 @@ _EXPORTS = {
 __all__ = ["HalfCar", "Road", "Network", "Strut", "parse_network", "LAYOUTS", "layout",
            "resolve_layout", "Suspension", "Scenario", "Condition", "LoadCase", "EventCase",
            "Objective", "Weights", "Constraint", "DesignProblem", "EXACT", "PSOOptions",
-           "read_design", "write_design",
+           "read_design", "write_design", "design_toml", "parse_design",
            "evaluate", "Assessment", "optimize", "tune", "OptimizedLayout", "catalogue",
            "CatalogueResult", "enumerate_networks", "pareto", "ParetoFront", "ParetoFronts",
            "sweep", "SweepResult", "event", "EventResult", "rms", "rms_batch",
@@ -89,7 +91,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and editors only
     from .cases import Condition, EventCase, LoadCase
     from .catalogue import enumerate_networks
     from .comfort import weighted_rms_batch
-    from .design_file import read_design, write_design
+    from .design_file import design_toml, parse_design, read_design, write_design
     from .event_metrics import EventMetrics, EventResult, event, event_metrics
     from .events import Bump, HalfSine, MeasuredProfile, Pothole, Ramp, Step
     from .fitness import Objective, Weights

@@ -533,12 +533,14 @@ def baseline_lines(problem: DesignProblem, breaks: Sequence[str] = ()) -> list[s
     """
     name, base = problem.baseline_name, problem.baseline_design
     out = []
+    # a preset is named; any other design is "the baseline" (never "baseline baseline")
+    named = "" if name == "baseline" else f" {name}"
     if name != "S0":
-        out.append(f"baseline {name}: network {base.front_network.expression}, front "
+        out.append(f"baseline{named}: network {base.front_network.expression}, front "
                    f"{base.front.as_dict()}, rear {base.rear.as_dict()}"
-                   if not base.is_preset() else f"baseline {name} (Table 3 values)")
+                   if not base.is_preset() else f"baseline{named} (Table 3 values)")
     if breaks:
-        out.append(f"warning: the baseline {name} breaks the constraints the designs are "
+        out.append(f"warning: the baseline{named} breaks the constraints the designs are "
                    f"held to: {'; '.join(breaks)}; J and the changes are relative to it "
                    "all the same")
     return out

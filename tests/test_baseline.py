@@ -62,7 +62,7 @@ def test_j_is_eq24_over_the_baseline():
                                                   20.0)[k], rel=1e-12)
     text = str(a)
     assert "normalised so baseline = 1" in text
-    assert "baseline baseline: network k | c, front {'k': 21000.0, 'c': 1900.0}" in text
+    assert "baseline: network k | c, front {'k': 21000.0, 'c': 1900.0}" in text
     d = a.to_dict()["baseline"]
     assert d["name"] == "baseline" and d["design"] == PRODUCTION.to_dict()
     assert d["breaks"] == []
