@@ -41,7 +41,6 @@ from dataclasses import replace
 
 from lti.app.policy import refuser
 from lti.errors import InputError, RunIncomplete
-from lti.fitness import OBJECTIVES, TRAVEL_MODES
 
 from . import common
 from .cluster import Executors, add_search_args
@@ -64,17 +63,8 @@ def add_parser(sub) -> None:
         "A run that cannot finish keeps its finished rows: in the --resume file, or without "
         "one in a new halfcar-catalogue-*.partial.jsonl (in the current folder, else the "
         "temporary one); the error line says where and how to resume."))
-    common.add_vehicle_args(c, loads=True)
-    common.add_road_args(c)
-    common.add_profile_args(c)
-    c.add_argument("--objective", default="eq24", action=Once,
-                   help=f"{' or '.join(OBJECTIVES)}, or weights on any outputs, e.g. "
-                        "body_acc_wk=1,tire_load_front=0.2 (J is normalised so S0 = 1)")
-    c.add_argument("--travel", default="off", choices=TRAVEL_MODES, action=Once,
-                   help="travel condition: penalty adds 10 x the relative travel excess "
-                        "over S0")
-    c.add_argument("--point", type=float, default=None, action=Once,
-                   help="body point for point_acc_wk, m ahead of the CG")
+    common.add_case_args(c)
+    common.add_objective_args(c, weights=False, own_term=False, point="m ahead of the CG")
     for kind in ("springs", "dampers", "inerters"):
         c.add_argument(f"--{kind}", type=SEED, default=2, action=Once,
                        help=f"most {kind} per network")

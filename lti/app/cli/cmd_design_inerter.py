@@ -30,11 +30,10 @@ from .common import (
     SEED,
     Once,
     OnceFlag,
+    add_case_args,
     add_constraint_args,
     add_design_args,
-    add_profile_args,
-    add_road_args,
-    add_vehicle_args,
+    add_objective_args,
     emit,
     layout_of,
     scenario_of,
@@ -63,18 +62,8 @@ def add_parsers(sub) -> None:
     """Add the ``design-inerter`` subparser (its options, each with help) to ``sub``."""
     p = sub.add_parser("design-inerter", help=HELP)
     add_design_args(p)
-    add_vehicle_args(p, loads=True)
-    add_road_args(p)
-    add_profile_args(p)
-    p.add_argument("--objective", default="eq24", action=Once,
-                   help="eq24 or comfort, or weights on any outputs, e.g. "
-                        "body_acc_wk=1,tire_load_front=0.2 (J is normalised so S0 = 1)")
-    p.add_argument("--weights", default=None, action=Once,
-                   help="eq (24)'s weights, e.g. w1=0.4,w2=0.2,w3=0.1,w4=0.1 (overrides "
-                        "--objective)")
-    p.add_argument("--travel", default="off", choices=("off", "penalty"), action=Once,
-                   help="travel condition: penalty adds 10 x the relative travel excess "
-                        "over S0")
+    add_case_args(p)
+    add_objective_args(p, travel=("off", "penalty"), own_term=False, point=None)
     p.add_argument("--f0", default="30", action=Once,
                    help="seal friction of every device, N")
     p.add_argument("--grades", default="VG10,VG15,VG22,VG32,VG46,VG68,VG100", action=Once,

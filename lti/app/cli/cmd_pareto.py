@@ -29,9 +29,7 @@ def add_parser(sub) -> None:
     p = sub.add_parser("pareto", help="Pareto front of a layout over two or three outputs to "
                        "minimise (epsilon-constraint sweep of the PSO), with its hypervolume")
     common.add_design_args(p, layout_default="S3b", values=False)
-    common.add_vehicle_args(p, loads=True)
-    common.add_road_args(p)
-    common.add_profile_args(p)
+    common.add_case_args(p)
     p.add_argument("--objectives", default="body_acc,tire_load_max", action=common.Once,
                    help="two or three outputs to minimise, comma-separated: RMS outputs "
                         "(body_acc, pitch_acc, travel_front, ..., body_acc_wk, comfort_av), "

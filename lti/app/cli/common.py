@@ -16,6 +16,7 @@ from pathlib import Path
 from lti import files
 from lti.errors import InputError
 from lti.files import resolved
+from lti.fitness import OBJECTIVES, TRAVEL_MODES
 from lti.network import Strut
 from lti.presets import ResolvedLayout, resolve_layout
 from lti.rendering import dumps, finite_or_none, package_version
@@ -27,12 +28,12 @@ from lti.vehicle import HalfCar
 
 from .parsing import parse_values
 
-__all__ = ["Once", "OnceFlag", "Repeat", "add_constraint_args", "add_design_args",
-           "add_event_args", "events_of", "replay", "CHECK_OPTIONS",
+__all__ = ["Once", "OnceFlag", "Repeat", "add_constraint_args", "add_objective_args",
+           "add_design_args", "add_event_args", "events_of", "replay", "CHECK_OPTIONS",
            "vehicle_lines",
-           "add_profile_args", "scenario_of", "vehicles_of", "check_n1",
+           "add_case_args", "add_profile_args", "scenario_of", "vehicles_of", "check_n1",
            "add_vehicle_args", "add_road_args", "vehicle_of", "road_of", "suspension_of",
-           "layout_of", "emit", "emit_json", "inputs_of", "checked_output", "write_atomic",
+           "layout_of", "emit", "emit_json", "checked_output", "write_atomic",
            "package_version", "finite_or_none"]
 
 #: Longest output file name accepted (the temporary file beside it needs room too).
@@ -174,8 +175,7 @@ def quantity(kind: str):
     return convert
 
 
-SPEED, STIFFNESS, LENGTH, TIME = (quantity(k) for k in ("speed", "stiffness", "length",
-                                                         "time"))
+SPEED, STIFFNESS, TIME = (quantity(k) for k in ("speed", "stiffness", "time"))
 
 
 def add_design_args(p, layout_default: str = "S1", values: bool = True,
@@ -213,6 +213,14 @@ def add_vehicle_args(p, loads: bool = False) -> None:
                    help="tyre stiffness of both wheels, N/m (overrides the vehicle's)")
 
 
+def add_case_args(p) -> None:
+    """The cars and where they are used: a repeatable ``--vehicle`` (load cases),
+    ``--road``/``--speed`` and ``--profile`` (as every search and ``check`` take them)."""
+    add_vehicle_args(p, loads=True)
+    add_road_args(p)
+    add_profile_args(p)
+
+
 def add_profile_args(p) -> None:
     """``--profile`` and ``--aggregate`` (operating conditions and load cases)."""
     p.add_argument("--profile", default=None, action=Once,
@@ -224,6 +232,26 @@ def add_profile_args(p) -> None:
     p.add_argument("--aggregate", default="mean", choices=("mean", "max"), action=Once,
                    help="J over conditions x loads: the share-weighted mean, or the worst "
                         "case (each case normalised by S0 on that case)")
+
+
+def add_objective_args(p, weights: bool = True, travel=TRAVEL_MODES, own_term: bool = True,
+                       point: str | None = "m ahead of the CG (negative behind), e.g. the "
+                                           "driver's seat") -> None:
+    """``--objective``, ``--weights`` (eq 24's), ``--travel`` and ``--point`` (the body
+    point's help after ``m``), each but the first left out where a command has none."""
+    p.add_argument("--objective", default="eq24", action=Once,
+                   help=f"{' or '.join(OBJECTIVES)}, or weights on any outputs, e.g. "
+                        "body_acc_wk=1,tire_load_front=0.2 (J is normalised so S0 = 1)")
+    if weights:
+        p.add_argument("--weights", default=None, action=Once,
+                       help="eq (24)'s weights, e.g. w1=0.4,w2=0.2,w3=0.1,w4=0.1 (overrides "
+                            "--objective)")
+    p.add_argument("--travel", default="off", choices=travel, action=Once,
+                   help="travel condition: penalty adds 10 x the relative travel excess "
+                        "over S0" + " as its own term" * own_term)
+    if point is not None:
+        p.add_argument("--point", type=float, default=None, action=Once,
+                       help=f"body point for point_acc_wk, {point}")
 
 
 def add_constraint_args(p) -> None:
@@ -428,26 +456,6 @@ def emit(result, args) -> None:
 def emit_json(obj) -> None:
     """Print one JSON object; non-finite numbers become null (:func:`lti.rendering.dumps`)."""
     print(dumps(obj))
-
-
-def inputs_of(args, command: str, vehicle: HalfCar | None = None, design=None,
-              road: Road | None = None, **extra) -> dict:
-    """The ``inputs`` echo of a ``--json`` object: what was computed, and by which version."""
-    out = {"command": command, "version": package_version()}
-    if design is not None:
-        name, net, front, rear = design
-        out.update(layout=name or args.layout, network=net.expression, front=front.as_dict(),
-                   rear=rear.as_dict())
-    if vehicle is not None:
-        out["vehicle"] = vehicle.as_dict()
-    if road is not None:
-        out["road"] = road.as_dict()
-        if hasattr(args, "speed"):
-            out["speed"] = args.speed
-    if hasattr(args, "independent"):
-        out["independent"] = bool(args.independent)
-    out.update(extra)
-    return out
 
 
 def checked_output(path: str | None, suffixes: tuple[str, ...], option: str = "--out",

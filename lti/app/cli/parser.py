@@ -28,8 +28,6 @@ import sys
 import traceback
 import warnings
 
-from lti.fitness import OBJECTIVES, TRAVEL_MODES
-
 from .cmd_catalogue import add_parser as add_catalogue_parser
 from .cmd_design_inerter import add_parsers as add_design_inerter_parser
 from .cmd_pareto import add_parser as add_pareto_parser
@@ -40,9 +38,11 @@ from .common import (
     TIME,
     Once,
     OnceFlag,
+    add_case_args,
     add_constraint_args,
     add_design_args,
     add_event_args,
+    add_objective_args,
     add_profile_args,
     add_road_args,
     add_vehicle_args,
@@ -152,21 +152,6 @@ class Parser(argparse.ArgumentParser):
             (file or sys.stderr).write(message)
 
 
-def _objective_args(p) -> None:
-    p.add_argument("--objective", default="eq24", action=Once,
-                   help=f"{' or '.join(OBJECTIVES)}, or weights on any outputs, e.g. "
-                        "body_acc_wk=1,tire_load_front=0.2 (J is normalised so S0 = 1)")
-    p.add_argument("--weights", default=None, action=Once,
-                   help="eq (24)'s weights, e.g. w1=0.4,w2=0.2,w3=0.1,w4=0.1 (overrides "
-                        "--objective)")
-    p.add_argument("--travel", default="off", choices=TRAVEL_MODES, action=Once,
-                   help="travel condition: penalty adds 10 x the relative travel excess "
-                        "over S0 as its own term")
-    p.add_argument("--point", type=float, default=None, action=Once,
-                   help="body point for point_acc_wk, m ahead of the CG (negative behind), "
-                        "e.g. the driver's seat")
-
-
 def _fluid(p) -> None:
     p.add_argument("--fluid", default=None, action=Once,
                    help="fluid inerters by statistical linearisation: geometry (eqs 14, 21 "
@@ -183,10 +168,8 @@ def _json(p) -> None:
 def _check(sub) -> None:
     c = sub.add_parser("check", help=COMMANDS["check"][2])
     add_design_args(c)
-    add_vehicle_args(c, loads=True)
-    add_road_args(c)
-    add_profile_args(c)
-    _objective_args(c)
+    add_case_args(c)
+    add_objective_args(c)
     add_constraint_args(c)
     add_event_args(c)
     _fluid(c)
@@ -215,9 +198,7 @@ def _sweep(sub) -> None:
 def _optimize(sub) -> None:
     o = sub.add_parser("optimize", help=COMMANDS["optimize"][2])
     add_design_args(o)
-    add_vehicle_args(o, loads=True)
-    add_road_args(o)
-    add_profile_args(o)
+    add_case_args(o)
     o.add_argument("--particles", type=COUNT, default=40, action=Once, help="swarm size")
     o.add_argument("--iterations", type=COUNT, default=200, action=Once,
                    help="PSO iterations")
@@ -227,7 +208,7 @@ def _optimize(sub) -> None:
                         "as catalogue; a result no second run confirms is flagged)")
     o.add_argument("--seed", type=SEED, default=0, action=Once,
                    help="seed of the first run (a non-negative integer)")
-    _objective_args(o)
+    add_objective_args(o)
     o.add_argument("--bounds", default="", action=Once,
                    help="per-element bounds, e.g. k=10000:50000,rear.b=50:400 (SI; lo = hi "
                         "fixes a value)")
