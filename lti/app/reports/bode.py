@@ -6,7 +6,6 @@ Frequency responses come from python-control's ``frequency_response`` on the nam
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import control
@@ -20,7 +19,7 @@ from lti.spectrum import output_psd, to_one_sided_hz
 from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
-from .output import save_figure, start
+from .output import maker_args, save_figure
 from .plotting import finish, plt
 
 __all__ = ["main"]
@@ -71,12 +70,7 @@ def psd_figure(out: Path, v: HalfCar, f_hz: np.ndarray, road: Road, speed: float
 
 
 def main(argv=None) -> None:
-    start()  # one BLAS thread: the same bytes on every run
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--out", default="reports")
-    args = p.parse_args(argv)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    _, out = maker_args(__doc__, argv)  # one BLAS thread: the same bytes on every run
     lo, hi, npts = F_GRID_HZ
     f_hz = np.logspace(np.log10(lo), np.log10(hi), npts)
     bode_figures(out, HalfCar(), f_hz)

@@ -26,7 +26,6 @@ point, so it may differ in a few pixels.
 
 from __future__ import annotations
 
-import argparse
 import math
 import os
 import time
@@ -55,7 +54,7 @@ from nonlinear.simulator import Case, simulate
 
 from ..reproducible import grid_design, printed_optimum
 from .markdown import code, md_table, pct
-from .output import save_figure, start, write_csv, write_report
+from .output import maker_args, save_figure, write_csv, write_report
 
 __all__ = ["compute", "build", "main", "Results", "TOLERANCE", "spread_value"]
 
@@ -343,7 +342,7 @@ def _equal(R: Results, out: Path) -> list[str]:
 
 
 def _equal_figure(R: Results, out: Path) -> None:
-    from .plotting import plt  # lazy: matplotlib only for the figure
+    from .plotting import finish, plt  # lazy: matplotlib only for the figure
 
     ks, table = _equal_rows(R)
     fig, ax = plt.subplots(figsize=(8, 5))
@@ -356,15 +355,7 @@ def _equal_figure(R: Results, out: Path) -> None:
                  "Table 2 car")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=6, ncol=2)
-    _save(fig, out / "catalogue_stiffness.png")
-
-
-def _save(fig, path: Path) -> None:
-    from .plotting import plt  # lazy: matplotlib only for the figures
-
-    fig.tight_layout()
-    save_figure(fig, path, dpi=110)
-    plt.close(fig)
+    finish(fig, save_figure, out / "catalogue_stiffness.png", dpi=110)
 
 
 def _conclusions(R: Results) -> list[str]:
@@ -464,7 +455,7 @@ def _pareto(R: Results, out: Path) -> list[str]:
 
 
 def _figure(R: Results, out: Path) -> None:
-    from .plotting import plt  # lazy: matplotlib only for the figure
+    from .plotting import finish, plt  # lazy: matplotlib only for the figure
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -488,7 +479,7 @@ def _figure(R: Results, out: Path) -> None:
     axes[0].set_ylabel("tire_load_max / S0 (Table 3)")
     fig.suptitle("Pareto fronts (epsilon-constraint PSO sweep); open markers: the paper's "
                  "Table 3 designs (S3, all in series, lies far outside)")
-    _save(fig, out / "catalogue_pareto.png")
+    finish(fig, save_figure, out / "catalogue_pareto.png", dpi=110)
 
 
 def _simulation(R: Results) -> list[str]:
@@ -540,16 +531,13 @@ def build(out: Path, R: Results) -> None:
 
 
 def main(argv=None) -> None:
-    start()  # one BLAS thread: the same bytes on every run
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--out", default="reports", help="folder of the report")
-    p.add_argument("--workers", type=int, default=None, help="worker processes")
-    p.add_argument("--no-simulation", action="store_true",
-                   help="skip the time-simulation check")
-    args = p.parse_args(argv)
+    args, out = maker_args(__doc__, argv, ("--workers", dict(type=int, help="worker processes")),
+                           ("--no-simulation", dict(action="store_true",
+                                                    help="skip the time-simulation check")),
+                           out_help="folder of the report")  # one BLAS thread, first
     t0 = time.perf_counter()
     R = compute(args.workers, sim=not args.no_simulation)
-    build(Path(args.out), R)
+    build(out, R)
     print(f"wrote {args.out}/catalogue.md, its figures and CSVs in "
           f"{time.perf_counter() - t0:.0f} s (" + ", ".join(
               f"{k} {v:.1f} s" for k, v in R.seconds.items()) + ")")

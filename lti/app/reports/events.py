@@ -15,7 +15,6 @@ number is computed here.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 from collections import namedtuple
@@ -28,9 +27,9 @@ from lti.suspension import Suspension
 from nonlinear.events import event_fluid
 
 from .markdown import code, md_table, pct
-from .output import save_figure, start, write_report
+from .output import maker_args, save_figure, write_report
 
-__all__ = ["CASES", "compute", "build", "main", "describe_event"]
+__all__ = ["CASES", "compute", "build", "main", "describe_event", "best_row"]
 
 #: (label, event, speed m/s).
 CASES = (("bump 80 mm at 5 m/s", Bump(0.08, 0.5), 5.0),
@@ -45,10 +44,10 @@ Row = namedtuple("Row", "case design model body_peak vdv mtvv compression wheel_
                         "air_time settling window")
 
 
-def _finite(text: str) -> bool:
+def _finite(text) -> bool:
     try:
         return math.isfinite(float(text))
-    except ValueError:
+    except (TypeError, ValueError):
         return False
 
 
@@ -57,17 +56,13 @@ def _values(text: str) -> dict:
     return {k.strip(): float(v) for k, v in (p.split("=") for p in text.split(", "))}
 
 
-def _best_network(ranking: Path) -> tuple[str, Suspension] | None:
-    """The best feasible catalogue network with its values (from the ranking CSV)."""
+def best_row(ranking: Path) -> dict | None:
+    """The best feasible row (a finite J) of a catalogue ranking CSV, or None (no file)."""
     if not ranking.exists():
         return None
     with open(ranking) as fh:
-        for r in csv.DictReader(fh):
-            if not r["rank"].startswith("#") and _finite(r["J"]):
-                net = r["network"]
-                return f"best: {net}", Suspension.of(Strut(net, _values(r["front"])),
-                                                     Strut(net, _values(r["rear"])))
-    return None
+        return next((r for r in csv.DictReader(fh) if "network" in r
+                     and not r.get("rank", "").startswith("#") and _finite(r.get("J"))), None)
 
 
 def _row(case: str, row, window: float, static) -> Row:
@@ -94,9 +89,11 @@ def compute(ranking: Path = Path("reports/catalogue_ranking.csv")) -> list[Row]:
     design without an inerter), over the event's measurement period: ``halfcar event
     --fluid geometry`` (:func:`nonlinear.events.event_fluid`)."""
     designs = {n: Suspension(n) for n in LAYOUT_NAMES}
-    best = _best_network(ranking)
+    best = best_row(ranking)
     if best is not None:
-        designs[best[0]] = best[1]
+        net = best["network"]
+        designs[f"best: {net}"] = Suspension.of(*(Strut(net, _values(best[ax]))
+                                                  for ax in ("front", "rear")))
     rows = []
     for label, event, speed in CASES:
         res = event_fluid(designs, Scenario(events=[EventCase(event, speed)]), "geometry")
@@ -229,11 +226,9 @@ def _figure(out: Path, rows: list[Row]) -> None:
 
 
 def main(argv=None) -> None:
-    start()  # one BLAS thread: the same bytes on every run
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--out", default="reports", help="folder of the report")
-    args = p.parse_args(argv)
-    build(Path(args.out), compute(Path(args.out) / "catalogue_ranking.csv"))
+    # one BLAS thread: the same bytes on every run
+    args, out = maker_args(__doc__, argv, out_help="folder of the report")
+    build(out, compute(out / "catalogue_ranking.csv"))
     print(f"wrote {args.out}/events.md and events.png")
 
 

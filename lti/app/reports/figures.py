@@ -8,7 +8,6 @@ Hz only here, at the plotting edge.
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +20,7 @@ from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 from nonlinear.study import run_study
 
-from .output import save_figure, start
+from .output import maker_args, save_figure
 from .plotting import finish, plt
 
 __all__ = ["main"]
@@ -118,13 +117,8 @@ def psd_ideal_against_fluid(st, out: Path, v: HalfCar, case: str = "C20") -> Non
 
 
 def main(argv=None) -> None:
-    start()  # one BLAS thread: the same bytes on every run
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--out", default="reports")
-    p.add_argument("--duration", type=float, default=600.0)
-    args = p.parse_args(argv)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    # one BLAS thread: the same bytes on every run
+    args, out = maker_args(__doc__, argv, ("--duration", dict(type=float, default=600.0)))
     st = run_study(args.duration, fluid_sets=("table4",), layouts=("S1", "S2", "S3b"),
                    linear=("S0", "S1", "S2", "S3b"))
     time_histories(st, out)

@@ -21,7 +21,6 @@ alone as ``python -m lti.app.reports.linearisation [--out DIR] [--quick]``.
 
 from __future__ import annotations
 
-import argparse
 from dataclasses import dataclass
 from itertools import product
 from pathlib import Path
@@ -48,7 +47,7 @@ from nonlinear.validation import STRESS_CASES, VALIDATION_CASES, validate
 from ..progress import stage, terminal_bar
 from .markdown import md_table
 from .nonlinear_tables import PAPER_N
-from .output import save_figure, start, write_report
+from .output import maker_args, save_figure, write_report
 from .plotting import finish, plt, strut_values
 
 __all__ = ["main", "build", "Config", "validation_section", "tuning_section",
@@ -473,17 +472,15 @@ def build(out: Path, cfg: Config = Config(), study: Study | None = None) -> list
 
 
 def report_args(description: str, argv=None) -> tuple[Path, Config]:
-    """(output folder, :class:`Config`) from the command line of a report maker."""
-    p = argparse.ArgumentParser(description=description)
-    p.add_argument("--out", default="reports", help="output folder")
-    p.add_argument("--quick", action="store_true",
-                   help="a few cases, short runs, a small swarm (a smoke test, not a report)")
-    args = p.parse_args(argv)
-    return Path(args.out), Config.quick() if args.quick else Config()
+    """(output folder, :class:`Config`) from the command line of a report maker, after
+    :func:`~lti.app.reports.output.start` (one BLAS thread: the same bytes on every run)."""
+    args, out = maker_args(description, argv, ("--quick", dict(
+        action="store_true", help="a few cases, short runs, a small swarm (a smoke test, not a "
+                                  "report)")), out_help="output folder")
+    return out, Config.quick() if args.quick else Config()
 
 
 def main(argv=None) -> None:
-    start()  # one BLAS thread: the same bytes on every run
     out, cfg = report_args(__doc__.splitlines()[0], argv)
     with stage(f"linearisation: linearisation.md and linearisation_1to1.png into {out}/"):
         build(out, cfg)

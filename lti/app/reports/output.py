@@ -15,6 +15,7 @@ leaves out what a figure file would otherwise carry besides the drawing (the PNG
 
 from __future__ import annotations
 
+import argparse
 import csv
 import io
 import numbers
@@ -24,7 +25,7 @@ from lti.files import write_atomic
 
 from ..reproducible import EXACT_DIGITS, significant
 
-__all__ = ["start", "write_report", "save_figure", "write_csv", "FIGURE_METADATA"]
+__all__ = ["start", "maker_args", "write_report", "save_figure", "write_csv", "FIGURE_METADATA"]
 
 #: ``savefig(metadata=...)`` per format: no version, creator or date in a figure file.
 FIGURE_METADATA = {"png": {"Software": None},
@@ -37,6 +38,21 @@ def start() -> None:
     from ..reproducible import pin_threads  # lazy: ctypes lookups only for a report run
 
     pin_threads()
+
+
+def maker_args(doc: str, argv=None, *options, out_help: str | None = None):
+    """(arguments, output folder) of a report maker's command line, after :func:`start`:
+    ``--out`` (the folder, made here; default ``reports``) and ``options``, each a pair
+    (flag, :meth:`argparse.ArgumentParser.add_argument` keywords)."""
+    start()
+    p = argparse.ArgumentParser(description=doc)
+    p.add_argument("--out", default="reports", help=out_help)
+    for flag, kw in options:
+        p.add_argument(flag, **kw)
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    return args, out
 
 
 def write_report(path: str | Path, text: str) -> None:

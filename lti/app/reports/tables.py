@@ -13,7 +13,6 @@ digits, and its RMS and J are those of the design as written; every CSV number h
 
 from __future__ import annotations
 
-import argparse
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,8 +37,8 @@ from ..reproducible import printed_optimum
 from . import nonlinear_tables as report_nonlinear
 from .markdown import fmt as _fmt
 from .markdown import md_table, pct
-from .output import save_figure, start, write_csv, write_report
-from .plotting import plt
+from .output import maker_args, save_figure, write_csv, write_report
+from .plotting import finish, plt
 
 __all__ = ["main", "Config", "evaluate", "build", "optimise_all"]
 
@@ -322,9 +321,7 @@ def figure_convergence(out: Path, opt) -> None:
     ax.set_title(f"PSO convergence, grade A, 10 m/s, seed {SEED}")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    save_figure(fig, out / "pso_convergence.png", dpi=110)
-    plt.close(fig)
+    finish(fig, save_figure, out / "pso_convergence.png", dpi=110)
 
 
 def _travel_vs_s0(R: Results) -> list[float]:
@@ -474,14 +471,9 @@ def reproduction(R: Results) -> list[str]:
 
 
 def main(argv=None) -> None:
-    start()  # one BLAS thread: the same bytes on every run
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--out", default="reports")
-    p.add_argument("--no-nonlinear", action="store_true",
-                   help="skip the fluid-inerter study (the (N) rows and its report section)")
-    args = p.parse_args(argv)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    args, out = maker_args(__doc__, argv, ("--no-nonlinear", dict(  # one BLAS thread
+        action="store_true", help="skip the fluid-inerter study (the (N) rows and its report "
+                                  "section)")))
     with stage(f"tables: tables.md, reproduction.md, CSV files and pso_convergence.png "
                f"into {out}/"):
         study = None

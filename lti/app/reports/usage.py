@@ -13,11 +13,8 @@ that another machine writes the same report.
 
 from __future__ import annotations
 
-import argparse
-import csv
 import json
 from collections import namedtuple
-from contextlib import suppress
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -31,8 +28,9 @@ from lti.search import check_command
 from lti.swarm import tune
 
 from ..reproducible import printed_optimum
+from .events import best_row
 from .markdown import code, md_table, pct
-from .output import start, write_report
+from .output import maker_args, write_report
 
 __all__ = ["PROFILE_TOML", "SAG_MAX", "SEED", "Design", "compute", "build", "main"]
 
@@ -78,13 +76,8 @@ def constraints() -> tuple:
 
 def best_network(ranking: Path) -> str:
     """The best feasible network of the catalogue ranking CSV (or the known best)."""
-    if ranking.exists():
-        with open(ranking) as fh:
-            for row in csv.DictReader(fh):
-                with suppress(KeyError, ValueError):
-                    if np.isfinite(float(row["J"])):
-                        return row["network"]
-    return KNOWN_BEST
+    row = best_row(ranking)
+    return KNOWN_BEST if row is None else row["network"]
 
 
 def compute(profile_file: Path, ranking: Path) -> tuple[list[Design], tuple, tuple]:
@@ -201,12 +194,8 @@ def build(out: Path, designs: list[Design], every, loads, profile_file: Path) ->
 
 
 def main(argv=None) -> None:
-    start()  # one BLAS thread: the same bytes on every run
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--out", default="reports", help="folder of the report")
-    args = p.parse_args(argv)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    # one BLAS thread: the same bytes on every run
+    _, out = maker_args(__doc__, argv, out_help="folder of the report")
     profile_file = out / "usage_profile.toml"
     write_report(profile_file, PROFILE_TOML)
     designs, every, loads = compute(profile_file, out / "catalogue_ranking.csv")

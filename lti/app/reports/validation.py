@@ -35,7 +35,7 @@ from ..progress import stage, terminal_bar
 from . import linearisation as report_linearisation
 from . import nonlinear_tables as nl
 from .markdown import md_table
-from .output import start, write_report
+from .output import write_report
 
 __all__ = ["main", "build", "claims_section", "band_section", "friction_section",
            "geometry_section", "LOW_BAND_HZ"]
@@ -154,7 +154,6 @@ def build(out: Path, cfg: report_linearisation.Config = report_linearisation.Con
 
 
 def main(argv=None) -> None:
-    start()  # one BLAS thread: the same bytes on every run
     out, cfg = report_linearisation.report_args(__doc__.splitlines()[0], argv)
     with stage(f"validation: validation.md, linearisation.md and linearisation_1to1.png into "
                f"{out}/"):
