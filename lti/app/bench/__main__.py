@@ -20,7 +20,7 @@ import control
 import numpy as np
 
 from lti.model import build_model
-from lti.norm import augment, rms_batch
+from lti.norm import rms_batch
 from lti.presets import LAYOUTS
 from lti.road import Road, generate_profile
 from lti.suspension import Suspension
@@ -30,7 +30,7 @@ from lti.vehicle import HalfCar
 from ..reports.output import start, write_report
 from ..reports.tables import Config, optimise_all
 from . import catalogue, comfort, design, estimates, nonlinear
-from .tools import designs, md_table, timeit, us
+from .tools import designs, md_table, system_norm_rms, timeit, us
 
 __all__ = ["main", "timeit", "merge_sections"]
 
@@ -42,16 +42,7 @@ def bench_rms(lines: list[str]) -> None:
         net, p, q = designs(name, 64)
         d = Suspension.batch(net, p, q)
         t1, t2 = (timeit(partial(rms_batch, v, d, road, u, threads=k), 9)[0] for k in (1, 2))
-
-        def obvious(net=net, p=p, q=q):
-            m = build_model(v, net, p[:8], net, q[:8])
-            A, B1, B2, C, _ = augment(m, road, u, v.wheelbase)
-            B = np.column_stack([B1, B2])
-            for k in range(8):
-                for i in range(6):
-                    control.system_norm(control.ss(A[k], B, C[k, i : i + 1], 0), p=2)
-
-        to = timeit(obvious, 3)[0]
+        to = timeit(partial(system_norm_rms, v, net, p, q, road, u), 3)[0]
         best[name] = us(min(t1, t2), 64)
         rows.append([name, build_model(v, net, p[:1], net, q[:1]).n_states + 2,
                      f"{us(t1, 64):.1f}", f"{us(t2, 64):.1f}", f"{us(to, 8):.0f}",

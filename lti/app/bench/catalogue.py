@@ -11,14 +11,11 @@
 from __future__ import annotations
 
 import os
-
-import control
-import numpy as np
+from functools import partial
 
 from lti.catalogue import enumerate_networks
 from lti.model import build_model
-from lti.norm import augment, rms_batch
-from lti.problem import default_bounds
+from lti.norm import rms_batch
 from lti.road import Road
 from lti.search import catalogue, estimate
 from lti.suspension import Suspension
@@ -26,7 +23,7 @@ from lti.swarm import PSOOptions
 from lti.vehicle import HalfCar
 
 from ..reports.markdown import code
-from .tools import timeit
+from .tools import designs, system_norm_rms, timeit
 
 __all__ = ["bench_catalogue", "bench_search", "bench_large_rms"]
 
@@ -70,17 +67,11 @@ def bench_search(lines: list[str], workers=(1, 2)) -> None:
               f"be about {times[first] / times[last] * unit[last] / unit[first]:.2f}x.", ""]
 
 
-def _designs(net, n: int, seed: int = 0):
-    lo, hi = default_bounds(net)
-    rng = np.random.default_rng(seed)
-    return lo + (hi - lo) * rng.random((n, lo.size)), lo + (hi - lo) * rng.random((n, lo.size))
-
-
 def bench_large_rms(lines: list[str], count: int = 3) -> None:
     """Batched exact RMS of the largest catalogue networks against ss + system_norm."""
     v, road, u = HalfCar(), Road.iso("A"), 10.0
     largest = sorted(((build_model(v, net, p, net, q).n_states, net)
-                      for net in enumerate_networks() for p, q in [_designs(net, 1)]),
+                      for net in enumerate_networks() for _, p, q in [designs(net, 1)]),
                      key=lambda x: (-x[0], x[1].expression))[:count]
     lines += ["### Exact RMS of the catalogue's largest networks", "",
               "Per-design time of the six RMS values (64 random designs inside the bounds, "
@@ -90,19 +81,10 @@ def bench_large_rms(lines: list[str], count: int = 3) -> None:
               "| network | states (with the 2 road filters) | batched (µs/design) | `ss` + "
               "`system_norm` (µs/design) | speed-up |", "|---|---|---|---|---|"]
     for n_states, net in largest:
-        p, q = _designs(net, 64, 1)
-        designs = Suspension.batch(net, p, q)
-        tb = timeit(lambda d=designs: rms_batch(v, d, road, u), 7)[0]
-
-        def obvious(net=net, p=p, q=q):
-            m = build_model(v, net, p[:8], net, q[:8])
-            A, B1, B2, C, _ = augment(m, road, u, v.wheelbase)
-            B = np.column_stack([B1, B2])
-            for k in range(8):
-                for i in range(6):
-                    control.system_norm(control.ss(A[k], B, C[k, i:i + 1], 0), p=2)
-
-        to = timeit(obvious, 3)[0]
+        _, p, q = designs(net, 64, 1)
+        batch = Suspension.batch(net, p, q)
+        tb = timeit(lambda d=batch: rms_batch(v, d, road, u), 7)[0]
+        to = timeit(partial(system_norm_rms, v, net, p, q, road, u), 3)[0]
         lines.append(f"| {code(net.expression)} | {n_states + 2} | {tb / 64 * 1e6:.1f} | "
                      f"{to / 8 * 1e6:.0f} | {to / 8 / (tb / 64):.0f}x |")
     lines.append("")

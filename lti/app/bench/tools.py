@@ -10,13 +10,15 @@ from functools import partial
 
 import numpy as np
 
+from lti.model import build_model
+from lti.norm import augment
 from lti.presets import LAYOUTS
 from lti.problem import default_bounds
 
 from ..reports.markdown import md_table
 
 __all__ = ["timeit", "interleaved", "wall", "clock", "designs", "missed", "us", "md_table",
-           "HALFCAR"]
+           "HALFCAR", "system_norm_rms"]
 
 #: The command line of ``halfcar`` in a fresh interpreter (start-up included).
 HALFCAR = [sys.executable, "-m", "lti.app.cli"]
@@ -63,6 +65,20 @@ def designs(net, n: int, seed: int = 0) -> tuple:
     lo, hi = default_bounds(net)
     rng = np.random.default_rng(seed)
     return net, *(lo + (hi - lo) * rng.random((n, lo.size)) for _ in range(2))
+
+
+def system_norm_rms(v, net, p, q, road, u) -> None:
+    """The obvious alternative to the batched RMS: python-control ``ss`` and
+    ``system_norm(p=2)`` per output of the first 8 designs ``p``, ``q`` (independent inputs:
+    it cannot represent the delay)."""
+    import control  # lazy: only the timed alternatives need python-control
+
+    m = build_model(v, net, p[:8], net, q[:8])
+    A, B1, B2, C, _ = augment(m, road, u, v.wheelbase)
+    B = np.column_stack([B1, B2])
+    for k in range(8):
+        for i in range(6):
+            control.system_norm(control.ss(A[k], B, C[k, i : i + 1], 0), p=2)
 
 
 def us(seconds: float, n: int = 1) -> float:
