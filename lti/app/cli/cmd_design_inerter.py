@@ -48,16 +48,6 @@ HELP = "design the network and its fluid inerters (geometry, oil) together"
 CHECK_DURATION = 600.0
 
 
-def _nonneg(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise InputError(f"must be a number, got {text!r}") from None
-    if not (math.isfinite(v) and v >= 0):
-        raise InputError(f"must be a non-negative finite number, got {text!r}")
-    return v
-
-
 def add_parsers(sub) -> None:
     """Add the ``design-inerter`` subparser (its options, each with help) to ``sub``."""
     p = sub.add_parser("design-inerter", help=HELP)
@@ -101,10 +91,14 @@ def add_parsers(sub) -> None:
 
 
 def _number(text: str, option: str) -> float:
+    """A non-negative finite number given to ``option``."""
     try:
-        return _nonneg(text)
-    except ValueError as e:
-        raise InputError(f"{option} {e}") from None
+        v = float(text)
+    except ValueError:
+        raise InputError(f"{option} must be a number, got {text!r}") from None
+    if not (math.isfinite(v) and v >= 0):
+        raise InputError(f"{option} must be a non-negative finite number, got {text!r}")
+    return v
 
 
 def _inputs(args):

@@ -361,38 +361,26 @@ def constraints_of(args, point: float | None = None) -> tuple:
     from lti.problem import Constraint  # lazy: light; keeps this module's import small
 
     cons: list = []
-    text = getattr(args, "static_stiffness", None)
+
+    def add(output: str, value) -> None:
+        """Both axles' ``output`` at most ``value``, or in ``{axle: (lo, hi)}``."""
+        if isinstance(value, dict):
+            cons.extend(Constraint(f"{output}_{axle}", op, v) for axle, (lo, hi) in value.items()
+                        for op, v in ((">=", lo), ("<=", hi)))
+        elif value is not None:
+            cons.extend(Constraint(f"{output}_{ax}", "<=", value) for ax in ("front", "rear"))
+
+    text, ride = getattr(args, "static_stiffness", None), getattr(args, "ride_frequency", None)
     if text is not None and text.strip().lower() != "none":
-        for axle, (lo, hi) in parse_axle_range(text, "--static-stiffness",
-                                               "stiffness").items():
-            cons += [Constraint(f"static_stiffness_{axle}", ">=", lo),
-                     Constraint(f"static_stiffness_{axle}", "<=", hi)]
-    if getattr(args, "sag_max", None) is not None:
-        v = parse_number(args.sag_max, "--sag-max", "length")
-        if not v > 0:
-            raise InputError(f"--sag-max must be a positive number of metres, got {v!r}")
-        cons += [Constraint(f"sag_{ax}", "<=", v) for ax in ("front", "rear")]
-    if getattr(args, "ride_frequency", None) is not None:
-        for axle, (lo, hi) in parse_axle_range(args.ride_frequency,
-                                               "--ride-frequency").items():
-            cons += [Constraint(f"ride_frequency_{axle}", ">=", lo),
-                     Constraint(f"ride_frequency_{axle}", "<=", hi)]
-    limit = parse_travel_limit(getattr(args, "travel_limit", None))
-    if limit is not None:
-        cons += [Constraint(f"travel_{ax}", "<=", limit) for ax in ("front", "rear")]
-    if getattr(args, "tire_load_ratio_max", None) is not None:
-        v = parse_number(args.tire_load_ratio_max, "--tire-load-ratio-max")
-        if not v > 0:
-            raise InputError(f"--tire-load-ratio-max must be positive, got {v!r}")
-        cons += [Constraint(f"tire_load_ratio_{ax}", "<=", v) for ax in ("front", "rear")]
-    if getattr(args, "no_lift_off", False):
-        cons += [Constraint(f"event_unload_ratio_{ax}", "<=", 1.0) for ax in ("front", "rear")]
-    if getattr(args, "event_travel_max", None) is not None:
-        v = parse_number(args.event_travel_max, "--event-travel-max", "length")
-        if not v > 0:
-            raise InputError(f"--event-travel-max must be a positive number of metres, got "
-                             f"{v!r}")
-        cons += [Constraint(f"event_compression_{ax}", "<=", v) for ax in ("front", "rear")]
+        add("static_stiffness", parse_axle_range(text, "--static-stiffness", "stiffness"))
+    add("sag", _maximum(args, "sag_max", "length", "a positive number of metres"))
+    if ride is not None:
+        add("ride_frequency", parse_axle_range(ride, "--ride-frequency"))
+    add("travel", parse_travel_limit(getattr(args, "travel_limit", None)))
+    add("tire_load_ratio", _maximum(args, "tire_load_ratio_max", None, "positive"))
+    add("event_unload_ratio", 1.0 if getattr(args, "no_lift_off", False) else None)
+    add("event_compression", _maximum(args, "event_travel_max", "length",
+                                      "a positive number of metres"))
     for text in getattr(args, "limit", None) or ():
         cons.append(parse_limit(text, point))
     if not getattr(args, "event", None):
@@ -415,6 +403,17 @@ def constraints_of(args, point: float | None = None) -> tuple:
         seen.add(key)
     _check_contradictions(cons)
     return tuple(cons)
+
+
+def _maximum(args, dest: str, quantity: str | None, rule: str) -> float | None:
+    """The positive number of the option ``dest`` (None when not given)."""
+    text, option = getattr(args, dest, None), "--" + dest.replace("_", "-")
+    if text is None:
+        return None
+    v = parse_number(text, option, quantity)
+    if not v > 0:
+        raise InputError(f"{option} must be {rule}, got {v!r}")
+    return v
 
 
 def _check_contradictions(cons) -> None:
