@@ -24,21 +24,8 @@ import sys
 
 from lti.errors import InputError
 
-from .common import (
-    COUNT,
-    POSITIVE,
-    SEED,
-    Once,
-    OnceFlag,
-    add_case_args,
-    add_constraint_args,
-    add_design_args,
-    add_objective_args,
-    emit,
-    layout_of,
-    scenario_of,
-    suspension_of,
-)
+from . import common
+from .common import COUNT, POSITIVE, SEED, Once, OnceFlag
 from .parsing import constraints_of, parse_bounds, parse_objective, parse_range, split_list
 
 __all__ = ["add_parsers", "cmd_design_inerter", "HELP"]
@@ -51,9 +38,9 @@ CHECK_DURATION = 600.0
 def add_parsers(sub) -> None:
     """Add the ``design-inerter`` subparser (its options, each with help) to ``sub``."""
     p = sub.add_parser("design-inerter", help=HELP)
-    add_design_args(p)
-    add_case_args(p)
-    add_objective_args(p, travel=("off", "penalty"), own_term=False, point=None)
+    common.add_design_args(p)
+    common.add_case_args(p)
+    common.add_objective_args(p, travel=("off", "penalty"), own_term=False, point=None)
     p.add_argument("--f0", default="30", action=Once,
                    help="seal friction of every device, N")
     p.add_argument("--grades", default="VG10,VG15,VG22,VG32,VG46,VG68,VG100", action=Once,
@@ -71,7 +58,7 @@ def add_parsers(sub) -> None:
     p.add_argument("--separate-devices", action=OnceFlag,
                    help="design the front and rear device geometry separately (default: one "
                         "device family, each axle with its own tube length)")
-    add_constraint_args(p)
+    common.add_constraint_args(p)
     p.add_argument("--particles", type=COUNT, default=40, action=Once, help="swarm size")
     p.add_argument("--iterations", type=COUNT, default=200, action=Once,
                    help="PSO iterations")
@@ -155,8 +142,8 @@ def cmd_design_inerter(args) -> int:
     from ..progress import terminal_bar  # lazy: tqdm loads only on a terminal, when it runs
     from .cmd_optimize import names_of, plan_of  # lazy: as above
 
-    scenario = scenario_of(args, events=False)
-    net = layout_of(args.layout).network
+    scenario = common.scenario_of(args, events=False)
+    net = common.layout_of(args.layout).network
     if not net.inerters:
         raise InputError(f"--layout {args.layout!r}: the network {net.expression!r} has no "
                          "inerter, so there is no fluid inerter to design")
@@ -171,7 +158,7 @@ def cmd_design_inerter(args) -> int:
                  f"{first} to {most} restarts (until two agree)")
               + f": {est.describe()}; limit {est.limit:g} s", file=sys.stderr)
 
-    d = design_inerter(suspension_of(args) if (args.front or args.rear) else args.layout,
+    d = design_inerter(common.suspension_of(args) if (args.front or args.rear) else args.layout,
                        scenario, objective=Objective(objective(args, w), travel=args.travel),
                        constraints=constraints_of(args, None), bounds=bounds, f0=f0,
                        grades=grades, device_bounds=db,
@@ -180,5 +167,6 @@ def cmd_design_inerter(args) -> int:
                        shared=not args.separate_devices, duration=duration,
                        progress=terminal_bar("design-inerter") or False, on_estimate=announce)
     names = names_of(args, scenario)
-    emit(d.named(layout=args.layout, vehicle=names["vehicle"], options=names["options"]), args)
+    common.emit(d.named(layout=args.layout, vehicle=names["vehicle"],
+                        options=names["options"]), args)
     return 0

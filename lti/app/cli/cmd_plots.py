@@ -18,15 +18,7 @@ from lti.model import OUTPUTS
 from lti.spectrum import frequency_response, output_psd_hz
 
 from ..reports.plotting import design_label, plt, psd_unit, unit_label
-from .common import (
-    checked_output,
-    layout_of,
-    road_of,
-    suspension_of,
-    vehicle_lines,
-    vehicle_of,
-    write_atomic,
-)
+from . import common
 from .parsing import split_list
 
 __all__ = ["cmd_bode", "cmd_psd", "F_RANGE_HZ"]
@@ -41,7 +33,7 @@ def _grid_hz() -> np.ndarray:
 
 
 def _save(fig, path) -> None:
-    write_atomic(path, lambda fh: fig.savefig(fh, format="png", dpi=100))
+    common.write_atomic(path, lambda fh: fig.savefig(fh, format="png", dpi=100))
     plt.close(fig)
 
 
@@ -52,8 +44,8 @@ def _designs(args) -> list:
     if (args.front or args.rear) and len(items) > 1:
         raise InputError("--front/--rear go with a single --layout (presets use their "
                          "Table 3 values)")
-    return [(layout_of(t).label, suspension_of(Namespace(**{**vars(args), "layout": t})))
-            for t in items]
+    return [(common.layout_of(t).label,
+             common.suspension_of(Namespace(**{**vars(args), "layout": t}))) for t in items]
 
 
 def _legend(label: str, s) -> str:
@@ -72,8 +64,8 @@ def _title(command: str, designs) -> str:
 
 
 def cmd_bode(args) -> int:
-    out = checked_output(args.out, (".png",))
-    vehicle, designs = vehicle_of(args), _designs(args)
+    out = common.checked_output(args.out, (".png",))
+    vehicle, designs = common.vehicle_of(args), _designs(args)
     names = [n.strip() for n in args.outputs.split(",") if n.strip()]
     bad = [n for n in names if n not in OUTPUTS]
     if bad or not names:
@@ -99,7 +91,7 @@ def cmd_bode(args) -> int:
         for ax in axes[:, k]:
             ax.grid(True, which="both", alpha=0.3)
     axes[0, 0].legend(fontsize=7)
-    fig.suptitle(f"{_title('bode', designs)}\n{vehicle_lines(args)[0]}\neach wheel's road "
+    fig.suptitle(f"{_title('bode', designs)}\n{common.vehicle_lines(args)[0]}\neach wheel's road "
                  "input alone (no road spectrum, no speed)", fontsize=9)
     fig.tight_layout()
     _save(fig, out)
@@ -121,12 +113,13 @@ def _psd_csv(out, f, results, road, args) -> None:
         for k in range(f.size):
             buf.write(f"{f'{label},' * lead}{f[k]:.8g},"
                       + ",".join(f"{cols[n][k]:.8g}" for n in names) + "\n")
-    write_atomic(out, lambda fh: fh.write(buf.getvalue().encode()))
+    common.write_atomic(out, lambda fh: fh.write(buf.getvalue().encode()))
 
 
 def cmd_psd(args) -> int:
-    out = checked_output(args.out, (".png", ".csv"))
-    vehicle, road, designs, f = vehicle_of(args), road_of(args), _designs(args), _grid_hz()
+    out = common.checked_output(args.out, (".png", ".csv"))
+    vehicle, road = common.vehicle_of(args), common.road_of(args)
+    designs, f = _designs(args), _grid_hz()
     results = [(label, s, output_psd_hz(vehicle, s, road, args.speed, f,
                                         independent=args.independent))
                for label, s in designs]
@@ -154,7 +147,7 @@ def cmd_psd(args) -> int:
         ax.set_xlabel("frequency (Hz)")
     fig.suptitle(f"{_title('psd', designs)}\nroad grade {road.name} at {args.speed:g} m/s "
                  f"({'independent inputs' if args.independent else 'wheelbase delay'}); "
-                 f"{vehicle_lines(args)[0]}", fontsize=9)
+                 f"{common.vehicle_lines(args)[0]}", fontsize=9)
     fig.tight_layout()
     _save(fig, out)
     print(f"wrote {out}")

@@ -9,28 +9,18 @@ from lti.errors import InputError
 from lti.scenario import Scenario
 from lti.sweep import sweep
 
+from . import common
 from .cmd_check import SIMULATE_NOTE
-from .common import (
-    checked_output,
-    emit,
-    road_of,
-    scenario_of,
-    suspension_of,
-    vehicle_lines,
-    vehicle_of,
-    vehicles_of,
-    write_atomic,
-)
 from .parsing import parse_speeds, speeds_unit, split_list
 
 __all__ = ["cmd_sweep"]
 
 
 def cmd_sweep(args) -> int:
-    profile = args.profile is not None or len(vehicles_of(args)) > 1
-    suspension = suspension_of(args)
-    csv_path = checked_output(args.csv, (".csv",), "--csv")
-    plot_path = checked_output(args.plot, (".png",), "--plot")
+    profile = args.profile is not None or len(common.vehicles_of(args)) > 1
+    suspension = common.suspension_of(args)
+    csv_path = common.checked_output(args.csv, (".csv",), "--csv")
+    plot_path = common.checked_output(args.plot, (".png",), "--plot")
     if profile:
         if {"roads", "speeds"} & getattr(args, "_seen", set()):
             raise InputError("give --profile, or --roads and --speeds, not both")
@@ -40,21 +30,21 @@ def cmd_sweep(args) -> int:
         if csv_path or plot_path:
             raise InputError("--csv and --plot take a grid of --roads and --speeds, not a "
                              "--profile")
-        scenario = scenario_of(args, events=False)
+        scenario = common.scenario_of(args, events=False)
     else:
-        roads = [road_of(args, g) for g in split_list(args.roads, "--roads")]
-        scenario = Scenario.grid(roads, parse_speeds(args.speeds), vehicle=vehicle_of(args),
+        roads = [common.road_of(args, g) for g in split_list(args.roads, "--roads")]
+        scenario = Scenario.grid(roads, parse_speeds(args.speeds), vehicle=common.vehicle_of(args),
                                  independent=args.independent, point=args.point)
     result = replace(sweep(suspension, scenario), speed_unit=speeds_unit(args.speeds),
-                     vehicle_lines=tuple(vehicle_lines(args, scenario.loads if profile
-                                                       else None)), advice=SIMULATE_NOTE)
+                     vehicle_lines=tuple(common.vehicle_lines(args, scenario.loads if profile
+                                                              else None)), advice=SIMULATE_NOTE)
     if csv_path is not None:
-        write_atomic(csv_path, lambda fh: fh.write(result.to_csv().encode()))
+        common.write_atomic(csv_path, lambda fh: fh.write(result.to_csv().encode()))
     if plot_path is not None:
         from ..reports.plotting import plt, sweep_figure  # lazy: matplotlib only for a figure
 
-        fig = sweep_figure(result, n1=args.n1, vehicle_line=vehicle_lines(args)[0])
-        write_atomic(plot_path, lambda fh: fig.savefig(fh, format="png", dpi=100))
+        fig = sweep_figure(result, n1=args.n1, vehicle_line=common.vehicle_lines(args)[0])
+        common.write_atomic(plot_path, lambda fh: fig.savefig(fh, format="png", dpi=100))
         plt.close(fig)
-    emit(result, args)
+    common.emit(result, args)
     return 0

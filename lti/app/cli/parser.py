@@ -28,26 +28,11 @@ import sys
 import traceback
 import warnings
 
+from . import common
 from .cmd_catalogue import add_parser as add_catalogue_parser
 from .cmd_design_inerter import add_parsers as add_design_inerter_parser
 from .cmd_pareto import add_parser as add_pareto_parser
-from .common import (
-    COUNT,
-    SEED,
-    SPEED,
-    TIME,
-    Once,
-    OnceFlag,
-    add_case_args,
-    add_constraint_args,
-    add_design_args,
-    add_event_args,
-    add_objective_args,
-    add_profile_args,
-    add_road_args,
-    add_vehicle_args,
-    package_version,
-)
+from .common import COUNT, SEED, SPEED, TIME, Once, OnceFlag
 from .event_spec import EVENT_HELP
 
 __all__ = ["main", "build_parser", "COMMANDS", "Terminated", "error_line", "with_options",
@@ -106,7 +91,7 @@ class VersionAction(argparse.Action):
         super().__init__(option_strings, dest, nargs=0, default=default, help=help)
 
     def __call__(self, parser, namespace, values, option_string=None):
-        parser._print_message(f"halfcar {package_version()}\n", sys.stdout)
+        parser._print_message(f"halfcar {common.package_version()}\n", sys.stdout)
         parser.exit()
 
 
@@ -167,25 +152,25 @@ def _json(p) -> None:
 
 def _check(sub) -> None:
     c = sub.add_parser("check", help=COMMANDS["check"][2])
-    add_design_args(c)
-    add_case_args(c)
-    add_objective_args(c)
-    add_constraint_args(c)
-    add_event_args(c)
+    common.add_design_args(c)
+    common.add_case_args(c)
+    common.add_objective_args(c)
+    common.add_constraint_args(c)
+    common.add_event_args(c)
     _fluid(c)
     _json(c)
 
 
 def _sweep(sub) -> None:
     s = sub.add_parser("sweep", help=COMMANDS["sweep"][2])
-    add_design_args(s)
-    add_vehicle_args(s, loads=True)
-    add_profile_args(s)
+    common.add_design_args(s)
+    common.add_vehicle_args(s, loads=True)
+    common.add_profile_args(s)
     s.add_argument("--roads", default="A,B,C", action=Once, help="ISO 8608 grades, e.g. A,B,C")
     s.add_argument("--speeds", default="5:40:5", action=Once,
                    help="start:stop:step (stop included) or a list, m/s or with a unit, "
                         "e.g. 30km/h:120km/h:10km/h (a range in one unit)")
-    add_road_args(s, grade=False)
+    common.add_road_args(s, grade=False)
     s.add_argument("--point", type=float, default=None, action=Once,
                    help="body point for point_acc_wk, m ahead of the CG")
     s.add_argument("--csv", default=None, action=Once, metavar="FILE.csv",
@@ -197,8 +182,8 @@ def _sweep(sub) -> None:
 
 def _optimize(sub) -> None:
     o = sub.add_parser("optimize", help=COMMANDS["optimize"][2])
-    add_design_args(o)
-    add_case_args(o)
+    common.add_design_args(o)
+    common.add_case_args(o)
     o.add_argument("--particles", type=COUNT, default=40, action=Once, help="swarm size")
     o.add_argument("--iterations", type=COUNT, default=200, action=Once,
                    help="PSO iterations")
@@ -208,14 +193,14 @@ def _optimize(sub) -> None:
                         "as catalogue; a result no second run confirms is flagged)")
     o.add_argument("--seed", type=SEED, default=0, action=Once,
                    help="seed of the first run (a non-negative integer)")
-    add_objective_args(o)
+    common.add_objective_args(o)
     o.add_argument("--bounds", default="", action=Once,
                    help="per-element bounds, e.g. k=10000:50000,rear.b=50:400 (SI; lo = hi "
                         "fixes a value)")
     o.add_argument("--same-front-rear", action=OnceFlag,
                    help="hold every value equal on both axles")
-    add_constraint_args(o)
-    add_event_args(o)
+    common.add_constraint_args(o)
+    common.add_event_args(o)
     o.add_argument("--force", action=OnceFlag,
                    help="start even when the time estimate exceeds the limit")
     o.epilog = "--front/--rear give a start design (placed as the first particle)."
@@ -225,9 +210,9 @@ def _optimize(sub) -> None:
 
 def _simulate(sub) -> None:
     sm = sub.add_parser("simulate", help=COMMANDS["simulate"][2])
-    add_design_args(sm)
-    add_vehicle_args(sm)
-    add_road_args(sm)
+    common.add_design_args(sm)
+    common.add_vehicle_args(sm)
+    common.add_road_args(sm)
     sm.add_argument("--duration", type=TIME, default=600.0, action=Once,
                     help="simulated time after the burn-in, s")
     sm.add_argument("--dt", type=TIME, default=None, action=Once,
@@ -250,16 +235,16 @@ def _simulate(sub) -> None:
 
 def _plots(sub) -> None:
     b = sub.add_parser("bode", help=COMMANDS["bode"][2])
-    add_design_args(b, several=True)
-    add_vehicle_args(b)
+    common.add_design_args(b, several=True)
+    common.add_vehicle_args(b)
     b.add_argument("--outputs", default="body_acc,pitch_acc", action=Once,
                    help="outputs to draw, from body_acc, pitch_acc, travel_front, "
                         "travel_rear, tire_load_front, tire_load_rear")
     b.add_argument("--out", required=True, action=Once, metavar="FILE.png", help="figure")
     p = sub.add_parser("psd", help=COMMANDS["psd"][2])
-    add_design_args(p, several=True)
-    add_vehicle_args(p)
-    add_road_args(p)
+    common.add_design_args(p, several=True)
+    common.add_vehicle_args(p)
+    common.add_road_args(p)
     p.add_argument("--out", required=True, action=Once, metavar="FILE.png|FILE.csv",
                    help="figure, or the PSDs as CSV (one row per frequency; with several "
                         "layouts, per layout and frequency, the layout in a first column)")
