@@ -65,6 +65,16 @@ def best_row(ranking: Path) -> dict | None:
                      and not r.get("rank", "").startswith("#") and _finite(r.get("J"))), None)
 
 
+def _best_network(ranking: Path) -> tuple[str, Suspension] | None:
+    """The best feasible catalogue network with its values (from the ranking CSV)."""
+    r = best_row(ranking)
+    if r is None:
+        return None
+    net = r["network"]
+    return f"best: {net}", Suspension.of(*(Strut(net, _values(r[ax]))
+                                           for ax in ("front", "rear")))
+
+
 def _row(case: str, row, window: float, static) -> Row:
     m, ax = row.metrics, ("front", "rear")
     air = row.extra.get("air_time", dict.fromkeys(ax, 0.0))
@@ -89,11 +99,9 @@ def compute(ranking: Path = Path("reports/catalogue_ranking.csv")) -> list[Row]:
     design without an inerter), over the event's measurement period: ``halfcar event
     --fluid geometry`` (:func:`nonlinear.events.event_fluid`)."""
     designs = {n: Suspension(n) for n in LAYOUT_NAMES}
-    best = best_row(ranking)
+    best = _best_network(ranking)
     if best is not None:
-        net = best["network"]
-        designs[f"best: {net}"] = Suspension.of(*(Strut(net, _values(best[ax]))
-                                                  for ax in ("front", "rear")))
+        designs[best[0]] = best[1]
     rows = []
     for label, event, speed in CASES:
         res = event_fluid(designs, Scenario(events=[EventCase(event, speed)]), "geometry")
