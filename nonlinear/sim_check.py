@@ -370,8 +370,10 @@ class Simulation(Result):
                  f"{ci['travel_rear'] * 1e3:.2g} mm"]
         if self.jacking is not None:
             j = self.jacking
-            lines.append(f"  statistical linearisation (inerters by their equivalent dampers "
-                         f"{_damping_text(j.parallel)}): front {j.travel['front'] * 1e3:.4g} mm, "
+            how = (f" (inerters by their equivalent dampers {_damping_text(j.parallel)})"
+                   if j.parallel else "")
+            lines.append(f"  predicted by statistical linearisation{how}: front "
+                         f"{j.travel['front'] * 1e3:.4g} mm, "
                          f"rear {j.travel['rear'] * 1e3:.4g} mm; body {j.body * 1e3:.4g} mm, pitch "
                          f"{j.pitch * 1e3:.4g} mrad")
         return lines

@@ -242,7 +242,8 @@ def test_the_plot_labels_its_limits_and_sign_and_keeps_its_title(capsys):
 
     args = argparse.Namespace(layout="S0,S3b", front="", rear="", vehicle=None, kt=None,
                               event=BUMP, speed=10.0, point=None, fluid=None,
-                              travel_limit="0.04", duration="auto", force=False)
+                              travel_limit="0.04", duration="auto", force=False,
+                              damper_asymmetry=1.0)
     fig = cmd_event._figure(plt, cmd_event.result_of(args), args)
     fig.canvas.draw()
     box = fig.bbox

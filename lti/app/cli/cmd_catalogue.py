@@ -33,6 +33,7 @@ before any work; ``--workers`` outside
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 import tempfile
@@ -41,6 +42,7 @@ from dataclasses import replace
 
 from lti.app.policy import refuser
 from lti.errors import InputError, RunIncomplete
+from lti.suspension import Suspension
 
 from . import common
 from .cluster import Executors, add_search_args
@@ -64,6 +66,7 @@ def add_parser(sub) -> None:
         "one in a new halfcar-catalogue-*.partial.jsonl (in the current folder, else the "
         "temporary one); the error line says where and how to resume."))
     common.add_case_args(c)
+    common.add_baseline_arg(c)
     common.add_objective_args(c, weights=False, own_term=False, point="m ahead of the CG")
     for kind in ("springs", "dampers", "inerters"):
         c.add_argument(f"--{kind}", type=SEED, default=2, action=Once,
@@ -81,6 +84,8 @@ def add_parser(sub) -> None:
     c.add_argument("--resume", default=None, action=Once, metavar="FILE.jsonl",
                    help="checkpoint: finished rows are appended as they finish; an existing "
                         "file of the same inputs is resumed")
+    c.add_argument("--save", default=None, action=Once, metavar="FILE.toml",
+                   help="write the best network's tuned design to a design file")
     c.add_argument("--top", type=COUNT, default=20, action=Once,
                    help="rows printed (text output)")
     c.add_argument("--stall-timeout", type=POSITIVE, default=None, action=Once,
@@ -199,6 +204,8 @@ def cmd_catalogue(args) -> int:
     scenario, objective = common.scenario_of(args), objective_of(args)
     constraints = constraints_of(args, args.point)
     out = common.checked_output(args.out, (".md",), "--out")
+    save = common.checked_output(args.save, (".toml",), "--save")
+    baseline = common.baseline_of(args)
     if args.resume is not None:
         common.checked_output(args.resume, (".jsonl",), "--resume", regular=True)
         check_checkpoint(args.resume)  # its first line: junk is refused before any work
@@ -224,7 +231,7 @@ def cmd_catalogue(args) -> int:
                             seed=args.seed, restarts=first, max_restarts=most,
                             executor=ex.executor, workers=ex.workers, checkpoint=args.resume,
                             progress=progress, on_estimate=refuser(args.force, ADVICE, announce),
-                            stall=args.stall_timeout)
+                            stall=args.stall_timeout, baseline=baseline)
     except (CatalogueIncomplete, CatalogueInterrupted) as e:
         # with a checkpoint that took every row, the message says where they are
         saved = args.resume is not None and getattr(e, "checkpoint_error", None) is None
@@ -234,6 +241,10 @@ def cmd_catalogue(args) -> int:
     res = replace(res, top=args.top, check_options=check,
                   vehicle_lines=tuple(common.vehicle_lines(args, scenario.loads)))
     common.emit(res, args)
+    best = res.rows[0] if res.rows and math.isfinite(res.rows[0].J) else None
+    if save is not None and best is not None:
+        common.save_design(save, Suspension(best.network, front=best.front, rear=best.rear),
+                           args)
     sys.stdout.flush()  # the ranking is out before --out is written
     if out is not None:
         try:

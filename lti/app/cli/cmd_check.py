@@ -19,7 +19,7 @@ from lti.assessment import SIMULATE_NOTE, Assessment, evaluate
 from lti.errors import InputError
 from lti.fitness import Objective
 
-from .common import emit, scenario_of, suspension_of
+from .common import baseline_of, emit, scenario_of, suspension_of
 from .parsing import constraints_of, parse_fluid, parse_objective
 
 __all__ = ["cmd_check", "assess", "objective_of", "exit_status", "SIMULATE_NOTE"]
@@ -45,7 +45,8 @@ def assess(args) -> Assessment:
     them.
     """
     design, scenario = suspension_of(args), scenario_of(args)
-    kw = dict(objective=objective_of(args), constraints=constraints_of(args, args.point))
+    kw = dict(objective=objective_of(args), constraints=constraints_of(args, args.point),
+              baseline=baseline_of(args))
     if getattr(args, "fluid", None) is None:
         return evaluate(design, scenario, **kw)
     # lazy: the nonlinear core only with --fluid
@@ -55,6 +56,9 @@ def assess(args) -> Assessment:
     if not design.network.inerters:
         raise InputError(f"--fluid is given, but the network {design.network.expression!r} "
                          "has no inerter")
+    if kw.pop("baseline") != "S0":
+        raise InputError("--baseline with --fluid: the fluid assessment is relative to S0 "
+                         "(give --baseline S0, or check without --fluid)")
     try:
         return evaluate_fluid(design, scenario, fluid=parse_fluid(args.fluid), **kw)
     except LinearisationError as e:

@@ -38,7 +38,7 @@ CHECK_DURATION = 600.0
 def add_parsers(sub) -> None:
     """Add the ``design-inerter`` subparser (its options, each with help) to ``sub``."""
     p = sub.add_parser("design-inerter", help=HELP)
-    common.add_design_args(p)
+    common.add_design_args(p, design=False)
     common.add_case_args(p)
     common.add_objective_args(p, travel=("off", "penalty"), own_term=False, point=None)
     p.add_argument("--f0", default="30", action=Once,

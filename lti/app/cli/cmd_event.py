@@ -21,7 +21,6 @@ output says so.
 from __future__ import annotations
 
 import textwrap
-from argparse import Namespace
 from dataclasses import replace
 from pathlib import Path
 
@@ -32,13 +31,12 @@ from lti.suspension import Suspension
 from .common import (
     checked_output,
     emit,
-    layout_of,
     vehicle_lines,
     vehicles_of,
     write_atomic,
 )
 from .event_spec import parse_event
-from .parsing import parse_fluid, parse_number, split_list
+from .parsing import parse_fluid, parse_number
 
 __all__ = ["cmd_event", "result_of", "designs_of", "scenario_of_event", "WORDS"]
 
@@ -47,18 +45,11 @@ WORDS = {"duration": "--duration", "fluid": "--fluid geometry", "files": "--csv,
 
 
 def designs_of(args) -> list[tuple[str, Strut, Strut]]:
-    """``(label, front, rear)`` of every ``--layout`` item (comma-separated)."""
-    from .common import suspension_of  # lazy: as the other commands read one layout
+    """``(label, front, rear)`` of every ``--layout`` item (comma-separated), or of
+    ``--design``."""
+    from .common import labelled_designs  # lazy: as the other commands read one layout
 
-    items = split_list(args.layout, "--layout")
-    if (args.front or args.rear) and len(items) > 1:
-        raise InputError("--front/--rear go with a single --layout (presets use their "
-                         "Table 3 values)")
-    out = []
-    for text in items:
-        s = suspension_of(Namespace(**{**vars(args), "layout": text}))
-        out.append((layout_of(text).label, s.front, s.rear))
-    return out
+    return [(label, s.front, s.rear) for label, s in labelled_designs(args)]
 
 
 def _cars(args) -> list[tuple[str, object]]:
@@ -121,13 +112,20 @@ def result_of(args):
     limit = None if args.travel_limit is None else _positive(
         args.travel_limit, "--travel-limit", "length", "a positive compression in metres")
     if args.fluid is None:
+        if args.damper_asymmetry != 1.0:
+            raise InputError("--damper-asymmetry needs --fluid (an asymmetric damper is "
+                             "nonlinear: the simulator runs it, e.g. --fluid geometry)")
         result = event(designs, scenario, travel_limit=limit)
     else:
         from nonlinear.events import event_fluid  # lazy: --fluid
 
-        result = event_fluid(designs, scenario, parse_fluid(args.fluid), travel_limit=limit,
-                             on_estimate=refuser(args.force, "shorten the duration, raise "
-                                                 "the speed or run fewer designs at a time"))
+        refusal = refuser(args.force, "shorten the duration, raise the speed or run fewer "
+                          "designs at a time")
+        try:
+            result = event_fluid(designs, scenario, parse_fluid(args.fluid), travel_limit=limit,
+                                 damper_asymmetry=args.damper_asymmetry, on_estimate=refusal)
+        except InputError as e:  # the library's keyword, put as the option
+            raise InputError(str(e).replace("damper_asymmetry", "--damper-asymmetry")) from None
     return replace(result, car_lines=tuple(_car_lines(args, cars)), words=WORDS)
 
 

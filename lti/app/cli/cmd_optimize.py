@@ -32,6 +32,7 @@ from lti.road import DEFAULT_N1
 from lti.swarm import PSOOptions, TuningInterrupted, confirmed, optimize, run_plan, runs_text
 
 from ..progress import progress_line
+from . import common
 from .cmd_check import SIMULATE_NOTE, objective_of
 from .common import emit, layout_of, scenario_of, suspension_of, vehicle_lines
 from .parsing import constraints_of, parse_bounds, parse_fluid
@@ -146,13 +147,15 @@ def cmd_optimize(args) -> int:
     watch = _Watch(args, opts, plan)
     start = suspension_of(args) if (args.front or args.rear) else None
     names = names_of(args, scenario)
+    save = common.checked_output(args.save, (".toml",), "--save")
     try:
         res = optimize(args.layout, scenario, objective=objective_of(args),
                        constraints=constraints_of(args, args.point),
                        bounds=parse_bounds(args.bounds), model=model, options=opts,
                        seed=args.seed, restarts=plan[0], max_restarts=plan[1],
                        same_front_rear=args.same_front_rear, start=start,
-                       on_estimate=watch.estimate, on_run=watch.run)
+                       baseline=common.baseline_of(args), on_estimate=watch.estimate,
+                       on_run=watch.run)
     except TuningInterrupted as e:
         if e.best is None:
             raise type(e.interrupt)(f"{e}, before any design met the constraints") from None
@@ -160,6 +163,7 @@ def cmd_optimize(args) -> int:
         raise type(e.interrupt)(f"{e}: the best design found so far is printed above "
                                 "(not an optimum)") from None
     emit(_named(args, res, names), args)
+    common.save_design(save, res.suspension, args)
     return 0
 
 

@@ -28,7 +28,8 @@ def add_parser(sub) -> None:
     """Add the ``pareto`` subparser to ``sub`` (the parser's subparsers)."""
     p = sub.add_parser("pareto", help="Pareto front of a layout over two or three outputs to "
                        "minimise (epsilon-constraint sweep of the PSO), with its hypervolume")
-    common.add_design_args(p, layout_default="S3b", values=False)
+    common.add_design_args(p, layout_default="S3b", values=False, design=False)
+    common.add_baseline_arg(p)
     common.add_case_args(p)
     p.add_argument("--objectives", default="body_acc,tire_load_max", action=common.Once,
                    help="two or three outputs to minimise, comma-separated: RMS outputs "
@@ -72,7 +73,8 @@ def cmd_pareto(args) -> int:
                        options=PSOOptions(particles=args.particles, iterations=args.iterations),
                        reference=REFERENCE if args.reference is None else args.reference,
                        executor=ex.executor, workers=ex.workers,
-                       progress=terminal_bar("pareto"), on_estimate=refusal)
+                       progress=terminal_bar("pareto"), on_estimate=refusal,
+                       baseline=common.baseline_of(args))
     if csv_path is not None:
         common.write_atomic(csv_path, lambda fh: fh.write(front.to_csv().encode()))
     if plot_path is not None:

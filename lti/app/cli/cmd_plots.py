@@ -8,7 +8,6 @@ inside; :func:`lti.spectrum.output_psd_hz` gives the PSDs per Hz, the weighted o
 from __future__ import annotations
 
 import io
-from argparse import Namespace
 
 import numpy as np
 
@@ -19,7 +18,6 @@ from lti.spectrum import frequency_response, output_psd_hz
 
 from ..reports.plotting import design_label, plt, psd_unit, unit_label
 from . import common
-from .parsing import split_list
 
 __all__ = ["cmd_bode", "cmd_psd", "F_RANGE_HZ"]
 
@@ -35,17 +33,6 @@ def _grid_hz() -> np.ndarray:
 def _save(fig, path) -> None:
     common.write_atomic(path, lambda fh: fig.savefig(fh, format="png", dpi=100))
     plt.close(fig)
-
-
-def _designs(args) -> list:
-    """``(label, Suspension)`` of every ``--layout`` item: presets, or one expression with
-    ``--front``/``--rear``."""
-    items = split_list(args.layout, "--layout")
-    if (args.front or args.rear) and len(items) > 1:
-        raise InputError("--front/--rear go with a single --layout (presets use their "
-                         "Table 3 values)")
-    return [(common.layout_of(t).label,
-             common.suspension_of(Namespace(**{**vars(args), "layout": t}))) for t in items]
 
 
 def _legend(label: str, s) -> str:
@@ -65,7 +52,7 @@ def _title(command: str, designs) -> str:
 
 def cmd_bode(args) -> int:
     out = common.checked_output(args.out, (".png",))
-    vehicle, designs = common.vehicle_of(args), _designs(args)
+    vehicle, designs = common.vehicle_of(args), common.labelled_designs(args)
     names = [n.strip() for n in args.outputs.split(",") if n.strip()]
     bad = [n for n in names if n not in OUTPUTS]
     if bad or not names:
@@ -119,7 +106,7 @@ def _psd_csv(out, f, results, road, args) -> None:
 def cmd_psd(args) -> int:
     out = common.checked_output(args.out, (".png", ".csv"))
     vehicle, road = common.vehicle_of(args), common.road_of(args)
-    designs, f = _designs(args), _grid_hz()
+    designs, f = common.labelled_designs(args), _grid_hz()
     results = [(label, s, output_psd_hz(vehicle, s, road, args.speed, f,
                                         independent=args.independent))
                for label, s in designs]

@@ -37,7 +37,8 @@ from .parsing import parse_fluid
 __all__ = ["cmd_simulate", "default_step"]
 
 #: The simulator's API words and their CLI spelling, for its messages.
-_CLI_WORDS = (("default_dt() picks one", "omit --dt for a converged step"),
+_CLI_WORDS = (("damper_asymmetry", "--damper-asymmetry"),
+              ("default_dt() picks one", "omit --dt for a converged step"),
               ("or use default_dt()", "or omit --dt"), ("use independent=True", "--independent"))
 
 
@@ -80,7 +81,7 @@ def cmd_simulate(args) -> int:
                          f"{suspension.front_network.expression!r} has no inerter")
     csv = out is not None and out.suffix.lower() == ".csv"
     run = dict(fluid=parse_fluid(args.fluid), duration=args.duration, dt=args.dt,
-               seed=args.seed, samples=out is not None,
+               seed=args.seed, samples=out is not None, damper_asymmetry=args.damper_asymmetry,
                on_estimate=refuser(args.force, "shorten --duration"))
     if csv:
         res = []

@@ -35,7 +35,8 @@ def cmd_sweep(args) -> int:
         roads = [common.road_of(args, g) for g in split_list(args.roads, "--roads")]
         scenario = Scenario.grid(roads, parse_speeds(args.speeds), vehicle=common.vehicle_of(args),
                                  independent=args.independent, point=args.point)
-    result = replace(sweep(suspension, scenario), speed_unit=speeds_unit(args.speeds),
+    result = replace(sweep(suspension, scenario, baseline=common.baseline_of(args)),
+                     speed_unit=speeds_unit(args.speeds),
                      vehicle_lines=tuple(common.vehicle_lines(args, scenario.loads if profile
                                                               else None)), advice=SIMULATE_NOTE)
     if csv_path is not None:

@@ -14,6 +14,7 @@ import os
 from pathlib import Path
 
 from lti import files
+from lti.design_file import read_design, write_design
 from lti.errors import InputError
 from lti.files import resolved
 from lti.fitness import OBJECTIVES, TRAVEL_MODES
@@ -26,10 +27,11 @@ from lti.scenario import Condition, LoadCase, Scenario
 from lti.suspension import Suspension
 from lti.vehicle import HalfCar
 
-from .parsing import parse_values
+from .parsing import parse_values, split_list
 
 __all__ = ["Once", "OnceFlag", "Repeat", "add_constraint_args", "add_objective_args",
-           "add_design_args", "add_event_args", "events_of", "replay", "CHECK_OPTIONS",
+           "add_design_args", "add_baseline_arg", "baseline_of", "labelled_designs",
+           "save_design", "add_event_args", "events_of", "replay", "CHECK_OPTIONS",
            "vehicle_lines",
            "add_case_args", "add_profile_args", "scenario_of", "vehicles_of", "check_n1",
            "add_vehicle_args", "add_road_args", "vehicle_of", "road_of", "suspension_of",
@@ -100,7 +102,7 @@ def replay(args, dests) -> list[str]:
 
 #: Options that change what ``check`` computes for a design: the car, where and how it is
 #: used, the objective, the constraints and the road events (for printed re-check lines).
-CHECK_OPTIONS = ("vehicle", "kt", "road", "speed", "n1", "independent", "profile",
+CHECK_OPTIONS = ("vehicle", "kt", "road", "speed", "n1", "independent", "profile", "baseline",
                  "load_shares", "aggregate", "objective", "weights", "travel", "point",
                  "static_stiffness", "sag_max", "ride_frequency", "travel_limit",
                  "tire_load_ratio_max", "limit", "event", "event_speed", "no_lift_off",
@@ -179,9 +181,14 @@ SPEED, STIFFNESS, TIME = (quantity(k) for k in ("speed", "stiffness", "time"))
 
 
 def add_design_args(p, layout_default: str = "S1", values: bool = True,
-                    several: bool = False) -> None:
-    """``--layout``, ``--front``, ``--rear``; with ``several``, ``--layout`` takes a
-    comma-separated list (as ``event``: presets, or one expression with the values)."""
+                    several: bool = False, design: bool = True) -> None:
+    """``--layout``, ``--front``, ``--rear`` and ``--design``; with ``several``,
+    ``--layout`` takes a comma-separated list (as ``event``: presets, or one expression with
+    the values)."""
+    if design:
+        p.add_argument("--design", default=None, action=Once, metavar="FILE.toml",
+                       help="a design file ([design] layout, [design.front], [design.rear]: "
+                            "what optimize --save writes) instead of --layout/--front/--rear")
     p.add_argument("--layout", default=layout_default, action=Once,
                    help="layouts, comma-separated, drawn on shared axes: presets (S0, S1, S2, "
                         "S3, S3b; any case) or one network expression with --front/--rear, "
@@ -195,20 +202,48 @@ def add_design_args(p, layout_default: str = "S1", values: bool = True,
         p.add_argument("--rear", default="", action=Once, help="rear values, same form")
 
 
+def add_baseline_arg(p) -> None:
+    """``--baseline``: the design J and every change column are relative to."""
+    p.add_argument("--baseline", default="S0", action=Once, metavar="PRESET|FILE.toml",
+                   help="the reference of J and of every change: a preset (its Table 3 "
+                        "values) or a design file, e.g. your production design; it is held "
+                        "to the same constraints (the output says if it breaks one)")
+
+
+def baseline_of(args) -> Suspension | str:
+    """``--baseline``: a preset's name or the design of a design file."""
+    text = args.baseline
+    if text.lower().endswith(".toml"):
+        return read_design(text)
+    try:
+        layout = resolve_layout(text)
+    except ValueError:
+        layout = None
+    if layout is None or layout.name is None:
+        raise InputError(f"--baseline must be a preset (S0, S1, S2, S3, S3b) or a design "
+                         f"file FILE.toml, got {text!r}")
+    return layout.name
+
+
+#: What a vehicle file holds, for ``--vehicle``'s help.
+VEHICLE_KEYS = ("masses, geometry, tyres, motion ratios, tyre damping, top mounts; with tyre "
+                "damping tire_load_* is the tyre spring's part k_t (z_w - z)")
+
+
 def add_vehicle_args(p, loads: bool = False) -> None:
     """``--vehicle`` and ``--kt``; with ``loads``, ``--vehicle`` may be repeated (one load
     case each) and ``--load-shares`` weighs them."""
     if loads:
         p.add_argument("--vehicle", default=None, action=Repeat, metavar="FILE.toml",
-                       help="vehicle file with a [vehicle] table (see `halfcar vehicle`); "
-                            "repeat it for several load cases (equal shares unless "
-                            "--load-shares); default: the paper's Table 2 car")
+                       help=f"vehicle file with a [vehicle] table (see `halfcar vehicle`; "
+                            f"{VEHICLE_KEYS}); repeat it for several load cases (equal shares "
+                            "unless --load-shares); default: the paper's Table 2 car")
         p.add_argument("--load-shares", default=None, action=Once, metavar="S1,S2,...",
                        help="shares of the --vehicle load cases (normalised)")
     else:
         p.add_argument("--vehicle", default=None, action=Once, metavar="FILE.toml",
-                       help="vehicle file with a [vehicle] table (see `halfcar vehicle`); "
-                            "default: the paper's Table 2 car")
+                       help=f"vehicle file with a [vehicle] table (see `halfcar vehicle`; "
+                            f"{VEHICLE_KEYS}); default: the paper's Table 2 car")
     p.add_argument("--kt", type=STIFFNESS, default=None, action=Once,
                    help="tyre stiffness of both wheels, N/m (overrides the vehicle's)")
 
@@ -429,9 +464,15 @@ def layout_of(text: str) -> ResolvedLayout:
 
 
 def suspension_of(args) -> Suspension:
-    """The :class:`lti.suspension.Suspension` of ``--layout``, ``--front`` and ``--rear``: a
-    preset's Table 3 values with the given ones over them, or an expression's values, which
-    both options must give."""
+    """The :class:`lti.suspension.Suspension` of ``--design``, or of ``--layout``,
+    ``--front`` and ``--rear``: a preset's Table 3 values with the given ones over them, or
+    an expression's values, which both options must give."""
+    if getattr(args, "design", None) is not None:
+        given = sorted({"layout", "front", "rear"} & getattr(args, "_seen", set()))
+        if given:
+            raise InputError(f"give --design or --{given[0]}, not both (the file holds the "
+                             "layout and its values)")
+        return read_design(args.design)
     layout = layout_of(args.layout)
     front, rear = parse_values(args.front, "--front"), parse_values(args.rear, "--rear")
     if layout.name is None and (not front or not rear):
@@ -442,6 +483,28 @@ def suspension_of(args) -> Suspension:
     rs = Strut(layout.network, {**(layout.preset.rear.as_dict() if layout.preset else {}),
                                 **rear}, "--rear")
     return Suspension.of(fs, rs)
+
+
+def labelled_designs(args) -> list[tuple[str, Suspension]]:
+    """``(label, Suspension)`` of every ``--layout`` item (comma-separated: presets, or one
+    expression with ``--front``/``--rear``), or of ``--design``."""
+    if getattr(args, "design", None) is not None:
+        design = suspension_of(args)
+        return [(design.layout, design)]
+    items = split_list(args.layout, "--layout")
+    if (args.front or args.rear) and len(items) > 1:
+        raise InputError("--front/--rear go with a single --layout (presets use their "
+                         "Table 3 values)")
+    return [(layout_of(t).label, suspension_of(argparse.Namespace(**{**vars(args), "layout": t})))
+            for t in items]
+
+
+def save_design(path: Path | None, suspension: Suspension, args) -> None:
+    """``--save``: write the design file (atomically), and say so in the text."""
+    if path is not None:
+        write_design(path, suspension)
+        if not getattr(args, "json", False):
+            print(f"saved the design to {path} (halfcar check --design {path} re-checks it)")
 
 
 def emit(result, args) -> None:

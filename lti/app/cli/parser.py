@@ -146,6 +146,13 @@ def _fluid(p) -> None:
                         "values); default: ideal inerters")
 
 
+def _asymmetry(p) -> None:
+    p.add_argument("--damper-asymmetry", type=float, default=1.0, action=Once, metavar="R",
+                   help="every damper's rebound/bump coefficient ratio at the same mean "
+                        "coefficient (default 1: symmetric); simulated, and the mean offset "
+                        "it jacks the body by predicted beside it")
+
+
 def _json(p) -> None:
     p.add_argument("--json", action=OnceFlag, help="print one JSON object (SI units)")
 
@@ -154,6 +161,7 @@ def _check(sub) -> None:
     c = sub.add_parser("check", help=COMMANDS["check"][2])
     common.add_design_args(c)
     common.add_case_args(c)
+    common.add_baseline_arg(c)
     common.add_objective_args(c)
     common.add_constraint_args(c)
     common.add_event_args(c)
@@ -166,6 +174,7 @@ def _sweep(sub) -> None:
     common.add_design_args(s)
     common.add_vehicle_args(s, loads=True)
     common.add_profile_args(s)
+    common.add_baseline_arg(s)
     s.add_argument("--roads", default="A,B,C", action=Once, help="ISO 8608 grades, e.g. A,B,C")
     s.add_argument("--speeds", default="5:40:5", action=Once,
                    help="start:stop:step (stop included) or a list, m/s or with a unit, "
@@ -182,8 +191,12 @@ def _sweep(sub) -> None:
 
 def _optimize(sub) -> None:
     o = sub.add_parser("optimize", help=COMMANDS["optimize"][2])
-    common.add_design_args(o)
+    common.add_design_args(o, design=False)
     common.add_case_args(o)
+    common.add_baseline_arg(o)
+    o.add_argument("--save", default=None, action=Once, metavar="FILE.toml",
+                   help="write the tuned design to a design file (halfcar check --design "
+                        "FILE.toml re-checks it)")
     o.add_argument("--particles", type=COUNT, default=40, action=Once, help="swarm size")
     o.add_argument("--iterations", type=COUNT, default=200, action=Once,
                    help="PSO iterations")
@@ -226,6 +239,7 @@ def _simulate(sub) -> None:
                          "same device)")
     sm.add_argument("--seed", type=SEED, default=0, action=Once,
                     help="seed of the white noise (a non-negative integer)")
+    _asymmetry(sm)
     sm.add_argument("--out", default=None, action=Once, metavar="run.csv|run.npz",
                     help="write the time histories (checked before simulating)")
     sm.add_argument("--force", action=OnceFlag,
@@ -260,10 +274,13 @@ def _event(sub) -> None:
     e.add_argument("--rear", default="", action=Once, help="rear values, same form")
     from .common import STIFFNESS, Repeat  # lazy: event's own repeatable --vehicle, local
 
+    e.add_argument("--design", default=None, action=Once, metavar="FILE.toml",
+                   help="a design file instead of --layout/--front/--rear")
+
     e.add_argument("--vehicle", default=None, action=Repeat, metavar="FILE.toml",
-                   help="vehicle file with a [vehicle] table (see `halfcar vehicle`); repeat "
-                        "it to compare cars: one row per design and car; default: the "
-                        "paper's Table 2 car")
+                   help=f"vehicle file with a [vehicle] table (see `halfcar vehicle`; "
+                        f"{common.VEHICLE_KEYS}); repeat it to compare cars: one row per "
+                        "design and car; default: the paper's Table 2 car")
     e.add_argument("--kt", type=STIFFNESS, default=None, action=Once,
                    help="tyre stiffness of both wheels, N/m (overrides the vehicle's)")
     e.add_argument("--event", required=True, action=Once, metavar="SPEC", help=EVENT_HELP)
@@ -274,6 +291,7 @@ def _event(sub) -> None:
     e.add_argument("--fluid", default=None, action=Once,
                    help="also simulate the fluid inerters: c1=..,c2=..,f0=.. or table4 / "
                         "geometry (default: ideal inerters only)")
+    _asymmetry(e)
     e.add_argument("--travel-limit", default=None, action=Once, metavar="METRES",
                    help="strut compression at the bump stop, m (flags contact; with --fluid "
                         "a stiff stop is simulated)")
