@@ -57,12 +57,17 @@ def append_weighted(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Append the weighting filters of the weighted outputs (and the point's) to a batch.
 
+    With a seat (``vehicle.seat``) the seat's Wk-weighted acceleration (``seat_acc_wk``,
+    from the model's ``seat_acc`` row) and the floor's under it (``seat_floor_acc_wk``, the
+    body point at the seat's position) come last: the two RMS of the SEAT value.
+
     Parameters
     ----------
-    A, E, C, D : ndarray, shapes (N, n, n), (N, n, 2), (N, 6, n), (N, 6, 2)
-        A model whose first two outputs are body and pitch acceleration (m/s^2, rad/s^2).
+    A, E, C, D : ndarray, shapes (N, n, n), (N, n, 2), (N, p, n), (N, p, 2)
+        A model whose first two outputs are body and pitch acceleration (m/s^2, rad/s^2),
+        with the ``p`` rows of :func:`lti.outputs.raw_columns` (6, or 7 with a seat).
     vehicle : HalfCar
-        The car (kept for the point's lever arm; the caller checks the point with
+        The car (its seat; the point's lever arm, which the caller checks with
         :func:`check_point`).
     point : float, optional
         Distance of the body point ahead of the CG, m.
@@ -73,10 +78,11 @@ def append_weighted(
         The model with the ``m`` filter states appended.
     E : ndarray, shape (N, n + m, 2)
         Its road input matrix.
-    C : ndarray, shape (N, 8, n + m) or (N, 9, n + m)
-        Its outputs: the six, then the weighted ones, in the order of
-        :func:`lti.outputs.solved_columns`.
-    D : ndarray, shape (N, 8, 2) or (N, 9, 2)
+    C : ndarray, shape (N, q, n + m)
+        Its outputs: the raw ones, then the weighted ones, in the order of
+        :func:`lti.outputs.solved_columns` (``q`` = 8, 9 with a point, 2 + 3 more with a
+        seat).
+    D : ndarray, shape (N, q, 2)
         Its feedthrough.
 
     References
@@ -87,12 +93,21 @@ def append_weighted(
     A, E, C, D = _cascade(A, E, C, D, C[:, 0], D[:, 0], "Wk")
     A, E, C, D = _cascade(A, E, C, D, C[:, 1], D[:, 1], "We")
     if point is not None:
-        n0 = C.shape[2]
-        # z_p'' = z_v'' - x phi'' (eq 4 sign: positive phi lowers the front)
-        rows_C = np.zeros((A.shape[0], A.shape[1]))
-        rows_C[:, :n0] = C[:, 0] - point * C[:, 1]
-        A, E, C, D = _cascade(A, E, C, D, rows_C, D[:, 0] - point * D[:, 1], "Wk")
+        A, E, C, D = _cascade(A, E, C, D, *_floor(C, D, point), "Wk")
+    if vehicle.seat is not None:
+        seat = len(outputs.RAW)  # the model's seat_acc row, after the six
+        if C.shape[1] <= seat:
+            raise InputError("the car has a seat, but the model has no seat_acc row (build "
+                             "it with this car)")
+        A, E, C, D = _cascade(A, E, C, D, C[:, seat], D[:, seat], "Wk")
+        A, E, C, D = _cascade(A, E, C, D, *_floor(C, D, vehicle.seat.position), "Wk")
     return A, E, C, D
+
+
+def _floor(C: np.ndarray, D: np.ndarray, x: float) -> tuple[np.ndarray, np.ndarray]:
+    """Rows of the vertical acceleration of the body point ``x`` m ahead of the CG:
+    ``z_p'' = z_v'' - x phi''`` (eq 4 sign: positive phi lowers the front)."""
+    return C[:, 0] - x * C[:, 1], D[:, 0] - x * D[:, 1]
 
 
 def check_point(vehicle: HalfCar, point: float | None) -> float | None:
@@ -154,10 +169,12 @@ def weighted_rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str,
 
     Returns
     -------
-    ndarray, shape (N, 8) or (N, 9)
-        Columns :func:`lti.outputs.solved_columns`: the six of :func:`lti.norm.rms_batch`,
-        then ``body_acc_wk`` (m/s^2), ``pitch_acc_we`` (rad/s^2) and, with a point,
-        ``point_acc_wk`` (m/s^2); a row of ``inf`` marks a design without a stationary RMS.
+    ndarray, shape (N, 8) or (N, 9); 3 more columns with a seat
+        Columns :func:`lti.outputs.solved_columns`: the six of :func:`lti.norm.rms_batch`
+        (and ``seat_acc`` with a seat), then ``body_acc_wk`` (m/s^2), ``pitch_acc_we``
+        (rad/s^2), with a point ``point_acc_wk`` (m/s^2), and with a seat ``seat_acc_wk``
+        and ``seat_floor_acc_wk`` (m/s^2); a row of ``inf`` marks a design without a
+        stationary RMS.
 
     Raises
     ------
@@ -185,7 +202,7 @@ def weighted_rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str,
     delay = road.delay(vehicle.wheelbase, speed)
     groups = design_arrays(vehicle, *as_suspension(designs).arrays())
     n = sum(len(g[0]) for g in groups)
-    var = np.zeros((n, len(outputs.solved_columns(point))))
+    var = np.zeros((n, len(outputs.solved_columns(point, seat=vehicle.seat is not None))))
     for idx, A, E, C, D in groups:
         A, E, C, D = append_weighted(A, E, C, D, vehicle, point)
         var[idx] = output_variances(A, E, C, D, road, speed, delay, independent=independent,
@@ -287,7 +304,8 @@ def select_rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str,
     Raises
     ------
     ValueError
-        For an unknown output name, or one that needs a point when none is given.
+        For an unknown output name, or one that needs a point when none is given (or a
+        seat on a car without one).
 
     Examples
     --------
@@ -301,12 +319,13 @@ def select_rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str,
     [[0.1849 0.1611]]
     """
     point = check_point(vehicle, point)
-    names = outputs.check(names, point)
-    if outputs.needs_weighting(names, point):
+    seat = vehicle.seat is not None
+    names = outputs.check(names, point, seat=seat)
+    if outputs.needs_weighting(names, point, seat=seat):
         r = weighted_rms_batch(vehicle, designs, road, speed, point=point,
                                independent=independent)
-        columns = outputs.solved_columns(point)
+        columns = outputs.solved_columns(point, seat=seat)
     else:
         r = rms_batch(vehicle, designs, road, speed, independent=independent)
-        columns = outputs.RAW
+        columns = outputs.raw_columns(seat)
     return outputs.derive(r, columns, names, outputs.Context(vehicle, point))

@@ -30,7 +30,17 @@ rear wheel (m); outputs are, in this order (:data:`OUTPUTS`):
 ``travel_rear``           m        ``z_vr - z_r``
 ``tire_load_front``       N        ``k_tf (z_wf - z_f)`` (dynamic tyre load)
 ``tire_load_rear``        N        ``k_tr (z_wr - z_r)``
+``seat_acc``              m/s^2    ``z_s''``, only with a seat (:class:`lti.vehicle.Seat`)
 ========================  =======  ====================================================
+
+A seat (seat and driver, mass ``m_s``, on a cushion ``k_s``, ``c_s`` at the body point
+``x`` m ahead of the CG, floor ``z_p = z_v - x phi``) adds the states ``z_s, z_s'`` after
+the struts' and the cushion's force ``F_s = k_s (z_s - z_p) + c_s (z_s' - z_p')``::
+
+    m_s z_s'' = -F_s,    generalised force on [z_v, phi]: F_s [1, -x]
+
+so the model's outputs are :func:`lti.outputs.raw_columns` of the car: the six, then
+``seat_acc`` with a seat.
 """
 
 from __future__ import annotations
@@ -70,14 +80,15 @@ class HalfCarModel:
         State matrix (SI units; its blocks are dimensionless, 1/s or 1/s^2).
     E : ndarray, shape (N, n, 2)
         Road-elevation input matrix (inputs in m).
-    C : ndarray, shape (N, 6, n)
-        Output matrix of the outputs :data:`OUTPUTS` (SI units).
-    D : ndarray, shape (N, 6, 2)
+    C : ndarray, shape (N, 6, n), or (N, 7, n) with a seat
+        Output matrix of the outputs :data:`OUTPUTS` (SI units), then ``seat_acc`` with a
+        seat (:func:`lti.outputs.raw_columns`).
+    D : ndarray, shape (N, 6, 2), or (N, 7, 2) with a seat
         Direct feed of the road elevations into the outputs (accelerations and tyre
         loads).
     states : tuple of str
         State names: ``z_v, phi, z_f, z_r``, their derivatives ``dz_v ...``, then
-        ``xi_front0 ...`` and ``xi_rear0 ...``.
+        ``xi_front0 ...`` and ``xi_rear0 ...``, then ``z_s, dz_s`` with a seat.
     """
 
     A: np.ndarray
@@ -127,7 +138,8 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
     rnet, rp = vehicle.installed("rear", rnet, rp)
     fr, rr = fnet.realize(fp), rnet.realize(rp)
     N, mf_, mr_ = fp.shape[0], fr.order, rr.order
-    n = 2 * N_COORDS + mf_ + mr_
+    seat = vehicle.seat
+    n = 2 * N_COORDS + mf_ + mr_ + (0 if seat is None else 2)
     gf, gr = vehicle.levers()
     Gf, Gr = np.outer(gf, gf), np.outer(gr, gr)
     Kt, Tw = vehicle.tire_matrices()
@@ -141,17 +153,30 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
     # generalised force of the remainder states: -g C xi
     Fx = np.concatenate([-gf[None, :, None] * fr.C[:, None, :],
                          -gr[None, :, None] * rr.C[:, None, :]], axis=2)
+    n_car = n - (0 if seat is None else 2)
+    if seat is not None:  # the cushion between the floor z_p = g_s . q and the seat z_s
+        gs = vehicle.point_lever(seat.position)
+        K = K + seat.stiffness * np.outer(gs, gs)
+        Cd = Cd + seat.damping * np.outer(gs, gs)
     Minv = np.linalg.inv(M)
-    q, dq, xi_f, xi_r = (slice(0, 4), slice(4, 8), slice(8, 8 + mf_), slice(8 + mf_, n))
+    q, dq, xi_f, xi_r = (slice(0, 4), slice(4, 8), slice(8, 8 + mf_), slice(8 + mf_, n_car))
     A = np.zeros((N, n, n))
     A[:, q, dq] = np.eye(N_COORDS)
     A[:, dq, q] = -Minv @ K
     A[:, dq, dq] = -Minv @ Cd
-    A[:, dq, 8:] = Minv @ Fx
+    A[:, dq, 8:n_car] = Minv @ Fx
     A[:, xi_f, dq] = fr.B[None, :, None] * gf[None, None, :]
     A[:, xi_r, dq] = rr.B[None, :, None] * gr[None, None, :]
     A[:, xi_f, xi_f] = fr.A
     A[:, xi_r, xi_r] = rr.A
+    if seat is not None:  # states z_s, z_s' last: m_s z_s'' = -F_s, the floor gets +F_s
+        zs, vs, ms = n_car, n_car + 1, seat.total_mass
+        A[:, dq, zs] = Minv @ (seat.stiffness * gs)
+        A[:, dq, vs] = Minv @ (seat.damping * gs)
+        A[:, zs, vs] = 1.0
+        A[:, vs, q] = seat.stiffness * gs / ms
+        A[:, vs, dq] = seat.damping * gs / ms
+        A[:, vs, zs], A[:, vs, vs] = -seat.stiffness / ms, -seat.damping / ms
     E = np.zeros((N, n, 2))
     E[:, dq, :] = Minv @ Tw
     if vehicle.tire_damping.any():
@@ -160,9 +185,13 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
     pos = np.zeros((N, N_COORDS, n))
     pos[:, :, q] = np.eye(N_COORDS)
     C, D = vehicle.output_rows(pos, A[:, dq, :], E[:, dq, :])
+    if seat is not None:  # seat_acc, the 7th output: z_s''
+        C = np.concatenate([C, A[:, None, n_car + 1, :]], axis=1)
+        D = np.concatenate([D, E[:, None, n_car + 1, :]], axis=1)
     states = (("z_v", "phi", "z_f", "z_r", "dz_v", "dphi", "dz_f", "dz_r")
               + tuple(f"xi_front{i}" for i in range(mf_))
-              + tuple(f"xi_rear{i}" for i in range(mr_)))
+              + tuple(f"xi_rear{i}" for i in range(mr_))
+              + (() if seat is None else ("z_s", "dz_s")))
     return HalfCarModel(A=A, E=E, C=C, D=D, states=states)
 
 
@@ -200,7 +229,8 @@ def statespace(vehicle: HalfCar, suspension: Suspension | str,
     -------
     control.StateSpace
         Inputs ``road_front``, ``road_rear`` (road elevations, m); outputs :data:`OUTPUTS`
-        (SI units: m/s^2, rad/s^2, m, N); states as in :attr:`HalfCarModel.states`.
+        (SI units: m/s^2, rad/s^2, m, N), then ``seat_acc`` with a seat; states as in
+        :attr:`HalfCarModel.states`.
 
     Examples
     --------
@@ -219,4 +249,5 @@ def statespace(vehicle: HalfCar, suspension: Suspension | str,
 
     m = build_model(vehicle, front.network, front.vector, rear.network, rear.vector)
     return control.ss(m.A[0], m.E[0], m.C[0], m.D[0], inputs=["road_front", "road_rear"],
-                      outputs=list(OUTPUTS), states=list(m.states), name=name)
+                      outputs=list(outputs.raw_columns(vehicle.seat is not None)),
+                      states=list(m.states), name=name)

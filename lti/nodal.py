@@ -48,6 +48,8 @@ POSITION_TOL = 1e-10
 TIRE_FEED_TOL = 1e-9
 #: Virtual node labels of the body's strut mounts (z_v - a phi and z_v + b phi).
 TOP_FRONT, TOP_REAR = -1, -2
+#: Virtual node label of the floor under a seat (z_v - x phi, x the seat's position).
+SEAT_FLOOR = -3
 
 
 def elements_of(strut: Strut, top: int, bottom: int,
@@ -92,9 +94,10 @@ class NodalModel:
         State matrix of the state ``x = [p, a']`` (reduced positions and velocities).
     E : (n, 2) ndarray
         Road elevation inputs (front, rear), m.
-    C : (6, n) ndarray
-        Output rows of :data:`lti.model.OUTPUTS` (SI units).
-    D : (6, 2) ndarray
+    C : (6, n) ndarray, (7, n) with a seat
+        Output rows of :data:`lti.model.OUTPUTS` (SI units), then ``seat_acc`` for a car
+        with a seat (:func:`lti.outputs.raw_columns`).
+    D : (6, 2) ndarray, (7, 2) with a seat
         Direct feed of the road elevations into the outputs.
     Bf : (n, m) ndarray
         Effect of the force pair across each of the m inerters (N), positive when it
@@ -106,7 +109,7 @@ class NodalModel:
         axle (``"front"``, ``"rear"``), the element name and its inertance, kg.
     W : (n, n) ndarray
         Energy matrix: ``1/2 x^T W x`` is the stored (kinetic + spring) energy, J.
-    Df : (6, m) ndarray
+    Df : (6, m) ndarray, (7, m) with a seat
         Direct feed of the port forces into the outputs (body and pitch acceleration; an
         inerter across the strut pushes the body directly): ``y = C x + D z_w + Df F``.
     """
@@ -154,7 +157,7 @@ class _Stamped:
     Fv: np.ndarray  # road velocities through the tyre dampers
     ports: list  # incidence vector of each inerter
     inerters: tuple
-    owners: tuple  # "vehicle" for the 4 vehicle coordinates, else the strut's axle
+    owners: tuple  # "vehicle" for the 4 vehicle coordinates, else the strut's axle or "seat"
 
 
 def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
@@ -176,15 +179,23 @@ def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
         els += [(axle,) + e for e in elements_of(strut, top, wheel, new_node)]
         if axle == "front":
             n_front = counter[0]
+    n_rear = counter[0]
+    seat = vehicle.seat
+    if seat is not None:  # the seat's own node, on the cushion over the floor
+        node = new_node()
+        els += [("seat", "k", "k_seat", seat.stiffness, SEAT_FLOOR, node)]
+        els += [("seat", "c", "c_seat", seat.damping, SEAT_FLOOR, node)] if seat.damping else []
     N = counter[0]
     owners = (("vehicle",) * N_COORDS + ("front",) * (n_front - N_COORDS)
-              + ("rear",) * (N - n_front))
+              + ("rear",) * (n_rear - n_front) + ("seat",) * (N - n_rear))
     gf, gr = vehicle.levers()
     rf, rr = vehicle.motion_ratios
     # strut terminals move r times the body point and the wheel (the strut's own axis);
     # internal nodes are strut coordinates, so every element value is the strut's own
     mounts = {TOP_FRONT: rf * (gf + np.eye(N_COORDS)[2]), TOP_REAR: rr * (gr + np.eye(N_COORDS)[3]),
               2: rf * np.eye(N_COORDS)[2], 3: rr * np.eye(N_COORDS)[3]}
+    if seat is not None:  # the floor under the seat, z_p = z_v - x phi
+        mounts[SEAT_FLOOR] = vehicle.point_lever(seat.position)
 
     def inc(node):  # incidence of a node: a body mount, a wheel, or an internal node
         v = np.zeros(N)
@@ -202,6 +213,8 @@ def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
     Fw, Fv = np.zeros((N, 2)), np.zeros((N, 2))
     Fw[:N_COORDS] = Tw
     Fv[:N_COORDS] = vehicle.tire_road_velocity()
+    if seat is not None:
+        M[N - 1, N - 1] = seat.total_mass
     ports = []
     for axle, kind, name, value, i, j in els:
         d = inc(i) - inc(j)
@@ -266,7 +279,8 @@ class NodeCoordinates:
     M, C, K : ndarray, shape (N, N)
         Stamped mass (kg, kg m^2), damping (N s/m) and stiffness (N/m; tyres included)
         matrices over the node coordinates ``r``: the 4 vehicle coordinates
-        ``[z_v, phi, z_f, z_r]`` (m, rad), then the struts' internal nodes (m).
+        ``[z_v, phi, z_f, z_r]`` (m, rad), then the struts' internal nodes (m), then a
+        seat's node (m).
     position : ndarray, shape (N, n)
         ``r = position @ x`` (m, rad): the node displacements of a state ``x``.  The free
         positions that the reduction drops (they load no spring and move no vehicle
@@ -275,7 +289,7 @@ class NodeCoordinates:
         ``r' = velocity @ x`` (m/s, rad/s), every node's velocity (exact).
     owners : tuple of str, length N
         ``"vehicle"`` for the 4 vehicle coordinates, else the axle (``"front"``,
-        ``"rear"``) whose strut holds the node.
+        ``"rear"``) whose strut holds the node, or ``"seat"`` for a seat's node (the last).
     """
 
     model: NodalModel
@@ -363,6 +377,11 @@ def node_coordinates(vehicle: HalfCar, front: Strut, rear: Strut,
     Cy, Dy = vehicle.output_rows(pos, acc, U1[:N_COORDS] @ E[da])
     Df = np.zeros((Cy.shape[0], m))  # port forces feed the accelerations directly
     Df[0:2] = U1[0:2] @ Bf[da]
+    if vehicle.seat is not None:  # seat_acc, the 7th output: the seat node's acceleration
+        s_ = st.M.shape[0] - 1
+        Cy = np.vstack([Cy, U1[s_] @ A[da]])
+        Dy = np.vstack([Dy, U1[s_] @ E[da]])
+        Df = np.vstack([Df, U1[s_] @ Bf[da]])
     W = np.zeros((n, n))
     W[da, da] = M11
     W[p_, p_] = Wp.T @ P.T @ st.K @ P @ Wp

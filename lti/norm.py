@@ -79,6 +79,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import numpy.typing as npt
 
+from . import outputs
 from ._validate import positive_int
 from .errors import InputError, InputTypeError
 from .model import OUTPUTS, HalfCarModel, build_model
@@ -627,8 +628,9 @@ def rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str, speed: fl
 
     Returns
     -------
-    ndarray, shape (N, 6)
-        RMS in the order of :data:`lti.model.OUTPUTS` (m/s^2, rad/s^2, m, m, N, N); a row of
+    ndarray, shape (N, 6), or (N, 7) with a seat
+        RMS in the order of :data:`lti.model.OUTPUTS` (m/s^2, rad/s^2, m, m, N, N), then
+        ``seat_acc`` (m/s^2) for a car with a seat (:func:`lti.outputs.raw_columns`); a row of
         ``inf`` marks a design without a reliable stationary RMS (module docstring;
         :func:`diagnose` says why).  ``N = 0`` gives an empty array.
 
@@ -666,7 +668,7 @@ def rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str, speed: fl
     delay = road.delay(vehicle.wheelbase, speed)
     groups = design_arrays(vehicle, front, front_params, rear, rear_params)
     n = sum(len(g[0]) for g in groups)
-    var = np.zeros((n, len(OUTPUTS)))
+    var = np.zeros((n, len(outputs.raw_columns(vehicle.seat is not None))))
     for idx, A, E, C, D in groups:
         var[idx] = output_variances(A, E, C, D, road, speed, delay, independent=independent,
                                     threads=threads)
@@ -800,7 +802,7 @@ def rms(vehicle: HalfCar, suspension: Suspension | str, road: Road | str,
     -------
     dict
         ``{name: rms}`` for :data:`lti.model.OUTPUTS`, SI units (m/s^2, rad/s^2, m, m, N,
-        N).
+        N), and ``seat_acc`` (m/s^2) for a car with a seat.
 
     Raises
     ------
@@ -835,4 +837,4 @@ def rms(vehicle: HalfCar, suspension: Suspension | str, road: Road | str,
         raise UnstableDesignError(
             f"design front={front.network.expression!r} {front.as_dict()}, rear="
             f"{rear.network.expression!r} {rear.as_dict()}: {diagnose(vehicle, front, rear)}")
-    return dict(zip(OUTPUTS, (float(x) for x in r)))
+    return dict(zip(outputs.raw_columns(vehicle.seat is not None), (float(x) for x in r)))

@@ -6,10 +6,11 @@ list of output names written elsewhere).  An output is one of seven kinds:
 ``raw``
     A column of the half-car model (:mod:`lti.model`), in the model's output order:
     body and pitch acceleration, front and rear suspension travel, front and rear dynamic
-    tyre load.
+    tyre load; then ``seat_acc`` when the car has a seat (:class:`lti.vehicle.Seat`).
 ``weighted``
     An ISO 2631-1 frequency-weighted acceleration, from a weighting filter appended to
-    the model (:mod:`lti.comfort`); ``point_acc_wk`` only when a body point is given.
+    the model (:mod:`lti.comfort`); ``point_acc_wk`` only when a body point is given,
+    ``seat_acc_wk`` and ``seat_floor_acc_wk`` only when the car has a seat.
 ``derived``
     Computed from other outputs after the solve, e.g. ``comfort_av``, the vibration
     total value of ISO 2631-1 clause 8.2, or ``tire_load_ratio_front``, the RMS dynamic
@@ -36,10 +37,18 @@ list of output names written elsewhere).  An output is one of seven kinds:
     extension, the smallest wheel load, the settling time; the worst over the events.
     Computed by :func:`event_values`.
 
+The seat outputs (``seat_only``: ``seat_acc``, ``seat_acc_wk``, ``seat_floor_acc_wk``, the
+SEAT value ``seat_value`` and ``event_seat_acc_wk_vdv``) exist only for a car with a seat,
+as ``point_acc_wk`` exists only with a point: :func:`names`, :func:`solved_columns` and
+:func:`base_columns` list them only with ``seat=True``; :func:`check` refuses them with
+``seat=False`` and, by default (``seat=None``, the car not yet known, as at a command
+line), accepts them, for the verb that knows the car to check again.
+
 Adding an output is one entry of :data:`REGISTRY`; every command, objective, Pareto axis
 and constraint then accepts it.  Values are SI throughout (m/s^2, rad/s^2, m, N, N/m,
 rad/s; ``-`` for ratios and probabilities), except the frequencies an engineer states in Hz
-(``ride_frequency_*``, ``bounce_frequency``, ``pitch_frequency``).
+(``ride_frequency_*``, ``bounce_frequency``, ``pitch_frequency``) and the SEAT value, a
+percentage (``%``) as ISO 10326-1 states it.
 """
 
 from __future__ import annotations
@@ -56,8 +65,8 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers only
     from .suspension import Suspension
     from .vehicle import HalfCar
 
-__all__ = ["Output", "REGISTRY", "KINDS", "RAW", "WEIGHTED", "POINT", "names",
-           "solved_columns", "check", "unit", "needs_weighting", "base_columns", "derive",
+__all__ = ["Output", "REGISTRY", "KINDS", "RAW", "WEIGHTED", "POINT", "SEAT", "names",
+           "raw_columns", "solved_columns", "check", "unit", "needs_weighting", "base_columns", "derive",
            "Context", "weighted_of", "label", "static_values", "modal_values", "event_values"]
 
 KINDS = ("raw", "weighted", "derived", "aggregate", "static", "modal", "event")
@@ -89,7 +98,7 @@ class Output:
         The output's name, the key of :data:`REGISTRY`.
     unit : str
         SI unit as printed (``m/s^2``, ``rad/s^2``, ``m``, ``N``, ``N/m``, ``rad/s``, ``s``,
-        ``m/s^1.75``, ``Hz``, ``-``).
+        ``m/s^1.75``, ``Hz``, ``%``, ``-``).
     kind : {"raw", "weighted", "derived", "aggregate", "static", "modal", "event"}
         How the output is obtained (see the module docstring).
     description : str
@@ -105,6 +114,8 @@ class Output:
         :class:`lti.event_metrics.EventMetrics`.
     point_only : bool
         Exists only when a body point is given.
+    seat_only : bool
+        Exists only for a car with a seat (:class:`lti.vehicle.Seat`).
     short : str
         A short label for table headers (default: the name).
     source, weighting : str
@@ -125,6 +136,7 @@ class Output:
     source: str = ""
     weighting: str = ""
     worst: str = "max"
+    seat_only: bool = False
 
     @property
     def label(self) -> str:
@@ -207,11 +219,18 @@ def _aggregate(name: str, how: str, quantity: str, unit: str) -> Output:
 
 
 def _event(name: str, unit: str, description: str, compute: Callable, *, needs: tuple = (),
-           point_only: bool = False, worst: str = "max") -> Output:
+           point_only: bool = False, worst: str = "max", seat_only: bool = False) -> Output:
     """An output of the response to road events (:mod:`lti.transient`,
     :mod:`lti.event_metrics`); ``compute(metrics) -> (N,)``, ``needs`` the time histories
     it reads besides the six raw ones."""
-    return Output(name, unit, "event", description, needs, compute, point_only, worst=worst)
+    return Output(name, unit, "event", description, needs, compute, point_only, worst=worst,
+                  seat_only=seat_only)
+
+
+def _seat_value(cols: Mapping, ctx: Context) -> np.ndarray:
+    """SEAT value, %: the seat's Wk-weighted RMS over the floor's under it."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return 100.0 * np.asarray(cols["seat_acc_wk"]) / np.asarray(cols["seat_floor_acc_wk"])
 
 
 def _ev_peak(output: str) -> Callable:
@@ -247,6 +266,9 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "front dynamic tyre load, the tyre spring's part k_t (z_w - z_f)", short="tyre f"),
     Output("tire_load_rear", "N", "raw",
            "rear dynamic tyre load, the tyre spring's part k_t (z_w - z_r)", short="tyre r"),
+    Output("seat_acc", "m/s^2", "raw",
+           "vertical acceleration of the seat (with its driver) on its cushion",
+           short="seat", seat_only=True),
     Output("body_acc_wk", "m/s^2", "weighted", "Wk-weighted vertical acceleration at the CG",
            source="body_acc", weighting="Wk"),
     Output("pitch_acc_we", "rad/s^2", "weighted", "We-weighted pitch acceleration",
@@ -254,6 +276,12 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
     Output("point_acc_wk", "m/s^2", "weighted",
            "Wk-weighted vertical acceleration of the body point", point_only=True,
            weighting="Wk"),
+    Output("seat_acc_wk", "m/s^2", "weighted",
+           "Wk-weighted vertical acceleration of the seat (ISO 2631-1, at the seat surface)",
+           source="seat_acc", weighting="Wk", short="seat wk", seat_only=True),
+    Output("seat_floor_acc_wk", "m/s^2", "weighted",
+           "Wk-weighted vertical acceleration of the floor under the seat (the body point "
+           "at the seat's position)", weighting="Wk", short="floor wk", seat_only=True),
     Output("comfort_av", "m/s^2", "derived",
            "ISO 2631-1 vibration total value (k_z = 1, k_ry = 0.4 m/rad)",
            ("body_acc_wk", "pitch_acc_we", "point_acc_wk"), _vtv),
@@ -280,6 +308,10 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
     Output("strut_travel_rear", "m", "derived",
            "rear strut travel: rear_motion_ratio x travel_rear (the strut with its top mount)",
            ("travel_rear",), _strut_travel(1, "strut_travel_rear"), short="strut r"),
+    Output("seat_value", "%", "derived",
+           "SEAT value: seat_acc_wk over seat_floor_acc_wk, as a percentage (below 100: the "
+           "seat isolates; ISO 10326-1)", ("seat_acc_wk", "seat_floor_acc_wk"), _seat_value,
+           short="SEAT %", seat_only=True),
     Output("static_stiffness_front", "N/m", "static", "front strut static stiffness k0",
            compute=_static("stiffness", 0), short="k0 f"),
     Output("static_stiffness_rear", "N/m", "static", "rear strut static stiffness k0",
@@ -345,6 +377,8 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            _ev_weighted("mtvv", "body_acc_wk"), needs=("body_acc_wk",)),
     _event("event_point_acc_wk_vdv", "m/s^1.75", "VDV of the Wk-weighted point acceleration",
            _ev_weighted("vdv", "point_acc_wk"), needs=("point_acc_wk",), point_only=True),
+    _event("event_seat_acc_wk_vdv", "m/s^1.75", "VDV of the Wk-weighted seat acceleration",
+           _ev_weighted("vdv", "seat_acc_wk"), needs=("seat_acc_wk",), seat_only=True),
     _event("event_compression_front", "m",
            "largest front compression in the events, at the wheel (the strut's: times "
            "its motion ratio)",
@@ -418,7 +452,8 @@ def event_values(requested: Sequence[str], metrics: Sequence) -> np.ndarray:
     return np.column_stack(cols) if cols else np.zeros((0, 0))
 
 
-def names(kinds: Iterable[str] = KINDS, point: float | None = None) -> tuple[str, ...]:
+def names(kinds: Iterable[str] = KINDS, point: float | None = None, *,
+          seat: bool = False) -> tuple[str, ...]:
     """Registered names of the given kinds, in registry order.
 
     Parameters
@@ -428,6 +463,10 @@ def names(kinds: Iterable[str] = KINDS, point: float | None = None) -> tuple[str
     point : float, optional
         The body point, m ahead of the CG; the point-only outputs (``point_acc_wk``,
         ``event_point_acc_wk_vdv``) are included only when it is given.
+    seat : bool, default False
+        Whether the car has a seat; the seat-only outputs (``seat_acc``, ``seat_acc_wk``,
+        ``seat_floor_acc_wk``, ``seat_value``, ``event_seat_acc_wk_vdv``) are included
+        only then.
 
     Returns
     -------
@@ -449,18 +488,38 @@ def names(kinds: Iterable[str] = KINDS, point: float | None = None) -> tuple[str
     if bad:
         raise InputError(f"kinds must be among {', '.join(KINDS)}, got {bad[0]!r}")
     return tuple(o.name for o in REGISTRY.values()
-                 if o.kind in kinds and (point is not None or not o.point_only))
+                 if o.kind in kinds and (point is not None or not o.point_only)
+                 and (seat or not o.seat_only))
 
 
-#: The model's output columns (raw kind), in order.
+#: The model's output columns (raw kind) of a car without a seat, in order.
 RAW = names(("raw",))
-#: The weighted outputs of every weighted solve (the point's comes after them).
-WEIGHTED = tuple(n for n in names(("weighted",)) if not REGISTRY[n].point_only)
+#: The weighted outputs of every weighted solve (the point's and the seat's come after them).
+WEIGHTED = names(("weighted",))
 #: The weighted acceleration of the body point.
 POINT = next(n for n in names(("weighted",), point=0.0) if REGISTRY[n].point_only)
+#: The outputs of a seat, in registry order (:attr:`Output.seat_only`).
+SEAT = tuple(o.name for o in REGISTRY.values() if o.seat_only)
 
 
-def solved_columns(point: float | None = None, weighted: bool = True) -> tuple[str, ...]:
+def raw_columns(seat: bool = False) -> tuple[str, ...]:
+    """The model's output columns: :data:`RAW`, then ``seat_acc`` for a car with a seat.
+
+    Parameters
+    ----------
+    seat : bool, default False
+        Whether the car has a seat (``vehicle.seat is not None``).
+
+    Returns
+    -------
+    tuple of str
+        The rows of :attr:`lti.model.HalfCarModel.C`, in order.
+    """
+    return names(("raw",), seat=seat)
+
+
+def solved_columns(point: float | None = None, weighted: bool = True, *,
+                   seat: bool = False) -> tuple[str, ...]:
     """Columns of one solve: the raw outputs, then (``weighted``) the weighted ones.
 
     Parameters
@@ -469,13 +528,16 @@ def solved_columns(point: float | None = None, weighted: bool = True) -> tuple[s
         The body point, m ahead of the CG; adds ``point_acc_wk`` to the weighted columns.
     weighted : bool, default True
         Whether the solve appends the ISO 2631-1 weighting filters.
+    seat : bool, default False
+        Whether the car has a seat: adds ``seat_acc`` to the raw columns and
+        ``seat_acc_wk``, ``seat_floor_acc_wk`` after the other weighted ones.
 
     Returns
     -------
     tuple of str
         Column names in solve order.
     """
-    return RAW + (names(("weighted",), point) if weighted else ())
+    return raw_columns(seat) + (names(("weighted",), point, seat=seat) if weighted else ())
 
 
 def weighted_of(raw: str) -> str | None:
@@ -545,7 +607,8 @@ def _get(name: str) -> Output:
 
 
 def check(requested: Iterable[str], point: float | None = None,
-          kinds: Iterable[str] = KINDS, what: str = "output") -> tuple[str, ...]:
+          kinds: Iterable[str] = KINDS, what: str = "output", *,
+          seat: bool | None = None) -> tuple[str, ...]:
     """Check that every requested name is a known output of ``kinds``.
 
     Parameters
@@ -558,6 +621,10 @@ def check(requested: Iterable[str], point: float | None = None,
         The kinds accepted, among :data:`KINDS`.
     what : str, default 'output'
         What the names are, in error messages (e.g. ``"objective"``).
+    seat : bool or None, default None
+        Whether the car has a seat: False refuses the seat-only outputs, True accepts
+        them; None (the car not known yet, as at a command line) accepts them, for the
+        verb that knows the car to check again.
 
     Returns
     -------
@@ -569,24 +636,27 @@ def check(requested: Iterable[str], point: float | None = None,
     TypeError
         If ``requested`` is a string or holds a name that is not a string.
     ValueError
-        Naming the first unknown name (with the hint that ``point_acc_wk`` needs a point),
-        or for a kind not in :data:`KINDS`.
+        Naming the first unknown name (with the hint that ``point_acc_wk`` needs a point,
+        or that a seat output needs a seat), or for a kind not in :data:`KINDS`.
     """
     if isinstance(requested, str):
         raise InputTypeError(f"{what}s must be a sequence of names, got the string {requested!r}")
     requested = tuple(requested)
-    known = names(kinds, point)
+    known = names(kinds, point, seat=seat is not False)
     for n in requested:
         if not isinstance(n, str):
             raise InputTypeError(f"{what} names must be strings, got {n!r}")
         if n not in known:
             hint = (" (point_acc_wk needs a point)" if n in REGISTRY and
-                    REGISTRY[n].point_only else "")
+                    REGISTRY[n].point_only else
+                    f" ({n} needs a car with a seat: a [seat] table in the vehicle file, on "
+                    "every load)" if n in REGISTRY and REGISTRY[n].seat_only else "")
             raise InputError(f"unknown {what} {n[:80]!r}: {what}s are {', '.join(known)}{hint}")
     return requested
 
 
-def base_columns(requested: Sequence[str], point: float | None = None) -> tuple[str, ...]:
+def base_columns(requested: Sequence[str], point: float | None = None, *,
+                 seat: bool = False) -> tuple[str, ...]:
     """The solved columns that ``requested`` needs, in solve order.
 
     Parameters
@@ -596,6 +666,8 @@ def base_columns(requested: Sequence[str], point: float | None = None) -> tuple[
     point : float, optional
         The body point, m ahead of the CG; without it ``point_acc_wk`` is not needed
         (``comfort_av`` then uses the CG's acceleration).
+    seat : bool, default False
+        Whether the car has a seat (the seat's columns are solved only then).
 
     Returns
     -------
@@ -624,10 +696,11 @@ def base_columns(requested: Sequence[str], point: float | None = None) -> tuple[
 
     for n in requested:
         add(n)
-    return tuple(n for n in solved_columns(point) if n in need)
+    return tuple(n for n in solved_columns(point, seat=seat) if n in need)
 
 
-def needs_weighting(requested: Sequence[str], point: float | None = None) -> bool:
+def needs_weighting(requested: Sequence[str], point: float | None = None, *,
+                    seat: bool = False) -> bool:
     """Whether any of ``requested`` needs the weighting filters.
 
     Parameters
@@ -636,6 +709,8 @@ def needs_weighting(requested: Sequence[str], point: float | None = None) -> boo
         Output names of any kind.
     point : float, optional
         The body point, m ahead of the CG.
+    seat : bool, default False
+        Whether the car has a seat.
 
     Returns
     -------
@@ -647,7 +722,8 @@ def needs_weighting(requested: Sequence[str], point: float | None = None) -> boo
     ValueError
         For an unknown name.
     """
-    return any(REGISTRY[n].kind == "weighted" for n in base_columns(requested, point))
+    return any(REGISTRY[n].kind == "weighted" for n in base_columns(requested, point,
+                                                                      seat=seat))
 
 
 def derive(values: np.ndarray, columns: Sequence[str], requested: Sequence[str],

@@ -12,19 +12,20 @@ and the node-level model of :mod:`nonlinear.model`.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from ._validate import validate_fields
+from ._validate import finite_number, shown, validate_fields
 from .errors import InputError, InputTypeError
 from .files import load_toml, read_regular
 from .network import Network, parse_network
 
-__all__ = ["HalfCar", "DEFAULT_TIRE_STIFFNESS", "N_COORDS", "GRAVITY", "AXLES",
-           "MOUNT_NAMES", "INSTALLATION"]
+__all__ = ["HalfCar", "Seat", "DEFAULT_TIRE_STIFFNESS", "N_COORDS", "GRAVITY", "AXLES",
+           "MOUNT_NAMES", "INSTALLATION", "SEAT_RANGE"]
 
 #: Standard gravity, m/s^2 (ISO 80000-3).
 GRAVITY = 9.80665
@@ -67,6 +68,143 @@ INSTALLATION = ("front_motion_ratio", "rear_motion_ratio", "front_tire_damping",
                 "front_top_mount_damping", "rear_top_mount_damping")
 
 
+#: Supported seat parameters (:class:`Seat`), ``(low, high, unit)``; the position is checked
+#: against the car's axles instead (``-b <= position <= a``).
+SEAT_RANGE = {
+    "mass": (0.1, 1e4, "kg"), "stiffness": (1e2, 1e9, "N/m"), "damping": (0.0, 1e6, "N s/m"),
+    "driver_mass": (0.0, 1e4, "kg"),
+}
+#: The keys a ``[seat]`` table must give (``driver_mass`` may be left out: no driver).
+SEAT_REQUIRED = ("mass", "stiffness", "damping", "position")
+
+
+@dataclass(frozen=True)
+class Seat:
+    """A seat on its cushion: one mass on a spring and a damper, on the body at a point.
+
+    The seat and its occupant move as one mass ``m_s = mass + driver_mass`` on the cushion
+    (spring ``k_s`` and damper ``c_s`` in parallel), which stands on the body point
+    ``position`` m ahead of the centre of gravity (the floor, ``z_p = z_v - x phi``).  The
+    cushion's force ``F_s = k_s (z_s - z_p) + c_s (z_s' - z_p')`` pushes the seat down and
+    the floor up: the seat is a state of the model that loads the body there
+    (:meth:`HalfCar.seat_matrices`).
+
+    Parameters
+    ----------
+    mass : float
+        The seat's own moving mass, kg (> 0).
+    stiffness : float
+        The cushion's stiffness ``k_s``, N/m.
+    damping : float
+        The cushion's damping ``c_s``, N s/m (0 allowed: the seat then loses energy only
+        through the body).
+    position : float
+        Where the seat stands, m ahead of the centre of gravity (negative behind it); the
+        car checks that it lies between the axles, ``-b <= position <= a``.
+    driver_mass : float, default 0
+        The occupant's mass moving with the seat, kg.
+
+    Raises
+    ------
+    TypeError
+        If a field is not a real number.
+    ValueError
+        If a field is not finite, a mass or the stiffness not positive, or a value lies
+        outside :data:`SEAT_RANGE`; the message names the field.
+
+    Examples
+    --------
+    >>> seat = Seat(mass=15.0, stiffness=30e3, damping=600.0, position=0.3, driver_mass=75.0)
+    >>> seat.total_mass
+    90.0
+    >>> round(seat.frequency_hz, 3)  # the cushion on a fixed floor, sqrt(k_s/m_s)/2pi
+    2.905
+    """
+
+    mass: float
+    stiffness: float
+    damping: float
+    position: float
+    driver_mass: float = 0.0
+
+    def __post_init__(self) -> None:
+        validate_fields(self, positive=("mass", "stiffness"),
+                        nonnegative=("damping", "driver_mass"))
+        object.__setattr__(self, "position",
+                           finite_number("seat", "position", self.position, "m"))
+        for name, (lo, hi, unit) in SEAT_RANGE.items():
+            v = getattr(self, name)
+            if not lo <= v <= hi:
+                raise InputError(f"seat.{name} must lie between {lo:g} and {hi:g} {unit}, "
+                                 f"got {v:g}")
+
+    @property
+    def total_mass(self) -> float:
+        """``m_s``, the seat and its occupant, kg."""
+        return self.mass + self.driver_mass
+
+    @property
+    def frequency_hz(self) -> float:
+        """``sqrt(k_s / m_s) / 2 pi``: the seat on its cushion over a fixed floor, Hz."""
+        return math.sqrt(self.stiffness / self.total_mass) / (2 * math.pi)
+
+    def as_dict(self) -> dict:
+        """``{field: value}``, SI units: the ``[seat]`` table and the JSON's
+        ``inputs.vehicle.seat``; :meth:`from_mapping` inverts it."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, object], source: str = "seat") -> Seat:
+        """A seat from ``{field: value}``: ``mass``, ``stiffness``, ``damping`` and
+        ``position`` required, ``driver_mass`` optional.
+
+        Parameters
+        ----------
+        values : mapping of str to float
+            Field name to value, SI units (kg, N/m, N s/m, m).
+        source : str, default 'seat'
+            Where the values came from, the prefix of every error message.
+
+        Returns
+        -------
+        Seat
+            The seat.
+
+        Raises
+        ------
+        ValueError
+            For a mapping that is not one, an unknown or missing key, a non-number or an
+            out-of-range value; the message names the key and ``source``.
+        """
+        if not isinstance(values, Mapping):
+            raise InputError(f"{source}: the seat must be a table of {', '.join(SEAT_REQUIRED)}"
+                             f" (and optionally driver_mass), got {shown(values)}")
+        names = [f.name for f in fields(cls)]
+        for key, value in values.items():
+            if key not in names:
+                raise InputError(f"{source}: unknown seat key {shown(key)}; the keys are "
+                                 f"{', '.join(names)}")
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise InputError(f"{source}: seat.{key} must be a number, got {shown(value)}")
+        missing = [k for k in SEAT_REQUIRED if k not in values]
+        if missing:
+            raise InputError(f"{source}: the seat needs {missing[0]} (its keys: "
+                             f"{', '.join(SEAT_REQUIRED)}, and optionally driver_mass)")
+        try:
+            return cls(**values)  # type: ignore[arg-type]  # each checked a number above
+        except ValueError as e:
+            raise InputError(f"{source}: {e}") from None
+
+    def describe(self) -> str:
+        """The seat in words, e.g. ``"seat 15 kg + driver 75 kg on 30 kN/m, 600 N s/m at
+        0.3 m ahead of the CG"``."""
+        driver = f" + driver {self.driver_mass:g} kg" if self.driver_mass else ""
+        where = (f"{abs(self.position):g} m {'ahead of' if self.position >= 0 else 'behind'} "
+                 "the CG")
+        return (f"seat {self.mass:g} kg{driver} on {self.stiffness / 1e3:g} kN/m, "
+                f"{self.damping:g} N s/m at {where}")
+
+
 @dataclass(frozen=True)
 class HalfCar:
     """Half-car vehicle parameters (bounce + pitch, two unsprung masses, tyre springs).
@@ -99,6 +237,10 @@ class HalfCar:
         and the body), or None for a rigid mount.
     front_top_mount_damping, rear_top_mount_damping : float, default 0
         ``c_m``, N s/m, in parallel with the mount's stiffness (needs one).
+    seat : Seat or None, default None
+        A seat on its cushion (:class:`Seat`, a ``[seat]`` table of a vehicle file), or
+        None for none.  With a seat the model has the seat's mass as two more states and
+        the output ``seat_acc``; its weight adds to the corner loads (:attr:`corner_masses`).
 
     Raises
     ------
@@ -144,9 +286,10 @@ class HalfCar:
     rear_top_mount_stiffness: float | None = None
     front_top_mount_damping: float = 0.0
     rear_top_mount_damping: float = 0.0
+    seat: Seat | None = None
 
     def __post_init__(self) -> None:
-        names = [f.name for f in fields(self)]
+        names = [f.name for f in fields(self) if f.name != "seat"]
         validate_fields(self, positive=[n for n in names if n not in NONNEGATIVE + OPTIONAL
                                         or getattr(self, n) is not None and n in OPTIONAL],
                         nonnegative=NONNEGATIVE)
@@ -162,6 +305,13 @@ class HalfCar:
                                  f"{axle}_top_mount_damping = "
                                  f"{getattr(self, f'{axle}_top_mount_damping'):g} N s/m "
                                  "and no stiffness")
+        if self.seat is not None:
+            if not isinstance(self.seat, Seat):
+                raise InputTypeError(f"seat must be a Seat or None, got {shown(self.seat)}")
+            if not -self.b <= self.seat.position <= self.a:
+                raise InputError(f"seat.position must lie on the body between the axles, "
+                                 f"-b <= position <= a (-{self.b:g} to {self.a:g} m), got "
+                                 f"{self.seat.position:g} m")
 
     @property
     def wheelbase(self) -> float:
@@ -191,12 +341,17 @@ class HalfCar:
             the key and ``source``.
         """
         names = [f.name for f in fields(cls)]
+        values = dict(values)
         for key, value in values.items():
             if key not in names:
                 raise InputError(f"{source}: unknown key {key!r}; the keys are "
                                  f"{', '.join(names)}")
-            if value is None and key in OPTIONAL:
-                continue  # as_dict's form of an absent (rigid) top mount
+            if value is None and key in OPTIONAL + ("seat",):
+                continue  # as_dict's form of an absent (rigid) top mount, or of no seat
+            if key == "seat":
+                if not isinstance(value, Seat):  # as_dict's form: the seat's own mapping
+                    values[key] = Seat.from_mapping(value, source)  # type: ignore[arg-type]
+                continue
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise InputError(f"{source}: {key} must be a number, got {value!r}")
         try:
@@ -230,7 +385,8 @@ class HalfCar:
 
     @classmethod
     def from_toml(cls, path: str | os.PathLike) -> HalfCar:
-        """Read a ``[vehicle]`` table whose keys are the field names (SI units).
+        """Read a ``[vehicle]`` table whose keys are the field names (SI units), and an
+        optional ``[seat]`` table (:class:`Seat`'s fields) beside it.
 
         Parameters
         ----------
@@ -247,8 +403,10 @@ class HalfCar:
         TypeError
             If ``path`` is not a str or path-like.
         ValueError
-            If the file cannot be read or parsed, has no ``[vehicle]`` table, or a key is
-            unknown, not a number or out of range (the message names the file and key).
+            If the file cannot be read or parsed, has no ``[vehicle]`` table (a ``[seat]``
+            alone is refused: it needs the car it sits in), or a key is unknown, missing
+            (of the seat), not a number or out of range (the message names the file and
+            key).
         """
         import tomllib  # lazy: only vehicle files need it
 
@@ -274,11 +432,24 @@ class HalfCar:
             if str(e).startswith("vehicle file"):
                 raise
             raise InputError(f"vehicle file {path}: not valid TOML ({str(e)[:120]})") from None
-        extra = [k for k in data if k != "vehicle"]
+        extra = [k for k in data if k not in ("vehicle", "seat")]
         if "vehicle" not in data or not isinstance(data["vehicle"], dict) or extra:
+            seat = " (a [seat] needs the [vehicle] it sits in; an empty [vehicle] is Table " \
+                   "2's car)" if "seat" in data and "vehicle" not in data else ""
             raise InputError(f"vehicle file {path}: the file must hold exactly one [vehicle] "
-                             f"table{'' if not extra else f', found {extra[0]!r}'}")
-        return cls.from_mapping(data["vehicle"], f"vehicle file {path}")
+                             f"table, and optionally a [seat] table"
+                             f"{'' if not extra else f', found {extra[0]!r}'}{seat}")
+        if "seat" in data["vehicle"]:
+            raise InputError(f"vehicle file {path}: the seat is a table of its own, [seat], "
+                             "beside [vehicle], not a key of it")
+        if "seat" in data and not isinstance(data["seat"], dict):
+            raise InputError(f"vehicle file {path}: seat must be a [seat] table of "
+                             f"{', '.join(SEAT_REQUIRED)} (and optionally driver_mass), got "
+                             f"{shown(data['seat'])}")
+        values = dict(data["vehicle"])
+        if "seat" in data:
+            values["seat"] = Seat.from_mapping(data["seat"], f"vehicle file {path}: [seat]")
+        return cls.from_mapping(values, f"vehicle file {path}")
 
     def as_dict(self) -> dict:
         """Serialise the car: the one form used for JSON inputs and checkpoints.
@@ -286,9 +457,12 @@ class HalfCar:
         Returns
         -------
         dict
-            ``{field: value}`` in SI units; :meth:`from_mapping` inverts it.
+            ``{field: value}`` in SI units, ``seat`` as the seat's own dict (or None);
+            :meth:`from_mapping` inverts it.
         """
-        return {f.name: getattr(self, f.name) for f in fields(self)}
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        out["seat"] = None if self.seat is None else self.seat.as_dict()
+        return out
 
     def changes(self, base: HalfCar | None = None) -> dict:
         """The fields that differ from ``base``.
@@ -333,7 +507,7 @@ class HalfCar:
         given = self.given_keys or frozenset()
         # the installation's defaults (a strut at the wheel on a rigid mount, an undamped
         # tyre) are not Table 2's values: they are not "the rest"
-        keys = {k for k in self.as_dict() if k not in INSTALLATION or k in changed}
+        keys = {k for k in self.as_dict() if k not in INSTALLATION + ("seat",) or k in changed}
         every = given >= keys
         if not changed:
             kt = self.front_tire_stiffness
@@ -342,7 +516,8 @@ class HalfCar:
             tyres = ("" if {"front_tire_stiffness", "rear_tire_stiffness"} <= given
                      else ", our choice: Table 2 gives none")
             return f"{where}Table 2 car (tyres {kt / 1e3:g} kN/m{tyres})"
-        parts = [f"{k} {v:g}" + ("" if VEHICLE_RANGE[k][2] == "-" else f" {VEHICLE_RANGE[k][2]}")
+        parts = [self.seat.describe() if k == "seat" and self.seat is not None else
+                 f"{k} {v:g}" + ("" if VEHICLE_RANGE[k][2] == "-" else f" {VEHICLE_RANGE[k][2]}")
                  for k, v in changed.items()]
         rest = ("" if len(changed) == len(keys) else
                 " (every other key given, each equal to Table 2's)" if every else
@@ -350,7 +525,7 @@ class HalfCar:
         return f"{where}" + ", ".join(parts) + rest
 
     def to_toml(self) -> str:
-        """This car as a ``[vehicle]`` TOML table, with units in comments.
+        """This car as a ``[vehicle]`` TOML table (and its ``[seat]``), with units in comments.
 
         Returns
         -------
@@ -363,22 +538,41 @@ class HalfCar:
         lines = ["# halfcar vehicle file: SI units; missing keys keep the defaults "
                  "(the paper's Table 2, tyres 200 kN/m)", "[vehicle]"]
         for f in fields(self):
+            if f.name == "seat":
+                continue
             value, note = getattr(self, f.name), notes.get(f.name, VEHICLE_RANGE[f.name][2])
             lines.append(f"# {f.name} = 1e6  # N/m; absent: a rigid mount" if value is None
                          else f"{f.name} = {value!r}  # {note}")
+        if self.seat is not None:
+            seat_notes = {"position": "m ahead of the CG", "driver_mass": "kg, moving with "
+                          "the seat"}
+            lines += ["", "# the seat on its cushion, at a point of the body", "[seat]"]
+            lines += [f"{k} = {v!r}  # {seat_notes.get(k) or SEAT_RANGE[k][2]}"
+                      for k, v in self.seat.as_dict().items()]
         return "\n".join(lines) + "\n"
 
     @property
     def corner_masses(self) -> np.ndarray:
-        """Sprung mass carried by the front and the rear strut, ``[m b, m a]/(a + b)``, kg."""
-        return self.body_mass * np.array([self.b, self.a]) / self.wheelbase
+        """Sprung mass carried by the front and the rear strut, ``[m b, m a]/(a + b)``, kg.
+
+        With a seat of mass ``m_s`` (seat and driver) at ``x`` m ahead of the CG, its
+        share too: ``+ m_s [b + x, a - x]/(a + b)`` (the balance of forces and of moments
+        about either axle; the cushion carries the seat's weight onto the body there).
+        """
+        masses = self.body_mass * np.array([self.b, self.a]) / self.wheelbase
+        if self.seat is not None:
+            x = self.seat.position
+            masses = masses + self.seat.total_mass * np.array([self.b + x, self.a - x]) \
+                / self.wheelbase
+        return masses
 
     @property
     def corner_loads(self) -> np.ndarray:
         """Static load the body puts on the front and the rear wheel, N.
 
         ``g m [b, a]/(a + b)``, from the balance of forces and of moments about the CG at
-        rest; the strut's own load is this over the motion ratio (:attr:`strut_loads`).
+        rest, plus a seat's share ``g m_s [b + x, a - x]/(a + b)`` (:attr:`corner_masses`);
+        the strut's own load is this over the motion ratio (:attr:`strut_loads`).
         """
         return GRAVITY * self.corner_masses
 

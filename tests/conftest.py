@@ -31,7 +31,8 @@ def dynamic_stiffness_response(vehicle: HalfCar, front, rear, omega):
 
     Builds the 4x4 dynamic stiffness ``-w^2 M + K_t + sum g g^T (j w) Y(j w)`` from the
     *symbolic* admittance (sympy) of each strut and the equations of motion written out by
-    hand, and solves it at each frequency.  Returns H of shape (len(omega), 6, 2).
+    hand, and solves it at each frequency.  Returns H of shape (len(omega), 6, 2), or
+    (len(omega), 7, 2) for a car with a seat (``seat_acc`` last).
     """
     from types import SimpleNamespace
 
@@ -48,7 +49,8 @@ def dynamic_stiffness_response(vehicle: HalfCar, front, rear, omega):
 
 def _dynamic_stiffness(vehicle, yf, yr, w):
     """Solve the hand-written 4x4 dynamic stiffness for strut admittances Y(jw) (arrays),
-    with the car's installation: motion ratios, top mounts, tyre dampers."""
+    with the car's installation: motion ratios, top mounts, tyre dampers; with a seat, 5x5
+    (the seat's coordinate last) and a 7th output, the seat's acceleration."""
     a, b = vehicle.a, vehicle.b
     gf = np.array([1.0, -a, -1.0, 0.0])
     gr = np.array([1.0, b, 0.0, -1.0])
@@ -78,14 +80,28 @@ def _dynamic_stiffness(vehicle, yf, yr, w):
          + Zr * np.outer(gr, gr))
     F = np.zeros((len(w), 4, 2), dtype=complex)
     F[:, 2, 0], F[:, 3, 1] = ktf + jw * ctf, ktr + jw * ctr  # the tyre spring and damper
-    q = np.linalg.solve(Z, F)  # (nw, 4, 2)
-    H = np.zeros((len(w), 6, 2), dtype=complex)
+    seat = vehicle.seat
+    if seat is not None:
+        # a 5th coordinate z_s: the seat mass m_s on its cushion k_s + j w c_s, which stands
+        # on the floor z_p = z_v - x phi = gs . q (its force pulls the floor and the seat
+        # together: the stiffness of a spring between gs . q and z_s)
+        gs = np.array([1.0, -seat.position, 0.0, 0.0])
+        zc = (seat.stiffness + jw * seat.damping)[:, None, None]
+        Z5 = np.zeros((len(w), 5, 5), dtype=complex)
+        Z5[:, :4, :4] = Z + zc * np.outer(gs, gs)
+        Z5[:, :4, 4] = Z5[:, 4, :4] = -zc[:, :, 0] * gs
+        Z5[:, 4, 4] = -(w**2) * (seat.mass + seat.driver_mass) + zc[:, 0, 0]
+        Z, F = Z5, np.concatenate([F, np.zeros((len(w), 1, 2))], axis=1)
+    q = np.linalg.solve(Z, F)  # (nw, 4, 2), or (nw, 5, 2) with a seat
+    H = np.zeros((len(w), 6 if seat is None else 7, 2), dtype=complex)
     H[:, 0] = -(w**2)[:, None] * q[:, 0]
     H[:, 1] = -(w**2)[:, None] * q[:, 1]
-    H[:, 2] = np.einsum("i,wij->wj", gf, q)
-    H[:, 3] = np.einsum("i,wij->wj", gr, q)
+    H[:, 2] = np.einsum("i,wij->wj", gf, q[:, :4])
+    H[:, 3] = np.einsum("i,wij->wj", gr, q[:, :4])
     H[:, 4] = ktf * (np.array([1, 0]) - q[:, 2])  # the tyre spring's part of the load
     H[:, 5] = ktr * (np.array([0, 1]) - q[:, 3])
+    if seat is not None:
+        H[:, 6] = -(w**2)[:, None] * q[:, 4]  # seat_acc
     return H
 
 
