@@ -8,8 +8,9 @@ The names a user scripts, in one namespace: a few nouns, and verbs that take the
     0.9602
 
 The nouns
-    :class:`HalfCar` (the car, Table 2), :class:`Suspension` (the front and rear struts of
-    a design, or of a batch: a preset by name or a network with values), :class:`Scenario`
+    :class:`HalfCar` (the car, Table 2; :class:`Seat`, a seat on it), :class:`Suspension`
+    (the front and rear struts of a design, or of a batch: a preset by name or a network
+    with values), :class:`Scenario`
     (where and how the car is used: :class:`Condition` x :class:`LoadCase`, road events
     :class:`EventCase`, the aggregate rule), :class:`Objective` (:class:`Weights` of eq 24
     or any outputs) and :class:`Constraint`; :class:`Network`, :class:`Strut`,
@@ -52,8 +53,8 @@ from ._lazy import lazy_exports
 #: Public name -> the module that defines it.
 _EXPORTS = {
     # the nouns
-    "HalfCar": "vehicle", "Road": "road", "Network": "network", "Strut": "network",
-    "parse_network": "network", "LAYOUTS": "presets", "layout": "presets",
+    "HalfCar": "vehicle", "Seat": "vehicle", "Road": "road", "Network": "network",
+    "Strut": "network", "parse_network": "network", "LAYOUTS": "presets", "layout": "presets",
     "resolve_layout": "presets", "Suspension": "suspension", "Scenario": "scenario",
     "Condition": "cases", "LoadCase": "cases", "EventCase": "cases", "Objective": "fitness",
     "Weights": "fitness", "Constraint": "problem", "DesignProblem": "problem", "EXACT": "problem",
@@ -75,7 +76,7 @@ _EXPORTS = {
     "Ramp": "events", "MeasuredProfile": "events",
 }
 
-__all__ = ["HalfCar", "Road", "Network", "Strut", "parse_network", "LAYOUTS", "layout",
+__all__ = ["HalfCar", "Seat", "Road", "Network", "Strut", "parse_network", "LAYOUTS", "layout",
            "resolve_layout", "Suspension", "Scenario", "Condition", "LoadCase", "EventCase",
            "Objective", "Weights", "Constraint", "DesignProblem", "EXACT", "PSOOptions",
            "read_design", "write_design", "design_toml", "parse_design",
@@ -109,6 +110,6 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and editors only
     from .swarm import OptimizedLayout, PSOOptions, optimize, tune
     from .sweep import SweepResult, sweep
     from .transient import EventResponse, event_response, measurement_period
-    from .vehicle import HalfCar
+    from .vehicle import HalfCar, Seat
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

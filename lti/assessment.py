@@ -104,17 +104,20 @@ TIRE_LOAD_RATIO_MAX = 1 / 3
 TRAVEL_SAG_FRACTION = 1 / 3
 
 
-def case_outputs(point: float | None = None) -> tuple[str, ...]:
+def case_outputs(point: float | None = None, *, seat: bool = False) -> tuple[str, ...]:
     """The names of the outputs reported on every case of an assessment.
 
     They are the solved outputs (:func:`lti.outputs.solved_columns`), ``comfort_av``, road
-    holding (:data:`ROAD_HOLDING`), and the larger travel and tyre load of the two axles.
+    holding (:data:`ROAD_HOLDING`), and the larger travel and tyre load of the two axles;
+    with a seat, the SEAT value (``seat_value``) too.
 
     Parameters
     ----------
     point : float, optional
         A body point this far ahead of the CG, m, whose ISO 2631-1 weighted acceleration
         is added (``None``: none).
+    seat : bool, default False
+        Whether the car has a seat (on every load): its outputs are added.
 
     Returns
     -------
@@ -127,8 +130,14 @@ def case_outputs(point: float | None = None) -> tuple[str, ...]:
     >>> case_outputs()[:3]
     ('body_acc', 'pitch_acc', 'travel_front')
     """
-    return tuple(dict.fromkeys((*outputs.solved_columns(point), "comfort_av", *ROAD_HOLDING,
-                                "travel_max", "tire_load_max")))
+    return tuple(dict.fromkeys((*outputs.solved_columns(point, seat=seat), "comfort_av",
+                                *ROAD_HOLDING, "travel_max", "tire_load_max",
+                                *_seat_value(seat))))
+
+
+def _seat_value(seat: bool) -> tuple[str, ...]:
+    """``("seat_value",)`` for a car with a seat, else ``()``."""
+    return ("seat_value",) if seat else ()
 
 
 @dataclass(frozen=True)
@@ -596,7 +605,7 @@ def event_lines(events: Mapping | None, flight: str = FLIGHT) -> list[str]:
     out = [f"road events ({len(events['events'])}; the worst over them; each over its "
            "measurement period, as halfcar event: 0 to "
            + ", ".join(f"{e['duration']:.4g} s" for e in events["events"]) + "):"]
-    for name in outputs.names(("event",), 0.0):
+    for name in outputs.names(("event",), 0.0, seat=True):  # those of the run: in vals
         if name not in vals:
             continue
         key = "S0" if "S0" in vals[name] else "baseline"
@@ -890,7 +899,8 @@ class Assessment(Result):
                                        independent=scen.independent),
                         "profile": {**self.problem.describe(), "constraints": cons}}}
         c, (ld,) = self.case, self.loads
-        return {**{k: c.values[k] for k in (*outputs.solved_columns(scen.point), *ROAD_HOLDING)},
+        return {**{k: c.values[k] for k in (*outputs.solved_columns(scen.point, seat=scen.seat),
+                                            *ROAD_HOLDING, *_seat_value(scen.seat))},
                 "J": self.J, "J_terms": {"weighted": self.weighted_term,
                                          "travel_penalty": self.travel_penalty},
                 "comfort": {"a_v": c.comfort.a_v, "bands": list(c.comfort.bands),
@@ -916,7 +926,8 @@ class Assessment(Result):
                  f"{'output':<16}{'unit':<9}{'RMS':>12}{name:>12}{'change':>9}"]
         lines += [f"{k:<16}{outputs.unit(k):<9}{r[k]:>12.5g}{base[k]:>12.5g}"
                   f" {100 * (r[k] / base[k] - 1):>8.1f}%"
-                  for k in outputs.solved_columns(scen.point)]
+                  for k in (*outputs.solved_columns(scen.point, seat=scen.seat),
+                            *_seat_value(scen.seat))]
         for ax in AXLES:
             lift = r[f"lift_off_{ax}"]
             lines.append(f"road holding {ax:<5}: RMS dynamic / static wheel load "
@@ -1092,12 +1103,13 @@ def evaluate(suspension: Suspension | str, scenario: Scenario | None = None, *,
     if not isinstance(scen, Scenario):
         raise InputTypeError(f"scenario must be a Scenario, got {type(scen).__name__}")
     cons = _constraints(constraints)
-    outputs.check([c.output for c in cons], scen.point, what="constraint output")
+    outputs.check([c.output for c in cons], scen.point, what="constraint output",
+                  seat=scen.seat)
     # constraints=() in the problem: a static-stiffness constraint would become a bound
     # there and leave the constraints; here every one is reported, so each is an objective
     # (and so is every event output, with events)
-    shown = (*case_outputs(scen.point), *(c.output for c in cons),
-             *(outputs.names(("event",), scen.point) if scen.events else ()))
+    shown = (*case_outputs(scen.point, seat=scen.seat), *(c.output for c in cons),
+             *(outputs.names(("event",), scen.point, seat=scen.seat) if scen.events else ()))
     problem = DesignProblem(design.network, scen, objective=objective, constraints=(),
                             objectives=tuple(dict.fromkeys(shown)), model=model,
                             baseline=baseline)
@@ -1106,7 +1118,8 @@ def evaluate(suspension: Suspension | str, scenario: Scenario | None = None, *,
     event_values, event_baseline = _events(ev)
     return Assessment(
         suspension=design, J=float(ev.J[0]), weighted_term=float(ev.terms[0, 0]),
-        travel_penalty=float(ev.terms[0, 1]), cases=_cases(ev, case_outputs(scen.point)),
+        travel_penalty=float(ev.terms[0, 1]),
+        cases=_cases(ev, case_outputs(scen.point, seat=scen.seat)),
         loads=tuple(LoadResult(ld, static_response(ld.vehicle, design),
                                modes(ld.vehicle, design)) for ld in scen.loads),
         constraints=_status(ev, cons), events=scen.events,

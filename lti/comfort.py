@@ -58,7 +58,7 @@ def append_weighted(
     """Append the weighting filters of the weighted outputs (and the point's) to a batch.
 
     With a seat (``vehicle.seat``) the seat's Wk-weighted acceleration (``seat_acc_wk``,
-    from the model's ``seat_acc`` row) and the floor's under it (``seat_floor_acc_wk``, the
+    from the model's ``seat_acc`` row) and the floor's under it (``floor_acc_wk``, the
     body point at the seat's position) come last: the two RMS of the SEAT value.
 
     Parameters
@@ -173,7 +173,7 @@ def weighted_rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str,
         Columns :func:`lti.outputs.solved_columns`: the six of :func:`lti.norm.rms_batch`
         (and ``seat_acc`` with a seat), then ``body_acc_wk`` (m/s^2), ``pitch_acc_we``
         (rad/s^2), with a point ``point_acc_wk`` (m/s^2), and with a seat ``seat_acc_wk``
-        and ``seat_floor_acc_wk`` (m/s^2); a row of ``inf`` marks a design without a
+        and ``floor_acc_wk`` (m/s^2); a row of ``inf`` marks a design without a
         stationary RMS.
 
     Raises

@@ -470,7 +470,7 @@ class EventMetrics:
         for n in ("body_acc", "pitch_acc"):
             out[n] = {"peak": float(self.peak[col[n]]),
                       "peak_to_peak": float(self.peak_to_peak[col[n]])}
-        for n in (*outputs.WEIGHTED, outputs.POINT):
+        for n in outputs.names(("weighted",), 0.0, seat=True):  # those of the run
             if n in wcol:
                 k = wcol[n]
                 out[n] = {"peak": float(self.peak[col[n]]), "vdv": float(self.vdv[k]),

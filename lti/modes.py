@@ -34,18 +34,24 @@ inerters included).  The shares, in the order of :data:`MODE_KINDS`, are::
     internal     sum over the inerters of 1/2 b |v_b|^2  (v_b: the velocity across the
                                                           inerter, its flywheel's motion)
 
-each over their sum ``T``, so every share is non-negative and a mode's shares add up to
-1.  The inerters' kinetic energy counts as ``internal`` (the motion of the struts'
-flywheels), wherever the inerter sits; the strain energy of springs decides nothing.  A
-mode is labelled by the largest of four groups, the body (``bounce + pitch``), either
-wheel, and ``internal``; a body mode is ``bounce`` or ``pitch`` by the larger of its two
-shares.  A node between a spring and a damper in series has no mass and so no kinetic
-energy: a relaxation of such a node is labelled by the masses it moves.
+and, for a car with a seat (:class:`lti.vehicle.Seat`), ``seat 1/2 m_s |z_s'|^2`` (the seat
+and its driver on the cushion), each over their sum ``T``, so every share is non-negative
+and a mode's shares add up to 1 (five shares without a seat, six with one).  The inerters'
+kinetic energy counts as ``internal`` (the motion of the struts' flywheels), wherever the
+inerter sits; the strain energy of springs decides nothing.  A mode is labelled by the
+largest of four groups, the body (``bounce + pitch``), either wheel, and ``internal`` (five
+with the ``seat``); a body mode is ``bounce`` or ``pitch`` by the larger of its two
+shares.  The seat's mode (the seat bouncing on its cushion, about ``sqrt(k_s/m_s)``) is
+labelled ``seat``; a body mode keeps its label as long as the body holds more of its kinetic
+energy than the seat.  A node between a spring and a damper in series has no mass and so no
+kinetic energy: a relaxation of such a node is labelled by the masses it moves.
 
 How the velocities are found: the vehicle coordinates ``q = [z_v, phi, z_f, z_r]`` of a
 mode follow from its travel and tyre-load outputs (``travel = z_v{f,r} - z_{f,r}``,
 ``tire_load = -k_t z_{f,r}``, so for any realisation of the model), and the internal nodes
-of each strut from its node equations at ``s = lambda``: ``(lambda^2 B + lambda C + K)
+of each strut from its node equations at ``s = lambda``, and the seat's displacement from
+its acceleration output, ``z_s = seat_acc / lambda^2`` (the floor's, ``z_v - x phi``, at
+``lambda = 0``, where the cushion carries no force): ``(lambda^2 B + lambda C + K)
 r = 0`` on the internal nodes, with the strut's terminals moving as ``q`` says (``B``,
 ``C``, ``K`` stamped from the netlist of :meth:`lti.network.Network.netlist`).  The
 velocity of every node is ``lambda r``; ``|lambda|^2`` cancels from the shares, so a zero
@@ -78,12 +84,13 @@ of the modes that involve the body (the lower frequency on a tie); its damping r
 output ``body_damping_ratio``, the guard against a ringing body whatever the mode's label
 (1 when no mode involves the body: an overdamped body).
 
-Why 20 %: a mode's kinetic energy is shared by five groups (:data:`MODE_KINDS`); a degree
-of freedom that holds at least 1/5 holds at least its share of an even split, so it moves
-visibly in that mode.  The wheel hops hold 1-4 % of their kinetic energy in bounce or
-pitch and the inerters' own modes (S2's 0.17 Hz) under 1 %, so they never count; the
-audit's ringing modes hold 22-28 % (S3b's 0.552 Hz, zeta 0.043: bounce 22 %; item 6's
-0.587 Hz, zeta 0.015: bounce 28 %, and 0.683 Hz, zeta 0.032: pitch 24 %) and do.
+Why 20 %: a mode's kinetic energy is shared by five groups (:data:`MODE_KINDS`); a degree of
+freedom that holds at least 1/5 holds at least its share of an even split, so it moves
+visibly in that mode (a seat is a sixth group; the threshold stays 20 %).  The wheel hops
+hold 1-4 % of their kinetic energy in bounce or pitch and the inerters' own modes (S2's 0.17
+Hz) under 1 %, so they never count; the audit's ringing modes hold 22-28 % (S3b's 0.552 Hz,
+zeta 0.043: bounce 22 %; item 6's 0.587 Hz, zeta 0.015: bounce 28 %, and 0.683 Hz, zeta
+0.032: pitch 24 %) and do.
 
 :meth:`Modes.body_mode`, :meth:`Modes.least_damped_body_mode` and
 :meth:`Modes.body_involved` give these for one design; :func:`body_modes_batch` for a batch
@@ -107,8 +114,9 @@ from .vehicle import N_COORDS, HalfCar
 __all__ = ["Modes", "BodyModes", "modes", "modes_batch", "body_modes_batch", "MODE_KINDS",
            "BODY_DOFS", "BODY_MODE_SHARE", "BODY_DOMINANT_SHARE"]
 
-#: Mode labels: the four vehicle coordinates, then the struts' inerters and internal nodes.
-MODE_KINDS = ("bounce", "pitch", "wheel_front", "wheel_rear", "internal")
+#: Mode labels: the four vehicle coordinates, then the struts' inerters and internal nodes,
+#: then a seat (:class:`lti.vehicle.Seat`; a car without one has the first five only).
+MODE_KINDS = ("bounce", "pitch", "wheel_front", "wheel_rear", "internal", "seat")
 #: The body's degrees of freedom, whose modes are outputs (in this order).
 BODY_DOFS = ("bounce", "pitch")
 #: An oscillatory mode involves the body (a candidate of the least damped body mode, the
@@ -145,8 +153,9 @@ class Modes:
         real mode).
     kind : tuple of str, length m
         One of :data:`MODE_KINDS`, by the kinetic-energy shares (module docstring).
-    shares : ndarray, shape (m, 5)
-        Kinetic-energy shares in the order of :data:`MODE_KINDS`; each row sums to 1.
+    shares : ndarray, shape (m, 5), or (m, 6) for a car with a seat
+        Kinetic-energy shares in the order of :data:`MODE_KINDS` (the first five without a
+        seat); each row sums to 1.
     """
 
     eigenvalue: np.ndarray
@@ -383,7 +392,7 @@ def _vehicle_coordinates(vehicle: HalfCar, C: np.ndarray, X: np.ndarray) -> np.n
 def _group_modes(vehicle: HalfCar, fnet: Network, fp: np.ndarray, rnet: Network,
                  rp: np.ndarray, A: np.ndarray, C: np.ndarray):
     """``(lambda, shares, seen)`` of every eigenvalue of a group of state matrices A
-    (k, n, n): (k, n) complex, (k, n, 5), (k, n) bool (False: hidden)."""
+    (k, n, n): (k, n) complex, (k, n, 5) (6 with a seat), (k, n) bool (False: hidden)."""
     lam, X = np.linalg.eig(A)
     scale = np.abs(lam).max(axis=1, keepdims=True)
     lam = np.where(np.abs(lam) <= ZERO_TOL * scale, 0.0, lam)
@@ -392,8 +401,15 @@ def _group_modes(vehicle: HalfCar, fnet: Network, fp: np.ndarray, rnet: Network,
     seen = np.abs(rows @ X).max(axis=1) > HIDDEN_TOL
     q = _vehicle_coordinates(vehicle, C, X)
     masses = np.diag(vehicle.mass_matrix())
-    E = np.zeros((*lam.shape, len(MODE_KINDS)))
+    seat = vehicle.seat
+    E = np.zeros((*lam.shape, len(MODE_KINDS) - (seat is None)))
     E[..., :N_COORDS] = masses * np.abs(np.moveaxis(q, 1, 2)) ** 2
+    if seat is not None:  # z_s = seat_acc / lambda^2; at lambda = 0 the floor's z_v - x phi
+        acc = C[:, len(OUTPUTS)] @ X
+        floor = q[:, 0] - seat.position * q[:, 1]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            zs = np.where(lam == 0, floor, acc / np.where(lam == 0, 1.0, lam) ** 2)
+        E[..., 5] = seat.total_mass * np.abs(zs) ** 2
     zvf = q[:, 0] - vehicle.a * q[:, 1]
     zvr = q[:, 0] + vehicle.b * q[:, 1]
     E[..., 4] = (_inerter_energy(fnet, fp, lam, zvf, q[:, 2])
@@ -450,7 +466,8 @@ def _least_damped(lam: np.ndarray, shares: np.ndarray,
 
 
 def _kinds(shares: np.ndarray) -> tuple[str, ...]:
-    """The largest of body, front wheel, rear wheel and internal; body -> bounce or pitch."""
+    """The largest of body, front wheel, rear wheel, internal (and seat); body -> bounce or
+    pitch."""
     groups = np.column_stack([shares[:, 0] + shares[:, 1], shares[:, 2:]])
     out = []
     for row, g in zip(shares, np.argmax(groups, axis=1)):
@@ -459,7 +476,7 @@ def _kinds(shares: np.ndarray) -> tuple[str, ...]:
 
 
 def _package(lam: np.ndarray, shares: np.ndarray, seen: np.ndarray) -> Modes:
-    """One design's Modes from its eigenvalues (n,), shares (n, 5) and seen mask (n,)."""
+    """One design's Modes from its eigenvalues (n,), shares (n, 5 or 6) and seen mask (n,)."""
     keep = seen & (lam.imag >= 0)  # LAPACK returns exact conjugate pairs and exact reals
     lam, shares = lam[keep], shares[keep]
     omega, zeta = np.abs(lam), _zeta(lam)

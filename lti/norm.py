@@ -82,7 +82,7 @@ import numpy.typing as npt
 from . import outputs
 from ._validate import positive_int
 from .errors import InputError, InputTypeError
-from .model import OUTPUTS, HalfCarModel, build_model
+from .model import HalfCarModel, build_model
 from .network import Network, Strut, parse_network
 from .nodal import nodal_model, observable_basis
 from .road import Road

@@ -10,7 +10,7 @@ list of output names written elsewhere).  An output is one of seven kinds:
 ``weighted``
     An ISO 2631-1 frequency-weighted acceleration, from a weighting filter appended to
     the model (:mod:`lti.comfort`); ``point_acc_wk`` only when a body point is given,
-    ``seat_acc_wk`` and ``seat_floor_acc_wk`` only when the car has a seat.
+    ``seat_acc_wk`` and ``floor_acc_wk`` only when the car has a seat.
 ``derived``
     Computed from other outputs after the solve, e.g. ``comfort_av``, the vibration
     total value of ISO 2631-1 clause 8.2, or ``tire_load_ratio_front``, the RMS dynamic
@@ -37,7 +37,7 @@ list of output names written elsewhere).  An output is one of seven kinds:
     extension, the smallest wheel load, the settling time; the worst over the events.
     Computed by :func:`event_values`.
 
-The seat outputs (``seat_only``: ``seat_acc``, ``seat_acc_wk``, ``seat_floor_acc_wk``, the
+The seat outputs (``seat_only``: ``seat_acc``, ``seat_acc_wk``, ``floor_acc_wk``, the
 SEAT value ``seat_value`` and ``event_seat_acc_wk_vdv``) exist only for a car with a seat,
 as ``point_acc_wk`` exists only with a point: :func:`names`, :func:`solved_columns` and
 :func:`base_columns` list them only with ``seat=True``; :func:`check` refuses them with
@@ -66,8 +66,9 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers only
     from .vehicle import HalfCar
 
 __all__ = ["Output", "REGISTRY", "KINDS", "RAW", "WEIGHTED", "POINT", "SEAT", "names",
-           "raw_columns", "solved_columns", "check", "unit", "needs_weighting", "base_columns", "derive",
-           "Context", "weighted_of", "label", "static_values", "modal_values", "event_values"]
+           "raw_columns", "solved_columns", "check", "unit", "needs_weighting", "base_columns",
+           "derive", "Context", "weighted_of", "label", "static_values", "modal_values",
+           "event_values"]
 
 KINDS = ("raw", "weighted", "derived", "aggregate", "static", "modal", "event")
 
@@ -230,7 +231,7 @@ def _event(name: str, unit: str, description: str, compute: Callable, *, needs: 
 def _seat_value(cols: Mapping, ctx: Context) -> np.ndarray:
     """SEAT value, %: the seat's Wk-weighted RMS over the floor's under it."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        return 100.0 * np.asarray(cols["seat_acc_wk"]) / np.asarray(cols["seat_floor_acc_wk"])
+        return 100.0 * np.asarray(cols["seat_acc_wk"]) / np.asarray(cols["floor_acc_wk"])
 
 
 def _ev_peak(output: str) -> Callable:
@@ -279,7 +280,7 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
     Output("seat_acc_wk", "m/s^2", "weighted",
            "Wk-weighted vertical acceleration of the seat (ISO 2631-1, at the seat surface)",
            source="seat_acc", weighting="Wk", short="seat wk", seat_only=True),
-    Output("seat_floor_acc_wk", "m/s^2", "weighted",
+    Output("floor_acc_wk", "m/s^2", "weighted",
            "Wk-weighted vertical acceleration of the floor under the seat (the body point "
            "at the seat's position)", weighting="Wk", short="floor wk", seat_only=True),
     Output("comfort_av", "m/s^2", "derived",
@@ -309,8 +310,8 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "rear strut travel: rear_motion_ratio x travel_rear (the strut with its top mount)",
            ("travel_rear",), _strut_travel(1, "strut_travel_rear"), short="strut r"),
     Output("seat_value", "%", "derived",
-           "SEAT value: seat_acc_wk over seat_floor_acc_wk, as a percentage (below 100: the "
-           "seat isolates; ISO 10326-1)", ("seat_acc_wk", "seat_floor_acc_wk"), _seat_value,
+           "SEAT value: seat_acc_wk over floor_acc_wk, as a percentage (below 100: the "
+           "seat isolates; ISO 10326-1)", ("seat_acc_wk", "floor_acc_wk"), _seat_value,
            short="SEAT %", seat_only=True),
     Output("static_stiffness_front", "N/m", "static", "front strut static stiffness k0",
            compute=_static("stiffness", 0), short="k0 f"),
@@ -465,7 +466,7 @@ def names(kinds: Iterable[str] = KINDS, point: float | None = None, *,
         ``event_point_acc_wk_vdv``) are included only when it is given.
     seat : bool, default False
         Whether the car has a seat; the seat-only outputs (``seat_acc``, ``seat_acc_wk``,
-        ``seat_floor_acc_wk``, ``seat_value``, ``event_seat_acc_wk_vdv``) are included
+        ``floor_acc_wk``, ``seat_value``, ``event_seat_acc_wk_vdv``) are included
         only then.
 
     Returns
@@ -530,7 +531,7 @@ def solved_columns(point: float | None = None, weighted: bool = True, *,
         Whether the solve appends the ISO 2631-1 weighting filters.
     seat : bool, default False
         Whether the car has a seat: adds ``seat_acc`` to the raw columns and
-        ``seat_acc_wk``, ``seat_floor_acc_wk`` after the other weighted ones.
+        ``seat_acc_wk``, ``floor_acc_wk`` after the other weighted ones.
 
     Returns
     -------

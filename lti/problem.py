@@ -519,9 +519,9 @@ def exact_rms(problem: DesignProblem, designs: Suspension) -> np.ndarray:
     fnet, fp, rnet, rp = (designs.front_network, designs.front_values, designs.rear_network,
                           designs.rear_values)
     N, R = fp.shape[0], len(problem.conditions)
-    cols, point = problem.rms_outputs, problem.point
-    weighted = outputs.needs_weighting(cols, point)
-    solved = outputs.solved_columns(point, weighted)
+    cols, point, seat = problem.rms_outputs, problem.point, problem.scenario.seat
+    weighted = outputs.needs_weighting(cols, point, seat=seat)
+    solved = outputs.solved_columns(point, weighted, seat=seat)
     roads = [c.road for c in problem.conditions]
     speeds = [c.speed for c in problem.conditions]
     # every load's models stacked: one batched solve over loads x designs x conditions
@@ -532,6 +532,10 @@ def exact_rms(problem: DesignProblem, designs: Suspension) -> np.ndarray:
         if weighted:
             groups = [(idx, *append_weighted(A, E, C, D, v, point))
                       for idx, A, E, C, D in groups]
+        if v.seat is not None and not seat:  # a seat on some loads only: its rows unused
+            own = outputs.solved_columns(point, weighted, seat=True)
+            rows = [own.index(n) for n in solved]
+            groups = [(idx, A, E, C[:, rows], D[:, rows]) for idx, A, E, C, D in groups]
         models.append(groups)
         delays.append([c.road.delay(v.wheelbase, c.speed) for c in problem.conditions])
         ctx.append(outputs.Context(v, point))
@@ -686,14 +690,15 @@ class DesignProblem:
         if not callable(getattr(model, "rms", None)):
             raise InputTypeError(f"model must be a stationary model (with an rms method, e.g. "
                                  f"EXACT), got {type(model).__name__}")
-        point = scen.point
+        point, seat = scen.point, scen.seat
         w = obj.mapping(point)
+        outputs.check(tuple(w), point, what="weighted output", seat=seat)
         cons = DEFAULT_CONSTRAINTS if constraints is None else tuple(constraints)
         for c in cons:
             if not isinstance(c, Constraint):
                 raise InputTypeError(f"constraints must be Constraint objects, got {c!r}")
-        outputs.check([c.output for c in cons], point, what="constraint output")
-        objs = outputs.check(tuple(objectives), point, what="objective")
+        outputs.check([c.output for c in cons], point, what="constraint output", seat=seat)
+        objs = outputs.check(tuple(objectives), point, what="objective", seat=seat)
         named = (*w, *objs, *(c.output for c in cons))
         per_load = ("static", "modal")  # follow from the design and the car, not the road
         weighed = next((n for n in w if outputs.REGISTRY[n].kind in per_load), None)

@@ -297,6 +297,14 @@ class Scenario:
         """The vehicle of the first load case (the only one of a single-load scenario)."""
         return self.loads[0].vehicle
 
+    @property
+    def seat(self) -> bool:
+        """Whether every load's car has a seat (the seat outputs exist only then).
+
+        The seat outputs are :data:`lti.outputs.SEAT` (``seat_acc``, ``seat_value`` ...).
+        """
+        return all(ld.vehicle.seat is not None for ld in self.loads)
+
     def case_label(self, k: int) -> str:
         """The label ``"condition / load"`` of case ``k`` (for messages).
 

@@ -376,13 +376,14 @@ def sweep(suspension: Suspension | str, scenario: Scenario, *,
 def _grid(s: Suspension, scenario: Scenario, names) -> SweepResult:
     """A grid's rows in one batched solve (module docstring)."""
     vehicle, point, conds = scenario.vehicle, scenario.point, scenario.conditions
-    names = tuple(registry.check(registry.solved_columns(point) if names is None else names,
-                                 point))
+    seat = vehicle.seat is not None
+    names = tuple(registry.check(registry.solved_columns(point, seat=seat) if names is None
+                                 else names, point, seat=seat))
     held = tuple(n for n in ("travel_front", "travel_rear", *ROAD_HOLDING)
                  if n not in names)  # what the range warnings read
     cols = names + held
     (_, A, E, C, D), = design_arrays(vehicle, *s.arrays())
-    weighted = registry.needs_weighting(cols, point)
+    weighted = registry.needs_weighting(cols, point, seat=seat)
     if weighted:
         A, E, C, D = append_weighted(A, E, C, D, vehicle, point)
     rows = len(conds)
@@ -390,7 +391,7 @@ def _grid(s: Suspension, scenario: Scenario, names) -> SweepResult:
     var = output_variances(A, E, C, D, [c.road for c in conds], np.array([c.speed for c in conds]),
                            np.array([c.road.delay(vehicle.wheelbase, c.speed) for c in conds]),
                            independent=scenario.independent)
-    r = registry.derive(np.sqrt(var), registry.solved_columns(point, weighted), cols,
+    r = registry.derive(np.sqrt(var), registry.solved_columns(point, weighted, seat=seat), cols,
                         registry.Context(vehicle, point))
     if not np.all(np.isfinite(r)):
         raise UnstableDesignError(f"design {s.front_network.expression!r}: "
@@ -411,7 +412,7 @@ def _profile(s: Suspension, scenario: Scenario, extra: tuple,
     from .fitness import Objective  # lazy: a profile only
     from .problem import DesignProblem  # lazy: as above
 
-    names = tuple(dict.fromkeys((*case_outputs(scenario.point), *extra)))
+    names = tuple(dict.fromkeys((*case_outputs(scenario.point, seat=scenario.seat), *extra)))
     problem = DesignProblem(s.network, scenario, objective=Objective(), constraints=(),
                             objectives=names, baseline=baseline)
     ev = problem.evaluate(s)

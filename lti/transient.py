@@ -107,7 +107,6 @@ from .comfort import append_weighted, check_point
 from .errors import InputError, InputTypeError, count_text
 from .events import RoadEvent
 from .matrix_exponential import expm
-from .model import OUTPUTS
 from .network import Network, Strut
 from .norm import STAB_TOL, UnstableDesignError, design_arrays, diagnose, flag
 from .suspension import Suspension
@@ -842,7 +841,8 @@ class EventBatch:
     times : ndarray, shape (K,)
         s.
     outputs : tuple of str
-        Output names (:data:`lti.model.OUTPUTS`, then the weighted ones if asked).
+        Output names (:func:`lti.outputs.raw_columns`: :data:`lti.model.OUTPUTS`, and
+        ``seat_acc`` with a seat; then the weighted ones if asked).
     values : ndarray, shape (N, p, K)
         SI units (:attr:`units`); NaN rows for unstable designs.
     status : tuple of str
@@ -1003,7 +1003,9 @@ def _run_groups(vehicle: HalfCar, groups: list, point, event: RoadEvent, speed: 
                 duration, window, step, coarse, ring) -> EventBatch:
     """:func:`event_response_batch` of the groups of :func:`_groups` (``point`` False for
     the unweighted outputs)."""
-    names = OUTPUTS if point is False else outputs.solved_columns(point)
+    seat = vehicle.seat is not None
+    names = outputs.raw_columns(seat) if point is False else \
+        outputs.solved_columns(point, seat=seat)
     N = sum(len(g[0]) for g in groups)
     stable = np.zeros(N, dtype=bool)
     decay = np.full(N, np.inf)

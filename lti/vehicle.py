@@ -149,14 +149,18 @@ class Seat:
         return math.sqrt(self.stiffness / self.total_mass) / (2 * math.pi)
 
     def as_dict(self) -> dict:
-        """``{field: value}``, SI units: the ``[seat]`` table and the JSON's
-        ``inputs.vehicle.seat``; :meth:`from_mapping` inverts it."""
+        """Serialise the seat: the ``[seat]`` table and the JSON's ``inputs.vehicle.seat``.
+
+        Returns
+        -------
+        dict
+            ``{field: value}``, SI units; :meth:`from_mapping` inverts it.
+        """
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, object], source: str = "seat") -> Seat:
-        """A seat from ``{field: value}``: ``mass``, ``stiffness``, ``damping`` and
-        ``position`` required, ``driver_mass`` optional.
+        """A seat from ``{field: value}``, ``driver_mass`` optional, the other keys required.
 
         Parameters
         ----------
@@ -196,8 +200,14 @@ class Seat:
             raise InputError(f"{source}: {e}") from None
 
     def describe(self) -> str:
-        """The seat in words, e.g. ``"seat 15 kg + driver 75 kg on 30 kN/m, 600 N s/m at
-        0.3 m ahead of the CG"``."""
+        """The seat in words.
+
+        Returns
+        -------
+        str
+            E.g. ``"seat 15 kg + driver 75 kg on 30 kN/m, 600 N s/m at 0.3 m ahead of the
+            CG"``.
+        """
         driver = f" + driver {self.driver_mass:g} kg" if self.driver_mass else ""
         where = (f"{abs(self.position):g} m {'ahead of' if self.position >= 0 else 'behind'} "
                  "the CG")
@@ -385,8 +395,9 @@ class HalfCar:
 
     @classmethod
     def from_toml(cls, path: str | os.PathLike) -> HalfCar:
-        """Read a ``[vehicle]`` table whose keys are the field names (SI units), and an
-        optional ``[seat]`` table (:class:`Seat`'s fields) beside it.
+        """Read a ``[vehicle]`` table of the field names (SI units) and an optional ``[seat]``.
+
+        The ``[seat]`` table beside ``[vehicle]`` holds :class:`Seat`'s fields.
 
         Parameters
         ----------

@@ -288,6 +288,9 @@ def damper_ports(vehicle: HalfCar, suspension: Suspension,
     ((('front', 'c', 1572.0), ('rear', 'c', 1656.0)), [786.0, 828.0])
     """
     ratio = check_ratio(ratio)
+    if vehicle.seat is not None:
+        raise InputError("asymmetric dampers (the nonlinear simulator) have no seat: give a "
+                         "car without [seat]")
     parallel = dict(parallel or {})
     nc = node_coordinates(vehicle, suspension.front, suspension.rear, parallel)
     N = nc.M.shape[0]

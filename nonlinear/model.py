@@ -93,9 +93,14 @@ def build_fluid_model(vehicle: HalfCar, suspension: Suspension,
     ------
     ValueError
         If ``fluid`` is a dict with a key that is not an inerter of the design, or the car
-        has tyre damping (not in this model).
+        has tyre damping or a seat (not in this model).
     """
     front, rear = suspension.front, suspension.rear
+    if vehicle.seat is not None:  # its outputs (seat_acc, 7 rows) are not in this model
+        raise InputError("the nonlinear model (the fluid inerter's simulation, "
+                         "linearisation and events) has no seat: give a car without [seat] "
+                         "(the seat's outputs are the linear model's: check, optimize, "
+                         "sweep, event)")
     for axle, ct in zip(("front", "rear"), vehicle.tire_damping):
         if ct > 0:  # its state is x - F z_w (HalfCar.tire_road_velocity): Cv x is not v
             raise InputError(f"{axle}_tire_damping must be 0 for the nonlinear model (the "
