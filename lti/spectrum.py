@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import outputs
-from .model import OUTPUTS, build_model
+from .model import build_model
 from .norm import as_road, rms
 from .road import Road
 from .suspension import Suspension, as_suspension
@@ -37,9 +37,9 @@ def frequency_response(vehicle: HalfCar, suspension: Suspension | str,
 
     Returns
     -------
-    ndarray, shape (len(omega), 6, 2), complex
+    ndarray, shape (len(omega), 6, 2), complex; (len(omega), 7, 2) with a seat
         ``H[:, i, j]`` from the road under wheel ``j`` (front, rear; m) to output ``i`` of
-        :data:`lti.model.OUTPUTS` (units of the output per m).
+        :func:`lti.outputs.raw_columns` (units of the output per m).
 
     Examples
     --------
@@ -82,7 +82,7 @@ def output_psd(vehicle: HalfCar, suspension: Suspension | str, road: Road | str,
 
     Returns
     -------
-    ndarray, shape (len(omega), 6)
+    ndarray, shape (len(omega), 6), or (len(omega), 7) with a seat
         Units (output unit)^2 s/rad; ``int_-inf^inf S_y dw`` is the variance.
 
     Raises
@@ -127,7 +127,8 @@ def output_psd_hz(vehicle: HalfCar, suspension: Suspension | str, road: Road | s
     -------
     dict of str to ndarray
         ``{output: PSD}``, each of the shape of ``frequency_hz``, (output unit)^2/Hz: the
-        outputs of :data:`lti.model.OUTPUTS`, then :data:`lti.outputs.WEIGHTED`.
+        outputs of :data:`lti.model.OUTPUTS`, then :data:`lti.outputs.WEIGHTED` (with a
+        seat, ``seat_acc`` and ``seat_acc_wk`` too).
 
     Raises
     ------
@@ -145,8 +146,9 @@ def output_psd_hz(vehicle: HalfCar, suspension: Suspension | str, road: Road | s
     f = np.asarray(frequency_hz, dtype=float)
     S = to_one_sided_hz(output_psd(vehicle, suspension, road, speed, 2 * np.pi * f,
                                    independent=independent))
-    cols = {n: S[:, i] for i, n in enumerate(OUTPUTS)}
-    for w in outputs.WEIGHTED:
+    seat = vehicle.seat is not None
+    cols = {n: S[:, i] for i, n in enumerate(outputs.raw_columns(seat))}
+    for w in outputs.WEIGHTED + (("seat_acc_wk",) if seat else ()):
         o = outputs.REGISTRY[w]
         cols[w] = cols[o.source] * np.abs(weighting_response(o.weighting, f)) ** 2
     return cols

@@ -19,7 +19,7 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from ._validate import finite_number, shown, validate_fields
+from ._validate import finite_number, nonnegative_finite, positive_finite, shown, validate_fields
 from .errors import InputError, InputTypeError
 from .files import load_toml, read_regular
 from .network import Network, parse_network
@@ -128,8 +128,9 @@ class Seat:
     driver_mass: float = 0.0
 
     def __post_init__(self) -> None:
-        validate_fields(self, positive=("mass", "stiffness"),
-                        nonnegative=("damping", "driver_mass"))
+        for name, check in (("mass", positive_finite), ("stiffness", positive_finite),
+                            ("damping", nonnegative_finite), ("driver_mass", nonnegative_finite)):
+            object.__setattr__(self, name, check(f"seat.{name}", getattr(self, name)))
         object.__setattr__(self, "position",
                            finite_number("seat", "position", self.position, "m"))
         for name, (lo, hi, unit) in SEAT_RANGE.items():
