@@ -343,10 +343,14 @@ def test_a_seat_on_some_loads_only_leaves_the_seatless_outputs_right():
     with pytest.raises(InputError, match="on every load"):
         lti.evaluate("S1", scen, constraints=[Constraint("seat_acc", "<=", 1.0)])
     ev = DesignProblem("S1", scen).evaluate(Suspension("S1"))
+    a = lti.evaluate("S1", scen)  # the weighted solve too
     for k, car in enumerate((CAR, HalfCar())):
         want = rms(car, Suspension("S1"), "A", 10.0)
         for name in OUTPUTS:
             assert ev.values_of(name)[0][0, k] == pytest.approx(want[name], rel=1e-12)
+        wk = lti.comfort.select_rms_batch(car, Suspension("S1"), "A", 10.0, ["body_acc_wk"])
+        assert a.cases[k].values["body_acc_wk"] == pytest.approx(wk[0, 0], rel=1e-12)
+        assert "seat_acc" not in a.cases[k].values
 
 
 def test_a_sweep_with_a_seat_lists_its_columns():
