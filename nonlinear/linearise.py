@@ -621,9 +621,11 @@ def _step(pb: _Problem, st: _State, tol: float, adaptive: bool) -> None:
     r = np.where(finite[:, None], g - st.x[act], 0.0)
     st.residual[act] = np.where(finite, np.abs(r).max(axis=1), np.inf)
     # no stationary response: a passive network with finite dampers only loses it
-    # numerically, when friction has driven some c_eq -> inf (lock-up)
-    falling = np.any((st.x[act] < st.x0[act]) & (pb.fluid[act, :, 2] > 0), axis=1)
-    st.status[ia[~finite]] = np.where(falling[~finite], LOCKED, UNSTABLE)
+    # numerically, when friction has driven some c_eq -> inf (lock-up), or when the devices'
+    # damping makes the model too stiff for an accurate solve (lti.norm refuses it: the
+    # inerters are held to a standstill, locked, whether friction is falling yet or not)
+    friction = np.any(pb.fluid[act, :, 2] > 0, axis=1)
+    st.status[ia[~finite]] = np.where(friction[~finite], LOCKED, UNSTABLE)
     st.status[ia[finite & (st.residual[act] < tol)]] = CONVERGED
     if adaptive:
         _adapt(st, act, g)
