@@ -561,6 +561,11 @@ class HalfCar:
             lines += ["", "# the seat on its cushion, at a point of the body", "[seat]"]
             lines += [f"{k} = {v!r}  # {seat_notes.get(k) or SEAT_RANGE[k][2]}"
                       for k, v in self.seat.as_dict().items()]
+        else:  # how to add one (comments: the file reads back as this car)
+            lines += ["", "# a seat on its cushion at a body point (outputs seat_acc, "
+                      "seat_acc_wk, seat_value):", "# [seat]", "# mass = 15.0  # kg",
+                      "# stiffness = 30000.0  # N/m", "# damping = 600.0  # N s/m",
+                      "# position = 0.3  # m ahead of the CG", "# driver_mass = 75.0  # kg"]
         return "\n".join(lines) + "\n"
 
     @property
