@@ -45,13 +45,15 @@ from nonlinear.study import Study, linearise_study, paired_difference, run_study
 from nonlinear.validation import STRESS_CASES, VALIDATION_CASES, validate
 
 from ..progress import stage, terminal_bar
-from .markdown import md_table
+from .markdown import Prose, md_table
 from .nonlinear_tables import PAPER_N
 from .output import maker_args, save_figure, write_report
 from .plotting import finish, plt, strut_values
 
 __all__ = ["main", "build", "Config", "validation_section", "tuning_section",
            "design_section", "tables_section", "report_args"]
+
+prose = Prose("linearisation")
 
 
 
@@ -141,56 +143,28 @@ def validation_section(rows, stress_rows, cfg: Config, figure: str) -> list[str]
     worst, cworst = _worst(allv), _worst(clos)
     within = sum(a <= 2 * ci for a, _, ci, *_ in allv)
     gaps, n_out = [r.ideal_gap for r in rows], len(allv)
-    md = ["## 1. The linearisation against the simulator", "",
-          f"{len(rows)} validation cases ({'; '.join(sorted({r.case.family for r in rows}))}; "
-          f"roads {', '.join(sorted({r.case.where for r in rows}))}), each simulated for "
-          f"{cfg.duration:g} s after the burn-in (seed{'s' if len(cfg.seeds) > 1 else ''} "
-          f"{', '.join(map(str, cfg.seeds))}) beside its linearised counterpart (the same "
-          "design with `c2 = c_eq`, `c1 = f0 = 0`) on the same road. The linearisation uses "
-          f"the simulator's friction law (`f0 tanh(v / {DEFAULT_VEPS * 1e3:g} mm/s)`). Each "
-          "cell is the linearised RMS against the simulated one, `lin/sim − 1` ± the 95 % "
-          "interval of the simulated RMS, and in brackets the paired closure error (ratio of "
-          "the two simulated RMS on the same road, which cancels most of the road's sampling "
-          "error) ± its 95 % interval. *ideal vs sim.* is the largest distance of the ideal "
-          "inerter's exact RMS from the simulated one over body, pitch and travel: "
-          f"{100 * min(gaps):.0f}–{100 * max(gaps):.0f} % here, so the nonlinearity matters in "
-          "every case. For the parallel inerter `k | c | b` only travel and tyre load are "
-          "compared: the simulator's body and pitch accelerations leave out the direct feed "
-          "of the nonlinear force into the body.", ""]
+    md = prose.lines("validation", n_cases=len(rows),
+               families="; ".join(sorted({r.case.family for r in rows})),
+               roads=", ".join(sorted({r.case.where for r in rows})), duration=cfg.duration,
+               plural="s" if len(cfg.seeds) > 1 else "", seeds=", ".join(map(str, cfg.seeds)),
+               veps_mm=DEFAULT_VEPS * 1e3, gap_lo=100 * min(gaps), gap_hi=100 * max(gaps))
     md += _case_table(rows)
-    md += ["", "### Summary", "",
-           f"* Over the {n_out} compared outputs of the {len(rows)} validation cases the "
-           f"linearised RMS is within {100 * med:.2f} % of the simulated one in the median; "
-           f"the worst is {100 * worst[1]:+.2f} % ± {100 * worst[2]:.2f} % ({_where(worst)}). "
-           f"{within} of the {n_out} differences are inside twice the simulated RMS's 95 % "
-           "interval.",
-           f"* The paired closure error, the linearisation's own error with the road's "
-           f"sampling error removed, is {100 * cmed:.2f} % in the median and at most "
-           f"{100 * cworst[1]:+.2f} % ± {100 * cworst[2]:.2f} % ({_where(cworst)}); it is "
-           f"negative (the linearisation too low) in {sum(e < 0 for _, e, *_ in clos)} of "
-           f"{n_out} outputs."]
+    md += prose.lines("summary", n_out=n_out, n_cases=len(rows), med=100 * med,
+                worst=100 * worst[1], worst_ci=100 * worst[2], worst_where=_where(worst),
+                within=within, cmed=100 * cmed, cworst=100 * cworst[1],
+                cworst_ci=100 * cworst[2], cworst_where=_where(cworst),
+                negative=sum(e < 0 for _, e, *_ in clos))
     if stress_rows:
         sw = _worst(_flat(stress_rows, "closure", "closure_ci"))
         flagged = [r for r in stress_rows if any(r.linearised.friction_dominated)]
         f0s, frs = [r.case.fluid.f0 for r in stress_rows], [_force_ratio(r) for r in stress_rows]
-        md += [f"* Where it fails: the {len(stress_rows)} friction-dominated stress cases "
-               f"(`f0` of {min(f0s):g}–{max(f0s):g} N, force ratio {min(frs):.2f}–"
-               f"{max(frs):.2f}), where stick-slip puts a point mass at `v = 0` that no "
-               f"Gaussian closure represents: closure errors up to {100 * sw[1]:+.1f} % ± "
-               f"{100 * sw[2]:.1f} % ({_where(sw)}); "
-               f"{len(flagged)} of {len(stress_rows)} are flagged friction-dominated "
-               f"(`check --fluid` warns; the flag needs a friction share of `c_eq` above "
-               f"{FRICTION_SHARE_MAX:g} and a force ratio above {FORCE_RATIO_MAX:g}, or a "
-               "force ratio above 1), and the largest plain error there is "
-               f"{100 * _worst(_flat(stress_rows))[1]:+.1f} %.", ""]
+        md += prose.lines("stress", n=len(stress_rows), f0_lo=min(f0s),
+                    f0_hi=max(f0s), fr_lo=min(frs), fr_hi=max(frs), worst=100 * sw[1],
+                    worst_ci=100 * sw[2], where=_where(sw), flagged=len(flagged),
+                    share_max=FRICTION_SHARE_MAX, ratio_max=FORCE_RATIO_MAX,
+                    plain=100 * _worst(_flat(stress_rows))[1])
         md += _case_table(stress_rows)
-    md += ["", f"![linearised against simulated RMS]({figure})", "",
-           "Left: both axes are normalised by the ideal inerter's exact RMS, so a point's "
-           "distance from (1, 1) is what the nonlinearity does and its distance from the "
-           "diagonal is the linearisation's error; bars are the simulated RMS's 95 % "
-           "interval. Right: the paired closure error against the force ratio "
-           "(`f0` over the RMS of the rest of the device's force; 0 without friction), the "
-           "quantity behind the friction-dominated flag.", ""]
+    md += prose.lines("figure", figure=figure)
     return md
 
 
@@ -267,27 +241,16 @@ def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
                          f"{Jsim:.4f} ± {ci:.4f}"])
         dJ, dci = paired_fitness_difference(bm[0], bm[1], base, wv)
         sig = abs(dJ) > dci
-        summary.append(
-            f"* {name}: the ideal optimum promises J = {opts[0].result.f:.4f}; with the real "
-            f"devices fitted afterwards it is {J_itf:.4f} (linearised), and fluid-aware "
-            f"tuning reaches {J_aw:.4f}, a gain of {J_itf - J_aw:.4f} "
-            f"({100 * (J_itf - J_aw) / J_itf:.1f} %). Simulated, the gain is "
-            f"{dJ:+.4f} ± {dci:.4f} (paired), "
-            + ("a real difference." if sig and dJ > 0 else
-               "within the sampling error." if not sig else
-               "against the linearised prediction.")
-            + (" The fluid-aware optimum's devices are stuck (σ_v below "
-               f"{STUCK_RANGE * DEFAULT_VEPS * 1e3:g} mm/s): the inerters act as stiff dampers."
-               if np.all(lins[1].sigma_v < STUCK_RANGE * DEFAULT_VEPS) else ""))
-    md = ["## 2. Fluid-aware tuning against tuning the ideal inerter first", "",
-          f"Eq (24) on A10. *ideal, then fluid*: the PSO ({cfg.options.particles} × "
-          f"{cfg.options.iterations}) of the ideal inerter, then each inerter replaced by the "
-          "fluid inerter with the same b (eqs 14 and 21, the default geometry and oil, "
-          f"f0 = {DEFAULT_F0:g} N: `fluid_for(..., 'geometry')`). *fluid-aware*: the same PSO "
-          "with those devices in the loop (`halfcar optimize --fluid geometry`, the "
-          "linearised J; each particle's devices follow its own b). Both optima are then "
-          f"simulated on the same road ({cfg.duration:g} s); the simulated J uses S0's exact "
-          "RMS as the baseline and its interval is the delta method on the batch means.", ""]
+        stuck = np.all(lins[1].sigma_v < STUCK_RANGE * DEFAULT_VEPS)
+        summary.append(prose.text(
+            "tuned", name=name, J_ideal=opts[0].result.f, J_itf=J_itf,
+            J_aw=J_aw, gain=J_itf - J_aw, gain_pct=100 * (J_itf - J_aw) / J_itf, dJ=dJ, dci=dci,
+            verdict=prose.text("gain_real" if sig and dJ > 0 else
+                           "gain_noise" if not sig else "gain_against"),
+            stuck=prose.text("tuned_stuck", below=STUCK_RANGE * DEFAULT_VEPS * 1e3)
+            if stuck else ""))
+    md = prose.lines("tuning", particles=cfg.options.particles,
+               iterations=cfg.options.iterations, f0=DEFAULT_F0, duration=cfg.duration)
     md += md_table(["layout", "design", "front / rear values", "c_eq front / rear (N s/m)",
                     "J linearised", "J simulated (95 %)"], rows)
     return md + [""] + summary + [""], res
@@ -316,35 +279,20 @@ def design_section(cfg: Config, tuned: dict, vehicle: HalfCar = HalfCar()):
                   f"{r['c2']:.3g}", f"{r['c_eq']:.3g}", f"{r['sigma_v'] * 1e3:.3g}",
                   "; ".join(r["binding"]) or "–"] for r in devs]
         t = tuned.get(name)
-        ref = (f", against {t['J_aware']:.4f} for fluid-aware tuning with the paper's "
-               f"device and {t['J_ideal']:.4f} for the ideal inerter") if t else ""
+        ref = prose.text("designed_ref", **t) if t else ""
         lo, hi = (f"{f(r['corner_hz'] for r in devs):.2g}" for f in (min, max))
-        summary.append(
-            f"* {name}: J = {d.J:.4f} linearised, {Jsim:.4f} ± {ci:.4f} simulated{ref}. "
-            + (f"Its best device is stuck (σ_v = {1e3 * max(r['sigma_v'] for r in devs):.2g} "
-               "mm/s at most): "
-               + ("its seal friction, modelled as the damper f0/v_eps, holds it"
-                  if all(r["friction_share"] > 0.5 for r in devs)
-                  else "its parasitic damping holds it")
-               + ", so the inerter works as a stiff damper, and this layout gains nothing "
-               "from a fluid inerter it could build."
-               if all(r["stuck"] for r in devs) else
-               "The device acts as an inerter only above c_eq/(2π b) = "
-               + (lo if lo == hi else f"{lo}–{hi}") + " Hz; below, it is a damper."))
-    md = ["## 3. Designing the device from its geometry and oil", "",
-          "`halfcar design-inerter`: the PSO searches the network's springs and dampers with "
-          "the device (bore, rod, tube inner diameter, helix radius, inertance — so the tube "
-          "length — and the oil grade) inside the bounds of "
-          "`nonlinear.device_geometry.DeviceBounds`: tube 2–10 mm with a 1 mm wall, close-wound "
-          "coil of at most 250 mm along the strut, helix radius from the cylinder's outside "
-          "to 80 mm, bore 30–80 mm, rod from 12 mm to 0.6 × bore, b within the layout's "
-          "50–800 kg; one device geometry for both axles, each with its own tube length; "
-          f"f0 = {DEFAULT_F0:g} N. Oils: ISO VG "
-          f"{', '.join(g[2:] for g in OIL_GRADES)} (mineral hydraulic oils; ν at 40 °C the "
-          "grade's ISO 3448 mid-point, ρ typical of data sheets). Designs whose linearisation "
-          "is friction-dominated are not admitted. A10, eq (24), "
-          f"{cfg.options.particles} × {cfg.options.iterations} × {cfg.restarts} restarts; "
-          f"simulated check {cfg.duration:g} s.", ""]
+        held = "held_friction" if all(r["friction_share"] > 0.5 for r in devs) else "held_damping"
+        verdict = (prose.text("designed_stuck",
+                          sigma=1e3 * max(r["sigma_v"] for r in devs),
+                          held=prose.text(held))
+                   if all(r["stuck"] for r in devs) else
+                   prose.text("designed_inerter",
+                          band=lo if lo == hi else f"{lo}–{hi}"))
+        summary.append(prose.text("designed", name=name, J=d.J, Jsim=Jsim, ci=ci,
+                              ref=ref, verdict=verdict))
+    md = prose.lines("design", f0=DEFAULT_F0,
+               oils=", ".join(g[2:] for g in OIL_GRADES), particles=cfg.options.particles,
+               iterations=cfg.options.iterations, restarts=cfg.restarts, duration=cfg.duration)
     md += md_table(["layout", "device", "bore (mm)", "rod (mm)", "tube (mm)", "helix R (mm)",
                     "tube l (m)", "coil (mm)", "oil", "b (kg)", "c1 (N s²/m²)", "c2 (N s/m)",
                     "c_eq (N s/m)", "σ_v (mm/s)", "on a bound"], rows)
@@ -362,14 +310,8 @@ def tables_section(study: Study, vehicle: HalfCar = HalfCar()) -> list[str]:
     (paired, :func:`nonlinear.study.paired_difference`), which cancels the sampling error
     that the slow modes of some layouts leave in a 600 s run.
     """
-    md = ["## 4. The (N) rows of Tables 5–6 by linearisation", "",
-          f"Each S_i(N) with Table 4's devices (nearest b) and with the geometry-derived "
-          f"ones (eqs 14, 21), f0 = {DEFAULT_F0:g} N: the linearised RMS beside the "
-          f"simulated one of the (N) study ({study.duration:g} s, seed "
-          f"{', '.join(map(str, study.seeds))}, the same runs as `make tables`) and the "
-          "paper's value; then the change from the ideal inerter, linearised (against the "
-          "exact ideal RMS) and simulated (against the study's ideal run on the same road, "
-          "paired).", ""]
+    md = prose.lines("rows", f0=DEFAULT_F0, duration=study.duration,
+               seeds=", ".join(map(str, study.seeds)))
     diffs, changes, selfcheck = [], [], {}
     ls = linearise_study(vehicle=vehicle)
     for i, (part, what, tab) in enumerate(
@@ -393,20 +335,16 @@ def tables_section(study: Study, vehicle: HalfCar = HalfCar()) -> list[str]:
                 cells.append(f"{lin:.4f} / {r:.4f} ± {ci:.4f} / {tab[PAPER_N[name]][j]}")
                 cc.append(f"{100 * lch:+.2f} / {_pm(dch, dci, nd=2)}")
             rows.append(cells + ["; ".join(cc)])
-        md += [f"### {what}", "", "Each case: linearised / simulated ± 95 % / paper; last "
-               "column, per case A10; A20; C10; C20: the change from the ideal inerter (%), "
-               "linearised / simulated ± 95 % (paired).", ""]
+        md += prose.lines("rows_table", what=what)
         md += md_table(["row", "devices"] + list(paper.ROAD_CASES)
                        + ["S_i(N)/S_i − 1 (%)"], rows) + [""]
     bad = sorted({n for (n, c), (e, ci) in selfcheck.items() if abs(e) > 2 * ci})
     if bad:
         worst = max(((k, v) for k, v in selfcheck.items() if k[0] in bad),
                     key=lambda kv: abs(kv[1][0]))
-        md += [f"The study's own ideal-inerter run of {', '.join(bad)} misses the exact "
-               f"RMS by up to {100 * worst[1][0]:+.1f} % ({worst[0][0]} {worst[0][1]}, 95 % "
-               f"interval ± {100 * worst[1][1]:.1f} %): its slow, lightly damped modes leave "
-               f"the {study.duration:g} s simulation unconverged, so its plain (N) values "
-               "are not a reference; the paired change is.", ""]
+        md += prose.lines("selfcheck", bad=", ".join(bad), worst=100 * worst[1][0],
+                    name=worst[0][0], case=worst[0][1], ci=100 * worst[1][1],
+                    duration=study.duration)
     keep = [d for d in diffs if d[3] not in bad]
     keep.sort(reverse=True)
     changes.sort(reverse=True)
@@ -414,17 +352,12 @@ def tables_section(study: Study, vehicle: HalfCar = HalfCar()) -> list[str]:
     within = sum(d[0] <= d[2] for d in keep)
     w, cw = keep[0], changes[0]
     cwithin = sum(c[0] <= 2 * c[2] for c in changes)
-    md += [f"* Plain RMS{' (without ' + ', '.join(bad) + ')' if bad else ''}: the linearised "
-           f"body and pitch RMS of the {len(keep)} (N) entries are within {100 * med:.2f} % "
-           f"of the simulated ones in the median; {within} of {len(keep)} lie inside the "
-           f"simulation's 95 % interval; the largest difference is {100 * w[1]:+.2f} % "
-           f"({w[3]}(N), {w[4]} devices, {w[5]}, {w[6]}; interval ± {100 * w[2]:.2f} %).",
-           f"* The change from the ideal inerter (all {len(changes)} entries, paired): the "
-           f"linearised change differs from the simulated one by at most "
-           f"{100 * cw[1]:+.2f} percentage points ({cw[3]}(N), {cw[4]}, {cw[5]}, {cw[6]}; "
-           f"the simulated change's interval ± {100 * cw[2]:.2f}); {cwithin} of "
-           f"{len(changes)} are inside twice that interval. A linearised check reproduces "
-           "the (N) rows without simulating them.", ""]
+    md += prose.lines("rows_summary",
+                without=" (without " + ", ".join(bad) + ")" if bad else "", n=len(keep),
+                med=100 * med, within=within, w=100 * w[1], w_name=w[3], w_mode=w[4],
+                w_case=w[5], w_part=w[6], w_ci=100 * w[2], nc=len(changes), cw=100 * cw[1],
+                cw_name=cw[3], cw_mode=cw[4], cw_case=cw[5], cw_part=cw[6],
+                cw_ci=100 * cw[2], cwithin=cwithin)
     return md
 
 
@@ -455,16 +388,7 @@ def build(out: Path, cfg: Config = Config(), study: Study | None = None) -> list
         with stage(f"linearisation: the (N) study, {cfg.study_duration:g} s simulated per "
                    "case"):
             study = run_study(cfg.study_duration, progress=terminal_bar("(N) study"))
-    md = ["# The fluid inerter in the fast loop: statistical linearisation", "",
-          "Generated by `python -m lti.app.reports.linearisation`. Every number is computed "
-          "here from fixed seeds, except the columns marked *paper*. Method "
-          "(`nonlinear/linearise.py`): each fluid inerter `F = b ẍ + c1 ẋ|ẋ| + c2 ẋ + "
-          "f0 sgn ẋ` is replaced by b with a damper `c_eq = c2 + √(8/π) c1 σ_v + c_f(σ_v)` "
-          "across it (Gaussian closure: Caughey 1963; Roberts & Spanos, *Random Vibration "
-          "and Statistical Linearization*, 1990), `c_f = √(2/π) f0/σ_v` for the ideal sgn "
-          "or its exact Gaussian average for the simulator's `tanh(v/v_eps)`; σ_v, the RMS "
-          "velocity across each device, comes from the exact delayed Lyapunov solution of "
-          "the linearised model, iterated to the fixed point.", ""]
+    md = prose.lines("intro")
     md += validation_section(rows, stress, cfg, fig)
     md += tune_md + design_md + tables_section(study)
     write_report(out / "linearisation.md", "\n".join(md) + "\n")

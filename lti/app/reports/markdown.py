@@ -1,8 +1,20 @@
-"""Formatting helpers shared by the report makers (markdown tables, numbers, CSV)."""
+"""Formatting helpers shared by the report makers (markdown tables, numbers, prose).
+
+A report's prose lives in its template, ``templates/<report>.md`` beside this module (package
+data): blocks, each opened by a line ``<!-- name -->`` and running to the next one, whose
+``$name`` and ``${name:spec}`` placeholders :class:`Prose` fills (``format(value, spec)``), so
+that a maker keeps the computation and the tables, and the sentences are in one file.
+"""
 
 from __future__ import annotations
 
-__all__ = ["md_table", "fmt", "pct", "code"]
+import functools
+import re
+from dataclasses import dataclass
+from importlib import resources
+from string import Template
+
+__all__ = ["md_table", "fmt", "pct", "code", "Prose", "template_blocks"]
 
 
 def md_table(header, rows) -> list[str]:
@@ -28,3 +40,44 @@ def code(expression: str) -> str:
     """A network expression as inline code that survives a markdown table."""
     return "`" + expression.replace("|", "\\|") + "`"
 
+
+class _Prose(Template):
+    """``$name``, or ``${name:spec}``: the value as ``format(value, spec)``."""
+
+    braceidpattern = r"[_a-z][_a-z0-9]*(?::[^{}]*)?"
+
+
+class _Formatted(dict):
+    def __getitem__(self, key: str) -> str:
+        name, _, spec = key.partition(":")
+        return format(super().__getitem__(name), spec)
+
+
+@functools.cache
+def template_blocks(report: str) -> dict[str, str]:
+    """The blocks of ``templates/<report>.md``: name -> text (each line ending in a newline;
+    what comes before the first block is the file's own note)."""
+    path = resources.files(__package__) / "templates" / f"{report}.md"
+    parts = re.split(r"^<!-- (\w+) -->\n", path.read_text(encoding="utf-8"), flags=re.M)
+    return dict(zip(parts[1::2], parts[2::2]))
+
+
+@dataclass(frozen=True)
+class Prose:
+    """The template ``templates/<report>.md`` of a report maker (see the module's note)."""
+
+    report: str
+
+    def text(self, block: str, **values) -> str:
+        """Block ``block`` with its placeholders filled from ``values`` (without its last
+        newline); every placeholder must be given, and every value used."""
+        text = _Prose(template_blocks(self.report)[block])
+        names = {key.partition(":")[0] for key in text.get_identifiers()}
+        if names != set(values):
+            raise ValueError(f"{self.report}.md, block {block}: placeholders "
+                             f"{sorted(names)}, values {sorted(values)}")
+        return text.substitute(_Formatted(values))[:-1]
+
+    def lines(self, block: str, **values) -> list[str]:
+        """The lines of :meth:`text` (for a report maker's list of markdown lines)."""
+        return self.text(block, **values).split("\n")

@@ -27,7 +27,7 @@ from nonlinear.fluid_inerter import (
 from nonlinear.model import inerter_velocity_ratio
 from nonlinear.study import LinearisedStudy, linearise_study
 
-from .markdown import code, md_table
+from .markdown import Prose, code, md_table
 
 __all__ = ["nonlinear_rows", "section", "conclusion_c20", "paper_change",
            "claims_lines", "friction_lines", "geometry_lines", "PAPER_N", "CLAIM_LAYOUTS",
@@ -41,6 +41,8 @@ MAGNITUDE_AGREEMENT_PP = 2.0
 CLAIM_LAYOUTS = ("S1", "S2", "S3b")
 #: Seal frictions of the sensitivity study beside the default, N.
 FRICTION_F0 = (0.0, 100.0)
+
+prose = Prose("nonlinear_tables")
 
 
 def nonlinear_rows(ls: LinearisedStudy, i: int):
@@ -64,9 +66,7 @@ def paper_change(name, j):
 
 
 def _table4_section() -> list[str]:
-    md = ["### Table 4 against eqs (14) and (21) (NOTES points 14-15)", "",
-          "Geometry read as bore Ø 63 mm, rod Ø 25 mm, helix tube inner Ø 2.5 mm, bend "
-          "radius 50 mm; oil ISO VG 46 at 40 °C (ρ = 870 kg/m³, μ = 0.040 Pa s).", ""]
+    md = prose.lines("table4")
     rows = []
     for b, c1, c2 in paper.TABLE4:
         fi = FluidInerter.for_inertance(b)
@@ -80,28 +80,19 @@ def _table4_section() -> list[str]:
     nu = np.mean([viscosity_from_table4(b, c2) for b, _, c2 in paper.TABLE4])
     c1b = [c1 / b for b, c1, _ in paper.TABLE4]
     same = max(c2b) / min(c2b) - 1 < 0.01
-    md += ["", f"Table 4's c2/b is {'the same' if same else 'not the same'} for all three rows "
-           f"({min(c2b):.0f}–{max(c2b):.0f} 1/s); eq (21) says it must be for one geometry "
-           f"and oil. It implies a kinematic viscosity of {nu * 1e6:.0f} cSt (our oil: "
-           f"{FluidInerter(1.0).oil.mu / FluidInerter(1.0).oil.rho * 1e6:.0f} cSt). Its c1 is "
-           f"about {FluidInerter.for_inertance(800.0).c1 / 2500.0:.0f} times "
-           "smaller than eq (21) gives for the same device, and its unit '(Ns/m)²' should be "
-           f"N s²/m². The first row's c1/b = {c1b[0]:.2f} differs from the others' "
-           f"({c1b[1]:.2f}, {c1b[2]:.2f}); its c1 = 2500 equals S0's front damper "
-           f"({LAYOUTS['S0'].front.as_dict()['c']:g} N s/m), probably a copy error.", ""]
+    md += prose.lines("table4_note", same="the same" if same else "not the same",
+                      lo=min(c2b), hi=max(c2b), nu=nu * 1e6,
+                      oil=FluidInerter(1.0).oil.mu / FluidInerter(1.0).oil.rho * 1e6,
+                      c1_ratio=FluidInerter.for_inertance(800.0).c1 / 2500.0, c1b0=c1b[0],
+                      c1b1=c1b[1], c1b2=c1b[2], s0_c=LAYOUTS["S0"].front.as_dict()["c"])
     return md
 
 
 def _locking_section() -> list[str]:
     c2b = [c2 / b for b, _, c2 in paper.TABLE4]
     corner = np.mean(c2b) / (2 * np.pi)
-    md = ["### What the parasitic damping does to each inerter (NOTES point 15)", "",
-          f"Below c2/(2 pi b) = {corner:.0f} Hz the fluid inerter's force is dominated by its "
-          f"parasitic damping ({min(r[2] for r in paper.TABLE4):.2g}–"
-          f"{max(r[2] for r in paper.TABLE4):.2g} N s/m in Table 4, against 1–2.5·10³ N s/m "
-          "for the suspension's own dampers), so the inerter hardly moves relative to its "
-          "ends. RMS relative velocity across each inerter over the strut's own relative "
-          "velocity (exact, linear, A10):", ""]
+    md = prose.lines("locking", corner=corner, c2_lo=min(r[2] for r in paper.TABLE4),
+                     c2_hi=max(r[2] for r in paper.TABLE4))
     rows, worst = [], 0.0
     for name in ("S1", "S2", "S3", "S3b"):
         lay = LAYOUTS[name]
@@ -112,15 +103,7 @@ def _locking_section() -> list[str]:
         rows.append([name, code(lay.network.expression), f"{ideal[0]:.3f} / {ideal[1]:.3f}",
                      f"{t4[0]:.4f} / {t4[1]:.4f}"])
     md += md_table(["layout", "network", "ideal inerter (front / rear)", "Table 4 c2"], rows)
-    if worst < 0.05:
-        md += ["", f"With Table 4's c2 every inerter moves at most {100 * worst:.1f} % of its "
-               "strut's velocity: the inerter branch is practically locked. S1's branch "
-               "becomes its damper alone, S2's its 1 kN/m auxiliary spring alone, S3b's the "
-               "pair k2 ∥ c. The (N) results below are therefore close to those layouts "
-               "without the inerter.", ""]
-    else:
-        md += ["", f"With Table 4's c2 the inerters still move up to {100 * worst:.0f} % of "
-               "their strut's velocity.", ""]
+    md += prose.lines("locked" if worst < 0.05 else "moving", worst=100 * worst)
     return md
 
 
@@ -144,37 +127,25 @@ def claims_lines(changes: dict, significant: dict | None, ratio_where: str) -> l
     n_cells = 2 * len(paper.ROAD_CASES)
     expected = {"S1": (n_cells, 0), "S2": (0, n_cells), "S3b": (n_cells, 0)}
     held = {n: claims[n][:2] == expected[n] for n in claims}
-    claim = ("holds in every road case for both accelerations" if all(held.values())
-             else "holds only for " + (", ".join(f"{n}(N)" for n in held if held[n]) or "none")
-             + " (counts below)")
+    claim = (prose.text("claim_holds") if all(held.values()) else prose.text(
+        "claim_partly", held=", ".join(f"{n}(N)" for n in held if held[n]) or "none"))
     close = [n for n in ("S1", "S3b") if claims[n][2] <= MAGNITUDE_AGREEMENT_PP]
     if len(close) == 2 and held["S1"] and held["S3b"]:
-        magnitude = ("The size of the change also matches for S1(N) and S3b(N) (largest gaps "
-                     f"{claims['S1'][2]:.1f} and {claims['S3b'][2]:.1f} percentage points, "
-                     f"within {MAGNITUDE_AGREEMENT_PP:g}), which supports the reading that the "
-                     "paper used Table 4's c2 in parallel with the inerter and the S3b "
-                     "reading.")
+        magnitude = prose.text("magnitude_matches", s1=claims["S1"][2], s3b=claims["S3b"][2],
+                               limit=MAGNITUDE_AGREEMENT_PP)
     else:
-        magnitude = ("The size of the change differs from the paper's (largest gaps: "
-                     + ", ".join(f"{n}(N) {claims[n][2]:.1f}" for n in ("S1", "S3b"))
-                     + f" percentage points, against an agreement threshold of "
-                     f"{MAGNITUDE_AGREEMENT_PP:g}).")
+        magnitude = prose.text("magnitude_differs", limit=MAGNITUDE_AGREEMENT_PP, gaps=", ".join(
+            f"{n}(N) {claims[n][2]:.1f}" for n in ("S1", "S3b")))
     p2 = sorted(abs(c) for j in range(len(paper.ROAD_CASES)) for c in paper_change("S2", j))
-    what = "significant " if significant is not None else ""
-    return ["", f"Counts over the 4 road cases × (body, pitch) of {what}deteriorations / "
-            "improvements: " + "; ".join(f"{n}(N): {w} worse, {b} better"
-                                        for n, (w, b, _) in claims.items()) + ".", "",
-            "**Verdict on the paper's nonlinear claims.** 'S1(N) and S3(N) deteriorate, "
-            f"S2(N) improves' {claim} (S3 read as `b - (k2 | c)`). {magnitude} S2(N)'s change "
-            f"here has a largest gap of {claims['S2'][2]:.1f} points from the paper's "
-            f"{p2[0]:.1f}–{p2[-1]:.1f} %: with Table 4's c2 its inerter is locked (velocity "
-            f"ratio {ratio_where}), so S2(N) is nearly S2 without the inerter branch.", ""]
+    return prose.lines("verdict", what="significant " if significant is not None else "",
+                       counts="; ".join(f"{n}(N): {w} worse, {b} better"
+                                        for n, (w, b, _) in claims.items()),
+                       claim=claim, magnitude=magnitude, s2_gap=claims["S2"][2], p2_lo=p2[0],
+                       p2_hi=p2[-1], ratio_where=ratio_where)
 
 
 def _claims_section(ls: LinearisedStudy) -> list[str]:
-    md = ["### S_i(N) against S_i: the paper's claims", "",
-          "Relative change of RMS, S_i(N) over S_i (linearised against the ideal inerter's "
-          "exact RMS), Table 4 fluid parameters:", ""]
+    md = prose.lines("claims")
     rows = []
     for name in ("S1", "S2", "S3", "S3b"):
         for j, case in enumerate(paper.ROAD_CASES):
@@ -214,9 +185,9 @@ def geometry_lines(rms: dict, heading: str, how: str) -> list[str]:
         t4, geo = rms[(n, "table4")], rms[(n, "geometry")]
         cells.append(f"{n}(N) {t4[0]:.4f}/{t4[1]:.4f} (Table 4) vs {geo[0]:.4f}/{geo[1]:.4f} "
                      "(geometry)")
-    return [heading, "", f"Body / pitch RMS on C20{how}: " + "; ".join(cells)
-            + ". Eq (21)'s c1 is "
-            f"{FluidInerter.for_inertance(800.0).c1 / paper.TABLE4[0][1]:.0f}× Table 4's.", ""]
+    return [heading, "", prose.text("geometry_rms", how=how, cells="; ".join(cells),
+                                    c1_ratio=FluidInerter.for_inertance(800.0).c1
+                                    / paper.TABLE4[0][1]), ""]
 
 
 def _friction_section(ls: LinearisedStudy) -> list[str]:
@@ -224,28 +195,16 @@ def _friction_section(ls: LinearisedStudy) -> list[str]:
                                 linear=(), f0=f0, veps=ls.veps) for f0 in FRICTION_F0}
     runs[ls.f0] = ls
     rms = {f0: {n: st.rms(n, "C20", "table4") for n in CLAIM_LAYOUTS} for f0, st in runs.items()}
-    return friction_lines(rms, ls.f0, "### Sensitivity to the seal friction f0 (NOTES point "
-                          "16), C20, Table 4", "Linearised, so the differences are the "
-                          "friction's own effect (no sampling error).")
+    return friction_lines(rms, ls.f0, prose.text("friction"), prose.text("friction_note"))
 
 
 def _geometry_section(ls: LinearisedStudy) -> list[str]:
     rms = {(n, m): ls.rms(n, "C20", m) for n in CLAIM_LAYOUTS for m in ("table4", "geometry")}
-    return geometry_lines(rms, "### Table 4 against the geometry-derived parameters",
-                          " (linearised)")
+    return geometry_lines(rms, prose.text("geometry"), " (linearised)")
 
 
 def section(ls: LinearisedStudy) -> list[str]:
     """Markdown of the fluid-inerter study for reproduction.md."""
-    md = ["## The fluid inerter (issue 4)", "",
-          "Each fluid inerter of the Table 3 designs is replaced by its statistical "
-          "linearisation (`nonlinear/linearise.py`: the ideal inerter with the equivalent "
-          "damper `c_eq` of the Gaussian closure, iterated to its fixed point), and the "
-          "linearised model is solved exactly (delayed Lyapunov equation): no time "
-          f"simulation and no sampling error. Seal friction f0 = {ls.f0:g} N with the "
-          f"simulator's law `f0 tanh(v / {ls.veps * 1e3:g} mm/s)`. `make validation` "
-          "checks these numbers against 600 s time simulations with 95 % confidence "
-          "intervals (`validation.md`; the (N) rows in `linearisation.md`, section 4), and "
-          "adds where in frequency the nonlinearity acts.", ""]
+    md = prose.lines("section", f0=ls.f0, veps_mm=ls.veps * 1e3)
     return (md + _table4_section() + _locking_section() + _claims_section(ls)
             + _friction_section(ls) + _geometry_section(ls))
