@@ -249,10 +249,8 @@ def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
                            "gain_noise" if not sig else "gain_against"),
             stuck=prose.text("tuned_stuck", below=STUCK_RANGE * DEFAULT_VEPS * 1e3)
             if stuck else ""))
-    md = prose.lines("tuning", particles=cfg.options.particles,
-               iterations=cfg.options.iterations, f0=DEFAULT_F0, duration=cfg.duration)
-    md += md_table(["layout", "design", "front / rear values", "c_eq front / rear (N s/m)",
-                    "J linearised", "J simulated (95 %)"], rows)
+    md = prose.table("tuning", rows, particles=cfg.options.particles,
+                     iterations=cfg.options.iterations, f0=DEFAULT_F0, duration=cfg.duration)
     return md + [""] + summary + [""], res
 
 
@@ -290,12 +288,9 @@ def design_section(cfg: Config, tuned: dict, vehicle: HalfCar = HalfCar()):
                           band=lo if lo == hi else f"{lo}–{hi}"))
         summary.append(prose.text("designed", name=name, J=d.J, Jsim=Jsim, ci=ci,
                               ref=ref, verdict=verdict))
-    md = prose.lines("design", f0=DEFAULT_F0,
-               oils=", ".join(g[2:] for g in OIL_GRADES), particles=cfg.options.particles,
-               iterations=cfg.options.iterations, restarts=cfg.restarts, duration=cfg.duration)
-    md += md_table(["layout", "device", "bore (mm)", "rod (mm)", "tube (mm)", "helix R (mm)",
-                    "tube l (m)", "coil (mm)", "oil", "b (kg)", "c1 (N s²/m²)", "c2 (N s/m)",
-                    "c_eq (N s/m)", "σ_v (mm/s)", "on a bound"], rows)
+    md = prose.table("design", rows, f0=DEFAULT_F0, oils=", ".join(g[2:] for g in OIL_GRADES),
+                     particles=cfg.options.particles, iterations=cfg.options.iterations,
+                     restarts=cfg.restarts, duration=cfg.duration)
     return md + [""] + summary + [""], out
 
 
@@ -335,9 +330,7 @@ def tables_section(study: Study, vehicle: HalfCar = HalfCar()) -> list[str]:
                 cells.append(f"{lin:.4f} / {r:.4f} ± {ci:.4f} / {tab[PAPER_N[name]][j]}")
                 cc.append(f"{100 * lch:+.2f} / {_pm(dch, dci, nd=2)}")
             rows.append(cells + ["; ".join(cc)])
-        md += prose.lines("rows_table", what=what)
-        md += md_table(["row", "devices"] + list(paper.ROAD_CASES)
-                       + ["S_i(N)/S_i − 1 (%)"], rows) + [""]
+        md += prose.table("rows_table", rows, what=what) + [""]
     bad = sorted({n for (n, c), (e, ci) in selfcheck.items() if abs(e) > 2 * ci})
     if bad:
         worst = max(((k, v) for k, v in selfcheck.items() if k[0] in bad),

@@ -3,7 +3,7 @@
 A report's prose lives in its template, ``templates/<report>.md`` beside this module (package
 data): blocks, each opened by a line ``<!-- name -->`` and running to the next one, whose
 ``$name`` and ``${name:spec}`` placeholders :class:`Prose` fills (``format(value, spec)``), so
-that a maker keeps the computation and the tables, and the sentences are in one file.
+that a maker keeps the computation and the tables' rows, and the sentences are in one file.
 """
 
 from __future__ import annotations
@@ -14,14 +14,17 @@ from dataclasses import dataclass
 from importlib import resources
 from string import Template
 
-__all__ = ["md_table", "fmt", "pct", "code", "Prose", "template_blocks"]
+__all__ = ["md_table", "md_rows", "fmt", "pct", "code", "Prose", "template_blocks"]
 
 
 def md_table(header, rows) -> list[str]:
     """Markdown table lines from a header and rows of cells."""
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
-    return lines
+    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header), *md_rows(rows)]
+
+
+def md_rows(rows) -> list[str]:
+    """Markdown table rows of cells (under a header written elsewhere: a template's)."""
+    return ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
 
 
 def fmt(x: float, nd: int = 4) -> str:
@@ -81,3 +84,8 @@ class Prose:
     def lines(self, block: str, **values) -> list[str]:
         """The lines of :meth:`text` (for a report maker's list of markdown lines)."""
         return self.text(block, **values).split("\n")
+
+    def table(self, block: str, rows, **values) -> list[str]:
+        """The lines of :meth:`text`, which end in a table's header, and the table's
+        ``rows`` (of cells) under it."""
+        return self.lines(block, **values) + md_rows(rows)
