@@ -66,16 +66,13 @@ def paper_change(name, j):
 
 
 def _table4_section() -> list[str]:
-    md = prose.lines("table4")
     rows = []
     for b, c1, c2 in paper.TABLE4:
         fi = FluidInerter.for_inertance(b)
         rows.append([f"{b:g}", f"{fi.length:.3f}", f"{fi.c1:.3e}", f"{c1:g}",
                      f"{fi.c1 / c1:.0f}x", f"{fi.c2:.3e}", f"{c2:.3e}", f"{fi.c2 / c2:.2f}",
                      f"{viscosity_from_table4(b, c2) * 1e6:.0f}"])
-    md += md_table(["b (kg)", "helix l (m)", "c1 eq 21 (N s²/m²)", "c1 Table 4", "ratio",
-                    "c2 eq 21 (N s/m)", "c2 Table 4", "ratio", "ν implied by Table 4 (cSt)"],
-                   rows)
+    md = prose.table("table4", rows)
     c2b = [c2 / b for b, _, c2 in paper.TABLE4]
     nu = np.mean([viscosity_from_table4(b, c2) for b, _, c2 in paper.TABLE4])
     c1b = [c1 / b for b, c1, _ in paper.TABLE4]
@@ -91,8 +88,6 @@ def _table4_section() -> list[str]:
 def _locking_section() -> list[str]:
     c2b = [c2 / b for b, _, c2 in paper.TABLE4]
     corner = np.mean(c2b) / (2 * np.pi)
-    md = prose.lines("locking", corner=corner, c2_lo=min(r[2] for r in paper.TABLE4),
-                     c2_hi=max(r[2] for r in paper.TABLE4))
     rows, worst = [], 0.0
     for name in ("S1", "S2", "S3", "S3b"):
         lay = LAYOUTS[name]
@@ -102,7 +97,8 @@ def _locking_section() -> list[str]:
         worst = max(worst, float(t4.max()))
         rows.append([name, code(lay.network.expression), f"{ideal[0]:.3f} / {ideal[1]:.3f}",
                      f"{t4[0]:.4f} / {t4[1]:.4f}"])
-    md += md_table(["layout", "network", "ideal inerter (front / rear)", "Table 4 c2"], rows)
+    md = prose.table("locking", rows, corner=corner, c2_lo=min(r[2] for r in paper.TABLE4),
+                     c2_hi=max(r[2] for r in paper.TABLE4))
     md += prose.lines("locked" if worst < 0.05 else "moving", worst=100 * worst)
     return md
 
@@ -145,7 +141,6 @@ def claims_lines(changes: dict, significant: dict | None, ratio_where: str) -> l
 
 
 def _claims_section(ls: LinearisedStudy) -> list[str]:
-    md = prose.lines("claims")
     rows = []
     for name in ("S1", "S2", "S3", "S3b"):
         for j, case in enumerate(paper.ROAD_CASES):
@@ -153,8 +148,7 @@ def _claims_section(ls: LinearisedStudy) -> list[str]:
             pb, pp = paper_change(name, j)
             rows.append([name, case, f"{100 * d[0]:+.2f} %", f"{pb:+.1f} %",
                          f"{100 * d[1]:+.2f} %", f"{pp:+.1f} %"])
-    md += md_table(["layout", "case", "body, ours", "body, paper", "pitch, ours",
-                    "pitch, paper"], rows)
+    md = prose.table("claims", rows)
     changes = {n: [ls.change(n, c, "table4")[:2] for c in paper.ROAD_CASES]
                for n in CLAIM_LAYOUTS}
     return md + claims_lines(changes, None, "above")

@@ -174,12 +174,13 @@ def _intro(R: Results) -> list[str]:
                        iterations=R.options.iterations, kt_kn=R.cfg.kt / 1e3, n1=R.cfg.n1)
 
 
-def _table(out: Path, name: str, title: str, header, csv_header, rows) -> list[str]:
-    """A section of tables.md and its CSV file ``name``.csv: ``rows`` are pairs (the
-    table's cells, the CSV's values)."""
+def _table(out: Path, name: str, csv_header, rows) -> list[str]:
+    """A section of tables.md (its title and header: the template's block ``section_<name>``)
+    and its CSV file ``name``.csv: ``rows`` are pairs (the table's cells, the CSV's
+    values)."""
     rows = list(rows)
     write_csv(out / f"{name}.csv", csv_header, [r[1] for r in rows])
-    return ["", f"## {title}", "", *md_table(header, [r[0] for r in rows])]
+    return prose.table(f"section_{name}", [r[0] for r in rows])
 
 
 def _cases(R: Results):
@@ -224,31 +225,21 @@ def _tables(R: Results, out: Path) -> list[str]:
                                       LAYOUTS[n].rear)]
         return [n, k, f"{v[0]:.0f} / {v[1]:.0f}", f"{v[2]:.0f} / {v[3]:.0f}"], [n, k, *v]
 
-    md = _table(out, "table3", "Table 3: parameters (front / rear)",
-                ["layout", "element", "ours (opt) front / rear", "paper Table 3 front / rear"],
+    md = _table(out, "table3",
                 ["layout", "element", "ours_front", "ours_rear", "paper_front", "paper_rear"],
                 (t3_row(n, k) for n in OPT_LAYOUTS for k in LAYOUTS[n].network.names))
-    md += prose.lines("penalty")
-    md += md_table(["layout", "front/rear", "J (penalised)"], [
+    md += prose.table("penalty", [
         [n, ", ".join(f"{k}={o.front.as_dict()[k]:.0f}/{o.rear.as_dict()[k]:.0f}"
                       for k in LAYOUTS[n].network.names), f"{o.result.f:.4f}"]
         for n, o in R.opt_pen.items()])
-    for name, title, (i, _, tab) in (
-            ("table5", "Table 5: RMS body acceleration (m/s^2)", ACCEL[0]),
-            ("table6", "Table 6: RMS pitch acceleration (rad/s^2)", ACCEL[1])):
-        md += _table(out, name, title,
-                     ["layout", "case", "ours (opt)", "Δ", "ours (T3)", "Δ", "paper"],
-                     ["layout", "case", "ours_opt", "ours_table3", "paper"],
+    for name, (i, _, tab) in (("table5", ACCEL[0]), ("table6", ACCEL[1])):
+        md += _table(out, name, ["layout", "case", "ours_opt", "ours_table3", "paper"],
                      _accel_rows(R, i, tab))
-    for name, title, idx in (("travel", "Suspension travel RMS (m), front / rear", (2, 3)),
-                             ("tire_load", "Dynamic tyre load RMS (N), front / rear", (4, 5))):
-        md += _table(out, name, f"{title} (not tabulated in the paper)",
-                     ["layout", "case", "ours (opt)", "ours (T3)"],
+    for name, idx in (("travel", (2, 3)), ("tire_load", (4, 5))):
+        md += _table(out, name,
                      ["layout", "case", "opt_front", "opt_rear", "table3_front", "table3_rear"],
                      (_pair_row(n, case, o, t3, idx) for n, _, case, o, t3 in _cases(R)))
-    return md + _table(out, "J", "J of eq (24) for every design (S0 on the same road = 1)",
-                       ["layout", "case", "ours (opt)", "ours (T3)"],
-                       ["layout", "case", "J_opt", "J_table3"],
+    return md + _table(out, "J", ["layout", "case", "J_opt", "J_table3"],
                        (_j_row(R, n, case, o, t3) for n, _, case, o, t3 in _cases(R)))
 
 
@@ -345,8 +336,7 @@ def _delay_effect(R: Results) -> list[str]:
         for case in ("A10", "C20"):
             d, i = R.res_paper[n][case], evaluate(Config(independent=True), n, case)
             rows.append([n, case, *(f"{pct(i[k], d[k]):+.1f}%" for k in (0, 1))])
-    return prose.lines("delay") + md_table(["layout", "case", "body: independent vs delay",
-                                            "pitch: independent vs delay"], rows)
+    return prose.table("delay", rows)
 
 
 def _s3_reading(R: Results) -> list[str]:
@@ -360,10 +350,8 @@ def _s3_reading(R: Results) -> list[str]:
 
 def _travel(R: Results) -> list[str]:
     tr = _travel_vs_s0(R)
-    md = prose.lines("travel")
-    md += md_table(["Table 3 design", "front travel vs S0", "rear travel vs S0"],
-                   [[n, f"{tr[2 * k]:+.1f}%", f"{tr[2 * k + 1]:+.1f}%"]
-                    for k, n in enumerate(("S1", "S2", "S3b"))])
+    md = prose.table("travel", [[n, f"{tr[2 * k]:+.1f}%", f"{tr[2 * k + 1]:+.1f}%"]
+                                for k, n in enumerate(("S1", "S2", "S3b"))])
     all_more = prose.text("travel_all_more") + " " if all(t > 0 for t in tr) else ""
     md += prose.lines("travel_note", all_more=all_more)
     return md

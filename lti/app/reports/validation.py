@@ -34,7 +34,7 @@ from nonlinear.study import LinearisedStudy, Study, linearise_study, paired_diff
 from ..progress import stage, terminal_bar
 from . import linearisation as report_linearisation
 from . import nonlinear_tables as nl
-from .markdown import Prose, md_table
+from .markdown import Prose
 from .output import write_report
 
 __all__ = ["main", "build", "claims_section", "band_section", "friction_section",
@@ -52,7 +52,6 @@ def _pm(x: float, ci: float) -> str:
 
 def claims_section(st: Study, ls: LinearisedStudy) -> list[str]:
     """The paper's claims on S_i(N) against S_i, simulated (paired) beside linearised."""
-    md = prose.lines("claims")
     rows, inside, worst = [], 0, (0.0, "", "", "")
     changes, significant = {}, {}
     for name in ("S1", "S2", "S3", "S3b"):
@@ -71,8 +70,7 @@ def claims_section(st: Study, ls: LinearisedStudy) -> list[str]:
             ch.append(d[:2])
             sig.append(np.abs(d[:2]) > ci[:2])
         changes[name], significant[name] = ch, sig
-    md += md_table(["layout", "case", "body, simulated", "body, lin.", "body, paper",
-                    "pitch, simulated", "pitch, lin.", "pitch, paper"], rows)
+    md = prose.table("claims", rows)
     n = 2 * len(rows)
     md += prose.lines("claims_inside", inside=inside, n=n, gap=100 * worst[0], name=worst[1],
                       case=worst[2], part=worst[3])
@@ -83,7 +81,6 @@ def claims_section(st: Study, ls: LinearisedStudy) -> list[str]:
 
 def band_section(st: Study) -> list[str]:
     """Share of the change of the output PSD below :data:`LOW_BAND_HZ`, C20 (Welch)."""
-    md = prose.lines("band", band=LOW_BAND_HZ)
     fs = 1 / (st.result.t[1] - st.result.t[0])
     rows = []
     for name in nl.CLAIM_LAYOUTS:
@@ -94,7 +91,7 @@ def band_section(st: Study) -> list[str]:
             dP = np.abs(PN - PL).mean(axis=0)
             cells.append(f"{100 * dP[f < LOW_BAND_HZ].sum() / dP.sum():.0f} %")
         rows.append(cells)
-    md += md_table(["layout", "body acceleration", "pitch acceleration"], rows)
+    md = prose.table("band", rows, band=LOW_BAND_HZ)
     md += prose.lines("band_note", band=LOW_BAND_HZ)
     return md
 
