@@ -247,10 +247,9 @@ def _intro(R: Results) -> list[str]:
 
 def _counts(R: Results) -> list[str]:
     left = list(R.search.counts.items())
-    return [*prose.lines("counts"), *md_table(
-        ["step", "networks left", "removed", "what"],
-        [[k, v, "" if i == 0 else left[i - 1][1] - v, prose.text(f"count_{k}")]
-         for i, (k, v) in enumerate(left)]), ""]
+    return [*prose.table("counts", [[k, v, "" if i == 0 else left[i - 1][1] - v,
+                                     prose.text(f"count_{k}")] for i, (k, v) in enumerate(left)]),
+            ""]
 
 
 def _top(R: Results) -> list[str]:
@@ -275,11 +274,9 @@ def _top(R: Results) -> list[str]:
     big = max(s.rows, key=lambda r: (spread_value(r.spread)
                                      if math.isfinite(r.spread) else -1, r.network))
     return lines + [
-        *prose.lines("admittances"),
-        *md_table(["#", "network", "Y(s)", "front", "rear"],
-                  [[i, code(r.network), "`" + str(Network(r.network).admittance()).replace(
-                      "**", "^").replace("*", "·") + "`", _values(r.front), _values(r.rear)]
-                   for i, r in top]),
+        *prose.table("admittances", [[i, code(r.network), "`" + str(
+            Network(r.network).admittance()).replace("**", "^").replace("*", "·") + "`",
+            _values(r.front), _values(r.rear)] for i, r in top]),
         *prose.lines("stuck", extra=len(extra), unconfirmed=len(unconf), agree=AGREE,
                      which=f"({', '.join(unconf)})" if unconf else "",
                      spread=spread_value(big.spread), network=code(big.network),
@@ -363,10 +360,7 @@ def _paper(R: Results) -> list[str]:
                      f"{evaluate(Suspension(name), _scenario()).J:.4f}", _values(row.front),
                      _values(lay.front.as_dict())])
     best, pb = s.rows[0], _best_paper(R.own)
-    return [*prose.lines("paper", seed=OPT_SEED, tolerance=TOLERANCE),
-            *md_table(["layout", "network", "rank", "J (catalogue)", "J (own optimum)",
-                       "difference", "J (Table 3)", "front (catalogue)",
-                       "front (paper, Table 3)"], body),
+    return [*prose.table("paper", body, seed=OPT_SEED, tolerance=TOLERANCE),
             *prose.lines("paper_best", network=code(best.network), J=best.J,
                          gain=pct(best.J, R.own[pb].result.f), paper=pb,
                          J_paper=R.own[pb].result.f)]
@@ -390,12 +384,9 @@ def _pareto(R: Results, out: Path) -> list[str]:
                for key, by_name in (("free", free), ("travel_le_S0", trav))
                for name, f in by_name.items() for i in thinned(f.normalised[:, 0], CSV_POINTS)
                for d in (f.design(i),)], digits=PARETO_DIGITS)
-    return [*prose.lines("pareto", body=base[0], tire=base[1], reference=REFERENCE),
-            *md_table(["layout", "network", "HV 2-D", "points", "HV 2-D, travel <= S0",
-                       "points", "HV 3-D (+ travel_max)", "points"],
-                      [[name, code(expr), *(x for f in fs for x in (f"{f.hypervolume:.4f}",
-                                                                     len(f.F)))]
-                       for name, expr, fs in fronts]),
+    return [*prose.table("pareto", [[name, code(expr), *(x for f in fs for x in (
+                f"{f.hypervolume:.4f}", len(f.F)))] for name, expr, fs in fronts],
+                         body=base[0], tire=base[1], reference=REFERENCE),
             *prose.lines("pareto_csv", points=CSV_POINTS, digits=PARETO_DIGITS)]
 
 
@@ -439,10 +430,8 @@ def _simulation(R: Results) -> list[str]:
     pb, best = list(rows.values())[1:3]
     fluid = (prose.text("simulation_fluid", fluid=pct(best["fluid"]["J"], pb["fluid"]["J"]))
              if "fluid" in best and "fluid" in pb else "")
-    return [*prose.lines("simulation", duration=SIM_DURATION, seeds=len(SIM_SEEDS),
+    return [*prose.table("simulation", body, duration=SIM_DURATION, seeds=len(SIM_SEEDS),
                          dt_ms=R.sim["dt"] * 1e3, grade=GRADE, speed=SPEED),
-            *md_table(["design", "J exact", "J simulated, ideal", "J simulated, fluid",
-                       "body_acc (sim.)", "pitch_acc (sim.)"], body),
             *prose.lines("simulation_best", exact=pct(best["exact_J"], pb["exact_J"]),
                          ideal=pct(best["ideal"]["J"], pb["ideal"]["J"]), fluid=fluid)]
 

@@ -26,7 +26,7 @@ from lti.scenario import EventCase, Scenario
 from lti.suspension import Suspension
 from nonlinear.events import event_fluid
 
-from .markdown import Prose, code, md_table, pct
+from .markdown import Prose, code, pct
 from .output import maker_args, save_figure, write_report
 
 __all__ = ["CASES", "compute", "build", "main", "describe_event", "best_row"]
@@ -128,8 +128,6 @@ def build(out: Path, rows: list[Row]) -> None:
     for label, event, speed in CASES:
         here = [r for r in rows if r.case == label]
         text = describe_event(event)
-        lines += prose.lines("case", label=label, shape=f"{text[0].upper()}{text[1:]}",
-                             speed=speed, window=here[0].window, spec=event.spec)
         body = [[code(r.design) if r.design.startswith("best") else r.design, r.model,
                  _fmt(r.body_peak), _fmt(r.vdv), _fmt(r.mtvv),
                  "/".join(_fmt(c, 1e3, ".3g") for c in r.compression),
@@ -137,9 +135,8 @@ def build(out: Path, rows: list[Row]) -> None:
                  "/".join("yes" if v else "no" for v in r.lift_off),
                  "/".join(f"{t * 1e3:.0f}" for t in r.air_time) if r.model != "ideal" else "-",
                  _fmt(r.settling)] for r in here]
-        lines += md_table(["design", "model", "body peak m/s²", "VDV m/s^1.75", "MTVV m/s²",
-                           "compression mm", "min wheel load N", "lift-off", "air ms",
-                           "settle s"], body) + [""]
+        lines += prose.table("case", body, label=label, shape=f"{text[0].upper()}{text[1:]}",
+                             speed=speed, window=here[0].window, spec=event.spec) + [""]
     lines += _findings(rows) + prose.lines("figure")
     write_report(out / "events.md", "\n".join(lines) + "\n")
     _figure(out, rows)

@@ -137,16 +137,13 @@ def build(out: Path, designs: list[Design], every, loads, profile_file: Path) ->
     conds = every[1:]
     shares, lshares = (np.array([c.share for c in g]) / sum(c.share for c in g)
                        for g in (conds, loads))
-    lines = prose.lines("intro", sag_mm=SAG_MAX * 1e3, seed=SEED, profile=profile_file.name)
-    lines += md_table(["condition", "road", "speed m/s", "km/h", "share"],
-                      [[c.name, f"{c.road.name} ({c.road.gq0:.3g} m³)",
-                        f"{c.speed:g}", f"{c.speed * 3.6:.0f}", f"{s:.2f}"]
-                       for c, s in zip(conds, shares)])
-    lines += [""]
-    lines += md_table(["load", "body mass kg", "pitch inertia kg m²", "share"],
-                      [[ld.name, f"{ld.vehicle.body_mass:g}", f"{ld.vehicle.pitch_inertia:g}",
-                        f"{s:.2f}"] for ld, s in zip(loads, lshares)])
-    lines += prose.lines("designs")
+    lines = prose.table("intro", [[c.name, f"{c.road.name} ({c.road.gq0:.3g} m³)",
+                                   f"{c.speed:g}", f"{c.speed * 3.6:.0f}", f"{s:.2f}"]
+                                  for c, s in zip(conds, shares)],
+                        sag_mm=SAG_MAX * 1e3, seed=SEED, profile=profile_file.name)
+    lines += prose.table("loads", [[ld.name, f"{ld.vehicle.body_mass:g}",
+                                    f"{ld.vehicle.pitch_inertia:g}", f"{s:.2f}"]
+                                   for ld, s in zip(loads, lshares)])
     body = []
     for d in designs:
         st = d.static
@@ -157,10 +154,7 @@ def build(out: Path, designs: list[Design], every, loads, profile_file: Path) ->
                      f"{d.J_profile:.4f}", f"{d.J_worst:.4f}", k, sag, fr,
                      "yes" if not d.feasible else "no: " + ", ".join(d.feasible),
                      ", ".join(d.active) or "-"])
-    lines += md_table(["design", "network", "tuned on", "J on A10", "profile J", "worst J",
-                       "static stiffness kN/m f/r", "largest sag mm f/r",
-                       "front ride Hz empty/laden", "feasible on the profile",
-                       "active constraints (where tuned)"], body)
+    lines += prose.table("designs", body)
     lines += prose.lines("every")
     lines += md_table(["design", "tuned on", *(f"{c.name} {ld.name}" for ld in loads
                                                for c in every)],
