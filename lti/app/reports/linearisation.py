@@ -217,11 +217,15 @@ def _sim_pair(designs, road, speed, cfg):
                     progress=terminal_bar("simulated check"))
 
 
+def _a10(vehicle: HalfCar):
+    """(road, speed, S0's RMS there, eq (24)'s weights summing to 1) of A10."""
+    road, speed, w = Road.iso("A"), 10.0, Weights().vector
+    return road, speed, baseline_rms(vehicle, road, speed), w / w.sum()
+
+
 def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
     """(lines, results) of the fluid-aware tuning against ideal-then-fluid on A10."""
-    road, speed = Road.iso("A"), 10.0
-    base = baseline_rms(vehicle, road, speed)
-    wv = Weights().vector / Weights().vector.sum()
+    road, speed, base, wv = _a10(vehicle)
     rows, res, summary = [], {}, []
     for name in cfg.layouts:
         one = dict(options=cfg.options, seed=1, restarts=1, max_restarts=1, progress=False)
@@ -259,9 +263,7 @@ def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
 
 def design_section(cfg: Config, tuned: dict, vehicle: HalfCar = HalfCar()):
     """(lines, designs) of the device designed from its geometry for each layout (A10)."""
-    road, speed = Road.iso("A"), 10.0
-    base = baseline_rms(vehicle, road, speed)
-    wv = Weights().vector / Weights().vector.sum()
+    road, speed, base, wv = _a10(vehicle)
     rows, summary, out = [], [], {}
     for name in cfg.layouts:
         d = design_inerter(name, options=cfg.options, seed=1, restarts=cfg.restarts,

@@ -27,7 +27,7 @@ from nonlinear.fluid_inerter import (
 from nonlinear.model import inerter_velocity_ratio
 from nonlinear.study import LinearisedStudy, linearise_study
 
-from .markdown import Prose, code, md_table
+from .markdown import Prose, code
 
 __all__ = ["nonlinear_rows", "section", "conclusion_c20", "paper_change",
            "claims_lines", "friction_lines", "geometry_lines", "PAPER_N", "CLAIM_LAYOUTS",
@@ -72,17 +72,15 @@ def _table4_section() -> list[str]:
         rows.append([f"{b:g}", f"{fi.length:.3f}", f"{fi.c1:.3e}", f"{c1:g}",
                      f"{fi.c1 / c1:.0f}x", f"{fi.c2:.3e}", f"{c2:.3e}", f"{fi.c2 / c2:.2f}",
                      f"{viscosity_from_table4(b, c2) * 1e6:.0f}"])
-    md = prose.table("table4", rows)
     c2b = [c2 / b for b, _, c2 in paper.TABLE4]
     nu = np.mean([viscosity_from_table4(b, c2) for b, _, c2 in paper.TABLE4])
     c1b = [c1 / b for b, c1, _ in paper.TABLE4]
     same = max(c2b) / min(c2b) - 1 < 0.01
-    md += prose.lines("table4_note", same="the same" if same else "not the same",
-                      lo=min(c2b), hi=max(c2b), nu=nu * 1e6,
-                      oil=FluidInerter(1.0).oil.mu / FluidInerter(1.0).oil.rho * 1e6,
-                      c1_ratio=FluidInerter.for_inertance(800.0).c1 / 2500.0, c1b0=c1b[0],
-                      c1b1=c1b[1], c1b2=c1b[2], s0_c=LAYOUTS["S0"].front.as_dict()["c"])
-    return md
+    return prose.table("table4", rows) + prose.lines(
+        "table4_note", same="the same" if same else "not the same", lo=min(c2b), hi=max(c2b),
+        nu=nu * 1e6, oil=FluidInerter(1.0).oil.mu / FluidInerter(1.0).oil.rho * 1e6,
+        c1_ratio=FluidInerter.for_inertance(800.0).c1 / 2500.0, c1b0=c1b[0], c1b1=c1b[1],
+        c1b2=c1b[2], s0_c=LAYOUTS["S0"].front.as_dict()["c"])
 
 
 def _locking_section() -> list[str]:
@@ -97,10 +95,9 @@ def _locking_section() -> list[str]:
         worst = max(worst, float(t4.max()))
         rows.append([name, code(lay.network.expression), f"{ideal[0]:.3f} / {ideal[1]:.3f}",
                      f"{t4[0]:.4f} / {t4[1]:.4f}"])
-    md = prose.table("locking", rows, corner=corner, c2_lo=min(r[2] for r in paper.TABLE4),
-                     c2_hi=max(r[2] for r in paper.TABLE4))
-    md += prose.lines("locked" if worst < 0.05 else "moving", worst=100 * worst)
-    return md
+    return (prose.table("locking", rows, corner=corner, c2_lo=min(r[2] for r in paper.TABLE4),
+                        c2_hi=max(r[2] for r in paper.TABLE4))
+            + prose.lines("locked" if worst < 0.05 else "moving", worst=100 * worst))
 
 
 def claims_lines(changes: dict, significant: dict | None, ratio_where: str) -> list[str]:
@@ -154,8 +151,9 @@ def _claims_section(ls: LinearisedStudy) -> list[str]:
     return md + claims_lines(changes, None, "above")
 
 
-def friction_lines(rms: dict, default_f0: float, heading: str, note: str) -> list[str]:
-    """The seal-friction table on C20 with Table 4 devices.
+def friction_lines(rms: dict, default_f0: float, text: Prose) -> list[str]:
+    """The seal-friction table on C20 with Table 4 devices, under the heading and above the
+    note of ``text``'s blocks ``friction`` and ``friction_note``.
 
     ``rms[f0][name]`` is the RMS (6,) of layout ``name`` with seal friction ``f0`` (N), for
     ``f0`` in ``FRICTION_F0[0]``, ``default_f0`` and ``FRICTION_F0[1]``.
@@ -163,14 +161,14 @@ def friction_lines(rms: dict, default_f0: float, heading: str, note: str) -> lis
     f0s = (FRICTION_F0[0], default_f0, FRICTION_F0[1])
     rows = [[name, *(f"{rms[f0][name][0]:.4f} / {rms[f0][name][1]:.4f}" for f0 in f0s)]
             for name in CLAIM_LAYOUTS]
-    return ([heading, ""]
-            + md_table(["layout", f"f0 = {f0s[0]:g} N (body / pitch)",
-                        f"f0 = {f0s[1]:g} N (default)", f"f0 = {f0s[2]:g} N"], rows)
-            + ["", note, ""])
+    return ([text.text("friction"), ""]
+            + prose.table("friction_table", rows, lo=f0s[0], f0=f0s[1], hi=f0s[2])
+            + ["", text.text("friction_note"), ""])
 
 
-def geometry_lines(rms: dict, heading: str, how: str) -> list[str]:
-    """Body / pitch RMS on C20 with Table 4 and geometry-derived devices.
+def geometry_lines(rms: dict, text: Prose, how: str) -> list[str]:
+    """Body / pitch RMS on C20 with Table 4 and geometry-derived devices, under the heading
+    of ``text``'s block ``geometry``.
 
     ``rms[(name, mode)]`` is the RMS (6,) of layout ``name`` with fluid set ``mode``.
     """
@@ -179,7 +177,7 @@ def geometry_lines(rms: dict, heading: str, how: str) -> list[str]:
         t4, geo = rms[(n, "table4")], rms[(n, "geometry")]
         cells.append(f"{n}(N) {t4[0]:.4f}/{t4[1]:.4f} (Table 4) vs {geo[0]:.4f}/{geo[1]:.4f} "
                      "(geometry)")
-    return [heading, "", prose.text("geometry_rms", how=how, cells="; ".join(cells),
+    return [text.text("geometry"), "", prose.text("geometry_rms", how=how, cells="; ".join(cells),
                                     c1_ratio=FluidInerter.for_inertance(800.0).c1
                                     / paper.TABLE4[0][1]), ""]
 
@@ -189,12 +187,12 @@ def _friction_section(ls: LinearisedStudy) -> list[str]:
                                 linear=(), f0=f0, veps=ls.veps) for f0 in FRICTION_F0}
     runs[ls.f0] = ls
     rms = {f0: {n: st.rms(n, "C20", "table4") for n in CLAIM_LAYOUTS} for f0, st in runs.items()}
-    return friction_lines(rms, ls.f0, prose.text("friction"), prose.text("friction_note"))
+    return friction_lines(rms, ls.f0, prose)
 
 
 def _geometry_section(ls: LinearisedStudy) -> list[str]:
     rms = {(n, m): ls.rms(n, "C20", m) for n in CLAIM_LAYOUTS for m in ("table4", "geometry")}
-    return geometry_lines(rms, prose.text("geometry"), " (linearised)")
+    return geometry_lines(rms, prose, " (linearised)")
 
 
 def section(ls: LinearisedStudy) -> list[str]:

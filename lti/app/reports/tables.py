@@ -260,10 +260,7 @@ def _conclusion(R: Results) -> list[str]:
         if R.study is not None:
             row.append(gain(report_nonlinear.conclusion_c20(R.study, n)))
         rows.append(row)
-    md += md_table(["layout", "paper claims (body / pitch)", "paper's arithmetic",
-                    "ours, linear (opt)", "ours, linear (T3)"]
-                   + (["ours, fluid S_i(N) (T3, Table 4)"] if R.study is not None else []),
-                   rows)
+    md += prose.table("c20" if R.study is None else "c20_fluid", rows)
     if R.study is not None:
         md += prose.lines("conclusion_fluid", f0=R.study.f0)
     return md
@@ -350,11 +347,10 @@ def _s3_reading(R: Results) -> list[str]:
 
 def _travel(R: Results) -> list[str]:
     tr = _travel_vs_s0(R)
-    md = prose.table("travel", [[n, f"{tr[2 * k]:+.1f}%", f"{tr[2 * k + 1]:+.1f}%"]
-                                for k, n in enumerate(("S1", "S2", "S3b"))])
     all_more = prose.text("travel_all_more") + " " if all(t > 0 for t in tr) else ""
-    md += prose.lines("travel_note", all_more=all_more)
-    return md
+    return (prose.table("travel", [[n, f"{tr[2 * k]:+.1f}%", f"{tr[2 * k + 1]:+.1f}%"]
+                                   for k, n in enumerate(("S1", "S2", "S3b"))])
+            + prose.lines("travel_note", all_more=all_more))
 
 
 def _verdict(R: Results) -> list[str]:
@@ -372,8 +368,7 @@ def _verdict(R: Results) -> list[str]:
     md += prose.lines("beaten" if beaten else "not_beaten")
     rows = [[n, f"{R.opt[n].result.f:.4f}", f"{R.J(R.res_paper[n]['A10'], 'A10'):.4f}"]
             for n in OPT_LAYOUTS]
-    md += md_table(["layout", "J ours (opt, A10)", "J paper Table 3 (A10, our model)"], rows)
-    return md + prose.lines("convergence")
+    return md + prose.table("verdict_table", rows) + prose.lines("convergence")
 
 
 def reproduction(R: Results) -> list[str]:

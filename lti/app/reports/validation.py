@@ -91,9 +91,7 @@ def band_section(st: Study) -> list[str]:
             dP = np.abs(PN - PL).mean(axis=0)
             cells.append(f"{100 * dP[f < LOW_BAND_HZ].sum() / dP.sum():.0f} %")
         rows.append(cells)
-    md = prose.table("band", rows, band=LOW_BAND_HZ)
-    md += prose.lines("band_note", band=LOW_BAND_HZ)
-    return md
+    return prose.table("band", rows, band=LOW_BAND_HZ) + prose.lines("band_note", band=LOW_BAND_HZ)
 
 
 def friction_section(st: Study, runs: dict) -> list[str]:
@@ -101,15 +99,14 @@ def friction_section(st: Study, runs: dict) -> list[str]:
     runs = {**runs, DEFAULT_F0: st}
     rms = {f0: {n: r.rms(n, "C20", "table4")[0] for n in nl.CLAIM_LAYOUTS}
            for f0, r in runs.items()}
-    return nl.friction_lines(rms, DEFAULT_F0, prose.text("friction"),
-                             prose.text("friction_note"))
+    return nl.friction_lines(rms, DEFAULT_F0, prose)
 
 
 def geometry_section(st: Study) -> list[str]:
     """Simulated body / pitch RMS on C20 with Table 4 and with geometry-derived devices."""
     rms = {(n, m): st.rms(n, "C20", m)[0] for n in nl.CLAIM_LAYOUTS
            for m in ("table4", "geometry")}
-    return nl.geometry_lines(rms, prose.text("geometry"), "")
+    return nl.geometry_lines(rms, prose, "")
 
 
 def _study(duration: float, what: str, **kw) -> Study:
