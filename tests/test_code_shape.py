@@ -16,8 +16,6 @@ import io
 import tokenize
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[1]
 #: The kernels that may keep per-axle arrays (issue 24 allows at most 8).
 KERNELS = {"design_batch", "design_arrays", "build_model", "_groups", "event_response_batch",
@@ -112,20 +110,17 @@ def test_code_lines_counts_code_only(tmp_path):
 
 
 #: lti/app's code lines when this test was last run against its target (issue 24: 7,248 at
-#: the start of the work, 5,277 now; the rest is report prose and argparse declarations).
-APP_CODE_LINES_NOW = 5277
+#: the start of the work, 4,897 now, the report makers' prose in their templates).
+APP_CODE_LINES_NOW = 4897
 
 
-@pytest.mark.xfail(APP_CODE_LINES_NOW > APP_CODE_LINES_MAX, strict=True,
-                   reason=f"issue 24's measure not met yet: lti/app has about "
-                          f"{APP_CODE_LINES_NOW} code lines, the target is {APP_CODE_LINES_MAX}")
 def test_application_layer_is_thin():
     total = sum(_code_lines(p) for p in sorted((ROOT / "lti" / "app").rglob("*.py")))
     assert total <= APP_CODE_LINES_MAX, total
 
 
 def test_the_application_layer_does_not_grow_back():
-    """Until the target is met: no change may add code lines to lti/app (a little slack for
-    a fix)."""
+    """A ratchet under the target: no change may add code lines to lti/app (a little slack
+    for a fix) without moving :data:`APP_CODE_LINES_NOW`."""
     total = sum(_code_lines(p) for p in sorted((ROOT / "lti" / "app").rglob("*.py")))
     assert total <= APP_CODE_LINES_NOW + 50, total

@@ -274,9 +274,10 @@ def _top(R: Results) -> list[str]:
     big = max(s.rows, key=lambda r: (spread_value(r.spread)
                                      if math.isfinite(r.spread) else -1, r.network))
     return lines + [
-        *prose.table("admittances", [[i, code(r.network), "`" + str(
-            Network(r.network).admittance()).replace("**", "^").replace("*", "·") + "`",
-            _values(r.front), _values(r.rear)] for i, r in top]),
+        *prose.table("admittances", [
+            [i, code(r.network), "`" + str(Network(r.network).admittance()).replace(
+                "**", "^").replace("*", "·") + "`", _values(r.front), _values(r.rear)]
+            for i, r in top]),
         *prose.lines("stuck", extra=len(extra), unconfirmed=len(unconf), agree=AGREE,
                      which=f"({', '.join(unconf)})" if unconf else "",
                      spread=spread_value(big.spread), network=code(big.network),

@@ -143,26 +143,26 @@ def validation_section(rows, stress_rows, cfg: Config, figure: str) -> list[str]
     worst, cworst = _worst(allv), _worst(clos)
     within = sum(a <= 2 * ci for a, _, ci, *_ in allv)
     gaps, n_out = [r.ideal_gap for r in rows], len(allv)
-    md = prose.lines("validation", n_cases=len(rows),
-               families="; ".join(sorted({r.case.family for r in rows})),
-               roads=", ".join(sorted({r.case.where for r in rows})), duration=cfg.duration,
-               plural="s" if len(cfg.seeds) > 1 else "", seeds=", ".join(map(str, cfg.seeds)),
-               veps_mm=DEFAULT_VEPS * 1e3, gap_lo=100 * min(gaps), gap_hi=100 * max(gaps))
+    md = prose.lines(
+        "validation", n_cases=len(rows), families="; ".join(sorted({r.case.family for r in rows})),
+        roads=", ".join(sorted({r.case.where for r in rows})), duration=cfg.duration,
+        plural="s" if len(cfg.seeds) > 1 else "", seeds=", ".join(map(str, cfg.seeds)),
+        veps_mm=DEFAULT_VEPS * 1e3, gap_lo=100 * min(gaps), gap_hi=100 * max(gaps))
     md += _case_table(rows)
     md += prose.lines("summary", n_out=n_out, n_cases=len(rows), med=100 * med,
-                worst=100 * worst[1], worst_ci=100 * worst[2], worst_where=_where(worst),
-                within=within, cmed=100 * cmed, cworst=100 * cworst[1],
-                cworst_ci=100 * cworst[2], cworst_where=_where(cworst),
-                negative=sum(e < 0 for _, e, *_ in clos))
+                      worst=100 * worst[1], worst_ci=100 * worst[2], worst_where=_where(worst),
+                      within=within, cmed=100 * cmed, cworst=100 * cworst[1],
+                      cworst_ci=100 * cworst[2], cworst_where=_where(cworst),
+                      negative=sum(e < 0 for _, e, *_ in clos))
     if stress_rows:
         sw = _worst(_flat(stress_rows, "closure", "closure_ci"))
         flagged = [r for r in stress_rows if any(r.linearised.friction_dominated)]
         f0s, frs = [r.case.fluid.f0 for r in stress_rows], [_force_ratio(r) for r in stress_rows]
-        md += prose.lines("stress", n=len(stress_rows), f0_lo=min(f0s),
-                    f0_hi=max(f0s), fr_lo=min(frs), fr_hi=max(frs), worst=100 * sw[1],
-                    worst_ci=100 * sw[2], where=_where(sw), flagged=len(flagged),
-                    share_max=FRICTION_SHARE_MAX, ratio_max=FORCE_RATIO_MAX,
-                    plain=100 * _worst(_flat(stress_rows))[1])
+        md += prose.lines("stress", n=len(stress_rows), f0_lo=min(f0s), f0_hi=max(f0s),
+                          fr_lo=min(frs), fr_hi=max(frs), worst=100 * sw[1],
+                          worst_ci=100 * sw[2], where=_where(sw), flagged=len(flagged),
+                          share_max=FRICTION_SHARE_MAX, ratio_max=FORCE_RATIO_MAX,
+                          plain=100 * _worst(_flat(stress_rows))[1])
         md += _case_table(stress_rows)
     md += prose.lines("figure", figure=figure)
     return md
@@ -247,10 +247,10 @@ def tuning_section(cfg: Config, vehicle: HalfCar = HalfCar()):
         sig = abs(dJ) > dci
         stuck = np.all(lins[1].sigma_v < STUCK_RANGE * DEFAULT_VEPS)
         summary.append(prose.text(
-            "tuned", name=name, J_ideal=opts[0].result.f, J_itf=J_itf,
-            J_aw=J_aw, gain=J_itf - J_aw, gain_pct=100 * (J_itf - J_aw) / J_itf, dJ=dJ, dci=dci,
+            "tuned", name=name, J_ideal=opts[0].result.f, J_itf=J_itf, J_aw=J_aw,
+            gain=J_itf - J_aw, gain_pct=100 * (J_itf - J_aw) / J_itf, dJ=dJ, dci=dci,
             verdict=prose.text("gain_real" if sig and dJ > 0 else
-                           "gain_noise" if not sig else "gain_against"),
+                               "gain_noise" if not sig else "gain_against"),
             stuck=prose.text("tuned_stuck", below=STUCK_RANGE * DEFAULT_VEPS * 1e3)
             if stuck else ""))
     md = prose.table("tuning", rows, particles=cfg.options.particles,
@@ -281,15 +281,14 @@ def design_section(cfg: Config, tuned: dict, vehicle: HalfCar = HalfCar()):
         t = tuned.get(name)
         ref = prose.text("designed_ref", **t) if t else ""
         lo, hi = (f"{f(r['corner_hz'] for r in devs):.2g}" for f in (min, max))
-        held = "held_friction" if all(r["friction_share"] > 0.5 for r in devs) else "held_damping"
-        verdict = (prose.text("designed_stuck",
-                          sigma=1e3 * max(r["sigma_v"] for r in devs),
-                          held=prose.text(held))
+        held = prose.text("held_friction" if all(r["friction_share"] > 0.5 for r in devs)
+                          else "held_damping")
+        verdict = (prose.text("designed_stuck", sigma=1e3 * max(r["sigma_v"] for r in devs),
+                              held=held)
                    if all(r["stuck"] for r in devs) else
-                   prose.text("designed_inerter",
-                          band=lo if lo == hi else f"{lo}–{hi}"))
-        summary.append(prose.text("designed", name=name, J=d.J, Jsim=Jsim, ci=ci,
-                              ref=ref, verdict=verdict))
+                   prose.text("designed_inerter", band=lo if lo == hi else f"{lo}–{hi}"))
+        summary.append(prose.text("designed", name=name, J=d.J, Jsim=Jsim, ci=ci, ref=ref,
+                                  verdict=verdict))
     md = prose.table("design", rows, f0=DEFAULT_F0, oils=", ".join(g[2:] for g in OIL_GRADES),
                      particles=cfg.options.particles, iterations=cfg.options.iterations,
                      restarts=cfg.restarts, duration=cfg.duration)
@@ -308,7 +307,7 @@ def tables_section(study: Study, vehicle: HalfCar = HalfCar()) -> list[str]:
     that the slow modes of some layouts leave in a 600 s run.
     """
     md = prose.lines("rows", f0=DEFAULT_F0, duration=study.duration,
-               seeds=", ".join(map(str, study.seeds)))
+                     seeds=", ".join(map(str, study.seeds)))
     diffs, changes, selfcheck = [], [], {}
     ls = linearise_study(vehicle=vehicle)
     for i, (part, what, tab) in enumerate(
@@ -338,8 +337,8 @@ def tables_section(study: Study, vehicle: HalfCar = HalfCar()) -> list[str]:
         worst = max(((k, v) for k, v in selfcheck.items() if k[0] in bad),
                     key=lambda kv: abs(kv[1][0]))
         md += prose.lines("selfcheck", bad=", ".join(bad), worst=100 * worst[1][0],
-                    name=worst[0][0], case=worst[0][1], ci=100 * worst[1][1],
-                    duration=study.duration)
+                          name=worst[0][0], case=worst[0][1], ci=100 * worst[1][1],
+                          duration=study.duration)
     keep = [d for d in diffs if d[3] not in bad]
     keep.sort(reverse=True)
     changes.sort(reverse=True)
@@ -347,12 +346,12 @@ def tables_section(study: Study, vehicle: HalfCar = HalfCar()) -> list[str]:
     within = sum(d[0] <= d[2] for d in keep)
     w, cw = keep[0], changes[0]
     cwithin = sum(c[0] <= 2 * c[2] for c in changes)
-    md += prose.lines("rows_summary",
-                without=" (without " + ", ".join(bad) + ")" if bad else "", n=len(keep),
-                med=100 * med, within=within, w=100 * w[1], w_name=w[3], w_mode=w[4],
-                w_case=w[5], w_part=w[6], w_ci=100 * w[2], nc=len(changes), cw=100 * cw[1],
-                cw_name=cw[3], cw_mode=cw[4], cw_case=cw[5], cw_part=cw[6],
-                cw_ci=100 * cw[2], cwithin=cwithin)
+    md += prose.lines(
+        "rows_summary", without=" (without " + ", ".join(bad) + ")" if bad else "",
+        n=len(keep), med=100 * med, within=within, w=100 * w[1], w_name=w[3], w_mode=w[4],
+        w_case=w[5], w_part=w[6], w_ci=100 * w[2], nc=len(changes), cw=100 * cw[1],
+        cw_name=cw[3], cw_mode=cw[4], cw_case=cw[5], cw_part=cw[6], cw_ci=100 * cw[2],
+        cwithin=cwithin)
     return md
 
 

@@ -177,9 +177,9 @@ def geometry_lines(rms: dict, text: Prose, how: str) -> list[str]:
         t4, geo = rms[(n, "table4")], rms[(n, "geometry")]
         cells.append(f"{n}(N) {t4[0]:.4f}/{t4[1]:.4f} (Table 4) vs {geo[0]:.4f}/{geo[1]:.4f} "
                      "(geometry)")
-    return [text.text("geometry"), "", prose.text("geometry_rms", how=how, cells="; ".join(cells),
-                                    c1_ratio=FluidInerter.for_inertance(800.0).c1
-                                    / paper.TABLE4[0][1]), ""]
+    ratio = FluidInerter.for_inertance(800.0).c1 / paper.TABLE4[0][1]
+    return [text.text("geometry"), "",
+            prose.text("geometry_rms", how=how, cells="; ".join(cells), c1_ratio=ratio), ""]
 
 
 def _friction_section(ls: LinearisedStudy) -> list[str]:
