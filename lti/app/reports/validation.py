@@ -34,7 +34,7 @@ from nonlinear.study import LinearisedStudy, Study, linearise_study, paired_diff
 from ..progress import stage, terminal_bar
 from . import linearisation as report_linearisation
 from . import nonlinear_tables as nl
-from .markdown import md_table
+from .markdown import Prose
 from .output import write_report
 
 __all__ = ["main", "build", "claims_section", "band_section", "friction_section",
@@ -43,6 +43,8 @@ __all__ = ["main", "build", "claims_section", "band_section", "friction_section"
 #: Upper edge of the band where the paper says the nonlinearity acts, Hz.
 LOW_BAND_HZ = 3.0
 
+prose = Prose("validation")
+
 
 def _pm(x: float, ci: float) -> str:
     return f"{100 * x:+.2f} ± {100 * ci:.2f} %"
@@ -50,10 +52,6 @@ def _pm(x: float, ci: float) -> str:
 
 def claims_section(st: Study, ls: LinearisedStudy) -> list[str]:
     """The paper's claims on S_i(N) against S_i, simulated (paired) beside linearised."""
-    md = ["## S_i(N) against S_i: the paper's claims, simulated", "",
-          "Paired on the same road (common random numbers); relative change of RMS, "
-          "S_i(N) over S_i, with 95 % CI, Table 4 fluid parameters; *lin.* is the "
-          "linearised change that `make tables` reports (`reproduction.md`).", ""]
     rows, inside, worst = [], 0, (0.0, "", "", "")
     changes, significant = {}, {}
     for name in ("S1", "S2", "S3", "S3b"):
@@ -72,12 +70,10 @@ def claims_section(st: Study, ls: LinearisedStudy) -> list[str]:
             ch.append(d[:2])
             sig.append(np.abs(d[:2]) > ci[:2])
         changes[name], significant[name] = ch, sig
-    md += md_table(["layout", "case", "body, simulated", "body, lin.", "body, paper",
-                    "pitch, simulated", "pitch, lin.", "pitch, paper"], rows)
+    md = prose.table("claims", rows)
     n = 2 * len(rows)
-    md += ["", f"The linearised change lies inside the simulated change's 95 % interval in "
-           f"{inside} of {n} entries; the largest difference is {100 * worst[0]:.2f} "
-           f"percentage points ({worst[1]}(N), {worst[2]}, {worst[3]})."]
+    md += prose.lines("claims_inside", inside=inside, n=n, gap=100 * worst[0], name=worst[1],
+                      case=worst[2], part=worst[3])
     return md + nl.claims_lines({k: changes[k] for k in nl.CLAIM_LAYOUTS},
                                 {k: significant[k] for k in nl.CLAIM_LAYOUTS},
                                 "in reproduction.md")
@@ -85,9 +81,6 @@ def claims_section(st: Study, ls: LinearisedStudy) -> list[str]:
 
 def band_section(st: Study) -> list[str]:
     """Share of the change of the output PSD below :data:`LOW_BAND_HZ`, C20 (Welch)."""
-    md = ["## Where in frequency the nonlinearity acts", "",
-          "Share of the change |PSD(S_i(N)) − PSD(S_i)| (Welch, same road) that lies below "
-          f"{LOW_BAND_HZ:g} Hz, C20:", ""]
     fs = 1 / (st.result.t[1] - st.result.t[0])
     rows = []
     for name in nl.CLAIM_LAYOUTS:
@@ -98,10 +91,7 @@ def band_section(st: Study) -> list[str]:
             dP = np.abs(PN - PL).mean(axis=0)
             cells.append(f"{100 * dP[f < LOW_BAND_HZ].sum() / dP.sum():.0f} %")
         rows.append(cells)
-    md += md_table(["layout", "body acceleration", "pitch acceleration"], rows)
-    md += ["", f"The paper says the nonlinearity acts 'mainly below {LOW_BAND_HZ:g} Hz' "
-           "(Figs 7, 9); the shares above test that directly.", ""]
-    return md
+    return prose.table("band", rows, band=LOW_BAND_HZ) + prose.lines("band_note", band=LOW_BAND_HZ)
 
 
 def friction_section(st: Study, runs: dict) -> list[str]:
@@ -109,17 +99,14 @@ def friction_section(st: Study, runs: dict) -> list[str]:
     runs = {**runs, DEFAULT_F0: st}
     rms = {f0: {n: r.rms(n, "C20", "table4")[0] for n in nl.CLAIM_LAYOUTS}
            for f0, r in runs.items()}
-    return nl.friction_lines(rms, DEFAULT_F0, "## Sensitivity to the seal friction f0 (NOTES "
-                             "point 16), C20, Table 4, simulated", "All three on the same road "
-                             "(same seed), so the differences are the friction's own effect.")
+    return nl.friction_lines(rms, DEFAULT_F0, prose)
 
 
 def geometry_section(st: Study) -> list[str]:
     """Simulated body / pitch RMS on C20 with Table 4 and with geometry-derived devices."""
     rms = {(n, m): st.rms(n, "C20", m)[0] for n in nl.CLAIM_LAYOUTS
            for m in ("table4", "geometry")}
-    return nl.geometry_lines(rms, "## Table 4 against the geometry-derived parameters, "
-                             "simulated", "")
+    return nl.geometry_lines(rms, prose, "")
 
 
 def _study(duration: float, what: str, **kw) -> Study:
@@ -136,16 +123,9 @@ def build(out: Path, cfg: report_linearisation.Config = report_linearisation.Con
                        cases=("C20",), fluid_sets=("table4",), linear=(), f0=f0)
             for f0 in nl.FRICTION_F0}
     ls = linearise_study()
-    md = ["# The fluid inerter simulated: the checks of `make tables`", "",
-          "Generated by `make validation`. `make tables` computes every S_i(N) of the paper "
-          "by the statistical linearisation of its fluid inerters; here the same study is "
-          f"simulated: {st.duration:g} s per case after a 20 s burn-in, step "
-          f"{st.result.dt * 1e3:g} ms (ETD2RK, exact linear flow), seed "
-          f"{', '.join(map(str, st.seeds))}, all cases on the same white noise; 95 % confidence "
-          "intervals from 20 batch means. Seal "
-          f"friction f0 = {DEFAULT_F0:g} N, regularised with v_eps = "
-          f"{DEFAULT_VEPS * 1e3:g} mm/s. Every (N) row of Tables 5–6, linearised beside "
-          "simulated, and the linearisation's own validation are in `linearisation.md`.", ""]
+    md = prose.lines("intro", duration=st.duration, dt_ms=st.result.dt * 1e3,
+                     seeds=", ".join(map(str, st.seeds)), f0=DEFAULT_F0,
+                     veps_mm=DEFAULT_VEPS * 1e3)
     md += (claims_section(st, ls) + band_section(st) + friction_section(st, runs)
            + geometry_section(st))
     write_report(out / "validation.md", "\n".join(md) + "\n")
