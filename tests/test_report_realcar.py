@@ -20,7 +20,7 @@ def report(tmp_path, monkeypatch):
         return quick(*args, options=PSOOptions(particles=8, iterations=15), restarts=1, **kw)
 
     monkeypatch.setattr(realcar.lti, "optimize", short)
-    monkeypatch.setattr(realcar, "CARS", realcar.CARS[:2])
+    monkeypatch.setattr(realcar, "CARS", (realcar.CARS[0], realcar.CARS[3]))  # and a seat
     networks = ("S0", "S1")
     realcar.build(tmp_path, realcar.compute(networks), networks)
     return tmp_path
@@ -41,8 +41,15 @@ def test_every_recheck_command_prints_the_reports_J(report, capsys, monkeypatch)
     assert len(commands) == 2 * 2 and table.keys() == {"S0", "S1"}
     cells = [table[net][i] for i in range(2) for net in ("S0", "S1")]  # cars outer
     monkeypatch.chdir(report.parent)
-    for cmd, want in zip(commands, cells):
+    seat = dict(re.findall(r"^\| (S\d) \| ([0-9.]+) \|$",
+                           text.split("## At the seat")[1].split("\n## ")[0], flags=re.M))
+    assert seat.keys() == {"S0", "S1"}
+    for k, (cmd, want) in enumerate(zip(commands, cells)):
         argv = shlex.split(cmd.replace("reports/", f"{report.name}/"))[1:]
         assert main([*argv, "--sag-max", str(realcar.SAG_MAX)]) == 0
-        got = re.search(r"^J \(eq 24.*\): ([0-9.]+)", capsys.readouterr().out, flags=re.M)
+        out = capsys.readouterr().out
+        got = re.search(r"^J \(eq 24.*\): ([0-9.]+)", out, flags=re.M)
         assert got.group(1) == want, cmd
+        if k >= 2:  # the seat's car: its SEAT value as check prints it
+            value = float(re.search(r"^seat_value\s+%\s+([0-9.]+)", out, flags=re.M).group(1))
+            assert f"{value:.1f}" == seat[("S0", "S1")[k - 2]]

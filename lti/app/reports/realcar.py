@@ -2,10 +2,11 @@
 
 On the paper's car (Table 2), S0-S3b and the catalogue's five best networks are tuned
 again with the strut installed as on a real car (issue 25): a motion ratio of 0.7 on both
-axles, tyre damping of 150 N s/m, and both.  Each car's J is normalised by S0 (Table 3
-values) installed on that same car.  Every tuning starts from a fixed seed; each optimum is
-written to 4 significant digits and every number is computed from the design as written
-(:mod:`lti.app.reproducible`), with the ``halfcar check`` command that re-checks it.
+axles, tyre damping of 150 N s/m, and both; with a driver's seat, and with all three.  Each
+car's J is normalised by S0 (Table 3 values) installed on that same car.  Every tuning
+starts from a fixed seed; each optimum is written to 4 significant digits and every number
+is computed from the design as written (:mod:`lti.app.reproducible`), with the ``halfcar
+check`` command that re-checks it.
 """
 
 from __future__ import annotations
@@ -26,15 +27,19 @@ from .output import start, write_report
 
 __all__ = ["CARS", "TOP", "compute", "build", "main"]
 
+#: The driver's seat: 15 kg and a 75 kg driver on a 30 kN/m, 600 N s/m cushion, 0.3 m ahead
+#: of the CG (a 2.9 Hz cushion on a fixed floor).
+SEAT = lti.Seat(mass=15.0, stiffness=30000.0, damping=600.0, position=0.3, driver_mass=75.0)
 #: The cars: (label, vehicle file name, the installation on Table 2's car).
 CARS = (("Table 2", None, {}),
         ("motion ratio 0.7", "realcar_mr07.toml",
          {"front_motion_ratio": 0.7, "rear_motion_ratio": 0.7}),
         ("tyre damping 150 N s/m", "realcar_ct150.toml",
          {"front_tire_damping": 150.0, "rear_tire_damping": 150.0}),
-        ("both", "realcar_both.toml",
+        ("a seat", "realcar_seat.toml", {"seat": SEAT}),
+        ("all three", "realcar_all.toml",
          {"front_motion_ratio": 0.7, "rear_motion_ratio": 0.7, "front_tire_damping": 150.0,
-          "rear_tire_damping": 150.0}))
+          "rear_tire_damping": 150.0, "seat": SEAT}))
 #: How many of the catalogue's best networks are tuned.
 TOP = 5
 #: The catalogue's best five of ``reports/catalogue_ranking.csv`` when it is absent.
@@ -63,7 +68,8 @@ def top_networks(ranking: Path) -> tuple[str, ...]:
 
 
 def compute(networks) -> dict:
-    """``{(car label, network): (J, sag front, sag rear, design, car file)}``: each network
+    """``{(car label, network): (J, sag front, sag rear, design, car file, SEAT value or
+    None)}``: each network
     tuned on each car of :data:`CARS` under :data:`CONSTRAINTS`, as printed."""
     out = {}
     for label, name, keys in CARS:
@@ -71,10 +77,10 @@ def compute(networks) -> dict:
         for net in networks:
             opt = printed_optimum(lti.optimize(net, scenario, constraints=CONSTRAINTS,
                                                seed=SEED))
-            static = lti.evaluate(opt.suspension, scenario,
-                                  constraints=CONSTRAINTS).to_dict()["static"]
+            check = lti.evaluate(opt.suspension, scenario, constraints=CONSTRAINTS)
+            static = check.to_dict()["static"]
             out[label, net] = (opt.J, static["front"]["sag"], static["rear"]["sag"],
-                               opt.suspension, name)
+                               opt.suspension, name, check.values.get("seat_value"))
     return out
 
 
@@ -112,6 +118,11 @@ def build(out: Path, results: dict, networks) -> None:
                           [[_name(net), *(f"{results[lab, net][1] * 1e3:.0f}/"
                                           f"{results[lab, net][2] * 1e3:.0f}" for lab in labels)]
                            for net in networks])
+    seated = [lab for lab in labels if results[lab, "S0"][5] is not None]
+    if seated:
+        lines += prose.lines("seat") + md_table(
+            ["network", *seated],
+            [[_name(net), *(f"{results[lab, net][5]:.1f}" for lab in seated)] for net in networks])
     lines += prose.lines("shows")
     first = sorted(networks, key=lambda n: results[labels[0], n][0])
 
@@ -127,7 +138,7 @@ def build(out: Path, results: dict, networks) -> None:
     lines += prose.lines("rechecks")
     for lab in labels:
         for net in networks:
-            _, _, _, design, name = results[lab, net]
+            design, name = results[lab, net][3:5]
             lines += prose.lines("recheck", net=net, car=lab,
                                  command=_recheck(net, design, name))
     write_report(out / "realcar.md", "\n".join(lines) + "\n")
