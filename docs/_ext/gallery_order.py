@@ -9,7 +9,8 @@ from __future__ import annotations
 __all__ = ["ORDER", "ReadingOrder"]
 
 #: The examples in reading order.
-ORDER = ("plot_your_own_car.py", "plot_real_car.py", "plot_which_network.py", "plot_pareto_front.py",
+ORDER = ("plot_your_own_car.py", "plot_real_car.py",
+         "plot_which_network.py", "plot_pareto_front.py",
          "plot_operating_profile.py", "plot_fluid_inerter.py", "plot_speed_bump.py")
 
 
