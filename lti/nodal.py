@@ -37,7 +37,7 @@ from .network import Strut
 from .vehicle import N_COORDS, HalfCar
 
 __all__ = ["NodalModel", "nodal_model", "elements_of", "observable_basis", "NodeCoordinates",
-           "node_coordinates"]
+           "node_coordinates", "ElementIncidences", "element_incidences"]
 
 #: Relative eigenvalue threshold below which a direction of M (or C) counts as null.
 NULL_TOL = 1e-10
@@ -160,8 +160,50 @@ class _Stamped:
     owners: tuple  # "vehicle" for the 4 vehicle coordinates, else the strut's axle or "seat"
 
 
-def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
-    """Netlists of both struts stamped into M, C, K over the node coordinates."""
+@dataclass(frozen=True)
+class ElementIncidences:
+    """Every element of a car's struts (and seat) placed on the node coordinates.
+
+    Attributes
+    ----------
+    elements : tuple of (str, str, str, float, ndarray)
+        ``(owner, kind, name, value, d)``: the owner (``"front"``, ``"rear"``, ``"seat"``),
+        the kind (``"k"``, ``"c"``, ``"b"``), the element's name (a top mount's
+        ``k_mount``/``c_mount``, the seat's ``k_seat``/``c_seat``, else the network's), its
+        value (N/m, N s/m, kg) and its incidence vector ``d`` (N,): the element's extension
+        is ``d . r``.
+    n_nodes : int
+        N: the 4 vehicle coordinates, then the internal nodes (front strut, rear strut,
+        seat).
+    owners : tuple of str, length N
+        ``"vehicle"`` for the 4 vehicle coordinates, else the owner of the node.
+    """
+
+    elements: tuple
+    n_nodes: int
+    owners: tuple
+
+
+def element_incidences(vehicle: HalfCar, front: Strut, rear: Strut) -> ElementIncidences:
+    """Every element's incidence on the node coordinates, as the node-level model stamps it.
+
+    Front, then rear: a top mount's spring and damper between the body point and the
+    strut's own top node, then the strut's netlist (:meth:`lti.network.Network.netlist`);
+    then the seat's cushion.  The strut's terminals move by its motion ratio times the body
+    point and the wheel (internal nodes are strut coordinates, so every value is the
+    strut's own); the seat's cushion stands on the floor point under the seat.
+
+    Parameters
+    ----------
+    vehicle : HalfCar
+        The car (levers, motion ratios, top mounts, seat).
+    front, rear : Strut
+        The struts with their element values.
+
+    Returns
+    -------
+    ElementIncidences
+    """
     counter = [N_COORDS]  # 0..3: z_v, phi, z_f, z_r; internal nodes follow
 
     def new_node():
@@ -169,6 +211,7 @@ def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
         return counter[0] - 1
 
     els: list = []
+    n_front = N_COORDS
     for axle, strut, top, wheel in (("front", front, TOP_FRONT, 2), ("rear", rear, TOP_REAR, 3)):
         mount = vehicle.top_mount(axle)
         if mount is not None:  # the mount between the body and the strut's own top node
@@ -190,10 +233,9 @@ def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
               + ("rear",) * (n_rear - n_front) + ("seat",) * (N - n_rear))
     gf, gr = vehicle.levers()
     rf, rr = vehicle.motion_ratios
-    # strut terminals move r times the body point and the wheel (the strut's own axis);
-    # internal nodes are strut coordinates, so every element value is the strut's own
-    mounts = {TOP_FRONT: rf * (gf + np.eye(N_COORDS)[2]), TOP_REAR: rr * (gr + np.eye(N_COORDS)[3]),
-              2: rf * np.eye(N_COORDS)[2], 3: rr * np.eye(N_COORDS)[3]}
+    e = np.eye(N_COORDS)
+    mounts = {TOP_FRONT: rf * (gf + e[2]), TOP_REAR: rr * (gr + e[3]), 2: rf * e[2],
+              3: rr * e[3]}
     if seat is not None:  # the floor under the seat, z_p = z_v - x phi
         mounts[SEAT_FLOOR] = vehicle.point_lever(seat.position)
 
@@ -205,6 +247,14 @@ def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
             v[node] = 1.0
         return v
 
+    return ElementIncidences(tuple((ax, kind, name, value, inc(i) - inc(j))
+                                   for ax, kind, name, value, i, j in els), N, owners)
+
+
+def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
+    """Netlists of both struts stamped into M, C, K over the node coordinates."""
+    inc = element_incidences(vehicle, front, rear)
+    N, seat = inc.n_nodes, vehicle.seat
     Kt, Tw = vehicle.tire_matrices()
     M, C, K = np.zeros((N, N)), np.zeros((N, N)), np.zeros((N, N))
     M[:N_COORDS, :N_COORDS] = vehicle.mass_matrix()
@@ -216,14 +266,14 @@ def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
     if seat is not None:
         M[N - 1, N - 1] = seat.total_mass
     ports = []
-    for axle, kind, name, value, i, j in els:
-        d = inc(i) - inc(j)
+    for axle, kind, name, value, d in inc.elements:
         {"k": K, "c": C, "b": M}[kind][...] += value * np.outer(d, d)
         if kind == "b":
             C += parallel.get((axle, name), 0.0) * np.outer(d, d)
             ports.append(d)
-    inerters = tuple((axle, name, value) for axle, kind, name, value, _, _ in els if kind == "b")
-    return _Stamped(M, C, K, Fw, Fv, ports, inerters, owners)
+    inerters = tuple((axle, name, value) for axle, kind, name, value, _ in inc.elements
+                     if kind == "b")
+    return _Stamped(M, C, K, Fw, Fv, ports, inerters, inc.owners)
 
 
 def _split_null(st: _Stamped):

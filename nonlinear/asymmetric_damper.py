@@ -77,12 +77,12 @@ import numpy as np
 
 from lti._validate import shown
 from lti.errors import InputError, InputTypeError
-from lti.nodal import TOP_FRONT, TOP_REAR, elements_of, node_coordinates
+from lti.nodal import element_incidences, node_coordinates
 from lti.norm import UnstableDesignError, output_variances
 from lti.rendering import Result
 from lti.scenario import Scenario
 from lti.suspension import Suspension, as_suspension
-from lti.vehicle import N_COORDS, HalfCar
+from lti.vehicle import MOUNT_NAMES, N_COORDS, HalfCar
 
 __all__ = ["RULE", "check_ratio", "coefficients", "correction", "DamperPorts",
            "damper_ports", "Jacking", "jacking"]
@@ -211,42 +211,14 @@ class DamperPorts:
 
 
 def _incidences(vehicle: HalfCar, suspension: Suspension, N: int):
-    """``(axle, kind, name, value, d, in_network)`` of every element, numbered and placed as
-    :func:`lti.nodal`'s stamping does it (front, then rear: the top mount's spring and
-    damper, ``in_network`` False, then the strut's netlist; internal nodes from 4; the
-    strut's terminals move by the motion ratio times the body point and the wheel)."""
-    counter = [N_COORDS]
-
-    def new_node():
-        counter[0] += 1
-        return counter[0] - 1
-
-    els: list = []
-    for axle, top, wheel in (("front", TOP_FRONT, 2), ("rear", TOP_REAR, 3)):
-        mount = vehicle.top_mount(axle)
-        if mount is not None:
-            inner = new_node()
-            els += [(axle, "k", "k_mount", mount[0], top, inner, False)]
-            els += [(axle, "c", "c_mount", mount[1], top, inner, False)] if mount[1] else []
-            top = inner
-        els += [(axle,) + e + (True,)
-                for e in elements_of(getattr(suspension, axle), top, wheel, new_node)]
-    gf, gr = vehicle.levers()
-    rf, rr = vehicle.motion_ratios
-    e = np.eye(N_COORDS)
-    mounts = {TOP_FRONT: rf * (gf + e[2]), TOP_REAR: rr * (gr + e[3]), 2: rf * e[2],
-              3: rr * e[3]}
-
-    def inc(node):
-        v = np.zeros(N)
-        if node in mounts:
-            v[:N_COORDS] = mounts[node]
-        else:
-            v[node] = 1.0
-        return v
-
-    return [(ax, kind, name, value, inc(i) - inc(j), net)
-            for ax, kind, name, value, i, j, net in els]
+    """``(axle, kind, name, value, d, in_network)`` of every element, as
+    :func:`lti.nodal.element_incidences` places it (``in_network`` False for a top mount's
+    spring and damper)."""
+    inc = element_incidences(vehicle, suspension.front, suspension.rear)
+    if inc.n_nodes != N:
+        raise AssertionError(f"{inc.n_nodes} nodes against the model's {N}")
+    return [(ax, kind, name, value, d, name not in MOUNT_NAMES)
+            for ax, kind, name, value, d in inc.elements]
 
 
 def damper_ports(vehicle: HalfCar, suspension: Suspension,
