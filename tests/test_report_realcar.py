@@ -41,8 +41,9 @@ def test_every_recheck_command_prints_the_reports_J(report, capsys, monkeypatch)
     assert len(commands) == 2 * 2 and table.keys() == {"S0", "S1"}
     cells = [table[net][i] for i in range(2) for net in ("S0", "S1")]  # cars outer
     monkeypatch.chdir(report.parent)
-    seat = dict(re.findall(r"^\| (S\d) \| ([0-9.]+) \|$",
-                           text.split("## At the seat")[1].split("\n## ")[0], flags=re.M))
+    seat = {m[0]: m[1:] for m in re.findall(r"^\| (S\d) \| ([0-9.]+) \| ([0-9.]+) \|$",
+                                            text.split("## At the seat")[1].split("\n## ")[0],
+                                            flags=re.M)}
     assert seat.keys() == {"S0", "S1"}
     for k, (cmd, want) in enumerate(zip(commands, cells)):
         argv = shlex.split(cmd.replace("reports/", f"{report.name}/"))[1:]
@@ -50,6 +51,9 @@ def test_every_recheck_command_prints_the_reports_J(report, capsys, monkeypatch)
         out = capsys.readouterr().out
         got = re.search(r"^J \(eq 24.*\): ([0-9.]+)", out, flags=re.M)
         assert got.group(1) == want, cmd
-        if k >= 2:  # the seat's car: its SEAT value as check prints it
-            value = float(re.search(r"^seat_value\s+%\s+([0-9.]+)", out, flags=re.M).group(1))
-            assert f"{value:.1f}" == seat[("S0", "S1")[k - 2]]
+        if k >= 2:  # the seat's car: its seat_acc_wk and SEAT value as check prints them
+            acc, value = (float(re.search(rf"^{n}\s+\S+\s+([0-9.]+)", out, flags=re.M).group(1))
+                          for n in ("seat_acc_wk", "seat_value"))
+            want_acc, want_value = seat[("S0", "S1")[k - 2]]
+            assert f"{value:.1f}" == want_value
+            assert acc == pytest.approx(float(want_acc), abs=5e-5)  # check prints 5 digits

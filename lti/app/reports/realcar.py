@@ -68,8 +68,8 @@ def top_networks(ranking: Path) -> tuple[str, ...]:
 
 
 def compute(networks) -> dict:
-    """``{(car label, network): (J, sag front, sag rear, design, car file, SEAT value or
-    None)}``: each network
+    """``{(car label, network): (J, sag front, sag rear, design, car file, SEAT value (%) and
+    seat_acc_wk (m/s^2) or None)}``: each network
     tuned on each car of :data:`CARS` under :data:`CONSTRAINTS`, as printed."""
     out = {}
     for label, name, keys in CARS:
@@ -80,7 +80,8 @@ def compute(networks) -> dict:
             check = lti.evaluate(opt.suspension, scenario, constraints=CONSTRAINTS)
             static = check.to_dict()["static"]
             out[label, net] = (opt.J, static["front"]["sag"], static["rear"]["sag"],
-                               opt.suspension, name, check.values.get("seat_value"))
+                               opt.suspension, name, check.values.get("seat_value"),
+                               check.values.get("seat_acc_wk"))
     return out
 
 
@@ -121,8 +122,10 @@ def build(out: Path, results: dict, networks) -> None:
     seated = [lab for lab in labels if results[lab, "S0"][5] is not None]
     if seated:
         lines += prose.lines("seat") + md_table(
-            ["network", *seated],
-            [[_name(net), *(f"{results[lab, net][5]:.1f}" for lab in seated)] for net in networks])
+            ["network", *(f"{h} ({lab})" for lab in seated
+                          for h in ("seat_acc_wk m/s²", "SEAT %"))],
+            [[_name(net), *(f"{results[lab, net][i]:{f}}" for lab in seated
+                            for i, f in ((6, ".4f"), (5, ".1f")))] for net in networks])
     lines += prose.lines("shows")
     first = sorted(networks, key=lambda n: results[labels[0], n][0])
 
@@ -135,6 +138,12 @@ def build(out: Path, results: dict, networks) -> None:
                              first=_name(first[0]), first_gain=gain(labels[0], first[0]),
                              ranking=prose.text("moved", moved=len(moved), n=len(networks))
                              if moved else prose.text("unchanged"))
+    for lab in seated:
+        calm = min(networks, key=lambda n, lab=lab: results[lab, n][6])
+        best = min(networks, key=lambda n, lab=lab: results[lab, n][0])
+        lines += prose.lines("at_seat", car=lab, calm=_name(calm), acc=results[lab, calm][6],
+                             best=_name(best), best_acc=results[lab, best][6],
+                             s0_acc=results[lab, "S0"][6])
     lines += prose.lines("rechecks")
     for lab in labels:
         for net in networks:
