@@ -91,8 +91,12 @@ def _recheck(net: str, design, name: str | None) -> str:
     return check_command(row, () if name is None else ("--vehicle", f"reports/{name}"))
 
 
-def _name(net: str) -> str:
-    return net if net in lti.presets.LAYOUTS else code(resolve_layout(net).network.expression)
+def _name(net: str, table: bool = True) -> str:
+    """A preset's name, or the expression as inline code (its ``|`` escaped in a table)."""
+    if net in lti.presets.LAYOUTS:
+        return net
+    expression = resolve_layout(net).network.expression
+    return code(expression) if table else f"`{expression}`"
 
 
 def build(out: Path, results: dict, networks) -> None:
@@ -133,16 +137,16 @@ def build(out: Path, results: dict, networks) -> None:
         return 100 * (1 - results[lab, net][0] / results[lab, "S0"][0])
     for lab in labels[1:]:
         order = sorted(networks, key=lambda n, lab=lab: results[lab, n][0])
-        moved = [_name(n) for n in networks if order.index(n) != first.index(n)]
-        lines += prose.lines("car", car=lab, best=_name(order[0]), gain=gain(lab, order[0]),
-                             first=_name(first[0]), first_gain=gain(labels[0], first[0]),
+        moved = [n for n in networks if order.index(n) != first.index(n)]
+        lines += prose.lines("car", car=lab, best=_name(order[0], False), gain=gain(lab, order[0]),
+                             first=_name(first[0], False), first_gain=gain(labels[0], first[0]),
                              ranking=prose.text("moved", moved=len(moved), n=len(networks))
                              if moved else prose.text("unchanged"))
     for lab in seated:
         calm = min(networks, key=lambda n, lab=lab: results[lab, n][6])
         best = min(networks, key=lambda n, lab=lab: results[lab, n][0])
-        lines += prose.lines("at_seat", car=lab, calm=_name(calm), acc=results[lab, calm][6],
-                             best=_name(best), best_acc=results[lab, best][6],
+        lines += prose.lines("at_seat", car=lab, calm=_name(calm, False), acc=results[lab, calm][6],
+                             best=_name(best, False), best_acc=results[lab, best][6],
                              s0_acc=results[lab, "S0"][6])
     lines += prose.lines("rechecks")
     for lab in labels:
