@@ -104,7 +104,8 @@ TIRE_LOAD_RATIO_MAX = 1 / 3
 TRAVEL_SAG_FRACTION = 1 / 3
 
 
-def case_outputs(point: float | None = None, *, seat: bool = False) -> tuple[str, ...]:
+def case_outputs(point: float | None = None, *, seat: bool = False,
+                 strut: bool = False) -> tuple[str, ...]:
     """The names of the outputs reported on every case of an assessment.
 
     They are the solved outputs (:func:`lti.outputs.solved_columns`), ``comfort_av``, road
@@ -118,6 +119,9 @@ def case_outputs(point: float | None = None, *, seat: bool = False) -> tuple[str
         is added (``None``: none).
     seat : bool, default False
         Whether the car has a seat (on every load): its outputs are added.
+    strut : bool, default False
+        Whether a strut is installed off the wheel (a motion ratio or a top mount,
+        :func:`installed`): ``strut_travel_front``/``_rear`` are added beside the travel.
 
     Returns
     -------
@@ -132,7 +136,19 @@ def case_outputs(point: float | None = None, *, seat: bool = False) -> tuple[str
     """
     return tuple(dict.fromkeys((*outputs.solved_columns(point, seat=seat), "comfort_av",
                                 *ROAD_HOLDING, "travel_max", "tire_load_max",
-                                *_seat_value(seat))))
+                                *_seat_value(seat), *STRUT_TRAVEL * strut)))
+
+
+#: The strut's own travel, shown beside the wheel's when a strut is installed off the wheel.
+STRUT_TRAVEL = ("strut_travel_front", "strut_travel_rear")
+
+
+def installed(scenario) -> bool:
+    """Whether any load's strut moves otherwise than its wheel (a motion ratio or a top
+    mount): then the strut's travel differs from the wheel's and is shown."""
+    return any(ld.vehicle.installation_keys.keys() - {"front_tire_damping",
+                                                      "rear_tire_damping"}
+               for ld in scenario.loads)
 
 
 def _seat_value(seat: bool) -> tuple[str, ...]:
@@ -900,7 +916,8 @@ class Assessment(Result):
                         "profile": {**self.problem.describe(), "constraints": cons}}}
         c, (ld,) = self.case, self.loads
         return {**{k: c.values[k] for k in (*outputs.solved_columns(scen.point, seat=scen.seat),
-                                            *ROAD_HOLDING, *_seat_value(scen.seat))},
+                                            *ROAD_HOLDING, *_seat_value(scen.seat),
+                                            *STRUT_TRAVEL * installed(scen))},
                 "J": self.J, "J_terms": {"weighted": self.weighted_term,
                                          "travel_penalty": self.travel_penalty},
                 "comfort": {"a_v": c.comfort.a_v, "bands": list(c.comfort.bands),
@@ -923,11 +940,13 @@ class Assessment(Result):
                  f"{v.rear_tire_stiffness:g} N/m, "
                  f"{'independent inputs' if scen.independent else 'wheelbase delay'}",
                  *self._fluid_lines(),
-                 f"{'output':<16}{'unit':<9}{'RMS':>12}{name:>12}{'change':>9}"]
-        lines += [f"{k:<16}{outputs.unit(k):<9}{r[k]:>12.5g}{base[k]:>12.5g}"
-                  f" {100 * (r[k] / base[k] - 1):>8.1f}%"
-                  for k in (*outputs.solved_columns(scen.point, seat=scen.seat),
-                            *_seat_value(scen.seat))]
+                 ]
+        shown = (*outputs.solved_columns(scen.point, seat=scen.seat), *_seat_value(scen.seat),
+                 *STRUT_TRAVEL * installed(scen))
+        w = max(16, *(len(k) + 1 for k in shown))  # 16 unless a longer name is shown
+        lines += [f"{'output':<{w}}{'unit':<9}{'RMS':>12}{name:>12}{'change':>9}"]
+        lines += [f"{k:<{w}}{outputs.unit(k):<9}{r[k]:>12.5g}{base[k]:>12.5g}"
+                  f" {100 * (r[k] / base[k] - 1):>8.1f}%" for k in shown]
         for ax in AXLES:
             lift = r[f"lift_off_{ax}"]
             lines.append(f"road holding {ax:<5}: RMS dynamic / static wheel load "
@@ -1108,7 +1127,8 @@ def evaluate(suspension: Suspension | str, scenario: Scenario | None = None, *,
     # constraints=() in the problem: a static-stiffness constraint would become a bound
     # there and leave the constraints; here every one is reported, so each is an objective
     # (and so is every event output, with events)
-    shown = (*case_outputs(scen.point, seat=scen.seat), *(c.output for c in cons),
+    shown = (*case_outputs(scen.point, seat=scen.seat, strut=installed(scen)),
+             *(c.output for c in cons),
              *(outputs.names(("event",), scen.point, seat=scen.seat) if scen.events else ()))
     problem = DesignProblem(design.network, scen, objective=objective, constraints=(),
                             objectives=tuple(dict.fromkeys(shown)), model=model,
@@ -1119,7 +1139,7 @@ def evaluate(suspension: Suspension | str, scenario: Scenario | None = None, *,
     return Assessment(
         suspension=design, J=float(ev.J[0]), weighted_term=float(ev.terms[0, 0]),
         travel_penalty=float(ev.terms[0, 1]),
-        cases=_cases(ev, case_outputs(scen.point, seat=scen.seat)),
+        cases=_cases(ev, case_outputs(scen.point, seat=scen.seat, strut=installed(scen))),
         loads=tuple(LoadResult(ld, static_response(ld.vehicle, design),
                                modes(ld.vehicle, design)) for ld in scen.loads),
         constraints=_status(ev, cons), events=scen.events,

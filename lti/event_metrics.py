@@ -1314,7 +1314,7 @@ class EventResult(Result):
         if stops:
             assert self.travel_limit is not None  # bump_stop_* only with one (EventMetrics)
             out.append(f"{name} ({row.model}): the {' and '.join(stops)} strut(s) reach the "
-                       f"bump stop ({self.travel_limit * 1e3:g} mm compression)")
+                       f"bump stop ({self.travel_limit * 1e3:g} mm compression at the wheel)")
         ring = row.extra.get("ringing")
         if ring is not None and window < event_end:
             out.append(f"{name}: the measurement period ({window:.3g} s) ends before the rear "

@@ -239,4 +239,5 @@ def _installed(v: Mapping) -> str:
     rate, sag = v.get("wheel_rate", v["stiffness"]), v.get("strut_sag", v["sag"])
     if rate == v["stiffness"] and sag == v["sag"]:
         return ""
-    return f"; at the wheel {rate:.5g} N/m, strut sag {sag * 1e3:.4g} mm"
+    return (f"; wheel rate {rate:.5g} N/m (the sag is at the wheel; the strut itself "
+            f"compresses {sag * 1e3:.4g} mm)")

@@ -35,6 +35,7 @@ from .assessment import (
     baseline_json,
     case_outputs,
     case_table,
+    installed,
     range_warnings_of,
 )
 from .comfort import append_weighted
@@ -246,7 +247,9 @@ class SweepResult(Result):
             lines = [head + f"{self.scenario.n_cases} cases of the profile in one batched "
                      "solve per load", *self._vehicle_lines()]
             if self.baseline is not None:
-                lines.append(f"J of each case normalised by the baseline {self.baseline['name']}"
+                name = self.baseline["name"]
+                named = "" if name == "baseline" else f" {name}"
+                lines.append(f"J of each case normalised by the baseline{named}"
                              f" ({self.baseline['design']['network']}: front "
                              f"{self.baseline['design']['front']}, rear "
                              f"{self.baseline['design']['rear']})")
@@ -412,7 +415,8 @@ def _profile(s: Suspension, scenario: Scenario, extra: tuple,
     from .fitness import Objective  # lazy: a profile only
     from .problem import DesignProblem  # lazy: as above
 
-    names = tuple(dict.fromkeys((*case_outputs(scenario.point, seat=scenario.seat), *extra)))
+    names = tuple(dict.fromkeys((*case_outputs(scenario.point, seat=scenario.seat,
+                                                strut=installed(scenario)), *extra)))
     problem = DesignProblem(s.network, scenario, objective=Objective(), constraints=(),
                             objectives=names, baseline=baseline)
     ev = problem.evaluate(s)

@@ -307,7 +307,8 @@ class HalfCar:
         for name, (lo, hi, unit) in VEHICLE_RANGE.items():
             v = getattr(self, name)
             if v is not None and not lo <= v <= hi:
-                raise InputError(f"{name} must lie between {lo:g} and {hi:g} {unit}, got {v:g}")
+                unit = "" if unit == "-" else f" {unit}"
+                raise InputError(f"{name} must lie between {lo:g} and {hi:g}{unit}, got {v:g}")
         for axle in AXLES:
             if (getattr(self, f"{axle}_top_mount_damping") > 0
                     and getattr(self, f"{axle}_top_mount_stiffness") is None):

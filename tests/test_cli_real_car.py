@@ -8,6 +8,7 @@ prints the J the tuning printed (the issue's "to the last printed digit"); the p
 
 from __future__ import annotations
 
+import json
 import re
 
 import numpy as np
@@ -122,3 +123,24 @@ def test_simulate_reports_the_jacking_of_an_asymmetric_damper(capsys):
     assert code == 0, err
     assert "asymmetric dampers, rebound/bump = 3: mean travel" in out
     assert "predicted by statistical linearisation: front -" in out
+
+
+def test_a_strut_off_the_wheel_shows_its_own_travel(tmp_path, capsys):
+    car = tmp_path / "mr.toml"
+    car.write_text("[vehicle]\nfront_motion_ratio = 0.7\nrear_motion_ratio = 0.8\n")
+    code, out, _ = run_cli(capsys, "check", "--layout", "S1", "--vehicle", str(car), "--json")
+    d = json.loads(out)
+    for ax, r in (("front", 0.7), ("rear", 0.8)):  # r times the wheel's, by definition
+        assert d[f"strut_travel_{ax}"] == pytest.approx(r * d[f"travel_{ax}"], rel=1e-12)
+    code, out, _ = run_cli(capsys, "check", "--layout", "S1")
+    assert "strut_travel" not in out  # a strut at the wheel: the same number, not repeated
+
+
+def test_refusals_of_the_run_options(tmp_path, capsys):
+    code, out, err = run_cli(capsys, "sweep", "--layout", "S1", "--baseline", "S3b")
+    assert code == 2 and "--baseline takes a --profile" in err
+    path = tmp_path / "none.toml"
+    code, out, err = run_cli(capsys, "catalogue", "--max-elements", "2", "--sag-max", "0.001",
+                             "--restarts", "1", "--particles", "6", "--iterations", "4",
+                             "--save", str(path))
+    assert code == 1 and "no network met the constraints" in err and not path.exists()

@@ -242,6 +242,9 @@ def cmd_catalogue(args) -> int:
                   vehicle_lines=tuple(common.vehicle_lines(args, scenario.loads)))
     common.emit(res, args)
     best = res.rows[0] if res.rows and math.isfinite(res.rows[0].J) else None
+    if save is not None and best is None:
+        raise RunIncomplete(f"--save {save}: no network met the constraints, so there is no "
+                            "design to save (the ranking is printed above)")
     if save is not None and best is not None:
         common.save_design(save, Suspension(best.network, front=best.front, rear=best.rear),
                            args)

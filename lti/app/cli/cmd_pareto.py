@@ -43,8 +43,8 @@ def add_parser(sub) -> None:
                    help="epsilon levels per constrained objective (default 12 for two "
                         "objectives, 5 for three)")
     p.add_argument("--reference", type=float, default=None, action=common.Once,
-                   help="hypervolume reference point in every objective, in units of S0's "
-                        "value (default 2)")
+                   help="hypervolume reference point in every objective, in units of the "
+                        "baseline's value (default 2)")
     common.add_constraint_args(p)
     add_search_args(p)
     p.add_argument("--csv", default=None, action=common.Once, metavar="FILE.csv",

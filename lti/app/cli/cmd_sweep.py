@@ -31,6 +31,9 @@ def cmd_sweep(args) -> int:
             raise InputError("--csv and --plot take a grid of --roads and --speeds, not a "
                              "--profile")
         scenario = common.scenario_of(args, events=False)
+    elif "baseline" in getattr(args, "_seen", set()):
+        raise InputError("--baseline takes a --profile: a grid of --roads and --speeds has no "
+                         "J to normalise (its rows are absolute RMS values)")
     else:
         roads = [common.road_of(args, g) for g in split_list(args.roads, "--roads")]
         scenario = Scenario.grid(roads, parse_speeds(args.speeds), vehicle=common.vehicle_of(args),

@@ -276,14 +276,15 @@ def add_objective_args(p, weights: bool = True, travel=TRAVEL_MODES, own_term: b
     point's help after ``m``), each but the first left out where a command has none."""
     p.add_argument("--objective", default="eq24", action=Once,
                    help=f"{' or '.join(OBJECTIVES)}, or weights on any outputs, e.g. "
-                        "body_acc_wk=1,tire_load_front=0.2 (J is normalised so S0 = 1)")
+                        "body_acc_wk=1,tire_load_front=0.2 (J is normalised so the baseline, S0 by "
+                        "default, = 1)")
     if weights:
         p.add_argument("--weights", default=None, action=Once,
                        help="eq (24)'s weights, e.g. w1=0.4,w2=0.2,w3=0.1,w4=0.1 (overrides "
                             "--objective)")
     p.add_argument("--travel", default="off", choices=travel, action=Once,
                    help="travel condition: penalty adds 10 x the relative travel excess "
-                        "over S0" + " as its own term" * own_term)
+                        "over the baseline" + " as its own term" * own_term)
     if point is not None:
         p.add_argument("--point", type=float, default=None, action=Once,
                        help=f"body point for point_acc_wk, {point}")
@@ -296,21 +297,23 @@ def add_constraint_args(p) -> None:
                    help="each strut's static stiffness range, N/m (front=LO:HI,rear=LO:HI "
                         "per axle; none for no such constraint)")
     p.add_argument("--sag-max", default=None, action=Once, metavar="METRES",
-                   help="largest static sag of each strut under the car's weight, m")
+                   help="largest static sag at each wheel under the car's weight, m (the strut "
+                        "itself compresses motion_ratio times less: strut_sag_*)")
     p.add_argument("--ride-frequency", default=None, action=Once, metavar="LO:HI",
                    help="range of each axle's springs-only ride-frequency estimate "
                         "sqrt(k_ride/m_corner)/2pi, Hz (front=LO:HI,rear=LO:HI per axle); "
                         "the body's modes are --limit 'bounce_frequency<=HZ' and the like; "
                         "--limit 'body_damping_ratio>=0.2' keeps out a ringing body")
     p.add_argument("--travel-limit", default=None, action=Once, metavar="METRES|S0",
-                   help="each axle's RMS travel at most this (m), or S0 for S0's own")
+                   help="each axle's RMS travel at most this (m), or S0 for the baseline's own (S0 "
+                        "unless --baseline)")
     p.add_argument("--tire-load-ratio-max", default=None, action=Once, metavar="X",
                    help="largest RMS dynamic tyre load over the static wheel load, each axle")
     p.add_argument("--limit", default=None, action=Repeat, metavar="'OUTPUT<=VALUE'",
                    help="a constraint on any output: 'OUTPUT<=VALUE' or 'OUTPUT>=VALUE', VALUE "
-                        "in SI units or S0 (S0's value on the same case), in quotes (a shell "
-                        "reads < and > as redirections), e.g. --limit 'body_acc>=0.2'; may be "
-                        "repeated")
+                        "in SI units or S0 (the baseline's value on the same case), in quotes "
+                        "(a shell reads < and > as redirections), e.g. --limit "
+                        "'body_acc>=0.2'; may be repeated")
 
 
 def add_event_args(p) -> None:
@@ -327,7 +330,8 @@ def add_event_args(p) -> None:
     p.add_argument("--no-lift-off", action=OnceFlag,
                    help="no wheel may leave the road in the events (event_unload_ratio <= 1)")
     p.add_argument("--event-travel-max", default=None, action=Once, metavar="METRES",
-                   help="largest strut compression in the events (the bump-stop clearance), m")
+                   help="largest compression in the events at the wheel (the bump-stop clearance "
+                        "over the motion ratio), m")
 
 
 def events_of(args) -> tuple:
@@ -502,7 +506,11 @@ def labelled_designs(args) -> list[tuple[str, Suspension]]:
 def save_design(path: Path | None, suspension: Suspension, args) -> None:
     """``--save``: write the design file (atomically), and say so in the text."""
     if path is not None:
-        write_design(path, suspension)
+        try:
+            write_design(path, suspension)
+        except OSError as e:  # the design is printed above: the run's work is not lost
+            raise OSError(e.errno, f"--save {path}: cannot write it ({e.strerror}); the "
+                          "design is printed above") from None
         if not getattr(args, "json", False):
             print(f"saved the design to {path} (halfcar check --design {path} re-checks it)")
 

@@ -293,7 +293,8 @@ def _event(sub) -> None:
                         "geometry (default: ideal inerters only)")
     _asymmetry(e)
     e.add_argument("--travel-limit", default=None, action=Once, metavar="METRES",
-                   help="strut compression at the bump stop, m (flags contact; with --fluid "
+                   help="compression at the wheel at the bump stop, m (the strut's clearance "
+                        "over its motion ratio; flags contact; with --fluid "
                         "a stiff stop is simulated)")
     e.add_argument("--duration", default="auto", action=Once,
                    help="measurement period of the metrics, s from the front wheel meeting "
