@@ -494,10 +494,15 @@ def _constraints_json(a: Assessment) -> list[dict]:
 def _constraint_lines(a: Assessment, where: str = "") -> list[str]:
     """One line per constraint: met or NOT MET, with the design's (worst) value."""
     out = []
+    name = a.problem.baseline_name
     for c in a.constraints:
         unit = "" if c.unit == "-" else f" {c.unit}"
+        # a limit of "S0" is the baseline's own value: say which, and what it is
+        who = "the baseline" if name == "baseline" else name
+        own = (f", the limit {c.limit:.5g}{unit} is {who}'s own" if c.constraint.value == "S0"
+               else "")
         out.append(f"constraint {c.constraint}: {'met' if c.met else 'NOT MET'} (the design "
-                   f"has {c.value:.5g}{unit}{where})")
+                   f"has {c.value:.5g}{unit}{where}{own})")
     return out
 
 

@@ -1292,6 +1292,9 @@ class EventResult(Result):
                    "largest 1 s running RMS (ISO 2631-1 6.3); peaks of the continuous "
                    "response.")
         out += [f"{model}: {MODELS[model]}" for model in dict.fromkeys(r.model for r in rows)]
+        ratios = {r.extra["damper_asymmetry"] for r in rows if "damper_asymmetry" in r.extra}
+        out += [f"asymmetric dampers in the simulated rows: rebound/bump = {R:g} at the same "
+                "mean coefficient (the ideal rows are linear)" for R in sorted(ratios)]
         return out
 
     def _notes(self, row: EventRow, simulated, window: float, event_end: float) -> list[str]:
