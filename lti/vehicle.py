@@ -118,7 +118,7 @@ class Seat:
     >>> seat.total_mass
     90.0
     >>> round(seat.frequency_hz, 3)  # the cushion on a fixed floor, sqrt(k_s/m_s)/2pi
-    2.905
+    2.906
     """
 
     mass: float

@@ -112,9 +112,9 @@ def test_a_block_is_filled_as_the_f_string_would_print_it(tmp_path, monkeypatch)
         assert p.lines("one", title="Top", J=J, gain=gain, share=share, n=n) == [
             "## Top", "", f"J = {J:.4f} ({gain:+.1f} %), {share:.1%}, $5; {n}th", ""]
         assert p.table("two", [[1, "x"]]) == md_table(["a", "b"], [[1, "x"]])
-        with pytest.raises(ValueError, match="placeholders"):  # a value missing
+        with pytest.raises(LookupError, match="placeholders"):  # a value missing
             p.text("one", title="Top", J=J, gain=gain, share=share)
-        with pytest.raises(ValueError, match="placeholders"):  # a value no block uses
+        with pytest.raises(LookupError, match="placeholders"):  # a value no block uses
             p.text("two", extra=1)
     finally:
         markdown.template_blocks.cache_clear()

@@ -25,31 +25,15 @@ from dataclasses import replace
 from pathlib import Path
 
 from lti.errors import InputError
-from lti.network import Strut
-from lti.suspension import Suspension
 
-from .common import (
-    checked_output,
-    emit,
-    vehicle_lines,
-    vehicles_of,
-    write_atomic,
-)
+from .common import checked_output, emit, labelled_designs, vehicle_lines, vehicles_of, write_atomic
 from .event_spec import parse_event
 from .parsing import parse_fluid, parse_number
 
-__all__ = ["cmd_event", "result_of", "designs_of", "scenario_of_event", "WORDS"]
+__all__ = ["cmd_event", "result_of", "scenario_of_event", "WORDS"]
 
 #: The text's ways to more, in this command's options (:data:`lti.event_metrics.WORDS`).
 WORDS = {"duration": "--duration", "fluid": "--fluid geometry", "files": "--csv, --plot"}
-
-
-def designs_of(args) -> list[tuple[str, Strut, Strut]]:
-    """``(label, front, rear)`` of every ``--layout`` item (comma-separated), or of
-    ``--design``."""
-    from .common import labelled_designs  # lazy: as the other commands read one layout
-
-    return [(label, s.front, s.rear) for label, s in labelled_designs(args)]
 
 
 def _cars(args) -> list[tuple[str, object]]:
@@ -107,7 +91,7 @@ def result_of(args):
     from lti.event_metrics import event  # lazy: the transient loads for this command only
 
     cars = _cars(args)
-    designs = {label: Suspension.of(f, r) for label, f, r in designs_of(args)}
+    designs = dict(labelled_designs(args))
     scenario = scenario_of_event(args, cars)
     limit = None if args.travel_limit is None else _positive(
         args.travel_limit, "--travel-limit", "length", "a positive compression in metres")

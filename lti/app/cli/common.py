@@ -190,9 +190,9 @@ def add_design_args(p, layout_default: str = "S1", values: bool = True,
                        help="a design file ([design] layout, [design.front], [design.rear]: "
                             "what optimize --save writes) instead of --layout/--front/--rear")
     p.add_argument("--layout", default=layout_default, action=Once,
-                   help="layouts, comma-separated, drawn on shared axes: presets (S0, S1, S2, "
-                        "S3, S3b; any case) or one network expression with --front/--rear, "
-                        "e.g. S0,S3b" if several else
+                   help="layouts, comma-separated: presets (S0, S1, S2, S3, S3b; any case) "
+                        "or one network expression with --front/--rear, e.g. S0,S3b"
+                   if several else
                         "preset (S0, S1, S2, S3, S3b; any case) or a network expression, "
                         "e.g. 'k | (b - c)'")
     if values:

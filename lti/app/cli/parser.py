@@ -266,16 +266,8 @@ def _plots(sub) -> None:
 
 def _event(sub) -> None:
     e = sub.add_parser("event", help=COMMANDS["event"][2])
-    e.add_argument("--layout", default="S1", action=Once,
-                   help="layouts, comma-separated: presets (any case) or one expression with "
-                        "--front/--rear, e.g. S0,S3b")
-    e.add_argument("--front", default="", action=Once, help="front values of an expression "
-                   "(or overrides of a single preset's), e.g. k=10000,c=1500,b=300")
-    e.add_argument("--rear", default="", action=Once, help="rear values, same form")
+    common.add_design_args(e, several=True)
     from .common import STIFFNESS, Repeat  # lazy: event's own repeatable --vehicle, local
-
-    e.add_argument("--design", default=None, action=Once, metavar="FILE.toml",
-                   help="a design file instead of --layout/--front/--rear")
 
     e.add_argument("--vehicle", default=None, action=Repeat, metavar="FILE.toml",
                    help=f"vehicle file with a [vehicle] table (see `halfcar vehicle`; "

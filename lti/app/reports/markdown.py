@@ -77,7 +77,7 @@ class Prose:
         text = _Prose(template_blocks(self.report)[block])
         names = {key.partition(":")[0] for key in text.get_identifiers()}
         if names != set(values):
-            raise ValueError(f"{self.report}.md, block {block}: placeholders "
+            raise LookupError(f"{self.report}.md, block {block}: placeholders "
                              f"{sorted(names)}, values {sorted(values)}")
         return text.substitute(_Formatted(values))[:-1]
 
