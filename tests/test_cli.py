@@ -190,6 +190,7 @@ def test_optimize_runs_until_two_agree_by_default(capsys):
     assert two["restarts"] == d["restarts"] and two["front"] == d["front"]
 
 
+@pytest.mark.slow  # four PSO runs, 2 s; test-slow (CI) runs it
 def test_optimize_warns_when_no_second_run_confirms(capsys):
     """The constrained problem of item 5 with a small swarm: the runs disagree, so up to 4
     are made and the result says it may not be the optimum; --restarts 1 says that no

@@ -86,6 +86,7 @@ def test_design_with_layout_is_refused(saved, capsys):
         assert code == 2 and "give --design or --" in err
 
 
+@pytest.mark.slow  # six commands, 2 s; test-slow (CI) runs it
 def test_every_command_that_reads_a_design_reads_the_file(saved, capsys, tmp_path):
     path, _ = saved
     design = lti.read_design(path)

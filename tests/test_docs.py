@@ -47,7 +47,10 @@ def _namespace(name: str) -> set[str]:
 # ------------------------------------------------------------------------------------------
 # the gallery
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+# the slowest (a 3-4 s tuning) runs in test-slow; make docs executes every example anyway
+@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.slow)
+                                  if p.name == "plot_real_car.py" else p for p in EXAMPLES],
+                         ids=lambda p: p.name)
 def test_example_runs_and_draws(path, monkeypatch):
     """Each example runs as sphinx-gallery runs it (a script, Agg backend) and leaves a
     figure with something drawn on it."""

@@ -257,6 +257,7 @@ def _check_random(seed: int, sizes: list) -> dict:
     return seen
 
 
+@pytest.mark.slow  # 2 s of sympy limits; test-slow (CI) runs it
 def test_static_stiffness_against_the_symbolic_limit_random():
     """k0, has_static_stiffness, the symbolic k0 and static_path, 2-8 elements (9-12:
     the slow test below)."""
