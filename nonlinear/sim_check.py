@@ -320,10 +320,13 @@ class Simulation(Result):
         -------
         dict
             As :func:`lti.rendering.inputs` gives it for ``simulate``, with ``duration``
-            and ``dt`` (s), ``seed`` and ``fluid`` (the devices' parameters, SI).
+            and ``dt`` (s), ``seed`` and ``fluid`` (the devices' parameters, SI), and
+            ``damper_asymmetry`` when it is not 1.
         """
-        return _inputs(self.suspension, self.scenario, self.fluid, self.duration, self.dt,
-                       self.seed)
+        out = _inputs(self.suspension, self.scenario, self.fluid, self.duration, self.dt,
+                      self.seed)
+        return out if self.damper_asymmetry == 1.0 else {
+            **out, "damper_asymmetry": self.damper_asymmetry}
 
     def to_dict(self) -> dict:
         """What ``halfcar simulate`` prints as JSON.

@@ -124,6 +124,10 @@ def test_simulate_reports_the_jacking_of_an_asymmetric_damper(capsys):
     assert code == 0, err
     assert "asymmetric dampers, rebound/bump = 3: mean travel" in out
     assert "predicted by statistical linearisation: front -" in out
+    code, out, err = run_cli(capsys, "simulate", "--layout", "S0", "--damper-asymmetry", "3",
+                             "--duration", "5", "--json")
+    d = json.loads(out)
+    assert d["inputs"]["damper_asymmetry"] == d["damper_asymmetry"] == 3.0
 
 
 def test_a_strut_off_the_wheel_shows_its_own_travel(tmp_path, capsys):
@@ -145,3 +149,15 @@ def test_refusals_of_the_run_options(tmp_path, capsys):
                              "--restarts", "1", "--particles", "6", "--iterations", "4",
                              "--save", str(path))
     assert code == 1 and "no network met the constraints" in err and not path.exists()
+
+
+def test_bode_draws_the_seat_of_a_car_with_one(tmp_path, capsys):
+    car = tmp_path / "seat.toml"
+    car.write_text("[vehicle]\n[seat]\nmass = 15.0\nstiffness = 30000.0\ndamping = 600.0\n"
+                   "position = 0.3\n")
+    png = tmp_path / "b.png"
+    code, _, err = run_cli(capsys, "bode", "--vehicle", str(car), "--outputs",
+                           "body_acc,seat_acc", "--out", str(png))
+    assert code == 0 and png.stat().st_size > 0, err
+    code, _, err = run_cli(capsys, "bode", "--outputs", "seat_acc", "--out", str(png))
+    assert code == 2 and "unknown output 'seat_acc'" in err

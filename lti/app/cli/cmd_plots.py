@@ -54,10 +54,11 @@ def cmd_bode(args) -> int:
     out = common.checked_output(args.out, (".png",))
     vehicle, designs = common.vehicle_of(args), common.labelled_designs(args)
     names = [n.strip() for n in args.outputs.split(",") if n.strip()]
-    bad = [n for n in names if n not in OUTPUTS]
+    rows = outputs.raw_columns(vehicle.seat is not None)  # a seat's car: seat_acc too
+    bad = [n for n in names if n not in rows]
     if bad or not names:
         raise InputError(f"--outputs: unknown output {bad[0] if bad else args.outputs!r}; "
-                         f"outputs are {', '.join(OUTPUTS)}")
+                         f"outputs are {', '.join(rows)}")
     f = _grid_hz()
     fig, axes = plt.subplots(2, len(names), figsize=(4.2 * len(names), 6), squeeze=False,
                              sharex=True)
@@ -65,7 +66,7 @@ def cmd_bode(args) -> int:
         H = frequency_response(vehicle, s, 2 * np.pi * f)
         for k, name in enumerate(names):
             for j, (wheel, ls) in enumerate((("front", "-"), ("rear", "--"))):
-                h = H[:, OUTPUTS.index(name), j]
+                h = H[:, rows.index(name), j]
                 axes[0, k].semilogx(f, 20 * np.log10(np.abs(h)), ls, color=f"C{d % 10}",
                                     label=f"{_legend(label, s)}, {wheel} road input")
                 axes[1, k].semilogx(f, np.degrees(np.unwrap(np.angle(h))), ls,

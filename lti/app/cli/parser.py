@@ -253,7 +253,8 @@ def _plots(sub) -> None:
     common.add_vehicle_args(b)
     b.add_argument("--outputs", default="body_acc,pitch_acc", action=Once,
                    help="outputs to draw, from body_acc, pitch_acc, travel_front, "
-                        "travel_rear, tire_load_front, tire_load_rear")
+                        "travel_rear, tire_load_front, tire_load_rear (and seat_acc for a car "
+                        "with a seat)")
     b.add_argument("--out", required=True, action=Once, metavar="FILE.png", help="figure")
     p = sub.add_parser("psd", help=COMMANDS["psd"][2])
     common.add_design_args(p, several=True)
