@@ -77,6 +77,7 @@ def test_catalogue_text_out_and_resume(capsys, tmp_path):
     assert code == 2 and "other settings" in err
 
 
+@pytest.mark.slow  # a catalogue run, 2 s; test-slow (CI) runs it
 def test_catalogue_json_and_text_are_the_results_own(capsys, tmp_path):
     """``halfcar catalogue --json`` is exactly ``to_dict()`` of the same library call (no
     field left out: the JSON holds no per-run field), its text is ``str()`` of it but for
@@ -130,6 +131,7 @@ def test_catalogue_bad_input(capsys, argv, message):
     assert re.search(message, err), err
 
 
+@pytest.mark.slow  # a catalogue run, 1.5 s; test-slow (CI) runs it
 def test_catalogue_time_limit_and_force(capsys, monkeypatch):
     code, _, err = run_cli(capsys, "catalogue", *SMALL, "--particles", "5000", "--iterations",
                        "20000", "--workers", "1")
@@ -197,6 +199,7 @@ def test_catalogue_on_a_profile_with_events_rechecks_and_refuses_another_profile
     assert code == 2 and "other settings" in err
 
 
+@pytest.mark.slow  # a catalogue run, 2 s; test-slow (CI) runs it
 def test_catalogue_with_a_point_objective_and_its_recheck(capsys):
     """Issue 14 item 10: --point reaches the objective parser; the printed re-check line
     carries --objective and --point and reproduces J."""

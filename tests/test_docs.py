@@ -47,9 +47,9 @@ def _namespace(name: str) -> set[str]:
 # ------------------------------------------------------------------------------------------
 # the gallery
 
-# the slowest (a 3-4 s tuning) runs in test-slow; make docs executes every example anyway
-@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.slow)
-                                  if p.name == "plot_real_car.py" else p for p in EXAMPLES],
+# the first example here, the rest (1.5-4 s each) in test-slow; make docs executes them all
+@pytest.mark.parametrize("path", [p if p.name == "plot_your_own_car.py" else
+                                  pytest.param(p, marks=pytest.mark.slow) for p in EXAMPLES],
                          ids=lambda p: p.name)
 def test_example_runs_and_draws(path, monkeypatch):
     """Each example runs as sphinx-gallery runs it (a script, Agg backend) and leaves a

@@ -281,6 +281,7 @@ def test_body_damping_ratio_bounds_a_front():
     assert ev.G[0, 0] == pytest.approx(1 - zeta / 0.2, rel=1e-12)
 
 
+@pytest.mark.slow  # three fronts, 2 s; test-slow (CI) runs it
 def test_several_layouts_give_the_fronts_each_alone_gives(s1_front):
     """A sequence (keyed by str) or a mapping of layouts gives a ParetoFronts mapping whose
     fronts are those of each layout alone (every run's seed follows from its network)."""

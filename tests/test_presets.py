@@ -176,8 +176,10 @@ def test_every_library_entry_point_takes_any_spelling(text):
         assert "layout" not in str(e) and "unknown element" not in str(e), e
 
 
-@pytest.mark.parametrize("command", ["check", "sweep", "optimize", "pareto", "bode", "psd",
-                                     "simulate", "design-inerter"])
+@pytest.mark.parametrize("command", ["check", "sweep", "optimize", "pareto",
+                                     pytest.param("bode", marks=pytest.mark.slow), "psd",
+                                     pytest.param("simulate", marks=pytest.mark.slow),
+                                     "design-inerter"])  # the two slow ones: 2 s, test-slow
 def test_every_command_takes_any_spelling(command, tmp_path, capsys):
     from lti.app.cli import main
 

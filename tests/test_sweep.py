@@ -18,6 +18,7 @@ from lti.sweep import SweepResult, grid_axes, sweep
 from lti.vehicle import HalfCar
 
 
+@pytest.mark.slow  # frequency integration, 2 s; test-slow (CI) runs it
 def test_rows_against_frequency_integration():
     v, lay = HalfCar(), LAYOUTS["S2"]
     roads, speeds = ["A", "C"], [5.0, 17.0, 40.0]
