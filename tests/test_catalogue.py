@@ -588,6 +588,7 @@ def test_argument_errors(kwargs, message):
             estimate_count(**kwargs)
 
 
+@pytest.mark.slow  # a large enumeration, 1 s; test-slow (CI) runs it
 def test_size_limit(monkeypatch):
     """The count is reported to on_estimate before anything is enumerated; the library
     never refuses for it (the command line's refuser does, unless --force)."""

@@ -512,6 +512,7 @@ def test_simulate_json_and_files(capsys, tmp_path):
     assert set(np.load(npz).files) >= {"t", "body_acc", "road_front"}
 
 
+@pytest.mark.slow  # a simulation, 1.4 s; test-slow (CI) runs it
 def test_simulate_ideal_fluid_is_the_linear_model(capsys):
     """--fluid c1=0,c2=0,f0=0 agrees with the exact RMS within its own CI, also independent."""
     for extra, ind in (([], False), (["--independent", "--speed", "30"], True)):

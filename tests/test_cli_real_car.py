@@ -118,6 +118,7 @@ def test_catalogue_saves_its_best_row(tmp_path, capsys):
     assert _J(again) == row.group(1)  # the ranking's J, re-checked from the file
 
 
+@pytest.mark.slow  # two simulations, 1.5 s; test-slow (CI) runs it
 def test_simulate_reports_the_jacking_of_an_asymmetric_damper(capsys):
     code, out, err = run_cli(capsys, "simulate", "--layout", "S0", "--damper-asymmetry", "3",
                              "--duration", "20")

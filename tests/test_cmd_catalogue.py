@@ -44,6 +44,7 @@ def test_import_stays_light():
     assert out.strip() == "[]"
 
 
+@pytest.mark.slow  # a catalogue run, 1.4 s; test-slow (CI) runs it
 def test_catalogue_json_best_first_and_rechecks(capsys):
     code, out, err = run_cli(capsys, "catalogue", *SMALL, *FAST, "--workers", "1", "--json")
     assert code == 0, err

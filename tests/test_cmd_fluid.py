@@ -249,6 +249,7 @@ def _s0_body_acc(road: Road, speed: float) -> float:
                                road, speed, V.wheelbase / speed)[0])
 
 
+@pytest.mark.slow  # a device design, 1.2 s; test-slow (CI) runs it
 def test_design_inerter_takes_a_profile_and_an_objective(capsys):
     """Issue 23, item 14: --profile and --objective as optimize takes them.  A one-case
     profile is --road/--speed bit for bit; with --objective body_acc=1 on two cases, J is

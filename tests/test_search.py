@@ -229,6 +229,7 @@ def test_failing_executor_keeps_rows_and_resumes(small, tmp_path):
     assert again.resumed == 3 and again.rows == small.rows
 
 
+@pytest.mark.slow  # a catalogue run, 1 s; test-slow (CI) runs it
 def test_failed_rows_written_without_a_checkpoint_resume(small, tmp_path):
     with pytest.raises(CatalogueIncomplete) as e:
         catalogue(SMALL, options=FAST, executor=Flaky(2))

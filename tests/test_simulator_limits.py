@@ -392,6 +392,7 @@ def test_force_overrides_the_plan_limits(monkeypatch):
     assert MAX_STEPS == 10_000_000
 
 
+@pytest.mark.slow  # a simulation, 1.2 s; test-slow (CI) runs it
 def test_sink_streams_the_stored_samples():
     cases = [Case(Scenario(A, 10.0), "S1", label="a"),
              Case(Scenario(A, 10.0), "S3b", FluidParams(c1=1000.0, f0=30.0), label="b")]
@@ -444,6 +445,7 @@ def test_the_cost_measurement_changes_no_number():
         simulate(cases, 6.0, measure="yes", **kw)
 
 
+@pytest.mark.slow  # timed chunks, 1.2 s; test-slow (CI) runs it
 def test_the_time_limit_is_judged_on_the_first_timed_chunks(monkeypatch):
     case = Case(Scenario(A, 10.0), "S1", FluidParams(c1=500.0, f0=30.0), label="S1")
     monkeypatch.setattr(cost, "MAX_SECONDS", 0.05)
