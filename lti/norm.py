@@ -598,8 +598,9 @@ def design_arrays(vehicle: HalfCar, front: Network | str, front_params: npt.Arra
     if fp.shape[0] == 0:
         return []
     # the order of the struts as installed (a top mount adds one)
-    order = max(vehicle.installed(ax, n, p[:1])[0].realize(vehicle.installed(ax, n, p[:1])[1])
-                .order for ax, n, p in (("front", fnet, fp), ("rear", rnet, rp)))
+    installed = [vehicle.installed(ax, n, p[:1]) for ax, n, p in (("front", fnet, fp),
+                                                                   ("rear", rnet, rp))]
+    order = max(net.realize(values).order for net, values in installed)
     if order <= POLY_MAX_ORDER:
         m = build_model(vehicle, fnet, fp, rnet, rp)
         return [(np.arange(fp.shape[0]), m.A, m.E, m.C, m.D)]
