@@ -146,9 +146,7 @@ STRUT_TRAVEL = ("strut_travel_front", "strut_travel_rear")
 def installed(scenario) -> bool:
     """Whether any load's strut moves otherwise than its wheel (a motion ratio or a top
     mount): then the strut's travel differs from the wheel's and is shown."""
-    return any(ld.vehicle.installation_keys.keys() - {"front_tire_damping",
-                                                      "rear_tire_damping"}
-               for ld in scenario.loads)
+    return any(ld.vehicle.struts_off_the_wheel for ld in scenario.loads)
 
 
 def _seat_value(seat: bool) -> tuple[str, ...]:

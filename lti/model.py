@@ -55,7 +55,7 @@ from . import outputs
 from .errors import InputError
 from .network import Network, parse_network
 from .suspension import Suspension, as_suspension
-from .vehicle import N_COORDS, HalfCar
+from .vehicle import N_COORDS, HalfCar, tire_damping_refusal
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only
     import control
@@ -196,19 +196,11 @@ def build_model(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayL
 
 
 def _refuse_road_velocity(vehicle: HalfCar, betas, nets) -> None:
-    """Refuse a tyre damper under a strut whose inerter acts directly across the port.
-
-    Tyre damping feeds the road's velocity into the wheel; with a strut inertance ``beta``
-    across the port the mass matrix couples wheel and body, so the body's acceleration
-    takes the road velocity directly: white under an ISO 8608 road, its RMS unbounded.
-    """
+    """Refuse a tyre damper under a strut with an inertance ``beta`` across its port
+    (:func:`lti.vehicle.tire_damping_refusal`)."""
     for axle, beta, net, ct in zip(("front", "rear"), betas, nets, vehicle.tire_damping):
         if ct > 0 and np.any(beta != 0):
-            raise InputError(f"{axle}_tire_damping > 0 with the {axle} network "
-                             f"{net.expression!r}, whose inerter acts directly across the "
-                             "strut: the body's acceleration would take the road's velocity "
-                             "directly (unbounded RMS under a random road); put the inerter "
-                             f"in series with an element, or set {axle}_tire_damping = 0")
+            raise tire_damping_refusal(axle, net.expression)
 
 
 def statespace(vehicle: HalfCar, suspension: Suspension | str,

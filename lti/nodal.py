@@ -32,9 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError
 from .network import Strut
-from .vehicle import N_COORDS, HalfCar
+from .vehicle import N_COORDS, HalfCar, tire_damping_refusal
 
 __all__ = ["NodalModel", "nodal_model", "elements_of", "observable_basis", "NodeCoordinates",
            "node_coordinates", "ElementIncidences", "element_incidences"]
@@ -407,12 +406,7 @@ def node_coordinates(vehicle: HalfCar, front: Strut, rear: Strut,
         Fv = Mi @ U1.T @ st.Fv  # enters a'' only: null(M) has no vehicle component
         body, wheel = np.abs(U1[0:2] @ Fv).max(), np.abs(U1[2:4] @ Fv).max()
         if body > TIRE_FEED_TOL * wheel:
-            axle = "front" if vehicle.front_tire_damping > 0 else "rear"
-            raise InputError(f"{axle}_tire_damping > 0 with an inerter acting directly across "
-                             "the strut: the body's acceleration would take the road's "
-                             "velocity directly (unbounded RMS under a random road); put the "
-                             f"inerter in series with an element, or set {axle}_tire_damping "
-                             "= 0")
+            raise tire_damping_refusal("front" if vehicle.front_tire_damping > 0 else "rear")
         E += A[:, da] @ Fv  # the state x~ = x - F z_w of HalfCar.tire_road_velocity
     m = len(st.ports)
     Bf, Cv = np.zeros((n, m)), np.zeros((m, n))

@@ -25,7 +25,7 @@ from .files import load_toml, read_regular
 from .network import Network, parse_network
 
 __all__ = ["HalfCar", "Seat", "DEFAULT_TIRE_STIFFNESS", "N_COORDS", "GRAVITY", "AXLES",
-           "MOUNT_NAMES", "INSTALLATION", "SEAT_RANGE"]
+           "MOUNT_NAMES", "INSTALLATION", "SEAT_RANGE", "tire_damping_refusal"]
 
 #: Standard gravity, m/s^2 (ISO 80000-3).
 GRAVITY = 9.80665
@@ -76,6 +76,34 @@ SEAT_RANGE = {
 }
 #: The keys a ``[seat]`` table must give (``driver_mass`` may be left out: no driver).
 SEAT_REQUIRED = ("mass", "stiffness", "damping", "position")
+
+
+def tire_damping_refusal(axle: str, network: str = "") -> InputError:
+    """The refusal of a tyre damper under a strut whose inerter acts directly across it.
+
+    Tyre damping feeds the road's velocity into the wheel; an inertance across the strut
+    couples wheel and body in the mass matrix, so the body's acceleration would take the
+    road velocity directly: white under an ISO 8608 road, its RMS unbounded.  Both
+    realisations (:mod:`lti.model`, :mod:`lti.nodal`) raise it.
+
+    Parameters
+    ----------
+    axle : {"front", "rear"}
+        The damped tyre's axle.
+    network : str, default ""
+        The strut's network expression, when known.
+
+    Returns
+    -------
+    InputError
+        The error to raise, naming ``<axle>_tire_damping``, the rule and the way out.
+    """
+    which = f"the {axle} network {network!r}, whose inerter acts" if network else \
+        "an inerter acting"
+    return InputError(f"{axle}_tire_damping > 0 with {which} directly across the strut: the "
+                      "body's acceleration would take the road's velocity directly (unbounded "
+                      "RMS under a random road); put the inerter in series with an element, "
+                      f"or set {axle}_tire_damping = 0")
 
 
 @dataclass(frozen=True)
@@ -640,15 +668,14 @@ class HalfCar:
         return None if k is None else (k, getattr(self, f"{axle}_top_mount_damping"))
 
     @property
-    def installation_keys(self) -> dict:
-        """The installation fields that differ from the plain installation, ``{field: value}``.
+    def struts_off_the_wheel(self) -> bool:
+        """Whether a strut moves otherwise than its wheel.
 
-        The plain installation is a strut at the wheel (motion ratio 1) on a rigid mount,
-        with an undamped tyre.
+        True for a motion ratio other than 1 or a top mount: the strut's travel then
+        differs from the wheel's.
         """
-        plain = HalfCar()
-        return {k: v for k, v in self.as_dict().items()
-                if k in INSTALLATION and v != getattr(plain, k)}
+        return bool(np.any(self.motion_ratios != 1.0)) or any(
+            self.top_mount(ax) is not None for ax in AXLES)
 
     def with_tire_stiffness(self, kt: float) -> HalfCar:
         """Return a copy with both tyre stiffnesses set to ``kt``.
