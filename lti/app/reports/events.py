@@ -18,6 +18,7 @@ from __future__ import annotations
 import csv
 import math
 from collections import namedtuple
+from collections.abc import Iterator
 from pathlib import Path
 
 from lti.events import Bump, Pothole, RoadEvent
@@ -29,7 +30,7 @@ from nonlinear.events import event_fluid
 from .markdown import Prose, code, pct
 from .output import maker_args, save_figure, write_report
 
-__all__ = ["CASES", "compute", "build", "main", "describe_event", "best_row"]
+__all__ = ["CASES", "compute", "build", "main", "describe_event", "best_row", "feasible_rows"]
 
 #: (label, event, speed m/s).
 CASES = (("bump 80 mm at 5 m/s", Bump(0.08, 0.5), 5.0),
@@ -58,13 +59,19 @@ def _values(text: str) -> dict:
     return {k.strip(): float(v) for k, v in (p.split("=") for p in text.split(", "))}
 
 
+def feasible_rows(ranking: Path) -> Iterator[dict]:
+    """The feasible rows (a finite J) of a catalogue ranking CSV, best first (none without
+    the file)."""
+    if not ranking.exists():
+        return
+    with open(ranking) as fh:
+        yield from (r for r in csv.DictReader(fh) if "network" in r
+                    and not r.get("rank", "").startswith("#") and _finite(r.get("J")))
+
+
 def best_row(ranking: Path) -> dict | None:
     """The best feasible row (a finite J) of a catalogue ranking CSV, or None (no file)."""
-    if not ranking.exists():
-        return None
-    with open(ranking) as fh:
-        return next((r for r in csv.DictReader(fh) if "network" in r
-                     and not r.get("rank", "").startswith("#") and _finite(r.get("J"))), None)
+    return next(feasible_rows(ranking), None)
 
 
 def _best_network(ranking: Path) -> tuple[str, Suspension] | None:

@@ -12,8 +12,7 @@ check`` command that re-checks it.
 from __future__ import annotations
 
 import argparse
-import csv
-from contextlib import suppress
+import itertools
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -22,6 +21,7 @@ from lti.presets import resolve_layout
 from lti.search import check_command
 
 from ..reproducible import printed_optimum
+from .events import feasible_rows
 from .markdown import Prose, code, md_table
 from .output import start, write_report
 
@@ -59,12 +59,8 @@ prose = Prose("realcar")
 
 def top_networks(ranking: Path) -> tuple[str, ...]:
     """The :data:`TOP` best networks of the catalogue's ranking CSV (or :data:`KNOWN_TOP`)."""
-    with suppress(OSError, KeyError):
-        with open(ranking) as fh:
-            rows = [r["network"] for r in csv.DictReader(fh) if r["J"] not in ("", "inf")]
-        if len(rows) >= TOP:
-            return tuple(rows[:TOP])
-    return KNOWN_TOP
+    rows = tuple(itertools.islice((r["network"] for r in feasible_rows(ranking)), TOP))
+    return rows if len(rows) == TOP else KNOWN_TOP
 
 
 def compute(networks) -> dict:
