@@ -823,7 +823,8 @@ def load_toml(text: str, where: str) -> dict:
                          "file?)") from None
 
 
-def read_toml(path: str | os.PathLike, limit: int, what: str, hint: str = "") -> dict:
+def read_toml(path: str | os.PathLike, limit: int, what: str, hint: str = "",
+              limit_name: str = "") -> dict:
     """Read a TOML input file as a whole: a regular file of at most ``limit`` bytes.
 
     The checks of every TOML input (a vehicle, a profile, a design file): the path must
@@ -843,6 +844,9 @@ def read_toml(path: str | os.PathLike, limit: int, what: str, hint: str = "") ->
     hint : str, default ""
         Added to the message of a missing file, e.g. ``" (see `halfcar vehicle` for the
         format)"``.
+    limit_name : str, default ""
+        The name of the constant ``limit`` is, said in the message of a file too large
+        (``"at most VEHICLE_FILE_MAX = 1000000"``).
 
     Returns
     -------
@@ -867,7 +871,9 @@ def read_toml(path: str | os.PathLike, limit: int, what: str, hint: str = "") ->
         if not os.path.isfile(path):
             raise InputError(f"{what}: it is not a regular file")
         if os.path.getsize(path) > limit:
-            raise InputError(f"{what}: it has {os.path.getsize(path)} bytes; at most {limit}")
+            named = f"{limit_name} = " if limit_name else ""
+            raise InputError(f"{what}: it has {os.path.getsize(path)} bytes; at most "
+                             f"{named}{limit}")
         raw = read_regular(os.fspath(path), limit, f"{what}:")
         return load_toml(raw.decode("utf-8-sig"), what)
     except OSError as e:

@@ -21,7 +21,7 @@ import numpy as np
 
 from ._validate import finite_number, nonnegative_finite, positive_finite, shown, validate_fields
 from .errors import InputError, InputTypeError
-from .files import load_toml, read_regular
+from .files import read_toml
 from .network import Network, parse_network
 
 __all__ = ["HalfCar", "Seat", "DEFAULT_TIRE_STIFFNESS", "N_COORDS", "GRAVITY", "AXLES",
@@ -449,30 +449,9 @@ class HalfCar:
             (of the seat), not a number or out of range (the message names the file and
             key).
         """
-        import tomllib  # lazy: only vehicle files need it
-
-        if not isinstance(path, (str, os.PathLike)):
-            raise InputTypeError(f"path must be a file name, got {path!r}")
-        try:
-            if not os.path.exists(path):
-                raise InputError(f"vehicle file {path}: it does not exist (see `halfcar "
-                                 "vehicle` for the format)")
-            if not os.path.isfile(path):
-                raise InputError(f"vehicle file {path}: it is not a regular file")
-            if os.path.getsize(path) > VEHICLE_FILE_MAX:
-                raise InputError(f"vehicle file {path}: it has {os.path.getsize(path)} bytes; "
-                                 f"at most VEHICLE_FILE_MAX = {VEHICLE_FILE_MAX}")
-            # the checks above give the messages; read_regular re-checks through the
-            # descriptor, non-blocking and capped, so a FIFO or a larger file swapped in
-            # meanwhile neither blocks nor exhausts memory
-            raw = read_regular(os.fspath(path), VEHICLE_FILE_MAX, f"vehicle file {path}:")
-            data = load_toml(raw.decode("utf-8-sig"), f"vehicle file {path}")
-        except OSError as e:
-            raise InputError(f"vehicle file {path}: cannot read it ({e.strerror})") from None
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError, ValueError) as e:
-            if str(e).startswith("vehicle file"):
-                raise
-            raise InputError(f"vehicle file {path}: not valid TOML ({str(e)[:120]})") from None
+        data = read_toml(path, VEHICLE_FILE_MAX, f"vehicle file {path}",
+                         hint=" (see `halfcar vehicle` for the format)",
+                         limit_name="VEHICLE_FILE_MAX")
         extra = [k for k in data if k not in ("vehicle", "seat")]
         if "vehicle" not in data or not isinstance(data["vehicle"], dict) or extra:
             seat = " (a [seat] needs the [vehicle] it sits in; an empty [vehicle] is Table " \
