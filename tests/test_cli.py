@@ -573,6 +573,7 @@ def test_default_step_divides_delay():
         assert h <= 2e-3 and abs(round(tau / h) * h - tau) < 1e-12
 
 
+@pytest.mark.slow  # a simulation, 1 s; test-slow (CI) runs it
 def test_simulate_reports_the_iso2631_shock_measures(capsys):
     """simulate's Wk-weighted a_w (every step, weighted after the run) against the exact
     H2 value of check for the linear S0 (a second, independent path: Lyapunov on the model
@@ -641,6 +642,7 @@ def test_help_shows_no_empty_defaults(capsys):
         assert "--vehicle" in out
 
 
+@pytest.mark.slow  # fluid linearisations, 1 s; test-slow (CI) runs it
 def test_fluid_columns_and_devices_are_explained(capsys):
     code, out, _ = run_cli(capsys, "check", "--layout", "S1", "--fluid", "geometry")
     assert code == 0

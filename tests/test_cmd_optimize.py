@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 from conftest import run_cli
 
 from lti.fitness import Objective, Weights
@@ -68,6 +69,7 @@ def test_optimize_exactly_n_runs_and_a_profile(capsys):
     assert run_cli(capsys, *argv)[1] == str(_cli(res)) + "\n"
 
 
+@pytest.mark.slow  # a fluid tuning, 1 s; test-slow (CI) runs it
 def test_optimize_fluid_is_the_linearised_model(capsys):
     from nonlinear.fluid_inerter import DEFAULT_VEPS
     from nonlinear.fluid_tuning import LinearisedFluid

@@ -329,6 +329,7 @@ def test_validate_subset():
         assert not any(r.linearised.friction_dominated)
 
 
+@pytest.mark.slow  # a device design and a simulation, 1 s; test-slow (CI) runs it
 def test_design_result_renders_itself_and_checks_by_simulation():
     """design_inerter(suspension or layout, scenario): one design's floats, the text and JSON
     of design-inerter, the simulated check on the first case with ``duration``."""

@@ -167,6 +167,7 @@ def test_travel_limit_holds_on_every_point():
         pareto("S0", ["body_acc", "pitch_acc"], travel_limit=-1.0)
 
 
+@pytest.mark.slow  # a three-objective front, 1 s; test-slow (CI) runs it
 def test_three_objectives_and_weighted_outputs():
     f = pareto("S1", ["body_acc_wk", "tire_load_max", "travel_max"], points=2, options=FAST)
     assert f.F.shape[1] == 3 and np.all(nondominated(f.F))

@@ -211,6 +211,7 @@ class Flaky(Executor):
         return fut
 
 
+@pytest.mark.slow  # a catalogue run, 1 s; test-slow (CI) runs it
 def test_failing_executor_keeps_rows_and_resumes(small, tmp_path):
     ck = tmp_path / "run.jsonl"
     with pytest.raises(CatalogueIncomplete, match=r"2 of 3 networks did not finish.*resume") \
@@ -265,6 +266,7 @@ def test_checkpoint_torn_line_and_other_settings(small, tmp_path):
         read_checkpoint(mid)
 
 
+@pytest.mark.slow  # a Dask cluster, 1 s; test-slow (CI) runs it
 def test_dask_local_cluster_gives_the_same_ranking(small):
     distributed = pytest.importorskip(
         "distributed", reason="dask[distributed] is not installed (make installs the "

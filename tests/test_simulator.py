@@ -223,6 +223,7 @@ def test_energy_is_only_dissipated():
     assert np.all(nonlinear_force(vs, c1, f0, 1e-3) * vs >= 0)
 
 
+@pytest.mark.slow  # an ODE reference, 1.3 s; test-slow (CI) runs it
 def test_free_response_converges_to_an_implicit_ode_solver_at_order_2():
     """ETD2RK against scipy's Radau (rtol 1e-10) on the same ODE, S1 with Table 4 inerters.
 
