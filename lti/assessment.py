@@ -64,7 +64,7 @@ import numpy as np
 from . import outputs
 from .comfort import ComfortVerdict, comfort_verdict
 from .errors import InputError, InputTypeError
-from .fitness import OBJECTIVES, Objective, WeightsSpec, weights_mapping
+from .fitness import FULL_WEIGHTS, OBJECTIVES, Objective, WeightsSpec, weights_mapping
 from .modes import BODY_DOFS, BODY_MODE_SHARE, Modes, modes
 from .network import Network, Strut
 from .norm import UnstableDesignError, diagnose
@@ -80,6 +80,7 @@ from .rendering import Result, input_words, inputs, strut_json, vehicle_lines
 from .scenario import Condition, EventCase, LoadCase, Scenario
 from .static import StaticResponse, static_json, static_lines, static_response
 from .suspension import Suspension, as_suspension
+from .tracks import track_width
 from .vehicle import HalfCar
 
 __all__ = ["evaluate", "Assessment", "CaseResult", "LoadResult", "ConstraintStatus",
@@ -136,6 +137,10 @@ def case_outputs(point: float | None = None, *, seat: bool = False,
     >>> case_outputs()[:3]
     ('body_acc', 'pitch_acc', 'travel_front')
     """
+    if car == "full":
+        return tuple(dict.fromkeys((*outputs.solved_columns(car=car), "comfort_av",
+                                    *road_holding(car), "travel_max", "tire_load_max",
+                                    *outputs.per_axle("strut_travel", car) * strut)))
     if car != "half":
         return tuple(dict.fromkeys((*outputs.solved_columns(seat=seat, car=car),
                                     *road_holding(car), *_seat_value(seat),
@@ -319,8 +324,11 @@ def range_warnings_of(vehicle: HalfCar, values: Mapping[str, float],
                              outputs.Context(vehicle))[0]
         values.update(zip(missing, got.tolist()))
     out = []
-    for i, (ax, sfx) in enumerate(zip(vehicle.axles, outputs.AXLE_SUFFIXES[car])):
-        who = ax if car == "half" else "the"  # a quarter car's one strut: "the tyre-load ..."
+    struts = getattr(vehicle, "corners", vehicle.axles)
+    if car == "full":  # each corner's sag is its axle's (left equals right)
+        sag = [sag[i] for i in vehicle.corner_axles]
+    for i, (ax, sfx) in enumerate(zip(struts, outputs.AXLE_SUFFIXES[car])):
+        who = ax if car != "quarter" else "the"  # a quarter car's one strut: "the tyre-load ..."
         ratio, lift = values[f"tire_load_ratio{sfx}"], values[f"lift_off{sfx}"]
         if ratio > TIRE_LOAD_RATIO_MAX:
             out.append(RangeWarning(
@@ -360,6 +368,8 @@ SIMULATE_NOTE = ("halfcar simulate integrates the design's nonlinear (fluid) ine
 CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort_av")
 #: A quarter car's: its raw and weighted outputs.
 QUARTER_CASE_COLUMNS = outputs.solved_columns(car="quarter")
+#: A full car's: its raw outputs (the weighted ones make the table too wide).
+FULL_CASE_COLUMNS = outputs.raw_columns(car="full")
 
 
 def _modes_json(modes: Modes) -> list[dict]:
@@ -584,7 +594,7 @@ def baseline_lines(problem: DesignProblem, breaks: Sequence[str] = ()) -> list[s
     # a preset is named; any other design is "the baseline" (never "baseline baseline")
     named = "" if name == "baseline" else f" {name}"
     if name != "S0":
-        rear = f", rear {base.rear.as_dict()}" if problem.scenario.car == "half" else ""
+        rear = f", rear {base.rear.as_dict()}" if problem.scenario.car != "quarter" else ""
         out.append(f"baseline{named}: network {base.front_network.expression}, front "
                    f"{base.front.as_dict()}{rear}"
                    if not base.is_preset() else f"baseline{named} (Table 3 values)")
@@ -757,7 +767,7 @@ def case_table(rows: Sequence[Mapping], car: str = "half") -> list[str]:
     list of str
         The heading, then one line per case.
     """
-    columns = CASE_COLUMNS if car == "half" else QUARTER_CASE_COLUMNS
+    columns = {"half": CASE_COLUMNS, "full": FULL_CASE_COLUMNS}.get(car, QUARTER_CASE_COLUMNS)
     head = ["condition", "load", "share", "J", *columns]
     out = ["  ".join(f"{h:>13}" for h in head)]
     for r in rows:
@@ -915,7 +925,7 @@ class Assessment(Result):
     # -- rendering -------------------------------------------------------------------------
     def _head(self) -> list[str]:
         struts = ([f"front {self.front.as_dict()}", f"rear  {self.rear.as_dict()}"]
-                  if self.scenario.car == "half" else [f"strut {self.front.as_dict()}"])
+                  if self.scenario.car != "quarter" else [f"strut {self.front.as_dict()}"])
         return [f"layout {self.suspension.layout}  network {self.network.expression}",
                 *struts, *vehicle_lines(self.scenario.loads)]
 
@@ -974,10 +984,13 @@ class Assessment(Result):
     def _single_lines(self) -> list[str]:
         scen, c, (ld,) = self.scenario, self.case, self.loads
         r, base, v, road = c.values, c.baseline, ld.load.vehicle, c.condition.road
-        name, half = self.problem.baseline_name, scen.car == "half"
-        kt = (f"{v.front_tire_stiffness:g} / {v.rear_tire_stiffness:g}" if half else
+        name, half, full = self.problem.baseline_name, scen.car == "half", scen.car == "full"
+        kt = (f"{v.front_tire_stiffness:g} / {v.rear_tire_stiffness:g}" if half or full else
               f"{v.tire_stiffness:g}")
         inputs = f"kt = {kt} N/m, {input_words(scen.car, scen.independent)}"
+        if full:
+            inputs += (f", two tracks of coherence {scen.coherence} (width "
+                       f"{track_width(v):g} m)")
         lines = [*self._head(),
                  f"road {road.name} (G_q(n0) = {road.gq0:.3g} m^3, n1 = {road.n1} 1/m), speed "
                  f"{c.condition.speed:g} m/s, {inputs}",
@@ -988,9 +1001,9 @@ class Assessment(Result):
         lines += [f"{'output':<{w}}{'unit':<9}{'RMS':>12}{name:>12}{'change':>9}"]
         lines += [f"{k:<{w}}{outputs.unit(k):<9}{r[k]:>12.5g}{base[k]:>12.5g}"
                   f" {100 * (r[k] / base[k] - 1):>8.1f}%" for k in shown]
-        for ax, sfx in zip(v.axles, outputs.AXLE_SUFFIXES[scen.car]):
+        for ax, sfx in zip(getattr(v, "corners", v.axles), outputs.AXLE_SUFFIXES[scen.car]):
             lift = r[f"lift_off{sfx}"]
-            lines.append(f"road holding{f' {ax:<5}' if half else ''}: RMS dynamic / static "
+            lines.append(f"road holding{f' {ax:<5}' if half or full else ''}: RMS dynamic / static "
                          f"wheel load {r[f'tire_load_ratio{sfx}']:.4f} ({name} "
                          f"{base[f'tire_load_ratio{sfx}']:.4f}), lift-off probability "
                          + ("below 1e-12" if lift < 1e-12 else f"{lift:.3g}"))
@@ -999,17 +1012,22 @@ class Assessment(Result):
                   *event_lines(events_json(self).get("events"), flight_words(scen)),
                   *_constraint_lines(self), *baseline_lines(self.problem, self.baseline_breaks)]
         where = (f"point {scen.point:g} m ahead of the CG" if scen.point is not None
+                 else f"the seat position ({v.seat_x:g}, {v.seat_y:g}) m" if full
                  else "the CG")
         verdict, J, pen = c.comfort, self.weighted_term, self.travel_penalty
         weights = dict(self.problem.weights)
         label = ("eq 24" if half and weights == weights_mapping("eq24") else
                  "equal weights on body_acc, travel, tire_load: the quarter car's default"
                  if weights == OBJECTIVES["quarter"] else
+                 f"the full car's default: {FULL_WEIGHTS}" if weights == OBJECTIVES["full"] else
                  "weighted: " + ", ".join(f"{k} {v:g}" for k, v in weights.items()))
         axes = (f"(k_z = 1, k_ry = {verdict.factors['ry']:g} m/rad)" if half else
+                f"(k_z = 1, k_ry = {verdict.factors['ry']:g}, k_rx = "
+                f"{verdict.factors['rx']:g} m/rad)" if full else
                 "(vertical, k_z = 1: a quarter car does not pitch)")
         return lines + [
-            f"ISO 2631-1 comfort at {where if half else 'the body'}: a_v = {verdict.a_v:.3g} "
+            f"ISO 2631-1 comfort at {where if half or full else 'the body'}: "
+            f"a_v = {verdict.a_v:.3g} "
             f"m/s^2 {axes}: {' / '.join(verdict.bands)}",
             f"J ({label}, normalised so {name} = 1): {J:.4f}"
             + (f"  + travel penalty {pen:.4f} = {J + pen:.4f}"

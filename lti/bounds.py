@@ -255,7 +255,7 @@ class PassiveRung:
         """
         def vals(v):
             return ",".join(f"{k}={x!r}" for k, x in v.items())
-        rear = ["--rear", vals(self.rear)] if car == "half" and self.rear is not None else []
+        rear = ["--rear", vals(self.rear)] if car != "quarter" and self.rear is not None else []
         return shlex.join(["halfcar", "check", "--layout", str(self.network), "--front",
                            vals(self.front), *rear, *options])
 
@@ -542,7 +542,7 @@ def bounds(scenario: Scenario | None = None, *,
 
         catalogue = enumerate_networks(2, 2, 2, max_elements=5).networks
     limits = static_stiffness_constraints(*stiffness, axles=(
-        ("front", "rear") if scen.car == "half" else ("",)))
+        ("front", "rear") if scen.car != "quarter" else ("",)))
     seconds: dict[str, float] = {}
     say("the active limit")  # first: it refuses an objective without a stabilising optimum
     t = time.perf_counter()
@@ -602,8 +602,8 @@ def _rung(found, scen, catalogue, seed, objective, baseline, limits) -> dict:
                          "reproduce")
     static = {ax: {k: v[k] for k in ("stiffness", "sag")}
               for ax, v in check.to_dict()["static"].items()}
-    out = _out_of_range(net, vf, vr if scen.car == "half" else vf)
-    if scen.car != "half":
+    out = _out_of_range(net, vf, vr if scen.car != "quarter" else vf)
+    if scen.car == "quarter":
         out = tuple(o for o in out if not o.startswith("rear "))
     within = None
     if out:
@@ -611,9 +611,9 @@ def _rung(found, scen, catalogue, seed, objective, baseline, limits) -> dict:
             tuned = optimize(net, scen, objective=objective, constraints=limits,
                              baseline=baseline, seed=seed)
             within = {"J": tuned.J, "front": dict(tuned.front.values),
-                      "rear": dict(tuned.rear.values) if scen.car == "half" else None}
+                      "rear": dict(tuned.rear.values) if scen.car != "quarter" else None}
         except InputError as e:
             within = {"J": None, "reason": str(e)}
-    return {"network": net, "front": vf, "rear": vr if scen.car == "half" else None,
+    return {"network": net, "front": vf, "rear": vr if scen.car != "quarter" else None,
             "how": how, "J_check": float(check.J), "static": static, "out_of_range": out,
             "within_ranges": within, "breaks": tuple(check.baseline_breaks)}

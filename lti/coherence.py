@@ -8,6 +8,9 @@ spectrum (real: neither track leads).  Three models (:data:`MODELS`):
     ``gamma = 1``: both tracks the same road (the half car's assumption).
 ``independent``
     ``gamma = 0``.
+``constant``
+    ``gamma = value`` at every wavenumber, ``-1 <= value <= 1`` (a what-if between the
+    two limits; :meth:`Coherence.parse` takes it as a number, ``"0.5"``).
 ``isotropic``
     ``gamma(n) = x K_1(x)``, ``x = 2 pi n t``: the coherence of an isotropic random surface
     whose profiles have the spectrum ``n^-2`` of eq (22) (Dodds & Robson, "The description
@@ -38,15 +41,18 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.special import k1
 
 from .errors import InputError, InputTypeError
 
-__all__ = ["MODELS", "Coherence", "ISOTROPIC_ZEROS", "ISOTROPIC_POLES", "ISOTROPIC_FIT_ERROR",
+__all__ = ["MODELS", "DEFAULT", "Coherence", "ISOTROPIC_ZEROS",
+           "ISOTROPIC_POLES", "ISOTROPIC_FIT_ERROR",
            "ISOTROPIC_ANTISYMMETRIC_ERROR", "shaping_filters"]
 
 #: The coherence models.
-MODELS = ("identical", "independent", "isotropic")
+MODELS = ("identical", "independent", "isotropic", "constant")
+#: The full car's coherence when none is given: real roads' upper end (the identical
+#: tracks of the half car cannot roll it).
+DEFAULT = "isotropic"
 #: Zeros (besides the one at 0) and poles of the antisymmetric filter of the isotropic model,
 #: in ``x = s t / v``: a least-squares fit of ``|H_a(j x)|^2`` to ``R_a = (1 - x K_1(x))/2``
 #: on 600 log-spaced ``x`` from 1e-3 to 1e3, residuals ``(|H_a|^2 - R_a)/(R_a + 0.01)``
@@ -68,8 +74,10 @@ class Coherence:
 
     Parameters
     ----------
-    model : {"identical", "independent", "isotropic"}
+    model : {"identical", "independent", "isotropic", "constant"}
         The model.
+    value : float, optional
+        The constant model's ``gamma``, ``-1 <= value <= 1`` (only with ``"constant"``).
 
     Examples
     --------
@@ -79,13 +87,66 @@ class Coherence:
     """
 
     model: str = "identical"
+    value: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.model, str):
             raise InputTypeError(f"model must be a str, one of {', '.join(MODELS)}, got "
                                  f"{type(self.model).__name__}")
         if self.model not in MODELS:
-            raise InputError(f"model must be one of {', '.join(MODELS)}, got {self.model!r}")
+            raise InputError(f"model must be one of {', '.join(MODELS)}, got "
+                             f"{self.model[:40]!r}")
+        if self.model != "constant":
+            if self.value is not None:
+                raise InputError(f"value is the constant model's coherence; the "
+                                 f"{self.model} model takes none, got {self.value!r}")
+            return
+        v = self.value
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.floating)):
+            raise InputTypeError(f"value must be a number between -1 and 1, got {v!r}")
+        if not -1.0 <= float(v) <= 1.0:  # NaN fails too
+            raise InputError(f"the coherence must lie between -1 and 1, got {float(v)!r}")
+        object.__setattr__(self, "value", float(v))
+
+    @classmethod
+    def parse(cls, text: str | Coherence | None) -> Coherence:
+        """A coherence from its model's name or a number (the constant model).
+
+        Parameters
+        ----------
+        text : str, Coherence or None
+            ``"identical"``, ``"independent"``, ``"isotropic"`` or a number between -1
+            and 1 (``"0.5"``); a Coherence as is; None gives the full car's default,
+            :data:`DEFAULT`.
+
+        Returns
+        -------
+        Coherence
+            The model.
+
+        Raises
+        ------
+        ValueError
+            For another name or a number outside [-1, 1].
+        """
+        if text is None:
+            return cls(DEFAULT)
+        if isinstance(text, Coherence):
+            return text
+        if not isinstance(text, str):
+            raise InputTypeError(f"coherence must be a model's name or a number, got {text!r}")
+        word = text.strip().lower()
+        if word in MODELS and word != "constant":
+            return cls(word)
+        try:
+            value = float(word)
+        except ValueError:
+            raise InputError(f"coherence must be one of identical, independent, isotropic or "
+                             f"a number between -1 and 1, got {text[:40]!r}") from None
+        return cls("constant", value)
+
+    def __str__(self) -> str:
+        return f"constant {self.value:g}" if self.model == "constant" else self.model
 
     def gamma(self, n: npt.ArrayLike, track: float) -> np.ndarray:
         """The coherence at wavenumbers ``n``.
@@ -107,6 +168,10 @@ class Coherence:
             return np.ones_like(n)
         if self.model == "independent":
             return np.zeros_like(n)
+        if self.model == "constant":
+            return np.full_like(n, self.value)
+        from scipy.special import k1  # lazy: only the isotropic model needs scipy
+
         x = 2 * np.pi * n * _positive("track", track)
         with np.errstate(invalid="ignore"):
             return np.where(x > 0, x * k1(np.where(x > 0, x, 1.0)), 1.0)
@@ -171,6 +236,10 @@ def shaping_filters(coherence: Coherence, track: float,
     if coherence.model == "independent":
         h = np.array([np.sqrt(0.5)])
         return (h, np.array([1.0])), (h.copy(), np.array([1.0]))
+    if coherence.model == "constant":
+        g = coherence.value
+        return ((np.array([np.sqrt((1 + g) / 2)]), np.array([1.0])),
+                (np.array([np.sqrt((1 - g) / 2)]), np.array([1.0])))
     scale = v / t  # x = s t / v: a root r in x is r v / t in s
     zeros = np.array(ISOTROPIC_ZEROS) * scale
     poles = np.array(ISOTROPIC_POLES) * scale

@@ -92,6 +92,12 @@ def append_weighted(
     """
     half = vehicle.kind == "half"  # a quarter car: no pitch, its body one point
     A, E, C, D = _cascade(A, E, C, D, C[:, 0], D[:, 0], "Wk")
+    if vehicle.kind == "full":  # pitch, roll, then the seat position's vertical
+        A, E, C, D = _cascade(A, E, C, D, C[:, 1], D[:, 1], "We")
+        A, E, C, D = _cascade(A, E, C, D, C[:, 2], D[:, 2], "We")
+        x, y = vehicle.seat_x, vehicle.seat_y
+        return _cascade(A, E, C, D, C[:, 0] - x * C[:, 1] + y * C[:, 2],
+                        D[:, 0] - x * D[:, 1] + y * D[:, 2], "Wk")
     if half:
         A, E, C, D = _cascade(A, E, C, D, C[:, 1], D[:, 1], "We")
     if point is not None and half:
@@ -141,6 +147,10 @@ def check_point(vehicle: HalfCar, point: float | None) -> float | None:
         raise InputTypeError(f"point must be a number of metres ahead of the CG, got {point!r}")
     if not math.isfinite(point):
         raise InputError(f"point must be a finite number of metres, got {point!r}")
+    if vehicle.kind == "full":
+        raise InputError(f"point is a body point of the half car (m ahead of the CG); a full "
+                         f"car's comfort point is its seat_x and seat_y ([full_car] keys): "
+                         f"leave point out, got {point!r}")
     if vehicle.kind != "half":
         raise InputError(f"point is a body point of the half car (m ahead of the CG); a "
                          f"{vehicle.kind} car's body is one mass: leave point out, got "
@@ -271,10 +281,13 @@ def comfort_verdict(weighted: dict) -> ComfortVerdict:
     >>> round(v.a_v, 4), v.bands
     (0.5385, ('a little uncomfortable', 'fairly uncomfortable'))
     """
-    a_wz = weighted.get(outputs.POINT, weighted["body_acc_wk"])
+    a_wz = weighted.get("seat_point_acc_wk",  # a full car's at its seat position
+                        weighted.get(outputs.POINT, weighted["body_acc_wk"]))
     axes = {"z": a_wz}
     if "pitch_acc_we" in weighted:  # a quarter car does not pitch: a_v is its a_wz
         axes["ry"] = weighted["pitch_acc_we"]
+    if "roll_acc_we" in weighted:  # a full car rolls
+        axes["rx"] = weighted["roll_acc_we"]
     factors = {k: SEAT_COMFORT_AXES[k][1] for k in axes}
     a_v = float(vibration_total_value(axes, factors))
     return ComfortVerdict(a_v, a_wz, axes.get("ry", 0.0), factors, comfort_band(a_v))

@@ -109,9 +109,16 @@ WEIGHT_MAX = 1e6
 #: half car's: they weigh pitch and two axles).
 OBJECTIVES: dict[str, Weights | Mapping[str, float]] = {
     "eq24": Weights(), "comfort": {"comfort_av": 1.0},
-    "quarter": dict.fromkeys(outputs.raw_columns(car="quarter"), 1.0)}  # body, travel, tyre
+    "quarter": dict.fromkeys(outputs.raw_columns(car="quarter"), 1.0),  # body, travel, tyre
+    # the full car's: eq 24's shape with roll, each of body, pitch and roll weight 1 and
+    # each axle's pair of corners sharing the weight 1 of eq 24's one strut per axle
+    "full": {**dict.fromkeys(("body_acc", "pitch_acc", "roll_acc"), 1.0),
+             **dict.fromkeys(outputs.per_axle("travel", "full"), 0.5),
+             **dict.fromkeys(outputs.per_axle("tire_load", "full"), 0.5)}}
 #: The default objective of each vehicle model (its ``kind``).
-DEFAULT_OBJECTIVE = {"half": "eq24", "quarter": "quarter"}
+DEFAULT_OBJECTIVE = {"half": "eq24", "quarter": "quarter", "full": "full"}
+#: The weights of the full car's default objective, in words.
+FULL_WEIGHTS = ("body_acc, pitch_acc, roll_acc 1; each corner's travel and tire_load 0.5")
 #: The weights of the quarter car's default objective (in words, in messages).
 QUARTER_WEIGHTS = ", ".join(f"{k} 1" for k in outputs.raw_columns(car="quarter"))
 
@@ -155,7 +162,7 @@ def weights_mapping(weights: WeightsSpec, point: float | None = None,
             raise InputError(f"objective eq24 weighs the half car's outputs (pitch, two "
                              f"axles), not a {car} car's: give weights on its outputs, or "
                              f"objective {DEFAULT_OBJECTIVE[car]!r} (its default: "
-                             f"{QUARTER_WEIGHTS})")
+                             f"{QUARTER_WEIGHTS if car == 'quarter' else FULL_WEIGHTS})")
         return spec.as_mapping()
     out = {}
     given = dict(spec)
@@ -391,8 +398,14 @@ def fitness_terms(rms: npt.ArrayLike, baseline: npt.ArrayLike, weights: WeightsS
     b = np.asarray(baseline, dtype=float)
     cols = [outputs.index(n) for n in w]
     wv = np.array(list(w.values()))
-    with np.errstate(invalid="ignore"):
-        J = (r[:, cols] / b[..., cols]) @ wv / wv.sum()
+    with np.errstate(invalid="ignore", divide="ignore"):
+        # an output the baseline does not have (a full car's roll on identical tracks, zero
+        # by symmetry) leaves the sum: its weight is dropped, and a design that has it is
+        # infinitely worse (inf)
+        rc, bc = r[:, cols], np.broadcast_to(b[..., cols], r[:, cols].shape)
+        has = bc > 0
+        ratio = np.where(has, rc / np.where(has, bc, 1.0), np.where(rc > 0, np.inf, 0.0))
+        J = ratio @ wv / (has * wv).sum(axis=-1)
         pen = (TRAVEL_PENALTY * travel_violation(r, b, outputs) if travel == "penalty"
                else np.zeros(r.shape[0]))
     # a design is scored inf when a column the score reads is not finite (another column,

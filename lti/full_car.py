@@ -27,14 +27,18 @@ both rear ones.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, fields
-from typing import ClassVar
+from dataclasses import dataclass, fields, replace
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from ._validate import validate_fields
+from ._validate import finite_number, validate_fields
 from .errors import InputError
 from .network import Network
+
+if TYPE_CHECKING:  # pragma: no cover - for type checkers only
+    from .road import Road
+
 from .vehicle import DEFAULT_TIRE_STIFFNESS, GRAVITY, VEHICLE_RANGE, install
 
 __all__ = ["FullCar", "FULL_CAR_RANGE", "CORNERS", "DEFAULT_ROLL_INERTIA", "DEFAULT_TRACK"]
@@ -59,9 +63,15 @@ FULL_CAR_RANGE = {
     "track_front": (0.01, 100.0, "m"), "track_rear": (0.01, 100.0, "m"),
     "front_anti_roll_stiffness": (0.0, 1e9, "N m/rad"),
     "rear_anti_roll_stiffness": (0.0, 1e9, "N m/rad"),
+    "seat_x": (-100.0, 100.0, "m"), "seat_y": (-50.0, 50.0, "m"),
 }
+#: Default comfort point, the driver's seat: ``(x, y)`` m ahead of and left of the CG (our
+#: choice: a front seat of a mid-size saloon, 0.37 m off the centreline, near the CG's
+#: station).
+DEFAULT_SEAT = (0.2, 0.37)
 _NONNEGATIVE = ("front_tire_damping", "rear_tire_damping", "front_anti_roll_stiffness",
                 "rear_anti_roll_stiffness")
+_SIGNED = ("seat_x", "seat_y")
 
 
 @dataclass(frozen=True)
@@ -92,6 +102,12 @@ class FullCar:
         Strut travel per unit wheel travel, ``-``.
     front_anti_roll_stiffness, rear_anti_roll_stiffness : float
         Each axle's anti-roll bar, N m/rad of body roll relative to the axle (0: none).
+    seat_x, seat_y : float
+        The comfort point (the floor under the driver's seat), m ahead of and left of the
+        CG, on the body: ``-b <= seat_x <= a``, ``|seat_y|`` at most half the wider track
+        (default :data:`DEFAULT_SEAT`).  Its Wk-weighted acceleration is
+        ``seat_point_acc_wk``; ``comfort_av`` combines it with the We-weighted pitch and
+        roll (ISO 2631-1 clause 8.2).
     """
 
     body_mass: float = 1380.0
@@ -111,6 +127,8 @@ class FullCar:
     rear_motion_ratio: float = 1.0
     front_anti_roll_stiffness: float = 0.0
     rear_anti_roll_stiffness: float = 0.0
+    seat_x: float = DEFAULT_SEAT[0]
+    seat_y: float = DEFAULT_SEAT[1]
 
     #: The vehicle model (the registry's outputs of a full car come with issue 27).
     kind: ClassVar[str] = "full"
@@ -136,22 +154,32 @@ class FullCar:
 
     def __post_init__(self) -> None:
         names = [f.name for f in fields(self)]
-        validate_fields(self, positive=[n for n in names if n not in _NONNEGATIVE],
+        validate_fields(self, positive=[n for n in names if n not in (*_NONNEGATIVE, *_SIGNED)],
                         nonnegative=list(_NONNEGATIVE))
+        for name in _SIGNED:
+            object.__setattr__(self, name, finite_number("", name, getattr(self, name), "m"))
         for name, (lo, hi, unit) in FULL_CAR_RANGE.items():
             v = getattr(self, name)
             if not lo <= v <= hi:
                 unit = "" if unit == "-" else f" {unit}"
                 raise InputError(f"{name} must lie between {lo:g} and {hi:g}{unit}, got {v:g}")
+        half = max(self.track_front, self.track_rear) / 2
+        if not -self.b <= self.seat_x <= self.a or abs(self.seat_y) > half:
+            raise InputError(f"the seat must lie on the body: -b <= seat_x <= a (-{self.b:g} "
+                             f"to {self.a:g} m) and |seat_y| <= max(track_front, track_rear)/2 "
+                             f"({half:g} m), got seat_x = {self.seat_x:g} m, seat_y = "
+                             f"{self.seat_y:g} m")
 
     @classmethod
-    def from_mapping(cls, values: Mapping[str, object]) -> FullCar:
+    def from_mapping(cls, values: Mapping[str, object], source: str = "[full_car]") -> FullCar:
         """A car from a ``[full_car]`` table's ``{key: value}``; missing keys keep the defaults.
 
         Parameters
         ----------
         values : mapping of str to float
             The table (SI units).
+        source : str, default "[full_car]"
+            The prefix of every error message (a file's name and table).
 
         Returns
         -------
@@ -162,19 +190,19 @@ class FullCar:
         ------
         ValueError
             For a key that is not a full car's (named with the known ones), a non-number or
-            an out-of-range value, the message prefixed ``[full_car]``.
+            an out-of-range value, the message prefixed ``source``.
         """
         known = [f.name for f in fields(cls)]
         for key, value in values.items():
             if key not in known:
-                raise InputError(f"[full_car] has no key {key!r}; the keys are "
+                raise InputError(f"{source} has no key {str(key)[:40]!r}; the keys are "
                                  + ", ".join(known))
             if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise InputError(f"[full_car]: {key} must be a number, got {value!r}")
+                raise InputError(f"{source}: {key} must be a number, got {str(value)[:40]!r}")
         try:
             return cls(**values)  # type: ignore[arg-type]  # each checked a number above
         except ValueError as e:
-            raise InputError(f"[full_car]: {e}") from None
+            raise InputError(f"{source}: {e}") from None
 
     # -- geometry ----------------------------------------------------------------------------
     def corner_points(self) -> np.ndarray:
@@ -233,18 +261,30 @@ class FullCar:
                         self.front_unsprung_mass, self.front_unsprung_mass,
                         self.rear_unsprung_mass, self.rear_unsprung_mass])
 
-    def _per_corner(self, front: float, rear: float) -> np.ndarray:
-        return np.array([front, front, rear, rear])
-
     @property
     def tire_stiffnesses(self) -> np.ndarray:
-        """Each corner's tyre stiffness, N/m (shape (4,), :data:`CORNERS` order)."""
-        return self._per_corner(self.front_tire_stiffness, self.rear_tire_stiffness)
+        """Each axle's tyre stiffness ``[k_tf, k_tr]``, N/m (every vehicle model's name)."""
+        return np.array([self.front_tire_stiffness, self.rear_tire_stiffness])
 
     @property
     def tire_dampings(self) -> np.ndarray:
-        """Each corner's tyre damping, N s/m (shape (4,))."""
-        return self._per_corner(self.front_tire_damping, self.rear_tire_damping)
+        """Each axle's tyre damping ``[c_tf, c_tr]``, N s/m (every vehicle model's name)."""
+        return np.array([self.front_tire_damping, self.rear_tire_damping])
+
+    def per_corner(self, values: np.ndarray) -> np.ndarray:
+        """Per-axle values on the four corners (:data:`CORNERS` order).
+
+        Parameters
+        ----------
+        values : array_like, shape (..., 2)
+            Front then rear.
+
+        Returns
+        -------
+        ndarray, shape (..., 4)
+            ``[front, front, rear, rear]``.
+        """
+        return np.asarray(values)[..., list(self.corner_axles)]
 
     @property
     def motion_ratios(self) -> np.ndarray:
@@ -262,7 +302,7 @@ class FullCar:
             Road elevations under the four wheels (:attr:`inputs`) to generalised forces,
             N/m.
         """
-        kt = self.tire_stiffnesses
+        kt = self.per_corner(self.tire_stiffnesses)
         Kt = np.zeros((7, 7))
         Tw = np.zeros((7, 4))
         for i, w in enumerate(self.wheels):
@@ -279,7 +319,7 @@ class FullCar:
         """
         C = np.zeros((7, 7))
         for i, w in enumerate(self.wheels):
-            C[w, w] = self.tire_dampings[i]
+            C[w, w] = self.per_corner(self.tire_dampings)[i]
         return C
 
     def tire_road_velocity(self) -> np.ndarray:
@@ -295,7 +335,7 @@ class FullCar:
         """
         Tc = np.zeros((7, 4))
         for i, w in enumerate(self.wheels):
-            Tc[w, i] = self.tire_dampings[i]
+            Tc[w, i] = self.per_corner(self.tire_dampings)[i]
         return Tc
 
     def output_rows(self, pos: np.ndarray, acc: np.ndarray,
@@ -325,7 +365,7 @@ class FullCar:
         D = np.zeros(shape + (11, 4))
         C[..., 0:3, :] = acc[..., 0:3, :]
         D[..., 0:3, :] = acc_road[..., 0:3, :]
-        kt = self.tire_stiffnesses
+        kt = self.per_corner(self.tire_stiffnesses)
         for i, (g, w) in enumerate(zip(self.levers(), self.wheels)):
             C[..., 3 + i, :] = np.einsum("i,...in->...n", g, pos)
             C[..., 7 + i, :] = -kt[i] * pos[..., w, :]
@@ -374,13 +414,168 @@ class FullCar:
         return install(network, params, getattr(self, f"{axle}_motion_ratio"), None,
                        f"{axle}_")
 
+    def seat_lever(self) -> np.ndarray:
+        """Row of the comfort point's vertical displacement.
+
+        Returns
+        -------
+        ndarray, shape (7,)
+            :meth:`point_lever` at ``(seat_x, seat_y)``.
+        """
+        return self.point_lever(self.seat_x, self.seat_y)
+
+    # -- the vehicle protocol ----------------------------------------------------------------
+    @property
+    def wheelbase(self) -> float:
+        """``a + b``, m."""
+        return self.a + self.b
+
+    @property
+    def input_lag(self) -> float:
+        """How far behind the front wheels the rear ones run, m: the wheelbase."""
+        return self.wheelbase
+
+    def input_delay(self, road: Road, speed: float) -> float:
+        """The rear wheels' delay behind the front ones, ``(a + b) / speed``, s.
+
+        Parameters
+        ----------
+        road : lti.road.Road
+            The road (:meth:`lti.road.Road.delay` checks the speed).
+        speed : float
+            Forward speed, m/s.
+
+        Returns
+        -------
+        float
+            The delay, s.
+        """
+        return road.delay(self.wheelbase, speed)
+
+    def top_mount(self, axle: str) -> None:
+        """No top mounts on the full car yet: always None (a rigid mount).
+
+        Parameters
+        ----------
+        axle : {"front", "rear"}
+            Which axle.
+        """
+        return None
+
+    @property
+    def struts_off_the_wheel(self) -> bool:
+        """Whether a strut moves otherwise than its wheel (a motion ratio other than 1)."""
+        return bool(np.any(self.motion_ratios != 1.0))
+
+    def with_tire_stiffness(self, kt: float) -> FullCar:
+        """A copy with every tyre's stiffness ``kt``, N/m.
+
+        Parameters
+        ----------
+        kt : float
+            N/m.
+
+        Returns
+        -------
+        FullCar
+            The copy.
+        """
+        return replace(self, front_tire_stiffness=kt, rear_tire_stiffness=kt)
+
+    def as_dict(self) -> dict:
+        """``{field: value}``, SI (:meth:`from_mapping` inverts it).
+
+        Returns
+        -------
+        dict
+            Every field.
+        """
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    def changes(self, base: FullCar | None = None) -> dict:
+        """The fields that differ from ``base`` (the defaults when omitted), SI.
+
+        Parameters
+        ----------
+        base : FullCar, optional
+            The car compared with.
+
+        Returns
+        -------
+        dict
+            ``{field: value}``.
+        """
+        base = FullCar() if base is None else base
+        return {k: v for k, v in self.as_dict().items() if v != getattr(base, k)}
+
+    def describe(self, name: str = "") -> str:
+        """The car in words.
+
+        Parameters
+        ----------
+        name : str, default ""
+            Where it comes from (a file), said first.
+
+        Returns
+        -------
+        str
+            E.g. ``"full car: body 1380 kg, pitch 2444 kg m^2, roll 880 kg m^2, ..."``.
+        """
+        where = f"{name}: " if name else ""
+        parts = [f"body {self.body_mass:.4g} kg", f"pitch {self.pitch_inertia:.4g} kg m^2",
+                 f"roll {self.roll_inertia:.4g} kg m^2",
+                 f"tracks {self.track_front:g}/{self.track_rear:g} m",
+                 f"seat at ({self.seat_x:g}, {self.seat_y:g}) m"]
+        bars = (self.front_anti_roll_stiffness, self.rear_anti_roll_stiffness)
+        if any(bars):
+            parts.append(f"anti-roll bars {bars[0] / 1e3:g}/{bars[1] / 1e3:g} kN m/rad")
+        changed = {k: v for k, v in self.changes().items() if k not in (
+            "body_mass", "pitch_inertia", "roll_inertia", "track_front", "track_rear",
+            "seat_x", "seat_y", "front_anti_roll_stiffness", "rear_anti_roll_stiffness")}
+        parts += [f"{k} {v:g}" for k, v in changed.items()]
+        return f"{where}full car: " + ", ".join(parts)
+
+    def to_toml(self) -> str:
+        """This car as a ``[full_car]`` TOML table, units in comments.
+
+        Returns
+        -------
+        str
+            The text of a vehicle file that :func:`lti.read_vehicle` reads back.
+        """
+        lines = ["# halfcar full-car file: SI units; missing keys keep the defaults (the "
+                 "paper's Table 2 car made whole: mass and pitch inertia doubled; roll "
+                 "inertia, tracks and seat our stated choices)", "[full_car]"]
+        for f in fields(self):
+            unit = FULL_CAR_RANGE[f.name][2]
+            unit = "strut travel per wheel travel" if unit == "-" else unit
+            lines.append(f"{f.name} = {getattr(self, f.name)!r}  # {unit}")
+        return "\n".join(lines) + "\n"
+
     # -- statics -----------------------------------------------------------------------------
     @property
-    def corner_loads(self) -> np.ndarray:
-        """Static load the body puts on each corner's wheel, N (shape (4,)).
+    def corner_masses(self) -> np.ndarray:
+        """Sprung mass on one corner of each axle, ``m [b, a]/(2 (a + b))``, kg (shape (2,)).
 
-        The CG lies on the centreline, so each axle's share ``g m [b, a]/(a + b)`` splits
-        equally between its left and its right wheel, whatever the springs.
+        The CG lies on the centreline and the car is left-right symmetric, so each axle's
+        share of the body splits equally between its two wheels whatever the springs and
+        the anti-roll bars (which do not twist at rest); :meth:`per_corner` spreads any
+        per-axle value over the four corners.
         """
-        axle = GRAVITY * self.body_mass * np.array([self.b, self.a]) / (self.a + self.b)
-        return self._per_corner(*(axle / 2))
+        return self.body_mass * np.array([self.b, self.a]) / (2 * self.wheelbase)
+
+    @property
+    def corner_loads(self) -> np.ndarray:
+        """Static load the body puts on one wheel of each axle, N (shape (2,))."""
+        return GRAVITY * self.corner_masses
+
+    @property
+    def strut_loads(self) -> np.ndarray:
+        """Static load of one strut of each axle (corner load over motion ratio), N (2,)."""
+        return self.corner_loads / self.motion_ratios
+
+    @property
+    def wheel_loads(self) -> np.ndarray:
+        """Static load of one tyre of each axle on the road (body and wheel), N (2,)."""
+        return self.corner_loads + GRAVITY * np.array([self.front_unsprung_mass,
+                                                       self.rear_unsprung_mass])

@@ -247,9 +247,9 @@ def _strut_names(vehicle) -> tuple[str, ...]:
 def _refuse_road_velocity(vehicle: HalfCar | QuarterCar | FullCar, betas, labels) -> None:
     """Refuse a tyre damper under a strut with an inertance ``beta`` across its port
     (:func:`lti.vehicle.tire_damping_refusal`)."""
-    axles = [vehicle.axles[i] for i in getattr(vehicle, "corner_axles",
-                                                range(len(vehicle.axles)))]
-    for axle, beta, label, ct in zip(axles, betas, labels, vehicle.tire_dampings):
+    which = list(getattr(vehicle, "corner_axles", range(len(vehicle.axles))))
+    axles = [vehicle.axles[i] for i in which]
+    for axle, beta, label, ct in zip(axles, betas, labels, vehicle.tire_dampings[which]):
         if ct > 0 and np.any(beta != 0):  # the key's axle prefix: none on a quarter car
             raise tire_damping_refusal(axle if vehicle.kind != "quarter" else "", label)
 

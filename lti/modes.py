@@ -117,7 +117,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers only
 
 __all__ = ["Modes", "BodyModes", "modes", "modes_batch", "body_modes_batch", "MODE_KINDS",
            "BODY_DOFS", "BODY_MODE_SHARE", "BODY_DOMINANT_SHARE", "QUARTER_MODE_KINDS",
-           "QUARTER_BODY_DOFS", "vocabulary"]
+           "QUARTER_BODY_DOFS", "FULL_MODE_KINDS", "FULL_BODY_DOFS", "vocabulary"]
 
 #: Mode labels: the four vehicle coordinates, then the struts' inerters and internal nodes,
 #: then a seat (:class:`lti.vehicle.Seat`; a car without one has the first five only).
@@ -391,10 +391,19 @@ def _inerter_energy(net: Network, params: np.ndarray, lam: np.ndarray, top: np.n
 QUARTER_MODE_KINDS = ("bounce", "wheel", "internal", "seat")
 #: A quarter car's body degree of freedom.
 QUARTER_BODY_DOFS = ("bounce",)
-#: The outputs whose rows give the vehicle coordinates of a mode: each axle's travel, then
-#: each axle's tyre load.
+#: A full car's mode labels (:class:`lti.full_car.FullCar`): its seven coordinates (the
+#: body's heave, pitch and roll, each corner's wheel hop), the struts' inerters and
+#: internal nodes, then a seat (none yet).
+FULL_MODE_KINDS = ("heave", "pitch", "roll", "hop_fl", "hop_fr", "hop_rl", "hop_rr",
+                   "internal", "seat")
+#: A full car's body degrees of freedom.
+FULL_BODY_DOFS = ("heave", "pitch", "roll")
+#: The outputs whose rows give the vehicle coordinates of a mode: each strut's travel, then
+#: each strut's tyre load.
 _ROW_NAMES = {"half": ("travel_front", "travel_rear", "tire_load_front", "tire_load_rear"),
-              "quarter": ("travel", "tire_load")}
+              "quarter": ("travel", "tire_load"),
+              "full": (*outputs.per_axle("travel", "full"),
+                       *outputs.per_axle("tire_load", "full"))}
 
 
 def vocabulary(vehicle: HalfCar | QuarterCar) -> tuple[tuple[str, ...], tuple[str, ...]]:
@@ -413,8 +422,11 @@ def vocabulary(vehicle: HalfCar | QuarterCar) -> tuple[tuple[str, ...], tuple[st
     """
     from .quarter_car import check_vehicle  # lazy: a vehicle model beside the half car
 
-    if check_vehicle(vehicle).kind == "half":
+    kind = check_vehicle(vehicle).kind
+    if kind == "half":
         return MODE_KINDS, BODY_DOFS
+    if kind == "full":
+        return FULL_MODE_KINDS, FULL_BODY_DOFS
     return QUARTER_MODE_KINDS, QUARTER_BODY_DOFS
 
 
@@ -429,11 +441,19 @@ def _coordinates(vehicle, C: np.ndarray, X: np.ndarray):
     wheel, and the body's displacement under the seat, from the travel and tyre-load rows
     of the output matrix C (``q = [z_v, phi, z_f, z_r]`` of the half car, ``[z_b, z_u]``
     of a quarter car)."""
-    y = C[:, _rows(vehicle)] @ X  # each axle's travel, then each axle's tyre load
-    na = len(vehicle.axles)
-    wheels = [-y[:, na + i] / kt for i, kt in enumerate(vehicle.tire_stiffnesses)]
+    y = C[:, _rows(vehicle)] @ X  # each strut's travel, then each strut's tyre load
+    kts = (vehicle.per_corner(vehicle.tire_stiffnesses) if vehicle.kind == "full"
+           else vehicle.tire_stiffnesses)
+    na = len(kts)
+    wheels = [-y[:, na + i] / kt for i, kt in enumerate(kts)]
     tops = [y[:, i] + wheels[i] for i in range(na)]  # the body at each strut
-    if vehicle.kind == "half":
+    if vehicle.kind == "full":  # the rigid body's heave, pitch, roll from its 4 corners
+        G = np.linalg.pinv(np.array([vehicle.point_lever(x, yy)[:3]
+                                     for x, yy in vehicle.corner_points()]))
+        body = [sum(G[r, c] * tops[c] for c in range(4)) for r in range(3)]
+        q = [*body, *wheels]
+        floor = body[0] - vehicle.seat_x * body[1] + vehicle.seat_y * body[2]
+    elif vehicle.kind == "half":
         L = vehicle.a + vehicle.b
         q = [(vehicle.b * tops[0] + vehicle.a * tops[1]) / L, (tops[1] - tops[0]) / L, *wheels]
         x = 0.0 if vehicle.seat is None else vehicle.seat.position
@@ -484,6 +504,8 @@ def _groups(vehicle: HalfCar, front, front_params, rear, rear_params):
     # energy as at the strut, b |r x|^2 = (r^2 b) |x|^2
     wheel = [vehicle.installed(ax, n, p) for ax, n, p in zip(vehicle.axles, (fnet, rnet),
                                                              (fp, rp))]
+    # a full car's struts: each axle's on both of its corners
+    wheel = [wheel[i] for i in getattr(vehicle, "corner_axles", range(len(wheel)))]
     for idx, A, _, C, _ in design_arrays(vehicle, fnet, fp, rnet, rp):
         yield (idx, *_group_modes(vehicle, [n for n, _ in wheel], [p[idx] for _, p in wheel],
                                   A, C))

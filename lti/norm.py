@@ -129,6 +129,10 @@ STIFF_MAX = 1e12
 ROAD_POLE_SEP = 1e-6
 #: Largest accepted estimated relative error of an output variance of the Schur fallback.
 ERROR_MAX = 1e-6
+#: The fallback's absolute floor, relative to an output row's scale ``||c||^2 max|P|``: a
+#: variance that small is zero to the solver's rounding (an output that vanishes by
+#: symmetry, such as a full car's roll on identical tracks), and is not refused for it.
+ZERO_FLOOR = 1e-13
 #: Most worker threads of one solve.
 MAX_THREADS = 64
 #: batches at least this large are split over two threads (see reports/bench.md)
@@ -267,10 +271,16 @@ def _schur_variances(Aa, B1, B2, Ca, delay, independent) -> np.ndarray:
 
     def variances(P0, X=None):
         P = P0 if F is None else P0 + F @ X + (F @ X).T
-        return np.einsum("pi,ij,pj->p", C, P, C)
+        return np.einsum("pi,ij,pj->p", C, P, C), np.abs(P).max()
 
-    var, err = variances(*sols), np.abs(variances(*fixes))
-    ok = np.all(np.isfinite(var) & np.isfinite(err)) and np.all(err <= ERROR_MAX * var)
+    (var, pmax), err = variances(*sols), np.abs(variances(*fixes)[0])
+    # an output that vanishes (a full car's roll on identical tracks) is judged absolutely,
+    # against its row's scale ||c||^2 max|P| (balanced coordinates)
+    floor = ZERO_FLOOR * np.einsum("pi,pi->p", C, C) * pmax
+    vanishing = (np.abs(var) <= floor) & (err <= floor)  # zero to the solver's rounding
+    ok = np.all(np.isfinite(var) & np.isfinite(err)) and np.all((err <= ERROR_MAX * var)
+                                                                  | vanishing)
+    var = np.where((var < 0) & (-var <= floor), 0.0, var)  # a vanishing one's rounding
     return var if ok else np.full(Ca.shape[0], np.inf)
 
 
@@ -354,6 +364,12 @@ def _eig_variances(Av, E, C, D, alpha, sigma, tau, independent, out):
         # sum_ij u1_i e^{lam_i tau} L_ij conj(u2_j) = sum_i u1_i e^{lam_i tau} conj((u2 L)_i)
         var += 2.0 * _real_dot(U[:, :, :p] * np.exp(lam_a * tau)[:, :, None, :],
                                UL[:, :, p:])
+    # a variance that vanishes (a full car's roll under the tracks' symmetric part) comes
+    # out as rounding of either sign: a negative one is zero when within ZERO_FLOOR of its
+    # terms' size
+    size = np.einsum("...j,...j->...", np.abs(U) ** 2, np.abs(L).max(axis=-1)[:, :, None])
+    size = size[:, :, :p] + size[:, :, p:]
+    var = np.where((var < 0) & (-var <= ZERO_FLOOR * size), 0.0, var)
     cond = (np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(WEr[:, :, 2], axis=1)
             / np.linalg.norm(probe_v))
     near_road = np.abs(lam_r + alpha).min(axis=2) < ROAD_POLE_SEP * alpha[:, :, 0]
@@ -603,6 +619,12 @@ def design_arrays(vehicle: HalfCar, front: Network | str, front_params: npt.Arra
     installed = [vehicle.installed(ax, n, p[:1]) for ax, n, p in zip(vehicle.axles,
                                                                       (fnet, rnet), (fp, rp))]
     order = max(net.realize(values).order for net, values in installed)
+    if order > POLY_MAX_ORDER and vehicle.kind == "full":
+        big = next(n for n, v in installed if n.realize(v).order == order)
+        raise InputError(f"a full car's struts are realised from their admittance "
+                         f"polynomials, of order at most POLY_MAX_ORDER = {POLY_MAX_ORDER}; "
+                         f"{big.expression!r} has order {order} (the node-level route of "
+                         "larger networks is the half car's so far)")
     if order <= POLY_MAX_ORDER:
         m = build_model(vehicle, fnet, fp, rnet, rp)
         return [(np.arange(fp.shape[0]), m.A, *two_inputs(m.C, m.D, E=m.E))]
@@ -627,7 +649,7 @@ def two_inputs(C: np.ndarray, D: np.ndarray, *, E: np.ndarray) -> tuple:
     E, C, D : ndarray
         With two input columns.
     """
-    if E.shape[-1] == 2:
+    if E.shape[-1] != 1:  # two (a half car) or four (a full car's wheels) as they are
         return E, C, D
     return (np.concatenate([E, np.zeros_like(E)], axis=-1), C,
             np.concatenate([D, np.zeros_like(D)], axis=-1))

@@ -72,6 +72,12 @@ __all__ = ["Output", "REGISTRY", "KINDS", "RAW", "WEIGHTED", "POINT", "SEAT", "n
            "event_values", "AXLE_SUFFIXES", "per_axle"]
 
 KINDS = ("raw", "weighted", "derived", "aggregate", "static", "modal", "event")
+#: A full car's corners (:data:`lti.full_car.CORNERS`), the suffixes of its per-corner
+#: outputs, each with its axle (0 front, 1 rear) and its words.
+CORNERS = ("fl", "fr", "rl", "rr")
+FULL_AXLE = {"fl": 0, "fr": 0, "rl": 1, "rr": 1}
+CORNER_WORDS = {"fl": "front-left", "fr": "front-right", "rl": "rear-left",
+                "rr": "rear-right"}
 
 
 @dataclass(frozen=True)
@@ -125,9 +131,11 @@ class Output:
         (``"Wk"``, ``"We"``) of :mod:`lti.weighting`.
     worst : {"max", "min"}
         Event kind: the worst of several events is the largest or the smallest value.
-    car : {"half", "quarter", "any"}
-        The vehicle model it exists for (:attr:`lti.vehicle.HalfCar.kind`,
-        :class:`lti.quarter_car.QuarterCar`): ``"any"`` for both.
+    car : str
+        The vehicle models it exists for (:attr:`lti.vehicle.HalfCar.kind`,
+        :class:`lti.quarter_car.QuarterCar`, :class:`lti.full_car.FullCar`): one kind
+        (``"half"``, ``"quarter"``, ``"full"``), several separated by spaces
+        (``"half full"``), or ``"any"`` for every one (:meth:`exists_on`).
     """
 
     name: str
@@ -149,11 +157,30 @@ class Output:
         """:attr:`short`, or the name."""
         return self.short or self.name
 
+    def exists_on(self, car: str) -> bool:
+        """Whether the output exists for the vehicle model ``car`` (its ``kind``).
+
+        Parameters
+        ----------
+        car : str
+            ``"half"``, ``"quarter"`` or ``"full"``.
+
+        Returns
+        -------
+        bool
+            True for ``"any"`` or a listed model.
+        """
+        return self.car == "any" or car in self.car.split()
+
 
 def _vtv(cols: Mapping, ctx: Context) -> np.ndarray:
     # lazy: weighting is light, but this keeps the registry importable with no other module
     from .weighting import vibration_total_value
 
+    if "roll_acc_we" in cols:  # a full car: at its seat position, three axes
+        return np.asarray(vibration_total_value({"z": cols["seat_point_acc_wk"],
+                                                 "ry": cols["pitch_acc_we"],
+                                                 "rx": cols["roll_acc_we"]}))
     z = cols["point_acc_wk"] if ctx.point is not None else cols["body_acc_wk"]
     if "pitch_acc_we" not in cols:  # a quarter car does not pitch: a_v = a_wz (k_z = 1)
         return np.asarray(vibration_total_value({"z": z}, {"z": 1.0}))
@@ -224,9 +251,11 @@ def _modal(field: str, column: int) -> Callable:
 def _aggregate(name: str, how: str, quantity: str, unit: str) -> Output:
     front, rear = f"{quantity}_front", f"{quantity}_rear"
     word = "larger" if how == "max" else "sum"
-    return Output(name, unit, "aggregate", f"{word} of {front} and {rear} (a quarter car's: "
-                  f"{quantity})", (front, rear, quantity),
-                  _axle(how, (front, rear, quantity)), car="any")
+    corners = tuple(f"{quantity}_{c}" for c in CORNERS)
+    return Output(name, unit, "aggregate", f"{'largest' if how == 'max' else word} of "
+                  f"{front} and {rear} (a quarter car's: {quantity}; a full car's: over its "
+                  "four corners)", (front, rear, quantity, *corners),
+                  _axle(how, (front, rear, quantity, *corners)), car="any")
 
 
 def _event(name: str, unit: str, description: str, compute: Callable, *, needs: tuple = (),
@@ -269,7 +298,8 @@ def _ev_unload(i: int) -> Callable:
 REGISTRY: dict[str, Output] = {o.name: o for o in (
     Output("body_acc", "m/s^2", "raw", "vertical acceleration at the centre of gravity",
            short="body", car="any"),
-    Output("pitch_acc", "rad/s^2", "raw", "pitch acceleration", short="pitch"),
+    Output("pitch_acc", "rad/s^2", "raw", "pitch acceleration", short="pitch",
+           car="half full"),
     Output("travel_front", "m", "raw", "front suspension travel (working space)",
            short="travel f"),
     Output("travel_rear", "m", "raw", "rear suspension travel (working space)",
@@ -283,13 +313,19 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
     Output("tire_load", "N", "raw",
            "dynamic tyre load, the tyre spring's part k_t (z_w - z_u)", short="tyre",
            car="quarter"),
+    Output("roll_acc", "rad/s^2", "raw", "roll acceleration (positive raises the left side)",
+           short="roll", car="full"),
+    *(Output(f"travel_{c}", "m", "raw", f"{CORNER_WORDS[c]} suspension travel (working "
+             "space) at the wheel", short=f"travel {c}", car="full") for c in CORNERS),
+    *(Output(f"tire_load_{c}", "N", "raw", f"{CORNER_WORDS[c]} dynamic tyre load, the tyre "
+             "spring's part", short=f"tyre {c}", car="full") for c in CORNERS),
     Output("seat_acc", "m/s^2", "raw",
            "vertical acceleration of the seat (with its driver) on its cushion",
            short="seat", seat_only=True, car="any"),
     Output("body_acc_wk", "m/s^2", "weighted", "Wk-weighted vertical acceleration at the CG",
            source="body_acc", weighting="Wk", car="any"),
     Output("pitch_acc_we", "rad/s^2", "weighted", "We-weighted pitch acceleration",
-           source="pitch_acc", weighting="We"),
+           source="pitch_acc", weighting="We", car="half full"),
     Output("point_acc_wk", "m/s^2", "weighted",
            "Wk-weighted vertical acceleration of the body point", point_only=True,
            weighting="Wk"),
@@ -300,9 +336,17 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "Wk-weighted vertical acceleration of the floor under the seat (the body point "
            "at the seat's position)", weighting="Wk", short="floor wk", seat_only=True,
            car="any"),
+    Output("roll_acc_we", "rad/s^2", "weighted", "We-weighted roll acceleration",
+           source="roll_acc", weighting="We", car="full"),
+    Output("seat_point_acc_wk", "m/s^2", "weighted",
+           "Wk-weighted vertical acceleration of the body at the seat position (seat_x "
+           "ahead of, seat_y left of the CG)", weighting="Wk", short="seat pt wk",
+           car="full"),
     Output("comfort_av", "m/s^2", "derived",
-           "ISO 2631-1 vibration total value (k_z = 1, k_ry = 0.4 m/rad; a quarter car's: "
-           "body_acc_wk)", ("body_acc_wk", "pitch_acc_we", "point_acc_wk"), _vtv, car="any"),
+           "ISO 2631-1 vibration total value (k_z = 1, k_ry = 0.4 m/rad; a full car's at "
+           "its seat position with k_rx = 0.63 m/rad; a quarter car's: body_acc_wk)",
+           ("body_acc_wk", "pitch_acc_we", "point_acc_wk", "roll_acc_we",
+            "seat_point_acc_wk"), _vtv, car="any"),
     _aggregate("travel_max", "max", "travel", "m"),
     _aggregate("travel_sum", "sum", "travel", "m"),
     _aggregate("tire_load_max", "max", "tire_load", "N"),
@@ -331,6 +375,18 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "SEAT value: seat_acc_wk over floor_acc_wk, as a percentage (below 100: the "
            "seat isolates; ISO 10326-1)", ("seat_acc_wk", "floor_acc_wk"), _seat_value,
            short="SEAT %", seat_only=True, car="any"),
+    *(Output(f"tire_load_ratio_{c}", "-", "derived", f"{CORNER_WORDS[c]} RMS dynamic tyre "
+             "load over the static wheel load", (f"tire_load_{c}",),
+             _load_ratio(FULL_AXLE[c], f"tire_load_ratio_{c}", f"tire_load_{c}"),
+             short=f"tyre/W {c}", car="full") for c in CORNERS),
+    *(Output(f"lift_off_{c}", "-", "derived", f"probability of {CORNER_WORDS[c]} wheel "
+             "lift-off, Phi(-1/ratio) for a Gaussian tyre load", (f"tire_load_ratio_{c}",),
+             _lift_off(f"tire_load_ratio_{c}"), short=f"lift {c}", car="full")
+      for c in CORNERS),
+    *(Output(f"strut_travel_{c}", "m", "derived", f"{CORNER_WORDS[c]} strut travel: the "
+             f"axle's motion ratio x travel_{c}", (f"travel_{c}",),
+             _strut_travel(FULL_AXLE[c], f"strut_travel_{c}", f"travel_{c}"),
+             short=f"strut {c}", car="full") for c in CORNERS),
     Output("tire_load_ratio", "-", "derived",
            "RMS dynamic tyre load over the static wheel load", ("tire_load",),
            _load_ratio(0, "tire_load_ratio", "tire_load"), short="tyre/W", car="quarter"),
@@ -342,39 +398,41 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            ("travel",),
            _strut_travel(0, "strut_travel", "travel"), short="strut", car="quarter"),
     Output("static_stiffness_front", "N/m", "static", "front strut static stiffness k0",
-           compute=_static("stiffness", 0), short="k0 f"),
+           compute=_static("stiffness", 0), short="k0 f", car="half full"),
     Output("static_stiffness_rear", "N/m", "static", "rear strut static stiffness k0",
-           compute=_static("stiffness", 1), short="k0 r"),
+           compute=_static("stiffness", 1), short="k0 r", car="half full"),
     Output("sag_front", "m", "static", "front static sag at the wheel, corner load over the "
            "wheel rate (strut load over k0 at motion ratio 1)",
-           compute=_static("sag", 0), short="sag f"),
+           compute=_static("sag", 0), short="sag f", car="half full"),
     Output("sag_rear", "m", "static", "rear static sag at the wheel, corner load over the "
            "wheel rate (strut load over k0 at motion ratio 1)",
-           compute=_static("sag", 1), short="sag r"),
+           compute=_static("sag", 1), short="sag r", car="half full"),
     Output("wheel_rate_front", "N/m", "static",
            "front static stiffness at the wheel, motion_ratio^2 x k0 (top mount in series)",
-           compute=_static("wheel_rate", 0), short="k_w f"),
+           compute=_static("wheel_rate", 0), short="k_w f", car="half full"),
     Output("wheel_rate_rear", "N/m", "static",
            "rear static stiffness at the wheel, motion_ratio^2 x k0 (top mount in series)",
-           compute=_static("wheel_rate", 1), short="k_w r"),
+           compute=_static("wheel_rate", 1), short="k_w r", car="half full"),
     Output("strut_sag_front", "m", "static", "front strut's own static compression, strut "
-           "load over k0", compute=_static("strut_sag", 0), short="strut sag f"),
+           "load over k0", compute=_static("strut_sag", 0), short="strut sag f", car="half full"),
     Output("strut_sag_rear", "m", "static", "rear strut's own static compression, strut "
-           "load over k0", compute=_static("strut_sag", 1), short="strut sag r"),
+           "load over k0", compute=_static("strut_sag", 1), short="strut sag r", car="half full"),
     Output("ride_omega_front", "rad/s", "static",
            "front springs-only ride-frequency estimate sqrt(k_ride/m_corner) (k_ride: strut "
            "and tyre in series; inerters left out)", compute=_static("omega", 0),
-           short="ride f"),
+           short="ride f", car="half full"),
     Output("ride_omega_rear", "rad/s", "static",
            "rear springs-only ride-frequency estimate sqrt(k_ride/m_corner) (k_ride: strut "
            "and tyre in series; inerters left out)", compute=_static("omega", 1),
-           short="ride r"),
+           short="ride r", car="half full"),
     Output("ride_frequency_front", "Hz", "static",
            "front springs-only ride-frequency estimate sqrt(k_ride/m_corner)/2pi, Hz (not a "
-           "mode: see bounce_frequency)", compute=_static_hz(0), short="ride Hz f"),
+           "mode: see bounce_frequency)", compute=_static_hz(0), short="ride Hz f",
+           car="half full"),
     Output("ride_frequency_rear", "Hz", "static",
            "rear springs-only ride-frequency estimate sqrt(k_ride/m_corner)/2pi, Hz (not a "
-           "mode: see bounce_frequency)", compute=_static_hz(1), short="ride Hz r"),
+           "mode: see bounce_frequency)", compute=_static_hz(1), short="ride Hz r",
+           car="half full"),
     Output("static_stiffness", "N/m", "static", "the strut's static stiffness k0",
            compute=_static("stiffness", 0), short="k0", car="quarter"),
     Output("sag", "m", "static", "static sag at the wheel, the sprung weight over the wheel "
@@ -394,7 +452,7 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
     Output("bounce_frequency", "Hz", "modal",
            "natural frequency of the body's bounce mode, the oscillating mode with the "
            "largest bounce share of kinetic energy, Hz (0: the bounce does not oscillate; "
-           "lti.modes)", compute=_modal("frequency_hz", 0), short="bounce Hz", car="any"),
+           "lti.modes)", compute=_modal("frequency_hz", 0), short="bounce Hz", car="half quarter"),
     Output("pitch_frequency", "Hz", "modal",
            "natural frequency of the body's pitch mode, the oscillating mode with the "
            "largest pitch share of kinetic energy, Hz (0: the pitch does not oscillate; "
@@ -402,7 +460,7 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
     Output("bounce_damping_ratio", "-", "modal",
            "damping ratio of the body's bounce mode, that mode's own (1: the bounce does not "
            "oscillate; a ringing body: body_damping_ratio)",
-           compute=_modal("zeta", 0), short="bounce zeta", car="any"),
+           compute=_modal("zeta", 0), short="bounce zeta", car="half quarter"),
     Output("pitch_damping_ratio", "-", "modal",
            "damping ratio of the body's pitch mode, that mode's own (1: the pitch does not "
            "oscillate; a ringing body: body_damping_ratio)",
@@ -411,15 +469,15 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "the smallest damping ratio of the oscillating modes with at least 20 % of their "
            "kinetic energy in bounce or pitch, the bounce and pitch modes included: bound it "
            "to keep out a ringing body (1: none oscillates; lti.modes)",
-           compute=lambda body: body.least_zeta, short="body zeta", car="any"),
+           compute=lambda body: body.least_zeta, short="body zeta", car="half quarter"),
     _event("event_body_acc_peak", "m/s^2", "peak body acceleration over the road events",
-           _ev_peak("body_acc"), car="any"),
+           _ev_peak("body_acc"), car="half quarter"),
     _event("event_pitch_acc_peak", "rad/s^2", "peak pitch acceleration over the events",
            _ev_peak("pitch_acc")),
     _event("event_body_acc_wk_vdv", "m/s^1.75", "VDV of the Wk-weighted body acceleration",
-           _ev_weighted("vdv", "body_acc_wk"), needs=("body_acc_wk",), car="any"),
+           _ev_weighted("vdv", "body_acc_wk"), needs=("body_acc_wk",), car="half quarter"),
     _event("event_body_acc_wk_mtvv", "m/s^2", "MTVV of the Wk-weighted body acceleration",
-           _ev_weighted("mtvv", "body_acc_wk"), needs=("body_acc_wk",), car="any"),
+           _ev_weighted("mtvv", "body_acc_wk"), needs=("body_acc_wk",), car="half quarter"),
     _event("event_point_acc_wk_vdv", "m/s^1.75", "VDV of the Wk-weighted point acceleration",
            _ev_weighted("vdv", "point_acc_wk"), needs=("point_acc_wk",), point_only=True),
     _event("event_seat_acc_wk_vdv", "m/s^1.75", "VDV of the Wk-weighted seat acceleration",
@@ -463,7 +521,7 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "static wheel load (above 1: lift-off; <= 1 states 'no lift-off')", _ev_unload(0),
            car="quarter"),
     _event("event_settling_time", "s", "time to settle within 5 % of the event's peaks",
-           lambda m: m.settling_time, car="any"),
+           lambda m: m.settling_time, car="half quarter"),
 )}
 
 
@@ -546,7 +604,7 @@ def names(kinds: Iterable[str] = KINDS, point: float | None = None, *,
         raise InputError(f"kinds must be among {', '.join(KINDS)}, got {bad[0]!r}")
     return tuple(o.name for o in REGISTRY.values()
                  if o.kind in kinds and (point is not None or not o.point_only)
-                 and (seat or not o.seat_only) and o.car in (car, "any"))
+                 and (seat or not o.seat_only) and o.exists_on(car))
 
 
 #: The model's output columns (raw kind) of a car without a seat, in order.
@@ -561,7 +619,8 @@ SEAT = tuple(o.name for o in REGISTRY.values() if o.seat_only)
 
 #: How each vehicle model's per-axle outputs end: ``travel_front``, ``travel_rear`` on the
 #: half car, ``travel`` on a quarter car (its one strut).
-AXLE_SUFFIXES = {"half": ("_front", "_rear"), "quarter": ("",)}
+AXLE_SUFFIXES = {"half": ("_front", "_rear"), "quarter": ("",),
+                 "full": tuple(f"_{c}" for c in CORNERS)}
 
 
 def per_axle(quantity: str, car: str = "half") -> tuple[str, ...]:
@@ -746,8 +805,9 @@ def check(requested: Iterable[str], point: float | None = None,
             raise InputTypeError(f"{what} names must be strings, got {n!r}")
         if n not in known:
             other = REGISTRY[n].car if n in REGISTRY and car is not None else "any"
-            hint = (f" ({n} is an output of the {other} car, not of the {car} car)"
-                    if other not in (car, "any") else
+            hint = (f" ({n} is an output of the {' and the '.join(other.split())} car, "
+                    f"not of the {car} car)" if other != "any" and car not in other.split()
+                    else
                     " (point_acc_wk needs a point)" if n in REGISTRY and
                     REGISTRY[n].point_only else
                     f" ({n} needs a car with a seat: a [seat] table in the vehicle file, on "
@@ -884,7 +944,7 @@ def derive(values: np.ndarray, columns: Sequence[str], requested: Sequence[str],
             with np.errstate(invalid="ignore", over="ignore"):  # needs of another car: none
                 cols[n] = np.asarray(o.compute({m: get(m) for m in o.needs
                                                 if (m != POINT or context.point is not None)
-                                                and REGISTRY[m].car in (car, "any")},
+                                                and REGISTRY[m].exists_on(car)},
                                                context), dtype=float)
         return cols[n]
 

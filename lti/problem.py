@@ -64,6 +64,7 @@ from .presets import resolve_layout
 from .scenario import Condition, EventCase, LoadCase, Scenario
 from .static import AXLES, static_response
 from .suspension import Suspension
+from .tracks import track_variances, track_width
 
 __all__ = ["Constraint", "DesignProblem", "Evaluation", "Infeasible", "KIND_BOUNDS",
            "STATIC_STIFFNESS", "DEFAULT_CONSTRAINTS", "default_bounds", "axle_bounds",
@@ -235,9 +236,15 @@ def axle_constraints(quantity: str, limit: float | str | Mapping,
     ['sag <= 0.15 m']
     """
     names = outputs.per_axle(quantity, car)
+    axles = ("front", "rear")
+    if car == "full":  # per corner, but a static quantity per axle (left equals right)
+        if names[0] not in outputs.REGISTRY:
+            names = outputs.per_axle(quantity, "half")
+        else:
+            axles = tuple(axles[outputs.FULL_AXLE[n.rsplit("_", 1)[1]]] for n in names)
     if not isinstance(limit, Mapping):
         return tuple(Constraint(n, "<=", limit) for n in names)
-    return tuple(Constraint(n, op, v) for n, ax in zip(names, ("front", "rear"))
+    return tuple(Constraint(n, op, v) for n, ax in zip(names, axles)
                  for op, v in zip((">=", "<="), limit[ax]))
 
 
@@ -260,7 +267,7 @@ def default_constraints(car: str = "half") -> tuple:
     tuple of Constraint
         :data:`DEFAULT_CONSTRAINTS`, or :data:`QUARTER_CONSTRAINTS` on a quarter car.
     """
-    return DEFAULT_CONSTRAINTS if car == "half" else QUARTER_CONSTRAINTS
+    return QUARTER_CONSTRAINTS if car == "quarter" else DEFAULT_CONSTRAINTS
 
 
 # ---------------------------------------------------------------------------------------
@@ -593,6 +600,14 @@ def exact_rms(problem: DesignProblem, designs: Suspension) -> np.ndarray:
         delays.append([v.input_delay(c.road, c.speed) for c in problem.conditions])
         ctx.append(outputs.Context(v, point))
     var = np.zeros((len(problem.loads), N, R, len(solved)))
+    if car == "full":  # two tracks: each load's own width, both parts (lti.tracks)
+        for i, groups in enumerate(models):
+            width = track_width(problem.loads[i].vehicle)
+            for idx, A, E, C, D in groups:
+                var[i, idx] = track_variances(A, E, C, D, roads, speeds, delays[i],
+                                              problem.scenario.coherence, width,
+                                              independent=problem.independent)
+        models = []
     sizes = {g[1].shape[1] for groups in models for g in groups}
     for n_states in sizes:  # designs of equal state size go into one solve
         parts = [(i, g) for i, groups in enumerate(models) for g in groups
@@ -747,7 +762,7 @@ class DesignProblem:
         point, seat = scen.point, scen.seat
         w = obj.mapping(point, car)
         outputs.check(tuple(w), point, what="weighted output", seat=seat, car=car)
-        if car != "half" and obj.travel != "off":
+        if car != "half" and obj.travel != "off":  # eq 24's condition: the half car's
             raise InputError(f"travel={obj.travel!r} is the half car's condition on both "
                              "axles' travel: on a quarter car bound travel by a constraint "
                              "(travel <= limit)")
@@ -776,11 +791,11 @@ class DesignProblem:
         static = tuple(dict.fromkeys(n for n in (*objs, *(c.output for c in cons))
                                      if outputs.REGISTRY[n].kind in per_load))
         rear = next((k for k in (bounds or {}) if str(k).startswith("rear.")), None)
-        if car != "half" and rear is not None:
+        if car == "quarter" and rear is not None:
             raise InputError(f"bounds: a quarter car has one strut, got {rear!r} (give "
                              "'name' or 'front.name')")
         xl, xu = axle_bounds(net, bounds)
-        if car != "half":  # one strut: its front values
+        if car == "quarter":  # one strut: its front values
             xl, xu = xl[:len(net.names)], xu[:len(net.names)]
         xl, xu, cons, as_bounds = _bounds_from_constraints(net, xl, xu, cons)
         for k, v in dict(network=net, scenario=scen, objective=obj, weights=w,

@@ -495,7 +495,7 @@ class QuarterCar:
 
 
 def read_vehicle(path: str | os.PathLike) -> HalfCar | QuarterCar:
-    """Read a vehicle file: a ``[vehicle]`` (half car) or a ``[quarter_car]`` table.
+    """Read a vehicle file: a ``[vehicle]``, ``[quarter_car]`` or ``[full_car]`` table.
 
     Either with an optional ``[seat]`` beside it (on a quarter car its ``position`` may be
     left out: the seat stands on the sprung mass).
@@ -518,6 +518,14 @@ def read_vehicle(path: str | os.PathLike) -> HalfCar | QuarterCar:
     data = read_toml(path, VEHICLE_FILE_MAX, f"vehicle file {path}",
                      hint=" (see `halfcar vehicle` for the format)",
                      limit_name="VEHICLE_FILE_MAX")
+    if "full_car" in data:
+        from .full_car import FullCar  # lazy: as in check_vehicle
+
+        extra = [k for k in data if k != "full_car"]
+        if extra or not isinstance(data["full_car"], dict):
+            raise InputError(f"vehicle file {path}: a full car's file holds one [full_car] "
+                             "table" + (f", found {str(extra[0])[:40]!r}" if extra else ""))
+        return FullCar.from_mapping(data["full_car"], f"vehicle file {path}: [full_car]")
     if "quarter_car" not in data:
         return HalfCar.from_data(data, path)
     extra = [k for k in data if k not in ("quarter_car", "seat")]
@@ -583,7 +591,9 @@ def check_vehicle(vehicle: object) -> HalfCar | QuarterCar:
     TypeError
         For anything else.
     """
-    if not isinstance(vehicle, (HalfCar, QuarterCar)):
-        raise InputTypeError(f"vehicle must be a HalfCar or a QuarterCar, got "
+    from .full_car import FullCar  # lazy: full_car imports this module's neighbours
+
+    if not isinstance(vehicle, (HalfCar, QuarterCar, FullCar)):
+        raise InputTypeError(f"vehicle must be a HalfCar, a QuarterCar or a FullCar, got "
                              f"{type(vehicle).__name__}")
     return vehicle

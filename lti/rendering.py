@@ -174,7 +174,7 @@ def strut_json(design: dict, car: str) -> dict:
     dict
         ``design``, or a copy without ``rear``.
     """
-    return design if car == "half" else {k: v for k, v in design.items() if k != "rear"}
+    return design if car != "quarter" else {k: v for k, v in design.items() if k != "rear"}
 
 
 def input_words(car: str, independent: bool) -> str:
@@ -192,7 +192,7 @@ def input_words(car: str, independent: bool) -> str:
     str
         ``"wheelbase delay"``, ``"independent inputs"``, or a quarter car's ``"one wheel"``.
     """
-    if car != "half":
+    if car == "quarter":
         return "one wheel"
     return "independent inputs" if independent else "wheelbase delay"
 

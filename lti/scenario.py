@@ -37,6 +37,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .cases import Condition, EventCase, LoadCase
+from .coherence import Coherence
 from .comfort import check_point
 from .errors import InputError, InputTypeError
 from .norm import as_road, flag
@@ -158,6 +159,12 @@ class Scenario:
     point : float, optional
         A body point, m ahead of the CG (between the axles of every load case), whose
         ISO 2631-1 weighted acceleration ``point_acc_wk`` is reported.
+    coherence : Coherence or str, optional
+        A full car's left-right road coherence (:class:`lti.coherence.Coherence`, or its
+        text for :meth:`~lti.coherence.Coherence.parse`: ``"identical"``,
+        ``"independent"``, ``"isotropic"``, a number in [-1, 1]); default
+        :data:`lti.coherence.DEFAULT` on a full car.  A half or a quarter car has one
+        track: refused there.
 
     Attributes
     ----------
@@ -181,13 +188,15 @@ class Scenario:
     aggregate: str
     independent: bool
     point: float | None
+    coherence: Coherence | None
     _cache: dict = field(compare=False)
 
     def __init__(self, road: Road | str | None = None, speed: float | None = None, *,
                  vehicle: HalfCar | None = None, conditions: Sequence[Condition] | None = None,
                  loads: Sequence[LoadCase] | None = None, events: Sequence[EventCase] = (),
                  aggregate: str = "mean", independent: bool = False,
-                 point: float | None = None) -> None:
+                 point: float | None = None,
+                 coherence: Coherence | str | None = None) -> None:
         conds = _conditions(conditions, road, speed)
         lds = _loads(loads, vehicle)
         if len(conds) * len(lds) > MAX_CASES:
@@ -198,13 +207,19 @@ class Scenario:
                              f"{aggregate!r}")
         for ld in lds:
             point = check_point(ld.vehicle, point)
-        if flag("independent", independent) and lds[0].vehicle.kind != "half":
+        if flag("independent", independent) and lds[0].vehicle.kind == "quarter":
             raise InputError("independent=True is the half car's choice of road inputs (front "
                              "and rear); a quarter car has one: leave it out")
+        if lds[0].vehicle.kind == "full":
+            coherence = Coherence.parse(coherence)
+        elif coherence is not None:
+            raise InputError(f"coherence is the left and the right track's, a full car's; a "
+                             f"{lds[0].vehicle.kind} car runs on one track: leave it out, "
+                             f"got {str(coherence)[:40]!r}")
         evs = _event_windows(_events(events), lds)
         for k, v in dict(conditions=conds, loads=lds, events=evs, aggregate=aggregate,
                          independent=flag("independent", independent), point=point,
-                         _cache={}).items():
+                         coherence=coherence, _cache={}).items():
             object.__setattr__(self, k, v)
 
     @classmethod
@@ -264,7 +279,7 @@ class Scenario:
         ----------
         **changes : dict, optional
             New values of fields: ``conditions``, ``loads``, ``events``, ``aggregate``,
-            ``independent``, ``point`` (as :class:`Scenario` takes them).
+            ``independent``, ``point``, ``coherence`` (as :class:`Scenario` takes them).
 
         Returns
         -------
@@ -306,7 +321,7 @@ class Scenario:
 
     @property
     def car(self) -> str:
-        """The vehicle model of every load: ``"half"`` or ``"quarter"`` (its ``kind``)."""
+        """The vehicle model of every load (its ``kind``: half, quarter or full)."""
         return self.loads[0].vehicle.kind
 
     @property
@@ -371,17 +386,21 @@ class Scenario:
             "aggregate": self.aggregate,
             "independent": self.independent,
             "point": self.point,
+            **({"coherence": str(self.coherence)} if self.coherence is not None else {}),
             **({"events": [e.as_dict() for e in self.events]} if self.events else {}),
         }
 
     def __repr__(self) -> str:
         extra = "".join(f", {k}={getattr(self, k)!r}" for k, d in
                         (("independent", False), ("point", None)) if getattr(self, k) != d)
+        if self.coherence is not None:
+            extra += f", coherence={str(self.coherence)!r}"
         if self.events:
             extra += f", events=<{len(self.events)} events>"
         if self.single:
             c, ld = self.conditions[0], self.loads[0]
-            car = "" if ld.vehicle == HalfCar() else ", vehicle=<HalfCar>"
+            car = "" if ld.vehicle == HalfCar() else \
+                f", vehicle=<{type(ld.vehicle).__name__}>"
             road = c.road.name or c.road.gq0
             return f"Scenario(road={road!r}, speed={c.speed!r}{car}{extra})"
         return (f"<Scenario: {len(self.conditions)} conditions x {len(self.loads)} loads, "
@@ -390,7 +409,8 @@ class Scenario:
     @classmethod
     def grid(cls, roads: Sequence[Road | str], speeds: Sequence[float], *,
              vehicle: HalfCar | None = None, independent: bool = False,
-             point: float | None = None) -> Scenario:
+             point: float | None = None,
+             coherence: Coherence | str | None = None) -> Scenario:
         """A sweep's scenario: every road at every speed (roads outer), one load case.
 
         Its roads and speeds are :func:`lti.sweep.grid_axes`; :func:`lti.sweep.sweep` solves
@@ -409,6 +429,8 @@ class Scenario:
             Independent front and rear road inputs instead of the wheelbase delay.
         point : float, optional
             A body point, m ahead of the CG, for ``point_acc_wk``.
+        coherence : Coherence or str, optional
+            A full car's road coherence (as :class:`Scenario`).
 
         Returns
         -------
@@ -442,7 +464,8 @@ class Scenario:
                              f"MAX_SWEEP_ROWS = {MAX_SWEEP_ROWS}")
         grades = tuple(as_road(r) for r in axes[0])
         speeds = tuple(check_speed(u) for u in axes[1])
-        s = cls(grades[0], speeds[0], vehicle=vehicle, independent=independent, point=point)
+        s = cls(grades[0], speeds[0], vehicle=vehicle, independent=independent, point=point,
+                coherence=coherence)
         object.__setattr__(s, "conditions", tuple(Condition(r, u) for r in grades
                                                   for u in speeds))  # past MAX_CASES: above
         s.cached(_GRID, lambda: (grades, speeds))

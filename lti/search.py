@@ -893,7 +893,7 @@ def check_command(row: Row, options: Sequence[str] = (), car: str = "half") -> s
     def values(v):
         return ",".join(f"{k}={x!r}" for k, x in v.items())
 
-    rear = ["--rear", values(row.rear)] if car == "half" else []
+    rear = ["--rear", values(row.rear)] if car != "quarter" else []
     argv = ["halfcar", "check", "--layout", row.network, "--front", values(row.front),
             *rear, *options]
     return " ".join(shlex.quote(a) for a in argv)

@@ -514,7 +514,7 @@ class OptimizedLayout(Result):
         """
         p, ev = self.problem, self._ev
         statics = self._statics()
-        rear = {"rear": self.rear.as_dict()} if p.scenario.car == "half" else {}  # 1 strut
+        rear = {"rear": self.rear.as_dict()} if p.scenario.car != "quarter" else {}  # 1 strut
         out = {"layout": p.network.expression, "front": self.front.as_dict(), **rear,
                "J": self.result.f,
                "rms": {n: float(v) for n, v in zip(p.outputs, ev.values[0, 0])},
@@ -560,7 +560,7 @@ class OptimizedLayout(Result):
                      + (f", fluid inerters ({fluid}) by statistical linearisation"
                         if self._fluid else ""))
         lines += ([f"front {_values_text(self.front)}", f"rear  {_values_text(self.rear)}"]
-                  if p.scenario.car == "half" else [f"strut {_values_text(self.front)}"])
+                  if p.scenario.car != "quarter" else [f"strut {_values_text(self.front)}"])
         if self.details is not None:
             lines += self.details.lines()
         if not one:

@@ -12,24 +12,42 @@ The rear wheels are taken to run in the front wheels' paths: exact for equal tra
 ``track_front != track_rear`` the coherence uses their mean (said by
 :func:`track_width`).
 
-This is the full car's first RMS (one design, scipy's solvers); the batched fast path of
-:mod:`lti.norm` comes with the rest of issue 27.
+:func:`track_rms` is the reference (one design, scipy's solvers); :func:`track_variances`
+is the batched path every verb uses.  The two parts are independent, so each output's
+variance is the symmetric part's plus the antisymmetric part's; each part is a two-input
+problem of :func:`lti.norm.output_variances` (front now, rear ``tau`` later, one noise)
+once its coherence filter is written into the car as states of its own (two copies, the
+front and the rear wheels'), so the batched eigen-solver with its checks and fallback
+serves the full car unchanged.  A gain filter (the identical, independent and constant
+models) adds no state.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
-from scipy.signal import tf2ss
+import numpy.typing as npt
 
 from .coherence import Coherence, shaping_filters
 from .errors import InputTypeError
 from .full_car import FullCar
 from .model import build_model
-from .norm import as_road, delayed_covariance
+from .norm import as_road, delayed_covariance, output_variances
 from .road import Road
 from .suspension import Suspension, as_suspension
 
-__all__ = ["augment_tracks", "track_rms", "track_width", "WHEEL_MIX"]
+__all__ = ["augment_tracks", "track_rms", "track_variances", "track_width", "WHEEL_MIX",
+           "SYMMETRY_FLOOR"]
+
+#: Below this fraction of the other part's variance (with a unit filter for a part of zero
+#: spectrum) a part's is zero.  The car is left-right symmetric, so an output either has
+#: both parts (a corner's travel) or only one (roll has no symmetric part, heave and pitch
+#: no antisymmetric one); the missing one comes out as rounding, 1e-30 to 1e-18 of the
+#: other (the weighting filters' states make it larger).  Zeroing a part this small moves
+#: a sum of both by at most 1e-12 of itself; it matters where the other part is not added
+#: (roll on identical tracks: exactly 0, not a rounding residue that J would divide by).
+SYMMETRY_FLOOR = 1e-12
 
 #: The wheels' road inputs from the parts ``[s_front, s_rear, a_front, a_rear]``:
 #: left = ``s + a``, right = ``s - a`` (rows fl, fr, rl, rr).
@@ -56,6 +74,8 @@ def track_width(car: FullCar) -> float:
 def _chain(road: Road, speed: float, tf) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """eq (23)'s filter then ``tf``, in series: ``(A, B, c)`` with output ``c . state``."""
     alpha, sigma = road.pole(speed), road.gain(speed)
+    from scipy.signal import tf2ss  # lazy: only a full car's filters need scipy.signal
+
     num, den = tf
     if len(den) == 1:  # a gain (tf2ss would give it a spurious state at 0)
         return np.array([[-alpha]]), np.array([sigma]), np.array([num[-1] / den[0]])
@@ -157,3 +177,82 @@ def track_rms(car: FullCar, suspension: Suspension | str, road: Road | str = "A"
     P = delayed_covariance(Aa, B1, B2, rd.delay(car.a + car.b, speed), independent)
     var = np.einsum("pi,ij,pj->p", Ca, P, Ca)
     return dict(zip(car.outputs, np.sqrt(np.maximum(var, 0.0)).tolist()))
+
+
+def _with_filter(A, E, C, D, mix: np.ndarray, tf) -> tuple:
+    """The car driven by one part's road elevation (front, rear) through its coherence
+    filter ``tf``: the filter's two copies appended to the state (none for a gain)."""
+    num, den = tf
+    Ef, Df = E @ mix, D @ mix  # (N, n, 2), (N, p, 2): the part's front and rear inputs
+    if len(den) == 1:
+        g = num[-1] / den[0]
+        return A, g * Ef, C, g * Df
+    from scipy.signal import tf2ss  # lazy: as in _chain
+
+    Ah, Bh, Ch, Dh = tf2ss(num, den)
+    Ch, Bh, d, m = Ch.ravel(), Bh.ravel(), float(Dh.ravel()[0]), Ah.shape[0]
+    N, n, p = A.shape[0], A.shape[1], C.shape[1]
+    Aa = np.zeros((N, n + 2 * m, n + 2 * m))
+    Ea = np.zeros((N, n + 2 * m, 2))
+    Ca = np.zeros((N, p, n + 2 * m))
+    Aa[:, :n, :n], Ca[:, :, :n] = A, C
+    for j in range(2):  # the front copy, then the rear one
+        sl = slice(n + j * m, n + (j + 1) * m)
+        Aa[:, sl, sl] = Ah
+        Aa[:, :n, sl] = Ef[:, :, j, None] * Ch
+        Ca[:, :, sl] = Df[:, :, j, None] * Ch
+        Ea[:, sl, j] = Bh
+    Ea[:, :n] = d * Ef
+    return Aa, Ea, Ca, d * Df
+
+
+def track_variances(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
+                    roads: Sequence[Road], speeds: Sequence[float], delays: npt.ArrayLike,
+                    coherence: Coherence, track: float, *,
+                    independent: bool = False) -> np.ndarray:
+    """Output variances of a batch of full cars on R road conditions, both tracks.
+
+    Parameters
+    ----------
+    A, E, C, D : ndarray
+        The cars' models driven by the four wheels' road elevations (m, :data:`WHEEL_MIX`
+        rows), shapes ``(N, n, n)``, ``(N, n, 4)``, ``(N, p, n)``, ``(N, p, 4)``.
+    roads : sequence of Road
+        The R roads (both tracks the same grade).
+    speeds : sequence of float
+        The R speeds, m/s.
+    delays : array_like, shape (R,)
+        The rear wheels' delay ``(a + b)/u`` of each condition, s.
+    coherence : Coherence
+        The tracks' coherence.
+    track : float
+        The width the coherence uses, m (:func:`track_width`).
+    independent : bool, default False
+        Independent front and rear inputs instead of the wheelbase delay.
+
+    Returns
+    -------
+    ndarray, shape (N, R, p)
+        Variances (output units squared); ``inf`` over every condition of a design without a
+        reliable stationary RMS (as :func:`lti.norm.output_variances`).
+    """
+    N, p, R = A.shape[0], C.shape[1], len(roads)
+    var = np.zeros((N, R, p))
+    delays = np.broadcast_to(np.asarray(delays, dtype=float), (R,))
+    unit = (np.array([1.0]), np.array([1.0]))
+    for r, (road, speed) in enumerate(zip(roads, speeds)):
+        parts = []
+        for part, tf in enumerate(shaping_filters(coherence, track, speed)):
+            given = bool(np.any(tf[0]))  # a part of zero spectrum is solved for its scale
+            arrays = _with_filter(A, E, C, D, WHEEL_MIX[:, 2 * part:2 * part + 2],
+                                  tf if given else unit)
+            parts.append((given, output_variances(*arrays, road, speed, delays[r],
+                                                  independent=independent)))
+        (gs, vs), (ga, va) = parts
+        # an output one part cannot move comes out as rounding (SYMMETRY_FLOOR)
+        with np.errstate(invalid="ignore"):
+            vs = np.where(vs <= SYMMETRY_FLOOR * va, 0.0, vs)
+            va = np.where(va <= SYMMETRY_FLOOR * vs, 0.0, va)
+        var[:, r] = gs * vs + ga * va
+    var[~np.all(np.isfinite(var), axis=(1, 2))] = np.inf
+    return var

@@ -63,7 +63,7 @@ def test_hostile_api_input(call, exc, msg):
     (lambda: _evaluate()("S1", constraints=[("sag_front", "<=", 0.3)]), TypeError,
      "constraints must hold Constraint objects"),
     (lambda: _evaluate()("S1", objective="smooth"), ValueError,
-     "objective must be one of eq24, comfort, quarter or weights on outputs, got 'smooth'"),
+     "objective must be one of eq24, comfort, quarter, full or weights on outputs, got 'smooth'"),
     (lambda: _evaluate()("S1", model="exact"), TypeError, "model must be a stationary model"),
 ])
 def test_hostile_evaluate_input(call, exc, msg):

@@ -320,7 +320,7 @@ BAD = [
     (["check", "--speed", "10", "--speed", "20"], "--speed given more than once"),
     (["check", "--json", "--json"], "--json given more than once"),
     (["check", "--point", "9"], "point must lie on the body between the axles"),
-    (["check", "--objective", "fast"], "objective: expected a name (eq24, comfort, quarter)"),
+    (["check", "--objective", "fast"], "objective: expected a name (eq24, comfort, quarter, full)"),
     (["check", "--objective", "speed=1"], "unknown output 'speed'"),
     (["check", "--vehicle", "/nonexistent.toml"],
      "vehicle file /nonexistent.toml: it does not exist"),

@@ -107,7 +107,7 @@ def test_the_corners_and_their_static_loads():
     """Each axle's share of the weight by the balance of moments about the other axle, half
     on each wheel (the CG on the centreline); the levers point from each wheel to its body
     corner."""
-    loads = CAR.corner_loads
+    loads = CAR.per_corner(CAR.corner_loads)
     assert loads.sum() == pytest.approx(9.80665 * CAR.body_mass, rel=1e-15)
     # moments about the rear axle: front axle load x (a + b) = m g b
     assert 2 * loads[0] * (CAR.a + CAR.b) == pytest.approx(9.80665 * CAR.body_mass * CAR.b)

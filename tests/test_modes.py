@@ -302,7 +302,7 @@ def test_batch_equals_each_design():
 
 @pytest.mark.parametrize("call, error, message", [
     (lambda: modes("car", Suspension("S0")), TypeError,
-     "vehicle must be a HalfCar or a QuarterCar, got str"),
+     "vehicle must be a HalfCar, a QuarterCar or a FullCar, got str"),
     (lambda: modes(HalfCar(), Suspension.of("S0", LAYOUTS["S0"].rear)), TypeError,
      "front must be a Strut"),
     (lambda: modes(HalfCar(), Suspension.of(LAYOUTS["S0"].front, None)), TypeError,

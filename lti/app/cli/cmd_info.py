@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from lti.full_car import FullCar
 from lti.presets import PresetTable
 from lti.quarter_car import QuarterCar
 from lti.road import ISO8608_GRADES, N0
@@ -32,5 +33,6 @@ def cmd_roads(args) -> int:
 
 
 def cmd_vehicle(args) -> int:
-    print((QuarterCar() if args.quarter else HalfCar()).to_toml(), end="")
+    car = QuarterCar() if args.quarter else FullCar() if args.full else HalfCar()
+    print(car.to_toml(), end="")
     return 0

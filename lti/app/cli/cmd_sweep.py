@@ -37,7 +37,8 @@ def cmd_sweep(args) -> int:
     else:
         roads = [common.road_of(args, g) for g in split_list(args.roads, "--roads")]
         scenario = Scenario.grid(roads, parse_speeds(args.speeds), vehicle=common.vehicle_of(args),
-                                 independent=args.independent, point=args.point)
+                                 independent=args.independent, point=args.point,
+                                 coherence=common.coherence_of(args))
     result = replace(sweep(suspension, scenario, baseline=common.baseline_of(args)),
                      speed_unit=speeds_unit(args.speeds),
                      vehicle_lines=tuple(common.vehicle_lines(args, scenario.loads if profile

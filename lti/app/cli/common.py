@@ -15,7 +15,7 @@ from pathlib import Path
 
 from lti import files
 from lti.design_file import read_design, write_design
-from lti.errors import InputError
+from lti.errors import InputError, echo
 from lti.files import resolved
 from lti.fitness import OBJECTIVES, TRAVEL_MODES
 from lti.network import Strut
@@ -35,6 +35,7 @@ __all__ = ["Once", "OnceFlag", "Repeat", "add_constraint_args", "add_objective_a
            "vehicle_lines",
            "add_case_args", "add_profile_args", "scenario_of", "vehicles_of", "check_n1",
            "add_vehicle_args", "add_road_args", "vehicle_of", "road_of", "suspension_of",
+           "coherence_of",
            "layout_of", "emit", "emit_json", "checked_output", "write_atomic",
            "package_version", "finite_or_none"]
 
@@ -102,7 +103,8 @@ def replay(args, dests) -> list[str]:
 
 #: Options that change what ``check`` computes for a design: the car, where and how it is
 #: used, the objective, the constraints and the road events (for printed re-check lines).
-CHECK_OPTIONS = ("vehicle", "kt", "road", "speed", "n1", "independent", "profile", "baseline",
+CHECK_OPTIONS = ("vehicle", "kt", "road", "speed", "n1", "independent", "coherence", "profile",
+                 "baseline",
                  "load_shares", "aggregate", "objective", "weights", "travel", "point",
                  "static_stiffness", "sag_max", "ride_frequency", "travel_limit",
                  "tire_load_ratio_max", "limit", "event", "event_speed", "no_lift_off",
@@ -219,7 +221,7 @@ def baseline_of(args) -> Suspension | str:
     """``--baseline``: a preset's name or the design of a design file."""
     text = args.baseline
     if text.lower().endswith(".toml"):
-        return read_design(text, one_strut=car_of(args) != "half")
+        return read_design(text, one_strut=car_of(args) == "quarter")
     try:
         layout = resolve_layout(text)
     except ValueError:
@@ -232,7 +234,8 @@ def baseline_of(args) -> Suspension | str:
 
 #: What a vehicle file holds, for ``--vehicle``'s help.
 VEHICLE_KEYS = ("masses, geometry, tyres, motion ratios, tyre damping, top mounts; tire_load_* "
-                "is the tyre spring's part k_t (z_w - z)), or a [quarter_car] table (--quarter")
+                "is the tyre spring's part k_t (z_w - z)), a [quarter_car] table (--quarter) "
+                "or a [full_car] table (--full")
 
 
 def add_vehicle_args(p, loads: bool = False) -> None:
@@ -370,6 +373,11 @@ def add_road_args(p, grade: bool = True) -> None:
                    help=f"road filter cut-off, cycle/m (below {N1_MAX:g})")
     p.add_argument("--independent", action=OnceFlag,
                    help="independent front/rear road inputs instead of the wheelbase delay")
+    p.add_argument("--coherence", default=None, action=Once,
+                   metavar="identical|independent|isotropic|GAMMA",
+                   help="a full car's left-right road coherence: identical tracks, "
+                        "independent ones, the isotropic road's x K1(x) (the default), or a "
+                        "constant GAMMA in [-1, 1]")
 
 
 def vehicle_lines(args, loads=None) -> list[str]:
@@ -432,7 +440,17 @@ def scenario_of(args, events: bool = True) -> Scenario:
                     events=events_of(args) if events else (),
                     aggregate=getattr(args, "aggregate", "mean"),
                     independent=bool(getattr(args, "independent", False)),
-                    point=getattr(args, "point", None))
+                    point=getattr(args, "point", None), coherence=coherence_of(args))
+
+
+def coherence_of(args):
+    """``--coherence`` (None when not given), refused on a car that is not a full car."""
+    text = getattr(args, "coherence", None)
+    if text is not None and vehicles_of(args)[0].kind != "full":
+        raise InputError(f"--coherence is a full car's left-right road coherence; the "
+                         f"{vehicles_of(args)[0].kind} car runs on one track (a [full_car] "
+                         f"vehicle file: halfcar vehicle --full), got {echo(text)}")
+    return text
 
 
 def check_n1(args) -> None:
@@ -475,9 +493,9 @@ def suspension_of(args) -> Suspension:
         if given:
             raise InputError(f"give --design or --{given[0]}, not both (the file holds the "
                              "layout and its values)")
-        return read_design(args.design, one_strut=car_of(args) != "half")
+        return read_design(args.design, one_strut=car_of(args) == "quarter")
     layout = layout_of(args.layout)
-    one = car_of(args) != "half"
+    one = car_of(args) == "quarter"
     if one and "rear" in getattr(args, "_seen", set()):
         raise InputError("--rear: a quarter car has one strut, given by --front (or --strut)")
     front, rear = parse_values(args.front, "--front"), parse_values(args.rear, "--rear")

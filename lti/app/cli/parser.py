@@ -308,7 +308,8 @@ DESCRIPTIONS = {
                "the unit of each key in a comment. Save it (halfcar vehicle > car.toml), "
                "change the values and give it to any command as --vehicle car.toml; keys "
                "left out keep these values. --quarter: a [quarter_car] table instead, one "
-               "corner (the front of Table 2's car; --vehicle takes either).",
+               "corner (the front of Table 2's car); --full: a [full_car] table, the car made "
+               "whole on four wheels (--vehicle takes any of them).",
     "presets": "The paper's layouts S0, S1, S2, S3 and S3b: each one's network expression "
                "and its Table 3 values (N/m, N s/m, kg), front and rear; give one to any "
                "command as --layout.",
@@ -322,7 +323,10 @@ def _info(sub) -> None:
         q = sub.add_parser(name, help=COMMANDS[name][2])
         _json(q)
     v = sub.add_parser("vehicle", help=COMMANDS["vehicle"][2])
-    v.add_argument("--quarter", action=OnceFlag, help="a quarter car's file instead")
+    kind = v.add_mutually_exclusive_group()
+    kind.add_argument("--quarter", action=OnceFlag, help="a quarter car's file instead")
+    kind.add_argument("--full", action=OnceFlag, help="a full car's file instead (four "
+                      "wheels, roll, anti-roll bars, a seat position)")
 
 
 def _describe(sub) -> None:

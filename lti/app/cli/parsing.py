@@ -342,7 +342,7 @@ def parse_axle_range(text: str, option: str, quantity: str | None = None,
                      car: str = "half") -> dict[str, tuple[float, float]]:
     """``"LO:HI"`` (both axles) or ``"front=LO:HI,rear=LO:HI"`` -> ``{axle: (lo, hi)}``; a
     quarter car's one strut takes ``LO:HI`` alone."""
-    if "=" in text and car != "half":
+    if "=" in text and car == "quarter":
         raise InputError(f"{option}: a quarter car has one strut: give LO:HI, got {echo(text)}")
     if "=" not in text:
         r = parse_range(text, option, quantity)

@@ -75,7 +75,7 @@ def strut_values(strut) -> str:
 def design_label(suspension, car: str = "half") -> str:
     """``front k=17000, c=2500; rear k=22000, c=2000`` (SI, 4 digits) of one design
     (:class:`lti.suspension.Suspension`) for a figure; a quarter car's ``strut ...``."""
-    rear = f"; rear {strut_values(suspension.rear)}" if car == "half" else ""
+    rear = f"; rear {strut_values(suspension.rear)}" if car != "quarter" else ""
     return f"{'front' if rear else 'strut'} {strut_values(suspension.front)}{rear}"
 
 

@@ -1,0 +1,130 @@
+"""``make fullcar``: S0-S3b and the catalogue's best network on the full car ->
+``reports/fullcar.md``.
+
+The paper's car made whole (:class:`lti.full_car.FullCar`'s defaults: Table 2's mass and
+pitch inertia doubled, a stated roll inertia, track and seat position, no anti-roll bars)
+on ISO 8608 class A at 10 m/s, each network tuned by PSO (fixed seed, runs until two agree)
+under each coherence model of the two tracks, beside the half car tuned on the same
+objective.  Every optimum is written to 4 significant digits and every number computed
+from the design as written (:mod:`lti.app.reproducible`), with the ``halfcar check``
+command that re-checks it.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from types import SimpleNamespace
+
+import lti
+from lti.full_car import FullCar
+from lti.norm import POLY_MAX_ORDER
+from lti.presets import resolve_layout
+from lti.search import check_command
+
+from ..reproducible import printed_optimum
+from .markdown import Prose, code, md_table
+from .output import start, write_report
+from .realcar import top_networks
+
+__all__ = ["COHERENCES", "compute", "build", "main"]
+
+#: The coherence models compared, in the table's order.
+COHERENCES = ("identical", "isotropic", "independent")
+#: The road and speed (the paper's case).
+ROAD, SPEED, SEED = "A", 10.0, 0
+#: The vehicle file written beside the report.
+CAR_FILE = "fullcar.toml"
+#: The half car of the same corners: the full car's body halved (one strut per axle).
+HALF = lti.HalfCar(body_mass=FullCar().body_mass / 2, pitch_inertia=FullCar().pitch_inertia / 2)
+#: The half car's objective that equals the full car's default on identical tracks: equal
+#: weights on its six outputs (tests/test_full_car_verbs.py shows the two J agree).
+HALF_OBJECTIVE = dict.fromkeys(lti.outputs.RAW, 1.0)
+
+prose = Prose("fullcar")
+
+
+def realisable(network: str) -> bool:
+    """Whether the full car takes the network (its struts' order at most POLY_MAX_ORDER)."""
+    net = resolve_layout(network).network
+    return net.realize([1e3 + 7.0 * i for i in range(len(net.names))]).order <= POLY_MAX_ORDER
+
+
+def compute(networks) -> dict:
+    """``{(network, coherence or "half"): (J, roll_acc, comfort_av, design)}``, each network
+    tuned on each case, as printed."""
+    out = {}
+    for net in networks:
+        scen = lti.Scenario(ROAD, SPEED, vehicle=HALF)
+        opt = printed_optimum(lti.optimize(net, scen, objective=HALF_OBJECTIVE, seed=SEED,
+                                           progress=False))
+        out[net, "half"] = (opt.J, None, None, opt.suspension)
+        for coh in COHERENCES:
+            scen = lti.Scenario(ROAD, SPEED, vehicle=FullCar(), coherence=coh)
+            opt = printed_optimum(lti.optimize(net, scen, seed=SEED, progress=False))
+            a = lti.evaluate(opt.suspension, scen)
+            out[net, coh] = (a.J, a.case.values["roll_acc"], a.case.values["comfort_av"],
+                             opt.suspension)
+    return out
+
+
+def _name(net: str) -> str:
+    return net if net in lti.presets.LAYOUTS else code(resolve_layout(net).network.expression)
+
+
+def _recheck(net: str, design, coh: str) -> str:
+    row = SimpleNamespace(network=resolve_layout(net).network.expression,
+                          front=dict(design.front.as_dict()), rear=dict(design.rear.as_dict()))
+    return check_command(row, ("--vehicle", f"reports/{CAR_FILE}", "--coherence", coh),
+                         "full")
+
+
+def build(out: Path, results: dict, networks, skipped=()) -> None:
+    """Write ``fullcar.md`` and its vehicle file."""
+    car = FullCar()
+    write_report(out / CAR_FILE, car.to_toml())
+    lines = prose.lines("intro", seed=SEED, road=ROAD, speed=SPEED, roll=car.roll_inertia,
+                        track=car.track_front, x=car.seat_x, y=car.seat_y,
+                        weights=lti.fitness.FULL_WEIGHTS)
+    if skipped:
+        lines += prose.lines("skipped", networks=", ".join(f"`{n}`" for n in skipped),
+                             order=POLY_MAX_ORDER)
+    head = ["network", "half car J", *(f"J, {c}" for c in COHERENCES),
+            *(f"roll_acc rad/s², {c}" for c in COHERENCES[1:]), "comfort_av m/s², isotropic"]
+    rows = [[_name(n), f"{results[n, 'half'][0]:.4f}",
+             *(f"{results[n, c][0]:.4f}" for c in COHERENCES),
+             *(f"{results[n, c][1]:.4f}" for c in COHERENCES[1:]),
+             f"{results[n, 'isotropic'][2]:.4f}"] for n in networks]
+    lines += prose.lines("table") + md_table(head, rows)
+    agree = max(abs(results[n, "half"][0] - results[n, "identical"][0]) for n in networks)
+    best = {c: min(networks, key=lambda n, c=c: results[n, c][0]) for c in COHERENCES}
+    lines += prose.lines("shows", agree=agree,
+                         best_iso=_name(best["isotropic"]).replace("\\|", "|"),
+                         j_iso=results[best["isotropic"], "isotropic"][0],
+                         best_ind=_name(best["independent"]).replace("\\|", "|"),
+                         j_ind=results[best["independent"], "independent"][0],
+                         roll0=results["S0", "isotropic"][1],
+                         roll_best=results[best["isotropic"], "isotropic"][1])
+    lines += prose.lines("open")
+    lines += prose.lines("rechecks")
+    for net in networks:
+        lines += prose.lines("recheck", net=net, command=_recheck(
+            net, results[net, "isotropic"][3], "isotropic"))
+    write_report(out / "fullcar.md", "\n".join(lines) + "\n")
+
+
+def main(argv=None) -> None:
+    """``python -m lti.app.reports.fullcar [--out DIR]``."""
+    start()
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=Path("reports"))
+    args = ap.parse_args(argv)
+    ranked = top_networks(args.out / "catalogue_ranking.csv")
+    best = next((n for n in ranked if realisable(n)), None)
+    skipped = tuple(n for n in ranked[:ranked.index(best) if best in ranked else len(ranked)])
+    networks = ("S0", "S1", "S2", "S3", "S3b", *((best,) if best else ()))
+    build(args.out, compute(networks), networks, skipped)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,267 @@
+"""The full car in the verbs (issue 27): the batched two-track RMS, evaluate's outputs and
+comfort at the seat position, the coherence in the scenario, the CLI, hostile inputs.
+
+Every number against an independent computation: scipy's Bartels-Stewart solve of the
+augmented system (:func:`lti.tracks.track_rms`, its own augmentation), the half car's
+evaluation (another model and solve), the exact scaling of each part's power with a
+constant coherence, and ISO 2631-1's sum written out.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from conftest import run_cli
+
+import lti
+from lti.coherence import Coherence
+from lti.errors import InputError
+from lti.full_car import FullCar
+from lti.model import build_model
+from lti.scenario import Scenario
+from lti.suspension import as_suspension
+from lti.tracks import track_rms, track_variances, track_width
+from lti.vehicle import HalfCar
+
+COMMON = dict(a=1.25, b=1.55, front_unsprung_mass=38.0, rear_unsprung_mass=47.0,
+              front_motion_ratio=0.8, rear_motion_ratio=0.9)
+FULL = FullCar(body_mass=1400.0, pitch_inertia=2300.0, roll_inertia=600.0,
+               front_anti_roll_stiffness=2e4, rear_anti_roll_stiffness=5e3,
+               seat_x=0.3, seat_y=0.4, **COMMON)
+HALF = HalfCar(body_mass=700.0, pitch_inertia=1150.0, **COMMON)
+COHERENCES = [Coherence("identical"), Coherence("independent"), Coherence("isotropic"),
+              Coherence("constant", 0.4), Coherence("constant", -0.5)]
+
+
+def _batched(car, design, road, speed, coh, independent=False):
+    s = as_suspension(design)
+    m = build_model(car, s.front.network, s.front.vector, s.rear.network, s.rear.vector)
+    rd = lti.Road.iso(road)
+    v = track_variances(m.A, m.E, m.C, m.D, [rd], [speed], [car.input_delay(rd, speed)],
+                        coh, track_width(car), independent=independent)
+    return dict(zip(car.outputs, np.sqrt(v[0, 0])))
+
+
+@pytest.mark.parametrize("coh", COHERENCES, ids=str)
+@pytest.mark.parametrize("independent", [False, True])
+def test_the_batched_solve_against_scipys(coh, independent):
+    """lti.tracks.track_variances (the eigen-solver of lti.norm, each part's coherence filter
+    written into the car) against track_rms (the augmented system of augment_tracks solved
+    by scipy's Bartels-Stewart and expm): every output to 1e-8 of the output's scale
+    (measured 3e-10); roll vanishes on identical tracks in both."""
+    got = _batched(FULL, "S3b", "B", 18.0, coh, independent)
+    ref = track_rms(FULL, "S3b", "B", 18.0, coh, independent)
+    kind = {n: "acc" if n.endswith("_acc") else n.split("_")[0] for n in ref}
+    scale = {n: max(ref[m] for m in ref if kind[m] == kind[n]) for n in ref}
+    for n in ref:
+        assert abs(got[n] - ref[n]) <= 1e-8 * scale[n], n
+
+
+def _full(coherence, **kw):
+    return lti.evaluate("S3b", Scenario("B", 18.0, vehicle=FULL, coherence=coherence), **kw)
+
+
+def _half(point=None):
+    return lti.evaluate("S3b", Scenario("B", 18.0, vehicle=HALF, point=point))
+
+
+def test_identical_tracks_evaluate_as_the_half_car():
+    """evaluate on a full car with gamma = 1 equals evaluate on the half car with half the
+    body (another model, realisation and solve): heave, pitch, every corner's travel and tyre
+    load, the weighted body and pitch accelerations (1e-9); the seat position's Wk-weighted
+    acceleration equals the half car's point_acc_wk at seat_x (roll is zero); roll is zero."""
+    f = _full("identical").case.values
+    h = _half(point=FULL.seat_x).case.values
+    pairs = {"body_acc": "body_acc", "pitch_acc": "pitch_acc", "travel_fl": "travel_front",
+             "travel_rr": "travel_rear", "tire_load_fr": "tire_load_front",
+             "tire_load_rl": "tire_load_rear", "body_acc_wk": "body_acc_wk",
+             "pitch_acc_we": "pitch_acc_we", "seat_point_acc_wk": "point_acc_wk",
+             "tire_load_ratio_fl": "tire_load_ratio_front"}
+    for a, b in pairs.items():
+        assert f[a] == pytest.approx(h[b], rel=1e-9), a
+    assert f["roll_acc"] <= 1e-7 * f["pitch_acc"] and f["roll_acc_we"] <= 1e-7
+
+
+def test_independent_tracks_halve_heave_and_pitch_power():
+    """gamma = 0: the symmetric part carries half the road's power, so heave, pitch and their
+    weighted values are the half car's over sqrt 2 (1e-9)."""
+    f, h = _full("independent").case.values, _half().case.values
+    for n in ("body_acc", "pitch_acc", "body_acc_wk", "pitch_acc_we"):
+        assert f[n] == pytest.approx(h[n] / math.sqrt(2), rel=1e-9), n
+
+
+@pytest.mark.parametrize("gamma", [-0.6, 0.25, 0.9])
+def test_a_constant_coherence_splits_the_power_exactly(gamma):
+    """A constant gamma: the symmetric part has (1 + gamma)/2 of the road's spectrum and the
+    antisymmetric one (1 - gamma)/2, so heave's variance is (1 + gamma) times its value on
+    independent tracks and roll's (1 - gamma) times (exact, 1e-9); a corner's travel
+    variance is the sum of both parts' weighted by the same factors."""
+    f = _full(str(gamma)).case.values
+    ind = _full("independent").case.values
+    same = _full("identical").case.values  # 2 x the symmetric part's power
+    for n in ("body_acc", "pitch_acc", "body_acc_wk"):
+        assert f[n] ** 2 == pytest.approx((1 + gamma) * ind[n] ** 2, rel=1e-9), n
+    for n in ("roll_acc", "roll_acc_we"):
+        assert f[n] ** 2 == pytest.approx((1 - gamma) * ind[n] ** 2, rel=1e-9), n
+    for n in ("travel_fl", "tire_load_rr"):
+        anti = ind[n] ** 2 - same[n] ** 2 / 2  # the antisymmetric part's, at gamma = 0
+        want = (1 + gamma) / 2 * same[n] ** 2 + (1 - gamma) * anti
+        assert f[n] ** 2 == pytest.approx(want, rel=1e-9), n
+
+
+def test_the_isotropic_default_lies_between_the_limits():
+    """The default coherence is the isotropic road's: it rolls the car less than independent
+    tracks and more than identical ones, and heaves it between them."""
+    iso, ind, same = (_full(c).case.values for c in (None, "independent", "identical"))
+    assert Scenario("B", 18.0, vehicle=FULL).coherence == Coherence("isotropic")
+    assert same["roll_acc"] < iso["roll_acc"] < ind["roll_acc"]
+    assert ind["body_acc"] < iso["body_acc"] < same["body_acc"]
+
+
+def test_comfort_at_the_seat_is_iso_2631s_sum():
+    """comfort_av = sqrt(a_z^2 + (0.4 a_ry)^2 + (0.63 a_rx)^2) at the seat position
+    (ISO 2631-1 clause 8.2, seated: k_ry = 0.4, k_rx = 0.63 m/rad), written out."""
+    a = _full("isotropic", objective={"comfort_av": 1.0})
+    v = a.case.values
+    want = math.sqrt(v["seat_point_acc_wk"] ** 2 + (0.4 * v["pitch_acc_we"]) ** 2
+                     + (0.63 * v["roll_acc_we"]) ** 2)
+    assert a.case.comfort.a_v == pytest.approx(want, rel=1e-12)
+    assert a.J == pytest.approx(want / a.case.baseline["comfort_av"], rel=1e-12)
+
+
+def test_the_full_objective_weighs_roll_and_each_corner():
+    """The full car's default J: body, pitch and roll weight 1, each corner's travel and tyre
+    load 0.5, normalised by S0 and divided by the weights' sum (7), written out."""
+    a = _full("isotropic")
+    v, b = a.case.values, a.case.baseline
+    w = {"body_acc": 1, "pitch_acc": 1, "roll_acc": 1,
+         **{f"{q}_{c}": 0.5 for q in ("travel", "tire_load") for c in ("fl", "fr", "rl", "rr")}}
+    assert a.J == pytest.approx(sum(x * v[n] / b[n] for n, x in w.items()) / 7, rel=1e-12)
+
+
+def test_optimize_tunes_a_full_car():
+    """A short search on the full car finds a design at least as good as Table 3's S1 on
+    the same problem, and the design's J re-evaluates to the reported one."""
+    scen = Scenario("B", 18.0, vehicle=FULL)
+    from lti.swarm import PSOOptions
+
+    r = lti.optimize("S1", scen, options=PSOOptions(particles=16, iterations=40), seed=1,
+                     restarts=1, max_restarts=1, progress=False)
+    again = lti.evaluate(r.suspension, scen)
+    assert again.J == pytest.approx(r.J, rel=1e-9)
+    assert r.J <= lti.evaluate("S1", scen).J * (1 + 1e-9)
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(coherence="1.5"), "between -1 and 1"),
+    (dict(coherence="-2"), "between -1 and 1"),
+    (dict(coherence="nan"), "between -1 and 1"),
+    (dict(coherence="rough"), "coherence must be one of"),
+    (dict(point=0.2), "seat_x and seat_y"),
+])
+def test_hostile_scenarios_are_refused(kw, match):
+    with pytest.raises(InputError, match=match):
+        Scenario("B", 18.0, vehicle=FULL, **kw)
+
+
+def test_a_coherence_on_a_car_with_one_track_is_refused():
+    with pytest.raises(InputError, match="a half car runs on one track"):
+        Scenario("B", 18.0, coherence="isotropic")
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(seat_y=0.9), "the seat must lie on the body"),
+    (dict(seat_x=2.0), "the seat must lie on the body"),
+    (dict(seat_x=float("inf")), "seat_x must be finite"),
+    (dict(track_front=0.0), "track_front"),
+    (dict(roll_inertia=-5.0), "roll_inertia"),
+])
+def test_hostile_cars_are_refused(kw, match):
+    with pytest.raises(InputError, match=match):
+        FullCar(**kw)
+
+
+def test_a_large_network_on_the_full_car_is_refused_naming_the_limit():
+    big = "k1 | (b1 - (k2 | c1)) | (b2 - (k3 | c2)) | (b3 - c3)"
+    from lti.network import parse_network
+
+    vals = {n: 1000.0 for n in parse_network(big).names}
+    with pytest.raises(InputError, match="POLY_MAX_ORDER"):
+        lti.evaluate(lti.Suspension(big, vals, vals), Scenario("A", 10.0, vehicle=FULL))
+
+
+# -- the command line ---------------------------------------------------------------------
+
+@pytest.fixture
+def full_file(tmp_path, capsys):
+    code, out, _ = run_cli(capsys, "vehicle", "--full")
+    assert code == 0
+    p = tmp_path / "full.toml"
+    p.write_text(out)
+    return str(p)
+
+
+def test_the_full_cars_file_reads_back(full_file):
+    assert lti.read_vehicle(full_file) == FullCar()
+
+
+def test_check_on_a_full_car_end_to_end(full_file, capsys):
+    """check's JSON has the full car's outputs under their names; the text names the
+    coherence and each corner's road holding; --coherence changes roll as the library
+    does."""
+    code, out, err = run_cli(capsys, "check", "--vehicle", full_file, "--layout", "S1",
+                             "--road", "B", "--speed", "20", "--coherence", "independent",
+                             "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    lib = lti.evaluate("S1", Scenario("B", 20.0, vehicle=FullCar(),
+                                      coherence="independent")).case.values
+    for n in ("roll_acc", "travel_fl", "tire_load_rr", "seat_point_acc_wk",
+              "lift_off_rl"):
+        assert d[n] == pytest.approx(lib[n], rel=1e-12), n
+    code, out, err = run_cli(capsys, "check", "--vehicle", full_file, "--layout", "S1")
+    assert code == 0, err
+    assert "two tracks of coherence isotropic" in out
+    assert "road holding rr" in out and "seat position (0.2, 0.37) m" in out
+
+
+@pytest.mark.parametrize("argv, match", [
+    (("check", "--coherence", "0.5"), "--coherence is a full car's"),
+    (("check", "--coherence", "2", "--vehicle", "FULL"), "between -1 and 1"),
+    (("check", "--coherence", "wavy", "--vehicle", "FULL"), "coherence must be one of"),
+    (("check", "--point", "0.1", "--vehicle", "FULL"), "seat_x and seat_y"),
+    (("check", "--objective", "eq24", "--vehicle", "FULL"), "eq24 weighs the half car"),
+    (("check", "--limit", "travel_front<=0.01", "--vehicle", "FULL"), "full car"),
+])
+def test_hostile_command_lines_get_one_line(argv, match, full_file, capsys):
+    argv = [full_file if a == "FULL" else a for a in argv]
+    code, out, err = run_cli(capsys, *argv)
+    assert code == 2 and out == ""
+    assert err.startswith("halfcar: error: ") and err.count("\n") <= 1, err
+    assert match in err
+
+
+def test_a_bad_full_car_file_gets_one_line(tmp_path, capsys):
+    p = tmp_path / "bad.toml"
+    p.write_text("[full_car]\nroll_inertia = -1.0\n")
+    code, _, err = run_cli(capsys, "check", "--vehicle", str(p))
+    assert code == 2 and "roll_inertia" in err and "[full_car]" in err
+    p.write_text("[full_car]\nwheel_count = 4\n")
+    code, _, err = run_cli(capsys, "check", "--vehicle", str(p))
+    assert code == 2 and "no key 'wheel_count'" in err
+
+
+def test_on_identical_tracks_roll_leaves_j():
+    """gamma = 1: roll is exactly zero for every design (not a rounding residue that J would
+    divide by), so the full car's default J drops roll's weight and equals the half car's J
+    with equal weights on its six outputs (each axle's pair of corners weighs 1): 1e-9."""
+    f = lti.evaluate("S1", Scenario("A", 10.0, vehicle=FullCar(), coherence="identical"))
+    assert f.case.values["roll_acc"] == 0.0 == f.case.baseline["roll_acc"]
+    assert f.case.values["roll_acc_we"] == 0.0
+    half = HalfCar(body_mass=690.0, pitch_inertia=1222.0)
+    h = lti.evaluate("S1", Scenario("A", 10.0, vehicle=half),
+                     objective=dict.fromkeys(lti.outputs.RAW, 1.0))
+    assert f.J == pytest.approx(h.J, rel=1e-9)
