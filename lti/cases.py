@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ._validate import positive_finite
-from .errors import InputTypeError
+from .errors import InputError, InputTypeError
 from .norm import as_road
 from .road import Road, check_speed
 from .vehicle import HalfCar
@@ -125,12 +125,16 @@ class EventCase:
         every design, so that a design's metrics never depend on the other designs of a
         batch; a slower design is judged over the same window (its settling time is
         ``inf`` if it has not settled by then).
+    side : {"both", "left", "right"}, default "both"
+        The wheels that meet the event: a full car's left track, its right one, or both
+        (:func:`lti.transient.side_inputs`); any other car meets it on its one track.
     """
 
     event: RoadEvent
     speed: float
     name: str = ""
     duration: float | None = None
+    side: str = "both"
 
     def __post_init__(self) -> None:
         from .events import RoadEvent  # lazy: events only when a problem has them
@@ -139,6 +143,9 @@ class EventCase:
             raise InputTypeError(f"event must be a road event of lti.events, got {self.event!r}"
                             [:200])
         object.__setattr__(self, "speed", check_speed(self.speed))
+        if self.side not in ("both", "left", "right"):
+            raise InputError(f"side must be one of both, left, right, got "
+                             f"{str(self.side)[:40]!r}")
         if self.duration is not None:
             object.__setattr__(self, "duration", positive_finite("duration", self.duration))
 
@@ -149,7 +156,8 @@ class EventCase:
         -------
         dict
             Keys ``event`` (``kind`` and the event's fields; a measured profile by its
-            source, row count and SHA-256), ``speed``, ``name`` and ``duration``.
+            source, row count and SHA-256), ``speed``, ``name``, ``duration`` and, for a
+            one-sided event, ``side``.
         """
         from .events import MeasuredProfile  # lazy: as above
 
@@ -167,4 +175,4 @@ class EventCase:
                      **{f.name: getattr(e, f.name)
                         for f in fields(e)}}  # type: ignore[arg-type]
         return {"event": event, "speed": self.speed, "name": self.name,
-                "duration": self.duration}
+                "duration": self.duration, **({"side": self.side} if self.side != "both" else {})}

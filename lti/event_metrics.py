@@ -468,10 +468,11 @@ class EventMetrics:
         col = {n: k for k, n in enumerate(self.outputs)}
         wcol = {n: k for k, n in enumerate(self.weighted)}
         out: dict = {}
-        for n in ("body_acc", "pitch_acc")[:1 if self.car != "half" else 2]:
+        body = {"half": ("body_acc", "pitch_acc"), "full": ("body_acc", "pitch_acc", "roll_acc")}
+        for n in body.get(self.car, ("body_acc",)):
             out[n] = {"peak": float(self.peak[col[n]]),
                       "peak_to_peak": float(self.peak_to_peak[col[n]])}
-        for n in outputs.names(("weighted",), 0.0, seat=True):  # those of the run
+        for n in outputs.names(("weighted",), 0.0, seat=True, car=self.car):  # the run's
             if n in wcol:
                 k = wcol[n]
                 out[n] = {"peak": float(self.peak[col[n]]), "vdv": float(self.vdv[k]),
@@ -590,6 +591,8 @@ def _metrics(batch: EventBatch, travel_limit, settle, fraction, mtvv_window) -> 
     pk = np.maximum(np.abs(lo), np.abs(hi))
     compression = np.clip(-lo[:, axles[0]], 0.0, None)
     static = np.asarray(vehicle.wheel_loads, dtype=float)
+    if car == "full":  # each corner's, its axle's
+        static = vehicle.per_corner(static)
     lift = lo[:, axles[1]] < -static
     stop = compression >= travel_limit if travel_limit is not None else \
         np.zeros((N, len(axles[0])), dtype=bool)
@@ -1059,7 +1062,7 @@ def event(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspension],
                 ring_t, ring_w, ring_z = slowest_ringing(ld.vehicle, batch)
                 for idx, b in event_runs(ld.vehicle, batch, case.event, case.speed,
                                          window=case.duration, weighted=True,
-                                         point=scenario.point):
+                                         point=scenario.point, side=case.side):
                     m = event_metrics(b, travel_limit=travel_limit)
                     parts.append((np.asarray(members)[idx], m))
                     left = after_window(b, m)
@@ -1214,8 +1217,9 @@ class EventResult(Result):
                       speed=[e.speed for e in sc.events] if several else sc.events[0].speed,
                       fluid=self.fluid, duration=durations if several else durations[0],
                       travel_limit=self.travel_limit, point=sc.point,
-                      measurement_period=self.measurement_period, **extra)
-        rear = (lambda r: {"rear": r.suspension.rear.as_dict()}) if sc.car == "half" else \
+                      measurement_period=self.measurement_period, **extra,
+                      **({"side": sc.events[0].side} if sc.car == "full" else {}))
+        rear = (lambda r: {"rear": r.suspension.rear.as_dict()}) if sc.car != "quarter" else \
             (lambda r: {})  # a quarter car: one strut, the front values
         return {"inputs": echo, "measurement_period": self.measurement_period, "designs": [
             {"layout": r.label, "front": r.suspension.front.as_dict(), **rear(r),
@@ -1252,21 +1256,24 @@ class EventResult(Result):
         case, sc = self.scenario.events[e], self.scenario
         window, rows = case.duration, [r for r in self.rows if r.event == e]
         cars = [ld.vehicle for ld in sc.loads]
-        half = sc.car == "half"
+        half, full = sc.car == "half", sc.car == "full"
         delay = ", ".join(f"{L / case.speed:.3g}" for L in sorted({v.input_lag for v in cars}))
-        out = [f"road event {_event_name(case)} at {case.speed:g} m/s; "
-               + (f"the rear wheel meets it {delay} s after the front" if half else
+        wheels = {"both": "", "left": " under the left wheels only",
+                  "right": " under the right wheels only"}[case.side]
+        out = [f"road event {_event_name(case)}{wheels} at {case.speed:g} m/s; "
+               + (f"the rear wheel meets it {delay} s after the front" if half or full else
                   "one wheel (a quarter car)")]
         out += list(self.car_lines) if self.car_lines is not None else (
             [f"vehicle {self.cars[0]}"] if len(cars) == 1 else
             [f"car {c + 1}: {name}" for c, name in enumerate(self.cars)])
-        first, last = ("the front wheel", "the rear wheel") if half else ("the wheel",) * 2
+        first, last = (("the front wheel", "the rear wheel") if half or full
+                       else ("the wheel",) * 2)
         how = (f"auto: until S0 has decayed to 0.1 %, at least 1 s after {last} left the "
                "event" if self.auto[e] else self.words["duration"])
         out.append(f"measurement period 0 to {window:.4g} s from {first} meeting the "
                    f"event, the same for every row ({how}); every number below is over it")
         sfx = outputs.AXLE_SUFFIXES[sc.car]
-        tags = [" f", " r"] if half else [""]
+        tags = [" f", " r"] if half else [f" {x[1:]}" for x in sfx] if full else [""]
         head = ["design", "model", "body peak", "Wk VDV", "Wk MTVV", "crest",
                 *(f"compr{t}" for t in tags), *(f"tyre min{t}" for t in tags), "settle"]
         units = ["", "", "m/s^2", "m/s^1.75", "m/s^2", "-", *["mm"] * len(tags),
@@ -1274,6 +1281,8 @@ class EventResult(Result):
         if sc.seat:  # the driver's: the seat's Wk-weighted VDV
             head.insert(6, "seat VDV")
             units.insert(6, "m/s^1.75")
+        if full:  # roll, and the VDV at the seat position
+            head[3:3], units[3:3] = ["roll peak", "seat VDV"], ["rad/s^2", "m/s^1.75"]
         if len(cars) > 1:
             head.insert(1, "car")
             units.insert(1, "")
@@ -1284,6 +1293,8 @@ class EventResult(Result):
             m, wk = row.metrics, row.metrics["body_acc_wk"]
             settle = m["settling_time"]
             line = [row.label[:11], row.model, f"{m['body_acc']['peak']:.4g}",
+                    *([f"{m['roll_acc']['peak']:.4g}", f"{m['seat_point_acc_wk']['vdv']:.4g}"]
+                      if full else []),
                     f"{wk['vdv']:.4g}", f"{wk['mtvv']:.4g}", f"{wk['crest_factor']:.3g}",
                     *([f"{m['seat_acc_wk']['vdv']:.4g}"] if sc.seat else []),
                     *(f"{m[f'travel{x}']['compression'] * 1e3:.4g}" for x in sfx),
@@ -1315,7 +1326,8 @@ class EventResult(Result):
     def _notes(self, row: EventRow, simulated, window: float, event_end: float) -> list[str]:
         """The notes of one row: lift-off, bump stop, ringing beyond the period."""
         m, name, out = row.metrics, self.name_of(row), []
-        axles = ("front", "rear") if self.scenario.car == "half" else ("",)
+        axles = {"half": ("front", "rear"), "full": outputs.CORNERS}.get(self.scenario.car,
+                                                                        ("",))
         lifts = [ax for ax in axles if m[f"lift_off{'_' * bool(ax)}{ax}"]]
         if lifts:
             if row.model == "ideal":
@@ -1324,7 +1336,8 @@ class EventResult(Result):
                         "lift-off are not physical; " + (
                             f"its {sim} row simulates the flight" if sim else
                             f"{self.words['fluid']} simulates the flight (one-sided tyre "
-                            "contact)" if axles[0] and not self.scenario.seat else
+                            "contact)" if self.scenario.car == "half" and not self.scenario.seat
+                            else
                             "the simulator of the flight is the half car's without a seat "
                             "(none for this car yet)"))
             else:

@@ -471,13 +471,18 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "to keep out a ringing body (1: none oscillates; lti.modes)",
            compute=lambda body: body.least_zeta, short="body zeta", car="half quarter"),
     _event("event_body_acc_peak", "m/s^2", "peak body acceleration over the road events",
-           _ev_peak("body_acc"), car="half quarter"),
+           _ev_peak("body_acc"), car="any"),
     _event("event_pitch_acc_peak", "rad/s^2", "peak pitch acceleration over the events",
-           _ev_peak("pitch_acc")),
+           _ev_peak("pitch_acc"), car="half full"),
+    _event("event_roll_acc_peak", "rad/s^2", "peak roll acceleration over the events",
+           _ev_peak("roll_acc"), car="full"),
+    _event("event_seat_point_acc_wk_vdv", "m/s^1.75", "VDV of the Wk-weighted acceleration "
+           "at the seat position", _ev_weighted("vdv", "seat_point_acc_wk"),
+           needs=("seat_point_acc_wk",), car="full"),
     _event("event_body_acc_wk_vdv", "m/s^1.75", "VDV of the Wk-weighted body acceleration",
-           _ev_weighted("vdv", "body_acc_wk"), needs=("body_acc_wk",), car="half quarter"),
+           _ev_weighted("vdv", "body_acc_wk"), needs=("body_acc_wk",), car="any"),
     _event("event_body_acc_wk_mtvv", "m/s^2", "MTVV of the Wk-weighted body acceleration",
-           _ev_weighted("mtvv", "body_acc_wk"), needs=("body_acc_wk",), car="half quarter"),
+           _ev_weighted("mtvv", "body_acc_wk"), needs=("body_acc_wk",), car="any"),
     _event("event_point_acc_wk_vdv", "m/s^1.75", "VDV of the Wk-weighted point acceleration",
            _ev_weighted("vdv", "point_acc_wk"), needs=("point_acc_wk",), point_only=True),
     _event("event_seat_acc_wk_vdv", "m/s^1.75", "VDV of the Wk-weighted seat acceleration",
@@ -511,6 +516,18 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
     _event("event_unload_ratio_rear", "-",
            "largest loss of rear wheel load in the events over the static wheel load "
            "(above 1: lift-off; <= 1 states 'no lift-off')", _ev_unload(1)),
+    *(_event(f"event_compression_{c}", "m", f"largest {CORNER_WORDS[c]} compression in the "
+             "events, at the wheel", _ev_axle("compression", i), car="full")
+      for i, c in enumerate(CORNERS)),
+    *(_event(f"event_extension_{c}", "m", f"largest {CORNER_WORDS[c]} extension in the "
+             "events, at the wheel", _ev_axle("extension", i), car="full")
+      for i, c in enumerate(CORNERS)),
+    *(_event(f"event_wheel_load_min_{c}", "N", f"smallest {CORNER_WORDS[c]} wheel load in the "
+             "events (static + dynamic; below 0: lift-off)", _ev_wheel(i), worst="min",
+             car="full") for i, c in enumerate(CORNERS)),
+    *(_event(f"event_unload_ratio_{c}", "-", f"largest loss of {CORNER_WORDS[c]} wheel load "
+             "in the events over the static wheel load (above 1: lift-off)", _ev_unload(i),
+             car="full") for i, c in enumerate(CORNERS)),
     _event("event_compression", "m", "largest compression in the events, at the wheel (the "
            "strut's: times its motion ratio)", _ev_axle("compression", 0), car="quarter"),
     _event("event_extension", "m", "largest extension in the events, at the wheel (the "
@@ -521,7 +538,7 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "static wheel load (above 1: lift-off; <= 1 states 'no lift-off')", _ev_unload(0),
            car="quarter"),
     _event("event_settling_time", "s", "time to settle within 5 % of the event's peaks",
-           lambda m: m.settling_time, car="half quarter"),
+           lambda m: m.settling_time, car="any"),
 )}
 
 

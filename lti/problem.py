@@ -1300,7 +1300,7 @@ def _event_metrics(vehicle, designs: Suspension, case: EventCase, weighted: bool
     assert case.duration is not None  # the problem sets every window (_event_windows)
     runs = event_runs(vehicle, designs, case.event, case.speed,
                       window=case.duration, duration=case.duration, weighted=weighted,
-                      point=point)
+                      point=point, side=case.side)
     return runs_metrics(runs)
 
 

@@ -116,7 +116,7 @@ from .vehicle import HalfCar
 __all__ = ["EventGrid", "EventBatch", "EventResponse", "event_grid", "foh_matrices",
            "simulate_event", "event_extrema", "event_response_batch", "event_response",
            "event_runs", "measurement_period", "mode_summary", "ring_rates", "grid_rings",
-           "slowest_ringing",
+           "slowest_ringing", "side_inputs", "SIDES",
            "INPUT_TOL", "SAMPLES_PER_PERIOD", "SUBSTEPS", "ZETA_RING", "STEP_MAX",
            "DECAY_FRACTION", "MIN_TAIL", "MAX_DECAY_TIME", "MAX_STEPS", "MAX_MEMORY",
            "SHORTEN"]
@@ -214,6 +214,45 @@ def ring_rates(vehicle: HalfCar, designs: Suspension, *, weighted: bool = False,
         st, _, rg = _summary(lam)
         out[idx] = np.where(st, rg, np.inf)
     return out
+
+
+#: Which wheels meet a road event: a full car's left or right track, or both (every other
+#: vehicle model's events lie across its one track).
+SIDES = ("both", "left", "right")
+
+
+def side_inputs(vehicle: HalfCar, side: str = "both") -> np.ndarray | None:
+    """How an event's front and rear elevation reach a vehicle's road inputs.
+
+    Parameters
+    ----------
+    vehicle : HalfCar, QuarterCar or FullCar
+        The car.
+    side : {"both", "left", "right"}, default "both"
+        The wheels that meet the event: on a full car its left wheels (fl, rl), its right
+        ones or all four; any other car takes ``"both"`` only (one track).
+
+    Returns
+    -------
+    ndarray of shape (4, 2), or None
+        A full car's map from ``[z_front, z_rear]`` to its four wheels (``lti.full_car``'s
+        corner order); None for a car whose inputs are already front and rear.
+
+    Raises
+    ------
+    ValueError
+        For another side, or a one-sided event on a car with one track.
+    """
+    if side not in SIDES:
+        raise InputError(f"side must be one of {', '.join(SIDES)}, got {str(side)[:40]!r}")
+    if vehicle.kind != "full":
+        if side != "both":
+            raise InputError(f"side={side!r} is a full car's (its left or right wheels); a "
+                             f"{vehicle.kind} car meets an event on its one track: leave side "
+                             "out")
+        return None
+    on = {"both": (1.0, 1.0), "left": (1.0, 0.0), "right": (0.0, 1.0)}[side]
+    return np.array([[on[0], 0.0], [on[1], 0.0], [0.0, on[0]], [0.0, on[1]]])
 
 
 def _groups(vehicle: HalfCar, front, front_params, rear, rear_params, weighted: bool,
@@ -929,7 +968,7 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
                          speed: float, *, weighted: bool = False, point: float | None = None,
                          duration: float | str = "auto", window: float | None = None,
                          step: float | None = None, coarse: bool = True,
-                         ring: float | None = None) -> EventBatch:
+                         ring: float | None = None, side: str = "both") -> EventBatch:
     """Exact time responses of many designs to one road event, on one common grid.
 
     Parameters
@@ -963,6 +1002,8 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
         (:func:`ring_rates`): a grid that depends on nothing but the event, the speed and
         this number, so that a design's response does not depend on the other designs of
         the batch.  Refused if a design rings faster.
+    side : {"both", "left", "right"}, default "both"
+        A full car's wheels that meet the event (:func:`side_inputs`).
 
     Returns
     -------
@@ -998,13 +1039,18 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     window = None if window is None else _positive("window", window, "s")
     groups = _groups(vehicle, front, front_params, rear, rear_params, weighted, point)
     return _run_groups(vehicle, groups, point if weighted else False, event, speed,
-                       duration=duration, window=window, step=step, coarse=coarse, ring=ring)
+                       duration=duration, window=window, step=step, coarse=coarse, ring=ring,
+                       side=side)
 
 
 def _run_groups(vehicle: HalfCar, groups: list, point, event: RoadEvent, speed: float, *,
-                duration, window, step, coarse, ring) -> EventBatch:
+                duration, window, step, coarse, ring, side: str = "both") -> EventBatch:
     """:func:`event_response_batch` of the groups of :func:`_groups` (``point`` False for
-    the unweighted outputs)."""
+    the unweighted outputs); a full car's four inputs taken to the event's front and rear
+    elevation on ``side`` (:func:`side_inputs`)."""
+    S = side_inputs(vehicle, side)
+    if S is not None:
+        groups = [(idx, A, E @ S, C, D @ S, lam) for idx, A, E, C, D, lam in groups]
     seat, car = vehicle.seat is not None, vehicle.kind
     names = outputs.raw_columns(seat, car) if point is False else \
         outputs.solved_columns(point, seat=seat, car=car)
@@ -1088,7 +1134,8 @@ class EventResponse:
 def event_response(vehicle: HalfCar, suspension: Suspension, event: RoadEvent,
                    speed: float, *, weighted: bool = False, point: float | None = None,
                    duration: float | str = "auto", window: float | None = None,
-                   step: float | None = None, ring: float | None = None) -> EventResponse:
+                   step: float | None = None, ring: float | None = None,
+                   side: str = "both") -> EventResponse:
     """Exact time response of one design to a road event.
 
     Parameters
@@ -1113,6 +1160,8 @@ def event_response(vehicle: HalfCar, suspension: Suspension, event: RoadEvent,
         Fine step, s; default by the rule of :func:`event_grid`.
     ring : float, optional
         The ringing rate the grid samples, 1/s (:func:`event_response_batch`).
+    side : {"both", "left", "right"}, default "both"
+        A full car's wheels that meet the event (:func:`side_inputs`).
 
     Returns
     -------
@@ -1147,7 +1196,7 @@ def event_response(vehicle: HalfCar, suspension: Suspension, event: RoadEvent,
             raise InputTypeError(f"{axle} must be a Strut, got {s!r}"[:300])
     b = event_response_batch(vehicle, front.network, front.vector, rear.network, rear.vector,
                              event, speed, weighted=weighted, point=point, duration=duration,
-                             window=window, step=step, ring=ring)
+                             window=window, step=step, ring=ring, side=side)
     if b.status[0] == "unstable":
         raise UnstableDesignError(f"the design's response to the event does not decay: "
                                   f"{diagnose(vehicle, front, rear)}")
@@ -1237,8 +1286,8 @@ def grid_rings(vehicle: HalfCar, designs: Suspension, *, weighted: bool = False,
 
 def event_runs(vehicle: HalfCar, designs: Suspension, event: RoadEvent,
                speed: float, *, window: float, duration: float | str = "auto",
-               weighted: bool = False,
-               point: float | None = None) -> list[tuple[np.ndarray, EventBatch]]:
+               weighted: bool = False, point: float | None = None,
+               side: str = "both") -> list[tuple[np.ndarray, EventBatch]]:
     """Every design on its own grid (:func:`grid_rings`), measured over one window.
 
     The one computation behind the ``event`` command and the event outputs of
@@ -1266,6 +1315,8 @@ def event_runs(vehicle: HalfCar, designs: Suspension, event: RoadEvent,
         Append the ISO 2631-1 weighted accelerations.
     point : float, optional
         Body point ahead of the CG, m, for ``point_acc_wk`` (implies ``weighted``).
+    side : {"both", "left", "right"}, default "both"
+        A full car's wheels that meet the event (:func:`side_inputs`).
 
     Returns
     -------
@@ -1297,7 +1348,7 @@ def event_runs(vehicle: HalfCar, designs: Suspension, event: RoadEvent,
                 part.append((np.searchsorted(idx, g_idx[m]), A[m], E[m], C[m], D[m], lam[m]))
         out.append((idx, _run_groups(vehicle, part, point if weighted else False, event, speed,
                                      duration=duration, window=window, step=None, coarse=True,
-                                     ring=None if k < 0 else float(k))))
+                                     ring=None if k < 0 else float(k), side=side)))
     return out
 
 

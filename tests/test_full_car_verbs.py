@@ -265,3 +265,113 @@ def test_on_identical_tracks_roll_leaves_j():
     h = lti.evaluate("S1", Scenario("A", 10.0, vehicle=half),
                      objective=dict.fromkeys(lti.outputs.RAW, 1.0))
     assert f.J == pytest.approx(h.J, rel=1e-9)
+
+
+# -- road events on one side --------------------------------------------------------------
+
+def _event(side, design="S1", car=FULL, **kw):
+    from lti.events import Pothole
+    from lti.transient import event_response
+
+    return event_response(car, lti.Suspension(design), Pothole(0.05, 0.5), 10.0,
+                          weighted=True, side=side, duration=3.0, **kw)
+
+
+def test_left_plus_right_is_both_sides():
+    """Superposition (the model is linear): the left-only and the right-only responses add
+    up to the both-sides one, sample by sample, for every output (1e-10 of its scale); the
+    peak of the sum is the both-sides run's peak, not the sum of the peaks (roll: the two
+    sides' cancel)."""
+    left, right, both = (_event(s) for s in ("left", "right", "both"))
+    for n, y in both.outputs.items():
+        scale = max(np.abs(left.outputs[n]).max(), 1e-300)
+        assert np.abs(left.outputs[n] + right.outputs[n] - y).max() <= 1e-10 * scale, n
+    roll_l, roll_b = np.abs(left.outputs["roll_acc"]).max(), np.abs(both.outputs["roll_acc"]).max()
+    assert roll_b <= 1e-9 * roll_l  # both sides: no roll
+    assert np.abs(both.outputs["body_acc"]).max() < (np.abs(left.outputs["body_acc"]).max()
+                                                     + np.abs(right.outputs["body_acc"]).max())
+
+
+def test_a_left_pothole_is_the_mirror_of_a_right_one():
+    """The car is left-right symmetric: a right-side pothole gives the left one's corner
+    histories with left and right swapped and the roll reversed (1e-12)."""
+    left, right = _event("left"), _event("right")
+    for a, b in (("travel_fl", "travel_fr"), ("tire_load_rl", "tire_load_rr")):
+        assert np.abs(left.outputs[a] - right.outputs[b]).max() <= 1e-12 * np.abs(
+            left.outputs[a]).max()
+    assert np.abs(left.outputs["roll_acc"] + right.outputs["roll_acc"]).max() <= 1e-12 * \
+        np.abs(left.outputs["roll_acc"]).max()
+
+
+def test_both_sides_on_the_full_car_is_the_half_cars_event():
+    """Both wheels of each axle on the event: the full car's heave, pitch and corners equal
+    the half car's event with half the body (another model and run, on the same grid: one
+    ringing rate for both), 1e-9 of each scale."""
+    full = _event("both", "S3b", ring=2000.0)
+    from lti.events import Pothole
+    from lti.transient import event_response
+
+    half = event_response(HALF, lti.Suspension("S3b"), Pothole(0.05, 0.5), 10.0,
+                          weighted=True, duration=3.0, ring=2000.0)
+    assert np.array_equal(full.times, half.times)
+    for f, h in (("body_acc", "body_acc"), ("pitch_acc", "pitch_acc"),
+                 ("travel_fl", "travel_front"), ("tire_load_rr", "tire_load_rear")):
+        scale = np.abs(half.outputs[h]).max()
+        assert np.abs(full.outputs[f] - half.outputs[h]).max() <= 1e-9 * scale, f
+
+
+def test_the_event_metrics_per_corner():
+    """A left pothole: the metrics name each corner; the left wheels compress, the right ones
+    hardly; the wheel-load minimum is the corner's static load plus its dynamic minimum."""
+    from lti.event_metrics import event_metrics
+
+    m = event_metrics(_event("left"), travel_limit=0.08)
+    d = m.to_dict()
+    assert {"roll_acc", "seat_point_acc_wk", "travel_fl", "lift_off_rr"} <= set(d)
+    assert d["travel_fl"]["compression"] > 10 * d["travel_fr"]["compression"]
+    static = FULL.per_corner(FULL.wheel_loads)
+    assert m.static_wheel_load.tolist() == static.tolist()
+
+
+def test_a_one_sided_event_in_the_design_problem():
+    """check/optimize's event outputs on a full car: a left pothole's roll peak and each
+    corner's wheel-load minimum, against the transient run directly."""
+    from lti.cases import EventCase
+    from lti.events import Pothole
+
+    case = EventCase(Pothole(0.05, 0.5), 10.0, side="left", duration=3.0)
+    scen = Scenario("A", 10.0, vehicle=FULL, events=[case])
+    a = lti.evaluate("S1", scen, objective={"event_roll_acc_peak": 1.0})
+    run = _event("left")
+    sampled = np.abs(run.outputs["roll_acc"]).max()
+    # the problem's peak is the continuous response's, refined between its own grid's
+    # samples: at least the samples' and within the grid rule's 0.12 % of them
+    assert sampled * (1 - 1e-9) <= a.event_values["event_roll_acc_peak"] <= sampled * 1.0013
+
+
+@pytest.mark.parametrize("argv, match", [
+    (("event", "--layout", "S1", "--event", "bump:height=0.05,length=0.5", "--side", "left"),
+     "--side left is a full car's"),
+    (("check", "--event", "bump:height=0.05,length=0.5", "--side", "right"),
+     "--side right is a full car's"),
+    (("event", "--layout", "S1", "--event", "bump:height=0.05,length=0.5", "--side", "top",
+      "--vehicle", "FULL"), "invalid choice"),
+])
+def test_one_sided_events_on_a_car_with_one_track_are_refused(argv, match, full_file, capsys):
+    argv = [full_file if a == "FULL" else a for a in argv]
+    code, out, err = run_cli(capsys, *argv)
+    assert code == 2 and out == "" and match in err
+
+
+def test_the_event_command_on_a_full_car(full_file, capsys):
+    code, out, err = run_cli(capsys, "event", "--vehicle", full_file, "--layout", "S1",
+                             "--event", "pothole:depth=0.05,length=0.5", "--side", "left",
+                             "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["inputs"]["side"] == "left"
+    m = d["designs"][0]["metrics"]
+    assert m["roll_acc"]["peak"] > 1.0 and m["lift_off_fl"] and not m["lift_off_fr"]
+    code, out, err = run_cli(capsys, "event", "--vehicle", full_file, "--layout", "S1",
+                             "--event", "pothole:depth=0.05,length=0.5", "--side", "left")
+    assert "under the left wheels only" in out and "roll peak" in out

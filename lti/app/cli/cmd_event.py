@@ -27,7 +27,8 @@ from pathlib import Path
 from lti.errors import InputError
 from lti.outputs import AXLE_SUFFIXES
 
-from .common import checked_output, emit, labelled_designs, vehicle_lines, vehicles_of, write_atomic
+from .common import (checked_output, emit, labelled_designs, side_of, vehicle_lines, vehicles_of,
+                     write_atomic)
 from .event_spec import parse_event
 from .parsing import parse_fluid, parse_number
 
@@ -55,7 +56,8 @@ def scenario_of_event(args, cars):
     auto = args.duration.strip().lower() == "auto"
     window = None if auto else _positive(args.duration, "--duration", "time",
                                          "auto or a positive number of seconds")
-    case = EventCase(parse_event(args.event), args.speed, name=args.event, duration=window)
+    case = EventCase(parse_event(args.event), args.speed, name=args.event, duration=window,
+                     side=side_of(args, cars[0][1].kind))
     return Scenario(loads=[LoadCase(car, name=name) for name, car in cars], events=[case],
                     point=args.point)
 

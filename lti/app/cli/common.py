@@ -35,7 +35,7 @@ __all__ = ["Once", "OnceFlag", "Repeat", "add_constraint_args", "add_objective_a
            "vehicle_lines",
            "add_case_args", "add_profile_args", "scenario_of", "vehicles_of", "check_n1",
            "add_vehicle_args", "add_road_args", "vehicle_of", "road_of", "suspension_of",
-           "coherence_of",
+           "coherence_of", "add_side_arg", "side_of",
            "layout_of", "emit", "emit_json", "checked_output", "write_atomic",
            "package_version", "finite_or_none"]
 
@@ -336,6 +336,7 @@ def add_event_args(p) -> None:
     p.add_argument("--event", default=None, action=Repeat, metavar="SPEC",
                    help=EVENT_HELP + "; may be repeated: the event_* outputs are the worst "
                         "over the events")
+    add_side_arg(p)
     p.add_argument("--event-speed", type=SPEED, default=None, action=Once,
                    metavar="SPEED", help="speed over the events, m/s or with a unit "
                                          "(30km/h) (default: --speed)")
@@ -344,6 +345,24 @@ def add_event_args(p) -> None:
     p.add_argument("--event-travel-max", default=None, action=Once, metavar="METRES",
                    help="largest compression in the events at the wheel (the bump-stop clearance "
                         "over the motion ratio), m")
+
+
+def add_side_arg(p) -> None:
+    """``--side left|right|both``: a full car's wheels that meet the events."""
+    p.add_argument("--side", default="both", choices=("left", "right", "both"), action=Once,
+                   help="the wheels that meet every event: a full car's left wheels, its "
+                        "right ones or both (every other car meets an event on its one "
+                        "track)")
+
+
+def side_of(args, car: str) -> str:
+    """``--side``, refused on a car with one track unless it is ``both``."""
+    side = getattr(args, "side", "both")
+    if side != "both" and car != "full":
+        raise InputError(f"--side {side} is a full car's (its {side} wheels); the {car} car "
+                         "meets an event on its one track (a [full_car] vehicle file: "
+                         "halfcar vehicle --full)")
+    return side
 
 
 def events_of(args) -> tuple:
@@ -359,7 +378,8 @@ def events_of(args) -> tuple:
     from .event_spec import parse_event  # lazy: as above
 
     speed = args.event_speed if args.event_speed is not None else args.speed
-    return tuple(EventCase(parse_event(t), speed, name=t) for t in texts)
+    side = side_of(args, vehicles_of(args)[0].kind)
+    return tuple(EventCase(parse_event(t), speed, name=t, side=side) for t in texts)
 
 
 def add_road_args(p, grade: bool = True) -> None:

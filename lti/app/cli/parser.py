@@ -275,6 +275,7 @@ def _event(sub) -> None:
     e.add_argument("--kt", type=STIFFNESS, default=None, action=Once,
                    help="tyre stiffness of both wheels, N/m (overrides the vehicle's)")
     e.add_argument("--event", required=True, action=Once, metavar="SPEC", help=EVENT_HELP)
+    common.add_side_arg(e)
     e.add_argument("--speed", type=SPEED, default=10.0, action=Once,
                    help="speed, m/s, or with a unit: 30km/h")
     e.add_argument("--point", type=float, default=None, action=Once,

@@ -25,7 +25,7 @@ from lti.search import check_command
 from ..reproducible import printed_optimum
 from .markdown import Prose, code, md_table
 from .output import start, write_report
-from .realcar import top_networks
+from .realcar import CONSTRAINTS, SAG_MAX, top_networks
 
 __all__ = ["COHERENCES", "compute", "build", "main"]
 
@@ -35,6 +35,8 @@ COHERENCES = ("identical", "isotropic", "independent")
 ROAD, SPEED, SEED = "A", 10.0, 0
 #: The vehicle file written beside the report.
 CAR_FILE = "fullcar.toml"
+#: The one-sided event: a 5 cm deep, 0.5 m long pothole under the left wheels at SPEED.
+POTHOLE = lti.Pothole(0.05, 0.5)
 #: The half car of the same corners: the full car's body halved (one strut per axle).
 HALF = lti.HalfCar(body_mass=FullCar().body_mass / 2, pitch_inertia=FullCar().pitch_inertia / 2)
 #: The half car's objective that equals the full car's default on identical tracks: equal
@@ -50,21 +52,34 @@ def realisable(network: str) -> bool:
     return net.realize([1e3 + 7.0 * i for i in range(len(net.names))]).order <= POLY_MAX_ORDER
 
 
+def _pothole(car, design, side: str) -> dict:
+    """The pothole's metrics of one design (``halfcar event``'s, as its JSON gives them)."""
+    from lti.event_metrics import event
+
+    scen = lti.Scenario(vehicle=car, events=[lti.EventCase(POTHOLE, SPEED, side=side)])
+    return event({"design": design}, scen).rows[0].metrics
+
+
 def compute(networks) -> dict:
-    """``{(network, coherence or "half"): (J, roll_acc, comfort_av, design)}``, each network
-    tuned on each case, as printed."""
+    """``{(network, coherence or "half"): (J, roll_acc, comfort_av, design, pothole)}``:
+    each network tuned on each case under :data:`CONSTRAINTS`, as printed, and its metrics
+    over :data:`POTHOLE` (under the left wheels of the full car tuned on the isotropic road,
+    under both wheels of the half car)."""
     out = {}
     for net in networks:
         scen = lti.Scenario(ROAD, SPEED, vehicle=HALF)
         opt = printed_optimum(lti.optimize(net, scen, objective=HALF_OBJECTIVE, seed=SEED,
-                                           progress=False))
-        out[net, "half"] = (opt.J, None, None, opt.suspension)
+                                           constraints=CONSTRAINTS, progress=False))
+        out[net, "half"] = (opt.J, None, None, opt.suspension,
+                            _pothole(HALF, opt.suspension, "both"))
         for coh in COHERENCES:
             scen = lti.Scenario(ROAD, SPEED, vehicle=FullCar(), coherence=coh)
-            opt = printed_optimum(lti.optimize(net, scen, seed=SEED, progress=False))
-            a = lti.evaluate(opt.suspension, scen)
+            opt = printed_optimum(lti.optimize(net, scen, seed=SEED, constraints=CONSTRAINTS,
+                                               progress=False))
+            a = lti.evaluate(opt.suspension, scen, constraints=CONSTRAINTS)
+            hole = _pothole(FullCar(), opt.suspension, "left") if coh == "isotropic" else None
             out[net, coh] = (a.J, a.case.values["roll_acc"], a.case.values["comfort_av"],
-                             opt.suspension)
+                             opt.suspension, hole)
     return out
 
 
@@ -85,7 +100,7 @@ def build(out: Path, results: dict, networks, skipped=()) -> None:
     write_report(out / CAR_FILE, car.to_toml())
     lines = prose.lines("intro", seed=SEED, road=ROAD, speed=SPEED, roll=car.roll_inertia,
                         track=car.track_front, x=car.seat_x, y=car.seat_y,
-                        weights=lti.fitness.FULL_WEIGHTS)
+                        weights=lti.fitness.FULL_WEIGHTS, sag_mm=SAG_MAX * 1e3)
     if skipped:
         lines += prose.lines("skipped", networks=", ".join(f"`{n}`" for n in skipped),
                              order=POLY_MAX_ORDER)
@@ -105,6 +120,23 @@ def build(out: Path, results: dict, networks, skipped=()) -> None:
                          j_ind=results[best["independent"], "independent"][0],
                          roll0=results["S0", "isotropic"][1],
                          roll_best=results[best["isotropic"], "isotropic"][1])
+    lines += prose.lines("pothole", depth=POTHOLE.depth * 1e3, length=POTHOLE.length,
+                         speed=SPEED)
+    head = ["network", "roll peak rad/s²", "seat VDV m/s^1.75", "body peak m/s²",
+            "tyre min fl N", "tyre min fr N", "lift-off", "half car: body peak m/s²",
+            "half car: Wk VDV m/s^1.75", "half car: lift-off"]
+
+    def lifted(m, corners):
+        return ", ".join(c for c in corners if m[f"lift_off_{c}"]) or "none"
+    rows = []
+    for n in networks:
+        m, h = results[n, "isotropic"][4], results[n, "half"][4]
+        rows.append([_name(n), f"{m['roll_acc']['peak']:.3f}",
+                     f"{m['seat_point_acc_wk']['vdv']:.3f}", f"{m['body_acc']['peak']:.3f}",
+                     f"{m['tire_load_fl']['min']:.0f}", f"{m['tire_load_fr']['min']:.0f}",
+                     lifted(m, lti.outputs.CORNERS), f"{h['body_acc']['peak']:.3f}",
+                     f"{h['body_acc_wk']['vdv']:.3f}", lifted(h, ("front", "rear"))])
+    lines += md_table(head, rows)
     lines += prose.lines("open")
     lines += prose.lines("rechecks")
     for net in networks:
