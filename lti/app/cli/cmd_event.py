@@ -27,8 +27,15 @@ from pathlib import Path
 from lti.errors import InputError
 from lti.outputs import AXLE_SUFFIXES
 
-from .common import (checked_output, emit, labelled_designs, side_of, vehicle_lines, vehicles_of,
-                     write_atomic)
+from .common import (
+    checked_output,
+    emit,
+    labelled_designs,
+    side_of,
+    vehicle_lines,
+    vehicles_of,
+    write_atomic,
+)
 from .event_spec import parse_event
 from .parsing import parse_fluid, parse_number
 
