@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: test test-slow test-faults lint tables validation bode bench bench-six figures catalogue events usage realcar limits all clean \
+.PHONY: test test-slow test-faults lint tables validation bode bench bench-six bench-fullcar figures catalogue events usage realcar fullcar limits all clean \
         docs docs-linkcheck docs-screenshots
 
 $(STAMP): pyproject.toml
@@ -59,6 +59,16 @@ usage: $(STAMP)
 realcar: $(STAMP)
 	MPLBACKEND=Agg $(PY) -m lti.app.reports.realcar
 
+# the full car (issue 27): S0-S3b and the catalogue's best network under each road coherence,
+# beside the half car, and a pothole under the left wheels (about 3 minutes)
+fullcar: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m lti.app.reports.fullcar
+
+# the full car's catalogue on 2 workers beside its estimate (issue 27; about 15 minutes)
+# -> its section of reports/bench.md
+bench-fullcar: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m lti.app.bench --only bench_fullcar_catalogue
+
 # how good can any suspension be (issue 26): the active limit, the best positive-real strut
 # of degrees 1-4 and the six-element catalogue (about 2 minutes, and 22 more on 2 cores for
 # the catalogue unless its checkpoint in .cache/limits/ holds it)
@@ -70,7 +80,7 @@ limits: $(STAMP)
 bench-six: $(STAMP)
 	MPLBACKEND=Agg $(PY) -m lti.app.bench --only bench_catalogue6
 
-all: tables validation bode figures catalogue events usage realcar limits bench
+all: tables validation bode figures catalogue events usage realcar fullcar limits bench
 
 # the documentation site (issue 19): Sphinx from the docs extra, installed once into .venv
 DOCS_STAMP := $(VENV)/.installed-docs

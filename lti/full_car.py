@@ -34,7 +34,7 @@ import numpy as np
 
 from ._validate import finite_number, validate_fields
 from .errors import InputError
-from .network import Network
+from .network import Network, Strut, parse_network
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only
     from .road import Road
@@ -74,6 +74,20 @@ _NONNEGATIVE = ("front_tire_damping", "rear_tire_damping", "front_anti_roll_stif
 _SIGNED = ("seat_x", "seat_y")
 
 
+def _anti_roll(value: object, where: str) -> Strut | None:
+    """An anti-roll network from a file's table (``network`` and its values), or as is."""
+    if value is None or isinstance(value, Strut):
+        return value
+    if not isinstance(value, Mapping) or "network" not in value:
+        raise InputError(f"{where} must be a table with network = '...' and its values, got "
+                         f"{str(value)[:60]!r}")
+    values = {k: v for k, v in value.items() if k != "network"}
+    try:
+        return Strut(parse_network(str(value["network"])), values, where)
+    except (ValueError, TypeError) as e:
+        raise InputError(f"{where}: {e}") from None
+
+
 @dataclass(frozen=True)
 class FullCar:
     """Full-car vehicle parameters: a body that heaves, pitches and rolls, four wheels.
@@ -102,6 +116,13 @@ class FullCar:
         Strut travel per unit wheel travel, ``-``.
     front_anti_roll_stiffness, rear_anti_roll_stiffness : float
         Each axle's anti-roll bar, N m/rad of body roll relative to the axle (0: none).
+    front_anti_roll, rear_anti_roll : Strut, optional
+        An axle's anti-roll *network* instead of a plain bar: springs (N m/rad), dampers
+        (N m s/rad) and inerters (kg m^2) on the axle's twist, as a strut's network acts
+        on its travel, e.g. ``Strut("k | b", {"k": 15000.0, "b": 3.0})`` (a bar with a
+        rotary inerter across it).  Not with the axle's ``*_anti_roll_stiffness``; in a
+        file a ``[full_car.front_anti_roll]`` table with ``network = "k | b"`` and the
+        values.
     seat_x, seat_y : float
         The comfort point (the floor under the driver's seat), m ahead of and left of the
         CG, on the body: ``-b <= seat_x <= a``, ``|seat_y|`` at most half the wider track
@@ -129,6 +150,8 @@ class FullCar:
     rear_anti_roll_stiffness: float = 0.0
     seat_x: float = DEFAULT_SEAT[0]
     seat_y: float = DEFAULT_SEAT[1]
+    front_anti_roll: Strut | None = None
+    rear_anti_roll: Strut | None = None
 
     #: The vehicle model (the registry's outputs of a full car come with issue 27).
     kind: ClassVar[str] = "full"
@@ -154,8 +177,20 @@ class FullCar:
 
     def __post_init__(self) -> None:
         names = [f.name for f in fields(self)]
-        validate_fields(self, positive=[n for n in names if n not in (*_NONNEGATIVE, *_SIGNED)],
+        networks = ("front_anti_roll", "rear_anti_roll")
+        for axle in ("front", "rear"):
+            net = getattr(self, f"{axle}_anti_roll")
+            if net is not None and not isinstance(net, Strut):
+                raise InputError(f"{axle}_anti_roll must be a Strut (a network with its "
+                                 f"values) or None, got {str(net)[:60]!r}")
+        validate_fields(self, positive=[n for n in names
+                                        if n not in (*_NONNEGATIVE, *_SIGNED, *networks)],
                         nonnegative=list(_NONNEGATIVE))
+        for axle in ("front", "rear"):
+            if getattr(self, f"{axle}_anti_roll") is not None and \
+                    getattr(self, f"{axle}_anti_roll_stiffness") > 0:
+                raise InputError(f"give {axle}_anti_roll_stiffness or a {axle}_anti_roll "
+                                 "network, not both (a bar is the network 'k')")
         for name in _SIGNED:
             object.__setattr__(self, name, finite_number("", name, getattr(self, name), "m"))
         for name, (lo, hi, unit) in FULL_CAR_RANGE.items():
@@ -193,14 +228,17 @@ class FullCar:
             an out-of-range value, the message prefixed ``source``.
         """
         known = [f.name for f in fields(cls)]
+        values = dict(values)
         for key, value in values.items():
             if key not in known:
                 raise InputError(f"{source} has no key {str(key)[:40]!r}; the keys are "
                                  + ", ".join(known))
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
+            if key.endswith("_anti_roll"):
+                values[key] = _anti_roll(value, f"{source}.{key}")
+            elif isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise InputError(f"{source}: {key} must be a number, got {str(value)[:40]!r}")
         try:
-            return cls(**values)  # type: ignore[arg-type]  # each checked a number above
+            return cls(**values)  # type: ignore[arg-type]  # each checked above
         except ValueError as e:
             raise InputError(f"{source}: {e}") from None
 
@@ -372,6 +410,36 @@ class FullCar:
             D[..., 7 + i, i] = kt[i]
         return C, D
 
+    def twist_lever(self, axle: str) -> np.ndarray:
+        """Row of an axle's twist, the body's roll relative to the axle.
+
+        Parameters
+        ----------
+        axle : {"front", "rear"}
+            Which axle.
+
+        Returns
+        -------
+        ndarray, shape (7,)
+            ``h`` with ``h . q = theta - (z_l - z_r)/t``, rad.
+        """
+        t, (left, right) = ((self.track_front, (3, 4)) if axle == "front"
+                            else (self.track_rear, (5, 6)))
+        h = np.zeros(7)
+        h[2], h[left], h[right] = 1.0, -1.0 / t, 1.0 / t
+        return h
+
+    def anti_roll_networks(self) -> list[tuple[str, Strut]]:
+        """The axles' anti-roll networks.
+
+        Returns
+        -------
+        list of (str, Strut)
+            ``(axle, network with values)`` of the axles that have one.
+        """
+        return [(ax, s) for ax in ("front", "rear")
+                if (s := getattr(self, f"{ax}_anti_roll")) is not None]
+
     def anti_roll_matrix(self) -> np.ndarray:
         """The anti-roll bars' stiffness on the coordinates.
 
@@ -488,9 +556,14 @@ class FullCar:
         Returns
         -------
         dict
-            Every field.
+            Every field; an anti-roll network as ``{"network": ..., name: value ...}``.
         """
-        return {f.name: getattr(self, f.name) for f in fields(self)}
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        for key in ("front_anti_roll", "rear_anti_roll"):
+            net = out[key]
+            out[key] = None if net is None else {"network": net.network.expression,
+                                                 **net.as_dict()}
+        return out
 
     def changes(self, base: FullCar | None = None) -> dict:
         """The fields that differ from ``base`` (the defaults when omitted), SI.
@@ -529,9 +602,12 @@ class FullCar:
         bars = (self.front_anti_roll_stiffness, self.rear_anti_roll_stiffness)
         if any(bars):
             parts.append(f"anti-roll bars {bars[0] / 1e3:g}/{bars[1] / 1e3:g} kN m/rad")
+        parts += [f"{ax} anti-roll network {s.network.expression!r} {s.as_dict()}"
+                  for ax, s in self.anti_roll_networks()]
         changed = {k: v for k, v in self.changes().items() if k not in (
             "body_mass", "pitch_inertia", "roll_inertia", "track_front", "track_rear",
-            "seat_x", "seat_y", "front_anti_roll_stiffness", "rear_anti_roll_stiffness")}
+            "seat_x", "seat_y", "front_anti_roll_stiffness", "rear_anti_roll_stiffness",
+            "front_anti_roll", "rear_anti_roll")}
         parts += [f"{k} {v:g}" for k, v in changed.items()]
         return f"{where}full car: " + ", ".join(parts)
 
@@ -546,10 +622,25 @@ class FullCar:
         lines = ["# halfcar full-car file: SI units; missing keys keep the defaults (the "
                  "paper's Table 2 car made whole: mass and pitch inertia doubled; roll "
                  "inertia, tracks and seat our stated choices)", "[full_car]"]
+        nets = []
         for f in fields(self):
+            if f.name.endswith("_anti_roll"):
+                if getattr(self, f.name) is not None:
+                    nets.append(f.name)
+                continue
             unit = FULL_CAR_RANGE[f.name][2]
             unit = "strut travel per wheel travel" if unit == "-" else unit
             lines.append(f"{f.name} = {getattr(self, f.name)!r}  # {unit}")
+        for key in nets:
+            net = getattr(self, key)
+            lines += ["", f"# {key.split('_')[0]} anti-roll network on the axle's twist (N m/rad, "
+                      "N m s/rad, kg m^2)", f"[full_car.{key}]",
+                      f"network = {net.network.expression!r}",
+                      *(f"{k} = {v!r}" for k, v in net.as_dict().items())]
+        if not nets:
+            lines += ["", "# an anti-roll network instead of a plain bar, e.g. a bar with a "
+                      "rotary inerter across it:", "# [full_car.front_anti_roll]",
+                      "# network = 'k | b'", "# k = 15000.0  # N m/rad", "# b = 3.0  # kg m^2"]
         return "\n".join(lines) + "\n"
 
     # -- statics -----------------------------------------------------------------------------

@@ -178,10 +178,22 @@ def assemble(vehicle: HalfCar | QuarterCar | FullCar, reals: Sequence[StrutReali
         The ``N`` state-space models, stacked.
     """
     nq, N, seat = len(vehicle.coordinates), reals[0].beta.shape[0], vehicle.seat
+    levers = list(vehicle.levers())
+    names = list(_strut_names(vehicle))
+    reals = list(reals)
+    for axle, net in getattr(vehicle, "anti_roll_networks", list)():  # on the axle's twist
+        if vehicle.tire_dampings.any() and net.network.realize(net.vector[None]).beta[0]:
+            raise InputError(f"{axle}_anti_roll {net.network.expression!r} has an inerter "
+                             "acting directly across the axle's twist, and the car's tyres "
+                             "are damped: the roll acceleration would take the road's "
+                             "velocity directly (unbounded RMS under a random road); put the "
+                             "inerter in series with an element, or set the tyre damping to 0")
+        reals.append(_batched(net.network.realize(net.vector[None]), N))
+        levers.append(vehicle.twist_lever(axle))
+        names.append(f"arb_{axle}")
     orders = [r.order for r in reals]
     n_car = 2 * nq + sum(orders)
     n = n_car + (0 if seat is None else 2)
-    levers = vehicle.levers()
     G = [np.outer(g, g) for g in levers]
     Kt, Tw = vehicle.tire_matrices()
 
@@ -233,10 +245,18 @@ def assemble(vehicle: HalfCar | QuarterCar | FullCar, reals: Sequence[StrutReali
         C = np.concatenate([C, A[:, None, n_car + 1, :]], axis=1)
         D = np.concatenate([D, E[:, None, n_car + 1, :]], axis=1)
     states = (vehicle.coordinates + tuple(f"d{c}" for c in vehicle.coordinates)
-              + tuple(f"xi_{ax}{i}" for ax, o in zip(_strut_names(vehicle), orders)
-                      for i in range(o))
+              + tuple(f"xi_{ax}{i}" for ax, o in zip(names, orders) for i in range(o))
               + (() if seat is None else ("z_s", "dz_s")))
     return HalfCarModel(A=A, E=E, C=C, D=D, states=states)
+
+
+def _batched(r: StrutRealization, N: int) -> StrutRealization:
+    """One realisation (a vehicle's anti-roll network) repeated for a batch of N designs."""
+    m = r.order
+    return StrutRealization(beta=np.broadcast_to(r.beta, (N,)), d=np.broadcast_to(r.d, (N,)),
+                            k0=np.broadcast_to(r.k0, (N,)),
+                            A=np.broadcast_to(r.A, (N, m, m)), B=r.B,
+                            C=np.broadcast_to(r.C, (N, m)))
 
 
 def _strut_names(vehicle) -> tuple[str, ...]:

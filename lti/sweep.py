@@ -46,6 +46,7 @@ from .road import Road
 from .scenario import Scenario
 from .static import static_response
 from .suspension import Suspension, as_suspension
+from .tracks import track_variances, track_width
 
 __all__ = ["sweep", "SweepResult", "grid_axes", "MARK"]
 
@@ -392,10 +393,15 @@ def _grid(s: Suspension, scenario: Scenario, names) -> SweepResult:
     if weighted:
         A, E, C, D = append_weighted(A, E, C, D, vehicle, point)
     rows = len(conds)
-    A, E, C, D = (np.repeat(x, rows, axis=0) for x in (A, E, C, D))
-    var = output_variances(A, E, C, D, [c.road for c in conds], np.array([c.speed for c in conds]),
-                           np.array([vehicle.input_delay(c.road, c.speed) for c in conds]),
-                           independent=scenario.independent)
+    roads, speeds = [c.road for c in conds], np.array([c.speed for c in conds])
+    delays = np.array([vehicle.input_delay(c.road, c.speed) for c in conds])
+    if car == "full":  # two tracks (lti.tracks): one design on every row
+        var = track_variances(A, E, C, D, roads, speeds, delays, scenario.coherence,
+                              track_width(vehicle), independent=scenario.independent)[0]
+    else:
+        A, E, C, D = (np.repeat(x, rows, axis=0) for x in (A, E, C, D))
+        var = output_variances(A, E, C, D, roads, speeds, delays,
+                               independent=scenario.independent)
     r = registry.derive(np.sqrt(var), registry.solved_columns(point, weighted, seat=seat,
                                                               car=car), cols,
                         registry.Context(vehicle, point))

@@ -375,3 +375,83 @@ def test_the_event_command_on_a_full_car(full_file, capsys):
     code, out, err = run_cli(capsys, "event", "--vehicle", full_file, "--layout", "S1",
                              "--event", "pothole:depth=0.05,length=0.5", "--side", "left")
     assert "under the left wheels only" in out and "roll peak" in out
+
+
+# -- anti-roll networks --------------------------------------------------------------------
+
+def test_an_anti_roll_network_k_is_the_plain_bar():
+    """The network 'k' on an axle's twist (a port of lti.model) equals the plain bar of the
+    same stiffness (the anti-roll matrix): every RMS to 1e-12."""
+    from lti.network import Strut
+
+    bar = FullCar(front_anti_roll_stiffness=2e4, rear_anti_roll_stiffness=8e3)
+    net = FullCar(front_anti_roll=Strut("k", {"k": 2e4}), rear_anti_roll=Strut("k", {"k": 8e3}))
+    a, b = (track_rms(c, "S3b", "B", 18.0, "isotropic") for c in (bar, net))
+    for n in a:
+        assert b[n] == pytest.approx(a[n], rel=1e-12, abs=1e-15), n
+
+
+def test_an_anti_roll_inerter_against_the_lagrangian():
+    """A bar with a rotary inerter across it ('k | b') on a car of springs only: the model's
+    natural frequencies equal those of M + b h h^T and K + k h h^T written by hand (the
+    inerter's kinetic energy b (h . q')^2 / 2 on the twist h . q = theta - (z_l - z_r)/t):
+    1e-10."""
+    from lti.model import build_model
+    from lti.network import Strut
+
+    kf, bf, ks = 2e4, 6.0, 25e3
+    car = FullCar(front_anti_roll=Strut("k | b", {"k": kf, "b": bf}))
+    m = build_model(car, "k", [[ks]], "k", [[ks]])
+    got = np.sort(np.abs(np.linalg.eigvals(m.A[0])))
+    Kt, _ = car.tire_matrices()
+    K = Kt + sum(ks * np.outer(g, g) for g in car.levers()) + kf * np.outer(*[car.twist_lever(
+        "front")] * 2)
+    M = car.mass_matrix() + bf * np.outer(*[car.twist_lever("front")] * 2)
+    w = np.sqrt(np.linalg.eigvals(np.linalg.solve(M, K)).real)
+    want = np.sort(np.concatenate([w, w]))
+    assert got == pytest.approx(want, rel=1e-10)
+
+
+def test_an_anti_roll_damper_acts_on_roll_alone():
+    """Physics: a damper across the front bar changes roll and leaves heave and pitch
+    unchanged (symmetric motion does not twist an axle: 1e-9), and it damps the body's roll
+    mode (its damping ratio rises)."""
+    from lti.modes import modes
+    from lti.network import Strut
+
+    bar = FullCar(front_anti_roll=Strut("k", {"k": 2e4}))
+    damped = FullCar(front_anti_roll=Strut("k | c", {"k": 2e4, "c": 800.0}))
+    a, b = (track_rms(c, "S1", "B", 18.0, "independent") for c in (bar, damped))
+    assert abs(b["roll_acc"] / a["roll_acc"] - 1) > 0.01
+    for n in ("body_acc", "pitch_acc"):
+        assert b[n] == pytest.approx(a[n], rel=1e-9), n
+    ms = [modes(c, lti.Suspension("S1")) for c in (bar, damped)]
+    zeta = [m.zeta[m.body_mode("roll")] for m in ms]
+    assert zeta[1] > zeta[0] + 0.01
+
+
+def test_an_anti_roll_network_in_a_file_round_trips(tmp_path):
+    from lti.network import Strut
+
+    car = FullCar(rear_anti_roll=Strut("k | (b - c)", {"k": 9e3, "b": 4.0, "c": 300.0}))
+    p = tmp_path / "car.toml"
+    p.write_text(car.to_toml())
+    assert lti.read_vehicle(p) == car
+
+
+@pytest.mark.parametrize("text, match", [
+    ("front_anti_roll_stiffness = 1e4\n[full_car.front_anti_roll]\nnetwork = 'k'\nk = 1e4\n",
+     "not both"),
+    ("[full_car.front_anti_roll]\nnetwork = 'k | q'\nk = 1e4\n", "front_anti_roll"),
+    ("[full_car.front_anti_roll]\nk = 1e4\n", "network = "),
+    ("front_tire_damping = 100.0\n[full_car.front_anti_roll]\nnetwork = 'k | b'\nk = 1e4\n"
+     "b = 2.0\n", None),
+])
+def test_hostile_anti_roll_networks(tmp_path, capsys, text, match):
+    p = tmp_path / "car.toml"
+    p.write_text("[full_car]\n" + text)
+    code, out, err = run_cli(capsys, "check", "--vehicle", str(p))
+    assert code == 2 and err.startswith("halfcar: error: ") and err.count("\n") <= 1, err
+    assert match is None or match in err
+    if match is None:
+        assert "inerter acting directly across the axle's twist" in err

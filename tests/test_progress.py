@@ -45,7 +45,7 @@ def test_a_long_bench_section_runs_only_when_named(tmp_path, monkeypatch):
     from lti.app.bench import __main__ as bench
 
     assert not set(bench.LONG) & set(bench.SECTIONS)
-    assert [s.__name__ for s in bench.LONG] == ["bench_catalogue6"]
+    assert [s.__name__ for s in bench.LONG] == ["bench_catalogue6", "bench_fullcar_catalogue"]
 
     def fake(lines):
         lines += ["## Long", "measured", ""]

@@ -30,7 +30,7 @@ from lti.vehicle import HalfCar
 
 from ..reports.output import start, write_report
 from ..reports.tables import Config, optimise_all
-from . import catalogue, comfort, design, estimates, limits, nonlinear
+from . import catalogue, comfort, design, estimates, fullcar, limits, nonlinear
 from .tools import designs, md_table, system_norm_rms, timeit, us
 
 __all__ = ["main", "timeit", "merge_sections"]
@@ -100,9 +100,10 @@ def bench_optimisation(lines: list[str]) -> None:
 SECTIONS = [bench_rms, bench_optimisation, comfort.bench_cli, comfort.bench_comfort,
             comfort.bench_large_networks, nonlinear.bench_nonlinear, nonlinear.bench_fluid,
             catalogue.bench_catalogue, design.bench_constraints, design.bench_profiles,
-            design.bench_road_events, estimates.bench_estimates, limits.bench_limits]
+            design.bench_road_events, estimates.bench_estimates, limits.bench_limits,
+            fullcar.bench_fullcar]
 #: Sections run only when ``--only`` names them (``make bench-six``: about 90 minutes).
-LONG = [limits.bench_catalogue6]
+LONG = [limits.bench_catalogue6, fullcar.bench_fullcar_catalogue]
 
 
 def _parts(lines: list[str]) -> tuple[list[str], list[tuple[str, list[str]]]]:

@@ -54,7 +54,7 @@ def realisable(network: str) -> bool:
 
 def _pothole(car, design, side: str) -> dict:
     """The pothole's metrics of one design (``halfcar event``'s, as its JSON gives them)."""
-    from lti.event_metrics import event
+    from lti.event_metrics import event  # lazy: the transient only for the pothole
 
     scen = lti.Scenario(vehicle=car, events=[lti.EventCase(POTHOLE, SPEED, side=side)])
     return event({"design": design}, scen).rows[0].metrics
