@@ -926,6 +926,8 @@ class Assessment(Result):
     def _head(self) -> list[str]:
         struts = ([f"front {self.front.as_dict()}", f"rear  {self.rear.as_dict()}"]
                   if self.scenario.car != "quarter" else [f"strut {self.front.as_dict()}"])
+        struts += [f"anti-roll {ax} {s.network.expression!r} {s.as_dict()}"
+                   for ax, s in self.suspension.anti_roll_struts().items()]
         return [f"layout {self.suspension.layout}  network {self.network.expression}",
                 *struts, *vehicle_lines(self.scenario.loads)]
 

@@ -217,7 +217,8 @@ def weighted_rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str,
     point = check_point(vehicle, point)
     independent = flag("independent", independent)
     delay = road.delay(vehicle.wheelbase, speed)
-    groups = design_arrays(vehicle, *as_suspension(designs).arrays())
+    s = as_suspension(designs)
+    groups = design_arrays(vehicle, *s.arrays(), anti_roll=s.anti_roll)
     n = sum(len(g[0]) for g in groups)
     var = np.zeros((n, len(outputs.solved_columns(point, seat=vehicle.seat is not None))))
     for idx, A, E, C, D in groups:

@@ -109,7 +109,8 @@ class HalfCarModel:
 
 def build_model(vehicle: HalfCar | QuarterCar | FullCar, front: Network | str,
                 front_params: npt.ArrayLike,
-                rear: Network | str, rear_params: npt.ArrayLike) -> HalfCarModel:
+                rear: Network | str, rear_params: npt.ArrayLike, *,
+                anti_roll: Sequence[tuple] = ()) -> HalfCarModel:
     """Assemble the half-car (or a quarter car) for a batch of designs.
 
     The vehicle's pieces (:class:`lti.vehicle.HalfCar`, :class:`lti.quarter_car.QuarterCar`,
@@ -128,6 +129,10 @@ def build_model(vehicle: HalfCar | QuarterCar | FullCar, front: Network | str,
     front_params, rear_params : array_like, shape (N, p) or (p,)
         Element values in the order of each network's ``names`` (N/m, N s/m, kg). The values
         are not validated here (see :func:`lti.network.design_batch`).
+    anti_roll : sequence of (axle, Network, values), default ()
+        A full car's anti-roll networks of the designs (:attr:`lti.suspension.Suspension.
+        anti_roll`), values of shape ``(N, q)`` on the axle's twist; an axle's network of
+        the design takes the place of the vehicle's bar (which must be absent there).
 
     Returns
     -------
@@ -137,8 +142,9 @@ def build_model(vehicle: HalfCar | QuarterCar | FullCar, front: Network | str,
     Raises
     ------
     ValueError
-        For a malformed network, a wrong number of columns, or different numbers of front
-        and rear designs.
+        For a malformed network, a wrong number of columns, different numbers of front
+        and rear designs, or anti-roll networks on a car without them or beside the
+        vehicle's own bar.
     """
     nets = (parse_network(front), parse_network(rear))
     fp = np.atleast_2d(np.asarray(front_params, dtype=float))
@@ -152,11 +158,11 @@ def build_model(vehicle: HalfCar | QuarterCar | FullCar, front: Network | str,
     reals = [net.realize(p) for net, p in struts]
     corner = getattr(vehicle, "corner_axles", range(len(struts)))
     return assemble(vehicle, [reals[i] for i in corner],
-                    [struts[i][0].expression for i in corner])
+                    [struts[i][0].expression for i in corner], anti_roll)
 
 
 def assemble(vehicle: HalfCar | QuarterCar | FullCar, reals: Sequence[StrutRealization],
-             labels: Sequence[str]) -> HalfCarModel:
+             labels: Sequence[str], anti_roll: Sequence[tuple] = ()) -> HalfCarModel:
     """The car's state-space models from its struts' realisations at the wheel.
 
     :func:`build_model`'s second half: a strut given by its admittance instead of a network
@@ -171,6 +177,8 @@ def assemble(vehicle: HalfCar | QuarterCar | FullCar, reals: Sequence[StrutReali
         wheel, batched alike (N).
     labels : sequence of str
         The struts' names in messages (network expressions).
+    anti_roll : sequence of (axle, Network, values), default ()
+        The designs' anti-roll networks (:func:`build_model`).
 
     Returns
     -------
@@ -181,14 +189,25 @@ def assemble(vehicle: HalfCar | QuarterCar | FullCar, reals: Sequence[StrutReali
     levers = list(vehicle.levers())
     names = list(_strut_names(vehicle))
     reals = list(reals)
-    for axle, net in getattr(vehicle, "anti_roll_networks", list)():  # on the axle's twist
-        if vehicle.tire_dampings.any() and net.network.realize(net.vector[None]).beta[0]:
-            raise InputError(f"{axle}_anti_roll {net.network.expression!r} has an inerter "
+    ports = [(axle, net.network, net.vector[None])
+             for axle, net in getattr(vehicle, "anti_roll_networks", list)()]
+    if anti_roll and vehicle.kind != "full":
+        raise InputError(f"anti-roll networks are a full car's (the axles' twist); a "
+                         f"{vehicle.kind} car has none")
+    for axle, _, _ in anti_roll:
+        if any(p[0] == axle for p in ports) or getattr(vehicle,
+                                                      f"{axle}_anti_roll_stiffness") > 0:
+            raise InputError(f"the design's {axle} anti-roll network and the vehicle's {axle} "
+                             "bar: give one (set the vehicle's to 0 to tune the design's)")
+    for axle, network, values in (*ports, *anti_roll):  # on the axle's twist
+        r = network.realize(np.atleast_2d(values))
+        if vehicle.tire_dampings.any() and np.any(r.beta):
+            raise InputError(f"{axle}_anti_roll {network.expression!r} has an inerter "
                              "acting directly across the axle's twist, and the car's tyres "
                              "are damped: the roll acceleration would take the road's "
                              "velocity directly (unbounded RMS under a random road); put the "
                              "inerter in series with an element, or set the tyre damping to 0")
-        reals.append(_batched(net.network.realize(net.vector[None]), N))
+        reals.append(_batched(r, N) if r.beta.shape[0] == 1 else r)
         levers.append(vehicle.twist_lever(axle))
         names.append(f"arb_{axle}")
     orders = [r.order for r in reals]

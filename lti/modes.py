@@ -494,7 +494,7 @@ def _group_modes(vehicle: HalfCar, nets: list, params: list, A: np.ndarray, C: n
     return lam, shares, seen
 
 
-def _groups(vehicle: HalfCar, front, front_params, rear, rear_params):
+def _groups(vehicle: HalfCar, front, front_params, rear, rear_params, anti_roll=()):
     """``(index, lambda, shares, seen)`` per group of designs of equal state size."""
     from .quarter_car import check_vehicle  # lazy: a vehicle model beside the half car
 
@@ -506,7 +506,7 @@ def _groups(vehicle: HalfCar, front, front_params, rear, rear_params):
                                                              (fp, rp))]
     # a full car's struts: each axle's on both of its corners
     wheel = [wheel[i] for i in getattr(vehicle, "corner_axles", range(len(wheel)))]
-    for idx, A, _, C, _ in design_arrays(vehicle, fnet, fp, rnet, rp):
+    for idx, A, _, C, _ in design_arrays(vehicle, fnet, fp, rnet, rp, anti_roll=anti_roll):
         yield (idx, *_group_modes(vehicle, [n for n, _ in wheel], [p[idx] for _, p in wheel],
                                   A, C))
 
@@ -632,7 +632,8 @@ def modes_batch(vehicle: HalfCar, designs: Suspension) -> list[Modes]:
     """
     out: dict[int, Modes] = {}
     kinds, dofs = vocabulary(vehicle)
-    for idx, lam, shares, seen in _groups(vehicle, *as_suspension(designs).arrays()):
+    s = as_suspension(designs)
+    for idx, lam, shares, seen in _groups(vehicle, *s.arrays(), anti_roll=s.anti_roll):
         for k, i in enumerate(idx):
             out[int(i)] = _package(lam[k], shares[k], seen[k], kinds, dofs)
     return [out[i] for i in range(len(out))]
@@ -681,7 +682,8 @@ def body_modes_batch(vehicle: HalfCar, designs: Suspension) -> BodyModes:
     >>> np.round(b.least_frequency_hz, 3), np.round(b.least_zeta, 2)  # body_damping_ratio
     (array([0.718]), array([0.28]))
     """
-    parts = list(_groups(vehicle, *as_suspension(designs).arrays()))
+    s = as_suspension(designs)
+    parts = list(_groups(vehicle, *s.arrays(), anti_roll=s.anti_roll))
     n = sum(len(p[0]) for p in parts)
     kinds, dofs = vocabulary(vehicle)
     nb = len(dofs)

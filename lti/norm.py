@@ -577,7 +577,8 @@ def _nodal_arrays(vehicle, fnet, fp, rnet, rp):
 
 
 def design_arrays(vehicle: HalfCar, front: Network | str, front_params: npt.ArrayLike,
-                  rear: Network | str, rear_params: npt.ArrayLike) -> list[tuple]:
+                  rear: Network | str, rear_params: npt.ArrayLike, *,
+                  anti_roll: Sequence[tuple] = ()) -> list[tuple]:
     """State-space arrays of a batch of designs, by the well-conditioned route for its size.
 
     Small struts are realised from their admittance polynomials, larger ones node by node
@@ -592,6 +593,9 @@ def design_arrays(vehicle: HalfCar, front: Network | str, front_params: npt.Arra
     front_params, rear_params : array_like, shape (N, p_front), (N, p_rear)
         Element values in the order of each network's ``names`` (N/m, N s/m, kg); all
         positive and finite.
+    anti_roll : sequence of (axle, Network, values), default ()
+        A full car's anti-roll networks of the designs
+        (:attr:`lti.suspension.Suspension.anti_roll`).
 
     Returns
     -------
@@ -626,7 +630,7 @@ def design_arrays(vehicle: HalfCar, front: Network | str, front_params: npt.Arra
                          f"{big.expression!r} has order {order} (the node-level route of "
                          "larger networks is the half car's so far)")
     if order <= POLY_MAX_ORDER:
-        m = build_model(vehicle, fnet, fp, rnet, rp)
+        m = build_model(vehicle, fnet, fp, rnet, rp, anti_roll=anti_roll)
         return [(np.arange(fp.shape[0]), m.A, *two_inputs(m.C, m.D, E=m.E))]
     return _nodal_arrays(vehicle, fnet, fp, rnet, rp)
 
@@ -712,10 +716,12 @@ def rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str, speed: fl
     [[0.1849 0.1881]
      [0.2254 0.2285]]
     """
-    front, front_params, rear, rear_params = as_suspension(designs).arrays()
+    s = as_suspension(designs)
+    front, front_params, rear, rear_params = s.arrays()
     road, independent = as_road(road), flag("independent", independent)
     delay = vehicle.input_delay(road, speed)
-    groups = design_arrays(vehicle, front, front_params, rear, rear_params)
+    groups = design_arrays(vehicle, front, front_params, rear, rear_params,
+                           anti_roll=s.anti_roll)
     n = sum(len(g[0]) for g in groups)
     var = np.zeros((n, len(outputs.raw_columns(vehicle.seat is not None, vehicle.kind))))
     for idx, A, E, C, D in groups:

@@ -74,6 +74,10 @@ __all__ = ["Constraint", "DesignProblem", "Evaluation", "Infeasible", "KIND_BOUN
 
 #: General bounds of every element by kind (SI), the paper's ranges.
 KIND_BOUNDS = {"spring": (1e3, 100e3), "damper": (500.0, 5000.0), "inerter": (50.0, 800.0)}
+#: Default bounds of an anti-roll network's elements on an axle's twist: springs 1-100 kN
+#: m/rad (a passenger car's bars are 10-60), dampers 10-5000 N m s/rad, rotary inerters
+#: 0.1-50 kg m^2.
+ANTI_ROLL_BOUNDS = {"spring": (1e3, 100e3), "damper": (10.0, 5000.0), "inerter": (0.1, 50.0)}
 _KIND_OF = {"k": "spring", "c": "damper", "b": "inerter"}
 #: The paper's main-spring range, applied to each strut's static stiffness, N/m.
 STATIC_STIFFNESS = (10e3, 100e3)
@@ -588,7 +592,7 @@ def exact_rms(problem: DesignProblem, designs: Suspension) -> np.ndarray:
     models, delays, ctx = [], [], []
     for ld in problem.loads:
         v = ld.vehicle
-        groups = design_arrays(v, fnet, fp, rnet, rp)
+        groups = design_arrays(v, fnet, fp, rnet, rp, anti_roll=designs.anti_roll)
         if weighted:
             groups = [(idx, *append_weighted(A, E, C, D, v, point))
                       for idx, A, E, C, D in groups]
@@ -657,6 +661,13 @@ class DesignProblem:
         3 values).  Default the paper's S0, as before.  It is evaluated by the exact model
         (ideal elements), on every case, once per scenario; it is held to the same
         constraints (:meth:`baseline_breaks`) but not refused for breaking them.
+    anti_roll : str or Network, optional
+        A full car's anti-roll network to tune on both axles with the struts, e.g.
+        ``"k"`` (a bar: its stiffness becomes a variable) or ``"k | b"`` (a bar with a
+        rotary inerter): its values on the front then the rear axle follow the struts'
+        in ``X`` (:attr:`variables`), within :data:`ANTI_ROLL_BOUNDS` unless ``bounds``
+        gives ``anti_roll.NAME`` (both axles) or ``anti_roll_front.NAME``.  The cars must
+        have no bar of their own.
 
     Attributes
     ----------
@@ -742,13 +753,15 @@ class DesignProblem:
     xu: np.ndarray
     as_bounds: tuple
     baseline_design: Suspension
+    anti_roll: Network | None
 
     def __init__(self, network: str | Network = "S1", scenario: Scenario | None = None, *,
                  objective: Objective | WeightsSpec | None = None,
                  constraints: Sequence[Constraint] | None = None,
                  bounds: Mapping | None = None, objectives: Sequence[str] = (),
                  model: StationaryModel = EXACT,
-                 baseline: Suspension | str = "S0") -> None:
+                 baseline: Suspension | str = "S0",
+                 anti_roll: str | Network | None = None) -> None:
         net = resolve_layout(network).network
         base = _baseline_design(baseline)
         scen = Scenario() if scenario is None else scenario
@@ -794,11 +807,15 @@ class DesignProblem:
         if car == "quarter" and rear is not None:
             raise InputError(f"bounds: a quarter car has one strut, got {rear!r} (give "
                              "'name' or 'front.name')")
+        arb, arb_bounds = _anti_roll_of(anti_roll, scen, bounds)
+        bounds = {k: v for k, v in (bounds or {}).items() if not str(k).startswith("anti_roll")}
         xl, xu = axle_bounds(net, bounds)
         if car == "quarter":  # one strut: its front values
             xl, xu = xl[:len(net.names)], xu[:len(net.names)]
         xl, xu, cons, as_bounds = _bounds_from_constraints(net, xl, xu, cons)
-        for k, v in dict(network=net, scenario=scen, objective=obj, weights=w,
+        if arb is not None:
+            xl, xu = np.concatenate([xl, arb_bounds[0]]), np.concatenate([xu, arb_bounds[1]])
+        for k, v in dict(anti_roll=arb, network=net, scenario=scen, objective=obj, weights=w,
                          constraints=cons, bounds=dict(bounds or {}), objectives=objs,
                          model=model, outputs=rms_cols + ev_cols, rms_outputs=rms_cols,
                          event_outputs=ev_cols, static_outputs=static, xl=xl, xu=xu,
@@ -872,8 +889,18 @@ class DesignProblem:
     # -- shape, pymoo style ----------------------------------------------------------------
     @property
     def n_var(self) -> int:
-        """Number of variables: the element values, front then rear (a quarter car: one set)."""
-        return len(self.scenario.vehicle.axles) * len(self.network.names)
+        """Number of variables: the struts' values, then any anti-roll network's (front, rear)."""
+        q = 0 if self.anti_roll is None else 2 * len(self.anti_roll.names)
+        return len(self.scenario.vehicle.axles) * len(self.network.names) + q
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        """The variables' names in ``X``'s column order (``front.k`` ... ``anti_roll_rear.k``)."""
+        names = self.network.names
+        axles = ("front",) if len(self.scenario.vehicle.axles) == 1 else ("front", "rear")
+        arb = () if self.anti_roll is None else tuple(
+            f"anti_roll_{ax}.{n}" for ax in ("front", "rear") for n in self.anti_roll.names)
+        return (*(f"{ax}.{n}" for ax in axles for n in names), *arb)
 
     dim = n_var
 
@@ -995,8 +1022,24 @@ class DesignProblem:
                 raise InputError(f"the designs' networks ({X.front_network.expression!r}, "
                                  f"{X.rear_network.expression!r}) are not the problem's "
                                  f"({self.network.expression!r})")
+            if self.anti_roll is not None and [(a, n) for a, n, _ in X.anti_roll] != [
+                    ("front", self.anti_roll), ("rear", self.anti_roll)]:
+                raise InputError(f"the designs must carry the problem's anti-roll network "
+                                 f"{self.anti_roll.expression!r} on both axles "
+                                 "(Suspension.with_anti_roll)")
             return X
-        return Suspension.from_vector(self.network, self._both(X))
+        if self.anti_roll is None:
+            return Suspension.from_vector(self.network, self._both(X))
+        X = np.asarray(X, dtype=float)
+        one = X.ndim == 1
+        X = np.atleast_2d(X)
+        if X.ndim != 2 or X.shape[1] != self.n_var:
+            raise InputError(f"X must have {self.n_var} columns ({', '.join(self.variables)}), "
+                             f"got shape {np.shape(X)}")
+        p, q = 2 * len(self.network.names), len(self.anti_roll.names)
+        s = Suspension.from_vector(self.network, X[0, :p] if one else X[:, :p])
+        return s.with_anti_roll({"front": (self.anti_roll, X[:, p:p + q]),
+                                 "rear": (self.anti_roll, X[:, p + q:])})
 
     def _both(self, X: npt.ArrayLike) -> np.ndarray:
         """Front then rear values: a quarter car's one strut's values, given twice (its
@@ -1130,7 +1173,7 @@ class DesignProblem:
         Suspension
             One design (``single``) of this problem's network.
         """
-        return Suspension.from_vector(self.network, self._both(np.asarray(x, dtype=float).ravel()))
+        return self.designs(np.asarray(x, dtype=float).ravel())
 
     def with_network(self, network: str | Network) -> DesignProblem:
         """Return the same problem (scenario, objective, constraints) for another network.
@@ -1151,7 +1194,7 @@ class DesignProblem:
         return DesignProblem(network, self.scenario, objective=self.objective,
                              constraints=(*self.as_bounds, *self.constraints),
                              objectives=self.objectives, model=self.model,
-                             baseline=self.baseline_design)
+                             baseline=self.baseline_design, anti_roll=self.anti_roll)
 
     def describe(self) -> dict:
         """Return a JSON-able description of the problem.
@@ -1302,6 +1345,44 @@ def _event_metrics(vehicle, designs: Suspension, case: EventCase, weighted: bool
                       window=case.duration, duration=case.duration, weighted=weighted,
                       point=point, side=case.side)
     return runs_metrics(runs)
+
+
+def _anti_roll_of(anti_roll, scen: Scenario, bounds) -> tuple:
+    """The problem's anti-roll network and its variables' bounds (front then rear), or
+    ``(None, None)``."""
+    keys = [k for k in (bounds or {}) if str(k).startswith("anti_roll")]
+    if anti_roll is None:
+        if keys:
+            raise InputError(f"bounds: {keys[0]!r} bounds an anti-roll network, but none is "
+                             "tuned (give anti_roll)")
+        return None, None
+    net = parse_network(anti_roll)
+    if scen.car != "full":
+        raise InputError(f"anti_roll tunes a full car's anti-roll network; a {scen.car} car "
+                         "has none")
+    for ld in scen.loads:
+        v = ld.vehicle
+        own = [ax for ax in ("front", "rear") if getattr(v, f"{ax}_anti_roll_stiffness") > 0
+               or getattr(v, f"{ax}_anti_roll") is not None]
+        if own:
+            raise InputError(f"anti_roll tunes the bars, but the car has its own {own[0]} "
+                             f"bar: set {own[0]}_anti_roll_stiffness to 0 (and leave out its "
+                             f"{own[0]}_anti_roll network)")
+    lo, hi = [], []
+    for ax in ("front", "rear"):
+        for n in net.names:
+            given = next((bounds[k] for k in (f"anti_roll_{ax}.{n}", f"anti_roll.{n}")
+                          if k in (bounds or {})), None)
+            a, b = (_pair(f"anti_roll_{ax}.{n}", given) if given is not None
+                    else ANTI_ROLL_BOUNDS[_KIND_OF[n[0]]])
+            lo.append(a)
+            hi.append(b)
+    unknown = [k for k in keys if k.split(".", 1)[-1] not in net.names
+               or k.split(".", 1)[0] not in ("anti_roll", "anti_roll_front", "anti_roll_rear")]
+    if unknown:
+        raise InputError(f"bounds: {unknown[0]!r} names no element of the anti-roll network "
+                         f"{net.expression!r} (give anti_roll.NAME or anti_roll_front.NAME)")
+    return net, (np.array(lo), np.array(hi))
 
 
 def _bounds_from_constraints(net: Network, xl, xu, cons):

@@ -79,6 +79,10 @@ class Suspension:
         The preset's name when the design is a preset's network (values may differ).
     single : bool
         One design (not a batch): :attr:`front` and :attr:`rear` are its struts.
+    anti_roll : tuple
+        A full car's anti-roll networks of the design (:meth:`with_anti_roll`): ``(axle,
+        Network, values (N, q))`` per axle that has one, on the axle's twist (N m/rad,
+        N m s/rad, kg m^2); ``()`` for none (the vehicle's own bars then act).
 
     Raises
     ------
@@ -95,6 +99,7 @@ class Suspension:
     rear_values: np.ndarray
     name: str | None
     single: bool
+    anti_roll: tuple
 
     def __init__(self, layout: str | Network | Layout = "S1",
                  front: Mapping[str, float] | Strut | None = None,
@@ -106,21 +111,79 @@ class Suspension:
         rs = Strut(net, _values("rear", rear, preset.rear if preset else None, net), "rear")
         self._set(net, fs.vector[None], net, rs.vector[None], resolved.name, True)
 
-    def _set(self, fnet, fvals, rnet, rvals, name, single) -> None:
+    def _set(self, fnet, fvals, rnet, rvals, name, single, anti_roll=()) -> None:
         for k, v in (("front_values", fvals), ("rear_values", rvals)):
             v = np.array(v, dtype=float)
             v.setflags(write=False)
             object.__setattr__(self, k, v)
         for k, v in (("front_network", fnet), ("rear_network", rnet), ("name", name),
-                     ("single", single)):
+                     ("single", single), ("anti_roll", tuple(anti_roll))):
             object.__setattr__(self, k, v)
 
     # -- other constructors ----------------------------------------------------------------
     @classmethod
-    def _make(cls, fnet, fvals, rnet, rvals, name=None, single=False) -> Suspension:
+    def _make(cls, fnet, fvals, rnet, rvals, name=None, single=False,
+              anti_roll=()) -> Suspension:
         s = cls.__new__(cls)
-        s._set(fnet, fvals, rnet, rvals, name, single)
+        s._set(fnet, fvals, rnet, rvals, name, single, anti_roll)
         return s
+
+    def with_anti_roll(self, parts: Mapping[str, tuple]) -> Suspension:
+        """A copy with a full car's anti-roll networks as part of the design.
+
+        Parameters
+        ----------
+        parts : mapping of str to (network, values)
+            ``{axle: (network, values)}`` for ``"front"`` and/or ``"rear"``: a network
+            expression (or Network) on the axle's twist and its values, a mapping of
+            element name to value for one design or an array ``(N, q)`` for a batch
+            (N m/rad, N m s/rad, kg m^2).  An empty mapping removes them.
+
+        Returns
+        -------
+        Suspension
+            The same struts with these anti-roll networks.
+
+        Raises
+        ------
+        ValueError
+            For an unknown axle, bad values, or a batch of another size.
+
+        Examples
+        --------
+        >>> s = Suspension("S1").with_anti_roll({"front": ("k", {"k": 15000.0})})
+        >>> s.anti_roll_struts()
+        {'front': Strut('k', {'k': 15000.0})}
+        """
+        out = []
+        for axle, (network, values) in dict(parts).items():
+            if axle not in ("front", "rear"):
+                raise InputError(f"anti-roll axle must be front or rear, got {axle!r}")
+            net = resolve_layout(network).network
+            if isinstance(values, Mapping):
+                vals = Strut(net, values, f"{axle} anti-roll").vector[None]
+            else:
+                vals = net.batch(values, f"{axle} anti-roll values")
+            if vals.shape[0] != len(self):
+                raise InputError(f"{axle} anti-roll values must hold {len(self)} design(s), "
+                                 f"got {vals.shape[0]}")
+            vals = np.array(vals, dtype=float)
+            vals.setflags(write=False)
+            out.append((axle, net, vals))
+        return self._make(self.front_network, self.front_values, self.rear_network,
+                          self.rear_values, self.name, self.single, out)
+
+    def anti_roll_struts(self) -> dict:
+        """One design's anti-roll networks with their values.
+
+        Returns
+        -------
+        dict of str to Strut
+            ``{axle: Strut}``; empty for a design without anti-roll networks.
+        """
+        self._one("anti_roll_struts")
+        return {ax: Strut(net, dict(zip(net.names, v[0].tolist())))
+                for ax, net, v in self.anti_roll}
 
     @classmethod
     def of(cls, front: Strut, rear: Strut) -> Suspension:
@@ -227,7 +290,8 @@ class Suspension:
         if not isinstance(i, (int, np.integer)) or not -n <= i < n:
             raise InputError(f"design index must be an integer in [-{n}, {n}), got {i!r}")
         return self._make(self.front_network, self.front_values[i][None], self.rear_network,
-                          self.rear_values[i][None], self.name, True)
+                          self.rear_values[i][None], self.name, True,
+                          [(ax, net, v[i][None]) for ax, net, v in self.anti_roll])
 
     def __iter__(self) -> Iterator[Suspension]:
         return (self[i] for i in range(len(self)))
@@ -294,7 +358,7 @@ class Suspension:
         bool
             False for a batch, a design of no preset, or other values.
         """
-        if not self.single or self.name is None:
+        if not self.single or self.name is None or self.anti_roll:
             return False
         lay = LAYOUTS[self.name]
         return (lay.network == self.front_network == self.rear_network
@@ -319,6 +383,12 @@ class Suspension:
                                 ("rear", self.rear_network, self.rear_values)):
             out[axle] = (dict(zip(net.names, vals[0].tolist())) if self.single else
                          {n: vals[:, j].tolist() for j, n in enumerate(net.names)})
+        if self.anti_roll:  # a full car's anti-roll networks
+            out["anti_roll"] = {
+                ax: {"network": net.expression,
+                     **(dict(zip(net.names, v[0].tolist())) if self.single else
+                        {n: v[:, j].tolist() for j, n in enumerate(net.names)})}
+                for ax, net, v in self.anti_roll}
         return out
 
     def __eq__(self, other: object) -> bool:
@@ -327,7 +397,10 @@ class Suspension:
         return (self.front_network == other.front_network
                 and self.rear_network == other.rear_network and self.single == other.single
                 and np.array_equal(self.front_values, other.front_values)
-                and np.array_equal(self.rear_values, other.rear_values))
+                and np.array_equal(self.rear_values, other.rear_values)
+                and len(self.anti_roll) == len(other.anti_roll)
+                and all(a[0] == b[0] and a[1] == b[1] and np.array_equal(a[2], b[2])
+                        for a, b in zip(self.anti_roll, other.anti_roll)))
 
     __hash__ = None  # type: ignore[assignment]  # mutable-looking arrays: not hashable
 
@@ -337,12 +410,15 @@ class Suspension:
             if self.rear_network != self.front_network:
                 nets += f", rear_network={self.rear_network.expression!r}"
             return f"<Suspension.batch({nets}): {len(self)} designs>"
+        arb = "" if not self.anti_roll else ".with_anti_roll({" + ", ".join(
+            f"{ax!r}: ({s.network.expression!r}, {s.as_dict()!r})"
+            for ax, s in self.anti_roll_struts().items()) + "})"
         if self.is_preset():
-            return f"Suspension({self.name!r})"
+            return f"Suspension({self.name!r}){arb}"
         if self.front_network != self.rear_network:
-            return f"Suspension.of({self.front!r}, {self.rear!r})"
+            return f"Suspension.of({self.front!r}, {self.rear!r}){arb}"
         return (f"Suspension({self.layout!r}, front={self.front.as_dict()!r}, "
-                f"rear={self.rear.as_dict()!r})")
+                f"rear={self.rear.as_dict()!r}){arb}")
 
 
 def _preset_of(net: Network) -> str | None:

@@ -515,6 +515,8 @@ class OptimizedLayout(Result):
         p, ev = self.problem, self._ev
         statics = self._statics()
         rear = {"rear": self.rear.as_dict()} if p.scenario.car != "quarter" else {}  # 1 strut
+        if p.anti_roll is not None:  # a full car's tuned anti-roll networks
+            rear["anti_roll"] = self.suspension.to_dict()["anti_roll"]
         out = {"layout": p.network.expression, "front": self.front.as_dict(), **rear,
                "J": self.result.f,
                "rms": {n: float(v) for n, v in zip(p.outputs, ev.values[0, 0])},
@@ -561,6 +563,8 @@ class OptimizedLayout(Result):
                         if self._fluid else ""))
         lines += ([f"front {_values_text(self.front)}", f"rear  {_values_text(self.rear)}"]
                   if p.scenario.car != "quarter" else [f"strut {_values_text(self.front)}"])
+        lines += [f"anti-roll {ax} {s.network.expression!r} {_values_text(s)}"
+                  for ax, s in self.suspension.anti_roll_struts().items()]
         if self.details is not None:
             lines += self.details.lines()
         if not one:
@@ -834,7 +838,8 @@ def optimize(layout: str | Network, scenario: Scenario | None = None, *,
              same_front_rear: bool = False, start: Suspension | None = None,
              baseline: Suspension | str = "S0", progress: bool | None = None,
              on_estimate: Callable[[Estimate], object] | None = None,
-             on_run: Callable[[int, PSOResult], object] | None = None) -> OptimizedLayout:
+             on_run: Callable[[int, PSOResult], object] | None = None,
+             anti_roll: str | Network | None = None) -> OptimizedLayout:
     """Tune a layout's front and rear values by PSO in a scenario.
 
     Runs until two runs agree by default (:func:`run_plan`: ``restarts`` runs, then more
@@ -884,6 +889,9 @@ def optimize(layout: str | Network, scenario: Scenario | None = None, *,
         the first run (the caller may refuse it by raising).
     on_run : callable, optional
         ``on_run(done, result)`` after each finished run.
+    anti_roll : str or Network, optional
+        A full car's anti-roll network tuned on both axles with the struts (``"k"``: the
+        bars' stiffnesses; :class:`lti.problem.DesignProblem`).
 
     Returns
     -------
@@ -918,7 +926,8 @@ def optimize(layout: str | Network, scenario: Scenario | None = None, *,
     ('k | (b - c)', 4, 1.0531)
     """
     problem = DesignProblem(layout, scenario, objective=objective, constraints=constraints,
-                            bounds=bounds, model=model, baseline=baseline)
+                            bounds=bounds, model=model, baseline=baseline,
+                            anti_roll=anti_roll)
     if getattr(model, "name", "exact") != "exact" and not problem.network.inerters:
         raise InputError(f"network {problem.network.expression!r} has no inerter: there is "
                          f"no fluid inerter to tune with")
@@ -976,6 +985,9 @@ def _space(problem, same_front_rear: bool) -> _Space:
     if same_front_rear and lo.size == p:
         raise InputError("same_front_rear: a quarter car has one strut (its values are the "
                          "design's front ones)")
+    if same_front_rear and problem.anti_roll is not None:
+        raise InputError("same_front_rear: the problem tunes an anti-roll network too; tune "
+                         "the front and rear values apart")
     if same_front_rear:
         lo, hi = np.maximum(lo[:p], lo[p:]), np.minimum(hi[:p], hi[p:])
         if np.any(lo > hi):
@@ -1179,6 +1191,8 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     x0 = None
     if start is not None:
         x0 = np.asarray(start.vector, dtype=float)
+        if problem.anti_roll is not None:  # the start's anti-roll values follow
+            x0 = np.concatenate([x0, *(v[0] for _, _, v in problem.designs(start).anti_roll)])
         x0 = x0[:p] if same_front_rear else x0
         x0 = np.clip(x0, space.lo, space.hi)[space.free]
     if not np.any(space.free):
@@ -1215,7 +1229,7 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
         raise Infeasible(ev_of(res.x[None]).infeasibility())
     return OptimizedLayout(problem, res, problem.split(res.x),
                            restarts=tuple(r.f for r in runs),
-                           at_bounds=_on_bounds(net, res.x, space),
+                           at_bounds=_on_bounds(problem, res.x, space),
                            confirmed=confirmed(_feasible_js(runs)),
                            active=problem.active(res.x), **plan)
 
@@ -1242,7 +1256,7 @@ def _interrupted(problem: DesignProblem, space: _Space, ev_of: Callable,
                     evaluations=sum(r.evaluations for r in done), violation=0.0)
     best = OptimizedLayout(problem, res, problem.split(res.x),
                            restarts=tuple(r.f for r in runs),
-                           at_bounds=_on_bounds(problem.network, res.x, space),
+                           at_bounds=_on_bounds(problem, res.x, space),
                            confirmed=False, active=problem.active(res.x), **plan)
     return TuningInterrupted(where, best, interrupt, len(runs))
 
@@ -1279,9 +1293,9 @@ def _seed(seed, i):
     return None if seed is None else seed + i
 
 
-def _on_bounds(net, x, space: _Space):
-    names = ([f"both.{n}" for n in net.names] if space.same
-             else [f"front.{n}" for n in net.names] + [f"rear.{n}" for n in net.names])
+def _on_bounds(problem, x, space: _Space):
+    net = problem.network
+    names = [f"both.{n}" for n in net.names] if space.same else list(problem.variables)
     lo, hi, free = space.lo, space.hi, space.free
     span = np.where(free, hi - lo, 1.0)
     xv = x[: len(names)]

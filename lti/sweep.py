@@ -388,7 +388,7 @@ def _grid(s: Suspension, scenario: Scenario, names) -> SweepResult:
     held = tuple(n for n in (*registry.per_axle("travel", car), *road_holding(car))
                  if n not in names)  # what the range warnings read
     cols = names + held
-    (_, A, E, C, D), = design_arrays(vehicle, *s.arrays())
+    (_, A, E, C, D), = design_arrays(vehicle, *s.arrays(), anti_roll=s.anti_roll)
     weighted = registry.needs_weighting(cols, point, seat=seat, car=car)
     if weighted:
         A, E, C, D = append_weighted(A, E, C, D, vehicle, point)

@@ -210,7 +210,8 @@ def ring_rates(vehicle: HalfCar, designs: Suspension, *, weighted: bool = False,
     point = check_point(vehicle, point)
     weighted = flag("weighted", weighted) or point is not None
     out = np.full(len(designs), np.nan)
-    for idx, *_, lam in _groups(vehicle, *designs.arrays(), weighted, point):
+    for idx, *_, lam in _groups(vehicle, *designs.arrays(), weighted, point,
+                                designs.anti_roll):
         st, _, rg = _summary(lam)
         out[idx] = np.where(st, rg, np.inf)
     return out
@@ -256,12 +257,13 @@ def side_inputs(vehicle: HalfCar, side: str = "both") -> np.ndarray | None:
 
 
 def _groups(vehicle: HalfCar, front, front_params, rear, rear_params, weighted: bool,
-            point: float | None) -> list[tuple]:
+            point: float | None, anti_roll: tuple = ()) -> list[tuple]:
     """``(index, A, E, C, D, eigenvalues)`` of every group of :func:`lti.norm.design_arrays`,
     the weighting filters appended if ``weighted``: each design's eigenvalues computed once
     for its grid ring, its stability and its decay (:func:`_summary`)."""
     out = []
-    for idx, A, E, C, D in design_arrays(vehicle, front, front_params, rear, rear_params):
+    for idx, A, E, C, D in design_arrays(vehicle, front, front_params, rear, rear_params,
+                                         anti_roll=anti_roll):
         if weighted:
             A, E, C, D = append_weighted(A, E, C, D, vehicle, point)
         out.append((idx, A, E, C, D, np.linalg.eigvals(_finite(A))))
@@ -295,7 +297,7 @@ def slowest_ringing(vehicle: HalfCar, designs: Suspension
     """
     time, omega, zeta = np.zeros(len(designs)), np.full(len(designs), np.nan), \
         np.full(len(designs), np.nan)
-    for idx, *_, lam in _groups(vehicle, *designs.arrays(), False, None):
+    for idx, *_, lam in _groups(vehicle, *designs.arrays(), False, None, designs.anti_roll):
         time[idx], omega[idx], zeta[idx] = _slowest(lam)
     return time, omega, zeta
 
@@ -968,7 +970,8 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
                          speed: float, *, weighted: bool = False, point: float | None = None,
                          duration: float | str = "auto", window: float | None = None,
                          step: float | None = None, coarse: bool = True,
-                         ring: float | None = None, side: str = "both") -> EventBatch:
+                         ring: float | None = None, side: str = "both",
+                         anti_roll: tuple = ()) -> EventBatch:
     """Exact time responses of many designs to one road event, on one common grid.
 
     Parameters
@@ -1004,6 +1007,9 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
         the batch.  Refused if a design rings faster.
     side : {"both", "left", "right"}, default "both"
         A full car's wheels that meet the event (:func:`side_inputs`).
+    anti_roll : tuple, default ()
+        A full car's anti-roll networks of the designs
+        (:attr:`lti.suspension.Suspension.anti_roll`).
 
     Returns
     -------
@@ -1037,7 +1043,8 @@ def event_response_batch(vehicle: HalfCar, front: Network | str, front_params: n
     point = check_point(vehicle, point)
     weighted = weighted or point is not None
     window = None if window is None else _positive("window", window, "s")
-    groups = _groups(vehicle, front, front_params, rear, rear_params, weighted, point)
+    groups = _groups(vehicle, front, front_params, rear, rear_params, weighted, point,
+                     tuple(anti_roll))
     return _run_groups(vehicle, groups, point if weighted else False, event, speed,
                        duration=duration, window=window, step=step, coarse=coarse, ring=ring,
                        side=side)
@@ -1196,7 +1203,8 @@ def event_response(vehicle: HalfCar, suspension: Suspension, event: RoadEvent,
             raise InputTypeError(f"{axle} must be a Strut, got {s!r}"[:300])
     b = event_response_batch(vehicle, front.network, front.vector, rear.network, rear.vector,
                              event, speed, weighted=weighted, point=point, duration=duration,
-                             window=window, step=step, ring=ring, side=side)
+                             window=window, step=step, ring=ring, side=side,
+                             anti_roll=suspension.anti_roll)
     if b.status[0] == "unstable":
         raise UnstableDesignError(f"the design's response to the event does not decay: "
                                   f"{diagnose(vehicle, front, rear)}")
@@ -1332,7 +1340,7 @@ def event_runs(vehicle: HalfCar, designs: Suspension, event: RoadEvent,
     point = check_point(vehicle, point)
     weighted = flag("weighted", weighted) or point is not None
     window = _positive("window", window, "s")
-    groups = _groups(vehicle, *designs.arrays(), weighted, point)
+    groups = _groups(vehicle, *designs.arrays(), weighted, point, designs.anti_roll)
     rings = np.full(len(designs), np.nan)
     for idx, *_, lam in groups:
         st, _, rg = _summary(lam)

@@ -25,12 +25,12 @@ KERNELS = {"design_batch", "design_arrays", "build_model", "_groups", "event_res
 #: its bench section (38), each a thin caller of lti.bounds (no computation in lti/app), so
 #: the ceiling moved to 5,200 with this reason (see the CHANGELOG); then to 5,250 for the
 #: issue's bench of the whole six-element catalogue on 1 and 2 workers and on Dask
-#: (``make bench-six``, 40 lines: a Dask cluster's start and a table); then to 5,500 for
-#: issue 27's full car (``make fullcar``'s maker with its pothole table, about 120 lines,
-#: a thin caller of lti.optimize, lti.evaluate and lti.event; its two bench sections, 80;
-#: ``--coherence``, ``--side`` and ``vehicle --full``).  The ratchet below
+#: (``make bench-six``, 40 lines: a Dask cluster's start and a table); then to 5,550 for
+#: issue 27's full car (``make fullcar``'s maker with its pothole and bars tables, about
+#: 140 lines, a thin caller of lti.optimize, lti.evaluate and lti.event; its two bench
+#: sections, 80; ``--coherence``, ``--side``, ``--anti-roll*`` and ``vehicle --full``).  The ratchet below
 #: still stops any growth beyond its slack without a reason written here.
-APP_CODE_LINES_MAX = 5500
+APP_CODE_LINES_MAX = 5550
 
 
 @functools.cache
@@ -123,9 +123,9 @@ def test_code_lines_counts_code_only(tmp_path):
 #: the start of the work; 4,897 with the report makers' prose in their templates; 4,987 with
 #: issue 25's options --baseline, --design, --save, --damper-asymmetry and make realcar;
 #: 5,186 with issue 26's halfcar bounds, make limits and its bench section; 5,241 with
-#: make bench-six and the catalogue's "up to" estimate; 5,474 with issue 27's make fullcar,
-#: its benches, --coherence, --side and vehicle --full).
-APP_CODE_LINES_NOW = 5474
+#: make bench-six and the catalogue's "up to" estimate; 5,526 with issue 27's make fullcar,
+#: its benches, --coherence, --side, --anti-roll and vehicle --full).
+APP_CODE_LINES_NOW = 5526
 
 
 def test_application_layer_is_thin():

@@ -455,3 +455,80 @@ def test_hostile_anti_roll_networks(tmp_path, capsys, text, match):
     assert match is None or match in err
     if match is None:
         assert "inerter acting directly across the axle's twist" in err
+
+
+# -- anti-roll networks as design variables -------------------------------------------------
+
+def test_anti_roll_variables_are_the_vehicles_bars():
+    """DesignProblem(anti_roll='k'): the design's anti-roll stiffnesses (ports on the twist,
+    per design) give the RMS of the same car with those bars in its vehicle file (the
+    anti-roll matrix, another path): 1e-12, in one batch of three designs (J differs: S0's
+    baseline is the car without bars)."""
+    from lti.problem import DesignProblem
+
+    scen = Scenario("B", 18.0, vehicle=FullCar())
+    p = DesignProblem("S1", scen, anti_roll="k")
+    assert p.variables[-2:] == ("anti_roll_front.k", "anti_roll_rear.k")
+    X = np.array([[1.2e4, 700.0, 1800.0, 1.1e4, 600.0, 1600.0, kf, kr]
+                  for kf, kr in ((2e4, 8e3), (5e3, 3e4), (1e3, 1e3))])
+    values = p.evaluate(X).values[:, 0]
+    for x, v in zip(X, values):
+        car = FullCar(front_anti_roll_stiffness=x[6], rear_anti_roll_stiffness=x[7])
+        design = lti.Suspension("S1", dict(zip("kbc", x[:3])), dict(zip("kbc", x[3:6])))
+        ref = lti.evaluate(design, Scenario("B", 18.0, vehicle=car)).case.values
+        for n, got in zip(p.outputs, v):
+            assert got == pytest.approx(ref[n], rel=1e-12), n
+
+
+def test_tuning_the_bars_for_roll_drives_them_soft():
+    """Physics: on the isotropic road a stiffer bar passes more of the tracks' difference to
+    the body, so tuning on roll acceleration alone puts both bars on their lower bound; a
+    bound lo = hi fixes one; the reported J re-evaluates."""
+    from lti.swarm import PSOOptions
+
+    scen = Scenario("B", 18.0, vehicle=FullCar())
+    r = lti.optimize("S0", scen, objective={"roll_acc": 1.0}, anti_roll="k",
+                     options=PSOOptions(16, 30), restarts=1, max_restarts=1, progress=False,
+                     bounds={"anti_roll_rear.k": (5e3, 5e3)})
+    arb = r.suspension.anti_roll_struts()
+    assert arb["front"].as_dict()["k"] == pytest.approx(1e3)
+    assert arb["rear"].as_dict()["k"] == 5e3
+    assert "anti_roll_front.k" in r.at_bounds
+    assert lti.evaluate(r.suspension, scen, objective={"roll_acc": 1.0}).J == pytest.approx(
+        r.J, rel=1e-9)
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(vehicle=FullCar(front_anti_roll_stiffness=1e4)), "its own front bar"),
+    (dict(vehicle=HalfCar()), "a half car has none"),
+    (dict(bounds={"anti_roll.q": (1.0, 2.0)}), "names no element"),
+])
+def test_hostile_anti_roll_problems(kw, match):
+    from lti.problem import DesignProblem
+
+    vehicle = kw.pop("vehicle", FullCar())
+    with pytest.raises(InputError, match=match):
+        DesignProblem("S1", Scenario("A", 10.0, vehicle=vehicle), anti_roll="k", **kw)
+
+
+def test_the_anti_roll_options_end_to_end(full_file, capsys):
+    """optimize --anti-roll k tunes the bars (JSON anti_roll); check --anti-roll with the
+    printed values re-checks its J."""
+    code, out, err = run_cli(capsys, "optimize", "--vehicle", full_file, "--layout", "S0",
+                             "--anti-roll", "k", "--particles", "12", "--iterations", "20",
+                             "--restarts", "1", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    f, r = d["anti_roll"]["front"], d["anti_roll"]["rear"]
+    argv = ["check", "--vehicle", full_file, "--layout", "k | c",
+            "--front", ",".join(f"{k}={v!r}" for k, v in d["front"].items()),
+            "--rear", ",".join(f"{k}={v!r}" for k, v in d["rear"].items()),
+            "--anti-roll", "k", "--anti-roll-front", f"k={f['k']!r}",
+            "--anti-roll-rear", f"k={r['k']!r}", "--json"]
+    code, out, err = run_cli(capsys, *argv)
+    assert code == 0, err
+    assert json.loads(out)["J"] == pytest.approx(d["J"], rel=1e-9)
+    code, _, err = run_cli(capsys, *argv[:-5], "--anti-roll-front", "k=1e4")
+    assert code == 2 and "both axles" in err
+    code, _, err = run_cli(capsys, "optimize", "--layout", "S1", "--anti-roll", "k")
+    assert code == 2 and "--anti-roll is a full car's" in err

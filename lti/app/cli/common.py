@@ -35,7 +35,7 @@ __all__ = ["Once", "OnceFlag", "Repeat", "add_constraint_args", "add_objective_a
            "vehicle_lines",
            "add_case_args", "add_profile_args", "scenario_of", "vehicles_of", "check_n1",
            "add_vehicle_args", "add_road_args", "vehicle_of", "road_of", "suspension_of",
-           "coherence_of", "add_side_arg", "side_of",
+           "coherence_of", "add_side_arg", "side_of", "add_anti_roll_args", "with_anti_roll",
            "layout_of", "emit", "emit_json", "checked_output", "write_atomic",
            "package_version", "finite_or_none"]
 
@@ -527,7 +527,47 @@ def suspension_of(args) -> Suspension:
                                 **front}, "--front")
     rs = fs if one else Strut(layout.network, {  # a quarter car's model reads the front
         **(layout.preset.rear.as_dict() if layout.preset else {}), **rear}, "--rear")
-    return Suspension.of(fs, rs)
+    return with_anti_roll(Suspension.of(fs, rs), args)
+
+
+def add_anti_roll_args(p, values: bool = True) -> None:
+    """``--anti-roll NETWORK`` (a full car's anti-roll network on both axles) and, with
+    ``values``, ``--anti-roll-front`` and ``--anti-roll-rear`` (its values)."""
+    p.add_argument("--anti-roll", default=None, action=Once, metavar="NETWORK",
+                   help="a full car's anti-roll network on both axles' twist, e.g. k (a bar) "
+                        "or 'k | b' (with a rotary inerter); " + (
+                            "its values by --anti-roll-front/--anti-roll-rear (N m/rad, "
+                            "N m s/rad, kg m^2)" if values else
+                            "tuned with the struts (the car must have no bar of its own)"))
+    if values:
+        for ax in ("front", "rear"):
+            p.add_argument(f"--anti-roll-{ax}", default=None, action=Once, metavar="VALUES",
+                           help=f"the {ax} anti-roll network's values, e.g. k=15000")
+
+
+def with_anti_roll(design: Suspension, args) -> Suspension:
+    """``design`` with ``--anti-roll`` and its ``--anti-roll-front``/``--anti-roll-rear``
+    values (as it is without them)."""
+    net = getattr(args, "anti_roll", None)
+    given = [ax for ax in ("front", "rear") if getattr(args, f"anti_roll_{ax}", None)]
+    if net is None:
+        if given:
+            raise InputError(f"--anti-roll-{given[0]} needs --anti-roll NETWORK")
+        return design
+    car = car_of(args)
+    if car != "full":
+        raise InputError(f"--anti-roll is a full car's anti-roll network (the axles' twist); "
+                         f"the {car} car has none (a [full_car] vehicle file: halfcar vehicle "
+                         "--full)")
+    if not hasattr(args, "anti_roll_front"):  # optimize: the network is tuned
+        return design
+    if len(given) < 2:
+        raise InputError("--anti-roll needs the values of both axles: --anti-roll-front and "
+                         "--anti-roll-rear")
+    return design.with_anti_roll({ax: (layout_of(net).network if not isinstance(net, str)
+                                       else net, parse_values(getattr(args, f"anti_roll_{ax}"),
+                                                              f"--anti-roll-{ax}"))
+                                  for ax in ("front", "rear")})
 
 
 

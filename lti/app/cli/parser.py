@@ -163,6 +163,7 @@ def _json(p) -> None:
 def _check(sub) -> None:
     c = sub.add_parser("check", help=COMMANDS["check"][2])
     common.add_design_args(c)
+    common.add_anti_roll_args(c)
     common.add_case_args(c)
     common.add_baseline_arg(c)
     common.add_objective_args(c)
@@ -210,6 +211,7 @@ def _optimize(sub) -> None:
                         "fixes a value)")
     o.add_argument("--same-front-rear", action=OnceFlag,
                    help="hold every value equal on both axles")
+    common.add_anti_roll_args(o, values=False)
     common.add_constraint_args(o)
     common.add_event_args(o)
     o.add_argument("--force", action=OnceFlag,

@@ -80,6 +80,12 @@ def compute(networks) -> dict:
             hole = _pothole(FullCar(), opt.suspension, "left") if coh == "isotropic" else None
             out[net, coh] = (a.J, a.case.values["roll_acc"], a.case.values["comfort_av"],
                              opt.suspension, hole)
+        scen = lti.Scenario(ROAD, SPEED, vehicle=FullCar())  # the bars tuned too
+        opt = printed_optimum(lti.optimize(net, scen, seed=SEED, constraints=CONSTRAINTS,
+                                           anti_roll="k", progress=False))
+        a = lti.evaluate(opt.suspension, scen, constraints=CONSTRAINTS)
+        out[net, "bars"] = (a.J, a.case.values["roll_acc"], a.case.values["comfort_av"],
+                            opt.suspension, None)
     return out
 
 
@@ -137,6 +143,17 @@ def build(out: Path, results: dict, networks, skipped=()) -> None:
                      lifted(m, lti.outputs.CORNERS), f"{h['body_acc']['peak']:.3f}",
                      f"{h['body_acc_wk']['vdv']:.3f}", lifted(h, ("front", "rear"))])
     lines += md_table(head, rows)
+    lines += prose.lines("bars", lo=lti.problem.ANTI_ROLL_BOUNDS["spring"][0] / 1e3,
+                         hi=lti.problem.ANTI_ROLL_BOUNDS["spring"][1] / 1e3)
+
+    def bar(n, ax):
+        return results[n, "bars"][3].anti_roll_struts()[ax].as_dict()["k"] / 1e3
+    lines += md_table(["network", "J, struts alone", "J, struts and bars", "front bar kN m/rad",
+                       "rear bar kN m/rad", "roll_acc rad/s²", "comfort_av m/s²"],
+                      [[_name(n), f"{results[n, 'isotropic'][0]:.4f}",
+                        f"{results[n, 'bars'][0]:.4f}", f"{bar(n, 'front'):.4g}",
+                        f"{bar(n, 'rear'):.4g}", f"{results[n, 'bars'][1]:.4f}",
+                        f"{results[n, 'bars'][2]:.4f}"] for n in networks])
     lines += prose.lines("open")
     lines += prose.lines("rechecks")
     for net in networks:
