@@ -85,7 +85,8 @@ from .vehicle import HalfCar
 
 __all__ = ["evaluate", "Assessment", "CaseResult", "LoadResult", "ConstraintStatus",
            "RangeWarning", "ROAD_HOLDING", "case_outputs", "MET_TOL", "TIRE_LOAD_RATIO_MAX",
-           "TRAVEL_SAG_FRACTION", "range_warnings_of", "SIMULATE_NOTE", "CASE_COLUMNS",
+           "TRAVEL_SAG_FRACTION", "range_warnings_of", "SIMULATE_NOTE", "FULL_CAR_NOTE",
+           "CASE_COLUMNS",
            "events_json", "event_lines", "FLIGHT", "baseline_key", "baseline_json",
            "baseline_lines",
            "range_warnings_json", "range_warning_lines", "profile_rows", "case_lines", "case_table"]
@@ -364,6 +365,9 @@ SIMULATE_NOTE = ("halfcar simulate integrates the design's nonlinear (fluid) ine
                  "road, with the same two-sided tyre and no stops; halfcar event, with fluid "
                  "inerters, simulates a wheel leaving the road and the bump stops over a discrete "
                  "obstacle")
+#: The same note for a full car, whose simulator is not built yet.
+FULL_CAR_NOTE = ("the full car has no nonlinear simulator yet (the simulator takes a half or "
+                 "a quarter car): past this range its figures are the linear model's only")
 #: Outputs shown per case of a profile (besides J); the JSON holds all of check's.
 CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort_av")
 #: A quarter car's: its raw and weighted outputs.
@@ -660,8 +664,10 @@ def event_lines(events: Mapping | None, flight: str = FLIGHT) -> list[str]:
     if not events:
         return []
     vals = events["values"]
-    out = [f"road events ({len(events['events'])}; the worst over them; each over its "
-           "measurement period, as halfcar event: 0 to "
+    sides = sorted({e["side"] for e in events["events"] if "side" in e})
+    out = [f"road events ({len(events['events'])}"
+           + "".join(f", under the {sd} wheels" for sd in sides)
+           + "; the worst over them; each over its measurement period, as halfcar event: 0 to "
            + ", ".join(f"{e['duration']:.4g} s" for e in events["events"]) + "):"]
     for name in (n for n in outputs.REGISTRY if n in vals):  # those of the run, in order
         key = "S0" if "S0" in vals[name] else "baseline"
@@ -713,7 +719,8 @@ def range_warning_lines(a: Assessment) -> list[str]:
         Empty when the model holds everywhere.
     """
     out = [f"warning: {w.message}" for w in a.range_warnings]
-    return out + [f"  {SIMULATE_NOTE}"] if out else []
+    note = FULL_CAR_NOTE if a.scenario.car == "full" else SIMULATE_NOTE
+    return out + [f"  {note}"] if out else []
 
 
 def profile_rows(a: Assessment) -> list[dict]:
@@ -928,6 +935,9 @@ class Assessment(Result):
                   if self.scenario.car != "quarter" else [f"strut {self.front.as_dict()}"])
         struts += [f"anti-roll {ax} {s.network.expression!r} {s.as_dict()}"
                    for ax, s in self.suspension.anti_roll_struts().items()]
+        if self.suspension.anti_roll:
+            struts.append("(the anti-roll networks are the design's: the baseline rides on the "
+                          "car without them)")
         return [f"layout {self.suspension.layout}  network {self.network.expression}",
                 *struts, *vehicle_lines(self.scenario.loads)]
 
@@ -1002,7 +1012,8 @@ class Assessment(Result):
         w = max(16, *(len(k) + 1 for k in shown))  # 16 unless a longer name is shown
         lines += [f"{'output':<{w}}{'unit':<9}{'RMS':>12}{name:>12}{'change':>9}"]
         lines += [f"{k:<{w}}{outputs.unit(k):<9}{r[k]:>12.5g}{base[k]:>12.5g}"
-                  f" {100 * (r[k] / base[k] - 1):>8.1f}%" for k in shown]
+                  + (f" {100 * (r[k] / base[k] - 1):>8.1f}%" if base[k] else "")
+                  for k in shown]  # a zero baseline (roll on identical tracks): no change
         for ax, sfx in zip(getattr(v, "corners", v.axles), outputs.AXLE_SUFFIXES[scen.car]):
             lift = r[f"lift_off{sfx}"]
             lines.append(f"road holding{f' {ax:<5}' if half or full else ''}: RMS dynamic / static "

@@ -75,7 +75,7 @@ __all__ = ["DESIGN_FILE_MAX", "design_toml", "parse_design", "read_design", "wri
 #: Largest design file read, bytes.
 DESIGN_FILE_MAX = 1_000_000
 #: The keys of the ``[design]`` table.
-_KEYS = ("layout", "front", "rear")
+_KEYS = ("layout", "front", "rear", "anti_roll_front", "anti_roll_rear")
 _HEADER = ("# halfcar design file: element values in SI units (k: N/m, c: N s/m, b: kg)")
 
 
@@ -114,6 +114,11 @@ def design_toml(suspension: Suspension) -> str:
         lines += ["", f"[design.{axle}]"]
         lines += [f"{n} = {float(v)!r}  # {ELEMENT_KINDS[n[0]][1]}"
                   for n, v in zip(net.names, values)]
+    units = {"k": "N m/rad", "c": "N m s/rad", "b": "kg m^2"}
+    for axle, strut in suspension.anti_roll_struts().items():  # a full car's, on the twist
+        lines += ["", f"[design.anti_roll_{axle}]",
+                  f"network = {json.dumps(strut.network.expression)}"]
+        lines += [f"{n} = {float(v)!r}  # {units[n[0]]}" for n, v in strut.as_dict().items()]
     return "\n".join(lines) + "\n"
 
 
@@ -254,7 +259,17 @@ def _design(data: Mapping, where: str, one_strut: bool = False) -> Suspension:
                                  f"({ELEMENT_KINDS[k[0]][1]}), got {v!r}")
         axles[axle] = {k: float(v) for k, v in values.items()}
     try:
-        return Suspension(layout, front=axles["front"],
-                          rear=axles["front"] if one_strut else axles["rear"])
-    except InputError as e:
+        design = Suspension(layout, front=axles["front"],
+                            rear=axles["front"] if one_strut else axles["rear"])
+        parts = {}
+        for axle in ("front", "rear"):
+            t = table.get(f"anti_roll_{axle}")
+            if t is None:
+                continue
+            if not isinstance(t, dict) or not isinstance(t.get("network"), str):
+                raise InputError(f"design.anti_roll_{axle} must be a table with network = "
+                                 f"'...' and its values, got {str(t)[:60]!r}")
+            parts[axle] = (t["network"], {k: v for k, v in t.items() if k != "network"})
+        return design.with_anti_roll(parts) if parts else design
+    except (InputError, TypeError) as e:
         raise InputError(f"{where}: {e}") from None

@@ -154,6 +154,10 @@ def weights_mapping(weights: WeightsSpec, point: float | None = None,
         if weights not in OBJECTIVES:
             raise InputError(f"objective must be one of {', '.join(OBJECTIVES)} or weights on "
                              f"outputs, got {weights!r}")
+        if weights in ("quarter", "full") and car not in (None, weights):
+            raise InputError(f"objective {weights} weighs the {weights} car's outputs, not a "
+                             f"{car} car's: give weights on its outputs, or objective "
+                             f"{DEFAULT_OBJECTIVE[car]!r} (its default)")
         spec = OBJECTIVES[weights]
     else:
         spec = weights

@@ -117,7 +117,8 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers only
 
 __all__ = ["Modes", "BodyModes", "modes", "modes_batch", "body_modes_batch", "MODE_KINDS",
            "BODY_DOFS", "BODY_MODE_SHARE", "BODY_DOMINANT_SHARE", "QUARTER_MODE_KINDS",
-           "QUARTER_BODY_DOFS", "FULL_MODE_KINDS", "FULL_BODY_DOFS", "vocabulary"]
+           "QUARTER_BODY_DOFS", "FULL_MODE_KINDS", "FULL_BODY_DOFS", "WARP_SHARE", "WARP_ROLL",
+           "vocabulary"]
 
 #: Mode labels: the four vehicle coordinates, then the struts' inerters and internal nodes,
 #: then a seat (:class:`lti.vehicle.Seat`; a car without one has the first five only).
@@ -391,11 +392,21 @@ def _inerter_energy(net: Network, params: np.ndarray, lam: np.ndarray, top: np.n
 QUARTER_MODE_KINDS = ("bounce", "wheel", "internal", "seat")
 #: A quarter car's body degree of freedom.
 QUARTER_BODY_DOFS = ("bounce",)
-#: A full car's mode labels (:class:`lti.full_car.FullCar`): its seven coordinates (the
-#: body's heave, pitch and roll, each corner's wheel hop), the struts' inerters and
-#: internal nodes, then a seat (none yet).
-FULL_MODE_KINDS = ("heave", "pitch", "roll", "hop_fl", "hop_fr", "hop_rl", "hop_rr",
-                   "internal", "seat")
+#: A full car's mode labels (:class:`lti.full_car.FullCar`): the body's heave, pitch and
+#: roll, each axle's wheel hop (both wheels in phase) and tramp (in opposition: the
+#: wheels' roll), the struts' inerters and internal nodes, then a seat (none yet).  The
+#: left and right wheel of an axle have equal masses, so the hop and tramp coordinates
+#: ``(z_l +- z_r)/sqrt 2`` split the wheels' kinetic energy exactly.  A tramp mode with at
+#: least :data:`WARP_SHARE` of its energy in each axle's tramp and less than
+#: :data:`WARP_ROLL` in the body's roll is labelled ``warp``: the front and the rear
+#: wheels tramp in opposition, the car's diagonal motion, whose roll moments on the body
+#: cancel (in phase they roll the body: that mode stays a tramp).
+FULL_MODE_KINDS = ("heave", "pitch", "roll", "hop_front", "tramp_front", "hop_rear",
+                   "tramp_rear", "internal", "seat")
+#: Share of its kinetic energy in each axle's tramp above which a tramp mode is ``warp``.
+WARP_SHARE = 0.25
+#: Largest roll share of a warp mode.
+WARP_ROLL = 0.01
 #: A full car's body degrees of freedom.
 FULL_BODY_DOFS = ("heave", "pitch", "roll")
 #: The outputs whose rows give the vehicle coordinates of a mode: each strut's travel, then
@@ -451,7 +462,9 @@ def _coordinates(vehicle, C: np.ndarray, X: np.ndarray):
         G = np.linalg.pinv(np.array([vehicle.point_lever(x, yy)[:3]
                                      for x, yy in vehicle.corner_points()]))
         body = [sum(G[r, c] * tops[c] for c in range(4)) for r in range(3)]
-        q = [*body, *wheels]
+        s2 = np.sqrt(0.5)  # each axle's hop and tramp (equal left and right masses)
+        q = [*body, s2 * (wheels[0] + wheels[1]), s2 * (wheels[0] - wheels[1]),
+             s2 * (wheels[2] + wheels[3]), s2 * (wheels[2] - wheels[3])]
         floor = body[0] - vehicle.seat_x * body[1] + vehicle.seat_y * body[2]
     elif vehicle.kind == "half":
         L = vehicle.a + vehicle.b
@@ -551,7 +564,12 @@ def _kinds(shares: np.ndarray, kinds: tuple = MODE_KINDS,
     groups = np.column_stack([shares[:, :nb].sum(axis=1), shares[:, nb:]])
     out = []
     for row, g in zip(shares, np.argmax(groups, axis=1)):
-        out.append(kinds[int(np.argmax(row[:nb]))] if g == 0 else kinds[g + nb - 1])
+        kind = kinds[int(np.argmax(row[:nb]))] if g == 0 else kinds[g + nb - 1]
+        if kind.startswith("tramp_") and min(row[kinds.index("tramp_front")],
+                                             row[kinds.index("tramp_rear")]) >= WARP_SHARE \
+                and row[kinds.index("roll")] < WARP_ROLL:
+            kind = "warp"
+        out.append(kind)
     return tuple(out)
 
 

@@ -752,8 +752,10 @@ class ParetoFront(Result):
         p = self.problem
         ld, cond = p.cases[0]
         ref = self.reference
+        coherence = p.scenario.coherence
         return inputs("pareto", vehicle=ld.vehicle.as_dict(), road=cond.road.as_dict(),
                       speed=cond.speed, independent=p.independent, layout=self.layout,
+                      **({"coherence": str(coherence)} if coherence is not None else {}),
                       profile=p.describe(), network=p.network.expression,
                       objectives=list(self.objectives), travel_limit=self.travel_limit,
                       points=self.points, particles=self.options.particles,

@@ -363,7 +363,9 @@ def axle_bounds(net: Network,
         if "." in k:
             axle, _, name = k.partition(".")
             if axle not in per:
-                raise InputError(f"bounds key {k!r}: prefix must be 'front.' or 'rear.'")
+                raise InputError(f"bounds key {k!r}: prefix must be 'front.' or 'rear.' (a "
+                                 "full car's tuned anti-roll network: 'anti_roll.', "
+                                 "'anti_roll_front.' or 'anti_roll_rear.')")
             per[axle][name] = v
     flo, fhi = default_bounds(net, per["front"])
     rlo, rhi = default_bounds(net, per["rear"])
@@ -777,6 +779,10 @@ class DesignProblem:
         outputs.check(tuple(w), point, what="weighted output", seat=seat, car=car)
         if car != "half" and obj.travel != "off":  # eq 24's condition: the half car's
             raise InputError(f"travel={obj.travel!r} is the half car's condition on both "
+                             f"axles' travel: on a {car} car bound travel by a constraint "
+                             f"({outputs.per_axle('travel', car)[0]} <= limit, or travel_max "
+                             "<= limit)" if car == "full" else
+                             f"travel={obj.travel!r} is the half car's condition on both "
                              "axles' travel: on a quarter car bound travel by a constraint "
                              "(travel <= limit)")
         cons = default_constraints(car) if constraints is None else tuple(constraints)
@@ -937,6 +943,15 @@ class DesignProblem:
                              + ("" if _is_s0(s0) else " or choose another baseline")
                              + f" (case {', '.join(bad[:3])}: "
                              f"{diagnose(car, s0.front, s0.rear)})")
+        cols = [self.outputs.index(n) for n in self.weights if n in self.outputs]
+        if cols and self.weights:  # J's terms leave out what the baseline lacks: not all
+            zero = np.all(r0[:, cols] == 0, axis=1)
+            if np.any(zero):
+                k = int(np.flatnonzero(zero)[0])
+                raise InputError(f"every weighted output ({', '.join(self.weights)}) is zero "
+                                 f"for the baseline on case {self.case_label(k)} (e.g. roll on "
+                                 "identical tracks), so J cannot be normalised: weigh an "
+                                 "output that moves, or choose another coherence")
         return r0, self._static(s0)[0]
 
     @property
@@ -1211,6 +1226,8 @@ class DesignProblem:
                 "travel": self.travel, "aggregate": s["aggregate"],
                 "independent": s["independent"], "point": s["point"],
                 "constraints": [str(c) for c in (*self.as_bounds, *self.constraints)],
+                **({"coherence": s["coherence"]} if "coherence" in s else {}),
+                **({"anti_roll": self.anti_roll.expression} if self.anti_roll else {}),
                 **({"events": events} if events else {})}
 
     def active(self, x: npt.ArrayLike, tol: float = ACTIVE_TOL) -> tuple[str, ...]:

@@ -155,6 +155,8 @@ def inputs(command: str, *, suspension: Any = None, scenario: Any = None,
             c = scenario.conditions[0]
             out.update(road=c.road.as_dict(), speed=c.speed)
         out["independent"] = scenario.independent
+        if getattr(scenario, "coherence", None) is not None:  # a full car's two tracks
+            out["coherence"] = str(scenario.coherence)
     out.update(extra)
     return out
 

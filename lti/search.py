@@ -658,6 +658,8 @@ class CatalogueResult(Result):
         if not profile:
             out.update(road=s.conditions[0].road.as_dict(), speed=s.conditions[0].speed)
         out["independent"] = s.independent
+        if s.coherence is not None:  # a full car's two tracks
+            out["coherence"] = str(s.coherence)
         if profile:
             out["problem"] = self.problem("k | c").describe()
         out.update(weights=obj.mapping(s.point, s.car), travel=obj.travel, point=s.point)
@@ -861,6 +863,8 @@ def scenario_check_options(s: Scenario, obj: Objective) -> tuple[str, ...]:
             out += ["--n1", repr(c.road.n1)]
     if s.independent:
         out.append("--independent")
+    if s.coherence is not None:  # a full car's tracks
+        out += ["--coherence", str(s.coherence).replace("constant ", "")]
     if obj.mapping(s.point, s.car) != as_objective(None, s.car).mapping(car=s.car):
         out += ["--objective", obj.weights if isinstance(obj.weights, str) else
                 ",".join(f"{k}={v!r}" for k, v in obj.mapping(s.point, s.car).items())]

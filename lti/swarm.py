@@ -490,8 +490,11 @@ class OptimizedLayout(Result):
     def _inputs(self) -> dict:
         p = self.problem
         ld, c = p.cases[0]
+        coherence = p.scenario.coherence
         return inputs("optimize", vehicle=ld.vehicle.as_dict(), road=c.road.as_dict(),
                       speed=c.speed, independent=p.independent,
+                      **({"coherence": str(coherence)} if coherence is not None else {}),
+                      **({"anti_roll": p.anti_roll.expression} if p.anti_roll else {}),
                       layout=self.names.get("layout", self.suspension.layout),
                       weights=dict(p.weights), travel=p.travel,
                       particles=self.options.particles, iterations=self.options.iterations,
@@ -559,6 +562,8 @@ class OptimizedLayout(Result):
                      + (f"road {cond.road.name} at {cond.speed:g} m/s" if one else
                         f"{len(p.conditions)} condition(s) x {len(p.loads)} load(s) "
                         f"({p.aggregate} of J over the cases)")
+                     + ("" if p.scenario.coherence is None else
+                        f", two tracks of coherence {p.scenario.coherence}")
                      + (f", fluid inerters ({fluid}) by statistical linearisation"
                         if self._fluid else ""))
         lines += ([f"front {_values_text(self.front)}", f"rear  {_values_text(self.rear)}"]

@@ -188,7 +188,8 @@ class SweepResult(Result):
     def _inputs(self) -> dict:
         scen = self.scenario
         out = {**strut_json(inputs("sweep", suspension=self.suspension), scen.car),
-               "vehicle": scen.vehicle.as_dict(), "independent": scen.independent}
+               "vehicle": scen.vehicle.as_dict(), "independent": scen.independent,
+               **({"coherence": str(scen.coherence)} if scen.coherence is not None else {})}
         axes = grid_axes(scen)
         if axes is None:
             return {**out, "profile": self.profile, "point": scen.point}
@@ -261,7 +262,11 @@ class SweepResult(Result):
             return "\n".join(lines + ([f"  {self.advice}"] if self.warnings and self.advice
                                        else []))
         unit, size = self.speed_unit
-        lines = [head + f"{len(self.beyond)} cases in one batched solve", *self._vehicle_lines(),
+        n = len(self.beyond)
+        tracks = ("" if self.scenario.coherence is None else
+                  f"; two tracks of coherence {self.scenario.coherence}")
+        lines = [head + f"{n} case{'s' * (n != 1)} in one batched solve{tracks}",
+                 *self._vehicle_lines(),
                  "  ".join(f"{h:>13}" for h in ["road", f"speed ({unit})", *self.outputs])]
         for r in self._rows():
             lines.append("  ".join([f"{r['road']:>13}", f"{r['speed'] / size:>13.4g}"]

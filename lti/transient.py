@@ -1100,6 +1100,13 @@ def _run_groups(vehicle: HalfCar, groups: list, point, event: RoadEvent, speed: 
             values[idx[st]] = Y
             extrema[idx[st]] = _extrema(*args, run, Y, kw, part, slope, last)
             at_end[idx[st]] = last
+    if S is not None and side == "both":  # a symmetric car on a symmetric road: no roll
+        for i, n in enumerate(names):  # (rounding would leave 1e-14 that a ratio divides)
+            if n.startswith("roll_acc"):
+                values[:, i], extrema[:, i], at_end[:, i] = (np.where(np.isnan(x), x, 0.0)
+                                                             for x in (values[:, i],
+                                                                       extrema[:, i],
+                                                                       at_end[:, i]))
     status = tuple("ok" if s else "unstable" for s in stable)
     return EventBatch(times=grid.times, outputs=names, values=values, status=status,
                       decay_time=decay, grid=grid, window=window, extrema=extrema,

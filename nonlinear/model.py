@@ -106,6 +106,11 @@ def half_car_only(vehicle: HalfCar) -> None:
     lti.errors.InputError
         For a quarter car, naming what does take it (the linear analysis).
     """
+    if vehicle.kind == "full":
+        raise InputError("the fluid inerter's simulation, linearisation, device design and "
+                         "events, and asymmetric dampers, are the half and the quarter car's "
+                         "so far: a full car takes the linear analysis with ideal inerters "
+                         "(check, optimize, sweep, catalogue, pareto, event)")
     if vehicle.kind != "half":
         raise InputError(f"the fluid inerter's linearisation, device design and events, and "
                          f"asymmetric dampers, are the half car's so far: a {vehicle.kind} car "

@@ -28,9 +28,11 @@ KERNELS = {"design_batch", "design_arrays", "build_model", "_groups", "event_res
 #: (``make bench-six``, 40 lines: a Dask cluster's start and a table); then to 5,550 for
 #: issue 27's full car (``make fullcar``'s maker with its pothole and bars tables, about
 #: 140 lines, a thin caller of lti.optimize, lti.evaluate and lti.event; its two bench
-#: sections, 80; ``--coherence``, ``--side``, ``--anti-roll*`` and ``vehicle --full``).  The ratchet below
-#: still stops any growth beyond its slack without a reason written here.
-APP_CODE_LINES_MAX = 5550
+#: sections, 80; ``--coherence``, ``--side``, ``--anti-roll*`` and ``vehicle --full``), and
+#: to 5,600 for the fixes of a new-user trial of it (five commands refusing a full car in one
+#: line, the options' own checks and messages, the saved design's anti-roll networks).
+#: The ratchet below still stops any growth beyond its slack without a reason written here.
+APP_CODE_LINES_MAX = 5600
 
 
 @functools.cache
@@ -123,9 +125,9 @@ def test_code_lines_counts_code_only(tmp_path):
 #: the start of the work; 4,897 with the report makers' prose in their templates; 4,987 with
 #: issue 25's options --baseline, --design, --save, --damper-asymmetry and make realcar;
 #: 5,186 with issue 26's halfcar bounds, make limits and its bench section; 5,241 with
-#: make bench-six and the catalogue's "up to" estimate; 5,526 with issue 27's make fullcar,
-#: its benches, --coherence, --side, --anti-roll and vehicle --full).
-APP_CODE_LINES_NOW = 5526
+#: make bench-six and the catalogue's "up to" estimate; 5,566 with issue 27's make fullcar,
+#: its benches, --coherence, --side, --anti-roll, vehicle --full and the trial's fixes).
+APP_CODE_LINES_NOW = 5566
 
 
 def test_application_layer_is_thin():

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -532,3 +533,130 @@ def test_the_anti_roll_options_end_to_end(full_file, capsys):
     assert code == 2 and "both axles" in err
     code, _, err = run_cli(capsys, "optimize", "--layout", "S1", "--anti-roll", "k")
     assert code == 2 and "--anti-roll is a full car's" in err
+
+
+# -- modes -------------------------------------------------------------------------------
+
+def _mode_table(car, design="S1"):
+    from lti.modes import modes
+
+    m = modes(car, lti.Suspension(design) if isinstance(design, str) else design)
+    return m, dict(zip(m.labels, range(len(m.labels))))
+
+
+def test_the_full_cars_modes_are_heave_pitch_roll_hops_and_tramps():
+    """The default car's eleven oscillatory and relaxation modes: one each of heave, pitch
+    and roll, each axle's hop (in-phase wheels: no roll energy) and tramp (wheels in
+    opposition: no heave or pitch energy), the rest internal; the hop and tramp energies
+    come from the wheel coordinates (they sum to the wheels' share)."""
+    m, col = _mode_table(FullCar())
+    kinds = [k for k in m.kind if k != "internal"]
+    assert sorted(kinds) == sorted(["heave", "pitch", "roll", "hop_front", "tramp_front",
+                                    "hop_rear", "tramp_rear"])
+    for k, sh in zip(m.kind, m.shares):
+        if k.startswith("hop_"):
+            assert sh[col["roll"]] < 1e-9 and sh[col["tramp_front"]] < 1e-9
+        if k.startswith("tramp_"):
+            assert sh[col["heave"]] < 1e-9 and sh[col["pitch"]] < 1e-9
+
+
+def test_a_front_rear_symmetric_car_has_a_warp_mode():
+    """Equal corners front and rear (a = b, equal unsprung masses and bars): the two axles'
+    tramps mix; the combination in opposition (the diagonal warp) leaves the body's roll
+    alone and is labelled warp, the one in phase rolls the body and stays a tramp."""
+    car = FullCar(a=1.4, b=1.4, front_unsprung_mass=42.0, rear_unsprung_mass=42.0,
+                  front_anti_roll_stiffness=2e4, rear_anti_roll_stiffness=2e4)
+    v = {"k": 1e4, "b": 800.0, "c": 1700.0}
+    m, col = _mode_table(car, lti.Suspension("S1", v, v))
+    warp = [j for j, k in enumerate(m.kind) if k == "warp"]
+    assert len(warp) == 1
+    sh = m.shares[warp[0]]
+    assert sh[col["roll"]] < 1e-3 and min(sh[col["tramp_front"]], sh[col["tramp_rear"]]) > 0.4
+
+
+# -- defects found by a new-user trial, each pinned ------------------------------------------
+
+def test_identical_tracks_print_without_a_change_column_for_a_zero_baseline(full_file,
+                                                                            capsys):
+    code, out, err = run_cli(capsys, "check", "--vehicle", full_file, "--coherence",
+                             "identical", "--road", "B", "--speed", "20")
+    assert code == 0, err
+    roll = next(ln for ln in out.splitlines() if ln.startswith("roll_acc "))
+    assert roll.split()[-2:] == ["0", "0"]  # no change column: S0 has none
+
+
+def test_an_objective_on_outputs_the_baseline_lacks_is_refused(full_file, capsys):
+    code, out, err = run_cli(capsys, "check", "--vehicle", full_file, "--coherence",
+                             "identical", "--objective", "roll_acc=1")
+    assert code == 2 and "cannot be normalised" in err and err.count("\n") <= 1
+
+
+@pytest.mark.parametrize("argv", [("simulate", "--layout", "S1"),
+                                  ("psd", "--layout", "S1", "--out", "p.png"),
+                                  ("bode", "--layout", "S1", "--out", "b.png"),
+                                  ("bounds",), ("design-inerter",)])
+def test_commands_without_a_full_car_refuse_it(argv, full_file, capsys, tmp_path,
+                                               monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run_cli(capsys, *argv, "--vehicle", full_file)
+    assert code == 2 and err.startswith("halfcar: error: ") and err.count("\n") <= 1, err
+    assert "full car" in err
+
+
+def test_a_saved_anti_roll_design_re_checks(full_file, capsys, tmp_path):
+    """optimize --anti-roll --save writes the bars into the design file, and check --design
+    (with the vehicle the saved line names) reproduces J."""
+    path = tmp_path / "opt.toml"
+    code, out, err = run_cli(capsys, "optimize", "--vehicle", full_file, "--layout", "S0",
+                             "--anti-roll", "k", "--particles", "10", "--iterations", "10",
+                             "--restarts", "1", "--save", str(path))
+    assert code == 0, err
+    assert "[design.anti_roll_front]" in path.read_text()
+    line = next(ln for ln in out.splitlines() if ln.startswith("saved the design"))
+    assert f"--vehicle {full_file}" in line
+    J = float(re.search(r"^J \(.*\): ([0-9.]+)$", out, flags=re.M)[1])
+    code, out, err = run_cli(capsys, "check", "--vehicle", full_file, "--design", str(path))
+    assert code == 0, err
+    assert float(re.search(r"^J \(.*\): ([0-9.]+)$", out, flags=re.M)[1]) == pytest.approx(J)
+    assert "the baseline rides on the car without them" in out
+
+
+def test_the_catalogue_recheck_keeps_side_and_coherence(full_file, capsys):
+    code, out, err = run_cli(capsys, "catalogue", "--vehicle", full_file, "--springs", "1",
+                             "--dampers", "1", "--inerters", "0", "--particles", "8",
+                             "--iterations", "6", "--event", "pothole:depth=0.05,length=0.5",
+                             "--side", "left", "--coherence", "independent")
+    assert code == 0, err
+    line = next(ln for ln in out.splitlines() if ln.startswith("re-check"))
+    assert "--side left" in line and "--coherence independent" in line
+
+
+@pytest.mark.parametrize("argv", [
+    ("optimize", "--layout", "S1", "--particles", "6", "--iterations", "4", "--restarts",
+     "1"),
+    ("sweep", "--layout", "S1", "--roads", "A", "--speeds", "10"),
+    ("pareto", "--layout", "S1", "--objectives", "roll_acc,tire_load_max", "--points", "2",
+     "--particles", "6", "--iterations", "4"),
+])
+def test_the_coherence_is_in_every_json(argv, full_file, capsys):
+    code, out, err = run_cli(capsys, *argv, "--vehicle", full_file, "--coherence", "0.3",
+                             "--json")
+    assert code == 0, err
+    assert json.loads(out)["inputs"]["coherence"] == "constant 0.3"
+
+
+def test_a_both_sides_event_has_exactly_no_roll():
+    both = _event("both")
+    assert not np.any(both.outputs["roll_acc"]) and not np.any(both.outputs["roll_acc_we"])
+
+
+@pytest.mark.parametrize("argv, match", [
+    (("check", "--side", "right"), "--side right is given without --event"),
+    (("check", "--objective", "quarter", "--vehicle", "FULL"), "objective quarter weighs"),
+    (("check", "--travel", "penalty", "--vehicle", "FULL"), "on a full car bound travel"),
+    (("check", "--coherence", "3", "--vehicle", "FULL"), "--coherence: "),
+])
+def test_messages_name_the_option_and_the_car(argv, match, full_file, capsys):
+    argv = [full_file if a == "FULL" else a for a in argv]
+    code, _, err = run_cli(capsys, *argv)
+    assert code == 2 and match in err

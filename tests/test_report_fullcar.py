@@ -76,3 +76,17 @@ def test_the_pothole_table_is_the_event_commands(report):
                             {k: float(v) for k, v in rear.items()})
     m = fullcar._pothole(FullCar(), design, "left")
     assert float(row[1]) == pytest.approx(m["roll_acc"]["peak"], abs=1e-3)
+
+
+def test_the_bars_table_repeats_the_struts_alone_column(report):
+    """The bars table's 'struts alone' column is the main table's isotropic column, and
+    every tuned bar lies within lti.problem.ANTI_ROLL_BOUNDS (kN m/rad)."""
+    text = (report / "fullcar.md").read_text()
+    part = text.split("## The anti-roll bars tuned with the struts")[1].split("\n## ")[0]
+    rows = {m[0]: [float(x) for x in re.findall(r"[0-9.]+", m[1])]
+            for m in re.findall(r"^\| (S\d) \|(.*)$", part, flags=re.M)}
+    table = _table(text)
+    lo, hi = (v / 1e3 for v in lti.problem.ANTI_ROLL_BOUNDS["spring"])
+    for net, row in rows.items():
+        assert row[0] == pytest.approx(table[net][2], abs=1e-4)
+        assert lo * (1 - 1e-3) <= row[2] <= hi and lo * (1 - 1e-3) <= row[3] <= hi

@@ -57,6 +57,7 @@ def cmd_bounds(args) -> int:
     from lti.bounds import bounds  # lazy: the search loads only when this command runs
     from lti.passive import MAX_STARTS  # lazy: as above
 
+    common.not_full(args, "bounds")
     if args.starts > MAX_STARTS:
         raise InputError(f"--starts must be at most {MAX_STARTS}, got {args.starts}")
     scenario = common.scenario_of(args, events=False)

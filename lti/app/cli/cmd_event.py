@@ -106,6 +106,9 @@ def result_of(args):
     limit = None if args.travel_limit is None else _positive(
         args.travel_limit, "--travel-limit", "length", "a positive compression in metres")
     if args.fluid is None:
+        if args.damper_asymmetry != 1.0 and scenario.car == "full":
+            raise InputError("--damper-asymmetry is the half and the quarter car's (the "
+                             "simulator's); a full car has no simulator yet")
         if args.damper_asymmetry != 1.0:
             raise InputError("--damper-asymmetry needs --fluid (an asymmetric damper is "
                              "nonlinear: the simulator runs it, e.g. --fluid geometry)")
@@ -156,7 +159,8 @@ def _figure(plt, result, args):
                         fontsize=7)
         for c, (cname, ld) in enumerate(zip(result.cars, loads)):
             if name.startswith("tire_load"):
-                w = ld.vehicle.wheel_loads[int(name.endswith("rear"))]
+                rear = name.endswith("rear") or name[-3:] in ("_rl", "_rr")  # a corner
+                w = ld.vehicle.wheel_loads[int(rear)]
                 ax.axhline(-w, color="r", ls=":", lw=1)
                 who = f" of {cname}" if len(loads) > 1 else ""
                 ax.annotate(f"lift-off: minus the static wheel load{who} ({w:.0f} N)",

@@ -27,6 +27,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from lti.app.policy import refuse
+from lti.assessment import FULL_CAR_NOTE
 from lti.errors import InputError
 from lti.road import DEFAULT_N1
 from lti.suspension import Suspension
@@ -100,7 +101,8 @@ def names_of(args, scenario) -> dict:
     if scenario.single:  # one car: described without its file's name
         loads = (replace(loads[0], name=""),)
     return {"vehicle": vehicle_lines(args, loads), "options": OPTIONS,
-            "fluid": getattr(args, "fluid", None), "simulate_note": SIMULATE_NOTE,
+            "fluid": getattr(args, "fluid", None),
+            "simulate_note": FULL_CAR_NOTE if scenario.car == "full" else SIMULATE_NOTE,
             "flight": "halfcar event --fluid simulates the flight"}
 
 

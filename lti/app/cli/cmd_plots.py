@@ -52,6 +52,7 @@ def _title(command: str, designs, car: str = "half") -> str:
 
 
 def cmd_bode(args) -> int:
+    common.not_full(args, "bode")
     out = common.checked_output(args.out, (".png",))
     vehicle, designs = common.vehicle_of(args), common.labelled_designs(args)
     rows = outputs.raw_columns(vehicle.seat is not None, vehicle.kind)  # a seat: seat_acc
@@ -107,6 +108,7 @@ def _psd_csv(out, f, results, road, args) -> None:
 
 
 def cmd_psd(args) -> int:
+    common.not_full(args, "psd")
     out = common.checked_output(args.out, (".png", ".csv"))
     vehicle, road = common.vehicle_of(args), common.road_of(args)
     designs, f = common.labelled_designs(args), _grid_hz()

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import shlex
 from pathlib import Path
 
 from lti import files
@@ -36,6 +37,7 @@ __all__ = ["Once", "OnceFlag", "Repeat", "add_constraint_args", "add_objective_a
            "add_case_args", "add_profile_args", "scenario_of", "vehicles_of", "check_n1",
            "add_vehicle_args", "add_road_args", "vehicle_of", "road_of", "suspension_of",
            "coherence_of", "add_side_arg", "side_of", "add_anti_roll_args", "with_anti_roll",
+           "not_full",
            "layout_of", "emit", "emit_json", "checked_output", "write_atomic",
            "package_version", "finite_or_none"]
 
@@ -108,7 +110,7 @@ CHECK_OPTIONS = ("vehicle", "kt", "road", "speed", "n1", "independent", "coheren
                  "load_shares", "aggregate", "objective", "weights", "travel", "point",
                  "static_stiffness", "sag_max", "ride_frequency", "travel_limit",
                  "tire_load_ratio_max", "limit", "event", "event_speed", "no_lift_off",
-                 "event_travel_max")
+                 "event_travel_max", "side")
 
 
 def _positive(text: str) -> float:
@@ -372,6 +374,8 @@ def events_of(args) -> tuple:
     if not texts:
         if getattr(args, "event_speed", None) is not None:
             raise InputError("--event-speed is given without --event")
+        if getattr(args, "side", "both") != "both":
+            raise InputError(f"--side {args.side} is given without --event")
         return ()
     from lti.scenario import EventCase  # lazy: events only when given
 
@@ -379,7 +383,8 @@ def events_of(args) -> tuple:
 
     speed = args.event_speed if args.event_speed is not None else args.speed
     side = side_of(args, vehicles_of(args)[0].kind)
-    return tuple(EventCase(parse_event(t), speed, name=t, side=side) for t in texts)
+    label = "" if side == "both" else f" under the {side} wheels"
+    return tuple(EventCase(parse_event(t), speed, name=t + label, side=side) for t in texts)
 
 
 def add_road_args(p, grade: bool = True) -> None:
@@ -470,6 +475,13 @@ def coherence_of(args):
         raise InputError(f"--coherence is a full car's left-right road coherence; the "
                          f"{vehicles_of(args)[0].kind} car runs on one track (a [full_car] "
                          f"vehicle file: halfcar vehicle --full), got {echo(text)}")
+    if text is not None:
+        from lti.coherence import Coherence  # lazy: a full car's only
+
+        try:
+            return Coherence.parse(text)
+        except (InputError, TypeError) as e:
+            raise InputError(f"--coherence: {e}") from None
     return text
 
 
@@ -513,7 +525,11 @@ def suspension_of(args) -> Suspension:
         if given:
             raise InputError(f"give --design or --{given[0]}, not both (the file holds the "
                              "layout and its values)")
-        return read_design(args.design, one_strut=car_of(args) == "quarter")
+        design = read_design(args.design, one_strut=car_of(args) == "quarter")
+        if design.anti_roll and getattr(args, "anti_roll", None) is not None:
+            raise InputError("give --design (its file holds the anti-roll networks) or "
+                             "--anti-roll, not both")
+        return with_anti_roll(design, args)
     layout = layout_of(args.layout)
     one = car_of(args) == "quarter"
     if one and "rear" in getattr(args, "_seen", set()):
@@ -528,6 +544,13 @@ def suspension_of(args) -> Suspension:
     rs = fs if one else Strut(layout.network, {  # a quarter car's model reads the front
         **(layout.preset.rear.as_dict() if layout.preset else {}), **rear}, "--rear")
     return with_anti_roll(Suspension.of(fs, rs), args)
+
+
+def not_full(args, command: str) -> None:
+    """Refuse a full car on a command that is the half and the quarter car's so far."""
+    if car_of(args) == "full":
+        raise InputError(f"halfcar {command} takes a half or a quarter car so far; a full "
+                         "car takes check, optimize, sweep, catalogue, pareto and event")
 
 
 def add_anti_roll_args(p, values: bool = True) -> None:
@@ -594,7 +617,10 @@ def save_design(path: Path | None, suspension: Suspension, args) -> None:
             raise OSError(e.errno, f"--save {path}: cannot write it ({e.strerror}); the "
                           "design is printed above") from None
         if not getattr(args, "json", False):
-            print(f"saved the design to {path} (halfcar check --design {path} re-checks it)")
+            files = vehicle_files(args)
+            car = "".join(f" --vehicle {shlex.quote(str(f))}" for f in files)
+            print(f"saved the design to {path} (halfcar check --design {path}{car} re-checks "
+                  "it)")
 
 
 def emit(result, args) -> None:

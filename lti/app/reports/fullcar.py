@@ -154,6 +154,11 @@ def build(out: Path, results: dict, networks, skipped=()) -> None:
                         f"{results[n, 'bars'][0]:.4f}", f"{bar(n, 'front'):.4g}",
                         f"{bar(n, 'rear'):.4g}", f"{results[n, 'bars'][1]:.4f}",
                         f"{results[n, 'bars'][2]:.4f}"] for n in networks])
+    lo = lti.problem.ANTI_ROLL_BOUNDS["spring"][0] / 1e3
+    worse = [n for n in networks if results[n, "bars"][0] > results[n, "isotropic"][0]]
+    lines += prose.lines("bars_bound", lo=lo, worse=", ".join(_name(n).replace("\\|", "|")
+                                                             for n in worse) or "none") \
+        if worse else []
     lines += prose.lines("open")
     lines += prose.lines("rechecks")
     for net in networks:
