@@ -966,7 +966,8 @@ class Assessment(Result):
             return {"conditions": profile_rows(self),
                     "aggregate": {"J": self.J, "method": scen.aggregate},
                     "loads": [{"load": ld.load.name or "vehicle",
-                               "static": static_json(ld.static), "modes": _modes_json(ld.modes),
+                               "static": static_json(ld.static, ld.load.vehicle),
+                               "modes": _modes_json(ld.modes),
                                "body_modes": _body_modes_json(ld.modes)} for ld in self.loads],
                     **tail, "inputs": {
                         **self._inputs(vehicle=scen.vehicle.as_dict(),
@@ -978,7 +979,8 @@ class Assessment(Result):
                                          "travel_penalty": self.travel_penalty},
                 "comfort": {"a_v": c.comfort.a_v, "bands": list(c.comfort.bands),
                             "factors": dict(c.comfort.factors)},
-                "static": static_json(ld.static), "modes": _modes_json(ld.modes),
+                "static": static_json(ld.static, ld.load.vehicle),
+                "modes": _modes_json(ld.modes),
                 "body_modes": _body_modes_json(ld.modes), **tail, **self._fluid_json(),
                 "inputs": self._inputs(scenario=scen)}
 
@@ -1020,7 +1022,8 @@ class Assessment(Result):
                          f"wheel load {r[f'tire_load_ratio{sfx}']:.4f} ({name} "
                          f"{base[f'tire_load_ratio{sfx}']:.4f}), lift-off probability "
                          + ("below 1e-12" if lift < 1e-12 else f"{lift:.3g}"))
-        lines += [*range_warning_lines(self), *static_lines(static_json(ld.static)),
+        lines += [*range_warning_lines(self),
+                  *static_lines(static_json(ld.static, ld.load.vehicle)),
                   _modes_line(ld.modes), _body_modes_line(ld.modes),
                   *event_lines(events_json(self).get("events"), flight_words(scen)),
                   *_constraint_lines(self), *baseline_lines(self.problem, self.baseline_breaks)]
@@ -1061,7 +1064,8 @@ class Assessment(Result):
                  *case_lines(self), *range_warning_lines(self)]
         ideal = " (ideal inerters)" if fluid else ""
         for ld in self.loads:
-            lines += [f"load {ld.load.name or 'vehicle'}:", *static_lines(static_json(ld.static)),
+            lines += [f"load {ld.load.name or 'vehicle'}:",
+                      *static_lines(static_json(ld.static, ld.load.vehicle)),
                       _modes_line(ld.modes, f"modes{ideal}"),
                       _body_modes_line(ld.modes, f"body modes{ideal}")]
         label = "share-weighted mean" if scen.aggregate == "mean" else "worst case"

@@ -192,21 +192,28 @@ def static_response_batch(vehicle: HalfCar, designs: Suspension) -> StaticRespon
                                        axis=-1))
 
 
-def static_json(static: StaticResponse) -> dict:
+def static_json(static: StaticResponse, vehicle: object = None) -> dict:
     """The static quantities of one design on one car, per axle, as every command's JSON.
 
     Parameters
     ----------
     static : StaticResponse
         Of one design (:func:`static_response`; rad/s inside).
+    vehicle : FullCar, optional
+        A full car's: the quantities per corner (``fl`` ... ``rr``, each its axle's: the car
+        is left-right symmetric with its CG on the centreline).
 
     Returns
     -------
     dict
         ``{"front": {"stiffness", "strut_load", "wheel_load", "sag", "ride_frequency",
         "wheel_rate", "strut_sag"}, "rear": ...}``: N/m, N, N, m, Hz (Hz at this edge), N/m
-        and m.
+        and m; a full car's keyed ``fl``, ``fr``, ``rl``, ``rr``.
     """
+    if getattr(vehicle, "kind", None) == "full":
+        axles = static_json(static)
+        return {c: dict(axles[AXLES[a]]) for c, a in zip(vehicle.corners,  # type: ignore
+                                                          vehicle.corner_axles)}  # type: ignore
     return {ax: {"stiffness": float(static.stiffness[i]),
                  "strut_load": float(static.strut_load[i]),
                  "wheel_load": float(static.wheel_load[i]), "sag": float(static.sag[i]),

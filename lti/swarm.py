@@ -484,7 +484,7 @@ class OptimizedLayout(Result):
         return out
 
     def _statics(self) -> list[dict]:
-        return [static_json(static_response(ld.vehicle, self.suspension))
+        return [static_json(static_response(ld.vehicle, self.suspension), ld.vehicle)
                 for ld in self.problem.loads]
 
     def _inputs(self) -> dict:

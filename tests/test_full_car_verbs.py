@@ -660,3 +660,15 @@ def test_messages_name_the_option_and_the_car(argv, match, full_file, capsys):
     argv = [full_file if a == "FULL" else a for a in argv]
     code, _, err = run_cli(capsys, *argv)
     assert code == 2 and match in err
+
+
+def test_statics_per_corner():
+    """check's static block of a full car is per corner, each its axle's (hand statics: the
+    corner load over the wheel rate, g m b / (2 (a + b)) on a front wheel)."""
+    a = lti.evaluate("S1", Scenario("A", 10.0, vehicle=FullCar()))
+    st = a.to_dict()["static"]
+    assert list(st) == ["fl", "fr", "rl", "rr"]
+    car = FullCar()
+    load = 9.80665 * car.body_mass * car.b / (2 * (car.a + car.b))
+    assert st["fl"]["sag"] == pytest.approx(load / 10000.0, rel=1e-12) == st["fr"]["sag"]
+    assert st["rl"] == st["rr"] and st["rl"]["strut_load"] < st["fl"]["strut_load"]
