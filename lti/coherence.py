@@ -146,7 +146,7 @@ class Coherence:
         return cls("constant", value)
 
     def __str__(self) -> str:
-        return f"constant {self.value:g}" if self.model == "constant" else self.model
+        return f"constant {self.value!r}" if self.model == "constant" else self.model
 
     def gamma(self, n: npt.ArrayLike, track: float) -> np.ndarray:
         """The coherence at wavenumbers ``n``.

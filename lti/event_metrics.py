@@ -1044,7 +1044,8 @@ def event(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspension],
                              f"{travel_limit!r}")
     groups: dict = {}
     for k, s in enumerate(labelled.values()):
-        groups.setdefault((s.front_network.expression, s.rear_network.expression),
+        groups.setdefault((s.front_network.expression, s.rear_network.expression,
+                           tuple((ax, net.expression) for ax, net, _ in s.anti_roll)),
                           []).append(k)
     labels, suspensions = list(labelled), list(labelled.values())
     rows, batched, auto = [], [], []
@@ -1059,6 +1060,10 @@ def event(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspension],
                 batch = Suspension.batch(
                     first.front_network, [suspensions[k].front_values[0] for k in members],
                     [suspensions[k].rear_values[0] for k in members], first.rear_network)
+                if first.anti_roll:  # a full car's anti-roll networks of the designs
+                    batch = batch.with_anti_roll({
+                        ax: (net, np.vstack([suspensions[k].anti_roll[i][2] for k in members]))
+                        for i, (ax, net, _) in enumerate(first.anti_roll)})
                 ring_t, ring_w, ring_z = slowest_ringing(ld.vehicle, batch)
                 for idx, b in event_runs(ld.vehicle, batch, case.event, case.speed,
                                          window=case.duration, weighted=True,

@@ -409,7 +409,9 @@ def fitness_terms(rms: npt.ArrayLike, baseline: npt.ArrayLike, weights: WeightsS
         rc, bc = r[:, cols], np.broadcast_to(b[..., cols], r[:, cols].shape)
         has = bc > 0
         ratio = np.where(has, rc / np.where(has, bc, 1.0), np.where(rc > 0, np.inf, 0.0))
-        J = ratio @ wv / (has * wv).sum(axis=-1)
+        ratio = np.where(wv > 0, ratio, 0.0)  # a zero weight reads nothing (no 0 x inf)
+        total = (has * wv).sum(axis=-1)
+        J = np.where(total > 0, ratio @ wv / np.where(total > 0, total, 1.0), np.inf)
         pen = (TRAVEL_PENALTY * travel_violation(r, b, outputs) if travel == "penalty"
                else np.zeros(r.shape[0]))
     # a design is scored inf when a column the score reads is not finite (another column,

@@ -329,7 +329,8 @@ def statespace(vehicle: HalfCar, suspension: Suspension | str,
     s = as_suspension(suspension)
     front, rear = s.front, s.rear  # one design (an error for a batch)
 
-    m = build_model(vehicle, front.network, front.vector, rear.network, rear.vector)
+    m = build_model(vehicle, front.network, front.vector, rear.network, rear.vector,
+                    anti_roll=s.anti_roll)
     return control.ss(m.A[0], m.E[0], m.C[0], m.D[0], inputs=list(vehicle.inputs),
                       outputs=list(outputs.raw_columns(vehicle.seat is not None,
                                                        car=vehicle.kind)),

@@ -466,6 +466,9 @@ def _coordinates(vehicle, C: np.ndarray, X: np.ndarray):
         q = [*body, s2 * (wheels[0] + wheels[1]), s2 * (wheels[0] - wheels[1]),
              s2 * (wheels[2] + wheels[3]), s2 * (wheels[2] - wheels[3])]
         floor = body[0] - vehicle.seat_x * body[1] + vehicle.seat_y * body[2]
+        # the axles' twist ports (an anti-roll network's ends): the body's roll, the axle's
+        twist = [(body[2], (wheels[0] - wheels[1]) / vehicle.track_front),
+                 (body[2], (wheels[2] - wheels[3]) / vehicle.track_rear)]
     elif vehicle.kind == "half":
         L = vehicle.a + vehicle.b
         q = [(vehicle.b * tops[0] + vehicle.a * tops[1]) / L, (tops[1] - tops[0]) / L, *wheels]
@@ -475,10 +478,12 @@ def _coordinates(vehicle, C: np.ndarray, X: np.ndarray):
         q, floor = [tops[0], wheels[0]], tops[0]
     masses = np.diag(vehicle.mass_matrix())
     energy = np.stack([m * np.abs(c) ** 2 for m, c in zip(masses, q)], axis=-1)
-    return energy, list(zip(tops, wheels)), floor
+    ends = list(zip(tops, wheels))
+    return energy, ends + (twist if vehicle.kind == "full" else []), floor
 
 
-def _group_modes(vehicle: HalfCar, nets: list, params: list, A: np.ndarray, C: np.ndarray):
+def _group_modes(vehicle: HalfCar, nets: list, params: list, A: np.ndarray, C: np.ndarray,
+                 arb: list = ()):
     """``(lambda, shares, seen)`` of every eigenvalue of a group of state matrices A
     (k, n, n): (k, n) complex, (k, n, 5) (6 with a seat; a quarter car's 3 or 4), (k, n)
     bool (False: hidden)."""
@@ -500,6 +505,9 @@ def _group_modes(vehicle: HalfCar, nets: list, params: list, A: np.ndarray, C: n
         E[..., nq + 1] = seat.total_mass * np.abs(zs) ** 2
     E[..., nq] = sum(_inerter_energy(net, p, lam, top, bottom)
                      for net, p, (top, bottom) in zip(nets, params, ends))
+    for axle, net, p in arb:  # a full car's anti-roll networks, on the axles' twist
+        top, bottom = ends[len(nets) + ("front", "rear").index(axle)]
+        E[..., nq] += _inerter_energy(net, p, lam, top, bottom)
     total = E.sum(axis=2, keepdims=True)
     seen &= total[..., 0] > 0
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -519,9 +527,13 @@ def _groups(vehicle: HalfCar, front, front_params, rear, rear_params, anti_roll=
                                                              (fp, rp))]
     # a full car's struts: each axle's on both of its corners
     wheel = [wheel[i] for i in getattr(vehicle, "corner_axles", range(len(wheel)))]
+    N = fp.shape[0]
+    arb = [(ax, s.network, np.broadcast_to(s.vector[None], (N, len(s.vector))))
+           for ax, s in getattr(vehicle, "anti_roll_networks", list)()]
+    arb += [(ax, net, np.asarray(v)) for ax, net, v in anti_roll]
     for idx, A, _, C, _ in design_arrays(vehicle, fnet, fp, rnet, rp, anti_roll=anti_roll):
         yield (idx, *_group_modes(vehicle, [n for n, _ in wheel], [p[idx] for _, p in wheel],
-                                  A, C))
+                                  A, C, [(ax, net, v[idx]) for ax, net, v in arb]))
 
 
 def _zeta(lam: np.ndarray) -> np.ndarray:

@@ -717,6 +717,7 @@ def rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str, speed: fl
      [0.2254 0.2285]]
     """
     s = as_suspension(designs)
+    _one_track(vehicle, "lti.rms and lti.rms_batch")
     front, front_params, rear, rear_params = s.arrays()
     road, independent = as_road(road), flag("independent", independent)
     delay = vehicle.input_delay(road, speed)
@@ -728,6 +729,14 @@ def rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str, speed: fl
         var[idx] = output_variances(A, E, C, D, road, speed, delay, independent=independent,
                                     threads=threads)
     return np.sqrt(var)
+
+
+def _one_track(vehicle, who: str) -> None:
+    """Refuse a full car on a path of one road track (its RMS is lti.tracks')."""
+    if getattr(vehicle, "kind", None) == "full":
+        raise InputError(f"{who} take a car on one road track; a full car's RMS is on two "
+                         "(lti.evaluate with Scenario(vehicle=..., coherence=...), or "
+                         "lti.tracks.track_rms)")
 
 
 def as_road(road: Road | str) -> Road:

@@ -814,7 +814,8 @@ class DesignProblem:
             raise InputError(f"bounds: a quarter car has one strut, got {rear!r} (give "
                              "'name' or 'front.name')")
         arb, arb_bounds = _anti_roll_of(anti_roll, scen, bounds)
-        bounds = {k: v for k, v in (bounds or {}).items() if not str(k).startswith("anti_roll")}
+        given = dict(bounds or {})
+        bounds = {k: v for k, v in given.items() if not str(k).startswith("anti_roll")}
         xl, xu = axle_bounds(net, bounds)
         if car == "quarter":  # one strut: its front values
             xl, xu = xl[:len(net.names)], xu[:len(net.names)]
@@ -822,7 +823,7 @@ class DesignProblem:
         if arb is not None:
             xl, xu = np.concatenate([xl, arb_bounds[0]]), np.concatenate([xu, arb_bounds[1]])
         for k, v in dict(anti_roll=arb, network=net, scenario=scen, objective=obj, weights=w,
-                         constraints=cons, bounds=dict(bounds or {}), objectives=objs,
+                         constraints=cons, bounds=given, objectives=objs,
                          model=model, outputs=rms_cols + ev_cols, rms_outputs=rms_cols,
                          event_outputs=ev_cols, static_outputs=static, xl=xl, xu=xu,
                          as_bounds=as_bounds, baseline_design=base).items():
@@ -943,12 +944,14 @@ class DesignProblem:
                              + ("" if _is_s0(s0) else " or choose another baseline")
                              + f" (case {', '.join(bad[:3])}: "
                              f"{diagnose(car, s0.front, s0.rear)})")
-        cols = [self.outputs.index(n) for n in self.weights if n in self.outputs]
-        if cols and self.weights:  # J's terms leave out what the baseline lacks: not all
+        cols = [self.outputs.index(n) for n, w in self.weights.items()
+                if n in self.outputs and w > 0]
+        if cols:  # J's terms leave out what the baseline lacks: not all of them
             zero = np.all(r0[:, cols] == 0, axis=1)
             if np.any(zero):
                 k = int(np.flatnonzero(zero)[0])
-                raise InputError(f"every weighted output ({', '.join(self.weights)}) is zero "
+                named = ", ".join(n for n, w in self.weights.items() if w > 0)
+                raise InputError(f"every weighted output ({named}) is zero "
                                  f"for the baseline on case {self.case_label(k)} (e.g. roll on "
                                  "identical tracks), so J cannot be normalised: weigh an "
                                  "output that moves, or choose another coherence")
@@ -1209,7 +1212,9 @@ class DesignProblem:
         return DesignProblem(network, self.scenario, objective=self.objective,
                              constraints=(*self.as_bounds, *self.constraints),
                              objectives=self.objectives, model=self.model,
-                             baseline=self.baseline_design, anti_roll=self.anti_roll)
+                             baseline=self.baseline_design, anti_roll=self.anti_roll,
+                             bounds={k: v for k, v in self.bounds.items()
+                                     if str(k).startswith("anti_roll")} or None)
 
     def describe(self) -> dict:
         """Return a JSON-able description of the problem.

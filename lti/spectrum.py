@@ -51,7 +51,8 @@ def frequency_response(vehicle: HalfCar, suspension: Suspension | str,
     """
     s = as_suspension(suspension)
     front, rear = s.front, s.rear  # one design (an error for a batch)
-    m = build_model(vehicle, front.network, front.vector, rear.network, rear.vector)
+    m = build_model(vehicle, front.network, front.vector, rear.network, rear.vector,
+                    anti_roll=s.anti_roll)
     w = np.asarray(omega, dtype=float)
     n = m.n_states
     X = np.linalg.solve(1j * w[:, None, None] * np.eye(n) - m.A[0], np.broadcast_to(

@@ -170,6 +170,7 @@ class Suspension:
             vals = np.array(vals, dtype=float)
             vals.setflags(write=False)
             out.append((axle, net, vals))
+        out.sort(key=lambda part: ("front", "rear").index(part[0]))
         return self._make(self.front_network, self.front_values, self.rear_network,
                           self.rear_values, self.name, self.single, out)
 

@@ -170,7 +170,8 @@ def track_rms(car: FullCar, suspension: Suspension | str, road: Road | str = "A"
         raise InputTypeError(f"car must be a FullCar, got {type(car).__name__}")
     coh = Coherence(coherence) if isinstance(coherence, str) else coherence
     s = as_suspension(suspension)
-    m = build_model(car, s.front.network, s.front.vector, s.rear.network, s.rear.vector)
+    m = build_model(car, s.front.network, s.front.vector, s.rear.network, s.rear.vector,
+                    anti_roll=s.anti_roll)
     rd = as_road(road)
     Aa, B1, B2, Ca = augment_tracks(m.A[0], m.E[0], m.C[0], m.D[0], rd, speed, coh,
                                     track_width(car))

@@ -672,3 +672,94 @@ def test_statics_per_corner():
     load = 9.80665 * car.body_mass * car.b / (2 * (car.a + car.b))
     assert st["fl"]["sag"] == pytest.approx(load / 10000.0, rel=1e-12) == st["fr"]["sag"]
     assert st["rl"] == st["rr"] and st["rl"]["strut_load"] < st["fl"]["strut_load"]
+
+
+# -- defects found by a review, each pinned -------------------------------------------------
+
+def _with_bars(design="S1", kf=6e4, kr=2e4):
+    return lti.Suspension(design).with_anti_roll({"front": ("k", {"k": kf}),
+                                                  "rear": ("k", {"k": kr})})
+
+
+def test_the_event_verb_keeps_a_designs_anti_roll_networks():
+    """lti.event (halfcar event) on a design with its own bars: the same metrics as the car
+    with those bars in its vehicle file, not the bare design's."""
+    from lti.cases import EventCase
+    from lti.event_metrics import event
+    from lti.events import Bump
+
+    case = EventCase(Bump(0.05, 0.5), 10.0, side="left", duration=3.0)
+    mine = event({"with": _with_bars(), "plain": lti.Suspension("S1")},
+                 Scenario(vehicle=FullCar(), events=[case]))
+    car = FullCar(front_anti_roll_stiffness=6e4, rear_anti_roll_stiffness=2e4)
+    ref = event({"S1": lti.Suspension("S1")}, Scenario(vehicle=car, events=[case]))
+    peak = {r.label: r.metrics["roll_acc"]["peak"] for r in mine.rows}
+    assert peak["with"] == pytest.approx(ref.rows[0].metrics["roll_acc"]["peak"], rel=1e-9)
+    assert abs(peak["with"] / peak["plain"] - 1) > 0.05
+
+
+def test_a_zero_weight_does_not_make_j_nan():
+    """Weights {roll_acc: 1, body_acc: 0} on identical tracks: the only positive weight is
+    on an output S0 lacks: refused, not J = nan; a zero weight on an inf ratio reads 0."""
+    from lti.fitness import fitness_terms
+
+    with pytest.raises(InputError, match="cannot be normalised"):
+        lti.evaluate("S1", Scenario("A", 10.0, vehicle=FullCar(), coherence="identical"),
+                     objective={"roll_acc": 1.0, "body_acc": 0.0})
+    J, _ = fitness_terms([[0.5, 0.0]], [0.4, 0.0], {"body_acc": 1.0, "pitch_acc": 0.0},
+                         outputs=["body_acc", "pitch_acc"])
+    assert J[0] == pytest.approx(0.5 / 0.4)
+    J, _ = fitness_terms([[0.5, 0.0]], [0.4, 0.0], {"body_acc": 0.0, "pitch_acc": 1.0},
+                         outputs=["body_acc", "pitch_acc"])
+    assert J[0] == np.inf
+
+
+def test_one_design_paths_take_the_designs_anti_roll_networks():
+    """frequency_response, statespace and track_rms of a design with bars equal those of
+    the car with the same bars (1e-12)."""
+    from lti.model import statespace
+    from lti.spectrum import frequency_response
+
+    car = FullCar(front_anti_roll_stiffness=6e4, rear_anti_roll_stiffness=2e4)
+    w = [1.0, 10.0, 60.0]
+    assert frequency_response(FullCar(), _with_bars(), w) == pytest.approx(
+        frequency_response(car, lti.Suspension("S1"), w), rel=1e-12)
+    assert statespace(FullCar(), _with_bars()).nstates == statespace(car, "S1").nstates
+    a = track_rms(FullCar(), _with_bars(), "B", 20.0, "isotropic")
+    b = track_rms(car, "S1", "B", 20.0, "isotropic")
+    assert all(a[n] == pytest.approx(b[n], rel=1e-10, abs=1e-14) for n in a)
+
+
+def test_the_one_track_rms_refuses_a_full_car():
+    with pytest.raises(InputError, match="a full car's RMS is on two"):
+        lti.rms(FullCar(), "S1", "A", 10.0)
+
+
+def test_anti_roll_order_bounds_and_coherence_text():
+    a = lti.Suspension("S1").with_anti_roll({"rear": ("k", {"k": 2e4}),
+                                             "front": ("k", {"k": 6e4})})
+    assert a == _with_bars()
+    from lti.problem import DesignProblem
+
+    p = DesignProblem("S1", Scenario("A", 10.0, vehicle=FullCar()), anti_roll="k",
+                      bounds={"anti_roll.k": (5e3, 5e3)})
+    assert p.bounds == {"anti_roll.k": (5e3, 5e3)}
+    assert p.with_network("S0").xl[-1] == 5e3
+    from lti.coherence import Coherence
+
+    c = Coherence.parse("0.123456789")
+    assert Coherence.parse(str(c).replace("constant ", "")) == c
+
+
+def test_an_anti_roll_networks_internal_mode_is_internal():
+    """A bar with an inerter in series with a damper on each axle ('k | (b - c)'): its
+    relaxation (lambda near -c/b) is the network's internal node, labelled internal (it was
+    labelled warp when the anti-roll inerters' energy was left out)."""
+    v = {"k": 2e4, "c": 1500.0}
+    arb = ("k | (b - c)", {"k": 2e4, "b": 10.0, "c": 300.0})
+    m, _ = _mode_table(FullCar(), lti.Suspension("k | c", v, v).with_anti_roll(
+        {"front": arb, "rear": arb}))
+    relax = [k for k, lam in zip(m.kind, m.eigenvalue)
+             if abs(lam.imag) < 1e-9 and abs(lam.real + 30.0) < 5.0]
+    assert relax and set(relax) == {"internal"}
+    assert "warp" not in m.kind
