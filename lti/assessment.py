@@ -327,7 +327,7 @@ def range_warnings_of(vehicle: HalfCar, values: Mapping[str, float],
     out = []
     struts = getattr(vehicle, "corners", vehicle.axles)
     if car == "full":  # each corner's sag is its axle's (left equals right)
-        sag = [sag[i] for i in vehicle.corner_axles]
+        sag = [sag[i] for i in vehicle.corner_axles]  # type: ignore[attr-defined]
     for i, (ax, sfx) in enumerate(zip(struts, outputs.AXLE_SUFFIXES[car])):
         who = ax if car != "quarter" else "the"  # a quarter car's one strut: "the tyre-load ..."
         ratio, lift = values[f"tire_load_ratio{sfx}"], values[f"lift_off{sfx}"]
@@ -1004,7 +1004,7 @@ class Assessment(Result):
         inputs = f"kt = {kt} N/m, {input_words(scen.car, scen.independent)}"
         if full:
             inputs += (f", two tracks of coherence {scen.coherence} (width "
-                       f"{track_width(v):g} m)")
+                       f"{track_width(v):g} m)")  # type: ignore[arg-type]  # a FullCar
         lines = [*self._head(),
                  f"road {road.name} (G_q(n0) = {road.gq0:.3g} m^3, n1 = {road.n1} 1/m), speed "
                  f"{c.condition.speed:g} m/s, {inputs}",
@@ -1028,7 +1028,8 @@ class Assessment(Result):
                   *event_lines(events_json(self).get("events"), flight_words(scen)),
                   *_constraint_lines(self), *baseline_lines(self.problem, self.baseline_breaks)]
         where = (f"point {scen.point:g} m ahead of the CG" if scen.point is not None
-                 else f"the seat position ({v.seat_x:g}, {v.seat_y:g}) m" if full
+                 else f"the seat position ({v.seat_x:g}, {v.seat_y:g}) m"  # type: ignore
+                 if full
                  else "the CG")
         verdict, J, pen = c.comfort, self.weighted_term, self.travel_penalty
         weights = dict(self.problem.weights)

@@ -237,7 +237,7 @@ def shaping_filters(coherence: Coherence, track: float,
         h = np.array([np.sqrt(0.5)])
         return (h, np.array([1.0])), (h.copy(), np.array([1.0]))
     if coherence.model == "constant":
-        g = coherence.value
+        g = float(coherence.value or 0.0)  # set for the constant model (__post_init__)
         return ((np.array([np.sqrt((1 + g) / 2)]), np.array([1.0])),
                 (np.array([np.sqrt((1 - g) / 2)]), np.array([1.0])))
     scale = v / t  # x = s t / v: a root r in x is r v / t in s

@@ -95,7 +95,7 @@ def append_weighted(
     if vehicle.kind == "full":  # pitch, roll, then the seat position's vertical
         A, E, C, D = _cascade(A, E, C, D, C[:, 1], D[:, 1], "We")
         A, E, C, D = _cascade(A, E, C, D, C[:, 2], D[:, 2], "We")
-        x, y = vehicle.seat_x, vehicle.seat_y
+        x, y = vehicle.seat_x, vehicle.seat_y  # type: ignore[attr-defined]  # a full car's
         return _cascade(A, E, C, D, C[:, 0] - x * C[:, 1] + y * C[:, 2],
                         D[:, 0] - x * D[:, 1] + y * D[:, 2], "Wk")
     if half:

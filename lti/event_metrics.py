@@ -592,7 +592,7 @@ def _metrics(batch: EventBatch, travel_limit, settle, fraction, mtvv_window) -> 
     compression = np.clip(-lo[:, axles[0]], 0.0, None)
     static = np.asarray(vehicle.wheel_loads, dtype=float)
     if car == "full":  # each corner's, its axle's
-        static = vehicle.per_corner(static)
+        static = vehicle.per_corner(static)  # type: ignore[attr-defined]  # a full car's
     lift = lo[:, axles[1]] < -static
     stop = compression >= travel_limit if travel_limit is not None else \
         np.zeros((N, len(axles[0])), dtype=bool)

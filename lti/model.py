@@ -208,7 +208,7 @@ def assemble(vehicle: HalfCar | QuarterCar | FullCar, reals: Sequence[StrutReali
                              "velocity directly (unbounded RMS under a random road); put the "
                              "inerter in series with an element, or set the tyre damping to 0")
         reals.append(_batched(r, N) if r.beta.shape[0] == 1 else r)
-        levers.append(vehicle.twist_lever(axle))
+        levers.append(vehicle.twist_lever(axle))  # type: ignore[union-attr]  # a full car
         names.append(f"arb_{axle}")
     orders = [r.order for r in reals]
     n_car = 2 * nq + sum(orders)

@@ -100,6 +100,7 @@ of designs, vectorised.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -483,7 +484,7 @@ def _coordinates(vehicle, C: np.ndarray, X: np.ndarray):
 
 
 def _group_modes(vehicle: HalfCar, nets: list, params: list, A: np.ndarray, C: np.ndarray,
-                 arb: list = ()):
+                 arb: Sequence = ()):
     """``(lambda, shares, seen)`` of every eigenvalue of a group of state matrices A
     (k, n, n): (k, n) complex, (k, n, 5) (6 with a seat; a quarter car's 3 or 4), (k, n)
     bool (False: hidden)."""

@@ -240,7 +240,7 @@ def axle_constraints(quantity: str, limit: float | str | Mapping,
     ['sag <= 0.15 m']
     """
     names = outputs.per_axle(quantity, car)
-    axles = ("front", "rear")
+    axles: tuple[str, ...] = ("front", "rear")
     if car == "full":  # per corner, but a static quantity per axle (left equals right)
         if names[0] not in outputs.REGISTRY:
             names = outputs.per_axle(quantity, "half")

@@ -28,7 +28,7 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields, replace
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
@@ -47,6 +47,9 @@ from .vehicle import (
     Seat,
     install,
 )
+
+if TYPE_CHECKING:  # pragma: no cover - for type checkers only
+    from .full_car import FullCar
 
 __all__ = ["QuarterCar", "QUARTER_RANGE", "read_vehicle", "read_vehicles", "DEFAULT_SPRUNG_MASS",
            "check_vehicle"]
@@ -494,7 +497,7 @@ class QuarterCar:
         return C, D
 
 
-def read_vehicle(path: str | os.PathLike) -> HalfCar | QuarterCar:
+def read_vehicle(path: str | os.PathLike) -> HalfCar | QuarterCar | FullCar:
     """Read a vehicle file: a ``[vehicle]``, ``[quarter_car]`` or ``[full_car]`` table.
 
     Either with an optional ``[seat]`` beside it (on a quarter car its ``position`` may be
@@ -547,7 +550,7 @@ def read_vehicle(path: str | os.PathLike) -> HalfCar | QuarterCar:
 
 
 def read_vehicles(files: Sequence[str | os.PathLike],
-                  tire_stiffness: float | None = None) -> list[HalfCar | QuarterCar]:
+                  tire_stiffness: float | None = None) -> list[HalfCar | QuarterCar | FullCar]:
     """The cars of vehicle files (:func:`read_vehicle`), or Table 2's car for none.
 
     Parameters
@@ -573,7 +576,7 @@ def read_vehicles(files: Sequence[str | os.PathLike],
                                                 for v in cars]
 
 
-def check_vehicle(vehicle: object) -> HalfCar | QuarterCar:
+def check_vehicle(vehicle: object) -> HalfCar | QuarterCar | FullCar:
     """``vehicle`` itself if it is a vehicle model, else TypeError naming what it is.
 
     Parameters

@@ -402,7 +402,8 @@ def _grid(s: Suspension, scenario: Scenario, names) -> SweepResult:
     delays = np.array([vehicle.input_delay(c.road, c.speed) for c in conds])
     if car == "full":  # two tracks (lti.tracks): one design on every row
         var = track_variances(A, E, C, D, roads, speeds, delays, scenario.coherence,
-                              track_width(vehicle), independent=scenario.independent)[0]
+                              track_width(vehicle),  # type: ignore[arg-type]  # a FullCar
+                              independent=scenario.independent)[0]
     else:
         A, E, C, D = (np.repeat(x, rows, axis=0) for x in (A, E, C, D))
         var = output_variances(A, E, C, D, roads, speeds, delays,

@@ -180,7 +180,8 @@ def track_rms(car: FullCar, suspension: Suspension | str, road: Road | str = "A"
     return dict(zip(car.outputs, np.sqrt(np.maximum(var, 0.0)).tolist()))
 
 
-def _with_filter(A, E, C, D, mix: np.ndarray, tf) -> tuple:
+def _with_filter(A, E, C, D, mix: np.ndarray,
+                 tf) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The car driven by one part's road elevation (front, rear) through its coherence
     filter ``tf``: the filter's two copies appended to the state (none for a gain)."""
     num, den = tf
@@ -208,8 +209,8 @@ def _with_filter(A, E, C, D, mix: np.ndarray, tf) -> tuple:
 
 
 def track_variances(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
-                    roads: Sequence[Road], speeds: Sequence[float], delays: npt.ArrayLike,
-                    coherence: Coherence, track: float, *,
+                    roads: Sequence[Road], speeds: npt.ArrayLike, delays: npt.ArrayLike,
+                    coherence: Coherence | None, track: float, *,
                     independent: bool = False) -> np.ndarray:
     """Output variances of a batch of full cars on R road conditions, both tracks.
 
@@ -224,8 +225,8 @@ def track_variances(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
         The R speeds, m/s.
     delays : array_like, shape (R,)
         The rear wheels' delay ``(a + b)/u`` of each condition, s.
-    coherence : Coherence
-        The tracks' coherence.
+    coherence : Coherence or None
+        The tracks' coherence (None: :data:`lti.coherence.DEFAULT`).
     track : float
         The width the coherence uses, m (:func:`track_width`).
     independent : bool, default False
@@ -238,6 +239,8 @@ def track_variances(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
         reliable stationary RMS (as :func:`lti.norm.output_variances`).
     """
     N, p, R = A.shape[0], C.shape[1], len(roads)
+    coherence = Coherence.parse(coherence)
+    speeds = np.broadcast_to(np.asarray(speeds, dtype=float), (R,))
     var = np.zeros((N, R, p))
     delays = np.broadcast_to(np.asarray(delays, dtype=float), (R,))
     unit = (np.array([1.0]), np.array([1.0]))
@@ -245,10 +248,10 @@ def track_variances(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
         parts = []
         for part, tf in enumerate(shaping_filters(coherence, track, speed)):
             given = bool(np.any(tf[0]))  # a part of zero spectrum is solved for its scale
-            arrays = _with_filter(A, E, C, D, WHEEL_MIX[:, 2 * part:2 * part + 2],
-                                  tf if given else unit)
-            parts.append((given, output_variances(*arrays, road, speed, delays[r],
-                                                  independent=independent)))
+            Ap, Ep, Cp, Dp = _with_filter(A, E, C, D, WHEEL_MIX[:, 2 * part:2 * part + 2],
+                                          tf if given else unit)
+            parts.append((given, output_variances(Ap, Ep, Cp, Dp, road, float(speed),
+                                                  delays[r], independent=independent)))
         (gs, vs), (ga, va) = parts
         # an output one part cannot move comes out as rounding (SYMMETRY_FLOOR)
         with np.errstate(invalid="ignore"):
