@@ -367,9 +367,11 @@ def _eig_variances(Av, E, C, D, alpha, sigma, tau, independent, out):
     # a variance that vanishes (a full car's roll under the tracks' symmetric part) comes
     # out as rounding of either sign: a negative one is zero when within ZERO_FLOOR of its
     # terms' size
-    size = np.einsum("...j,...j->...", np.abs(U) ** 2, np.abs(L).max(axis=-1)[:, :, None])
-    size = size[:, :, :p] + size[:, :, p:]
-    var = np.where((var < 0) & (-var <= ZERO_FLOOR * size), 0.0, var)
+    if np.any(var < 0):  # rare: only then the terms' size (the hot path stays as it was)
+        size = np.einsum("...j,...j->...", np.abs(U) ** 2,
+                         np.abs(L).max(axis=-1)[:, :, None])
+        size = size[:, :, :p] + size[:, :, p:]
+        var = np.where((var < 0) & (-var <= ZERO_FLOOR * size), 0.0, var)
     cond = (np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(WEr[:, :, 2], axis=1)
             / np.linalg.norm(probe_v))
     near_road = np.abs(lam_r + alpha).min(axis=2) < ROAD_POLE_SEP * alpha[:, :, 0]
