@@ -64,7 +64,7 @@ from .presets import resolve_layout
 from .scenario import Condition, EventCase, LoadCase, Scenario
 from .static import AXLES, static_response
 from .suspension import Suspension
-from .tracks import track_variances, track_width
+from .tracks import parity_of, track_variances, track_width
 
 __all__ = ["Constraint", "DesignProblem", "Evaluation", "Infeasible", "KIND_BOUNDS",
            "STATIC_STIFFNESS", "DEFAULT_CONSTRAINTS", "default_bounds", "axle_bounds",
@@ -610,9 +610,10 @@ def exact_rms(problem: DesignProblem, designs: Suspension) -> np.ndarray:
         for i, groups in enumerate(models):
             width = track_width(problem.loads[i].vehicle)
             for idx, A, E, C, D in groups:
-                var[i, idx] = track_variances(A, E, C, D, roads, speeds, delays[i],
-                                              problem.scenario.coherence, width,
-                                              independent=problem.independent)
+                var[i, idx] = track_variances(
+                    A, E, C, D, roads, speeds, delays[i], problem.scenario.coherence, width,
+                    independent=problem.independent,
+                    parity=parity_of(solved, problem.loads[i].vehicle))
         models = []
     sizes = {g[1].shape[1] for groups in models for g in groups}
     for n_states in sizes:  # designs of equal state size go into one solve

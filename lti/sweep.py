@@ -46,7 +46,7 @@ from .road import Road
 from .scenario import Scenario
 from .static import static_response
 from .suspension import Suspension, as_suspension
-from .tracks import track_variances, track_width
+from .tracks import parity_of, track_variances, track_width
 
 __all__ = ["sweep", "SweepResult", "grid_axes", "MARK"]
 
@@ -403,7 +403,10 @@ def _grid(s: Suspension, scenario: Scenario, names) -> SweepResult:
     if car == "full":  # two tracks (lti.tracks): one design on every row
         var = track_variances(A, E, C, D, roads, speeds, delays, scenario.coherence,
                               track_width(vehicle),  # type: ignore[arg-type]  # a FullCar
-                              independent=scenario.independent)[0]
+                              independent=scenario.independent,
+                              parity=parity_of(registry.solved_columns(point, weighted,
+                                                                       seat=seat, car=car),
+                                               vehicle))[0]  # type: ignore[arg-type]
     else:
         A, E, C, D = (np.repeat(x, rows, axis=0) for x in (A, E, C, D))
         var = output_variances(A, E, C, D, roads, speeds, delays,

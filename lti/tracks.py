@@ -38,7 +38,33 @@ from .road import Road
 from .suspension import Suspension, as_suspension
 
 __all__ = ["augment_tracks", "track_rms", "track_variances", "track_width", "WHEEL_MIX",
-           "SYMMETRY_FLOOR"]
+           "SYMMETRY_FLOOR", "parity_of"]
+
+#: The rows of a full car with the symmetric part only (heave and pitch, weighted or not) and
+#: with the antisymmetric part only (roll); every other row has both.
+_SYMMETRIC = ("body_acc", "pitch_acc", "body_acc_wk", "pitch_acc_we")
+_ANTISYMMETRIC = ("roll_acc", "roll_acc_we")
+
+
+def parity_of(names: Sequence[str], car: FullCar) -> tuple[str, ...]:
+    """Which road parts each output of a full car has (left-right symmetric by construction).
+
+    Parameters
+    ----------
+    names : sequence of str
+        Solved output names (:func:`lti.outputs.solved_columns`).
+    car : FullCar
+        The car (its seat position: on the centreline the seat point is heave and pitch
+        only).
+
+    Returns
+    -------
+    tuple of str
+        ``"s"`` (the symmetric part only), ``"a"`` (the antisymmetric only) or ``"m"``
+        (both), per name.
+    """
+    sym = _SYMMETRIC + (("seat_point_acc_wk",) if car.seat_y == 0 else ())
+    return tuple("s" if n in sym else "a" if n in _ANTISYMMETRIC else "m" for n in names)
 
 #: Below this fraction of the other part's variance (with a unit filter for a part of zero
 #: spectrum) a part's is zero.  The car is left-right symmetric, so an output either has
@@ -211,7 +237,8 @@ def _with_filter(A, E, C, D, mix: np.ndarray,
 def track_variances(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
                     roads: Sequence[Road], speeds: npt.ArrayLike, delays: npt.ArrayLike,
                     coherence: Coherence | None, track: float, *,
-                    independent: bool = False) -> np.ndarray:
+                    independent: bool = False,
+                    parity: Sequence[str] | None = None) -> np.ndarray:
     """Output variances of a batch of full cars on R road conditions, both tracks.
 
     Parameters
@@ -231,6 +258,10 @@ def track_variances(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
         The width the coherence uses, m (:func:`track_width`).
     independent : bool, default False
         Independent front and rear inputs instead of the wheelbase delay.
+    parity : sequence of str, optional
+        Per output row, which parts it has (:func:`parity_of`): ``"s"`` the symmetric
+        only (heave, pitch), ``"a"`` the antisymmetric only (roll), ``"m"`` both; the part
+        a row cannot have is then exactly 0.  Without it, :data:`SYMMETRY_FLOOR` decides.
 
     Returns
     -------
@@ -253,7 +284,11 @@ def track_variances(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray,
             parts.append((given, output_variances(Ap, Ep, Cp, Dp, road, float(speed),
                                                   delays[r], independent=independent)))
         (gs, vs), (ga, va) = parts
-        # an output one part cannot move comes out as rounding (SYMMETRY_FLOOR)
+        # an output one part cannot move comes out as rounding: zeroed by its parity, or
+        # without one by SYMMETRY_FLOOR
+        if parity is not None:
+            vs = np.where(np.asarray([k == "a" for k in parity]), 0.0, vs)
+            va = np.where(np.asarray([k == "s" for k in parity]), 0.0, va)
         with np.errstate(invalid="ignore"):
             vs = np.where(vs <= SYMMETRY_FLOOR * va, 0.0, vs)
             va = np.where(va <= SYMMETRY_FLOOR * vs, 0.0, va)

@@ -763,3 +763,22 @@ def test_an_anti_roll_networks_internal_mode_is_internal():
              if abs(lam.imag) < 1e-9 and abs(lam.real + 30.0) < 5.0]
     assert relax and set(relax) == {"internal"}
     assert "warp" not in m.kind
+
+
+def test_roll_on_identical_tracks_is_zero_by_parity_even_at_extreme_values():
+    """The review's case: a 5e6 N m s/rad damper in an anti-roll network, a 1e9 N/m spring
+    and the seat at the track's edge send the solve to the Schur fallback, whose rounding in
+    roll (4e-6) beat the relative floor; the rows' parity (roll has no symmetric part) makes
+    it exactly 0, and J finite."""
+    from lti.network import Strut
+    from lti.tracks import parity_of
+
+    car = FullCar(front_anti_roll=Strut("k | (b - c)", {"k": 2e4, "b": 10.0, "c": 5e6}),
+                  seat_y=0.7)
+    v = {"k": 2e4, "c": 1500.0, "k2": 1e9, "b": 300.0}
+    a = lti.evaluate(lti.Suspension("k | c | (k2 - b)", v, v),
+                     Scenario("A", 10.0, vehicle=car, coherence="identical"))
+    assert a.case.values["roll_acc"] == 0.0 and math.isfinite(a.J)
+    assert parity_of(("body_acc", "roll_acc_we", "travel_fl", "seat_point_acc_wk"), car) == (
+        "s", "a", "m", "m")
+    assert parity_of(("seat_point_acc_wk",), FullCar(seat_y=0.0)) == ("s",)
