@@ -131,6 +131,11 @@ class Output:
         (``"Wk"``, ``"We"``) of :mod:`lti.weighting`.
     worst : {"max", "min"}
         Event kind: the worst of several events is the largest or the smallest value.
+    parity : {"s", "a", "m", "seat"}
+        On a full car (left-right symmetric): the road parts the output has, the symmetric
+        only (``"s"``: heave, pitch), the antisymmetric only (``"a"``: roll), both
+        (``"m"``), or the seat position's (``"seat"``: symmetric on the centreline, else
+        both) — :func:`lti.tracks.parity_of`.
     car : str
         The vehicle models it exists for (:attr:`lti.vehicle.HalfCar.kind`,
         :class:`lti.quarter_car.QuarterCar`, :class:`lti.full_car.FullCar`): one kind
@@ -151,6 +156,7 @@ class Output:
     worst: str = "max"
     seat_only: bool = False
     car: str = "half"
+    parity: str = "m"
 
     @property
     def label(self) -> str:
@@ -297,9 +303,9 @@ def _ev_unload(i: int) -> Callable:
 #: Every output, in column order within each kind.
 REGISTRY: dict[str, Output] = {o.name: o for o in (
     Output("body_acc", "m/s^2", "raw", "vertical acceleration at the centre of gravity",
-           short="body", car="any"),
+           short="body", car="any", parity="s"),
     Output("pitch_acc", "rad/s^2", "raw", "pitch acceleration", short="pitch",
-           car="half full"),
+           car="half full", parity="s"),
     Output("travel_front", "m", "raw", "front suspension travel (working space)",
            short="travel f"),
     Output("travel_rear", "m", "raw", "rear suspension travel (working space)",
@@ -314,7 +320,7 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "dynamic tyre load, the tyre spring's part k_t (z_w - z_u)", short="tyre",
            car="quarter"),
     Output("roll_acc", "rad/s^2", "raw", "roll acceleration (positive raises the left side)",
-           short="roll", car="full"),
+           short="roll", car="full", parity="a"),
     *(Output(f"travel_{c}", "m", "raw", f"{CORNER_WORDS[c]} suspension travel (working "
              "space) at the wheel", short=f"travel {c}", car="full") for c in CORNERS),
     *(Output(f"tire_load_{c}", "N", "raw", f"{CORNER_WORDS[c]} dynamic tyre load, the tyre "
@@ -323,9 +329,9 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "vertical acceleration of the seat (with its driver) on its cushion",
            short="seat", seat_only=True, car="any"),
     Output("body_acc_wk", "m/s^2", "weighted", "Wk-weighted vertical acceleration at the CG",
-           source="body_acc", weighting="Wk", car="any"),
+           source="body_acc", weighting="Wk", car="any", parity="s"),
     Output("pitch_acc_we", "rad/s^2", "weighted", "We-weighted pitch acceleration",
-           source="pitch_acc", weighting="We", car="half full"),
+           source="pitch_acc", weighting="We", car="half full", parity="s"),
     Output("point_acc_wk", "m/s^2", "weighted",
            "Wk-weighted vertical acceleration of the body point", point_only=True,
            weighting="Wk"),
@@ -337,11 +343,11 @@ REGISTRY: dict[str, Output] = {o.name: o for o in (
            "at the seat's position)", weighting="Wk", short="floor wk", seat_only=True,
            car="any"),
     Output("roll_acc_we", "rad/s^2", "weighted", "We-weighted roll acceleration",
-           source="roll_acc", weighting="We", car="full"),
+           source="roll_acc", weighting="We", car="full", parity="a"),
     Output("seat_point_acc_wk", "m/s^2", "weighted",
            "Wk-weighted vertical acceleration of the body at the seat position (seat_x "
            "ahead of, seat_y left of the CG)", weighting="Wk", short="seat pt wk",
-           car="full"),
+           car="full", parity="seat"),
     Output("comfort_av", "m/s^2", "derived",
            "ISO 2631-1 vibration total value (k_z = 1, k_ry = 0.4 m/rad; a full car's at "
            "its seat position with k_rx = 0.63 m/rad; a quarter car's: body_acc_wk)",

@@ -29,6 +29,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
+from . import outputs
 from .coherence import Coherence, shaping_filters
 from .errors import InputTypeError
 from .full_car import FullCar
@@ -40,10 +41,6 @@ from .suspension import Suspension, as_suspension
 __all__ = ["augment_tracks", "track_rms", "track_variances", "track_width", "WHEEL_MIX",
            "SYMMETRY_FLOOR", "parity_of"]
 
-#: The rows of a full car with the symmetric part only (heave and pitch, weighted or not) and
-#: with the antisymmetric part only (roll); every other row has both.
-_SYMMETRIC = ("body_acc", "pitch_acc", "body_acc_wk", "pitch_acc_we")
-_ANTISYMMETRIC = ("roll_acc", "roll_acc_we")
 
 
 def parity_of(names: Sequence[str], car: FullCar) -> tuple[str, ...]:
@@ -63,8 +60,10 @@ def parity_of(names: Sequence[str], car: FullCar) -> tuple[str, ...]:
         ``"s"`` (the symmetric part only), ``"a"`` (the antisymmetric only) or ``"m"``
         (both), per name.
     """
-    sym = _SYMMETRIC + (("seat_point_acc_wk",) if car.seat_y == 0 else ())
-    return tuple("s" if n in sym else "a" if n in _ANTISYMMETRIC else "m" for n in names)
+    def one(name: str) -> str:
+        p = outputs.REGISTRY[name].parity  # each output's parity is its registry entry's
+        return ("s" if car.seat_y == 0 else "m") if p == "seat" else p
+    return tuple(one(n) for n in names)
 
 #: Below this fraction of the other part's variance (with a unit filter for a part of zero
 #: spectrum) a part's is zero.  The car is left-right symmetric, so an output either has
