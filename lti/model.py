@@ -64,7 +64,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers only
     from .full_car import FullCar
     from .quarter_car import QuarterCar
 
-__all__ = ["OUTPUTS", "HalfCarModel", "build_model", "assemble", "statespace"]
+__all__ = ["OUTPUTS", "HalfCarModel", "build_model", "assemble", "statespace", "anti_roll_ports"]
 
 #: The model's output columns, in order: the raw outputs of the registry
 #: (:data:`lti.outputs.RAW`; units by :func:`lti.outputs.unit`).
@@ -189,25 +189,15 @@ def assemble(vehicle: HalfCar | QuarterCar | FullCar, reals: Sequence[StrutReali
     levers = list(vehicle.levers())
     names = list(_strut_names(vehicle))
     reals = list(reals)
-    ports = [(axle, net.network, net.vector[None])
-             for axle, net in getattr(vehicle, "anti_roll_networks", list)()]
-    if anti_roll and vehicle.kind != "full":
-        raise InputError(f"anti-roll networks are a full car's (the axles' twist); a "
-                         f"{vehicle.kind} car has none")
-    for axle, _, _ in anti_roll:
-        if any(p[0] == axle for p in ports) or getattr(vehicle,
-                                                      f"{axle}_anti_roll_stiffness") > 0:
-            raise InputError(f"the design's {axle} anti-roll network and the vehicle's {axle} "
-                             "bar: give one (set the vehicle's to 0 to tune the design's)")
-    for axle, network, values in (*ports, *anti_roll):  # on the axle's twist
-        r = network.realize(np.atleast_2d(values))
+    for axle, network, values in anti_roll_ports(vehicle, anti_roll, N):  # on the twist
+        r = network.realize(values)
         if vehicle.tire_dampings.any() and np.any(r.beta):
             raise InputError(f"{axle}_anti_roll {network.expression!r} has an inerter "
                              "acting directly across the axle's twist, and the car's tyres "
                              "are damped: the roll acceleration would take the road's "
                              "velocity directly (unbounded RMS under a random road); put the "
                              "inerter in series with an element, or set the tyre damping to 0")
-        reals.append(_batched(r, N) if r.beta.shape[0] == 1 else r)
+        reals.append(r)
         levers.append(vehicle.twist_lever(axle))  # type: ignore[union-attr]  # a full car
         names.append(f"arb_{axle}")
     orders = [r.order for r in reals]
@@ -269,13 +259,42 @@ def assemble(vehicle: HalfCar | QuarterCar | FullCar, reals: Sequence[StrutReali
     return HalfCarModel(A=A, E=E, C=C, D=D, states=states)
 
 
-def _batched(r: StrutRealization, N: int) -> StrutRealization:
-    """One realisation (a vehicle's anti-roll network) repeated for a batch of N designs."""
-    m = r.order
-    return StrutRealization(beta=np.broadcast_to(r.beta, (N,)), d=np.broadcast_to(r.d, (N,)),
-                            k0=np.broadcast_to(r.k0, (N,)),
-                            A=np.broadcast_to(r.A, (N, m, m)), B=r.B,
-                            C=np.broadcast_to(r.C, (N, m)))
+def anti_roll_ports(vehicle: HalfCar | QuarterCar | FullCar, anti_roll: Sequence[tuple],
+                    N: int) -> list[tuple]:
+    """Every anti-roll network on a full car's axles: the vehicle's own, then the designs'.
+
+    Parameters
+    ----------
+    vehicle : HalfCar, QuarterCar or FullCar
+        The car (only a full car has any).
+    anti_roll : sequence of (axle, Network, values)
+        The designs' (:attr:`lti.suspension.Suspension.anti_roll`), values ``(N, q)``.
+    N : int
+        The number of designs.
+
+    Returns
+    -------
+    list of (axle, Network, ndarray of shape (N, q))
+        On the axle's twist (N m/rad, N m s/rad, kg m^2); the vehicle's values repeated for
+        every design.
+
+    Raises
+    ------
+    ValueError
+        For anti-roll networks on a car without them, or a design's beside the vehicle's
+        own bar on an axle.
+    """
+    ports = [(axle, s.network, np.broadcast_to(s.vector[None], (N, len(s.vector))))
+             for axle, s in getattr(vehicle, "anti_roll_networks", list)()]
+    if anti_roll and vehicle.kind != "full":
+        raise InputError(f"anti-roll networks are a full car's (the axles' twist); a "
+                         f"{vehicle.kind} car has none")
+    for axle, _, _ in anti_roll:
+        if any(p[0] == axle for p in ports) or getattr(vehicle,
+                                                      f"{axle}_anti_roll_stiffness") > 0:
+            raise InputError(f"the design's {axle} anti-roll network and the vehicle's {axle} "
+                             "bar: give one (set the vehicle's to 0 to tune the design's)")
+    return ports + [(axle, net, np.atleast_2d(v)) for axle, net, v in anti_roll]
 
 
 def _strut_names(vehicle) -> tuple[str, ...]:

@@ -108,6 +108,7 @@ import numpy as np
 
 from . import outputs
 from .errors import InputError
+from .model import anti_roll_ports
 from .network import Network, design_batch
 from .norm import design_arrays
 from .suspension import Suspension, as_suspension
@@ -528,10 +529,7 @@ def _groups(vehicle: HalfCar, front, front_params, rear, rear_params, anti_roll=
                                                              (fp, rp))]
     # a full car's struts: each axle's on both of its corners
     wheel = [wheel[i] for i in getattr(vehicle, "corner_axles", range(len(wheel)))]
-    N = fp.shape[0]
-    arb = [(ax, s.network, np.broadcast_to(s.vector[None], (N, len(s.vector))))
-           for ax, s in getattr(vehicle, "anti_roll_networks", list)()]
-    arb += [(ax, net, np.asarray(v)) for ax, net, v in anti_roll]
+    arb = anti_roll_ports(vehicle, anti_roll, fp.shape[0])
     for idx, A, _, C, _ in design_arrays(vehicle, fnet, fp, rnet, rp, anti_roll=anti_roll):
         yield (idx, *_group_modes(vehicle, [n for n, _ in wheel], [p[idx] for _, p in wheel],
                                   A, C, [(ax, net, v[idx]) for ax, net, v in arb]))
