@@ -614,24 +614,30 @@ def exact_rms(problem: DesignProblem, designs: Suspension) -> np.ndarray:
                     A, E, C, D, roads, speeds, delays[i], problem.scenario.coherence, width,
                     independent=problem.independent,
                     parity=parity_of(solved, problem.loads[i].vehicle))
-        models = []
-    sizes = {g[1].shape[1] for groups in models for g in groups}
-    for n_states in sizes:  # designs of equal state size go into one solve
-        parts = [(i, g) for i, groups in enumerate(models) for g in groups
-                 if g[1].shape[1] == n_states]
-        A, E, C, D = (np.concatenate([g[k] for _, g in parts]) for k in range(1, 5))
-        tau = np.concatenate([np.broadcast_to(delays[i], (len(g[0]), R)) for i, g in parts])
-        v = condition_variances(A, E, C, D, roads, speeds, tau,
-                                independent=problem.independent)
-        start = 0
-        for i, g in parts:
-            var[i, g[0]] = v[start:start + len(g[0])]
-            start += len(g[0])
+    else:
+        _one_track_variances(var, models, delays, roads, speeds, problem.independent)
     out = np.zeros((N, len(problem.loads) * R, len(cols)))
     for i in range(len(problem.loads)):
         r = outputs.derive(np.sqrt(var[i]).reshape(N * R, -1), solved, cols, ctx[i])
         out[:, i * R:(i + 1) * R] = r.reshape(N, R, -1)
     return out
+
+
+def _one_track_variances(var: np.ndarray, models: list, delays: list, roads: list,
+                         speeds: list, independent: bool) -> None:
+    """Fill ``var`` (loads, N, R, p) of cars on one road track: the designs of every load
+    with equal state size in one batched solve (:func:`lti.norm.condition_variances`)."""
+    R = len(roads)
+    for n_states in {g[1].shape[1] for groups in models for g in groups}:
+        parts = [(i, g) for i, groups in enumerate(models) for g in groups
+                 if g[1].shape[1] == n_states]
+        A, E, C, D = (np.concatenate([g[k] for _, g in parts]) for k in range(1, 5))
+        tau = np.concatenate([np.broadcast_to(delays[i], (len(g[0]), R)) for i, g in parts])
+        v = condition_variances(A, E, C, D, roads, speeds, tau, independent=independent)
+        start = 0
+        for i, g in parts:
+            var[i, g[0]] = v[start:start + len(g[0])]
+            start += len(g[0])
 
 
 @dataclass(frozen=True, init=False)
