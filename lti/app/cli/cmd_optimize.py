@@ -30,7 +30,6 @@ from lti.app.policy import refuse
 from lti.assessment import FULL_CAR_NOTE
 from lti.errors import InputError
 from lti.road import DEFAULT_N1
-from lti.suspension import Suspension
 from lti.swarm import PSOOptions, TuningInterrupted, confirmed, optimize, run_plan, runs_text
 
 from ..progress import progress_line
@@ -137,7 +136,6 @@ def _named(args, res, names: dict):
 
 def cmd_optimize(args) -> int:
     scenario = scenario_of(args)
-    common.with_anti_roll(Suspension("S1"), args)  # --anti-roll: refused on a car without
     net = layout_of(args.layout).network
     if args.fluid is not None and not net.inerters:
         raise InputError(f"--fluid is given, but the network {net.expression!r} has no "
@@ -159,7 +157,7 @@ def cmd_optimize(args) -> int:
                        seed=args.seed, restarts=plan[0], max_restarts=plan[1],
                        same_front_rear=args.same_front_rear, start=start,
                        baseline=common.baseline_of(args), on_estimate=watch.estimate,
-                       on_run=watch.run, anti_roll=args.anti_roll)
+                       on_run=watch.run, anti_roll=common.anti_roll_of(args))
     except TuningInterrupted as e:
         if e.best is None:
             raise type(e.interrupt)(f"{e}, before any design met the constraints") from None

@@ -37,7 +37,7 @@ __all__ = ["Once", "OnceFlag", "Repeat", "add_constraint_args", "add_objective_a
            "add_case_args", "add_profile_args", "scenario_of", "vehicles_of", "check_n1",
            "add_vehicle_args", "add_road_args", "vehicle_of", "road_of", "suspension_of",
            "coherence_of", "add_side_arg", "side_of", "add_anti_roll_args", "with_anti_roll",
-           "not_full",
+           "not_full", "anti_roll_of",
            "layout_of", "emit", "emit_json", "checked_output", "write_atomic",
            "package_version", "finite_or_none"]
 
@@ -571,26 +571,31 @@ def add_anti_roll_args(p, values: bool = True) -> None:
 def with_anti_roll(design: Suspension, args) -> Suspension:
     """``design`` with ``--anti-roll`` and its ``--anti-roll-front``/``--anti-roll-rear``
     values (as it is without them)."""
-    net = getattr(args, "anti_roll", None)
+    net = anti_roll_of(args)
     given = [ax for ax in ("front", "rear") if getattr(args, f"anti_roll_{ax}", None)]
     if net is None:
         if given:
             raise InputError(f"--anti-roll-{given[0]} needs --anti-roll NETWORK")
         return design
-    car = car_of(args)
-    if car != "full":
-        raise InputError(f"--anti-roll is a full car's anti-roll network (the axles' twist); "
-                         f"the {car} car has none (a [full_car] vehicle file: halfcar vehicle "
-                         "--full)")
-    if not hasattr(args, "anti_roll_front"):  # optimize: the network is tuned
+    if not hasattr(args, "anti_roll_front"):  # optimize: the network is tuned, not given
         return design
     if len(given) < 2:
         raise InputError("--anti-roll needs the values of both axles: --anti-roll-front and "
                          "--anti-roll-rear")
-    return design.with_anti_roll({ax: (layout_of(net).network if not isinstance(net, str)
-                                       else net, parse_values(getattr(args, f"anti_roll_{ax}"),
-                                                              f"--anti-roll-{ax}"))
+    return design.with_anti_roll({ax: (net, parse_values(getattr(args, f"anti_roll_{ax}"),
+                                                         f"--anti-roll-{ax}"))
                                   for ax in ("front", "rear")})
+
+
+def anti_roll_of(args) -> str | None:
+    """``--anti-roll`` (None when not given), refused on a car that is not a full car."""
+    net = getattr(args, "anti_roll", None)
+    car = car_of(args)
+    if net is not None and car != "full":
+        raise InputError(f"--anti-roll is a full car's anti-roll network (the axles' twist); "
+                         f"the {car} car has none (a [full_car] vehicle file: halfcar vehicle "
+                         "--full)")
+    return net
 
 
 
