@@ -1196,8 +1196,11 @@ def tune(problem: DesignProblem, *, options: PSOOptions = PSOOptions(), seed: in
     x0 = None
     if start is not None:
         x0 = np.asarray(start.vector, dtype=float)
-        if problem.anti_roll is not None:  # the start's anti-roll values follow
+        if problem.anti_roll is not None and start.anti_roll:  # its anti-roll values follow
             x0 = np.concatenate([x0, *(v[0] for _, _, v in problem.designs(start).anti_roll)])
+        elif problem.anti_roll is not None:  # a start of struts alone: the bars mid-range
+            q = 2 * len(problem.anti_roll.names)
+            x0 = np.concatenate([x0, np.sqrt(problem.xl[-q:] * problem.xu[-q:])])
         x0 = x0[:p] if same_front_rear else x0
         x0 = np.clip(x0, space.lo, space.hi)[space.free]
     if not np.any(space.free):

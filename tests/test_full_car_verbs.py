@@ -782,3 +782,13 @@ def test_roll_on_identical_tracks_is_zero_by_parity_even_at_extreme_values():
     assert parity_of(("body_acc", "roll_acc_we", "travel_fl", "seat_point_acc_wk"), car) == (
         "s", "a", "m", "m")
     assert parity_of(("seat_point_acc_wk",), FullCar(seat_y=0.0)) == ("s",)
+
+
+def test_optimize_with_a_start_of_struts_alone_tunes_the_bars(full_file, capsys):
+    """optimize --front (a start design) with --anti-roll: the start's bars are mid-range,
+    not a refusal (found on a re-read)."""
+    code, out, err = run_cli(capsys, "optimize", "--vehicle", full_file, "--layout", "S1",
+                             "--front", "k=12000", "--anti-roll", "k", "--particles", "8",
+                             "--iterations", "5", "--restarts", "1", "--json")
+    assert code == 0, err
+    assert set(json.loads(out)["anti_roll"]) == {"front", "rear"}
