@@ -25,7 +25,7 @@ import numpy as np
 
 from . import outputs
 from .errors import InputError, InputTypeError
-from .norm import as_road, design_arrays, flag, output_variances, rms_batch
+from .norm import as_road, design_arrays, flag, one_track, output_variances, rms_batch
 from .road import Road
 from .suspension import Suspension, as_suspension
 from .vehicle import HalfCar
@@ -218,9 +218,7 @@ def weighted_rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str,
     independent = flag("independent", independent)
     delay = road.delay(vehicle.wheelbase, speed)
     s = as_suspension(designs)
-    if vehicle.kind == "full":
-        raise InputError("weighted_rms_batch takes a car on one road track; a full car's RMS "
-                         "is on two (lti.evaluate with Scenario(vehicle=..., coherence=...))")
+    one_track(vehicle, "lti.comfort.weighted_rms_batch")
     groups = design_arrays(vehicle, *s.arrays(), anti_roll=s.anti_roll)
     n = sum(len(g[0]) for g in groups)
     var = np.zeros((n, len(outputs.solved_columns(point, seat=vehicle.seat is not None))))

@@ -103,6 +103,7 @@ __all__ = [
     "condition_variances",
     "rms_batch",
     "rms",
+    "one_track",
     "THREAD_MIN_BATCH",
     "POLY_MAX_ORDER",
     "MAX_ELEMENTS",
@@ -719,7 +720,7 @@ def rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str, speed: fl
      [0.2254 0.2285]]
     """
     s = as_suspension(designs)
-    _one_track(vehicle, "lti.rms and lti.rms_batch")
+    one_track(vehicle, "lti.rms and lti.rms_batch")
     front, front_params, rear, rear_params = s.arrays()
     road, independent = as_road(road), flag("independent", independent)
     delay = vehicle.input_delay(road, speed)
@@ -733,10 +734,23 @@ def rms_batch(vehicle: HalfCar, designs: Suspension, road: Road | str, speed: fl
     return np.sqrt(var)
 
 
-def _one_track(vehicle, who: str) -> None:
-    """Refuse a full car on a path of one road track (its RMS is lti.tracks')."""
+def one_track(vehicle: object, who: str) -> None:
+    """Refuse a full car on a path of one road track (its RMS is :mod:`lti.tracks`').
+
+    Parameters
+    ----------
+    vehicle : object
+        The car.
+    who : str
+        The path, named in the message.
+
+    Raises
+    ------
+    ValueError
+        For a full car.
+    """
     if getattr(vehicle, "kind", None) == "full":
-        raise InputError(f"{who} take a car on one road track; a full car's RMS is on two "
+        raise InputError(f"{who}: a car on one road track only; a full car's RMS is on two "
                          "(lti.evaluate with Scenario(vehicle=..., coherence=...), or "
                          "lti.tracks.track_rms)")
 

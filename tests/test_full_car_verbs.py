@@ -731,8 +731,12 @@ def test_one_design_paths_take_the_designs_anti_roll_networks():
 
 
 def test_the_one_track_rms_refuses_a_full_car():
+    from lti.comfort import weighted_rms_batch
+
     with pytest.raises(InputError, match="a full car's RMS is on two"):
         lti.rms(FullCar(), "S1", "A", 10.0)
+    with pytest.raises(InputError, match="weighted_rms_batch: a car on one road track"):
+        weighted_rms_batch(FullCar(), lti.Suspension("S1"), "A", 10.0)
 
 
 def test_anti_roll_order_bounds_and_coherence_text():
