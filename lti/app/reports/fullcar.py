@@ -14,18 +14,16 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from types import SimpleNamespace
 
 import lti
 from lti.full_car import FullCar
 from lti.norm import POLY_MAX_ORDER
 from lti.presets import resolve_layout
-from lti.search import check_command
 
 from ..reproducible import printed_optimum
-from .markdown import Prose, code, md_table
+from .markdown import Prose, md_table
 from .output import start, write_report
-from .realcar import CONSTRAINTS, SAG_MAX, top_networks
+from .realcar import CONSTRAINTS, SAG_MAX, label, recheck, top_networks
 
 __all__ = ["COHERENCES", "compute", "build", "main"]
 
@@ -89,17 +87,6 @@ def compute(networks) -> dict:
     return out
 
 
-def _name(net: str) -> str:
-    return net if net in lti.presets.LAYOUTS else code(resolve_layout(net).network.expression)
-
-
-def _recheck(net: str, design, coh: str) -> str:
-    row = SimpleNamespace(network=resolve_layout(net).network.expression,
-                          front=dict(design.front.as_dict()), rear=dict(design.rear.as_dict()))
-    return check_command(row, ("--vehicle", f"reports/{CAR_FILE}", "--coherence", coh),
-                         "full")
-
-
 def build(out: Path, results: dict, networks, skipped=()) -> None:
     """Write ``fullcar.md`` and its vehicle file."""
     car = FullCar()
@@ -112,7 +99,7 @@ def build(out: Path, results: dict, networks, skipped=()) -> None:
                              order=POLY_MAX_ORDER)
     head = ["network", "half car J", *(f"J, {c}" for c in COHERENCES),
             *(f"roll_acc rad/s², {c}" for c in COHERENCES[1:]), "comfort_av m/s², isotropic"]
-    rows = [[_name(n), f"{results[n, 'half'][0]:.4f}",
+    rows = [[label(n), f"{results[n, 'half'][0]:.4f}",
              *(f"{results[n, c][0]:.4f}" for c in COHERENCES),
              *(f"{results[n, c][1]:.4f}" for c in COHERENCES[1:]),
              f"{results[n, 'isotropic'][2]:.4f}"] for n in networks]
@@ -120,9 +107,9 @@ def build(out: Path, results: dict, networks, skipped=()) -> None:
     agree = max(abs(results[n, "half"][0] - results[n, "identical"][0]) for n in networks)
     best = {c: min(networks, key=lambda n, c=c: results[n, c][0]) for c in COHERENCES}
     lines += prose.lines("shows", agree=agree,
-                         best_iso=_name(best["isotropic"]).replace("\\|", "|"),
+                         best_iso=label(best["isotropic"], False),
                          j_iso=results[best["isotropic"], "isotropic"][0],
-                         best_ind=_name(best["independent"]).replace("\\|", "|"),
+                         best_ind=label(best["independent"], False),
                          j_ind=results[best["independent"], "independent"][0],
                          roll0=results["S0", "isotropic"][1],
                          roll_best=results[best["isotropic"], "isotropic"][1])
@@ -137,7 +124,7 @@ def build(out: Path, results: dict, networks, skipped=()) -> None:
     rows = []
     for n in networks:
         m, h = results[n, "isotropic"][4], results[n, "half"][4]
-        rows.append([_name(n), f"{m['roll_acc']['peak']:.3f}",
+        rows.append([label(n), f"{m['roll_acc']['peak']:.3f}",
                      f"{m['seat_point_acc_wk']['vdv']:.3f}", f"{m['body_acc']['peak']:.3f}",
                      f"{m['tire_load_fl']['min']:.0f}", f"{m['tire_load_fr']['min']:.0f}",
                      lifted(m, lti.outputs.CORNERS), f"{h['body_acc']['peak']:.3f}",
@@ -150,20 +137,21 @@ def build(out: Path, results: dict, networks, skipped=()) -> None:
         return results[n, "bars"][3].anti_roll_struts()[ax].as_dict()["k"] / 1e3
     lines += md_table(["network", "J, struts alone", "J, struts and bars", "front bar kN m/rad",
                        "rear bar kN m/rad", "roll_acc rad/s²", "comfort_av m/s²"],
-                      [[_name(n), f"{results[n, 'isotropic'][0]:.4f}",
+                      [[label(n), f"{results[n, 'isotropic'][0]:.4f}",
                         f"{results[n, 'bars'][0]:.4f}", f"{bar(n, 'front'):.4g}",
                         f"{bar(n, 'rear'):.4g}", f"{results[n, 'bars'][1]:.4f}",
                         f"{results[n, 'bars'][2]:.4f}"] for n in networks])
     lo = lti.problem.ANTI_ROLL_BOUNDS["spring"][0] / 1e3
     worse = [n for n in networks if results[n, "bars"][0] > results[n, "isotropic"][0]]
-    lines += prose.lines("bars_bound", lo=lo, worse=", ".join(_name(n).replace("\\|", "|")
+    lines += prose.lines("bars_bound", lo=lo, worse=", ".join(label(n, False)
                                                              for n in worse) or "none") \
         if worse else []
     lines += prose.lines("open")
     lines += prose.lines("rechecks")
     for net in networks:
-        lines += prose.lines("recheck", net=net, command=_recheck(
-            net, results[net, "isotropic"][3], "isotropic"))
+        lines += prose.lines("recheck", net=net, command=recheck(
+            net, results[net, "isotropic"][3],
+            ("--vehicle", f"reports/{CAR_FILE}", "--coherence", "isotropic"), "full"))
     write_report(out / "fullcar.md", "\n".join(lines) + "\n")
 
 

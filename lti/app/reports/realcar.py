@@ -25,7 +25,7 @@ from .events import feasible_rows
 from .markdown import Prose, code, md_table
 from .output import start, write_report
 
-__all__ = ["CARS", "TOP", "compute", "build", "main"]
+__all__ = ["CARS", "TOP", "compute", "build", "main", "recheck", "label"]
 
 #: The driver's seat: 15 kg and a 75 kg driver on a 30 kN/m, 600 N s/m cushion, 0.3 m ahead
 #: of the CG (a 2.9 Hz cushion on a fixed floor).
@@ -81,13 +81,14 @@ def compute(networks) -> dict:
     return out
 
 
-def _recheck(net: str, design, name: str | None) -> str:
+def recheck(net: str, design, options: tuple = (), car: str = "half") -> str:
+    """The ``halfcar check`` line of a network's printed design, with ``options``."""
     row = SimpleNamespace(network=resolve_layout(net).network.expression,
                           front=dict(design.front.as_dict()), rear=dict(design.rear.as_dict()))
-    return check_command(row, () if name is None else ("--vehicle", f"reports/{name}"))
+    return check_command(row, options, car)
 
 
-def _name(net: str, table: bool = True) -> str:
+def label(net: str, table: bool = True) -> str:
     """A preset's name, or the expression as inline code (its ``|`` escaped in a table)."""
     if net in lti.presets.LAYOUTS:
         return net
@@ -108,7 +109,7 @@ def build(out: Path, results: dict, networks) -> None:
             order = sorted(networks, key=lambda n, lab=lab: results[lab, n][0])
             J, J0 = results[lab, net][0], results[lab, "S0"][0]
             cells += [f"{J:.4f} ({order.index(net) + 1})", f"{J / J0:.4f}"]
-        body.append([_name(net), *cells])
+        body.append([label(net), *cells])
     lines += md_table(["network", *(h for lab in labels
                                     for h in (f"J on {lab} (rank)", "over tuned S0"))], body)
     sags = {round(results[k][i] * 1e3) for k in results for i in (1, 2)}
@@ -116,7 +117,7 @@ def build(out: Path, results: dict, networks) -> None:
     lines += prose.lines("sag_binds", sag_mm=SAG_MAX * 1e3) if binds else prose.lines("sag_table")
     if not binds:
         lines += md_table(["network", *labels],
-                          [[_name(net), *(f"{results[lab, net][1] * 1e3:.0f}/"
+                          [[label(net), *(f"{results[lab, net][1] * 1e3:.0f}/"
                                           f"{results[lab, net][2] * 1e3:.0f}" for lab in labels)]
                            for net in networks])
     seated = [lab for lab in labels if results[lab, "S0"][5] is not None]
@@ -124,7 +125,7 @@ def build(out: Path, results: dict, networks) -> None:
         lines += prose.lines("seat") + md_table(
             ["network", *(f"{h} ({lab})" for lab in seated
                           for h in ("seat_acc_wk m/s²", "SEAT %"))],
-            [[_name(net), *(f"{results[lab, net][i]:{f}}" for lab in seated
+            [[label(net), *(f"{results[lab, net][i]:{f}}" for lab in seated
                             for i, f in ((6, ".4f"), (5, ".1f")))] for net in networks])
     lines += prose.lines("shows")
     first = sorted(networks, key=lambda n: results[labels[0], n][0])
@@ -134,22 +135,23 @@ def build(out: Path, results: dict, networks) -> None:
     for lab in labels[1:]:
         order = sorted(networks, key=lambda n, lab=lab: results[lab, n][0])
         moved = [n for n in networks if order.index(n) != first.index(n)]
-        lines += prose.lines("car", car=lab, best=_name(order[0], False), gain=gain(lab, order[0]),
-                             first=_name(first[0], False), first_gain=gain(labels[0], first[0]),
+        lines += prose.lines("car", car=lab, best=label(order[0], False), gain=gain(lab, order[0]),
+                             first=label(first[0], False), first_gain=gain(labels[0], first[0]),
                              ranking=prose.text("moved", moved=len(moved), n=len(networks))
                              if moved else prose.text("unchanged"))
     for lab in seated:
         calm = min(networks, key=lambda n, lab=lab: results[lab, n][6])
         best = min(networks, key=lambda n, lab=lab: results[lab, n][0])
-        lines += prose.lines("at_seat", car=lab, calm=_name(calm, False), acc=results[lab, calm][6],
-                             best=_name(best, False), best_acc=results[lab, best][6],
+        lines += prose.lines("at_seat", car=lab, calm=label(calm, False), acc=results[lab, calm][6],
+                             best=label(best, False), best_acc=results[lab, best][6],
                              s0_acc=results[lab, "S0"][6])
     lines += prose.lines("rechecks")
     for lab in labels:
         for net in networks:
             design, name = results[lab, net][3:5]
             lines += prose.lines("recheck", net=net, car=lab,
-                                 command=_recheck(net, design, name))
+                                 command=recheck(net, design, () if name is None else
+                                                 ("--vehicle", f"reports/{name}")))
     write_report(out / "realcar.md", "\n".join(lines) + "\n")
 
 
