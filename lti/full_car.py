@@ -28,18 +28,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
-from typing import TYPE_CHECKING, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
 from ._validate import finite_number, validate_fields
 from .errors import InputError
 from .network import Network, Strut, parse_network
-
-if TYPE_CHECKING:  # pragma: no cover - for type checkers only
-    from .road import Road
-
-from .vehicle import DEFAULT_TIRE_STIFFNESS, GRAVITY, VEHICLE_RANGE, install
+from .vehicle import DEFAULT_TIRE_STIFFNESS, GRAVITY, VEHICLE_RANGE, TwoAxles, install
 
 __all__ = ["FullCar", "FULL_CAR_RANGE", "CORNERS", "DEFAULT_ROLL_INERTIA", "DEFAULT_TRACK"]
 
@@ -89,7 +85,7 @@ def _anti_roll(value: object, where: str) -> Strut | None:
 
 
 @dataclass(frozen=True)
-class FullCar:
+class FullCar(TwoAxles):
     """Full-car vehicle parameters: a body that heaves, pitches and rolls, four wheels.
 
     Defaults: the paper's Table 2 car made whole (body mass and pitch inertia doubled, the
@@ -492,34 +488,7 @@ class FullCar:
         """
         return self.point_lever(self.seat_x, self.seat_y)
 
-    # -- the vehicle protocol ----------------------------------------------------------------
-    @property
-    def wheelbase(self) -> float:
-        """``a + b``, m."""
-        return self.a + self.b
-
-    @property
-    def input_lag(self) -> float:
-        """How far behind the front wheels the rear ones run, m: the wheelbase."""
-        return self.wheelbase
-
-    def input_delay(self, road: Road, speed: float) -> float:
-        """The rear wheels' delay behind the front ones, ``(a + b) / speed``, s.
-
-        Parameters
-        ----------
-        road : lti.road.Road
-            The road (:meth:`lti.road.Road.delay` checks the speed).
-        speed : float
-            Forward speed, m/s.
-
-        Returns
-        -------
-        float
-            The delay, s.
-        """
-        return road.delay(self.wheelbase, speed)
-
+    # -- the vehicle protocol (TwoAxles: wheelbase, input_lag, input_delay) ----------------
     def top_mount(self, axle: str) -> None:
         """No top mounts on the full car yet: always None (a rigid mount).
 

@@ -28,7 +28,7 @@ from .network import Network, parse_network
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only
     from .road import Road
 
-__all__ = ["HalfCar", "Seat", "DEFAULT_TIRE_STIFFNESS", "N_COORDS", "GRAVITY", "AXLES",
+__all__ = ["HalfCar", "TwoAxles", "Seat", "DEFAULT_TIRE_STIFFNESS", "N_COORDS", "GRAVITY", "AXLES",
            "MOUNT_NAMES", "INSTALLATION", "SEAT_RANGE", "tire_damping_refusal", "install"]
 
 #: Standard gravity, m/s^2 (ISO 80000-3).
@@ -297,8 +297,46 @@ class Seat:
                 f"{self.damping:g} N s/m at {where}")
 
 
+class TwoAxles:
+    """The wheelbase and the rear wheels' delay of a two-axle vehicle model.
+
+    A vehicle with its front axle ``a`` m ahead of the CG and its rear axle ``b`` m behind
+    it (:class:`HalfCar`, :class:`lti.full_car.FullCar`; fields of the dataclass).
+    """
+
+    a: float
+    b: float
+
+    @property
+    def wheelbase(self) -> float:
+        """``a + b``, m."""
+        return self.a + self.b
+
+    @property
+    def input_lag(self) -> float:
+        """How far behind the first road input the second one is, m: the wheelbase."""
+        return self.wheelbase
+
+    def input_delay(self, road: Road, speed: float) -> float:
+        """The rear wheel's delay behind the front one, ``(a + b) / speed``, s.
+
+        Parameters
+        ----------
+        road : lti.road.Road
+            The road (:meth:`lti.road.Road.delay` checks the speed).
+        speed : float
+            Forward speed, m/s.
+
+        Returns
+        -------
+        float
+            The delay, s.
+        """
+        return road.delay(self.wheelbase, speed)
+
+
 @dataclass(frozen=True)
-class HalfCar:
+class HalfCar(TwoAxles):
     """Half-car vehicle parameters (bounce + pitch, two unsprung masses, tyre springs).
 
     Defaults are the paper's Table 2; the tyre stiffness is our documented choice.
@@ -418,32 +456,6 @@ class HalfCar:
                                  f"-b <= position <= a (-{self.b:g} to {self.a:g} m), got "
                                  f"{self.seat.position:g} m")
 
-    @property
-    def wheelbase(self) -> float:
-        """``a + b``, m."""
-        return self.a + self.b
-
-    @property
-    def input_lag(self) -> float:
-        """How far behind the first road input the second one is, m: the wheelbase."""
-        return self.wheelbase
-
-    def input_delay(self, road: Road, speed: float) -> float:
-        """The rear wheel's delay behind the front one, ``(a + b) / speed``, s.
-
-        Parameters
-        ----------
-        road : lti.road.Road
-            The road (:meth:`lti.road.Road.delay` checks the speed).
-        speed : float
-            Forward speed, m/s.
-
-        Returns
-        -------
-        float
-            The delay, s.
-        """
-        return road.delay(self.wheelbase, speed)
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, object], source: str = "vehicle") -> HalfCar:
