@@ -27,7 +27,7 @@ part of ``[a; s_c]``; every inerter's relative velocity is ``Cv x`` and a pair o
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,7 +36,8 @@ from .network import Strut
 from .vehicle import HalfCar, tire_damping_refusal
 
 __all__ = ["NodalModel", "nodal_model", "elements_of", "observable_basis", "NodeCoordinates",
-           "node_coordinates", "ElementIncidences", "element_incidences"]
+           "node_coordinates", "ElementIncidences", "element_incidences", "strut_places",
+           "anti_roll_struts"]
 
 #: Relative eigenvalue threshold below which a direction of M (or C) counts as null.
 NULL_TOL = 1e-10
@@ -49,6 +50,11 @@ TIRE_FEED_TOL = 1e-9
 TOP_FRONT, TOP_REAR = -1, -2
 #: Virtual node label of the floor under a seat (z_v - x phi, x the seat's position).
 SEAT_FLOOR = -3
+#: Virtual node labels of a full car's four strut mounts (``TOP_CORNER - i``, corner i).
+TOP_CORNER = -10
+#: Virtual node labels of a full car's axles' twist (``TWIST - k``, anti-roll network k) and
+#: of the ground an anti-roll network's other terminal stands on (no motion).
+TWIST, GROUND = -20, -30
 
 
 def elements_of(strut: Strut, top: int, bottom: int,
@@ -111,6 +117,12 @@ class NodalModel:
     Df : (6, m) ndarray, (7, m) with a seat
         Direct feed of the port forces into the outputs (body and pitch acceleration; an
         inerter across the strut pushes the body directly): ``y = C x + D z_w + Df F``.
+    corners : tuple of str
+        A full car's: the corner (``"fl"`` ... ``"rr"``) of each inerter, whose axle is in
+        :attr:`inerters` (each axle's inerter is on both of its corners); empty for the
+        half and the quarter car.  A full car's ``E`` has its four road inputs
+        (:attr:`lti.full_car.FullCar.inputs`) and ``C``, ``D``, ``Df`` its eleven raw
+        outputs (:attr:`lti.full_car.FullCar.outputs`).
     """
 
     A: np.ndarray
@@ -122,6 +134,7 @@ class NodalModel:
     inerters: tuple
     W: np.ndarray
     Df: np.ndarray
+    corners: tuple = ()
 
     def energy(self, x: np.ndarray) -> np.ndarray:
         """Stored energy ``1/2 x^T W x`` (kinetic + spring).
@@ -157,6 +170,7 @@ class _Stamped:
     ports: list  # incidence vector of each inerter
     inerters: tuple
     owners: tuple  # "vehicle" for the 4 vehicle coordinates, else the strut's axle or "seat"
+    corners: tuple = ()  # a full car's: each port's corner
 
 
 @dataclass(frozen=True)
@@ -172,32 +186,44 @@ class ElementIncidences:
         value (N/m, N s/m, kg) and its incidence vector ``d`` (N,): the element's extension
         is ``d . r``.
     n_nodes : int
-        N: the 4 vehicle coordinates, then the internal nodes (front strut, rear strut,
-        seat).
+        N: the vehicle coordinates (4 of a half car, 7 of a full car), then the internal
+        nodes (front strut, rear strut, or a full car's four corners and its anti-roll
+        networks, then the seat).
     owners : tuple of str, length N
-        ``"vehicle"`` for the 4 vehicle coordinates, else the owner of the node.
+        ``"vehicle"`` for the vehicle coordinates, else the strut that holds the node (an
+        axle, a full car's corner or ``"<axle>_anti_roll"``) or ``"seat"``.
+    struts : tuple of str
+        Per element, the strut it belongs to: its axle, a full car's corner (``"fl"`` ...)
+        or anti-roll network (``"front_anti_roll"``), or ``"seat"``.
     """
 
     elements: tuple
     n_nodes: int
     owners: tuple
+    struts: tuple = ()
 
 
-def element_incidences(vehicle: HalfCar, front: Strut, rear: Strut) -> ElementIncidences:
+def element_incidences(vehicle: HalfCar, front: Strut, rear: Strut,
+                       anti_roll: Sequence[tuple[str, Strut]] = ()) -> ElementIncidences:
     """Every element's incidence on the node coordinates, as the node-level model stamps it.
 
-    Front, then rear: a top mount's spring and damper between the body point and the
-    strut's own top node, then the strut's netlist (:meth:`lti.network.Network.netlist`);
-    then the seat's cushion.  The strut's terminals move by its motion ratio times the body
-    point and the wheel (internal nodes are strut coordinates, so every value is the
-    strut's own); the seat's cushion stands on the floor point under the seat.
+    Front, then rear (a full car: its corners fl, fr, rl, rr, each with its axle's strut):
+    a top mount's spring and damper between the body point and the strut's own top node,
+    then the strut's netlist (:meth:`lti.network.Network.netlist`); then a full car's
+    anti-roll networks, each between its axle's twist ``theta - (z_l - z_r)/t`` and the
+    ground; then the seat's cushion.  The strut's terminals move by its motion ratio times
+    the body point and the wheel (internal nodes are strut coordinates, so every value is
+    the strut's own); the seat's cushion stands on the floor point under the seat.
 
     Parameters
     ----------
-    vehicle : HalfCar
+    vehicle : HalfCar, QuarterCar or FullCar
         The car (levers, motion ratios, top mounts, seat).
     front, rear : Strut
         The struts with their element values.
+    anti_roll : sequence of (axle, Strut), default ()
+        A full car's anti-roll networks (:func:`anti_roll_struts`: the vehicle's own and a
+        design's), on the twist (N m/rad, N m s/rad, kg m^2).
 
     Returns
     -------
@@ -211,27 +237,41 @@ def element_incidences(vehicle: HalfCar, front: Strut, rear: Strut) -> ElementIn
         return counter[0] - 1
 
     els: list = []
+    where: list = []  # each element's strut: its axle, a full car's corner, or "seat"
     owners = ["vehicle"] * nq
-    tops = (TOP_FRONT, TOP_REAR)
-    for axle, strut, top, wheel in zip(vehicle.axles, (front, rear), tops, vehicle.wheels):
+    struts = strut_places(vehicle)
+    tops = _tops(len(struts))
+    for (name, axle_i), top, wheel in zip(struts, tops, vehicle.wheels):
+        axle, strut = vehicle.axles[axle_i], (front, rear)[axle_i]
         mount = vehicle.top_mount(axle)
+        start = len(els)
         if mount is not None:  # the mount between the body and the strut's own top node
             inner = new_node()
             els += [(axle, "k", "k_mount", mount[0], top, inner)]
             els += [(axle, "c", "c_mount", mount[1], top, inner)] if mount[1] else []
             top = inner
         els += [(axle,) + e for e in elements_of(strut, top, wheel, new_node)]
-        owners += [axle] * (counter[0] - len(owners))
+        where += [name] * (len(els) - start)
+        owners += [name] * (counter[0] - len(owners))
+    twists = {}
+    for k, (axle, strut) in enumerate(anti_roll):  # on the axle's twist, against the ground
+        start, twists[TWIST - k] = len(els), vehicle.twist_lever(axle)  # type: ignore[attr-defined]  # a full car
+        els += [(f"{axle}_anti_roll",) + e for e in elements_of(strut, TWIST - k, GROUND,
+                                                                 new_node)]
+        where += [f"{axle}_anti_roll"] * (len(els) - start)
+        owners += [f"{axle}_anti_roll"] * (counter[0] - len(owners))
     seat = vehicle.seat
     if seat is not None:  # the seat's own node, on the cushion over the floor
         node = new_node()
         els += [("seat", "k", "k_seat", seat.stiffness, SEAT_FLOOR, node)]
         els += [("seat", "c", "c_seat", seat.damping, SEAT_FLOOR, node)] if seat.damping else []
     N = counter[0]
+    where += ["seat"] * (len(els) - len(where))
     owners += ["seat"] * (N - len(owners))
     e = np.eye(nq)
-    mounts = {}
-    for top, g, r, w in zip(tops, vehicle.levers(), vehicle.motion_ratios, vehicle.wheels):
+    mounts = {GROUND: np.zeros(nq), **twists}
+    ratios = [vehicle.motion_ratios[i] for _, i in struts]
+    for top, g, r, w in zip(tops, vehicle.levers(), ratios, vehicle.wheels):
         mounts[top], mounts[w] = r * (g + e[w]), r * e[w]  # the body point, the wheel
     if seat is not None:  # the floor under the seat, z_p = z_v - x phi
         mounts[SEAT_FLOOR] = vehicle.point_lever(seat.position)
@@ -245,12 +285,69 @@ def element_incidences(vehicle: HalfCar, front: Strut, rear: Strut) -> ElementIn
         return v
 
     return ElementIncidences(tuple((ax, kind, name, value, inc(i) - inc(j))
-                                   for ax, kind, name, value, i, j in els), N, tuple(owners))
+                                   for ax, kind, name, value, i, j in els), N, tuple(owners),
+                             tuple(where))
 
 
-def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
-    """Netlists of both struts stamped into M, C, K over the node coordinates."""
-    inc = element_incidences(vehicle, front, rear)
+def strut_places(vehicle: HalfCar) -> tuple[tuple[str, int], ...]:
+    """Where a car's struts stand: each one's name and the index of its axle.
+
+    Parameters
+    ----------
+    vehicle : HalfCar, QuarterCar or FullCar
+        The car.
+
+    Returns
+    -------
+    tuple of (str, int)
+        ``(name, axle index)`` in the order of the car's levers and wheels: the axles
+        (``"front"``, ``"rear"``; a quarter car's one), or a full car's corners
+        (``"fl"``, ``"fr"``, ``"rl"``, ``"rr"``), each axle's strut on both of its corners.
+    """
+    names = getattr(vehicle, "corners", vehicle.axles)
+    which = getattr(vehicle, "corner_axles", range(len(vehicle.axles)))
+    return tuple(zip(names, which))
+
+
+def _tops(n: int) -> tuple[int, ...]:
+    """Virtual node labels of the struts' body mounts (the half car's two, or four)."""
+    return (TOP_FRONT, TOP_REAR) if n <= 2 else tuple(TOP_CORNER - i for i in range(n))
+
+
+def anti_roll_struts(vehicle: HalfCar, design: Sequence[tuple] = ()) -> tuple:
+    """A full car's anti-roll networks as struts: the vehicle's own, then a design's.
+
+    Parameters
+    ----------
+    vehicle : HalfCar, QuarterCar or FullCar
+        The car (only a full car has any).
+    design : sequence of (axle, Network, values)
+        One design's (:attr:`lti.suspension.Suspension.anti_roll`, values of shape (1, q)
+        or (q,)).
+
+    Returns
+    -------
+    tuple of (str, Strut)
+        ``(axle, network with its values)`` on the axle's twist (the plain bars
+        ``*_anti_roll_stiffness`` are :meth:`lti.full_car.FullCar.anti_roll_matrix`).
+
+    Raises
+    ------
+    ValueError
+        As :func:`lti.model.anti_roll_ports`: networks on a car without them, or a
+        design's beside the vehicle's own bar.
+    """
+    from .model import anti_roll_ports  # lazy: lti.model is the port realisation
+
+    ports = anti_roll_ports(vehicle, [(ax, net, np.atleast_2d(v)) for ax, net, v in design], 1)
+    return tuple((ax, Strut(net, dict(zip(net.names, np.asarray(v)[0].tolist())),
+                            f"{ax}_anti_roll")) for ax, net, v in ports)
+
+
+def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel,
+           anti_roll: Sequence[tuple] = ()) -> _Stamped:
+    """Netlists of the struts stamped into M, C, K over the node coordinates."""
+    inc = element_incidences(vehicle, front, rear, anti_roll)
     N, seat, nq = inc.n_nodes, vehicle.seat, len(vehicle.coordinates)
     Kt, Tw = vehicle.tire_matrices()
     M, C, K = np.zeros((N, N)), np.zeros((N, N)), np.zeros((N, N))
@@ -260,17 +357,20 @@ def _stamp(vehicle: HalfCar, front: Strut, rear: Strut, parallel) -> _Stamped:
     Fw, Fv = np.zeros((N, Tw.shape[1])), np.zeros((N, Tw.shape[1]))
     Fw[:nq] = Tw
     Fv[:nq] = vehicle.tire_road_velocity()
+    if hasattr(vehicle, "anti_roll_matrix"):  # a full car's plain bars
+        K[:nq, :nq] += vehicle.anti_roll_matrix()
     if seat is not None:
         M[N - 1, N - 1] = seat.total_mass
-    ports = []
-    for axle, kind, name, value, d in inc.elements:
+    ports, inerters, corners = [], [], []
+    for (axle, kind, name, value, d), strut in zip(inc.elements, inc.struts):
         {"k": K, "c": C, "b": M}[kind][...] += value * np.outer(d, d)
-        if kind == "b":
+        if kind == "b" and not axle.endswith("_anti_roll"):  # an anti-roll inerter: ideal
             C += parallel.get((axle, name), 0.0) * np.outer(d, d)
             ports.append(d)
-    inerters = tuple((axle, name, value) for axle, kind, name, value, _ in inc.elements
-                     if kind == "b")
-    return _Stamped(M, C, K, Fw, Fv, ports, inerters, inc.owners)
+            inerters.append((axle, name, value))
+            corners.append(strut)
+    return _Stamped(M, C, K, Fw, Fv, ports, tuple(inerters), inc.owners,
+                    tuple(corners) if vehicle.kind == "full" else ())
 
 
 def _split_null(st: _Stamped):
@@ -286,7 +386,8 @@ def _split_null(st: _Stamped):
 
 
 def nodal_model(vehicle: HalfCar, front: Strut, rear: Strut,
-                parallel: Mapping[tuple, float] | None = None) -> NodalModel:
+                parallel: Mapping[tuple, float] | None = None,
+                anti_roll: Sequence[tuple] = ()) -> NodalModel:
     """Assemble and reduce the node-level model of one design.
 
     Parameters
@@ -298,6 +399,10 @@ def nodal_model(vehicle: HalfCar, front: Strut, rear: Strut,
     parallel : mapping, optional
         ``{(axle, inerter name): c}``: a damper ``c`` (N s/m) stamped in parallel with that
         inerter (a fluid inerter's linear parasitic damping, or an equivalent damper).
+    anti_roll : sequence of (axle, Network, values), default ()
+        A full car's anti-roll networks of the design
+        (:attr:`lti.suspension.Suspension.anti_roll`; the vehicle's own are added, their
+        inerters stay ideal: no port).
 
     Returns
     -------
@@ -312,7 +417,7 @@ def nodal_model(vehicle: HalfCar, front: Strut, rear: Strut,
     >>> model.n_states, model.inerters
     (10, (('front', 'b', 100.0),))
     """
-    return node_coordinates(vehicle, front, rear, parallel).model
+    return node_coordinates(vehicle, front, rear, parallel, anti_roll).model
 
 
 @dataclass(frozen=True)
@@ -349,7 +454,8 @@ class NodeCoordinates:
 
 
 def node_coordinates(vehicle: HalfCar, front: Strut, rear: Strut,
-                     parallel: Mapping[tuple, float] | None = None) -> NodeCoordinates:
+                     parallel: Mapping[tuple, float] | None = None,
+                     anti_roll: Sequence[tuple] = ()) -> NodeCoordinates:
     """Assemble and reduce the node-level model, keeping its node coordinates.
 
     Parameters
@@ -361,6 +467,8 @@ def node_coordinates(vehicle: HalfCar, front: Strut, rear: Strut,
     parallel : mapping, optional
         ``{(axle, inerter name): c}``: a damper ``c`` (N s/m) in parallel with that inerter,
         as for :func:`nodal_model`.
+    anti_roll : sequence of (axle, Network, values), default ()
+        A full car's design's anti-roll networks, as for :func:`nodal_model`.
 
     Returns
     -------
@@ -368,7 +476,8 @@ def node_coordinates(vehicle: HalfCar, front: Strut, rear: Strut,
         The model with the stamped node matrices and the maps from its state to the node
         displacements and velocities.
     """
-    st = _stamp(vehicle, front, rear, dict(parallel or {}))
+    st = _stamp(vehicle, front, rear, dict(parallel or {}),
+                anti_roll_struts(vehicle, anti_roll))
     U1, U0c, U0n = _split_null(st)
     n1, nc = U1.shape[1], U0c.shape[1]
     # static condensation of the spring-only null directions: U0n^T K r = 0
@@ -429,7 +538,8 @@ def node_coordinates(vehicle: HalfCar, front: Strut, rear: Strut,
     W = np.zeros((n, n))
     W[da, da] = M11
     W[p_, p_] = Wp.T @ P.T @ st.K @ P @ Wp
-    model = NodalModel(A=A, E=E, C=Cy, D=Dy, Bf=Bf, Cv=Cv, inerters=st.inerters, W=W, Df=Df)
+    model = NodalModel(A=A, E=E, C=Cy, D=Dy, Bf=Bf, Cv=Cv, inerters=st.inerters, W=W, Df=Df,
+                       corners=st.corners)
     position = np.zeros((P.shape[0], n))
     position[:, p_] = P @ Wp
     velocity = P @ np.hstack([x_dot @ Wp, pos_dot])  # r' = P [a; s]'

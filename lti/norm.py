@@ -567,12 +567,14 @@ def _check_size(net: Network, label: str) -> None:
                          f"MAX_ELEMENTS = {MAX_ELEMENTS} per strut are supported")
 
 
-def _nodal_arrays(vehicle, fnet, fp, rnet, rp):
-    """Node-level models of each design, restricted to the observable part, grouped by size."""
+def _nodal_arrays(vehicle, fnet, fp, rnet, rp, anti_roll=()):
+    """Node-level models of each design, restricted to the observable part, grouped by size
+    (a full car's with its four road inputs and the designs' anti-roll networks)."""
     groups: dict[int, list] = {}
     for i in range(fp.shape[0]):
         m = nodal_model(vehicle, Strut(fnet, dict(zip(fnet.names, fp[i]))),
-                        Strut(rnet, dict(zip(rnet.names, rp[i]))))
+                        Strut(rnet, dict(zip(rnet.names, rp[i]))),
+                        anti_roll=[(ax, net, v[i:i + 1]) for ax, net, v in anti_roll])
         T = observable_basis(m.A, m.C)
         E, C, D = two_inputs(m.C @ T.T, m.D, E=T @ m.E)
         groups.setdefault(T.shape[0], []).append((i, T @ m.A @ T.T, E, C, D))
@@ -626,16 +628,10 @@ def design_arrays(vehicle: HalfCar, front: Network | str, front_params: npt.Arra
     installed = [vehicle.installed(ax, n, p[:1]) for ax, n, p in zip(vehicle.axles,
                                                                       (fnet, rnet), (fp, rp))]
     order = max(net.realize(values).order for net, values in installed)
-    if order > POLY_MAX_ORDER and vehicle.kind == "full":
-        big = next(n for n, v in installed if n.realize(v).order == order)
-        raise InputError(f"a full car's struts are realised from their admittance "
-                         f"polynomials, of order at most POLY_MAX_ORDER = {POLY_MAX_ORDER}; "
-                         f"{big.expression!r} has order {order} (the node-level route of "
-                         "larger networks is the half car's so far)")
     if order <= POLY_MAX_ORDER:
         m = build_model(vehicle, fnet, fp, rnet, rp, anti_roll=anti_roll)
         return [(np.arange(fp.shape[0]), m.A, *two_inputs(m.C, m.D, E=m.E))]
-    return _nodal_arrays(vehicle, fnet, fp, rnet, rp)
+    return _nodal_arrays(vehicle, fnet, fp, rnet, rp, anti_roll)
 
 
 def two_inputs(C: np.ndarray, D: np.ndarray, *, E: np.ndarray) -> tuple:

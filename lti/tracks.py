@@ -38,8 +38,8 @@ from .norm import as_road, delayed_covariance, output_variances
 from .road import Road
 from .suspension import Suspension, as_suspension
 
-__all__ = ["augment_tracks", "track_rms", "track_variances", "track_width", "WHEEL_MIX",
-           "SYMMETRY_FLOOR", "parity_of"]
+__all__ = ["augment_tracks", "road_chains", "track_rms", "track_variances", "track_width",
+           "WHEEL_MIX", "SYMMETRY_FLOOR", "parity_of"]
 
 
 
@@ -144,26 +144,61 @@ def augment_tracks(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray, r
     Ca : ndarray, shape (p, n + r)
         The outputs on the augmented state.
     """
+    n = A.shape[0]
+    Ar, B1, B2, U, _ = road_chains(road, speed, coherence, track, n)
+    Aa = Ar.copy()
+    Aa[:n, :n] = A
+    Aa[:n] += E @ U
+    Ca = D @ U
+    Ca[:, :n] += C
+    return Aa, B1, B2, Ca
+
+
+def road_chains(road: Road, speed: float, coherence: Coherence, track: float,
+                n: int = 0) -> tuple:
+    """The road parts' chains (eq 23's filter, then the coherence filter), after ``n`` states.
+
+    Parameters
+    ----------
+    road : Road
+        The road of both tracks.
+    speed : float
+        Forward speed, m/s.
+    coherence : Coherence
+        The tracks' coherence.
+    track : float
+        The width the coherence uses, m.
+    n : int, default 0
+        The states before the chains (the car's).
+
+    Returns
+    -------
+    A : ndarray, shape (n + r, n + r)
+        The chains' dynamics in the last ``r`` rows and columns (the first ``n`` zero):
+        per part, the front then the rear copy, each its road filter's state then its
+        coherence filter's.
+    B1, B2 : ndarray, shape (n + r, k)
+        Unit-intensity noise of each part's front and rear (``tau`` later) copy.
+    U : ndarray, shape (4, n + r)
+        The four wheels' road elevations (fl, fr, rl, rr, m) on the state.
+    starts : list of int
+        Where each copy's chain starts (its road filter's state), ``2 k`` of them.
+    """
     parts = [tf for tf in shaping_filters(coherence, track, speed) if np.any(tf[0])]
     chains = [_chain(road, speed, tf) for tf in parts]
-    n, k = A.shape[0], len(chains)
-    sizes = [c[0].shape[0] for c in chains for _ in (0, 1)]
-    N = n + sum(sizes)
+    k = len(chains)
+    N = n + 2 * sum(c[0].shape[0] for c in chains)
     Aa, B1, B2 = np.zeros((N, N)), np.zeros((N, k)), np.zeros((N, k))
-    Aa[:n, :n] = A
     Y = np.zeros((4, N))  # the parts' outputs [s_f, s_r, a_f, a_r] on the state
-    start = n
+    start, starts = n, []
     for j, (Ac, Bc, cc) in enumerate(chains):
         for copy, Bn in enumerate((B1, B2)):
             sl = slice(start, start + Ac.shape[0])
             Aa[sl, sl], Bn[sl, j] = Ac, Bc
             Y[2 * j + copy, sl] = cc
+            starts.append(start)
             start += Ac.shape[0]
-    U = WHEEL_MIX @ Y  # the four wheels' road elevations on the state
-    Aa[:n] += E @ U
-    Ca = D @ U
-    Ca[:, :n] += C
-    return Aa, B1, B2, Ca
+    return Aa, B1, B2, WHEEL_MIX @ Y, starts
 
 
 def track_rms(car: FullCar, suspension: Suspension | str, road: Road | str = "A",

@@ -185,13 +185,33 @@ def test_hostile_cars_are_refused(kw, match):
         FullCar(**kw)
 
 
-def test_a_large_network_on_the_full_car_is_refused_naming_the_limit():
-    big = "k1 | (b1 - (k2 | c1)) | (b2 - (k3 | c2)) | (b3 - c3)"
+def test_a_large_network_on_the_full_car_takes_the_node_route():
+    """A strut of admittance order 6 (above POLY_MAX_ORDER) on the full car is realised node
+    by node (lti.nodal on four corners, with the car's bars); on identical tracks its RMS
+    equals the half car's (its own node route, half the body) to 1e-8, roll 0; with
+    independent tracks heave is the half car's over sqrt 2."""
     from lti.network import parse_network
+    from lti.norm import POLY_MAX_ORDER, rms_batch
 
-    vals = {n: 1000.0 for n in parse_network(big).names}
-    with pytest.raises(InputError, match="POLY_MAX_ORDER"):
-        lti.evaluate(lti.Suspension(big, vals, vals), Scenario("A", 10.0, vehicle=FULL))
+    big = "k1 | (b1 - (k2 | c1)) | (b2 - (k3 | c2)) | (b3 - c3)"
+    net = parse_network(big)
+    vals = {"k1": 2e4, "b1": 150.0, "k2": 8e3, "c1": 900.0, "b2": 90.0, "k3": 12e3,
+            "c2": 700.0, "b3": 60.0, "c3": 1200.0}
+    assert net.realize(np.array([[vals[n] for n in net.names]])).order > POLY_MAX_ORDER
+    s = lti.Suspension(big, vals, vals)
+    half = dict(zip(lti.model.OUTPUTS, rms_batch(HALF, s, "B", 15.0)[0]))
+    full = FullCar(**{k: getattr(FULL, k) for k in ("body_mass", "pitch_inertia",
+                                                    "roll_inertia", "seat_x", "seat_y")},
+                   front_anti_roll_stiffness=2e4, **COMMON)
+    for coh, scale in (("identical", 1.0), ("independent", math.sqrt(0.5))):
+        a = lti.evaluate(s, Scenario("B", 15.0, vehicle=full, coherence=coh))
+        got = a.case.values
+        assert got["body_acc"] == pytest.approx(scale * half["body_acc"], rel=1e-8)
+        assert got["pitch_acc"] == pytest.approx(scale * half["pitch_acc"], rel=1e-8)
+        if coh == "identical":
+            assert got["roll_acc"] == 0.0
+            assert got["travel_fl"] == pytest.approx(half["travel_front"], rel=1e-8)
+            assert got["tire_load_rr"] == pytest.approx(half["tire_load_rear"], rel=1e-8)
 
 
 # -- the command line ---------------------------------------------------------------------
@@ -591,8 +611,7 @@ def test_an_objective_on_outputs_the_baseline_lacks_is_refused(full_file, capsys
     assert code == 2 and "cannot be normalised" in err and err.count("\n") <= 1
 
 
-@pytest.mark.parametrize("argv", [("simulate", "--layout", "S1"),
-                                  ("psd", "--layout", "S1", "--out", "p.png"),
+@pytest.mark.parametrize("argv", [("psd", "--layout", "S1", "--out", "p.png"),
                                   ("bode", "--layout", "S1", "--out", "b.png"),
                                   ("bounds",), ("design-inerter",)])
 def test_commands_without_a_full_car_refuse_it(argv, full_file, capsys, tmp_path,
