@@ -6,8 +6,10 @@ What is integrated
 The input is the linear path's (:mod:`lti.transient`): at speed ``u`` the front wheel meets
 ``z(x0 + u t)`` and the rear wheel exactly ``z(x0 + u t - L)``, ``L`` the wheelbase, sampled
 on :func:`lti.transient.event_grid`'s grid and linear between samples (a first-order hold,
-the same interpolation and the same :data:`lti.transient.INPUT_TOL`).  The car starts at
-rest in its static equilibrium.  The model is the simulator's (:mod:`nonlinear.simulator`):
+the same interpolation and the same :data:`lti.transient.INPUT_TOL`); a full car's wheels on
+``side`` meet it (:func:`lti.transient.side_inputs`: the left ones, the right ones or all
+four), each with its own contact and bump stop.  The car starts at rest in its static
+equilibrium.  The model is the simulator's (:mod:`nonlinear.simulator`):
 the node-level model with the fluid inerters' ``c1 v|v| + f0 tanh(v/v_eps)`` (``c2`` in the
 exact linear part), integrated by its ETD2 scheme with friction slope levels, the event
 driving the road filters with exact coefficients
@@ -61,7 +63,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -71,6 +73,7 @@ from lti.comfort import check_point
 from lti.errors import InputError, InputTypeError
 from lti.event_metrics import EventMetrics, EventResult, EventRow, event, event_metrics
 from lti.events import RoadEvent
+from lti.full_car import FullCar
 from lti.norm import UnstableDesignError, flag
 from lti.road import Road
 from lti.scenario import Scenario
@@ -83,6 +86,7 @@ from lti.transient import (
     EventResponse,
     event_grid,
     mode_summary,
+    side_inputs,
 )
 from lti.vehicle import HalfCar
 
@@ -94,9 +98,9 @@ from .simulator.contact import (
     CONTACT_GAIN_MAX,
     DEFAULT_BUMP_STOP_STIFFNESS,
     MAX_BUMP_STOP_STIFFNESS,
-    PORTS,
     ContactLaw,
     event_system,
+    wheel_names,
 )
 from .simulator.cost import CHUNK_SECONDS, CHUNK_STEPS, WARM_STEPS, timed_chunks
 from .simulator.event_run import EventRun
@@ -124,7 +128,7 @@ class Flight:
     Attributes
     ----------
     wheel : str
-        ``"front"`` or ``"rear"``.
+        ``"front"`` or ``"rear"``, or a full car's corner (``"fl"`` ... ``"rr"``).
     lift_off, landing : float
         s; ``landing`` is inf if the wheel is still in the air when the run ends.
     landing_load : float
@@ -169,17 +173,19 @@ class FluidEventBatch(EventBatch):
         The car of the run (its static wheel loads for :mod:`lti.event_metrics`).
     flights : tuple
         Per design, the tuple of its :class:`Flight` in time order.
-    air_time : ndarray, shape (N, 2)
-        Time in the air of the front and the rear wheel, s (up to the end of the run).
-    landing_load : ndarray, shape (N, 2)
+    air_time : ndarray, shape (N, w)
+        Time in the air of each wheel (:attr:`law`'s ``wheels``: the front and the rear
+        one, or a full car's four corners), s (up to the end of the run).
+    landing_load : ndarray, shape (N, w)
         Largest landing load of each wheel, N (nan without a landing).
-    bump_stop_force : ndarray, shape (N, 2)
-        Largest bump-stop force of the front and the rear strut, N.
-    bump_stop_time : ndarray, shape (N, 2)
+    bump_stop_force : ndarray, shape (N, w)
+        Largest bump-stop force of each strut, N.
+    bump_stop_time : ndarray, shape (N, w)
         Time on the bump stop, s.
-    contact_gain : ndarray, shape (N, 4)
-        Explicit loop gain of each contact port (:data:`~nonlinear.simulator.contact.PORTS`)
-        at the largest step (at most :data:`~nonlinear.simulator.contact.CONTACT_GAIN_MAX`).
+    contact_gain : ndarray, shape (N, 2 w)
+        Explicit loop gain of each contact port (:attr:`~nonlinear.simulator.contact.
+        ContactLaw.ports`) at the largest step (at most
+        :data:`~nonlinear.simulator.contact.CONTACT_GAIN_MAX`).
     explicit_gain : ndarray, shape (N,)
         Largest loop gain of the explicit quadratic damping met.
     law : ContactLaw
@@ -224,9 +230,9 @@ class FluidEventResponse(EventResponse):
         The same run as a batch of one design (for :func:`fluid_event_metrics`).
     flights : tuple of Flight
         The wheels' flights in time order.
-    air_time : ndarray, shape (2,)
-        s, front and rear wheel.
-    landing_load : ndarray, shape (2,)
+    air_time : ndarray, shape (w,)
+        s, each wheel (the front and the rear one, or a full car's four).
+    landing_load : ndarray, shape (w,)
         N (nan without a landing).
     """
 
@@ -258,16 +264,16 @@ def _intervals(t: np.ndarray, g: np.ndarray) -> list[tuple[float, float, int, in
     return out
 
 
-def _flights(t, gap, load) -> tuple:
-    """The flights of a design: ``gap`` (2, K) ``W + d``, ``load`` (2, K) the load on the
-    road (static included)."""
+def _flights(t, gap, load, wheels=_WHEELS) -> tuple:
+    """The flights of a design: ``gap`` (w, K) ``W + d``, ``load`` (w, K) the load on the
+    road (static included), per wheel of ``wheels``."""
     out = []
-    for w in range(2):
+    for w, wheel in enumerate(wheels):
         spans = _intervals(t, gap[w])
         for i, (start, end, _, k1) in enumerate(spans):
             nxt = spans[i + 1][2] if i + 1 < len(spans) else t.size
             landing = float(load[w, k1:nxt].max()) if k1 < nxt else math.nan
-            out.append(Flight(_WHEELS[w], float(start), float(end), landing))
+            out.append(Flight(wheel, float(start), float(end), landing))
     return tuple(sorted(out, key=lambda f: f.lift_off))
 
 
@@ -302,8 +308,10 @@ def _law(vehicle: HalfCar, unilateral, travel_limit, stiffness) -> ContactLaw:
         raise InputError(f"bump_stop_stiffness must be at most MAX_BUMP_STOP_STIFFNESS = "
                          f"{MAX_BUMP_STOP_STIFFNESS:g} N/m (stiffer is a rigid limit), got "
                          f"{stiffness!r}")
-    return ContactLaw(np.asarray(vehicle.wheel_loads, dtype=float), unilateral, travel_limit,
-                      stiffness)
+    static = np.asarray(vehicle.wheel_loads, dtype=float)
+    if vehicle.kind == "full":  # each corner's, its axle's
+        static = vehicle.per_corner(static)  # type: ignore[attr-defined]  # a full car's
+    return ContactLaw(static, unilateral, travel_limit, stiffness, wheel_names(vehicle))
 
 
 def _grid(event, speed, vehicle, duration, dt, decay, ring, width):
@@ -318,7 +326,7 @@ def _refuse_gains(run: EventRun, labels) -> np.ndarray:
     gains = run.contact_gains()
     if gains.max(initial=0.0) > CONTACT_GAIN_MAX:
         b, p = np.unravel_index(np.argmax(gains), gains.shape)
-        raise InputError(f"the explicit {PORTS[p]} force is too stiff for the step "
+        raise InputError(f"the explicit {run.law.ports[p]} force is too stiff for the step "
                          f"{max(run.steps):.3g} s in design {labels[b]!r}: its loop gain "
                          f"|Cv G0| * slope is {gains[b, p]:.3g} > CONTACT_GAIN_MAX = "
                          f"{CONTACT_GAIN_MAX:g}; give a smaller dt or a softer bump stop")
@@ -358,13 +366,15 @@ def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Suspension,
                            bump_stop_stiffness: float = DEFAULT_BUMP_STOP_STIFFNESS,
                            veps: float = DEFAULT_VEPS, damper_asymmetry: float = 1.0,
                            on_estimate: Callable[[budget.Estimate], object] | None = None,
-                           progress: Callable[[int, int], object] | None = None) -> FluidEventBatch:
+                           progress: Callable[[int, int], object] | None = None,
+                           side: str = "both") -> FluidEventBatch:
     """Nonlinear time responses of many designs to one road event, on one common grid.
 
     Parameters
     ----------
-    vehicle : HalfCar
-        The vehicle (its static loads set the tyre contact).
+    vehicle : HalfCar or lti.full_car.FullCar
+        The vehicle (its static loads set the tyre contact: each wheel's, a full car's four
+        with a contact and a bump stop each).
     designs : sequence of (Suspension, fluid)
         Each design (one :class:`lti.suspension.Suspension`) and its fluid inerters (as for
         :class:`nonlinear.simulator.Case`: None or ``"ideal"``, a FluidParams for every
@@ -405,6 +415,9 @@ def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Suspension,
         (:class:`lti.budget.Estimate`), before the run goes on; it may raise to stop it.
     progress : callable, optional
         ``progress(done_steps, total_steps)`` after every chunk.
+    side : {"both", "left", "right"}, default "both"
+        A full car's wheels that meet the event (:func:`lti.transient.side_inputs`; the
+        others stay on level road); a half car takes ``"both"`` only.
 
     Returns
     -------
@@ -426,7 +439,7 @@ def event_simulation_batch(vehicle: HalfCar, designs: Sequence[tuple[Suspension,
                   travel_limit=travel_limit,
                   bump_stop_stiffness=bump_stop_stiffness, veps=veps,
                   damper_asymmetry=damper_asymmetry, on_estimate=on_estimate,
-                  progress=progress, single=False)
+                  progress=progress, single=False, side=side)
 
 
 def _systems(cases: list, weighted: bool, point, single: bool, auto: bool):
@@ -460,33 +473,39 @@ def _systems(cases: list, weighted: bool, point, single: bool, auto: bool):
 
 def _summaries(run: EventRun, names, law: ContactLaw) -> dict:
     """Flights, air times, landing loads and bump-stop figures of a finished run."""
-    t, W = run.grid.times, law.static_load
-    rows = [names.index(f"tire_load_{w}") for w in _WHEELS]
+    t, W, wheels = run.grid.times, law.static_load, law.wheels
+    n = len(wheels)
+    rows = [names.index(f"tire_load_{w}") for w in wheels]
     out: dict[str, list] = {"flights": [], "air_time": [], "landing_load": [],
                             "bump_stop_force": [], "bump_stop_time": []}
     for j in range(run.values.shape[0]):
-        fl = _flights(t, W[:, None] + run.ports[j, :2], W[:, None] + run.values[j, rows])
+        fl = _flights(t, W[:, None] + run.ports[j, :n], W[:, None] + run.values[j, rows],
+                      wheels)
         out["flights"].append(fl)
         out["air_time"].append([sum(min(f.landing, t[-1]) - f.lift_off for f in fl
-                                    if f.wheel == w) for w in _WHEELS])
+                                    if f.wheel == w) for w in wheels])
         out["landing_load"].append([max((f.landing_load for f in fl if f.wheel == w
                                          and not math.isnan(f.landing_load)),
-                                        default=math.nan) for w in _WHEELS])
-        out["bump_stop_force"].append(law.forces(run.ports[j].T).T[2:4].max(axis=1))
+                                        default=math.nan) for w in wheels])
+        out["bump_stop_force"].append(law.forces(run.ports[j].T).T[n:].max(axis=1))
         out["bump_stop_time"].append(
-            [_engaged_time(t, run.ports[j, 2 + w] + law.travel_limit) for w in range(2)]
-            if law.travel_limit is not None else [0.0, 0.0])
+            [_engaged_time(t, run.ports[j, n + w] + law.travel_limit) for w in range(n)]
+            if law.travel_limit is not None else [0.0] * n)
     return out
 
 
 def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window, dt,
            unilateral, travel_limit, bump_stop_stiffness, veps, damper_asymmetry, on_estimate,
-           progress, single: bool) -> FluidEventBatch:
+           progress, single: bool, side: str = "both") -> FluidEventBatch:
     """:func:`event_simulation_batch`; ``single`` refuses a design that is not ``"ok"``
     before integrating (:func:`event_simulation`)."""
     started = time.perf_counter()
-    if not isinstance(vehicle, HalfCar):
-        raise InputTypeError(f"vehicle must be a HalfCar, got {vehicle!r}"[:300])
+    if getattr(vehicle, "kind", None) == "quarter":
+        half_car_only(vehicle)
+    if not isinstance(vehicle, (HalfCar, FullCar)):
+        raise InputTypeError(f"vehicle must be a HalfCar or a FullCar, got {vehicle!r}"[:300])
+    vehicle = cast(HalfCar, vehicle)  # the vehicle protocol every model keeps (a FullCar too)
+    S = side_inputs(vehicle, side)  # a full car's wheels that meet the event
     if not isinstance(event, RoadEvent):
         raise InputTypeError(f"event must be a RoadEvent (Bump, Step, ... of lti.events), got "
                         f"{event!r}"[:300])
@@ -515,15 +534,16 @@ def _batch(vehicle, designs, event, speed, *, weighted, point, duration, window,
     if window is not None and window > grid.times[-1] * (1 + 1e-12):
         raise InputError(f"window must lie within the run: at most {grid.times[-1]:g} s, got "
                          f"{window!r}")
-    N, K = len(cases), grid.times.size
+    N, K, w = len(cases), grid.times.size, len(law.wheels)
     values = np.full((N, len(names), K), np.nan)
-    per: dict[str, Any] = {"flights": [()] * N, **{k: np.full((N, 2), np.nan) for k in
+    per: dict[str, Any] = {"flights": [()] * N, **{k: np.full((N, w), np.nan) for k in
                                    ("air_time", "landing_load", "bump_stop_force",
                                     "bump_stop_time")}}
-    gains, qgain = np.full((N, 4), np.nan), np.full(N, np.nan)
+    gains, qgain = np.full((N, 2 * w), np.nan), np.full(N, np.nan)
     est = budget.Estimate("this event simulation (no design to simulate)", 0.0)
     if live:
-        run = EventRun([cases[i] for i in live], [systems[i] for i in live], grid, law, veps)
+        run = EventRun([cases[i] for i in live], [systems[i] for i in live], grid, law, veps,
+                       inputs=None if S is None else grid.inputs @ S.T)
         gains[live] = _refuse_gains(run, [cases[i].label for i in live])
         why = run.asymmetry_refusal()
         if why:
@@ -552,7 +572,8 @@ def event_simulation(vehicle: HalfCar, suspension: Suspension, fluid: object, ev
                      bump_stop_stiffness: float = DEFAULT_BUMP_STOP_STIFFNESS,
                      veps: float = DEFAULT_VEPS, damper_asymmetry: float = 1.0,
                      on_estimate: Callable[[budget.Estimate], object] | None = None,
-                     progress: Callable[[int, int], object] | None = None) -> FluidEventResponse:
+                     progress: Callable[[int, int], object] | None = None,
+                     side: str = "both") -> FluidEventResponse:
     """Nonlinear time response of one design to a road event (fluid inerters, if any).
 
     A network without an inerter has no fluid device: only the one-sided tyre contact (and
@@ -599,6 +620,8 @@ def event_simulation(vehicle: HalfCar, suspension: Suspension, fluid: object, ev
         ``on_estimate(estimate)`` before the run goes on (:func:`event_simulation_batch`).
     progress : callable, optional
         ``progress(done_steps, total_steps)`` after every chunk.
+    side : {"both", "left", "right"}, default "both"
+        A full car's wheels that meet the event, as for :func:`event_simulation_batch`.
 
     Returns
     -------
@@ -634,7 +657,7 @@ def event_simulation(vehicle: HalfCar, suspension: Suspension, fluid: object, ev
                travel_limit=travel_limit,
                bump_stop_stiffness=bump_stop_stiffness, veps=veps,
                damper_asymmetry=damper_asymmetry, on_estimate=on_estimate,
-               progress=progress, single=True)
+               progress=progress, single=True, side=side)
     out = MappingProxyType({n: b.values[0, i] for i, n in enumerate(b.outputs)})
     return FluidEventResponse(times=b.times, outputs=out, units=b.units, batch=b,
                               flights=b.flights[0], air_time=b.air_time[0],
@@ -746,7 +769,7 @@ def event_fluid(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspen
     from .linearise import FluidFromB  # lazy: the fluid spec only here
 
     damper_asymmetry = check_ratio(damper_asymmetry)
-    if getattr(scenario, "car", "half") != "half":  # two wheels' contacts and stops
+    if getattr(scenario, "car", "half") == "quarter":  # its one wheel: not built
         half_car_only(scenario.vehicle)
     spec = FluidFromB(fluid) if isinstance(fluid, str) else fluid
     if not isinstance(spec, FluidFromB):
@@ -763,11 +786,12 @@ def event_fluid(designs: Suspension | Sequence[Suspension] | Mapping[str, Suspen
                                duration=case.duration, window=case.duration,
                                travel_limit=ideal.travel_limit,
                                damper_asymmetry=damper_asymmetry, on_estimate=on_estimate,
-                               progress=progress)
+                               progress=progress, side=getattr(case, "side", "both"))
         m = fluid_event_metrics(res, travel_limit=ideal.travel_limit)
+        wheels = wheel_names(car)
         extra: dict[str, Any] = {
-            "air_time": {ax: float(t) for ax, t in zip(_WHEELS, res.air_time)},
-            "landing_load": {ax: float(x) for ax, x in zip(_WHEELS, res.landing_load)}}
+            "air_time": {ax: float(t) for ax, t in zip(wheels, res.air_time)},
+            "landing_load": {ax: float(x) for ax, x in zip(wheels, res.landing_load)}}
         if damper_asymmetry != 1:
             extra["damper_asymmetry"] = float(damper_asymmetry)
         rows += [row, EventRow(row.label, s, row.car, row.event, "fluid" if has else "contact",

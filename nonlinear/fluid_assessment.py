@@ -223,7 +223,7 @@ def evaluate_fluid(suspension: Suspension | str, scenario: Scenario | None = Non
         (ld, c), = scen.cases
         spec = fluid.for_design(design) if isinstance(fluid, FluidFromB) else fluid
         lin = linearise(ld.vehicle, design, spec, c.road, c.speed,
-                        independent=scen.independent, veps=veps)
+                        independent=scen.independent, veps=veps, coherence=scen.coherence)
         a = evaluate(equivalent_suspension(design, lin.devices, lin.c_eq), scen, **kw)
     else:
         from .fluid_tuning import LinearisedFluid  # lazy: only for a profile

@@ -48,7 +48,7 @@ from .linearise import (
     linearise_batch,
 )
 
-__all__ = ["TUNE_TOL", "linearised_rms", "LinearisedFluid", "FluidDetails"]
+__all__ = ["TUNE_TOL", "linearised_rms", "equivalent_batch", "LinearisedFluid", "FluidDetails"]
 
 #: Convergence tolerance of the linearisation inside the PSO (relative change of sigma_v):
 #: J moves by less than 1e-8 between this and 1e-8, and it saves an iteration per design.
@@ -108,9 +108,36 @@ def linearised_rms(vehicle: HalfCar, designs: Suspension, fluid: FluidSpec, road
     outputs = tuple(outputs)
     if outputs == OUTPUTS:
         return lb.rms, lb
+    r = select_rms_batch(vehicle, equivalent_batch(designs, lb), road, speed, outputs,
+                         point=point, independent=independent)
+    r[~lb.converged] = np.inf
+    return r, lb
+
+
+def equivalent_batch(designs: Suspension, lb: LinearisedBatch) -> Suspension:
+    """The linearised designs of a batch as linear struts (each inerter with its ``c_eq``).
+
+    The batch form of :func:`~nonlinear.linearise.equivalent_suspension`: every inerter gets
+    a damper in parallel (:func:`~nonlinear.linearise.equivalent_network`), an ideal one
+    (``c_eq = 0``) a vanishing one (1e-12 N s/m), a design that did not converge a
+    placeholder of 1 N s/m (its RMS is to be set to ``inf``).  A full car's anti-roll
+    networks are kept.
+
+    Parameters
+    ----------
+    designs : Suspension
+        The designs, one network on both struts.
+    lb : LinearisedBatch
+        Their linearisation.
+
+    Returns
+    -------
+    Suspension
+        The batch of linear designs.
+    """
+    network, front_params, _, rear_params = designs.arrays()
     net, added = equivalent_network(network)
     fp, rp = np.atleast_2d(front_params), np.atleast_2d(rear_params)
-    # placeholder where not converged; an ideal device (c_eq = 0) gets a vanishing damper
     ceq = np.where(lb.converged[:, None], np.maximum(lb.c_eq, 1e-12), 1.0)
     cols = {d: k for k, d in enumerate(lb.devices)}
     params = []
@@ -118,8 +145,24 @@ def linearised_rms(vehicle: HalfCar, designs: Suspension, fluid: FluidSpec, road
         vals = dict(zip(network.names, p.T))
         vals.update({cn: ceq[:, cols[(axle, b)]] for b, cn in zip(network.inerters, added)})
         params.append(np.column_stack([vals[n] for n in net.names]))
-    r = select_rms_batch(vehicle, Suspension.batch(net, params[0], params[1]), road, speed, outputs,
-                         point=point, independent=independent)
+    out = Suspension.batch(net, params[0], params[1])
+    if designs.anti_roll:
+        out = out.with_anti_roll({ax: (n, v) for ax, n, v in designs.anti_roll})
+    return out
+
+
+def _full_car_rms(model: LinearisedFluid, problem: DesignProblem, designs: Suspension,
+                  case: int) -> tuple[np.ndarray, LinearisedBatch]:
+    """A full car's linearised RMS on one case: the batch linearised on both tracks, then
+    the exact RMS of the linearised designs (:func:`lti.problem.exact_rms`)."""
+    from lti.problem import exact_rms  # lazy: as the problem's own exact model
+
+    ld, c = problem.cases[case]
+    net, fp, _, rp = designs.arrays()
+    lb = linearise_batch(ld.vehicle, net, fp, rp, model.fluid, c.road, c.speed,
+                         independent=problem.independent, tol=model.tol, veps=model.veps,
+                         coherence=problem.scenario.coherence, anti_roll=designs.anti_roll)
+    r = exact_rms(problem, equivalent_batch(designs, lb))[:, case]
     r[~lb.converged] = np.inf
     return r, lb
 
@@ -194,7 +237,8 @@ class LinearisedFluid:
         ld, c = problem.cases[0]
         try:
             lin = linearise(ld.vehicle, design, self.fluid, c.road, c.speed,
-                            independent=problem.independent, veps=self.veps)
+                            independent=problem.independent, veps=self.veps,
+                            coherence=problem.scenario.coherence)
         except ValueError as e:
             raise InputError(f"fluid inerters: the optimum's {e}") from None
         return FluidDetails(lin, self.veps)
@@ -227,6 +271,10 @@ class LinearisedFluid:
                              "events with ideal inerters")
         net, fp, _, rp = designs.arrays()
         out = np.empty((fp.shape[0], len(problem.cases), len(problem.rms_outputs)))
+        if problem.scenario.car == "full":  # both tracks, the anti-roll networks
+            for k in range(len(problem.cases)):
+                out[:, k] = _full_car_rms(self, problem, designs, k)[0]
+            return out
         for k, (ld, c) in enumerate(problem.cases):
             out[:, k] = linearised_rms(ld.vehicle, Suspension.batch(net, fp, rp), self.fluid,
                                        c.road, c.speed, problem.rms_outputs,
@@ -254,6 +302,8 @@ class LinearisedFluid:
         batch : LinearisedBatch
             The batch linearisation (per-device ``c_eq``, ``sigma_v``, status).
         """
+        if problem.scenario.car == "full":
+            return _full_car_rms(self, problem, designs, case)
         ld, c = problem.cases[case]
         return linearised_rms(ld.vehicle, designs, self.fluid, c.road, c.speed,
                               problem.rms_outputs, point=problem.point,

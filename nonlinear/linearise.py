@@ -152,6 +152,7 @@ import numpy as np
 import numpy.typing as npt
 
 from lti._validate import nonnegative_finite, positive_finite, positive_int
+from lti.coherence import Coherence
 from lti.errors import InputError
 from lti.fitness import Weights, fitness
 from lti.model import OUTPUTS
@@ -159,6 +160,7 @@ from lti.network import Network, Strut, fold, parse_network
 from lti.norm import output_variances
 from lti.road import Road
 from lti.suspension import Suspension, as_suspension
+from lti.tracks import parity_of, track_variances, track_width
 from lti.vehicle import HalfCar
 
 from .fluid_inerter import (
@@ -478,7 +480,7 @@ def _reduce(vehicle: HalfCar, suspension: Suspension,
     model already drops the free positions of mass-only nodes), so one design decides it
     for its whole batch.
     """
-    half_car_only(vehicle)  # its outputs are the half car's six
+    linearisable(vehicle)
     m = build_fluid_model(vehicle, suspension, None)
     if full is None:
         T = observable_basis(m.A, np.vstack([m.C, m.Cv]))
@@ -491,6 +493,24 @@ def _reduce(vehicle: HalfCar, suspension: Suspension,
                    D=m.D, Df=m.Df, CvA=m.Cv @ m.A @ T.T, CvBf=m.Cv @ m.Bf, CvE=m.Cv @ m.E,
                    b=np.array([b for _, _, b in m.inerters]))
     return red, tuple((ax, nm) for ax, nm, _ in m.inerters), full
+
+
+def linearisable(vehicle: HalfCar) -> None:
+    """Refuse a car the linearisation does not take (a quarter car; the half and the full
+    car are linearised)."""
+    if vehicle.kind == "quarter":
+        half_car_only(vehicle)
+
+
+def _devices(ports: tuple) -> tuple[tuple, np.ndarray]:
+    """The devices of a model's ports and each port's device.
+
+    A full car has each axle's inerter on both of its corners: one device ``(axle, name)``
+    with one equivalent damper on both ports (the left and the right port move alike in
+    the statistics of a car symmetric left to right on two tracks of one road).
+    """
+    devices = tuple(dict.fromkeys(ports))
+    return devices, np.array([devices.index(p) for p in ports], dtype=int)
 
 
 @dataclass(frozen=True)
@@ -523,20 +543,43 @@ class _Problem:
     delay: float
     independent: bool
     veps: float | None = None
+    port_device: np.ndarray | None = None  # each port's device (a full car's two per axle)
+    tracks: tuple | None = None  # a full car's (coherence, track width, raw outputs' parity)
 
     @property
     def shape(self) -> tuple[int, int]:
         return self.fluid.shape[:2]
 
+    @property
+    def p(self) -> int:
+        """The number of raw outputs (6 on the half car, 11 on the full car)."""
+        return self.groups[0].mats["C"].shape[1]
+
 
 def _variances(pb: _Problem, active: np.ndarray, ceq: np.ndarray, crest: np.ndarray):
-    """Variances (N, 6 + 2m) of outputs, device velocities and non-friction device forces.
+    """Variances (N, p + 2m) of outputs, device velocities and non-friction device forces.
 
     Only the designs in ``active`` are solved (other rows are nan); ``ceq`` and ``crest``
-    (N, m) are the equivalent and the non-friction damping, N s/m.
+    (N, m) are the equivalent and the non-friction damping, N s/m.  A device on several
+    ports (a full car's axle) has the mean of its ports' variances.
     """
     N, m = pb.shape
-    out = np.full((N, 6 + 2 * m), np.nan)
+    pd = np.arange(m) if pb.port_device is None else pb.port_device
+    ports = _port_variances(pb, active, ceq[:, pd], crest[:, pd])
+    if pb.port_device is None:
+        return ports
+    p, mp = pb.p, len(pd)
+    share = np.zeros((mp, m))
+    share[np.arange(mp), pd] = 1.0
+    share /= share.sum(axis=0)
+    return np.concatenate([ports[:, :p], ports[:, p:p + mp] @ share,
+                           ports[:, p + mp:] @ share], axis=1)
+
+
+def _port_variances(pb: _Problem, active: np.ndarray, ceq: np.ndarray, crest: np.ndarray):
+    """:func:`_variances` per port: (N, p + 2 m_ports)."""
+    N, m = ceq.shape
+    out = np.full((N, pb.p + 2 * m), np.nan)
     for g in pb.groups:
         sel = active[g.idx]
         if not np.any(sel):
@@ -550,8 +593,14 @@ def _variances(pb: _Problem, active: np.ndarray, ceq: np.ndarray, crest: np.ndar
         C = np.concatenate([M["C"] + M["Df"] @ scaled, M["Cv"],
                             b * acc + crest[ix][:, :, None] * M["Cv"]], axis=1)
         D = np.concatenate([M["D"], np.zeros_like(M["CvE"]), b * M["CvE"]], axis=1)
-        out[ix] = output_variances(A, M["E"], C, D, pb.road, pb.speed, pb.delay,
-                                   independent=pb.independent)
+        if pb.tracks is None:
+            out[ix] = output_variances(A, M["E"], C, D, pb.road, pb.speed, pb.delay,
+                                       independent=pb.independent)
+            continue
+        coherence, width, parity = pb.tracks  # a full car: both tracks, their coherence
+        out[ix] = track_variances(A, M["E"], C, D, [pb.road], [pb.speed], [pb.delay],
+                                  coherence, width, independent=pb.independent,
+                                  parity=parity + ("m",) * (2 * m))[:, 0]
     return out
 
 
@@ -584,7 +633,7 @@ def _start(pb: _Problem, relax: float | None) -> _State:
     N, m = pb.shape
     c2 = pb.fluid[:, :, 1]
     var = _variances(pb, np.ones(N, dtype=bool), c2, c2)
-    sig = np.sqrt(var[:, 6 : 6 + m])
+    sig = np.sqrt(var[:, pb.p : pb.p + m])
     ok = np.all(np.isfinite(sig) & (sig > 0), axis=1)
     x0 = np.where(ok[:, None], np.log(np.where(ok[:, None], sig, 1.0)), math.log(V_START))
     linear = np.all(pb.fluid[:, :, [0, 2]] == 0, axis=2).all(axis=1)
@@ -617,7 +666,7 @@ def _step(pb: _Problem, st: _State, tol: float, adaptive: bool) -> None:
     st.var[act], st.ceq[act] = var[act], ceq[act]
     st.iterations[act] += 1
     with np.errstate(divide="ignore", invalid="ignore"):
-        g = np.log(np.sqrt(var[act, 6 : 6 + m]))
+        g = np.log(np.sqrt(var[act, pb.p : pb.p + m]))
     finite = np.all(np.isfinite(g), axis=1)
     r = np.where(finite[:, None], g - st.x[act], 0.0)
     st.residual[act] = np.where(finite, np.abs(r).max(axis=1), np.inf)
@@ -738,7 +787,11 @@ def equivalent_suspension(suspension: Suspension, devices: tuple,
         vals = strut.as_dict()
         vals.update({cn: ceq[(axle, b)] for b, cn in zip(names, added)})
         out.append(Strut(net, vals, axle))
-    return Suspension.of(out[0], out[1])
+    s = Suspension.of(out[0], out[1])
+    if suspension.anti_roll:  # a full car's anti-roll networks: kept, ideal
+        s = s.with_anti_roll({ax: (net, dict(zip(net.names, np.atleast_2d(v)[0].tolist())))
+                              for ax, net, v in suspension.anti_roll})
+    return s
 
 
 # -- results ---------------------------------------------------------------------------------
@@ -753,8 +806,8 @@ class Linearised:
 
     Attributes
     ----------
-    rms : ndarray, shape (6,)
-        RMS in the order of :data:`lti.model.OUTPUTS` (m/s^2, rad/s^2, m, m, N, N).
+    rms : ndarray, shape (6,), a full car's (11,)
+        RMS in the order of :attr:`outputs` (m/s^2, rad/s^2, m, N).
     devices : tuple of (axle, name)
         The fluid inerters, in the order of the per-device fields.
     fluid : tuple of FluidParams
@@ -780,6 +833,9 @@ class Linearised:
         Last relative change of ``sigma_v`` (max over devices).
     warnings : tuple of str
         One message per friction-dominated device.
+    outputs : tuple of str
+        The names of ``rms``: :data:`lti.model.OUTPUTS`, or a full car's eleven
+        (:attr:`lti.full_car.FullCar.outputs`).
     """
 
     rms: np.ndarray
@@ -795,6 +851,7 @@ class Linearised:
     converged: bool
     residual: float
     warnings: tuple = field(default=())
+    outputs: tuple = OUTPUTS
 
     def as_dict(self) -> dict:
         """Return the RMS outputs by name.
@@ -802,10 +859,9 @@ class Linearised:
         Returns
         -------
         dict
-            ``{output name: rms}`` in the order of :data:`lti.model.OUTPUTS` (m/s^2,
-            rad/s^2, m, m, N, N).
+            ``{output name: rms}`` in the order of :attr:`outputs` (m/s^2, rad/s^2, m, N).
         """
-        return dict(zip(OUTPUTS, (float(r) for r in self.rms)))
+        return dict(zip(self.outputs, (float(r) for r in self.rms)))
 
 
 @dataclass(frozen=True)
@@ -817,8 +873,8 @@ class LinearisedBatch:
 
     Attributes
     ----------
-    rms : ndarray, shape (N, 6)
-        RMS (:data:`lti.model.OUTPUTS`, SI); a row of ``inf`` marks a design that did not
+    rms : ndarray, shape (N, 6), a full car's (N, 11)
+        RMS (:attr:`outputs`, SI); a row of ``inf`` marks a design that did not
         converge (see ``status``).
     devices : tuple of (axle, name)
         The m fluid inerters, in the order of the per-device columns.
@@ -838,6 +894,8 @@ class LinearisedBatch:
         stationary response).
     residual : ndarray, shape (N,)
         Last relative change of ``sigma_v`` (max over devices).
+    outputs : tuple of str
+        The names of the columns of ``rms`` (as :attr:`Linearised.outputs`).
     """
 
     rms: np.ndarray
@@ -853,6 +911,7 @@ class LinearisedBatch:
     converged: np.ndarray
     status: tuple
     residual: np.ndarray
+    outputs: tuple = OUTPUTS
 
     def design(self, i: int = 0) -> Linearised:
         """Return the linearisation of design ``i`` alone, as :func:`linearise` gives it.
@@ -882,7 +941,8 @@ class LinearisedBatch:
             friction_share=self.friction_share[i], force_ratio=self.force_ratio[i],
             friction_dominated=tuple(bool(f) for f in self.friction_dominated[i]),
             iterations=int(self.iterations[i]), converged=True,
-            residual=float(self.residual[i]), warnings=_warnings(self, i))
+            residual=float(self.residual[i]), warnings=_warnings(self, i),
+            outputs=self.outputs)
 
     def fitness(self, baseline: npt.ArrayLike, weights: Weights = Weights(),
                 travel: str = "off") -> np.ndarray:
@@ -910,8 +970,8 @@ def _indicators(pb: _Problem, st: _State) -> dict:
     m = pb.shape[1]
     f0 = pb.fluid[:, :, 2]
     with np.errstate(divide="ignore", invalid="ignore"):
-        sigma_v = np.sqrt(st.var[:, 6 : 6 + m])
-        sigma_f = np.sqrt(st.var[:, 6 + m :])
+        sigma_v = np.sqrt(st.var[:, pb.p : pb.p + m])
+        sigma_f = np.sqrt(st.var[:, pb.p + m :])
         share = np.where(f0 > 0, friction_damping(f0, np.exp(st.x), pb.veps) / st.ceq, 0.0)
         ratio = np.where(f0 > 0, f0 / sigma_f, 0.0)
     ok = (st.status == CONVERGED)[:, None]
@@ -926,13 +986,15 @@ def _indicators(pb: _Problem, st: _State) -> dict:
                 force_ratio=np.where(ok, ratio, nan), friction_dominated=dominated)
 
 
-def _batch_result(pb: _Problem, st: _State, devices: tuple) -> LinearisedBatch:
+def _batch_result(pb: _Problem, st: _State, devices: tuple,
+                  outputs: tuple = OUTPUTS) -> LinearisedBatch:
     ok = st.status == CONVERGED
-    rms = np.where(ok[:, None], np.sqrt(st.var[:, :6]), np.inf)
+    rms = np.where(ok[:, None], np.sqrt(st.var[:, :pb.p]), np.inf)
     per = {k: _readonly(v) for k, v in _indicators(pb, st).items()}
     return LinearisedBatch(rms=_readonly(rms), devices=devices, fluid=_readonly(pb.fluid),
                            iterations=_readonly(st.iterations), converged=_readonly(ok),
-                           status=tuple(st.status), residual=_readonly(st.residual), **per)
+                           status=tuple(st.status), residual=_readonly(st.residual),
+                           outputs=outputs, **per)
 
 
 # -- public entry points -------------------------------------------------------------------
@@ -956,19 +1018,30 @@ def _check_devices(devices: tuple, where: str) -> None:
         raise InputError(f"{where} has no inerter: there is no fluid inerter to linearise")
 
 
-def _solve(vehicle, reduced, devices, fluid, road, speed, independent, tol, max_iter, relax,
-           veps):
-    b = np.stack([r.b for r in reduced])
+def _solve(vehicle, reduced, ports, fluid, road, speed, independent, tol, max_iter, relax,
+           veps, coherence=None):
+    """The problem and its solution; the devices of the ports (:func:`_devices`)."""
+    devices, pd = _devices(ports)
+    b = np.stack([r.b for r in reduced])[:, [list(pd).index(k) for k in range(len(devices))]]
+    tracks = None
+    if vehicle.kind == "full":
+        tracks = (Coherence.parse(coherence), track_width(vehicle),
+                  parity_of(vehicle.outputs, vehicle))
+    elif coherence is not None:
+        raise InputError(f"coherence is a full car's (two road tracks); a {vehicle.kind} car "
+                         f"has one track, got {coherence!r}")
     pb = _Problem(_group(reduced), _resolve_fluid(fluid, devices, b), road, speed,
-                  road.delay(vehicle.wheelbase, speed), bool(independent), veps)
-    return pb, _iterate(pb, tol, max_iter, relax)
+                  road.delay(vehicle.wheelbase, speed), bool(independent), veps,
+                  None if len(devices) == len(ports) else pd, tracks)
+    return pb, devices, _iterate(pb, tol, max_iter, relax)
 
 
 def linearise_batch(vehicle: HalfCar, network: Network | str | tuple, front_params: npt.ArrayLike,
                     rear_params: npt.ArrayLike, fluid_spec: FluidSpec, road: Road, speed: float, *,
                     independent: bool = False, tol: float = 1e-8, max_iter: int = 100,
-                    relax: float | None = None,
-                    veps: float | None = None) -> LinearisedBatch:
+                    relax: float | None = None, veps: float | None = None,
+                    coherence: Coherence | str | None = None,
+                    anti_roll: Sequence[tuple] = ()) -> LinearisedBatch:
     """Equivalent linearisation of many designs of one network pair at once (a PSO swarm).
 
     Parameters
@@ -997,6 +1070,12 @@ def linearise_batch(vehicle: HalfCar, network: Network | str | tuple, front_para
     veps : float, optional
         Linearise the simulator's regularised friction ``f0 tanh(v/veps)`` (m/s) instead of
         the ideal ``f0 sgn v`` (module docstring); no lock-up then.
+    coherence : Coherence or str, optional
+        A full car's: the left and right tracks' coherence (default
+        :data:`lti.coherence.DEFAULT`); refused on a car of one track.
+    anti_roll : sequence of (axle, Network, values), default ()
+        A full car's anti-roll networks of the designs (values of shape (N, q);
+        :attr:`lti.suspension.Suspension.anti_roll`); their inerters stay ideal.
 
     Returns
     -------
@@ -1044,12 +1123,20 @@ def linearise_batch(vehicle: HalfCar, network: Network | str | tuple, front_para
     _check_devices(fnet.inerters + rnet.inerters, f"network {fnet.expression!r}"
                    + ("" if fnet == rnet else f" / {rnet.expression!r}"))
     reduced, devices, full = [], (), None
-    for one in Suspension.batch(fnet, fp, rp, rear_network=rnet):
+    batch = Suspension.batch(fnet, fp, rp, rear_network=rnet)
+    if anti_roll:
+        batch = batch.with_anti_roll({ax: (net, v) for ax, net, v in anti_roll})
+    for one in batch:
         red, devices, full = _reduce(vehicle, one, full)
         reduced.append(red)
-    pb, st = _solve(vehicle, reduced, devices, fluid_spec, road, speed, independent, tol,
-                    max_iter, relax, veps)
-    return _batch_result(pb, st, devices)
+    pb, devices, st = _solve(vehicle, reduced, devices, fluid_spec, road, speed, independent,
+                             tol, max_iter, relax, veps, coherence)
+    return _batch_result(pb, st, devices, _output_names(vehicle))
+
+
+def _output_names(vehicle: HalfCar) -> tuple:
+    """The raw outputs of the linearisation's RMS: the half car's six, a full car's eleven."""
+    return tuple(getattr(vehicle, "outputs", OUTPUTS)) if vehicle.kind == "full" else OUTPUTS
 
 
 def _failure(status: str, st: _State, devices: tuple, tol: float, max_iter: int) -> str:
@@ -1079,7 +1166,8 @@ def _warnings(res: LinearisedBatch, i: int) -> tuple:
 def linearise(vehicle: HalfCar, suspension: Suspension | str, fluid: FluidSpec, road: Road,
               speed: float, *, independent: bool = False, tol: float = 1e-8,
               max_iter: int = 100, relax: float | None = None,
-              veps: float | None = None) -> Linearised:
+              veps: float | None = None,
+              coherence: Coherence | str | None = None) -> Linearised:
     """Equivalent linearisation of one design with fluid inerters.
 
     Each fluid inerter is replaced by the ideal inerter ``b`` with an equivalent damper
@@ -1110,6 +1198,9 @@ def linearise(vehicle: HalfCar, suspension: Suspension | str, fluid: FluidSpec, 
     veps : float, optional
         Linearise the simulator's regularised friction ``f0 tanh(v/veps)`` (m/s) instead of
         the ideal ``f0 sgn v``.
+    coherence : Coherence or str, optional
+        A full car's: the left and right tracks' coherence (:class:`lti.coherence.
+        Coherence`; default :data:`lti.coherence.DEFAULT`); refused on a car of one track.
 
     Returns
     -------
@@ -1162,9 +1253,9 @@ def linearise(vehicle: HalfCar, suspension: Suspension | str, fluid: FluidSpec, 
     red, devices, _ = _reduce(vehicle, s)
     _check_devices(devices, f"front {s.front_network.expression!r} / rear "
                    f"{s.rear_network.expression!r}")
-    pb, st = _solve(vehicle, [red], devices, fluid, road, speed, independent, tol, max_iter,
-                    relax, veps)
-    res = _batch_result(pb, st, devices)
+    pb, devices, st = _solve(vehicle, [red], devices, fluid, road, speed, independent, tol,
+                             max_iter, relax, veps, coherence)
+    res = _batch_result(pb, st, devices, _output_names(vehicle))
     if not res.converged[0]:
         raise LinearisationError(f"linearisation of front {s.front.as_dict()}, rear "
                                  f"{s.rear.as_dict()} "

@@ -59,6 +59,11 @@ class FluidNodeModel(NodalModel):
         Direct feed of the port forces into the outputs (body and pitch acceleration).
     fluid : tuple of FluidParams
         One per inerter, in the order of :attr:`inerters`.
+    corners : tuple of str
+        A full car's: each inerter's corner (``"fl"`` ... ``"rr"``; an axle's inerter is
+        on both of its corners, with the axle's fluid parameters); empty otherwise.  A full
+        car's model has its four road inputs (``E``, ``D``: fl, fr, rl, rr) and its eleven
+        raw outputs (``C``, ``D``, ``Df``: :attr:`lti.full_car.FullCar.outputs`).
     """
 
     fluid: tuple = ()
@@ -73,9 +78,10 @@ def _fluid_of(fluid, axle, name) -> FluidParams:
 def output_rows(vehicle: HalfCar) -> dict[str, int]:
     """Where each output of the car is in the node model's six output rows.
 
-    The model keeps the half car's six rows (:data:`lti.model.OUTPUTS`) for every vehicle
-    model, so the simulator's sums and samples have one layout; a quarter car's
-    ``body_acc``, ``travel`` and ``tire_load`` are rows 0, 2 and 4 (the others zero).
+    The model keeps the half car's six rows (:data:`lti.model.OUTPUTS`) for a half and a
+    quarter car, so the simulator's sums and samples have one layout; a quarter car's
+    ``body_acc``, ``travel`` and ``tire_load`` are rows 0, 2 and 4 (the others zero).  A
+    full car's are its eleven raw outputs, in order.
 
     Parameters
     ----------
@@ -88,29 +94,33 @@ def output_rows(vehicle: HalfCar) -> dict[str, int]:
         ``{output name: row}``, in the car's output order.
     """
     names = outputs.raw_columns(car=vehicle.kind)
-    return dict(zip(names, range(6))) if vehicle.kind == "half" else dict(zip(names, (0, 2, 4)))
+    if vehicle.kind == "quarter":
+        return dict(zip(names, (0, 2, 4)))
+    return dict(zip(names, range(len(names))))
 
 
 def half_car_only(vehicle: HalfCar) -> None:
     """Refuse a vehicle model other than the half car on a nonlinear path that is its alone.
 
-    The linearisation, the device design, events and asymmetric dampers.
+    The device design, events and asymmetric dampers (and, on a quarter car, the
+    linearisation).
 
     Parameters
     ----------
-    vehicle : HalfCar or lti.quarter_car.QuarterCar
+    vehicle : HalfCar, lti.quarter_car.QuarterCar or lti.full_car.FullCar
         The car.
 
     Raises
     ------
     lti.errors.InputError
-        For a quarter car, naming what does take it (the linear analysis).
+        For a quarter or a full car, naming what does take it.
     """
     if vehicle.kind == "full":
-        raise InputError("the fluid inerter's simulation, linearisation, device design and "
-                         "events, and asymmetric dampers, are the half and the quarter car's "
-                         "so far: a full car takes the linear analysis with ideal inerters "
-                         "(check, optimize, sweep, catalogue, pareto, event)")
+        raise InputError("the fluid inerter's device design and events (a wheel leaving the "
+                         "road, the bump stops), and asymmetric dampers, are the half and the "
+                         "quarter car's so far: a full car takes the linear analysis and its "
+                         "fluid inerters' linearisation (check and optimize with fluid "
+                         "inerters) and simulation (simulate)")
     if vehicle.kind != "half":
         raise InputError(f"the fluid inerter's linearisation, device design and events, and "
                          f"asymmetric dampers, are the half car's so far: a {vehicle.kind} car "
@@ -124,8 +134,10 @@ def build_fluid_model(vehicle: HalfCar, suspension: Suspension,
 
     Parameters
     ----------
-    vehicle : HalfCar
-        The vehicle.
+    vehicle : HalfCar, lti.quarter_car.QuarterCar or lti.full_car.FullCar
+        The vehicle; a full car's model puts each axle's strut on both of its corners
+        (one port per corner's inerter, :attr:`FluidNodeModel.corners`) with its anti-roll
+        networks, the vehicle's and the design's (their rotary inerters ideal).
     suspension : Suspension
         One design.
     fluid : FluidParams, or dict mapping ``(axle, inerter name)`` to FluidParams, optional
@@ -153,7 +165,7 @@ def build_fluid_model(vehicle: HalfCar, suspension: Suspension,
                          "sweep, event)")
     for axle, ct in zip(vehicle.axles, vehicle.tire_dampings):
         if ct > 0:  # its state is x - F z_w (HalfCar.tire_road_velocity): Cv x is not v
-            key = f"{axle}_tire_damping" if vehicle.kind == "half" else "tire_damping"
+            key = f"{axle}_tire_damping" if vehicle.kind != "quarter" else "tire_damping"
             raise InputError(f"{key} must be 0 for the nonlinear model (the "
                              "fluid inerter's simulation and linearisation leave tyre "
                              f"damping out), got {ct:g} N s/m")
@@ -168,7 +180,11 @@ def build_fluid_model(vehicle: HalfCar, suspension: Suspension,
     inerters = [(ax, n) for ax, s in struts for n in s.network.inerters]
     params = {key: _fluid_of(fluid, *key) for key in inerters}
     m = nodal_model(vehicle, suspension.front, suspension.rear,
-                    {k: p.c2 for k, p in params.items()})
+                    {k: p.c2 for k, p in params.items()}, anti_roll=suspension.anti_roll)
+    if vehicle.kind == "full":  # four road inputs, the full car's eleven rows
+        return FluidNodeModel(A=m.A, E=m.E, C=m.C, D=m.D, Bf=m.Bf, Cv=m.Cv,
+                              inerters=m.inerters, W=m.W, Df=m.Df, corners=m.corners,
+                              fluid=tuple(params[(ax, n)] for ax, n, _ in m.inerters))
     E, C, D = two_inputs(m.C, m.D, E=m.E)  # a quarter car's second input is zero
     Df = m.Df
     if vehicle.kind != "half":  # the half car's six rows (output_rows)

@@ -187,11 +187,11 @@ def simulate_check(scenario: Scenario, suspension: Suspension | str, fluid: Mapp
     case = Case(scenario, as_suspension(suspension), fluid=dict(fluid), label="check")
     vehicle, road, speed, independent = case.vehicle, case.road, case.speed, case.independent
     lin = linearise(vehicle, case.suspension, fluid, road, speed, independent=independent,
-                    veps=veps)
+                    veps=veps, coherence=scenario.coherence)
     dt = default_dt([case])
     res = simulate([case], duration, dt=dt, seeds=tuple(seeds), store=())
     J = Jci = None
-    wv = _weight_vector(obj)
+    wv = _weight_vector(obj) if vehicle.kind != "full" else None  # eq 24: the half car's
     if wv is not None:
         base = baseline_rms(vehicle, road, speed, independent=independent)
         J, Jci = fitness_from_batches(res.batch_ms[0], base, wv)
@@ -221,15 +221,24 @@ def sample_columns(vehicle: HalfCar) -> tuple[tuple[str, ...], tuple[str, ...], 
     -------
     names, units : tuple of str
         :data:`COLUMNS` and their units (``s``, SI) on the half car; a quarter car's time,
-        ``body_acc``, ``travel``, ``tire_load`` and ``road``.
+        ``body_acc``, ``travel``, ``tire_load`` and ``road``; a full car's time, its eleven
+        outputs (:attr:`lti.full_car.FullCar.outputs`) and ``road_fl`` ... ``road_rr``.
     index : list of int
-        The columns of the simulator's samples (its six output rows, then the two roads)
-        that they are, without the time.
+        The columns of the simulator's samples (its output rows, then the roads) that they
+        are, without the time.
     """
     rows = output_rows(vehicle)
-    index = [*rows.values(), 6, 7][:len(rows) + len(vehicle.inputs)]
-    names = ("t", *rows, *(("road_front", "road_rear") if vehicle.kind == "half" else ("road",)))
-    return names, ("s", *(outputs.unit(n) for n in rows), *("m",) * len(vehicle.inputs)), index
+    p = len(rows) if vehicle.kind == "full" else len(OUTPUTS)  # the simulator's output rows
+    index = [*rows.values(), *range(p, p + len(vehicle.inputs))]
+    roads = {"half": ("road_front", "road_rear"), "quarter": ("road",)}.get(
+        vehicle.kind, tuple(vehicle.inputs))
+    return _names_units(rows, roads, len(vehicle.inputs)) + (index,)
+
+
+def _names_units(rows, roads, n_roads) -> tuple:
+    """The samples' column names and units: time, the outputs, the roads."""
+    return (("t", *rows, *roads),
+            ("s", *(outputs.unit(n) for n in rows), *("m",) * n_roads))
 
 
 def shock_of(t: np.ndarray, a: np.ndarray) -> dict | None:
@@ -401,7 +410,9 @@ class Simulation(Result):
                  f"{self.suspension.front_network.expression}, road {c.road.name} at "
                  f"{c.speed:g} m/s, {self.duration:g} s, step {self.dt * 1e3:.4g} ms, seed "
                  f"{self.seed}, "
-                 f"{input_words(self.scenario.car, self.scenario.independent)}",
+                 f"{input_words(self.scenario.car, self.scenario.independent)}"
+                 + ("" if self.scenario.coherence is None else
+                    f", two tracks of coherence {self.scenario.coherence}"),
                  *self.notes]
         lines += [f"fluid inerter {key}: c1={p['c1']:.4g} N s^2/m^2, c2={p['c2']:.4g} N s/m, "
                   f"f0={p['f0']:g} N" for key, p in _fluid_json(self.fluid).items()]

@@ -1,4 +1,7 @@
-"""Fixed-step time simulation of half-cars with fluid inerters on random roads, batched.
+"""Fixed-step time simulation of cars with fluid inerters on random roads, batched.
+
+The half and the quarter car, and the full car on two road tracks with their coherence
+(:func:`~.integrator.two_tracks`).
 
 One call, :func:`simulate`, integrates many cases (designs with their fluid inerters, a
 road and a speed: :class:`Case`) for many seeds at once, with an exponential integrator

@@ -26,22 +26,29 @@ from .step_limits import check_run, level_refusal
 __all__ = ["OutputSums", "BatchRun"]
 
 
+def sample_width(discs) -> tuple[int, int]:
+    """The outputs p and the roads r of a batch's samples: the half car's 6 and 2 (a
+    quarter car's in the same rows), a full car's 11 and 4."""
+    return (max(d.C.shape[0] for d in discs), max(d.road_rows.shape[0] for d in discs))
+
+
 def _output_matrix(disc, n_seeds: int, n: int, mi: int):
-    """Per run: C8 (B, 8, n), the six outputs, then the front and rear road elevation, and
-    Df (B, 6, mi), the direct feed of the port forces into the outputs (nonzero for the
-    body and pitch acceleration when an inerter acts on the body itself, ``k | c | b``, or
-    an asymmetric damper does)."""
+    """Per run: C8 (B, p + r, n), the p outputs, then the road elevation under the wheels
+    (:func:`sample_width`), and Df (B, p, mi), the direct feed of the port forces into the
+    outputs (nonzero for the body's accelerations when an inerter acts on the body itself,
+    ``k | c | b``, or an asymmetric damper does)."""
     runs = [d for d in disc for _ in range(n_seeds)]
-    C8 = np.zeros((len(runs), 8, n))
-    Df = np.zeros((len(runs), 6, mi))
+    p, r = sample_width(disc)
+    C8 = np.zeros((len(runs), p + r, n))
+    Df = np.zeros((len(runs), p, mi))
     feeds = [(d.model.Df if d.feed is None else d.feed) if d.Cv.shape[0] else None
              for d in disc]
     for b, d in enumerate(runs):
-        C8[b, :6, : d.C.shape[1]] = d.C
-        C8[b, 6, d.model.n_states] = C8[b, 7, d.model.n_states + 1] = 1.0
+        C8[b, :d.C.shape[0], : d.C.shape[1]] = d.C
+        C8[b, p:p + d.road_rows.shape[0], : d.road_rows.shape[1]] = d.road_rows
         f = feeds[b // n_seeds]
         if f is not None:
-            Df[b, :, : f.shape[1]] = f
+            Df[b, :f.shape[0], : f.shape[1]] = f
     return C8, Df
 
 
@@ -59,14 +66,15 @@ class OutputSums:
 
     Attributes
     ----------
-    batch_ms : ndarray, shape (runs, batches, 6)
-        Sums of the squared six outputs over each batch of ``per_batch`` steps.
-    batch_sum : ndarray, shape (runs, batches, 6)
-        Sums of the six outputs over each batch (their means: a mean strut deflection, the
+    batch_ms : ndarray, shape (runs, batches, p)
+        Sums of the squared p outputs (the half car's six, a full car's eleven) over each
+        batch of ``per_batch`` steps.
+    batch_sum : ndarray, shape (runs, batches, p)
+        Sums of the outputs over each batch (their means: a mean strut deflection, the
         jacking of asymmetric dampers).
     y : ndarray, shape (runs, stored samples, len(store))
-        Samples of the 8 columns picked by ``store``, every ``store_every`` steps (none
-        when a sink receives them).
+        Samples of the p + r columns picked by ``store`` (the outputs, then the road under
+        the wheels), every ``store_every`` steps (none when a sink receives them).
     """
 
     def __init__(self, rq: Request, eng: Engine, discs: list):
@@ -79,8 +87,9 @@ class OutputSums:
         self.n_store = rq.n_run // s.store_every
         self.y = np.zeros((runs, 0 if s.sink else self.n_store, len(s.columns)))
         self.per_batch = rq.n_run // s.batches
-        self.batch_ms = np.zeros((runs, s.batches, 6))
-        self.batch_sum = np.zeros((runs, s.batches, 6))
+        self.p = p = sample_width(discs)[0]
+        self.batch_ms = np.zeros((runs, s.batches, p))
+        self.batch_sum = np.zeros((runs, s.batches, p))
 
     def add(self, Xs: np.ndarray, j0: int) -> None:
         """Add a chunk's outputs after the burn-in to the batch sums and the stored samples.
@@ -107,11 +116,11 @@ class OutputSums:
             V = np.einsum("bmn,kbn->kbm", eng.Cv, Xs[keep])
             F = nonlinear_force(V, eng.c1[..., 0], eng.f0[..., 0], eng.veps,
                                 eng.ca[..., 0] if eng.asymmetric else None)
-            Y[:, :, :6] += np.einsum("bpm,kbm->kbp", Df, F)
-        q = js // self.per_batch
+            Y[:, :, :self.p] += np.einsum("bpm,kbm->kbp", Df, F)
+        q, p = js // self.per_batch, self.p
         for qq in np.unique(q[q < s.batches]):
-            self.batch_ms[:, qq] += (Y[q == qq, :, :6] ** 2).sum(axis=0)
-            self.batch_sum[:, qq] += Y[q == qq, :, :6].sum(axis=0)
+            self.batch_ms[:, qq] += (Y[q == qq, :, :p] ** 2).sum(axis=0)
+            self.batch_sum[:, qq] += Y[q == qq, :, :p].sum(axis=0)
         sidx = (js + 1) % s.store_every == 0
         dest = (js[sidx] + 1) // s.store_every - 1
         good = dest < self.n_store

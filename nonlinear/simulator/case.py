@@ -177,7 +177,7 @@ class Case:
 
         True for a quarter car: its one road input (its second input column is zero).
         """
-        return self.scenario.independent or self.vehicle.kind != "half"
+        return self.scenario.independent or self.vehicle.kind == "quarter"
 
     @property
     def parallel(self) -> dict:

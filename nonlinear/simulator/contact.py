@@ -11,6 +11,11 @@ on the wheel, zero while the wheel is on the road and equal to the pull of the l
 spring while it is in the air (the wheel flies under its strut and its weight until ``W +
 d`` is positive again: it lands).  The dynamic tyre load on the road is ``d + F_c >= -W``.
 
+A full car has a contact at each of its four wheels and a bump stop on each of its four
+struts (:attr:`ContactLaw.wheels`: ``fl, fr, rl, rr``), and a road filter under each
+wheel (:func:`event_system`; the event on the wheels of one side or both,
+:func:`lti.transient.side_inputs`).
+
 The bump stop is a one-sided spring across the strut: ``F_b = k_b max(0, -x - x_lim)``
 pushing the strut apart once its compression ``-x`` (from the static position; ``x`` is
 the travel output) exceeds the travel limit ``x_lim``.  :data:`DEFAULT_BUMP_STOP_STIFFNESS`
@@ -67,7 +72,6 @@ import numpy as np
 
 from lti import outputs
 from lti.comfort import append_weighted
-from lti.model import OUTPUTS
 from lti.nodal import node_coordinates
 from lti.norm import augment_arrays
 
@@ -80,9 +84,10 @@ __all__ = ["ContactLaw", "EventSystem", "event_system", "PORTS", "N_PORTS",
            "DEFAULT_BUMP_STOP_STIFFNESS", "MAX_BUMP_STOP_STIFFNESS", "CONTACT_GAIN_MAX",
            "contact_gains"]
 
-#: The contact ports of an event system, first in its port order.
+#: The contact ports of a half car's event system, first in its port order (a full car's
+#: are per corner: :attr:`ContactLaw.ports`).
 PORTS = ("contact_front", "contact_rear", "bump_stop_front", "bump_stop_rear")
-#: Number of contact ports.
+#: Number of a half car's contact ports.
 N_PORTS = len(PORTS)
 #: Default bump-stop stiffness, N/m (module docstring: a polyurethane jounce bumper).
 DEFAULT_BUMP_STOP_STIFFNESS = 3.0e5
@@ -100,8 +105,9 @@ class ContactLaw:
 
     Attributes
     ----------
-    static_load : ndarray, shape (2,)
-        Static front and rear wheel load ``W``, N.
+    static_load : ndarray, shape (w,)
+        Static load ``W`` of each wheel, N: the front and the rear one, or a full car's
+        four (fl, fr, rl, rr).
     unilateral : bool
         The tyre only pushes (False: the linear, bilateral tyre; the contact forces are zero).
     travel_limit : float or None
@@ -109,32 +115,47 @@ class ContactLaw:
         bump stop).
     bump_stop_stiffness : float
         ``k_b``, N/m.
+    wheels : tuple of str
+        The wheels' names, in the order of ``static_load`` (``"front"``, ``"rear"``, or a
+        full car's corners).
     """
 
     static_load: np.ndarray
     unilateral: bool = True
     travel_limit: float | None = None
     bump_stop_stiffness: float = DEFAULT_BUMP_STOP_STIFFNESS
+    wheels: tuple = ("front", "rear")
+
+    @property
+    def ports(self) -> tuple[str, ...]:
+        """The contact ports' names: each wheel's contact, then each strut's bump stop."""
+        return (*(f"contact_{w}" for w in self.wheels),
+                *(f"bump_stop_{w}" for w in self.wheels))
+
+    @property
+    def n_ports(self) -> int:
+        """Number of contact ports, ``2 w``."""
+        return 2 * len(self.wheels)
 
     @property
     def slopes(self) -> np.ndarray:
-        """Largest ``|dF/dv|`` of each port's law (1, 1, ``k_b``, ``k_b``; 0 when off)."""
+        """Largest ``|dF/dv|`` of each port's law (1 per contact, ``k_b`` per stop; 0 off)."""
         c = 1.0 if self.unilateral else 0.0
         b = self.bump_stop_stiffness if self.travel_limit is not None else 0.0
-        return np.array([c, c, b, b])
+        return np.repeat([c, b], len(self.wheels))
 
     def forces(self, v: np.ndarray) -> np.ndarray:
         """Evaluate the port forces from what the laws read.
 
         Parameters
         ----------
-        v : ndarray, shape (..., 4)
-            The linear dynamic tyre loads ``d`` (N) and the strut travels ``x`` (m), front
-            then rear.
+        v : ndarray, shape (..., 2 w)
+            The linear dynamic tyre loads ``d`` (N) and the strut travels ``x`` (m), each in
+            the order of :attr:`wheels`.
 
         Returns
         -------
-        ndarray, shape (..., 4)
+        ndarray, shape (..., 2 w)
             Contact forces ``max(0, -(W + d))`` and bump-stop forces ``k_b max(0, -x -
             x_lim)``, N (zero for a law that is off).
 
@@ -147,11 +168,12 @@ class ContactLaw:
         [500.0, 0.0, 3000.0, 0.0]
         """
         f = np.zeros(v.shape)
+        w = len(self.wheels)
         if self.unilateral:
-            np.maximum(-self.static_load - v[..., :2], 0.0, out=f[..., :2])
+            np.maximum(-self.static_load - v[..., :w], 0.0, out=f[..., :w])
         if self.travel_limit is not None:
-            np.maximum(-self.travel_limit - v[..., 2:], 0.0, out=f[..., 2:])
-            f[..., 2:] *= self.bump_stop_stiffness
+            np.maximum(-self.travel_limit - v[..., w:], 0.0, out=f[..., w:])
+            f[..., w:] *= self.bump_stop_stiffness
         return f
 
 
@@ -181,13 +203,16 @@ class EventSystem:
 
 
 def _force_inputs(case: Case, m) -> tuple[np.ndarray, np.ndarray]:
-    """Node-state inputs (n, 4) of the contact ports and the body rows of ``V`` (2, n)."""
+    """Node-state inputs (n, 2 w) of the contact ports (each wheel's contact, then each
+    strut's stop) and the body rows of ``V`` (heave and pitch, and a full car's roll)."""
     parallel = {(ax, nm): p.c2 for (ax, nm, _), p in zip(m.inerters, m.fluid)}
-    nc = node_coordinates(case.vehicle, case.front, case.rear, parallel)
-    V = nc.velocity
-    Bq = np.linalg.pinv(V.T @ nc.M @ V, rcond=_PINV_RCOND, hermitian=True) @ V[:4].T
-    gf, gr = case.vehicle.levers()
-    return np.column_stack([Bq[:, 2], Bq[:, 3], Bq @ gf, Bq @ gr]), V[0:2]
+    v = case.vehicle
+    nc = node_coordinates(v, case.front, case.rear, parallel, case.suspension.anti_roll)
+    V, nq = nc.velocity, len(v.coordinates)
+    Bq = np.linalg.pinv(V.T @ nc.M @ V, rcond=_PINV_RCOND, hermitian=True) @ V[:nq].T
+    body = nq - len(v.wheels)
+    return (np.column_stack([*(Bq[:, w] for w in v.wheels), *(Bq @ g for g in v.levers())]),
+            V[0:body])
 
 
 def event_system(case: Case, weighted: bool = False, point: float | None = None) -> EventSystem:
@@ -216,17 +241,18 @@ def event_system(case: Case, weighted: bool = False, point: float | None = None)
                              case.damper_asymmetry)
         Bd, Cd, ca = ports.Bf, ports.Cv, ports.ca
     Bp = np.hstack([Bc, m.Bf, Bd])
-    mi = Bp.shape[1]
-    travel = [OUTPUTS.index(f"travel_{w}") for w in ("front", "rear")]
-    load = [OUTPUTS.index(f"tire_load_{w}") for w in ("front", "rear")]
-    feed = np.zeros((len(OUTPUTS), mi))
-    feed[0:2] = Vb @ Bp  # body and pitch acceleration
-    feed[load, [0, 1]] = 1.0  # the contacts' share of the load on the road
+    mi, v = Bp.shape[1], case.vehicle
+    names = outputs.raw_columns(car=v.kind)
+    wheels = wheel_names(v)
+    travel = [names.index(f"travel_{w}") for w in wheels]
+    load = [names.index(f"tire_load_{w}") for w in wheels]
+    feed = np.zeros((len(names), mi))
+    feed[0:Vb.shape[0]] = Vb @ Bp  # the body's accelerations
+    feed[load, range(len(wheels))] = 1.0  # the contacts' share of the load on the road
     A, E, C, D = m.A[None], m.E[None], m.C[None], m.D[None]
-    names = OUTPUTS
     weighted = weighted or point is not None
     if weighted:
-        names = outputs.solved_columns(point)
+        names = outputs.solved_columns(point, car=v.kind)
         cols = np.hstack([Bp, np.zeros((Bp.shape[0], mi % 2))])  # pairs of force inputs
         dcols = np.hstack([feed, np.zeros((feed.shape[0], mi % 2))])
         parts = [append_weighted(A, cols[None, :, j:j + 2], C, dcols[None, :, j:j + 2],
@@ -234,21 +260,53 @@ def event_system(case: Case, weighted: bool = False, point: float | None = None)
         Bp = np.concatenate([p[1][0] for p in parts], axis=1)[:, :mi]
         feed = np.concatenate([p[3][0] for p in parts], axis=1)[:, :mi]
         A, E, C, D = append_weighted(A, E, C, D, case.vehicle, point)
-    Aa, B1, B2, Cy = (a[0] if a.ndim == 3 else a for a in
-                      augment_arrays(A, E, C, D, case.road, case.speed))
-    n0 = A.shape[1]
-    Bf = np.zeros((n0 + 2, mi))
+    if v.kind == "full":  # a road filter per wheel: the left track's pair, then the right's
+        Aa, B1, B2, Cy = _wheel_roads(A[0], E[0], C[0], D[0], case.road.pole(case.speed),
+                                      case.road.gain(case.speed))
+        n_parts = 2
+    else:
+        Aa, B1, B2, Cy = (a[0] if a.ndim == 3 else a for a in
+                          augment_arrays(A, E, C, D, case.road, case.speed))
+        B1, B2, n_parts = np.ravel(B1), np.ravel(B2), 1
+    n0, nc = A.shape[1], 2 * len(wheels)
+    Bf = np.zeros((Aa.shape[0], mi))
     Bf[:n0] = Bp
-    Cv = np.zeros((mi, n0 + 2))
-    Cv[0:2], Cv[2:4] = Cy[load], Cy[travel]  # linear dynamic tyre loads, strut travels
-    Cv[N_PORTS:, :m.n_states] = np.vstack([m.Cv, Cd])
-    zero = np.zeros(N_PORTS + ca.size)
-    c1 = np.concatenate([zero[:N_PORTS], [p.c1 for p in m.fluid], zero[N_PORTS:]])
-    f0 = np.concatenate([zero[:N_PORTS], [p.f0 for p in m.fluid], zero[N_PORTS:]])
-    cas = np.concatenate([np.zeros(N_PORTS + len(m.fluid)), ca]) if ca.size else None
-    system = System(Aa, np.ravel(B1), np.ravel(B2), Cy, Bf, Cv, c1, f0, n0,
-                    case.road.pole(case.speed), 0, case.tau, True, m, cas)
+    Cv = np.zeros((mi, Aa.shape[0]))
+    Cv[:len(wheels)], Cv[len(wheels):nc] = Cy[load], Cy[travel]  # tyre loads, strut travels
+    Cv[nc:, :m.n_states] = np.vstack([m.Cv, Cd])
+    zero = np.zeros(nc + ca.size)
+    c1 = np.concatenate([zero[:nc], [p.c1 for p in m.fluid], zero[nc:]])
+    f0 = np.concatenate([zero[:nc], [p.f0 for p in m.fluid], zero[nc:]])
+    cas = np.concatenate([np.zeros(nc + len(m.fluid)), ca]) if ca.size else None
+    system = System(Aa, B1, B2, Cy, Bf, Cv, c1, f0, n0, case.road.pole(case.speed), 0,
+                    case.tau, True, m, cas, parts=n_parts)
     return EventSystem(system=system, feed=feed, linear_A=A[0], names=tuple(names))
+
+
+#: A full car's wheels in the order of its event system's road filters: each track's front
+#: and rear wheel (the two parts of :class:`~.integrator.System`), left then right.
+WHEEL_ROADS = (0, 2, 1, 3)
+
+
+def wheel_names(vehicle) -> tuple[str, ...]:
+    """The wheels of a car's event system: ``("front", "rear")`` or a full car's corners."""
+    return tuple(getattr(vehicle, "corners", ("front", "rear")))
+
+
+def _wheel_roads(A, E, C, D, alpha, sigma) -> tuple:
+    """A full car's model with a road filter ``z' = -alpha z + sigma w`` under each wheel, the
+    filters in :data:`WHEEL_ROADS` order: an event drives each to its wheel's elevation."""
+    n = A.shape[0]
+    N = n + 4
+    Aa, B1, B2 = np.zeros((N, N)), np.zeros((N, 2)), np.zeros((N, 2))
+    Aa[:n, :n] = A
+    Ca = np.zeros((C.shape[0], N))
+    Ca[:, :n] = C
+    for k, wheel in enumerate(WHEEL_ROADS):  # state n + k is that wheel's road
+        Aa[:n, n + k], Ca[:, n + k] = E[:, wheel], D[:, wheel]
+        Aa[n + k, n + k] = -alpha
+        (B1 if k % 2 == 0 else B2)[n + k, k // 2] = sigma
+    return Aa, B1, B2, Ca
 
 
 def contact_gains(disc: Discrete, law: ContactLaw) -> np.ndarray:
@@ -263,9 +321,10 @@ def contact_gains(disc: Discrete, law: ContactLaw) -> np.ndarray:
 
     Returns
     -------
-    ndarray, shape (4,)
-        The gains of the :data:`PORTS`, dimensionless (refused above
+    ndarray, shape (2 w,)
+        The gains of the :attr:`ContactLaw.ports`, dimensionless (refused above
         :data:`CONTACT_GAIN_MAX` by the caller).
     """
-    g = np.abs(np.einsum("ij,ji->i", disc.Cv[:N_PORTS], disc.G0[:, :N_PORTS]))
+    n = law.n_ports
+    g = np.abs(np.einsum("ij,ji->i", disc.Cv[:n], disc.G0[:, :n]))
     return g * law.slopes

@@ -240,7 +240,7 @@ def estimate(rq: Request) -> SimPlan:
     """
     s = rq.settings
     sizes = [build_fluid_model(c.vehicle, c.suspension, c.fluid) for c in rq.cases]
-    n = max(m.n_states for m in sizes) + 2
+    n = max(m.n_states for m in sizes) + 2  # a full car's coherence filters: a few more
     mi = max(m.Bf.shape[1] for m in sizes)
     nonlinear = (any(p.c1 > 0 or p.f0 > 0 for m in sizes for p in m.fluid)
                  or any(c.damper_asymmetry != 1.0 for c in rq.cases))

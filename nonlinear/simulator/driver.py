@@ -95,7 +95,7 @@ class SimResult:
 
 def _statistics(batch_ms: np.ndarray, n_cases: int, n_seeds: int):
     """RMS, 95 % CI half-width (batch means, Student t) and the per-batch mean squares."""
-    bm = batch_ms.reshape(n_cases, n_seeds * batch_ms.shape[1], 6)
+    bm = batch_ms.reshape(n_cases, n_seeds * batch_ms.shape[1], batch_ms.shape[2])
     rms = np.sqrt(bm.mean(axis=1))
     se_ms = bm.std(axis=1, ddof=1) / math.sqrt(bm.shape[1])
     half = student.ppf(0.975, bm.shape[1] - 1) * se_ms  # a zero row (a quarter car's): 0
@@ -234,7 +234,7 @@ def _result(run: BatchRun, pl: SimPlan) -> SimResult:
     rq, out, s = run.rq, run.outputs, run.rq.settings
     nc, ns = len(rq.cases), len(s.seeds)
     rms, ci, bm = _statistics(out.batch_ms / out.per_batch, nc, ns)
-    bmean = (out.batch_sum / out.per_batch).reshape(nc, ns * s.batches, 6)
+    bmean = (out.batch_sum / out.per_batch).reshape(nc, ns * s.batches, out.p)
     mean = bmean.mean(axis=1)
     nb = bmean.shape[1]
     mean_ci = (student.ppf(0.975, nb - 1) * bmean.std(axis=1, ddof=1) / math.sqrt(nb)

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .case import Case
-from .contact import N_PORTS, ContactLaw, EventSystem, contact_gains
+from .contact import WHEEL_ROADS, ContactLaw, EventSystem, contact_gains
 from .integrator import Design, Discrete, Engine, nonlinear_force
 from .road_input import EventRoad
 from .step_limits import asymmetry_refusal, check_run, fastest_refusal
@@ -63,8 +63,8 @@ class EventEngine(Engine):
     """Batched ETD2RK stepper whose first ports are the contact and bump-stop forces.
 
     One engine per step length; every design is one run.  The first
-    :data:`~.contact.N_PORTS` ports follow ``law``, the rest are the inerters (and any
-    asymmetric dampers).
+    :attr:`~.contact.ContactLaw.n_ports` ports follow ``law``, the rest are the inerters
+    (and any asymmetric dampers).
 
     Parameters
     ----------
@@ -97,7 +97,8 @@ class EventEngine(Engine):
             The forces, N.
         """
         F = super().force(V) if self.fluid else np.zeros(V.shape)
-        F[:, :N_PORTS, 0] += self.law.forces(V[:, :N_PORTS, 0])
+        n = self.law.n_ports
+        F[:, :n, 0] += self.law.forces(V[:, :n, 0])
         return F
 
     def drive(self, xf: np.ndarray, xr: np.ndarray) -> np.ndarray | None:
@@ -105,8 +106,9 @@ class EventEngine(Engine):
 
         Parameters
         ----------
-        xf, xr : ndarray, shape (k, B, NB)
-            The front and rear road coefficients (:meth:`~.road_input.EventRoad.coefficients`).
+        xf, xr : ndarray, shape (k, B, P NB)
+            The front and rear road coefficients (:meth:`~.road_input.EventRoad.coefficients`;
+            a full car's two tracks side by side).
 
         Returns
         -------
@@ -142,13 +144,17 @@ class EventRun:
     ----------
     values : ndarray, shape (N, p, K)
         Outputs at the grid's samples (filled as the run advances), SI units.
-    ports : ndarray, shape (N, 4, K)
+    ports : ndarray, shape (N, 2 w, K)
         What the contact laws read at the samples: the linear dynamic tyre loads (N) and
-        the strut travels (m), front then rear.
+        the strut travels (m), each in the order of the law's wheels.
+    inputs : ndarray, shape (K, w), optional
+        The road under each wheel (m; default the grid's front and rear inputs): a full
+        car's four in its corner order (:func:`lti.transient.side_inputs`).
     """
 
     def __init__(self, cases: Sequence[Case], systems: Sequence[EventSystem], grid: EventGrid, law:
-                 ContactLaw, veps: float, chunk_steps: int = 1000) -> None:
+                 ContactLaw, veps: float, chunk_steps: int = 1000,
+                 inputs: np.ndarray | None = None) -> None:
         self.grid, self.law, self.veps, self.chunk_steps = grid, law, veps, chunk_steps
         self.labels: list[str] = []
         for c in cases:
@@ -166,13 +172,16 @@ class EventRun:
             self.C[b, :, :es.system.C.shape[1]] = es.system.C
             self.feed[b, :, :es.feed.shape[1]] = es.feed
         s0 = systems[0].system
-        self.road = EventRoad(grid.inputs, grid.coarse, (steps + steps)[:2], s0.alpha,
-                              float(s0.B1[s0.n0]), B)
+        wheels = grid.inputs if inputs is None else np.asarray(inputs, dtype=float)
+        if wheels.shape[1] == 4:  # a full car: each track's front and rear wheel, a part
+            wheels = wheels[:, list(WHEEL_ROADS)]
+        sigma = float(np.reshape(s0.B1, (s0.A.shape[0], -1))[s0.n0, 0])
+        self.road = EventRoad(wheels, grid.coarse, (steps + steps)[:2], s0.alpha, sigma, B)
         X = np.zeros((B, n))
         self.road.start(X)
         self.X = X[:, :, None]
         K = grid.times.size
-        self.values, self.ports = np.empty((B, p, K)), np.empty((B, N_PORTS, K))
+        self.values, self.ports = np.empty((B, p, K)), np.empty((B, law.n_ports, K))
         self._store(self.X[None, :, :, 0], 0)
         self.step, self.stopped = 0, False
 
@@ -212,7 +221,7 @@ class EventRun:
 
         Returns
         -------
-        ndarray, shape (N, 4)
+        ndarray, shape (N, 2 w)
             :func:`~.contact.contact_gains` per design, worst of the step lengths.
         """
         return np.max([[contact_gains(d.base, self.law) for d in e.designs]
@@ -235,11 +244,12 @@ class EventRun:
         V = np.einsum("bmn,kbn->kbm", eng.Cv, Xs)
         F = nonlinear_force(V, eng.c1[..., 0], eng.f0[..., 0], self.veps,
                             eng.ca[..., 0] if eng.asymmetric else None)
-        F[:, :, :N_PORTS] = self.law.forces(V[:, :, :N_PORTS])
+        n = self.law.n_ports
+        F[:, :, :n] = self.law.forces(V[:, :, :n])
         j = slice(k0, k0 + Xs.shape[0])
         self.values[:, :, j] = (np.einsum("bpn,kbn->bpk", self.C, Xs)
                                 + np.einsum("bpm,kbm->bpk", self.feed, F))
-        self.ports[:, :, j] = V[:, :, :N_PORTS].transpose(1, 2, 0)
+        self.ports[:, :, j] = V[:, :, :n].transpose(1, 2, 0)
 
     def advance(self, steps: int, progress: Callable[[int, int], object] | None = None) -> None:
         """Integrate ``steps`` more steps (at most to the end of the run).

@@ -5,8 +5,14 @@ Integrator
 ----------
 The state of each case is the node-level model of :mod:`nonlinear.model` plus the two
 road filters of eq (23) (rear = front delayed by ``tau = (a+b)/u``, or an independent road
-with ``Case.independent``).  Writing the nonlinear force of the inerters as ``F(v) = c1
-v|v| + f0 tanh(v/v_eps)`` (``v = Cv x``), the system is ``x' = A x + Bf F(Cv x) + B1 w(t)
+with ``Case.independent``).  A full car (:func:`two_tracks`) has a pair of road filters
+per road part of :mod:`lti.tracks` (the tracks' symmetric part, and their antisymmetric
+part unless they are identical), each part driven by its own white noise and followed by
+its coherence filter (:func:`lti.coherence.shaping_filters`, states appended to the
+car's); the noise gains of the parts stand side by side (``P * NB`` columns).
+
+Writing the nonlinear force of the inerters as ``F(v) = c1 v|v| + f0 tanh(v/v_eps)`` (``v =
+Cv x``), the system is ``x' = A x + Bf F(Cv x) + B1 w(t)
 + B2 w(t - tau)``.  One step of length ``h`` is the exponential Runge-Kutta scheme ETD2RK
 of Cox & Matthews (2002) for the splitting ``x' = (A + Bf S Cv) x + Bf R(Cv x) + noise``
 with ``R(v) = F(v) - S v``::
@@ -62,11 +68,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
-from scipy.linalg import expm
+from scipy.linalg import expm, solve_continuous_lyapunov
 
 from lti._validate import positive_finite
 from lti.errors import InputError, InputTypeError
 from lti.norm import augment_arrays
+from lti.tracks import road_chains, track_width
 
 from ..asymmetric_damper import damper_ports
 from ..fluid_inerter import DEFAULT_VEPS
@@ -180,6 +187,19 @@ class Discrete:
     feed : ndarray, shape (6, m) or None
         Direct feed of the port forces into the six outputs (None: the model's ``Df``,
         the inerters alone).
+    n0 : int
+        Index of the first road filter state (default: after the model's states).
+    parts : int
+        Independent road parts P (1; a full car's symmetric and antisymmetric parts, 2):
+        ``Gf``, ``Gr`` have ``P * NB`` columns, part ``j``'s ``NB`` after part ``j-1``'s,
+        and its front and rear road filter are the states ``n0 + 2j``, ``n0 + 2j + 1``.
+    road_rows : ndarray, shape (r, n)
+        The road elevation under each wheel (m) on the state: the front and the rear
+        road filter (``r = 2``), or a full car's four wheels' (the parts through their
+        coherence filters, :data:`lti.tracks.WHEEL_MIX`).
+    starts : tuple of (int, ndarray, ndarray, ndarray)
+        A full car's coherence filter states' stationary start given their road filter
+        state: ``(road state, filter states, gain, cholesky factor)`` per copy.
     """
 
     Phi: np.ndarray
@@ -204,6 +224,17 @@ class Discrete:
     Q: tuple = field(repr=False)  # exact per-step noise covariances
     ca: np.ndarray | None = None
     feed: np.ndarray | None = field(default=None, repr=False)
+    n0: int = -1
+    parts: int = 1
+    road_rows: np.ndarray | None = field(default=None, repr=False)
+    starts: tuple = field(default=(), repr=False)
+
+    def __post_init__(self) -> None:
+        if self.n0 < 0:  # the half car's layout: the vehicle states, then the two roads
+            self.n0 = self.model.n_states
+        if self.road_rows is None:
+            self.road_rows = np.zeros((2, self.Phi.shape[0]))
+            self.road_rows[0, self.n0] = self.road_rows[1, self.n0 + 1] = 1.0
 
 
 def noise_basis(alpha: float, h: float, panels: int = 1,
@@ -293,10 +324,12 @@ def _kernel_columns(A, cols, t) -> np.ndarray:
     return np.array([expm(A * tk)[:, cols] for tk in t])
 
 
-def _flow(A, Bf, sigma, n0, alpha, h):
+def _flow(A, Bf, sigma, n0, alpha, h, parts=1):
     """Phi, G0, G1/h, noise gains Gf, Gr, the noise residual of ``A`` for step ``h``, and
     the exact per-step covariances (front, rear, front-rear) of the noise's effect on the
-    state, by the same Gauss quadrature."""
+    state, by the same Gauss quadrature; ``parts`` independent road parts, part ``j``'s
+    front and rear road filter at ``n0 + 2j``, ``n0 + 2j + 1`` (their gains side by side,
+    their covariances summed)."""
     n, mi = Bf.shape
     Z = np.zeros((n + 2 * mi, n + 2 * mi))
     Z[:n, :n], Z[:n, n : n + mi] = A, Bf
@@ -304,13 +337,16 @@ def _flow(A, Bf, sigma, n0, alpha, h):
     F = expm(Z * h)
     Phi, G0, G1 = F[:n, :n], F[:n, n : n + mi], F[:n, n + mi :]
     s, w, psi = noise_basis(alpha, h)
-    kern = _kernel_columns(A, [n0, n0 + 1], h - s)  # (nodes, n, 2)
-    g1 = kern[:, :, 0] * sigma  # response to the front road-filter noise, (nodes, n)
-    g2 = kern[:, :, 1] * sigma
-    Gf = np.einsum("k,jk,kn->nj", w, psi, g1)
-    Gr = np.einsum("k,jk,kn->nj", w, psi, g2)
-    Q = (np.einsum("k,ki,kj->ij", w, g1, g1), np.einsum("k,ki,kj->ij", w, g2, g2),
-         np.einsum("k,ki,kj->ij", w, g1, g2))  # the noise's exact per-step covariances
+    kern = _kernel_columns(A, list(range(n0, n0 + 2 * parts)), h - s)  # (nodes, n, 2P)
+    gf, gr, qs = [], [], [np.zeros((n, n)) for _ in range(3)]
+    for j in range(parts):
+        g1 = kern[:, :, 2 * j] * sigma  # response to the front road-filter noise, (nodes, n)
+        g2 = kern[:, :, 2 * j + 1] * sigma
+        gf.append(np.einsum("k,jk,kn->nj", w, psi, g1))
+        gr.append(np.einsum("k,jk,kn->nj", w, psi, g2))
+        for q, (a, b) in zip(qs, ((g1, g1), (g2, g2), (g1, g2))):  # exact per-step covariances
+            q += np.einsum("k,ki,kj->ij", w, a, b)
+    Gf, Gr, Q = np.hstack(gf), np.hstack(gr), tuple(qs)
     total = np.diag(Q[0])
     kept = (Gf**2).sum(axis=1)
     live = total > 1e-9 * total.max()
@@ -391,6 +427,13 @@ class System:
     feed : ndarray, shape (6, m) or None, default None
         Direct feed of the port forces into the six outputs, when it is not the model's
         ``Df`` (asymmetric damper ports appended).
+    parts : int, default 1
+        Independent road parts P (a full car's two: :class:`Discrete`); ``B1``, ``B2``
+        then have shape (n, P) and the road filters are the states ``n0 .. n0 + 2P - 1``.
+    road_rows : ndarray, shape (r, n), optional
+        The road under each wheel on the state (default the two road filters).
+    starts : tuple, default ()
+        A full car's coherence filter states' stationary start (:class:`Discrete`).
     """
 
     A: np.ndarray
@@ -409,6 +452,9 @@ class System:
     model: FluidNodeModel = field(repr=False)
     ca: np.ndarray | None = None
     feed: np.ndarray | None = field(default=None, repr=False)
+    parts: int = 1
+    road_rows: np.ndarray | None = field(default=None, repr=False)
+    starts: tuple = field(default=(), repr=False)
 
 
 def step_matrices(system: System, h: float, slope: np.ndarray | None = None) -> Discrete:
@@ -438,10 +484,12 @@ def step_matrices(system: System, h: float, slope: np.ndarray | None = None) -> 
     slope = np.zeros(mi) if slope is None else np.asarray(slope, dtype=float).reshape(mi)
     AS = A + Bf @ (slope[:, None] * Cv) if mi else A
     n0 = system.n0
-    Phi, G0, G1h, Gf, Gr, residual, Q = _flow(AS, Bf, system.B1[n0], n0, system.alpha, h)
+    sigma = float(np.reshape(system.B1, (A.shape[0], -1))[n0, 0])
+    Phi, G0, G1h, Gf, Gr, residual, Q = _flow(AS, Bf, sigma, n0, system.alpha, h, system.parts)
     return Discrete(Phi, G0, G1h, Gf, Gr, system.C, Cv, system.c1, system.f0, system.lag, h,
                     residual, system.model, slope, AS, system.B1, system.B2, system.tau,
-                    system.independent, Q, system.ca, system.feed)
+                    system.independent, Q, system.ca, system.feed, n0, system.parts,
+                    system.road_rows, system.starts)
 
 
 def discretise(case: Case, h: float, veps: float = DEFAULT_VEPS,
@@ -494,13 +542,18 @@ def discretise(case: Case, h: float, veps: float = DEFAULT_VEPS,
     positive_finite("veps", veps)
     m = build_fluid_model(case.vehicle, case.suspension, case.fluid)
     lag = delay_steps(case, h)
-    n0, mi = m.n_states, m.Bf.shape[1]
-    n = n0 + 2
-    A, B1, B2, Cy = augment_arrays(m.A, m.E, m.C, m.D, case.road, case.speed)
+    mi = m.Bf.shape[1]
+    if case.vehicle.kind == "full":  # both tracks: each part's road filters and coherence
+        A, B1, B2, Cy, n0, rows, starts = two_tracks(m, case)
+        parts = B1.shape[1]
+    else:
+        A, B1, B2, Cy = augment_arrays(m.A, m.E, m.C, m.D, case.road, case.speed)
+        n0, parts, rows, starts = m.n_states, 1, None, ()
+    n, nm = A.shape[0], m.n_states
     Bf = np.zeros((n, mi))
-    Bf[:n0] = m.Bf
+    Bf[:nm] = m.Bf
     Cv = np.zeros((mi, n))
-    Cv[:, :n0] = m.Cv
+    Cv[:, :nm] = m.Cv
     c1 = np.array([p.c1 for p in m.fluid])
     f0 = np.array([p.f0 for p in m.fluid])
     ca = feed = None
@@ -514,8 +567,68 @@ def discretise(case: Case, h: float, veps: float = DEFAULT_VEPS,
         ca = np.concatenate([np.zeros(mi), ports.ca])
         feed = np.hstack([m.Df, ports.Df])
     system = System(A, B1, B2, Cy, Bf, Cv, c1, f0, n0, case.road.pole(case.speed), lag,
-                    case.tau, case.independent, m, ca, feed)
+                    case.tau, case.independent, m, ca, feed, parts, rows, starts)
     return step_matrices(system, h, slope)
+
+
+def two_tracks(m: FluidNodeModel, case: Case) -> tuple:
+    """A full car's model on two road tracks: the states the simulator integrates.
+
+    The road parts of :mod:`lti.tracks` (symmetric, and antisymmetric unless the tracks are
+    identical), each eq (23)'s road filter then its coherence filter
+    (:func:`lti.coherence.shaping_filters`), front and delayed rear copies
+    (:func:`lti.tracks.road_chains`), ordered: the model's states, the coherence filters'
+    states, then the road filters ``[part 0 front, part 0 rear, part 1 front, part 1
+    rear]``, each part driven by its own white noise.
+
+    Parameters
+    ----------
+    m : FluidNodeModel
+        The full car's node model (four road inputs).
+    case : Case
+        The case (road, speed, coherence).
+
+    Returns
+    -------
+    A : ndarray, shape (n, n)
+    B1, B2 : ndarray, shape (n, P)
+        Unit white noise of each part's front and rear road filter, m s^-1/2.
+    C : ndarray, shape (11, n)
+        The raw outputs on the state.
+    n0 : int
+        The first road filter state.
+    road_rows : ndarray, shape (4, n)
+        The road under each wheel (fl, fr, rl, rr), m.
+    starts : tuple
+        Per copy with a coherence filter: ``(road state, filter states, gain, cholesky)``
+        of the filter states' stationary distribution given the road filter's state.
+    """
+    n, coherence = m.n_states, case.scenario.coherence
+    assert coherence is not None  # a full car's scenario sets it
+    Ar, B1, B2, U, heads = road_chains(case.road, case.speed, coherence,
+                                       track_width(case.vehicle), n)  # type: ignore[arg-type]  # a FullCar
+    N = Ar.shape[0]
+    filters = [i for i in range(n, N) if i not in heads]
+    order = list(range(n)) + filters + heads
+    new = {old: i for i, old in enumerate(order)}
+    Aa = Ar.copy()
+    Aa[:n, :n] = m.A
+    Aa[:n] += m.E @ U
+    Ca = m.D @ U
+    Ca[:, :n] += m.C
+    T = np.eye(N)[order]  # the new state is T times the old
+    starts = []
+    for r0, r1 in zip(heads, [*heads[1:], N]):  # a copy: its road filter, its filter states
+        if r1 - r0 == 1:
+            continue
+        Ac, Bc = Ar[r0:r1, r0:r1], (B1 + B2)[r0:r1].sum(axis=1)
+        S = solve_continuous_lyapunov(Ac, -np.outer(Bc, Bc))
+        gain = S[1:, 0] / S[0, 0]
+        cov = S[1:, 1:] - np.outer(gain, S[0, 1:])
+        lam, V = np.linalg.eigh(0.5 * (cov + cov.T))
+        L = V * np.sqrt(np.maximum(lam, 0.0))  # L L^T = cov (rounding's negatives dropped)
+        starts.append((new[r0], np.array([new[i] for i in range(r0 + 1, r1)]), gain, L))
+    return (T @ Aa @ T.T, T @ B1, T @ B2, Ca @ T.T, n + len(filters), U @ T.T, tuple(starts))
 
 
 def etd2_step(X: np.ndarray, Phi: np.ndarray, G0: np.ndarray, G1h: np.ndarray, Cv: np.ndarray,
@@ -670,7 +783,8 @@ class Engine:
         self.mi = mi = max(d.m for d in designs)
         self.Phi = np.zeros((B, n, n))
         self.G0, self.G1h = np.zeros((B, n, mi)), np.zeros((B, n, mi))
-        self.Gf, self.Gr = np.zeros((B, n, NB)), np.zeros((B, n, NB))
+        nb = max(d.base.Gf.shape[1] for d in designs)  # NB per road part
+        self.Gf, self.Gr = np.zeros((B, n, nb)), np.zeros((B, n, nb))
         self.Cv = np.zeros((B, mi, n))
         self.c1, self.f0 = np.zeros((B, mi, 1)), np.zeros((B, mi, 1))
         self.ca = np.zeros((B, mi, 1))  # asymmetric dampers' |v| coefficients, N s/m
@@ -705,7 +819,7 @@ class Engine:
         nj, mj = d.Phi.shape[0], d.Cv.shape[0]
         self.Phi[b, :nj, :nj] = d.Phi
         self.G0[b, :nj, :mj], self.G1h[b, :nj, :mj] = d.G0, d.G1h
-        self.Gf[b, :nj], self.Gr[b, :nj] = d.Gf, d.Gr
+        self.Gf[b, :nj, :d.Gf.shape[1]], self.Gr[b, :nj, :d.Gr.shape[1]] = d.Gf, d.Gr
         self.S[b, :mj, 0] = slope
         self.gcur[b, :mj] = np.abs(np.einsum("ij,ji->i", d.Cv, d.G0))
 

@@ -31,6 +31,14 @@ noise before t = 0 that the rear wheel meets first), both in fine-step units
 independent rear road (``Case.independent``) has its own stream per seed,
 ``default_rng([seed, 2])`` (first its initial value), so no result depends on the batch's
 composition.
+
+A full car's second road part (the tracks' antisymmetric part, :mod:`lti.tracks`) has
+streams of its own, ``default_rng([seed, 10])`` forward, ``[seed, 11]`` backward, ``[seed,
+12]`` for an independent rear; the first part's are the half car's, so a full car on
+identical tracks meets the half car's road, sample by sample.  Its coherence filters start
+stationary given their road filter's state (the conditional Gaussian of the chain's
+Lyapunov covariance, normals from ``default_rng([seed, 10 j + 3])``); the front copy's
+correlation with the road history of the delay is left to the burn-in.
 """
 
 from __future__ import annotations
@@ -48,7 +56,11 @@ from .case import Case
 from .integrator import NB, Discrete, noise_basis
 
 __all__ = ["RoadInput", "WhiteNoiseRoad", "EventRoad", "combined_coefficients", "road_inputs",
-           "aggregation"]
+           "aggregation", "FILTER_STATES_MAX"]
+
+#: Most coherence filter states of one road copy (the isotropic model's four); a full car's
+#: stationary start draws twice this many normals per part and seed (front and rear copy).
+FILTER_STATES_MAX = 4
 
 
 class RoadInput(ABC):
@@ -179,19 +191,30 @@ class WhiteNoiseRoad(RoadInput):
         self.lags = np.array([d.lag for d in discs])
         self.indep = np.array([c.independent for c in cases], dtype=bool)
         self.p_sub, self.Tagg = p_sub, _aggregation_for(cases, dt, p_sub)
+        self.parts = P = max(d.parts for d in discs)
         maxlag = int(self.lags.max())
-        self.fwd = [np.random.default_rng(s) for s in seeds]
-        self.back = [np.random.default_rng([s, 1]) for s in seeds]
-        self.rear = ([np.random.default_rng([s, 2]) for s in seeds] if self.indep.any()
-                     else [])
-        self.z0_rear = [r.standard_normal() for r in self.rear]
-        self.hist = np.stack([self._coarse(r.standard_normal((maxlag * p_sub, NB))[::-1]
-                                           .reshape(maxlag, p_sub * NB)) for r in self.back],
-                             axis=1)  # (maxlag, seeds, NB)
+        # part 0's streams are the half car's; part j's have keys of their own
+        self.fwd = [[np.random.default_rng(s if j == 0 else [s, 10 * j]) for j in range(P)]
+                    for s in seeds]
+        self.back = [[np.random.default_rng([s, 10 * j + 1]) for j in range(P)] for s in seeds]
+        self.rear = ([[np.random.default_rng([s, 10 * j + 2]) for j in range(P)]
+                      for s in seeds] if self.indep.any() else [])
+        self.z0_rear = [[r.standard_normal() for r in rs] for rs in self.rear]
+        self.hist = np.stack([np.concatenate(
+            [self._coarse(r.standard_normal((maxlag * p_sub, NB))[::-1]
+                          .reshape(maxlag, p_sub * NB)) for r in rs], axis=1)
+            for rs in self.back], axis=1)  # (maxlag, seeds, P NB)
         self.maxlag = maxlag
+        self.filter_start = [[np.random.default_rng([s, 10 * j + 3]) for j in range(P)]
+                             for s in seeds]
 
     def _coarse(self, fine):  # (k, p_sub * NB) fine-step normals -> (k, NB) coefficients
         return fine if self.p_sub == 1 else fine @ self.Tagg.T
+
+    def _draw(self, streams, k: int) -> np.ndarray:
+        """(k, seeds, P NB): each seed's parts' coefficients of the next ``k`` steps."""
+        return np.stack([np.concatenate([self._coarse(r.standard_normal((k, self.p_sub * NB)))
+                                         for r in rs], axis=1) for rs in streams], axis=1)
 
     def start(self, X: np.ndarray) -> None:
         """Start the roads stationary; a delayed front road is the rear's road ``tau`` later.
@@ -202,20 +225,29 @@ class WhiteNoiseRoad(RoadInput):
             Initial states; the road filter states (``n0``, ``n0 + 1``) get the stationary
             draw added, in place.
         """
-        z0 = [r.standard_normal() for r in self.back]
+        z0 = [[r.standard_normal() for r in rs] for rs in self.back]
+        zf = [[r.standard_normal(2 * FILTER_STATES_MAX) for r in rs] for rs in self.filter_start]
         for b, (d, case) in enumerate(zip(self.discs, self.cases)):
-            i0, i1 = d.model.n_states, d.model.n_states + 1
             sd = math.sqrt(case.road.variance())
             s = self.seed_of[b]
-            if case.independent:
-                X[b, i0] += sd * z0[s]
-                X[b, i1] += sd * self.z0_rear[s]
-                continue
-            phi, g = d.Phi[i0, i0], d.Gf[i0, 0]
-            xi = self.hist[self.maxlag - d.lag:, s, 0]
-            zr = sd * z0[s]
-            X[b, i1] += zr
-            X[b, i0] += phi**d.lag * zr + g * np.sum(phi ** np.arange(d.lag - 1, -1, -1) * xi)
+            for j in range(d.parts):  # part j's front and rear road filter
+                i0, i1 = d.n0 + 2 * j, d.n0 + 2 * j + 1
+                if case.independent:
+                    X[b, i0] += sd * z0[s][j]
+                    X[b, i1] += sd * self.z0_rear[s][j]
+                    continue
+                phi, g = d.Phi[i0, i0], d.Gf[i0, j * NB]
+                xi = self.hist[self.maxlag - d.lag:, s, j * NB]
+                zr = sd * z0[s][j]
+                X[b, i1] += zr
+                X[b, i0] += (phi**d.lag * zr
+                             + g * np.sum(phi ** np.arange(d.lag - 1, -1, -1) * xi))
+            used = [0] * d.parts
+            for road, states, gain, L in d.starts:  # coherence filters: stationary given road
+                j = (road - d.n0) // 2
+                z = zf[s][j][used[j]:used[j] + len(states)]
+                used[j] += len(states)
+                X[b, states] += gain * X[b, road] + L @ z
 
     def coefficients(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Return the front and rear noise coefficients of the next ``k`` steps.
@@ -232,15 +264,13 @@ class WhiteNoiseRoad(RoadInput):
             an independent stream's).
         """
         seed_of, lags, indep = self.seed_of, self.lags, self.indep
-        new = np.stack([self._coarse(r.standard_normal((k, self.p_sub * NB)))
-                        for r in self.fwd], axis=1)
+        new = self._draw(self.fwd, k)
         allxi = np.concatenate([self.hist, new], axis=0)
         xf = new[:, seed_of, :]  # front: this step's coefficients
         idx = self.maxlag - lags[None, :] + np.arange(k)[:, None]  # rear: lag steps earlier
         xr = allxi[idx, seed_of[None, :], :]
         if self.rear:
-            rr = np.stack([self._coarse(r.standard_normal((k, self.p_sub * NB)))
-                           for r in self.rear], axis=1)
+            rr = self._draw(self.rear, k)
             xr[:, indep] = rr[:, seed_of[indep], :]
         self.hist = allxi[allxi.shape[0] - self.maxlag:]
         return xf, xr
@@ -251,8 +281,9 @@ class EventRoad(RoadInput):
 
     Parameters
     ----------
-    inputs : ndarray, shape (K, 2)
-        Front and rear road elevation at the grid's samples, m (the first row zero).
+    inputs : ndarray, shape (K, 2 P)
+        Front and rear road elevation at the grid's samples, m (the first row zero); with
+        ``P`` road parts (a full car's two tracks), each part's front then rear column.
     coarse : ndarray of bool, shape (K - 1,)
         Whether each step is a coarse one.
     steps : tuple of float
@@ -300,20 +331,22 @@ class EventRoad(RoadInput):
 
         Returns
         -------
-        xf, xr : ndarray, shape (k, runs, NB)
+        xf, xr : ndarray, shape (k, runs, P NB)
             Exact coefficients of ``(z' + alpha z) / sigma`` (read-only broadcasts: every
-            run the same).
+            run the same), each part's ``NB`` side by side.
         """
         j = slice(self.k, self.k + k)
-        z0, dz = self.w[j], np.diff(self.w[self.k:self.k + k + 1], axis=0)  # (k, 2)
-        out = np.zeros((k, 2, NB))
+        z0, dz = self.w[j], np.diff(self.w[self.k:self.k + k + 1], axis=0)  # (k, 2 P)
+        out = np.zeros((k, self.w.shape[1], NB))
         for which, (h, a, b) in enumerate(self.moments):
             on = self.coarse[j] == bool(which)
             out[on] = (((dz[on] / h + self.alpha * z0[on])[..., None] * a
                         + self.alpha * dz[on][..., None] * b) / self.sigma)
         self.k += k
-        shape = (k, self.runs, NB)
-        return (np.broadcast_to(out[:, None, 0], shape), np.broadcast_to(out[:, None, 1], shape))
+        P = self.w.shape[1] // 2
+        shape = (k, self.runs, P * NB)
+        return (np.broadcast_to(out[:, None, 0::2].reshape(k, 1, P * NB), shape),
+                np.broadcast_to(out[:, None, 1::2].reshape(k, 1, P * NB), shape))
 
 
 def road_inputs(seeds: Sequence[int], cases: Sequence[Case], discs: Sequence[Discrete],

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from numbers import Integral
 
 import numpy as np
@@ -76,16 +76,24 @@ def _seeds(seeds) -> tuple:
     return tuple(int(s) for s in seeds)
 
 
-def _store(store) -> tuple:
+#: The samples' columns: the half (and quarter) car's six outputs and two roads, a full
+#: car's eleven outputs and four roads.
+COLUMNS, FULL_CAR_COLUMNS = 8, 15
+
+
+def _store(store, width: int = FULL_CAR_COLUMNS) -> tuple | None:
     if store is None:
-        return tuple(range(8))
+        return None
     if isinstance(store, (str, bytes)) or not hasattr(store, "__iter__"):
-        raise InputTypeError(f"store must be a sequence of column indices 0-7, got {store!r}")
+        raise InputTypeError(f"store must be a sequence of column indices 0-{width - 1}, got "
+                             f"{store!r}")
     store = list(store)
     for j in store:
-        if not _is_int(j) or not 0 <= j < 8:
-            raise InputError(f"store must hold column indices 0-7 (six outputs, front and rear "
-                             f"road), got {j!r}")
+        if not _is_int(j) or not 0 <= j < width:
+            raise InputError(f"store must hold column indices 0-{width - 1} ("
+                             + ("six outputs, front and rear road" if width == COLUMNS else
+                                "a full car's eleven outputs, then the road under its four "
+                                "wheels") + f"), got {j!r}")
     if len(set(store)) != len(store):
         raise InputError(f"store must not repeat a column, got {store!r}")
     return tuple(int(j) for j in store)
@@ -163,8 +171,11 @@ class SimSettings:
 
     @property
     def columns(self) -> tuple[int, ...]:
-        """The stored columns: ``store`` as resolved (all eight for None)."""
-        return _store(self.store)
+        """The stored columns: ``store``, or the half car's eight for None.
+
+        :func:`request` resolves None to all of its cases' columns (a full car's fifteen).
+        """
+        return tuple(range(COLUMNS)) if self.store is None else tuple(self.store)
 
 
 @dataclass(frozen=True)
@@ -247,6 +258,8 @@ def request(cases: list[Case], settings: SimSettings, cache: dict | None = None)
         raise InputError(f"the request needs {count_text(n)} steps of dt = {dt:.4g} s per "
                          f"run (duration {s.duration:g} s, burn-in {s.burn_in:g} s), beyond "
                          "the float range and MAX_STEPS")
+    width = FULL_CAR_COLUMNS if any(c.vehicle.kind == "full" for c in cases) else COLUMNS
+    s = replace(s, store=tuple(range(width)) if s.store is None else _store(s.store, width))
     n_burn, n_run = int(round(s.burn_in / dt)), int(round(s.duration / dt))
     if n_run < s.batches:
         raise InputError(f"duration must hold at least {s.batches} steps of dt (batches = "

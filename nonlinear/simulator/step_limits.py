@@ -59,7 +59,7 @@ import numpy as np
 
 from lti._validate import positive_finite
 from lti.errors import InputError, InputTypeError
-from lti.norm import STAB_TOL, UnstableDesignError, diagnose
+from lti.norm import STAB_TOL, ZERO_FLOOR, UnstableDesignError, diagnose
 
 from ..fluid_inerter import DEFAULT_VEPS
 from ..model import FluidNodeModel, build_fluid_model, observable_basis
@@ -187,9 +187,11 @@ def linear_bias(d: Discrete) -> np.ndarray:
 
     Returns
     -------
-    ndarray, shape (6,)
-        ``RMS_scheme / RMS_exact - 1`` of each output (0 for an output with no exact
-        variance); all ``nan`` when the linear part has no stationary response.
+    ndarray, shape (p,)
+        ``RMS_scheme / RMS_exact - 1`` of each output (the half car's six, a full car's
+        eleven; 0 for an output whose exact variance vanishes to rounding,
+        :data:`lti.norm.ZERO_FLOOR`); all ``nan`` when the linear part has no stationary
+        response.
 
     Examples
     --------
@@ -208,7 +210,7 @@ def linear_bias(d: Discrete) -> np.ndarray:
     if not hurwitz(d.A):
         T = observable_basis(d.A, np.vstack([d.C, d.Cv]) if d.Cv.size else d.C)
         if not hurwitz(T @ d.A @ T.T):
-            return np.full(6, np.nan)
+            return np.full(d.C.shape[0], np.nan)
     Ph, Gf, Gr = T @ d.Phi @ T.T, T @ d.Gf, T @ d.Gr
     Qf, Qr, Qfr = (T @ q @ T.T for q in d.Q)
     Qs = Gf @ Gf.T + Gr @ Gr.T
@@ -217,14 +219,17 @@ def linear_bias(d: Discrete) -> np.ndarray:
         L = np.linalg.matrix_power(Ph, d.lag)
         for i, X in enumerate((_smith(Ph, Gf @ Gr.T), _smith(Ph, Gf @ Gr.T - Qfr))):
             if X is None or parts[i] is None:
-                return np.full(6, np.nan)
+                return np.full(d.C.shape[0], np.nan)
             parts[i] = parts[i] + L @ X + (L @ X).T
     if parts[0] is None or parts[1] is None:
-        return np.full(6, np.nan)
+        return np.full(d.C.shape[0], np.nan)
     Ct = d.C @ T.T
     vs = np.einsum("pi,ij,pj->p", Ct, parts[0], Ct)  # the scheme's variances
     exact = vs - np.einsum("pi,ij,pj->p", Ct, parts[1], Ct)  # and the exact ones
-    ok = exact > 0
+    # an output that vanishes (a full car's roll on identical tracks) is rounding in both:
+    # nothing to bias (lti.norm's floor of a vanishing output)
+    floor = ZERO_FLOOR * np.einsum("pi,pi->p", Ct, Ct) * np.abs(parts[0]).max()
+    ok = exact > floor
     return np.sqrt(np.where(ok, np.maximum(vs, 0.0) / np.where(ok, exact, 1.0), 1.0)) - 1
 
 
@@ -350,7 +355,7 @@ def limits_of(disc: Discrete, label: str, what: str = "") -> tuple[np.ndarray, f
     """
     fastest, why = fastest_refusal(disc, label, what)
     if why:
-        return np.full(6, np.nan), fastest, why
+        return np.full(disc.C.shape[0], np.nan), fastest, why
     bias = linear_bias(disc)
     why = ""
     if np.all(np.isfinite(bias)):
@@ -411,7 +416,7 @@ def check_design(d: Design) -> StepCheck:
     discs = [(d.base, "")]
     if np.any(d.L):
         discs.append((d.level(d.top), " with the seal locked (top friction slope level)"))
-    bias, fastest, reason = np.full(6, np.nan), 0.0, ""
+    bias, fastest, reason = np.full(d.base.C.shape[0], np.nan), 0.0, ""
     label = d.case.label
     assert label is not None  # Case.__post_init__ sets it
     for disc, what in discs:
