@@ -365,9 +365,8 @@ SIMULATE_NOTE = ("halfcar simulate integrates the design's nonlinear (fluid) ine
                  "road, with the same two-sided tyre and no stops; halfcar event, with fluid "
                  "inerters, simulates a wheel leaving the road and the bump stops over a discrete "
                  "obstacle")
-#: The same note for a full car, whose simulator is not built yet.
-FULL_CAR_NOTE = ("the full car has no nonlinear simulator yet (the simulator takes a half or "
-                 "a quarter car): past this range its figures are the linear model's only")
+#: The note of a full car: the same since its simulator takes both (kept for scripts).
+FULL_CAR_NOTE = SIMULATE_NOTE
 #: Outputs shown per case of a profile (besides J); the JSON holds all of check's.
 CASE_COLUMNS = ("body_acc", "pitch_acc", "travel_max", "tire_load_max", "comfort_av")
 #: A quarter car's: its raw and weighted outputs.
@@ -719,8 +718,7 @@ def range_warning_lines(a: Assessment) -> list[str]:
         Empty when the model holds everywhere.
     """
     out = [f"warning: {w.message}" for w in a.range_warnings]
-    note = FULL_CAR_NOTE if a.scenario.car == "full" else SIMULATE_NOTE
-    return out + [f"  {note}"] if out else []
+    return out + [f"  {SIMULATE_NOTE}"] if out else []
 
 
 def profile_rows(a: Assessment) -> list[dict]:

@@ -24,9 +24,11 @@ def report(tmp_path_factory):
 
     mp = pytest.MonkeyPatch()
     mp.setattr(fullcar.lti, "optimize", short)
+    mp.setattr(fullcar, "FLUID_SECONDS", 60.0)  # a short simulation: the report's wiring
     out = tmp_path_factory.mktemp("reports")
     networks = ("S0", "S1")
-    fullcar.build(out, fullcar.compute(networks), networks)
+    results = fullcar.compute(networks)
+    fullcar.build(out, results, networks, fullcar.fluid_rows(results, networks))
     mp.undo()
     return out
 
@@ -90,3 +92,29 @@ def test_the_bars_table_repeats_the_struts_alone_column(report):
     for net, row in rows.items():
         assert row[0] == pytest.approx(table[net][2], abs=1e-4)
         assert lo * (1 - 1e-3) <= row[2] <= hi and lo * (1 - 1e-3) <= row[3] <= hi
+
+
+def test_the_fluid_table_is_the_fluid_check_and_the_simulation(report, capsys, monkeypatch):
+    """The fluid row of S1: its linearised J is what ``halfcar check --fluid geometry``
+    prints for the re-check command's design, and the simulated roll and body acceleration
+    lie within the Gaussian closure's 3 % plus twice their 95 % half-width of the
+    linearised ones (an independent computation: the time simulation)."""
+    text = (report / "fullcar.md").read_text()
+    part = text.split("## Fluid inerters on the four corners")[1].split("\n## ")[0]
+    row = re.search(r"^\| S1 \|(.*)$", part, flags=re.M)[1].split("|")
+    cells = [c.strip() for c in row if c.strip()]
+    J = float(cells[1])
+    roll_lin, body_lin = float(cells[3]), float(cells[5])
+    roll_sim, roll_ci = (float(x) for x in cells[4].split(" ± "))
+    body_sim, body_ci = (float(x) for x in cells[6].split(" ± "))
+    assert "S0" not in re.findall(r"^\| (S\d) \|", part, flags=re.M)  # no inerter
+    cmd = re.findall(r"^  (halfcar check .*)$", text, flags=re.M)[1]
+    monkeypatch.chdir(report.parent)
+    argv = shlex.split(cmd.replace("reports/", f"{report.name}/"))[1:] + ["--fluid",
+                                                                           "geometry"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert float(re.search(r"^J \(.*\): ([0-9.]+)$", out, flags=re.M)[1]) == \
+        pytest.approx(J, abs=1e-4)
+    assert abs(roll_sim - roll_lin) <= 0.03 * roll_lin + 2 * roll_ci
+    assert abs(body_sim - body_lin) <= 0.03 * body_lin + 2 * body_ci

@@ -101,7 +101,7 @@ SECTIONS = [bench_rms, bench_optimisation, comfort.bench_cli, comfort.bench_comf
             comfort.bench_large_networks, nonlinear.bench_nonlinear, nonlinear.bench_fluid,
             catalogue.bench_catalogue, design.bench_constraints, design.bench_profiles,
             design.bench_road_events, estimates.bench_estimates, limits.bench_limits,
-            fullcar.bench_fullcar]
+            fullcar.bench_fullcar, fullcar.bench_fullcar_fluid]
 #: Sections run only when ``--only`` names them (``make bench-six``: about 90 minutes).
 LONG = [limits.bench_catalogue6, fullcar.bench_fullcar_catalogue]
 

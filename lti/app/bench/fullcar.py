@@ -1,5 +1,6 @@
 """The full car's benches (issue 27): the batched two-track RMS per design beside four half
-cars' and beside scipy's one-design solve; the full car's catalogue (a LONG section)."""
+cars' and beside scipy's one-design solve; its fluid inerters' linearisation and simulation
+beside the half car's; the full car's catalogue (a LONG section)."""
 
 from __future__ import annotations
 
@@ -19,7 +20,7 @@ from lti.tracks import track_rms, track_variances, track_width
 from ..reports.markdown import code
 from .tools import designs, md_table, timeit, us
 
-__all__ = ["bench_fullcar", "bench_fullcar_catalogue"]
+__all__ = ["bench_fullcar", "bench_fullcar_fluid", "bench_fullcar_catalogue"]
 
 #: Designs per batch (a swarm's order of size).
 BATCH = 256
@@ -62,6 +63,55 @@ def bench_fullcar(lines: list[str]) -> None:
               *md_table(["layout", "coherence", "full car, batched (µs/design)",
                          "4 x half car, batched (µs/design)", "full / (4 x half)",
                          "scipy, one design (µs)", "batched speed-up over scipy"], rows), ""]
+
+
+#: Designs of the linearisation bench; simulated time of the simulator bench, s.
+FLUID_BATCH, SIM_SECONDS = 64, 120.0
+
+
+def bench_fullcar_fluid(lines: list[str]) -> None:
+    """The full car's fluid inerters: the batched linearisation per design and the simulator
+    per simulated second, each beside the half car's (the same designs, road and devices)."""
+    from nonlinear.linearise import FluidFromB, linearise_batch  # lazy: the nonlinear core
+    from nonlinear.simulator import DEFAULT_VEPS, Case, default_dt, simulate
+
+    car, half, road, u = FullCar(), lti.HalfCar(), Road.iso("C"), 20.0
+    spec = FluidFromB("geometry", 30.0)
+    rows, sims = [], []
+    for name in ("S1", "S3b"):
+        net, p, q = designs(name, FLUID_BATCH)
+        t_half = timeit(partial(linearise_batch, half, net, p, q, spec, road, u,
+                                veps=DEFAULT_VEPS, tol=1e-6), 3)[0]
+        for model in ("identical", "isotropic"):
+            t_full = timeit(partial(linearise_batch, car, net, p, q, spec, road, u,
+                                    veps=DEFAULT_VEPS, tol=1e-6, coherence=model), 3)[0]
+            rows.append([name, model, f"{us(t_full, FLUID_BATCH):.0f}",
+                         f"{us(t_half, FLUID_BATCH):.0f}", f"{t_full / t_half:.1f}"])
+        design = Suspension(name)
+        fluid = spec.for_design(design)
+        cases = {"half car": Case(lti.Scenario(road, u), design, fluid)}
+        for model in ("identical", "isotropic"):
+            cases[f"full car, {model}"] = Case(lti.Scenario(road, u, vehicle=car,
+                                                            coherence=model), design, fluid)
+        times = {k: timeit(partial(simulate, [c], SIM_SECONDS, dt=default_dt([c]),
+                                   store=()), 3)[0] for k, c in cases.items()}
+        for k, t in times.items():
+            sims.append([name, k, f"{t / SIM_SECONDS * 1e3:.1f}",
+                         f"{t / times['half car']:.2f}"])
+    lines += ["## The full car's fluid inerters (issue 27)", "",
+              f"The statistical linearisation per design for a swarm of {FLUID_BATCH} random "
+              "designs (devices from each design's b by eqs 14 and 21, f0 = 30 N, class C at "
+              "20 m/s, the simulator's friction law, tol 1e-6), best of 3: the full car's "
+              "(`linearise_batch(..., coherence=)`, both tracks solved exactly at every "
+              "iteration) beside the half car's on the same swarm:", "",
+              *md_table(["layout", "coherence", "full car (µs/design)", "half car (µs/design)",
+                         "full / half"], rows), "",
+              f"The simulator (`simulate`, one design of Table 3 with the same devices, "
+              f"{SIM_SECONDS:g} s after the burn-in at the converged step, one seed, median of "
+              "3): wall time per simulated second, beside the half car's. Identical tracks "
+              "have one road part; the isotropic coherence adds the antisymmetric part's road "
+              "filters and both parts' coherence filters (eight states each).", "",
+              *md_table(["layout", "model", "ms per simulated s", "/ half car"], sims), ""]
 
 
 def bench_fullcar_catalogue(lines: list[str]) -> None:

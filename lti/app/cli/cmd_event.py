@@ -107,8 +107,8 @@ def result_of(args):
         args.travel_limit, "--travel-limit", "length", "a positive compression in metres")
     if args.fluid is None:
         if args.damper_asymmetry != 1.0 and scenario.car == "full":
-            raise InputError("--damper-asymmetry is the half and the quarter car's (the "
-                             "simulator's); a full car has no simulator yet")
+            raise InputError("--damper-asymmetry is the half and the quarter car's so far "
+                             "(asymmetric dampers on four corners are not built)")
         if args.damper_asymmetry != 1.0:
             raise InputError("--damper-asymmetry needs --fluid (an asymmetric damper is "
                              "nonlinear: the simulator runs it, e.g. --fluid geometry)")

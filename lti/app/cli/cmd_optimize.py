@@ -27,7 +27,6 @@ from dataclasses import replace
 from pathlib import Path
 
 from lti.app.policy import refuse
-from lti.assessment import FULL_CAR_NOTE
 from lti.errors import InputError
 from lti.road import DEFAULT_N1
 from lti.swarm import PSOOptions, TuningInterrupted, confirmed, optimize, run_plan, runs_text
@@ -101,7 +100,7 @@ def names_of(args, scenario) -> dict:
         loads = (replace(loads[0], name=""),)
     return {"vehicle": vehicle_lines(args, loads), "options": OPTIONS,
             "fluid": getattr(args, "fluid", None),
-            "simulate_note": FULL_CAR_NOTE if scenario.car == "full" else SIMULATE_NOTE,
+            "simulate_note": SIMULATE_NOTE,
             "flight": "halfcar event --fluid simulates the flight"}
 
 
@@ -125,6 +124,12 @@ def simulate_command(args, res) -> str:
         argv += ["--n1", repr(args.n1)]
     if args.independent:
         argv.append("--independent")
+    if res.problem.scenario.coherence is not None:  # a full car's tracks
+        argv += ["--coherence", str(res.problem.scenario.coherence).replace("constant ", "")]
+    parts = res.suspension.anti_roll_struts()
+    if parts:  # the tuned anti-roll networks, as check's --anti-roll takes them
+        argv += ["--anti-roll", next(iter(parts.values())).network.expression]
+        argv += [a for ax, s in parts.items() for a in (f"--anti-roll-{ax}", values(s))]
     return " ".join(shlex.quote(a) for a in argv)
 
 

@@ -25,7 +25,6 @@ from nonlinear.simulator import DEFAULT_DT
 from .common import (
     checked_output,
     emit,
-    not_full,
     scenario_of,
     suspension_of,
     vehicle_lines,
@@ -71,7 +70,6 @@ def _csv_sink(fh, inputs: dict, vehicle):
 
 
 def cmd_simulate(args) -> int:
-    not_full(args, "simulate")
     suspension, scenario = suspension_of(args), scenario_of(args, events=False)
     out = checked_output(args.out, (".csv", ".npz"))
     if args.fluid is not None and not (suspension.front_network.inerters

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from lti.assessment import FULL_CAR_NOTE
 from lti.errors import InputError
 from lti.scenario import Scenario
 from lti.sweep import sweep
@@ -44,7 +43,7 @@ def cmd_sweep(args) -> int:
                      speed_unit=speeds_unit(args.speeds),
                      vehicle_lines=tuple(common.vehicle_lines(args, scenario.loads if profile
                                                               else None)),
-                     advice=FULL_CAR_NOTE if scenario.car == "full" else SIMULATE_NOTE)
+                     advice=SIMULATE_NOTE)
     if csv_path is not None:
         common.write_atomic(csv_path, lambda fh: fh.write(result.to_csv().encode()))
     if plot_path is not None:

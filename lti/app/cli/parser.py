@@ -224,6 +224,7 @@ def _optimize(sub) -> None:
 def _simulate(sub) -> None:
     sm = sub.add_parser("simulate", help=COMMANDS["simulate"][2])
     common.add_design_args(sm)
+    common.add_anti_roll_args(sm)
     common.add_vehicle_args(sm)
     common.add_road_args(sm)
     sm.add_argument("--duration", type=TIME, default=600.0, action=Once,

@@ -1,5 +1,5 @@
-"""``make fullcar``: S0-S3b and the catalogue's best network on the full car ->
-``reports/fullcar.md``.
+"""``make fullcar``: S0-S3b and the catalogue's best network on the full car, with ideal
+and with fluid inerters -> ``reports/fullcar.md``.
 
 The paper's car made whole (:class:`lti.full_car.FullCar`'s defaults: Table 2's mass and
 pitch inertia doubled, a stated roll inertia, track and seat position, no anti-roll bars)
@@ -17,7 +17,6 @@ from pathlib import Path
 
 import lti
 from lti.full_car import FullCar
-from lti.norm import POLY_MAX_ORDER
 from lti.presets import resolve_layout
 
 from ..reproducible import printed_optimum
@@ -25,7 +24,7 @@ from .markdown import Prose, md_table
 from .output import start, write_report
 from .realcar import CONSTRAINTS, SAG_MAX, label, recheck, top_networks
 
-__all__ = ["COHERENCES", "compute", "build", "main"]
+__all__ = ["COHERENCES", "compute", "fluid_rows", "build", "main"]
 
 #: The coherence models compared, in the table's order.
 COHERENCES = ("identical", "isotropic", "independent")
@@ -40,14 +39,10 @@ HALF = lti.HalfCar(body_mass=FullCar().body_mass / 2, pitch_inertia=FullCar().pi
 #: The half car's objective that equals the full car's default on identical tracks: equal
 #: weights on its six outputs (tests/test_full_car_verbs.py shows the two J agree).
 HALF_OBJECTIVE = dict.fromkeys(lti.outputs.RAW, 1.0)
+#: The fluid inerters' simulated time after the burn-in, s, and its seed.
+FLUID_SECONDS, FLUID_SEED = 600.0, 0
 
 prose = Prose("fullcar")
-
-
-def realisable(network: str) -> bool:
-    """Whether the full car takes the network (its struts' order at most POLY_MAX_ORDER)."""
-    net = resolve_layout(network).network
-    return net.realize([1e3 + 7.0 * i for i in range(len(net.names))]).order <= POLY_MAX_ORDER
 
 
 def _pothole(car, design, side: str) -> dict:
@@ -87,16 +82,40 @@ def compute(networks) -> dict:
     return out
 
 
-def build(out: Path, results: dict, networks, skipped=()) -> None:
-    """Write ``fullcar.md`` and its vehicle file."""
+def fluid_rows(results: dict, networks) -> dict:
+    """``{network: (J, roll_acc, body_acc, simulated RMS, their 95 % half-widths, the
+    pothole's fluid metrics)}`` of each network with an inerter, its isotropic-road design
+    as printed with fluid inerters (eqs 14 and 21 from each ``b``, f0 = 30 N): linearised
+    (``halfcar check --fluid geometry``), simulated (``halfcar simulate``,
+    :data:`FLUID_SECONDS`) and over :data:`POTHOLE` under the left wheels (``halfcar event
+    --fluid geometry --side left``)."""
+    from nonlinear.events import event_fluid  # lazy: the nonlinear core
+    from nonlinear.fluid_assessment import evaluate_fluid
+    from nonlinear.sim_check import simulate_design
+
+    scen = lti.Scenario(ROAD, SPEED, vehicle=FullCar(), coherence="isotropic")
+    out = {}
+    for n in networks:
+        design = results[n, "isotropic"][3]
+        if not resolve_layout(n).network.inerters:
+            continue
+        a = evaluate_fluid(design, scen, constraints=CONSTRAINTS)
+        sim = simulate_design(design, scen, duration=FLUID_SECONDS, seed=FLUID_SEED)
+        hole = lti.Scenario(vehicle=FullCar(),
+                            events=[lti.EventCase(POTHOLE, SPEED, side="left")])
+        rows = event_fluid({"design": design}, hole, "geometry").rows
+        out[n] = (a.J, a.case.values["roll_acc"], a.case.values["body_acc"], sim.rms,
+                  sim.ci95, next(r.metrics for r in rows if r.model == "fluid"))
+    return out
+
+
+def build(out: Path, results: dict, networks, fluid: dict | None = None) -> None:
+    """Write ``fullcar.md`` and its vehicle file (``fluid``: :func:`fluid_rows`)."""
     car = FullCar()
     write_report(out / CAR_FILE, car.to_toml())
     lines = prose.lines("intro", seed=SEED, road=ROAD, speed=SPEED, roll=car.roll_inertia,
                         track=car.track_front, x=car.seat_x, y=car.seat_y,
                         weights=lti.fitness.FULL_WEIGHTS, sag_mm=SAG_MAX * 1e3)
-    if skipped:
-        lines += prose.lines("skipped", networks=", ".join(f"`{n}`" for n in skipped),
-                             order=POLY_MAX_ORDER)
     head = ["network", "half car J", *(f"J, {c}" for c in COHERENCES),
             *(f"roll_acc rad/s², {c}" for c in COHERENCES[1:]), "comfort_av m/s², isotropic"]
     rows = [[label(n), f"{results[n, 'half'][0]:.4f}",
@@ -146,7 +165,17 @@ def build(out: Path, results: dict, networks, skipped=()) -> None:
     lines += prose.lines("bars_bound", lo=lo, worse=", ".join(label(n, False)
                                                              for n in worse) or "none") \
         if worse else []
-    lines += prose.lines("open")
+    if fluid:
+        lines += prose.lines("fluid", seconds=FLUID_SECONDS, seed=FLUID_SEED)
+        lines += md_table(["network", "J, ideal", "J, fluid (linearised)", "roll_acc, ideal",
+                           "roll_acc, linearised", "roll_acc, simulated", "body_acc, linearised",
+                           "body_acc, simulated", "pothole: roll peak", "pothole: lift-off"],
+                          [[label(n), f"{results[n, 'isotropic'][0]:.4f}", f"{J:.4f}",
+                            f"{results[n, 'isotropic'][1]:.4f}", f"{roll:.4f}",
+                            f"{rms['roll_acc']:.3f} ± {ci['roll_acc']:.2g}", f"{body:.4f}",
+                            f"{rms['body_acc']:.3f} ± {ci['body_acc']:.2g}",
+                            f"{m['roll_acc']['peak']:.3f}", lifted(m, lti.outputs.CORNERS)]
+                           for n, (J, roll, body, rms, ci, m) in fluid.items()])
     lines += prose.lines("rechecks")
     for net in networks:
         lines += prose.lines("recheck", net=net, command=recheck(
@@ -162,10 +191,9 @@ def main(argv=None) -> None:
     ap.add_argument("--out", type=Path, default=Path("reports"))
     args = ap.parse_args(argv)
     ranked = top_networks(args.out / "catalogue_ranking.csv")
-    best = next((n for n in ranked if realisable(n)), None)
-    skipped = tuple(n for n in ranked[:ranked.index(best) if best in ranked else len(ranked)])
-    networks = ("S0", "S1", "S2", "S3", "S3b", *((best,) if best else ()))
-    build(args.out, compute(networks), networks, skipped)
+    networks = ("S0", "S1", "S2", "S3", "S3b", *ranked[:1])
+    results = compute(networks)
+    build(args.out, results, networks, fluid_rows(results, networks))
 
 
 if __name__ == "__main__":  # pragma: no cover
