@@ -30,9 +30,14 @@ KERNELS = {"design_batch", "design_arrays", "build_model", "_groups", "event_res
 #: 140 lines, a thin caller of lti.optimize, lti.evaluate and lti.event; its two bench
 #: sections, 80; ``--coherence``, ``--side``, ``--anti-roll*`` and ``vehicle --full``), and
 #: to 5,600 for the fixes of a new-user trial of it (five commands refusing a full car in one
-#: line, the options' own checks and messages, the saved design's anti-roll networks).
+#: line, the options' own checks and messages, the saved design's anti-roll networks), and
+#: to 5,650 for issue 27's fluid inerters on four corners: their bench section (the
+#: linearisation and the simulator beside the half car's, 45 lines) and ``make fullcar``'s
+#: fluid table (linearised, simulated, the pothole's flight: 25), thin callers of
+#: nonlinear's linearise, simulate and event_fluid; simulate's ``--anti-roll`` and the
+#: verify line's coherence and bars.
 #: The ratchet below still stops any growth beyond its slack without a reason written here.
-APP_CODE_LINES_MAX = 5600
+APP_CODE_LINES_MAX = 5650
 
 
 @functools.cache
@@ -126,8 +131,9 @@ def test_code_lines_counts_code_only(tmp_path):
 #: issue 25's options --baseline, --design, --save, --damper-asymmetry and make realcar;
 #: 5,186 with issue 26's halfcar bounds, make limits and its bench section; 5,241 with
 #: make bench-six and the catalogue's "up to" estimate; 5,566 with issue 27's make fullcar,
-#: its benches, --coherence, --side, --anti-roll, vehicle --full and the trial's fixes).
-APP_CODE_LINES_NOW = 5566
+#: its benches, --coherence, --side, --anti-roll, vehicle --full and the trial's fixes;
+#: 5,624 with its fluid inerters on four corners: their bench and report sections).
+APP_CODE_LINES_NOW = 5624
 
 
 def test_application_layer_is_thin():
