@@ -1,4 +1,7 @@
-"""Node-level linear model of the half-car with any strut networks: the second realisation.
+"""Node-level linear model of a car with any strut networks: the second realisation.
+
+The half and the quarter car, and the full car: each axle's strut on both of its corners
+(:func:`strut_places`), its anti-roll networks between the axle's twist and the ground.
 
 The port admittance of :mod:`lti.network` is one realisation of a strut; here every
 element keeps its own nodes (:meth:`lti.network.Network.netlist`).  The two are kept on

@@ -1,6 +1,6 @@
-"""The fluid-inerter half-car: the node-level model of :mod:`lti.nodal` plus each inerter's
-fluid parameters (:class:`FluidNodeModel`, :func:`build_fluid_model`; the linear core's
-own state space of the same car is :func:`lti.model.build_model`).
+"""The fluid-inerter car (half, quarter or full): the node-level model of :mod:`lti.nodal`
+plus each inerter's fluid parameters (:class:`FluidNodeModel`, :func:`build_fluid_model`;
+the linear core's own state space of the same car is :func:`lti.model.build_model`).
 
 The linear part, including each fluid inerter's parasitic damping ``c2`` stamped in
 parallel with its inerter, is :func:`lti.nodal.nodal_model`; the nonlinear part ``c1 v|v| +

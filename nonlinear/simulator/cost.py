@@ -240,7 +240,8 @@ def estimate(rq: Request) -> SimPlan:
     """
     s = rq.settings
     sizes = [build_fluid_model(c.vehicle, c.suspension, c.fluid) for c in rq.cases]
-    n = max(m.n_states for m in sizes) + 2  # a full car's coherence filters: a few more
+    parts = max(_road_parts(c) for c in rq.cases)
+    n = max(m.n_states + _road_states(c) for m, c in zip(sizes, rq.cases))
     mi = max(m.Bf.shape[1] for m in sizes)
     nonlinear = (any(p.c1 > 0 or p.f0 > 0 for m in sizes for p in m.fluid)
                  or any(c.damper_asymmetry != 1.0 for c in rq.cases))
@@ -259,13 +260,13 @@ def estimate(rq: Request) -> SimPlan:
     kind = "levels" if levels else "nonlinear" if nonlinear else "linear"
     fixed, per_run_n2 = STEP_COST[kind]
     sec_step = fixed + per_run_n2 * runs * n * n
-    draws = steps * ns * rq.p_sub * NB * (1 + any(c.independent for c in rq.cases))
+    draws = parts * steps * ns * rq.p_sub * NB * (1 + any(c.independent for c in rq.cases))
     setup = STEP_COST["setup_levels" if levels else "setup"] * len(rq.cases)
     seconds = steps * sec_step + draws * STEP_COST["per_noise"] + setup
     working = (k * _chunk_bytes_per_step(runs, n, ns, rq.p_sub)  # one chunk's arrays
-               + (maxlag + k) * ns * NB * 8 * 3  # delay history and its concatenation
+               + (maxlag + k) * ns * parts * NB * 8 * 3  # delay history, its concatenation
                + (3200 * rq.p_sub if rq.p_sub > 1 else 0)  # aggregation basis and map
-               + runs * (n * n + 2 * n * mi + 2 * n * NB + 8 * n + 6 * s.batches) * 8 * 2
+               + runs * (n * n + 2 * n * mi + 2 * n * parts * NB + 8 * n + 6 * s.batches) * 8 * 2
                + maxlag * 8 * 2)  # initial road history of one run
     return SimPlan(dt=rq.dt, burn_steps=rq.n_burn, run_steps=rq.n_run, steps=steps, runs=runs,
                    states=n, stored_samples=0 if s.sink is not None else n_store,
@@ -522,3 +523,17 @@ def plan(cases: Case | Sequence[Case], duration: float, *, dt: float | None = No
     if not all(check_design(d).ok for d in designs):
         return pl
     return with_cost(pl, _replica_cost(rq, designs, None, pl.chunk_steps), started, pl.steps)
+
+
+def _road_parts(case: Case) -> int:
+    """A case's independent road parts: 1, or a full car's 2 unless its tracks are identical."""
+    if case.vehicle.kind != "full" or str(case.scenario.coherence) == "identical":
+        return 1
+    return 2
+
+
+def _road_states(case: Case) -> int:
+    """The states a case's road adds to its model: two road filters per part, and a full car's
+    coherence filters (each part's front and rear copy; the isotropic model's four poles)."""
+    filters = 4 * 2 * _road_parts(case) if str(case.scenario.coherence) == "isotropic" else 0
+    return 2 * _road_parts(case) + filters

@@ -139,6 +139,9 @@ class EventRun:
         Friction regularisation velocity, m/s.
     chunk_steps : int
         Most steps per chunk.
+    inputs : ndarray, shape (K, w), optional
+        The road under each wheel (m; default the grid's front and rear inputs): a full
+        car's four in its corner order (:func:`lti.transient.side_inputs`).
 
     Attributes
     ----------
@@ -147,9 +150,6 @@ class EventRun:
     ports : ndarray, shape (N, 2 w, K)
         What the contact laws read at the samples: the linear dynamic tyre loads (N) and
         the strut travels (m), each in the order of the law's wheels.
-    inputs : ndarray, shape (K, w), optional
-        The road under each wheel (m; default the grid's front and rear inputs): a full
-        car's four in its corner order (:func:`lti.transient.side_inputs`).
     """
 
     def __init__(self, cases: Sequence[Case], systems: Sequence[EventSystem], grid: EventGrid, law:
