@@ -634,13 +634,14 @@ def events_json(a: Assessment) -> dict:
 #: What simulates a wheel that leaves the road, in the event table's note.
 FLIGHT = "halfcar event with fluid inerters simulates the flight"
 #: The note's last words for a car the flight's simulator does not take.
-NO_FLIGHT = "the flight's simulator is the half car's without a seat: none for this car yet"
+NO_FLIGHT = ("the flight's simulator is the half and the full car's without a seat: none for "
+             "this car yet")
 
 
 def flight_words(scenario, flight: str = FLIGHT) -> str:
     """``flight`` (what simulates a wheel leaving the road), or :data:`NO_FLIGHT` for a car
     the event simulator does not take (a quarter car, a seat)."""
-    return flight if scenario.car == "half" and not scenario.seat else NO_FLIGHT
+    return flight if scenario.car in ("half", "full") and not scenario.seat else NO_FLIGHT
 
 
 def event_lines(events: Mapping | None, flight: str = FLIGHT) -> list[str]:

@@ -628,7 +628,7 @@ def _measured(batch: EventBatch):
         raise InputError(f"the window ({end:g} s) ends after the run ({t[-1]:g} s)")
     k = int(np.searchsorted(t, end * (1 + 1e-12), side="right"))
     ts, vs = t[:k], v[:, :, :k]
-    if ts[-1] < end:
+    if ts[-1] < end and k < t.size:  # (k = t.size: the run ends at the window, to rounding)
         last = batch.at_window
         if last is None:  # the nonlinear runs: linear between samples
             f = (end - t[k - 1]) / (t[k] - t[k - 1])
@@ -1341,10 +1341,10 @@ class EventResult(Result):
                         "lift-off are not physical; " + (
                             f"its {sim} row simulates the flight" if sim else
                             f"{self.words['fluid']} simulates the flight (one-sided tyre "
-                            "contact)" if self.scenario.car == "half" and not self.scenario.seat
-                            else
-                            "the simulator of the flight is the half car's without a seat "
-                            "(none for this car yet)"))
+                            "contact)" if self.scenario.car in ("half", "full")
+                            and not self.scenario.seat else
+                            "the simulator of the flight is the half and the full car's "
+                            "without a seat (none for this car yet)"))
             else:
                 what = "the simulation lets it fly until it lands"
             which = " and ".join(lifts)  # empty: a quarter car's one wheel

@@ -184,18 +184,21 @@ def road_chains(road: Road, speed: float, coherence: Coherence, track: float,
     starts : list of int
         Where each copy's chain starts (its road filter's state), ``2 k`` of them.
     """
-    parts = [tf for tf in shaping_filters(coherence, track, speed) if np.any(tf[0])]
-    chains = [_chain(road, speed, tf) for tf in parts]
+    # the parts of nonzero spectrum, each kept with its own index (0 symmetric, 1
+    # antisymmetric): gamma = 1 leaves the symmetric part alone, gamma = -1 the antisymmetric
+    parts = [(i, tf) for i, tf in enumerate(shaping_filters(coherence, track, speed))
+             if np.any(tf[0])]
+    chains = [(i, _chain(road, speed, tf)) for i, tf in parts]
     k = len(chains)
-    N = n + 2 * sum(c[0].shape[0] for c in chains)
+    N = n + 2 * sum(c[0].shape[0] for _, c in chains)
     Aa, B1, B2 = np.zeros((N, N)), np.zeros((N, k)), np.zeros((N, k))
     Y = np.zeros((4, N))  # the parts' outputs [s_f, s_r, a_f, a_r] on the state
     start, starts = n, []
-    for j, (Ac, Bc, cc) in enumerate(chains):
+    for j, (part, (Ac, Bc, cc)) in enumerate(chains):
         for copy, Bn in enumerate((B1, B2)):
             sl = slice(start, start + Ac.shape[0])
             Aa[sl, sl], Bn[sl, j] = Ac, Bc
-            Y[2 * j + copy, sl] = cc
+            Y[2 * part + copy, sl] = cc
             starts.append(start)
             start += Ac.shape[0]
     return Aa, B1, B2, WHEEL_MIX @ Y, starts

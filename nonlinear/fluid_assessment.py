@@ -33,7 +33,7 @@ from dataclasses import dataclass, fields
 from lti.assessment import Assessment, evaluate
 from lti.errors import InputTypeError
 from lti.fitness import Objective, WeightsSpec
-from lti.norm import UnstableDesignError
+from lti.norm import UnstableDesignError, diagnose
 from lti.problem import Constraint
 from lti.scenario import Scenario
 from lti.suspension import Suspension, as_suspension
@@ -219,6 +219,7 @@ def evaluate_fluid(suspension: Suspension | str, scenario: Scenario | None = Non
     if not isinstance(scen, Scenario):
         raise InputTypeError(f"scenario must be a Scenario, got {type(scen).__name__}")
     kw: dict = dict(objective=objective, constraints=constraints)
+    _refuse_drift(design, scen)
     if scen.single and design.single:
         (ld, c), = scen.cases
         spec = fluid.for_design(design) if isinstance(fluid, FluidFromB) else fluid
@@ -236,3 +237,13 @@ def evaluate_fluid(suspension: Suspension | str, scenario: Scenario | None = Non
     given = {f.name: getattr(a, f.name) for f in fields(Assessment)}
     return FluidAssessment(**{**given, "suspension": design}, linearisation=lin, veps=veps,
                            fluid=fluid)
+
+
+def _refuse_drift(design: Suspension, scenario: Scenario) -> None:
+    """Refuse a strut without a static stiffness path before linearising, in the words of
+    :func:`lti.assessment.evaluate` (:func:`lti.norm.diagnose`; the linearisation would fail
+    less clearly: the body drifts, and the closure has no stationary solution)."""
+    if design.single and not (design.front_network.has_static_stiffness
+                              and design.rear_network.has_static_stiffness):
+        why = diagnose(scenario.loads[0].vehicle, design.front, design.rear)
+        raise UnstableDesignError(f"design {design.front_network.expression!r}: {why}")

@@ -569,11 +569,11 @@ def _variances(pb: _Problem, active: np.ndarray, ceq: np.ndarray, crest: np.ndar
     if pb.port_device is None:
         return ports
     p, mp = pb.p, len(pd)
-    share = np.zeros((mp, m))
-    share[np.arange(mp), pd] = 1.0
-    share /= share.sum(axis=0)
-    return np.concatenate([ports[:, :p], ports[:, p:p + mp] @ share,
-                           ports[:, p + mp:] @ share], axis=1)
+
+    def mean(block):  # per device, its ports' mean (inf and nan kept, without a warning)
+        return np.stack([block[:, pd == k].mean(axis=1) for k in range(m)], axis=1)
+    return np.concatenate([ports[:, :p], mean(ports[:, p:p + mp]), mean(ports[:, p + mp:])],
+                          axis=1)
 
 
 def _port_variances(pb: _Problem, active: np.ndarray, ceq: np.ndarray, crest: np.ndarray):
@@ -620,6 +620,7 @@ class _State:
     residual: np.ndarray
     w: np.ndarray  # relaxation factor per device
     prev: tuple | None = None  # (x, g) of the previous step, for the secant
+    start_ok: np.ndarray | None = None  # per design: the start (c_eq = c2) was stationary
 
 
 def _closure(pb: _Problem, sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -641,7 +642,7 @@ def _start(pb: _Problem, relax: float | None) -> _State:
     status[linear] = np.where(ok[linear], CONVERGED, UNSTABLE)
     return _State(x=x0.copy(), x0=x0, var=var, ceq=c2.copy(), status=status,
                   iterations=np.zeros(N, dtype=int), residual=np.where(linear, 0.0, np.inf),
-                  w=np.full((N, m), 1.0 if relax is None else relax))
+                  w=np.full((N, m), 1.0 if relax is None else relax), start_ok=ok)
 
 
 def _adapt(st: _State, act: np.ndarray, g: np.ndarray) -> None:
@@ -961,7 +962,18 @@ class LinearisedBatch:
         -------
         ndarray, shape (N,)
             Fitness (dimensionless); ``inf`` where the design did not converge.
+
+        Raises
+        ------
+        ValueError
+            For a full car's batch: eq (24) weighs the half car's six outputs (a full car's
+            J is its problem's, :class:`nonlinear.fluid_tuning.LinearisedFluid`).
         """
+        if self.outputs != OUTPUTS:
+            raise InputError("fitness is eq (24) of the half car's six outputs; this batch "
+                             f"holds a full car's ({', '.join(self.outputs[:3])} ...): its J "
+                             "is its problem's (lti.optimize or lti.evaluate with "
+                             "model=LinearisedFluid(...))")
         return fitness(self.rms, baseline, weights, travel)
 
 
@@ -1140,13 +1152,19 @@ def _output_names(vehicle: HalfCar) -> tuple:
 
 
 def _failure(status: str, st: _State, devices: tuple, tol: float, max_iter: int) -> str:
+    if status != MAX_ITER and st.start_ok is not None and not st.start_ok[0] \
+            and st.iterations[0] <= 1:  # nothing to iterate on: the linear car itself
+        return ("has no stationary response to start from: the linear model with each "
+                "device's c2 alone is unstable, undamped or too ill-conditioned for an exact "
+                "solve (check the design's and the car's element values, e.g. with check "
+                "without fluid inerters)")
     if status == MAX_ITER:
         return (f"did not converge in max_iter={max_iter} iterations (last relative change "
                 f"of sigma_v {st.residual[0]:.3g} > tol={tol:g})")
     if status == LOCKED:
         k = int(np.argmin(st.x[0] - st.x0[0]))
         return (f"locks device {' '.join(devices[k])} after {st.iterations[0]} iterations: its "
-                f"sigma_v fell from {math.exp(st.x0[0, k]):.3g} to {math.exp(st.x[0, k]):.3g} "
+                f"sigma_v fell from {math.exp(st.x0[0, k]):.4g} to {math.exp(st.x[0, k]):.4g} "
                 f"m/s (limit SIGMA_FLOOR={SIGMA_FLOOR:g} of the start, or c_eq too large for a "
                 "stationary solution): the friction f0 locks the device and the Gaussian "
                 "closure has no sliding solution")

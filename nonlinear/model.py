@@ -116,11 +116,11 @@ def half_car_only(vehicle: HalfCar) -> None:
         For a quarter or a full car, naming what does take it.
     """
     if vehicle.kind == "full":
-        raise InputError("the fluid inerter's device design and events (a wheel leaving the "
-                         "road, the bump stops), and asymmetric dampers, are the half and the "
-                         "quarter car's so far: a full car takes the linear analysis and its "
-                         "fluid inerters' linearisation (check and optimize with fluid "
-                         "inerters) and simulation (simulate)")
+        raise InputError("the fluid inerter's device design and asymmetric dampers are the "
+                         "half and the quarter car's so far: a full car takes the linear "
+                         "analysis and its fluid inerters' linearisation (check and optimize "
+                         "with fluid inerters), simulation (simulate) and events (event with "
+                         "fluid inerters)")
     if vehicle.kind != "half":
         raise InputError(f"the fluid inerter's linearisation, device design and events, and "
                          f"asymmetric dampers, are the half car's so far: a {vehicle.kind} car "

@@ -34,7 +34,8 @@ from .model import output_rows
 from .simulator import Case, SimResult, default_dt, simulate
 
 __all__ = ["SimCheck", "simulate_check", "fitness_from_batches", "paired_fitness_difference",
-           "Simulation", "simulate_design", "shock_of", "STORE_EVERY", "sample_columns"]
+           "Simulation", "simulate_design", "shock_of", "STORE_EVERY", "sample_columns",
+           "WEIGHTING_STEP_MAX"]
 
 
 @dataclass(frozen=True)
@@ -205,6 +206,12 @@ def simulate_check(scenario: Scenario, suspension: Suspension | str, fluid: Mapp
 
 #: Every n-th step is stored and written by ``halfcar simulate --out``.
 STORE_EVERY = 5
+#: Largest step at which the Wk-weighted record (a_w, crest factor, VDV, MTVV) of
+#: :func:`shock_of` is given, s: the weighting filter reads the samples joined by straight
+#: lines, which cut the wheel hop's content.  Measured on the paper's S1 with fluid
+#: inerters on C20 (the same road at every step): a_w within 0.13 % of its 0.25 ms value at
+#: 2 ms, 0.4 % at 3.5 ms, 0.8 % at 5 ms, 1.6 % at 7 ms, about 20 % low at 35 ms.
+WEIGHTING_STEP_MAX = 0.004
 #: The columns of a simulation's samples: time, the six outputs, the road under each wheel.
 COLUMNS = ("t", *OUTPUTS, "road_front", "road_rear")
 
@@ -257,13 +264,13 @@ def shock_of(t: np.ndarray, a: np.ndarray) -> dict | None:
         :func:`lti.event_metrics.shock_measures` of the weighted signal, the filter's own
         start-up (:func:`lti.event_metrics.weighting_settle_time`) left out, with
         ``sample_step`` and ``filter_settle`` (s); None for a run too short to leave as
-        much again.
+        much again, or sampled more coarsely than :data:`WEIGHTING_STEP_MAX`.
     """
     # lazy: scipy.signal only for the weighting
     from lti.event_metrics import shock_measures, weighted_signal, weighting_settle_time
 
     settle = weighting_settle_time("Wk")
-    if t.size < 3 or t[-1] - t[0] < 2 * settle:
+    if t.size < 3 or t[-1] - t[0] < 2 * settle or t[1] - t[0] > WEIGHTING_STEP_MAX * 1.000001:
         return None
     a_w = weighted_signal(t, a, "Wk")
     keep = t >= t[0] + settle
@@ -414,13 +421,16 @@ class Simulation(Result):
                  + ("" if self.scenario.coherence is None else
                     f", two tracks of coherence {self.scenario.coherence}"),
                  *self.notes]
+        lines += [f"anti-roll {ax} {s.network.expression!r}: "
+                  + ", ".join(f"{k}={v:g}" for k, v in s.as_dict().items())
+                  for ax, s in self.suspension.anti_roll_struts().items()]
         lines += [f"fluid inerter {key}: c1={p['c1']:.4g} N s^2/m^2, c2={p['c2']:.4g} N s/m, "
                   f"f0={p['f0']:g} N" for key, p in _fluid_json(self.fluid).items()]
         lines.append(f"{'output':<16}{'unit':<9}{'RMS':>12}{'95% CI':>14}")
         rms, ci = self.rms, self.ci95
         lines += [f"{k:<16}{outputs.unit(k):<9}{rms[k]:>12.5g}   ± {ci[k]:<10.3g}"
                   for k in rms]
-        return "\n".join(lines + self._asymmetry_lines() + _shock_lines(self.iso2631))
+        return "\n".join(lines + self._asymmetry_lines() + _shock_lines(self.iso2631, self.dt))
 
     def _asymmetry_lines(self) -> list[str]:
         if self.damper_asymmetry == 1.0:
@@ -450,9 +460,13 @@ def _inputs(suspension, scenario, fluid, duration, dt, seed) -> dict:
                   dt=dt, seed=seed, fluid=_fluid_json(fluid))
 
 
-def _shock_lines(m: dict | None) -> list[str]:
+def _shock_lines(m: dict | None, dt: float) -> list[str]:
     from lti.event_metrics import CREST_LIMIT, MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT  # lazy: light
 
+    if m is None and dt > WEIGHTING_STEP_MAX * 1.000001:
+        return [f"ISO 2631-1 a_w, crest factor and VDV: not given, the step {dt * 1e3:.4g} ms "
+                f"is too coarse for the weighting (at most WEIGHTING_STEP_MAX = "
+                f"{WEIGHTING_STEP_MAX * 1e3:g} ms; the converged default step is finer)"]
     if m is None:
         return ["ISO 2631-1 crest factor and VDV: the run is too short for the weighting "
                 "filter to settle (simulate for longer)"]

@@ -161,6 +161,68 @@ def test_coherence_is_a_full_cars_in_the_linearisation():
 
 # -- the simulator ---------------------------------------------------------------------------
 
+def _exact(car, design, coherence):
+    """The exact RMS of the car's raw outputs on C20 (lti.evaluate: lti.tracks.track_variances)."""
+    import lti
+
+    a = lti.evaluate(design, Scenario(road="C", speed=20.0, vehicle=car, coherence=coherence))
+    return np.array([a.case.values[n] for n in car.outputs])
+
+
+def test_opposite_tracks_simulate_the_antisymmetric_part_alone():
+    """gamma = -1 (the left track minus the right): only the antisymmetric part, so heave and
+    pitch vanish (to rounding) and roll, travels and tyre loads within three 95 % half-widths of
+    the exact RMS (the part once took the symmetric part's place: identical tracks)."""
+    r = simulate([_case(FULL, "-1", fluid=None)], 100.0, seeds=(0, 1), batches=8, store=())
+    exact = _exact(FULL, "S1", "-1")
+    assert max(r.rms[0][0], r.rms[0][1]) <= 1e-12 * r.rms[0][2]  # rounding of the mix
+    assert exact[2] > 0.5  # roll: the whole road's twist
+    assert np.all(np.abs(r.rms[0][2:] - exact[2:]) <= 3 * r.ci95[0][2:])
+
+
+def test_full_and_other_cars_are_not_simulated_in_one_batch():
+    with pytest.raises(InputError, match="all be full cars or none"):
+        simulate([_case(HALF), _case(FULL, "isotropic")], 1.0)
+
+
+def test_a_full_cars_linearised_batch_has_no_eq24_fitness():
+    from nonlinear.linearise import linearise_batch
+
+    s = Suspension("S1")
+    lb = linearise_batch(FULL, s.front_network, s.front.vector, s.rear.vector, FLUID,
+                         Road.iso("C"), 20.0, coherence="isotropic")
+    with pytest.raises(InputError, match="eq \\(24\\) of the half car's six outputs"):
+        lb.fitness(np.ones(6))
+
+
+def test_the_advised_step_of_a_stiff_quadratic_damper_divides_the_delay():
+    """A design whose explicit quadratic damping outgrows the converged step during the run
+    is refused naming a step that divides the wheelbase delay, and that step runs."""
+    import re
+
+    s = Suspension("k | b", front={"k": 1e4, "b": 100.0}, rear={"k": 1e4, "b": 100.0})
+    from nonlinear.linearise import FluidFromB
+    from nonlinear.sim_check import simulate_design
+
+    scen = Scenario(road="C", speed=20.0, vehicle=FULL)
+    with pytest.raises(InputError, match="divides|wheelbase delay over") as e:
+        simulate_design(s, scen, fluid=FluidFromB(), duration=10.0)
+    dt = float(re.search(r"give dt = ([0-9.e-]+) s", str(e.value))[1])
+    r = simulate_design(s, scen, fluid=FluidFromB(), duration=10.0, dt=dt)
+    assert r.dt == pytest.approx(dt) and np.isfinite(r.rms["roll_acc"])
+
+
+def test_a_coarse_step_gives_no_weighted_record():
+    """At a step above WEIGHTING_STEP_MAX the Wk-weighted record would be low (20 % at
+    35 ms): no a_w, crest factor or VDV, and the text says why."""
+    from nonlinear.sim_check import WEIGHTING_STEP_MAX, simulate_design
+
+    tau = FULL.wheelbase / 20.0
+    dt = tau / math.floor(tau / (2 * WEIGHTING_STEP_MAX))
+    r = simulate_design("S1", Scenario(road="C", speed=20.0, vehicle=FULL), duration=20.0,
+                        dt=dt)
+    assert r.iso2631 is None and "too coarse for the weighting" in str(r)
+
 def _case(car, coherence=None, fluid=FLUID, design="S1", **kw):
     scen = Scenario(road="C", speed=20.0, vehicle=car,
                     **({} if coherence is None else {"coherence": coherence}), **kw)
@@ -205,15 +267,15 @@ def test_identical_tracks_take_the_half_cars_step():
 def test_ideal_inerters_simulate_to_the_exact_rms(coh):
     """Ideal inerters (the linear car) on two tracks with a coherence filter: Monte Carlo
     (200 s x 4 seeds after the burn-in, every part its own noise, the coherence filters
-    started stationary) against the exact RMS of the port realisation
-    (lti.tracks.track_rms): every output within three times its 95 % half-width (33
+    started stationary) against the exact RMS of lti.evaluate (the port realisation with
+    each part's coherence filter written into the car, lti.tracks.track_variances: not the
+    simulator's road chains): every output within three times its 95 % half-width (33
     comparisons; the batch means' interval is itself uncertain by about 25 %), and the
     intervals within 10 %, so that a missing part or a wrong gain (a factor sqrt 2) fails."""
     car = FullCar(front_anti_roll_stiffness=2e4, **COMMON)
     r = simulate([_case(car, coh, fluid=None, design="S3b")], 200.0, seeds=(0, 1, 2, 3),
                  batches=8, store=())
-    ref = track_rms(car, Suspension("S3b"), "C", 20.0, Coherence.parse(coh))
-    exact = np.array(list(ref.values()))
+    exact = _exact(car, "S3b", coh)
     assert np.all(np.abs(r.rms[0] - exact) <= 3 * r.ci95[0]), (r.rms[0] - exact) / r.ci95[0]
     assert np.all(r.ci95[0] < 0.1 * exact)  # intervals tight enough for the test to fail
 
@@ -255,6 +317,12 @@ def test_fluid_inerters_on_two_tracks_simulate_near_the_linearisation():
 
 # -- the commands ----------------------------------------------------------------------------
 
+def _csv(path):
+    """The numeric rows of a simulate CSV (two header lines of names and units)."""
+    rows = [ln for ln in path.read_text().splitlines() if not ln.startswith("#")][2:]
+    return np.array([[float(x) for x in ln.split(",")] for ln in rows])
+
+
 @pytest.fixture
 def full_file(tmp_path, capsys):
     code, out, _ = run_cli(capsys, "vehicle", "--full")
@@ -267,7 +335,9 @@ def full_file(tmp_path, capsys):
 def test_simulate_a_full_car(full_file, capsys, tmp_path):
     """halfcar simulate on a full car: the eleven outputs with their intervals, the tracks'
     coherence in the text and the JSON inputs, a CSV with time, the outputs and the road
-    under each wheel; its RMS is the library's simulation of the same case."""
+    under each wheel, whose rear wheels meet the front wheels' road the wheelbase delay later
+    (1e-9 of its RMS, after the burn-in); its roll within the closure's 3 % and twice its
+    half-width of the linearised one (check --fluid geometry, the same bars)."""
     out_csv = tmp_path / "run.csv"
     code, out, err = run_cli(capsys, "simulate", "--vehicle", full_file, "--layout", "S1",
                              "--road", "C", "--speed", "20", "--duration", "10", "--json",
@@ -280,14 +350,18 @@ def test_simulate_a_full_car(full_file, capsys, tmp_path):
     head = [ln for ln in out_csv.read_text().splitlines() if not ln.startswith("#")][0]
     assert head.split(",")[-4:] == ["road_fl", "road_fr", "road_rl", "road_rr"]
     assert head.split(",")[:4] == ["t", "body_acc", "pitch_acc", "roll_acc"]
-    from nonlinear.linearise import FluidFromB
-    from nonlinear.sim_check import simulate_design
-
-    s = Suspension("S1").with_anti_roll({"front": ("k", {"k": 20000.0}),
-                                         "rear": ("k", {"k": 9000.0})})
-    lib = simulate_design(s, Scenario(road="C", speed=20.0, vehicle=FullCar()),
-                          fluid=FluidFromB(), duration=10.0)
-    assert res["rms"]["roll_acc"] == pytest.approx(lib.rms["roll_acc"], rel=1e-12)
+    data = _csv(out_csv)
+    t, fl, rl = data[:, 0], data[:, -4], data[:, -2]
+    lag = int(round(FullCar().wheelbase / 20.0 / (t[1] - t[0])))
+    assert np.abs(rl[lag:] - fl[:-lag]).max() <= 1e-9 * np.sqrt(np.mean(fl ** 2))
+    code, out2, err = run_cli(capsys, "check", "--vehicle", full_file, "--layout", "S1",
+                              "--road", "C", "--speed", "20", "--fluid", "geometry", "--json",
+                              "--anti-roll", "k", "--anti-roll-front", "k=20000",
+                              "--anti-roll-rear", "k=9000")
+    assert code == 0, err
+    lin = json.loads(out2)["roll_acc"]
+    roll, ci = res["rms"]["roll_acc"], res["ci95"]["roll_acc"]
+    assert abs(roll - lin) <= 0.03 * lin + 2 * ci
     code, out, err = run_cli(capsys, "simulate", "--vehicle", full_file, "--layout", "S1",
                              "--duration", "5", "--coherence", "identical")
     assert code == 0 and "two tracks of coherence identical" in out
@@ -323,7 +397,11 @@ def test_check_and_optimize_with_fluid_inerters_on_a_full_car(full_file, capsys)
 
 
 @pytest.mark.parametrize("argv, match", [
-    (("simulate", "--layout", "S1", "--store", "15"), "unrecognized"),
+    (("simulate", "--layout", "S1", "--coherence", "1.5"), "between -1 and 1"),
+    (("check", "--layout", "b | c", "--front", "b=300,c=1500", "--rear", "b=300,c=1500",
+      "--fluid", "geometry"), "no static stiffness path"),
+    (("check", "--layout", "S1", "--anti-roll", "c", "--anti-roll-front", "c=1e9",
+      "--anti-roll-rear", "c=1e9", "--fluid", "geometry"), "no stationary response to start"),
     (("simulate", "--layout", "S1", "--damper-asymmetry", "2"), "asymmetric dampers"),
     (("event", "--layout", "S1", "--event", "bump:height=0.05,length=0.5", "--fluid",
       "geometry", "--damper-asymmetry", "2"), "asymmetric dampers"),
@@ -348,7 +426,6 @@ def test_a_damped_tyre_is_refused_in_the_full_cars_nonlinear_model():
     car = FullCar(front_tire_damping=100.0)
     with pytest.raises(InputError, match="front_tire_damping must be 0"):
         simulate([_case(car, "isotropic")], 1.0)
-    assert math.isfinite(1.0)
 
 
 # -- road events with fluid inerters ---------------------------------------------------------

@@ -34,7 +34,8 @@ FULL = FullCar(body_mass=1400.0, pitch_inertia=2300.0, roll_inertia=600.0,
                seat_x=0.3, seat_y=0.4, **COMMON)
 HALF = HalfCar(body_mass=700.0, pitch_inertia=1150.0, **COMMON)
 COHERENCES = [Coherence("identical"), Coherence("independent"), Coherence("isotropic"),
-              Coherence("constant", 0.4), Coherence("constant", -0.5)]
+              Coherence("constant", 0.4), Coherence("constant", -0.5),
+              Coherence("constant", -1.0)]
 
 
 def _batched(car, design, road, speed, coh, independent=False):

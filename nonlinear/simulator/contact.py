@@ -54,7 +54,8 @@ The system (:func:`event_system`)
 ---------------------------------
 The node-level model of :mod:`nonlinear.model`, then (optionally) the ISO 2631-1 weighting
 filters (:func:`lti.comfort.append_weighted`, driven by the body and pitch accelerations
-including the ports' direct feed), then the two road filters (:func:`lti.norm.augment_arrays`).
+including the ports' direct feed), then the two road filters (:func:`lti.norm.augment_arrays`;
+a full car's four, one under each wheel).
 A generalised force ``f`` on the vehicle coordinates ``q`` enters the node states as ``Bq f``
 with ``Bq = (V^T M V)^+ V_q^T`` (``V`` the node velocity map of
 :func:`lti.nodal.node_coordinates`, ``M`` its mass matrix: the Lagrange equations of the

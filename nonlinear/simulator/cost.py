@@ -480,7 +480,7 @@ def plan(cases: Case | Sequence[Case], duration: float, *, dt: float | None = No
     noise_dt : float, optional
         Finer white-noise grid, s (``dt`` an integer multiple of it).
     store : sequence of int, optional
-        Stored columns out of the eight (default all).
+        Stored columns (default all: eight, a full car's fifteen).
     sink : callable, optional
         ``sink(t, y)`` streaming the stored samples (then none are held).
     measure : bool, default True
@@ -526,10 +526,17 @@ def plan(cases: Case | Sequence[Case], duration: float, *, dt: float | None = No
 
 
 def _road_parts(case: Case) -> int:
-    """A case's independent road parts: 1, or a full car's 2 unless its tracks are identical."""
-    if case.vehicle.kind != "full" or str(case.scenario.coherence) == "identical":
+    """A case's independent road parts: 1, or a full car's of nonzero spectrum (2 unless its
+    tracks' coherence is 1 or -1)."""
+    if case.vehicle.kind != "full":
         return 1
-    return 2
+    from lti.coherence import shaping_filters  # lazy: a full car's only
+    from lti.tracks import track_width
+
+    coherence = case.scenario.coherence
+    assert coherence is not None  # a full car's scenario sets it
+    tfs = shaping_filters(coherence, track_width(case.vehicle), case.speed)  # type: ignore[arg-type]
+    return sum(bool(np.any(num)) for num, _ in tfs)
 
 
 def _road_states(case: Case) -> int:

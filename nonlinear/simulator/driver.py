@@ -43,24 +43,26 @@ class SimResult:
     ----------
     labels : list of str
         The cases' labels, in order.
-    rms : ndarray, shape (cases, 6)
+    rms : ndarray, shape (cases, p)
         RMS over all seeds after the burn-in (the last ``n_run mod batches`` steps are not
-        counted), SI units (:data:`lti.model.OUTPUTS`).
-    ci95 : ndarray, shape (cases, 6)
+        counted), SI units: the half car's six outputs (:data:`lti.model.OUTPUTS`; a quarter
+        car's in the same rows), a full car's eleven (:attr:`lti.full_car.FullCar.outputs`).
+    ci95 : ndarray, shape (cases, p)
         Half-width of the 95 % confidence interval of ``rms`` (batch means).
     t : ndarray
         Times of the stored samples, s (from the start, burn-in included; runs with
         different ``dt`` and the same ``store_every * dt`` share this grid).  Empty when
         the samples went to a ``sink``.
     y : ndarray, shape (cases, seeds, len(t), len(store))
-        Stored samples (every ``store_every`` steps) of the six outputs, then the road
-        elevation under the front and the rear wheel (m), the columns picked by ``store``.
+        Stored samples (every ``store_every`` steps) of the outputs (``rms``'s), then the
+        road elevation under each wheel (m: front and rear, a full car's fl, fr, rl, rr),
+        the columns picked by ``store``.
     dt : float
         Integration step used, s.
     noise_residual : float
         Largest fraction of a state's per-step noise variance not represented
         (:mod:`.integrator`, "Noise basis").
-    batch_ms : ndarray, shape (cases, seeds * batches, 6)
+    batch_ms : ndarray, shape (cases, seeds * batches, p)
         Mean square of each output over each batch of every seed (the batch means that
         ``rms`` and ``ci95`` are made from), SI units squared.
     explicit_gain : ndarray, shape (cases,)
@@ -68,13 +70,13 @@ class SimResult:
         (at most :data:`~.step_limits.EXPLICIT_GAIN_MAX`).
     plan : SimPlan
         The estimate made before the run.
-    mean : ndarray, shape (cases, 6) or None
+    mean : ndarray, shape (cases, p) or None
         Mean of each output over all seeds after the burn-in, SI units (the travels' mean
         is the strut's mean deflection from its static position: the jacking of asymmetric
         dampers, :mod:`nonlinear.asymmetric_damper`).
-    mean_ci95 : ndarray, shape (cases, 6) or None
+    mean_ci95 : ndarray, shape (cases, p) or None
         Half-width of the 95 % confidence interval of ``mean`` (batch means, Student t).
-    batch_mean : ndarray, shape (cases, seeds * batches, 6) or None
+    batch_mean : ndarray, shape (cases, seeds * batches, p) or None
         Mean of each output over each batch of every seed.
     """
 
@@ -138,7 +140,8 @@ def simulate(cases: list[Case], duration: float, *, dt: float | None = None,
         Generate the white noise on this finer grid (``dt`` must be an integer multiple of
         it) and aggregate it exactly, so that runs with different ``dt`` see the same road.
     store : sequence of int, optional
-        Which of the 8 columns to keep in ``y`` (six outputs, front and rear road);
+        Which of the columns to keep in ``y`` (the half car's eight: six outputs, front and
+        rear road; a full car's fifteen: eleven outputs, the road under each wheel);
         default all; ``()`` keeps none.
     sink : callable, optional
         ``sink(t, y)`` receives each chunk of stored samples (``t`` (k,), ``y`` (cases,
@@ -259,7 +262,9 @@ def free_response(case: Case, x0: npt.ArrayLike, t_end: float, dt: float,
     case : Case
         The case; its road enters only through the road filter states of ``x0``.
     x0 : ndarray, shape (n,)
-        Initial state of the augmented model (vehicle states, then the two road filters).
+        Initial state of the augmented model (vehicle states, then the two road filters; a
+        full car's: its states, the coherence filters', then the road filters,
+        :func:`~.integrator.two_tracks`).
     t_end, dt : float
         s.
     force : callable, optional

@@ -134,7 +134,7 @@ class Discrete:
 
     ``slope`` (m,) is the friction slope ``S`` moved into the exact linear part ``A``
     (augmented, ``A + Bf S Cv``); the step integrates ``F(v) - S v`` explicitly.  ``n`` is
-    the number of states (vehicle, appended states, then the two road filters), ``m`` the
+    the number of states (vehicle, appended states, then two road filters per road part), ``m`` the
     number of nonlinear ports (inerters, then any asymmetric dampers), ``p`` the number of
     outputs.
 
@@ -184,8 +184,8 @@ class Discrete:
     ca : ndarray, shape (m,) or None
         Coefficient of each port's asymmetric-damper term ``ca |v|``, N s/m (None: no
         port has one).
-    feed : ndarray, shape (6, m) or None
-        Direct feed of the port forces into the six outputs (None: the model's ``Df``,
+    feed : ndarray, shape (p, m) or None
+        Direct feed of the port forces into the p outputs (None: the model's ``Df``,
         the inerters alone).
     n0 : int
         Index of the first road filter state (default: after the model's states).
@@ -424,8 +424,8 @@ class System:
     ca : ndarray, shape (m,) or None, default None
         Coefficient of each port's asymmetric-damper term ``ca |v|``, N s/m
         (:mod:`nonlinear.asymmetric_damper`; None: no port has one).
-    feed : ndarray, shape (6, m) or None, default None
-        Direct feed of the port forces into the six outputs, when it is not the model's
+    feed : ndarray, shape (p, m) or None, default None
+        Direct feed of the port forces into the p outputs, when it is not the model's
         ``Df`` (asymmetric damper ports appended).
     parts : int, default 1
         Independent road parts P (a full car's two: :class:`Discrete`); ``B1``, ``B2``
@@ -498,7 +498,8 @@ def discretise(case: Case, h: float, veps: float = DEFAULT_VEPS,
 
     Builds the case's node-level model with its fluid inerters
     (:func:`nonlinear.model.build_fluid_model`), appends the two road filters of eq (23)
-    (:func:`lti.norm.augment_arrays`) and makes the step matrices (:func:`step_matrices`).
+    (:func:`lti.norm.augment_arrays`; a full car's road parts and coherence filters:
+    :func:`two_tracks`) and makes the step matrices (:func:`step_matrices`).
     With ``case.damper_asymmetry != 1`` every damper is a port too, after the inerters
     (:func:`nonlinear.asymmetric_damper.damper_ports`).
 

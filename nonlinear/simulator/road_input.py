@@ -3,7 +3,7 @@
 The interface (:class:`RoadInput`)
 ----------------------------------
 A road input enters a step only through its coefficients on the four noise functions of
-:func:`~nonlinear.simulator.integrator.noise_basis`, front and rear, shape (k, runs, NB)
+:func:`~nonlinear.simulator.integrator.noise_basis`, front and rear, shape (k, runs, P NB)
 per chunk of k steps; the engine multiplies them by the current step matrices' gains
 (``Gf``, ``Gr``, which include each friction slope level's), and several inputs add up
 (:func:`combined_coefficients`).  Besides, an input may add a share to the initial state
@@ -29,8 +29,11 @@ layouts.  Per seed, one stream runs forward from t = 0 and one backward from t =
 noise before t = 0 that the rear wheel meets first), both in fine-step units
 (``noise_dt``), so the road is the same whatever the batch's cases, their lags or dt.  An
 independent rear road (``Case.independent``) has its own stream per seed,
-``default_rng([seed, 2])`` (first its initial value), so no result depends on the batch's
-composition.
+``default_rng([seed, 2])`` (first its initial value).  One draw depends on the batch: the
+stationary start of the road filter (the rear's, or an independent case's front), taken
+from the backward stream after the history of the batch's longest delay, so a case in a
+batch of other delays starts from another road value (the burn-in removes the start's
+transient; every sample after it is the same road's).
 
 A full car's second road part (the tracks' antisymmetric part, :mod:`lti.tracks`) has
 streams of its own, ``default_rng([seed, 10])`` forward, ``[seed, 11]`` backward, ``[seed,
@@ -75,7 +78,8 @@ class RoadInput(ABC):
         Parameters
         ----------
         X : ndarray, shape (runs, n)
-            Initial states of the runs (vehicle states, then the two road filters).
+            Initial states of the runs (vehicle states, then the road filters: two per road
+            part).
         """
 
     @abstractmethod
@@ -89,7 +93,7 @@ class RoadInput(ABC):
 
         Returns
         -------
-        xf, xr : ndarray, shape (k, runs, NB)
+        xf, xr : ndarray, shape (k, runs, P NB)
             Coefficients of the front and rear road filter's input on the noise basis
             functions, in units of the unit white noise of the filter (``u / sigma``).
         """
@@ -107,7 +111,7 @@ def combined_coefficients(inputs: Sequence[RoadInput], k: int) -> tuple[np.ndarr
 
     Returns
     -------
-    xf, xr : ndarray, shape (k, runs, NB)
+    xf, xr : ndarray, shape (k, runs, P NB)
         Sums of :meth:`RoadInput.coefficients` of every input.
     """
     xf, xr = inputs[0].coefficients(k)
@@ -259,7 +263,7 @@ class WhiteNoiseRoad(RoadInput):
 
         Returns
         -------
-        xf, xr : ndarray, shape (k, runs, NB)
+        xf, xr : ndarray, shape (k, runs, P NB)
             Unit normal coefficients; the rear's are the front's ``lag`` steps earlier (or
             an independent stream's).
         """

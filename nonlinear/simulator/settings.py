@@ -106,7 +106,7 @@ class SimSettings:
     The fields are the keywords of :func:`~nonlinear.simulator.simulate` of the same
     names, with the same defaults (its docstring gives their meaning and units), checked
     here (``duration`` first, ``dt`` last); ``seeds`` and ``store`` are kept as tuples of
-    int (``store`` None: all eight columns).
+    int (``store`` None: all columns, resolved by :func:`request`).
 
     Attributes
     ----------
@@ -127,7 +127,8 @@ class SimSettings:
     noise_dt : float or None
         Finer grid the white noise is generated on, s (None: ``dt``).
     store : tuple of int
-        Stored columns out of the eight (six outputs, front and rear road).
+        Stored columns: of the half car's eight (six outputs, front and rear road) or a full
+        car's fifteen (eleven outputs, the road under each wheel); None: all.
     sink : callable or None
         ``sink(t, y)`` receiving each chunk of stored samples instead of the result.
 
@@ -239,9 +240,14 @@ def request(cases: list[Case], settings: SimSettings, cache: dict | None = None)
         If a case has no stationary response.
     ValueError
         If the step does not divide a delay, is not an integer multiple of ``noise_dt``,
-        or ``duration`` holds fewer than ``batches`` steps; or no default step passes.
+        or ``duration`` holds fewer than ``batches`` steps; or no default step passes; or
+        the cases mix full cars with other cars.
     """
     s = settings
+    if len({c.vehicle.kind == "full" for c in cases}) > 1:
+        raise InputError("the cases of one simulation must all be full cars or none (a full "
+                         "car's samples have its eleven outputs and four roads, the others' "
+                         "six and two): simulate them in two calls")
     for c in cases:
         check_stationary(c)
     dt = converged_dt(cases, s.veps, {} if cache is None else cache) if s.dt is None else s.dt

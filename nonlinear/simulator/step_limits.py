@@ -121,11 +121,14 @@ def _nonstationary(case: Case, m: FluidNodeModel) -> str | None:
     for k in np.flatnonzero(bad):
         seen = np.linalg.norm(Cnl @ V[:, k]) / (scale * np.linalg.norm(V[:, k]))
         if abs(lam[k].imag) <= 1e-9 * (1 + mag.max()) or seen < 1e-8:
-            what = ("a static (zero-frequency) mode" if abs(lam[k].imag) <= 1e-9 * (1 + mag.max())
+            static = abs(lam[k].imag) <= 1e-9 * (1 + mag.max())
+            what = ("a static (zero-frequency) mode" if static
                     else f"an undamped mode at {abs(lam[k].imag) / (2 * math.pi):.4g} Hz")
+            why = (f"that no inerter with nonlinear damping moves (relative port velocity "
+                   f"{seen:.2g} < 1e-8)" if seen < 1e-8 else
+                   "that a damping of the inerters cannot hold (nothing stiff holds it)")
             return (f"the linear part has {what} (eigenvalue {lam[k].real:.3g} "
-                    f"{lam[k].imag:+.4g}j 1/s) that no inerter with nonlinear damping moves "
-                    f"(relative port velocity {seen:.2g} < 1e-8): no stationary RMS exists")
+                    f"{lam[k].imag:+.4g}j 1/s) {why}: no stationary RMS exists")
     return None
 
 
@@ -243,7 +246,7 @@ class StepCheck:
         The case's label.
     dt : float
         Step, s.
-    linear_bias : ndarray, shape (6,)
+    linear_bias : ndarray, shape (p,)
         Relative RMS bias of each output of the linear part (worst of the plain and the
         all-levels-locked friction splitting), ``nan`` without a stationary linear part.
     noise_residual : float
@@ -346,7 +349,7 @@ def limits_of(disc: Discrete, label: str, what: str = "") -> tuple[np.ndarray, f
 
     Returns
     -------
-    bias : ndarray, shape (6,)
+    bias : ndarray, shape (p,)
         :func:`linear_bias` (all ``nan`` when the fastest mode is refused).
     fastest : float
         Largest ``|lambda|`` of the linear part, 1/s.
@@ -715,10 +718,15 @@ def check_run(eng: Engine, Xc: np.ndarray, labels: Sequence[str], dt: float, ste
         if g.max() > EXPLICIT_GAIN_MAX:
             b, p = np.unravel_index(np.argmax(g), g.shape)
             label = labels[int(b)]
-            scale = EXPLICIT_GAIN_MAX / g.max()
+            target = 0.9 * dt * EXPLICIT_GAIN_MAX / g.max()  # the gain grows with the step
+            case = eng.designs[int(eng.rd[b])].case
+            divides = ""
+            if not case.independent:  # the largest step below it that divides the delay
+                lag = math.ceil(case.tau / target)
+                target, divides = case.tau / lag, f" (the wheelbase delay over {lag})"
             raise InputError(
                 f"the explicit quadratic damping c1 is too stiff for dt = {dt:g} s in case "
                 f"{label!r}: its loop gain 2 c1 |v| |Cv G0| reached {g.max():.3g} > "
                 f"EXPLICIT_GAIN_MAX = {EXPLICIT_GAIN_MAX:g} (c1 = {eng.c1[b, p, 0]:g}, max|v| = "
-                f"{eng.vmax[b, p]:.3g} m/s) by t = {step * dt:.4g} s; reduce dt to about "
-                f"{dt * scale:.3g} s")
+                f"{eng.vmax[b, p]:.3g} m/s) by t = {step * dt:.4g} s; give dt = {target:.12g} s"
+                f"{divides} or less")

@@ -90,8 +90,8 @@ def fluid_rows(results: dict, networks) -> dict:
     :data:`FLUID_SECONDS`) and over :data:`POTHOLE` under the left wheels (``halfcar event
     --fluid geometry --side left``)."""
     from nonlinear.events import event_fluid  # lazy: the nonlinear core
-    from nonlinear.fluid_assessment import evaluate_fluid
-    from nonlinear.sim_check import simulate_design
+    from nonlinear.fluid_assessment import evaluate_fluid  # lazy: as above
+    from nonlinear.sim_check import simulate_design  # lazy: as above
 
     scen = lti.Scenario(ROAD, SPEED, vehicle=FullCar(), coherence="isotropic")
     out = {}
