@@ -686,8 +686,9 @@ def fluid_event_metrics(result: FluidEventBatch | FluidEventResponse,
     Returns
     -------
     lti.event_metrics.EventMetrics
-        The metrics, with ``lift_off`` (N, 2) from the flights and ``linear_valid``; for a
-        FluidEventResponse one design's (:meth:`~lti.event_metrics.EventMetrics.design`).
+        The metrics, with ``lift_off`` (N, w), each wheel's, from the flights and
+        ``linear_valid``; for a FluidEventResponse one design's
+        (:meth:`~lti.event_metrics.EventMetrics.design`).
 
     Raises
     ------
