@@ -132,7 +132,7 @@ BAD = [
     (["check", "--fluid", "f0=nan"], "--fluid f0: expected a finite number"),
     (["check", "--fluid", "c2=inf"], "--fluid c2: expected a finite number"),
     (["check", "--fluid", "c3=1"], "--fluid: unknown name 'c3'"),
-    (["check", "--fluid", "tabel4"], "--fluid: expected name=value"),
+    (["check", "--fluid", "tabel4"], "--fluid must be table4 / geometry or c1="),
     (["check", "--layout", "S0", "--fluid", "table4"], "--fluid is given, but the network"),
     # no stationary response: a clear message, never a silent last iterate
     (["check", "--layout", "k | b", "--front", "k=20000,b=300", "--rear", "k=20000,b=300",

@@ -291,6 +291,8 @@ def parse_fluid(text: str | None, default: str | None = "geometry"):
         return FluidFromB(text.strip(), DEFAULT_F0)
     if not text.strip():
         raise InputError(f"--fluid must not be empty: give {sets} or c1=..,c2=..,f0=.. (SI)")
+    if "=" not in text:  # a word that is no device set
+        raise InputError(f"--fluid must be {sets} or c1=..,c2=..,f0=.. (SI), got {echo(text)}")
     vals = parse_values(text, "--fluid", {"c2": "damping", "f0": "force"}.get)
     bad = [k for k in vals if k not in ("c1", "c2", "f0")]
     if bad:
