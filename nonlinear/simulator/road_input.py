@@ -226,8 +226,9 @@ class WhiteNoiseRoad(RoadInput):
         Parameters
         ----------
         X : ndarray, shape (runs, n)
-            Initial states; the road filter states (``n0``, ``n0 + 1``) get the stationary
-            draw added, in place.
+            Initial states; the road filter states (``n0 + 2 j``, ``n0 + 2 j + 1`` of road
+            part ``j``) and a full car's coherence filters' get the stationary draw added,
+            in place.
         """
         z0 = [[r.standard_normal() for r in rs] for rs in self.back]
         zf = [[r.standard_normal(2 * FILTER_STATES_MAX) for r in rs] for rs in self.filter_start]
