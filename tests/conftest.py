@@ -221,3 +221,13 @@ def run_cli(capsys, *argv):
         code = e.code if isinstance(e.code, int) else 1
     out, err = capsys.readouterr()
     return code, out, err
+
+
+@pytest.fixture
+def full_file(tmp_path, capsys):
+    """The default full car's vehicle file, as ``halfcar vehicle --full`` prints it."""
+    code, out, _ = run_cli(capsys, "vehicle", "--full")
+    assert code == 0
+    path = tmp_path / "full.toml"
+    path.write_text(out)
+    return str(path)

@@ -323,15 +323,6 @@ def _csv(path):
     return np.array([[float(x) for x in ln.split(",")] for ln in rows])
 
 
-@pytest.fixture
-def full_file(tmp_path, capsys):
-    code, out, _ = run_cli(capsys, "vehicle", "--full")
-    assert code == 0
-    path = tmp_path / "full.toml"
-    path.write_text(out)
-    return str(path)
-
-
 def test_simulate_a_full_car(full_file, capsys, tmp_path):
     """halfcar simulate on a full car: the eleven outputs with their intervals, the tracks'
     coherence in the text and the JSON inputs, a CSV with time, the outputs and the road

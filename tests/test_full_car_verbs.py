@@ -217,15 +217,6 @@ def test_a_large_network_on_the_full_car_takes_the_node_route():
 
 # -- the command line ---------------------------------------------------------------------
 
-@pytest.fixture
-def full_file(tmp_path, capsys):
-    code, out, _ = run_cli(capsys, "vehicle", "--full")
-    assert code == 0
-    p = tmp_path / "full.toml"
-    p.write_text(out)
-    return str(p)
-
-
 def test_the_full_cars_file_reads_back(full_file):
     assert lti.read_vehicle(full_file) == FullCar()
 
