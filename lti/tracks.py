@@ -38,8 +38,8 @@ from .norm import as_road, delayed_covariance, output_variances
 from .road import Road
 from .suspension import Suspension, as_suspension
 
-__all__ = ["augment_tracks", "road_chains", "track_rms", "track_variances", "track_width",
-           "WHEEL_MIX", "SYMMETRY_FLOOR", "parity_of"]
+__all__ = ["augment_tracks", "road_chains", "road_parts", "with_chains", "track_rms",
+           "track_variances", "track_width", "WHEEL_MIX", "SYMMETRY_FLOOR", "parity_of"]
 
 
 
@@ -144,14 +144,60 @@ def augment_tracks(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray, r
     Ca : ndarray, shape (p, n + r)
         The outputs on the augmented state.
     """
+    Ar, B1, B2, U, _ = road_chains(road, speed, coherence, track, A.shape[0])
+    Aa, Ca = with_chains(A, E, C, D, Ar, U)
+    return Aa, B1, B2, Ca
+
+
+def with_chains(A: np.ndarray, E: np.ndarray, C: np.ndarray, D: np.ndarray, Ar: np.ndarray,
+                U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A full car driven through :func:`road_chains`' states instead of its road inputs.
+
+    Parameters
+    ----------
+    A, E, C, D : ndarray
+        One design's model driven by the four wheels' road elevations (m), shapes
+        ``(n, n)``, ``(n, 4)``, ``(p, n)``, ``(p, 4)``.
+    Ar, U : ndarray
+        :func:`road_chains`' chain dynamics and wheels' roads, after ``n`` states.
+
+    Returns
+    -------
+    Aa : ndarray, shape (N, N)
+        The car and the chains: the car's ``A`` and its road input ``E U``.
+    Ca : ndarray, shape (p, N)
+        The outputs on the augmented state, ``[C, 0] + D U``.
+    """
     n = A.shape[0]
-    Ar, B1, B2, U, _ = road_chains(road, speed, coherence, track, n)
     Aa = Ar.copy()
     Aa[:n, :n] = A
     Aa[:n] += E @ U
     Ca = D @ U
     Ca[:, :n] += C
-    return Aa, B1, B2, Ca
+    return Aa, Ca
+
+
+def road_parts(coherence: Coherence, track: float, speed: float) -> list[tuple[int, tuple]]:
+    """The road parts of nonzero spectrum, each with its own index and coherence filter.
+
+    Parameters
+    ----------
+    coherence : Coherence
+        The tracks' coherence.
+    track : float
+        The width the coherence uses, m.
+    speed : float
+        Forward speed, m/s.
+
+    Returns
+    -------
+    list of (int, (num, den))
+        ``(0, filter)`` for the symmetric part, ``(1, filter)`` for the antisymmetric one
+        (:func:`lti.coherence.shaping_filters`), the ones of zero spectrum left out:
+        ``gamma = 1`` leaves the symmetric part alone, ``gamma = -1`` the antisymmetric.
+    """
+    return [(i, tf) for i, tf in enumerate(shaping_filters(coherence, track, speed))
+            if np.any(tf[0])]
 
 
 def road_chains(road: Road, speed: float, coherence: Coherence, track: float,
@@ -184,11 +230,7 @@ def road_chains(road: Road, speed: float, coherence: Coherence, track: float,
     starts : list of int
         Where each copy's chain starts (its road filter's state), ``2 k`` of them.
     """
-    # the parts of nonzero spectrum, each kept with its own index (0 symmetric, 1
-    # antisymmetric): gamma = 1 leaves the symmetric part alone, gamma = -1 the antisymmetric
-    parts = [(i, tf) for i, tf in enumerate(shaping_filters(coherence, track, speed))
-             if np.any(tf[0])]
-    chains = [(i, _chain(road, speed, tf)) for i, tf in parts]
+    chains = [(i, _chain(road, speed, tf)) for i, tf in road_parts(coherence, track, speed)]
     k = len(chains)
     N = n + 2 * sum(c[0].shape[0] for _, c in chains)
     Aa, B1, B2 = np.zeros((N, N)), np.zeros((N, k)), np.zeros((N, k))

@@ -525,22 +525,26 @@ def plan(cases: Case | Sequence[Case], duration: float, *, dt: float | None = No
     return with_cost(pl, _replica_cost(rq, designs, None, pl.chunk_steps), started, pl.steps)
 
 
-def _road_parts(case: Case) -> int:
-    """A case's independent road parts: 1, or a full car's of nonzero spectrum (2 unless its
-    tracks' coherence is 1 or -1)."""
+def _road_filters(case: Case) -> list:
+    """The denominators of a case's road parts' coherence filters: the half (and quarter)
+    car's one part without one, a full car's of nonzero spectrum (:func:`lti.tracks.
+    road_parts`)."""
     if case.vehicle.kind != "full":
-        return 1
-    from lti.coherence import shaping_filters  # lazy: a full car's only
-    from lti.tracks import track_width
+        return [np.ones(1)]
+    from lti.tracks import road_parts, track_width  # lazy: a full car's only
 
     coherence = case.scenario.coherence
     assert coherence is not None  # a full car's scenario sets it
-    tfs = shaping_filters(coherence, track_width(case.vehicle), case.speed)  # type: ignore[arg-type]
-    return sum(bool(np.any(num)) for num, _ in tfs)
+    return [den for _, (_, den) in road_parts(coherence, track_width(case.vehicle),  # type: ignore[arg-type]
+                                              case.speed)]
+
+
+def _road_parts(case: Case) -> int:
+    """A case's independent road parts: 1, or a full car's of nonzero spectrum."""
+    return len(_road_filters(case))
 
 
 def _road_states(case: Case) -> int:
-    """The states a case's road adds to its model: two road filters per part, and a full car's
-    coherence filters (each part's front and rear copy; the isotropic model's four poles)."""
-    filters = 4 * 2 * _road_parts(case) if str(case.scenario.coherence) == "isotropic" else 0
-    return 2 * _road_parts(case) + filters
+    """The states a case's road adds to its model: per part, its front and rear copy of the
+    road filter and of its coherence filter (as many states as its poles)."""
+    return sum(2 * len(den) for den in _road_filters(case))

@@ -73,7 +73,7 @@ from scipy.linalg import expm, solve_continuous_lyapunov
 from lti._validate import positive_finite
 from lti.errors import InputError, InputTypeError
 from lti.norm import augment_arrays
-from lti.tracks import road_chains, track_width
+from lti.tracks import road_chains, track_width, with_chains
 
 from ..asymmetric_damper import damper_ports
 from ..fluid_inerter import DEFAULT_VEPS
@@ -612,11 +612,7 @@ def two_tracks(m: FluidNodeModel, case: Case) -> tuple:
     filters = [i for i in range(n, N) if i not in heads]
     order = list(range(n)) + filters + heads
     new = {old: i for i, old in enumerate(order)}
-    Aa = Ar.copy()
-    Aa[:n, :n] = m.A
-    Aa[:n] += m.E @ U
-    Ca = m.D @ U
-    Ca[:, :n] += m.C
+    Aa, Ca = with_chains(m.A, m.E, m.C, m.D, Ar, U)
     T = np.eye(N)[order]  # the new state is T times the old
     starts = []
     for r0, r1 in zip(heads, [*heads[1:], N]):  # a copy: its road filter, its filter states
