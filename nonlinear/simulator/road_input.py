@@ -59,11 +59,7 @@ from .case import Case
 from .integrator import NB, Discrete, noise_basis
 
 __all__ = ["RoadInput", "WhiteNoiseRoad", "EventRoad", "combined_coefficients", "road_inputs",
-           "aggregation", "FILTER_STATES_MAX"]
-
-#: Most coherence filter states of one road copy (the isotropic model's four); a full car's
-#: stationary start draws twice this many normals per part and seed (front and rear copy).
-FILTER_STATES_MAX = 4
+           "aggregation"]
 
 
 class RoadInput(ABC):
@@ -231,7 +227,10 @@ class WhiteNoiseRoad(RoadInput):
             in place.
         """
         z0 = [[r.standard_normal() for r in rs] for rs in self.back]
-        zf = [[r.standard_normal(2 * FILTER_STATES_MAX) for r in rs] for rs in self.filter_start]
+        # every coherence filter state of the batch's largest start (a stream's first draws
+        # are the same however many are drawn: no number depends on the batch)
+        need = max((sum(len(st) for _, st, _, _ in d.starts) for d in self.discs), default=0)
+        zf = [[r.standard_normal(need) for r in rs] for rs in self.filter_start]
         for b, (d, case) in enumerate(zip(self.discs, self.cases)):
             sd = math.sqrt(case.road.variance())
             s = self.seed_of[b]
