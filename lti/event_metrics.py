@@ -65,12 +65,13 @@ from .transient import EventBatch, EventResponse
 if TYPE_CHECKING:  # pragma: no cover - for type checkers only (the verb imports them lazily)
     from .scenario import Scenario
     from .suspension import Suspension
+    from .vehicle import HalfCar
 
 __all__ = ["event", "EventResult", "EventRow", "car_names", "MODELS", "RING_NOTE", "WORDS",
            "EventMetrics", "event_metrics", "runs_metrics", "merge_metrics", "after_window",
            "peak", "peak_to_peak", "vdv", "running_rms",
            "mtvv", "crest_factor", "settling_time", "weighted_signal", "shock_measures",
-           "weighting_settle_time",
+           "weighting_settle_time", "static_wheel_loads",
            "MTVV_WINDOW", "SETTLE_FRACTION", "CREST_LIMIT", "MTVV_RATIO_LIMIT",
            "VDV_RATIO_LIMIT"]
 
@@ -590,9 +591,7 @@ def _metrics(batch: EventBatch, travel_limit, settle, fraction, mtvv_window) -> 
              [col[n] for n in outputs.per_axle("tire_load", car)])
     pk = np.maximum(np.abs(lo), np.abs(hi))
     compression = np.clip(-lo[:, axles[0]], 0.0, None)
-    static = np.asarray(vehicle.wheel_loads, dtype=float)
-    if car == "full":  # each corner's, its axle's
-        static = vehicle.per_corner(static)  # type: ignore[attr-defined]  # a full car's
+    static = static_wheel_loads(vehicle)
     lift = lo[:, axles[1]] < -static
     stop = compression >= travel_limit if travel_limit is not None else \
         np.zeros((N, len(axles[0])), dtype=bool)
@@ -616,6 +615,26 @@ def _metrics(batch: EventBatch, travel_limit, settle, fraction, mtvv_window) -> 
         lift_off=lift & ok[:, None], linear_valid=ok & ~lift.any(axis=1) & ~stop.any(axis=1),
         settling_time=bad_inf(settle_t), settle_outputs=settle, valid=ok,
         window=float(t[-1]), car=car)
+
+
+def static_wheel_loads(vehicle: HalfCar) -> np.ndarray:
+    """Each wheel's static load on the road, in the order of the car's per-axle outputs.
+
+    Parameters
+    ----------
+    vehicle : HalfCar, QuarterCar or FullCar
+        The car.
+
+    Returns
+    -------
+    ndarray
+        N: the front and the rear wheel's (:attr:`lti.vehicle.HalfCar.wheel_loads`), a
+        quarter car's one, a full car's four (fl, fr, rl, rr: each its axle's).
+    """
+    static = np.asarray(vehicle.wheel_loads, dtype=float)
+    if vehicle.kind == "full":
+        return vehicle.per_corner(static)  # type: ignore[attr-defined]  # a full car's
+    return static
 
 
 def _measured(batch: EventBatch):

@@ -71,7 +71,14 @@ from lti import budget
 from lti._validate import positive_finite
 from lti.comfort import check_point
 from lti.errors import InputError, InputTypeError
-from lti.event_metrics import EventMetrics, EventResult, EventRow, event, event_metrics
+from lti.event_metrics import (
+    EventMetrics,
+    EventResult,
+    EventRow,
+    event,
+    event_metrics,
+    static_wheel_loads,
+)
 from lti.events import RoadEvent
 from lti.full_car import FullCar
 from lti.norm import UnstableDesignError, flag
@@ -308,10 +315,8 @@ def _law(vehicle: HalfCar, unilateral, travel_limit, stiffness) -> ContactLaw:
         raise InputError(f"bump_stop_stiffness must be at most MAX_BUMP_STOP_STIFFNESS = "
                          f"{MAX_BUMP_STOP_STIFFNESS:g} N/m (stiffer is a rigid limit), got "
                          f"{stiffness!r}")
-    static = np.asarray(vehicle.wheel_loads, dtype=float)
-    if vehicle.kind == "full":  # each corner's, its axle's
-        static = vehicle.per_corner(static)  # type: ignore[attr-defined]  # a full car's
-    return ContactLaw(static, unilateral, travel_limit, stiffness, wheel_names(vehicle))
+    return ContactLaw(static_wheel_loads(vehicle), unilateral, travel_limit, stiffness,
+                      wheel_names(vehicle))
 
 
 def _grid(event, speed, vehicle, duration, dt, decay, ring, width):

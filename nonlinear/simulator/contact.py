@@ -245,8 +245,8 @@ def event_system(case: Case, weighted: bool = False, point: float | None = None)
     mi, v = Bp.shape[1], case.vehicle
     names = outputs.raw_columns(car=v.kind)
     wheels = wheel_names(v)
-    travel = [names.index(f"travel_{w}") for w in wheels]
-    load = [names.index(f"tire_load_{w}") for w in wheels]
+    travel = [names.index(n) for n in outputs.per_axle("travel", v.kind)]
+    load = [names.index(n) for n in outputs.per_axle("tire_load", v.kind)]
     feed = np.zeros((len(names), mi))
     feed[0:Vb.shape[0]] = Vb @ Bp  # the body's accelerations
     feed[load, range(len(wheels))] = 1.0  # the contacts' share of the load on the road
@@ -290,8 +290,9 @@ WHEEL_ROADS = (0, 2, 1, 3)
 
 
 def wheel_names(vehicle) -> tuple[str, ...]:
-    """The wheels of a car's event system: ``("front", "rear")`` or a full car's corners."""
-    return tuple(getattr(vehicle, "corners", ("front", "rear")))
+    """The wheels of a car's event system: ``("front", "rear")`` or a full car's corners
+    (the registry's per-axle suffixes, :data:`lti.outputs.AXLE_SUFFIXES`)."""
+    return tuple(s.lstrip("_") for s in outputs.AXLE_SUFFIXES[vehicle.kind])
 
 
 def _wheel_roads(A, E, C, D, alpha, sigma) -> tuple:
