@@ -790,8 +790,8 @@ def equivalent_suspension(suspension: Suspension, devices: tuple,
         out.append(Strut(net, vals, axle))
     s = Suspension.of(out[0], out[1])
     if suspension.anti_roll:  # a full car's anti-roll networks: kept, ideal
-        s = s.with_anti_roll({ax: (net, dict(zip(net.names, np.atleast_2d(v)[0].tolist())))
-                              for ax, net, v in suspension.anti_roll})
+        s = s.with_anti_roll({ax: (a.network, a.as_dict())
+                              for ax, a in suspension.anti_roll_struts().items()})
     return s
 
 
