@@ -125,7 +125,6 @@ EVENT_STEP_MAX = 1e-3
 #: The road whose filter the event drives: only its pole and gain enter (any road gives
 #: the same response; ISO 8608 grade A).
 EVENT_ROAD = Road.iso("A")
-_WHEELS = ("front", "rear")
 
 
 @dataclass(frozen=True)
@@ -271,7 +270,7 @@ def _intervals(t: np.ndarray, g: np.ndarray) -> list[tuple[float, float, int, in
     return out
 
 
-def _flights(t, gap, load, wheels=_WHEELS) -> tuple:
+def _flights(t, gap, load, wheels) -> tuple:
     """The flights of a design: ``gap`` (w, K) ``W + d``, ``load`` (w, K) the load on the
     road (static included), per wheel of ``wheels``."""
     out = []

@@ -185,10 +185,11 @@ class EventSystem:
     Attributes
     ----------
     system : System
-        Ports: the four :data:`PORTS`, then the inerters of the fluid model, then (with
-        ``damper_asymmetry != 1``) every damper (:mod:`nonlinear.asymmetric_damper`).
-    feed : ndarray, shape (p, N_PORTS + m)
-        Direct feed of the port forces into the outputs: the body and pitch accelerations
+        Ports: the contact law's (:attr:`ContactLaw.ports`; a half car's :data:`PORTS`), then
+        the inerters of the fluid model, then (with ``damper_asymmetry != 1``) every damper
+        (:mod:`nonlinear.asymmetric_damper`).
+    feed : ndarray, shape (p, 2 w + m)
+        Direct feed of the port forces into the outputs: the body's accelerations
         (and the contacts' share of the dynamic tyre loads, 1).
     linear_A : ndarray, shape (n', n')
         The linear part without the road filters (vehicle and weighting states), for the
