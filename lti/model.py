@@ -130,9 +130,10 @@ def build_model(vehicle: HalfCar | QuarterCar | FullCar, front: Network | str,
         Element values in the order of each network's ``names`` (N/m, N s/m, kg). The values
         are not validated here (see :func:`lti.network.design_batch`).
     anti_roll : sequence of (axle, Network, values), default ()
-        A full car's anti-roll networks of the designs (:attr:`lti.suspension.Suspension.
-        anti_roll`), values of shape ``(N, q)`` on the axle's twist; an axle's network of
-        the design takes the place of the vehicle's bar (which must be absent there).
+        A full car's anti-roll networks of the designs
+        (:attr:`lti.suspension.Suspension.anti_roll`), values of shape ``(N, q)`` on the
+        axle's twist; an axle's network of the design takes the place of the vehicle's bar
+        (which must be absent there).
 
     Returns
     -------

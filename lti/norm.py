@@ -107,6 +107,7 @@ __all__ = [
     "THREAD_MIN_BATCH",
     "POLY_MAX_ORDER",
     "MAX_ELEMENTS",
+    "ZERO_FLOOR",
 ]
 
 #: Largest admittance remainder order realised from polynomials (above: node by node).

@@ -1208,9 +1208,9 @@ def _tyres_allow(nets: list, scenario, networks) -> tuple[list, dict | None]:
     """The networks a car's damped tyres allow, and the pruning counts with that step.
 
     A tyre damper under a strut whose inerter acts directly across it would feed the
-    road's white velocity into the body (unbounded RMS: :func:`lti.vehicle.
-    tire_damping_refusal`): such a network is left out (step ``tire_damping``), not tuned
-    to an error."""
+    road's white velocity into the body (unbounded RMS:
+    :func:`lti.vehicle.tire_damping_refusal`): such a network is left out (step
+    ``tire_damping``), not tuned to an error."""
     counts = dict(networks.counts) if isinstance(networks, Catalogue) else None
     cars = [ld.vehicle for ld in getattr(scenario, "loads", ())]
 

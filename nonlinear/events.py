@@ -189,8 +189,8 @@ class FluidEventBatch(EventBatch):
     bump_stop_time : ndarray, shape (N, w)
         Time on the bump stop, s.
     contact_gain : ndarray, shape (N, 2 w)
-        Explicit loop gain of each contact port (:attr:`~nonlinear.simulator.contact.
-        ContactLaw.ports`) at the largest step (at most
+        Explicit loop gain of each contact port
+        (:attr:`~nonlinear.simulator.contact.ContactLaw.ports`) at the largest step (at most
         :data:`~nonlinear.simulator.contact.CONTACT_GAIN_MAX`).
     explicit_gain : ndarray, shape (N,)
         Largest loop gain of the explicit quadratic damping met.

@@ -1217,8 +1217,9 @@ def linearise(vehicle: HalfCar, suspension: Suspension | str, fluid: FluidSpec, 
         Linearise the simulator's regularised friction ``f0 tanh(v/veps)`` (m/s) instead of
         the ideal ``f0 sgn v``.
     coherence : Coherence or str, optional
-        A full car's: the left and right tracks' coherence (:class:`lti.coherence.
-        Coherence`; default :data:`lti.coherence.DEFAULT`); refused on a car of one track.
+        A full car's: the left and right tracks' coherence
+        (:class:`lti.coherence.Coherence`; default :data:`lti.coherence.DEFAULT`); refused
+        on a car of one track.
 
     Returns
     -------

@@ -282,3 +282,16 @@ def test_the_code_layout_page_names_every_module():
     assert len(modules) > 90
     missing = [m for m in modules if f"``{m}``" not in text]
     assert not missing, f"docs/guide/code_layout.rst does not name {missing}"
+
+
+# ------------------------------------------------------------------------------------------
+# cross-references
+
+def test_no_cross_reference_is_broken_across_lines():
+    # Sphinx reads ":func:`lti.tracks.<newline> road_parts`" as a target with a space in it,
+    # which only the nitpicky link check (make docs-linkcheck, CI) reports, 50 s later.
+    role = re.compile(r":(?:py:)?(?:func|class|meth|attr|data|mod|exc|obj):`[^`\n]*\n")
+    sources = [p for pkg in ("lti", "nonlinear") for p in (ROOT / pkg).rglob("*.py")]
+    broken = [f"{p.relative_to(ROOT)}:{p.read_text()[:m.start()].count(chr(10)) + 1}"
+              for p in sources + PAGES for m in role.finditer(p.read_text())]
+    assert not broken, f"a cross-reference broken across lines at {broken}"

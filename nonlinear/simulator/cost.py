@@ -527,8 +527,8 @@ def plan(cases: Case | Sequence[Case], duration: float, *, dt: float | None = No
 
 def _road_filters(case: Case) -> list:
     """The denominators of a case's road parts' coherence filters: the half (and quarter)
-    car's one part without one, a full car's of nonzero spectrum (:func:`lti.tracks.
-    road_parts`)."""
+    car's one part without one, a full car's of nonzero spectrum
+    (:func:`lti.tracks.road_parts`)."""
     if case.vehicle.kind != "full":
         return [np.ones(1)]
     from lti.tracks import road_parts, track_width  # lazy: a full car's only

@@ -82,7 +82,7 @@ from .case import Case
 
 __all__ = ["NB", "FRICTION_GAIN_FREE", "LEVEL_RATIO", "KERNEL_TOL", "nonlinear_force",
            "Discrete", "System", "noise_basis", "delay_steps", "step_matrices", "discretise",
-           "etd2_step", "Design", "Engine"]
+           "two_tracks", "etd2_step", "Design", "Engine"]
 
 NB = 4  # noise basis functions per step
 #: Explicit friction loop gain ``g0 * slope`` below which the friction stays fully explicit.
