@@ -13,6 +13,12 @@ import resource
 import signal
 from collections.abc import Iterator
 
+#: Longest wall time of a refusal "at once", s.  The refusals pinned with it came after 8 to
+#: 15 s of work before their fix, or never (a hang, an allocation that grew until the cap);
+#: measured here 0.05 to 0.35 s alone and up to 0.63 s beside the other worker of ``make
+#: test`` (one per core): a limit of 0.5 s failed there, so 3 s leaves the margin.
+AT_ONCE = 3.0
+
 
 def address_space() -> int:
     """This process's virtual memory size now, bytes (``VmSize`` of /proc/self/status)."""

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy as sp
-from guards import capped
+from guards import AT_ONCE, capped
 
 from lti.app.cli import parser as cli
 from lti.app.policy import BudgetExceeded, refuser
@@ -641,7 +641,7 @@ def test_a_huge_request_is_refused_from_a_lower_bound_at_once():
                                                  r"\d+ elements.*at most MAX_STRUCTURES = "
                                                  r"\d+, whatever the estimate's limit"):
                 enumerate_networks(40, 40, 40, 40, on_estimate=on_estimate)
-        assert time.perf_counter() - t0 < 1
+        assert time.perf_counter() - t0 < AT_ONCE
 
 
 def test_the_lower_bound_is_the_count_of_fewer_elements():
@@ -698,7 +698,7 @@ def test_the_command_line_refuses_a_huge_catalogue_in_one_line(capsys):
                          "40", "--max-elements", "40"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "at least" in err[0] and "--force" in err[0]
-    assert time.perf_counter() - t0 < 1
+    assert time.perf_counter() - t0 < AT_ONCE
 
 
 #: Runs the command line on argv in a fresh interpreter and prints the status, the error
@@ -737,4 +737,4 @@ def test_the_command_line_refuses_a_huge_catalogue_even_with_force():
     err = row["err"].strip().splitlines()
     assert row["code"] == 2 and len(err) == 1, row
     assert "MAX_STRUCTURES" in err[0] and "even with --force" in err[0], err
-    assert row["seconds"] < 0.5, row
+    assert row["seconds"] < AT_ONCE, row

@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from guards import AT_ONCE
 
 from lti import checkpoint as ckpt
 from lti.catalogue import enumerate_networks
@@ -352,7 +353,7 @@ def test_a_huge_junk_file_is_refused_from_its_first_line(tmp_path, junk):
                                                         4)):
         message, seconds = _timed_refusal(path, read)
         assert "is not a halfcar checkpoint" in message and "junk.jsonl" in message
-        assert "\n" not in message and seconds < 0.5, (message, seconds)
+        assert "\n" not in message and seconds < AT_ONCE, (message, seconds)
 
 
 def test_junk_after_a_good_header_is_refused_when_reached(clean, tmp_path):
@@ -364,7 +365,7 @@ def test_junk_after_a_good_header_is_refused_when_reached(clean, tmp_path):
         fh.truncate(200 * 2**20)
     message, seconds = _timed_refusal(path, read_checkpoint)
     assert f"line 3 is longer than MAX_LINE = {ckpt.MAX_LINE} bytes" in message
-    assert seconds < 0.5
+    assert seconds < AT_ONCE
     with pytest.raises(ValueError, match="line 3 is longer"):  # the appender reads alike
         ckpt.Appender(path, "halfcar-catalogue-checkpoint", 4, {}, dict)
 

@@ -26,7 +26,7 @@ import tomllib
 from pathlib import Path
 
 import pytest
-from guards import capped
+from guards import AT_ONCE, capped
 
 from lti import files
 from lti.app.cli import parser as cli
@@ -109,7 +109,7 @@ def test_a_fifo_nobody_reads_is_refused_at_once(tmp_path):
     t0 = time.perf_counter()
     with capped(seconds=5), pytest.raises(OSError, match="FIFO that nobody reads") as e:
         files.write_atomic(fifo, lambda fh: fh.write(b"x"))
-    assert time.perf_counter() - t0 < 1
+    assert time.perf_counter() - t0 < AT_ONCE
     assert e.value.errno == errno.ENXIO and e.value.filename == str(fifo)
     assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
 
@@ -212,7 +212,7 @@ def test_reads_refuse_fifos_devices_folders_and_missing_paths_at_once(tmp_path):
         for path, message in cases.items():
             with pytest.raises(ValueError, match=rf"^the file {re.escape(message)}$"):
                 read_regular(path, 1000, "the file")
-    assert time.perf_counter() - t0 < 1
+    assert time.perf_counter() - t0 < AT_ONCE
 
 
 def test_reads_stop_at_the_cap_whatever_the_size_says(tmp_path):
@@ -299,13 +299,13 @@ def bomb_results(tmp_path_factory):
 
 @pytest.mark.parametrize("reader", ["vehicle", "profile", "security"])
 @pytest.mark.parametrize("bomb", list(BOMBS))
-def test_toml_bombs_are_refused_in_under_a_second(bomb_results, bomb, reader):
+def test_toml_bombs_are_refused_at_once(bomb_results, bomb, reader):
     row = bomb_results[(f"bomb{list(BOMBS).index(bomb)}.toml", reader)]
     assert row["error"] == "InputError", row
     assert "\n" not in row["message"] and f"bomb{list(BOMBS).index(bomb)}.toml" in \
         row["message"]
     assert "refused" in row["message"] or "at most" in row["message"]  # or too large
-    assert row["seconds"] < 1.0, row
+    assert row["seconds"] < AT_ONCE, row
 
 
 def test_a_vehicle_bomb_is_one_error_line_and_status_2(capsys, tmp_path):
@@ -318,7 +318,7 @@ def test_a_vehicle_bomb_is_one_error_line_and_status_2(capsys, tmp_path):
         assert code == 2, (name, err)
         line = one_error_line(err)
         assert "vehicle file" in line and "car.toml" in line and "refused" in line
-        assert time.perf_counter() - t0 < 1, name
+        assert time.perf_counter() - t0 < AT_ONCE, name
 
 
 def test_a_profile_bomb_is_one_error_line_and_status_2(capsys, tmp_path):

@@ -8,7 +8,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
-from guards import capped
+from guards import AT_ONCE, capped
 
 from lti.app.policy import BudgetExceeded, refuser
 from lti.norm import rms_batch
@@ -217,7 +217,7 @@ def test_too_many_runs_are_refused_before_anything_is_allocated(objectives, poin
         with pytest.raises(ValueError, match=rf"points: {points} levels make \d+ PSO runs "
                                              rf"per layout .*at most MAX_RUNS = {MAX_RUNS}"):
             pareto("S1", objectives, points=points)
-    assert time.perf_counter() - t0 < 1
+    assert time.perf_counter() - t0 < AT_ONCE
 
 
 def test_at_most_max_runs_go_on_to_the_time_estimate():
