@@ -108,6 +108,7 @@ __all__ = [
     "POLY_MAX_ORDER",
     "MAX_ELEMENTS",
     "ZERO_FLOOR",
+    "vanishing_floor",
 ]
 
 #: Largest admittance remainder order realised from polynomials (above: node by node).
@@ -250,6 +251,29 @@ def delayed_covariance(A: np.ndarray, B1: np.ndarray, B2: np.ndarray, tau: float
     return P0 + EX + EX.T
 
 
+def vanishing_floor(C: np.ndarray, pmax: float) -> np.ndarray:
+    """The variance below which each output is zero to a solver's rounding.
+
+    :data:`ZERO_FLOOR` of each output row's scale ``||c||^2 max|P|``: an output that
+    vanishes by symmetry (a full car's roll on identical tracks) comes out as rounding of
+    that size, of either sign.
+
+    Parameters
+    ----------
+    C : ndarray, shape (p, n)
+        The outputs on the state (any units).
+    pmax : float
+        Largest magnitude of an entry of the state covariance ``P`` (the state's units
+        squared).
+
+    Returns
+    -------
+    ndarray, shape (p,)
+        The floors, in the outputs' units squared.
+    """
+    return ZERO_FLOOR * np.einsum("pi,pi->p", C, C) * pmax
+
+
 def _balanced(A: np.ndarray) -> np.ndarray:
     """Scales ``s`` (powers of two) with ``diag(s)^-1 A diag(s)`` balanced (LAPACK gebal)."""
     from scipy.linalg import matrix_balance  # lazy: only the rare fallback needs scipy.linalg
@@ -278,7 +302,7 @@ def _schur_variances(Aa, B1, B2, Ca, delay, independent) -> np.ndarray:
     (var, pmax), err = variances(*sols), np.abs(variances(*fixes)[0])
     # an output that vanishes (a full car's roll on identical tracks) is judged absolutely,
     # against its row's scale ||c||^2 max|P| (balanced coordinates)
-    floor = ZERO_FLOOR * np.einsum("pi,pi->p", C, C) * pmax
+    floor = vanishing_floor(C, pmax)
     vanishing = (np.abs(var) <= floor) & (err <= floor)  # zero to the solver's rounding
     ok = np.all(np.isfinite(var) & np.isfinite(err)) and np.all((err <= ERROR_MAX * var)
                                                                   | vanishing)

@@ -59,7 +59,7 @@ import numpy as np
 
 from lti._validate import positive_finite
 from lti.errors import InputError, InputTypeError
-from lti.norm import STAB_TOL, ZERO_FLOOR, UnstableDesignError, diagnose
+from lti.norm import STAB_TOL, UnstableDesignError, diagnose, vanishing_floor
 
 from ..fluid_inerter import DEFAULT_VEPS
 from ..model import FluidNodeModel, build_fluid_model, observable_basis
@@ -120,8 +120,8 @@ def _nonstationary(case: Case, m: FluidNodeModel) -> str | None:
     scale = np.linalg.norm(Cnl) + 1e-300
     for k in np.flatnonzero(bad):
         seen = np.linalg.norm(Cnl @ V[:, k]) / (scale * np.linalg.norm(V[:, k]))
-        if abs(lam[k].imag) <= 1e-9 * (1 + mag.max()) or seen < 1e-8:
-            static = abs(lam[k].imag) <= 1e-9 * (1 + mag.max())
+        static = abs(lam[k].imag) <= 1e-9 * (1 + mag.max())
+        if static or seen < 1e-8:
             what = ("a static (zero-frequency) mode" if static
                     else f"an undamped mode at {abs(lam[k].imag) / (2 * math.pi):.4g} Hz")
             why = (f"that no inerter with nonlinear damping moves (relative port velocity "
@@ -193,7 +193,7 @@ def linear_bias(d: Discrete) -> np.ndarray:
     ndarray, shape (p,)
         ``RMS_scheme / RMS_exact - 1`` of each output (the half car's six, a full car's
         eleven; 0 for an output whose exact variance vanishes to rounding,
-        :data:`lti.norm.ZERO_FLOOR`); all ``nan`` when the linear part has no stationary
+        :func:`lti.norm.vanishing_floor`); all ``nan`` when the linear part has no stationary
         response.
 
     Examples
@@ -230,8 +230,8 @@ def linear_bias(d: Discrete) -> np.ndarray:
     vs = np.einsum("pi,ij,pj->p", Ct, parts[0], Ct)  # the scheme's variances
     exact = vs - np.einsum("pi,ij,pj->p", Ct, parts[1], Ct)  # and the exact ones
     # an output that vanishes (a full car's roll on identical tracks) is rounding in both:
-    # nothing to bias (lti.norm's floor of a vanishing output)
-    floor = ZERO_FLOOR * np.einsum("pi,pi->p", Ct, Ct) * np.abs(parts[0]).max()
+    # nothing to bias
+    floor = vanishing_floor(Ct, np.abs(parts[0]).max())
     ok = exact > floor
     return np.sqrt(np.where(ok, np.maximum(vs, 0.0) / np.where(ok, exact, 1.0), 1.0)) - 1
 
