@@ -216,6 +216,12 @@ WEIGHTING_STEP_MAX = 0.004
 COLUMNS = ("t", *OUTPUTS, "road_front", "road_rear")
 
 
+def _too_coarse(dt: float) -> bool:
+    """Whether a step is above :data:`WEIGHTING_STEP_MAX` (beyond the rounding of a step
+    that divides a delay)."""
+    return dt > WEIGHTING_STEP_MAX * 1.000001
+
+
 def sample_columns(vehicle: HalfCar) -> tuple[tuple[str, ...], tuple[str, ...], list[int]]:
     """The columns of a simulation's samples of a car: names, units, and where they are.
 
@@ -270,7 +276,7 @@ def shock_of(t: np.ndarray, a: np.ndarray) -> dict | None:
     from lti.event_metrics import shock_measures, weighted_signal, weighting_settle_time
 
     settle = weighting_settle_time("Wk")
-    if t.size < 3 or t[-1] - t[0] < 2 * settle or t[1] - t[0] > WEIGHTING_STEP_MAX * 1.000001:
+    if t.size < 3 or t[-1] - t[0] < 2 * settle or _too_coarse(t[1] - t[0]):
         return None
     a_w = weighted_signal(t, a, "Wk")
     keep = t >= t[0] + settle
@@ -463,7 +469,7 @@ def _inputs(suspension, scenario, fluid, duration, dt, seed) -> dict:
 def _shock_lines(m: dict | None, dt: float) -> list[str]:
     from lti.event_metrics import CREST_LIMIT, MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT  # lazy: light
 
-    if m is None and dt > WEIGHTING_STEP_MAX * 1.000001:
+    if m is None and _too_coarse(dt):
         return [f"ISO 2631-1 a_w, crest factor and VDV: not given, the step {dt * 1e3:.4g} ms "
                 f"is too coarse for the weighting (at most WEIGHTING_STEP_MAX = "
                 f"{WEIGHTING_STEP_MAX * 1e3:g} ms; the converged default step is finer)"]
