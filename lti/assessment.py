@@ -641,7 +641,9 @@ NO_FLIGHT = ("the flight's simulator is the half and the full car's without a se
 def flight_words(scenario, flight: str = FLIGHT) -> str:
     """``flight`` (what simulates a wheel leaving the road), or :data:`NO_FLIGHT` for a car
     the event simulator does not take (a quarter car, a seat)."""
-    return flight if scenario.car in ("half", "full") and not scenario.seat else NO_FLIGHT
+    from .event_metrics import flight_simulated  # lazy: rendering events only
+
+    return flight if flight_simulated(scenario) else NO_FLIGHT
 
 
 def event_lines(events: Mapping | None, flight: str = FLIGHT) -> list[str]:

@@ -71,7 +71,7 @@ __all__ = ["event", "EventResult", "EventRow", "car_names", "MODELS", "RING_NOTE
            "EventMetrics", "event_metrics", "runs_metrics", "merge_metrics", "after_window",
            "peak", "peak_to_peak", "vdv", "running_rms",
            "mtvv", "crest_factor", "settling_time", "weighted_signal", "shock_measures",
-           "weighting_settle_time", "static_wheel_loads",
+           "weighting_settle_time", "static_wheel_loads", "flight_simulated",
            "MTVV_WINDOW", "SETTLE_FRACTION", "CREST_LIMIT", "MTVV_RATIO_LIMIT",
            "VDV_RATIO_LIMIT"]
 
@@ -635,6 +635,23 @@ def static_wheel_loads(vehicle: HalfCar) -> np.ndarray:
     if vehicle.kind == "full":
         return vehicle.per_corner(static)  # type: ignore[attr-defined]  # a full car's
     return static
+
+
+def flight_simulated(scenario: Scenario) -> bool:
+    """Whether the event simulator of a wheel that leaves the road takes a scenario's car.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario.
+
+    Returns
+    -------
+    bool
+        True for a half or a full car without a seat (:mod:`nonlinear.events`' one-sided
+        tyre contact); False for a quarter car or a car with a seat.
+    """
+    return scenario.car in ("half", "full") and not scenario.seat
 
 
 def _measured(batch: EventBatch):
@@ -1360,8 +1377,7 @@ class EventResult(Result):
                         "lift-off are not physical; " + (
                             f"its {sim} row simulates the flight" if sim else
                             f"{self.words['fluid']} simulates the flight (one-sided tyre "
-                            "contact)" if self.scenario.car in ("half", "full")
-                            and not self.scenario.seat else
+                            "contact)" if flight_simulated(self.scenario) else
                             "the simulator of the flight is the half and the full car's "
                             "without a seat (none for this car yet)"))
             else:

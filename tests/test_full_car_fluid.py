@@ -495,6 +495,22 @@ def test_a_pothole_under_the_left_wheels_lifts_only_those():
     assert force["fl"] > 0 and force["fr"] == 0 and force["rr"] == 0
 
 
+def test_a_lifted_wheel_of_a_full_car_points_to_its_flight_simulator(full_file, capsys):
+    """The full car's flights are simulated (lti.event_metrics.flight_simulated): the event
+    table's note and the optimum's event lines name the simulator, as the half car's do."""
+    bump = ("--event", "bump:height=0.1,length=0.5", "--speed", "15", "--side", "left")
+    code, out, err = run_cli(capsys, "event", "--vehicle", full_file, "--layout", "S0", *bump)
+    assert code == 0, err
+    assert "the fl and rl wheel(s) leave the road" in out
+    assert "--fluid geometry simulates the flight (one-sided tyre contact)" in out
+    assert "none for this car yet" not in out
+    code, out, err = run_cli(capsys, "optimize", "--vehicle", full_file, "--layout", "S0",
+                             *bump, "--particles", "4", "--iterations", "2")
+    assert code == 0, err
+    assert "(halfcar event --fluid simulates the flight)" in out
+    assert "none for this car yet" not in out
+
+
 def test_halfcar_event_with_fluid_inerters_on_a_full_car(full_file, capsys, tmp_path):
     """halfcar event --fluid --side left on a full car: an ideal and a fluid row per design,
     the fluid row's air time per corner in the JSON (left wheels only), and the CSV and the

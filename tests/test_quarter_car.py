@@ -630,6 +630,22 @@ def test_cli_refusals_exit_2_with_one_line(capsys, qfile, argv, message):
     assert "Traceback" not in err
 
 
+def test_a_lifted_wheel_says_no_flight_simulator_takes_a_quarter_car(capsys, qfile):
+    """The event table's note and the optimum's event lines say that the flight's simulator
+    is the half and the full car's only (lti.event_metrics.flight_simulated)."""
+    bump = ("--event", "bump:height=0.1,length=0.5", "--speed", "15")
+    code, out, err = run_cli(capsys, "event", "--vehicle", qfile, "--layout", "S0", *bump)
+    assert code == 0, err
+    assert "the wheel(s) leave the road" in out
+    assert "the simulator of the flight is the half and the full car's without a seat (none " \
+        "for this car yet)" in out and "simulates the flight" not in out
+    code, out, err = run_cli(capsys, "optimize", "--vehicle", qfile, "--layout", "S0", *bump,
+                             "--particles", "4", "--iterations", "2")
+    assert code == 0, err
+    assert "(the flight's simulator is the half and the full car's without a seat: none for " \
+        "this car yet)" in out
+
+
 def test_design_inerter_refuses_a_quarter_car_for_what_it_is(capsys, qfile):
     code, _, err = run_cli(capsys, "design-inerter", "--vehicle", qfile)
     assert code == 2
